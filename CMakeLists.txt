@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because Debian's VTK config (used by app/ and widgets/) refers to MPI::MPI_C.
+project(HairStudio VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HAIR_STRICT_BUILD "Treat warnings as errors" OFF)
+option(HAIR_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HAIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+set(HAIR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "The project's shared/ folder (real heads for tests); tests skip when it is absent")
+
+find_package(glm REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(nanoflann REQUIRED)
+
+# Warnings for our own targets only.
+function(hair_target_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wpedantic -Wconversion
+                                           -Wno-sign-conversion)
+  if(HAIR_STRICT_BUILD)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+add_subdirectory(libhair)
+add_subdirectory(hairgen)
+add_subdirectory(tools)
+
+if(HAIR_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(HAIR_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

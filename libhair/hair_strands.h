@@ -1,0 +1,49 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace hair {
+
+//! Generated strands of a whole style, grouped by wisp in document order. Points are float32
+//! xyz in head units, stored contiguously; strand `s` owns points
+//! [strand_offsets[s], strand_offsets[s + 1]). Buffers keep their capacity between generations.
+struct HairStrands
+{
+    std::vector<float> points;                 //!< 3 floats per point
+    std::vector<std::uint32_t> strand_offsets; //!< strand_count() + 1 entries, first is 0
+    std::vector<float> lengths;                //!< drawn target length of each strand, head units
+    //! Per wisp (document order): its id and the strands [first_strand, first_strand + count).
+    struct WispRange
+    {
+        std::uint32_t wisp_id{0};
+        std::uint32_t first_strand{0};
+        std::uint32_t strand_count{0};
+        double area{0.0};          //!< wisp area, head units squared
+        double area_cm2{0.0};
+        double key_length{0.0};    //!< key strand arc length, head units
+        std::array<float, 3> colour{0.0f, 0.0f, 0.0f};
+    };
+    std::vector<WispRange> wisps;
+
+    std::size_t strand_count() const
+    {
+        return strand_offsets.empty() ? 0 : strand_offsets.size() - 1;
+    }
+    std::size_t point_count() const { return points.size() / 3; }
+    std::uint32_t strand_size(std::size_t s) const
+    {
+        return strand_offsets[s + 1] - strand_offsets[s];
+    }
+    const float* strand_points(std::size_t s) const { return points.data() + 3 * strand_offsets[s]; }
+    void clear()
+    {
+        points.clear();
+        strand_offsets.clear();
+        lengths.clear();
+        wisps.clear();
+    }
+};
+
+} // namespace hair

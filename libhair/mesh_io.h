@@ -1,0 +1,32 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mesh.h"
+
+namespace hair {
+
+//! What loading did to the file's data, so that per-vertex input (a scalp vertex list) given
+//! in the file's own numbering can be mapped onto the loaded mesh.
+struct MeshLoadReport
+{
+    std::size_t file_vertices{0};          //!< vertices as stored in the file
+    std::size_t file_polygons{0};          //!< polygons as stored in the file
+    std::size_t merged_vertices{0};        //!< duplicates merged away
+    std::size_t dropped_degenerate{0};     //!< zero-area / repeated-index triangles dropped
+    std::size_t flipped_triangles{0};      //!< triangles reversed to orient consistently outward
+    //! For each file vertex, its index in the loaded mesh (every file vertex survives merging).
+    std::vector<std::uint32_t> file_to_mesh_vertex;
+};
+
+//! Loads an OBJ, PLY (ASCII or binary), STL (ASCII or binary) or OFF file with CGAL's polygon
+//! soup readers; triangulates polygons (fan from the first vertex), merges duplicate vertices,
+//! drops degenerate triangles, orients the soup consistently and then outward (by signed volume
+//! about the area centroid, which also works for neck-open meshes).
+//! \throw IOException when the file cannot be opened or its format is unknown or malformed.
+//! \throw MeshException when it has no triangles, non-finite coordinates or out-of-range indices.
+TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report = nullptr);
+
+} // namespace hair

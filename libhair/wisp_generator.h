@@ -1,0 +1,64 @@
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "catmull_rom.h"
+#include "hair_strands.h"
+#include "head.h"
+#include "rotation_minimizing_frames.h"
+#include "style_document.h"
+
+namespace hair {
+
+//! The key strand of a wisp, sampled and framed once; every member is built from it.
+struct KeyStrand
+{
+    SampledCurve curve;
+    std::vector<Frame> frames;  //!< rotation-minimising frames at each sample
+    double length{0.0};         //!< first-order arc length (head units)
+};
+
+//! Samples the key strand with the wisp's parameterisation and samples per segment, and frames
+//! it with RMFs whose first normal is the scalp normal at the root.
+KeyStrand build_key_strand(const Wisp& wisp, const Head& head);
+
+//! Options that do not change what a strand looks like, only how much is made and how fast.
+struct GenerationOptions
+{
+    int threads{0};            //!< 0 = all hardware threads; the output never depends on it
+    double strand_fraction{1.0}; //!< (0, 1]: preview keeps strands [0, fraction * count)
+    bool override_seed{false};
+    std::uint64_t seed{0};     //!< used instead of the style's seed when override_seed
+};
+
+//! The number of member strands of a wisp: floor(density * area_cm2), plus one more with
+//! probability equal to the fractional part (decided by the wisp's WispCount stream).
+std::uint32_t wisp_strand_count(const Wisp& wisp, const Head& head, std::uint64_t style_seed);
+
+//! Generates the member strands of every wisp in document order into `out` (reusing its
+//! capacity). Member s of a wisp draws everything from its own stream (style seed, wisp id,
+//! wisp seed, s), so the result is bit-identical for any thread count and one wisp's edit never
+//! changes another's strands:
+//!  - root: uniform by area over the wisp's triangles (or blue-noise, see RootSampling);
+//!  - length L: truncated normal, mean 0.95 K, sd length_sd * K, within [0.90 K, 1.00 K], K the
+//!    key length; the member is cut where the translated key strand reaches arc length L (the last
+//!    point interpolated on the final chord);
+//!  - offset: o0 uniform in the ball of radius max_offset, expressed in the key strand's RMF
+//!    (tangent, normal, binormal). The root stays on the scalp where it was sampled: the offset
+//!    ramps from 0 at the root to o0 at control point 1 and then grows by offset_growth per
+//!    control point along o0's direction, linearly in the spline parameter;
+//!  - shape variation (off when 0): each control point after the root jittered by a vector
+//!    uniform in a ball of that radius, added through the uniform Catmull-Rom basis.
+//! \throw InvalidInputException / DocumentException for a wisp that does not fit the head.
+void generate_style(const StyleDocument& doc, const Head& head, HairStrands& out,
+                    const GenerationOptions& options = {});
+
+//! Generates only the wisp with id `wisp_id` (same strands as in generate_style).
+void generate_wisp(const StyleDocument& doc, std::uint32_t wisp_id, const Head& head,
+                   HairStrands& out, const GenerationOptions& options = {});
+
+//! One polyline per wisp: its key strand sampled like its members (for export and checks).
+void key_strands(const StyleDocument& doc, const Head& head, HairStrands& out);
+
+} // namespace hair

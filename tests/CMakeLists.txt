@@ -1,0 +1,25 @@
+add_executable(libhair_tests
+  libhair/test_catmull_rom.cpp
+  libhair/test_hair_export.cpp
+  libhair/test_head.cpp
+  libhair/test_mesh_io.cpp
+  libhair/test_random.cpp
+  libhair/test_root_sampling.cpp
+  libhair/test_rotation_minimizing_frames.cpp
+  libhair/test_style_document.cpp
+  libhair/test_style_editing.cpp
+  libhair/test_wisp_generator.cpp
+)
+target_link_libraries(libhair_tests PRIVATE libhair GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(libhair_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(libhair_tests PRIVATE
+  HAIR_TEST_SHARED_HEADS="${HAIR_SHARED_DIR}/data/heads"
+  HAIR_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+hair_target_warnings(libhair_tests)
+gtest_discover_tests(libhair_tests DISCOVERY_TIMEOUT 60)
+
+# hairgen end to end: the real binary, its exit codes and its files.
+set(HAIRGEN_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/hairgen)
+add_test(NAME hairgen.cli COMMAND ${CMAKE_COMMAND}
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${HAIRGEN_TEST_DIR} -DDATA=${CMAKE_SOURCE_DIR}/data
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_cli_test.cmake)

@@ -1,0 +1,4 @@
+# Generators of the files in data/ (run by scripts/make_data.sh; their output is committed).
+add_executable(make_default_head make_default_head.cpp)
+target_link_libraries(make_default_head PRIVATE libhair)
+hair_target_warnings(make_default_head)
