@@ -1,0 +1,424 @@
+#include "wisp_generator.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "errors.h"
+#include "random.h"
+#include "root_sampling.h"
+
+namespace hair {
+
+namespace {
+
+std::string wisp_label(const Wisp& w)
+{
+    return "wisp " + std::to_string(w.id) + (w.name.empty() ? "" : " \"" + w.name + "\"");
+}
+
+std::vector<glm::dvec3> control_positions(const Wisp& wisp)
+{
+    std::vector<glm::dvec3> p;
+    p.reserve(wisp.control_points.size());
+    for (const ControlPoint& c : wisp.control_points)
+        p.push_back(c.position);
+    return p;
+}
+
+//! Everything about one wisp that all its members share, laid out for the member loop: float
+//! structure-of-arrays per key sample so that the loop vectorises.
+struct WispPlan
+{
+    const Wisp* wisp{nullptr};
+    WispStreams streams;
+    KeyStrand key;
+    std::vector<std::uint32_t> triangles;
+    std::unique_ptr<TriangleSampler> sampler;
+    std::vector<RootSample> blue_roots;
+    std::uint32_t count{0};      // strands generated (after strand_fraction)
+    std::uint32_t first_strand{0};
+    double area{0.0};
+
+    // Per sample i: key position, frame, ramp a_i = min(u_i, 1), growth b_i = max(u_i - 1, 0).
+    std::vector<float> kx, ky, kz, tx, ty, tz, nx, ny, nz, bx, by, bz, ramp, growth;
+    std::vector<double> arc;
+    // Shape variation: per sample, 4 control point indices and uniform Catmull-Rom weights with
+    // the phantom points folded in.
+    std::vector<std::array<std::uint32_t, 4>> basis_index;
+    std::vector<std::array<float, 4>> basis_weight;
+};
+
+//! Per-member draws, made once and used when the points are written.
+struct MemberDraw
+{
+    float dx, dy, dz;     // root - key root
+    float o[3];           // initial offset in (tangent, normal, binormal) coordinates
+    float d[3];           // its direction (unit)
+    std::uint32_t cut;    // last full sample index
+    float frac;           // > 0: one more point this far along chord cut..cut+1
+    float length;
+    std::uint32_t first_jitter; // into the member's jitter vectors (shape variation)
+};
+
+void fill_basis(WispPlan& plan, std::size_t n_cp, int sps)
+{
+    const std::size_t samples = plan.key.curve.positions.size();
+    plan.basis_index.resize(samples);
+    plan.basis_weight.resize(samples);
+    for (std::size_t i = 0; i < samples; ++i)
+    {
+        const double u = plan.key.curve.parameter[i];
+        std::size_t s = std::min(static_cast<std::size_t>(u), n_cp - 2);
+        const double t = u - static_cast<double>(s);
+        const double t2 = t * t, t3 = t2 * t;
+        // Uniform Catmull-Rom basis for P(s-1), P(s), P(s+1), P(s+2).
+        double b[4] = {0.5 * (-t + 2 * t2 - t3), 0.5 * (2 - 5 * t2 + 3 * t3),
+                       0.5 * (t + 4 * t2 - 3 * t3), 0.5 * (-t2 + t3)};
+        std::array<std::int64_t, 4> idx = {static_cast<std::int64_t>(s) - 1,
+                                           static_cast<std::int64_t>(s),
+                                           static_cast<std::int64_t>(s) + 1,
+                                           static_cast<std::int64_t>(s) + 2};
+        std::array<double, 4> w = {0, 0, 0, 0};
+        std::array<std::uint32_t, 4> id = {0, 0, 0, 0};
+        const auto last = static_cast<std::int64_t>(n_cp) - 1;
+        auto add = [&](std::int64_t cp, double weight) {
+            for (int k = 0; k < 4; ++k)
+                if (id[k] == cp && w[k] != 0.0)
+                {
+                    w[k] += weight;
+                    return;
+                }
+            for (int k = 0; k < 4; ++k)
+                if (w[k] == 0.0)
+                {
+                    id[k] = static_cast<std::uint32_t>(cp);
+                    w[k] = weight;
+                    return;
+                }
+        };
+        for (int k = 0; k < 4; ++k)
+        {
+            if (b[k] == 0.0)
+                continue;
+            if (idx[k] < 0)
+            { // phantom 2 P0 - P1
+                add(0, 2 * b[k]);
+                add(1, -b[k]);
+            }
+            else if (idx[k] > last)
+            { // phantom 2 P(n-1) - P(n-2)
+                add(last, 2 * b[k]);
+                add(last - 1, -b[k]);
+            }
+            else
+                add(idx[k], b[k]);
+        }
+        plan.basis_index[i] = id;
+        for (int k = 0; k < 4; ++k)
+            plan.basis_weight[i][k] = static_cast<float>(w[k]);
+    }
+    (void)sps;
+}
+
+void build_plan(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64_t style_seed,
+                double strand_fraction)
+{
+    plan.wisp = &wisp;
+    plan.streams = WispStreams{style_seed, wisp.id, wisp.seed};
+    plan.key = build_key_strand(wisp, head);
+    plan.sampler = std::make_unique<TriangleSampler>(head.mesh(), wisp.triangles);
+    plan.area = plan.sampler->total_area();
+    const std::uint32_t full = wisp_strand_count(wisp, head, style_seed);
+    plan.count = static_cast<std::uint32_t>(
+        std::ceil(static_cast<double>(full) * std::clamp(strand_fraction, 0.0, 1.0)));
+    if (wisp.params.root_sampling == RootSampling::BlueNoise)
+    {
+        plan.blue_roots = sample_blue_noise(*plan.sampler, full, plan.streams);
+        plan.blue_roots.resize(plan.count);
+    }
+
+    const SampledCurve& c = plan.key.curve;
+    const std::size_t n = c.positions.size();
+    for (auto* v : {&plan.kx, &plan.ky, &plan.kz, &plan.tx, &plan.ty, &plan.tz, &plan.nx, &plan.ny,
+                    &plan.nz, &plan.bx, &plan.by, &plan.bz, &plan.ramp, &plan.growth})
+        v->resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const Frame& f = plan.key.frames[i];
+        plan.kx[i] = static_cast<float>(c.positions[i].x);
+        plan.ky[i] = static_cast<float>(c.positions[i].y);
+        plan.kz[i] = static_cast<float>(c.positions[i].z);
+        plan.tx[i] = static_cast<float>(f.tangent.x);
+        plan.ty[i] = static_cast<float>(f.tangent.y);
+        plan.tz[i] = static_cast<float>(f.tangent.z);
+        plan.nx[i] = static_cast<float>(f.normal.x);
+        plan.ny[i] = static_cast<float>(f.normal.y);
+        plan.nz[i] = static_cast<float>(f.normal.z);
+        plan.bx[i] = static_cast<float>(f.binormal.x);
+        plan.by[i] = static_cast<float>(f.binormal.y);
+        plan.bz[i] = static_cast<float>(f.binormal.z);
+        plan.ramp[i] = static_cast<float>(std::min(c.parameter[i], 1.0));
+        plan.growth[i] = static_cast<float>(std::max(c.parameter[i] - 1.0, 0.0));
+    }
+    plan.arc = c.arc_length;
+    if (wisp.params.shape_variation > 0.0)
+        fill_basis(plan, wisp.control_points.size(), wisp.params.samples_per_segment);
+}
+
+MemberDraw draw_member(const WispPlan& plan, std::uint32_t s)
+{
+    const DistributionParams& p = plan.wisp->params;
+    Random rng = plan.streams.stream(StreamDomain::Strand, s);
+    const RootSample root = plan.blue_roots.empty() ? plan.sampler->sample(rng) : plan.blue_roots[s];
+    const glm::dvec3 delta = root.position - plan.key.curve.positions[0];
+
+    const double k = plan.key.length;
+    const double length = rng.truncated_normal(0.95 * k, p.length_sd * k, 0.05 * k);
+    const glm::dvec3 ball = rng.in_unit_ball();
+    const glm::dvec3 o = p.max_offset * ball;
+    const glm::dvec3 d = ball / glm::length(ball);
+
+    MemberDraw m{};
+    m.dx = static_cast<float>(delta.x);
+    m.dy = static_cast<float>(delta.y);
+    m.dz = static_cast<float>(delta.z);
+    for (int a = 0; a < 3; ++a)
+    {
+        m.o[a] = static_cast<float>(o[a]);
+        m.d[a] = static_cast<float>(d[a]);
+    }
+    m.length = static_cast<float>(length);
+    // Last sample at or before the cut; the cut point itself is interpolated on the next chord.
+    const auto it = std::upper_bound(plan.arc.begin(), plan.arc.end(), length);
+    const std::size_t cut = static_cast<std::size_t>(it - plan.arc.begin()) - 1;
+    m.cut = static_cast<std::uint32_t>(cut);
+    m.frac = 0.0f;
+    if (cut + 1 < plan.arc.size() && length > plan.arc[cut])
+        m.frac = static_cast<float>((length - plan.arc[cut]) / (plan.arc[cut + 1] - plan.arc[cut]));
+    return m;
+}
+
+std::uint32_t member_points(const MemberDraw& m) { return m.cut + 1 + (m.frac > 0.0f ? 1u : 0u); }
+
+void write_member(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, float* out)
+{
+    const float g = static_cast<float>(plan.wisp->params.offset_growth);
+    const std::uint32_t n = m.cut + (m.frac > 0.0f ? 2u : 1u);
+    const float* kx = plan.kx.data(); const float* ky = plan.ky.data(); const float* kz = plan.kz.data();
+    const float* tx = plan.tx.data(); const float* ty = plan.ty.data(); const float* tz = plan.tz.data();
+    const float* nx = plan.nx.data(); const float* ny = plan.ny.data(); const float* nz = plan.nz.data();
+    const float* bx = plan.bx.data(); const float* by = plan.by.data(); const float* bz = plan.bz.data();
+    const float* ra = plan.ramp.data(); const float* gr = plan.growth.data();
+    const float o0 = m.o[0], o1 = m.o[1], o2 = m.o[2];
+    const float d0 = g * m.d[0], d1 = g * m.d[1], d2 = g * m.d[2];
+    for (std::uint32_t i = 0; i < n; ++i)
+    {
+        // offset = ramp * o + growth * g * d, expressed in the frame (t, n, b) at sample i.
+        const float a = ra[i], b = gr[i];
+        const float c0 = a * o0 + b * d0, c1 = a * o1 + b * d1, c2 = a * o2 + b * d2;
+        out[3 * i + 0] = kx[i] + m.dx + (c0 * tx[i] + c1 * nx[i] + c2 * bx[i]);
+        out[3 * i + 1] = ky[i] + m.dy + (c0 * ty[i] + c1 * ny[i] + c2 * by[i]);
+        out[3 * i + 2] = kz[i] + m.dz + (c0 * tz[i] + c1 * nz[i] + c2 * bz[i]);
+    }
+    if (plan.wisp->params.shape_variation > 0.0)
+    {
+        // Jitter of each control point after the root, from a stream of its own so that turning
+        // variation on changes no other draw.
+        const std::size_t ncp = plan.wisp->control_points.size();
+        Random rng = plan.streams.stream(StreamDomain::ShapeVariation, s);
+        std::vector<glm::vec3> jitter(ncp, glm::vec3(0.0f));
+        for (std::size_t k = 1; k < ncp; ++k)
+            jitter[k] = glm::vec3(plan.wisp->params.shape_variation * rng.in_unit_ball());
+        for (std::uint32_t i = 0; i < n; ++i)
+        {
+            glm::vec3 j(0.0f);
+            for (int k = 0; k < 4; ++k)
+                j += plan.basis_weight[i][k] * jitter[plan.basis_index[i][k]];
+            out[3 * i + 0] += j.x;
+            out[3 * i + 1] += j.y;
+            out[3 * i + 2] += j.z;
+        }
+    }
+    if (m.frac > 0.0f)
+    {
+        // The cut point lies on the member's own chord between samples cut and cut + 1.
+        float* p = out + 3 * m.cut;
+        for (int c = 0; c < 3; ++c)
+            p[3 + c] = p[c] + m.frac * (p[3 + c] - p[c]);
+    }
+}
+
+template <class F> void run_in_arena(int threads, F&& f)
+{
+    if (threads > 0)
+    {
+        tbb::task_arena arena(threads);
+        arena.execute(f);
+    }
+    else
+        f();
+}
+
+void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wisps,
+                    const Head& head, HairStrands& out, const GenerationOptions& options)
+{
+    const std::uint64_t seed = options.override_seed ? options.seed : doc.seed;
+    std::vector<WispPlan> plans(wisps.size());
+    run_in_arena(options.threads, [&] {
+        tbb::parallel_for(std::size_t{0}, wisps.size(), [&](std::size_t w) {
+            build_plan(plans[w], *wisps[w], head, seed, options.strand_fraction);
+        });
+
+        std::uint32_t total = 0;
+        for (WispPlan& plan : plans)
+        {
+            plan.first_strand = total;
+            total += plan.count;
+        }
+        std::vector<MemberDraw> draws(total);
+        std::vector<std::uint32_t> plan_of(total);
+        for (std::uint32_t w = 0; w < plans.size(); ++w)
+            std::fill_n(plan_of.begin() + plans[w].first_strand, plans[w].count, w);
+
+        tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, total, 1024), [&](const auto& r) {
+            for (std::uint32_t s = r.begin(); s != r.end(); ++s)
+            {
+                const WispPlan& plan = plans[plan_of[s]];
+                draws[s] = draw_member(plan, s - plan.first_strand);
+            }
+        });
+
+        out.strand_offsets.resize(std::size_t{total} + 1);
+        out.lengths.resize(total);
+        std::uint32_t points = 0;
+        for (std::uint32_t s = 0; s < total; ++s)
+        {
+            out.strand_offsets[s] = points;
+            out.lengths[s] = draws[s].length;
+            points += member_points(draws[s]);
+        }
+        out.strand_offsets[total] = points;
+        out.points.resize(std::size_t{points} * 3);
+
+        tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, total, 512), [&](const auto& r) {
+            for (std::uint32_t s = r.begin(); s != r.end(); ++s)
+            {
+                const WispPlan& plan = plans[plan_of[s]];
+                write_member(plan, draws[s], s - plan.first_strand,
+                             out.points.data() + 3 * std::size_t{out.strand_offsets[s]});
+            }
+        });
+    });
+
+    out.wisps.clear();
+    for (const WispPlan& plan : plans)
+    {
+        HairStrands::WispRange range;
+        range.wisp_id = plan.wisp->id;
+        range.first_strand = plan.first_strand;
+        range.strand_count = plan.count;
+        range.area = plan.area;
+        range.area_cm2 = plan.area * head.units().cm_per_unit * head.units().cm_per_unit;
+        range.key_length = plan.key.length;
+        range.colour = plan.wisp->colour;
+        out.wisps.push_back(range);
+    }
+}
+
+} // namespace
+
+KeyStrand build_key_strand(const Wisp& wisp, const Head& head)
+{
+    if (wisp.control_points.size() < 2)
+        throw InvalidInputException(wisp_label(wisp) + ": a key strand needs at least 2 control points");
+    const CatmullRomSpline spline(control_positions(wisp), wisp.params.parameterization);
+    KeyStrand key;
+    key.curve = sample_curve(spline, wisp.params.samples_per_segment);
+    const glm::dvec3 root_normal = head.closest_scalp_point(wisp.control_points[0].position).normal;
+    key.frames = rotation_minimizing_frames(key.curve.positions, key.curve.tangents, root_normal);
+    key.length = key.curve.arc_length.back();
+    if (!(key.length > 0.0))
+        throw InvalidInputException(wisp_label(wisp) + ": the key strand has zero length");
+    return key;
+}
+
+std::uint32_t wisp_strand_count(const Wisp& wisp, const Head& head, std::uint64_t style_seed)
+{
+    double area = 0.0;
+    for (std::uint32_t t : wisp.triangles)
+    {
+        if (t >= head.mesh().triangle_count())
+            throw InvalidInputException(wisp_label(wisp) + ": triangle " + std::to_string(t) +
+                                        " is out of range");
+        area += head.triangle_areas()[t];
+    }
+    const double cm = head.units().cm_per_unit;
+    const double expected = wisp.params.density * area * cm * cm;
+    if (!std::isfinite(expected) || expected > 5.0e7)
+        throw InvalidInputException(wisp_label(wisp) + ": density " +
+                                    std::to_string(wisp.params.density) + " strands/cm^2 over " +
+                                    std::to_string(area * cm * cm) + " cm^2 asks for " +
+                                    std::to_string(expected) + " strands (limit 50,000,000)");
+    const double whole = std::floor(expected);
+    Random rng = WispStreams{style_seed, wisp.id, wisp.seed}.stream(StreamDomain::WispCount, 0);
+    return static_cast<std::uint32_t>(whole) + (rng.uniform() < expected - whole ? 1u : 0u);
+}
+
+void generate_style(const StyleDocument& doc, const Head& head, HairStrands& out,
+                    const GenerationOptions& options)
+{
+    std::vector<const Wisp*> wisps;
+    wisps.reserve(doc.wisps.size());
+    for (const Wisp& w : doc.wisps)
+        wisps.push_back(&w);
+    generate_wisps(doc, wisps, head, out, options);
+}
+
+void generate_wisp(const StyleDocument& doc, std::uint32_t wisp_id, const Head& head,
+                   HairStrands& out, const GenerationOptions& options)
+{
+    const Wisp* w = doc.find_wisp(wisp_id);
+    if (!w)
+        throw InvalidInputException("no wisp with id " + std::to_string(wisp_id));
+    generate_wisps(doc, {w}, head, out, options);
+}
+
+void key_strands(const StyleDocument& doc, const Head& head, HairStrands& out)
+{
+    out.clear();
+    out.strand_offsets.push_back(0);
+    std::uint32_t points = 0;
+    for (const Wisp& w : doc.wisps)
+    {
+        const KeyStrand key = build_key_strand(w, head);
+        HairStrands::WispRange range;
+        range.wisp_id = w.id;
+        range.first_strand = static_cast<std::uint32_t>(out.lengths.size());
+        range.strand_count = 1;
+        range.key_length = key.length;
+        range.colour = w.colour;
+        for (std::uint32_t t : w.triangles)
+            range.area += head.triangle_areas().at(t);
+        range.area_cm2 = range.area * head.units().cm_per_unit * head.units().cm_per_unit;
+        out.wisps.push_back(range);
+        for (const glm::dvec3& p : key.curve.positions)
+        {
+            out.points.push_back(static_cast<float>(p.x));
+            out.points.push_back(static_cast<float>(p.y));
+            out.points.push_back(static_cast<float>(p.z));
+        }
+        points += static_cast<std::uint32_t>(key.curve.positions.size());
+        out.strand_offsets.push_back(points);
+        out.lengths.push_back(static_cast<float>(key.length));
+    }
+}
+
+} // namespace hair
