@@ -1,0 +1,302 @@
+#include <cmath>
+#include <cstring>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "helpers.h"
+#include "libhair/errors.h"
+#include "libhair/wisp_generator.h"
+
+using namespace hair;
+using hair::test::make_sphere_head;
+using hair::test::make_wisp;
+
+namespace {
+
+// Three wisps on the top of a sphere head, scalp triangles picked by index order.
+StyleDocument make_style(const Head& head, double density = 400.0)
+{
+    StyleDocument doc;
+    doc.units = head.units();
+    doc.scalp = head.scalp_triangles();
+    doc.seed = 17;
+    const auto& scalp = head.scalp_triangles();
+    for (std::uint32_t w = 0; w < 3; ++w)
+    {
+        std::vector<std::uint32_t> tris(scalp.begin() + 10 * w, scalp.begin() + 10 * w + 6);
+        Wisp wisp = make_wisp(head, w + 1, tris, 5 + static_cast<int>(w));
+        wisp.params.density = density;
+        wisp.params.samples_per_segment = 4;
+        doc.wisps.push_back(wisp);
+    }
+    return doc;
+}
+
+glm::dvec3 point(const HairStrands& h, std::size_t strand, std::size_t i)
+{
+    const float* p = h.strand_points(strand) + 3 * i;
+    return {p[0], p[1], p[2]};
+}
+
+bool same_bytes(const HairStrands& a, const HairStrands& b)
+{
+    return a.points.size() == b.points.size() && a.strand_offsets == b.strand_offsets &&
+           std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(float)) == 0 &&
+           std::memcmp(a.lengths.data(), b.lengths.data(), a.lengths.size() * sizeof(float)) == 0;
+}
+
+double wisp_area_cm2(const Head& head, const Wisp& w)
+{
+    double a = 0.0;
+    for (auto t : w.triangles)
+        a += head.triangle_areas()[t];
+    return a;
+}
+
+} // namespace
+
+TEST(WispGenerator, StrandCountsMatchDensityTimesArea)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = make_style(head);
+    HairStrands hair;
+    generate_style(doc, head, hair);
+    ASSERT_EQ(hair.wisps.size(), 3u);
+    for (std::size_t w = 0; w < 3; ++w)
+    {
+        const double expected = 400.0 * wisp_area_cm2(head, doc.wisps[w]);
+        EXPECT_GE(hair.wisps[w].strand_count, std::floor(expected));
+        EXPECT_LE(hair.wisps[w].strand_count, std::floor(expected) + 1);
+        EXPECT_DOUBLE_EQ(hair.wisps[w].area_cm2, wisp_area_cm2(head, doc.wisps[w]));
+    }
+    EXPECT_EQ(hair.strand_count(), hair.wisps[0].strand_count + hair.wisps[1].strand_count +
+                                       hair.wisps[2].strand_count);
+}
+
+TEST(WispGenerator, FractionalStrandFollowsItsProbability)
+{
+    // Density chosen so each wisp expects k + 0.3 strands; over many seeds the extra strand
+    // appears in 30% of them (binomial, 5 sigma).
+    const Head head = make_sphere_head();
+    StyleDocument doc = make_style(head);
+    Wisp& w = doc.wisps[0];
+    w.params.density = 10.3 / wisp_area_cm2(head, w);
+    int extra = 0;
+    const int n = 2000;
+    for (int seed = 0; seed < n; ++seed)
+        extra += wisp_strand_count(w, head, static_cast<std::uint64_t>(seed)) == 11 ? 1 : 0;
+    EXPECT_NEAR(extra / double(n), 0.3, 5.0 * std::sqrt(0.3 * 0.7 / n));
+}
+
+TEST(WispGenerator, MemberLengthsStayWithin90To100PercentWithTheRequestedMoments)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = make_style(head, 3000.0);
+    doc.wisps.resize(1);
+    doc.wisps[0].params.length_sd = 0.03;
+    doc.wisps[0].params.max_offset = 0.0;
+    doc.wisps[0].params.offset_growth = 0.0;
+    HairStrands hair;
+    generate_style(doc, head, hair);
+    const double k = hair.wisps[0].key_length;
+    const std::size_t n = hair.strand_count();
+    ASSERT_GT(n, 2000u);
+    double s1 = 0.0, s2 = 0.0;
+    for (std::size_t s = 0; s < n; ++s)
+    {
+        // Measured on the strand itself: with no offset it is the translated key, cut at L.
+        double measured = 0.0;
+        for (std::size_t i = 1; i < hair.strand_size(s); ++i)
+            measured += glm::length(point(hair, s, i) - point(hair, s, i - 1));
+        ASSERT_GE(measured, 0.90 * k - 1e-4);
+        ASSERT_LE(measured, 1.00 * k + 1e-4);
+        EXPECT_NEAR(measured, hair.lengths[s], 1e-4);
+        const double x = hair.lengths[s] / k - 0.95;
+        s1 += x;
+        s2 += x * x;
+    }
+    // Truncated at +-0.05 = 1.667 sd: variance 0.03^2 * (1 - 2 a phi(a) / (2 Phi(a) - 1)).
+    const double a = 0.05 / 0.03;
+    const double var = 0.03 * 0.03 *
+                       (1.0 - 2.0 * a * std::exp(-a * a / 2) / std::sqrt(2 * M_PI) / std::erf(a / std::sqrt(2.0)));
+    const double count = static_cast<double>(n);
+    EXPECT_NEAR(s1 / count, 0.0, 5.0 * std::sqrt(var / count));
+    // |x| <= 0.05 bounds the spread of x^2, hence of the variance estimate; delta method for sd.
+    EXPECT_NEAR(std::sqrt(s2 / count), std::sqrt(var),
+                5.0 * 0.05 * 0.05 / std::sqrt(count) / (2.0 * std::sqrt(var)));
+}
+
+TEST(WispGenerator, TranslateOnlyMembersAreExactTranslatesOfTheKeyStrand)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = make_style(head);
+    for (Wisp& w : doc.wisps)
+    {
+        w.params.max_offset = 0.0;
+        w.params.offset_growth = 0.0;
+        w.params.length_sd = 0.0;
+    }
+    HairStrands hair, keys;
+    generate_style(doc, head, hair);
+    key_strands(doc, head, keys);
+    for (std::size_t w = 0; w < 3; ++w)
+    {
+        const auto& range = hair.wisps[w];
+        for (std::uint32_t s = range.first_strand; s < range.first_strand + range.strand_count; ++s)
+        {
+            const glm::dvec3 delta = point(hair, s, 0) - point(keys, w, 0);
+            // All but the interpolated cut point coincide with key samples, moved by delta.
+            for (std::size_t i = 0; i + 1 < hair.strand_size(s); ++i)
+                ASSERT_LT(glm::length(point(hair, s, i) - delta - point(keys, w, i)), 2e-5);
+        }
+    }
+}
+
+TEST(WispGenerator, RootsStayOnTheWispTrianglesAndOffsetsStartWithinTheRadius)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = make_style(head);
+    doc.wisps.resize(1);
+    Wisp& w = doc.wisps[0];
+    w.params.max_offset = 0.4;
+    w.params.offset_growth = 0.25;
+    w.params.length_sd = 0.0;
+    HairStrands hair, keys, plain;
+    generate_style(doc, head, hair);
+    key_strands(doc, head, keys);
+    StyleDocument no_offset = doc;
+    no_offset.wisps[0].params.max_offset = 0.0;
+    no_offset.wisps[0].params.offset_growth = 0.0;
+    generate_style(no_offset, head, plain); // same roots and lengths: offsets are a separate draw
+
+    const int sps = w.params.samples_per_segment;
+    double max_first = 0.0;
+    for (std::size_t s = 0; s < hair.strand_count(); ++s)
+    {
+        // The root is where it was sampled, on the scalp sphere of radius 9 or inside a facet.
+        EXPECT_EQ(point(hair, s, 0), point(plain, s, 0));
+        EXPECT_LE(glm::length(point(hair, s, 0)), 9.0 + 1e-5);
+        // Offset at control point k: o0 at k = 1, growing by 0.25 per control point after it.
+        const double first = glm::length(point(hair, s, sps) - point(plain, s, sps));
+        ASSERT_LE(first, 0.4 + 1e-5);
+        max_first = std::max(max_first, first);
+        for (std::size_t k = 2; k * sps + 1 < hair.strand_size(s); ++k)
+        {
+            const double off = glm::length(point(hair, s, k * sps) - point(plain, s, k * sps));
+            ASSERT_NEAR(off, first + 0.25 * static_cast<double>(k - 1), 1e-4) << "strand " << s;
+        }
+    }
+    // The ball is filled: some strands come close to the full radius.
+    EXPECT_GT(max_first, 0.35);
+}
+
+TEST(WispGenerator, SameDocumentGivesBitIdenticalStrandsForAnyThreadCount)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = make_style(head, 2000.0);
+    doc.wisps[1].params.shape_variation = 0.1;
+    doc.wisps[2].params.root_sampling = RootSampling::BlueNoise;
+    HairStrands a, b, c;
+    generate_style(doc, head, a, {.threads = 1});
+    generate_style(doc, head, b, {.threads = 2});
+    generate_style(doc, head, c, {.threads = 7});
+    EXPECT_TRUE(same_bytes(a, b));
+    EXPECT_TRUE(same_bytes(a, c));
+    HairStrands again;
+    generate_style(doc, head, again);
+    EXPECT_TRUE(same_bytes(a, again));
+}
+
+TEST(WispGenerator, EditingOneWispNeverChangesAnother)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = make_style(head);
+    HairStrands before, after;
+    generate_style(doc, head, before);
+    doc.wisps[1].control_points[2].position += glm::dvec3(0.5, 0.0, 0.0);
+    doc.wisps[1].params.density *= 2.0;
+    doc.wisps[1].seed = 99;
+    generate_style(doc, head, after);
+    for (std::size_t w : {0u, 2u})
+    {
+        const auto &rb = before.wisps[w], &ra = after.wisps[w];
+        ASSERT_EQ(rb.strand_count, ra.strand_count);
+        for (std::uint32_t i = 0; i < rb.strand_count; ++i)
+        {
+            const std::size_t sb = rb.first_strand + i, sa = ra.first_strand + i;
+            ASSERT_EQ(before.strand_size(sb), after.strand_size(sa));
+            ASSERT_EQ(std::memcmp(before.strand_points(sb), after.strand_points(sa),
+                                  3 * sizeof(float) * before.strand_size(sb)),
+                      0);
+        }
+    }
+}
+
+TEST(WispGenerator, PreviewFractionKeepsAPrefixOfTheFullStrands)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = make_style(head);
+    HairStrands full, preview, one;
+    generate_style(doc, head, full);
+    generate_style(doc, head, preview, {.strand_fraction = 0.25});
+    generate_wisp(doc, doc.wisps[1].id, head, one);
+    ASSERT_EQ(one.wisps.size(), 1u);
+    for (std::size_t w = 0; w < 3; ++w)
+    {
+        const auto &f = full.wisps[w], &p = preview.wisps[w];
+        EXPECT_EQ(p.strand_count, static_cast<std::uint32_t>(std::ceil(f.strand_count * 0.25)));
+        for (std::uint32_t i = 0; i < p.strand_count; ++i)
+            ASSERT_EQ(std::memcmp(full.strand_points(f.first_strand + i),
+                                  preview.strand_points(p.first_strand + i),
+                                  3 * sizeof(float) * full.strand_size(f.first_strand + i)),
+                      0);
+    }
+    ASSERT_EQ(one.strand_count(), full.wisps[1].strand_count);
+    EXPECT_EQ(std::memcmp(one.points.data(), full.strand_points(full.wisps[1].first_strand),
+                          one.points.size() * sizeof(float)),
+              0);
+}
+
+TEST(WispGenerator, ShapeVariationKeepsRootsAndChangesShapes)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = make_style(head);
+    HairStrands plain, varied;
+    generate_style(doc, head, plain);
+    for (Wisp& w : doc.wisps)
+        w.params.shape_variation = 0.2;
+    generate_style(doc, head, varied);
+    ASSERT_EQ(plain.strand_offsets, varied.strand_offsets);
+    double moved = 0.0;
+    for (std::size_t s = 0; s < plain.strand_count(); ++s)
+    {
+        EXPECT_EQ(point(plain, s, 0), point(varied, s, 0));
+        moved = std::max(moved, glm::length(point(plain, s, 4) - point(varied, s, 4)));
+    }
+    EXPECT_GT(moved, 0.05);
+    EXPECT_LE(moved, 0.2 * 1.3); // the basis weights at a control point sum to 1 (< 1.25 anywhere)
+}
+
+TEST(WispGenerator, KeyStrandsAreSampledLikeTheirMembers)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = make_style(head);
+    HairStrands keys;
+    key_strands(doc, head, keys);
+    ASSERT_EQ(keys.strand_count(), 3u);
+    for (std::size_t w = 0; w < 3; ++w)
+    {
+        EXPECT_EQ(keys.strand_size(w), (doc.wisps[w].control_points.size() - 1) * 4 + 1);
+        EXPECT_EQ(point(keys, w, 0), glm::dvec3(glm::vec3(doc.wisps[w].control_points[0].position)));
+    }
+}
+
+TEST(WispGenerator, RejectsAbsurdDensityBeforeAllocating)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = make_style(head);
+    doc.wisps[0].params.density = 1e12;
+    HairStrands hair;
+    EXPECT_THROW(generate_style(doc, head, hair), InvalidInputException);
+}
