@@ -24,8 +24,8 @@ namespace hair {
 namespace {
 
 // The binary writer stores floats by their bit pattern, which is only the HAIR format's float32
-// when the host uses IEEE-754 binary32. Byte order is handled explicitly (see put_u32_le), so the
-// output is little-endian on any host.
+// when the host uses IEEE-754 binary32. Byte order is handled explicitly (put_u32_le shifts bytes,
+// put_f32_array_le copies only on little-endian hosts), so the output is little-endian anywhere.
 static_assert(std::numeric_limits<float>::is_iec559, "HAIR and the text writers need IEEE floats");
 
 // HAIR has no per-strand thickness array here and no unit; 0.005 head units is 50 um for a
@@ -114,6 +114,16 @@ public:
         commit(p + 4);
     }
     void put_f32_le(float v) { put_u32_le(std::bit_cast<std::uint32_t>(v)); }
+    void put_f32_array_le(const float* v, std::size_t n)
+    {
+        // Points are most of a HAIR file; on little-endian hosts their memory already is the
+        // file's layout, elsewhere each value is swapped by put_f32_le.
+        if constexpr (std::endian::native == std::endian::little)
+            put(std::string_view(reinterpret_cast<const char*>(v), n * sizeof(float)));
+        else
+            for (std::size_t i = 0; i < n; ++i)
+                put_f32_le(v[i]);
+    }
 
     void close()
     {
@@ -331,16 +341,14 @@ void write_hair_file(const HairStrands& strands, const std::string& path, const 
 
     for (std::size_t s = 0; s < strand_count; ++s)
         out.put_u16_le(static_cast<std::uint16_t>(strands.strand_size(s) - 1));
-    for (float v : strands.points)
-        out.put_f32_le(v);
+    out.put_f32_array_le(strands.points.data(), strands.points.size());
     for (const HairStrands::WispRange& range : strands.wisps)
     {
         const std::uint32_t first_point = strands.strand_offsets[range.first_strand];
         const std::uint32_t end_point =
             strands.strand_offsets[range.first_strand + range.strand_count];
         for (std::uint32_t p = first_point; p < end_point; ++p)
-            for (float c : range.colour)
-                out.put_f32_le(c);
+            out.put_f32_array_le(range.colour.data(), 3);
     }
     out.close();
 }
