@@ -500,3 +500,84 @@ TEST_F(HairExport, SummaryCsvHasHeaderAndOneRowPerWisp)
     }
     EXPECT_FALSE(std::getline(lines, line));
 }
+
+// --- the readers themselves, on files not written by hair_export ---------------------------------
+
+TEST(HairFormatReaders, UsdaReaderToleratesCommentsDocAndOtherPrims)
+{
+    const std::string text = R"(#usda 1.0
+(
+    "a doc string"
+    defaultPrim = "Root"  # a comment
+    metersPerUnit = 1e-2
+    upAxis = "Z"
+    customLayerData = { string creator = "x" }
+)
+
+def Xform "Root" (
+    kind = "component"
+)
+{
+    rel material:binding = </Looks/M>
+    def Scope "Group"
+    {
+        def BasisCurves "c"
+        {
+            uniform token type = "linear"
+            int[] curveVertexCounts = [2]
+            point3f[] points = [(0, -1.5, 2e-3), (inf, 4, 5)]
+            custom float foo.timeSamples = { 0: 1, 1: 2 }
+        }
+    }
+}
+)";
+    const hair::test::UsdaStage stage = hair::test::parse_usda(text);
+    EXPECT_EQ(stage.metadata.at("doc").text, "a doc string");
+    EXPECT_EQ(stage.metadata.at("defaultPrim").text, "Root");
+    EXPECT_EQ(stage.metadata.at("metersPerUnit").as_double(), 0.01);
+    ASSERT_EQ(stage.prims.size(), 1u);
+    ASSERT_EQ(stage.prims[0].children.size(), 1u);
+    const hair::test::UsdaPrim& curves = stage.prims[0].children[0].children.at(0);
+    EXPECT_EQ(curves.type, "BasisCurves");
+    const auto* points = curves.attribute("points");
+    ASSERT_NE(points, nullptr);
+    EXPECT_EQ(points->type, "point3f[]");
+    const std::vector<float> p = points->value->floats();
+    ASSERT_EQ(p.size(), 6u);
+    EXPECT_EQ(p[2], 2e-3f);
+    EXPECT_TRUE(std::isinf(p[3]));
+    EXPECT_TRUE(curves.attribute("type")->uniform);
+}
+
+TEST(HairFormatReaders, UsdaReaderRejectsBrokenText)
+{
+    EXPECT_THROW(hair::test::parse_usda("#usda 1.0\ndef Xform \"a\" {"), std::runtime_error);
+    EXPECT_THROW(hair::test::parse_usda("def Xform \"a\" {}"), std::runtime_error);
+}
+
+TEST(HairFormatReaders, ObjReaderHandlesSlashAndNegativeIndices)
+{
+    const auto obj = hair::test::parse_obj("v 0 0 0\nv 1 0 0\r\nvt 0 0\nv 2 0 0 1\nl 1/1 2 -1\n");
+    EXPECT_EQ(obj.point_count(), 3u);
+    EXPECT_EQ(obj.indices, (std::vector<std::uint32_t>{0, 1, 2}));
+    EXPECT_EQ(obj.strand_sizes, std::vector<std::uint32_t>{3});
+    EXPECT_TRUE(obj.objects.empty());
+    EXPECT_THROW(hair::test::parse_obj("v 0 0 0\nl 1 2\n"), std::runtime_error);
+}
+
+TEST(HairFormatReaders, HairReaderChecksSizesAgainstHeader)
+{
+    std::string bytes(128, '\0');
+    bytes.replace(0, 4, "HAIR");
+    bytes[4] = 1;  // one strand
+    bytes[8] = 2;  // two points
+    bytes[12] = 2; // points array only: default segments apply
+    bytes[16] = 1; // default segments 1
+    bytes += std::string(24, '\0');
+    const auto data = hair::test::parse_hair(bytes);
+    EXPECT_EQ(data.strand_sizes, std::vector<std::uint32_t>{2});
+    EXPECT_EQ(data.points.size(), 6u);
+    EXPECT_THROW(hair::test::parse_hair(bytes.substr(0, bytes.size() - 1)), std::runtime_error);
+    bytes[16] = 2; // three points per strand would not match the point count
+    EXPECT_THROW(hair::test::parse_hair(bytes), std::runtime_error);
+}
