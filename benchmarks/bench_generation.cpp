@@ -1,2 +1,134 @@
+// Generation throughput on the default head: the whole pipeline (plans, key strands and RMFs,
+// roots, lengths, offsets, output buffer) for 1,000-100,000 strands.
+//
+//   build/release/benchmarks/bench_generation --benchmark_repetitions=5 \
+//       --benchmark_report_aggregates_only=true
+//
+// Arguments of each case: strands, control points per key strand, samples per segment, threads.
+
 #include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <string>
+
+#include <glm/geometric.hpp>
+
+#include "libhair/head.h"
+#include "libhair/style_editing.h"
+#include "libhair/wisp_generator.h"
+
+namespace {
+
+const hair::Head& default_head()
+{
+    static const hair::Head head =
+        hair::Head::load(std::string(HAIR_DATA_DIR) + "/mannequin_head.obj", {"cm", 1.0});
+    return head;
+}
+
+// About one wisp per 24 scalp triangles, each key strand leaving along the scalp normal and
+// bending backwards and down, with the density set to give `strands` in total.
+hair::StyleDocument make_style(const hair::Head& head, int strands, int control_points, int sps)
+{
+    hair::StyleDocument doc = hair::edit::new_document(head, "bench");
+    const auto& scalp = head.scalp_triangles();
+    const double density = strands / head.scalp_area_cm2();
+    for (std::size_t first = 0; first < scalp.size(); first += 24)
+    {
+        hair::Wisp w;
+        w.id = static_cast<std::uint32_t>(doc.wisps.size() + 1);
+        for (std::size_t t = first; t < std::min(first + 24, scalp.size()); ++t)
+            w.triangles.push_back(scalp[t]);
+        const glm::dvec3 root = hair::triangle_centroid(head.mesh(), w.triangles[0]);
+        const glm::dvec3 n = head.closest_scalp_point(root).normal;
+        for (int i = 0; i < control_points; ++i)
+        {
+            const double s = 1.5 * i;
+            w.control_points.push_back(
+                {root + s * n + glm::dvec3(0.0, -0.04 * s * s, -0.02 * s * s), {1, 0, 0, 0}});
+        }
+        w.params.density = density;
+        w.params.samples_per_segment = sps;
+        w.params.max_offset = 0.2;
+        w.params.offset_growth = 0.05;
+        w.params.length_sd = 0.02;
+        doc.wisps.push_back(std::move(w));
+    }
+    return doc;
+}
+
+void set_counters(benchmark::State& state, const hair::HairStrands& hair)
+{
+    const double strands = static_cast<double>(hair.strand_count());
+    const double points = static_cast<double>(hair.point_count());
+    state.counters["strands"] = strands;
+    state.counters["points"] = points;
+    state.counters["strands/s"] = benchmark::Counter(strands, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["points/s"] = benchmark::Counter(points, benchmark::Counter::kIsIterationInvariantRate);
+    // Output bytes per point: xyz float32, plus per-strand offset and length spread over points.
+    state.counters["bytes/point"] = (points * 12.0 + strands * 8.0) / points;
+}
+
+// Steady state of interactive editing: the output buffers are reused between generations.
+void BM_Generate(benchmark::State& state)
+{
+    const hair::Head& head = default_head();
+    const hair::StyleDocument doc = make_style(head, static_cast<int>(state.range(0)),
+                                               static_cast<int>(state.range(1)),
+                                               static_cast<int>(state.range(2)));
+    hair::GenerationOptions options;
+    options.threads = static_cast<int>(state.range(3));
+    hair::HairStrands hair;
+    hair::generate_style(doc, head, hair, options);
+    for (auto _ : state)
+    {
+        hair::generate_style(doc, head, hair, options);
+        benchmark::DoNotOptimize(hair.points.data());
+        benchmark::ClobberMemory();
+    }
+    set_counters(state, hair);
+}
+
+// A fresh buffer every time (first generation after loading): includes allocation and page faults.
+void BM_GenerateColdBuffer(benchmark::State& state)
+{
+    const hair::Head& head = default_head();
+    const hair::StyleDocument doc = make_style(head, static_cast<int>(state.range(0)),
+                                               static_cast<int>(state.range(1)),
+                                               static_cast<int>(state.range(2)));
+    hair::GenerationOptions options;
+    options.threads = static_cast<int>(state.range(3));
+    hair::HairStrands hair;
+    for (auto _ : state)
+    {
+        hair::HairStrands fresh;
+        hair::generate_style(doc, head, fresh, options);
+        benchmark::DoNotOptimize(fresh.points.data());
+        hair = std::move(fresh);
+    }
+    set_counters(state, hair);
+}
+
+} // namespace
+
+BENCHMARK(BM_Generate)
+    ->ArgNames({"strands", "cps", "sps", "threads"})
+    ->Args({1000, 9, 4, 1})
+    ->Args({10000, 9, 4, 1})
+    ->Args({100000, 9, 4, 1})
+    ->Args({100000, 9, 4, 2})
+    ->Args({100000, 17, 4, 1})
+    ->Args({100000, 17, 4, 2})
+    ->Args({100000, 9, 8, 1})
+    ->Args({100000, 17, 8, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+BENCHMARK(BM_GenerateColdBuffer)
+    ->ArgNames({"strands", "cps", "sps", "threads"})
+    ->Args({100000, 9, 4, 1})
+    ->Args({100000, 9, 4, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 BENCHMARK_MAIN();

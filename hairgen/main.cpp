@@ -1,1 +1,251 @@
-int main() { return 0; }
+// hairgen: generate, validate and inspect hairstyles from the command line.
+// Exit codes: 0 success, 2 usage error, 3 bad input (a file that cannot be read, parsed or
+// written, or that does not fit the head), 1 anything unexpected.
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "libhair/errors.h"
+#include "libhair/hair_export.h"
+#include "libhair/head.h"
+#include "libhair/style_document.h"
+#include "libhair/wisp_generator.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kExitUsage = 2;
+constexpr int kExitBadInput = 3;
+
+fs::path data_dir()
+{
+    if (const char* env = std::getenv("HAIR_STUDIO_DATA"); env && *env)
+        return env;
+    return HAIR_DATA_DIR;
+}
+
+fs::path default_head_path() { return data_dir() / "mannequin_head.obj"; }
+fs::path default_style_path() { return data_dir() / "styles" / "smooth_medium.json"; }
+
+struct HeadOptions
+{
+    std::string path;
+    std::string units;  // empty = from the style, else cm
+    double scale{1.0};  // cm per unit for "unitless"
+    std::string scalp;
+};
+
+void add_head_options(CLI::App& cmd, HeadOptions& h, const char* head_help)
+{
+    cmd.add_option("--head", h.path, head_help);
+    cmd.add_option("--units", h.units, "units of the head file: mm, cm, dm, m or unitless")
+        ->check(CLI::IsMember({"mm", "cm", "dm", "m", "unitless"}));
+    cmd.add_option("--scale", h.scale, "cm per unit when --units unitless")->check(CLI::PositiveNumber);
+    cmd.add_option("--scalp", h.scalp, "scalp file (triangle indices) instead of the sidecar")
+        ->check(CLI::ExistingFile);
+}
+
+// The head a style is generated on: --head, else the style's own head path (relative to the
+// style file), else the built-in default head.
+hair::Head load_head_for(const HeadOptions& opt, const hair::StyleDocument* doc,
+                         const fs::path& style_path)
+{
+    fs::path path = opt.path;
+    if (path.empty() && doc && !doc->head.path.empty())
+    {
+        path = doc->head.path;
+        if (path.is_relative())
+            path = style_path.parent_path() / path;
+    }
+    if (path.empty())
+        path = default_head_path();
+    const hair::LengthUnit units = !opt.units.empty() ? hair::make_length_unit(opt.units, opt.scale)
+                                   : doc                ? doc->units
+                                                        : hair::LengthUnit{"cm", 1.0};
+    std::optional<std::string> scalp;
+    if (!opt.scalp.empty())
+        scalp = opt.scalp;
+    return hair::Head::load(path.string(), units, scalp);
+}
+
+struct GenerateOptions
+{
+    HeadOptions head;
+    std::string style;
+    std::string out;
+    std::optional<std::uint64_t> seed;
+    int threads{0};
+    std::string stats;
+    std::string keys;
+    double preview{1.0};
+};
+
+int run_generate(const GenerateOptions& opt)
+{
+    const fs::path style_path = opt.style.empty() ? default_style_path() : fs::path(opt.style);
+    hair::StyleDocument doc = hair::load_style(style_path.string());
+    const hair::Head head = load_head_for(opt.head, &doc, style_path);
+    if (!opt.head.scalp.empty())
+        doc.scalp = head.scalp_triangles();
+    hair::validate_against_head(doc, head);
+
+    fs::path out = opt.out;
+    if (out.empty())
+        out = (doc.name.empty() ? std::string("hair") : doc.name) + ".hair";
+    hair::hair_format_from_path(out.string()); // refuse a bad extension before working
+
+    hair::GenerationOptions gen;
+    gen.threads = opt.threads;
+    gen.strand_fraction = opt.preview;
+    if (opt.seed)
+    {
+        gen.override_seed = true;
+        gen.seed = *opt.seed;
+    }
+    hair::HairStrands strands;
+    const auto t0 = std::chrono::steady_clock::now();
+    hair::generate_style(doc, head, strands, gen);
+    const auto t1 = std::chrono::steady_clock::now();
+    hair::write_hair(strands, head.units(), out.string());
+    if (!opt.stats.empty())
+        hair::write_summary(strands, opt.stats);
+    if (!opt.keys.empty())
+    {
+        hair::HairStrands keys;
+        hair::key_strands(doc, head, keys);
+        hair::write_hair(keys, head.units(), opt.keys);
+    }
+    const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+    std::printf("hairgen: wrote %s: %zu wisps, %zu strands, %zu points (generated in %.1f ms)\n",
+                out.string().c_str(), strands.wisps.size(), strands.strand_count(),
+                strands.point_count(), ms);
+    return 0;
+}
+
+int run_validate(const HeadOptions& head_opt, const std::string& style)
+{
+    const hair::StyleDocument doc = hair::load_style(style);
+    const hair::Head head = load_head_for(head_opt, &doc, style);
+    hair::validate_against_head(doc, head);
+    std::size_t triangles = 0;
+    for (const hair::Wisp& w : doc.wisps)
+        triangles += w.triangles.size();
+    std::printf("%s: valid (format %s version %d, %zu wisps on %zu scalp triangles of %s)\n",
+                style.c_str(), hair::StyleDocument::format_name, hair::StyleDocument::format_version,
+                doc.wisps.size(), triangles, head.source_path().c_str());
+    return 0;
+}
+
+int run_info(const HeadOptions& head_opt, bool as_json)
+{
+    const hair::Head head = load_head_for(head_opt, nullptr, {});
+    const hair::TriangleMesh& m = head.mesh();
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+    for (const glm::dvec3& p : m.positions)
+    {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    const hair::MeshLoadReport& r = head.load_report();
+    const hair::Plane& plane = head.symmetry_plane();
+    nlohmann::ordered_json j = {
+        {"path", head.source_path()},
+        {"sha256", head.content_hash()},
+        {"units", {{"name", head.units().name}, {"cm_per_unit", head.units().cm_per_unit}}},
+        {"vertices", m.vertex_count()},
+        {"triangles", m.triangle_count()},
+        {"file_vertices", r.file_vertices},
+        {"file_polygons", r.file_polygons},
+        {"merged_vertices", r.merged_vertices},
+        {"dropped_degenerate", r.dropped_degenerate},
+        {"flipped_triangles", r.flipped_triangles},
+        {"bbox_min", {lo.x, lo.y, lo.z}},
+        {"bbox_max", {hi.x, hi.y, hi.z}},
+        {"scalp_triangles", head.scalp_triangles().size()},
+        {"scalp_area_cm2", head.scalp_area_cm2()},
+        {"symmetry_plane", {{"point", {plane.point.x, plane.point.y, plane.point.z}},
+                            {"normal", {plane.normal.x, plane.normal.y, plane.normal.z}}}},
+    };
+    if (as_json)
+    {
+        std::cout << j.dump(2) << "\n";
+        return 0;
+    }
+    for (const auto& [key, value] : j.items())
+        std::cout << key << ": " << value.dump() << "\n";
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"hairgen: generate hair from a Hair Studio style on a head mesh.\n"
+                 "With no subcommand it runs `generate` on the built-in default head and demo style."};
+    app.set_version_flag("--version", std::string("hairgen ") + HAIR_VERSION);
+
+    GenerateOptions gen;
+    CLI::App* generate = app.add_subcommand("generate", "generate all strands of a style and write them");
+    add_head_options(*generate, gen.head, "head mesh (OBJ, PLY, STL, OFF); default: the style's head");
+    generate->add_option("--style", gen.style, "style document (JSON); default: the smooth demo style")
+        ->check(CLI::ExistingFile);
+    generate->add_option("--out", gen.out, "output .hair, .obj or .usda; default: <style name>.hair");
+    generate->add_option("--seed", gen.seed, "use this seed instead of the style's");
+    generate->add_option("--threads", gen.threads, "worker threads (0 = all); output does not depend on it")
+        ->check(CLI::NonNegativeNumber);
+    generate->add_option("--stats", gen.stats, "also write a per-wisp summary (.json or .csv)");
+    generate->add_option("--keys", gen.keys, "also write the key strands (.hair, .obj or .usda)");
+    generate->add_option("--preview", gen.preview, "fraction of strands to generate, (0, 1]")
+        ->check(CLI::Range(1e-6, 1.0));
+
+    HeadOptions validate_head;
+    std::string validate_style;
+    CLI::App* validate = app.add_subcommand("validate", "check a style document (and its fit to the head)");
+    validate->add_option("--style", validate_style, "style document (JSON)")->required()->check(CLI::ExistingFile);
+    add_head_options(*validate, validate_head, "head mesh; default: the style's head");
+
+    HeadOptions info_head;
+    bool info_json = false;
+    CLI::App* info = app.add_subcommand("info", "describe a head mesh: counts, units, scalp, symmetry");
+    add_head_options(*info, info_head, "head mesh (OBJ, PLY, STL, OFF); default: the built-in head");
+    info->add_flag("--json", info_json, "print JSON");
+
+    app.require_subcommand(0, 1);
+    try
+    {
+        app.parse(argc, argv);
+    }
+    catch (const CLI::ParseError& e)
+    {
+        const int rc = app.exit(e);
+        return rc == 0 ? 0 : kExitUsage;
+    }
+
+    try
+    {
+        if (*validate)
+            return run_validate(validate_head, validate_style);
+        if (*info)
+            return run_info(info_head, info_json);
+        return run_generate(gen);
+    }
+    catch (const hair::HairError& e)
+    {
+        std::fprintf(stderr, "hairgen: error: %s\n", e.what());
+        return kExitBadInput;
+    }
+    catch (const std::exception& e)
+    {
+        std::fprintf(stderr, "hairgen: unexpected error: %s\n", e.what());
+        return 1;
+    }
+}
