@@ -1,8 +1,7 @@
 // Generation throughput on the default head: the whole pipeline (plans, key strands and RMFs,
 // roots, lengths, offsets, output buffer) for 1,000-100,000 strands.
 //
-//   build/release/benchmarks/bench_generation --benchmark_repetitions=5 \
-//       --benchmark_report_aggregates_only=true
+//   scripts/bench.sh   (release build, 5 repetitions, medians)
 //
 // Arguments of each case: strands, control points per key strand, samples per segment, threads.
 
