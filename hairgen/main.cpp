@@ -51,7 +51,7 @@ void add_head_options(CLI::App& cmd, HeadOptions& h, const char* head_help)
         ->check(CLI::IsMember({"mm", "cm", "dm", "m", "unitless"}));
     cmd.add_option("--scale", h.scale, "cm per unit when --units unitless")->check(CLI::PositiveNumber);
     cmd.add_option("--scalp", h.scalp, "scalp file (triangle indices) instead of the sidecar")
-        ->check(CLI::ExistingFile);
+        ;
 }
 
 // The head a style is generated on: --head, else the style's own head path (relative to the
@@ -197,7 +197,7 @@ int main(int argc, char** argv)
     CLI::App* generate = app.add_subcommand("generate", "generate all strands of a style and write them");
     add_head_options(*generate, gen.head, "head mesh (OBJ, PLY, STL, OFF); default: the style's head");
     generate->add_option("--style", gen.style, "style document (JSON); default: the smooth demo style")
-        ->check(CLI::ExistingFile);
+        ;
     generate->add_option("--out", gen.out, "output .hair, .obj or .usda; default: <style name>.hair");
     generate->add_option("--seed", gen.seed, "use this seed instead of the style's");
     generate->add_option("--threads", gen.threads, "worker threads (0 = all); output does not depend on it")
@@ -210,7 +210,7 @@ int main(int argc, char** argv)
     HeadOptions validate_head;
     std::string validate_style;
     CLI::App* validate = app.add_subcommand("validate", "check a style document (and its fit to the head)");
-    validate->add_option("--style", validate_style, "style document (JSON)")->required()->check(CLI::ExistingFile);
+    validate->add_option("--style", validate_style, "style document (JSON)")->required();
     add_head_options(*validate, validate_head, "head mesh; default: the style's head");
 
     HeadOptions info_head;
