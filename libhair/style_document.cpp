@@ -576,6 +576,9 @@ public:
         return true;
     }
 
+    // The JSON path of the value being read, for errors nlohmann reports without one.
+    std::string current_path() const { return child_path_(); }
+
 private:
     void key_(const std::string& k)
     {
@@ -665,6 +668,19 @@ Json seed_json(std::uint64_t seed)
     if (seed <= max_exact_json_integer)
         return seed;
     return std::to_string(seed);
+}
+
+// The double nearest the shortest decimal of `f`, so a colour reads 0.35 rather than
+// 0.3499999940395355 in the file. Reading it back rounds the double to float, which gives `f`
+// again; the check guards the (theoretical) double-rounding case by falling back to the exact
+// value.
+double float_for_json(float f)
+{
+    char buffer[32];
+    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), f);
+    double d = 0.0;
+    std::from_chars(buffer, result.ptr, d);
+    return static_cast<float>(d) == f ? d : static_cast<double>(f);
 }
 
 bool is_scalar(const Json& j)
@@ -774,6 +790,17 @@ StyleDocument parse_style(const std::string& json_text, const std::string& sourc
     {
         throw DocumentException(parse_error_message(json_text, e, source));
     }
+    catch (const nlohmann::json::out_of_range& e)
+    {
+        // Thrown for a number beyond double range such as 1e400.
+        std::string detail = e.what();
+        if (const auto pos = detail.find("] "); pos != std::string::npos)
+            detail = detail.substr(pos + 2);
+        const std::string path = duplicates.current_path();
+        throw DocumentException(source + ": " + (path.empty() ? "" : path + ": ") +
+                                "must be a finite number, got a number too large to represent (" +
+                                detail + ")");
+    }
     return StyleReader(source).read(root);
 }
 
@@ -812,9 +839,8 @@ std::string serialize_style(const StyleDocument& doc)
         Json jw = Json::object();
         jw["id"] = w.id;
         jw["name"] = w.name;
-        // float -> double is exact, and the shortest double text converts back to the same float.
-        jw["colour"] = Json::array({static_cast<double>(w.colour[0]), static_cast<double>(w.colour[1]),
-                                    static_cast<double>(w.colour[2])});
+        jw["colour"] = Json::array(
+            {float_for_json(w.colour[0]), float_for_json(w.colour[1]), float_for_json(w.colour[2])});
         jw["triangles"] = w.triangles;
         Json cps = Json::array();
         for (const ControlPoint& cp : w.control_points)
