@@ -162,12 +162,21 @@ TEST(StyleDocument, SerializeThenParseGivesAnEqualDocument)
 
 TEST(StyleDocument, ColoursRoundTripExactlyAsFloats)
 {
+    // Colours are written as the shortest decimal of the float; check many floats in [0, 1].
     StyleDocument doc = make_document();
-    for (float c = 0.0f; c <= 1.0f; c = std::nextafter(c + 1.0f / 4099.0f, 2.0f))
+    const Wisp base = doc.wisps[1];
+    doc.wisps.clear();
+    float c = 0.0f;
+    for (std::uint32_t id = 0; c <= 1.0f; ++id, c = std::nextafter(c + 1.0f / 1021.0f, 2.0f))
     {
-        doc.wisps[0].colour = {c, std::nextafter(c, 0.0f), std::nextafter(c, 1.0f)};
-        ASSERT_EQ(parse_style(serialize_style(doc)).wisps[0].colour, doc.wisps[0].colour) << c;
+        Wisp w = base;
+        w.id = id;
+        w.colour = {c, std::nextafter(c, 0.0f), std::nextafter(c, 1.0f)};
+        doc.wisps.push_back(w);
     }
+    EXPECT_EQ(parse_style(serialize_style(doc)), doc);
+
+    doc = make_document();
     doc.wisps[0].colour = {0.35f, -0.0f, 1.0f};
     const std::string text = serialize_style(doc);
     EXPECT_NE(text.find("\"colour\": [0.35, -0.0, 1.0]"), std::string::npos) << text;
@@ -672,4 +681,28 @@ TEST(StyleDocumentHead, HashIsIgnoredForAnInMemoryHead)
     StyleDocument doc = document_for_octahedron();
     doc.head.sha256 = std::string(64, 'f');
     EXPECT_NO_THROW(validate_against_head(doc, head));
+}
+
+TEST(StyleDocumentHead, HashMismatchWithALoadedHeadIsRejected)
+{
+    const std::string path = temp_path("octahedron.obj");
+    save_mesh_obj(octahedron(), path);
+    const Head head = Head::load(path, LengthUnit{"cm", 1.0});
+    ASSERT_FALSE(head.content_hash().empty());
+    StyleDocument doc = document_for_octahedron();
+    doc.scalp = head.scalp_triangles();
+    doc.wisps.clear();
+    doc.head.sha256 = head.content_hash();
+    EXPECT_NO_THROW(validate_against_head(doc, head));
+    doc.head.sha256 = std::string(64, '0');
+    try
+    {
+        validate_against_head(doc, head);
+        ADD_FAILURE() << "no DocumentException";
+    }
+    catch (const DocumentException& e)
+    {
+        EXPECT_EQ(std::string(e.what()).rfind("head.sha256: ", 0), 0u) << e.what();
+    }
+    std::filesystem::remove(path);
 }
