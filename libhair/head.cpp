@@ -20,11 +20,13 @@ namespace hair {
 
 namespace {
 
-// The default scalp rule's plane, as fractions of the head's height from its lowest point, and
-// the lowest normal.y a scalp triangle may have (tuned on the three shared real heads).
-constexpr double kScalpBackLevel = 0.42;
-constexpr double kScalpFrontLevel = 0.62;
-constexpr double kScalpMinNormalY = -0.3;
+// The default scalp rule's plane, as fractions of the cranium height measured up from
+// `crown - height`, and the lowest normal.y a scalp triangle may have. Fitted to the vertex lists
+// of the three shared real heads (area IoU 0.88-0.89 on each; 62%/42% of the bounding-box height
+// gave 0.69-0.78 and took in the shoulders of the head-and-shoulders scan).
+constexpr double kScalpBackLevel = 0.28;
+constexpr double kScalpFrontLevel = 0.88;
+constexpr double kScalpMinNormalY = -0.5;
 
 bool is_finite(const glm::dvec3& p)
 {
@@ -267,8 +269,10 @@ std::vector<std::uint32_t> Head::default_scalp_rule(const TriangleMesh& mesh)
             lo = glm::min(lo, mesh.positions[v]);
             hi = glm::max(hi, mesh.positions[v]);
         }
-    const double height = hi.y - lo.y;
     const double depth = hi.z - lo.z;
+    // A cranium is about as tall as it is deep; whatever lies lower (neck, shoulders) must not
+    // stretch the plane down.
+    const double height = depth > 0.0 ? std::min(hi.y - lo.y, depth) : hi.y - lo.y;
     for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     {
         const glm::dvec3 c = triangle_centroid(mesh, t);
@@ -276,7 +280,7 @@ std::vector<std::uint32_t> Head::default_scalp_rule(const TriangleMesh& mesh)
         if (n == glm::dvec3(0.0))
             continue;
         const double front = depth > 0.0 ? (c.z - lo.z) / depth : 0.5;
-        const double level = lo.y + height * (kScalpBackLevel +
+        const double level = hi.y - height + height * (kScalpBackLevel +
                                               (kScalpFrontLevel - kScalpBackLevel) * front);
         if (c.y >= level && n.y > kScalpMinNormalY)
             scalp.push_back(static_cast<std::uint32_t>(t));

@@ -31,7 +31,8 @@ enum class ScalpSource { SidecarTriangles, VertexList, DefaultRule, Explicit };
 class Head
 {
 public:
-    //! Builds a head from a mesh already in memory. `scalp` empty = use the default rule.
+    //! Builds a head from a mesh already in memory. `scalp` empty = use the default rule (the
+    //! whole mesh where the rule selects nothing).
     //! \throw InvalidInputException for scalp indices out of range.
     Head(TriangleMesh mesh, LengthUnit units, std::vector<std::uint32_t> scalp = {});
 
@@ -66,14 +67,20 @@ public:
     const std::string& content_hash() const { return content_hash_; }
     const MeshLoadReport& load_report() const { return report_; }
 
-    //! The default scalp rule: triangles above a plane tilted from 62% of the head's height at
-    //! the front (+Z) to 42% at the back, facing away from the face-down direction.
+    //! The default scalp rule. With the mesh's bounding box, `depth` = its z extent and the
+    //! cranium height `h` = min(y extent, depth) (so a neck or shoulders do not count), a triangle
+    //! is scalp when its centroid lies on or above the plane
+    //! `y = y_max - h + h * (0.28 + 0.60 * f)`, f = (z - z_min) / depth (0 at the back, 1 at the
+    //! front, +Z), i.e. 88% of `h` at the front and 28% at the back, and its face normal has
+    //! y > -0.5 (not facing down). Zero-area triangles are never scalp.
     static std::vector<std::uint32_t> default_scalp_rule(const TriangleMesh& mesh);
 
     //! Loads a head file (see load_mesh). The scalp comes, in this order, from `scalp_file` if
     //! given, else from a sidecar `<stem>.scalp.txt` (triangle indices) or
     //! `<stem>_scalp_vertices.txt` (file vertex indices; a triangle is scalp when all three of its
-    //! vertices are listed) beside the mesh, else from the default rule.
+    //! vertices are listed) beside the mesh, else from the default rule. A `scalp_file` whose name
+    //! ends in `_vertices.txt` is read as file vertex indices, any other as triangle indices of
+    //! the loaded mesh (after triangulation and dropping degenerate triangles).
     //! \throw IOException / MeshException as load_mesh, and for a malformed scalp file.
     static Head load(const std::string& path, const LengthUnit& units,
                      const std::optional<std::string>& scalp_file = std::nullopt);

@@ -249,6 +249,79 @@ void check_binary_stl_size(const std::string& path, const std::vector<char>& byt
                           " bytes) but the file has " + std::to_string(bytes.size()) + " bytes");
 }
 
+// CGAL's OFF reader rejects an out-of-range index without saying where; re-scan an ASCII OFF
+// file's faces so the message can name the polygon. Best effort: returns quietly on anything
+// it does not understand and leaves the generic error to the caller.
+void diagnose_off_indices(const std::string& path, const std::vector<char>& bytes)
+{
+    std::istringstream in(std::string(bytes.begin(), bytes.end()));
+    std::vector<std::vector<std::string>> lines;
+    std::string line;
+    while (std::getline(in, line))
+    {
+        const std::size_t hash = line.find('#');
+        if (hash != std::string::npos)
+            line.erase(hash);
+        std::istringstream words(line);
+        std::vector<std::string> tokens;
+        for (std::string w; words >> w;)
+            tokens.push_back(w);
+        if (!tokens.empty())
+            lines.push_back(std::move(tokens));
+    }
+    if (lines.empty() || lines[0][0].size() < 3 ||
+        lines[0][0].compare(lines[0][0].size() - 3, 3, "OFF") != 0)
+        return;
+    std::size_t row = 0;
+    std::vector<std::string> counts(lines[0].begin() + 1, lines[0].end());
+    if (counts.empty())
+    {
+        if (lines.size() < 2)
+            return;
+        counts = lines[++row];
+    }
+    ++row;
+    if (counts.size() < 2)
+        return;
+    long long nv = 0, nf = 0;
+    try
+    {
+        nv = std::stoll(counts[0]);
+        nf = std::stoll(counts[1]);
+    }
+    catch (const std::exception&)
+    {
+        return;
+    }
+    if (nv < 0 || nf < 0)
+        return;
+    row += static_cast<std::size_t>(nv);
+    for (long long f = 0; f < nf && row < lines.size(); ++f, ++row)
+    {
+        const std::vector<std::string>& t = lines[row];
+        try
+        {
+            const long long k = std::stoll(t[0]);
+            for (long long j = 1; j <= k && static_cast<std::size_t>(j) < t.size(); ++j)
+            {
+                const long long id = std::stoll(t[static_cast<std::size_t>(j)]);
+                if (id < 0 || id >= nv)
+                    throw MeshException(path + ": polygon " + std::to_string(f) +
+                                        " refers to vertex " + std::to_string(id) +
+                                        ", out of range (" + std::to_string(nv) + " vertices)");
+            }
+        }
+        catch (const std::invalid_argument&)
+        {
+            return;
+        }
+        catch (const std::out_of_range&)
+        {
+            return;
+        }
+    }
+}
+
 bool read_soup(const std::string& path, Format format, std::vector<Point>& points,
                std::vector<Polygon>& polygons)
 {
@@ -354,6 +427,8 @@ TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report)
         // CGAL's OBJ reader also reports a file without faces as a failure.
         if (format == Format::Obj && polygons.empty())
             throw MeshException(path + ": no triangles");
+        if (format == Format::Off)
+            diagnose_off_indices(path, bytes);
         throw IOException(path + ": malformed " + std::string(format_name(format)) + " file");
     }
     if (ply_counts && (points.size() != ply_counts->vertices || polygons.size() != ply_counts->faces))
