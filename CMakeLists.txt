@@ -16,6 +16,7 @@ set(HAIR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
 
 find_package(glm REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -17,6 +17,7 @@
 #include "libhair/hair_export.h"
 #include "libhair/head.h"
 #include "libhair/style_document.h"
+#include "libhair/symmetry_plane.h"
 #include "libhair/wisp_generator.h"
 
 namespace fs = std::filesystem;
@@ -156,7 +157,8 @@ int run_info(const HeadOptions& head_opt, bool as_json)
         hi = glm::max(hi, p);
     }
     const hair::MeshLoadReport& r = head.load_report();
-    const hair::Plane& plane = head.symmetry_plane();
+    const hair::SymmetryFit fit = hair::fit_symmetry_plane(head);
+    const hair::Plane& plane = fit.plane;
     nlohmann::ordered_json j = {
         {"path", head.source_path()},
         {"sha256", head.content_hash()},
@@ -173,7 +175,8 @@ int run_info(const HeadOptions& head_opt, bool as_json)
         {"scalp_triangles", head.scalp_triangles().size()},
         {"scalp_area_cm2", head.scalp_area_cm2()},
         {"symmetry_plane", {{"point", {plane.point.x, plane.point.y, plane.point.z}},
-                            {"normal", {plane.normal.x, plane.normal.y, plane.normal.z}}}},
+                            {"normal", {plane.normal.x, plane.normal.y, plane.normal.z}},
+                            {"rms_residual", fit.rms_residual}}},
     };
     if (as_json)
     {

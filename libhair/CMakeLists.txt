@@ -11,6 +11,7 @@ add_library(libhair
   scalp_query.cpp
   style_document.cpp
   style_editing.cpp
+  symmetry_plane.cpp
   styling_frame.cpp
   units.cpp
   wisp_generator.cpp

@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "errors.h"
+#include "symmetry_plane.h"
 
 namespace hair::edit {
 
@@ -95,7 +96,8 @@ StyleDocument new_document(const Head& head, std::string name)
     doc.name = std::move(name);
     doc.head.path = head.source_path();
     doc.head.sha256 = head.content_hash();
-    doc.head.symmetry_plane = head.symmetry_plane();
+    // Fitted once here, then kept (and editable) in the document.
+    doc.head.symmetry_plane = fit_symmetry_plane(head).plane;
     doc.units = head.units();
     doc.scalp = head.scalp_triangles();
     return doc;

@@ -54,7 +54,8 @@ std::uint32_t mirror_triangle(const Head& head, const Plane& plane, std::uint32_
 //! Returns its id.
 std::uint32_t mirror_wisp(StyleDocument& doc, const Head& head, std::uint32_t source_id);
 
-//! A new document for `head` (its path, hash, units, scalp and symmetry plane).
+//! A new document for `head`: its path, hash, units and scalp, and the symmetry plane fitted to
+//! the mesh (fit_symmetry_plane).
 StyleDocument new_document(const Head& head, std::string name = "untitled");
 
 } // namespace hair::edit

@@ -8,6 +8,7 @@ add_executable(libhair_tests
   libhair/test_rotation_minimizing_frames.cpp
   libhair/test_style_document.cpp
   libhair/test_style_editing.cpp
+  libhair/test_symmetry_plane.cpp
   libhair/test_wisp_generator.cpp
 )
 target_link_libraries(libhair_tests PRIVATE libhair GTest::gtest_main nlohmann_json::nlohmann_json)
