@@ -94,10 +94,13 @@ int run_generate(const GenerateOptions& opt)
 {
     const fs::path style_path = opt.style.empty() ? default_style_path() : fs::path(opt.style);
     hair::StyleDocument doc = hair::load_style(style_path.string());
-    const hair::Head head = load_head_for(opt.head, &doc, style_path);
+    hair::Head head = load_head_for(opt.head, &doc, style_path);
+    // The document's scalp is the designer's (edited) one; --scalp replaces it.
     if (!opt.head.scalp.empty())
         doc.scalp = head.scalp_triangles();
     hair::validate_against_head(doc, head);
+    if (!doc.scalp.empty() && doc.scalp != head.scalp_triangles())
+        head.set_scalp(doc.scalp);
 
     fs::path out = opt.out;
     if (out.empty())

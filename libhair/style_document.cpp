@@ -923,9 +923,12 @@ void validate_against_head(const StyleDocument& doc, const Head& head)
             const std::string where = label + "[" + std::to_string(k) + "]: ";
             if (t >= count)
                 throw DocumentException(where + out_of_range(t));
-            if (!head.is_scalp(t))
-                throw DocumentException(where + "triangle " + std::to_string(t) +
-                                        " is not on the head's scalp");
+            const bool on_scalp = doc.scalp.empty()
+                                      ? head.is_scalp(t)
+                                      : std::binary_search(doc.scalp.begin(), doc.scalp.end(), t);
+            if (!on_scalp)
+                throw DocumentException(where + "triangle " + std::to_string(t) + " is not on the " +
+                                        (doc.scalp.empty() ? "head's" : "style's") + " scalp");
         }
     }
 }

@@ -111,7 +111,8 @@ std::string serialize_style(const StyleDocument& doc);
 void save_style(const StyleDocument& doc, const std::string& path);
 
 //! Checks the document against a head: triangle and scalp indices in range, every wisp triangle
-//! on the scalp, units equal, hash equal (when both are known).
+//! on the scalp (the document's own scalp list when it has one, else the head's), units equal,
+//! hash equal (when both are known).
 //! \throw DocumentException naming the wisp and field.
 void validate_against_head(const StyleDocument& doc, const Head& head);
 

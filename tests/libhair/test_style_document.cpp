@@ -628,18 +628,27 @@ TEST(StyleDocumentHead, WispTriangleOffTheScalpIsNamed)
     const Head head(octahedron(), LengthUnit{"cm", 1.0}, {0, 1, 2, 3});
     StyleDocument doc = document_for_octahedron();
     doc.wisps[2].triangles = {0, 6};
-    try
-    {
-        validate_against_head(doc, head);
-        FAIL();
-    }
-    catch (const DocumentException& e)
-    {
-        EXPECT_NE(std::string(e.what()).find("wisps[2] (id 42 \"\").triangles[1]: triangle 6 is not "
-                                             "on the head's scalp"),
-                  std::string::npos)
-            << e.what();
-    }
+    const auto expect_named = [&](const std::string& what) {
+        try
+        {
+            validate_against_head(doc, head);
+            FAIL() << "accepted a wisp triangle off the " << what;
+        }
+        catch (const DocumentException& e)
+        {
+            EXPECT_NE(std::string(e.what()).find("wisps[2] (id 42 \"\").triangles[1]: triangle 6 is "
+                                                 "not on the " + what),
+                      std::string::npos)
+                << e.what();
+        }
+    };
+    // With a scalp list of its own the document is checked against it, else against the head's.
+    doc.scalp = {0, 1, 2, 3};
+    expect_named("style's scalp");
+    doc.scalp.clear();
+    expect_named("head's scalp");
+    doc.scalp = {0, 1, 2, 3, 6};
+    EXPECT_NO_THROW(validate_against_head(doc, head));
 }
 
 TEST(StyleDocumentHead, ScalpIndexOutOfRangeIsNamed)
