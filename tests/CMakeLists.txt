@@ -4,6 +4,7 @@ add_executable(libhair_tests
   libhair/test_head.cpp
   libhair/test_mesh_io.cpp
   libhair/test_random.cpp
+  libhair/test_real_heads.cpp
   libhair/test_root_sampling.cpp
   libhair/test_rotation_minimizing_frames.cpp
   libhair/test_style_document.cpp
