@@ -155,6 +155,15 @@ SampledCurve sample_curve(const CatmullRomSpline& spline, int samples_per_segmen
     return curve;
 }
 
+CatmullRomSpline key_strand_spline(const Wisp& wisp)
+{
+    std::vector<glm::dvec3> points;
+    points.reserve(wisp.control_points.size());
+    for (const ControlPoint& c : wisp.control_points)
+        points.push_back(c.position);
+    return CatmullRomSpline(std::move(points), wisp.params.parameterization);
+}
+
 double polyline_length(const std::vector<glm::dvec3>& points)
 {
     double acc = 0.0;

@@ -52,6 +52,10 @@ struct SampledCurve
 //! \throw InvalidInputException when samples_per_segment < 1.
 SampledCurve sample_curve(const CatmullRomSpline& spline, int samples_per_segment);
 
+//! The key strand spline of a wisp: its control points with its parameterisation.
+//! \throw InvalidInputException as the constructor.
+CatmullRomSpline key_strand_spline(const Wisp& wisp);
+
 //! Length of a polyline (sum of chord lengths).
 double polyline_length(const std::vector<glm::dvec3>& points);
 

@@ -10,20 +10,9 @@
 
 namespace hair {
 
-namespace {
-std::vector<glm::dvec3> positions_of(const Wisp& wisp)
-{
-    std::vector<glm::dvec3> p;
-    p.reserve(wisp.control_points.size());
-    for (const ControlPoint& c : wisp.control_points)
-        p.push_back(c.position);
-    return p;
-}
-} // namespace
-
 StylingFrame default_styling_frame(const Wisp& wisp, const Head& head, std::size_t index)
 {
-    const CatmullRomSpline spline(positions_of(wisp), wisp.params.parameterization);
+    const CatmullRomSpline spline = key_strand_spline(wisp);
     const glm::dvec3 t = spline.tangent_at_control_point(index);
     const glm::dvec3 n_scalp = head.closest_scalp_point(wisp.control_points[index].position).normal;
     glm::dvec3 n = n_scalp - glm::dot(n_scalp, t) * t;

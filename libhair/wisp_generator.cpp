@@ -24,15 +24,6 @@ std::string wisp_label(const Wisp& w)
     return "wisp " + std::to_string(w.id) + (w.name.empty() ? "" : " \"" + w.name + "\"");
 }
 
-std::vector<glm::dvec3> control_positions(const Wisp& wisp)
-{
-    std::vector<glm::dvec3> p;
-    p.reserve(wisp.control_points.size());
-    for (const ControlPoint& c : wisp.control_points)
-        p.push_back(c.position);
-    return p;
-}
-
 //! Everything about one wisp that all its members share, laid out for the member loop: float
 //! structure-of-arrays per key sample so that the loop vectorises.
 struct WispPlan
@@ -339,7 +330,7 @@ KeyStrand build_key_strand(const Wisp& wisp, const Head& head)
 {
     if (wisp.control_points.size() < 2)
         throw InvalidInputException(wisp_label(wisp) + ": a key strand needs at least 2 control points");
-    const CatmullRomSpline spline(control_positions(wisp), wisp.params.parameterization);
+    const CatmullRomSpline spline = key_strand_spline(wisp);
     KeyStrand key;
     key.curve = sample_curve(spline, wisp.params.samples_per_segment);
     const glm::dvec3 root_normal = head.closest_scalp_point(wisp.control_points[0].position).normal;
