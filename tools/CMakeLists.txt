@@ -1,8 +1,15 @@
 # Generators of the files in data/ (run by scripts/make_data.sh; their output is committed).
 find_package(ZLIB REQUIRED)
+
+# The software rasterizer behind the preview pictures; zlib for PNG.
+add_library(preview_render STATIC preview_render.cpp preview_render.h)
+target_include_directories(preview_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(preview_render PUBLIC libhair PRIVATE ZLIB::ZLIB)
+hair_target_warnings(preview_render)
+
 add_executable(make_default_head make_default_head.cpp)
-# CGAL for the exact self-intersection check, zlib for the PNG preview.
-target_link_libraries(make_default_head PRIVATE libhair CGAL::CGAL ZLIB::ZLIB)
+# CGAL for the exact self-intersection check.
+target_link_libraries(make_default_head PRIVATE libhair CGAL::CGAL preview_render)
 hair_target_warnings(make_default_head)
 
 add_executable(make_demo_styles make_demo_styles.cpp)

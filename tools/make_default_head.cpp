@@ -31,9 +31,9 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 
-#include <zlib.h>
-
 #include "libhair/mesh.h"
+
+#include "preview_render.h"
 
 namespace {
 
@@ -781,140 +781,30 @@ void write_scalp(const std::vector<std::uint32_t>& scalp, const std::string& pat
 }
 
 // ---------------------------------------------------------------------------------------------
-// Preview: a small orthographic z-buffer rasterizer (no graphics library in the project yet)
+// Preview
 // ---------------------------------------------------------------------------------------------
-
-struct Image
-{
-    int width{0}, height{0};
-    std::vector<std::uint8_t> rgb;
-};
-
-//! Renders one view into `img` at column offset `x0`. `right` and `up` span the image plane;
-//! the viewer looks along -cross(right, up).
-void render_view(Image& img, int x0, int size, const TriangleMesh& m,
-                 const std::vector<dvec3>& normals, const std::vector<std::uint8_t>& scalp_flag,
-                 const dvec3& right, const dvec3& up, const dvec3& centre, double extent)
-{
-    const dvec3 towards_viewer = glm::cross(right, up);
-    const double scale = size / extent;
-    std::vector<double> depth(static_cast<std::size_t>(size) * static_cast<std::size_t>(size),
-                              -std::numeric_limits<double>::infinity());
-    const dvec3 light = glm::normalize(towards_viewer * 1.0 + up * 0.6 + right * -0.4);
-    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
-        const Triangle& tri = m.triangles[t];
-        std::array<dvec3, 3> s;
-        for (int k = 0; k < 3; ++k) {
-            const dvec3 q = m.positions[tri[k]] - centre;
-            s[k] = {size * 0.5 + glm::dot(q, right) * scale, size * 0.5 - glm::dot(q, up) * scale,
-                    glm::dot(q, towards_viewer)};
-        }
-        const double area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
-        if (area >= 0.0) // back-facing (screen y points down, so front faces have negative area)
-            continue;
-        const int xmin = std::max(0, static_cast<int>(std::floor(std::min({s[0].x, s[1].x, s[2].x}))));
-        const int xmax = std::min(size - 1, static_cast<int>(std::ceil(std::max({s[0].x, s[1].x, s[2].x}))));
-        const int ymin = std::max(0, static_cast<int>(std::floor(std::min({s[0].y, s[1].y, s[2].y}))));
-        const int ymax = std::min(size - 1, static_cast<int>(std::ceil(std::max({s[0].y, s[1].y, s[2].y}))));
-        for (int py = ymin; py <= ymax; ++py)
-            for (int px = xmin; px <= xmax; ++px) {
-                const double cx = px + 0.5, cy = py + 0.5;
-                const double w0 = ((s[1].x - cx) * (s[2].y - cy) - (s[2].x - cx) * (s[1].y - cy)) / area;
-                const double w1 = ((s[2].x - cx) * (s[0].y - cy) - (s[0].x - cx) * (s[2].y - cy)) / area;
-                const double w2 = 1.0 - w0 - w1;
-                if (w0 < 0.0 || w1 < 0.0 || w2 < 0.0)
-                    continue;
-                const double z = w0 * s[0].z + w1 * s[1].z + w2 * s[2].z;
-                const std::size_t idx = static_cast<std::size_t>(py) * static_cast<std::size_t>(size) +
-                                        static_cast<std::size_t>(px);
-                if (z <= depth[idx])
-                    continue;
-                depth[idx] = z;
-                const dvec3 n = glm::normalize(w0 * normals[tri[0]] + w1 * normals[tri[1]] + w2 * normals[tri[2]]);
-                const double diffuse = std::max(glm::dot(n, light), 0.0);
-                const double shade = 0.18 + 0.82 * diffuse;
-                const dvec3 base = scalp_flag[t] ? dvec3{0.55, 0.36, 0.22} : dvec3{0.93, 0.86, 0.80};
-                const dvec3 colour = glm::clamp(base * shade, 0.0, 1.0);
-                const std::size_t o = (static_cast<std::size_t>(py) * static_cast<std::size_t>(img.width) +
-                                       static_cast<std::size_t>(x0 + px)) * 3;
-                img.rgb[o + 0] = static_cast<std::uint8_t>(colour.x * 255.0 + 0.5);
-                img.rgb[o + 1] = static_cast<std::uint8_t>(colour.y * 255.0 + 0.5);
-                img.rgb[o + 2] = static_cast<std::uint8_t>(colour.z * 255.0 + 0.5);
-            }
-    }
-}
-
-void write_png(const Image& img, const std::string& path)
-{
-    auto put32 = [](std::vector<std::uint8_t>& v, std::uint32_t x) {
-        for (int s = 24; s >= 0; s -= 8)
-            v.push_back(static_cast<std::uint8_t>(x >> s));
-    };
-    auto chunk = [&](std::vector<std::uint8_t>& out, const char* type, const std::vector<std::uint8_t>& data) {
-        put32(out, static_cast<std::uint32_t>(data.size()));
-        std::vector<std::uint8_t> body(type, type + 4);
-        body.insert(body.end(), data.begin(), data.end());
-        out.insert(out.end(), body.begin(), body.end());
-        put32(out, static_cast<std::uint32_t>(crc32(0L, body.data(), static_cast<uInt>(body.size()))));
-    };
-    std::vector<std::uint8_t> raw;
-    const std::size_t row = static_cast<std::size_t>(img.width) * 3;
-    for (int y = 0; y < img.height; ++y) {
-        raw.push_back(0); // no filter
-        raw.insert(raw.end(), img.rgb.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y)),
-                   img.rgb.begin() + static_cast<std::ptrdiff_t>(row * static_cast<std::size_t>(y + 1)));
-    }
-    uLongf packed_size = compressBound(static_cast<uLong>(raw.size()));
-    std::vector<std::uint8_t> packed(packed_size);
-    if (compress2(packed.data(), &packed_size, raw.data(), static_cast<uLong>(raw.size()), 9) != Z_OK)
-        throw std::runtime_error("zlib compression failed");
-    packed.resize(packed_size);
-    std::vector<std::uint8_t> out{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-    std::vector<std::uint8_t> header;
-    put32(header, static_cast<std::uint32_t>(img.width));
-    put32(header, static_cast<std::uint32_t>(img.height));
-    header.insert(header.end(), {8, 2, 0, 0, 0}); // 8-bit RGB
-    chunk(out, "IHDR", header);
-    chunk(out, "IDAT", packed);
-    chunk(out, "IEND", {});
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (!f || std::fwrite(out.data(), 1, out.size(), f) != out.size() || std::fclose(f) != 0)
-        throw std::runtime_error(path + ": write failed");
-}
 
 void write_preview(const TriangleMesh& m, const std::vector<std::uint8_t>& scalp_flag,
                    const std::string& path, bool all_views)
 {
     const int size = 360;
-    const int views = all_views ? 4 : 2;
-    Image img;
-    img.width = size * views;
-    img.height = size;
-    img.rgb.assign(static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height) * 3, 255);
+    std::vector<preview::View> views{preview::View::Front, preview::View::Side};
+    if (all_views)
+        views.insert(views.end(), {preview::View::ThreeQuarter, preview::View::Top});
+    preview::Image img(size * static_cast<int>(views.size()), size, {1.0, 1.0, 1.0});
     const std::vector<dvec3> normals = hair::vertex_normals(m);
-    const dvec3 centre{0.0, -3.2, 0.5};
+    std::vector<preview::Rgb> colours(m.triangle_count());
+    for (std::size_t t = 0; t < colours.size(); ++t)
+        colours[t] = scalp_flag[t] ? preview::Rgb{0.55, 0.36, 0.22} : preview::Rgb{0.93, 0.86, 0.80};
     const double extent = 34.0;
-    // Front (viewer at +Z), side (viewer at -X, face to the right), three-quarter, top.
-    render_view(img, 0, size, m, normals, scalp_flag, {1, 0, 0}, {0, 1, 0}, centre, extent);
-    render_view(img, size, size, m, normals, scalp_flag, {0, 0, 1}, {0, 1, 0}, centre, extent);
-    if (all_views) {
-        const double a = 0.7;
-        render_view(img, 2 * size, size, m, normals, scalp_flag, {std::cos(a), 0, -std::sin(a)}, {0, 1, 0},
-                    centre, extent);
-        render_view(img, 3 * size, size, m, normals, scalp_flag, {-1, 0, 0}, {0, 0, 1},
-                    dvec3{0.0, 0.0, 0.5}, extent);
+    for (std::size_t v = 0; v < views.size(); ++v) {
+        // Seen from above the neck does not count, so the top view centres on the cranium.
+        const dvec3 centre = views[v] == preview::View::Top ? dvec3{0.0, 0.0, 0.5} : dvec3{0.0, -3.2, 0.5};
+        preview::Canvas canvas(img, static_cast<int>(v) * size, 0, size,
+                               preview::make_camera(views[v], centre, extent));
+        canvas.draw_mesh(m, normals, colours);
     }
-    if (path.size() > 4 && path.substr(path.size() - 4) == ".ppm") {
-        std::FILE* f = std::fopen(path.c_str(), "wb");
-        if (!f)
-            throw std::runtime_error(path + ": cannot open for writing");
-        std::fprintf(f, "P6\n%d %d\n255\n", img.width, img.height);
-        const bool ok = std::fwrite(img.rgb.data(), 1, img.rgb.size(), f) == img.rgb.size();
-        if (std::fclose(f) != 0 || !ok)
-            throw std::runtime_error(path + ": write failed");
-    } else {
-        write_png(img, path);
-    }
+    preview::write_image(img, path);
 }
 
 double round_to_grid(double v)
