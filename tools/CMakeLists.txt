@@ -1,4 +1,5 @@
-# Generators of the files in data/ (run by scripts/make_data.sh; their output is committed).
+# Generators of the files in data/ (run by scripts/make_data.sh; their output is committed), and
+# render_style for looking at styles.
 find_package(ZLIB REQUIRED)
 
 # The software rasterizer behind the preview pictures; zlib for PNG.
@@ -15,3 +16,7 @@ hair_target_warnings(make_default_head)
 add_executable(make_demo_styles make_demo_styles.cpp)
 target_link_libraries(make_demo_styles PRIVATE libhair)
 hair_target_warnings(make_demo_styles)
+
+add_executable(render_style render_style.cpp)
+target_link_libraries(render_style PRIVATE libhair preview_render CLI11::CLI11)
+hair_target_warnings(render_style)
