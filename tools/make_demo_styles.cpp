@@ -121,6 +121,47 @@ glm::dvec3 push_out(const hair::ScalpQuery& surface, const glm::dvec3& p, double
     return side < clearance ? q.position + clearance * q.normal : p;
 }
 
+double smoothstep(double e0, double e1, double x)
+{
+    const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
+    return t * t * (3.0 - 2.0 * t);
+}
+
+// Unit tangent the hair at surface point p (normal n) is combed along. Away from a point in front
+// of the forehead, so that hair goes up and back from the front hairline, back over the crown
+// and down at the back and sides; lower on the head gravity takes over.
+glm::dvec3 comb_direction(const glm::dvec3& p, const glm::dvec3& n)
+{
+    const glm::dvec3 source{0.0, 4.0, 17.0};
+    const glm::dvec3 away = glm::normalize(p - source);
+    const double gravity = 0.8 * smoothstep(5.0, -1.0, p.y);
+    glm::dvec3 d = (1.0 - gravity) * away + gravity * glm::dvec3{0.0, -1.0, 0.0};
+    d -= glm::dot(d, n) * n;
+    const double len = glm::length(d);
+    return len > 1e-9 ? d / len : glm::normalize(glm::dvec3{0.0, -1.0, -0.3});
+}
+
+// Arc-length resampling of a finely marched path: `count` control points, the first after the
+// root at `first` so that the hair leaves the scalp steeply, the rest evenly spaced.
+std::vector<glm::dvec3> resample(const std::vector<glm::dvec3>& path, int count, double first)
+{
+    std::vector<double> s(path.size(), 0.0);
+    for (std::size_t i = 1; i < path.size(); ++i)
+        s[i] = s[i - 1] + glm::length(path[i] - path[i - 1]);
+    const double total = s.back();
+    std::vector<glm::dvec3> out{path.front()};
+    std::size_t j = 1;
+    for (int k = 1; k < count; ++k)
+    {
+        const double target = first + (total - first) * (k - 1) / (count - 2);
+        while (j + 1 < path.size() && s[j] < target)
+            ++j;
+        const double t = s[j] > s[j - 1] ? std::clamp((target - s[j - 1]) / (s[j] - s[j - 1]), 0.0, 1.0) : 1.0;
+        out.push_back(path[j - 1] + t * (path[j] - path[j - 1]));
+    }
+    return out;
+}
+
 struct Shaper
 {
     const hair::Head& head;
@@ -136,43 +177,78 @@ struct Shaper
         return t;
     }
 
-    // Smooth medium length: out of the scalp, then combed back from the forehead, down at the
-    // sides and the back, lying close to the head; about 20 cm long.
-    std::vector<glm::dvec3> smooth(const glm::dvec3& root, const glm::dvec3& n) const
+    // Members are the key strand translated to their roots (plus an offset), so on a curved head
+    // a member rooted ahead of the key strand would dip into the skin where the key bends round
+    // the head. Lifts each control point until every translated copy (one per wisp vertex) keeps
+    // `margin(k)` of clearance.
+    void keep_wisp_outside(std::vector<glm::dvec3>& p, const std::vector<glm::dvec3>& deltas,
+                           double base, double per_point) const
     {
-        std::vector<glm::dvec3> p{root};
-        glm::dvec3 dir = n;
-        const double side = root.x >= 0.0 ? 1.0 : -1.0;
-        const glm::dvec3 comb = glm::normalize(glm::dvec3(0.35 * side, -1.0, root.z > 2.0 ? -0.9 : -0.25));
-        const int count = 9;
-        const double step = 2.4;
-        for (int k = 1; k < count; ++k)
-        {
-            const double w = std::min(1.0, 0.45 * k);
-            dir = glm::normalize((1.0 - w) * dir + w * comb);
-            glm::dvec3 next = p.back() + (k == 1 ? 0.6 : step) * dir;
-            next = push_out(surface, next, 0.35 + 0.12 * k);
-            p.push_back(next);
-        }
-        return p;
+        for (int pass = 0; pass < 3; ++pass)
+            for (std::size_t k = 1; k < p.size(); ++k)
+            {
+                const double margin = base + per_point * static_cast<double>(k);
+                double worst = margin;
+                for (const glm::dvec3& d : deltas)
+                {
+                    const hair::SurfacePoint q = surface.closest(p[k] + d);
+                    worst = std::min(worst, glm::dot(p[k] + d - q.position, q.normal));
+                }
+                if (worst < margin)
+                    p[k] += (margin - worst) * surface.closest(p[k]).normal;
+            }
     }
 
-    // Curly short: a helix of radius 0.55 cm and 1.1 cm pitch around an axis that leaves along
-    // the normal and droops, about 5 cm of axis.
+    // Smooth medium length: combed back from the forehead, down the back and the sides, resting
+    // on the head above the ears and hanging straight below, ending at about jaw level. Hair
+    // from farther away lies a little further out, so that it covers the roots it passes over.
+    std::vector<glm::dvec3> smooth(const glm::dvec3& root, const glm::dvec3& n) const
+    {
+        const double step = 0.2, max_length = 27.0, end_y = -6.8;
+        std::vector<glm::dvec3> path{root};
+        glm::dvec3 p = root, dir = n;
+        double s = 0.0;
+        while (s < max_length && p.y > end_y)
+        {
+            const hair::SurfacePoint q = surface.closest(p);
+            const bool resting = q.position.y > -0.5 && q.normal.y > -0.35;
+            glm::dvec3 want = comb_direction(p, q.normal);
+            if (!resting)
+                want = glm::normalize(glm::dvec3{0.0, -1.0, 0.0} + 0.25 * want);
+            dir = glm::normalize(dir + 0.3 * (want - dir));
+            p += step * dir;
+            s += step;
+            const double clearance = 0.25 + 0.02 * s;
+            const hair::SurfacePoint r = surface.closest(p);
+            const double dist = glm::dot(p - r.position, r.normal);
+            // Gravity holds the hair on the head where it rests, so it is pulled in as well.
+            if (dist < clearance || (resting && dist > clearance))
+                p = r.position + clearance * r.normal;
+            path.push_back(p);
+        }
+        const int count = std::clamp(static_cast<int>(std::lround(s / 2.0)) + 2, 9, 17);
+        return resample(path, count, 0.5);
+    }
+
+    // Curly short: a tight helix (radius 0.42 cm, 0.8 cm pitch, 3.5 turns) whose axis leans
+    // 50 degrees from the normal along the combing direction, so curls lie close to the head
+    // and overlap their neighbours.
     std::vector<glm::dvec3> curly(const glm::dvec3& root, const glm::dvec3& n, double phase) const
     {
-        const glm::dvec3 axis = glm::normalize(n + glm::dvec3(0.0, -0.45, -0.15));
-        const glm::dvec3 u = hair::any_perpendicular(axis);
+        const double lean = 0.87;
+        const glm::dvec3 flow = comb_direction(root, n);
+        const glm::dvec3 axis = glm::normalize(std::cos(lean) * n + std::sin(lean) * flow);
+        const glm::dvec3 u = glm::normalize(glm::cross(axis, flow));
         const glm::dvec3 v = glm::cross(axis, u);
         std::vector<glm::dvec3> p{root};
-        const int count = 13;
+        const int count = 15;
         for (int k = 1; k < count; ++k)
         {
             const double angle = phase + 0.5 * M_PI * k;
-            const double along = 0.3 + 0.275 * k;
-            const double r = 0.55 * std::min(1.0, k / 2.0);
-            glm::dvec3 q = root + along * axis + r * (std::cos(angle) * u + std::sin(angle) * v);
-            p.push_back(push_out(surface, q, 0.3));
+            const double along = 0.25 + 0.2 * k;
+            const double r = 0.42 * std::min(1.0, k / 2.0);
+            const glm::dvec3 q = root + along * axis + r * (std::cos(angle) * u + std::sin(angle) * v);
+            p.push_back(push_out(surface, q, 0.25));
         }
         return p;
     }
@@ -187,19 +263,20 @@ void write_style(const hair::Head& head, const fs::path& head_path, const fs::pa
     hair::DistributionParams& p = doc.defaults.params;
     p.density = 160.0;
     p.samples_per_segment = 4;
+    // Centripetal: the control points are unevenly spaced near the root (and close on a helix),
+    // where uniform Catmull-Rom overshoots.
+    p.parameterization = hair::Parameterization::Centripetal;
     if (curly)
     {
         p.length_sd = 0.03;
-        p.max_offset = 0.12;
-        p.offset_growth = 0.02;
-        p.parameterization = hair::Parameterization::Centripetal;
+        p.max_offset = 0.08;
+        p.offset_growth = 0.01;
     }
     else
     {
         p.length_sd = 0.015;
-        p.max_offset = 0.3;
-        p.offset_growth = 0.03;
-        p.parameterization = hair::Parameterization::Uniform;
+        p.max_offset = 0.2;
+        p.offset_growth = 0.01;
     }
     const Shaper shaper(head);
     const auto clusters = cluster_scalp(
@@ -211,14 +288,19 @@ void write_style(const hair::Head& head, const fs::path& head_path, const fs::pa
         hair::Wisp& w = *doc.find_wisp(id);
         const glm::dvec3 root = w.control_points[0].position;
         const glm::dvec3 n = head.closest_scalp_point(root).normal;
-        const auto points = curly ? shaper.curly(root, n, rng.uniform(0.0, 2.0 * M_PI))
-                                  : shaper.smooth(root, n);
+        auto points = curly ? shaper.curly(root, n, rng.uniform(0.0, 2.0 * M_PI)) : shaper.smooth(root, n);
+        std::vector<glm::dvec3> deltas;
+        for (const std::uint32_t t : triangles)
+            for (const std::uint32_t vi : head.mesh().triangles[t])
+                deltas.push_back(head.mesh().positions[vi] - root);
+        shaper.keep_wisp_outside(points, deltas, 0.12 + p.max_offset, p.offset_growth);
         w.control_points.clear();
         for (const glm::dvec3& q : points)
             w.control_points.push_back({q, {1.0, 0.0, 0.0, 0.0}});
         w.control_points[0].position = root;
-        // Natural colour: a warm brown (smooth) or near-black (curly), varied per wisp.
-        const double shade = rng.uniform(0.85, 1.15);
+        // Natural colour: a warm brown (smooth) or near-black (curly), varied a little per wisp
+        // (more would show the wisps as patches).
+        const double shade = rng.uniform(0.92, 1.08);
         const std::array<double, 3> base = curly ? std::array<double, 3>{0.10, 0.07, 0.05}
                                                  : std::array<double, 3>{0.42, 0.26, 0.13};
         for (int c = 0; c < 3; ++c)
@@ -241,8 +323,8 @@ int main(int argc, char** argv)
         const fs::path head_path = data / "mannequin_head.obj";
         const hair::Head head = hair::Head::load(head_path.string(), {"cm", 1.0});
         fs::create_directories(data / "styles");
-        write_style(head, head_path, data / "styles" / "smooth_medium.json", "smooth_medium", false, 6.0);
-        write_style(head, head_path, data / "styles" / "curly_short.json", "curly_short", true, 3.0);
+        write_style(head, head_path, data / "styles" / "smooth_medium.json", "smooth_medium", false, 1.5);
+        write_style(head, head_path, data / "styles" / "curly_short.json", "curly_short", true, 1.2);
     }
     catch (const std::exception& e)
     {
