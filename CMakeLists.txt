@@ -24,6 +24,12 @@ find_package(TBB REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(nanoflann REQUIRED)
 
+# GCC 12's SLP vectoriser drops double -> float -> double round trips on neighbouring fields
+# (glm::dvec3(float(p.x), float(p.y), float(p.z)) keeps x and y unrounded at -O2 and -O3), which
+# silently breaks exact float32 results. Off for everything we build; the member loop is
+# vectorised by the loop vectoriser, which is unaffected.
+add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
+
 # Warnings for our own targets only.
 function(hair_target_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wpedantic -Wconversion

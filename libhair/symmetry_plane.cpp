@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -34,6 +35,14 @@ SymmetryFit fit_symmetry_plane(const Head& head, int iterations, std::size_t max
     const std::size_t stride =
         std::max<std::size_t>(1, mesh.vertex_count() / std::max<std::size_t>(1, max_samples));
 
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-lo);
+    for (const glm::dvec3& p : mesh.positions)
+    {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    }
+    const double scale = glm::length(hi - lo);
+
     glm::dvec3 n = glm::normalize(head.symmetry_plane().normal);
     double d = glm::dot(n, head.symmetry_plane().point);
     SymmetryFit fit;
@@ -65,7 +74,9 @@ SymmetryFit fit_symmetry_plane(const Head& head, int iterations, std::size_t max
             }
         fit.samples = kept.size();
         fit.rms_residual = kept.empty() ? 0.0 : std::sqrt(sq / static_cast<double>(kept.size()));
-        if (kept.size() < 3 || fit.rms_residual == 0.0)
+        // Already symmetric to rounding (the default head is, exactly): keep the plane as it is
+        // rather than nudge it by round-off.
+        if (kept.size() < 3 || fit.rms_residual <= 1e-9 * scale)
             break;
 
         // Gauss-Newton on (a, b, delta): n' = normalize(n + a u + b v), d' = d + delta, with the
@@ -93,6 +104,11 @@ SymmetryFit fit_symmetry_plane(const Head& head, int iterations, std::size_t max
             n = glm::normalize(n + delta.x() * u + delta.y() * v);
             d += delta.z();
         }
+    }
+    if (n == glm::normalize(head.symmetry_plane().normal) && d == glm::dot(n, head.symmetry_plane().point))
+    {
+        fit.plane = head.symmetry_plane();
+        return fit;
     }
     // Report the plane through the point nearest the starting plane's point.
     const glm::dvec3 start = head.symmetry_plane().point;

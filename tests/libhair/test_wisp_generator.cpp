@@ -288,7 +288,9 @@ TEST(WispGenerator, KeyStrandsAreSampledLikeTheirMembers)
     for (std::size_t w = 0; w < 3; ++w)
     {
         EXPECT_EQ(keys.strand_size(w), (doc.wisps[w].control_points.size() - 1) * 4 + 1);
-        EXPECT_EQ(point(keys, w, 0), glm::dvec3(glm::vec3(doc.wisps[w].control_points[0].position)));
+        const glm::dvec3 root = doc.wisps[w].control_points[0].position;
+        EXPECT_EQ(point(keys, w, 0), glm::dvec3(static_cast<float>(root.x), static_cast<float>(root.y),
+                                                static_cast<float>(root.z)));
     }
 }
 
