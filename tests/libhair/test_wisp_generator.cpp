@@ -302,3 +302,31 @@ TEST(WispGenerator, RejectsAbsurdDensityBeforeAllocating)
     HairStrands hair;
     EXPECT_THROW(generate_style(doc, head, hair), InvalidInputException);
 }
+
+namespace {
+std::uint64_t fnv1a(const void* data, std::size_t bytes, std::uint64_t h = 0xcbf29ce484222325ull)
+{
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < bytes; ++i)
+        h = (h ^ p[i]) * 0x100000001b3ull;
+    return h;
+}
+} // namespace
+
+TEST(WispGenerator, GoldenHashPinsTheGeneratedBytesOnEveryBuild)
+{
+    // The same value in Debug and Release builds and on every machine: a change here means the
+    // strands of every saved style change, which needs a format version bump and a note.
+    const Head head = make_sphere_head();
+    StyleDocument doc = make_style(head, 500.0);
+    doc.wisps[1].params.shape_variation = 0.1;
+    doc.wisps[1].params.parameterization = Parameterization::Centripetal;
+    doc.wisps[2].params.root_sampling = RootSampling::BlueNoise;
+    HairStrands hair;
+    generate_style(doc, head, hair);
+    std::uint64_t h = fnv1a(hair.points.data(), hair.points.size() * sizeof(float));
+    h = fnv1a(hair.strand_offsets.data(), hair.strand_offsets.size() * sizeof(std::uint32_t), h);
+    h = fnv1a(hair.lengths.data(), hair.lengths.size() * sizeof(float), h);
+    EXPECT_EQ(hair.strand_count(), 6861u);
+    EXPECT_EQ(h, 0x3b90f7f1ac4305cdull) << std::hex << h;
+}
