@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <glm/geometric.hpp>
 
@@ -108,7 +109,47 @@ void BM_GenerateColdBuffer(benchmark::State& state)
     set_counters(state, hair);
 }
 
+// The floor the issue names: a plain loop writing 100,000 x 33 offset points in one precomputed
+// frame (position + offset components along three axes), no roots, lengths or streams. The ratio
+// BM_Generate / BM_PlainOffsetLoop is what to compare across noisy machines.
+void BM_PlainOffsetLoop(benchmark::State& state)
+{
+    const std::size_t strands = static_cast<std::size_t>(state.range(0));
+    const std::size_t points = static_cast<std::size_t>(state.range(1));
+    std::vector<float> key(3 * points), frame(9 * points);
+    for (std::size_t i = 0; i < key.size(); ++i)
+        key[i] = static_cast<float>(i) * 0.01f;
+    for (std::size_t i = 0; i < frame.size(); ++i)
+        frame[i] = static_cast<float>(i % 7) * 0.1f;
+    std::vector<float> out(3 * points * strands);
+    for (auto _ : state)
+    {
+        for (std::size_t s = 0; s < strands; ++s)
+        {
+            const float o0 = 0.01f * static_cast<float>(s % 13), o1 = 0.02f, o2 = -0.01f;
+            float* p = out.data() + 3 * points * s;
+            for (std::size_t i = 0; i < points; ++i)
+            {
+                const float* f = frame.data() + 9 * i;
+                p[3 * i + 0] = key[3 * i + 0] + o0 * f[0] + o1 * f[3] + o2 * f[6];
+                p[3 * i + 1] = key[3 * i + 1] + o0 * f[1] + o1 * f[4] + o2 * f[7];
+                p[3 * i + 2] = key[3 * i + 2] + o0 * f[2] + o1 * f[5] + o2 * f[8];
+            }
+        }
+        benchmark::DoNotOptimize(out.data());
+        benchmark::ClobberMemory();
+    }
+    state.counters["points/s"] = benchmark::Counter(static_cast<double>(strands * points),
+                                                    benchmark::Counter::kIsIterationInvariantRate);
+}
+
 } // namespace
+
+BENCHMARK(BM_PlainOffsetLoop)
+    ->ArgNames({"strands", "points"})
+    ->Args({100000, 33})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK(BM_Generate)
     ->ArgNames({"strands", "cps", "sps", "threads"})

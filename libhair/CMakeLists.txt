@@ -1,28 +1,45 @@
 # libhair: the core library. Links GLM, Eigen, CGAL and small libraries; never Qt or VTK.
+
+# The two translation units that use CGAL, apart: CGAL's interface target adds -frounding-math,
+# which CGAL's interval arithmetic needs but which stops GCC from vectorising float loops, so it
+# must not reach the generator.
+add_library(libhair_cgal OBJECT
+  mesh_io.cpp
+  scalp_query.cpp
+)
+target_include_directories(libhair_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(libhair_cgal PRIVATE glm::glm CGAL::CGAL)
+target_compile_definitions(libhair_cgal PRIVATE GLM_ENABLE_EXPERIMENTAL)
+set_target_properties(libhair_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
+hair_target_warnings(libhair_cgal)
+
 add_library(libhair
   catmull_rom.cpp
   deterministic_math.cpp
   hair_export.cpp
   head.cpp
   mesh.cpp
-  mesh_io.cpp
   root_sampling.cpp
   rotation_minimizing_frames.cpp
-  scalp_query.cpp
   style_document.cpp
   style_editing.cpp
-  symmetry_plane.cpp
   styling_frame.cpp
+  symmetry_plane.cpp
   units.cpp
   wisp_generator.cpp
+  $<TARGET_OBJECTS:libhair_cgal>
 )
 set_target_properties(libhair PROPERTIES OUTPUT_NAME hair)
 target_include_directories(libhair PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# CGAL is header-only; libhair_cgal's objects need only CGAL's link libraries (GMP, MPFR, ...),
+# not its compile options.
+get_target_property(HAIR_CGAL_LINK_LIBRARIES CGAL::CGAL INTERFACE_LINK_LIBRARIES)
 target_link_libraries(libhair
   PUBLIC glm::glm
-  PRIVATE Eigen3::Eigen CGAL::CGAL nlohmann_json::nlohmann_json TBB::tbb OpenSSL::Crypto
-          nanoflann::nanoflann)
+  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb OpenSSL::Crypto
+          nanoflann::nanoflann ${HAIR_CGAL_LINK_LIBRARIES})
 # Bit-identical strands on every machine: no contraction of a*b+c into an FMA, whatever -march.
 target_compile_options(libhair PRIVATE -ffp-contract=off)
+target_compile_options(libhair_cgal PRIVATE -ffp-contract=off)
 target_compile_definitions(libhair PUBLIC GLM_ENABLE_EXPERIMENTAL)
 hair_target_warnings(libhair)

@@ -199,7 +199,7 @@ MemberDraw draw_member(const WispPlan& plan, std::uint32_t s)
 
 std::uint32_t member_points(const MemberDraw& m) { return m.cut + 1 + (m.frac > 0.0f ? 1u : 0u); }
 
-void write_member(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, float* out)
+void write_member(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, float* __restrict out)
 {
     const float g = static_cast<float>(plan.wisp->params.offset_growth);
     const std::uint32_t n = m.cut + (m.frac > 0.0f ? 2u : 1u);
@@ -210,14 +210,15 @@ void write_member(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, fl
     const float* ra = plan.ramp.data(); const float* gr = plan.growth.data();
     const float o0 = m.o[0], o1 = m.o[1], o2 = m.o[2];
     const float d0 = g * m.d[0], d1 = g * m.d[1], d2 = g * m.d[2];
-    for (std::uint32_t i = 0; i < n; ++i)
+    const float dx = m.dx, dy = m.dy, dz = m.dz;
+    for (std::size_t i = 0; i < n; ++i)
     {
         // offset = ramp * o + growth * g * d, expressed in the frame (t, n, b) at sample i.
         const float a = ra[i], b = gr[i];
         const float c0 = a * o0 + b * d0, c1 = a * o1 + b * d1, c2 = a * o2 + b * d2;
-        out[3 * i + 0] = kx[i] + m.dx + (c0 * tx[i] + c1 * nx[i] + c2 * bx[i]);
-        out[3 * i + 1] = ky[i] + m.dy + (c0 * ty[i] + c1 * ny[i] + c2 * by[i]);
-        out[3 * i + 2] = kz[i] + m.dz + (c0 * tz[i] + c1 * nz[i] + c2 * bz[i]);
+        out[3 * i + 0] = kx[i] + dx + (c0 * tx[i] + c1 * nx[i] + c2 * bx[i]);
+        out[3 * i + 1] = ky[i] + dy + (c0 * ty[i] + c1 * ny[i] + c2 * by[i]);
+        out[3 * i + 2] = kz[i] + dz + (c0 * tz[i] + c1 * nz[i] + c2 * bz[i]);
     }
     if (plan.wisp->params.shape_variation > 0.0)
     {
