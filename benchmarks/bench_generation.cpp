@@ -69,15 +69,26 @@ void set_counters(benchmark::State& state, const hair::HairStrands& hair)
     state.counters["bytes/point"] = (points * 12.0 + strands * 8.0) / points;
 }
 
+// The case's style: arguments strands, control points, samples per segment.
+hair::StyleDocument style_for(const benchmark::State& state, const hair::Head& head)
+{
+    return make_style(head, static_cast<int>(state.range(0)), static_cast<int>(state.range(1)),
+                      static_cast<int>(state.range(2)));
+}
+
+hair::GenerationOptions options_for(const benchmark::State& state)
+{
+    hair::GenerationOptions options;
+    options.threads = static_cast<int>(state.range(3));
+    return options;
+}
+
 // Steady state of interactive editing: the output buffers are reused between generations.
 void BM_Generate(benchmark::State& state)
 {
     const hair::Head& head = default_head();
-    const hair::StyleDocument doc = make_style(head, static_cast<int>(state.range(0)),
-                                               static_cast<int>(state.range(1)),
-                                               static_cast<int>(state.range(2)));
-    hair::GenerationOptions options;
-    options.threads = static_cast<int>(state.range(3));
+    const hair::StyleDocument doc = style_for(state, head);
+    const hair::GenerationOptions options = options_for(state);
     hair::HairStrands hair;
     hair::generate_style(doc, head, hair, options);
     for (auto _ : state)
@@ -93,11 +104,8 @@ void BM_Generate(benchmark::State& state)
 void BM_GenerateColdBuffer(benchmark::State& state)
 {
     const hair::Head& head = default_head();
-    const hair::StyleDocument doc = make_style(head, static_cast<int>(state.range(0)),
-                                               static_cast<int>(state.range(1)),
-                                               static_cast<int>(state.range(2)));
-    hair::GenerationOptions options;
-    options.threads = static_cast<int>(state.range(3));
+    const hair::StyleDocument doc = style_for(state, head);
+    const hair::GenerationOptions options = options_for(state);
     hair::HairStrands hair;
     for (auto _ : state)
     {
