@@ -10,6 +10,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HAIR_STRICT_BUILD "Treat warnings as errors" OFF)
 option(HAIR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HAIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(HAIR_BUILD_APP "Build the VTK widgets and the Qt application" ON)
 
 set(HAIR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The project's shared/ folder (real heads for tests); tests skip when it is absent")
@@ -42,6 +43,22 @@ endfunction()
 add_subdirectory(libhair)
 add_subdirectory(hairgen)
 add_subdirectory(tools)
+
+if(HAIR_BUILD_APP)
+  # VTK modules of the widgets layer (no Qt) and of the application (adds the Qt bridge).
+  set(HAIR_VTK_WIDGET_MODULES
+    VTK::CommonCore VTK::CommonDataModel VTK::CommonTransforms VTK::FiltersCore
+    VTK::FiltersSources VTK::FiltersGeneral VTK::RenderingCore VTK::RenderingOpenGL2
+    VTK::RenderingFreeType VTK::RenderingAnnotation VTK::InteractionStyle
+    VTK::InteractionWidgets VTK::IOImage)
+  find_package(VTK 9.1 REQUIRED COMPONENTS
+    CommonCore CommonDataModel CommonTransforms FiltersCore FiltersSources FiltersGeneral
+    RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
+    InteractionWidgets IOImage GUISupportQt)
+  find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Test)
+  add_subdirectory(widgets)
+  add_subdirectory(app)
+endif()
 
 if(HAIR_BUILD_TESTS)
   find_package(GTest REQUIRED)

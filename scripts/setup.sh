@@ -11,6 +11,7 @@ PACKAGES=(
   libglm-dev libeigen3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libtbb-dev libnanoflann-dev libssl-dev zlib1g-dev
+  libvtk9-qt-dev qtbase5-dev xvfb xauth
 )
 
 missing=()

@@ -25,3 +25,8 @@ set(HAIRGEN_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/hairgen)
 add_test(NAME hairgen.cli COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${HAIRGEN_TEST_DIR} -DDATA=${CMAKE_SOURCE_DIR}/data
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_cli_test.cmake)
+
+if(HAIR_BUILD_APP)
+  add_subdirectory(widgets)
+  add_subdirectory(app)
+endif()

@@ -1,0 +1,13 @@
+# app: the Qt desktop application. hairstudio_core holds everything but main() so that the
+# QTest suites drive the real classes.
+add_library(hairstudio_core STATIC
+  StyleSession.cpp
+  StyleSession.h
+)
+set_target_properties(hairstudio_core PROPERTIES AUTOMOC ON)
+target_include_directories(hairstudio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(hairstudio_core PUBLIC widgets libhair Qt5::Widgets VTK::GUISupportQt
+                                             ${HAIR_VTK_WIDGET_MODULES})
+target_compile_definitions(hairstudio_core PUBLIC HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+vtk_module_autoinit(TARGETS hairstudio_core MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES})
+hair_target_warnings(hairstudio_core)

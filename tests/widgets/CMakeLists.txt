@@ -1,0 +1,1 @@
+# VTK widget tests (filled by the widgets work)
