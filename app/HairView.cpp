@@ -1,0 +1,675 @@
+#include "HairView.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <QImage>
+#include <QVBoxLayout>
+#include <QVTKOpenGLNativeWidget.h>
+
+#include <vtkActor.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCamera.h>
+#include <vtkCommand.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkHandleWidget.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkPointHandleRepresentation3D.h>
+#include <vtkPointPicker.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindowInteractor.h>
+#include <vtkRenderer.h>
+
+#include "StyleSession.h"
+#include "libhair/catmull_rom.h"
+#include "libhair/errors.h"
+#include "libhair/wisp_generator.h"
+#include "vtkHairAxisPointPlacer.h"
+#include "vtkHairConversions.h"
+#include "vtkHairScalpPicker.h"
+#include "vtkHairStylingAxes.h"
+
+namespace {
+
+vtkSmartPointer<vtkActor> make_actor(vtkPolyData* data)
+{
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetInputData(data);
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    actor->SetMapper(mapper);
+    return actor;
+}
+
+// The sampled key strand of a wisp, as its members are sampled (the polyline the user sees).
+std::vector<glm::dvec3> key_polyline(const hair::Wisp& w)
+{
+    try
+    {
+        const hair::CatmullRomSpline spline = hair::key_strand_spline(w);
+        return hair::sample_curve(spline, std::max(w.params.samples_per_segment, 4)).positions;
+    }
+    catch (const hair::HairError&)
+    {
+        std::vector<glm::dvec3> p;
+        for (const auto& c : w.control_points)
+            p.push_back(c.position);
+        return p;
+    }
+}
+
+} // namespace
+
+HairView::HairView(StyleSession* session, QWidget* parent)
+    : QWidget(parent), session_(session), vtkWidget_(new QVTKOpenGLNativeWidget(this))
+{
+    auto* layout = new QVBoxLayout(this);
+    layout->setContentsMargins(0, 0, 0, 0);
+    layout->addWidget(vtkWidget_);
+
+    window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+    vtkWidget_->setRenderWindow(window_);
+    renderer_ = vtkSmartPointer<vtkRenderer>::New();
+    renderer_->SetBackground(0.20, 0.22, 0.25);
+    renderer_->SetBackground2(0.45, 0.47, 0.50);
+    renderer_->GradientBackgroundOn();
+    window_->AddRenderer(renderer_);
+
+    vtkRenderWindowInteractor* interactor = window_->GetInteractor();
+    auto style = vtkSmartPointer<vtkInteractorStyleTrackballCamera>::New();
+    interactor->SetInteractorStyle(style);
+
+    scalpPicker_ = vtkSmartPointer<vtkHairScalpPicker>::New();
+    scalpPicker_->SetRenderer(renderer_);
+    keyPicker_ = vtkSmartPointer<vtkPointPicker>::New();
+    keyPicker_->SetTolerance(0.008);
+    keyPicker_->PickFromListOn();
+    axes_ = vtkSmartPointer<vtkHairStylingAxes>::New();
+    axes_->SetRenderer(renderer_);
+    axes_->SetVisibility(false);
+
+    placer_ = vtkSmartPointer<vtkHairAxisPointPlacer>::New();
+    handleRep_ = vtkSmartPointer<vtkPointHandleRepresentation3D>::New();
+    handleRep_->SetPointPlacer(placer_);
+    handleRep_->SetHandleSize(14);
+    handleRep_->AllOff();
+    handleRep_->GetProperty()->SetColor(1.0, 0.2, 0.2);
+    handleRep_->GetSelectedProperty()->SetColor(1.0, 0.6, 0.2);
+    handle_ = vtkSmartPointer<vtkHandleWidget>::New();
+    handle_->SetInteractor(interactor);
+    handle_->SetRepresentation(handleRep_);
+    handle_->EnabledOff();
+
+    selectedPointData_ = vtkSmartPointer<vtkPolyData>::New();
+    selectedPointActor_ = make_actor(selectedPointData_);
+    selectedPointActor_->GetProperty()->SetColor(1.0, 0.85, 0.1);
+    selectedPointActor_->GetProperty()->SetPointSize(12);
+    selectedPointActor_->PickableOff();
+    renderer_->AddActor(selectedPointActor_);
+
+    // The mouse: below the handle widget (priority 0.5), above the camera style (0).
+    auto observe = [&](unsigned long event, void (*fn)(vtkObject*, unsigned long, void*, void*),
+                       vtkObject* subject, float priority) {
+        auto cb = vtkSmartPointer<vtkCallbackCommand>::New();
+        cb->SetCallback(fn);
+        cb->SetClientData(this);
+        subject->AddObserver(event, cb, priority);
+        callbacks_.push_back(cb);
+    };
+    observe(vtkCommand::LeftButtonPressEvent, &HairView::onLeftPress_, interactor, 0.3f);
+    observe(vtkCommand::MouseMoveEvent, &HairView::onMouseMove_, interactor, 0.3f);
+    observe(vtkCommand::LeftButtonReleaseEvent, &HairView::onLeftRelease_, interactor, 0.3f);
+    observe(vtkCommand::KeyPressEvent, &HairView::onKeyPress_, interactor, 0.3f);
+    observe(vtkCommand::InteractionEvent, &HairView::onHandleInteraction_, handle_, 0.0f);
+    observe(vtkCommand::EndInteractionEvent, &HairView::onHandleEnd_, handle_, 0.0f);
+
+    connect(session_, &StyleSession::documentReset, this, [this] { rebuildAll_(); });
+    connect(session_, &StyleSession::wispAdded, this, [this](std::uint32_t id) {
+        updateWisp_(id);
+        render();
+    });
+    connect(session_, &StyleSession::wispChanged, this, [this](std::uint32_t id) {
+        updateWisp_(id);
+        render();
+    });
+    connect(session_, &StyleSession::strandsChanged, this, [this](std::uint32_t id) {
+        updateHair_(id);
+        render();
+    });
+    connect(session_, &StyleSession::wispRemoved, this, [this](std::uint32_t id) {
+        removeWisp_(id);
+        render();
+    });
+    connect(session_, &StyleSession::wispVisibilityChanged, this, [this](std::uint32_t id, bool) {
+        updateWisp_(id);
+        render();
+    });
+    rebuildAll_();
+}
+
+HairView::~HairView()
+{
+    handle_->EnabledOff();
+}
+
+void HairView::rebuildAll_()
+{
+    for (auto& [id, k] : keys_)
+    {
+        renderer_->RemoveActor(k.linesActor);
+        renderer_->RemoveActor(k.pointsActor);
+    }
+    keys_.clear();
+    for (auto& [id, h] : hair_)
+        renderer_->RemoveActor(h.actor);
+    hair_.clear();
+    if (headActor_)
+        renderer_->RemoveActor(headActor_);
+    selection_.clear();
+    selectedWisp_.reset();
+    selectedPoint_.reset();
+
+    headData_ = hairvtk::MakeHeadPolyData(session_->head());
+    headActor_ = make_actor(headData_);
+    headActor_->GetProperty()->SetInterpolationToPhong();
+    renderer_->AddActor(headActor_);
+    scalpPicker_->SetHead(&session_->head());
+    scalpPicker_->SetHeadActor(headActor_);
+    for (const hair::Wisp& w : session_->document().wisps)
+        updateWisp_(w.id);
+    rebuildHeadColours_();
+    updateAxesAndHandle_();
+    resetCamera();
+    emit selectionChanged();
+    emit wispSelected(selectedWisp_);
+    emitHint_();
+    render();
+}
+
+void HairView::rebuildHeadColours_()
+{
+    std::vector<hairvtk::TriangleTint> tints;
+    if (showScalp_)
+        for (const hair::Wisp& w : session_->document().wisps)
+            if (session_->isWispVisible(w.id))
+            {
+                std::array<float, 3> c = w.colour;
+                if (selectedWisp_ && *selectedWisp_ == w.id)
+                    c = {std::min(1.0f, c[0] * 1.6f + 0.15f), std::min(1.0f, c[1] * 1.6f + 0.15f),
+                         std::min(1.0f, c[2] * 1.6f + 0.15f)};
+                tints.push_back({&w.triangles, c});
+            }
+    hairvtk::SetHeadColours(headData_, session_->head(), tints, selection_);
+}
+
+void HairView::updateWisp_(std::uint32_t id)
+{
+    updateKey_(id);
+    updateHair_(id);
+    rebuildHeadColours_();
+    if (selectedWisp_ && *selectedWisp_ == id)
+    {
+        const hair::Wisp* w = session_->wisp(id);
+        if (selectedPoint_ && (!w || *selectedPoint_ >= w->control_points.size()))
+            selectedPoint_.reset();
+        updateAxesAndHandle_();
+    }
+}
+
+void HairView::updateKey_(std::uint32_t id)
+{
+    const hair::Wisp* w = session_->wisp(id);
+    if (!w)
+        return;
+    auto it = keys_.find(id);
+    if (it == keys_.end())
+    {
+        KeyActor k;
+        k.lines = vtkSmartPointer<vtkPolyData>::New();
+        k.points = vtkSmartPointer<vtkPolyData>::New();
+        k.linesActor = make_actor(k.lines);
+        k.linesActor->GetProperty()->SetLineWidth(2.0);
+        k.linesActor->PickableOff();
+        k.pointsActor = make_actor(k.points);
+        // Squares, as the paper draws control points.
+        k.pointsActor->GetProperty()->SetPointSize(7);
+        k.pointsActor->GetProperty()->SetRenderPointsAsSpheres(false);
+        renderer_->AddActor(k.linesActor);
+        renderer_->AddActor(k.pointsActor);
+        keyPicker_->AddPickList(k.pointsActor);
+        it = keys_.emplace(id, k).first;
+    }
+    KeyActor& k = it->second;
+    k.lines->ShallowCopy(hairvtk::MakePolyline(key_polyline(*w)));
+    std::vector<glm::dvec3> cps;
+    for (const auto& c : w->control_points)
+        cps.push_back(c.position);
+    k.points->ShallowCopy(hairvtk::MakeVertices(cps));
+    const bool selected = selectedWisp_ && *selectedWisp_ == id;
+    k.linesActor->GetProperty()->SetColor(selected ? 1.0 : 0.3, selected ? 0.3 : 0.5, selected ? 0.3 : 1.0);
+    k.pointsActor->GetProperty()->SetColor(0.2, 0.35, 1.0);
+    const bool visible = showKeys_ && session_->isWispVisible(id);
+    k.linesActor->SetVisibility(visible);
+    k.pointsActor->SetVisibility(visible);
+}
+
+void HairView::updateHair_(std::uint32_t id)
+{
+    if (!session_->wisp(id))
+        return;
+    auto it = hair_.find(id);
+    if (it == hair_.end())
+    {
+        HairActor h;
+        h.data = vtkSmartPointer<vtkPolyData>::New();
+        h.actor = make_actor(h.data);
+        h.actor->PickableOff();
+        h.actor->GetProperty()->SetLighting(false);
+        renderer_->AddActor(h.actor);
+        it = hair_.emplace(id, h).first;
+    }
+    hairvtk::MakeStrandsPolyData(session_->strands(id), it->second.data);
+    it->second.data->Modified();
+    it->second.actor->SetVisibility(showHair_ && session_->isWispVisible(id));
+}
+
+void HairView::removeWisp_(std::uint32_t id)
+{
+    if (auto it = keys_.find(id); it != keys_.end())
+    {
+        renderer_->RemoveActor(it->second.linesActor);
+        renderer_->RemoveActor(it->second.pointsActor);
+        keyPicker_->DeletePickList(it->second.pointsActor);
+        keys_.erase(it);
+    }
+    if (auto it = hair_.find(id); it != hair_.end())
+    {
+        renderer_->RemoveActor(it->second.actor);
+        hair_.erase(it);
+    }
+    if (selectedWisp_ && *selectedWisp_ == id)
+        selectWisp(std::nullopt);
+    rebuildHeadColours_();
+}
+
+void HairView::updateAxesAndHandle_()
+{
+    const hair::Wisp* w = selectedWisp_ ? session_->wisp(*selectedWisp_) : nullptr;
+    if (!w || !selectedPoint_ || *selectedPoint_ >= w->control_points.size())
+    {
+        axes_->SetVisibility(false);
+        handle_->EnabledOff();
+        selectedPointData_->ShallowCopy(hairvtk::MakeVertices({}));
+        return;
+    }
+    const std::size_t i = *selectedPoint_;
+    const glm::dvec3 p = w->control_points[i].position;
+    const hair::StylingFrame frame = hair::styling_frame(*w, session_->head(), i);
+    double origin[3];
+    hairvtk::ToVtk(p, origin);
+    // Arrows about a third of the typical segment, at least 1 cm.
+    double length = 1.0 / session_->head().units().cm_per_unit;
+    if (w->control_points.size() > 1)
+    {
+        const std::size_t j = i + 1 < w->control_points.size() ? i + 1 : i - 1;
+        length = std::max(length, 0.6 * glm::length(w->control_points[j].position - p));
+    }
+    axes_->SetFrame(origin, frame, length);
+    axes_->SetActiveAxis(activeAxis_);
+    axes_->SetVisibility(true);
+    selectedPointData_->ShallowCopy(hairvtk::MakeVertices({p}));
+
+    double dir[3];
+    hairvtk::ToVtk(frame.axis(activeAxis_), dir);
+    placer_->SetAxis(origin, dir);
+    if (!dragging_)
+        handleRep_->SetWorldPosition(origin);
+    // The root stays at its triangle's centre: it shows its arrows but has no handle.
+    if (i == 0)
+        handle_->EnabledOff();
+    else if (!handle_->GetEnabled())
+        handle_->EnabledOn();
+}
+
+void HairView::setTool(Tool tool)
+{
+    tool_ = tool;
+    emitHint_();
+}
+
+void HairView::setSelectedTriangles(std::vector<std::uint32_t> triangles)
+{
+    // Duplicates go, order stays: the first selected triangle roots the new wisp's key strand.
+    std::vector<std::uint32_t> unique;
+    std::set<std::uint32_t> seen;
+    for (std::uint32_t t : triangles)
+        if (session_->head().is_scalp(t) && seen.insert(t).second)
+            unique.push_back(t);
+    selection_ = std::move(unique);
+    rebuildHeadColours_();
+    emit selectionChanged();
+    emitHint_();
+    render();
+}
+
+void HairView::selectWisp(std::optional<std::uint32_t> id)
+{
+    if (id && !session_->wisp(*id))
+        id.reset();
+    if (id == selectedWisp_)
+        return;
+    const auto previous = selectedWisp_;
+    selectedWisp_ = id;
+    selectedPoint_.reset();
+    if (previous)
+        updateKey_(*previous);
+    if (id)
+        updateKey_(*id);
+    rebuildHeadColours_();
+    updateAxesAndHandle_();
+    emit wispSelected(id);
+    emit controlPointSelected(selectedPoint_);
+    emitHint_();
+    render();
+}
+
+void HairView::selectControlPoint(std::optional<std::size_t> index)
+{
+    selectedPoint_ = index;
+    updateAxesAndHandle_();
+    emit controlPointSelected(index);
+    emitHint_();
+    render();
+}
+
+void HairView::setActiveAxis(hair::StylingAxis axis)
+{
+    activeAxis_ = axis;
+    updateAxesAndHandle_();
+    emit activeAxisChanged(axis);
+    render();
+}
+
+void HairView::setBrushRadius(double radius)
+{
+    brushRadius_ = std::max(radius, 1e-3);
+}
+
+void HairView::setScalpVisible(bool on)
+{
+    showScalp_ = on;
+    rebuildHeadColours_();
+    render();
+}
+
+void HairView::setKeyStrandsVisible(bool on)
+{
+    showKeys_ = on;
+    for (auto& [id, k] : keys_)
+    {
+        const bool v = on && session_->isWispVisible(id);
+        k.linesActor->SetVisibility(v);
+        k.pointsActor->SetVisibility(v);
+    }
+    render();
+}
+
+void HairView::setHairVisible(bool on)
+{
+    showHair_ = on;
+    for (auto& [id, h] : hair_)
+        h.actor->SetVisibility(on && session_->isWispVisible(id));
+    render();
+}
+
+void HairView::setCameraView(CameraView view)
+{
+    vtkCamera* cam = renderer_->GetActiveCamera();
+    double b[6];
+    headActor_->GetBounds(b);
+    const double c[3] = {0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
+    cam->SetFocalPoint(c);
+    switch (view)
+    {
+    case CameraView::Front:
+        cam->SetPosition(c[0], c[1], c[2] + 1.0);
+        cam->SetViewUp(0, 1, 0);
+        break;
+    case CameraView::Side:
+        cam->SetPosition(c[0] + 1.0, c[1], c[2]);
+        cam->SetViewUp(0, 1, 0);
+        break;
+    case CameraView::Top:
+        cam->SetPosition(c[0], c[1] + 1.0, c[2]);
+        cam->SetViewUp(0, 0, -1);
+        break;
+    case CameraView::Back:
+        cam->SetPosition(c[0], c[1], c[2] - 1.0);
+        cam->SetViewUp(0, 1, 0);
+        break;
+    }
+    renderer_->ResetCamera();
+    renderer_->ResetCameraClippingRange();
+    render();
+}
+
+void HairView::resetCamera()
+{
+    setCameraView(CameraView::Front);
+    vtkCamera* cam = renderer_->GetActiveCamera();
+    cam->Azimuth(30);
+    cam->Elevation(10);
+    renderer_->ResetCamera();
+    renderer_->ResetCameraClippingRange();
+    render();
+}
+
+QImage HairView::grabImage()
+{
+    render();
+    return vtkWidget_->grabFramebuffer();
+}
+
+void HairView::render()
+{
+    renderer_->ResetCameraClippingRange();
+    window_->Render();
+}
+
+void HairView::emitHint_()
+{
+    QString text;
+    if (tool_ == Tool::SelectTriangles)
+        text = selection_.empty()
+                   ? tr("Click scalp triangles to select them (Shift adds, Ctrl removes, Alt-drag paints)")
+                   : tr("%n triangle(s) selected: Edit > Create Wisp grows a wisp on them",
+                        nullptr, static_cast<int>(selection_.size()));
+    else if (!selectedWisp_)
+        text = tr("Click a key strand's control point or a wisp's triangles to select it");
+    else if (!selectedPoint_)
+        text = tr("Click a control point of the selected wisp; Add Control Point extends its tip");
+    else if (*selectedPoint_ == 0)
+        text = tr("The root stays on its triangle; select another control point to move it");
+    else
+        text = tr("Drag the handle along the red arrow; click a yellow arrow to change direction; "
+                  "Q/E and A/D turn the red arrow, Tab cycles");
+    emit hint(text);
+}
+
+bool HairView::handleLeftPress_(int x, int y, bool shift, bool ctrl, bool alt)
+{
+    if (tool_ == Tool::SelectTriangles)
+    {
+        if (alt)
+        {
+            const auto brush = scalpPicker_->PickBrush(x, y, brushRadius_);
+            if (brush.empty())
+                return false;
+            painting_ = true;
+            painterRemoves_ = ctrl;
+            std::vector<std::uint32_t> next = selection_;
+            if (ctrl)
+                std::erase_if(next, [&](std::uint32_t t) {
+                    return std::find(brush.begin(), brush.end(), t) != brush.end();
+                });
+            else
+                next.insert(next.end(), brush.begin(), brush.end());
+            setSelectedTriangles(std::move(next));
+            return true;
+        }
+        const auto hit = scalpPicker_->Pick(x, y);
+        if (!hit)
+            return false;
+        std::vector<std::uint32_t> next;
+        if (shift)
+        {
+            next = selection_;
+            next.push_back(hit->triangle);
+        }
+        else if (ctrl)
+        {
+            next = selection_;
+            std::erase(next, hit->triangle);
+        }
+        else
+            next = {hit->triangle};
+        setSelectedTriangles(std::move(next));
+        return true;
+    }
+
+    // Key strand tool: arrows first, then control points, then a wisp's triangles.
+    if (selectedPoint_)
+        if (const auto axis = axes_->PickAxis(x, y))
+        {
+            setActiveAxis(*axis);
+            return true;
+        }
+    if (keyPicker_->Pick(x, y, 0.0, renderer_) && keyPicker_->GetPointId() >= 0)
+        for (const auto& [id, k] : keys_)
+            if (keyPicker_->GetActor() == k.pointsActor.GetPointer())
+            {
+                selectWisp(id);
+                selectControlPoint(static_cast<std::size_t>(keyPicker_->GetPointId()));
+                return true;
+            }
+    if (const auto hit = scalpPicker_->Pick(x, y))
+        for (const hair::Wisp& w : session_->document().wisps)
+            if (std::find(w.triangles.begin(), w.triangles.end(), hit->triangle) != w.triangles.end())
+            {
+                selectWisp(w.id);
+                return true;
+            }
+    return false;
+}
+
+void HairView::onLeftPress_(vtkObject* caller, unsigned long, void* self, void*)
+{
+    auto* view = static_cast<HairView*>(self);
+    auto* interactor = static_cast<vtkRenderWindowInteractor*>(caller);
+    int pos[2];
+    interactor->GetEventPosition(pos);
+    try
+    {
+        if (view->handleLeftPress_(pos[0], pos[1], interactor->GetShiftKey() != 0,
+                                   interactor->GetControlKey() != 0, interactor->GetAltKey() != 0))
+            for (auto& cb : view->callbacks_)
+                cb->SetAbortFlag(1);
+    }
+    catch (const std::exception& e)
+    {
+        emit view->session_->errorOccurred(QString::fromUtf8(e.what()));
+    }
+}
+
+void HairView::onMouseMove_(vtkObject* caller, unsigned long, void* self, void*)
+{
+    auto* view = static_cast<HairView*>(self);
+    if (!view->painting_)
+        return;
+    auto* interactor = static_cast<vtkRenderWindowInteractor*>(caller);
+    int pos[2];
+    interactor->GetEventPosition(pos);
+    const auto brush = view->scalpPicker_->PickBrush(pos[0], pos[1], view->brushRadius_);
+    std::vector<std::uint32_t> next = view->selection_;
+    if (view->painterRemoves_)
+        std::erase_if(next, [&](std::uint32_t t) {
+            return std::find(brush.begin(), brush.end(), t) != brush.end();
+        });
+    else
+        next.insert(next.end(), brush.begin(), brush.end());
+    view->setSelectedTriangles(std::move(next));
+    for (auto& cb : view->callbacks_)
+        cb->SetAbortFlag(1);
+}
+
+void HairView::onLeftRelease_(vtkObject*, unsigned long, void* self, void*)
+{
+    auto* view = static_cast<HairView*>(self);
+    if (view->painting_)
+    {
+        view->painting_ = false;
+        for (auto& cb : view->callbacks_)
+            cb->SetAbortFlag(1);
+    }
+}
+
+void HairView::onKeyPress_(vtkObject* caller, unsigned long, void* self, void*)
+{
+    auto* view = static_cast<HairView*>(self);
+    auto* interactor = static_cast<vtkRenderWindowInteractor*>(caller);
+    const std::string key = interactor->GetKeySym() ? interactor->GetKeySym() : "";
+    if (!view->selectedWisp_ || !view->selectedPoint_)
+        return;
+    const int active = static_cast<int>(view->activeAxis_);
+    // The two non-active arrows, in axis order: Q/E turn the red arrow about the first, A/D about
+    // the second, in 15 degree steps.
+    const auto first = static_cast<hair::StylingAxis>((active + 1) % 3);
+    const auto second = static_cast<hair::StylingAxis>((active + 2) % 3);
+    constexpr double step = 15.0 * M_PI / 180.0;
+    std::optional<std::pair<hair::StylingAxis, double>> turn;
+    if (key == "q" || key == "Q")
+        turn = {{first, -step}};
+    else if (key == "e" || key == "E")
+        turn = {{first, step}};
+    else if (key == "a" || key == "A")
+        turn = {{second, -step}};
+    else if (key == "d" || key == "D")
+        turn = {{second, step}};
+    else if (key == "Tab")
+    {
+        view->setActiveAxis(static_cast<hair::StylingAxis>((active + 1) % 3));
+        return;
+    }
+    if (turn)
+        view->session_->rotateStylingFrame(*view->selectedWisp_, *view->selectedPoint_, turn->first,
+                                           turn->second);
+}
+
+void HairView::onHandleInteraction_(vtkObject*, unsigned long, void* self, void*)
+{
+    auto* view = static_cast<HairView*>(self);
+    if (!view->selectedWisp_ || !view->selectedPoint_)
+        return;
+    if (!view->dragging_)
+    {
+        view->dragging_ = true;
+        view->session_->setPreviewing(true);
+    }
+    double p[3];
+    view->handleRep_->GetWorldPosition(p);
+    view->session_->moveControlPoint(*view->selectedWisp_, *view->selectedPoint_, hairvtk::ToGlm(p),
+                                     true);
+}
+
+void HairView::onHandleEnd_(vtkObject*, unsigned long, void* self, void*)
+{
+    auto* view = static_cast<HairView*>(self);
+    if (!view->dragging_)
+        return;
+    view->dragging_ = false;
+    view->session_->setPreviewing(false);
+    view->updateAxesAndHandle_();
+    view->render();
+}

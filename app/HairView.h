@@ -1,0 +1,144 @@
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include <QWidget>
+
+#include <vtkSmartPointer.h>
+
+#include "libhair/styling_frame.h"
+
+class QVTKOpenGLNativeWidget;
+class StyleSession;
+class vtkActor;
+class vtkCallbackCommand;
+class vtkGenericOpenGLRenderWindow;
+class vtkHandleWidget;
+class vtkHairAxisPointPlacer;
+class vtkHairScalpPicker;
+class vtkHairStylingAxes;
+class vtkObject;
+class vtkPointHandleRepresentation3D;
+class vtkPolyData;
+class vtkRenderer;
+class vtkPointPicker;
+
+//! The 3D view: the head (scalp brown, selection darker, wisps tinted), key strands with their
+//! control points as squares, generated hair in each wisp's colour, the styling arrows and the
+//! axis-constrained handle at the selected control point. Mouse: left drag rotates, middle pans,
+//! wheel zooms (VTK trackball camera); in the triangle tool a click selects a scalp triangle
+//! (shift adds, ctrl removes, alt-drag paints with the brush); in the key strand tool a click
+//! selects a wisp by its key strand or triangles, a control point by its square, an arrow makes
+//! it active, and the handle drags the point along the active arrow.
+class HairView : public QWidget
+{
+    Q_OBJECT
+
+public:
+    enum class Tool { SelectTriangles, EditKeyStrand };
+    enum class CameraView { Front, Side, Top, Back };
+
+    explicit HairView(StyleSession* session, QWidget* parent = nullptr);
+    ~HairView() override;
+
+    void setTool(Tool tool);
+    Tool tool() const { return tool_; }
+
+    // Selection.
+    const std::vector<std::uint32_t>& selectedTriangles() const { return selection_; }
+    void setSelectedTriangles(std::vector<std::uint32_t> triangles);
+    std::optional<std::uint32_t> selectedWisp() const { return selectedWisp_; }
+    void selectWisp(std::optional<std::uint32_t> id);
+    std::optional<std::size_t> selectedControlPoint() const { return selectedPoint_; }
+    void selectControlPoint(std::optional<std::size_t> index);
+    hair::StylingAxis activeAxis() const { return activeAxis_; }
+    void setActiveAxis(hair::StylingAxis axis);
+    double brushRadius() const { return brushRadius_; }
+    void setBrushRadius(double radius);
+
+    // Layers.
+    void setScalpVisible(bool on);
+    void setKeyStrandsVisible(bool on);
+    void setHairVisible(bool on);
+
+    // Camera.
+    void setCameraView(CameraView view);
+    void resetCamera();
+
+    //! Grabs the rendered frame.
+    QImage grabImage();
+    //! The widget VTK renders into (tests convert positions through it).
+    QVTKOpenGLNativeWidget* vtkWidget() const { return vtkWidget_; }
+    vtkRenderer* renderer() const { return renderer_; }
+    //! Re-renders now.
+    void render();
+
+signals:
+    void selectionChanged();
+    void wispSelected(std::optional<std::uint32_t> id);
+    void controlPointSelected(std::optional<std::size_t> index);
+    void activeAxisChanged(hair::StylingAxis axis);
+    //! A short description of what the current tool expects next, for the status bar.
+    void hint(const QString& text);
+
+private:
+    void rebuildAll_();
+    void rebuildHeadColours_();
+    void updateWisp_(std::uint32_t id);
+    void updateHair_(std::uint32_t id);
+    void removeWisp_(std::uint32_t id);
+    void updateKey_(std::uint32_t id);
+    void updateAxesAndHandle_();
+    void emitHint_();
+
+    static void onLeftPress_(vtkObject*, unsigned long, void* self, void*);
+    static void onMouseMove_(vtkObject*, unsigned long, void* self, void*);
+    static void onLeftRelease_(vtkObject*, unsigned long, void* self, void*);
+    static void onKeyPress_(vtkObject*, unsigned long, void* self, void*);
+    static void onHandleInteraction_(vtkObject*, unsigned long, void* self, void*);
+    static void onHandleEnd_(vtkObject*, unsigned long, void* self, void*);
+    bool handleLeftPress_(int x, int y, bool shift, bool ctrl, bool alt);
+
+    StyleSession* session_;
+    QVTKOpenGLNativeWidget* vtkWidget_;
+    vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
+    vtkSmartPointer<vtkRenderer> renderer_;
+    vtkSmartPointer<vtkPolyData> headData_;
+    vtkSmartPointer<vtkActor> headActor_;
+    struct KeyActor
+    {
+        vtkSmartPointer<vtkPolyData> lines, points;
+        vtkSmartPointer<vtkActor> linesActor, pointsActor;
+    };
+    std::map<std::uint32_t, KeyActor> keys_;
+    vtkSmartPointer<vtkPolyData> selectedPointData_;
+    vtkSmartPointer<vtkActor> selectedPointActor_;
+    struct HairActor
+    {
+        vtkSmartPointer<vtkPolyData> data;
+        vtkSmartPointer<vtkActor> actor;
+    };
+    std::map<std::uint32_t, HairActor> hair_;
+    vtkSmartPointer<vtkHairScalpPicker> scalpPicker_;
+    vtkSmartPointer<vtkPointPicker> keyPicker_;
+    vtkSmartPointer<vtkHairStylingAxes> axes_;
+    vtkSmartPointer<vtkHairAxisPointPlacer> placer_;
+    vtkSmartPointer<vtkPointHandleRepresentation3D> handleRep_;
+    vtkSmartPointer<vtkHandleWidget> handle_;
+    std::vector<vtkSmartPointer<vtkCallbackCommand>> callbacks_;
+
+    Tool tool_{Tool::EditKeyStrand};
+    std::vector<std::uint32_t> selection_;
+    std::optional<std::uint32_t> selectedWisp_;
+    std::optional<std::size_t> selectedPoint_;
+    hair::StylingAxis activeAxis_{hair::StylingAxis::Normal};
+    double brushRadius_{1.0};
+    bool painting_{false};
+    bool painterRemoves_{false};
+    bool dragging_{false};
+    bool showScalp_{true}, showKeys_{true}, showHair_{true};
+};

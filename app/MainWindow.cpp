@@ -1,0 +1,543 @@
+#include "MainWindow.h"
+
+#include <QAction>
+#include <QActionGroup>
+#include <QApplication>
+#include <QCloseEvent>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QInputDialog>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSettings>
+#include <QStatusBar>
+#include <QToolBar>
+#include <QUndoStack>
+
+#include "HairView.h"
+#include "StyleSession.h"
+#include "StyleSettingsDock.h"
+#include "WispListDock.h"
+#include "WispParamsDock.h"
+#include "libhair/catmull_rom.h"
+#include "libhair/errors.h"
+#include "libhair/hair_export.h"
+#include "libhair/wisp_generator.h"
+
+namespace {
+constexpr int kMaxRecent = 8;
+}
+
+MainWindow::MainWindow(StyleSession* session, QWidget* parent)
+    : QMainWindow(parent), session_(session), view_(new HairView(session, this)),
+      wispList_(new WispListDock(session, this)), wispParams_(new WispParamsDock(session, this)),
+      styleSettings_(new StyleSettingsDock(session, this))
+{
+    setObjectName("MainWindow");
+    setCentralWidget(view_);
+    wispList_->setObjectName("WispListDock");
+    wispParams_->setObjectName("WispParamsDock");
+    styleSettings_->setObjectName("StyleSettingsDock");
+    addDockWidget(Qt::LeftDockWidgetArea, wispList_);
+    addDockWidget(Qt::RightDockWidgetArea, wispParams_);
+    addDockWidget(Qt::RightDockWidgetArea, styleSettings_);
+    tabifyDockWidget(wispParams_, styleSettings_);
+    wispParams_->raise();
+
+    createActions_();
+    createMenus_();
+
+    connect(view_, &HairView::hint, this, [this](const QString& text) { statusBar()->showMessage(text); });
+    connect(view_, &HairView::wispSelected, this, [this](std::optional<std::uint32_t> id) {
+        if (id)
+            wispList_->selectWisp(*id);
+        wispParams_->setWisp(id);
+        updateActions_();
+    });
+    connect(view_, &HairView::selectionChanged, this, [this] { updateActions_(); });
+    connect(view_, &HairView::controlPointSelected, this, [this](auto) { updateActions_(); });
+    connect(wispList_, &WispListDock::wispSelected, this, [this](std::uint32_t id) { view_->selectWisp(id); });
+    connect(session_, &StyleSession::errorOccurred, this, [this](const QString& m) { showError_(m); });
+    connect(session_, &StyleSession::dirtyChanged, this, [this](bool) { updateTitle_(); });
+    connect(session_, &StyleSession::filePathChanged, this, [this](const QString&) { updateTitle_(); });
+    connect(session_, &StyleSession::documentReset, this, [this] {
+        copiedWisp_.reset();
+        updateTitle_();
+        updateActions_();
+    });
+    connect(session_->undoStack(), &QUndoStack::indexChanged, this, [this](int) { updateActions_(); });
+
+    QSettings settings;
+    restoreGeometry(settings.value("window/geometry").toByteArray());
+    restoreState(settings.value("window/state").toByteArray());
+    if (settings.value("window/geometry").isNull())
+        resize(1280, 800);
+    updateTitle_();
+    updateActions_();
+}
+
+MainWindow::~MainWindow() = default;
+
+QAction* MainWindow::action(const QString& objectName) const
+{
+    return findChild<QAction*>(objectName);
+}
+
+void MainWindow::createActions_()
+{
+    auto make = [this](const QString& name, const QString& text, const QKeySequence& key,
+                       auto&& slot) {
+        auto* a = new QAction(text, this);
+        a->setObjectName(name);
+        if (!key.isEmpty())
+            a->setShortcut(key);
+        connect(a, &QAction::triggered, this, slot);
+        addAction(a);
+        return a;
+    };
+    make("actionNew", tr("&New"), QKeySequence::New, [this] { newStyle_(); });
+    make("actionOpen", tr("&Open..."), QKeySequence::Open, [this] { open_(); });
+    make("actionSave", tr("&Save"), QKeySequence::Save, [this] { save_(); });
+    make("actionSaveAs", tr("Save &As..."), QKeySequence::SaveAs, [this] { saveAs_(); });
+    make("actionImportHead", tr("&Import Head..."), QKeySequence(), [this] { importHead_(); });
+    make("actionExportHair", tr("Export Hair as &HAIR..."), QKeySequence(tr("Ctrl+E")),
+         [this] { exportHair_("hair"); });
+    make("actionExportObj", tr("Export Hair as &OBJ..."), QKeySequence(), [this] { exportHair_("obj"); });
+    make("actionExportUsda", tr("Export Hair as &USDA..."), QKeySequence(), [this] { exportHair_("usda"); });
+    make("actionScreenshot", tr("Save Screens&hot..."), QKeySequence(tr("F12")), [this] { saveScreenshot_(); });
+    make("actionQuit", tr("&Quit"), QKeySequence::Quit, [this] { close(); });
+
+    QAction* undo = session_->undoStack()->createUndoAction(this, tr("&Undo"));
+    undo->setObjectName("actionUndo");
+    undo->setShortcut(QKeySequence::Undo);
+    QAction* redo = session_->undoStack()->createRedoAction(this, tr("&Redo"));
+    redo->setObjectName("actionRedo");
+    redo->setShortcut(QKeySequence::Redo);
+    addAction(undo);
+    addAction(redo);
+
+    make("actionCreateWisp", tr("&Create Wisp from Selection"), QKeySequence(tr("Ctrl+Return")),
+         [this] { createWisp_(); });
+    make("actionSetTriangles", tr("Set Wisp &Triangles to Selection"), QKeySequence(),
+         [this] { setWispTriangles_(); });
+    make("actionAddControlPoint", tr("&Add Control Point at Tip"), QKeySequence(tr("Ins")),
+         [this] { addControlPoint_(); });
+    make("actionInsertControlPoint", tr("I&nsert Control Point After Selected"), QKeySequence(tr("Shift+Ins")),
+         [this] { insertControlPoint_(); });
+    make("actionDeleteControlPoint", tr("Delete Control &Point"), QKeySequence(tr("Backspace")),
+         [this] { deleteControlPoint_(); });
+    make("actionCopyKeyStrand", tr("&Copy Key Strand"), QKeySequence::Copy, [this] { copyKeyStrand_(); });
+    make("actionPasteKeyStrand", tr("&Paste Key Strand"), QKeySequence::Paste, [this] { pasteKeyStrand_(); });
+    make("actionMirrorKeyStrand", tr("Paste &Mirrored Key Strand"), QKeySequence(tr("Ctrl+Shift+V")),
+         [this] { mirrorKeyStrand_(); });
+    make("actionMirrorWisp", tr("Mirror &Wisp"), QKeySequence(tr("Ctrl+M")), [this] { mirrorWisp_(); });
+    make("actionDeleteWisp", tr("&Delete Wisp"), QKeySequence::Delete, [this] { deleteWisp_(); });
+
+    auto* tools = new QActionGroup(this);
+    QAction* selectTool = make("actionToolTriangles", tr("Select &Triangles"), QKeySequence(tr("T")),
+                               [this] { view_->setTool(HairView::Tool::SelectTriangles); });
+    QAction* keyTool = make("actionToolKeyStrand", tr("Edit &Key Strand"), QKeySequence(tr("K")),
+                            [this] { view_->setTool(HairView::Tool::EditKeyStrand); });
+    for (QAction* a : {selectTool, keyTool})
+    {
+        a->setCheckable(true);
+        tools->addAction(a);
+    }
+    keyTool->setChecked(true);
+
+    make("actionViewFront", tr("&Front"), QKeySequence(tr("1")), [this] { view_->setCameraView(HairView::CameraView::Front); });
+    make("actionViewSide", tr("&Side"), QKeySequence(tr("2")), [this] { view_->setCameraView(HairView::CameraView::Side); });
+    make("actionViewTop", tr("&Top"), QKeySequence(tr("3")), [this] { view_->setCameraView(HairView::CameraView::Top); });
+    make("actionViewBack", tr("&Back"), QKeySequence(tr("4")), [this] { view_->setCameraView(HairView::CameraView::Back); });
+    make("actionViewReset", tr("&Reset Camera"), QKeySequence(tr("0")), [this] { view_->resetCamera(); });
+    auto toggle = [&](const QString& name, const QString& text, bool on, auto&& fn) {
+        QAction* a = make(name, text, QKeySequence(), [] {});
+        a->setCheckable(true);
+        a->setChecked(on);
+        connect(a, &QAction::toggled, this, fn);
+        return a;
+    };
+    toggle("actionShowScalp", tr("Show &Scalp"), true, [this](bool on) { view_->setScalpVisible(on); });
+    toggle("actionShowKeys", tr("Show &Key Strands"), true, [this](bool on) { view_->setKeyStrandsVisible(on); });
+    toggle("actionShowHair", tr("Show &Hair"), true, [this](bool on) { view_->setHairVisible(on); });
+    toggle("actionPreview", tr("&Preview (reduced detail)"), false,
+           [this](bool on) { session_->setPreviewing(on); });
+}
+
+void MainWindow::createMenus_()
+{
+    QMenu* file = menuBar()->addMenu(tr("&File"));
+    file->addAction(action("actionNew"));
+    file->addAction(action("actionOpen"));
+    recentMenu_ = file->addMenu(tr("Open &Recent"));
+    rebuildRecentMenu_();
+    file->addAction(action("actionSave"));
+    file->addAction(action("actionSaveAs"));
+    file->addSeparator();
+    file->addAction(action("actionImportHead"));
+    file->addAction(action("actionExportHair"));
+    file->addAction(action("actionExportObj"));
+    file->addAction(action("actionExportUsda"));
+    file->addAction(action("actionScreenshot"));
+    file->addSeparator();
+    file->addAction(action("actionQuit"));
+
+    QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+    edit->addAction(action("actionUndo"));
+    edit->addAction(action("actionRedo"));
+    edit->addSeparator();
+    edit->addAction(action("actionCreateWisp"));
+    edit->addAction(action("actionSetTriangles"));
+    edit->addSeparator();
+    edit->addAction(action("actionAddControlPoint"));
+    edit->addAction(action("actionInsertControlPoint"));
+    edit->addAction(action("actionDeleteControlPoint"));
+    edit->addSeparator();
+    edit->addAction(action("actionCopyKeyStrand"));
+    edit->addAction(action("actionPasteKeyStrand"));
+    edit->addAction(action("actionMirrorKeyStrand"));
+    edit->addAction(action("actionMirrorWisp"));
+    edit->addAction(action("actionDeleteWisp"));
+
+    QMenu* tools = menuBar()->addMenu(tr("&Tools"));
+    tools->addAction(action("actionToolTriangles"));
+    tools->addAction(action("actionToolKeyStrand"));
+
+    QMenu* view = menuBar()->addMenu(tr("&View"));
+    for (const char* name : {"actionViewFront", "actionViewSide", "actionViewTop", "actionViewBack",
+                             "actionViewReset"})
+        view->addAction(action(name));
+    view->addSeparator();
+    for (const char* name : {"actionShowScalp", "actionShowKeys", "actionShowHair", "actionPreview"})
+        view->addAction(action(name));
+    view->addSeparator();
+    for (QDockWidget* dock : std::initializer_list<QDockWidget*>{wispList_, wispParams_, styleSettings_})
+        view->addAction(dock->toggleViewAction());
+
+    QToolBar* bar = addToolBar(tr("Tools"));
+    bar->setObjectName("ToolsToolBar");
+    bar->addAction(action("actionToolTriangles"));
+    bar->addAction(action("actionToolKeyStrand"));
+    bar->addSeparator();
+    bar->addWidget(new QLabel(tr(" Brush radius "), bar));
+    brushRadius_ = new QDoubleSpinBox(bar);
+    brushRadius_->setObjectName("brushRadius");
+    brushRadius_->setRange(0.1, 10.0);
+    brushRadius_->setSingleStep(0.25);
+    brushRadius_->setValue(1.0);
+    brushRadius_->setSuffix(QStringLiteral(" ") + QString::fromStdString(session_->document().units.name));
+    connect(brushRadius_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+            [this](double r) { view_->setBrushRadius(r); });
+    bar->addWidget(brushRadius_);
+    bar->addSeparator();
+    bar->addAction(action("actionCreateWisp"));
+    bar->addAction(action("actionAddControlPoint"));
+    bar->addAction(action("actionCopyKeyStrand"));
+    bar->addAction(action("actionPasteKeyStrand"));
+    bar->addAction(action("actionMirrorWisp"));
+    bar->addAction(action("actionPreview"));
+}
+
+void MainWindow::updateTitle_()
+{
+    setWindowTitle(tr("Hair Studio - %1[*]").arg(session_->displayName()));
+    setWindowModified(session_->isDirty());
+}
+
+void MainWindow::updateActions_()
+{
+    const auto wisp = view_->selectedWisp();
+    const auto point = view_->selectedControlPoint();
+    const bool hasSelection = !view_->selectedTriangles().empty();
+    action("actionCreateWisp")->setEnabled(hasSelection);
+    action("actionSetTriangles")->setEnabled(hasSelection && wisp.has_value());
+    action("actionAddControlPoint")->setEnabled(wisp.has_value());
+    action("actionInsertControlPoint")->setEnabled(wisp.has_value() && point.has_value());
+    action("actionDeleteControlPoint")->setEnabled(wisp.has_value() && point.has_value() && *point > 0);
+    action("actionCopyKeyStrand")->setEnabled(wisp.has_value());
+    const bool canPaste = wisp && copiedWisp_ && session_->wisp(*copiedWisp_) && *wisp != *copiedWisp_;
+    action("actionPasteKeyStrand")->setEnabled(canPaste);
+    action("actionMirrorKeyStrand")->setEnabled(canPaste);
+    action("actionMirrorWisp")->setEnabled(wisp.has_value());
+    action("actionDeleteWisp")->setEnabled(wisp.has_value());
+}
+
+void MainWindow::showError_(const QString& message)
+{
+    statusBar()->showMessage(message, 8000);
+    QMessageBox::warning(this, tr("Hair Studio"), message);
+}
+
+bool MainWindow::maybeSave_()
+{
+    if (!session_->isDirty())
+        return true;
+    const auto answer = QMessageBox::question(
+        this, tr("Hair Studio"), tr("%1 has unsaved changes. Save them?").arg(session_->displayName()),
+        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
+    if (answer == QMessageBox::Save)
+        return save_();
+    return answer == QMessageBox::Discard;
+}
+
+void MainWindow::closeEvent(QCloseEvent* event)
+{
+    if (!maybeSave_())
+    {
+        event->ignore();
+        return;
+    }
+    QSettings settings;
+    settings.setValue("window/geometry", saveGeometry());
+    settings.setValue("window/state", saveState());
+    event->accept();
+}
+
+void MainWindow::addRecentFile_(const QString& path)
+{
+    QSettings settings;
+    QStringList files = settings.value("recentFiles").toStringList();
+    const QString absolute = QFileInfo(path).absoluteFilePath();
+    files.removeAll(absolute);
+    files.prepend(absolute);
+    while (files.size() > kMaxRecent)
+        files.removeLast();
+    settings.setValue("recentFiles", files);
+    rebuildRecentMenu_();
+}
+
+void MainWindow::rebuildRecentMenu_()
+{
+    recentMenu_->clear();
+    const QStringList files = QSettings().value("recentFiles").toStringList();
+    for (const QString& f : files)
+        recentMenu_->addAction(QFileInfo(f).fileName(), this, [this, f] {
+            if (maybeSave_())
+                openFile(f);
+        })->setToolTip(f);
+    recentMenu_->setEnabled(!files.isEmpty());
+}
+
+bool MainWindow::openFile(const QString& path)
+{
+    try
+    {
+        session_->openStyle(path);
+    }
+    catch (const std::exception& e)
+    {
+        showError_(tr("Could not open %1:\n%2").arg(path, QString::fromUtf8(e.what())));
+        return false;
+    }
+    addRecentFile_(path);
+    return true;
+}
+
+bool MainWindow::saveTo(const QString& path)
+{
+    try
+    {
+        session_->saveStyle(path);
+    }
+    catch (const std::exception& e)
+    {
+        showError_(tr("Could not save %1:\n%2").arg(path, QString::fromUtf8(e.what())));
+        return false;
+    }
+    addRecentFile_(path);
+    statusBar()->showMessage(tr("Saved %1").arg(path), 4000);
+    return true;
+}
+
+void MainWindow::newStyle_()
+{
+    if (!maybeSave_())
+        return;
+    session_->newStyle(std::const_pointer_cast<hair::Head>(session_->sharedHead()));
+}
+
+void MainWindow::open_()
+{
+    if (!maybeSave_())
+        return;
+    const QString path = QFileDialog::getOpenFileName(this, tr("Open Style"), QString(),
+                                                      tr("Hair Studio styles (*.json)"));
+    if (!path.isEmpty())
+        openFile(path);
+}
+
+bool MainWindow::save_()
+{
+    if (session_->filePath().isEmpty())
+        return saveAs_();
+    return saveTo(session_->filePath());
+}
+
+bool MainWindow::saveAs_()
+{
+    QString path = QFileDialog::getSaveFileName(this, tr("Save Style"), session_->filePath(),
+                                                tr("Hair Studio styles (*.json)"));
+    if (path.isEmpty())
+        return false;
+    if (!path.endsWith(".json", Qt::CaseInsensitive))
+        path += ".json";
+    return saveTo(path);
+}
+
+void MainWindow::importHead_()
+{
+    if (!maybeSave_())
+        return;
+    const QString path = QFileDialog::getOpenFileName(this, tr("Import Head"), QString(),
+                                                      tr("Meshes (*.obj *.ply *.stl *.off)"));
+    if (path.isEmpty())
+        return;
+    bool ok = false;
+    const QString unit = QInputDialog::getItem(this, tr("Head Units"), tr("Units of %1:").arg(QFileInfo(path).fileName()),
+                                               {"cm", "mm", "dm", "m", "unitless"}, 0, false, &ok);
+    if (!ok)
+        return;
+    double scale = 1.0;
+    if (unit == "unitless")
+    {
+        scale = QInputDialog::getDouble(this, tr("Head Scale"), tr("Centimetres per unit:"), 1.0, 1e-6, 1e6, 6, &ok);
+        if (!ok)
+            return;
+    }
+    try
+    {
+        session_->importHead(path, hair::make_length_unit(unit.toStdString(), scale));
+    }
+    catch (const std::exception& e)
+    {
+        showError_(tr("Could not import %1:\n%2").arg(path, QString::fromUtf8(e.what())));
+    }
+}
+
+void MainWindow::exportHair_(const QString& format)
+{
+    const QString filter = format == "hair" ? tr("HAIR files (*.hair)")
+                           : format == "obj" ? tr("OBJ polylines (*.obj)")
+                                             : tr("USD ASCII (*.usda)");
+    QString path = QFileDialog::getSaveFileName(this, tr("Export Hair"), QString(), filter);
+    if (path.isEmpty())
+        return;
+    if (!path.endsWith("." + format, Qt::CaseInsensitive))
+        path += "." + format;
+    QApplication::setOverrideCursor(Qt::WaitCursor);
+    try
+    {
+        hair::HairStrands strands;
+        hair::generate_style(session_->document(), session_->head(), strands);
+        hair::write_hair(strands, session_->head().units(), path.toStdString());
+        QApplication::restoreOverrideCursor();
+        statusBar()->showMessage(tr("Exported %1 strands to %2").arg(strands.strand_count()).arg(path), 6000);
+    }
+    catch (const std::exception& e)
+    {
+        QApplication::restoreOverrideCursor();
+        showError_(tr("Could not export %1:\n%2").arg(path, QString::fromUtf8(e.what())));
+    }
+}
+
+void MainWindow::saveScreenshot_()
+{
+    QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"), QString(), tr("PNG images (*.png)"));
+    if (path.isEmpty())
+        return;
+    if (!path.endsWith(".png", Qt::CaseInsensitive))
+        path += ".png";
+    if (!view_->grabImage().save(path))
+        showError_(tr("Could not write %1").arg(path));
+}
+
+void MainWindow::createWisp_()
+{
+    const auto id = session_->createWisp(view_->selectedTriangles());
+    if (!id)
+        return;
+    view_->setSelectedTriangles({});
+    view_->selectWisp(*id);
+    view_->selectControlPoint(session_->wisp(*id)->control_points.size() - 1);
+    action("actionToolKeyStrand")->trigger();
+}
+
+void MainWindow::setWispTriangles_()
+{
+    if (const auto id = view_->selectedWisp())
+        if (session_->setWispTriangles(*id, view_->selectedTriangles()))
+            view_->setSelectedTriangles({});
+}
+
+void MainWindow::addControlPoint_()
+{
+    const auto id = view_->selectedWisp();
+    if (!id)
+        return;
+    const hair::Wisp* w = session_->wisp(*id);
+    const auto& cps = w->control_points;
+    // Continue the tip along its last segment, the same length again.
+    const glm::dvec3 tip = cps.back().position;
+    const glm::dvec3 next = tip + (tip - cps[cps.size() - 2].position);
+    if (session_->addControlPoint(*id, next))
+        view_->selectControlPoint(session_->wisp(*id)->control_points.size() - 1);
+}
+
+void MainWindow::insertControlPoint_()
+{
+    const auto id = view_->selectedWisp();
+    const auto point = view_->selectedControlPoint();
+    if (!id || !point)
+        return;
+    const hair::Wisp* w = session_->wisp(*id);
+    const std::size_t segment = *point + 1 < w->control_points.size() ? *point : *point - 1;
+    // The new point lies on the curve, half way along the segment: the shape does not jump.
+    const glm::dvec3 mid = hair::key_strand_spline(*w).evaluate(segment, 0.5);
+    if (session_->insertControlPoint(*id, segment + 1, mid))
+        view_->selectControlPoint(segment + 1);
+}
+
+void MainWindow::deleteControlPoint_()
+{
+    const auto id = view_->selectedWisp();
+    const auto point = view_->selectedControlPoint();
+    if (id && point && session_->deleteControlPoint(*id, *point))
+        view_->selectControlPoint(std::nullopt);
+}
+
+void MainWindow::copyKeyStrand_()
+{
+    copiedWisp_ = view_->selectedWisp();
+    if (copiedWisp_)
+        statusBar()->showMessage(tr("Copied the key strand of %1: select or create a wisp and paste")
+                                     .arg(QString::fromStdString(session_->wisp(*copiedWisp_)->name)),
+                                 6000);
+    updateActions_();
+}
+
+void MainWindow::pasteKeyStrand_()
+{
+    if (const auto id = view_->selectedWisp(); id && copiedWisp_)
+        session_->pasteKeyStrand(*copiedWisp_, *id);
+}
+
+void MainWindow::mirrorKeyStrand_()
+{
+    if (const auto id = view_->selectedWisp(); id && copiedWisp_)
+        session_->mirrorKeyStrand(*copiedWisp_, *id);
+}
+
+void MainWindow::mirrorWisp_()
+{
+    if (const auto id = view_->selectedWisp())
+        if (const auto m = session_->mirrorWisp(*id))
+            view_->selectWisp(*m);
+}
+
+void MainWindow::deleteWisp_()
+{
+    if (const auto id = view_->selectedWisp())
+        session_->deleteWisp(*id);
+}

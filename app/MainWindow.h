@@ -1,0 +1,78 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include <QMainWindow>
+
+class HairView;
+class QAction;
+class QMenu;
+class QDoubleSpinBox;
+class StyleSession;
+class StyleSettingsDock;
+class WispListDock;
+class WispParamsDock;
+
+//! The Hair Studio main window: the 3D view in the centre, docks for the wisp list, the selected
+//! wisp's parameters and the style's settings, and the File / Edit / Tools / View menus.
+class MainWindow : public QMainWindow
+{
+    Q_OBJECT
+
+public:
+    explicit MainWindow(StyleSession* session, QWidget* parent = nullptr);
+    ~MainWindow() override;
+
+    HairView* view() const { return view_; }
+    WispListDock* wispListDock() const { return wispList_; }
+    WispParamsDock* wispParamsDock() const { return wispParams_; }
+    StyleSettingsDock* styleSettingsDock() const { return styleSettings_; }
+    //! The action with this object name (tests trigger menu entries through it).
+    QAction* action(const QString& objectName) const;
+
+    //! Opens a style, reporting failure to the user; returns whether it worked.
+    bool openFile(const QString& path);
+    bool saveTo(const QString& path);
+
+protected:
+    void closeEvent(QCloseEvent* event) override;
+
+private:
+    void createActions_();
+    void createMenus_();
+    void updateTitle_();
+    void updateActions_();
+    void addRecentFile_(const QString& path);
+    void rebuildRecentMenu_();
+    //! Asks to save unsaved changes; false if the user cancels.
+    bool maybeSave_();
+    void showError_(const QString& message);
+
+    void newStyle_();
+    void open_();
+    bool save_();
+    bool saveAs_();
+    void importHead_();
+    void exportHair_(const QString& format);
+    void saveScreenshot_();
+    void createWisp_();
+    void setWispTriangles_();
+    void addControlPoint_();
+    void insertControlPoint_();
+    void deleteControlPoint_();
+    void copyKeyStrand_();
+    void pasteKeyStrand_();
+    void mirrorKeyStrand_();
+    void mirrorWisp_();
+    void deleteWisp_();
+
+    StyleSession* session_;
+    HairView* view_;
+    WispListDock* wispList_;
+    WispParamsDock* wispParams_;
+    StyleSettingsDock* styleSettings_;
+    QMenu* recentMenu_{nullptr};
+    QDoubleSpinBox* brushRadius_{nullptr};
+    std::optional<std::uint32_t> copiedWisp_;
+};
