@@ -2,6 +2,7 @@
 // Exit codes: 0 success, 2 usage error, 3 bad input (a file that cannot be read, parsed or
 // written, or that does not fit the head), 1 anything unexpected.
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -9,6 +10,7 @@
 #include <iostream>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -90,6 +92,52 @@ struct GenerateOptions
     double preview{1.0};
 };
 
+// Runs `f`, putting `context` (the style and head files) in front of any libhair error, so that
+// every message names the files it is about. The error keeps its type.
+template <class F> void with_context(const std::string& context, F&& f)
+{
+    try
+    {
+        f();
+    }
+    catch (const hair::DocumentException& e)
+    {
+        throw hair::DocumentException(context + ": " + e.what());
+    }
+    catch (const hair::InvalidInputException& e)
+    {
+        throw hair::InvalidInputException(context + ": " + e.what());
+    }
+}
+
+std::string lower_extension(const fs::path& p)
+{
+    std::string ext = p.extension().string();
+    for (char& c : ext)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+// Every output is checked before any work: a known extension, and never one of the inputs.
+void check_output(const fs::path& out, const char* what, const std::vector<fs::path>& inputs,
+                  bool summary)
+{
+    if (summary)
+    {
+        const std::string ext = lower_extension(out);
+        if (ext != ".json" && ext != ".csv")
+            throw hair::InvalidInputException(out.string() + ": " + what +
+                                              " must end in .json or .csv");
+    }
+    else
+        hair::hair_format_from_path(out.string());
+    std::error_code ec;
+    for (const fs::path& in : inputs)
+        if (fs::exists(out, ec) && fs::equivalent(out, in, ec))
+            throw hair::InvalidInputException(out.string() + ": " + what +
+                                              " would overwrite the input file " + in.string());
+}
+
 int run_generate(const GenerateOptions& opt)
 {
     const fs::path style_path = opt.style.empty() ? default_style_path() : fs::path(opt.style);
@@ -98,14 +146,22 @@ int run_generate(const GenerateOptions& opt)
     // The document's scalp is the designer's (edited) one; --scalp replaces it.
     if (!opt.head.scalp.empty())
         doc.scalp = head.scalp_triangles();
-    hair::validate_against_head(doc, head);
-    if (!doc.scalp.empty() && doc.scalp != head.scalp_triangles())
-        head.set_scalp(doc.scalp);
+    const std::string context = style_path.string() + " on " + head.source_path();
+    with_context(context, [&] {
+        hair::validate_against_head(doc, head);
+        if (!doc.scalp.empty() && doc.scalp != head.scalp_triangles())
+            head.set_scalp(doc.scalp);
+    });
 
     fs::path out = opt.out;
     if (out.empty())
         out = (doc.name.empty() ? std::string("hair") : doc.name) + ".hair";
-    hair::hair_format_from_path(out.string()); // refuse a bad extension before working
+    const std::vector<fs::path> inputs = {style_path, head.source_path()};
+    check_output(out, "--out", inputs, false);
+    if (!opt.stats.empty())
+        check_output(opt.stats, "--stats", inputs, true);
+    if (!opt.keys.empty())
+        check_output(opt.keys, "--keys", inputs, false);
 
     hair::GenerationOptions gen;
     gen.threads = opt.threads;
@@ -117,7 +173,7 @@ int run_generate(const GenerateOptions& opt)
     }
     hair::HairStrands strands;
     const auto t0 = std::chrono::steady_clock::now();
-    hair::generate_style(doc, head, strands, gen);
+    with_context(context, [&] { hair::generate_style(doc, head, strands, gen); });
     const auto t1 = std::chrono::steady_clock::now();
     hair::write_hair(strands, head.units(), out.string());
     if (!opt.stats.empty())
@@ -139,7 +195,7 @@ int run_validate(const HeadOptions& head_opt, const std::string& style)
 {
     const hair::StyleDocument doc = hair::load_style(style);
     const hair::Head head = load_head_for(head_opt, &doc, style);
-    hair::validate_against_head(doc, head);
+    with_context(style + " on " + head.source_path(), [&] { hair::validate_against_head(doc, head); });
     std::size_t triangles = 0;
     for (const hair::Wisp& w : doc.wisps)
         triangles += w.triangles.size();

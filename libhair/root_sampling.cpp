@@ -93,7 +93,7 @@ std::vector<RootSample> sample_blue_noise(const TriangleSampler& sampler, std::s
     const double r_max = std::sqrt(sampler.total_area() / (2.0 * std::sqrt(3.0) * static_cast<double>(count)));
     const double d_max = 2.0 * r_max;
     const double ratio = static_cast<double>(count) / static_cast<double>(m);
-    const double r_min = d_max * (1.0 - std::pow(ratio, 1.5)) * 0.65;
+    const double r_min = d_max * (1.0 - ratio * std::sqrt(ratio)) * 0.65; // (1 - ratio^1.5): sqrt is exact, pow is not
     auto weight = [&](double d) {
         const double dc = std::max(d, r_min);
         const double x = 1.0 - dc / d_max;
@@ -108,12 +108,14 @@ std::vector<RootSample> sample_blue_noise(const TriangleSampler& sampler, std::s
     std::vector<std::vector<std::pair<std::size_t, double>>> neighbours(m);
     std::vector<double> w(m, 0.0);
     nanoflann::SearchParams params;
-    params.sorted = true; // a fixed order makes the weight sums reproducible
+    params.sorted = false;
     for (std::size_t i = 0; i < m; ++i)
     {
         const double* q = &candidates[i].position.x;
         auto& nb = neighbours[i];
         tree.radiusSearch(q, d_max * d_max, nb, params);
+        // Index order (unique, unlike distances) fixes the order of the weight sums everywhere.
+        std::sort(nb.begin(), nb.end());
         for (auto& [j, d2] : nb)
         {
             if (j == i)

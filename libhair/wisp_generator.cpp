@@ -8,7 +8,9 @@
 
 #include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
+#include <tbb/concurrent_queue.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
 #include <tbb/task_arena.h>
 
 #include "errors.h"
@@ -40,26 +42,21 @@ struct WispPlan
 
     // Per sample i: key position, frame, ramp a_i = min(u_i, 1), growth b_i = max(u_i - 1, 0).
     std::vector<float> kx, ky, kz, tx, ty, tz, nx, ny, nz, bx, by, bz, ramp, growth;
-    std::vector<double> arc;
     // Shape variation: per sample, 4 control point indices and uniform Catmull-Rom weights with
     // the phantom points folded in.
     std::vector<std::array<std::uint32_t, 4>> basis_index;
     std::vector<std::array<float, 4>> basis_weight;
 };
 
-//! Per-member draws, made once and used when the points are written.
+//! Per-member draws.
 struct MemberDraw
 {
     float dx, dy, dz;     // root - key root
     float o[3];           // initial offset in (tangent, normal, binormal) coordinates
     float d[3];           // its direction (unit)
-    std::uint32_t cut;    // last full sample index
-    float frac;           // > 0: one more point this far along chord cut..cut+1
-    float length;
-    std::uint32_t first_jitter; // into the member's jitter vectors (shape variation)
 };
 
-void fill_basis(WispPlan& plan, std::size_t n_cp, int sps)
+void fill_basis(WispPlan& plan, std::size_t n_cp)
 {
     const std::size_t samples = plan.key.curve.positions.size();
     plan.basis_index.resize(samples);
@@ -116,7 +113,6 @@ void fill_basis(WispPlan& plan, std::size_t n_cp, int sps)
         for (int k = 0; k < 4; ++k)
             plan.basis_weight[i][k] = static_cast<float>(w[k]);
     }
-    (void)sps;
 }
 
 void build_plan(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64_t style_seed,
@@ -159,50 +155,17 @@ void build_plan(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64_
         plan.ramp[i] = static_cast<float>(std::min(c.parameter[i], 1.0));
         plan.growth[i] = static_cast<float>(std::max(c.parameter[i] - 1.0, 0.0));
     }
-    plan.arc = c.arc_length;
     if (wisp.params.shape_variation > 0.0)
-        fill_basis(plan, wisp.control_points.size(), wisp.params.samples_per_segment);
+        fill_basis(plan, wisp.control_points.size());
 }
 
-MemberDraw draw_member(const WispPlan& plan, std::uint32_t s)
-{
-    const DistributionParams& p = plan.wisp->params;
-    Random rng = plan.streams.stream(StreamDomain::Strand, s);
-    const RootSample root = plan.blue_roots.empty() ? plan.sampler->sample(rng) : plan.blue_roots[s];
-    const glm::dvec3 delta = root.position - plan.key.curve.positions[0];
-
-    const double k = plan.key.length;
-    const double length = rng.truncated_normal(0.95 * k, p.length_sd * k, 0.05 * k);
-    const glm::dvec3 ball = rng.in_unit_ball();
-    const glm::dvec3 o = p.max_offset * ball;
-    const glm::dvec3 d = ball / glm::length(ball);
-
-    MemberDraw m{};
-    m.dx = static_cast<float>(delta.x);
-    m.dy = static_cast<float>(delta.y);
-    m.dz = static_cast<float>(delta.z);
-    for (int a = 0; a < 3; ++a)
-    {
-        m.o[a] = static_cast<float>(o[a]);
-        m.d[a] = static_cast<float>(d[a]);
-    }
-    m.length = static_cast<float>(length);
-    // Last sample at or before the cut; the cut point itself is interpolated on the next chord.
-    const auto it = std::upper_bound(plan.arc.begin(), plan.arc.end(), length);
-    const std::size_t cut = static_cast<std::size_t>(it - plan.arc.begin()) - 1;
-    m.cut = static_cast<std::uint32_t>(cut);
-    m.frac = 0.0f;
-    if (cut + 1 < plan.arc.size() && length > plan.arc[cut])
-        m.frac = static_cast<float>((length - plan.arc[cut]) / (plan.arc[cut + 1] - plan.arc[cut]));
-    return m;
-}
-
-std::uint32_t member_points(const MemberDraw& m) { return m.cut + 1 + (m.frac > 0.0f ? 1u : 0u); }
-
-void write_member(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, float* __restrict out)
+//! Writes the first `n` points of member `m` (no cut): key sample + root shift + offset in the
+//! key's frame (+ shape jitter). Both passes call it, so the cut found on these points is exactly
+//! where the written strand ends.
+void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, std::size_t n,
+                   float* __restrict out)
 {
     const float g = static_cast<float>(plan.wisp->params.offset_growth);
-    const std::uint32_t n = m.cut + (m.frac > 0.0f ? 2u : 1u);
     const float* kx = plan.kx.data(); const float* ky = plan.ky.data(); const float* kz = plan.kz.data();
     const float* tx = plan.tx.data(); const float* ty = plan.ty.data(); const float* tz = plan.tz.data();
     const float* nx = plan.nx.data(); const float* ny = plan.ny.data(); const float* nz = plan.nz.data();
@@ -229,7 +192,7 @@ void write_member(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, fl
         std::vector<glm::vec3> jitter(ncp, glm::vec3(0.0f));
         for (std::size_t k = 1; k < ncp; ++k)
             jitter[k] = glm::vec3(plan.wisp->params.shape_variation * rng.in_unit_ball());
-        for (std::uint32_t i = 0; i < n; ++i)
+        for (std::size_t i = 0; i < n; ++i)
         {
             glm::vec3 j(0.0f);
             for (int k = 0; k < 4; ++k)
@@ -239,14 +202,76 @@ void write_member(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, fl
             out[3 * i + 2] += j.z;
         }
     }
-    if (m.frac > 0.0f)
-    {
-        // The cut point lies on the member's own chord between samples cut and cut + 1.
-        float* p = out + 3 * m.cut;
-        for (int c = 0; c < 3; ++c)
-            p[3 + c] = p[c] + m.frac * (p[3 + c] - p[c]);
-    }
 }
+
+//! Member `s` of a wisp, written to `out` (room for the key's sample count): draws its root,
+//! length and offset, computes its points, and ends it where its own polyline reaches the drawn
+//! length, the last point interpolated on that chord. Returns the point count and the length.
+struct MemberResult
+{
+    std::uint32_t points;
+    float length;
+};
+
+MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restrict out)
+{
+    const DistributionParams& p = plan.wisp->params;
+    Random rng = plan.streams.stream(StreamDomain::Strand, s);
+    const RootSample root = plan.blue_roots.empty() ? plan.sampler->sample(rng) : plan.blue_roots[s];
+    const glm::dvec3 delta = root.position - plan.key.curve.positions[0];
+
+    const double k = plan.key.length;
+    const double target = rng.truncated_normal(0.95 * k, p.length_sd * k, 0.05 * k);
+    const glm::dvec3 ball = rng.in_unit_ball();
+    const glm::dvec3 o = p.max_offset * ball;
+    const glm::dvec3 d = ball / glm::length(ball);
+
+    MemberDraw m{};
+    m.dx = static_cast<float>(delta.x);
+    m.dy = static_cast<float>(delta.y);
+    m.dz = static_cast<float>(delta.z);
+    for (int a = 0; a < 3; ++a)
+    {
+        m.o[a] = static_cast<float>(o[a]);
+        m.d[a] = static_cast<float>(d[a]);
+    }
+
+    const std::size_t n = plan.kx.size();
+    member_points(plan, m, s, n, out);
+    // Walk the member's own chords until they add up to the target length.
+    double acc = 0.0;
+    for (std::size_t i = 1; i < n; ++i)
+    {
+        // Chords in float (the points are float), summed in double.
+        const float ex = out[3 * i] - out[3 * i - 3];
+        const float ey = out[3 * i + 1] - out[3 * i - 2];
+        const float ez = out[3 * i + 2] - out[3 * i - 1];
+        const double chord = std::sqrt(ex * ex + ey * ey + ez * ez);
+        if (acc + chord >= target && chord > 0.0)
+        {
+            const float f = static_cast<float>((target - acc) / chord);
+            if (f == 0.0f)
+                return {static_cast<std::uint32_t>(i), static_cast<float>(target)};
+            float* q = out + 3 * (i - 1);
+            for (int c = 0; c < 3; ++c)
+                q[3 + c] = q[c] + f * (q[3 + c] - q[c]);
+            return {static_cast<std::uint32_t>(i + 1), static_cast<float>(target)};
+        }
+        acc += chord;
+    }
+    // A member that its offsets made shorter than the target is kept whole, with its own length.
+    return {static_cast<std::uint32_t>(n), static_cast<float>(acc)};
+}
+
+//! A run of consecutive strands made by one task, then copied into the output in order.
+struct Chunk
+{
+    std::uint32_t first{0}, count{0};
+    std::vector<float> points;
+    std::size_t used{0};
+    std::vector<std::uint32_t> sizes;
+    std::vector<float> lengths;
+};
 
 template <class F> void run_in_arena(int threads, F&& f)
 {
@@ -269,45 +294,95 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
             build_plan(plans[w], *wisps[w], head, seed, options.strand_fraction);
         });
 
-        std::uint32_t total = 0;
+        // Refuse before allocating: every member has at most as many points as its key strand.
+        std::uint64_t total64 = 0, bound = 0;
         for (WispPlan& plan : plans)
         {
-            plan.first_strand = total;
-            total += plan.count;
+            plan.first_strand = static_cast<std::uint32_t>(std::min<std::uint64_t>(total64, UINT32_MAX));
+            total64 += plan.count;
+            bound += std::uint64_t{plan.count} * plan.kx.size();
         }
-        std::vector<MemberDraw> draws(total);
+        if (bound > options.max_points || total64 >= UINT32_MAX)
+            throw InvalidInputException(
+                "the style asks for " + std::to_string(total64) + " strands of up to " +
+                std::to_string(bound) + " points (" + std::to_string(bound * 12 / 1000000) +
+                " MB), over the limit of " + std::to_string(options.max_points) +
+                " points: lower the densities or samples per segment");
+        const auto total = static_cast<std::uint32_t>(total64);
         std::vector<std::uint32_t> plan_of(total);
         for (std::uint32_t w = 0; w < plans.size(); ++w)
             std::fill_n(plan_of.begin() + plans[w].first_strand, plans[w].count, w);
 
-        tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, total, 1024), [&](const auto& r) {
-            for (std::uint32_t s = r.begin(); s != r.end(); ++s)
-            {
-                const WispPlan& plan = plans[plan_of[s]];
-                draws[s] = draw_member(plan, s - plan.first_strand);
-            }
-        });
-
+        // One pass: tasks make chunks of members (each member's point count is known only once
+        // it is made), an in-order stage appends them to the output. Room for the bound first;
+        // trimmed to what was written at the end.
+        out.points.resize(static_cast<std::size_t>(bound) * 3);
         out.strand_offsets.resize(std::size_t{total} + 1);
         out.lengths.resize(total);
-        std::uint32_t points = 0;
-        for (std::uint32_t s = 0; s < total; ++s)
-        {
-            out.strand_offsets[s] = points;
-            out.lengths[s] = draws[s].length;
-            points += member_points(draws[s]);
-        }
-        out.strand_offsets[total] = points;
-        out.points.resize(std::size_t{points} * 3);
-
-        tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, total, 512), [&](const auto& r) {
-            for (std::uint32_t s = r.begin(); s != r.end(); ++s)
-            {
-                const WispPlan& plan = plans[plan_of[s]];
-                write_member(plan, draws[s], s - plan.first_strand,
-                             out.points.data() + 3 * std::size_t{out.strand_offsets[s]});
-            }
-        });
+        constexpr std::uint32_t chunk_strands = 256;
+        std::size_t max_samples = 1;
+        for (const WispPlan& plan : plans)
+            max_samples = std::max(max_samples, plan.kx.size());
+        const int tokens = 4 * (options.threads > 0 ? options.threads
+                                                    : tbb::this_task_arena::max_concurrency());
+        std::vector<Chunk> chunks(static_cast<std::size_t>(tokens));
+        tbb::concurrent_bounded_queue<Chunk*> free_chunks;
+        for (Chunk& c : chunks)
+            free_chunks.push(&c);
+        std::uint32_t next = 0;
+        std::size_t cursor = 0; // points written so far
+        tbb::parallel_pipeline(
+            static_cast<std::size_t>(tokens),
+            tbb::make_filter<void, Chunk*>(
+                tbb::filter_mode::serial_in_order,
+                [&](tbb::flow_control& fc) -> Chunk* {
+                    if (next >= total)
+                    {
+                        fc.stop();
+                        return nullptr;
+                    }
+                    Chunk* c = nullptr;
+                    free_chunks.pop(c);
+                    c->first = next;
+                    c->count = std::min(chunk_strands, total - next);
+                    next += c->count;
+                    return c;
+                }) &
+                tbb::make_filter<Chunk*, Chunk*>(
+                    tbb::filter_mode::parallel,
+                    [&](Chunk* c) {
+                        c->sizes.resize(c->count);
+                        c->lengths.resize(c->count);
+                        // Sized once for the longest key; only `used` floats are meaningful.
+                        if (c->points.size() < 3 * std::size_t{chunk_strands} * max_samples)
+                            c->points.resize(3 * std::size_t{chunk_strands} * max_samples);
+                        std::size_t used = 0;
+                        for (std::uint32_t k = 0; k < c->count; ++k)
+                        {
+                            const std::uint32_t s = c->first + k;
+                            const WispPlan& plan = plans[plan_of[s]];
+                            const MemberResult r =
+                                make_member(plan, s - plan.first_strand, c->points.data() + used);
+                            c->sizes[k] = r.points;
+                            c->lengths[k] = r.length;
+                            used += 3 * std::size_t{r.points};
+                        }
+                        c->used = used;
+                        return c;
+                    }) &
+                tbb::make_filter<Chunk*, void>(
+                    tbb::filter_mode::serial_in_order, [&](Chunk* c) {
+                        std::copy_n(c->points.data(), c->used, out.points.data() + 3 * cursor);
+                        for (std::uint32_t k = 0; k < c->count; ++k)
+                        {
+                            out.strand_offsets[c->first + k] = static_cast<std::uint32_t>(cursor);
+                            out.lengths[c->first + k] = c->lengths[k];
+                            cursor += c->sizes[k];
+                        }
+                        free_chunks.push(c);
+                    }));
+        out.strand_offsets[total] = static_cast<std::uint32_t>(cursor);
+        out.points.resize(3 * cursor);
     });
 
     out.wisps.clear();

@@ -28,6 +28,9 @@ struct GenerationOptions
 {
     int threads{0};            //!< 0 = all hardware threads; the output never depends on it
     double strand_fraction{1.0}; //!< (0, 1]: preview keeps strands [0, fraction * count)
+    //! Refuse (InvalidInputException, before allocating) a generation that could need more
+    //! points than this: 12 bytes each. Below 2^32.
+    std::uint64_t max_points{500'000'000};
     bool override_seed{false};
     std::uint64_t seed{0};     //!< used instead of the style's seed when override_seed
 };

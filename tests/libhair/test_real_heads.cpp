@@ -44,7 +44,12 @@ StyleDocument cover_scalp(const Head& head, std::size_t chunk, double density)
 {
     StyleDocument doc = edit::new_document(head, "cover");
     doc.defaults.params.density = density;
-    doc.defaults.new_wisp_length = 10.0 / head.units().cm_per_unit; // 10 cm on every head
+    // The same physical style on every head: 10 cm key strands, offsets of 1.5 mm and 0.5 mm
+    // per control point, whatever the head's units.
+    const double cm = head.units().cm_per_unit;
+    doc.defaults.new_wisp_length = 10.0 / cm;
+    doc.defaults.params.max_offset = 0.15 / cm;
+    doc.defaults.params.offset_growth = 0.05 / cm;
     const auto& scalp = head.scalp_triangles();
     for (std::size_t first = 0; first < scalp.size(); first += chunk)
         edit::create_wisp(doc, head,

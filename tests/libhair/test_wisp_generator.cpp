@@ -127,6 +127,55 @@ TEST(WispGenerator, MemberLengthsStayWithin90To100PercentWithTheRequestedMoments
                 5.0 * 0.05 * 0.05 / std::sqrt(count) / (2.0 * std::sqrt(var)));
 }
 
+TEST(WispGenerator, MembersAreCutAtTheirOwnArcLengthWithOffsetsAndVariation)
+{
+    // Offsets, growth and shape variation all change a member's shape; its length is still
+    // measured on its own polyline and lies within [0.90, 1.00] of the key length.
+    const Head head = make_sphere_head();
+    StyleDocument doc = make_style(head, 1500.0);
+    for (Wisp& w : doc.wisps)
+    {
+        w.params.length_sd = 0.04;
+        w.params.max_offset = 0.3;
+        w.params.offset_growth = 0.08;
+    }
+    doc.wisps[2].params.shape_variation = 0.1;
+    HairStrands hair;
+    generate_style(doc, head, hair);
+    for (const auto& range : hair.wisps)
+    {
+        const double k = range.key_length;
+        for (std::uint32_t s = range.first_strand; s < range.first_strand + range.strand_count; ++s)
+        {
+            double measured = 0.0;
+            for (std::size_t i = 1; i < hair.strand_size(s); ++i)
+                measured += glm::length(point(hair, s, i) - point(hair, s, i - 1));
+            ASSERT_NEAR(measured, hair.lengths[s], 1e-5 * k) << "strand " << s;
+            ASSERT_GE(measured, 0.90 * k - 1e-5 * k) << "strand " << s;
+            ASSERT_LE(measured, 1.00 * k + 1e-5 * k) << "strand " << s;
+        }
+    }
+}
+
+TEST(WispGenerator, RefusesAGenerationOverThePointBudgetBeforeAllocating)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = make_style(head, 400.0);
+    HairStrands hair;
+    GenerationOptions small;
+    small.max_points = 1000;
+    try
+    {
+        generate_style(doc, head, hair, small);
+        FAIL() << "no budget error";
+    }
+    catch (const InvalidInputException& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("over the limit of 1000 points"), std::string::npos) << e.what();
+    }
+    EXPECT_EQ(hair.strand_count(), 0u);
+}
+
 TEST(WispGenerator, TranslateOnlyMembersAreExactTranslatesOfTheKeyStrand)
 {
     const Head head = make_sphere_head();
@@ -267,11 +316,13 @@ TEST(WispGenerator, ShapeVariationKeepsRootsAndChangesShapes)
     for (Wisp& w : doc.wisps)
         w.params.shape_variation = 0.2;
     generate_style(doc, head, varied);
-    ASSERT_EQ(plain.strand_offsets, varied.strand_offsets);
+    ASSERT_EQ(plain.strand_count(), varied.strand_count());
     double moved = 0.0;
     for (std::size_t s = 0; s < plain.strand_count(); ++s)
     {
         EXPECT_EQ(point(plain, s, 0), point(varied, s, 0));
+        // Lengths are measured on each member's own polyline, so the cut may differ: compare at
+        // control point 1, which every member reaches.
         moved = std::max(moved, glm::length(point(plain, s, 4) - point(varied, s, 4)));
     }
     EXPECT_GT(moved, 0.05);
@@ -328,5 +379,5 @@ TEST(WispGenerator, GoldenHashPinsTheGeneratedBytesOnEveryBuild)
     h = fnv1a(hair.strand_offsets.data(), hair.strand_offsets.size() * sizeof(std::uint32_t), h);
     h = fnv1a(hair.lengths.data(), hair.lengths.size() * sizeof(float), h);
     EXPECT_EQ(hair.strand_count(), 6861u);
-    EXPECT_EQ(h, 0x3b90f7f1ac4305cdull) << std::hex << h;
+    EXPECT_EQ(h, 0xad9d40842a1a7bf3ull) << std::hex << h;
 }
