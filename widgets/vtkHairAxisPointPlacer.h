@@ -2,24 +2,46 @@
 
 #include <vtkPointPlacer.h>
 
+class vtkRenderer;
+
 //! Constrains a handle to a line (the active styling axis through the control point): the
 //! placed position is the point of the line nearest to the mouse ray, so the handle stays under
-//! the cursor while it can only move along the axis. Use with vtkPointHandleRepresentation3D.
+//! the cursor while it can only move along the axis. Use with vtkPointHandleRepresentation3D
+//! (SetPointPlacer); vtkSphereHandleRepresentation ignores placers in VTK 9.1.
+//!
+//! The mouse ray is the line through the display point at the near and far clipping planes
+//! (display z = 0 and 1), so it works for perspective and parallel projection alike. When the
+//! ray is parallel to the axis (the axis points at the viewer) no point is nearest: the version
+//! with a reference position keeps that position, the other one fails (returns 0), which makes
+//! the handle representation keep its position.
 class vtkHairAxisPointPlacer : public vtkPointPlacer
 {
 public:
   static vtkHairAxisPointPlacer* New();
-  vtkTypeMacro(vtkHairAxisPointPlacer, vtkPointPlacer);
+  vtkTypeMacro(vtkHairAxisPointPlacer, vtkPointPlacer)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  //! The line: a point on it and its direction (normalised internally).
+  //! The line: a point on it and its direction (normalised internally; a zero direction is
+  //! ignored and the previous one kept).
   void SetAxis(const double origin[3], const double direction[3]);
   void GetAxis(double origin[3], double direction[3]) const;
+
+  //! The mouse ray at a display position: a point on it (at the near plane) and its unit
+  //! direction, away from the viewer. Returns false without a renderer or for a degenerate ray.
+  static bool ComputeDisplayRay(
+    vtkRenderer* ren, const double displayPos[2], double rayOrigin[3], double rayDirection[3]);
+
+  //! The point of the axis nearest to the line through `rayOrigin` along `rayDirection`.
+  //! Returns false (leaving `worldPos` untouched) when the two are parallel to within 1e-12.
+  bool ClosestPointToRay(
+    const double rayOrigin[3], const double rayDirection[3], double worldPos[3]) const;
 
   int ComputeWorldPosition(vtkRenderer* ren, double displayPos[2], double worldPos[3],
     double worldOrient[9]) override;
   int ComputeWorldPosition(vtkRenderer* ren, double displayPos[2], double refWorldPos[3],
     double worldPos[3], double worldOrient[9]) override;
+  //! Always 1: the representation's SetWorldPosition goes through these, and the application
+  //! may put the handle on a control point before it sets the axis through it.
   int ValidateWorldPosition(double worldPos[3]) override;
   int ValidateWorldPosition(double worldPos[3], double worldOrient[9]) override;
 

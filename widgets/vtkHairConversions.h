@@ -24,12 +24,32 @@ inline void ToVtk(const glm::dvec3& v, double out[3])
   out[2] = v.z;
 }
 
-//! The head as triangles (cell i = hair::TriangleMesh triangle i), with point normals and a
-//! per-cell unsigned char RGB array "Colors" set by SetHeadColours.
+//! Name of the per-cell unsigned char RGB array on head and strand polydata (the cell scalars).
+inline constexpr const char* ColoursArrayName = "Colors";
+
+//! Head colours, RGB in [0, 1]. Skin for non-scalp triangles, brown for the scalp (figure 1).
+inline constexpr std::array<float, 3> SkinColour{0.93f, 0.76f, 0.64f};
+inline constexpr std::array<float, 3> ScalpColour{0.45f, 0.30f, 0.18f};
+//! A wisp's tint replaces this fraction of the base colour of its triangles.
+inline constexpr float TintWeight = 0.6f;
+//! Selected triangles are their colour times this factor.
+inline constexpr float SelectedFactor = 0.45f;
+//! Strands outside every wisp range.
+inline constexpr std::array<float, 3> DefaultStrandColour{0.25f, 0.18f, 0.12f};
+
+//! [0, 1] RGB to the bytes stored in "Colors" (rounded, clamped).
+std::array<unsigned char, 3> ToBytes(const std::array<float, 3>& rgb);
+
+//! The head as triangles (cell i = hair::TriangleMesh triangle i, point j = vertex j), with
+//! point normals (the head's vertex normals) and a per-cell unsigned char RGB array "Colors" set
+//! as the cell scalars, initialised by SetHeadColours with no tints and no selection.
 vtkSmartPointer<vtkPolyData> MakeHeadPolyData(const hair::Head& head);
 
 //! Colours of the head: skin, scalp brown (figure 1 of the paper), each wisp's triangles tinted
-//! with its colour, selected triangles darker. `tints` pairs triangle lists with linear RGB.
+//! with its colour (TintWeight of the tint over the base colour; a later tint wins over an
+//! earlier one), selected triangles darker (SelectedFactor). `tints` pairs triangle lists with
+//! RGB in [0, 1]. Indices out of range are ignored. Rewrites "Colors" in place (creating it when
+//! missing or of the wrong size) and marks it modified.
 struct TriangleTint
 {
   const std::vector<std::uint32_t>* triangles;
@@ -38,13 +58,17 @@ struct TriangleTint
 void SetHeadColours(vtkPolyData* headData, const hair::Head& head,
   const std::vector<TriangleTint>& tints, const std::vector<std::uint32_t>& selected);
 
-//! Strands as polylines (one cell per strand) with a per-cell RGB "Colors" array from the wisp
-//! colours. Reuses `target` when given (its arrays are resized in place).
+//! Strands as polylines (cell s = strand s, float points copied from `strands.points`) with a
+//! per-cell RGB "Colors" array from the wisp colours (DefaultStrandColour outside every wisp).
+//! Reuses `target` when given: the same object is returned, its points, 32-bit cell arrays and
+//! colours are resized in place (no reallocation once they are large enough). This is on the
+//! interactive drag path: a plain copy of the buffers, no per-point VTK calls.
 vtkSmartPointer<vtkPolyData> MakeStrandsPolyData(
   const hair::HairStrands& strands, vtkPolyData* target = nullptr);
 
-//! A polyline through `points` (the sampled key strand) and, separately, its control points as
-//! vertices.
+//! A polyline through `points` (the sampled key strand; no cell when fewer than two points)
+//! and, separately, its control points as one vertex cell per point (draw them as squares with
+//! a point size).
 vtkSmartPointer<vtkPolyData> MakePolyline(const std::vector<glm::dvec3>& points);
 vtkSmartPointer<vtkPolyData> MakeVertices(const std::vector<glm::dvec3>& points);
 

@@ -5,35 +5,51 @@
 
 #include <vtkObject.h>
 #include <vtkSmartPointer.h>
+#include <vtkWeakPointer.h>
 
 #include "libhair/styling_frame.h"
 
 class vtkActor;
-class vtkPropPicker;
+class vtkArrowSource;
+class vtkCellPicker;
 class vtkRenderer;
 
 //! The three styling arrows at a control point (figure 4 of the paper): tangent, scalp normal and
 //! their cross product, the active one red and the others yellow. Click an arrow to make it
 //! active (PickAxis); the frame itself comes from libhair (hair::styling_frame).
+//!
+//! Each arrow is one vtkArrowSource (from 0 to 1 along x) placed by its actor's user matrix: the
+//! arrow's x goes along its frame axis, scaled by `length`, starting at the origin. Picking is
+//! geometric (a vtkCellPicker limited to the three arrows), so it needs no extra render pass.
 class vtkHairStylingAxes : public vtkObject
 {
 public:
   static vtkHairStylingAxes* New();
-  vtkTypeMacro(vtkHairStylingAxes, vtkObject);
+  vtkTypeMacro(vtkHairStylingAxes, vtkObject)
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
-  //! Adds/removes the three arrow actors.
+  //! Adds the three arrow actors to `renderer` (and removes them from the previous one). A weak
+  //! reference.
   void SetRenderer(vtkRenderer* renderer);
   //! Places the arrows at `origin` along the frame's axes, `length` long (world units).
   void SetFrame(const double origin[3], const hair::StylingFrame& frame, double length);
+  const hair::StylingFrame& GetFrame() const { return this->Frame; }
+  void GetOrigin(double origin[3]) const;
+  double GetLength() const { return this->Length; }
+
   void SetActiveAxis(hair::StylingAxis axis);
   hair::StylingAxis GetActiveAxis() const { return this->ActiveAxis; }
   void SetVisibility(bool visible);
+  bool GetVisibility() const { return this->Visible; }
 
-  //! The arrow under the display position, if any.
+  //! The arrow under the display position, if any (nothing while hidden).
   std::optional<hair::StylingAxis> PickAxis(double displayX, double displayY);
   //! The actor of an arrow (tests check colours and pick positions through it).
   vtkActor* GetArrowActor(hair::StylingAxis axis) const;
+
+  //! Arrow colours, RGB in [0, 1].
+  static constexpr std::array<double, 3> ActiveColour{1.0, 0.0, 0.0};
+  static constexpr std::array<double, 3> InactiveColour{1.0, 1.0, 0.0};
 
 protected:
   vtkHairStylingAxes();
@@ -45,7 +61,12 @@ private:
   void UpdateColours();
 
   std::array<vtkSmartPointer<vtkActor>, 3> Arrows;
-  vtkSmartPointer<vtkPropPicker> Picker;
-  vtkRenderer* Renderer = nullptr;
+  vtkSmartPointer<vtkArrowSource> Source;
+  vtkSmartPointer<vtkCellPicker> Picker;
+  vtkWeakPointer<vtkRenderer> Renderer;
   hair::StylingAxis ActiveAxis = hair::StylingAxis::Tangent;
+  hair::StylingFrame Frame{{glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1)}};
+  double Origin[3] = { 0, 0, 0 };
+  double Length = 1.0;
+  bool Visible = true;
 };
