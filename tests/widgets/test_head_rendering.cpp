@@ -1,0 +1,102 @@
+// The sphere head rendered with its colours: the projected centre of a scalp triangle is brown,
+// that of a face triangle skin, both shaded by the headlight. The image is saved beside the test
+// binary (head_colours.png) for a person to look at.
+
+#include <cmath>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <gtest/gtest.h>
+#include <vtkImageData.h>
+#include <vtkPNGWriter.h>
+#include <vtkWindowToImageFilter.h>
+
+#include "scene.h"
+
+namespace {
+
+using hairvtk::test::SceneTest;
+
+class HeadRenderingTest : public SceneTest
+{
+protected:
+  std::array<int, 3> Pixel(vtkImageData* image, const glm::dvec3& display) const
+  {
+    const int x = static_cast<int>(std::floor(display.x));
+    const int y = static_cast<int>(std::floor(display.y));
+    const auto* p = static_cast<const unsigned char*>(image->GetScalarPointer(x, y, 0));
+    return {p[0], p[1], p[2]};
+  }
+
+  //! What the default headlight makes of a colour on a surface with normal `n`: diffuse only,
+  //! light along the view direction (-Z here).
+  static std::array<double, 3> Shaded(const std::array<float, 3>& rgb, const glm::dvec3& n)
+  {
+    const double lambert = std::max(0.0, glm::normalize(n).z);
+    return {255.0 * rgb[0] * lambert, 255.0 * rgb[1] * lambert, 255.0 * rgb[2] * lambert};
+  }
+};
+
+TEST_F(HeadRenderingTest, ScalpRendersBrownFaceRendersSkin)
+{
+  this->AddHead();
+  // One selected scalp triangle, to show it darker in the saved picture.
+  const std::uint32_t selected = this->TriangleTowards({0.35, 0.55, 0.75}, true);
+  const std::vector<std::uint32_t> tinted{this->TriangleTowards({-0.4, 0.6, 0.7}, true)};
+  hairvtk::SetHeadColours(this->HeadData, *this->Head, {{&tinted, {0.2f, 0.5f, 1.0f}}},
+    {selected});
+  this->Window->Render();
+
+  auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
+  grab->SetInput(this->Window);
+  grab->SetInputBufferTypeToRGB();
+  grab->ReadFrontBufferOff();
+  grab->Update();
+  vtkImageData* image = grab->GetOutput();
+  const std::string path = std::string(HAIR_WIDGETS_TEST_OUTPUT_DIR) + "/head_colours.png";
+  auto writer = vtkSmartPointer<vtkPNGWriter>::New();
+  writer->SetFileName(path.c_str());
+  writer->SetInputConnection(grab->GetOutputPort());
+  writer->Write();
+  RecordProperty("image", path);
+
+  int dims[3];
+  image->GetDimensions(dims);
+  ASSERT_EQ(dims[0], hairvtk::test::WindowSize);
+  ASSERT_EQ(dims[1], hairvtk::test::WindowSize);
+
+  const hair::TriangleMesh& mesh = this->Head->mesh();
+  const std::uint32_t scalp = this->TriangleTowards({0.0, 0.6, 0.8}, true);
+  const std::uint32_t face = this->TriangleTowards({0.0, -0.3, 1.0}, false);
+  constexpr double tolerance = 12.0; // bytes: rasterisation and normal interpolation
+  const struct
+  {
+    std::uint32_t triangle;
+    std::array<float, 3> colour;
+    const char* what;
+  } cases[] = {{scalp, hairvtk::ScalpColour, "scalp"}, {face, hairvtk::SkinColour, "face"}};
+  for (const auto& c : cases)
+  {
+    const glm::dvec3 centroid = hair::triangle_centroid(mesh, c.triangle);
+    const auto pixel = this->Pixel(image, this->ToDisplay(centroid));
+    // On the sphere the interpolated normal at the centroid is nearly its direction.
+    const auto expected = Shaded(c.colour, centroid);
+    for (int k = 0; k < 3; ++k)
+    {
+      EXPECT_NEAR(pixel[k], expected[k], tolerance) << c.what << " channel " << k;
+    }
+  }
+  // And the two are told apart: brown is much darker and redder than skin.
+  const auto brown = this->Pixel(image, this->ToDisplay(hair::triangle_centroid(mesh, scalp)));
+  const auto skin = this->Pixel(image, this->ToDisplay(hair::triangle_centroid(mesh, face)));
+  EXPECT_LT(brown[0] + brown[1] + brown[2], 0.7 * (skin[0] + skin[1] + skin[2]));
+  EXPECT_GT(static_cast<double>(brown[0]) / brown[2], 2.0);
+  // The selected triangle is darker than the plain scalp next to it.
+  const auto dark = this->Pixel(image, this->ToDisplay(hair::triangle_centroid(mesh, selected)));
+  EXPECT_LT(dark[0] + dark[1] + dark[2], 0.6 * (brown[0] + brown[1] + brown[2]));
+  // Background stays background.
+  const auto corner = this->Pixel(image, {2.0, 2.0, 0.0});
+  EXPECT_NEAR(corner[0], 0.1 * 255, 2.0);
+}
+
+} // namespace
