@@ -7,7 +7,11 @@ class vtkRenderer;
 //! Constrains a handle to a line (the active styling axis through the control point): the
 //! placed position is the point of the line nearest to the mouse ray, so the handle stays under
 //! the cursor while it can only move along the axis. Use with vtkPointHandleRepresentation3D
-//! (SetPointPlacer); vtkSphereHandleRepresentation ignores placers in VTK 9.1.
+//! (SetPointPlacer); vtkSphereHandleRepresentation ignores placers in VTK 9.1. Turn the
+//! representation's SmoothMotion off: with it on, the display position handed to the placer is
+//! the handle moved by the mouse's motion in the focal plane, not the mouse, so the handle lags
+//! behind the cursor (it still stays on the axis). Leave the representation unconstrained
+//! (ConstrainedOff, the default): its own axis constraint bypasses the placer.
 //!
 //! The mouse ray is the line through the display point at the near and far clipping planes
 //! (display z = 0 and 1), so it works for perspective and parallel projection alike. When the

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <iostream>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <vtkCellArray.h>
@@ -16,7 +17,10 @@
 #include <vtkUnsignedCharArray.h>
 
 #include "libhair/helpers.h"
+#include "vtkHairAxisPointPlacer.h"
 #include "vtkHairConversions.h"
+#include "vtkHairScalpPicker.h"
+#include "vtkHairStylingAxes.h"
 
 namespace {
 
@@ -257,4 +261,32 @@ TEST(KeyStrandPolyData, PolylineAndVertices)
 
   EXPECT_EQ(hairvtk::MakePolyline({{0, 0, 0}})->GetNumberOfLines(), 0);
   EXPECT_EQ(hairvtk::MakeVertices({})->GetNumberOfVerts(), 0);
+}
+
+TEST(WidgetClasses, PrintSelfShowsTheirState)
+{
+  const hair::Head head = hair::test::make_sphere_head(1);
+  auto picker = vtkSmartPointer<vtkHairScalpPicker>::New();
+  picker->SetHead(&head);
+  auto placer = vtkSmartPointer<vtkHairAxisPointPlacer>::New();
+  const double origin[3] = {1, 2, 3}, direction[3] = {0, 0, 2};
+  placer->SetAxis(origin, direction);
+  auto axes = vtkSmartPointer<vtkHairStylingAxes>::New();
+  axes->SetActiveAxis(hair::StylingAxis::Cross);
+
+  std::ostringstream p, q, a;
+  picker->Print(p);
+  placer->Print(q);
+  axes->Print(a);
+  EXPECT_NE(p.str().find("80 triangles"), std::string::npos) << p.str();
+  EXPECT_NE(q.str().find("Direction: (0, 0, 1)"), std::string::npos) << q.str();
+  EXPECT_NE(a.str().find("ActiveAxis: Cross"), std::string::npos) << a.str();
+  double o[3], d[3];
+  placer->GetAxis(o, d);
+  EXPECT_EQ(d[2], 1.0);
+  // A zero direction keeps the previous one.
+  const double zero[3] = {0, 0, 0};
+  placer->SetAxis(origin, zero);
+  placer->GetAxis(o, d);
+  EXPECT_EQ(d[2], 1.0);
 }

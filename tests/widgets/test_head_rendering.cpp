@@ -7,8 +7,10 @@
 
 #include <glm/geometric.hpp>
 #include <gtest/gtest.h>
+#include <vtkActor.h>
 #include <vtkImageData.h>
 #include <vtkPNGWriter.h>
+#include <vtkPolyDataMapper.h>
 #include <vtkWindowToImageFilter.h>
 
 #include "scene.h"
@@ -20,6 +22,17 @@ using hairvtk::test::SceneTest;
 class HeadRenderingTest : public SceneTest
 {
 protected:
+  vtkSmartPointer<vtkImageData> Grab() const
+  {
+    auto grab = vtkSmartPointer<vtkWindowToImageFilter>::New();
+    grab->SetInput(this->Window);
+    grab->SetInputBufferTypeToRGB();
+    grab->ReadFrontBufferOff();
+    grab->Update();
+    vtkSmartPointer<vtkImageData> image = grab->GetOutput();
+    return image;
+  }
+
   std::array<int, 3> Pixel(vtkImageData* image, const glm::dvec3& display) const
   {
     const int x = static_cast<int>(std::floor(display.x));
@@ -97,6 +110,47 @@ TEST_F(HeadRenderingTest, ScalpRendersBrownFaceRendersSkin)
   // Background stays background.
   const auto corner = this->Pixel(image, {2.0, 2.0, 0.0});
   EXPECT_NEAR(corner[0], 0.1 * 255, 2.0);
+}
+
+TEST_F(HeadRenderingTest, ReusedStrandPolyDataIsRedrawnAfterAnUpdate)
+{
+  // A dense curtain of red strands over x in [-5, 5]; then the same strands moved to x >= 3.
+  auto curtain = [](float shift) {
+    hair::HairStrands s;
+    s.strand_offsets.push_back(0);
+    for (int i = 0; i <= 400; ++i)
+    {
+      for (int j = 0; j < 17; ++j)
+      {
+        s.points.insert(s.points.end(),
+          {-5.0f + 0.025f * static_cast<float>(i) + shift, -3.0f + 0.375f * static_cast<float>(j),
+            0.0f});
+      }
+      s.strand_offsets.push_back(s.strand_offsets.back() + 17);
+    }
+    s.wisps.push_back({1, 0, 401, 1.0, 1.0, 1.0, {1.0f, 0.0f, 0.0f}});
+    return s;
+  };
+  vtkSmartPointer<vtkPolyData> data = hairvtk::MakeStrandsPolyData(curtain(0.0f));
+  auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  mapper->SetInputData(data);
+  mapper->SetScalarModeToUseCellData();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  this->Renderer->AddActor(actor);
+  this->Window->Render();
+
+  const glm::dvec3 probe = this->ToDisplay({-3.0, 0.1, 0.0});
+  const auto before = this->Pixel(this->Grab(), probe);
+  EXPECT_GT(before[0], 150);
+  EXPECT_LT(before[1], 60);
+
+  hairvtk::MakeStrandsPolyData(curtain(8.0f), data);
+  this->Window->Render();
+  const auto after = this->Pixel(this->Grab(), probe);
+  EXPECT_NEAR(after[0], 0.1 * 255, 2.0) << "the old strands are still drawn";
+  const auto moved = this->Pixel(this->Grab(), this->ToDisplay({5.0, 0.1, 0.0}));
+  EXPECT_GT(moved[0], 150);
 }
 
 } // namespace
