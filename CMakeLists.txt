@@ -35,6 +35,11 @@ add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
 function(hair_target_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wpedantic -Wconversion
                                            -Wno-sign-conversion)
+  # GCC 12 reports -Wrestrict inside libstdc++'s std::string at -O3 (GCC bug 105329): a false
+  # positive in the standard library, not in our code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(HAIR_STRICT_BUILD)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -92,7 +92,7 @@ public:
         *p = c;
         commit(p + 1);
     }
-    //! Shortest text that reads back to the same float (or double).
+    // Shortest text that reads back to the same float (or double).
     template <typename T> void put_number(T value)
     {
         char* p = claim(max_number_chars_);

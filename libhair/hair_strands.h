@@ -13,7 +13,7 @@ struct HairStrands
 {
     std::vector<float> points;                 //!< 3 floats per point
     std::vector<std::uint32_t> strand_offsets; //!< strand_count() + 1 entries, first is 0
-    std::vector<float> lengths;                //!< drawn target length of each strand, head units
+    std::vector<float> lengths;                //!< arc length of each strand's polyline (its drawn length), head units
     //! Per wisp (document order): its id and the strands [first_strand, first_strand + count).
     struct WispRange
     {

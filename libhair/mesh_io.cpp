@@ -188,6 +188,15 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
     const std::size_t n = bytes.size();
     for (const Element& e : elements)
     {
+        // An element without properties takes no bytes, whatever it declares: never loop over a
+        // count a hostile header made up. Every item with properties takes at least one byte, so
+        // a count beyond the bytes left is truncated without looking further.
+        if (e.properties.empty())
+            continue;
+        if (e.count > n - std::min(pos, n))
+            throw IOException(path + ": truncated binary PLY: element '" + e.name + "' declares " +
+                              std::to_string(e.count) + " items but only " +
+                              std::to_string(n - std::min(pos, n)) + " bytes remain");
         for (std::size_t item = 0; item < e.count; ++item)
         {
             for (const Property& p : e.properties)

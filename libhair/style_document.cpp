@@ -1,6 +1,7 @@
 #include "style_document.h"
 
 #include <algorithm>
+#include <unordered_map>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -26,7 +27,7 @@ using Json = nlohmann::ordered_json;
 
 // Lengths and coordinates beyond this many head units are garbage (or would overflow once
 // squared), whatever the unit: they are rejected even though they are finite.
-constexpr double max_magnitude = 1e9;
+constexpr double max_magnitude = max_coordinate;
 // The largest integer every JSON reader (including those that read numbers as doubles) keeps
 // exactly; larger seeds are written as decimal strings.
 constexpr std::uint64_t max_exact_json_integer = (std::uint64_t{1} << 53) - 1;
@@ -459,18 +460,24 @@ Wisp StyleReader::wisp(const Json& j, const std::string& index_path, const Style
         fail(tri_path, "must list at least one scalp triangle");
     // Order matters (the first triangle roots the key strand), so duplicates are an error rather
     // than something to sort away.
-    for (std::size_t i = 0; i < w.triangles.size(); ++i)
-        for (std::size_t k = 0; k < i; ++k)
-            if (w.triangles[k] == w.triangles[i])
+    {
+        std::unordered_map<std::uint32_t, std::size_t> first_at;
+        first_at.reserve(w.triangles.size());
+        for (std::size_t i = 0; i < w.triangles.size(); ++i)
+            if (const auto [it, fresh] = first_at.emplace(w.triangles[i], i); !fresh)
                 fail(index(tri_path, i), "triangle " + std::to_string(w.triangles[i]) +
-                                             " is listed twice (also at " + index(tri_path, k) +
-                                             ")");
+                                             " is listed twice (also at " +
+                                             index(tri_path, it->second) + ")");
+    }
 
     const std::string cp_path = join(label, "control_points");
     const Json& cps = required(j, "control_points", label);
     expect_array(cps, cp_path);
     if (cps.size() < 2)
         fail(cp_path, "must have at least 2 control points, got " + std::to_string(cps.size()));
+    if (cps.size() > max_control_points)
+        fail(cp_path, "has " + std::to_string(cps.size()) + " control points, more than the " +
+                          std::to_string(max_control_points) + " a key strand may have");
     for (std::size_t i = 0; i < cps.size(); ++i)
     {
         w.control_points.push_back(control_point(cps[i], index(cp_path, i)));

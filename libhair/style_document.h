@@ -13,6 +13,11 @@
 
 namespace hair {
 
+//! Limits shared by the parser and the editing API, so that whatever can be edited can be saved
+//! and loaded again.
+constexpr std::size_t max_control_points = 1000; //!< per key strand
+constexpr double max_coordinate = 1e9;           //!< |coordinate| and lengths, head units
+
 //! How a key strand's Catmull-Rom spline is parameterised.
 enum class Parameterization { Uniform, Centripetal };
 //! How member roots are spread over a wisp's triangles.

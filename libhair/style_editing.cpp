@@ -51,6 +51,16 @@ void check_finite(const glm::dvec3& p, const std::string& where)
 {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
         throw InvalidInputException(where + ": position has a non-finite coordinate");
+    if (std::abs(p.x) > max_coordinate || std::abs(p.y) > max_coordinate ||
+        std::abs(p.z) > max_coordinate)
+        throw InvalidInputException(where + ": position is beyond 1e9 head units");
+}
+
+void check_room(const Wisp& w)
+{
+    if (w.control_points.size() >= max_control_points)
+        throw InvalidInputException(label(w) + ": a key strand has at most " +
+                                    std::to_string(max_control_points) + " control points");
 }
 
 void check_movable_index(const Wisp& w, std::size_t index, const char* what)
@@ -155,6 +165,7 @@ void set_params(StyleDocument& doc, std::uint32_t wisp_id, const DistributionPar
 void add_control_point(StyleDocument& doc, std::uint32_t wisp_id, const glm::dvec3& position)
 {
     Wisp& w = wisp_or_throw(doc, wisp_id);
+    check_room(w);
     check_finite(position, label(w) + " new tip");
     if (position == w.control_points.back().position)
         throw InvalidInputException(label(w) + ": the new tip coincides with the current tip");
@@ -166,6 +177,7 @@ void insert_control_point(StyleDocument& doc, std::uint32_t wisp_id, std::size_t
 {
     Wisp& w = wisp_or_throw(doc, wisp_id);
     check_movable_index(w, index, "insert before");
+    check_room(w);
     check_finite(position, label(w) + " inserted control point");
     if (position == w.control_points[index].position ||
         position == w.control_points[index - 1].position)

@@ -26,8 +26,8 @@ std::string wisp_label(const Wisp& w)
     return "wisp " + std::to_string(w.id) + (w.name.empty() ? "" : " \"" + w.name + "\"");
 }
 
-//! Everything about one wisp that all its members share, laid out for the member loop: float
-//! structure-of-arrays per key sample so that the loop vectorises.
+// Everything about one wisp that all its members share, laid out for the member loop: float
+// structure-of-arrays per key sample so that the loop vectorises.
 struct WispPlan
 {
     const Wisp* wisp{nullptr};
@@ -48,7 +48,7 @@ struct WispPlan
     std::vector<std::array<float, 4>> basis_weight;
 };
 
-//! Per-member draws.
+// Per-member draws.
 struct MemberDraw
 {
     float dx, dy, dz;     // root - key root
@@ -121,7 +121,14 @@ void build_plan(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64_
     plan.wisp = &wisp;
     plan.streams = WispStreams{style_seed, wisp.id, wisp.seed};
     plan.key = build_key_strand(wisp, head);
-    plan.sampler = std::make_unique<TriangleSampler>(head.mesh(), wisp.triangles);
+    try
+    {
+        plan.sampler = std::make_unique<TriangleSampler>(head.mesh(), wisp.triangles);
+    }
+    catch (const InvalidInputException& e)
+    {
+        throw InvalidInputException(wisp_label(wisp) + ": " + e.what());
+    }
     plan.area = plan.sampler->total_area();
     const std::uint32_t full = wisp_strand_count(wisp, head, style_seed);
     plan.count = static_cast<std::uint32_t>(
@@ -159,9 +166,8 @@ void build_plan(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64_
         fill_basis(plan, wisp.control_points.size());
 }
 
-//! Writes the first `n` points of member `m` (no cut): key sample + root shift + offset in the
-//! key's frame (+ shape jitter). Both passes call it, so the cut found on these points is exactly
-//! where the written strand ends.
+// Writes the first `n` points of member `m` (no cut): key sample + root shift + offset in the
+// key's frame (+ shape jitter).
 void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, std::size_t n,
                    float* __restrict out)
 {
@@ -204,9 +210,9 @@ void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, s
     }
 }
 
-//! Member `s` of a wisp, written to `out` (room for the key's sample count): draws its root,
-//! length and offset, computes its points, and ends it where its own polyline reaches the drawn
-//! length, the last point interpolated on that chord. Returns the point count and the length.
+// Member `s` of a wisp, written to `out` (room for the key's sample count): draws its root,
+// length and offset, computes its points, and ends it where its own polyline reaches the drawn
+// length, the last point interpolated on that chord. Returns the point count and the length.
 struct MemberResult
 {
     std::uint32_t points;
@@ -263,7 +269,7 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
     return {static_cast<std::uint32_t>(n), static_cast<float>(acc)};
 }
 
-//! A run of consecutive strands made by one task, then copied into the output in order.
+// A run of consecutive strands made by one task, then copied into the output in order.
 struct Chunk
 {
     std::uint32_t first{0}, count{0};
@@ -473,7 +479,12 @@ void key_strands(const StyleDocument& doc, const Head& head, HairStrands& out)
         range.key_length = key.length;
         range.colour = w.colour;
         for (std::uint32_t t : w.triangles)
-            range.area += head.triangle_areas().at(t);
+        {
+            if (t >= head.triangle_areas().size())
+                throw InvalidInputException(wisp_label(w) + ": triangle " + std::to_string(t) +
+                                            " is out of range");
+            range.area += head.triangle_areas()[t];
+        }
         range.area_cm2 = range.area * head.units().cm_per_unit * head.units().cm_per_unit;
         out.wisps.push_back(range);
         for (const glm::dvec3& p : key.curve.positions)

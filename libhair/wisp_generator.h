@@ -45,15 +45,17 @@ std::uint32_t wisp_strand_count(const Wisp& wisp, const Head& head, std::uint64_
 //! changes another's strands:
 //!  - root: uniform by area over the wisp's triangles (or blue-noise, see RootSampling);
 //!  - length L: truncated normal, mean 0.95 K, sd length_sd * K, within [0.90 K, 1.00 K], K the
-//!    key length; the member is cut where the translated key strand reaches arc length L (the last
-//!    point interpolated on the final chord);
+//!    key length; the member ends where its own polyline reaches arc length L, the last point
+//!    interpolated on that chord (a member that its offsets made shorter than L in full is kept
+//!    whole, and its length is its own);
 //!  - offset: o0 uniform in the ball of radius max_offset, expressed in the key strand's RMF
 //!    (tangent, normal, binormal). The root stays on the scalp where it was sampled: the offset
 //!    ramps from 0 at the root to o0 at control point 1 and then grows by offset_growth per
 //!    control point along o0's direction, linearly in the spline parameter;
 //!  - shape variation (off when 0): each control point after the root jittered by a vector
 //!    uniform in a ball of that radius, added through the uniform Catmull-Rom basis.
-//! \throw InvalidInputException / DocumentException for a wisp that does not fit the head.
+//! \throw InvalidInputException naming the wisp for one that does not fit the head (triangles out
+//! of range, zero area, a degenerate key strand), and for a style over options.max_points.
 void generate_style(const StyleDocument& doc, const Head& head, HairStrands& out,
                     const GenerationOptions& options = {});
 
