@@ -1,8 +1,20 @@
 # app: the Qt desktop application. hairstudio_core holds everything but main() so that the
 # QTest suites drive the real classes.
 add_library(hairstudio_core STATIC
+  DistributionParamsForm.cpp
+  DistributionParamsForm.h
+  DocumentEditCommand.cpp
+  DocumentEditCommand.h
+  SeedEdit.cpp
+  SeedEdit.h
   StyleSession.cpp
   StyleSession.h
+  StyleSettingsDock.cpp
+  StyleSettingsDock.h
+  WispListDock.cpp
+  WispListDock.h
+  WispParamsDock.cpp
+  WispParamsDock.h
 )
 set_target_properties(hairstudio_core PROPERTIES AUTOMOC ON)
 target_include_directories(hairstudio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,577 @@
+#include "StyleSession.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <system_error>
+#include <utility>
+
+#include <QFileInfo>
+
+#include "DocumentEditCommand.h"
+#include "libhair/errors.h"
+#include "libhair/style_editing.h"
+#include "libhair/wisp_generator.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string toStd(const QString& s) { return s.toUtf8().toStdString(); }
+
+const hair::HairStrands& emptyStrands()
+{
+    static const hair::HairStrands empty;
+    return empty;
+}
+
+hair::Wisp& wispOrThrow(hair::StyleDocument& doc, std::uint32_t id)
+{
+    hair::Wisp* w = doc.find_wisp(id);
+    if (!w)
+        throw hair::InvalidInputException("no wisp with id " + std::to_string(id));
+    return *w;
+}
+
+void checkDefaults(const hair::StyleDefaults& d)
+{
+    hair::validate_params(d.params, "style defaults");
+    if (!(d.new_wisp_length > 0.0 && d.new_wisp_length <= 1e9))
+        throw hair::InvalidInputException("style defaults: a new wisp's length must be in (0, 1e9]");
+    if (d.new_wisp_control_points < 2 || d.new_wisp_control_points > 1000)
+        throw hair::InvalidInputException(
+            "style defaults: a new wisp needs between 2 and 1000 control points");
+}
+
+// The name a parameter change has in the Edit menu: the one field changed, when it is one.
+QString paramsEditName(const hair::DistributionParams& a, const hair::DistributionParams& b)
+{
+    int changed = 0;
+    QString name = QStringLiteral("Change Wisp Parameters");
+    const auto field = [&](bool differs, const char* text) {
+        if (differs)
+        {
+            ++changed;
+            name = QString::fromLatin1(text);
+        }
+    };
+    field(a.density != b.density, "Change Density");
+    field(a.length_sd != b.length_sd, "Change Length Variation");
+    field(a.max_offset != b.max_offset, "Change Initial Offset");
+    field(a.offset_growth != b.offset_growth, "Change Offset Growth");
+    field(a.shape_variation != b.shape_variation, "Change Shape Variation");
+    field(a.samples_per_segment != b.samples_per_segment, "Change Samples per Segment");
+    field(a.parameterization != b.parameterization, "Change Parameterisation");
+    field(a.root_sampling != b.root_sampling, "Change Root Sampling");
+    return changed == 1 ? name : QStringLiteral("Change Wisp Parameters");
+}
+
+// The part of a generation that belongs to one wisp, as a HairStrands of its own.
+hair::HairStrands sliceWisp(const hair::HairStrands& all, const hair::HairStrands::WispRange& r)
+{
+    hair::HairStrands out;
+    const std::uint32_t firstPoint = all.strand_offsets[r.first_strand];
+    const std::uint32_t endPoint = all.strand_offsets[r.first_strand + r.strand_count];
+    out.points.assign(all.points.begin() + 3 * std::ptrdiff_t{firstPoint},
+                      all.points.begin() + 3 * std::ptrdiff_t{endPoint});
+    out.strand_offsets.resize(std::size_t{r.strand_count} + 1);
+    for (std::uint32_t s = 0; s <= r.strand_count; ++s)
+        out.strand_offsets[s] = all.strand_offsets[r.first_strand + s] - firstPoint;
+    out.lengths.assign(all.lengths.begin() + r.first_strand,
+                       all.lengths.begin() + r.first_strand + r.strand_count);
+    hair::HairStrands::WispRange range = r;
+    range.first_strand = 0;
+    out.wisps.push_back(range);
+    return out;
+}
+
+bool sameFile(const fs::path& a, const fs::path& b)
+{
+    std::error_code ec;
+    const bool same = fs::equivalent(a, b, ec);
+    return !ec && same;
+}
+
+} // namespace
+
+StyleSession::StyleSession(QObject* parent) : QObject(parent)
+{
+    connect(&undo_, &QUndoStack::cleanChanged, this,
+            [this](bool clean) { emit dirtyChanged(!clean); });
+    // Undo, redo or a jump in the history ends any drag: its next move is a new step.
+    connect(&undo_, &QUndoStack::indexChanged, this, [this] {
+        if (!pushing_)
+            openDrag_.reset();
+    });
+}
+
+StyleSession::~StyleSession() = default;
+
+std::shared_ptr<hair::Head> StyleSession::loadDefaultHead()
+{
+    return std::make_shared<hair::Head>(
+        hair::Head::load(HAIR_DATA_DIR "/mannequin_head.obj", hair::LengthUnit{"cm", 1.0}));
+}
+
+QString StyleSession::defaultStylePath()
+{
+    return QStringLiteral(HAIR_DATA_DIR "/styles/smooth_medium.json");
+}
+
+// --- documents ---
+
+std::map<std::uint32_t, hair::HairStrands> StyleSession::generateAll_(
+    const hair::StyleDocument& doc, const hair::Head& head, double fraction)
+{
+    // One generate_style call and a split: the generator spreads all strands of the style over
+    // the threads at once, which beats one call per wisp (see docs/performance.md).
+    hair::GenerationOptions options;
+    options.strand_fraction = fraction;
+    hair::HairStrands all;
+    hair::generate_style(doc, head, all, options);
+    std::map<std::uint32_t, hair::HairStrands> out;
+    for (const hair::HairStrands::WispRange& range : all.wisps)
+        out.emplace(range.wisp_id, sliceWisp(all, range));
+    return out;
+}
+
+void StyleSession::reset_(std::shared_ptr<hair::Head> head, hair::StyleDocument doc,
+                          std::map<std::uint32_t, hair::HairStrands> strands, const QString& path,
+                          double generationMs)
+{
+    undo_.clear();
+    head_ = std::move(head);
+    doc_ = std::move(doc);
+    strands_ = std::move(strands);
+    generations_.clear();
+    previewed_.clear();
+    for (const hair::Wisp& w : doc_.wisps)
+    {
+        generations_[w.id] = 1;
+        if (previewing_)
+            previewed_.insert(w.id);
+    }
+    hidden_.clear();
+    openDrag_.reset();
+    lastResetGenerationMs_ = generationMs;
+    undo_.setClean();
+    const bool pathChanged = filePath_ != path;
+    filePath_ = path;
+    emit documentReset();
+    emit defaultsChanged();
+    if (pathChanged)
+        emit filePathChanged(filePath_);
+}
+
+void StyleSession::newStyle(std::shared_ptr<hair::Head> head)
+{
+    if (!head)
+        throw hair::InvalidInputException("a new style needs a head");
+    hair::StyleDocument doc = hair::edit::new_document(*head, "untitled");
+    reset_(std::move(head), std::move(doc), {}, QString(), 0.0);
+}
+
+void StyleSession::openStyle(const QString& path, const QString& headPath)
+{
+    const std::string stylePath = toStd(path);
+    hair::StyleDocument doc = hair::load_style(stylePath);
+
+    fs::path headFile = toStd(headPath);
+    if (headFile.empty() && !doc.head.path.empty())
+    {
+        headFile = doc.head.path;
+        if (headFile.is_relative())
+            headFile = fs::path(stylePath).parent_path() / headFile;
+    }
+    if (headFile.empty())
+        headFile = HAIR_DATA_DIR "/mannequin_head.obj";
+    auto head = std::make_shared<hair::Head>(hair::Head::load(headFile.string(), doc.units));
+
+    std::map<std::uint32_t, hair::HairStrands> strands;
+    double ms = 0.0;
+    try
+    {
+        hair::validate_against_head(doc, *head);
+        if (!doc.scalp.empty() && doc.scalp != head->scalp_triangles())
+            head->set_scalp(doc.scalp);
+        const auto start = std::chrono::steady_clock::now();
+        strands = generateAll_(doc, *head, fractionNow_());
+        ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                 .count();
+    }
+    catch (const hair::HairError& e)
+    {
+        // These messages name the field, not the files: say which style and head they concern.
+        throw hair::DocumentException(stylePath + " on head " + headFile.string() + ": " +
+                                      e.what());
+    }
+    reset_(std::move(head), std::move(doc), std::move(strands), path, ms);
+}
+
+void StyleSession::saveStyle(const QString& path)
+{
+    const fs::path file = toStd(path);
+    hair::StyleDocument doc = doc_;
+    if (head_ && !head_->source_path().empty())
+    {
+        fs::path recorded = doc.head.path;
+        if (recorded.is_relative())
+            recorded = file.parent_path() / recorded;
+        if (doc.head.path.empty() || !sameFile(recorded, head_->source_path()))
+        {
+            std::error_code ec;
+            const fs::path absolute = fs::absolute(head_->source_path(), ec);
+            doc.head.path = (ec ? fs::path(head_->source_path()) : absolute).lexically_normal().string();
+        }
+    }
+    hair::save_style(doc, file.string());
+    doc_.head.path = doc.head.path;
+    undo_.setClean();
+    if (filePath_ != path)
+    {
+        filePath_ = path;
+        emit filePathChanged(filePath_);
+    }
+}
+
+void StyleSession::importHead(const QString& path, const hair::LengthUnit& units)
+{
+    newStyle(std::make_shared<hair::Head>(hair::Head::load(toStd(path), units)));
+}
+
+QString StyleSession::displayName() const
+{
+    return filePath_.isEmpty() ? QStringLiteral("untitled") : QFileInfo(filePath_).fileName();
+}
+
+bool StyleSession::isDirty() const { return !undo_.isClean(); }
+
+// --- generated strands ---
+
+const hair::HairStrands& StyleSession::strands(std::uint32_t wispId) const
+{
+    const auto it = strands_.find(wispId);
+    return it == strands_.end() ? emptyStrands() : it->second;
+}
+
+std::size_t StyleSession::totalStrandCount() const
+{
+    std::size_t total = 0;
+    for (const auto& [id, s] : strands_)
+        total += s.strand_count();
+    return total;
+}
+
+double StyleSession::achievedDensity(std::uint32_t wispId) const
+{
+    const hair::HairStrands& s = strands(wispId);
+    if (s.wisps.empty() || !(s.wisps.front().area_cm2 > 0.0))
+        return 0.0;
+    return s.wisps.front().strand_count / s.wisps.front().area_cm2;
+}
+
+std::uint64_t StyleSession::generationCount(std::uint32_t wispId) const
+{
+    const auto it = generations_.find(wispId);
+    return it == generations_.end() ? 0 : it->second;
+}
+
+void StyleSession::setPreviewFraction(double fraction)
+{
+    if (!(fraction > 0.0))
+        fraction = 1e-3;
+    previewFraction_ = std::min(fraction, 1.0);
+}
+
+void StyleSession::setPreviewing(bool on)
+{
+    if (previewing_ == on)
+        return;
+    previewing_ = on;
+    if (on)
+        return; // wisps switch to the preview fraction as edits touch them
+    const std::set<std::uint32_t> touched = std::move(previewed_);
+    previewed_.clear();
+    for (std::uint32_t id : touched)
+        if (doc_.find_wisp(id))
+        {
+            regenerate_(id);
+            emit strandsChanged(id);
+        }
+}
+
+void StyleSession::regenerate_(std::uint32_t id)
+{
+    hair::GenerationOptions options;
+    options.strand_fraction = fractionNow_();
+    try
+    {
+        hair::generate_wisp(doc_, id, *head_, strands_[id], options);
+    }
+    catch (const hair::HairError& e)
+    {
+        // Edits are validated before they are pushed; this is a generator limit (e.g. too many
+        // strands). The wisp stays in the document, without strands, and the user is told.
+        strands_[id].clear();
+        emit errorOccurred(tr("The strands of wisp %1 could not be generated: %2")
+                               .arg(id)
+                               .arg(QString::fromStdString(e.what())));
+    }
+    ++generations_[id];
+    if (previewing_)
+        previewed_.insert(id);
+    else
+        previewed_.erase(id);
+}
+
+// --- edits ---
+
+template <class Edit>
+bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<MoveKey>& move)
+{
+    if (!head_)
+    {
+        emit errorOccurred(tr("Could not %1: no head is loaded.").arg(name.toLower()));
+        return false;
+    }
+    if (!move)
+        openDrag_.reset(); // any other edit ends a drag
+    hair::StyleDocument after = doc_;
+    try
+    {
+        edit(after);
+    }
+    catch (const hair::HairError& e)
+    {
+        emit errorOccurred(
+            tr("Could not %1: %2.").arg(name.toLower(), QString::fromStdString(e.what())));
+        return false;
+    }
+
+    std::optional<MoveKey> openAfter;
+    int serialAfter = dragSerial_;
+    const int mergeId = move ? moveMergeId_(*move, openAfter, serialAfter) : -1;
+    openDrag_ = openAfter;
+    dragSerial_ = serialAfter;
+
+    DocumentDelta delta = DocumentDelta::between(doc_, after);
+    if (delta.isEmpty())
+        return true; // the same value again: nothing to undo
+    pushing_ = true;
+    undo_.push(new DocumentEditCommand(this, name, std::move(delta), mergeId));
+    pushing_ = false;
+    return true;
+}
+
+int StyleSession::moveMergeId_(const MoveKey& move, std::optional<MoveKey>& openAfter,
+                               int& serialAfter) const
+{
+    const bool continues =
+        openDrag_ && openDrag_->wispId == move.wispId && openDrag_->index == move.index;
+    if (move.dragging)
+    {
+        if (!continues)
+            ++serialAfter; // a new drag: an id of its own, so it never merges with the last one
+        openAfter = move;
+        return serialAfter;
+    }
+    // A plain move: the release of the open drag (merges, then closes it), or a step of its own.
+    openAfter.reset();
+    return continues ? serialAfter : -1;
+}
+
+void StyleSession::applyDelta_(const DocumentDelta& delta, bool forward)
+{
+    delta.applyTo(doc_, forward);
+
+    std::vector<std::uint32_t> removed, added, changed;
+    for (const DocumentDelta::WispChange& change : delta.wisps)
+    {
+        const std::optional<hair::Wisp>& from = forward ? change.before : change.after;
+        const std::optional<hair::Wisp>& to = forward ? change.after : change.before;
+        if (!to)
+        {
+            strands_.erase(change.id);
+            generations_.erase(change.id);
+            previewed_.erase(change.id);
+            hidden_.erase(change.id);
+            removed.push_back(change.id);
+            continue;
+        }
+        if (DocumentDelta::changesStrands(change))
+            regenerate_(change.id);
+        else if (auto it = strands_.find(change.id); it != strands_.end())
+            for (hair::HairStrands::WispRange& range : it->second.wisps)
+                range.colour = to->colour;
+        (from ? changed : added).push_back(change.id);
+    }
+    const bool seedChanged = (forward ? delta.seedAfter : delta.seedBefore).has_value();
+    if (seedChanged)
+        for (const hair::Wisp& w : doc_.wisps)
+            if (std::find(added.begin(), added.end(), w.id) == added.end() &&
+                std::find(changed.begin(), changed.end(), w.id) == changed.end())
+                regenerate_(w.id);
+
+    for (std::uint32_t id : removed)
+        emit wispRemoved(id);
+    for (std::uint32_t id : added)
+        emit wispAdded(id);
+    for (std::uint32_t id : changed)
+        emit wispChanged(id);
+    if (seedChanged)
+        for (const hair::Wisp& w : doc_.wisps)
+            if (std::find(changed.begin(), changed.end(), w.id) == changed.end() &&
+                std::find(added.begin(), added.end(), w.id) == added.end())
+                emit strandsChanged(w.id);
+    if (seedChanged || (forward ? delta.defaultsAfter : delta.defaultsBefore))
+        emit defaultsChanged();
+}
+
+std::optional<std::uint32_t> StyleSession::createWisp(std::vector<std::uint32_t> triangles)
+{
+    std::uint32_t id = 0;
+    const bool ok = apply_(tr("Create Wisp"), [&](hair::StyleDocument& doc) {
+        id = hair::edit::create_wisp(doc, *head_, std::move(triangles));
+    });
+    return ok ? std::optional<std::uint32_t>(id) : std::nullopt;
+}
+
+bool StyleSession::setWispTriangles(std::uint32_t id, std::vector<std::uint32_t> triangles)
+{
+    return apply_(tr("Change Wisp Triangles"), [&](hair::StyleDocument& doc) {
+        hair::edit::set_wisp_triangles(doc, *head_, id, std::move(triangles));
+    });
+}
+
+bool StyleSession::deleteWisp(std::uint32_t id)
+{
+    return apply_(tr("Delete Wisp"),
+                  [&](hair::StyleDocument& doc) { hair::edit::delete_wisp(doc, id); });
+}
+
+bool StyleSession::renameWisp(std::uint32_t id, const QString& name)
+{
+    const QString trimmed = name.trimmed();
+    return apply_(tr("Rename Wisp"), [&](hair::StyleDocument& doc) {
+        hair::Wisp& w = wispOrThrow(doc, id);
+        if (trimmed.isEmpty())
+            throw hair::InvalidInputException("a wisp needs a name");
+        w.name = toStd(trimmed);
+    });
+}
+
+bool StyleSession::setWispColour(std::uint32_t id, const std::array<float, 3>& colour)
+{
+    return apply_(tr("Change Wisp Colour"), [&](hair::StyleDocument& doc) {
+        hair::Wisp& w = wispOrThrow(doc, id);
+        for (float c : colour)
+            if (!(c >= 0.0f && c <= 1.0f))
+                throw hair::InvalidInputException("colour components must be between 0 and 1");
+        w.colour = colour;
+    });
+}
+
+bool StyleSession::setWispSeed(std::uint32_t id, std::uint64_t seed)
+{
+    return apply_(tr("Change Wisp Seed"),
+                  [&](hair::StyleDocument& doc) { wispOrThrow(doc, id).seed = seed; });
+}
+
+bool StyleSession::setParams(std::uint32_t id, const hair::DistributionParams& params)
+{
+    const hair::Wisp* w = doc_.find_wisp(id);
+    const QString name = w ? paramsEditName(w->params, params) : tr("Change Wisp Parameters");
+    return apply_(name, [&](hair::StyleDocument& doc) { hair::edit::set_params(doc, id, params); });
+}
+
+bool StyleSession::addControlPoint(std::uint32_t id, const glm::dvec3& position)
+{
+    return apply_(tr("Add Control Point"), [&](hair::StyleDocument& doc) {
+        hair::edit::add_control_point(doc, id, position);
+    });
+}
+
+bool StyleSession::insertControlPoint(std::uint32_t id, std::size_t index,
+                                      const glm::dvec3& position)
+{
+    return apply_(tr("Insert Control Point"), [&](hair::StyleDocument& doc) {
+        hair::edit::insert_control_point(doc, id, index, position);
+    });
+}
+
+bool StyleSession::moveControlPoint(std::uint32_t id, std::size_t index, const glm::dvec3& position,
+                                    bool dragging)
+{
+    return apply_(
+        tr("Move Control Point"),
+        [&](hair::StyleDocument& doc) { hair::edit::move_control_point(doc, id, index, position); },
+        MoveKey{id, index, dragging});
+}
+
+void StyleSession::finishDrag() { openDrag_.reset(); }
+
+bool StyleSession::deleteControlPoint(std::uint32_t id, std::size_t index)
+{
+    return apply_(tr("Delete Control Point"), [&](hair::StyleDocument& doc) {
+        hair::edit::delete_control_point(doc, id, index);
+    });
+}
+
+bool StyleSession::rotateStylingFrame(std::uint32_t id, std::size_t index, hair::StylingAxis about,
+                                      double angle)
+{
+    return apply_(tr("Rotate Styling Axes"), [&](hair::StyleDocument& doc) {
+        hair::edit::rotate_styling_frame(doc, id, index, about, angle);
+    });
+}
+
+bool StyleSession::pasteKeyStrand(std::uint32_t sourceId, std::uint32_t targetId)
+{
+    return apply_(tr("Paste Key Strand"), [&](hair::StyleDocument& doc) {
+        hair::edit::paste_key_strand(doc, sourceId, targetId);
+    });
+}
+
+bool StyleSession::mirrorKeyStrand(std::uint32_t sourceId, std::uint32_t targetId)
+{
+    return apply_(tr("Mirror Key Strand"), [&](hair::StyleDocument& doc) {
+        hair::edit::mirror_key_strand(doc, sourceId, targetId);
+    });
+}
+
+std::optional<std::uint32_t> StyleSession::mirrorWisp(std::uint32_t sourceId)
+{
+    std::uint32_t id = 0;
+    const bool ok = apply_(tr("Mirror Wisp"), [&](hair::StyleDocument& doc) {
+        id = hair::edit::mirror_wisp(doc, *head_, sourceId);
+    });
+    return ok ? std::optional<std::uint32_t>(id) : std::nullopt;
+}
+
+bool StyleSession::setDefaults(const hair::StyleDefaults& defaults)
+{
+    return apply_(tr("Change Style Defaults"), [&](hair::StyleDocument& doc) {
+        checkDefaults(defaults);
+        doc.defaults = defaults;
+    });
+}
+
+bool StyleSession::setStyleSeed(std::uint64_t seed)
+{
+    return apply_(tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; });
+}
+
+// --- view state ---
+
+void StyleSession::setWispVisible(std::uint32_t id, bool visible)
+{
+    if (!doc_.find_wisp(id) || isWispVisible(id) == visible)
+        return;
+    if (visible)
+        hidden_.erase(id);
+    else
+        hidden_.insert(id);
+    emit wispVisibilityChanged(id, visible);
+}
+
+bool StyleSession::isWispVisible(std::uint32_t id) const { return hidden_.count(id) == 0; }

@@ -19,6 +19,8 @@
 #include "libhair/style_document.h"
 #include "libhair/styling_frame.h"
 
+struct DocumentDelta;
+
 //! The open hairstyle: head, document, undo history and the generated strands of every wisp.
 //! The application's single source of truth; views listen to its signals. Every edit goes through
 //! hair::edit (libhair) inside a QUndoCommand named as the Edit menu shows it; an edit that
@@ -32,17 +34,29 @@ public:
     explicit StyleSession(QObject* parent = nullptr);
     ~StyleSession() override;
 
+    //! The built-in head (data/mannequin_head.obj, centimetres, its sidecar scalp).
+    //! \throw hair::HairError when the file cannot be loaded.
+    static std::shared_ptr<hair::Head> loadDefaultHead();
+    //! The demo style the application opens on start (data/styles/smooth_medium.json).
+    static QString defaultStylePath();
+
     // --- documents (throw hair::HairError with a message naming the file on failure; the session
-    //     is unchanged then) ---
-    //! A new, empty style on `head`.
+    //     is unchanged then). Each clears the undo history and emits documentReset. ---
+    //! A new, empty style on `head`. \throw hair::InvalidInputException for a null head.
     void newStyle(std::shared_ptr<hair::Head> head);
-    //! Opens a style; its head is `headPath` if given, else the head the style names.
+    //! Opens a style; its head is `headPath` if given, else the head the style names (relative
+    //! paths are relative to the style file), else the default head. The style's scalp list
+    //! replaces the head's, and the style must fit the head (hair::validate_against_head).
     void openStyle(const QString& path, const QString& headPath = {});
-    //! Saves to `path` (and makes it the current file); clears the dirty state.
+    //! Saves to `path` (and makes it the current file); clears the dirty state. When the
+    //! document's head path would not lead from `path` to the head in use, it is rewritten as
+    //! that head's absolute path (outside the undo history, like the file path).
     void saveStyle(const QString& path);
     //! Loads a head file and starts a new style on it.
     void importHead(const QString& path, const hair::LengthUnit& units);
 
+    //! False until the first newStyle/openStyle/importHead; head() needs one.
+    bool hasHead() const { return head_ != nullptr; }
     const hair::Head& head() const { return *head_; }
     std::shared_ptr<const hair::Head> sharedHead() const { return head_; }
     const hair::StyleDocument& document() const { return doc_; }
@@ -57,6 +71,14 @@ public:
     //! The strands of one wisp (full, or the preview fraction while previewing).
     const hair::HairStrands& strands(std::uint32_t wispId) const;
     std::size_t totalStrandCount() const;
+    //! Strands per cm^2 actually generated for a wisp (0 for an unknown or zero-area wisp).
+    double achievedDensity(std::uint32_t wispId) const;
+    //! How many times a wisp's strands have been generated since the last reset (new, open,
+    //! import count as one): lets tests and the status bar see that an edit regenerated only
+    //! what it touched. 0 for an unknown wisp.
+    std::uint64_t generationCount(std::uint32_t wispId) const;
+    //! Wall time of the last reset's full generation, in milliseconds.
+    double lastResetGenerationMs() const { return lastResetGenerationMs_; }
     //! Fraction of strands generated while `previewing` (0, 1]. Default 0.1.
     void setPreviewFraction(double fraction);
     double previewFraction() const { return previewFraction_; }
@@ -76,9 +98,13 @@ public:
     bool addControlPoint(std::uint32_t id, const glm::dvec3& position);
     bool insertControlPoint(std::uint32_t id, std::size_t index, const glm::dvec3& position);
     //! `dragging`: consecutive moves of the same point with dragging = true merge into one undo
-    //! step (a whole handle drag undoes at once).
+    //! step (a whole handle drag undoes at once). A move with dragging = false right after such
+    //! moves of the same point is the drag's last one: it merges and closes the step, so the
+    //! next drag is a step of its own. finishDrag() closes it without moving.
     bool moveControlPoint(std::uint32_t id, std::size_t index, const glm::dvec3& position,
                           bool dragging = false);
+    //! Ends the open drag step, if any (the handle was released without a final move).
+    void finishDrag();
     bool deleteControlPoint(std::uint32_t id, std::size_t index);
     bool rotateStylingFrame(std::uint32_t id, std::size_t index, hair::StylingAxis about, double angle);
     bool pasteKeyStrand(std::uint32_t sourceId, std::uint32_t targetId);
@@ -109,20 +135,46 @@ signals:
 
 private:
     friend class DocumentEditCommand;
+    //! The control point a move concerns, for merging drags.
+    struct MoveKey
+    {
+        std::uint32_t wispId{0};
+        std::size_t index{0};
+        bool dragging{false};
+    };
     //! Applies `edit` to a copy of the document; on success pushes an undo command named `name`
-    //! covering the wisps whose data changed, regenerates them and emits the signals.
-    template <class Edit> bool apply_(const QString& name, Edit&& edit, int mergeId = -1);
-    //! Swaps in `doc` and regenerates/announces the wisps in `touched` (used by undo/redo).
-    void replaceDocument_(hair::StyleDocument doc, const std::set<std::uint32_t>& touched);
+    //! holding what changed (DocumentDelta), whose redo applies it, regenerates the touched
+    //! wisps and emits the signals. A refused edit (hair::HairError) emits errorOccurred.
+    template <class Edit>
+    bool apply_(const QString& name, Edit&& edit, const std::optional<MoveKey>& move = {});
+    //! The merge id a move gets (a drag's own id, or -1), updating the open drag on success.
+    int moveMergeId_(const MoveKey& move, std::optional<MoveKey>& openAfter, int& serialAfter) const;
+    //! Applies a delta forward (redo) or backward (undo), regenerates and announces its wisps.
+    void applyDelta_(const DocumentDelta& delta, bool forward);
     void regenerate_(std::uint32_t id);
-    void resetAll_();
+    //! Every wisp's strands of `doc` on `head`, generated at once.
+    static std::map<std::uint32_t, hair::HairStrands> generateAll_(const hair::StyleDocument& doc,
+                                                                   const hair::Head& head,
+                                                                   double fraction);
+    //! Makes head/doc/strands the session's state, clears history and view state, announces.
+    void reset_(std::shared_ptr<hair::Head> head, hair::StyleDocument doc,
+                std::map<std::uint32_t, hair::HairStrands> strands, const QString& path,
+                double generationMs);
+    double fractionNow_() const { return previewing_ ? previewFraction_ : 1.0; }
 
     std::shared_ptr<hair::Head> head_;
     hair::StyleDocument doc_;
     QUndoStack undo_;
     QString filePath_;
     std::map<std::uint32_t, hair::HairStrands> strands_;
+    std::map<std::uint32_t, std::uint64_t> generations_;
+    std::set<std::uint32_t> previewed_; //!< wisps whose strands are at the preview fraction
     std::set<std::uint32_t> hidden_;
     double previewFraction_{0.1};
     bool previewing_{false};
+    double lastResetGenerationMs_{0.0};
+    //! The control point of the drag whose moves still merge, and that drag's merge id.
+    std::optional<MoveKey> openDrag_;
+    int dragSerial_{0};
+    bool pushing_{false};
 };

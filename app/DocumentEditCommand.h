@@ -1,0 +1,76 @@
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <QString>
+#include <QUndoCommand>
+
+#include "libhair/style_document.h"
+
+class StyleSession;
+
+//! What one edit changed in a StyleDocument, in both directions, and nothing else: the touched
+//! wisps before and after (by id; absent = the wisp did not exist on that side), the wisp id
+//! order when it changed, and the defaults, seed and header fields when they changed. An undo
+//! step therefore costs memory in proportion to the edit, not to the document.
+struct DocumentDelta
+{
+    struct WispChange
+    {
+        std::uint32_t id{0};
+        std::optional<hair::Wisp> before;
+        std::optional<hair::Wisp> after;
+    };
+    //! The fields no edit of the session changes today (name, head, units, scalp); kept so that
+    //! a delta is exact for any pair of documents.
+    struct Header
+    {
+        std::string name;
+        hair::HeadReference head;
+        hair::LengthUnit units;
+        std::vector<std::uint32_t> scalp;
+        bool operator==(const Header&) const = default;
+    };
+
+    std::vector<WispChange> wisps;
+    std::optional<std::vector<std::uint32_t>> orderBefore, orderAfter;
+    std::optional<hair::StyleDefaults> defaultsBefore, defaultsAfter;
+    std::optional<std::uint64_t> seedBefore, seedAfter;
+    std::optional<Header> headerBefore, headerAfter;
+
+    //! The changes that turn `before` into `after`.
+    static DocumentDelta between(const hair::StyleDocument& before, const hair::StyleDocument& after);
+
+    bool isEmpty() const;
+    //! Turns the `before` document into the `after` one (forward) or back (!forward).
+    void applyTo(hair::StyleDocument& doc, bool forward) const;
+    //! Whether wisp `change`'s strands differ between its two sides (geometry, params, seed:
+    //! not name, colour or frame rotations, which generation does not read).
+    static bool changesStrands(const WispChange& change);
+};
+
+//! One undoable edit of a StyleSession's document. It stores a DocumentDelta; undo/redo hand it
+//! to the session, which applies it and regenerates only the wisps it names.
+//! Commands with the same id() (>= 0: the session gives each handle drag its own) merge: the
+//! merged step keeps the first one's "before" and takes the last one's "after".
+class DocumentEditCommand : public QUndoCommand
+{
+public:
+    DocumentEditCommand(StyleSession* session, const QString& text, DocumentDelta delta,
+                        int mergeId = -1);
+
+    void undo() override;
+    void redo() override;
+    int id() const override { return mergeId_; }
+    bool mergeWith(const QUndoCommand* other) override;
+
+    const DocumentDelta& delta() const { return delta_; }
+
+private:
+    StyleSession* session_;
+    DocumentDelta delta_;
+    int mergeId_;
+};

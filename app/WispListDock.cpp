@@ -1,0 +1,234 @@
+#include "WispListDock.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QAction>
+#include <QColorDialog>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include "StyleSession.h"
+
+namespace {
+
+constexpr int IdRole = Qt::UserRole;
+
+double linearToSrgb(double c)
+{
+    return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055;
+}
+
+double srgbToLinear(double c)
+{
+    return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4);
+}
+
+} // namespace
+
+QColor WispListDock::toDisplayColour(const std::array<float, 3>& linear)
+{
+    return QColor::fromRgbF(linearToSrgb(linear[0]), linearToSrgb(linear[1]),
+                            linearToSrgb(linear[2]));
+}
+
+std::array<float, 3> WispListDock::fromDisplayColour(const QColor& srgb)
+{
+    return {static_cast<float>(srgbToLinear(srgb.redF())),
+            static_cast<float>(srgbToLinear(srgb.greenF())),
+            static_cast<float>(srgbToLinear(srgb.blueF()))};
+}
+
+WispListDock::WispListDock(StyleSession* session, QWidget* parent)
+    : QDockWidget(tr("Wisps"), parent), session_(session)
+{
+    setObjectName(QStringLiteral("WispListDock"));
+    auto* body = new QWidget(this);
+    auto* layout = new QVBoxLayout(body);
+    table_ = new QTableWidget(0, ColumnCount, body);
+    table_->setObjectName(QStringLiteral("wispTable"));
+    table_->setHorizontalHeaderLabels({tr("Name"), tr("Colour"), tr("Strands"), tr("Visible")});
+    table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+    table_->setSelectionMode(QAbstractItemView::SingleSelection);
+    table_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
+    table_->verticalHeader()->hide();
+    table_->horizontalHeader()->setSectionResizeMode(NameColumn, QHeaderView::Stretch);
+    for (int c = ColourColumn; c < ColumnCount; ++c)
+        table_->horizontalHeader()->setSectionResizeMode(c, QHeaderView::ResizeToContents);
+    layout->addWidget(table_);
+
+    auto* buttons = new QHBoxLayout;
+    deleteButton_ = new QPushButton(tr("Delete"), body);
+    deleteButton_->setObjectName(QStringLiteral("deleteButton"));
+    deleteButton_->setToolTip(tr("Delete the selected wisp"));
+    buttons->addStretch(1);
+    buttons->addWidget(deleteButton_);
+    layout->addLayout(buttons);
+    setWidget(body);
+
+    deleteAction_ = new QAction(tr("Delete Wisp"), table_);
+    deleteAction_->setShortcut(QKeySequence::Delete);
+    deleteAction_->setShortcutContext(Qt::WidgetShortcut);
+    table_->addAction(deleteAction_);
+
+    connect(deleteButton_, &QPushButton::clicked, this, &WispListDock::deleteSelected);
+    connect(deleteAction_, &QAction::triggered, this, &WispListDock::deleteSelected);
+    connect(table_, &QTableWidget::itemSelectionChanged, this, &WispListDock::selectionChanged_);
+    connect(table_, &QTableWidget::cellClicked, this, [this](int row, int column) {
+        if (column == ColourColumn)
+            if (QTableWidgetItem* item = table_->item(row, NameColumn))
+                chooseColour(item->data(IdRole).toUInt());
+    });
+    connect(table_, &QTableWidget::itemChanged, this, [this](QTableWidgetItem* item) {
+        if (updating_)
+            return;
+        const int row = item->row();
+        const std::uint32_t id = table_->item(row, NameColumn)->data(IdRole).toUInt();
+        if (item->column() == NameColumn)
+        {
+            const hair::Wisp* w = session_->wisp(id);
+            if (w && item->text() != QString::fromStdString(w->name) &&
+                !session_->renameWisp(id, item->text()))
+                updateRow_(row, id); // refused: show the name in force
+        }
+        else if (item->column() == VisibleColumn)
+            session_->setWispVisible(id, item->checkState() == Qt::Checked);
+    });
+
+    connect(session_, &StyleSession::documentReset, this, &WispListDock::rebuild_);
+    connect(session_, &StyleSession::wispAdded, this, &WispListDock::insertRow_);
+    connect(session_, &StyleSession::wispRemoved, this, [this](std::uint32_t id) {
+        const int row = rowOf(id);
+        if (row < 0)
+            return;
+        const bool wasSelected = selected_ == id;
+        updating_ = true;
+        table_->removeRow(row);
+        updating_ = false;
+        if (wasSelected)
+            selectionChanged_();
+    });
+    const auto update = [this](std::uint32_t id) {
+        const int row = rowOf(id);
+        if (row >= 0)
+            updateRow_(row, id);
+    };
+    connect(session_, &StyleSession::wispChanged, this, update);
+    connect(session_, &StyleSession::strandsChanged, this, update);
+    connect(session_, &StyleSession::wispVisibilityChanged, this,
+            [update](std::uint32_t id, bool) { update(id); });
+    rebuild_();
+}
+
+std::optional<std::uint32_t> WispListDock::selectedWisp() const { return selected_; }
+
+int WispListDock::rowOf(std::uint32_t id) const
+{
+    for (int row = 0; row < table_->rowCount(); ++row)
+        if (const QTableWidgetItem* item = table_->item(row, NameColumn);
+            item && item->data(IdRole).toUInt() == id)
+            return row;
+    return -1;
+}
+
+void WispListDock::selectWisp(std::uint32_t id)
+{
+    const int row = rowOf(id);
+    if (row < 0)
+        return;
+    table_->selectRow(row); // itemSelectionChanged -> selectionChanged_
+}
+
+void WispListDock::clearSelection() { table_->clearSelection(); }
+
+void WispListDock::deleteSelected()
+{
+    if (selected_)
+        session_->deleteWisp(*selected_);
+}
+
+void WispListDock::chooseColour(std::uint32_t id)
+{
+    const hair::Wisp* w = session_->wisp(id);
+    if (!w)
+        return;
+    const QColor chosen = QColorDialog::getColor(toDisplayColour(w->colour), this,
+                                                 tr("Colour of %1").arg(QString::fromStdString(w->name)));
+    if (chosen.isValid())
+        session_->setWispColour(id, fromDisplayColour(chosen));
+}
+
+void WispListDock::rebuild_()
+{
+    updating_ = true;
+    table_->setRowCount(0);
+    updating_ = false;
+    if (session_->hasHead())
+        for (const hair::Wisp& w : session_->document().wisps)
+            insertRow_(w.id);
+    selectionChanged_();
+}
+
+void WispListDock::insertRow_(std::uint32_t id)
+{
+    // The table mirrors the document's order: the row is the wisp's index there (an undone
+    // delete comes back in place).
+    const auto& wisps = session_->document().wisps;
+    int row = 0;
+    while (row < static_cast<int>(wisps.size()) && wisps[static_cast<std::size_t>(row)].id != id)
+        ++row;
+    row = std::min(row, table_->rowCount());
+    updating_ = true;
+    table_->insertRow(row);
+    auto* name = new QTableWidgetItem;
+    name->setData(IdRole, id);
+    table_->setItem(row, NameColumn, name);
+    auto* colour = new QTableWidgetItem;
+    colour->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+    colour->setToolTip(tr("Click to change the colour"));
+    table_->setItem(row, ColourColumn, colour);
+    auto* strands = new QTableWidgetItem;
+    strands->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+    strands->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    table_->setItem(row, StrandsColumn, strands);
+    auto* visible = new QTableWidgetItem;
+    visible->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemIsUserCheckable);
+    table_->setItem(row, VisibleColumn, visible);
+    updating_ = false;
+    updateRow_(row, id);
+}
+
+void WispListDock::updateRow_(int row, std::uint32_t id)
+{
+    const hair::Wisp* w = session_->wisp(id);
+    if (!w)
+        return;
+    updating_ = true;
+    table_->item(row, NameColumn)->setText(QString::fromStdString(w->name));
+    table_->item(row, ColourColumn)->setBackground(toDisplayColour(w->colour));
+    table_->item(row, StrandsColumn)->setText(QString::number(session_->strands(id).strand_count()));
+    table_->item(row, VisibleColumn)
+        ->setCheckState(session_->isWispVisible(id) ? Qt::Checked : Qt::Unchecked);
+    updating_ = false;
+}
+
+void WispListDock::selectionChanged_()
+{
+    std::optional<std::uint32_t> now;
+    const QList<QTableWidgetItem*> items = table_->selectedItems();
+    for (const QTableWidgetItem* item : items)
+        if (item->column() == NameColumn)
+            now = item->data(IdRole).toUInt();
+    deleteButton_->setEnabled(now.has_value());
+    deleteAction_->setEnabled(now.has_value());
+    if (now == selected_)
+        return;
+    selected_ = now;
+    if (selected_)
+        emit wispSelected(*selected_);
+    else
+        emit selectionCleared();
+}
