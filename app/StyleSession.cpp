@@ -96,6 +96,9 @@ bool sameFile(const fs::path& a, const fs::path& b)
 
 StyleSession::StyleSession(QObject* parent) : QObject(parent)
 {
+    // Signals carry wisp ids as std::uint32_t: queued connections and QSignalSpy need the name.
+    qRegisterMetaType<std::uint32_t>("std::uint32_t");
+    qRegisterMetaType<std::uint32_t>("uint32_t");
     connect(&undo_, &QUndoStack::cleanChanged, this,
             [this](bool clean) { emit dirtyChanged(!clean); });
     // Undo, redo or a jump in the history ends any drag: its next move is a new step.

@@ -107,9 +107,11 @@ WispListDock::WispListDock(StyleSession* session, QWidget* parent)
         const bool wasSelected = selected_ == id;
         updating_ = true;
         table_->removeRow(row);
-        updating_ = false;
+        // Qt would move the selection to a neighbour: a second Delete must not delete it.
         if (wasSelected)
-            selectionChanged_();
+            table_->clearSelection();
+        updating_ = false;
+        selectionChanged_();
     });
     const auto update = [this](std::uint32_t id) {
         const int row = rowOf(id);

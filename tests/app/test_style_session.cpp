@@ -1,0 +1,510 @@
+// StyleSession: every edit through the undo stack, undo/redo exactness, regeneration of only the
+// touched wisps, refused edits, documents (new/open/save) and the dirty flag.
+#include <chrono>
+#include <fstream>
+#include <memory>
+
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QtTest>
+
+#include "DocumentEditCommand.h"
+#include "StyleSession.h"
+#include "libhair/errors.h"
+#include "libhair/style_editing.h"
+#include "libhair/wisp_generator.h"
+
+namespace {
+
+std::shared_ptr<hair::Head> sharedDefaultHead()
+{
+    static const std::shared_ptr<hair::Head> head = StyleSession::loadDefaultHead();
+    return head;
+}
+
+// `count` scalp triangles starting at scalp index `first`.
+std::vector<std::uint32_t> scalpTriangles(std::size_t first, std::size_t count)
+{
+    const auto& scalp = sharedDefaultHead()->scalp_triangles();
+    return {scalp.begin() + static_cast<std::ptrdiff_t>(first),
+            scalp.begin() + static_cast<std::ptrdiff_t>(first + count)};
+}
+
+// A triangle of the head that is not on the scalp.
+std::uint32_t offScalpTriangle()
+{
+    const hair::Head& head = *sharedDefaultHead();
+    for (std::uint32_t t = 0; t < head.mesh().triangle_count(); ++t)
+        if (!head.is_scalp(t))
+            return t;
+    return 0;
+}
+
+QStringList undoTexts(QUndoStack* stack)
+{
+    QStringList texts;
+    for (int i = 0; i < stack->count(); ++i)
+        texts << stack->text(i);
+    return texts;
+}
+
+const DocumentEditCommand* topCommand(QUndoStack* stack)
+{
+    return dynamic_cast<const DocumentEditCommand*>(stack->command(stack->index() - 1));
+}
+
+} // namespace
+
+class TestStyleSession : public QObject
+{
+    Q_OBJECT
+
+private slots:
+    void init()
+    {
+        session_ = std::make_unique<StyleSession>();
+        session_->newStyle(sharedDefaultHead());
+    }
+    void cleanup() { session_.reset(); }
+
+    void createWispPushesCreateWispAndGeneratesItsStrands()
+    {
+        QSignalSpy added(session_.get(), &StyleSession::wispAdded);
+        const auto id = session_->createWisp(scalpTriangles(0, 30));
+        QVERIFY(id);
+        QCOMPARE(added.count(), 1);
+        QCOMPARE(added.at(0).at(0).value<std::uint32_t>(), *id);
+        QCOMPARE(undoTexts(session_->undoStack()), QStringList{"Create Wisp"});
+        QCOMPARE(session_->document().wisps.size(), std::size_t{1});
+        QVERIFY(session_->strands(*id).strand_count() > 0);
+        QCOMPARE(session_->generationCount(*id), std::uint64_t{1});
+        // Same strands as libhair generates for that wisp on its own.
+        hair::HairStrands expected;
+        hair::generate_wisp(session_->document(), *id, session_->head(), expected);
+        QCOMPARE(session_->strands(*id).points, expected.points);
+        QCOMPARE(session_->totalStrandCount(), expected.strand_count());
+    }
+
+    void everyEditUndoesToTheInitialDocumentAndRedoesToTheFinal()
+    {
+        const hair::StyleDocument initial = session_->document();
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 20));
+        const std::uint32_t b = *s.createWisp(scalpTriangles(40, 10));
+        hair::DistributionParams p = s.wisp(a)->params;
+        p.density = 200.0;
+        QVERIFY(s.setParams(a, p));
+        p.length_sd = 0.1;
+        p.max_offset = 0.3;
+        QVERIFY(s.setParams(a, p));
+        const glm::dvec3 tip = s.wisp(a)->control_points.back().position;
+        QVERIFY(s.addControlPoint(a, tip + glm::dvec3(0.0, -1.0, 0.5)));
+        const glm::dvec3 p1 = s.wisp(a)->control_points[1].position;
+        const glm::dvec3 p2 = s.wisp(a)->control_points[2].position;
+        QVERIFY(s.insertControlPoint(a, 2, 0.5 * (p1 + p2) + glm::dvec3(0.2, 0.0, 0.0)));
+        for (int step = 1; step <= 5; ++step)
+            QVERIFY(s.moveControlPoint(a, 3, p2 + glm::dvec3(0.1 * step, 0.0, 0.0), true));
+        QVERIFY(s.moveControlPoint(a, 3, p2 + glm::dvec3(0.6, 0.0, 0.0), false));
+        QVERIFY(s.deleteControlPoint(a, 1));
+        QVERIFY(s.rotateStylingFrame(a, 2, hair::StylingAxis::Tangent, 0.25));
+        QVERIFY(s.pasteKeyStrand(a, b));
+        const auto m = s.mirrorWisp(a);
+        QVERIFY(m);
+        QVERIFY(s.mirrorKeyStrand(b, *m));
+        QVERIFY(s.renameWisp(b, "fringe"));
+        QVERIFY(s.setWispColour(b, {0.5f, 0.4f, 0.1f}));
+        QVERIFY(s.setWispSeed(b, 77));
+        QVERIFY(s.setWispTriangles(b, scalpTriangles(41, 12)));
+        hair::StyleDefaults d = s.document().defaults;
+        d.new_wisp_length = 5.0;
+        QVERIFY(s.setDefaults(d));
+        QVERIFY(s.setStyleSeed(9));
+        QVERIFY(s.deleteWisp(b));
+        const hair::StyleDocument final = s.document();
+
+        QCOMPARE(undoTexts(s.undoStack()),
+                 (QStringList{"Create Wisp", "Create Wisp", "Change Density",
+                              "Change Wisp Parameters", "Add Control Point",
+                              "Insert Control Point", "Move Control Point",
+                              "Delete Control Point", "Rotate Styling Axes", "Paste Key Strand",
+                              "Mirror Wisp", "Mirror Key Strand", "Rename Wisp",
+                              "Change Wisp Colour", "Change Wisp Seed", "Change Wisp Triangles",
+                              "Change Style Defaults", "Change Style Seed", "Delete Wisp"}));
+
+        while (s.undoStack()->canUndo())
+            s.undoStack()->undo();
+        QVERIFY(s.document() == initial);
+        QCOMPARE(s.totalStrandCount(), std::size_t{0});
+        while (s.undoStack()->canRedo())
+            s.undoStack()->redo();
+        QVERIFY(s.document() == final);
+        // The strands after redo are those of a fresh generation of the final document.
+        hair::HairStrands all;
+        hair::generate_style(final, s.head(), all);
+        QCOMPARE(s.totalStrandCount(), all.strand_count());
+        for (const hair::Wisp& w : final.wisps)
+        {
+            hair::HairStrands one;
+            hair::generate_wisp(final, w.id, s.head(), one);
+            QCOMPARE(s.strands(w.id).points, one.points);
+        }
+    }
+
+    void aDragIsOneUndoStepAndTheNextDragAnother()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 5));
+        const hair::Wisp before = *s.wisp(a);
+        const glm::dvec3 start = before.control_points[2].position;
+        for (int step = 1; step <= 10; ++step)
+            QVERIFY(s.moveControlPoint(a, 2, start + glm::dvec3(0.05 * step, 0.0, 0.0), true));
+        QCOMPARE(s.undoStack()->count(), 2);
+        QCOMPARE(s.wisp(a)->control_points[2].position, start + glm::dvec3(0.5, 0.0, 0.0));
+        s.finishDrag();
+        // A second drag of the same point: a step of its own.
+        for (int step = 1; step <= 3; ++step)
+            QVERIFY(s.moveControlPoint(a, 2, start + glm::dvec3(0.5, 0.1 * step, 0.0), true));
+        QVERIFY(s.moveControlPoint(a, 2, start + glm::dvec3(0.5, 0.4, 0.0)));
+        QCOMPARE(s.undoStack()->count(), 3);
+        // A plain move after a released drag does not merge either.
+        QVERIFY(s.moveControlPoint(a, 2, start + glm::dvec3(0.5, 0.5, 0.0)));
+        QCOMPARE(s.undoStack()->count(), 4);
+        // Dragging another point starts another step.
+        QVERIFY(s.moveControlPoint(a, 3, s.wisp(a)->control_points[3].position +
+                                             glm::dvec3(0.0, 0.0, 0.2), true));
+        QCOMPARE(s.undoStack()->count(), 5);
+
+        s.undoStack()->undo();
+        s.undoStack()->undo();
+        s.undoStack()->undo();
+        QCOMPARE(s.wisp(a)->control_points[2].position, start + glm::dvec3(0.5, 0.0, 0.0));
+        s.undoStack()->undo();
+        QVERIFY(*s.wisp(a) == before);
+    }
+
+    void aDragBackToItsStartLeavesNoUndoStep()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 5));
+        const glm::dvec3 start = s.wisp(a)->control_points[1].position;
+        QVERIFY(s.moveControlPoint(a, 1, start + glm::dvec3(0.3, 0.0, 0.0), true));
+        QVERIFY(s.moveControlPoint(a, 1, start, false));
+        QCOMPARE(undoTexts(s.undoStack()), QStringList{"Create Wisp"});
+    }
+
+    void editsRegenerateOnlyTheWispsTheyTouch()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 20));
+        const std::uint32_t b = *s.createWisp(scalpTriangles(30, 20));
+        const float* bPoints = s.strands(b).points.data();
+        const std::vector<float> bCopy = s.strands(b).points;
+
+        hair::DistributionParams p = s.wisp(a)->params;
+        p.density = 300.0;
+        QVERIFY(s.setParams(a, p));
+        QVERIFY(s.moveControlPoint(a, 2, s.wisp(a)->control_points[2].position +
+                                             glm::dvec3(0.2, 0.0, 0.0)));
+        QCOMPARE(s.generationCount(a), std::uint64_t{3});
+        QCOMPARE(s.generationCount(b), std::uint64_t{1});
+        QCOMPARE(s.strands(b).points.data(), bPoints);
+        QCOMPARE(s.strands(b).points, bCopy);
+
+        // Undo and redo regenerate the same single wisp.
+        s.undoStack()->undo();
+        s.undoStack()->redo();
+        QCOMPARE(s.generationCount(a), std::uint64_t{5});
+        QCOMPARE(s.generationCount(b), std::uint64_t{1});
+
+        // Name, colour and frame rotation do not change strands: nothing is regenerated.
+        QVERIFY(s.renameWisp(a, "crown"));
+        QVERIFY(s.setWispColour(a, {0.1f, 0.2f, 0.3f}));
+        QVERIFY(s.rotateStylingFrame(a, 1, hair::StylingAxis::Normal, 0.5));
+        QCOMPARE(s.generationCount(a), std::uint64_t{5});
+        QCOMPARE(s.strands(a).wisps.front().colour, (std::array<float, 3>{0.1f, 0.2f, 0.3f}));
+
+        // The style seed feeds every wisp's streams: all are regenerated.
+        QSignalSpy strandsChanged(&s, &StyleSession::strandsChanged);
+        QVERIFY(s.setStyleSeed(12345));
+        QCOMPARE(s.generationCount(a), std::uint64_t{6});
+        QCOMPARE(s.generationCount(b), std::uint64_t{2});
+        QCOMPARE(strandsChanged.count(), 2);
+        QVERIFY(s.strands(b).points != bCopy);
+    }
+
+    void anUndoStepStoresOnlyWhatChanged()
+    {
+        StyleSession& s = *session_;
+        std::vector<std::uint32_t> ids;
+        for (std::size_t i = 0; i < 8; ++i)
+            ids.push_back(*s.createWisp(scalpTriangles(5 * i, 5)));
+        QVERIFY(s.moveControlPoint(ids[3], 1, s.wisp(ids[3])->control_points[1].position +
+                                                  glm::dvec3(0.0, 0.1, 0.0)));
+        const DocumentDelta& move = topCommand(s.undoStack())->delta();
+        QCOMPARE(move.wisps.size(), std::size_t{1});
+        QCOMPARE(move.wisps[0].id, ids[3]);
+        QVERIFY(!move.orderBefore && !move.defaultsBefore && !move.seedBefore && !move.headerBefore);
+
+        QVERIFY(s.deleteWisp(ids[5]));
+        const DocumentDelta& del = topCommand(s.undoStack())->delta();
+        QCOMPARE(del.wisps.size(), std::size_t{1});
+        QVERIFY(del.wisps[0].before && !del.wisps[0].after);
+        QVERIFY(del.orderBefore && del.orderAfter);
+    }
+
+    void undoingADeleteBringsTheWispBackInPlace()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 5));
+        const std::uint32_t b = *s.createWisp(scalpTriangles(10, 5));
+        const std::uint32_t c = *s.createWisp(scalpTriangles(20, 5));
+        s.setWispVisible(b, false);
+        QSignalSpy removed(&s, &StyleSession::wispRemoved);
+        QSignalSpy added(&s, &StyleSession::wispAdded);
+        QVERIFY(s.deleteWisp(b));
+        QCOMPARE(removed.count(), 1);
+        QCOMPARE(s.strands(b).strand_count(), std::size_t{0});
+        s.undoStack()->undo();
+        QCOMPARE(added.count(), 1);
+        QCOMPARE(s.document().wisps[0].id, a);
+        QCOMPARE(s.document().wisps[1].id, b);
+        QCOMPARE(s.document().wisps[2].id, c);
+        QVERIFY(s.strands(b).strand_count() > 0);
+        QVERIFY(s.isWispVisible(b)); // view state went with the wisp
+    }
+
+    void refusedEditsPushNothingAndTellTheUser()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 5));
+        const hair::StyleDocument before = s.document();
+        QSignalSpy errors(&s, &StyleSession::errorOccurred);
+
+        QVERIFY(!s.moveControlPoint(a, 0, glm::dvec3(1.0, 2.0, 3.0)));
+        QVERIFY(!s.createWisp({offScalpTriangle()}));
+        QVERIFY(!s.createWisp({}));
+        hair::DistributionParams p = s.wisp(a)->params;
+        p.density = 5000.0;
+        QVERIFY(!s.setParams(a, p));
+        QVERIFY(!s.deleteWisp(a + 100));
+        QVERIFY(!s.renameWisp(a, "   "));
+        QVERIFY(!s.setWispColour(a, {1.5f, 0.0f, 0.0f}));
+        QVERIFY(!s.insertControlPoint(a, 0, glm::dvec3(0.0)));
+        hair::StyleDefaults d = s.document().defaults;
+        d.new_wisp_control_points = 1;
+        QVERIFY(!s.setDefaults(d));
+
+        QCOMPARE(errors.count(), 9);
+        QVERIFY(errors.at(0).at(0).toString().startsWith("Could not move control point:"));
+        QVERIFY(errors.at(0).at(0).toString().contains("root"));
+        QVERIFY(errors.at(1).at(0).toString().contains("not on the scalp"));
+        QCOMPARE(s.undoStack()->count(), 1);
+        QVERIFY(s.document() == before);
+        QCOMPARE(s.generationCount(a), std::uint64_t{1});
+    }
+
+    void anEditThatChangesNothingPushesNothing()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 5));
+        QVERIFY(s.setParams(a, s.wisp(a)->params));
+        QVERIFY(s.renameWisp(a, QString::fromStdString(s.wisp(a)->name)));
+        QCOMPARE(s.undoStack()->count(), 1);
+    }
+
+    void saveThenOpenGivesTheSameDocumentAndACleanState()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 10));
+        QVERIFY(s.moveControlPoint(a, 2, s.wisp(a)->control_points[2].position +
+                                             glm::dvec3(0.3, 0.0, 0.1)));
+        QVERIFY(s.mirrorWisp(a));
+        QVERIFY(s.isDirty());
+        QTemporaryDir dir;
+        const QString path = dir.filePath("style.json");
+        QSignalSpy pathChanged(&s, &StyleSession::filePathChanged);
+        s.saveStyle(path);
+        QVERIFY(!s.isDirty());
+        QCOMPARE(s.filePath(), path);
+        QCOMPARE(s.displayName(), QString("style.json"));
+        QCOMPARE(pathChanged.count(), 1);
+
+        StyleSession reopened;
+        QSignalSpy reset(&reopened, &StyleSession::documentReset);
+        reopened.openStyle(path);
+        QCOMPARE(reset.count(), 1);
+        QVERIFY(reopened.document() == s.document());
+        QVERIFY(!reopened.isDirty());
+        QCOMPARE(reopened.undoStack()->count(), 0);
+        QCOMPARE(reopened.totalStrandCount(), s.totalStrandCount());
+        for (const hair::Wisp& w : s.document().wisps)
+            QCOMPARE(reopened.strands(w.id).points, s.strands(w.id).points);
+    }
+
+    void openingABrokenFileThrowsAndLeavesTheSessionAsItWas()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 10));
+        const hair::StyleDocument before = s.document();
+        QTemporaryDir dir;
+
+        const QString broken = dir.filePath("broken.json");
+        std::ofstream(broken.toStdString()) << "{ \"format\": \"hair-studio-style\", ";
+        QVERIFY_EXCEPTION_THROWN(s.openStyle(broken), hair::HairError);
+
+        // A valid document that does not fit the head: a wisp triangle off the scalp.
+        hair::StyleDocument offScalp = before;
+        offScalp.wisps[0].triangles.push_back(offScalpTriangle());
+        const QString misfit = dir.filePath("misfit.json");
+        hair::save_style(offScalp, misfit.toStdString());
+        try
+        {
+            s.openStyle(misfit);
+            QFAIL("opening a style that does not fit its head must throw");
+        }
+        catch (const hair::HairError& e)
+        {
+            QVERIFY(QString(e.what()).contains("misfit.json"));
+            QVERIFY(QString(e.what()).contains("not on the"));
+        }
+        QVERIFY_EXCEPTION_THROWN(s.openStyle(dir.filePath("missing.json")), hair::HairError);
+
+        QVERIFY(s.document() == before);
+        QCOMPARE(s.undoStack()->count(), 1);
+        QVERIFY(s.strands(a).strand_count() > 0);
+        QVERIFY(s.filePath().isEmpty());
+    }
+
+    void theDirtyFlagFollowsUndoRedoAndSave()
+    {
+        StyleSession& s = *session_;
+        QSignalSpy dirty(&s, &StyleSession::dirtyChanged);
+        QVERIFY(!s.isDirty());
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 5));
+        QVERIFY(s.isDirty());
+        QCOMPARE(dirty.count(), 1);
+        QCOMPARE(dirty.last().at(0).toBool(), true);
+        s.undoStack()->undo();
+        QVERIFY(!s.isDirty());
+        QCOMPARE(dirty.last().at(0).toBool(), false);
+        s.undoStack()->redo();
+        QVERIFY(s.isDirty());
+        QTemporaryDir dir;
+        s.saveStyle(dir.filePath("a.json"));
+        QVERIFY(!s.isDirty());
+        QCOMPARE(dirty.last().at(0).toBool(), false);
+        QVERIFY(s.renameWisp(a, "side"));
+        QVERIFY(s.isDirty());
+        s.undoStack()->undo();
+        QVERIFY(!s.isDirty());
+        s.newStyle(sharedDefaultHead());
+        QVERIFY(!s.isDirty());
+    }
+
+    void savingElsewhereKeepsTheHeadReachable()
+    {
+        // The demo style names its head relatively ("../mannequin_head.obj"); saved into another
+        // folder the path must still lead to the head.
+        StyleSession s;
+        s.openStyle(StyleSession::defaultStylePath());
+        QTemporaryDir dir;
+        const QString path = dir.filePath("copy.json");
+        s.saveStyle(path);
+        StyleSession reopened;
+        reopened.openStyle(path);
+        QVERIFY(reopened.document() == s.document());
+        QCOMPARE(reopened.head().content_hash(), s.head().content_hash());
+    }
+
+    void previewGeneratesAFractionAndFullHairWhenItEnds()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 40));
+        const std::size_t full = s.strands(a).strand_count();
+        QVERIFY(full >= 20);
+        s.setPreviewFraction(0.25);
+        s.setPreviewing(true);
+        QVERIFY(s.moveControlPoint(a, 3, s.wisp(a)->control_points[3].position +
+                                             glm::dvec3(0.2, 0.0, 0.0), true));
+        QVERIFY(s.strands(a).strand_count() < full);
+        QSignalSpy strandsChanged(&s, &StyleSession::strandsChanged);
+        s.setPreviewing(false);
+        QCOMPARE(strandsChanged.count(), 1);
+        QCOMPARE(s.strands(a).strand_count(), full);
+    }
+
+    void visibilityIsViewStateOnly()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 5));
+        QSignalSpy visibility(&s, &StyleSession::wispVisibilityChanged);
+        s.setWispVisible(a, false);
+        QVERIFY(!s.isWispVisible(a));
+        s.setWispVisible(a, false);
+        QCOMPARE(visibility.count(), 1);
+        QCOMPARE(s.undoStack()->count(), 1);
+        s.setWispVisible(a, true);
+        QVERIFY(s.isWispVisible(a));
+    }
+
+    void openingTheDemoStyleGeneratesEveryWisp()
+    {
+        StyleSession s;
+        const auto start = std::chrono::steady_clock::now();
+        s.openStyle(StyleSession::defaultStylePath());
+        const double openMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+        QCOMPARE(s.document().wisps.size(), std::size_t{394});
+        QCOMPARE(s.displayName(), QString("smooth_medium.json"));
+        hair::HairStrands all;
+        const auto styleStart = std::chrono::steady_clock::now();
+        hair::generate_style(s.document(), s.head(), all);
+        const double styleMs = std::chrono::duration<double, std::milli>(
+                                   std::chrono::steady_clock::now() - styleStart)
+                                   .count();
+        QCOMPARE(s.totalStrandCount(), all.strand_count());
+
+        // The alternative to one generate_style and a split: one generate_wisp per wisp.
+        const auto perWispStart = std::chrono::steady_clock::now();
+        hair::HairStrands one;
+        std::size_t perWispStrands = 0;
+        for (const hair::Wisp& w : s.document().wisps)
+        {
+            hair::generate_wisp(s.document(), w.id, s.head(), one);
+            perWispStrands += one.strand_count();
+        }
+        const double perWispMs = std::chrono::duration<double, std::milli>(
+                                     std::chrono::steady_clock::now() - perWispStart)
+                                     .count();
+        QCOMPARE(perWispStrands, all.strand_count());
+        qInfo("demo style: %zu strands; open %.0f ms (generation and split %.0f ms); "
+              "generate_style alone %.0f ms; per-wisp generate_wisp %.0f ms",
+              all.strand_count(), openMs, s.lastResetGenerationMs(), styleMs, perWispMs);
+
+        // A handle drag on the full style: each step copies the document, diffs it, pushes (or
+        // merges) and regenerates the one wisp.
+        const hair::Wisp& w = s.document().wisps[100];
+        const std::uint32_t id = w.id;
+        const glm::dvec3 from = w.control_points[1].position;
+        const std::uint64_t others = s.generationCount(s.document().wisps[0].id);
+        const auto dragStart = std::chrono::steady_clock::now();
+        const int steps = 20;
+        for (int i = 1; i <= steps; ++i)
+            QVERIFY(s.moveControlPoint(id, 1, from + glm::dvec3(0.01 * i, 0.0, 0.0), true));
+        const double stepMs = std::chrono::duration<double, std::milli>(
+                                  std::chrono::steady_clock::now() - dragStart)
+                                  .count() /
+                              steps;
+        QCOMPARE(s.undoStack()->count(), 1);
+        QCOMPARE(s.generationCount(s.document().wisps[0].id), others);
+        qInfo("drag step on the demo style (wisp %u, %zu strands): %.2f ms", id,
+              s.strands(id).strand_count(), stepMs);
+    }
+
+private:
+    std::unique_ptr<StyleSession> session_;
+};
+
+QTEST_MAIN(TestStyleSession)
+#include "test_style_session.moc"
