@@ -209,6 +209,21 @@ private slots:
         QCOMPARE(dock.table()->rowCount(), 394);
     }
 
+    void docksMadeBeforeAnyDocumentFollowTheFirstOpen()
+    {
+        StyleSession fresh;
+        WispListDock list(&fresh);
+        WispParamsDock params(&fresh);
+        StyleSettingsDock settings(&fresh);
+        QCOMPARE(list.table()->rowCount(), 0);
+        QVERIFY(!params.widget()->isEnabled());
+        QVERIFY(!settings.widget()->isEnabled());
+        fresh.openStyle(StyleSession::defaultStylePath());
+        QCOMPARE(list.table()->rowCount(), 394);
+        QVERIFY(settings.widget()->isEnabled());
+        QCOMPARE(child<QLabel>(&settings, "headFile")->text(), QString("mannequin_head.obj"));
+    }
+
     void theSettingsDockEditsDefaultsAndShowsTheHead()
     {
         StyleSettingsDock dock(session_.get());
