@@ -18,8 +18,10 @@ add_library(hairstudio_core STATIC
 )
 set_target_properties(hairstudio_core PROPERTIES AUTOMOC ON)
 target_include_directories(hairstudio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+find_package(Threads REQUIRED)
 target_link_libraries(hairstudio_core PUBLIC widgets libhair Qt5::Widgets VTK::GUISupportQt
-                                             ${HAIR_VTK_WIDGET_MODULES})
+                                             ${HAIR_VTK_WIDGET_MODULES}
+                                      PRIVATE Threads::Threads)
 target_compile_definitions(hairstudio_core PUBLIC HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 vtk_module_autoinit(TARGETS hairstudio_core MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES})
 hair_target_warnings(hairstudio_core)

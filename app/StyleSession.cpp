@@ -1,6 +1,11 @@
 #include "StyleSession.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <filesystem>
 #include <system_error>
@@ -66,25 +71,6 @@ QString paramsEditName(const hair::DistributionParams& a, const hair::Distributi
     return changed == 1 ? name : QStringLiteral("Change Wisp Parameters");
 }
 
-// The part of a generation that belongs to one wisp, as a HairStrands of its own.
-hair::HairStrands sliceWisp(const hair::HairStrands& all, const hair::HairStrands::WispRange& r)
-{
-    hair::HairStrands out;
-    const std::uint32_t firstPoint = all.strand_offsets[r.first_strand];
-    const std::uint32_t endPoint = all.strand_offsets[r.first_strand + r.strand_count];
-    out.points.assign(all.points.begin() + 3 * std::ptrdiff_t{firstPoint},
-                      all.points.begin() + 3 * std::ptrdiff_t{endPoint});
-    out.strand_offsets.resize(std::size_t{r.strand_count} + 1);
-    for (std::uint32_t s = 0; s <= r.strand_count; ++s)
-        out.strand_offsets[s] = all.strand_offsets[r.first_strand + s] - firstPoint;
-    out.lengths.assign(all.lengths.begin() + r.first_strand,
-                       all.lengths.begin() + r.first_strand + r.strand_count);
-    hair::HairStrands::WispRange range = r;
-    range.first_strand = 0;
-    out.wisps.push_back(range);
-    return out;
-}
-
 bool sameFile(const fs::path& a, const fs::path& b)
 {
     std::error_code ec;
@@ -126,16 +112,49 @@ QString StyleSession::defaultStylePath()
 std::map<std::uint32_t, hair::HairStrands> StyleSession::generateAll_(
     const hair::StyleDocument& doc, const hair::Head& head, double fraction)
 {
-    // One generate_style call and a split: the generator spreads all strands of the style over
-    // the threads at once, which beats one call per wisp (see docs/performance.md).
+    // One single-threaded generate_wisp per wisp, the wisps shared out over the cores. Measured
+    // on the 394-wisp demo style (release, 2 cores): ~40 ms, against ~65 ms for generate_wisp
+    // one wisp after another and ~110 ms for one generate_style split per wisp (its style-wide
+    // buffers and the copy cost more than they save). Concurrent const use of the head is what
+    // generate_style itself does (its plans are built in parallel).
     hair::GenerationOptions options;
     options.strand_fraction = fraction;
-    hair::HairStrands all;
-    hair::generate_style(doc, head, all, options);
-    std::map<std::uint32_t, hair::HairStrands> out;
-    for (const hair::HairStrands::WispRange& range : all.wisps)
-        out.emplace(range.wisp_id, sliceWisp(all, range));
-    return out;
+    options.threads = 1;
+    std::vector<hair::HairStrands> out(doc.wisps.size());
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failureMutex;
+    const auto work = [&] {
+        for (std::size_t i; (i = next++) < doc.wisps.size();)
+        {
+            try
+            {
+                hair::generate_wisp(doc, doc.wisps[i].id, head, out[i], options);
+            }
+            catch (...)
+            {
+                const std::lock_guard<std::mutex> lock(failureMutex);
+                if (!failure)
+                    failure = std::current_exception();
+                next = doc.wisps.size();
+            }
+        }
+    };
+    const std::size_t workers = std::min<std::size_t>(
+        std::max(1u, std::thread::hardware_concurrency()), doc.wisps.size());
+    std::vector<std::thread> pool;
+    for (std::size_t k = 1; k < workers; ++k)
+        pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool)
+        t.join();
+    if (failure)
+        std::rethrow_exception(failure);
+
+    std::map<std::uint32_t, hair::HairStrands> strands;
+    for (std::size_t i = 0; i < doc.wisps.size(); ++i)
+        strands.emplace(doc.wisps[i].id, std::move(out[i]));
+    return strands;
 }
 
 void StyleSession::reset_(std::shared_ptr<hair::Head> head, hair::StyleDocument doc,

@@ -152,7 +152,8 @@ private:
     //! Applies a delta forward (redo) or backward (undo), regenerates and announces its wisps.
     void applyDelta_(const DocumentDelta& delta, bool forward);
     void regenerate_(std::uint32_t id);
-    //! Every wisp's strands of `doc` on `head`, generated at once.
+    //! Every wisp's strands of `doc` on `head`, the wisps generated in parallel.
+    //! \throw hair::HairError as hair::generate_wisp.
     static std::map<std::uint32_t, hair::HairStrands> generateAll_(const hair::StyleDocument& doc,
                                                                    const hair::Head& head,
                                                                    double fraction);

@@ -1,5 +1,6 @@
 // StyleSession: every edit through the undo stack, undo/redo exactness, regeneration of only the
 // touched wisps, refused edits, documents (new/open/save) and the dirty flag.
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <memory>
@@ -142,6 +143,17 @@ private slots:
         hair::HairStrands all;
         hair::generate_style(final, s.head(), all);
         QCOMPARE(s.totalStrandCount(), all.strand_count());
+        // The parallel per-wisp generation of the session is bit-identical to generate_style.
+        for (const hair::HairStrands::WispRange& r : all.wisps)
+        {
+            const hair::HairStrands& mine = s.strands(r.wisp_id);
+            QCOMPARE(mine.strand_count(), std::size_t{r.strand_count});
+            const std::size_t first = all.strand_offsets[r.first_strand];
+            const std::size_t end = all.strand_offsets[r.first_strand + r.strand_count];
+            QCOMPARE(mine.points.size(), 3 * (end - first));
+            QVERIFY(std::equal(mine.points.begin(), mine.points.end(),
+                               all.points.begin() + static_cast<std::ptrdiff_t>(3 * first)));
+        }
         for (const hair::Wisp& w : final.wisps)
         {
             hair::HairStrands one;
@@ -465,7 +477,7 @@ private slots:
                                    .count();
         QCOMPARE(s.totalStrandCount(), all.strand_count());
 
-        // The alternative to one generate_style and a split: one generate_wisp per wisp.
+        // The alternatives to the session's parallel per-wisp generation, for comparison.
         const auto perWispStart = std::chrono::steady_clock::now();
         hair::HairStrands one;
         std::size_t perWispStrands = 0;
@@ -478,8 +490,8 @@ private slots:
                                      std::chrono::steady_clock::now() - perWispStart)
                                      .count();
         QCOMPARE(perWispStrands, all.strand_count());
-        qInfo("demo style: %zu strands; open %.0f ms (generation and split %.0f ms); "
-              "generate_style alone %.0f ms; per-wisp generate_wisp %.0f ms",
+        qInfo("demo style: %zu strands; open %.0f ms, of which generation %.0f ms; "
+              "one generate_style %.0f ms; generate_wisp one wisp after another %.0f ms",
               all.strand_count(), openMs, s.lastResetGenerationMs(), styleMs, perWispMs);
 
         // A handle drag on the full style: each step copies the document, diffs it, pushes (or
