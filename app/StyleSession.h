@@ -110,7 +110,10 @@ public:
     bool pasteKeyStrand(std::uint32_t sourceId, std::uint32_t targetId);
     bool mirrorKeyStrand(std::uint32_t sourceId, std::uint32_t targetId);
     std::optional<std::uint32_t> mirrorWisp(std::uint32_t sourceId);
+    //! Defaults apply to wisps created later; nothing is regenerated. Emits defaultsChanged.
     bool setDefaults(const hair::StyleDefaults& defaults);
+    //! The style seed feeds every wisp's random streams: every wisp is regenerated
+    //! (strandsChanged for each), then defaultsChanged.
     bool setStyleSeed(std::uint64_t seed);
 
     // --- view state (not in the document, not undoable) ---
@@ -122,7 +125,9 @@ signals:
     void documentReset();
     void wispAdded(std::uint32_t id);
     void wispRemoved(std::uint32_t id);
-    //! The wisp's document data and its strands changed.
+    //! The wisp's document data changed, and its strands with it where they depend on what
+    //! changed (name, colour and frame rotations leave the strands as they are; a colour change
+    //! updates the colour of the strands' wisp range).
     void wispChanged(std::uint32_t id);
     //! Only the strands changed (preview on/off).
     void strandsChanged(std::uint32_t id);
