@@ -5,6 +5,10 @@ add_library(hairstudio_core STATIC
   DistributionParamsForm.h
   DocumentEditCommand.cpp
   DocumentEditCommand.h
+  HairView.cpp
+  HairView.h
+  MainWindow.cpp
+  MainWindow.h
   SeedEdit.cpp
   SeedEdit.h
   StyleSession.cpp
@@ -25,3 +29,10 @@ target_link_libraries(hairstudio_core PUBLIC widgets libhair Qt5::Widgets VTK::G
 target_compile_definitions(hairstudio_core PUBLIC HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 vtk_module_autoinit(TARGETS hairstudio_core MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES})
 hair_target_warnings(hairstudio_core)
+
+add_executable(hairstudio main.cpp)
+set_target_properties(hairstudio PROPERTIES AUTOMOC ON)
+target_link_libraries(hairstudio PRIVATE hairstudio_core)
+target_compile_definitions(hairstudio PRIVATE HAIR_VERSION="${PROJECT_VERSION}")
+vtk_module_autoinit(TARGETS hairstudio MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES})
+hair_target_warnings(hairstudio)

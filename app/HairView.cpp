@@ -673,3 +673,8 @@ void HairView::onHandleEnd_(vtkObject*, unsigned long, void* self, void*)
     view->updateAxesAndHandle_();
     view->render();
 }
+
+vtkRenderer* HairView::renderer() const
+{
+    return renderer_;
+}

@@ -73,7 +73,7 @@ public:
     QImage grabImage();
     //! The widget VTK renders into (tests convert positions through it).
     QVTKOpenGLNativeWidget* vtkWidget() const { return vtkWidget_; }
-    vtkRenderer* renderer() const { return renderer_; }
+    vtkRenderer* renderer() const;
     //! Re-renders now.
     void render();
 

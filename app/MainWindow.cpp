@@ -52,13 +52,21 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     connect(view_, &HairView::hint, this, [this](const QString& text) { statusBar()->showMessage(text); });
     connect(view_, &HairView::wispSelected, this, [this](std::optional<std::uint32_t> id) {
         if (id)
+        {
             wispList_->selectWisp(*id);
-        wispParams_->setWisp(id);
+            wispParams_->setWisp(*id);
+        }
+        else
+        {
+            wispList_->clearSelection();
+            wispParams_->clearWisp();
+        }
         updateActions_();
     });
     connect(view_, &HairView::selectionChanged, this, [this] { updateActions_(); });
     connect(view_, &HairView::controlPointSelected, this, [this](auto) { updateActions_(); });
     connect(wispList_, &WispListDock::wispSelected, this, [this](std::uint32_t id) { view_->selectWisp(id); });
+    connect(wispList_, &WispListDock::selectionCleared, this, [this] { view_->selectWisp(std::nullopt); });
     connect(session_, &StyleSession::errorOccurred, this, [this](const QString& m) { showError_(m); });
     connect(session_, &StyleSession::dirtyChanged, this, [this](bool) { updateTitle_(); });
     connect(session_, &StyleSession::filePathChanged, this, [this](const QString&) { updateTitle_(); });
