@@ -1,11 +1,9 @@
 #!/usr/bin/env bash
-# Sets up (Debian packages), builds the release preset and runs hairgen: with no arguments it
-# generates the smooth demo style on the built-in default head into out/smooth_medium.hair.
-# Any arguments are passed to hairgen (e.g. `scripts/run.sh generate --style data/styles/curly_short.json`).
+# Sets up (Debian packages), builds the release preset and starts Hair Studio on the built-in
+# default head with the smooth demo style. Arguments go to the application
+# (e.g. `scripts/run.sh data/styles/curly_short.json`, or `--head FILE --units mm`).
+# Needs a display; on a machine without one: xvfb-run -a scripts/run.sh --screenshot out.png
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh release
-mkdir -p out
-root=$(pwd)
-cd out
-exec "$root/build/release/hairgen/hairgen" "$@"
+exec build/release/app/hairstudio "$@"
