@@ -178,10 +178,13 @@ void HairView::rebuildAll_()
     scalpPicker_->SetHead(&session_->head());
     scalpPicker_->SetHeadActor(headActor_);
     for (const hair::Wisp& w : session_->document().wisps)
-        updateWisp_(w.id);
+    {
+        updateKey_(w.id);
+        updateHair_(w.id);
+    }
     rebuildHeadColours_();
     updateAxesAndHandle_();
-    resetCamera();
+    placeDefaultCamera_();
     emit selectionChanged();
     emit wispSelected(selectedWisp_);
     emitHint_();
@@ -270,7 +273,33 @@ void HairView::updateHair_(std::uint32_t id)
         renderer_->AddActor(h.actor);
         it = hair_.emplace(id, h).first;
     }
-    hairvtk::MakeStrandsPolyData(session_->strands(id), it->second.data);
+    const hair::HairStrands& all = session_->strands(id);
+    if (displayFraction_ >= 1.0)
+        hairvtk::MakeStrandsPolyData(all, it->second.data);
+    else
+    {
+        // The prefix of every wisp range: copies only the strands that are drawn.
+        hair::HairStrands shown;
+        shown.strand_offsets.push_back(0);
+        for (const auto& range : all.wisps)
+        {
+            const auto keep = static_cast<std::uint32_t>(
+                std::ceil(static_cast<double>(range.strand_count) * displayFraction_));
+            auto copy = range;
+            copy.first_strand = static_cast<std::uint32_t>(shown.lengths.size());
+            copy.strand_count = keep;
+            shown.wisps.push_back(copy);
+            for (std::uint32_t k = 0; k < keep; ++k)
+            {
+                const std::size_t s = range.first_strand + k;
+                const float* p = all.strand_points(s);
+                shown.points.insert(shown.points.end(), p, p + 3 * all.strand_size(s));
+                shown.strand_offsets.push_back(static_cast<std::uint32_t>(shown.points.size() / 3));
+                shown.lengths.push_back(all.lengths[s]);
+            }
+        }
+        hairvtk::MakeStrandsPolyData(shown, it->second.data);
+    }
     it->second.data->Modified();
     it->second.actor->SetVisibility(showHair_ && session_->isWispVisible(id));
 }
@@ -424,7 +453,21 @@ void HairView::setHairVisible(bool on)
     render();
 }
 
+void HairView::setDisplayFraction(double fraction)
+{
+    displayFraction_ = std::clamp(fraction, 1e-3, 1.0);
+    for (const hair::Wisp& w : session_->document().wisps)
+        updateHair_(w.id);
+    render();
+}
+
 void HairView::setCameraView(CameraView view)
+{
+    placeCamera_(view);
+    render();
+}
+
+void HairView::placeCamera_(CameraView view)
 {
     vtkCamera* cam = renderer_->GetActiveCamera();
     double b[6];
@@ -452,18 +495,22 @@ void HairView::setCameraView(CameraView view)
     }
     renderer_->ResetCamera();
     renderer_->ResetCameraClippingRange();
-    render();
 }
 
 void HairView::resetCamera()
 {
-    setCameraView(CameraView::Front);
+    placeDefaultCamera_();
+    render();
+}
+
+void HairView::placeDefaultCamera_()
+{
+    placeCamera_(CameraView::Front);
     vtkCamera* cam = renderer_->GetActiveCamera();
     cam->Azimuth(30);
     cam->Elevation(10);
     renderer_->ResetCamera();
     renderer_->ResetCameraClippingRange();
-    render();
 }
 
 QImage HairView::grabImage()
@@ -475,7 +522,9 @@ QImage HairView::grabImage()
 void HairView::render()
 {
     renderer_->ResetCameraClippingRange();
-    window_->Render();
+    // Before the widget is shown there is no context; its first paint renders anyway.
+    if (vtkWidget_->isVisible())
+        window_->Render();
 }
 
 void HairView::emitHint_()

@@ -65,6 +65,11 @@ public:
     void setKeyStrandsVisible(bool on);
     void setHairVisible(bool on);
 
+    //! Draw only the first `fraction` of each wisp's strands (the preview level of detail: a
+    //! generated preview is exactly such a prefix, so nothing is regenerated). 1 = all.
+    void setDisplayFraction(double fraction);
+    double displayFraction() const { return displayFraction_; }
+
     // Camera.
     void setCameraView(CameraView view);
     void resetCamera();
@@ -94,6 +99,8 @@ private:
     void updateKey_(std::uint32_t id);
     void updateAxesAndHandle_();
     void emitHint_();
+    void placeCamera_(CameraView view);
+    void placeDefaultCamera_();
 
     static void onLeftPress_(vtkObject*, unsigned long, void* self, void*);
     static void onMouseMove_(vtkObject*, unsigned long, void* self, void*);
@@ -137,6 +144,7 @@ private:
     std::optional<std::size_t> selectedPoint_;
     hair::StylingAxis activeAxis_{hair::StylingAxis::Normal};
     double brushRadius_{1.0};
+    double displayFraction_{1.0};
     bool painting_{false};
     bool painterRemoves_{false};
     bool dragging_{false};

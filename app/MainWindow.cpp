@@ -170,8 +170,13 @@ void MainWindow::createActions_()
     toggle("actionShowScalp", tr("Show &Scalp"), true, [this](bool on) { view_->setScalpVisible(on); });
     toggle("actionShowKeys", tr("Show &Key Strands"), true, [this](bool on) { view_->setKeyStrandsVisible(on); });
     toggle("actionShowHair", tr("Show &Hair"), true, [this](bool on) { view_->setHairVisible(on); });
-    toggle("actionPreview", tr("&Preview (reduced detail)"), false,
-           [this](bool on) { session_->setPreviewing(on); });
+    toggle("actionPreview", tr("&Preview (reduced detail)"), false, [this](bool on) {
+        view_->setDisplayFraction(on ? session_->previewFraction() : 1.0);
+        statusBar()->showMessage(on ? tr("Preview: drawing %1% of the strands (View > Preview for all)")
+                                          .arg(session_->previewFraction() * 100.0)
+                                    : tr("Drawing all strands"),
+                                 6000);
+    });
 }
 
 void MainWindow::createMenus_()

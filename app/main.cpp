@@ -4,6 +4,10 @@
 
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QOffscreenSurface>
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
+#include <QStatusBar>
 #include <QTimer>
 #include <QCommandLineParser>
 #include <QMessageBox>
@@ -12,10 +16,29 @@
 
 #include <cstdio>
 
+#include <QAction>
+
 #include "HairView.h"
 #include "MainWindow.h"
 #include "StyleSession.h"
 #include "libhair/units.h"
+
+namespace {
+// Whether the default OpenGL context is Mesa's software rasterizer.
+bool softwareOpenGL()
+{
+    QOffscreenSurface surface;
+    surface.create();
+    QOpenGLContext context;
+    if (!context.create() || !context.makeCurrent(&surface))
+        return false;
+    const auto* renderer = reinterpret_cast<const char*>(context.functions()->glGetString(GL_RENDERER));
+    const QString name = renderer ? QString::fromLatin1(renderer) : QString();
+    context.doneCurrent();
+    return name.contains("llvmpipe", Qt::CaseInsensitive) || name.contains("softpipe", Qt::CaseInsensitive) ||
+           name.contains("swrast", Qt::CaseInsensitive);
+}
+} // namespace
 
 int main(int argc, char** argv)
 {
@@ -62,16 +85,28 @@ int main(int argc, char** argv)
         QMessageBox::warning(nullptr, "Hair Studio", QString::fromUtf8(e.what()));
     }
 
+    const double loaded_ms = static_cast<double>(startup.nsecsElapsed()) / 1e6;
     MainWindow window(&session);
+    // Software OpenGL (Mesa llvmpipe, e.g. under Xvfb or in a VM) draws about a million points a
+    // second: start in preview so that the window comes up at once; View > Preview shows all.
+    if (softwareOpenGL())
+    {
+        window.action("actionPreview")->setChecked(true);
+        window.statusBar()->showMessage(
+            QObject::tr("Software OpenGL detected: drawing a preview of the strands (View > Preview "
+                        "draws them all)"),
+            10000);
+    }
     window.show();
     if (parser.isSet(screenshotOption))
     {
         const QString path = parser.value(screenshotOption);
-        QTimer::singleShot(0, &window, [&window, path, &startup] {
+        QTimer::singleShot(0, &window, [&window, path, &startup, loaded_ms] {
             window.view()->render();
             const bool ok = window.grab().save(path);
-            std::fprintf(stderr, "hairstudio: %s %s after %.0f ms\n", ok ? "saved" : "could not save",
-                         path.toLocal8Bit().constData(), static_cast<double>(startup.nsecsElapsed()) / 1e6);
+            std::fprintf(stderr, "hairstudio: %s %s after %.0f ms (style loaded and generated at %.0f ms)\n",
+                         ok ? "saved" : "could not save", path.toLocal8Bit().constData(),
+                         static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms);
             QApplication::exit(ok ? 0 : 1);
         });
     }
