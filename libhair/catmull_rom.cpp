@@ -104,7 +104,7 @@ glm::dvec3 CatmullRomSpline::tangent_at_control_point(std::size_t i) const
     const double len = glm::length(d);
     if (len > 0.0)
         return d / len;
-    // Only for coincident control points; fall back to the nearest non-zero chord.
+    // Only for coincident control points; fall back to the first non-zero chord.
     for (std::size_t k = 0; k + 1 < points_.size(); ++k)
     {
         const glm::dvec3 chord = points_[k + 1] - points_[k];
@@ -133,6 +133,7 @@ SampledCurve sample_curve(const CatmullRomSpline& spline, int samples_per_segmen
         for (int k = 0; k <= last; ++k)
         {
             const double t = k * inv;
+            // Interpolating spline: the sample at t = 0 is exactly control point s.
             curve.positions.push_back(spline.evaluate(s, t));
             glm::dvec3 d = spline.derivative(s, t);
             const double len = glm::length(d);
@@ -140,7 +141,7 @@ SampledCurve sample_curve(const CatmullRomSpline& spline, int samples_per_segmen
             curve.parameter.push_back(static_cast<double>(s) + t);
         }
     }
-    // Interpolating spline: sample points at t = 0 are exactly the control points.
+    // A zero derivative (coincident points) has no direction: borrow the previous sample's.
     for (std::size_t i = 0; i < curve.tangents.size(); ++i)
         if (curve.tangents[i] == glm::dvec3(0.0))
             curve.tangents[i] = i > 0 ? curve.tangents[i - 1]
@@ -153,15 +154,6 @@ SampledCurve sample_curve(const CatmullRomSpline& spline, int samples_per_segmen
         curve.arc_length.push_back(acc);
     }
     return curve;
-}
-
-CatmullRomSpline key_strand_spline(const Wisp& wisp)
-{
-    std::vector<glm::dvec3> points;
-    points.reserve(wisp.control_points.size());
-    for (const ControlPoint& c : wisp.control_points)
-        points.push_back(c.position);
-    return CatmullRomSpline(std::move(points), wisp.params.parameterization);
 }
 
 double polyline_length(const std::vector<glm::dvec3>& points)

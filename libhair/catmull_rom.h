@@ -5,9 +5,11 @@
 
 #include <glm/vec3.hpp>
 
-#include "style_document.h"
 
 namespace hair {
+
+//! How a key strand's Catmull-Rom spline is parameterised.
+enum class Parameterization { Uniform, Centripetal };
 
 //! A Catmull-Rom spline through its control points (at least 2). Segment i runs from control
 //! point i to i+1; the end segments use phantom points P(-1) = 2 P0 - P1 and
@@ -51,10 +53,6 @@ struct SampledCurve
 //! point: (n - 1) * samples_per_segment + 1 points. Arc length is first-order (chord sums).
 //! \throw InvalidInputException when samples_per_segment < 1.
 SampledCurve sample_curve(const CatmullRomSpline& spline, int samples_per_segment);
-
-//! The key strand spline of a wisp: its control points with its parameterisation.
-//! \throw InvalidInputException as the constructor.
-CatmullRomSpline key_strand_spline(const Wisp& wisp);
 
 //! Length of a polyline (sum of chord lengths).
 double polyline_length(const std::vector<glm::dvec3>& points);

@@ -34,7 +34,7 @@ public:
 };
 
 //! A style document that fails validation. The message starts with the JSON path of the field
-//! at fault, e.g. `wisps[3] (id 7 "fringe").params.density: must be > 0`.
+//! at fault, e.g. `wisps[3] (id 7 "fringe").params.density: must be a number in [0, 2000], got -5`.
 class DocumentException : public IOException
 {
 public:

@@ -130,10 +130,6 @@ private:
     std::uint64_t s_[4];
 };
 
-} // namespace hair
-
-namespace hair {
-
 //! The identity of one wisp's random streams.
 struct WispStreams
 {

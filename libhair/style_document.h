@@ -8,6 +8,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/vec3.hpp>
 
+#include "catmull_rom.h"
 #include "head.h"
 #include "units.h"
 
@@ -18,8 +19,6 @@ namespace hair {
 constexpr std::size_t max_control_points = 1000; //!< per key strand
 constexpr double max_coordinate = 1e9;           //!< |coordinate| and lengths, head units
 
-//! How a key strand's Catmull-Rom spline is parameterised.
-enum class Parameterization { Uniform, Centripetal };
 //! How member roots are spread over a wisp's triangles.
 enum class RootSampling { Uniform, BlueNoise };
 

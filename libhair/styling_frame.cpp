@@ -6,6 +6,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "catmull_rom.h"
+#include "wisp_generator.h"
 #include "rotation_minimizing_frames.h"
 
 namespace hair {

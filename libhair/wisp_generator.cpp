@@ -408,6 +408,15 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
 
 } // namespace
 
+CatmullRomSpline key_strand_spline(const Wisp& wisp)
+{
+    std::vector<glm::dvec3> points;
+    points.reserve(wisp.control_points.size());
+    for (const ControlPoint& c : wisp.control_points)
+        points.push_back(c.position);
+    return CatmullRomSpline(std::move(points), wisp.params.parameterization);
+}
+
 KeyStrand build_key_strand(const Wisp& wisp, const Head& head)
 {
     if (wisp.control_points.size() < 2)

@@ -19,6 +19,10 @@ struct KeyStrand
     double length{0.0};         //!< first-order arc length (head units)
 };
 
+//! The key strand spline of a wisp: its control points with its parameterisation.
+//! \throw InvalidInputException as the CatmullRomSpline constructor.
+CatmullRomSpline key_strand_spline(const Wisp& wisp);
+
 //! Samples the key strand with the wisp's parameterisation and samples per segment, and frames
 //! it with RMFs whose first normal is the scalp normal at the root.
 KeyStrand build_key_strand(const Wisp& wisp, const Head& head);

@@ -8,11 +8,19 @@
 
 using namespace hair;
 
-TEST(Random, SeedsLikeTheReferenceSplitMix64)
+TEST(Random, SeedsLikeTheReferenceSplitMix64AndXoshiro256StarStar)
 {
-    // The reference SplitMix64 started at 0 yields 0xe220a8397b1dcdaf first; our generator's
-    // first state word is that value, and mix64(0) is the same finaliser.
+    // The reference SplitMix64 started at 0 yields 0xe220a8397b1dcdaf first, and mix64 is the
+    // same finaliser.
     EXPECT_EQ(mix64(0), 0xe220a8397b1dcdafull);
+    // Random(0) seeds its four words with SplitMix64 outputs 1-4 (0xe220a8397b1dcdaf,
+    // 0x6e789e6aa1b965f4, 0x06c45d188009454f, 0xf88bb8a8724c81ec), so its first output is
+    // rotl(s1 * 5, 7) * 9 of the reference xoshiro256**, computed here independently.
+    const std::uint64_t s1 = 0x6e789e6aa1b965f4ull;
+    const std::uint64_t x = s1 * 5;
+    const std::uint64_t expected = ((x << 7) | (x >> 57)) * 9;
+    Random rng(0);
+    EXPECT_EQ(rng.next_u64(), expected);
 }
 
 TEST(Random, GoldenValuesPinTheStreams)
