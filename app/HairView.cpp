@@ -321,11 +321,16 @@ void HairView::updateAxesAndHandle_()
     axes_->SetVisibility(true);
     selectedPointData_->ShallowCopy(hairvtk::MakeVertices({p}));
 
-    double dir[3];
-    hairvtk::ToVtk(frame.axis(activeAxis_), dir);
-    placer_->SetAxis(origin, dir);
+    // During a drag the handle stays on the axis it started on: the frame at the moved point
+    // turns with the key strand (its tangent and nearest scalp normal change), and following it
+    // would let the point wander off the axis the user is dragging along.
     if (!dragging_)
+    {
+        double dir[3];
+        hairvtk::ToVtk(frame.axis(activeAxis_), dir);
+        placer_->SetAxis(origin, dir);
         handleRep_->SetWorldPosition(origin);
+    }
     // The root stays at its triangle's centre: it shows its arrows but has no handle.
     if (i == 0)
         handle_->EnabledOff();
