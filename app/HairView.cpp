@@ -674,6 +674,8 @@ void HairView::onHandleEnd_(vtkObject*, unsigned long, void* self, void*)
     if (!view->dragging_)
         return;
     view->dragging_ = false;
+    // The drag is one undo step: close it, so that the next drag of this point is a step of its own.
+    view->session_->finishDrag();
     view->session_->setPreviewing(false);
     view->updateAxesAndHandle_();
     view->render();
