@@ -104,12 +104,17 @@ WispListDock::WispListDock(StyleSession* session, QWidget* parent)
         const int row = rowOf(id);
         if (row < 0)
             return;
-        const bool wasSelected = selected_ == id;
+        // Qt moves the selection to a neighbour when the current row goes, even when the view
+        // already cleared the selection: keep what was selected (a second Delete must not delete
+        // the neighbour).
+        const std::optional<std::uint32_t> keep =
+            selected_ == id ? std::nullopt : selected_;
         updating_ = true;
         table_->removeRow(row);
-        // Qt would move the selection to a neighbour: a second Delete must not delete it.
-        if (wasSelected)
-            table_->clearSelection();
+        table_->clearSelection();
+        if (keep)
+            if (const int kept = rowOf(*keep); kept >= 0)
+                table_->selectRow(kept);
         updating_ = false;
         selectionChanged_();
     });
@@ -219,6 +224,8 @@ void WispListDock::updateRow_(int row, std::uint32_t id)
 
 void WispListDock::selectionChanged_()
 {
+    if (updating_)
+        return; // the table is being rebuilt or a row removed: the caller reports once it is done
     std::optional<std::uint32_t> now;
     const QList<QTableWidgetItem*> items = table_->selectedItems();
     for (const QTableWidgetItem* item : items)
