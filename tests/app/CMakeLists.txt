@@ -1,5 +1,5 @@
-# Qt application tests (QtTest). Plain widgets only: they run on the offscreen platform, no X
-# server or OpenGL needed.
+# Qt application tests (QtTest). The session and dock suites use plain widgets only: they run on
+# the offscreen platform, no X server or OpenGL needed.
 function(hair_app_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE hairstudio_core Qt5::Test)
@@ -11,3 +11,18 @@ endfunction()
 
 hair_app_test(test_style_session)
 hair_app_test(test_docks)
+
+# The real main window with its VTK view: QVTKOpenGLNativeWidget draws only on the xcb platform,
+# so this one runs under an X server (scripts/test.sh runs ctest under xvfb-run) and skips, as
+# ctest reports, when DISPLAY is unset. Baselines of its screenshot tests live in baselines/;
+# failing screenshots and their diffs are written next to the binary.
+add_executable(test_main_window test_main_window.cpp)
+target_link_libraries(test_main_window PRIVATE hairstudio_core Qt5::Test)
+set_target_properties(test_main_window PROPERTIES AUTOMOC ON)
+target_compile_definitions(test_main_window PRIVATE
+  HAIR_APP_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
+vtk_module_autoinit(TARGETS test_main_window MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES})
+hair_target_warnings(test_main_window)
+add_test(NAME app.test_main_window COMMAND test_main_window)
+set_tests_properties(app.test_main_window PROPERTIES TIMEOUT 300
+  SKIP_REGULAR_EXPRESSION "SKIP   : TestMainWindow::initTestCase")

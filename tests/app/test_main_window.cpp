@@ -1,0 +1,658 @@
+// The real main window under Xvfb (xcb platform, llvmpipe): triangles selected by mouse clicks
+// on the VTK widget, wisps created, control points added and dragged along the active styling
+// axis with the handle widget, copy/paste, mirror, delete, undo to the start and redo to the end,
+// save and reopen, and screenshots compared against baselines in tests/app/baselines/.
+//
+// The workflow slots run in order on one window and build on each other. Without a display the
+// whole suite skips (initTestCase says why). HAIR_UPDATE_BASELINES=1 rewrites the baselines.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <set>
+#include <vector>
+
+#include <QAction>
+#include <QApplication>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QImage>
+#include <QLabel>
+#include <QMouseEvent>
+#include <QSettings>
+#include <QSurfaceFormat>
+#include <QTemporaryDir>
+#include <QTimer>
+#include <QUndoStack>
+#include <QVTKOpenGLNativeWidget.h>
+#include <QWindow>
+#include <QtTest>
+
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+
+#include <vtkActor.h>
+#include <vtkActorCollection.h>
+#include <vtkCamera.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkMapper.h>
+#include <vtkPolyData.h>
+#include <vtkRenderer.h>
+#include <vtkSmartPointer.h>
+
+#include "HairView.h"
+#include "MainWindow.h"
+#include "StyleSession.h"
+#include "WispListDock.h"
+#include "libhair/mesh.h"
+#include "libhair/styling_frame.h"
+#include "vtkHairScalpPicker.h"
+
+namespace {
+
+constexpr int kWindowWidth = 1200;
+constexpr int kWindowHeight = 800;
+constexpr int kShotWidth = 400;
+constexpr int kShotHeight = 300;
+
+bool haveDisplay()
+{
+    const char* display = std::getenv("DISPLAY");
+    return display && *display;
+}
+
+//! Image comparison with a tolerance: the mean absolute difference of each channel and the
+//! fraction of pixels where some channel differs by more than `pixelThreshold`.
+struct ImageDiff
+{
+    double meanAbs[3]{0, 0, 0}; //!< per channel, in 0..255
+    double badFraction{0};
+    QImage diff; //!< |actual - expected| per channel, amplified 4x
+};
+
+ImageDiff compareImages(const QImage& actual, const QImage& expected, int pixelThreshold)
+{
+    ImageDiff r;
+    const QImage a = actual.convertToFormat(QImage::Format_RGB888);
+    const QImage e = expected.convertToFormat(QImage::Format_RGB888);
+    r.diff = QImage(a.size(), QImage::Format_RGB888);
+    double sum[3]{0, 0, 0};
+    long bad = 0;
+    for (int y = 0; y < a.height(); ++y)
+    {
+        const uchar* pa = a.constScanLine(y);
+        const uchar* pe = e.constScanLine(y);
+        uchar* pd = r.diff.scanLine(y);
+        for (int x = 0; x < a.width(); ++x)
+        {
+            int worst = 0;
+            for (int c = 0; c < 3; ++c)
+            {
+                const int d = std::abs(int(pa[3 * x + c]) - int(pe[3 * x + c]));
+                sum[c] += d;
+                worst = std::max(worst, d);
+                pd[3 * x + c] = static_cast<uchar>(std::min(255, 4 * d));
+            }
+            if (worst > pixelThreshold)
+                ++bad;
+        }
+    }
+    const double n = static_cast<double>(a.width()) * a.height();
+    for (int c = 0; c < 3; ++c)
+        r.meanAbs[c] = sum[c] / n;
+    r.badFraction = static_cast<double>(bad) / n;
+    return r;
+}
+
+//! Signed distance of `p` from the edges of a 2D triangle, positive inside: the smallest one.
+double insideMargin(const glm::dvec2& p, const glm::dvec2 v[3])
+{
+    const auto cross = [](const glm::dvec2& a, const glm::dvec2& b) { return a.x * b.y - a.y * b.x; };
+    const double orientation = cross(v[1] - v[0], v[2] - v[0]) > 0 ? 1.0 : -1.0;
+    double margin = 1e300;
+    for (int i = 0; i < 3; ++i)
+    {
+        const glm::dvec2 a = v[i], b = v[(i + 1) % 3];
+        const double len = glm::length(b - a);
+        if (len <= 0)
+            return -1;
+        margin = std::min(margin, orientation * cross(b - a, p - a) / len);
+    }
+    return margin;
+}
+
+} // namespace
+
+class TestMainWindow : public QObject
+{
+    Q_OBJECT
+
+private:
+    HairView* view() const { return window_->view(); }
+    QVTKOpenGLNativeWidget* vtkWidget() const { return view()->vtkWidget(); }
+    vtkRenderer* renderer() const { return view()->renderer(); }
+    const hair::Head& head() const { return session_->head(); }
+    QUndoStack* undo() const { return session_->undoStack(); }
+    double dpr() const { return vtkWidget()->devicePixelRatioF(); }
+    int vtkHeight() const { return vtkWidget()->renderWindow()->GetSize()[1]; }
+
+    //! World to VTK display coordinates (origin bottom-left, pixels).
+    glm::dvec2 toDisplay(const glm::dvec3& p) const
+    {
+        renderer()->SetWorldPoint(p.x, p.y, p.z, 1.0);
+        renderer()->WorldToDisplay();
+        double d[3];
+        renderer()->GetDisplayPoint(d);
+        return {d[0], d[1]};
+    }
+    //! VTK display to Qt widget coordinates of the VTK widget (nearest Qt pixel), and back:
+    //! vtk_x = qt_x * dpr, vtk_y = H_vtk - 1 - qt_y * dpr.
+    QPoint toQt(const glm::dvec2& d) const
+    {
+        return {static_cast<int>(std::lround(d.x / dpr())),
+                static_cast<int>(std::lround((vtkHeight() - 1 - d.y) / dpr()))};
+    }
+    glm::dvec2 toVtk(const QPoint& q) const
+    {
+        return {q.x() * dpr(), vtkHeight() - 1 - q.y() * dpr()};
+    }
+
+    //! The head's actor in the view's renderer (its polydata has one cell per head triangle).
+    vtkActor* headActor() const
+    {
+        vtkActorCollection* actors = renderer()->GetActors();
+        actors->InitTraversal();
+        while (vtkActor* a = actors->GetNextActor())
+            if (auto* data = vtkPolyData::SafeDownCast(a->GetMapper() ? a->GetMapper()->GetInput() : nullptr))
+                if (static_cast<std::size_t>(data->GetNumberOfPolys()) == head().mesh().triangle_count() &&
+                    static_cast<std::size_t>(data->GetNumberOfCells()) == head().mesh().triangle_count())
+                    return a;
+        return nullptr;
+    }
+
+    //! The scalp triangle nearest `target` (by centroid) that a click can hit for sure: facing
+    //! the camera, the Qt pixel nearest its projected centroid at least 1.5 display pixels inside
+    //! its projection, and a scalp picker on the view's head actor returns it at that pixel.
+    std::optional<std::pair<std::uint32_t, QPoint>> clickableTriangle(const glm::dvec3& target,
+                                                                      const std::set<std::uint32_t>& avoid)
+    {
+        view()->render();
+        auto picker = vtkSmartPointer<vtkHairScalpPicker>::New();
+        picker->SetHead(&head());
+        picker->SetHeadActor(headActor());
+        picker->SetRenderer(renderer());
+        std::vector<std::uint32_t> order = head().scalp_triangles();
+        const auto& mesh = head().mesh();
+        std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+            return glm::length(hair::triangle_centroid(mesh, a) - target) <
+                   glm::length(hair::triangle_centroid(mesh, b) - target);
+        });
+        for (std::size_t k = 0; k < std::min<std::size_t>(order.size(), 200); ++k)
+        {
+            const std::uint32_t t = order[k];
+            if (avoid.count(t))
+                continue;
+            glm::dvec2 v[3];
+            for (int i = 0; i < 3; ++i)
+                v[i] = toDisplay(mesh.positions[mesh.triangles[t][static_cast<std::size_t>(i)]]);
+            const QPoint q = toQt(toDisplay(hair::triangle_centroid(mesh, t)));
+            const glm::dvec2 d = toVtk(q);
+            if (insideMargin(d, v) < 1.5)
+                continue;
+            const auto hit = picker->Pick(d.x, d.y);
+            if (hit && hit->triangle == t)
+                return std::make_pair(t, q);
+        }
+        return std::nullopt;
+    }
+
+    void click(const QPoint& q, Qt::KeyboardModifiers modifiers = Qt::NoModifier)
+    {
+        QTest::mouseClick(vtkWidget(), Qt::LeftButton, modifiers, q);
+    }
+
+    //! A mouse move with the left button held (QTest::mouseMove on a QWidget moves the cursor
+    //! instead of sending an event with buttons).
+    void dragMove(const QPoint& q)
+    {
+        QMouseEvent move(QEvent::MouseMove, QPointF(q), QPointF(vtkWidget()->mapToGlobal(q)),
+                         Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+        QApplication::sendEvent(vtkWidget(), &move);
+    }
+
+    QAction* action(const char* name) const
+    {
+        QAction* a = window_->action(QString::fromLatin1(name));
+        if (!a)
+            qFatal("no action %s", name);
+        return a;
+    }
+
+    //! Drags the handle of the selected control point `pixels` display pixels along the screen
+    //! image of `axis`; returns the control point's displacement.
+    glm::dvec3 dragSelectedPoint(std::uint32_t wisp, std::size_t index, const glm::dvec3& axis, double pixels)
+    {
+        view()->render();
+        const glm::dvec3 start = session_->wisp(wisp)->control_points[index].position;
+        const glm::dvec2 a = toDisplay(start);
+        const glm::dvec2 screenDir = glm::normalize(toDisplay(start + axis) - a);
+        const QPoint pressAt = toQt(a);
+        QTest::mousePress(vtkWidget(), Qt::LeftButton, Qt::NoModifier, pressAt);
+        constexpr int steps = 6;
+        QPoint last = pressAt;
+        for (int s = 1; s <= steps; ++s)
+        {
+            last = toQt(a + screenDir * (pixels * s / steps));
+            dragMove(last);
+        }
+        QTest::mouseRelease(vtkWidget(), Qt::LeftButton, Qt::NoModifier, last);
+        return session_->wisp(wisp)->control_points[index].position - start;
+    }
+
+    //! Compares a grab of the view with a baseline (or writes it under HAIR_UPDATE_BASELINES=1).
+    void checkScreenshot(const QString& name)
+    {
+        QImage shot = view()->grabImage().convertToFormat(QImage::Format_RGB888);
+        QCOMPARE(shot.size(), QSize(kShotWidth, kShotHeight));
+        const QString baseline = QDir(QStringLiteral(HAIR_APP_BASELINE_DIR)).filePath(name + ".png");
+        if (qEnvironmentVariableIntValue("HAIR_UPDATE_BASELINES") == 1)
+        {
+            QDir().mkpath(QFileInfo(baseline).absolutePath());
+            QVERIFY2(shot.save(baseline), qPrintable(baseline));
+            qInfo("wrote baseline %s", qPrintable(baseline));
+            return;
+        }
+        const QString outDir = QCoreApplication::applicationDirPath();
+        const QString actualPath = QDir(outDir).filePath(name + "_actual.png");
+        const QString diffPath = QDir(outDir).filePath(name + "_diff.png");
+        QFile::remove(actualPath); // images of an earlier failure
+        QFile::remove(diffPath);
+        const QImage expected(baseline);
+        if (expected.isNull() || expected.size() != shot.size())
+        {
+            shot.save(actualPath);
+            QFAIL(qPrintable(QString("baseline %1 missing or of another size; actual image: %2 "
+                                     "(HAIR_UPDATE_BASELINES=1 writes the baseline)")
+                                 .arg(baseline, actualPath)));
+        }
+        const ImageDiff d = compareImages(shot, expected, 40);
+        const double worstMean = std::max({d.meanAbs[0], d.meanAbs[1], d.meanAbs[2]});
+        qInfo("%s: mean abs diff per channel %.3f %.3f %.3f (of 255), %.3f%% pixels off by > 40",
+              qPrintable(name), d.meanAbs[0], d.meanAbs[1], d.meanAbs[2], 100.0 * d.badFraction);
+        if (worstMean >= 6.0 || d.badFraction >= 0.02)
+        {
+            shot.save(actualPath);
+            d.diff.save(diffPath);
+            QFAIL(qPrintable(QString("%1 differs from %2: mean abs diff %3/255, %4% pixels off; "
+                                     "actual image: %5, diff image: %6")
+                                 .arg(name, baseline)
+                                 .arg(worstMean, 0, 'f', 2)
+                                 .arg(100.0 * d.badFraction, 0, 'f', 2)
+                                 .arg(actualPath, diffPath)));
+        }
+    }
+
+    //! Fixes the view at the screenshot size and lets the window lay out and repaint.
+    void setShotSize()
+    {
+        view()->setFixedSize(kShotWidth, kShotHeight);
+        QTRY_COMPARE(vtkWidget()->renderWindow()->GetSize()[0], static_cast<int>(kShotWidth * dpr()));
+        QTest::qWait(50);
+    }
+
+    std::unique_ptr<QTemporaryDir> tmp_;
+    std::unique_ptr<StyleSession> session_;
+    std::unique_ptr<MainWindow> window_;
+    QTimer dialogCloser_;
+    QStringList dialogs_;
+    hair::StyleDocument initial_, final_;
+    std::uint32_t t1_{0}, t2_{0};
+    std::uint32_t wispA_{0}, wispB_{0}, mirrored_{0};
+    std::set<std::uint32_t> used_;
+
+private slots:
+    void initTestCase()
+    {
+        if (!haveDisplay())
+            QSKIP("DISPLAY is unset: the VTK view needs an X server and the xcb platform "
+                  "(run under xvfb-run -a -s \"-screen 0 1600x1000x24\", as scripts/test.sh does)");
+        if (QGuiApplication::platformName() != QLatin1String("xcb"))
+            QSKIP(qPrintable(QString("the Qt platform is %1: QVTKOpenGLNativeWidget draws only on "
+                                     "xcb (unset QT_QPA_PLATFORM)")
+                                 .arg(QGuiApplication::platformName())));
+        // Settings (window layout, recent files) go to a folder of the test's own.
+        tmp_ = std::make_unique<QTemporaryDir>();
+        QVERIFY(tmp_->isValid());
+        QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, tmp_->filePath("settings"));
+        QCoreApplication::setOrganizationName("HairStudioTests");
+        QCoreApplication::setApplicationName("test_main_window");
+
+        // A modal message box would block the test: close it and remember what it said.
+        connect(&dialogCloser_, &QTimer::timeout, this, [this] {
+            if (QWidget* modal = QApplication::activeModalWidget())
+            {
+                dialogs_ << modal->windowTitle() + ": " +
+                                (modal->findChild<QLabel*>() ? modal->findChild<QLabel*>()->text() : QString());
+                modal->close();
+            }
+        });
+        dialogCloser_.start(100);
+
+        session_ = std::make_unique<StyleSession>();
+        session_->newStyle(StyleSession::loadDefaultHead());
+        initial_ = session_->document();
+        window_ = std::make_unique<MainWindow>(session_.get());
+        window_->resize(kWindowWidth, kWindowHeight);
+        window_->show();
+        QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+        QTRY_VERIFY(vtkWidget()->renderWindow()->GetSize()[0] > 100);
+        QVERIFY(headActor() != nullptr);
+        view()->setCameraView(HairView::CameraView::Top);
+    }
+
+    void cleanup()
+    {
+        QVERIFY2(dialogs_.isEmpty(), qPrintable(dialogs_.join("\n")));
+    }
+
+    void cleanupTestCase()
+    {
+        window_.reset();
+        session_.reset();
+    }
+
+    void clicksSelectAddAndRemoveTriangles()
+    {
+        // Two triangles on the right of the crown (x > 0, so the mirror lands elsewhere).
+        const auto first = clickableTriangle({3.0, 12.0, 1.0}, used_);
+        QVERIFY(first);
+        used_.insert(first->first);
+        const auto second = clickableTriangle({3.5, 12.0, -1.0}, used_);
+        QVERIFY(second);
+        used_.insert(second->first);
+        t1_ = first->first;
+        t2_ = second->first;
+        qInfo("triangles %u at Qt (%d, %d) and %u at Qt (%d, %d), view %d x %d, dpr %.1f", t1_,
+              first->second.x(), first->second.y(), t2_, second->second.x(), second->second.y(),
+              vtkWidget()->width(), vtkWidget()->height(), dpr());
+
+        action("actionToolTriangles")->trigger();
+        QCOMPARE(view()->tool(), HairView::Tool::SelectTriangles);
+        click(first->second);
+        QCOMPARE(view()->selectedTriangles(), std::vector<std::uint32_t>{t1_});
+        click(second->second, Qt::ShiftModifier);
+        QCOMPARE(view()->selectedTriangles(), (std::vector<std::uint32_t>{t1_, t2_}));
+        click(first->second, Qt::ControlModifier);
+        QCOMPARE(view()->selectedTriangles(), std::vector<std::uint32_t>{t2_});
+        // Clicking off the head changes nothing.
+        click(QPoint(5, 5));
+        QCOMPARE(view()->selectedTriangles(), std::vector<std::uint32_t>{t2_});
+        // Shift adds the first again, after the second: the second now roots the wisp.
+        click(first->second, Qt::ShiftModifier);
+        QCOMPARE(view()->selectedTriangles(), (std::vector<std::uint32_t>{t2_, t1_}));
+        QVERIFY(undo()->count() == 0); // selection is view state, not an edit
+    }
+
+    void createWispRootsItAtTheFirstSelectedTriangle()
+    {
+        QVERIFY(action("actionCreateWisp")->isEnabled());
+        action("actionCreateWisp")->trigger();
+        const auto& wisps = session_->document().wisps;
+        QCOMPARE(wisps.size(), std::size_t{1});
+        wispA_ = wisps[0].id;
+        QCOMPARE(wisps[0].triangles, (std::vector<std::uint32_t>{t2_, t1_}));
+        const glm::dvec3 root = wisps[0].control_points[0].position;
+        QVERIFY(glm::length(root - hair::triangle_centroid(head().mesh(), t2_)) < 1e-12);
+        QVERIFY(session_->strands(wispA_).strand_count() > 0);
+        QCOMPARE(view()->selectedWisp(), std::optional<std::uint32_t>(wispA_));
+        QVERIFY(view()->selectedTriangles().empty());
+        QCOMPARE(view()->tool(), HairView::Tool::EditKeyStrand);
+        QCOMPARE(undo()->undoText(), QString("Create Wisp"));
+        QVERIFY(window_->isWindowModified());
+    }
+
+    void addControlPointTwice()
+    {
+        const std::size_t before = session_->wisp(wispA_)->control_points.size();
+        const int steps = undo()->count();
+        action("actionAddControlPoint")->trigger();
+        action("actionAddControlPoint")->trigger();
+        QCOMPARE(session_->wisp(wispA_)->control_points.size(), before + 2);
+        QCOMPARE(undo()->count(), steps + 2);
+        QCOMPARE(undo()->undoText(), QString("Add Control Point"));
+        QCOMPARE(action("actionUndo")->text(), QString("&Undo Add Control Point"));
+        QCOMPARE(view()->selectedControlPoint(), std::optional<std::size_t>(before + 1));
+    }
+
+    void dragMovesTheTipAlongTheActiveAxisInOneUndoStep()
+    {
+        view()->setCameraView(HairView::CameraView::Side);
+        const hair::Wisp* w = session_->wisp(wispA_);
+        const std::size_t tip = w->control_points.size() - 1;
+        view()->selectWisp(wispA_);
+        view()->selectControlPoint(tip);
+        QCOMPARE(view()->selectedControlPoint(), std::optional<std::size_t>(tip));
+
+        // The non-tangent axis whose screen image is longest (the tangent of a straight key
+        // strand grown along the normal may point at the viewer).
+        const hair::StylingFrame frame = hair::styling_frame(*w, head(), tip);
+        hair::StylingAxis axis = hair::StylingAxis::Normal;
+        double best = 0;
+        view()->render();
+        for (hair::StylingAxis a : {hair::StylingAxis::Normal, hair::StylingAxis::Cross})
+        {
+            const glm::dvec3 p = w->control_points[tip].position;
+            const double len = glm::length(toDisplay(p + frame.axis(a)) - toDisplay(p));
+            if (len > best)
+            {
+                best = len;
+                axis = a;
+            }
+        }
+        QVERIFY2(best > 10, "the axes are too short on screen to drag along");
+        view()->setActiveAxis(axis);
+        QCOMPARE(view()->activeAxis(), axis);
+        const glm::dvec3 dir = frame.axis(axis);
+
+        const int steps = undo()->count();
+        const glm::dvec3 d = dragSelectedPoint(wispA_, tip, dir, 40.0);
+        const double moved = glm::length(d);
+        const double offAxis = glm::length(d - glm::dot(d, dir) * dir);
+        qInfo("drag along %s: moved %.6g cm (%.1f px/cm), off-axis %.3g (relative %.3g)",
+              axis == hair::StylingAxis::Normal ? "normal" : "cross", moved, best, offAxis,
+              offAxis / moved);
+        QVERIFY2(moved > 20.0 / best, qPrintable(QString("moved only %1").arg(moved)));
+        QVERIFY2(offAxis <= 1e-9 * moved, qPrintable(QString("off-axis %1 of %2").arg(offAxis).arg(moved)));
+        QVERIFY(glm::dot(d, dir) > 0); // towards where the mouse went
+        QCOMPARE(undo()->count(), steps + 1);
+        QCOMPARE(undo()->undoText(), QString("Move Control Point"));
+        // The full hair is back after the drag's preview.
+        QVERIFY(!session_->isPreviewing());
+
+        // A second drag of the same point is a step of its own.
+        const hair::StylingFrame frame2 = hair::styling_frame(*session_->wisp(wispA_), head(), tip);
+        const glm::dvec3 dir2 = frame2.axis(axis);
+        const glm::dvec3 d2 = dragSelectedPoint(wispA_, tip, -dir2, 20.0);
+        const double offAxis2 = glm::length(d2 - glm::dot(d2, dir2) * dir2);
+        QVERIFY(glm::length(d2) > 0);
+        QVERIFY2(offAxis2 <= 1e-9 * glm::length(d2), qPrintable(QString("off-axis %1").arg(offAxis2)));
+        QCOMPARE(undo()->count(), steps + 2);
+        QCOMPARE(undo()->undoText(), QString("Move Control Point"));
+        view()->setCameraView(HairView::CameraView::Top);
+    }
+
+    void copyPasteAndMirror()
+    {
+        QVERIFY(session_->wisp(wispA_));
+        view()->setCameraView(HairView::CameraView::Top);
+        // A second wisp on two triangles at the back of the crown.
+        action("actionToolTriangles")->trigger();
+        const auto third = clickableTriangle({2.5, 10.0, -6.0}, used_);
+        QVERIFY(third);
+        used_.insert(third->first);
+        const auto fourth = clickableTriangle({3.5, 10.0, -6.5}, used_);
+        QVERIFY(fourth);
+        used_.insert(fourth->first);
+        click(third->second);
+        click(fourth->second, Qt::ShiftModifier);
+        QCOMPARE(view()->selectedTriangles(), (std::vector<std::uint32_t>{third->first, fourth->first}));
+        action("actionCreateWisp")->trigger();
+        QCOMPARE(session_->document().wisps.size(), std::size_t{2});
+        wispB_ = session_->document().wisps[1].id;
+        QCOMPARE(view()->selectedWisp(), std::optional<std::uint32_t>(wispB_));
+
+        // Select the first wisp by clicking one of its triangles (key strand tool).
+        QCOMPARE(view()->tool(), HairView::Tool::EditKeyStrand);
+        view()->render();
+        click(toQt(toDisplay(hair::triangle_centroid(head().mesh(), t1_))));
+        QCOMPARE(view()->selectedWisp(), std::optional<std::uint32_t>(wispA_));
+        QVERIFY(!action("actionPasteKeyStrand")->isEnabled());
+        action("actionCopyKeyStrand")->trigger();
+        click(third->second);
+        QCOMPARE(view()->selectedWisp(), std::optional<std::uint32_t>(wispB_));
+        QVERIFY(action("actionPasteKeyStrand")->isEnabled());
+        action("actionPasteKeyStrand")->trigger();
+        QCOMPARE(undo()->undoText(), QString("Paste Key Strand"));
+
+        const hair::Wisp& a = *session_->wisp(wispA_);
+        const hair::Wisp& b = *session_->wisp(wispB_);
+        QCOMPARE(b.control_points.size(), a.control_points.size());
+        QVERIFY(glm::length(b.control_points[0].position -
+                            hair::triangle_centroid(head().mesh(), third->first)) < 1e-12);
+        for (std::size_t i = 0; i < a.control_points.size(); ++i)
+        {
+            const glm::dvec3 ra = a.control_points[i].position - a.control_points[0].position;
+            const glm::dvec3 rb = b.control_points[i].position - b.control_points[0].position;
+            QVERIFY2(glm::length(ra - rb) < 1e-12, qPrintable(QString("control point %1").arg(i)));
+            QVERIFY(a.control_points[i].frame_rotation == b.control_points[i].frame_rotation);
+        }
+
+        // Mirror the first wisp: the default head is symmetric about x = 0.
+        view()->selectWisp(wispA_);
+        action("actionMirrorWisp")->trigger();
+        QCOMPARE(session_->document().wisps.size(), std::size_t{3});
+        mirrored_ = session_->document().wisps[2].id;
+        QCOMPARE(view()->selectedWisp(), std::optional<std::uint32_t>(mirrored_));
+        const hair::Wisp& src = *session_->wisp(wispA_);
+        const hair::Wisp& m = *session_->wisp(mirrored_);
+        QCOMPARE(m.triangles.size(), src.triangles.size());
+        double worst = 0;
+        for (std::size_t i = 0; i < m.triangles.size(); ++i)
+        {
+            const glm::dvec3 c = hair::triangle_centroid(head().mesh(), src.triangles[i]);
+            const glm::dvec3 cm = hair::triangle_centroid(head().mesh(), m.triangles[i]);
+            worst = std::max(worst, glm::length(cm - glm::dvec3(-c.x, c.y, c.z)));
+        }
+        qInfo("mirrored triangle centroids off the mirror image by at most %.3g cm", worst);
+        QVERIFY2(worst < 1e-6, qPrintable(QString("%1").arg(worst)));
+        QVERIFY(session_->strands(mirrored_).strand_count() > 0);
+    }
+
+    void deleteTheMirroredWisp()
+    {
+        QVERIFY(session_->wisp(mirrored_));
+        QCOMPARE(view()->selectedWisp(), std::optional<std::uint32_t>(mirrored_));
+        action("actionDeleteWisp")->trigger();
+        QVERIFY(session_->wisp(mirrored_) == nullptr);
+        QCOMPARE(session_->document().wisps.size(), std::size_t{2});
+        QVERIFY2(!view()->selectedWisp(), qPrintable(QString("wisp %1 selected after the delete (A %2, B %3)")
+                                                          .arg(view()->selectedWisp().value_or(999))
+                                                          .arg(wispA_)
+                                                          .arg(wispB_)));
+        QCOMPARE(undo()->undoText(), QString("Delete Wisp"));
+        // Nothing is selected, so a second Delete deletes nothing.
+        QVERIFY(!action("actionDeleteWisp")->isEnabled());
+        QVERIFY(!window_->wispListDock()->selectedWisp());
+    }
+
+    void undoToTheStartAndRedoToTheEnd()
+    {
+        final_ = session_->document();
+        const int steps = undo()->count();
+        QVERIFY(steps >= 8);
+        int undone = 0;
+        while (undo()->canUndo())
+        {
+            QVERIFY(action("actionUndo")->isEnabled());
+            action("actionUndo")->trigger();
+            QVERIFY(++undone <= steps);
+        }
+        QCOMPARE(undone, steps);
+        QVERIFY(session_->document() == initial_);
+        QVERIFY(!session_->isDirty());
+        QVERIFY(!window_->isWindowModified());
+        QVERIFY(session_->document().wisps.empty());
+        while (undo()->canRedo())
+            action("actionRedo")->trigger();
+        QVERIFY(session_->document() == final_);
+        QCOMPARE(session_->document().wisps.size(), std::size_t{2});
+        for (const hair::Wisp& w : session_->document().wisps)
+            QVERIFY(session_->strands(w.id).strand_count() > 0);
+        QVERIFY(window_->isWindowModified());
+    }
+
+    void saveAndReopen()
+    {
+        QVERIFY(window_->windowHandle()->title().contains('*'));
+        const QString path = tmp_->filePath("styled.json");
+        QVERIFY(window_->saveTo(path));
+        QVERIFY(QFileInfo::exists(path));
+        QVERIFY(!session_->isDirty());
+        QVERIFY(!window_->isWindowModified());
+        const QString title = window_->windowHandle()->title();
+        QVERIFY2(!title.contains('*') && title.contains("styled.json"), qPrintable(title));
+
+        StyleSession reopened;
+        reopened.openStyle(path);
+        QVERIFY(reopened.document() == session_->document());
+        QCOMPARE(reopened.totalStrandCount(), session_->totalStrandCount());
+    }
+
+    void screenshotOfAWispBeingEdited()
+    {
+        // The workflow's two wisps, the first one's tip selected: its arrows and handle show.
+        QVERIFY(session_->wisp(wispA_));
+        setShotSize();
+        view()->selectWisp(wispA_);
+        view()->selectControlPoint(session_->wisp(wispA_)->control_points.size() - 1);
+        view()->setActiveAxis(hair::StylingAxis::Normal);
+        view()->setCameraView(HairView::CameraView::Side);
+        // Close up on the selected tip, seen from the same side.
+        vtkCamera* camera = renderer()->GetActiveCamera();
+        const glm::dvec3 tip = session_->wisp(wispA_)->control_points.back().position;
+        double position[3], focal[3];
+        camera->GetPosition(position);
+        camera->GetFocalPoint(focal);
+        camera->SetFocalPoint(tip.x, tip.y - 1.5, tip.z);
+        camera->SetPosition(tip.x + position[0] - focal[0], tip.y - 1.5 + position[1] - focal[1],
+                            tip.z + position[2] - focal[2]);
+        camera->Zoom(3.0);
+        checkScreenshot("edited_wisp_side");
+    }
+
+    void screenshotOfTheDemoStyle()
+    {
+        setShotSize();
+        session_->openStyle(StyleSession::defaultStylePath());
+        QCOMPARE(session_->document().wisps.size(), std::size_t{394});
+        view()->setCameraView(HairView::CameraView::Front);
+        checkScreenshot("demo_style_front");
+    }
+};
+
+int main(int argc, char** argv)
+{
+    // Before the QApplication exists, or VTK gets no usable OpenGL context. Without a display
+    // the xcb platform cannot start: use the offscreen one so initTestCase can skip cleanly.
+    QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+    if (!haveDisplay())
+        qputenv("QT_QPA_PLATFORM", "offscreen");
+    QApplication app(argc, argv);
+    TestMainWindow test;
+    QTEST_SET_MAIN_SOURCE_PATH
+    return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_main_window.moc"
