@@ -18,7 +18,8 @@ TriangleSampler::TriangleSampler(const TriangleMesh& mesh,
     if (triangles.empty())
         throw InvalidInputException("root sampling needs at least one triangle");
     tris_.reserve(triangles.size());
-    cumulative_.reserve(triangles.size());
+    std::vector<double> areas;
+    areas.reserve(triangles.size());
     double acc = 0.0;
     for (std::uint32_t t : triangles)
     {
@@ -29,21 +30,47 @@ TriangleSampler::TriangleSampler(const TriangleMesh& mesh,
         const Triangle& tri = mesh.triangles[t];
         const glm::dvec3& a = mesh.positions[tri[0]];
         tris_.push_back(Tri{a, mesh.positions[tri[1]] - a, mesh.positions[tri[2]] - a, t});
-        acc += triangle_area(mesh, t);
-        cumulative_.push_back(acc);
+        areas.push_back(triangle_area(mesh, t));
+        acc += areas.back();
     }
     total_area_ = acc;
     if (!(total_area_ > 0.0))
         throw InvalidInputException("root sampling: the triangles have zero total area");
+
+    // Vose: scaled probabilities p_i = n a_i / A; pair each column below 1 with one above.
+    const std::size_t n = areas.size();
+    keep_.assign(n, 1.0);
+    alias_.resize(n);
+    std::vector<double> p(n);
+    std::vector<std::uint32_t> small, large;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        p[i] = areas[i] * static_cast<double>(n) / total_area_;
+        alias_[i] = static_cast<std::uint32_t>(i);
+        (p[i] < 1.0 ? small : large).push_back(static_cast<std::uint32_t>(i));
+    }
+    while (!small.empty() && !large.empty())
+    {
+        const std::uint32_t l = small.back(), g = large.back();
+        small.pop_back();
+        keep_[l] = p[l];
+        alias_[l] = g;
+        p[g] = (p[g] + p[l]) - 1.0;
+        if (p[g] < 1.0)
+        {
+            large.pop_back();
+            small.push_back(g);
+        }
+    }
+    // Whatever is left holds probability 1 up to rounding: keep_ stays 1.
 }
 
 RootSample TriangleSampler::sample(Random& rng) const
 {
-    // Area-weighted choice: the first triangle whose cumulative area exceeds u * total.
-    const double target = rng.uniform() * total_area_;
-    const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), target);
-    const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(it - cumulative_.begin()),
-                                                tris_.size() - 1);
+    // Alias method: the integer part of u n picks a column, the fraction tosses its coin.
+    const double x = rng.uniform() * static_cast<double>(tris_.size());
+    const auto column = std::min<std::size_t>(static_cast<std::size_t>(x), tris_.size() - 1);
+    const std::size_t i = x - static_cast<double>(column) < keep_[column] ? column : alias_[column];
     double u = rng.uniform();
     double v = rng.uniform();
     if (u + v > 1.0)

@@ -18,8 +18,8 @@ struct RootSample
 };
 
 //! Area-weighted sampling over a set of triangles: a triangle is chosen with probability
-//! proportional to its area (binary search over cumulative areas), then a point uniform in it
-//! (two uniforms folded into the triangle). Our own code rather than CGAL's generators: CGAL 5.5
+//! proportional to its area (Walker's alias method, built with Vose's algorithm: one uniform gives
+//! the column and the coin), then a point uniform in it (two uniforms folded into the triangle). Our own code rather than CGAL's generators: CGAL 5.5
 //! draws the in-triangle point from a clock-seeded global generator and its distributions are
 //! not ours, and the product needs the same bits on every machine.
 class TriangleSampler
@@ -35,7 +35,8 @@ public:
 private:
     struct Tri { glm::dvec3 a, ab, ac; std::uint32_t index; };
     std::vector<Tri> tris_;
-    std::vector<double> cumulative_;  // cumulative_[i] = area of triangles [0, i]
+    std::vector<double> keep_;          // alias table: probability of keeping column i
+    std::vector<std::uint32_t> alias_;  // and the triangle it gives otherwise
     double total_area_{0.0};
 };
 

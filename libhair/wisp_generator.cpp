@@ -274,7 +274,8 @@ struct Chunk
 {
     std::uint32_t first{0}, count{0};
     std::vector<float> points;
-    std::size_t used{0};
+    std::size_t used{0};        // floats of `points` in use
+    std::size_t destination{0}; // first output point
     std::vector<std::uint32_t> sizes;
     std::vector<float> lengths;
 };
@@ -376,17 +377,23 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
                         c->used = used;
                         return c;
                     }) &
-                tbb::make_filter<Chunk*, void>(
-                    tbb::filter_mode::serial_in_order, [&](Chunk* c) {
-                        std::copy_n(c->points.data(), c->used, out.points.data() + 3 * cursor);
+                tbb::make_filter<Chunk*, Chunk*>(
+                    tbb::filter_mode::serial_in_order,
+                    [&](Chunk* c) {
+                        // In order: where the chunk goes. The copy itself runs in parallel.
+                        c->destination = cursor;
                         for (std::uint32_t k = 0; k < c->count; ++k)
                         {
                             out.strand_offsets[c->first + k] = static_cast<std::uint32_t>(cursor);
                             out.lengths[c->first + k] = c->lengths[k];
                             cursor += c->sizes[k];
                         }
-                        free_chunks.push(c);
-                    }));
+                        return c;
+                    }) &
+                tbb::make_filter<Chunk*, void>(tbb::filter_mode::parallel, [&](Chunk* c) {
+                    std::copy_n(c->points.data(), c->used, out.points.data() + 3 * c->destination);
+                    free_chunks.push(c);
+                }));
         out.strand_offsets[total] = static_cast<std::uint32_t>(cursor);
         out.points.resize(3 * cursor);
     });
