@@ -282,7 +282,8 @@ struct Chunk
 
 template <class F> void run_in_arena(int threads, F&& f)
 {
-    if (threads > 0)
+    // An arena of its own only to use fewer threads than the default one has: making one costs.
+    if (threads > 0 && threads < tbb::this_task_arena::max_concurrency())
     {
         tbb::task_arena arena(threads);
         arena.execute(f);
