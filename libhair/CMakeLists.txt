@@ -39,7 +39,8 @@ target_link_libraries(libhair
   PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb OpenSSL::Crypto
           nanoflann::nanoflann ${HAIR_CGAL_LINK_LIBRARIES})
 # Bit-identical strands on every machine: no contraction of a*b+c into an FMA, whatever -march.
-target_compile_options(libhair PRIVATE -ffp-contract=off)
+# -fno-math-errno: lets sqrt vectorise (errno is never read); results are unchanged.
+target_compile_options(libhair PRIVATE -ffp-contract=off -fno-math-errno)
 target_compile_options(libhair_cgal PRIVATE -ffp-contract=off)
 target_compile_definitions(libhair PUBLIC GLM_ENABLE_EXPERIMENTAL)
 hair_target_warnings(libhair)

@@ -166,10 +166,11 @@ void build_plan(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64_
         fill_basis(plan, wisp.control_points.size());
 }
 
-// Writes the first `n` points of member `m` (no cut): key sample + root shift + offset in the
-// key's frame (+ shape jitter).
+// Writes the first `n` points of member `m` (no cut) as three coordinate arrays: key sample +
+// root shift + offset in the key's frame (+ shape jitter). Separate arrays let the loop vectorise;
+// the output's interleaved xyz is written when finished chunks are copied.
 void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, std::size_t n,
-                   float* __restrict out)
+                   float* __restrict x, float* __restrict y, float* __restrict z)
 {
     const float g = static_cast<float>(plan.wisp->params.offset_growth);
     const float* kx = plan.kx.data(); const float* ky = plan.ky.data(); const float* kz = plan.kz.data();
@@ -185,9 +186,9 @@ void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, s
         // offset = ramp * o + growth * g * d, expressed in the frame (t, n, b) at sample i.
         const float a = ra[i], b = gr[i];
         const float c0 = a * o0 + b * d0, c1 = a * o1 + b * d1, c2 = a * o2 + b * d2;
-        out[3 * i + 0] = kx[i] + dx + (c0 * tx[i] + c1 * nx[i] + c2 * bx[i]);
-        out[3 * i + 1] = ky[i] + dy + (c0 * ty[i] + c1 * ny[i] + c2 * by[i]);
-        out[3 * i + 2] = kz[i] + dz + (c0 * tz[i] + c1 * nz[i] + c2 * bz[i]);
+        x[i] = kx[i] + dx + (c0 * tx[i] + c1 * nx[i] + c2 * bx[i]);
+        y[i] = ky[i] + dy + (c0 * ty[i] + c1 * ny[i] + c2 * by[i]);
+        z[i] = kz[i] + dz + (c0 * tz[i] + c1 * nz[i] + c2 * bz[i]);
     }
     if (plan.wisp->params.shape_variation > 0.0)
     {
@@ -203,9 +204,9 @@ void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, s
             glm::vec3 j(0.0f);
             for (int k = 0; k < 4; ++k)
                 j += plan.basis_weight[i][k] * jitter[plan.basis_index[i][k]];
-            out[3 * i + 0] += j.x;
-            out[3 * i + 1] += j.y;
-            out[3 * i + 2] += j.z;
+            x[i] += j.x;
+            y[i] += j.y;
+            z[i] += j.z;
         }
     }
 }
@@ -219,7 +220,8 @@ struct MemberResult
     float length;
 };
 
-MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restrict out)
+MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restrict x,
+                         float* __restrict y, float* __restrict z, float* __restrict chords)
 {
     const DistributionParams& p = plan.wisp->params;
     Random rng = plan.streams.stream(StreamDomain::Strand, s);
@@ -243,24 +245,26 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
     }
 
     const std::size_t n = plan.kx.size();
-    member_points(plan, m, s, n, out);
-    // Walk the member's own chords until they add up to the target length.
+    member_points(plan, m, s, n, x, y, z);
+    // The member's own chords (float, as its points are; a loop that vectorises), then the walk
+    // along them until they add up to the target length (summed in double).
+    for (std::size_t i = 1; i < n; ++i)
+    {
+        const float ex = x[i] - x[i - 1], ey = y[i] - y[i - 1], ez = z[i] - z[i - 1];
+        chords[i] = std::sqrt(ex * ex + ey * ey + ez * ez);
+    }
     double acc = 0.0;
     for (std::size_t i = 1; i < n; ++i)
     {
-        // Chords in float (the points are float), summed in double.
-        const float ex = out[3 * i] - out[3 * i - 3];
-        const float ey = out[3 * i + 1] - out[3 * i - 2];
-        const float ez = out[3 * i + 2] - out[3 * i - 1];
-        const double chord = std::sqrt(ex * ex + ey * ey + ez * ez);
+        const double chord = chords[i];
         if (acc + chord >= target && chord > 0.0)
         {
             const float f = static_cast<float>((target - acc) / chord);
             if (f == 0.0f)
                 return {static_cast<std::uint32_t>(i), static_cast<float>(target)};
-            float* q = out + 3 * (i - 1);
-            for (int c = 0; c < 3; ++c)
-                q[3 + c] = q[c] + f * (q[3 + c] - q[c]);
+            x[i] = x[i - 1] + f * (x[i] - x[i - 1]);
+            y[i] = y[i - 1] + f * (y[i] - y[i - 1]);
+            z[i] = z[i - 1] + f * (z[i] - z[i - 1]);
             return {static_cast<std::uint32_t>(i + 1), static_cast<float>(target)};
         }
         acc += chord;
@@ -273,9 +277,10 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
 struct Chunk
 {
     std::uint32_t first{0}, count{0};
-    std::vector<float> points;
-    std::size_t used{0};        // floats of `points` in use
-    std::size_t destination{0}; // first output point
+    std::vector<float> x, y, z;  // coordinates of the chunk's points, member after member
+    std::vector<float> chords;   // scratch for one member
+    std::size_t used{0};         // points in use
+    std::size_t destination{0};  // first output point
     std::vector<std::uint32_t> sizes;
     std::vector<float> lengths;
 };
@@ -361,19 +366,26 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
                     [&](Chunk* c) {
                         c->sizes.resize(c->count);
                         c->lengths.resize(c->count);
-                        // Sized once for the longest key; only `used` floats are meaningful.
-                        if (c->points.size() < 3 * std::size_t{chunk_strands} * max_samples)
-                            c->points.resize(3 * std::size_t{chunk_strands} * max_samples);
+                        // Sized once for the longest key; only `used` points are meaningful.
+                        const std::size_t room = std::size_t{chunk_strands} * max_samples;
+                        if (c->x.size() < room)
+                        {
+                            c->x.resize(room);
+                            c->y.resize(room);
+                            c->z.resize(room);
+                            c->chords.resize(max_samples);
+                        }
                         std::size_t used = 0;
                         for (std::uint32_t k = 0; k < c->count; ++k)
                         {
                             const std::uint32_t s = c->first + k;
                             const WispPlan& plan = plans[plan_of[s]];
                             const MemberResult r =
-                                make_member(plan, s - plan.first_strand, c->points.data() + used);
+                                make_member(plan, s - plan.first_strand, c->x.data() + used,
+                                            c->y.data() + used, c->z.data() + used, c->chords.data());
                             c->sizes[k] = r.points;
                             c->lengths[k] = r.length;
-                            used += 3 * std::size_t{r.points};
+                            used += r.points;
                         }
                         c->used = used;
                         return c;
@@ -392,7 +404,16 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
                         return c;
                     }) &
                 tbb::make_filter<Chunk*, void>(tbb::filter_mode::parallel, [&](Chunk* c) {
-                    std::copy_n(c->points.data(), c->used, out.points.data() + 3 * c->destination);
+                    float* __restrict o = out.points.data() + 3 * c->destination;
+                    const float* __restrict cx = c->x.data();
+                    const float* __restrict cy = c->y.data();
+                    const float* __restrict cz = c->z.data();
+                    for (std::size_t k = 0; k < c->used; ++k)
+                    {
+                        o[3 * k + 0] = cx[k];
+                        o[3 * k + 1] = cy[k];
+                        o[3 * k + 2] = cz[k];
+                    }
                     free_chunks.push(c);
                 }));
         out.strand_offsets[total] = static_cast<std::uint32_t>(cursor);
