@@ -11,6 +11,7 @@
 #include <vtkActor.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
+#include <vtkCellPicker.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkHandleWidget.h>
@@ -86,6 +87,9 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     keyPicker_ = vtkSmartPointer<vtkPointPicker>::New();
     keyPicker_->SetTolerance(0.008);
     keyPicker_->PickFromListOn();
+    keyLinePicker_ = vtkSmartPointer<vtkCellPicker>::New();
+    keyLinePicker_->SetTolerance(0.005);
+    keyLinePicker_->PickFromListOn();
     axes_ = vtkSmartPointer<vtkHairStylingAxes>::New();
     axes_->SetRenderer(renderer_);
     axes_->SetVisibility(false);
@@ -234,7 +238,6 @@ void HairView::updateKey_(std::uint32_t id)
         k.points = vtkSmartPointer<vtkPolyData>::New();
         k.linesActor = make_actor(k.lines);
         k.linesActor->GetProperty()->SetLineWidth(2.0);
-        k.linesActor->PickableOff();
         k.pointsActor = make_actor(k.points);
         // Squares, as the paper draws control points.
         k.pointsActor->GetProperty()->SetPointSize(7);
@@ -242,6 +245,7 @@ void HairView::updateKey_(std::uint32_t id)
         renderer_->AddActor(k.linesActor);
         renderer_->AddActor(k.pointsActor);
         keyPicker_->AddPickList(k.pointsActor);
+        keyLinePicker_->AddPickList(k.linesActor);
         it = keys_.emplace(id, k).first;
     }
     KeyActor& k = it->second;
@@ -311,6 +315,7 @@ void HairView::removeWisp_(std::uint32_t id)
         renderer_->RemoveActor(it->second.linesActor);
         renderer_->RemoveActor(it->second.pointsActor);
         keyPicker_->DeletePickList(it->second.pointsActor);
+        keyLinePicker_->DeletePickList(it->second.linesActor);
         keys_.erase(it);
     }
     if (auto it = hair_.find(id); it != hair_.end())
@@ -552,8 +557,42 @@ void HairView::emitHint_()
     emit hint(text);
 }
 
+void HairView::armWispPick()
+{
+    pickArmed_ = true;
+    emit hint(tr("Click the wisp whose key strand to use (its control points, key strand or "
+                 "triangles); Esc cancels"));
+}
+
+std::optional<std::uint32_t> HairView::wispAt(int x, int y)
+{
+    if (keyPicker_->Pick(x, y, 0.0, renderer_) && keyPicker_->GetPointId() >= 0)
+        for (const auto& [id, k] : keys_)
+            if (keyPicker_->GetActor() == k.pointsActor.GetPointer())
+                return id;
+    if (keyLinePicker_->Pick(x, y, 0.0, renderer_) && keyLinePicker_->GetCellId() >= 0)
+        for (const auto& [id, k] : keys_)
+            if (keyLinePicker_->GetActor() == k.linesActor.GetPointer())
+                return id;
+    if (const auto hit = scalpPicker_->Pick(x, y))
+        for (const hair::Wisp& w : session_->document().wisps)
+            if (std::find(w.triangles.begin(), w.triangles.end(), hit->triangle) != w.triangles.end())
+                return w.id;
+    return std::nullopt;
+}
+
 bool HairView::handleLeftPress_(int x, int y, bool shift, bool ctrl, bool alt)
 {
+    if (pickArmed_)
+    {
+        pickArmed_ = false;
+        if (const auto id = wispAt(x, y))
+            emit wispPicked(*id);
+        else
+            emit wispPickCancelled();
+        emitHint_();
+        return true;
+    }
     if (tool_ == Tool::SelectTriangles)
     {
         if (alt)
@@ -608,13 +647,11 @@ bool HairView::handleLeftPress_(int x, int y, bool shift, bool ctrl, bool alt)
                 selectControlPoint(static_cast<std::size_t>(keyPicker_->GetPointId()));
                 return true;
             }
-    if (const auto hit = scalpPicker_->Pick(x, y))
-        for (const hair::Wisp& w : session_->document().wisps)
-            if (std::find(w.triangles.begin(), w.triangles.end(), hit->triangle) != w.triangles.end())
-            {
-                selectWisp(w.id);
-                return true;
-            }
+    if (const auto id = wispAt(x, y))
+    {
+        selectWisp(*id);
+        return true;
+    }
     return false;
 }
 
@@ -674,6 +711,13 @@ void HairView::onKeyPress_(vtkObject* caller, unsigned long, void* self, void*)
     auto* view = static_cast<HairView*>(self);
     auto* interactor = static_cast<vtkRenderWindowInteractor*>(caller);
     const std::string key = interactor->GetKeySym() ? interactor->GetKeySym() : "";
+    if (key == "Escape" && view->pickArmed_)
+    {
+        view->pickArmed_ = false;
+        emit view->wispPickCancelled();
+        view->emitHint_();
+        return;
+    }
     if (!view->selectedWisp_ || !view->selectedPoint_)
         return;
     const int active = static_cast<int>(view->activeAxis_);

@@ -26,6 +26,7 @@ class vtkPointHandleRepresentation3D;
 class vtkPolyData;
 class vtkRenderer;
 class vtkPointPicker;
+class vtkCellPicker;
 
 //! The 3D view: the head (scalp brown, selection darker, wisps tinted), key strands with their
 //! control points as squares, generated hair in each wisp's colour, the styling arrows and the
@@ -60,6 +61,14 @@ public:
     double brushRadius() const { return brushRadius_; }
     void setBrushRadius(double radius);
 
+    //! Figure 6 of the paper: the next left click on a wisp (a control point, its key strand or
+    //! one of its triangles), in either tool, is reported through wispPicked instead of selecting
+    //! anything. A click that hits no wisp, or Esc, cancels.
+    void armWispPick();
+    bool isWispPickArmed() const { return pickArmed_; }
+    //! The wisp under a display position (control point, key strand line or triangle), if any.
+    std::optional<std::uint32_t> wispAt(int displayX, int displayY);
+
     // Layers.
     void setScalpVisible(bool on);
     void setKeyStrandsVisible(bool on);
@@ -87,6 +96,8 @@ signals:
     void wispSelected(std::optional<std::uint32_t> id);
     void controlPointSelected(std::optional<std::size_t> index);
     void activeAxisChanged(hair::StylingAxis axis);
+    void wispPicked(std::uint32_t id);
+    void wispPickCancelled();
     //! A short description of what the current tool expects next, for the status bar.
     void hint(const QString& text);
 
@@ -132,6 +143,7 @@ private:
     std::map<std::uint32_t, HairActor> hair_;
     vtkSmartPointer<vtkHairScalpPicker> scalpPicker_;
     vtkSmartPointer<vtkPointPicker> keyPicker_;
+    vtkSmartPointer<vtkCellPicker> keyLinePicker_;
     vtkSmartPointer<vtkHairStylingAxes> axes_;
     vtkSmartPointer<vtkHairAxisPointPlacer> placer_;
     vtkSmartPointer<vtkPointHandleRepresentation3D> handleRep_;
@@ -146,6 +158,7 @@ private:
     double brushRadius_{1.0};
     double displayFraction_{1.0};
     bool painting_{false};
+    bool pickArmed_{false};
     bool painterRemoves_{false};
     bool dragging_{false};
     bool showScalp_{true}, showKeys_{true}, showHair_{true};

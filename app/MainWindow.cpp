@@ -64,6 +64,9 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
         updateActions_();
     });
     connect(view_, &HairView::selectionChanged, this, [this] { updateActions_(); });
+    connect(view_, &HairView::wispPicked, this, [this](std::uint32_t id) { onWispPicked_(id); });
+    connect(view_, &HairView::wispPickCancelled, this,
+            [this] { statusBar()->showMessage(tr("No wisp there: nothing pasted"), 4000); });
     connect(view_, &HairView::controlPointSelected, this, [this](auto) { updateActions_(); });
     connect(wispList_, &WispListDock::wispSelected, this, [this](std::uint32_t id) { view_->selectWisp(id); });
     connect(wispList_, &WispListDock::selectionCleared, this, [this] { view_->selectWisp(std::nullopt); });
@@ -141,6 +144,10 @@ void MainWindow::createActions_()
     make("actionMirrorKeyStrand", tr("Paste &Mirrored Key Strand"), QKeySequence(tr("Ctrl+Shift+V")),
          [this] { mirrorKeyStrand_(); });
     make("actionMirrorWisp", tr("Mirror &Wisp"), QKeySequence(tr("Ctrl+M")), [this] { mirrorWisp_(); });
+    make("actionPasteFromWisp", tr("Paste Key Strand from Clicked &Wisp..."), QKeySequence(tr("Ctrl+Alt+V")),
+         [this] { pasteFromClickedWisp_(false); });
+    make("actionMirrorFromWisp", tr("Paste Mirrored Key Strand from Clicked W&isp..."),
+         QKeySequence(tr("Ctrl+Alt+M")), [this] { pasteFromClickedWisp_(true); });
     make("actionDeleteWisp", tr("&Delete Wisp"), QKeySequence::Delete, [this] { deleteWisp_(); });
 
     auto* tools = new QActionGroup(this);
@@ -211,6 +218,8 @@ void MainWindow::createMenus_()
     edit->addAction(action("actionCopyKeyStrand"));
     edit->addAction(action("actionPasteKeyStrand"));
     edit->addAction(action("actionMirrorKeyStrand"));
+    edit->addAction(action("actionPasteFromWisp"));
+    edit->addAction(action("actionMirrorFromWisp"));
     edit->addAction(action("actionMirrorWisp"));
     edit->addAction(action("actionDeleteWisp"));
 
@@ -274,6 +283,8 @@ void MainWindow::updateActions_()
     action("actionPasteKeyStrand")->setEnabled(canPaste);
     action("actionMirrorKeyStrand")->setEnabled(canPaste);
     action("actionMirrorWisp")->setEnabled(wisp.has_value());
+    action("actionPasteFromWisp")->setEnabled(hasSelection || wisp.has_value());
+    action("actionMirrorFromWisp")->setEnabled(hasSelection || wisp.has_value());
     action("actionDeleteWisp")->setEnabled(wisp.has_value());
 }
 
@@ -553,4 +564,44 @@ void MainWindow::deleteWisp_()
 {
     if (const auto id = view_->selectedWisp())
         session_->deleteWisp(*id);
+}
+
+void MainWindow::pasteFromClickedWisp_(bool mirrored)
+{
+    pickMirrors_ = mirrored;
+    view_->armWispPick();
+}
+
+void MainWindow::onWispPicked_(std::uint32_t source)
+{
+    const bool mirrored = pickMirrors_;
+    QUndoStack* undo = session_->undoStack();
+    if (!view_->selectedTriangles().empty())
+    {
+        // A new wisp on the selection, shaped like the clicked one: one undo step.
+        undo->beginMacro(mirrored ? tr("Create Wisp with Mirrored Key Strand")
+                                  : tr("Create Wisp with Pasted Key Strand"));
+        const auto id = session_->createWisp(view_->selectedTriangles());
+        if (id)
+        {
+            if (mirrored)
+                session_->mirrorKeyStrand(source, *id);
+            else
+                session_->pasteKeyStrand(source, *id);
+        }
+        undo->endMacro();
+        if (id)
+        {
+            view_->setSelectedTriangles({});
+            view_->selectWisp(*id);
+        }
+        return;
+    }
+    if (const auto target = view_->selectedWisp(); target && *target != source)
+    {
+        if (mirrored)
+            session_->mirrorKeyStrand(source, *target);
+        else
+            session_->pasteKeyStrand(source, *target);
+    }
 }

@@ -65,6 +65,10 @@ private:
     void pasteKeyStrand_();
     void mirrorKeyStrand_();
     void mirrorWisp_();
+    //! Figure 6: use the key strand of the wisp clicked next on the selected triangles (a new
+    //! wisp) or on the selected wisp, copied or mirrored.
+    void pasteFromClickedWisp_(bool mirrored);
+    void onWispPicked_(std::uint32_t source);
     void deleteWisp_();
 
     StyleSession* session_;
@@ -75,4 +79,5 @@ private:
     QMenu* recentMenu_{nullptr};
     QDoubleSpinBox* brushRadius_{nullptr};
     std::optional<std::uint32_t> copiedWisp_;
+    bool pickMirrors_{false};
 };

@@ -610,6 +610,63 @@ private slots:
         QCOMPARE(reopened.totalStrandCount(), session_->totalStrandCount());
     }
 
+    void pasteOrMirrorFromAClickedWispAsInFigure6()
+    {
+        QVERIFY(session_->wisp(wispA_));
+        view()->setCameraView(HairView::CameraView::Top);
+        action("actionToolTriangles")->trigger();
+        const auto t = clickableTriangle({-3.0, 9.5, 1.5}, used_);
+        QVERIFY(t);
+        used_.insert(t->first);
+        click(t->second);
+        QCOMPARE(view()->selectedTriangles(), std::vector<std::uint32_t>{t->first});
+        const std::size_t before = session_->document().wisps.size();
+        const int steps = undo()->index();
+
+        // Select triangles, then click the wisp to copy from: one new wisp, one undo step.
+        QVERIFY(action("actionPasteFromWisp")->isEnabled());
+        action("actionPasteFromWisp")->trigger();
+        QVERIFY(view()->isWispPickArmed());
+        click(toQt(toDisplay(hair::triangle_centroid(head().mesh(), t1_))));
+        QVERIFY(!view()->isWispPickArmed());
+        QCOMPARE(session_->document().wisps.size(), before + 1);
+        QCOMPARE(undo()->index(), steps + 1);
+        QCOMPARE(undo()->undoText(), QString("Create Wisp with Pasted Key Strand"));
+        const hair::Wisp made = session_->document().wisps.back();
+        const hair::Wisp a = *session_->wisp(wispA_);
+        QCOMPARE(made.triangles, std::vector<std::uint32_t>{t->first});
+        QCOMPARE(made.control_points.size(), a.control_points.size());
+        for (std::size_t i = 0; i < a.control_points.size(); ++i)
+            QVERIFY(glm::length((made.control_points[i].position - made.control_points[0].position) -
+                                (a.control_points[i].position - a.control_points[0].position)) < 1e-12);
+        QCOMPARE(view()->selectedWisp(), std::optional<std::uint32_t>(made.id));
+
+        // On the selected wisp: the mirrored key strand of the clicked one.
+        action("actionMirrorFromWisp")->trigger();
+        click(toQt(toDisplay(hair::triangle_centroid(head().mesh(), t1_))));
+        QCOMPARE(undo()->undoText(), QString("Mirror Key Strand"));
+        const hair::Wisp mirrored = *session_->wisp(made.id);
+        for (std::size_t i = 0; i < a.control_points.size(); ++i)
+        {
+            const glm::dvec3 ra = a.control_points[i].position - a.control_points[0].position;
+            const glm::dvec3 rm = mirrored.control_points[i].position - mirrored.control_points[0].position;
+            QVERIFY(glm::length(rm - glm::dvec3(-ra.x, ra.y, ra.z)) < 1e-12);
+        }
+
+        // A click on no wisp cancels and changes nothing.
+        action("actionPasteFromWisp")->trigger();
+        click(QPoint(5, 5));
+        QVERIFY(!view()->isWispPickArmed());
+        QCOMPARE(undo()->undoText(), QString("Mirror Key Strand"));
+
+        // Two undo steps take it all back (the screenshots below show the workflow's two wisps).
+        action("actionUndo")->trigger();
+        action("actionUndo")->trigger();
+        QCOMPARE(session_->document().wisps.size(), before);
+        QCOMPARE(undo()->index(), steps);
+        action("actionToolKeyStrand")->trigger();
+    }
+
     void screenshotOfAWispBeingEdited()
     {
         // The workflow's two wisps, the first one's tip selected: its arrows and handle show.
