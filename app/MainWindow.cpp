@@ -1,6 +1,8 @@
 #include "MainWindow.h"
 
 #include <QAction>
+#include <QThread>
+#include <QProgressDialog>
 #include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
@@ -15,6 +17,9 @@
 #include <QStatusBar>
 #include <QToolBar>
 #include <QUndoStack>
+
+#include <atomic>
+#include <thread>
 
 #include "HairView.h"
 #include "StyleSession.h"
@@ -450,20 +455,68 @@ void MainWindow::exportHair_(const QString& format)
         return;
     if (!path.endsWith("." + format, Qt::CaseInsensitive))
         path += "." + format;
-    QApplication::setOverrideCursor(Qt::WaitCursor);
-    try
+    exportHairTo(path);
+}
+
+bool MainWindow::exportHairTo(const QString& path)
+{
+    // Generation and writing run on a worker thread; the window keeps repainting and the dialog
+    // can cancel the generation (writing, a fraction of a second, runs to its end).
+    const hair::StyleDocument doc = session_->document();
+    const std::shared_ptr<const hair::Head> head = session_->sharedHead();
+    std::atomic<int> permille{0};
+    std::atomic<bool> cancel{false}, done{false}, writing{false};
+    bool cancelled = false;
+    std::string error;
+    std::size_t written = 0;
+    std::thread worker([&] {
+        try
+        {
+            hair::GenerationOptions options;
+            options.progress = [&](double f) {
+                permille = static_cast<int>(f * 1000.0);
+                return !cancel.load();
+            };
+            hair::HairStrands strands;
+            hair::generate_style(doc, *head, strands, options);
+            writing = true;
+            hair::write_hair(strands, head->units(), path.toStdString());
+            written = strands.strand_count();
+        }
+        catch (const hair::GenerationCancelled&)
+        {
+            cancelled = true;
+        }
+        catch (const std::exception& e)
+        {
+            error = e.what();
+        }
+        done = true;
+    });
+    QProgressDialog dialog(tr("Generating the strands of %1...").arg(session_->displayName()), tr("Cancel"), 0,
+                           1000, this);
+    dialog.setObjectName("exportProgress");
+    dialog.setWindowModality(Qt::WindowModal);
+    dialog.setMinimumDuration(400);
+    while (!done)
     {
-        hair::HairStrands strands;
-        hair::generate_style(session_->document(), session_->head(), strands);
-        hair::write_hair(strands, session_->head().units(), path.toStdString());
-        QApplication::restoreOverrideCursor();
-        statusBar()->showMessage(tr("Exported %1 strands to %2").arg(strands.strand_count()).arg(path), 6000);
+        dialog.setValue(std::min(permille.load(), 999));
+        if (writing)
+            dialog.setLabelText(tr("Writing %1...").arg(QFileInfo(path).fileName()));
+        if (dialog.wasCanceled())
+            cancel = true;
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 30);
+        QThread::msleep(5);
     }
-    catch (const std::exception& e)
-    {
-        QApplication::restoreOverrideCursor();
-        showError_(tr("Could not export %1:\n%2").arg(path, QString::fromUtf8(e.what())));
-    }
+    worker.join();
+    dialog.reset();
+    if (cancelled)
+        statusBar()->showMessage(tr("Export cancelled; nothing was written"), 6000);
+    else if (!error.empty())
+        showError_(tr("Could not export %1:\n%2").arg(path, QString::fromStdString(error)));
+    else
+        statusBar()->showMessage(tr("Exported %1 strands to %2").arg(written).arg(path), 6000);
+    return !cancelled && error.empty();
 }
 
 void MainWindow::saveScreenshot_()

@@ -34,6 +34,9 @@ public:
     //! Opens a style, reporting failure to the user; returns whether it worked.
     bool openFile(const QString& path);
     bool saveTo(const QString& path);
+    //! Generates the whole style and writes it (.hair, .obj or .usda) with a progress dialog that
+    //! can cancel; returns whether the file was written.
+    bool exportHairTo(const QString& path);
 
 protected:
     void closeEvent(QCloseEvent* event) override;

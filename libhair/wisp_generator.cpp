@@ -343,14 +343,22 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
         for (Chunk& c : chunks)
             free_chunks.push(&c);
         std::uint32_t next = 0;
+        bool cancelled = false; // read and written by the serial input stage only
         std::size_t cursor = 0; // points written so far
         tbb::parallel_pipeline(
             static_cast<std::size_t>(tokens),
             tbb::make_filter<void, Chunk*>(
                 tbb::filter_mode::serial_in_order,
                 [&](tbb::flow_control& fc) -> Chunk* {
-                    if (next >= total)
+                    if (next >= total || cancelled)
                     {
+                        fc.stop();
+                        return nullptr;
+                    }
+                    if (options.progress &&
+                        !options.progress(static_cast<double>(next) / static_cast<double>(total)))
+                    {
+                        cancelled = true;
                         fc.stop();
                         return nullptr;
                     }
@@ -416,6 +424,13 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
                     }
                     free_chunks.push(c);
                 }));
+        if (cancelled)
+        {
+            out.clear();
+            throw GenerationCancelled();
+        }
+        if (options.progress)
+            options.progress(1.0);
         out.strand_offsets[total] = static_cast<std::uint32_t>(cursor);
         out.points.resize(3 * cursor);
     });

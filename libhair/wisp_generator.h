@@ -1,15 +1,24 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "catmull_rom.h"
+#include "errors.h"
 #include "hair_strands.h"
 #include "head.h"
 #include "rotation_minimizing_frames.h"
 #include "style_document.h"
 
 namespace hair {
+
+//! Thrown when GenerationOptions::progress asks to stop.
+class GenerationCancelled : public HairError
+{
+public:
+    GenerationCancelled() : HairError("generation cancelled") {}
+};
 
 //! The key strand of a wisp, sampled and framed once; every member is built from it.
 struct KeyStrand
@@ -35,6 +44,9 @@ struct GenerationOptions
     //! Refuse (InvalidInputException, before allocating) a generation that could need more
     //! points than this: 12 bytes each. Below 2^32.
     std::uint64_t max_points{500'000'000};
+    //! Called from one thread as members are made, with the fraction done in [0, 1]; returning
+    //! false cancels: generate_style then throws GenerationCancelled and `out` is left empty.
+    std::function<bool(double)> progress{};
     bool override_seed{false};
     std::uint64_t seed{0};     //!< used instead of the style's seed when override_seed
 };

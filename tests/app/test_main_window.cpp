@@ -610,6 +610,22 @@ private slots:
         QCOMPARE(reopened.totalStrandCount(), session_->totalStrandCount());
     }
 
+    void exportWritesEveryStrandOfTheStyle()
+    {
+        const QString path = tmp_->filePath("styled.obj");
+        QVERIFY(window_->exportHairTo(path));
+        QFile file(path);
+        QVERIFY(file.open(QIODevice::ReadOnly | QIODevice::Text));
+        std::size_t lines = 0;
+        while (!file.atEnd())
+            if (file.readLine().startsWith("l "))
+                ++lines;
+        QCOMPARE(lines, session_->totalStrandCount());
+        QVERIFY(!window_->exportHairTo(tmp_->filePath("no/such/folder/x.obj"))); // reported, not thrown
+        QVERIFY(!dialogs_.isEmpty());
+        dialogs_.clear();
+    }
+
     void pasteOrMirrorFromAClickedWispAsInFigure6()
     {
         QVERIFY(session_->wisp(wispA_));

@@ -381,3 +381,31 @@ TEST(WispGenerator, GoldenHashPinsTheGeneratedBytesOnEveryBuild)
     EXPECT_EQ(hair.strand_count(), 6861u);
     EXPECT_EQ(h, 0xcc5610c18b832807ull) << std::hex << h;
 }
+
+TEST(WispGenerator, ReportsProgressAndCanBeCancelled)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = make_style(head, 3000.0);
+    std::vector<double> seen;
+    GenerationOptions watch;
+    watch.progress = [&](double f) {
+        seen.push_back(f);
+        return true;
+    };
+    HairStrands hair, plain;
+    generate_style(doc, head, hair, watch);
+    generate_style(doc, head, plain);
+    ASSERT_GE(seen.size(), 3u);
+    EXPECT_EQ(seen.front(), 0.0);
+    EXPECT_EQ(seen.back(), 1.0);
+    EXPECT_TRUE(std::is_sorted(seen.begin(), seen.end()));
+    EXPECT_TRUE(same_bytes(hair, plain)); // watching changes nothing
+
+    GenerationOptions stop;
+    int calls = 0;
+    stop.progress = [&](double) { return ++calls < 3; };
+    HairStrands cancelled;
+    EXPECT_THROW(generate_style(doc, head, cancelled, stop), GenerationCancelled);
+    EXPECT_EQ(calls, 3);
+    EXPECT_EQ(cancelled.strand_count(), 0u);
+}
