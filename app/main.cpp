@@ -62,7 +62,10 @@ int main(int argc, char** argv)
     QCommandLineOption screenshotOption(
         "screenshot", "Save a picture of the window once it is drawn, then quit (for docs and checks).",
         "FILE.png");
-    parser.addOptions({headOption, unitsOption, scaleOption, screenshotOption});
+    QCommandLineOption selectWispOption("select-wisp", "Select the wisp with this id at start.", "ID");
+    QCommandLineOption selectPointOption("select-point", "With --select-wisp: select this control point.", "INDEX");
+    parser.addOptions({headOption, unitsOption, scaleOption, screenshotOption, selectWispOption,
+                       selectPointOption});
     parser.process(app);
 
     StyleSession session;
@@ -98,6 +101,13 @@ int main(int argc, char** argv)
             10000);
     }
     window.show();
+    if (parser.isSet(selectWispOption))
+    {
+        const auto id = parser.value(selectWispOption).toUInt();
+        window.view()->selectWisp(id);
+        if (parser.isSet(selectPointOption) && session.wisp(id))
+            window.view()->selectControlPoint(parser.value(selectPointOption).toULong());
+    }
     if (parser.isSet(screenshotOption))
     {
         const QString path = parser.value(screenshotOption);
