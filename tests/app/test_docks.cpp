@@ -14,24 +14,15 @@
 
 #include "SeedEdit.h"
 #include "StyleSession.h"
+#include "app_fixtures.h"
 #include "StyleSettingsDock.h"
 #include "WispListDock.h"
 #include "WispParamsDock.h"
 
 namespace {
 
-std::shared_ptr<hair::Head> sharedDefaultHead()
-{
-    static const std::shared_ptr<hair::Head> head = StyleSession::loadDefaultHead();
-    return head;
-}
-
-std::vector<std::uint32_t> scalpTriangles(std::size_t first, std::size_t count)
-{
-    const auto& scalp = sharedDefaultHead()->scalp_triangles();
-    return {scalp.begin() + static_cast<std::ptrdiff_t>(first),
-            scalp.begin() + static_cast<std::ptrdiff_t>(first + count)};
-}
+using apptest::scalpTriangles;
+using apptest::sharedDefaultHead;
 
 template <class T> T* child(QWidget* parent, const char* name)
 {

@@ -11,25 +11,15 @@
 
 #include "DocumentEditCommand.h"
 #include "StyleSession.h"
+#include "app_fixtures.h"
 #include "libhair/errors.h"
 #include "libhair/style_editing.h"
 #include "libhair/wisp_generator.h"
 
 namespace {
 
-std::shared_ptr<hair::Head> sharedDefaultHead()
-{
-    static const std::shared_ptr<hair::Head> head = StyleSession::loadDefaultHead();
-    return head;
-}
-
-// `count` scalp triangles starting at scalp index `first`.
-std::vector<std::uint32_t> scalpTriangles(std::size_t first, std::size_t count)
-{
-    const auto& scalp = sharedDefaultHead()->scalp_triangles();
-    return {scalp.begin() + static_cast<std::ptrdiff_t>(first),
-            scalp.begin() + static_cast<std::ptrdiff_t>(first + count)};
-}
+using apptest::scalpTriangles;
+using apptest::sharedDefaultHead;
 
 // A triangle of the head that is not on the scalp.
 std::uint32_t offScalpTriangle()
