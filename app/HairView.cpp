@@ -35,6 +35,20 @@
 
 namespace {
 
+//! One key press, or one Shift-snapped step of an arrow drag, turns the red arrow this much.
+constexpr double kTurnStep = 15.0 * M_PI / 180.0;
+
+QString axisName(hair::StylingAxis axis)
+{
+    switch (axis)
+    {
+    case hair::StylingAxis::Tangent: return HairView::tr("tangent");
+    case hair::StylingAxis::Normal: return HairView::tr("scalp normal");
+    case hair::StylingAxis::Cross: return HairView::tr("cross-product");
+    }
+    return {};
+}
+
 vtkSmartPointer<vtkActor> make_actor(vtkPolyData* data)
 {
     auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
@@ -552,8 +566,8 @@ void HairView::emitHint_()
     else if (*selectedPoint_ == 0)
         text = tr("The root stays on its triangle; select another control point to move it");
     else
-        text = tr("Drag the handle along the red arrow; click a yellow arrow to change direction; "
-                  "Q/E and A/D turn the red arrow, Tab cycles");
+        text = tr("Drag the handle along the red arrow; drag the red arrow to turn it (Shift: 15° "
+                  "steps); click a yellow arrow to change direction; Q/E and A/D turn, Tab cycles");
     emit hint(text);
 }
 
@@ -636,7 +650,24 @@ bool HairView::handleLeftPress_(int x, int y, bool shift, bool ctrl, bool alt)
     if (selectedPoint_)
         if (const auto axis = axes_->PickAxis(x, y))
         {
-            setActiveAxis(*axis);
+            if (*axis != activeAxis_)
+            {
+                setActiveAxis(*axis);
+                return true;
+            }
+            // The red arrow: a drag turns it (figure 5). The turn axis is fixed for the whole
+            // drag; turning about it leaves it in place.
+            if (const auto about = axes_->GetTurnAxis())
+            {
+                turning_ = true;
+                turnAxis_ = *about;
+                turnFrom_[0] = x;
+                turnFrom_[1] = y;
+                turnApplied_ = 0.0;
+                emit hint(tr("Turning the red arrow about the %1 arrow; Shift turns in 15° steps; "
+                             "release to finish")
+                              .arg(axisName(*about)));
+            }
             return true;
         }
     if (keyPicker_->Pick(x, y, 0.0, renderer_) && keyPicker_->GetPointId() >= 0)
@@ -677,11 +708,29 @@ void HairView::onLeftPress_(vtkObject* caller, unsigned long, void* self, void*)
 void HairView::onMouseMove_(vtkObject* caller, unsigned long, void* self, void*)
 {
     auto* view = static_cast<HairView*>(self);
-    if (!view->painting_)
-        return;
     auto* interactor = static_cast<vtkRenderWindowInteractor*>(caller);
     int pos[2];
     interactor->GetEventPosition(pos);
+    if (view->turning_)
+    {
+        if (view->selectedWisp_ && view->selectedPoint_)
+        {
+            const double to[2]{static_cast<double>(pos[0]), static_cast<double>(pos[1])};
+            double total = view->axes_->GetTurnAngle(view->turnAxis_, view->turnFrom_, to);
+            if (interactor->GetShiftKey())
+                total = std::round(total / kTurnStep) * kTurnStep;
+            const double delta = total - view->turnApplied_;
+            if (delta != 0.0 &&
+                view->session_->rotateStylingFrame(*view->selectedWisp_, *view->selectedPoint_,
+                                                   view->turnAxis_, delta, true))
+                view->turnApplied_ = total;
+        }
+        for (auto& cb : view->callbacks_)
+            cb->SetAbortFlag(1);
+        return;
+    }
+    if (!view->painting_)
+        return;
     const auto brush = view->scalpPicker_->PickBrush(pos[0], pos[1], view->brushRadius_);
     std::vector<std::uint32_t> next = view->selection_;
     if (view->painterRemoves_)
@@ -698,6 +747,16 @@ void HairView::onMouseMove_(vtkObject* caller, unsigned long, void* self, void*)
 void HairView::onLeftRelease_(vtkObject*, unsigned long, void* self, void*)
 {
     auto* view = static_cast<HairView*>(self);
+    if (view->turning_)
+    {
+        // The whole turn is one undo step: close it.
+        view->turning_ = false;
+        view->session_->finishDrag();
+        view->emitHint_();
+        for (auto& cb : view->callbacks_)
+            cb->SetAbortFlag(1);
+        return;
+    }
     if (view->painting_)
     {
         view->painting_ = false;
@@ -725,7 +784,7 @@ void HairView::onKeyPress_(vtkObject* caller, unsigned long, void* self, void*)
     // the second, in 15 degree steps.
     const auto first = static_cast<hair::StylingAxis>((active + 1) % 3);
     const auto second = static_cast<hair::StylingAxis>((active + 2) % 3);
-    constexpr double step = 15.0 * M_PI / 180.0;
+    constexpr double step = kTurnStep;
     std::optional<std::pair<hair::StylingAxis, double>> turn;
     if (key == "q" || key == "Q")
         turn = {{first, -step}};
@@ -772,6 +831,11 @@ void HairView::onHandleEnd_(vtkObject*, unsigned long, void* self, void*)
     view->session_->setPreviewing(false);
     view->updateAxesAndHandle_();
     view->render();
+}
+
+vtkHairStylingAxes* HairView::stylingAxes() const
+{
+    return axes_;
 }
 
 vtkRenderer* HairView::renderer() const

@@ -33,8 +33,10 @@ class vtkCellPicker;
 //! axis-constrained handle at the selected control point. Mouse: left drag rotates, middle pans,
 //! wheel zooms (VTK trackball camera); in the triangle tool a click selects a scalp triangle
 //! (shift adds, ctrl removes, alt-drag paints with the brush); in the key strand tool a click
-//! selects a wisp by its key strand or triangles, a control point by its square, an arrow makes
-//! it active, and the handle drags the point along the active arrow.
+//! selects a wisp by its key strand or triangles, a control point by its square, a yellow arrow
+//! makes it active, a drag of the red arrow turns it about the other arrow that points most
+//! nearly at the viewer (Shift: in 15 degree steps), and the handle drags the point along the
+//! active arrow.
 class HairView : public QWidget
 {
     Q_OBJECT
@@ -88,6 +90,8 @@ public:
     //! The widget VTK renders into (tests convert positions through it).
     QVTKOpenGLNativeWidget* vtkWidget() const { return vtkWidget_; }
     vtkRenderer* renderer() const;
+    //! The styling arrows at the selected control point (tests aim clicks at them).
+    vtkHairStylingAxes* stylingAxes() const;
     //! Re-renders now.
     void render();
 
@@ -161,5 +165,11 @@ private:
     bool pickArmed_{false};
     bool painterRemoves_{false};
     bool dragging_{false};
+    //! A drag of the red arrow (figure 5): it turns about turnAxis_, by the angle swept from
+    //! turnFrom_ (display coordinates); turnApplied_ is what the document has been given so far.
+    bool turning_{false};
+    hair::StylingAxis turnAxis_{hair::StylingAxis::Tangent};
+    double turnFrom_[2]{0.0, 0.0};
+    double turnApplied_{0.0};
     bool showScalp_{true}, showKeys_{true}, showHair_{true};
 };

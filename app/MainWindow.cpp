@@ -1,8 +1,6 @@
 #include "MainWindow.h"
 
 #include <QAction>
-#include <QThread>
-#include <QProgressDialog>
 #include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
@@ -13,12 +11,16 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QProgressDialog>
 #include <QSettings>
 #include <QStatusBar>
+#include <QThread>
 #include <QToolBar>
 #include <QUndoStack>
 
+#include <algorithm>
 #include <atomic>
+#include <mutex>
 #include <thread>
 
 #include "HairView.h"
@@ -34,6 +36,31 @@
 namespace {
 constexpr int kMaxRecent = 8;
 }
+
+class MainWindow::BackgroundTask
+{
+public:
+    //! For hair::GenerationOptions::progress and StyleSession::Progress.
+    bool report(double fraction)
+    {
+        permille_ = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * 1000.0);
+        return !cancel_.load();
+    }
+    void setStage(const QString& text)
+    {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        stage_ = text;
+        stageChanged_ = true;
+    }
+
+private:
+    friend class MainWindow;
+    std::atomic<int> permille_{0};
+    std::atomic<bool> cancel_{false};
+    std::mutex mutex_;
+    QString stage_;
+    bool stageChanged_{false};
+};
 
 MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     : QMainWindow(parent), session_(session), view_(new HairView(session, this)),
@@ -349,17 +376,33 @@ void MainWindow::rebuildRecentMenu_()
     recentMenu_->setEnabled(!files.isEmpty());
 }
 
-bool MainWindow::openFile(const QString& path)
+bool MainWindow::openFile(const QString& path, const QString& headPath)
 {
-    try
+    // Reading and generating run on a worker thread that touches no session state; the session
+    // takes the result on this thread, so a cancel or a failure leaves the open style as it was.
+    StyleSession::LoadedStyle loaded;
+    const double fraction = session_->generationFraction();
+    QString error;
+    const WorkResult result = runInBackground_(
+        tr("Opening %1...").arg(QFileInfo(path).fileName()), "openProgress",
+        [&](BackgroundTask& task) {
+            loaded = StyleSession::loadStyle(path, headPath, fraction,
+                                             [&task](double f) { return task.report(f); });
+        },
+        error);
+    if (result == WorkResult::Cancelled)
     {
-        session_->openStyle(path);
-    }
-    catch (const std::exception& e)
-    {
-        showError_(tr("Could not open %1:\n%2").arg(path, QString::fromUtf8(e.what())));
+        statusBar()->showMessage(
+            tr("Opening %1 cancelled; %2 is still open").arg(QFileInfo(path).fileName(), session_->displayName()),
+            6000);
         return false;
     }
+    if (result == WorkResult::Failed)
+    {
+        showError_(tr("Could not open %1:\n%2").arg(path, error));
+        return false;
+    }
+    session_->adoptStyle(std::move(loaded));
     addRecentFile_(path);
     return true;
 }
@@ -458,65 +501,81 @@ void MainWindow::exportHair_(const QString& format)
     exportHairTo(path);
 }
 
+MainWindow::WorkResult MainWindow::runInBackground_(const QString& label, const QString& objectName,
+                                                    const std::function<void(BackgroundTask&)>& work,
+                                                    QString& error)
+{
+    BackgroundTask task;
+    std::atomic<bool> done{false};
+    WorkResult result = WorkResult::Done;
+    std::thread worker([&] {
+        try
+        {
+            work(task);
+        }
+        catch (const hair::GenerationCancelled&)
+        {
+            result = WorkResult::Cancelled;
+        }
+        catch (const std::exception& e)
+        {
+            result = WorkResult::Failed;
+            error = QString::fromUtf8(e.what());
+        }
+        done = true;
+    });
+    QProgressDialog dialog(label, tr("Cancel"), 0, 1000, this);
+    dialog.setObjectName(objectName);
+    dialog.setWindowModality(Qt::WindowModal);
+    dialog.setMinimumDuration(400);
+    while (!done)
+    {
+        dialog.setValue(std::min(task.permille_.load(), 999));
+        {
+            const std::lock_guard<std::mutex> lock(task.mutex_);
+            if (task.stageChanged_)
+            {
+                dialog.setLabelText(task.stage_);
+                task.stageChanged_ = false;
+            }
+        }
+        if (dialog.wasCanceled())
+            task.cancel_ = true;
+        QCoreApplication::processEvents(QEventLoop::AllEvents, 30);
+        QThread::msleep(5);
+    }
+    worker.join();
+    dialog.reset();
+    return result;
+}
+
 bool MainWindow::exportHairTo(const QString& path)
 {
     // Generation and writing run on a worker thread; the window keeps repainting and the dialog
     // can cancel the generation (writing, a fraction of a second, runs to its end).
     const hair::StyleDocument doc = session_->document();
     const std::shared_ptr<const hair::Head> head = session_->sharedHead();
-    std::atomic<int> permille{0};
-    std::atomic<bool> cancel{false}, done{false}, writing{false};
-    bool cancelled = false;
-    std::string error;
     std::size_t written = 0;
-    std::thread worker([&] {
-        try
-        {
+    QString error;
+    const WorkResult result = runInBackground_(
+        tr("Generating the strands of %1...").arg(session_->displayName()), "exportProgress",
+        [&](BackgroundTask& task) {
             hair::GenerationOptions options;
-            options.progress = [&](double f) {
-                permille = static_cast<int>(f * 1000.0);
-                return !cancel.load();
-            };
+            options.progress = [&task](double f) { return task.report(f); };
             hair::HairStrands strands;
             hair::generate_style(doc, *head, strands, options);
-            writing = true;
+            task.setStage(tr("Writing %1...").arg(QFileInfo(path).fileName()));
             hair::write_hair(strands, head->units(), path.toStdString());
             written = strands.strand_count();
-        }
-        catch (const hair::GenerationCancelled&)
-        {
-            cancelled = true;
-        }
-        catch (const std::exception& e)
-        {
-            error = e.what();
-        }
-        done = true;
-    });
-    QProgressDialog dialog(tr("Generating the strands of %1...").arg(session_->displayName()), tr("Cancel"), 0,
-                           1000, this);
-    dialog.setObjectName("exportProgress");
-    dialog.setWindowModality(Qt::WindowModal);
-    dialog.setMinimumDuration(400);
-    while (!done)
-    {
-        dialog.setValue(std::min(permille.load(), 999));
-        if (writing)
-            dialog.setLabelText(tr("Writing %1...").arg(QFileInfo(path).fileName()));
-        if (dialog.wasCanceled())
-            cancel = true;
-        QCoreApplication::processEvents(QEventLoop::AllEvents, 30);
-        QThread::msleep(5);
-    }
-    worker.join();
-    dialog.reset();
-    if (cancelled)
+        },
+        error);
+    if (result == WorkResult::Cancelled)
         statusBar()->showMessage(tr("Export cancelled; nothing was written"), 6000);
-    else if (!error.empty())
-        showError_(tr("Could not export %1:\n%2").arg(path, QString::fromStdString(error)));
+    else if (result == WorkResult::Failed)
+        showError_(tr("Could not export %1:\n%2").arg(path, error));
     else
         statusBar()->showMessage(tr("Exported %1 strands to %2").arg(written).arg(path), 6000);
-    return !cancelled && error.empty();
+    return result == WorkResult::Done;
 }
 
 void MainWindow::saveScreenshot_()

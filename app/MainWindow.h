@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 
 #include <QMainWindow>
@@ -31,8 +32,10 @@ public:
     //! The action with this object name (tests trigger menu entries through it).
     QAction* action(const QString& objectName) const;
 
-    //! Opens a style, reporting failure to the user; returns whether it worked.
-    bool openFile(const QString& path);
+    //! Opens a style (its head: `headPath`, else the one it names), generating it on a worker
+    //! thread with a progress dialog that can cancel (the open style then stays); reports
+    //! failure to the user; returns whether the style was opened.
+    bool openFile(const QString& path, const QString& headPath = {});
     bool saveTo(const QString& path);
     //! Generates the whole style and writes it (.hair, .obj or .usda) with a progress dialog that
     //! can cancel; returns whether the file was written.
@@ -51,6 +54,17 @@ private:
     //! Asks to save unsaved changes; false if the user cancels.
     bool maybeSave_();
     void showError_(const QString& message);
+
+    //! What long work on a worker thread may do: report progress (false = the user cancelled)
+    //! and name its current stage in the dialog. Thread-safe.
+    class BackgroundTask;
+    enum class WorkResult { Done, Cancelled, Failed };
+    //! Runs `work` on a worker thread while a window-modal progress dialog (object name
+    //! `objectName`, shown after 400 ms) keeps the window drawing and offers Cancel. A
+    //! hair::GenerationCancelled from `work` is a cancel; any other exception a failure, its
+    //! message in `error`.
+    WorkResult runInBackground_(const QString& label, const QString& objectName,
+                                const std::function<void(BackgroundTask&)>& work, QString& error);
 
     void newStyle_();
     void open_();

@@ -110,25 +110,62 @@ QString StyleSession::defaultStylePath()
 // --- documents ---
 
 std::map<std::uint32_t, hair::HairStrands> StyleSession::generateAll_(
-    const hair::StyleDocument& doc, const hair::Head& head, double fraction)
+    const hair::StyleDocument& doc, const hair::Head& head, double fraction, const Progress& progress)
 {
     // One single-threaded generate_wisp per wisp, the wisps shared out over the cores. Measured
     // on the 394-wisp demo style (release, 2 cores): ~40 ms, against ~65 ms for generate_wisp
     // one wisp after another and ~110 ms for one generate_style split per wisp (its style-wide
     // buffers and the copy cost more than they save). Concurrent const use of the head is what
     // generate_style itself does (its plans are built in parallel).
-    hair::GenerationOptions options;
-    options.strand_fraction = fraction;
-    options.threads = 1;
-    std::vector<hair::HairStrands> out(doc.wisps.size());
+    const std::size_t count = doc.wisps.size();
+    std::vector<hair::HairStrands> out(count);
     std::atomic<std::size_t> next{0};
+    std::atomic<bool> cancelled{false};
     std::exception_ptr failure;
     std::mutex failureMutex;
-    const auto work = [&] {
-        for (std::size_t i; (i = next++) < doc.wisps.size();)
+
+    // Progress is counted in strands (each wisp weighs its expected count, at least 1) and
+    // reported under a mutex, so the caller's callback sees one call at a time.
+    std::vector<double> weight(count, 1.0);
+    double total = 0.0;
+    if (progress)
+        for (std::size_t i = 0; i < count; ++i)
         {
             try
             {
+                weight[i] += fraction * hair::wisp_strand_count(doc.wisps[i], head, doc.seed);
+            }
+            catch (const hair::HairError&)
+            {
+                // A wisp that does not fit fails in generate_wisp below, with its message.
+            }
+            total += weight[i];
+        }
+    double done = 0.0;
+    std::mutex progressMutex;
+    const auto report = [&](double delta) {
+        const std::lock_guard<std::mutex> lock(progressMutex);
+        done += delta;
+        if (!progress(std::min(1.0, done / total)))
+            cancelled = true;
+        return !cancelled.load();
+    };
+
+    const auto work = [&] {
+        for (std::size_t i; !cancelled && (i = next++) < count;)
+        {
+            try
+            {
+                hair::GenerationOptions options;
+                options.strand_fraction = fraction;
+                options.threads = 1;
+                double reported = 0.0;
+                if (progress)
+                    options.progress = [&](double f) {
+                        const double delta = f * weight[i] - reported;
+                        reported = f * weight[i];
+                        return report(delta);
+                    };
                 hair::generate_wisp(doc, doc.wisps[i].id, head, out[i], options);
             }
             catch (...)
@@ -136,23 +173,25 @@ std::map<std::uint32_t, hair::HairStrands> StyleSession::generateAll_(
                 const std::lock_guard<std::mutex> lock(failureMutex);
                 if (!failure)
                     failure = std::current_exception();
-                next = doc.wisps.size();
+                next = count;
             }
         }
     };
-    const std::size_t workers = std::min<std::size_t>(
-        std::max(1u, std::thread::hardware_concurrency()), doc.wisps.size());
+    const std::size_t workers =
+        std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), count);
     std::vector<std::thread> pool;
     for (std::size_t k = 1; k < workers; ++k)
         pool.emplace_back(work);
     work();
     for (std::thread& t : pool)
         t.join();
+    if (cancelled)
+        throw hair::GenerationCancelled();
     if (failure)
         std::rethrow_exception(failure);
 
     std::map<std::uint32_t, hair::HairStrands> strands;
-    for (std::size_t i = 0; i < doc.wisps.size(); ++i)
+    for (std::size_t i = 0; i < count; ++i)
         strands.emplace(doc.wisps[i].id, std::move(out[i]));
     return strands;
 }
@@ -195,6 +234,12 @@ void StyleSession::newStyle(std::shared_ptr<hair::Head> head)
 
 void StyleSession::openStyle(const QString& path, const QString& headPath)
 {
+    adoptStyle(loadStyle(path, headPath, fractionNow_()));
+}
+
+StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QString& headPath,
+                                                  double fraction, const Progress& progress)
+{
     const std::string stylePath = toStd(path);
     hair::StyleDocument doc = hair::load_style(stylePath);
 
@@ -217,9 +262,13 @@ void StyleSession::openStyle(const QString& path, const QString& headPath)
         if (!doc.scalp.empty() && doc.scalp != head->scalp_triangles())
             head->set_scalp(doc.scalp);
         const auto start = std::chrono::steady_clock::now();
-        strands = generateAll_(doc, *head, fractionNow_());
+        strands = generateAll_(doc, *head, fraction, progress);
         ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                  .count();
+    }
+    catch (const hair::GenerationCancelled&)
+    {
+        throw;
     }
     catch (const hair::HairError& e)
     {
@@ -227,7 +276,15 @@ void StyleSession::openStyle(const QString& path, const QString& headPath)
         throw hair::DocumentException(stylePath + " on head " + headFile.string() + ": " +
                                       e.what());
     }
-    reset_(std::move(head), std::move(doc), std::move(strands), path, ms);
+    return LoadedStyle{std::move(head), std::move(doc), std::move(strands), path, ms};
+}
+
+void StyleSession::adoptStyle(LoadedStyle loaded)
+{
+    if (!loaded.head)
+        throw hair::InvalidInputException("a loaded style needs a head");
+    reset_(std::move(loaded.head), std::move(loaded.doc), std::move(loaded.strands), loaded.path,
+           loaded.generationMs);
 }
 
 void StyleSession::saveStyle(const QString& path)
@@ -389,7 +446,8 @@ int StyleSession::moveMergeId_(const MoveKey& move, std::optional<MoveKey>& open
                                int& serialAfter) const
 {
     const bool continues =
-        openDrag_ && openDrag_->wispId == move.wispId && openDrag_->index == move.index;
+        openDrag_ && openDrag_->wispId == move.wispId && openDrag_->index == move.index &&
+        openDrag_->turn == move.turn;
     if (move.dragging)
     {
         if (!continues)
@@ -540,11 +598,12 @@ bool StyleSession::deleteControlPoint(std::uint32_t id, std::size_t index)
 }
 
 bool StyleSession::rotateStylingFrame(std::uint32_t id, std::size_t index, hair::StylingAxis about,
-                                      double angle)
+                                      double angle, bool dragging)
 {
-    return apply_(tr("Rotate Styling Axes"), [&](hair::StyleDocument& doc) {
-        hair::edit::rotate_styling_frame(doc, id, index, about, angle);
-    });
+    return apply_(
+        tr("Rotate Styling Axes"),
+        [&](hair::StyleDocument& doc) { hair::edit::rotate_styling_frame(doc, id, index, about, angle); },
+        MoveKey{id, index, dragging, true});
 }
 
 bool StyleSession::pasteKeyStrand(std::uint32_t sourceId, std::uint32_t targetId)

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -40,6 +41,21 @@ public:
     //! The demo style the application opens on start (data/styles/smooth_medium.json).
     static QString defaultStylePath();
 
+    //! Reports the fraction done in [0, 1]; returning false cancels. As hair::GenerationOptions::
+    //! progress, but it may be called from any of the generating threads (one call at a time).
+    using Progress = std::function<bool(double)>;
+
+    //! A style read from its file with its head, and every wisp generated: what openStyle shows,
+    //! before the session takes it (adoptStyle).
+    struct LoadedStyle
+    {
+        std::shared_ptr<hair::Head> head;
+        hair::StyleDocument doc;
+        std::map<std::uint32_t, hair::HairStrands> strands;
+        QString path;
+        double generationMs{0.0};
+    };
+
     // --- documents (throw hair::HairError with a message naming the file on failure; the session
     //     is unchanged then). Each clears the undo history and emits documentReset. ---
     //! A new, empty style on `head`. \throw hair::InvalidInputException for a null head.
@@ -48,6 +64,15 @@ public:
     //! paths are relative to the style file), else the default head. The style's scalp list
     //! replaces the head's, and the style must fit the head (hair::validate_against_head).
     void openStyle(const QString& path, const QString& headPath = {});
+    //! The work of openStyle without touching any session: reads the style and its head, checks
+    //! that they fit, and generates every wisp at `fraction` (the wisps in parallel), reporting
+    //! to `progress`. Safe on a worker thread (the window runs it so, with a progress dialog).
+    //! \throw hair::GenerationCancelled when `progress` returns false; hair::HairError naming the
+    //! style and head files.
+    static LoadedStyle loadStyle(const QString& path, const QString& headPath, double fraction,
+                                 const Progress& progress = {});
+    //! Makes a loaded style the session's document (as openStyle does after loading).
+    void adoptStyle(LoadedStyle loaded);
     //! Saves to `path` (and makes it the current file); clears the dirty state. When the
     //! document's head path would not lead from `path` to the head in use, it is rewritten as
     //! that head's absolute path (outside the undo history, like the file path).
@@ -82,6 +107,8 @@ public:
     //! Fraction of strands generated while `previewing` (0, 1]. Default 0.1.
     void setPreviewFraction(double fraction);
     double previewFraction() const { return previewFraction_; }
+    //! The fraction wisps are generated at now: previewFraction() while previewing, else 1.
+    double generationFraction() const { return fractionNow_(); }
     //! While on, wisps are (re)generated at the preview fraction; turning it off regenerates all
     //! touched wisps in full.
     void setPreviewing(bool on);
@@ -106,7 +133,11 @@ public:
     //! Ends the open drag step, if any (the handle was released without a final move).
     void finishDrag();
     bool deleteControlPoint(std::uint32_t id, std::size_t index);
-    bool rotateStylingFrame(std::uint32_t id, std::size_t index, hair::StylingAxis about, double angle);
+    //! `dragging`: as moveControlPoint, consecutive turns of the same point's frame with
+    //! dragging = true merge into one undo step (a whole arrow drag undoes at once); finishDrag()
+    //! or a turn with dragging = false closes it.
+    bool rotateStylingFrame(std::uint32_t id, std::size_t index, hair::StylingAxis about, double angle,
+                            bool dragging = false);
     bool pasteKeyStrand(std::uint32_t sourceId, std::uint32_t targetId);
     bool mirrorKeyStrand(std::uint32_t sourceId, std::uint32_t targetId);
     std::optional<std::uint32_t> mirrorWisp(std::uint32_t sourceId);
@@ -140,12 +171,13 @@ signals:
 
 private:
     friend class DocumentEditCommand;
-    //! The control point a move concerns, for merging drags.
+    //! The control point a move (or a frame turn) concerns, for merging drags.
     struct MoveKey
     {
         std::uint32_t wispId{0};
         std::size_t index{0};
         bool dragging{false};
+        bool turn{false}; //!< a turn of the styling frame rather than a move of the point
     };
     //! Applies `edit` to a copy of the document; on success pushes an undo command named `name`
     //! holding what changed (DocumentDelta), whose redo applies it, regenerates the touched
@@ -159,9 +191,11 @@ private:
     void regenerate_(std::uint32_t id);
     //! Every wisp's strands of `doc` on `head`, the wisps generated in parallel.
     //! \throw hair::HairError as hair::generate_wisp.
+    //! \throw hair::GenerationCancelled when `progress` returns false.
     static std::map<std::uint32_t, hair::HairStrands> generateAll_(const hair::StyleDocument& doc,
                                                                    const hair::Head& head,
-                                                                   double fraction);
+                                                                   double fraction,
+                                                                   const Progress& progress = {});
     //! Makes head/doc/strands the session's state, clears history and view state, announces.
     void reset_(std::shared_ptr<hair::Head> head, hair::StyleDocument doc,
                 std::map<std::uint32_t, hair::HairStrands> strands, const QString& path,

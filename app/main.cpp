@@ -68,12 +68,15 @@ int main(int argc, char** argv)
                        selectPointOption});
     parser.process(app);
 
+    // The demo style opens here, before the window (it takes a few tens of milliseconds). A style
+    // named on the command line may be dense: the window opens it once shown, on a worker thread
+    // with a progress dialog that can cancel (the default head stays then).
     StyleSession session;
+    const QStringList args = parser.positionalArguments();
     try
     {
-        const QStringList args = parser.positionalArguments();
         if (!args.isEmpty())
-            session.openStyle(args.first(), parser.value(headOption));
+            session.newStyle(StyleSession::loadDefaultHead());
         else if (parser.isSet(headOption))
             session.importHead(parser.value(headOption),
                                hair::make_length_unit(parser.value(unitsOption).toStdString(),
@@ -88,7 +91,6 @@ int main(int argc, char** argv)
         QMessageBox::warning(nullptr, "Hair Studio", QString::fromUtf8(e.what()));
     }
 
-    const double loaded_ms = static_cast<double>(startup.nsecsElapsed()) / 1e6;
     MainWindow window(&session);
     // Software OpenGL (Mesa llvmpipe, e.g. under Xvfb or in a VM) draws about a million points a
     // second: start in preview so that the window comes up at once; View > Preview shows all.
@@ -101,24 +103,29 @@ int main(int argc, char** argv)
             10000);
     }
     window.show();
-    if (parser.isSet(selectWispOption))
-    {
-        const auto id = parser.value(selectWispOption).toUInt();
-        window.view()->selectWisp(id);
-        if (parser.isSet(selectPointOption) && session.wisp(id))
-            window.view()->selectControlPoint(parser.value(selectPointOption).toULong());
-    }
-    if (parser.isSet(screenshotOption))
-    {
-        const QString path = parser.value(screenshotOption);
-        QTimer::singleShot(0, &window, [&window, path, &startup, loaded_ms] {
+
+    // Then, in order: open the named style, select, take the screenshot.
+    QTimer::singleShot(0, &window, [&] {
+        if (!args.isEmpty())
+            window.openFile(args.first(), parser.value(headOption));
+        const double loaded_ms = static_cast<double>(startup.nsecsElapsed()) / 1e6;
+        if (parser.isSet(selectWispOption))
+        {
+            const auto id = parser.value(selectWispOption).toUInt();
+            window.view()->selectWisp(id);
+            if (parser.isSet(selectPointOption) && session.wisp(id))
+                window.view()->selectControlPoint(parser.value(selectPointOption).toULong());
+        }
+        if (parser.isSet(screenshotOption))
+        {
             window.view()->render();
+            const QString path = parser.value(screenshotOption);
             const bool ok = window.grab().save(path);
             std::fprintf(stderr, "hairstudio: %s %s after %.0f ms (style loaded and generated at %.0f ms)\n",
                          ok ? "saved" : "could not save", path.toLocal8Bit().constData(),
                          static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms);
             QApplication::exit(ok ? 0 : 1);
-        });
-    }
+        }
+    });
     return app.exec();
 }

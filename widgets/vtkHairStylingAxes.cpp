@@ -1,8 +1,15 @@
 #include "vtkHairStylingAxes.h"
 
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
+
 #include <vtkActor.h>
 #include <vtkArrowSource.h>
+#include <vtkCamera.h>
 #include <vtkCellPicker.h>
+#include <vtkInteractorObserver.h>
 #include <vtkMatrix4x4.h>
 #include <vtkObjectFactory.h>
 #include <vtkPolyDataMapper.h>
@@ -146,6 +153,53 @@ std::optional<hair::StylingAxis> vtkHairStylingAxes::PickAxis(double displayX, d
     }
   }
   return std::nullopt;
+}
+
+std::optional<hair::StylingAxis> vtkHairStylingAxes::GetTurnAxis() const
+{
+  vtkRenderer* renderer = this->Renderer;
+  if (!renderer || !this->Visible || !renderer->GetActiveCamera())
+  {
+    return std::nullopt;
+  }
+  double eye[3];
+  renderer->GetActiveCamera()->GetPosition(eye);
+  const glm::dvec3 sight = glm::dvec3(this->Origin[0], this->Origin[1], this->Origin[2]) -
+    glm::dvec3(eye[0], eye[1], eye[2]);
+  const int active = Index(this->ActiveAxis);
+  const auto first = static_cast<hair::StylingAxis>((active + 1) % 3);
+  const auto second = static_cast<hair::StylingAxis>((active + 2) % 3);
+  const double a = std::abs(glm::dot(this->Frame.axes[static_cast<std::size_t>(Index(first))], sight));
+  const double b = std::abs(glm::dot(this->Frame.axes[static_cast<std::size_t>(Index(second))], sight));
+  return a >= b ? first : second;
+}
+
+double vtkHairStylingAxes::GetTurnAngle(
+  hair::StylingAxis about, const double from[2], const double to[2]) const
+{
+  vtkRenderer* renderer = this->Renderer;
+  if (!renderer || !renderer->GetActiveCamera())
+  {
+    return 0.0;
+  }
+  double centre[3];
+  vtkInteractorObserver::ComputeWorldToDisplay(
+    renderer, this->Origin[0], this->Origin[1], this->Origin[2], centre);
+  const glm::dvec2 u(from[0] - centre[0], from[1] - centre[1]);
+  const glm::dvec2 v(to[0] - centre[0], to[1] - centre[1]);
+  if (glm::dot(u, u) == 0.0 || glm::dot(v, v) == 0.0)
+  {
+    return 0.0;
+  }
+  // Display y is up, so a positive atan2 is counter-clockwise on screen: a right-handed turn
+  // about an axis that points at the viewer.
+  const double screen = std::atan2(u.x * v.y - u.y * v.x, glm::dot(u, v));
+  double eye[3];
+  renderer->GetActiveCamera()->GetPosition(eye);
+  const glm::dvec3 towardViewer = glm::dvec3(eye[0], eye[1], eye[2]) -
+    glm::dvec3(this->Origin[0], this->Origin[1], this->Origin[2]);
+  const glm::dvec3& b = this->Frame.axes[static_cast<std::size_t>(Index(about))];
+  return glm::dot(b, towardViewer) >= 0.0 ? screen : -screen;
 }
 
 vtkActor* vtkHairStylingAxes::GetArrowActor(hair::StylingAxis axis) const

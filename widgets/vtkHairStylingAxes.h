@@ -44,6 +44,18 @@ public:
 
   //! The arrow under the display position, if any (nothing while hidden).
   std::optional<hair::StylingAxis> PickAxis(double displayX, double displayY);
+  //! Turning the active arrow by drag (figure 5): the non-active arrow it turns about is the one
+  //! that points most nearly along the line of sight from the renderer's camera to the origin,
+  //! so that the active arrow sweeps across the screen. Nothing while hidden or without a
+  //! renderer.
+  std::optional<hair::StylingAxis> GetTurnAxis() const;
+  //! The angle (radians, right-handed about the arrow `about`, normally GetTurnAxis() at the
+  //! drag's start: turning about it leaves it where it is) of a drag from display position
+  //! `from` to `to`: the signed angle between the two directions from the origin's display
+  //! position, negated when `about` points away from the viewer. In (-pi, pi]; 0 when either
+  //! position is on the origin, or without a renderer.
+  double GetTurnAngle(hair::StylingAxis about, const double from[2], const double to[2]) const;
+
   //! The actor of an arrow (tests check colours and pick positions through it).
   vtkActor* GetArrowActor(hair::StylingAxis axis) const;
 

@@ -16,12 +16,15 @@
 #include <QAction>
 #include <QApplication>
 #include <QDir>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
 #include <QImage>
 #include <QLabel>
 #include <QMouseEvent>
+#include <QProgressDialog>
 #include <QSettings>
+#include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QTimer>
@@ -39,6 +42,7 @@
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkMapper.h>
 #include <vtkPolyData.h>
+#include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 
@@ -47,8 +51,10 @@
 #include "StyleSession.h"
 #include "WispListDock.h"
 #include "libhair/mesh.h"
+#include "libhair/style_document.h"
 #include "libhair/styling_frame.h"
 #include "vtkHairScalpPicker.h"
+#include "vtkHairStylingAxes.h"
 
 namespace {
 
@@ -215,10 +221,10 @@ private:
 
     //! A mouse move with the left button held (QTest::mouseMove on a QWidget moves the cursor
     //! instead of sending an event with buttons).
-    void dragMove(const QPoint& q)
+    void dragMove(const QPoint& q, Qt::KeyboardModifiers modifiers = Qt::NoModifier)
     {
         QMouseEvent move(QEvent::MouseMove, QPointF(q), QPointF(vtkWidget()->mapToGlobal(q)),
-                         Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+                         Qt::NoButton, Qt::LeftButton, modifiers);
         QApplication::sendEvent(vtkWidget(), &move);
     }
 
@@ -329,9 +335,11 @@ private slots:
         QCoreApplication::setOrganizationName("HairStudioTests");
         QCoreApplication::setApplicationName("test_main_window");
 
-        // A modal message box would block the test: close it and remember what it said.
+        // A modal message box would block the test: close it and remember what it said. Progress
+        // dialogs of long work are left alone (closing one cancels the work).
         connect(&dialogCloser_, &QTimer::timeout, this, [this] {
-            if (QWidget* modal = QApplication::activeModalWidget())
+            QWidget* modal = QApplication::activeModalWidget();
+            if (modal && !qobject_cast<QProgressDialog*>(modal))
             {
                 dialogs_ << modal->windowTitle() + ": " +
                                 (modal->findChild<QLabel*>() ? modal->findChild<QLabel*>()->text() : QString());
@@ -393,6 +401,45 @@ private slots:
         click(first->second, Qt::ShiftModifier);
         QCOMPARE(view()->selectedTriangles(), (std::vector<std::uint32_t>{t2_, t1_}));
         QVERIFY(undo()->count() == 0); // selection is view state, not an edit
+    }
+
+    void altDragPaintsWithTheBrushAndCtrlAltDragErases()
+    {
+        // On the left of the crown, away from the two clicked triangles.
+        const std::vector<std::uint32_t> before = view()->selectedTriangles();
+        const auto start = clickableTriangle({-3.0, 12.0, 1.5}, used_);
+        const auto end = clickableTriangle({-3.0, 12.0, -1.5}, used_);
+        QVERIFY(start && end);
+        QCOMPARE(view()->brushRadius(), 1.0);
+        QTest::mousePress(vtkWidget(), Qt::LeftButton, Qt::AltModifier, start->second);
+        constexpr int steps = 8;
+        for (int s = 1; s <= steps; ++s)
+            dragMove(start->second + (end->second - start->second) * s / steps, Qt::AltModifier);
+        QTest::mouseRelease(vtkWidget(), Qt::LeftButton, Qt::AltModifier, end->second);
+
+        const std::vector<std::uint32_t> painted = view()->selectedTriangles();
+        const std::set<std::uint32_t> unique(painted.begin(), painted.end());
+        QCOMPARE(unique.size(), painted.size()); // each triangle once
+        QVERIFY(std::equal(before.begin(), before.end(), painted.begin())); // added after
+        QVERIFY(unique.count(start->first) && unique.count(end->first));
+        const std::vector<std::uint32_t>& scalp = head().scalp_triangles();
+        for (std::uint32_t t : painted)
+            QVERIFY2(std::binary_search(scalp.begin(), scalp.end(), t),
+                     qPrintable(QString("triangle %1 is not on the scalp").arg(t)));
+        // A 1 cm brush along a 3 cm stroke covers several square centimetres of ~0.1 cm^2
+        // triangles; the selection gained no edit.
+        const std::size_t gained = painted.size() - before.size();
+        qInfo("brush stroke painted %zu triangles", gained);
+        QVERIFY2(gained >= 20, qPrintable(QString("only %1 triangles painted").arg(gained)));
+        QCOMPARE(undo()->count(), 0);
+
+        // The same stroke with Ctrl erases exactly what it painted.
+        const Qt::KeyboardModifiers erase = Qt::AltModifier | Qt::ControlModifier;
+        QTest::mousePress(vtkWidget(), Qt::LeftButton, erase, start->second);
+        for (int s = 1; s <= steps; ++s)
+            dragMove(start->second + (end->second - start->second) * s / steps, erase);
+        QTest::mouseRelease(vtkWidget(), Qt::LeftButton, erase, end->second);
+        QCOMPARE(view()->selectedTriangles(), before);
     }
 
     void createWispRootsItAtTheFirstSelectedTriangle()
@@ -480,6 +527,169 @@ private slots:
         QVERIFY2(offAxis2 <= 1e-9 * glm::length(d2), qPrintable(QString("off-axis %1").arg(offAxis2)));
         QCOMPARE(undo()->count(), steps + 2);
         QCOMPARE(undo()->undoText(), QString("Move Control Point"));
+        view()->setCameraView(HairView::CameraView::Top);
+    }
+
+    //! The Qt position of a point `fraction` of the way along an arrow of the selected point.
+    QPoint onArrow(hair::StylingAxis axis, double fraction)
+    {
+        vtkHairStylingAxes* axes = view()->stylingAxes();
+        double o[3];
+        axes->GetOrigin(o);
+        return toQt(toDisplay(glm::dvec3(o[0], o[1], o[2]) +
+                              fraction * axes->GetLength() * axes->GetFrame().axis(axis)));
+    }
+
+    //! The screen angle (radians, counter-clockwise) of an arrow of the selected point.
+    double screenAngle(hair::StylingAxis axis)
+    {
+        vtkHairStylingAxes* axes = view()->stylingAxes();
+        double o[3];
+        axes->GetOrigin(o);
+        const glm::dvec3 origin(o[0], o[1], o[2]);
+        const glm::dvec2 d = toDisplay(origin + axes->GetLength() * axes->GetFrame().axis(axis)) -
+                             toDisplay(origin);
+        return std::atan2(d.y, d.x);
+    }
+
+    //! Looks at the selected control point along the diagonal of its styling frame, zoomed in
+    //! as a user does to work on a point: the three arrows fan out 120 degrees apart on screen
+    //! and reach well past the handle's 14-pixel hot spot.
+    void closeUpOnSelectedPoint(std::optional<hair::StylingAxis> along = std::nullopt)
+    {
+        view()->render();
+        vtkHairStylingAxes* axes = view()->stylingAxes();
+        double o[3];
+        axes->GetOrigin(o);
+        const hair::StylingFrame& f = axes->GetFrame();
+        // Or, with `along`, straight down that arrow (the other two then lie in the screen plane).
+        const glm::dvec3 sight = along ? f.axis(*along) : glm::normalize(f.axes[0] + f.axes[1] + f.axes[2]);
+        const glm::dvec3 up = f.axes[along && *along == hair::StylingAxis::Normal ? 0 : 1];
+        const glm::dvec3 eye = glm::dvec3(o[0], o[1], o[2]) + 12.0 * axes->GetLength() * sight;
+        vtkCamera* camera = renderer()->GetActiveCamera();
+        camera->SetFocalPoint(o);
+        camera->SetPosition(eye.x, eye.y, eye.z);
+        camera->SetViewUp(up.x, up.y, up.z);
+        camera->SetViewAngle(30.0);
+        renderer()->ResetCameraClippingRange();
+        view()->render();
+    }
+
+    void clickingAYellowArrowMakesItActive()
+    {
+        const std::size_t tip = session_->wisp(wispA_)->control_points.size() - 1;
+        view()->selectWisp(wispA_);
+        view()->selectControlPoint(tip);
+        view()->setActiveAxis(hair::StylingAxis::Normal);
+        closeUpOnSelectedPoint();
+        const int steps = undo()->count();
+        // Each yellow arrow whose screen image is long enough to aim at, clicked two thirds out.
+        int clicked = 0;
+        for (hair::StylingAxis axis : {hair::StylingAxis::Cross, hair::StylingAxis::Tangent})
+        {
+            const QPoint at = onArrow(axis, 0.66);
+            const QPoint origin = onArrow(axis, 0.0);
+            if ((at - origin).manhattanLength() < 30)
+                continue; // seen end-on
+            QVERIFY(view()->activeAxis() != axis);
+            int activated = 0;
+            const auto counter = connect(view(), &HairView::activeAxisChanged, this, [&] { ++activated; });
+            click(at);
+            disconnect(counter);
+            QCOMPARE(int(view()->activeAxis()), int(axis));
+            QCOMPARE(activated, 1);
+            const auto& red = vtkHairStylingAxes::ActiveColour;
+            double c[3];
+            view()->stylingAxes()->GetArrowActor(axis)->GetProperty()->GetColor(c);
+            QCOMPARE(glm::dvec3(c[0], c[1], c[2]), glm::dvec3(red[0], red[1], red[2]));
+            ++clicked;
+        }
+        QVERIFY2(clicked >= 1, "no yellow arrow was long enough on screen to click");
+        QCOMPARE(undo()->count(), steps); // choosing an arrow is not an edit
+        QCOMPARE(view()->selectedControlPoint(), std::optional<std::size_t>(tip));
+    }
+
+    void draggingTheRedArrowTurnsItInOneUndoStep()
+    {
+        const std::size_t tip = session_->wisp(wispA_)->control_points.size() - 1;
+        QCOMPARE(view()->selectedControlPoint(), std::optional<std::size_t>(tip));
+        // Looking down the tangent, the red normal arrow turns about it, in the screen plane.
+        const hair::StylingAxis red = hair::StylingAxis::Normal;
+        view()->setActiveAxis(red);
+        closeUpOnSelectedPoint(hair::StylingAxis::Tangent);
+        const auto about = view()->stylingAxes()->GetTurnAxis();
+        QCOMPARE(int(about.value_or(red)), int(hair::StylingAxis::Tangent));
+        const hair::StyleDocument start = session_->document();
+        const glm::dvec3 position = session_->wisp(wispA_)->control_points[tip].position;
+        const glm::dvec3 aboutBefore = view()->stylingAxes()->GetFrame().axis(*about);
+        const double angleBefore = screenAngle(red);
+        const int steps = undo()->count();
+
+        // Press on the red arrow, sweep 40 degrees counter-clockwise around its origin on screen.
+        const QPoint pressAt = onArrow(red, 0.7);
+        const glm::dvec2 centre = toVtk(onArrow(red, 0.0));
+        const glm::dvec2 arm = toVtk(pressAt) - centre;
+        QTest::mousePress(vtkWidget(), Qt::LeftButton, Qt::NoModifier, pressAt);
+        constexpr double sweep = 40.0 * M_PI / 180.0;
+        QPoint last = pressAt;
+        for (int s = 1; s <= 8; ++s)
+        {
+            const double a = sweep * s / 8;
+            const glm::dvec2 r(arm.x * std::cos(a) - arm.y * std::sin(a), arm.x * std::sin(a) + arm.y * std::cos(a));
+            last = toQt(centre + r);
+            dragMove(last);
+        }
+        QTest::mouseRelease(vtkWidget(), Qt::LeftButton, Qt::NoModifier, last);
+
+        QCOMPARE(undo()->count(), steps + 1);
+        QCOMPARE(undo()->undoText(), QString("Rotate Styling Axes"));
+        const hair::Wisp& w = *session_->wisp(wispA_);
+        QCOMPARE(w.control_points[tip].position, position); // a turn moves no point
+        const hair::StylingFrame f = hair::styling_frame(w, head(), tip);
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+                QVERIFY(std::abs(glm::dot(f.axes[i], f.axes[j]) - (i == j ? 1.0 : 0.0)) < 1e-12);
+        // The turn axis stayed put, and the red arrow followed the mouse on screen by the angle
+        // swept (the perspective bends it a little: within 3 degrees).
+        QVERIFY(glm::length(f.axis(*about) - aboutBefore) < 1e-9);
+        view()->render();
+        double turned = screenAngle(red) - angleBefore;
+        turned = std::remainder(turned, 2 * M_PI);
+        qInfo("red arrow turned %.2f degrees on screen for a %.0f degree sweep", turned * 180 / M_PI,
+              sweep * 180 / M_PI);
+        QVERIFY2(std::abs(turned - sweep) < 3.0 * M_PI / 180.0,
+                 qPrintable(QString("turned %1 degrees").arg(turned * 180 / M_PI)));
+        const glm::dquat qStart = start.find_wisp(wispA_)->control_points[tip].frame_rotation;
+        const double turnedInFrame =
+            2.0 * std::acos(std::min(1.0, std::abs(glm::dot(qStart, w.control_points[tip].frame_rotation))));
+        QVERIFY2(std::abs(turnedInFrame - sweep) < 3.0 * M_PI / 180.0,
+                 qPrintable(QString("the frame turned %1 degrees").arg(turnedInFrame * 180 / M_PI)));
+
+        // With Shift the turn snaps to 15 degree steps: 22 degrees of sweep give 15 or 30.
+        const glm::dquat q0 = w.control_points[tip].frame_rotation;
+        const QPoint press2 = onArrow(red, 0.7);
+        const glm::dvec2 centre2 = toVtk(onArrow(red, 0.0));
+        const glm::dvec2 arm2 = toVtk(press2) - centre2;
+        QTest::mousePress(vtkWidget(), Qt::LeftButton, Qt::NoModifier, press2);
+        const double a2 = 22.0 * M_PI / 180.0;
+        const QPoint end2 = toQt(centre2 + glm::dvec2(arm2.x * std::cos(a2) - arm2.y * std::sin(a2),
+                                                      arm2.x * std::sin(a2) + arm2.y * std::cos(a2)));
+        dragMove(end2, Qt::ShiftModifier);
+        QTest::mouseRelease(vtkWidget(), Qt::LeftButton, Qt::ShiftModifier, end2);
+        QCOMPARE(undo()->count(), steps + 2);
+        const glm::dquat q1 = session_->wisp(wispA_)->control_points[tip].frame_rotation;
+        const double step = 2.0 * std::acos(std::min(1.0, std::abs(glm::dot(q0, q1))));
+        qInfo("shift-drag turned %.6f degrees", step * 180 / M_PI);
+        QVERIFY2(std::abs(step - 15.0 * M_PI / 180.0) < 1e-9 || std::abs(step - 30.0 * M_PI / 180.0) < 1e-9,
+                 qPrintable(QString("turned %1 degrees").arg(step * 180 / M_PI)));
+
+        // Two undo steps give the frame back exactly.
+        action("actionUndo")->trigger();
+        action("actionUndo")->trigger();
+        QVERIFY(session_->document() == start);
+        // Redo both: the workflow's end state keeps the turn (undo/redo below covers it).
+        action("actionRedo")->trigger();
+        action("actionRedo")->trigger();
         view()->setCameraView(HairView::CameraView::Top);
     }
 
@@ -683,6 +893,50 @@ private slots:
         action("actionToolKeyStrand")->trigger();
     }
 
+    void openingADenseStyleShowsProgressAndCancelKeepsTheOpenStyle()
+    {
+        // The demo style at the highest density (about 1.2 million strands): seconds of work.
+        hair::StyleDocument dense = hair::load_style(StyleSession::defaultStylePath().toStdString());
+        dense.head.path = QFileInfo(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj")).absoluteFilePath().toStdString();
+        for (hair::Wisp& w : dense.wisps)
+            w.params.density = 2000.0;
+        const QString path = tmp_->filePath("dense.json");
+        hair::save_style(dense, path.toStdString());
+        const hair::StyleDocument before = session_->document();
+        const int steps = undo()->count();
+
+        // Cancel from the progress dialog once it shows (after 400 ms); meanwhile the window
+        // keeps handling events (this timer runs inside openFile).
+        bool seen = false;
+        int ticks = 0;
+        QTimer canceller;
+        connect(&canceller, &QTimer::timeout, this, [&] {
+            ++ticks;
+            auto* dialog = window_->findChild<QProgressDialog*>("openProgress");
+            if (dialog && dialog->isVisible() && !seen)
+            {
+                seen = true;
+                QVERIFY(dialog->labelText().contains("dense.json"));
+                dialog->cancel();
+            }
+        });
+        canceller.start(50);
+        QElapsedTimer clock;
+        clock.start();
+        const bool opened = window_->openFile(path);
+        const qint64 ms = clock.elapsed();
+        canceller.stop();
+        qInfo("dense open cancelled after %lld ms (%d timer ticks while it ran)", ms, ticks);
+
+        QVERIFY(!opened);
+        QVERIFY2(seen, "the progress dialog never showed");
+        QVERIFY(ticks >= 8); // the event loop ran all along
+        QVERIFY(session_->document() == before);
+        QCOMPARE(undo()->count(), steps);
+        QVERIFY2(window_->statusBar()->currentMessage().contains("cancelled"),
+                 qPrintable(window_->statusBar()->currentMessage()));
+    }
+
     void screenshotOfAWispBeingEdited()
     {
         // The workflow's two wisps, the first one's tip selected: its arrows and handle show.
@@ -708,7 +962,7 @@ private slots:
     void screenshotOfTheDemoStyle()
     {
         setShotSize();
-        session_->openStyle(StyleSession::defaultStylePath());
+        QVERIFY(window_->openFile(StyleSession::defaultStylePath()));
         QCOMPARE(session_->document().wisps.size(), std::size_t{394});
         view()->setCameraView(HairView::CameraView::Front);
         checkScreenshot("demo_style_front");

@@ -1,6 +1,7 @@
 // StyleSession: every edit through the undo stack, undo/redo exactness, regeneration of only the
 // touched wisps, refused edits, documents (new/open/save) and the dirty flag.
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <fstream>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "app_fixtures.h"
 #include "libhair/errors.h"
 #include "libhair/style_editing.h"
+#include "libhair/styling_frame.h"
 #include "libhair/wisp_generator.h"
 
 namespace {
@@ -182,6 +184,93 @@ private slots:
         QCOMPARE(s.wisp(a)->control_points[2].position, start + glm::dvec3(0.5, 0.0, 0.0));
         s.undoStack()->undo();
         QVERIFY(*s.wisp(a) == before);
+    }
+
+    void aTurnDragIsOneUndoStepApartFromMoves()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 5));
+        const hair::Wisp before = *s.wisp(a);
+        const std::uint64_t generated = s.generationCount(a);
+        constexpr double step = 0.05;
+        for (int i = 0; i < 10; ++i)
+            QVERIFY(s.rotateStylingFrame(a, 2, hair::StylingAxis::Tangent, step, true));
+        QCOMPARE(s.undoStack()->count(), 2);
+        QCOMPARE(s.undoStack()->undoText(), QString("Rotate Styling Axes"));
+        // Ten turns of 0.05 about the same local axis are one turn of 0.5.
+        const glm::dquat expected = hair::rotate_about_axis(before.control_points[2].frame_rotation,
+                                                            hair::StylingAxis::Tangent, 10 * step);
+        QVERIFY(std::abs(std::abs(glm::dot(s.wisp(a)->control_points[2].frame_rotation, expected)) - 1.0) < 1e-12);
+        QCOMPARE(s.generationCount(a), generated); // a frame turn changes no strand
+        // A move of the same point while the turn is open is a step of its own, and so is the
+        // next turn after finishDrag.
+        QVERIFY(s.moveControlPoint(a, 2, before.control_points[2].position + glm::dvec3(0.1, 0, 0), true));
+        QCOMPARE(s.undoStack()->count(), 3);
+        s.finishDrag();
+        QVERIFY(s.rotateStylingFrame(a, 2, hair::StylingAxis::Cross, step, true));
+        s.finishDrag();
+        QVERIFY(s.rotateStylingFrame(a, 2, hair::StylingAxis::Cross, step, true));
+        QCOMPARE(s.undoStack()->count(), 5);
+        s.finishDrag(); // the view calls it when the mouse is released
+        // Key presses (dragging = false) are a step each.
+        QVERIFY(s.rotateStylingFrame(a, 2, hair::StylingAxis::Normal, step));
+        QVERIFY(s.rotateStylingFrame(a, 2, hair::StylingAxis::Normal, step));
+        QCOMPARE(s.undoStack()->count(), 7);
+        while (s.undoStack()->index() > 1)
+            s.undoStack()->undo();
+        QVERIFY(*s.wisp(a) == before);
+    }
+
+    void loadStyleReportsProgressAndCancelLeavesTheSessionAsItWas()
+    {
+        StyleSession& s = *session_;
+        QVERIFY(s.createWisp(scalpTriangles(0, 5)));
+        const hair::StyleDocument before = s.document();
+        const int steps = s.undoStack()->count();
+
+        // Progress: from the generating threads, one call at a time, never backwards, ending at 1.
+        std::vector<double> seen;
+        std::atomic<int> inside{0};
+        bool overlapped = false;
+        StyleSession::LoadedStyle loaded = StyleSession::loadStyle(
+            StyleSession::defaultStylePath(), {}, 1.0, [&](double f) {
+                overlapped = overlapped || inside++ != 0;
+                seen.push_back(f);
+                --inside;
+                return true;
+            });
+        QVERIFY(!overlapped);
+        QVERIFY(seen.size() > 394); // at least once per wisp
+        QVERIFY(std::is_sorted(seen.begin(), seen.end()));
+        QVERIFY(seen.front() >= 0.0);
+        QCOMPARE(seen.back(), 1.0);
+        QCOMPARE(loaded.doc.wisps.size(), std::size_t{394});
+        // Nothing reached the session yet.
+        QVERIFY(s.document() == before);
+
+        // Cancelled half way: GenerationCancelled, and nothing changes.
+        int calls = 0;
+        QVERIFY_EXCEPTION_THROWN(StyleSession::loadStyle(StyleSession::defaultStylePath(), {}, 1.0,
+                                                         [&](double f) {
+                                                             ++calls;
+                                                             return f < 0.5;
+                                                         }),
+                                 hair::GenerationCancelled);
+        QVERIFY(calls > 0);
+        QVERIFY(s.document() == before);
+        QCOMPARE(s.undoStack()->count(), steps);
+
+        // Adopting what was loaded is opening the file.
+        QSignalSpy reset(&s, &StyleSession::documentReset);
+        s.adoptStyle(std::move(loaded));
+        QCOMPARE(reset.count(), 1);
+        StyleSession opened;
+        opened.openStyle(StyleSession::defaultStylePath());
+        QVERIFY(s.document() == opened.document());
+        QCOMPARE(s.totalStrandCount(), opened.totalStrandCount());
+        QCOMPARE(s.filePath(), opened.filePath());
+        QVERIFY(!s.isDirty());
+        QCOMPARE(s.undoStack()->count(), 0);
     }
 
     void aDragBackToItsStartLeavesNoUndoStep()

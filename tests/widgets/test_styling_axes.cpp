@@ -183,6 +183,68 @@ TEST_F(StylingAxesTest, BackgroundAndHiddenArrowsPickNothing)
   EXPECT_TRUE(this->Axes->PickAxis(d.x, d.y).has_value());
 }
 
+//! The frame `base` turned by `rotation` in its own coordinates, as hair::styling_frame does.
+hair::StylingFrame Turned(const hair::StylingFrame& base, const glm::dquat& rotation)
+{
+  const glm::dmat3 r = glm::mat3_cast(rotation);
+  hair::StylingFrame out;
+  for (int a = 0; a < 3; ++a)
+  {
+    out.axes[a] = r[a].x * base.axes[0] + r[a].y * base.axes[1] + r[a].z * base.axes[2];
+  }
+  return out;
+}
+
+TEST_F(StylingAxesTest, DraggingTheRedArrowTurnsItTowardsTheMouseAboutTheArrowFacingTheViewer)
+{
+  // Tangent at the camera (+z), normal up the screen, cross = tangent x normal to the left.
+  hair::StylingFrame f;
+  f.axes = {glm::dvec3(0, 0, 1), glm::dvec3(0, 1, 0), glm::dvec3(-1, 0, 0)};
+  const double origin[3] = {0.0, 0.0, 0.0};
+  this->Axes->SetFrame(origin, f, this->Length);
+  this->Axes->SetActiveAxis(StylingAxis::Normal);
+  ASSERT_EQ(this->Axes->GetTurnAxis(), StylingAxis::Tangent);
+
+  const glm::dvec3 centre = this->ToDisplay(glm::dvec3(0.0));
+  const glm::dvec3 up = this->ToDisplay(glm::dvec3(0, 4, 0));
+  const double from[2] = {up.x, up.y};
+  for (double degrees : {30.0, 90.0, -45.0, 170.0})
+  {
+    // The mouse swept `degrees` counter-clockwise on screen around the arrows' origin.
+    const double a = degrees * M_PI / 180.0;
+    const double dx = up.x - centre.x, dy = up.y - centre.y;
+    const double to[2] = {
+      centre.x + dx * std::cos(a) - dy * std::sin(a), centre.y + dx * std::sin(a) + dy * std::cos(a)};
+    const double angle = this->Axes->GetTurnAngle(StylingAxis::Tangent, from, to);
+    EXPECT_NEAR(angle, a, 1e-9) << degrees;
+    // Given to libhair, the red arrow points where the mouse is, the turn axis stays, and the
+    // frame stays orthonormal.
+    const hair::StylingFrame t =
+      Turned(f, hair::rotate_about_axis(glm::dquat(1, 0, 0, 0), StylingAxis::Tangent, angle));
+    EXPECT_NEAR(glm::length(t.axes[1] - glm::dvec3(-std::sin(a), std::cos(a), 0.0)), 0.0, 1e-9);
+    EXPECT_NEAR(glm::length(t.axes[0] - f.axes[0]), 0.0, 1e-12);
+    EXPECT_LT(OrthonormalityError(t), 1e-12);
+  }
+
+  // Seen from behind, the same screen sweep is the opposite turn about the same arrow.
+  f.axes = {glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0), glm::dvec3(1, 0, 0)};
+  this->Axes->SetFrame(origin, f, this->Length);
+  ASSERT_EQ(this->Axes->GetTurnAxis(), StylingAxis::Tangent);
+  const double left[2] = {centre.x - 50.0, centre.y};
+  EXPECT_NEAR(this->Axes->GetTurnAngle(StylingAxis::Tangent, from, left), -M_PI / 2, 1e-9);
+  // A position on the origin gives no turn.
+  const double atCentre[2] = {centre.x, centre.y};
+  EXPECT_EQ(this->Axes->GetTurnAngle(StylingAxis::Tangent, from, atCentre), 0.0);
+
+  // With the cross arrow at the viewer and the normal active, the turn is about the cross one.
+  f.axes = {glm::dvec3(1, 0, 0), glm::dvec3(0, 1, 0), glm::dvec3(0, 0, 1)};
+  this->Axes->SetFrame(origin, f, this->Length);
+  EXPECT_EQ(this->Axes->GetTurnAxis(), StylingAxis::Cross);
+  // Hidden arrows have no turn axis.
+  this->Axes->SetVisibility(false);
+  EXPECT_FALSE(this->Axes->GetTurnAxis().has_value());
+}
+
 TEST(StylingAxesRotation, RotatingTheActiveArrowKeepsTheFrameOrthonormal)
 {
   // No render window: the arrows' matrices are checked, not pixels.
