@@ -1,6 +1,7 @@
 #include "HairView.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <set>
 
@@ -525,6 +526,46 @@ void HairView::resetCamera()
 {
     placeDefaultCamera_();
     render();
+}
+
+bool HairView::frameSelection()
+{
+    const hair::TriangleMesh& mesh = session_->head().mesh();
+    glm::dvec3 lo(std::numeric_limits<double>::max()), hi(std::numeric_limits<double>::lowest());
+    const auto grow = [&](const glm::dvec3& p) {
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+    };
+    const hair::Wisp* w = selectedWisp_ ? session_->wisp(*selectedWisp_) : nullptr;
+    if (w && selectedPoint_ && *selectedPoint_ < w->control_points.size())
+    {
+        // The point and its arrows: a box of twice the arrow length around it.
+        const glm::dvec3 p = w->control_points[*selectedPoint_].position;
+        const double r = 2.0 * axes_->GetLength();
+        grow(p - glm::dvec3(r));
+        grow(p + glm::dvec3(r));
+    }
+    else if (w)
+    {
+        for (const hair::ControlPoint& c : w->control_points)
+            grow(c.position);
+        for (std::uint32_t t : w->triangles)
+            for (std::uint32_t v : mesh.triangles[t])
+                grow(mesh.positions[v]);
+    }
+    else if (!selection_.empty())
+    {
+        for (std::uint32_t t : selection_)
+            for (std::uint32_t v : mesh.triangles[t])
+                grow(mesh.positions[v]);
+    }
+    else
+        return false;
+    double bounds[6]{lo.x, hi.x, lo.y, hi.y, lo.z, hi.z};
+    renderer_->ResetCamera(bounds);
+    renderer_->ResetCameraClippingRange(); // keep all that is in view drawn, not just the box
+    render();
+    return true;
 }
 
 void HairView::placeDefaultCamera_()

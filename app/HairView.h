@@ -84,6 +84,10 @@ public:
     // Camera.
     void setCameraView(CameraView view);
     void resetCamera();
+    //! Moves the camera, keeping its direction, to frame what is selected: the selected control
+    //! point with its arrows (close up), else the selected wisp's key strand and triangles, else
+    //! the selected triangles. Returns false (camera unchanged) when nothing is selected.
+    bool frameSelection();
 
     //! Grabs the rendered frame.
     QImage grabImage();

@@ -199,6 +199,10 @@ void MainWindow::createActions_()
     make("actionViewTop", tr("&Top"), QKeySequence(tr("3")), [this] { view_->setCameraView(HairView::CameraView::Top); });
     make("actionViewBack", tr("&Back"), QKeySequence(tr("4")), [this] { view_->setCameraView(HairView::CameraView::Back); });
     make("actionViewReset", tr("&Reset Camera"), QKeySequence(tr("0")), [this] { view_->resetCamera(); });
+    make("actionFrameSelected", tr("&Frame Selected"), QKeySequence(tr("F")), [this] {
+        if (!view_->frameSelection())
+            statusBar()->showMessage(tr("Nothing is selected to frame"), 4000);
+    });
     auto toggle = [&](const QString& name, const QString& text, bool on, auto&& fn) {
         QAction* a = make(name, text, QKeySequence(), [] {});
         a->setCheckable(true);
@@ -261,7 +265,7 @@ void MainWindow::createMenus_()
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     for (const char* name : {"actionViewFront", "actionViewSide", "actionViewTop", "actionViewBack",
-                             "actionViewReset"})
+                             "actionViewReset", "actionFrameSelected"})
         view->addAction(action(name));
     view->addSeparator();
     for (const char* name : {"actionShowScalp", "actionShowKeys", "actionShowHair", "actionPreview"})

@@ -15,6 +15,7 @@
 #include <QVTKOpenGLNativeWidget.h>
 
 #include <cstdio>
+#include <map>
 
 #include <QAction>
 
@@ -64,8 +65,10 @@ int main(int argc, char** argv)
         "FILE.png");
     QCommandLineOption selectWispOption("select-wisp", "Select the wisp with this id at start.", "ID");
     QCommandLineOption selectPointOption("select-point", "With --select-wisp: select this control point.", "INDEX");
+    QCommandLineOption viewOption("view", "Start with this camera view: front, side, top or back.", "VIEW");
+    QCommandLineOption frameOption("frame-selected", "Frame what --select-wisp/--select-point selected (View > Frame Selected).");
     parser.addOptions({headOption, unitsOption, scaleOption, screenshotOption, selectWispOption,
-                       selectPointOption});
+                       selectPointOption, viewOption, frameOption});
     parser.process(app);
 
     // The demo style opens here, before the window (it takes a few tens of milliseconds). A style
@@ -109,6 +112,18 @@ int main(int argc, char** argv)
         if (!args.isEmpty())
             window.openFile(args.first(), parser.value(headOption));
         const double loaded_ms = static_cast<double>(startup.nsecsElapsed()) / 1e6;
+        if (parser.isSet(viewOption))
+        {
+            static const std::map<QString, HairView::CameraView> views{
+                {"front", HairView::CameraView::Front}, {"side", HairView::CameraView::Side},
+                {"top", HairView::CameraView::Top}, {"back", HairView::CameraView::Back}};
+            const auto it = views.find(parser.value(viewOption).toLower());
+            if (it != views.end())
+                window.view()->setCameraView(it->second);
+            else
+                std::fprintf(stderr, "hairstudio: --view %s: expected front, side, top or back\n",
+                             parser.value(viewOption).toLocal8Bit().constData());
+        }
         if (parser.isSet(selectWispOption))
         {
             const auto id = parser.value(selectWispOption).toUInt();
@@ -116,6 +131,8 @@ int main(int argc, char** argv)
             if (parser.isSet(selectPointOption) && session.wisp(id))
                 window.view()->selectControlPoint(parser.value(selectPointOption).toULong());
         }
+        if (parser.isSet(frameOption))
+            window.view()->frameSelection();
         if (parser.isSet(screenshotOption))
         {
             window.view()->render();

@@ -693,6 +693,41 @@ private slots:
         view()->setCameraView(HairView::CameraView::Top);
     }
 
+    void frameSelectedClosesInOnTheSelectedPoint()
+    {
+        const std::size_t tip = session_->wisp(wispA_)->control_points.size() - 1;
+        view()->selectWisp(wispA_);
+        view()->selectControlPoint(tip);
+        view()->setCameraView(HairView::CameraView::Side);
+        vtkCamera* camera = renderer()->GetActiveCamera();
+        const glm::dvec3 directionBefore(camera->GetDirectionOfProjection()[0], camera->GetDirectionOfProjection()[1],
+                                         camera->GetDirectionOfProjection()[2]);
+        const double distanceBefore = camera->GetDistance();
+        action("actionFrameSelected")->trigger();
+        const glm::dvec3 p = session_->wisp(wispA_)->control_points[tip].position;
+        const double* f = camera->GetFocalPoint();
+        QVERIFY(glm::length(glm::dvec3(f[0], f[1], f[2]) - p) < 1e-9);
+        const double* d = camera->GetDirectionOfProjection();
+        QVERIFY(glm::length(glm::dvec3(d[0], d[1], d[2]) - directionBefore) < 1e-9);
+        qInfo("frame selected: camera distance %.2f -> %.2f cm", distanceBefore, camera->GetDistance());
+        QVERIFY(camera->GetDistance() < 0.5 * distanceBefore);
+        // The point is in the middle of the view, and its arrows are long on screen.
+        const glm::dvec2 at = toDisplay(p);
+        const int* size = vtkWidget()->renderWindow()->GetSize();
+        QVERIFY(std::abs(at.x - 0.5 * size[0]) < 2.0 && std::abs(at.y - 0.5 * size[1]) < 2.0);
+        QVERIFY((onArrow(hair::StylingAxis::Tangent, 1.0) - onArrow(hair::StylingAxis::Tangent, 0.0)).manhattanLength() > 40 ||
+                (onArrow(hair::StylingAxis::Normal, 1.0) - onArrow(hair::StylingAxis::Normal, 0.0)).manhattanLength() > 40);
+        // Nothing selected: nothing to frame, the camera stays.
+        view()->selectWisp(std::nullopt);
+        view()->setSelectedTriangles({});
+        const double distance = camera->GetDistance();
+        QVERIFY(!view()->frameSelection());
+        QCOMPARE(camera->GetDistance(), distance);
+        view()->selectWisp(wispA_);
+        view()->selectControlPoint(tip);
+        view()->setCameraView(HairView::CameraView::Top);
+    }
+
     void copyPasteAndMirror()
     {
         QVERIFY(session_->wisp(wispA_));

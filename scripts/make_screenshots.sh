@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Makes the README's pictures of the application from the real program (release build) under
+# Xvfb: the main window with the smooth demo style and a wisp selected, and a close-up of a
+# control point being edited with its styling arrows. Deterministic up to the software renderer.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/setup.sh release
+app=build/release/app/hairstudio
+shot() { xvfb-run -a -s "-screen 0 1600x1000x24" "$app" "$@"; }
+shot --select-wisp 120 --screenshot docs/images/hairstudio_main_window.png
+shot --select-wisp 96 --select-point 2 --view side --frame-selected --screenshot docs/images/edited_wisp_axes.png
