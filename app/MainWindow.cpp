@@ -69,6 +69,15 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
 {
     setObjectName("MainWindow");
     setCentralWidget(view_);
+    // The session's long work (regenerating every wisp) runs here under a progress dialog.
+    session_->setLongWorkRunner([this](const QString& label, bool cancellable,
+                                       const std::function<void(const StyleSession::Progress&)>& work) {
+        QString error; // the session's work catches its own errors
+        return runInBackground_(
+                   label, "regenerateProgress",
+                   [&work](BackgroundTask& task) { work([&task](double f) { return task.report(f); }); },
+                   error, cancellable) != WorkResult::Cancelled;
+    });
     wispList_->setObjectName("WispListDock");
     wispParams_->setObjectName("WispParamsDock");
     styleSettings_->setObjectName("StyleSettingsDock");
@@ -121,7 +130,10 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     updateActions_();
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow()
+{
+    session_->setLongWorkRunner({});
+}
 
 QAction* MainWindow::action(const QString& objectName) const
 {
@@ -507,7 +519,7 @@ void MainWindow::exportHair_(const QString& format)
 
 MainWindow::WorkResult MainWindow::runInBackground_(const QString& label, const QString& objectName,
                                                     const std::function<void(BackgroundTask&)>& work,
-                                                    QString& error)
+                                                    QString& error, bool cancellable)
 {
     BackgroundTask task;
     std::atomic<bool> done{false};
@@ -530,6 +542,8 @@ MainWindow::WorkResult MainWindow::runInBackground_(const QString& label, const 
     });
     QProgressDialog dialog(label, tr("Cancel"), 0, 1000, this);
     dialog.setObjectName(objectName);
+    if (!cancellable)
+        dialog.setCancelButton(nullptr);
     dialog.setWindowModality(Qt::WindowModal);
     dialog.setMinimumDuration(400);
     while (!done)
@@ -543,7 +557,7 @@ MainWindow::WorkResult MainWindow::runInBackground_(const QString& label, const 
                 task.stageChanged_ = false;
             }
         }
-        if (dialog.wasCanceled())
+        if (cancellable && dialog.wasCanceled())
             task.cancel_ = true;
         QCoreApplication::processEvents(QEventLoop::AllEvents, 30);
         QThread::msleep(5);

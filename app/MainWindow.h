@@ -60,11 +60,13 @@ private:
     class BackgroundTask;
     enum class WorkResult { Done, Cancelled, Failed };
     //! Runs `work` on a worker thread while a window-modal progress dialog (object name
-    //! `objectName`, shown after 400 ms) keeps the window drawing and offers Cancel. A
+    //! `objectName`, shown after 400 ms) keeps the window drawing and offers Cancel (unless
+    //! not `cancellable`). A
     //! hair::GenerationCancelled from `work` is a cancel; any other exception a failure, its
     //! message in `error`.
     WorkResult runInBackground_(const QString& label, const QString& objectName,
-                                const std::function<void(BackgroundTask&)>& work, QString& error);
+                                const std::function<void(BackgroundTask&)>& work, QString& error,
+                                bool cancellable = true);
 
     void newStyle_();
     void open_();

@@ -403,6 +403,59 @@ void StyleSession::regenerate_(std::uint32_t id)
         previewed_.erase(id);
 }
 
+void StyleSession::adoptStrands_(std::uint32_t id, hair::HairStrands strands)
+{
+    strands_[id] = std::move(strands);
+    ++generations_[id];
+    if (previewing_)
+        previewed_.insert(id);
+    else
+        previewed_.erase(id);
+}
+
+std::map<std::uint32_t, hair::HairStrands> StyleSession::generateEveryWisp_(
+    const hair::StyleDocument& doc, bool cancellable)
+{
+    if (prepared_ && prepared_->first == doc)
+    {
+        auto strands = std::move(prepared_->second);
+        prepared_.reset();
+        return strands;
+    }
+    prepared_.reset();
+    std::map<std::uint32_t, hair::HairStrands> strands;
+    bool failed = false;
+    const hair::Head& head = *head_;
+    const double fraction = fractionNow_();
+    const auto work = [&](const Progress& progress) {
+        try
+        {
+            strands = generateAll_(doc, head, fraction, progress);
+        }
+        catch (const hair::GenerationCancelled&)
+        {
+            if (cancellable)
+                throw;
+            failed = true; // not offered, but a runner may still report one: regenerate in place
+        }
+        catch (const hair::HairError&)
+        {
+            failed = true;
+        }
+    };
+    const QString label = tr("Regenerating every wisp of %1...").arg(displayName());
+    if (runner_)
+    {
+        if (!runner_(label, cancellable, work))
+            throw hair::GenerationCancelled();
+    }
+    else
+        work({});
+    if (failed)
+        strands.clear();
+    return strands;
+}
+
 // --- edits ---
 
 template <class Edit>
@@ -464,6 +517,19 @@ void StyleSession::applyDelta_(const DocumentDelta& delta, bool forward)
 {
     delta.applyTo(doc_, forward);
 
+    // A seed change regenerates every wisp: all at once, in parallel (and off the GUI thread
+    // with a runner).
+    const bool seedChanged = (forward ? delta.seedAfter : delta.seedBefore).has_value();
+    std::map<std::uint32_t, hair::HairStrands> bulk;
+    if (seedChanged)
+        bulk = generateEveryWisp_(doc_, false);
+    const auto refresh = [&](std::uint32_t id) {
+        if (auto it = bulk.find(id); it != bulk.end())
+            adoptStrands_(id, std::move(it->second));
+        else
+            regenerate_(id);
+    };
+
     std::vector<std::uint32_t> removed, added, changed;
     for (const DocumentDelta::WispChange& change : delta.wisps)
     {
@@ -478,19 +544,18 @@ void StyleSession::applyDelta_(const DocumentDelta& delta, bool forward)
             removed.push_back(change.id);
             continue;
         }
-        if (DocumentDelta::changesStrands(change))
-            regenerate_(change.id);
+        if (DocumentDelta::changesStrands(change) || seedChanged)
+            refresh(change.id);
         else if (auto it = strands_.find(change.id); it != strands_.end())
             for (hair::HairStrands::WispRange& range : it->second.wisps)
                 range.colour = to->colour;
         (from ? changed : added).push_back(change.id);
     }
-    const bool seedChanged = (forward ? delta.seedAfter : delta.seedBefore).has_value();
     if (seedChanged)
         for (const hair::Wisp& w : doc_.wisps)
             if (std::find(added.begin(), added.end(), w.id) == added.end() &&
                 std::find(changed.begin(), changed.end(), w.id) == changed.end())
-                regenerate_(w.id);
+                refresh(w.id);
 
     for (std::uint32_t id : removed)
         emit wispRemoved(id);
@@ -639,7 +704,25 @@ bool StyleSession::setDefaults(const hair::StyleDefaults& defaults)
 
 bool StyleSession::setStyleSeed(std::uint64_t seed)
 {
-    return apply_(tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; });
+    if (!head_ || seed == doc_.seed)
+        return apply_(tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; });
+    // Generate the new strands first, where the user can cancel; the push then takes them.
+    hair::StyleDocument after = doc_;
+    after.seed = seed;
+    std::map<std::uint32_t, hair::HairStrands> strands;
+    try
+    {
+        strands = generateEveryWisp_(after, true);
+    }
+    catch (const hair::GenerationCancelled&)
+    {
+        return false;
+    }
+    if (!strands.empty())
+        prepared_.emplace(after, std::move(strands));
+    const bool ok = apply_(tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; });
+    prepared_.reset();
+    return ok;
 }
 
 // --- view state ---

@@ -56,6 +56,14 @@ public:
         double generationMs{0.0};
     };
 
+    //! Runs long work (`work`, given a Progress to report to) so that the window stays
+    //! responsive, e.g. on a worker thread under a progress dialog; returns false when the user
+    //! cancelled it (the work then threw hair::GenerationCancelled). `cancellable` = false: no
+    //! cancel is offered. `work` catches its own errors. Without a runner work runs in place.
+    using LongWorkRunner =
+        std::function<bool(const QString& label, bool cancellable, const std::function<void(const Progress&)>& work)>;
+    void setLongWorkRunner(LongWorkRunner runner) { runner_ = std::move(runner); }
+
     // --- documents (throw hair::HairError with a message naming the file on failure; the session
     //     is unchanged then). Each clears the undo history and emits documentReset. ---
     //! A new, empty style on `head`. \throw hair::InvalidInputException for a null head.
@@ -143,8 +151,10 @@ public:
     std::optional<std::uint32_t> mirrorWisp(std::uint32_t sourceId);
     //! Defaults apply to wisps created later; nothing is regenerated. Emits defaultsChanged.
     bool setDefaults(const hair::StyleDefaults& defaults);
-    //! The style seed feeds every wisp's random streams: every wisp is regenerated
-    //! (strandsChanged for each), then defaultsChanged.
+    //! The style seed feeds every wisp's random streams: every wisp is regenerated, the wisps
+    //! in parallel through the long-work runner (strandsChanged for each), then defaultsChanged.
+    //! A cancel there refuses the change (false, nothing pushed); undo and redo of the change
+    //! regenerate the same way, without a cancel.
     bool setStyleSeed(std::uint64_t seed);
 
     // --- view state (not in the document, not undoable) ---
@@ -189,6 +199,14 @@ private:
     //! Applies a delta forward (redo) or backward (undo), regenerates and announces its wisps.
     void applyDelta_(const DocumentDelta& delta, bool forward);
     void regenerate_(std::uint32_t id);
+    //! Makes `strands` wisp `id`'s strands, as regenerate_ does after generating.
+    void adoptStrands_(std::uint32_t id, hair::HairStrands strands);
+    //! Every wisp of `doc` generated at once (a seed change), through the runner: the strands
+    //! prepared by setStyleSeed when they are for `doc`. Empty when it fails (the caller then
+    //! regenerates wisp by wisp, reporting each failure).
+    //! \throw hair::GenerationCancelled only when `cancellable` and the user cancelled.
+    std::map<std::uint32_t, hair::HairStrands> generateEveryWisp_(const hair::StyleDocument& doc,
+                                                                 bool cancellable);
     //! Every wisp's strands of `doc` on `head`, the wisps generated in parallel.
     //! \throw hair::HairError as hair::generate_wisp.
     //! \throw hair::GenerationCancelled when `progress` returns false.
@@ -217,4 +235,7 @@ private:
     std::optional<MoveKey> openDrag_;
     int dragSerial_{0};
     bool pushing_{false};
+    LongWorkRunner runner_;
+    //! Strands setStyleSeed generated for the document it is about to push.
+    std::optional<std::pair<hair::StyleDocument, std::map<std::uint32_t, hair::HairStrands>>> prepared_;
 };

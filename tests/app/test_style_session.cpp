@@ -273,6 +273,70 @@ private slots:
         QCOMPARE(s.undoStack()->count(), 0);
     }
 
+    void aStyleSeedChangeRegeneratesEveryWispThroughTheRunnerAndCanBeCancelled()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 6));
+        const std::uint32_t b = *s.createWisp(scalpTriangles(40, 6));
+        const hair::HairStrands beforeA = s.strands(a);
+        struct Call
+        {
+            QString label;
+            bool cancellable;
+        };
+        std::vector<Call> calls;
+        bool cancelNext = false;
+        s.setLongWorkRunner([&](const QString& label, bool cancellable,
+                                const std::function<void(const StyleSession::Progress&)>& work) {
+            calls.push_back({label, cancellable});
+            try
+            {
+                work([&](double) { return !cancelNext; });
+            }
+            catch (const hair::GenerationCancelled&)
+            {
+                return false;
+            }
+            return true;
+        });
+
+        // A cancel in the runner refuses the change.
+        const int steps = s.undoStack()->count();
+        cancelNext = true;
+        QVERIFY(!s.setStyleSeed(77));
+        QCOMPARE(calls.size(), std::size_t{1});
+        QVERIFY(calls.back().cancellable);
+        QCOMPARE(s.document().seed, std::uint64_t{1});
+        QCOMPARE(s.undoStack()->count(), steps);
+        QVERIFY(s.strands(a).points == beforeA.points);
+
+        // Accepted: one run of the runner, each wisp generated once, as libhair makes it.
+        cancelNext = false;
+        const std::uint64_t genA = s.generationCount(a), genB = s.generationCount(b);
+        QVERIFY(s.setStyleSeed(77));
+        QCOMPARE(calls.size(), std::size_t{2});
+        QVERIFY(calls.back().label.contains("Regenerating"));
+        QCOMPARE(s.generationCount(a), genA + 1);
+        QCOMPARE(s.generationCount(b), genB + 1);
+        for (std::uint32_t id : {a, b})
+        {
+            hair::HairStrands expected;
+            hair::generate_wisp(s.document(), id, s.head(), expected);
+            QVERIFY(s.strands(id).points == expected.points);
+        }
+        QVERIFY(s.strands(a).points != beforeA.points);
+
+        // Undo regenerates through the runner too, without a cancel, back to the same bytes.
+        s.undoStack()->undo();
+        QCOMPARE(calls.size(), std::size_t{3});
+        QVERIFY(!calls.back().cancellable);
+        QVERIFY(s.strands(a).points == beforeA.points);
+        s.setLongWorkRunner({});
+        s.undoStack()->redo(); // without a runner: in place
+        QCOMPARE(calls.size(), std::size_t{3});
+        QCOMPARE(s.document().seed, std::uint64_t{77});
+    }
+
     void aDragBackToItsStartLeavesNoUndoStep()
     {
         StyleSession& s = *session_;
