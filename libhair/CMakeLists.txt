@@ -14,6 +14,7 @@ set_target_properties(libhair_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 hair_target_warnings(libhair_cgal)
 
 add_library(libhair
+  atomic_file.cpp
   catmull_rom.cpp
   deterministic_math.cpp
   hair_export.cpp

@@ -15,6 +15,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "atomic_file.h"
 #include "errors.h"
 
 namespace hair {
@@ -871,31 +872,7 @@ std::string serialize_style(const StyleDocument& doc)
 
 void save_style(const StyleDocument& doc, const std::string& path)
 {
-    const std::string text = serialize_style(doc);
-    // Write beside the target and rename, so a failed or interrupted save never leaves the user
-    // with half a style file in place of the old one.
-    const std::string temp = path + ".saving";
-    {
-        std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-        if (!out)
-            throw IOException(path + ": cannot open style file for writing");
-        out.write(text.data(), static_cast<std::streamsize>(text.size()));
-        out.close();
-        if (!out)
-        {
-            std::error_code ignored;
-            std::filesystem::remove(temp, ignored);
-            throw IOException(path + ": error while writing style file");
-        }
-    }
-    std::error_code ec;
-    std::filesystem::rename(temp, path, ec);
-    if (ec)
-    {
-        std::error_code ignored;
-        std::filesystem::remove(temp, ignored);
-        throw IOException(path + ": cannot replace style file: " + ec.message());
-    }
+    write_file_atomically(path, serialize_style(doc));
 }
 
 void validate_against_head(const StyleDocument& doc, const Head& head)

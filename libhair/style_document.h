@@ -111,7 +111,8 @@ StyleDocument parse_style(const std::string& json_text, const std::string& sourc
 StyleDocument load_style(const std::string& path);
 //! Serialises to JSON text (2-space indent; doubles round-trip exactly).
 std::string serialize_style(const StyleDocument& doc);
-//! Writes a style file. \throw IOException.
+//! Writes a style file atomically (write_file_atomically: the old file or the new one, never a
+//! torn one). \throw IOException naming the file and the reason (no space, no permission...).
 void save_style(const StyleDocument& doc, const std::string& path);
 
 //! Checks the document against a head: triangle and scalp indices in range, every wisp triangle

@@ -1,4 +1,5 @@
 add_executable(libhair_tests
+  libhair/test_atomic_file.cpp
   libhair/test_catmull_rom.cpp
   libhair/test_default_data.cpp
   libhair/test_hair_export.cpp
