@@ -19,6 +19,8 @@ find_package(glm REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 set(CGAL_DO_NOT_WARN_ABOUT_CMAKE_BUILD_TYPE TRUE)
 find_package(CGAL REQUIRED)
+# Boost comes with CGAL; libhair uses Boost.Math (header-only) for chi-square p-values.
+find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)

@@ -1,4 +1,4 @@
-// hairgen: generate, validate and inspect hairstyles from the command line.
+// hairgen: generate, validate, inspect and measure hairstyles from the command line.
 // Exit codes: 0 success, 2 usage error, 3 bad input (a file that cannot be read, parsed or
 // written, or that does not fit the head), 1 anything unexpected.
 
@@ -15,6 +15,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "cli_common.h"
+#include "stats_command.h"
 #include "libhair/errors.h"
 #include "libhair/hair_export.h"
 #include "libhair/head.h"
@@ -26,59 +28,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int kExitUsage = 2;
-constexpr int kExitBadInput = 3;
-
-fs::path data_dir()
-{
-    if (const char* env = std::getenv("HAIR_STUDIO_DATA"); env && *env)
-        return env;
-    return HAIR_DATA_DIR;
-}
-
-fs::path default_head_path() { return data_dir() / "mannequin_head.obj"; }
-fs::path default_style_path() { return data_dir() / "styles" / "smooth_medium.json"; }
-
-struct HeadOptions
-{
-    std::string path;
-    std::string units;  // empty = from the style, else cm
-    double scale{1.0};  // cm per unit for "unitless"
-    std::string scalp;
-};
-
-void add_head_options(CLI::App& cmd, HeadOptions& h, const char* head_help)
-{
-    cmd.add_option("--head", h.path, head_help);
-    cmd.add_option("--units", h.units, "units of the head file: mm, cm, dm, m or unitless")
-        ->check(CLI::IsMember({"mm", "cm", "dm", "m", "unitless"}));
-    cmd.add_option("--scale", h.scale, "cm per unit when --units unitless")->check(CLI::PositiveNumber);
-    cmd.add_option("--scalp", h.scalp, "scalp file (triangle indices) instead of the sidecar")
-        ;
-}
-
-// The head a style is generated on: --head, else the style's own head path (relative to the
-// style file), else the built-in default head.
-hair::Head load_head_for(const HeadOptions& opt, const hair::StyleDocument* doc,
-                         const fs::path& style_path)
-{
-    fs::path path = opt.path;
-    if (path.empty() && doc && !doc->head.path.empty())
-    {
-        path = doc->head.path;
-        if (path.is_relative())
-            path = style_path.parent_path() / path;
-    }
-    if (path.empty())
-        path = default_head_path();
-    const hair::LengthUnit units = !opt.units.empty() ? hair::make_length_unit(opt.units, opt.scale)
-                                   : doc                ? doc->units
-                                                        : hair::LengthUnit{"cm", 1.0};
-    std::optional<std::string> scalp;
-    if (!opt.scalp.empty())
-        scalp = opt.scalp;
-    return hair::Head::load(path.string(), units, scalp);
-}
+using namespace hairgen;
 
 struct GenerateOptions
 {
@@ -92,66 +42,13 @@ struct GenerateOptions
     double preview{1.0};
 };
 
-// Runs `f`, putting `context` (the style and head files) in front of any libhair error, so that
-// every message names the files it is about. The error keeps its type.
-template <class F> void with_context(const std::string& context, F&& f)
-{
-    try
-    {
-        f();
-    }
-    catch (const hair::DocumentException& e)
-    {
-        throw hair::DocumentException(context + ": " + e.what());
-    }
-    catch (const hair::InvalidInputException& e)
-    {
-        throw hair::InvalidInputException(context + ": " + e.what());
-    }
-}
-
-std::string lower_extension(const fs::path& p)
-{
-    std::string ext = p.extension().string();
-    for (char& c : ext)
-        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
-
-// Every output is checked before any work: a known extension, and never one of the inputs.
-void check_output(const fs::path& out, const char* what, const std::vector<fs::path>& inputs,
-                  bool summary)
-{
-    if (summary)
-    {
-        const std::string ext = lower_extension(out);
-        if (ext != ".json" && ext != ".csv")
-            throw hair::InvalidInputException(out.string() + ": " + what +
-                                              " must end in .json or .csv");
-    }
-    else
-        hair::hair_format_from_path(out.string());
-    std::error_code ec;
-    for (const fs::path& in : inputs)
-        if (fs::exists(out, ec) && fs::equivalent(out, in, ec))
-            throw hair::InvalidInputException(out.string() + ": " + what +
-                                              " would overwrite the input file " + in.string());
-}
-
 int run_generate(const GenerateOptions& opt)
 {
-    const fs::path style_path = opt.style.empty() ? default_style_path() : fs::path(opt.style);
-    hair::StyleDocument doc = hair::load_style(style_path.string());
-    hair::Head head = load_head_for(opt.head, &doc, style_path);
-    // The document's scalp is the designer's (edited) one; --scalp replaces it.
-    if (!opt.head.scalp.empty())
-        doc.scalp = head.scalp_triangles();
-    const std::string context = style_path.string() + " on " + head.source_path();
-    with_context(context, [&] {
-        hair::validate_against_head(doc, head);
-        if (!doc.scalp.empty() && doc.scalp != head.scalp_triangles())
-            head.set_scalp(doc.scalp);
-    });
+    StyleOnHead loaded = load_style_on_head(opt.head, opt.style);
+    const fs::path& style_path = loaded.style_path;
+    const hair::StyleDocument& doc = loaded.doc;
+    const hair::Head& head = loaded.head;
+    const std::string& context = loaded.context;
 
     fs::path out = opt.out;
     if (out.empty())
@@ -281,6 +178,9 @@ int main(int argc, char** argv)
     add_head_options(*info, info_head, "head mesh (OBJ, PLY, STL, OFF); default: the built-in head");
     info->add_flag("--json", info_json, "print JSON");
 
+    StatsOptions stats;
+    CLI::App* stats_command = add_stats_command(app, stats);
+
     app.require_subcommand(0, 1);
     try
     {
@@ -289,7 +189,7 @@ int main(int argc, char** argv)
     catch (const CLI::ParseError& e)
     {
         const int rc = app.exit(e);
-        return rc == 0 ? 0 : kExitUsage;
+        return rc == 0 ? 0 : exit_usage;
     }
 
     try
@@ -298,12 +198,14 @@ int main(int argc, char** argv)
             return run_validate(validate_head, validate_style);
         if (*info)
             return run_info(info_head, info_json);
+        if (*stats_command)
+            return run_stats(stats);
         return run_generate(gen);
     }
     catch (const hair::HairError& e)
     {
         std::fprintf(stderr, "hairgen: error: %s\n", e.what());
-        return kExitBadInput;
+        return exit_bad_input;
     }
     catch (const std::exception& e)
     {

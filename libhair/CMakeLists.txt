@@ -17,10 +17,13 @@ add_library(libhair
   catmull_rom.cpp
   deterministic_math.cpp
   hair_export.cpp
+  hair_statistics.cpp
+  hair_strands.cpp
   head.cpp
   mesh.cpp
   root_sampling.cpp
   rotation_minimizing_frames.cpp
+  statistics_export.cpp
   style_document.cpp
   style_editing.cpp
   styling_frame.cpp
@@ -36,7 +39,7 @@ target_include_directories(libhair PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 get_target_property(HAIR_CGAL_LINK_LIBRARIES CGAL::CGAL INTERFACE_LINK_LIBRARIES)
 target_link_libraries(libhair
   PUBLIC glm::glm
-  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb OpenSSL::Crypto
+  PRIVATE Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json TBB::tbb OpenSSL::Crypto
           nanoflann::nanoflann ${HAIR_CGAL_LINK_LIBRARIES})
 # Bit-identical strands on every machine: no contraction of a*b+c into an FMA, whatever -march.
 # -fno-math-errno: lets sqrt vectorise (errno is never read); results are unchanged.

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "errors.h"
+#include "hair_strands.h"
 
 namespace hair {
 
@@ -170,57 +171,6 @@ std::string wisp_label(const HairStrands& strands, std::size_t w)
     return "wisps[" + std::to_string(w) + "] (id " + std::to_string(strands.wisps[w].wisp_id) + ")";
 }
 
-// The buffer invariants of hair_strands.h that every writer relies on: consistent offsets, and
-// wisp ranges that cover all strands, in order, without gaps (strands are grouped by wisp).
-void check_layout(const HairStrands& strands)
-{
-    if (strands.points.size() % 3 != 0)
-        throw InvalidInputException("hair strands: points holds " +
-                                    std::to_string(strands.points.size()) +
-                                    " floats, not a multiple of 3");
-    const std::size_t strand_count = strands.strand_count();
-    if (strands.strand_offsets.empty())
-    {
-        if (!strands.points.empty())
-            throw InvalidInputException("hair strands: points without strand_offsets");
-    }
-    else
-    {
-        if (strands.strand_offsets.front() != 0)
-            throw InvalidInputException("hair strands: strand_offsets[0] is " +
-                                        std::to_string(strands.strand_offsets.front()) +
-                                        ", expected 0");
-        for (std::size_t s = 0; s < strand_count; ++s)
-            if (strands.strand_offsets[s + 1] < strands.strand_offsets[s])
-                throw InvalidInputException("hair strands: strand_offsets[" +
-                                            std::to_string(s + 1) + "] is smaller than entry " +
-                                            std::to_string(s));
-        if (strands.strand_offsets.back() != strands.point_count())
-            throw InvalidInputException(
-                "hair strands: strand_offsets ends at " +
-                std::to_string(strands.strand_offsets.back()) + " but there are " +
-                std::to_string(strands.point_count()) + " points");
-    }
-    std::size_t next = 0;
-    for (std::size_t w = 0; w < strands.wisps.size(); ++w)
-    {
-        const HairStrands::WispRange& range = strands.wisps[w];
-        if (range.first_strand != next)
-            throw InvalidInputException("hair strands: " + wisp_label(strands, w) +
-                                        " starts at strand " +
-                                        std::to_string(range.first_strand) + ", expected " +
-                                        std::to_string(next) + " (wisps must cover strands in order)");
-        next += range.strand_count;
-        if (next > strand_count)
-            throw InvalidInputException("hair strands: " + wisp_label(strands, w) +
-                                        " ends at strand " + std::to_string(next) +
-                                        " past the strand count " + std::to_string(strand_count));
-    }
-    if (next != strand_count)
-        throw InvalidInputException("hair strands: wisps cover " + std::to_string(next) +
-                                    " strands of " + std::to_string(strand_count));
-}
-
 // Every strand needs `min_points` (a polyline needs 2; HAIR stores points-1 segments, so 1) and
 // finite coordinates: a NaN in an export is always a generator bug, better caught here.
 void check_strands(const HairStrands& strands, std::uint32_t min_points, const char* format)
@@ -294,7 +244,7 @@ HairFormat hair_format_from_path(const std::string& path)
 
 void write_hair_file(const HairStrands& strands, const std::string& path, const std::string& info)
 {
-    check_layout(strands);
+    check_strand_layout(strands);
     check_strands(strands, 1, "HAIR");
     const std::size_t strand_count = strands.strand_count();
     if (strand_count > std::numeric_limits<std::uint32_t>::max())
@@ -355,7 +305,7 @@ void write_hair_file(const HairStrands& strands, const std::string& path, const 
 
 void write_obj_polylines(const HairStrands& strands, const std::string& path)
 {
-    check_layout(strands);
+    check_strand_layout(strands);
     check_strands(strands, 2, "OBJ");
 
     OutputFile out(path);
@@ -402,7 +352,7 @@ void write_obj_polylines(const HairStrands& strands, const std::string& path)
 void write_usda_curves(const HairStrands& strands, const LengthUnit& units, const std::string& path)
 {
     const double mpu = meters_per_unit(units);
-    check_layout(strands);
+    check_strand_layout(strands);
     check_strands(strands, 2, "USDA");
     std::set<std::uint32_t> ids;
     for (std::size_t w = 0; w < strands.wisps.size(); ++w)
@@ -495,7 +445,7 @@ void write_hair(const HairStrands& strands, const LengthUnit& units, const std::
 
 std::vector<WispSummary> summarize(const HairStrands& strands)
 {
-    check_layout(strands);
+    check_strand_layout(strands);
     if (strands.lengths.size() != strands.strand_count())
         throw InvalidInputException("hair strands: lengths holds " +
                                     std::to_string(strands.lengths.size()) + " entries for " +

@@ -46,4 +46,14 @@ struct HairStrands
     }
 };
 
+//! Checks the point buffers: points a multiple of 3, strand_offsets empty (no strands, no points)
+//! or starting at 0, non-decreasing and ending at the point count. `lengths` and `wisps` are not
+//! checked. \throw InvalidInputException naming the entry at fault.
+void check_strand_offsets(const HairStrands& strands);
+
+//! check_strand_offsets, and wisp ranges that cover all strands in order without gaps (strands
+//! grouped by wisp): the layout every writer relies on.
+//! \throw InvalidInputException naming the entry at fault.
+void check_strand_layout(const HairStrands& strands);
+
 } // namespace hair

@@ -211,6 +211,14 @@ void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, s
     }
 }
 
+// The root of member `s`: the first draw of its stream, unless blue-noise roots were made for
+// the whole wisp beforehand. member_roots() replays exactly this.
+RootSample draw_root(const TriangleSampler& sampler, const std::vector<RootSample>& blue_roots,
+                     Random& rng, std::uint32_t s)
+{
+    return blue_roots.empty() ? sampler.sample(rng) : blue_roots[s];
+}
+
 // Member `s` of a wisp, written to `out` (room for the key's sample count): draws its root,
 // length and offset, computes its points, and ends it where its own polyline reaches the drawn
 // length, the last point interpolated on that chord. Returns the point count and the length.
@@ -225,7 +233,7 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
 {
     const DistributionParams& p = plan.wisp->params;
     Random rng = plan.streams.stream(StreamDomain::Strand, s);
-    const RootSample root = plan.blue_roots.empty() ? plan.sampler->sample(rng) : plan.blue_roots[s];
+    const RootSample root = draw_root(*plan.sampler, plan.blue_roots, rng, s);
     const glm::dvec3 delta = root.position - plan.key.curve.positions[0];
 
     const double k = plan.key.length;
@@ -496,6 +504,40 @@ std::uint32_t wisp_strand_count(const Wisp& wisp, const Head& head, std::uint64_
     const double whole = std::floor(expected);
     Random rng = WispStreams{style_seed, wisp.id, wisp.seed}.stream(StreamDomain::WispCount, 0);
     return static_cast<std::uint32_t>(whole) + (rng.uniform() < expected - whole ? 1u : 0u);
+}
+
+std::vector<RootSample> member_roots(const Wisp& wisp, const Head& head, std::uint64_t style_seed,
+                                     std::uint32_t count)
+{
+    std::unique_ptr<TriangleSampler> sampler;
+    try
+    {
+        sampler = std::make_unique<TriangleSampler>(head.mesh(), wisp.triangles);
+    }
+    catch (const InvalidInputException& e)
+    {
+        throw InvalidInputException(wisp_label(wisp) + ": " + e.what());
+    }
+    const WispStreams streams{style_seed, wisp.id, wisp.seed};
+    const std::uint32_t full = wisp_strand_count(wisp, head, style_seed);
+    if (count > full)
+        throw InvalidInputException(wisp_label(wisp) + ": " + std::to_string(count) +
+                                    " member roots asked for, the wisp has " +
+                                    std::to_string(full) + " members");
+    std::vector<RootSample> blue_roots;
+    if (wisp.params.root_sampling == RootSampling::BlueNoise)
+    {
+        blue_roots = sample_blue_noise(*sampler, full, streams);
+        blue_roots.resize(count);
+        return blue_roots;
+    }
+    std::vector<RootSample> roots(count);
+    for (std::uint32_t s = 0; s < count; ++s)
+    {
+        Random rng = streams.stream(StreamDomain::Strand, s);
+        roots[s] = draw_root(*sampler, blue_roots, rng, s);
+    }
+    return roots;
 }
 
 void generate_style(const StyleDocument& doc, const Head& head, HairStrands& out,

@@ -8,6 +8,7 @@
 #include "errors.h"
 #include "hair_strands.h"
 #include "head.h"
+#include "root_sampling.h"
 #include "rotation_minimizing_frames.h"
 #include "style_document.h"
 
@@ -54,6 +55,15 @@ struct GenerationOptions
 //! The number of member strands of a wisp: floor(density * area_cm2), plus one more with
 //! probability equal to the fractional part (decided by the wisp's WispCount stream).
 std::uint32_t wisp_strand_count(const Wisp& wisp, const Head& head, std::uint64_t style_seed);
+
+//! The roots of members [0, count) of `wisp` exactly as generate_style draws them with
+//! `style_seed` (the style's seed, or GenerationOptions::seed when overridden): the position
+//! (double; the strand's first point is its float32 rounding) and the triangle it was sampled on.
+//! Blue-noise wisps are resampled in full, as their generation does.
+//! \throw InvalidInputException naming the wisp for triangles that do not fit the head and for
+//! a count over wisp_strand_count.
+std::vector<RootSample> member_roots(const Wisp& wisp, const Head& head, std::uint64_t style_seed,
+                                     std::uint32_t count);
 
 //! Generates the member strands of every wisp in document order into `out` (reusing its
 //! capacity). Member s of a wisp draws everything from its own stream (style seed, wisp id,

@@ -2,18 +2,20 @@ add_executable(libhair_tests
   libhair/test_catmull_rom.cpp
   libhair/test_default_data.cpp
   libhair/test_hair_export.cpp
+  libhair/test_hair_statistics.cpp
   libhair/test_head.cpp
   libhair/test_mesh_io.cpp
   libhair/test_random.cpp
   libhair/test_real_heads.cpp
   libhair/test_root_sampling.cpp
   libhair/test_rotation_minimizing_frames.cpp
+  libhair/test_statistics_export.cpp
   libhair/test_style_document.cpp
   libhair/test_style_editing.cpp
   libhair/test_symmetry_plane.cpp
   libhair/test_wisp_generator.cpp
 )
-target_link_libraries(libhair_tests PRIVATE libhair GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(libhair_tests PRIVATE libhair GTest::gtest_main nlohmann_json::nlohmann_json TBB::tbb)
 target_include_directories(libhair_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(libhair_tests PRIVATE
   HAIR_TEST_SHARED_HEADS="${HAIR_SHARED_DIR}/data/heads"

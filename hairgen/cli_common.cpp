@@ -1,0 +1,100 @@
+#include "cli_common.h"
+
+#include <cctype>
+#include <cstdlib>
+#include <optional>
+#include <system_error>
+
+#include "libhair/hair_export.h"
+#include "libhair/units.h"
+
+namespace fs = std::filesystem;
+
+namespace hairgen {
+
+fs::path data_dir()
+{
+    if (const char* env = std::getenv("HAIR_STUDIO_DATA"); env && *env)
+        return env;
+    return HAIR_DATA_DIR;
+}
+
+fs::path default_head_path() { return data_dir() / "mannequin_head.obj"; }
+fs::path default_style_path() { return data_dir() / "styles" / "smooth_medium.json"; }
+
+void add_head_options(CLI::App& cmd, HeadOptions& h, const char* head_help)
+{
+    cmd.add_option("--head", h.path, head_help);
+    cmd.add_option("--units", h.units, "units of the head file: mm, cm, dm, m or unitless")
+        ->check(CLI::IsMember({"mm", "cm", "dm", "m", "unitless"}));
+    cmd.add_option("--scale", h.scale, "cm per unit when --units unitless")->check(CLI::PositiveNumber);
+    cmd.add_option("--scalp", h.scalp, "scalp file (triangle indices) instead of the sidecar")
+        ;
+}
+
+hair::Head load_head_for(const HeadOptions& opt, const hair::StyleDocument* doc,
+                         const fs::path& style_path)
+{
+    fs::path path = opt.path;
+    if (path.empty() && doc && !doc->head.path.empty())
+    {
+        path = doc->head.path;
+        if (path.is_relative())
+            path = style_path.parent_path() / path;
+    }
+    if (path.empty())
+        path = default_head_path();
+    const hair::LengthUnit units = !opt.units.empty() ? hair::make_length_unit(opt.units, opt.scale)
+                                   : doc                ? doc->units
+                                                        : hair::LengthUnit{"cm", 1.0};
+    std::optional<std::string> scalp;
+    if (!opt.scalp.empty())
+        scalp = opt.scalp;
+    return hair::Head::load(path.string(), units, scalp);
+}
+
+StyleOnHead load_style_on_head(const HeadOptions& head_options, const std::string& style)
+{
+    const fs::path style_path = style.empty() ? default_style_path() : fs::path(style);
+    hair::StyleDocument doc = hair::load_style(style_path.string());
+    hair::Head head = load_head_for(head_options, &doc, style_path);
+    // The document's scalp is the designer's (edited) one; --scalp replaces it.
+    if (!head_options.scalp.empty())
+        doc.scalp = head.scalp_triangles();
+    const std::string context = style_path.string() + " on " + head.source_path();
+    with_context(context, [&] {
+        hair::validate_against_head(doc, head);
+        if (!doc.scalp.empty() && doc.scalp != head.scalp_triangles())
+            head.set_scalp(doc.scalp);
+    });
+    return StyleOnHead{style_path, std::move(doc), std::move(head), context};
+}
+
+std::string lower_extension(const fs::path& p)
+{
+    std::string ext = p.extension().string();
+    for (char& c : ext)
+        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+void check_output(const fs::path& out, const char* what, const std::vector<fs::path>& inputs,
+                  bool summary)
+{
+    if (summary)
+    {
+        const std::string ext = lower_extension(out);
+        if (ext != ".json" && ext != ".csv")
+            throw hair::InvalidInputException(out.string() + ": " + what +
+                                              " must end in .json or .csv");
+    }
+    else
+        hair::hair_format_from_path(out.string());
+    std::error_code ec;
+    for (const fs::path& in : inputs)
+        if (fs::exists(out, ec) && fs::equivalent(out, in, ec))
+            throw hair::InvalidInputException(out.string() + ": " + what +
+                                              " would overwrite the input file " + in.string());
+}
+
+} // namespace hairgen

@@ -1,0 +1,79 @@
+#pragma once
+// What hairgen's subcommands share: the data folder, head options and loading, a style loaded on
+// its head, error context, output checks.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "libhair/errors.h"
+#include "libhair/head.h"
+#include "libhair/style_document.h"
+
+namespace hairgen {
+
+//! Exit codes: 0 success, 2 usage error, 3 bad input, 1 anything unexpected.
+constexpr int exit_usage = 2;
+constexpr int exit_bad_input = 3;
+
+//! The data folder: HAIR_STUDIO_DATA, else the repository's data/.
+std::filesystem::path data_dir();
+std::filesystem::path default_head_path();
+std::filesystem::path default_style_path();
+
+//! --head, --units, --scale, --scalp.
+struct HeadOptions
+{
+    std::string path;
+    std::string units;  // empty = from the style, else cm
+    double scale{1.0};  // cm per unit for "unitless"
+    std::string scalp;
+};
+
+void add_head_options(CLI::App& cmd, HeadOptions& h, const char* head_help);
+
+//! The head a style is generated on: --head, else the style's own head path (relative to the
+//! style file), else the built-in default head. `doc` may be null (no style).
+hair::Head load_head_for(const HeadOptions& opt, const hair::StyleDocument* doc,
+                         const std::filesystem::path& style_path);
+
+//! A style loaded and validated on its head, the head's scalp set to the document's (--scalp
+//! replaces the document's), as generation needs it.
+struct StyleOnHead
+{
+    std::filesystem::path style_path;
+    hair::StyleDocument doc;
+    hair::Head head;
+    std::string context;  //!< "<style> on <head>", for messages
+};
+//! `style` empty = the smooth demo style.
+StyleOnHead load_style_on_head(const HeadOptions& head_options, const std::string& style);
+
+//! Runs `f`, putting `context` (the style and head files) in front of any libhair error, so that
+//! every message names the files it is about. The error keeps its type.
+template <class F> void with_context(const std::string& context, F&& f)
+{
+    try
+    {
+        f();
+    }
+    catch (const hair::DocumentException& e)
+    {
+        throw hair::DocumentException(context + ": " + e.what());
+    }
+    catch (const hair::InvalidInputException& e)
+    {
+        throw hair::InvalidInputException(context + ": " + e.what());
+    }
+}
+
+std::string lower_extension(const std::filesystem::path& p);
+
+//! Every output is checked before any work: a known extension (.json/.csv when `summary`, else a
+//! hair format), and never one of the inputs. \throw hair::InvalidInputException.
+void check_output(const std::filesystem::path& out, const char* what,
+                  const std::vector<std::filesystem::path>& inputs, bool summary);
+
+} // namespace hairgen

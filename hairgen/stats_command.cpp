@@ -1,0 +1,63 @@
+#include "stats_command.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "libhair/hair_statistics.h"
+#include "libhair/statistics_export.h"
+#include "libhair/wisp_generator.h"
+
+namespace fs = std::filesystem;
+
+namespace hairgen {
+
+CLI::App* add_stats_command(CLI::App& app, StatsOptions& opt)
+{
+    CLI::App* cmd = app.add_subcommand(
+        "stats", "generate a style and write its statistics (densities, lengths against the "
+                 "requested distribution, offsets per control point, root density per triangle)");
+    cmd->add_option("--style", opt.style, "style document (JSON)")->required();
+    add_head_options(*cmd, opt.head, "head mesh (OBJ, PLY, STL, OFF); default: the style's head");
+    cmd->add_option("--out", opt.out, "output .json or .csv")->required();
+    cmd->add_option("--bins", opt.bins, "length histogram bins")
+        ->check(CLI::Range(1, hair::max_histogram_bins));
+    cmd->add_option("--seed", opt.seed, "generate with this seed instead of the style's");
+    cmd->add_option("--threads", opt.threads, "worker threads (0 = all); output does not depend on it")
+        ->check(CLI::NonNegativeNumber);
+    return cmd;
+}
+
+int run_stats(const StatsOptions& opt)
+{
+    const StyleOnHead loaded = load_style_on_head(opt.head, opt.style);
+    check_output(opt.out, "--out", {loaded.style_path, loaded.head.source_path()}, true);
+
+    hair::GenerationOptions gen;
+    gen.threads = opt.threads;
+    if (opt.seed)
+    {
+        gen.override_seed = true;
+        gen.seed = *opt.seed;
+    }
+    hair::StatisticsOptions options;
+    options.bins = opt.bins;
+    options.seed = opt.seed;
+
+    hair::HairStrands strands;
+    hair::StyleStatistics stats;
+    const auto t0 = std::chrono::steady_clock::now();
+    with_context(loaded.context, [&] { hair::generate_style(loaded.doc, loaded.head, strands, gen); });
+    const auto t1 = std::chrono::steady_clock::now();
+    with_context(loaded.context,
+                 [&] { stats = hair::style_statistics(loaded.doc, loaded.head, strands, options); });
+    const auto t2 = std::chrono::steady_clock::now();
+    hair::write_statistics(stats, opt.out);
+    using ms = std::chrono::duration<double, std::milli>;
+    std::printf("hairgen: wrote %s: %zu wisps, %zu strands (generated in %.1f ms, statistics in "
+                "%.1f ms)\n",
+                opt.out.c_str(), stats.wisps.size(), strands.strand_count(), ms(t1 - t0).count(),
+                ms(t2 - t1).count());
+    return 0;
+}
+
+} // namespace hairgen

@@ -1,0 +1,24 @@
+#pragma once
+
+#include <string>
+
+#include "hair_statistics.h"
+
+namespace hair {
+
+//! The statistics of a style as JSON text (`"format":"hair-studio-stats","version":1`), every
+//! figure of StyleStatistics nested as docs/statistics.md lays out; NaN figures are null. Doubles
+//! are written so that they read back exactly.
+std::string statistics_json(const StyleStatistics& stats);
+
+//! The same figures as one tidy CSV table, one value a row: `scope,wisp_id,figure,index,value`
+//! (scope `style` or `wisp`; wisp_id empty for the style; index = bin, control point index or
+//! triangle, empty for a single value; value empty for NaN). Figure names in docs/statistics.md.
+std::string statistics_csv(const StyleStatistics& stats);
+
+//! Writes statistics_json or statistics_csv by the extension of `path` (.json or .csv, any case).
+//! A file whose writing fails is removed.
+//! \throw InvalidInputException for another extension; IOException when writing fails.
+void write_statistics(const StyleStatistics& stats, const std::string& path);
+
+} // namespace hair
