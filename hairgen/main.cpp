@@ -2,10 +2,8 @@
 // Exit codes: 0 success, 2 usage error, 3 bad input (a file that cannot be read, parsed or
 // written, or that does not fit the head), 1 anything unexpected.
 
-#include <cctype>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -44,7 +42,7 @@ struct GenerateOptions
 
 int run_generate(const GenerateOptions& opt)
 {
-    StyleOnHead loaded = load_style_on_head(opt.head, opt.style);
+    const StyleOnHead loaded = load_style_on_head(opt.head, opt.style);
     const fs::path& style_path = loaded.style_path;
     const hair::StyleDocument& doc = loaded.doc;
     const hair::Head& head = loaded.head;

@@ -128,13 +128,18 @@ double max_abs(const glm::dvec3& p)
     return std::max({std::abs(p.x), std::abs(p.y), std::abs(p.z)});
 }
 
-void check_lengths(const HairStrands& strands)
+void check_length_count(const HairStrands& strands)
 {
-    check_strand_offsets(strands);
     if (strands.lengths.size() != strands.strand_count())
         throw InvalidInputException("hair strands: lengths holds " +
                                     std::to_string(strands.lengths.size()) + " entries for " +
                                     std::to_string(strands.strand_count()) + " strands");
+}
+
+void check_lengths(const HairStrands& strands)
+{
+    check_strand_offsets(strands);
+    check_length_count(strands);
 }
 
 void check_span(const HairStrands& strands, StrandSpan span)
@@ -286,7 +291,7 @@ void check_generated(const HairStrands& strands, const StatisticsOptions& option
 {
     validate_statistics_options(options);
     check_strand_layout(strands);
-    check_lengths(strands);
+    check_length_count(strands);
 }
 
 WispMatch match_one(const StyleDocument& doc, const Head& head, const HairStrands& strands,
@@ -720,7 +725,7 @@ namespace {
 template <class F> void for_each_relative(const HairStrands& strands, F&& f)
 {
     check_strand_layout(strands);
-    check_lengths(strands);
+    check_length_count(strands);
     for (std::size_t w = 0; w < strands.wisps.size(); ++w)
     {
         const HairStrands::WispRange& r = strands.wisps[w];
