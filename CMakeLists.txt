@@ -11,6 +11,7 @@ option(HAIR_STRICT_BUILD "Treat warnings as errors" OFF)
 option(HAIR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HAIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(HAIR_BUILD_APP "Build the VTK widgets and the Qt application" ON)
+option(HAIR_BUILD_PYTHON "Build the Python module hairstudio (pybind11) and its tests" ON)
 
 set(HAIR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The project's shared/ folder (real heads for tests); tests skip when it is absent")
@@ -48,6 +49,16 @@ endfunction()
 add_subdirectory(libhair)
 add_subdirectory(hairgen)
 add_subdirectory(tools)
+
+if(HAIR_BUILD_PYTHON)
+  # Debian's interpreter, which has python3-numpy and python3-pytest; the module only imports in
+  # the interpreter it was built for. (A `python3` earlier on the PATH, e.g. pyenv's, is not it.)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
+      "Python interpreter the hairstudio module is built for and tested with")
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 2.6 CONFIG REQUIRED)
+  add_subdirectory(python)
+endif()
 
 if(HAIR_BUILD_APP)
   # VTK modules of the widgets layer (no Qt) and of the application (adds the Qt bridge).

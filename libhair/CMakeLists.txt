@@ -44,3 +44,7 @@ target_compile_options(libhair PRIVATE -ffp-contract=off -fno-math-errno)
 target_compile_options(libhair_cgal PRIVATE -ffp-contract=off)
 target_compile_definitions(libhair PUBLIC GLM_ENABLE_EXPERIMENTAL)
 hair_target_warnings(libhair)
+# The Python module (python/) links this static library into a shared object.
+if(HAIR_BUILD_PYTHON)
+  set_target_properties(libhair PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()

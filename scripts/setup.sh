@@ -12,6 +12,7 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev libtbb-dev libnanoflann-dev libssl-dev zlib1g-dev
   libvtk9-qt-dev qtbase5-dev xvfb xauth
+  python3-dev pybind11-dev python3-numpy python3-pytest
 )
 
 missing=()

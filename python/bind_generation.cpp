@@ -1,0 +1,299 @@
+// hairstudio.generate / generate_wisp / key_strands and their result, hairstudio.Hair.
+
+#include "bindings.h"
+
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <sstream>
+
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "libhair/errors.h"
+#include "libhair/hair_export.h"
+#include "libhair/head.h"
+#include "libhair/units.h"
+#include "libhair/wisp_generator.h"
+
+namespace hairpy {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using WispRange = hair::HairStrands::WispRange;
+
+hair::GenerationOptions generation_options(int threads, std::optional<std::uint64_t> seed,
+                                           double fraction)
+{
+    if (threads < 0)
+        throw hair::InvalidInputException("threads: must be >= 0 (0 = all hardware threads), got " +
+                                          std::to_string(threads));
+    if (!(fraction > 0.0 && fraction <= 1.0))
+    {
+        std::ostringstream s;
+        s << "fraction: must be a number in (0, 1], got " << fraction;
+        throw hair::InvalidInputException(s.str());
+    }
+    hair::GenerationOptions options;
+    options.threads = threads;
+    options.strand_fraction = fraction;
+    if (seed)
+    {
+        options.override_seed = true;
+        options.seed = *seed;
+    }
+    return options;
+}
+
+// Validates the style against the head and runs `make(doc, head, strands)` with the GIL released,
+// on the style's own scalp when it has one that differs from the head's (as hairgen does).
+template <class F> std::unique_ptr<Hair> run(const Style& style, const hair::Head& head, F&& make)
+{
+    // Copied under the GIL: another Python thread may edit the style while this one generates.
+    const hair::StyleDocument doc = style.doc;
+    auto out = std::make_unique<Hair>();
+    {
+        py::gil_scoped_release release;
+        hair::validate_against_head(doc, head);
+        std::optional<hair::Head> on_style_scalp;
+        if (!doc.scalp.empty() && doc.scalp != head.scalp_triangles())
+        {
+            on_style_scalp.emplace(head);
+            on_style_scalp->set_scalp(doc.scalp);
+        }
+        make(doc, on_style_scalp ? *on_style_scalp : head, out->strands);
+        out->units = head.units();
+        out->wisp_ids.resize(out->strands.strand_count());
+        for (const WispRange& r : out->strands.wisps)
+            std::fill_n(out->wisp_ids.begin() + r.first_strand, r.strand_count, r.wisp_id);
+    }
+    return out;
+}
+
+const Hair& hair_of(const py::object& self) { return self.cast<const Hair&>(); }
+
+std::size_t strand_index(const Hair& h, py::ssize_t i)
+{
+    const auto n = static_cast<py::ssize_t>(h.strands.strand_count());
+    if (i < 0)
+        i += n;
+    if (i < 0 || i >= n)
+        throw py::index_error("strand index out of range (there are " + std::to_string(n) +
+                              " strands)");
+    return static_cast<std::size_t>(i);
+}
+
+const WispRange& range_of(const Hair& h, std::uint32_t wisp_id)
+{
+    for (const WispRange& r : h.strands.wisps)
+        if (r.wisp_id == wisp_id)
+            return r;
+    throw py::key_error("no wisp with id " + std::to_string(wisp_id) + " in this hair");
+}
+
+// Points [first, last) as a read-only (n, 3) view.
+py::array points_view(const py::object& self, std::size_t first, std::size_t last)
+{
+    const Hair& h = hair_of(self);
+    return readonly_view(h.strands.points.data() + 3 * first,
+                         {static_cast<py::ssize_t>(last - first), 3},
+                         {3 * sizeof(float), sizeof(float)}, self);
+}
+
+template <class T> py::array vector_view(const py::object& self, const std::vector<T>& v)
+{
+    return readonly_view(v.data(), {static_cast<py::ssize_t>(v.size())}, {sizeof(T)}, self);
+}
+
+hair::LengthUnit units_for_writing(const Hair& h, const std::optional<std::string>& units, double scale)
+{
+    return units ? hair::make_length_unit(*units, scale) : h.units;
+}
+
+} // namespace
+
+py::class_<Hair> bind_generation(py::module_& m)
+{
+    py::class_<WispRange>(m, "WispRange",
+                          "The strands of one wisp in a Hair: strands [first_strand, "
+                          "first_strand + strand_count).")
+        .def_readonly("id", &WispRange::wisp_id, "The wisp's id in the style.")
+        .def_readonly("first_strand", &WispRange::first_strand)
+        .def_readonly("strand_count", &WispRange::strand_count)
+        .def_readonly("area", &WispRange::area, "Area of the wisp's triangles, head units squared.")
+        .def_readonly("area_cm2", &WispRange::area_cm2, "Area of the wisp's triangles, cm^2.")
+        .def_readonly("key_length", &WispRange::key_length, "Key strand arc length, head units.")
+        .def_property_readonly(
+            "colour",
+            [](const WispRange& r) { return py::make_tuple(r.colour[0], r.colour[1], r.colour[2]); },
+            "The wisp's linear RGB colour.")
+        .def_property_readonly(
+            "strands",
+            [](const WispRange& r) {
+                return py::slice(static_cast<py::ssize_t>(r.first_strand),
+                                 static_cast<py::ssize_t>(r.first_strand + r.strand_count), 1);
+            },
+            "slice(first_strand, first_strand + strand_count), to index per-strand arrays "
+            "(hair.lengths[r.strands]).")
+        .def("__repr__", [](const WispRange& r) {
+            return "<hairstudio.WispRange wisp " + std::to_string(r.wisp_id) + ": strands " +
+                   std::to_string(r.first_strand) + ".." +
+                   std::to_string(r.first_strand + r.strand_count) + ">";
+        });
+
+    py::class_<Hair> hair_class(
+        m, "Hair",
+        "Generated strands, grouped by wisp in document order (immutable).\n\n"
+        "Strand s owns points[strand_offsets[s]:strand_offsets[s + 1]]. Points are float32 xyz in "
+        "head units. The array properties are read-only numpy views of the C++ buffers (no "
+        "copy); each keeps this Hair alive through its `base`.");
+    hair_class
+        .def_property_readonly(
+            "points",
+            [](const py::object& self) {
+                return points_view(self, 0, hair_of(self).strands.point_count());
+            },
+            "All points, (N, 3) float32, head units (read-only view).")
+        .def_property_readonly(
+            "strand_offsets",
+            [](const py::object& self) { return vector_view(self, hair_of(self).strands.strand_offsets); },
+            "(S + 1,) uint32: strand s is points[strand_offsets[s]:strand_offsets[s + 1]] "
+            "(read-only view).")
+        .def_property_readonly(
+            "lengths",
+            [](const py::object& self) { return vector_view(self, hair_of(self).strands.lengths); },
+            "(S,) float32: each strand's polyline arc length, head units (read-only view).")
+        .def_property_readonly(
+            "wisp_ids",
+            [](const py::object& self) { return vector_view(self, hair_of(self).wisp_ids); },
+            "(S,) uint32: the id of each strand's wisp (read-only view).")
+        .def(
+            "strand",
+            [](const py::object& self, py::ssize_t i) {
+                const Hair& h = hair_of(self);
+                const std::size_t s = strand_index(h, i);
+                return points_view(self, h.strands.strand_offsets[s], h.strands.strand_offsets[s + 1]);
+            },
+            py::arg("index"), "The points of strand `index`, (n, 3) float32 (read-only view).")
+        .def_property_readonly(
+            "wisps", [](const Hair& h) { return h.strands.wisps; },
+            "Per wisp, in document order, its strand range and sizes (list of WispRange).")
+        .def(
+            "wisp", [](const Hair& h, std::uint32_t id) { return range_of(h, id); },
+            py::arg("wisp_id"), "The WispRange of the wisp with this id; KeyError when absent.")
+        .def(
+            "wisp_points",
+            [](const py::object& self, std::uint32_t id) {
+                const Hair& h = hair_of(self);
+                const WispRange& r = range_of(h, id);
+                return points_view(self, h.strands.strand_offsets[r.first_strand],
+                                   h.strands.strand_offsets[r.first_strand + r.strand_count]);
+            },
+            py::arg("wisp_id"),
+            "All points of the wisp with this id, (n, 3) float32 (read-only view).")
+        .def_property_readonly(
+            "strand_count", [](const Hair& h) { return h.strands.strand_count(); })
+        .def_property_readonly(
+            "point_count", [](const Hair& h) { return h.strands.point_count(); })
+        .def("__len__", [](const Hair& h) { return h.strands.strand_count(); },
+             "The number of strands.")
+        .def_property_readonly(
+            "units", [](const Hair& h) { return h.units.name; },
+            "The length unit of the head it was generated on.")
+        .def_property_readonly("cm_per_unit", [](const Hair& h) { return h.units.cm_per_unit; })
+        .def(
+            "write",
+            [](const Hair& h, const fs::path& path, const std::optional<std::string>& units,
+               double scale) {
+                const hair::LengthUnit u = units_for_writing(h, units, scale);
+                py::gil_scoped_release release;
+                hair::write_hair(h.strands, u, path.string());
+            },
+            py::arg("path"), py::arg("units") = py::none(), py::arg("scale") = 1.0,
+            "Writes the strands as .hair (Cem Yuksel's HAIR), .obj (polylines) or .usda (USD "
+            "BasisCurves), by extension. `units` (default: the head's; \"unitless\" takes "
+            "`scale`, cm per unit) sets USD's metersPerUnit.\n\nRaises InvalidInputError for "
+            "another extension, IOError when writing fails.")
+        .def(
+            "write_summary",
+            [](const Hair& h, const fs::path& path) { hair::write_summary(h.strands, path.string()); },
+            py::arg("path"),
+            "Writes the per-wisp summary as .json or .csv (as `hairgen generate --stats`).")
+        .def(
+            "summary",
+            [](const Hair& h) {
+                py::list rows;
+                for (const hair::WispSummary& s : hair::summarize(h.strands))
+                {
+                    py::dict d;
+                    d["id"] = s.wisp_id;
+                    d["first_strand"] = s.first_strand;
+                    d["strand_count"] = s.strand_count;
+                    d["area_cm2"] = s.area_cm2;
+                    d["achieved_density"] = s.achieved_density;
+                    d["key_length"] = s.key_length;
+                    d["length_mean"] = s.length_mean;
+                    d["length_sd"] = s.length_sd;
+                    d["length_min"] = s.length_min;
+                    d["length_max"] = s.length_max;
+                    rows.append(d);
+                }
+                return rows;
+            },
+            "Per-wisp statistics (libhair's summarize), one dict per wisp in document order with "
+            "the keys of the JSON summary: id, first_strand, strand_count, area_cm2, "
+            "achieved_density (strands / cm^2), key_length, length_mean, length_sd (population), "
+            "length_min, length_max (head units).")
+        .def("__repr__", [](const Hair& h) {
+            return "<hairstudio.Hair: " + std::to_string(h.strands.wisps.size()) + " wisps, " +
+                   std::to_string(h.strands.strand_count()) + " strands, " +
+                   std::to_string(h.strands.point_count()) + " points, units " + h.units.name + ">";
+        });
+
+    m.def(
+        "generate",
+        [](const Style& style, const hair::Head& head, int threads,
+           std::optional<std::uint64_t> seed, double fraction) {
+            const hair::GenerationOptions options = generation_options(threads, seed, fraction);
+            return run(style, head, [&](const hair::StyleDocument& doc, const hair::Head& on,
+                                        hair::HairStrands& out) {
+                hair::generate_style(doc, on, out, options);
+            });
+        },
+        py::arg("style"), py::arg("head"), py::arg("threads") = 0, py::arg("seed") = py::none(),
+        py::arg("fraction") = 1.0,
+        "Generates every wisp's member strands (the GIL is released meanwhile).\n\n"
+        "threads: worker threads, 0 = all; the result is bit-identical for any count.\n"
+        "seed: used instead of the style's seed when given.\n"
+        "fraction: in (0, 1]; keeps the first ceil(fraction * count) strands of each wisp, "
+        "exactly a prefix of the full generation.\n\n"
+        "The style is validated against the head first (DocumentError); a wisp that does not "
+        "fit raises InvalidInputError naming it.");
+    m.def(
+        "generate_wisp",
+        [](const Style& style, std::uint32_t wisp_id, const hair::Head& head, int threads,
+           std::optional<std::uint64_t> seed, double fraction) {
+            const hair::GenerationOptions options = generation_options(threads, seed, fraction);
+            return run(style, head, [&](const hair::StyleDocument& doc, const hair::Head& on,
+                                        hair::HairStrands& out) {
+                hair::generate_wisp(doc, wisp_id, on, out, options);
+            });
+        },
+        py::arg("style"), py::arg("wisp_id"), py::arg("head"), py::arg("threads") = 0,
+        py::arg("seed") = py::none(), py::arg("fraction") = 1.0,
+        "Generates only the wisp with this id: the same strands it has in generate().");
+    m.def(
+        "key_strands",
+        [](const Style& style, const hair::Head& head) {
+            return run(style, head, [](const hair::StyleDocument& doc, const hair::Head& on,
+                                       hair::HairStrands& out) { hair::key_strands(doc, on, out); });
+        },
+        py::arg("style"), py::arg("head"),
+        "One strand per wisp: its key strand sampled exactly like its members.");
+
+    return hair_class;
+}
+
+} // namespace hairpy
