@@ -27,6 +27,17 @@ add_test(NAME hairgen.cli COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${HAIRGEN_TEST_DIR} -DDATA=${CMAKE_SOURCE_DIR}/data
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_cli_test.cmake)
 
+# The Python module (pytest, Debian's interpreter), imported from the build tree.
+if(HAIR_BUILD_PYTHON)
+  add_test(NAME python.pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME python.density_sweep
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/examples/density_sweep.py --fraction 0.05
+            --no-plot)
+  set_tests_properties(python.pytest python.density_sweep PROPERTIES ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:hairstudio>;HAIRGEN=$<TARGET_FILE:hairgen>;PYTHONDONTWRITEBYTECODE=1")
+endif()
+
 if(HAIR_BUILD_APP)
   add_subdirectory(widgets)
   add_subdirectory(app)

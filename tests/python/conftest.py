@@ -38,4 +38,4 @@ def hairgen():
     path = os.environ.get("HAIRGEN")
     if not path or not os.path.exists(path):
         pytest.skip("HAIRGEN does not name the hairgen binary (ctest sets it)")
-    return path
+    return os.path.abspath(path)
