@@ -2,14 +2,18 @@
 # depends on libhair only. The module is built into this folder of the build tree
 # (build/<preset>/python/hairstudio.cpython-*.so); put that folder on PYTHONPATH to import it.
 
-pybind11_add_module(hairstudio MODULE
+# NO_EXTRAS: no link-time optimisation (the work is in libhair, which is not built for LTO, and
+# GCC's LTO notes would clutter every release build) and no stripping; symbols stay hidden.
+pybind11_add_module(hairstudio_python MODULE NO_EXTRAS
   module.cpp
   bind_errors.cpp
   bind_head.cpp
   bind_style.cpp
   bind_generation.cpp
 )
-target_link_libraries(hairstudio PRIVATE libhair)
-target_compile_definitions(hairstudio PRIVATE
+# The target is not called hairstudio, the application's name; the file is.
+set_target_properties(hairstudio_python PROPERTIES OUTPUT_NAME hairstudio)
+target_link_libraries(hairstudio_python PRIVATE libhair)
+target_compile_definitions(hairstudio_python PRIVATE
   HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data" HAIR_VERSION="${PROJECT_VERSION}")
-hair_target_warnings(hairstudio)
+hair_target_warnings(hairstudio_python)

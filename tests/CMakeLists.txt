@@ -35,7 +35,7 @@ if(HAIR_BUILD_PYTHON)
     COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/examples/density_sweep.py --fraction 0.05
             --no-plot)
   set_tests_properties(python.pytest python.density_sweep PROPERTIES ENVIRONMENT
-    "PYTHONPATH=$<TARGET_FILE_DIR:hairstudio>;HAIRGEN=$<TARGET_FILE:hairgen>;PYTHONDONTWRITEBYTECODE=1")
+    "PYTHONPATH=$<TARGET_FILE_DIR:hairstudio_python>;HAIRGEN=$<TARGET_FILE:hairgen>;PYTHONDONTWRITEBYTECODE=1")
 endif()
 
 if(HAIR_BUILD_APP)

@@ -14,6 +14,7 @@ also plots the counts and mean lengths (density_sweep.png). Run from the reposit
 """
 
 import argparse
+import os
 import statistics
 import sys
 
@@ -57,7 +58,7 @@ def main():
     style = hs.Style.load(args.style or hs.demo_style_path("smooth_medium"))
     wisp = style.wisps.by_id(args.wisp)
     original = wisp.params.density
-    print(f"head: {head.source_path} ({head.triangle_count} triangles, "
+    print(f"head: {os.path.relpath(head.source_path)} ({head.triangle_count} triangles, "
           f"scalp {head.scalp_area_cm2:.1f} cm^2)")
     print(f"style: {style.name}, {len(style.wisps)} wisps; varying wisp {wisp.id} "
           f"(\"{wisp.name}\", density {original:g}/cm^2), fraction {args.fraction:g}")
@@ -65,8 +66,8 @@ def main():
     baselines = {seed: hs.generate(style, head, threads=args.threads, seed=seed,
                                    fraction=args.fraction) for seed in SEEDS}
     area = baselines[SEEDS[0]].wisp(wisp.id).area_cm2
-    print(f"wisp {wisp.id}: {area:.4f} cm^2, key strand "
-          f"{baselines[SEEDS[0]].wisp(wisp.id).key_length:.3f} {head.units}\n")
+    key_length = baselines[SEEDS[0]].wisp(wisp.id).key_length
+    print(f"wisp {wisp.id}: {area:.4f} cm^2, key strand {key_length:.3f} {head.units}\n")
 
     rows = []
     for density in DENSITIES:
@@ -112,6 +113,7 @@ def main():
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+        import matplotlib.ticker
     except ImportError:
         print("\n(matplotlib is not installed: no plot)")
         return
@@ -128,6 +130,12 @@ def main():
                  title=f"wisp {wisp.id}: strand count")
     ax_length.set(xlabel="density (strands / cm$^2$)", ylabel=f"mean length ({head.units})",
                   title=f"wisp {wisp.id}: mean strand length")
+    for ax in (ax_count, ax_length):
+        ax.set_xscale("log", base=2)
+        ax.set_xticks(DENSITIES, [f"{d:g}" for d in DENSITIES])
+    ax_count.set_yscale("log", base=2)
+    ax_count.yaxis.set_major_formatter(matplotlib.ticker.ScalarFormatter())
+    ax_length.axhline(0.95 * key_length, color="k", linestyle="--", label="0.95 x key length")
     ax_count.legend()
     ax_length.legend()
     fig.tight_layout()
