@@ -2,7 +2,6 @@
 
 #include "bindings.h"
 
-#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <sstream>

@@ -5,6 +5,7 @@ import gc
 import json
 import subprocess
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -260,3 +261,23 @@ def test_write_errors(smooth, head, tmp_path):
     with pytest.raises(hs.IOError) as e:
         hair.write(tmp_path / "no" / "such" / "dir" / "a.hair")
     assert "a.hair" in str(e.value)
+
+
+def test_generation_releases_the_gil(smooth, head):
+    # While a worker thread is inside generate, this thread must keep running. Holding the GIL
+    # would allow it a couple of ticks at most (before the call takes it, after it returns).
+    state = {"inside": False, "ticks": 0}
+
+    def work():
+        state["inside"] = True
+        hs.generate(smooth, head, threads=1)
+        state["inside"] = False
+
+    t = threading.Thread(target=work)
+    t.start()
+    while t.is_alive():
+        if state["inside"]:
+            state["ticks"] += 1
+        time.sleep(0.001)
+    t.join()
+    assert state["ticks"] >= 10
