@@ -1,6 +1,8 @@
 # app: the Qt desktop application. hairstudio_core holds everything but main() so that the
 # QTest suites drive the real classes.
 add_library(hairstudio_core STATIC
+  Autosave.cpp
+  Autosave.h
   DistributionParamsForm.cpp
   DistributionParamsForm.h
   DocumentEditCommand.cpp

@@ -10,7 +10,9 @@
 #include <QInputDialog>
 #include <QLabel>
 #include <QMenuBar>
+#include <QLocale>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QProgressDialog>
 #include <QSettings>
 #include <QStatusBar>
@@ -23,6 +25,7 @@
 #include <mutex>
 #include <thread>
 
+#include "Autosave.h"
 #include "HairView.h"
 #include "StyleSession.h"
 #include "StyleSettingsDock.h"
@@ -69,6 +72,11 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
 {
     setObjectName("MainWindow");
     setCentralWidget(view_);
+    autosave_ = new Autosave(session_, Autosave::defaultDirectory(),
+                             QSettings().value("autosave/intervalSeconds", 60).toInt(), this);
+    connect(autosave_, &Autosave::failed, this, [this](const QString& message) {
+        statusBar()->showMessage(message, 10000);
+    });
     // The session's long work (regenerating every wisp) runs here under a progress dialog.
     session_->setLongWorkRunner([this](const QString& label, bool cancellable,
                                        const std::function<void(const StyleSession::Progress&)>& work) {
@@ -206,6 +214,17 @@ void MainWindow::createActions_()
     }
     keyTool->setChecked(true);
 
+    make("actionAutosaveInterval", tr("Autosave &Interval..."), QKeySequence(), [this] {
+        bool ok = false;
+        const int seconds = QInputDialog::getInt(
+            this, tr("Autosave"),
+            tr("Autosave unsaved changes after this many seconds (0 turns autosave off):"),
+            autosave_->interval(), 0, 3600, 10, &ok);
+        if (!ok)
+            return;
+        autosave_->setInterval(seconds);
+        QSettings().setValue("autosave/intervalSeconds", seconds);
+    });
     make("actionViewFront", tr("&Front"), QKeySequence(tr("1")), [this] { view_->setCameraView(HairView::CameraView::Front); });
     make("actionViewSide", tr("&Side"), QKeySequence(tr("2")), [this] { view_->setCameraView(HairView::CameraView::Side); });
     make("actionViewTop", tr("&Top"), QKeySequence(tr("3")), [this] { view_->setCameraView(HairView::CameraView::Top); });
@@ -249,6 +268,8 @@ void MainWindow::createMenus_()
     file->addAction(action("actionExportObj"));
     file->addAction(action("actionExportUsda"));
     file->addAction(action("actionScreenshot"));
+    file->addSeparator();
+    file->addAction(action("actionAutosaveInterval"));
     file->addSeparator();
     file->addAction(action("actionQuit"));
 
@@ -390,6 +411,67 @@ void MainWindow::rebuildRecentMenu_()
                 openFile(f);
         })->setToolTip(f);
     recentMenu_->setEnabled(!files.isEmpty());
+}
+
+bool MainWindow::offerRecovery()
+{
+    for (const Autosave::Recovery& r : Autosave::orphans(autosave_->directory()))
+    {
+        QMessageBox box(QMessageBox::Warning, tr("Recover Unsaved Work"),
+                        tr("Hair Studio closed without saving %1. Its last autosave is from %2.\n\n"
+                           "Restore it?")
+                            .arg(r.originalPath.isEmpty() ? tr("an untitled style")
+                                                          : QFileInfo(r.originalPath).fileName())
+                            .arg(QLocale().toString(r.savedAt, QLocale::LongFormat)),
+                        QMessageBox::NoButton, this);
+        box.setObjectName("recoveryPrompt");
+        if (!r.originalPath.isEmpty())
+            box.setInformativeText(r.originalPath);
+        QPushButton* restore = box.addButton(tr("Restore"), QMessageBox::AcceptRole);
+        QPushButton* discard = box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+        box.addButton(tr("Not Now"), QMessageBox::RejectRole);
+        box.setDefaultButton(restore);
+        box.exec();
+        if (box.clickedButton() == discard)
+        {
+            Autosave::discard(r);
+            continue;
+        }
+        if (box.clickedButton() != restore)
+            continue;
+        if (!restoreRecovery(r.styleFile, r.originalPath))
+            return false;
+        // Safe in this session's own recovery file before the old one goes.
+        autosave_->flush();
+        Autosave::discard(r);
+        return true; // one document at a time: the others wait for the next start
+    }
+    return false;
+}
+
+bool MainWindow::restoreRecovery(const QString& styleFile, const QString& originalPath)
+{
+    StyleSession::LoadedStyle loaded;
+    const double fraction = session_->generationFraction();
+    QString error;
+    const WorkResult result = runInBackground_(
+        tr("Restoring %1...").arg(originalPath.isEmpty() ? tr("an untitled style") : QFileInfo(originalPath).fileName()),
+        "openProgress",
+        [&](BackgroundTask& task) {
+            loaded = StyleSession::loadStyle(styleFile, {}, fraction,
+                                             [&task](double f) { return task.report(f); });
+        },
+        error);
+    if (result == WorkResult::Cancelled)
+        return false;
+    if (result == WorkResult::Failed)
+    {
+        showError_(tr("Could not restore the autosaved style %1:\n%2").arg(styleFile, error));
+        return false;
+    }
+    session_->adoptRecovered(std::move(loaded), originalPath);
+    statusBar()->showMessage(tr("Restored unsaved work; save it to keep it"), 10000);
+    return true;
 }
 
 bool MainWindow::openFile(const QString& path, const QString& headPath)

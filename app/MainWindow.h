@@ -6,6 +6,7 @@
 
 #include <QMainWindow>
 
+class Autosave;
 class HairView;
 class QAction;
 class QMenu;
@@ -29,6 +30,14 @@ public:
     WispListDock* wispListDock() const { return wispList_; }
     WispParamsDock* wispParamsDock() const { return wispParams_; }
     StyleSettingsDock* styleSettingsDock() const { return styleSettings_; }
+    Autosave* autosave() const { return autosave_; }
+    //! Offers to restore the recoveries that crashed Hair Studios left (Autosave::orphans),
+    //! newest first: Restore opens it as the document (its original file, unsaved), Discard
+    //! deletes it, Not Now keeps it for the next start. Returns whether one was restored.
+    bool offerRecovery();
+    //! Opens a recovery as the document (what Restore does). False, with the reason shown, when
+    //! it cannot be opened.
+    bool restoreRecovery(const QString& styleFile, const QString& originalPath);
     //! The action with this object name (tests trigger menu entries through it).
     QAction* action(const QString& objectName) const;
 
@@ -96,6 +105,7 @@ private:
     WispParamsDock* wispParams_;
     StyleSettingsDock* styleSettings_;
     QMenu* recentMenu_{nullptr};
+    Autosave* autosave_{nullptr};
     QDoubleSpinBox* brushRadius_{nullptr};
     std::optional<std::uint32_t> copiedWisp_;
     bool pickMirrors_{false};

@@ -279,6 +279,13 @@ StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QSt
     return LoadedStyle{std::move(head), std::move(doc), std::move(strands), path, ms};
 }
 
+void StyleSession::adoptRecovered(LoadedStyle loaded, const QString& originalPath)
+{
+    loaded.path = originalPath;
+    adoptStyle(std::move(loaded));
+    undo_.resetClean(); // no state of the history is the saved file
+}
+
 void StyleSession::adoptStyle(LoadedStyle loaded)
 {
     if (!loaded.head)

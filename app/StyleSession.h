@@ -81,6 +81,9 @@ public:
                                  const Progress& progress = {});
     //! Makes a loaded style the session's document (as openStyle does after loading).
     void adoptStyle(LoadedStyle loaded);
+    //! Makes a style restored from a recovery file the document: its file is `originalPath`
+    //! (empty = untitled) and it has unsaved changes from the start (Save writes it back there).
+    void adoptRecovered(LoadedStyle loaded, const QString& originalPath);
     //! Saves to `path` (and makes it the current file); clears the dirty state. When the
     //! document's head path would not lead from `path` to the head in use, it is rewritten as
     //! that head's absolute path (outside the undo history, like the file path).

@@ -109,7 +109,11 @@ int main(int argc, char** argv)
 
     // Then, in order: open the named style, select, take the screenshot.
     QTimer::singleShot(0, &window, [&] {
-        if (!args.isEmpty())
+        // After a crash: offer what autosave kept (not when making a picture unattended).
+        bool restored = false;
+        if (!parser.isSet(screenshotOption))
+            restored = window.offerRecovery();
+        if (!args.isEmpty() && !restored)
             window.openFile(args.first(), parser.value(headOption));
         const double loaded_ms = static_cast<double>(startup.nsecsElapsed()) / 1e6;
         if (parser.isSet(viewOption))

@@ -10,6 +10,7 @@ function(hair_app_test name)
 endfunction()
 
 hair_app_test(test_style_session)
+hair_app_test(test_autosave)
 hair_app_test(test_docks)
 
 # The real main window with its VTK view: QVTKOpenGLNativeWidget draws only on the xcb platform,

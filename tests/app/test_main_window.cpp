@@ -23,7 +23,10 @@
 #include <QLabel>
 #include <QMouseEvent>
 #include <QProgressDialog>
+#include <QMessageBox>
+#include <QPushButton>
 #include <QSettings>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
@@ -49,7 +52,9 @@
 #include "HairView.h"
 #include "MainWindow.h"
 #include "StyleSession.h"
+#include "Autosave.h"
 #include "WispListDock.h"
+#include "recovery_fixtures.h"
 #include "libhair/mesh.h"
 #include "libhair/style_document.h"
 #include "libhair/styling_frame.h"
@@ -332,6 +337,7 @@ private slots:
         tmp_ = std::make_unique<QTemporaryDir>();
         QVERIFY(tmp_->isValid());
         QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, tmp_->filePath("settings"));
+        QStandardPaths::setTestModeEnabled(true); // the recovery folder too
         QCoreApplication::setOrganizationName("HairStudioTests");
         QCoreApplication::setApplicationName("test_main_window");
 
@@ -1001,6 +1007,66 @@ private slots:
         QCOMPARE(session_->document().wisps.size(), std::size_t{394});
         view()->setCameraView(HairView::CameraView::Front);
         checkScreenshot("demo_style_front");
+    }
+
+    void aCrashedSessionsWorkIsOfferedAndRestored()
+    {
+        // Work autosaved by a Hair Studio that then crashed: a style with one wisp, saved once.
+        QDir(window_->autosave()->directory()).removeRecursively();
+        hair::StyleDocument atCrash;
+        const QString original = tmp_->filePath("before_crash.json");
+        {
+            QTemporaryDir other;
+            StyleSession crashed;
+            crashed.newStyle(StyleSession::loadDefaultHead());
+            crashed.saveStyle(original);
+            Autosave autosave(&crashed, other.filePath("r"), 60);
+            QVERIFY(crashed.createWisp({head().scalp_triangles()[5], head().scalp_triangles()[6]}));
+            QVERIFY(autosave.flush());
+            atCrash = crashed.document();
+            QVERIFY(QDir().mkpath(window_->autosave()->directory()));
+            apptest::leaveAsCrashed(autosave.recoveryFile(), window_->autosave()->directory(), apptest::deadPid());
+        }
+        QCOMPARE(Autosave::orphans(window_->autosave()->directory()).size(), std::size_t{1});
+
+        // The prompt names the file; Restore.
+        dialogCloser_.stop();
+        QString prompt;
+        QTimer answer;
+        connect(&answer, &QTimer::timeout, this, [&] {
+            auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+            if (!box || box->objectName() != "recoveryPrompt")
+                return;
+            prompt = box->text();
+            // What the user sees, for a person to look at (next to the test binary).
+            box->grab().save(QDir(QCoreApplication::applicationDirPath()).filePath("recovery_prompt.png"));
+            for (QAbstractButton* b : box->buttons())
+                if (b->text() == "Restore")
+                    b->click();
+        });
+        answer.start(50);
+        const bool restored = window_->offerRecovery();
+        answer.stop();
+        dialogCloser_.start(100);
+        QVERIFY(restored);
+        QVERIFY2(prompt.contains("before_crash.json"), qPrintable(prompt));
+        hair::StyleDocument doc = session_->document();
+        doc.head.path = atCrash.head.path;
+        QVERIFY(doc == atCrash);
+        QVERIFY(session_->isDirty());
+        QCOMPARE(session_->filePath(), original);
+        QVERIFY(window_->windowHandle()->title().contains("before_crash.json"));
+        QVERIFY(window_->windowHandle()->title().contains('*'));
+        // The old recovery is gone once this window holds its own.
+        QVERIFY(QFileInfo::exists(window_->autosave()->recoveryFile()));
+        QVERIFY(Autosave::orphans(window_->autosave()->directory()).size() <= 1); // only our own file
+        for (const auto& r : Autosave::orphans(window_->autosave()->directory()))
+            QCOMPARE(r.styleFile, window_->autosave()->recoveryFile());
+        // Saving writes it back to its file and removes the recovery.
+        const QString ours = window_->autosave()->recoveryFile();
+        QVERIFY(window_->saveTo(original));
+        QVERIFY(!QFileInfo::exists(ours));
+        QVERIFY(Autosave::orphans(window_->autosave()->directory()).empty());
     }
 };
 
