@@ -17,6 +17,8 @@ add_library(libhair
   catmull_rom.cpp
   deterministic_math.cpp
   hair_export.cpp
+  hair_import.cpp
+  hair_transform.cpp
   head.cpp
   mesh.cpp
   root_sampling.cpp
@@ -26,6 +28,7 @@ add_library(libhair
   styling_frame.cpp
   symmetry_plane.cpp
   units.cpp
+  usda_import.cpp
   wisp_generator.cpp
   $<TARGET_OBJECTS:libhair_cgal>
 )

@@ -26,6 +26,15 @@ public:
     using HairError::HairError;
 };
 
+//! A file whose bytes do not form a valid file of its format (truncated, inconsistent counts,
+//! bad indices, non-finite coordinates, ...). The message starts with the file's path and says
+//! where (byte offset, line, strand or prim) and what is wrong.
+class FormatException : public IOException
+{
+public:
+    using IOException::IOException;
+};
+
 //! A mesh that cannot serve as a head (empty, non-finite coordinates, indices out of range, ...).
 class MeshException : public IOException
 {
