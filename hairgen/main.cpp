@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "hair_info_command.h"
 #include "libhair/errors.h"
 #include "libhair/hair_export.h"
 #include "libhair/head.h"
@@ -281,6 +282,9 @@ int main(int argc, char** argv)
     add_head_options(*info, info_head, "head mesh (OBJ, PLY, STL, OFF); default: the built-in head");
     info->add_flag("--json", info_json, "print JSON");
 
+    HairInfoOptions hair_info_options;
+    CLI::App* hair_info = add_hair_info_command(app, hair_info_options);
+
     app.require_subcommand(0, 1);
     try
     {
@@ -298,6 +302,8 @@ int main(int argc, char** argv)
             return run_validate(validate_head, validate_style);
         if (*info)
             return run_info(info_head, info_json);
+        if (*hair_info)
+            return run_hair_info(hair_info_options);
         return run_generate(gen);
     }
     catch (const hair::HairError& e)

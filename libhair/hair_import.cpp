@@ -570,27 +570,30 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
     auto fail = [&](const std::string& what) -> FormatException {
         return FormatException(path + ":" + std::to_string(line_number) + ": " + what);
     };
-    auto words_of = [](std::string_view s) {
-        std::vector<std::string_view> words;
+    std::vector<std::string_view> words;
+    auto split = [&words](std::string_view s) {
+        auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; };
+        words.clear();
         std::size_t i = 0;
         while (i < s.size())
         {
-            while (i < s.size() && (s[i] == ' ' || s[i] == '\t' || s[i] == '\r' || s[i] == '\f' || s[i] == '\v'))
+            while (i < s.size() && space(s[i]))
                 ++i;
             const std::size_t start = i;
-            while (i < s.size() && !(s[i] == ' ' || s[i] == '\t' || s[i] == '\r' || s[i] == '\f' || s[i] == '\v'))
+            while (i < s.size() && !space(s[i]))
                 ++i;
             if (i > start)
                 words.push_back(s.substr(start, i - start));
         }
-        return words;
     };
 
     while (pos < text.size())
     {
-        // A statement: physical lines joined while they end in a backslash.
-        logical.clear();
+        // A statement: one line, or physical lines joined while they end in a backslash.
         line_number = physical_line + 1;
+        std::string_view statement;
+        bool joined = false;
+        logical.clear();
         for (;;)
         {
             std::size_t eol = text.find('\n', pos);
@@ -605,14 +608,20 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
             {
                 logical.append(line.substr(0, line.size() - 1));
                 logical.push_back(' ');
+                joined = true;
                 continue;
             }
-            logical.append(line);
+            if (joined)
+            {
+                logical.append(line);
+                statement = logical;
+            }
+            else
+                statement = line;
             break;
         }
-        std::string_view statement(logical);
         statement = statement.substr(0, statement.find('#'));
-        const std::vector<std::string_view> words = words_of(statement);
+        split(statement);
         if (words.empty())
             continue;
         const std::string_view key = words[0];

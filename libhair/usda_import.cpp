@@ -269,12 +269,13 @@ private:
             out_.notes.push_back(text);
     }
 
-    Token expect(char c, const char* where)
+    // The message is built only on failure: expect runs for every coordinate of every point.
+    Token expect(char c, const char* where, const std::string& what = std::string())
     {
         Token t = lex_.next();
         if (!t.is(c))
-            throw lex_.error(t.offset, std::string("expected '") + c + "' " + where + ", got " +
-                                           describe(t));
+            throw lex_.error(t.offset, std::string("expected '") + c + "' " + where + what +
+                                           ", got " + describe(t));
         return t;
     }
 
@@ -399,10 +400,10 @@ private:
             lex_.next();
             return false;
         }
-        expect('[', ("to open " + what).c_str());
+        expect('[', "to open ", what);
         while (!lex_.peek().is(']'))
         {
-            expect('(', ("to open an entry of " + what).c_str());
+            expect('(', "to open an entry of ", what);
             for (int k = 0; k < 3; ++k)
             {
                 const Token t = lex_.next();
@@ -413,9 +414,9 @@ private:
                                                    std::string(t.text) + "'");
                 out.push_back(v);
                 if (k < 2)
-                    expect(',', ("between coordinates of " + what).c_str());
+                    expect(',', "between coordinates of ", what);
             }
-            expect(')', ("to close an entry of " + what).c_str());
+            expect(')', "to close an entry of ", what);
             if (points_before + out.size() / 3 > options_.max_points)
                 throw lex_.error(lex_.peek().offset,
                                  what + ": " + std::to_string(points_before + out.size() / 3) +
@@ -439,7 +440,7 @@ private:
             lex_.next();
             return false;
         }
-        expect('[', ("to open " + what).c_str());
+        expect('[', "to open ", what);
         while (!lex_.peek().is(']'))
         {
             const Token t = lex_.next();
@@ -520,6 +521,8 @@ private:
             expect(']', "after '[' of an array type");
         }
         const Token name = expect_identifier("attribute name");
+        if (name.text == "xformOpOrder")
+            note("xformOps are not applied: points are read in their prim's own space");
         if (lex_.peek().is('='))
         {
             lex_.next();
@@ -569,11 +572,7 @@ private:
                 c.colour = std::array<float, 3>{colours[0], colours[1], colours[2]};
         }
         else
-        {
-            if (name == "xformOpOrder")
-                note("xformOps are not applied: points are read in their prim's own space");
             skip_value();
-        }
     }
 
     void prim(const std::string& parent, bool concrete_parent)
@@ -595,7 +594,7 @@ private:
             lex_.next();
             metadata(false, path);
         }
-        expect('{', ("to open prim " + path).c_str());
+        expect('{', "to open prim ", path);
 
         std::optional<Curves> curves;
         if (type == "BasisCurves")

@@ -2,6 +2,7 @@ add_executable(libhair_tests
   libhair/test_catmull_rom.cpp
   libhair/test_default_data.cpp
   libhair/test_hair_export.cpp
+  libhair/test_hair_import.cpp
   libhair/test_head.cpp
   libhair/test_mesh_io.cpp
   libhair/test_random.cpp
