@@ -28,6 +28,16 @@ add_test(NAME hairgen.cli COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${HAIRGEN_TEST_DIR} -DDATA=${CMAKE_SOURCE_DIR}/data
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_cli_test.cmake)
 
+# USD validity: hairgen's .usda export opened and validated by the reference USD library
+# (usd-core, in the venv scripts/setup.sh makes), and a usd-core-written stage read by hairgen.
+set(HAIR_USD_PYTHON "${CMAKE_SOURCE_DIR}/build/venv/bin/python" CACHE FILEPATH
+    "Python interpreter with usd-core (pxr) for the USD validity test")
+add_test(NAME usd.validate_usda COMMAND ${CMAKE_COMMAND}
+  -DPYTHON=${HAIR_USD_PYTHON} -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/usd/validate_usda.py
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DDATA=${CMAKE_SOURCE_DIR}/data
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/usd
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/usd/run_usd_test.cmake)
+
 if(HAIR_BUILD_APP)
   add_subdirectory(widgets)
   add_subdirectory(app)
