@@ -12,7 +12,8 @@
 CLI::App* add_hair_info_command(CLI::App& app, HairInfoOptions& options)
 {
     CLI::App* cmd = app.add_subcommand(
-        "hair-info", "describe a hair file (.hair, .data, .tfx, .obj, .usda): counts, bounds, lengths");
+        "hair-info",
+        "describe a hair file (.hair, .data, .tfx, .obj, .usda): counts, bounds, lengths");
     cmd->add_option("--hair", options.path, "hair file")->required();
     cmd->add_flag("--json", options.json, "print JSON");
     cmd->add_flag("--keep-single-points", options.keep_single_point_strands,

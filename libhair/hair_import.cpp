@@ -473,8 +473,9 @@ ImportedHair read_usc_data(const std::string& path, const HairImportOptions& opt
                                   " points (" + std::to_string(bytes) + " bytes), only " +
                                   std::to_string(size - position) + " bytes remain (truncated)");
         if (b.point_count() + std::uint64_t(n) > options.max_points)
-            throw FormatException(too_many_points(path, b.point_count() + std::uint64_t(n), options) +
-                                  " by strand " + std::to_string(s));
+            throw FormatException(
+                too_many_points(path, b.point_count() + std::uint64_t(n), options) + " by strand " +
+                std::to_string(s));
         const std::size_t first = b.point_count();
         file.read_floats(position, 3 * static_cast<std::size_t>(n), b.points);
         b.end_strand();
@@ -536,7 +537,8 @@ ImportedHair read_tressfx(const std::string& path, const HairImportOptions& opti
     std::vector<float> xyzw;
     for (std::uint64_t first = 0; first < total; first += block)
     {
-        const std::size_t count = static_cast<std::size_t>(std::min<std::uint64_t>(block, total - first));
+        const std::size_t count =
+            static_cast<std::size_t>(std::min<std::uint64_t>(block, total - first));
         xyzw.clear();
         file.read_floats(positions_offset + 16 * first, 4 * count, xyzw);
         for (std::size_t i = 0; i < count; ++i)
@@ -572,7 +574,9 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
     };
     std::vector<std::string_view> words;
     auto split = [&words](std::string_view s) {
-        auto space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; };
+        auto space = [](char c) {
+            return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v';
+        };
         words.clear();
         std::size_t i = 0;
         while (i < s.size())
@@ -634,7 +638,8 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
             for (std::size_t k = 1; k <= 3; ++k)
             {
                 float value = 0.0f;
-                const auto r = std::from_chars(words[k].data(), words[k].data() + words[k].size(), value);
+                const std::string_view w = words[k];
+                const auto r = std::from_chars(w.data(), w.data() + w.size(), value);
                 if (r.ec != std::errc() || r.ptr != words[k].data() + words[k].size())
                     throw fail("'v' coordinate '" + std::string(words[k]) + "' is not a number");
                 if (!std::isfinite(value))
@@ -645,7 +650,8 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
         else if (key == "l")
         {
             if (words.size() < 3)
-                throw fail("'l' needs at least 2 vertex indices, got " + std::to_string(words.size() - 1));
+                throw fail("'l' needs at least 2 vertex indices, got " +
+                           std::to_string(words.size() - 1));
             const long long defined = static_cast<long long>(vertices.size() / 3);
             if (b.point_count() + (words.size() - 1) > options.max_points)
                 throw fail(over_limit(b.point_count() + (words.size() - 1), options));
@@ -655,7 +661,8 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
                 long long index = 0;
                 const auto r = std::from_chars(ref.data(), ref.data() + ref.size(), index);
                 if (r.ec != std::errc() || r.ptr != ref.data() + ref.size())
-                    throw fail("'l' vertex index '" + std::string(words[k]) + "' is not an integer");
+                    throw fail("'l' vertex index '" + std::string(words[k]) +
+                               "' is not an integer");
                 const long long zero_based = index > 0 ? index - 1 : defined + index;
                 if (index == 0 || zero_based < 0 || zero_based >= defined)
                     throw fail("'l' vertex index " + std::string(ref) + " is out of range (" +

@@ -30,8 +30,9 @@ void check_offsets(const HairStrands& strands, const char* what)
                                         std::to_string(s));
     if (strands.strand_offsets.back() != strands.point_count())
         throw InvalidInputException(std::string(what) + ": strand_offsets ends at " +
-                                    std::to_string(strands.strand_offsets.back()) + " but there are " +
-                                    std::to_string(strands.point_count()) + " points");
+                                    std::to_string(strands.strand_offsets.back()) +
+                                    " but there are " + std::to_string(strands.point_count()) +
+                                    " points");
 }
 
 double cm_per_unit_checked(const LengthUnit& unit)
@@ -107,7 +108,8 @@ void transform_strands(HairStrands& strands, const SimilarityTransform& t)
     const glm::dmat3 m = t.scale * glm::mat3_cast(t.rotation);
     for (int pass = 0; pass < 2; ++pass)
         for (std::size_t s = 0; s < strands.strand_count(); ++s)
-            for (std::uint32_t i = strands.strand_offsets[s]; i < strands.strand_offsets[s + 1]; ++i)
+            for (std::uint32_t i = strands.strand_offsets[s]; i < strands.strand_offsets[s + 1];
+                 ++i)
             {
                 float* p = strands.points.data() + 3 * std::size_t{i};
                 const glm::dvec3 q = m * glm::dvec3(p[0], p[1], p[2]) + t.translation;

@@ -57,7 +57,8 @@ public:
     std::size_t line_of(std::size_t offset) const
     {
         const std::size_t end = std::min(offset, text_.size());
-        return 1 + static_cast<std::size_t>(std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
+        const auto last = text_.begin() + static_cast<std::ptrdiff_t>(end);
+        return 1 + static_cast<std::size_t>(std::count(text_.begin(), last, '\n'));
     }
     FormatException error(std::size_t offset, const std::string& what) const
     {
@@ -65,8 +66,14 @@ public:
     }
 
 private:
-    static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
-    static bool is_alpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_'; }
+    static bool is_space(char c)
+    {
+        return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+    }
+    static bool is_alpha(char c)
+    {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || c == '_';
+    }
     static bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
     char at(std::size_t i) const { return i < text_.size() ? text_[i] : '\0'; }
@@ -251,7 +258,8 @@ public:
             else if (t.is_word("reorder"))
                 reorder();
             else
-                throw lex_.error(t.offset, "expected a prim (def, over or class), got " + describe(t));
+                throw lex_.error(t.offset,
+                                 "expected a prim (def, over or class), got " + describe(t));
         }
         if (!meters_per_unit_)
             note("metersPerUnit is not authored: USD's fallback 0.01 (cm) is used");
@@ -304,9 +312,13 @@ private:
                 const char open_char = stack.back().text[0];
                 const char expected = open_char == '(' ? ')' : open_char == '[' ? ']' : '}';
                 if (t.text[0] != expected)
-                    throw lex_.error(t.offset, "'" + std::string(t.text) + "' does not close the '" +
+                {
+                    const std::size_t line = lex_.line_of(stack.back().offset);
+                    throw lex_.error(t.offset, "'" + std::string(t.text) +
+                                                   "' does not close the '" +
                                                    std::string(1, open_char) + "' of line " +
-                                                   std::to_string(lex_.line_of(stack.back().offset)));
+                                                   std::to_string(line));
+                }
                 stack.pop_back();
             }
         }
@@ -362,7 +374,8 @@ private:
                     "references", "payload", "inherits", "specializes", "variants",
                     "subLayers", "variantSets"};
                 if (std::find(arcs.begin(), arcs.end(), key.text) != arcs.end())
-                    note("composition (" + std::string(key.text) + (prim_path.empty() ? "" : " on " + prim_path) +
+                    note("composition (" + std::string(key.text) +
+                         (prim_path.empty() ? "" : " on " + prim_path) +
                          ", ...) is not followed: only what this file authors is read");
                 skip_value();
             }
@@ -426,8 +439,8 @@ private:
             if (lex_.peek().is(','))
                 lex_.next();
             else if (!lex_.peek().is(']'))
-                throw lex_.error(lex_.peek().offset,
-                                 "expected ',' or ']' in " + what + ", got " + describe(lex_.peek()));
+                throw lex_.error(lex_.peek().offset, "expected ',' or ']' in " + what + ", got " +
+                                                         describe(lex_.peek()));
         }
         lex_.next();
         return true;
@@ -452,8 +465,8 @@ private:
             if (lex_.peek().is(','))
                 lex_.next();
             else if (!lex_.peek().is(']'))
-                throw lex_.error(lex_.peek().offset,
-                                 "expected ',' or ']' in " + what + ", got " + describe(lex_.peek()));
+                throw lex_.error(lex_.peek().offset, "expected ',' or ']' in " + what + ", got " +
+                                                         describe(lex_.peek()));
         }
         lex_.next();
         return true;
@@ -487,8 +500,8 @@ private:
             if (lex_.peek().is(','))
                 lex_.next();
             else if (!lex_.peek().is('}'))
-                throw lex_.error(lex_.peek().offset,
-                                 "expected ',' or '}' in time samples, got " + describe(lex_.peek()));
+                throw lex_.error(lex_.peek().offset, "expected ',' or '}' in time samples, got " +
+                                                         describe(lex_.peek()));
         }
         lex_.next();
     }
@@ -568,7 +581,8 @@ private:
                 // A single color3f written as a tuple rather than an array.
                 skip_value();
             }
-            else if (vec3_array(colours, c.path + ".primvars:displayColor", 0) && colours.size() == 3)
+            else if (vec3_array(colours, c.path + ".primvars:displayColor", 0) &&
+                     colours.size() == 3)
                 c.colour = std::array<float, 3>{colours[0], colours[1], colours[2]};
         }
         else
@@ -630,7 +644,8 @@ private:
                 lex_.next();
                 const Token name = lex_.next();
                 if (name.kind != TokenKind::String)
-                    throw lex_.error(name.offset, "variant set name expected, got " + describe(name));
+                    throw lex_.error(name.offset,
+                                     "variant set name expected, got " + describe(name));
                 expect('=', "after the variant set name");
                 skip_balanced(expect('{', "to open the variant set"));
                 note("variant sets are not read");
@@ -666,10 +681,12 @@ private:
         if (c.points_time)
             ++counted_notes_["BasisCurves prims read from their earliest points time sample"];
         if (c.type != "linear")
-            ++counted_notes_[c.type + " " + c.basis + " BasisCurves prims read as their control points"];
+            ++counted_notes_[c.type + " " + c.basis +
+                             " BasisCurves prims read as their control points"];
         if (c.wrap == "periodic")
             ++counted_notes_["periodic BasisCurves prims read as open polylines"];
-        out_.groups.push_back({c.path, out_.strand_count(), c.colour.value_or(std::array<float, 3>{})});
+        out_.groups.push_back(
+            {c.path, out_.strand_count(), c.colour.value_or(std::array<float, 3>{})});
         if (out_.points.empty())
             out_.points = std::move(*c.points);
         else
