@@ -20,6 +20,7 @@
 #include "libhair/hair_export.h"
 #include "libhair/hair_import.h"
 #include "libhair/hair_transform.h"
+#include "libhair/random.h"
 #include "libhair/units.h"
 
 namespace fs = std::filesystem;
@@ -870,6 +871,71 @@ TEST_F(HairImport, OptionsAreCheckedBeforeReading)
     options = {};
     options.target_units = hair::LengthUnit{"odd", -1.0};
     EXPECT_THROW(hair::read_hair(path("a.hair"), options), hair::InvalidInputException);
+}
+
+// --- every damaged file: a result or a FormatException, nothing else --------------------------
+
+TEST_F(HairImport, TruncatedAndCorruptedFilesGiveAResultOrAFormatException)
+{
+    // Our own files of every format, cut at every length and with bytes overwritten (fixed seed):
+    // a reader may accept what is still a valid file, but must never crash, allocate from a
+    // damaged count or throw anything but FormatException.
+    const HairStrands strands = sample_strands();
+    hair::write_hair_file(strands, path("ok.hair"));
+    hair::write_obj_polylines(strands, path("ok.obj"));
+    hair::write_usda_curves(strands, hair::make_length_unit("cm"), path("ok.usda"));
+    Bytes tfx = tfx_header(4.0f, 2, 4);
+    for (int v = 0; v < 8; ++v)
+        tfx.f32(0.5f * static_cast<float>(v)).f32(1.0f).f32(2.0f).f32(1.0f);
+    write("ok.tfx", tfx.str());
+    write("ok.data", usc_file({{0, 0, 0, 1, 1, 1, 2, 2, 2}, {5, 5, 5}, {0, 1, 0, 1, 0, 1}}).str());
+
+    hair::Random random(20240611);
+    std::size_t accepted = 0, refused = 0;
+    for (const char* name : {"ok.hair", "ok.obj", "ok.usda", "ok.tfx", "ok.data"})
+    {
+        std::ifstream in(path(name), std::ios::binary);
+        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const std::string ext = fs::path(name).extension().string();
+        std::vector<std::string> damaged;
+        for (std::size_t n = 0; n < bytes.size(); n += std::max<std::size_t>(1, bytes.size() / 60))
+            damaged.push_back(bytes.substr(0, n));
+        for (int k = 0; k < 60; ++k)
+        {
+            std::string copy = bytes;
+            for (int flips = 0; flips < 3; ++flips)
+            {
+                const std::size_t at = random.next_u64() % copy.size();
+                copy[at] = static_cast<char>(random.next_u64() & 0xff);
+            }
+            damaged.push_back(copy);
+        }
+        for (std::size_t d = 0; d < damaged.size(); ++d)
+        {
+            const std::string file = write("damaged" + ext, damaged[d]);
+            try
+            {
+                const ImportedHair result = hair::read_hair(file);
+                ASSERT_EQ(result.strands.lengths.size(), result.strands.strand_count());
+                ASSERT_EQ(result.strands.strand_offsets.back(), result.strands.point_count());
+                for (float v : result.strands.points)
+                    ASSERT_TRUE(std::isfinite(v)) << name << " case " << d;
+                ++accepted;
+            }
+            catch (const FormatException& e)
+            {
+                ASSERT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+                ++refused;
+            }
+            catch (const std::exception& e)
+            {
+                FAIL() << name << " case " << d << ": not a FormatException: " << e.what();
+            }
+        }
+    }
+    // Most damage must be caught; a few overwritten bytes inside coordinates stay valid files.
+    EXPECT_GT(refused, 400u); // 493 of 648 with this seed
+    EXPECT_GT(accepted, 50u);
 }
 
 // --- units and transforms -----------------------------------------------------------------------
