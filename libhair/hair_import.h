@@ -126,8 +126,8 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
 
 //! Reads USD ASCII: stage metadata (`upAxis`, `metersPerUnit`) and every `def BasisCurves` prim
 //! (nested in `def` prims of any type) with its `points` (the default value, else the earliest
-//! time sample), `curveVertexCounts`, `type`, `basis`, `wrap` and a constant
-//! `primvars:displayColor`. Everything else (other prims, attributes, relationships, metadata,
+//! time sample) and the default values of `curveVertexCounts`, `type`, `basis`, `wrap` and a
+//! constant `primvars:displayColor`. Everything else (other prims, attributes, relationships, metadata,
 //! variant sets, `over`/`class` prims, composition arcs, xformOps) is parsed and skipped; a
 //! hand-written tokenizer for the text format's grammar, not a USD implementation (no
 //! composition, no transforms; cubic curves are read as their control points, noted).

@@ -10,8 +10,10 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 #include "errors.h"
 #include "hair_import.h"
