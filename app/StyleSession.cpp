@@ -110,25 +110,62 @@ QString StyleSession::defaultStylePath()
 // --- documents ---
 
 std::map<std::uint32_t, hair::HairStrands> StyleSession::generateAll_(
-    const hair::StyleDocument& doc, const hair::Head& head, double fraction)
+    const hair::StyleDocument& doc, const hair::Head& head, double fraction, const Progress& progress)
 {
     // One single-threaded generate_wisp per wisp, the wisps shared out over the cores. Measured
     // on the 394-wisp demo style (release, 2 cores): ~40 ms, against ~65 ms for generate_wisp
     // one wisp after another and ~110 ms for one generate_style split per wisp (its style-wide
     // buffers and the copy cost more than they save). Concurrent const use of the head is what
     // generate_style itself does (its plans are built in parallel).
-    hair::GenerationOptions options;
-    options.strand_fraction = fraction;
-    options.threads = 1;
-    std::vector<hair::HairStrands> out(doc.wisps.size());
+    const std::size_t count = doc.wisps.size();
+    std::vector<hair::HairStrands> out(count);
     std::atomic<std::size_t> next{0};
+    std::atomic<bool> cancelled{false};
     std::exception_ptr failure;
     std::mutex failureMutex;
-    const auto work = [&] {
-        for (std::size_t i; (i = next++) < doc.wisps.size();)
+
+    // Progress is counted in strands (each wisp weighs its expected count, at least 1) and
+    // reported under a mutex, so the caller's callback sees one call at a time.
+    std::vector<double> weight(count, 1.0);
+    double total = 0.0;
+    if (progress)
+        for (std::size_t i = 0; i < count; ++i)
         {
             try
             {
+                weight[i] += fraction * hair::wisp_strand_count(doc.wisps[i], head, doc.seed);
+            }
+            catch (const hair::HairError&)
+            {
+                // A wisp that does not fit fails in generate_wisp below, with its message.
+            }
+            total += weight[i];
+        }
+    double done = 0.0;
+    std::mutex progressMutex;
+    const auto report = [&](double delta) {
+        const std::lock_guard<std::mutex> lock(progressMutex);
+        done += delta;
+        if (!progress(std::min(1.0, done / total)))
+            cancelled = true;
+        return !cancelled.load();
+    };
+
+    const auto work = [&] {
+        for (std::size_t i; !cancelled && (i = next++) < count;)
+        {
+            try
+            {
+                hair::GenerationOptions options;
+                options.strand_fraction = fraction;
+                options.threads = 1;
+                double reported = 0.0;
+                if (progress)
+                    options.progress = [&](double f) {
+                        const double delta = f * weight[i] - reported;
+                        reported = f * weight[i];
+                        return report(delta);
+                    };
                 hair::generate_wisp(doc, doc.wisps[i].id, head, out[i], options);
             }
             catch (...)
@@ -136,23 +173,25 @@ std::map<std::uint32_t, hair::HairStrands> StyleSession::generateAll_(
                 const std::lock_guard<std::mutex> lock(failureMutex);
                 if (!failure)
                     failure = std::current_exception();
-                next = doc.wisps.size();
+                next = count;
             }
         }
     };
-    const std::size_t workers = std::min<std::size_t>(
-        std::max(1u, std::thread::hardware_concurrency()), doc.wisps.size());
+    const std::size_t workers =
+        std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), count);
     std::vector<std::thread> pool;
     for (std::size_t k = 1; k < workers; ++k)
         pool.emplace_back(work);
     work();
     for (std::thread& t : pool)
         t.join();
+    if (cancelled)
+        throw hair::GenerationCancelled();
     if (failure)
         std::rethrow_exception(failure);
 
     std::map<std::uint32_t, hair::HairStrands> strands;
-    for (std::size_t i = 0; i < doc.wisps.size(); ++i)
+    for (std::size_t i = 0; i < count; ++i)
         strands.emplace(doc.wisps[i].id, std::move(out[i]));
     return strands;
 }
@@ -195,6 +234,12 @@ void StyleSession::newStyle(std::shared_ptr<hair::Head> head)
 
 void StyleSession::openStyle(const QString& path, const QString& headPath)
 {
+    adoptStyle(loadStyle(path, headPath, fractionNow_()));
+}
+
+StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QString& headPath,
+                                                  double fraction, const Progress& progress)
+{
     const std::string stylePath = toStd(path);
     hair::StyleDocument doc = hair::load_style(stylePath);
 
@@ -217,9 +262,13 @@ void StyleSession::openStyle(const QString& path, const QString& headPath)
         if (!doc.scalp.empty() && doc.scalp != head->scalp_triangles())
             head->set_scalp(doc.scalp);
         const auto start = std::chrono::steady_clock::now();
-        strands = generateAll_(doc, *head, fractionNow_());
+        strands = generateAll_(doc, *head, fraction, progress);
         ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                  .count();
+    }
+    catch (const hair::GenerationCancelled&)
+    {
+        throw;
     }
     catch (const hair::HairError& e)
     {
@@ -227,7 +276,15 @@ void StyleSession::openStyle(const QString& path, const QString& headPath)
         throw hair::DocumentException(stylePath + " on head " + headFile.string() + ": " +
                                       e.what());
     }
-    reset_(std::move(head), std::move(doc), std::move(strands), path, ms);
+    return LoadedStyle{std::move(head), std::move(doc), std::move(strands), path, ms};
+}
+
+void StyleSession::adoptStyle(LoadedStyle loaded)
+{
+    if (!loaded.head)
+        throw hair::InvalidInputException("a loaded style needs a head");
+    reset_(std::move(loaded.head), std::move(loaded.doc), std::move(loaded.strands), loaded.path,
+           loaded.generationMs);
 }
 
 void StyleSession::saveStyle(const QString& path)
@@ -346,6 +403,59 @@ void StyleSession::regenerate_(std::uint32_t id)
         previewed_.erase(id);
 }
 
+void StyleSession::adoptStrands_(std::uint32_t id, hair::HairStrands strands)
+{
+    strands_[id] = std::move(strands);
+    ++generations_[id];
+    if (previewing_)
+        previewed_.insert(id);
+    else
+        previewed_.erase(id);
+}
+
+std::map<std::uint32_t, hair::HairStrands> StyleSession::generateEveryWisp_(
+    const hair::StyleDocument& doc, bool cancellable)
+{
+    if (prepared_ && prepared_->first == doc)
+    {
+        auto strands = std::move(prepared_->second);
+        prepared_.reset();
+        return strands;
+    }
+    prepared_.reset();
+    std::map<std::uint32_t, hair::HairStrands> strands;
+    bool failed = false;
+    const hair::Head& head = *head_;
+    const double fraction = fractionNow_();
+    const auto work = [&](const Progress& progress) {
+        try
+        {
+            strands = generateAll_(doc, head, fraction, progress);
+        }
+        catch (const hair::GenerationCancelled&)
+        {
+            if (cancellable)
+                throw;
+            failed = true; // not offered, but a runner may still report one: regenerate in place
+        }
+        catch (const hair::HairError&)
+        {
+            failed = true;
+        }
+    };
+    const QString label = tr("Regenerating every wisp of %1...").arg(displayName());
+    if (runner_)
+    {
+        if (!runner_(label, cancellable, work))
+            throw hair::GenerationCancelled();
+    }
+    else
+        work({});
+    if (failed)
+        strands.clear();
+    return strands;
+}
+
 // --- edits ---
 
 template <class Edit>
@@ -389,7 +499,8 @@ int StyleSession::moveMergeId_(const MoveKey& move, std::optional<MoveKey>& open
                                int& serialAfter) const
 {
     const bool continues =
-        openDrag_ && openDrag_->wispId == move.wispId && openDrag_->index == move.index;
+        openDrag_ && openDrag_->wispId == move.wispId && openDrag_->index == move.index &&
+        openDrag_->turn == move.turn;
     if (move.dragging)
     {
         if (!continues)
@@ -406,6 +517,19 @@ void StyleSession::applyDelta_(const DocumentDelta& delta, bool forward)
 {
     delta.applyTo(doc_, forward);
 
+    // A seed change regenerates every wisp: all at once, in parallel (and off the GUI thread
+    // with a runner).
+    const bool seedChanged = (forward ? delta.seedAfter : delta.seedBefore).has_value();
+    std::map<std::uint32_t, hair::HairStrands> bulk;
+    if (seedChanged)
+        bulk = generateEveryWisp_(doc_, false);
+    const auto refresh = [&](std::uint32_t id) {
+        if (auto it = bulk.find(id); it != bulk.end())
+            adoptStrands_(id, std::move(it->second));
+        else
+            regenerate_(id);
+    };
+
     std::vector<std::uint32_t> removed, added, changed;
     for (const DocumentDelta::WispChange& change : delta.wisps)
     {
@@ -420,19 +544,18 @@ void StyleSession::applyDelta_(const DocumentDelta& delta, bool forward)
             removed.push_back(change.id);
             continue;
         }
-        if (DocumentDelta::changesStrands(change))
-            regenerate_(change.id);
+        if (DocumentDelta::changesStrands(change) || seedChanged)
+            refresh(change.id);
         else if (auto it = strands_.find(change.id); it != strands_.end())
             for (hair::HairStrands::WispRange& range : it->second.wisps)
                 range.colour = to->colour;
         (from ? changed : added).push_back(change.id);
     }
-    const bool seedChanged = (forward ? delta.seedAfter : delta.seedBefore).has_value();
     if (seedChanged)
         for (const hair::Wisp& w : doc_.wisps)
             if (std::find(added.begin(), added.end(), w.id) == added.end() &&
                 std::find(changed.begin(), changed.end(), w.id) == changed.end())
-                regenerate_(w.id);
+                refresh(w.id);
 
     for (std::uint32_t id : removed)
         emit wispRemoved(id);
@@ -540,11 +663,12 @@ bool StyleSession::deleteControlPoint(std::uint32_t id, std::size_t index)
 }
 
 bool StyleSession::rotateStylingFrame(std::uint32_t id, std::size_t index, hair::StylingAxis about,
-                                      double angle)
+                                      double angle, bool dragging)
 {
-    return apply_(tr("Rotate Styling Axes"), [&](hair::StyleDocument& doc) {
-        hair::edit::rotate_styling_frame(doc, id, index, about, angle);
-    });
+    return apply_(
+        tr("Rotate Styling Axes"),
+        [&](hair::StyleDocument& doc) { hair::edit::rotate_styling_frame(doc, id, index, about, angle); },
+        MoveKey{id, index, dragging, true});
 }
 
 bool StyleSession::pasteKeyStrand(std::uint32_t sourceId, std::uint32_t targetId)
@@ -580,7 +704,25 @@ bool StyleSession::setDefaults(const hair::StyleDefaults& defaults)
 
 bool StyleSession::setStyleSeed(std::uint64_t seed)
 {
-    return apply_(tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; });
+    if (!head_ || seed == doc_.seed)
+        return apply_(tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; });
+    // Generate the new strands first, where the user can cancel; the push then takes them.
+    hair::StyleDocument after = doc_;
+    after.seed = seed;
+    std::map<std::uint32_t, hair::HairStrands> strands;
+    try
+    {
+        strands = generateEveryWisp_(after, true);
+    }
+    catch (const hair::GenerationCancelled&)
+    {
+        return false;
+    }
+    if (!strands.empty())
+        prepared_.emplace(after, std::move(strands));
+    const bool ok = apply_(tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; });
+    prepared_.reset();
+    return ok;
 }
 
 // --- view state ---

@@ -9,6 +9,8 @@
 
 #include "libhair/hair_import.h"
 
+namespace hairgen {
+
 CLI::App* add_hair_info_command(CLI::App& app, HairInfoOptions& options)
 {
     CLI::App* cmd = app.add_subcommand(
@@ -87,3 +89,5 @@ int run_hair_info(const HairInfoOptions& options)
         std::cout << "note: " << note << "\n";
     return 0;
 }
+
+} // namespace hairgen

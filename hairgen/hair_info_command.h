@@ -5,6 +5,8 @@
 
 #include <CLI/CLI.hpp>
 
+namespace hairgen {
+
 struct HairInfoOptions
 {
     std::string path;
@@ -18,3 +20,5 @@ CLI::App* add_hair_info_command(CLI::App& app, HairInfoOptions& options);
 //! Prints the description of options.path (text, or JSON with --json); returns the exit code.
 //! \throw hair::HairError (and its subclasses) when the file cannot be read.
 int run_hair_info(const HairInfoOptions& options);
+
+} // namespace hairgen

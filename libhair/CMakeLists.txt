@@ -14,15 +14,19 @@ set_target_properties(libhair_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 hair_target_warnings(libhair_cgal)
 
 add_library(libhair
+  atomic_file.cpp
   catmull_rom.cpp
   deterministic_math.cpp
   hair_export.cpp
   hair_import.cpp
+  hair_statistics.cpp
+  hair_strands.cpp
   hair_transform.cpp
   head.cpp
   mesh.cpp
   root_sampling.cpp
   rotation_minimizing_frames.cpp
+  statistics_export.cpp
   style_document.cpp
   style_editing.cpp
   styling_frame.cpp
@@ -39,7 +43,7 @@ target_include_directories(libhair PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 get_target_property(HAIR_CGAL_LINK_LIBRARIES CGAL::CGAL INTERFACE_LINK_LIBRARIES)
 target_link_libraries(libhair
   PUBLIC glm::glm
-  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json TBB::tbb OpenSSL::Crypto
+  PRIVATE Eigen3::Eigen Boost::headers nlohmann_json::nlohmann_json TBB::tbb OpenSSL::Crypto
           nanoflann::nanoflann ${HAIR_CGAL_LINK_LIBRARIES})
 # Bit-identical strands on every machine: no contraction of a*b+c into an FMA, whatever -march.
 # -fno-math-errno: lets sqrt vectorise (errno is never read); results are unchanged.
@@ -47,3 +51,7 @@ target_compile_options(libhair PRIVATE -ffp-contract=off -fno-math-errno)
 target_compile_options(libhair_cgal PRIVATE -ffp-contract=off)
 target_compile_definitions(libhair PUBLIC GLM_ENABLE_EXPERIMENTAL)
 hair_target_warnings(libhair)
+# The Python module (python/) links this static library into a shared object.
+if(HAIR_BUILD_PYTHON)
+  set_target_properties(libhair PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()

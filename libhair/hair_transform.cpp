@@ -9,32 +9,6 @@ namespace hair {
 
 namespace {
 
-void check_offsets(const HairStrands& strands, const char* what)
-{
-    if (strands.points.size() % 3 != 0)
-        throw InvalidInputException(std::string(what) + ": points holds " +
-                                    std::to_string(strands.points.size()) +
-                                    " floats, not a multiple of 3");
-    if (strands.strand_offsets.empty())
-    {
-        if (!strands.points.empty())
-            throw InvalidInputException(std::string(what) + ": points without strand_offsets");
-        return;
-    }
-    if (strands.strand_offsets.front() != 0)
-        throw InvalidInputException(std::string(what) + ": strand_offsets[0] is not 0");
-    for (std::size_t s = 0; s + 1 < strands.strand_offsets.size(); ++s)
-        if (strands.strand_offsets[s + 1] < strands.strand_offsets[s])
-            throw InvalidInputException(std::string(what) + ": strand_offsets[" +
-                                        std::to_string(s + 1) + "] is smaller than entry " +
-                                        std::to_string(s));
-    if (strands.strand_offsets.back() != strands.point_count())
-        throw InvalidInputException(std::string(what) + ": strand_offsets ends at " +
-                                    std::to_string(strands.strand_offsets.back()) +
-                                    " but there are " + std::to_string(strands.point_count()) +
-                                    " points");
-}
-
 double cm_per_unit_checked(const LengthUnit& unit)
 {
     if (!std::isfinite(unit.cm_per_unit) || unit.cm_per_unit <= 0.0)
@@ -65,7 +39,7 @@ SimilarityTransform unit_conversion(const LengthUnit& from, const LengthUnit& to
 
 void compute_strand_lengths(HairStrands& strands)
 {
-    check_offsets(strands, "hair strands");
+    check_strand_offsets(strands);
     const std::size_t n = strands.strand_count();
     strands.lengths.resize(n);
     for (std::size_t s = 0; s < n; ++s)
@@ -102,7 +76,7 @@ void check_similarity(const SimilarityTransform& t)
 void transform_strands(HairStrands& strands, const SimilarityTransform& t)
 {
     check_similarity(t);
-    check_offsets(strands, "similarity transform");
+    check_strand_offsets(strands);
 
     // Two passes, so that a point leaving float32 range is refused with `strands` untouched.
     const glm::dmat3 m = t.scale * glm::mat3_cast(t.rotation);

@@ -39,7 +39,7 @@ void check_similarity(const SimilarityTransform& t);
 
 //! Sets `strands.lengths` to each strand's polyline arc length (sum of its chord lengths,
 //! accumulated in double from the float32 points, stored as float; 0 for a 1-point strand).
-//! \throw InvalidInputException when strand_offsets does not fit `points` (see hair_strands.h).
+//! \throw InvalidInputException when strand_offsets does not fit `points` (check_strand_offsets).
 void compute_strand_lengths(HairStrands& strands);
 
 //! Applies `t` to every point (in double, rounded once to float32) and recomputes the lengths.

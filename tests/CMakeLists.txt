@@ -1,20 +1,23 @@
 add_executable(libhair_tests
+  libhair/test_atomic_file.cpp
   libhair/test_catmull_rom.cpp
   libhair/test_default_data.cpp
   libhair/test_hair_export.cpp
   libhair/test_hair_import.cpp
+  libhair/test_hair_statistics.cpp
   libhair/test_head.cpp
   libhair/test_mesh_io.cpp
   libhair/test_random.cpp
   libhair/test_real_heads.cpp
   libhair/test_root_sampling.cpp
   libhair/test_rotation_minimizing_frames.cpp
+  libhair/test_statistics_export.cpp
   libhair/test_style_document.cpp
   libhair/test_style_editing.cpp
   libhair/test_symmetry_plane.cpp
   libhair/test_wisp_generator.cpp
 )
-target_link_libraries(libhair_tests PRIVATE libhair GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(libhair_tests PRIVATE libhair GTest::gtest_main nlohmann_json::nlohmann_json TBB::tbb)
 target_include_directories(libhair_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(libhair_tests PRIVATE
   HAIR_TEST_SHARED_HEADS="${HAIR_SHARED_DIR}/data/heads"
@@ -27,6 +30,17 @@ set(HAIRGEN_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/hairgen)
 add_test(NAME hairgen.cli COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${HAIRGEN_TEST_DIR} -DDATA=${CMAKE_SOURCE_DIR}/data
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_cli_test.cmake)
+
+# The Python module (pytest, Debian's interpreter), imported from the build tree.
+if(HAIR_BUILD_PYTHON)
+  add_test(NAME python.pytest
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  add_test(NAME python.density_sweep
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/examples/density_sweep.py --fraction 0.05
+            --no-plot)
+  set_tests_properties(python.pytest python.density_sweep PROPERTIES ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:hairstudio_python>;HAIRGEN=$<TARGET_FILE:hairgen>;PYTHONDONTWRITEBYTECODE=1")
+endif()
 
 # USD validity: hairgen's .usda export opened and validated by the reference USD library
 # (usd-core, in the venv scripts/setup.sh makes), and a usd-core-written stage read by hairgen.
