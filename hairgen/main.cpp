@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
+#include "hair_info_command.h"
 #include "stats_command.h"
 #include "libhair/errors.h"
 #include "libhair/hair_export.h"
@@ -178,6 +179,8 @@ int main(int argc, char** argv)
 
     StatsOptions stats;
     CLI::App* stats_command = add_stats_command(app, stats);
+    HairInfoOptions hair_info_options;
+    CLI::App* hair_info = add_hair_info_command(app, hair_info_options);
 
     app.require_subcommand(0, 1);
     try
@@ -198,6 +201,8 @@ int main(int argc, char** argv)
             return run_info(info_head, info_json);
         if (*stats_command)
             return run_stats(stats);
+        if (*hair_info)
+            return run_hair_info(hair_info_options);
         return run_generate(gen);
     }
     catch (const hair::HairError& e)

@@ -3,6 +3,7 @@ add_executable(libhair_tests
   libhair/test_catmull_rom.cpp
   libhair/test_default_data.cpp
   libhair/test_hair_export.cpp
+  libhair/test_hair_import.cpp
   libhair/test_hair_statistics.cpp
   libhair/test_head.cpp
   libhair/test_mesh_io.cpp
@@ -40,6 +41,16 @@ if(HAIR_BUILD_PYTHON)
   set_tests_properties(python.pytest python.density_sweep PROPERTIES ENVIRONMENT
     "PYTHONPATH=$<TARGET_FILE_DIR:hairstudio_python>;HAIRGEN=$<TARGET_FILE:hairgen>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# USD validity: hairgen's .usda export opened and validated by the reference USD library
+# (usd-core, in the venv scripts/setup.sh makes), and a usd-core-written stage read by hairgen.
+set(HAIR_USD_PYTHON "${CMAKE_SOURCE_DIR}/build/venv/bin/python" CACHE FILEPATH
+    "Python interpreter with usd-core (pxr) for the USD validity test")
+add_test(NAME usd.validate_usda COMMAND ${CMAKE_COMMAND}
+  -DPYTHON=${HAIR_USD_PYTHON} -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/usd/validate_usda.py
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DDATA=${CMAKE_SOURCE_DIR}/data
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/usd
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/usd/run_usd_test.cmake)
 
 if(HAIR_BUILD_APP)
   add_subdirectory(widgets)
