@@ -87,12 +87,22 @@ public:
 
     [[noreturn]] void fail(const std::string& path, const std::string& message) const
     {
+        // After a migration, paths are those of the current version: say so.
+        const std::string note =
+            migrated_from_ ? " (in the file as migrated from format version " +
+                                 std::to_string(migrated_from_) + " to " +
+                                 std::to_string(StyleDocument::format_version) + ")"
+                           : std::string();
         if (path.empty())
-            throw DocumentException(source_ + ": " + message);
-        throw DocumentException(source_ + ": " + path + ": " + message);
+            throw DocumentException(source_ + ": " + message + note);
+        throw DocumentException(source_ + ": " + path + ": " + message + note);
     }
 
-    StyleDocument read(const Json& root) const;
+    StyleDocument read(const Json& root);
+    //! The format and version checks; returns the file's version.
+    int check_version(const Json& root) const;
+    //! One migration step at a time up to the current version (see migrate_style_json).
+    Json migrate(Json root, int from_version) const;
 
 private:
     void expect_object(const Json& j, const std::string& path) const
@@ -275,6 +285,7 @@ private:
     ControlPoint control_point(const Json& j, const std::string& path) const;
 
     std::string source_;
+    int migrated_from_{0}; //!< the file's version when it was migrated, else 0
 };
 
 LengthUnit StyleReader::units(const Json& j, const std::string& path) const
@@ -310,7 +321,7 @@ LengthUnit StyleReader::units(const Json& j, const std::string& path) const
 HeadReference StyleReader::head(const Json& j, const std::string& path) const
 {
     expect_object(j, path);
-    reject_unknown_keys(j, path, {"path", "sha256", "symmetry_plane"});
+    reject_unknown_keys(j, path, {"path", "units", "sha256", "symmetry_plane"});
     HeadReference ref;
     ref.path = string_field(required(j, "path", path), join(path, "path"));
     if (const auto it = j.find("sha256"); it != j.end())
@@ -497,7 +508,7 @@ Wisp StyleReader::wisp(const Json& j, const std::string& index_path, const Style
     return w;
 }
 
-StyleDocument StyleReader::read(const Json& root) const
+int StyleReader::check_version(const Json& root) const
 {
     if (!root.is_object())
         fail("", "the top level must be a JSON object, got " + describe(root));
@@ -511,25 +522,59 @@ StyleDocument StyleReader::read(const Json& root) const
     const Json& version = required(root, "version", "");
     if (!version.is_number_integer())
         fail("version", "must be an integer, got " + describe(version));
+    const std::string reads = "this build reads versions " +
+                              std::to_string(StyleDocument::oldest_format_version) + " to " +
+                              std::to_string(StyleDocument::format_version);
     if (version.is_number_unsigned() &&
         version.get<std::uint64_t>() > static_cast<std::uint64_t>(StyleDocument::format_version))
-        fail("version", "needs Hair Studio supporting format version " + version.dump() +
-                            "; this build reads version " +
-                            std::to_string(StyleDocument::format_version));
-    if (version.get<std::int64_t>() != StyleDocument::format_version)
-        fail("version", "unknown format version " + version.dump() + "; this build reads version " +
-                            std::to_string(StyleDocument::format_version));
+        fail("version", "needs Hair Studio supporting format version " + version.dump() + "; " + reads);
+    const std::int64_t v = version.get<std::int64_t>();
+    if (v < StyleDocument::oldest_format_version)
+        fail("version", "unknown format version " + version.dump() + "; " + reads);
+    return static_cast<int>(v);
+}
+
+Json StyleReader::migrate(Json root, int from_version) const
+{
+    if (from_version == 1)
+    {
+        // 1 -> 2: the length unit describes the head's coordinates; it moves into `head`.
+        const Json& units = required(root, "units", "");
+        expect_object(units, "units");
+        Json& head = root["head"];
+        if (head.is_null())
+            fail("head", "missing required field");
+        expect_object(head, "head");
+        if (head.contains("units"))
+            fail("head.units", "not allowed in a format version 1 file (its unit is the top-level `units`)");
+        head["units"] = units;
+        root.erase("units");
+        from_version = 2;
+    }
+    root["version"] = from_version;
+    return root;
+}
+
+StyleDocument StyleReader::read(const Json& file)
+{
+    const int version = check_version(file);
+    Json migrated;
+    if (version < StyleDocument::format_version)
+    {
+        migrated = migrate(file, version);
+        migrated_from_ = version;
+    }
+    const Json& root = migrated_from_ ? migrated : file;
 
     reject_unknown_keys(root, "",
-                        {"format", "version", "name", "seed", "units", "head", "scalp", "defaults",
-                         "wisps"},
+                        {"format", "version", "name", "seed", "head", "scalp", "defaults", "wisps"},
                         true);
 
     StyleDocument doc;
     doc.name = string_field(required(root, "name", ""), "name");
     doc.seed = seed(required(root, "seed", ""), "seed");
-    doc.units = units(required(root, "units", ""), "units");
     doc.head = head(required(root, "head", ""), "head");
+    doc.units = units(required(root.at("head"), "units", "head"), "head.units");
     // The scalp is a set; duplicates or order carry no meaning, so they are normalised away.
     doc.scalp = triangle_list(required(root, "scalp", ""), "scalp");
     std::sort(doc.scalp.begin(), doc.scalp.end());
@@ -809,7 +854,26 @@ StyleDocument parse_style(const std::string& json_text, const std::string& sourc
                                 "must be a finite number, got a number too large to represent (" +
                                 detail + ")");
     }
-    return StyleReader(source).read(root);
+    StyleReader reader(source);
+    return reader.read(root);
+}
+
+std::string migrate_style_json(const std::string& json_text, int from_version, const std::string& source)
+{
+    Json root;
+    try
+    {
+        root = Json::parse(json_text);
+    }
+    catch (const nlohmann::json::exception& e)
+    {
+        throw DocumentException(source + ": not JSON: " + e.what());
+    }
+    StyleReader reader(source);
+    const int version = reader.check_version(root);
+    if (version != from_version)
+        reader.fail("version", "is " + std::to_string(version) + ", not " + std::to_string(from_version));
+    return reader.migrate(std::move(root), from_version).dump(2);
 }
 
 StyleDocument load_style(const std::string& path)
@@ -831,8 +895,8 @@ std::string serialize_style(const StyleDocument& doc)
     j["version"] = StyleDocument::format_version;
     j["name"] = doc.name;
     j["seed"] = seed_json(doc.seed);
-    j["units"] = {{"name", doc.units.name}, {"cm_per_unit", doc.units.cm_per_unit}};
     j["head"] = {{"path", doc.head.path},
+                 {"units", {{"name", doc.units.name}, {"cm_per_unit", doc.units.cm_per_unit}}},
                  {"sha256", doc.head.sha256},
                  {"symmetry_plane",
                   {{"point", vec3_json(doc.head.symmetry_plane.point)},
@@ -879,7 +943,7 @@ void validate_against_head(const StyleDocument& doc, const Head& head)
 {
     if (!(doc.units == head.units()))
         throw DocumentException(
-            "units: the style is in " + json_quoted(doc.units.name) + " (" +
+            "head.units: the style is in " + json_quoted(doc.units.name) + " (" +
             format_number(doc.units.cm_per_unit) + " cm per unit) but the head is in " +
             json_quoted(head.units().name) + " (" + format_number(head.units().cm_per_unit) +
             " cm per unit)");

@@ -86,7 +86,11 @@ struct HeadReference
 struct StyleDocument
 {
     static constexpr const char* format_name = "hair-studio-style";
-    static constexpr int format_version = 1;
+    //! The version written. Version 2 keeps the length unit with the head it describes
+    //! (`head.units`); version 1 had it at the top level (`units`). Older versions are read
+    //! through migrate_style_json.
+    static constexpr int format_version = 2;
+    static constexpr int oldest_format_version = 1;
 
     std::string name;
     HeadReference head;
@@ -104,7 +108,18 @@ struct StyleDocument
     std::uint32_t next_wisp_id() const;
 };
 
-//! Parses and validates a style document from JSON text. `source` names it in messages.
+//! Brings the JSON of a style document of format version `from_version` (>= oldest) up to the
+//! current version, one documented step at a time (docs/style-format.md, "Versions"):
+//!  - 1 -> 2: the top-level `units` object moves into `head` as `head.units`.
+//! Returns the migrated JSON text; `version` in it is the current one. Each step checks only
+//! what it moves and names it by its path in the old file.
+//! \throw DocumentException for a version outside [oldest, current] or a field a step cannot move.
+std::string migrate_style_json(const std::string& json_text, int from_version,
+                               const std::string& source = "<memory>");
+
+//! Parses and validates a style document from JSON text. `source` names it in messages. Files
+//! of older format versions are migrated first (a problem found after the migration says that
+//! the file was migrated); newer ones are refused with the version they need.
 //! \throw DocumentException naming the JSON path (and the wisp id/name) of the first problem.
 StyleDocument parse_style(const std::string& json_text, const std::string& source = "<memory>");
 //! Reads and parses a style file. \throw IOException, DocumentException.

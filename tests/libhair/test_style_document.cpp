@@ -220,12 +220,16 @@ TEST(StyleDocument, SerializedTextHasTheDocumentedTopLevelLayout)
 {
     const ordered_json j = document_json();
     EXPECT_EQ(j["format"], "hair-studio-style");
-    EXPECT_EQ(j["version"], 1);
+    EXPECT_EQ(j["version"], 2);
     std::vector<std::string> keys;
     for (const auto& [key, value] : j.items())
         keys.push_back(key);
-    EXPECT_EQ(keys, (std::vector<std::string>{"format", "version", "name", "seed", "units", "head",
-                                              "scalp", "defaults", "wisps"}));
+    EXPECT_EQ(keys, (std::vector<std::string>{"format", "version", "name", "seed", "head", "scalp",
+                                              "defaults", "wisps"}));
+    std::vector<std::string> headKeys;
+    for (const auto& [key, value] : j["head"].items())
+        headKeys.push_back(key);
+    EXPECT_EQ(headKeys, (std::vector<std::string>{"path", "units", "sha256", "symmetry_plane"}));
     EXPECT_EQ(j["wisps"][0]["params"].size(), 8u); // all params written, even default ones
     EXPECT_EQ(j["wisps"][0]["params"]["root_sampling"], "blue_noise");
     EXPECT_EQ(j["wisps"][1]["params"]["parameterization"], "centripetal");
@@ -272,7 +276,7 @@ TEST(StyleDocument, ScalpListIsSortedAndDeduplicatedOnLoad)
 TEST(StyleDocument, FixedUnitMayOmitItsScale)
 {
     ordered_json j = document_json();
-    j["units"] = {{"name", "m"}};
+    j["head"]["units"] = {{"name", "m"}};
     EXPECT_EQ(parse_style(j.dump()).units, (LengthUnit{"m", 100.0}));
 }
 
@@ -314,17 +318,69 @@ TEST(StyleDocument, WrongFormatNameIsRejected)
 TEST(StyleDocument, NewerVersionAsksForANewerHairStudio)
 {
     ordered_json j = document_json();
-    j["version"] = 2;
+    j["version"] = 3;
     j["new_field_from_the_future"] = true; // the version message must win over unknown keys
     EXPECT_DOCUMENT_ERROR(
-        j, "version: needs Hair Studio supporting format version 2; this build reads version 1");
+        j, "version: needs Hair Studio supporting format version 3; this build reads versions 1 to 2");
+}
+
+//! The document as format version 1 wrote it: `units` at the top level, after `seed`.
+ordered_json version1_json()
+{
+    const ordered_json v2 = document_json();
+    ordered_json v1;
+    for (const auto& [key, value] : v2.items())
+    {
+        if (key == "head")
+        {
+            v1["units"] = value["units"];
+            ordered_json head = value;
+            head.erase("units");
+            v1["head"] = head;
+        }
+        else
+            v1[key] = value;
+    }
+    v1["version"] = 1;
+    return v1;
+}
+
+TEST(StyleDocument, AVersion1FileLoadsThroughTheMigrationToTheSameDocument)
+{
+    const ordered_json v1 = version1_json();
+    ASSERT_TRUE(v1.contains("units"));
+    ASSERT_FALSE(v1["head"].contains("units"));
+    EXPECT_EQ(parse_style(v1.dump(), "old.json"), make_document());
+    // The migration itself, on its own: the current layout, key for key.
+    const ordered_json migrated = ordered_json::parse(migrate_style_json(v1.dump(), 1, "old.json"));
+    EXPECT_EQ(migrated["version"], 2);
+    EXPECT_FALSE(migrated.contains("units"));
+    EXPECT_EQ(migrated["head"]["units"], document_json()["head"]["units"]);
+    EXPECT_EQ(parse_style(migrated.dump()), make_document());
+    // And saving it writes the current version.
+    EXPECT_EQ(ordered_json::parse(serialize_style(parse_style(v1.dump())))["version"], 2);
+}
+
+TEST(StyleDocument, AVersion1FileWithAProblemSaysItWasMigrated)
+{
+    ordered_json v1 = version1_json();
+    v1.erase("units");
+    EXPECT_DOCUMENT_ERROR(v1, "style.json: units: missing required field");
+    v1 = version1_json();
+    v1["units"] = {{"name", "inch"}};
+    EXPECT_DOCUMENT_ERROR(v1, "head.units.name: unknown length unit");
+    EXPECT_DOCUMENT_ERROR(v1, "(in the file as migrated from format version 1 to 2)");
+    v1 = version1_json();
+    v1["head"]["units"] = v1["units"];
+    EXPECT_DOCUMENT_ERROR(v1, "head.units: not allowed in a format version 1 file");
+    EXPECT_THROW(migrate_style_json(version1_json().dump(), 2), DocumentException);
 }
 
 TEST(StyleDocument, UnknownVersionIsRejected)
 {
     ordered_json j = document_json();
     j["version"] = 0;
-    EXPECT_DOCUMENT_ERROR(j, "version: unknown format version 0");
+    EXPECT_DOCUMENT_ERROR(j, "version: unknown format version 0; this build reads versions 1 to 2");
     j["version"] = "1";
     EXPECT_DOCUMENT_ERROR(j, "version: must be an integer");
 }
@@ -452,8 +508,11 @@ TEST(StyleDocument, UnknownKeyIsRejected)
     j["colour"] = {1, 1, 1};
     EXPECT_DOCUMENT_ERROR(j, "style.json: colour: unknown key");
     j = document_json();
-    j["units"]["x-scale"] = 1; // extensions only at the top level
-    EXPECT_DOCUMENT_ERROR(j, "units.x-scale: unknown key");
+    j["head"]["units"]["x-scale"] = 1; // extensions only at the top level
+    EXPECT_DOCUMENT_ERROR(j, "head.units.x-scale: unknown key");
+    j = document_json();
+    j["units"] = j["head"]["units"]; // version 1's place, not allowed in version 2
+    EXPECT_DOCUMENT_ERROR(j, "style.json: units: unknown key");
 }
 
 TEST(StyleDocument, DuplicateKeyIsRejected)
@@ -501,12 +560,12 @@ TEST(StyleDocument, BadSeedsAreRejected)
 TEST(StyleDocument, UnitScaleMustMatchTheUnitName)
 {
     ordered_json j = document_json();
-    j["units"] = {{"name", "mm"}, {"cm_per_unit", 1.0}};
-    EXPECT_DOCUMENT_ERROR(j, "units.cm_per_unit: must be 0.1 for \"mm\"");
-    j["units"] = {{"name", "inch"}, {"cm_per_unit", 2.54}};
-    EXPECT_DOCUMENT_ERROR(j, "units.name: unknown length unit");
-    j["units"] = {{"name", "unitless"}};
-    EXPECT_DOCUMENT_ERROR(j, "units.cm_per_unit: missing required field");
+    j["head"]["units"] = {{"name", "mm"}, {"cm_per_unit", 1.0}};
+    EXPECT_DOCUMENT_ERROR(j, "head.units.cm_per_unit: must be 0.1 for \"mm\"");
+    j["head"]["units"] = {{"name", "inch"}, {"cm_per_unit", 2.54}};
+    EXPECT_DOCUMENT_ERROR(j, "head.units.name: unknown length unit");
+    j["head"]["units"] = {{"name", "unitless"}};
+    EXPECT_DOCUMENT_ERROR(j, "head.units.cm_per_unit: missing required field");
 }
 
 TEST(StyleDocument, MissingFileGivesIOException)
@@ -678,7 +737,7 @@ TEST(StyleDocumentHead, DifferentUnitsAreRejected)
     }
     catch (const DocumentException& e)
     {
-        EXPECT_EQ(std::string(e.what()).rfind("units: ", 0), 0u) << e.what();
+        EXPECT_EQ(std::string(e.what()).rfind("head.units: ", 0), 0u) << e.what();
     }
 }
 

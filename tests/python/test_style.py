@@ -88,7 +88,7 @@ def test_validate_refuses_a_head_in_other_units(smooth):
     mm = hs.Head.load(hs.default_head_path(), units="mm")
     with pytest.raises(hs.DocumentError) as e:
         smooth.validate(mm)
-    assert str(e.value).startswith("units: ")
+    assert str(e.value).startswith("head.units: ")
     assert '"mm"' in str(e.value)
 
 
