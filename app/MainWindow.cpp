@@ -478,31 +478,95 @@ bool MainWindow::openFile(const QString& path, const QString& headPath)
 {
     // Reading and generating run on a worker thread that touches no session state; the session
     // takes the result on this thread, so a cancel or a failure leaves the open style as it was.
-    StyleSession::LoadedStyle loaded;
-    const double fraction = session_->generationFraction();
-    QString error;
-    const WorkResult result = runInBackground_(
-        tr("Opening %1...").arg(QFileInfo(path).fileName()), "openProgress",
-        [&](BackgroundTask& task) {
-            loaded = StyleSession::loadStyle(path, headPath, fraction,
-                                             [&task](double f) { return task.report(f); });
-        },
-        error);
-    if (result == WorkResult::Cancelled)
+    // A head that moved or changed is asked about, and the style opens on the head the user
+    // points to (or the changed one), keeping its wisps.
+    QString head = headPath;
+    bool acceptChanged = false;
+    for (;;)
     {
-        statusBar()->showMessage(
-            tr("Opening %1 cancelled; %2 is still open").arg(QFileInfo(path).fileName(), session_->displayName()),
-            6000);
-        return false;
+        StyleSession::LoadedStyle loaded;
+        const double fraction = session_->generationFraction();
+        QString error, headProblem, problemHead;
+        bool headMissing = false;
+        const WorkResult result = runInBackground_(
+            tr("Opening %1...").arg(QFileInfo(path).fileName()), "openProgress",
+            [&](BackgroundTask& task) {
+                try
+                {
+                    loaded = StyleSession::loadStyle(
+                        path, head, fraction, [&task](double f) { return task.report(f); }, acceptChanged);
+                }
+                catch (const StyleSession::HeadNotFound& e)
+                {
+                    headMissing = true;
+                    headProblem = QString::fromUtf8(e.what());
+                    problemHead = e.headPath;
+                }
+                catch (const StyleSession::HeadChanged& e)
+                {
+                    headProblem = QString::fromUtf8(e.what());
+                    problemHead = e.headPath;
+                }
+            },
+            error);
+        if (result == WorkResult::Cancelled)
+        {
+            statusBar()->showMessage(tr("Opening %1 cancelled; %2 is still open")
+                                         .arg(QFileInfo(path).fileName(), session_->displayName()),
+                                     6000);
+            return false;
+        }
+        if (result == WorkResult::Failed)
+        {
+            showError_(tr("Could not open %1:\n%2").arg(path, error));
+            return false;
+        }
+        if (!headProblem.isEmpty())
+        {
+            QMessageBox box(QMessageBox::Warning, tr("Head Not Found"), QString(), QMessageBox::NoButton, this);
+            box.setObjectName("headPrompt");
+            if (headMissing)
+                box.setText(tr("The head of %1 is not where the style says:\n%2\n\nLocate the head "
+                               "file to open the style on it; its wisps are kept.")
+                                .arg(QFileInfo(path).fileName(), problemHead));
+            else
+            {
+                box.setWindowTitle(tr("Head Changed"));
+                box.setText(tr("The head file of %1 has changed since the style was made:\n%2\n\n"
+                               "Use it anyway (the wisps are kept if they still fit), or locate the "
+                               "head the style was made on.")
+                                .arg(QFileInfo(path).fileName(), problemHead));
+            }
+            box.setDetailedText(headProblem);
+            QPushButton* locate = box.addButton(tr("Locate Head..."), QMessageBox::AcceptRole);
+            QPushButton* useIt = headMissing ? nullptr : box.addButton(tr("Use It Anyway"), QMessageBox::AcceptRole);
+            box.addButton(QMessageBox::Cancel);
+            box.setDefaultButton(locate);
+            box.exec();
+            if (useIt && box.clickedButton() == useIt)
+            {
+                acceptChanged = true;
+                continue;
+            }
+            if (box.clickedButton() != locate)
+                return false;
+            const QString chosen = QFileDialog::getOpenFileName(
+                this, tr("Locate the Head of %1").arg(QFileInfo(path).fileName()),
+                QFileInfo(problemHead).absolutePath(), tr("Meshes (*.obj *.ply *.stl *.off)"));
+            if (chosen.isEmpty())
+                return false;
+            head = chosen;
+            continue;
+        }
+        session_->adoptStyle(std::move(loaded));
+        addRecentFile_(path);
+        if (session_->isDirty())
+            statusBar()->showMessage(tr("%1 now refers to head %2: save to keep that")
+                                         .arg(QFileInfo(path).fileName(),
+                                              QString::fromStdString(session_->document().head.path)),
+                                     10000);
+        return true;
     }
-    if (result == WorkResult::Failed)
-    {
-        showError_(tr("Could not open %1:\n%2").arg(path, error));
-        return false;
-    }
-    session_->adoptStyle(std::move(loaded));
-    addRecentFile_(path);
-    return true;
 }
 
 bool MainWindow::saveTo(const QString& path)

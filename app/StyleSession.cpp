@@ -238,21 +238,51 @@ void StyleSession::openStyle(const QString& path, const QString& headPath)
 }
 
 StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QString& headPath,
-                                                  double fraction, const Progress& progress)
+                                                  double fraction, const Progress& progress,
+                                                  bool acceptChangedHead)
 {
     const std::string stylePath = toStd(path);
     hair::StyleDocument doc = hair::load_style(stylePath);
 
     fs::path headFile = toStd(headPath);
+    const bool relocated = !headFile.empty();
     if (headFile.empty() && !doc.head.path.empty())
     {
         headFile = doc.head.path;
         if (headFile.is_relative())
             headFile = fs::path(stylePath).parent_path() / headFile;
+        std::error_code ec;
+        if (!fs::exists(headFile, ec))
+            throw HeadNotFound(stylePath + ": its head " + headFile.lexically_normal().string() +
+                                   " was not found (moved, renamed or deleted?)",
+                               QString::fromStdString(headFile.lexically_normal().string()));
     }
     if (headFile.empty())
         headFile = HAIR_DATA_DIR "/mannequin_head.obj";
     auto head = std::make_shared<hair::Head>(hair::Head::load(headFile.string(), doc.units));
+
+    bool headChanged = false;
+    if (!doc.head.sha256.empty() && !head->content_hash().empty() &&
+        doc.head.sha256 != head->content_hash())
+    {
+        if (!relocated && !acceptChangedHead)
+            throw HeadChanged(stylePath + ": its head " + headFile.string() +
+                                  " has changed since the style was made (its SHA-256 is " +
+                                  head->content_hash() + ", the style recorded " +
+                                  doc.head.sha256 + ")",
+                              QString::fromStdString(headFile.string()));
+        headChanged = true;
+    }
+    if (relocated || headChanged)
+    {
+        // The document now refers to the head in use; the wisps stay as they are.
+        std::error_code ec;
+        const fs::path absolute = fs::absolute(headFile, ec);
+        const std::string newPath = (ec ? headFile : absolute).lexically_normal().string();
+        headChanged = headChanged || newPath != doc.head.path || doc.head.sha256 != head->content_hash();
+        doc.head.path = newPath;
+        doc.head.sha256 = head->content_hash();
+    }
 
     std::map<std::uint32_t, hair::HairStrands> strands;
     double ms = 0.0;
@@ -276,7 +306,9 @@ StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QSt
         throw hair::DocumentException(stylePath + " on head " + headFile.string() + ": " +
                                       e.what());
     }
-    return LoadedStyle{std::move(head), std::move(doc), std::move(strands), path, ms};
+    LoadedStyle loaded{std::move(head), std::move(doc), std::move(strands), path, ms};
+    loaded.headChanged = headChanged;
+    return loaded;
 }
 
 void StyleSession::adoptRecovered(LoadedStyle loaded, const QString& originalPath)
@@ -290,8 +322,11 @@ void StyleSession::adoptStyle(LoadedStyle loaded)
 {
     if (!loaded.head)
         throw hair::InvalidInputException("a loaded style needs a head");
+    const bool changed = loaded.headChanged;
     reset_(std::move(loaded.head), std::move(loaded.doc), std::move(loaded.strands), loaded.path,
            loaded.generationMs);
+    if (changed)
+        undo_.resetClean(); // the head reference differs from the file: save to keep it
 }
 
 void StyleSession::saveStyle(const QString& path)

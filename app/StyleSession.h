@@ -15,6 +15,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "libhair/errors.h"
 #include "libhair/hair_strands.h"
 #include "libhair/head.h"
 #include "libhair/style_document.h"
@@ -54,6 +55,26 @@ public:
         std::map<std::uint32_t, hair::HairStrands> strands;
         QString path;
         double generationMs{0.0};
+        //! The document's head reference was rewritten (another head file, or a changed one
+        //! accepted): the document differs from its file, so it opens with unsaved changes.
+        bool headChanged{false};
+    };
+
+    //! The head a style names is not where it says (moved, renamed, deleted).
+    class HeadNotFound : public hair::IOException
+    {
+    public:
+        HeadNotFound(const std::string& message, QString path)
+            : hair::IOException(message), headPath(std::move(path)) {}
+        QString headPath; //!< where the style says it is (resolved against the style file)
+    };
+    //! The head file is there but its content is not the one the style was made on.
+    class HeadChanged : public hair::DocumentException
+    {
+    public:
+        HeadChanged(const std::string& message, QString path)
+            : hair::DocumentException(message), headPath(std::move(path)) {}
+        QString headPath;
     };
 
     //! Runs long work (`work`, given a Progress to report to) so that the window stays
@@ -77,9 +98,15 @@ public:
     //! to `progress`. Safe on a worker thread (the window runs it so, with a progress dialog).
     //! \throw hair::GenerationCancelled when `progress` returns false; hair::HairError naming the
     //! style and head files.
+    //! A `headPath` given instead of the style's own head, or `acceptChangedHead`, rewrites the
+    //! document's head reference (path, hash) to the head used, keeping the wisps (they must
+    //! still fit it), and sets LoadedStyle::headChanged.
+    //! \throw HeadNotFound when the style's own head file does not exist (no `headPath`);
+    //! HeadChanged when its hash differs from the recorded one and not `acceptChangedHead`.
     static LoadedStyle loadStyle(const QString& path, const QString& headPath, double fraction,
-                                 const Progress& progress = {});
-    //! Makes a loaded style the session's document (as openStyle does after loading).
+                                 const Progress& progress = {}, bool acceptChangedHead = false);
+    //! Makes a loaded style the session's document (as openStyle does after loading); with
+    //! unsaved changes when its head reference was rewritten.
     void adoptStyle(LoadedStyle loaded);
     //! Makes a style restored from a recovery file the document: its file is `originalPath`
     //! (empty = untitled) and it has unsaved changes from the start (Save writes it back there).

@@ -18,6 +18,7 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QImage>
 #include <QLabel>
@@ -232,6 +233,8 @@ private:
                          Qt::NoButton, Qt::LeftButton, modifiers);
         QApplication::sendEvent(vtkWidget(), &move);
     }
+
+    std::uint32_t head_scalp(std::size_t i) const { return head().scalp_triangles()[i]; }
 
     QAction* action(const char* name) const
     {
@@ -1067,6 +1070,59 @@ private slots:
         QVERIFY(window_->saveTo(original));
         QVERIFY(!QFileInfo::exists(ours));
         QVERIFY(Autosave::orphans(window_->autosave()->directory()).empty());
+    }
+
+    void openingAStyleWhoseHeadMovedAsksForItAndKeepsTheWisps()
+    {
+        // A style on a copy of the default head, which then moves.
+        QTemporaryDir dir;
+        const QString head = dir.filePath("head.obj");
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj"), head));
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.scalp.txt"), dir.filePath("head.scalp.txt")));
+        StyleSession maker;
+        maker.newStyle(std::make_shared<hair::Head>(hair::Head::load(head.toStdString(), hair::LengthUnit{"cm", 1.0})));
+        QVERIFY(maker.createWisp({head_scalp(3), head_scalp(4)}));
+        const QString style = dir.filePath("moved_head.json");
+        maker.saveStyle(style);
+        QVERIFY(QDir().mkpath(dir.filePath("new_place")));
+        const QString moved = dir.filePath("new_place/head.obj");
+        QVERIFY(QFile::rename(head, moved));
+        QVERIFY(QFile::rename(dir.filePath("head.scalp.txt"), dir.filePath("new_place/head.scalp.txt")));
+
+        // The prompt, then the file dialog: point it at the new place.
+        dialogCloser_.stop();
+        QString prompt;
+        bool dialogSeen = false;
+        QTimer answer;
+        connect(&answer, &QTimer::timeout, this, [&] {
+            QWidget* modal = QApplication::activeModalWidget();
+            if (auto* box = qobject_cast<QMessageBox*>(modal); box && box->objectName() == "headPrompt")
+            {
+                prompt = box->text();
+                box->grab().save(QDir(QCoreApplication::applicationDirPath()).filePath("head_prompt.png"));
+                for (QAbstractButton* b : box->buttons())
+                    if (b->text() == "Locate Head...")
+                        b->click();
+            }
+            else if (auto* files = qobject_cast<QFileDialog*>(modal))
+            {
+                dialogSeen = true;
+                files->selectFile(moved);
+                QMetaObject::invokeMethod(files, "accept"); // a slot: what the Open button does
+            }
+        });
+        answer.start(50);
+        const bool opened = window_->openFile(style);
+        answer.stop();
+        dialogCloser_.start(100);
+        QVERIFY(opened);
+        QVERIFY(dialogSeen);
+        QVERIFY2(prompt.contains("moved_head.json") && prompt.contains("head.obj"), qPrintable(prompt));
+        QCOMPARE(session_->document().wisps, maker.document().wisps);
+        QCOMPARE(QFileInfo(QString::fromStdString(session_->document().head.path)).canonicalFilePath(),
+                 QFileInfo(moved).canonicalFilePath());
+        QVERIFY(session_->isDirty()); // the new head reference is not saved yet
+        QVERIFY(window_->saveTo(style));
     }
 };
 

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <memory>
 
+#include <QFile>
+#include <QFileInfo>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -335,6 +337,87 @@ private slots:
         s.undoStack()->redo(); // without a runner: in place
         QCOMPARE(calls.size(), std::size_t{3});
         QCOMPARE(s.document().seed, std::uint64_t{77});
+    }
+
+    void aMovedHeadIsReportedAndLocatingItKeepsTheWisps()
+    {
+        QTemporaryDir dir;
+        const QString head = dir.filePath("head.obj");
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj"), head));
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.scalp.txt"), dir.filePath("head.scalp.txt")));
+        StyleSession s;
+        s.newStyle(std::make_shared<hair::Head>(hair::Head::load(head.toStdString(), hair::LengthUnit{"cm", 1.0})));
+        QVERIFY(s.createWisp(scalpTriangles(0, 5)));
+        const QString style = dir.filePath("style.json");
+        s.saveStyle(style);
+        const hair::StyleDocument saved = s.document();
+
+        // Moved: HeadNotFound naming where the style looked.
+        const QString moved = dir.filePath("elsewhere.obj");
+        QVERIFY(QFile::rename(head, moved));
+        QVERIFY(QFile::rename(dir.filePath("head.scalp.txt"), dir.filePath("elsewhere.scalp.txt")));
+        try
+        {
+            StyleSession::loadStyle(style, {}, 1.0);
+            QFAIL("no exception");
+        }
+        catch (const StyleSession::HeadNotFound& e)
+        {
+            QCOMPARE(QFileInfo(e.headPath).fileName(), QString("head.obj"));
+            QVERIFY2(QString(e.what()).contains("was not found"), e.what());
+        }
+        // Located: the same wisps, the head reference rewritten, unsaved.
+        StyleSession reopened;
+        reopened.adoptStyle(StyleSession::loadStyle(style, moved, 1.0));
+        QCOMPARE(reopened.document().wisps, saved.wisps);
+        QCOMPARE(QFileInfo(QString::fromStdString(reopened.document().head.path)).canonicalFilePath(),
+                 QFileInfo(moved).canonicalFilePath());
+        QCOMPARE(reopened.document().head.sha256, saved.head.sha256);
+        QVERIFY(reopened.isDirty());
+        QCOMPARE(reopened.totalStrandCount(), s.totalStrandCount());
+    }
+
+    void aChangedHeadIsReportedAndCanBeAccepted()
+    {
+        QTemporaryDir dir;
+        const QString head = dir.filePath("head.obj");
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj"), head));
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.scalp.txt"), dir.filePath("head.scalp.txt")));
+        StyleSession s;
+        s.newStyle(std::make_shared<hair::Head>(hair::Head::load(head.toStdString(), hair::LengthUnit{"cm", 1.0})));
+        QVERIFY(s.createWisp(scalpTriangles(0, 5)));
+        const QString style = dir.filePath("style.json");
+        s.saveStyle(style);
+        const hair::StyleDocument saved = s.document();
+        QVERIFY(!saved.head.sha256.empty());
+
+        // Same geometry, other bytes (a comment): another hash.
+        QFile file(head);
+        QVERIFY(file.open(QIODevice::Append));
+        file.write("# edited\n");
+        file.close();
+        try
+        {
+            StyleSession::loadStyle(style, {}, 1.0);
+            QFAIL("no exception");
+        }
+        catch (const StyleSession::HeadChanged& e)
+        {
+            QVERIFY2(QString(e.what()).contains("has changed") &&
+                         QString(e.what()).contains(QString::fromStdString(saved.head.sha256)),
+                     e.what());
+        }
+        StyleSession accepted;
+        accepted.adoptStyle(StyleSession::loadStyle(style, {}, 1.0, {}, true));
+        QCOMPARE(accepted.document().wisps, saved.wisps);
+        QVERIFY(accepted.document().head.sha256 != saved.head.sha256);
+        QCOMPARE(accepted.document().head.sha256, accepted.head().content_hash());
+        QVERIFY(accepted.isDirty());
+        // Saved, it opens without a question.
+        accepted.saveStyle(style);
+        StyleSession again;
+        again.openStyle(style);
+        QVERIFY(!again.isDirty());
     }
 
     void aDragBackToItsStartLeavesNoUndoStep()
