@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
+#include "compare_command.h"
 #include "hair_info_command.h"
 #include "stats_command.h"
 #include "libhair/errors.h"
@@ -181,6 +182,8 @@ int main(int argc, char** argv)
     CLI::App* stats_command = add_stats_command(app, stats);
     HairInfoOptions hair_info_options;
     CLI::App* hair_info = add_hair_info_command(app, hair_info_options);
+    CompareCommandOptions compare_options;
+    CLI::App* compare = add_compare_command(app, compare_options);
 
     app.require_subcommand(0, 1);
     try
@@ -203,6 +206,8 @@ int main(int argc, char** argv)
             return run_stats(stats);
         if (*hair_info)
             return run_hair_info(hair_info_options);
+        if (*compare)
+            return run_compare(compare_options);
         return run_generate(gen);
     }
     catch (const hair::HairError& e)

@@ -16,7 +16,9 @@ hair_target_warnings(libhair_cgal)
 add_library(libhair
   atomic_file.cpp
   catmull_rom.cpp
+  comparison_export.cpp
   deterministic_math.cpp
+  hair_compare.cpp
   hair_export.cpp
   hair_import.cpp
   hair_statistics.cpp

@@ -2,6 +2,7 @@ add_executable(libhair_tests
   libhair/test_atomic_file.cpp
   libhair/test_catmull_rom.cpp
   libhair/test_default_data.cpp
+  libhair/test_hair_compare.cpp
   libhair/test_hair_export.cpp
   libhair/test_hair_import.cpp
   libhair/test_hair_statistics.cpp

@@ -1,0 +1,186 @@
+#include "compare_command.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "libhair/comparison_export.h"
+#include "libhair/hair_compare.h"
+#include "libhair/hair_import.h"
+#include "libhair/hair_transform.h"
+#include "libhair/wisp_generator.h"
+
+namespace fs = std::filesystem;
+
+namespace hairgen {
+
+namespace {
+
+// Adds one set's options: --<hair> FILE | --<style> FILE, --<seed>, --<units>, --<transform>.
+void add_input_options(CLI::App& cmd, CompareInput& in, const std::string& hair,
+                       const std::string& style, const std::string& seed, const std::string& units,
+                       const std::string& transform, const std::string& what)
+{
+    CLI::Option_group* group =
+        cmd.add_option_group(what, what + ": a hair file or a style (exactly one)");
+    CLI::Option* hair_option =
+        group->add_option(hair, in.hair, what + ": hair file (.hair, .data, .tfx, .obj, .usda)");
+    CLI::Option* style_option =
+        group->add_option(style, in.style, what + ": style document (JSON), generated on the head");
+    group->require_option(1);
+    cmd.add_option(seed, in.seed, "generate " + what + "'s style with this seed instead of its own")
+        ->needs(style_option);
+    cmd.add_option(units, in.units,
+                   what + "'s file unit (mm, cm, dm, m) when the format has none; converted to "
+                          "the head's")
+        ->check(CLI::IsMember({"mm", "cm", "dm", "m"}))
+        ->needs(hair_option);
+    cmd.add_option(transform, in.transform,
+                   "align " + what + " with the head: scale qw qx qy qz tx ty tz (a unit "
+                                     "quaternion; translation in head units), applied after "
+                                     "the unit conversion")
+        ->expected(8);
+}
+
+hair::SimilarityTransform transform_of(const std::vector<double>& v)
+{
+    hair::SimilarityTransform t;
+    if (v.empty())
+        return t;
+    t.scale = v[0];
+    t.rotation = glm::dquat(v[1], v[2], v[3], v[4]);
+    t.translation = glm::dvec3(v[5], v[6], v[7]);
+    return t;
+}
+
+// A set loaded onto the comparison's head, with where it came from.
+struct LoadedSet
+{
+    hair::HairStrands strands;
+    hair::ComparedSource source;
+};
+
+LoadedSet load_set(const CompareInput& in, const char* name, const StyleOnHead* style,
+                   const hair::Head& head, int threads)
+{
+    LoadedSet set;
+    hair::ComparedSource& src = set.source;
+    src.transform = transform_of(in.transform);
+    if (style)
+    {
+        hair::GenerationOptions gen;
+        gen.threads = threads;
+        if (in.seed)
+        {
+            gen.override_seed = true;
+            gen.seed = *in.seed;
+        }
+        with_context(style->context, [&] { hair::generate_style(style->doc, head, set.strands, gen); });
+        src.kind = "style";
+        src.path = in.style;
+        src.format = "style";
+        src.seed = in.seed.value_or(style->doc.seed);
+        src.sha256 = hair::sha256_file(in.style);
+    }
+    else
+    {
+        hair::HairImportOptions import;
+        import.target_units = head.units();
+        if (!in.units.empty())
+            import.file_units = hair::make_length_unit(in.units);
+        const hair::ImportedHair imported = hair::read_hair(in.hair, import);
+        set.strands = imported.strands;
+        src.kind = "hair";
+        src.path = in.hair;
+        src.format = hair::hair_file_format_name(imported.format);
+        if (!in.units.empty())
+            src.file_units = import.file_units;
+        src.sha256 = hair::sha256_file(in.hair);
+    }
+    if (!src.transform.is_identity())
+        with_context(std::string(name) + " (" + src.path + ")",
+                     [&] { hair::transform_strands(set.strands, src.transform); });
+    return set;
+}
+
+} // namespace
+
+CLI::App* add_compare_command(CLI::App& app, CompareCommandOptions& opt)
+{
+    CLI::App* cmd = app.add_subcommand(
+        "compare", "compare hair A (a hair file or a style) against a reference B on one head: "
+                   "nearest-strand distances at matched arc lengths, length distributions "
+                   "(Kolmogorov-Smirnov, Wasserstein), scalp coverage of the roots");
+    add_input_options(*cmd, opt.a, "--hair", "--style", "--seed", "--hair-units",
+                      "--hair-transform", "A");
+    add_input_options(*cmd, opt.b, "--reference", "--reference-style", "--reference-seed",
+                      "--reference-units", "--reference-transform", "B");
+    add_head_options(*cmd, opt.head,
+                     "head mesh (OBJ, PLY, STL, OFF); default: a style's head, else the built-in head");
+    cmd->add_option("--samples", opt.samples, "arc-length samples per strand (K)")
+        ->check(CLI::Range(hair::min_compare_samples, hair::max_compare_samples));
+    cmd->add_option("--off-scalp-tolerance", opt.off_scalp_tolerance_cm,
+                    "a root farther than this from the scalp is off it (cm)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threads", opt.threads, "worker threads (0 = all); output does not depend on it")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--out", opt.out, "output .json or .csv")->required();
+    return cmd;
+}
+
+int run_compare(const CompareCommandOptions& opt)
+{
+    // Styles load on their heads as `generate` loads them; the comparison's head is A's style's,
+    // else B's, else --head or the built-in one. Two styles must be on the same head.
+    std::optional<StyleOnHead> style_a, style_b;
+    if (!opt.a.style.empty())
+        style_a = load_style_on_head(opt.head, opt.a.style);
+    if (!opt.b.style.empty())
+        style_b = load_style_on_head(opt.head, opt.b.style);
+    if (style_a && style_b && style_a->head.content_hash() != style_b->head.content_hash())
+        throw hair::InvalidInputException(
+            "A's style " + opt.a.style + " is on " + style_a->head.source_path() + " and B's style " +
+            opt.b.style + " on " + style_b->head.source_path() +
+            ", another head: compare them on one head (--head)");
+    std::optional<hair::Head> plain_head;
+    if (!style_a && !style_b)
+        plain_head = load_head_for(opt.head, nullptr, {});
+    const hair::Head& head = style_a ? style_a->head : style_b ? style_b->head : *plain_head;
+
+    std::vector<fs::path> inputs = {head.source_path()};
+    for (const CompareInput* in : {&opt.a, &opt.b})
+        inputs.push_back(in->style.empty() ? in->hair : in->style);
+    check_output(opt.out, "--out", inputs, true);
+
+    const auto t0 = std::chrono::steady_clock::now();
+    const LoadedSet a = load_set(opt.a, "A", style_a ? &*style_a : nullptr, head, opt.threads);
+    const LoadedSet b = load_set(opt.b, "B", style_b ? &*style_b : nullptr, head, opt.threads);
+    const auto t1 = std::chrono::steady_clock::now();
+
+    hair::CompareOptions options;
+    options.samples = opt.samples;
+    options.off_scalp_tolerance_cm = opt.off_scalp_tolerance_cm;
+    options.threads = opt.threads;
+    hair::HairComparison comparison;
+    const std::string context = "comparing A = " + a.source.path + " with B = " + b.source.path +
+                                " on " + head.source_path();
+    with_context(context, [&] { comparison = hair::compare_hair(a.strands, b.strands, head, options); });
+    const auto t2 = std::chrono::steady_clock::now();
+
+    hair::ComparisonSources sources{a.source, b.source, head.source_path(), head.content_hash()};
+    hair::write_comparison(comparison, sources, opt.out);
+    using ms = std::chrono::duration<double, std::milli>;
+    const hair::StrandDistances& d = comparison.distances;
+    std::printf("hairgen: wrote %s: A %llu strands, B %llu strands; mean nearest-strand distance "
+                "A->B %.6g, B->A %.6g, Hausdorff %.6g %s; lengths KS %.4g (p %.3g), Wasserstein "
+                "%.6g %s; scalp coverage Jaccard %.4g (loaded in %.1f ms, compared in %.1f ms)\n",
+                opt.out.c_str(), static_cast<unsigned long long>(comparison.strands_a),
+                static_cast<unsigned long long>(comparison.strands_b), d.a_to_b.summary.mean,
+                d.b_to_a.summary.mean, d.hausdorff, head.units().name.c_str(),
+                comparison.lengths.absolute.ks_statistic, comparison.lengths.absolute.ks_p_value,
+                comparison.lengths.absolute.wasserstein, head.units().name.c_str(),
+                comparison.coverage.jaccard, ms(t1 - t0).count(), ms(t2 - t1).count());
+    return 0;
+}
+
+} // namespace hairgen

@@ -1,0 +1,288 @@
+#include "comparison_export.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "atomic_file.h"
+#include "errors.h"
+
+namespace hair {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+// NaN (a figure that does not exist) is null; nlohmann writes doubles so that they round-trip.
+Json value(double v)
+{
+    return std::isfinite(v) ? Json(v) : Json(nullptr);
+}
+
+Json to_json(const SampleStatistics& s)
+{
+    return {{"count", s.count}, {"mean", value(s.mean)}, {"sd", value(s.sd)},
+            {"min", value(s.min)}, {"max", value(s.max)}};
+}
+
+Json to_json(const DistanceSummary& s)
+{
+    return {{"count", s.count}, {"mean", value(s.mean)}, {"median", value(s.median)},
+            {"p90", value(s.p90)}, {"p95", value(s.p95)}, {"max", value(s.max)}};
+}
+
+Json to_json(const NearestStrands& n)
+{
+    Json distance = Json::array();
+    for (double d : n.distance)
+        distance.push_back(value(d));
+    return {{"summary", to_json(n.summary)}, {"nearest", n.nearest}, {"distance", std::move(distance)}};
+}
+
+Json to_json(const DistributionDistance& d)
+{
+    return {{"count_a", d.count_a},
+            {"count_b", d.count_b},
+            {"ks_statistic", value(d.ks_statistic)},
+            {"ks_p_value", value(d.ks_p_value)},
+            {"wasserstein", value(d.wasserstein)}};
+}
+
+Json to_json(const LengthUnit& u)
+{
+    return {{"name", u.name}, {"cm_per_unit", u.cm_per_unit}};
+}
+
+Json to_json(const ComparedSource& s)
+{
+    Json j = {{"kind", s.kind}, {"path", s.path}, {"sha256", s.sha256}, {"format", s.format}};
+    if (s.seed)
+        j["seed"] = *s.seed;
+    if (s.file_units)
+        j["file_units"] = to_json(*s.file_units);
+    const SimilarityTransform& t = s.transform;
+    j["transform"] = {{"scale", t.scale},
+                      {"rotation", {t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z}},
+                      {"translation", {t.translation.x, t.translation.y, t.translation.z}}};
+    return j;
+}
+
+Json to_json(const RootCoverage& c)
+{
+    Json triangles = Json::array();
+    for (const TriangleCoverage& t : c.triangles)
+        triangles.push_back({{"triangle", t.triangle},
+                             {"area_cm2", t.area_cm2},
+                             {"roots_a", t.roots_a},
+                             {"roots_b", t.roots_b},
+                             {"density_a", t.density_a},
+                             {"density_b", t.density_b},
+                             {"density_difference", t.density_difference}});
+    return {{"scalp_area_cm2", c.scalp_area_cm2},
+            {"covered_a_cm2", c.covered_a_cm2},
+            {"covered_b_cm2", c.covered_b_cm2},
+            {"covered_both_cm2", c.covered_both_cm2},
+            {"covered_either_cm2", c.covered_either_cm2},
+            {"fraction_a", c.fraction_a},
+            {"fraction_b", c.fraction_b},
+            {"fraction_both", c.fraction_both},
+            {"jaccard", value(c.jaccard)},
+            {"roots_a", c.roots_a},
+            {"roots_b", c.roots_b},
+            {"off_scalp_a", c.off_scalp_a},
+            {"off_scalp_b", c.off_scalp_b},
+            {"max_root_distance_a", c.max_root_distance_a},
+            {"max_root_distance_b", c.max_root_distance_b},
+            {"triangles", std::move(triangles)}};
+}
+
+// One CSV table: scope,figure,index,value.
+class CsvTable
+{
+public:
+    CsvTable() { text_ = "scope,figure,index,value\n"; }
+
+    void scope(const char* name) { prefix_ = std::string(name) + ","; }
+    void row(const std::string& figure, double v) { put(figure, "", v); }
+    void row_int(const std::string& figure, std::uint64_t v) { put_int(figure, "", v); }
+    void row(const std::string& figure, std::uint64_t index, double v)
+    {
+        put(figure, std::to_string(index), v);
+    }
+    void row_int(const std::string& figure, std::uint64_t index, std::uint64_t v)
+    {
+        put_int(figure, std::to_string(index), v);
+    }
+    std::string take() { return std::move(text_); }
+
+private:
+    void start(const std::string& figure, const std::string& index)
+    {
+        text_ += prefix_;
+        text_ += figure;
+        text_ += ',';
+        text_ += index;
+        text_ += ',';
+    }
+    void put(const std::string& figure, const std::string& index, double v)
+    {
+        start(figure, index);
+        if (std::isfinite(v))
+        {
+            char buffer[32];
+            const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+            text_.append(buffer, r.ptr);
+        }
+        text_ += '\n';
+    }
+    void put_int(const std::string& figure, const std::string& index, std::uint64_t v)
+    {
+        start(figure, index);
+        text_ += std::to_string(v);
+        text_ += '\n';
+    }
+    std::string text_;
+    std::string prefix_;
+};
+
+void csv_statistics(CsvTable& t, const std::string& figure, const SampleStatistics& s)
+{
+    t.row_int(figure + "_count", s.count);
+    t.row(figure + "_mean", s.mean);
+    t.row(figure + "_sd", s.sd);
+    t.row(figure + "_min", s.min);
+    t.row(figure + "_max", s.max);
+}
+
+void csv_summary(CsvTable& t, const DistanceSummary& s)
+{
+    t.row_int("distance_count", s.count);
+    t.row("distance_mean", s.mean);
+    t.row("distance_median", s.median);
+    t.row("distance_p90", s.p90);
+    t.row("distance_p95", s.p95);
+    t.row("distance_max", s.max);
+}
+
+void csv_nearest(CsvTable& t, const NearestStrands& n)
+{
+    csv_summary(t, n.summary);
+    for (std::size_t s = 0; s < n.nearest.size(); ++s)
+        t.row_int("nearest", s, n.nearest[s]);
+    for (std::size_t s = 0; s < n.distance.size(); ++s)
+        t.row("distance", s, n.distance[s]);
+}
+
+void csv_distribution(CsvTable& t, const DistributionDistance& d)
+{
+    t.row_int("count_a", d.count_a);
+    t.row_int("count_b", d.count_b);
+    t.row("ks_statistic", d.ks_statistic);
+    t.row("ks_p_value", d.ks_p_value);
+    t.row("wasserstein", d.wasserstein);
+}
+
+std::string lower_extension(const std::string& path)
+{
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+} // namespace
+
+std::string comparison_json(const HairComparison& c, const ComparisonSources& sources)
+{
+    const StrandDistances& d = c.distances;
+    Json doc;
+    doc["format"] = "hair-studio-compare";
+    doc["version"] = 1;
+    doc["inputs"] = {{"a", to_json(sources.a)},
+                     {"b", to_json(sources.b)},
+                     {"head", {{"path", sources.head_path}, {"sha256", sources.head_sha256}}}};
+    doc["units"] = to_json(c.units);
+    doc["options"] = {{"samples", c.options.samples},
+                      {"off_scalp_tolerance_cm", c.options.off_scalp_tolerance_cm}};
+    doc["a"] = {{"strands", c.strands_a}, {"points", c.points_a}, {"length", to_json(c.lengths.a)}};
+    doc["b"] = {{"strands", c.strands_b}, {"points", c.points_b}, {"length", to_json(c.lengths.b)}};
+    doc["strand_distance"] = {{"samples", d.samples},
+                              {"symmetric", to_json(d.symmetric)},
+                              {"hausdorff", value(d.hausdorff)},
+                              {"a_to_b", to_json(d.a_to_b)},
+                              {"b_to_a", to_json(d.b_to_a)}};
+    doc["length"] = {{"absolute", to_json(c.lengths.absolute)},
+                     {"relative", to_json(c.lengths.relative)}};
+    doc["root_coverage"] = to_json(c.coverage);
+    return doc.dump(2) + "\n";
+}
+
+std::string comparison_csv(const HairComparison& c)
+{
+    CsvTable t;
+    t.scope("a");
+    t.row_int("strand_count", c.strands_a);
+    t.row_int("point_count", c.points_a);
+    csv_statistics(t, "length", c.lengths.a);
+    t.scope("b");
+    t.row_int("strand_count", c.strands_b);
+    t.row_int("point_count", c.points_b);
+    csv_statistics(t, "length", c.lengths.b);
+    t.scope("symmetric");
+    t.row_int("samples", static_cast<std::uint64_t>(c.distances.samples));
+    csv_summary(t, c.distances.symmetric);
+    t.row("hausdorff", c.distances.hausdorff);
+    t.scope("a_to_b");
+    csv_nearest(t, c.distances.a_to_b);
+    t.scope("b_to_a");
+    csv_nearest(t, c.distances.b_to_a);
+    t.scope("length");
+    csv_distribution(t, c.lengths.absolute);
+    t.scope("relative_length");
+    csv_distribution(t, c.lengths.relative);
+    const RootCoverage& r = c.coverage;
+    t.scope("coverage");
+    t.row("scalp_area_cm2", r.scalp_area_cm2);
+    t.row("covered_a_cm2", r.covered_a_cm2);
+    t.row("covered_b_cm2", r.covered_b_cm2);
+    t.row("covered_both_cm2", r.covered_both_cm2);
+    t.row("covered_either_cm2", r.covered_either_cm2);
+    t.row("fraction_a", r.fraction_a);
+    t.row("fraction_b", r.fraction_b);
+    t.row("fraction_both", r.fraction_both);
+    t.row("jaccard", r.jaccard);
+    t.row_int("roots_a", r.roots_a);
+    t.row_int("roots_b", r.roots_b);
+    t.row_int("off_scalp_a", r.off_scalp_a);
+    t.row_int("off_scalp_b", r.off_scalp_b);
+    t.row("max_root_distance_a", r.max_root_distance_a);
+    t.row("max_root_distance_b", r.max_root_distance_b);
+    t.scope("triangle");
+    for (const TriangleCoverage& tri : r.triangles)
+    {
+        t.row("area_cm2", tri.triangle, tri.area_cm2);
+        t.row_int("roots_a", tri.triangle, tri.roots_a);
+        t.row_int("roots_b", tri.triangle, tri.roots_b);
+        t.row("density_a", tri.triangle, tri.density_a);
+        t.row("density_b", tri.triangle, tri.density_b);
+        t.row("density_difference", tri.triangle, tri.density_difference);
+    }
+    return t.take();
+}
+
+void write_comparison(const HairComparison& comparison, const ComparisonSources& sources,
+                      const std::string& path)
+{
+    const std::string ext = lower_extension(path);
+    if (ext != ".json" && ext != ".csv")
+        throw InvalidInputException("comparison output '" + path +
+                                    "': unknown extension (expected .json or .csv)");
+    write_file_atomically(path, ext == ".json" ? comparison_json(comparison, sources)
+                                               : comparison_csv(comparison));
+}
+
+} // namespace hair
