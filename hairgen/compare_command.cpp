@@ -18,7 +18,8 @@ namespace {
 
 // Adds one set's options: --<hair> FILE | --<style> FILE, --<seed>, --<units>, --<transform>.
 void add_input_options(CLI::App& cmd, CompareInput& in, const std::string& hair,
-                       const std::string& style, const std::string& seed, const std::string& units,
+                       const std::string& style, const std::string& seed,
+                       const std::string& preview, const std::string& units,
                        const std::string& transform, const std::string& what)
 {
     CLI::Option_group* group =
@@ -30,6 +31,10 @@ void add_input_options(CLI::App& cmd, CompareInput& in, const std::string& hair,
     group->require_option(1);
     cmd.add_option(seed, in.seed, "generate " + what + "'s style with this seed instead of its own")
         ->needs(style_option);
+    cmd.add_option(preview, in.preview,
+                   "generate this fraction of " + what + "'s strands, (0, 1], as generate --preview")
+        ->check(CLI::Range(1e-6, 1.0))
+        ->needs(style_option);
     cmd.add_option(units, in.units,
                    what + "'s file unit (mm, cm, dm, m) when the format has none; converted to "
                           "the head's")
@@ -40,6 +45,21 @@ void add_input_options(CLI::App& cmd, CompareInput& in, const std::string& hair,
                                      "quaternion; translation in head units), applied after "
                                      "the unit conversion")
         ->expected(8);
+}
+
+// `style` on a copy of `head`, as load_style_on_head sets it up.
+StyleOnHead style_on_head(const HeadOptions& head_options, const std::string& style,
+                          const hair::Head& head)
+{
+    StyleOnHead s{style, hair::load_style(style), head, style + " on " + head.source_path()};
+    if (!head_options.scalp.empty())
+        s.doc.scalp = s.head.scalp_triangles();
+    with_context(s.context, [&] {
+        hair::validate_against_head(s.doc, s.head);
+        if (!s.doc.scalp.empty() && s.doc.scalp != s.head.scalp_triangles())
+            s.head.set_scalp(s.doc.scalp);
+    });
+    return s;
 }
 
 hair::SimilarityTransform transform_of(const std::vector<double>& v)
@@ -70,6 +90,7 @@ LoadedSet load_set(const CompareInput& in, const char* name, const StyleOnHead* 
     {
         hair::GenerationOptions gen;
         gen.threads = threads;
+        gen.strand_fraction = in.preview;
         if (in.seed)
         {
             gen.override_seed = true;
@@ -80,6 +101,7 @@ LoadedSet load_set(const CompareInput& in, const char* name, const StyleOnHead* 
         src.path = in.style;
         src.format = "style";
         src.seed = in.seed.value_or(style->doc.seed);
+        src.preview = in.preview;
         src.sha256 = hair::sha256_file(in.style);
     }
     else
@@ -111,10 +133,10 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommandOptions& opt)
         "compare", "compare hair A (a hair file or a style) against a reference B on one head: "
                    "nearest-strand distances at matched arc lengths, length distributions "
                    "(Kolmogorov-Smirnov, Wasserstein), scalp coverage of the roots");
-    add_input_options(*cmd, opt.a, "--hair", "--style", "--seed", "--hair-units",
+    add_input_options(*cmd, opt.a, "--hair", "--style", "--seed", "--preview", "--hair-units",
                       "--hair-transform", "A");
     add_input_options(*cmd, opt.b, "--reference", "--reference-style", "--reference-seed",
-                      "--reference-units", "--reference-transform", "B");
+                      "--reference-preview", "--reference-units", "--reference-transform", "B");
     add_head_options(*cmd, opt.head,
                      "head mesh (OBJ, PLY, STL, OFF); default: a style's head, else the built-in head");
     cmd->add_option("--samples", opt.samples, "arc-length samples per strand (K)")
@@ -130,18 +152,16 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommandOptions& opt)
 
 int run_compare(const CompareCommandOptions& opt)
 {
-    // Styles load on their heads as `generate` loads them; the comparison's head is A's style's,
-    // else B's, else --head or the built-in one. Two styles must be on the same head.
+    // A style loads on its head as `generate` loads it. The comparison's head is A's style's,
+    // else B's, else --head or the built-in one; a second style is generated on a copy of that
+    // head (with its own scalp), which its document must accept (validate_against_head: the same
+    // units and file content).
     std::optional<StyleOnHead> style_a, style_b;
     if (!opt.a.style.empty())
         style_a = load_style_on_head(opt.head, opt.a.style);
     if (!opt.b.style.empty())
-        style_b = load_style_on_head(opt.head, opt.b.style);
-    if (style_a && style_b && style_a->head.content_hash() != style_b->head.content_hash())
-        throw hair::InvalidInputException(
-            "A's style " + opt.a.style + " is on " + style_a->head.source_path() + " and B's style " +
-            opt.b.style + " on " + style_b->head.source_path() +
-            ", another head: compare them on one head (--head)");
+        style_b = style_a ? style_on_head(opt.head, opt.b.style, style_a->head)
+                          : load_style_on_head(opt.head, opt.b.style);
     std::optional<hair::Head> plain_head;
     if (!style_a && !style_b)
         plain_head = load_head_for(opt.head, nullptr, {});
@@ -173,7 +193,7 @@ int run_compare(const CompareCommandOptions& opt)
     const hair::StrandDistances& d = comparison.distances;
     std::printf("hairgen: wrote %s: A %llu strands, B %llu strands; mean nearest-strand distance "
                 "A->B %.6g, B->A %.6g, Hausdorff %.6g %s; lengths KS %.4g (p %.3g), Wasserstein "
-                "%.6g %s; scalp coverage Jaccard %.4g (loaded in %.1f ms, compared in %.1f ms)\n",
+                "%.6g %s; scalp coverage Jaccard %.4g (read or generated in %.1f ms, compared in %.1f ms)\n",
                 opt.out.c_str(), static_cast<unsigned long long>(comparison.strands_a),
                 static_cast<unsigned long long>(comparison.strands_b), d.a_to_b.summary.mean,
                 d.b_to_a.summary.mean, d.hausdorff, head.units().name.c_str(),

@@ -19,6 +19,7 @@ struct CompareInput
     std::string hair;                    //!< a hair file any reader reads
     std::string style;                   //!< a style document, generated as `generate` does
     std::optional<std::uint64_t> seed;   //!< the style's seed override
+    double preview{1.0};                 //!< the fraction of the style's strands generated
     std::string units;                   //!< the hair file's unit (mm, cm, dm, m), if it has none
     std::vector<double> transform;       //!< empty, or scale qw qx qy qz tx ty tz (head units)
 };

@@ -62,6 +62,8 @@ Json to_json(const ComparedSource& s)
     Json j = {{"kind", s.kind}, {"path", s.path}, {"sha256", s.sha256}, {"format", s.format}};
     if (s.seed)
         j["seed"] = *s.seed;
+    if (s.preview)
+        j["preview"] = *s.preview;
     if (s.file_units)
         j["file_units"] = to_json(*s.file_units);
     const SimilarityTransform& t = s.transform;

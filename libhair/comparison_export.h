@@ -18,6 +18,7 @@ struct ComparedSource
     std::string sha256;  //!< of the file's bytes (64 lowercase hex digits), or empty
     std::string format;  //!< hair files: hair_file_format_name; styles: "style"
     std::optional<std::uint64_t> seed;      //!< styles: the seed the strands were generated with
+    std::optional<double> preview;          //!< styles: the fraction of strands generated
     std::optional<LengthUnit> file_units;   //!< the unit the file was read in, when one was given
     SimilarityTransform transform{};        //!< applied to the set after reading, in head units
 };

@@ -69,7 +69,8 @@ struct SampleCloud
 };
 
 // nanoflann's metric, as matched_squared_distance sums it (nanoflann's own L2 adaptor sums in
-// another order), so the tree's answer is the brute-force one to the last bit.
+// another order), so the tree's answer is the brute-force one to the last bit. Leaves of 4 were
+// the fastest on two demo styles (1 to 64 tried; 16 costs 5-10% more, 64 30%).
 struct MatchedL2
 {
     using ElementType = double;
@@ -291,11 +292,23 @@ ResampledStrands resample_strands(const HairStrands& strands, int samples, const
 
 double matched_squared_distance(const double* a, const double* b, int samples)
 {
-    double sum = 0.0;
+    // Four interleaved partial sums, added in a fixed order: the compiler may run the four lanes
+    // in SIMD registers and the result is the same bits either way.
     const std::size_t n = 3 * static_cast<std::size_t>(samples);
-    for (std::size_t i = 0; i < n; ++i)
-        sum += (a[i] - b[i]) * (a[i] - b[i]);
-    return sum;
+    double sum[4] = {0.0, 0.0, 0.0, 0.0};
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4)
+        for (std::size_t k = 0; k < 4; ++k)
+        {
+            const double d = a[i + k] - b[i + k];
+            sum[k] += d * d;
+        }
+    for (std::size_t k = 0; i < n; ++i, ++k)
+    {
+        const double d = a[i] - b[i];
+        sum[k] += d * d;
+    }
+    return (sum[0] + sum[1]) + (sum[2] + sum[3]);
 }
 
 double matched_rms_distance(const double* a, const double* b, int samples)
@@ -354,7 +367,7 @@ NearestStrands nearest_strands(const ResampledStrands& from, const ResampledStra
     out.distance.resize(n);
     run_in_arena(threads, [&] {
         const SampleTree tree(static_cast<int>(dimension), cloud,
-                              nanoflann::KDTreeSingleIndexAdaptorParams(16));
+                              nanoflann::KDTreeSingleIndexAdaptorParams(4));
         tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) {
             NearestResult result;
             tree.findNeighbors(result, from.strand(s), nanoflann::SearchParams());

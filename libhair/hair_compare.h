@@ -73,8 +73,9 @@ struct ResampledStrands
 ResampledStrands resample_strands(const HairStrands& strands, int samples, const char* name = "hair");
 
 //! The squared Euclidean distance of two strands' 3K-vectors of matched samples,
-//! sum_i |a_i - b_i|^2, summed over the 3 K coordinates in order (head units squared). `a` and `b`
-//! point at 3 K coordinates each (ResampledStrands::strand).
+//! sum_i |a_i - b_i|^2 (head units squared), summed in a fixed order (four interleaved partial
+//! sums over the 3 K coordinates, then (s0 + s1) + (s2 + s3)), so that it is the same bits on
+//! every machine. `a` and `b` point at 3 K coordinates each (ResampledStrands::strand).
 double matched_squared_distance(const double* a, const double* b, int samples);
 //! The RMS distance of two strands over their K matched samples:
 //! sqrt(matched_squared_distance / K), head units.

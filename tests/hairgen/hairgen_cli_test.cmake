@@ -148,8 +148,72 @@ expect_contains("${LAST_OUT}" "units: {\"name\":\"cm\"")
 expect_contains("${LAST_OUT}" "bbox_min: [")
 expect_contains("${LAST_OUT}" "length: {\"min\":")
 
+# compare: a style against itself exported to OBJ (distance 0 everywhere, full coverage), against
+# another seed (distances > 0; the same bytes for any thread count), in JSON and in CSV; bad
+# arguments exit 2, a broken reference 3 naming the file. Previews keep the Debug build quick.
+run(0 generate --style ${curly} --preview 0.05 --out curly_preview.obj)
+run(0 compare --style ${curly} --preview 0.05 --reference curly_preview.obj --samples 8
+    --out same.json)
+expect_contains("${LAST_OUT}" "same.json")
+file(READ "${WORK}/same.json" cj)
+string(JSON c_format GET "${cj}" format)
+string(JSON c_version GET "${cj}" version)
+string(JSON c_samples GET "${cj}" options samples)
+string(JSON c_na GET "${cj}" a strands)
+string(JSON c_nb GET "${cj}" b strands)
+string(JSON c_kind_a GET "${cj}" inputs a kind)
+string(JSON c_kind_b GET "${cj}" inputs b format)
+string(JSON c_hausdorff GET "${cj}" strand_distance hausdorff)
+string(JSON c_nearest_0 GET "${cj}" strand_distance a_to_b nearest 0)
+string(JSON c_jaccard GET "${cj}" root_coverage jaccard)
+string(JSON c_fraction_a GET "${cj}" root_coverage fraction_a)
+string(JSON c_fraction_both GET "${cj}" root_coverage fraction_both)
+string(JSON c_wasserstein GET "${cj}" length absolute wasserstein)
+if(NOT c_format STREQUAL "hair-studio-compare" OR NOT c_version EQUAL 1 OR NOT c_samples EQUAL 8
+   OR NOT c_na EQUAL c_nb OR c_na LESS 1000 OR NOT c_kind_a STREQUAL "style"
+   OR NOT c_kind_b STREQUAL "OBJ" OR NOT c_hausdorff EQUAL 0 OR NOT c_nearest_0 EQUAL 0
+   OR NOT c_jaccard EQUAL 1 OR NOT c_fraction_a STREQUAL c_fraction_both
+   OR c_wasserstein GREATER 1e-5)
+  message(FATAL_ERROR "compare of a style with its own OBJ export: format '${c_format}' version "
+          "${c_version}, samples ${c_samples}, strands ${c_na} / ${c_nb}, kinds ${c_kind_a} / "
+          "${c_kind_b}, Hausdorff ${c_hausdorff}, nearest of 0 ${c_nearest_0}, Jaccard ${c_jaccard}, "
+          "coverage ${c_fraction_a} / ${c_fraction_both}, Wasserstein ${c_wasserstein}")
+endif()
+set(seeded_args compare --style ${curly} --preview 0.05 --reference-style ${curly}
+    --reference-seed 7 --reference-preview 0.05)
+run(0 ${seeded_args} --out seeded1.csv --threads 1)
+run(0 ${seeded_args} --out seeded2.csv --threads 2)
+expect_same("${WORK}/seeded1.csv" "${WORK}/seeded2.csv")
+file(STRINGS "${WORK}/seeded1.csv" c_header LIMIT_COUNT 1)
+file(READ "${WORK}/seeded1.csv" c_csv)
+string(REGEX MATCH "\nsymmetric,distance_mean,,([^\n]*)\n" c_match "${c_csv}")
+set(c_mean "${CMAKE_MATCH_1}")
+string(REGEX MATCH "\nsymmetric,hausdorff,,([^\n]*)\n" c_match "${c_csv}")
+set(c_max "${CMAKE_MATCH_1}")
+if(NOT c_header STREQUAL "scope,figure,index,value" OR NOT c_mean GREATER 0
+   OR NOT c_max GREATER c_mean)
+  message(FATAL_ERROR "compare with another seed: header '${c_header}', mean distance '${c_mean}', "
+          "Hausdorff '${c_max}'")
+endif()
+expect_contains("${c_csv}" "\na_to_b,nearest,0,")
+expect_contains("${c_csv}" "\ncoverage,jaccard,,")
+run(2 compare --reference curly_preview.obj --out c.json)
+run(2 compare --style ${curly} --hair curly_preview.obj --reference curly_preview.obj --out c.json)
+run(2 compare --style ${curly} --reference curly_preview.obj --out c.json --samples 1)
+run(2 compare --hair curly_preview.obj --seed 3 --reference curly_preview.obj --out c.json)
+run(3 compare --hair curly_preview.obj --reference curly_preview.obj --out "${WORK}/c.txt")
+expect_contains("${LAST_ERR}" "c.txt")
+file(WRITE "${WORK}/broken_reference.hair" "HAIR")
+run(3 compare --style ${curly} --preview 0.05 --reference "${WORK}/broken_reference.hair"
+    --out broken_compare.json)
+expect_contains("${LAST_ERR}" "broken_reference.hair")
+expect_contains("${LAST_ERR}" "shorter than the 128-byte HAIR header")
+if(EXISTS "${WORK}/broken_compare.json")
+  message(FATAL_ERROR "a broken reference still let hairgen write broken_compare.json")
+endif()
+
 # Help for every subcommand.
-foreach(sub "" generate validate info stats hair-info)
+foreach(sub "" generate validate info stats hair-info compare)
   if(sub STREQUAL "")
     run(0 --help)
   else()
