@@ -32,7 +32,8 @@ void add_input_options(CLI::App& cmd, CompareInput& in, const std::string& hair,
     cmd.add_option(seed, in.seed, "generate " + what + "'s style with this seed instead of its own")
         ->needs(style_option);
     cmd.add_option(preview, in.preview,
-                   "generate this fraction of " + what + "'s strands, (0, 1], as generate --preview")
+                   "generate this fraction of " + what +
+                       "'s strands, (0, 1], as generate --preview")
         ->check(CLI::Range(1e-6, 1.0))
         ->needs(style_option);
     cmd.add_option(units, in.units,
@@ -96,7 +97,8 @@ LoadedSet load_set(const CompareInput& in, const char* name, const StyleOnHead* 
             gen.override_seed = true;
             gen.seed = *in.seed;
         }
-        with_context(style->context, [&] { hair::generate_style(style->doc, head, set.strands, gen); });
+        with_context(style->context,
+                     [&] { hair::generate_style(style->doc, head, set.strands, gen); });
         src.kind = "style";
         src.path = in.style;
         src.format = "style";
@@ -138,13 +140,15 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommandOptions& opt)
     add_input_options(*cmd, opt.b, "--reference", "--reference-style", "--reference-seed",
                       "--reference-preview", "--reference-units", "--reference-transform", "B");
     add_head_options(*cmd, opt.head,
-                     "head mesh (OBJ, PLY, STL, OFF); default: a style's head, else the built-in head");
+                     "head mesh (OBJ, PLY, STL, OFF); default: a style's head, else the "
+                     "built-in head");
     cmd->add_option("--samples", opt.samples, "arc-length samples per strand (K)")
         ->check(CLI::Range(hair::min_compare_samples, hair::max_compare_samples));
     cmd->add_option("--off-scalp-tolerance", opt.off_scalp_tolerance_cm,
                     "a root farther than this from the scalp is off it (cm)")
         ->check(CLI::NonNegativeNumber);
-    cmd->add_option("--threads", opt.threads, "worker threads (0 = all); output does not depend on it")
+    cmd->add_option("--threads", opt.threads,
+                    "worker threads (0 = all); output does not depend on it")
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--out", opt.out, "output .json or .csv")->required();
     return cmd;
@@ -184,7 +188,8 @@ int run_compare(const CompareCommandOptions& opt)
     hair::HairComparison comparison;
     const std::string context = "comparing A = " + a.source.path + " with B = " + b.source.path +
                                 " on " + head.source_path();
-    with_context(context, [&] { comparison = hair::compare_hair(a.strands, b.strands, head, options); });
+    with_context(context,
+                 [&] { comparison = hair::compare_hair(a.strands, b.strands, head, options); });
     const auto t2 = std::chrono::steady_clock::now();
 
     hair::ComparisonSources sources{a.source, b.source, head.source_path(), head.content_hash()};
@@ -193,7 +198,8 @@ int run_compare(const CompareCommandOptions& opt)
     const hair::StrandDistances& d = comparison.distances;
     std::printf("hairgen: wrote %s: A %llu strands, B %llu strands; mean nearest-strand distance "
                 "A->B %.6g, B->A %.6g, Hausdorff %.6g %s; lengths KS %.4g (p %.3g), Wasserstein "
-                "%.6g %s; scalp coverage Jaccard %.4g (read or generated in %.1f ms, compared in %.1f ms)\n",
+                "%.6g %s; scalp coverage Jaccard %.4g (read or generated in %.1f ms, compared "
+                "in %.1f ms)\n",
                 opt.out.c_str(), static_cast<unsigned long long>(comparison.strands_a),
                 static_cast<unsigned long long>(comparison.strands_b), d.a_to_b.summary.mean,
                 d.b_to_a.summary.mean, d.hausdorff, head.units().name.c_str(),

@@ -40,7 +40,9 @@ Json to_json(const NearestStrands& n)
     Json distance = Json::array();
     for (double d : n.distance)
         distance.push_back(value(d));
-    return {{"summary", to_json(n.summary)}, {"nearest", n.nearest}, {"distance", std::move(distance)}};
+    return {{"summary", to_json(n.summary)},
+            {"nearest", n.nearest},
+            {"distance", std::move(distance)}};
 }
 
 Json to_json(const DistributionDistance& d)

@@ -140,29 +140,6 @@ std::vector<double> lengths_of(const HairStrands& strands)
     return std::vector<double>(strands.lengths.begin(), strands.lengths.end());
 }
 
-SampleStatistics statistics_of(const std::vector<double>& v)
-{
-    // Welford's running moments, in index order.
-    SampleStatistics s;
-    s.count = v.size();
-    if (v.empty())
-        return s;
-    double mean = 0.0, m2 = 0.0, lo = v[0], hi = v[0];
-    for (std::size_t i = 0; i < v.size(); ++i)
-    {
-        const double d = v[i] - mean;
-        mean += d / static_cast<double>(i + 1);
-        m2 += d * (v[i] - mean);
-        lo = std::min(lo, v[i]);
-        hi = std::max(hi, v[i]);
-    }
-    s.mean = mean;
-    s.sd = std::sqrt(std::max(m2, 0.0) / static_cast<double>(v.size()));
-    s.min = lo;
-    s.max = hi;
-    return s;
-}
-
 DistributionDistance relative_distance(std::vector<double> a, double mean_a, std::vector<double> b,
                                        double mean_b)
 {
@@ -235,10 +212,12 @@ void check_comparable(const HairStrands& strands, const char* name)
     }
 }
 
-ResampledStrands resample_strands(const HairStrands& strands, int samples, const char* name)
+namespace {
+
+// The figures, on sets and options already checked (compare_hair checks once for all of them).
+
+ResampledStrands resample_checked(const HairStrands& strands, int samples)
 {
-    check_samples(samples);
-    check_comparable(strands, name);
     ResampledStrands out;
     out.samples = samples;
     const auto k = static_cast<std::size_t>(samples);
@@ -246,7 +225,7 @@ ResampledStrands resample_strands(const HairStrands& strands, int samples, const
     tbb::parallel_for(std::size_t{0}, strands.strand_count(), [&](std::size_t s) {
         const float* p = strands.strand_points(s);
         const std::uint32_t m = strands.strand_size(s);
-        auto point = [&](std::uint32_t j, int axis) { return double{p[3 * j + static_cast<std::uint32_t>(axis)]}; };
+        auto point = [&](std::uint32_t j, int axis) { return double{p[3 * j + axis]}; };
         auto chord = [&](std::uint32_t j) {
             const double dx = point(j + 1, 0) - point(j, 0), dy = point(j + 1, 1) - point(j, 1),
                          dz = point(j + 1, 2) - point(j, 2);
@@ -290,6 +269,15 @@ ResampledStrands resample_strands(const HairStrands& strands, int samples, const
     return out;
 }
 
+} // namespace
+
+ResampledStrands resample_strands(const HairStrands& strands, int samples, const char* name)
+{
+    check_samples(samples);
+    check_comparable(strands, name);
+    return resample_checked(strands, samples);
+}
+
 double matched_squared_distance(const double* a, const double* b, int samples)
 {
     // Four interleaved partial sums, added in a fixed order: the compiler may run the four lanes
@@ -324,8 +312,9 @@ DistanceSummary summarize_distances(const std::vector<double>& distances)
         return s;
     for (std::size_t i = 0; i < distances.size(); ++i)
         if (!std::isfinite(distances[i]) || distances[i] < 0.0)
-            throw InvalidInputException("distance summary: distance " + std::to_string(i) + " is " +
-                                        number(distances[i]) + "; distances must be finite and >= 0");
+            throw InvalidInputException("distance summary: distance " + std::to_string(i) +
+                                        " is " + number(distances[i]) +
+                                        "; distances must be finite and >= 0");
     std::vector<double> sorted = distances;
     std::sort(sorted.begin(), sorted.end());
     double sum = 0.0;
@@ -347,7 +336,8 @@ DistanceSummary summarize_distances(const std::vector<double>& distances)
     return s;
 }
 
-NearestStrands nearest_strands(const ResampledStrands& from, const ResampledStrands& to, int threads)
+NearestStrands nearest_strands(const ResampledStrands& from, const ResampledStrands& to,
+                               int threads)
 {
     check_threads(threads);
     if (from.samples != to.samples)
@@ -355,11 +345,18 @@ NearestStrands nearest_strands(const ResampledStrands& from, const ResampledStra
                                     std::to_string(from.samples) + " and " +
                                     std::to_string(to.samples) + " samples; they must match");
     check_samples(from.samples);
+    const std::size_t dimension = 3 * static_cast<std::size_t>(from.samples);
+    if (from.coordinates.size() % dimension != 0 || to.coordinates.size() % dimension != 0)
+    {
+        const char* which = from.coordinates.size() % dimension != 0 ? "first" : "second";
+        throw InvalidInputException(std::string("nearest strands: the ") + which +
+                                    " set's coordinates are not a whole number of strands of 3 x " +
+                                    std::to_string(from.samples) + " doubles");
+    }
     if (from.strand_count() == 0 || to.strand_count() == 0)
         throw InvalidInputException(std::string("nearest strands: the ") +
                                     (from.strand_count() == 0 ? "first" : "second") +
                                     " set has no strands");
-    const std::size_t dimension = 3 * static_cast<std::size_t>(from.samples);
     const SampleCloud cloud{&to, dimension};
     NearestStrands out;
     const std::size_t n = from.strand_count();
@@ -379,16 +376,17 @@ NearestStrands nearest_strands(const ResampledStrands& from, const ResampledStra
     return out;
 }
 
-StrandDistances strand_distances(const HairStrands& a, const HairStrands& b,
-                                 const CompareOptions& options)
+namespace {
+
+StrandDistances distances_checked(const HairStrands& a, const HairStrands& b,
+                                  const CompareOptions& options)
 {
-    validate_compare_options(options);
     StrandDistances out;
     out.samples = options.samples;
     ResampledStrands ra, rb;
     run_in_arena(options.threads, [&] {
-        ra = resample_strands(a, options.samples, "A");
-        rb = resample_strands(b, options.samples, "B");
+        ra = resample_checked(a, options.samples);
+        rb = resample_checked(b, options.samples);
     });
     out.a_to_b = nearest_strands(ra, rb, options.threads);
     out.b_to_a = nearest_strands(rb, ra, options.threads);
@@ -397,6 +395,17 @@ StrandDistances strand_distances(const HairStrands& a, const HairStrands& b,
     out.symmetric = summarize_distances(both);
     out.hausdorff = std::max(out.a_to_b.summary.max, out.b_to_a.summary.max);
     return out;
+}
+
+} // namespace
+
+StrandDistances strand_distances(const HairStrands& a, const HairStrands& b,
+                                 const CompareOptions& options)
+{
+    validate_compare_options(options);
+    check_comparable(a, "A");
+    check_comparable(b, "B");
+    return distances_checked(a, b, options);
 }
 
 DistributionDistance distribution_distance(std::vector<double> a, std::vector<double> b)
@@ -464,25 +473,22 @@ double kolmogorov_survival(double lambda)
     return std::clamp(2.0 * sum, 0.0, 1.0);
 }
 
-LengthComparison length_comparison(const HairStrands& a, const HairStrands& b)
+namespace {
+
+LengthComparison lengths_checked(const HairStrands& a, const HairStrands& b)
 {
-    check_comparable(a, "A");
-    check_comparable(b, "B");
     LengthComparison out;
     std::vector<double> la = lengths_of(a), lb = lengths_of(b);
-    out.a = statistics_of(la);
-    out.b = statistics_of(lb);
+    out.a = length_statistics(a, all_strands(a));
+    out.b = length_statistics(b, all_strands(b));
     out.absolute = distribution_distance(la, lb);
     out.relative = relative_distance(std::move(la), out.a.mean, std::move(lb), out.b.mean);
     return out;
 }
 
-RootCoverage root_coverage(const HairStrands& a, const HairStrands& b, const Head& head,
-                           const CompareOptions& options)
+RootCoverage coverage_checked(const HairStrands& a, const HairStrands& b, const Head& head,
+                              const CompareOptions& options)
 {
-    validate_compare_options(options);
-    check_comparable(a, "A");
-    check_comparable(b, "B");
     StatisticsOptions so;
     so.off_scalp_tolerance_cm = options.off_scalp_tolerance_cm;
     RootDensityMap ma, mb;
@@ -547,6 +553,24 @@ RootCoverage root_coverage(const HairStrands& a, const HairStrands& b, const Hea
     return out;
 }
 
+} // namespace
+
+LengthComparison length_comparison(const HairStrands& a, const HairStrands& b)
+{
+    check_comparable(a, "A");
+    check_comparable(b, "B");
+    return lengths_checked(a, b);
+}
+
+RootCoverage root_coverage(const HairStrands& a, const HairStrands& b, const Head& head,
+                           const CompareOptions& options)
+{
+    validate_compare_options(options);
+    check_comparable(a, "A");
+    check_comparable(b, "B");
+    return coverage_checked(a, b, head, options);
+}
+
 HairComparison compare_hair(const HairStrands& a, const HairStrands& b, const Head& head,
                             const CompareOptions& options)
 {
@@ -560,9 +584,9 @@ HairComparison compare_hair(const HairStrands& a, const HairStrands& b, const He
     out.strands_b = b.strand_count();
     out.points_a = a.point_count();
     out.points_b = b.point_count();
-    out.distances = strand_distances(a, b, options);
-    out.lengths = length_comparison(a, b);
-    out.coverage = root_coverage(a, b, head, options);
+    out.distances = distances_checked(a, b, options);
+    out.lengths = lengths_checked(a, b);
+    out.coverage = coverage_checked(a, b, head, options);
     return out;
 }
 

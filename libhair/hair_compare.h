@@ -70,7 +70,8 @@ struct ResampledStrands
 //! Resamples every strand (ResampledStrands), in parallel.
 //! \throw InvalidInputException for samples outside [min_compare_samples, max_compare_samples] and
 //! as check_comparable (with `name`).
-ResampledStrands resample_strands(const HairStrands& strands, int samples, const char* name = "hair");
+ResampledStrands resample_strands(const HairStrands& strands, int samples,
+                                  const char* name = "hair");
 
 //! The squared Euclidean distance of two strands' 3K-vectors of matched samples,
 //! sum_i |a_i - b_i|^2 (head units squared), summed in a fixed order (four interleaved partial
@@ -186,7 +187,8 @@ struct TriangleCoverage
     double area_cm2{0.0};
     std::uint32_t roots_a{0};
     std::uint32_t roots_b{0};
-    double density_a{0.0};      //!< roots_a / area_cm2, strands per cm^2 (0 for a zero-area triangle)
+    //! roots_a / area_cm2, strands per cm^2 (0 for a zero-area triangle)
+    double density_a{0.0};
     double density_b{0.0};
     double density_difference{0.0};  //!< density_a - density_b, strands per cm^2
 };

@@ -64,9 +64,8 @@ StyleDocument two_wisp_style(const Head& head, std::uint64_t seed, double densit
     const auto& scalp = head.scalp_triangles();
     for (std::uint32_t k = 0; k < 2; ++k)
     {
-        Wisp w = make_wisp(head, 7 + k,
-                           std::vector<std::uint32_t>(scalp.begin() + 12 * k, scalp.begin() + 12 * k + 5),
-                           5 + static_cast<int>(k));
+        std::vector<std::uint32_t> triangles(scalp.begin() + 12 * k, scalp.begin() + 12 * k + 5);
+        Wisp w = make_wisp(head, 7 + k, std::move(triangles), 5 + static_cast<int>(k));
         w.params.density = density;
         w.params.max_offset = 0.2;
         w.params.offset_growth = 0.05;
@@ -448,7 +447,8 @@ TEST(HairCompare, TwoDisjointHalvesOfTheScalpCoverHalfEachAndNothingInCommon)
         ASSERT_EQ(t.roots_a, is_left ? (t.triangle == above ? 2u : 1u) : 0u) << t.triangle;
         ASSERT_EQ(t.roots_b, is_left ? 0u : 2u);
         EXPECT_DOUBLE_EQ(t.density_a, t.roots_a / t.area_cm2);
-        EXPECT_DOUBLE_EQ(t.density_difference, (static_cast<double>(t.roots_a) - static_cast<double>(t.roots_b)) / t.area_cm2);
+        const double difference = static_cast<double>(t.roots_a) - static_cast<double>(t.roots_b);
+        EXPECT_DOUBLE_EQ(t.density_difference, difference / t.area_cm2);
     }
     // A against all of it: the Jaccard index is A's share of the scalp.
     HairStrands all = strands_from([&] {
@@ -542,8 +542,10 @@ TEST(HairCompare, ComparisonFilesHoldEveryFigureAsJsonAndTidyCsv)
     const std::uint32_t t0 = c.coverage.triangles.front().triangle;
     EXPECT_TRUE(contains(csv, "\ntriangle,density_difference," + std::to_string(t0) + ","));
     // NaN is null in JSON and empty in CSV.
-    const HairComparison flat = compare_hair(a, strands_from({{{0, 0, 0}}, {{1, 0, 0}}}), head, options);
-    EXPECT_TRUE(nlohmann::json::parse(comparison_json(flat, sources))["length"]["relative"]["ks_statistic"].is_null());
+    const HairStrands points = strands_from({{{0, 0, 0}}, {{1, 0, 0}}});
+    const HairComparison flat = compare_hair(a, points, head, options);
+    const nlohmann::json flat_json = nlohmann::json::parse(comparison_json(flat, sources));
+    EXPECT_TRUE(flat_json["length"]["relative"]["ks_statistic"].is_null());
     EXPECT_TRUE(contains(comparison_csv(flat), "\nrelative_length,ks_statistic,,\n"));
     EXPECT_TRUE(contains(error_of([&] { write_comparison(c, sources, "out.txt"); }), "out.txt"));
 }
@@ -600,5 +602,9 @@ TEST(HairCompare, BadInputGivesTypedErrorsNamingWhatIsWrong)
                              distribution_distance({1.0}, {2.0, std::nan("")});
                          }),
                          "sample B value 1 is not finite"));
-    EXPECT_TRUE(contains(error_of([&] { summarize_distances({1.0, -0.5}); }), "distance 1 is -0.5"));
+    EXPECT_TRUE(contains(error_of([&] { summarize_distances({1.0, -0.5}); }),
+                         "distance 1 is -0.5"));
+    const ResampledStrands ragged{4, std::vector<double>(13)};
+    EXPECT_TRUE(contains(error_of([&] { nearest_strands(ragged, r4); }),
+                         "first set's coordinates are not a whole number of strands of 3 x 4"));
 }
