@@ -7,8 +7,8 @@
 // scalp. docs/compare.md defines every figure with its formula and units.
 //
 // One function per figure (strand_distances, length_comparison, root_coverage) and the bundle
-// compare_hair; the statistics dock, the Python module and `hairgen compare` call them. Nothing
-// here prints; every result is the same, bit for bit, for any thread count.
+// compare_hair, for `hairgen compare`, the application's docks and the Python module alike.
+// Nothing here prints; every result is the same, bit for bit, for any thread count.
 
 #include <cstdint>
 #include <vector>
