@@ -1,5 +1,7 @@
-add_executable(hairgen main.cpp cli_common.cpp stats_command.cpp)
-target_link_libraries(hairgen PRIVATE libhair CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(hairgen main.cpp cli_common.cpp reproduce_command.cpp stats_command.cpp
+                       sweep_command.cpp)
+target_link_libraries(hairgen PRIVATE libhair libhair_build_info CLI11::CLI11
+                                      nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(hairgen PRIVATE
   HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data" HAIR_VERSION="${PROJECT_VERSION}")
 hair_target_warnings(hairgen)

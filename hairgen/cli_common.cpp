@@ -1,10 +1,12 @@
 #include "cli_common.h"
 
 #include <cctype>
+#include <charconv>
 #include <cstdlib>
 #include <optional>
 #include <system_error>
 
+#include "libhair/build_info.h"
 #include "libhair/hair_export.h"
 #include "libhair/units.h"
 
@@ -95,6 +97,54 @@ void check_output(const fs::path& out, const char* what, const std::vector<fs::p
         if (fs::exists(out, ec) && fs::equivalent(out, in, ec))
             throw hair::InvalidInputException(out.string() + ": " + what +
                                               " would overwrite the input file " + in.string());
+}
+
+std::string format_number(double v)
+{
+    char buffer[64];
+    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
+    return std::string(buffer, result.ptr);
+}
+
+std::string output_format(const fs::path& out)
+{
+    const std::string ext = lower_extension(out);
+    return ext.empty() ? ext : ext.substr(1);
+}
+
+hair::ProgramInfo program_info()
+{
+    return hair::ProgramInfo{"hairgen", hair::build_version(), hair::build_git_commit()};
+}
+
+std::vector<std::string> canonical_head_arguments(const StyleOnHead& loaded,
+                                                  const HeadOptions& options)
+{
+    const hair::LengthUnit& units = loaded.head.units();
+    std::vector<std::string> args = {"--head",
+                                     fs::path(loaded.head.source_path()).lexically_normal().string(),
+                                     "--units", units.name};
+    if (units.name == "unitless")
+        args.insert(args.end(), {"--scale", format_number(units.cm_per_unit)});
+    if (!options.scalp.empty())
+        args.insert(args.end(), {"--scalp", fs::path(options.scalp).lexically_normal().string()});
+    return args;
+}
+
+hair::Provenance base_provenance(const StyleOnHead& loaded, const HeadOptions& options)
+{
+    hair::Provenance p;
+    p.program = program_info();
+    p.style = {loaded.style_path.lexically_normal().string(),
+               hair::sha256_file(loaded.style_path.string())};
+    p.head = {fs::path(loaded.head.source_path()).lexically_normal().string(),
+              loaded.head.content_hash()};
+    p.units = loaded.head.units();
+    if (!options.scalp.empty())
+        p.scalp = hair::InputFile{fs::path(options.scalp).lexically_normal().string(),
+                                  hair::sha256_file(options.scalp)};
+    p.style_seed = loaded.doc.seed;
+    return p;
 }
 
 } // namespace hairgen

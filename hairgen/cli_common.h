@@ -10,6 +10,7 @@
 
 #include "libhair/errors.h"
 #include "libhair/head.h"
+#include "libhair/provenance.h"
 #include "libhair/style_document.h"
 
 namespace hairgen {
@@ -75,5 +76,25 @@ std::string lower_extension(const std::filesystem::path& p);
 //! hair format), and never one of the inputs. \throw hair::InvalidInputException.
 void check_output(const std::filesystem::path& out, const char* what,
                   const std::vector<std::filesystem::path>& inputs, bool summary);
+
+//! Shortest text that reads back to `v` ("80", "0.15").
+std::string format_number(double v);
+
+//! The format name of an output path: its lower-case extension without the dot ("obj", "csv").
+std::string output_format(const std::filesystem::path& out);
+
+//! hairgen itself, for provenance records: name, project version, git commit (build_info.h).
+hair::ProgramInfo program_info();
+
+//! The head options that load `loaded`'s head again, explicitly: --head H --units U [--scale S]
+//! [--scalp F] (the canonical form provenance records give).
+std::vector<std::string> canonical_head_arguments(const StyleOnHead& loaded,
+                                                  const HeadOptions& options);
+
+//! A provenance record with what every output of `loaded` shares filled in: the program, the
+//! style and head files (paths as given or resolved, lexically normalised, and their SHA-256), the
+//! head's units, the --scalp file, the style's seed. The caller sets the command, the output, the
+//! seed override and the parameters.
+hair::Provenance base_provenance(const StyleOnHead& loaded, const HeadOptions& options);
 
 } // namespace hairgen

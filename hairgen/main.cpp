@@ -14,7 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_common.h"
+#include "reproduce_command.h"
 #include "stats_command.h"
+#include "sweep_command.h"
 #include "libhair/errors.h"
 #include "libhair/hair_export.h"
 #include "libhair/head.h"
@@ -58,6 +60,32 @@ int run_generate(const GenerateOptions& opt)
     if (!opt.keys.empty())
         check_output(opt.keys, "--keys", inputs, false);
 
+    // One record for every output of this command; only the output it describes differs.
+    hair::Provenance record = base_provenance(loaded, opt.head);
+    record.command = {"generate", "--style", record.style.path};
+    const std::vector<std::string> head_args = canonical_head_arguments(loaded, opt.head);
+    record.command.insert(record.command.end(), head_args.begin(), head_args.end());
+    record.command.insert(record.command.end(), {"--out", out.lexically_normal().string()});
+    if (opt.seed)
+        record.command.insert(record.command.end(), {"--seed", std::to_string(*opt.seed)});
+    record.command.insert(record.command.end(), {"--threads", std::to_string(opt.threads), "--preview",
+                                                 format_number(opt.preview)});
+    if (!opt.stats.empty())
+        record.command.insert(record.command.end(),
+                              {"--stats", fs::path(opt.stats).lexically_normal().string()});
+    if (!opt.keys.empty())
+        record.command.insert(record.command.end(),
+                              {"--keys", fs::path(opt.keys).lexically_normal().string()});
+    record.seed_override = opt.seed;
+    record.preview = opt.preview;
+    record.threads = opt.threads;
+    const auto record_for = [&](hair::OutputKind kind, const fs::path& path) {
+        hair::Provenance r = record;
+        r.output = kind;
+        r.output_format = output_format(path);
+        return r;
+    };
+
     hair::GenerationOptions gen;
     gen.threads = opt.threads;
     gen.strand_fraction = opt.preview;
@@ -70,14 +98,19 @@ int run_generate(const GenerateOptions& opt)
     const auto t0 = std::chrono::steady_clock::now();
     with_context(context, [&] { hair::generate_style(doc, head, strands, gen); });
     const auto t1 = std::chrono::steady_clock::now();
-    hair::write_hair(strands, head.units(), out.string());
+    const hair::Provenance hair_record = record_for(hair::OutputKind::Hair, out);
+    hair::write_hair(strands, head.units(), out.string(), &hair_record);
     if (!opt.stats.empty())
-        hair::write_summary(strands, opt.stats);
+    {
+        const hair::Provenance summary_record = record_for(hair::OutputKind::Summary, opt.stats);
+        hair::write_summary(strands, opt.stats, &summary_record);
+    }
     if (!opt.keys.empty())
     {
         hair::HairStrands keys;
         hair::key_strands(doc, head, keys);
-        hair::write_hair(keys, head.units(), opt.keys);
+        const hair::Provenance keys_record = record_for(hair::OutputKind::Keys, opt.keys);
+        hair::write_hair(keys, head.units(), opt.keys, &keys_record);
     }
     const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
     std::printf("hairgen: wrote %s: %zu wisps, %zu strands, %zu points (generated in %.1f ms)\n",
@@ -178,6 +211,10 @@ int main(int argc, char** argv)
 
     StatsOptions stats;
     CLI::App* stats_command = add_stats_command(app, stats);
+    ReproduceOptions reproduce;
+    CLI::App* reproduce_command = add_reproduce_command(app, reproduce);
+    SweepOptions sweep;
+    CLI::App* sweep_command = add_sweep_command(app, sweep);
 
     app.require_subcommand(0, 1);
     try
@@ -198,6 +235,10 @@ int main(int argc, char** argv)
             return run_info(info_head, info_json);
         if (*stats_command)
             return run_stats(stats);
+        if (*reproduce_command)
+            return run_reproduce(reproduce);
+        if (*sweep_command)
+            return run_sweep(sweep, argv[0]);
         return run_generate(gen);
     }
     catch (const hair::HairError& e)

@@ -43,6 +43,22 @@ int run_stats(const StatsOptions& opt)
     options.bins = opt.bins;
     options.seed = opt.seed;
 
+    hair::Provenance record = base_provenance(loaded, opt.head);
+    record.command = {"stats", "--style", record.style.path};
+    const std::vector<std::string> head_args = canonical_head_arguments(loaded, opt.head);
+    record.command.insert(record.command.end(), head_args.begin(), head_args.end());
+    record.command.insert(record.command.end(), {"--out", fs::path(opt.out).lexically_normal().string(),
+                                                 "--bins", std::to_string(opt.bins)});
+    if (opt.seed)
+        record.command.insert(record.command.end(), {"--seed", std::to_string(*opt.seed)});
+    record.command.insert(record.command.end(), {"--threads", std::to_string(opt.threads)});
+    record.output = hair::OutputKind::Statistics;
+    record.output_format = output_format(opt.out);
+    record.seed_override = opt.seed;
+    record.statistics = hair::StatisticsSettings{options.bins, options.min_expected,
+                                                 options.off_scalp_tolerance_cm};
+    record.threads = opt.threads;
+
     hair::HairStrands strands;
     hair::StyleStatistics stats;
     const auto t0 = std::chrono::steady_clock::now();
@@ -51,7 +67,7 @@ int run_stats(const StatsOptions& opt)
     with_context(loaded.context,
                  [&] { stats = hair::style_statistics(loaded.doc, loaded.head, strands, options); });
     const auto t2 = std::chrono::steady_clock::now();
-    hair::write_statistics(stats, opt.out);
+    hair::write_statistics(stats, opt.out, &record);
     using ms = std::chrono::duration<double, std::milli>;
     std::printf("hairgen: wrote %s: %zu wisps, %zu strands (generated in %.1f ms, statistics in "
                 "%.1f ms)\n",

@@ -21,13 +21,18 @@ add_library(libhair
   hair_statistics.cpp
   hair_strands.cpp
   head.cpp
+  json_reader.cpp
   mesh.cpp
+  parameter_sweep.cpp
+  provenance.cpp
   root_sampling.cpp
   rotation_minimizing_frames.cpp
   statistics_export.cpp
   style_document.cpp
   style_editing.cpp
   styling_frame.cpp
+  sweep_definition.cpp
+  sweep_row.cpp
   symmetry_plane.cpp
   units.cpp
   wisp_generator.cpp
@@ -52,3 +57,25 @@ hair_target_warnings(libhair)
 if(HAIR_BUILD_PYTHON)
   set_target_properties(libhair PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
+
+# build_info.h: the version and `git describe` of the sources, in a file generated at every build
+# and rewritten only when it changes (cmake/write_build_info.cmake), in a library of its own that
+# libhair does not link: a new commit recompiles one file and relinks the programs that use it.
+find_package(Git QUIET)
+set(HAIR_BUILD_INFO_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp)
+set(HAIR_BUILD_INFO_COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DOUTPUT=${HAIR_BUILD_INFO_CPP} -DVERSION=${PROJECT_VERSION} -DGIT_EXECUTABLE=${GIT_EXECUTABLE}
+    -P ${CMAKE_SOURCE_DIR}/cmake/write_build_info.cmake)
+execute_process(COMMAND ${HAIR_BUILD_INFO_COMMAND})
+add_custom_target(libhair_build_info_update
+  COMMAND ${HAIR_BUILD_INFO_COMMAND}
+  BYPRODUCTS ${HAIR_BUILD_INFO_CPP}
+  COMMENT "Checking the git commit for build_info.h"
+  VERBATIM)
+add_library(libhair_build_info STATIC ${HAIR_BUILD_INFO_CPP})
+add_dependencies(libhair_build_info libhair_build_info_update)
+target_include_directories(libhair_build_info PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+if(HAIR_BUILD_PYTHON)
+  set_target_properties(libhair_build_info PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
+hair_target_warnings(libhair_build_info)

@@ -303,8 +303,10 @@ void write_hair_file(const HairStrands& strands, const std::string& path, const 
     out.close();
 }
 
-void write_obj_polylines(const HairStrands& strands, const std::string& path)
+void write_obj_polylines(const HairStrands& strands, const std::string& path,
+                         const Provenance* provenance)
 {
+    const std::string record = provenance ? provenance_json_line(*provenance) : std::string();
     check_strand_layout(strands);
     check_strands(strands, 2, "OBJ");
 
@@ -316,6 +318,12 @@ void write_obj_polylines(const HairStrands& strands, const std::string& path)
     out.put(" points, ");
     out.put_number(strands.wisps.size());
     out.put(" wisps\n# one object per wisp, one 'l' per strand (global 1-based vertex indices)\n");
+    if (provenance)
+    {
+        out.put("# hair-studio-provenance ");
+        out.put(record);
+        out.put('\n');
+    }
     for (const HairStrands::WispRange& range : strands.wisps)
     {
         out.put("o wisp_");
@@ -349,9 +357,19 @@ void write_obj_polylines(const HairStrands& strands, const std::string& path)
     out.close();
 }
 
-void write_usda_curves(const HairStrands& strands, const LengthUnit& units, const std::string& path)
+void write_usda_curves(const HairStrands& strands, const LengthUnit& units, const std::string& path,
+                       const Provenance* provenance)
 {
     const double mpu = meters_per_unit(units);
+    std::string record;
+    if (provenance)
+        for (const char c : provenance_json_line(*provenance))
+        {
+            // A USD string: backslash escapes; the JSON line has no newline or control character.
+            if (c == '\\' || c == '"')
+                record += '\\';
+            record += c;
+        }
     check_strand_layout(strands);
     check_strands(strands, 2, "USDA");
     std::set<std::uint32_t> ids;
@@ -362,7 +380,14 @@ void write_usda_curves(const HairStrands& strands, const LengthUnit& units, cons
     const float width = static_cast<float>(usd_strand_width_cm / units.cm_per_unit);
 
     OutputFile out(path);
-    out.put("#usda 1.0\n(\n    defaultPrim = \"Hair\"\n    metersPerUnit = ");
+    out.put("#usda 1.0\n(\n");
+    if (provenance)
+    {
+        out.put("    customLayerData = {\n        string hairStudioProvenance = \"");
+        out.put(record);
+        out.put("\"\n    }\n");
+    }
+    out.put("    defaultPrim = \"Hair\"\n    metersPerUnit = ");
     put_meters_per_unit(out, mpu);
     out.put("\n    upAxis = \"Y\"\n)\n\ndef Xform \"Hair\"\n{\n");
     bool first_prim = true;
@@ -427,18 +452,25 @@ void write_usda_curves(const HairStrands& strands, const LengthUnit& units, cons
     out.close();
 }
 
-void write_hair(const HairStrands& strands, const LengthUnit& units, const std::string& path)
+void write_hair(const HairStrands& strands, const LengthUnit& units, const std::string& path,
+                const Provenance* provenance)
 {
     switch (hair_format_from_path(path))
     {
     case HairFormat::Hair:
-        write_hair_file(strands, path);
+        if (!provenance)
+        {
+            write_hair_file(strands, path);
+            return;
+        }
+        write_hair_file(strands, path, hair_info_provenance_reference(*provenance));
+        write_provenance_sidecar(path, *provenance);
         return;
     case HairFormat::Obj:
-        write_obj_polylines(strands, path);
+        write_obj_polylines(strands, path, provenance);
         return;
     case HairFormat::Usda:
-        write_usda_curves(strands, units, path);
+        write_usda_curves(strands, units, path, provenance);
         return;
     }
 }
@@ -484,7 +516,7 @@ std::vector<WispSummary> summarize(const HairStrands& strands)
     return result;
 }
 
-void write_summary(const HairStrands& strands, const std::string& path)
+void write_summary(const HairStrands& strands, const std::string& path, const Provenance* provenance)
 {
     const std::string ext = lower_extension(path);
     if (ext != ".json" && ext != ".csv")
@@ -510,6 +542,8 @@ void write_summary(const HairStrands& strands, const std::string& path)
         nlohmann::ordered_json doc;
         doc["format"] = "hair-studio-summary";
         doc["version"] = 1;
+        if (provenance)
+            doc["provenance"] = nlohmann::ordered_json::parse(provenance_json_line(*provenance));
         doc["strands"] = strands.strand_count();
         doc["points"] = strands.point_count();
         doc["wisps"] = std::move(wisps);
@@ -539,6 +573,8 @@ void write_summary(const HairStrands& strands, const std::string& path)
         out.put('\n');
     }
     out.close();
+    if (provenance)
+        write_provenance_sidecar(path, *provenance);
 }
 
 } // namespace hair

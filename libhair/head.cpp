@@ -366,6 +366,23 @@ std::vector<std::uint32_t> read_index_list(const std::string& path)
     return out;
 }
 
+namespace {
+
+std::string hex_digest(const unsigned char* digest, unsigned int length)
+{
+    static const char* hex = "0123456789abcdef";
+    std::string out;
+    out.reserve(2 * length);
+    for (unsigned int i = 0; i < length; ++i)
+    {
+        out.push_back(hex[digest[i] >> 4]);
+        out.push_back(hex[digest[i] & 0xf]);
+    }
+    return out;
+}
+
+} // namespace
+
 std::string sha256_file(const std::string& path)
 {
     std::ifstream in(path, std::ios::binary);
@@ -388,15 +405,17 @@ std::string sha256_file(const std::string& path)
     unsigned int length = 0;
     if (EVP_DigestFinal_ex(ctx.get(), digest.data(), &length) != 1)
         throw IOException(path + ": SHA-256 finalisation failed");
-    static const char* hex = "0123456789abcdef";
-    std::string out;
-    out.reserve(2 * length);
-    for (unsigned int i = 0; i < length; ++i)
-    {
-        out.push_back(hex[digest[i] >> 4]);
-        out.push_back(hex[digest[i] & 0xf]);
-    }
-    return out;
+    return hex_digest(digest.data(), length);
+}
+
+std::string sha256_hex(std::string_view bytes)
+{
+    std::array<unsigned char, EVP_MAX_MD_SIZE> digest{};
+    unsigned int length = 0;
+    // EVP_Digest is a one-shot init/update/final; it only fails when OpenSSL cannot allocate.
+    if (EVP_Digest(bytes.data(), bytes.size(), digest.data(), &length, EVP_sha256(), nullptr) != 1)
+        throw IOException("SHA-256 of " + std::to_string(bytes.size()) + " bytes failed");
+    return hex_digest(digest.data(), length);
 }
 
 } // namespace hair

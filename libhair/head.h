@@ -4,6 +4,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -109,5 +110,8 @@ std::vector<std::uint32_t> read_index_list(const std::string& path);
 //! SHA-256 of a file's bytes as 64 lowercase hex digits.
 //! \throw IOException when the file cannot be read.
 std::string sha256_file(const std::string& path);
+
+//! SHA-256 of `bytes` as 64 lowercase hex digits. \throw IOException when OpenSSL fails.
+std::string sha256_hex(std::string_view bytes);
 
 } // namespace hair

@@ -251,7 +251,7 @@ void write_text(const std::string& path, const std::string& text)
 
 } // namespace
 
-std::string statistics_json(const StyleStatistics& st)
+std::string statistics_json(const StyleStatistics& st, const Provenance* provenance)
 {
     Json style = {
         {"wisp_count", st.wisps.size()},
@@ -279,6 +279,8 @@ std::string statistics_json(const StyleStatistics& st)
     Json doc;
     doc["format"] = "hair-studio-stats";
     doc["version"] = 1;
+    if (provenance)
+        doc["provenance"] = Json::parse(provenance_json_line(*provenance));
     doc["style_name"] = st.style_name;
     doc["seed"] = st.seed;
     doc["units"] = {{"name", st.units.name}, {"cm_per_unit", st.units.cm_per_unit}};
@@ -320,13 +322,21 @@ std::string statistics_csv(const StyleStatistics& st)
     return t.take();
 }
 
-void write_statistics(const StyleStatistics& stats, const std::string& path)
+void write_statistics(const StyleStatistics& stats, const std::string& path,
+                      const Provenance* provenance)
 {
     const std::string ext = lower_extension(path);
     if (ext != ".json" && ext != ".csv")
         throw InvalidInputException("statistics output '" + path +
                                     "': unknown extension (expected .json or .csv)");
-    write_text(path, ext == ".json" ? statistics_json(stats) : statistics_csv(stats));
+    if (ext == ".json")
+    {
+        write_text(path, statistics_json(stats, provenance));
+        return;
+    }
+    write_text(path, statistics_csv(stats));
+    if (provenance)
+        write_provenance_sidecar(path, *provenance);
 }
 
 } // namespace hair

@@ -3,13 +3,15 @@
 #include <string>
 
 #include "hair_statistics.h"
+#include "provenance.h"
 
 namespace hair {
 
 //! The statistics of a style as JSON text (`"format":"hair-studio-stats","version":1`), every
 //! figure of StyleStatistics nested as docs/statistics.md lays out; NaN figures are null. Doubles
-//! are written so that they read back exactly.
-std::string statistics_json(const StyleStatistics& stats);
+//! are written so that they read back exactly. A provenance record (null = none) goes in a
+//! "provenance" object after "version".
+std::string statistics_json(const StyleStatistics& stats, const Provenance* provenance = nullptr);
 
 //! The same figures as one tidy CSV table, one value a row: `scope,wisp_id,figure,index,value`
 //! (scope `style` or `wisp`; wisp_id empty for the style; index = bin, control point index or
@@ -17,8 +19,11 @@ std::string statistics_json(const StyleStatistics& stats);
 std::string statistics_csv(const StyleStatistics& stats);
 
 //! Writes statistics_json or statistics_csv by the extension of `path` (.json or .csv, any case).
-//! A file whose writing fails is removed.
+//! A file whose writing fails is removed. A record goes in the JSON, or beside the CSV in its
+//! sidecar `<file>.provenance.json` (written atomically after the CSV), so that the CSV stays one
+//! numeric table.
 //! \throw InvalidInputException for another extension; IOException when writing fails.
-void write_statistics(const StyleStatistics& stats, const std::string& path);
+void write_statistics(const StyleStatistics& stats, const std::string& path,
+                      const Provenance* provenance = nullptr);
 
 } // namespace hair

@@ -1,0 +1,124 @@
+#include "reproduce_command.h"
+
+#include <cstdio>
+
+#include "sweep_command.h"
+#include "libhair/hair_export.h"
+#include "libhair/hair_statistics.h"
+#include "libhair/parameter_sweep.h"
+#include "libhair/statistics_export.h"
+#include "libhair/sweep_row.h"
+#include "libhair/wisp_generator.h"
+
+namespace fs = std::filesystem;
+
+namespace hairgen {
+
+CLI::App* add_reproduce_command(CLI::App& app, ReproduceOptions& opt)
+{
+    CLI::App* cmd = app.add_subcommand(
+        "reproduce", "re-run what a provenance record describes and write the same output, bit for "
+                     "bit (after checking the input files' SHA-256)");
+    cmd->add_option("record", opt.record,
+                    "a provenance record (.provenance.json), or an output that carries one "
+                    "(.obj, .usda, .json; .hair and .csv through their sidecar)")
+        ->required();
+    cmd->add_option("--out", opt.out, "the output to write (the record's format)")->required();
+    cmd->add_option("--style", opt.style, "the style file, instead of the record's path");
+    cmd->add_option("--head", opt.head, "the head file, instead of the record's path");
+    cmd->add_option("--scalp", opt.scalp, "the scalp file, instead of the record's path");
+    return cmd;
+}
+
+int run_reproduce(const ReproduceOptions& opt)
+{
+    const hair::Provenance record = hair::read_provenance(opt.record);
+    const std::string wanted = "." + record.output_format;
+    if (lower_extension(opt.out) != wanted)
+        throw hair::InvalidInputException(opt.out + ": --out must end in " + wanted + ": the record (" +
+                                          opt.record + ") describes a " + record.output_format + " " +
+                                          hair::to_string(record.output) + " output");
+    if (!opt.scalp.empty() && !record.scalp)
+        throw hair::InvalidInputException(opt.scalp + ": --scalp given, but the record (" + opt.record +
+                                          ") was made with the style's own scalp");
+
+    // The inputs must be the recorded files, wherever they are now.
+    const std::string style_path = opt.style.empty() ? record.style.path : opt.style;
+    const std::string head_path = opt.head.empty() ? record.head.path : opt.head;
+    hair::check_input_file(record.style, style_path, "style");
+    hair::check_input_file(record.head, head_path, "head");
+    HeadOptions head;
+    head.path = head_path;
+    head.units = record.units.name;
+    head.scale = record.units.cm_per_unit;
+    if (record.scalp)
+    {
+        head.scalp = opt.scalp.empty() ? record.scalp->path : opt.scalp;
+        hair::check_input_file(*record.scalp, head.scalp, "scalp");
+    }
+    const StyleOnHead loaded = load_style_on_head(head, style_path);
+    check_output(opt.out, "--out", {loaded.style_path, loaded.head.source_path()},
+                 record.output != hair::OutputKind::Hair && record.output != hair::OutputKind::Keys);
+
+    hair::StyleDocument doc = loaded.doc;
+    if (record.sweep)
+        with_context(loaded.context, [&] { doc = hair::apply_settings(doc, record.sweep->settings); });
+    hair::GenerationOptions gen;
+    gen.threads = record.threads;
+    gen.strand_fraction = record.preview;
+    gen.override_seed = record.seed_override.has_value();
+    gen.seed = record.seed();
+    hair::HairStrands strands;
+    const auto generate = [&] {
+        with_context(loaded.context, [&] { hair::generate_style(doc, loaded.head, strands, gen); });
+    };
+    hair::StatisticsOptions options;
+    if (record.statistics)
+    {
+        options.bins = record.statistics->bins;
+        options.min_expected = record.statistics->min_expected;
+        options.off_scalp_tolerance_cm = record.statistics->off_scalp_tolerance_cm;
+    }
+    options.seed = record.seed_override;
+
+    switch (record.output)
+    {
+    case hair::OutputKind::Hair:
+        generate();
+        hair::write_hair(strands, loaded.head.units(), opt.out, &record);
+        break;
+    case hair::OutputKind::Keys:
+        with_context(loaded.context, [&] { hair::key_strands(doc, loaded.head, strands); });
+        hair::write_hair(strands, loaded.head.units(), opt.out, &record);
+        break;
+    case hair::OutputKind::Summary:
+        generate();
+        hair::write_summary(strands, opt.out, &record);
+        break;
+    case hair::OutputKind::Statistics: {
+        generate();
+        hair::StyleStatistics stats;
+        with_context(loaded.context,
+                     [&] { stats = hair::style_statistics(doc, loaded.head, strands, options); });
+        hair::write_statistics(stats, opt.out, &record);
+        break;
+    }
+    case hair::OutputKind::SweepRow: {
+        const hair::SweepRun run{record.sweep->run, record.seed(), record.sweep->settings};
+        hair::SweepRow row;
+        // measure_sweep_run applies the settings itself, to the style as loaded.
+        with_context(loaded.context, [&] {
+            row = hair::measure_sweep_run(loaded.doc, loaded.head, run, options, record.threads, strands);
+        });
+        write_sweep_row(opt.out, row, record);
+        break;
+    }
+    }
+    std::printf("hairgen: reproduced %s (%s %s output of `hairgen %s`, seed %llu): %zu strands\n",
+                opt.out.c_str(), record.output_format.c_str(), hair::to_string(record.output),
+                record.command.front().c_str(), static_cast<unsigned long long>(record.seed()),
+                strands.strand_count());
+    return 0;
+}
+
+} // namespace hairgen

@@ -1,0 +1,557 @@
+#include "provenance.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "atomic_file.h"
+#include "errors.h"
+#include "hair_statistics.h"
+#include "head.h"
+#include "json_reader.h"
+#include "provenance_json.h"
+
+namespace hair {
+
+namespace {
+
+using detail::Json;
+using detail::JsonReader;
+
+constexpr const char* hair_reference_prefix = "Hair Studio; provenance in sidecar .provenance.json, sha256:";
+constexpr std::size_t hair_reference_digits = 24;
+constexpr const char* obj_comment_prefix = "# hair-studio-provenance ";
+constexpr const char* usda_key = "string hairStudioProvenance = \"";
+
+constexpr std::array<std::pair<OutputKind, const char*>, 5> kind_names = {{
+    {OutputKind::Hair, "hair"},
+    {OutputKind::Keys, "keys"},
+    {OutputKind::Summary, "summary"},
+    {OutputKind::Statistics, "statistics"},
+    {OutputKind::SweepRow, "sweep_row"},
+}};
+
+bool is_sha256(const std::string& s)
+{
+    return s.size() == 64 && std::all_of(s.begin(), s.end(), [](char c) {
+               return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+           });
+}
+
+[[noreturn]] void invalid(const std::string& field, const std::string& message)
+{
+    throw InvalidInputException("provenance record: " + field + ": " + message);
+}
+
+} // namespace
+
+namespace detail {
+
+Json input_file_json(const InputFile& f)
+{
+    return {{"path", f.path}, {"sha256", f.sha256}};
+}
+
+Json inputs_json(const InputFile& style, const InputFile& head, const LengthUnit& units,
+                 const std::optional<InputFile>& scalp)
+{
+    Json inputs = Json::object();
+    inputs["style"] = input_file_json(style);
+    Json h = input_file_json(head);
+    h["units"] = {{"name", units.name}, {"cm_per_unit", units.cm_per_unit}};
+    inputs["head"] = std::move(h);
+    inputs["scalp"] = scalp ? input_file_json(*scalp) : Json(nullptr);
+    return inputs;
+}
+
+Json statistics_settings_json(const StatisticsSettings& s)
+{
+    return {{"bins", s.bins},
+            {"min_expected", s.min_expected},
+            {"off_scalp_tolerance_cm", s.off_scalp_tolerance_cm}};
+}
+
+InputFile read_input_file(const JsonReader& reader, const Json& j, const std::string& path,
+                          bool with_units)
+{
+    reader.expect_object(j, path);
+    if (with_units)
+        reader.reject_unknown_keys(j, path, {"path", "sha256", "units"});
+    else
+        reader.reject_unknown_keys(j, path, {"path", "sha256"});
+    InputFile f;
+    f.path = reader.string_field(reader.required(j, "path", path), JsonReader::join(path, "path"));
+    if (f.path.empty())
+        reader.fail(JsonReader::join(path, "path"), "must not be empty");
+    f.sha256 = reader.sha256_field(reader.required(j, "sha256", path), JsonReader::join(path, "sha256"));
+    return f;
+}
+
+LengthUnit read_units(const JsonReader& reader, const Json& j, const std::string& path)
+{
+    reader.expect_object(j, path);
+    reader.reject_unknown_keys(j, path, {"name", "cm_per_unit"});
+    const std::string name =
+        reader.string_field(reader.required(j, "name", path), JsonReader::join(path, "name"));
+    const double scale =
+        reader.number(reader.required(j, "cm_per_unit", path), JsonReader::join(path, "cm_per_unit"));
+    LengthUnit u;
+    try
+    {
+        u = make_length_unit(name, scale);
+    }
+    catch (const InvalidInputException& e)
+    {
+        reader.fail(path, e.what());
+    }
+    if (u.cm_per_unit != scale)
+        reader.fail(JsonReader::join(path, "cm_per_unit"),
+                    "must be " + format_double(u.cm_per_unit) + " for \"" + name + "\", got " +
+                        format_double(scale));
+    return u;
+}
+
+StatisticsSettings read_statistics_settings(const JsonReader& reader, const Json& j,
+                                            const std::string& path)
+{
+    using R = JsonReader;
+    reader.expect_object(j, path);
+    reader.reject_unknown_keys(j, path, {"bins", "min_expected", "off_scalp_tolerance_cm"});
+    StatisticsSettings s;
+    s.bins = reader.int_in(reader.required(j, "bins", path), R::join(path, "bins"), 1,
+                           max_histogram_bins);
+    s.min_expected =
+        reader.number(reader.required(j, "min_expected", path), R::join(path, "min_expected"));
+    if (!(s.min_expected > 0.0))
+        reader.fail(R::join(path, "min_expected"), "must be a number > 0");
+    s.off_scalp_tolerance_cm = reader.number(reader.required(j, "off_scalp_tolerance_cm", path),
+                                             R::join(path, "off_scalp_tolerance_cm"));
+    if (!(s.off_scalp_tolerance_cm >= 0.0))
+        reader.fail(R::join(path, "off_scalp_tolerance_cm"), "must be a number >= 0");
+    return s;
+}
+
+} // namespace detail
+
+namespace {
+
+Json record_json(const Provenance& r)
+{
+    validate_provenance(r);
+    const Json inputs = detail::inputs_json(r.style, r.head, r.units, r.scalp);
+
+    Json parameters = Json::object();
+    parameters["preview"] = r.preview;
+    parameters["statistics"] = r.statistics ? detail::statistics_settings_json(*r.statistics) : Json(nullptr);
+    if (r.sweep)
+    {
+        Json settings = Json::array();
+        for (const ParameterSetting& s : r.sweep->settings)
+            settings.push_back({{"wisp", s.target.wisp ? Json(*s.target.wisp) : Json("all")},
+                                {"parameter", to_string(s.target.parameter)},
+                                {"value", s.value}});
+        parameters["sweep"] = {{"run", r.sweep->run}, {"runs", r.sweep->runs},
+                               {"settings", std::move(settings)}};
+    }
+    else
+        parameters["sweep"] = nullptr;
+
+    Json j = Json::object();
+    j["format"] = Provenance::format_name;
+    j["version"] = Provenance::format_version;
+    j["program"] = {{"name", r.program.name},
+                    {"version", r.program.version},
+                    {"git_commit", r.program.git_commit}};
+    j["command"] = r.command;
+    j["output"] = {{"kind", to_string(r.output)}, {"format", r.output_format}};
+    j["inputs"] = std::move(inputs);
+    j["seeds"] = {{"style", detail::seed_json(r.style_seed)},
+                  {"override", r.seed_override ? detail::seed_json(*r.seed_override) : Json(nullptr)}};
+    j["parameters"] = std::move(parameters);
+    j["threads"] = r.threads;
+    return j;
+}
+
+class RecordReader : public JsonReader
+{
+public:
+    using JsonReader::JsonReader;
+
+    Provenance read(const Json& root) const
+    {
+        check_format(root, Provenance::format_name, Provenance::format_version,
+                     "a Hair Studio provenance record");
+        reject_unknown_keys(root, "", {"format", "version", "program", "command", "output", "inputs",
+                                       "seeds", "parameters", "threads"});
+        Provenance r;
+
+        const Json& program = required(root, "program", "");
+        expect_object(program, "program");
+        reject_unknown_keys(program, "program", {"name", "version", "git_commit"});
+        r.program.name = string_field(required(program, "name", "program"), "program.name");
+        r.program.version = string_field(required(program, "version", "program"), "program.version");
+        r.program.git_commit =
+            string_field(required(program, "git_commit", "program"), "program.git_commit");
+
+        const Json& command = required(root, "command", "");
+        expect_array(command, "command");
+        if (command.empty())
+            fail("command", "must name at least the subcommand");
+        for (std::size_t i = 0; i < command.size(); ++i)
+            r.command.push_back(string_field(command[i], index("command", i)));
+
+        const Json& output = required(root, "output", "");
+        expect_object(output, "output");
+        reject_unknown_keys(output, "output", {"kind", "format"});
+        const Json& kind = required(output, "kind", "output");
+        const std::string kind_name = string_field(kind, "output.kind");
+        const auto k = std::find_if(kind_names.begin(), kind_names.end(),
+                                    [&](const auto& p) { return kind_name == p.second; });
+        if (k == kind_names.end())
+            fail("output.kind", "must be \"hair\", \"keys\", \"summary\", \"statistics\" or "
+                                "\"sweep_row\", got " + describe(kind));
+        r.output = k->first;
+        const Json& format = required(output, "format", "output");
+        r.output_format = string_field(format, "output.format");
+        if (!output_format_allowed(r.output, r.output_format))
+            fail("output.format", "is not a format of a " + kind_name + " output, got " + describe(format));
+
+        const Json& inputs = required(root, "inputs", "");
+        expect_object(inputs, "inputs");
+        reject_unknown_keys(inputs, "inputs", {"style", "head", "scalp"});
+        r.style = detail::read_input_file(*this, required(inputs, "style", "inputs"), "inputs.style", false);
+        const Json& head = required(inputs, "head", "inputs");
+        r.head = detail::read_input_file(*this, head, "inputs.head", true);
+        r.units = detail::read_units(*this, required(head, "units", "inputs.head"), "inputs.head.units");
+        const Json& scalp = required(inputs, "scalp", "inputs");
+        if (!scalp.is_null())
+            r.scalp = detail::read_input_file(*this, scalp, "inputs.scalp", false);
+
+        const Json& seeds = required(root, "seeds", "");
+        expect_object(seeds, "seeds");
+        reject_unknown_keys(seeds, "seeds", {"style", "override"});
+        r.style_seed = seed(required(seeds, "style", "seeds"), "seeds.style");
+        const Json& override_seed = required(seeds, "override", "seeds");
+        if (!override_seed.is_null())
+            r.seed_override = seed(override_seed, "seeds.override");
+
+        const Json& parameters = required(root, "parameters", "");
+        expect_object(parameters, "parameters");
+        reject_unknown_keys(parameters, "parameters", {"preview", "statistics", "sweep"});
+        r.preview = number(required(parameters, "preview", "parameters"), "parameters.preview");
+        if (!(r.preview > 0.0 && r.preview <= 1.0))
+            fail("parameters.preview", "must be a number in (0, 1], got " + detail::format_double(r.preview));
+        const Json& statistics = required(parameters, "statistics", "parameters");
+        if (!statistics.is_null())
+            r.statistics = detail::read_statistics_settings(*this, statistics, "parameters.statistics");
+        const Json& sweep = required(parameters, "sweep", "parameters");
+        if (!sweep.is_null())
+            r.sweep = sweep_settings(sweep, "parameters.sweep");
+
+        r.threads = int_in(required(root, "threads", ""), "threads", 0, 1 << 20);
+
+        try
+        {
+            validate_provenance(r);
+        }
+        catch (const InvalidInputException& e)
+        {
+            fail("", e.what());
+        }
+        return r;
+    }
+
+private:
+    SweepRunSettings sweep_settings(const Json& j, const std::string& path) const
+    {
+        expect_object(j, path);
+        reject_unknown_keys(j, path, {"run", "runs", "settings"});
+        SweepRunSettings s;
+        s.runs = unsigned_in(required(j, "runs", path), join(path, "runs"), 1, max_sweep_runs);
+        s.run = unsigned_in(required(j, "run", path), join(path, "run"), 0, s.runs - 1);
+        const std::string settings_path = join(path, "settings");
+        const Json& settings = required(j, "settings", path);
+        expect_array(settings, settings_path);
+        for (std::size_t i = 0; i < settings.size(); ++i)
+        {
+            const std::string p = index(settings_path, i);
+            const Json& e = settings[i];
+            expect_object(e, p);
+            reject_unknown_keys(e, p, {"wisp", "parameter", "value"});
+            ParameterSetting setting;
+            const Json& wisp = required(e, "wisp", p);
+            if (wisp.is_string() && wisp.get<std::string>() == "all")
+                setting.target.wisp = std::nullopt;
+            else if (wisp.is_number_unsigned() && wisp.get<std::uint64_t>() <= UINT32_MAX)
+                setting.target.wisp = static_cast<std::uint32_t>(wisp.get<std::uint64_t>());
+            else
+                fail(join(p, "wisp"), "must be a wisp id or \"all\", got " + describe(wisp));
+            const Json& parameter = required(e, "parameter", p);
+            const std::optional<SweepParameter> sp =
+                sweep_parameter_from_string(string_field(parameter, join(p, "parameter")));
+            if (!sp)
+                fail(join(p, "parameter"), "must be a numeric wisp parameter (density, length_sd, "
+                                           "max_offset, offset_growth, shape_variation, "
+                                           "samples_per_segment), got " + describe(parameter));
+            setting.target.parameter = *sp;
+            setting.value = number(required(e, "value", p), join(p, "value"));
+            s.settings.push_back(setting);
+        }
+        return s;
+    }
+};
+
+std::string read_file(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw IOException(path + ": cannot open for reading");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad())
+        throw IOException(path + ": error while reading");
+    return text.str();
+}
+
+std::string lower_extension(const std::string& path)
+{
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+bool is_sidecar_name(const std::string& path)
+{
+    static const std::string suffix = ".provenance.json";
+    return path.size() > suffix.size() &&
+           path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+Provenance read_sidecar(const std::string& output_path)
+{
+    const std::string sidecar = provenance_sidecar_path(output_path);
+    if (!std::filesystem::exists(sidecar))
+        throw IOException(output_path + ": holds no provenance record and has no sidecar " + sidecar);
+    return parse_provenance(read_file(sidecar), sidecar);
+}
+
+// The record in a USDA file's customLayerData (written by write_usda_curves), unescaped.
+Provenance read_usda(const std::string& path)
+{
+    const std::string text = read_file(path);
+    // The layer metadata comes before the first prim.
+    const std::size_t end = std::min(text.find("\ndef "), text.size());
+    const std::size_t at = text.find(usda_key);
+    if (at == std::string::npos || at > end)
+        throw IOException(path + ": holds no provenance record (no hairStudioProvenance in the "
+                                 "layer's customLayerData)");
+    std::string json;
+    for (std::size_t i = at + std::strlen(usda_key); i < text.size(); ++i)
+    {
+        const char c = text[i];
+        if (c == '"')
+            return parse_provenance(json, path + " (customLayerData)");
+        if (c == '\\' && i + 1 < text.size())
+            json += text[++i];
+        else if (c == '\n')
+            break;
+        else
+            json += c;
+    }
+    throw IOException(path + ": the hairStudioProvenance string is not terminated");
+}
+
+Provenance read_obj(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw IOException(path + ": cannot open for reading");
+    std::string line;
+    const std::size_t prefix = std::strlen(obj_comment_prefix);
+    // The record is in the comments at the top, before the first vertex.
+    while (std::getline(in, line) && !line.empty() && line[0] == '#')
+        if (line.compare(0, prefix, obj_comment_prefix) == 0)
+            return parse_provenance(line.substr(prefix), path + " (provenance comment)");
+    throw IOException(path + ": holds no provenance record (no '" +
+                      std::string(obj_comment_prefix, prefix - 1) + "' comment at the top)");
+}
+
+Provenance read_hair(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw IOException(path + ": cannot open for reading");
+    std::array<char, 128> header{};
+    in.read(header.data(), header.size());
+    if (in.gcount() != static_cast<std::streamsize>(header.size()) || std::memcmp(header.data(), "HAIR", 4) != 0)
+        throw IOException(path + ": not a HAIR file (no 128-byte header starting with \"HAIR\")");
+    const char* field = header.data() + 40;  // the 88-byte info field, NUL-terminated
+    const std::string info(field, std::find(field, field + 88, '\0'));
+    const std::size_t prefix = std::strlen(hair_reference_prefix);
+    if (info.compare(0, prefix, hair_reference_prefix) != 0 ||
+        info.size() != prefix + hair_reference_digits)
+        throw IOException(path + ": holds no provenance reference (its info field is \"" + info + "\")");
+    const std::string sidecar = provenance_sidecar_path(path);
+    if (!std::filesystem::exists(sidecar))
+        throw IOException(path + ": its provenance sidecar " + sidecar + " is missing");
+    const std::string bytes = read_file(sidecar);
+    const std::string hash = sha256_hex(bytes);
+    if (hash.compare(0, hair_reference_digits, info, prefix, hair_reference_digits) != 0)
+        throw IOException(sidecar + ": is not the sidecar of " + path + " (its SHA-256 starts " +
+                          hash.substr(0, hair_reference_digits) + ", the HAIR file's info field names " +
+                          info.substr(prefix) + ")");
+    return parse_provenance(bytes, sidecar);
+}
+
+} // namespace
+
+const char* to_string(OutputKind kind)
+{
+    for (const auto& [k, name] : kind_names)
+        if (k == kind)
+            return name;
+    return "unknown";
+}
+
+bool output_format_allowed(OutputKind kind, const std::string& format)
+{
+    switch (kind)
+    {
+    case OutputKind::Hair:
+    case OutputKind::Keys:
+        return format == "hair" || format == "obj" || format == "usda";
+    case OutputKind::Summary:
+    case OutputKind::Statistics:
+        return format == "json" || format == "csv";
+    case OutputKind::SweepRow:
+        return format == "csv";
+    }
+    return false;
+}
+
+void validate_provenance(const Provenance& r)
+{
+    if (r.command.empty())
+        invalid("command", "must name at least the subcommand");
+    if (!output_format_allowed(r.output, r.output_format))
+        invalid("output.format", "\"" + r.output_format + "\" is not a format of a " +
+                                     to_string(r.output) + " output");
+    if (r.style.path.empty() || r.head.path.empty())
+        invalid(r.style.path.empty() ? "inputs.style.path" : "inputs.head.path", "must not be empty");
+    if (!is_sha256(r.style.sha256))
+        invalid("inputs.style.sha256", "must be 64 lowercase hex digits");
+    if (!is_sha256(r.head.sha256))
+        invalid("inputs.head.sha256", "must be 64 lowercase hex digits");
+    if (r.scalp && (r.scalp->path.empty() || !is_sha256(r.scalp->sha256)))
+        invalid("inputs.scalp", "must have a path and 64 lowercase hex digits");
+    if (!(r.units.cm_per_unit > 0.0 && std::isfinite(r.units.cm_per_unit)))
+        invalid("inputs.head.units.cm_per_unit", "must be finite and > 0");
+    if (!(r.preview > 0.0 && r.preview <= 1.0))
+        invalid("parameters.preview", "must be in (0, 1]");
+    const bool measured = r.output == OutputKind::Statistics || r.output == OutputKind::SweepRow;
+    if (measured != r.statistics.has_value())
+        invalid("parameters.statistics", measured ? "is required for a statistics or sweep_row output"
+                                                  : "must be null for a " +
+                                                        std::string(to_string(r.output)) + " output");
+    if (r.statistics)
+    {
+        const StatisticsSettings& s = *r.statistics;
+        if (s.bins < 1 || s.bins > max_histogram_bins)
+            invalid("parameters.statistics.bins", "must be in [1, " + std::to_string(max_histogram_bins) + "]");
+        if (!(s.min_expected > 0.0 && std::isfinite(s.min_expected)))
+            invalid("parameters.statistics.min_expected", "must be finite and > 0");
+        if (!(s.off_scalp_tolerance_cm >= 0.0 && std::isfinite(s.off_scalp_tolerance_cm)))
+            invalid("parameters.statistics.off_scalp_tolerance_cm", "must be finite and >= 0");
+    }
+    if (r.output == OutputKind::SweepRow && !r.sweep)
+        invalid("parameters.sweep", "is required for a sweep_row output");
+    if (r.sweep && (r.sweep->runs < 1 || r.sweep->run >= r.sweep->runs))
+        invalid("parameters.sweep.run", "must be below parameters.sweep.runs");
+    if (r.sweep && !r.seed_override)
+        invalid("seeds.override", "a sweep run always has its seed");
+    if (r.threads < 0)
+        invalid("threads", "must be >= 0");
+}
+
+std::string serialize_provenance(const Provenance& record)
+{
+    return detail::pretty_json(record_json(record)) + "\n";
+}
+
+std::string provenance_json_line(const Provenance& record)
+{
+    return record_json(record).dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+Provenance parse_provenance(const std::string& json_text, const std::string& source)
+{
+    const RecordReader reader(source);
+    return reader.read(reader.parse(json_text));
+}
+
+std::string provenance_sidecar_path(const std::string& output_path)
+{
+    return output_path + ".provenance.json";
+}
+
+void write_provenance_sidecar(const std::string& output_path, const Provenance& record)
+{
+    write_file_atomically(provenance_sidecar_path(output_path), serialize_provenance(record));
+}
+
+std::string hair_info_provenance_reference(const Provenance& record)
+{
+    return hair_reference_prefix + sha256_hex(serialize_provenance(record)).substr(0, hair_reference_digits);
+}
+
+Provenance read_provenance(const std::string& path)
+{
+    const std::string ext = lower_extension(path);
+    if (is_sidecar_name(path))
+        return parse_provenance(read_file(path), path);
+    if (ext == ".json")
+    {
+        const std::string text = read_file(path);
+        const JsonReader reader(path);
+        const Json root = reader.parse(text);
+        if (root.is_object())
+        {
+            const auto format = root.find("format");
+            if (format != root.end() && format->is_string() &&
+                format->get<std::string>() == Provenance::format_name)
+                return RecordReader(path).read(root);
+            if (const auto it = root.find("provenance"); it != root.end())
+                return RecordReader(path + " (\"provenance\")").read(*it);
+        }
+        throw IOException(path + ": holds no provenance record (neither a record nor a JSON output "
+                                 "with a \"provenance\" object)");
+    }
+    if (ext == ".obj")
+        return read_obj(path);
+    if (ext == ".usda")
+        return read_usda(path);
+    if (ext == ".hair")
+        return read_hair(path);
+    if (ext == ".csv")
+        return read_sidecar(path);
+    throw IOException(path + ": unknown kind of file (expected a .provenance.json record, or a "
+                             ".json, .csv, .obj, .usda or .hair output)");
+}
+
+void check_input_file(const InputFile& recorded, const std::string& path, const std::string& what)
+{
+    const std::string actual = sha256_file(path);
+    if (actual != recorded.sha256)
+        throw InvalidInputException(what + " file " + path + " has SHA-256 " + actual +
+                                    " but the record was made from one with SHA-256 " +
+                                    recorded.sha256 +
+                                    (path == recorded.path ? "" : " (recorded path " + recorded.path + ")"));
+}
+
+} // namespace hair
