@@ -380,16 +380,16 @@ void write_usda_curves(const HairStrands& strands, const LengthUnit& units, cons
     const float width = static_cast<float>(usd_strand_width_cm / units.cm_per_unit);
 
     OutputFile out(path);
-    out.put("#usda 1.0\n(\n");
+    out.put("#usda 1.0\n(\n    defaultPrim = \"Hair\"\n    metersPerUnit = ");
+    put_meters_per_unit(out, mpu);
+    out.put("\n    upAxis = \"Y\"\n");
     if (provenance)
     {
         out.put("    customLayerData = {\n        string hairStudioProvenance = \"");
         out.put(record);
         out.put("\"\n    }\n");
     }
-    out.put("    defaultPrim = \"Hair\"\n    metersPerUnit = ");
-    put_meters_per_unit(out, mpu);
-    out.put("\n    upAxis = \"Y\"\n)\n\ndef Xform \"Hair\"\n{\n");
+    out.put(")\n\ndef Xform \"Hair\"\n{\n");
     bool first_prim = true;
     for (const HairStrands::WispRange& range : strands.wisps)
     {

@@ -28,7 +28,14 @@ gtest_discover_tests(libhair_tests DISCOVERY_TIMEOUT 60)
 set(HAIRGEN_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/hairgen)
 add_test(NAME hairgen.cli COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${HAIRGEN_TEST_DIR} -DDATA=${CMAKE_SOURCE_DIR}/data
+  -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/hairgen
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_cli_test.cmake)
+# hairgen sweep end to end: the 3 parameters x 5 values x 3 seeds sweep of the issue, reruns,
+# job counts, resuming, shards, --list, --merge, reproducing a run.
+add_test(NAME hairgen.sweep COMMAND ${CMAKE_COMMAND}
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_sweep
+  -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/hairgen
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_sweep_test.cmake)
 
 # The Python module (pytest, Debian's interpreter), imported from the build tree.
 if(HAIR_BUILD_PYTHON)

@@ -1,5 +1,8 @@
 # End-to-end test of the hairgen binary: subcommands, exit codes, outputs, determinism.
-# Run by ctest with -DHAIRGEN=<binary> -DWORK=<scratch dir> -DDATA=<repository data/>.
+# Run by ctest with -DHAIRGEN=<binary> -DWORK=<scratch dir> -DDATA=<repository data/>
+# -DFIXTURES=<tests/hairgen>.
+
+cmake_policy(VERSION 3.22)  # quoted arguments are strings, never variable names
 
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
@@ -29,6 +32,18 @@ function(expect_same a b)
   endif()
 endfunction()
 
+# Two HAIR files with the same strands: every byte but the 88-byte info field (bytes 40-127),
+# which names each file's own provenance record (and so its command, e.g. --threads).
+find_program(CMP cmp REQUIRED)
+function(expect_same_strands a b)
+  file(READ "${a}" ha LIMIT 40 HEX)
+  file(READ "${b}" hb LIMIT 40 HEX)
+  execute_process(COMMAND ${CMP} -i 128 "${a}" "${b}" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT ha STREQUAL hb OR NOT rc EQUAL 0)
+    message(FATAL_ERROR "${a} and ${b} hold different strands")
+  endif()
+endfunction()
+
 # No arguments: the demo style on the default head, as a HAIR file, identical on a rerun.
 run(0)
 expect_contains("${LAST_OUT}" "smooth_medium.hair")
@@ -47,7 +62,7 @@ endif()
 set(curly "${DATA}/styles/curly_short.json")
 run(0 generate --style ${curly} --out curly1.hair --threads 1 --stats curly.json --keys keys.obj)
 run(0 generate --style ${curly} --out curly2.hair --threads 2)
-expect_same("${WORK}/curly1.hair" "${WORK}/curly2.hair")
+expect_same_strands("${WORK}/curly1.hair" "${WORK}/curly2.hair")
 run(0 generate --style ${curly} --out curly.obj --stats curly.csv)
 run(0 generate --style ${curly} --out curly.usda --preview 0.1)
 file(READ "${WORK}/curly.usda" usda LIMIT 400)
@@ -119,6 +134,83 @@ if(NOT style_before STREQUAL style_after)
   message(FATAL_ERROR "hairgen stats overwrote its input style")
 endif()
 
+# Provenance: every output carries a record, and `reproduce` writes the same bytes again from it
+# (the small three-wisp style of the sweep test, so that this is quick).
+set(small "${FIXTURES}/sweep_style.json")
+run(0 generate --style ${small} --out p.hair --seed 5 --preview 0.5 --threads 1 --stats p.json
+    --keys pk.obj)
+run(0 generate --style ${small} --out p.obj --stats p.csv --keys pk.usda)
+run(0 generate --style ${small} --out p.usda --seed 11)
+run(0 stats --style ${small} --out ps.json --bins 9 --seed 3)
+run(0 stats --style ${small} --out ps.csv)
+file(READ "${WORK}/p.hair" info OFFSET 40 LIMIT 60)
+expect_contains("${info}" "Hair Studio; provenance in sidecar .provenance.json, sha256:")
+file(READ "${WORK}/p.hair.provenance.json" record)
+string(JSON kind GET "${record}" output kind)
+string(JSON override GET "${record}" seeds override)
+string(JSON preview GET "${record}" parameters preview)
+string(JSON threads GET "${record}" threads)
+string(JSON style_hash GET "${record}" inputs style sha256)
+string(JSON command0 GET "${record}" command 0)
+file(SHA256 "${small}" small_hash)
+if(NOT kind STREQUAL "hair" OR NOT override EQUAL 5 OR NOT preview STREQUAL "0.5"
+   OR NOT threads EQUAL 1 OR NOT style_hash STREQUAL small_hash OR NOT command0 STREQUAL "generate")
+  message(FATAL_ERROR "p.hair.provenance.json: kind ${kind}, seed ${override}, preview ${preview}, "
+          "threads ${threads}, style hash ${style_hash} (file ${small_hash}), command ${command0}")
+endif()
+file(READ "${WORK}/p.json" summary_json)
+string(JSON summary_kind GET "${summary_json}" provenance output kind)
+file(READ "${WORK}/ps.json" stats_json)
+string(JSON stats_kind GET "${stats_json}" provenance output kind)
+string(JSON stats_bins GET "${stats_json}" provenance parameters statistics bins)
+if(NOT summary_kind STREQUAL "summary" OR NOT stats_kind STREQUAL "statistics" OR NOT stats_bins EQUAL 9)
+  message(FATAL_ERROR "records in JSON outputs: ${summary_kind}, ${stats_kind}, bins ${stats_bins}")
+endif()
+file(STRINGS "${WORK}/p.obj" obj_record LIMIT_COUNT 3)
+expect_contains("${obj_record}" "# hair-studio-provenance {")
+file(READ "${WORK}/p.usda" usda_head LIMIT 4000)
+expect_contains("${usda_head}" "customLayerData = {")
+# From the output itself (or its sidecar), in a folder of its own: the same bytes.
+file(MAKE_DIRECTORY "${WORK}/again")
+foreach(out p.hair p.obj p.usda p.json p.csv pk.obj pk.usda ps.json ps.csv)
+  run(0 reproduce ${out} --out again/${out})
+  expect_contains("${LAST_OUT}" "reproduced again/${out}")
+  expect_same("${WORK}/${out}" "${WORK}/again/${out}")
+  if(EXISTS "${WORK}/${out}.provenance.json")
+    expect_same("${WORK}/${out}.provenance.json" "${WORK}/again/${out}.provenance.json")
+  endif()
+endforeach()
+if(NOT EXISTS "${WORK}/again/p.csv.provenance.json" OR NOT EXISTS "${WORK}/again/ps.csv.provenance.json")
+  message(FATAL_ERROR "reproduce wrote no sidecar beside a CSV output")
+endif()
+# From the record file, with the inputs moved elsewhere (--style, --head).
+file(MAKE_DIRECTORY "${WORK}/moved")
+file(COPY ${small} ${DATA}/mannequin_head.obj ${DATA}/mannequin_head.scalp.txt DESTINATION "${WORK}/moved")
+run(0 reproduce p.hair.provenance.json --out again/moved.hair --style moved/sweep_style.json
+    --head moved/mannequin_head.obj)
+expect_same("${WORK}/p.hair" "${WORK}/again/moved.hair")
+# A changed input is refused, naming the file and both hashes; so is another output format.
+file(READ "${WORK}/moved/sweep_style.json" small_text)
+string(REPLACE "\"seed\": 1," "\"seed\": 2," small_text "${small_text}")
+file(WRITE "${WORK}/moved/changed.json" "${small_text}")
+file(SHA256 "${WORK}/moved/changed.json" changed_hash)
+run(3 reproduce p.obj --out again/changed.obj --style moved/changed.json)
+expect_contains("${LAST_ERR}" "changed.json")
+expect_contains("${LAST_ERR}" "${changed_hash}")
+expect_contains("${LAST_ERR}" "${small_hash}")
+if(EXISTS "${WORK}/again/changed.obj")
+  message(FATAL_ERROR "reproduce wrote an output from a changed style")
+endif()
+run(3 reproduce p.obj --out again/p2.usda)
+expect_contains("${LAST_ERR}" "must end in .obj")
+run(3 reproduce p.hair.provenance.json --out again/p3.hair --scalp moved/mannequin_head.scalp.txt)
+run(3 reproduce moved/sweep_style.json --out again/x.obj)
+expect_contains("${LAST_ERR}" "no provenance record")
+file(WRITE "${WORK}/bad_record.json" "{\"format\": \"hair-studio-provenance\", \"version\": 1}")
+run(3 reproduce bad_record.json --out again/x.obj)
+expect_contains("${LAST_ERR}" "bad_record.json: program: missing required field")
+run(2 reproduce --out x.obj)
+
 # validate and info.
 run(0 validate --style ${DATA}/styles/smooth_medium.json)
 expect_contains("${LAST_OUT}" "valid")
@@ -127,7 +219,7 @@ run(0 info --json)
 expect_contains("${LAST_OUT}" "\"scalp_area_cm2\"")
 
 # Help for every subcommand.
-foreach(sub "" generate validate info stats)
+foreach(sub "" generate validate info stats reproduce sweep)
   if(sub STREQUAL "")
     run(0 --help)
   else()
