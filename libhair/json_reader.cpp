@@ -210,8 +210,12 @@ int JsonReader::int_in(const Json& j, const std::string& path, int lo, int hi) c
         "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     if (!j.is_number_integer())
         fail(path, range + ", got " + describe(j));
-    if (j.is_number_unsigned() ? j.get<std::uint64_t>() > static_cast<std::uint64_t>(hi)
-                               : (j.get<std::int64_t>() < lo || j.get<std::int64_t>() > hi))
+    // Non-negative numbers parse as unsigned, negative ones as signed.
+    const bool out = j.is_number_unsigned()
+                         ? (j.get<std::uint64_t>() > static_cast<std::uint64_t>(hi) ||
+                            (lo > 0 && j.get<std::uint64_t>() < static_cast<std::uint64_t>(lo)))
+                         : (j.get<std::int64_t>() < lo || j.get<std::int64_t>() > hi);
+    if (out)
         fail(path, range + ", got " + describe(j));
     return j.get<int>();
 }

@@ -6,6 +6,8 @@ add_executable(libhair_tests
   libhair/test_hair_statistics.cpp
   libhair/test_head.cpp
   libhair/test_mesh_io.cpp
+  libhair/test_parameter_sweep.cpp
+  libhair/test_provenance.cpp
   libhair/test_random.cpp
   libhair/test_real_heads.cpp
   libhair/test_root_sampling.cpp
@@ -13,6 +15,7 @@ add_executable(libhair_tests
   libhair/test_statistics_export.cpp
   libhair/test_style_document.cpp
   libhair/test_style_editing.cpp
+  libhair/test_sweep_row.cpp
   libhair/test_symmetry_plane.cpp
   libhair/test_wisp_generator.cpp
 )
