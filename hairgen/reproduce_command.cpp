@@ -43,10 +43,21 @@ int run_reproduce(const ReproduceOptions& opt)
                                           ") was made with the style's own scalp");
 
     // The inputs must be the recorded files, wherever they are now.
+    const auto check = [](const hair::InputFile& recorded, const std::string& path, const char* what) {
+        try
+        {
+            hair::check_input_file(recorded, path, what);
+        }
+        catch (const hair::IOException& e)
+        {
+            throw hair::IOException(std::string(e.what()) + " (the record's " + what +
+                                    " file; give --" + what + " FILE where it is now)");
+        }
+    };
     const std::string style_path = opt.style.empty() ? record.style.path : opt.style;
     const std::string head_path = opt.head.empty() ? record.head.path : opt.head;
-    hair::check_input_file(record.style, style_path, "style");
-    hair::check_input_file(record.head, head_path, "head");
+    check(record.style, style_path, "style");
+    check(record.head, head_path, "head");
     HeadOptions head;
     head.path = head_path;
     head.units = record.units.name;
@@ -54,7 +65,7 @@ int run_reproduce(const ReproduceOptions& opt)
     if (record.scalp)
     {
         head.scalp = opt.scalp.empty() ? record.scalp->path : opt.scalp;
-        hair::check_input_file(*record.scalp, head.scalp, "scalp");
+        check(*record.scalp, head.scalp, "scalp");
     }
     const StyleOnHead loaded = load_style_on_head(head, style_path);
     check_output(opt.out, "--out", {loaded.style_path, loaded.head.source_path()},
