@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "errors.h"
+#include "provenance.h"
 #include "hair_strands.h"
 
 namespace hair {

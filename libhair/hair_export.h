@@ -5,10 +5,11 @@
 #include <vector>
 
 #include "hair_strands.h"
-#include "provenance.h"
 #include "units.h"
 
 namespace hair {
+
+struct Provenance;  // provenance.h
 
 //! Output formats for generated strands. Every writer (and summarize) expects the layout of
 //! hair_strands.h, with wisp ranges covering all strands in order, and finite points; it throws

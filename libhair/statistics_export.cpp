@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "errors.h"
+#include "provenance.h"
 
 namespace hair {
 
