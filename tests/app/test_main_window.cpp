@@ -350,8 +350,10 @@ private slots:
             QWidget* modal = QApplication::activeModalWidget();
             if (modal && !qobject_cast<QProgressDialog*>(modal))
             {
+                const auto* box = qobject_cast<QMessageBox*>(modal);
                 dialogs_ << modal->windowTitle() + ": " +
-                                (modal->findChild<QLabel*>() ? modal->findChild<QLabel*>()->text() : QString());
+                                (box ? box->text()
+                                     : modal->findChild<QLabel*>() ? modal->findChild<QLabel*>()->text() : QString());
                 modal->close();
             }
         });
@@ -862,6 +864,18 @@ private slots:
         reopened.openStyle(path);
         QVERIFY(reopened.document() == session_->document());
         QCOMPARE(reopened.totalStrandCount(), session_->totalStrandCount());
+        // A failed save says so and leaves the document open, unsaved, under its own name.
+        QVERIFY(session_->renameWisp(session_->document().wisps[0].id, "renamed before a failed save"));
+        QVERIFY(window_->windowHandle()->title().contains('*'));
+        QVERIFY(!window_->saveTo(tmp_->filePath("no/such/folder/styled.json")));
+        QCOMPARE(dialogs_.size(), 1);
+        QVERIFY2(dialogs_.front().contains("no/such/folder"), qPrintable(dialogs_.front()));
+        dialogs_.clear();
+        QVERIFY(session_->isDirty());
+        QVERIFY(window_->windowHandle()->title().contains('*'));
+        QCOMPARE(session_->filePath(), path);
+        QVERIFY(window_->saveTo(path));
+        QVERIFY(!session_->isDirty());
     }
 
     void exportWritesEveryStrandOfTheStyle()
@@ -1093,6 +1107,7 @@ private slots:
         dialogCloser_.stop();
         QString prompt;
         bool dialogSeen = false;
+        QStringList unexpected;
         QTimer answer;
         connect(&answer, &QTimer::timeout, this, [&] {
             QWidget* modal = QApplication::activeModalWidget();
@@ -1110,11 +1125,19 @@ private slots:
                 files->selectFile(moved);
                 QMetaObject::invokeMethod(files, "accept"); // a slot: what the Open button does
             }
+            else if (modal && !qobject_cast<QProgressDialog*>(modal))
+            {
+                // Anything else would hang the test: say what it was and close it.
+                const auto* other = qobject_cast<QMessageBox*>(modal);
+                unexpected << modal->windowTitle() + ": " + (other ? other->text() : QString());
+                modal->close();
+            }
         });
         answer.start(50);
         const bool opened = window_->openFile(style);
         answer.stop();
         dialogCloser_.start(100);
+        QVERIFY2(unexpected.isEmpty(), qPrintable(unexpected.join("\n")));
         QVERIFY(opened);
         QVERIFY(dialogSeen);
         QVERIFY2(prompt.contains("moved_head.json") && prompt.contains("head.obj"), qPrintable(prompt));

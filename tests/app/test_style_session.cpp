@@ -420,6 +420,38 @@ private slots:
         QVERIFY(!again.isDirty());
     }
 
+    void aFailedSaveThrowsAndKeepsTheDocumentOpenAndUnsaved()
+    {
+        StyleSession& s = *session_;
+        QVERIFY(s.createWisp(scalpTriangles(0, 5)));
+        QTemporaryDir dir;
+        const QString good = dir.filePath("good.json");
+        s.saveStyle(good);
+        QVERIFY(s.renameWisp(s.document().wisps[0].id, "changed"));
+        QVERIFY(s.isDirty());
+        const hair::StyleDocument before = s.document();
+        QSignalSpy paths(&s, &StyleSession::filePathChanged);
+        // Path gone; a folder in the way.
+        for (const QString& bad : {dir.filePath("gone/x.json"), dir.path()})
+        {
+            try
+            {
+                s.saveStyle(bad);
+                QFAIL("no exception");
+            }
+            catch (const hair::IOException& e)
+            {
+                QVERIFY2(QString(e.what()).contains(bad), e.what());
+            }
+            QVERIFY(s.isDirty());
+            QCOMPARE(s.filePath(), good);
+            QVERIFY(s.document() == before);
+        }
+        QCOMPARE(paths.count(), 0);
+        // The file on disk is still the last good save.
+        QVERIFY(hair::load_style(good.toStdString()).wisps[0].name != "changed");
+    }
+
     void aDragBackToItsStartLeavesNoUndoStep()
     {
         StyleSession& s = *session_;
