@@ -1,5 +1,7 @@
 #include "hair_strands.h"
 
+#include <cstdint>
+#include <limits>
 #include <string>
 
 #include "errors.h"
@@ -68,6 +70,50 @@ void check_strand_layout(const HairStrands& strands)
     if (next != strand_count)
         throw InvalidInputException("hair strands: wisps cover " + std::to_string(next) +
                                     " strands of " + std::to_string(strand_count));
+}
+
+void append_strands(HairStrands& out, const HairStrands& more)
+{
+    const auto check = [](const HairStrands& s, const char* which) {
+        try
+        {
+            check_strand_layout(s);
+        }
+        catch (const InvalidInputException& e)
+        {
+            throw InvalidInputException(std::string("append strands: ") + which + ": " + e.what());
+        }
+        if (s.lengths.size() != s.strand_count())
+            throw InvalidInputException(std::string("append strands: ") + which + " has " +
+                                        std::to_string(s.lengths.size()) + " lengths for " +
+                                        std::to_string(s.strand_count()) + " strands");
+    };
+    check(out, "the target");
+    check(more, "the strands appended");
+    constexpr std::size_t limit = std::numeric_limits<std::uint32_t>::max();
+    const std::size_t points = out.point_count(), strands = out.strand_count();
+    if (points + more.point_count() > limit || strands + more.strand_count() > limit)
+        throw InvalidInputException("append strands: the result would have " +
+                                    std::to_string(points + more.point_count()) + " points and " +
+                                    std::to_string(strands + more.strand_count()) +
+                                    " strands (at most " + std::to_string(limit) + " each)");
+    const auto point_shift = static_cast<std::uint32_t>(points);
+    const auto strand_shift = static_cast<std::uint32_t>(strands);
+    if (!more.strand_offsets.empty())
+    {
+        out.points.insert(out.points.end(), more.points.begin(), more.points.end());
+        if (out.strand_offsets.empty())
+            out.strand_offsets.push_back(0);
+        out.strand_offsets.reserve(out.strand_offsets.size() + more.strand_count());
+        for (std::size_t s = 1; s < more.strand_offsets.size(); ++s)
+            out.strand_offsets.push_back(more.strand_offsets[s] + point_shift);
+        out.lengths.insert(out.lengths.end(), more.lengths.begin(), more.lengths.end());
+    }
+    for (HairStrands::WispRange range : more.wisps)
+    {
+        range.first_strand += strand_shift;
+        out.wisps.push_back(range);
+    }
 }
 
 } // namespace hair

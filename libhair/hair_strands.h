@@ -56,4 +56,13 @@ void check_strand_offsets(const HairStrands& strands);
 //! \throw InvalidInputException naming the entry at fault.
 void check_strand_layout(const HairStrands& strands);
 
+//! Appends the strands of `more` to `out`: its points, strand offsets (shifted by out's point
+//! count), lengths and wisp ranges (first_strand shifted by out's strand count). Appending
+//! generate_wisp results in document order gives generate_style's output, byte for byte.
+//! `out` keeps its capacity; `out` empty (no strand_offsets) starts the layout.
+//! \throw InvalidInputException when `out` or `more` fails check_strand_layout, a lengths array
+//! does not hold one entry per strand, or the result would have more than 2^32 - 1 points or
+//! strands; `out` is unchanged then.
+void append_strands(HairStrands& out, const HairStrands& more);
+
 } // namespace hair

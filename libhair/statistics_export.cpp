@@ -225,6 +225,21 @@ void csv_roots(CsvTable& t, const RootDensityMap& m)
     }
 }
 
+void csv_wisp(CsvTable& t, const WispStatistics& w)
+{
+    t.scope("wisp", std::to_string(w.wisp_id));
+    t.row("first_strand", static_cast<std::uint64_t>(w.first_strand));
+    csv_density(t, w.density);
+    t.row("requested_length_sd", w.params.length_sd);
+    t.row("requested_max_offset", w.params.max_offset);
+    t.row("requested_offset_growth", w.params.offset_growth);
+    t.row("key_length", w.key_length);
+    t.statistics("length", w.length);
+    csv_histogram(t, "length", w.length_histogram, w.length_fit);
+    csv_offsets(t, w.offsets, w.offset_growth_fit);
+    csv_roots(t, w.root_density);
+}
+
 std::string lower_extension(const std::string& path)
 {
     std::string ext = std::filesystem::path(path).extension().string();
@@ -304,19 +319,14 @@ std::string statistics_csv(const StyleStatistics& st)
     csv_offsets(t, st.offsets, st.offset_growth_fit);
     csv_roots(t, st.root_density);
     for (const WispStatistics& w : st.wisps)
-    {
-        t.scope("wisp", std::to_string(w.wisp_id));
-        t.row("first_strand", static_cast<std::uint64_t>(w.first_strand));
-        csv_density(t, w.density);
-        t.row("requested_length_sd", w.params.length_sd);
-        t.row("requested_max_offset", w.params.max_offset);
-        t.row("requested_offset_growth", w.params.offset_growth);
-        t.row("key_length", w.key_length);
-        t.statistics("length", w.length);
-        csv_histogram(t, "length", w.length_histogram, w.length_fit);
-        csv_offsets(t, w.offsets, w.offset_growth_fit);
-        csv_roots(t, w.root_density);
-    }
+        csv_wisp(t, w);
+    return t.take();
+}
+
+std::string wisp_statistics_csv(const WispStatistics& stats)
+{
+    CsvTable t;
+    csv_wisp(t, stats);
     return t.take();
 }
 
@@ -327,6 +337,14 @@ void write_statistics(const StyleStatistics& stats, const std::string& path)
         throw InvalidInputException("statistics output '" + path +
                                     "': unknown extension (expected .json or .csv)");
     write_text(path, ext == ".json" ? statistics_json(stats) : statistics_csv(stats));
+}
+
+void write_wisp_statistics_csv(const WispStatistics& stats, const std::string& path)
+{
+    if (lower_extension(path) != ".csv")
+        throw InvalidInputException("wisp statistics output '" + path +
+                                    "': unknown extension (a wisp's statistics are written as .csv)");
+    write_text(path, wisp_statistics_csv(stats));
 }
 
 } // namespace hair

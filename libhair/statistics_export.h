@@ -16,9 +16,18 @@ std::string statistics_json(const StyleStatistics& stats);
 //! triangle, empty for a single value; value empty for NaN). Figure names in docs/statistics.md.
 std::string statistics_csv(const StyleStatistics& stats);
 
+//! One wisp's figures in the same table: the header, then exactly the rows statistics_csv writes
+//! for that wisp (scope `wisp`), in the same order, so a wisp's file is a slice of its style's.
+std::string wisp_statistics_csv(const WispStatistics& stats);
+
 //! Writes statistics_json or statistics_csv by the extension of `path` (.json or .csv, any case).
 //! A file whose writing fails is removed.
 //! \throw InvalidInputException for another extension; IOException when writing fails.
 void write_statistics(const StyleStatistics& stats, const std::string& path);
+
+//! Writes wisp_statistics_csv to `path`. A file whose writing fails is removed.
+//! \throw InvalidInputException for an extension other than .csv (any case); IOException when
+//! writing fails.
+void write_wisp_statistics_csv(const WispStatistics& stats, const std::string& path);
 
 } // namespace hair

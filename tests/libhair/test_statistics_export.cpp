@@ -157,3 +157,47 @@ TEST(StatisticsExport, WriteStatisticsPicksTheFormatByExtensionAndRefusesOthers)
     }
     EXPECT_THROW(write_statistics(f.stats, dir.file("no/such/dir/s.json")), IOException);
 }
+
+TEST(StatisticsExport, WispCsvIsTheHeaderAndThatWispsRowsOfTheStyleCsv)
+{
+    const Fixture f;
+    const std::string style = statistics_csv(f.stats);
+    for (const WispStatistics& w : f.stats.wisps)
+    {
+        std::string expected = "scope,wisp_id,figure,index,value\n";
+        std::istringstream in(style);
+        const std::string prefix = "wisp," + std::to_string(w.wisp_id) + ",";
+        for (std::string line; std::getline(in, line);)
+            if (line.rfind(prefix, 0) == 0)
+                expected += line + "\n";
+        EXPECT_GT(expected.size(), 1000u);
+        EXPECT_EQ(wisp_statistics_csv(w), expected) << "wisp " << w.wisp_id;
+    }
+}
+
+TEST(StatisticsExport, WriteWispStatisticsCsvWritesCsvOnlyAndReportsFailures)
+{
+    const Fixture f;
+    const test::TempDir dir;
+    const WispStatistics& w = f.stats.wisps[1];
+    write_wisp_statistics_csv(w, dir.file("w.CSV"));
+    EXPECT_EQ(read_file(dir.file("w.CSV")), wisp_statistics_csv(w));
+    try
+    {
+        write_wisp_statistics_csv(w, dir.file("w.json"));
+        FAIL() << "no error for .json";
+    }
+    catch (const InvalidInputException& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("w.json"), std::string::npos) << e.what();
+    }
+    try
+    {
+        write_wisp_statistics_csv(w, dir.file("no/such/dir/w.csv"));
+        FAIL() << "no error for a missing folder";
+    }
+    catch (const IOException& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("no/such/dir/w.csv"), std::string::npos) << e.what();
+    }
+}

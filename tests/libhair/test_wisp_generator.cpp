@@ -1,5 +1,6 @@
 #include <cmath>
 #include <cstring>
+#include <string>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -305,6 +306,70 @@ TEST(WispGenerator, PreviewFractionKeepsAPrefixOfTheFullStrands)
     EXPECT_EQ(std::memcmp(one.points.data(), full.strand_points(full.wisps[1].first_strand),
                           one.points.size() * sizeof(float)),
               0);
+}
+
+TEST(WispGenerator, AppendedWispGenerationsAreTheStyleGeneration)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = make_style(head);
+    HairStrands style, appended, one;
+    generate_style(doc, head, style);
+    for (const Wisp& w : doc.wisps)
+    {
+        generate_wisp(doc, w.id, head, one);
+        append_strands(appended, one);
+    }
+    EXPECT_TRUE(same_bytes(style, appended));
+    EXPECT_EQ(style.lengths.size(), appended.lengths.size());
+    ASSERT_EQ(style.wisps.size(), appended.wisps.size());
+    for (std::size_t w = 0; w < style.wisps.size(); ++w)
+    {
+        const auto &a = style.wisps[w], &b = appended.wisps[w];
+        EXPECT_EQ(a.wisp_id, b.wisp_id);
+        EXPECT_EQ(a.first_strand, b.first_strand);
+        EXPECT_EQ(a.strand_count, b.strand_count);
+        EXPECT_EQ(a.area, b.area);
+        EXPECT_EQ(a.area_cm2, b.area_cm2);
+        EXPECT_EQ(a.key_length, b.key_length);
+        EXPECT_EQ(a.colour, b.colour);
+    }
+    EXPECT_GT(style.wisps[2].first_strand, 0u);
+    // Appending nothing changes nothing.
+    append_strands(appended, HairStrands{});
+    EXPECT_TRUE(same_bytes(style, appended));
+}
+
+TEST(WispGenerator, AppendStrandsRefusesBadLayoutsAndLeavesTheTargetAsItWas)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = make_style(head);
+    HairStrands target, bad;
+    generate_wisp(doc, doc.wisps[0].id, head, target);
+    const HairStrands before = target;
+    generate_wisp(doc, doc.wisps[1].id, head, bad);
+    bad.lengths.pop_back();
+    try
+    {
+        append_strands(target, bad);
+        FAIL() << "no error for a missing length";
+    }
+    catch (const InvalidInputException& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("lengths"), std::string::npos) << e.what();
+    }
+    generate_wisp(doc, doc.wisps[1].id, head, bad);
+    bad.wisps[0].first_strand = 1;
+    try
+    {
+        append_strands(target, bad);
+        FAIL() << "no error for a wisp range off its strands";
+    }
+    catch (const InvalidInputException& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("wisps[0]"), std::string::npos) << e.what();
+    }
+    EXPECT_TRUE(same_bytes(target, before));
+    EXPECT_EQ(target.wisps.size(), before.wisps.size());
 }
 
 TEST(WispGenerator, ShapeVariationKeepsRootsAndChangesShapes)
