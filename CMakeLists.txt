@@ -69,11 +69,16 @@ if(HAIR_BUILD_APP)
     VTK::FiltersSources VTK::FiltersGeneral VTK::RenderingCore VTK::RenderingOpenGL2
     VTK::RenderingFreeType VTK::RenderingAnnotation VTK::InteractionStyle
     VTK::InteractionWidgets VTK::IOImage)
+  # The statistics dock's charts (app only). RenderingContextOpenGL2 is the one that draws them:
+  # without it in vtk_module_autoinit a chart silently draws nothing.
+  set(HAIR_VTK_CHART_MODULES
+    VTK::ChartsCore VTK::ViewsContext2D VTK::RenderingContext2D VTK::RenderingContextOpenGL2)
   find_package(VTK 9.1 REQUIRED COMPONENTS
     CommonCore CommonDataModel CommonTransforms FiltersCore FiltersSources FiltersGeneral
     RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation InteractionStyle
-    InteractionWidgets IOImage GUISupportQt)
-  find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Test)
+    InteractionWidgets IOImage GUISupportQt
+    ChartsCore ViewsContext2D RenderingContext2D RenderingContextOpenGL2)
+  find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets Concurrent Test)
   add_subdirectory(widgets)
   add_subdirectory(app)
 endif()

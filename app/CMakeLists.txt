@@ -11,6 +11,12 @@ add_library(hairstudio_core STATIC
   MainWindow.h
   SeedEdit.cpp
   SeedEdit.h
+  StatisticsChart.cpp
+  StatisticsChart.h
+  StatisticsDock.cpp
+  StatisticsDock.h
+  StatisticsModel.cpp
+  StatisticsModel.h
   StyleSession.cpp
   StyleSession.h
   StyleSettingsDock.cpp
@@ -23,16 +29,19 @@ add_library(hairstudio_core STATIC
 set_target_properties(hairstudio_core PROPERTIES AUTOMOC ON)
 target_include_directories(hairstudio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
-target_link_libraries(hairstudio_core PUBLIC widgets libhair Qt5::Widgets VTK::GUISupportQt
-                                             ${HAIR_VTK_WIDGET_MODULES}
+target_link_libraries(hairstudio_core PUBLIC widgets libhair Qt5::Widgets Qt5::Concurrent
+                                             VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                             ${HAIR_VTK_CHART_MODULES}
                                       PRIVATE Threads::Threads)
 target_compile_definitions(hairstudio_core PUBLIC HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
-vtk_module_autoinit(TARGETS hairstudio_core MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES})
+vtk_module_autoinit(TARGETS hairstudio_core MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                     ${HAIR_VTK_CHART_MODULES})
 hair_target_warnings(hairstudio_core)
 
 add_executable(hairstudio main.cpp)
 set_target_properties(hairstudio PROPERTIES AUTOMOC ON)
 target_link_libraries(hairstudio PRIVATE hairstudio_core)
 target_compile_definitions(hairstudio PRIVATE HAIR_VERSION="${PROJECT_VERSION}")
-vtk_module_autoinit(TARGETS hairstudio MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES})
+vtk_module_autoinit(TARGETS hairstudio MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                 ${HAIR_VTK_CHART_MODULES})
 hair_target_warnings(hairstudio)

@@ -13,6 +13,7 @@
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellPicker.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkHandleWidget.h>
@@ -24,10 +25,13 @@
 #include <vtkProperty.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkTextProperty.h>
 
 #include "StyleSession.h"
 #include "libhair/catmull_rom.h"
 #include "libhair/errors.h"
+#include "libhair/hair_statistics.h"
 #include "libhair/wisp_generator.h"
 #include "vtkHairAxisPointPlacer.h"
 #include "vtkHairConversions.h"
@@ -74,6 +78,18 @@ std::vector<glm::dvec3> key_polyline(const hair::Wisp& w)
             p.push_back(c.position);
         return p;
     }
+}
+
+// The smallest of 1, 2, 2.5, 5 times a power of ten at or above `v` (v > 0): a legend's top.
+double niceCeiling(double v)
+{
+    if (!(v > 0.0) || !std::isfinite(v))
+        return 1.0;
+    const double decade = std::pow(10.0, std::floor(std::log10(v)));
+    for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+        if (m * decade >= v * (1.0 - 1e-12))
+            return m * decade;
+    return 10.0 * decade;
 }
 
 } // namespace
@@ -127,6 +143,25 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     selectedPointActor_->GetProperty()->SetPointSize(12);
     selectedPointActor_->PickableOff();
     renderer_->AddActor(selectedPointActor_);
+
+    densityColours_ = hairvtk::MakeDensityColourMap(1.0);
+    densityLegend_ = vtkSmartPointer<vtkScalarBarActor>::New();
+    densityLegend_->SetLookupTable(densityColours_);
+    densityLegend_->SetTitle("strands/cm\xC2\xB2");
+    densityLegend_->SetNumberOfLabels(5);
+    densityLegend_->SetLabelFormat("%.0f");
+    densityLegend_->SetPosition(0.90, 0.08);
+    densityLegend_->SetWidth(0.08);
+    densityLegend_->SetHeight(0.55);
+    densityLegend_->SetBarRatio(0.35);
+    densityLegend_->UnconstrainedFontSizeOn();
+    densityLegend_->GetTitleTextProperty()->SetFontSize(14);
+    densityLegend_->GetTitleTextProperty()->ItalicOff();
+    densityLegend_->GetLabelTextProperty()->SetFontSize(12);
+    densityLegend_->GetLabelTextProperty()->ItalicOff();
+    densityLegend_->SetVisibility(false);
+    densityLegend_->PickableOff();
+    renderer_->AddActor2D(densityLegend_);
 
     // The mouse: below the handle widget (priority 0.5), above the camera style (0).
     auto observe = [&](unsigned long event, void (*fn)(vtkObject*, unsigned long, void*, void*),
@@ -189,6 +224,7 @@ void HairView::rebuildAll_()
     selection_.clear();
     selectedWisp_.reset();
     selectedPoint_.reset();
+    densityMap_.reset(); // of the previous document's head
 
     headData_ = hairvtk::MakeHeadPolyData(session_->head());
     headActor_ = make_actor(headData_);
@@ -212,6 +248,14 @@ void HairView::rebuildAll_()
 
 void HairView::rebuildHeadColours_()
 {
+    const bool density = densityMapOn_ && densityMap_;
+    densityLegend_->SetVisibility(density);
+    if (density)
+    {
+        hairvtk::SetHeadDensityColours(headData_, session_->head(), *densityMap_, densityColours_,
+                                       selection_);
+        return;
+    }
     std::vector<hairvtk::TriangleTint> tints;
     if (showScalp_)
         for (const hair::Wisp& w : session_->document().wisps)
@@ -456,6 +500,42 @@ void HairView::setScalpVisible(bool on)
     showScalp_ = on;
     rebuildHeadColours_();
     render();
+}
+
+void HairView::setDensityMapVisible(bool on)
+{
+    densityMapOn_ = on;
+    rebuildHeadColours_();
+    render();
+}
+
+void HairView::setRootDensityMap(std::shared_ptr<const hair::RootDensityMap> map)
+{
+    densityMap_ = std::move(map);
+    if (densityMap_)
+    {
+        double top = 0.0;
+        for (const hair::TriangleRoots& t : densityMap_->triangles)
+            top = std::max(top, t.density);
+        densityColours_->DeepCopy(hairvtk::MakeDensityColourMap(niceCeiling(top)));
+    }
+    rebuildHeadColours_();
+    render();
+}
+
+vtkScalarsToColors* HairView::densityColourMap() const
+{
+    return densityColours_;
+}
+
+vtkScalarBarActor* HairView::densityLegend() const
+{
+    return densityLegend_;
+}
+
+vtkPolyData* HairView::headData() const
+{
+    return headData_;
 }
 
 void HairView::setKeyStrandsVisible(bool on)

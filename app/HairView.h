@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <vector>
@@ -11,6 +12,10 @@
 #include <vtkSmartPointer.h>
 
 #include "libhair/styling_frame.h"
+
+namespace hair {
+struct RootDensityMap;
+}
 
 class QVTKOpenGLNativeWidget;
 class StyleSession;
@@ -27,6 +32,9 @@ class vtkPolyData;
 class vtkRenderer;
 class vtkPointPicker;
 class vtkCellPicker;
+class vtkColorTransferFunction;
+class vtkScalarBarActor;
+class vtkScalarsToColors;
 
 //! The 3D view: the head (scalp brown, selection darker, wisps tinted), key strands with their
 //! control points as squares, generated hair in each wisp's colour, the styling arrows and the
@@ -75,6 +83,23 @@ public:
     void setScalpVisible(bool on);
     void setKeyStrandsVisible(bool on);
     void setHairVisible(bool on);
+    bool isHairVisible() const { return showHair_; }
+
+    //! Colour the scalp by root density (View > Colour Scalp by Root Density): each triangle of
+    //! the map set by setRootDensityMap in the colour of its strands per cm^2
+    //! (hairvtk::MakeDensityColourMap over [0, a round number at or above the map's largest
+    //! density]), with a colour legend; wisp tints and the scalp brown give way to it.
+    void setDensityMapVisible(bool on);
+    bool isDensityMapVisible() const { return densityMapOn_; }
+    //! The root density map to show (hair::style_root_density_map of the strands drawn, from the
+    //! statistics); null clears it. A new document clears it too.
+    void setRootDensityMap(std::shared_ptr<const hair::RootDensityMap> map);
+    const hair::RootDensityMap* rootDensityMap() const { return densityMap_.get(); }
+    //! The colour map and legend of the density map (tests read colours through them).
+    vtkScalarsToColors* densityColourMap() const;
+    vtkScalarBarActor* densityLegend() const;
+    //! The head's polydata: one cell per head triangle, colours in hairvtk::ColoursArrayName.
+    vtkPolyData* headData() const;
 
     //! Draw only the first `fraction` of each wisp's strands (the preview level of detail: a
     //! generated preview is exactly such a prefix, so nothing is regenerated). 1 = all.
@@ -157,6 +182,10 @@ private:
     vtkSmartPointer<vtkPointHandleRepresentation3D> handleRep_;
     vtkSmartPointer<vtkHandleWidget> handle_;
     std::vector<vtkSmartPointer<vtkCallbackCommand>> callbacks_;
+    bool densityMapOn_{false};
+    std::shared_ptr<const hair::RootDensityMap> densityMap_;
+    vtkSmartPointer<vtkColorTransferFunction> densityColours_;
+    vtkSmartPointer<vtkScalarBarActor> densityLegend_;
 
     Tool tool_{Tool::EditKeyStrand};
     std::vector<std::uint32_t> selection_;

@@ -24,6 +24,8 @@
 #include <thread>
 
 #include "HairView.h"
+#include "StatisticsDock.h"
+#include "StatisticsModel.h"
 #include "StyleSession.h"
 #include "StyleSettingsDock.h"
 #include "WispListDock.h"
@@ -65,7 +67,8 @@ private:
 MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     : QMainWindow(parent), session_(session), view_(new HairView(session, this)),
       wispList_(new WispListDock(session, this)), wispParams_(new WispParamsDock(session, this)),
-      styleSettings_(new StyleSettingsDock(session, this))
+      styleSettings_(new StyleSettingsDock(session, this)),
+      statistics_(new StatisticsModel(session, this)), statisticsDock_(new StatisticsDock(statistics_, this))
 {
     setObjectName("MainWindow");
     setCentralWidget(view_);
@@ -86,12 +89,18 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     addDockWidget(Qt::RightDockWidgetArea, styleSettings_);
     tabifyDockWidget(wispParams_, styleSettings_);
     wispParams_->raise();
+    // The statistics below the 3D view only: the side docks keep their full height.
+    setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
+    setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+    addDockWidget(Qt::BottomDockWidgetArea, statisticsDock_);
+    resizeDocks({statisticsDock_}, {320}, Qt::Vertical);
 
     createActions_();
     createMenus_();
 
     connect(view_, &HairView::hint, this, [this](const QString& text) { statusBar()->showMessage(text); });
     connect(view_, &HairView::wispSelected, this, [this](std::optional<std::uint32_t> id) {
+        statistics_->setWisp(id);
         if (id)
         {
             wispList_->selectWisp(*id);
@@ -112,6 +121,10 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     connect(wispList_, &WispListDock::wispSelected, this, [this](std::uint32_t id) { view_->selectWisp(id); });
     connect(wispList_, &WispListDock::selectionCleared, this, [this] { view_->selectWisp(std::nullopt); });
     connect(session_, &StyleSession::errorOccurred, this, [this](const QString& m) { showError_(m); });
+    connect(statisticsDock_, &StatisticsDock::errorOccurred, this, [this](const QString& m) { showError_(m); });
+    connect(statisticsDock_, &StatisticsDock::exported, this,
+            [this](const QString& m) { statusBar()->showMessage(m, 6000); });
+    connect(statistics_, &StatisticsModel::styleStatisticsChanged, this, [this] { updateDensityMap_(); });
     connect(session_, &StyleSession::dirtyChanged, this, [this](bool) { updateTitle_(); });
     connect(session_, &StyleSession::filePathChanged, this, [this](const QString&) { updateTitle_(); });
     connect(session_, &StyleSession::documentReset, this, [this] {
@@ -133,6 +146,8 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
 MainWindow::~MainWindow()
 {
     session_->setLongWorkRunner({});
+    // The dock uses the statistics model, which as the older child would go first.
+    delete statisticsDock_;
 }
 
 QAction* MainWindow::action(const QString& objectName) const
@@ -162,6 +177,12 @@ void MainWindow::createActions_()
     make("actionExportObj", tr("Export Hair as &OBJ..."), QKeySequence(), [this] { exportHair_("obj"); });
     make("actionExportUsda", tr("Export Hair as &USDA..."), QKeySequence(), [this] { exportHair_("usda"); });
     make("actionScreenshot", tr("Save Screens&hot..."), QKeySequence(tr("F12")), [this] { saveScreenshot_(); });
+    make("actionExportStatistics", tr("Export &Statistics (CSV)..."), QKeySequence(),
+         [this] { statisticsDock_->chooseAndExportCsv(); });
+    make("actionExportLengthPlot", tr("Export Length &Histogram (PNG)..."), QKeySequence(),
+         [this] { exportStatisticsPlot_(static_cast<int>(StatisticsDock::Plot::LengthHistogram)); });
+    make("actionExportOffsetPlot", tr("Export O&ffset Plot (PNG)..."), QKeySequence(),
+         [this] { exportStatisticsPlot_(static_cast<int>(StatisticsDock::Plot::Offsets)); });
     make("actionQuit", tr("&Quit"), QKeySequence::Quit, [this] { close(); });
 
     QAction* undo = session_->undoStack()->createUndoAction(this, tr("&Undo"));
@@ -225,6 +246,15 @@ void MainWindow::createActions_()
     toggle("actionShowScalp", tr("Show &Scalp"), true, [this](bool on) { view_->setScalpVisible(on); });
     toggle("actionShowKeys", tr("Show &Key Strands"), true, [this](bool on) { view_->setKeyStrandsVisible(on); });
     toggle("actionShowHair", tr("Show &Hair"), true, [this](bool on) { view_->setHairVisible(on); });
+    toggle("actionDensityMap", tr("Colour Scalp by Root &Density"), false, [this](bool on) {
+        statistics_->setWanted(view_, StatisticsModel::Scope::Style, on);
+        view_->setDensityMapVisible(on);
+        updateDensityMap_();
+        if (on && !statistics_->styleStatistics())
+            statusBar()->showMessage(tr("Computing the root density of the whole style..."));
+        else if (on && view_->isHairVisible())
+            statusBar()->showMessage(tr("Hide the hair (View > Show Hair) to see the whole scalp"), 6000);
+    });
     toggle("actionPreview", tr("&Preview (reduced detail)"), false, [this](bool on) {
         view_->setDisplayFraction(on ? session_->previewFraction() : 1.0);
         statusBar()->showMessage(on ? tr("Preview: drawing %1% of the strands (View > Preview for all)")
@@ -249,6 +279,11 @@ void MainWindow::createMenus_()
     file->addAction(action("actionExportObj"));
     file->addAction(action("actionExportUsda"));
     file->addAction(action("actionScreenshot"));
+    QMenu* stats = file->addMenu(tr("Export S&tatistics"));
+    stats->setObjectName("menuExportStatistics");
+    stats->addAction(action("actionExportStatistics"));
+    stats->addAction(action("actionExportLengthPlot"));
+    stats->addAction(action("actionExportOffsetPlot"));
     file->addSeparator();
     file->addAction(action("actionQuit"));
 
@@ -280,10 +315,12 @@ void MainWindow::createMenus_()
                              "actionViewReset", "actionFrameSelected"})
         view->addAction(action(name));
     view->addSeparator();
-    for (const char* name : {"actionShowScalp", "actionShowKeys", "actionShowHair", "actionPreview"})
+    for (const char* name : {"actionShowScalp", "actionDensityMap", "actionShowKeys", "actionShowHair",
+                             "actionPreview"})
         view->addAction(action(name));
     view->addSeparator();
-    for (QDockWidget* dock : std::initializer_list<QDockWidget*>{wispList_, wispParams_, styleSettings_})
+    for (QDockWidget* dock :
+         std::initializer_list<QDockWidget*>{wispList_, wispParams_, styleSettings_, statisticsDock_})
         view->addAction(dock->toggleViewAction());
 
     QToolBar* bar = addToolBar(tr("Tools"));
@@ -605,6 +642,26 @@ void MainWindow::saveScreenshot_()
         path += ".png";
     if (!view_->grabImage().save(path))
         showError_(tr("Could not write %1").arg(path));
+}
+
+void MainWindow::exportStatisticsPlot_(int plot)
+{
+    statisticsDock_->show();
+    statisticsDock_->raise();
+    statisticsDock_->chooseAndExportPlot(static_cast<StatisticsDock::Plot>(plot));
+}
+
+void MainWindow::updateDensityMap_()
+{
+    if (!view_->isDensityMapVisible())
+        return;
+    const std::shared_ptr<const hair::StyleStatistics> stats = statistics_->styleStatistics();
+    if (statusBar()->currentMessage() == tr("Computing the root density of the whole style..."))
+        statusBar()->showMessage(stats ? tr("Scalp coloured by root density")
+                                       : statistics_->error(StatisticsModel::Scope::Style), 4000);
+    // The map lives inside the statistics: share their ownership.
+    view_->setRootDensityMap(stats ? std::shared_ptr<const hair::RootDensityMap>(stats, &stats->root_density)
+                                   : nullptr);
 }
 
 void MainWindow::createWisp_()

@@ -10,13 +10,16 @@ class HairView;
 class QAction;
 class QMenu;
 class QDoubleSpinBox;
+class StatisticsDock;
+class StatisticsModel;
 class StyleSession;
 class StyleSettingsDock;
 class WispListDock;
 class WispParamsDock;
 
 //! The Hair Studio main window: the 3D view in the centre, docks for the wisp list, the selected
-//! wisp's parameters and the style's settings, and the File / Edit / Tools / View menus.
+//! wisp's parameters, the style's settings and the statistics (below the view), and the File /
+//! Edit / Tools / View menus.
 class MainWindow : public QMainWindow
 {
     Q_OBJECT
@@ -29,6 +32,9 @@ public:
     WispListDock* wispListDock() const { return wispList_; }
     WispParamsDock* wispParamsDock() const { return wispParams_; }
     StyleSettingsDock* styleSettingsDock() const { return styleSettings_; }
+    StatisticsDock* statisticsDock() const { return statisticsDock_; }
+    //! The statistics of the selected wisp and of the style, for the dock and the density map.
+    StatisticsModel* statisticsModel() const { return statistics_; }
     //! The action with this object name (tests trigger menu entries through it).
     QAction* action(const QString& objectName) const;
 
@@ -75,6 +81,10 @@ private:
     void importHead_();
     void exportHair_(const QString& format);
     void saveScreenshot_();
+    //! The Statistics dock on screen (a plot is exported as drawn), then its export.
+    void exportStatisticsPlot_(int plot);
+    //! Shows the style's root density map on the head when it is on and the statistics have it.
+    void updateDensityMap_();
     void createWisp_();
     void setWispTriangles_();
     void addControlPoint_();
@@ -95,6 +105,8 @@ private:
     WispListDock* wispList_;
     WispParamsDock* wispParams_;
     StyleSettingsDock* styleSettings_;
+    StatisticsModel* statistics_;
+    StatisticsDock* statisticsDock_;
     QMenu* recentMenu_{nullptr};
     QDoubleSpinBox* brushRadius_{nullptr};
     std::optional<std::uint32_t> copiedWisp_;

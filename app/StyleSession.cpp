@@ -341,6 +341,24 @@ std::size_t StyleSession::totalStrandCount() const
     return total;
 }
 
+hair::HairStrands StyleSession::styleStrands() const
+{
+    hair::HairStrands all;
+    std::size_t points = 0, count = 0;
+    for (const auto& [id, s] : strands_)
+    {
+        points += s.points.size();
+        count += s.strand_count();
+    }
+    all.points.reserve(points);
+    all.strand_offsets.reserve(count + 1);
+    all.lengths.reserve(count);
+    for (const hair::Wisp& w : doc_.wisps)
+        if (const auto it = strands_.find(w.id); it != strands_.end())
+            hair::append_strands(all, it->second);
+    return all;
+}
+
 double StyleSession::achievedDensity(std::uint32_t wispId) const
 {
     const hair::HairStrands& s = strands(wispId);

@@ -104,6 +104,12 @@ public:
     //! The strands of one wisp (full, or the preview fraction while previewing).
     const hair::HairStrands& strands(std::uint32_t wispId) const;
     std::size_t totalStrandCount() const;
+    //! Every wisp's strands in document order in one buffer (hair::append_strands): what
+    //! hair::generate_style makes for the document (the same bytes when nothing is previewed),
+    //! for the whole-style statistics. A copy: about 12 bytes a point.
+    //! \throw hair::InvalidInputException as hair::append_strands (it does not happen for
+    //! strands the session generated).
+    hair::HairStrands styleStrands() const;
     //! Strands per cm^2 actually generated for a wisp (0 for an unknown or zero-area wisp).
     double achievedDensity(std::uint32_t wispId) const;
     //! How many times a wisp's strands have been generated since the last reset (new, open,

@@ -1,5 +1,5 @@
 // hairstudio: the interactive hair styling application.
-//   hairstudio [STYLE.json] [--head FILE [--units U] [--scale S]]
+//   hairstudio [STYLE.json] [--head FILE [--units U] [--scale S]] (hairstudio --help for the rest)
 // With no arguments it opens the smooth demo style on the built-in default head.
 
 #include <QApplication>
@@ -21,6 +21,8 @@
 
 #include "HairView.h"
 #include "MainWindow.h"
+#include "StatisticsDock.h"
+#include "StatisticsModel.h"
 #include "StyleSession.h"
 #include "libhair/units.h"
 
@@ -67,8 +69,17 @@ int main(int argc, char** argv)
     QCommandLineOption selectPointOption("select-point", "With --select-wisp: select this control point.", "INDEX");
     QCommandLineOption viewOption("view", "Start with this camera view: front, side, top or back.", "VIEW");
     QCommandLineOption frameOption("frame-selected", "Frame what --select-wisp/--select-point selected (View > Frame Selected).");
+    QCommandLineOption statisticsOption(
+        "show-statistics", "Show the Statistics dock for the selected wisp or the whole style.",
+        "wisp|style");
+    QCommandLineOption densityOption("density-map",
+                                     "Colour the scalp by root density (View > Colour Scalp by Root Density).");
+    QCommandLineOption hideOption(
+        "hide", "Start with these layers hidden, comma-separated: hair, keys (View > Show Hair, Show Key Strands).",
+        "LAYERS");
     parser.addOptions({headOption, unitsOption, scaleOption, screenshotOption, selectWispOption,
-                       selectPointOption, viewOption, frameOption});
+                       selectPointOption, viewOption, frameOption, statisticsOption, densityOption,
+                       hideOption});
     parser.process(app);
 
     // The demo style opens here, before the window (it takes a few tens of milliseconds). A style
@@ -133,8 +144,45 @@ int main(int argc, char** argv)
         }
         if (parser.isSet(frameOption))
             window.view()->frameSelection();
+        if (parser.isSet(statisticsOption))
+        {
+            const QString scope = parser.value(statisticsOption).toLower();
+            if (scope != "wisp" && scope != "style")
+                std::fprintf(stderr, "hairstudio: --show-statistics %s: expected wisp or style\n",
+                             scope.toLocal8Bit().constData());
+            window.statisticsDock()->setScope(scope == "style" ? StatisticsModel::Scope::Style
+                                                               : StatisticsModel::Scope::Wisp);
+            window.statisticsDock()->show();
+            window.statisticsDock()->raise();
+        }
+        if (parser.isSet(densityOption))
+            window.action("actionDensityMap")->setChecked(true);
+        for (const QString& layer : parser.value(hideOption).split(',', Qt::SkipEmptyParts))
+        {
+            if (layer.trimmed() == "hair")
+                window.action("actionShowHair")->setChecked(false);
+            else if (layer.trimmed() == "keys")
+                window.action("actionShowKeys")->setChecked(false);
+            else
+                std::fprintf(stderr, "hairstudio: --hide %s: expected hair or keys\n",
+                             layer.toLocal8Bit().constData());
+        }
         if (parser.isSet(screenshotOption))
         {
+            // The picture shows the statistics of what it shows: finish them first.
+            StatisticsModel* statistics = window.statisticsModel();
+            if (statistics->isWanted(StatisticsModel::Scope::Wisp) ||
+                statistics->isWanted(StatisticsModel::Scope::Style))
+            {
+                statistics->updateNow();
+                window.statisticsDock()->refresh();
+                std::fprintf(stderr,
+                             "hairstudio: statistics: wisp %.1f ms, style %.1f ms snapshot + %.1f ms "
+                             "computation, dock drawn in %.1f ms\n",
+                             statistics->wispComputeMs(), statistics->styleSnapshotMs(),
+                             statistics->styleComputeMs(), window.statisticsDock()->lastRefreshMs());
+            }
+            QCoreApplication::processEvents();
             window.view()->render();
             const QString path = parser.value(screenshotOption);
             const bool ok = window.grab().save(path);

@@ -7,6 +7,7 @@
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
 #include <vtkPointData.h>
@@ -76,6 +77,10 @@ vtkUnsignedCharArray* CellColours(vtkPolyData* data, vtkIdType cells)
   data->GetCellData()->SetActiveScalars(ColoursArrayName);
   return colours;
 }
+
+// Darkens the selected triangles of `rgb` (one colour per head triangle) and writes it as bytes.
+void WriteHeadColours(vtkPolyData* headData, std::vector<std::array<float, 3>>& rgb,
+  const std::vector<std::uint32_t>& selected);
 
 } // namespace
 
@@ -169,29 +174,49 @@ void SetHeadColours(vtkPolyData* headData, const hair::Head& head,
       }
     }
   }
-  std::vector<std::uint8_t> isSelected(count, 0);
-  for (std::uint32_t t : selected)
+  WriteHeadColours(headData, rgb, selected);
+}
+
+vtkSmartPointer<vtkColorTransferFunction> MakeDensityColourMap(double maxDensity)
+{
+  if (!(maxDensity > 0.0) || !std::isfinite(maxDensity))
   {
-    if (t < count && !isSelected[t])
+    maxDensity = 1.0;
+  }
+  // Viridis (matplotlib's, CC0) at nine evenly spaced stops, interpolated in RGB.
+  static constexpr double stops[9][3] = { { 0.267, 0.005, 0.329 }, { 0.283, 0.141, 0.458 },
+    { 0.230, 0.322, 0.546 }, { 0.173, 0.449, 0.558 }, { 0.128, 0.567, 0.551 },
+    { 0.158, 0.684, 0.502 }, { 0.369, 0.789, 0.383 }, { 0.678, 0.864, 0.190 },
+    { 0.993, 0.906, 0.144 } };
+  auto map = vtkSmartPointer<vtkColorTransferFunction>::New();
+  map->SetColorSpaceToRGB();
+  for (int i = 0; i < 9; ++i)
+  {
+    map->AddRGBPoint(maxDensity * i / 8.0, stops[i][0], stops[i][1], stops[i][2]);
+  }
+  map->ClampingOn();
+  return map;
+}
+
+void SetHeadDensityColours(vtkPolyData* headData, const hair::Head& head,
+  const hair::RootDensityMap& map, vtkScalarsToColors* colours,
+  const std::vector<std::uint32_t>& selected)
+{
+  if (!headData || !colours)
+  {
+    return;
+  }
+  const std::size_t count = head.mesh().triangle_count();
+  std::vector<std::array<float, 3>> rgb(count, SkinColour);
+  for (const hair::TriangleRoots& t : map.triangles)
+  {
+    if (t.triangle < count)
     {
-      isSelected[t] = 1;
-      for (float& c : rgb[t])
-      {
-        c *= SelectedFactor;
-      }
+      const unsigned char* c = colours->MapValue(t.density);
+      rgb[t.triangle] = { c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f };
     }
   }
-
-  vtkUnsignedCharArray* colours = CellColours(headData, static_cast<vtkIdType>(count));
-  unsigned char* out = colours->GetPointer(0);
-  for (const auto& c : rgb)
-  {
-    const auto bytes = ToBytes(c);
-    *out++ = bytes[0];
-    *out++ = bytes[1];
-    *out++ = bytes[2];
-  }
-  colours->Modified();
+  WriteHeadColours(headData, rgb, selected);
 }
 
 vtkSmartPointer<vtkPolyData> MakeStrandsPolyData(
@@ -293,5 +318,38 @@ vtkSmartPointer<vtkPolyData> MakeVertices(const std::vector<glm::dvec3>& points)
   data->SetVerts(MakeSequentialCells(static_cast<vtkIdType>(points.size()), 1));
   return data;
 }
+
+namespace
+{
+
+void WriteHeadColours(vtkPolyData* headData, std::vector<std::array<float, 3>>& rgb,
+  const std::vector<std::uint32_t>& selected)
+{
+  const std::size_t count = rgb.size();
+  std::vector<std::uint8_t> isSelected(count, 0);
+  for (std::uint32_t t : selected)
+  {
+    if (t < count && !isSelected[t])
+    {
+      isSelected[t] = 1;
+      for (float& c : rgb[t])
+      {
+        c *= SelectedFactor;
+      }
+    }
+  }
+  vtkUnsignedCharArray* colours = CellColours(headData, static_cast<vtkIdType>(count));
+  unsigned char* out = colours->GetPointer(0);
+  for (const auto& c : rgb)
+  {
+    const auto bytes = ToBytes(c);
+    *out++ = bytes[0];
+    *out++ = bytes[1];
+    *out++ = bytes[2];
+  }
+  colours->Modified();
+}
+
+} // namespace
 
 } // namespace hairvtk

@@ -8,10 +8,13 @@
 #include <glm/vec3.hpp>
 #include <vtkSmartPointer.h>
 
+#include "libhair/hair_statistics.h"
 #include "libhair/hair_strands.h"
 #include "libhair/head.h"
 
+class vtkColorTransferFunction;
 class vtkPolyData;
+class vtkScalarsToColors;
 
 namespace hairvtk
 {
@@ -57,6 +60,20 @@ struct TriangleTint
 };
 void SetHeadColours(vtkPolyData* headData, const hair::Head& head,
   const std::vector<TriangleTint>& tints, const std::vector<std::uint32_t>& selected);
+
+//! The colour map of root densities (strands per cm^2) over [0, maxDensity]: viridis, dark purple
+//! at 0 (scalp without roots) to yellow at maxDensity; values above it clamp to yellow. A
+//! maxDensity that is not positive and finite is taken as 1.
+vtkSmartPointer<vtkColorTransferFunction> MakeDensityColourMap(double maxDensity);
+
+//! Colours the head by a root density map (hair::style_root_density_map or
+//! hair::wisp_root_density_map): every triangle the map lists gets `colours`'s colour of its
+//! density (MapValue, RGB), every other triangle stays skin; selected triangles are darker
+//! (SelectedFactor). Indices out of range are ignored. Rewrites "Colors" in place as
+//! SetHeadColours does. Nothing happens without `colours`.
+void SetHeadDensityColours(vtkPolyData* headData, const hair::Head& head,
+  const hair::RootDensityMap& map, vtkScalarsToColors* colours,
+  const std::vector<std::uint32_t>& selected);
 
 //! Strands as polylines (cell s = strand s, float points copied from `strands.points`) with a
 //! per-cell RGB "Colors" array from the wisp colours (DefaultStrandColour outside every wisp).

@@ -11,6 +11,10 @@ endfunction()
 
 hair_app_test(test_style_session)
 hair_app_test(test_docks)
+# The statistics model on the demo style, against libhair and the real hairgen binary.
+hair_app_test(test_statistics_model)
+target_compile_definitions(test_statistics_model PRIVATE HAIRGEN_PATH="$<TARGET_FILE:hairgen>")
+add_dependencies(test_statistics_model hairgen)
 
 # The real main window with its VTK view: QVTKOpenGLNativeWidget draws only on the xcb platform,
 # so this one runs under an X server (scripts/test.sh runs ctest under xvfb-run) and skips, as
@@ -21,8 +25,20 @@ target_link_libraries(test_main_window PRIVATE hairstudio_core Qt5::Test)
 set_target_properties(test_main_window PROPERTIES AUTOMOC ON)
 target_compile_definitions(test_main_window PRIVATE
   HAIR_APP_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
-vtk_module_autoinit(TARGETS test_main_window MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES})
+vtk_module_autoinit(TARGETS test_main_window MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                       ${HAIR_VTK_CHART_MODULES})
 hair_target_warnings(test_main_window)
 add_test(NAME app.test_main_window COMMAND test_main_window)
 set_tests_properties(app.test_main_window PROPERTIES TIMEOUT 300
   SKIP_REGULAR_EXPRESSION "SKIP   : TestMainWindow::initTestCase")
+
+# The statistics dock (VTK charts) and the density map in the real window: xcb under Xvfb, as above.
+add_executable(test_statistics_dock test_statistics_dock.cpp)
+target_link_libraries(test_statistics_dock PRIVATE hairstudio_core Qt5::Test)
+set_target_properties(test_statistics_dock PROPERTIES AUTOMOC ON)
+vtk_module_autoinit(TARGETS test_statistics_dock MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                           ${HAIR_VTK_CHART_MODULES})
+hair_target_warnings(test_statistics_dock)
+add_test(NAME app.test_statistics_dock COMMAND test_statistics_dock)
+set_tests_properties(app.test_statistics_dock PROPERTIES TIMEOUT 300
+  SKIP_REGULAR_EXPRESSION "SKIP   : TestStatisticsDock::initTestCase")

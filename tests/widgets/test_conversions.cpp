@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
 #include <vtkIdList.h>
 #include <vtkPointData.h>
@@ -151,6 +152,61 @@ TEST(HeadPolyData, ScalpIsBrownFaceIsSkinTintsBlendSelectionDarkens)
         return t;
   }();
   EXPECT_EQ(CellColour(data, face), skin);
+}
+
+TEST(HeadPolyData, DensityColoursMapEachListedTriangleThroughTheColourMap)
+{
+  const hair::Head head = hair::test::make_sphere_head(2);
+  vtkSmartPointer<vtkPolyData> data = hairvtk::MakeHeadPolyData(head);
+  const std::vector<std::uint32_t>& scalp = head.scalp_triangles();
+  ASSERT_GE(scalp.size(), 10u);
+  // A map over three scalp triangles: none, half the range and above it (clamps).
+  hair::RootDensityMap map;
+  map.triangles = {{scalp[1], 0, 0.5, 0.0}, {scalp[2], 20, 0.4, 50.0}, {scalp[3], 90, 0.3, 300.0}};
+  vtkSmartPointer<vtkColorTransferFunction> colours = hairvtk::MakeDensityColourMap(100.0);
+  const std::vector<std::uint32_t> selected{scalp[3]};
+  hairvtk::SetHeadDensityColours(data, head, map, colours, selected);
+
+  const auto mapped = [&](double density) {
+    const unsigned char* c = colours->MapValue(density);
+    return std::array<unsigned char, 3>{c[0], c[1], c[2]};
+  };
+  EXPECT_EQ(CellColour(data, scalp[1]), mapped(0.0));
+  EXPECT_EQ(CellColour(data, scalp[2]), mapped(50.0));
+  // Viridis: dark purple for no roots, teal in the middle, yellow at the top (and above it).
+  const auto none = mapped(0.0), middle = mapped(50.0), top = mapped(100.0);
+  EXPECT_GT(none[2], none[1]);
+  EXPECT_LT(Sum(none), Sum(middle));
+  EXPECT_GT(middle[1], middle[0]);
+  EXPECT_GT(top[0], 200);
+  EXPECT_GT(top[1], 200);
+  EXPECT_LT(top[2], 80);
+  EXPECT_EQ(mapped(300.0), top);
+  // The selected triangle is its density colour, darker.
+  const auto selectedColour = CellColour(data, scalp[3]);
+  for (int k = 0; k < 3; ++k)
+  {
+    EXPECT_LE(selectedColour[k], top[k]);
+  }
+  EXPECT_LT(Sum(selectedColour), 0.6 * Sum(top));
+  // Triangles the map does not list are skin, scalp or not.
+  const auto skin = hairvtk::ToBytes(hairvtk::SkinColour);
+  EXPECT_EQ(CellColour(data, scalp[5]), skin);
+  const std::uint32_t face = [&] {
+    for (std::uint32_t t = 0;; ++t)
+      if (!head.is_scalp(t))
+        return t;
+  }();
+  EXPECT_EQ(CellColour(data, face), skin);
+
+  // A bad range falls back to [0, 1]; no colour map leaves the colours alone.
+  vtkSmartPointer<vtkColorTransferFunction> fallback = hairvtk::MakeDensityColourMap(-3.0);
+  double range[2];
+  fallback->GetRange(range);
+  EXPECT_EQ(range[0], 0.0);
+  EXPECT_EQ(range[1], 1.0);
+  hairvtk::SetHeadDensityColours(data, head, {}, nullptr, {});
+  EXPECT_EQ(CellColour(data, scalp[2]), mapped(50.0));
 }
 
 TEST(StrandsPolyData, OnePolylinePerStrandWithItsPointsAndWispColour)

@@ -1,0 +1,524 @@
+#include "StatisticsDock.h"
+
+#include <chrono>
+#include <algorithm>
+#include <cmath>
+
+#include <QBoxLayout>
+#include <QComboBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QLabel>
+#include <QMainWindow>
+#include <QPushButton>
+#include <QScrollArea>
+
+#include <vtkAxis.h>
+#include <vtkCharArray.h>
+#include <vtkChartXY.h>
+#include <vtkDoubleArray.h>
+#include <vtkPen.h>
+#include <vtkPlotArea.h>
+#include <vtkPlotBar.h>
+#include <vtkPlotLine.h>
+#include <vtkPlotPoints.h>
+#include <vtkTable.h>
+
+#include "StatisticsChart.h"
+#include "StyleSession.h"
+
+namespace {
+
+vtkSmartPointer<vtkDoubleArray> column(vtkTable* table, const char* name, vtkIdType rows)
+{
+    auto a = vtkSmartPointer<vtkDoubleArray>::New();
+    a->SetName(name);
+    a->SetNumberOfValues(rows);
+    table->AddColumn(a);
+    return a;
+}
+
+QString number(double v, int decimals)
+{
+    return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–");
+}
+
+QString pValue(double p)
+{
+    if (!std::isfinite(p))
+        return QStringLiteral("–");
+    return p < 0.001 ? QStringLiteral("< 0.001") : QString::number(p, 'f', 3);
+}
+
+QLabel* valueLabel(QWidget* parent, const char* name)
+{
+    auto* l = new QLabel(parent);
+    l->setObjectName(QString::fromLatin1(name));
+    l->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    return l;
+}
+
+} // namespace
+
+StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
+    : QDockWidget(tr("Statistics"), parent), model_(model)
+{
+    setObjectName(QStringLiteral("StatisticsDock"));
+    auto* body = new QWidget(this);
+    layout_ = new QBoxLayout(QBoxLayout::LeftToRight, body);
+
+    // The scope switch, the numbers (scrolling when the dock is short) and the export buttons.
+    auto* side = new QWidget(body);
+    auto* sideLayout = new QVBoxLayout(side);
+    sideLayout->setContentsMargins(0, 0, 0, 0);
+    scopeBox_ = new QComboBox(side);
+    scopeBox_->setObjectName(QStringLiteral("scope"));
+    scopeBox_->addItem(tr("Selected wisp"));
+    scopeBox_->addItem(tr("Whole style"));
+    scopeBox_->setToolTip(tr("Show the figures of the selected wisp or of every wisp together"));
+    sideLayout->addWidget(scopeBox_);
+    auto* scroll = new QScrollArea(side);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setWidgetResizable(true);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    auto* numbers = new QWidget(scroll);
+    auto* numbersLayout = new QVBoxLayout(numbers);
+    numbersLayout->setContentsMargins(0, 0, 0, 0);
+    title_ = valueLabel(numbers, "scopeTitle");
+    title_->setWordWrap(true);
+    numbersLayout->addWidget(title_);
+    auto* form = new QFormLayout;
+    form->setVerticalSpacing(3);
+    strandCount_ = valueLabel(numbers, "strandCount");
+    area_ = valueLabel(numbers, "area");
+    requestedDensity_ = valueLabel(numbers, "requestedDensity");
+    achievedDensity_ = valueLabel(numbers, "achievedDensity");
+    keyLength_ = valueLabel(numbers, "keyLength");
+    lengthFit_ = valueLabel(numbers, "lengthFit");
+    offsetFit_ = valueLabel(numbers, "offsetFit");
+    for (QLabel* l : {strandCount_, lengthFit_, offsetFit_, keyLength_})
+        l->setWordWrap(true);
+    form->addRow(tr("Strands"), strandCount_);
+    form->addRow(tr("Area"), area_);
+    form->addRow(tr("Requested density"), requestedDensity_);
+    form->addRow(tr("Achieved density"), achievedDensity_);
+    form->addRow(tr("Key strand length"), keyLength_);
+    form->addRow(tr("Length fit"), lengthFit_);
+    form->addRow(tr("Offset growth"), offsetFit_);
+    numbersLayout->addLayout(form);
+    numbersLayout->addStretch(1);
+    scroll->setWidget(numbers);
+    sideLayout->addWidget(scroll, 1);
+    auto* buttons = new QGridLayout;
+    exportCsv_ = new QPushButton(tr("Export CSV..."), side);
+    exportCsv_->setObjectName(QStringLiteral("exportCsv"));
+    exportCsv_->setToolTip(tr("Every figure of the scope shown, as the CSV table hairgen stats writes"));
+    exportLength_ = new QPushButton(tr("Histogram PNG..."), side);
+    exportLength_->setObjectName(QStringLiteral("exportLengthPng"));
+    exportOffsets_ = new QPushButton(tr("Offsets PNG..."), side);
+    exportOffsets_->setObjectName(QStringLiteral("exportOffsetsPng"));
+    buttons->addWidget(exportCsv_, 0, 0, 1, 2);
+    buttons->addWidget(exportLength_, 1, 0);
+    buttons->addWidget(exportOffsets_, 1, 1);
+    sideLayout->addLayout(buttons);
+    status_ = valueLabel(side, "statisticsStatus");
+    status_->setWordWrap(true);
+    status_->setStyleSheet(QStringLiteral("color: gray"));
+    sideLayout->addWidget(status_);
+    side->setFixedWidth(330);
+    layout_->addWidget(side, 0);
+
+    lengthChart_ = new StatisticsChart(body);
+    lengthChart_->setObjectName(QStringLiteral("lengthChart"));
+    offsetChart_ = new StatisticsChart(body);
+    offsetChart_->setObjectName(QStringLiteral("offsetChart"));
+    lengthChart_->setLegendCorner(Qt::TopLeftCorner);
+    lengthChart_->setToolTip(tr("Bars: the generated member lengths per bin. Red: the counts the "
+                                "requested truncated Gaussian expects per bin (mean 0.95 K, sd = "
+                                "length variation x K, cut to [0.90 K, 1.00 K]; K = key strand length)."));
+    offsetChart_->setLegendCorner(Qt::BottomRightCorner);
+    offsetChart_->setToolTip(tr("Blue: the offset the generator adds to a member at each control point "
+                                "(its root shift taken out), mean and +-1 sd: it grows by the offset "
+                                "growth per control point. Grey dashed: the distance of the member's "
+                                "point from the key strand's, mean."));
+    layout_->addWidget(lengthChart_, 1);
+    layout_->addWidget(offsetChart_, 1);
+    setWidget(body);
+
+    // The plots; their tables are replaced on each refresh.
+    vtkChartXY* lc = lengthChart_->chart();
+    lc->SetBarWidthFraction(0.9f);
+    lengthBars_ = vtkPlotBar::SafeDownCast(lc->AddPlot(vtkChart::BAR));
+    lengthBars_->SetColor(110, 150, 200, 255);
+    lengthBars_->SetLabel("generated");
+    expectedCurve_ = lc->AddPlot(vtkChart::LINE);
+    expectedCurve_->SetColor(200, 40, 40, 255);
+    expectedCurve_->SetWidth(2.0f);
+    expectedCurve_->SetLabel("expected");
+    if (auto* points = vtkPlotPoints::SafeDownCast(expectedCurve_))
+    {
+        points->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+        points->SetMarkerSize(6.0f);
+    }
+
+    vtkChartXY* oc = offsetChart_->chart();
+    offsetBand_ = vtkPlotArea::SafeDownCast(oc->AddPlot(vtkChart::AREA));
+    offsetBand_->SetColor(0.55, 0.75, 0.95);
+    offsetBand_->SetLabel("offset \xC2\xB1 1 sd");
+    offsetBand_->SetValidPointMaskName("valid");
+    offsetMean_ = oc->AddPlot(vtkChart::LINE);
+    offsetMean_->SetColor(20, 80, 170, 255);
+    offsetMean_->SetWidth(2.0f);
+    offsetMean_->SetLabel("offset, mean");
+    keyDistanceMean_ = oc->AddPlot(vtkChart::LINE);
+    keyDistanceMean_->SetColor(90, 90, 90, 255);
+    keyDistanceMean_->SetWidth(1.5f);
+    keyDistanceMean_->GetPen()->SetLineType(vtkPen::DASH_LINE);
+    keyDistanceMean_->SetLabel("distance from key, mean");
+    for (vtkPlot* p : {offsetMean_, keyDistanceMean_})
+        if (auto* points = vtkPlotPoints::SafeDownCast(p))
+        {
+            points->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+            points->SetMarkerSize(5.0f);
+            points->SetValidPointMaskName("valid");
+        }
+    offsetChart_->chart()->GetAxis(vtkAxis::BOTTOM)->SetTitle("control point index");
+
+    connect(scopeBox_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+            [this](int i) { setScope(i == 0 ? Scope::Wisp : Scope::Style); });
+    connect(exportCsv_, &QPushButton::clicked, this, &StatisticsDock::chooseAndExportCsv);
+    connect(exportLength_, &QPushButton::clicked, this, [this] { chooseAndExportPlot(Plot::LengthHistogram); });
+    connect(exportOffsets_, &QPushButton::clicked, this, [this] { chooseAndExportPlot(Plot::Offsets); });
+    connect(model_, &StatisticsModel::wispStatisticsChanged, this, [this] {
+        if (scope_ == Scope::Wisp)
+            refresh();
+    });
+    connect(model_, &StatisticsModel::styleStatisticsChanged, this, [this] {
+        if (scope_ == Scope::Style)
+            refresh();
+    });
+    // Computed only while visible; laid out in a row at the top or bottom, in a column at a side.
+    connect(this, &QDockWidget::visibilityChanged, this, [this](bool visible) {
+        shown_ = visible;
+        updateDemand_();
+        if (visible)
+            refresh();
+    });
+    connect(this, &QDockWidget::dockLocationChanged, this, [this](Qt::DockWidgetArea area) {
+        const bool atSide = area == Qt::LeftDockWidgetArea || area == Qt::RightDockWidgetArea;
+        layout_->setDirection(atSide ? QBoxLayout::TopToBottom : QBoxLayout::LeftToRight);
+    });
+    refresh();
+}
+
+StatisticsDock::~StatisticsDock()
+{
+    if (model_)
+    {
+        model_->setWanted(this, Scope::Wisp, false);
+        model_->setWanted(this, Scope::Style, false);
+    }
+}
+
+StatisticsChart* StatisticsDock::chart(Plot plot) const
+{
+    return plot == Plot::LengthHistogram ? lengthChart_ : offsetChart_;
+}
+
+void StatisticsDock::setScope(Scope scope)
+{
+    if (scope == scope_)
+        return;
+    scope_ = scope;
+    {
+        const QSignalBlocker block(scopeBox_);
+        scopeBox_->setCurrentIndex(scope == Scope::Wisp ? 0 : 1);
+    }
+    updateDemand_();
+    refresh();
+}
+
+void StatisticsDock::updateDemand_()
+{
+    if (!model_)
+        return;
+    model_->setWanted(this, Scope::Wisp, shown_ && scope_ == Scope::Wisp);
+    model_->setWanted(this, Scope::Style, shown_ && scope_ == Scope::Style);
+}
+
+QString StatisticsDock::lengthUnit_() const
+{
+    const StyleSession* session = model_->session();
+    return session->hasHead() ? QString::fromStdString(session->head().units().name) : QString();
+}
+
+void StatisticsDock::setNumber_(QLabel* label, double value, const QString& text)
+{
+    label->setProperty("value", value);
+    label->setText(text);
+}
+
+void StatisticsDock::refresh()
+{
+    if (!model_)
+        return;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (scope_ == Scope::Wisp)
+    {
+        if (const auto w = model_->wispStatistics())
+            showWisp_(*w);
+        else
+            showNothing_(model_->wisp() ? model_->error(Scope::Wisp)
+                                        : tr("Select a wisp (click its key strand or its triangles) "
+                                             "to see its statistics."));
+    }
+    else
+    {
+        if (const auto s = model_->styleStatistics())
+            showStyle_(*s);
+        else
+            showNothing_(model_->error(Scope::Style).isEmpty() ? tr("Computing...")
+                                                               : model_->error(Scope::Style));
+    }
+    lengthChart_->render();
+    offsetChart_->render();
+    refreshMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const bool have = scope_ == Scope::Wisp ? model_->wispStatistics() != nullptr
+                                            : model_->styleStatistics() != nullptr;
+    exportCsv_->setEnabled(have);
+    exportLength_->setEnabled(have);
+    exportOffsets_->setEnabled(have);
+    if (have)
+    {
+        const double computed = scope_ == Scope::Wisp
+                                    ? model_->wispComputeMs()
+                                    : model_->styleSnapshotMs() + model_->styleComputeMs();
+        status_->setText(tr("Computed in %1 ms, drawn in %2 ms").arg(computed, 0, 'f', 1).arg(refreshMs_, 0, 'f', 1));
+    }
+}
+
+void StatisticsDock::showNothing_(const QString& why)
+{
+    title_->setText(why);
+    for (QLabel* l : {strandCount_, area_, requestedDensity_, achievedDensity_, keyLength_, lengthFit_, offsetFit_})
+    {
+        l->setProperty("value", QVariant());
+        l->clear();
+    }
+    status_->clear();
+    for (vtkPlot* p : {static_cast<vtkPlot*>(lengthBars_), expectedCurve_, static_cast<vtkPlot*>(offsetBand_),
+                       offsetMean_, keyDistanceMean_})
+        p->SetVisible(false);
+}
+
+void StatisticsDock::showWisp_(const hair::WispStatistics& w)
+{
+    const QString unit = lengthUnit_();
+    title_->setText(tr("%1 (id %2)").arg(QString::fromStdString(w.name)).arg(w.wisp_id));
+    area_->setToolTip(tr("The area of the wisp's scalp triangles"));
+    requestedDensity_->setToolTip(tr("The wisp's density parameter"));
+    const hair::DensityFigures& d = w.density;
+    setNumber_(strandCount_, static_cast<double>(d.strand_count),
+               tr("%1 (expected %2)").arg(d.strand_count).arg(d.expected_strand_count, 0, 'f', 1));
+    setNumber_(area_, d.area_cm2, tr("%1 cm²").arg(d.area_cm2, 0, 'f', 3));
+    setNumber_(requestedDensity_, d.requested_density, tr("%1 strands/cm²").arg(number(d.requested_density, 1)));
+    setNumber_(achievedDensity_, d.achieved_density, tr("%1 strands/cm²").arg(number(d.achieved_density, 1)));
+    setNumber_(keyLength_, w.key_length, tr("%1 %2").arg(number(w.key_length, 2), unit));
+    showHistogram_(w.length_histogram, w.length_fit, false);
+    showOffsets_(w.offsets, w.offset_growth_fit, &w.params);
+}
+
+void StatisticsDock::showStyle_(const hair::StyleStatistics& s)
+{
+    const QString unit = lengthUnit_();
+    const QString name = s.style_name.empty() ? model_->session()->displayName()
+                                              : QString::fromStdString(s.style_name);
+    title_->setText(tr("%1: %n wisp(s)", nullptr, static_cast<int>(s.wisps.size())).arg(name));
+    const hair::DensityFigures& d = s.density;
+    setNumber_(strandCount_, static_cast<double>(d.strand_count),
+               tr("%1 (expected %2)").arg(d.strand_count).arg(d.expected_strand_count, 0, 'f', 1));
+    setNumber_(area_, d.area_cm2, tr("%1 cm²").arg(d.area_cm2, 0, 'f', 2));
+    area_->setToolTip(tr("The sum of the wisps' areas (a triangle in two wisps counts twice)"));
+    setNumber_(requestedDensity_, d.requested_density,
+               tr("%1 strands/cm²").arg(number(d.requested_density, 1)));
+    requestedDensity_->setToolTip(tr("The wisps' densities, weighted by their areas"));
+    setNumber_(achievedDensity_, d.achieved_density, tr("%1 strands/cm²").arg(number(d.achieved_density, 1)));
+    const hair::SampleStatistics& k = s.key_length;
+    setNumber_(keyLength_, k.mean,
+               tr("%1 %2 mean, sd %3 (%4 to %5)")
+                   .arg(number(k.mean, 2), unit, number(k.sd, 2), number(k.min, 2), number(k.max, 2)));
+    showHistogram_(s.relative_length_histogram, s.relative_length_fit, true);
+    showOffsets_(s.offsets, s.offset_growth_fit, nullptr);
+}
+
+void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::GoodnessOfFit& fit, bool relative)
+{
+    const int bins = h.bins();
+    auto table = vtkSmartPointer<vtkTable>::New();
+    auto centre = column(table, "length", bins);
+    auto lower = column(table, "lower", bins);
+    auto upper = column(table, "upper", bins);
+    auto count = column(table, "count", bins);
+    auto expected = column(table, "expected", bins);
+    for (int i = 0; i < bins; ++i)
+    {
+        const auto k = static_cast<std::size_t>(i);
+        lower->SetValue(i, h.bin_lower(i));
+        upper->SetValue(i, h.bin_upper(i));
+        centre->SetValue(i, 0.5 * (h.bin_lower(i) + h.bin_upper(i)));
+        count->SetValue(i, static_cast<double>(h.counts[k]));
+        expected->SetValue(i, h.expected.empty() ? std::nan("") : h.expected[k]);
+    }
+    lengthTable_ = table;
+    lengthBars_->SetInputData(table, "length", "count");
+    expectedCurve_->SetInputData(table, "length", "expected");
+    lengthBars_->SetVisible(true);
+    expectedCurve_->SetVisible(!h.expected.empty());
+    lengthChart_->setAxisTitles(relative ? tr("relative member length L / K")
+                                         : tr("member length (%1)").arg(lengthUnit_()),
+                                tr("strands per bin"));
+    lengthChart_->setBottomRange(h.lower, h.upper);
+    lengthChart_->chart()->RecalculateBounds();
+
+    lengthFit_->setProperty("chi_square", fit.chi_square);
+    lengthFit_->setProperty("degrees_of_freedom", fit.degrees_of_freedom);
+    lengthFit_->setProperty("p_value", fit.p_value);
+    QString text;
+    if (fit.degrees_of_freedom > 0)
+        text = tr("χ² %1, %2 df, p %3\n(%4)")
+                   .arg(fit.chi_square, 0, 'f', 2)
+                   .arg(fit.degrees_of_freedom)
+                   .arg(pValue(fit.p_value),
+                        fit.p_value < 0.001 ? tr("the lengths differ from the request")
+                                            : tr("consistent with the request"));
+    else
+        text = tr("no test (too few strands, or no length variation)");
+    if (h.below > 0 || h.above > 0)
+        text += tr("\n%1 shorter, %2 longer than the histogram").arg(h.below).arg(h.above);
+    lengthFit_->setProperty("value", fit.p_value);
+    lengthFit_->setText(text);
+}
+
+void StatisticsDock::showOffsets_(const hair::OffsetProfile& p, const hair::LinearFit& fit,
+                                  const hair::DistributionParams* requested)
+{
+    const auto n = static_cast<vtkIdType>(p.offset.size());
+    auto table = vtkSmartPointer<vtkTable>::New();
+    auto index = column(table, "index", n);
+    auto count = column(table, "count", n);
+    auto mean = column(table, "offset_mean", n);
+    auto sd = column(table, "offset_sd", n);
+    auto low = column(table, "offset_low", n);
+    auto high = column(table, "offset_high", n);
+    auto keyMean = column(table, "key_distance_mean", n);
+    auto keySd = column(table, "key_distance_sd", n);
+    auto valid = vtkSmartPointer<vtkCharArray>::New();
+    valid->SetName("valid");
+    valid->SetNumberOfValues(n);
+    table->AddColumn(valid);
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+        const hair::SampleStatistics& o = p.offset[static_cast<std::size_t>(i)];
+        const hair::SampleStatistics& k = p.key_distance[static_cast<std::size_t>(i)];
+        const bool has = o.count > 0;
+        index->SetValue(i, static_cast<double>(i));
+        count->SetValue(i, static_cast<double>(o.count));
+        mean->SetValue(i, o.mean);
+        sd->SetValue(i, o.sd);
+        // The band's edges; where no member reaches the index the mask hides the point.
+        low->SetValue(i, has ? o.mean - o.sd : 0.0);
+        high->SetValue(i, has ? o.mean + o.sd : 0.0);
+        keyMean->SetValue(i, k.mean);
+        keySd->SetValue(i, k.sd);
+        valid->SetValue(i, has ? 1 : 0);
+    }
+    offsetTable_ = table;
+    offsetBand_->SetInputData(table);
+    offsetBand_->SetInputArray(0, "index");
+    offsetBand_->SetInputArray(1, "offset_low");
+    offsetBand_->SetInputArray(2, "offset_high");
+    offsetMean_->SetInputData(table, "index", "offset_mean");
+    keyDistanceMean_->SetInputData(table, "index", "key_distance_mean");
+    for (vtkPlot* plot : {static_cast<vtkPlot*>(offsetBand_), offsetMean_, keyDistanceMean_})
+        plot->SetVisible(n > 0);
+    offsetChart_->setAxisTitles(tr("control point index"), tr("distance (%1)").arg(lengthUnit_()));
+    vtkAxis* x = offsetChart_->chart()->GetAxis(vtkAxis::BOTTOM);
+    if (n > 0 && n <= 24)
+    {
+        auto ticks = vtkSmartPointer<vtkDoubleArray>::New();
+        for (vtkIdType i = 0; i < n; ++i)
+            ticks->InsertNextValue(static_cast<double>(i));
+        x->SetCustomTickPositions(ticks);
+    }
+    else
+        x->SetCustomTickPositions(nullptr);
+    offsetChart_->setBottomRange(-0.3, static_cast<double>(std::max<vtkIdType>(n - 1, 1)) + 0.3);
+    offsetChart_->chart()->RecalculateBounds();
+
+    offsetFit_->setProperty("value", fit.slope);
+    offsetFit_->setProperty("intercept", fit.intercept);
+    const QString unit = lengthUnit_();
+    QString text;
+    if (fit.points >= 2)
+        text = tr("%1 %2 per control point (fit)").arg(number(fit.slope, 4), unit);
+    else
+        text = tr("no fit (fewer than two control points reached)");
+    if (requested)
+        text += tr(", requested %1").arg(number(requested->offset_growth, 4));
+    if (fit.points >= 2)
+        text += tr("\n%1 %2 at index 1").arg(number(fit.intercept, 3), unit);
+    if (requested)
+        text += tr(" (initial offset up to %1 %2)").arg(number(requested->max_offset, 3), unit);
+    offsetFit_->setText(text);
+}
+
+bool StatisticsDock::exportCsv(const QString& path)
+{
+    const QString error = model_->writeCsv(scope_, path);
+    if (!error.isEmpty())
+    {
+        emit errorOccurred(error);
+        return false;
+    }
+    emit exported(tr("Wrote the statistics of %1 to %2")
+                      .arg(scope_ == Scope::Wisp ? tr("the selected wisp") : tr("the whole style"), path));
+    return true;
+}
+
+bool StatisticsDock::exportPlotPng(Plot plot, const QString& path)
+{
+    model_->updateNow(scope_);
+    refresh();
+    const QString error = chart(plot)->savePng(path);
+    if (!error.isEmpty())
+    {
+        emit errorOccurred(error);
+        return false;
+    }
+    emit exported(tr("Saved the plot to %1").arg(path));
+    return true;
+}
+
+void StatisticsDock::chooseAndExportCsv()
+{
+    QString path = QFileDialog::getSaveFileName(this, tr("Export Statistics"), QString(),
+                                                tr("CSV tables (*.csv)"));
+    if (path.isEmpty())
+        return;
+    if (!path.endsWith(".csv", Qt::CaseInsensitive))
+        path += ".csv";
+    exportCsv(path);
+}
+
+void StatisticsDock::chooseAndExportPlot(Plot plot)
+{
+    QString path = QFileDialog::getSaveFileName(
+        this, plot == Plot::LengthHistogram ? tr("Export Length Histogram") : tr("Export Offset Plot"),
+        QString(), tr("PNG images (*.png)"));
+    if (path.isEmpty())
+        return;
+    if (!path.endsWith(".png", Qt::CaseInsensitive))
+        path += ".png";
+    exportPlotPng(plot, path);
+}

@@ -1,0 +1,276 @@
+#include "StatisticsModel.h"
+
+#include <chrono>
+#include <exception>
+#include <utility>
+
+#include <QFile>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include "StyleSession.h"
+#include "libhair/statistics_export.h"
+
+namespace {
+
+constexpr int bitOf(StatisticsModel::Scope scope)
+{
+    return scope == StatisticsModel::Scope::Wisp ? 1 : 2;
+}
+
+double msSince(std::chrono::steady_clock::time_point t0)
+{
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+} // namespace
+
+//! What the worker computes the style's figures from: copies, so the session may change meanwhile.
+struct StatisticsModel::StyleSnapshot
+{
+    std::shared_ptr<const hair::Head> head;
+    hair::StyleDocument doc;
+    hair::HairStrands strands;
+    hair::StatisticsOptions options;
+};
+
+StatisticsModel::StatisticsModel(StyleSession* session, QObject* parent)
+    : QObject(parent), session_(session)
+{
+    timer_.setSingleShot(true);
+    timer_.setInterval(150);
+    connect(&timer_, &QTimer::timeout, this, &StatisticsModel::onTimeout_);
+    connect(&watcher_, &QFutureWatcher<StyleResult>::finished, this, [this] {
+        adoptStyle_(watcher_.result());
+        // Changes that came in meanwhile and whose timer has already fired.
+        if (style_dirty_ && isWanted(Scope::Style) && !timer_.isActive())
+            startStyle_();
+    });
+
+    connect(session_, &StyleSession::documentReset, this, [this] {
+        wisp_.reset();
+        wispTouched_(0);
+        styleTouched_();
+    });
+    connect(session_, &StyleSession::wispAdded, this, [this](std::uint32_t) { styleTouched_(); });
+    connect(session_, &StyleSession::wispRemoved, this, [this](std::uint32_t id) {
+        if (wisp_ == id)
+            setWisp(std::nullopt);
+        styleTouched_();
+    });
+    connect(session_, &StyleSession::wispChanged, this, [this](std::uint32_t id) {
+        wispTouched_(id);
+        styleTouched_();
+    });
+    connect(session_, &StyleSession::strandsChanged, this, [this](std::uint32_t id) {
+        wispTouched_(id);
+        styleTouched_();
+    });
+    connect(session_, &StyleSession::defaultsChanged, this, [this] { styleTouched_(); });
+}
+
+StatisticsModel::~StatisticsModel()
+{
+    // The worker holds only its snapshot; waiting keeps the shutdown orderly.
+    watcher_.waitForFinished();
+}
+
+void StatisticsModel::setWisp(std::optional<std::uint32_t> id)
+{
+    if (id == wisp_ && !wisp_dirty_)
+        return;
+    wisp_ = id;
+    wisp_dirty_ = true;
+    if (isWanted(Scope::Wisp))
+        computeWisp_();
+}
+
+void StatisticsModel::setWanted(const void* consumer, Scope scope, bool on)
+{
+    int& mask = wanted_[consumer];
+    mask = on ? (mask | bitOf(scope)) : (mask & ~bitOf(scope));
+    if (mask == 0)
+        wanted_.erase(consumer);
+    if (!on)
+        return;
+    if (scope == Scope::Wisp && wisp_dirty_)
+        computeWisp_();
+    if (scope == Scope::Style && style_dirty_ && !watcher_.isRunning())
+        startStyle_();
+}
+
+bool StatisticsModel::isWanted(Scope scope) const
+{
+    for (const auto& [consumer, mask] : wanted_)
+        if (mask & bitOf(scope))
+            return true;
+    return false;
+}
+
+bool StatisticsModel::isCurrent(Scope scope) const
+{
+    if (scope == Scope::Wisp)
+        return !wisp_dirty_;
+    return !style_dirty_ && !watcher_.isRunning() && style_shown_ == style_serial_;
+}
+
+void StatisticsModel::wispTouched_(std::uint32_t id)
+{
+    if (wisp_ && *wisp_ != id)
+        return;
+    wisp_dirty_ = true;
+    timer_.start();
+}
+
+void StatisticsModel::styleTouched_()
+{
+    style_dirty_ = true;
+    timer_.start();
+}
+
+void StatisticsModel::onTimeout_()
+{
+    if (wisp_dirty_ && isWanted(Scope::Wisp))
+        computeWisp_();
+    if (style_dirty_ && isWanted(Scope::Style) && !watcher_.isRunning())
+        startStyle_();
+}
+
+void StatisticsModel::computeWisp_()
+{
+    wisp_dirty_ = false;
+    wisp_stats_.reset();
+    wisp_error_.clear();
+    if (!wisp_ || !session_->hasHead() || !session_->wisp(*wisp_))
+        wisp_error_ = tr("No wisp is selected.");
+    else
+    {
+        const auto t0 = std::chrono::steady_clock::now();
+        try
+        {
+            wisp_stats_ = std::make_shared<const hair::WispStatistics>(hair::wisp_statistics(
+                session_->document(), session_->head(), session_->strands(*wisp_), *wisp_, options_));
+        }
+        catch (const std::exception& e)
+        {
+            wisp_error_ = tr("The statistics of this wisp could not be computed: %1")
+                              .arg(QString::fromUtf8(e.what()));
+        }
+        wisp_ms_ = msSince(t0);
+    }
+    emit wispStatisticsChanged();
+}
+
+std::shared_ptr<const StatisticsModel::StyleSnapshot> StatisticsModel::snapshot_()
+{
+    style_dirty_ = false;
+    ++style_serial_;
+    if (!session_->hasHead())
+        return nullptr;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto snapshot = std::make_shared<StyleSnapshot>();
+    snapshot->head = session_->sharedHead();
+    snapshot->doc = session_->document();
+    snapshot->options = options_;
+    try
+    {
+        snapshot->strands = session_->styleStrands();
+    }
+    catch (const std::exception&)
+    {
+        // Left empty: style_statistics then names the wisp whose strands are missing.
+        snapshot->strands.clear();
+    }
+    style_snapshot_ms_ = msSince(t0);
+    return snapshot;
+}
+
+StatisticsModel::StyleResult StatisticsModel::computeStyle_(
+    const std::shared_ptr<const StyleSnapshot>& snapshot, std::uint64_t serial)
+{
+    StyleResult result;
+    result.serial = serial;
+    if (!snapshot)
+    {
+        result.error = tr("No head is loaded.");
+        return result;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    try
+    {
+        result.stats = std::make_shared<const hair::StyleStatistics>(
+            hair::style_statistics(snapshot->doc, *snapshot->head, snapshot->strands, snapshot->options));
+    }
+    catch (const std::exception& e)
+    {
+        result.error = tr("The statistics of the style could not be computed: %1")
+                           .arg(QString::fromUtf8(e.what()));
+    }
+    result.ms = msSince(t0);
+    return result;
+}
+
+void StatisticsModel::startStyle_()
+{
+    const std::shared_ptr<const StyleSnapshot> snapshot = snapshot_();
+    const std::uint64_t serial = style_serial_;
+    watcher_.setFuture(QtConcurrent::run([snapshot, serial] { return computeStyle_(snapshot, serial); }));
+}
+
+void StatisticsModel::adoptStyle_(StyleResult result)
+{
+    if (result.serial <= style_shown_)
+        return; // older than what is held (updateNow computed past it)
+    style_shown_ = result.serial;
+    style_stats_ = std::move(result.stats);
+    style_error_ = std::move(result.error);
+    style_compute_ms_ = result.ms;
+    emit styleStatisticsChanged();
+}
+
+void StatisticsModel::updateNow(std::optional<Scope> also)
+{
+    if ((isWanted(Scope::Wisp) || also == Scope::Wisp) && wisp_dirty_)
+        computeWisp_();
+    if ((isWanted(Scope::Style) || also == Scope::Style) && !isCurrent(Scope::Style))
+    {
+        if (watcher_.isRunning() && !style_dirty_)
+        {
+            // The running computation is of the session as it is: wait for it.
+            watcher_.waitForFinished();
+            adoptStyle_(watcher_.result());
+        }
+        else
+        {
+            const std::shared_ptr<const StyleSnapshot> snapshot = snapshot_();
+            adoptStyle_(computeStyle_(snapshot, style_serial_));
+        }
+    }
+    if (!wisp_dirty_ && !style_dirty_)
+        timer_.stop();
+}
+
+QString StatisticsModel::writeCsv(Scope scope, const QString& path)
+{
+    updateNow(scope);
+    const std::string file = QFile::encodeName(path).toStdString();
+    try
+    {
+        if (scope == Scope::Wisp)
+        {
+            if (!wisp_stats_)
+                return wisp_error_;
+            hair::write_wisp_statistics_csv(*wisp_stats_, file);
+        }
+        else
+        {
+            if (!style_stats_)
+                return style_error_;
+            hair::write_statistics(*style_stats_, file);
+        }
+    }
+    catch (const std::exception& e)
+    {
+        return tr("Could not write the statistics to %1: %2").arg(path, QString::fromUtf8(e.what()));
+    }
+    return {};
+}
