@@ -92,8 +92,11 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     // The statistics below the 3D view only: the side docks keep their full height.
     setCorner(Qt::BottomLeftCorner, Qt::LeftDockWidgetArea);
     setCorner(Qt::BottomRightCorner, Qt::RightDockWidgetArea);
+    // Hidden at first (View > Statistics, or the toolbar, shows it): it takes a third of the
+    // view's height, and it computes only while shown.
     addDockWidget(Qt::BottomDockWidgetArea, statisticsDock_);
     resizeDocks({statisticsDock_}, {320}, Qt::Vertical);
+    statisticsDock_->hide();
 
     createActions_();
     createMenus_();
@@ -345,6 +348,7 @@ void MainWindow::createMenus_()
     bar->addAction(action("actionPasteKeyStrand"));
     bar->addAction(action("actionMirrorWisp"));
     bar->addAction(action("actionPreview"));
+    bar->addAction(statisticsDock_->toggleViewAction());
 }
 
 void MainWindow::updateTitle_()

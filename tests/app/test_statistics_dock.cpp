@@ -233,7 +233,12 @@ private slots:
         QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
         // The software renderer draws a preview of the hair, as the application does there.
         window_->action("actionPreview")->setChecked(true);
+        // Hidden at first, shown from the View menu (or the toolbar).
+        QVERIFY(!dock()->isVisible());
+        QVERIFY(!model()->isWanted(StatisticsModel::Scope::Wisp));
+        dock()->toggleViewAction()->trigger();
         QVERIFY(dock()->isVisible());
+        QVERIFY(model()->isWanted(StatisticsModel::Scope::Wisp));
         QCOMPARE(dock()->scope(), StatisticsModel::Scope::Wisp);
         QTRY_VERIFY(dock()->chart(StatisticsDock::Plot::LengthHistogram)->vtkWidget()->width() > 100);
     }

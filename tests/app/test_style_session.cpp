@@ -602,6 +602,28 @@ private slots:
         QVERIFY(s.isWispVisible(a));
     }
 
+    void styleStrandsAreTheStyleGenerationInDocumentOrder()
+    {
+        const std::uint32_t a = *session_->createWisp(scalpTriangles(0, 30));
+        const std::uint32_t b = *session_->createWisp(scalpTriangles(40, 12));
+        const std::uint32_t c = *session_->createWisp(scalpTriangles(70, 20));
+        QVERIFY(session_->deleteWisp(b)); // a gap in the ids
+        hair::DistributionParams p = session_->wisp(c)->params;
+        p.density = 300.0;
+        QVERIFY(session_->setParams(c, p));
+        const hair::HairStrands all = session_->styleStrands();
+        hair::HairStrands expected;
+        hair::generate_style(session_->document(), session_->head(), expected);
+        QCOMPARE(all.strand_offsets, expected.strand_offsets);
+        QCOMPARE(all.lengths, expected.lengths);
+        QCOMPARE(all.points, expected.points);
+        QCOMPARE(all.wisps.size(), std::size_t{2});
+        QCOMPARE(all.wisps[0].wisp_id, a);
+        QCOMPARE(all.wisps[1].wisp_id, c);
+        QCOMPARE(all.wisps[1].first_strand, all.wisps[0].strand_count);
+        QCOMPARE(all.strand_count(), session_->totalStrandCount());
+    }
+
     void openingTheDemoStyleGeneratesEveryWisp()
     {
         StyleSession s;
