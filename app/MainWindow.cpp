@@ -180,11 +180,11 @@ void MainWindow::createActions_()
     make("actionExportObj", tr("Export Hair as &OBJ..."), QKeySequence(), [this] { exportHair_("obj"); });
     make("actionExportUsda", tr("Export Hair as &USDA..."), QKeySequence(), [this] { exportHair_("usda"); });
     make("actionScreenshot", tr("Save Screens&hot..."), QKeySequence(tr("F12")), [this] { saveScreenshot_(); });
-    make("actionExportStatistics", tr("Export &Statistics (CSV)..."), QKeySequence(),
+    make("actionExportStatistics", tr("&Numbers (CSV)..."), QKeySequence(),
          [this] { statisticsDock_->chooseAndExportCsv(); });
-    make("actionExportLengthPlot", tr("Export Length &Histogram (PNG)..."), QKeySequence(),
+    make("actionExportLengthPlot", tr("Length &Histogram (PNG)..."), QKeySequence(),
          [this] { exportStatisticsPlot_(static_cast<int>(StatisticsDock::Plot::LengthHistogram)); });
-    make("actionExportOffsetPlot", tr("Export O&ffset Plot (PNG)..."), QKeySequence(),
+    make("actionExportOffsetPlot", tr("&Offset Plot (PNG)..."), QKeySequence(),
          [this] { exportStatisticsPlot_(static_cast<int>(StatisticsDock::Plot::Offsets)); });
     make("actionQuit", tr("&Quit"), QKeySequence::Quit, [this] { close(); });
 

@@ -74,22 +74,36 @@ void check_strand_layout(const HairStrands& strands)
 
 void append_strands(HairStrands& out, const HairStrands& more)
 {
-    const auto check = [](const HairStrands& s, const char* which) {
-        try
-        {
-            check_strand_layout(s);
-        }
-        catch (const InvalidInputException& e)
-        {
-            throw InvalidInputException(std::string("append strands: ") + which + ": " + e.what());
-        }
+    const auto lengths = [](const HairStrands& s, const char* which) {
         if (s.lengths.size() != s.strand_count())
             throw InvalidInputException(std::string("append strands: ") + which + " has " +
                                         std::to_string(s.lengths.size()) + " lengths for " +
                                         std::to_string(s.strand_count()) + " strands");
     };
-    check(out, "the target");
-    check(more, "the strands appended");
+    // `more` in full; `out` only at its ends, so that appending many wisps one by one stays
+    // linear (what earlier appends made is consistent by construction).
+    try
+    {
+        check_strand_layout(more);
+    }
+    catch (const InvalidInputException& e)
+    {
+        throw InvalidInputException(std::string("append strands: the strands appended: ") + e.what());
+    }
+    lengths(more, "the strands appended");
+    lengths(out, "the target");
+    if (out.points.size() % 3 != 0 || (out.strand_offsets.empty() && !out.points.empty()) ||
+        (!out.strand_offsets.empty() &&
+         (out.strand_offsets.front() != 0 || out.strand_offsets.back() != out.point_count())))
+        throw InvalidInputException("append strands: the target's strand_offsets do not start at 0 "
+                                    "and end at its point count " +
+                                    std::to_string(out.point_count()));
+    const std::size_t covered =
+        out.wisps.empty() ? 0 : std::size_t{out.wisps.back().first_strand} + out.wisps.back().strand_count;
+    if (covered != out.strand_count())
+        throw InvalidInputException("append strands: the target's wisps cover " +
+                                    std::to_string(covered) + " strands of " +
+                                    std::to_string(out.strand_count()));
     constexpr std::size_t limit = std::numeric_limits<std::uint32_t>::max();
     const std::size_t points = out.point_count(), strands = out.strand_count();
     if (points + more.point_count() > limit || strands + more.strand_count() > limit)

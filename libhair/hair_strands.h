@@ -60,7 +60,9 @@ void check_strand_layout(const HairStrands& strands);
 //! count), lengths and wisp ranges (first_strand shifted by out's strand count). Appending
 //! generate_wisp results in document order gives generate_style's output, byte for byte.
 //! `out` keeps its capacity; `out` empty (no strand_offsets) starts the layout.
-//! \throw InvalidInputException when `out` or `more` fails check_strand_layout, a lengths array
+//! \throw InvalidInputException when `more` fails check_strand_layout, `out`'s ends do not fit
+//! (strand_offsets from 0 to its point count, its last wisp range ending at its strand count; the
+//! rest of `out` is not checked again, so appending n wisps one by one is linear), a lengths array
 //! does not hold one entry per strand, or the result would have more than 2^32 - 1 points or
 //! strands; `out` is unchanged then.
 void append_strands(HairStrands& out, const HairStrands& more);

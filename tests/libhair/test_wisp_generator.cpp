@@ -334,9 +334,20 @@ TEST(WispGenerator, AppendedWispGenerationsAreTheStyleGeneration)
         EXPECT_EQ(a.colour, b.colour);
     }
     EXPECT_GT(style.wisps[2].first_strand, 0u);
-    // Appending nothing changes nothing.
+    // Appending nothing changes nothing; a wisp without strands adds its range.
     append_strands(appended, HairStrands{});
     EXPECT_TRUE(same_bytes(style, appended));
+    StyleDocument empty = doc;
+    empty.wisps[1].params.density = 0.0;
+    generate_wisp(empty, empty.wisps[1].id, head, one);
+    ASSERT_EQ(one.strand_count(), 0u);
+    HairStrands start = one;
+    append_strands(start, one);
+    EXPECT_EQ(start.wisps.size(), 2u);
+    EXPECT_EQ(start.strand_count(), 0u);
+    append_strands(start, style);
+    EXPECT_TRUE(same_bytes(start, style));
+    EXPECT_EQ(start.wisps.size(), 5u);
 }
 
 TEST(WispGenerator, AppendStrandsRefusesBadLayoutsAndLeavesTheTargetAsItWas)
@@ -367,6 +378,19 @@ TEST(WispGenerator, AppendStrandsRefusesBadLayoutsAndLeavesTheTargetAsItWas)
     catch (const InvalidInputException& e)
     {
         EXPECT_NE(std::string(e.what()).find("wisps[0]"), std::string::npos) << e.what();
+    }
+    // A target whose wisp ranges do not end at its strand count.
+    HairStrands broken = target;
+    broken.wisps.back().strand_count -= 1;
+    generate_wisp(doc, doc.wisps[1].id, head, bad);
+    try
+    {
+        append_strands(broken, bad);
+        FAIL() << "no error for a target whose wisps do not cover its strands";
+    }
+    catch (const InvalidInputException& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("target"), std::string::npos) << e.what();
     }
     EXPECT_TRUE(same_bytes(target, before));
     EXPECT_EQ(target.wisps.size(), before.wisps.size());
