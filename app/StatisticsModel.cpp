@@ -47,9 +47,17 @@ StatisticsModel::StatisticsModel(StyleSession* session, QObject* parent)
     });
 
     connect(session_, &StyleSession::documentReset, this, [this] {
+        // Another document: what is held, or still being computed, is of the old one.
         wisp_.reset();
+        wisp_stats_.reset();
+        wisp_error_ = tr("No wisp is selected.");
+        style_stats_.reset();
+        style_error_.clear();
+        style_shown_ = style_serial_;
         wispTouched_(0);
         styleTouched_();
+        emit wispStatisticsChanged();
+        emit styleStatisticsChanged();
     });
     connect(session_, &StyleSession::wispAdded, this, [this](std::uint32_t) { styleTouched_(); });
     connect(session_, &StyleSession::wispRemoved, this, [this](std::uint32_t id) {

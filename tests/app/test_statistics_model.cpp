@@ -181,6 +181,29 @@ private slots:
         QCOMPARE(it->density.strand_count, std::uint64_t{wispStrands().strand_count()});
     }
 
+    void anotherDocumentDropsTheFiguresOfTheOldOne()
+    {
+        model_->setWanted(this, StatisticsModel::Scope::Wisp, true);
+        model_->setWanted(this, StatisticsModel::Scope::Style, true);
+        model_->setWisp(kWisp);
+        QTRY_VERIFY_WITH_TIMEOUT(model_->isCurrent(StatisticsModel::Scope::Style), 60000);
+        QVERIFY(model_->styleStatistics() != nullptr && model_->wispStatistics() != nullptr);
+        // An edit starts a computation for the old document; the new document arrives meanwhile.
+        hair::DistributionParams p = session_->wisp(kWisp)->params;
+        p.density = 200.0;
+        QVERIFY(session_->setParams(kWisp, p));
+        QTest::qWait(model_->delay() + 20);
+        session_->newStyle(std::const_pointer_cast<hair::Head>(session_->sharedHead()));
+        QVERIFY(model_->styleStatistics() == nullptr);
+        QVERIFY(model_->wispStatistics() == nullptr);
+        QCOMPARE(model_->wisp(), std::optional<std::uint32_t>());
+        QTRY_VERIFY_WITH_TIMEOUT(model_->isCurrent(StatisticsModel::Scope::Style), 60000);
+        const auto s = model_->styleStatistics();
+        QVERIFY(s != nullptr);
+        QCOMPARE(s->wisps.size(), std::size_t{0});
+        QCOMPARE(s->density.strand_count, std::uint64_t{0});
+    }
+
     void nothingIsComputedUnlessWanted()
     {
         model_->setWisp(kWisp);
