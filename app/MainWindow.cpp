@@ -95,7 +95,7 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     // Hidden at first (View > Statistics, or the toolbar, shows it): it takes a third of the
     // view's height, and it computes only while shown.
     addDockWidget(Qt::BottomDockWidgetArea, statisticsDock_);
-    resizeDocks({statisticsDock_}, {320}, Qt::Vertical);
+    resizeDocks({statisticsDock_}, {340}, Qt::Vertical);
     statisticsDock_->hide();
 
     createActions_();

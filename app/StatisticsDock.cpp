@@ -110,23 +110,27 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     numbersLayout->addStretch(1);
     scroll->setWidget(numbers);
     sideLayout->addWidget(scroll, 1);
-    auto* buttons = new QGridLayout;
+    auto* buttons = new QHBoxLayout;
+    buttons->setSpacing(4);
     exportCsv_ = new QPushButton(tr("Export CSV..."), side);
     exportCsv_->setObjectName(QStringLiteral("exportCsv"));
-    exportCsv_->setToolTip(tr("Every figure of the scope shown, as the CSV table hairgen stats writes"));
+    exportCsv_->setToolTip(tr("Export every figure of the scope shown as a CSV table (the one "
+                              "hairgen stats writes)"));
     exportLength_ = new QPushButton(tr("Histogram PNG..."), side);
     exportLength_->setObjectName(QStringLiteral("exportLengthPng"));
+    exportLength_->setToolTip(tr("Save the length histogram as a PNG image"));
     exportOffsets_ = new QPushButton(tr("Offsets PNG..."), side);
     exportOffsets_->setObjectName(QStringLiteral("exportOffsetsPng"));
-    buttons->addWidget(exportCsv_, 0, 0, 1, 2);
-    buttons->addWidget(exportLength_, 1, 0);
-    buttons->addWidget(exportOffsets_, 1, 1);
+    exportOffsets_->setToolTip(tr("Save the offset plot as a PNG image"));
+    buttons->addWidget(exportCsv_);
+    buttons->addWidget(exportLength_);
+    buttons->addWidget(exportOffsets_);
     sideLayout->addLayout(buttons);
     status_ = valueLabel(side, "statisticsStatus");
     status_->setWordWrap(true);
     status_->setStyleSheet(QStringLiteral("color: gray"));
     sideLayout->addWidget(status_);
-    side->setFixedWidth(330);
+    side->setFixedWidth(350);
     layout_->addWidget(side, 0);
 
     lengthChart_ = new StatisticsChart(body);
@@ -386,12 +390,15 @@ void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::Goodne
     lengthFit_->setProperty("p_value", fit.p_value);
     QString text;
     if (fit.degrees_of_freedom > 0)
-        text = tr("χ² %1, %2 df, p %3\n(%4)")
+    {
+        text = tr("χ² %1, %2 df, p %3: %4")
                    .arg(fit.chi_square, 0, 'f', 2)
                    .arg(fit.degrees_of_freedom)
-                   .arg(pValue(fit.p_value),
-                        fit.p_value < 0.001 ? tr("the lengths differ from the request")
-                                            : tr("consistent with the request"));
+                   .arg(pValue(fit.p_value), fit.p_value < 0.001 ? tr("differs") : tr("fits"));
+    lengthFit_->setToolTip(tr("Pearson's chi-square test of the histogram against the expected counts "
+                              "(bins merged until each expects 5). A p-value under 0.001 says the "
+                              "lengths do not follow the requested distribution."));
+    }
     else
         text = tr("no test (too few strands, or no length variation)");
     if (h.below > 0 || h.above > 0)

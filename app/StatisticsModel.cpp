@@ -99,7 +99,11 @@ void StatisticsModel::setWanted(const void* consumer, Scope scope, bool on)
     if (mask == 0)
         wanted_.erase(consumer);
     if (!on)
+    {
+        if (!isWanted(Scope::Style))
+            snapshot_buffer_.reset(); // a copy of every strand: not kept for nobody
         return;
+    }
     if (scope == Scope::Wisp && wisp_dirty_)
         computeWisp_();
     if (scope == Scope::Style && style_dirty_ && !watcher_.isRunning())
@@ -175,13 +179,16 @@ std::shared_ptr<const StatisticsModel::StyleSnapshot> StatisticsModel::snapshot_
     if (!session_->hasHead())
         return nullptr;
     const auto t0 = std::chrono::steady_clock::now();
-    auto snapshot = std::make_shared<StyleSnapshot>();
+    // use_count 1: the worker is done with it (a stale 2 only costs a fresh buffer).
+    if (!snapshot_buffer_ || snapshot_buffer_.use_count() != 1)
+        snapshot_buffer_ = std::make_shared<StyleSnapshot>();
+    const std::shared_ptr<StyleSnapshot>& snapshot = snapshot_buffer_;
     snapshot->head = session_->sharedHead();
     snapshot->doc = session_->document();
     snapshot->options = options_;
     try
     {
-        snapshot->strands = session_->styleStrands();
+        session_->styleStrands(snapshot->strands);
     }
     catch (const std::exception&)
     {

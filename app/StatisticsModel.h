@@ -115,6 +115,9 @@ private:
     std::uint64_t style_serial_{0};   //!< of the last snapshot taken
     std::uint64_t style_shown_{0};    //!< serial of the figures held
     QFutureWatcher<StyleResult> watcher_;
+    //! The last snapshot, reused for the next one once the worker has let go of it (its strand
+    //! buffers keep their capacity: a copy into them faults in no new pages).
+    std::shared_ptr<StyleSnapshot> snapshot_buffer_;
     std::shared_ptr<const hair::StyleStatistics> style_stats_;
     QString style_error_;
     double style_snapshot_ms_{0.0};

@@ -344,6 +344,13 @@ std::size_t StyleSession::totalStrandCount() const
 hair::HairStrands StyleSession::styleStrands() const
 {
     hair::HairStrands all;
+    styleStrands(all);
+    return all;
+}
+
+void StyleSession::styleStrands(hair::HairStrands& all) const
+{
+    all.clear();
     std::size_t points = 0, count = 0;
     for (const auto& [id, s] : strands_)
     {
@@ -356,7 +363,6 @@ hair::HairStrands StyleSession::styleStrands() const
     for (const hair::Wisp& w : doc_.wisps)
         if (const auto it = strands_.find(w.id); it != strands_.end())
             hair::append_strands(all, it->second);
-    return all;
 }
 
 double StyleSession::achievedDensity(std::uint32_t wispId) const

@@ -110,6 +110,9 @@ public:
     //! \throw hair::InvalidInputException as hair::append_strands (it does not happen for
     //! strands the session generated).
     hair::HairStrands styleStrands() const;
+    //! The same into `out` (cleared first; its buffers keep their capacity, so a reused `out`
+    //! is a plain copy without fresh pages).
+    void styleStrands(hair::HairStrands& out) const;
     //! Strands per cm^2 actually generated for a wisp (0 for an unknown or zero-area wisp).
     double achievedDensity(std::uint32_t wispId) const;
     //! How many times a wisp's strands have been generated since the last reset (new, open,

@@ -3,6 +3,11 @@
 //  - BM_DragStep: one handle-drag step on a wisp of 2,000 strands x 17 points: the session's
 //    move (document copy, undo merge, regeneration of that wisp) plus rebuilding its VTK
 //    polylines in place, GPU drawing excluded.
+//  - BM_StatisticsWisp / BM_StatisticsStyle (issue 4): the statistics dock's figures on the smooth
+//    demo style after an edit: StatisticsModel computing wisp 120's (hair::wisp_statistics), or
+//    the whole style's (snapshot of the document and of every strand, then
+//    hair::style_statistics, here on this thread; in the app on a worker). The edit (a density
+//    change of wisp 120, regenerating it) is outside the timing.
 //
 //   xvfb-run -a scripts/bench.sh --benchmark_filter=BM_Pick   (the pick needs an X display)
 //   build/release/benchmarks/bench_app --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -23,6 +28,7 @@
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 
+#include "StatisticsModel.h"
 #include "StyleSession.h"
 #include "libhair/wisp_generator.h"
 #include "vtkHairConversions.h"
@@ -104,8 +110,54 @@ void BM_DragStep(benchmark::State& state)
     state.counters["points"] = static_cast<double>(session.strands(*id).point_count());
 }
 
+// The demo style with the model wanting `scope`; each iteration edits wisp 120 (untimed) and
+// brings the figures up to date.
+void StatisticsAfterAnEdit(benchmark::State& state, StatisticsModel::Scope scope)
+{
+    StyleSession session;
+    session.openStyle(StyleSession::defaultStylePath());
+    StatisticsModel model(&session);
+    const int consumer = 0;
+    model.setWisp(120);
+    model.setWanted(&consumer, scope, true);
+    model.updateNow();
+    hair::DistributionParams p = session.wisp(120)->params;
+    const double density = p.density;
+    double snapshot = 0.0, compute = 0.0;
+    int k = 0;
+    for (auto _ : state)
+    {
+        state.PauseTiming();
+        p.density = (++k % 2) ? density * 1.25 : density;
+        session.setParams(120, p);
+        state.ResumeTiming();
+        model.updateNow();
+        snapshot += model.styleSnapshotMs();
+        compute += scope == StatisticsModel::Scope::Wisp ? model.wispComputeMs() : model.styleComputeMs();
+    }
+    const bool ok = scope == StatisticsModel::Scope::Wisp ? model.wispStatistics() != nullptr
+                                                         : model.styleStatistics() != nullptr;
+    if (!ok)
+        state.SkipWithError("no statistics");
+    state.counters["snapshot_ms"] = snapshot / k;
+    state.counters["compute_ms"] = compute / k;
+    state.counters["strands"] = static_cast<double>(session.totalStrandCount());
+}
+
+void BM_StatisticsWisp(benchmark::State& state)
+{
+    StatisticsAfterAnEdit(state, StatisticsModel::Scope::Wisp);
+}
+
+void BM_StatisticsStyle(benchmark::State& state)
+{
+    StatisticsAfterAnEdit(state, StatisticsModel::Scope::Style);
+}
+
 } // namespace
 
+BENCHMARK(BM_StatisticsWisp)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StatisticsStyle)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PickScalpCell)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DragStep)->Unit(benchmark::kMillisecond);
 

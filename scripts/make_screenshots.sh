@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Makes the README's pictures of the application from the real program (release build) under
-# Xvfb: the main window with the smooth demo style and a wisp selected, and a close-up of a
-# control point being edited with its styling arrows. Deterministic up to the software renderer.
+# Xvfb: the main window with the smooth demo style and a wisp selected, a close-up of a
+# control point being edited with its styling arrows, and the Statistics dock for the whole style
+# with the scalp coloured by root density (seen from above, hair and key strands hidden).
+# Deterministic up to the software renderer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh release
@@ -9,3 +11,4 @@ app=build/release/app/hairstudio
 shot() { xvfb-run -a -s "-screen 0 1600x1000x24" "$app" "$@"; }
 shot --select-wisp 120 --screenshot docs/images/hairstudio_main_window.png
 shot --select-wisp 96 --select-point 2 --view side --frame-selected --screenshot docs/images/edited_wisp_axes.png
+shot --show-statistics style --density-map --hide hair,keys --view top --screenshot docs/images/statistics_dock.png
