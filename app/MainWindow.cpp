@@ -10,7 +10,9 @@
 #include <QInputDialog>
 #include <QLabel>
 #include <QMenuBar>
+#include <QLocale>
 #include <QMessageBox>
+#include <QPushButton>
 #include <QProgressDialog>
 #include <QSettings>
 #include <QStatusBar>
@@ -23,6 +25,7 @@
 #include <mutex>
 #include <thread>
 
+#include "Autosave.h"
 #include "HairView.h"
 #include "StatisticsDock.h"
 #include "StatisticsModel.h"
@@ -72,6 +75,11 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
 {
     setObjectName("MainWindow");
     setCentralWidget(view_);
+    autosave_ = new Autosave(session_, Autosave::defaultDirectory(),
+                             QSettings().value("autosave/intervalSeconds", 60).toInt(), this);
+    connect(autosave_, &Autosave::failed, this, [this](const QString& message) {
+        statusBar()->showMessage(message, 10000);
+    });
     // The session's long work (regenerating every wisp) runs here under a progress dialog.
     session_->setLongWorkRunner([this](const QString& label, bool cancellable,
                                        const std::function<void(const StyleSession::Progress&)>& work) {
@@ -230,6 +238,17 @@ void MainWindow::createActions_()
     }
     keyTool->setChecked(true);
 
+    make("actionAutosaveInterval", tr("Autosave &Interval..."), QKeySequence(), [this] {
+        bool ok = false;
+        const int seconds = QInputDialog::getInt(
+            this, tr("Autosave"),
+            tr("Autosave unsaved changes after this many seconds (0 turns autosave off):"),
+            autosave_->interval(), 0, 3600, 10, &ok);
+        if (!ok)
+            return;
+        autosave_->setInterval(seconds);
+        QSettings().setValue("autosave/intervalSeconds", seconds);
+    });
     make("actionViewFront", tr("&Front"), QKeySequence(tr("1")), [this] { view_->setCameraView(HairView::CameraView::Front); });
     make("actionViewSide", tr("&Side"), QKeySequence(tr("2")), [this] { view_->setCameraView(HairView::CameraView::Side); });
     make("actionViewTop", tr("&Top"), QKeySequence(tr("3")), [this] { view_->setCameraView(HairView::CameraView::Top); });
@@ -287,6 +306,8 @@ void MainWindow::createMenus_()
     stats->addAction(action("actionExportStatistics"));
     stats->addAction(action("actionExportLengthPlot"));
     stats->addAction(action("actionExportOffsetPlot"));
+    file->addSeparator();
+    file->addAction(action("actionAutosaveInterval"));
     file->addSeparator();
     file->addAction(action("actionQuit"));
 
@@ -433,35 +454,160 @@ void MainWindow::rebuildRecentMenu_()
     recentMenu_->setEnabled(!files.isEmpty());
 }
 
-bool MainWindow::openFile(const QString& path, const QString& headPath)
+bool MainWindow::offerRecovery()
 {
-    // Reading and generating run on a worker thread that touches no session state; the session
-    // takes the result on this thread, so a cancel or a failure leaves the open style as it was.
+    for (const Autosave::Recovery& r : Autosave::orphans(autosave_->directory()))
+    {
+        QMessageBox box(QMessageBox::Warning, tr("Recover Unsaved Work"),
+                        tr("Hair Studio closed without saving %1. Its last autosave is from %2.\n\n"
+                           "Restore it?")
+                            .arg(r.originalPath.isEmpty() ? tr("an untitled style")
+                                                          : QFileInfo(r.originalPath).fileName())
+                            .arg(QLocale().toString(r.savedAt, QLocale::LongFormat)),
+                        QMessageBox::NoButton, this);
+        box.setObjectName("recoveryPrompt");
+        if (!r.originalPath.isEmpty())
+            box.setInformativeText(r.originalPath);
+        QPushButton* restore = box.addButton(tr("Restore"), QMessageBox::AcceptRole);
+        QPushButton* discard = box.addButton(tr("Discard"), QMessageBox::DestructiveRole);
+        box.addButton(tr("Not Now"), QMessageBox::RejectRole);
+        box.setDefaultButton(restore);
+        box.exec();
+        if (box.clickedButton() == discard)
+        {
+            Autosave::discard(r);
+            continue;
+        }
+        if (box.clickedButton() != restore)
+            continue;
+        if (!restoreRecovery(r.styleFile, r.originalPath))
+            return false;
+        // Safe in this session's own recovery file before the old one goes.
+        autosave_->flush();
+        Autosave::discard(r);
+        return true; // one document at a time: the others wait for the next start
+    }
+    return false;
+}
+
+bool MainWindow::restoreRecovery(const QString& styleFile, const QString& originalPath)
+{
     StyleSession::LoadedStyle loaded;
     const double fraction = session_->generationFraction();
     QString error;
     const WorkResult result = runInBackground_(
-        tr("Opening %1...").arg(QFileInfo(path).fileName()), "openProgress",
+        tr("Restoring %1...").arg(originalPath.isEmpty() ? tr("an untitled style") : QFileInfo(originalPath).fileName()),
+        "openProgress",
         [&](BackgroundTask& task) {
-            loaded = StyleSession::loadStyle(path, headPath, fraction,
+            loaded = StyleSession::loadStyle(styleFile, {}, fraction,
                                              [&task](double f) { return task.report(f); });
         },
         error);
     if (result == WorkResult::Cancelled)
-    {
-        statusBar()->showMessage(
-            tr("Opening %1 cancelled; %2 is still open").arg(QFileInfo(path).fileName(), session_->displayName()),
-            6000);
         return false;
-    }
     if (result == WorkResult::Failed)
     {
-        showError_(tr("Could not open %1:\n%2").arg(path, error));
+        showError_(tr("Could not restore the autosaved style %1:\n%2").arg(styleFile, error));
         return false;
     }
-    session_->adoptStyle(std::move(loaded));
-    addRecentFile_(path);
+    session_->adoptRecovered(std::move(loaded), originalPath);
+    statusBar()->showMessage(tr("Restored unsaved work; save it to keep it"), 10000);
     return true;
+}
+
+bool MainWindow::openFile(const QString& path, const QString& headPath)
+{
+    // Reading and generating run on a worker thread that touches no session state; the session
+    // takes the result on this thread, so a cancel or a failure leaves the open style as it was.
+    // A head that moved or changed is asked about, and the style opens on the head the user
+    // points to (or the changed one), keeping its wisps.
+    QString head = headPath;
+    bool acceptChanged = false;
+    for (;;)
+    {
+        StyleSession::LoadedStyle loaded;
+        const double fraction = session_->generationFraction();
+        QString error, headProblem, problemHead;
+        bool headMissing = false;
+        const WorkResult result = runInBackground_(
+            tr("Opening %1...").arg(QFileInfo(path).fileName()), "openProgress",
+            [&](BackgroundTask& task) {
+                try
+                {
+                    loaded = StyleSession::loadStyle(
+                        path, head, fraction, [&task](double f) { return task.report(f); }, acceptChanged);
+                }
+                catch (const StyleSession::HeadNotFound& e)
+                {
+                    headMissing = true;
+                    headProblem = QString::fromUtf8(e.what());
+                    problemHead = e.headPath;
+                }
+                catch (const StyleSession::HeadChanged& e)
+                {
+                    headProblem = QString::fromUtf8(e.what());
+                    problemHead = e.headPath;
+                }
+            },
+            error);
+        if (result == WorkResult::Cancelled)
+        {
+            statusBar()->showMessage(tr("Opening %1 cancelled; %2 is still open")
+                                         .arg(QFileInfo(path).fileName(), session_->displayName()),
+                                     6000);
+            return false;
+        }
+        if (result == WorkResult::Failed)
+        {
+            showError_(tr("Could not open %1:\n%2").arg(path, error));
+            return false;
+        }
+        if (!headProblem.isEmpty())
+        {
+            QMessageBox box(QMessageBox::Warning, tr("Head Not Found"), QString(), QMessageBox::NoButton, this);
+            box.setObjectName("headPrompt");
+            if (headMissing)
+                box.setText(tr("The head of %1 is not where the style says:\n%2\n\nLocate the head "
+                               "file to open the style on it; its wisps are kept.")
+                                .arg(QFileInfo(path).fileName(), problemHead));
+            else
+            {
+                box.setWindowTitle(tr("Head Changed"));
+                box.setText(tr("The head file of %1 has changed since the style was made:\n%2\n\n"
+                               "Use it anyway (the wisps are kept if they still fit), or locate the "
+                               "head the style was made on.")
+                                .arg(QFileInfo(path).fileName(), problemHead));
+            }
+            box.setDetailedText(headProblem);
+            QPushButton* locate = box.addButton(tr("Locate Head..."), QMessageBox::AcceptRole);
+            QPushButton* useIt = headMissing ? nullptr : box.addButton(tr("Use It Anyway"), QMessageBox::AcceptRole);
+            box.addButton(QMessageBox::Cancel);
+            box.setDefaultButton(locate);
+            box.exec();
+            if (useIt && box.clickedButton() == useIt)
+            {
+                acceptChanged = true;
+                continue;
+            }
+            if (box.clickedButton() != locate)
+                return false;
+            const QString chosen = QFileDialog::getOpenFileName(
+                this, tr("Locate the Head of %1").arg(QFileInfo(path).fileName()),
+                QFileInfo(problemHead).absolutePath(), tr("Meshes (*.obj *.ply *.stl *.off)"));
+            if (chosen.isEmpty())
+                return false;
+            head = chosen;
+            continue;
+        }
+        session_->adoptStyle(std::move(loaded));
+        addRecentFile_(path);
+        if (session_->isDirty())
+            statusBar()->showMessage(tr("%1 now refers to head %2: save to keep that")
+                                         .arg(QFileInfo(path).fileName(),
+                                              QString::fromStdString(session_->document().head.path)),
+                                     10000);
+        return true;
+    }
 }
 
 bool MainWindow::saveTo(const QString& path)

@@ -6,6 +6,7 @@
 
 #include <QMainWindow>
 
+class Autosave;
 class HairView;
 class QAction;
 class QMenu;
@@ -35,6 +36,14 @@ public:
     StatisticsDock* statisticsDock() const { return statisticsDock_; }
     //! The statistics of the selected wisp and of the style, for the dock and the density map.
     StatisticsModel* statisticsModel() const { return statistics_; }
+    Autosave* autosave() const { return autosave_; }
+    //! Offers to restore the recoveries that crashed Hair Studios left (Autosave::orphans),
+    //! newest first: Restore opens it as the document (its original file, unsaved), Discard
+    //! deletes it, Not Now keeps it for the next start. Returns whether one was restored.
+    bool offerRecovery();
+    //! Opens a recovery as the document (what Restore does). False, with the reason shown, when
+    //! it cannot be opened.
+    bool restoreRecovery(const QString& styleFile, const QString& originalPath);
     //! The action with this object name (tests trigger menu entries through it).
     QAction* action(const QString& objectName) const;
 
@@ -108,6 +117,7 @@ private:
     StatisticsModel* statistics_;
     StatisticsDock* statisticsDock_;
     QMenu* recentMenu_{nullptr};
+    Autosave* autosave_{nullptr};
     QDoubleSpinBox* brushRadius_{nullptr};
     std::optional<std::uint32_t> copiedWisp_;
     bool pickMirrors_{false};

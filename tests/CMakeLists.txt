@@ -2,10 +2,14 @@ add_executable(libhair_tests
   libhair/test_atomic_file.cpp
   libhair/test_catmull_rom.cpp
   libhair/test_default_data.cpp
+  libhair/test_hair_compare.cpp
   libhair/test_hair_export.cpp
+  libhair/test_hair_import.cpp
   libhair/test_hair_statistics.cpp
   libhair/test_head.cpp
   libhair/test_mesh_io.cpp
+  libhair/test_parameter_sweep.cpp
+  libhair/test_provenance.cpp
   libhair/test_random.cpp
   libhair/test_real_heads.cpp
   libhair/test_root_sampling.cpp
@@ -13,6 +17,7 @@ add_executable(libhair_tests
   libhair/test_statistics_export.cpp
   libhair/test_style_document.cpp
   libhair/test_style_editing.cpp
+  libhair/test_sweep_row.cpp
   libhair/test_symmetry_plane.cpp
   libhair/test_wisp_generator.cpp
 )
@@ -28,7 +33,14 @@ gtest_discover_tests(libhair_tests DISCOVERY_TIMEOUT 60)
 set(HAIRGEN_TEST_DIR ${CMAKE_CURRENT_BINARY_DIR}/hairgen)
 add_test(NAME hairgen.cli COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${HAIRGEN_TEST_DIR} -DDATA=${CMAKE_SOURCE_DIR}/data
+  -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/hairgen
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_cli_test.cmake)
+# hairgen sweep end to end: the 3 parameters x 5 values x 3 seeds sweep of the issue, reruns,
+# job counts, resuming, shards, --list, --merge, reproducing a run.
+add_test(NAME hairgen.sweep COMMAND ${CMAKE_COMMAND}
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_sweep
+  -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/hairgen
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_sweep_test.cmake)
 
 # The Python module (pytest, Debian's interpreter), imported from the build tree.
 if(HAIR_BUILD_PYTHON)
@@ -40,6 +52,16 @@ if(HAIR_BUILD_PYTHON)
   set_tests_properties(python.pytest python.density_sweep PROPERTIES ENVIRONMENT
     "PYTHONPATH=$<TARGET_FILE_DIR:hairstudio_python>;HAIRGEN=$<TARGET_FILE:hairgen>;PYTHONDONTWRITEBYTECODE=1")
 endif()
+
+# USD validity: hairgen's .usda export opened and validated by the reference USD library
+# (usd-core, in the venv scripts/setup.sh makes), and a usd-core-written stage read by hairgen.
+set(HAIR_USD_PYTHON "${CMAKE_SOURCE_DIR}/build/venv/bin/python" CACHE FILEPATH
+    "Python interpreter with usd-core (pxr) for the USD validity test")
+add_test(NAME usd.validate_usda COMMAND ${CMAKE_COMMAND}
+  -DPYTHON=${HAIR_USD_PYTHON} -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/usd/validate_usda.py
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DDATA=${CMAKE_SOURCE_DIR}/data
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/usd
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/usd/run_usd_test.cmake)
 
 if(HAIR_BUILD_APP)
   add_subdirectory(widgets)

@@ -10,6 +10,7 @@ function(hair_app_test name)
 endfunction()
 
 hair_app_test(test_style_session)
+hair_app_test(test_autosave)
 hair_app_test(test_docks)
 # The statistics model on the demo style, against libhair and the real hairgen binary.
 hair_app_test(test_statistics_model)

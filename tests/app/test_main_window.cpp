@@ -18,12 +18,16 @@
 #include <QDir>
 #include <QElapsedTimer>
 #include <QFile>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QImage>
 #include <QLabel>
 #include <QMouseEvent>
 #include <QProgressDialog>
+#include <QMessageBox>
+#include <QPushButton>
 #include <QSettings>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
@@ -49,7 +53,9 @@
 #include "HairView.h"
 #include "MainWindow.h"
 #include "StyleSession.h"
+#include "Autosave.h"
 #include "WispListDock.h"
+#include "recovery_fixtures.h"
 #include "libhair/mesh.h"
 #include "libhair/style_document.h"
 #include "libhair/styling_frame.h"
@@ -228,6 +234,8 @@ private:
         QApplication::sendEvent(vtkWidget(), &move);
     }
 
+    std::uint32_t head_scalp(std::size_t i) const { return head().scalp_triangles()[i]; }
+
     QAction* action(const char* name) const
     {
         QAction* a = window_->action(QString::fromLatin1(name));
@@ -332,6 +340,7 @@ private slots:
         tmp_ = std::make_unique<QTemporaryDir>();
         QVERIFY(tmp_->isValid());
         QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, tmp_->filePath("settings"));
+        QStandardPaths::setTestModeEnabled(true); // the recovery folder too
         QCoreApplication::setOrganizationName("HairStudioTests");
         QCoreApplication::setApplicationName("test_main_window");
 
@@ -1001,6 +1010,119 @@ private slots:
         QCOMPARE(session_->document().wisps.size(), std::size_t{394});
         view()->setCameraView(HairView::CameraView::Front);
         checkScreenshot("demo_style_front");
+    }
+
+    void aCrashedSessionsWorkIsOfferedAndRestored()
+    {
+        // Work autosaved by a Hair Studio that then crashed: a style with one wisp, saved once.
+        QDir(window_->autosave()->directory()).removeRecursively();
+        hair::StyleDocument atCrash;
+        const QString original = tmp_->filePath("before_crash.json");
+        {
+            QTemporaryDir other;
+            StyleSession crashed;
+            crashed.newStyle(StyleSession::loadDefaultHead());
+            crashed.saveStyle(original);
+            Autosave autosave(&crashed, other.filePath("r"), 60);
+            QVERIFY(crashed.createWisp({head().scalp_triangles()[5], head().scalp_triangles()[6]}));
+            QVERIFY(autosave.flush());
+            atCrash = crashed.document();
+            QVERIFY(QDir().mkpath(window_->autosave()->directory()));
+            apptest::leaveAsCrashed(autosave.recoveryFile(), window_->autosave()->directory(), apptest::deadPid());
+        }
+        QCOMPARE(Autosave::orphans(window_->autosave()->directory()).size(), std::size_t{1});
+
+        // The prompt names the file; Restore.
+        dialogCloser_.stop();
+        QString prompt;
+        QTimer answer;
+        connect(&answer, &QTimer::timeout, this, [&] {
+            auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget());
+            if (!box || box->objectName() != "recoveryPrompt")
+                return;
+            prompt = box->text();
+            // What the user sees, for a person to look at (next to the test binary).
+            box->grab().save(QDir(QCoreApplication::applicationDirPath()).filePath("recovery_prompt.png"));
+            for (QAbstractButton* b : box->buttons())
+                if (b->text() == "Restore")
+                    b->click();
+        });
+        answer.start(50);
+        const bool restored = window_->offerRecovery();
+        answer.stop();
+        dialogCloser_.start(100);
+        QVERIFY(restored);
+        QVERIFY2(prompt.contains("before_crash.json"), qPrintable(prompt));
+        hair::StyleDocument doc = session_->document();
+        doc.head.path = atCrash.head.path;
+        QVERIFY(doc == atCrash);
+        QVERIFY(session_->isDirty());
+        QCOMPARE(session_->filePath(), original);
+        QVERIFY(window_->windowHandle()->title().contains("before_crash.json"));
+        QVERIFY(window_->windowHandle()->title().contains('*'));
+        // The old recovery is gone once this window holds its own.
+        QVERIFY(QFileInfo::exists(window_->autosave()->recoveryFile()));
+        QVERIFY(Autosave::orphans(window_->autosave()->directory()).size() <= 1); // only our own file
+        for (const auto& r : Autosave::orphans(window_->autosave()->directory()))
+            QCOMPARE(r.styleFile, window_->autosave()->recoveryFile());
+        // Saving writes it back to its file and removes the recovery.
+        const QString ours = window_->autosave()->recoveryFile();
+        QVERIFY(window_->saveTo(original));
+        QVERIFY(!QFileInfo::exists(ours));
+        QVERIFY(Autosave::orphans(window_->autosave()->directory()).empty());
+    }
+
+    void openingAStyleWhoseHeadMovedAsksForItAndKeepsTheWisps()
+    {
+        // A style on a copy of the default head, which then moves.
+        QTemporaryDir dir;
+        const QString head = dir.filePath("head.obj");
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj"), head));
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.scalp.txt"), dir.filePath("head.scalp.txt")));
+        StyleSession maker;
+        maker.newStyle(std::make_shared<hair::Head>(hair::Head::load(head.toStdString(), hair::LengthUnit{"cm", 1.0})));
+        QVERIFY(maker.createWisp({head_scalp(3), head_scalp(4)}));
+        const QString style = dir.filePath("moved_head.json");
+        maker.saveStyle(style);
+        QVERIFY(QDir().mkpath(dir.filePath("new_place")));
+        const QString moved = dir.filePath("new_place/head.obj");
+        QVERIFY(QFile::rename(head, moved));
+        QVERIFY(QFile::rename(dir.filePath("head.scalp.txt"), dir.filePath("new_place/head.scalp.txt")));
+
+        // The prompt, then the file dialog: point it at the new place.
+        dialogCloser_.stop();
+        QString prompt;
+        bool dialogSeen = false;
+        QTimer answer;
+        connect(&answer, &QTimer::timeout, this, [&] {
+            QWidget* modal = QApplication::activeModalWidget();
+            if (auto* box = qobject_cast<QMessageBox*>(modal); box && box->objectName() == "headPrompt")
+            {
+                prompt = box->text();
+                box->grab().save(QDir(QCoreApplication::applicationDirPath()).filePath("head_prompt.png"));
+                for (QAbstractButton* b : box->buttons())
+                    if (b->text() == "Locate Head...")
+                        b->click();
+            }
+            else if (auto* files = qobject_cast<QFileDialog*>(modal))
+            {
+                dialogSeen = true;
+                files->selectFile(moved);
+                QMetaObject::invokeMethod(files, "accept"); // a slot: what the Open button does
+            }
+        });
+        answer.start(50);
+        const bool opened = window_->openFile(style);
+        answer.stop();
+        dialogCloser_.start(100);
+        QVERIFY(opened);
+        QVERIFY(dialogSeen);
+        QVERIFY2(prompt.contains("moved_head.json") && prompt.contains("head.obj"), qPrintable(prompt));
+        QCOMPARE(session_->document().wisps, maker.document().wisps);
+        QCOMPARE(QFileInfo(QString::fromStdString(session_->document().head.path)).canonicalFilePath(),
+                 QFileInfo(moved).canonicalFilePath());
+        QVERIFY(session_->isDirty()); // the new head reference is not saved yet
+        QVERIFY(window_->saveTo(style));
     }
 };
 
