@@ -394,7 +394,7 @@ void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::Goodne
         text = tr("χ² %1, %2 df, p %3: %4")
                    .arg(fit.chi_square, 0, 'f', 2)
                    .arg(fit.degrees_of_freedom)
-                   .arg(pValue(fit.p_value), fit.p_value < 0.001 ? tr("differs") : tr("fits"));
+                   .arg(pValue(fit.p_value), fit.p_value < 0.001 ? tr("differs (p < 0.001)") : tr("consistent (p ≥ 0.001)"));
     lengthFit_->setToolTip(tr("Pearson's chi-square test of the histogram against the expected counts "
                               "(bins merged until each expects 5). A p-value under 0.001 says the "
                               "lengths do not follow the requested distribution."));
