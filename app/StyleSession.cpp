@@ -252,15 +252,21 @@ StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QSt
     }
     if (headFile.empty())
         headFile = HAIR_DATA_DIR "/mannequin_head.obj";
-    auto head = std::make_shared<hair::Head>(hair::Head::load(headFile.string(), doc.units));
 
+    std::shared_ptr<hair::Head> head;
     std::map<std::uint32_t, hair::HairStrands> strands;
     double ms = 0.0;
     try
     {
+        head = std::make_shared<hair::Head>(hair::Head::load(headFile.string(), doc.units));
         hair::validate_against_head(doc, *head);
         if (!doc.scalp.empty() && doc.scalp != head->scalp_triangles())
             head->set_scalp(doc.scalp);
+        // The wisps are generated one by one below, each within the budget: the whole style must
+        // fit it too (hair::GenerationOptions' default, 4 GiB).
+        hair::GenerationOptions whole;
+        whole.strand_fraction = fraction;
+        hair::check_memory_budget(hair::estimate_generation(doc, *head, whole), whole);
         const auto start = std::chrono::steady_clock::now();
         strands = generateAll_(doc, *head, fraction, progress);
         ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

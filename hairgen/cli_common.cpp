@@ -1,6 +1,8 @@
 #include "cli_common.h"
 
+#include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cstdlib>
 #include <optional>
 #include <system_error>
@@ -32,6 +34,55 @@ void add_head_options(CLI::App& cmd, HeadOptions& h, const char* head_help)
         ;
 }
 
+std::optional<std::uint64_t> parse_byte_size(const std::string& text)
+{
+    std::size_t i = 0;
+    while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.'))
+        ++i;
+    const std::string number = text.substr(0, i);
+    if (number.empty() || number == "." || std::count(number.begin(), number.end(), '.') > 1)
+        return std::nullopt;
+    std::string unit = text.substr(i);
+    for (char& c : unit)
+        c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    if ((unit.size() == 3 && unit.compare(1, 2, "IB") == 0) || (unit.size() == 2 && unit[1] == 'B'))
+        unit.resize(1); // KiB, KB -> K
+    double scale = 1.0;
+    if (unit == "K")
+        scale = 1024.0;
+    else if (unit == "M")
+        scale = 1024.0 * 1024.0;
+    else if (unit == "G")
+        scale = 1024.0 * 1024.0 * 1024.0;
+    else if (unit == "T")
+        scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+    else if (!unit.empty() && unit != "B")
+        return std::nullopt;
+    double value = 0.0;
+    std::from_chars(number.data(), number.data() + number.size(), value);
+    value *= scale;
+    if (!(value >= 1.0) || value >= 18446744073709551615.0)
+        return std::nullopt;
+    return static_cast<std::uint64_t>(value);
+}
+
+void add_memory_budget_option(CLI::App& cmd, std::uint64_t& bytes)
+{
+    cmd.add_option_function<std::string>(
+           "--memory-budget",
+           [&bytes](const std::string& text) {
+               const std::optional<std::uint64_t> parsed = parse_byte_size(text);
+               if (!parsed)
+                   throw CLI::ValidationError("--memory-budget",
+                                              "'" + text + "' is not a size such as 512M, 4G or "
+                                                           "1000000 (bytes)");
+               bytes = *parsed;
+           },
+           "refuse a generation estimated to need more memory than this (e.g. 512M, 4G; K, M, G, "
+           "T are powers of 1024); default 4G")
+        ->type_name("SIZE");
+}
+
 hair::Head load_head_for(const HeadOptions& opt, const hair::StyleDocument* doc,
                          const fs::path& style_path)
 {
@@ -57,7 +108,21 @@ StyleOnHead load_style_on_head(const HeadOptions& head_options, const std::strin
 {
     const fs::path style_path = style.empty() ? default_style_path() : fs::path(style);
     hair::StyleDocument doc = hair::load_style(style_path.string());
-    hair::Head head = load_head_for(head_options, &doc, style_path);
+    // A head that cannot be loaded names itself; say which style led to it.
+    hair::Head head = [&] {
+        try
+        {
+            return load_head_for(head_options, &doc, style_path);
+        }
+        catch (const hair::MeshException& e)
+        {
+            throw hair::MeshException(style_path.string() + ": head: " + e.what());
+        }
+        catch (const hair::IOException& e)
+        {
+            throw hair::IOException(style_path.string() + ": head: " + e.what());
+        }
+    }();
     // The document's scalp is the designer's (edited) one; --scalp replaces it.
     if (!head_options.scalp.empty())
         doc.scalp = head.scalp_triangles();

@@ -39,6 +39,7 @@ struct GenerateOptions
     std::string stats;
     std::string keys;
     double preview{1.0};
+    std::uint64_t memory_budget{hair::default_memory_budget_bytes};
 };
 
 int run_generate(const GenerateOptions& opt)
@@ -62,6 +63,7 @@ int run_generate(const GenerateOptions& opt)
     hair::GenerationOptions gen;
     gen.threads = opt.threads;
     gen.strand_fraction = opt.preview;
+    gen.memory_budget_bytes = opt.memory_budget;
     if (opt.seed)
     {
         gen.override_seed = true;
@@ -164,6 +166,7 @@ int main(int argc, char** argv)
     generate->add_option("--keys", gen.keys, "also write the key strands (.hair, .obj or .usda)");
     generate->add_option("--preview", gen.preview, "fraction of strands to generate, (0, 1]")
         ->check(CLI::Range(1e-6, 1.0));
+    add_memory_budget_option(*generate, gen.memory_budget);
 
     HeadOptions validate_head;
     std::string validate_style;

@@ -24,6 +24,7 @@ CLI::App* add_stats_command(CLI::App& app, StatsOptions& opt)
     cmd->add_option("--seed", opt.seed, "generate with this seed instead of the style's");
     cmd->add_option("--threads", opt.threads, "worker threads (0 = all); output does not depend on it")
         ->check(CLI::NonNegativeNumber);
+    add_memory_budget_option(*cmd, opt.memory_budget);
     return cmd;
 }
 
@@ -34,6 +35,7 @@ int run_stats(const StatsOptions& opt)
 
     hair::GenerationOptions gen;
     gen.threads = opt.threads;
+    gen.memory_budget_bytes = opt.memory_budget;
     if (opt.seed)
     {
         gen.override_seed = true;

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
+#include "libhair/wisp_generator.h"
 
 namespace hairgen {
 
@@ -19,6 +20,7 @@ struct StatsOptions
     std::optional<std::uint64_t> seed;
     int bins{20};
     int threads{0};
+    std::uint64_t memory_budget{hair::default_memory_budget_bytes};
 };
 
 //! Adds the `stats` subcommand and its options to `app`.

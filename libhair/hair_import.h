@@ -134,7 +134,8 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
 //! \throw IOException, FormatException naming the line (not `#usda`, binary crate `.usd`,
 //! unbalanced or unterminated syntax, a BasisCurves prim whose curveVertexCounts do not sum to
 //! its point count or hold a negative count, non-finite points, no BasisCurves prim, more than
-//! max_points points), InvalidInputException.
+//! max_points points, prims nested deeper than 256 levels or a prim path over 65,536
+//! characters), InvalidInputException.
 ImportedHair read_usda_curves(const std::string& path, const HairImportOptions& options = {});
 
 //! Reads `path` in the format its extension names (hair_file_format_from_path), then converts

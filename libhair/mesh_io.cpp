@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -14,9 +15,11 @@
 #include <optional>
 #include <sstream>
 #include <string_view>
+#include <system_error>
 #include <unordered_map>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/exceptions.h>
 #include <CGAL/IO/OBJ.h>
 #include <CGAL/IO/OFF.h>
 #include <CGAL/IO/PLY.h>
@@ -97,9 +100,131 @@ struct PlyCounts
     std::size_t faces{0};
 };
 
-// CGAL's binary PLY reader stops quietly at the end of the bytes and can hand back a partial
-// soup, so walk the declared elements ourselves and refuse a file shorter than its header says.
-// Returns the declared vertex and face counts, to compare with what CGAL read.
+bool is_space(char c)
+{
+    return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+}
+
+// Text of a file for a message: at most `max` characters, anything unprintable as \xNN.
+std::string printable(std::string_view token, std::size_t max = 24)
+{
+    std::string out;
+    for (std::size_t i = 0; i < token.size() && i < max; ++i)
+    {
+        const auto c = static_cast<unsigned char>(token[i]);
+        if (c >= 0x20 && c < 0x7f)
+            out += static_cast<char>(c);
+        else
+        {
+            static const char* hex = "0123456789abcdef";
+            out += "\\x";
+            out += hex[c >> 4];
+            out += hex[c & 15];
+        }
+    }
+    if (token.size() > max)
+        out += "...";
+    return out;
+}
+
+// The whitespace-separated tokens of a file from a byte offset, one at a time, without copying;
+// with `comments`, `#` starts a comment that runs to the end of its line.
+class Tokens
+{
+public:
+    Tokens(const std::vector<char>& bytes, std::size_t from, bool comments)
+        : bytes_(bytes), pos_(std::min(from, bytes.size())), comments_(comments)
+    {
+    }
+
+    //! The next token; empty at the end of the file.
+    std::string_view next()
+    {
+        for (;;)
+        {
+            while (pos_ < bytes_.size() && is_space(bytes_[pos_]))
+                ++pos_;
+            if (!comments_ || pos_ == bytes_.size() || bytes_[pos_] != '#')
+                break;
+            while (pos_ < bytes_.size() && bytes_[pos_] != '\n')
+                ++pos_;
+        }
+        const std::size_t start = pos_;
+        while (pos_ < bytes_.size() && !is_space(bytes_[pos_]) && !(comments_ && bytes_[pos_] == '#'))
+            ++pos_;
+        return {bytes_.data() + start, pos_ - start};
+    }
+    //! Bytes after the last token read.
+    std::size_t remaining() const { return bytes_.size() - pos_; }
+    std::size_t position() const { return pos_; }
+
+private:
+    const std::vector<char>& bytes_;
+    std::size_t pos_;
+    bool comments_;
+};
+
+// A non-negative decimal integer token; nullopt for anything else (a sign, a fraction, junk).
+std::optional<std::uint64_t> unsigned_token(std::string_view token)
+{
+    std::uint64_t v = 0;
+    const auto r = std::from_chars(token.data(), token.data() + token.size(), v);
+    if (token.empty() || r.ec != std::errc() || r.ptr != token.data() + token.size())
+        return std::nullopt;
+    return v;
+}
+
+// A number token as iostreams read one (a leading '+' allowed); nullopt when it is not a number.
+// A value beyond double range comes back infinite, one below it as 0.
+std::optional<double> number_token(std::string_view token)
+{
+    if (!token.empty() && token[0] == '+')
+        token.remove_prefix(1);
+    double v = 0.0;
+    const auto r = std::from_chars(token.data(), token.data() + token.size(), v);
+    if (token.empty() || r.ptr != token.data() + token.size())
+        return std::nullopt;
+    if (r.ec == std::errc::result_out_of_range)
+    {
+        const std::size_t e = token.find_first_of("eE");
+        const bool tiny = e != std::string_view::npos && e + 1 < token.size() && token[e + 1] == '-';
+        if (tiny)
+            return 0.0;
+        return token[0] == '-' ? -std::numeric_limits<double>::infinity()
+                               : std::numeric_limits<double>::infinity();
+    }
+    if (r.ec != std::errc())
+        return std::nullopt;
+    return v;
+}
+
+// CGAL's readers size each polygon from the vertex count the file states before they read the
+// indices, so a made-up count would allocate before anything fails. Every polygon of a soup
+// being read is this type, which refuses a size the file's bytes cannot hold: each index takes at
+// least one byte in every format.
+class SoupPolygon : public std::vector<std::size_t>
+{
+public:
+    struct TooLarge
+    {
+        std::size_t size;
+    };
+    static thread_local std::size_t limit;
+
+    void resize(std::size_t n)
+    {
+        if (n > limit)
+            throw TooLarge{n};
+        std::vector<std::size_t>::resize(n);
+    }
+};
+thread_local std::size_t SoupPolygon::limit = 0;
+
+// CGAL's PLY reader stops quietly at the end of the bytes and can hand back a partial soup, loops
+// over every item an element declares (pushing a point per vertex even when the vertex has no
+// properties) and sizes lists from their stated counts; so walk the declared elements ourselves,
+// binary or ASCII, and refuse a file shorter or longer than its header says. Returns the
+// declared vertex and face counts, to compare with what CGAL read.
 PlyCounts check_ply_header(const std::string& path, const std::vector<char>& bytes)
 {
     struct Property
@@ -146,7 +271,7 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
             long long count = -1;
             words >> e.name >> count;
             if (!words || count < 0)
-                throw IOException(path + ": bad PLY header line '" + line + "'");
+                throw IOException(path + ": bad PLY header line '" + printable(line) + "'");
             e.count = static_cast<std::size_t>(count);
             elements.push_back(e);
         }
@@ -162,40 +287,88 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
                 p.count_size = ply_type_size(count_type);
                 p.size = ply_type_size(item_type);
                 if (p.count_size == 0 || p.size == 0)
-                    throw IOException(path + ": unknown PLY type in '" + line + "'");
+                    throw IOException(path + ": unknown PLY type in '" + printable(line) + "'");
             }
             else
             {
                 p.size = ply_type_size(type);
                 if (p.size == 0)
-                    throw IOException(path + ": unknown PLY type in '" + line + "'");
+                    throw IOException(path + ": unknown PLY type in '" + printable(line) + "'");
             }
             elements.back().properties.push_back(p);
         }
     }
     PlyCounts counts;
+    const std::size_t n = bytes.size();
     for (const Element& e : elements)
     {
         if (e.name == "vertex" || e.name == "vertices")
             counts.vertices = e.count;
         else if (e.name == "face" || e.name == "faces")
             counts.faces = e.count;
+        // CGAL loops over every declared item, properties or not (and pushes a point per vertex);
+        // items with properties are checked against the bytes below.
+        if (!e.properties.empty())
+            continue;
+        if (e.count > 0 && (e.name == "vertex" || e.name == "face"))
+            throw IOException(path + ": PLY element '" + e.name + "' declares " +
+                              std::to_string(e.count) + " items without any property");
+        if (e.count > n)
+            throw IOException(path + ": PLY element '" + printable(e.name) + "' declares " +
+                              std::to_string(e.count) + " items without properties, more than " +
+                              "the file's " + std::to_string(n) + " bytes can hold");
     }
-    if (!binary)
-        return counts;
 
     std::size_t pos = body;
-    const std::size_t n = bytes.size();
+    if (!binary)
+    {
+        // ASCII: one token per property, a list's count then its items.
+        Tokens tokens(bytes, body, false);
+        for (const Element& e : elements)
+        {
+            if (e.properties.empty())
+                continue;
+            if (e.count > tokens.remaining())
+                throw IOException(path + ": truncated ASCII PLY: element '" + printable(e.name) +
+                                  "' declares " + std::to_string(e.count) + " items but only " +
+                                  std::to_string(tokens.remaining()) + " bytes remain");
+            const auto truncated = [&](std::size_t item) {
+                return IOException(path + ": truncated ASCII PLY: element '" + printable(e.name) +
+                                   "' declares " + std::to_string(e.count) +
+                                   " items but the file ends in item " + std::to_string(item));
+            };
+            for (std::size_t item = 0; item < e.count; ++item)
+                for (const Property& p : e.properties)
+                {
+                    const std::string_view token = tokens.next();
+                    if (token.empty())
+                        throw truncated(item);
+                    if (p.count_size == 0)
+                        continue;
+                    const std::optional<std::uint64_t> count = unsigned_token(token);
+                    if (!count)
+                        throw IOException(path + ": ASCII PLY element '" + printable(e.name) +
+                                          "' item " + std::to_string(item) + ": list count '" +
+                                          printable(token) + "' is not a non-negative integer");
+                    if (*count > tokens.remaining())
+                        throw truncated(item);
+                    for (std::uint64_t k = 0; k < *count; ++k)
+                        if (tokens.next().empty())
+                            throw truncated(item);
+                }
+        }
+        return counts;
+    }
+
     for (const Element& e : elements)
     {
-        // An element without properties takes no bytes, whatever it declares: never loop over a
-        // count a hostile header made up. Every item with properties takes at least one byte, so
-        // a count beyond the bytes left is truncated without looking further.
+        // An element without properties takes no bytes. Every item with properties takes at
+        // least one byte, so a count beyond the bytes left is truncated without looking further.
         if (e.properties.empty())
             continue;
         if (e.count > n - std::min(pos, n))
-            throw IOException(path + ": truncated binary PLY: element '" + e.name + "' declares " +
-                              std::to_string(e.count) + " items but only " +
+            throw IOException(path + ": truncated binary PLY: element '" + printable(e.name) +
+                              "' declares " + std::to_string(e.count) + " items but only " +
                               std::to_string(n - std::min(pos, n)) + " bytes remain");
         for (std::size_t item = 0; item < e.count; ++item)
         {
@@ -217,56 +390,147 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
                     const std::size_t at = big_endian ? b : p.count_size - 1 - b;
                     count = (count << 8) | static_cast<unsigned char>(bytes[pos + at]);
                 }
+                // A count this large cannot fit; comparing first keeps the sum from overflowing.
+                if (count > n)
+                {
+                    pos = n + 1;
+                    break;
+                }
                 pos += p.count_size + static_cast<std::size_t>(count) * p.size;
             }
             if (pos > n)
-                throw IOException(path + ": truncated binary PLY: element '" + e.name +
+                throw IOException(path + ": truncated binary PLY: element '" + printable(e.name) +
                                   "' declares " + std::to_string(e.count) +
                                   " items but the file ends in item " + std::to_string(item));
         }
     }
+    // Data after the last element means the header's counts do not describe the file (padding
+    // with NULs or a line end, which some writers add, is tolerated).
+    if (std::any_of(bytes.begin() + static_cast<std::ptrdiff_t>(pos), bytes.end(),
+                    [](char c) { return !is_space(c) && c != '\0'; }))
+        throw IOException(path + ": binary PLY has " + std::to_string(n - pos) +
+                          " bytes after its last element (the header's counts do not match the "
+                          "data)");
     return counts;
 }
 
-// A binary STL has an exact size; CGAL would otherwise retry a short one as ASCII and fail
-// without saying why.
-void check_binary_stl_size(const std::string& path, const std::vector<char>& bytes)
+// Binary or ASCII: an ASCII STL starts with "solid" and is all text; a binary one may start with
+// "solid" too (its 80-byte header is free text), so bytes that are not text make it binary.
+// A binary STL has an exact size (NUL or whitespace padding after it aside); an ASCII one must
+// end with "endsolid". CGAL would otherwise
+// retry a broken file in the other encoding and fail without saying why.
+void check_stl(const std::string& path, const std::vector<char>& bytes)
 {
     std::size_t first = 0;
-    while (first < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[first])))
+    while (first < bytes.size() && is_space(bytes[first]))
         ++first;
-    const bool looks_ascii = bytes.size() >= first + 6 &&
-                             std::memcmp(bytes.data() + first, "solid", 5) == 0 &&
-                             std::isspace(static_cast<unsigned char>(bytes[first + 5]));
-    if (bytes.size() < 84)
+    const bool starts_solid = bytes.size() >= first + 6 &&
+                              std::memcmp(bytes.data() + first, "solid", 5) == 0 &&
+                              is_space(bytes[first + 5]);
+    const bool text = std::all_of(bytes.begin(), bytes.end(), [](char c) {
+        const auto u = static_cast<unsigned char>(c);
+        return (u >= 0x20 && u < 0x7f) || is_space(c);
+    });
+    if (starts_solid && text)
     {
-        if (!looks_ascii)
-            throw IOException(path + ": truncated binary STL: " + std::to_string(bytes.size()) +
-                              " bytes, the header alone needs 84");
+        const std::string_view all(bytes.data(), bytes.size());
+        const std::size_t end = all.rfind("endsolid");
+        if (end == std::string_view::npos || all.find("facet", end) != std::string_view::npos)
+            throw IOException(path + ": ASCII STL does not end with 'endsolid' (truncated?)");
         return;
     }
+    if (bytes.size() < 84)
+        throw IOException(path + ": truncated binary STL: " + std::to_string(bytes.size()) +
+                          " bytes, the header alone needs 84");
     std::uint32_t count = 0;
     for (std::size_t b = 0; b < 4; ++b)
         count |= static_cast<std::uint32_t>(static_cast<unsigned char>(bytes[80 + b])) << (8 * b);
     const std::uint64_t expected = 84 + 50ull * count;
-    // A binary file may start with "solid" too; only its exact size tells it apart.
-    if (bytes.size() == expected || looks_ascii)
-        return;
     if (bytes.size() < expected)
         throw IOException(path + ": truncated binary STL: header declares " +
                           std::to_string(count) + " triangles (" + std::to_string(expected) +
                           " bytes) but the file has " + std::to_string(bytes.size()) + " bytes");
+    if (std::any_of(bytes.begin() + static_cast<std::ptrdiff_t>(std::min<std::uint64_t>(expected, bytes.size())),
+                    bytes.end(), [](char c) { return c != '\0' && !is_space(c); }))
+        throw IOException(path + ": binary STL header declares " + std::to_string(count) +
+                          " triangles (" + std::to_string(expected) + " bytes) but the file has " +
+                          std::to_string(bytes.size()) + " bytes");
 }
 
-// CGAL's OFF reader rejects an out-of-range index without saying where; re-scan an ASCII OFF
-// file's faces so the message can name the polygon. Best effort: returns quietly on anything
-// it does not understand and leaves the generic error to the caller.
-void diagnose_off_indices(const std::string& path, const std::vector<char>& bytes)
+// CGAL's OFF reader sizes its point and polygon arrays from the header before reading anything:
+// refuse counts the file's bytes cannot hold (an ASCII vertex or face takes at least 2 bytes, a
+// binary vertex 12 and a binary face 4).
+void check_off_header(const std::string& path, const std::vector<char>& bytes)
+{
+    Tokens tokens(bytes, 0, true);
+    const std::string_view magic = tokens.next();
+    if (magic.size() < 3 || magic.substr(magic.size() - 3) != "OFF")
+        throw IOException(path + ": not an OFF file (the first word is '" + printable(magic) +
+                          "', not OFF)");
+    if (magic.size() >= 4 && magic[magic.size() - 4] == 'n')
+        tokens.next(); // the dimension of nOFF
+    std::string_view word = tokens.next();
+    const bool binary = word == "BINARY";
+    std::uint64_t nv = 0, nf = 0;
+    std::size_t remaining = 0;
+    if (binary)
+    {
+        // Counts follow the line as big-endian int32: vertices, faces, edges.
+        std::size_t at = tokens.position();
+        while (at < bytes.size() && bytes[at] != '\n')
+            ++at;
+        ++at;
+        if (bytes.size() < at + 12)
+            throw IOException(path + ": truncated binary OFF header");
+        auto be32 = [&](std::size_t p) {
+            std::uint32_t v = 0;
+            for (std::size_t b = 0; b < 4; ++b)
+                v = (v << 8) | static_cast<unsigned char>(bytes[p + b]);
+            return static_cast<std::int32_t>(v);
+        };
+        const std::int32_t v = be32(at), f = be32(at + 4);
+        if (v < 0 || f < 0)
+            throw IOException(path + ": binary OFF header declares negative counts (" +
+                              std::to_string(v) + " vertices, " + std::to_string(f) + " faces)");
+        nv = static_cast<std::uint64_t>(v);
+        nf = static_cast<std::uint64_t>(f);
+        remaining = bytes.size() - (at + 12);
+        if (12 * nv + 4 * nf > remaining)
+            throw IOException(path + ": binary OFF header declares " + std::to_string(nv) +
+                              " vertices and " + std::to_string(nf) + " faces, more than the " +
+                              std::to_string(remaining) + " bytes after it can hold (truncated?)");
+        return;
+    }
+    const std::optional<std::uint64_t> v = unsigned_token(word);
+    const std::string_view face_word = tokens.next();
+    const std::optional<std::uint64_t> f = unsigned_token(face_word);
+    if (!v || !f)
+        throw IOException(path + ": bad OFF header: vertex and face counts expected, got '" +
+                          printable(word) + "' and '" + printable(face_word) + "'");
+    nv = *v;
+    nf = *f;
+    remaining = tokens.remaining();
+    if (nv > remaining || nf > remaining || 2 * (nv + nf) > remaining + 2)
+        throw IOException(path + ": OFF header declares " + std::to_string(nv) + " vertices and " +
+                          std::to_string(nf) + " faces, more than the " +
+                          std::to_string(remaining) + " bytes after it can hold (truncated?)");
+}
+
+// CGAL's OFF reader rejects an out-of-range index or an unreadable number without saying where;
+// re-scan an ASCII OFF file (one vertex or face a line, as CGAL reads faces) so the message can
+// name the line. Best effort: returns quietly on anything it does not understand and leaves the
+// generic error to the caller.
+void diagnose_off(const std::string& path, const std::vector<char>& bytes)
 {
     std::istringstream in(std::string(bytes.begin(), bytes.end()));
-    std::vector<std::vector<std::string>> lines;
+    struct Line
+    {
+        std::size_t number;
+        std::vector<std::string> tokens;
+    };
+    std::vector<Line> lines;
     std::string line;
-    while (std::getline(in, line))
+    for (std::size_t number = 1; std::getline(in, line); ++number)
     {
         const std::size_t hash = line.find('#');
         if (hash != std::string::npos)
@@ -276,71 +540,189 @@ void diagnose_off_indices(const std::string& path, const std::vector<char>& byte
         for (std::string w; words >> w;)
             tokens.push_back(w);
         if (!tokens.empty())
-            lines.push_back(std::move(tokens));
+            lines.push_back({number, std::move(tokens)});
     }
-    if (lines.empty() || lines[0][0].size() < 3 ||
-        lines[0][0].compare(lines[0][0].size() - 3, 3, "OFF") != 0)
+    // Vertices start with their 3 coordinates in every variant but nOFF (n of them, and a
+    // dimension in the header), which is not diagnosed.
+    const std::string magic = lines.empty() ? std::string() : lines[0].tokens[0];
+    if (magic.size() < 3 || magic.compare(magic.size() - 3, 3, "OFF") != 0 ||
+        magic.find('n') != std::string::npos)
         return;
     std::size_t row = 0;
-    std::vector<std::string> counts(lines[0].begin() + 1, lines[0].end());
+    std::vector<std::string> counts(lines[0].tokens.begin() + 1, lines[0].tokens.end());
     if (counts.empty())
     {
         if (lines.size() < 2)
             return;
-        counts = lines[++row];
+        counts = lines[++row].tokens;
     }
     ++row;
     if (counts.size() < 2)
         return;
-    long long nv = 0, nf = 0;
-    try
-    {
-        nv = std::stoll(counts[0]);
-        nf = std::stoll(counts[1]);
-    }
-    catch (const std::exception&)
-    {
+    const std::optional<std::uint64_t> nv = unsigned_token(counts[0]);
+    const std::optional<std::uint64_t> nf = unsigned_token(counts[1]);
+    if (!nv || !nf)
         return;
-    }
-    if (nv < 0 || nf < 0)
-        return;
-    row += static_cast<std::size_t>(nv);
-    for (long long f = 0; f < nf && row < lines.size(); ++f, ++row)
+    const auto where = [&](const Line& l) { return path + ":" + std::to_string(l.number) + ": "; };
+    for (std::uint64_t v = 0; v < *nv; ++v, ++row)
     {
-        const std::vector<std::string>& t = lines[row];
-        try
-        {
-            const long long k = std::stoll(t[0]);
-            for (long long j = 1; j <= k && static_cast<std::size_t>(j) < t.size(); ++j)
-            {
-                const long long id = std::stoll(t[static_cast<std::size_t>(j)]);
-                if (id < 0 || id >= nv)
-                    throw MeshException(path + ": polygon " + std::to_string(f) +
-                                        " refers to vertex " + std::to_string(id) +
-                                        ", out of range (" + std::to_string(nv) + " vertices)");
-            }
-        }
-        catch (const std::invalid_argument&)
-        {
+        if (row >= lines.size())
+            throw IOException(path + ": the file ends in vertex " + std::to_string(v) + " of " +
+                              std::to_string(*nv) + " (truncated)");
+        const Line& l = lines[row];
+        if (l.tokens.size() < 3)
             return;
-        }
-        catch (const std::out_of_range&)
+        for (std::size_t k = 0; k < 3; ++k)
         {
-            return;
+            const std::optional<double> c = number_token(l.tokens[k]);
+            if (!c)
+                throw IOException(where(l) + "vertex " + std::to_string(v) + ": '" +
+                                  printable(l.tokens[k]) + "' is not a number");
+            if (!std::isfinite(*c))
+                throw MeshException(where(l) + "vertex " + std::to_string(v) +
+                                    " has a non-finite coordinate '" + printable(l.tokens[k]) + "'");
+        }
+    }
+    for (std::uint64_t f = 0; f < *nf; ++f, ++row)
+    {
+        if (row >= lines.size())
+            throw IOException(path + ": the file ends in face " + std::to_string(f) + " of " +
+                              std::to_string(*nf) + " (truncated)");
+        const Line& l = lines[row];
+        const std::optional<std::uint64_t> k = unsigned_token(l.tokens[0]);
+        if (!k)
+            throw IOException(where(l) + "face " + std::to_string(f) + ": vertex count '" +
+                              printable(l.tokens[0]) + "' is not a non-negative integer");
+        if (*k >= l.tokens.size())
+            throw IOException(where(l) + "face " + std::to_string(f) + " declares " +
+                              std::to_string(*k) + " vertices but lists " +
+                              std::to_string(l.tokens.size() - 1));
+        for (std::size_t j = 1; j <= *k; ++j)
+        {
+            const std::optional<std::uint64_t> id = unsigned_token(l.tokens[j]);
+            if (!id || *id >= *nv)
+                throw MeshException(path + ": polygon " + std::to_string(f) +
+                                    " refers to vertex " + printable(l.tokens[j]) +
+                                    ", out of range (" + std::to_string(*nv) + " vertices; line " +
+                                    std::to_string(l.number) + ")");
         }
     }
 }
 
+// The statements CGAL's OBJ reader accepts (and ignores, but for v and f).
+bool known_obj_statement(std::string_view s)
+{
+    static const std::array<std::string_view, 51> known = {
+        "v", "vt", "vn", "f", "vp", "bevel", "lod", "ctech", "c_interp", "usemap", "usemtl",
+        "stech", "d_interp", "mtllib", "shadow_obj", "trace_obj", "o", "g", "s", "p", "cstype",
+        "deg", "step", "bmat", "con", "curv", "curv2", "surf", "parm", "trim", "hole", "scrv",
+        "sp", "end", "surf_1", "q0_1", "q1_1", "curv2d_1", "surf_2", "q0_2", "q1_2", "curv2d_2",
+        "bsp", "bzp", "cdc", "cdp", "res", "l", "mg", "maplib", "call"};
+    return s[0] == '#' || std::find(known.begin(), known.end(), s) != known.end();
+}
+
+// CGAL's OBJ reader stops at the first line it cannot read and says neither where nor why, and
+// reports indices 0-based: re-scan the file so the message names the line and the index as
+// written. Positive indices may name any vertex of the file, negative ones count back from the
+// last vertex before the face (as CGAL reads them). Throws on the first problem it finds;
+// returns quietly when it finds none.
+void diagnose_obj(const std::string& path, const std::vector<char>& bytes)
+{
+    std::size_t total = 0;
+    for (int pass = 0; pass < 2; ++pass)
+    {
+        std::size_t vertices = 0, faces = 0, pos = 0;
+        for (std::size_t number = 1; pos < bytes.size(); ++number)
+        {
+            std::size_t eol = pos;
+            while (eol < bytes.size() && bytes[eol] != '\n')
+                ++eol;
+            const std::vector<char> line(bytes.begin() + static_cast<std::ptrdiff_t>(pos),
+                                         bytes.begin() + static_cast<std::ptrdiff_t>(eol));
+            pos = eol + 1;
+            Tokens tokens(line, 0, false);
+            const std::string_view key = tokens.next();
+            if (key.empty())
+                continue;
+            const std::string where = path + ":" + std::to_string(number) + ": ";
+            if (!known_obj_statement(key))
+            {
+                if (pass == 0)
+                    throw IOException(where + "not an OBJ statement: '" + printable(key) + "'");
+                continue;
+            }
+            if (key == "v")
+            {
+                for (int k = 0; k < 3 && pass == 0; ++k)
+                {
+                    const std::string_view token = tokens.next();
+                    const std::optional<double> c = number_token(token);
+                    if (token.empty())
+                        throw IOException(where + "vertex " + std::to_string(vertices) +
+                                          " has fewer than 3 coordinates");
+                    if (!c)
+                        throw IOException(where + "vertex " + std::to_string(vertices) + ": '" +
+                                          printable(token) + "' is not a number");
+                    if (!std::isfinite(*c))
+                        throw MeshException(where + "vertex " + std::to_string(vertices) +
+                                            " has a non-finite coordinate '" + printable(token) +
+                                            "'");
+                }
+                ++vertices;
+            }
+            else if (key == "f" && pass == 1)
+            {
+                for (std::string_view token = tokens.next(); !token.empty(); token = tokens.next())
+                {
+                    const std::string_view index = token.substr(0, token.find('/'));
+                    long long i = 0;
+                    const auto r = std::from_chars(index.data(), index.data() + index.size(), i);
+                    if (r.ptr == index.data())
+                        break; // CGAL stops reading the face here
+                    const bool out = r.ec != std::errc() || i == 0 ||
+                                     (i > 0 && static_cast<std::uint64_t>(i) > total) ||
+                                     (i < 0 && static_cast<std::uint64_t>(-(i + 1)) >= vertices);
+                    if (out)
+                        throw MeshException(where + "face " + std::to_string(faces) +
+                                            " refers to vertex " + printable(index) +
+                                            ", out of range (" +
+                                            std::to_string(i < 0 ? vertices : total) +
+                                            " vertices" + (i < 0 ? " before it" : "") +
+                                            (i == 0 ? "; OBJ indices start at 1" : "") + ")");
+                }
+                ++faces;
+            }
+        }
+        total = vertices;
+    }
+}
+
 bool read_soup(const std::string& path, Format format, std::vector<Point>& points,
-               std::vector<Polygon>& polygons)
+               std::vector<SoupPolygon>& polygons, std::size_t file_size)
 {
     const auto quiet = CGAL::parameters::verbose(false);
-    switch (format)
+    SoupPolygon::limit = file_size;
+    try
     {
-    case Format::Obj: return CGAL::IO::read_OBJ(path, points, polygons, quiet);
-    case Format::Off: return CGAL::IO::read_OFF(path, points, polygons, quiet);
-    case Format::Ply: return CGAL::IO::read_PLY(path, points, polygons, quiet);
-    case Format::Stl: return CGAL::IO::read_STL(path, points, polygons, quiet);
+        switch (format)
+        {
+        case Format::Obj: return CGAL::IO::read_OBJ(path, points, polygons, quiet);
+        case Format::Off: return CGAL::IO::read_OFF(path, points, polygons, quiet);
+        case Format::Ply: return CGAL::IO::read_PLY(path, points, polygons, quiet);
+        case Format::Stl: return CGAL::IO::read_STL(path, points, polygons, quiet);
+        }
+    }
+    catch (const SoupPolygon::TooLarge& e)
+    {
+        throw IOException(path + ": polygon " + std::to_string(polygons.size()) + " declares " +
+                          std::to_string(e.size) + " vertices, more than the file's " +
+                          std::to_string(file_size) + " bytes can hold");
+    }
+    catch (const CGAL::Failure_exception& e)
+    {
+        // A CGAL precondition on the file's values (e.g. a homogeneous coordinate of 0).
+        throw IOException(path + ": malformed " + std::string(format_name(format)) +
+                          " file (" + printable(e.what(), 200) + ")");
     }
     return false;
 }
@@ -408,14 +790,29 @@ TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report)
     if (format == Format::Ply)
         ply_counts = check_ply_header(path, bytes);
     else if (format == Format::Stl)
-        check_binary_stl_size(path, bytes);
+        check_stl(path, bytes);
+    else if (format == Format::Off)
+        check_off_header(path, bytes);
 
     std::vector<Point> points;
-    std::vector<Polygon> polygons;
-    const bool read_ok = read_soup(path, format, points, polygons);
+    std::vector<SoupPolygon> polygons;
+    const bool read_ok = read_soup(path, format, points, polygons, bytes.size());
 
-    // Check what was read even when CGAL failed: its OBJ reader, for one, rejects an index
-    // out of range without saying which, and we want the message to name it.
+    // Check what was read even when CGAL failed: its OBJ reader, for one, rejects an index out of
+    // range without saying which. For the text formats, a re-scan names the line and the value.
+    const bool bad_index = std::any_of(polygons.begin(), polygons.end(), [&](const SoupPolygon& p) {
+        return std::any_of(p.begin(), p.end(), [&](std::size_t v) { return v >= points.size(); });
+    });
+    const bool non_finite = std::any_of(points.begin(), points.end(), [](const Point& q) {
+        return !std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z());
+    });
+    if (!read_ok || bad_index || non_finite)
+    {
+        if (format == Format::Obj)
+            diagnose_obj(path, bytes);
+        else if (format == Format::Off)
+            diagnose_off(path, bytes);
+    }
     for (std::size_t p = 0; p < polygons.size(); ++p)
         for (std::size_t v : polygons[p])
             if (v >= points.size())
@@ -436,8 +833,6 @@ TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report)
         // CGAL's OBJ reader also reports a file without faces as a failure.
         if (format == Format::Obj && polygons.empty())
             throw MeshException(path + ": no triangles");
-        if (format == Format::Off)
-            diagnose_off_indices(path, bytes);
         throw IOException(path + ": malformed " + std::string(format_name(format)) + " file");
     }
     if (ply_counts && (points.size() != ply_counts->vertices || polygons.size() != ply_counts->faces))
@@ -472,7 +867,7 @@ TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report)
 
     std::vector<Polygon> triangles;
     triangles.reserve(polygons.size());
-    for (const Polygon& poly : polygons)
+    for (const SoupPolygon& poly : polygons)
     {
         if (poly.size() < 3)
         {

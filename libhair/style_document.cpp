@@ -34,6 +34,8 @@ constexpr double max_magnitude = max_coordinate;
 constexpr std::uint64_t max_exact_json_integer = (std::uint64_t{1} << 53) - 1;
 constexpr double unit_tolerance = 1e-6;
 constexpr int max_new_wisp_control_points = 1000;
+// A style nests 6 levels deep; extension ("x-") values may nest further, up to this.
+constexpr std::size_t max_json_depth = 100;
 
 std::string format_number(double v)
 {
@@ -539,14 +541,15 @@ StyleDocument StyleReader::read(const Json& root) const
     const Json& wisps = required(root, "wisps", "");
     expect_array(wisps, "wisps");
     std::vector<std::string> labels;
+    std::unordered_map<std::uint32_t, std::size_t> wisp_of_id;
+    wisp_of_id.reserve(wisps.size());
     for (std::size_t i = 0; i < wisps.size(); ++i)
     {
         std::string label;
         Wisp w = wisp(wisps[i], index("wisps", i), doc.defaults, label);
-        for (std::size_t k = 0; k < doc.wisps.size(); ++k)
-            if (doc.wisps[k].id == w.id)
-                fail(join(label, "id"), "duplicate wisp id " + std::to_string(w.id) +
-                                            ", already used by " + labels[k]);
+        if (const auto [it, fresh] = wisp_of_id.emplace(w.id, i); !fresh)
+            fail(join(label, "id"), "duplicate wisp id " + std::to_string(w.id) +
+                                        ", already used by " + labels[it->second]);
         doc.wisps.push_back(std::move(w));
         labels.push_back(std::move(label));
     }
@@ -567,6 +570,11 @@ public:
         {
         case Event::object_start:
         case Event::array_start:
+            // Every open value keeps its JSON path: bounded depth keeps that memory (and any
+            // recursion over the document) small, whatever the file nests.
+            if (frames_.size() >= max_json_depth)
+                throw DocumentException(source_ + ": " + child_path_() + ": nested deeper than " +
+                                        std::to_string(max_json_depth) + " levels");
             frames_.push_back(Frame{event == Event::array_start, child_path_(), {}, {}, 0});
             break;
         case Event::object_end:

@@ -104,7 +104,8 @@ struct StyleDocument
     std::uint32_t next_wisp_id() const;
 };
 
-//! Parses and validates a style document from JSON text. `source` names it in messages.
+//! Parses and validates a style document from JSON text (UTF-8, nesting at most 100 levels deep).
+//! `source` names it in messages.
 //! \throw DocumentException naming the JSON path (and the wisp id/name) of the first problem.
 StyleDocument parse_style(const std::string& json_text, const std::string& source = "<memory>");
 //! Reads and parses a style file. \throw IOException, DocumentException.

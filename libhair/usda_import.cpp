@@ -235,6 +235,11 @@ LengthUnit unit_from_meters_per_unit(double meters_per_unit)
 class UsdaReader
 {
 public:
+    //! Deeper nesting or longer prim paths are refused (FormatException); real files stay far
+    //! below both.
+    static constexpr std::size_t max_prim_depth = 256;
+    static constexpr std::size_t max_prim_path = 65536;
+
     UsdaReader(std::string_view text, const std::string& path, const HairImportOptions& options,
                detail::StrandBuilder& out)
         : lex_(text, path), path_(path), options_(options), out_(out)
@@ -256,7 +261,7 @@ public:
             if (t.is(';'))
                 lex_.next();
             else if (t.is_word("def") || t.is_word("over") || t.is_word("class"))
-                prim("", true);
+                prim("", true, 1);
             else if (t.is_word("reorder"))
                 reorder();
             else
@@ -591,9 +596,14 @@ private:
             skip_value();
     }
 
-    void prim(const std::string& parent, bool concrete_parent)
+    // `depth`: 1 for a root prim. Prims are parsed recursively, and each keeps its path: the
+    // limits keep a hostile nesting from exhausting the stack or, through the paths, memory.
+    void prim(const std::string& parent, bool concrete_parent, std::size_t depth)
     {
         const Token specifier = lex_.next();
+        if (depth > max_prim_depth)
+            throw lex_.error(specifier.offset, "prims nested deeper than " +
+                                                   std::to_string(max_prim_depth) + " levels");
         Token t = lex_.next();
         std::string type;
         if (t.kind == TokenKind::Identifier)
@@ -603,6 +613,9 @@ private:
         }
         if (t.kind != TokenKind::String)
             throw lex_.error(t.offset, "prim name (a string) expected, got " + describe(t));
+        if (parent.size() + 1 + t.text.size() > max_prim_path)
+            throw lex_.error(t.offset, "prim path longer than " + std::to_string(max_prim_path) +
+                                           " characters");
         const std::string path = parent + "/" + std::string(t.text);
         const bool concrete = concrete_parent && specifier.is_word("def");
         if (lex_.peek().is('('))
@@ -640,7 +653,7 @@ private:
             if (next.is(';'))
                 lex_.next();
             else if (next.is_word("def") || next.is_word("over") || next.is_word("class"))
-                prim(path, concrete);
+                prim(path, concrete, depth + 1);
             else if (next.is_word("variantSet"))
             {
                 lex_.next();

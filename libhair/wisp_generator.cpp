@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -36,6 +37,7 @@ struct WispPlan
     std::vector<std::uint32_t> triangles;
     std::unique_ptr<TriangleSampler> sampler;
     std::vector<RootSample> blue_roots;
+    std::uint32_t full{0};       // strands of the whole wisp
     std::uint32_t count{0};      // strands generated (after strand_fraction)
     std::uint32_t first_strand{0};
     double area{0.0};
@@ -115,8 +117,10 @@ void fill_basis(WispPlan& plan, std::size_t n_cp)
     }
 }
 
-void build_plan(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64_t style_seed,
-                double strand_fraction)
+// The part of a plan that allocates nothing in proportion to the wisp's strands: its key strand,
+// its triangle sampler and its strand counts, from which the memory budget is checked.
+void plan_counts(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64_t style_seed,
+                 double strand_fraction)
 {
     plan.wisp = &wisp;
     plan.streams = WispStreams{style_seed, wisp.id, wisp.seed};
@@ -130,12 +134,18 @@ void build_plan(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64_
         throw InvalidInputException(wisp_label(wisp) + ": " + e.what());
     }
     plan.area = plan.sampler->total_area();
-    const std::uint32_t full = wisp_strand_count(wisp, head, style_seed);
+    plan.full = wisp_strand_count(wisp, head, style_seed);
     plan.count = static_cast<std::uint32_t>(
-        std::ceil(static_cast<double>(full) * std::clamp(strand_fraction, 0.0, 1.0)));
+        std::ceil(static_cast<double>(plan.full) * std::clamp(strand_fraction, 0.0, 1.0)));
+}
+
+// The rest, once the budget allows it: blue-noise roots and the member loop's key layout.
+void finish_plan(WispPlan& plan)
+{
+    const Wisp& wisp = *plan.wisp;
     if (wisp.params.root_sampling == RootSampling::BlueNoise)
     {
-        plan.blue_roots = sample_blue_noise(*plan.sampler, full, plan.streams);
+        plan.blue_roots = sample_blue_noise(*plan.sampler, plan.full, plan.streams);
         plan.blue_roots.resize(plan.count);
     }
 
@@ -305,30 +315,122 @@ template <class F> void run_in_arena(int threads, F&& f)
         f();
 }
 
+std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b)
+{
+    return a > UINT64_MAX - b ? UINT64_MAX : a + b;
+}
+
+std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b)
+{
+    return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b;
+}
+
+GenerationEstimate estimate_of(const std::vector<WispPlan>& plans)
+{
+    GenerationEstimate e;
+    for (const WispPlan& plan : plans)
+    {
+        GenerationEstimate::WispEstimate w;
+        w.wisp_id = plan.wisp->id;
+        w.name = plan.wisp->name;
+        w.strands = plan.count;
+        w.max_points = saturating_mul(plan.count, plan.key.curve.positions.size());
+        w.bytes = saturating_add(saturating_mul(w.max_points, generation_bytes_per_point),
+                                 saturating_mul(w.strands, generation_bytes_per_strand));
+        if (plan.wisp->params.root_sampling == RootSampling::BlueNoise)
+            w.blue_noise_strands = plan.full;
+        w.bytes = saturating_add(w.bytes,
+                                 saturating_mul(w.blue_noise_strands, blue_noise_bytes_per_strand));
+        e.strands = saturating_add(e.strands, w.strands);
+        e.blue_noise_strands = saturating_add(e.blue_noise_strands, w.blue_noise_strands);
+        e.max_points = saturating_add(e.max_points, w.max_points);
+        e.bytes = saturating_add(e.bytes, w.bytes);
+        e.wisps.push_back(std::move(w));
+    }
+    return e;
+}
+
+// The wisps that take the most, largest first: what a refusal names.
+std::string largest_wisps(const GenerationEstimate& e)
+{
+    std::vector<const GenerationEstimate::WispEstimate*> order;
+    for (const GenerationEstimate::WispEstimate& w : e.wisps)
+        order.push_back(&w);
+    std::stable_sort(order.begin(), order.end(),
+                     [](const auto* a, const auto* b) { return a->bytes > b->bytes; });
+    std::string list;
+    const std::size_t shown = std::min<std::size_t>(order.size(), 3);
+    for (std::size_t k = 0; k < shown; ++k)
+    {
+        const GenerationEstimate::WispEstimate& w = *order[k];
+        list += (k == 0 ? "" : ", ") + std::string("wisp ") + std::to_string(w.wisp_id) +
+                (w.name.empty() ? "" : " \"" + w.name + "\"") + " " + format_bytes(w.bytes) +
+                " (" + std::to_string(w.strands) + " strands of up to " +
+                std::to_string(w.strands == 0 ? 0 : w.max_points / w.strands) + " points)";
+    }
+    if (order.size() > shown)
+        list += " and " + std::to_string(order.size() - shown) + " more";
+    return list;
+}
+
+} // namespace
+
+void check_memory_budget(const GenerationEstimate& e, const GenerationOptions& options)
+{
+    if (e.max_points > UINT32_MAX || e.strands >= UINT32_MAX)
+        throw InvalidInputException(
+            "the style asks for " + std::to_string(e.strands) + " strands of up to " +
+            std::to_string(e.max_points) + " points in all, beyond the 4294967295 a generation " +
+            "can hold (32-bit strand offsets); most of it: " + largest_wisps(e) +
+            ": lower their density or samples per segment");
+    if (e.bytes <= options.memory_budget_bytes)
+        return;
+    throw InvalidInputException(
+        "the style needs about " + format_bytes(e.bytes) + " (estimate: " +
+        std::to_string(e.max_points) + " points x " + std::to_string(generation_bytes_per_point) +
+        " bytes + " + std::to_string(e.strands) + " strands x " +
+        std::to_string(generation_bytes_per_strand) + " bytes" +
+        (e.blue_noise_strands > 0
+             ? " + " + std::to_string(e.blue_noise_strands) + " blue-noise strands x " +
+                   std::to_string(blue_noise_bytes_per_strand) + " bytes"
+             : std::string()) +
+        " = " + std::to_string(e.bytes) + " bytes), over the memory budget of " +
+        format_bytes(options.memory_budget_bytes) + " (" +
+        std::to_string(options.memory_budget_bytes) +
+        " bytes; GenerationOptions::memory_budget_bytes, hairgen --memory-budget); most of it: " +
+        largest_wisps(e) + ": lower their density or samples per segment, or raise the budget");
+}
+
+namespace {
+
+std::vector<WispPlan> planned_counts(const std::vector<const Wisp*>& wisps, const Head& head,
+                                     std::uint64_t seed, double strand_fraction)
+{
+    std::vector<WispPlan> plans(wisps.size());
+    tbb::parallel_for(std::size_t{0}, wisps.size(), [&](std::size_t w) {
+        plan_counts(plans[w], *wisps[w], head, seed, strand_fraction);
+    });
+    return plans;
+}
+
 void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wisps,
                     const Head& head, HairStrands& out, const GenerationOptions& options)
 {
     const std::uint64_t seed = options.override_seed ? options.seed : doc.seed;
-    std::vector<WispPlan> plans(wisps.size());
+    std::vector<WispPlan> plans;
     run_in_arena(options.threads, [&] {
-        tbb::parallel_for(std::size_t{0}, wisps.size(), [&](std::size_t w) {
-            build_plan(plans[w], *wisps[w], head, seed, options.strand_fraction);
-        });
-
+        plans = planned_counts(wisps, head, seed, options.strand_fraction);
         // Refuse before allocating: every member has at most as many points as its key strand.
+        check_memory_budget(estimate_of(plans), options);
+        tbb::parallel_for(std::size_t{0}, plans.size(), [&](std::size_t w) { finish_plan(plans[w]); });
+
         std::uint64_t total64 = 0, bound = 0;
         for (WispPlan& plan : plans)
         {
-            plan.first_strand = static_cast<std::uint32_t>(std::min<std::uint64_t>(total64, UINT32_MAX));
+            plan.first_strand = static_cast<std::uint32_t>(total64);
             total64 += plan.count;
             bound += std::uint64_t{plan.count} * plan.kx.size();
         }
-        if (bound > options.max_points || total64 >= UINT32_MAX)
-            throw InvalidInputException(
-                "the style asks for " + std::to_string(total64) + " strands of up to " +
-                std::to_string(bound) + " points (" + std::to_string(bound * 12 / 1000000) +
-                " MB), over the limit of " + std::to_string(options.max_points) +
-                " points: lower the densities or samples per segment");
         const auto total = static_cast<std::uint32_t>(total64);
         std::vector<std::uint32_t> plan_of(total);
         for (std::uint32_t w = 0; w < plans.size(); ++w)
@@ -340,10 +442,14 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
         out.points.resize(static_cast<std::size_t>(bound) * 3);
         out.strand_offsets.resize(std::size_t{total} + 1);
         out.lengths.resize(total);
-        constexpr std::uint32_t chunk_strands = 256;
         std::size_t max_samples = 1;
         for (const WispPlan& plan : plans)
             max_samples = std::max(max_samples, plan.kx.size());
+        // Each chunk's scratch holds its members' unclipped points: at most 256 members and about
+        // 64 Ki points, so that in-flight chunks stay small whatever the key strands' length.
+        // (Chunking changes no strand: each member is made from its own stream.)
+        const auto chunk_strands = static_cast<std::uint32_t>(
+            std::clamp<std::size_t>(65536 / max_samples, 1, 256));
         const int tokens = 4 * (options.threads > 0 ? options.threads
                                                     : tbb::this_task_arena::max_concurrency());
         std::vector<Chunk> chunks(static_cast<std::size_t>(tokens));
@@ -459,6 +565,38 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
 }
 
 } // namespace
+
+std::string format_bytes(std::uint64_t bytes)
+{
+    static const char* units[] = {"KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+    if (bytes < 1024)
+        return std::to_string(bytes) + " bytes";
+    double v = static_cast<double>(bytes);
+    int u = -1;
+    while (v >= 1024.0 && u < 5)
+    {
+        v /= 1024.0;
+        ++u;
+    }
+    char text[32];
+    std::snprintf(text, sizeof text, v < 10.0 ? "%.2f %s" : (v < 100.0 ? "%.1f %s" : "%.0f %s"), v,
+                  units[u]);
+    return text;
+}
+
+GenerationEstimate estimate_generation(const StyleDocument& doc, const Head& head,
+                                       const GenerationOptions& options)
+{
+    std::vector<const Wisp*> wisps;
+    wisps.reserve(doc.wisps.size());
+    for (const Wisp& w : doc.wisps)
+        wisps.push_back(&w);
+    const std::uint64_t seed = options.override_seed ? options.seed : doc.seed;
+    GenerationEstimate e;
+    run_in_arena(options.threads,
+                 [&] { e = estimate_of(planned_counts(wisps, head, seed, options.strand_fraction)); });
+    return e;
+}
 
 CatmullRomSpline key_strand_spline(const Wisp& wisp)
 {

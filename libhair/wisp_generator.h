@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "catmull_rom.h"
@@ -37,20 +38,71 @@ CatmullRomSpline key_strand_spline(const Wisp& wisp);
 //! it with RMFs whose first normal is the scalp normal at the root.
 KeyStrand build_key_strand(const Wisp& wisp, const Head& head);
 
+//! What a generation is estimated to hold in memory, for GenerationOptions::memory_budget_bytes:
+//! per planned point (an upper bound: every member has at most as many points as its key strand)
+//! its float32 xyz; per planned strand its offset, length and wisp index; per blue-noise strand
+//! (all of a wisp's members are resampled, whatever the fraction) the candidates, their
+//! neighbour lists and the elimination heap while its roots are drawn (measured on this
+//! implementation: docs/reliability-input.md).
+constexpr std::uint64_t generation_bytes_per_point = 12;
+constexpr std::uint64_t generation_bytes_per_strand = 12;
+constexpr std::uint64_t blue_noise_bytes_per_strand = 4096;
+//! The default memory budget: 4 GiB.
+constexpr std::uint64_t default_memory_budget_bytes = std::uint64_t{4} << 30;
+
 //! Options that do not change what a strand looks like, only how much is made and how fast.
 struct GenerationOptions
 {
     int threads{0};            //!< 0 = all hardware threads; the output never depends on it
     double strand_fraction{1.0}; //!< (0, 1]: preview keeps strands [0, fraction * count)
-    //! Refuse (InvalidInputException, before allocating) a generation that could need more
-    //! points than this: 12 bytes each. Below 2^32.
-    std::uint64_t max_points{500'000'000};
+    //! Refuse (InvalidInputException, before anything is allocated for the strands or the
+    //! blue-noise roots) a generation whose estimate (estimate_generation) exceeds this many
+    //! bytes; the message gives the estimate, the budget and the wisps that take the most.
+    //! Independently of it, a generation is always refused beyond 2^32 - 1 points or strands
+    //! (strand offsets are 32-bit).
+    std::uint64_t memory_budget_bytes{default_memory_budget_bytes};
     //! Called from one thread as members are made, with the fraction done in [0, 1]; returning
     //! false cancels: generate_style then throws GenerationCancelled and `out` is left empty.
     std::function<bool(double)> progress{};
     bool override_seed{false};
     std::uint64_t seed{0};     //!< used instead of the style's seed when override_seed
 };
+
+//! The planned size of a generation: per wisp (document order) and in total.
+struct GenerationEstimate
+{
+    struct WispEstimate
+    {
+        std::uint32_t wisp_id{0};
+        std::string name;
+        std::uint64_t strands{0};      //!< generated (after strand_fraction)
+        std::uint64_t max_points{0};   //!< strands x points of the key strand
+        std::uint64_t blue_noise_strands{0}; //!< the whole wisp's strands when blue-noise, else 0
+        std::uint64_t bytes{0};
+    };
+    std::vector<WispEstimate> wisps;
+    std::uint64_t strands{0};
+    std::uint64_t max_points{0};
+    std::uint64_t blue_noise_strands{0};
+    std::uint64_t bytes{0};
+};
+
+//! The memory generate_style (all of `doc`'s wisps) would need with `options`, from the planned
+//! strand counts and key strand samples: max_points x generation_bytes_per_point + strands x
+//! generation_bytes_per_strand, plus, for blue-noise wisps, their full strand count x
+//! blue_noise_bytes_per_strand. Allocates nothing in proportion to the strands.
+//! \throw InvalidInputException as generate_style for a wisp that does not fit the head.
+GenerationEstimate estimate_generation(const StyleDocument& doc, const Head& head,
+                                       const GenerationOptions& options = {});
+
+//! Refuses an estimate over options.memory_budget_bytes, or beyond 2^32 - 1 points or strands,
+//! exactly as generate_style does before it allocates.
+//! \throw InvalidInputException giving the estimate (points, strands and bytes), the budget and
+//! the (at most three) wisps that take the most.
+void check_memory_budget(const GenerationEstimate& estimate, const GenerationOptions& options);
+
+//! "12.79 GiB", "512 MiB", "900 bytes": a byte count for messages (binary units).
+std::string format_bytes(std::uint64_t bytes);
 
 //! The number of member strands of a wisp: floor(density * area_cm2), plus one more with
 //! probability equal to the fractional part (decided by the wisp's WispCount stream).
@@ -81,7 +133,9 @@ std::vector<RootSample> member_roots(const Wisp& wisp, const Head& head, std::ui
 //!  - shape variation (off when 0): each control point after the root jittered by a vector
 //!    uniform in a ball of that radius, added through the uniform Catmull-Rom basis.
 //! \throw InvalidInputException naming the wisp for one that does not fit the head (triangles out
-//! of range, zero area, a degenerate key strand), and for a style over options.max_points.
+//! of range, zero area, a degenerate key strand), and, before allocating, for a generation over
+//! options.memory_budget_bytes (naming the estimate, the budget and the wisps that take the most)
+//! or over 2^32 - 1 points or strands.
 void generate_style(const StyleDocument& doc, const Head& head, HairStrands& out,
                     const GenerationOptions& options = {});
 

@@ -1,5 +1,6 @@
 add_executable(libhair_tests
   libhair/test_atomic_file.cpp
+  libhair/test_catalogue.cpp
   libhair/test_catmull_rom.cpp
   libhair/test_default_data.cpp
   libhair/test_hair_export.cpp
@@ -21,7 +22,8 @@ target_link_libraries(libhair_tests PRIVATE libhair GTest::gtest_main nlohmann_j
 target_include_directories(libhair_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(libhair_tests PRIVATE
   HAIR_TEST_SHARED_HEADS="${HAIR_SHARED_DIR}/data/heads"
-  HAIR_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+  HAIR_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+  HAIR_TEST_CATALOGUE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/catalogue")
 hair_target_warnings(libhair_tests)
 gtest_discover_tests(libhair_tests DISCOVERY_TIMEOUT 60)
 

@@ -157,23 +157,155 @@ TEST(WispGenerator, MembersAreCutAtTheirOwnArcLengthWithOffsetsAndVariation)
     }
 }
 
-TEST(WispGenerator, RefusesAGenerationOverThePointBudgetBeforeAllocating)
+namespace {
+
+// One wisp over the whole scalp of the sphere head at the densest allowed density.
+StyleDocument dense_style(const Head& head, int control_points = 5, int samples_per_segment = 16)
 {
-    const Head head = make_sphere_head();
-    const StyleDocument doc = make_style(head, 400.0);
-    HairStrands hair;
-    GenerationOptions small;
-    small.max_points = 1000;
+    StyleDocument doc;
+    doc.units = head.units();
+    doc.seed = 3;
+    Wisp w = make_wisp(head, 1, head.scalp_triangles(), control_points,
+                       6.0 / static_cast<double>(control_points));
+    w.name = "everything";
+    w.params.density = 2000.0;
+    w.params.samples_per_segment = samples_per_segment;
+    doc.wisps.push_back(w);
+    return doc;
+}
+
+std::string refusal(const StyleDocument& doc, const Head& head, const GenerationOptions& options,
+                    HairStrands& hair)
+{
     try
     {
-        generate_style(doc, head, hair, small);
-        FAIL() << "no budget error";
+        generate_style(doc, head, hair, options);
     }
     catch (const InvalidInputException& e)
     {
-        EXPECT_NE(std::string(e.what()).find("over the limit of 1000 points"), std::string::npos) << e.what();
+        return e.what();
     }
+    return "";
+}
+
+} // namespace
+
+TEST(WispGenerator, EstimateIsThePlannedPointsAndStrandsTimesTheirBytes)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = dense_style(head);
+    doc.wisps.push_back(make_wisp(head, 2, {head.scalp_triangles()[0]}, 3));
+    doc.wisps.back().params.root_sampling = RootSampling::BlueNoise;
+    GenerationOptions preview;
+    preview.strand_fraction = 0.25;
+    const GenerationEstimate e = estimate_generation(doc, head, preview);
+    ASSERT_EQ(e.wisps.size(), 2u);
+    for (std::size_t w = 0; w < 2; ++w)
+    {
+        const std::uint32_t full = wisp_strand_count(doc.wisps[w], head, doc.seed);
+        const std::uint64_t samples = build_key_strand(doc.wisps[w], head).curve.positions.size();
+        const GenerationEstimate::WispEstimate& we = e.wisps[w];
+        EXPECT_EQ(we.wisp_id, doc.wisps[w].id);
+        EXPECT_EQ(we.strands, static_cast<std::uint64_t>(std::ceil(0.25 * full)));
+        EXPECT_EQ(we.max_points, we.strands * samples);
+        // Blue-noise roots are drawn for the whole wisp, whatever the fraction.
+        EXPECT_EQ(we.blue_noise_strands, w == 1 ? full : 0u);
+        EXPECT_EQ(we.bytes, 12 * we.max_points + 12 * we.strands +
+                                blue_noise_bytes_per_strand * we.blue_noise_strands);
+    }
+    EXPECT_EQ(e.wisps[0].max_points, e.wisps[0].strands * 65); // 4 segments of 16 samples, + 1
+    EXPECT_EQ(e.strands, e.wisps[0].strands + e.wisps[1].strands);
+    EXPECT_EQ(e.bytes, e.wisps[0].bytes + e.wisps[1].bytes);
+
+    // What is generated stays within the estimate.
+    HairStrands hair;
+    generate_style(doc, head, hair, preview);
+    EXPECT_EQ(hair.strand_count(), e.strands);
+    EXPECT_LE(hair.point_count(), e.max_points);
+}
+
+TEST(WispGenerator, DensityTwoThousandOnTheWholeScalpIsRefusedOverASmallBudgetWithTheEstimate)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = dense_style(head);
+    GenerationOptions small;
+    small.memory_budget_bytes = 64 << 20;
+    const GenerationEstimate e = estimate_generation(doc, head, small);
+    ASSERT_GT(e.strands, 500000u); // about 2000 x 400 cm^2
+    ASSERT_GT(e.bytes, small.memory_budget_bytes);
+
+    HairStrands hair;
+    const std::string message = refusal(doc, head, small, hair);
+    ASSERT_FALSE(message.empty()) << "not refused";
+    for (const std::string& part :
+         {std::string("over the memory budget of 64.0 MiB (67108864 bytes"),
+          "estimate: " + std::to_string(e.max_points) + " points x 12 bytes + " +
+              std::to_string(e.strands) + " strands x 12 bytes = " + std::to_string(e.bytes) +
+              " bytes",
+          "about " + format_bytes(e.bytes), std::string("wisp 1 \"everything\""),
+          std::to_string(e.strands) + " strands of up to 65 points"})
+        EXPECT_NE(message.find(part), std::string::npos) << part << "\n" << message;
+    // Refused before anything was allocated for the strands.
     EXPECT_EQ(hair.strand_count(), 0u);
+    EXPECT_EQ(hair.points.capacity(), 0u);
+}
+
+TEST(WispGenerator, AGenerationExactlyAtTheBudgetIsMadeAndOneByteLessIsRefused)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = dense_style(head);
+    GenerationOptions options;
+    options.strand_fraction = 0.01; // a prefix of the dense wisp: small enough to make here
+    const GenerationEstimate e = estimate_generation(doc, head, options);
+    options.memory_budget_bytes = e.bytes;
+    HairStrands hair;
+    generate_style(doc, head, hair, options);
+    EXPECT_EQ(hair.strand_count(), e.strands);
+
+    options.memory_budget_bytes = e.bytes - 1;
+    HairStrands refused;
+    EXPECT_NE(refusal(doc, head, options, refused).find("over the memory budget"), std::string::npos);
+    EXPECT_EQ(refused.strand_count(), 0u);
+}
+
+TEST(WispGenerator, BlueNoiseOverTheBudgetIsRefusedBeforeItsCandidatesAreDrawn)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = dense_style(head);
+    doc.wisps[0].params.root_sampling = RootSampling::BlueNoise;
+    GenerationOptions preview;
+    preview.strand_fraction = 0.001; // the points fit; the roots of the whole wisp do not
+    preview.memory_budget_bytes = 256 << 20;
+    const std::uint32_t full = wisp_strand_count(doc.wisps[0], head, doc.seed);
+    ASSERT_GT(std::uint64_t{full} * blue_noise_bytes_per_strand, preview.memory_budget_bytes);
+    HairStrands hair;
+    const std::string message = refusal(doc, head, preview, hair);
+    EXPECT_NE(message.find("+ " + std::to_string(full) + " blue-noise strands x 4096 bytes"),
+              std::string::npos)
+        << message;
+}
+
+TEST(WispGenerator, MorePointsThanStrandOffsetsCanIndexAreRefusedWhateverTheBudget)
+{
+    const Head head = make_sphere_head();
+    // 999 segments of 64 samples: some 64,000 points a strand, 800,000 strands.
+    const StyleDocument doc = dense_style(head, 1000, 64);
+    GenerationOptions unlimited;
+    unlimited.memory_budget_bytes = UINT64_MAX;
+    HairStrands hair;
+    const std::string message = refusal(doc, head, unlimited, hair);
+    EXPECT_NE(message.find("beyond the 4294967295 a generation can hold"), std::string::npos)
+        << message;
+    EXPECT_EQ(hair.points.capacity(), 0u);
+}
+
+TEST(WispGenerator, FormatsByteCountsInBinaryUnits)
+{
+    EXPECT_EQ(format_bytes(900), "900 bytes");
+    EXPECT_EQ(format_bytes(1536), "1.50 KiB");
+    EXPECT_EQ(format_bytes(64 << 20), "64.0 MiB");
+    EXPECT_EQ(format_bytes(std::uint64_t{4} << 30), "4.00 GiB");
+    EXPECT_EQ(format_bytes(std::uint64_t{300} << 30), "300 GiB");
 }
 
 TEST(WispGenerator, TranslateOnlyMembersAreExactTranslatesOfTheKeyStrand)
