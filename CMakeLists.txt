@@ -12,6 +12,8 @@ option(HAIR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HAIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(HAIR_BUILD_APP "Build the VTK widgets and the Qt application" ON)
 option(HAIR_BUILD_PYTHON "Build the Python module hairstudio (pybind11) and its tests" ON)
+option(HAIR_BUILD_FUZZERS
+  "Build the libFuzzer targets of tests/fuzz (clang only; every target with ASan and UBSan)" OFF)
 
 set(HAIR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The project's shared/ folder (real heads for tests); tests skip when it is absent")
@@ -33,6 +35,19 @@ find_package(nanoflann REQUIRED)
 # silently breaks exact float32 results. Off for everything we build; the member loop is
 # vectorised by the loop vectoriser, which is unaffected.
 add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
+
+# Fuzzing (the fuzz preset, scripts/fuzz.sh; docs/reliability-input.md): everything built with
+# coverage instrumentation for libFuzzer, AddressSanitizer and UBSan (undefined behaviour stops
+# the run: a finding); the fuzz targets add libFuzzer's main (tests/fuzz/CMakeLists.txt).
+if(HAIR_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HAIR_BUILD_FUZZERS needs clang (libFuzzer): configure with the fuzz preset")
+  endif()
+  set(HAIR_FUZZ_FLAGS -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_compile_options(${HAIR_FUZZ_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings for our own targets only.
 function(hair_target_warnings target)
@@ -83,6 +98,10 @@ if(HAIR_BUILD_TESTS)
   include(GoogleTest)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(HAIR_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
 endif()
 
 if(HAIR_BUILD_BENCHMARKS)

@@ -376,10 +376,12 @@ ImportedHair read_hair_file(const std::string& path, const HairImportOptions& op
                               " points, its array flags) announces " + std::to_string(expected) +
                               (size < expected ? " (truncated)" : " (trailing bytes)"));
 
+    // Reserved only once the counts are known to fit the file (a strand count without a segments
+    // array is bounded by the points, not by the size; found by fuzzing).
     detail::StrandBuilder b;
-    b.offsets.reserve(std::size_t{strand_count} + 1);
     if (has_segments)
     {
+        b.offsets.reserve(std::size_t{strand_count} + 1);
         std::vector<unsigned char> segments(static_cast<std::size_t>(segments_bytes));
         file.read(header_size, segments.data(), segments.size());
         std::uint64_t total = 0;
@@ -406,6 +408,7 @@ ImportedHair read_hair_file(const std::string& path, const HairImportOptions& op
                                   " default segments hold " +
                                   std::to_string(std::uint64_t{strand_count} * per_strand) +
                                   " points, the header says " + std::to_string(n));
+        b.offsets.reserve(std::size_t{strand_count} + 1);
         for (std::uint32_t s = 0; s < strand_count; ++s)
             b.offsets.push_back(static_cast<std::uint32_t>((s + 1) * per_strand));
     }

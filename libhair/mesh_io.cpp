@@ -1,6 +1,7 @@
 #include "mesh_io.h"
 
 #include <algorithm>
+#include <bit>
 #include <array>
 #include <cctype>
 #include <charconv>
@@ -21,7 +22,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/exceptions.h>
 #include <CGAL/IO/OBJ.h>
-#include <CGAL/IO/OFF.h>
 #include <CGAL/IO/PLY.h>
 #include <CGAL/IO/STL.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
@@ -275,8 +275,13 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
             e.count = static_cast<std::size_t>(count);
             elements.push_back(e);
         }
-        else if (key == "property" && !elements.empty())
+        else if (key == "property")
         {
+            // CGAL's reader adds a property to its last element without looking (undefined
+            // behaviour before the first element; found by fuzzing).
+            if (elements.empty())
+                throw IOException(path + ": PLY property before any element: '" + printable(line) +
+                                  "'");
             std::string type;
             words >> type;
             Property p;
@@ -457,154 +462,212 @@ void check_stl(const std::string& path, const std::vector<char>& bytes)
                           std::to_string(bytes.size()) + " bytes");
 }
 
-// CGAL's OFF reader sizes its point and polygon arrays from the header before reading anything:
-// refuse counts the file's bytes cannot hold (an ASCII vertex or face takes at least 2 bytes, a
-// binary vertex 12 and a binary face 4).
-void check_off_header(const std::string& path, const std::vector<char>& bytes)
+// OFF, read here rather than with CGAL: CGAL 5.5's OFF scanner converts the file's numbers to
+// unsigned sizes and colour bytes without checking them (undefined behaviour for a negative vertex
+// count or index, found by fuzzing; reads past a short colour), and sizes its arrays from the
+// header before reading anything. The same subset CGAL reads, the same way (ASCII records are
+// lines, as CGAL's scanner reads them): `[ST][C][N][4]OFF`, ASCII or BINARY; the vertex positions
+// (divided by w for 4OFF) and the faces' index lists; normals, colours and texture coordinates are
+// skipped. nOFF (other dimensions) and binary files with normals, colours or texture coordinates
+// are refused.
+void read_off(const std::string& path, const std::vector<char>& bytes, std::vector<Point>& points,
+              std::vector<SoupPolygon>& polygons)
 {
-    Tokens tokens(bytes, 0, true);
-    const std::string_view magic = tokens.next();
-    if (magic.size() < 3 || magic.substr(magic.size() - 3) != "OFF")
+    Tokens header(bytes, 0, true);
+    const std::string_view magic = header.next();
+    std::string_view rest = magic;
+    const auto take = [&rest](std::string_view prefix) {
+        if (rest.substr(0, prefix.size()) != prefix)
+            return false;
+        rest.remove_prefix(prefix.size());
+        return true;
+    };
+    const bool textures = take("ST");
+    const bool colours = take("C");
+    const bool normals = take("N");
+    const bool homogeneous = take("4");
+    if (take("n"))
+        throw IOException(path + ": nOFF (vertices of any dimension) is not read; only 3-D OFF");
+    if (rest != "OFF")
         throw IOException(path + ": not an OFF file (the first word is '" + printable(magic) +
-                          "', not OFF)");
-    if (magic.size() >= 4 && magic[magic.size() - 4] == 'n')
-        tokens.next(); // the dimension of nOFF
-    std::string_view word = tokens.next();
-    const bool binary = word == "BINARY";
-    std::uint64_t nv = 0, nf = 0;
-    std::size_t remaining = 0;
+                          "', expected [ST][C][N][4]OFF)");
+    const bool binary = Tokens(header).next() == "BINARY";
+    if (binary)
+        header.next();
+
     if (binary)
     {
-        // Counts follow the line as big-endian int32: vertices, faces, edges.
-        std::size_t at = tokens.position();
+        if (textures || colours || normals)
+            throw IOException(path + ": binary OFF with normals, colours or texture coordinates "
+                                     "is not read");
+        // The counts follow the BINARY line as big-endian int32: vertices, faces, edges.
+        std::size_t at = header.position();
         while (at < bytes.size() && bytes[at] != '\n')
             ++at;
-        ++at;
-        if (bytes.size() < at + 12)
-            throw IOException(path + ": truncated binary OFF header");
-        auto be32 = [&](std::size_t p) {
+        std::size_t pos = at + 1;
+        const auto need = [&](std::size_t n, const std::string& what) {
+            if (pos > bytes.size() || bytes.size() - pos < n)
+                throw IOException(path + ": truncated binary OFF: the file ends in " + what);
+        };
+        const auto be32 = [&]() {
             std::uint32_t v = 0;
             for (std::size_t b = 0; b < 4; ++b)
-                v = (v << 8) | static_cast<unsigned char>(bytes[p + b]);
-            return static_cast<std::int32_t>(v);
+                v = (v << 8) | static_cast<unsigned char>(bytes[pos + b]);
+            pos += 4;
+            return v;
         };
-        const std::int32_t v = be32(at), f = be32(at + 4);
-        if (v < 0 || f < 0)
+        const auto f32 = [&]() { return std::bit_cast<float>(be32()); };
+        need(12, "the header");
+        const auto nv = static_cast<std::int32_t>(be32()), nf = static_cast<std::int32_t>(be32());
+        be32();
+        if (nv < 0 || nf < 0)
             throw IOException(path + ": binary OFF header declares negative counts (" +
-                              std::to_string(v) + " vertices, " + std::to_string(f) + " faces)");
-        nv = static_cast<std::uint64_t>(v);
-        nf = static_cast<std::uint64_t>(f);
-        remaining = bytes.size() - (at + 12);
-        if (12 * nv + 4 * nf > remaining)
+                              std::to_string(nv) + " vertices, " + std::to_string(nf) + " faces)");
+        const std::size_t vertex_size = homogeneous ? 16 : 12;
+        if (std::uint64_t(nv) * vertex_size + std::uint64_t(nf) * 8 > bytes.size() - pos)
             throw IOException(path + ": binary OFF header declares " + std::to_string(nv) +
                               " vertices and " + std::to_string(nf) + " faces, more than the " +
-                              std::to_string(remaining) + " bytes after it can hold (truncated?)");
-        return;
-    }
-    const std::optional<std::uint64_t> v = unsigned_token(word);
-    const std::string_view face_word = tokens.next();
-    const std::optional<std::uint64_t> f = unsigned_token(face_word);
-    if (!v || !f)
-        throw IOException(path + ": bad OFF header: vertex and face counts expected, got '" +
-                          printable(word) + "' and '" + printable(face_word) + "'");
-    nv = *v;
-    nf = *f;
-    remaining = tokens.remaining();
-    if (nv > remaining || nf > remaining || 2 * (nv + nf) > remaining + 2)
-        throw IOException(path + ": OFF header declares " + std::to_string(nv) + " vertices and " +
-                          std::to_string(nf) + " faces, more than the " +
-                          std::to_string(remaining) + " bytes after it can hold (truncated?)");
-}
-
-// CGAL's OFF reader rejects an out-of-range index or an unreadable number without saying where;
-// re-scan an ASCII OFF file (one vertex or face a line, as CGAL reads faces) so the message can
-// name the line. Best effort: returns quietly on anything it does not understand and leaves the
-// generic error to the caller.
-void diagnose_off(const std::string& path, const std::vector<char>& bytes)
-{
-    std::istringstream in(std::string(bytes.begin(), bytes.end()));
-    struct Line
-    {
-        std::size_t number;
-        std::vector<std::string> tokens;
-    };
-    std::vector<Line> lines;
-    std::string line;
-    for (std::size_t number = 1; std::getline(in, line); ++number)
-    {
-        const std::size_t hash = line.find('#');
-        if (hash != std::string::npos)
-            line.erase(hash);
-        std::istringstream words(line);
-        std::vector<std::string> tokens;
-        for (std::string w; words >> w;)
-            tokens.push_back(w);
-        if (!tokens.empty())
-            lines.push_back({number, std::move(tokens)});
-    }
-    // Vertices start with their 3 coordinates in every variant but nOFF (n of them, and a
-    // dimension in the header), which is not diagnosed.
-    const std::string magic = lines.empty() ? std::string() : lines[0].tokens[0];
-    if (magic.size() < 3 || magic.compare(magic.size() - 3, 3, "OFF") != 0 ||
-        magic.find('n') != std::string::npos)
-        return;
-    std::size_t row = 0;
-    std::vector<std::string> counts(lines[0].tokens.begin() + 1, lines[0].tokens.end());
-    if (counts.empty())
-    {
-        if (lines.size() < 2)
-            return;
-        counts = lines[++row].tokens;
-    }
-    ++row;
-    if (counts.size() < 2)
-        return;
-    const std::optional<std::uint64_t> nv = unsigned_token(counts[0]);
-    const std::optional<std::uint64_t> nf = unsigned_token(counts[1]);
-    if (!nv || !nf)
-        return;
-    const auto where = [&](const Line& l) { return path + ":" + std::to_string(l.number) + ": "; };
-    for (std::uint64_t v = 0; v < *nv; ++v, ++row)
-    {
-        if (row >= lines.size())
-            throw IOException(path + ": the file ends in vertex " + std::to_string(v) + " of " +
-                              std::to_string(*nv) + " (truncated)");
-        const Line& l = lines[row];
-        if (l.tokens.size() < 3)
-            return;
-        for (std::size_t k = 0; k < 3; ++k)
+                              std::to_string(bytes.size() - pos) + " bytes after it can hold (truncated)");
+        points.reserve(static_cast<std::size_t>(nv));
+        for (std::int32_t v = 0; v < nv; ++v)
         {
-            const std::optional<double> c = number_token(l.tokens[k]);
-            if (!c)
-                throw IOException(where(l) + "vertex " + std::to_string(v) + ": '" +
-                                  printable(l.tokens[k]) + "' is not a number");
-            if (!std::isfinite(*c))
-                throw MeshException(where(l) + "vertex " + std::to_string(v) +
-                                    " has a non-finite coordinate '" + printable(l.tokens[k]) + "'");
+            need(vertex_size, "vertex " + std::to_string(v));
+            const double x = f32(), y = f32(), z = f32();
+            const double w = homogeneous ? f32() : 1.0;
+            if (w == 0.0)
+                throw MeshException(path + ": vertex " + std::to_string(v) +
+                                    " has a homogeneous coordinate w = 0");
+            points.emplace_back(x / w, y / w, z / w);
         }
-    }
-    for (std::uint64_t f = 0; f < *nf; ++f, ++row)
-    {
-        if (row >= lines.size())
-            throw IOException(path + ": the file ends in face " + std::to_string(f) + " of " +
-                              std::to_string(*nf) + " (truncated)");
-        const Line& l = lines[row];
-        const std::optional<std::uint64_t> k = unsigned_token(l.tokens[0]);
-        if (!k)
-            throw IOException(where(l) + "face " + std::to_string(f) + ": vertex count '" +
-                              printable(l.tokens[0]) + "' is not a non-negative integer");
-        if (*k >= l.tokens.size())
-            throw IOException(where(l) + "face " + std::to_string(f) + " declares " +
-                              std::to_string(*k) + " vertices but lists " +
-                              std::to_string(l.tokens.size() - 1));
-        for (std::size_t j = 1; j <= *k; ++j)
+        polygons.reserve(static_cast<std::size_t>(nf));
+        for (std::int32_t f = 0; f < nf; ++f)
         {
-            const std::optional<std::uint64_t> id = unsigned_token(l.tokens[j]);
+            need(4, "face " + std::to_string(f));
+            const auto k = static_cast<std::int32_t>(be32());
+            if (k < 0 || std::uint64_t(k) * 4 + 4 > bytes.size() - pos)
+                throw IOException(path + ": truncated binary OFF: face " + std::to_string(f) +
+                                  " declares " + std::to_string(k) + " vertices");
+            SoupPolygon& polygon = polygons.emplace_back();
+            polygon.resize(static_cast<std::size_t>(k));
+            for (std::int32_t j = 0; j < k; ++j)
+            {
+                const auto id = static_cast<std::int32_t>(be32());
+                if (id < 0 || id >= nv)
+                    throw MeshException(path + ": polygon " + std::to_string(f) +
+                                        " refers to vertex " + std::to_string(id) +
+                                        ", out of range (" + std::to_string(nv) + " vertices)");
+                polygon[static_cast<std::size_t>(j)] = static_cast<std::size_t>(id);
+            }
+            // A face ends with its colour: a count of 0 to 4, then that many floats.
+            const auto c = static_cast<std::int32_t>(be32());
+            if (c < 0 || c > 4)
+                throw IOException(path + ": binary OFF face " + std::to_string(f) +
+                                  " has a colour of " + std::to_string(c) + " components");
+            need(4 * static_cast<std::size_t>(c), "face " + std::to_string(f));
+            pos += 4 * static_cast<std::size_t>(c);
+        }
+        return;
+    }
+
+    const std::string_view v_word = header.next(), f_word = header.next(), e_word = header.next();
+    const std::optional<std::uint64_t> nv = unsigned_token(v_word), nf = unsigned_token(f_word);
+    if (!nv || !nf || !unsigned_token(e_word))
+        throw IOException(path + ": bad OFF header: vertex, face and edge counts expected, got '" +
+                          printable(v_word) + "', '" + printable(f_word) + "' and '" +
+                          printable(e_word) + "'");
+    // Every record is a line of at least 2 bytes.
+    const std::size_t left = header.remaining();
+    if (*nv > left / 2 || *nf > left / 2 || *nv + *nf > left / 2 + 1)
+        throw IOException(path + ": OFF header declares " + std::to_string(*nv) + " vertices and " +
+                          std::to_string(*nf) + " faces, more than the " + std::to_string(left) +
+                          " bytes after it can hold (truncated?)");
+
+    // Records: the lines after the header's, blank lines and comments skipped.
+    std::size_t pos = header.position();
+    while (pos < bytes.size() && bytes[pos] != '\n')
+        ++pos;
+    std::size_t line_number = 1 + static_cast<std::size_t>(
+                                      std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+    std::vector<std::string_view> words;
+    const auto next_record = [&](const std::string& what) {
+        for (;;)
+        {
+            if (pos >= bytes.size())
+                throw IOException(path + ": the file ends before " + what + " (truncated)");
+            ++pos; // past '\n'
+            ++line_number;
+            const std::size_t start = pos;
+            while (pos < bytes.size() && bytes[pos] != '\n')
+                ++pos;
+            std::string_view line(bytes.data() + start, pos - start);
+            line = line.substr(0, line.find('#'));
+            words.clear();
+            std::size_t i = 0;
+            while (i < line.size())
+            {
+                while (i < line.size() && is_space(line[i]))
+                    ++i;
+                const std::size_t w = i;
+                while (i < line.size() && !is_space(line[i]))
+                    ++i;
+                if (i > w)
+                    words.push_back(line.substr(w, i - w));
+            }
+            if (!words.empty())
+                return;
+        }
+    };
+    const auto where = [&] { return path + ":" + std::to_string(line_number) + ": "; };
+
+    const std::size_t coordinates = homogeneous ? 4 : 3;
+    points.reserve(static_cast<std::size_t>(*nv));
+    for (std::uint64_t v = 0; v < *nv; ++v)
+    {
+        next_record("vertex " + std::to_string(v) + " of " + std::to_string(*nv));
+        if (words.size() < coordinates)
+            throw IOException(where() + "vertex " + std::to_string(v) + " has " +
+                              std::to_string(words.size()) + " numbers, expected " +
+                              std::to_string(coordinates) + " coordinates");
+        double c[4] = {0.0, 0.0, 0.0, 1.0};
+        for (std::size_t k = 0; k < coordinates; ++k)
+        {
+            const std::optional<double> value = number_token(words[k]);
+            if (!value)
+                throw IOException(where() + "vertex " + std::to_string(v) + ": '" +
+                                  printable(words[k]) + "' is not a number");
+            if (!std::isfinite(*value))
+                throw MeshException(where() + "vertex " + std::to_string(v) +
+                                    " has a non-finite coordinate '" + printable(words[k]) + "'");
+            c[k] = *value;
+        }
+        if (c[3] == 0.0)
+            throw MeshException(where() + "vertex " + std::to_string(v) +
+                                " has a homogeneous coordinate w = 0");
+        points.emplace_back(c[0] / c[3], c[1] / c[3], c[2] / c[3]);
+    }
+    polygons.reserve(static_cast<std::size_t>(*nf));
+    for (std::uint64_t f = 0; f < *nf; ++f)
+    {
+        next_record("face " + std::to_string(f) + " of " + std::to_string(*nf));
+        const std::optional<std::uint64_t> k = unsigned_token(words[0]);
+        if (!k)
+            throw IOException(where() + "face " + std::to_string(f) + ": vertex count '" +
+                              printable(words[0]) + "' is not a non-negative integer");
+        if (*k >= words.size())
+            throw IOException(where() + "face " + std::to_string(f) + " declares " +
+                              std::to_string(*k) + " vertices but lists " +
+                              std::to_string(words.size() - 1));
+        SoupPolygon& polygon = polygons.emplace_back();
+        polygon.resize(static_cast<std::size_t>(*k));
+        for (std::size_t j = 0; j < *k; ++j)
+        {
+            const std::optional<std::uint64_t> id = unsigned_token(words[j + 1]);
             if (!id || *id >= *nv)
-                throw MeshException(path + ": polygon " + std::to_string(f) +
-                                    " refers to vertex " + printable(l.tokens[j]) +
-                                    ", out of range (" + std::to_string(*nv) + " vertices; line " +
-                                    std::to_string(l.number) + ")");
+                throw MeshException(path + ": polygon " + std::to_string(f) + " refers to vertex " +
+                                    printable(words[j + 1]) + ", out of range (" +
+                                    std::to_string(*nv) + " vertices; line " +
+                                    std::to_string(line_number) + ")");
+            polygon[j] = static_cast<std::size_t>(*id);
         }
     }
 }
@@ -697,17 +760,18 @@ void diagnose_obj(const std::string& path, const std::vector<char>& bytes)
     }
 }
 
-bool read_soup(const std::string& path, Format format, std::vector<Point>& points,
-               std::vector<SoupPolygon>& polygons, std::size_t file_size)
+bool read_soup(const std::string& path, Format format, const std::vector<char>& bytes,
+               std::vector<Point>& points, std::vector<SoupPolygon>& polygons)
 {
     const auto quiet = CGAL::parameters::verbose(false);
+    const std::size_t file_size = bytes.size();
     SoupPolygon::limit = file_size;
     try
     {
         switch (format)
         {
         case Format::Obj: return CGAL::IO::read_OBJ(path, points, polygons, quiet);
-        case Format::Off: return CGAL::IO::read_OFF(path, points, polygons, quiet);
+        case Format::Off: read_off(path, bytes, points, polygons); return true;
         case Format::Ply: return CGAL::IO::read_PLY(path, points, polygons, quiet);
         case Format::Stl: return CGAL::IO::read_STL(path, points, polygons, quiet);
         }
@@ -791,12 +855,10 @@ TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report)
         ply_counts = check_ply_header(path, bytes);
     else if (format == Format::Stl)
         check_stl(path, bytes);
-    else if (format == Format::Off)
-        check_off_header(path, bytes);
 
     std::vector<Point> points;
     std::vector<SoupPolygon> polygons;
-    const bool read_ok = read_soup(path, format, points, polygons, bytes.size());
+    const bool read_ok = read_soup(path, format, bytes, points, polygons);
 
     // Check what was read even when CGAL failed: its OBJ reader, for one, rejects an index out of
     // range without saying which. For the text formats, a re-scan names the line and the value.
@@ -810,8 +872,6 @@ TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report)
     {
         if (format == Format::Obj)
             diagnose_obj(path, bytes);
-        else if (format == Format::Off)
-            diagnose_off(path, bytes);
     }
     for (std::size_t p = 0; p < polygons.size(); ++p)
         for (std::size_t v : polygons[p])

@@ -132,8 +132,10 @@ private:
                              std::initializer_list<const char*> known,
                              bool allow_extensions = false) const
     {
-        for (const auto& [key, value] : obj.items())
+        for (const auto& item : obj.items())
         {
+            // Not a structured binding: clang before 16 cannot capture one in the lambda below.
+            const std::string& key = item.key();
             if (allow_extensions && key.rfind("x-", 0) == 0)
                 continue;
             if (std::find_if(known.begin(), known.end(), [&](const char* k) { return key == k; }) !=

@@ -24,7 +24,8 @@ namespace {
 using WispRange = hair::HairStrands::WispRange;
 
 hair::GenerationOptions generation_options(int threads, std::optional<std::uint64_t> seed,
-                                           double fraction)
+                                           double fraction,
+                                           std::optional<std::uint64_t> memory_budget)
 {
     if (threads < 0)
         throw hair::InvalidInputException("threads: must be >= 0 (0 = all hardware threads), got " +
@@ -38,6 +39,8 @@ hair::GenerationOptions generation_options(int threads, std::optional<std::uint6
     hair::GenerationOptions options;
     options.threads = threads;
     options.strand_fraction = fraction;
+    if (memory_budget)
+        options.memory_budget_bytes = *memory_budget;
     if (seed)
     {
         options.override_seed = true;
@@ -254,27 +257,33 @@ py::class_<Hair> bind_generation(py::module_& m)
     m.def(
         "generate",
         [](const Style& style, const hair::Head& head, int threads,
-           std::optional<std::uint64_t> seed, double fraction) {
-            const hair::GenerationOptions options = generation_options(threads, seed, fraction);
+           std::optional<std::uint64_t> seed, double fraction,
+           std::optional<std::uint64_t> memory_budget) {
+            const hair::GenerationOptions options =
+                generation_options(threads, seed, fraction, memory_budget);
             return run(style, head, [&](const hair::StyleDocument& doc, const hair::Head& on,
                                         hair::HairStrands& out) {
                 hair::generate_style(doc, on, out, options);
             });
         },
         py::arg("style"), py::arg("head"), py::arg("threads") = 0, py::arg("seed") = py::none(),
-        py::arg("fraction") = 1.0,
+        py::arg("fraction") = 1.0, py::arg("memory_budget") = py::none(),
         "Generates every wisp's member strands (the GIL is released meanwhile).\n\n"
         "threads: worker threads, 0 = all; the result is bit-identical for any count.\n"
         "seed: used instead of the style's seed when given.\n"
         "fraction: in (0, 1]; keeps the first ceil(fraction * count) strands of each wisp, "
-        "exactly a prefix of the full generation.\n\n"
+        "exactly a prefix of the full generation.\n"
+        "memory_budget: bytes (default 4 GiB); a generation estimated to need more is refused "
+        "before anything is allocated (InvalidInputError giving the estimate).\n\n"
         "The style is validated against the head first (DocumentError); a wisp that does not "
         "fit raises InvalidInputError naming it.");
     m.def(
         "generate_wisp",
         [](const Style& style, std::uint32_t wisp_id, const hair::Head& head, int threads,
-           std::optional<std::uint64_t> seed, double fraction) {
-            const hair::GenerationOptions options = generation_options(threads, seed, fraction);
+           std::optional<std::uint64_t> seed, double fraction,
+           std::optional<std::uint64_t> memory_budget) {
+            const hair::GenerationOptions options =
+                generation_options(threads, seed, fraction, memory_budget);
             return run(style, head, [&](const hair::StyleDocument& doc, const hair::Head& on,
                                         hair::HairStrands& out) {
                 hair::generate_wisp(doc, wisp_id, on, out, options);
@@ -282,6 +291,7 @@ py::class_<Hair> bind_generation(py::module_& m)
         },
         py::arg("style"), py::arg("wisp_id"), py::arg("head"), py::arg("threads") = 0,
         py::arg("seed") = py::none(), py::arg("fraction") = 1.0,
+        py::arg("memory_budget") = py::none(),
         "Generates only the wisp with this id: the same strands it has in generate().");
     m.def(
         "key_strands",

@@ -12,6 +12,11 @@ endfunction()
 hair_app_test(test_style_session)
 hair_app_test(test_autosave)
 hair_app_test(test_docks)
+# The catalogue of broken inputs (tests/catalogue/) through StyleSession's loading code.
+hair_app_test(test_catalogue_app)
+target_compile_definitions(test_catalogue_app PRIVATE
+  HAIR_TEST_CATALOGUE_DIR="${CMAKE_SOURCE_DIR}/tests/catalogue")
+target_include_directories(test_catalogue_app PRIVATE ${CMAKE_SOURCE_DIR}/tests/libhair)
 
 # The real main window with its VTK view: QVTKOpenGLNativeWidget draws only on the xcb platform,
 # so this one runs under an X server (scripts/test.sh runs ctest under xvfb-run) and skips, as

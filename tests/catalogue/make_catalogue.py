@@ -439,8 +439,8 @@ def catalogue():
     entry("mesh/off_face_count_huge.off", "mesh", "IOException", "declares 4000000000 vertices",
           "OFF face line '4000000000 0 1 2' (CGAL sizes the polygon from it)",
           off_text(V, F).replace("\n3 ", "\n4000000000 ", 1))
-    entry("mesh/off_homogeneous_zero_w.off", "mesh", "IOException", "off_homogeneous_zero_w.off",
-          "4OFF vertex with w = 0 (a CGAL assertion)",
+    entry("mesh/off_homogeneous_zero_w.off", "mesh", "MeshException", "homogeneous coordinate w = 0",
+          "4OFF vertex with w = 0 (a CGAL assertion before OFF was read here)",
           "4OFF\n6 8 0\n" + "".join("%d %d %d 0\n" % v for v in V) +
           "".join("3 %d %d %d\n" % f for f in F))
     entry("mesh/obj_index_zero.obj", "mesh", "MeshException", "OBJ indices start at 1",
@@ -658,6 +658,15 @@ def catalogue():
 # Files the fuzzers found, committed as they were found: (path, kind, expected, substring,
 # description).
 FUZZ_FINDINGS = [
+    ("fuzz/ply_property_before_element.ply", "mesh", "IOException",
+     "PLY property before any element",
+     "fuzz_mesh_ply: a property line before any element (undefined behaviour in CGAL's reader)"),
+    ("fuzz/off_negative_face_count.off", "mesh", "IOException",
+     "vertex count '-1' is not a non-negative integer",
+     "fuzz_mesh_off: a face of -1 vertices (undefined behaviour in CGAL's OFF scanner)"),
+    ("fuzz/hair_strand_count_without_segments.hair", "hair", "FormatException",
+     "default segments hold",
+     "fuzz_hair_hair: 2 billion strands without a segments array (an 8 GB reserve before the check)"),
 ]
 
 

@@ -228,6 +228,15 @@ def test_bad_generation_arguments_are_refused(smooth, head):
         hs.generate(smooth, hs.Head.load(hs.default_head_path(), units="mm"))
 
 
+def test_a_generation_over_the_memory_budget_is_refused_with_the_estimate(smooth, head):
+    with pytest.raises(hs.InvalidInputError,
+                       match=r"over the memory budget of 1.00 MiB \(1048576 bytes.*estimate") as e:
+        hs.generate(smooth, head, memory_budget=1 << 20)
+    assert "estimate: " in str(e.value)
+    hair = hs.generate_wisp(smooth, 0, head, memory_budget=1 << 20)  # one wisp fits
+    assert hair.strand_count > 0
+
+
 def test_a_wisp_with_zero_density_has_no_strands(smooth, head):
     smooth.wisps.by_id(0).params.density = 0
     hair = hs.generate_wisp(smooth, 0, head)
