@@ -21,11 +21,21 @@ struct MeshLoadReport
     std::vector<std::uint32_t> file_to_mesh_vertex;
 };
 
-//! Loads an OBJ, PLY (ASCII or binary), STL (ASCII or binary) or OFF file with CGAL's polygon
-//! soup readers; triangulates polygons (fan from the first vertex), merges duplicate vertices,
-//! drops degenerate triangles, orients the soup consistently and then outward (by signed volume
-//! about the area centroid, which also works for neck-open meshes).
-//! \throw IOException when the file cannot be opened or its format is unknown or malformed.
+//! Loads an OBJ, PLY (ASCII or binary), STL (ASCII or binary) or OFF file; triangulates polygons
+//! (fan from the first vertex), merges duplicate vertices, drops degenerate triangles, orients the
+//! soup consistently and then outward (by signed volume about the area centroid, which also works
+//! for neck-open meshes).
+//!
+//! OBJ, PLY and STL are read with CGAL's polygon soup readers, after checks of our own that keep
+//! hostile files from them: a PLY file's elements are walked (binary byte by byte, ASCII token by
+//! token) and must fit the file exactly; an STL file is ASCII when it starts with `solid` and is
+//! all text (then it must end with `endsolid`), else binary of exactly 84 + 50 n bytes; no polygon
+//! may claim more vertices than the file has bytes. OFF (`[ST][C][N][4]OFF`, ASCII or plain
+//! BINARY; positions and faces, the rest skipped) is read here: CGAL 5.5's OFF scanner has
+//! undefined behaviour on negative counts. OBJ and OFF errors name the line.
+//! Nothing is allocated from a count before it is checked against the file's size.
+//! \throw IOException naming the file (and line, element or polygon) when it cannot be opened,
+//! its format is unknown, or its bytes are malformed, truncated or longer than their header says.
 //! \throw MeshException when it has no triangles, non-finite coordinates or out-of-range indices.
 TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report = nullptr);
 

@@ -571,10 +571,12 @@ def catalogue():
           "over the memory budget",
           "as over_memory_budget with blue-noise roots: refused before the candidates are drawn",
           js(style(wisps=[blue])))
-    # 100,000 nested arrays in an extension key ("x-" keys are allowed and ignored).
-    deep = '{"x-deep": ' + "[" * 100000 + "]" * 100000 + ", " + js(base)[1:]
-    entry("style/deep_nesting.json", "style", "DocumentException", "nested deeper than",
-          "100,000 nested arrays in an extension key", deep)
+    # 10,000 nested arrays in an extension key ("x-" keys are allowed and ignored). Before the
+    # depth limit, every open level kept its JSON path: memory grew with the square of the depth
+    # (100,000 levels exhausted it).
+    deep = '{"x-deep": ' + "[" * 10000 + "]" * 10000 + ", " + js(base)[1:]
+    entry("style/deep_nesting.json", "style", "DocumentException", "nested deeper than 100 levels",
+          "10,000 nested arrays in an extension key", deep)
     entry("style/trailing_garbage.json", "style", "DocumentException", "not valid JSON",
           "a valid style followed by more text", js(base) + "{}\n")
 
@@ -646,9 +648,9 @@ def catalogue():
           "a binary crate file", b"PXR-USDC" + b"\0" * 88)
     entry("hair/usda_no_curves.usda", "hair", "FormatException", "no 'def BasisCurves' prim",
           "USDA with an Xform and no curves", usda([]))
-    entry("hair/usda_deep_prims.usda", "hair", "FormatException", "nested deeper than",
-          "USDA with 100,000 nested prims", "#usda 1.0\n" + 'def "a" {' * 100000 +
-          "}" * 100000 + "\n")
+    # The prim parser recurses: 100,000 levels overflowed the stack before the depth limit.
+    entry("hair/usda_deep_prims.usda", "hair", "FormatException", "nested deeper than 256 levels",
+          "USDA with 5,000 nested prims", "#usda 1.0\n" + 'def"a"{' * 5000 + "}" * 5000 + "\n")
 
     # Fuzzer findings, committed as found (tests/fuzz/, docs/reliability-input.md).
     for name, kind, expect, substring, description in FUZZ_FINDINGS:
