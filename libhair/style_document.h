@@ -117,7 +117,8 @@ struct StyleDocument
 std::string migrate_style_json(const std::string& json_text, int from_version,
                                const std::string& source = "<memory>");
 
-//! Parses and validates a style document from JSON text. `source` names it in messages. Files
+//! Parses and validates a style document from JSON text (UTF-8, nesting at most 100 levels
+//! deep). `source` names it in messages. Files
 //! of older format versions are migrated first (a problem found after the migration says that
 //! the file was migrated); newer ones are refused with the version they need.
 //! \throw DocumentException naming the JSON path (and the wisp id/name) of the first problem.
