@@ -46,27 +46,39 @@ hair::GenerationOptions generation_options(int threads, std::optional<std::uint6
     return options;
 }
 
+// The source of strands generated from `style` (compare's inputs): the style file's SHA-256 only
+// while the document is still the one that file holds.
+hair::ComparedSource style_source(const Style& style, std::uint64_t seed, double fraction)
+{
+    hair::ComparedSource src;
+    src.kind = "style";
+    src.format = "style";
+    src.path = style.source_path;
+    if (style.is_file_document())
+        src.sha256 = style.loaded_sha256;
+    src.seed = seed;
+    src.preview = fraction;
+    return src;
+}
+
 // Validates the style against the head and runs `make(doc, head, strands)` with the GIL released,
 // on the style's own scalp when it has one that differs from the head's (as hairgen does).
-template <class F> std::unique_ptr<Hair> run(const Style& style, const hair::Head& head, F&& make)
+template <class F>
+std::unique_ptr<Hair> run(const Style& style, const hair::Head& head,
+                          std::optional<std::uint64_t> seed, double fraction, F&& make)
 {
     // Copied under the GIL: another Python thread may edit the style while this one generates.
     const hair::StyleDocument doc = style.doc;
     auto out = std::make_unique<Hair>();
+    out->seed = seed.value_or(doc.seed);
+    out->source = style_source(style, *out->seed, fraction);
     {
         py::gil_scoped_release release;
         hair::validate_against_head(doc, head);
-        std::optional<hair::Head> on_style_scalp;
-        if (!doc.scalp.empty() && doc.scalp != head.scalp_triangles())
-        {
-            on_style_scalp.emplace(head);
-            on_style_scalp->set_scalp(doc.scalp);
-        }
-        make(doc, on_style_scalp ? *on_style_scalp : head, out->strands);
+        std::optional<hair::Head> storage;
+        make(doc, head_on_style_scalp(doc, head, storage), out->strands);
         out->units = head.units();
-        out->wisp_ids.resize(out->strands.strand_count());
-        for (const WispRange& r : out->strands.wisps)
-            std::fill_n(out->wisp_ids.begin() + r.first_strand, r.strand_count, r.wisp_id);
+        fill_wisp_ids(*out);
     }
     return out;
 }
@@ -101,17 +113,36 @@ py::array points_view(const py::object& self, std::size_t first, std::size_t las
                          {3 * sizeof(float), sizeof(float)}, self);
 }
 
-template <class T> py::array vector_view(const py::object& self, const std::vector<T>& v)
-{
-    return readonly_view(v.data(), {static_cast<py::ssize_t>(v.size())}, {sizeof(T)}, self);
-}
-
 hair::LengthUnit units_for_writing(const Hair& h, const std::optional<std::string>& units, double scale)
 {
-    return units ? hair::make_length_unit(*units, scale) : h.units;
+    if (units)
+        return hair::make_length_unit(*units, scale);
+    if (!h.units)
+        throw hair::InvalidInputException(
+            "units: this hair has no length unit (read from a format without one): give units=");
+    return *h.units;
 }
 
 } // namespace
+
+void fill_wisp_ids(Hair& h)
+{
+    const std::size_t n = h.strands.strand_count();
+    h.wisp_ids.assign(n, 0);
+    for (const WispRange& r : h.strands.wisps)
+        if (r.first_strand <= n && r.strand_count <= n - r.first_strand)
+            std::fill_n(h.wisp_ids.begin() + r.first_strand, r.strand_count, r.wisp_id);
+}
+
+const hair::Head& head_on_style_scalp(const hair::StyleDocument& doc, const hair::Head& head,
+                                      std::optional<hair::Head>& storage)
+{
+    if (doc.scalp.empty() || doc.scalp == head.scalp_triangles())
+        return head;
+    storage.emplace(head);
+    storage->set_scalp(doc.scalp);
+    return *storage;
+}
 
 py::class_<Hair> bind_generation(py::module_& m)
 {
@@ -157,16 +188,16 @@ py::class_<Hair> bind_generation(py::module_& m)
             "All points, (N, 3) float32, head units (read-only view).")
         .def_property_readonly(
             "strand_offsets",
-            [](const py::object& self) { return vector_view(self, hair_of(self).strands.strand_offsets); },
+            [](const py::object& self) { return vector_view(hair_of(self).strands.strand_offsets, self); },
             "(S + 1,) uint32: strand s is points[strand_offsets[s]:strand_offsets[s + 1]] "
             "(read-only view).")
         .def_property_readonly(
             "lengths",
-            [](const py::object& self) { return vector_view(self, hair_of(self).strands.lengths); },
+            [](const py::object& self) { return vector_view(hair_of(self).strands.lengths, self); },
             "(S,) float32: each strand's polyline arc length, head units (read-only view).")
         .def_property_readonly(
             "wisp_ids",
-            [](const py::object& self) { return vector_view(self, hair_of(self).wisp_ids); },
+            [](const py::object& self) { return vector_view(hair_of(self).wisp_ids, self); },
             "(S,) uint32: the id of each strand's wisp (read-only view).")
         .def(
             "strand",
@@ -199,9 +230,18 @@ py::class_<Hair> bind_generation(py::module_& m)
         .def("__len__", [](const Hair& h) { return h.strands.strand_count(); },
              "The number of strands.")
         .def_property_readonly(
-            "units", [](const Hair& h) { return h.units.name; },
-            "The length unit of the head it was generated on.")
-        .def_property_readonly("cm_per_unit", [](const Hair& h) { return h.units.cm_per_unit; })
+            "units",
+            [](const Hair& h) { return h.units ? std::optional<std::string>(h.units->name) : std::nullopt; },
+            "The length unit of the coordinates: the head's it was generated on; for read hair "
+            "the unit it was read in or converted to (None for a format without one read "
+            "without units).")
+        .def_property_readonly(
+            "cm_per_unit",
+            [](const Hair& h) { return h.units ? std::optional<double>(h.units->cm_per_unit) : std::nullopt; })
+        .def_property_readonly(
+            "seed", [](const Hair& h) { return h.seed; },
+            "The seed it was generated with (the style's, or generate's `seed`); None for read "
+            "hair. The statistics of generated hair use it.")
         .def(
             "write",
             [](const Hair& h, const fs::path& path, const std::optional<std::string>& units,
@@ -248,7 +288,8 @@ py::class_<Hair> bind_generation(py::module_& m)
         .def("__repr__", [](const Hair& h) {
             return "<hairstudio.Hair: " + std::to_string(h.strands.wisps.size()) + " wisps, " +
                    std::to_string(h.strands.strand_count()) + " strands, " +
-                   std::to_string(h.strands.point_count()) + " points, units " + h.units.name + ">";
+                   std::to_string(h.strands.point_count()) + " points, units " +
+                   (h.units ? h.units->name : std::string("none")) + ">";
         });
 
     m.def(
@@ -256,8 +297,9 @@ py::class_<Hair> bind_generation(py::module_& m)
         [](const Style& style, const hair::Head& head, int threads,
            std::optional<std::uint64_t> seed, double fraction) {
             const hair::GenerationOptions options = generation_options(threads, seed, fraction);
-            return run(style, head, [&](const hair::StyleDocument& doc, const hair::Head& on,
-                                        hair::HairStrands& out) {
+            return run(style, head, seed, fraction,
+                       [&](const hair::StyleDocument& doc, const hair::Head& on,
+                           hair::HairStrands& out) {
                 hair::generate_style(doc, on, out, options);
             });
         },
@@ -275,8 +317,9 @@ py::class_<Hair> bind_generation(py::module_& m)
         [](const Style& style, std::uint32_t wisp_id, const hair::Head& head, int threads,
            std::optional<std::uint64_t> seed, double fraction) {
             const hair::GenerationOptions options = generation_options(threads, seed, fraction);
-            return run(style, head, [&](const hair::StyleDocument& doc, const hair::Head& on,
-                                        hair::HairStrands& out) {
+            return run(style, head, seed, fraction,
+                       [&](const hair::StyleDocument& doc, const hair::Head& on,
+                           hair::HairStrands& out) {
                 hair::generate_wisp(doc, wisp_id, on, out, options);
             });
         },
@@ -286,8 +329,14 @@ py::class_<Hair> bind_generation(py::module_& m)
     m.def(
         "key_strands",
         [](const Style& style, const hair::Head& head) {
-            return run(style, head, [](const hair::StyleDocument& doc, const hair::Head& on,
-                                       hair::HairStrands& out) { hair::key_strands(doc, on, out); });
+            std::unique_ptr<Hair> keys = run(style, head, std::nullopt, 1.0,
+                       [](const hair::StyleDocument& doc, const hair::Head& on,
+                          hair::HairStrands& out) { hair::key_strands(doc, on, out); });
+            // Key strands are drawn from no seed.
+            keys->seed.reset();
+            keys->source.seed.reset();
+            keys->source.preview.reset();
+            return keys;
         },
         py::arg("style"), py::arg("head"),
         "One strand per wisp: its key strand sampled exactly like its members.");

@@ -522,7 +522,10 @@ void bind_style(py::module_& m)
         .def_static(
             "load",
             [](const fs::path& path) {
-                return std::make_shared<Style>(Style{hair::load_style(path.string()), path.string()});
+                auto style = std::make_shared<Style>(Style{hair::load_style(path.string()), path.string(), {}, {}});
+                style->loaded = std::make_shared<const hair::StyleDocument>(style->doc);
+                style->loaded_sha256 = hair::sha256_file(path.string());
+                return style;
             },
             py::arg("path"),
             "Reads and validates a style file.\n\nRaises IOError when it cannot be read, "
@@ -530,7 +533,7 @@ void bind_style(py::module_& m)
         .def_static(
             "parse",
             [](const std::string& text, const std::string& source) {
-                return std::make_shared<Style>(Style{hair::parse_style(text, source), {}});
+                return std::make_shared<Style>(Style{hair::parse_style(text, source), {}, {}, {}});
             },
             py::arg("text"), py::arg("source") = "<memory>",
             "Parses and validates a style from JSON text; `source` names it in messages.\n\n"
@@ -538,7 +541,7 @@ void bind_style(py::module_& m)
         .def_static(
             "new",
             [](const hair::Head& head, const std::string& name) {
-                return std::make_shared<Style>(Style{hair::edit::new_document(head, name), {}});
+                return std::make_shared<Style>(Style{hair::edit::new_document(head, name), {}, {}, {}});
             },
             py::arg("head"), py::arg("name") = "untitled",
             "An empty style for `head`: its path, hash, units, scalp and fitted symmetry plane.")

@@ -1,22 +1,26 @@
 #pragma once
 
 // Shared declarations of the hairstudio Python module: the objects Python holds and the bind_*
-// functions that module.cpp calls in order, one per file. A binding of another libhair header
-// (e.g. the hair statistics, later) is one more bind_*.cpp with its bind_* function declared here
-// and called from module.cpp. Errors found here are thrown as libhair's own exception types,
-// so that they reach Python through the same translator (bind_errors.cpp).
+// functions that module.cpp calls in order, one per file. A binding of another libhair header is
+// one more bind_*.cpp with its bind_* function declared here and called from module.cpp. Errors
+// found here are thrown as libhair's own exception types, so that they reach Python through the
+// same translator (bind_errors.cpp).
 
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include "libhair/comparison_export.h"
+#include "libhair/hair_import.h"
 #include "libhair/hair_strands.h"
+#include "libhair/head.h"
 #include "libhair/style_document.h"
 #include "libhair/units.h"
 
@@ -30,16 +34,64 @@ struct Style
 {
     hair::StyleDocument doc;
     std::string source_path; //!< empty for a parsed or new document
+    //! The document as loaded from source_path and that file's SHA-256 (null / empty for a
+    //! parsed or new document): while `doc` equals it, the file describes `doc` (provenance and
+    //! comparison records name the file).
+    std::shared_ptr<const hair::StyleDocument> loaded;
+    std::string loaded_sha256;
+
+    //! Whether `doc` is still the document of the file source_path.
+    bool is_file_document() const { return loaded && *loaded == doc; }
 };
 
-//! A generation result. Immutable once made: the numpy arrays handed out view these buffers and
-//! keep this object alive through their `base`.
+//! Strands as Python holds them: a generation result, or hair read from a file (ImportedHair).
+//! Immutable once made: the numpy arrays handed out view these buffers and keep this object alive
+//! through their `base`.
 struct Hair
 {
+    Hair() = default;
+    Hair(const Hair&) = default;
+    Hair(Hair&&) = default;
+    Hair& operator=(const Hair&) = default;
+    Hair& operator=(Hair&&) = default;
+    //! Polymorphic, so that pybind11 hands an ImportedHair to Python as one.
+    virtual ~Hair() = default;
+
     hair::HairStrands strands;
-    hair::LengthUnit units;                //!< the head's units (for writing)
-    std::vector<std::uint32_t> wisp_ids;   //!< per strand: the id of its wisp
+    //! Generated: the head's units. Read: the unit of the coordinates (ImportedHair::units),
+    //! nothing for a format without one read without units.
+    std::optional<hair::LengthUnit> units;
+    std::vector<std::uint32_t> wisp_ids;   //!< per strand: the id of its wisp (range)
+    //! Generated: the seed it was generated with (the style's, or generate's `seed`), which the
+    //! statistics of generated hair need. Nothing for read hair.
+    std::optional<std::uint64_t> seed;
+    //! Where the strands came from, as `hairgen compare` records its inputs: kind "style" (path,
+    //! SHA-256 of the style file when the style is the file's, seed, preview) or "hair" (path,
+    //! SHA-256, format, file unit), and every transform applied since.
+    hair::ComparedSource source;
 };
+
+//! Hair read from a file (hs.read_hair): the strands and what libhair's reader says about them.
+struct ImportedHair : Hair
+{
+    hair::HairFileFormat format{hair::HairFileFormat::Hair};
+    std::vector<std::string> group_names;
+    std::vector<float> point_colours;
+    std::string up_axis;
+    std::string info;
+    std::uint64_t file_strands{0};
+    std::uint64_t dropped_strands{0};
+    std::vector<std::string> notes;
+};
+
+//! Fills `h.wisp_ids` from `h.strands.wisps`.
+void fill_wisp_ids(Hair& h);
+
+//! The head that a style's strands are generated and measured on: `head` itself, or, when the
+//! style has its own scalp that differs from the head's, a copy of it made in `storage` with that
+//! scalp (as hairgen sets it up).
+const hair::Head& head_on_style_scalp(const hair::StyleDocument& doc, const hair::Head& head,
+                                      std::optional<hair::Head>& storage);
 
 //! The data folder (default head, demo styles): $HAIR_STUDIO_DATA if set, else the repository's
 //! data/ this module was built from (as hairgen).
@@ -52,8 +104,17 @@ void bind_head(py::module_& m);
 //! Style, WispList, Wisp, WispParams (bind_style.cpp).
 void bind_style(py::module_& m);
 //! Hair, WispRange, generate, generate_wisp, key_strands (bind_generation.cpp). Returns the Hair
-//! class so that later bindings (statistics) can add methods to it.
+//! class so that later bindings can derive from it and add methods to it.
 py::class_<Hair> bind_generation(py::module_& m);
+//! ImportedHair, SimilarityTransform, read_hair, unit_conversion, Hair.transformed
+//! (bind_import.cpp).
+void bind_import(py::module_& m, py::class_<Hair>& hair_class);
+//! The statistics of hair_statistics.h and statistics_export.h (bind_statistics.cpp).
+void bind_statistics(py::module_& m, py::class_<Hair>& hair_class);
+//! The comparison of hair_compare.h and comparison_export.h (bind_compare.cpp).
+void bind_compare(py::module_& m);
+//! Parameter sweeps: parameter_sweep.h and sweep_row.h (bind_sweep.cpp).
+void bind_sweep(py::module_& m);
 
 //! A read-only numpy array over `data` (no copy) that keeps `owner` alive through its base.
 template <class T>
@@ -63,6 +124,23 @@ py::array readonly_view(const T* data, std::vector<py::ssize_t> shape,
     py::array a(py::dtype::of<T>(), std::move(shape), std::move(strides), data, owner);
     a.attr("setflags")(py::arg("write") = false);
     return a;
+}
+
+//! A read-only (n,) view of `v` (no copy) that keeps `owner` alive.
+template <class T> py::array vector_view(const std::vector<T>& v, py::handle owner)
+{
+    return readonly_view(v.data(), {static_cast<py::ssize_t>(v.size())}, {sizeof(T)}, owner);
+}
+
+//! A read-only (n,) view of one field of every element of `v` (strided, no copy), e.g. the means
+//! of a vector of SampleStatistics, keeping `owner` alive.
+template <class S, class T>
+py::array field_view(const std::vector<S>& v, T S::*field, py::handle owner)
+{
+    static const S probe{};
+    const T* first = v.empty() ? &(probe.*field) : &(v.front().*field);
+    return readonly_view(first, {static_cast<py::ssize_t>(v.size())},
+                         {static_cast<py::ssize_t>(sizeof(S))}, owner);
 }
 
 //! A read-only numpy copy of `values` (for data that may change under a view).

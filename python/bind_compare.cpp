@@ -1,0 +1,373 @@
+// Comparing two sets of strands (libhair/hair_compare.h) and the comparison's JSON/CSV files
+// (libhair/comparison_export.h): hairstudio.compare and one function per figure. As in
+// bind_statistics.cpp, results are the C++ structs, immutable, their arrays read-only views.
+
+#include "bindings.h"
+
+#include <filesystem>
+#include <sstream>
+
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "libhair/comparison_export.h"
+#include "libhair/errors.h"
+#include "libhair/hair_compare.h"
+
+namespace hairpy {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+//! A comparison and the inputs it was made from (for the JSON's "inputs").
+struct Comparison
+{
+    hair::HairComparison result;
+    hair::ComparisonSources sources;
+};
+
+std::string format_double(double v)
+{
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
+hair::CompareOptions compare_options(int samples, int threads, double off_scalp_tolerance_cm)
+{
+    hair::CompareOptions options;
+    options.samples = samples;
+    options.threads = threads;
+    options.off_scalp_tolerance_cm = off_scalp_tolerance_cm;
+    hair::validate_compare_options(options);
+    return options;
+}
+
+// (K, 3) float64 C-contiguous array of a strand's matched samples.
+py::array_t<double, py::array::c_style | py::array::forcecast> samples_of(const py::object& values,
+                                                                          const char* name)
+{
+    auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
+    if (!a || a.ndim() != 2 || a.shape(1) != 3)
+        throw hair::InvalidInputException(std::string(name) +
+                                          ": must be an array of shape (K, 3), the samples of a strand");
+    return a;
+}
+
+void bind_results(py::module_& m)
+{
+    py::class_<hair::DistanceSummary>(
+        m, "DistanceSummary",
+        "Count, mean, median, 90th and 95th percentiles (numpy's linear interpolation) and "
+        "maximum of distances, head units (NaN but the count for none).")
+        .def_readonly("count", &hair::DistanceSummary::count)
+        .def_readonly("mean", &hair::DistanceSummary::mean)
+        .def_readonly("median", &hair::DistanceSummary::median)
+        .def_readonly("p90", &hair::DistanceSummary::p90)
+        .def_readonly("p95", &hair::DistanceSummary::p95)
+        .def_readonly("max", &hair::DistanceSummary::max)
+        .def("__repr__", [](const hair::DistanceSummary& d) {
+            return "<hairstudio.DistanceSummary count " + std::to_string(d.count) + ", mean " +
+                   format_double(d.mean) + ", median " + format_double(d.median) + ", max " +
+                   format_double(d.max) + ">";
+        });
+
+    py::class_<hair::NearestStrands>(
+        m, "NearestStrands",
+        "For each strand of one set, the nearest strand of the other at matched arc lengths: "
+        "nearest (S,) uint32 indices and distance (S,) float64 RMS distances, head units "
+        "(read-only views), and their summary.")
+        .def_property_readonly(
+            "nearest",
+            [](const py::object& self) {
+                return vector_view(self.cast<const hair::NearestStrands&>().nearest, self);
+            })
+        .def_property_readonly(
+            "distance",
+            [](const py::object& self) {
+                return vector_view(self.cast<const hair::NearestStrands&>().distance, self);
+            })
+        .def_readonly("summary", &hair::NearestStrands::summary);
+
+    py::class_<hair::StrandDistances>(m, "StrandDistances",
+                                      "Nearest-strand distances both ways (head units).")
+        .def_readonly("samples", &hair::StrandDistances::samples, "K, samples per strand.")
+        .def_readonly("a_to_b", &hair::StrandDistances::a_to_b)
+        .def_readonly("b_to_a", &hair::StrandDistances::b_to_a)
+        .def_readonly("symmetric", &hair::StrandDistances::symmetric,
+                      "Over all n_A + n_B distances of both directions.")
+        .def_readonly("hausdorff", &hair::StrandDistances::hausdorff,
+                      "max of both directions' maxima.");
+
+    py::class_<hair::DistributionDistance>(
+        m, "DistributionDistance",
+        "Two-sample Kolmogorov-Smirnov statistic with its asymptotic p-value, and the "
+        "1-Wasserstein distance (in the values' unit).")
+        .def_readonly("count_a", &hair::DistributionDistance::count_a)
+        .def_readonly("count_b", &hair::DistributionDistance::count_b)
+        .def_readonly("ks_statistic", &hair::DistributionDistance::ks_statistic)
+        .def_readonly("ks_p_value", &hair::DistributionDistance::ks_p_value)
+        .def_readonly("wasserstein", &hair::DistributionDistance::wasserstein)
+        .def("__repr__", [](const hair::DistributionDistance& d) {
+            return "<hairstudio.DistributionDistance KS " + format_double(d.ks_statistic) + " (p " +
+                   format_double(d.ks_p_value) + "), Wasserstein " + format_double(d.wasserstein) + ">";
+        });
+
+    py::class_<hair::LengthComparison>(m, "LengthComparison", "The two length distributions.")
+        .def_readonly("a", &hair::LengthComparison::a, "A's lengths (SampleStatistics), head units.")
+        .def_readonly("b", &hair::LengthComparison::b)
+        .def_readonly("absolute", &hair::LengthComparison::absolute,
+                      "Of the lengths; wasserstein in head units.")
+        .def_readonly("relative", &hair::LengthComparison::relative,
+                      "Of L / mean(L), each set over its own mean.");
+
+    py::class_<hair::RootCoverage>(
+        m, "RootCoverage",
+        "How the roots of A and B cover the head's scalp (areas in cm^2, fractions of the "
+        "scalp's area). Per scalp triangle (sorted, read-only views): triangles, "
+        "triangle_area_cm2, triangle_roots_a/_b, triangle_density_a/_b, "
+        "triangle_density_difference (strands / cm^2).")
+        .def_readonly("scalp_area_cm2", &hair::RootCoverage::scalp_area_cm2)
+        .def_readonly("covered_a_cm2", &hair::RootCoverage::covered_a_cm2)
+        .def_readonly("covered_b_cm2", &hair::RootCoverage::covered_b_cm2)
+        .def_readonly("covered_both_cm2", &hair::RootCoverage::covered_both_cm2)
+        .def_readonly("covered_either_cm2", &hair::RootCoverage::covered_either_cm2)
+        .def_readonly("fraction_a", &hair::RootCoverage::fraction_a)
+        .def_readonly("fraction_b", &hair::RootCoverage::fraction_b)
+        .def_readonly("fraction_both", &hair::RootCoverage::fraction_both)
+        .def_readonly("jaccard", &hair::RootCoverage::jaccard)
+        .def_readonly("roots_a", &hair::RootCoverage::roots_a)
+        .def_readonly("roots_b", &hair::RootCoverage::roots_b)
+        .def_readonly("off_scalp_a", &hair::RootCoverage::off_scalp_a)
+        .def_readonly("off_scalp_b", &hair::RootCoverage::off_scalp_b)
+        .def_readonly("max_root_distance_a", &hair::RootCoverage::max_root_distance_a)
+        .def_readonly("max_root_distance_b", &hair::RootCoverage::max_root_distance_b)
+        .def_property_readonly("triangles",
+                               [](const py::object& self) {
+                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
+                                                     &hair::TriangleCoverage::triangle, self);
+                               })
+        .def_property_readonly("triangle_area_cm2",
+                               [](const py::object& self) {
+                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
+                                                     &hair::TriangleCoverage::area_cm2, self);
+                               })
+        .def_property_readonly("triangle_roots_a",
+                               [](const py::object& self) {
+                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
+                                                     &hair::TriangleCoverage::roots_a, self);
+                               })
+        .def_property_readonly("triangle_roots_b",
+                               [](const py::object& self) {
+                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
+                                                     &hair::TriangleCoverage::roots_b, self);
+                               })
+        .def_property_readonly("triangle_density_a",
+                               [](const py::object& self) {
+                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
+                                                     &hair::TriangleCoverage::density_a, self);
+                               })
+        .def_property_readonly("triangle_density_b",
+                               [](const py::object& self) {
+                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
+                                                     &hair::TriangleCoverage::density_b, self);
+                               })
+        .def_property_readonly("triangle_density_difference", [](const py::object& self) {
+            return field_view(self.cast<const hair::RootCoverage&>().triangles,
+                              &hair::TriangleCoverage::density_difference, self);
+        });
+
+    py::class_<hair::ComparedSource>(
+        m, "ComparedSource",
+        "Where a compared set came from, as the comparison's JSON records it: kind \"hair\" "
+        "(path, sha256, format, file_units) or \"style\" (path, sha256 of the style file while "
+        "the style is that file's document, else \"\", seed, preview), and the transform applied "
+        "since.")
+        .def_readonly("kind", &hair::ComparedSource::kind)
+        .def_readonly("path", &hair::ComparedSource::path)
+        .def_readonly("sha256", &hair::ComparedSource::sha256)
+        .def_readonly("format", &hair::ComparedSource::format)
+        .def_readonly("seed", &hair::ComparedSource::seed)
+        .def_readonly("preview", &hair::ComparedSource::preview)
+        .def_property_readonly("file_units",
+                               [](const hair::ComparedSource& s) {
+                                   return s.file_units ? std::optional<std::string>(s.file_units->name)
+                                                       : std::nullopt;
+                               })
+        .def_readonly("transform", &hair::ComparedSource::transform);
+
+    py::class_<Comparison>(m, "Comparison",
+                           "Every figure of hair A against a reference B on one head (compare).")
+        .def_property_readonly(
+            "options",
+            [](const Comparison& c) {
+                py::dict d;
+                d["samples"] = c.result.options.samples;
+                d["off_scalp_tolerance_cm"] = c.result.options.off_scalp_tolerance_cm;
+                d["threads"] = c.result.options.threads;
+                return d;
+            })
+        .def_property_readonly("units", [](const Comparison& c) { return c.result.units.name; },
+                               "The head's: the unit of every length.")
+        .def_property_readonly("cm_per_unit",
+                               [](const Comparison& c) { return c.result.units.cm_per_unit; })
+        .def_property_readonly("strands_a", [](const Comparison& c) { return c.result.strands_a; })
+        .def_property_readonly("strands_b", [](const Comparison& c) { return c.result.strands_b; })
+        .def_property_readonly("points_a", [](const Comparison& c) { return c.result.points_a; })
+        .def_property_readonly("points_b", [](const Comparison& c) { return c.result.points_b; })
+        .def_property_readonly(
+            "distances", [](const Comparison& c) { return &c.result.distances; },
+            py::return_value_policy::reference_internal)
+        .def_property_readonly(
+            "lengths", [](const Comparison& c) { return &c.result.lengths; },
+            py::return_value_policy::reference_internal)
+        .def_property_readonly(
+            "coverage", [](const Comparison& c) { return &c.result.coverage; },
+            py::return_value_policy::reference_internal)
+        .def_property_readonly(
+            "source_a", [](const Comparison& c) { return &c.sources.a; },
+            py::return_value_policy::reference_internal)
+        .def_property_readonly(
+            "source_b", [](const Comparison& c) { return &c.sources.b; },
+            py::return_value_policy::reference_internal)
+        .def_property_readonly("head_path", [](const Comparison& c) { return c.sources.head_path; })
+        .def_property_readonly("head_sha256",
+                               [](const Comparison& c) { return c.sources.head_sha256; })
+        .def(
+            "to_json",
+            [](const Comparison& c) { return hair::comparison_json(c.result, c.sources); },
+            "The JSON text `hairgen compare --out X.json` writes (with the inputs).")
+        .def(
+            "to_csv", [](const Comparison& c) { return hair::comparison_csv(c.result); },
+            "The CSV text `hairgen compare --out X.csv` writes (scope,figure,index,value).")
+        .def(
+            "write",
+            [](const Comparison& c, const fs::path& path) {
+                py::gil_scoped_release release;
+                hair::write_comparison(c.result, c.sources, path.string());
+            },
+            py::arg("path"),
+            "Writes .json or .csv by extension, atomically, as `hairgen compare` does.\n\n"
+            "Raises InvalidInputError for another extension, IOError when writing fails.")
+        .def("__repr__", [](const Comparison& c) {
+            return "<hairstudio.Comparison A " + std::to_string(c.result.strands_a) +
+                   " strands, B " + std::to_string(c.result.strands_b) +
+                   " strands: mean A->B " + format_double(c.result.distances.a_to_b.summary.mean) +
+                   ", Hausdorff " + format_double(c.result.distances.hausdorff) + " " +
+                   c.result.units.name + ">";
+        });
+
+    py::class_<hair::ResampledStrands>(
+        m, "ResampledStrands",
+        "Strands resampled at K matched arc-length fractions i / (K - 1): coordinates "
+        "(S, K, 3) float64, head units (read-only view).")
+        .def_readonly("samples", &hair::ResampledStrands::samples)
+        .def_property_readonly("strand_count", &hair::ResampledStrands::strand_count)
+        .def("__len__", &hair::ResampledStrands::strand_count)
+        .def_property_readonly("coordinates", [](const py::object& self) {
+            const hair::ResampledStrands& r = self.cast<const hair::ResampledStrands&>();
+            const auto k = static_cast<py::ssize_t>(r.samples);
+            return readonly_view(r.coordinates.data(),
+                                 {static_cast<py::ssize_t>(r.strand_count()), k, 3},
+                                 {static_cast<py::ssize_t>(3 * sizeof(double)) * k,
+                                  static_cast<py::ssize_t>(3 * sizeof(double)),
+                                  static_cast<py::ssize_t>(sizeof(double))},
+                                 self);
+        });
+}
+
+} // namespace
+
+void bind_compare(py::module_& m)
+{
+    bind_results(m);
+    m.attr("min_compare_samples") = hair::min_compare_samples;
+    m.attr("max_compare_samples") = hair::max_compare_samples;
+
+    m.def(
+        "compare",
+        [](const Hair& a, const Hair& b, const hair::Head& head, int samples, int threads,
+           double off_scalp_tolerance_cm) {
+            const hair::CompareOptions options =
+                compare_options(samples, threads, off_scalp_tolerance_cm);
+            auto out = std::make_unique<Comparison>();
+            out->sources = {a.source, b.source, head.source_path(), head.content_hash()};
+            py::gil_scoped_release release;
+            out->result = hair::compare_hair(a.strands, b.strands, head, options);
+            return out;
+        },
+        py::arg("a"), py::arg("b"), py::arg("head"), py::arg("samples") = 16,
+        py::arg("threads") = 0, py::arg("off_scalp_tolerance_cm") = 0.01,
+        "Every figure of hair A against a reference B on `head` (a Comparison): nearest-strand "
+        "RMS distances at `samples` matched arc lengths both ways, the length distributions' "
+        "KS and Wasserstein distances, the roots' coverage of the head's scalp. A and B must be "
+        "in the head's units and frame (read_hair's target_units and transform, "
+        "Hair.transformed). The same values, bit for bit, for any `threads` (0 = all); the "
+        "GIL is released meanwhile.\n\nRaises InvalidInputError for samples outside [2, 1024], "
+        "a negative tolerance or thread count, and a set without strands or with a non-finite "
+        "point (naming A or B and the strand).");
+    m.def(
+        "strand_distances",
+        [](const Hair& a, const Hair& b, int samples, int threads) {
+            const hair::CompareOptions options = compare_options(samples, threads, 0.01);
+            py::gil_scoped_release release;
+            return hair::strand_distances(a.strands, b.strands, options);
+        },
+        py::arg("a"), py::arg("b"), py::arg("samples") = 16, py::arg("threads") = 0,
+        "Nearest-strand distances both ways (StrandDistances).");
+    m.def(
+        "length_comparison",
+        [](const Hair& a, const Hair& b) { return hair::length_comparison(a.strands, b.strands); },
+        py::arg("a"), py::arg("b"), "The two length distributions (LengthComparison).");
+    m.def(
+        "root_coverage",
+        [](const Hair& a, const Hair& b, const hair::Head& head, double off_scalp_tolerance_cm) {
+            const hair::CompareOptions options = compare_options(16, 0, off_scalp_tolerance_cm);
+            py::gil_scoped_release release;
+            return hair::root_coverage(a.strands, b.strands, head, options);
+        },
+        py::arg("a"), py::arg("b"), py::arg("head"), py::arg("off_scalp_tolerance_cm") = 0.01,
+        "How the roots of A and B cover the head's scalp (RootCoverage).");
+    m.def(
+        "resample_strands",
+        [](const Hair& h, int samples, const std::string& name) {
+            py::gil_scoped_release release;
+            return hair::resample_strands(h.strands, samples, name.c_str());
+        },
+        py::arg("hair"), py::arg("samples") = 16, py::arg("name") = "hair",
+        "Every strand resampled at `samples` matched arc lengths (ResampledStrands); `name` "
+        "starts the error messages.");
+    m.def(
+        "nearest_strands",
+        [](const hair::ResampledStrands& from, const hair::ResampledStrands& to, int threads) {
+            py::gil_scoped_release release;
+            return hair::nearest_strands(from, to, threads);
+        },
+        py::arg("from_strands"), py::arg("to_strands"), py::arg("threads") = 0,
+        "The exact nearest strand of `to_strands` for every strand of `from_strands` "
+        "(NearestStrands); both resampled with the same K.");
+    m.def(
+        "matched_rms_distance",
+        [](const py::object& a, const py::object& b) {
+            const auto sa = samples_of(a, "a");
+            const auto sb = samples_of(b, "b");
+            if (sa.shape(0) != sb.shape(0) || sa.shape(0) < 1)
+                throw hair::InvalidInputException(
+                    "a and b must have the same number of samples, at least 1");
+            return hair::matched_rms_distance(sa.data(), sb.data(), static_cast<int>(sa.shape(0)));
+        },
+        py::arg("a"), py::arg("b"),
+        "The RMS distance of two strands' (K, 3) matched samples (head units).");
+    m.def("summarize_distances", &hair::summarize_distances, py::arg("distances"),
+          "DistanceSummary of distances.\n\nRaises InvalidInputError for a negative or "
+          "non-finite distance, naming its index.");
+    m.def("distribution_distance", &hair::distribution_distance, py::arg("a"), py::arg("b"),
+          "KS statistic, its p-value and the Wasserstein distance of two samples "
+          "(DistributionDistance).\n\nRaises InvalidInputError for an empty sample or a "
+          "non-finite value.");
+    m.def("kolmogorov_survival", &hair::kolmogorov_survival, py::arg("x"),
+          "Kolmogorov's limiting distribution's survival function Q(x) = P(K > x).");
+}
+
+} // namespace hairpy
