@@ -4,6 +4,7 @@
 //   HairError(Exception)                      hair::HairError
 //     InvalidInputError(HairError, ValueError)  hair::InvalidInputException
 //     IOError(HairError, OSError)               hair::IOException
+//       FormatError(IOError)                    hair::FormatException
 //       MeshError(IOError)                      hair::MeshException
 //       DocumentError(IOError, ValueError)      hair::DocumentException
 //     GenerationCancelled(HairError)            hair::GenerationCancelled
@@ -23,6 +24,7 @@ namespace {
 PyObject* hair_error = nullptr;
 PyObject* invalid_input_error = nullptr;
 PyObject* io_error = nullptr;
+PyObject* format_error = nullptr;
 PyObject* mesh_error = nullptr;
 PyObject* document_error = nullptr;
 PyObject* generation_cancelled = nullptr;
@@ -55,6 +57,11 @@ void bind_errors(py::module_& m)
                              "A file could not be read or written, or its bytes do not form a "
                              "valid file of its format.",
                              py::make_tuple(py::handle(hair_error), os_error));
+    format_error = new_exception(m, "FormatError",
+                                 "A file whose bytes do not form a valid file of its format "
+                                 "(truncated, inconsistent counts, bad indices, ...); the message "
+                                 "names the file and where (byte, line, strand or prim).",
+                                 py::make_tuple(py::handle(io_error)));
     mesh_error = new_exception(m, "MeshError",
                                "A mesh that cannot serve as a head (empty, non-finite "
                                "coordinates, indices out of range, ...).",
@@ -81,6 +88,10 @@ void bind_errors(py::module_& m)
         catch (const hair::MeshException& e)
         {
             PyErr_SetString(mesh_error, e.what());
+        }
+        catch (const hair::FormatException& e)
+        {
+            PyErr_SetString(format_error, e.what());
         }
         catch (const hair::IOException& e)
         {
