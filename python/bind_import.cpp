@@ -209,6 +209,11 @@ void bind_import(py::module_& m, py::class_<Hair>& hair_class)
         "The format read_hair reads `path` in, by its extension (\"HAIR\", \"OBJ\", ...).\n\n"
         "Raises InvalidInputError for another extension.");
 
+    hair_class.def_property_readonly(
+        "source", [](const Hair& h) { return &h.source; }, py::return_value_policy::reference_internal,
+        "Where the strands came from (a ComparedSource, what compare's JSON records): a style "
+        "file (with the seed and preview) or a hair file (with its format and unit), and the "
+        "transforms applied since.");
     hair_class.def(
         "transformed",
         [](const Hair& h, const SimilarityTransform& t) {
