@@ -49,7 +49,12 @@ if(HAIR_BUILD_PYTHON)
   add_test(NAME python.density_sweep
     COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/examples/density_sweep.py --fraction 0.05
             --no-plot)
-  set_tests_properties(python.pytest python.density_sweep PROPERTIES ENVIRONMENT
+  # A 4-run hairgen sweep of the three-wisp fixture, reproduced through the module value for value.
+  add_test(NAME python.reproduce_sweep
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/examples/reproduce_sweep.py
+            --hairgen $<TARGET_FILE:hairgen> --style ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/sweep_style.json
+            --vary 100.density=80:160:80 --vary all.length_sd=0.01:0.03:0.02 --seeds 1:2 --no-plot)
+  set_tests_properties(python.pytest python.density_sweep python.reproduce_sweep PROPERTIES ENVIRONMENT
     "PYTHONPATH=$<TARGET_FILE_DIR:hairstudio_python>;HAIRGEN=$<TARGET_FILE:hairgen>;PYTHONDONTWRITEBYTECODE=1")
 endif()
 
