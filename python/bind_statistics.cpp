@@ -132,6 +132,27 @@ std::optional<hair::Provenance> record_of(const std::optional<std::string>& reco
     return hair::parse_provenance(*record, "record");
 }
 
+// Whether `head` has the scalp Head::load gives its file without a scalp file: the sidecar beside
+// it or the default rule (hairgen without --scalp).
+bool scalp_from_head_file(const hair::Head& head)
+{
+    switch (head.scalp_source())
+    {
+    case hair::ScalpSource::SidecarTriangles:
+    case hair::ScalpSource::DefaultRule:
+        return true;
+    case hair::ScalpSource::VertexList: {
+        const fs::path p(head.source_path());
+        const std::string stem = (p.parent_path() / p.stem()).string();
+        std::error_code ec;
+        return !fs::exists(stem + ".scalp.txt", ec) && fs::exists(stem + "_scalp_vertices.txt", ec);
+    }
+    case hair::ScalpSource::Explicit:
+        return false;
+    }
+    return false;
+}
+
 // The record `hairgen stats --style S --head H --units U [--scale C] --out OUT --bins B
 // [--seed N] --threads T` writes (hairgen/stats_command.cpp, base_provenance).
 std::string hairgen_stats_record(const Style& style, const hair::Head& head, const fs::path& out,
@@ -147,6 +168,10 @@ std::string hairgen_stats_record(const Style& style, const hair::Head& head, con
     if (head.source_path().empty())
         throw hair::InvalidInputException(
             "head: a record names the head file, and this head was not loaded from one");
+    if (!scalp_from_head_file(head))
+        throw hair::InvalidInputException(
+            "head: its scalp was given (a scalp file or triangles), not the head file's own; a "
+            "record of `hairgen stats --scalp` cannot be made here");
     if (threads < 0)
         throw hair::InvalidInputException("threads: must be >= 0 (0 = all hardware threads), got " +
                                           std::to_string(threads));
@@ -769,7 +794,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
           "settings. Pass it to StyleStatistics.write/to_json to get that command's bytes; "
           "`hairgen reproduce` accepts the file.\n\nRaises InvalidInputError when the style was "
           "not loaded from a file or was edited since, or the head was not loaded from a file "
-          "(the record could not name them). A --scalp file is not supported.");
+          "(the record could not name them), or the head's scalp was given rather than its file's "
+          "own (hairgen --scalp is not supported).");
     m.def(
         "read_provenance", [](const fs::path& path) {
             return hair::serialize_provenance(hair::read_provenance(path.string()));

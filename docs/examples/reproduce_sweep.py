@@ -84,7 +84,9 @@ def main():
             command += ["--vary", v]
         if args.jobs:
             command += ["--jobs", str(args.jobs)]
-        print("$ " + " ".join(["hairgen"] + command[1:]).replace(out, "OUT"))
+        shown = ["hairgen"] + command[1:]
+        shown[shown.index("--style") + 1] = os.path.relpath(style_path)
+        print("$ " + " ".join(shown).replace(out, "OUT"))
         done = subprocess.run(command, capture_output=True, text=True)
         if done.returncode != 0:
             sys.exit(f"reproduce_sweep: hairgen sweep failed ({done.returncode}):\n{done.stderr}")

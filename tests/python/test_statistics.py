@@ -51,6 +51,9 @@ def test_json_and_csv_bytes_equal_hairgen_stats_with_its_record(
     for name in ("stats.json", "stats.csv"):
         record = hs.hairgen_stats_record(small_style_pristine, small_head, name, bins=12, seed=7,
                                          threads=1)
+        cli_program = json.loads((cli_stats / "stats.json").read_text())["provenance"]["program"]
+        assert json.loads(record)["program"] == cli_program, \
+            "the module and hairgen are of different builds (git_commit): build both"
         stats.write(tmp_path / name, record=record)
         assert (tmp_path / name).read_bytes() == (cli_stats / name).read_bytes(), name
     # The CSV's record is in its sidecar, as hairgen's.
@@ -285,6 +288,12 @@ def test_a_record_needs_the_files_the_style_and_head_came_from(small_style, smal
     with pytest.raises(hs.InvalidInputError) as e:
         hs.hairgen_stats_record(parsed, small_head, "x.json")
     assert "not loaded from one" in str(e.value)
+    # A scalp file is hairgen's --scalp, which these records do not describe.
+    sidecar = hs.data_dir() / "mannequin_head.scalp.txt"
+    given = hs.Head.load(small_head.source_path, scalp=sidecar)
+    with pytest.raises(hs.InvalidInputError) as e:
+        hs.hairgen_stats_record(hs.Style.load(small_style.source_path), given, "x.json")
+    assert "--scalp" in str(e.value)
 
 
 def test_a_malformed_record_is_a_document_error(seeded, tmp_path):
