@@ -50,9 +50,15 @@ py::array_t<double, py::array::c_style | py::array::forcecast> samples_of(const 
 {
     auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
     if (!a || a.ndim() != 2 || a.shape(1) != 3)
-        throw hair::InvalidInputException(std::string(name) +
-                                          ": must be an array of shape (K, 3), the samples of a strand");
+        throw hair::InvalidInputException(
+            std::string(name) + ": must be an array of shape (K, 3), the samples of a strand");
     return a;
+}
+
+// A property getter of RootCoverage: one field of every scalp triangle.
+template <class T> auto coverage_of(T hair::TriangleCoverage::*field)
+{
+    return field_getter(&hair::RootCoverage::triangles, field);
 }
 
 void bind_results(py::module_& m)
@@ -78,16 +84,8 @@ void bind_results(py::module_& m)
         "For each strand of one set, the nearest strand of the other at matched arc lengths: "
         "nearest (S,) uint32 indices and distance (S,) float64 RMS distances, head units "
         "(read-only views), and their summary.")
-        .def_property_readonly(
-            "nearest",
-            [](const py::object& self) {
-                return vector_view(self.cast<const hair::NearestStrands&>().nearest, self);
-            })
-        .def_property_readonly(
-            "distance",
-            [](const py::object& self) {
-                return vector_view(self.cast<const hair::NearestStrands&>().distance, self);
-            })
+        .def_property_readonly("nearest", vector_getter(&hair::NearestStrands::nearest))
+        .def_property_readonly("distance", vector_getter(&hair::NearestStrands::distance))
         .def_readonly("summary", &hair::NearestStrands::summary);
 
     py::class_<hair::StrandDistances>(m, "StrandDistances",
@@ -143,40 +141,20 @@ void bind_results(py::module_& m)
         .def_readonly("off_scalp_b", &hair::RootCoverage::off_scalp_b)
         .def_readonly("max_root_distance_a", &hair::RootCoverage::max_root_distance_a)
         .def_readonly("max_root_distance_b", &hair::RootCoverage::max_root_distance_b)
-        .def_property_readonly("triangles",
-                               [](const py::object& self) {
-                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
-                                                     &hair::TriangleCoverage::triangle, self);
-                               })
-        .def_property_readonly("triangle_area_cm2",
-                               [](const py::object& self) {
-                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
-                                                     &hair::TriangleCoverage::area_cm2, self);
-                               })
-        .def_property_readonly("triangle_roots_a",
-                               [](const py::object& self) {
-                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
-                                                     &hair::TriangleCoverage::roots_a, self);
-                               })
-        .def_property_readonly("triangle_roots_b",
-                               [](const py::object& self) {
-                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
-                                                     &hair::TriangleCoverage::roots_b, self);
-                               })
-        .def_property_readonly("triangle_density_a",
-                               [](const py::object& self) {
-                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
-                                                     &hair::TriangleCoverage::density_a, self);
-                               })
-        .def_property_readonly("triangle_density_b",
-                               [](const py::object& self) {
-                                   return field_view(self.cast<const hair::RootCoverage&>().triangles,
-                                                     &hair::TriangleCoverage::density_b, self);
-                               })
-        .def_property_readonly("triangle_density_difference", [](const py::object& self) {
-            return field_view(self.cast<const hair::RootCoverage&>().triangles,
-                              &hair::TriangleCoverage::density_difference, self);
-        });
+        .def_property_readonly(
+            "triangles", coverage_of(&hair::TriangleCoverage::triangle))
+        .def_property_readonly(
+            "triangle_area_cm2", coverage_of(&hair::TriangleCoverage::area_cm2))
+        .def_property_readonly(
+            "triangle_roots_a", coverage_of(&hair::TriangleCoverage::roots_a))
+        .def_property_readonly(
+            "triangle_roots_b", coverage_of(&hair::TriangleCoverage::roots_b))
+        .def_property_readonly(
+            "triangle_density_a", coverage_of(&hair::TriangleCoverage::density_a))
+        .def_property_readonly(
+            "triangle_density_b", coverage_of(&hair::TriangleCoverage::density_b))
+        .def_property_readonly("triangle_density_difference",
+                               coverage_of(&hair::TriangleCoverage::density_difference));
 
     py::class_<hair::ComparedSource>(
         m, "ComparedSource",

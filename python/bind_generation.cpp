@@ -188,7 +188,9 @@ py::class_<Hair> bind_generation(py::module_& m)
             "All points, (N, 3) float32, head units (read-only view).")
         .def_property_readonly(
             "strand_offsets",
-            [](const py::object& self) { return vector_view(hair_of(self).strands.strand_offsets, self); },
+            [](const py::object& self) {
+                return vector_view(hair_of(self).strands.strand_offsets, self);
+            },
             "(S + 1,) uint32: strand s is points[strand_offsets[s]:strand_offsets[s + 1]] "
             "(read-only view).")
         .def_property_readonly(
@@ -231,13 +233,17 @@ py::class_<Hair> bind_generation(py::module_& m)
              "The number of strands.")
         .def_property_readonly(
             "units",
-            [](const Hair& h) { return h.units ? std::optional<std::string>(h.units->name) : std::nullopt; },
+            [](const Hair& h) {
+                return h.units ? std::optional<std::string>(h.units->name) : std::nullopt;
+            },
             "The length unit of the coordinates: the head's it was generated on; for read hair "
             "the unit it was read in or converted to (None for a format without one read "
             "without units).")
         .def_property_readonly(
             "cm_per_unit",
-            [](const Hair& h) { return h.units ? std::optional<double>(h.units->cm_per_unit) : std::nullopt; })
+            [](const Hair& h) {
+                return h.units ? std::optional<double>(h.units->cm_per_unit) : std::nullopt;
+            })
         .def_property_readonly(
             "seed", [](const Hair& h) { return h.seed; },
             "The seed it was generated with (the style's, or generate's `seed`); None for read "

@@ -42,6 +42,14 @@ struct StatisticsColumns
 
 constexpr auto internal = py::return_value_policy::reference_internal;
 
+// A property getter of StatisticsColumns: the view of one field of every SampleStatistics.
+template <class T> auto column_getter(T SampleStatistics::*field)
+{
+    return [field](const py::object& self) {
+        return field_view(*self.cast<const StatisticsColumns&>().values, field, self);
+    };
+}
+
 std::string format_double(double v)
 {
     std::ostringstream s;
@@ -64,7 +72,8 @@ hair::StrandSpan span_of(const Hair& h, const py::object& strands)
             throw py::error_already_set();
         if (step != 1)
             throw hair::InvalidInputException("strands: a slice of strands must have step 1");
-        return hair::StrandSpan{static_cast<std::uint32_t>(start), static_cast<std::uint32_t>(length)};
+        return hair::StrandSpan{static_cast<std::uint32_t>(start),
+                                static_cast<std::uint32_t>(length)};
     }
     throw py::type_error("strands: expected None (every strand), a WispRange or a slice");
 }
@@ -206,6 +215,12 @@ std::string hairgen_stats_record(const Style& style, const hair::Head& head, con
     return hair::serialize_provenance(p);
 }
 
+// A property getter of RootDensityMap: one field of every triangle.
+template <class T> auto roots_of(T hair::TriangleRoots::*field)
+{
+    return field_getter(&hair::RootDensityMap::triangles, field);
+}
+
 void bind_results(py::module_& m)
 {
     py::class_<SampleStatistics>(
@@ -238,36 +253,16 @@ void bind_results(py::module_& m)
                                            std::to_string(n) + ")");
                  return (*c.values)[static_cast<std::size_t>(i)];
              })
-        .def_property_readonly(
-            "count",
-            [](const py::object& self) {
-                return field_view(*self.cast<const StatisticsColumns&>().values, &SampleStatistics::count, self);
-            },
-            "(n,) uint64")
-        .def_property_readonly(
-            "mean",
-            [](const py::object& self) {
-                return field_view(*self.cast<const StatisticsColumns&>().values, &SampleStatistics::mean, self);
-            },
-            "(n,) float64, head units")
-        .def_property_readonly(
-            "sd",
-            [](const py::object& self) {
-                return field_view(*self.cast<const StatisticsColumns&>().values, &SampleStatistics::sd, self);
-            },
-            "(n,) float64, head units (population)")
-        .def_property_readonly(
-            "min",
-            [](const py::object& self) {
-                return field_view(*self.cast<const StatisticsColumns&>().values, &SampleStatistics::min, self);
-            },
-            "(n,) float64, head units")
-        .def_property_readonly(
-            "max",
-            [](const py::object& self) {
-                return field_view(*self.cast<const StatisticsColumns&>().values, &SampleStatistics::max, self);
-            },
-            "(n,) float64, head units");
+        .def_property_readonly("count", column_getter(&SampleStatistics::count),
+                               "(n,) uint64")
+        .def_property_readonly("mean", column_getter(&SampleStatistics::mean),
+                               "(n,) float64, head units")
+        .def_property_readonly("sd", column_getter(&SampleStatistics::sd),
+                               "(n,) float64, head units (population)")
+        .def_property_readonly("min", column_getter(&SampleStatistics::min),
+                               "(n,) float64, head units")
+        .def_property_readonly("max", column_getter(&SampleStatistics::max),
+                               "(n,) float64, head units");
 
     py::class_<hair::Histogram>(
         m, "Histogram",
@@ -278,15 +273,10 @@ void bind_results(py::module_& m)
         .def_property_readonly("bins", &hair::Histogram::bins)
         .def_readonly("below", &hair::Histogram::below, "Values under the range.")
         .def_readonly("above", &hair::Histogram::above, "Values over the range.")
+        .def_property_readonly("counts", vector_getter(&hair::Histogram::counts),
+                               "(bins,) uint64: the count of each bin.")
         .def_property_readonly(
-            "counts",
-            [](const py::object& self) { return vector_view(self.cast<const hair::Histogram&>().counts, self); },
-            "(bins,) uint64: the count of each bin.")
-        .def_property_readonly(
-            "expected",
-            [](const py::object& self) {
-                return vector_view(self.cast<const hair::Histogram&>().expected, self);
-            },
+            "expected", vector_getter(&hair::Histogram::expected),
             "(bins,) float64: the count each bin expects under the model; empty without one.")
         .def_property_readonly(
             "edges",
@@ -378,52 +368,27 @@ void bind_results(py::module_& m)
         "strand: root_triangle (no_root_triangle for a strand without points) and root_distance "
         "(head units). All read-only views.")
         .def_property_readonly(
-            "triangles",
-            [](const py::object& self) {
-                return field_view(self.cast<const hair::RootDensityMap&>().triangles,
-                                  &hair::TriangleRoots::triangle, self);
-            },
+            "triangles", roots_of(&hair::TriangleRoots::triangle),
             "(k,) uint32: triangle indices in the head's mesh.")
         .def_property_readonly(
-            "triangle_roots",
-            [](const py::object& self) {
-                return field_view(self.cast<const hair::RootDensityMap&>().triangles,
-                                  &hair::TriangleRoots::roots, self);
-            },
+            "triangle_roots", roots_of(&hair::TriangleRoots::roots),
             "(k,) uint32: strands rooted on each triangle.")
         .def_property_readonly(
-            "triangle_area_cm2",
-            [](const py::object& self) {
-                return field_view(self.cast<const hair::RootDensityMap&>().triangles,
-                                  &hair::TriangleRoots::area_cm2, self);
-            },
+            "triangle_area_cm2", roots_of(&hair::TriangleRoots::area_cm2),
             "(k,) float64, cm^2.")
         .def_property_readonly(
-            "triangle_density",
-            [](const py::object& self) {
-                return field_view(self.cast<const hair::RootDensityMap&>().triangles,
-                                  &hair::TriangleRoots::density, self);
-            },
+            "triangle_density", roots_of(&hair::TriangleRoots::density),
             "(k,) float64: roots / area, strands per cm^2 (0 for a zero-area triangle).")
         .def_readonly("domain_area_cm2", &hair::RootDensityMap::domain_area_cm2)
         .def_readonly("roots", &hair::RootDensityMap::roots, "Strands with a root.")
         .def_property_readonly(
-            "root_triangle",
-            [](const py::object& self) {
-                return vector_view(self.cast<const hair::RootDensityMap&>().root_triangle, self);
-            },
+            "root_triangle", vector_getter(&hair::RootDensityMap::root_triangle),
             "(S,) uint32: per strand of the span, the triangle its root is attributed to.")
         .def_property_readonly(
-            "root_distance",
-            [](const py::object& self) {
-                return vector_view(self.cast<const hair::RootDensityMap&>().root_distance, self);
-            },
+            "root_distance", vector_getter(&hair::RootDensityMap::root_distance),
             "(S,) float64: per strand, its first point's distance from that triangle (head units).")
         .def_property_readonly(
-            "off_scalp_strands",
-            [](const py::object& self) {
-                return vector_view(self.cast<const hair::RootDensityMap&>().off_scalp_strands, self);
-            },
+            "off_scalp_strands", vector_getter(&hair::RootDensityMap::off_scalp_strands),
             "Indices of the strands whose root is farther than the tolerance from its triangle.")
         .def_readonly("max_root_distance", &hair::RootDensityMap::max_root_distance, "Head units.")
         .def("__repr__", [](const hair::RootDensityMap& r) {
@@ -664,7 +629,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
                                 return hair::wisp_density(d, hd, s, wisp_id, o);
                             });
         },
-        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"), HAIR_STATISTICS_ARGS,
+        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
+        HAIR_STATISTICS_ARGS,
         with_options("DensityFigures of one wisp of generated hair.").c_str());
     m.def(
         "style_density",
@@ -696,7 +662,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
                                 return hair::wisp_length_histogram(d, hd, s, wisp_id, o);
                             });
         },
-        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"), HAIR_STATISTICS_ARGS,
+        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
+        HAIR_STATISTICS_ARGS,
         with_options("A wisp's member lengths in `bins` bins over [0.90 K, 1.00 K] (head units), "
                      "with the counts expected from its requested truncated Gaussian.")
             .c_str());
@@ -722,7 +689,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
                                 return hair::wisp_offset_profile(d, hd, s, wisp_id, o);
                             });
         },
-        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"), HAIR_STATISTICS_ARGS,
+        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
+        HAIR_STATISTICS_ARGS,
         with_options("OffsetProfile of a wisp's members per control point index.").c_str());
     m.def(
         "style_offset_profile",
@@ -744,7 +712,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
                                 return hair::wisp_root_density_map(d, hd, s, wisp_id, o);
                             });
         },
-        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"), HAIR_STATISTICS_ARGS,
+        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
+        HAIR_STATISTICS_ARGS,
         with_options("A wisp's roots per triangle over its own triangles, each on the triangle "
                      "it was sampled on.")
             .c_str());
@@ -769,7 +738,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
                                 return hair::wisp_statistics(d, hd, s, wisp_id, o);
                             });
         },
-        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"), HAIR_STATISTICS_ARGS,
+        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
+        HAIR_STATISTICS_ARGS,
         with_options("Every figure of one wisp (WispStatistics).").c_str());
     m.def(
         "style_statistics",

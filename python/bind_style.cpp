@@ -522,7 +522,8 @@ void bind_style(py::module_& m)
         .def_static(
             "load",
             [](const fs::path& path) {
-                auto style = std::make_shared<Style>(Style{hair::load_style(path.string()), path.string(), {}, {}});
+                auto style = std::make_shared<Style>(
+                    Style{hair::load_style(path.string()), path.string(), {}, {}});
                 style->loaded = std::make_shared<const hair::StyleDocument>(style->doc);
                 style->loaded_sha256 = hair::sha256_file(path.string());
                 return style;

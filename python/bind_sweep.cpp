@@ -23,10 +23,9 @@ namespace {
 std::string parameter_names()
 {
     std::string names;
-    for (const hair::SweepParameter p :
-         {hair::SweepParameter::Density, hair::SweepParameter::LengthSd, hair::SweepParameter::MaxOffset,
-          hair::SweepParameter::OffsetGrowth, hair::SweepParameter::ShapeVariation,
-          hair::SweepParameter::SamplesPerSegment})
+    using P = hair::SweepParameter;
+    for (const P p : {P::Density, P::LengthSd, P::MaxOffset, P::OffsetGrowth, P::ShapeVariation,
+                      P::SamplesPerSegment})
         names += (names.empty() ? "" : ", ") + std::string(hair::to_string(p));
     return names;
 }
@@ -183,7 +182,9 @@ void bind_sweep(py::module_& m)
         m, "ParameterRange",
         "One varied parameter: a target and an inclusive range START:STOP:STEP (or one value); "
         "str() is its canonical text.")
-        .def(py::init([](const std::string& text) { return hair::parse_parameter_range(text, "range"); }),
+        .def(py::init([](const std::string& text) {
+                 return hair::parse_parameter_range(text, "range");
+             }),
              py::arg("text"),
              "Parses WISP.PARAM=START:STOP:STEP or WISP.PARAM=VALUE (parse_parameter_range).")
         .def_readonly("target", &hair::ParameterRange::target)
@@ -298,7 +299,8 @@ void bind_sweep(py::module_& m)
 
     m.def(
         "apply_parameter",
-        [](Style& style, const TargetArg& target, double value, const std::optional<std::string>& where) {
+        [](Style& style, const TargetArg& target, double value,
+           const std::optional<std::string>& where) {
             const hair::ParameterTarget t = target_of(target);
             hair::apply_parameter(style.doc, hair::ParameterSetting{t, value},
                                   where.value_or(hair::to_string(t)));
@@ -318,16 +320,22 @@ void bind_sweep(py::module_& m)
         "A copy of `style` with the settings (a run's) applied in order.");
     m.def(
         "varied_wisps",
-        [](const std::vector<TargetArg>& targets) { return hair::varied_wisps(targets_of(targets)); },
+        [](const std::vector<TargetArg>& targets) {
+            return hair::varied_wisps(targets_of(targets));
+        },
         py::arg("targets"), "The wisp ids the targets name (not `all`), each once, in order.");
     m.def(
         "sweep_row_columns",
-        [](const std::vector<TargetArg>& targets) { return hair::sweep_row_columns(targets_of(targets)); },
+        [](const std::vector<TargetArg>& targets) {
+            return hair::sweep_row_columns(targets_of(targets));
+        },
         py::arg("targets"),
         "The column names of the rows of a sweep with these range targets (docs/experiments.md).");
     m.def(
         "sweep_csv_header",
-        [](const std::vector<TargetArg>& targets) { return hair::sweep_csv_header(targets_of(targets)); },
+        [](const std::vector<TargetArg>& targets) {
+            return hair::sweep_csv_header(targets_of(targets));
+        },
         py::arg("targets"), "The CSV header line of sweep_row_columns, with its newline.");
 
     py::class_<hair::SweepWispFigures>(m, "SweepWispFigures", "The figures of one varied wisp in a row.")

@@ -143,6 +143,24 @@ py::array field_view(const std::vector<S>& v, T S::*field, py::handle owner)
                          {static_cast<py::ssize_t>(sizeof(S))}, owner);
 }
 
+//! A property getter of `Owner`: the read-only view of its vector `values`.
+template <class Owner, class T> auto vector_getter(std::vector<T> Owner::*values)
+{
+    return [values](const py::object& self) {
+        return vector_view(self.cast<const Owner&>().*values, self);
+    };
+}
+
+//! A property getter of `Owner`: the read-only view of `field` of every element of its vector
+//! `values` (e.g. the triangle indices of a RootDensityMap's per-triangle structs).
+template <class Owner, class S, class T>
+auto field_getter(std::vector<S> Owner::*values, T S::*field)
+{
+    return [values, field](const py::object& self) {
+        return field_view(self.cast<const Owner&>().*values, field, self);
+    };
+}
+
 //! A read-only numpy copy of `values` (for data that may change under a view).
 template <class T> py::array readonly_copy(const std::vector<T>& values)
 {
