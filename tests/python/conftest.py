@@ -4,6 +4,7 @@ ctest puts the built module on PYTHONPATH and names the hairgen binary in $HAIRG
 """
 
 import os
+import subprocess
 
 import pytest
 
@@ -76,8 +77,6 @@ def small_hair(small_style_pristine, small_head):
 
 def run_hairgen(hairgen, *args, cwd):
     """Runs hairgen, returning the completed process; fails the test with its output otherwise."""
-    import subprocess
-
     p = subprocess.run([hairgen, *map(str, args)], cwd=cwd, capture_output=True, text=True)
     assert p.returncode == 0, f"hairgen {' '.join(map(str, args))}: exit {p.returncode}\n{p.stderr}"
     return p
