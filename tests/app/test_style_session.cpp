@@ -420,6 +420,38 @@ private slots:
         QVERIFY(!again.isDirty());
     }
 
+    void aFailedSaveThrowsAndKeepsTheDocumentOpenAndUnsaved()
+    {
+        StyleSession& s = *session_;
+        QVERIFY(s.createWisp(scalpTriangles(0, 5)));
+        QTemporaryDir dir;
+        const QString good = dir.filePath("good.json");
+        s.saveStyle(good);
+        QVERIFY(s.renameWisp(s.document().wisps[0].id, "changed"));
+        QVERIFY(s.isDirty());
+        const hair::StyleDocument before = s.document();
+        QSignalSpy paths(&s, &StyleSession::filePathChanged);
+        // Path gone; a folder in the way.
+        for (const QString& bad : {dir.filePath("gone/x.json"), dir.path()})
+        {
+            try
+            {
+                s.saveStyle(bad);
+                QFAIL("no exception");
+            }
+            catch (const hair::IOException& e)
+            {
+                QVERIFY2(QString(e.what()).contains(bad), e.what());
+            }
+            QVERIFY(s.isDirty());
+            QCOMPARE(s.filePath(), good);
+            QVERIFY(s.document() == before);
+        }
+        QCOMPARE(paths.count(), 0);
+        // The file on disk is still the last good save.
+        QVERIFY(hair::load_style(good.toStdString()).wisps[0].name != "changed");
+    }
+
     void aDragBackToItsStartLeavesNoUndoStep()
     {
         StyleSession& s = *session_;
@@ -683,6 +715,28 @@ private slots:
         QCOMPARE(s.undoStack()->count(), 1);
         s.setWispVisible(a, true);
         QVERIFY(s.isWispVisible(a));
+    }
+
+    void styleStrandsAreTheStyleGenerationInDocumentOrder()
+    {
+        const std::uint32_t a = *session_->createWisp(scalpTriangles(0, 30));
+        const std::uint32_t b = *session_->createWisp(scalpTriangles(40, 12));
+        const std::uint32_t c = *session_->createWisp(scalpTriangles(70, 20));
+        QVERIFY(session_->deleteWisp(b)); // a gap in the ids
+        hair::DistributionParams p = session_->wisp(c)->params;
+        p.density = 300.0;
+        QVERIFY(session_->setParams(c, p));
+        const hair::HairStrands all = session_->styleStrands();
+        hair::HairStrands expected;
+        hair::generate_style(session_->document(), session_->head(), expected);
+        QCOMPARE(all.strand_offsets, expected.strand_offsets);
+        QCOMPARE(all.lengths, expected.lengths);
+        QCOMPARE(all.points, expected.points);
+        QCOMPARE(all.wisps.size(), std::size_t{2});
+        QCOMPARE(all.wisps[0].wisp_id, a);
+        QCOMPARE(all.wisps[1].wisp_id, c);
+        QCOMPARE(all.wisps[1].first_strand, all.wisps[0].strand_count);
+        QCOMPARE(all.strand_count(), session_->totalStrandCount());
     }
 
     void openingTheDemoStyleGeneratesEveryWisp()
