@@ -433,6 +433,18 @@ void bind_results(py::module_& m)
                       "Compare its slope with params['offset_growth'].")
         .def_readonly("root_density", &hair::WispStatistics::root_density,
                       "Over the wisp's triangles.")
+        .def("to_csv", &hair::wisp_statistics_csv,
+             "The wisp's rows of the style's CSV table, with its header (the statistics dock's "
+             "wisp export).")
+        .def(
+            "write",
+            [](const hair::WispStatistics& w, const fs::path& path) {
+                py::gil_scoped_release release;
+                hair::write_wisp_statistics_csv(w, path.string());
+            },
+            py::arg("path"),
+            "Writes to_csv() to a .csv file.\n\nRaises InvalidInputError for another extension, "
+            "IOError when writing fails.")
         .def("__repr__", [](const hair::WispStatistics& w) {
             return "<hairstudio.WispStatistics wisp " + std::to_string(w.wisp_id) + ": " +
                    std::to_string(w.density.strand_count) + " strands>";

@@ -63,6 +63,24 @@ def test_json_and_csv_bytes_equal_hairgen_stats_with_its_record(
     assert stats.to_json(record=record.replace('"csv"', '"json"')) != stats.to_json()
 
 
+def test_a_wisps_csv_is_its_slice_of_the_style_table(seeded, small_style_pristine, small_head, tmp_path):
+    hair, stats = seeded
+    header, *rows = stats.to_csv().splitlines(keepends=True)
+    for w in stats.wisps:
+        mine = [r for r in rows if r.startswith(f"wisp,{w.wisp_id},")]
+        assert w.to_csv() == header + "".join(mine)
+    # Alone, as generate_wisp makes it (first_strand is then 0), it is written the same way.
+    alone = hs.wisp_statistics(small_style_pristine, small_head,
+                               hs.generate_wisp(small_style_pristine, 101, small_head, seed=7),
+                               101, bins=12)
+    alone.write(tmp_path / "w.csv")
+    assert (tmp_path / "w.csv").read_text() == alone.to_csv()
+    assert alone.to_csv().replace(",first_strand,,0\n", "") == \
+        stats.wisp(101).to_csv().replace(f",first_strand,,{stats.wisp(101).first_strand}\n", "")
+    with pytest.raises(hs.InvalidInputError):
+        alone.write(tmp_path / "w.json")
+
+
 def test_without_a_record_the_json_differs_only_by_the_provenance_object(seeded, cli_stats, tmp_path):
     _, stats = seeded
     stats.write(tmp_path / "plain.json")
