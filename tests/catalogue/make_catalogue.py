@@ -467,8 +467,8 @@ def catalogue():
     entry("style/wrong_format.json", "style", "DocumentException", "not a Hair Studio style",
           "format 'blender-hair'", js(with_path(base, ["format"], "blender-hair")))
     entry("style/version_newer.json", "style", "DocumentException",
-          "supporting format version 2", "version 2, newer than this build reads",
-          js(with_path(base, ["version"], 2)))
+          "supporting format version 99", "version 99, newer than this build reads",
+          js(with_path(base, ["version"], 99)))
     entry("style/version_string.json", "style", "DocumentException",
           "version: must be an integer", "version \"1\" (a string)",
           js(with_path(base, ["version"], "1")))

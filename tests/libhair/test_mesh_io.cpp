@@ -273,7 +273,7 @@ TEST(MeshIo, RejectsOutOfRangeIndicesNamingThePolygon)
     TempDir dir;
     write_file(dir.file("oor.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 4\n");
     EXPECT_THROW(load_mesh(dir.file("oor.obj")), MeshException);
-    EXPECT_NE(message_of(dir.file("oor.obj")).find("polygon 1"), std::string::npos)
+    EXPECT_NE(message_of(dir.file("oor.obj")).find("face 1"), std::string::npos)
         << message_of(dir.file("oor.obj"));
 
     write_file(dir.file("far.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 99\n");

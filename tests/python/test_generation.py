@@ -235,7 +235,7 @@ def test_bad_generation_arguments_are_refused(smooth, head):
 
 def test_a_generation_over_the_memory_budget_is_refused_with_the_estimate(smooth, head):
     with pytest.raises(hs.InvalidInputError,
-                       match=r"over the memory budget of 1.00 MiB \(1048576 bytes.*estimate") as e:
+                       match=r"estimate: .*over the memory budget of 1.00 MiB \(1048576 bytes") as e:
         hs.generate(smooth, head, memory_budget=1 << 20)
     assert "estimate: " in str(e.value)
     hair = hs.generate_wisp(smooth, 0, head, memory_budget=1 << 20)  # one wisp fits
