@@ -239,39 +239,55 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
         std::vector<Property> properties;
     };
 
-    const std::string_view text(bytes.data(), bytes.size());
-    const std::size_t end = text.find("end_header");
-    if (text.rfind("ply", 0) != 0 || end == std::string::npos)
-        throw IOException(path + ": not a PLY file (missing 'ply' magic or 'end_header')");
-    std::size_t body = text.find('\n', end);
-    if (body == std::string::npos)
-        throw IOException(path + ": PLY header is not terminated by a newline");
-    ++body;
-
-    std::istringstream header(std::string(text.substr(0, end)));
-    std::string line;
+    // The header is parsed line by line exactly as CGAL's reader parses it (so that both see the
+    // same elements): line 1 starts with "ply", line 2 is the format line whatever its first
+    // word, then the first word of each line says what it is, up to a line starting with
+    // "end_header"; the data starts after that line.
+    std::size_t pos = 0;
+    std::size_t number = 0;
     bool binary = false;
     bool big_endian = false;
+    bool ended = false;
     std::vector<Element> elements;
-    while (std::getline(header, line))
+    while (pos < bytes.size() && !ended)
     {
+        std::size_t eol = pos;
+        while (eol < bytes.size() && bytes[eol] != '\n')
+            ++eol;
+        const std::string line(bytes.data() + pos, eol - pos);
+        pos = eol + 1;
+        ++number;
         std::istringstream words(line);
         std::string key;
-        words >> key;
-        if (key == "format")
+        if (number == 1)
         {
-            std::string kind;
-            words >> kind;
+            if (!(words >> key) || key != "ply")
+                throw IOException(path + ": not a PLY file (no 'ply' on the first line)");
+            continue;
+        }
+        if (number == 2)
+        {
+            std::string kind, version;
+            if (!(words >> key >> kind >> version) ||
+                (kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian"))
+                throw IOException(path + ":2: bad PLY format line '" + printable(line, 80) +
+                                  "' (expected 'format ascii|binary_little_endian|"
+                                  "binary_big_endian 1.0')");
             binary = kind != "ascii";
             big_endian = kind == "binary_big_endian";
+            continue;
         }
+        if (!(words >> key))
+            throw IOException(path + ":" + std::to_string(number) + ": empty line in the PLY header");
+        if (key == "end_header")
+            ended = true;
         else if (key == "element")
         {
             Element e;
             long long count = -1;
             words >> e.name >> count;
             if (!words || count < 0)
-                throw IOException(path + ": bad PLY header line '" + printable(line) + "'");
+                throw IOException(path + ": bad PLY header line '" + printable(line, 80) + "'");
             e.count = static_cast<std::size_t>(count);
             elements.push_back(e);
         }
@@ -280,9 +296,9 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
             // CGAL's reader adds a property to its last element without looking (undefined
             // behaviour before the first element; found by fuzzing).
             if (elements.empty())
-                throw IOException(path + ": PLY property before any element: '" + printable(line) +
-                                  "'");
-            std::string type;
+                throw IOException(path + ": PLY property before any element: '" +
+                                  printable(line, 80) + "'");
+            std::string type, name;
             words >> type;
             Property p;
             if (type == "list")
@@ -292,17 +308,24 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
                 p.count_size = ply_type_size(count_type);
                 p.size = ply_type_size(item_type);
                 if (p.count_size == 0 || p.size == 0)
-                    throw IOException(path + ": unknown PLY type in '" + printable(line) + "'");
+                    throw IOException(path + ": unknown PLY type in '" + printable(line, 80) + "'");
             }
             else
             {
                 p.size = ply_type_size(type);
                 if (p.size == 0)
-                    throw IOException(path + ": unknown PLY type in '" + printable(line) + "'");
+                    throw IOException(path + ": unknown PLY type in '" + printable(line, 80) + "'");
             }
+            if (!(words >> name))
+                throw IOException(path + ": PLY property without a name: '" + printable(line, 80) +
+                                  "'");
             elements.back().properties.push_back(p);
         }
     }
+    if (!ended)
+        throw IOException(path + ": not a PLY file (no 'end_header' line)");
+    const std::size_t body = std::min(pos, bytes.size());
+
     PlyCounts counts;
     const std::size_t n = bytes.size();
     for (const Element& e : elements)
@@ -324,7 +347,7 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
                               "the file's " + std::to_string(n) + " bytes can hold");
     }
 
-    std::size_t pos = body;
+    pos = body;
     if (!binary)
     {
         // ASCII: one token per property, a list's count then its items.
