@@ -22,7 +22,6 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/exceptions.h>
 #include <CGAL/IO/OBJ.h>
-#include <CGAL/IO/PLY.h>
 #include <CGAL/IO/STL.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 
@@ -93,12 +92,6 @@ std::size_t ply_type_size(const std::string& type)
         return 8;
     return 0;
 }
-
-struct PlyCounts
-{
-    std::size_t vertices{0};
-    std::size_t faces{0};
-};
 
 bool is_space(char c)
 {
@@ -220,17 +213,25 @@ public:
 };
 thread_local std::size_t SoupPolygon::limit = 0;
 
-// CGAL's PLY reader stops quietly at the end of the bytes and can hand back a partial soup, loops
-// over every item an element declares (pushing a point per vertex even when the vertex has no
-// properties) and sizes lists from their stated counts; so walk the declared elements ourselves,
-// binary or ASCII, and refuse a file shorter or longer than its header says. Returns the
-// declared vertex and face counts, to compare with what CGAL read.
-PlyCounts check_ply_header(const std::string& path, const std::vector<char>& bytes)
+// PLY, read here rather than with CGAL: fuzzing found CGAL 5.5's PLY reader dereferencing null
+// pointers for property types it does not expect (integer coordinates, a property before any
+// element), sizing lists from unchecked counts (16 GB for one ASCII list count), pushing a point
+// per declared vertex whatever the bytes, and reading headers differently from any check made
+// before it. The subset read: `format ascii|binary_little_endian|binary_big_endian 1.0`; every
+// element's items walked (each property's value, a list's count then its items); the positions
+// of `vertex` (or `vertices`) elements from their x, y, z properties (any numeric type); the
+// index lists of `face` (or `faces`) elements from their `vertex_indices` (or `vertex_index`)
+// list of integers; everything else skipped. ASCII values are whitespace-separated and must read
+// whole as their type. The file must end with its last element (padding with NULs or
+// whitespace aside).
+void read_ply(const std::string& path, const std::vector<char>& bytes, std::vector<Point>& points,
+              std::vector<SoupPolygon>& polygons)
 {
     struct Property
     {
-        std::size_t size{0};        // fixed size, or the item size of a list
-        std::size_t count_size{0};  // > 0 for a list
+        std::string type;           // the scalar type (a list's item type)
+        std::string count_type;     // a list's count type; empty for a scalar
+        std::string name;
     };
     struct Element
     {
@@ -239,10 +240,8 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
         std::vector<Property> properties;
     };
 
-    // The header is parsed line by line exactly as CGAL's reader parses it (so that both see the
-    // same elements): line 1 starts with "ply", line 2 is the format line whatever its first
-    // word, then the first word of each line says what it is, up to a line starting with
-    // "end_header"; the data starts after that line.
+    // The header, line by line: "ply", the format line, then element, property, comment and
+    // obj_info lines (other words are skipped) up to "end_header".
     std::size_t pos = 0;
     std::size_t number = 0;
     bool binary = false;
@@ -259,6 +258,7 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
         ++number;
         std::istringstream words(line);
         std::string key;
+        const std::string where = path + ":" + std::to_string(number) + ": ";
         if (number == 1)
         {
             if (!(words >> key) || key != "ply")
@@ -268,9 +268,9 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
         if (number == 2)
         {
             std::string kind, version;
-            if (!(words >> key >> kind >> version) ||
+            if (!(words >> key >> kind >> version) || key != "format" ||
                 (kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian"))
-                throw IOException(path + ":2: bad PLY format line '" + printable(line, 80) +
+                throw IOException(where + "bad PLY format line '" + printable(line, 80) +
                                   "' (expected 'format ascii|binary_little_endian|"
                                   "binary_big_endian 1.0')");
             binary = kind != "ascii";
@@ -278,7 +278,7 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
             continue;
         }
         if (!(words >> key))
-            throw IOException(path + ":" + std::to_string(number) + ": empty line in the PLY header");
+            continue; // a blank line
         if (key == "end_header")
             ended = true;
         else if (key == "element")
@@ -287,159 +287,189 @@ PlyCounts check_ply_header(const std::string& path, const std::vector<char>& byt
             long long count = -1;
             words >> e.name >> count;
             if (!words || count < 0)
-                throw IOException(path + ": bad PLY header line '" + printable(line, 80) + "'");
+                throw IOException(where + "bad PLY header line '" + printable(line, 80) + "'");
             e.count = static_cast<std::size_t>(count);
             elements.push_back(e);
         }
         else if (key == "property")
         {
-            // CGAL's reader adds a property to its last element without looking (undefined
-            // behaviour before the first element; found by fuzzing).
             if (elements.empty())
-                throw IOException(path + ": PLY property before any element: '" +
+                throw IOException(where + "PLY property before any element: '" +
                                   printable(line, 80) + "'");
-            std::string type, name;
-            words >> type;
             Property p;
-            if (type == "list")
-            {
-                std::string count_type, item_type;
-                words >> count_type >> item_type;
-                p.count_size = ply_type_size(count_type);
-                p.size = ply_type_size(item_type);
-                if (p.count_size == 0 || p.size == 0)
-                    throw IOException(path + ": unknown PLY type in '" + printable(line, 80) + "'");
-            }
-            else
-            {
-                p.size = ply_type_size(type);
-                if (p.size == 0)
-                    throw IOException(path + ": unknown PLY type in '" + printable(line, 80) + "'");
-            }
-            if (!(words >> name))
-                throw IOException(path + ": PLY property without a name: '" + printable(line, 80) +
+            words >> p.type;
+            if (p.type == "list")
+                words >> p.count_type >> p.type;
+            if (ply_type_size(p.type) == 0 ||
+                (!p.count_type.empty() && (ply_type_size(p.count_type) == 0 ||
+                                           p.count_type.find("float") != std::string::npos ||
+                                           p.count_type == "double")))
+                throw IOException(where + "unknown PLY type in '" + printable(line, 80) + "'");
+            if (!(words >> p.name))
+                throw IOException(where + "PLY property without a name: '" + printable(line, 80) +
                                   "'");
+            for (const Property& q : elements.back().properties)
+                if (q.name == p.name)
+                    throw IOException(where + "PLY element '" + printable(elements.back().name) +
+                                      "' has two properties named '" + printable(p.name) + "'");
             elements.back().properties.push_back(p);
         }
     }
     if (!ended)
         throw IOException(path + ": not a PLY file (no 'end_header' line)");
-    const std::size_t body = std::min(pos, bytes.size());
-
-    PlyCounts counts;
+    pos = std::min(pos, bytes.size());
     const std::size_t n = bytes.size();
-    for (const Element& e : elements)
-    {
-        if (e.name == "vertex" || e.name == "vertices")
-            counts.vertices = e.count;
-        else if (e.name == "face" || e.name == "faces")
-            counts.faces = e.count;
-        // CGAL loops over every declared item, properties or not (and pushes a point per vertex);
-        // items with properties are checked against the bytes below.
-        if (!e.properties.empty())
-            continue;
-        if (e.count > 0 && (e.name == "vertex" || e.name == "face"))
-            throw IOException(path + ": PLY element '" + e.name + "' declares " +
-                              std::to_string(e.count) + " items without any property");
-        if (e.count > n)
-            throw IOException(path + ": PLY element '" + printable(e.name) + "' declares " +
-                              std::to_string(e.count) + " items without properties, more than " +
-                              "the file's " + std::to_string(n) + " bytes can hold");
-    }
 
-    pos = body;
-    if (!binary)
-    {
-        // ASCII: one token per property, a list's count then its items.
-        Tokens tokens(bytes, body, false);
-        for (const Element& e : elements)
+    const auto is_float = [](const std::string& t) {
+        return t == "float" || t == "float32" || t == "double" || t == "float64";
+    };
+    Tokens tokens(bytes, pos, false);
+    // The next value of `type`: as a double (exact for every PLY integer type).
+    const auto value = [&](const std::string& type, const Element& e, std::size_t item) -> double {
+        const auto truncated = [&] {
+            return IOException(path + ": truncated " + std::string(binary ? "binary" : "ASCII") +
+                               " PLY: element '" + printable(e.name) + "' declares " +
+                               std::to_string(e.count) + " items but the file ends in item " +
+                               std::to_string(item));
+        };
+        if (!binary)
         {
-            if (e.properties.empty())
-                continue;
-            if (e.count > tokens.remaining())
-                throw IOException(path + ": truncated ASCII PLY: element '" + printable(e.name) +
-                                  "' declares " + std::to_string(e.count) + " items but only " +
-                                  std::to_string(tokens.remaining()) + " bytes remain");
-            const auto truncated = [&](std::size_t item) {
-                return IOException(path + ": truncated ASCII PLY: element '" + printable(e.name) +
-                                   "' declares " + std::to_string(e.count) +
-                                   " items but the file ends in item " + std::to_string(item));
-            };
-            for (std::size_t item = 0; item < e.count; ++item)
-                for (const Property& p : e.properties)
-                {
-                    const std::string_view token = tokens.next();
-                    if (token.empty())
-                        throw truncated(item);
-                    if (p.count_size == 0)
-                        continue;
-                    const std::optional<std::uint64_t> count = unsigned_token(token);
-                    if (!count)
-                        throw IOException(path + ": ASCII PLY element '" + printable(e.name) +
-                                          "' item " + std::to_string(item) + ": list count '" +
-                                          printable(token) + "' is not a non-negative integer");
-                    if (*count > tokens.remaining())
-                        throw truncated(item);
-                    for (std::uint64_t k = 0; k < *count; ++k)
-                        if (tokens.next().empty())
-                            throw truncated(item);
-                }
+            const std::string_view token = tokens.next();
+            if (token.empty())
+                throw truncated();
+            if (is_float(type))
+            {
+                const std::optional<double> v = number_token(token);
+                if (v)
+                    return *v;
+            }
+            else
+            {
+                long long v = 0;
+                const auto r = std::from_chars(token.data(), token.data() + token.size(), v);
+                if (r.ec == std::errc() && r.ptr == token.data() + token.size())
+                    return static_cast<double>(v);
+            }
+            throw IOException(path + ": ASCII PLY element '" + printable(e.name) + "' item " +
+                              std::to_string(item) + ": '" + printable(token) +
+                              "' is not a number of type " + type);
         }
-        return counts;
-    }
+        const std::size_t size = ply_type_size(type);
+        if (n - pos < size)
+            throw truncated();
+        unsigned char b[8];
+        for (std::size_t k = 0; k < size; ++k)
+            b[k] = static_cast<unsigned char>(bytes[pos + (big_endian ? size - 1 - k : k)]);
+        pos += size;
+        std::uint64_t u = 0;
+        for (std::size_t k = size; k-- > 0;)
+            u = (u << 8) | b[k];
+        if (type == "float" || type == "float32")
+            return std::bit_cast<float>(static_cast<std::uint32_t>(u));
+        if (type == "double" || type == "float64")
+            return std::bit_cast<double>(u);
+        const bool is_signed = type == "char" || type == "int8" || type == "short" ||
+                               type == "int16" || type == "int" || type == "int32";
+        if (is_signed && size < 8 && (u >> (8 * size - 1)) != 0)
+            return static_cast<double>(static_cast<std::int64_t>(u) - (std::int64_t{1} << (8 * size)));
+        return static_cast<double>(u);
+    };
 
     for (const Element& e : elements)
     {
-        // An element without properties takes no bytes. Every item with properties takes at
-        // least one byte, so a count beyond the bytes left is truncated without looking further.
+        const bool vertices = e.name == "vertex" || e.name == "vertices";
+        const bool faces = e.name == "face" || e.name == "faces";
         if (e.properties.empty())
-            continue;
-        if (e.count > n - std::min(pos, n))
-            throw IOException(path + ": truncated binary PLY: element '" + printable(e.name) +
-                              "' declares " + std::to_string(e.count) + " items but only " +
-                              std::to_string(n - std::min(pos, n)) + " bytes remain");
+        {
+            if (e.count > 0 && (vertices || faces))
+                throw IOException(path + ": PLY element '" + e.name + "' declares " +
+                                  std::to_string(e.count) + " items without any property");
+            continue; // takes no bytes, whatever it declares
+        }
+        // Every item takes at least one byte: a count beyond the bytes left cannot be right, and
+        // nothing is reserved from it before this.
+        const std::size_t left = binary ? n - pos : tokens.remaining();
+        if (e.count > left)
+            throw IOException(path + ": truncated " + std::string(binary ? "binary" : "ASCII") +
+                              " PLY: element '" + printable(e.name) + "' declares " +
+                              std::to_string(e.count) + " items but only " + std::to_string(left) +
+                              " bytes remain");
+        std::size_t coordinate[3] = {SIZE_MAX, SIZE_MAX, SIZE_MAX};
+        std::size_t indices = SIZE_MAX;
+        for (std::size_t k = 0; k < e.properties.size(); ++k)
+        {
+            const Property& p = e.properties[k];
+            if (vertices && p.count_type.empty() && (p.name == "x" || p.name == "y" || p.name == "z"))
+                coordinate[p.name[0] - 'x'] = k;
+            if (faces && !p.count_type.empty() && indices == SIZE_MAX &&
+                (p.name == "vertex_indices" || p.name == "vertex_index"))
+                indices = k;
+        }
+        if (vertices && (coordinate[0] == SIZE_MAX || coordinate[1] == SIZE_MAX ||
+                         coordinate[2] == SIZE_MAX))
+            throw IOException(path + ": PLY element '" + e.name +
+                              "' lacks a scalar x, y or z property");
+        if (faces && indices == SIZE_MAX)
+            throw IOException(path + ": PLY element '" + e.name +
+                              "' has no 'vertex_indices' list");
+        if (faces && is_float(e.properties[indices].type))
+            throw IOException(path + ": PLY element '" + e.name + "' lists its vertex indices as " +
+                              e.properties[indices].type + ", not integers");
+        if (vertices)
+            points.reserve(points.size() + e.count);
+        if (faces)
+            polygons.reserve(polygons.size() + e.count);
+        double xyz[3] = {0.0, 0.0, 0.0};
         for (std::size_t item = 0; item < e.count; ++item)
         {
-            for (const Property& p : e.properties)
+            for (std::size_t k = 0; k < e.properties.size(); ++k)
             {
-                if (p.count_size == 0)
+                const Property& p = e.properties[k];
+                if (p.count_type.empty())
                 {
-                    pos += p.size;
+                    const double v = value(p.type, e, item);
+                    for (int c = 0; c < 3; ++c)
+                        if (coordinate[c] == k)
+                            xyz[c] = v;
                     continue;
                 }
-                if (pos + p.count_size > n)
+                const double count = value(p.count_type, e, item);
+                const std::size_t room = binary ? n - pos : tokens.remaining();
+                if (count < 0.0 || count > static_cast<double>(room))
+                    throw IOException(path + ": truncated " + std::string(binary ? "binary" : "ASCII") +
+                                      " PLY: element '" + printable(e.name) + "' item " +
+                                      std::to_string(item) + " declares a list of " +
+                                      std::to_string(static_cast<long long>(count)) +
+                                      " values, more than the file has left");
+                const auto size = static_cast<std::size_t>(count);
+                SoupPolygon* polygon = nullptr;
+                if (k == indices)
                 {
-                    pos = n + 1;
-                    break;
+                    polygon = &polygons.emplace_back();
+                    polygon->resize(size);
                 }
-                std::uint64_t count = 0;
-                for (std::size_t b = 0; b < p.count_size; ++b)
+                for (std::size_t j = 0; j < size; ++j)
                 {
-                    const std::size_t at = big_endian ? b : p.count_size - 1 - b;
-                    count = (count << 8) | static_cast<unsigned char>(bytes[pos + at]);
+                    const double v = value(p.type, e, item);
+                    if (polygon)
+                        // Negative indices wrap to huge ones, refused (with their sign) by the
+                        // range check after reading.
+                        (*polygon)[j] = static_cast<std::size_t>(static_cast<long long>(v));
                 }
-                // A count this large cannot fit; comparing first keeps the sum from overflowing.
-                if (count > n)
-                {
-                    pos = n + 1;
-                    break;
-                }
-                pos += p.count_size + static_cast<std::size_t>(count) * p.size;
             }
-            if (pos > n)
-                throw IOException(path + ": truncated binary PLY: element '" + printable(e.name) +
-                                  "' declares " + std::to_string(e.count) +
-                                  " items but the file ends in item " + std::to_string(item));
+            if (vertices)
+                points.emplace_back(xyz[0], xyz[1], xyz[2]);
         }
     }
     // Data after the last element means the header's counts do not describe the file (padding
     // with NULs or a line end, which some writers add, is tolerated).
-    if (std::any_of(bytes.begin() + static_cast<std::ptrdiff_t>(pos), bytes.end(),
+    const std::size_t end = binary ? pos : tokens.position();
+    if (std::any_of(bytes.begin() + static_cast<std::ptrdiff_t>(end), bytes.end(),
                     [](char c) { return !is_space(c) && c != '\0'; }))
-        throw IOException(path + ": binary PLY has " + std::to_string(n - pos) +
+        throw IOException(path + ": " + std::string(binary ? "binary" : "ASCII") + " PLY has " +
+                          std::to_string(n - end) +
                           " bytes after its last element (the header's counts do not match the "
                           "data)");
-    return counts;
 }
 
 // Binary or ASCII: an ASCII STL starts with "solid" and is all text; a binary one may start with
@@ -795,7 +825,7 @@ bool read_soup(const std::string& path, Format format, const std::vector<char>& 
         {
         case Format::Obj: return CGAL::IO::read_OBJ(path, points, polygons, quiet);
         case Format::Off: read_off(path, bytes, points, polygons); return true;
-        case Format::Ply: return CGAL::IO::read_PLY(path, points, polygons, quiet);
+        case Format::Ply: read_ply(path, bytes, points, polygons); return true;
         case Format::Stl: return CGAL::IO::read_STL(path, points, polygons, quiet);
         }
     }
@@ -873,10 +903,7 @@ TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report)
     const std::vector<char> bytes = read_bytes(path);
     if (bytes.empty())
         throw MeshException(path + ": no triangles (empty file)");
-    std::optional<PlyCounts> ply_counts;
-    if (format == Format::Ply)
-        ply_counts = check_ply_header(path, bytes);
-    else if (format == Format::Stl)
+    if (format == Format::Stl)
         check_stl(path, bytes);
 
     std::vector<Point> points;
@@ -918,11 +945,6 @@ TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report)
             throw MeshException(path + ": no triangles");
         throw IOException(path + ": malformed " + std::string(format_name(format)) + " file");
     }
-    if (ply_counts && (points.size() != ply_counts->vertices || polygons.size() != ply_counts->faces))
-        throw IOException(path + ": PLY header declares " + std::to_string(ply_counts->vertices) +
-                          " vertices and " + std::to_string(ply_counts->faces) +
-                          " faces, but " + std::to_string(points.size()) + " and " +
-                          std::to_string(polygons.size()) + " were read");
     if (polygons.empty())
         throw MeshException(path + ": no triangles");
     if (points.size() >= std::numeric_limits<std::uint32_t>::max())

@@ -428,11 +428,15 @@ def catalogue():
           "without any property",
           "PLY vertex element of 900 items and no property (CGAL would push a point per item)",
           b"ply\nformat ascii 1.0\nelement vertex 900\nelement face 0\nend_header\n")
-    entry("mesh/ply_element_count_beyond_file.ply", "mesh", "IOException",
-          "more than the file's",
-          "PLY element of 10^15 items without properties (CGAL loops over every item)",
+    entry("mesh/ply_element_count_beyond_file.ply", "mesh", "ok", "triangles=8",
+          "PLY element of 10^15 items without properties (CGAL looped over every one): skipped",
           ply_header(6, 8).replace(b"end_header", b"element junk 1000000000000000\nend_header") +
           ply_body(V, F))
+    int_header = ply_header(6, 8).replace(b"property float", b"property int")
+    entry("mesh/ply_int_coordinates.ply", "mesh", "ok", "triangles=8;outward",
+          "binary PLY with int x, y, z (CGAL's reader dereferenced a null pointer on them)",
+          int_header + b"".join(struct.pack("<3i", *v) for v in V) +
+          b"".join(struct.pack("<B3i", 3, *f) for f in F))
     entry("mesh/ply_ascii_list_count_huge.ply", "mesh", "IOException", "truncated ASCII PLY",
           "ASCII PLY face whose list count is 4,000,000,000",
           ply_ascii(V, F).replace("\n3 ", "\n4000000000 ", 1))
@@ -660,17 +664,18 @@ def catalogue():
 # Files the fuzzers found, committed as they were found: (path, kind, expected, substring,
 # description).
 FUZZ_FINDINGS = [
-    ("fuzz/ply_property_before_element.ply", "mesh", "IOException",
-     "PLY property before any element",
+    ("fuzz/ply_property_before_element.ply", "mesh", "IOException", "bad PLY format line",
      "fuzz_mesh_ply: a property line before any element (undefined behaviour in CGAL's reader)"),
-    ("fuzz/ply_header_read_differently.ply", "mesh", "IOException",
-     "PLY property before any element",
+    ("fuzz/ply_header_read_differently.ply", "mesh", "IOException", "bad PLY format line",
      "fuzz_mesh_ply: line 2 is CGAL's format line whatever its first word: its element unseen"),
-    ("fuzz/ply_oom_no_end_header_line.ply", "mesh", "IOException", "no 'end_header' line",
-     "fuzz_mesh_ply: 'end_header' only inside another line: CGAL read on, pushing 67 million points"),
-    ("fuzz/ply_oom_vertex_without_properties.ply", "mesh", "IOException",
-     "declares 6 items without any property",
-     "fuzz_mesh_ply: headers read differently by CGAL and the check: 67 million points pushed"),
+    ("fuzz/ply_oom_no_end_header_line.ply", "mesh", "IOException", "bad PLY format line",
+     "fuzz_mesh_ply: 'end_header' only inside another line: CGAL read on, an 800 MB point array"),
+    ("fuzz/ply_oom_vertex_without_properties.ply", "mesh", "IOException", "bad PLY format line",
+     "fuzz_mesh_ply: headers read differently by CGAL and the check: an 800 MB point array"),
+    ("fuzz/ply_integer_x_null_pointer.ply", "mesh", "IOException", "has no 'vertex_indices' list",
+     "fuzz_mesh_ply: an int32 x (CGAL's reader dereferenced a null pointer)"),
+    ("fuzz/ply_oom_ascii_list_count.ply", "mesh", "IOException", "two properties named 'ft'",
+     "fuzz_mesh_ply: an ASCII list count of 4,090,000,000 read by CGAL (a 16 GB list buffer)"),
     ("fuzz/off_negative_face_count.off", "mesh", "IOException",
      "vertex count '-1' is not a non-negative integer",
      "fuzz_mesh_off: a face of -1 vertices (undefined behaviour in CGAL's OFF scanner)"),
