@@ -26,13 +26,15 @@ struct MeshLoadReport
 //! soup consistently and then outward (by signed volume about the area centroid, which also works
 //! for neck-open meshes).
 //!
-//! OBJ, PLY and STL are read with CGAL's polygon soup readers, after checks of our own that keep
-//! hostile files from them: a PLY file's elements are walked (binary byte by byte, ASCII token by
-//! token) and must fit the file exactly; an STL file is ASCII when it starts with `solid` and is
-//! all text (then it must end with `endsolid`), else binary of exactly 84 + 50 n bytes; no polygon
-//! may claim more vertices than the file has bytes. OFF (`[ST][C][N][4]OFF`, ASCII or plain
-//! BINARY; positions and faces, the rest skipped) is read here: CGAL 5.5's OFF scanner has
-//! undefined behaviour on negative counts. OBJ and OFF errors name the line.
+//! OBJ and STL are read with CGAL's polygon soup readers, after checks of our own that keep
+//! hostile files from them: an STL file is ASCII when it starts with `solid` and is all text (then
+//! it must end with `endsolid`), else binary of exactly 84 + 50 n bytes (NUL or whitespace padding
+//! aside); no polygon may claim more vertices than the file has bytes. PLY (ASCII and binary:
+//! every element walked; x, y, z of `vertex` of any numeric type; the integer `vertex_indices`
+//! lists of `face`; the file must end with its last element) and OFF (`[ST][C][N][4]OFF`, ASCII or
+//! plain BINARY; positions and faces, the rest skipped) are read here: fuzzing found undefined
+//! behaviour in CGAL 5.5's PLY and OFF readers on hostile files. OBJ, OFF and ASCII PLY errors
+//! name the line or the item.
 //! Nothing is allocated from a count before it is checked against the file's size.
 //! \throw IOException naming the file (and line, element or polygon) when it cannot be opened,
 //! its format is unknown, or its bytes are malformed, truncated or longer than their header says.
