@@ -12,6 +12,9 @@ option(HAIR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HAIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(HAIR_BUILD_APP "Build the VTK widgets and the Qt application" ON)
 option(HAIR_BUILD_PYTHON "Build the Python module hairstudio (pybind11) and its tests" ON)
+option(HAIR_SANITIZE
+  "Build every target with AddressSanitizer (LeakSanitizer included) and UndefinedBehaviorSanitizer"
+  OFF)
 
 set(HAIR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The project's shared/ folder (real heads for tests); tests skip when it is absent")
@@ -33,6 +36,17 @@ find_package(nanoflann REQUIRED)
 # silently breaks exact float32 results. Off for everything we build; the member loop is
 # vectorised by the loop vectoriser, which is unaffected.
 add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
+
+# Sanitizers (the asan preset, scripts/sanitize.sh; docs/reliability.md): for every target, tests,
+# tools and the Python module included. Any undefined behaviour stops the program (no recovery),
+# so a test that meets one fails. The Python module is a shared object loaded by an
+# uninstrumented interpreter: its tests preload the runtime (tests/CMakeLists.txt).
+if(HAIR_SANITIZE)
+  set(HAIR_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
+                           -fno-sanitize-recover=undefined)
+  add_compile_options(${HAIR_SANITIZER_FLAGS})
+  add_link_options(${HAIR_SANITIZER_FLAGS})
+endif()
 
 # Warnings for our own targets only.
 function(hair_target_warnings target)

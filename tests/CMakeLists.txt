@@ -40,6 +40,18 @@ if(HAIR_BUILD_PYTHON)
             --no-plot)
   set_tests_properties(python.pytest python.density_sweep PROPERTIES ENVIRONMENT
     "PYTHONPATH=$<TARGET_FILE_DIR:hairstudio_python>;HAIRGEN=$<TARGET_FILE:hairgen>;PYTHONDONTWRITEBYTECODE=1")
+  if(HAIR_SANITIZE)
+    # The interpreter is not instrumented, so the sanitizer runtimes must come first in its
+    # library list: preload them. Leak detection is off in these processes only: CPython does not
+    # free its own heap at exit, by design, so LeakSanitizer would report the interpreter's
+    # objects (docs/reliability.md); address and undefined-behaviour checks stay on.
+    foreach(runtime asan ubsan)
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${runtime}.so
+                      OUTPUT_VARIABLE HAIR_${runtime}_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+    endforeach()
+    set_tests_properties(python.pytest python.density_sweep PROPERTIES ENVIRONMENT_MODIFICATION
+      "LD_PRELOAD=set:${HAIR_asan_RUNTIME}:${HAIR_ubsan_RUNTIME};ASAN_OPTIONS=string_append::detect_leaks=0")
+  endif()
 endif()
 
 # USD validity: hairgen's .usda export opened and validated by the reference USD library
