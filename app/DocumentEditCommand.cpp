@@ -148,19 +148,38 @@ bool DocumentDelta::changesStrands(const WispChange& change)
 }
 
 DocumentEditCommand::DocumentEditCommand(StyleSession* session, const QString& text,
-                                         DocumentDelta delta, int mergeId)
-    : QUndoCommand(text), session_(session), delta_(std::move(delta)), mergeId_(mergeId)
+                                         DocumentDelta delta, int mergeId,
+                                         std::map<std::uint32_t, hair::HairStrands> prepared)
+    : QUndoCommand(text), session_(session), delta_(std::move(delta)), mergeId_(mergeId),
+      prepared_(std::move(prepared))
 {
 }
 
-void DocumentEditCommand::undo() { session_->applyDelta_(delta_, false); }
+void DocumentEditCommand::undo()
+{
+    if (!session_->applyDelta_(delta_, false, nullptr))
+        session_->loseHistory_();
+}
 
-void DocumentEditCommand::redo() { session_->applyDelta_(delta_, true); }
+void DocumentEditCommand::redo()
+{
+    const bool first = !pushed_;
+    pushed_ = true;
+    const bool applied = session_->applyDelta_(delta_, true, first ? &prepared_ : nullptr);
+    prepared_.clear();
+    if (applied)
+        return;
+    if (first)
+        setObsolete(true); // QUndoStack::push deletes it: nothing happened
+    else
+        session_->loseHistory_();
+}
 
 bool DocumentEditCommand::mergeWith(const QUndoCommand* other)
 {
     const auto* next = dynamic_cast<const DocumentEditCommand*>(other);
-    if (!next || next->mergeId_ != mergeId_ || mergeId_ < 0)
+    // An obsolete `next` failed in its first redo: it changed nothing and must not merge.
+    if (!next || next->mergeId_ != mergeId_ || mergeId_ < 0 || next->isObsolete())
         return false;
     // `next` starts where this one ends: keep our befores, take its afters.
     for (const DocumentDelta::WispChange& change : next->delta_.wisps)

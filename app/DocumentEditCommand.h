@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -8,6 +9,7 @@
 #include <QString>
 #include <QUndoCommand>
 
+#include "libhair/hair_strands.h"
 #include "libhair/style_document.h"
 
 class StyleSession;
@@ -56,15 +58,22 @@ struct DocumentDelta
 //! to the session, which applies it and regenerates only the wisps it names.
 //! Commands with the same id() (>= 0: the session gives each handle drag its own) merge: the
 //! merged step keeps the first one's "before" and takes the last one's "after".
+//! No exception leaves undo() or redo() (QUndoStack is not exception-safe). A first redo (the
+//! push) whose document cannot be built marks the command obsolete, so QUndoStack::push drops it
+//! and the document stays as it was; a later undo or redo that fails so makes the session clear
+//! its history (StyleSession).
 class DocumentEditCommand : public QUndoCommand
 {
 public:
+    //! `prepared`: the strands of the "after" side that the session generated before pushing,
+    //! adopted by the first redo instead of generating them again.
     DocumentEditCommand(StyleSession* session, const QString& text, DocumentDelta delta,
-                        int mergeId = -1);
+                        int mergeId = -1, std::map<std::uint32_t, hair::HairStrands> prepared = {});
 
     void undo() override;
     void redo() override;
     int id() const override { return mergeId_; }
+    void setMergeId(int id) { mergeId_ = id; }
     bool mergeWith(const QUndoCommand* other) override;
 
     const DocumentDelta& delta() const { return delta_; }
@@ -73,4 +82,6 @@ private:
     StyleSession* session_;
     DocumentDelta delta_;
     int mergeId_;
+    std::map<std::uint32_t, hair::HairStrands> prepared_;
+    bool pushed_{false}; //!< redo has run once
 };

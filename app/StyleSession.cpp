@@ -109,8 +109,10 @@ QString StyleSession::defaultStylePath()
 
 // --- documents ---
 
-std::map<std::uint32_t, hair::HairStrands> StyleSession::generateAll_(
-    const hair::StyleDocument& doc, const hair::Head& head, double fraction, const Progress& progress)
+StyleSession::StrandsById StyleSession::generateAll_(const hair::StyleDocument& doc,
+                                                     const hair::Head& head, double fraction,
+                                                     const Progress& progress,
+                                                     std::uint64_t maxPoints)
 {
     // One single-threaded generate_wisp per wisp, the wisps shared out over the cores. Measured
     // on the 394-wisp demo style (release, 2 cores): ~40 ms, against ~65 ms for generate_wisp
@@ -159,6 +161,7 @@ std::map<std::uint32_t, hair::HairStrands> StyleSession::generateAll_(
                 hair::GenerationOptions options;
                 options.strand_fraction = fraction;
                 options.threads = 1;
+                options.max_points = maxPoints;
                 double reported = 0.0;
                 if (progress)
                     options.progress = [&](double f) {
@@ -201,6 +204,7 @@ void StyleSession::reset_(std::shared_ptr<hair::Head> head, hair::StyleDocument 
                           double generationMs)
 {
     undo_.clear();
+    historyLost_ = false; // a pending clear of a lost history has nothing left to clear
     head_ = std::move(head);
     doc_ = std::move(doc);
     strands_ = std::move(strands);
@@ -386,22 +390,53 @@ void StyleSession::setPreviewing(bool on)
         }
 }
 
-void StyleSession::regenerate_(std::uint32_t id)
+void StyleSession::generateInto_(const hair::StyleDocument& doc, std::uint32_t id,
+                                 hair::HairStrands& out)
 {
+    if (!spare_.empty())
+    {
+        out = std::move(spare_.back());
+        spare_.pop_back();
+    }
     hair::GenerationOptions options;
     options.strand_fraction = fractionNow_();
+    options.max_points = maxPoints_;
+    hair::generate_wisp(doc, id, *head_, out, options);
+}
+
+void StyleSession::recycle_(hair::HairStrands&& strands) noexcept
+{
+    // Two spares cover a drag (the wisp's old strands come back as the next step's buffer).
+    if (spare_.size() >= 2 || strands.points.capacity() == 0)
+        return;
     try
     {
-        hair::generate_wisp(doc_, id, *head_, strands_[id], options);
+        spare_.push_back(std::move(strands));
     }
-    catch (const hair::HairError& e)
+    catch (...)
     {
-        // Edits are validated before they are pushed; this is a generator limit (e.g. too many
-        // strands). The wisp stays in the document, without strands, and the user is told.
-        strands_[id].clear();
-        emit errorOccurred(tr("The strands of wisp %1 could not be generated: %2")
-                               .arg(id)
-                               .arg(QString::fromStdString(e.what())));
+        // No room to keep it: it is freed instead.
+    }
+}
+
+void StyleSession::regenerate_(std::uint32_t id)
+{
+    hair::HairStrands fresh;
+    try
+    {
+        generateInto_(doc_, id, fresh);
+        std::swap(strands_[id], fresh);
+        recycle_(std::move(fresh));
+    }
+    catch (const std::exception& e)
+    {
+        // The edit was generated when it was made; this is the full generation after a preview
+        // (or memory running out). The wisp stays in the document, without strands.
+        if (auto it = strands_.find(id); it != strands_.end())
+            it->second.clear();
+        report_(tr("The strands of wisp %1 could not be generated: %2")
+                    .arg(id)
+                    .arg(QString::fromStdString(e.what())));
     }
     ++generations_[id];
     if (previewing_)
@@ -410,34 +445,18 @@ void StyleSession::regenerate_(std::uint32_t id)
         previewed_.erase(id);
 }
 
-void StyleSession::adoptStrands_(std::uint32_t id, hair::HairStrands strands)
+StyleSession::StrandsById StyleSession::generateEveryWisp_(const hair::StyleDocument& doc,
+                                                           bool cancellable)
 {
-    strands_[id] = std::move(strands);
-    ++generations_[id];
-    if (previewing_)
-        previewed_.insert(id);
-    else
-        previewed_.erase(id);
-}
-
-std::map<std::uint32_t, hair::HairStrands> StyleSession::generateEveryWisp_(
-    const hair::StyleDocument& doc, bool cancellable)
-{
-    if (prepared_ && prepared_->first == doc)
-    {
-        auto strands = std::move(prepared_->second);
-        prepared_.reset();
-        return strands;
-    }
-    prepared_.reset();
-    std::map<std::uint32_t, hair::HairStrands> strands;
+    StrandsById strands;
     bool failed = false;
     const hair::Head& head = *head_;
     const double fraction = fractionNow_();
+    const std::uint64_t maxPoints = maxPoints_;
     const auto work = [&](const Progress& progress) {
         try
         {
-            strands = generateAll_(doc, head, fraction, progress);
+            strands = generateAll_(doc, head, fraction, progress, maxPoints);
         }
         catch (const hair::GenerationCancelled&)
         {
@@ -445,7 +464,7 @@ std::map<std::uint32_t, hair::HairStrands> StyleSession::generateEveryWisp_(
                 throw;
             failed = true; // not offered, but a runner may still report one: regenerate in place
         }
-        catch (const hair::HairError&)
+        catch (const std::exception&)
         {
             failed = true;
         }
@@ -453,8 +472,14 @@ std::map<std::uint32_t, hair::HairStrands> StyleSession::generateEveryWisp_(
     const QString label = tr("Regenerating every wisp of %1...").arg(displayName());
     if (runner_)
     {
+        // A runner that gives up although no cancel was offered (its dialog closed) is a failure
+        // like any other: the caller generates in place.
         if (!runner_(label, cancellable, work))
-            throw hair::GenerationCancelled();
+        {
+            if (cancellable)
+                throw hair::GenerationCancelled();
+            failed = true;
+        }
     }
     else
         work({});
@@ -463,27 +488,100 @@ std::map<std::uint32_t, hair::HairStrands> StyleSession::generateEveryWisp_(
     return strands;
 }
 
+void StyleSession::report_(const QString& message) noexcept
+{
+    try
+    {
+        emit errorOccurred(message);
+    }
+    catch (...)
+    {
+        // A view that fails to show an error has nothing better to be told.
+    }
+}
+
+void StyleSession::loseHistory_() noexcept
+{
+    if (historyLost_)
+        return;
+    historyLost_ = true;
+    report_(tr("An undo step could not be applied, so the undo history no longer matches the "
+               "document and has been cleared. The document is kept as it is now; save it to "
+               "keep it."));
+    // Not now: QUndoStack is inside this command's undo() or redo() and would delete it.
+    const auto clear = [this](const auto& self) -> void {
+        if (!historyLost_)
+            return;
+        if (busy_ > 0) // a nested event loop inside an undo or redo: later
+        {
+            QMetaObject::invokeMethod(this, [this, self] { self(self); }, Qt::QueuedConnection);
+            return;
+        }
+        undo_.clear();
+        undo_.resetClean(); // no state of the (empty) history is the saved file
+        historyLost_ = false;
+        openDrag_.reset();
+    };
+    try
+    {
+        QMetaObject::invokeMethod(this, [this, clear] { clear(clear); }, Qt::QueuedConnection);
+    }
+    catch (...)
+    {
+        // Out of memory even for this: the undo steps stay; the message above has been shown.
+    }
+}
+
 // --- edits ---
 
 template <class Edit>
-bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<MoveKey>& move)
+bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<MoveKey>& move,
+                          StrandsById prepared)
 {
     if (!head_)
     {
-        emit errorOccurred(tr("Could not %1: no head is loaded.").arg(name.toLower()));
+        report_(tr("Could not %1: no head is loaded.").arg(name.toLower()));
         return false;
     }
     if (!move)
         openDrag_.reset(); // any other edit ends a drag
-    hair::StyleDocument after = doc_;
+
+    // Everything that can fail, before anything changes: the edit on a copy, the delta, and the
+    // strands of the wisps it changes (the push only adopts them).
+    std::unique_ptr<DocumentEditCommand> command;
     try
     {
+        hair::StyleDocument after = doc_;
         edit(after);
+        DocumentDelta delta = DocumentDelta::between(doc_, after);
+        if (!delta.isEmpty())
+        {
+            for (std::uint32_t id : wispsToGenerate_(delta, true, after))
+            {
+                if (prepared.count(id))
+                    continue;
+                try
+                {
+                    generateInto_(after, id, prepared[id]);
+                }
+                catch (const hair::HairError& e)
+                {
+                    throw hair::InvalidInputException("the strands of wisp " + std::to_string(id) +
+                                                      " cannot be generated: " + e.what());
+                }
+            }
+            command = std::make_unique<DocumentEditCommand>(this, name, std::move(delta), -1,
+                                                            std::move(prepared));
+        }
     }
-    catch (const hair::HairError& e)
+    catch (const std::bad_alloc&)
     {
-        emit errorOccurred(
-            tr("Could not %1: %2.").arg(name.toLower(), QString::fromStdString(e.what())));
+        report_(tr("Could not %1: not enough memory.").arg(name.toLower()));
+        return false;
+    }
+    catch (const std::exception& e)
+    {
+        report_(tr("Could not %1: %2.").arg(name.toLower(), QString::fromStdString(e.what())));
         return false;
     }
 
@@ -492,13 +590,19 @@ bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<
     const int mergeId = move ? moveMergeId_(*move, openAfter, serialAfter) : -1;
     openDrag_ = openAfter;
     dragSerial_ = serialAfter;
-
-    DocumentDelta delta = DocumentDelta::between(doc_, after);
-    if (delta.isEmpty())
+    if (!command)
         return true; // the same value again: nothing to undo
-    pushing_ = true;
-    undo_.push(new DocumentEditCommand(this, name, std::move(delta), mergeId));
-    pushing_ = false;
+
+    command->setMergeId(mergeId);
+    struct Pushing
+    {
+        bool& flag;
+        explicit Pushing(bool& f) : flag(f) { flag = true; }
+        ~Pushing() { flag = false; }
+    } pushing(pushing_);
+    // The command's first redo adopts the strands made above; it cannot fail but in the
+    // bookkeeping of a few bytes, which it reports (and then QUndoStack drops the command).
+    undo_.push(command.release());
     return true;
 }
 
@@ -520,63 +624,170 @@ int StyleSession::moveMergeId_(const MoveKey& move, std::optional<MoveKey>& open
     return continues ? serialAfter : -1;
 }
 
-void StyleSession::applyDelta_(const DocumentDelta& delta, bool forward)
+std::vector<std::uint32_t> StyleSession::wispsToGenerate_(const DocumentDelta& delta, bool forward,
+                                                         const hair::StyleDocument& next)
 {
-    delta.applyTo(doc_, forward);
-
-    // A seed change regenerates every wisp: all at once, in parallel (and off the GUI thread
-    // with a runner).
-    const bool seedChanged = (forward ? delta.seedAfter : delta.seedBefore).has_value();
-    std::map<std::uint32_t, hair::HairStrands> bulk;
-    if (seedChanged)
-        bulk = generateEveryWisp_(doc_, false);
-    const auto refresh = [&](std::uint32_t id) {
-        if (auto it = bulk.find(id); it != bulk.end())
-            adoptStrands_(id, std::move(it->second));
-        else
-            regenerate_(id);
-    };
-
-    std::vector<std::uint32_t> removed, added, changed;
-    for (const DocumentDelta::WispChange& change : delta.wisps)
+    std::vector<std::uint32_t> ids;
+    if ((forward ? delta.seedAfter : delta.seedBefore).has_value())
     {
-        const std::optional<hair::Wisp>& from = forward ? change.before : change.after;
-        const std::optional<hair::Wisp>& to = forward ? change.after : change.before;
-        if (!to)
-        {
-            strands_.erase(change.id);
-            generations_.erase(change.id);
-            previewed_.erase(change.id);
-            hidden_.erase(change.id);
-            removed.push_back(change.id);
-            continue;
-        }
-        if (DocumentDelta::changesStrands(change) || seedChanged)
-            refresh(change.id);
-        else if (auto it = strands_.find(change.id); it != strands_.end())
-            for (hair::HairStrands::WispRange& range : it->second.wisps)
-                range.colour = to->colour;
-        (from ? changed : added).push_back(change.id);
+        // The style seed feeds every wisp's streams.
+        for (const hair::Wisp& w : next.wisps)
+            ids.push_back(w.id);
+        return ids;
     }
-    if (seedChanged)
-        for (const hair::Wisp& w : doc_.wisps)
-            if (std::find(added.begin(), added.end(), w.id) == added.end() &&
-                std::find(changed.begin(), changed.end(), w.id) == changed.end())
-                refresh(w.id);
+    for (const DocumentDelta::WispChange& change : delta.wisps)
+        if ((forward ? change.after : change.before) && DocumentDelta::changesStrands(change))
+            ids.push_back(change.id);
+    return ids;
+}
 
-    for (std::uint32_t id : removed)
-        emit wispRemoved(id);
-    for (std::uint32_t id : added)
-        emit wispAdded(id);
-    for (std::uint32_t id : changed)
-        emit wispChanged(id);
-    if (seedChanged)
-        for (const hair::Wisp& w : doc_.wisps)
-            if (std::find(changed.begin(), changed.end(), w.id) == changed.end() &&
-                std::find(added.begin(), added.end(), w.id) == added.end())
-                emit strandsChanged(w.id);
-    if (seedChanged || (forward ? delta.defaultsAfter : delta.defaultsBefore))
-        emit defaultsChanged();
+bool StyleSession::applyDelta_(const DocumentDelta& delta, bool forward,
+                               StrandsById* prepared) noexcept
+{
+    if (historyLost_)
+        return true; // the history is about to be cleared: the document stays as it is
+    struct Busy
+    {
+        int& count;
+        explicit Busy(int& c) : count(c) { ++count; }
+        ~Busy() { --count; }
+    } busy(busy_);
+
+    // 1. The new document, on a copy: a failure here leaves everything as it was.
+    hair::StyleDocument next;
+    std::vector<std::uint32_t> regenerate;
+    try
+    {
+        next = doc_;
+        delta.applyTo(next, forward);
+        regenerate = wispsToGenerate_(delta, forward, next);
+    }
+    catch (const std::exception& e)
+    {
+        report_(tr("Could not apply the step \"%1\": %2")
+                    .arg(forward ? undo_.redoText() : undo_.undoText(),
+                         QString::fromStdString(e.what())));
+        return false;
+    }
+
+    // 2. Strands: those prepared by the edit, the others generated now (a seed change all at
+    //    once, in parallel, through the runner). A wisp that fails is reported and left empty.
+    StrandsById fresh;
+    if (prepared)
+        fresh.swap(*prepared);
+    QStringList failures;
+    try
+    {
+        const bool seedChanged = (forward ? delta.seedAfter : delta.seedBefore).has_value();
+        if (seedChanged && fresh.empty() && !regenerate.empty())
+            fresh = generateEveryWisp_(next, false);
+        for (std::uint32_t id : regenerate)
+        {
+            if (fresh.count(id))
+                continue;
+            try
+            {
+                generateInto_(next, id, fresh[id]);
+            }
+            catch (const std::exception& e)
+            {
+                fresh.erase(id);
+                failures << tr("The strands of wisp %1 could not be generated: %2")
+                                .arg(id)
+                                .arg(QString::fromStdString(e.what()));
+            }
+        }
+    }
+    catch (const std::exception& e)
+    {
+        failures << tr("Strands could not be generated: %1").arg(QString::fromStdString(e.what()));
+    }
+
+    // 3. Commit: moves and swaps, the document first.
+    std::vector<std::uint32_t> removed, added, changed;
+    try
+    {
+        doc_ = std::move(next);
+        for (const DocumentDelta::WispChange& change : delta.wisps)
+        {
+            const std::optional<hair::Wisp>& from = forward ? change.before : change.after;
+            const std::optional<hair::Wisp>& to = forward ? change.after : change.before;
+            if (!to)
+            {
+                if (auto it = strands_.find(change.id); it != strands_.end())
+                {
+                    recycle_(std::move(it->second));
+                    strands_.erase(it);
+                }
+                generations_.erase(change.id);
+                previewed_.erase(change.id);
+                hidden_.erase(change.id);
+                removed.push_back(change.id);
+                continue;
+            }
+            if (std::find(regenerate.begin(), regenerate.end(), change.id) == regenerate.end())
+                if (auto it = strands_.find(change.id); it != strands_.end())
+                    for (hair::HairStrands::WispRange& range : it->second.wisps)
+                        range.colour = to->colour;
+            (from ? changed : added).push_back(change.id);
+        }
+        for (std::uint32_t id : regenerate)
+        {
+            auto node = fresh.extract(id);
+            if (auto it = strands_.find(id); it != strands_.end())
+            {
+                if (node)
+                {
+                    std::swap(it->second, node.mapped());
+                    recycle_(std::move(node.mapped()));
+                }
+                else
+                    it->second.clear();
+            }
+            else if (node)
+                strands_.insert(std::move(node));
+            ++generations_[id];
+            if (previewing_)
+                previewed_.insert(id);
+            else
+                previewed_.erase(id);
+        }
+    }
+    catch (const std::exception& e)
+    {
+        failures << tr("Strands could not be updated: %1").arg(QString::fromStdString(e.what()));
+    }
+    for (const QString& failure : failures)
+        report_(failure);
+
+    // 4. Signals. A view that throws must not take the command with it: the session's state is
+    //    complete by now.
+    try
+    {
+        const bool seedChanged = (forward ? delta.seedAfter : delta.seedBefore).has_value();
+        for (std::uint32_t id : removed)
+            emit wispRemoved(id);
+        for (std::uint32_t id : added)
+            emit wispAdded(id);
+        for (std::uint32_t id : changed)
+            emit wispChanged(id);
+        if (seedChanged)
+            for (const hair::Wisp& w : doc_.wisps)
+                if (std::find(changed.begin(), changed.end(), w.id) == changed.end() &&
+                    std::find(added.begin(), added.end(), w.id) == added.end())
+                    emit strandsChanged(w.id);
+        if (seedChanged || (forward ? delta.defaultsAfter : delta.defaultsBefore))
+            emit defaultsChanged();
+    }
+    catch (const std::exception& e)
+    {
+        report_(tr("A view could not follow the change: %1").arg(QString::fromStdString(e.what())));
+    }
+    catch (...)
+    {
+        report_(tr("A view could not follow the change."));
+    }
+    return true;
 }
 
 std::optional<std::uint32_t> StyleSession::createWisp(std::vector<std::uint32_t> triangles)
@@ -713,23 +924,26 @@ bool StyleSession::setStyleSeed(std::uint64_t seed)
 {
     if (!head_ || seed == doc_.seed)
         return apply_(tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; });
-    // Generate the new strands first, where the user can cancel; the push then takes them.
-    hair::StyleDocument after = doc_;
-    after.seed = seed;
-    std::map<std::uint32_t, hair::HairStrands> strands;
+    // Generate the new strands first, where the user can cancel; the push then takes them (a
+    // wisp missing there, after a failure, is generated by apply_, which refuses what fails).
+    StrandsById strands;
     try
     {
+        hair::StyleDocument after = doc_;
+        after.seed = seed;
         strands = generateEveryWisp_(after, true);
     }
     catch (const hair::GenerationCancelled&)
     {
         return false;
     }
-    if (!strands.empty())
-        prepared_.emplace(after, std::move(strands));
-    const bool ok = apply_(tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; });
-    prepared_.reset();
-    return ok;
+    catch (const std::exception& e)
+    {
+        report_(tr("Could not change style seed: %1.").arg(QString::fromStdString(e.what())));
+        return false;
+    }
+    return apply_(tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; }, {},
+                  std::move(strands));
 }
 
 // --- view state ---

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -19,14 +20,25 @@
 #include "libhair/head.h"
 #include "libhair/style_document.h"
 #include "libhair/styling_frame.h"
+#include "libhair/wisp_generator.h"
 
 struct DocumentDelta;
 
 //! The open hairstyle: head, document, undo history and the generated strands of every wisp.
 //! The application's single source of truth; views listen to its signals. Every edit goes through
-//! hair::edit (libhair) inside a QUndoCommand named as the Edit menu shows it; an edit that
-//! libhair refuses changes nothing, pushes nothing, emits errorOccurred and returns false.
-//! Strands are regenerated only for the wisps an edit touches.
+//! hair::edit (libhair) inside a QUndoCommand named as the Edit menu shows it. Strands are
+//! regenerated only for the wisps an edit touches.
+//!
+//! Failures (docs/reliability.md): an edit fails as a whole or not at all. The strands of the
+//! wisps it touches are generated before it is pushed, so an edit that libhair refuses, or whose
+//! strands cannot be generated (GenerationOptions::max_points, a degenerate key strand, out of
+//! memory: any std::exception), changes nothing (document, strands, undo history, drag), emits
+//! errorOccurred and returns false. No exception leaves an undo command: an undo or redo always
+//! takes the document to that step's other side, as the history says; a wisp whose strands cannot
+//! be generated then is left without strands and errorOccurred names it. Should the step's
+//! document itself fail to build (out of memory), the document stays as it is, errorOccurred says
+//! the history is lost, and the history is cleared (from the event loop) with the document marked
+//! modified.
 class StyleSession : public QObject
 {
     Q_OBJECT
@@ -124,6 +136,11 @@ public:
     //! touched wisps in full.
     void setPreviewing(bool on);
     bool isPreviewing() const { return previewing_; }
+    //! The most points one wisp's strands may take (hair::GenerationOptions::max_points, for every
+    //! generation the session makes; a style seed change checks each wisp). An edit over it is
+    //! refused; 0 is taken as 1. Default: libhair's.
+    void setMaxPoints(std::uint64_t points) { maxPoints_ = std::max<std::uint64_t>(points, 1); }
+    std::uint64_t maxPoints() const { return maxPoints_; }
 
     // --- edits (undoable) ---
     std::optional<std::uint32_t> createWisp(std::vector<std::uint32_t> triangles);
@@ -192,31 +209,49 @@ private:
         bool dragging{false};
         bool turn{false}; //!< a turn of the styling frame rather than a move of the point
     };
-    //! Applies `edit` to a copy of the document; on success pushes an undo command named `name`
-    //! holding what changed (DocumentDelta), whose redo applies it, regenerates the touched
-    //! wisps and emits the signals. A refused edit (hair::HairError) emits errorOccurred.
+    using StrandsById = std::map<std::uint32_t, hair::HairStrands>;
+    //! Applies `edit` to a copy of the document and generates the strands of the wisps that
+    //! changes (those in `prepared` are taken as they are); when all of it succeeds, pushes an
+    //! undo command named `name` holding what changed (DocumentDelta) and those strands, whose
+    //! first redo adopts them and emits the signals. Any failure (std::exception) emits
+    //! errorOccurred and changes nothing.
     template <class Edit>
-    bool apply_(const QString& name, Edit&& edit, const std::optional<MoveKey>& move = {});
+    bool apply_(const QString& name, Edit&& edit, const std::optional<MoveKey>& move = {},
+                StrandsById prepared = {});
     //! The merge id a move gets (a drag's own id, or -1), updating the open drag on success.
     int moveMergeId_(const MoveKey& move, std::optional<MoveKey>& openAfter, int& serialAfter) const;
     //! Applies a delta forward (redo) or backward (undo), regenerates and announces its wisps.
-    void applyDelta_(const DocumentDelta& delta, bool forward);
+    //! The strands in `prepared` (a first redo) are adopted, the others generated; a wisp whose
+    //! generation fails is left without strands and reported. Never throws: false when the new
+    //! document could not be built (the session is then unchanged).
+    bool applyDelta_(const DocumentDelta& delta, bool forward, StrandsById* prepared) noexcept;
+    //! The wisps of `next` (the document once `delta` is applied in that direction) whose strands
+    //! the change alters: every wisp for a seed change.
+    static std::vector<std::uint32_t> wispsToGenerate_(const DocumentDelta& delta, bool forward,
+                                                       const hair::StyleDocument& next);
+    //! Generates wisp `id` of `doc` into `out` at the current fraction and point limit, reusing a
+    //! spare buffer. \throw as hair::generate_wisp.
+    void generateInto_(const hair::StyleDocument& doc, std::uint32_t id, hair::HairStrands& out);
     void regenerate_(std::uint32_t id);
-    //! Makes `strands` wisp `id`'s strands, as regenerate_ does after generating.
-    void adoptStrands_(std::uint32_t id, hair::HairStrands strands);
-    //! Every wisp of `doc` generated at once (a seed change), through the runner: the strands
-    //! prepared by setStyleSeed when they are for `doc`. Empty when it fails (the caller then
-    //! regenerates wisp by wisp, reporting each failure).
+    //! A buffer no longer needed, kept for the next generation (its capacity is reused).
+    void recycle_(hair::HairStrands&& strands) noexcept;
+    //! Every wisp of `doc` generated at once (a seed change), through the runner. Empty when it
+    //! fails or the runner gives up without a cancel being offered (the caller then generates
+    //! wisp by wisp, reporting each failure).
     //! \throw hair::GenerationCancelled only when `cancellable` and the user cancelled.
-    std::map<std::uint32_t, hair::HairStrands> generateEveryWisp_(const hair::StyleDocument& doc,
-                                                                 bool cancellable);
+    StrandsById generateEveryWisp_(const hair::StyleDocument& doc, bool cancellable);
     //! Every wisp's strands of `doc` on `head`, the wisps generated in parallel.
     //! \throw hair::HairError as hair::generate_wisp.
     //! \throw hair::GenerationCancelled when `progress` returns false.
-    static std::map<std::uint32_t, hair::HairStrands> generateAll_(const hair::StyleDocument& doc,
-                                                                   const hair::Head& head,
-                                                                   double fraction,
-                                                                   const Progress& progress = {});
+    static StrandsById generateAll_(const hair::StyleDocument& doc, const hair::Head& head,
+                                    double fraction, const Progress& progress = {},
+                                    std::uint64_t maxPoints = hair::GenerationOptions{}.max_points);
+    //! errorOccurred, never throwing (a slot that throws is ignored).
+    void report_(const QString& message) noexcept;
+    //! An undo or redo whose document could not be built: the history no longer matches the
+    //! document, so it is cleared from the event loop (not inside QUndoStack's own call) and the
+    //! document marked modified.
+    void loseHistory_() noexcept;
     //! Makes head/doc/strands the session's state, clears history and view state, announces.
     void reset_(std::shared_ptr<hair::Head> head, hair::StyleDocument doc,
                 std::map<std::uint32_t, hair::HairStrands> strands, const QString& path,
@@ -239,6 +274,8 @@ private:
     int dragSerial_{0};
     bool pushing_{false};
     LongWorkRunner runner_;
-    //! Strands setStyleSeed generated for the document it is about to push.
-    std::optional<std::pair<hair::StyleDocument, std::map<std::uint32_t, hair::HairStrands>>> prepared_;
+    std::uint64_t maxPoints_{hair::GenerationOptions{}.max_points};
+    std::vector<hair::HairStrands> spare_; //!< buffers of replaced strands, for reuse
+    int busy_{0};             //!< applyDelta_ calls under way (a runner may spin the event loop)
+    bool historyLost_{false}; //!< the history is being cleared (loseHistory_)
 };
