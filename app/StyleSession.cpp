@@ -562,6 +562,16 @@ bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<
                     continue;
                 try
                 {
+                    // A preview must not accept what the full generation at the end of the drag
+                    // would refuse.
+                    if (fractionNow_() < 1.0)
+                        if (const std::uint64_t bound = hair::wisp_point_bound(
+                                *after.find_wisp(id), *head_, after.seed);
+                            bound > maxPoints_)
+                            throw hair::InvalidInputException(
+                                "in full it needs up to " + std::to_string(bound) +
+                                " points, over the limit of " + std::to_string(maxPoints_) +
+                                " points: lower the density or samples per segment");
                     generateInto_(after, id, prepared[id]);
                 }
                 catch (const hair::HairError& e)

@@ -506,6 +506,12 @@ std::uint32_t wisp_strand_count(const Wisp& wisp, const Head& head, std::uint64_
     return static_cast<std::uint32_t>(whole) + (rng.uniform() < expected - whole ? 1u : 0u);
 }
 
+std::uint64_t wisp_point_bound(const Wisp& wisp, const Head& head, std::uint64_t style_seed)
+{
+    const std::uint32_t count = wisp_strand_count(wisp, head, style_seed);
+    return std::uint64_t{count} * build_key_strand(wisp, head).curve.positions.size();
+}
+
 std::vector<RootSample> member_roots(const Wisp& wisp, const Head& head, std::uint64_t style_seed,
                                      std::uint32_t count)
 {

@@ -56,6 +56,12 @@ struct GenerationOptions
 //! probability equal to the fractional part (decided by the wisp's WispCount stream).
 std::uint32_t wisp_strand_count(const Wisp& wisp, const Head& head, std::uint64_t style_seed);
 
+//! The most points a full generation of `wisp` can make: its strand count times the samples of
+//! its key strand (no member has more). GenerationOptions::max_points is checked against this sum
+//! over the generated wisps (with the strand count scaled by strand_fraction).
+//! \throw InvalidInputException as wisp_strand_count and build_key_strand.
+std::uint64_t wisp_point_bound(const Wisp& wisp, const Head& head, std::uint64_t style_seed);
+
 //! The roots of members [0, count) of `wisp` exactly as generate_style draws them with
 //! `style_seed` (the style's seed, or GenerationOptions::seed when overridden): the position
 //! (double; the strand's first point is its float32 rounding) and the triangle it was sampled on.

@@ -176,6 +176,27 @@ TEST(WispGenerator, RefusesAGenerationOverThePointBudgetBeforeAllocating)
     EXPECT_EQ(hair.strand_count(), 0u);
 }
 
+TEST(WispGenerator, ThePointBoundIsTheLimitAFullGenerationIsCheckedAgainst)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = make_style(head, 400.0);
+    const Wisp& w = doc.wisps[1];
+    const std::uint64_t bound = wisp_point_bound(w, head, doc.seed);
+    const std::uint32_t count = wisp_strand_count(w, head, doc.seed);
+    ASSERT_GT(count, 10u);
+    EXPECT_EQ(bound, std::uint64_t{count} * build_key_strand(w, head).curve.positions.size());
+
+    HairStrands hair;
+    GenerationOptions exact;
+    exact.max_points = bound;
+    generate_wisp(doc, w.id, head, hair, exact);
+    EXPECT_EQ(hair.strand_count(), count);
+    EXPECT_LE(hair.point_count(), bound);
+    GenerationOptions below;
+    below.max_points = bound - 1;
+    EXPECT_THROW(generate_wisp(doc, w.id, head, hair, below), InvalidInputException);
+}
+
 TEST(WispGenerator, TranslateOnlyMembersAreExactTranslatesOfTheKeyStrand)
 {
     const Head head = make_sphere_head();
