@@ -13,6 +13,7 @@ hair_app_test(test_style_session)
 hair_app_test(test_autosave)
 hair_app_test(test_docks)
 hair_app_test(test_failing_edits)
+hair_app_test(test_long_session)
 
 # The real main window with its VTK view: QVTKOpenGLNativeWidget draws only on the xcb platform,
 # so this one runs under an X server (scripts/test.sh runs ctest under xvfb-run) and skips, as
