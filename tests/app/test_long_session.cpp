@@ -9,6 +9,7 @@
 //    the regenerated strands are byte for byte the live ones;
 //  - at the end the live strands are those of a fresh generation of the document.
 // HAIR_LONG_SESSION_SEED and HAIR_LONG_SESSION_STEPS override the seed and the step count.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -95,8 +96,8 @@ public:
         int op = pick(0, 99);
         if (wisps == 0)
             op = 0; // something to edit first
-        else if (wisps >= maxWisps && (op < 8 || (op >= 62 && op < 65)))
-            op = 66; // delete instead of creating
+        else if (wisps >= maxWisps && (op < 8 || (op >= 59 && op < 62)))
+            op = 66; // delete instead of creating or mirroring
         if (op < 8)
         {
             name = "create wisp";
@@ -306,7 +307,10 @@ private:
         if (wisps.empty() || chance(0.05))
         {
             expectRefused = true;
-            return s_.document().next_wisp_id() + static_cast<std::uint32_t>(pick(0, 1000));
+            std::uint32_t top = 0;
+            for (const hair::Wisp& w : wisps)
+                top = std::max(top, w.id);
+            return top + 1 + static_cast<std::uint32_t>(pick(0, 1000));
         }
         return wisps[static_cast<std::size_t>(pick(0, static_cast<int>(wisps.size()) - 1))].id;
     }
