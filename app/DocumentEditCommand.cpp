@@ -157,7 +157,7 @@ DocumentEditCommand::DocumentEditCommand(StyleSession* session, const QString& t
 
 void DocumentEditCommand::undo()
 {
-    if (!session_->applyDelta_(delta_, false, nullptr))
+    if (!session_->applyDelta_(text(), delta_, false, nullptr))
         session_->loseHistory_();
 }
 
@@ -165,7 +165,7 @@ void DocumentEditCommand::redo()
 {
     const bool first = !pushed_;
     pushed_ = true;
-    const bool applied = session_->applyDelta_(delta_, true, first ? &prepared_ : nullptr);
+    const bool applied = session_->applyDelta_(text(), delta_, true, first ? &prepared_ : nullptr);
     prepared_.clear();
     if (applied)
         return;

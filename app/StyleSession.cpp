@@ -651,11 +651,13 @@ std::vector<std::uint32_t> StyleSession::wispsToGenerate_(const DocumentDelta& d
     return ids;
 }
 
-bool StyleSession::applyDelta_(const DocumentDelta& delta, bool forward,
+bool StyleSession::applyDelta_(const QString& name, const DocumentDelta& delta, bool forward,
                                StrandsById* prepared) noexcept
 {
-    if (historyLost_)
-        return true; // the history is about to be cleared: the document stays as it is
+    // While a lost history waits to be cleared, its steps change nothing; a new edit (a first
+    // redo, with its strands) applies as usual and stays, as the document.
+    if (historyLost_ && !prepared)
+        return true;
     struct Busy
     {
         int& count;
@@ -674,9 +676,8 @@ bool StyleSession::applyDelta_(const DocumentDelta& delta, bool forward,
     }
     catch (const std::exception& e)
     {
-        report_(tr("Could not apply the step \"%1\": %2")
-                    .arg(forward ? undo_.redoText() : undo_.undoText(),
-                         QString::fromStdString(e.what())));
+        report_(tr("Could not %1 \"%2\": %3")
+                    .arg(forward ? tr("redo") : tr("undo"), name, QString::fromStdString(e.what())));
         return false;
     }
 

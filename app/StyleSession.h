@@ -220,11 +220,13 @@ private:
                 StrandsById prepared = {});
     //! The merge id a move gets (a drag's own id, or -1), updating the open drag on success.
     int moveMergeId_(const MoveKey& move, std::optional<MoveKey>& openAfter, int& serialAfter) const;
-    //! Applies a delta forward (redo) or backward (undo), regenerates and announces its wisps.
-    //! The strands in `prepared` (a first redo) are adopted, the others generated; a wisp whose
-    //! generation fails is left without strands and reported. Never throws: false when the new
-    //! document could not be built (the session is then unchanged).
-    bool applyDelta_(const DocumentDelta& delta, bool forward, StrandsById* prepared) noexcept;
+    //! Applies step `name`'s delta forward (redo) or backward (undo), regenerates and announces
+    //! its wisps. `prepared` is given on a command's first redo (the push): its strands are
+    //! adopted, the others generated; a wisp whose generation fails is left without strands and
+    //! reported. Never throws: false when the new document could not be built (the session is
+    //! then unchanged).
+    bool applyDelta_(const QString& name, const DocumentDelta& delta, bool forward,
+                     StrandsById* prepared) noexcept;
     //! The wisps of `next` (the document once `delta` is applied in that direction) whose strands
     //! the change alters: every wisp for a seed change.
     static std::vector<std::uint32_t> wispsToGenerate_(const DocumentDelta& delta, bool forward,

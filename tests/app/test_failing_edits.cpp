@@ -208,7 +208,8 @@ private slots:
         QVERIFY(s.document() == before);
         QCOMPARE(s.strands(a).points, points);
         QCOMPARE(errors.count(), 1);
-        QVERIFY(errors.last().at(0).toString().startsWith("Could not apply the step"));
+        QVERIFY2(errors.last().at(0).toString().startsWith("Could not redo \"Broken\": "),
+                 qPrintable(errors.last().at(0).toString()));
     }
 
     void anUndoStepWhoseDocumentCannotBeBuiltClearsTheHistoryAndKeepsTheDocument()
@@ -228,12 +229,16 @@ private slots:
         s.undoStack()->undo();
         QVERIFY(s.document() == now);
         QCOMPARE(errors.count(), 2); // what failed, and that the history is lost
+        QVERIFY(errors.first().at(0).toString().startsWith("Could not undo \"Half Broken\": "));
         QVERIFY(errors.last().at(0).toString().contains("undo history"));
-        // Until the history is cleared, undo and redo change nothing.
+        // Until the history is cleared, undo and redo change nothing; a new edit applies.
         s.undoStack()->undo();
         QVERIFY(s.document() == now);
+        QVERIFY(s.setWispColour(b, {0.9f, 0.1f, 0.1f}));
+        QCOMPARE(s.wisp(b)->colour, (std::array<float, 3>{0.9f, 0.1f, 0.1f}));
         QTRY_COMPARE(s.undoStack()->count(), 0);
-        QVERIFY(s.document() == now);
+        QCOMPARE(s.wisp(b)->colour, (std::array<float, 3>{0.9f, 0.1f, 0.1f}));
+        const hair::StyleDocument kept = s.document();
         QVERIFY(s.isDirty());
         QVERIFY(s.strands(a).points == generated(s, a).points);
         QVERIFY(s.strands(b).points == generated(s, b).points);
@@ -241,7 +246,7 @@ private slots:
         QVERIFY(s.renameWisp(a, "kept"));
         QCOMPARE(s.undoStack()->count(), 1);
         s.undoStack()->undo();
-        QVERIFY(s.document() == now);
+        QVERIFY(s.document() == kept);
     }
 
 private:
