@@ -10,8 +10,10 @@ scripts/setup.sh --no-build
 
 supp="$PWD/tests/sanitizers"
 # halt_on_error: the first report ends the process (and fails its test); the leak check runs at
-# every exit. Suppressions name third-party leaks only, each justified in its file.
-export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:print_stacktrace=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
+# every exit. Suppressions name third-party leaks only, each justified in its file. Not
+# strict_string_checks: it reports libxkbcommon's strndup of a length-delimited X reply (no NUL
+# within the buffer, which strndup allows) when the xcb platform starts.
+export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:print_stacktrace=1:detect_stack_use_after_return=1:check_initialization_order=1:strict_init_order=1"
 export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:report_error_type=1"
 

@@ -1,3 +1,18 @@
+# The sanitizer build (HAIR_SANITIZE, docs/reliability.md): the runtimes' paths, for processes
+# that must preload them, and a library that keeps dlopen'ed libraries loaded until exit, for the
+# tests that draw with Mesa (keep_libraries_loaded.c says why). Slow tests get more time.
+set(HAIR_TEST_TIMEOUT_SCALE 1)
+if(HAIR_SANITIZE)
+  foreach(runtime asan ubsan)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${runtime}.so
+                    OUTPUT_VARIABLE HAIR_${runtime}_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
+  endforeach()
+  add_library(hair_keep_libraries_loaded SHARED sanitizers/keep_libraries_loaded.c)
+  set(HAIR_GL_TEST_PRELOAD
+      "LD_PRELOAD=set:${HAIR_asan_RUNTIME}:$<TARGET_FILE:hair_keep_libraries_loaded>")
+  set(HAIR_TEST_TIMEOUT_SCALE 5)
+endif()
+
 add_executable(libhair_tests
   libhair/test_atomic_file.cpp
   libhair/test_catmull_rom.cpp
@@ -45,10 +60,6 @@ if(HAIR_BUILD_PYTHON)
     # library list: preload them. Leak detection is off in these processes only: CPython does not
     # free its own heap at exit, by design, so LeakSanitizer would report the interpreter's
     # objects (docs/reliability.md); address and undefined-behaviour checks stay on.
-    foreach(runtime asan ubsan)
-      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${runtime}.so
-                      OUTPUT_VARIABLE HAIR_${runtime}_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
-    endforeach()
     set_tests_properties(python.pytest python.density_sweep PROPERTIES ENVIRONMENT_MODIFICATION
       "LD_PRELOAD=set:${HAIR_asan_RUNTIME}:${HAIR_ubsan_RUNTIME};ASAN_OPTIONS=string_append::detect_leaks=0")
   endif()

@@ -6,7 +6,8 @@ function(hair_app_test name)
   set_target_properties(${name} PROPERTIES AUTOMOC ON)
   hair_target_warnings(${name})
   add_test(NAME app.${name} COMMAND ${name})
-  set_tests_properties(app.${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+  math(EXPR timeout "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
+  set_tests_properties(app.${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT ${timeout})
 endfunction()
 
 hair_app_test(test_style_session)
@@ -27,5 +28,9 @@ target_compile_definitions(test_main_window PRIVATE
 vtk_module_autoinit(TARGETS test_main_window MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES})
 hair_target_warnings(test_main_window)
 add_test(NAME app.test_main_window COMMAND test_main_window)
-set_tests_properties(app.test_main_window PROPERTIES TIMEOUT 300
+math(EXPR HAIR_MAIN_WINDOW_TIMEOUT "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
+set_tests_properties(app.test_main_window PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestMainWindow::initTestCase")
+if(HAIR_SANITIZE)
+  set_tests_properties(app.test_main_window PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
+endif()

@@ -45,11 +45,17 @@ std::uint64_t envOr(const char* name, std::uint64_t fallback)
     return ok ? parsed : fallback;
 }
 
+bool sameBytes(const std::vector<float>& a, const std::vector<float>& b)
+{
+    // memcmp of no bytes still needs valid pointers: an empty vector's data() may be null.
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+}
+
 bool sameBytes(const hair::HairStrands& a, const hair::HairStrands& b)
 {
-    return a.points.size() == b.points.size() && a.strand_offsets == b.strand_offsets &&
-           std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(float)) == 0 &&
-           std::memcmp(a.lengths.data(), b.lengths.data(), a.lengths.size() * sizeof(float)) == 0;
+    return a.strand_offsets == b.strand_offsets && sameBytes(a.points, b.points) &&
+           sameBytes(a.lengths, b.lengths);
 }
 
 //! The undo stack as far as an edit can change it.

@@ -17,4 +17,9 @@ target_compile_definitions(widgets_tests PRIVATE
   HAIR_WIDGETS_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 vtk_module_autoinit(TARGETS widgets_tests MODULES ${HAIR_VTK_WIDGET_MODULES})
 hair_target_warnings(widgets_tests)
-gtest_discover_tests(widgets_tests DISCOVERY_TIMEOUT 60)
+if(HAIR_SANITIZE)
+  gtest_discover_tests(widgets_tests DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
+else()
+  gtest_discover_tests(widgets_tests DISCOVERY_TIMEOUT 60)
+endif()
