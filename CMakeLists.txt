@@ -14,6 +14,9 @@ option(HAIR_BUILD_APP "Build the VTK widgets and the Qt application" ON)
 option(HAIR_BUILD_PYTHON "Build the Python module hairstudio (pybind11) and its tests" ON)
 option(HAIR_BUILD_FUZZERS
   "Build the libFuzzer targets of tests/fuzz (clang only; every target with ASan and UBSan)" OFF)
+option(HAIR_SANITIZE
+  "Build every target with AddressSanitizer (LeakSanitizer included) and UndefinedBehaviorSanitizer"
+  OFF)
 
 set(HAIR_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The project's shared/ folder (real heads for tests); tests skip when it is absent")
@@ -47,6 +50,17 @@ if(HAIR_BUILD_FUZZERS)
                       -fno-omit-frame-pointer)
   add_compile_options(${HAIR_FUZZ_FLAGS})
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Sanitizers (the asan preset, scripts/sanitize.sh; docs/reliability.md): for every target, tests,
+# tools and the Python module included. Any undefined behaviour stops the program (no recovery),
+# so a test that meets one fails. The Python module is a shared object loaded by an
+# uninstrumented interpreter: its tests preload the runtime (tests/CMakeLists.txt).
+if(HAIR_SANITIZE)
+  set(HAIR_SANITIZER_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer
+                           -fno-sanitize-recover=undefined)
+  add_compile_options(${HAIR_SANITIZER_FLAGS})
+  add_link_options(${HAIR_SANITIZER_FLAGS})
 endif()
 
 # Warnings for our own targets only.

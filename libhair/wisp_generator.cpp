@@ -644,6 +644,19 @@ std::uint32_t wisp_strand_count(const Wisp& wisp, const Head& head, std::uint64_
     return static_cast<std::uint32_t>(whole) + (rng.uniform() < expected - whole ? 1u : 0u);
 }
 
+GenerationEstimate estimate_wisp(const StyleDocument& doc, std::uint32_t wisp_id, const Head& head,
+                                 const GenerationOptions& options)
+{
+    const Wisp* w = doc.find_wisp(wisp_id);
+    if (!w)
+        throw InvalidInputException("no wisp with id " + std::to_string(wisp_id));
+    const std::uint64_t seed = options.override_seed ? options.seed : doc.seed;
+    GenerationEstimate e;
+    run_in_arena(options.threads,
+                 [&] { e = estimate_of(planned_counts({w}, head, seed, options.strand_fraction)); });
+    return e;
+}
+
 std::vector<RootSample> member_roots(const Wisp& wisp, const Head& head, std::uint64_t style_seed,
                                      std::uint32_t count)
 {

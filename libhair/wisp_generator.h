@@ -108,6 +108,12 @@ std::string format_bytes(std::uint64_t bytes);
 //! probability equal to the fractional part (decided by the wisp's WispCount stream).
 std::uint32_t wisp_strand_count(const Wisp& wisp, const Head& head, std::uint64_t style_seed);
 
+//! estimate_generation for one wisp of `doc`: what generate_wisp(doc, wisp_id, ...) with
+//! `options` checks against options.memory_budget_bytes before it allocates.
+//! \throw InvalidInputException for an unknown wisp id, or as estimate_generation.
+GenerationEstimate estimate_wisp(const StyleDocument& doc, std::uint32_t wisp_id, const Head& head,
+                                 const GenerationOptions& options = {});
+
 //! The roots of members [0, count) of `wisp` exactly as generate_style draws them with
 //! `style_seed` (the style's seed, or GenerationOptions::seed when overridden): the position
 //! (double; the strand's first point is its float32 rounding) and the triangle it was sampled on.

@@ -6,7 +6,8 @@ function(hair_app_test name)
   set_target_properties(${name} PROPERTIES AUTOMOC ON)
   hair_target_warnings(${name})
   add_test(NAME app.${name} COMMAND ${name})
-  set_tests_properties(app.${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT 300)
+  math(EXPR timeout "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
+  set_tests_properties(app.${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen" TIMEOUT ${timeout})
 endfunction()
 
 hair_app_test(test_style_session)
@@ -21,6 +22,8 @@ hair_app_test(test_catalogue_app)
 target_compile_definitions(test_catalogue_app PRIVATE
   HAIR_TEST_CATALOGUE_DIR="${CMAKE_SOURCE_DIR}/tests/catalogue")
 target_include_directories(test_catalogue_app PRIVATE ${CMAKE_SOURCE_DIR}/tests/libhair)
+hair_app_test(test_failing_edits)
+hair_app_test(test_long_session)
 
 # The real main window with its VTK view: QVTKOpenGLNativeWidget draws only on the xcb platform,
 # so this one runs under an X server (scripts/test.sh runs ctest under xvfb-run) and skips, as
@@ -35,7 +38,8 @@ vtk_module_autoinit(TARGETS test_main_window MODULES VTK::GUISupportQt ${HAIR_VT
                                                        ${HAIR_VTK_CHART_MODULES})
 hair_target_warnings(test_main_window)
 add_test(NAME app.test_main_window COMMAND test_main_window)
-set_tests_properties(app.test_main_window PROPERTIES TIMEOUT 300
+math(EXPR HAIR_MAIN_WINDOW_TIMEOUT "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
+set_tests_properties(app.test_main_window PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestMainWindow::initTestCase")
 
 # The statistics dock (VTK charts) and the density map in the real window: xcb under Xvfb, as above.
@@ -46,5 +50,9 @@ vtk_module_autoinit(TARGETS test_statistics_dock MODULES VTK::GUISupportQt ${HAI
                                                            ${HAIR_VTK_CHART_MODULES})
 hair_target_warnings(test_statistics_dock)
 add_test(NAME app.test_statistics_dock COMMAND test_statistics_dock)
-set_tests_properties(app.test_statistics_dock PROPERTIES TIMEOUT 300
+set_tests_properties(app.test_statistics_dock PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestStatisticsDock::initTestCase")
+if(HAIR_SANITIZE)
+  set_tests_properties(app.test_main_window app.test_statistics_dock PROPERTIES
+    ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
+endif()

@@ -309,6 +309,34 @@ TEST(WispGenerator, FormatsByteCountsInBinaryUnits)
     EXPECT_EQ(format_bytes(std::uint64_t{300} << 30), "300 GiB");
 }
 
+TEST(WispGenerator, TheWispEstimateIsWhatItsFullGenerationIsCheckedAgainst)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = make_style(head, 400.0);
+    const Wisp& w = doc.wisps[1];
+    const GenerationEstimate e = estimate_wisp(doc, w.id, head);
+    const std::uint32_t count = wisp_strand_count(w, head, doc.seed);
+    ASSERT_GT(count, 10u);
+    ASSERT_EQ(e.wisps.size(), 1u);
+    EXPECT_EQ(e.wisps[0].wisp_id, w.id);
+    EXPECT_EQ(e.strands, count);
+    EXPECT_EQ(e.max_points, std::uint64_t{count} * build_key_strand(w, head).curve.positions.size());
+    EXPECT_EQ(e.bytes, e.max_points * generation_bytes_per_point +
+                           e.strands * generation_bytes_per_strand +
+                           e.blue_noise_strands * blue_noise_bytes_per_strand);
+
+    HairStrands hair;
+    GenerationOptions exact;
+    exact.memory_budget_bytes = e.bytes;
+    generate_wisp(doc, w.id, head, hair, exact);
+    EXPECT_EQ(hair.strand_count(), count);
+    EXPECT_LE(hair.point_count(), e.max_points);
+    GenerationOptions below;
+    below.memory_budget_bytes = e.bytes - 1;
+    EXPECT_THROW(generate_wisp(doc, w.id, head, hair, below), InvalidInputException);
+    EXPECT_THROW(estimate_wisp(doc, 9999, head), InvalidInputException);
+}
+
 TEST(WispGenerator, TranslateOnlyMembersAreExactTranslatesOfTheKeyStrand)
 {
     const Head head = make_sphere_head();
