@@ -39,7 +39,7 @@ find_package(nanoflann REQUIRED)
 # vectorised by the loop vectoriser, which is unaffected.
 add_compile_options($<$<CXX_COMPILER_ID:GNU>:-fno-tree-slp-vectorize>)
 
-# Fuzzing (the fuzz preset, scripts/fuzz.sh; docs/reliability-input.md): everything built with
+# Fuzzing (the fuzz preset, scripts/fuzz.sh; docs/reliability.md): everything built with
 # coverage instrumentation for libFuzzer, AddressSanitizer and UBSan (undefined behaviour stops
 # the run: a finding); the fuzz targets add libFuzzer's main (tests/fuzz/CMakeLists.txt).
 if(HAIR_BUILD_FUZZERS)

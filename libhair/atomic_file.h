@@ -19,4 +19,35 @@ namespace hair {
 //! space left on device", "Permission denied", "No such file or directory").
 void write_file_atomically(const std::string& path, std::string_view bytes);
 
+//! The same replacement for a file written piece by piece (large exports): the constructor
+//! creates the temporary file beside `path` (step 1 above), write() appends to it, commit() does
+//! steps 2-4. Until commit() succeeds the target is untouched; an AtomicFile destroyed without a
+//! successful commit (an exception on the way) removes its temporary file.
+class AtomicFile
+{
+public:
+    //! \throw IOException naming `path` when the temporary file cannot be created (a missing
+    //! folder, no permission) or `path` is a directory.
+    explicit AtomicFile(std::string path);
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+    ~AtomicFile();
+
+    //! Appends `bytes`. \throw IOException naming the target and the reason (no space...).
+    void write(std::string_view bytes);
+    //! Flushes, closes and renames over the target. \throw IOException as write_file_atomically.
+    void commit();
+
+    const std::string& path() const { return path_; }
+
+private:
+    [[noreturn]] void fail(const std::string& step, int error);
+
+    std::string path_;
+    std::string temp_;
+    int fd_{-1};
+    unsigned mode_{0};
+    bool committed_{false};
+};
+
 } // namespace hair

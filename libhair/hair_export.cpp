@@ -17,6 +17,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "atomic_file.h"
 #include "errors.h"
 #include "provenance.h"
 #include "hair_strands.h"
@@ -41,11 +42,6 @@ constexpr std::uint32_t hair_flag_points = 1u << 1;
 constexpr std::uint32_t hair_flag_colours = 1u << 4;
 constexpr std::size_t hair_info_size = 88;
 
-std::string errno_text(int error)
-{
-    return std::generic_category().message(error);
-}
-
 std::string lower_extension(const std::string& path)
 {
     std::string ext = std::filesystem::path(path).extension().string();
@@ -55,26 +51,13 @@ std::string lower_extension(const std::string& path)
 }
 
 // A write-only file behind a large buffer: the text formats produce millions of tiny pieces, and
-// one fwrite per piece would dominate. A file that was not closed successfully (an exception on
-// the way) is removed rather than left truncated.
+// one write per piece would dominate. Written atomically (AtomicFile): until close() succeeds
+// the target keeps what it held, and an export that fails (an exception on the way, a full
+// disk) leaves the previous file and no partial one.
 class OutputFile
 {
 public:
-    explicit OutputFile(const std::string& path) : path_(path), buffer_(capacity_)
-    {
-        file_ = std::fopen(path.c_str(), "wb");
-        if (!file_)
-            throw IOException("cannot open '" + path + "' for writing: " + errno_text(errno));
-    }
-    OutputFile(const OutputFile&) = delete;
-    OutputFile& operator=(const OutputFile&) = delete;
-    ~OutputFile()
-    {
-        if (file_)
-            std::fclose(file_);
-        if (!closed_)
-            std::remove(path_.c_str());
-    }
+    explicit OutputFile(const std::string& path) : file_(path), buffer_(capacity_) {}
 
     void put(std::string_view text)
     {
@@ -130,12 +113,7 @@ public:
     void close()
     {
         flush();
-        std::FILE* file = file_;
-        file_ = nullptr;
-        const bool stream_error = std::ferror(file) != 0;
-        if (std::fclose(file) != 0 || stream_error)
-            throw IOException("cannot write '" + path_ + "': " + errno_text(errno));
-        closed_ = true;
+        file_.commit();
     }
 
 private:
@@ -156,15 +134,13 @@ private:
     }
     void write_raw(const char* data, std::size_t n)
     {
-        if (n != 0 && std::fwrite(data, 1, n, file_) != n)
-            throw IOException("cannot write '" + path_ + "': " + errno_text(errno));
+        if (n != 0)
+            file_.write(std::string_view(data, n));
     }
 
-    std::string path_;
-    std::FILE* file_{nullptr};
+    AtomicFile file_;
     std::vector<char> buffer_;
     std::size_t used_{0};
-    bool closed_{false};
 };
 
 std::string wisp_label(const HairStrands& strands, std::size_t w)

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "atomic_file.h"
 #include "errors.h"
 #include "provenance.h"
 
@@ -251,18 +252,7 @@ std::string lower_extension(const std::string& path)
 
 void write_text(const std::string& path, const std::string& text)
 {
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (!f)
-        throw IOException("cannot open '" + path + "' for writing: " +
-                          std::generic_category().message(errno));
-    const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size();
-    const int error = errno;
-    if (std::fclose(f) != 0 || !written)
-    {
-        std::remove(path.c_str());
-        throw IOException("cannot write '" + path + "': " +
-                          std::generic_category().message(written ? errno : error));
-    }
+    write_file_atomically(path, text);
 }
 
 } // namespace

@@ -43,7 +43,7 @@ KeyStrand build_key_strand(const Wisp& wisp, const Head& head);
 //! its float32 xyz; per planned strand its offset, length and wisp index; per blue-noise strand
 //! (all of a wisp's members are resampled, whatever the fraction) the candidates, their
 //! neighbour lists and the elimination heap while its roots are drawn (measured on this
-//! implementation: docs/reliability-input.md).
+//! implementation: docs/reliability.md).
 constexpr std::uint64_t generation_bytes_per_point = 12;
 constexpr std::uint64_t generation_bytes_per_strand = 12;
 constexpr std::uint64_t blue_noise_bytes_per_strand = 4096;

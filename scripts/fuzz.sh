@@ -7,7 +7,7 @@
 # Installs clang and libFuzzer (Debian: clang, libclang-rt-14-dev) when they are missing; CI does
 # not fuzz, so scripts/setup.sh does not. Targets run one after the other, never in parallel.
 # The corpus each target grows is kept in build/fuzz/corpus/TARGET between runs; an input that
-# crashes is saved in build/fuzz/findings/TARGET/ (add it to the catalogue: docs/reliability-input.md).
+# crashes is saved in build/fuzz/findings/TARGET/ (add it to the catalogue: docs/reliability.md).
 # Exit status: 0 when nothing was found, 1 when a target found something.
 set -euo pipefail
 cd "$(dirname "$0")/.."

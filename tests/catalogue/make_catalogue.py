@@ -13,7 +13,7 @@ kind (mesh, style or hair: which loader reads it), what loading must give, the m
 substring (or, for "ok", the conditions that must hold), a one-line description and the bytes.
 An entry whose bytes are None is a file committed as found (a fuzzer's crash input, say): the
 script checks that it exists and lists it. tests/libhair/test_catalogue.cpp reads MANIFEST.tsv;
-docs/reliability-input.md says how to add an entry.
+docs/reliability.md says how to add an entry.
 
 The folder `valid/` holds well-formed files: the head and style the broken styles refer to and
 seeds for the fuzzers (tests/fuzz/). They are not in the manifest.
@@ -656,7 +656,7 @@ def catalogue():
     entry("hair/usda_deep_prims.usda", "hair", "FormatException", "nested deeper than 256 levels",
           "USDA with 5,000 nested prims", "#usda 1.0\n" + 'def"a"{' * 5000 + "}" * 5000 + "\n")
 
-    # Fuzzer findings, committed as found (tests/fuzz/, docs/reliability-input.md).
+    # Fuzzer findings, committed as found (tests/fuzz/, docs/reliability.md).
     for name, kind, expect, substring, description in FUZZ_FINDINGS:
         entry(name, kind, expect, substring, description, None)
 

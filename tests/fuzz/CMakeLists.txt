@@ -1,4 +1,4 @@
-# libFuzzer targets (HAIR_BUILD_FUZZERS, preset fuzz, scripts/fuzz.sh; docs/reliability-input.md):
+# libFuzzer targets (HAIR_BUILD_FUZZERS, preset fuzz, scripts/fuzz.sh; docs/reliability.md):
 # one per loader. libhair is built with coverage instrumentation (-fsanitize=fuzzer-no-link) and
 # AddressSanitizer + UBSan for the whole build (top-level CMakeLists.txt); the targets link
 # libFuzzer's main.

@@ -132,6 +132,31 @@ TEST_F(AtomicFileTest, AFullDiskLeavesTheOldFileAndNoTemporaryFile)
     EXPECT_TRUE(others(p).empty());
 }
 
+TEST_F(AtomicFileTest, AStreamedFileReplacesTheTargetOnlyWhenCommitted)
+{
+    const fs::path p = dir_ / "export.obj";
+    hair::write_file_atomically(p.string(), "old");
+    {
+        hair::AtomicFile file(p.string());
+        file.write("new ");
+        file.write("bytes");
+        EXPECT_EQ(read_all(p), "old"); // nothing visible before the commit
+        EXPECT_EQ(others(p).size(), 1u);
+    } // destroyed without commit: abandoned
+    EXPECT_EQ(read_all(p), "old");
+    EXPECT_TRUE(others(p).empty());
+    {
+        hair::AtomicFile file(p.string());
+        file.write("new ");
+        file.write("bytes");
+        file.commit();
+        EXPECT_THROW(file.write("more"), hair::IOException); // closed by the commit
+    }
+    EXPECT_EQ(read_all(p), "new bytes");
+    EXPECT_TRUE(others(p).empty());
+    EXPECT_THROW(hair::AtomicFile((dir_ / "missing" / "x").string()), hair::IOException);
+}
+
 TEST_F(AtomicFileTest, SaveStyleRoundTripsThroughTheAtomicWrite)
 {
     hair::StyleDocument doc;

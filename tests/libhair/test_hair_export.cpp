@@ -10,6 +10,9 @@
 #include <string>
 #include <vector>
 
+#include <csignal>
+
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -355,6 +358,52 @@ TEST_F(HairExport, UnwritablePathThrowsIOExceptionNamingIt)
         const std::string target = path("missing_dir/" + name);
         EXPECT_THROW(hair::write_summary(strands, target), hair::IOException);
         expect_throw_mentioning([&] { hair::write_summary(strands, target); }, target);
+    }
+}
+
+TEST_F(HairExport, AnExportThatFailsHalfwayKeepsThePreviousFileAndLeavesNoPartialOne)
+{
+    // Exports are written atomically: a file size limit makes the write fail as a full disk does
+    // (EFBIG instead of ENOSPC), in this process only. Before, a failed export removed the
+    // target, losing the previous export.
+    const HairStrands strands = sample_strands();
+    const hair::LengthUnit cm = hair::make_length_unit("cm");
+    for (const std::string name : {"a.hair", "a.obj", "a.usda", "s.csv"})
+    {
+        const std::string target = path(name);
+        if (name == "s.csv")
+            hair::write_summary(strands, target);
+        else
+            hair::write_hair(strands, cm, target);
+        const std::string before = read_text(target);
+        ASSERT_GT(before.size(), 64u) << name;
+
+        rlimit saved{};
+        ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+        auto* previous = std::signal(SIGXFSZ, SIG_IGN);
+        rlimit small = saved;
+        small.rlim_cur = 32;
+        ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+        std::string message;
+        try
+        {
+            if (name == "s.csv")
+                hair::write_summary(strands, target);
+            else
+                hair::write_hair(strands, cm, target);
+        }
+        catch (const hair::IOException& e)
+        {
+            message = e.what();
+        }
+        ::setrlimit(RLIMIT_FSIZE, &saved);
+        std::signal(SIGXFSZ, previous);
+        EXPECT_NE(message.find(target + ": cannot write: File too large"), std::string::npos)
+            << name << ": " << message;
+        EXPECT_EQ(read_text(target), before) << name;
+        for (const auto& entry : fs::directory_iterator(dir_))
+            EXPECT_EQ(entry.path().string().find(".saving"), std::string::npos)
+                << name << ": " << entry.path();
     }
 }
 
