@@ -9,6 +9,7 @@
 #include <QFileInfo>
 #include <QInputDialog>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMenuBar>
 #include <QLocale>
 #include <QMessageBox>
@@ -249,6 +250,8 @@ void MainWindow::createActions_()
         autosave_->setInterval(seconds);
         QSettings().setValue("autosave/intervalSeconds", seconds);
     });
+    make("actionMemoryBudget", tr("Generation &Memory Budget..."), QKeySequence(),
+         [this] { askMemoryBudget(); });
     make("actionViewFront", tr("&Front"), QKeySequence(tr("1")), [this] { view_->setCameraView(HairView::CameraView::Front); });
     make("actionViewSide", tr("&Side"), QKeySequence(tr("2")), [this] { view_->setCameraView(HairView::CameraView::Side); });
     make("actionViewTop", tr("&Top"), QKeySequence(tr("3")), [this] { view_->setCameraView(HairView::CameraView::Top); });
@@ -308,6 +311,7 @@ void MainWindow::createMenus_()
     stats->addAction(action("actionExportOffsetPlot"));
     file->addSeparator();
     file->addAction(action("actionAutosaveInterval"));
+    file->addAction(action("actionMemoryBudget"));
     file->addSeparator();
     file->addAction(action("actionQuit"));
 
@@ -454,6 +458,52 @@ void MainWindow::rebuildRecentMenu_()
     recentMenu_->setEnabled(!files.isEmpty());
 }
 
+std::uint64_t MainWindow::savedMemoryBudget()
+{
+    bool ok = false;
+    const qulonglong bytes = QSettings()
+                                 .value("generation/memoryBudgetBytes",
+                                        qulonglong{hair::default_memory_budget_bytes})
+                                 .toULongLong(&ok);
+    return ok && bytes > 0 ? bytes : hair::default_memory_budget_bytes;
+}
+
+QString MainWindow::applyMemoryBudget(const QString& text)
+{
+    const std::optional<std::uint64_t> bytes = hair::parse_byte_size(text.toStdString());
+    if (!bytes)
+        return tr("'%1' is not a size: write a number of bytes with an optional unit K, M, G or T "
+                  "(powers of 1024), such as 512M, 4G or 1.5 GiB.")
+            .arg(text);
+    session_->setMemoryBudget(*bytes);
+    QSettings().setValue("generation/memoryBudgetBytes", qulonglong{*bytes});
+    statusBar()->showMessage(
+        tr("Generations estimated to need more than %1 are refused")
+            .arg(QString::fromStdString(hair::format_bytes(*bytes))),
+        10000);
+    return {};
+}
+
+void MainWindow::askMemoryBudget()
+{
+    QString text = QString::fromStdString(hair::format_bytes(session_->memoryBudget()));
+    for (;;)
+    {
+        bool ok = false;
+        text = QInputDialog::getText(
+            this, tr("Generation Memory Budget"),
+            tr("Refuse a generation (opening a style, an edit, an export) estimated to need more "
+               "memory than this, before anything is allocated (512M, 4G, ...):"),
+            QLineEdit::Normal, text, &ok);
+        if (!ok)
+            return;
+        const QString problem = applyMemoryBudget(text);
+        if (problem.isEmpty())
+            return;
+        QMessageBox::warning(this, tr("Generation Memory Budget"), problem);
+    }
+}
+
 bool MainWindow::offerRecovery()
 {
     for (const Autosave::Recovery& r : Autosave::orphans(autosave_->directory()))
@@ -494,13 +544,15 @@ bool MainWindow::restoreRecovery(const QString& styleFile, const QString& origin
 {
     StyleSession::LoadedStyle loaded;
     const double fraction = session_->generationFraction();
+    const std::uint64_t budget = session_->memoryBudget();
     QString error;
     const WorkResult result = runInBackground_(
         tr("Restoring %1...").arg(originalPath.isEmpty() ? tr("an untitled style") : QFileInfo(originalPath).fileName()),
         "openProgress",
         [&](BackgroundTask& task) {
             loaded = StyleSession::loadStyle(styleFile, {}, fraction,
-                                             [&task](double f) { return task.report(f); });
+                                             [&task](double f) { return task.report(f); }, false,
+                                             budget);
         },
         error);
     if (result == WorkResult::Cancelled)
@@ -527,6 +579,7 @@ bool MainWindow::openFile(const QString& path, const QString& headPath)
     {
         StyleSession::LoadedStyle loaded;
         const double fraction = session_->generationFraction();
+        const std::uint64_t budget = session_->memoryBudget();
         QString error, headProblem, problemHead;
         bool headMissing = false;
         const WorkResult result = runInBackground_(
@@ -535,7 +588,8 @@ bool MainWindow::openFile(const QString& path, const QString& headPath)
                 try
                 {
                     loaded = StyleSession::loadStyle(
-                        path, head, fraction, [&task](double f) { return task.report(f); }, acceptChanged);
+                        path, head, fraction, [&task](double f) { return task.report(f); },
+                        acceptChanged, budget);
                 }
                 catch (const StyleSession::HeadNotFound& e)
                 {
@@ -760,12 +814,14 @@ bool MainWindow::exportHairTo(const QString& path)
     // can cancel the generation (writing, a fraction of a second, runs to its end).
     const hair::StyleDocument doc = session_->document();
     const std::shared_ptr<const hair::Head> head = session_->sharedHead();
+    const std::uint64_t budget = session_->memoryBudget();
     std::size_t written = 0;
     QString error;
     const WorkResult result = runInBackground_(
         tr("Generating the strands of %1...").arg(session_->displayName()), "exportProgress",
         [&](BackgroundTask& task) {
             hair::GenerationOptions options;
+            options.memory_budget_bytes = budget;
             options.progress = [&task](double f) { return task.report(f); };
             hair::HairStrands strands;
             hair::generate_style(doc, *head, strands, options);

@@ -44,6 +44,15 @@ public:
     //! Opens a recovery as the document (what Restore does). False, with the reason shown, when
     //! it cannot be opened.
     bool restoreRecovery(const QString& styleFile, const QString& originalPath);
+    //! The memory budget of generation kept in the settings (File > Generation Memory Budget),
+    //! else libhair's default (4 GiB).
+    static std::uint64_t savedMemoryBudget();
+    //! Sets the session's memory budget from text such as "512M" or "4 GiB" (hair::
+    //! parse_byte_size) and keeps it in the settings. Returns an empty string, or what is wrong
+    //! with `text` (nothing changes then).
+    QString applyMemoryBudget(const QString& text);
+    //! File > Generation Memory Budget: asks for the budget, again while the text is not a size.
+    void askMemoryBudget();
     //! The action with this object name (tests trigger menu entries through it).
     QAction* action(const QString& objectName) const;
 

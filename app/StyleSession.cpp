@@ -238,12 +238,12 @@ void StyleSession::newStyle(std::shared_ptr<hair::Head> head)
 
 void StyleSession::openStyle(const QString& path, const QString& headPath)
 {
-    adoptStyle(loadStyle(path, headPath, fractionNow_()));
+    adoptStyle(loadStyle(path, headPath, fractionNow_(), {}, false, memoryBudget_));
 }
 
 StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QString& headPath,
                                                   double fraction, const Progress& progress,
-                                                  bool acceptChangedHead)
+                                                  bool acceptChangedHead, std::uint64_t memoryBudget)
 {
     const std::string stylePath = toStd(path);
     hair::StyleDocument doc = hair::load_style(stylePath);
@@ -305,12 +305,13 @@ StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QSt
         if (!doc.scalp.empty() && doc.scalp != head->scalp_triangles())
             head->set_scalp(doc.scalp);
         // The wisps are generated one by one below, each within the budget: the whole style must
-        // fit it too (hair::GenerationOptions' default, 4 GiB).
+        // fit it too.
         hair::GenerationOptions whole;
         whole.strand_fraction = fraction;
+        whole.memory_budget_bytes = memoryBudget;
         hair::check_memory_budget(hair::estimate_generation(doc, *head, whole), whole);
         const auto start = std::chrono::steady_clock::now();
-        strands = generateAll_(doc, *head, fraction, progress);
+        strands = generateAll_(doc, *head, fraction, progress, memoryBudget);
         ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                  .count();
     }

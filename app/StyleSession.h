@@ -115,8 +115,11 @@ public:
     //! still fit it), and sets LoadedStyle::headChanged.
     //! \throw HeadNotFound when the style's own head file does not exist (no `headPath`);
     //! HeadChanged when its hash differs from the recorded one and not `acceptChangedHead`.
+    //! The whole style, and each wisp, must fit `memoryBudget` bytes (hair::check_memory_budget;
+    //! over it, hair::InvalidInputException with the estimate).
     static LoadedStyle loadStyle(const QString& path, const QString& headPath, double fraction,
-                                 const Progress& progress = {}, bool acceptChangedHead = false);
+                                 const Progress& progress = {}, bool acceptChangedHead = false,
+                                 std::uint64_t memoryBudget = hair::default_memory_budget_bytes);
     //! Makes a loaded style the session's document (as openStyle does after loading); with
     //! unsaved changes when its head reference was rewritten.
     void adoptStyle(LoadedStyle loaded);

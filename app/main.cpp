@@ -25,6 +25,7 @@
 #include "StatisticsModel.h"
 #include "StyleSession.h"
 #include "libhair/units.h"
+#include "libhair/wisp_generator.h"
 
 namespace {
 // Whether the default OpenGL context is Mesa's software rasterizer.
@@ -77,15 +78,33 @@ int main(int argc, char** argv)
     QCommandLineOption hideOption(
         "hide", "Start with these layers hidden, comma-separated: hair, keys (View > Show Hair, Show Key Strands).",
         "LAYERS");
+    QCommandLineOption budgetOption(
+        "memory-budget",
+        "Refuse generations estimated to need more memory than SIZE (512M, 4G, ...; this run only, "
+        "File > Generation Memory Budget sets it for good).",
+        "SIZE");
     parser.addOptions({headOption, unitsOption, scaleOption, screenshotOption, selectWispOption,
                        selectPointOption, viewOption, frameOption, statisticsOption, densityOption,
-                       hideOption});
+                       hideOption, budgetOption});
     parser.process(app);
 
     // The demo style opens here, before the window (it takes a few tens of milliseconds). A style
     // named on the command line may be dense: the window opens it once shown, on a worker thread
     // with a progress dialog that can cancel (the default head stays then).
     StyleSession session;
+    session.setMemoryBudget(MainWindow::savedMemoryBudget());
+    if (parser.isSet(budgetOption))
+    {
+        const auto budget = hair::parse_byte_size(parser.value(budgetOption).toStdString());
+        if (!budget)
+        {
+            std::fprintf(stderr, "hairstudio: --memory-budget %s: not a size such as 512M, 4G or "
+                                 "1000000 (bytes)\n",
+                         parser.value(budgetOption).toLocal8Bit().constData());
+            return 2;
+        }
+        session.setMemoryBudget(*budget);
+    }
     const QStringList args = parser.positionalArguments();
     try
     {

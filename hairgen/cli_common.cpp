@@ -10,6 +10,7 @@
 #include "libhair/build_info.h"
 #include "libhair/hair_export.h"
 #include "libhair/units.h"
+#include "libhair/wisp_generator.h"
 
 namespace fs = std::filesystem;
 
@@ -35,44 +36,12 @@ void add_head_options(CLI::App& cmd, HeadOptions& h, const char* head_help)
         ;
 }
 
-std::optional<std::uint64_t> parse_byte_size(const std::string& text)
-{
-    std::size_t i = 0;
-    while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.'))
-        ++i;
-    const std::string number = text.substr(0, i);
-    if (number.empty() || number == "." || std::count(number.begin(), number.end(), '.') > 1)
-        return std::nullopt;
-    std::string unit = text.substr(i);
-    for (char& c : unit)
-        c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    if ((unit.size() == 3 && unit.compare(1, 2, "IB") == 0) || (unit.size() == 2 && unit[1] == 'B'))
-        unit.resize(1); // KiB, KB -> K
-    double scale = 1.0;
-    if (unit == "K")
-        scale = 1024.0;
-    else if (unit == "M")
-        scale = 1024.0 * 1024.0;
-    else if (unit == "G")
-        scale = 1024.0 * 1024.0 * 1024.0;
-    else if (unit == "T")
-        scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
-    else if (!unit.empty() && unit != "B")
-        return std::nullopt;
-    double value = 0.0;
-    std::from_chars(number.data(), number.data() + number.size(), value);
-    value *= scale;
-    if (!(value >= 1.0) || value >= 18446744073709551615.0)
-        return std::nullopt;
-    return static_cast<std::uint64_t>(value);
-}
-
 void add_memory_budget_option(CLI::App& cmd, std::uint64_t& bytes)
 {
     cmd.add_option_function<std::string>(
            "--memory-budget",
            [&bytes](const std::string& text) {
-               const std::optional<std::uint64_t> parsed = parse_byte_size(text);
+               const std::optional<std::uint64_t> parsed = hair::parse_byte_size(text);
                if (!parsed)
                    throw CLI::ValidationError("--memory-budget",
                                               "'" + text + "' is not a size such as 512M, 4G or "

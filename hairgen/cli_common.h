@@ -72,12 +72,7 @@ template <class F> void with_context(const std::string& context, F&& f)
     }
 }
 
-//! A byte count as people write one: a number (a fraction allowed) and an optional unit K, M, G or
-//! T (powers of 1024, case-insensitive, optionally followed by "iB" or "B"): "512M", "4G",
-//! "1.5GiB", "1000000". Nullopt for anything else, 0 or more than 2^64 - 1 bytes.
-std::optional<std::uint64_t> parse_byte_size(const std::string& text);
-
-//! --memory-budget SIZE (parse_byte_size) into `bytes`, which holds the default until given;
+//! --memory-budget SIZE (hair::parse_byte_size) into `bytes`, which holds the default until given;
 //! a bad SIZE is a usage error.
 void add_memory_budget_option(CLI::App& cmd, std::uint64_t& bytes);
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -582,6 +584,50 @@ std::string format_bytes(std::uint64_t bytes)
     std::snprintf(text, sizeof text, v < 10.0 ? "%.2f %s" : (v < 100.0 ? "%.1f %s" : "%.0f %s"), v,
                   units[u]);
     return text;
+}
+
+std::optional<std::uint64_t> parse_byte_size(std::string_view text)
+{
+    const auto space = [](char c) { return c == ' ' || c == '\t'; };
+    while (!text.empty() && space(text.front()))
+        text.remove_prefix(1);
+    while (!text.empty() && space(text.back()))
+        text.remove_suffix(1);
+    std::size_t i = 0;
+    while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.'))
+        ++i;
+    const std::string_view number = text.substr(0, i);
+    if (number.empty() || number == "." || std::count(number.begin(), number.end(), '.') > 1)
+        return std::nullopt;
+    std::string_view rest = text.substr(i);
+    while (!rest.empty() && space(rest.front()))
+        rest.remove_prefix(1);
+    std::string unit(rest);
+    for (char& c : unit)
+        c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    if (unit == "BYTES" || unit == "BYTE")
+        unit = "B";
+    if ((unit.size() == 3 && unit.compare(1, 2, "IB") == 0) || (unit.size() == 2 && unit[1] == 'B'))
+        unit.resize(1); // KiB, KB -> K
+    double scale = 1.0;
+    if (unit == "K")
+        scale = 1024.0;
+    else if (unit == "M")
+        scale = 1024.0 * 1024.0;
+    else if (unit == "G")
+        scale = 1024.0 * 1024.0 * 1024.0;
+    else if (unit == "T")
+        scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+    else if (!unit.empty() && unit != "B")
+        return std::nullopt;
+    double value = 0.0;
+    const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), value);
+    if (error != std::errc() || end != number.data() + number.size())
+        return std::nullopt;
+    value *= scale;
+    if (!(value >= 1.0) || value >= 18446744073709551615.0)
+        return std::nullopt;
+    return static_cast<std::uint64_t>(value);
 }
 
 GenerationEstimate estimate_generation(const StyleDocument& doc, const Head& head,

@@ -2,7 +2,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "catmull_rom.h"
@@ -103,6 +105,13 @@ void check_memory_budget(const GenerationEstimate& estimate, const GenerationOpt
 
 //! "12.79 GiB", "512 MiB", "900 bytes": a byte count for messages (binary units).
 std::string format_bytes(std::uint64_t bytes);
+
+//! A byte count as people write one (a memory budget on a command line or in a dialog): a number
+//! (a fraction allowed) and an optional unit K, M, G or T (powers of 1024, case-insensitive,
+//! optionally followed by "iB" or "B"), or "B"/"bytes": "512M", "4G", "1.5GiB", "1000000",
+//! "900 bytes". Spaces around the number and before the unit are allowed. Nullopt for anything
+//! else, 0, or more than 2^64 - 1 bytes. Reads back what format_bytes writes (to its rounding).
+std::optional<std::uint64_t> parse_byte_size(std::string_view text);
 
 //! The number of member strands of a wisp: floor(density * area_cm2), plus one more with
 //! probability equal to the fractional part (decided by the wisp's WispCount stream).

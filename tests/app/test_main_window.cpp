@@ -21,6 +21,7 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QImage>
+#include <QInputDialog>
 #include <QLabel>
 #include <QMouseEvent>
 #include <QProgressDialog>
@@ -1146,6 +1147,49 @@ private slots:
                  QFileInfo(moved).canonicalFilePath());
         QVERIFY(session_->isDirty()); // the new head reference is not saved yet
         QVERIFY(window_->saveTo(style));
+    }
+
+    void theMemoryBudgetRefusesAnOpenBeforeGeneratingAndIsKept()
+    {
+        const hair::StyleDocument before = session_->document();
+        QCOMPARE(session_->memoryBudget(), hair::default_memory_budget_bytes);
+        // Not a size: said, and nothing changes.
+        const QString problem = window_->applyMemoryBudget("lots");
+        QVERIFY2(problem.contains("'lots' is not a size"), qPrintable(problem));
+        QCOMPARE(session_->memoryBudget(), hair::default_memory_budget_bytes);
+        // 1 MiB: the demo style (94,446 strands, about 51 MiB) is refused with the estimate, and
+        // the open style stays.
+        QVERIFY(window_->applyMemoryBudget("1 MiB").isEmpty());
+        QCOMPARE(session_->memoryBudget(), std::uint64_t{1} << 20);
+        QCOMPARE(MainWindow::savedMemoryBudget(), std::uint64_t{1} << 20);
+        dialogs_.clear();
+        QVERIFY(!window_->openFile(StyleSession::defaultStylePath()));
+        QTRY_VERIFY(!dialogs_.isEmpty());
+        QVERIFY2(dialogs_.last().contains("over the memory budget of 1.00 MiB (1048576 bytes"),
+                 qPrintable(dialogs_.join("\n")));
+        QVERIFY(session_->document() == before);
+        dialogs_.clear(); // the refusal was expected
+        // Through the menu: File > Generation Memory Budget, answered with 4G.
+        dialogCloser_.stop();
+        QString asked;
+        QTimer answer;
+        connect(&answer, &QTimer::timeout, this, [&] {
+            if (auto* input = qobject_cast<QInputDialog*>(QApplication::activeModalWidget()))
+            {
+                asked = input->textValue();
+                input->setTextValue("4G");
+                input->accept();
+            }
+        });
+        answer.start(50);
+        window_->action("actionMemoryBudget")->trigger();
+        answer.stop();
+        dialogCloser_.start(100);
+        QCOMPARE(asked, QString("1.00 MiB")); // it offers the current budget
+        QCOMPARE(session_->memoryBudget(), std::uint64_t{4} << 30);
+        QVERIFY(window_->openFile(StyleSession::defaultStylePath()));
+        QVERIFY(session_->document().wisps.size() > 300);
+        QVERIFY(window_->applyMemoryBudget("4 GiB").isEmpty()); // the default again
     }
 };
 

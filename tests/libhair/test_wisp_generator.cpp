@@ -309,6 +309,22 @@ TEST(WispGenerator, FormatsByteCountsInBinaryUnits)
     EXPECT_EQ(format_bytes(std::uint64_t{300} << 30), "300 GiB");
 }
 
+TEST(WispGenerator, ParsesByteSizesAsPeopleWriteThem)
+{
+    EXPECT_EQ(parse_byte_size("1000000"), 1000000u);
+    EXPECT_EQ(parse_byte_size("512M"), std::uint64_t{512} << 20);
+    EXPECT_EQ(parse_byte_size("4g"), std::uint64_t{4} << 30);
+    EXPECT_EQ(parse_byte_size("1.5GiB"), std::uint64_t{3} << 29);
+    EXPECT_EQ(parse_byte_size(" 2 TB "), std::uint64_t{2} << 40);
+    EXPECT_EQ(parse_byte_size("900 bytes"), 900u);
+    // What format_bytes writes reads back (to its rounding).
+    EXPECT_EQ(parse_byte_size(format_bytes(std::uint64_t{4} << 30)), std::uint64_t{4} << 30);
+    EXPECT_EQ(parse_byte_size(format_bytes(64 << 20)), std::uint64_t{64} << 20);
+    for (const char* bad : {"", "M", ".", "1.2.3", "-5", "0", "0.4", "12Q", "4 G B", "1e3",
+                            "99999999999T", "nan"})
+        EXPECT_FALSE(parse_byte_size(bad).has_value()) << bad;
+}
+
 TEST(WispGenerator, TheWispEstimateIsWhatItsFullGenerationIsCheckedAgainst)
 {
     const Head head = make_sphere_head();
