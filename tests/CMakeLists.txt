@@ -78,7 +78,7 @@ if(HAIR_BUILD_PYTHON)
     # library list: preload them. Leak detection is off in these processes only: CPython does not
     # free its own heap at exit, by design, so LeakSanitizer would report the interpreter's
     # objects (docs/reliability.md); address and undefined-behaviour checks stay on.
-    set_tests_properties(python.pytest python.density_sweep PROPERTIES ENVIRONMENT_MODIFICATION
+    set_tests_properties(python.pytest python.density_sweep python.reproduce_sweep PROPERTIES ENVIRONMENT_MODIFICATION
       "LD_PRELOAD=set:${HAIR_asan_RUNTIME}:${HAIR_ubsan_RUNTIME};ASAN_OPTIONS=string_append::detect_leaks=0")
   endif()
 endif()
