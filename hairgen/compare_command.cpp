@@ -154,7 +154,7 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommandOptions& opt)
     return cmd;
 }
 
-int run_compare(const CompareCommandOptions& opt)
+ComparisonRun compute_comparison(const CompareCommandOptions& opt)
 {
     // A style loads on its head as `generate` loads it. The comparison's head is A's style's,
     // else B's, else --head or the built-in one; a second style is generated on a copy of that
@@ -185,27 +185,49 @@ int run_compare(const CompareCommandOptions& opt)
     options.samples = opt.samples;
     options.off_scalp_tolerance_cm = opt.off_scalp_tolerance_cm;
     options.threads = opt.threads;
-    hair::HairComparison comparison;
+    ComparisonRun run;
     const std::string context = "comparing A = " + a.source.path + " with B = " + b.source.path +
                                 " on " + head.source_path();
     with_context(context,
-                 [&] { comparison = hair::compare_hair(a.strands, b.strands, head, options); });
+                 [&] { run.comparison = hair::compare_hair(a.strands, b.strands, head, options); });
     const auto t2 = std::chrono::steady_clock::now();
 
-    hair::ComparisonSources sources{a.source, b.source, head.source_path(), head.content_hash()};
-    hair::write_comparison(comparison, sources, opt.out);
+    run.sources = {a.source, b.source, head.source_path(), head.content_hash()};
+    run.units = head.units();
     using ms = std::chrono::duration<double, std::milli>;
+    run.load_ms = ms(t1 - t0).count();
+    run.compare_ms = ms(t2 - t1).count();
+    return run;
+}
+
+std::optional<hair::InputFile> scalp_input(const HeadOptions& options)
+{
+    if (options.scalp.empty())
+        return std::nullopt;
+    return hair::InputFile{fs::path(options.scalp).lexically_normal().string(),
+                           hair::sha256_file(options.scalp)};
+}
+
+int run_compare(const CompareCommandOptions& opt)
+{
+    const ComparisonRun run = compute_comparison(opt);
+    const hair::HairComparison& comparison = run.comparison;
+    const hair::Provenance record =
+        hair::comparison_provenance(program_info(), run.sources, run.units, scalp_input(opt.head),
+                                    comparison.options, opt.out);
+    hair::write_comparison(comparison, run.sources, opt.out, &record);
     const hair::StrandDistances& d = comparison.distances;
+    const char* unit = run.units.name.c_str();
     std::printf("hairgen: wrote %s: A %llu strands, B %llu strands; mean nearest-strand distance "
                 "A->B %.6g, B->A %.6g, Hausdorff %.6g %s; lengths KS %.4g (p %.3g), Wasserstein "
                 "%.6g %s; scalp coverage Jaccard %.4g (read or generated in %.1f ms, compared "
                 "in %.1f ms)\n",
                 opt.out.c_str(), static_cast<unsigned long long>(comparison.strands_a),
                 static_cast<unsigned long long>(comparison.strands_b), d.a_to_b.summary.mean,
-                d.b_to_a.summary.mean, d.hausdorff, head.units().name.c_str(),
+                d.b_to_a.summary.mean, d.hausdorff, unit,
                 comparison.lengths.absolute.ks_statistic, comparison.lengths.absolute.ks_p_value,
-                comparison.lengths.absolute.wasserstein, head.units().name.c_str(),
-                comparison.coverage.jaccard, ms(t1 - t0).count(), ms(t2 - t1).count());
+                comparison.lengths.absolute.wasserstein, unit, comparison.coverage.jaccard,
+                run.load_ms, run.compare_ms);
     return 0;
 }
 

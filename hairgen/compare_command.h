@@ -10,6 +10,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
+#include "libhair/comparison_export.h"
+#include "libhair/hair_compare.h"
 
 namespace hairgen {
 
@@ -35,11 +37,29 @@ struct CompareCommandOptions
     std::string out;
 };
 
+//! A comparison as `hairgen compare` computes it, before it is written.
+struct ComparisonRun
+{
+    hair::HairComparison comparison;
+    hair::ComparisonSources sources;  //!< the sets as given, the head's path and SHA-256
+    hair::LengthUnit units;           //!< the head's
+    double load_ms{0.0};              //!< reading or generating both sets
+    double compare_ms{0.0};
+};
+
 //! Adds the `compare` subcommand and its options to `app`.
 CLI::App* add_compare_command(CLI::App& app, CompareCommandOptions& options);
 
-//! Reads or generates both sets on one head, compares them and writes every figure to --out
-//! (.json or .csv). Returns the exit code; libhair errors propagate (main reports them).
+//! Reads or generates both sets on one head and compares them, after checking --out (its
+//! extension, not an input). libhair errors propagate.
+ComparisonRun compute_comparison(const CompareCommandOptions& options);
+
+//! The --scalp file of `options` as a provenance record names it, if one was given.
+std::optional<hair::InputFile> scalp_input(const HeadOptions& options);
+
+//! compute_comparison, then writes every figure to --out (.json or .csv) with its provenance
+//! record (comparison_provenance; in the JSON, beside a CSV in its sidecar). Returns the exit
+//! code; libhair errors propagate (main reports them).
 int run_compare(const CompareCommandOptions& options);
 
 } // namespace hairgen

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "compare_command.h"
 #include "sweep_command.h"
 #include "libhair/hair_export.h"
 #include "libhair/hair_statistics.h"
@@ -27,8 +28,105 @@ CLI::App* add_reproduce_command(CLI::App& app, ReproduceOptions& opt)
     cmd->add_option("--style", opt.style, "the style file, instead of the record's path");
     cmd->add_option("--head", opt.head, "the head file, instead of the record's path");
     cmd->add_option("--scalp", opt.scalp, "the scalp file, instead of the record's path");
+    cmd->add_option("--a", opt.a, "compare records: set A's file (hair or style), instead of the "
+                                  "record's path");
+    cmd->add_option("--b", opt.b, "compare records: the reference B's file (hair or style), "
+                                  "instead of the record's path");
     return cmd;
 }
+
+namespace {
+
+// `check_input_file`, with the option that points reproduce at the file where it is now.
+void check_recorded(const hair::InputFile& recorded, const std::string& path, const char* what,
+                    const char* option)
+{
+    try
+    {
+        hair::check_input_file(recorded, path, what);
+    }
+    catch (const hair::IOException& e)
+    {
+        throw hair::IOException(std::string(e.what()) + " (the record's " + what + " file; give " +
+                                option + " FILE where it is now)");
+    }
+}
+
+std::vector<double> transform_arguments(const hair::SimilarityTransform& t)
+{
+    if (t.is_identity())
+        return {};
+    return {t.scale, t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z,
+            t.translation.x, t.translation.y, t.translation.z};
+}
+
+// The set a compare record describes, as compare's options give it, read from `path`.
+CompareInput compare_input(const hair::ComparedSource& s, const std::string& path)
+{
+    CompareInput in;
+    if (s.kind == "style")
+    {
+        in.style = path;
+        in.seed = s.seed;
+        in.preview = s.preview.value_or(1.0);
+    }
+    else
+    {
+        in.hair = path;
+        if (s.file_units)
+            in.units = s.file_units->name;
+    }
+    in.transform = transform_arguments(s.transform);
+    return in;
+}
+
+int reproduce_compare(const ReproduceOptions& opt, const hair::Provenance& record)
+{
+    if (!opt.style.empty())
+        throw hair::InvalidInputException(opt.style + ": --style given, but the record (" +
+                                          opt.record + ") is of a comparison: give --a or --b");
+    const hair::CompareSettings& c = *record.compare;
+    CompareCommandOptions compare;
+    compare.head.path = opt.head.empty() ? record.head.path : opt.head;
+    check_recorded(record.head, compare.head.path, "head", "--head");
+    compare.head.units = record.units.name;
+    compare.head.scale = record.units.cm_per_unit;
+    if (record.scalp)
+    {
+        compare.head.scalp = opt.scalp.empty() ? record.scalp->path : opt.scalp;
+        check_recorded(*record.scalp, compare.head.scalp, "scalp", "--scalp");
+    }
+    const std::string a_path = opt.a.empty() ? c.a.path : opt.a;
+    const std::string b_path = opt.b.empty() ? c.b.path : opt.b;
+    check_recorded({c.a.path, c.a.sha256}, a_path, "A", "--a");
+    check_recorded({c.b.path, c.b.sha256}, b_path, "B", "--b");
+    compare.a = compare_input(c.a, a_path);
+    compare.b = compare_input(c.b, b_path);
+    compare.samples = c.samples;
+    compare.off_scalp_tolerance_cm = c.off_scalp_tolerance_cm;
+    compare.threads = record.threads;
+    compare.out = opt.out;
+
+    ComparisonRun run = compute_comparison(compare);
+    // The output names the files as the record does, wherever they were found this time (their
+    // bytes are the recorded ones).
+    run.sources.a.path = c.a.path;
+    run.sources.b.path = c.b.path;
+    run.sources.head_path = record.head.path;
+    if (run.sources.a != c.a || run.sources.b != c.b)
+        throw hair::InvalidInputException(
+            opt.record + ": the sets read again are not the recorded ones (their format or "
+                         "origin differs from inputs.a / inputs.b)");
+    hair::write_comparison(run.comparison, run.sources, opt.out, &record);
+    std::printf("hairgen: reproduced %s (%s compare output of `hairgen compare`): A %llu "
+                "strands, B %llu strands\n",
+                opt.out.c_str(), record.output_format.c_str(),
+                static_cast<unsigned long long>(run.comparison.strands_a),
+                static_cast<unsigned long long>(run.comparison.strands_b));
+    return 0;
+}
+
+} // namespace
 
 int run_reproduce(const ReproduceOptions& opt)
 {
@@ -41,18 +139,17 @@ int run_reproduce(const ReproduceOptions& opt)
     if (!opt.scalp.empty() && !record.scalp)
         throw hair::InvalidInputException(opt.scalp + ": --scalp given, but the record (" + opt.record +
                                           ") was made with the style's own scalp");
+    if (record.output == hair::OutputKind::Compare)
+        return reproduce_compare(opt, record);
+    if (!opt.a.empty() || !opt.b.empty())
+        throw hair::InvalidInputException((opt.a.empty() ? opt.b : opt.a) +
+                                          ": --a and --b are for compare records, and the record (" +
+                                          opt.record + ") is of a " + hair::to_string(record.output) +
+                                          " output");
 
     // The inputs must be the recorded files, wherever they are now.
     const auto check = [](const hair::InputFile& recorded, const std::string& path, const char* what) {
-        try
-        {
-            hair::check_input_file(recorded, path, what);
-        }
-        catch (const hair::IOException& e)
-        {
-            throw hair::IOException(std::string(e.what()) + " (the record's " + what +
-                                    " file; give --" + what + " FILE where it is now)");
-        }
+        check_recorded(recorded, path, what, (std::string("--") + what).c_str());
     };
     const std::string style_path = opt.style.empty() ? record.style.path : opt.style;
     const std::string head_path = opt.head.empty() ? record.head.path : opt.head;
@@ -124,6 +221,8 @@ int run_reproduce(const ReproduceOptions& opt)
         write_sweep_row(opt.out, row, record);
         break;
     }
+    case hair::OutputKind::Compare:
+        break;  // reproduce_compare
     }
     std::printf("hairgen: reproduced %s (%s %s output of `hairgen %s`, seed %llu): %zu strands\n",
                 opt.out.c_str(), record.output_format.c_str(), hair::to_string(record.output),

@@ -10,6 +10,7 @@
 
 #include "atomic_file.h"
 #include "errors.h"
+#include "provenance.h"
 
 namespace hair {
 
@@ -200,12 +201,15 @@ std::string lower_extension(const std::string& path)
 
 } // namespace
 
-std::string comparison_json(const HairComparison& c, const ComparisonSources& sources)
+std::string comparison_json(const HairComparison& c, const ComparisonSources& sources,
+                            const Provenance* provenance)
 {
     const StrandDistances& d = c.distances;
     Json doc;
     doc["format"] = "hair-studio-compare";
     doc["version"] = 1;
+    if (provenance)
+        doc["provenance"] = Json::parse(provenance_json_line(*provenance));
     doc["inputs"] = {{"a", to_json(sources.a)},
                      {"b", to_json(sources.b)},
                      {"head", {{"path", sources.head_path}, {"sha256", sources.head_sha256}}}};
@@ -279,14 +283,113 @@ std::string comparison_csv(const HairComparison& c)
 }
 
 void write_comparison(const HairComparison& comparison, const ComparisonSources& sources,
-                      const std::string& path)
+                      const std::string& path, const Provenance* provenance)
 {
     const std::string ext = lower_extension(path);
     if (ext != ".json" && ext != ".csv")
         throw InvalidInputException("comparison output '" + path +
                                     "': unknown extension (expected .json or .csv)");
-    write_file_atomically(path, ext == ".json" ? comparison_json(comparison, sources)
+    if (provenance && (provenance->output != OutputKind::Compare ||
+                       "." + provenance->output_format != ext))
+        throw InvalidInputException("comparison output '" + path + "': its provenance record is "
+                                    "of a " + provenance->output_format + " " +
+                                    to_string(provenance->output) + " output, not a " +
+                                    ext.substr(1) + " compare output");
+    write_file_atomically(path, ext == ".json" ? comparison_json(comparison, sources, provenance)
                                                : comparison_csv(comparison));
+    if (provenance && ext == ".csv")
+        write_provenance_sidecar(path, *provenance);
+}
+
+namespace {
+
+std::string number_text(double v)
+{
+    char buffer[32];
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+    return std::string(buffer, r.ptr);
+}
+
+// The options of one set in `hairgen compare`'s canonical command.
+void set_arguments(std::vector<std::string>& command, const ComparedSource& s, bool reference)
+{
+    if (s.kind == "style")
+    {
+        command.insert(command.end(), {reference ? "--reference-style" : "--style", s.path,
+                                       reference ? "--reference-seed" : "--seed",
+                                       std::to_string(s.seed.value_or(0)),
+                                       reference ? "--reference-preview" : "--preview",
+                                       number_text(s.preview.value_or(1.0))});
+    }
+    else
+    {
+        command.insert(command.end(), {reference ? "--reference" : "--hair", s.path});
+        if (s.file_units)
+            command.insert(command.end(),
+                           {reference ? "--reference-units" : "--hair-units", s.file_units->name});
+    }
+    if (!s.transform.is_identity())
+    {
+        const SimilarityTransform& t = s.transform;
+        command.push_back(reference ? "--reference-transform" : "--hair-transform");
+        for (const double v : {t.scale, t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z,
+                               t.translation.x, t.translation.y, t.translation.z})
+            command.push_back(number_text(v));
+    }
+}
+
+void check_source(const ComparedSource& s, const char* name)
+{
+    if (s.path.empty() || s.sha256.empty())
+        throw InvalidInputException(
+            std::string(name) + ": a provenance record names the " +
+            (s.kind == "style" ? "style" : "hair") + " file and its SHA-256, and this set " +
+            (s.path.empty() ? "was not read or generated from a file"
+                            : "(" + s.path + ") is not that file's content (e.g. a style edited "
+                                             "since it was loaded: save it and load it again)"));
+}
+
+} // namespace
+
+Provenance comparison_provenance(const ProgramInfo& program, const ComparisonSources& sources,
+                                 const LengthUnit& head_units,
+                                 const std::optional<InputFile>& scalp,
+                                 const CompareOptions& options, const std::string& out_path)
+{
+    const std::string ext = lower_extension(out_path);
+    if (ext != ".json" && ext != ".csv")
+        throw InvalidInputException("comparison output '" + out_path +
+                                    "': unknown extension (expected .json or .csv)");
+    check_source(sources.a, "A");
+    check_source(sources.b, "B");
+    if (sources.head_path.empty() || sources.head_sha256.empty())
+        throw InvalidInputException("head: a provenance record names the head file, and this head "
+                                    "was not loaded from one");
+    Provenance p;
+    p.program = program;
+    p.output = OutputKind::Compare;
+    p.output_format = ext.substr(1);
+    p.head = {sources.head_path, sources.head_sha256};
+    p.units = head_units;
+    p.scalp = scalp;
+    p.compare = CompareSettings{sources.a, sources.b, options.samples,
+                                options.off_scalp_tolerance_cm};
+    p.threads = options.threads;
+    p.command = {"compare"};
+    set_arguments(p.command, sources.a, false);
+    set_arguments(p.command, sources.b, true);
+    p.command.insert(p.command.end(), {"--head", sources.head_path, "--units", head_units.name});
+    if (head_units.name == "unitless")
+        p.command.insert(p.command.end(), {"--scale", number_text(head_units.cm_per_unit)});
+    if (scalp)
+        p.command.insert(p.command.end(), {"--scalp", scalp->path});
+    p.command.insert(p.command.end(),
+                     {"--samples", std::to_string(options.samples), "--off-scalp-tolerance",
+                      number_text(options.off_scalp_tolerance_cm), "--threads",
+                      std::to_string(options.threads), "--out",
+                      std::filesystem::path(out_path).lexically_normal().string()});
+    validate_provenance(p);
+    return p;
 }
 
 } // namespace hair

@@ -4,39 +4,20 @@
 #include <optional>
 #include <string>
 
+#include "compared_source.h"
 #include "hair_compare.h"
-#include "hair_transform.h"
-#include "units.h"
+#include "provenance.h"
 
 namespace hair {
-
-//! Where one compared set came from, for the "inputs" object of the JSON file.
-struct ComparedSource
-{
-    std::string kind;    //!< "hair" (a hair file that was read) or "style" (a style generated)
-    std::string path;    //!< as the caller was given it
-    std::string sha256;  //!< of the file's bytes (64 lowercase hex digits), or empty
-    std::string format;  //!< hair files: hair_file_format_name; styles: "style"
-    std::optional<std::uint64_t> seed;      //!< styles: the seed the strands were generated with
-    std::optional<double> preview;          //!< styles: the fraction of strands generated
-    std::optional<LengthUnit> file_units;   //!< the unit the file was read in, when one was given
-    SimilarityTransform transform{};        //!< applied to the set after reading, in head units
-};
-
-//! The inputs of a comparison: the two sets and the head (path and SHA-256, may be empty).
-struct ComparisonSources
-{
-    ComparedSource a;
-    ComparedSource b;
-    std::string head_path;
-    std::string head_sha256;
-};
 
 //! A comparison as JSON text (`"format":"hair-studio-compare","version":1`), laid out as
 //! docs/compare.md says: inputs, options, units, both sets' sizes and lengths, the strand
 //! distances with every strand's nearest strand and distance, the length distances and the root
-//! coverage with every scalp triangle. NaN figures are null; doubles read back exactly.
-std::string comparison_json(const HairComparison& comparison, const ComparisonSources& sources);
+//! coverage with every scalp triangle. NaN figures are null; doubles read back exactly. A
+//! provenance record (null = none; a "compare" record, comparison_provenance) goes in a
+//! "provenance" object after "version".
+std::string comparison_json(const HairComparison& comparison, const ComparisonSources& sources,
+                            const Provenance* provenance = nullptr);
 
 //! The same figures as one tidy CSV table, one value a row: `scope,figure,index,value` (scope
 //! `a`, `b`, `a_to_b`, `b_to_a`, `symmetric`, `length`, `relative_length`, `coverage`,
@@ -45,9 +26,25 @@ std::string comparison_json(const HairComparison& comparison, const ComparisonSo
 std::string comparison_csv(const HairComparison& comparison);
 
 //! Writes comparison_json or comparison_csv by the extension of `path` (.json or .csv, any case),
-//! atomically (write_file_atomically).
-//! \throw InvalidInputException for another extension; IOException when writing fails.
+//! atomically (write_file_atomically). A record goes in the JSON, or beside the CSV in its sidecar
+//! `<file>.provenance.json` (written atomically after the CSV), as write_statistics does.
+//! \throw InvalidInputException for another extension or a record that is not a valid "compare"
+//! record; IOException when writing fails.
 void write_comparison(const HairComparison& comparison, const ComparisonSources& sources,
-                      const std::string& path);
+                      const std::string& path, const Provenance* provenance = nullptr);
+
+//! The provenance record of `hairgen compare` writing `out_path` (output kind "compare", format
+//! "json" or "csv" by its extension): `program`, the head (sources.head_path and head_sha256, as
+//! the comparison named them, with `head_units`), the --scalp file, both sets (sources.a, b: their
+//! paths as given, SHA-256, file units, transform, a style's seed and preview), the comparison
+//! options (samples, off-scalp tolerance, threads) and the canonical command. `hairgen
+//! reproduce` reads or generates both sets again from it and writes the same bytes.
+//! \throw InvalidInputException when the record cannot describe the comparison: a set or the
+//! head without a file SHA-256 (e.g. a style edited since it was loaded, a head built in
+//! memory), naming it; or an extension other than .json / .csv.
+Provenance comparison_provenance(const ProgramInfo& program, const ComparisonSources& sources,
+                                 const LengthUnit& head_units,
+                                 const std::optional<InputFile>& scalp,
+                                 const CompareOptions& options, const std::string& out_path);
 
 } // namespace hair

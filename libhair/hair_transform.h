@@ -22,6 +22,8 @@ struct SimilarityTransform
         return scale == 1.0 && rotation == glm::dquat(1.0, 0.0, 0.0, 0.0) &&
                translation == glm::dvec3(0.0);
     }
+
+    bool operator==(const SimilarityTransform&) const = default;
 };
 
 //! The transform `b * a`: `a` first, then `b`.

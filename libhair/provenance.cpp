@@ -11,6 +11,7 @@
 
 #include "atomic_file.h"
 #include "errors.h"
+#include "hair_compare.h"
 #include "hair_statistics.h"
 #include "head.h"
 #include "json_reader.h"
@@ -28,12 +29,13 @@ constexpr std::size_t hair_reference_digits = 24;
 constexpr const char* obj_comment_prefix = "# hair-studio-provenance ";
 constexpr const char* usda_key = "string hairStudioProvenance = \"";
 
-constexpr std::array<std::pair<OutputKind, const char*>, 5> kind_names = {{
+constexpr std::array<std::pair<OutputKind, const char*>, 6> kind_names = {{
     {OutputKind::Hair, "hair"},
     {OutputKind::Keys, "keys"},
     {OutputKind::Summary, "summary"},
     {OutputKind::Statistics, "statistics"},
     {OutputKind::SweepRow, "sweep_row"},
+    {OutputKind::Compare, "compare"},
 }};
 
 bool is_sha256(const std::string& s)
@@ -46,6 +48,46 @@ bool is_sha256(const std::string& s)
 [[noreturn]] void invalid(const std::string& field, const std::string& message)
 {
     throw InvalidInputException("provenance record: " + field + ": " + message);
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+// One compared set of a compare record (inputs.a or inputs.b).
+void validate_compared_source(const ComparedSource& s, const std::string& field)
+{
+    if (s.kind != "hair" && s.kind != "style")
+        invalid(field + ".kind", "must be \"hair\" or \"style\", got \"" + s.kind + "\"");
+    if (s.path.empty())
+        invalid(field + ".path", "must not be empty");
+    if (!is_sha256(s.sha256))
+        invalid(field + ".sha256", "must be 64 lowercase hex digits");
+    if (s.kind == "style")
+    {
+        if (s.format != "style")
+            invalid(field + ".format", "must be \"style\" for a style");
+        if (!s.seed)
+            invalid(field + ".seed", "a style's set has the seed it was generated with");
+        if (!s.preview || !(*s.preview > 0.0 && *s.preview <= 1.0))
+            invalid(field + ".preview", "a style's set has a preview in (0, 1]");
+        if (s.file_units)
+            invalid(field + ".file_units", "must be null for a style");
+    }
+    else
+    {
+        if (s.format.empty())
+            invalid(field + ".format", "must name the hair file's format");
+        if (s.seed || s.preview)
+            invalid(field + (s.seed ? ".seed" : ".preview"), "must be null for a hair file");
+        if (s.file_units && !(s.file_units->cm_per_unit > 0.0 && finite(s.file_units->cm_per_unit)))
+            invalid(field + ".file_units.cm_per_unit", "must be finite and > 0");
+    }
+    const SimilarityTransform& t = s.transform;
+    if (!(t.scale > 0.0 && finite(t.scale)))
+        invalid(field + ".transform.scale", "must be finite and > 0");
+    if (!(finite(t.rotation.w) && finite(t.rotation.x) && finite(t.rotation.y) &&
+          finite(t.rotation.z) && finite(t.translation.x) && finite(t.translation.y) &&
+          finite(t.translation.z)))
+        invalid(field + ".transform", "must be finite");
 }
 
 } // namespace
@@ -67,6 +109,24 @@ Json inputs_json(const InputFile& style, const InputFile& head, const LengthUnit
     inputs["head"] = std::move(h);
     inputs["scalp"] = scalp ? input_file_json(*scalp) : Json(nullptr);
     return inputs;
+}
+
+Json compared_source_json(const ComparedSource& s)
+{
+    const SimilarityTransform& t = s.transform;
+    return {{"kind", s.kind},
+            {"path", s.path},
+            {"sha256", s.sha256},
+            {"format", s.format},
+            {"seed", s.seed ? seed_json(*s.seed) : Json(nullptr)},
+            {"preview", s.preview ? Json(*s.preview) : Json(nullptr)},
+            {"file_units", s.file_units ? Json{{"name", s.file_units->name},
+                                               {"cm_per_unit", s.file_units->cm_per_unit}}
+                                        : Json(nullptr)},
+            {"transform",
+             {{"scale", t.scale},
+              {"rotation", {t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z}},
+              {"translation", {t.translation.x, t.translation.y, t.translation.z}}}}};
 }
 
 Json statistics_settings_json(const StatisticsSettings& s)
@@ -143,10 +203,16 @@ namespace {
 Json record_json(const Provenance& r)
 {
     validate_provenance(r);
-    const Json inputs = detail::inputs_json(r.style, r.head, r.units, r.scalp);
+    Json inputs = detail::inputs_json(r.style, r.head, r.units, r.scalp);
+    if (r.compare)
+    {
+        inputs["style"] = nullptr;
+        inputs["a"] = detail::compared_source_json(r.compare->a);
+        inputs["b"] = detail::compared_source_json(r.compare->b);
+    }
 
     Json parameters = Json::object();
-    parameters["preview"] = r.preview;
+    parameters["preview"] = r.compare ? Json(nullptr) : Json(r.preview);
     parameters["statistics"] = r.statistics ? detail::statistics_settings_json(*r.statistics) : Json(nullptr);
     if (r.sweep)
     {
@@ -160,6 +226,10 @@ Json record_json(const Provenance& r)
     }
     else
         parameters["sweep"] = nullptr;
+    // Records of other outputs keep the layout they had before compare records existed.
+    if (r.compare)
+        parameters["compare"] = {{"samples", r.compare->samples},
+                                 {"off_scalp_tolerance_cm", r.compare->off_scalp_tolerance_cm}};
 
     Json j = Json::object();
     j["format"] = Provenance::format_name;
@@ -170,8 +240,11 @@ Json record_json(const Provenance& r)
     j["command"] = r.command;
     j["output"] = {{"kind", to_string(r.output)}, {"format", r.output_format}};
     j["inputs"] = std::move(inputs);
-    j["seeds"] = {{"style", detail::seed_json(r.style_seed)},
-                  {"override", r.seed_override ? detail::seed_json(*r.seed_override) : Json(nullptr)}};
+    if (r.compare)
+        j["seeds"] = nullptr;  // each style set has its own (inputs.a.seed, inputs.b.seed)
+    else
+        j["seeds"] = {{"style", detail::seed_json(r.style_seed)},
+                      {"override", r.seed_override ? detail::seed_json(*r.seed_override) : Json(nullptr)}};
     j["parameters"] = std::move(parameters);
     j["threads"] = r.threads;
     return j;
@@ -213,18 +286,33 @@ public:
         const auto k = std::find_if(kind_names.begin(), kind_names.end(),
                                     [&](const auto& p) { return kind_name == p.second; });
         if (k == kind_names.end())
-            fail("output.kind", "must be \"hair\", \"keys\", \"summary\", \"statistics\" or "
-                                "\"sweep_row\", got " + describe(kind));
+            fail("output.kind", "must be \"hair\", \"keys\", \"summary\", \"statistics\", "
+                                "\"sweep_row\" or \"compare\", got " + describe(kind));
         r.output = k->first;
         const Json& format = required(output, "format", "output");
         r.output_format = string_field(format, "output.format");
         if (!output_format_allowed(r.output, r.output_format))
             fail("output.format", "is not a format of a " + kind_name + " output, got " + describe(format));
 
+        const bool compare = r.output == OutputKind::Compare;
         const Json& inputs = required(root, "inputs", "");
         expect_object(inputs, "inputs");
-        reject_unknown_keys(inputs, "inputs", {"style", "head", "scalp"});
-        r.style = detail::read_input_file(*this, required(inputs, "style", "inputs"), "inputs.style", false);
+        if (compare)
+            reject_unknown_keys(inputs, "inputs", {"style", "head", "scalp", "a", "b"});
+        else
+            reject_unknown_keys(inputs, "inputs", {"style", "head", "scalp"});
+        const Json& style = required(inputs, "style", "inputs");
+        if (compare)
+        {
+            if (!style.is_null())
+                fail("inputs.style", "must be null for a compare output (its sets are inputs.a "
+                                     "and inputs.b)");
+            r.compare = CompareSettings{};
+            r.compare->a = compared_source(required(inputs, "a", "inputs"), "inputs.a");
+            r.compare->b = compared_source(required(inputs, "b", "inputs"), "inputs.b");
+        }
+        else
+            r.style = detail::read_input_file(*this, style, "inputs.style", false);
         const Json& head = required(inputs, "head", "inputs");
         r.head = detail::read_input_file(*this, head, "inputs.head", true);
         r.units = detail::read_units(*this, required(head, "units", "inputs.head"), "inputs.head.units");
@@ -233,19 +321,51 @@ public:
             r.scalp = detail::read_input_file(*this, scalp, "inputs.scalp", false);
 
         const Json& seeds = required(root, "seeds", "");
-        expect_object(seeds, "seeds");
-        reject_unknown_keys(seeds, "seeds", {"style", "override"});
-        r.style_seed = seed(required(seeds, "style", "seeds"), "seeds.style");
-        const Json& override_seed = required(seeds, "override", "seeds");
-        if (!override_seed.is_null())
-            r.seed_override = seed(override_seed, "seeds.override");
+        if (compare)
+        {
+            if (!seeds.is_null())
+                fail("seeds", "must be null for a compare output (a style set has its seed)");
+        }
+        else
+        {
+            expect_object(seeds, "seeds");
+            reject_unknown_keys(seeds, "seeds", {"style", "override"});
+            r.style_seed = seed(required(seeds, "style", "seeds"), "seeds.style");
+            const Json& override_seed = required(seeds, "override", "seeds");
+            if (!override_seed.is_null())
+                r.seed_override = seed(override_seed, "seeds.override");
+        }
 
         const Json& parameters = required(root, "parameters", "");
         expect_object(parameters, "parameters");
-        reject_unknown_keys(parameters, "parameters", {"preview", "statistics", "sweep"});
-        r.preview = number(required(parameters, "preview", "parameters"), "parameters.preview");
-        if (!(r.preview > 0.0 && r.preview <= 1.0))
-            fail("parameters.preview", "must be a number in (0, 1], got " + detail::format_double(r.preview));
+        if (compare)
+            reject_unknown_keys(parameters, "parameters", {"preview", "statistics", "sweep", "compare"});
+        else
+            reject_unknown_keys(parameters, "parameters", {"preview", "statistics", "sweep"});
+        const Json& preview = required(parameters, "preview", "parameters");
+        if (compare)
+        {
+            if (!preview.is_null())
+                fail("parameters.preview", "must be null for a compare output (a style set has its "
+                                           "preview)");
+            const Json& c = required(parameters, "compare", "parameters");
+            expect_object(c, "parameters.compare");
+            reject_unknown_keys(c, "parameters.compare", {"samples", "off_scalp_tolerance_cm"});
+            r.compare->samples = int_in(required(c, "samples", "parameters.compare"),
+                                        "parameters.compare.samples", min_compare_samples,
+                                        max_compare_samples);
+            r.compare->off_scalp_tolerance_cm =
+                number(required(c, "off_scalp_tolerance_cm", "parameters.compare"),
+                       "parameters.compare.off_scalp_tolerance_cm");
+            if (!(r.compare->off_scalp_tolerance_cm >= 0.0))
+                fail("parameters.compare.off_scalp_tolerance_cm", "must be a number >= 0");
+        }
+        else
+        {
+            r.preview = number(preview, "parameters.preview");
+            if (!(r.preview > 0.0 && r.preview <= 1.0))
+                fail("parameters.preview", "must be a number in (0, 1], got " + detail::format_double(r.preview));
+        }
         const Json& statistics = required(parameters, "statistics", "parameters");
         if (!statistics.is_null())
             r.statistics = detail::read_statistics_settings(*this, statistics, "parameters.statistics");
@@ -267,6 +387,50 @@ public:
     }
 
 private:
+    ComparedSource compared_source(const Json& j, const std::string& path) const
+    {
+        expect_object(j, path);
+        reject_unknown_keys(j, path, {"kind", "path", "sha256", "format", "seed", "preview",
+                                      "file_units", "transform"});
+        ComparedSource s;
+        const Json& kind = required(j, "kind", path);
+        s.kind = string_field(kind, join(path, "kind"));
+        if (s.kind != "hair" && s.kind != "style")
+            fail(join(path, "kind"), "must be \"hair\" or \"style\", got " + describe(kind));
+        s.path = string_field(required(j, "path", path), join(path, "path"));
+        if (s.path.empty())
+            fail(join(path, "path"), "must not be empty");
+        s.sha256 = sha256_field(required(j, "sha256", path), join(path, "sha256"));
+        s.format = string_field(required(j, "format", path), join(path, "format"));
+        if (const Json& v = required(j, "seed", path); !v.is_null())
+            s.seed = seed(v, join(path, "seed"));
+        if (const Json& v = required(j, "preview", path); !v.is_null())
+            s.preview = number(v, join(path, "preview"));
+        if (const Json& v = required(j, "file_units", path); !v.is_null())
+            s.file_units = detail::read_units(*this, v, join(path, "file_units"));
+        const std::string tp = join(path, "transform");
+        const Json& t = required(j, "transform", path);
+        expect_object(t, tp);
+        reject_unknown_keys(t, tp, {"scale", "rotation", "translation"});
+        s.transform.scale = number(required(t, "scale", tp), join(tp, "scale"));
+        const auto numbers = [&](const char* key, std::size_t n) {
+            const std::string p = join(tp, key);
+            const Json& a = required(t, key, tp);
+            expect_array(a, p);
+            if (a.size() != n)
+                fail(p, "must have " + std::to_string(n) + " numbers, got " + std::to_string(a.size()));
+            std::vector<double> v;
+            for (std::size_t i = 0; i < n; ++i)
+                v.push_back(number(a[i], index(p, i)));
+            return v;
+        };
+        const std::vector<double> q = numbers("rotation", 4);
+        s.transform.rotation = glm::dquat(q[0], q[1], q[2], q[3]);
+        const std::vector<double> x = numbers("translation", 3);
+        s.transform.translation = glm::dvec3(x[0], x[1], x[2]);
+        return s;
+    }
+
     SweepRunSettings sweep_settings(const Json& j, const std::string& path) const
     {
         expect_object(j, path);
@@ -431,6 +595,8 @@ bool output_format_allowed(OutputKind kind, const std::string& format)
         return format == "json" || format == "csv";
     case OutputKind::SweepRow:
         return format == "csv";
+    case OutputKind::Compare:
+        return format == "json" || format == "csv";
     }
     return false;
 }
@@ -442,10 +608,38 @@ void validate_provenance(const Provenance& r)
     if (!output_format_allowed(r.output, r.output_format))
         invalid("output.format", "\"" + r.output_format + "\" is not a format of a " +
                                      to_string(r.output) + " output");
-    if (r.style.path.empty() || r.head.path.empty())
-        invalid(r.style.path.empty() ? "inputs.style.path" : "inputs.head.path", "must not be empty");
-    if (!is_sha256(r.style.sha256))
-        invalid("inputs.style.sha256", "must be 64 lowercase hex digits");
+    const bool compare = r.output == OutputKind::Compare;
+    if (compare != r.compare.has_value())
+        invalid("parameters.compare", compare ? "is required for a compare output"
+                                              : "must be absent for a " +
+                                                    std::string(to_string(r.output)) + " output");
+    if (compare)
+    {
+        if (!r.style.path.empty() || !r.style.sha256.empty())
+            invalid("inputs.style", "must be empty for a compare output (its sets are inputs.a and "
+                                    "inputs.b)");
+        if (r.seed_override || r.style_seed != 0)
+            invalid("seeds", "must be empty for a compare output (a style set has its seed)");
+        if (r.preview != 1.0)
+            invalid("parameters.preview", "must be 1 for a compare output (a style set has its "
+                                          "preview)");
+        validate_compared_source(r.compare->a, "inputs.a");
+        validate_compared_source(r.compare->b, "inputs.b");
+        if (r.compare->samples < min_compare_samples || r.compare->samples > max_compare_samples)
+            invalid("parameters.compare.samples", "must be in [" + std::to_string(min_compare_samples) +
+                                                      ", " + std::to_string(max_compare_samples) + "]");
+        if (!(r.compare->off_scalp_tolerance_cm >= 0.0 && finite(r.compare->off_scalp_tolerance_cm)))
+            invalid("parameters.compare.off_scalp_tolerance_cm", "must be finite and >= 0");
+    }
+    else
+    {
+        if (r.style.path.empty())
+            invalid("inputs.style.path", "must not be empty");
+        if (!is_sha256(r.style.sha256))
+            invalid("inputs.style.sha256", "must be 64 lowercase hex digits");
+    }
+    if (r.head.path.empty())
+        invalid("inputs.head.path", "must not be empty");
     if (!is_sha256(r.head.sha256))
         invalid("inputs.head.sha256", "must be 64 lowercase hex digits");
     if (r.scalp && (r.scalp->path.empty() || !is_sha256(r.scalp->sha256)))

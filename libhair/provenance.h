@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "compared_source.h"
 #include "parameter_sweep.h"
 #include "units.h"
 
@@ -48,9 +49,10 @@ enum class OutputKind
     Summary,     //!< the per-wisp summary (generate --stats; "json", "csv")
     Statistics,  //!< hairgen stats ("json", "csv")
     SweepRow,    //!< one run's row of a sweep ("csv")
+    Compare,     //!< hairgen compare ("json", "csv")
 };
 
-//! "hair", "keys", "summary", "statistics", "sweep_row".
+//! "hair", "keys", "summary", "statistics", "sweep_row", "compare".
 const char* to_string(OutputKind kind);
 
 //! The statistics options that change a statistics output or a sweep row.
@@ -73,6 +75,20 @@ struct SweepRunSettings
     bool operator==(const SweepRunSettings&) const = default;
 };
 
+//! What a compare output compared, and how (hairgen compare's options).
+struct CompareSettings
+{
+    //! Set A and the reference B: a hair file (kind "hair": path, SHA-256, format, the file unit
+    //! when one was given, the transform) or a style generated on the record's head (kind
+    //! "style": path, SHA-256, format "style", seed, preview, the transform).
+    ComparedSource a;
+    ComparedSource b;
+    int samples{16};                      //!< CompareOptions::samples
+    double off_scalp_tolerance_cm{0.01};  //!< CompareOptions::off_scalp_tolerance_cm
+
+    bool operator==(const CompareSettings&) const = default;
+};
+
 //! A provenance record. JSON layout (`"format":"hair-studio-provenance","version":1`) in
 //! docs/experiments.md.
 struct Provenance
@@ -89,17 +105,21 @@ struct Provenance
     OutputKind output{OutputKind::Hair};
     std::string output_format;             //!< "hair", "obj", "usda" (hair, keys); "json", "csv"
 
-    InputFile style;
+    InputFile style;                       //!< empty (JSON null) for a compare output
     InputFile head;
     LengthUnit units;                      //!< the head's, as it was loaded
     std::optional<InputFile> scalp;        //!< a --scalp file, when one replaced the style's scalp
 
-    std::uint64_t style_seed{0};           //!< the style document's seed
+    std::uint64_t style_seed{0};           //!< the style document's seed (0 for compare)
     std::optional<std::uint64_t> seed_override;  //!< --seed (a sweep run's seed)
 
-    double preview{1.0};                   //!< GenerationOptions::strand_fraction
+    double preview{1.0};                   //!< GenerationOptions::strand_fraction (1 for compare)
     std::optional<StatisticsSettings> statistics;  //!< for Statistics and SweepRow outputs
     std::optional<SweepRunSettings> sweep;         //!< for the outputs of a sweep run
+    //! For compare outputs, and only for them: both sets and the comparison options. The
+    //! record's style is then empty, its seeds and preview unused (JSON null): each set has its
+    //! own.
+    std::optional<CompareSettings> compare;
     int threads{0};                        //!< as requested (0 = all); never changes the output
 
     //! The seed the strands were generated with.
@@ -108,12 +128,15 @@ struct Provenance
     bool operator==(const Provenance&) const = default;
 };
 
-//! The output formats a kind allows ("hair", "obj", "usda" / "json", "csv" / "csv").
+//! The output formats a kind allows ("hair", "obj", "usda" / "json", "csv" / "csv" for sweep
+//! rows / "json", "csv" for compare).
 bool output_format_allowed(OutputKind kind, const std::string& format);
 
 //! Checks what parse_provenance checks (formats of the kind, hashes of 64 hex digits, statistics
-//! present exactly for Statistics and SweepRow outputs, sweep present for SweepRow, preview in
-//! (0, 1], bins in range, threads >= 0, a non-empty command).
+//! present exactly for Statistics and SweepRow outputs, sweep present for SweepRow, compare
+//! present exactly for Compare outputs (with no style, seed override, preview < 1, statistics or
+//! sweep; each set a "hair" or "style" set with its fields, samples and tolerance in range),
+//! preview in (0, 1], bins in range, threads >= 0, a non-empty command).
 //! \throw InvalidInputException naming the field.
 void validate_provenance(const Provenance& record);
 

@@ -16,6 +16,8 @@ Json input_file_json(const InputFile& f);
 Json inputs_json(const InputFile& style, const InputFile& head, const LengthUnit& units,
                  const std::optional<InputFile>& scalp);
 Json statistics_settings_json(const StatisticsSettings& s);
+//! A compare record's set (inputs.a, inputs.b): every field, null where it does not apply.
+Json compared_source_json(const ComparedSource& s);
 
 InputFile read_input_file(const JsonReader& reader, const Json& j, const std::string& path,
                           bool with_units);

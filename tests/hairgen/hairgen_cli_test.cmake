@@ -304,6 +304,50 @@ if(NOT c_header STREQUAL "scope,figure,index,value" OR NOT c_mean GREATER 0
 endif()
 expect_contains("${c_csv}" "\na_to_b,nearest,0,")
 expect_contains("${c_csv}" "\ncoverage,jaccard,,")
+# compare outputs carry a record too (in the JSON; beside the CSV in its sidecar): both sets with
+# their hashes, the transform, the head; `reproduce` reads or generates both again, bit for bit,
+# also with the files moved (--a, --b, --head), and refuses a changed set naming it.
+string(JSON cp_kind GET "${cj}" provenance output kind)
+string(JSON cp_a GET "${cj}" provenance inputs a kind)
+string(JSON cp_a_seed GET "${cj}" provenance inputs a seed)
+string(JSON cp_b_hash GET "${cj}" provenance inputs b sha256)
+string(JSON cp_samples GET "${cj}" provenance parameters compare samples)
+string(JSON cp_style_type TYPE "${cj}" provenance inputs style)
+file(SHA256 "${WORK}/curly_preview.obj" curly_preview_hash)
+if(NOT cp_kind STREQUAL "compare" OR NOT cp_a STREQUAL "style" OR NOT cp_a_seed EQUAL 2
+   OR NOT cp_b_hash STREQUAL curly_preview_hash OR NOT cp_samples EQUAL 8
+   OR NOT cp_style_type STREQUAL "NULL")
+  message(FATAL_ERROR "same.json's record: kind ${cp_kind}, A ${cp_a} seed ${cp_a_seed}, B hash "
+          "${cp_b_hash} (file ${curly_preview_hash}), samples ${cp_samples}, style ${cp_style_type}")
+endif()
+if(NOT EXISTS "${WORK}/seeded1.csv.provenance.json")
+  message(FATAL_ERROR "compare wrote no sidecar beside seeded1.csv")
+endif()
+run(0 compare --hair curly_preview.obj --hair-units mm --hair-transform 10 1 0 0 0 0.25 0 0
+    --reference-style ${curly} --reference-preview 0.05 --reference-seed 4 --samples 4
+    --out moved_hair.json)
+file(MAKE_DIRECTORY "${WORK}/again")
+foreach(out same.json seeded1.csv moved_hair.json)
+  run(0 reproduce ${out} --out again/${out})
+  expect_contains("${LAST_OUT}" "reproduced again/${out}")
+  expect_same("${WORK}/${out}" "${WORK}/again/${out}")
+endforeach()
+expect_same("${WORK}/seeded1.csv.provenance.json" "${WORK}/again/seeded1.csv.provenance.json")
+file(MAKE_DIRECTORY "${WORK}/compare_moved")
+file(COPY ${curly} ${DATA}/mannequin_head.obj ${DATA}/mannequin_head.scalp.txt
+     "${WORK}/curly_preview.obj" DESTINATION "${WORK}/compare_moved")
+get_filename_component(curly_name "${curly}" NAME)
+run(0 reproduce moved_hair.json --out again/moved_hair2.json --a compare_moved/curly_preview.obj
+    --b compare_moved/${curly_name} --head compare_moved/mannequin_head.obj)
+expect_same("${WORK}/moved_hair.json" "${WORK}/again/moved_hair2.json")
+file(WRITE "${WORK}/compare_moved/curly_preview.obj" "# not the recorded file\n")
+run(3 reproduce moved_hair.json --out again/moved_hair3.json --a compare_moved/curly_preview.obj)
+expect_contains("${LAST_ERR}" "A file compare_moved/curly_preview.obj has SHA-256")
+expect_contains("${LAST_ERR}" "${curly_preview_hash}")
+run(3 reproduce moved_hair.json --out again/moved_hair4.json --style ${curly})
+expect_contains("${LAST_ERR}" "give --a or --b")
+run(3 reproduce same.json --out again/same.csv)
+expect_contains("${LAST_ERR}" "must end in .json")
 run(2 compare --reference curly_preview.obj --out c.json)
 run(2 compare --style ${curly} --hair curly_preview.obj --reference curly_preview.obj --out c.json)
 run(2 compare --style ${curly} --reference curly_preview.obj --out c.json --samples 1)

@@ -9,7 +9,9 @@
 
 #include "helpers.h"
 #include "mesh_fixtures.h"
+#include "libhair/comparison_export.h"
 #include "libhair/errors.h"
+#include "libhair/hair_compare.h"
 #include "libhair/hair_export.h"
 #include "libhair/provenance.h"
 #include "libhair/statistics_export.h"
@@ -332,4 +334,174 @@ TEST(Provenance, Sha256OfBytesMatchesKnownDigests)
 {
     EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
     EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+namespace {
+
+// The sources of a comparison of a style (seed beyond 2^53, a preview) with a hair file read in
+// mm and moved, as hairgen compare names them.
+ComparisonSources compare_sources()
+{
+    ComparisonSources s;
+    s.a.kind = "style";
+    s.a.path = "styles/a \"b\".json";
+    s.a.sha256 = std::string(64, 'a');
+    s.a.format = "style";
+    s.a.seed = 18446744073709551615ull;
+    s.a.preview = 0.05;
+    s.b.kind = "hair";
+    s.b.path = "ref/b.obj";
+    s.b.sha256 = std::string(64, 'b');
+    s.b.format = "OBJ";
+    s.b.file_units = LengthUnit{"mm", 0.1};
+    s.b.transform.scale = 10.0;
+    s.b.transform.rotation = glm::dquat(0.6, 0.8, 0.0, 0.0);
+    s.b.transform.translation = glm::dvec3(0.1, -0.2, 0.3);
+    s.head_path = "heads/h.obj";
+    s.head_sha256 = std::string(64, 'c');
+    return s;
+}
+
+Provenance compare_record(const std::string& out)
+{
+    CompareOptions options;
+    options.samples = 8;
+    options.off_scalp_tolerance_cm = 0.02;
+    options.threads = 3;
+    return comparison_provenance({"hairgen", "0.1.0", "abc"}, compare_sources(), {"cm", 1.0},
+                                 InputFile{"heads/s.txt", std::string(64, 'd')}, options, out);
+}
+
+} // namespace
+
+TEST(Provenance, CompareRecordNamesBothSetsAndRoundTrips)
+{
+    const Provenance r = compare_record("out/./c.json");
+    EXPECT_EQ(r.output, OutputKind::Compare);
+    EXPECT_EQ(r.output_format, "json");
+    ASSERT_TRUE(r.compare.has_value());
+    EXPECT_EQ(r.compare->a, compare_sources().a);
+    EXPECT_EQ(r.compare->b, compare_sources().b);
+    EXPECT_EQ(r.compare->samples, 8);
+    EXPECT_EQ(r.compare->off_scalp_tolerance_cm, 0.02);
+    EXPECT_EQ(r.threads, 3);
+    EXPECT_EQ(r.head, (InputFile{"heads/h.obj", std::string(64, 'c')}));
+    // The canonical command runs the same comparison.
+    const std::vector<std::string> expected = {
+        "compare", "--style", "styles/a \"b\".json", "--seed", "18446744073709551615",
+        "--preview", "0.05", "--reference", "ref/b.obj", "--reference-units", "mm",
+        "--reference-transform", "10", "0.6", "0.8", "0", "0", "0.1", "-0.2", "0.3",
+        "--head", "heads/h.obj", "--units", "cm", "--scalp", "heads/s.txt", "--samples", "8",
+        "--off-scalp-tolerance", "0.02", "--threads", "3", "--out", "out/c.json"};
+    EXPECT_EQ(r.command, expected);
+    EXPECT_EQ(parse_provenance(serialize_provenance(r)), r);
+    EXPECT_EQ(parse_provenance(provenance_json_line(r)), r);
+    // Compare records have no style, seeds or preview of their own: each set has its own.
+    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(serialize_provenance(r));
+    EXPECT_TRUE(j["inputs"]["style"].is_null());
+    EXPECT_TRUE(j["seeds"].is_null());
+    EXPECT_TRUE(j["parameters"]["preview"].is_null());
+    EXPECT_EQ(j["inputs"]["a"]["seed"], "18446744073709551615");  // beyond 2^53: a string
+    EXPECT_TRUE(j["inputs"]["a"]["file_units"].is_null());
+    EXPECT_EQ(j["inputs"]["b"]["file_units"]["name"], "mm");
+    EXPECT_EQ(j["parameters"]["compare"]["samples"], 8);
+    // Records of other outputs keep their layout: no "compare" key.
+    const nlohmann::ordered_json other = nlohmann::ordered_json::parse(serialize_provenance(full_record()));
+    EXPECT_FALSE(other["parameters"].contains("compare"));
+}
+
+TEST(Provenance, MalformedCompareRecordsNameTheField)
+{
+    const std::string text = serialize_provenance(compare_record("c.csv"));
+    const auto expect_error = [&](const std::function<void(nlohmann::ordered_json&)>& edit,
+                                  const std::string& needle) {
+        nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+        edit(j);
+        expect_throw_mentioning<DocumentException>([&] { parse_provenance(j.dump(), "rec.json"); },
+                                                   needle);
+    };
+    expect_error([](auto& j) { j["inputs"]["style"] = {{"path", "s.json"}, {"sha256", std::string(64, 'a')}}; },
+                 "inputs.style: must be null for a compare output");
+    expect_error([](auto& j) { j["inputs"].erase("b"); }, "inputs.b: missing required field");
+    expect_error([](auto& j) { j["inputs"]["a"]["kind"] = "mesh"; }, "inputs.a.kind");
+    expect_error([](auto& j) { j["inputs"]["b"]["sha256"] = "xyz"; }, "inputs.b.sha256");
+    expect_error([](auto& j) { j["inputs"]["a"]["seed"] = nullptr; }, "inputs.a.seed");
+    expect_error([](auto& j) { j["inputs"]["b"]["seed"] = 3; }, "inputs.b.seed");
+    expect_error([](auto& j) { j["inputs"]["b"]["transform"]["rotation"] = {1.0, 0.0}; },
+                 "inputs.b.transform.rotation: must have 4 numbers");
+    expect_error([](auto& j) { j["inputs"]["b"]["transform"]["scale"] = 0.0; },
+                 "inputs.b.transform.scale");
+    expect_error([](auto& j) { j["parameters"]["compare"]["samples"] = 1; },
+                 "parameters.compare.samples");
+    expect_error([](auto& j) { j["parameters"].erase("compare"); }, "parameters.compare: missing required field");
+    expect_error([](auto& j) { j["seeds"] = {{"style", 1}, {"override", nullptr}}; },
+                 "seeds: must be null for a compare output");
+    expect_error([](auto& j) { j["parameters"]["preview"] = 1.0; }, "parameters.preview");
+    expect_error([](auto& j) { j["output"]["format"] = "obj"; }, "output.format");
+    // A statistics record with a compare part is no valid record either.
+    Provenance stats = record_of(OutputKind::Statistics, "csv");
+    stats.compare = compare_record("c.csv").compare;
+    expect_throw_mentioning<InvalidInputException>([&] { validate_provenance(stats); },
+                                                   "parameters.compare");
+}
+
+TEST(Provenance, ComparisonOutputsCarryTheRecordInJsonOrTheirSidecar)
+{
+    const Head head = test::make_sphere_head(2);
+    StyleDocument doc;
+    doc.units = head.units();
+    const auto& scalp = head.scalp_triangles();
+    doc.wisps.push_back(test::make_wisp(head, 3, {scalp[0], scalp[1]}));
+    HairStrands a, b;
+    generate_style(doc, head, a);
+    GenerationOptions other;
+    other.override_seed = true;
+    other.seed = 99;
+    generate_style(doc, head, b, other);
+    CompareOptions options;
+    options.samples = 4;
+    const HairComparison c = compare_hair(a, b, head, options);
+    const ComparisonSources sources = compare_sources();
+    const test::TempDir dir;
+    for (const std::string format : {"json", "csv"})
+    {
+        SCOPED_TRACE(format);
+        const std::string path = dir.file("c." + format);
+        const Provenance record = compare_record(path);
+        write_comparison(c, sources, path, &record);
+        EXPECT_EQ(read_provenance(path), record);
+        EXPECT_EQ(std::filesystem::exists(path + ".provenance.json"), format == "csv");
+        // A record of another output is refused before anything is written.
+        const Provenance wrong = record_of(OutputKind::Statistics, format);
+        expect_throw_mentioning<InvalidInputException>(
+            [&] { write_comparison(c, sources, dir.file("w." + format), &wrong); },
+            "not a " + format + " compare output");
+        EXPECT_FALSE(std::filesystem::exists(dir.file("w." + format)));
+    }
+    // The JSON record sits after "version"; the rest is the file without one; the CSV stays one
+    // numeric table.
+    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(read_file(dir.file("c.json")));
+    EXPECT_EQ(std::next(j.begin(), 2).key(), "provenance");
+    nlohmann::ordered_json without = j;
+    without.erase("provenance");
+    EXPECT_EQ(without, nlohmann::ordered_json::parse(comparison_json(c, sources)));
+    EXPECT_EQ(read_file(dir.file("c.csv")), comparison_csv(c));
+}
+
+TEST(Provenance, ComparisonProvenanceRefusesSetsWithoutAFile)
+{
+    CompareOptions options;
+    ComparisonSources edited = compare_sources();
+    edited.a.sha256.clear();  // a style edited since it was loaded
+    expect_throw_mentioning<InvalidInputException>(
+        [&] { comparison_provenance({"hairgen", "0.1.0", "abc"}, edited, {"cm", 1.0}, std::nullopt, options, "c.json"); },
+        "A: a provenance record names the style file");
+    ComparisonSources memory_head = compare_sources();
+    memory_head.head_path.clear();
+    expect_throw_mentioning<InvalidInputException>(
+        [&] { comparison_provenance({"hairgen", "0.1.0", "abc"}, memory_head, {"cm", 1.0}, std::nullopt, options, "c.json"); },
+        "head: a provenance record names the head file");
+    expect_throw_mentioning<InvalidInputException>(
+        [&] { comparison_provenance({"hairgen", "0.1.0", "abc"}, compare_sources(), {"cm", 1.0}, std::nullopt, options, "c.txt"); },
+        "unknown extension");
 }
