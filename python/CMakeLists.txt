@@ -14,6 +14,7 @@ pybind11_add_module(hairstudio_python MODULE NO_EXTRAS
   bind_statistics.cpp
   bind_compare.cpp
   bind_sweep.cpp
+  records.cpp
 )
 # The target is not called hairstudio, the application's name; the file is.
 set_target_properties(hairstudio_python PROPERTIES OUTPUT_NAME hairstudio)

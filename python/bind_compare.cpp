@@ -10,6 +10,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "libhair/build_info.h"
 #include "libhair/comparison_export.h"
 #include "libhair/errors.h"
 #include "libhair/hair_compare.h"
@@ -25,7 +26,41 @@ struct Comparison
 {
     hair::HairComparison result;
     hair::ComparisonSources sources;
+    std::string record_missing;  //!< why its files can carry no record ("" when they can)
 };
+
+// The record of `hairgen compare` writing `c` to `out`.
+hair::Provenance comparison_record(const Comparison& c, const fs::path& out)
+{
+    return hair::comparison_provenance(
+        hair::ProgramInfo{"hairgen", hair::build_version(), hair::build_git_commit()}, c.sources,
+        c.result.units, std::nullopt, c.result.options, out.string());
+}
+
+// Why `h`, compared on `head` as set `name`, is no set `hairgen compare` reads or generates the
+// same ("" when it is).
+std::string set_record_problem(const Hair& h, const hair::Head& head, const std::string& name)
+{
+    const hair::ComparedSource& s = h.source;
+    if (s.kind == "style")
+    {
+        if (!h.record.base || h.record.keys)
+            return name + ": " + (h.record.missing.empty() ? "not generate()'s strands" : h.record.missing);
+        if (h.record.base->head.sha256 != head.content_hash() || h.record.base->units != head.units())
+            return name + ": generated on another head (or in other units) than the comparison's "
+                          "(hairgen compare generates a style on the comparison's head)";
+        return {};
+    }
+    if (s.kind != "hair" || s.path.empty() || s.sha256.empty())
+        return name + ": neither read from a hair file nor generated from a style file";
+    if (!h.read_as_hairgen)
+        return name + ": read with keep_single_points (hairgen compare drops 1-point strands)";
+    if (h.units && *h.units != head.units())
+        return name + ": in " + h.units->name + ", not in the head's units " + head.units().name +
+               " (hairgen compare reads a hair file into the head's units: read_hair's "
+               "target_units=head)";
+    return {};
+}
 
 std::string format_double(double v)
 {
@@ -214,19 +249,48 @@ void bind_results(py::module_& m)
                                [](const Comparison& c) { return c.sources.head_sha256; })
         .def(
             "to_json",
-            [](const Comparison& c) { return hair::comparison_json(c.result, c.sources); },
-            "The JSON text `hairgen compare --out X.json` writes (with the inputs).")
+            [](const Comparison& c, const std::optional<std::string>& record) {
+                std::optional<hair::Provenance> p;
+                if (record)
+                    p = hair::parse_provenance(*record, "record");
+                return hair::comparison_json(c.result, c.sources, p ? &*p : nullptr);
+            },
+            py::arg("record") = py::none(),
+            "The JSON text `hairgen compare --out X.json` writes (with the inputs); `record` (a "
+            "provenance record's JSON text, e.g. provenance_record(\"X.json\")) goes in its "
+            "\"provenance\" object.")
+        .def(
+            "provenance_record",
+            [](const Comparison& c, const fs::path& out) {
+                if (!c.record_missing.empty())
+                    throw hair::InvalidInputException("no record can be made: " + c.record_missing);
+                return hair::serialize_provenance(comparison_record(c, out));
+            },
+            py::arg("out"),
+            "The provenance record (JSON text) `hairgen compare ... --out <out>` writes with this "
+            "comparison: what write() puts in the file or its sidecar.\n\nRaises "
+            "InvalidInputError saying why when no record can be made (see write).")
         .def(
             "to_csv", [](const Comparison& c) { return hair::comparison_csv(c.result); },
             "The CSV text `hairgen compare --out X.csv` writes (scope,figure,index,value).")
         .def(
             "write",
-            [](const Comparison& c, const fs::path& path) {
+            [](const Comparison& c, const fs::path& path, const std::optional<bool>& provenance) {
+                std::optional<hair::Provenance> record;
+                if (want_record(provenance, c.record_missing, "Comparison.write"))
+                    record = comparison_record(c, path);
                 py::gil_scoped_release release;
-                hair::write_comparison(c.result, c.sources, path.string());
+                hair::write_comparison(c.result, c.sources, path.string(), record ? &*record : nullptr);
             },
-            py::arg("path"),
-            "Writes .json or .csv by extension, atomically, as `hairgen compare` does.\n\n"
+            py::arg("path"), py::arg("provenance") = py::none(),
+            "Writes .json or .csv by extension, atomically, as `hairgen compare` does, with the "
+            "record `hairgen compare` writes with this file (in the JSON's \"provenance\" object, "
+            "beside a CSV in its sidecar) whenever one can be made: both sets read from hair "
+            "files into the head's units (read_hair target_units=head) or generated by "
+            "generate() from style files unedited since, on this head, any transform applied "
+            "through read_hair or Hair.transformed; the head loaded from a file with its own "
+            "scalp. `hairgen reproduce` then writes the same bytes. provenance True: that "
+            "record or InvalidInputError saying why there can be none; False: no record.\n\n"
             "Raises InvalidInputError for another extension, IOError when writing fails.")
         .def("__repr__", [](const Comparison& c) {
             return "<hairstudio.Comparison A " + std::to_string(c.result.strands_a) +
@@ -271,6 +335,11 @@ void bind_compare(py::module_& m)
                 compare_options(samples, threads, off_scalp_tolerance_cm);
             auto out = std::make_unique<Comparison>();
             out->sources = {a.source, b.source, head.source_path(), head.content_hash()};
+            out->record_missing = head_record_problem(head);
+            if (out->record_missing.empty())
+                out->record_missing = set_record_problem(a, head, "A");
+            if (out->record_missing.empty())
+                out->record_missing = set_record_problem(b, head, "B");
             py::gil_scoped_release release;
             out->result = hair::compare_hair(a.strands, b.strands, head, options);
             return out;

@@ -183,6 +183,7 @@ void bind_import(py::module_& m, py::class_<Hair>& hair_class)
                 src.format = hair::hair_file_format_name(read.format);
                 src.file_units = options.file_units;
                 src.transform = options.transform;
+                out->read_as_hairgen = !options.keep_single_point_strands;
             }
             return out;
         },

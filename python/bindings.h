@@ -21,6 +21,7 @@
 #include "libhair/hair_import.h"
 #include "libhair/hair_strands.h"
 #include "libhair/head.h"
+#include "libhair/provenance.h"
 #include "libhair/style_document.h"
 #include "libhair/units.h"
 
@@ -42,6 +43,15 @@ struct Style
 
     //! Whether `doc` is still the document of the file source_path.
     bool is_file_document() const { return loaded && *loaded == doc; }
+};
+
+//! The provenance record that `hairgen generate` would give strands generated from a style on a
+//! head (records.cpp), without its output (kind, format, command): or why there can be none.
+struct GenerationRecord
+{
+    std::optional<hair::Provenance> base;
+    std::string missing;  //!< why there is no record ("" when there is one)
+    bool keys{false};     //!< key strands (hairgen generate --keys), not members
 };
 
 //! Strands as Python holds them: a generation result, or hair read from a file (ImportedHair).
@@ -69,6 +79,14 @@ struct Hair
     //! SHA-256 of the style file when the style is the file's, seed, preview) or "hair" (path,
     //! SHA-256, format, file unit), and every transform applied since.
     hair::ComparedSource source;
+    //! The record of the generation these strands are, as `hairgen generate` made them (the
+    //! style file, the head file, seeds, fraction, threads); none for read hair, generate_wisp's
+    //! strands, or a style or head a record cannot name. Hair.transformed keeps it for compare
+    //! (source.transform says what moved); files of moved strands carry none.
+    GenerationRecord record;
+    //! Read hair: whether hairgen reads the file into the same strands (false when
+    //! keep_single_points kept what hairgen drops).
+    bool read_as_hairgen{true};
 };
 
 //! Hair read from a file (hs.read_hair): the strands and what libhair's reader says about them.
@@ -92,6 +110,31 @@ void fill_wisp_ids(Hair& h);
 //! scalp (as hairgen sets it up).
 const hair::Head& head_on_style_scalp(const hair::StyleDocument& doc, const hair::Head& head,
                                       std::optional<hair::Head>& storage);
+
+//! Why a provenance record cannot name `style` ("" when it can): not loaded from a file, or
+//! edited since (records.cpp).
+std::string style_record_problem(const Style& style);
+//! Why a provenance record cannot name `head` ("" when it can): not loaded from a file, or its
+//! scalp is not the one its file gives without a scalp file (hairgen without --scalp).
+std::string head_record_problem(const hair::Head& head);
+//! The record base of generating `style` on `head` with generate's options (seed = its `seed`
+//! argument: the override, or none), or why there is none.
+GenerationRecord generation_record(const Style& style, const hair::Head& head,
+                                   std::optional<std::uint64_t> seed, double fraction, int threads);
+//! The record `hairgen generate` writes for one output at `out` of kind Hair, Keys or Summary
+//! (the format from the extension; the command names --out, --keys or --stats as hairgen's).
+hair::Provenance generate_output_record(const hair::Provenance& base, hair::OutputKind kind,
+                                        const std::filesystem::path& out);
+//! The record `hairgen stats --style S --head H --units U [--scale C] --out OUT --bins B
+//! [--seed N] --threads T` writes, from the base of the generation it measured.
+hair::Provenance stats_output_record(const hair::Provenance& base,
+                                     const hair::StatisticsSettings& settings,
+                                     const std::filesystem::path& out);
+//! "auto" (None: a record when one can be made), true (a record, else InvalidInputError saying
+//! why not) or false (none): the `provenance` argument of the writers. Returns whether to write
+//! one; throws when true was asked and `missing` says why there can be none.
+bool want_record(const std::optional<bool>& provenance, const std::string& missing,
+                 const std::string& what);
 
 //! The data folder (default head, demo styles): $HAIR_STUDIO_DATA if set, else the repository's
 //! data/ this module was built from (as hairgen).

@@ -50,11 +50,19 @@ def column(values):
 
 def test_json_and_csv_bytes_equal_hairgen_compare(comparison, reference, tmp_path):
     _, _, c = comparison
-    assert c.to_json() == (reference / "cmp.json").read_text()
+    # With the record hairgen writes for the same --out, the same text; the CSV's in its sidecar.
+    assert c.to_json(record=c.provenance_record("cmp.json")) == (reference / "cmp.json").read_text()
     assert c.to_csv() == (reference / "cmp.csv").read_text()
+    assert c.provenance_record("cmp.csv") == (reference / "cmp.csv.provenance.json").read_text()
     for name in ("cmp.json", "cmp.csv"):
-        c.write(tmp_path / name)
-        assert (tmp_path / name).read_bytes() == (reference / name).read_bytes(), name
+        c.write(tmp_path / name, provenance=False)
+        assert (tmp_path / name).read_bytes() != (reference / name).read_bytes() or \
+            name.endswith(".csv")
+    assert (tmp_path / "cmp.csv").read_bytes() == (reference / "cmp.csv").read_bytes()
+    assert not (tmp_path / "cmp.csv.provenance.json").exists()
+    without = json.loads((reference / "cmp.json").read_text())
+    del without["provenance"]
+    assert json.loads((tmp_path / "cmp.json").read_text()) == without
 
 
 def test_sources_name_the_inputs_as_hairgen_does(comparison, reference, small_style_path, small_head):

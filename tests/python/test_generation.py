@@ -42,11 +42,13 @@ def test_same_summary_and_same_bytes_as_hairgen(smooth_hair, hairgen, tmp_path):
     assert cli["wisps"] == smooth_hair.summary()  # every count and statistic, exactly
     smooth_hair.write(tmp_path / "py.hair")
     py, cli = (tmp_path / "py.hair").read_bytes(), (tmp_path / "cli.hair").read_bytes()
-    # Every byte but the header's 88-byte info field (bytes 40-127): hairgen's names its
-    # provenance sidecar, the module writes no record.
+    # Every byte but the header's 88-byte info field (bytes 40-127): each names its own
+    # provenance sidecar (the commands differ: --out, --threads).
     assert py[:40] == cli[:40] and py[128:] == cli[128:]
     assert cli[40:128].startswith(b"Hair Studio; provenance in sidecar .provenance.json, sha256:")
     assert (tmp_path / "cli.hair.provenance.json").exists()
+    assert py[40:128].startswith(b"Hair Studio; provenance in sidecar .provenance.json, sha256:")
+    assert (tmp_path / "py.hair.provenance.json").exists()
 
 
 def test_one_and_two_threads_give_bit_identical_strands(smooth, head, smooth_hair):

@@ -83,8 +83,8 @@ def test_a_wisps_csv_is_its_slice_of_the_style_table(seeded, small_style_pristin
 
 def test_without_a_record_the_json_differs_only_by_the_provenance_object(seeded, cli_stats, tmp_path):
     _, stats = seeded
-    stats.write(tmp_path / "plain.json")
-    stats.write(tmp_path / "plain.csv")
+    stats.write(tmp_path / "plain.json", provenance=False)
+    stats.write(tmp_path / "plain.csv", provenance=False)
     assert not (tmp_path / "plain.csv.provenance.json").exists()
     assert (tmp_path / "plain.csv").read_bytes() == (cli_stats / "stats.csv").read_bytes()
     # hairgen's text with its "provenance" object (2-space indented, after "version") cut out.
