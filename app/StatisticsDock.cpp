@@ -482,14 +482,22 @@ void StatisticsDock::showOffsets_(const hair::OffsetProfile& p, const hair::Line
 
 bool StatisticsDock::exportCsv(const QString& path)
 {
-    const QString error = model_->writeCsv(scope_, path);
+    // The style's table gets hairgen's provenance sidecar when the saved style file describes it;
+    // otherwise the message says why there is none.
+    QString note;
+    const QString error = model_->writeCsv(scope_, path, &note);
     if (!error.isEmpty())
     {
         emit errorOccurred(error);
         return false;
     }
-    emit exported(tr("Wrote the statistics of %1 to %2")
-                      .arg(scope_ == Scope::Wisp ? tr("the selected wisp") : tr("the whole style"), path));
+    QString message = tr("Wrote the statistics of %1 to %2")
+                          .arg(scope_ == Scope::Wisp ? tr("the selected wisp") : tr("the whole style"), path);
+    if (note.isEmpty())
+        message += tr(" (provenance in %1.provenance.json)").arg(path);
+    else
+        message += QStringLiteral(" ") + note;
+    emit exported(message);
     return true;
 }
 

@@ -8,7 +8,11 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "StyleSession.h"
+#include "libhair/build_info.h"
+#include "libhair/errors.h"
+#include "libhair/head.h"
 #include "libhair/statistics_export.h"
+#include "libhair/style_document.h"
 
 namespace {
 
@@ -264,12 +268,55 @@ void StatisticsModel::updateNow(std::optional<Scope> also)
         timer_.stop();
 }
 
-QString StatisticsModel::writeCsv(Scope scope, const QString& path)
+std::optional<hair::Provenance> StatisticsModel::styleRecord(const QString& path, QString* why) const
+{
+    const auto fail = [why](const QString& reason) {
+        if (why)
+            *why = reason;
+        return std::nullopt;
+    };
+    const QString style = session_->filePath();
+    if (style.isEmpty())
+        return fail(tr("the style has never been saved; save it and export again"));
+    if (session_->isDirty())
+        return fail(tr("the style has unsaved changes; save it and export again"));
+    if (!session_->hasHead() || session_->head().source_path().empty())
+        return fail(tr("the head was not loaded from a file"));
+    if (session_->isPreviewing())
+        return fail(tr("the strands are a preview; turn the preview off and export again"));
+    const hair::Head& head = session_->head();
+    const hair::StyleDocument& doc = session_->document();
+    if (doc.scalp.empty() && head.scalp_source() == hair::ScalpSource::Explicit)
+        return fail(tr("the head's scalp is not its file's own"));
+    const std::string file = QFile::encodeName(style).toStdString();
+    try
+    {
+        // The file must hold this very document (it may have changed on disk since).
+        if (hair::load_style(file) != doc)
+            return fail(tr("%1 no longer holds the style shown; save it and export again").arg(style));
+        return hair::statistics_provenance(
+            hair::ProgramInfo{"hairgen", hair::build_version(), hair::build_git_commit()},
+            hair::InputFile{file, hair::sha256_file(file)},
+            hair::InputFile{head.source_path(), head.content_hash()}, head.units(), std::nullopt,
+            doc.seed, std::nullopt,
+            hair::StatisticsSettings{options_.bins, options_.min_expected,
+                                     options_.off_scalp_tolerance_cm},
+            0, QFile::encodeName(path).toStdString());
+    }
+    catch (const std::exception& e)
+    {
+        return fail(tr("%1 cannot be read again: %2").arg(style, QString::fromUtf8(e.what())));
+    }
+}
+
+QString StatisticsModel::writeCsv(Scope scope, const QString& path, QString* note)
 {
     updateNow(scope);
     const std::string file = QFile::encodeName(path).toStdString();
     try
     {
+        std::optional<hair::Provenance> record;
+        QString why = tr("a wisp's table has none (hairgen writes the statistics of whole styles)");
         if (scope == Scope::Wisp)
         {
             if (!wisp_stats_)
@@ -280,8 +327,13 @@ QString StatisticsModel::writeCsv(Scope scope, const QString& path)
         {
             if (!style_stats_)
                 return style_error_;
-            hair::write_statistics(*style_stats_, file);
+            record = styleRecord(path, &why);
+            hair::write_statistics(*style_stats_, file, record ? &*record : nullptr);
         }
+        if (!record)
+            QFile::remove(QString::fromStdString(hair::provenance_sidecar_path(file)));
+        if (note)
+            *note = record ? QString() : tr("No provenance record: %1.").arg(why);
     }
     catch (const std::exception& e)
     {

@@ -11,6 +11,7 @@
 #include <QTimer>
 
 #include "libhair/hair_statistics.h"
+#include "libhair/provenance.h"
 
 class StyleSession;
 
@@ -71,9 +72,20 @@ public:
 
     //! Brings the figures of `scope` up to date and writes them as CSV with libhair's writer
     //! (hair::write_statistics for the style: the file `hairgen stats --out FILE.csv` writes for
-    //! the same style; hair::write_wisp_statistics_csv for the wisp). Returns an empty string on
-    //! success, else what went wrong in plain words; never throws.
-    QString writeCsv(Scope scope, const QString& path);
+    //! the same style; hair::write_wisp_statistics_csv for the wisp). The style's file gets the
+    //! provenance sidecar FILE.csv.provenance.json that hairgen stats writes beside it
+    //! (styleRecord), so that `hairgen reproduce` writes the same CSV again; when there can be
+    //! none (styleRecord says why, in `note`), and for a wisp's file, there is no sidecar, and an
+    //! old one at that path is removed (it would describe another file). Returns an empty string
+    //! on success, else what went wrong in plain words; never throws.
+    QString writeCsv(Scope scope, const QString& path, QString* note = nullptr);
+
+    //! The record `hairgen stats --style S --head H --units U --out <path> --bins B --threads 0`
+    //! writes, for the style's statistics as they are now: S the document's file, which must hold
+    //! the document (saved, no unsaved changes: else the record would name another style), H the
+    //! head file (with its own scalp, or the document's), every strand generated (not
+    //! previewing). Null when there can be none, with `why` saying so in plain words.
+    std::optional<hair::Provenance> styleRecord(const QString& path, QString* why) const;
 
 signals:
     void wispStatisticsChanged();

@@ -45,21 +45,11 @@ int run_stats(const StatsOptions& opt)
     options.bins = opt.bins;
     options.seed = opt.seed;
 
-    hair::Provenance record = base_provenance(loaded, opt.head);
-    record.command = {"stats", "--style", record.style.path};
-    const std::vector<std::string> head_args = canonical_head_arguments(loaded, opt.head);
-    record.command.insert(record.command.end(), head_args.begin(), head_args.end());
-    record.command.insert(record.command.end(), {"--out", fs::path(opt.out).lexically_normal().string(),
-                                                 "--bins", std::to_string(opt.bins)});
-    if (opt.seed)
-        record.command.insert(record.command.end(), {"--seed", std::to_string(*opt.seed)});
-    record.command.insert(record.command.end(), {"--threads", std::to_string(opt.threads)});
-    record.output = hair::OutputKind::Statistics;
-    record.output_format = output_format(opt.out);
-    record.seed_override = opt.seed;
-    record.statistics = hair::StatisticsSettings{options.bins, options.min_expected,
-                                                 options.off_scalp_tolerance_cm};
-    record.threads = opt.threads;
+    const hair::Provenance base = base_provenance(loaded, opt.head);
+    const hair::Provenance record = hair::statistics_provenance(
+        program_info(), base.style, base.head, base.units, base.scalp, base.style_seed, opt.seed,
+        hair::StatisticsSettings{options.bins, options.min_expected, options.off_scalp_tolerance_cm},
+        opt.threads, opt.out);
 
     hair::HairStrands strands;
     hair::StyleStatistics stats;

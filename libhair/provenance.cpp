@@ -673,6 +673,43 @@ void validate_provenance(const Provenance& r)
         invalid("threads", "must be >= 0");
 }
 
+Provenance statistics_provenance(const ProgramInfo& program, const InputFile& style,
+                                 const InputFile& head, const LengthUnit& units,
+                                 const std::optional<InputFile>& scalp, std::uint64_t style_seed,
+                                 std::optional<std::uint64_t> seed,
+                                 const StatisticsSettings& settings, int threads,
+                                 const std::string& out)
+{
+    namespace fs = std::filesystem;
+    Provenance p;
+    p.program = program;
+    p.style = {fs::path(style.path).lexically_normal().string(), style.sha256};
+    p.head = {fs::path(head.path).lexically_normal().string(), head.sha256};
+    p.units = units;
+    if (scalp)
+        p.scalp = InputFile{fs::path(scalp->path).lexically_normal().string(), scalp->sha256};
+    p.style_seed = style_seed;
+    p.seed_override = seed;
+    p.statistics = settings;
+    p.threads = threads;
+    p.output = OutputKind::Statistics;
+    p.output_format = lower_extension(out);
+    if (!p.output_format.empty())
+        p.output_format.erase(0, 1);
+    p.command = {"stats", "--style", p.style.path, "--head", p.head.path, "--units", units.name};
+    if (units.name == "unitless")
+        p.command.insert(p.command.end(), {"--scale", detail::format_double(units.cm_per_unit)});
+    if (p.scalp)
+        p.command.insert(p.command.end(), {"--scalp", p.scalp->path});
+    p.command.insert(p.command.end(), {"--out", fs::path(out).lexically_normal().string(), "--bins",
+                                       std::to_string(settings.bins)});
+    if (seed)
+        p.command.insert(p.command.end(), {"--seed", std::to_string(*seed)});
+    p.command.insert(p.command.end(), {"--threads", std::to_string(threads)});
+    validate_provenance(p);
+    return p;
+}
+
 std::string serialize_provenance(const Provenance& record)
 {
     return detail::pretty_json(record_json(record)) + "\n";

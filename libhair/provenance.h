@@ -128,6 +128,21 @@ struct Provenance
     bool operator==(const Provenance&) const = default;
 };
 
+//! The record `hairgen stats` writes with the statistics of `style` (its path as given, or as
+//! resolved, lexically normalised, and SHA-256) generated on `head` (the same) in `units`, with
+//! `scalp` (--scalp, if given), the document's `style_seed` or the `seed` override, the
+//! statistics `settings` and `threads`, at `out` (the format from its extension, .json or .csv):
+//! its canonical command `stats --style S --head H --units U [--scale C] [--scalp F] --out OUT
+//! --bins B [--seed N] --threads T`. hairgen, the app's CSV export and the Python module make
+//! their records with it, so that they are the same bytes.
+//! \throw InvalidInputException as validate_provenance (e.g. another extension).
+Provenance statistics_provenance(const ProgramInfo& program, const InputFile& style,
+                                 const InputFile& head, const LengthUnit& units,
+                                 const std::optional<InputFile>& scalp, std::uint64_t style_seed,
+                                 std::optional<std::uint64_t> seed,
+                                 const StatisticsSettings& settings, int threads,
+                                 const std::string& out);
+
 //! The output formats a kind allows ("hair", "obj", "usda" / "json", "csv" / "csv" for sweep
 //! rows / "json", "csv" for compare).
 bool output_format_allowed(OutputKind kind, const std::string& format);

@@ -130,18 +130,11 @@ hair::Provenance generate_output_record(const hair::Provenance& base, hair::Outp
 hair::Provenance stats_output_record(const hair::Provenance& base,
                                      const hair::StatisticsSettings& settings, const fs::path& out)
 {
-    hair::Provenance p = base;
-    p.output = hair::OutputKind::Statistics;
-    p.output_format = format_of(out);
-    p.statistics = settings;
-    p.command = {"stats", "--style", p.style.path};
-    head_arguments(p.command, p);
-    p.command.insert(p.command.end(), {"--out", out.lexically_normal().string(), "--bins",
-                                       std::to_string(settings.bins)});
-    if (p.seed_override)
-        p.command.insert(p.command.end(), {"--seed", std::to_string(*p.seed_override)});
-    p.command.insert(p.command.end(), {"--threads", std::to_string(p.threads)});
-    hair::validate_provenance(p);
+    hair::Provenance p = hair::statistics_provenance(base.program, base.style, base.head, base.units,
+                                                     base.scalp, base.style_seed, base.seed_override,
+                                                     settings, base.threads, out.string());
+    // Statistics of a preview (generate's fraction): reproduce generates that fraction again.
+    p.preview = base.preview;
     return p;
 }
 

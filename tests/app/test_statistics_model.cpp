@@ -253,6 +253,65 @@ private slots:
         QVERIFY(a.find(afterFirst) != std::string::npos);
     }
 
+    void theStyleCsvCarriesHairgensSidecarAndHairgenReproducesIt()
+    {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString ours = dir.filePath("app.csv"), sidecar = ours + ".provenance.json";
+        QString note = QStringLiteral("unset");
+        QCOMPARE(model_->writeCsv(StatisticsModel::Scope::Style, ours, &note), QString());
+        QVERIFY2(note.isEmpty(), qPrintable(note));
+        QVERIFY(QFile::exists(sidecar));
+        const std::string csv = readFile(ours), record = readFile(sidecar);
+        // `hairgen reproduce` of the app's record writes the app's CSV, byte for byte.
+        const QString again = dir.filePath("again.csv");
+        QProcess reproduce;
+        reproduce.start(QStringLiteral(HAIRGEN_PATH), {"reproduce", sidecar, "--out", again});
+        QVERIFY(reproduce.waitForFinished(120000));
+        QVERIFY2(reproduce.exitCode() == 0, reproduce.readAllStandardError().constData());
+        QVERIFY2(readFile(again) == csv, "hairgen reproduce wrote another CSV than the app's");
+        QVERIFY(readFile(again + ".provenance.json") == record);
+        // The sidecar is the one `hairgen stats --out <the same path>` writes.
+        QProcess stats;
+        stats.start(QStringLiteral(HAIRGEN_PATH),
+                    {"stats", "--style", StyleSession::defaultStylePath(), "--out", ours});
+        QVERIFY(stats.waitForFinished(120000));
+        QCOMPARE(stats.exitCode(), 0);
+        QVERIFY2(readFile(sidecar) == record, "the app's sidecar differs from hairgen stats'");
+        QVERIFY(readFile(ours) == csv);
+    }
+
+    void anUnsavedStyleGetsNoSidecarAndAnOldOneIsRemoved()
+    {
+        QTemporaryDir dir;
+        QVERIFY(dir.isValid());
+        const QString ours = dir.filePath("app.csv"), sidecar = ours + ".provenance.json";
+        QCOMPARE(model_->writeCsv(StatisticsModel::Scope::Style, ours), QString());
+        QVERIFY(QFile::exists(sidecar));
+        hair::DistributionParams p = session_->wisp(kWisp)->params;
+        p.density = 90.0;
+        QVERIFY(session_->setParams(kWisp, p));
+        QString note;
+        QCOMPARE(model_->writeCsv(StatisticsModel::Scope::Style, ours, &note), QString());
+        QVERIFY2(note.contains("unsaved changes"), qPrintable(note));
+        QVERIFY2(!QFile::exists(sidecar), "a sidecar of the saved style stayed beside the CSV of the edited one");
+        QVERIFY(readFile(ours) == hair::statistics_csv(*model_->styleStatistics()));
+        QVERIFY(model_->styleStatistics()->wisps.size() > 0);
+        QVERIFY(!model_->styleRecord(ours, nullptr).has_value());
+        // Previewing strands are no hairgen stats run either; a wisp's table never has a record.
+        session_->undoStack()->undo();
+        QVERIFY(model_->styleRecord(ours, nullptr).has_value());
+        session_->setPreviewing(true);
+        QString why;
+        QVERIFY(!model_->styleRecord(ours, &why).has_value());
+        QVERIFY2(why.contains("preview"), qPrintable(why));
+        session_->setPreviewing(false);
+        model_->setWisp(kWisp);
+        QCOMPARE(model_->writeCsv(StatisticsModel::Scope::Wisp, dir.filePath("w.csv"), &note), QString());
+        QVERIFY2(note.contains("wisp"), qPrintable(note));
+        QVERIFY(!QFile::exists(dir.filePath("w.csv.provenance.json")));
+    }
+
     void anUnwritablePathGivesAMessageInPlainWords()
     {
         model_->setWisp(kWisp);
