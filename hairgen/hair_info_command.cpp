@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "libhair/hair_import.h"
+#include "libhair/hair_statistics.h"
+#include "libhair/units.h"
 
 namespace hairgen {
 
@@ -20,13 +22,33 @@ CLI::App* add_hair_info_command(CLI::App& app, HairInfoOptions& options)
     cmd->add_flag("--json", options.json, "print JSON");
     cmd->add_flag("--keep-single-points", options.keep_single_point_strands,
                   "keep 1-point strands (dropped by default)");
+    add_head_options(*cmd, options.head,
+                     "head mesh (OBJ, PLY, STL, OFF): attribute each root to its nearest scalp "
+                     "triangle and print the root density per triangle (the hair is read into "
+                     "the head's units)");
+    cmd->add_option("--hair-units", options.hair_units,
+                    "the hair file's unit (mm, cm, dm, m) when its format has none (with --head)")
+        ->check(CLI::IsMember({"mm", "cm", "dm", "m"}));
+    cmd->add_option("--off-scalp-tolerance", options.off_scalp_tolerance_cm,
+                    "with --head: a root farther than this from its triangle is off the scalp (cm)")
+        ->check(CLI::NonNegativeNumber);
     return cmd;
 }
 
 int run_hair_info(const HairInfoOptions& options)
 {
+    if (options.head.path.empty() && (!options.hair_units.empty() || !options.head.units.empty() ||
+                                      !options.head.scalp.empty()))
+        throw hair::InvalidInputException("--units, --scalp and --hair-units need --head");
+    std::optional<hair::Head> head;
+    if (!options.head.path.empty())
+        head = load_head_for(options.head, nullptr, {});
     hair::HairImportOptions import;
     import.keep_single_point_strands = options.keep_single_point_strands;
+    if (head)
+        import.target_units = head->units();
+    if (!options.hair_units.empty())
+        import.file_units = hair::make_length_unit(options.hair_units);
     const hair::ImportedHair hair = hair::read_hair(options.path, import);
     const hair::HairStrands& s = hair.strands;
 
@@ -39,15 +61,7 @@ int run_hair_info(const HairInfoOptions& options)
         hi[i % 3] = std::max(hi[i % 3], double{s.points[i]});
     }
     // Readers refuse files without strands, so every statistic below has at least one sample.
-    double sum = 0.0;
-    for (float l : s.lengths)
-        sum += l;
-    const double n = static_cast<double>(s.lengths.size());
-    const double mean = sum / n;
-    double squares = 0.0;
-    for (float l : s.lengths)
-        squares += (l - mean) * (l - mean);
-    const auto [min_length, max_length] = std::minmax_element(s.lengths.begin(), s.lengths.end());
+    const hair::SampleStatistics length = hair::length_statistics(s, hair::all_strands(s));
     std::uint32_t min_points = std::numeric_limits<std::uint32_t>::max(), max_points = 0;
     for (std::size_t k = 0; k < s.strand_count(); ++k)
     {
@@ -66,8 +80,8 @@ int run_hair_info(const HairInfoOptions& options)
         {"points_per_strand", {{"min", min_points}, {"max", max_points}}},
         {"bbox_min", lo},
         {"bbox_max", hi},
-        {"length", {{"min", *min_length}, {"max", *max_length}, {"mean", mean},
-                    {"sd", std::sqrt(squares / n)}}},
+        {"length", {{"min", length.min}, {"max", length.max}, {"mean", length.mean},
+                    {"sd", length.sd}}},
         {"point_colours", !hair.point_colours.empty()},
     };
     if (hair.units)
@@ -76,6 +90,25 @@ int run_hair_info(const HairInfoOptions& options)
         j["up_axis"] = hair.up_axis;
     if (!hair.info.empty())
         j["info"] = hair.info;
+    if (head)
+    {
+        hair::StatisticsOptions statistics;
+        statistics.off_scalp_tolerance_cm = options.off_scalp_tolerance_cm;
+        const hair::RootDensityMap map =
+            hair::root_density_map(s, *head, hair::all_strands(s), statistics);
+        nlohmann::ordered_json triangles = nlohmann::ordered_json::array();
+        for (const hair::TriangleRoots& t : map.triangles)
+            triangles.push_back({{"triangle", t.triangle},
+                                 {"roots", t.roots},
+                                 {"area_cm2", t.area_cm2},
+                                 {"density", t.density}});
+        j["root_density"] = {{"head", head->source_path()},
+                             {"domain_area_cm2", map.domain_area_cm2},
+                             {"roots", map.roots},
+                             {"off_scalp", map.off_scalp_strands.size()},
+                             {"max_root_distance", map.max_root_distance},
+                             {"triangles", std::move(triangles)}};
+    }
     j["notes"] = hair.notes;
     if (options.json)
     {

@@ -249,6 +249,25 @@ if(NOT obj_strands EQUAL hair_strands OR NOT obj_points EQUAL hair_points OR obj
   message(FATAL_ERROR "hair-info: curly.obj has ${obj_strands} strands, ${obj_points} points, "
                       "${obj_groups} groups; curly1.hair ${hair_strands} strands, ${hair_points} points")
 endif()
+# With --head, the roots' density per scalp triangle (root_density_map): curly.obj was generated
+# on that head, so every root is on the scalp and the triangles' roots add up to the strands.
+run(0 hair-info --hair curly.obj --head ${DATA}/mannequin_head.obj --json)
+string(JSON rd_roots GET "${LAST_OUT}" root_density roots)
+string(JSON rd_off GET "${LAST_OUT}" root_density off_scalp)
+string(JSON rd_triangles LENGTH "${LAST_OUT}" root_density triangles)
+set(rd_sum 0)
+math(EXPR rd_last "${rd_triangles} - 1")
+foreach(i RANGE ${rd_last})
+  string(JSON rd_t GET "${LAST_OUT}" root_density triangles ${i} roots)
+  math(EXPR rd_sum "${rd_sum} + ${rd_t}")
+endforeach()
+if(NOT rd_roots EQUAL obj_strands OR NOT rd_off EQUAL 0 OR rd_triangles LESS 100
+   OR NOT rd_sum EQUAL rd_roots)
+  message(FATAL_ERROR "hair-info --head: ${rd_roots} roots of ${obj_strands} strands, ${rd_off} off "
+          "the scalp, ${rd_triangles} triangles holding ${rd_sum} roots")
+endif()
+run(3 hair-info --hair curly.obj --hair-units mm)
+expect_contains("${LAST_ERR}" "need --head")
 run(0 hair-info --hair curly.usda)
 expect_contains("${LAST_OUT}" "format: \"USDA\"")
 expect_contains("${LAST_OUT}" "units: {\"name\":\"cm\"")
