@@ -249,6 +249,25 @@ if(NOT obj_strands EQUAL hair_strands OR NOT obj_points EQUAL hair_points OR obj
   message(FATAL_ERROR "hair-info: curly.obj has ${obj_strands} strands, ${obj_points} points, "
                       "${obj_groups} groups; curly1.hair ${hair_strands} strands, ${hair_points} points")
 endif()
+# With --head, the roots' density per scalp triangle (root_density_map): curly.obj was generated
+# on that head, so every root is on the scalp and the triangles' roots add up to the strands.
+run(0 hair-info --hair curly.obj --head ${DATA}/mannequin_head.obj --json)
+string(JSON rd_roots GET "${LAST_OUT}" root_density roots)
+string(JSON rd_off GET "${LAST_OUT}" root_density off_scalp)
+string(JSON rd_triangles LENGTH "${LAST_OUT}" root_density triangles)
+set(rd_sum 0)
+math(EXPR rd_last "${rd_triangles} - 1")
+foreach(i RANGE ${rd_last})
+  string(JSON rd_t GET "${LAST_OUT}" root_density triangles ${i} roots)
+  math(EXPR rd_sum "${rd_sum} + ${rd_t}")
+endforeach()
+if(NOT rd_roots EQUAL obj_strands OR NOT rd_off EQUAL 0 OR rd_triangles LESS 100
+   OR NOT rd_sum EQUAL rd_roots)
+  message(FATAL_ERROR "hair-info --head: ${rd_roots} roots of ${obj_strands} strands, ${rd_off} off "
+          "the scalp, ${rd_triangles} triangles holding ${rd_sum} roots")
+endif()
+run(3 hair-info --hair curly.obj --hair-units mm)
+expect_contains("${LAST_ERR}" "need --head")
 run(0 hair-info --hair curly.usda)
 expect_contains("${LAST_OUT}" "format: \"USDA\"")
 expect_contains("${LAST_OUT}" "units: {\"name\":\"cm\"")
@@ -304,6 +323,50 @@ if(NOT c_header STREQUAL "scope,figure,index,value" OR NOT c_mean GREATER 0
 endif()
 expect_contains("${c_csv}" "\na_to_b,nearest,0,")
 expect_contains("${c_csv}" "\ncoverage,jaccard,,")
+# compare outputs carry a record too (in the JSON; beside the CSV in its sidecar): both sets with
+# their hashes, the transform, the head; `reproduce` reads or generates both again, bit for bit,
+# also with the files moved (--a, --b, --head), and refuses a changed set naming it.
+string(JSON cp_kind GET "${cj}" provenance output kind)
+string(JSON cp_a GET "${cj}" provenance inputs a kind)
+string(JSON cp_a_seed GET "${cj}" provenance inputs a seed)
+string(JSON cp_b_hash GET "${cj}" provenance inputs b sha256)
+string(JSON cp_samples GET "${cj}" provenance parameters compare samples)
+string(JSON cp_style_type TYPE "${cj}" provenance inputs style)
+file(SHA256 "${WORK}/curly_preview.obj" curly_preview_hash)
+if(NOT cp_kind STREQUAL "compare" OR NOT cp_a STREQUAL "style" OR NOT cp_a_seed EQUAL 2
+   OR NOT cp_b_hash STREQUAL curly_preview_hash OR NOT cp_samples EQUAL 8
+   OR NOT cp_style_type STREQUAL "NULL")
+  message(FATAL_ERROR "same.json's record: kind ${cp_kind}, A ${cp_a} seed ${cp_a_seed}, B hash "
+          "${cp_b_hash} (file ${curly_preview_hash}), samples ${cp_samples}, style ${cp_style_type}")
+endif()
+if(NOT EXISTS "${WORK}/seeded1.csv.provenance.json")
+  message(FATAL_ERROR "compare wrote no sidecar beside seeded1.csv")
+endif()
+run(0 compare --hair curly_preview.obj --hair-units mm --hair-transform 10 1 0 0 0 0.25 0 0
+    --reference-style ${curly} --reference-preview 0.05 --reference-seed 4 --samples 4
+    --out moved_hair.json)
+file(MAKE_DIRECTORY "${WORK}/again")
+foreach(out same.json seeded1.csv moved_hair.json)
+  run(0 reproduce ${out} --out again/${out})
+  expect_contains("${LAST_OUT}" "reproduced again/${out}")
+  expect_same("${WORK}/${out}" "${WORK}/again/${out}")
+endforeach()
+expect_same("${WORK}/seeded1.csv.provenance.json" "${WORK}/again/seeded1.csv.provenance.json")
+file(MAKE_DIRECTORY "${WORK}/compare_moved")
+file(COPY ${curly} ${DATA}/mannequin_head.obj ${DATA}/mannequin_head.scalp.txt
+     "${WORK}/curly_preview.obj" DESTINATION "${WORK}/compare_moved")
+get_filename_component(curly_name "${curly}" NAME)
+run(0 reproduce moved_hair.json --out again/moved_hair2.json --a compare_moved/curly_preview.obj
+    --b compare_moved/${curly_name} --head compare_moved/mannequin_head.obj)
+expect_same("${WORK}/moved_hair.json" "${WORK}/again/moved_hair2.json")
+file(WRITE "${WORK}/compare_moved/curly_preview.obj" "# not the recorded file\n")
+run(3 reproduce moved_hair.json --out again/moved_hair3.json --a compare_moved/curly_preview.obj)
+expect_contains("${LAST_ERR}" "A file compare_moved/curly_preview.obj has SHA-256")
+expect_contains("${LAST_ERR}" "${curly_preview_hash}")
+run(3 reproduce moved_hair.json --out again/moved_hair4.json --style ${curly})
+expect_contains("${LAST_ERR}" "give --a or --b")
+run(3 reproduce same.json --out again/same.csv)
+expect_contains("${LAST_ERR}" "must end in .json")
 run(2 compare --reference curly_preview.obj --out c.json)
 run(2 compare --style ${curly} --hair curly_preview.obj --reference curly_preview.obj --out c.json)
 run(2 compare --style ${curly} --reference curly_preview.obj --out c.json --samples 1)
