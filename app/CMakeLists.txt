@@ -3,6 +3,8 @@
 add_library(hairstudio_core STATIC
   Autosave.cpp
   Autosave.h
+  ComparisonPanel.cpp
+  ComparisonPanel.h
   DistributionParamsForm.cpp
   DistributionParamsForm.h
   DocumentEditCommand.cpp
@@ -11,6 +13,10 @@ add_library(hairstudio_core STATIC
   HairView.h
   MainWindow.cpp
   MainWindow.h
+  ReferenceAlignDialog.cpp
+  ReferenceAlignDialog.h
+  ReferenceHair.cpp
+  ReferenceHair.h
   SeedEdit.cpp
   SeedEdit.h
   StatisticsChart.cpp

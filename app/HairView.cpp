@@ -6,6 +6,7 @@
 #include <set>
 
 #include <QImage>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
 
@@ -178,6 +179,29 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     observe(vtkCommand::KeyPressEvent, &HairView::onKeyPress_, interactor, 0.3f);
     observe(vtkCommand::InteractionEvent, &HairView::onHandleInteraction_, handle_, 0.0f);
     observe(vtkCommand::EndInteractionEvent, &HairView::onHandleEnd_, handle_, 0.0f);
+    // Camera drags and wheel zooms: the reference hair's interactive level of detail.
+    observe(vtkCommand::StartInteractionEvent, &HairView::onCameraInteraction_, style, 0.0f);
+    observe(vtkCommand::EndInteractionEvent, &HairView::onCameraInteraction_, style, 0.0f);
+    observe(vtkCommand::MouseWheelForwardEvent, &HairView::onCameraInteraction_, interactor, 0.0f);
+    observe(vtkCommand::MouseWheelBackwardEvent, &HairView::onCameraInteraction_, interactor, 0.0f);
+
+    referenceData_ = vtkSmartPointer<vtkPolyData>::New();
+    referenceCoarseData_ = vtkSmartPointer<vtkPolyData>::New();
+    referenceActor_ = make_actor(referenceData_);
+    referenceCoarseActor_ = make_actor(referenceCoarseData_);
+    for (vtkActor* a : {referenceActor_.Get(), referenceCoarseActor_.Get()})
+    {
+        a->PickableOff();
+        a->GetMapper()->ScalarVisibilityOff(); // its own colour, not the file's wisp colours
+        a->GetProperty()->SetLighting(false);
+        a->GetProperty()->SetColor(referenceColour[0], referenceColour[1], referenceColour[2]);
+        a->SetVisibility(false);
+        renderer_->AddActor(a);
+    }
+    wheelTimer_ = new QTimer(this);
+    wheelTimer_->setSingleShot(true);
+    wheelTimer_->setInterval(250);
+    connect(wheelTimer_, &QTimer::timeout, this, [this] { setInteracting(false); });
 
     connect(session_, &StyleSession::documentReset, this, [this] { rebuildAll_(); });
     connect(session_, &StyleSession::wispAdded, this, [this](std::uint32_t id) {
@@ -563,7 +587,113 @@ void HairView::setDisplayFraction(double fraction)
     displayFraction_ = std::clamp(fraction, 1e-3, 1.0);
     for (const hair::Wisp& w : session_->document().wisps)
         updateHair_(w.id);
+    updateReference_();
     render();
+}
+
+namespace {
+
+// Every `stride`-th strand of `all` (strands 0, stride, 2 stride, ...), one wisp range.
+hair::HairStrands everyNth(const hair::HairStrands& all, std::size_t stride)
+{
+    hair::HairStrands shown;
+    shown.strand_offsets.push_back(0);
+    for (std::size_t s = 0; s < all.strand_count(); s += stride)
+    {
+        const float* p = all.strand_points(s);
+        shown.points.insert(shown.points.end(), p, p + 3 * all.strand_size(s));
+        shown.strand_offsets.push_back(static_cast<std::uint32_t>(shown.points.size() / 3));
+        shown.lengths.push_back(all.lengths[s]);
+    }
+    hair::HairStrands::WispRange range;
+    range.strand_count = static_cast<std::uint32_t>(shown.lengths.size());
+    shown.wisps.push_back(range);
+    return shown;
+}
+
+} // namespace
+
+void HairView::setReferenceStrands(std::shared_ptr<const hair::HairStrands> strands)
+{
+    reference_ = std::move(strands);
+    updateReference_();
+    render();
+}
+
+vtkPolyData* HairView::referenceData() const
+{
+    return referenceData_;
+}
+
+vtkPolyData* HairView::referenceInteractiveData() const
+{
+    return referenceCoarseData_;
+}
+
+vtkActor* HairView::referenceActor() const
+{
+    return referenceActor_;
+}
+
+void HairView::setReferenceVisible(bool on)
+{
+    showReference_ = on;
+    updateReference_();
+    render();
+}
+
+void HairView::updateReference_()
+{
+    const bool have = reference_ && reference_->strand_count() > 0;
+    if (have)
+    {
+        const hair::HairStrands& all = *reference_;
+        const auto stride = static_cast<std::size_t>(std::max(1.0, std::round(1.0 / displayFraction_)));
+        if (stride == 1)
+            hairvtk::MakeStrandsPolyData(all, referenceData_);
+        else
+            hairvtk::MakeStrandsPolyData(everyNth(all, stride), referenceData_);
+        const auto drawn = static_cast<std::size_t>(referenceData_->GetNumberOfPoints());
+        const std::size_t coarse =
+            stride * std::max<std::size_t>(1, (drawn + referenceInteractivePoints - 1) / referenceInteractivePoints);
+        hairvtk::MakeStrandsPolyData(everyNth(all, coarse), referenceCoarseData_);
+    }
+    else
+    {
+        referenceData_->Initialize();
+        referenceCoarseData_->Initialize();
+    }
+    referenceData_->Modified();
+    referenceCoarseData_->Modified();
+    referenceActor_->SetVisibility(have && showReference_ && !interacting_);
+    referenceCoarseActor_->SetVisibility(have && showReference_ && interacting_);
+}
+
+void HairView::setInteracting(bool on)
+{
+    if (on == interacting_)
+        return;
+    interacting_ = on;
+    const bool have = reference_ && reference_->strand_count() > 0;
+    referenceActor_->SetVisibility(have && showReference_ && !interacting_);
+    referenceCoarseActor_->SetVisibility(have && showReference_ && interacting_);
+    if (!on)
+        render();
+}
+
+void HairView::onCameraInteraction_(vtkObject*, unsigned long event, void* self, void*)
+{
+    auto* view = static_cast<HairView*>(self);
+    if (event == vtkCommand::StartInteractionEvent)
+        view->setInteracting(true);
+    else if (event == vtkCommand::EndInteractionEvent)
+        view->setInteracting(false);
+    else
+    {
+        // A wheel zoom renders once per notch: coarse until the wheel rests.
+        view->setInteracting(true);
+        view->wheelTimer_->start();
+    }
 }
 
 void HairView::setCameraView(CameraView view)

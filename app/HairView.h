@@ -14,9 +14,11 @@
 #include "libhair/styling_frame.h"
 
 namespace hair {
+struct HairStrands;
 struct RootDensityMap;
 }
 
+class QTimer;
 class QVTKOpenGLNativeWidget;
 class StyleSession;
 class vtkActor;
@@ -101,6 +103,26 @@ public:
     //! The head's polydata: one cell per head triangle, colours in hairvtk::ColoursArrayName.
     vtkPolyData* headData() const;
 
+    //! Reference hair (File > Import Reference Hair...): polylines in their own colour
+    //! (referenceColour, not a wisp's), drawn over the head in the head's unit and frame; null
+    //! removes them. At the preview level of detail (setDisplayFraction f < 1) every
+    //! round(1 / f)-th strand is drawn (a file's strand order may follow the scalp, so a prefix
+    //! would cover part of the head); while the camera moves (a drag or the wheel) at most
+    //! referenceInteractivePoints points are drawn, every k-th strand, and all again when it stops.
+    void setReferenceStrands(std::shared_ptr<const hair::HairStrands> strands);
+    void setReferenceVisible(bool on);
+    bool isReferenceVisible() const { return showReference_; }
+    //! The reference's polylines as drawn at rest, and while the camera moves (tests count them).
+    vtkPolyData* referenceData() const;
+    vtkPolyData* referenceInteractiveData() const;
+    vtkActor* referenceActor() const;
+    //! Whether the camera is being moved now (the interactive level of detail is drawn).
+    bool isInteracting() const { return interacting_; }
+    //! Switches to (or from) the interactive level of detail, as a camera drag does.
+    void setInteracting(bool on);
+    static constexpr double referenceColour[3] = {0.20, 0.90, 0.95};
+    static constexpr std::size_t referenceInteractivePoints = 200000;
+
     //! Draw only the first `fraction` of each wisp's strands (the preview level of detail: a
     //! generated preview is exactly such a prefix, so nothing is regenerated). 1 = all.
     void setDisplayFraction(double fraction);
@@ -145,6 +167,8 @@ private:
     void emitHint_();
     void placeCamera_(CameraView view);
     void placeDefaultCamera_();
+    void updateReference_();
+    static void onCameraInteraction_(vtkObject*, unsigned long event, void* self, void*);
 
     static void onLeftPress_(vtkObject*, unsigned long, void* self, void*);
     static void onMouseMove_(vtkObject*, unsigned long, void* self, void*);
@@ -205,4 +229,10 @@ private:
     double turnFrom_[2]{0.0, 0.0};
     double turnApplied_{0.0};
     bool showScalp_{true}, showKeys_{true}, showHair_{true};
+    std::shared_ptr<const hair::HairStrands> reference_;
+    vtkSmartPointer<vtkPolyData> referenceData_, referenceCoarseData_;
+    vtkSmartPointer<vtkActor> referenceActor_, referenceCoarseActor_;
+    bool showReference_{true};
+    bool interacting_{false};
+    QTimer* wheelTimer_{nullptr};
 };

@@ -26,7 +26,9 @@
 #include <thread>
 
 #include "Autosave.h"
+#include "ComparisonPanel.h"
 #include "HairView.h"
+#include "ReferenceAlignDialog.h"
 #include "StatisticsDock.h"
 #include "StatisticsModel.h"
 #include "StyleSession.h"
@@ -75,6 +77,8 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
 {
     setObjectName("MainWindow");
     setCentralWidget(view_);
+    reference_ = new ReferenceHair(session_, this);
+    statistics_->setReference(reference_);
     autosave_ = new Autosave(session_, Autosave::defaultDirectory(),
                              QSettings().value("autosave/intervalSeconds", 60).toInt(), this);
     connect(autosave_, &Autosave::failed, this, [this](const QString& message) {
@@ -136,6 +140,12 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     connect(statisticsDock_, &StatisticsDock::exported, this,
             [this](const QString& m) { statusBar()->showMessage(m, 6000); });
     connect(statistics_, &StatisticsModel::styleStatisticsChanged, this, [this] { updateDensityMap_(); });
+    connect(reference_, &ReferenceHair::changed, this, [this] {
+        view_->setReferenceStrands(reference_->strands());
+        updateActions_();
+    });
+    connect(statisticsDock_->comparisonPanel(), &ComparisonPanel::compareRequested, this,
+            [this] { compareWithReference(); });
     connect(session_, &StyleSession::dirtyChanged, this, [this](bool) { updateTitle_(); });
     connect(session_, &StyleSession::filePathChanged, this, [this](const QString&) { updateTitle_(); });
     connect(session_, &StyleSession::documentReset, this, [this] {
@@ -187,6 +197,19 @@ void MainWindow::createActions_()
          [this] { exportHair_("hair"); });
     make("actionExportObj", tr("Export Hair as &OBJ..."), QKeySequence(), [this] { exportHair_("obj"); });
     make("actionExportUsda", tr("Export Hair as &USDA..."), QKeySequence(), [this] { exportHair_("usda"); });
+    make("actionImportReference", tr("Import &Reference Hair..."), QKeySequence(),
+         [this] { importReference_(); });
+    make("actionAlignReference", tr("A&lign Reference Hair..."), QKeySequence(), [this] { showAlignment_(); });
+    make("actionRemoveReference", tr("Remo&ve Reference Hair"), QKeySequence(), [this] {
+        reference_->clear();
+        statusBar()->showMessage(tr("Reference hair removed"), 4000);
+    });
+    make("actionCompareReference", tr("&Compare Style with Reference"), QKeySequence(), [this] {
+        statisticsDock_->show();
+        statisticsDock_->raise();
+        statisticsDock_->showTab(1);
+        compareWithReference();
+    });
     make("actionScreenshot", tr("Save Screens&hot..."), QKeySequence(tr("F12")), [this] { saveScreenshot_(); });
     make("actionExportStatistics", tr("&Numbers (CSV)..."), QKeySequence(),
          [this] { statisticsDock_->chooseAndExportCsv(); });
@@ -268,6 +291,8 @@ void MainWindow::createActions_()
     toggle("actionShowScalp", tr("Show &Scalp"), true, [this](bool on) { view_->setScalpVisible(on); });
     toggle("actionShowKeys", tr("Show &Key Strands"), true, [this](bool on) { view_->setKeyStrandsVisible(on); });
     toggle("actionShowHair", tr("Show &Hair"), true, [this](bool on) { view_->setHairVisible(on); });
+    toggle("actionShowReference", tr("Show &Reference Hair"), true,
+           [this](bool on) { view_->setReferenceVisible(on); });
     toggle("actionDensityMap", tr("Colour Scalp by Root &Density"), false, [this](bool on) {
         statistics_->setWanted(view_, StatisticsModel::Scope::Style, on);
         view_->setDensityMapVisible(on);
@@ -300,6 +325,11 @@ void MainWindow::createMenus_()
     file->addAction(action("actionExportHair"));
     file->addAction(action("actionExportObj"));
     file->addAction(action("actionExportUsda"));
+    file->addSeparator();
+    file->addAction(action("actionImportReference"));
+    file->addAction(action("actionAlignReference"));
+    file->addAction(action("actionRemoveReference"));
+    file->addSeparator();
     file->addAction(action("actionScreenshot"));
     QMenu* stats = file->addMenu(tr("Export S&tatistics"));
     stats->setObjectName("menuExportStatistics");
@@ -333,6 +363,8 @@ void MainWindow::createMenus_()
     QMenu* tools = menuBar()->addMenu(tr("&Tools"));
     tools->addAction(action("actionToolTriangles"));
     tools->addAction(action("actionToolKeyStrand"));
+    tools->addSeparator();
+    tools->addAction(action("actionCompareReference"));
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     for (const char* name : {"actionViewFront", "actionViewSide", "actionViewTop", "actionViewBack",
@@ -340,7 +372,7 @@ void MainWindow::createMenus_()
         view->addAction(action(name));
     view->addSeparator();
     for (const char* name : {"actionShowScalp", "actionDensityMap", "actionShowKeys", "actionShowHair",
-                             "actionPreview"})
+                             "actionShowReference", "actionPreview"})
         view->addAction(action(name));
     view->addSeparator();
     for (QDockWidget* dock :
@@ -396,6 +428,10 @@ void MainWindow::updateActions_()
     action("actionPasteFromWisp")->setEnabled(hasSelection || wisp.has_value());
     action("actionMirrorFromWisp")->setEnabled(hasSelection || wisp.has_value());
     action("actionDeleteWisp")->setEnabled(wisp.has_value());
+    const bool reference = reference_ && reference_->isLoaded();
+    action("actionAlignReference")->setEnabled(reference);
+    action("actionRemoveReference")->setEnabled(reference);
+    action("actionCompareReference")->setEnabled(reference);
 }
 
 void MainWindow::showError_(const QString& message)
@@ -781,6 +817,129 @@ bool MainWindow::exportHairTo(const QString& path)
     else
         statusBar()->showMessage(tr("Exported %1 strands to %2").arg(written).arg(path), 6000);
     return result == WorkResult::Done;
+}
+
+void MainWindow::importReference_()
+{
+    const QString path = QFileDialog::getOpenFileName(
+        this, tr("Import Reference Hair"), QString(),
+        tr("Hair files (*.hair *.data *.tfx *.obj *.usda *.usd);;All files (*)"));
+    if (!path.isEmpty())
+        importReferenceHair(path, {}, true);
+}
+
+bool MainWindow::importReferenceHair(const QString& path, const ReferenceHair::Alignment& alignment,
+                                     bool showAlignment)
+{
+    // Read on a worker thread (no session state touched); adopted here, so a failure leaves the
+    // reference held before, and the style, as they were.
+    hair::ImportedHair raw;
+    QString error;
+    const WorkResult result = runInBackground_(
+        tr("Reading %1...").arg(QFileInfo(path).fileName()), "importReferenceProgress",
+        [&](BackgroundTask&) { raw = ReferenceHair::read(path); }, error, false);
+    if (result == WorkResult::Done)
+    {
+        try
+        {
+            reference_->adopt(path, std::move(raw), alignment);
+        }
+        catch (const std::exception& e)
+        {
+            error = QString::fromUtf8(e.what());
+        }
+    }
+    if (!error.isEmpty() || result != WorkResult::Done)
+    {
+        showError_(tr("Could not import the reference hair %1:\n%2").arg(path, error));
+        return false;
+    }
+    const hair::ImportedHair& r = reference_->raw();
+    statusBar()->showMessage(tr("Reference hair: %1 strands from %2 (%3)%4")
+                                 .arg(r.strands.strand_count())
+                                 .arg(QFileInfo(path).fileName(),
+                                      QString::fromLatin1(hair::hair_file_format_name(r.format)),
+                                      r.dropped_strands > 0
+                                          ? tr("; %1 strands of one point dropped").arg(r.dropped_strands)
+                                          : QString()),
+                             10000);
+    if (alignDialog_)
+        alignDialog_->reload();
+    if (showAlignment)
+        showAlignment_();
+    return true;
+}
+
+void MainWindow::showAlignment_()
+{
+    if (!reference_->isLoaded())
+        return;
+    if (!alignDialog_)
+        alignDialog_ = new ReferenceAlignDialog(reference_, this);
+    else
+        alignDialog_->reload();
+    alignDialog_->show();
+    alignDialog_->raise();
+}
+
+bool MainWindow::compareWithReference()
+{
+    const std::shared_ptr<const hair::HairStrands> reference = reference_->strands();
+    if (!reference)
+    {
+        showError_(tr("Import reference hair first (File > Import Reference Hair...)."));
+        return false;
+    }
+    const hair::StyleDocument doc = session_->document();
+    const std::shared_ptr<const hair::Head> head = session_->sharedHead();
+    std::optional<hair::HairComparison> comparison;
+    bool cancelled = false;
+    QString error;
+    const WorkResult result = runInBackground_(
+        tr("Generating the strands of %1...").arg(session_->displayName()), "compareProgress",
+        [&](BackgroundTask& task) {
+            // The whole style, with its seed, as hairgen compare --style generates it.
+            hair::GenerationOptions options;
+            options.progress = [&task](double f) { return task.report(0.5 * f); };
+            hair::HairStrands strands;
+            hair::generate_style(doc, *head, strands, options);
+            double progress = 0.5;
+            comparison = ReferenceHair::compare(strands, *reference, *head, hair::CompareOptions{},
+                                                [&](const QString& stage) {
+                                                    task.setStage(stage);
+                                                    const bool go = task.report(progress);
+                                                    progress += 0.15;
+                                                    return go;
+                                                });
+            cancelled = !comparison;
+        },
+        error);
+    if (result == WorkResult::Cancelled || (result == WorkResult::Done && cancelled))
+    {
+        statusBar()->showMessage(tr("Comparison cancelled"), 6000);
+        return false;
+    }
+    if (result == WorkResult::Failed)
+    {
+        showError_(tr("Could not compare %1 with the reference hair %2:\n%3")
+                       .arg(session_->displayName(), reference_->path(), error));
+        return false;
+    }
+    hair::ComparisonSources sources{reference_->styleSource(), reference_->source(),
+                                    head->source_path(), head->content_hash()};
+    reference_->setComparison(std::make_shared<const hair::HairComparison>(std::move(*comparison)),
+                              std::move(sources));
+    const hair::HairComparison& c = *reference_->comparison();
+    statusBar()->showMessage(tr("Compared %1 strands with %2 reference strands: mean nearest-strand "
+                                "distance %3 and %4 %5, Jaccard %6")
+                                 .arg(c.strands_a)
+                                 .arg(c.strands_b)
+                                 .arg(c.distances.a_to_b.summary.mean, 0, 'g', 4)
+                                 .arg(c.distances.b_to_a.summary.mean, 0, 'g', 4)
+                                 .arg(QString::fromStdString(c.units.name))
+                                 .arg(c.coverage.jaccard, 0, 'g', 4),
+                             10000);
+    return true;
 }
 
 void MainWindow::saveScreenshot_()

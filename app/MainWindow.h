@@ -6,11 +6,14 @@
 
 #include <QMainWindow>
 
+#include "ReferenceHair.h"
+
 class Autosave;
 class HairView;
 class QAction;
 class QMenu;
 class QDoubleSpinBox;
+class ReferenceAlignDialog;
 class StatisticsDock;
 class StatisticsModel;
 class StyleSession;
@@ -37,6 +40,22 @@ public:
     //! The statistics of the selected wisp and of the style, for the dock and the density map.
     StatisticsModel* statisticsModel() const { return statistics_; }
     Autosave* autosave() const { return autosave_; }
+    //! The reference hair drawn over the head and compared with the style.
+    ReferenceHair* referenceHair() const { return reference_; }
+    //! The alignment dialog (created by the first import or File > Align Reference Hair...).
+    ReferenceAlignDialog* alignmentDialog() const { return alignDialog_; }
+
+    //! File > Import Reference Hair...: reads `path` (any format hair::read_hair reads) on a
+    //! worker thread under a progress dialog, places it by `alignment` and draws it; with
+    //! `showAlignment` opens the alignment dialog. A file that cannot be read is reported in a
+    //! message box naming the file and libhair's fault, and changes nothing (the reference held
+    //! before stays). Makes no undo step and leaves the document clean. Returns whether it loaded.
+    bool importReferenceHair(const QString& path, const ReferenceHair::Alignment& alignment = {},
+                             bool showAlignment = false);
+    //! Generates the whole style and compares it with the reference (ReferenceHair::compare) on a
+    //! worker thread under a progress dialog that can cancel; the result goes to the Comparison
+    //! tab. Returns whether a comparison was made.
+    bool compareWithReference();
     //! Offers to restore the recoveries that crashed Hair Studios left (Autosave::orphans),
     //! newest first: Restore opens it as the document (its original file, unsaved), Discard
     //! deletes it, Not Now keeps it for the next start. Returns whether one was restored.
@@ -108,6 +127,8 @@ private:
     void pasteFromClickedWisp_(bool mirrored);
     void onWispPicked_(std::uint32_t source);
     void deleteWisp_();
+    void importReference_();
+    void showAlignment_();
 
     StyleSession* session_;
     HairView* view_;
@@ -118,6 +139,8 @@ private:
     StatisticsDock* statisticsDock_;
     QMenu* recentMenu_{nullptr};
     Autosave* autosave_{nullptr};
+    ReferenceHair* reference_{nullptr};
+    ReferenceAlignDialog* alignDialog_{nullptr};
     QDoubleSpinBox* brushRadius_{nullptr};
     std::optional<std::uint32_t> copiedWisp_;
     bool pickMirrors_{false};

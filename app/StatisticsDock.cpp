@@ -13,6 +13,7 @@
 #include <QMainWindow>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QTabWidget>
 
 #include <vtkAxis.h>
 #include <vtkCharArray.h>
@@ -25,6 +26,8 @@
 #include <vtkPlotPoints.h>
 #include <vtkTable.h>
 
+#include "ComparisonPanel.h"
+#include "ReferenceHair.h"
 #include "StatisticsChart.h"
 #include "StyleSession.h"
 
@@ -65,7 +68,10 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     : QDockWidget(tr("Statistics"), parent), model_(model)
 {
     setObjectName(QStringLiteral("StatisticsDock"));
-    auto* body = new QWidget(this);
+    tabs_ = new QTabWidget(this);
+    tabs_->setObjectName(QStringLiteral("statisticsTabs"));
+    tabs_->setDocumentMode(true);
+    auto* body = new QWidget(tabs_);
     layout_ = new QBoxLayout(QBoxLayout::LeftToRight, body);
 
     // The scope switch, the numbers (scrolling when the dock is short) and the export buttons.
@@ -76,7 +82,9 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     scopeBox_->setObjectName(QStringLiteral("scope"));
     scopeBox_->addItem(tr("Selected wisp"));
     scopeBox_->addItem(tr("Whole style"));
-    scopeBox_->setToolTip(tr("Show the figures of the selected wisp or of every wisp together"));
+    scopeBox_->addItem(tr("Reference hair"));
+    scopeBox_->setToolTip(tr("Show the figures of the selected wisp, of every wisp together, or "
+                             "of the reference hair (File > Import Reference Hair...)"));
     sideLayout->addWidget(scopeBox_);
     auto* scroll = new QScrollArea(side);
     scroll->setFrameShape(QFrame::NoFrame);
@@ -89,6 +97,7 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     title_->setWordWrap(true);
     numbersLayout->addWidget(title_);
     auto* form = new QFormLayout;
+    form_ = form;
     form->setVerticalSpacing(3);
     strandCount_ = valueLabel(numbers, "strandCount");
     area_ = valueLabel(numbers, "area");
@@ -148,7 +157,11 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
                                 "point from the key strand's, mean."));
     layout_->addWidget(lengthChart_, 1);
     layout_->addWidget(offsetChart_, 1);
-    setWidget(body);
+    tabs_->addTab(body, tr("Statistics"));
+    comparison_ = new ComparisonPanel(tabs_);
+    comparison_->setReference(model_->reference());
+    tabs_->addTab(comparison_, tr("Comparison"));
+    setWidget(tabs_);
 
     // The plots; their tables are replaced on each refresh.
     vtkChartXY* lc = lengthChart_->chart();
@@ -190,7 +203,14 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     offsetChart_->chart()->GetAxis(vtkAxis::BOTTOM)->SetTitle("control point index");
 
     connect(scopeBox_, qOverload<int>(&QComboBox::currentIndexChanged), this,
-            [this](int i) { setScope(i == 0 ? Scope::Wisp : Scope::Style); });
+            [this](int i) { setScope(i == 0 ? Scope::Wisp : i == 1 ? Scope::Style : Scope::Reference); });
+    connect(model_, &StatisticsModel::referenceStatisticsChanged, this, [this] {
+        comparison_->setReference(model_->reference());
+        if (scope_ == Scope::Reference && shown_)
+            refresh();
+    });
+    connect(comparison_, &ComparisonPanel::errorOccurred, this, &StatisticsDock::errorOccurred);
+    connect(comparison_, &ComparisonPanel::exported, this, &StatisticsDock::exported);
     connect(exportCsv_, &QPushButton::clicked, this, &StatisticsDock::chooseAndExportCsv);
     connect(exportLength_, &QPushButton::clicked, this, [this] { chooseAndExportPlot(Plot::LengthHistogram); });
     connect(exportOffsets_, &QPushButton::clicked, this, [this] { chooseAndExportPlot(Plot::Offsets); });
@@ -222,7 +242,18 @@ StatisticsDock::~StatisticsDock()
     {
         model_->setWanted(this, Scope::Wisp, false);
         model_->setWanted(this, Scope::Style, false);
+        model_->setWanted(this, Scope::Reference, false);
     }
+}
+
+void StatisticsDock::showTab(int index)
+{
+    tabs_->setCurrentIndex(index);
+}
+
+int StatisticsDock::currentTab() const
+{
+    return tabs_->currentIndex();
 }
 
 StatisticsChart* StatisticsDock::chart(Plot plot) const
@@ -237,7 +268,7 @@ void StatisticsDock::setScope(Scope scope)
     scope_ = scope;
     {
         const QSignalBlocker block(scopeBox_);
-        scopeBox_->setCurrentIndex(scope == Scope::Wisp ? 0 : 1);
+        scopeBox_->setCurrentIndex(scope == Scope::Wisp ? 0 : scope == Scope::Style ? 1 : 2);
     }
     updateDemand_();
     refresh();
@@ -249,6 +280,7 @@ void StatisticsDock::updateDemand_()
         return;
     model_->setWanted(this, Scope::Wisp, shown_ && scope_ == Scope::Wisp);
     model_->setWanted(this, Scope::Style, shown_ && scope_ == Scope::Style);
+    model_->setWanted(this, Scope::Reference, shown_ && scope_ == Scope::Reference);
 }
 
 QString StatisticsDock::lengthUnit_() const
@@ -268,7 +300,17 @@ void StatisticsDock::refresh()
     if (!model_)
         return;
     const auto t0 = std::chrono::steady_clock::now();
-    if (scope_ == Scope::Wisp)
+    std::shared_ptr<const ReferenceStatistics> reference;
+    setRowTitles_(scope_ == Scope::Reference);
+    if (scope_ == Scope::Reference)
+    {
+        reference = model_->referenceStatistics();
+        if (reference)
+            showReference_(*reference);
+        else
+            showNothing_(model_->error(Scope::Reference));
+    }
+    else if (scope_ == Scope::Wisp)
     {
         if (const auto w = model_->wispStatistics())
             showWisp_(*w);
@@ -288,14 +330,16 @@ void StatisticsDock::refresh()
     lengthChart_->render();
     offsetChart_->render();
     refreshMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const bool have = scope_ == Scope::Wisp ? model_->wispStatistics() != nullptr
-                                            : model_->styleStatistics() != nullptr;
+    const bool have = scope_ == Scope::Reference ? reference != nullptr
+                      : scope_ == Scope::Wisp    ? model_->wispStatistics() != nullptr
+                                                 : model_->styleStatistics() != nullptr;
     exportCsv_->setEnabled(have);
     exportLength_->setEnabled(have);
-    exportOffsets_->setEnabled(have);
+    exportOffsets_->setEnabled(have && scope_ != Scope::Reference);
     if (have)
     {
-        const double computed = scope_ == Scope::Wisp
+        const double computed = scope_ == Scope::Reference ? model_->reference()->statisticsMs()
+                                : scope_ == Scope::Wisp
                                     ? model_->wispComputeMs()
                                     : model_->styleSnapshotMs() + model_->styleComputeMs();
         status_->setText(tr("Computed in %1 ms, drawn in %2 ms").arg(computed, 0, 'f', 1).arg(refreshMs_, 0, 'f', 1));
@@ -329,6 +373,7 @@ void StatisticsDock::showWisp_(const hair::WispStatistics& w)
     setNumber_(requestedDensity_, d.requested_density, tr("%1 strands/cm²").arg(number(d.requested_density, 1)));
     setNumber_(achievedDensity_, d.achieved_density, tr("%1 strands/cm²").arg(number(d.achieved_density, 1)));
     setNumber_(keyLength_, w.key_length, tr("%1 %2").arg(number(w.key_length, 2), unit));
+    lengthBars_->SetLabel("generated");
     showHistogram_(w.length_histogram, w.length_fit, false);
     showOffsets_(w.offsets, w.offset_growth_fit, &w.params);
 }
@@ -352,8 +397,68 @@ void StatisticsDock::showStyle_(const hair::StyleStatistics& s)
     setNumber_(keyLength_, k.mean,
                tr("%1 %2 mean, sd %3 (%4 to %5)")
                    .arg(number(k.mean, 2), unit, number(k.sd, 2), number(k.min, 2), number(k.max, 2)));
+    lengthBars_->SetLabel("generated");
     showHistogram_(s.relative_length_histogram, s.relative_length_fit, true);
     showOffsets_(s.offsets, s.offset_growth_fit, nullptr);
+}
+
+void StatisticsDock::setRowTitles_(bool reference)
+{
+    const std::pair<QLabel*, QString> rows[] = {
+        {area_, reference ? tr("Scalp area") : tr("Area")},
+        {requestedDensity_, reference ? tr("Requested density") : tr("Requested density")},
+        {achievedDensity_, reference ? tr("Roots on the scalp") : tr("Achieved density")},
+        {keyLength_, reference ? tr("Strand length") : tr("Key strand length")},
+        {lengthFit_, reference ? tr("Length fit") : tr("Length fit")},
+        {offsetFit_, reference ? tr("Offsets") : tr("Offset growth")},
+    };
+    for (const auto& [field, title] : rows)
+        if (auto* label = qobject_cast<QLabel*>(form_->labelForField(field)))
+            label->setText(title);
+}
+
+void StatisticsDock::showReference_(const ReferenceStatistics& r)
+{
+    // Reference hair has no style: no requested density, no key strands, no requested length
+    // distribution, no members to offset. What applies: counts, lengths, roots on the scalp.
+    const QString unit = lengthUnit_();
+    const ReferenceHair* reference = model_->reference();
+    title_->setText(tr("Reference hair: %1").arg(QFileInfo(reference->path()).fileName()));
+    setNumber_(strandCount_, static_cast<double>(r.strand_count),
+               tr("%1 (%2 points)").arg(r.strand_count).arg(r.point_count));
+    const hair::RootDensityMap& m = r.root_density;
+    setNumber_(area_, m.domain_area_cm2, tr("%1 cm²").arg(m.domain_area_cm2, 0, 'f', 2));
+    area_->setToolTip(tr("The area of the head's scalp, over which the roots are counted"));
+    requestedDensity_->setProperty("value", QVariant());
+    requestedDensity_->setText(tr("does not apply (no style)"));
+    requestedDensity_->setToolTip(tr("Reference hair was not generated from wisps with a density"));
+    const double onScalp = static_cast<double>(m.roots - m.off_scalp_strands.size());
+    const double density = m.domain_area_cm2 > 0.0 ? static_cast<double>(m.roots) / m.domain_area_cm2 : 0.0;
+    achievedDensity_->setWordWrap(true);
+    setNumber_(achievedDensity_, density,
+               tr("%1 strands/cm², %2 off the scalp").arg(number(density, 1)).arg(m.off_scalp_strands.size()));
+    achievedDensity_->setProperty("on_scalp", onScalp);
+    achievedDensity_->setProperty("max_root_distance", m.max_root_distance);
+    achievedDensity_->setToolTip(tr("Each root counts on its nearest scalp triangle "
+                                    "(hair::root_density_map): %1 roots within %2 cm of the scalp; "
+                                    "the farthest is %3 %4 from it. Roots away from the scalp mean "
+                                    "the reference is not aligned with the head.")
+                                     .arg(onScalp)
+                                     .arg(model_->options().off_scalp_tolerance_cm)
+                                     .arg(number(m.max_root_distance, 3), unit));
+    const hair::SampleStatistics& l = r.length;
+    setNumber_(keyLength_, l.mean,
+               tr("%1 %2 mean, sd %3\n(%4 to %5)")
+                   .arg(number(l.mean, 2), unit, number(l.sd, 2), number(l.min, 2), number(l.max, 2)));
+    showHistogram_(r.length_histogram, hair::GoodnessOfFit{}, false);
+    lengthChart_->setAxisTitles(tr("strand length (%1)").arg(unit), tr("strands per bin"));
+    lengthBars_->SetLabel("reference");
+    lengthFit_->setProperty("value", QVariant());
+    lengthFit_->setText(tr("does not apply (no requested\nlength distribution)"));
+    offsetFit_->setProperty("value", QVariant());
+    offsetFit_->setText(tr("do not apply (no key strands)"));
+    for (vtkPlot* p : {static_cast<vtkPlot*>(offsetBand_), offsetMean_, keyDistanceMean_})
+        p->SetVisible(false);
 }
 
 void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::GoodnessOfFit& fit, bool relative)

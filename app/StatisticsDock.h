@@ -8,8 +8,11 @@
 
 #include "StatisticsModel.h"
 
+class ComparisonPanel;
 class QBoxLayout;
 class QComboBox;
+class QFormLayout;
+class QTabWidget;
 class QLabel;
 class QPushButton;
 class StatisticsChart;
@@ -18,7 +21,10 @@ class vtkPlotArea;
 class vtkPlotBar;
 class vtkTable;
 
-//! Statistics you can see: the figures of the selected wisp or of the whole style (scope switch),
+//! Statistics you can see: the figures of the selected wisp, of the whole style or of the
+//! reference hair (scope switch; for the reference only the figures of any hair apply: strand
+//! and point counts, the length histogram without an expected distribution, the roots on the
+//! scalp; see showReference_),
 //! from StatisticsModel (libhair's statistics functions): strand count, area, requested and
 //! achieved density, key strand length; the member length histogram with the counts the requested
 //! truncated Gaussian expects per bin drawn over it, and its chi-square fit; the offset from the
@@ -42,6 +48,11 @@ public:
     void setScope(Scope scope);
 
     StatisticsChart* chart(Plot plot) const;
+    //! The Comparison tab (the style against the reference hair).
+    ComparisonPanel* comparisonPanel() const { return comparison_; }
+    //! Shows the Statistics (0) or the Comparison (1) tab.
+    void showTab(int index);
+    int currentTab() const;
     //! The plots, for tests: their input tables hold what is drawn.
     vtkPlotBar* lengthBars() const { return lengthBars_; }
     vtkPlot* expectedCurve() const { return expectedCurve_; }
@@ -76,6 +87,9 @@ private:
     void showNothing_(const QString& why);
     void showWisp_(const hair::WispStatistics& w);
     void showStyle_(const hair::StyleStatistics& s);
+    void showReference_(const ReferenceStatistics& r);
+    //! The row titles for the scope shown (the reference's rows hold other figures).
+    void setRowTitles_(bool reference);
     void showHistogram_(const hair::Histogram& h, const hair::GoodnessOfFit& fit, bool relative);
     void showOffsets_(const hair::OffsetProfile& p, const hair::LinearFit& fit,
                       const hair::DistributionParams* requested);
@@ -88,6 +102,9 @@ private:
     double refreshMs_{0.0};
 
     QBoxLayout* layout_;
+    QTabWidget* tabs_;
+    QFormLayout* form_;
+    ComparisonPanel* comparison_;
     QComboBox* scopeBox_;
     QLabel* title_;
     QLabel* strandCount_;

@@ -7,6 +7,7 @@
 #include <QFile>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include "ReferenceHair.h"
 #include "StyleSession.h"
 #include "libhair/statistics_export.h"
 
@@ -14,7 +15,13 @@ namespace {
 
 constexpr int bitOf(StatisticsModel::Scope scope)
 {
-    return scope == StatisticsModel::Scope::Wisp ? 1 : 2;
+    switch (scope)
+    {
+    case StatisticsModel::Scope::Wisp: return 1;
+    case StatisticsModel::Scope::Style: return 2;
+    case StatisticsModel::Scope::Reference: return 4;
+    }
+    return 0;
 }
 
 double msSince(std::chrono::steady_clock::time_point t0)
@@ -58,6 +65,7 @@ StatisticsModel::StatisticsModel(StyleSession* session, QObject* parent)
         styleTouched_();
         emit wispStatisticsChanged();
         emit styleStatisticsChanged();
+        emit referenceStatisticsChanged();
     });
     connect(session_, &StyleSession::wispAdded, this, [this](std::uint32_t) { styleTouched_(); });
     connect(session_, &StyleSession::wispRemoved, this, [this](std::uint32_t id) {
@@ -118,8 +126,41 @@ bool StatisticsModel::isWanted(Scope scope) const
     return false;
 }
 
+QString StatisticsModel::error(Scope scope) const
+{
+    switch (scope)
+    {
+    case Scope::Wisp: return wisp_error_;
+    case Scope::Style: return style_error_;
+    case Scope::Reference:
+        if (!reference_ || !reference_->isLoaded())
+            return tr("No reference hair is loaded (File > Import Reference Hair...).");
+        return reference_->statisticsError();
+    }
+    return {};
+}
+
+void StatisticsModel::setReference(ReferenceHair* reference)
+{
+    if (reference_)
+        disconnect(reference_, nullptr, this, nullptr);
+    reference_ = reference;
+    if (reference_)
+        connect(reference_, &ReferenceHair::changed, this, &StatisticsModel::referenceStatisticsChanged);
+    emit referenceStatisticsChanged();
+}
+
+std::shared_ptr<const ReferenceStatistics> StatisticsModel::referenceStatistics() const
+{
+    if (!reference_ || !reference_->isLoaded())
+        return nullptr;
+    return reference_->statistics(options_);
+}
+
 bool StatisticsModel::isCurrent(Scope scope) const
 {
+    if (scope == Scope::Reference)
+        return true; // computed when asked for
     if (scope == Scope::Wisp)
         return !wisp_dirty_;
     return !style_dirty_ && !watcher_.isRunning() && style_shown_ == style_serial_;
@@ -270,6 +311,12 @@ QString StatisticsModel::writeCsv(Scope scope, const QString& path)
     const std::string file = QFile::encodeName(path).toStdString();
     try
     {
+        if (scope == Scope::Reference)
+        {
+            if (!reference_ || !reference_->isLoaded())
+                return error(Scope::Reference);
+            return reference_->writeStatisticsCsv(path, options_);
+        }
         if (scope == Scope::Wisp)
         {
             if (!wisp_stats_)

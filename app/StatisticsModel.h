@@ -12,7 +12,9 @@
 
 #include "libhair/hair_statistics.h"
 
+class ReferenceHair;
 class StyleSession;
+struct ReferenceStatistics;
 
 //! The statistics of the open style, kept up to date for the statistics dock and the root density
 //! map: the figures of the selected wisp (hair::wisp_statistics on its strands) and of the whole
@@ -29,7 +31,9 @@ class StatisticsModel : public QObject
     Q_OBJECT
 
 public:
-    enum class Scope { Wisp, Style };
+    //! Reference: the figures of the reference hair (ReferenceHair::statistics, computed on this
+    //! thread when asked for, cached until the reference or the head changes).
+    enum class Scope { Wisp, Style, Reference };
 
     explicit StatisticsModel(StyleSession* session, QObject* parent = nullptr);
     ~StatisticsModel() override;
@@ -50,7 +54,13 @@ public:
     //! error() says why, in plain words).
     std::shared_ptr<const hair::WispStatistics> wispStatistics() const { return wisp_stats_; }
     std::shared_ptr<const hair::StyleStatistics> styleStatistics() const { return style_stats_; }
-    QString error(Scope scope) const { return scope == Scope::Wisp ? wisp_error_ : style_error_; }
+    QString error(Scope scope) const;
+
+    //! The reference hair whose figures the Reference scope shows (not owned; null: none).
+    void setReference(ReferenceHair* reference);
+    ReferenceHair* reference() const { return reference_; }
+    //! ReferenceHair::statistics with options(); null when there is no reference (error says why).
+    std::shared_ptr<const ReferenceStatistics> referenceStatistics() const;
     //! Whether the figures of `scope` are those of the session now: no change waits for the
     //! debounce timer and no computation runs.
     bool isCurrent(Scope scope) const;
@@ -78,6 +88,8 @@ public:
 signals:
     void wispStatisticsChanged();
     void styleStatisticsChanged();
+    //! The reference hair was loaded, removed or moved, or the head changed.
+    void referenceStatisticsChanged();
 
 private:
     struct StyleResult
@@ -101,6 +113,7 @@ private:
     void adoptStyle_(StyleResult result);
 
     StyleSession* session_;
+    ReferenceHair* reference_{nullptr};
     hair::StatisticsOptions options_;
     std::optional<std::uint32_t> wisp_;
     std::map<const void*, int> wanted_; //!< consumer -> bit mask of wanted scopes

@@ -11,6 +11,7 @@
 #include <QTimer>
 #include <QCommandLineParser>
 #include <QMessageBox>
+#include <QRegularExpression>
 #include <QSurfaceFormat>
 #include <QVTKOpenGLNativeWidget.h>
 
@@ -19,11 +20,13 @@
 
 #include <QAction>
 
+#include "ComparisonPanel.h"
 #include "HairView.h"
 #include "MainWindow.h"
 #include "StatisticsDock.h"
 #include "StatisticsModel.h"
 #include "StyleSession.h"
+#include "ReferenceHair.h"
 #include "libhair/units.h"
 
 namespace {
@@ -71,7 +74,20 @@ int main(int argc, char** argv)
     QCommandLineOption frameOption("frame-selected", "Frame what --select-wisp/--select-point selected (View > Frame Selected).");
     QCommandLineOption statisticsOption(
         "show-statistics", "Show the Statistics dock for the selected wisp or the whole style.",
-        "wisp|style");
+        "wisp|style|reference|comparison");
+    QCommandLineOption importHairOption(
+        "import-hair", "Reference hair to draw over the head and compare with (File > Import Reference "
+                       "Hair...): .hair, .data, .tfx, .obj or .usda.",
+        "FILE");
+    QCommandLineOption hairUnitsOption(
+        "hair-units", "The --import-hair file's unit (mm, cm, dm, m) when its format has none; "
+                      "converted to the head's.",
+        "UNIT");
+    QCommandLineOption hairTransformOption(
+        "hair-transform", "Align --import-hair with the head: 'scale qw qx qy qz tx ty tz' (8 numbers, "
+                          "a unit quaternion, translation in head units), after the unit conversion, as "
+                          "hairgen compare --reference-transform.",
+        "NUMBERS");
     QCommandLineOption densityOption("density-map",
                                      "Colour the scalp by root density (View > Colour Scalp by Root Density).");
     QCommandLineOption hideOption(
@@ -79,7 +95,7 @@ int main(int argc, char** argv)
         "LAYERS");
     parser.addOptions({headOption, unitsOption, scaleOption, screenshotOption, selectWispOption,
                        selectPointOption, viewOption, frameOption, statisticsOption, densityOption,
-                       hideOption});
+                       hideOption, importHairOption, hairUnitsOption, hairTransformOption});
     parser.process(app);
 
     // The demo style opens here, before the window (it takes a few tens of milliseconds). A style
@@ -126,6 +142,46 @@ int main(int argc, char** argv)
             restored = window.offerRecovery();
         if (!args.isEmpty() && !restored)
             window.openFile(args.first(), parser.value(headOption));
+        if (parser.isSet(importHairOption))
+        {
+            ReferenceHair::Alignment alignment;
+            bool ok = true;
+            if (parser.isSet(hairUnitsOption))
+            {
+                const QString unit = parser.value(hairUnitsOption);
+                if (QStringList{"mm", "cm", "dm", "m"}.contains(unit))
+                    alignment.declaredUnits = hair::make_length_unit(unit.toStdString());
+                else
+                {
+                    std::fprintf(stderr, "hairstudio: --hair-units %s: expected mm, cm, dm or m\n",
+                                 unit.toLocal8Bit().constData());
+                    ok = false;
+                }
+            }
+            if (parser.isSet(hairTransformOption))
+            {
+                const QStringList parts =
+                    parser.value(hairTransformOption).split(QRegularExpression("[\\s,]+"), Qt::SkipEmptyParts);
+                double v[8]{};
+                bool numbers = parts.size() == 8;
+                for (int i = 0; numbers && i < 8; ++i)
+                    v[i] = parts[i].toDouble(&numbers);
+                if (numbers)
+                {
+                    alignment.transform.scale = v[0];
+                    alignment.transform.rotation = glm::dquat(v[1], v[2], v[3], v[4]);
+                    alignment.transform.translation = glm::dvec3(v[5], v[6], v[7]);
+                }
+                else
+                {
+                    std::fprintf(stderr, "hairstudio: --hair-transform: expected 8 numbers: scale qw "
+                                         "qx qy qz tx ty tz\n");
+                    ok = false;
+                }
+            }
+            if (ok)
+                window.importReferenceHair(parser.value(importHairOption), alignment);
+        }
         const double loaded_ms = static_cast<double>(startup.nsecsElapsed()) / 1e6;
         if (parser.isSet(viewOption))
         {
@@ -151,11 +207,19 @@ int main(int argc, char** argv)
         if (parser.isSet(statisticsOption))
         {
             const QString scope = parser.value(statisticsOption).toLower();
-            if (scope != "wisp" && scope != "style")
-                std::fprintf(stderr, "hairstudio: --show-statistics %s: expected wisp or style\n",
+            if (scope != "wisp" && scope != "style" && scope != "reference" && scope != "comparison")
+                std::fprintf(stderr, "hairstudio: --show-statistics %s: expected wisp, style, reference "
+                                     "or comparison\n",
                              scope.toLocal8Bit().constData());
-            window.statisticsDock()->setScope(scope == "style" ? StatisticsModel::Scope::Style
-                                                               : StatisticsModel::Scope::Wisp);
+            window.statisticsDock()->setScope(scope == "style"       ? StatisticsModel::Scope::Style
+                                              : scope == "reference" ? StatisticsModel::Scope::Reference
+                                                                     : StatisticsModel::Scope::Wisp);
+            if (scope == "comparison")
+            {
+                window.statisticsDock()->showTab(1);
+                if (window.referenceHair()->isLoaded())
+                    window.compareWithReference();
+            }
             window.statisticsDock()->show();
             window.statisticsDock()->raise();
         }

@@ -1,0 +1,283 @@
+#include "ComparisonPanel.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <QBoxLayout>
+#include <QFileDialog>
+#include <QFormLayout>
+#include <QLabel>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QVariant>
+
+#include <vtkChartXY.h>
+#include <vtkDoubleArray.h>
+#include <vtkPlot.h>
+#include <vtkPlotPoints.h>
+#include <vtkTable.h>
+
+#include "ReferenceHair.h"
+#include "StatisticsChart.h"
+
+namespace {
+
+QString number(double v, int precision = 4)
+{
+    return std::isfinite(v) ? QString::number(v, 'g', precision) : QStringLiteral("–");
+}
+
+QLabel* valueLabel(QWidget* parent, const char* name)
+{
+    auto* l = new QLabel(parent);
+    l->setObjectName(QString::fromLatin1(name));
+    l->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    l->setWordWrap(true);
+    return l;
+}
+
+void setNumber(QLabel* label, double value, const QString& text)
+{
+    label->setProperty("value", value);
+    label->setText(text);
+}
+
+constexpr int kDistanceBins = 20;
+
+} // namespace
+
+ComparisonPanel::ComparisonPanel(QWidget* parent) : QWidget(parent)
+{
+    setObjectName(QStringLiteral("comparisonPanel"));
+    auto* layout = new QHBoxLayout(this);
+    auto* side = new QWidget(this);
+    auto* sideLayout = new QVBoxLayout(side);
+    sideLayout->setContentsMargins(0, 0, 0, 0);
+    status_ = valueLabel(side, "comparisonStatus");
+    sideLayout->addWidget(status_);
+    auto* scroll = new QScrollArea(side);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setWidgetResizable(true);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    auto* numbers = new QWidget(scroll);
+    auto* form = new QFormLayout(numbers);
+    form->setContentsMargins(0, 0, 0, 0);
+    form->setVerticalSpacing(3);
+    aToBLabel_ = valueLabel(numbers, "nearestAToB");
+    bToALabel_ = valueLabel(numbers, "nearestBToA");
+    hausdorff_ = valueLabel(numbers, "hausdorff");
+    lengthKs_ = valueLabel(numbers, "lengthKs");
+    lengthWasserstein_ = valueLabel(numbers, "lengthWasserstein");
+    relativeKs_ = valueLabel(numbers, "relativeLengthKs");
+    coverage_ = valueLabel(numbers, "rootCoverage");
+    jaccard_ = valueLabel(numbers, "coverageJaccard");
+    form->addRow(tr("Style → reference"), aToBLabel_);
+    form->addRow(tr("Reference → style"), bToALabel_);
+    form->addRow(tr("Hausdorff"), hausdorff_);
+    form->addRow(tr("Lengths KS"), lengthKs_);
+    form->addRow(tr("Wasserstein"), lengthWasserstein_);
+    form->addRow(tr("Relative KS"), relativeKs_);
+    form->addRow(tr("Scalp coverage"), coverage_);
+    form->addRow(tr("Jaccard"), jaccard_);
+    aToBLabel_->setToolTip(tr("For each strand of the style, the RMS distance to the nearest "
+                              "reference strand at matched arc lengths: mean, median, 95th "
+                              "percentile, maximum"));
+    bToALabel_->setToolTip(tr("For each reference strand, the RMS distance to the nearest strand "
+                              "of the style"));
+    lengthKs_->setToolTip(tr("Two-sample Kolmogorov-Smirnov statistic of the strand lengths and "
+                             "its asymptotic p-value"));
+    coverage_->setToolTip(tr("Fraction of the scalp's area covered by triangles with at least one "
+                             "root of the style, of the reference, of both"));
+    scroll->setWidget(numbers);
+    sideLayout->addWidget(scroll, 1);
+    auto* buttons = new QHBoxLayout;
+    buttons->setSpacing(4);
+    compare_ = new QPushButton(tr("Compare"), side);
+    compare_->setObjectName(QStringLiteral("compare"));
+    compare_->setToolTip(tr("Generate the whole style and compare it with the reference hair "
+                            "(hairgen compare's figures)"));
+    exportJson_ = new QPushButton(tr("Export JSON..."), side);
+    exportJson_->setObjectName(QStringLiteral("exportComparisonJson"));
+    exportCsv_ = new QPushButton(tr("Export CSV..."), side);
+    exportCsv_->setObjectName(QStringLiteral("exportComparisonCsv"));
+    buttons->addWidget(compare_);
+    buttons->addWidget(exportJson_);
+    buttons->addWidget(exportCsv_);
+    sideLayout->addLayout(buttons);
+    side->setFixedWidth(420);
+    layout->addWidget(side, 0);
+
+    chart_ = new StatisticsChart(this);
+    chart_->setObjectName(QStringLiteral("distanceChart"));
+    chart_->setLegendCorner(Qt::TopRightCorner);
+    chart_->setToolTip(tr("The fraction of each set's strands per nearest-strand distance bin"));
+    layout->addWidget(chart_, 1);
+    aToB_ = chart_->chart()->AddPlot(vtkChart::LINE);
+    aToB_->SetColor(20, 80, 170, 255);
+    aToB_->SetWidth(2.0f);
+    aToB_->SetLabel("style \xE2\x86\x92 reference");
+    bToA_ = chart_->chart()->AddPlot(vtkChart::LINE);
+    bToA_->SetColor(20, 160, 170, 255);
+    bToA_->SetWidth(2.0f);
+    bToA_->SetLabel("reference \xE2\x86\x92 style");
+    for (vtkPlot* p : {aToB_, bToA_})
+        if (auto* points = vtkPlotPoints::SafeDownCast(p))
+        {
+            points->SetMarkerStyle(vtkPlotPoints::CIRCLE);
+            points->SetMarkerSize(5.0f);
+        }
+
+    connect(compare_, &QPushButton::clicked, this, &ComparisonPanel::compareRequested);
+    connect(exportJson_, &QPushButton::clicked, this, [this] { chooseAndExport(QStringLiteral("json")); });
+    connect(exportCsv_, &QPushButton::clicked, this, [this] { chooseAndExport(QStringLiteral("csv")); });
+    refresh();
+}
+
+ComparisonPanel::~ComparisonPanel() = default;
+
+void ComparisonPanel::setReference(ReferenceHair* reference)
+{
+    if (reference_)
+        disconnect(reference_, nullptr, this, nullptr);
+    reference_ = reference;
+    if (reference_)
+    {
+        connect(reference_, &ReferenceHair::comparisonChanged, this, &ComparisonPanel::refresh);
+        connect(reference_, &ReferenceHair::changed, this, &ComparisonPanel::refresh);
+    }
+    refresh();
+}
+
+void ComparisonPanel::showSummary_(QLabel* label, const hair::DistanceSummary& d, const QString& unit)
+{
+    label->setProperty("median", d.median);
+    label->setProperty("p95", d.p95);
+    label->setProperty("max", d.max);
+    setNumber(label, d.mean,
+              tr("mean %1 %5, median %2, p95 %3, max %4")
+                  .arg(number(d.mean), number(d.median), number(d.p95), number(d.max), unit));
+}
+
+void ComparisonPanel::refresh()
+{
+    const bool loaded = reference_ && reference_->isLoaded();
+    const auto c = loaded ? reference_->comparison() : nullptr;
+    compare_->setEnabled(loaded);
+    exportJson_->setEnabled(c != nullptr);
+    exportCsv_->setEnabled(c != nullptr);
+    for (QLabel* l : {aToBLabel_, bToALabel_, hausdorff_, lengthKs_, lengthWasserstein_, relativeKs_,
+                      coverage_, jaccard_})
+        if (!c)
+        {
+            l->setProperty("value", QVariant());
+            l->clear();
+        }
+    aToB_->SetVisible(c != nullptr);
+    bToA_->SetVisible(c != nullptr);
+    if (!loaded)
+        status_->setText(tr("Import reference hair (File > Import Reference Hair...) to compare the "
+                            "style with it."));
+    else if (!c)
+        status_->setText(tr("Press Compare to compare the whole style (A) with %1 (B).")
+                             .arg(reference_->path()));
+    else
+    {
+        const QString unit = QString::fromStdString(c->units.name);
+        status_->setText(
+            (reference_->isComparisonCurrent()
+                 ? tr("The style (A, %1 strands) against the reference (B, %2 strands), in %3.")
+                 : tr("Out of date (the style or the reference changed since): the style (A, %1 "
+                      "strands) against the reference (B, %2 strands), in %3. Compare again."))
+                .arg(c->strands_a)
+                .arg(c->strands_b)
+                .arg(unit));
+        const hair::StrandDistances& d = c->distances;
+        showSummary_(aToBLabel_, d.a_to_b.summary, unit);
+        showSummary_(bToALabel_, d.b_to_a.summary, unit);
+        setNumber(hausdorff_, d.hausdorff,
+                  tr("%1 %2 (symmetric mean %3)").arg(number(d.hausdorff), unit, number(d.symmetric.mean)));
+        const hair::DistributionDistance& a = c->lengths.absolute;
+        lengthKs_->setProperty("p_value", a.ks_p_value);
+        setNumber(lengthKs_, a.ks_statistic,
+                  tr("D %1, p %2").arg(number(a.ks_statistic), number(a.ks_p_value, 3)));
+        setNumber(lengthWasserstein_, a.wasserstein,
+                  tr("%1 %2 (mean lengths %3 and %4)")
+                      .arg(number(a.wasserstein), unit, number(c->lengths.a.mean), number(c->lengths.b.mean)));
+        const hair::DistributionDistance& r = c->lengths.relative;
+        relativeKs_->setProperty("wasserstein", r.wasserstein);
+        setNumber(relativeKs_, r.ks_statistic,
+                  tr("D %1, p %2, Wasserstein %3 (L / mean L)")
+                      .arg(number(r.ks_statistic), number(r.ks_p_value, 3), number(r.wasserstein)));
+        const hair::RootCoverage& cov = c->coverage;
+        coverage_->setProperty("fraction_b", cov.fraction_b);
+        coverage_->setProperty("fraction_both", cov.fraction_both);
+        setNumber(coverage_, cov.fraction_a,
+                  tr("style %1 %, reference %2 %, both %3 % of %4 cm²; off the scalp: %5 and %6 roots")
+                      .arg(number(100.0 * cov.fraction_a, 3), number(100.0 * cov.fraction_b, 3),
+                           number(100.0 * cov.fraction_both, 3), number(cov.scalp_area_cm2, 4))
+                      .arg(cov.off_scalp_a)
+                      .arg(cov.off_scalp_b));
+        setNumber(jaccard_, cov.jaccard, number(cov.jaccard));
+
+        // The distance distributions: equal bins over [0, the largest distance].
+        const double top = std::isfinite(d.hausdorff) && d.hausdorff > 0.0 ? d.hausdorff : 1.0;
+        hair::Histogram ha = hair::make_histogram(0.0, top, kDistanceBins);
+        hair::Histogram hb = ha;
+        for (double v : d.a_to_b.distance)
+            ha.add(v);
+        for (double v : d.b_to_a.distance)
+            hb.add(v);
+        auto table = vtkSmartPointer<vtkTable>::New();
+        auto addColumn = [&](const char* name) {
+            auto values = vtkSmartPointer<vtkDoubleArray>::New();
+            values->SetName(name);
+            values->SetNumberOfValues(kDistanceBins);
+            table->AddColumn(values);
+            return values;
+        };
+        auto centre = addColumn("distance");
+        auto fa = addColumn("a_to_b");
+        auto fb = addColumn("b_to_a");
+        const double na = std::max<double>(1.0, static_cast<double>(d.a_to_b.distance.size()));
+        const double nb = std::max<double>(1.0, static_cast<double>(d.b_to_a.distance.size()));
+        for (int i = 0; i < kDistanceBins; ++i)
+        {
+            const auto k = static_cast<std::size_t>(i);
+            centre->SetValue(i, 0.5 * (ha.bin_lower(i) + ha.bin_upper(i)));
+            fa->SetValue(i, static_cast<double>(ha.counts[k]) / na);
+            fb->SetValue(i, static_cast<double>(hb.counts[k]) / nb);
+        }
+        table_ = table;
+        aToB_->SetInputData(table, "distance", "a_to_b");
+        bToA_->SetInputData(table, "distance", "b_to_a");
+        chart_->setAxisTitles(tr("nearest-strand distance (%1)").arg(unit), tr("fraction of strands"));
+        chart_->setBottomRange(0.0, top);
+        chart_->chart()->RecalculateBounds();
+    }
+    chart_->render();
+}
+
+bool ComparisonPanel::exportComparison(const QString& path)
+{
+    const QString error = reference_ ? reference_->writeComparison(path)
+                                     : tr("There is no reference hair to compare with.");
+    if (!error.isEmpty())
+    {
+        emit errorOccurred(error);
+        return false;
+    }
+    emit exported(tr("Wrote the comparison to %1").arg(path));
+    return true;
+}
+
+void ComparisonPanel::chooseAndExport(const QString& extension)
+{
+    QString path = QFileDialog::getSaveFileName(
+        this, tr("Export Comparison"), QString(),
+        extension == "json" ? tr("JSON files (*.json)") : tr("CSV tables (*.csv)"));
+    if (path.isEmpty())
+        return;
+    if (!path.endsWith("." + extension, Qt::CaseInsensitive))
+        path += "." + extension;
+    exportComparison(path);
+}

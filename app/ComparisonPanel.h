@@ -1,0 +1,79 @@
+#pragma once
+
+#include <QPointer>
+#include <QWidget>
+
+#include <vtkSmartPointer.h>
+
+class QLabel;
+class QPushButton;
+class ReferenceHair;
+class StatisticsChart;
+class vtkPlot;
+class vtkTable;
+
+namespace hair {
+struct DistanceSummary;
+struct Histogram;
+}
+
+//! The Comparison tab of the statistics dock: the style against the reference hair, as
+//! `hairgen compare` computes it (hair::compare_hair, through ReferenceHair::compare): the
+//! nearest-strand distance at matched arc lengths both ways (mean, median, 95th percentile,
+//! maximum) and the Hausdorff distance, the length distributions' Kolmogorov-Smirnov statistic
+//! and p-value and 1-Wasserstein distance (absolute and relative lengths), and the roots' scalp
+//! coverage with its Jaccard index; a chart of the nearest-distance distributions (the fraction
+//! of each set's strands per distance bin, hair::Histogram). Compare asks the window to run the
+//! comparison (compareRequested: on a worker thread, with progress and cancel); the exports write
+//! hair::write_comparison's JSON or CSV, the files `hairgen compare --out` writes. Each number
+//! label holds its figure, unrounded, in its "value" property.
+class ComparisonPanel : public QWidget
+{
+    Q_OBJECT
+
+public:
+    explicit ComparisonPanel(QWidget* parent = nullptr);
+    ~ComparisonPanel() override;
+
+    void setReference(ReferenceHair* reference);
+    ReferenceHair* reference() const { return reference_; }
+
+    StatisticsChart* chart() const { return chart_; }
+    //! The distance plots (their input table holds the fractions drawn), for tests.
+    vtkPlot* aToBCurve() const { return aToB_; }
+    vtkPlot* bToACurve() const { return bToA_; }
+
+    //! Writes the last comparison (ReferenceHair::writeComparison); a failure emits errorOccurred.
+    bool exportComparison(const QString& path);
+
+public slots:
+    void refresh();
+    //! Asks for a .json or .csv file name, then exports.
+    void chooseAndExport(const QString& extension);
+
+signals:
+    void compareRequested();
+    void errorOccurred(const QString& message);
+    void exported(const QString& message);
+
+private:
+    void showSummary_(QLabel* label, const hair::DistanceSummary& d, const QString& unit);
+
+    QPointer<ReferenceHair> reference_;
+    QLabel* status_;
+    QLabel* aToBLabel_;
+    QLabel* bToALabel_;
+    QLabel* hausdorff_;
+    QLabel* lengthKs_;
+    QLabel* lengthWasserstein_;
+    QLabel* relativeKs_;
+    QLabel* coverage_;
+    QLabel* jaccard_;
+    QPushButton* compare_;
+    QPushButton* exportJson_;
+    QPushButton* exportCsv_;
+    StatisticsChart* chart_;
+    vtkSmartPointer<vtkTable> table_;
+    vtkPlot* aToB_{nullptr};
+    vtkPlot* bToA_{nullptr};
+};

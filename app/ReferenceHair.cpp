@@ -1,0 +1,371 @@
+#include "ReferenceHair.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <utility>
+
+#include <QFile>
+#include <QFileInfo>
+
+#include "StyleSession.h"
+#include "libhair/atomic_file.h"
+#include "libhair/errors.h"
+#include "libhair/head.h"
+
+namespace {
+
+std::string localPath(const QString& path)
+{
+    return QFile::encodeName(path).toStdString();
+}
+
+// Shortest text that reads back as the same double; empty for NaN (as statistics_csv).
+std::string csvNumber(double v)
+{
+    if (std::isnan(v))
+        return {};
+    char buffer[64];
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+    return std::string(buffer, r.ptr);
+}
+
+void row(std::string& out, const char* figure, const std::string& index, double value)
+{
+    out += "reference,,";
+    out += figure;
+    out += ',';
+    out += index;
+    out += ',';
+    out += csvNumber(value);
+    out += '\n';
+}
+
+void row(std::string& out, const char* figure, double value)
+{
+    row(out, figure, std::string(), value);
+}
+
+} // namespace
+
+std::string reference_statistics_csv(const ReferenceStatistics& s)
+{
+    std::string out = "scope,wisp_id,figure,index,value\n";
+    row(out, "strand_count", static_cast<double>(s.strand_count));
+    row(out, "point_count", static_cast<double>(s.point_count));
+    row(out, "cm_per_unit", s.units.cm_per_unit);
+    row(out, "length_count", static_cast<double>(s.length.count));
+    row(out, "length_mean", s.length.mean);
+    row(out, "length_sd", s.length.sd);
+    row(out, "length_min", s.length.min);
+    row(out, "length_max", s.length.max);
+    const hair::Histogram& h = s.length_histogram;
+    for (int i = 0; i < h.bins(); ++i)
+    {
+        const std::string index = std::to_string(i);
+        row(out, "length_bin_lower", index, h.bin_lower(i));
+        row(out, "length_bin_upper", index, h.bin_upper(i));
+        row(out, "length_bin_count", index, static_cast<double>(h.counts[static_cast<std::size_t>(i)]));
+    }
+    row(out, "length_below", static_cast<double>(h.below));
+    row(out, "length_above", static_cast<double>(h.above));
+    const hair::RootDensityMap& m = s.root_density;
+    row(out, "scalp_area_cm2", m.domain_area_cm2);
+    row(out, "roots", static_cast<double>(m.roots));
+    row(out, "off_scalp_roots", static_cast<double>(m.off_scalp_strands.size()));
+    row(out, "max_root_distance", m.max_root_distance);
+    for (const hair::TriangleRoots& t : m.triangles)
+    {
+        const std::string index = std::to_string(t.triangle);
+        row(out, "triangle_roots", index, static_cast<double>(t.roots));
+        row(out, "triangle_area_cm2", index, t.area_cm2);
+        row(out, "triangle_density", index, t.density);
+    }
+    return out;
+}
+
+ReferenceHair::ReferenceHair(StyleSession* session, QObject* parent)
+    : QObject(parent), session_(session)
+{
+    // The head may change its unit (and its scalp): convert again; the style's edits make the
+    // comparison out of date (preview on/off does not: comparisons generate the whole style).
+    connect(session_, &StyleSession::documentReset, this, [this] {
+        comparisonStale_();
+        realign_();
+    });
+    for (auto signal : {&StyleSession::wispAdded, &StyleSession::wispRemoved, &StyleSession::wispChanged})
+        connect(session_, signal, this, [this](std::uint32_t) { comparisonStale_(); });
+    connect(session_, &StyleSession::defaultsChanged, this, [this] { comparisonStale_(); });
+}
+
+ReferenceHair::~ReferenceHair() = default;
+
+hair::ImportedHair ReferenceHair::read(const QString& path)
+{
+    return hair::read_hair(localPath(path));
+}
+
+std::optional<hair::LengthUnit> ReferenceHair::sourceUnits() const
+{
+    if (alignment_.declaredUnits)
+        return alignment_.declaredUnits;
+    return raw_ ? raw_->units : std::nullopt;
+}
+
+std::shared_ptr<const hair::HairStrands> ReferenceHair::align_(const Alignment& alignment) const
+{
+    // The steps of hair::read_hair with target_units (hair_import.cpp), then hairgen compare's
+    // transform_strands: the same float32 roundings, so the same bytes.
+    hair::check_similarity(alignment.transform);
+    auto strands = std::make_shared<hair::HairStrands>(raw_->strands);
+    const std::optional<hair::LengthUnit> source =
+        alignment.declaredUnits ? alignment.declaredUnits : raw_->units;
+    if (source && session_->hasHead())
+    {
+        const hair::SimilarityTransform conversion =
+            hair::unit_conversion(*source, session_->head().units());
+        if (!conversion.is_identity())
+            hair::transform_strands(*strands, conversion);
+    }
+    if (!alignment.transform.is_identity())
+        hair::transform_strands(*strands, alignment.transform);
+    return strands;
+}
+
+void ReferenceHair::adopt(const QString& path, hair::ImportedHair raw, const Alignment& alignment)
+{
+    auto previous = std::move(raw_);
+    raw_ = std::make_shared<const hair::ImportedHair>(std::move(raw));
+    std::shared_ptr<const hair::HairStrands> aligned;
+    try
+    {
+        aligned = align_(alignment);
+    }
+    catch (...)
+    {
+        raw_ = std::move(previous);
+        throw;
+    }
+    path_ = path;
+    alignment_ = alignment;
+    aligned_ = std::move(aligned);
+    stats_.reset();
+    comparisonStale_();
+    emit changed();
+}
+
+void ReferenceHair::clear()
+{
+    if (!raw_)
+        return;
+    raw_.reset();
+    aligned_.reset();
+    stats_.reset();
+    path_.clear();
+    alignment_ = {};
+    comparison_.reset();
+    comparisonCurrent_ = false;
+    emit changed();
+    emit comparisonChanged();
+}
+
+void ReferenceHair::setAlignment(const Alignment& alignment)
+{
+    if (!raw_)
+        return;
+    aligned_ = align_(alignment); // throws before anything changes
+    alignment_ = alignment;
+    stats_.reset();
+    comparisonStale_();
+    emit changed();
+}
+
+void ReferenceHair::realign_()
+{
+    if (!raw_)
+        return;
+    try
+    {
+        aligned_ = align_(alignment_);
+    }
+    catch (const std::exception&)
+    {
+        // A unit conversion that leaves float32's range on the new head: keep the alignment, draw
+        // the file as it is.
+        alignment_.transform = {};
+        aligned_ = align_(alignment_);
+    }
+    stats_.reset();
+    emit changed();
+}
+
+std::shared_ptr<const ReferenceStatistics> ReferenceHair::statistics(const hair::StatisticsOptions& options)
+{
+    if (stats_)
+        return stats_;
+    statsError_.clear();
+    if (!aligned_)
+    {
+        statsError_ = tr("No reference hair is loaded (File > Import Reference Hair...).");
+        return nullptr;
+    }
+    if (!session_->hasHead())
+    {
+        statsError_ = tr("No head is loaded.");
+        return nullptr;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    try
+    {
+        const hair::HairStrands& s = *aligned_;
+        auto stats = std::make_shared<ReferenceStatistics>();
+        stats->strand_count = s.strand_count();
+        stats->point_count = s.point_count();
+        stats->units = session_->head().units();
+        const hair::StrandSpan all = hair::all_strands(s);
+        stats->length = hair::length_statistics(s, all);
+        double lower = stats->length.min, upper = stats->length.max;
+        if (!(upper > lower))
+        {
+            // One length: a bin of width 1 % of it (or 1 unit for length 0) centred on it.
+            const double half = std::max(std::abs(lower) * 0.005, 0.5);
+            lower -= half;
+            upper += half;
+        }
+        stats->length_histogram = hair::length_histogram(s, all, lower, upper, options.bins);
+        stats->root_density = hair::root_density_map(s, session_->head(), all, options);
+        stats_ = std::move(stats);
+    }
+    catch (const std::exception& e)
+    {
+        statsError_ = tr("The statistics of the reference hair could not be computed: %1")
+                          .arg(QString::fromUtf8(e.what()));
+    }
+    statsMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return stats_;
+}
+
+QString ReferenceHair::writeStatisticsCsv(const QString& path, const hair::StatisticsOptions& options)
+{
+    const auto stats = statistics(options);
+    if (!stats)
+        return statsError_;
+    if (!path.endsWith(".csv", Qt::CaseInsensitive))
+        return tr("Could not write %1: the statistics of reference hair are written as .csv").arg(path);
+    try
+    {
+        hair::write_file_atomically(localPath(path), reference_statistics_csv(*stats));
+    }
+    catch (const std::exception& e)
+    {
+        return tr("Could not write the statistics to %1: %2").arg(path, QString::fromUtf8(e.what()));
+    }
+    return {};
+}
+
+hair::ComparedSource ReferenceHair::source() const
+{
+    hair::ComparedSource src;
+    if (!raw_)
+        return src;
+    src.kind = "hair";
+    src.path = localPath(path_);
+    src.format = hair::hair_file_format_name(raw_->format);
+    src.file_units = alignment_.declaredUnits;
+    src.transform = alignment_.transform;
+    try
+    {
+        src.sha256 = hair::sha256_file(src.path);
+    }
+    catch (const std::exception&)
+    {
+        src.sha256.clear(); // moved or deleted since it was read
+    }
+    return src;
+}
+
+hair::ComparedSource ReferenceHair::styleSource() const
+{
+    hair::ComparedSource src;
+    src.kind = "style";
+    src.format = "style";
+    src.seed = session_->document().seed;
+    src.preview = 1.0;
+    // The file describes the strands only while the document is as saved.
+    if (!session_->filePath().isEmpty() && !session_->isDirty())
+    {
+        src.path = localPath(session_->filePath());
+        try
+        {
+            src.sha256 = hair::sha256_file(src.path);
+        }
+        catch (const std::exception&)
+        {
+            src.sha256.clear();
+        }
+    }
+    return src;
+}
+
+std::optional<hair::HairComparison> ReferenceHair::compare(
+    const hair::HairStrands& a, const hair::HairStrands& b, const hair::Head& head,
+    const hair::CompareOptions& options, const std::function<bool(const QString&)>& proceed)
+{
+    // hair::compare_hair, one figure at a time (its header: the same values).
+    hair::validate_compare_options(options);
+    hair::check_comparable(a, "A");
+    hair::check_comparable(b, "B");
+    hair::HairComparison out;
+    out.options = options;
+    out.units = head.units();
+    out.strands_a = a.strand_count();
+    out.strands_b = b.strand_count();
+    out.points_a = a.point_count();
+    out.points_b = b.point_count();
+    if (!proceed(tr("Finding the nearest strands (%1 and %2 strands)...")
+                     .arg(out.strands_a)
+                     .arg(out.strands_b)))
+        return std::nullopt;
+    out.distances = hair::strand_distances(a, b, options);
+    if (!proceed(tr("Comparing the length distributions...")))
+        return std::nullopt;
+    out.lengths = hair::length_comparison(a, b);
+    if (!proceed(tr("Attributing the roots to scalp triangles...")))
+        return std::nullopt;
+    out.coverage = hair::root_coverage(a, b, head, options);
+    return out;
+}
+
+void ReferenceHair::setComparison(std::shared_ptr<const hair::HairComparison> comparison,
+                                  hair::ComparisonSources sources)
+{
+    comparison_ = std::move(comparison);
+    sources_ = std::move(sources);
+    comparisonCurrent_ = comparison_ != nullptr;
+    emit comparisonChanged();
+}
+
+void ReferenceHair::comparisonStale_()
+{
+    if (!comparison_ || !comparisonCurrent_)
+        return;
+    comparisonCurrent_ = false;
+    emit comparisonChanged();
+}
+
+QString ReferenceHair::writeComparison(const QString& path) const
+{
+    if (!comparison_)
+        return tr("There is no comparison to export: compare the style with the reference first.");
+    try
+    {
+        hair::write_comparison(*comparison_, sources_, localPath(path));
+    }
+    catch (const std::exception& e)
+    {
+        return tr("Could not write the comparison to %1: %2").arg(path, QString::fromUtf8(e.what()));
+    }
+    return {};
+}

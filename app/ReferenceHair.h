@@ -1,0 +1,149 @@
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+
+#include <QObject>
+#include <QString>
+
+#include "libhair/comparison_export.h"
+#include "libhair/hair_compare.h"
+#include "libhair/hair_import.h"
+#include "libhair/hair_statistics.h"
+#include "libhair/hair_transform.h"
+#include "libhair/units.h"
+
+class StyleSession;
+
+//! The figures of reference hair that apply to hair without a style (hair_statistics.h's
+//! "figures of any hair"): its size, its length distribution and where its roots fall on the
+//! head's scalp. Every number comes from libhair's functions.
+struct ReferenceStatistics
+{
+    std::uint64_t strand_count{0};
+    std::uint64_t point_count{0};
+    hair::LengthUnit units;            //!< the head's: the unit of every length
+    hair::SampleStatistics length;     //!< hair::length_statistics over every strand
+    //! hair::length_histogram over [length.min, length.max] (widened by half a unit of the
+    //! bins' width when every strand has one length), StatisticsOptions::bins bins
+    hair::Histogram length_histogram;
+    //! hair::root_density_map over the head's scalp: each root on its nearest scalp triangle
+    hair::RootDensityMap root_density;
+};
+
+//! Writes `stats` as the tidy table statistics_csv uses (`scope,wisp_id,figure,index,value`,
+//! scope `reference`, figure names in docs/statistics.md), shortest round-trip numbers, NaN empty.
+std::string reference_statistics_csv(const ReferenceStatistics& stats);
+
+//! Reference hair shown over the head and compared with the style (File > Import Reference
+//! Hair...): a hair file read with libhair in its own unit (`raw`), converted to the head's unit
+//! (hair::unit_conversion from the file's unit, or the one declared for formats without one) and
+//! aligned by a similarity transform, exactly as `hairgen compare --reference FILE
+//! --reference-units U --reference-transform ...` does, so the same inputs give the same bytes.
+//!
+//! The reference is not part of the style: setting or changing it makes no undo step and does not
+//! dirty the document; it is not saved and not remembered between runs. It stays across a new or
+//! opened style (and is converted again to a new head's unit). Its statistics are computed on
+//! demand on the calling thread and cached until the reference, its alignment or the head changes;
+//! the last comparison is kept and marked out of date when the style or the reference changes.
+class ReferenceHair : public QObject
+{
+    Q_OBJECT
+
+public:
+    //! How the file is placed on the head.
+    struct Alignment
+    {
+        //! The file's unit when the format has none (or to override USD's metersPerUnit); none:
+        //! the file's own, else the coordinates are taken as head units.
+        std::optional<hair::LengthUnit> declaredUnits;
+        //! Applied after the unit conversion, translation in head units.
+        hair::SimilarityTransform transform;
+    };
+
+    explicit ReferenceHair(StyleSession* session, QObject* parent = nullptr);
+    ~ReferenceHair() override;
+
+    //! Reads `path` with hair::read_hair in the file's own unit (no conversion, no transform).
+    //! Touches no shared state: for a worker thread.
+    //! \throw what hair::read_hair throws (hair::HairError subclasses naming the file and fault).
+    static hair::ImportedHair read(const QString& path);
+
+    //! Makes `raw` (read from `path`) the reference, placed by `alignment`.
+    //! \throw hair::InvalidInputException for a bad alignment (nothing changes then).
+    void adopt(const QString& path, hair::ImportedHair raw, const Alignment& alignment);
+    //! Removes the reference (File > Remove Reference Hair).
+    void clear();
+    bool isLoaded() const { return raw_ != nullptr; }
+
+    QString path() const { return path_; }
+    const hair::ImportedHair& raw() const { return *raw_; }
+    const Alignment& alignment() const { return alignment_; }
+    //! Changes the alignment (live from the alignment dialog).
+    //! \throw hair::InvalidInputException for a bad transform (nothing changes then).
+    void setAlignment(const Alignment& alignment);
+    //! The unit the file's coordinates are taken in: declared, else the file's own, else none.
+    std::optional<hair::LengthUnit> sourceUnits() const;
+
+    //! The reference in the head's unit and frame; null when none is loaded.
+    std::shared_ptr<const hair::HairStrands> strands() const { return aligned_; }
+
+    //! The reference's figures (computed now if out of date); null with statisticsError() when
+    //! none is loaded or they fail.
+    std::shared_ptr<const ReferenceStatistics> statistics(const hair::StatisticsOptions& options = {});
+    QString statisticsError() const { return statsError_; }
+    double statisticsMs() const { return statsMs_; }
+    //! Writes reference_statistics_csv atomically; empty on success, else the reason.
+    QString writeStatisticsCsv(const QString& path, const hair::StatisticsOptions& options = {});
+
+    //! Where the reference came from, as `hairgen compare` records set B.
+    hair::ComparedSource source() const;
+    //! Where the style (set A) came from: its file when saved and unmodified, else no path.
+    hair::ComparedSource styleSource() const;
+
+    //! The stages of a comparison of `a` (the style's strands) with `b` (the reference) on
+    //! `head`: the figures of hair::compare_hair, computed figure by figure so that `proceed`
+    //! (called with a stage name between them; false = stop) can report and cancel. Returns
+    //! nothing when cancelled. Touches no shared state: for a worker thread.
+    //! \throw hair::InvalidInputException as hair::compare_hair.
+    static std::optional<hair::HairComparison> compare(
+        const hair::HairStrands& a, const hair::HairStrands& b, const hair::Head& head,
+        const hair::CompareOptions& options, const std::function<bool(const QString&)>& proceed);
+
+    //! The last comparison (null: none) and whether the style and the reference are still what
+    //! it compared.
+    std::shared_ptr<const hair::HairComparison> comparison() const { return comparison_; }
+    bool isComparisonCurrent() const { return comparison_ && comparisonCurrent_; }
+    const hair::ComparisonSources& comparisonSources() const { return sources_; }
+    void setComparison(std::shared_ptr<const hair::HairComparison> comparison,
+                       hair::ComparisonSources sources);
+    //! hair::write_comparison of the last comparison (JSON or CSV by extension); empty on
+    //! success, else the reason in plain words.
+    QString writeComparison(const QString& path) const;
+
+signals:
+    //! The reference was loaded, removed or moved (strands() changed).
+    void changed();
+    //! A comparison arrived, or the one held went out of date.
+    void comparisonChanged();
+
+private:
+    //! Converts and transforms raw_ into a new aligned set; throws, changing nothing, when bad.
+    std::shared_ptr<const hair::HairStrands> align_(const Alignment& alignment) const;
+    void realign_();
+    void comparisonStale_();
+
+    StyleSession* session_;
+    QString path_;
+    std::shared_ptr<const hair::ImportedHair> raw_;
+    Alignment alignment_;
+    std::shared_ptr<const hair::HairStrands> aligned_;
+    std::shared_ptr<const ReferenceStatistics> stats_;
+    QString statsError_;
+    double statsMs_{0.0};
+    std::shared_ptr<const hair::HairComparison> comparison_;
+    hair::ComparisonSources sources_;
+    bool comparisonCurrent_{false};
+};
