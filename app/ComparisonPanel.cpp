@@ -115,11 +115,11 @@ ComparisonPanel::ComparisonPanel(QWidget* parent) : QWidget(parent)
     aToB_ = chart_->chart()->AddPlot(vtkChart::LINE);
     aToB_->SetColor(20, 80, 170, 255);
     aToB_->SetWidth(2.0f);
-    aToB_->SetLabel("style \xE2\x86\x92 reference");
+    aToB_->SetLabel("style to reference");
     bToA_ = chart_->chart()->AddPlot(vtkChart::LINE);
     bToA_->SetColor(20, 160, 170, 255);
     bToA_->SetWidth(2.0f);
-    bToA_->SetLabel("reference \xE2\x86\x92 style");
+    bToA_->SetLabel("reference to style");
     for (vtkPlot* p : {aToB_, bToA_})
         if (auto* points = vtkPlotPoints::SafeDownCast(p))
         {

@@ -121,7 +121,7 @@ public:
     //! Switches to (or from) the interactive level of detail, as a camera drag does.
     void setInteracting(bool on);
     static constexpr double referenceColour[3] = {0.20, 0.90, 0.95};
-    static constexpr std::size_t referenceInteractivePoints = 200000;
+    static constexpr std::size_t referenceInteractivePoints = 100000;
 
     //! Draw only the first `fraction` of each wisp's strands (the preview level of detail: a
     //! generated preview is exactly such a prefix, so nothing is regenerated). 1 = all.

@@ -33,7 +33,8 @@ public:
     //! The rotation of angles (degrees) about x, then y, then z: glm's Euler quaternion.
     static glm::dquat rotationOfAngles(double xDegrees, double yDegrees, double zDegrees);
 
-protected:
+public slots:
+    //! Cancel: the alignment the dialog opened with, then closes.
     void reject() override;
 
 private:

@@ -9,6 +9,7 @@
 
 #include <QFile>
 #include <QFileInfo>
+#include <QtConcurrent/QtConcurrentRun>
 
 #include "StyleSession.h"
 #include "libhair/atomic_file.h"
@@ -98,9 +99,18 @@ ReferenceHair::ReferenceHair(StyleSession* session, QObject* parent)
     for (auto signal : {&StyleSession::wispAdded, &StyleSession::wispRemoved, &StyleSession::wispChanged})
         connect(session_, signal, this, [this](std::uint32_t) { comparisonStale_(); });
     connect(session_, &StyleSession::defaultsChanged, this, [this] { comparisonStale_(); });
+    connect(&watcher_, &QFutureWatcher<StatsResult>::finished, this,
+            [this] {
+                adoptStatistics_(watcher_.result());
+                if (const auto options = std::exchange(pending_, std::nullopt))
+                    requestStatistics(*options);
+            });
 }
 
-ReferenceHair::~ReferenceHair() = default;
+ReferenceHair::~ReferenceHair()
+{
+    watcher_.waitForFinished();
+}
 
 hair::ImportedHair ReferenceHair::read(const QString& path)
 {
@@ -151,7 +161,7 @@ void ReferenceHair::adopt(const QString& path, hair::ImportedHair raw, const Ali
     path_ = path;
     alignment_ = alignment;
     aligned_ = std::move(aligned);
-    stats_.reset();
+    dropStatistics_();
     comparisonStale_();
     emit changed();
 }
@@ -162,7 +172,7 @@ void ReferenceHair::clear()
         return;
     raw_.reset();
     aligned_.reset();
-    stats_.reset();
+    dropStatistics_();
     path_.clear();
     alignment_ = {};
     comparison_.reset();
@@ -177,7 +187,7 @@ void ReferenceHair::setAlignment(const Alignment& alignment)
         return;
     aligned_ = align_(alignment); // throws before anything changes
     alignment_ = alignment;
-    stats_.reset();
+    dropStatistics_();
     comparisonStale_();
     emit changed();
 }
@@ -197,15 +207,91 @@ void ReferenceHair::realign_()
         alignment_.transform = {};
         aligned_ = align_(alignment_);
     }
-    stats_.reset();
+    dropStatistics_();
     emit changed();
 }
 
-std::shared_ptr<const ReferenceStatistics> ReferenceHair::statistics(const hair::StatisticsOptions& options)
+ReferenceStatistics ReferenceHair::computeStatistics(const hair::HairStrands& s, const hair::Head& head,
+                                                     const hair::StatisticsOptions& options)
 {
-    if (stats_)
-        return stats_;
+    ReferenceStatistics stats;
+    stats.strand_count = s.strand_count();
+    stats.point_count = s.point_count();
+    stats.units = head.units();
+    const hair::StrandSpan all = hair::all_strands(s);
+    stats.length = hair::length_statistics(s, all);
+    double lower = stats.length.min, upper = stats.length.max;
+    if (!(upper > lower))
+    {
+        // One length: a range of 1 % of it (1 unit for length 0) centred on it.
+        const double half = std::max(std::abs(lower) * 0.005, 0.5);
+        lower -= half;
+        upper += half;
+    }
+    stats.length_histogram = hair::length_histogram(s, all, lower, upper, options.bins);
+    stats.root_density = hair::root_density_map(s, head, all, options);
+    return stats;
+}
+
+ReferenceHair::StatsResult ReferenceHair::runStatistics_(std::shared_ptr<const hair::HairStrands> strands,
+                                                         std::shared_ptr<const hair::Head> head,
+                                                         hair::StatisticsOptions options,
+                                                         std::uint64_t serial)
+{
+    StatsResult result;
+    result.serial = serial;
+    const auto t0 = std::chrono::steady_clock::now();
+    try
+    {
+        result.stats = std::make_shared<const ReferenceStatistics>(computeStatistics(*strands, *head, options));
+    }
+    catch (const std::exception& e)
+    {
+        result.error = tr("The statistics of the reference hair could not be computed: %1")
+                           .arg(QString::fromUtf8(e.what()));
+    }
+    result.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+}
+
+void ReferenceHair::adoptStatistics_(StatsResult result)
+{
+    if (result.serial != serial_ || result.serial == statsSerial_)
+        return; // of a reference (or head) that has changed since, or already held
+    statsSerial_ = result.serial;
+    stats_ = std::move(result.stats);
+    statsError_ = std::move(result.error);
+    statsMs_ = result.ms;
+    emit statisticsChanged();
+}
+
+void ReferenceHair::dropStatistics_()
+{
+    ++serial_;
+    stats_.reset();
     statsError_.clear();
+    emit statisticsChanged();
+}
+
+void ReferenceHair::requestStatistics(const hair::StatisticsOptions& options)
+{
+    if (!aligned_ || !session_->hasHead() || statsSerial_ == serial_)
+        return;
+    if (watcher_.isRunning())
+    {
+        if (runningSerial_ == serial_)
+            return;
+        // An older computation: its result is dropped; the next one starts when it is done.
+        pending_ = options;
+        return;
+    }
+    runningSerial_ = serial_;
+    watcher_.setFuture(QtConcurrent::run(&ReferenceHair::runStatistics_, aligned_, session_->sharedHead(),
+                                         options, serial_));
+}
+
+std::shared_ptr<const ReferenceStatistics> ReferenceHair::statisticsNow(const hair::StatisticsOptions& options)
+{
     if (!aligned_)
     {
         statsError_ = tr("No reference hair is loaded (File > Import Reference Hair...).");
@@ -216,40 +302,21 @@ std::shared_ptr<const ReferenceStatistics> ReferenceHair::statistics(const hair:
         statsError_ = tr("No head is loaded.");
         return nullptr;
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    try
+    if (statsSerial_ == serial_)
+        return stats_;
+    if (watcher_.isRunning() && runningSerial_ == serial_)
     {
-        const hair::HairStrands& s = *aligned_;
-        auto stats = std::make_shared<ReferenceStatistics>();
-        stats->strand_count = s.strand_count();
-        stats->point_count = s.point_count();
-        stats->units = session_->head().units();
-        const hair::StrandSpan all = hair::all_strands(s);
-        stats->length = hair::length_statistics(s, all);
-        double lower = stats->length.min, upper = stats->length.max;
-        if (!(upper > lower))
-        {
-            // One length: a bin of width 1 % of it (or 1 unit for length 0) centred on it.
-            const double half = std::max(std::abs(lower) * 0.005, 0.5);
-            lower -= half;
-            upper += half;
-        }
-        stats->length_histogram = hair::length_histogram(s, all, lower, upper, options.bins);
-        stats->root_density = hair::root_density_map(s, session_->head(), all, options);
-        stats_ = std::move(stats);
+        watcher_.waitForFinished();
+        adoptStatistics_(watcher_.result());
     }
-    catch (const std::exception& e)
-    {
-        statsError_ = tr("The statistics of the reference hair could not be computed: %1")
-                          .arg(QString::fromUtf8(e.what()));
-    }
-    statsMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    else
+        adoptStatistics_(runStatistics_(aligned_, session_->sharedHead(), options, serial_));
     return stats_;
 }
 
 QString ReferenceHair::writeStatisticsCsv(const QString& path, const hair::StatisticsOptions& options)
 {
-    const auto stats = statistics(options);
+    const auto stats = statisticsNow(options);
     if (!stats)
         return statsError_;
     if (!path.endsWith(".csv", Qt::CaseInsensitive))

@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 
+#include <QFutureWatcher>
 #include <QObject>
 #include <QString>
 
@@ -16,6 +17,9 @@
 #include "libhair/units.h"
 
 class StyleSession;
+namespace hair {
+class Head;
+}
 
 //! The figures of reference hair that apply to hair without a style (hair_statistics.h's
 //! "figures of any hair"): its size, its length distribution and where its roots fall on the
@@ -45,9 +49,10 @@ std::string reference_statistics_csv(const ReferenceStatistics& stats);
 //!
 //! The reference is not part of the style: setting or changing it makes no undo step and does not
 //! dirty the document; it is not saved and not remembered between runs. It stays across a new or
-//! opened style (and is converted again to a new head's unit). Its statistics are computed on
-//! demand on the calling thread and cached until the reference, its alignment or the head changes;
-//! the last comparison is kept and marked out of date when the style or the reference changes.
+//! opened style (and is converted again to a new head's unit). Its statistics are computed on a
+//! worker thread when asked for (requestStatistics; statisticsNow on the calling thread) and kept
+//! until the reference, its alignment or the head changes; the last comparison is kept and marked
+//! out of date when the style or the reference changes.
 class ReferenceHair : public QObject
 {
     Q_OBJECT
@@ -90,9 +95,19 @@ public:
     //! The reference in the head's unit and frame; null when none is loaded.
     std::shared_ptr<const hair::HairStrands> strands() const { return aligned_; }
 
-    //! The reference's figures (computed now if out of date); null with statisticsError() when
-    //! none is loaded or they fail.
-    std::shared_ptr<const ReferenceStatistics> statistics(const hair::StatisticsOptions& options = {});
+    //! The figures of `strands` on `head` (ReferenceStatistics). For a worker thread.
+    //! \throw hair::InvalidInputException as the libhair functions it calls.
+    static ReferenceStatistics computeStatistics(const hair::HairStrands& strands, const hair::Head& head,
+                                                 const hair::StatisticsOptions& options);
+    //! The reference's figures held now: null while none are computed (isComputingStatistics),
+    //! when no reference is loaded, or when they failed (statisticsError says why).
+    std::shared_ptr<const ReferenceStatistics> statistics() const { return stats_; }
+    //! Starts computing the figures on a worker thread when they are out of date;
+    //! statisticsChanged when they arrive.
+    void requestStatistics(const hair::StatisticsOptions& options = {});
+    bool isComputingStatistics() const { return watcher_.isRunning(); }
+    //! The figures, brought up to date on this thread (a running computation is waited for).
+    std::shared_ptr<const ReferenceStatistics> statisticsNow(const hair::StatisticsOptions& options = {});
     QString statisticsError() const { return statsError_; }
     double statisticsMs() const { return statsMs_; }
     //! Writes reference_statistics_csv atomically; empty on success, else the reason.
@@ -128,12 +143,26 @@ signals:
     void changed();
     //! A comparison arrived, or the one held went out of date.
     void comparisonChanged();
+    //! New figures (or a failure) arrived, or the held ones were dropped.
+    void statisticsChanged();
 
 private:
     //! Converts and transforms raw_ into a new aligned set; throws, changing nothing, when bad.
     std::shared_ptr<const hair::HairStrands> align_(const Alignment& alignment) const;
     void realign_();
     void comparisonStale_();
+    void dropStatistics_();
+    struct StatsResult
+    {
+        std::uint64_t serial{0};
+        std::shared_ptr<const ReferenceStatistics> stats;
+        QString error;
+        double ms{0.0};
+    };
+    static StatsResult runStatistics_(std::shared_ptr<const hair::HairStrands> strands,
+                                      std::shared_ptr<const hair::Head> head,
+                                      hair::StatisticsOptions options, std::uint64_t serial);
+    void adoptStatistics_(StatsResult result);
 
     StyleSession* session_;
     QString path_;
@@ -141,6 +170,11 @@ private:
     Alignment alignment_;
     std::shared_ptr<const hair::HairStrands> aligned_;
     std::shared_ptr<const ReferenceStatistics> stats_;
+    std::uint64_t serial_{1};       //!< of the reference as it is now
+    std::uint64_t statsSerial_{0};  //!< of the figures (or error) held
+    std::uint64_t runningSerial_{0};
+    std::optional<hair::StatisticsOptions> pending_;
+    QFutureWatcher<StatsResult> watcher_;
     QString statsError_;
     double statsMs_{0.0};
     std::shared_ptr<const hair::HairComparison> comparison_;

@@ -308,7 +308,8 @@ void StatisticsDock::refresh()
         if (reference)
             showReference_(*reference);
         else
-            showNothing_(model_->error(Scope::Reference));
+            showNothing_(model_->error(Scope::Reference).isEmpty() ? tr("Computing...")
+                                                                   : model_->error(Scope::Reference));
     }
     else if (scope_ == Scope::Wisp)
     {

@@ -112,6 +112,8 @@ void StatisticsModel::setWanted(const void* consumer, Scope scope, bool on)
             snapshot_buffer_.reset(); // a copy of every strand: not kept for nobody
         return;
     }
+    if (scope == Scope::Reference && reference_)
+        reference_->requestStatistics(options_);
     if (scope == Scope::Wisp && wisp_dirty_)
         computeWisp_();
     if (scope == Scope::Style && style_dirty_ && !watcher_.isRunning())
@@ -146,7 +148,11 @@ void StatisticsModel::setReference(ReferenceHair* reference)
         disconnect(reference_, nullptr, this, nullptr);
     reference_ = reference;
     if (reference_)
-        connect(reference_, &ReferenceHair::changed, this, &StatisticsModel::referenceStatisticsChanged);
+        connect(reference_, &ReferenceHair::statisticsChanged, this, [this] {
+            if (isWanted(Scope::Reference))
+                reference_->requestStatistics(options_);
+            emit referenceStatisticsChanged();
+        });
     emit referenceStatisticsChanged();
 }
 
@@ -154,7 +160,7 @@ std::shared_ptr<const ReferenceStatistics> StatisticsModel::referenceStatistics(
 {
     if (!reference_ || !reference_->isLoaded())
         return nullptr;
-    return reference_->statistics(options_);
+    return reference_->statistics();
 }
 
 bool StatisticsModel::isCurrent(Scope scope) const
@@ -285,6 +291,8 @@ void StatisticsModel::adoptStyle_(StyleResult result)
 
 void StatisticsModel::updateNow(std::optional<Scope> also)
 {
+    if ((isWanted(Scope::Reference) || also == Scope::Reference) && reference_ && reference_->isLoaded())
+        reference_->statisticsNow(options_);
     if ((isWanted(Scope::Wisp) || also == Scope::Wisp) && wisp_dirty_)
         computeWisp_();
     if ((isWanted(Scope::Style) || also == Scope::Style) && !isCurrent(Scope::Style))

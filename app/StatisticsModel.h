@@ -31,8 +31,8 @@ class StatisticsModel : public QObject
     Q_OBJECT
 
 public:
-    //! Reference: the figures of the reference hair (ReferenceHair::statistics, computed on this
-    //! thread when asked for, cached until the reference or the head changes).
+    //! Reference: the figures of the reference hair (ReferenceHair's, computed on a worker thread
+    //! while wanted, kept until the reference or the head changes).
     enum class Scope { Wisp, Style, Reference };
 
     explicit StatisticsModel(StyleSession* session, QObject* parent = nullptr);
@@ -59,7 +59,8 @@ public:
     //! The reference hair whose figures the Reference scope shows (not owned; null: none).
     void setReference(ReferenceHair* reference);
     ReferenceHair* reference() const { return reference_; }
-    //! ReferenceHair::statistics with options(); null when there is no reference (error says why).
+    //! ReferenceHair::statistics (computed with options()); null when there is no reference or
+    //! while they are computed (error says why, empty while computing).
     std::shared_ptr<const ReferenceStatistics> referenceStatistics() const;
     //! Whether the figures of `scope` are those of the session now: no change waits for the
     //! debounce timer and no computation runs.

@@ -240,7 +240,8 @@ int main(int argc, char** argv)
             // The picture shows the statistics of what it shows: finish them first.
             StatisticsModel* statistics = window.statisticsModel();
             if (statistics->isWanted(StatisticsModel::Scope::Wisp) ||
-                statistics->isWanted(StatisticsModel::Scope::Style))
+                statistics->isWanted(StatisticsModel::Scope::Style) ||
+                statistics->isWanted(StatisticsModel::Scope::Reference))
             {
                 statistics->updateNow();
                 window.statisticsDock()->refresh();

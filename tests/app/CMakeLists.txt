@@ -52,7 +52,20 @@ hair_target_warnings(test_statistics_dock)
 add_test(NAME app.test_statistics_dock COMMAND test_statistics_dock)
 set_tests_properties(app.test_statistics_dock PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestStatisticsDock::initTestCase")
+# Reference hair (import, alignment, drawing, statistics, comparison) in the real window, against
+# libhair and the real hairgen binary: xcb under Xvfb, as above.
+add_executable(test_reference_hair test_reference_hair.cpp)
+target_link_libraries(test_reference_hair PRIVATE hairstudio_core Qt5::Test)
+set_target_properties(test_reference_hair PROPERTIES AUTOMOC ON)
+target_compile_definitions(test_reference_hair PRIVATE HAIRGEN_PATH="$<TARGET_FILE:hairgen>")
+add_dependencies(test_reference_hair hairgen)
+vtk_module_autoinit(TARGETS test_reference_hair MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                          ${HAIR_VTK_CHART_MODULES})
+hair_target_warnings(test_reference_hair)
+add_test(NAME app.test_reference_hair COMMAND test_reference_hair)
+set_tests_properties(app.test_reference_hair PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
+  SKIP_REGULAR_EXPRESSION "SKIP   : TestReferenceHair::initTestCase")
 if(HAIR_SANITIZE)
-  set_tests_properties(app.test_main_window app.test_statistics_dock PROPERTIES
+  set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair PROPERTIES
     ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
 endif()
