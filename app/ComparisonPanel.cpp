@@ -5,6 +5,7 @@
 
 #include <QBoxLayout>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QFormLayout>
 #include <QLabel>
 #include <QPushButton>
@@ -179,7 +180,7 @@ void ComparisonPanel::refresh()
                             "style with it."));
     else if (!c)
         status_->setText(tr("Press Compare to compare the whole style (A) with %1 (B).")
-                             .arg(reference_->path()));
+                             .arg(QFileInfo(reference_->path()).fileName()));
     else
     {
         const QString unit = QString::fromStdString(c->units.name);

@@ -185,6 +185,11 @@ void ReferenceHair::setAlignment(const Alignment& alignment)
 {
     if (!raw_)
         return;
+    const hair::SimilarityTransform& a = alignment.transform;
+    const hair::SimilarityTransform& b = alignment_.transform;
+    if (alignment.declaredUnits == alignment_.declaredUnits && a.scale == b.scale &&
+        a.rotation == b.rotation && a.translation == b.translation)
+        return; // nothing moves: the figures and the comparison stay
     aligned_ = align_(alignment); // throws before anything changes
     alignment_ = alignment;
     dropStatistics_();

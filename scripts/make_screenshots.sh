@@ -12,3 +12,9 @@ shot() { xvfb-run -a -s "-screen 0 1600x1000x24" "$app" "$@"; }
 shot --select-wisp 120 --screenshot docs/images/hairstudio_main_window.png
 shot --select-wisp 96 --select-point 2 --view side --frame-selected --screenshot docs/images/edited_wisp_axes.png
 shot --show-statistics style --density-map --hide hair,keys --view top --screenshot docs/images/statistics_dock.png
+# Reference hair: the curly demo style generated (10 %) as USD, imported over the smooth demo style
+# and compared with it (the Comparison tab); key strands hidden.
+reference=$(mktemp -d)/curly_short.usda
+build/release/hairgen/hairgen generate --style data/styles/curly_short.json --preview 0.1 --out "$reference"
+shot --import-hair "$reference" --show-statistics comparison --hide keys --screenshot docs/images/reference_comparison.png
+rm -rf "$(dirname "$reference")"
