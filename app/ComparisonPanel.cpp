@@ -28,6 +28,13 @@ QString number(double v, int precision = 4)
     return std::isfinite(v) ? QString::number(v, 'g', precision) : QStringLiteral("–");
 }
 
+QString pValue(double p)
+{
+    if (!std::isfinite(p))
+        return QStringLiteral("–");
+    return p < 0.001 ? QStringLiteral("< 0.001") : QString::number(p, 'f', 3);
+}
+
 QLabel* valueLabel(QWidget* parent, const char* name)
 {
     auto* l = new QLabel(parent);
@@ -200,7 +207,7 @@ void ComparisonPanel::refresh()
         const hair::DistributionDistance& a = c->lengths.absolute;
         lengthKs_->setProperty("p_value", a.ks_p_value);
         setNumber(lengthKs_, a.ks_statistic,
-                  tr("D %1, p %2").arg(number(a.ks_statistic), number(a.ks_p_value, 3)));
+                  tr("D %1, p %2").arg(number(a.ks_statistic), pValue(a.ks_p_value)));
         setNumber(lengthWasserstein_, a.wasserstein,
                   tr("%1 %2 (mean lengths %3 and %4)")
                       .arg(number(a.wasserstein), unit, number(c->lengths.a.mean), number(c->lengths.b.mean)));
@@ -208,7 +215,7 @@ void ComparisonPanel::refresh()
         relativeKs_->setProperty("wasserstein", r.wasserstein);
         setNumber(relativeKs_, r.ks_statistic,
                   tr("D %1, p %2, Wasserstein %3 (L / mean L)")
-                      .arg(number(r.ks_statistic), number(r.ks_p_value, 3), number(r.wasserstein)));
+                      .arg(number(r.ks_statistic), pValue(r.ks_p_value), number(r.wasserstein)));
         const hair::RootCoverage& cov = c->coverage;
         coverage_->setProperty("fraction_b", cov.fraction_b);
         coverage_->setProperty("fraction_both", cov.fraction_both);
