@@ -107,8 +107,9 @@ public:
     //! (referenceColour, not a wisp's), drawn over the head in the head's unit and frame; null
     //! removes them. At the preview level of detail (setDisplayFraction f < 1) every
     //! round(1 / f)-th strand is drawn (a file's strand order may follow the scalp, so a prefix
-    //! would cover part of the head); while the camera moves (a drag or the wheel) at most
-    //! referenceInteractivePoints points are drawn, every k-th strand, and all again when it stops.
+    //! would cover part of the head); while the camera moves (a drag or the wheel) every k-th of those,
+    //! k = ceil(points drawn / referenceInteractivePoints) (so about that many points for strands of
+    //! similar size), and all again when it stops.
     void setReferenceStrands(std::shared_ptr<const hair::HairStrands> strands);
     void setReferenceVisible(bool on);
     bool isReferenceVisible() const { return showReference_; }
