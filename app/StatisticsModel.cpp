@@ -7,6 +7,7 @@
 #include <QFile>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include "ReferenceHair.h"
 #include "StyleSession.h"
 #include "libhair/build_info.h"
 #include "libhair/errors.h"
@@ -18,7 +19,13 @@ namespace {
 
 constexpr int bitOf(StatisticsModel::Scope scope)
 {
-    return scope == StatisticsModel::Scope::Wisp ? 1 : 2;
+    switch (scope)
+    {
+    case StatisticsModel::Scope::Wisp: return 1;
+    case StatisticsModel::Scope::Style: return 2;
+    case StatisticsModel::Scope::Reference: return 4;
+    }
+    return 0;
 }
 
 double msSince(std::chrono::steady_clock::time_point t0)
@@ -62,6 +69,7 @@ StatisticsModel::StatisticsModel(StyleSession* session, QObject* parent)
         styleTouched_();
         emit wispStatisticsChanged();
         emit styleStatisticsChanged();
+        emit referenceStatisticsChanged();
     });
     connect(session_, &StyleSession::wispAdded, this, [this](std::uint32_t) { styleTouched_(); });
     connect(session_, &StyleSession::wispRemoved, this, [this](std::uint32_t id) {
@@ -108,6 +116,8 @@ void StatisticsModel::setWanted(const void* consumer, Scope scope, bool on)
             snapshot_buffer_.reset(); // a copy of every strand: not kept for nobody
         return;
     }
+    if (scope == Scope::Reference && reference_)
+        reference_->requestStatistics(options_);
     if (scope == Scope::Wisp && wisp_dirty_)
         computeWisp_();
     if (scope == Scope::Style && style_dirty_ && !watcher_.isRunning())
@@ -122,8 +132,45 @@ bool StatisticsModel::isWanted(Scope scope) const
     return false;
 }
 
+QString StatisticsModel::error(Scope scope) const
+{
+    switch (scope)
+    {
+    case Scope::Wisp: return wisp_error_;
+    case Scope::Style: return style_error_;
+    case Scope::Reference:
+        if (!reference_ || !reference_->isLoaded())
+            return tr("No reference hair is loaded (File > Import Reference Hair...).");
+        return reference_->statisticsError();
+    }
+    return {};
+}
+
+void StatisticsModel::setReference(ReferenceHair* reference)
+{
+    if (reference_)
+        disconnect(reference_, nullptr, this, nullptr);
+    reference_ = reference;
+    if (reference_)
+        connect(reference_, &ReferenceHair::statisticsChanged, this, [this] {
+            if (isWanted(Scope::Reference))
+                reference_->requestStatistics(options_);
+            emit referenceStatisticsChanged();
+        });
+    emit referenceStatisticsChanged();
+}
+
+std::shared_ptr<const ReferenceStatistics> StatisticsModel::referenceStatistics() const
+{
+    if (!reference_ || !reference_->isLoaded())
+        return nullptr;
+    return reference_->statistics();
+}
+
 bool StatisticsModel::isCurrent(Scope scope) const
 {
+    if (scope == Scope::Reference)
+        return true; // computed when asked for
     if (scope == Scope::Wisp)
         return !wisp_dirty_;
     return !style_dirty_ && !watcher_.isRunning() && style_shown_ == style_serial_;
@@ -248,6 +295,8 @@ void StatisticsModel::adoptStyle_(StyleResult result)
 
 void StatisticsModel::updateNow(std::optional<Scope> also)
 {
+    if ((isWanted(Scope::Reference) || also == Scope::Reference) && reference_ && reference_->isLoaded())
+        reference_->statisticsNow(options_);
     if ((isWanted(Scope::Wisp) || also == Scope::Wisp) && wisp_dirty_)
         computeWisp_();
     if ((isWanted(Scope::Style) || also == Scope::Style) && !isCurrent(Scope::Style))
@@ -315,6 +364,21 @@ QString StatisticsModel::writeCsv(Scope scope, const QString& path, QString* not
     const std::string file = QFile::encodeName(path).toStdString();
     try
     {
+        if (scope == Scope::Reference)
+        {
+            if (!reference_ || !reference_->isLoaded())
+                return error(Scope::Reference);
+            const QString failure = reference_->writeStatisticsCsv(path, options_);
+            if (failure.isEmpty())
+            {
+                // An old sidecar would describe another file.
+                QFile::remove(QString::fromStdString(hair::provenance_sidecar_path(file)));
+                if (note)
+                    *note = tr("No provenance record: the figures of imported hair are not "
+                               "reproduced by a hairgen command.");
+            }
+            return failure;
+        }
         std::optional<hair::Provenance> record;
         QString why = tr("a wisp's table has none (hairgen writes the statistics of whole styles)");
         if (scope == Scope::Wisp)

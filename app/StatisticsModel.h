@@ -13,7 +13,9 @@
 #include "libhair/hair_statistics.h"
 #include "libhair/provenance.h"
 
+class ReferenceHair;
 class StyleSession;
+struct ReferenceStatistics;
 
 //! The statistics of the open style, kept up to date for the statistics dock and the root density
 //! map: the figures of the selected wisp (hair::wisp_statistics on its strands) and of the whole
@@ -30,7 +32,9 @@ class StatisticsModel : public QObject
     Q_OBJECT
 
 public:
-    enum class Scope { Wisp, Style };
+    //! Reference: the figures of the reference hair (ReferenceHair's, computed on a worker thread
+    //! while wanted, kept until the reference or the head changes).
+    enum class Scope { Wisp, Style, Reference };
 
     explicit StatisticsModel(StyleSession* session, QObject* parent = nullptr);
     ~StatisticsModel() override;
@@ -51,7 +55,14 @@ public:
     //! error() says why, in plain words).
     std::shared_ptr<const hair::WispStatistics> wispStatistics() const { return wisp_stats_; }
     std::shared_ptr<const hair::StyleStatistics> styleStatistics() const { return style_stats_; }
-    QString error(Scope scope) const { return scope == Scope::Wisp ? wisp_error_ : style_error_; }
+    QString error(Scope scope) const;
+
+    //! The reference hair whose figures the Reference scope shows (not owned; null: none).
+    void setReference(ReferenceHair* reference);
+    ReferenceHair* reference() const { return reference_; }
+    //! ReferenceHair::statistics (computed with options()); null when there is no reference or
+    //! while they are computed (error says why, empty while computing).
+    std::shared_ptr<const ReferenceStatistics> referenceStatistics() const;
     //! Whether the figures of `scope` are those of the session now: no change waits for the
     //! debounce timer and no computation runs.
     bool isCurrent(Scope scope) const;
@@ -90,6 +101,8 @@ public:
 signals:
     void wispStatisticsChanged();
     void styleStatisticsChanged();
+    //! The reference hair was loaded, removed or moved, or the head changed.
+    void referenceStatisticsChanged();
 
 private:
     struct StyleResult
@@ -113,6 +126,7 @@ private:
     void adoptStyle_(StyleResult result);
 
     StyleSession* session_;
+    ReferenceHair* reference_{nullptr};
     hair::StatisticsOptions options_;
     std::optional<std::uint32_t> wisp_;
     std::map<const void*, int> wanted_; //!< consumer -> bit mask of wanted scopes
