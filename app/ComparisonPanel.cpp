@@ -267,14 +267,20 @@ void ComparisonPanel::refresh()
 
 bool ComparisonPanel::exportComparison(const QString& path)
 {
-    const QString error = reference_ ? reference_->writeComparison(path)
+    QString note;
+    const QString error = reference_ ? reference_->writeComparison(path, &note)
                                      : tr("There is no reference hair to compare with.");
     if (!error.isEmpty())
     {
         emit errorOccurred(error);
         return false;
     }
-    emit exported(tr("Wrote the comparison to %1").arg(path));
+    QString message = tr("Wrote the comparison to %1").arg(path);
+    if (!note.isEmpty())
+        message += QStringLiteral(" ") + note;
+    else if (!path.endsWith(".json", Qt::CaseInsensitive))
+        message += tr(" (provenance in %1.provenance.json)").arg(path);
+    emit exported(message);
     return true;
 }
 

@@ -13,6 +13,9 @@
 
 #include "StyleSession.h"
 #include "libhair/atomic_file.h"
+#include "libhair/build_info.h"
+#include "libhair/comparison_export.h"
+#include "libhair/provenance.h"
 #include "libhair/errors.h"
 #include "libhair/head.h"
 
@@ -427,13 +430,33 @@ void ReferenceHair::comparisonStale_()
     emit comparisonChanged();
 }
 
-QString ReferenceHair::writeComparison(const QString& path) const
+QString ReferenceHair::writeComparison(const QString& path, QString* note) const
 {
     if (!comparison_)
         return tr("There is no comparison to export: compare the style with the reference first.");
+    const std::string file = localPath(path);
     try
     {
-        hair::write_comparison(*comparison_, sources_, localPath(path));
+        // hairgen compare's record, when the sources can describe it: the style saved and
+        // unchanged when it was compared, both files still there (their SHA-256 then), the head
+        // from a file. Otherwise the file is written without one, and the note says why.
+        std::optional<hair::Provenance> record;
+        QString why;
+        try
+        {
+            record = hair::comparison_provenance(
+                hair::ProgramInfo{"hairgen", hair::build_version(), hair::build_git_commit()},
+                sources_, comparison_->units, std::nullopt, comparison_->options, file);
+        }
+        catch (const hair::InvalidInputException& e)
+        {
+            why = QString::fromUtf8(e.what());
+        }
+        hair::write_comparison(*comparison_, sources_, file, record ? &*record : nullptr);
+        if (!record)
+            QFile::remove(QString::fromStdString(hair::provenance_sidecar_path(file)));
+        if (note)
+            *note = record ? QString() : tr("No provenance record: %1.").arg(why);
     }
     catch (const std::exception& e)
     {

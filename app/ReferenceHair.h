@@ -134,9 +134,13 @@ public:
     const hair::ComparisonSources& comparisonSources() const { return sources_; }
     void setComparison(std::shared_ptr<const hair::HairComparison> comparison,
                        hair::ComparisonSources sources);
-    //! hair::write_comparison of the last comparison (JSON or CSV by extension); empty on
-    //! success, else the reason in plain words.
-    QString writeComparison(const QString& path) const;
+    //! hair::write_comparison of the last comparison (JSON or CSV by extension), with the
+    //! provenance record `hairgen compare --out path` would write (hair::comparison_provenance)
+    //! when the sources allow one: the style saved and unmodified when compared, the files still
+    //! there. Then `hairgen reproduce` gives the same bytes. Without a record, `note` (if given)
+    //! says why and an old sidecar beside a CSV is removed. Empty on success, else the reason in
+    //! plain words.
+    QString writeComparison(const QString& path, QString* note = nullptr) const;
 
 signals:
     //! The reference was loaded, removed or moved (strands() changed).

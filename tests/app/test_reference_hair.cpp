@@ -431,23 +431,46 @@ private slots:
         QCOMPARE(label(panel, "coverageJaccard")->property("value").toDouble(), c.coverage.jaccard);
         QCOMPARE(label(panel, "lengthKs")->property("value").toDouble(), c.lengths.absolute.ks_statistic);
 
-        const QString ours = tmp_->filePath("ours.json"), oursCsv = tmp_->filePath("ours.csv");
-        QVERIFY(panel->exportComparison(ours));
-        QVERIFY(panel->exportComparison(oursCsv));
-        for (const QString& out : {tmp_->filePath("theirs.json"), tmp_->filePath("theirs.csv")})
-        {
+        // The same bytes as hairgen compare writing the same path, its provenance record
+        // included (the style is saved and unmodified), and hairgen reproduce gives them again.
+        const auto runHairgen = [](const QStringList& args) {
             QProcess hairgen;
-            hairgen.start(QStringLiteral(HAIRGEN_PATH),
-                          {"compare", "--style", stylePath_, "--reference", referencePath_,
-                           "--reference-units", "cm", "--reference-transform", "1", "1", "0", "0", "0",
-                           "0.05", "0", "0", "--out", out});
-            QVERIFY(hairgen.waitForFinished(300000));
-            QVERIFY2(hairgen.exitCode() == 0, hairgen.readAllStandardError().constData());
+            hairgen.start(QStringLiteral(HAIRGEN_PATH), args);
+            if (!hairgen.waitForFinished(300000) || hairgen.exitCode() != 0)
+                return QString::fromUtf8(hairgen.readAllStandardError()) + " (exit " +
+                       QString::number(hairgen.exitCode()) + ")";
+            return QString();
+        };
+        for (const QString& name : {QStringLiteral("compared.json"), QStringLiteral("compared.csv")})
+        {
+            const QString out = tmp_->filePath(name);
+            const QString sidecar = out + ".provenance.json";
+            QSignalSpy exported(panel, &ComparisonPanel::exported);
+            QVERIFY(panel->exportComparison(out));
+            QVERIFY2(!exported.last().at(0).toString().contains("No provenance record"),
+                     qPrintable(exported.last().at(0).toString()));
+            const std::string ours = readFile(out);
+            const std::string ourRecord = name.endsWith(".csv") ? readFile(sidecar) : std::string();
+            QVERIFY(ours.size() > 1000);
+            if (name.endsWith(".json"))
+                QVERIFY(ours.find("\"provenance\"") != std::string::npos);
+            else
+                QVERIFY(ourRecord.find("\"compare\"") != std::string::npos);
+            const QString error = runHairgen(
+                {"compare", "--style", stylePath_, "--reference", referencePath_,
+                 "--reference-units", "cm", "--reference-transform", "1", "1", "0", "0", "0",
+                 "0.05", "0", "0", "--out", out});
+            QVERIFY2(error.isEmpty(), qPrintable(error));
+            QVERIFY2(readFile(out) == ours,
+                     qPrintable("the app's " + name + " differs from hairgen compare --out"));
+            if (name.endsWith(".csv"))
+                QVERIFY(readFile(sidecar) == ourRecord);
+            const QString again = tmp_->filePath("reproduced_" + name);
+            const QString record = name.endsWith(".csv") ? sidecar : out;
+            const QString reproduceError = runHairgen({"reproduce", record, "--out", again});
+            QVERIFY2(reproduceError.isEmpty(), qPrintable(reproduceError));
+            QVERIFY(readFile(again) == ours);
         }
-        const std::string a = readFile(ours), b = readFile(tmp_->filePath("theirs.json"));
-        QVERIFY(a.size() > 1000);
-        QVERIFY2(a == b, "the app's comparison JSON differs from hairgen compare --out");
-        QVERIFY(readFile(oursCsv) == readFile(tmp_->filePath("theirs.csv")));
 
         // A style edit makes it out of date; it stays exportable.
         const std::uint32_t id = session_->document().wisps.front().id;
@@ -456,6 +479,17 @@ private slots:
         QVERIFY(session_->setParams(id, params));
         QVERIFY(!reference()->isComparisonCurrent());
         QVERIFY(label(panel, "comparisonStatus")->text().contains("Out of date"));
+        // Compared while unsaved, the file gets no record (no file holds that style), says so,
+        // and an old sidecar beside the CSV goes.
+        QVERIFY(window_->compareWithReference());
+        {
+            const QString out = tmp_->filePath("compared.csv");
+            QSignalSpy exported(panel, &ComparisonPanel::exported);
+            QVERIFY(panel->exportComparison(out));
+            QVERIFY2(exported.last().at(0).toString().contains("No provenance record"),
+                     qPrintable(exported.last().at(0).toString()));
+            QVERIFY(!QFile::exists(out + ".provenance.json"));
+        }
         session_->undoStack()->undo();
     }
 
