@@ -4,12 +4,14 @@
 #include <cmath>
 
 #include <QBoxLayout>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QLabel>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QSpinBox>
 #include <QVariant>
 
 #include <vtkChartXY.h>
@@ -98,6 +100,30 @@ ComparisonPanel::ComparisonPanel(QWidget* parent) : QWidget(parent)
                              "root of the style, of the reference, of both"));
     scroll->setWidget(numbers);
     sideLayout->addWidget(scroll, 1);
+    // The comparison's settings, hairgen compare's --samples and --off-scalp-tolerance.
+    auto* settings = new QFormLayout;
+    settings->setContentsMargins(0, 0, 0, 0);
+    samples_ = new QSpinBox(side);
+    samples_->setObjectName(QStringLiteral("compareSamples"));
+    samples_->setRange(hair::min_compare_samples, hair::max_compare_samples);
+    samples_->setValue(hair::CompareOptions{}.samples);
+    samples_->setToolTip(tr("K: every strand is resampled at K arc-length fractions, root to tip, "
+                            "before the nearest strands are found (hairgen compare --samples)"));
+    tolerance_ = new QDoubleSpinBox(side);
+    tolerance_->setObjectName(QStringLiteral("compareOffScalpTolerance"));
+    tolerance_->setRange(0.0, 10.0);
+    tolerance_->setDecimals(4);
+    tolerance_->setSingleStep(0.01);
+    tolerance_->setSuffix(QStringLiteral(" cm"));
+    tolerance_->setValue(hair::CompareOptions{}.off_scalp_tolerance_cm);
+    tolerance_->setToolTip(tr("A root farther than this from the scalp counts as off the scalp "
+                              "(hairgen compare --off-scalp-tolerance)"));
+    settings->addRow(tr("Samples per strand (K)"), samples_);
+    settings->addRow(tr("Off-scalp tolerance"), tolerance_);
+    sideLayout->addLayout(settings);
+    connect(samples_, qOverload<int>(&QSpinBox::valueChanged), this, &ComparisonPanel::refresh);
+    connect(tolerance_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+            &ComparisonPanel::refresh);
     auto* buttons = new QHBoxLayout;
     buttons->setSpacing(4);
     compare_ = new QPushButton(tr("Compare"), side);
@@ -166,6 +192,20 @@ void ComparisonPanel::showSummary_(QLabel* label, const hair::DistanceSummary& d
                   .arg(number(d.mean), number(d.median), number(d.p95), number(d.max), unit));
 }
 
+hair::CompareOptions ComparisonPanel::compareOptions() const
+{
+    hair::CompareOptions options;
+    options.samples = samples_->value();
+    options.off_scalp_tolerance_cm = tolerance_->value();
+    return options;
+}
+
+void ComparisonPanel::setCompareOptions(const hair::CompareOptions& options)
+{
+    samples_->setValue(options.samples);
+    tolerance_->setValue(options.off_scalp_tolerance_cm);
+}
+
 void ComparisonPanel::refresh()
 {
     const bool loaded = reference_ && reference_->isLoaded();
@@ -198,7 +238,14 @@ void ComparisonPanel::refresh()
                       "strands) against the reference (B, %2 strands), in %3. Compare again."))
                 .arg(c->strands_a)
                 .arg(c->strands_b)
-                .arg(unit));
+                .arg(unit) +
+            tr(" K = %1, off-scalp tolerance %2 cm.")
+                .arg(c->options.samples)
+                .arg(c->options.off_scalp_tolerance_cm) +
+            (c->options.samples != samples_->value() ||
+                     c->options.off_scalp_tolerance_cm != tolerance_->value()
+                 ? tr(" Compare again for the settings below.")
+                 : QString()));
         const hair::StrandDistances& d = c->distances;
         showSummary_(aToBLabel_, d.a_to_b.summary, unit);
         showSummary_(bToALabel_, d.b_to_a.summary, unit);

@@ -5,8 +5,12 @@
 
 #include <vtkSmartPointer.h>
 
+#include "libhair/hair_compare.h"
+
+class QDoubleSpinBox;
 class QLabel;
 class QPushButton;
+class QSpinBox;
 class ReferenceHair;
 class StatisticsChart;
 class vtkPlot;
@@ -43,6 +47,11 @@ public:
     vtkPlot* aToBCurve() const { return aToB_; }
     vtkPlot* bToACurve() const { return bToA_; }
 
+    //! The settings the next Compare uses (the panel's K and off-scalp tolerance, hairgen
+    //! compare's --samples and --off-scalp-tolerance; threads 0), and setting them (tests).
+    hair::CompareOptions compareOptions() const;
+    void setCompareOptions(const hair::CompareOptions& options);
+
     //! Writes the last comparison (ReferenceHair::writeComparison); a failure emits errorOccurred.
     bool exportComparison(const QString& path);
 
@@ -69,6 +78,8 @@ private:
     QLabel* relativeKs_;
     QLabel* coverage_;
     QLabel* jaccard_;
+    QSpinBox* samples_;
+    QDoubleSpinBox* tolerance_;
     QPushButton* compare_;
     QPushButton* exportJson_;
     QPushButton* exportCsv_;

@@ -948,6 +948,8 @@ bool MainWindow::compareWithReference()
     }
     const hair::StyleDocument doc = session_->document();
     const std::shared_ptr<const hair::Head> head = session_->sharedHead();
+    const hair::CompareOptions compareOptions = statisticsDock_->comparisonPanel()->compareOptions();
+    const std::uint64_t budget = session_->memoryBudget();
     std::optional<hair::HairComparison> comparison;
     bool cancelled = false;
     QString error;
@@ -956,11 +958,12 @@ bool MainWindow::compareWithReference()
         [&](BackgroundTask& task) {
             // The whole style, with its seed, as hairgen compare --style generates it.
             hair::GenerationOptions options;
+            options.memory_budget_bytes = budget;
             options.progress = [&task](double f) { return task.report(0.5 * f); };
             hair::HairStrands strands;
             hair::generate_style(doc, *head, strands, options);
             double progress = 0.5;
-            comparison = ReferenceHair::compare(strands, *reference, *head, hair::CompareOptions{},
+            comparison = ReferenceHair::compare(strands, *reference, *head, compareOptions,
                                                 [&](const QString& stage) {
                                                     task.setStage(stage);
                                                     const bool go = task.report(progress);

@@ -472,6 +472,32 @@ private slots:
             QVERIFY(readFile(again) == ours);
         }
 
+        // Other settings (K = 8, tolerance 0.05 cm): said to need a new comparison, then the
+        // same bytes as hairgen compare --samples 8 --off-scalp-tolerance 0.05.
+        hair::CompareOptions other;
+        other.samples = 8;
+        other.off_scalp_tolerance_cm = 0.05;
+        panel->setCompareOptions(other);
+        QVERIFY2(label(panel, "comparisonStatus")->text().contains("Compare again for the settings below"),
+                 qPrintable(label(panel, "comparisonStatus")->text()));
+        QVERIFY(window_->compareWithReference());
+        QCOMPARE(reference()->comparison()->options.samples, 8);
+        QVERIFY2(label(panel, "comparisonStatus")->text().contains("K = 8, off-scalp tolerance 0.05 cm.") &&
+                     !label(panel, "comparisonStatus")->text().contains("Compare again"),
+                 qPrintable(label(panel, "comparisonStatus")->text()));
+        {
+            const QString out = tmp_->filePath("compared_k8.json");
+            QVERIFY(panel->exportComparison(out));
+            const std::string ours = readFile(out);
+            const QString error = runHairgen(
+                {"compare", "--style", stylePath_, "--reference", referencePath_,
+                 "--reference-units", "cm", "--reference-transform", "1", "1", "0", "0", "0",
+                 "0.05", "0", "0", "--samples", "8", "--off-scalp-tolerance", "0.05", "--out", out});
+            QVERIFY2(error.isEmpty(), qPrintable(error));
+            QVERIFY2(readFile(out) == ours, "the app's K = 8 comparison differs from hairgen compare --samples 8");
+        }
+        panel->setCompareOptions(hair::CompareOptions{});
+
         // A style edit makes it out of date; it stays exportable.
         const std::uint32_t id = session_->document().wisps.front().id;
         hair::DistributionParams params = session_->wisp(id)->params;
