@@ -13,6 +13,7 @@
 
 #include "atomic_file.h"
 #include "errors.h"
+#include "figure_json.h"
 #include "provenance.h"
 
 namespace hair {
@@ -21,16 +22,14 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
-// NaN (a figure that does not exist) is null; nlohmann writes doubles so that they round-trip.
 Json value(double v)
 {
-    return std::isfinite(v) ? Json(v) : Json(nullptr);
+    return detail::figure_json(v);
 }
 
 Json to_json(const SampleStatistics& s)
 {
-    return {{"count", s.count}, {"mean", value(s.mean)}, {"sd", value(s.sd)},
-            {"min", value(s.min)}, {"max", value(s.max)}};
+    return detail::sample_statistics_json(s);
 }
 
 Json to_json(const DensityFigures& d)
