@@ -54,6 +54,7 @@
 #include "HairView.h"
 #include "MainWindow.h"
 #include "StyleSession.h"
+#include "window_fixtures.h"
 #include "Autosave.h"
 #include "WispListDock.h"
 #include "recovery_fixtures.h"
@@ -70,11 +71,7 @@ constexpr int kWindowHeight = 800;
 constexpr int kShotWidth = 400;
 constexpr int kShotHeight = 300;
 
-bool haveDisplay()
-{
-    const char* display = std::getenv("DISPLAY");
-    return display && *display;
-}
+using apptest::haveDisplay;
 
 //! Image comparison with a tolerance: the mean absolute difference of each channel and the
 //! fraction of pixels where some channel differs by more than `pixelThreshold`.
@@ -320,8 +317,8 @@ private:
     std::unique_ptr<QTemporaryDir> tmp_;
     std::unique_ptr<StyleSession> session_;
     std::unique_ptr<MainWindow> window_;
-    QTimer dialogCloser_;
-    QStringList dialogs_;
+    apptest::DialogCloser dialogCloser_;
+    QStringList& dialogs_{dialogCloser_.texts};
     hair::StyleDocument initial_, final_;
     std::uint32_t t1_{0}, t2_{0};
     std::uint32_t wispA_{0}, wispB_{0}, mirrored_{0};
@@ -330,34 +327,13 @@ private:
 private slots:
     void initTestCase()
     {
-        if (!haveDisplay())
-            QSKIP("DISPLAY is unset: the VTK view needs an X server and the xcb platform "
-                  "(run under xvfb-run -a -s \"-screen 0 1600x1000x24\", as scripts/test.sh does)");
-        if (QGuiApplication::platformName() != QLatin1String("xcb"))
-            QSKIP(qPrintable(QString("the Qt platform is %1: QVTKOpenGLNativeWidget draws only on "
-                                     "xcb (unset QT_QPA_PLATFORM)")
-                                 .arg(QGuiApplication::platformName())));
+        if (const QString why = apptest::windowTestSkipReason("the VTK view needs"); !why.isEmpty())
+            QSKIP(qPrintable(why));
         // Settings (window layout, recent files) go to a folder of the test's own.
         tmp_ = std::make_unique<QTemporaryDir>();
         QVERIFY(tmp_->isValid());
-        QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, tmp_->filePath("settings"));
-        QStandardPaths::setTestModeEnabled(true); // the recovery folder too
-        QCoreApplication::setOrganizationName("HairStudioTests");
-        QCoreApplication::setApplicationName("test_main_window");
+        apptest::isolateSettings(*tmp_, "test_main_window");
 
-        // A modal message box would block the test: close it and remember what it said. Progress
-        // dialogs of long work are left alone (closing one cancels the work).
-        connect(&dialogCloser_, &QTimer::timeout, this, [this] {
-            QWidget* modal = QApplication::activeModalWidget();
-            if (modal && !qobject_cast<QProgressDialog*>(modal))
-            {
-                const auto* box = qobject_cast<QMessageBox*>(modal);
-                dialogs_ << modal->windowTitle() + ": " +
-                                (box ? box->text()
-                                     : modal->findChild<QLabel*>() ? modal->findChild<QLabel*>()->text() : QString());
-                modal->close();
-            }
-        });
         dialogCloser_.start(100);
 
         session_ = std::make_unique<StyleSession>();

@@ -54,6 +54,7 @@
 #include "StatisticsDock.h"
 #include "StatisticsModel.h"
 #include "StyleSession.h"
+#include "window_fixtures.h"
 #include "libhair/comparison_export.h"
 #include "libhair/hair_export.h"
 #include "libhair/hair_statistics.h"
@@ -62,11 +63,7 @@
 
 namespace {
 
-bool haveDisplay()
-{
-    const char* display = std::getenv("DISPLAY");
-    return display && *display;
-}
+using apptest::haveDisplay;
 
 std::string readFile(const QString& path)
 {
@@ -214,29 +211,11 @@ private:
 private slots:
     void initTestCase()
     {
-        if (!haveDisplay())
-            QSKIP("DISPLAY is unset: the VTK view needs an X server and the xcb platform "
-                  "(run under xvfb-run -a -s \"-screen 0 1600x1000x24\", as scripts/test.sh does)");
-        if (QGuiApplication::platformName() != QLatin1String("xcb"))
-            QSKIP(qPrintable(QString("the Qt platform is %1: QVTKOpenGLNativeWidget draws only on "
-                                     "xcb (unset QT_QPA_PLATFORM)")
-                                 .arg(QGuiApplication::platformName())));
+        if (const QString why = apptest::windowTestSkipReason("the VTK view needs"); !why.isEmpty())
+            QSKIP(qPrintable(why));
         tmp_ = std::make_unique<QTemporaryDir>();
         QVERIFY(tmp_->isValid());
-        QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, tmp_->filePath("settings"));
-        QStandardPaths::setTestModeEnabled(true);
-        QCoreApplication::setOrganizationName("HairStudioTests");
-        QCoreApplication::setApplicationName("test_reference_hair");
-        // A modal message box would block the test: close it and remember what it said.
-        connect(&dialogCloser_, &QTimer::timeout, this, [this] {
-            QWidget* modal = QApplication::activeModalWidget();
-            if (modal && !qobject_cast<QProgressDialog*>(modal))
-            {
-                const auto* box = qobject_cast<QMessageBox*>(modal);
-                dialogs_ << modal->windowTitle() + ": " + (box ? box->text() : QString());
-                modal->close();
-            }
-        });
+        apptest::isolateSettings(*tmp_, "test_reference_hair");
         dialogCloser_.start(50);
 
         // A small style (three wisps of the demo) saved here, so that hairgen reads the same file.
@@ -579,8 +558,8 @@ private:
     std::unique_ptr<MainWindow> window_;
     QString stylePath_;
     QString referencePath_;
-    QTimer dialogCloser_;
-    QStringList dialogs_;
+    apptest::DialogCloser dialogCloser_;
+    QStringList& dialogs_{dialogCloser_.texts};
 };
 
 int main(int argc, char** argv)

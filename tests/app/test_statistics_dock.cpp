@@ -48,6 +48,7 @@
 #include "StatisticsDock.h"
 #include "StatisticsModel.h"
 #include "StyleSession.h"
+#include "window_fixtures.h"
 #include "libhair/hair_statistics.h"
 #include "libhair/statistics_export.h"
 #include "vtkHairConversions.h"
@@ -56,11 +57,7 @@ namespace {
 
 constexpr std::uint32_t kWisp = 120;
 
-bool haveDisplay()
-{
-    const char* display = std::getenv("DISPLAY");
-    return display && *display;
-}
+using apptest::haveDisplay;
 
 std::string readFile(const QString& path)
 {
@@ -201,28 +198,11 @@ private:
 private slots:
     void initTestCase()
     {
-        if (!haveDisplay())
-            QSKIP("DISPLAY is unset: the charts and the 3D view need an X server and the xcb platform "
-                  "(run under xvfb-run -a -s \"-screen 0 1600x1000x24\", as scripts/test.sh does)");
-        if (QGuiApplication::platformName() != QLatin1String("xcb"))
-            QSKIP(qPrintable(QString("the Qt platform is %1: QVTKOpenGLNativeWidget draws only on "
-                                     "xcb (unset QT_QPA_PLATFORM)")
-                                 .arg(QGuiApplication::platformName())));
+        if (const QString why = apptest::windowTestSkipReason("the charts and the 3D view need"); !why.isEmpty())
+            QSKIP(qPrintable(why));
         tmp_ = std::make_unique<QTemporaryDir>();
         QVERIFY(tmp_->isValid());
-        QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, tmp_->filePath("settings"));
-        QCoreApplication::setOrganizationName("HairStudioTests");
-        QCoreApplication::setApplicationName("test_statistics_dock");
-        // A modal message box would block the test: close it and remember what it said.
-        connect(&dialogCloser_, &QTimer::timeout, this, [this] {
-            QWidget* modal = QApplication::activeModalWidget();
-            if (modal && !qobject_cast<QProgressDialog*>(modal))
-            {
-                const auto* box = qobject_cast<QMessageBox*>(modal);
-                dialogs_ << modal->windowTitle() + ": " + (box ? box->text() : QString());
-                modal->close();
-            }
-        });
+        apptest::isolateSettings(*tmp_, "test_statistics_dock");
         dialogCloser_.start(100);
 
         session_ = std::make_unique<StyleSession>();
@@ -478,8 +458,8 @@ private:
     std::unique_ptr<QTemporaryDir> tmp_;
     std::unique_ptr<StyleSession> session_;
     std::unique_ptr<MainWindow> window_;
-    QTimer dialogCloser_;
-    QStringList dialogs_;
+    apptest::DialogCloser dialogCloser_;
+    QStringList& dialogs_{dialogCloser_.texts};
 };
 
 int main(int argc, char** argv)

@@ -1,0 +1,87 @@
+#pragma once
+// Fixtures of the app/ suites that drive the real window with its VTK view (test_main_window,
+// test_statistics_dock, test_reference_hair): they need an X server and the xcb platform, settings
+// of their own, and modal dialogs closed as they appear.
+
+#include <QApplication>
+#include <QCoreApplication>
+#include <QGuiApplication>
+#include <QLabel>
+#include <QMessageBox>
+#include <QProgressDialog>
+#include <QSettings>
+#include <QStandardPaths>
+#include <QString>
+#include <QStringList>
+#include <QTemporaryDir>
+#include <QTimer>
+
+#include <cstdlib>
+
+namespace apptest {
+
+inline bool haveDisplay()
+{
+    const char* display = std::getenv("DISPLAY");
+    return display && *display;
+}
+
+//! Why a window test cannot run in this process, or empty when it can: no DISPLAY, or a Qt
+//! platform other than xcb (QVTKOpenGLNativeWidget draws only there). `needs` says what needs
+//! the display ("the VTK view needs").
+inline QString windowTestSkipReason(const QString& needs)
+{
+    if (!haveDisplay())
+        return QStringLiteral("DISPLAY is unset: %1 an X server and the xcb platform (run under "
+                              "xvfb-run -a -s \"-screen 0 1600x1000x24\", as scripts/test.sh does)")
+            .arg(needs);
+    if (QGuiApplication::platformName() != QLatin1String("xcb"))
+        return QStringLiteral("the Qt platform is %1: QVTKOpenGLNativeWidget draws only on xcb "
+                              "(unset QT_QPA_PLATFORM)")
+            .arg(QGuiApplication::platformName());
+    return {};
+}
+
+//! Settings (window layout, recent files, the memory budget) in a folder of the test's own under
+//! `dir`, the standard paths (the recovery folder) in test mode, and the application's names.
+inline void isolateSettings(const QTemporaryDir& dir, const char* application)
+{
+    QSettings::setPath(QSettings::NativeFormat, QSettings::UserScope, dir.filePath("settings"));
+    QStandardPaths::setTestModeEnabled(true);
+    QCoreApplication::setOrganizationName("HairStudioTests");
+    QCoreApplication::setApplicationName(QString::fromLatin1(application));
+}
+
+//! A modal dialog would block a test: while started, closes any modal dialog as it appears and
+//! keeps what it said in `texts` ("title: text", a message box's text, else the dialog's first
+//! label). Progress dialogs of long work are left alone (closing one cancels the work).
+class DialogCloser
+{
+public:
+    DialogCloser()
+    {
+        QObject::connect(&timer_, &QTimer::timeout, &timer_, [this] {
+            QWidget* modal = QApplication::activeModalWidget();
+            if (!modal || qobject_cast<QProgressDialog*>(modal))
+                return;
+            const auto* box = qobject_cast<QMessageBox*>(modal);
+            const auto* label = modal->findChild<QLabel*>();
+            texts << modal->windowTitle() + ": " +
+                         (box ? box->text() : label ? label->text() : QString());
+            modal->close();
+        });
+    }
+    DialogCloser(const DialogCloser&) = delete;
+    DialogCloser& operator=(const DialogCloser&) = delete;
+
+    //! Looks for a dialog every `intervalMs` milliseconds.
+    void start(int intervalMs) { timer_.start(intervalMs); }
+    void stop() { timer_.stop(); }
+
+    QStringList texts;
+
+private:
+    QTimer timer_;
+};
+
+} // namespace apptest
