@@ -465,7 +465,7 @@ void StyleSession::setPreviewing(bool on)
 }
 
 void StyleSession::generateInto_(const hair::StyleDocument& doc, std::uint32_t id,
-                                 hair::HairStrands& out)
+                                 hair::HairStrands& out, bool budgetInFull)
 {
     if (!spare_.empty())
     {
@@ -475,6 +475,7 @@ void StyleSession::generateInto_(const hair::StyleDocument& doc, std::uint32_t i
     hair::GenerationOptions options;
     options.strand_fraction = fractionNow_();
     options.memory_budget_bytes = memoryBudget_;
+    options.budget_in_full = budgetInFull;
     hair::generate_wisp(doc, id, *head_, out, options);
 }
 
@@ -638,14 +639,7 @@ bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<
                 {
                     // A preview must not accept what the full generation at the end of the drag
                     // would refuse.
-                    if (fractionNow_() < 1.0)
-                    {
-                        hair::GenerationOptions full;
-                        full.memory_budget_bytes = memoryBudget_;
-                        hair::check_memory_budget(hair::estimate_wisp(after, id, *head_, full),
-                                                  full);
-                    }
-                    generateInto_(after, id, prepared[id]);
+                    generateInto_(after, id, prepared[id], true);
                 }
                 catch (const hair::HairError& e)
                 {

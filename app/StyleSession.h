@@ -271,9 +271,11 @@ private:
     //! the change alters: every wisp for a seed change.
     static std::vector<std::uint32_t> wispsToGenerate_(const DocumentDelta& delta, bool forward,
                                                        const hair::StyleDocument& next);
-    //! Generates wisp `id` of `doc` into `out` at the current fraction and point limit, reusing a
-    //! spare buffer. \throw as hair::generate_wisp.
-    void generateInto_(const hair::StyleDocument& doc, std::uint32_t id, hair::HairStrands& out);
+    //! Generates wisp `id` of `doc` into `out` at the current fraction within the memory budget
+    //! (checked as for the full generation when `budgetInFull`), reusing a spare buffer.
+    //! \throw as hair::generate_wisp.
+    void generateInto_(const hair::StyleDocument& doc, std::uint32_t id, hair::HairStrands& out,
+                       bool budgetInFull = false);
     void regenerate_(std::uint32_t id);
     //! A buffer no longer needed, kept for the next generation (its capacity is reused).
     void recycle_(hair::HairStrands&& strands) noexcept;

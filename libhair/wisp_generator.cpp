@@ -327,7 +327,8 @@ std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b)
     return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b;
 }
 
-GenerationEstimate estimate_of(const std::vector<WispPlan>& plans)
+// `in_full`: as if every wisp's strands were generated (strand_fraction 1).
+GenerationEstimate estimate_of(const std::vector<WispPlan>& plans, bool in_full = false)
 {
     GenerationEstimate e;
     for (const WispPlan& plan : plans)
@@ -335,8 +336,8 @@ GenerationEstimate estimate_of(const std::vector<WispPlan>& plans)
         GenerationEstimate::WispEstimate w;
         w.wisp_id = plan.wisp->id;
         w.name = plan.wisp->name;
-        w.strands = plan.count;
-        w.max_points = saturating_mul(plan.count, plan.key.curve.positions.size());
+        w.strands = in_full ? plan.full : plan.count;
+        w.max_points = saturating_mul(w.strands, plan.key.curve.positions.size());
         w.bytes = saturating_add(saturating_mul(w.max_points, generation_bytes_per_point),
                                  saturating_mul(w.strands, generation_bytes_per_strand));
         if (plan.wisp->params.root_sampling == RootSampling::BlueNoise)
@@ -423,7 +424,7 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
     run_in_arena(options.threads, [&] {
         plans = planned_counts(wisps, head, seed, options.strand_fraction);
         // Refuse before allocating: every member has at most as many points as its key strand.
-        check_memory_budget(estimate_of(plans), options);
+        check_memory_budget(estimate_of(plans, options.budget_in_full), options);
         tbb::parallel_for(std::size_t{0}, plans.size(), [&](std::size_t w) { finish_plan(plans[w]); });
 
         std::uint64_t total64 = 0, bound = 0;

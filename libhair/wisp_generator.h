@@ -63,6 +63,9 @@ struct GenerationOptions
     //! Independently of it, a generation is always refused beyond 2^32 - 1 points or strands
     //! (strand offsets are 32-bit).
     std::uint64_t memory_budget_bytes{default_memory_budget_bytes};
+    //! Check the budget as if strand_fraction were 1: a preview that must not accept what its
+    //! full generation would refuse (the application's edits while a handle is dragged).
+    bool budget_in_full{false};
     //! Called from one thread as members are made, with the fraction done in [0, 1]; returning
     //! false cancels: generate_style then throws GenerationCancelled and `out` is left empty.
     std::function<bool(double)> progress{};

@@ -353,6 +353,27 @@ TEST(WispGenerator, TheWispEstimateIsWhatItsFullGenerationIsCheckedAgainst)
     EXPECT_THROW(estimate_wisp(doc, 9999, head), InvalidInputException);
 }
 
+TEST(WispGenerator, APreviewCheckedInFullRefusesWhatTheFullGenerationWould)
+{
+    const Head head = make_sphere_head();
+    const StyleDocument doc = make_style(head, 400.0);
+    const Wisp& w = doc.wisps[1];
+    const std::uint64_t full = estimate_wisp(doc, w.id, head).bytes;
+    GenerationOptions preview;
+    preview.strand_fraction = 0.1;
+    preview.memory_budget_bytes = full - 1;
+    ASSERT_LT(estimate_wisp(doc, w.id, head, preview).bytes, full - 1);
+    HairStrands hair;
+    generate_wisp(doc, w.id, head, hair, preview); // a tenth fits
+    EXPECT_GT(hair.strand_count(), 0u);
+    preview.budget_in_full = true;
+    EXPECT_THROW(generate_wisp(doc, w.id, head, hair, preview), InvalidInputException);
+    preview.memory_budget_bytes = full;
+    HairStrands again;
+    generate_wisp(doc, w.id, head, again, preview); // the flag changes the check, not the strands
+    EXPECT_EQ(again.points, hair.points);
+}
+
 TEST(WispGenerator, TranslateOnlyMembersAreExactTranslatesOfTheKeyStrand)
 {
     const Head head = make_sphere_head();
