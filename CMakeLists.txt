@@ -7,6 +7,14 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+# A compiler cache when the machine has one (developers' rebuilds across worktrees and presets);
+# a fresh machine (CI) builds without it.
+find_program(HAIR_CCACHE ccache)
+if(HAIR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${HAIR_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${HAIR_CCACHE})
+endif()
+
 option(HAIR_STRICT_BUILD "Treat warnings as errors" OFF)
 option(HAIR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HAIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)

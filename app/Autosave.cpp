@@ -20,9 +20,9 @@
 #include <unistd.h>
 
 #include "StyleSession.h"
-#include "libhair/atomic_file.h"
-#include "libhair/errors.h"
-#include "libhair/style_document.h"
+#include "hair/base/atomic_file.h"
+#include "hair/base/errors.h"
+#include "hair/style/style_document.h"
 
 namespace {
 

@@ -5,7 +5,7 @@
 
 #include <vtkSmartPointer.h>
 
-#include "libhair/hair_compare.h"
+#include "hair/analysis/hair_compare.h"
 
 class QDoubleSpinBox;
 class QLabel;

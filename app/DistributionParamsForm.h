@@ -3,7 +3,7 @@
 #include <QString>
 #include <QWidget>
 
-#include "libhair/style_document.h"
+#include "hair/style/style_document.h"
 
 class QComboBox;
 class QDoubleSpinBox;

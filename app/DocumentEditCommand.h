@@ -9,8 +9,8 @@
 #include <QString>
 #include <QUndoCommand>
 
-#include "libhair/hair_strands.h"
-#include "libhair/style_document.h"
+#include "hair/generation/hair_strands.h"
+#include "hair/style/style_document.h"
 
 class StyleSession;
 

@@ -30,10 +30,10 @@
 #include <vtkTextProperty.h>
 
 #include "StyleSession.h"
-#include "libhair/catmull_rom.h"
-#include "libhair/errors.h"
-#include "libhair/hair_statistics.h"
-#include "libhair/wisp_generator.h"
+#include "hair/geometry/catmull_rom.h"
+#include "hair/base/errors.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/generation/wisp_generator.h"
 #include "vtkHairAxisPointPlacer.h"
 #include "vtkHairConversions.h"
 #include "vtkHairScalpPicker.h"

@@ -11,7 +11,7 @@
 
 #include <vtkSmartPointer.h>
 
-#include "libhair/styling_frame.h"
+#include "hair/style/styling_frame.h"
 
 namespace hair {
 struct HairStrands;

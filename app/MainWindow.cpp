@@ -36,10 +36,10 @@
 #include "StyleSettingsDock.h"
 #include "WispListDock.h"
 #include "WispParamsDock.h"
-#include "libhair/catmull_rom.h"
-#include "libhair/errors.h"
-#include "libhair/hair_export.h"
-#include "libhair/wisp_generator.h"
+#include "hair/geometry/catmull_rom.h"
+#include "hair/base/errors.h"
+#include "hair/io/hair_export.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace {
 constexpr int kMaxRecent = 8;

@@ -16,7 +16,7 @@
 
 #include <glm/gtc/quaternion.hpp>
 
-#include "libhair/units.h"
+#include "hair/base/units.h"
 
 namespace {
 

@@ -12,12 +12,12 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "StyleSession.h"
-#include "libhair/atomic_file.h"
-#include "libhair/build_info.h"
-#include "libhair/comparison_export.h"
-#include "libhair/provenance.h"
-#include "libhair/errors.h"
-#include "libhair/head.h"
+#include "hair/base/atomic_file.h"
+#include "hair/base/build_info.h"
+#include "hair/analysis/comparison_export.h"
+#include "hair/experiments/provenance.h"
+#include "hair/base/errors.h"
+#include "hair/head/head.h"
 
 namespace {
 

@@ -9,12 +9,12 @@
 #include <QObject>
 #include <QString>
 
-#include "libhair/comparison_export.h"
-#include "libhair/hair_compare.h"
-#include "libhair/hair_import.h"
-#include "libhair/hair_statistics.h"
-#include "libhair/hair_transform.h"
-#include "libhair/units.h"
+#include "hair/analysis/comparison_export.h"
+#include "hair/analysis/hair_compare.h"
+#include "hair/io/hair_import.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/io/hair_transform.h"
+#include "hair/base/units.h"
 
 class StyleSession;
 namespace hair {

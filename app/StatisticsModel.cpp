@@ -9,11 +9,11 @@
 
 #include "ReferenceHair.h"
 #include "StyleSession.h"
-#include "libhair/build_info.h"
-#include "libhair/errors.h"
-#include "libhair/head.h"
-#include "libhair/statistics_export.h"
-#include "libhair/style_document.h"
+#include "hair/base/build_info.h"
+#include "hair/base/errors.h"
+#include "hair/head/head.h"
+#include "hair/analysis/statistics_export.h"
+#include "hair/style/style_document.h"
 
 namespace {
 

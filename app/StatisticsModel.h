@@ -10,8 +10,8 @@
 #include <QString>
 #include <QTimer>
 
-#include "libhair/hair_statistics.h"
-#include "libhair/provenance.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/experiments/provenance.h"
 
 class ReferenceHair;
 class StyleSession;

@@ -14,9 +14,9 @@
 #include <QFileInfo>
 
 #include "DocumentEditCommand.h"
-#include "libhair/errors.h"
-#include "libhair/style_editing.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/errors.h"
+#include "hair/style/style_editing.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace fs = std::filesystem;
 

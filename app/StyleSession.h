@@ -16,12 +16,12 @@
 
 #include <glm/vec3.hpp>
 
-#include "libhair/errors.h"
-#include "libhair/hair_strands.h"
-#include "libhair/head.h"
-#include "libhair/style_document.h"
-#include "libhair/styling_frame.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/errors.h"
+#include "hair/generation/hair_strands.h"
+#include "hair/head/head.h"
+#include "hair/style/style_document.h"
+#include "hair/style/styling_frame.h"
+#include "hair/generation/wisp_generator.h"
 
 struct DocumentDelta;
 

@@ -2,7 +2,7 @@
 
 #include <QDockWidget>
 
-#include "libhair/style_document.h"
+#include "hair/style/style_document.h"
 
 class DistributionParamsForm;
 class QDoubleSpinBox;

@@ -27,8 +27,8 @@
 #include "StatisticsModel.h"
 #include "StyleSession.h"
 #include "ReferenceHair.h"
-#include "libhair/units.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/units.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace {
 // Whether the default OpenGL context is Mesa's software rasterizer.

@@ -30,7 +30,7 @@
 
 #include "StatisticsModel.h"
 #include "StyleSession.h"
-#include "libhair/wisp_generator.h"
+#include "hair/generation/wisp_generator.h"
 #include "vtkHairConversions.h"
 #include "vtkHairScalpPicker.h"
 

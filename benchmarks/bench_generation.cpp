@@ -13,9 +13,9 @@
 
 #include <glm/geometric.hpp>
 
-#include "libhair/head.h"
-#include "libhair/style_editing.h"
-#include "libhair/wisp_generator.h"
+#include "hair/head/head.h"
+#include "hair/style/style_editing.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace {
 

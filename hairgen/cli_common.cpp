@@ -7,10 +7,10 @@
 #include <optional>
 #include <system_error>
 
-#include "libhair/build_info.h"
-#include "libhair/hair_export.h"
-#include "libhair/units.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/build_info.h"
+#include "hair/io/hair_export.h"
+#include "hair/base/units.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace fs = std::filesystem;
 

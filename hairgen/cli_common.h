@@ -10,10 +10,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "libhair/errors.h"
-#include "libhair/head.h"
-#include "libhair/provenance.h"
-#include "libhair/style_document.h"
+#include "hair/base/errors.h"
+#include "hair/head/head.h"
+#include "hair/experiments/provenance.h"
+#include "hair/style/style_document.h"
 
 namespace hairgen {
 

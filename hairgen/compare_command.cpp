@@ -4,11 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "libhair/comparison_export.h"
-#include "libhair/hair_compare.h"
-#include "libhair/hair_import.h"
-#include "libhair/hair_transform.h"
-#include "libhair/wisp_generator.h"
+#include "hair/analysis/comparison_export.h"
+#include "hair/analysis/hair_compare.h"
+#include "hair/io/hair_import.h"
+#include "hair/io/hair_transform.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace fs = std::filesystem;
 

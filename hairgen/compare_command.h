@@ -1,6 +1,6 @@
 #pragma once
 // hairgen compare: compare two hair sets, A (a hair file or a generated style) against a reference
-// B, on one head (libhair/hair_compare.h).
+// B, on one head (hair/analysis/hair_compare.h).
 
 #include <cstdint>
 #include <optional>
@@ -10,8 +10,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
-#include "libhair/comparison_export.h"
-#include "libhair/hair_compare.h"
+#include "hair/analysis/comparison_export.h"
+#include "hair/analysis/hair_compare.h"
 
 namespace hairgen {
 

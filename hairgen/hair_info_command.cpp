@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "libhair/hair_import.h"
-#include "libhair/hair_statistics.h"
-#include "libhair/units.h"
+#include "hair/io/hair_import.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/base/units.h"
 
 namespace hairgen {
 

@@ -1,6 +1,6 @@
 #pragma once
 // `hairgen hair-info`: counts, bounding box and length statistics of any hair file libhair reads,
-// and with --head the roots' density per scalp triangle (libhair/hair_statistics.h).
+// and with --head the roots' density per scalp triangle (hair/analysis/hair_statistics.h).
 
 #include <string>
 

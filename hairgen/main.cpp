@@ -19,12 +19,12 @@
 #include "reproduce_command.h"
 #include "stats_command.h"
 #include "sweep_command.h"
-#include "libhair/errors.h"
-#include "libhair/hair_export.h"
-#include "libhair/head.h"
-#include "libhair/style_document.h"
-#include "libhair/symmetry_plane.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/errors.h"
+#include "hair/io/hair_export.h"
+#include "hair/head/head.h"
+#include "hair/style/style_document.h"
+#include "hair/head/symmetry_plane.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace fs = std::filesystem;
 

@@ -4,12 +4,12 @@
 
 #include "compare_command.h"
 #include "sweep_command.h"
-#include "libhair/hair_export.h"
-#include "libhair/hair_statistics.h"
-#include "libhair/parameter_sweep.h"
-#include "libhair/statistics_export.h"
-#include "libhair/sweep_row.h"
-#include "libhair/wisp_generator.h"
+#include "hair/io/hair_export.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/experiments/parameter_sweep.h"
+#include "hair/analysis/statistics_export.h"
+#include "hair/experiments/sweep_row.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace fs = std::filesystem;
 

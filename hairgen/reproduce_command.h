@@ -1,5 +1,5 @@
 #pragma once
-// hairgen reproduce: re-run what a provenance record (libhair/provenance.h) describes and write
+// hairgen reproduce: re-run what a provenance record (hair/experiments/provenance.h) describes and write
 // the same output, bit for bit, after checking that the input files are the recorded ones.
 
 #include <string>

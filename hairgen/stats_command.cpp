@@ -3,9 +3,9 @@
 #include <chrono>
 #include <cstdio>
 
-#include "libhair/hair_statistics.h"
-#include "libhair/statistics_export.h"
-#include "libhair/wisp_generator.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/analysis/statistics_export.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace fs = std::filesystem;
 

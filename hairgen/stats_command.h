@@ -1,5 +1,5 @@
 #pragma once
-// hairgen stats: generate a style and write its statistics (libhair/hair_statistics.h).
+// hairgen stats: generate a style and write its statistics (hair/analysis/hair_statistics.h).
 
 #include <cstdint>
 #include <optional>
@@ -8,7 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
-#include "libhair/wisp_generator.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace hairgen {
 

@@ -14,10 +14,10 @@
 #include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
-#include "libhair/atomic_file.h"
-#include "libhair/hair_export.h"
-#include "libhair/parameter_sweep.h"
-#include "libhair/sweep_definition.h"
+#include "hair/base/atomic_file.h"
+#include "hair/io/hair_export.h"
+#include "hair/experiments/parameter_sweep.h"
+#include "hair/experiments/sweep_definition.h"
 
 namespace fs = std::filesystem;
 

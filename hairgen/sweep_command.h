@@ -1,7 +1,7 @@
 #pragma once
 // hairgen sweep: run a style over a grid of parameter values and seeds, one CSV row of figures
 // per run, in parallel, resumable, shardable across processes and machines sharing the output
-// folder (libhair/parameter_sweep.h, libhair/sweep_row.h). docs/experiments.md is the manual.
+// folder (hair/experiments/parameter_sweep.h, hair/experiments/sweep_row.h). docs/experiments.md is the manual.
 
 #include <cstdint>
 #include <optional>
@@ -11,8 +11,8 @@
 #include <CLI/CLI.hpp>
 
 #include "cli_common.h"
-#include "libhair/provenance.h"
-#include "libhair/sweep_row.h"
+#include "hair/experiments/provenance.h"
+#include "hair/experiments/sweep_row.h"
 
 namespace hairgen {
 

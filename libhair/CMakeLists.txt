@@ -4,47 +4,52 @@
 # which CGAL's interval arithmetic needs but which stops GCC from vectorising float loops, so it
 # must not reach the generator.
 add_library(libhair_cgal OBJECT
-  mesh_io.cpp
-  scalp_query.cpp
+  src/head/mesh_io.cpp
+  src/geometry/scalp_query.cpp
 )
-target_include_directories(libhair_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(libhair_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                                ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(libhair_cgal PRIVATE glm::glm CGAL::CGAL)
 target_compile_definitions(libhair_cgal PRIVATE GLM_ENABLE_EXPERIMENTAL)
 set_target_properties(libhair_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 hair_target_warnings(libhair_cgal)
 
 add_library(libhair
-  atomic_file.cpp
-  catmull_rom.cpp
-  comparison_export.cpp
-  deterministic_math.cpp
-  hair_compare.cpp
-  hair_export.cpp
-  hair_import.cpp
-  hair_statistics.cpp
-  hair_strands.cpp
-  hair_transform.cpp
-  head.cpp
-  json_reader.cpp
-  mesh.cpp
-  parameter_sweep.cpp
-  provenance.cpp
-  root_sampling.cpp
-  rotation_minimizing_frames.cpp
-  statistics_export.cpp
-  style_document.cpp
-  style_editing.cpp
-  styling_frame.cpp
-  sweep_definition.cpp
-  sweep_row.cpp
-  symmetry_plane.cpp
-  units.cpp
-  usda_import.cpp
-  wisp_generator.cpp
+  src/analysis/comparison_export.cpp
+  src/analysis/hair_compare.cpp
+  src/analysis/hair_statistics.cpp
+  src/analysis/statistics_export.cpp
+  src/base/atomic_file.cpp
+  src/base/deterministic_math.cpp
+  src/base/json_reader.cpp
+  src/base/units.cpp
+  src/experiments/parameter_sweep.cpp
+  src/experiments/provenance.cpp
+  src/experiments/sweep_definition.cpp
+  src/experiments/sweep_row.cpp
+  src/generation/hair_strands.cpp
+  src/generation/wisp_generator.cpp
+  src/geometry/catmull_rom.cpp
+  src/geometry/mesh.cpp
+  src/geometry/root_sampling.cpp
+  src/geometry/rotation_minimizing_frames.cpp
+  src/head/head.cpp
+  src/head/symmetry_plane.cpp
+  src/io/hair_export.cpp
+  src/io/hair_import.cpp
+  src/io/hair_transform.cpp
+  src/io/usda_import.cpp
+  src/style/style_document.cpp
+  src/style/style_editing.cpp
+  src/style/styling_frame.cpp
   $<TARGET_OBJECTS:libhair_cgal>
 )
 set_target_properties(libhair PROPERTIES OUTPUT_NAME hair)
-target_include_directories(libhair PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+# The include root exposes libhair's public headers only (`#include "hair/generation/..."`);
+# the implementation's own headers (src/<folder>/*.h) are private to libhair's sources.
+target_include_directories(libhair
+  PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # CGAL is header-only; libhair_cgal's objects need only CGAL's link libraries (GMP, MPFR, ...),
 # not its compile options.
 get_target_property(HAIR_CGAL_LINK_LIBRARIES CGAL::CGAL INTERFACE_LINK_LIBRARIES)
@@ -79,7 +84,7 @@ add_custom_target(libhair_build_info_update
   VERBATIM)
 add_library(libhair_build_info STATIC ${HAIR_BUILD_INFO_CPP})
 add_dependencies(libhair_build_info libhair_build_info_update)
-target_include_directories(libhair_build_info PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_include_directories(libhair_build_info PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 if(HAIR_BUILD_PYTHON)
   set_target_properties(libhair_build_info PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()

@@ -1,5 +1,5 @@
-// Comparing two sets of strands (libhair/hair_compare.h) and the comparison's JSON/CSV files
-// (libhair/comparison_export.h): hairstudio.compare and one function per figure. As in
+// Comparing two sets of strands (hair/analysis/hair_compare.h) and the comparison's JSON/CSV files
+// (hair/analysis/comparison_export.h): hairstudio.compare and one function per figure. As in
 // bind_statistics.cpp, results are the C++ structs, immutable, their arrays read-only views.
 
 #include "bindings.h"
@@ -10,10 +10,10 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "libhair/build_info.h"
-#include "libhair/comparison_export.h"
-#include "libhair/errors.h"
-#include "libhair/hair_compare.h"
+#include "hair/base/build_info.h"
+#include "hair/analysis/comparison_export.h"
+#include "hair/base/errors.h"
+#include "hair/analysis/hair_compare.h"
 
 namespace hairpy {
 

@@ -13,8 +13,8 @@
 
 #include "bindings.h"
 
-#include "libhair/errors.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/errors.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace hairpy {
 

@@ -10,11 +10,11 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "libhair/errors.h"
-#include "libhair/hair_export.h"
-#include "libhair/head.h"
-#include "libhair/units.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/errors.h"
+#include "hair/io/hair_export.h"
+#include "hair/head/head.h"
+#include "hair/base/units.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace hairpy {
 

@@ -10,8 +10,8 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "libhair/errors.h"
-#include "libhair/head.h"
+#include "hair/base/errors.h"
+#include "hair/head/head.h"
 
 namespace hairpy {
 

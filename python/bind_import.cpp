@@ -1,6 +1,6 @@
-// Real hair in: hairstudio.read_hair (libhair/hair_import.h) and its result, ImportedHair (a Hair
+// Real hair in: hairstudio.read_hair (hair/io/hair_import.h) and its result, ImportedHair (a Hair
 // with what the reader says about the file); similarity transforms and Hair.transformed
-// (libhair/hair_transform.h), to align hair from elsewhere with a head.
+// (hair/io/hair_transform.h), to align hair from elsewhere with a head.
 
 #include "bindings.h"
 
@@ -11,11 +11,11 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "libhair/errors.h"
-#include "libhair/hair_import.h"
-#include "libhair/hair_transform.h"
-#include "libhair/head.h"
-#include "libhair/units.h"
+#include "hair/base/errors.h"
+#include "hair/io/hair_import.h"
+#include "hair/io/hair_transform.h"
+#include "hair/head/head.h"
+#include "hair/base/units.h"
 
 namespace hairpy {
 

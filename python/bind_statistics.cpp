@@ -1,5 +1,5 @@
-// The statistics of hair (libhair/hair_statistics.h) and their JSON/CSV files
-// (libhair/statistics_export.h): one Python function per figure function, the bundles
+// The statistics of hair (hair/analysis/hair_statistics.h) and their JSON/CSV files
+// (hair/analysis/statistics_export.h): one Python function per figure function, the bundles
 // wisp_statistics / style_statistics, and the provenance record `hairgen stats` writes.
 //
 // Results are the C++ structs, immutable in Python; their arrays are read-only numpy views of the
@@ -19,11 +19,11 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "libhair/build_info.h"
-#include "libhair/errors.h"
-#include "libhair/hair_statistics.h"
-#include "libhair/provenance.h"
-#include "libhair/statistics_export.h"
+#include "hair/base/build_info.h"
+#include "hair/base/errors.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/experiments/provenance.h"
+#include "hair/analysis/statistics_export.h"
 
 namespace hairpy {
 

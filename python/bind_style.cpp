@@ -15,9 +15,9 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include "libhair/errors.h"
-#include "libhair/head.h"
-#include "libhair/style_editing.h"
+#include "hair/base/errors.h"
+#include "hair/head/head.h"
+#include "hair/style/style_editing.h"
 
 namespace hairpy {
 

@@ -1,4 +1,4 @@
-// Parameter sweeps (libhair/parameter_sweep.h, libhair/sweep_row.h): the range grammar and its
+// Parameter sweeps (hair/experiments/parameter_sweep.h, hair/experiments/sweep_row.h): the range grammar and its
 // values, the grid of runs and their numbering, setting a wisp parameter by name, and the figures
 // of one run, so that Python runs exactly the runs of `hairgen sweep` and gets its rows.
 
@@ -12,9 +12,9 @@
 #include <pybind11/operators.h>
 #include <pybind11/stl.h>
 
-#include "libhair/errors.h"
-#include "libhair/parameter_sweep.h"
-#include "libhair/sweep_row.h"
+#include "hair/base/errors.h"
+#include "hair/experiments/parameter_sweep.h"
+#include "hair/experiments/sweep_row.h"
 
 namespace hairpy {
 

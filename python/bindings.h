@@ -17,13 +17,13 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include "libhair/comparison_export.h"
-#include "libhair/hair_import.h"
-#include "libhair/hair_strands.h"
-#include "libhair/head.h"
-#include "libhair/provenance.h"
-#include "libhair/style_document.h"
-#include "libhair/units.h"
+#include "hair/analysis/comparison_export.h"
+#include "hair/io/hair_import.h"
+#include "hair/generation/hair_strands.h"
+#include "hair/head/head.h"
+#include "hair/experiments/provenance.h"
+#include "hair/style/style_document.h"
+#include "hair/base/units.h"
 
 namespace hairpy {
 

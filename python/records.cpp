@@ -7,8 +7,8 @@
 #include <charconv>
 #include <filesystem>
 
-#include "libhair/build_info.h"
-#include "libhair/errors.h"
+#include "hair/base/build_info.h"
+#include "hair/base/errors.h"
 
 namespace hairpy {
 

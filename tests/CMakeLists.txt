@@ -14,28 +14,28 @@ if(HAIR_SANITIZE)
 endif()
 
 add_executable(libhair_tests
-  libhair/test_atomic_file.cpp
+  libhair/analysis/test_hair_compare.cpp
+  libhair/analysis/test_hair_statistics.cpp
+  libhair/analysis/test_statistics_export.cpp
+  libhair/base/test_atomic_file.cpp
+  libhair/base/test_random.cpp
+  libhair/experiments/test_parameter_sweep.cpp
+  libhair/experiments/test_provenance.cpp
+  libhair/experiments/test_sweep_row.cpp
+  libhair/generation/test_wisp_generator.cpp
+  libhair/geometry/test_catmull_rom.cpp
+  libhair/geometry/test_root_sampling.cpp
+  libhair/geometry/test_rotation_minimizing_frames.cpp
+  libhair/head/test_head.cpp
+  libhair/head/test_mesh_io.cpp
+  libhair/head/test_real_heads.cpp
+  libhair/head/test_symmetry_plane.cpp
+  libhair/io/test_hair_export.cpp
+  libhair/io/test_hair_import.cpp
+  libhair/style/test_style_document.cpp
+  libhair/style/test_style_editing.cpp
   libhair/test_catalogue.cpp
-  libhair/test_catmull_rom.cpp
   libhair/test_default_data.cpp
-  libhair/test_hair_compare.cpp
-  libhair/test_hair_export.cpp
-  libhair/test_hair_import.cpp
-  libhair/test_hair_statistics.cpp
-  libhair/test_head.cpp
-  libhair/test_mesh_io.cpp
-  libhair/test_parameter_sweep.cpp
-  libhair/test_provenance.cpp
-  libhair/test_random.cpp
-  libhair/test_real_heads.cpp
-  libhair/test_root_sampling.cpp
-  libhair/test_rotation_minimizing_frames.cpp
-  libhair/test_statistics_export.cpp
-  libhair/test_style_document.cpp
-  libhair/test_style_editing.cpp
-  libhair/test_sweep_row.cpp
-  libhair/test_symmetry_plane.cpp
-  libhair/test_wisp_generator.cpp
 )
 target_link_libraries(libhair_tests PRIVATE libhair GTest::gtest_main nlohmann_json::nlohmann_json TBB::tbb)
 target_include_directories(libhair_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -31,7 +31,7 @@
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 
-#include "libhair/mesh.h"
+#include "hair/geometry/mesh.h"
 
 #include "preview_render.h"
 

@@ -17,12 +17,12 @@
 
 #include <glm/geometric.hpp>
 
-#include "libhair/errors.h"
-#include "libhair/head.h"
-#include "libhair/random.h"
-#include "libhair/scalp_query.h"
-#include "libhair/style_editing.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/errors.h"
+#include "hair/head/head.h"
+#include "hair/base/random.h"
+#include "hair/geometry/scalp_query.h"
+#include "hair/style/style_editing.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace fs = std::filesystem;
 

@@ -11,7 +11,7 @@
 
 #include <glm/vec3.hpp>
 
-#include "libhair/mesh.h"
+#include "hair/geometry/mesh.h"
 
 namespace preview {
 

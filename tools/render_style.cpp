@@ -22,11 +22,11 @@
 #include <glm/exponential.hpp>
 #include <glm/geometric.hpp>
 
-#include "libhair/errors.h"
-#include "libhair/head.h"
-#include "libhair/random.h"
-#include "libhair/style_document.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/errors.h"
+#include "hair/head/head.h"
+#include "hair/base/random.h"
+#include "hair/style/style_document.h"
+#include "hair/generation/wisp_generator.h"
 
 #include "preview_render.h"
 

@@ -8,9 +8,9 @@
 #include <glm/vec3.hpp>
 #include <vtkSmartPointer.h>
 
-#include "libhair/hair_statistics.h"
-#include "libhair/hair_strands.h"
-#include "libhair/head.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/generation/hair_strands.h"
+#include "hair/head/head.h"
 
 class vtkColorTransferFunction;
 class vtkPolyData;

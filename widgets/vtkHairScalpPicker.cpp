@@ -13,7 +13,7 @@
 #include <vtkRenderer.h>
 #include <vtkStaticCellLocator.h>
 
-#include "libhair/mesh.h"
+#include "hair/geometry/mesh.h"
 
 vtkStandardNewMacro(vtkHairScalpPicker);
 

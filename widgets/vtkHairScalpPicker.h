@@ -9,7 +9,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkWeakPointer.h>
 
-#include "libhair/head.h"
+#include "hair/head/head.h"
 
 class vtkActor;
 class vtkCellPicker;

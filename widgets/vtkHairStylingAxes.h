@@ -7,7 +7,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkWeakPointer.h>
 
-#include "libhair/styling_frame.h"
+#include "hair/style/styling_frame.h"
 
 class vtkActor;
 class vtkArrowSource;

@@ -15,7 +15,7 @@
 #include "StyleSession.h"
 #include "app_fixtures.h"
 #include "recovery_fixtures.h"
-#include "libhair/style_document.h"
+#include "hair/style/style_document.h"
 
 namespace {
 

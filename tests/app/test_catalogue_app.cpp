@@ -13,7 +13,7 @@
 
 #include "StyleSession.h"
 #include "catalogue.h"
-#include "libhair/errors.h"
+#include "hair/base/errors.h"
 
 namespace {
 

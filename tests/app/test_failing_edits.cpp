@@ -11,8 +11,8 @@
 #include "DocumentEditCommand.h"
 #include "StyleSession.h"
 #include "app_fixtures.h"
-#include "libhair/errors.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/errors.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace {
 

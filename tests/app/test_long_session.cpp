@@ -24,9 +24,9 @@
 
 #include "StyleSession.h"
 #include "app_fixtures.h"
-#include "libhair/style_document.h"
-#include "libhair/styling_frame.h"
-#include "libhair/wisp_generator.h"
+#include "hair/style/style_document.h"
+#include "hair/style/styling_frame.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace {
 

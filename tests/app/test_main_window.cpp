@@ -58,9 +58,9 @@
 #include "Autosave.h"
 #include "WispListDock.h"
 #include "recovery_fixtures.h"
-#include "libhair/mesh.h"
-#include "libhair/style_document.h"
-#include "libhair/styling_frame.h"
+#include "hair/geometry/mesh.h"
+#include "hair/style/style_document.h"
+#include "hair/style/styling_frame.h"
 #include "vtkHairScalpPicker.h"
 #include "vtkHairStylingAxes.h"
 

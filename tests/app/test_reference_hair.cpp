@@ -55,11 +55,11 @@
 #include "StatisticsModel.h"
 #include "StyleSession.h"
 #include "window_fixtures.h"
-#include "libhair/comparison_export.h"
-#include "libhair/hair_export.h"
-#include "libhair/hair_statistics.h"
-#include "libhair/style_document.h"
-#include "libhair/wisp_generator.h"
+#include "hair/analysis/comparison_export.h"
+#include "hair/io/hair_export.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/style/style_document.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace {
 

@@ -49,8 +49,8 @@
 #include "StatisticsModel.h"
 #include "StyleSession.h"
 #include "window_fixtures.h"
-#include "libhair/hair_statistics.h"
-#include "libhair/statistics_export.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/analysis/statistics_export.h"
 #include "vtkHairConversions.h"
 
 namespace {

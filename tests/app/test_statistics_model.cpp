@@ -15,9 +15,9 @@
 
 #include "StatisticsModel.h"
 #include "StyleSession.h"
-#include "libhair/hair_statistics.h"
-#include "libhair/statistics_export.h"
-#include "libhair/wisp_generator.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/analysis/statistics_export.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace {
 

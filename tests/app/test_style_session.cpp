@@ -15,10 +15,10 @@
 #include "DocumentEditCommand.h"
 #include "StyleSession.h"
 #include "app_fixtures.h"
-#include "libhair/errors.h"
-#include "libhair/style_editing.h"
-#include "libhair/styling_frame.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/errors.h"
+#include "hair/style/style_editing.h"
+#include "hair/style/styling_frame.h"
+#include "hair/generation/wisp_generator.h"
 
 namespace {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "fuzz_input_file.h"
-#include "libhair/errors.h"
-#include "libhair/hair_import.h"
+#include "hair/base/errors.h"
+#include "hair/io/hair_import.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "fuzz_input_file.h"
-#include "libhair/errors.h"
-#include "libhair/mesh_io.h"
+#include "hair/base/errors.h"
+#include "hair/head/mesh_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

@@ -5,8 +5,8 @@
 #include <string>
 
 #include "fuzz_input_file.h"
-#include "libhair/errors.h"
-#include "libhair/style_document.h"
+#include "hair/base/errors.h"
+#include "hair/style/style_document.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

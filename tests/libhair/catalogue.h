@@ -16,7 +16,7 @@ struct CatalogueEntry
 {
     std::string file;        //!< relative to the catalogue folder
     std::string kind;        //!< "mesh", "style" or "hair"
-    std::string expected;    //!< an exception type of libhair/errors.h, or "ok"
+    std::string expected;    //!< an exception type of hair/base/errors.h, or "ok"
     std::string substring;   //!< the message must contain it; for "ok", `;`-separated conditions
     std::string description;
 

@@ -7,9 +7,9 @@
 
 #include <glm/geometric.hpp>
 
-#include "libhair/head.h"
-#include "libhair/mesh.h"
-#include "libhair/style_document.h"
+#include "hair/head/head.h"
+#include "hair/geometry/mesh.h"
+#include "hair/style/style_document.h"
 
 namespace hair::test {
 

@@ -19,7 +19,7 @@
 
 #include <glm/geometric.hpp>
 
-#include "libhair/mesh.h"
+#include "hair/geometry/mesh.h"
 
 namespace hair::test {
 

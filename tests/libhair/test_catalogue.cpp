@@ -19,12 +19,12 @@
 #include <unistd.h>
 
 #include "catalogue.h"
-#include "libhair/errors.h"
-#include "libhair/hair_import.h"
-#include "libhair/head.h"
-#include "libhair/mesh_io.h"
-#include "libhair/style_document.h"
-#include "libhair/wisp_generator.h"
+#include "hair/base/errors.h"
+#include "hair/io/hair_import.h"
+#include "hair/head/head.h"
+#include "hair/head/mesh_io.h"
+#include "hair/style/style_document.h"
+#include "hair/generation/wisp_generator.h"
 #include "mesh_fixtures.h"
 
 namespace fs = std::filesystem;

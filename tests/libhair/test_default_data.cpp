@@ -7,9 +7,9 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "libhair/head.h"
-#include "libhair/style_document.h"
-#include "libhair/symmetry_plane.h"
+#include "hair/head/head.h"
+#include "hair/style/style_document.h"
+#include "hair/head/symmetry_plane.h"
 
 using namespace hair;
 

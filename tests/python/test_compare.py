@@ -1,4 +1,4 @@
-"""hairstudio.compare: every figure of libhair/hair_compare.h, the same values and the same JSON/CSV
+"""hairstudio.compare: every figure of libhair/include/hair/analysis/hair_compare.h, the same values and the same JSON/CSV
 bytes as `hairgen compare`, independent of the thread count."""
 
 import json

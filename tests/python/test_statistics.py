@@ -1,4 +1,4 @@
-"""hairstudio's statistics: the figures of libhair/hair_statistics.h, the same values and the same
+"""hairstudio's statistics: the figures of libhair/include/hair/analysis/hair_statistics.h, the same values and the same
 file bytes as `hairgen stats`, handed out as read-only numpy views."""
 
 import gc

@@ -1,4 +1,4 @@
-"""hairstudio's parameter sweeps: the grammar, values and numbering of libhair/parameter_sweep.h,
+"""hairstudio's parameter sweeps: the grammar, values and numbering of libhair/include/hair/experiments/parameter_sweep.h,
 and runs whose rows are `hairgen sweep`'s, value for value and byte for byte."""
 
 import csv

@@ -17,7 +17,7 @@
 #include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 
-#include "libhair/head.h"
+#include "hair/head/head.h"
 #include "libhair/helpers.h"
 #include "vtkHairConversions.h"
 

@@ -15,7 +15,7 @@
 #include <vtkRenderWindowInteractor.h>
 
 #include "libhair/helpers.h"
-#include "libhair/styling_frame.h"
+#include "hair/style/styling_frame.h"
 #include "scene.h"
 #include "vtkHairStylingAxes.h"
 

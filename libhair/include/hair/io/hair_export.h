@@ -1,0 +1,91 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hair/generation/hair_strands.h"
+#include "hair/base/units.h"
+
+namespace hair {
+
+struct Provenance;  // provenance.h
+
+//! Output formats for generated strands. Every writer (and summarize) expects the layout of
+//! hair_strands.h, with wisp ranges covering all strands in order, and finite points; it throws
+//! InvalidInputException naming the entry at fault otherwise, before creating the file. A file
+//! whose writing fails is removed rather than left truncated.
+//!
+//! Writers that take a `provenance` record (provenance.h; null = none) keep it where the format
+//! has room: an OBJ comment line, USDA customLayerData, a "provenance" object in JSON; and else in
+//! a sidecar `<file>.provenance.json` written (atomically) after the file: HAIR (its info field
+//! then holds hair_info_provenance_reference) and CSV. docs/experiments.md has the layouts.
+enum class HairFormat { Hair, Obj, Usda };
+
+//! Picks the format from a file name's extension (.hair, .obj, .usda).
+//! \throw InvalidInputException for any other extension.
+HairFormat hair_format_from_path(const std::string& path);
+
+//! Cem Yuksel's HAIR format: 128-byte little-endian header ("HAIR", strand count, point count,
+//! array flags, default segments, thickness, transparency, colour, 88-byte info), then the
+//! segments (uint16 per strand), points (float32 xyz) and colour (float32 rgb per point, the
+//! wisp's colour) arrays. Strands are in wisp order. Header defaults: the most common segment
+//! count (ties: the smallest), thickness 0.005 head units (50 um on a centimetre head; HAIR has no
+//! unit), transparency 0, the first wisp's colour. A 1-point strand is written as 0 segments.
+//! \throw IOException when writing fails; InvalidInputException for a strand over 65,535 segments
+//! or with no point.
+void write_hair_file(const HairStrands& strands, const std::string& path,
+                     const std::string& info = "Hair Studio");
+
+//! OBJ polylines: one `v` line per point, one `l` line per strand, an `o wisp_<id>` group per wisp.
+//! Vertex indices are global and 1-based; floats are shortest round-trip text (exact float32).
+//! With a record, the header comments end with `# hair-studio-provenance {...}` (its JSON on one
+//! line, provenance_json_line).
+//! \throw IOException when writing fails; InvalidInputException for a strand under 2 points.
+void write_obj_polylines(const HairStrands& strands, const std::string& path,
+                         const Provenance* provenance = nullptr);
+
+//! USD ASCII: one `BasisCurves` prim (type linear) per wisp under `/Hair`, with
+//! `curveVertexCounts`, `points`, `widths` and `primvars:displayColor`; stage metadata
+//! `upAxis = "Y"`, `metersPerUnit` from `units`, `defaultPrim = "Hair"`. Widths are constant,
+//! 50 um converted to head units; displayColor is constant; extent includes half the width. A
+//! wisp without strands has no prim (USD needs at least one curve for a meaningful extent).
+//! With a record, the layer metadata has `customLayerData = { string hairStudioProvenance =
+//! "..." }`, the record's JSON line as a USD string (`\` and `"` escaped with a backslash).
+//! \throw IOException when writing fails; InvalidInputException for a strand under 2 points,
+//! repeated wisp ids or an invalid `units`.
+void write_usda_curves(const HairStrands& strands, const LengthUnit& units, const std::string& path,
+                       const Provenance* provenance = nullptr);
+
+//! Writes `strands` in the format its extension names (case-insensitive), with the record where
+//! the format keeps it (HAIR: the sidecar and the reference in the info field).
+//! \throw InvalidInputException for another extension, and what the writer throws.
+void write_hair(const HairStrands& strands, const LengthUnit& units, const std::string& path,
+                const Provenance* provenance = nullptr);
+
+//! Per-wisp statistics of a generation.
+struct WispSummary
+{
+    std::uint32_t wisp_id{0};
+    std::uint32_t first_strand{0};
+    std::uint32_t strand_count{0};
+    double area_cm2{0.0};
+    double achieved_density{0.0};  //!< strand_count / area_cm2
+    double key_length{0.0};
+    double length_mean{0.0}, length_sd{0.0}, length_min{0.0}, length_max{0.0};
+};
+//! Length statistics are over HairStrands::lengths, with the population standard deviation;
+//! all zero for a wisp without strands. achieved_density is 0 where area_cm2 is 0.
+//! \throw InvalidInputException when lengths does not hold one entry per strand.
+std::vector<WispSummary> summarize(const HairStrands& strands);
+
+//! JSON (`{"strands":N,"points":N,"wisps":[...]}`) or CSV (one row per wisp), by extension.
+//! The JSON also has `"format":"hair-studio-summary","version":1`; each wisp object and the CSV
+//! columns are id, first_strand, strand_count, area_cm2, achieved_density, key_length,
+//! length_mean, length_sd, length_min, length_max. A record goes in the JSON as a "provenance"
+//! object after "version", and beside a CSV as its sidecar.
+//! \throw InvalidInputException for an extension other than .json / .csv; IOException.
+void write_summary(const HairStrands& strands, const std::string& path,
+                   const Provenance* provenance = nullptr);
+
+} // namespace hair

@@ -1,0 +1,147 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+#include "hair/geometry/catmull_rom.h"
+#include "hair/head/head.h"
+#include "hair/base/units.h"
+
+namespace hair {
+
+//! Limits shared by the parser and the editing API, so that whatever can be edited can be saved
+//! and loaded again.
+constexpr std::size_t max_control_points = 1000; //!< per key strand
+constexpr double max_coordinate = 1e9;           //!< |coordinate| and lengths, head units
+
+//! How member roots are spread over a wisp's triangles.
+enum class RootSampling { Uniform, BlueNoise };
+
+//! The statistical parameters of one wisp (section 3 of the paper). Lengths in head units.
+struct DistributionParams
+{
+    double density{120.0};           //!< strands per cm^2 of scalp, in [0, 2000]
+    double length_sd{0.02};          //!< std. deviation of member length / key length, in [0, 1]
+    double max_offset{0.15};         //!< radius of the ball the initial offset is drawn from, >= 0
+    double offset_growth{0.05};      //!< offset length added per control point, head units
+    double shape_variation{0.0};     //!< per-control-point jitter radius, head units; 0 = off
+    int samples_per_segment{4};      //!< polyline points per spline segment, in [1, 64]
+    Parameterization parameterization{Parameterization::Uniform};
+    RootSampling root_sampling{RootSampling::Uniform};
+
+    bool operator==(const DistributionParams&) const = default;
+};
+
+//! One control point of a key strand and the user's rotation of its styling frame.
+struct ControlPoint
+{
+    glm::dvec3 position{0.0};
+    //! Rotation applied to the default styling frame, in that frame's own coordinates
+    //! (x = tangent, y = scalp normal, z = their cross product). Identity = default frame.
+    glm::dquat frame_rotation{1.0, 0.0, 0.0, 0.0};
+
+    bool operator==(const ControlPoint&) const = default;
+};
+
+//! A wisp: a group of scalp triangles and the key strand that shapes its members.
+struct Wisp
+{
+    std::uint32_t id{0};                     //!< unique in the document, stable across edits
+    std::string name;
+    std::array<float, 3> colour{0.35f, 0.22f, 0.12f}; //!< linear RGB in [0, 1]
+    std::vector<std::uint32_t> triangles;    //!< scalp triangles; the first roots the key strand
+    std::vector<ControlPoint> control_points; //!< at least 2; [0] is the root
+    DistributionParams params;
+    std::uint64_t seed{0};                   //!< per-wisp seed, mixed with the style seed
+
+    bool operator==(const Wisp&) const = default;
+};
+
+//! Defaults for new wisps.
+struct StyleDefaults
+{
+    DistributionParams params;
+    double new_wisp_length{3.0};     //!< key strand length of a new wisp, head units
+    int new_wisp_control_points{4};  //!< control points of a new wisp (>= 2)
+
+    bool operator==(const StyleDefaults&) const = default;
+};
+
+//! Which head a style was made on.
+struct HeadReference
+{
+    std::string path;       //!< as written; relative paths are relative to the style file
+    std::string sha256;     //!< content hash of the head file, empty = unchecked
+    Plane symmetry_plane;   //!< mirror plane
+
+    bool operator==(const HeadReference&) const = default;
+};
+
+//! A hairstyle: everything needed to regenerate the same strands bit for bit.
+struct StyleDocument
+{
+    static constexpr const char* format_name = "hair-studio-style";
+    //! The version written. Version 2 keeps the length unit with the head it describes
+    //! (`head.units`); version 1 had it at the top level (`units`). Older versions are read
+    //! through migrate_style_json.
+    static constexpr int format_version = 2;
+    static constexpr int oldest_format_version = 1;
+
+    std::string name;
+    HeadReference head;
+    LengthUnit units;                          //!< the head's units
+    std::vector<std::uint32_t> scalp;          //!< scalp triangles (sorted, unique)
+    StyleDefaults defaults;
+    std::uint64_t seed{1};                     //!< style seed
+    std::vector<Wisp> wisps;
+
+    bool operator==(const StyleDocument&) const = default;
+
+    const Wisp* find_wisp(std::uint32_t id) const;
+    Wisp* find_wisp(std::uint32_t id);
+    //! Smallest id not used by any wisp.
+    std::uint32_t next_wisp_id() const;
+};
+
+//! Brings the JSON of a style document of format version `from_version` (>= oldest) up to the
+//! current version, one documented step at a time (docs/style-format.md, "Versions"):
+//!  - 1 -> 2: the top-level `units` object moves into `head` as `head.units`.
+//! Returns the migrated JSON text; `version` in it is the current one. Each step checks only
+//! what it moves and names it by its path in the old file.
+//! \throw DocumentException for a version outside [oldest, current] or a field a step cannot move.
+std::string migrate_style_json(const std::string& json_text, int from_version,
+                               const std::string& source = "<memory>");
+
+//! Parses and validates a style document from JSON text (UTF-8, nesting at most 100 levels
+//! deep). `source` names it in messages. Files
+//! of older format versions are migrated first (a problem found after the migration says that
+//! the file was migrated); newer ones are refused with the version they need.
+//! \throw DocumentException naming the JSON path (and the wisp id/name) of the first problem.
+StyleDocument parse_style(const std::string& json_text, const std::string& source = "<memory>");
+//! Reads and parses a style file. \throw IOException, DocumentException.
+StyleDocument load_style(const std::string& path);
+//! Serialises to JSON text (2-space indent; doubles round-trip exactly).
+std::string serialize_style(const StyleDocument& doc);
+//! Writes a style file atomically (write_file_atomically: the old file or the new one, never a
+//! torn one). \throw IOException naming the file and the reason (no space, no permission...).
+void save_style(const StyleDocument& doc, const std::string& path);
+
+//! Checks the document against a head: triangle and scalp indices in range, every wisp triangle
+//! on the scalp (the document's own scalp list when it has one, else the head's), units equal,
+//! hash equal (when both are known).
+//! \throw DocumentException naming the wisp and field.
+void validate_against_head(const StyleDocument& doc, const Head& head);
+
+//! Parameter ranges, shared by validation and the editing API.
+//! \throw InvalidInputException naming `where` and the parameter.
+void validate_params(const DistributionParams& params, const std::string& where);
+
+const char* to_string(Parameterization p);
+const char* to_string(RootSampling r);
+
+} // namespace hair

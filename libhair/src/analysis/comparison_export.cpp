@@ -1,0 +1,394 @@
+#include "hair/analysis/comparison_export.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "hair/base/atomic_file.h"
+#include "hair/base/errors.h"
+#include "analysis/figure_json.h"
+#include "hair/experiments/provenance.h"
+
+namespace hair {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json value(double v)
+{
+    return detail::figure_json(v);
+}
+
+Json to_json(const SampleStatistics& s)
+{
+    return detail::sample_statistics_json(s);
+}
+
+Json to_json(const DistanceSummary& s)
+{
+    return {{"count", s.count}, {"mean", value(s.mean)}, {"median", value(s.median)},
+            {"p90", value(s.p90)}, {"p95", value(s.p95)}, {"max", value(s.max)}};
+}
+
+Json to_json(const NearestStrands& n)
+{
+    Json distance = Json::array();
+    for (double d : n.distance)
+        distance.push_back(value(d));
+    return {{"summary", to_json(n.summary)},
+            {"nearest", n.nearest},
+            {"distance", std::move(distance)}};
+}
+
+Json to_json(const DistributionDistance& d)
+{
+    return {{"count_a", d.count_a},
+            {"count_b", d.count_b},
+            {"ks_statistic", value(d.ks_statistic)},
+            {"ks_p_value", value(d.ks_p_value)},
+            {"wasserstein", value(d.wasserstein)}};
+}
+
+Json to_json(const LengthUnit& u)
+{
+    return {{"name", u.name}, {"cm_per_unit", u.cm_per_unit}};
+}
+
+Json to_json(const ComparedSource& s)
+{
+    Json j = {{"kind", s.kind}, {"path", s.path}, {"sha256", s.sha256}, {"format", s.format}};
+    if (s.seed)
+        j["seed"] = *s.seed;
+    if (s.preview)
+        j["preview"] = *s.preview;
+    if (s.file_units)
+        j["file_units"] = to_json(*s.file_units);
+    const SimilarityTransform& t = s.transform;
+    j["transform"] = {{"scale", t.scale},
+                      {"rotation", {t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z}},
+                      {"translation", {t.translation.x, t.translation.y, t.translation.z}}};
+    return j;
+}
+
+Json to_json(const RootCoverage& c)
+{
+    Json triangles = Json::array();
+    for (const TriangleCoverage& t : c.triangles)
+        triangles.push_back({{"triangle", t.triangle},
+                             {"area_cm2", t.area_cm2},
+                             {"roots_a", t.roots_a},
+                             {"roots_b", t.roots_b},
+                             {"density_a", t.density_a},
+                             {"density_b", t.density_b},
+                             {"density_difference", t.density_difference}});
+    return {{"scalp_area_cm2", c.scalp_area_cm2},
+            {"covered_a_cm2", c.covered_a_cm2},
+            {"covered_b_cm2", c.covered_b_cm2},
+            {"covered_both_cm2", c.covered_both_cm2},
+            {"covered_either_cm2", c.covered_either_cm2},
+            {"fraction_a", c.fraction_a},
+            {"fraction_b", c.fraction_b},
+            {"fraction_both", c.fraction_both},
+            {"jaccard", value(c.jaccard)},
+            {"roots_a", c.roots_a},
+            {"roots_b", c.roots_b},
+            {"off_scalp_a", c.off_scalp_a},
+            {"off_scalp_b", c.off_scalp_b},
+            {"max_root_distance_a", c.max_root_distance_a},
+            {"max_root_distance_b", c.max_root_distance_b},
+            {"triangles", std::move(triangles)}};
+}
+
+// One CSV table: scope,figure,index,value.
+class CsvTable
+{
+public:
+    CsvTable() { text_ = "scope,figure,index,value\n"; }
+
+    void scope(const char* name) { prefix_ = std::string(name) + ","; }
+    void row(const std::string& figure, double v) { put(figure, "", v); }
+    void row_int(const std::string& figure, std::uint64_t v) { put_int(figure, "", v); }
+    void row(const std::string& figure, std::uint64_t index, double v)
+    {
+        put(figure, std::to_string(index), v);
+    }
+    void row_int(const std::string& figure, std::uint64_t index, std::uint64_t v)
+    {
+        put_int(figure, std::to_string(index), v);
+    }
+    std::string take() { return std::move(text_); }
+
+private:
+    void start(const std::string& figure, const std::string& index)
+    {
+        text_ += prefix_;
+        text_ += figure;
+        text_ += ',';
+        text_ += index;
+        text_ += ',';
+    }
+    void put(const std::string& figure, const std::string& index, double v)
+    {
+        start(figure, index);
+        if (std::isfinite(v))
+        {
+            char buffer[32];
+            const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+            text_.append(buffer, r.ptr);
+        }
+        text_ += '\n';
+    }
+    void put_int(const std::string& figure, const std::string& index, std::uint64_t v)
+    {
+        start(figure, index);
+        text_ += std::to_string(v);
+        text_ += '\n';
+    }
+    std::string text_;
+    std::string prefix_;
+};
+
+void csv_statistics(CsvTable& t, const std::string& figure, const SampleStatistics& s)
+{
+    t.row_int(figure + "_count", s.count);
+    t.row(figure + "_mean", s.mean);
+    t.row(figure + "_sd", s.sd);
+    t.row(figure + "_min", s.min);
+    t.row(figure + "_max", s.max);
+}
+
+void csv_summary(CsvTable& t, const DistanceSummary& s)
+{
+    t.row_int("distance_count", s.count);
+    t.row("distance_mean", s.mean);
+    t.row("distance_median", s.median);
+    t.row("distance_p90", s.p90);
+    t.row("distance_p95", s.p95);
+    t.row("distance_max", s.max);
+}
+
+void csv_nearest(CsvTable& t, const NearestStrands& n)
+{
+    csv_summary(t, n.summary);
+    for (std::size_t s = 0; s < n.nearest.size(); ++s)
+        t.row_int("nearest", s, n.nearest[s]);
+    for (std::size_t s = 0; s < n.distance.size(); ++s)
+        t.row("distance", s, n.distance[s]);
+}
+
+void csv_distribution(CsvTable& t, const DistributionDistance& d)
+{
+    t.row_int("count_a", d.count_a);
+    t.row_int("count_b", d.count_b);
+    t.row("ks_statistic", d.ks_statistic);
+    t.row("ks_p_value", d.ks_p_value);
+    t.row("wasserstein", d.wasserstein);
+}
+
+std::string lower_extension(const std::string& path)
+{
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+} // namespace
+
+std::string comparison_json(const HairComparison& c, const ComparisonSources& sources,
+                            const Provenance* provenance)
+{
+    const StrandDistances& d = c.distances;
+    Json doc;
+    doc["format"] = "hair-studio-compare";
+    doc["version"] = 1;
+    if (provenance)
+        doc["provenance"] = Json::parse(provenance_json_line(*provenance));
+    doc["inputs"] = {{"a", to_json(sources.a)},
+                     {"b", to_json(sources.b)},
+                     {"head", {{"path", sources.head_path}, {"sha256", sources.head_sha256}}}};
+    doc["units"] = to_json(c.units);
+    doc["options"] = {{"samples", c.options.samples},
+                      {"off_scalp_tolerance_cm", c.options.off_scalp_tolerance_cm}};
+    doc["a"] = {{"strands", c.strands_a}, {"points", c.points_a}, {"length", to_json(c.lengths.a)}};
+    doc["b"] = {{"strands", c.strands_b}, {"points", c.points_b}, {"length", to_json(c.lengths.b)}};
+    doc["strand_distance"] = {{"samples", d.samples},
+                              {"symmetric", to_json(d.symmetric)},
+                              {"hausdorff", value(d.hausdorff)},
+                              {"a_to_b", to_json(d.a_to_b)},
+                              {"b_to_a", to_json(d.b_to_a)}};
+    doc["length"] = {{"absolute", to_json(c.lengths.absolute)},
+                     {"relative", to_json(c.lengths.relative)}};
+    doc["root_coverage"] = to_json(c.coverage);
+    return doc.dump(2) + "\n";
+}
+
+std::string comparison_csv(const HairComparison& c)
+{
+    CsvTable t;
+    t.scope("a");
+    t.row_int("strand_count", c.strands_a);
+    t.row_int("point_count", c.points_a);
+    csv_statistics(t, "length", c.lengths.a);
+    t.scope("b");
+    t.row_int("strand_count", c.strands_b);
+    t.row_int("point_count", c.points_b);
+    csv_statistics(t, "length", c.lengths.b);
+    t.scope("symmetric");
+    t.row_int("samples", static_cast<std::uint64_t>(c.distances.samples));
+    csv_summary(t, c.distances.symmetric);
+    t.row("hausdorff", c.distances.hausdorff);
+    t.scope("a_to_b");
+    csv_nearest(t, c.distances.a_to_b);
+    t.scope("b_to_a");
+    csv_nearest(t, c.distances.b_to_a);
+    t.scope("length");
+    csv_distribution(t, c.lengths.absolute);
+    t.scope("relative_length");
+    csv_distribution(t, c.lengths.relative);
+    const RootCoverage& r = c.coverage;
+    t.scope("coverage");
+    t.row("scalp_area_cm2", r.scalp_area_cm2);
+    t.row("covered_a_cm2", r.covered_a_cm2);
+    t.row("covered_b_cm2", r.covered_b_cm2);
+    t.row("covered_both_cm2", r.covered_both_cm2);
+    t.row("covered_either_cm2", r.covered_either_cm2);
+    t.row("fraction_a", r.fraction_a);
+    t.row("fraction_b", r.fraction_b);
+    t.row("fraction_both", r.fraction_both);
+    t.row("jaccard", r.jaccard);
+    t.row_int("roots_a", r.roots_a);
+    t.row_int("roots_b", r.roots_b);
+    t.row_int("off_scalp_a", r.off_scalp_a);
+    t.row_int("off_scalp_b", r.off_scalp_b);
+    t.row("max_root_distance_a", r.max_root_distance_a);
+    t.row("max_root_distance_b", r.max_root_distance_b);
+    t.scope("triangle");
+    for (const TriangleCoverage& tri : r.triangles)
+    {
+        t.row("area_cm2", tri.triangle, tri.area_cm2);
+        t.row_int("roots_a", tri.triangle, tri.roots_a);
+        t.row_int("roots_b", tri.triangle, tri.roots_b);
+        t.row("density_a", tri.triangle, tri.density_a);
+        t.row("density_b", tri.triangle, tri.density_b);
+        t.row("density_difference", tri.triangle, tri.density_difference);
+    }
+    return t.take();
+}
+
+void write_comparison(const HairComparison& comparison, const ComparisonSources& sources,
+                      const std::string& path, const Provenance* provenance)
+{
+    const std::string ext = lower_extension(path);
+    if (ext != ".json" && ext != ".csv")
+        throw InvalidInputException("comparison output '" + path +
+                                    "': unknown extension (expected .json or .csv)");
+    if (provenance && (provenance->output != OutputKind::Compare ||
+                       "." + provenance->output_format != ext))
+        throw InvalidInputException("comparison output '" + path + "': its provenance record is "
+                                    "of a " + provenance->output_format + " " +
+                                    to_string(provenance->output) + " output, not a " +
+                                    ext.substr(1) + " compare output");
+    write_file_atomically(path, ext == ".json" ? comparison_json(comparison, sources, provenance)
+                                               : comparison_csv(comparison));
+    if (provenance && ext == ".csv")
+        write_provenance_sidecar(path, *provenance);
+}
+
+namespace {
+
+std::string number_text(double v)
+{
+    char buffer[32];
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+    return std::string(buffer, r.ptr);
+}
+
+// The options of one set in `hairgen compare`'s canonical command.
+void set_arguments(std::vector<std::string>& command, const ComparedSource& s, bool reference)
+{
+    if (s.kind == "style")
+    {
+        command.insert(command.end(), {reference ? "--reference-style" : "--style", s.path,
+                                       reference ? "--reference-seed" : "--seed",
+                                       std::to_string(s.seed.value_or(0)),
+                                       reference ? "--reference-preview" : "--preview",
+                                       number_text(s.preview.value_or(1.0))});
+    }
+    else
+    {
+        command.insert(command.end(), {reference ? "--reference" : "--hair", s.path});
+        if (s.file_units)
+            command.insert(command.end(),
+                           {reference ? "--reference-units" : "--hair-units", s.file_units->name});
+    }
+    if (!s.transform.is_identity())
+    {
+        const SimilarityTransform& t = s.transform;
+        command.push_back(reference ? "--reference-transform" : "--hair-transform");
+        for (const double v : {t.scale, t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z,
+                               t.translation.x, t.translation.y, t.translation.z})
+            command.push_back(number_text(v));
+    }
+}
+
+void check_source(const ComparedSource& s, const char* name)
+{
+    if (s.path.empty() || s.sha256.empty())
+        throw InvalidInputException(
+            std::string(name) + ": a provenance record names the " +
+            (s.kind == "style" ? "style" : "hair") + " file and its SHA-256, and this set " +
+            (s.path.empty() ? "was not read or generated from a file"
+                            : "(" + s.path + ") is not that file's content (e.g. a style edited "
+                                             "since it was loaded: save it and load it again)"));
+}
+
+} // namespace
+
+Provenance comparison_provenance(const ProgramInfo& program, const ComparisonSources& sources,
+                                 const LengthUnit& head_units,
+                                 const std::optional<InputFile>& scalp,
+                                 const CompareOptions& options, const std::string& out_path)
+{
+    const std::string ext = lower_extension(out_path);
+    if (ext != ".json" && ext != ".csv")
+        throw InvalidInputException("comparison output '" + out_path +
+                                    "': unknown extension (expected .json or .csv)");
+    check_source(sources.a, "A");
+    check_source(sources.b, "B");
+    if (sources.head_path.empty() || sources.head_sha256.empty())
+        throw InvalidInputException("head: a provenance record names the head file, and this head "
+                                    "was not loaded from one");
+    Provenance p;
+    p.program = program;
+    p.output = OutputKind::Compare;
+    p.output_format = ext.substr(1);
+    p.head = {sources.head_path, sources.head_sha256};
+    p.units = head_units;
+    p.scalp = scalp;
+    p.compare = CompareSettings{sources.a, sources.b, options.samples,
+                                options.off_scalp_tolerance_cm};
+    p.threads = options.threads;
+    p.command = {"compare"};
+    set_arguments(p.command, sources.a, false);
+    set_arguments(p.command, sources.b, true);
+    p.command.insert(p.command.end(), {"--head", sources.head_path, "--units", head_units.name});
+    if (head_units.name == "unitless")
+        p.command.insert(p.command.end(), {"--scale", number_text(head_units.cm_per_unit)});
+    if (scalp)
+        p.command.insert(p.command.end(), {"--scalp", scalp->path});
+    p.command.insert(p.command.end(),
+                     {"--samples", std::to_string(options.samples), "--off-scalp-tolerance",
+                      number_text(options.off_scalp_tolerance_cm), "--threads",
+                      std::to_string(options.threads), "--out",
+                      std::filesystem::path(out_path).lexically_normal().string()});
+    validate_provenance(p);
+    return p;
+}
+
+} // namespace hair

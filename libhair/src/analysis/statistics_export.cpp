@@ -1,0 +1,350 @@
+#include "hair/analysis/statistics_export.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "hair/base/atomic_file.h"
+#include "hair/base/errors.h"
+#include "analysis/figure_json.h"
+#include "hair/experiments/provenance.h"
+
+namespace hair {
+
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json value(double v)
+{
+    return detail::figure_json(v);
+}
+
+Json to_json(const SampleStatistics& s)
+{
+    return detail::sample_statistics_json(s);
+}
+
+Json to_json(const DensityFigures& d)
+{
+    return {{"strand_count", d.strand_count},
+            {"area", d.area},
+            {"area_cm2", d.area_cm2},
+            {"requested_density", d.requested_density},
+            {"achieved_density", d.achieved_density},
+            {"expected_strand_count", d.expected_strand_count}};
+}
+
+Json to_json(const Histogram& h, const GoodnessOfFit& fit)
+{
+    Json bins = Json::array();
+    for (int i = 0; i < h.bins(); ++i)
+    {
+        const auto k = static_cast<std::size_t>(i);
+        bins.push_back({{"lower", h.bin_lower(i)},
+                        {"upper", h.bin_upper(i)},
+                        {"count", h.counts[k]},
+                        {"expected", h.expected.empty() ? Json(nullptr) : value(h.expected[k])}});
+    }
+    return {{"lower", h.lower},
+            {"upper", h.upper},
+            {"below", h.below},
+            {"above", h.above},
+            {"bins", std::move(bins)},
+            {"fit",
+             {{"chi_square", fit.chi_square},
+              {"degrees_of_freedom", fit.degrees_of_freedom},
+              {"groups", fit.groups},
+              {"p_value", value(fit.p_value)}}}};
+}
+
+Json to_json(const OffsetProfile& p, const LinearFit& fit)
+{
+    Json cps = Json::array();
+    for (std::size_t i = 0; i < p.offset.size(); ++i)
+        cps.push_back({{"index", i}, {"offset", to_json(p.offset[i])},
+                       {"key_distance", to_json(p.key_distance[i])}});
+    return {{"control_points", std::move(cps)},
+            {"growth_fit",
+             {{"slope", value(fit.slope)}, {"intercept", value(fit.intercept)}, {"points", fit.points}}}};
+}
+
+Json to_json(const RootDensityMap& m)
+{
+    Json triangles = Json::array();
+    for (const TriangleRoots& t : m.triangles)
+        triangles.push_back({{"triangle", t.triangle},
+                             {"roots", t.roots},
+                             {"area_cm2", t.area_cm2},
+                             {"density", t.density}});
+    return {{"roots", m.roots},
+            {"domain_area_cm2", m.domain_area_cm2},
+            {"max_root_distance", m.max_root_distance},
+            {"off_scalp_strands", m.off_scalp_strands},
+            {"triangles", std::move(triangles)}};
+}
+
+Json to_json(const DistributionParams& p)
+{
+    return {{"density", p.density},
+            {"length_sd", p.length_sd},
+            {"max_offset", p.max_offset},
+            {"offset_growth", p.offset_growth},
+            {"shape_variation", p.shape_variation},
+            {"samples_per_segment", p.samples_per_segment},
+            {"parameterization", to_string(p.parameterization)},
+            {"root_sampling", to_string(p.root_sampling)}};
+}
+
+// One CSV table: scope,wisp_id,figure,index,value.
+class CsvTable
+{
+public:
+    CsvTable() { text_ = "scope,wisp_id,figure,index,value\n"; }
+
+    void scope(const char* name, const std::string& wisp_id)
+    {
+        prefix_ = std::string(name) + "," + wisp_id + ",";
+    }
+    void row(const char* figure, double v) { put(figure, "", v); }
+    void row(const char* figure, std::uint64_t v) { put_int(figure, "", v); }
+    void row(const char* figure, std::uint64_t index, double v) { put(figure, std::to_string(index), v); }
+    void row_int(const char* figure, std::uint64_t index, std::uint64_t v)
+    {
+        put_int(figure, std::to_string(index), v);
+    }
+    void statistics(const std::string& figure, const SampleStatistics& s)
+    {
+        put_int((figure + "_count").c_str(), "", s.count);
+        put((figure + "_mean").c_str(), "", s.mean);
+        put((figure + "_sd").c_str(), "", s.sd);
+        put((figure + "_min").c_str(), "", s.min);
+        put((figure + "_max").c_str(), "", s.max);
+    }
+    void statistics(const std::string& figure, std::uint64_t index, const SampleStatistics& s)
+    {
+        const std::string i = std::to_string(index);
+        put_int((figure + "_count").c_str(), i, s.count);
+        put((figure + "_mean").c_str(), i, s.mean);
+        put((figure + "_sd").c_str(), i, s.sd);
+        put((figure + "_min").c_str(), i, s.min);
+        put((figure + "_max").c_str(), i, s.max);
+    }
+    std::string take() { return std::move(text_); }
+
+private:
+    void put(const char* figure, const std::string& index, double v)
+    {
+        text_ += prefix_;
+        text_ += figure;
+        text_ += ',';
+        text_ += index;
+        text_ += ',';
+        if (std::isfinite(v))
+        {
+            char buffer[32];
+            const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
+            text_.append(buffer, r.ptr);
+        }
+        text_ += '\n';
+    }
+    void put_int(const char* figure, const std::string& index, std::uint64_t v)
+    {
+        text_ += prefix_;
+        text_ += figure;
+        text_ += ',';
+        text_ += index;
+        text_ += ',';
+        text_ += std::to_string(v);
+        text_ += '\n';
+    }
+    std::string text_;
+    std::string prefix_;
+};
+
+void csv_density(CsvTable& t, const DensityFigures& d)
+{
+    t.row("strand_count", d.strand_count);
+    t.row("area", d.area);
+    t.row("area_cm2", d.area_cm2);
+    t.row("requested_density", d.requested_density);
+    t.row("achieved_density", d.achieved_density);
+    t.row("expected_strand_count", d.expected_strand_count);
+}
+
+void csv_histogram(CsvTable& t, const std::string& name, const Histogram& h, const GoodnessOfFit& fit)
+{
+    const std::string hist = name + "_histogram";
+    for (int i = 0; i < h.bins(); ++i)
+    {
+        const auto k = static_cast<std::size_t>(i);
+        t.row((hist + "_lower").c_str(), k, h.bin_lower(i));
+        t.row((hist + "_upper").c_str(), k, h.bin_upper(i));
+        t.row_int((hist + "_count").c_str(), k, h.counts[k]);
+        t.row((hist + "_expected").c_str(), k, h.expected.empty() ? std::nan("") : h.expected[k]);
+    }
+    t.row((hist + "_below").c_str(), h.below);
+    t.row((hist + "_above").c_str(), h.above);
+    t.row((name + "_chi_square").c_str(), fit.chi_square);
+    t.row((name + "_chi_square_df").c_str(), static_cast<std::uint64_t>(fit.degrees_of_freedom));
+    t.row((name + "_chi_square_groups").c_str(), static_cast<std::uint64_t>(fit.groups));
+    t.row((name + "_chi_square_p").c_str(), fit.p_value);
+}
+
+void csv_offsets(CsvTable& t, const OffsetProfile& p, const LinearFit& fit)
+{
+    for (std::size_t i = 0; i < p.offset.size(); ++i)
+    {
+        t.statistics("offset", i, p.offset[i]);
+        t.statistics("key_distance", i, p.key_distance[i]);
+    }
+    t.row("offset_growth_slope", fit.slope);
+    t.row("offset_growth_intercept", fit.intercept);
+    t.row("offset_growth_points", static_cast<std::uint64_t>(fit.points));
+}
+
+void csv_roots(CsvTable& t, const RootDensityMap& m)
+{
+    t.row("roots", m.roots);
+    t.row("root_domain_area_cm2", m.domain_area_cm2);
+    t.row("root_max_distance", m.max_root_distance);
+    t.row("roots_off_scalp", static_cast<std::uint64_t>(m.off_scalp_strands.size()));
+    for (std::size_t k = 0; k < m.off_scalp_strands.size(); ++k)
+        t.row_int("root_off_scalp_strand", k, m.off_scalp_strands[k]);
+    for (const TriangleRoots& r : m.triangles)
+    {
+        t.row_int("root_count", r.triangle, r.roots);
+        t.row("root_triangle_area_cm2", r.triangle, r.area_cm2);
+        t.row("root_density", r.triangle, r.density);
+    }
+}
+
+void csv_wisp(CsvTable& t, const WispStatistics& w)
+{
+    t.scope("wisp", std::to_string(w.wisp_id));
+    t.row("first_strand", static_cast<std::uint64_t>(w.first_strand));
+    csv_density(t, w.density);
+    t.row("requested_length_sd", w.params.length_sd);
+    t.row("requested_max_offset", w.params.max_offset);
+    t.row("requested_offset_growth", w.params.offset_growth);
+    t.row("key_length", w.key_length);
+    t.statistics("length", w.length);
+    csv_histogram(t, "length", w.length_histogram, w.length_fit);
+    csv_offsets(t, w.offsets, w.offset_growth_fit);
+    csv_roots(t, w.root_density);
+}
+
+std::string lower_extension(const std::string& path)
+{
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+void write_text(const std::string& path, const std::string& text)
+{
+    write_file_atomically(path, text);
+}
+
+} // namespace
+
+std::string statistics_json(const StyleStatistics& st, const Provenance* provenance)
+{
+    Json style = {
+        {"wisp_count", st.wisps.size()},
+        {"point_count", st.point_count},
+        {"density", to_json(st.density)},
+        {"key_length", to_json(st.key_length)},
+        {"length", to_json(st.length)},
+        {"relative_length", to_json(st.relative_length)},
+        {"relative_length_histogram", to_json(st.relative_length_histogram, st.relative_length_fit)},
+        {"offsets", to_json(st.offsets, st.offset_growth_fit)},
+        {"root_density", to_json(st.root_density)},
+    };
+    Json wisps = Json::array();
+    for (const WispStatistics& w : st.wisps)
+        wisps.push_back({{"id", w.wisp_id},
+                         {"name", w.name},
+                         {"first_strand", w.first_strand},
+                         {"requested", to_json(w.params)},
+                         {"density", to_json(w.density)},
+                         {"key_length", w.key_length},
+                         {"length", to_json(w.length)},
+                         {"length_histogram", to_json(w.length_histogram, w.length_fit)},
+                         {"offsets", to_json(w.offsets, w.offset_growth_fit)},
+                         {"root_density", to_json(w.root_density)}});
+    Json doc;
+    doc["format"] = "hair-studio-stats";
+    doc["version"] = 1;
+    if (provenance)
+        doc["provenance"] = Json::parse(provenance_json_line(*provenance));
+    doc["style_name"] = st.style_name;
+    doc["seed"] = st.seed;
+    doc["units"] = {{"name", st.units.name}, {"cm_per_unit", st.units.cm_per_unit}};
+    doc["options"] = {{"bins", st.options.bins},
+                      {"min_expected", st.options.min_expected},
+                      {"off_scalp_tolerance_cm", st.options.off_scalp_tolerance_cm}};
+    doc["style"] = std::move(style);
+    doc["wisps"] = std::move(wisps);
+    return doc.dump(2) + "\n";
+}
+
+std::string statistics_csv(const StyleStatistics& st)
+{
+    CsvTable t;
+    t.scope("style", "");
+    t.row("wisp_count", static_cast<std::uint64_t>(st.wisps.size()));
+    t.row("point_count", st.point_count);
+    csv_density(t, st.density);
+    t.statistics("key_length", st.key_length);
+    t.statistics("length", st.length);
+    t.statistics("relative_length", st.relative_length);
+    csv_histogram(t, "relative_length", st.relative_length_histogram, st.relative_length_fit);
+    csv_offsets(t, st.offsets, st.offset_growth_fit);
+    csv_roots(t, st.root_density);
+    for (const WispStatistics& w : st.wisps)
+        csv_wisp(t, w);
+    return t.take();
+}
+
+std::string wisp_statistics_csv(const WispStatistics& stats)
+{
+    CsvTable t;
+    csv_wisp(t, stats);
+    return t.take();
+}
+
+void write_statistics(const StyleStatistics& stats, const std::string& path,
+                      const Provenance* provenance)
+{
+    const std::string ext = lower_extension(path);
+    if (ext != ".json" && ext != ".csv")
+        throw InvalidInputException("statistics output '" + path +
+                                    "': unknown extension (expected .json or .csv)");
+    if (ext == ".json")
+    {
+        write_text(path, statistics_json(stats, provenance));
+        return;
+    }
+    write_text(path, statistics_csv(stats));
+    if (provenance)
+        write_provenance_sidecar(path, *provenance);
+}
+
+void write_wisp_statistics_csv(const WispStatistics& stats, const std::string& path)
+{
+    if (lower_extension(path) != ".csv")
+        throw InvalidInputException("wisp statistics output '" + path +
+                                    "': unknown extension (a wisp's statistics are written as .csv)");
+    write_text(path, wisp_statistics_csv(stats));
+}
+
+} // namespace hair

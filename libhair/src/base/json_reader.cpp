@@ -1,0 +1,286 @@
+#include "base/json_reader.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <system_error>
+
+#include "hair/base/errors.h"
+
+namespace hair::detail {
+
+namespace {
+
+constexpr std::uint64_t max_exact_json_integer = (std::uint64_t{1} << 53) - 1;
+
+bool is_scalar(const Json& j)
+{
+    return !j.is_object() && !j.is_array();
+}
+
+void write_pretty(const Json& j, int indent, std::string& out)
+{
+    const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
+    if (j.is_object() && !j.empty())
+    {
+        out += "{\n";
+        bool first = true;
+        for (const auto& [key, value] : j.items())
+        {
+            out += first ? "" : ",\n";
+            first = false;
+            out += pad + Json(key).dump(-1, ' ', false, Json::error_handler_t::replace) + ": ";
+            write_pretty(value, indent + 2, out);
+        }
+        out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + "}";
+    }
+    else if (j.is_array() && !j.empty())
+    {
+        const bool flat = std::all_of(j.begin(), j.end(), is_scalar);
+        out += flat ? "[" : "[\n";
+        bool first = true;
+        for (const auto& value : j)
+        {
+            out += first ? "" : (flat ? ", " : ",\n");
+            first = false;
+            if (!flat)
+                out += pad;
+            write_pretty(value, indent + 2, out);
+        }
+        out += flat ? "]" : "\n" + std::string(static_cast<std::size_t>(indent), ' ') + "]";
+    }
+    else
+        out += j.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+} // namespace
+
+std::string pretty_json(const Json& j)
+{
+    std::string out;
+    write_pretty(j, 0, out);
+    return out;
+}
+
+std::string format_double(double v)
+{
+    if (std::isnan(v))
+        return "nan";
+    if (std::isinf(v))
+        return v > 0 ? "inf" : "-inf";
+    char buffer[64];
+    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
+    return std::string(buffer, result.ptr);
+}
+
+Json seed_json(std::uint64_t seed)
+{
+    if (seed <= max_exact_json_integer)
+        return seed;
+    return std::to_string(seed);
+}
+
+void JsonReader::fail(const std::string& path, const std::string& message) const
+{
+    if (path.empty())
+        throw DocumentException(source_ + ": " + message);
+    throw DocumentException(source_ + ": " + path + ": " + message);
+}
+
+Json JsonReader::parse(const std::string& text) const
+{
+    try
+    {
+        return Json::parse(text);
+    }
+    catch (const nlohmann::json::parse_error& e)
+    {
+        // nlohmann reports a byte offset; people want line and column.
+        const std::size_t byte = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+        std::size_t line = 1, column = 1;
+        for (std::size_t i = 0; i < byte; ++i)
+        {
+            if (text[i] == '\n')
+            {
+                ++line;
+                column = 1;
+            }
+            else
+                ++column;
+        }
+        std::string detail = e.what();
+        if (const auto pos = detail.find("column "); pos != std::string::npos)
+            if (const auto colon = detail.find(": ", pos); colon != std::string::npos)
+                detail = detail.substr(colon + 2);
+        fail("", "not valid JSON at line " + std::to_string(line) + ", column " +
+                     std::to_string(column) + ": " + detail);
+    }
+    catch (const nlohmann::json::out_of_range& e)
+    {
+        fail("", std::string("a number too large to represent: ") + e.what());
+    }
+}
+
+void JsonReader::check_format(const Json& root, const char* format_name, int version,
+                              const char* what) const
+{
+    if (!root.is_object())
+        fail("", std::string("the top level must be a JSON object, got ") + describe(root));
+    const Json& format = required(root, "format", "");
+    if (!format.is_string() || format.get<std::string>() != format_name)
+        fail("format", std::string("must be \"") + format_name + "\" (not " + what + "?), got " +
+                           describe(format));
+    const Json& v = required(root, "version", "");
+    if (!v.is_number_integer())
+        fail("version", "must be an integer, got " + describe(v));
+    if (v.is_number_unsigned() && v.get<std::uint64_t>() > static_cast<std::uint64_t>(version))
+        fail("version", "needs a Hair Studio that reads version " + v.dump() + " (this one reads " +
+                            std::to_string(version) + ")");
+    if (v.get<std::int64_t>() < 1)
+        fail("version", "must be at least 1, got " + v.dump());
+}
+
+void JsonReader::expect_object(const Json& j, const std::string& path) const
+{
+    if (!j.is_object())
+        fail(path, "must be an object, got " + describe(j));
+}
+
+void JsonReader::expect_array(const Json& j, const std::string& path) const
+{
+    if (!j.is_array())
+        fail(path, "must be an array, got " + describe(j));
+}
+
+const Json& JsonReader::required(const Json& obj, const char* key, const std::string& path) const
+{
+    const auto it = obj.find(key);
+    if (it == obj.end())
+        fail(join(path, key), "missing required field");
+    return *it;
+}
+
+void JsonReader::reject_unknown_keys(const Json& obj, const std::string& path,
+                                     std::initializer_list<const char*> known) const
+{
+    for (const auto& [key, value] : obj.items())
+    {
+        if (std::find_if(known.begin(), known.end(), [&](const char* k) { return key == k; }) !=
+            known.end())
+            continue;
+        std::string list;
+        for (const char* k : known)
+            list += (list.empty() ? "" : ", ") + std::string(k);
+        fail(join(path, key), "unknown key (expected one of: " + list + ")");
+    }
+}
+
+std::string JsonReader::string_field(const Json& j, const std::string& path) const
+{
+    if (!j.is_string())
+        fail(path, "must be a string, got " + describe(j));
+    return j.get<std::string>();
+}
+
+std::string JsonReader::sha256_field(const Json& j, const std::string& path) const
+{
+    const std::string s = string_field(j, path);
+    const bool hex = std::all_of(s.begin(), s.end(), [](char c) {
+        return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+    });
+    if (s.size() != 64 || !hex)
+        fail(path, "must be 64 lowercase hex digits (a SHA-256), got " + describe(j));
+    return s;
+}
+
+double JsonReader::number(const Json& j, const std::string& path) const
+{
+    if (!j.is_number())
+        fail(path, "must be a number, got " + describe(j));
+    const double v = j.get<double>();
+    if (!std::isfinite(v))
+        fail(path, "must be a finite number, got " + describe(j));
+    return v;
+}
+
+int JsonReader::int_in(const Json& j, const std::string& path, int lo, int hi) const
+{
+    const std::string range =
+        "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!j.is_number_integer())
+        fail(path, range + ", got " + describe(j));
+    // Non-negative numbers parse as unsigned, negative ones as signed.
+    const bool out = j.is_number_unsigned()
+                         ? (j.get<std::uint64_t>() > static_cast<std::uint64_t>(hi) ||
+                            (lo > 0 && j.get<std::uint64_t>() < static_cast<std::uint64_t>(lo)))
+                         : (j.get<std::int64_t>() < lo || j.get<std::int64_t>() > hi);
+    if (out)
+        fail(path, range + ", got " + describe(j));
+    return j.get<int>();
+}
+
+std::uint64_t JsonReader::unsigned_in(const Json& j, const std::string& path, std::uint64_t lo,
+                                      std::uint64_t hi) const
+{
+    const std::string range =
+        "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!j.is_number_unsigned())
+        fail(path, range + ", got " + describe(j));
+    const auto v = j.get<std::uint64_t>();
+    if (v < lo || v > hi)
+        fail(path, range + ", got " + describe(j));
+    return v;
+}
+
+std::uint64_t JsonReader::seed(const Json& j, const std::string& path) const
+{
+    if (j.is_string())
+    {
+        const std::string s = j.get<std::string>();
+        std::uint64_t v = 0;
+        const auto result = std::from_chars(s.data(), s.data() + s.size(), v);
+        if (s.empty() || s[0] < '0' || s[0] > '9' || result.ec != std::errc() ||
+            result.ptr != s.data() + s.size())
+            fail(path, "must be a decimal integer in [0, 18446744073709551615], got " + describe(j));
+        return v;
+    }
+    if (j.is_number_unsigned() && j.get<std::uint64_t>() <= max_exact_json_integer)
+        return j.get<std::uint64_t>();
+    fail(path, "must be an integer in [0, 2^53-1] or a decimal string, got " + describe(j));
+}
+
+std::string JsonReader::join(const std::string& path, const std::string& key)
+{
+    return path.empty() ? key : path + "." + key;
+}
+
+std::string JsonReader::index(const std::string& path, std::size_t i)
+{
+    return path + "[" + std::to_string(i) + "]";
+}
+
+std::string JsonReader::describe(const Json& j)
+{
+    switch (j.type())
+    {
+    case Json::value_t::null:
+        return "null";
+    case Json::value_t::boolean:
+        return j.get<bool>() ? "true" : "false";
+    case Json::value_t::string: {
+        std::string s = j.get<std::string>();
+        if (s.size() > 40)
+            s = s.substr(0, 40) + "...";
+        return "the string " + Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
+    }
+    case Json::value_t::array:
+        return "an array";
+    case Json::value_t::object:
+        return "an object";
+    default:
+        return j.dump();
+    }
+}
+
+} // namespace hair::detail

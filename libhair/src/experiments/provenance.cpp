@@ -1,0 +1,788 @@
+#include "hair/experiments/provenance.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "hair/base/atomic_file.h"
+#include "hair/base/errors.h"
+#include "hair/analysis/hair_compare.h"
+#include "hair/analysis/hair_statistics.h"
+#include "hair/head/head.h"
+#include "base/json_reader.h"
+#include "experiments/provenance_json.h"
+
+namespace hair {
+
+namespace {
+
+using detail::Json;
+using detail::JsonReader;
+
+constexpr const char* hair_reference_prefix = "Hair Studio; provenance in sidecar .provenance.json, sha256:";
+constexpr std::size_t hair_reference_digits = 24;
+constexpr const char* obj_comment_prefix = "# hair-studio-provenance ";
+constexpr const char* usda_key = "string hairStudioProvenance = \"";
+
+constexpr std::array<std::pair<OutputKind, const char*>, 6> kind_names = {{
+    {OutputKind::Hair, "hair"},
+    {OutputKind::Keys, "keys"},
+    {OutputKind::Summary, "summary"},
+    {OutputKind::Statistics, "statistics"},
+    {OutputKind::SweepRow, "sweep_row"},
+    {OutputKind::Compare, "compare"},
+}};
+
+bool is_sha256(const std::string& s)
+{
+    return s.size() == 64 && std::all_of(s.begin(), s.end(), [](char c) {
+               return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'f');
+           });
+}
+
+[[noreturn]] void invalid(const std::string& field, const std::string& message)
+{
+    throw InvalidInputException("provenance record: " + field + ": " + message);
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+// One compared set of a compare record (inputs.a or inputs.b).
+void validate_compared_source(const ComparedSource& s, const std::string& field)
+{
+    if (s.kind != "hair" && s.kind != "style")
+        invalid(field + ".kind", "must be \"hair\" or \"style\", got \"" + s.kind + "\"");
+    if (s.path.empty())
+        invalid(field + ".path", "must not be empty");
+    if (!is_sha256(s.sha256))
+        invalid(field + ".sha256", "must be 64 lowercase hex digits");
+    if (s.kind == "style")
+    {
+        if (s.format != "style")
+            invalid(field + ".format", "must be \"style\" for a style");
+        if (!s.seed)
+            invalid(field + ".seed", "a style's set has the seed it was generated with");
+        if (!s.preview || !(*s.preview > 0.0 && *s.preview <= 1.0))
+            invalid(field + ".preview", "a style's set has a preview in (0, 1]");
+        if (s.file_units)
+            invalid(field + ".file_units", "must be null for a style");
+    }
+    else
+    {
+        if (s.format.empty())
+            invalid(field + ".format", "must name the hair file's format");
+        if (s.seed || s.preview)
+            invalid(field + (s.seed ? ".seed" : ".preview"), "must be null for a hair file");
+        if (s.file_units && !(s.file_units->cm_per_unit > 0.0 && finite(s.file_units->cm_per_unit)))
+            invalid(field + ".file_units.cm_per_unit", "must be finite and > 0");
+    }
+    const SimilarityTransform& t = s.transform;
+    if (!(t.scale > 0.0 && finite(t.scale)))
+        invalid(field + ".transform.scale", "must be finite and > 0");
+    if (!(finite(t.rotation.w) && finite(t.rotation.x) && finite(t.rotation.y) &&
+          finite(t.rotation.z) && finite(t.translation.x) && finite(t.translation.y) &&
+          finite(t.translation.z)))
+        invalid(field + ".transform", "must be finite");
+}
+
+} // namespace
+
+namespace detail {
+
+Json input_file_json(const InputFile& f)
+{
+    return {{"path", f.path}, {"sha256", f.sha256}};
+}
+
+Json inputs_json(const InputFile& style, const InputFile& head, const LengthUnit& units,
+                 const std::optional<InputFile>& scalp)
+{
+    Json inputs = Json::object();
+    inputs["style"] = input_file_json(style);
+    Json h = input_file_json(head);
+    h["units"] = {{"name", units.name}, {"cm_per_unit", units.cm_per_unit}};
+    inputs["head"] = std::move(h);
+    inputs["scalp"] = scalp ? input_file_json(*scalp) : Json(nullptr);
+    return inputs;
+}
+
+Json compared_source_json(const ComparedSource& s)
+{
+    const SimilarityTransform& t = s.transform;
+    return {{"kind", s.kind},
+            {"path", s.path},
+            {"sha256", s.sha256},
+            {"format", s.format},
+            {"seed", s.seed ? seed_json(*s.seed) : Json(nullptr)},
+            {"preview", s.preview ? Json(*s.preview) : Json(nullptr)},
+            {"file_units", s.file_units ? Json{{"name", s.file_units->name},
+                                               {"cm_per_unit", s.file_units->cm_per_unit}}
+                                        : Json(nullptr)},
+            {"transform",
+             {{"scale", t.scale},
+              {"rotation", {t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z}},
+              {"translation", {t.translation.x, t.translation.y, t.translation.z}}}}};
+}
+
+Json statistics_settings_json(const StatisticsSettings& s)
+{
+    return {{"bins", s.bins},
+            {"min_expected", s.min_expected},
+            {"off_scalp_tolerance_cm", s.off_scalp_tolerance_cm}};
+}
+
+InputFile read_input_file(const JsonReader& reader, const Json& j, const std::string& path,
+                          bool with_units)
+{
+    reader.expect_object(j, path);
+    if (with_units)
+        reader.reject_unknown_keys(j, path, {"path", "sha256", "units"});
+    else
+        reader.reject_unknown_keys(j, path, {"path", "sha256"});
+    InputFile f;
+    f.path = reader.string_field(reader.required(j, "path", path), JsonReader::join(path, "path"));
+    if (f.path.empty())
+        reader.fail(JsonReader::join(path, "path"), "must not be empty");
+    f.sha256 = reader.sha256_field(reader.required(j, "sha256", path), JsonReader::join(path, "sha256"));
+    return f;
+}
+
+LengthUnit read_units(const JsonReader& reader, const Json& j, const std::string& path)
+{
+    reader.expect_object(j, path);
+    reader.reject_unknown_keys(j, path, {"name", "cm_per_unit"});
+    const std::string name =
+        reader.string_field(reader.required(j, "name", path), JsonReader::join(path, "name"));
+    const double scale =
+        reader.number(reader.required(j, "cm_per_unit", path), JsonReader::join(path, "cm_per_unit"));
+    LengthUnit u;
+    try
+    {
+        u = make_length_unit(name, scale);
+    }
+    catch (const InvalidInputException& e)
+    {
+        reader.fail(path, e.what());
+    }
+    if (u.cm_per_unit != scale)
+        reader.fail(JsonReader::join(path, "cm_per_unit"),
+                    "must be " + format_double(u.cm_per_unit) + " for \"" + name + "\", got " +
+                        format_double(scale));
+    return u;
+}
+
+StatisticsSettings read_statistics_settings(const JsonReader& reader, const Json& j,
+                                            const std::string& path)
+{
+    using R = JsonReader;
+    reader.expect_object(j, path);
+    reader.reject_unknown_keys(j, path, {"bins", "min_expected", "off_scalp_tolerance_cm"});
+    StatisticsSettings s;
+    s.bins = reader.int_in(reader.required(j, "bins", path), R::join(path, "bins"), 1,
+                           max_histogram_bins);
+    s.min_expected =
+        reader.number(reader.required(j, "min_expected", path), R::join(path, "min_expected"));
+    if (!(s.min_expected > 0.0))
+        reader.fail(R::join(path, "min_expected"), "must be a number > 0");
+    s.off_scalp_tolerance_cm = reader.number(reader.required(j, "off_scalp_tolerance_cm", path),
+                                             R::join(path, "off_scalp_tolerance_cm"));
+    if (!(s.off_scalp_tolerance_cm >= 0.0))
+        reader.fail(R::join(path, "off_scalp_tolerance_cm"), "must be a number >= 0");
+    return s;
+}
+
+} // namespace detail
+
+namespace {
+
+Json record_json(const Provenance& r)
+{
+    validate_provenance(r);
+    Json inputs = detail::inputs_json(r.style, r.head, r.units, r.scalp);
+    if (r.compare)
+    {
+        inputs["style"] = nullptr;
+        inputs["a"] = detail::compared_source_json(r.compare->a);
+        inputs["b"] = detail::compared_source_json(r.compare->b);
+    }
+
+    Json parameters = Json::object();
+    parameters["preview"] = r.compare ? Json(nullptr) : Json(r.preview);
+    parameters["statistics"] = r.statistics ? detail::statistics_settings_json(*r.statistics) : Json(nullptr);
+    if (r.sweep)
+    {
+        Json settings = Json::array();
+        for (const ParameterSetting& s : r.sweep->settings)
+            settings.push_back({{"wisp", s.target.wisp ? Json(*s.target.wisp) : Json("all")},
+                                {"parameter", to_string(s.target.parameter)},
+                                {"value", s.value}});
+        parameters["sweep"] = {{"run", r.sweep->run}, {"runs", r.sweep->runs},
+                               {"settings", std::move(settings)}};
+    }
+    else
+        parameters["sweep"] = nullptr;
+    // Records of other outputs keep the layout they had before compare records existed.
+    if (r.compare)
+        parameters["compare"] = {{"samples", r.compare->samples},
+                                 {"off_scalp_tolerance_cm", r.compare->off_scalp_tolerance_cm}};
+
+    Json j = Json::object();
+    j["format"] = Provenance::format_name;
+    j["version"] = Provenance::format_version;
+    j["program"] = {{"name", r.program.name},
+                    {"version", r.program.version},
+                    {"git_commit", r.program.git_commit}};
+    j["command"] = r.command;
+    j["output"] = {{"kind", to_string(r.output)}, {"format", r.output_format}};
+    j["inputs"] = std::move(inputs);
+    if (r.compare)
+        j["seeds"] = nullptr;  // each style set has its own (inputs.a.seed, inputs.b.seed)
+    else
+        j["seeds"] = {{"style", detail::seed_json(r.style_seed)},
+                      {"override", r.seed_override ? detail::seed_json(*r.seed_override) : Json(nullptr)}};
+    j["parameters"] = std::move(parameters);
+    j["threads"] = r.threads;
+    return j;
+}
+
+class RecordReader : public JsonReader
+{
+public:
+    using JsonReader::JsonReader;
+
+    Provenance read(const Json& root) const
+    {
+        check_format(root, Provenance::format_name, Provenance::format_version,
+                     "a Hair Studio provenance record");
+        reject_unknown_keys(root, "", {"format", "version", "program", "command", "output", "inputs",
+                                       "seeds", "parameters", "threads"});
+        Provenance r;
+
+        const Json& program = required(root, "program", "");
+        expect_object(program, "program");
+        reject_unknown_keys(program, "program", {"name", "version", "git_commit"});
+        r.program.name = string_field(required(program, "name", "program"), "program.name");
+        r.program.version = string_field(required(program, "version", "program"), "program.version");
+        r.program.git_commit =
+            string_field(required(program, "git_commit", "program"), "program.git_commit");
+
+        const Json& command = required(root, "command", "");
+        expect_array(command, "command");
+        if (command.empty())
+            fail("command", "must name at least the subcommand");
+        for (std::size_t i = 0; i < command.size(); ++i)
+            r.command.push_back(string_field(command[i], index("command", i)));
+
+        const Json& output = required(root, "output", "");
+        expect_object(output, "output");
+        reject_unknown_keys(output, "output", {"kind", "format"});
+        const Json& kind = required(output, "kind", "output");
+        const std::string kind_name = string_field(kind, "output.kind");
+        const auto k = std::find_if(kind_names.begin(), kind_names.end(),
+                                    [&](const auto& p) { return kind_name == p.second; });
+        if (k == kind_names.end())
+            fail("output.kind", "must be \"hair\", \"keys\", \"summary\", \"statistics\", "
+                                "\"sweep_row\" or \"compare\", got " + describe(kind));
+        r.output = k->first;
+        const Json& format = required(output, "format", "output");
+        r.output_format = string_field(format, "output.format");
+        if (!output_format_allowed(r.output, r.output_format))
+            fail("output.format", "is not a format of a " + kind_name + " output, got " + describe(format));
+
+        const bool compare = r.output == OutputKind::Compare;
+        const Json& inputs = required(root, "inputs", "");
+        expect_object(inputs, "inputs");
+        if (compare)
+            reject_unknown_keys(inputs, "inputs", {"style", "head", "scalp", "a", "b"});
+        else
+            reject_unknown_keys(inputs, "inputs", {"style", "head", "scalp"});
+        const Json& style = required(inputs, "style", "inputs");
+        if (compare)
+        {
+            if (!style.is_null())
+                fail("inputs.style", "must be null for a compare output (its sets are inputs.a "
+                                     "and inputs.b)");
+            r.compare = CompareSettings{};
+            r.compare->a = compared_source(required(inputs, "a", "inputs"), "inputs.a");
+            r.compare->b = compared_source(required(inputs, "b", "inputs"), "inputs.b");
+        }
+        else
+            r.style = detail::read_input_file(*this, style, "inputs.style", false);
+        const Json& head = required(inputs, "head", "inputs");
+        r.head = detail::read_input_file(*this, head, "inputs.head", true);
+        r.units = detail::read_units(*this, required(head, "units", "inputs.head"), "inputs.head.units");
+        const Json& scalp = required(inputs, "scalp", "inputs");
+        if (!scalp.is_null())
+            r.scalp = detail::read_input_file(*this, scalp, "inputs.scalp", false);
+
+        const Json& seeds = required(root, "seeds", "");
+        if (compare)
+        {
+            if (!seeds.is_null())
+                fail("seeds", "must be null for a compare output (a style set has its seed)");
+        }
+        else
+        {
+            expect_object(seeds, "seeds");
+            reject_unknown_keys(seeds, "seeds", {"style", "override"});
+            r.style_seed = seed(required(seeds, "style", "seeds"), "seeds.style");
+            const Json& override_seed = required(seeds, "override", "seeds");
+            if (!override_seed.is_null())
+                r.seed_override = seed(override_seed, "seeds.override");
+        }
+
+        const Json& parameters = required(root, "parameters", "");
+        expect_object(parameters, "parameters");
+        if (compare)
+            reject_unknown_keys(parameters, "parameters", {"preview", "statistics", "sweep", "compare"});
+        else
+            reject_unknown_keys(parameters, "parameters", {"preview", "statistics", "sweep"});
+        const Json& preview = required(parameters, "preview", "parameters");
+        if (compare)
+        {
+            if (!preview.is_null())
+                fail("parameters.preview", "must be null for a compare output (a style set has its "
+                                           "preview)");
+            const Json& c = required(parameters, "compare", "parameters");
+            expect_object(c, "parameters.compare");
+            reject_unknown_keys(c, "parameters.compare", {"samples", "off_scalp_tolerance_cm"});
+            r.compare->samples = int_in(required(c, "samples", "parameters.compare"),
+                                        "parameters.compare.samples", min_compare_samples,
+                                        max_compare_samples);
+            r.compare->off_scalp_tolerance_cm =
+                number(required(c, "off_scalp_tolerance_cm", "parameters.compare"),
+                       "parameters.compare.off_scalp_tolerance_cm");
+            if (!(r.compare->off_scalp_tolerance_cm >= 0.0))
+                fail("parameters.compare.off_scalp_tolerance_cm", "must be a number >= 0");
+        }
+        else
+        {
+            r.preview = number(preview, "parameters.preview");
+            if (!(r.preview > 0.0 && r.preview <= 1.0))
+                fail("parameters.preview", "must be a number in (0, 1], got " + detail::format_double(r.preview));
+        }
+        const Json& statistics = required(parameters, "statistics", "parameters");
+        if (!statistics.is_null())
+            r.statistics = detail::read_statistics_settings(*this, statistics, "parameters.statistics");
+        const Json& sweep = required(parameters, "sweep", "parameters");
+        if (!sweep.is_null())
+            r.sweep = sweep_settings(sweep, "parameters.sweep");
+
+        r.threads = int_in(required(root, "threads", ""), "threads", 0, 1 << 20);
+
+        try
+        {
+            validate_provenance(r);
+        }
+        catch (const InvalidInputException& e)
+        {
+            fail("", e.what());
+        }
+        return r;
+    }
+
+private:
+    ComparedSource compared_source(const Json& j, const std::string& path) const
+    {
+        expect_object(j, path);
+        reject_unknown_keys(j, path, {"kind", "path", "sha256", "format", "seed", "preview",
+                                      "file_units", "transform"});
+        ComparedSource s;
+        const Json& kind = required(j, "kind", path);
+        s.kind = string_field(kind, join(path, "kind"));
+        if (s.kind != "hair" && s.kind != "style")
+            fail(join(path, "kind"), "must be \"hair\" or \"style\", got " + describe(kind));
+        s.path = string_field(required(j, "path", path), join(path, "path"));
+        if (s.path.empty())
+            fail(join(path, "path"), "must not be empty");
+        s.sha256 = sha256_field(required(j, "sha256", path), join(path, "sha256"));
+        s.format = string_field(required(j, "format", path), join(path, "format"));
+        if (const Json& v = required(j, "seed", path); !v.is_null())
+            s.seed = seed(v, join(path, "seed"));
+        if (const Json& v = required(j, "preview", path); !v.is_null())
+            s.preview = number(v, join(path, "preview"));
+        if (const Json& v = required(j, "file_units", path); !v.is_null())
+            s.file_units = detail::read_units(*this, v, join(path, "file_units"));
+        const std::string tp = join(path, "transform");
+        const Json& t = required(j, "transform", path);
+        expect_object(t, tp);
+        reject_unknown_keys(t, tp, {"scale", "rotation", "translation"});
+        s.transform.scale = number(required(t, "scale", tp), join(tp, "scale"));
+        const auto numbers = [&](const char* key, std::size_t n) {
+            const std::string p = join(tp, key);
+            const Json& a = required(t, key, tp);
+            expect_array(a, p);
+            if (a.size() != n)
+                fail(p, "must have " + std::to_string(n) + " numbers, got " + std::to_string(a.size()));
+            std::vector<double> v;
+            for (std::size_t i = 0; i < n; ++i)
+                v.push_back(number(a[i], index(p, i)));
+            return v;
+        };
+        const std::vector<double> q = numbers("rotation", 4);
+        s.transform.rotation = glm::dquat(q[0], q[1], q[2], q[3]);
+        const std::vector<double> x = numbers("translation", 3);
+        s.transform.translation = glm::dvec3(x[0], x[1], x[2]);
+        return s;
+    }
+
+    SweepRunSettings sweep_settings(const Json& j, const std::string& path) const
+    {
+        expect_object(j, path);
+        reject_unknown_keys(j, path, {"run", "runs", "settings"});
+        SweepRunSettings s;
+        s.runs = unsigned_in(required(j, "runs", path), join(path, "runs"), 1, max_sweep_runs);
+        s.run = unsigned_in(required(j, "run", path), join(path, "run"), 0, s.runs - 1);
+        const std::string settings_path = join(path, "settings");
+        const Json& settings = required(j, "settings", path);
+        expect_array(settings, settings_path);
+        for (std::size_t i = 0; i < settings.size(); ++i)
+        {
+            const std::string p = index(settings_path, i);
+            const Json& e = settings[i];
+            expect_object(e, p);
+            reject_unknown_keys(e, p, {"wisp", "parameter", "value"});
+            ParameterSetting setting;
+            const Json& wisp = required(e, "wisp", p);
+            if (wisp.is_string() && wisp.get<std::string>() == "all")
+                setting.target.wisp = std::nullopt;
+            else if (wisp.is_number_unsigned() && wisp.get<std::uint64_t>() <= UINT32_MAX)
+                setting.target.wisp = static_cast<std::uint32_t>(wisp.get<std::uint64_t>());
+            else
+                fail(join(p, "wisp"), "must be a wisp id or \"all\", got " + describe(wisp));
+            const Json& parameter = required(e, "parameter", p);
+            const std::optional<SweepParameter> sp =
+                sweep_parameter_from_string(string_field(parameter, join(p, "parameter")));
+            if (!sp)
+                fail(join(p, "parameter"), "must be a numeric wisp parameter (density, length_sd, "
+                                           "max_offset, offset_growth, shape_variation, "
+                                           "samples_per_segment), got " + describe(parameter));
+            setting.target.parameter = *sp;
+            setting.value = number(required(e, "value", p), join(p, "value"));
+            s.settings.push_back(setting);
+        }
+        return s;
+    }
+};
+
+std::string read_file(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw IOException(path + ": cannot open for reading");
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad())
+        throw IOException(path + ": error while reading");
+    return text.str();
+}
+
+std::string lower_extension(const std::string& path)
+{
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return ext;
+}
+
+bool is_sidecar_name(const std::string& path)
+{
+    static const std::string suffix = ".provenance.json";
+    return path.size() > suffix.size() &&
+           path.compare(path.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+Provenance read_sidecar(const std::string& output_path)
+{
+    const std::string sidecar = provenance_sidecar_path(output_path);
+    if (!std::filesystem::exists(sidecar))
+        throw IOException(output_path + ": holds no provenance record and has no sidecar " + sidecar);
+    return parse_provenance(read_file(sidecar), sidecar);
+}
+
+// The record in a USDA file's customLayerData (written by write_usda_curves), unescaped.
+Provenance read_usda(const std::string& path)
+{
+    const std::string text = read_file(path);
+    // The layer metadata comes before the first prim.
+    const std::size_t end = std::min(text.find("\ndef "), text.size());
+    const std::size_t at = text.find(usda_key);
+    if (at == std::string::npos || at > end)
+        throw IOException(path + ": holds no provenance record (no hairStudioProvenance in the "
+                                 "layer's customLayerData)");
+    std::string json;
+    for (std::size_t i = at + std::strlen(usda_key); i < text.size(); ++i)
+    {
+        const char c = text[i];
+        if (c == '"')
+            return parse_provenance(json, path + " (customLayerData)");
+        if (c == '\\' && i + 1 < text.size())
+            json += text[++i];
+        else if (c == '\n')
+            break;
+        else
+            json += c;
+    }
+    throw IOException(path + ": the hairStudioProvenance string is not terminated");
+}
+
+Provenance read_obj(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw IOException(path + ": cannot open for reading");
+    std::string line;
+    const std::size_t prefix = std::strlen(obj_comment_prefix);
+    // The record is in the comments at the top, before the first vertex.
+    while (std::getline(in, line) && !line.empty() && line[0] == '#')
+        if (line.compare(0, prefix, obj_comment_prefix) == 0)
+            return parse_provenance(line.substr(prefix), path + " (provenance comment)");
+    throw IOException(path + ": holds no provenance record (no '" +
+                      std::string(obj_comment_prefix, prefix - 1) + "' comment at the top)");
+}
+
+Provenance read_hair(const std::string& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw IOException(path + ": cannot open for reading");
+    std::array<char, 128> header{};
+    in.read(header.data(), header.size());
+    if (in.gcount() != static_cast<std::streamsize>(header.size()) || std::memcmp(header.data(), "HAIR", 4) != 0)
+        throw IOException(path + ": not a HAIR file (no 128-byte header starting with \"HAIR\")");
+    const char* field = header.data() + 40;  // the 88-byte info field, NUL-terminated
+    const std::string info(field, std::find(field, field + 88, '\0'));
+    const std::size_t prefix = std::strlen(hair_reference_prefix);
+    if (info.compare(0, prefix, hair_reference_prefix) != 0 ||
+        info.size() != prefix + hair_reference_digits)
+        throw IOException(path + ": holds no provenance reference (its info field is \"" + info + "\")");
+    const std::string sidecar = provenance_sidecar_path(path);
+    if (!std::filesystem::exists(sidecar))
+        throw IOException(path + ": its provenance sidecar " + sidecar + " is missing");
+    const std::string bytes = read_file(sidecar);
+    const std::string hash = sha256_hex(bytes);
+    if (hash.compare(0, hair_reference_digits, info, prefix, hair_reference_digits) != 0)
+        throw IOException(sidecar + ": is not the sidecar of " + path + " (its SHA-256 starts " +
+                          hash.substr(0, hair_reference_digits) + ", the HAIR file's info field names " +
+                          info.substr(prefix) + ")");
+    return parse_provenance(bytes, sidecar);
+}
+
+} // namespace
+
+const char* to_string(OutputKind kind)
+{
+    for (const auto& [k, name] : kind_names)
+        if (k == kind)
+            return name;
+    return "unknown";
+}
+
+bool output_format_allowed(OutputKind kind, const std::string& format)
+{
+    switch (kind)
+    {
+    case OutputKind::Hair:
+    case OutputKind::Keys:
+        return format == "hair" || format == "obj" || format == "usda";
+    case OutputKind::Summary:
+    case OutputKind::Statistics:
+        return format == "json" || format == "csv";
+    case OutputKind::SweepRow:
+        return format == "csv";
+    case OutputKind::Compare:
+        return format == "json" || format == "csv";
+    }
+    return false;
+}
+
+void validate_provenance(const Provenance& r)
+{
+    if (r.command.empty())
+        invalid("command", "must name at least the subcommand");
+    if (!output_format_allowed(r.output, r.output_format))
+        invalid("output.format", "\"" + r.output_format + "\" is not a format of a " +
+                                     to_string(r.output) + " output");
+    const bool compare = r.output == OutputKind::Compare;
+    if (compare != r.compare.has_value())
+        invalid("parameters.compare", compare ? "is required for a compare output"
+                                              : "must be absent for a " +
+                                                    std::string(to_string(r.output)) + " output");
+    if (compare)
+    {
+        if (!r.style.path.empty() || !r.style.sha256.empty())
+            invalid("inputs.style", "must be empty for a compare output (its sets are inputs.a and "
+                                    "inputs.b)");
+        if (r.seed_override || r.style_seed != 0)
+            invalid("seeds", "must be empty for a compare output (a style set has its seed)");
+        if (r.preview != 1.0)
+            invalid("parameters.preview", "must be 1 for a compare output (a style set has its "
+                                          "preview)");
+        validate_compared_source(r.compare->a, "inputs.a");
+        validate_compared_source(r.compare->b, "inputs.b");
+        if (r.compare->samples < min_compare_samples || r.compare->samples > max_compare_samples)
+            invalid("parameters.compare.samples", "must be in [" + std::to_string(min_compare_samples) +
+                                                      ", " + std::to_string(max_compare_samples) + "]");
+        if (!(r.compare->off_scalp_tolerance_cm >= 0.0 && finite(r.compare->off_scalp_tolerance_cm)))
+            invalid("parameters.compare.off_scalp_tolerance_cm", "must be finite and >= 0");
+    }
+    else
+    {
+        if (r.style.path.empty())
+            invalid("inputs.style.path", "must not be empty");
+        if (!is_sha256(r.style.sha256))
+            invalid("inputs.style.sha256", "must be 64 lowercase hex digits");
+    }
+    if (r.head.path.empty())
+        invalid("inputs.head.path", "must not be empty");
+    if (!is_sha256(r.head.sha256))
+        invalid("inputs.head.sha256", "must be 64 lowercase hex digits");
+    if (r.scalp && (r.scalp->path.empty() || !is_sha256(r.scalp->sha256)))
+        invalid("inputs.scalp", "must have a path and 64 lowercase hex digits");
+    if (!(r.units.cm_per_unit > 0.0 && std::isfinite(r.units.cm_per_unit)))
+        invalid("inputs.head.units.cm_per_unit", "must be finite and > 0");
+    if (!(r.preview > 0.0 && r.preview <= 1.0))
+        invalid("parameters.preview", "must be in (0, 1]");
+    const bool measured = r.output == OutputKind::Statistics || r.output == OutputKind::SweepRow;
+    if (measured != r.statistics.has_value())
+        invalid("parameters.statistics", measured ? "is required for a statistics or sweep_row output"
+                                                  : "must be null for a " +
+                                                        std::string(to_string(r.output)) + " output");
+    if (r.statistics)
+    {
+        const StatisticsSettings& s = *r.statistics;
+        if (s.bins < 1 || s.bins > max_histogram_bins)
+            invalid("parameters.statistics.bins", "must be in [1, " + std::to_string(max_histogram_bins) + "]");
+        if (!(s.min_expected > 0.0 && std::isfinite(s.min_expected)))
+            invalid("parameters.statistics.min_expected", "must be finite and > 0");
+        if (!(s.off_scalp_tolerance_cm >= 0.0 && std::isfinite(s.off_scalp_tolerance_cm)))
+            invalid("parameters.statistics.off_scalp_tolerance_cm", "must be finite and >= 0");
+    }
+    if (r.output == OutputKind::SweepRow && !r.sweep)
+        invalid("parameters.sweep", "is required for a sweep_row output");
+    if (r.sweep && (r.sweep->runs < 1 || r.sweep->run >= r.sweep->runs))
+        invalid("parameters.sweep.run", "must be below parameters.sweep.runs");
+    if (r.sweep && !r.seed_override)
+        invalid("seeds.override", "a sweep run always has its seed");
+    if (r.threads < 0)
+        invalid("threads", "must be >= 0");
+}
+
+Provenance statistics_provenance(const ProgramInfo& program, const InputFile& style,
+                                 const InputFile& head, const LengthUnit& units,
+                                 const std::optional<InputFile>& scalp, std::uint64_t style_seed,
+                                 std::optional<std::uint64_t> seed,
+                                 const StatisticsSettings& settings, int threads,
+                                 const std::string& out)
+{
+    namespace fs = std::filesystem;
+    Provenance p;
+    p.program = program;
+    p.style = {fs::path(style.path).lexically_normal().string(), style.sha256};
+    p.head = {fs::path(head.path).lexically_normal().string(), head.sha256};
+    p.units = units;
+    if (scalp)
+        p.scalp = InputFile{fs::path(scalp->path).lexically_normal().string(), scalp->sha256};
+    p.style_seed = style_seed;
+    p.seed_override = seed;
+    p.statistics = settings;
+    p.threads = threads;
+    p.output = OutputKind::Statistics;
+    p.output_format = lower_extension(out);
+    if (!p.output_format.empty())
+        p.output_format.erase(0, 1);
+    p.command = {"stats", "--style", p.style.path, "--head", p.head.path, "--units", units.name};
+    if (units.name == "unitless")
+        p.command.insert(p.command.end(), {"--scale", detail::format_double(units.cm_per_unit)});
+    if (p.scalp)
+        p.command.insert(p.command.end(), {"--scalp", p.scalp->path});
+    p.command.insert(p.command.end(), {"--out", fs::path(out).lexically_normal().string(), "--bins",
+                                       std::to_string(settings.bins)});
+    if (seed)
+        p.command.insert(p.command.end(), {"--seed", std::to_string(*seed)});
+    p.command.insert(p.command.end(), {"--threads", std::to_string(threads)});
+    validate_provenance(p);
+    return p;
+}
+
+std::string serialize_provenance(const Provenance& record)
+{
+    return detail::pretty_json(record_json(record)) + "\n";
+}
+
+std::string provenance_json_line(const Provenance& record)
+{
+    return record_json(record).dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+Provenance parse_provenance(const std::string& json_text, const std::string& source)
+{
+    const RecordReader reader(source);
+    return reader.read(reader.parse(json_text));
+}
+
+std::string provenance_sidecar_path(const std::string& output_path)
+{
+    return output_path + ".provenance.json";
+}
+
+void write_provenance_sidecar(const std::string& output_path, const Provenance& record)
+{
+    write_file_atomically(provenance_sidecar_path(output_path), serialize_provenance(record));
+}
+
+std::string hair_info_provenance_reference(const Provenance& record)
+{
+    return hair_reference_prefix + sha256_hex(serialize_provenance(record)).substr(0, hair_reference_digits);
+}
+
+Provenance read_provenance(const std::string& path)
+{
+    const std::string ext = lower_extension(path);
+    if (is_sidecar_name(path))
+        return parse_provenance(read_file(path), path);
+    if (ext == ".json")
+    {
+        const std::string text = read_file(path);
+        const JsonReader reader(path);
+        const Json root = reader.parse(text);
+        if (root.is_object())
+        {
+            const auto format = root.find("format");
+            if (format != root.end() && format->is_string() &&
+                format->get<std::string>() == Provenance::format_name)
+                return RecordReader(path).read(root);
+            if (const auto it = root.find("provenance"); it != root.end())
+                return RecordReader(path + " (\"provenance\")").read(*it);
+        }
+        throw IOException(path + ": holds no provenance record (neither a record nor a JSON output "
+                                 "with a \"provenance\" object)");
+    }
+    if (ext == ".obj")
+        return read_obj(path);
+    if (ext == ".usda")
+        return read_usda(path);
+    if (ext == ".hair")
+        return read_hair(path);
+    if (ext == ".csv")
+        return read_sidecar(path);
+    throw IOException(path + ": unknown kind of file (expected a .provenance.json record, or a "
+                             ".json, .csv, .obj, .usda or .hair output)");
+}
+
+void check_input_file(const InputFile& recorded, const std::string& path, const std::string& what)
+{
+    const std::string actual = sha256_file(path);
+    if (actual != recorded.sha256)
+        throw InvalidInputException(what + " file " + path + " has SHA-256 " + actual +
+                                    " but the record was made from one with SHA-256 " +
+                                    recorded.sha256 +
+                                    (path == recorded.path ? "" : " (recorded path " + recorded.path + ")"));
+}
+
+} // namespace hair

@@ -1,0 +1,795 @@
+#include "hair/generation/wisp_generator.h"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <glm/geometric.hpp>
+#include <tbb/blocked_range.h>
+#include <tbb/concurrent_queue.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_pipeline.h>
+#include <tbb/task_arena.h>
+
+#include "hair/base/errors.h"
+#include "hair/base/random.h"
+#include "hair/geometry/root_sampling.h"
+
+namespace hair {
+
+namespace {
+
+std::string wisp_label(const Wisp& w)
+{
+    return "wisp " + std::to_string(w.id) + (w.name.empty() ? "" : " \"" + w.name + "\"");
+}
+
+// Everything about one wisp that all its members share, laid out for the member loop: float
+// structure-of-arrays per key sample so that the loop vectorises.
+struct WispPlan
+{
+    const Wisp* wisp{nullptr};
+    WispStreams streams;
+    KeyStrand key;
+    std::vector<std::uint32_t> triangles;
+    std::unique_ptr<TriangleSampler> sampler;
+    std::vector<RootSample> blue_roots;
+    std::uint32_t full{0};       // strands of the whole wisp
+    std::uint32_t count{0};      // strands generated (after strand_fraction)
+    std::uint32_t first_strand{0};
+    double area{0.0};
+
+    // Per sample i: key position, frame, ramp a_i = min(u_i, 1), growth b_i = max(u_i - 1, 0).
+    std::vector<float> kx, ky, kz, tx, ty, tz, nx, ny, nz, bx, by, bz, ramp, growth;
+    // Shape variation: per sample, 4 control point indices and uniform Catmull-Rom weights with
+    // the phantom points folded in.
+    std::vector<std::array<std::uint32_t, 4>> basis_index;
+    std::vector<std::array<float, 4>> basis_weight;
+};
+
+// Per-member draws.
+struct MemberDraw
+{
+    float dx, dy, dz;     // root - key root
+    float o[3];           // initial offset in (tangent, normal, binormal) coordinates
+    float d[3];           // its direction (unit)
+};
+
+void fill_basis(WispPlan& plan, std::size_t n_cp)
+{
+    const std::size_t samples = plan.key.curve.positions.size();
+    plan.basis_index.resize(samples);
+    plan.basis_weight.resize(samples);
+    for (std::size_t i = 0; i < samples; ++i)
+    {
+        const double u = plan.key.curve.parameter[i];
+        std::size_t s = std::min(static_cast<std::size_t>(u), n_cp - 2);
+        const double t = u - static_cast<double>(s);
+        const double t2 = t * t, t3 = t2 * t;
+        // Uniform Catmull-Rom basis for P(s-1), P(s), P(s+1), P(s+2).
+        double b[4] = {0.5 * (-t + 2 * t2 - t3), 0.5 * (2 - 5 * t2 + 3 * t3),
+                       0.5 * (t + 4 * t2 - 3 * t3), 0.5 * (-t2 + t3)};
+        std::array<std::int64_t, 4> idx = {static_cast<std::int64_t>(s) - 1,
+                                           static_cast<std::int64_t>(s),
+                                           static_cast<std::int64_t>(s) + 1,
+                                           static_cast<std::int64_t>(s) + 2};
+        std::array<double, 4> w = {0, 0, 0, 0};
+        std::array<std::uint32_t, 4> id = {0, 0, 0, 0};
+        const auto last = static_cast<std::int64_t>(n_cp) - 1;
+        auto add = [&](std::int64_t cp, double weight) {
+            for (int k = 0; k < 4; ++k)
+                if (id[k] == cp && w[k] != 0.0)
+                {
+                    w[k] += weight;
+                    return;
+                }
+            for (int k = 0; k < 4; ++k)
+                if (w[k] == 0.0)
+                {
+                    id[k] = static_cast<std::uint32_t>(cp);
+                    w[k] = weight;
+                    return;
+                }
+        };
+        for (int k = 0; k < 4; ++k)
+        {
+            if (b[k] == 0.0)
+                continue;
+            if (idx[k] < 0)
+            { // phantom 2 P0 - P1
+                add(0, 2 * b[k]);
+                add(1, -b[k]);
+            }
+            else if (idx[k] > last)
+            { // phantom 2 P(n-1) - P(n-2)
+                add(last, 2 * b[k]);
+                add(last - 1, -b[k]);
+            }
+            else
+                add(idx[k], b[k]);
+        }
+        plan.basis_index[i] = id;
+        for (int k = 0; k < 4; ++k)
+            plan.basis_weight[i][k] = static_cast<float>(w[k]);
+    }
+}
+
+// The part of a plan that allocates nothing in proportion to the wisp's strands: its key strand,
+// its triangle sampler and its strand counts, from which the memory budget is checked.
+void plan_counts(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64_t style_seed,
+                 double strand_fraction)
+{
+    plan.wisp = &wisp;
+    plan.streams = WispStreams{style_seed, wisp.id, wisp.seed};
+    plan.key = build_key_strand(wisp, head);
+    try
+    {
+        plan.sampler = std::make_unique<TriangleSampler>(head.mesh(), wisp.triangles);
+    }
+    catch (const InvalidInputException& e)
+    {
+        throw InvalidInputException(wisp_label(wisp) + ": " + e.what());
+    }
+    plan.area = plan.sampler->total_area();
+    plan.full = wisp_strand_count(wisp, head, style_seed);
+    plan.count = static_cast<std::uint32_t>(
+        std::ceil(static_cast<double>(plan.full) * std::clamp(strand_fraction, 0.0, 1.0)));
+}
+
+// The rest, once the budget allows it: blue-noise roots and the member loop's key layout.
+void finish_plan(WispPlan& plan)
+{
+    const Wisp& wisp = *plan.wisp;
+    if (wisp.params.root_sampling == RootSampling::BlueNoise)
+    {
+        plan.blue_roots = sample_blue_noise(*plan.sampler, plan.full, plan.streams);
+        plan.blue_roots.resize(plan.count);
+    }
+
+    const SampledCurve& c = plan.key.curve;
+    const std::size_t n = c.positions.size();
+    for (auto* v : {&plan.kx, &plan.ky, &plan.kz, &plan.tx, &plan.ty, &plan.tz, &plan.nx, &plan.ny,
+                    &plan.nz, &plan.bx, &plan.by, &plan.bz, &plan.ramp, &plan.growth})
+        v->resize(n);
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        const Frame& f = plan.key.frames[i];
+        plan.kx[i] = static_cast<float>(c.positions[i].x);
+        plan.ky[i] = static_cast<float>(c.positions[i].y);
+        plan.kz[i] = static_cast<float>(c.positions[i].z);
+        plan.tx[i] = static_cast<float>(f.tangent.x);
+        plan.ty[i] = static_cast<float>(f.tangent.y);
+        plan.tz[i] = static_cast<float>(f.tangent.z);
+        plan.nx[i] = static_cast<float>(f.normal.x);
+        plan.ny[i] = static_cast<float>(f.normal.y);
+        plan.nz[i] = static_cast<float>(f.normal.z);
+        plan.bx[i] = static_cast<float>(f.binormal.x);
+        plan.by[i] = static_cast<float>(f.binormal.y);
+        plan.bz[i] = static_cast<float>(f.binormal.z);
+        plan.ramp[i] = static_cast<float>(std::min(c.parameter[i], 1.0));
+        plan.growth[i] = static_cast<float>(std::max(c.parameter[i] - 1.0, 0.0));
+    }
+    if (wisp.params.shape_variation > 0.0)
+        fill_basis(plan, wisp.control_points.size());
+}
+
+// Writes the first `n` points of member `m` (no cut) as three coordinate arrays: key sample +
+// root shift + offset in the key's frame (+ shape jitter). Separate arrays let the loop vectorise;
+// the output's interleaved xyz is written when finished chunks are copied.
+void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, std::size_t n,
+                   float* __restrict x, float* __restrict y, float* __restrict z)
+{
+    const float g = static_cast<float>(plan.wisp->params.offset_growth);
+    const float* kx = plan.kx.data(); const float* ky = plan.ky.data(); const float* kz = plan.kz.data();
+    const float* tx = plan.tx.data(); const float* ty = plan.ty.data(); const float* tz = plan.tz.data();
+    const float* nx = plan.nx.data(); const float* ny = plan.ny.data(); const float* nz = plan.nz.data();
+    const float* bx = plan.bx.data(); const float* by = plan.by.data(); const float* bz = plan.bz.data();
+    const float* ra = plan.ramp.data(); const float* gr = plan.growth.data();
+    const float o0 = m.o[0], o1 = m.o[1], o2 = m.o[2];
+    const float d0 = g * m.d[0], d1 = g * m.d[1], d2 = g * m.d[2];
+    const float dx = m.dx, dy = m.dy, dz = m.dz;
+    for (std::size_t i = 0; i < n; ++i)
+    {
+        // offset = ramp * o + growth * g * d, expressed in the frame (t, n, b) at sample i.
+        const float a = ra[i], b = gr[i];
+        const float c0 = a * o0 + b * d0, c1 = a * o1 + b * d1, c2 = a * o2 + b * d2;
+        x[i] = kx[i] + dx + (c0 * tx[i] + c1 * nx[i] + c2 * bx[i]);
+        y[i] = ky[i] + dy + (c0 * ty[i] + c1 * ny[i] + c2 * by[i]);
+        z[i] = kz[i] + dz + (c0 * tz[i] + c1 * nz[i] + c2 * bz[i]);
+    }
+    if (plan.wisp->params.shape_variation > 0.0)
+    {
+        // Jitter of each control point after the root, from a stream of its own so that turning
+        // variation on changes no other draw.
+        const std::size_t ncp = plan.wisp->control_points.size();
+        Random rng = plan.streams.stream(StreamDomain::ShapeVariation, s);
+        std::vector<glm::vec3> jitter(ncp, glm::vec3(0.0f));
+        for (std::size_t k = 1; k < ncp; ++k)
+            jitter[k] = glm::vec3(plan.wisp->params.shape_variation * rng.in_unit_ball());
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            glm::vec3 j(0.0f);
+            for (int k = 0; k < 4; ++k)
+                j += plan.basis_weight[i][k] * jitter[plan.basis_index[i][k]];
+            x[i] += j.x;
+            y[i] += j.y;
+            z[i] += j.z;
+        }
+    }
+}
+
+// The root of member `s`: the first draw of its stream, unless blue-noise roots were made for
+// the whole wisp beforehand. member_roots() replays exactly this.
+RootSample draw_root(const TriangleSampler& sampler, const std::vector<RootSample>& blue_roots,
+                     Random& rng, std::uint32_t s)
+{
+    return blue_roots.empty() ? sampler.sample(rng) : blue_roots[s];
+}
+
+// Member `s` of a wisp, written to `out` (room for the key's sample count): draws its root,
+// length and offset, computes its points, and ends it where its own polyline reaches the drawn
+// length, the last point interpolated on that chord. Returns the point count and the length.
+struct MemberResult
+{
+    std::uint32_t points;
+    float length;
+};
+
+MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restrict x,
+                         float* __restrict y, float* __restrict z, float* __restrict chords)
+{
+    const DistributionParams& p = plan.wisp->params;
+    Random rng = plan.streams.stream(StreamDomain::Strand, s);
+    const RootSample root = draw_root(*plan.sampler, plan.blue_roots, rng, s);
+    const glm::dvec3 delta = root.position - plan.key.curve.positions[0];
+
+    const double k = plan.key.length;
+    const double target = rng.truncated_normal(0.95 * k, p.length_sd * k, 0.05 * k);
+    const glm::dvec3 ball = rng.in_unit_ball();
+    const glm::dvec3 o = p.max_offset * ball;
+    const glm::dvec3 d = ball / glm::length(ball);
+
+    MemberDraw m{};
+    m.dx = static_cast<float>(delta.x);
+    m.dy = static_cast<float>(delta.y);
+    m.dz = static_cast<float>(delta.z);
+    for (int a = 0; a < 3; ++a)
+    {
+        m.o[a] = static_cast<float>(o[a]);
+        m.d[a] = static_cast<float>(d[a]);
+    }
+
+    const std::size_t n = plan.kx.size();
+    member_points(plan, m, s, n, x, y, z);
+    // The member's own chords (float, as its points are; a loop that vectorises), then the walk
+    // along them until they add up to the target length (summed in double).
+    for (std::size_t i = 1; i < n; ++i)
+    {
+        const float ex = x[i] - x[i - 1], ey = y[i] - y[i - 1], ez = z[i] - z[i - 1];
+        chords[i] = std::sqrt(ex * ex + ey * ey + ez * ez);
+    }
+    double acc = 0.0;
+    for (std::size_t i = 1; i < n; ++i)
+    {
+        const double chord = chords[i];
+        if (acc + chord >= target && chord > 0.0)
+        {
+            const float f = static_cast<float>((target - acc) / chord);
+            if (f == 0.0f)
+                return {static_cast<std::uint32_t>(i), static_cast<float>(target)};
+            x[i] = x[i - 1] + f * (x[i] - x[i - 1]);
+            y[i] = y[i - 1] + f * (y[i] - y[i - 1]);
+            z[i] = z[i - 1] + f * (z[i] - z[i - 1]);
+            return {static_cast<std::uint32_t>(i + 1), static_cast<float>(target)};
+        }
+        acc += chord;
+    }
+    // A member that its offsets made shorter than the target is kept whole, with its own length.
+    return {static_cast<std::uint32_t>(n), static_cast<float>(acc)};
+}
+
+// A run of consecutive strands made by one task, then copied into the output in order.
+struct Chunk
+{
+    std::uint32_t first{0}, count{0};
+    std::vector<float> x, y, z;  // coordinates of the chunk's points, member after member
+    std::vector<float> chords;   // scratch for one member
+    std::size_t used{0};         // points in use
+    std::size_t destination{0};  // first output point
+    std::vector<std::uint32_t> sizes;
+    std::vector<float> lengths;
+};
+
+template <class F> void run_in_arena(int threads, F&& f)
+{
+    // An arena of its own only to use fewer threads than the default one has: making one costs.
+    if (threads > 0 && threads < tbb::this_task_arena::max_concurrency())
+    {
+        tbb::task_arena arena(threads);
+        arena.execute(f);
+    }
+    else
+        f();
+}
+
+std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b)
+{
+    return a > UINT64_MAX - b ? UINT64_MAX : a + b;
+}
+
+std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b)
+{
+    return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b;
+}
+
+// `in_full`: as if every wisp's strands were generated (strand_fraction 1).
+GenerationEstimate estimate_of(const std::vector<WispPlan>& plans, bool in_full = false)
+{
+    GenerationEstimate e;
+    for (const WispPlan& plan : plans)
+    {
+        GenerationEstimate::WispEstimate w;
+        w.wisp_id = plan.wisp->id;
+        w.name = plan.wisp->name;
+        w.strands = in_full ? plan.full : plan.count;
+        w.max_points = saturating_mul(w.strands, plan.key.curve.positions.size());
+        w.bytes = saturating_add(saturating_mul(w.max_points, generation_bytes_per_point),
+                                 saturating_mul(w.strands, generation_bytes_per_strand));
+        if (plan.wisp->params.root_sampling == RootSampling::BlueNoise)
+            w.blue_noise_strands = plan.full;
+        w.bytes = saturating_add(w.bytes,
+                                 saturating_mul(w.blue_noise_strands, blue_noise_bytes_per_strand));
+        e.strands = saturating_add(e.strands, w.strands);
+        e.blue_noise_strands = saturating_add(e.blue_noise_strands, w.blue_noise_strands);
+        e.max_points = saturating_add(e.max_points, w.max_points);
+        e.bytes = saturating_add(e.bytes, w.bytes);
+        e.wisps.push_back(std::move(w));
+    }
+    return e;
+}
+
+// The wisps that take the most, largest first: what a refusal names.
+std::string largest_wisps(const GenerationEstimate& e)
+{
+    std::vector<const GenerationEstimate::WispEstimate*> order;
+    for (const GenerationEstimate::WispEstimate& w : e.wisps)
+        order.push_back(&w);
+    std::stable_sort(order.begin(), order.end(),
+                     [](const auto* a, const auto* b) { return a->bytes > b->bytes; });
+    std::string list;
+    const std::size_t shown = std::min<std::size_t>(order.size(), 3);
+    for (std::size_t k = 0; k < shown; ++k)
+    {
+        const GenerationEstimate::WispEstimate& w = *order[k];
+        list += (k == 0 ? "" : ", ") + std::string("wisp ") + std::to_string(w.wisp_id) +
+                (w.name.empty() ? "" : " \"" + w.name + "\"") + " " + format_bytes(w.bytes) +
+                " (" + std::to_string(w.strands) + " strands of up to " +
+                std::to_string(w.strands == 0 ? 0 : w.max_points / w.strands) + " points)";
+    }
+    if (order.size() > shown)
+        list += " and " + std::to_string(order.size() - shown) + " more";
+    return list;
+}
+
+} // namespace
+
+void check_memory_budget(const GenerationEstimate& e, const GenerationOptions& options)
+{
+    if (e.max_points > UINT32_MAX || e.strands >= UINT32_MAX)
+        throw InvalidInputException(
+            "the style asks for " + std::to_string(e.strands) + " strands of up to " +
+            std::to_string(e.max_points) + " points in all, beyond the 4294967295 a generation " +
+            "can hold (32-bit strand offsets); most of it: " + largest_wisps(e) +
+            ": lower their density or samples per segment");
+    if (e.bytes <= options.memory_budget_bytes)
+        return;
+    throw InvalidInputException(
+        "the style needs about " + format_bytes(e.bytes) + " (estimate: " +
+        std::to_string(e.max_points) + " points x " + std::to_string(generation_bytes_per_point) +
+        " bytes + " + std::to_string(e.strands) + " strands x " +
+        std::to_string(generation_bytes_per_strand) + " bytes" +
+        (e.blue_noise_strands > 0
+             ? " + " + std::to_string(e.blue_noise_strands) + " blue-noise strands x " +
+                   std::to_string(blue_noise_bytes_per_strand) + " bytes"
+             : std::string()) +
+        " = " + std::to_string(e.bytes) + " bytes), over the memory budget of " +
+        format_bytes(options.memory_budget_bytes) + " (" +
+        std::to_string(options.memory_budget_bytes) +
+        " bytes; GenerationOptions::memory_budget_bytes, hairgen --memory-budget); most of it: " +
+        largest_wisps(e) + ": lower their density or samples per segment, or raise the budget");
+}
+
+namespace {
+
+std::vector<WispPlan> planned_counts(const std::vector<const Wisp*>& wisps, const Head& head,
+                                     std::uint64_t seed, double strand_fraction)
+{
+    std::vector<WispPlan> plans(wisps.size());
+    tbb::parallel_for(std::size_t{0}, wisps.size(), [&](std::size_t w) {
+        plan_counts(plans[w], *wisps[w], head, seed, strand_fraction);
+    });
+    return plans;
+}
+
+void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wisps,
+                    const Head& head, HairStrands& out, const GenerationOptions& options)
+{
+    const std::uint64_t seed = options.override_seed ? options.seed : doc.seed;
+    std::vector<WispPlan> plans;
+    run_in_arena(options.threads, [&] {
+        plans = planned_counts(wisps, head, seed, options.strand_fraction);
+        // Refuse before allocating: every member has at most as many points as its key strand.
+        check_memory_budget(estimate_of(plans, options.budget_in_full), options);
+        tbb::parallel_for(std::size_t{0}, plans.size(), [&](std::size_t w) { finish_plan(plans[w]); });
+
+        std::uint64_t total64 = 0, bound = 0;
+        for (WispPlan& plan : plans)
+        {
+            plan.first_strand = static_cast<std::uint32_t>(total64);
+            total64 += plan.count;
+            bound += std::uint64_t{plan.count} * plan.kx.size();
+        }
+        const auto total = static_cast<std::uint32_t>(total64);
+        std::vector<std::uint32_t> plan_of(total);
+        for (std::uint32_t w = 0; w < plans.size(); ++w)
+            std::fill_n(plan_of.begin() + plans[w].first_strand, plans[w].count, w);
+
+        // One pass: tasks make chunks of members (each member's point count is known only once
+        // it is made), an in-order stage appends them to the output. Room for the bound first;
+        // trimmed to what was written at the end.
+        out.points.resize(static_cast<std::size_t>(bound) * 3);
+        out.strand_offsets.resize(std::size_t{total} + 1);
+        out.lengths.resize(total);
+        std::size_t max_samples = 1;
+        for (const WispPlan& plan : plans)
+            max_samples = std::max(max_samples, plan.kx.size());
+        // Each chunk's scratch holds its members' unclipped points: at most 256 members and about
+        // 64 Ki points, so that in-flight chunks stay small whatever the key strands' length.
+        // (Chunking changes no strand: each member is made from its own stream.)
+        const auto chunk_strands = static_cast<std::uint32_t>(
+            std::clamp<std::size_t>(65536 / max_samples, 1, 256));
+        const int tokens = 4 * (options.threads > 0 ? options.threads
+                                                    : tbb::this_task_arena::max_concurrency());
+        std::vector<Chunk> chunks(static_cast<std::size_t>(tokens));
+        tbb::concurrent_bounded_queue<Chunk*> free_chunks;
+        for (Chunk& c : chunks)
+            free_chunks.push(&c);
+        std::uint32_t next = 0;
+        bool cancelled = false; // read and written by the serial input stage only
+        std::size_t cursor = 0; // points written so far
+        tbb::parallel_pipeline(
+            static_cast<std::size_t>(tokens),
+            tbb::make_filter<void, Chunk*>(
+                tbb::filter_mode::serial_in_order,
+                [&](tbb::flow_control& fc) -> Chunk* {
+                    if (next >= total || cancelled)
+                    {
+                        fc.stop();
+                        return nullptr;
+                    }
+                    if (options.progress &&
+                        !options.progress(static_cast<double>(next) / static_cast<double>(total)))
+                    {
+                        cancelled = true;
+                        fc.stop();
+                        return nullptr;
+                    }
+                    Chunk* c = nullptr;
+                    free_chunks.pop(c);
+                    c->first = next;
+                    c->count = std::min(chunk_strands, total - next);
+                    next += c->count;
+                    return c;
+                }) &
+                tbb::make_filter<Chunk*, Chunk*>(
+                    tbb::filter_mode::parallel,
+                    [&](Chunk* c) {
+                        c->sizes.resize(c->count);
+                        c->lengths.resize(c->count);
+                        // Sized once for the longest key; only `used` points are meaningful.
+                        const std::size_t room = std::size_t{chunk_strands} * max_samples;
+                        if (c->x.size() < room)
+                        {
+                            c->x.resize(room);
+                            c->y.resize(room);
+                            c->z.resize(room);
+                            c->chords.resize(max_samples);
+                        }
+                        std::size_t used = 0;
+                        for (std::uint32_t k = 0; k < c->count; ++k)
+                        {
+                            const std::uint32_t s = c->first + k;
+                            const WispPlan& plan = plans[plan_of[s]];
+                            const MemberResult r =
+                                make_member(plan, s - plan.first_strand, c->x.data() + used,
+                                            c->y.data() + used, c->z.data() + used, c->chords.data());
+                            c->sizes[k] = r.points;
+                            c->lengths[k] = r.length;
+                            used += r.points;
+                        }
+                        c->used = used;
+                        return c;
+                    }) &
+                tbb::make_filter<Chunk*, Chunk*>(
+                    tbb::filter_mode::serial_in_order,
+                    [&](Chunk* c) {
+                        // In order: where the chunk goes. The copy itself runs in parallel.
+                        c->destination = cursor;
+                        for (std::uint32_t k = 0; k < c->count; ++k)
+                        {
+                            out.strand_offsets[c->first + k] = static_cast<std::uint32_t>(cursor);
+                            out.lengths[c->first + k] = c->lengths[k];
+                            cursor += c->sizes[k];
+                        }
+                        return c;
+                    }) &
+                tbb::make_filter<Chunk*, void>(tbb::filter_mode::parallel, [&](Chunk* c) {
+                    float* __restrict o = out.points.data() + 3 * c->destination;
+                    const float* __restrict cx = c->x.data();
+                    const float* __restrict cy = c->y.data();
+                    const float* __restrict cz = c->z.data();
+                    for (std::size_t k = 0; k < c->used; ++k)
+                    {
+                        o[3 * k + 0] = cx[k];
+                        o[3 * k + 1] = cy[k];
+                        o[3 * k + 2] = cz[k];
+                    }
+                    free_chunks.push(c);
+                }));
+        if (cancelled)
+        {
+            out.clear();
+            throw GenerationCancelled();
+        }
+        if (options.progress)
+            options.progress(1.0);
+        out.strand_offsets[total] = static_cast<std::uint32_t>(cursor);
+        out.points.resize(3 * cursor);
+    });
+
+    out.wisps.clear();
+    for (const WispPlan& plan : plans)
+    {
+        HairStrands::WispRange range;
+        range.wisp_id = plan.wisp->id;
+        range.first_strand = plan.first_strand;
+        range.strand_count = plan.count;
+        range.area = plan.area;
+        range.area_cm2 = plan.area * head.units().cm_per_unit * head.units().cm_per_unit;
+        range.key_length = plan.key.length;
+        range.colour = plan.wisp->colour;
+        out.wisps.push_back(range);
+    }
+}
+
+} // namespace
+
+std::string format_bytes(std::uint64_t bytes)
+{
+    static const char* units[] = {"KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+    if (bytes < 1024)
+        return std::to_string(bytes) + " bytes";
+    double v = static_cast<double>(bytes);
+    int u = -1;
+    while (v >= 1024.0 && u < 5)
+    {
+        v /= 1024.0;
+        ++u;
+    }
+    char text[32];
+    std::snprintf(text, sizeof text, v < 10.0 ? "%.2f %s" : (v < 100.0 ? "%.1f %s" : "%.0f %s"), v,
+                  units[u]);
+    return text;
+}
+
+std::optional<std::uint64_t> parse_byte_size(std::string_view text)
+{
+    const auto space = [](char c) { return c == ' ' || c == '\t'; };
+    while (!text.empty() && space(text.front()))
+        text.remove_prefix(1);
+    while (!text.empty() && space(text.back()))
+        text.remove_suffix(1);
+    std::size_t i = 0;
+    while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.'))
+        ++i;
+    const std::string_view number = text.substr(0, i);
+    if (number.empty() || number == "." || std::count(number.begin(), number.end(), '.') > 1)
+        return std::nullopt;
+    std::string_view rest = text.substr(i);
+    while (!rest.empty() && space(rest.front()))
+        rest.remove_prefix(1);
+    std::string unit(rest);
+    for (char& c : unit)
+        c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    if (unit == "BYTES" || unit == "BYTE")
+        unit = "B";
+    if ((unit.size() == 3 && unit.compare(1, 2, "IB") == 0) || (unit.size() == 2 && unit[1] == 'B'))
+        unit.resize(1); // KiB, KB -> K
+    double scale = 1.0;
+    if (unit == "K")
+        scale = 1024.0;
+    else if (unit == "M")
+        scale = 1024.0 * 1024.0;
+    else if (unit == "G")
+        scale = 1024.0 * 1024.0 * 1024.0;
+    else if (unit == "T")
+        scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
+    else if (!unit.empty() && unit != "B")
+        return std::nullopt;
+    double value = 0.0;
+    const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), value);
+    if (error != std::errc() || end != number.data() + number.size())
+        return std::nullopt;
+    value *= scale;
+    if (!(value >= 1.0) || value >= 18446744073709551615.0)
+        return std::nullopt;
+    return static_cast<std::uint64_t>(value);
+}
+
+GenerationEstimate estimate_generation(const StyleDocument& doc, const Head& head,
+                                       const GenerationOptions& options)
+{
+    std::vector<const Wisp*> wisps;
+    wisps.reserve(doc.wisps.size());
+    for (const Wisp& w : doc.wisps)
+        wisps.push_back(&w);
+    const std::uint64_t seed = options.override_seed ? options.seed : doc.seed;
+    GenerationEstimate e;
+    run_in_arena(options.threads,
+                 [&] { e = estimate_of(planned_counts(wisps, head, seed, options.strand_fraction)); });
+    return e;
+}
+
+CatmullRomSpline key_strand_spline(const Wisp& wisp)
+{
+    std::vector<glm::dvec3> points;
+    points.reserve(wisp.control_points.size());
+    for (const ControlPoint& c : wisp.control_points)
+        points.push_back(c.position);
+    return CatmullRomSpline(std::move(points), wisp.params.parameterization);
+}
+
+KeyStrand build_key_strand(const Wisp& wisp, const Head& head)
+{
+    if (wisp.control_points.size() < 2)
+        throw InvalidInputException(wisp_label(wisp) + ": a key strand needs at least 2 control points");
+    const CatmullRomSpline spline = key_strand_spline(wisp);
+    KeyStrand key;
+    key.curve = sample_curve(spline, wisp.params.samples_per_segment);
+    const glm::dvec3 root_normal = head.closest_scalp_point(wisp.control_points[0].position).normal;
+    key.frames = rotation_minimizing_frames(key.curve.positions, key.curve.tangents, root_normal);
+    key.length = key.curve.arc_length.back();
+    if (!(key.length > 0.0))
+        throw InvalidInputException(wisp_label(wisp) + ": the key strand has zero length");
+    return key;
+}
+
+std::uint32_t wisp_strand_count(const Wisp& wisp, const Head& head, std::uint64_t style_seed)
+{
+    double area = 0.0;
+    for (std::uint32_t t : wisp.triangles)
+    {
+        if (t >= head.mesh().triangle_count())
+            throw InvalidInputException(wisp_label(wisp) + ": triangle " + std::to_string(t) +
+                                        " is out of range");
+        area += head.triangle_areas()[t];
+    }
+    const double cm = head.units().cm_per_unit;
+    const double expected = wisp.params.density * area * cm * cm;
+    if (!std::isfinite(expected) || expected > 5.0e7)
+        throw InvalidInputException(wisp_label(wisp) + ": density " +
+                                    std::to_string(wisp.params.density) + " strands/cm^2 over " +
+                                    std::to_string(area * cm * cm) + " cm^2 asks for " +
+                                    std::to_string(expected) + " strands (limit 50,000,000)");
+    const double whole = std::floor(expected);
+    Random rng = WispStreams{style_seed, wisp.id, wisp.seed}.stream(StreamDomain::WispCount, 0);
+    return static_cast<std::uint32_t>(whole) + (rng.uniform() < expected - whole ? 1u : 0u);
+}
+
+GenerationEstimate estimate_wisp(const StyleDocument& doc, std::uint32_t wisp_id, const Head& head,
+                                 const GenerationOptions& options)
+{
+    const Wisp* w = doc.find_wisp(wisp_id);
+    if (!w)
+        throw InvalidInputException("no wisp with id " + std::to_string(wisp_id));
+    const std::uint64_t seed = options.override_seed ? options.seed : doc.seed;
+    GenerationEstimate e;
+    run_in_arena(options.threads,
+                 [&] { e = estimate_of(planned_counts({w}, head, seed, options.strand_fraction)); });
+    return e;
+}
+
+std::vector<RootSample> member_roots(const Wisp& wisp, const Head& head, std::uint64_t style_seed,
+                                     std::uint32_t count)
+{
+    std::unique_ptr<TriangleSampler> sampler;
+    try
+    {
+        sampler = std::make_unique<TriangleSampler>(head.mesh(), wisp.triangles);
+    }
+    catch (const InvalidInputException& e)
+    {
+        throw InvalidInputException(wisp_label(wisp) + ": " + e.what());
+    }
+    const WispStreams streams{style_seed, wisp.id, wisp.seed};
+    const std::uint32_t full = wisp_strand_count(wisp, head, style_seed);
+    if (count > full)
+        throw InvalidInputException(wisp_label(wisp) + ": " + std::to_string(count) +
+                                    " member roots asked for, the wisp has " +
+                                    std::to_string(full) + " members");
+    std::vector<RootSample> blue_roots;
+    if (wisp.params.root_sampling == RootSampling::BlueNoise)
+    {
+        blue_roots = sample_blue_noise(*sampler, full, streams);
+        blue_roots.resize(count);
+        return blue_roots;
+    }
+    std::vector<RootSample> roots(count);
+    for (std::uint32_t s = 0; s < count; ++s)
+    {
+        Random rng = streams.stream(StreamDomain::Strand, s);
+        roots[s] = draw_root(*sampler, blue_roots, rng, s);
+    }
+    return roots;
+}
+
+void generate_style(const StyleDocument& doc, const Head& head, HairStrands& out,
+                    const GenerationOptions& options)
+{
+    std::vector<const Wisp*> wisps;
+    wisps.reserve(doc.wisps.size());
+    for (const Wisp& w : doc.wisps)
+        wisps.push_back(&w);
+    generate_wisps(doc, wisps, head, out, options);
+}
+
+void generate_wisp(const StyleDocument& doc, std::uint32_t wisp_id, const Head& head,
+                   HairStrands& out, const GenerationOptions& options)
+{
+    const Wisp* w = doc.find_wisp(wisp_id);
+    if (!w)
+        throw InvalidInputException("no wisp with id " + std::to_string(wisp_id));
+    generate_wisps(doc, {w}, head, out, options);
+}
+
+void key_strands(const StyleDocument& doc, const Head& head, HairStrands& out)
+{
+    out.clear();
+    out.strand_offsets.push_back(0);
+    std::uint32_t points = 0;
+    for (const Wisp& w : doc.wisps)
+    {
+        const KeyStrand key = build_key_strand(w, head);
+        HairStrands::WispRange range;
+        range.wisp_id = w.id;
+        range.first_strand = static_cast<std::uint32_t>(out.lengths.size());
+        range.strand_count = 1;
+        range.key_length = key.length;
+        range.colour = w.colour;
+        for (std::uint32_t t : w.triangles)
+        {
+            if (t >= head.triangle_areas().size())
+                throw InvalidInputException(wisp_label(w) + ": triangle " + std::to_string(t) +
+                                            " is out of range");
+            range.area += head.triangle_areas()[t];
+        }
+        range.area_cm2 = range.area * head.units().cm_per_unit * head.units().cm_per_unit;
+        out.wisps.push_back(range);
+        for (const glm::dvec3& p : key.curve.positions)
+        {
+            out.points.push_back(static_cast<float>(p.x));
+            out.points.push_back(static_cast<float>(p.y));
+            out.points.push_back(static_cast<float>(p.z));
+        }
+        points += static_cast<std::uint32_t>(key.curve.positions.size());
+        out.strand_offsets.push_back(points);
+        out.lengths.push_back(static_cast<float>(key.length));
+    }
+}
+
+} // namespace hair

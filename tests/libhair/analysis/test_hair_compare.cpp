@@ -1,0 +1,610 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "helpers.h"
+#include "hair/analysis/comparison_export.h"
+#include "hair/base/errors.h"
+#include "hair/analysis/hair_compare.h"
+#include "hair/io/hair_transform.h"
+#include "hair/base/random.h"
+#include "hair/generation/wisp_generator.h"
+
+using namespace hair;
+using hair::test::make_sphere_head;
+using hair::test::make_wisp;
+
+namespace {
+
+// One polyline per entry, in one wisp range; lengths = the polylines' arc lengths.
+HairStrands strands_from(const std::vector<std::vector<glm::dvec3>>& polylines)
+{
+    HairStrands h;
+    h.strand_offsets.push_back(0);
+    for (const auto& line : polylines)
+    {
+        for (const glm::dvec3& p : line)
+            for (int a = 0; a < 3; ++a)
+                h.points.push_back(static_cast<float>(p[a]));
+        h.strand_offsets.push_back(static_cast<std::uint32_t>(h.points.size() / 3));
+    }
+    HairStrands::WispRange range;
+    range.strand_count = static_cast<std::uint32_t>(polylines.size());
+    h.wisps.push_back(range);
+    compute_strand_lengths(h);
+    return h;
+}
+
+// Strands of the given lengths (straight, along +Y from distinct roots).
+HairStrands strands_of_lengths(const std::vector<double>& lengths)
+{
+    std::vector<std::vector<glm::dvec3>> lines;
+    for (std::size_t s = 0; s < lengths.size(); ++s)
+    {
+        const glm::dvec3 root(static_cast<double>(s), 0.0, 0.0);
+        lines.push_back({root, root + glm::dvec3(0.0, lengths[s], 0.0)});
+    }
+    return strands_from(lines);
+}
+
+// Two dense wisps on the top of the sphere head.
+StyleDocument two_wisp_style(const Head& head, std::uint64_t seed, double density = 300.0)
+{
+    StyleDocument doc;
+    doc.name = "compare test";
+    doc.units = head.units();
+    doc.scalp = head.scalp_triangles();
+    doc.seed = seed;
+    const auto& scalp = head.scalp_triangles();
+    for (std::uint32_t k = 0; k < 2; ++k)
+    {
+        std::vector<std::uint32_t> triangles(scalp.begin() + 12 * k, scalp.begin() + 12 * k + 5);
+        Wisp w = make_wisp(head, 7 + k, std::move(triangles), 5 + static_cast<int>(k));
+        w.params.density = density;
+        w.params.max_offset = 0.2;
+        w.params.offset_growth = 0.05;
+        doc.wisps.push_back(w);
+    }
+    return doc;
+}
+
+HairStrands generated(const Head& head, std::uint64_t seed, double density = 300.0)
+{
+    HairStrands h;
+    generate_style(two_wisp_style(head, seed, density), head, h);
+    return h;
+}
+
+// Brute force: for each strand of `from`, the strand of `to` with the least squared distance,
+// the first one of equal distances.
+void brute_force(const ResampledStrands& from, const ResampledStrands& to,
+                 std::vector<std::uint32_t>& nearest, std::vector<double>& distance)
+{
+    nearest.assign(from.strand_count(), 0);
+    distance.assign(from.strand_count(), 0.0);
+    for (std::size_t s = 0; s < from.strand_count(); ++s)
+    {
+        double best = std::numeric_limits<double>::infinity();
+        for (std::size_t t = 0; t < to.strand_count(); ++t)
+        {
+            const double d = matched_squared_distance(from.strand(s), to.strand(t), from.samples);
+            if (d < best)
+            {
+                best = d;
+                nearest[s] = static_cast<std::uint32_t>(t);
+            }
+        }
+        distance[s] = std::sqrt(best / from.samples);
+    }
+}
+
+template <class F> std::string error_of(F&& f)
+{
+    try
+    {
+        f();
+    }
+    catch (const InvalidInputException& e)
+    {
+        return e.what();
+    }
+    return "<no InvalidInputException>";
+}
+
+bool contains(const std::string& text, const std::string& part)
+{
+    return text.find(part) != std::string::npos;
+}
+
+} // namespace
+
+// ---- resampling and distances ----
+
+TEST(HairCompare, ResamplingPlacesSamplesAtMatchedArcLengthFractions)
+{
+    // Length 4: chords of 1 and 3; K = 5 puts samples every unit of arc length.
+    const HairStrands h = strands_from({{{0, 0, 0}, {1, 0, 0}, {1, 3, 0}},
+                                        {{2, 5, 1}},
+                                        {{3, 3, 3}, {3, 3, 3}}});
+    const ResampledStrands r = resample_strands(h, 5);
+    ASSERT_EQ(r.strand_count(), 3u);
+    const std::vector<double> first = {0, 0, 0, 1, 0, 0, 1, 1, 0, 1, 2, 0, 1, 3, 0};
+    EXPECT_EQ(std::vector<double>(r.strand(0), r.strand(0) + 15), first);
+    // A single point and a strand of length 0 have every sample there.
+    for (int i = 0; i < 5; ++i)
+    {
+        EXPECT_EQ(r.strand(1)[3 * i], 2.0);
+        EXPECT_EQ(r.strand(1)[3 * i + 1], 5.0);
+        EXPECT_EQ(r.strand(2)[3 * i + 2], 3.0);
+    }
+    EXPECT_DOUBLE_EQ(matched_rms_distance(r.strand(0), r.strand(0) , 5), 0.0);
+    // K = 2 is root and tip only.
+    const ResampledStrands ends = resample_strands(h, 2);
+    EXPECT_EQ(std::vector<double>(ends.strand(0), ends.strand(0) + 6),
+              (std::vector<double>{0, 0, 0, 1, 3, 0}));
+}
+
+TEST(HairCompare, ASetComparedWithItselfIsZeroEverywhereWithFullCoverage)
+{
+    const Head head = make_sphere_head();
+    const HairStrands h = generated(head, 23);
+    ASSERT_GT(h.strand_count(), 500u);
+    const HairComparison c = compare_hair(h, h, head);
+    EXPECT_EQ(c.strands_a, h.strand_count());
+    for (std::size_t s = 0; s < h.strand_count(); ++s)
+    {
+        ASSERT_EQ(c.distances.a_to_b.nearest[s], s);
+        ASSERT_EQ(c.distances.a_to_b.distance[s], 0.0);
+        ASSERT_EQ(c.distances.b_to_a.nearest[s], s);
+    }
+    EXPECT_EQ(c.distances.symmetric.count, 2 * h.strand_count());
+    EXPECT_EQ(c.distances.symmetric.max, 0.0);
+    EXPECT_EQ(c.distances.hausdorff, 0.0);
+    EXPECT_EQ(c.lengths.absolute.ks_statistic, 0.0);
+    EXPECT_EQ(c.lengths.absolute.ks_p_value, 1.0);
+    EXPECT_EQ(c.lengths.absolute.wasserstein, 0.0);
+    EXPECT_EQ(c.lengths.relative.ks_statistic, 0.0);
+    EXPECT_EQ(c.lengths.relative.wasserstein, 0.0);
+    EXPECT_EQ(c.coverage.jaccard, 1.0);
+    EXPECT_GT(c.coverage.fraction_a, 0.0);
+    EXPECT_EQ(c.coverage.fraction_a, c.coverage.fraction_b);
+    EXPECT_EQ(c.coverage.fraction_both, c.coverage.fraction_a);
+    EXPECT_EQ(c.coverage.off_scalp_a, 0u);
+    EXPECT_EQ(c.coverage.triangles.size(), head.scalp_triangles().size());
+    for (const TriangleCoverage& t : c.coverage.triangles)
+    {
+        EXPECT_EQ(t.roots_a, t.roots_b);
+        EXPECT_EQ(t.density_difference, 0.0);
+    }
+}
+
+TEST(HairCompare, ARigidShiftOfStraightStrandsIsAtDistanceExactlyTheShift)
+{
+    // Straight strands of several unevenly spaced points on a grid of spacing 2, with various
+    // directions and lengths; every coordinate, and every coordinate moved by d, is a multiple of
+    // 1/16 below 64, exact in float32. B is A moved by d, |d| < 1, so each strand's nearest is
+    // its own copy.
+    std::vector<std::vector<glm::dvec3>> lines;
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 5; ++j)
+        {
+            const glm::dvec3 root(2.0 * i, 0.5 * j, 2.0 * j);
+            const glm::dvec3 dir(0.25 * (i % 3), 1.0, -0.125 * j);
+            const int points = 2 + (i + j) % 5;
+            std::vector<glm::dvec3> line;
+            for (int k = 0; k < points; ++k)
+                line.push_back(root + (0.25 * k * (k + 1) + 0.5 * i) * dir);
+            lines.push_back(line);
+        }
+    const HairStrands a = strands_from(lines);
+    HairStrands b = a;
+    SimilarityTransform shift;
+    shift.translation = {0.25, -0.125, 0.375};
+    transform_strands(b, shift);
+    const double d = glm::length(shift.translation);
+    for (int k : {2, 7, 16})
+    {
+        CompareOptions options;
+        options.samples = k;
+        const StrandDistances r = strand_distances(a, b, options);
+        for (std::size_t s = 0; s < a.strand_count(); ++s)
+        {
+            ASSERT_EQ(r.a_to_b.nearest[s], s) << "K " << k << " strand " << s;
+            ASSERT_EQ(r.b_to_a.nearest[s], s);
+            EXPECT_NEAR(r.a_to_b.distance[s], d, 1e-6 * d);
+            EXPECT_NEAR(r.b_to_a.distance[s], d, 1e-6 * d);
+        }
+        EXPECT_NEAR(r.hausdorff, d, 1e-6 * d);
+        EXPECT_NEAR(r.symmetric.median, d, 1e-6 * d);
+    }
+    // The lengths did not change.
+    const LengthComparison l = length_comparison(a, b);
+    EXPECT_LT(l.absolute.ks_statistic, 1e-12 + 1.0 / static_cast<double>(a.strand_count()));
+    EXPECT_NEAR(l.absolute.wasserstein, 0.0, 1e-5);
+}
+
+TEST(HairCompare, NearestStrandsEqualBruteForceOnRandomSetsWithTiesToTheSmallerIndex)
+{
+    Random rng(20240611);
+    auto random_set = [&](int count) {
+        std::vector<std::vector<glm::dvec3>> lines;
+        for (int s = 0; s < count; ++s)
+        {
+            glm::dvec3 p(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-5, 5));
+            std::vector<glm::dvec3> line{p};
+            const int points = 1 + static_cast<int>(rng.uniform() * 7.0);
+            for (int k = 1; k < points; ++k)
+            {
+                p += glm::dvec3(rng.uniform(-1, 1), rng.uniform(0, 2), rng.uniform(-1, 1));
+                line.push_back(p);
+            }
+            lines.push_back(line);
+        }
+        return lines;
+    };
+    auto lines_a = random_set(150);
+    auto lines_b = random_set(120);
+    // Ties: B holds copies of its strand 10 at 40 and 90, A holds copies of B's strand 10 and of
+    // A's own strand 3.
+    lines_b[40] = lines_b[10];
+    lines_b[90] = lines_b[10];
+    lines_a[77] = lines_b[10];
+    lines_a[120] = lines_a[3];
+    const HairStrands a = strands_from(lines_a), b = strands_from(lines_b);
+    for (int k : {2, 5, 16})
+    {
+        const ResampledStrands ra = resample_strands(a, k), rb = resample_strands(b, k);
+        std::vector<std::uint32_t> expected_nearest;
+        std::vector<double> expected_distance;
+        brute_force(ra, rb, expected_nearest, expected_distance);
+        const NearestStrands ab = nearest_strands(ra, rb);
+        EXPECT_EQ(ab.nearest, expected_nearest) << "K " << k;
+        EXPECT_EQ(ab.distance, expected_distance) << "K " << k;
+        EXPECT_EQ(ab.nearest[77], 10u);
+        EXPECT_EQ(ab.distance[77], 0.0);
+        brute_force(rb, ra, expected_nearest, expected_distance);
+        const NearestStrands ba = nearest_strands(rb, ra, 1);
+        EXPECT_EQ(ba.nearest, expected_nearest) << "K " << k;
+        EXPECT_EQ(ba.distance, expected_distance) << "K " << k;
+        for (std::uint32_t s : {10u, 40u, 90u})
+            EXPECT_EQ(ba.nearest[s], 77u);
+        // A against itself: its own index, and the duplicate finds the first copy.
+        const NearestStrands aa = nearest_strands(ra, ra, 3);
+        EXPECT_EQ(aa.nearest[120], 3u);
+        EXPECT_EQ(aa.nearest[3], 3u);
+        EXPECT_EQ(aa.nearest[50], 50u);
+    }
+}
+
+TEST(HairCompare, NearestStrandsOfTwoGeneratedSeedsEqualBruteForceForAnyThreadCount)
+{
+    // Hair is far from uniform in 3K dimensions (wisps, neighbouring roots): the tree prunes a
+    // lot here, and must still give the brute-force answer.
+    const Head head = make_sphere_head();
+    const HairStrands a = generated(head, 23), b = generated(head, 24);
+    const ResampledStrands ra = resample_strands(a, 16), rb = resample_strands(b, 16);
+    std::vector<std::uint32_t> expected_nearest;
+    std::vector<double> expected_distance;
+    brute_force(ra, rb, expected_nearest, expected_distance);
+    for (int threads : {1, 2, 5})
+    {
+        const NearestStrands ab = nearest_strands(ra, rb, threads);
+        EXPECT_EQ(ab.nearest, expected_nearest) << threads << " threads";
+        EXPECT_EQ(ab.distance, expected_distance) << threads << " threads";
+    }
+    // Another seed: the same wisps, other roots and offsets: near, but not at 0.
+    const NearestStrands ab = nearest_strands(ra, rb);
+    EXPECT_GT(ab.summary.mean, 0.01);
+    EXPECT_LT(ab.summary.mean, 0.5);
+}
+
+TEST(HairCompare, DistanceSummaryQuantilesInterpolateBetweenSortedValues)
+{
+    const DistanceSummary s = summarize_distances({7, 3, 10, 1, 5, 9, 2, 8, 4, 6});
+    EXPECT_EQ(s.count, 10u);
+    EXPECT_DOUBLE_EQ(s.mean, 5.5);
+    EXPECT_DOUBLE_EQ(s.median, 5.5);
+    EXPECT_DOUBLE_EQ(s.p90, 9.1);
+    EXPECT_DOUBLE_EQ(s.p95, 9.55);
+    EXPECT_EQ(s.max, 10.0);
+    const DistanceSummary one = summarize_distances({0.25});
+    EXPECT_EQ(one.median, 0.25);
+    EXPECT_EQ(one.p95, 0.25);
+    const DistanceSummary none = summarize_distances({});
+    EXPECT_EQ(none.count, 0u);
+    EXPECT_TRUE(std::isnan(none.mean));
+    EXPECT_TRUE(std::isnan(none.max));
+}
+
+// ---- length distributions ----
+
+TEST(HairCompare, KolmogorovSmirnovAndWassersteinOfTinySamplesAreTheHandComputedValues)
+{
+    // F_A steps 1/3 at 1, 2, 3; F_B 1/2 at 2, 4: |F_A - F_B| = 1/3 on [1, 2), 1/6 on [2, 3),
+    // 1/2 on [3, 4): D = 1/2, W = 1/3 + 1/6 + 1/2 = 1.
+    const DistributionDistance d = distribution_distance({3, 1, 2}, {4, 2});
+    EXPECT_EQ(d.count_a, 3u);
+    EXPECT_EQ(d.count_b, 2u);
+    EXPECT_DOUBLE_EQ(d.ks_statistic, 0.5);
+    EXPECT_DOUBLE_EQ(d.wasserstein, 1.0);
+    // lambda = sqrt(3 * 2 / 5) / 2; Q by the alternating series summed to 400 terms.
+    EXPECT_NEAR(d.ks_p_value, 0.925085680994174, 1e-12);
+    // Ties step together: F_A = 2/3, F_B = 1/3 at 1, both 1 at 2.
+    const DistributionDistance ties = distribution_distance({1, 1, 2}, {2, 1, 2});
+    EXPECT_DOUBLE_EQ(ties.ks_statistic, 1.0 / 3.0);
+    EXPECT_DOUBLE_EQ(ties.wasserstein, 1.0 / 3.0);
+    // A shift by c moves the earth by c.
+    const DistributionDistance shifted = distribution_distance({0, 1, 2, 3}, {0.5, 1.5, 2.5, 3.5});
+    EXPECT_DOUBLE_EQ(shifted.ks_statistic, 0.25);
+    EXPECT_DOUBLE_EQ(shifted.wasserstein, 0.5);
+    const DistributionDistance same = distribution_distance({2, 1, 2}, {1, 2, 2});
+    EXPECT_EQ(same.ks_statistic, 0.0);
+    EXPECT_EQ(same.ks_p_value, 1.0);
+    EXPECT_EQ(same.wasserstein, 0.0);
+    // Disjoint samples: D = 1.
+    EXPECT_EQ(distribution_distance({1, 2}, {3, 4, 5}).ks_statistic, 1.0);
+}
+
+TEST(HairCompare, KolmogorovSurvivalMatchesItsSeriesOnBothSidesOfTheSwitch)
+{
+    // Reference: 2 sum_{k=1}^{399} (-1)^(k-1) exp(-2 k^2 lambda^2) in double.
+    const std::vector<std::pair<double, double>> reference = {
+        {0.3, 0.9999906941986655},  {0.5, 0.9639452436648751},   {1.0, 0.26999967167735456},
+        {1.17, 0.12939004218561884}, {1.19, 0.11774229287977167}, {1.36, 0.049485876755377876},
+        {2.0, 0.0006709252557796953}, {3.0, 3.045995948942526e-08},
+        // At the switch between the two series, and just below it.
+        {1.18, 0.1234538094297657}, {1.179999999, 0.1234538100120561}};
+    for (const auto& [lambda, q] : reference)
+        EXPECT_NEAR(kolmogorov_survival(lambda), q, 1e-14) << "lambda " << lambda;
+    EXPECT_EQ(kolmogorov_survival(0.0), 1.0);
+    EXPECT_EQ(kolmogorov_survival(-1.0), 1.0);
+    EXPECT_EQ(kolmogorov_survival(40.0), 0.0);
+}
+
+TEST(HairCompare, LengthComparisonOfHandBuiltStrandsInHeadUnitsAndRelativeToEachMean)
+{
+    const HairStrands a = strands_of_lengths({1, 2, 3}), b = strands_of_lengths({2, 4});
+    const LengthComparison l = length_comparison(a, b);
+    EXPECT_DOUBLE_EQ(l.a.mean, 2.0);
+    EXPECT_DOUBLE_EQ(l.b.mean, 3.0);
+    EXPECT_DOUBLE_EQ(l.b.sd, 1.0);
+    EXPECT_DOUBLE_EQ(l.absolute.ks_statistic, 0.5);
+    EXPECT_DOUBLE_EQ(l.absolute.wasserstein, 1.0);
+    // Relative: {1/2, 1, 3/2} against {2/3, 4/3}: gaps 1/3, 1/6, 1/6, 1/3 over widths 1/6, 1/3,
+    // 1/3, 1/6: D = 1/3, W = 4/18.
+    EXPECT_DOUBLE_EQ(l.relative.ks_statistic, 1.0 / 3.0);
+    EXPECT_NEAR(l.relative.wasserstein, 2.0 / 9.0, 1e-15);
+    // A scaled copy has the same relative distribution.
+    const LengthComparison scaled = length_comparison(a, strands_of_lengths({2, 4, 6}));
+    EXPECT_DOUBLE_EQ(scaled.absolute.wasserstein, 2.0);
+    EXPECT_EQ(scaled.relative.ks_statistic, 0.0);
+    EXPECT_EQ(scaled.relative.wasserstein, 0.0);
+    // Zero lengths have no relative distribution.
+    const HairStrands points = strands_from({{{0, 0, 0}}, {{1, 0, 0}}});
+    const LengthComparison none = length_comparison(a, points);
+    EXPECT_DOUBLE_EQ(none.absolute.wasserstein, 2.0);
+    EXPECT_TRUE(std::isnan(none.relative.ks_statistic));
+    EXPECT_TRUE(std::isnan(none.relative.wasserstein));
+}
+
+// ---- root coverage ----
+
+TEST(HairCompare, TwoDisjointHalvesOfTheScalpCoverHalfEachAndNothingInCommon)
+{
+    const Head head = make_sphere_head();
+    const TriangleMesh& m = head.mesh();
+    std::vector<std::vector<glm::dvec3>> left, right;
+    double left_area = 0.0, right_area = 0.0;
+    std::uint32_t above = 0;
+    for (std::uint32_t t : head.scalp_triangles())
+    {
+        const glm::dvec3 c = triangle_centroid(m, t);
+        const std::vector<glm::dvec3> line{c, c + glm::normalize(c)};
+        if (c.x < 0.0)
+        {
+            left.push_back(line);
+            left_area += head.triangle_areas()[t];
+            above = t;
+        }
+        else
+        {
+            right.push_back(line);
+            right.push_back(line);  // two roots a triangle
+            right_area += head.triangle_areas()[t];
+        }
+    }
+    // One more root of A, 1 cm above one of its triangles: off the scalp, still counted there.
+    const glm::dvec3 c = triangle_centroid(m, above);
+    left.push_back({c + glm::normalize(c), c + 2.0 * glm::normalize(c)});
+    const HairStrands a = strands_from(left), b = strands_from(right);
+    const RootCoverage r = root_coverage(a, b, head);
+    const double scalp = head.scalp_area_cm2();
+    EXPECT_NEAR(r.scalp_area_cm2, scalp, 1e-9 * scalp);
+    EXPECT_NEAR(r.covered_a_cm2, left_area, 1e-9 * scalp);
+    EXPECT_NEAR(r.covered_b_cm2, right_area, 1e-9 * scalp);
+    EXPECT_EQ(r.covered_both_cm2, 0.0);
+    EXPECT_NEAR(r.covered_either_cm2, scalp, 1e-9 * scalp);
+    EXPECT_NEAR(r.fraction_a + r.fraction_b, 1.0, 1e-12);
+    EXPECT_GT(r.fraction_a, 0.3);
+    EXPECT_GT(r.fraction_b, 0.3);
+    EXPECT_EQ(r.fraction_both, 0.0);
+    EXPECT_EQ(r.jaccard, 0.0);
+    EXPECT_EQ(r.roots_a, a.strand_count());
+    EXPECT_EQ(r.roots_b, b.strand_count());
+    EXPECT_EQ(r.off_scalp_a, 1u);
+    EXPECT_EQ(r.off_scalp_b, 0u);
+    EXPECT_NEAR(r.max_root_distance_a, 1.0, 1e-5);
+    ASSERT_EQ(r.triangles.size(), head.scalp_triangles().size());
+    for (const TriangleCoverage& t : r.triangles)
+    {
+        const bool is_left = triangle_centroid(m, t.triangle).x < 0.0;
+        ASSERT_EQ(t.roots_a, is_left ? (t.triangle == above ? 2u : 1u) : 0u) << t.triangle;
+        ASSERT_EQ(t.roots_b, is_left ? 0u : 2u);
+        EXPECT_DOUBLE_EQ(t.density_a, t.roots_a / t.area_cm2);
+        const double difference = static_cast<double>(t.roots_a) - static_cast<double>(t.roots_b);
+        EXPECT_DOUBLE_EQ(t.density_difference, difference / t.area_cm2);
+    }
+    // A against all of it: the Jaccard index is A's share of the scalp.
+    HairStrands all = strands_from([&] {
+        auto lines = left;
+        lines.insert(lines.end(), right.begin(), right.end());
+        return lines;
+    }());
+    const RootCoverage half = root_coverage(a, all, head);
+    EXPECT_NEAR(half.jaccard, left_area / scalp, 1e-12);
+    EXPECT_NEAR(half.fraction_both, half.fraction_a, 1e-15);
+}
+
+// ---- the bundle, files, determinism, errors ----
+
+TEST(HairCompare, BundleEqualsTheSingleFiguresAndIsTheSameForAnyThreadCount)
+{
+    const Head head = make_sphere_head();
+    const HairStrands a = generated(head, 23), b = generated(head, 99, 200.0);
+    CompareOptions one;
+    one.threads = 1;
+    one.samples = 8;
+    CompareOptions three = one;
+    three.threads = 3;
+    const HairComparison c1 = compare_hair(a, b, head, one);
+    const HairComparison c3 = compare_hair(a, b, head, three);
+    const ComparisonSources sources;
+    // Thread counts are not written; every figure is.
+    EXPECT_EQ(comparison_json(c1, sources), comparison_json(c3, sources));
+    EXPECT_EQ(comparison_csv(c1), comparison_csv(c3));
+    const StrandDistances d = strand_distances(a, b, one);
+    EXPECT_EQ(c1.distances.a_to_b.nearest, d.a_to_b.nearest);
+    EXPECT_EQ(c1.distances.b_to_a.distance, d.b_to_a.distance);
+    EXPECT_EQ(c1.distances.hausdorff, std::max(d.a_to_b.summary.max, d.b_to_a.summary.max));
+    EXPECT_EQ(c1.lengths.absolute.ks_statistic, length_comparison(a, b).absolute.ks_statistic);
+    EXPECT_EQ(c1.coverage.jaccard, root_coverage(a, b, head).jaccard);
+    EXPECT_EQ(c1.units, head.units());
+    EXPECT_EQ(c1.strands_b, b.strand_count());
+    EXPECT_EQ(c1.points_a, a.point_count());
+    // B is sparser, but both cover every triangle of the two wisps (over 100 roots each).
+    double wisp_area = 0.0;
+    for (std::size_t k = 0; k < 5; ++k)
+        wisp_area += head.triangle_areas()[head.scalp_triangles()[k]] +
+                     head.triangle_areas()[head.scalp_triangles()[12 + k]];
+    EXPECT_NEAR(c1.coverage.covered_both_cm2, wisp_area, 1e-12 * wisp_area);
+    EXPECT_EQ(c1.coverage.jaccard, 1.0);
+}
+
+TEST(HairCompare, ComparisonFilesHoldEveryFigureAsJsonAndTidyCsv)
+{
+    const Head head = make_sphere_head();
+    const HairStrands a = strands_of_lengths({1, 2, 3}), b = strands_of_lengths({2, 4});
+    CompareOptions options;
+    options.samples = 4;
+    const HairComparison c = compare_hair(a, b, head, options);
+    ComparisonSources sources;
+    sources.a.kind = "hair";
+    sources.a.path = "a.obj";
+    sources.a.format = "OBJ";
+    sources.b.kind = "style";
+    sources.b.path = "b.json";
+    sources.b.format = "style";
+    sources.b.seed = 7;
+    sources.head_path = "head.obj";
+    const nlohmann::json j = nlohmann::json::parse(comparison_json(c, sources));
+    EXPECT_EQ(j["format"], "hair-studio-compare");
+    EXPECT_EQ(j["version"], 1);
+    EXPECT_EQ(j["inputs"]["b"]["seed"], 7);
+    EXPECT_FALSE(j["inputs"]["a"].contains("seed"));
+    EXPECT_EQ(j["inputs"]["a"]["transform"]["scale"], 1.0);
+    EXPECT_EQ(j["options"]["samples"], 4);
+    EXPECT_EQ(j["a"]["strands"], 3);
+    EXPECT_EQ(j["b"]["length"]["mean"], 3.0);
+    EXPECT_EQ(j["strand_distance"]["a_to_b"]["nearest"].size(), 3u);
+    EXPECT_EQ(j["strand_distance"]["b_to_a"]["distance"].size(), 2u);
+    EXPECT_EQ(j["strand_distance"]["hausdorff"], c.distances.hausdorff);
+    EXPECT_EQ(j["strand_distance"]["symmetric"]["count"], 5);
+    EXPECT_EQ(j["length"]["absolute"]["ks_statistic"], 0.5);
+    EXPECT_EQ(j["length"]["relative"]["wasserstein"], c.lengths.relative.wasserstein);
+    EXPECT_EQ(j["root_coverage"]["triangles"].size(), head.scalp_triangles().size());
+    EXPECT_EQ(j["root_coverage"]["jaccard"], c.coverage.jaccard);
+
+    const std::string csv = comparison_csv(c);
+    EXPECT_EQ(csv.substr(0, csv.find('\n')), "scope,figure,index,value");
+    EXPECT_TRUE(contains(csv, "\na,strand_count,,3\n"));
+    EXPECT_TRUE(contains(csv, "\nb,length_mean,,3\n"));
+    EXPECT_TRUE(contains(csv, "\nlength,ks_statistic,,0.5\n"));
+    EXPECT_TRUE(contains(csv, "\nlength,wasserstein,,1\n"));
+    EXPECT_TRUE(contains(csv, "\nsymmetric,samples,,4\n"));
+    EXPECT_TRUE(contains(csv, "\nb_to_a,nearest,1,"));
+    EXPECT_TRUE(contains(csv, "\ncoverage,jaccard,,"));
+    const std::uint32_t t0 = c.coverage.triangles.front().triangle;
+    EXPECT_TRUE(contains(csv, "\ntriangle,density_difference," + std::to_string(t0) + ","));
+    // NaN is null in JSON and empty in CSV.
+    const HairStrands points = strands_from({{{0, 0, 0}}, {{1, 0, 0}}});
+    const HairComparison flat = compare_hair(a, points, head, options);
+    const nlohmann::json flat_json = nlohmann::json::parse(comparison_json(flat, sources));
+    EXPECT_TRUE(flat_json["length"]["relative"]["ks_statistic"].is_null());
+    EXPECT_TRUE(contains(comparison_csv(flat), "\nrelative_length,ks_statistic,,\n"));
+    EXPECT_TRUE(contains(error_of([&] { write_comparison(c, sources, "out.txt"); }), "out.txt"));
+}
+
+TEST(HairCompare, BadInputGivesTypedErrorsNamingWhatIsWrong)
+{
+    const Head head = make_sphere_head();
+    const HairStrands good = strands_of_lengths({1, 2});
+    const HairStrands empty;
+    EXPECT_TRUE(contains(error_of([&] { compare_hair(empty, good, head); }), "A: has no strands"));
+    EXPECT_TRUE(contains(error_of([&] { strand_distances(good, empty); }), "B: has no strands"));
+
+    HairStrands nan = good;
+    nan.points[7] = std::numeric_limits<float>::quiet_NaN();  // strand 1, point 0, y
+    EXPECT_TRUE(contains(error_of([&] { compare_hair(good, nan, head); }),
+                         "B: strand 1 point 0 is not finite"));
+    HairStrands lengths = good;
+    lengths.lengths.pop_back();
+    EXPECT_TRUE(contains(error_of([&] { length_comparison(lengths, good); }),
+                         "A: lengths holds 1 entries for 2 strands"));
+    HairStrands negative = good;
+    negative.lengths[0] = -1.0f;
+    EXPECT_TRUE(contains(error_of([&] { root_coverage(good, negative, head); }),
+                         "B: strand 0 has length -1"));
+    HairStrands offsets = good;
+    offsets.strand_offsets.back() = 7;
+    EXPECT_TRUE(contains(error_of([&] { compare_hair(offsets, good, head); }), "A: hair strands:"));
+    HairStrands hollow = good;
+    hollow.strand_offsets = {0, 0, 4};
+    EXPECT_TRUE(contains(error_of([&] { compare_hair(hollow, good, head); }),
+                         "A: strand 0 has no points"));
+
+    CompareOptions options;
+    options.samples = 1;
+    EXPECT_TRUE(contains(error_of([&] { compare_hair(good, good, head, options); }),
+                         "samples must be in [2, 1024], got 1"));
+    options.samples = 1025;
+    EXPECT_TRUE(contains(error_of([&] { strand_distances(good, good, options); }), "got 1025"));
+    EXPECT_TRUE(contains(error_of([&] { resample_strands(good, 0); }), "samples must be in"));
+    options = {};
+    options.off_scalp_tolerance_cm = -1.0;
+    EXPECT_TRUE(contains(error_of([&] { root_coverage(good, good, head, options); }),
+                         "off_scalp_tolerance_cm"));
+    options = {};
+    options.threads = -2;
+    EXPECT_TRUE(contains(error_of([&] { compare_hair(good, good, head, options); }),
+                         "threads must be >= 0"));
+    const ResampledStrands r4 = resample_strands(good, 4), r5 = resample_strands(good, 5);
+    EXPECT_TRUE(contains(error_of([&] { nearest_strands(r4, r5); }), "4 and 5 samples"));
+    EXPECT_TRUE(contains(error_of([&] { nearest_strands(r4, ResampledStrands{4, {}}); }),
+                         "second set has no strands"));
+    EXPECT_TRUE(contains(error_of([&] { distribution_distance({}, {1.0}); }), "sample A is empty"));
+    EXPECT_TRUE(contains(error_of([&] {
+                             distribution_distance({1.0}, {2.0, std::nan("")});
+                         }),
+                         "sample B value 1 is not finite"));
+    EXPECT_TRUE(contains(error_of([&] { summarize_distances({1.0, -0.5}); }),
+                         "distance 1 is -0.5"));
+    const ResampledStrands ragged{4, std::vector<double>(13)};
+    EXPECT_TRUE(contains(error_of([&] { nearest_strands(ragged, r4); }),
+                         "first set's coordinates are not a whole number of strands of 3 x 4"));
+}

@@ -1,0 +1,258 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "helpers.h"
+#include "hair/base/errors.h"
+#include "hair/style/style_editing.h"
+#include "hair/style/styling_frame.h"
+#include "hair/generation/wisp_generator.h"
+
+using namespace hair;
+using hair::test::make_sphere_head;
+
+namespace {
+
+struct EditingTest : ::testing::Test
+{
+    Head head = make_sphere_head();
+    StyleDocument doc = edit::new_document(head, "test");
+
+    std::vector<std::uint32_t> scalp_slice(std::size_t first, std::size_t count) const
+    {
+        const auto& s = head.scalp_triangles();
+        return {s.begin() + static_cast<std::ptrdiff_t>(first),
+                s.begin() + static_cast<std::ptrdiff_t>(first + count)};
+    }
+    // A scalp triangle on the +x side (centroid x > 1), for mirroring tests.
+    std::vector<std::uint32_t> right_side(std::size_t count) const
+    {
+        std::vector<std::uint32_t> out;
+        for (std::uint32_t t : head.scalp_triangles())
+            if (triangle_centroid(head.mesh(), t).x > 1.5 && out.size() < count)
+                out.push_back(t);
+        return out;
+    }
+    std::uint32_t styled_wisp(std::vector<std::uint32_t> tris)
+    {
+        const std::uint32_t id = edit::create_wisp(doc, head, std::move(tris));
+        const Wisp& w = *doc.find_wisp(id);
+        const glm::dvec3 tip = w.control_points.back().position;
+        edit::add_control_point(doc, id, tip + glm::dvec3(0.5, -0.8, 0.3));
+        edit::move_control_point(doc, id, 2, doc.find_wisp(id)->control_points[2].position +
+                                                  glm::dvec3(0.2, 0.0, -0.4));
+        edit::rotate_styling_frame(doc, id, 1, StylingAxis::Normal, 0.3);
+        return id;
+    }
+};
+
+} // namespace
+
+TEST_F(EditingTest, NewWispIsRootedAtTheFirstTriangleCentreAndGrowsAlongTheNormal)
+{
+    const auto tris = scalp_slice(5, 4);
+    const std::uint32_t id = edit::create_wisp(doc, head, tris, "fringe");
+    const Wisp& w = *doc.find_wisp(id);
+    EXPECT_EQ(w.name, "fringe");
+    EXPECT_EQ(w.triangles, tris);
+    ASSERT_EQ(w.control_points.size(), static_cast<std::size_t>(doc.defaults.new_wisp_control_points));
+    EXPECT_EQ(w.control_points[0].position, triangle_centroid(head.mesh(), tris[0]));
+    const glm::dvec3 n = head.closest_scalp_point(w.control_points[0].position).normal;
+    const glm::dvec3 dir = glm::normalize(w.control_points.back().position - w.control_points[0].position);
+    EXPECT_NEAR(glm::dot(dir, n), 1.0, 1e-12);
+    EXPECT_NEAR(glm::length(w.control_points.back().position - w.control_points[0].position),
+                doc.defaults.new_wisp_length, 1e-12);
+    EXPECT_EQ(w.params, doc.defaults.params);
+}
+
+TEST_F(EditingTest, RejectsTrianglesOffTheScalpOutOfRangeOrRepeated)
+{
+    std::uint32_t off_scalp = 0;
+    while (head.is_scalp(off_scalp))
+        ++off_scalp;
+    EXPECT_THROW(edit::create_wisp(doc, head, {off_scalp}), InvalidInputException);
+    EXPECT_THROW(edit::create_wisp(doc, head, {99999}), InvalidInputException);
+    const auto t = scalp_slice(0, 1)[0];
+    EXPECT_THROW(edit::create_wisp(doc, head, {t, t}), InvalidInputException);
+    EXPECT_THROW(edit::create_wisp(doc, head, {}), InvalidInputException);
+    EXPECT_TRUE(doc.wisps.empty());
+}
+
+TEST_F(EditingTest, ControlPointsCanBeAddedInsertedMovedAndDeleted)
+{
+    const std::uint32_t id = edit::create_wisp(doc, head, scalp_slice(0, 2));
+    const auto before = doc.find_wisp(id)->control_points;
+    edit::add_control_point(doc, id, before.back().position + glm::dvec3(0, 1, 0));
+    EXPECT_EQ(doc.find_wisp(id)->control_points.size(), before.size() + 1);
+    const glm::dvec3 mid = 0.5 * (before[1].position + before[2].position) + glm::dvec3(0.1, 0, 0);
+    edit::insert_control_point(doc, id, 2, mid);
+    EXPECT_EQ(doc.find_wisp(id)->control_points[2].position, mid);
+    edit::move_control_point(doc, id, 2, mid + glm::dvec3(0, 0, 0.5));
+    EXPECT_EQ(doc.find_wisp(id)->control_points[2].position, mid + glm::dvec3(0, 0, 0.5));
+    edit::delete_control_point(doc, id, 2);
+    edit::delete_control_point(doc, id, doc.find_wisp(id)->control_points.size() - 1);
+    EXPECT_EQ(doc.find_wisp(id)->control_points, before);
+
+    EXPECT_THROW(edit::move_control_point(doc, id, 0, {0, 0, 0}), InvalidInputException);
+    EXPECT_THROW(edit::move_control_point(doc, id, 9, {0, 0, 0}), InvalidInputException);
+    EXPECT_THROW(edit::move_control_point(doc, id, 1, {NAN, 0, 0}), InvalidInputException);
+    EXPECT_THROW(edit::move_control_point(doc, id, 1, before[2].position), InvalidInputException);
+    EXPECT_THROW(edit::delete_control_point(doc, id, 0), InvalidInputException);
+    EXPECT_EQ(doc.find_wisp(id)->control_points, before); // failed edits changed nothing
+}
+
+TEST_F(EditingTest, KeyStrandKeepsAtLeastTwoControlPoints)
+{
+    doc.defaults.new_wisp_control_points = 2;
+    const std::uint32_t id = edit::create_wisp(doc, head, scalp_slice(0, 1));
+    EXPECT_THROW(edit::delete_control_point(doc, id, 1), InvalidInputException);
+}
+
+TEST_F(EditingTest, ChangingTheFirstTriangleMovesTheKeyStrandRigidly)
+{
+    const std::uint32_t id = styled_wisp(scalp_slice(0, 3));
+    const auto before = doc.find_wisp(id)->control_points;
+    const auto tris = scalp_slice(20, 2);
+    edit::set_wisp_triangles(doc, head, id, tris);
+    const Wisp& w = *doc.find_wisp(id);
+    EXPECT_EQ(w.control_points[0].position, triangle_centroid(head.mesh(), tris[0]));
+    for (std::size_t i = 1; i < before.size(); ++i)
+    {
+        const glm::dvec3 d0 = before[i].position - before[0].position;
+        const glm::dvec3 d1 = w.control_points[i].position - w.control_points[0].position;
+        EXPECT_LT(glm::length(d0 - d1), 1e-12);
+    }
+    // Keeping the first triangle leaves the strand where it is.
+    auto grown = tris;
+    grown.push_back(scalp_slice(40, 1)[0]);
+    const auto kept = w.control_points;
+    edit::set_wisp_triangles(doc, head, id, grown);
+    EXPECT_EQ(doc.find_wisp(id)->control_points, kept);
+}
+
+TEST_F(EditingTest, PasteReproducesTheKeyStrandShapeAtTheTargetRoot)
+{
+    const std::uint32_t src = styled_wisp(scalp_slice(0, 3));
+    const std::uint32_t dst = edit::create_wisp(doc, head, scalp_slice(30, 5));
+    const glm::dvec3 root = doc.find_wisp(dst)->control_points[0].position;
+    edit::paste_key_strand(doc, src, dst);
+    const Wisp &s = *doc.find_wisp(src), &d = *doc.find_wisp(dst);
+    ASSERT_EQ(s.control_points.size(), d.control_points.size());
+    EXPECT_EQ(d.control_points[0].position, root);
+    for (std::size_t i = 0; i < s.control_points.size(); ++i)
+    {
+        EXPECT_LT(glm::length((d.control_points[i].position - root) -
+                              (s.control_points[i].position - s.control_points[0].position)),
+                  1e-12);
+        EXPECT_EQ(d.control_points[i].frame_rotation, s.control_points[i].frame_rotation);
+    }
+    EXPECT_EQ(d.triangles, scalp_slice(30, 5)); // triangles are the target's own
+}
+
+TEST_F(EditingTest, MirrorReflectsAcrossTheSymmetryPlaneAndIsAnInvolution)
+{
+    const std::uint32_t src = styled_wisp(right_side(4));
+    const std::uint32_t m1 = edit::mirror_wisp(doc, head, src);
+    const Wisp a = *doc.find_wisp(src); // copies: mirroring appends to doc.wisps
+    const Wisp b = *doc.find_wisp(m1);
+    ASSERT_EQ(a.triangles.size(), b.triangles.size());
+    for (std::size_t i = 0; i < a.control_points.size(); ++i)
+    {
+        const glm::dvec3 p = a.control_points[i].position, q = b.control_points[i].position;
+        EXPECT_NEAR(p.x, -q.x, 1e-9);
+        EXPECT_NEAR(p.y, q.y, 1e-9);
+        EXPECT_NEAR(p.z, q.z, 1e-9);
+    }
+    for (std::size_t i = 0; i < a.triangles.size(); ++i)
+    {
+        const glm::dvec3 c = triangle_centroid(head.mesh(), a.triangles[i]);
+        const glm::dvec3 d = triangle_centroid(head.mesh(), b.triangles[i]);
+        EXPECT_LT(glm::length(c - glm::dvec3(-d.x, d.y, d.z)), 1e-9);
+    }
+    const std::uint32_t m2 = edit::mirror_wisp(doc, head, m1);
+    const Wisp c = *doc.find_wisp(m2);
+    EXPECT_EQ(c.triangles, a.triangles);
+    for (std::size_t i = 0; i < a.control_points.size(); ++i)
+    {
+        EXPECT_LT(glm::length(c.control_points[i].position - a.control_points[i].position), 1e-12);
+        EXPECT_EQ(c.control_points[i].frame_rotation, a.control_points[i].frame_rotation);
+    }
+    EXPECT_EQ(c.params, a.params);
+}
+
+TEST_F(EditingTest, MirroredStylingFramesAreTheMirrorImagesOfTheOriginals)
+{
+    const std::uint32_t src = styled_wisp(right_side(2));
+    const std::uint32_t m = edit::mirror_wisp(doc, head, src);
+    const Wisp a = *doc.find_wisp(src), b = *doc.find_wisp(m);
+    auto reflect = [](glm::dvec3 v) { return glm::dvec3(-v.x, v.y, v.z); };
+    for (std::size_t i = 0; i < a.control_points.size(); ++i)
+    {
+        const StylingFrame fa = styling_frame(a, head, i), fb = styling_frame(b, head, i);
+        // Axes 0 and 1 mirror; axis 2 is their cross product, so it mirrors with a sign flip.
+        EXPECT_LT(glm::length(fb.axes[0] - reflect(fa.axes[0])), 1e-6) << i;
+        EXPECT_LT(glm::length(fb.axes[1] - reflect(fa.axes[1])), 1e-6) << i;
+        EXPECT_LT(glm::length(fb.axes[2] + reflect(fa.axes[2])), 1e-6) << i;
+    }
+}
+
+TEST_F(EditingTest, MirrorKeyStrandOntoASelectedWisp)
+{
+    const std::uint32_t src = styled_wisp(right_side(2));
+    const std::uint32_t dst = edit::create_wisp(doc, head, scalp_slice(50, 3));
+    edit::mirror_key_strand(doc, src, dst);
+    const Wisp &s = *doc.find_wisp(src), &d = *doc.find_wisp(dst);
+    for (std::size_t i = 0; i < s.control_points.size(); ++i)
+    {
+        const glm::dvec3 ds = s.control_points[i].position - s.control_points[0].position;
+        const glm::dvec3 dd = d.control_points[i].position - d.control_points[0].position;
+        EXPECT_LT(glm::length(dd - glm::dvec3(-ds.x, ds.y, ds.z)), 1e-12);
+    }
+}
+
+TEST_F(EditingTest, StylingFrameIsOrthonormalAndFollowsRotations)
+{
+    const std::uint32_t id = styled_wisp(scalp_slice(0, 2));
+    const Wisp& w = *doc.find_wisp(id);
+    for (std::size_t i = 0; i < w.control_points.size(); ++i)
+    {
+        const StylingFrame f = styling_frame(w, head, i);
+        for (int a = 0; a < 3; ++a)
+        {
+            EXPECT_NEAR(glm::length(f.axes[a]), 1.0, 1e-12);
+            EXPECT_NEAR(glm::dot(f.axes[a], f.axes[(a + 1) % 3]), 0.0, 1e-12);
+        }
+        EXPECT_NEAR(glm::dot(glm::cross(f.axes[0], f.axes[1]), f.axes[2]), 1.0, 1e-12);
+    }
+    // Control point 1 was turned 0.3 rad about its normal axis: the normal stays, the tangent
+    // turns by exactly 0.3 rad.
+    const StylingFrame base = default_styling_frame(w, head, 1), turned = styling_frame(w, head, 1);
+    EXPECT_NEAR(glm::dot(base.axes[1], turned.axes[1]), 1.0, 1e-12);
+    EXPECT_NEAR(std::acos(glm::dot(base.axes[0], turned.axes[0])), 0.3, 1e-9);
+    // Default frame: tangent of the key strand, normal perpendicular to it, from the scalp.
+    const glm::dvec3 n = head.closest_scalp_point(w.control_points[0].position).normal;
+    const StylingFrame root = default_styling_frame(w, head, 0);
+    EXPECT_GT(glm::dot(root.axes[1], n) + std::abs(glm::dot(root.axes[0], n)), 0.99);
+}
+
+TEST_F(EditingTest, DeleteWispRemovesOnlyThatWisp)
+{
+    const std::uint32_t a = edit::create_wisp(doc, head, scalp_slice(0, 1));
+    const std::uint32_t b = edit::create_wisp(doc, head, scalp_slice(1, 1));
+    edit::delete_wisp(doc, a);
+    ASSERT_EQ(doc.wisps.size(), 1u);
+    EXPECT_EQ(doc.wisps[0].id, b);
+    EXPECT_THROW(edit::delete_wisp(doc, a), InvalidInputException);
+}
+
+TEST_F(EditingTest, SetParamsValidatesRanges)
+{
+    const std::uint32_t id = edit::create_wisp(doc, head, scalp_slice(0, 1));
+    DistributionParams p = doc.find_wisp(id)->params;
+    p.density = -1.0;
+    EXPECT_THROW(edit::set_params(doc, id, p), InvalidInputException);
+    p.density = 50.0;
+    edit::set_params(doc, id, p);
+    EXPECT_EQ(doc.find_wisp(id)->params.density, 50.0);
+}
