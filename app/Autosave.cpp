@@ -26,7 +26,10 @@
 
 namespace {
 
-std::string toStd(const QString& s) { return s.toUtf8().toStdString(); }
+std::string toStd(const QString& s)
+{
+    return s.toUtf8().toStdString();
+}
 
 bool processAlive(qint64 pid)
 {
@@ -41,7 +44,8 @@ Autosave::Autosave(StyleSession* session, QString directory, int intervalSeconds
     : QObject(parent), session_(session), directory_(std::move(directory))
 {
     std::random_device entropy;
-    id_ = QString("%1-%2").arg(QCoreApplication::applicationPid()).arg(entropy(), 8, 16, QChar('0'));
+    id_ =
+        QString("%1-%2").arg(QCoreApplication::applicationPid()).arg(entropy(), 8, 16, QChar('0'));
     timer_.setSingleShot(true);
     connect(&timer_, &QTimer::timeout, this, [this] { flush(); });
     setInterval(intervalSeconds);
@@ -69,7 +73,8 @@ Autosave::~Autosave()
 
 QString Autosave::defaultDirectory()
 {
-    return QDir(QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation)).filePath("recovery");
+    return QDir(QStandardPaths::writableLocation(QStandardPaths::AppLocalDataLocation))
+        .filePath("recovery");
 }
 
 void Autosave::setInterval(int seconds)

@@ -27,7 +27,8 @@ class Autosave : public QObject
 
 public:
     //! `directory` is created when needed. `intervalSeconds` 0 turns autosave off.
-    Autosave(StyleSession* session, QString directory, int intervalSeconds, QObject* parent = nullptr);
+    Autosave(StyleSession* session, QString directory, int intervalSeconds,
+             QObject* parent = nullptr);
     ~Autosave() override;
 
     //! The recovery folder of this user: <AppLocalDataLocation>/recovery.
@@ -44,7 +45,7 @@ public:
 
     struct Recovery
     {
-        QString styleFile;    //!< the autosaved document
+        QString styleFile; //!< the autosaved document
         QString metaFile;
         QString originalPath; //!< where the document was saved before, "" if never
         QString name;         //!< the document's display name then

@@ -162,8 +162,10 @@ ComparisonPanel::ComparisonPanel(QWidget* parent) : QWidget(parent)
         }
 
     connect(compare_, &QPushButton::clicked, this, &ComparisonPanel::compareRequested);
-    connect(exportJson_, &QPushButton::clicked, this, [this] { chooseAndExport(QStringLiteral("json")); });
-    connect(exportCsv_, &QPushButton::clicked, this, [this] { chooseAndExport(QStringLiteral("csv")); });
+    connect(exportJson_, &QPushButton::clicked, this,
+            [this] { chooseAndExport(QStringLiteral("json")); });
+    connect(exportCsv_, &QPushButton::clicked, this,
+            [this] { chooseAndExport(QStringLiteral("csv")); });
     refresh();
 }
 
@@ -182,7 +184,8 @@ void ComparisonPanel::setReference(ReferenceHair* reference)
     refresh();
 }
 
-void ComparisonPanel::showSummary_(QLabel* label, const hair::DistanceSummary& d, const QString& unit)
+void ComparisonPanel::showSummary_(QLabel* label, const hair::DistanceSummary& d,
+                                   const QString& unit)
 {
     label->setProperty("median", d.median);
     label->setProperty("p95", d.p95);
@@ -213,8 +216,8 @@ void ComparisonPanel::refresh()
     compare_->setEnabled(loaded);
     exportJson_->setEnabled(c != nullptr);
     exportCsv_->setEnabled(c != nullptr);
-    for (QLabel* l : {aToBLabel_, bToALabel_, hausdorff_, lengthKs_, lengthWasserstein_, relativeKs_,
-                      coverage_, jaccard_})
+    for (QLabel* l : {aToBLabel_, bToALabel_, hausdorff_, lengthKs_, lengthWasserstein_,
+                      relativeKs_, coverage_, jaccard_})
         if (!c)
         {
             l->setProperty("value", QVariant());
@@ -223,8 +226,9 @@ void ComparisonPanel::refresh()
     aToB_->SetVisible(c != nullptr);
     bToA_->SetVisible(c != nullptr);
     if (!loaded)
-        status_->setText(tr("Import reference hair (File > Import Reference Hair...) to compare the "
-                            "style with it."));
+        status_->setText(
+            tr("Import reference hair (File > Import Reference Hair...) to compare the "
+               "style with it."));
     else if (!c)
         status_->setText(tr("Press Compare to compare the whole style (A) with %1 (B).")
                              .arg(QFileInfo(reference_->path()).fileName()));
@@ -250,14 +254,16 @@ void ComparisonPanel::refresh()
         showSummary_(aToBLabel_, d.a_to_b.summary, unit);
         showSummary_(bToALabel_, d.b_to_a.summary, unit);
         setNumber(hausdorff_, d.hausdorff,
-                  tr("%1 %2 (symmetric mean %3)").arg(number(d.hausdorff), unit, number(d.symmetric.mean)));
+                  tr("%1 %2 (symmetric mean %3)")
+                      .arg(number(d.hausdorff), unit, number(d.symmetric.mean)));
         const hair::DistributionDistance& a = c->lengths.absolute;
         lengthKs_->setProperty("p_value", a.ks_p_value);
         setNumber(lengthKs_, a.ks_statistic,
                   tr("D %1, p %2").arg(number(a.ks_statistic), pValue(a.ks_p_value)));
         setNumber(lengthWasserstein_, a.wasserstein,
                   tr("%1 %2 (mean lengths %3 and %4)")
-                      .arg(number(a.wasserstein), unit, number(c->lengths.a.mean), number(c->lengths.b.mean)));
+                      .arg(number(a.wasserstein), unit, number(c->lengths.a.mean),
+                           number(c->lengths.b.mean)));
         const hair::DistributionDistance& r = c->lengths.relative;
         relativeKs_->setProperty("wasserstein", r.wasserstein);
         setNumber(relativeKs_, r.ks_statistic,
@@ -266,12 +272,13 @@ void ComparisonPanel::refresh()
         const hair::RootCoverage& cov = c->coverage;
         coverage_->setProperty("fraction_b", cov.fraction_b);
         coverage_->setProperty("fraction_both", cov.fraction_both);
-        setNumber(coverage_, cov.fraction_a,
-                  tr("style %1 %, reference %2 %, both %3 % of %4 cm²; off the scalp: %5 and %6 roots")
-                      .arg(number(100.0 * cov.fraction_a, 3), number(100.0 * cov.fraction_b, 3),
-                           number(100.0 * cov.fraction_both, 3), number(cov.scalp_area_cm2, 4))
-                      .arg(cov.off_scalp_a)
-                      .arg(cov.off_scalp_b));
+        setNumber(
+            coverage_, cov.fraction_a,
+            tr("style %1 %, reference %2 %, both %3 % of %4 cm²; off the scalp: %5 and %6 roots")
+                .arg(number(100.0 * cov.fraction_a, 3), number(100.0 * cov.fraction_b, 3),
+                     number(100.0 * cov.fraction_both, 3), number(cov.scalp_area_cm2, 4))
+                .arg(cov.off_scalp_a)
+                .arg(cov.off_scalp_b));
         setNumber(jaccard_, cov.jaccard, number(cov.jaccard));
 
         // The distance distributions: equal bins over [0, the largest distance].
@@ -305,7 +312,8 @@ void ComparisonPanel::refresh()
         table_ = table;
         aToB_->SetInputData(table, "distance", "a_to_b");
         bToA_->SetInputData(table, "distance", "b_to_a");
-        chart_->setAxisTitles(tr("nearest-strand distance (%1)").arg(unit), tr("fraction of strands"));
+        chart_->setAxisTitles(tr("nearest-strand distance (%1)").arg(unit),
+                              tr("fraction of strands"));
         chart_->setBottomRange(0.0, top);
         chart_->chart()->RecalculateBounds();
     }
@@ -333,9 +341,9 @@ bool ComparisonPanel::exportComparison(const QString& path)
 
 void ComparisonPanel::chooseAndExport(const QString& extension)
 {
-    QString path = QFileDialog::getSaveFileName(
-        this, tr("Export Comparison"), QString(),
-        extension == "json" ? tr("JSON files (*.json)") : tr("CSV tables (*.csv)"));
+    QString path = QFileDialog::getSaveFileName(this, tr("Export Comparison"), QString(),
+                                                extension == "json" ? tr("JSON files (*.json)")
+                                                                    : tr("CSV tables (*.csv)"));
     if (path.isEmpty())
         return;
     if (!path.endsWith("." + extension, Qt::CaseInsensitive))

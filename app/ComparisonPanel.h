@@ -19,7 +19,7 @@ class vtkTable;
 namespace hair {
 struct DistanceSummary;
 struct Histogram;
-}
+} // namespace hair
 
 //! The Comparison tab of the statistics dock: the style against the reference hair, as
 //! `hairgen compare` computes it (hair::compare_hair, through ReferenceHair::compare): the

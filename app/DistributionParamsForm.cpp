@@ -34,11 +34,11 @@ DistributionParamsForm::DistributionParamsForm(QWidget* parent)
         tr("Standard deviation of the strands' lengths, in % of the key strand's length"));
 
     maxOffset_ = lengthBox_("maxOffset", tr("Largest distance of a strand from the key strand at "
-                                           "its first control point"));
+                                            "its first control point"));
     offsetGrowth_ = lengthBox_("offsetGrowth", tr("Distance added to a strand's offset at each "
                                                   "further control point"));
-    shapeVariation_ = lengthBox_("shapeVariation",
-                                 tr("Random displacement of each strand's control points (0 = off)"));
+    shapeVariation_ = lengthBox_(
+        "shapeVariation", tr("Random displacement of each strand's control points (0 = off)"));
 
     samplesPerSegment_ = new QSpinBox(this);
     samplesPerSegment_->setObjectName(QStringLiteral("samplesPerSegment"));
@@ -58,12 +58,11 @@ DistributionParamsForm::DistributionParamsForm(QWidget* parent)
     rootSampling_->addItem(tr("Blue noise"), static_cast<int>(hair::RootSampling::BlueNoise));
     rootSampling_->setToolTip(tr("How strand roots spread over the wisp's triangles"));
 
-    for (QAbstractSpinBox* box : {static_cast<QAbstractSpinBox*>(density_),
-                                  static_cast<QAbstractSpinBox*>(lengthSd_),
-                                  static_cast<QAbstractSpinBox*>(maxOffset_),
-                                  static_cast<QAbstractSpinBox*>(offsetGrowth_),
-                                  static_cast<QAbstractSpinBox*>(shapeVariation_),
-                                  static_cast<QAbstractSpinBox*>(samplesPerSegment_)})
+    for (QAbstractSpinBox* box :
+         {static_cast<QAbstractSpinBox*>(density_), static_cast<QAbstractSpinBox*>(lengthSd_),
+          static_cast<QAbstractSpinBox*>(maxOffset_), static_cast<QAbstractSpinBox*>(offsetGrowth_),
+          static_cast<QAbstractSpinBox*>(shapeVariation_),
+          static_cast<QAbstractSpinBox*>(samplesPerSegment_)})
         box->setKeyboardTracking(false);
 
     layout_->addRow(tr("Density"), density_);

@@ -87,9 +87,8 @@ DocumentDelta DocumentDelta::between(const hair::StyleDocument& before,
 
 bool DocumentDelta::isEmpty() const
 {
-    const bool wispsSame = std::all_of(wisps.begin(), wisps.end(), [](const WispChange& c) {
-        return c.before == c.after;
-    });
+    const bool wispsSame = std::all_of(wisps.begin(), wisps.end(),
+                                       [](const WispChange& c) { return c.before == c.after; });
     return wispsSame && orderBefore == orderAfter && defaultsBefore == defaultsAfter &&
            seedBefore == seedAfter && headerBefore == headerAfter;
 }
@@ -152,8 +151,7 @@ DocumentEditCommand::DocumentEditCommand(StyleSession* session, const QString& t
                                          std::map<std::uint32_t, hair::HairStrands> prepared)
     : QUndoCommand(text), session_(session), delta_(std::move(delta)), mergeId_(mergeId),
       prepared_(std::move(prepared))
-{
-}
+{}
 
 void DocumentEditCommand::undo()
 {

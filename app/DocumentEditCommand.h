@@ -44,7 +44,8 @@ struct DocumentDelta
     std::optional<Header> headerBefore, headerAfter;
 
     //! The changes that turn `before` into `after`.
-    static DocumentDelta between(const hair::StyleDocument& before, const hair::StyleDocument& after);
+    static DocumentDelta between(const hair::StyleDocument& before,
+                                 const hair::StyleDocument& after);
 
     bool isEmpty() const;
     //! Turns the `before` document into the `after` one (forward) or back (!forward).

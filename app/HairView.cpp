@@ -48,9 +48,12 @@ QString axisName(hair::StylingAxis axis)
 {
     switch (axis)
     {
-    case hair::StylingAxis::Tangent: return HairView::tr("tangent");
-    case hair::StylingAxis::Normal: return HairView::tr("scalp normal");
-    case hair::StylingAxis::Cross: return HairView::tr("cross-product");
+    case hair::StylingAxis::Tangent:
+        return HairView::tr("tangent");
+    case hair::StylingAxis::Normal:
+        return HairView::tr("scalp normal");
+    case hair::StylingAxis::Cross:
+        return HairView::tr("cross-product");
     }
     return {};
 }
@@ -338,7 +341,8 @@ void HairView::updateKey_(std::uint32_t id)
         cps.push_back(c.position);
     k.points->ShallowCopy(hairvtk::MakeVertices(cps));
     const bool selected = selectedWisp_ && *selectedWisp_ == id;
-    k.linesActor->GetProperty()->SetColor(selected ? 1.0 : 0.3, selected ? 0.3 : 0.5, selected ? 0.3 : 1.0);
+    k.linesActor->GetProperty()->SetColor(selected ? 1.0 : 0.3, selected ? 0.3 : 0.5,
+                                          selected ? 0.3 : 1.0);
     k.pointsActor->GetProperty()->SetColor(0.2, 0.35, 1.0);
     const bool visible = showKeys_ && session_->isWispVisible(id);
     k.linesActor->SetVisibility(visible);
@@ -648,14 +652,16 @@ void HairView::updateReference_()
     if (have)
     {
         const hair::HairStrands& all = *reference_;
-        const auto stride = static_cast<std::size_t>(std::max(1.0, std::round(1.0 / displayFraction_)));
+        const auto stride =
+            static_cast<std::size_t>(std::max(1.0, std::round(1.0 / displayFraction_)));
         if (stride == 1)
             hairvtk::MakeStrandsPolyData(all, referenceData_);
         else
             hairvtk::MakeStrandsPolyData(everyNth(all, stride), referenceData_);
         const auto drawn = static_cast<std::size_t>(referenceData_->GetNumberOfPoints());
         const std::size_t coarse =
-            stride * std::max<std::size_t>(1, (drawn + referenceInteractivePoints - 1) / referenceInteractivePoints);
+            stride * std::max<std::size_t>(1, (drawn + referenceInteractivePoints - 1) /
+                                                  referenceInteractivePoints);
         hairvtk::MakeStrandsPolyData(everyNth(all, coarse), referenceCoarseData_);
     }
     else
@@ -807,9 +813,10 @@ void HairView::emitHint_()
     QString text;
     if (tool_ == Tool::SelectTriangles)
         text = selection_.empty()
-                   ? tr("Click scalp triangles to select them (Shift adds, Ctrl removes, Alt-drag paints)")
-                   : tr("%n triangle(s) selected: Edit > Create Wisp grows a wisp on them",
-                        nullptr, static_cast<int>(selection_.size()));
+                   ? tr("Click scalp triangles to select them (Shift adds, Ctrl removes, Alt-drag "
+                        "paints)")
+                   : tr("%n triangle(s) selected: Edit > Create Wisp grows a wisp on them", nullptr,
+                        static_cast<int>(selection_.size()));
     else if (!selectedWisp_)
         text = tr("Click a key strand's control point or a wisp's triangles to select it");
     else if (!selectedPoint_)
@@ -841,7 +848,8 @@ std::optional<std::uint32_t> HairView::wispAt(int x, int y)
                 return id;
     if (const auto hit = scalpPicker_->Pick(x, y))
         for (const hair::Wisp& w : session_->document().wisps)
-            if (std::find(w.triangles.begin(), w.triangles.end(), hit->triangle) != w.triangles.end())
+            if (std::find(w.triangles.begin(), w.triangles.end(), hit->triangle) !=
+                w.triangles.end())
                 return w.id;
     return std::nullopt;
 }

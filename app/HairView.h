@@ -16,7 +16,7 @@
 namespace hair {
 struct HairStrands;
 struct RootDensityMap;
-}
+} // namespace hair
 
 class QTimer;
 class QVTKOpenGLNativeWidget;
@@ -52,8 +52,18 @@ class HairView : public QWidget
     Q_OBJECT
 
 public:
-    enum class Tool { SelectTriangles, EditKeyStrand };
-    enum class CameraView { Front, Side, Top, Back };
+    enum class Tool
+    {
+        SelectTriangles,
+        EditKeyStrand
+    };
+    enum class CameraView
+    {
+        Front,
+        Side,
+        Top,
+        Back
+    };
 
     explicit HairView(StyleSession* session, QWidget* parent = nullptr);
     ~HairView() override;

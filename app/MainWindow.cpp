@@ -74,7 +74,8 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     : QMainWindow(parent), session_(session), view_(new HairView(session, this)),
       wispList_(new WispListDock(session, this)), wispParams_(new WispParamsDock(session, this)),
       styleSettings_(new StyleSettingsDock(session, this)),
-      statistics_(new StatisticsModel(session, this)), statisticsDock_(new StatisticsDock(statistics_, this))
+      statistics_(new StatisticsModel(session, this)),
+      statisticsDock_(new StatisticsDock(statistics_, this))
 {
     setObjectName("MainWindow");
     setCentralWidget(view_);
@@ -82,18 +83,20 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     statistics_->setReference(reference_);
     autosave_ = new Autosave(session_, Autosave::defaultDirectory(),
                              QSettings().value("autosave/intervalSeconds", 60).toInt(), this);
-    connect(autosave_, &Autosave::failed, this, [this](const QString& message) {
-        statusBar()->showMessage(message, 10000);
-    });
+    connect(autosave_, &Autosave::failed, this,
+            [this](const QString& message) { statusBar()->showMessage(message, 10000); });
     // The session's long work (regenerating every wisp) runs here under a progress dialog.
-    session_->setLongWorkRunner([this](const QString& label, bool cancellable,
-                                       const std::function<void(const StyleSession::Progress&)>& work) {
-        QString error; // the session's work catches its own errors
-        return runInBackground_(
-                   label, "regenerateProgress",
-                   [&work](BackgroundTask& task) { work([&task](double f) { return task.report(f); }); },
-                   error, cancellable) != WorkResult::Cancelled;
-    });
+    session_->setLongWorkRunner(
+        [this](const QString& label, bool cancellable,
+               const std::function<void(const StyleSession::Progress&)>& work) {
+            QString error; // the session's work catches its own errors
+            return runInBackground_(
+                       label, "regenerateProgress",
+                       [&work](BackgroundTask& task) {
+                           work([&task](double f) { return task.report(f); });
+                       },
+                       error, cancellable) != WorkResult::Cancelled;
+        });
     wispList_->setObjectName("WispListDock");
     wispParams_->setObjectName("WispParamsDock");
     styleSettings_->setObjectName("StyleSettingsDock");
@@ -114,7 +117,8 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     createActions_();
     createMenus_();
 
-    connect(view_, &HairView::hint, this, [this](const QString& text) { statusBar()->showMessage(text); });
+    connect(view_, &HairView::hint, this,
+            [this](const QString& text) { statusBar()->showMessage(text); });
     connect(view_, &HairView::wispSelected, this, [this](std::optional<std::uint32_t> id) {
         statistics_->setWisp(id);
         if (id)
@@ -134,13 +138,18 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     connect(view_, &HairView::wispPickCancelled, this,
             [this] { statusBar()->showMessage(tr("No wisp there: nothing pasted"), 4000); });
     connect(view_, &HairView::controlPointSelected, this, [this](auto) { updateActions_(); });
-    connect(wispList_, &WispListDock::wispSelected, this, [this](std::uint32_t id) { view_->selectWisp(id); });
-    connect(wispList_, &WispListDock::selectionCleared, this, [this] { view_->selectWisp(std::nullopt); });
-    connect(session_, &StyleSession::errorOccurred, this, [this](const QString& m) { showError_(m); });
-    connect(statisticsDock_, &StatisticsDock::errorOccurred, this, [this](const QString& m) { showError_(m); });
+    connect(wispList_, &WispListDock::wispSelected, this,
+            [this](std::uint32_t id) { view_->selectWisp(id); });
+    connect(wispList_, &WispListDock::selectionCleared, this,
+            [this] { view_->selectWisp(std::nullopt); });
+    connect(session_, &StyleSession::errorOccurred, this,
+            [this](const QString& m) { showError_(m); });
+    connect(statisticsDock_, &StatisticsDock::errorOccurred, this,
+            [this](const QString& m) { showError_(m); });
     connect(statisticsDock_, &StatisticsDock::exported, this,
             [this](const QString& m) { statusBar()->showMessage(m, 6000); });
-    connect(statistics_, &StatisticsModel::styleStatisticsChanged, this, [this] { updateDensityMap_(); });
+    connect(statistics_, &StatisticsModel::styleStatisticsChanged, this,
+            [this] { updateDensityMap_(); });
     connect(reference_, &ReferenceHair::changed, this, [this] {
         view_->setReferenceStrands(reference_->strands());
         updateActions_();
@@ -148,13 +157,15 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     connect(statisticsDock_->comparisonPanel(), &ComparisonPanel::compareRequested, this,
             [this] { compareWithReference(); });
     connect(session_, &StyleSession::dirtyChanged, this, [this](bool) { updateTitle_(); });
-    connect(session_, &StyleSession::filePathChanged, this, [this](const QString&) { updateTitle_(); });
+    connect(session_, &StyleSession::filePathChanged, this,
+            [this](const QString&) { updateTitle_(); });
     connect(session_, &StyleSession::documentReset, this, [this] {
         copiedWisp_.reset();
         updateTitle_();
         updateActions_();
     });
-    connect(session_->undoStack(), &QUndoStack::indexChanged, this, [this](int) { updateActions_(); });
+    connect(session_->undoStack(), &QUndoStack::indexChanged, this,
+            [this](int) { updateActions_(); });
 
     QSettings settings;
     restoreGeometry(settings.value("window/geometry").toByteArray());
@@ -196,11 +207,14 @@ void MainWindow::createActions_()
     make("actionImportHead", tr("&Import Head..."), QKeySequence(), [this] { importHead_(); });
     make("actionExportHair", tr("Export Hair as &HAIR..."), QKeySequence(tr("Ctrl+E")),
          [this] { exportHair_("hair"); });
-    make("actionExportObj", tr("Export Hair as &OBJ..."), QKeySequence(), [this] { exportHair_("obj"); });
-    make("actionExportUsda", tr("Export Hair as &USDA..."), QKeySequence(), [this] { exportHair_("usda"); });
+    make("actionExportObj", tr("Export Hair as &OBJ..."), QKeySequence(),
+         [this] { exportHair_("obj"); });
+    make("actionExportUsda", tr("Export Hair as &USDA..."), QKeySequence(),
+         [this] { exportHair_("usda"); });
     make("actionImportReference", tr("Import &Reference Hair..."), QKeySequence(),
          [this] { importReference_(); });
-    make("actionAlignReference", tr("A&lign Reference Hair..."), QKeySequence(), [this] { showAlignment_(); });
+    make("actionAlignReference", tr("A&lign Reference Hair..."), QKeySequence(),
+         [this] { showAlignment_(); });
     make("actionRemoveReference", tr("Remo&ve Reference Hair"), QKeySequence(), [this] {
         reference_->clear();
         statusBar()->showMessage(tr("Reference hair removed"), 4000);
@@ -211,11 +225,13 @@ void MainWindow::createActions_()
         statisticsDock_->showTab(1);
         compareWithReference();
     });
-    make("actionScreenshot", tr("Save Screens&hot..."), QKeySequence(tr("F12")), [this] { saveScreenshot_(); });
+    make("actionScreenshot", tr("Save Screens&hot..."), QKeySequence(tr("F12")),
+         [this] { saveScreenshot_(); });
     make("actionExportStatistics", tr("&Numbers (CSV)..."), QKeySequence(),
          [this] { statisticsDock_->chooseAndExportCsv(); });
-    make("actionExportLengthPlot", tr("Length &Histogram (PNG)..."), QKeySequence(),
-         [this] { exportStatisticsPlot_(static_cast<int>(StatisticsDock::Plot::LengthHistogram)); });
+    make("actionExportLengthPlot", tr("Length &Histogram (PNG)..."), QKeySequence(), [this] {
+        exportStatisticsPlot_(static_cast<int>(StatisticsDock::Plot::LengthHistogram));
+    });
     make("actionExportOffsetPlot", tr("&Offset Plot (PNG)..."), QKeySequence(),
          [this] { exportStatisticsPlot_(static_cast<int>(StatisticsDock::Plot::Offsets)); });
     make("actionQuit", tr("&Quit"), QKeySequence::Quit, [this] { close(); });
@@ -235,24 +251,28 @@ void MainWindow::createActions_()
          [this] { setWispTriangles_(); });
     make("actionAddControlPoint", tr("&Add Control Point at Tip"), QKeySequence(tr("Ins")),
          [this] { addControlPoint_(); });
-    make("actionInsertControlPoint", tr("I&nsert Control Point After Selected"), QKeySequence(tr("Shift+Ins")),
-         [this] { insertControlPoint_(); });
+    make("actionInsertControlPoint", tr("I&nsert Control Point After Selected"),
+         QKeySequence(tr("Shift+Ins")), [this] { insertControlPoint_(); });
     make("actionDeleteControlPoint", tr("Delete Control &Point"), QKeySequence(tr("Backspace")),
          [this] { deleteControlPoint_(); });
-    make("actionCopyKeyStrand", tr("&Copy Key Strand"), QKeySequence::Copy, [this] { copyKeyStrand_(); });
-    make("actionPasteKeyStrand", tr("&Paste Key Strand"), QKeySequence::Paste, [this] { pasteKeyStrand_(); });
-    make("actionMirrorKeyStrand", tr("Paste &Mirrored Key Strand"), QKeySequence(tr("Ctrl+Shift+V")),
-         [this] { mirrorKeyStrand_(); });
-    make("actionMirrorWisp", tr("Mirror &Wisp"), QKeySequence(tr("Ctrl+M")), [this] { mirrorWisp_(); });
-    make("actionPasteFromWisp", tr("Paste Key Strand from Clicked &Wisp..."), QKeySequence(tr("Ctrl+Alt+V")),
-         [this] { pasteFromClickedWisp_(false); });
+    make("actionCopyKeyStrand", tr("&Copy Key Strand"), QKeySequence::Copy,
+         [this] { copyKeyStrand_(); });
+    make("actionPasteKeyStrand", tr("&Paste Key Strand"), QKeySequence::Paste,
+         [this] { pasteKeyStrand_(); });
+    make("actionMirrorKeyStrand", tr("Paste &Mirrored Key Strand"),
+         QKeySequence(tr("Ctrl+Shift+V")), [this] { mirrorKeyStrand_(); });
+    make("actionMirrorWisp", tr("Mirror &Wisp"), QKeySequence(tr("Ctrl+M")),
+         [this] { mirrorWisp_(); });
+    make("actionPasteFromWisp", tr("Paste Key Strand from Clicked &Wisp..."),
+         QKeySequence(tr("Ctrl+Alt+V")), [this] { pasteFromClickedWisp_(false); });
     make("actionMirrorFromWisp", tr("Paste Mirrored Key Strand from Clicked W&isp..."),
          QKeySequence(tr("Ctrl+Alt+M")), [this] { pasteFromClickedWisp_(true); });
     make("actionDeleteWisp", tr("&Delete Wisp"), QKeySequence::Delete, [this] { deleteWisp_(); });
 
     auto* tools = new QActionGroup(this);
-    QAction* selectTool = make("actionToolTriangles", tr("Select &Triangles"), QKeySequence(tr("T")),
-                               [this] { view_->setTool(HairView::Tool::SelectTriangles); });
+    QAction* selectTool =
+        make("actionToolTriangles", tr("Select &Triangles"), QKeySequence(tr("T")),
+             [this] { view_->setTool(HairView::Tool::SelectTriangles); });
     QAction* keyTool = make("actionToolKeyStrand", tr("Edit &Key Strand"), QKeySequence(tr("K")),
                             [this] { view_->setTool(HairView::Tool::EditKeyStrand); });
     for (QAction* a : {selectTool, keyTool})
@@ -275,11 +295,16 @@ void MainWindow::createActions_()
     });
     make("actionMemoryBudget", tr("Generation &Memory Budget..."), QKeySequence(),
          [this] { askMemoryBudget(); });
-    make("actionViewFront", tr("&Front"), QKeySequence(tr("1")), [this] { view_->setCameraView(HairView::CameraView::Front); });
-    make("actionViewSide", tr("&Side"), QKeySequence(tr("2")), [this] { view_->setCameraView(HairView::CameraView::Side); });
-    make("actionViewTop", tr("&Top"), QKeySequence(tr("3")), [this] { view_->setCameraView(HairView::CameraView::Top); });
-    make("actionViewBack", tr("&Back"), QKeySequence(tr("4")), [this] { view_->setCameraView(HairView::CameraView::Back); });
-    make("actionViewReset", tr("&Reset Camera"), QKeySequence(tr("0")), [this] { view_->resetCamera(); });
+    make("actionViewFront", tr("&Front"), QKeySequence(tr("1")),
+         [this] { view_->setCameraView(HairView::CameraView::Front); });
+    make("actionViewSide", tr("&Side"), QKeySequence(tr("2")),
+         [this] { view_->setCameraView(HairView::CameraView::Side); });
+    make("actionViewTop", tr("&Top"), QKeySequence(tr("3")),
+         [this] { view_->setCameraView(HairView::CameraView::Top); });
+    make("actionViewBack", tr("&Back"), QKeySequence(tr("4")),
+         [this] { view_->setCameraView(HairView::CameraView::Back); });
+    make("actionViewReset", tr("&Reset Camera"), QKeySequence(tr("0")),
+         [this] { view_->resetCamera(); });
     make("actionFrameSelected", tr("&Frame Selected"), QKeySequence(tr("F")), [this] {
         if (!view_->frameSelection())
             statusBar()->showMessage(tr("Nothing is selected to frame"), 4000);
@@ -291,9 +316,12 @@ void MainWindow::createActions_()
         connect(a, &QAction::toggled, this, fn);
         return a;
     };
-    toggle("actionShowScalp", tr("Show &Scalp"), true, [this](bool on) { view_->setScalpVisible(on); });
-    toggle("actionShowKeys", tr("Show &Key Strands"), true, [this](bool on) { view_->setKeyStrandsVisible(on); });
-    toggle("actionShowHair", tr("Show &Hair"), true, [this](bool on) { view_->setHairVisible(on); });
+    toggle("actionShowScalp", tr("Show &Scalp"), true,
+           [this](bool on) { view_->setScalpVisible(on); });
+    toggle("actionShowKeys", tr("Show &Key Strands"), true,
+           [this](bool on) { view_->setKeyStrandsVisible(on); });
+    toggle("actionShowHair", tr("Show &Hair"), true,
+           [this](bool on) { view_->setHairVisible(on); });
     toggle("actionShowReference", tr("Show &Reference Hair"), true,
            [this](bool on) { view_->setReferenceVisible(on); });
     toggle("actionDensityMap", tr("Colour Scalp by Root &Density"), false, [this](bool on) {
@@ -303,14 +331,16 @@ void MainWindow::createActions_()
         if (on && !statistics_->styleStatistics())
             statusBar()->showMessage(tr("Computing the root density of the whole style..."));
         else if (on && view_->isHairVisible())
-            statusBar()->showMessage(tr("Hide the hair (View > Show Hair) to see the whole scalp"), 6000);
+            statusBar()->showMessage(tr("Hide the hair (View > Show Hair) to see the whole scalp"),
+                                     6000);
     });
     toggle("actionPreview", tr("&Preview (reduced detail)"), false, [this](bool on) {
         view_->setDisplayFraction(on ? session_->previewFraction() : 1.0);
-        statusBar()->showMessage(on ? tr("Preview: drawing %1% of the strands (View > Preview for all)")
-                                          .arg(session_->previewFraction() * 100.0)
-                                    : tr("Drawing all strands"),
-                                 6000);
+        statusBar()->showMessage(
+            on ? tr("Preview: drawing %1% of the strands (View > Preview for all)")
+                     .arg(session_->previewFraction() * 100.0)
+               : tr("Drawing all strands"),
+            6000);
     });
 }
 
@@ -375,12 +405,12 @@ void MainWindow::createMenus_()
                              "actionViewReset", "actionFrameSelected"})
         view->addAction(action(name));
     view->addSeparator();
-    for (const char* name : {"actionShowScalp", "actionDensityMap", "actionShowKeys", "actionShowHair",
-                             "actionShowReference", "actionPreview"})
+    for (const char* name : {"actionShowScalp", "actionDensityMap", "actionShowKeys",
+                             "actionShowHair", "actionShowReference", "actionPreview"})
         view->addAction(action(name));
     view->addSeparator();
-    for (QDockWidget* dock :
-         std::initializer_list<QDockWidget*>{wispList_, wispParams_, styleSettings_, statisticsDock_})
+    for (QDockWidget* dock : std::initializer_list<QDockWidget*>{wispList_, wispParams_,
+                                                                 styleSettings_, statisticsDock_})
         view->addAction(dock->toggleViewAction());
 
     QToolBar* bar = addToolBar(tr("Tools"));
@@ -394,7 +424,8 @@ void MainWindow::createMenus_()
     brushRadius_->setRange(0.1, 10.0);
     brushRadius_->setSingleStep(0.25);
     brushRadius_->setValue(1.0);
-    brushRadius_->setSuffix(QStringLiteral(" ") + QString::fromStdString(session_->document().units.name));
+    brushRadius_->setSuffix(QStringLiteral(" ") +
+                            QString::fromStdString(session_->document().units.name));
     connect(brushRadius_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
             [this](double r) { view_->setBrushRadius(r); });
     bar->addWidget(brushRadius_);
@@ -423,9 +454,11 @@ void MainWindow::updateActions_()
     action("actionSetTriangles")->setEnabled(hasSelection && wisp.has_value());
     action("actionAddControlPoint")->setEnabled(wisp.has_value());
     action("actionInsertControlPoint")->setEnabled(wisp.has_value() && point.has_value());
-    action("actionDeleteControlPoint")->setEnabled(wisp.has_value() && point.has_value() && *point > 0);
+    action("actionDeleteControlPoint")
+        ->setEnabled(wisp.has_value() && point.has_value() && *point > 0);
     action("actionCopyKeyStrand")->setEnabled(wisp.has_value());
-    const bool canPaste = wisp && copiedWisp_ && session_->wisp(*copiedWisp_) && *wisp != *copiedWisp_;
+    const bool canPaste =
+        wisp && copiedWisp_ && session_->wisp(*copiedWisp_) && *wisp != *copiedWisp_;
     action("actionPasteKeyStrand")->setEnabled(canPaste);
     action("actionMirrorKeyStrand")->setEnabled(canPaste);
     action("actionMirrorWisp")->setEnabled(wisp.has_value());
@@ -449,7 +482,8 @@ bool MainWindow::maybeSave_()
     if (!session_->isDirty())
         return true;
     const auto answer = QMessageBox::question(
-        this, tr("Hair Studio"), tr("%1 has unsaved changes. Save them?").arg(session_->displayName()),
+        this, tr("Hair Studio"),
+        tr("%1 has unsaved changes. Save them?").arg(session_->displayName()),
         QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel, QMessageBox::Save);
     if (answer == QMessageBox::Save)
         return save_();
@@ -487,20 +521,23 @@ void MainWindow::rebuildRecentMenu_()
     recentMenu_->clear();
     const QStringList files = QSettings().value("recentFiles").toStringList();
     for (const QString& f : files)
-        recentMenu_->addAction(QFileInfo(f).fileName(), this, [this, f] {
-            if (maybeSave_())
-                openFile(f);
-        })->setToolTip(f);
+        recentMenu_
+            ->addAction(QFileInfo(f).fileName(), this,
+                        [this, f] {
+                            if (maybeSave_())
+                                openFile(f);
+                        })
+            ->setToolTip(f);
     recentMenu_->setEnabled(!files.isEmpty());
 }
 
 std::uint64_t MainWindow::savedMemoryBudget()
 {
     bool ok = false;
-    const qulonglong bytes = QSettings()
-                                 .value("generation/memoryBudgetBytes",
-                                        qulonglong{hair::default_memory_budget_bytes})
-                                 .toULongLong(&ok);
+    const qulonglong bytes =
+        QSettings()
+            .value("generation/memoryBudgetBytes", qulonglong{hair::default_memory_budget_bytes})
+            .toULongLong(&ok);
     return ok && bytes > 0 ? bytes : hair::default_memory_budget_bytes;
 }
 
@@ -513,10 +550,9 @@ QString MainWindow::applyMemoryBudget(const QString& text)
             .arg(text);
     session_->setMemoryBudget(*bytes);
     QSettings().setValue("generation/memoryBudgetBytes", qulonglong{*bytes});
-    statusBar()->showMessage(
-        tr("Generations estimated to need more than %1 are refused")
-            .arg(QString::fromStdString(hair::format_bytes(*bytes))),
-        10000);
+    statusBar()->showMessage(tr("Generations estimated to need more than %1 are refused")
+                                 .arg(QString::fromStdString(hair::format_bytes(*bytes))),
+                             10000);
     return {};
 }
 
@@ -583,12 +619,14 @@ bool MainWindow::restoreRecovery(const QString& styleFile, const QString& origin
     const std::uint64_t budget = session_->memoryBudget();
     QString error;
     const WorkResult result = runInBackground_(
-        tr("Restoring %1...").arg(originalPath.isEmpty() ? tr("an untitled style") : QFileInfo(originalPath).fileName()),
+        tr("Restoring %1...")
+            .arg(originalPath.isEmpty() ? tr("an untitled style")
+                                        : QFileInfo(originalPath).fileName()),
         "openProgress",
         [&](BackgroundTask& task) {
-            loaded = StyleSession::loadStyle(styleFile, {}, fraction,
-                                             [&task](double f) { return task.report(f); }, false,
-                                             budget);
+            loaded = StyleSession::loadStyle(
+                styleFile, {}, fraction, [&task](double f) { return task.report(f); }, false,
+                budget);
         },
         error);
     if (result == WorkResult::Cancelled)
@@ -654,7 +692,8 @@ bool MainWindow::openFile(const QString& path, const QString& headPath)
         }
         if (!headProblem.isEmpty())
         {
-            QMessageBox box(QMessageBox::Warning, tr("Head Not Found"), QString(), QMessageBox::NoButton, this);
+            QMessageBox box(QMessageBox::Warning, tr("Head Not Found"), QString(),
+                            QMessageBox::NoButton, this);
             box.setObjectName("headPrompt");
             if (headMissing)
                 box.setText(tr("The head of %1 is not where the style says:\n%2\n\nLocate the head "
@@ -663,14 +702,16 @@ bool MainWindow::openFile(const QString& path, const QString& headPath)
             else
             {
                 box.setWindowTitle(tr("Head Changed"));
-                box.setText(tr("The head file of %1 has changed since the style was made:\n%2\n\n"
-                               "Use it anyway (the wisps are kept if they still fit), or locate the "
-                               "head the style was made on.")
-                                .arg(QFileInfo(path).fileName(), problemHead));
+                box.setText(
+                    tr("The head file of %1 has changed since the style was made:\n%2\n\n"
+                       "Use it anyway (the wisps are kept if they still fit), or locate the "
+                       "head the style was made on.")
+                        .arg(QFileInfo(path).fileName(), problemHead));
             }
             box.setDetailedText(headProblem);
             QPushButton* locate = box.addButton(tr("Locate Head..."), QMessageBox::AcceptRole);
-            QPushButton* useIt = headMissing ? nullptr : box.addButton(tr("Use It Anyway"), QMessageBox::AcceptRole);
+            QPushButton* useIt =
+                headMissing ? nullptr : box.addButton(tr("Use It Anyway"), QMessageBox::AcceptRole);
             box.addButton(QMessageBox::Cancel);
             box.setDefaultButton(locate);
             box.exec();
@@ -692,10 +733,11 @@ bool MainWindow::openFile(const QString& path, const QString& headPath)
         session_->adoptStyle(std::move(loaded));
         addRecentFile_(path);
         if (session_->isDirty())
-            statusBar()->showMessage(tr("%1 now refers to head %2: save to keep that")
-                                         .arg(QFileInfo(path).fileName(),
-                                              QString::fromStdString(session_->document().head.path)),
-                                     10000);
+            statusBar()->showMessage(
+                tr("%1 now refers to head %2: save to keep that")
+                    .arg(QFileInfo(path).fileName(),
+                         QString::fromStdString(session_->document().head.path)),
+                10000);
         return true;
     }
 }
@@ -760,14 +802,16 @@ void MainWindow::importHead_()
     if (path.isEmpty())
         return;
     bool ok = false;
-    const QString unit = QInputDialog::getItem(this, tr("Head Units"), tr("Units of %1:").arg(QFileInfo(path).fileName()),
+    const QString unit = QInputDialog::getItem(this, tr("Head Units"),
+                                               tr("Units of %1:").arg(QFileInfo(path).fileName()),
                                                {"cm", "mm", "dm", "m", "unitless"}, 0, false, &ok);
     if (!ok)
         return;
     double scale = 1.0;
     if (unit == "unitless")
     {
-        scale = QInputDialog::getDouble(this, tr("Head Scale"), tr("Centimetres per unit:"), 1.0, 1e-6, 1e6, 6, &ok);
+        scale = QInputDialog::getDouble(this, tr("Head Scale"), tr("Centimetres per unit:"), 1.0,
+                                        1e-6, 1e6, 6, &ok);
         if (!ok)
             return;
     }
@@ -783,7 +827,7 @@ void MainWindow::importHead_()
 
 void MainWindow::exportHair_(const QString& format)
 {
-    const QString filter = format == "hair" ? tr("HAIR files (*.hair)")
+    const QString filter = format == "hair"  ? tr("HAIR files (*.hair)")
                            : format == "obj" ? tr("OBJ polylines (*.obj)")
                                              : tr("USD ASCII (*.usda)");
     QString path = QFileDialog::getSaveFileName(this, tr("Export Hair"), QString(), filter);
@@ -794,9 +838,10 @@ void MainWindow::exportHair_(const QString& format)
     exportHairTo(path);
 }
 
-MainWindow::WorkResult MainWindow::runInBackground_(const QString& label, const QString& objectName,
-                                                    const std::function<void(BackgroundTask&)>& work,
-                                                    QString& error, bool cancellable)
+MainWindow::WorkResult
+MainWindow::runInBackground_(const QString& label, const QString& objectName,
+                             const std::function<void(BackgroundTask&)>& work, QString& error,
+                             bool cancellable)
 {
     BackgroundTask task;
     std::atomic<bool> done{false};
@@ -911,14 +956,15 @@ bool MainWindow::importReferenceHair(const QString& path, const ReferenceHair::A
         return false;
     }
     const hair::ImportedHair& r = reference_->raw();
-    statusBar()->showMessage(tr("Reference hair: %1 strands from %2 (%3)%4")
-                                 .arg(r.strands.strand_count())
-                                 .arg(QFileInfo(path).fileName(),
-                                      QString::fromLatin1(hair::hair_file_format_name(r.format)),
-                                      r.dropped_strands > 0
-                                          ? tr("; %1 strands of one point dropped").arg(r.dropped_strands)
-                                          : QString()),
-                             10000);
+    statusBar()->showMessage(
+        tr("Reference hair: %1 strands from %2 (%3)%4")
+            .arg(r.strands.strand_count())
+            .arg(QFileInfo(path).fileName(),
+                 QString::fromLatin1(hair::hair_file_format_name(r.format)),
+                 r.dropped_strands > 0
+                     ? tr("; %1 strands of one point dropped").arg(r.dropped_strands)
+                     : QString()),
+        10000);
     if (alignDialog_)
         alignDialog_->reload();
     if (showAlignment)
@@ -948,7 +994,8 @@ bool MainWindow::compareWithReference()
     }
     const hair::StyleDocument doc = session_->document();
     const std::shared_ptr<const hair::Head> head = session_->sharedHead();
-    const hair::CompareOptions compareOptions = statisticsDock_->comparisonPanel()->compareOptions();
+    const hair::CompareOptions compareOptions =
+        statisticsDock_->comparisonPanel()->compareOptions();
     const std::uint64_t budget = session_->memoryBudget();
     std::optional<hair::HairComparison> comparison;
     bool cancelled = false;
@@ -989,21 +1036,23 @@ bool MainWindow::compareWithReference()
     reference_->setComparison(std::make_shared<const hair::HairComparison>(std::move(*comparison)),
                               std::move(sources));
     const hair::HairComparison& c = *reference_->comparison();
-    statusBar()->showMessage(tr("Compared %1 strands with %2 reference strands: mean nearest-strand "
-                                "distance %3 and %4 %5, Jaccard %6")
-                                 .arg(c.strands_a)
-                                 .arg(c.strands_b)
-                                 .arg(c.distances.a_to_b.summary.mean, 0, 'g', 4)
-                                 .arg(c.distances.b_to_a.summary.mean, 0, 'g', 4)
-                                 .arg(QString::fromStdString(c.units.name))
-                                 .arg(c.coverage.jaccard, 0, 'g', 4),
-                             10000);
+    statusBar()->showMessage(
+        tr("Compared %1 strands with %2 reference strands: mean nearest-strand "
+           "distance %3 and %4 %5, Jaccard %6")
+            .arg(c.strands_a)
+            .arg(c.strands_b)
+            .arg(c.distances.a_to_b.summary.mean, 0, 'g', 4)
+            .arg(c.distances.b_to_a.summary.mean, 0, 'g', 4)
+            .arg(QString::fromStdString(c.units.name))
+            .arg(c.coverage.jaccard, 0, 'g', 4),
+        10000);
     return true;
 }
 
 void MainWindow::saveScreenshot_()
 {
-    QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"), QString(), tr("PNG images (*.png)"));
+    QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"), QString(),
+                                                tr("PNG images (*.png)"));
     if (path.isEmpty())
         return;
     if (!path.endsWith(".png", Qt::CaseInsensitive))
@@ -1026,10 +1075,11 @@ void MainWindow::updateDensityMap_()
     const std::shared_ptr<const hair::StyleStatistics> stats = statistics_->styleStatistics();
     if (statusBar()->currentMessage() == tr("Computing the root density of the whole style..."))
         statusBar()->showMessage(stats ? tr("Scalp coloured by root density")
-                                       : statistics_->error(StatisticsModel::Scope::Style), 4000);
+                                       : statistics_->error(StatisticsModel::Scope::Style),
+                                 4000);
     // The map lives inside the statistics: share their ownership.
-    view_->setRootDensityMap(stats ? std::shared_ptr<const hair::RootDensityMap>(stats, &stats->root_density)
-                                   : nullptr);
+    view_->setRootDensityMap(
+        stats ? std::shared_ptr<const hair::RootDensityMap>(stats, &stats->root_density) : nullptr);
 }
 
 void MainWindow::createWisp_()
@@ -1090,9 +1140,10 @@ void MainWindow::copyKeyStrand_()
 {
     copiedWisp_ = view_->selectedWisp();
     if (copiedWisp_)
-        statusBar()->showMessage(tr("Copied the key strand of %1: select or create a wisp and paste")
-                                     .arg(QString::fromStdString(session_->wisp(*copiedWisp_)->name)),
-                                 6000);
+        statusBar()->showMessage(
+            tr("Copied the key strand of %1: select or create a wisp and paste")
+                .arg(QString::fromStdString(session_->wisp(*copiedWisp_)->name)),
+            6000);
     updateActions_();
 }
 

@@ -101,7 +101,12 @@ private:
     //! What long work on a worker thread may do: report progress (false = the user cancelled)
     //! and name its current stage in the dialog. Thread-safe.
     class BackgroundTask;
-    enum class WorkResult { Done, Cancelled, Failed };
+    enum class WorkResult
+    {
+        Done,
+        Cancelled,
+        Failed
+    };
     //! Runs `work` on a worker thread while a window-modal progress dialog (object name
     //! `objectName`, shown after 400 ms) keeps the window drawing and offers Cancel (unless
     //! not `cancellable`). A

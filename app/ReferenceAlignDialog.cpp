@@ -20,7 +20,8 @@
 
 namespace {
 
-QDoubleSpinBox* spin(QWidget* parent, const QString& name, double lo, double hi, int decimals, double step)
+QDoubleSpinBox* spin(QWidget* parent, const QString& name, double lo, double hi, int decimals,
+                     double step)
 {
     auto* s = new QDoubleSpinBox(parent);
     s->setObjectName(name);
@@ -66,11 +67,13 @@ ReferenceAlignDialog::ReferenceAlignDialog(ReferenceHair* reference, QWidget* pa
     auto* translation = new QHBoxLayout;
     for (int i = 0; i < 3; ++i)
     {
-        angles_[i] = spin(this, QStringLiteral("referenceAngle%1").arg(axes[i]), -360.0, 360.0, 2, 5.0);
+        angles_[i] =
+            spin(this, QStringLiteral("referenceAngle%1").arg(axes[i]), -360.0, 360.0, 2, 5.0);
         angles_[i]->setPrefix(QString::fromLatin1(axes[i]) + " ");
         angles_[i]->setSuffix(QStringLiteral("°"));
         rotation->addWidget(angles_[i]);
-        translation_[i] = spin(this, QStringLiteral("referenceTranslation%1").arg(axes[i]), -1e5, 1e5, 3, 0.1);
+        translation_[i] =
+            spin(this, QStringLiteral("referenceTranslation%1").arg(axes[i]), -1e5, 1e5, 3, 0.1);
         translation_[i]->setPrefix(QString::fromLatin1(axes[i]) + " ");
         translation->addWidget(translation_[i]);
     }
@@ -81,19 +84,22 @@ ReferenceAlignDialog::ReferenceAlignDialog(ReferenceHair* reference, QWidget* pa
     status_->setObjectName(QStringLiteral("alignmentStatus"));
     status_->setWordWrap(true);
     layout->addWidget(status_);
-    auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close | QDialogButtonBox::Cancel |
-                                             QDialogButtonBox::Reset,
-                                         this);
-    connect(buttons->button(QDialogButtonBox::Close), &QPushButton::clicked, this, &QDialog::accept);
-    connect(buttons->button(QDialogButtonBox::Cancel), &QPushButton::clicked, this, &QDialog::reject);
+    auto* buttons = new QDialogButtonBox(
+        QDialogButtonBox::Close | QDialogButtonBox::Cancel | QDialogButtonBox::Reset, this);
+    connect(buttons->button(QDialogButtonBox::Close), &QPushButton::clicked, this,
+            &QDialog::accept);
+    connect(buttons->button(QDialogButtonBox::Cancel), &QPushButton::clicked, this,
+            &QDialog::reject);
     connect(buttons->button(QDialogButtonBox::Reset), &QPushButton::clicked, this,
             [this] { setAlignment({}); });
     layout->addWidget(buttons);
 
-    connect(units_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int) { apply_(); });
+    connect(units_, qOverload<int>(&QComboBox::currentIndexChanged), this,
+            [this](int) { apply_(); });
     for (QDoubleSpinBox* s : {scale_, angles_[0], angles_[1], angles_[2], translation_[0],
                               translation_[1], translation_[2]})
-        connect(s, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double) { apply_(); });
+        connect(s, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+                [this](double) { apply_(); });
     reload();
 }
 
@@ -103,10 +109,11 @@ void ReferenceAlignDialog::reload()
         return;
     opened_ = reference_->alignment();
     const std::optional<hair::LengthUnit>& own = reference_->raw().units;
-    file_->setText(tr("%1 (%2): %3 strands")
-                       .arg(QFileInfo(reference_->path()).fileName(),
-                            QString::fromLatin1(hair::hair_file_format_name(reference_->raw().format)))
-                       .arg(reference_->raw().strands.strand_count()));
+    file_->setText(
+        tr("%1 (%2): %3 strands")
+            .arg(QFileInfo(reference_->path()).fileName(),
+                 QString::fromLatin1(hair::hair_file_format_name(reference_->raw().format)))
+            .arg(reference_->raw().strands.strand_count()));
     units_->setItemText(0, own ? tr("the file's own (%1)").arg(QString::fromStdString(own->name))
                                : tr("none: head units"));
     setAlignment(opened_);
@@ -150,9 +157,10 @@ ReferenceHair::Alignment ReferenceAlignDialog::alignment() const
     if (units_->currentIndex() > 0)
         a.declaredUnits = hair::make_length_unit(units_->currentData().toString().toStdString());
     a.transform.scale = scale_->value();
-    a.transform.rotation = rotationOfAngles(angles_[0]->value(), angles_[1]->value(), angles_[2]->value());
-    a.transform.translation = glm::dvec3(translation_[0]->value(), translation_[1]->value(),
-                                         translation_[2]->value());
+    a.transform.rotation =
+        rotationOfAngles(angles_[0]->value(), angles_[1]->value(), angles_[2]->value());
+    a.transform.translation =
+        glm::dvec3(translation_[0]->value(), translation_[1]->value(), translation_[2]->value());
     // Zero angles give exactly no rotation, so that an untouched transform stays the identity.
     if (angles_[0]->value() == 0.0 && angles_[1]->value() == 0.0 && angles_[2]->value() == 0.0)
         a.transform.rotation = glm::dquat(1.0, 0.0, 0.0, 0.0);

@@ -71,7 +71,8 @@ std::string reference_statistics_csv(const ReferenceStatistics& s)
         const std::string index = std::to_string(i);
         row(out, "length_bin_lower", index, h.bin_lower(i));
         row(out, "length_bin_upper", index, h.bin_upper(i));
-        row(out, "length_bin_count", index, static_cast<double>(h.counts[static_cast<std::size_t>(i)]));
+        row(out, "length_bin_count", index,
+            static_cast<double>(h.counts[static_cast<std::size_t>(i)]));
     }
     row(out, "length_below", static_cast<double>(h.below));
     row(out, "length_above", static_cast<double>(h.above));
@@ -99,15 +100,15 @@ ReferenceHair::ReferenceHair(StyleSession* session, QObject* parent)
         comparisonStale_();
         realign_();
     });
-    for (auto signal : {&StyleSession::wispAdded, &StyleSession::wispRemoved, &StyleSession::wispChanged})
+    for (auto signal :
+         {&StyleSession::wispAdded, &StyleSession::wispRemoved, &StyleSession::wispChanged})
         connect(session_, signal, this, [this](std::uint32_t) { comparisonStale_(); });
     connect(session_, &StyleSession::defaultsChanged, this, [this] { comparisonStale_(); });
-    connect(&watcher_, &QFutureWatcher<StatsResult>::finished, this,
-            [this] {
-                adoptStatistics_(watcher_.result());
-                if (const auto options = std::exchange(pending_, std::nullopt))
-                    requestStatistics(*options);
-            });
+    connect(&watcher_, &QFutureWatcher<StatsResult>::finished, this, [this] {
+        adoptStatistics_(watcher_.result());
+        if (const auto options = std::exchange(pending_, std::nullopt))
+            requestStatistics(*options);
+    });
 }
 
 ReferenceHair::~ReferenceHair()
@@ -192,7 +193,7 @@ void ReferenceHair::setAlignment(const Alignment& alignment)
     const hair::SimilarityTransform& b = alignment_.transform;
     if (alignment.declaredUnits == alignment_.declaredUnits && a.scale == b.scale &&
         a.rotation == b.rotation && a.translation == b.translation)
-        return; // nothing moves: the figures and the comparison stay
+        return;                   // nothing moves: the figures and the comparison stay
     aligned_ = align_(alignment); // throws before anything changes
     alignment_ = alignment;
     dropStatistics_();
@@ -219,7 +220,8 @@ void ReferenceHair::realign_()
     emit changed();
 }
 
-ReferenceStatistics ReferenceHair::computeStatistics(const hair::HairStrands& s, const hair::Head& head,
+ReferenceStatistics ReferenceHair::computeStatistics(const hair::HairStrands& s,
+                                                     const hair::Head& head,
                                                      const hair::StatisticsOptions& options)
 {
     ReferenceStatistics stats;
@@ -241,24 +243,26 @@ ReferenceStatistics ReferenceHair::computeStatistics(const hair::HairStrands& s,
     return stats;
 }
 
-ReferenceHair::StatsResult ReferenceHair::runStatistics_(std::shared_ptr<const hair::HairStrands> strands,
-                                                         std::shared_ptr<const hair::Head> head,
-                                                         hair::StatisticsOptions options,
-                                                         std::uint64_t serial)
+ReferenceHair::StatsResult
+ReferenceHair::runStatistics_(std::shared_ptr<const hair::HairStrands> strands,
+                              std::shared_ptr<const hair::Head> head,
+                              hair::StatisticsOptions options, std::uint64_t serial)
 {
     StatsResult result;
     result.serial = serial;
     const auto t0 = std::chrono::steady_clock::now();
     try
     {
-        result.stats = std::make_shared<const ReferenceStatistics>(computeStatistics(*strands, *head, options));
+        result.stats = std::make_shared<const ReferenceStatistics>(
+            computeStatistics(*strands, *head, options));
     }
     catch (const std::exception& e)
     {
         result.error = tr("The statistics of the reference hair could not be computed: %1")
                            .arg(QString::fromUtf8(e.what()));
     }
-    result.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    result.ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     return result;
 }
 
@@ -294,11 +298,12 @@ void ReferenceHair::requestStatistics(const hair::StatisticsOptions& options)
         return;
     }
     runningSerial_ = serial_;
-    watcher_.setFuture(QtConcurrent::run(&ReferenceHair::runStatistics_, aligned_, session_->sharedHead(),
-                                         options, serial_));
+    watcher_.setFuture(QtConcurrent::run(&ReferenceHair::runStatistics_, aligned_,
+                                         session_->sharedHead(), options, serial_));
 }
 
-std::shared_ptr<const ReferenceStatistics> ReferenceHair::statisticsNow(const hair::StatisticsOptions& options)
+std::shared_ptr<const ReferenceStatistics>
+ReferenceHair::statisticsNow(const hair::StatisticsOptions& options)
 {
     if (!aligned_)
     {
@@ -322,20 +327,23 @@ std::shared_ptr<const ReferenceStatistics> ReferenceHair::statisticsNow(const ha
     return stats_;
 }
 
-QString ReferenceHair::writeStatisticsCsv(const QString& path, const hair::StatisticsOptions& options)
+QString ReferenceHair::writeStatisticsCsv(const QString& path,
+                                          const hair::StatisticsOptions& options)
 {
     const auto stats = statisticsNow(options);
     if (!stats)
         return statsError_;
     if (!path.endsWith(".csv", Qt::CaseInsensitive))
-        return tr("Could not write %1: the statistics of reference hair are written as .csv").arg(path);
+        return tr("Could not write %1: the statistics of reference hair are written as .csv")
+            .arg(path);
     try
     {
         hair::write_file_atomically(localPath(path), reference_statistics_csv(*stats));
     }
     catch (const std::exception& e)
     {
-        return tr("Could not write the statistics to %1: %2").arg(path, QString::fromUtf8(e.what()));
+        return tr("Could not write the statistics to %1: %2")
+            .arg(path, QString::fromUtf8(e.what()));
     }
     return {};
 }
@@ -384,9 +392,10 @@ hair::ComparedSource ReferenceHair::styleSource() const
     return src;
 }
 
-std::optional<hair::HairComparison> ReferenceHair::compare(
-    const hair::HairStrands& a, const hair::HairStrands& b, const hair::Head& head,
-    const hair::CompareOptions& options, const std::function<bool(const QString&)>& proceed)
+std::optional<hair::HairComparison>
+ReferenceHair::compare(const hair::HairStrands& a, const hair::HairStrands& b,
+                       const hair::Head& head, const hair::CompareOptions& options,
+                       const std::function<bool(const QString&)>& proceed)
 {
     // hair::compare_hair, one figure at a time (its header: the same values).
     hair::validate_compare_options(options);
@@ -460,7 +469,8 @@ QString ReferenceHair::writeComparison(const QString& path, QString* note) const
     }
     catch (const std::exception& e)
     {
-        return tr("Could not write the comparison to %1: %2").arg(path, QString::fromUtf8(e.what()));
+        return tr("Could not write the comparison to %1: %2")
+            .arg(path, QString::fromUtf8(e.what()));
     }
     return {};
 }

@@ -28,8 +28,8 @@ struct ReferenceStatistics
 {
     std::uint64_t strand_count{0};
     std::uint64_t point_count{0};
-    hair::LengthUnit units;            //!< the head's: the unit of every length
-    hair::SampleStatistics length;     //!< hair::length_statistics over every strand
+    hair::LengthUnit units;        //!< the head's: the unit of every length
+    hair::SampleStatistics length; //!< hair::length_statistics over every strand
     //! hair::length_histogram over [length.min, length.max] (widened by half a unit of the
     //! bins' width when every strand has one length), StatisticsOptions::bins bins
     hair::Histogram length_histogram;
@@ -97,7 +97,8 @@ public:
 
     //! The figures of `strands` on `head` (ReferenceStatistics). For a worker thread.
     //! \throw hair::InvalidInputException as the libhair functions it calls.
-    static ReferenceStatistics computeStatistics(const hair::HairStrands& strands, const hair::Head& head,
+    static ReferenceStatistics computeStatistics(const hair::HairStrands& strands,
+                                                 const hair::Head& head,
                                                  const hair::StatisticsOptions& options);
     //! The reference's figures held now: null while none are computed (isComputingStatistics),
     //! when no reference is loaded, or when they failed (statisticsError says why).
@@ -107,7 +108,8 @@ public:
     void requestStatistics(const hair::StatisticsOptions& options = {});
     bool isComputingStatistics() const { return watcher_.isRunning(); }
     //! The figures, brought up to date on this thread (a running computation is waited for).
-    std::shared_ptr<const ReferenceStatistics> statisticsNow(const hair::StatisticsOptions& options = {});
+    std::shared_ptr<const ReferenceStatistics>
+    statisticsNow(const hair::StatisticsOptions& options = {});
     QString statisticsError() const { return statsError_; }
     double statisticsMs() const { return statsMs_; }
     //! Writes reference_statistics_csv atomically; empty on success, else the reason.
@@ -123,9 +125,10 @@ public:
     //! (called with a stage name between them; false = stop) can report and cancel. Returns
     //! nothing when cancelled. Touches no shared state: for a worker thread.
     //! \throw hair::InvalidInputException as hair::compare_hair.
-    static std::optional<hair::HairComparison> compare(
-        const hair::HairStrands& a, const hair::HairStrands& b, const hair::Head& head,
-        const hair::CompareOptions& options, const std::function<bool(const QString&)>& proceed);
+    static std::optional<hair::HairComparison>
+    compare(const hair::HairStrands& a, const hair::HairStrands& b, const hair::Head& head,
+            const hair::CompareOptions& options,
+            const std::function<bool(const QString&)>& proceed);
 
     //! The last comparison (null: none) and whether the style and the reference are still what
     //! it compared.
@@ -174,8 +177,8 @@ private:
     Alignment alignment_;
     std::shared_ptr<const hair::HairStrands> aligned_;
     std::shared_ptr<const ReferenceStatistics> stats_;
-    std::uint64_t serial_{1};       //!< of the reference as it is now
-    std::uint64_t statsSerial_{0};  //!< of the figures (or error) held
+    std::uint64_t serial_{1};      //!< of the reference as it is now
+    std::uint64_t statsSerial_{0}; //!< of the figures (or error) held
     std::uint64_t runningSerial_{0};
     std::optional<hair::StatisticsOptions> pending_;
     QFutureWatcher<StatsResult> watcher_;

@@ -5,8 +5,8 @@
 SeedEdit::SeedEdit(QWidget* parent) : QLineEdit(parent)
 {
     // Up to 20 digits; values above 2^64 - 1 are refused in commit_.
-    setValidator(new QRegularExpressionValidator(QRegularExpression(QStringLiteral("[0-9]{1,20}")),
-                                                 this));
+    setValidator(
+        new QRegularExpressionValidator(QRegularExpression(QStringLiteral("[0-9]{1,20}")), this));
     setToolTip(tr("Any whole number from 0 to 18446744073709551615"));
     setSeed(0);
     connect(this, &QLineEdit::editingFinished, this, &SeedEdit::commit_);

@@ -147,14 +147,16 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     offsetChart_ = new StatisticsChart(body);
     offsetChart_->setObjectName(QStringLiteral("offsetChart"));
     lengthChart_->setLegendCorner(Qt::TopLeftCorner);
-    lengthChart_->setToolTip(tr("Bars: the generated member lengths per bin. Red: the counts the "
-                                "requested truncated Gaussian expects per bin (mean 0.95 K, sd = "
-                                "length variation x K, cut to [0.90 K, 1.00 K]; K = key strand length)."));
+    lengthChart_->setToolTip(
+        tr("Bars: the generated member lengths per bin. Red: the counts the "
+           "requested truncated Gaussian expects per bin (mean 0.95 K, sd = "
+           "length variation x K, cut to [0.90 K, 1.00 K]; K = key strand length)."));
     offsetChart_->setLegendCorner(Qt::BottomRightCorner);
-    offsetChart_->setToolTip(tr("Blue: the offset the generator adds to a member at each control point "
-                                "(its root shift taken out), mean and +-1 sd: it grows by the offset "
-                                "growth per control point. Grey dashed: the distance of the member's "
-                                "point from the key strand's, mean."));
+    offsetChart_->setToolTip(
+        tr("Blue: the offset the generator adds to a member at each control point "
+           "(its root shift taken out), mean and +-1 sd: it grows by the offset "
+           "growth per control point. Grey dashed: the distance of the member's "
+           "point from the key strand's, mean."));
     layout_->addWidget(lengthChart_, 1);
     layout_->addWidget(offsetChart_, 1);
     tabs_->addTab(body, tr("Statistics"));
@@ -202,8 +204,9 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
         }
     offsetChart_->chart()->GetAxis(vtkAxis::BOTTOM)->SetTitle("control point index");
 
-    connect(scopeBox_, qOverload<int>(&QComboBox::currentIndexChanged), this,
-            [this](int i) { setScope(i == 0 ? Scope::Wisp : i == 1 ? Scope::Style : Scope::Reference); });
+    connect(scopeBox_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) {
+        setScope(i == 0 ? Scope::Wisp : i == 1 ? Scope::Style : Scope::Reference);
+    });
     connect(model_, &StatisticsModel::referenceStatisticsChanged, this, [this] {
         comparison_->setReference(model_->reference());
         if (scope_ == Scope::Reference && shown_)
@@ -212,8 +215,10 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     connect(comparison_, &ComparisonPanel::errorOccurred, this, &StatisticsDock::errorOccurred);
     connect(comparison_, &ComparisonPanel::exported, this, &StatisticsDock::exported);
     connect(exportCsv_, &QPushButton::clicked, this, &StatisticsDock::chooseAndExportCsv);
-    connect(exportLength_, &QPushButton::clicked, this, [this] { chooseAndExportPlot(Plot::LengthHistogram); });
-    connect(exportOffsets_, &QPushButton::clicked, this, [this] { chooseAndExportPlot(Plot::Offsets); });
+    connect(exportLength_, &QPushButton::clicked, this,
+            [this] { chooseAndExportPlot(Plot::LengthHistogram); });
+    connect(exportOffsets_, &QPushButton::clicked, this,
+            [this] { chooseAndExportPlot(Plot::Offsets); });
     connect(model_, &StatisticsModel::wispStatisticsChanged, this, [this] {
         if (scope_ == Scope::Wisp)
             refresh();
@@ -308,17 +313,19 @@ void StatisticsDock::refresh()
         if (reference)
             showReference_(*reference);
         else
-            showNothing_(model_->error(Scope::Reference).isEmpty() ? tr("Computing...")
-                                                                   : model_->error(Scope::Reference));
+            showNothing_(model_->error(Scope::Reference).isEmpty()
+                             ? tr("Computing...")
+                             : model_->error(Scope::Reference));
     }
     else if (scope_ == Scope::Wisp)
     {
         if (const auto w = model_->wispStatistics())
             showWisp_(*w);
         else
-            showNothing_(model_->wisp() ? model_->error(Scope::Wisp)
-                                        : tr("Select a wisp (click its key strand or its triangles) "
-                                             "to see its statistics."));
+            showNothing_(model_->wisp()
+                             ? model_->error(Scope::Wisp)
+                             : tr("Select a wisp (click its key strand or its triangles) "
+                                  "to see its statistics."));
     }
     else
     {
@@ -330,7 +337,8 @@ void StatisticsDock::refresh()
     }
     lengthChart_->render();
     offsetChart_->render();
-    refreshMs_ = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    refreshMs_ =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const bool have = scope_ == Scope::Reference ? reference != nullptr
                       : scope_ == Scope::Wisp    ? model_->wispStatistics() != nullptr
                                                  : model_->styleStatistics() != nullptr;
@@ -343,21 +351,24 @@ void StatisticsDock::refresh()
                                 : scope_ == Scope::Wisp
                                     ? model_->wispComputeMs()
                                     : model_->styleSnapshotMs() + model_->styleComputeMs();
-        status_->setText(tr("Computed in %1 ms, drawn in %2 ms").arg(computed, 0, 'f', 1).arg(refreshMs_, 0, 'f', 1));
+        status_->setText(tr("Computed in %1 ms, drawn in %2 ms")
+                             .arg(computed, 0, 'f', 1)
+                             .arg(refreshMs_, 0, 'f', 1));
     }
 }
 
 void StatisticsDock::showNothing_(const QString& why)
 {
     title_->setText(why);
-    for (QLabel* l : {strandCount_, area_, requestedDensity_, achievedDensity_, keyLength_, lengthFit_, offsetFit_})
+    for (QLabel* l : {strandCount_, area_, requestedDensity_, achievedDensity_, keyLength_,
+                      lengthFit_, offsetFit_})
     {
         l->setProperty("value", QVariant());
         l->clear();
     }
     status_->clear();
-    for (vtkPlot* p : {static_cast<vtkPlot*>(lengthBars_), expectedCurve_, static_cast<vtkPlot*>(offsetBand_),
-                       offsetMean_, keyDistanceMean_})
+    for (vtkPlot* p : {static_cast<vtkPlot*>(lengthBars_), expectedCurve_,
+                       static_cast<vtkPlot*>(offsetBand_), offsetMean_, keyDistanceMean_})
         p->SetVisible(false);
 }
 
@@ -371,8 +382,10 @@ void StatisticsDock::showWisp_(const hair::WispStatistics& w)
     setNumber_(strandCount_, static_cast<double>(d.strand_count),
                tr("%1 (expected %2)").arg(d.strand_count).arg(d.expected_strand_count, 0, 'f', 1));
     setNumber_(area_, d.area_cm2, tr("%1 cm²").arg(d.area_cm2, 0, 'f', 3));
-    setNumber_(requestedDensity_, d.requested_density, tr("%1 strands/cm²").arg(number(d.requested_density, 1)));
-    setNumber_(achievedDensity_, d.achieved_density, tr("%1 strands/cm²").arg(number(d.achieved_density, 1)));
+    setNumber_(requestedDensity_, d.requested_density,
+               tr("%1 strands/cm²").arg(number(d.requested_density, 1)));
+    setNumber_(achievedDensity_, d.achieved_density,
+               tr("%1 strands/cm²").arg(number(d.achieved_density, 1)));
     setNumber_(keyLength_, w.key_length, tr("%1 %2").arg(number(w.key_length, 2), unit));
     lengthBars_->SetLabel("generated");
     showHistogram_(w.length_histogram, w.length_fit, false);
@@ -393,11 +406,13 @@ void StatisticsDock::showStyle_(const hair::StyleStatistics& s)
     setNumber_(requestedDensity_, d.requested_density,
                tr("%1 strands/cm²").arg(number(d.requested_density, 1)));
     requestedDensity_->setToolTip(tr("The wisps' densities, weighted by their areas"));
-    setNumber_(achievedDensity_, d.achieved_density, tr("%1 strands/cm²").arg(number(d.achieved_density, 1)));
+    setNumber_(achievedDensity_, d.achieved_density,
+               tr("%1 strands/cm²").arg(number(d.achieved_density, 1)));
     const hair::SampleStatistics& k = s.key_length;
-    setNumber_(keyLength_, k.mean,
-               tr("%1 %2 mean, sd %3 (%4 to %5)")
-                   .arg(number(k.mean, 2), unit, number(k.sd, 2), number(k.min, 2), number(k.max, 2)));
+    setNumber_(
+        keyLength_, k.mean,
+        tr("%1 %2 mean, sd %3 (%4 to %5)")
+            .arg(number(k.mean, 2), unit, number(k.sd, 2), number(k.min, 2), number(k.max, 2)));
     lengthBars_->SetLabel("generated");
     showHistogram_(s.relative_length_histogram, s.relative_length_fit, true);
     showOffsets_(s.offsets, s.offset_growth_fit, nullptr);
@@ -434,10 +449,13 @@ void StatisticsDock::showReference_(const ReferenceStatistics& r)
     requestedDensity_->setText(tr("does not apply (no style)"));
     requestedDensity_->setToolTip(tr("Reference hair was not generated from wisps with a density"));
     const double onScalp = static_cast<double>(m.roots - m.off_scalp_strands.size());
-    const double density = m.domain_area_cm2 > 0.0 ? static_cast<double>(m.roots) / m.domain_area_cm2 : 0.0;
+    const double density =
+        m.domain_area_cm2 > 0.0 ? static_cast<double>(m.roots) / m.domain_area_cm2 : 0.0;
     achievedDensity_->setWordWrap(true);
     setNumber_(achievedDensity_, density,
-               tr("%1 strands/cm², %2 off the scalp").arg(number(density, 1)).arg(m.off_scalp_strands.size()));
+               tr("%1 strands/cm², %2 off the scalp")
+                   .arg(number(density, 1))
+                   .arg(m.off_scalp_strands.size()));
     achievedDensity_->setProperty("on_scalp", onScalp);
     achievedDensity_->setProperty("max_root_distance", m.max_root_distance);
     achievedDensity_->setToolTip(tr("Each root counts on its nearest scalp triangle "
@@ -448,9 +466,10 @@ void StatisticsDock::showReference_(const ReferenceStatistics& r)
                                      .arg(model_->options().off_scalp_tolerance_cm)
                                      .arg(number(m.max_root_distance, 3), unit));
     const hair::SampleStatistics& l = r.length;
-    setNumber_(keyLength_, l.mean,
-               tr("%1 %2 mean, sd %3\n(%4 to %5)")
-                   .arg(number(l.mean, 2), unit, number(l.sd, 2), number(l.min, 2), number(l.max, 2)));
+    setNumber_(
+        keyLength_, l.mean,
+        tr("%1 %2 mean, sd %3\n(%4 to %5)")
+            .arg(number(l.mean, 2), unit, number(l.sd, 2), number(l.min, 2), number(l.max, 2)));
     showHistogram_(r.length_histogram, hair::GoodnessOfFit{}, false);
     lengthChart_->setAxisTitles(tr("strand length (%1)").arg(unit), tr("strands per bin"));
     lengthBars_->SetLabel("reference");
@@ -462,7 +481,8 @@ void StatisticsDock::showReference_(const ReferenceStatistics& r)
         p->SetVisible(false);
 }
 
-void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::GoodnessOfFit& fit, bool relative)
+void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::GoodnessOfFit& fit,
+                                    bool relative)
 {
     const int bins = h.bins();
     auto table = vtkSmartPointer<vtkTable>::New();
@@ -500,10 +520,12 @@ void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::Goodne
         text = tr("χ² %1, %2 df, p %3: %4")
                    .arg(fit.chi_square, 0, 'f', 2)
                    .arg(fit.degrees_of_freedom)
-                   .arg(pValue(fit.p_value), fit.p_value < 0.001 ? tr("differs (p < 0.001)") : tr("consistent (p ≥ 0.001)"));
-    lengthFit_->setToolTip(tr("Pearson's chi-square test of the histogram against the expected counts "
-                              "(bins merged until each expects 5). A p-value under 0.001 says the "
-                              "lengths do not follow the requested distribution."));
+                   .arg(pValue(fit.p_value), fit.p_value < 0.001 ? tr("differs (p < 0.001)")
+                                                                 : tr("consistent (p ≥ 0.001)"));
+        lengthFit_->setToolTip(
+            tr("Pearson's chi-square test of the histogram against the expected counts "
+               "(bins merged until each expects 5). A p-value under 0.001 says the "
+               "lengths do not follow the requested distribution."));
     }
     else
         text = tr("no test (too few strands, or no length variation)");
@@ -638,7 +660,8 @@ void StatisticsDock::chooseAndExportCsv()
 void StatisticsDock::chooseAndExportPlot(Plot plot)
 {
     QString path = QFileDialog::getSaveFileName(
-        this, plot == Plot::LengthHistogram ? tr("Export Length Histogram") : tr("Export Offset Plot"),
+        this,
+        plot == Plot::LengthHistogram ? tr("Export Length Histogram") : tr("Export Offset Plot"),
         QString(), tr("PNG images (*.png)"));
     if (path.isEmpty())
         return;

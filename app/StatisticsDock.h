@@ -38,7 +38,11 @@ class StatisticsDock : public QDockWidget
 
 public:
     using Scope = StatisticsModel::Scope;
-    enum class Plot { LengthHistogram, Offsets };
+    enum class Plot
+    {
+        LengthHistogram,
+        Offsets
+    };
 
     explicit StatisticsDock(StatisticsModel* model, QWidget* parent = nullptr);
     ~StatisticsDock() override;

@@ -21,9 +21,12 @@ constexpr int bitOf(StatisticsModel::Scope scope)
 {
     switch (scope)
     {
-    case StatisticsModel::Scope::Wisp: return 1;
-    case StatisticsModel::Scope::Style: return 2;
-    case StatisticsModel::Scope::Reference: return 4;
+    case StatisticsModel::Scope::Wisp:
+        return 1;
+    case StatisticsModel::Scope::Style:
+        return 2;
+    case StatisticsModel::Scope::Reference:
+        return 4;
     }
     return 0;
 }
@@ -136,8 +139,10 @@ QString StatisticsModel::error(Scope scope) const
 {
     switch (scope)
     {
-    case Scope::Wisp: return wisp_error_;
-    case Scope::Style: return style_error_;
+    case Scope::Wisp:
+        return wisp_error_;
+    case Scope::Style:
+        return style_error_;
     case Scope::Reference:
         if (!reference_ || !reference_->isLoaded())
             return tr("No reference hair is loaded (File > Import Reference Hair...).");
@@ -210,8 +215,9 @@ void StatisticsModel::computeWisp_()
         const auto t0 = std::chrono::steady_clock::now();
         try
         {
-            wisp_stats_ = std::make_shared<const hair::WispStatistics>(hair::wisp_statistics(
-                session_->document(), session_->head(), session_->strands(*wisp_), *wisp_, options_));
+            wisp_stats_ = std::make_shared<const hair::WispStatistics>(
+                hair::wisp_statistics(session_->document(), session_->head(),
+                                      session_->strands(*wisp_), *wisp_, options_));
         }
         catch (const std::exception& e)
         {
@@ -250,8 +256,9 @@ std::shared_ptr<const StatisticsModel::StyleSnapshot> StatisticsModel::snapshot_
     return snapshot;
 }
 
-StatisticsModel::StyleResult StatisticsModel::computeStyle_(
-    const std::shared_ptr<const StyleSnapshot>& snapshot, std::uint64_t serial)
+StatisticsModel::StyleResult
+StatisticsModel::computeStyle_(const std::shared_ptr<const StyleSnapshot>& snapshot,
+                               std::uint64_t serial)
 {
     StyleResult result;
     result.serial = serial;
@@ -263,8 +270,8 @@ StatisticsModel::StyleResult StatisticsModel::computeStyle_(
     const auto t0 = std::chrono::steady_clock::now();
     try
     {
-        result.stats = std::make_shared<const hair::StyleStatistics>(
-            hair::style_statistics(snapshot->doc, *snapshot->head, snapshot->strands, snapshot->options));
+        result.stats = std::make_shared<const hair::StyleStatistics>(hair::style_statistics(
+            snapshot->doc, *snapshot->head, snapshot->strands, snapshot->options));
     }
     catch (const std::exception& e)
     {
@@ -279,7 +286,8 @@ void StatisticsModel::startStyle_()
 {
     const std::shared_ptr<const StyleSnapshot> snapshot = snapshot_();
     const std::uint64_t serial = style_serial_;
-    watcher_.setFuture(QtConcurrent::run([snapshot, serial] { return computeStyle_(snapshot, serial); }));
+    watcher_.setFuture(
+        QtConcurrent::run([snapshot, serial] { return computeStyle_(snapshot, serial); }));
 }
 
 void StatisticsModel::adoptStyle_(StyleResult result)
@@ -295,7 +303,8 @@ void StatisticsModel::adoptStyle_(StyleResult result)
 
 void StatisticsModel::updateNow(std::optional<Scope> also)
 {
-    if ((isWanted(Scope::Reference) || also == Scope::Reference) && reference_ && reference_->isLoaded())
+    if ((isWanted(Scope::Reference) || also == Scope::Reference) && reference_ &&
+        reference_->isLoaded())
         reference_->statisticsNow(options_);
     if ((isWanted(Scope::Wisp) || also == Scope::Wisp) && wisp_dirty_)
         computeWisp_();
@@ -317,7 +326,8 @@ void StatisticsModel::updateNow(std::optional<Scope> also)
         timer_.stop();
 }
 
-std::optional<hair::Provenance> StatisticsModel::styleRecord(const QString& path, QString* why) const
+std::optional<hair::Provenance> StatisticsModel::styleRecord(const QString& path,
+                                                             QString* why) const
 {
     const auto fail = [why](const QString& reason) {
         if (why)
@@ -342,7 +352,8 @@ std::optional<hair::Provenance> StatisticsModel::styleRecord(const QString& path
     {
         // The file must hold this very document (it may have changed on disk since).
         if (hair::load_style(file) != doc)
-            return fail(tr("%1 no longer holds the style shown; save it and export again").arg(style));
+            return fail(
+                tr("%1 no longer holds the style shown; save it and export again").arg(style));
         return hair::statistics_provenance(
             hair::ProgramInfo{"hairgen", hair::build_version(), hair::build_git_commit()},
             hair::InputFile{file, hair::sha256_file(file)},
@@ -401,7 +412,8 @@ QString StatisticsModel::writeCsv(Scope scope, const QString& path, QString* not
     }
     catch (const std::exception& e)
     {
-        return tr("Could not write the statistics to %1: %2").arg(path, QString::fromUtf8(e.what()));
+        return tr("Could not write the statistics to %1: %2")
+            .arg(path, QString::fromUtf8(e.what()));
     }
     return {};
 }

@@ -34,7 +34,12 @@ class StatisticsModel : public QObject
 public:
     //! Reference: the figures of the reference hair (ReferenceHair's, computed on a worker thread
     //! while wanted, kept until the reference or the head changes).
-    enum class Scope { Wisp, Style, Reference };
+    enum class Scope
+    {
+        Wisp,
+        Style,
+        Reference
+    };
 
     explicit StatisticsModel(StyleSession* session, QObject* parent = nullptr);
     ~StatisticsModel() override;
@@ -138,8 +143,8 @@ private:
     double wisp_ms_{0.0};
 
     bool style_dirty_{true};
-    std::uint64_t style_serial_{0};   //!< of the last snapshot taken
-    std::uint64_t style_shown_{0};    //!< serial of the figures held
+    std::uint64_t style_serial_{0}; //!< of the last snapshot taken
+    std::uint64_t style_shown_{0};  //!< serial of the figures held
     QFutureWatcher<StyleResult> watcher_;
     //! The last snapshot, reused for the next one once the worker has let go of it (its strand
     //! buffers keep their capacity: a copy into them faults in no new pages).

@@ -22,7 +22,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string toStd(const QString& s) { return s.toUtf8().toStdString(); }
+std::string toStd(const QString& s)
+{
+    return s.toUtf8().toStdString();
+}
 
 const hair::HairStrands& emptyStrands()
 {
@@ -42,7 +45,8 @@ void checkDefaults(const hair::StyleDefaults& d)
 {
     hair::validate_params(d.params, "style defaults");
     if (!(d.new_wisp_length > 0.0 && d.new_wisp_length <= 1e9))
-        throw hair::InvalidInputException("style defaults: a new wisp's length must be in (0, 1e9]");
+        throw hair::InvalidInputException(
+            "style defaults: a new wisp's length must be in (0, 1e9]");
     if (d.new_wisp_control_points < 2 || d.new_wisp_control_points > 1000)
         throw hair::InvalidInputException(
             "style defaults: a new wisp needs between 2 and 1000 control points");
@@ -243,7 +247,8 @@ void StyleSession::openStyle(const QString& path, const QString& headPath)
 
 StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QString& headPath,
                                                   double fraction, const Progress& progress,
-                                                  bool acceptChangedHead, std::uint64_t memoryBudget)
+                                                  bool acceptChangedHead,
+                                                  std::uint64_t memoryBudget)
 {
     const std::string stylePath = toStd(path);
     hair::StyleDocument doc = hair::load_style(stylePath);
@@ -271,7 +276,8 @@ StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QSt
     }
     catch (const hair::HairError& e)
     {
-        throw hair::DocumentException(stylePath + " on head " + headFile.string() + ": " + e.what());
+        throw hair::DocumentException(stylePath + " on head " + headFile.string() + ": " +
+                                      e.what());
     }
 
     bool headChanged = false;
@@ -281,8 +287,8 @@ StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QSt
         if (!relocated && !acceptChangedHead)
             throw HeadChanged(stylePath + ": its head " + headFile.string() +
                                   " has changed since the style was made (its SHA-256 is " +
-                                  head->content_hash() + ", the style recorded " +
-                                  doc.head.sha256 + ")",
+                                  head->content_hash() + ", the style recorded " + doc.head.sha256 +
+                                  ")",
                               QString::fromStdString(headFile.string()));
         headChanged = true;
     }
@@ -292,7 +298,8 @@ StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QSt
         std::error_code ec;
         const fs::path absolute = fs::absolute(headFile, ec);
         const std::string newPath = (ec ? headFile : absolute).lexically_normal().string();
-        headChanged = headChanged || newPath != doc.head.path || doc.head.sha256 != head->content_hash();
+        headChanged =
+            headChanged || newPath != doc.head.path || doc.head.sha256 != head->content_hash();
         doc.head.path = newPath;
         doc.head.sha256 = head->content_hash();
     }
@@ -361,7 +368,8 @@ void StyleSession::saveStyle(const QString& path)
         {
             std::error_code ec;
             const fs::path absolute = fs::absolute(head_->source_path(), ec);
-            doc.head.path = (ec ? fs::path(head_->source_path()) : absolute).lexically_normal().string();
+            doc.head.path =
+                (ec ? fs::path(head_->source_path()) : absolute).lexically_normal().string();
         }
     }
     hair::save_style(doc, file.string());
@@ -384,7 +392,10 @@ QString StyleSession::displayName() const
     return filePath_.isEmpty() ? QStringLiteral("untitled") : QFileInfo(filePath_).fileName();
 }
 
-bool StyleSession::isDirty() const { return !undo_.isClean(); }
+bool StyleSession::isDirty() const
+{
+    return !undo_.isClean();
+}
 
 // --- generated strands ---
 
@@ -589,7 +600,8 @@ void StyleSession::loseHistory_() noexcept
             return;
         if (busy_ > 0) // a nested event loop inside an undo or redo: later
         {
-            QMetaObject::invokeMethod(this, [this, self] { self(self); }, Qt::QueuedConnection);
+            QMetaObject::invokeMethod(
+                this, [this, self] { self(self); }, Qt::QueuedConnection);
             return;
         }
         undo_.clear();
@@ -599,7 +611,8 @@ void StyleSession::loseHistory_() noexcept
     };
     try
     {
-        QMetaObject::invokeMethod(this, [this, clear] { clear(clear); }, Qt::QueuedConnection);
+        QMetaObject::invokeMethod(
+            this, [this, clear] { clear(clear); }, Qt::QueuedConnection);
     }
     catch (...)
     {
@@ -686,9 +699,8 @@ bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<
 int StyleSession::moveMergeId_(const MoveKey& move, std::optional<MoveKey>& openAfter,
                                int& serialAfter) const
 {
-    const bool continues =
-        openDrag_ && openDrag_->wispId == move.wispId && openDrag_->index == move.index &&
-        openDrag_->turn == move.turn;
+    const bool continues = openDrag_ && openDrag_->wispId == move.wispId &&
+                           openDrag_->index == move.index && openDrag_->turn == move.turn;
     if (move.dragging)
     {
         if (!continues)
@@ -702,7 +714,7 @@ int StyleSession::moveMergeId_(const MoveKey& move, std::optional<MoveKey>& open
 }
 
 std::vector<std::uint32_t> StyleSession::wispsToGenerate_(const DocumentDelta& delta, bool forward,
-                                                         const hair::StyleDocument& next)
+                                                          const hair::StyleDocument& next)
 {
     std::vector<std::uint32_t> ids;
     if ((forward ? delta.seedAfter : delta.seedBefore).has_value())
@@ -743,8 +755,9 @@ bool StyleSession::applyDelta_(const QString& name, const DocumentDelta& delta, 
     }
     catch (const std::exception& e)
     {
-        report_(tr("Could not %1 \"%2\": %3")
-                    .arg(forward ? tr("redo") : tr("undo"), name, QString::fromStdString(e.what())));
+        report_(
+            tr("Could not %1 \"%2\": %3")
+                .arg(forward ? tr("redo") : tr("undo"), name, QString::fromStdString(e.what())));
         return false;
     }
 
@@ -949,7 +962,10 @@ bool StyleSession::moveControlPoint(std::uint32_t id, std::size_t index, const g
         MoveKey{id, index, dragging});
 }
 
-void StyleSession::finishDrag() { openDrag_.reset(); }
+void StyleSession::finishDrag()
+{
+    openDrag_.reset();
+}
 
 bool StyleSession::deleteControlPoint(std::uint32_t id, std::size_t index)
 {
@@ -963,7 +979,9 @@ bool StyleSession::rotateStylingFrame(std::uint32_t id, std::size_t index, hair:
 {
     return apply_(
         tr("Rotate Styling Axes"),
-        [&](hair::StyleDocument& doc) { hair::edit::rotate_styling_frame(doc, id, index, about, angle); },
+        [&](hair::StyleDocument& doc) {
+            hair::edit::rotate_styling_frame(doc, id, index, about, angle);
+        },
         MoveKey{id, index, dragging, true});
 }
 
@@ -1020,8 +1038,9 @@ bool StyleSession::setStyleSeed(std::uint64_t seed)
         report_(tr("Could not change style seed: %1.").arg(QString::fromStdString(e.what())));
         return false;
     }
-    return apply_(tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; }, {},
-                  std::move(strands));
+    return apply_(
+        tr("Change Style Seed"), [&](hair::StyleDocument& doc) { doc.seed = seed; }, {},
+        std::move(strands));
 }
 
 // --- view state ---
@@ -1037,4 +1056,7 @@ void StyleSession::setWispVisible(std::uint32_t id, bool visible)
     emit wispVisibilityChanged(id, visible);
 }
 
-bool StyleSession::isWispVisible(std::uint32_t id) const { return hidden_.count(id) == 0; }
+bool StyleSession::isWispVisible(std::uint32_t id) const
+{
+    return hidden_.count(id) == 0;
+}

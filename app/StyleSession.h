@@ -77,7 +77,8 @@ public:
     {
     public:
         HeadNotFound(const std::string& message, QString path)
-            : hair::IOException(message), headPath(std::move(path)) {}
+            : hair::IOException(message), headPath(std::move(path))
+        {}
         QString headPath; //!< where the style says it is (resolved against the style file)
     };
     //! The head file is there but its content is not the one the style was made on.
@@ -85,7 +86,8 @@ public:
     {
     public:
         HeadChanged(const std::string& message, QString path)
-            : hair::DocumentException(message), headPath(std::move(path)) {}
+            : hair::DocumentException(message), headPath(std::move(path))
+        {}
         QString headPath;
     };
 
@@ -93,8 +95,8 @@ public:
     //! responsive, e.g. on a worker thread under a progress dialog; returns false when the user
     //! cancelled it (the work then threw hair::GenerationCancelled). `cancellable` = false: no
     //! cancel is offered. `work` catches its own errors. Without a runner work runs in place.
-    using LongWorkRunner =
-        std::function<bool(const QString& label, bool cancellable, const std::function<void(const Progress&)>& work)>;
+    using LongWorkRunner = std::function<bool(const QString& label, bool cancellable,
+                                              const std::function<void(const Progress&)>& work)>;
     void setLongWorkRunner(LongWorkRunner runner) { runner_ = std::move(runner); }
 
     // --- documents (throw hair::HairError with a message naming the file on failure; the session
@@ -204,8 +206,8 @@ public:
     //! `dragging`: as moveControlPoint, consecutive turns of the same point's frame with
     //! dragging = true merge into one undo step (a whole arrow drag undoes at once); finishDrag()
     //! or a turn with dragging = false closes it.
-    bool rotateStylingFrame(std::uint32_t id, std::size_t index, hair::StylingAxis about, double angle,
-                            bool dragging = false);
+    bool rotateStylingFrame(std::uint32_t id, std::size_t index, hair::StylingAxis about,
+                            double angle, bool dragging = false);
     bool pasteKeyStrand(std::uint32_t sourceId, std::uint32_t targetId);
     bool mirrorKeyStrand(std::uint32_t sourceId, std::uint32_t targetId);
     std::optional<std::uint32_t> mirrorWisp(std::uint32_t sourceId);
@@ -259,7 +261,8 @@ private:
     bool apply_(const QString& name, Edit&& edit, const std::optional<MoveKey>& move = {},
                 StrandsById prepared = {});
     //! The merge id a move gets (a drag's own id, or -1), updating the open drag on success.
-    int moveMergeId_(const MoveKey& move, std::optional<MoveKey>& openAfter, int& serialAfter) const;
+    int moveMergeId_(const MoveKey& move, std::optional<MoveKey>& openAfter,
+                     int& serialAfter) const;
     //! Applies step `name`'s delta forward (redo) or backward (undo), regenerates and announces
     //! its wisps. `prepared` is given on a command's first redo (the push): its strands are
     //! adopted, the others generated; a wisp whose generation fails is left without strands and

@@ -16,7 +16,10 @@ namespace {
 
 QString formatVector(const glm::dvec3& v)
 {
-    return QStringLiteral("(%1, %2, %3)").arg(v.x, 0, 'g', 4).arg(v.y, 0, 'g', 4).arg(v.z, 0, 'g', 4);
+    return QStringLiteral("(%1, %2, %3)")
+        .arg(v.x, 0, 'g', 4)
+        .arg(v.y, 0, 'g', 4)
+        .arg(v.z, 0, 'g', 4);
 }
 
 QLabel* infoLabel(const char* name, QWidget* parent)
@@ -61,7 +64,8 @@ StyleSettingsDock::StyleSettingsDock(StyleSession* session, QWidget* parent)
     auto* styleLayout = new QFormLayout(style);
     styleSeed_ = new SeedEdit(style);
     styleSeed_->setObjectName(QStringLiteral("styleSeed"));
-    styleSeed_->setToolTip(tr("The style's random seed: another value gives every wisp other strands"));
+    styleSeed_->setToolTip(
+        tr("The style's random seed: another value gives every wisp other strands"));
     styleLayout->addRow(tr("Seed"), styleSeed_);
     layout->addWidget(style);
 
@@ -87,11 +91,12 @@ StyleSettingsDock::StyleSettingsDock(StyleSession* session, QWidget* parent)
                 d.params = p;
                 editDefaults_(d);
             });
-    connect(newWispLength_, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this](double v) {
-        hair::StyleDefaults d = session_->document().defaults;
-        d.new_wisp_length = v;
-        editDefaults_(d);
-    });
+    connect(newWispLength_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+            [this](double v) {
+                hair::StyleDefaults d = session_->document().defaults;
+                d.new_wisp_length = v;
+                editDefaults_(d);
+            });
     connect(newWispControlPoints_, qOverload<int>(&QSpinBox::valueChanged), this, [this](int v) {
         hair::StyleDefaults d = session_->document().defaults;
         d.new_wisp_control_points = v;

@@ -107,8 +107,7 @@ WispListDock::WispListDock(StyleSession* session, QWidget* parent)
         // Qt moves the selection to a neighbour when the current row goes, even when the view
         // already cleared the selection: keep what was selected (a second Delete must not delete
         // the neighbour).
-        const std::optional<std::uint32_t> keep =
-            selected_ == id ? std::nullopt : selected_;
+        const std::optional<std::uint32_t> keep = selected_ == id ? std::nullopt : selected_;
         updating_ = true;
         table_->removeRow(row);
         table_->clearSelection();
@@ -130,7 +129,10 @@ WispListDock::WispListDock(StyleSession* session, QWidget* parent)
     rebuild_();
 }
 
-std::optional<std::uint32_t> WispListDock::selectedWisp() const { return selected_; }
+std::optional<std::uint32_t> WispListDock::selectedWisp() const
+{
+    return selected_;
+}
 
 int WispListDock::rowOf(std::uint32_t id) const
 {
@@ -149,7 +151,10 @@ void WispListDock::selectWisp(std::uint32_t id)
     table_->selectRow(row); // itemSelectionChanged -> selectionChanged_
 }
 
-void WispListDock::clearSelection() { table_->clearSelection(); }
+void WispListDock::clearSelection()
+{
+    table_->clearSelection();
+}
 
 void WispListDock::deleteSelected()
 {
@@ -162,8 +167,8 @@ void WispListDock::chooseColour(std::uint32_t id)
     const hair::Wisp* w = session_->wisp(id);
     if (!w)
         return;
-    const QColor chosen = QColorDialog::getColor(toDisplayColour(w->colour), this,
-                                                 tr("Colour of %1").arg(QString::fromStdString(w->name)));
+    const QColor chosen = QColorDialog::getColor(
+        toDisplayColour(w->colour), this, tr("Colour of %1").arg(QString::fromStdString(w->name)));
     if (chosen.isValid())
         session_->setWispColour(id, fromDisplayColour(chosen));
 }
@@ -216,7 +221,8 @@ void WispListDock::updateRow_(int row, std::uint32_t id)
     updating_ = true;
     table_->item(row, NameColumn)->setText(QString::fromStdString(w->name));
     table_->item(row, ColourColumn)->setBackground(toDisplayColour(w->colour));
-    table_->item(row, StrandsColumn)->setText(QString::number(session_->strands(id).strand_count()));
+    table_->item(row, StrandsColumn)
+        ->setText(QString::number(session_->strands(id).strand_count()));
     table_->item(row, VisibleColumn)
         ->setCheckState(session_->isWispVisible(id) ? Qt::Checked : Qt::Unchecked);
     updating_ = false;

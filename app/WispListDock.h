@@ -22,7 +22,14 @@ class WispListDock : public QDockWidget
     Q_OBJECT
 
 public:
-    enum Column { NameColumn = 0, ColourColumn, StrandsColumn, VisibleColumn, ColumnCount };
+    enum Column
+    {
+        NameColumn = 0,
+        ColourColumn,
+        StrandsColumn,
+        VisibleColumn,
+        ColumnCount
+    };
 
     explicit WispListDock(StyleSession* session, QWidget* parent = nullptr);
 

@@ -96,5 +96,6 @@ void WispParamsDock::refreshCounts_()
     if (!wisp_ || !session_->wisp(*wisp_))
         return;
     strandCount_->setText(QString::number(session_->strands(*wisp_).strand_count()));
-    achievedDensity_->setText(tr("%1 strands/cm²").arg(session_->achievedDensity(*wisp_), 0, 'f', 1));
+    achievedDensity_->setText(
+        tr("%1 strands/cm²").arg(session_->achievedDensity(*wisp_), 0, 'f', 1));
 }

@@ -39,10 +39,12 @@ bool softwareOpenGL()
     QOpenGLContext context;
     if (!context.create() || !context.makeCurrent(&surface))
         return false;
-    const auto* renderer = reinterpret_cast<const char*>(context.functions()->glGetString(GL_RENDERER));
+    const auto* renderer =
+        reinterpret_cast<const char*>(context.functions()->glGetString(GL_RENDERER));
     const QString name = renderer ? QString::fromLatin1(renderer) : QString();
     context.doneCurrent();
-    return name.contains("llvmpipe", Qt::CaseInsensitive) || name.contains("softpipe", Qt::CaseInsensitive) ||
+    return name.contains("llvmpipe", Qt::CaseInsensitive) ||
+           name.contains("softpipe", Qt::CaseInsensitive) ||
            name.contains("swrast", Qt::CaseInsensitive);
 }
 } // namespace
@@ -64,36 +66,47 @@ int main(int argc, char** argv)
     parser.addVersionOption();
     parser.addPositionalArgument("style", "Style document (JSON) to open.", "[STYLE.json]");
     QCommandLineOption headOption("head", "Head mesh (OBJ, PLY, STL, OFF) to open.", "FILE");
-    QCommandLineOption unitsOption("units", "Units of --head: mm, cm, dm, m or unitless.", "UNIT", "cm");
+    QCommandLineOption unitsOption("units", "Units of --head: mm, cm, dm, m or unitless.", "UNIT",
+                                   "cm");
     QCommandLineOption scaleOption("scale", "Centimetres per unit for --units unitless.", "S", "1");
     QCommandLineOption screenshotOption(
-        "screenshot", "Save a picture of the window once it is drawn, then quit (for docs and checks).",
+        "screenshot",
+        "Save a picture of the window once it is drawn, then quit (for docs and checks).",
         "FILE.png");
-    QCommandLineOption selectWispOption("select-wisp", "Select the wisp with this id at start.", "ID");
-    QCommandLineOption selectPointOption("select-point", "With --select-wisp: select this control point.", "INDEX");
-    QCommandLineOption viewOption("view", "Start with this camera view: front, side, top or back.", "VIEW");
-    QCommandLineOption frameOption("frame-selected", "Frame what --select-wisp/--select-point selected (View > Frame Selected).");
+    QCommandLineOption selectWispOption("select-wisp", "Select the wisp with this id at start.",
+                                        "ID");
+    QCommandLineOption selectPointOption("select-point",
+                                         "With --select-wisp: select this control point.", "INDEX");
+    QCommandLineOption viewOption("view", "Start with this camera view: front, side, top or back.",
+                                  "VIEW");
+    QCommandLineOption frameOption(
+        "frame-selected",
+        "Frame what --select-wisp/--select-point selected (View > Frame Selected).");
     QCommandLineOption statisticsOption(
         "show-statistics", "Show the Statistics dock for the selected wisp or the whole style.",
         "wisp|style|reference|comparison");
     QCommandLineOption importHairOption(
-        "import-hair", "Reference hair to draw over the head and compare with (File > Import Reference "
-                       "Hair...): .hair, .data, .tfx, .obj or .usda.",
+        "import-hair",
+        "Reference hair to draw over the head and compare with (File > Import Reference "
+        "Hair...): .hair, .data, .tfx, .obj or .usda.",
         "FILE");
     QCommandLineOption hairUnitsOption(
-        "hair-units", "The --import-hair file's unit (mm, cm, dm, m) when its format has none; "
-                      "converted to the head's.",
+        "hair-units",
+        "The --import-hair file's unit (mm, cm, dm, m) when its format has none; "
+        "converted to the head's.",
         "UNIT");
     QCommandLineOption hairTransformOption(
-        "hair-transform", "Align --import-hair with the head: 'scale qw qx qy qz tx ty tz' (8 numbers, "
-                          "a unit quaternion, translation in head units), after the unit conversion, as "
-                          "hairgen compare --reference-transform.",
+        "hair-transform",
+        "Align --import-hair with the head: 'scale qw qx qy qz tx ty tz' (8 numbers, "
+        "a unit quaternion, translation in head units), after the unit conversion, as "
+        "hairgen compare --reference-transform.",
         "NUMBERS");
-    QCommandLineOption densityOption("density-map",
-                                     "Colour the scalp by root density (View > Colour Scalp by Root Density).");
-    QCommandLineOption hideOption(
-        "hide", "Start with these layers hidden, comma-separated: hair, keys (View > Show Hair, Show Key Strands).",
-        "LAYERS");
+    QCommandLineOption densityOption(
+        "density-map", "Colour the scalp by root density (View > Colour Scalp by Root Density).");
+    QCommandLineOption hideOption("hide",
+                                  "Start with these layers hidden, comma-separated: hair, keys "
+                                  "(View > Show Hair, Show Key Strands).",
+                                  "LAYERS");
     QCommandLineOption budgetOption(
         "memory-budget",
         "Refuse generations estimated to need more memory than SIZE (512M, 4G, ...; this run only, "
@@ -115,8 +128,9 @@ int main(int argc, char** argv)
         const auto budget = hair::parse_byte_size(parser.value(budgetOption).toStdString());
         if (!budget)
         {
-            std::fprintf(stderr, "hairstudio: --memory-budget %s: not a size such as 512M, 4G or "
-                                 "1000000 (bytes)\n",
+            std::fprintf(stderr,
+                         "hairstudio: --memory-budget %s: not a size such as 512M, 4G or "
+                         "1000000 (bytes)\n",
                          parser.value(budgetOption).toLocal8Bit().constData());
             return 2;
         }
@@ -148,8 +162,9 @@ int main(int argc, char** argv)
     {
         window.action("actionPreview")->setChecked(true);
         window.statusBar()->showMessage(
-            QObject::tr("Software OpenGL detected: drawing a preview of the strands (View > Preview "
-                        "draws them all)"),
+            QObject::tr(
+                "Software OpenGL detected: drawing a preview of the strands (View > Preview "
+                "draws them all)"),
             10000);
     }
     window.show();
@@ -181,7 +196,8 @@ int main(int argc, char** argv)
             if (parser.isSet(hairTransformOption))
             {
                 const QStringList parts =
-                    parser.value(hairTransformOption).split(QRegularExpression("[\\s,]+"), Qt::SkipEmptyParts);
+                    parser.value(hairTransformOption)
+                        .split(QRegularExpression("[\\s,]+"), Qt::SkipEmptyParts);
                 double v[8]{};
                 bool numbers = parts.size() == 8;
                 for (int i = 0; numbers && i < 8; ++i)
@@ -194,8 +210,9 @@ int main(int argc, char** argv)
                 }
                 else
                 {
-                    std::fprintf(stderr, "hairstudio: --hair-transform: expected 8 numbers: scale qw "
-                                         "qx qy qz tx ty tz\n");
+                    std::fprintf(stderr,
+                                 "hairstudio: --hair-transform: expected 8 numbers: scale qw "
+                                 "qx qy qz tx ty tz\n");
                     ok = false;
                 }
             }
@@ -206,8 +223,10 @@ int main(int argc, char** argv)
         if (parser.isSet(viewOption))
         {
             static const std::map<QString, HairView::CameraView> views{
-                {"front", HairView::CameraView::Front}, {"side", HairView::CameraView::Side},
-                {"top", HairView::CameraView::Top}, {"back", HairView::CameraView::Back}};
+                {"front", HairView::CameraView::Front},
+                {"side", HairView::CameraView::Side},
+                {"top", HairView::CameraView::Top},
+                {"back", HairView::CameraView::Back}};
             const auto it = views.find(parser.value(viewOption).toLower());
             if (it != views.end())
                 window.view()->setCameraView(it->second);
@@ -227,13 +246,16 @@ int main(int argc, char** argv)
         if (parser.isSet(statisticsOption))
         {
             const QString scope = parser.value(statisticsOption).toLower();
-            if (scope != "wisp" && scope != "style" && scope != "reference" && scope != "comparison")
-                std::fprintf(stderr, "hairstudio: --show-statistics %s: expected wisp, style, reference "
-                                     "or comparison\n",
+            if (scope != "wisp" && scope != "style" && scope != "reference" &&
+                scope != "comparison")
+                std::fprintf(stderr,
+                             "hairstudio: --show-statistics %s: expected wisp, style, reference "
+                             "or comparison\n",
                              scope.toLocal8Bit().constData());
-            window.statisticsDock()->setScope(scope == "style"       ? StatisticsModel::Scope::Style
-                                              : scope == "reference" ? StatisticsModel::Scope::Reference
-                                                                     : StatisticsModel::Scope::Wisp);
+            window.statisticsDock()->setScope(scope == "style" ? StatisticsModel::Scope::Style
+                                              : scope == "reference"
+                                                  ? StatisticsModel::Scope::Reference
+                                                  : StatisticsModel::Scope::Wisp);
             if (scope == "comparison")
             {
                 window.statisticsDock()->showTab(1);
@@ -265,19 +287,21 @@ int main(int argc, char** argv)
             {
                 statistics->updateNow();
                 window.statisticsDock()->refresh();
-                std::fprintf(stderr,
-                             "hairstudio: statistics: wisp %.1f ms, style %.1f ms snapshot + %.1f ms "
-                             "computation, dock drawn in %.1f ms\n",
-                             statistics->wispComputeMs(), statistics->styleSnapshotMs(),
-                             statistics->styleComputeMs(), window.statisticsDock()->lastRefreshMs());
+                std::fprintf(
+                    stderr,
+                    "hairstudio: statistics: wisp %.1f ms, style %.1f ms snapshot + %.1f ms "
+                    "computation, dock drawn in %.1f ms\n",
+                    statistics->wispComputeMs(), statistics->styleSnapshotMs(),
+                    statistics->styleComputeMs(), window.statisticsDock()->lastRefreshMs());
             }
             QCoreApplication::processEvents();
             window.view()->render();
             const QString path = parser.value(screenshotOption);
             const bool ok = window.grab().save(path);
-            std::fprintf(stderr, "hairstudio: %s %s after %.0f ms (style loaded and generated at %.0f ms)\n",
-                         ok ? "saved" : "could not save", path.toLocal8Bit().constData(),
-                         static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms);
+            std::fprintf(
+                stderr, "hairstudio: %s %s after %.0f ms (style loaded and generated at %.0f ms)\n",
+                ok ? "saved" : "could not save", path.toLocal8Bit().constData(),
+                static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms);
             QApplication::exit(ok ? 0 : 1);
         }
     });

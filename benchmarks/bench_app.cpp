@@ -82,7 +82,8 @@ void BM_DragStep(benchmark::State& state)
     const hair::Head& head = session.head();
     // A wisp of about 40 scalp triangles near the crown, density set for 2,000 strands, with a
     // key strand of 5 control points x 4 samples = 17 points.
-    std::vector<std::uint32_t> tris(head.scalp_triangles().begin(), head.scalp_triangles().begin() + 40);
+    std::vector<std::uint32_t> tris(head.scalp_triangles().begin(),
+                                    head.scalp_triangles().begin() + 40);
     double area = 0.0;
     for (auto t : tris)
         area += head.triangle_areas()[t];
@@ -133,10 +134,11 @@ void StatisticsAfterAnEdit(benchmark::State& state, StatisticsModel::Scope scope
         state.ResumeTiming();
         model.updateNow();
         snapshot += model.styleSnapshotMs();
-        compute += scope == StatisticsModel::Scope::Wisp ? model.wispComputeMs() : model.styleComputeMs();
+        compute +=
+            scope == StatisticsModel::Scope::Wisp ? model.wispComputeMs() : model.styleComputeMs();
     }
     const bool ok = scope == StatisticsModel::Scope::Wisp ? model.wispStatistics() != nullptr
-                                                         : model.styleStatistics() != nullptr;
+                                                          : model.styleStatistics() != nullptr;
     if (!ok)
         state.SkipWithError("no statistics");
     state.counters["snapshot_ms"] = snapshot / k;

@@ -63,8 +63,10 @@ void set_counters(benchmark::State& state, const hair::HairStrands& hair)
     const double points = static_cast<double>(hair.point_count());
     state.counters["strands"] = strands;
     state.counters["points"] = points;
-    state.counters["strands/s"] = benchmark::Counter(strands, benchmark::Counter::kIsIterationInvariantRate);
-    state.counters["points/s"] = benchmark::Counter(points, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["strands/s"] =
+        benchmark::Counter(strands, benchmark::Counter::kIsIterationInvariantRate);
+    state.counters["points/s"] =
+        benchmark::Counter(points, benchmark::Counter::kIsIterationInvariantRate);
     // Output bytes per point: xyz float32, plus per-strand offset and length spread over points.
     state.counters["bytes/point"] = (points * 12.0 + strands * 8.0) / points;
 }

@@ -23,17 +23,23 @@ fs::path data_dir()
     return HAIR_DATA_DIR;
 }
 
-fs::path default_head_path() { return data_dir() / "mannequin_head.obj"; }
-fs::path default_style_path() { return data_dir() / "styles" / "smooth_medium.json"; }
+fs::path default_head_path()
+{
+    return data_dir() / "mannequin_head.obj";
+}
+fs::path default_style_path()
+{
+    return data_dir() / "styles" / "smooth_medium.json";
+}
 
 void add_head_options(CLI::App& cmd, HeadOptions& h, const char* head_help)
 {
     cmd.add_option("--head", h.path, head_help);
     cmd.add_option("--units", h.units, "units of the head file: mm, cm, dm, m or unitless")
         ->check(CLI::IsMember({"mm", "cm", "dm", "m", "unitless"}));
-    cmd.add_option("--scale", h.scale, "cm per unit when --units unitless")->check(CLI::PositiveNumber);
-    cmd.add_option("--scalp", h.scalp, "scalp file (triangle indices) instead of the sidecar")
-        ;
+    cmd.add_option("--scale", h.scale, "cm per unit when --units unitless")
+        ->check(CLI::PositiveNumber);
+    cmd.add_option("--scalp", h.scalp, "scalp file (triangle indices) instead of the sidecar");
 }
 
 void add_memory_budget_option(CLI::App& cmd, std::uint64_t& bytes)
@@ -44,8 +50,9 @@ void add_memory_budget_option(CLI::App& cmd, std::uint64_t& bytes)
                const std::optional<std::uint64_t> parsed = hair::parse_byte_size(text);
                if (!parsed)
                    throw CLI::ValidationError("--memory-budget",
-                                              "'" + text + "' is not a size such as 512M, 4G or "
-                                                           "1000000 (bytes)");
+                                              "'" + text +
+                                                  "' is not a size such as 512M, 4G or "
+                                                  "1000000 (bytes)");
                bytes = *parsed;
            },
            "refuse a generation estimated to need more memory than this (e.g. 512M, 4G; K, M, G, "
@@ -66,8 +73,8 @@ hair::Head load_head_for(const HeadOptions& opt, const hair::StyleDocument* doc,
     if (path.empty())
         path = default_head_path();
     const hair::LengthUnit units = !opt.units.empty() ? hair::make_length_unit(opt.units, opt.scale)
-                                   : doc                ? doc->units
-                                                        : hair::LengthUnit{"cm", 1.0};
+                                   : doc              ? doc->units
+                                                      : hair::LengthUnit{"cm", 1.0};
     std::optional<std::string> scalp;
     if (!opt.scalp.empty())
         scalp = opt.scalp;
@@ -154,9 +161,9 @@ std::vector<std::string> canonical_head_arguments(const StyleOnHead& loaded,
                                                   const HeadOptions& options)
 {
     const hair::LengthUnit& units = loaded.head.units();
-    std::vector<std::string> args = {"--head",
-                                     fs::path(loaded.head.source_path()).lexically_normal().string(),
-                                     "--units", units.name};
+    std::vector<std::string> args = {
+        "--head", fs::path(loaded.head.source_path()).lexically_normal().string(), "--units",
+        units.name};
     if (units.name == "unitless")
         args.insert(args.end(), {"--scale", format_number(units.cm_per_unit)});
     if (!options.scalp.empty())

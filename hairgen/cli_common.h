@@ -30,8 +30,8 @@ std::filesystem::path default_style_path();
 struct HeadOptions
 {
     std::string path;
-    std::string units;  // empty = from the style, else cm
-    double scale{1.0};  // cm per unit for "unitless"
+    std::string units; // empty = from the style, else cm
+    double scale{1.0}; // cm per unit for "unitless"
     std::string scalp;
 };
 
@@ -49,14 +49,15 @@ struct StyleOnHead
     std::filesystem::path style_path;
     hair::StyleDocument doc;
     hair::Head head;
-    std::string context;  //!< "<style> on <head>", for messages
+    std::string context; //!< "<style> on <head>", for messages
 };
 //! `style` empty = the smooth demo style.
 StyleOnHead load_style_on_head(const HeadOptions& head_options, const std::string& style);
 
 //! Runs `f`, putting `context` (the style and head files) in front of any libhair error, so that
 //! every message names the files it is about. The error keeps its type.
-template <class F> void with_context(const std::string& context, F&& f)
+template <class F>
+void with_context(const std::string& context, F&& f)
 {
     try
     {

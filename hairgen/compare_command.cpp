@@ -42,9 +42,10 @@ void add_input_options(CLI::App& cmd, CompareInput& in, const std::string& hair,
         ->check(CLI::IsMember({"mm", "cm", "dm", "m"}))
         ->needs(hair_option);
     cmd.add_option(transform, in.transform,
-                   "align " + what + " with the head: scale qw qx qy qz tx ty tz (a unit "
-                                     "quaternion; translation in head units), applied after "
-                                     "the unit conversion")
+                   "align " + what +
+                       " with the head: scale qw qx qy qz tx ty tz (a unit "
+                       "quaternion; translation in head units), applied after "
+                       "the unit conversion")
         ->expected(8);
 }
 
@@ -212,9 +213,8 @@ int run_compare(const CompareCommandOptions& opt)
 {
     const ComparisonRun run = compute_comparison(opt);
     const hair::HairComparison& comparison = run.comparison;
-    const hair::Provenance record =
-        hair::comparison_provenance(program_info(), run.sources, run.units, scalp_input(opt.head),
-                                    comparison.options, opt.out);
+    const hair::Provenance record = hair::comparison_provenance(
+        program_info(), run.sources, run.units, scalp_input(opt.head), comparison.options, opt.out);
     hair::write_comparison(comparison, run.sources, opt.out, &record);
     const hair::StrandDistances& d = comparison.distances;
     const char* unit = run.units.name.c_str();
@@ -224,10 +224,9 @@ int run_compare(const CompareCommandOptions& opt)
                 "in %.1f ms)\n",
                 opt.out.c_str(), static_cast<unsigned long long>(comparison.strands_a),
                 static_cast<unsigned long long>(comparison.strands_b), d.a_to_b.summary.mean,
-                d.b_to_a.summary.mean, d.hausdorff, unit,
-                comparison.lengths.absolute.ks_statistic, comparison.lengths.absolute.ks_p_value,
-                comparison.lengths.absolute.wasserstein, unit, comparison.coverage.jaccard,
-                run.load_ms, run.compare_ms);
+                d.b_to_a.summary.mean, d.hausdorff, unit, comparison.lengths.absolute.ks_statistic,
+                comparison.lengths.absolute.ks_p_value, comparison.lengths.absolute.wasserstein,
+                unit, comparison.coverage.jaccard, run.load_ms, run.compare_ms);
     return 0;
 }
 

@@ -18,12 +18,12 @@ namespace hairgen {
 //! One compared set: a hair file or a style (exactly one of them).
 struct CompareInput
 {
-    std::string hair;                    //!< a hair file any reader reads
-    std::string style;                   //!< a style document, generated as `generate` does
-    std::optional<std::uint64_t> seed;   //!< the style's seed override
-    double preview{1.0};                 //!< the fraction of the style's strands generated
-    std::string units;                   //!< the hair file's unit (mm, cm, dm, m), if it has none
-    std::vector<double> transform;       //!< empty, or scale qw qx qy qz tx ty tz (head units)
+    std::string hair;                  //!< a hair file any reader reads
+    std::string style;                 //!< a style document, generated as `generate` does
+    std::optional<std::uint64_t> seed; //!< the style's seed override
+    double preview{1.0};               //!< the fraction of the style's strands generated
+    std::string units;                 //!< the hair file's unit (mm, cm, dm, m), if it has none
+    std::vector<double> transform;     //!< empty, or scale qw qx qy qz tx ty tz (head units)
 };
 
 struct CompareCommandOptions
@@ -41,9 +41,9 @@ struct CompareCommandOptions
 struct ComparisonRun
 {
     hair::HairComparison comparison;
-    hair::ComparisonSources sources;  //!< the sets as given, the head's path and SHA-256
-    hair::LengthUnit units;           //!< the head's
-    double load_ms{0.0};              //!< reading or generating both sets
+    hair::ComparisonSources sources; //!< the sets as given, the head's path and SHA-256
+    hair::LengthUnit units;          //!< the head's
+    double load_ms{0.0};             //!< reading or generating both sets
     double compare_ms{0.0};
 };
 

@@ -37,8 +37,8 @@ CLI::App* add_hair_info_command(CLI::App& app, HairInfoOptions& options)
 
 int run_hair_info(const HairInfoOptions& options)
 {
-    if (options.head.path.empty() && (!options.hair_units.empty() || !options.head.units.empty() ||
-                                      !options.head.scalp.empty()))
+    if (options.head.path.empty() &&
+        (!options.hair_units.empty() || !options.head.units.empty() || !options.head.scalp.empty()))
         throw hair::InvalidInputException("--units, --scalp and --hair-units need --head");
     std::optional<hair::Head> head;
     if (!options.head.path.empty())
@@ -80,8 +80,8 @@ int run_hair_info(const HairInfoOptions& options)
         {"points_per_strand", {{"min", min_points}, {"max", max_points}}},
         {"bbox_min", lo},
         {"bbox_max", hi},
-        {"length", {{"min", length.min}, {"max", length.max}, {"mean", length.mean},
-                    {"sd", length.sd}}},
+        {"length",
+         {{"min", length.min}, {"max", length.max}, {"mean", length.mean}, {"sd", length.sd}}},
         {"point_colours", !hair.point_colours.empty()},
     };
     if (hair.units)

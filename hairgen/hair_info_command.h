@@ -15,8 +15,8 @@ struct HairInfoOptions
     std::string path;
     bool json{false};
     bool keep_single_point_strands{false};
-    HeadOptions head;         //!< --head etc.: a head to attribute the roots to (none: no map)
-    std::string hair_units;   //!< the file's unit when its format has none (with --head)
+    HeadOptions head;       //!< --head etc.: a head to attribute the roots to (none: no map)
+    std::string hair_units; //!< the file's unit when its format has none (with --head)
     double off_scalp_tolerance_cm{0.01};
 };
 

@@ -71,8 +71,8 @@ int run_generate(const GenerateOptions& opt)
     record.command.insert(record.command.end(), {"--out", out.lexically_normal().string()});
     if (opt.seed)
         record.command.insert(record.command.end(), {"--seed", std::to_string(*opt.seed)});
-    record.command.insert(record.command.end(), {"--threads", std::to_string(opt.threads), "--preview",
-                                                 format_number(opt.preview)});
+    record.command.insert(record.command.end(), {"--threads", std::to_string(opt.threads),
+                                                 "--preview", format_number(opt.preview)});
     if (!opt.stats.empty())
         record.command.insert(record.command.end(),
                               {"--stats", fs::path(opt.stats).lexically_normal().string()});
@@ -127,13 +127,15 @@ int run_validate(const HeadOptions& head_opt, const std::string& style)
 {
     const hair::StyleDocument doc = hair::load_style(style);
     const hair::Head head = load_head_for(head_opt, &doc, style);
-    with_context(style + " on " + head.source_path(), [&] { hair::validate_against_head(doc, head); });
+    with_context(style + " on " + head.source_path(),
+                 [&] { hair::validate_against_head(doc, head); });
     std::size_t triangles = 0;
     for (const hair::Wisp& w : doc.wisps)
         triangles += w.triangles.size();
     std::printf("%s: valid (format %s version %d, %zu wisps on %zu scalp triangles of %s)\n",
-                style.c_str(), hair::StyleDocument::format_name, hair::StyleDocument::format_version,
-                doc.wisps.size(), triangles, head.source_path().c_str());
+                style.c_str(), hair::StyleDocument::format_name,
+                hair::StyleDocument::format_version, doc.wisps.size(), triangles,
+                head.source_path().c_str());
     return 0;
 }
 
@@ -165,9 +167,10 @@ int run_info(const HeadOptions& head_opt, bool as_json)
         {"bbox_max", {hi.x, hi.y, hi.z}},
         {"scalp_triangles", head.scalp_triangles().size()},
         {"scalp_area_cm2", head.scalp_area_cm2()},
-        {"symmetry_plane", {{"point", {plane.point.x, plane.point.y, plane.point.z}},
-                            {"normal", {plane.normal.x, plane.normal.y, plane.normal.z}},
-                            {"rms_residual", fit.rms_residual}}},
+        {"symmetry_plane",
+         {{"point", {plane.point.x, plane.point.y, plane.point.z}},
+          {"normal", {plane.normal.x, plane.normal.y, plane.normal.z}},
+          {"rms_residual", fit.rms_residual}}},
     };
     if (as_json)
     {
@@ -183,18 +186,24 @@ int run_info(const HeadOptions& head_opt, bool as_json)
 
 int main(int argc, char** argv)
 {
-    CLI::App app{"hairgen: generate hair from a Hair Studio style on a head mesh.\n"
-                 "With no subcommand it runs `generate` on the built-in default head and demo style."};
+    CLI::App app{
+        "hairgen: generate hair from a Hair Studio style on a head mesh.\n"
+        "With no subcommand it runs `generate` on the built-in default head and demo style."};
     app.set_version_flag("--version", std::string("hairgen ") + HAIR_VERSION);
 
     GenerateOptions gen;
-    CLI::App* generate = app.add_subcommand("generate", "generate all strands of a style and write them");
-    add_head_options(*generate, gen.head, "head mesh (OBJ, PLY, STL, OFF); default: the style's head");
-    generate->add_option("--style", gen.style, "style document (JSON); default: the smooth demo style")
-        ;
-    generate->add_option("--out", gen.out, "output .hair, .obj or .usda; default: <style name>.hair");
+    CLI::App* generate =
+        app.add_subcommand("generate", "generate all strands of a style and write them");
+    add_head_options(*generate, gen.head,
+                     "head mesh (OBJ, PLY, STL, OFF); default: the style's head");
+    generate->add_option("--style", gen.style,
+                         "style document (JSON); default: the smooth demo style");
+    generate->add_option("--out", gen.out,
+                         "output .hair, .obj or .usda; default: <style name>.hair");
     generate->add_option("--seed", gen.seed, "use this seed instead of the style's");
-    generate->add_option("--threads", gen.threads, "worker threads (0 = all); output does not depend on it")
+    generate
+        ->add_option("--threads", gen.threads,
+                     "worker threads (0 = all); output does not depend on it")
         ->check(CLI::NonNegativeNumber);
     generate->add_option("--stats", gen.stats, "also write a per-wisp summary (.json or .csv)");
     generate->add_option("--keys", gen.keys, "also write the key strands (.hair, .obj or .usda)");
@@ -204,14 +213,17 @@ int main(int argc, char** argv)
 
     HeadOptions validate_head;
     std::string validate_style;
-    CLI::App* validate = app.add_subcommand("validate", "check a style document (and its fit to the head)");
+    CLI::App* validate =
+        app.add_subcommand("validate", "check a style document (and its fit to the head)");
     validate->add_option("--style", validate_style, "style document (JSON)")->required();
     add_head_options(*validate, validate_head, "head mesh; default: the style's head");
 
     HeadOptions info_head;
     bool info_json = false;
-    CLI::App* info = app.add_subcommand("info", "describe a head mesh: counts, units, scalp, symmetry");
-    add_head_options(*info, info_head, "head mesh (OBJ, PLY, STL, OFF); default: the built-in head");
+    CLI::App* info =
+        app.add_subcommand("info", "describe a head mesh: counts, units, scalp, symmetry");
+    add_head_options(*info, info_head,
+                     "head mesh (OBJ, PLY, STL, OFF); default: the built-in head");
     info->add_flag("--json", info_json, "print JSON");
 
     StatsOptions stats;

@@ -28,10 +28,12 @@ CLI::App* add_reproduce_command(CLI::App& app, ReproduceOptions& opt)
     cmd->add_option("--style", opt.style, "the style file, instead of the record's path");
     cmd->add_option("--head", opt.head, "the head file, instead of the record's path");
     cmd->add_option("--scalp", opt.scalp, "the scalp file, instead of the record's path");
-    cmd->add_option("--a", opt.a, "compare records: set A's file (hair or style), instead of the "
-                                  "record's path");
-    cmd->add_option("--b", opt.b, "compare records: the reference B's file (hair or style), "
-                                  "instead of the record's path");
+    cmd->add_option("--a", opt.a,
+                    "compare records: set A's file (hair or style), instead of the "
+                    "record's path");
+    cmd->add_option("--b", opt.b,
+                    "compare records: the reference B's file (hair or style), "
+                    "instead of the record's path");
     return cmd;
 }
 
@@ -56,8 +58,8 @@ std::vector<double> transform_arguments(const hair::SimilarityTransform& t)
 {
     if (t.is_identity())
         return {};
-    return {t.scale, t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z,
-            t.translation.x, t.translation.y, t.translation.z};
+    return {t.scale,      t.rotation.w,    t.rotation.x,    t.rotation.y,
+            t.rotation.z, t.translation.x, t.translation.y, t.translation.z};
 }
 
 // The set a compare record describes, as compare's options give it, read from `path`.
@@ -133,22 +135,24 @@ int run_reproduce(const ReproduceOptions& opt)
     const hair::Provenance record = hair::read_provenance(opt.record);
     const std::string wanted = "." + record.output_format;
     if (lower_extension(opt.out) != wanted)
-        throw hair::InvalidInputException(opt.out + ": --out must end in " + wanted + ": the record (" +
-                                          opt.record + ") describes a " + record.output_format + " " +
+        throw hair::InvalidInputException(opt.out + ": --out must end in " + wanted +
+                                          ": the record (" + opt.record + ") describes a " +
+                                          record.output_format + " " +
                                           hair::to_string(record.output) + " output");
     if (!opt.scalp.empty() && !record.scalp)
-        throw hair::InvalidInputException(opt.scalp + ": --scalp given, but the record (" + opt.record +
-                                          ") was made with the style's own scalp");
+        throw hair::InvalidInputException(opt.scalp + ": --scalp given, but the record (" +
+                                          opt.record + ") was made with the style's own scalp");
     if (record.output == hair::OutputKind::Compare)
         return reproduce_compare(opt, record);
     if (!opt.a.empty() || !opt.b.empty())
-        throw hair::InvalidInputException((opt.a.empty() ? opt.b : opt.a) +
-                                          ": --a and --b are for compare records, and the record (" +
-                                          opt.record + ") is of a " + hair::to_string(record.output) +
-                                          " output");
+        throw hair::InvalidInputException(
+            (opt.a.empty() ? opt.b : opt.a) +
+            ": --a and --b are for compare records, and the record (" + opt.record + ") is of a " +
+            hair::to_string(record.output) + " output");
 
     // The inputs must be the recorded files, wherever they are now.
-    const auto check = [](const hair::InputFile& recorded, const std::string& path, const char* what) {
+    const auto check = [](const hair::InputFile& recorded, const std::string& path,
+                          const char* what) {
         check_recorded(recorded, path, what, (std::string("--") + what).c_str());
     };
     const std::string style_path = opt.style.empty() ? record.style.path : opt.style;
@@ -166,11 +170,13 @@ int run_reproduce(const ReproduceOptions& opt)
     }
     const StyleOnHead loaded = load_style_on_head(head, style_path);
     check_output(opt.out, "--out", {loaded.style_path, loaded.head.source_path()},
-                 record.output != hair::OutputKind::Hair && record.output != hair::OutputKind::Keys);
+                 record.output != hair::OutputKind::Hair &&
+                     record.output != hair::OutputKind::Keys);
 
     hair::StyleDocument doc = loaded.doc;
     if (record.sweep)
-        with_context(loaded.context, [&] { doc = hair::apply_settings(doc, record.sweep->settings); });
+        with_context(loaded.context,
+                     [&] { doc = hair::apply_settings(doc, record.sweep->settings); });
     hair::GenerationOptions gen;
     gen.threads = record.threads;
     gen.strand_fraction = record.preview;
@@ -203,7 +209,8 @@ int run_reproduce(const ReproduceOptions& opt)
         generate();
         hair::write_summary(strands, opt.out, &record);
         break;
-    case hair::OutputKind::Statistics: {
+    case hair::OutputKind::Statistics:
+    {
         generate();
         hair::StyleStatistics stats;
         with_context(loaded.context,
@@ -211,18 +218,20 @@ int run_reproduce(const ReproduceOptions& opt)
         hair::write_statistics(stats, opt.out, &record);
         break;
     }
-    case hair::OutputKind::SweepRow: {
+    case hair::OutputKind::SweepRow:
+    {
         const hair::SweepRun run{record.sweep->run, record.seed(), record.sweep->settings};
         hair::SweepRow row;
         // measure_sweep_run applies the settings itself, to the style as loaded.
         with_context(loaded.context, [&] {
-            row = hair::measure_sweep_run(loaded.doc, loaded.head, run, options, record.threads, strands);
+            row = hair::measure_sweep_run(loaded.doc, loaded.head, run, options, record.threads,
+                                          strands);
         });
         write_sweep_row(opt.out, row, record);
         break;
     }
     case hair::OutputKind::Compare:
-        break;  // reproduce_compare
+        break; // reproduce_compare
     }
     std::printf("hairgen: reproduced %s (%s %s output of `hairgen %s`, seed %llu): %zu strands\n",
                 opt.out.c_str(), record.output_format.c_str(), hair::to_string(record.output),

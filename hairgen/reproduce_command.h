@@ -12,13 +12,13 @@ namespace hairgen {
 
 struct ReproduceOptions
 {
-    std::string record;  //!< a record file, or an output that carries one
+    std::string record; //!< a record file, or an output that carries one
     std::string out;
-    std::string style;   //!< instead of the record's style path
-    std::string head;    //!< instead of the record's head path
-    std::string scalp;   //!< instead of the record's scalp path
-    std::string a;       //!< compare records: set A's file, instead of the record's path
-    std::string b;       //!< compare records: set B's file, instead of the record's path
+    std::string style; //!< instead of the record's style path
+    std::string head;  //!< instead of the record's head path
+    std::string scalp; //!< instead of the record's scalp path
+    std::string a;     //!< compare records: set A's file, instead of the record's path
+    std::string b;     //!< compare records: set B's file, instead of the record's path
 };
 
 //! Adds the `reproduce` subcommand and its options to `app`.

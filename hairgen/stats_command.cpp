@@ -22,7 +22,8 @@ CLI::App* add_stats_command(CLI::App& app, StatsOptions& opt)
     cmd->add_option("--bins", opt.bins, "length histogram bins")
         ->check(CLI::Range(1, hair::max_histogram_bins));
     cmd->add_option("--seed", opt.seed, "generate with this seed instead of the style's");
-    cmd->add_option("--threads", opt.threads, "worker threads (0 = all); output does not depend on it")
+    cmd->add_option("--threads", opt.threads,
+                    "worker threads (0 = all); output does not depend on it")
         ->check(CLI::NonNegativeNumber);
     add_memory_budget_option(*cmd, opt.memory_budget);
     return cmd;
@@ -48,16 +49,19 @@ int run_stats(const StatsOptions& opt)
     const hair::Provenance base = base_provenance(loaded, opt.head);
     const hair::Provenance record = hair::statistics_provenance(
         program_info(), base.style, base.head, base.units, base.scalp, base.style_seed, opt.seed,
-        hair::StatisticsSettings{options.bins, options.min_expected, options.off_scalp_tolerance_cm},
+        hair::StatisticsSettings{options.bins, options.min_expected,
+                                 options.off_scalp_tolerance_cm},
         opt.threads, opt.out);
 
     hair::HairStrands strands;
     hair::StyleStatistics stats;
     const auto t0 = std::chrono::steady_clock::now();
-    with_context(loaded.context, [&] { hair::generate_style(loaded.doc, loaded.head, strands, gen); });
-    const auto t1 = std::chrono::steady_clock::now();
     with_context(loaded.context,
-                 [&] { stats = hair::style_statistics(loaded.doc, loaded.head, strands, options); });
+                 [&] { hair::generate_style(loaded.doc, loaded.head, strands, gen); });
+    const auto t1 = std::chrono::steady_clock::now();
+    with_context(loaded.context, [&] {
+        stats = hair::style_statistics(loaded.doc, loaded.head, strands, options);
+    });
     const auto t2 = std::chrono::steady_clock::now();
     hair::write_statistics(stats, opt.out, &record);
     using ms = std::chrono::duration<double, std::milli>;

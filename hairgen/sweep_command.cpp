@@ -86,10 +86,10 @@ struct SweepPlan
     StyleOnHead loaded;
     hair::ParameterGrid grid;
     hair::SweepDefinition definition;
-    std::vector<std::string> command;  // canonical, from "sweep"; a run's adds "--run I"
+    std::vector<std::string> command; // canonical, from "sweep"; a run's adds "--run I"
     fs::path dir;
-    std::string header;                // of every row file and of sweep.csv
-    hair::Provenance base;             // the runs' record without its run
+    std::string header;    // of every row file and of sweep.csv
+    hair::Provenance base; // the runs' record without its run
     hair::StatisticsOptions statistics;
     int name_width{5};
 
@@ -145,9 +145,8 @@ bool finished(const SweepPlan& plan, std::uint64_t i)
     if (plan.definition.hair_format.empty())
         return true;
     const std::string hair_file = plan.hair_path(i).string();
-    return fs::exists(hair_file, ec) &&
-           (plan.definition.hair_format != "hair" ||
-            fs::exists(hair::provenance_sidecar_path(hair_file), ec));
+    return fs::exists(hair_file, ec) && (plan.definition.hair_format != "hair" ||
+                                         fs::exists(hair::provenance_sidecar_path(hair_file), ec));
 }
 
 void execute_run(const SweepPlan& plan, std::uint64_t index, std::mutex& print_mutex)
@@ -171,11 +170,13 @@ void execute_run(const SweepPlan& plan, std::uint64_t index, std::mutex& print_m
         hair_record.output = hair::OutputKind::Hair;
         hair_record.output_format = plan.definition.hair_format;
         hair_record.statistics.reset();
-        hair::write_hair(strands, plan.loaded.head.units(), plan.hair_path(index).string(), &hair_record);
+        hair::write_hair(strands, plan.loaded.head.units(), plan.hair_path(index).string(),
+                         &hair_record);
     }
     write_sweep_row(plan.row_path(index).string(), row, record);
 
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::string values;
     for (const hair::ParameterSetting& s : run.settings)
         values += ", " + hair::to_string(s.target) + "=" + format_number(s.value);
@@ -266,9 +267,17 @@ SweepPlan make_plan(const SweepOptions& opt)
     statistics.off_scalp_tolerance_cm = definition.statistics.off_scalp_tolerance_cm;
 
     const std::string header = hair::sweep_csv_header(grid.targets());
-    const int width = std::max<int>(5, static_cast<int>(std::to_string(grid.run_count() - 1).size()));
-    return SweepPlan{std::move(loaded), std::move(grid), std::move(definition), std::move(command),
-                     dir, header, std::move(base), statistics, width};
+    const int width =
+        std::max<int>(5, static_cast<int>(std::to_string(grid.run_count() - 1).size()));
+    return SweepPlan{std::move(loaded),
+                     std::move(grid),
+                     std::move(definition),
+                     std::move(command),
+                     dir,
+                     header,
+                     std::move(base),
+                     statistics,
+                     width};
 }
 
 // Creates the folder and its sweep.json, or checks that the folder holds this sweep.
@@ -277,8 +286,8 @@ void prepare_folder(const SweepPlan& plan)
     std::error_code ec;
     fs::create_directories(plan.dir / "runs", ec);
     if (ec)
-        throw hair::IOException((plan.dir / "runs").string() + ": cannot create the folder: " +
-                                ec.message());
+        throw hair::IOException((plan.dir / "runs").string() +
+                                ": cannot create the folder: " + ec.message());
     const fs::path definition_path = plan.dir / "sweep.json";
     if (fs::exists(definition_path, ec))
     {
@@ -309,18 +318,20 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& opt)
                     "samples_per_segment; repeatable")
         ->required();
     cmd->add_option("--seeds", opt.seeds, "style seeds A:B (inclusive) or A; default 1");
-    cmd->add_option("--out", opt.out, "the sweep's folder (created; a rerun resumes it)")->required();
+    cmd->add_option("--out", opt.out, "the sweep's folder (created; a rerun resumes it)")
+        ->required();
     cmd->add_option("--hair", opt.hair, "also write each run's strands in this format")
         ->check(CLI::IsMember({"hair", "obj", "usda"}));
     cmd->add_option("--bins", opt.bins, "length histogram bins of the chi-square tests")
         ->check(CLI::Range(1, hair::max_histogram_bins));
-    cmd->add_option("--jobs", opt.jobs, "runs at once (0 = all cores); the output does not depend on it")
+    cmd->add_option("--jobs", opt.jobs,
+                    "runs at once (0 = all cores); the output does not depend on it")
         ->check(CLI::NonNegativeNumber);
-    CLI::Option* shard =
-        cmd->add_option("--shard", opt.shard, "run only the runs with index % N == K - 1 (K/N, 1-based K)");
+    CLI::Option* shard = cmd->add_option(
+        "--shard", opt.shard, "run only the runs with index % N == K - 1 (K/N, 1-based K)");
     CLI::Option* run = cmd->add_option("--run", opt.run, "run only the run with this index");
-    CLI::Option* merge = cmd->add_flag("--merge", opt.merge,
-                                       "only write sweep.csv from the rows in the folder (all must exist)");
+    CLI::Option* merge = cmd->add_flag(
+        "--merge", opt.merge, "only write sweep.csv from the rows in the folder (all must exist)");
     cmd->add_flag("--list", opt.list,
                   "print one command per run (of the shard, if given) for a job array or GNU "
                   "parallel, and run nothing");
@@ -329,7 +340,8 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& opt)
     return cmd;
 }
 
-void write_sweep_row(const std::string& path, const hair::SweepRow& row, const hair::Provenance& record)
+void write_sweep_row(const std::string& path, const hair::SweepRow& row,
+                     const hair::Provenance& record)
 {
     std::vector<hair::ParameterTarget> targets;
     for (const hair::ParameterSetting& s : row.settings)
@@ -348,7 +360,7 @@ int run_sweep(const SweepOptions& opt, const std::string& program)
     std::string scope;
     if (opt.run)
     {
-        plan.grid.run(*opt.run);  // range check
+        plan.grid.run(*opt.run); // range check
         selected.push_back(*opt.run);
         scope = "run " + std::to_string(*opt.run);
     }
@@ -390,12 +402,13 @@ int run_sweep(const SweepOptions& opt, const std::string& program)
         if (!finished(plan, i))
             pending.push_back(i);
     const int jobs = opt.jobs > 0 ? opt.jobs : tbb::info::default_concurrency();
-    std::printf("hairgen: sweep %s: %llu runs; %s: %llu runs, %llu already finished (skipped), %llu "
-                "to run, %d jobs\n",
-                plan.dir.string().c_str(), static_cast<unsigned long long>(runs), scope.c_str(),
-                static_cast<unsigned long long>(selected.size()),
-                static_cast<unsigned long long>(selected.size() - pending.size()),
-                static_cast<unsigned long long>(pending.size()), jobs);
+    std::printf(
+        "hairgen: sweep %s: %llu runs; %s: %llu runs, %llu already finished (skipped), %llu "
+        "to run, %d jobs\n",
+        plan.dir.string().c_str(), static_cast<unsigned long long>(runs), scope.c_str(),
+        static_cast<unsigned long long>(selected.size()),
+        static_cast<unsigned long long>(selected.size() - pending.size()),
+        static_cast<unsigned long long>(pending.size()), jobs);
     std::fflush(stdout);
 
     std::mutex print_mutex;
@@ -407,7 +420,8 @@ int run_sweep(const SweepOptions& opt, const std::string& program)
                 for (std::size_t k = r.begin(); k != r.end(); ++k)
                     // Isolated: a thread waiting inside this run's generation takes only this
                     // run's tasks, never a whole other run (which would hold its memory too).
-                    tbb::this_task_arena::isolate([&] { execute_run(plan, pending[k], print_mutex); });
+                    tbb::this_task_arena::isolate(
+                        [&] { execute_run(plan, pending[k], print_mutex); });
             },
             tbb::simple_partitioner());
     });

@@ -20,13 +20,13 @@ struct SweepOptions
 {
     HeadOptions head;
     std::string style;
-    std::vector<std::string> vary;  //!< WISP.PARAM=START:STOP:STEP
-    std::string seeds{"1"};         //!< A:B
-    std::string out;                //!< the sweep's folder
-    std::string hair;               //!< "", "hair", "obj" or "usda": also write each run's strands
+    std::vector<std::string> vary; //!< WISP.PARAM=START:STOP:STEP
+    std::string seeds{"1"};        //!< A:B
+    std::string out;               //!< the sweep's folder
+    std::string hair;              //!< "", "hair", "obj" or "usda": also write each run's strands
     int bins{20};
-    int jobs{0};                    //!< runs at once (0 = all cores)
-    std::string shard;              //!< K/N
+    int jobs{0};       //!< runs at once (0 = all cores)
+    std::string shard; //!< K/N
     std::optional<std::uint64_t> run;
     bool list{false};
     bool merge{false};
@@ -43,6 +43,7 @@ int run_sweep(const SweepOptions& options, const std::string& program);
 //! Writes a run's row file: the sweep's CSV header and the row's line, atomically, after its
 //! provenance sidecar `<path>.provenance.json` (so a row file that exists is a finished run).
 //! \throw hair::IOException naming the file.
-void write_sweep_row(const std::string& path, const hair::SweepRow& row, const hair::Provenance& record);
+void write_sweep_row(const std::string& path, const hair::SweepRow& row,
+                     const hair::Provenance& record);
 
 } // namespace hairgen

@@ -26,7 +26,7 @@ struct Comparison
 {
     hair::HairComparison result;
     hair::ComparisonSources sources;
-    std::string record_missing;  //!< why its files can carry no record ("" when they can)
+    std::string record_missing; //!< why its files can carry no record ("" when they can)
 };
 
 // The record of `hairgen compare` writing `c` to `out`.
@@ -45,8 +45,10 @@ std::string set_record_problem(const Hair& h, const hair::Head& head, const std:
     if (s.kind == "style")
     {
         if (!h.record.base || h.record.keys)
-            return name + ": " + (h.record.missing.empty() ? "not generate()'s strands" : h.record.missing);
-        if (h.record.base->head.sha256 != head.content_hash() || h.record.base->units != head.units())
+            return name + ": " +
+                   (h.record.missing.empty() ? "not generate()'s strands" : h.record.missing);
+        if (h.record.base->head.sha256 != head.content_hash() ||
+            h.record.base->units != head.units())
             return name + ": generated on another head (or in other units) than the comparison's "
                           "(hairgen compare generates a style on the comparison's head)";
         return {};
@@ -91,7 +93,8 @@ py::array_t<double, py::array::c_style | py::array::forcecast> samples_of(const 
 }
 
 // A property getter of RootCoverage: one field of every scalp triangle.
-template <class T> auto coverage_of(T hair::TriangleCoverage::*field)
+template <class T>
+auto coverage_of(T hair::TriangleCoverage::*field)
 {
     return field_getter(&hair::RootCoverage::triangles, field);
 }
@@ -144,11 +147,13 @@ void bind_results(py::module_& m)
         .def_readonly("wasserstein", &hair::DistributionDistance::wasserstein)
         .def("__repr__", [](const hair::DistributionDistance& d) {
             return "<hairstudio.DistributionDistance KS " + format_double(d.ks_statistic) + " (p " +
-                   format_double(d.ks_p_value) + "), Wasserstein " + format_double(d.wasserstein) + ">";
+                   format_double(d.ks_p_value) + "), Wasserstein " + format_double(d.wasserstein) +
+                   ">";
         });
 
     py::class_<hair::LengthComparison>(m, "LengthComparison", "The two length distributions.")
-        .def_readonly("a", &hair::LengthComparison::a, "A's lengths (SampleStatistics), head units.")
+        .def_readonly("a", &hair::LengthComparison::a,
+                      "A's lengths (SampleStatistics), head units.")
         .def_readonly("b", &hair::LengthComparison::b)
         .def_readonly("absolute", &hair::LengthComparison::absolute,
                       "Of the lengths; wasserstein in head units.")
@@ -176,18 +181,14 @@ void bind_results(py::module_& m)
         .def_readonly("off_scalp_b", &hair::RootCoverage::off_scalp_b)
         .def_readonly("max_root_distance_a", &hair::RootCoverage::max_root_distance_a)
         .def_readonly("max_root_distance_b", &hair::RootCoverage::max_root_distance_b)
-        .def_property_readonly(
-            "triangles", coverage_of(&hair::TriangleCoverage::triangle))
-        .def_property_readonly(
-            "triangle_area_cm2", coverage_of(&hair::TriangleCoverage::area_cm2))
-        .def_property_readonly(
-            "triangle_roots_a", coverage_of(&hair::TriangleCoverage::roots_a))
-        .def_property_readonly(
-            "triangle_roots_b", coverage_of(&hair::TriangleCoverage::roots_b))
-        .def_property_readonly(
-            "triangle_density_a", coverage_of(&hair::TriangleCoverage::density_a))
-        .def_property_readonly(
-            "triangle_density_b", coverage_of(&hair::TriangleCoverage::density_b))
+        .def_property_readonly("triangles", coverage_of(&hair::TriangleCoverage::triangle))
+        .def_property_readonly("triangle_area_cm2", coverage_of(&hair::TriangleCoverage::area_cm2))
+        .def_property_readonly("triangle_roots_a", coverage_of(&hair::TriangleCoverage::roots_a))
+        .def_property_readonly("triangle_roots_b", coverage_of(&hair::TriangleCoverage::roots_b))
+        .def_property_readonly("triangle_density_a",
+                               coverage_of(&hair::TriangleCoverage::density_a))
+        .def_property_readonly("triangle_density_b",
+                               coverage_of(&hair::TriangleCoverage::density_b))
         .def_property_readonly("triangle_density_difference",
                                coverage_of(&hair::TriangleCoverage::density_difference));
 
@@ -205,24 +206,26 @@ void bind_results(py::module_& m)
         .def_readonly("preview", &hair::ComparedSource::preview)
         .def_property_readonly("file_units",
                                [](const hair::ComparedSource& s) {
-                                   return s.file_units ? std::optional<std::string>(s.file_units->name)
-                                                       : std::nullopt;
+                                   return s.file_units
+                                              ? std::optional<std::string>(s.file_units->name)
+                                              : std::nullopt;
                                })
         .def_readonly("transform", &hair::ComparedSource::transform);
 
     py::class_<Comparison>(m, "Comparison",
                            "Every figure of hair A against a reference B on one head (compare).")
+        .def_property_readonly("options",
+                               [](const Comparison& c) {
+                                   py::dict d;
+                                   d["samples"] = c.result.options.samples;
+                                   d["off_scalp_tolerance_cm"] =
+                                       c.result.options.off_scalp_tolerance_cm;
+                                   d["threads"] = c.result.options.threads;
+                                   return d;
+                               })
         .def_property_readonly(
-            "options",
-            [](const Comparison& c) {
-                py::dict d;
-                d["samples"] = c.result.options.samples;
-                d["off_scalp_tolerance_cm"] = c.result.options.off_scalp_tolerance_cm;
-                d["threads"] = c.result.options.threads;
-                return d;
-            })
-        .def_property_readonly("units", [](const Comparison& c) { return c.result.units.name; },
-                               "The head's: the unit of every length.")
+            "units", [](const Comparison& c) { return c.result.units.name; },
+            "The head's: the unit of every length.")
         .def_property_readonly("cm_per_unit",
                                [](const Comparison& c) { return c.result.units.cm_per_unit; })
         .def_property_readonly("strands_a", [](const Comparison& c) { return c.result.strands_a; })
@@ -280,7 +283,8 @@ void bind_results(py::module_& m)
                 if (want_record(provenance, c.record_missing, "Comparison.write"))
                     record = comparison_record(c, path);
                 py::gil_scoped_release release;
-                hair::write_comparison(c.result, c.sources, path.string(), record ? &*record : nullptr);
+                hair::write_comparison(c.result, c.sources, path.string(),
+                                       record ? &*record : nullptr);
             },
             py::arg("path"), py::arg("provenance") = py::none(),
             "Writes .json or .csv by extension, atomically, as `hairgen compare` does, with the "
@@ -294,10 +298,9 @@ void bind_results(py::module_& m)
             "Raises InvalidInputError for another extension, IOError when writing fails.")
         .def("__repr__", [](const Comparison& c) {
             return "<hairstudio.Comparison A " + std::to_string(c.result.strands_a) +
-                   " strands, B " + std::to_string(c.result.strands_b) +
-                   " strands: mean A->B " + format_double(c.result.distances.a_to_b.summary.mean) +
-                   ", Hausdorff " + format_double(c.result.distances.hausdorff) + " " +
-                   c.result.units.name + ">";
+                   " strands, B " + std::to_string(c.result.strands_b) + " strands: mean A->B " +
+                   format_double(c.result.distances.a_to_b.summary.mean) + ", Hausdorff " +
+                   format_double(c.result.distances.hausdorff) + " " + c.result.units.name + ">";
         });
 
     py::class_<hair::ResampledStrands>(

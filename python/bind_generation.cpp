@@ -69,8 +69,8 @@ hair::ComparedSource style_source(const Style& style, std::uint64_t seed, double
 // on the style's own scalp when it has one that differs from the head's (as hairgen does).
 template <class F>
 std::unique_ptr<Hair> run(const Style& style, const hair::Head& head,
-                          std::optional<std::uint64_t> seed, double fraction, GenerationRecord record,
-                          F&& make)
+                          std::optional<std::uint64_t> seed, double fraction,
+                          GenerationRecord record, F&& make)
 {
     // Copied under the GIL: another Python thread may edit the style while this one generates.
     const hair::StyleDocument doc = style.doc;
@@ -89,7 +89,10 @@ std::unique_ptr<Hair> run(const Style& style, const hair::Head& head,
     return out;
 }
 
-const Hair& hair_of(const py::object& self) { return self.cast<const Hair&>(); }
+const Hair& hair_of(const py::object& self)
+{
+    return self.cast<const Hair&>();
+}
 
 std::size_t strand_index(const Hair& h, py::ssize_t i)
 {
@@ -119,7 +122,8 @@ py::array points_view(const py::object& self, std::size_t first, std::size_t las
                          {3 * sizeof(float), sizeof(float)}, self);
 }
 
-hair::LengthUnit units_for_writing(const Hair& h, const std::optional<std::string>& units, double scale)
+hair::LengthUnit units_for_writing(const Hair& h, const std::optional<std::string>& units,
+                                   double scale)
 {
     if (units)
         return hair::make_length_unit(*units, scale);
@@ -141,8 +145,8 @@ std::string write_record_problem(const Hair& h, const hair::LengthUnit& units, b
         return "these strands were transformed since they were generated (hairgen writes them "
                "as generated)";
     if (!h.units || units != *h.units)
-        return "units: hairgen writes hair in the head's units (" + h.units.value_or(hair::LengthUnit{}).name +
-               "), not in " + units.name;
+        return "units: hairgen writes hair in the head's units (" +
+               h.units.value_or(hair::LengthUnit{}).name + "), not in " + units.name;
     if (summary && h.record.keys)
         return "the summary of key strands: hairgen generate --stats summarizes the members";
     return {};
@@ -182,7 +186,9 @@ py::class_<Hair> bind_generation(py::module_& m)
         .def_readonly("key_length", &WispRange::key_length, "Key strand arc length, head units.")
         .def_property_readonly(
             "colour",
-            [](const WispRange& r) { return py::make_tuple(r.colour[0], r.colour[1], r.colour[2]); },
+            [](const WispRange& r) {
+                return py::make_tuple(r.colour[0], r.colour[1], r.colour[2]);
+            },
             "The wisp's linear RGB colour.")
         .def_property_readonly(
             "strands",
@@ -231,7 +237,8 @@ py::class_<Hair> bind_generation(py::module_& m)
             [](const py::object& self, py::ssize_t i) {
                 const Hair& h = hair_of(self);
                 const std::size_t s = strand_index(h, i);
-                return points_view(self, h.strands.strand_offsets[s], h.strands.strand_offsets[s + 1]);
+                return points_view(self, h.strands.strand_offsets[s],
+                                   h.strands.strand_offsets[s + 1]);
             },
             py::arg("index"), "The points of strand `index`, (n, 3) float32 (read-only view).")
         .def_property_readonly(
@@ -250,12 +257,12 @@ py::class_<Hair> bind_generation(py::module_& m)
             },
             py::arg("wisp_id"),
             "All points of the wisp with this id, (n, 3) float32 (read-only view).")
-        .def_property_readonly(
-            "strand_count", [](const Hair& h) { return h.strands.strand_count(); })
-        .def_property_readonly(
-            "point_count", [](const Hair& h) { return h.strands.point_count(); })
-        .def("__len__", [](const Hair& h) { return h.strands.strand_count(); },
-             "The number of strands.")
+        .def_property_readonly("strand_count",
+                               [](const Hair& h) { return h.strands.strand_count(); })
+        .def_property_readonly("point_count", [](const Hair& h) { return h.strands.point_count(); })
+        .def(
+            "__len__", [](const Hair& h) { return h.strands.strand_count(); },
+            "The number of strands.")
         .def_property_readonly(
             "units",
             [](const Hair& h) {
@@ -264,11 +271,11 @@ py::class_<Hair> bind_generation(py::module_& m)
             "The length unit of the coordinates: the head's it was generated on; for read hair "
             "the unit it was read in or converted to (None for a format without one read "
             "without units).")
-        .def_property_readonly(
-            "cm_per_unit",
-            [](const Hair& h) {
-                return h.units ? std::optional<double>(h.units->cm_per_unit) : std::nullopt;
-            })
+        .def_property_readonly("cm_per_unit",
+                               [](const Hair& h) {
+                                   return h.units ? std::optional<double>(h.units->cm_per_unit)
+                                                  : std::nullopt;
+                               })
         .def_property_readonly(
             "seed", [](const Hair& h) { return h.seed; },
             "The seed it was generated with (the style's, or generate's `seed`); None for read "
@@ -278,12 +285,12 @@ py::class_<Hair> bind_generation(py::module_& m)
             [](const Hair& h, const fs::path& path, const std::optional<std::string>& units,
                double scale, const std::optional<bool>& provenance) {
                 const hair::LengthUnit u = units_for_writing(h, units, scale);
-                hair::hair_format_from_path(path.string());  // the extension first
+                hair::hair_format_from_path(path.string()); // the extension first
                 std::optional<hair::Provenance> record;
                 if (want_record(provenance, write_record_problem(h, u, false), "Hair.write"))
                     record = generate_output_record(
-                        *h.record.base, h.record.keys ? hair::OutputKind::Keys : hair::OutputKind::Hair,
-                        path);
+                        *h.record.base,
+                        h.record.keys ? hair::OutputKind::Keys : hair::OutputKind::Hair, path);
                 py::gil_scoped_release release;
                 hair::write_hair(h.strands, u, path.string(), record ? &*record : nullptr);
             },
@@ -309,8 +316,10 @@ py::class_<Hair> bind_generation(py::module_& m)
                 for (char& ch : ext)
                     ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
                 // Another extension: write_summary says so.
-                if ((ext == ".json" || ext == ".csv") && want_record(provenance, write_record_problem(h, u, true), "Hair.write_summary"))
-                    record = generate_output_record(*h.record.base, hair::OutputKind::Summary, path);
+                if ((ext == ".json" || ext == ".csv") &&
+                    want_record(provenance, write_record_problem(h, u, true), "Hair.write_summary"))
+                    record =
+                        generate_output_record(*h.record.base, hair::OutputKind::Summary, path);
                 py::gil_scoped_release release;
                 hair::write_summary(h.strands, path.string(), record ? &*record : nullptr);
             },
@@ -357,12 +366,12 @@ py::class_<Hair> bind_generation(py::module_& m)
            std::optional<std::uint64_t> memory_budget) {
             const hair::GenerationOptions options =
                 generation_options(threads, seed, fraction, memory_budget);
-            return run(style, head, seed, fraction,
-                       generation_record(style, head, seed, fraction, threads),
-                       [&](const hair::StyleDocument& doc, const hair::Head& on,
-                           hair::HairStrands& out) {
-                hair::generate_style(doc, on, out, options);
-            });
+            return run(
+                style, head, seed, fraction,
+                generation_record(style, head, seed, fraction, threads),
+                [&](const hair::StyleDocument& doc, const hair::Head& on, hair::HairStrands& out) {
+                    hair::generate_style(doc, on, out, options);
+                });
         },
         py::arg("style"), py::arg("head"), py::arg("threads") = 0, py::arg("seed") = py::none(),
         py::arg("fraction") = 1.0, py::arg("memory_budget") = py::none(),
@@ -384,11 +393,11 @@ py::class_<Hair> bind_generation(py::module_& m)
                 generation_options(threads, seed, fraction, memory_budget);
             GenerationRecord none;
             none.missing = "generate_wisp's strands: hairgen generates whole styles";
-            return run(style, head, seed, fraction, std::move(none),
-                       [&](const hair::StyleDocument& doc, const hair::Head& on,
-                           hair::HairStrands& out) {
-                hair::generate_wisp(doc, wisp_id, on, out, options);
-            });
+            return run(
+                style, head, seed, fraction, std::move(none),
+                [&](const hair::StyleDocument& doc, const hair::Head& on, hair::HairStrands& out) {
+                    hair::generate_wisp(doc, wisp_id, on, out, options);
+                });
         },
         py::arg("style"), py::arg("wisp_id"), py::arg("head"), py::arg("threads") = 0,
         py::arg("seed") = py::none(), py::arg("fraction") = 1.0,
@@ -399,9 +408,10 @@ py::class_<Hair> bind_generation(py::module_& m)
         [](const Style& style, const hair::Head& head) {
             GenerationRecord record = generation_record(style, head, std::nullopt, 1.0, 0);
             record.keys = true;
-            std::unique_ptr<Hair> keys = run(style, head, std::nullopt, 1.0, std::move(record),
-                       [](const hair::StyleDocument& doc, const hair::Head& on,
-                          hair::HairStrands& out) { hair::key_strands(doc, on, out); });
+            std::unique_ptr<Hair> keys =
+                run(style, head, std::nullopt, 1.0, std::move(record),
+                    [](const hair::StyleDocument& doc, const hair::Head& on,
+                       hair::HairStrands& out) { hair::key_strands(doc, on, out); });
             // Key strands are drawn from no seed.
             keys->seed.reset();
             keys->source.seed.reset();

@@ -46,7 +46,7 @@ fs::path demo_style_path(const std::string& name)
 // (n, 3) array of `T` from any array-like, or InvalidInputError naming `what`.
 template <class T>
 py::array_t<T, py::array::c_style | py::array::forcecast> n_by_3(const py::object& values,
-                                                                  const char* what)
+                                                                 const char* what)
 {
     auto a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(values);
     if (!a || a.ndim() != 2 || a.shape(1) != 3)
@@ -84,7 +84,8 @@ void bind_head(py::module_& m)
                  hair::TriangleMesh mesh;
                  mesh.positions.resize(static_cast<std::size_t>(v.shape(0)));
                  for (py::ssize_t i = 0; i < v.shape(0); ++i)
-                     mesh.positions[static_cast<std::size_t>(i)] = {v.at(i, 0), v.at(i, 1), v.at(i, 2)};
+                     mesh.positions[static_cast<std::size_t>(i)] = {v.at(i, 0), v.at(i, 1),
+                                                                    v.at(i, 2)};
                  mesh.triangles.resize(static_cast<std::size_t>(t.shape(0)));
                  for (py::ssize_t i = 0; i < t.shape(0); ++i)
                      for (py::ssize_t k = 0; k < 3; ++k)
@@ -116,8 +117,8 @@ void bind_head(py::module_& m)
                 std::optional<std::string> scalp_file;
                 if (scalp)
                     scalp_file = scalp->string();
-                return std::make_shared<hair::Head>(
-                    hair::Head::load(path.string(), hair::make_length_unit(units, scale), scalp_file));
+                return std::make_shared<hair::Head>(hair::Head::load(
+                    path.string(), hair::make_length_unit(units, scale), scalp_file));
             },
             py::arg("path"), py::arg("units") = "cm", py::arg("scale") = 1.0,
             py::arg("scalp") = py::none(),
@@ -128,10 +129,10 @@ void bind_head(py::module_& m)
             "beside the mesh, else libhair's default scalp rule.\n\n"
             "Raises IOError / MeshError for a file that cannot be read or is no usable mesh, "
             "InvalidInputError for unknown units.")
-        .def_property_readonly(
-            "vertex_count", [](const hair::Head& h) { return h.mesh().vertex_count(); })
-        .def_property_readonly(
-            "triangle_count", [](const hair::Head& h) { return h.mesh().triangle_count(); })
+        .def_property_readonly("vertex_count",
+                               [](const hair::Head& h) { return h.mesh().vertex_count(); })
+        .def_property_readonly("triangle_count",
+                               [](const hair::Head& h) { return h.mesh().triangle_count(); })
         .def_property_readonly(
             "vertices",
             [](py::object self) {
@@ -181,8 +182,8 @@ void bind_head(py::module_& m)
                                      {sizeof(std::uint32_t)}, self);
             },
             "Sorted, unique scalp triangle indices, (k,) uint32 (read-only view).")
-        .def_property_readonly(
-            "scalp_triangle_count", [](const hair::Head& h) { return h.scalp_triangles().size(); })
+        .def_property_readonly("scalp_triangle_count",
+                               [](const hair::Head& h) { return h.scalp_triangles().size(); })
         .def_property_readonly("scalp_area", &hair::Head::scalp_area,
                                "Scalp area in head units squared.")
         .def_property_readonly("scalp_area_cm2", &hair::Head::scalp_area_cm2,

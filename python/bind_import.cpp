@@ -76,20 +76,21 @@ void bind_import(py::module_& m, py::class_<Hair>& hair_class)
                 return py::make_tuple(t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z);
             },
             "(w, x, y, z)")
-        .def_property_readonly(
-            "translation",
-            [](const SimilarityTransform& t) {
-                return py::make_tuple(t.translation.x, t.translation.y, t.translation.z);
-            })
+        .def_property_readonly("translation",
+                               [](const SimilarityTransform& t) {
+                                   return py::make_tuple(t.translation.x, t.translation.y,
+                                                         t.translation.z);
+                               })
         .def_property_readonly("is_identity", &SimilarityTransform::is_identity)
         .def("__matmul__", &hair::compose, py::arg("first"),
              "self @ first: `first`, then self (libhair's compose).")
         .def("__repr__", [](const SimilarityTransform& t) {
             return "<hairstudio.SimilarityTransform scale " + std::to_string(t.scale) +
-                   ", rotation (" + std::to_string(t.rotation.w) + ", " + std::to_string(t.rotation.x) +
-                   ", " + std::to_string(t.rotation.y) + ", " + std::to_string(t.rotation.z) +
-                   "), translation (" + std::to_string(t.translation.x) + ", " +
-                   std::to_string(t.translation.y) + ", " + std::to_string(t.translation.z) + ")>";
+                   ", rotation (" + std::to_string(t.rotation.w) + ", " +
+                   std::to_string(t.rotation.x) + ", " + std::to_string(t.rotation.y) + ", " +
+                   std::to_string(t.rotation.z) + "), translation (" +
+                   std::to_string(t.translation.x) + ", " + std::to_string(t.translation.y) + ", " +
+                   std::to_string(t.translation.z) + ")>";
         });
     m.def(
         "unit_conversion",
@@ -109,8 +110,7 @@ void bind_import(py::module_& m, py::class_<Hair>& hair_class)
         "wisp range per group where the format has groups (OBJ o/g, USD BasisCurves prims), else "
         "one for the whole file; a range's area, area_cm2 and key_length are 0.")
         .def_property_readonly(
-            "format",
-            [](const ImportedHair& h) { return hair::hair_file_format_name(h.format); },
+            "format", [](const ImportedHair& h) { return hair::hair_file_format_name(h.format); },
             "\"HAIR\", \"USC-HairSalon data\", \"TressFX\", \"OBJ\" or \"USDA\".")
         .def_property_readonly(
             "path", [](const ImportedHair& h) { return h.source.path; }, "The file, as given.")
@@ -136,12 +136,12 @@ void bind_import(py::module_& m, py::class_<Hair>& hair_class)
                       "Strands stored in the file, dropped ones included.")
         .def_readonly("dropped_strands", &ImportedHair::dropped_strands,
                       "Strands of fewer than 2 points that were dropped.")
-        .def_readonly("notes", &ImportedHair::notes,
-                      "What was read but not used, in plain words.")
+        .def_readonly("notes", &ImportedHair::notes, "What was read but not used, in plain words.")
         .def("__repr__", [](const ImportedHair& h) {
-            return "<hairstudio.ImportedHair " + std::string(hair::hair_file_format_name(h.format)) +
-                   " " + h.source.path + ": " + std::to_string(h.strands.wisps.size()) +
-                   " groups, " + std::to_string(h.strands.strand_count()) + " strands, " +
+            return "<hairstudio.ImportedHair " +
+                   std::string(hair::hair_file_format_name(h.format)) + " " + h.source.path + ": " +
+                   std::to_string(h.strands.wisps.size()) + " groups, " +
+                   std::to_string(h.strands.strand_count()) + " strands, " +
                    std::to_string(h.strands.point_count()) + " points, units " +
                    (h.units ? h.units->name : std::string("none")) + ">";
         });
@@ -203,7 +203,8 @@ void bind_import(py::module_& m, py::class_<Hair>& hair_class)
         "Raises InvalidInputError for an unknown extension or bad options, IOError naming the "
         "file (and the byte, line, strand or prim) when it cannot be read or is broken.");
     m.def(
-        "hair_file_format", [](const fs::path& path) {
+        "hair_file_format",
+        [](const fs::path& path) {
             return hair::hair_file_format_name(hair::hair_file_format_from_path(path.string()));
         },
         py::arg("path"),
@@ -211,7 +212,8 @@ void bind_import(py::module_& m, py::class_<Hair>& hair_class)
         "Raises InvalidInputError for another extension.");
 
     hair_class.def_property_readonly(
-        "source", [](const Hair& h) { return &h.source; }, py::return_value_policy::reference_internal,
+        "source", [](const Hair& h) { return &h.source; },
+        py::return_value_policy::reference_internal,
         "Where the strands came from (a ComparedSource, what compare's JSON records): a style "
         "file (with the seed and preview) or a hair file (with its format and unit), and the "
         "transforms applied since.");

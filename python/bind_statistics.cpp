@@ -36,14 +36,15 @@ using hair::SampleStatistics;
 // The per-control-point statistics of an OffsetProfile as columns, viewing the profile's vector.
 struct StatisticsColumns
 {
-    py::object owner;  // the OffsetProfile that holds `values`, kept alive
+    py::object owner; // the OffsetProfile that holds `values`, kept alive
     const std::vector<SampleStatistics>* values{nullptr};
 };
 
 constexpr auto internal = py::return_value_policy::reference_internal;
 
 // A property getter of StatisticsColumns: the view of one field of every SampleStatistics.
-template <class T> auto column_getter(T SampleStatistics::*field)
+template <class T>
+auto column_getter(T SampleStatistics::*field)
 {
     return [field](const py::object& self) {
         return field_view(*self.cast<const StatisticsColumns&>().values, field, self);
@@ -95,10 +96,10 @@ hair::StatisticsOptions statistics_options(const Hair& h, int bins, double min_e
 // released, on the style's scalp (as the strands were generated).
 template <class F>
 auto of_style(const Style& style, const hair::Head& head, const Hair& h, int bins,
-              double min_expected, double off_scalp_tolerance_cm,
-              std::optional<std::uint64_t> seed, F&& f)
+              double min_expected, double off_scalp_tolerance_cm, std::optional<std::uint64_t> seed,
+              F&& f)
 {
-    const hair::StyleDocument doc = style.doc;  // under the GIL: Python may edit the style
+    const hair::StyleDocument doc = style.doc; // under the GIL: Python may edit the style
     const hair::StatisticsOptions options =
         statistics_options(h, bins, min_expected, off_scalp_tolerance_cm, seed);
     py::gil_scoped_release release;
@@ -108,8 +109,8 @@ auto of_style(const Style& style, const hair::Head& head, const Hair& h, int bin
 
 // The keyword arguments every figure of generated hair takes, and their documentation.
 #define HAIR_STATISTICS_ARGS                                                                       \
-    py::arg("bins") = 20, py::arg("min_expected") = 5.0,                                           \
-        py::arg("off_scalp_tolerance_cm") = 0.01, py::arg("seed") = py::none()
+    py::arg("bins") = 20, py::arg("min_expected") = 5.0, py::arg("off_scalp_tolerance_cm") = 0.01, \
+    py::arg("seed") = py::none()
 
 const char* const options_doc =
     "\n\nbins: length histogram bins, [1, 100000]; min_expected: least expected count of a "
@@ -118,7 +119,10 @@ const char* const options_doc =
     "generated with).\n\nRaises InvalidInputError naming the wisp (and strand) when `hair` is "
     "not this style's generation, and for bad options.";
 
-std::string with_options(const char* doc) { return std::string(doc) + options_doc; }
+std::string with_options(const char* doc)
+{
+    return std::string(doc) + options_doc;
+}
 
 py::dict params_dict(const hair::DistributionParams& p)
 {
@@ -175,12 +179,16 @@ std::string statistics_record_problem(const Style& style, const hair::Head& head
         return problem;
     if (fs::path(style.source_path).lexically_normal().string() != base.style.path ||
         style.loaded_sha256 != base.style.sha256)
-        return "style: " + style.source_path + " is not the style file the strands were "
-               "generated from (" + base.style.path + ")";
+        return "style: " + style.source_path +
+               " is not the style file the strands were "
+               "generated from (" +
+               base.style.path + ")";
     if (fs::path(head.source_path()).lexically_normal().string() != base.head.path ||
         head.content_hash() != base.head.sha256 || head.units() != base.units)
-        return "head: " + head.source_path() + " is not the head (file and units) the strands "
-               "were generated on (" + base.head.path + ")";
+        return "head: " + head.source_path() +
+               " is not the head (file and units) the strands "
+               "were generated on (" +
+               base.head.path + ")";
     if (stats.seed != base.seed())
         return "seed: the statistics were measured with seed " + std::to_string(stats.seed) +
                ", the strands generated with " + std::to_string(base.seed());
@@ -204,7 +212,8 @@ py::object with_record(hair::StyleStatistics stats, const Style& style, const ha
 }
 
 // A property getter of RootDensityMap: one field of every triangle.
-template <class T> auto roots_of(T hair::TriangleRoots::*field)
+template <class T>
+auto roots_of(T hair::TriangleRoots::*field)
 {
     return field_getter(&hair::RootDensityMap::triangles, field);
 }
@@ -217,7 +226,8 @@ void bind_results(py::module_& m)
         "(NaN but the count for no values).")
         .def_readonly("count", &SampleStatistics::count)
         .def_readonly("mean", &SampleStatistics::mean)
-        .def_readonly("sd", &SampleStatistics::sd, "Population standard deviation (divides by count).")
+        .def_readonly("sd", &SampleStatistics::sd,
+                      "Population standard deviation (divides by count).")
         .def_readonly("min", &SampleStatistics::min)
         .def_readonly("max", &SampleStatistics::max)
         .def("__repr__", [](const SampleStatistics& s) {
@@ -241,8 +251,7 @@ void bind_results(py::module_& m)
                                            std::to_string(n) + ")");
                  return (*c.values)[static_cast<std::size_t>(i)];
              })
-        .def_property_readonly("count", column_getter(&SampleStatistics::count),
-                               "(n,) uint64")
+        .def_property_readonly("count", column_getter(&SampleStatistics::count), "(n,) uint64")
         .def_property_readonly("mean", column_getter(&SampleStatistics::mean),
                                "(n,) float64, head units")
         .def_property_readonly("sd", column_getter(&SampleStatistics::sd),
@@ -335,18 +344,19 @@ void bind_results(py::module_& m)
         "Per control point index i (0 = the root), over the member points at that control "
         "point (a member's last point never counts): key_distance, |p_j - k_j|; offset, the "
         "offset with the root shift taken out. Both StatisticsColumns, head units.")
-        .def_property_readonly(
-            "key_distance",
-            [](const py::object& self) {
-                return StatisticsColumns{self, &self.cast<const hair::OffsetProfile&>().key_distance};
-            })
+        .def_property_readonly("key_distance",
+                               [](const py::object& self) {
+                                   return StatisticsColumns{
+                                       self, &self.cast<const hair::OffsetProfile&>().key_distance};
+                               })
         .def_property_readonly(
             "offset",
             [](const py::object& self) {
                 return StatisticsColumns{self, &self.cast<const hair::OffsetProfile&>().offset};
             })
-        .def("__len__", [](const hair::OffsetProfile& p) { return p.offset.size(); },
-             "The number of control point indices.");
+        .def(
+            "__len__", [](const hair::OffsetProfile& p) { return p.offset.size(); },
+            "The number of control point indices.");
 
     py::class_<hair::RootDensityMap>(
         m, "RootDensityMap",
@@ -355,15 +365,12 @@ void bind_results(py::module_& m)
         "triangles, triangle_roots, triangle_area_cm2, triangle_density (strands / cm^2). Per "
         "strand: root_triangle (no_root_triangle for a strand without points) and root_distance "
         "(head units). All read-only views.")
-        .def_property_readonly(
-            "triangles", roots_of(&hair::TriangleRoots::triangle),
-            "(k,) uint32: triangle indices in the head's mesh.")
-        .def_property_readonly(
-            "triangle_roots", roots_of(&hair::TriangleRoots::roots),
-            "(k,) uint32: strands rooted on each triangle.")
-        .def_property_readonly(
-            "triangle_area_cm2", roots_of(&hair::TriangleRoots::area_cm2),
-            "(k,) float64, cm^2.")
+        .def_property_readonly("triangles", roots_of(&hair::TriangleRoots::triangle),
+                               "(k,) uint32: triangle indices in the head's mesh.")
+        .def_property_readonly("triangle_roots", roots_of(&hair::TriangleRoots::roots),
+                               "(k,) uint32: strands rooted on each triangle.")
+        .def_property_readonly("triangle_area_cm2", roots_of(&hair::TriangleRoots::area_cm2),
+                               "(k,) float64, cm^2.")
         .def_property_readonly(
             "triangle_density", roots_of(&hair::TriangleRoots::density),
             "(k,) float64: roots / area, strands per cm^2 (0 for a zero-area triangle).")
@@ -399,8 +406,9 @@ void bind_results(py::module_& m)
                       "requested_density * area_cm2.")
         .def("__repr__", [](const hair::DensityFigures& d) {
             return "<hairstudio.DensityFigures " + std::to_string(d.strand_count) + " strands on " +
-                   format_double(d.area_cm2) + " cm^2: requested " + format_double(d.requested_density) +
-                   ", achieved " + format_double(d.achieved_density) + " / cm^2>";
+                   format_double(d.area_cm2) + " cm^2: requested " +
+                   format_double(d.requested_density) + ", achieved " +
+                   format_double(d.achieved_density) + " / cm^2>";
         });
 
     py::class_<hair::WispStatistics>(m, "WispStatistics", "Every figure of one wisp.")
@@ -444,7 +452,8 @@ void bind_results(py::module_& m)
         "Every figure of a whole style and of each wisp (what `hairgen stats` writes).",
         py::dynamic_attr())
         .def_readonly("style_name", &hair::StyleStatistics::style_name)
-        .def_readonly("seed", &hair::StyleStatistics::seed, "The seed the strands were generated with.")
+        .def_readonly("seed", &hair::StyleStatistics::seed,
+                      "The seed the strands were generated with.")
         .def_property_readonly("units", [](const hair::StyleStatistics& s) { return s.units.name; })
         .def_property_readonly("cm_per_unit",
                                [](const hair::StyleStatistics& s) { return s.units.cm_per_unit; })
@@ -465,19 +474,19 @@ void bind_results(py::module_& m)
         .def_readonly("length", &hair::StyleStatistics::length, "All strands, head units.")
         .def_readonly("relative_length", &hair::StyleStatistics::relative_length,
                       "All strands, L / K.")
-        .def_readonly("relative_length_histogram", &hair::StyleStatistics::relative_length_histogram,
+        .def_readonly("relative_length_histogram",
+                      &hair::StyleStatistics::relative_length_histogram,
                       "L / K over [0.90, 1.00], with the pooled expected counts.")
         .def_readonly("relative_length_fit", &hair::StyleStatistics::relative_length_fit)
-        .def_readonly("offsets", &hair::StyleStatistics::offsets,
-                      "Pooled per control point index.")
+        .def_readonly("offsets", &hair::StyleStatistics::offsets, "Pooled per control point index.")
         .def_readonly("offset_growth_fit", &hair::StyleStatistics::offset_growth_fit)
-        .def_readonly("root_density", &hair::StyleStatistics::root_density,
-                      "Over the scalp.")
+        .def_readonly("root_density", &hair::StyleStatistics::root_density, "Over the scalp.")
         .def_property_readonly(
             "wisps",
             [](const py::object& self) {
                 py::list l;
-                for (const hair::WispStatistics& w : self.cast<const hair::StyleStatistics&>().wisps)
+                for (const hair::WispStatistics& w :
+                     self.cast<const hair::StyleStatistics&>().wisps)
                     l.append(py::cast(&w, internal, self));
                 return l;
             },
@@ -485,12 +494,15 @@ void bind_results(py::module_& m)
         .def(
             "wisp",
             [](const py::object& self, std::uint32_t id) -> py::object {
-                for (const hair::WispStatistics& w : self.cast<const hair::StyleStatistics&>().wisps)
+                for (const hair::WispStatistics& w :
+                     self.cast<const hair::StyleStatistics&>().wisps)
                     if (w.wisp_id == id)
                         return py::cast(&w, internal, self);
-                throw py::key_error("no wisp with id " + std::to_string(id) + " in these statistics");
+                throw py::key_error("no wisp with id " + std::to_string(id) +
+                                    " in these statistics");
             },
-            py::arg("wisp_id"), "The WispStatistics of the wisp with this id; KeyError when absent.")
+            py::arg("wisp_id"),
+            "The WispStatistics of the wisp with this id; KeyError when absent.")
         .def(
             "to_json",
             [](const hair::StyleStatistics& s, const std::optional<std::string>& record) {
@@ -522,7 +534,9 @@ void bind_results(py::module_& m)
                         missing.clear();
                     if (want_record(provenance, missing, "StyleStatistics.write"))
                         p = stats_output_record(
-                            *self.attr("_record_base").cast<py::capsule>().get_pointer<hair::Provenance>(),
+                            *self.attr("_record_base")
+                                 .cast<py::capsule>()
+                                 .get_pointer<hair::Provenance>(),
                             hair::StatisticsSettings{s.options.bins, s.options.min_expected,
                                                      s.options.off_scalp_tolerance_cm},
                             path);
@@ -542,8 +556,8 @@ void bind_results(py::module_& m)
             "be none; False: no record.\n\nRaises InvalidInputError for another extension, "
             "DocumentError for a malformed record, IOError when writing fails.")
         .def("__repr__", [](const hair::StyleStatistics& s) {
-            return "<hairstudio.StyleStatistics \"" + s.style_name + "\": " +
-                   std::to_string(s.wisps.size()) + " wisps, " +
+            return "<hairstudio.StyleStatistics \"" + s.style_name +
+                   "\": " + std::to_string(s.wisps.size()) + " wisps, " +
                    std::to_string(s.density.strand_count) + " strands, seed " +
                    std::to_string(s.seed) + ">";
         });
@@ -620,8 +634,7 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
         "Histogram of the strand lengths (head units) over [lower, upper], no expected counts.");
     m.def(
         "relative_length_statistics",
-        [](const Hair& h) { return hair::relative_length_statistics(h.strands); },
-        py::arg("hair"),
+        [](const Hair& h) { return hair::relative_length_statistics(h.strands); }, py::arg("hair"),
         "SampleStatistics of L / K, K the key length of each strand's wisp.\n\nRaises "
         "InvalidInputError for a wisp with strands and no key length (read hair has none).");
     m.def(
@@ -662,8 +675,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
         with_options("DensityFigures of one wisp of generated hair.").c_str());
     m.def(
         "style_density",
-        [](const Style& style, const hair::Head& head, const Hair& h, int bins,
-           double min_expected, double tol, std::optional<std::uint64_t> seed) {
+        [](const Style& style, const hair::Head& head, const Hair& h, int bins, double min_expected,
+           double tol, std::optional<std::uint64_t> seed) {
             return of_style(style, head, h, bins, min_expected, tol, seed,
                             [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
                                 return hair::style_density(d, hd, s, o);
@@ -697,8 +710,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
             .c_str());
     m.def(
         "style_length_histogram",
-        [](const Style& style, const hair::Head& head, const Hair& h, int bins,
-           double min_expected, double tol, std::optional<std::uint64_t> seed) {
+        [](const Style& style, const hair::Head& head, const Hair& h, int bins, double min_expected,
+           double tol, std::optional<std::uint64_t> seed) {
             return of_style(style, head, h, bins, min_expected, tol, seed,
                             [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
                                 return hair::style_length_histogram(d, hd, s, o);
@@ -722,8 +735,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
         with_options("OffsetProfile of a wisp's members per control point index.").c_str());
     m.def(
         "style_offset_profile",
-        [](const Style& style, const hair::Head& head, const Hair& h, int bins,
-           double min_expected, double tol, std::optional<std::uint64_t> seed) {
+        [](const Style& style, const hair::Head& head, const Hair& h, int bins, double min_expected,
+           double tol, std::optional<std::uint64_t> seed) {
             return of_style(style, head, h, bins, min_expected, tol, seed,
                             [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
                                 return hair::style_offset_profile(d, hd, s, o);
@@ -747,8 +760,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
             .c_str());
     m.def(
         "style_root_density_map",
-        [](const Style& style, const hair::Head& head, const Hair& h, int bins,
-           double min_expected, double tol, std::optional<std::uint64_t> seed) {
+        [](const Style& style, const hair::Head& head, const Hair& h, int bins, double min_expected,
+           double tol, std::optional<std::uint64_t> seed) {
             return of_style(style, head, h, bins, min_expected, tol, seed,
                             [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
                                 return hair::style_root_density_map(d, hd, s, o);
@@ -767,12 +780,11 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
                             });
         },
         py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
-        HAIR_STATISTICS_ARGS,
-        with_options("Every figure of one wisp (WispStatistics).").c_str());
+        HAIR_STATISTICS_ARGS, with_options("Every figure of one wisp (WispStatistics).").c_str());
     m.def(
         "style_statistics",
-        [](const Style& style, const hair::Head& head, const Hair& h, int bins,
-           double min_expected, double tol, std::optional<std::uint64_t> seed) {
+        [](const Style& style, const hair::Head& head, const Hair& h, int bins, double min_expected,
+           double tol, std::optional<std::uint64_t> seed) {
             return with_record(
                 of_style(style, head, h, bins, min_expected, tol, seed,
                          [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
@@ -786,7 +798,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
             .c_str());
 
     m.def("hairgen_stats_record", &hairgen_stats_record, py::arg("style"), py::arg("head"),
-          py::arg("out"), py::arg("bins") = 20, py::arg("seed") = py::none(), py::arg("threads") = 0,
+          py::arg("out"), py::arg("bins") = 20, py::arg("seed") = py::none(),
+          py::arg("threads") = 0,
           "The provenance record (JSON text) that `hairgen stats --style <style file> --head "
           "<head file> --units <units> --out <out> --bins <bins> [--seed <seed>] --threads "
           "<threads>` writes: program hairgen of this build, the style and head files as they "
@@ -797,7 +810,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
           "(the record could not name them), or the head's scalp was given rather than its file's "
           "own (hairgen --scalp is not supported).");
     m.def(
-        "read_provenance", [](const fs::path& path) {
+        "read_provenance",
+        [](const fs::path& path) {
             return hair::serialize_provenance(hair::read_provenance(path.string()));
         },
         py::arg("path"),
@@ -808,8 +822,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
 
     hair_class.def(
         "statistics",
-        [](const Hair& h, const Style& style, const hair::Head& head, int bins,
-           double min_expected, double tol, std::optional<std::uint64_t> seed) {
+        [](const Hair& h, const Style& style, const hair::Head& head, int bins, double min_expected,
+           double tol, std::optional<std::uint64_t> seed) {
             return with_record(
                 of_style(style, head, h, bins, min_expected, tol, seed,
                          [&](const auto& d, const auto& hd, const auto& s, const auto& o) {

@@ -122,7 +122,10 @@ py::object get_param(const hair::DistributionParams& p, const std::string& key)
     return py::str(hair::to_string(p.root_sampling));
 }
 
-const char* type_name(const py::handle& value) { return Py_TYPE(value.ptr())->tp_name; }
+const char* type_name(const py::handle& value)
+{
+    return Py_TYPE(value.ptr())->tp_name;
+}
 
 double number_param(const py::handle& value, const std::string& where)
 {
@@ -230,10 +233,9 @@ void set_control_points(const WispRef& ref, const py::object& value)
         throw hair::InvalidInputException(where + ": must have at least 2 control points, got " +
                                           std::to_string(n));
     if (n > hair::max_control_points)
-        throw hair::InvalidInputException(where + ": has " + std::to_string(n) +
-                                          " control points, more than the " +
-                                          std::to_string(hair::max_control_points) +
-                                          " a key strand may have");
+        throw hair::InvalidInputException(
+            where + ": has " + std::to_string(n) + " control points, more than the " +
+            std::to_string(hair::max_control_points) + " a key strand may have");
     std::vector<hair::ControlPoint> points(n);
     for (std::size_t i = 0; i < n; ++i)
     {
@@ -300,7 +302,8 @@ WispRef wisp_by_id(const std::shared_ptr<Style>& style, std::uint32_t id)
 }
 
 // The head the style names (relative to the style file), in the style's units; as hairgen.
-std::shared_ptr<hair::Head> load_style_head(const Style& style, const std::optional<fs::path>& scalp)
+std::shared_ptr<hair::Head> load_style_head(const Style& style,
+                                            const std::optional<fs::path>& scalp)
 {
     fs::path path = style.doc.head.path;
     if (path.empty())
@@ -310,7 +313,8 @@ std::shared_ptr<hair::Head> load_style_head(const Style& style, const std::optio
     std::optional<std::string> scalp_file;
     if (scalp)
         scalp_file = scalp->string();
-    return std::make_shared<hair::Head>(hair::Head::load(path.string(), style.doc.units, scalp_file));
+    return std::make_shared<hair::Head>(
+        hair::Head::load(path.string(), style.doc.units, scalp_file));
 }
 
 } // namespace
@@ -342,9 +346,12 @@ void bind_style(py::module_& m)
         .def(
             "by_id", [](const WispList& l, std::uint32_t id) { return wisp_by_id(l.style, id); },
             py::arg("wisp_id"), "The wisp with this id; raises KeyError when there is none.")
-        .def("__contains__",
-             [](const WispList& l, std::uint32_t id) { return l.style->doc.find_wisp(id) != nullptr; },
-             py::arg("wisp_id"), "Whether a wisp with this id exists.")
+        .def(
+            "__contains__",
+            [](const WispList& l, std::uint32_t id) {
+                return l.style->doc.find_wisp(id) != nullptr;
+            },
+            py::arg("wisp_id"), "Whether a wisp with this id exists.")
         .def_property_readonly(
             "ids",
             [](const WispList& l) {
@@ -368,8 +375,7 @@ void bind_style(py::module_& m)
     {
         const std::string key = f.name;
         params_class.def_property(
-            f.name,
-            [key](const WispParams& p) { return get_param(p.wisp().params, key); },
+            f.name, [key](const WispParams& p) { return get_param(p.wisp().params, key); },
             [key](const WispParams& p, const py::object& value) {
                 py::dict d;
                 d[key.c_str()] = value;
@@ -380,7 +386,9 @@ void bind_style(py::module_& m)
     params_class
         .def(
             "update",
-            [](const WispParams& p, const py::kwargs& values) { update_params(p.style, p.id, values); },
+            [](const WispParams& p, const py::kwargs& values) {
+                update_params(p.style, p.id, values);
+            },
             "Sets several parameters at once (keyword arguments), validated together: all or "
             "nothing.")
         .def(
@@ -425,8 +433,8 @@ void bind_style(py::module_& m)
             "control_points",
             [](const WispRef& r) {
                 const hair::Wisp& w = r.get();
-                py::array_t<double> a({static_cast<py::ssize_t>(w.control_points.size()),
-                                       py::ssize_t{3}});
+                py::array_t<double> a(
+                    {static_cast<py::ssize_t>(w.control_points.size()), py::ssize_t{3}});
                 auto out = a.mutable_unchecked<2>();
                 for (std::size_t i = 0; i < w.control_points.size(); ++i)
                     for (int k = 0; k < 3; ++k)
@@ -444,8 +452,8 @@ void bind_style(py::module_& m)
             "frame_rotations",
             [](const WispRef& r) {
                 const hair::Wisp& w = r.get();
-                py::array_t<double> a({static_cast<py::ssize_t>(w.control_points.size()),
-                                       py::ssize_t{4}});
+                py::array_t<double> a(
+                    {static_cast<py::ssize_t>(w.control_points.size()), py::ssize_t{4}});
                 auto out = a.mutable_unchecked<2>();
                 for (std::size_t i = 0; i < w.control_points.size(); ++i)
                 {
@@ -491,7 +499,10 @@ void bind_style(py::module_& m)
             },
             py::arg("index"), "Deletes control point `index` (>= 1) while at least 2 remain.")
         .def_property(
-            "params", [](const WispRef& r) { return WispParams{r.style, r.get().id}; },
+            "params",
+            [](const WispRef& r) {
+                return WispParams{r.style, r.get().id};
+            },
             [](const WispRef& r, const py::object& value) {
                 r.get();
                 if (py::isinstance<WispParams>(value))
@@ -513,8 +524,8 @@ void bind_style(py::module_& m)
             "this wisp's strands only.")
         .def("__repr__", [](const WispRef& r) {
             const hair::Wisp& w = r.get();
-            return "<hairstudio.Wisp " + std::to_string(w.id) + " \"" + w.name + "\": " +
-                   std::to_string(w.triangles.size()) + " triangles, " +
+            return "<hairstudio.Wisp " + std::to_string(w.id) + " \"" + w.name +
+                   "\": " + std::to_string(w.triangles.size()) + " triangles, " +
                    std::to_string(w.control_points.size()) + " control points>";
         });
 
@@ -542,12 +553,14 @@ void bind_style(py::module_& m)
         .def_static(
             "new",
             [](const hair::Head& head, const std::string& name) {
-                return std::make_shared<Style>(Style{hair::edit::new_document(head, name), {}, {}, {}});
+                return std::make_shared<Style>(
+                    Style{hair::edit::new_document(head, name), {}, {}, {}});
             },
             py::arg("head"), py::arg("name") = "untitled",
             "An empty style for `head`: its path, hash, units, scalp and fitted symmetry plane.")
-        .def("to_json", [](const Style& s) { return hair::serialize_style(s.doc); },
-             "The style as JSON text (2-space indent; numbers round-trip exactly).")
+        .def(
+            "to_json", [](const Style& s) { return hair::serialize_style(s.doc); },
+            "The style as JSON text (2-space indent; numbers round-trip exactly).")
         .def(
             "save",
             [](const Style& s, const fs::path& path) { hair::save_style(s.doc, path.string()); },
@@ -556,7 +569,9 @@ void bind_style(py::module_& m)
             "relative to the style file). Raises IOError.")
         .def(
             "validate",
-            [](const Style& s, const hair::Head& head) { hair::validate_against_head(s.doc, head); },
+            [](const Style& s, const hair::Head& head) {
+                hair::validate_against_head(s.doc, head);
+            },
             py::arg("head"),
             "Checks the style against a head (triangle indices, scalp, units, content hash).\n\n"
             "Raises DocumentError naming the wisp and field.")
@@ -572,9 +587,10 @@ void bind_style(py::module_& m)
             "copy", [](const Style& s) { return std::make_shared<Style>(s); },
             "An independent copy (edits of one do not reach the other).")
         .def("__copy__", [](const Style& s) { return std::make_shared<Style>(s); })
-        .def("__deepcopy__",
-             [](const Style& s, const py::dict&) { return std::make_shared<Style>(s); },
-             py::arg("memo"))
+        .def(
+            "__deepcopy__",
+            [](const Style& s, const py::dict&) { return std::make_shared<Style>(s); },
+            py::arg("memo"))
         .def(
             "__eq__",
             [](const Style& a, const py::object& b) -> py::object {
@@ -593,8 +609,8 @@ void bind_style(py::module_& m)
         .def_property_readonly(
             "units", [](const Style& s) { return s.doc.units.name; },
             "The head's length unit name (every length in the style is in it).")
-        .def_property_readonly(
-            "cm_per_unit", [](const Style& s) { return s.doc.units.cm_per_unit; })
+        .def_property_readonly("cm_per_unit",
+                               [](const Style& s) { return s.doc.units.cm_per_unit; })
         .def_property_readonly(
             "head_path", [](const Style& s) { return s.doc.head.path; },
             "The head file as the style names it (relative paths are relative to the style file).")
@@ -623,12 +639,12 @@ void bind_style(py::module_& m)
             "A new wisp on scalp triangles of `head` (the first roots its key strand at its "
             "centre), grown along the scalp normal with the style's defaults. Returns it.")
         .def(
-            "delete_wisp",
-            [](Style& s, std::uint32_t id) { hair::edit::delete_wisp(s.doc, id); },
+            "delete_wisp", [](Style& s, std::uint32_t id) { hair::edit::delete_wisp(s.doc, id); },
             py::arg("wisp_id"), "Deletes the wisp with this id.")
         .def("__repr__", [](const Style& s) {
-            return "<hairstudio.Style \"" + s.doc.name + "\": " + std::to_string(s.doc.wisps.size()) +
-                   " wisps, units " + s.doc.units.name + ", seed " + std::to_string(s.doc.seed) + ">";
+            return "<hairstudio.Style \"" + s.doc.name +
+                   "\": " + std::to_string(s.doc.wisps.size()) + " wisps, units " +
+                   s.doc.units.name + ", seed " + std::to_string(s.doc.seed) + ">";
         });
 }
 

@@ -36,7 +36,8 @@ hair::ParameterTarget parse_target(const std::string& text)
     const std::string where = "parameter target \"" + text + "\": ";
     const std::size_t dot = text.find('.');
     if (dot == std::string::npos || dot == 0)
-        throw hair::InvalidInputException(where + "expected WISP.PARAM (WISP a wisp id or \"all\")");
+        throw hair::InvalidInputException(where +
+                                          "expected WISP.PARAM (WISP a wisp id or \"all\")");
     hair::ParameterTarget target;
     const std::string wisp = text.substr(0, dot);
     if (wisp != "all")
@@ -113,9 +114,9 @@ py::dict row_dict(const hair::SweepRow& row)
         values.append(s.value);
     values.append(row.strand_count);
     values.append(row.point_count);
-    for (const double v : {row.requested_density, row.achieved_density, row.length_mean, row.length_sd,
-                           row.relative_length_mean, row.relative_length_sd,
-                           chi_square_of(row.relative_length_fit)})
+    for (const double v :
+         {row.requested_density, row.achieved_density, row.length_mean, row.length_sd,
+          row.relative_length_mean, row.relative_length_sd, chi_square_of(row.relative_length_fit)})
         values.append(v);
     values.append(row.relative_length_fit.degrees_of_freedom);
     for (const double v : {row.relative_length_fit.p_value, row.offset_growth_fit.slope,
@@ -128,8 +129,8 @@ py::dict row_dict(const hair::SweepRow& row)
                                w.length_sd, chi_square_of(w.length_fit)})
             values.append(v);
         values.append(w.length_fit.degrees_of_freedom);
-        for (const double v : {w.length_fit.p_value, w.offset_growth_fit.slope,
-                               w.offset_growth_fit.intercept})
+        for (const double v :
+             {w.length_fit.p_value, w.offset_growth_fit.slope, w.offset_growth_fit.intercept})
             values.append(v);
     }
     if (columns.size() != values.size())
@@ -153,9 +154,9 @@ std::shared_ptr<Style> with_doc(const Style& style, hair::StyleDocument doc)
 
 void bind_sweep(py::module_& m)
 {
-    m.attr("sweep_parameters") = py::cast(std::vector<std::string>{
-        "density", "length_sd", "max_offset", "offset_growth", "shape_variation",
-        "samples_per_segment"});
+    m.attr("sweep_parameters") =
+        py::cast(std::vector<std::string>{"density", "length_sd", "max_offset", "offset_growth",
+                                          "shape_variation", "samples_per_segment"});
     m.attr("max_range_values") = hair::max_range_values;
     m.attr("max_sweep_runs") = hair::max_sweep_runs;
 
@@ -166,17 +167,17 @@ void bind_sweep(py::module_& m)
         .def(py::init(&parse_target), py::arg("text"),
              "From \"WISP.PARAM\"; raises InvalidInputError naming the text.")
         .def_readonly("wisp", &hair::ParameterTarget::wisp)
-        .def_property_readonly("parameter", [](const hair::ParameterTarget& t) {
-            return hair::to_string(t.parameter);
-        })
+        .def_property_readonly(
+            "parameter",
+            [](const hair::ParameterTarget& t) { return hair::to_string(t.parameter); })
         .def("__str__", [](const hair::ParameterTarget& t) { return hair::to_string(t); })
-        .def("__repr__", [](const hair::ParameterTarget& t) {
-            return "<hairstudio.ParameterTarget " + hair::to_string(t) + ">";
-        })
+        .def("__repr__",
+             [](const hair::ParameterTarget& t) {
+                 return "<hairstudio.ParameterTarget " + hair::to_string(t) + ">";
+             })
         .def(py::self == py::self)
-        .def("__hash__", [](const hair::ParameterTarget& t) {
-            return py::hash(py::str(hair::to_string(t)));
-        });
+        .def("__hash__",
+             [](const hair::ParameterTarget& t) { return py::hash(py::str(hair::to_string(t))); });
 
     py::class_<hair::ParameterRange>(
         m, "ParameterRange",
@@ -195,9 +196,10 @@ void bind_sweep(py::module_& m)
              "The values, the same on every machine: start, start + i step rounded to 12 "
              "significant digits, ..., stop as typed.")
         .def("__str__", [](const hair::ParameterRange& r) { return hair::to_string(r); })
-        .def("__repr__", [](const hair::ParameterRange& r) {
-            return "<hairstudio.ParameterRange " + hair::to_string(r) + ">";
-        })
+        .def("__repr__",
+             [](const hair::ParameterRange& r) {
+                 return "<hairstudio.ParameterRange " + hair::to_string(r) + ">";
+             })
         .def(py::self == py::self);
     m.def("parse_parameter_range", &hair::parse_parameter_range, py::arg("text"),
           py::arg("option") = "--vary",
@@ -207,8 +209,9 @@ void bind_sweep(py::module_& m)
           "The values of a ParameterRange, as hairgen sweep computes them.");
 
     py::class_<hair::SeedRange>(m, "SeedRange", "An inclusive range of seeds, first:last.")
-        .def(py::init([](const std::string& text) { return hair::parse_seed_range(text, "seeds"); }),
-             py::arg("text"), "Parses \"A:B\" or \"A\".")
+        .def(
+            py::init([](const std::string& text) { return hair::parse_seed_range(text, "seeds"); }),
+            py::arg("text"), "Parses \"A:B\" or \"A\".")
         .def_readonly("first", &hair::SeedRange::first)
         .def_readonly("last", &hair::SeedRange::last)
         .def_property_readonly("count", &hair::SeedRange::count)
@@ -216,8 +219,8 @@ void bind_sweep(py::module_& m)
         .def("__repr__", [](const hair::SeedRange& s) {
             return "<hairstudio.SeedRange " + hair::to_string(s) + ">";
         });
-    m.def("parse_seed_range", &hair::parse_seed_range, py::arg("text"), py::arg("option") = "--seeds",
-          "Parses \"A:B\" (A <= B) or \"A\" (a SeedRange).");
+    m.def("parse_seed_range", &hair::parse_seed_range, py::arg("text"),
+          py::arg("option") = "--seeds", "Parses \"A:B\" (A <= B) or \"A\" (a SeedRange).");
 
     py::class_<hair::ParameterSetting>(m, "ParameterSetting", "One parameter set to one value.")
         .def(py::init([](const TargetArg& target, double value) {
@@ -226,16 +229,18 @@ void bind_sweep(py::module_& m)
              py::arg("target"), py::arg("value"))
         .def_readonly("target", &hair::ParameterSetting::target)
         .def_readonly("value", &hair::ParameterSetting::value)
-        .def("__repr__", [](const hair::ParameterSetting& s) {
-            return "<hairstudio.ParameterSetting " + hair::to_string(s.target) + "=" +
-                   shortest(s.value) + ">";
-        })
+        .def("__repr__",
+             [](const hair::ParameterSetting& s) {
+                 return "<hairstudio.ParameterSetting " + hair::to_string(s.target) + "=" +
+                        shortest(s.value) + ">";
+             })
         .def(py::self == py::self);
 
     py::class_<hair::SweepRun>(m, "SweepRun", "One run of a sweep: index, seed, the settings.")
         .def_readonly("index", &hair::SweepRun::index)
         .def_readonly("seed", &hair::SweepRun::seed)
-        .def_readonly("settings", &hair::SweepRun::settings, "A ParameterSetting per range, in order.")
+        .def_readonly("settings", &hair::SweepRun::settings,
+                      "A ParameterSetting per range, in order.")
         .def("__repr__", [](const hair::SweepRun& r) {
             std::string values;
             for (const hair::ParameterSetting& s : r.settings)
@@ -266,21 +271,23 @@ void bind_sweep(py::module_& m)
              "given twice, an `all` range after a range of one wisp with the same parameter, "
              "or too many runs.")
         .def_property_readonly("ranges", &hair::ParameterGrid::ranges)
-        .def_property_readonly("values", &hair::ParameterGrid::values, "range_values of each range.")
+        .def_property_readonly("values", &hair::ParameterGrid::values,
+                               "range_values of each range.")
         .def_property_readonly("seeds", &hair::ParameterGrid::seeds)
         .def_property_readonly("run_count", &hair::ParameterGrid::run_count)
         .def("__len__", &hair::ParameterGrid::run_count)
         .def("run", &hair::ParameterGrid::run, py::arg("index"),
              "The run with this index.\n\nRaises InvalidInputError for index >= run_count.")
-        .def("__getitem__", [](const hair::ParameterGrid& g, std::int64_t i) {
-            const auto n = static_cast<std::int64_t>(g.run_count());
-            if (i < 0)
-                i += n;
-            if (i < 0 || i >= n)
-                throw py::index_error("run index out of range (the grid has " + std::to_string(n) +
-                                      " runs)");
-            return g.run(static_cast<std::uint64_t>(i));
-        })
+        .def("__getitem__",
+             [](const hair::ParameterGrid& g, std::int64_t i) {
+                 const auto n = static_cast<std::int64_t>(g.run_count());
+                 if (i < 0)
+                     i += n;
+                 if (i < 0 || i >= n)
+                     throw py::index_error("run index out of range (the grid has " +
+                                           std::to_string(n) + " runs)");
+                 return g.run(static_cast<std::uint64_t>(i));
+             })
         .def_property_readonly("targets", &hair::ParameterGrid::targets)
         .def_property_readonly(
             "columns",
@@ -293,8 +300,9 @@ void bind_sweep(py::module_& m)
             "exist, whole numbers for samples_per_segment, libhair's parameter ranges).\n\n"
             "Raises InvalidInputError naming the range.")
         .def("__repr__", [](const hair::ParameterGrid& g) {
-            return "<hairstudio.ParameterGrid " + std::to_string(g.ranges().size()) + " ranges, seeds " +
-                   hair::to_string(g.seeds()) + ": " + std::to_string(g.run_count()) + " runs>";
+            return "<hairstudio.ParameterGrid " + std::to_string(g.ranges().size()) +
+                   " ranges, seeds " + hair::to_string(g.seeds()) + ": " +
+                   std::to_string(g.run_count()) + " runs>";
         });
 
     m.def(
@@ -338,7 +346,8 @@ void bind_sweep(py::module_& m)
         },
         py::arg("targets"), "The CSV header line of sweep_row_columns, with its newline.");
 
-    py::class_<hair::SweepWispFigures>(m, "SweepWispFigures", "The figures of one varied wisp in a row.")
+    py::class_<hair::SweepWispFigures>(m, "SweepWispFigures",
+                                       "The figures of one varied wisp in a row.")
         .def_readonly("wisp_id", &hair::SweepWispFigures::wisp_id)
         .def_readonly("strand_count", &hair::SweepWispFigures::strand_count)
         .def_readonly("requested_density", &hair::SweepWispFigures::requested_density)
@@ -384,7 +393,8 @@ void bind_sweep(py::module_& m)
            double min_expected, double off_scalp_tolerance_cm, int threads) {
             if (threads < 0)
                 throw hair::InvalidInputException(
-                    "threads: must be >= 0 (0 = all hardware threads), got " + std::to_string(threads));
+                    "threads: must be >= 0 (0 = all hardware threads), got " +
+                    std::to_string(threads));
             hair::StatisticsOptions options;
             options.bins = bins;
             options.min_expected = min_expected;

@@ -50,8 +50,8 @@ struct Style
 struct GenerationRecord
 {
     std::optional<hair::Provenance> base;
-    std::string missing;  //!< why there is no record ("" when there is one)
-    bool keys{false};     //!< key strands (hairgen generate --keys), not members
+    std::string missing; //!< why there is no record ("" when there is one)
+    bool keys{false};    //!< key strands (hairgen generate --keys), not members
 };
 
 //! Strands as Python holds them: a generation result, or hair read from a file (ImportedHair).
@@ -71,7 +71,7 @@ struct Hair
     //! Generated: the head's units. Read: the unit of the coordinates (ImportedHair::units),
     //! nothing for a format without one read without units.
     std::optional<hair::LengthUnit> units;
-    std::vector<std::uint32_t> wisp_ids;   //!< per strand: the id of its wisp (range)
+    std::vector<std::uint32_t> wisp_ids; //!< per strand: the id of its wisp (range)
     //! Generated: the seed it was generated with (the style's, or generate's `seed`), which the
     //! statistics of generated hair need. Nothing for read hair.
     std::optional<std::uint64_t> seed;
@@ -170,7 +170,8 @@ py::array readonly_view(const T* data, std::vector<py::ssize_t> shape,
 }
 
 //! A read-only (n,) view of `v` (no copy) that keeps `owner` alive.
-template <class T> py::array vector_view(const std::vector<T>& v, py::handle owner)
+template <class T>
+py::array vector_view(const std::vector<T>& v, py::handle owner)
 {
     return readonly_view(v.data(), {static_cast<py::ssize_t>(v.size())}, {sizeof(T)}, owner);
 }
@@ -187,7 +188,8 @@ py::array field_view(const std::vector<S>& v, T S::*field, py::handle owner)
 }
 
 //! A property getter of `Owner`: the read-only view of its vector `values`.
-template <class Owner, class T> auto vector_getter(std::vector<T> Owner::*values)
+template <class Owner, class T>
+auto vector_getter(std::vector<T> Owner::*values)
 {
     return [values](const py::object& self) {
         return vector_view(self.cast<const Owner&>().*values, self);
@@ -205,7 +207,8 @@ auto field_getter(std::vector<S> Owner::*values, T S::*field)
 }
 
 //! A read-only numpy copy of `values` (for data that may change under a view).
-template <class T> py::array readonly_copy(const std::vector<T>& values)
+template <class T>
+py::array readonly_copy(const std::vector<T>& values)
 {
     py::array_t<T> a(static_cast<py::ssize_t>(values.size()));
     std::copy(values.begin(), values.end(), a.mutable_data());

@@ -63,13 +63,15 @@ std::string head_record_problem(const hair::Head& head)
     case hair::ScalpSource::DefaultRule:
         own_scalp = true;
         break;
-    case hair::ScalpSource::VertexList: {
+    case hair::ScalpSource::VertexList:
+    {
         // What Head::load finds beside the file without a scalp file: the vertex list only
         // when there are no sidecar triangles.
         const fs::path p(head.source_path());
         const std::string stem = (p.parent_path() / p.stem()).string();
         std::error_code ec;
-        own_scalp = !fs::exists(stem + ".scalp.txt", ec) && fs::exists(stem + "_scalp_vertices.txt", ec);
+        own_scalp =
+            !fs::exists(stem + ".scalp.txt", ec) && fs::exists(stem + "_scalp_vertices.txt", ec);
         break;
     }
     case hair::ScalpSource::Explicit:
@@ -130,9 +132,9 @@ hair::Provenance generate_output_record(const hair::Provenance& base, hair::Outp
 hair::Provenance stats_output_record(const hair::Provenance& base,
                                      const hair::StatisticsSettings& settings, const fs::path& out)
 {
-    hair::Provenance p = hair::statistics_provenance(base.program, base.style, base.head, base.units,
-                                                     base.scalp, base.style_seed, base.seed_override,
-                                                     settings, base.threads, out.string());
+    hair::Provenance p = hair::statistics_provenance(
+        base.program, base.style, base.head, base.units, base.scalp, base.style_seed,
+        base.seed_override, settings, base.threads, out.string());
     // Statistics of a preview (generate's fraction): reproduce generates that fraction again.
     p.preview = base.preview;
     return p;
@@ -146,8 +148,8 @@ bool want_record(const std::optional<bool>& provenance, const std::string& missi
     if (missing.empty())
         return true;
     if (provenance)
-        throw hair::InvalidInputException(what + ": provenance=True, but no record can be made: " +
-                                          missing);
+        throw hair::InvalidInputException(
+            what + ": provenance=True, but no record can be made: " + missing);
     return false;
 }
 

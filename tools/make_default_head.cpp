@@ -39,8 +39,8 @@ namespace {
 
 using glm::dvec2;
 using glm::dvec3;
-using hair::TriangleMesh;
 using hair::Triangle;
+using hair::TriangleMesh;
 
 // ---------------------------------------------------------------------------------------------
 // Implicit field (cm; Y up, face towards +Z, origin near the ear canals)
@@ -53,9 +53,15 @@ double smin(double a, double b, double k)
     return std::min(a, b) - h * h * k * 0.25;
 }
 
-double smax(double a, double b, double k) { return -smin(-a, -b, k); }
+double smax(double a, double b, double k)
+{
+    return -smin(-a, -b, k);
+}
 
-dvec3 mirror(const dvec3& p) { return {-p.x, p.y, p.z}; }
+dvec3 mirror(const dvec3& p)
+{
+    return {-p.x, p.y, p.z};
+}
 
 //! Ellipsoid distance bound (Quilez); close to a true distance near the surface, which keeps the
 //! blend radii meaningful in centimetres.
@@ -69,7 +75,10 @@ double ellipsoid(const dvec3& p, const dvec3& c, const dvec3& r)
     return k0 * (k0 - 1.0) / k1;
 }
 
-double sphere(const dvec3& p, const dvec3& c, double r) { return glm::length(p - c) - r; }
+double sphere(const dvec3& p, const dvec3& c, double r)
+{
+    return glm::length(p - c) - r;
+}
 
 double capsule(const dvec3& p, const dvec3& a, const dvec3& b, double r)
 {
@@ -131,7 +140,10 @@ double ear_part(const dvec3& p)
     return d;
 }
 
-double ear_field(const dvec3& p) { return std::min(ear_part(p), ear_part(mirror(p))); }
+double ear_field(const dvec3& p)
+{
+    return std::min(ear_part(p), ear_part(mirror(p)));
+}
 
 double head_field(const dvec3& p)
 {
@@ -148,33 +160,45 @@ double head_field(const dvec3& p)
     d = smin(d, ellipsoid(p, {0.0, -1.6, 4.1}, {5.9, 5.9, 4.9}), 2.5);
     d = smin(d, ellipsoid(p, {0.0, -5.7, 5.8}, {3.3, 2.6, 3.0}), 2.0);
     // Cheekbones.
-    d = smin(d, paired(p, 1.0, [](const dvec3& q) {
-                 return ellipsoid(q, {4.3, -0.6, 5.7}, {2.0, 1.6, 2.2});
-             }),
+    d = smin(d,
+             paired(p, 1.0,
+                    [](const dvec3& q) {
+                        return ellipsoid(q, {4.3, -0.6, 5.7}, {2.0, 1.6, 2.2});
+                    }),
              1.6);
     // Mandible: from the jaw angle to the chin on each side, then the chin itself.
-    d = smin(d, paired(p, 2.5, [](const dvec3& q) {
-                 return capsule(q, {4.7, -6.9, -0.2}, {1.5, -9.6, 6.1}, 1.0);
-             }),
+    d = smin(d,
+             paired(p, 2.5,
+                    [](const dvec3& q) {
+                        return capsule(q, {4.7, -6.9, -0.2}, {1.5, -9.6, 6.1}, 1.0);
+                    }),
              2.2);
     d = smin(d, ellipsoid(p, {0.0, -9.3, 7.2}, {2.6, 1.45, 1.5}), 2.4);
     // Eye sockets carved out, then closed eyelids over the eyeballs.
-    d = smax(d, -paired(p, 0.5, [](const dvec3& q) { return sphere(q, {3.25, 0.95, 9.0}, 1.75); }),
+    d = smax(d,
+             -paired(p, 0.5,
+                     [](const dvec3& q) {
+                         return sphere(q, {3.25, 0.95, 9.0}, 1.75);
+                     }),
              1.2);
-    d = smin(d, paired(p, 0.5, [](const dvec3& q) {
-                 return ellipsoid(q, {3.2, 0.85, 7.55}, {1.45, 1.1, 1.35});
-             }),
+    d = smin(d,
+             paired(p, 0.5,
+                    [](const dvec3& q) {
+                        return ellipsoid(q, {3.2, 0.85, 7.55}, {1.45, 1.1, 1.35});
+                    }),
              0.7);
     // Lips.
     d = smin(d, ellipsoid(p, {0.0, -5.05, 8.75}, {2.3, 0.6, 0.8}), 0.6);
     d = smin(d, ellipsoid(p, {0.0, -6.3, 8.55}, {2.0, 0.65, 0.8}), 0.6);
     // Nose: a tapered round cone from the root to the tip, narrowed sideways, plus the wings.
-    const double nose = round_cone(dvec3{p.x * 1.35, p.y, p.z}, {0.0, 1.4, 8.85}, {0.0, -2.45, 10.55},
-                                   0.5, 0.88);
+    const double nose =
+        round_cone(dvec3{p.x * 1.35, p.y, p.z}, {0.0, 1.4, 8.85}, {0.0, -2.45, 10.55}, 0.5, 0.88);
     d = smin(d, nose, 0.9);
-    d = smin(d, paired(p, 0.6, [](const dvec3& q) {
-                 return ellipsoid(q, {1.15, -2.9, 9.45}, {0.8, 0.65, 0.85});
-             }),
+    d = smin(d,
+             paired(p, 0.6,
+                    [](const dvec3& q) {
+                        return ellipsoid(q, {1.15, -2.9, 9.45}, {0.8, 0.65, 0.85});
+                    }),
              0.6);
     // Neck: a vertical rounded elliptic cylinder, closed flat at the bottom, blended generously
     // into jaw and skull.
@@ -188,7 +212,8 @@ double head_field(const dvec3& p)
         const double radial = (glm::length(e) - 1.0) * std::min(nr.x, nr.y);
         const double vertical = std::max(bottom - p.y, p.y - top);
         const dvec2 q{radial + rb, vertical + rb};
-        const double neck = glm::length(glm::max(q, dvec2{0.0})) + std::min(std::max(q.x, q.y), 0.0) - rb;
+        const double neck =
+            glm::length(glm::max(q, dvec2{0.0})) + std::min(std::max(q.x, q.y), 0.0) - rb;
         d = smin(d, neck, 3.0);
     }
     // Ears last, with a small blend so they stay distinct.
@@ -207,7 +232,8 @@ dvec3 field_gradient(const dvec3& p)
 //! Newton steps along the gradient onto the zero set.
 dvec3 project_to_surface(dvec3 p)
 {
-    for (int i = 0; i < 6; ++i) {
+    for (int i = 0; i < 6; ++i)
+    {
         const double f = head_field(p);
         const dvec3 g = field_gradient(p);
         const double g2 = glm::dot(g, g);
@@ -232,7 +258,8 @@ dvec3 cast_ray(const dvec3& dir)
     while (t_out > 0.0 && head_field(ray_centre + dir * (t_out - step)) > 0.0)
         t_out -= step;
     double t_in = t_out - step;
-    for (int i = 0; i < 60; ++i) {
+    for (int i = 0; i < 60; ++i)
+    {
         const double t = 0.5 * (t_in + t_out);
         (head_field(ray_centre + dir * t) > 0.0 ? t_out : t_in) = t;
     }
@@ -256,27 +283,29 @@ TriangleMesh make_icosphere(int levels)
 {
     const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
     TriangleMesh m;
-    m.positions = {{-1, phi, 0}, {1, phi, 0},  {-1, -phi, 0}, {1, -phi, 0},
-                   {0, -1, phi}, {0, 1, phi},  {0, -1, -phi}, {0, 1, -phi},
-                   {phi, 0, -1}, {phi, 0, 1},  {-phi, 0, -1}, {-phi, 0, 1}};
+    m.positions = {{-1, phi, 0}, {1, phi, 0}, {-1, -phi, 0}, {1, -phi, 0},
+                   {0, -1, phi}, {0, 1, phi}, {0, -1, -phi}, {0, 1, -phi},
+                   {phi, 0, -1}, {phi, 0, 1}, {-phi, 0, -1}, {-phi, 0, 1}};
     m.triangles = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                    {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                    {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
                    {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
     for (dvec3& p : m.positions)
         p = glm::normalize(p);
-    for (int level = 0; level < levels; ++level) {
+    for (int level = 0; level < levels; ++level)
+    {
         std::unordered_map<std::uint64_t, std::uint32_t> midpoints;
         auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
-            const auto [it, inserted] =
-                midpoints.try_emplace(edge_key(a, b), static_cast<std::uint32_t>(m.positions.size()));
+            const auto [it, inserted] = midpoints.try_emplace(
+                edge_key(a, b), static_cast<std::uint32_t>(m.positions.size()));
             if (inserted)
                 m.positions.push_back(glm::normalize(m.positions[a] + m.positions[b]));
             return it->second;
         };
         std::vector<Triangle> next;
         next.reserve(m.triangles.size() * 4);
-        for (const Triangle& t : m.triangles) {
+        for (const Triangle& t : m.triangles)
+        {
             const std::uint32_t ab = midpoint(t[0], t[1]);
             const std::uint32_t bc = midpoint(t[1], t[2]);
             const std::uint32_t ca = midpoint(t[2], t[0]);
@@ -303,20 +332,24 @@ std::vector<std::uint32_t> mirror_map(const std::vector<dvec3>& points, double t
     for (std::uint32_t i = 0; i < points.size(); ++i)
         grid[key(points[i])].push_back(i);
     std::vector<std::uint32_t> result(points.size());
-    for (std::uint32_t i = 0; i < points.size(); ++i) {
+    for (std::uint32_t i = 0; i < points.size(); ++i)
+    {
         const dvec3 q = mirror(points[i]);
         const auto k = key(q);
         double best = std::numeric_limits<double>::infinity();
         std::uint32_t best_index = 0;
         for (long long dx = -1; dx <= 1; ++dx)
             for (long long dy = -1; dy <= 1; ++dy)
-                for (long long dz = -1; dz <= 1; ++dz) {
+                for (long long dz = -1; dz <= 1; ++dz)
+                {
                     const auto it = grid.find({k[0] + dx, k[1] + dy, k[2] + dz});
                     if (it == grid.end())
                         continue;
-                    for (const std::uint32_t j : it->second) {
+                    for (const std::uint32_t j : it->second)
+                    {
                         const double dist = glm::length(points[j] - q);
-                        if (dist < best) {
+                        if (dist < best)
+                        {
                             best = dist;
                             best_index = j;
                         }
@@ -332,11 +365,15 @@ std::vector<std::uint32_t> mirror_map(const std::vector<dvec3>& points, double t
 //! Makes positions exactly mirror symmetric: each pair gets the average of the two (one mirrored).
 void symmetrize(std::vector<dvec3>& p, const std::vector<std::uint32_t>& mirror_of)
 {
-    for (std::uint32_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t i = 0; i < p.size(); ++i)
+    {
         const std::uint32_t j = mirror_of[i];
-        if (j == i) {
+        if (j == i)
+        {
             p[i].x = 0.0;
-        } else if (i < j) {
+        }
+        else if (i < j)
+        {
             const dvec3 a = 0.5 * (p[i] + mirror(p[j]));
             p[i] = a;
             p[j] = mirror(a);
@@ -347,29 +384,35 @@ void symmetrize(std::vector<dvec3>& p, const std::vector<std::uint32_t>& mirror_
 //! Tangential relaxation: each vertex moves towards the area-weighted centroid of its one-ring
 //! triangles, within the tangent plane, and is projected back onto the surface. Evens out the
 //! triangle sizes that the ray mapping stretched (neck sides, under the chin).
-void relax(TriangleMesh& m, const std::vector<std::uint32_t>& mirror_of, int iterations, double step)
+void relax(TriangleMesh& m, const std::vector<std::uint32_t>& mirror_of, int iterations,
+           double step)
 {
     const std::size_t n = m.positions.size();
-    for (int it = 0; it < iterations; ++it) {
+    for (int it = 0; it < iterations; ++it)
+    {
         std::vector<dvec3> sum(n, dvec3{0.0});
         std::vector<double> weight(n, 0.0);
-        for (const Triangle& t : m.triangles) {
+        for (const Triangle& t : m.triangles)
+        {
             const dvec3& a = m.positions[t[0]];
             const dvec3& b = m.positions[t[1]];
             const dvec3& c = m.positions[t[2]];
             const double area = 0.5 * glm::length(glm::cross(b - a, c - a));
             const dvec3 centroid = (a + b + c) / 3.0;
-            for (const std::uint32_t v : t) {
+            for (const std::uint32_t v : t)
+            {
                 sum[v] += centroid * area;
                 weight[v] += area;
             }
         }
         std::vector<dvec3> next(n);
-        for (std::size_t v = 0; v < n; ++v) {
+        for (std::size_t v = 0; v < n; ++v)
+        {
             const dvec3 p = m.positions[v];
             dvec3 g = field_gradient(p);
             const double gl = glm::length(g);
-            if (weight[v] <= 0.0 || gl <= 0.0) {
+            if (weight[v] <= 0.0 || gl <= 0.0)
+            {
                 next[v] = p;
                 continue;
             }
@@ -401,10 +444,10 @@ const double hairline_front = 7.0;
 double hairline_height(double azimuth_deg)
 {
     const double a = azimuth_deg;
-    double h = hairline_front + 0.5 * smoothstep(15.0, 45.0, a);              // temple recess
-    h -= (hairline_front + 0.5 - 0.3) * smoothstep(48.0, 66.0, a);             // down to sideburn
-    h -= 1.5 * smoothstep(76.0, 108.0, a);                                      // behind the ear
-    h -= 2.6 * smoothstep(108.0, 160.0, a);                                     // down to the nape
+    double h = hairline_front + 0.5 * smoothstep(15.0, 45.0, a);   // temple recess
+    h -= (hairline_front + 0.5 - 0.3) * smoothstep(48.0, 66.0, a); // down to sideburn
+    h -= 1.5 * smoothstep(76.0, 108.0, a);                         // behind the ear
+    h -= 2.6 * smoothstep(108.0, 160.0, a);                        // down to the nape
     return h;
 }
 
@@ -427,7 +470,8 @@ void snap_to_hairline(TriangleMesh& m, const std::vector<std::uint32_t>& mirror_
     std::vector<std::uint8_t> snap(n, 0);
     std::vector<double> edge_limit(n, std::numeric_limits<double>::infinity());
     for (const Triangle& t : m.triangles)
-        for (int e = 0; e < 3; ++e) {
+        for (int e = 0; e < 3; ++e)
+        {
             const std::uint32_t a = t[e], b = t[(e + 1) % 3];
             const double len = glm::length(m.positions[a] - m.positions[b]);
             edge_limit[a] = std::min(edge_limit[a], len);
@@ -435,17 +479,20 @@ void snap_to_hairline(TriangleMesh& m, const std::vector<std::uint32_t>& mirror_
             if ((g[a] > 0.0) != (g[b] > 0.0))
                 snap[std::abs(g[a]) < std::abs(g[b]) ? a : b] = 1;
         }
-    for (std::size_t v = 0; v < n; ++v) {
+    for (std::size_t v = 0; v < n; ++v)
+    {
         if (!snap[v])
             continue;
         dvec3 p = m.positions[v];
         const dvec3 start = p;
-        for (int i = 0; i < 4; ++i) {
+        for (int i = 0; i < 4; ++i)
+        {
             const double h = 1e-5;
             const double f = scalp_field(p);
-            dvec3 grad{(scalp_field(p + dvec3{h, 0, 0}) - scalp_field(p - dvec3{h, 0, 0})) / (2 * h),
-                       (scalp_field(p + dvec3{0, h, 0}) - scalp_field(p - dvec3{0, h, 0})) / (2 * h),
-                       (scalp_field(p + dvec3{0, 0, h}) - scalp_field(p - dvec3{0, 0, h})) / (2 * h)};
+            dvec3 grad{
+                (scalp_field(p + dvec3{h, 0, 0}) - scalp_field(p - dvec3{h, 0, 0})) / (2 * h),
+                (scalp_field(p + dvec3{0, h, 0}) - scalp_field(p - dvec3{0, h, 0})) / (2 * h),
+                (scalp_field(p + dvec3{0, 0, h}) - scalp_field(p - dvec3{0, 0, h})) / (2 * h)};
             const dvec3 normal = glm::normalize(field_gradient(p));
             grad -= normal * glm::dot(grad, normal);
             const double g2 = glm::dot(grad, grad);
@@ -487,7 +534,8 @@ std::vector<std::uint32_t> mirror_triangles(const TriangleMesh& m,
     for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
         index[key(m.triangles[t])] = t;
     std::vector<std::uint32_t> result(m.triangles.size());
-    for (std::uint32_t t = 0; t < m.triangles.size(); ++t) {
+    for (std::uint32_t t = 0; t < m.triangles.size(); ++t)
+    {
         const Triangle& tri = m.triangles[t];
         const auto it = index.find(key({mirror_of[tri[0]], mirror_of[tri[1]], mirror_of[tri[2]]}));
         if (it == index.end())
@@ -502,14 +550,17 @@ std::vector<std::uint8_t> classify_scalp(const TriangleMesh& m,
 {
     const std::size_t n = m.triangles.size();
     std::vector<std::uint8_t> scalp(n, 0);
-    for (std::size_t t = 0; t < n; ++t) {
+    for (std::size_t t = 0; t < n; ++t)
+    {
         scalp[t] = scalp_field(hair::triangle_centroid(m, t)) > 0.0 ? 1 : 0;
     }
     // Snapping made the boundary smooth; only lone triangles on the wrong side are fixed here.
     const auto neighbours = triangle_neighbours(m);
-    for (int pass = 0; pass < 1; ++pass) {
+    for (int pass = 0; pass < 1; ++pass)
+    {
         std::vector<std::uint8_t> next = scalp;
-        for (std::size_t t = 0; t < n; ++t) {
+        for (std::size_t t = 0; t < n; ++t)
+        {
             int count = 0;
             for (const std::uint32_t u : neighbours[t])
                 count += scalp[u];
@@ -554,14 +605,16 @@ bool verify(const TriangleMesh& m, const std::vector<std::uint32_t>& scalp,
     std::unordered_map<std::uint64_t, int> directed;
     bool indices_ok = true;
     for (const Triangle& t : m.triangles)
-        for (int e = 0; e < 3; ++e) {
+        for (int e = 0; e < 3; ++e)
+        {
             const std::uint32_t a = t[e], b = t[(e + 1) % 3];
             indices_ok = indices_ok && a < nv && b < nv && a != b;
             ++directed[(std::uint64_t{a} << 32) | b];
         }
     check.require(indices_ok, "indices valid, no repeated vertex in a triangle");
     bool edges_ok = true;
-    for (const auto& [key, count] : directed) {
+    for (const auto& [key, count] : directed)
+    {
         const std::uint64_t reverse = (key << 32) | (key >> 32);
         const auto it = directed.find(reverse);
         edges_ok = edges_ok && count == 1 && it != directed.end() && it->second == 1;
@@ -575,9 +628,11 @@ bool verify(const TriangleMesh& m, const std::vector<std::uint32_t>& scalp,
             for (int e = 0; e < 3; ++e)
                 fan[t[e]].emplace_back(t[(e + 1) % 3], t[(e + 2) % 3]);
         bool fans_ok = true;
-        for (std::size_t v = 0; v < nv && fans_ok; ++v) {
+        for (std::size_t v = 0; v < nv && fans_ok; ++v)
+        {
             const auto& f = fan[v];
-            if (f.size() < 3) {
+            if (f.size() < 3)
+            {
                 fans_ok = false;
                 break;
             }
@@ -586,7 +641,8 @@ bool verify(const TriangleMesh& m, const std::vector<std::uint32_t>& scalp,
                 next[a] = b;
             std::uint32_t cur = f[0].first;
             std::size_t steps = 0;
-            do {
+            do
+            {
                 const auto it = next.find(cur);
                 if (it == next.end())
                     break;
@@ -597,15 +653,16 @@ bool verify(const TriangleMesh& m, const std::vector<std::uint32_t>& scalp,
         }
         check.require(fans_ok, "every vertex has a single closed fan");
     }
-    const long long euler = static_cast<long long>(nv) - static_cast<long long>(edges) +
-                            static_cast<long long>(nt);
+    const long long euler =
+        static_cast<long long>(nv) - static_cast<long long>(edges) + static_cast<long long>(nt);
     std::printf("  Euler characteristic V - E + F = %lld\n", euler);
     check.require(euler == 2, "genus 0 (sphere topology)");
 
     // Orientation.
     double volume = 0.0;
     for (const Triangle& t : m.triangles)
-        volume += glm::dot(m.positions[t[0]], glm::cross(m.positions[t[1]], m.positions[t[2]])) / 6.0;
+        volume +=
+            glm::dot(m.positions[t[0]], glm::cross(m.positions[t[1]], m.positions[t[2]])) / 6.0;
     std::printf("  enclosed volume %.1f cm^3\n", volume);
     check.require(volume > 0.0, "signed volume > 0 (outward orientation)");
     {
@@ -613,9 +670,11 @@ bool verify(const TriangleMesh& m, const std::vector<std::uint32_t>& scalp,
         std::size_t folds = 0;
         double min_dot = 1.0;
         std::size_t inward = 0;
-        for (std::size_t t = 0; t < nt; ++t) {
+        for (std::size_t t = 0; t < nt; ++t)
+        {
             const dvec3 n = hair::triangle_normal(m, t);
-            for (const std::uint32_t u : neighbours[t]) {
+            for (const std::uint32_t u : neighbours[t])
+            {
                 const double d = glm::dot(n, hair::triangle_normal(m, u));
                 min_dot = std::min(min_dot, d);
                 if (d <= 0.0)
@@ -635,7 +694,8 @@ bool verify(const TriangleMesh& m, const std::vector<std::uint32_t>& scalp,
         double max_area = 0.0;
         double worst_aspect = 0.0;
         double total_area = 0.0;
-        for (std::size_t t = 0; t < nt; ++t) {
+        for (std::size_t t = 0; t < nt; ++t)
+        {
             const dvec3& a = m.positions[m.triangles[t][0]];
             const dvec3& b = m.positions[m.triangles[t][1]];
             const dvec3& c = m.positions[m.triangles[t][2]];
@@ -645,7 +705,8 @@ bool verify(const TriangleMesh& m, const std::vector<std::uint32_t>& scalp,
             min_area = std::min(min_area, area);
             max_area = std::max(max_area, area);
             // Longest edge over twice sqrt(3) times the inradius: 1 for an equilateral triangle.
-            const double aspect = std::max({la, lb, lc}) * (la + lb + lc) / (4.0 * std::sqrt(3.0) * area);
+            const double aspect =
+                std::max({la, lb, lc}) * (la + lb + lc) / (4.0 * std::sqrt(3.0) * area);
             worst_aspect = std::max(worst_aspect, aspect);
         }
         std::printf("  surface area %.1f cm^2; triangle area min %.5f, max %.5f cm^2\n", total_area,
@@ -667,13 +728,15 @@ bool verify(const TriangleMesh& m, const std::vector<std::uint32_t>& scalp,
         for (const Triangle& t : m.triangles)
             s.add_face(vi[t[0]], vi[t[1]], vi[t[2]]);
         check.require(s.number_of_faces() == nt, "CGAL accepts the mesh as a surface mesh");
-        check.require(!CGAL::Polygon_mesh_processing::does_self_intersect(s), "no self-intersections");
+        check.require(!CGAL::Polygon_mesh_processing::does_self_intersect(s),
+                      "no self-intersections");
     }
 
     // Size.
     dvec3 lo{std::numeric_limits<double>::infinity()};
     dvec3 hi{-std::numeric_limits<double>::infinity()};
-    for (const dvec3& p : m.positions) {
+    for (const dvec3& p : m.positions)
+    {
         lo = glm::min(lo, p);
         hi = glm::max(hi, p);
     }
@@ -704,14 +767,17 @@ bool verify(const TriangleMesh& m, const std::vector<std::uint32_t>& scalp,
             std::unordered_map<std::uint64_t, std::vector<std::uint32_t>> grid;
             auto key = [&](long long x, long long y, long long z) {
                 return (static_cast<std::uint64_t>(x + 1000) << 40) |
-                       (static_cast<std::uint64_t>(y + 1000) << 20) | static_cast<std::uint64_t>(z + 1000);
+                       (static_cast<std::uint64_t>(y + 1000) << 20) |
+                       static_cast<std::uint64_t>(z + 1000);
             };
             for (std::uint32_t i = 0; i < points.size(); ++i)
-                grid[key(std::llround(std::floor(points[i].x / cell)), std::llround(std::floor(points[i].y / cell)),
+                grid[key(std::llround(std::floor(points[i].x / cell)),
+                         std::llround(std::floor(points[i].y / cell)),
                          std::llround(std::floor(points[i].z / cell)))]
                     .push_back(i);
             double worst = 0.0;
-            for (const dvec3& p : points) {
+            for (const dvec3& p : points)
+            {
                 const dvec3 q = mirror(p);
                 const long long cx = std::llround(std::floor(q.x / cell));
                 const long long cy = std::llround(std::floor(q.y / cell));
@@ -719,7 +785,8 @@ bool verify(const TriangleMesh& m, const std::vector<std::uint32_t>& scalp,
                 double best = std::numeric_limits<double>::infinity();
                 for (long long dx = -1; dx <= 1; ++dx)
                     for (long long dy = -1; dy <= 1; ++dy)
-                        for (long long dz = -1; dz <= 1; ++dz) {
+                        for (long long dz = -1; dz <= 1; ++dz)
+                        {
                             const auto it = grid.find(key(cx + dx, cy + dy, cz + dz));
                             if (it == grid.end())
                                 continue;
@@ -795,11 +862,14 @@ void write_preview(const TriangleMesh& m, const std::vector<std::uint8_t>& scalp
     const std::vector<dvec3> normals = hair::vertex_normals(m);
     std::vector<preview::Rgb> colours(m.triangle_count());
     for (std::size_t t = 0; t < colours.size(); ++t)
-        colours[t] = scalp_flag[t] ? preview::Rgb{0.55, 0.36, 0.22} : preview::Rgb{0.93, 0.86, 0.80};
+        colours[t] =
+            scalp_flag[t] ? preview::Rgb{0.55, 0.36, 0.22} : preview::Rgb{0.93, 0.86, 0.80};
     const double extent = 34.0;
-    for (std::size_t v = 0; v < views.size(); ++v) {
+    for (std::size_t v = 0; v < views.size(); ++v)
+    {
         // Seen from above the neck does not count, so the top view centres on the cranium.
-        const dvec3 centre = views[v] == preview::View::Top ? dvec3{0.0, 0.0, 0.5} : dvec3{0.0, -3.2, 0.5};
+        const dvec3 centre =
+            views[v] == preview::View::Top ? dvec3{0.0, 0.0, 0.5} : dvec3{0.0, -3.2, 0.5};
         preview::Canvas canvas(img, static_cast<int>(v) * size, 0, size,
                                preview::make_camera(views[v], centre, extent));
         canvas.draw_mesh(m, normals, colours);
@@ -818,20 +888,27 @@ double round_to_grid(double v)
 
 int main(int argc, char** argv)
 {
-    try {
+    try
+    {
         std::string out_dir = "data";
         std::string preview;
         bool all_views = true;
-        for (int i = 1; i < argc; ++i) {
+        for (int i = 1; i < argc; ++i)
+        {
             const std::string arg = argv[i];
-            if ((arg == "--preview" || arg == "--preview-docs") && i + 1 < argc) {
+            if ((arg == "--preview" || arg == "--preview-docs") && i + 1 < argc)
+            {
                 preview = argv[++i];
                 all_views = arg == "--preview";
-            } else if (arg == "-h" || arg == "--help") {
+            }
+            else if (arg == "-h" || arg == "--help")
+            {
                 std::printf("usage: make_default_head [OUT_DIR] [--preview FILE.png|.ppm] "
                             "[--preview-docs FILE.png]\n");
                 return 0;
-            } else {
+            }
+            else
+            {
                 out_dir = arg;
             }
         }
@@ -867,14 +944,18 @@ int main(int argc, char** argv)
         write_obj(head, obj_path);
         write_scalp(scalp, scalp_path);
         std::printf("wrote %s (%ju bytes) and %s (%ju bytes)\n", obj_path.c_str(),
-                    static_cast<std::uintmax_t>(std::filesystem::file_size(obj_path)), scalp_path.c_str(),
+                    static_cast<std::uintmax_t>(std::filesystem::file_size(obj_path)),
+                    scalp_path.c_str(),
                     static_cast<std::uintmax_t>(std::filesystem::file_size(scalp_path)));
-        if (!preview.empty()) {
+        if (!preview.empty())
+        {
             write_preview(head, scalp_flag, preview, all_views);
             std::printf("wrote preview %s\n", preview.c_str());
         }
         return ok ? 0 : 1;
-    } catch (const std::exception& e) {
+    }
+    catch (const std::exception& e)
+    {
         std::fprintf(stderr, "make_default_head: %s\n", e.what());
         return 2;
     }

@@ -156,7 +156,8 @@ std::vector<glm::dvec3> resample(const std::vector<glm::dvec3>& path, int count,
         const double target = first + (total - first) * (k - 1) / (count - 2);
         while (j + 1 < path.size() && s[j] < target)
             ++j;
-        const double t = s[j] > s[j - 1] ? std::clamp((target - s[j - 1]) / (s[j] - s[j - 1]), 0.0, 1.0) : 1.0;
+        const double t =
+            s[j] > s[j - 1] ? std::clamp((target - s[j - 1]) / (s[j] - s[j - 1]), 0.0, 1.0) : 1.0;
         out.push_back(path[j - 1] + t * (path[j] - path[j - 1]));
     }
     return out;
@@ -168,8 +169,7 @@ struct Shaper
     hair::ScalpQuery surface;
     explicit Shaper(const hair::Head& h)
         : head(h), surface(h.mesh(), h.vertex_normals(), all_triangles(h))
-    {
-    }
+    {}
     static std::vector<std::uint32_t> all_triangles(const hair::Head& h)
     {
         std::vector<std::uint32_t> t(h.mesh().triangle_count());
@@ -247,7 +247,8 @@ struct Shaper
             const double angle = phase + 0.5 * M_PI * k;
             const double along = 0.25 + 0.2 * k;
             const double r = 0.42 * std::min(1.0, k / 2.0);
-            const glm::dvec3 q = root + along * axis + r * (std::cos(angle) * u + std::sin(angle) * v);
+            const glm::dvec3 q =
+                root + along * axis + r * (std::cos(angle) * u + std::sin(angle) * v);
             p.push_back(push_out(surface, q, 0.25));
         }
         return p;
@@ -288,7 +289,8 @@ void write_style(const hair::Head& head, const fs::path& head_path, const fs::pa
         hair::Wisp& w = *doc.find_wisp(id);
         const glm::dvec3 root = w.control_points[0].position;
         const glm::dvec3 n = head.closest_scalp_point(root).normal;
-        auto points = curly ? shaper.curly(root, n, rng.uniform(0.0, 2.0 * M_PI)) : shaper.smooth(root, n);
+        auto points =
+            curly ? shaper.curly(root, n, rng.uniform(0.0, 2.0 * M_PI)) : shaper.smooth(root, n);
         std::vector<glm::dvec3> deltas;
         for (const std::uint32_t t : triangles)
             for (const std::uint32_t vi : head.mesh().triangles[t])
@@ -323,8 +325,10 @@ int main(int argc, char** argv)
         const fs::path head_path = data / "mannequin_head.obj";
         const hair::Head head = hair::Head::load(head_path.string(), {"cm", 1.0});
         fs::create_directories(data / "styles");
-        write_style(head, head_path, data / "styles" / "smooth_medium.json", "smooth_medium", false, 1.5);
-        write_style(head, head_path, data / "styles" / "curly_short.json", "curly_short", true, 1.2);
+        write_style(head, head_path, data / "styles" / "smooth_medium.json", "smooth_medium", false,
+                    1.5);
+        write_style(head, head_path, data / "styles" / "curly_short.json", "curly_short", true,
+                    1.2);
     }
     catch (const std::exception& e)
     {

@@ -30,23 +30,31 @@ Image::Image(int w, int h, const Rgb& background) : width(w), height(h)
 void Image::set(int x, int y, const Rgb& colour)
 {
     const dvec3 c = glm::clamp(colour, 0.0, 1.0);
-    const std::size_t o =
-        (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+    const std::size_t o = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
+                           static_cast<std::size_t>(x)) *
+                          3;
     rgb[o + 0] = static_cast<std::uint8_t>(c.x * 255.0 + 0.5);
     rgb[o + 1] = static_cast<std::uint8_t>(c.y * 255.0 + 0.5);
     rgb[o + 2] = static_cast<std::uint8_t>(c.z * 255.0 + 0.5);
 }
 
-dvec3 Camera::towards_viewer() const { return glm::cross(right, up); }
+dvec3 Camera::towards_viewer() const
+{
+    return glm::cross(right, up);
+}
 
 Camera make_camera(View view, const dvec3& centre, double extent)
 {
     switch (view)
     {
-    case View::Front: return {{1, 0, 0}, {0, 1, 0}, centre, extent};
-    case View::Side: return {{0, 0, 1}, {0, 1, 0}, centre, extent};
-    case View::Back: return {{-1, 0, 0}, {0, 1, 0}, centre, extent};
-    case View::Top: return {{-1, 0, 0}, {0, 0, 1}, centre, extent};
+    case View::Front:
+        return {{1, 0, 0}, {0, 1, 0}, centre, extent};
+    case View::Side:
+        return {{0, 0, 1}, {0, 1, 0}, centre, extent};
+    case View::Back:
+        return {{-1, 0, 0}, {0, 1, 0}, centre, extent};
+    case View::Top:
+        return {{-1, 0, 0}, {0, 0, 1}, centre, extent};
     case View::ThreeQuarter:
     {
         const double a = 0.7;
@@ -86,45 +94,54 @@ Canvas::Canvas(Image& image, int x0, int y0, int size, const Camera& camera)
 dvec3 Canvas::to_screen_(const dvec3& p) const
 {
     const dvec3 q = p - camera_.centre;
-    return {size_ * 0.5 + glm::dot(q, camera_.right) * scale_, size_ * 0.5 - glm::dot(q, camera_.up) * scale_,
-            glm::dot(q, towards_viewer_)};
+    return {size_ * 0.5 + glm::dot(q, camera_.right) * scale_,
+            size_ * 0.5 - glm::dot(q, camera_.up) * scale_, glm::dot(q, towards_viewer_)};
 }
 
 void Canvas::draw_mesh(const hair::TriangleMesh& m, const std::vector<dvec3>& normals,
                        const std::vector<Rgb>& triangle_colours)
 {
     if (normals.size() != m.positions.size() || triangle_colours.size() != m.triangle_count())
-        throw std::runtime_error("draw_mesh: one normal per vertex and one colour per triangle needed");
+        throw std::runtime_error(
+            "draw_mesh: one normal per vertex and one colour per triangle needed");
     for (std::size_t t = 0; t < m.triangle_count(); ++t)
     {
         const hair::Triangle& tri = m.triangles[t];
         std::array<dvec3, 3> s;
         for (int k = 0; k < 3; ++k)
             s[k] = to_screen_(m.positions[tri[k]]);
-        const double area = (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
+        const double area =
+            (s[1].x - s[0].x) * (s[2].y - s[0].y) - (s[2].x - s[0].x) * (s[1].y - s[0].y);
         if (area >= 0.0) // back-facing (screen y points down, so front faces have negative area)
             continue;
-        const int xmin = std::max(0, static_cast<int>(std::floor(std::min({s[0].x, s[1].x, s[2].x}))));
-        const int xmax = std::min(size_ - 1, static_cast<int>(std::ceil(std::max({s[0].x, s[1].x, s[2].x}))));
-        const int ymin = std::max(0, static_cast<int>(std::floor(std::min({s[0].y, s[1].y, s[2].y}))));
-        const int ymax = std::min(size_ - 1, static_cast<int>(std::ceil(std::max({s[0].y, s[1].y, s[2].y}))));
+        const int xmin =
+            std::max(0, static_cast<int>(std::floor(std::min({s[0].x, s[1].x, s[2].x}))));
+        const int xmax =
+            std::min(size_ - 1, static_cast<int>(std::ceil(std::max({s[0].x, s[1].x, s[2].x}))));
+        const int ymin =
+            std::max(0, static_cast<int>(std::floor(std::min({s[0].y, s[1].y, s[2].y}))));
+        const int ymax =
+            std::min(size_ - 1, static_cast<int>(std::ceil(std::max({s[0].y, s[1].y, s[2].y}))));
         for (int py = ymin; py <= ymax; ++py)
             for (int px = xmin; px <= xmax; ++px)
             {
                 const double cx = px + 0.5, cy = py + 0.5;
-                const double w0 = ((s[1].x - cx) * (s[2].y - cy) - (s[2].x - cx) * (s[1].y - cy)) / area;
-                const double w1 = ((s[2].x - cx) * (s[0].y - cy) - (s[0].x - cx) * (s[2].y - cy)) / area;
+                const double w0 =
+                    ((s[1].x - cx) * (s[2].y - cy) - (s[2].x - cx) * (s[1].y - cy)) / area;
+                const double w1 =
+                    ((s[2].x - cx) * (s[0].y - cy) - (s[0].x - cx) * (s[2].y - cy)) / area;
                 const double w2 = 1.0 - w0 - w1;
                 if (w0 < 0.0 || w1 < 0.0 || w2 < 0.0)
                     continue;
                 const double z = w0 * s[0].z + w1 * s[1].z + w2 * s[2].z;
                 const std::size_t idx =
-                    static_cast<std::size_t>(py) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(px);
+                    static_cast<std::size_t>(py) * static_cast<std::size_t>(size_) +
+                    static_cast<std::size_t>(px);
                 if (z <= depth_[idx])
                     continue;
                 depth_[idx] = z;
-                const dvec3 n =
-                    glm::normalize(w0 * normals[tri[0]] + w1 * normals[tri[1]] + w2 * normals[tri[2]]);
+                const dvec3 n = glm::normalize(w0 * normals[tri[0]] + w1 * normals[tri[1]] +
+                                               w2 * normals[tri[2]]);
                 const double diffuse = std::max(glm::dot(n, light_), 0.0);
                 const double shade = 0.18 + 0.82 * diffuse;
                 image_.set(x0_ + px, y0_ + py, triangle_colours[t] * shade);
@@ -136,8 +153,8 @@ void Canvas::plot_(int px, int py, double z, const Rgb& colour)
 {
     if (px < 0 || py < 0 || px >= size_ || py >= size_)
         return;
-    const std::size_t idx =
-        static_cast<std::size_t>(py) * static_cast<std::size_t>(size_) + static_cast<std::size_t>(px);
+    const std::size_t idx = static_cast<std::size_t>(py) * static_cast<std::size_t>(size_) +
+                            static_cast<std::size_t>(px);
     const double biased = z + line_.depth_bias;
     if (biased <= depth_[idx])
         return;
@@ -181,7 +198,8 @@ void put32(std::vector<std::uint8_t>& v, std::uint32_t x)
         v.push_back(static_cast<std::uint8_t>(x >> s));
 }
 
-void put_chunk(std::vector<std::uint8_t>& out, const char* type, const std::vector<std::uint8_t>& data)
+void put_chunk(std::vector<std::uint8_t>& out, const char* type,
+               const std::vector<std::uint8_t>& data)
 {
     put32(out, static_cast<std::uint32_t>(data.size()));
     std::vector<std::uint8_t> body(type, type + 4);
@@ -199,7 +217,8 @@ std::uint8_t paeth(int a, int b, int c)
 
 //! Filters one row with each of the five PNG filters and keeps the one with the smallest sum of
 //! absolute (signed) residuals: hair pictures are noisy, and this roughly halves their size.
-void filter_row(const std::uint8_t* row, const std::uint8_t* prev, std::size_t n, std::vector<std::uint8_t>& out)
+void filter_row(const std::uint8_t* row, const std::uint8_t* prev, std::size_t n,
+                std::vector<std::uint8_t>& out)
 {
     constexpr std::size_t bpp = 3;
     std::array<std::vector<std::uint8_t>, 5> cand;
@@ -215,18 +234,28 @@ void filter_row(const std::uint8_t* row, const std::uint8_t* prev, std::size_t n
             int predicted = 0;
             switch (f)
             {
-            case 1: predicted = a; break;
-            case 2: predicted = b; break;
-            case 3: predicted = (a + b) / 2; break;
-            case 4: predicted = paeth(a, b, c); break;
-            default: break;
+            case 1:
+                predicted = a;
+                break;
+            case 2:
+                predicted = b;
+                break;
+            case 3:
+                predicted = (a + b) / 2;
+                break;
+            case 4:
+                predicted = paeth(a, b, c);
+                break;
+            default:
+                break;
             }
             const auto v = static_cast<std::uint8_t>(row[i] - predicted);
             cand[static_cast<std::size_t>(f)][i] = v;
             cost[static_cast<std::size_t>(f)] += v < 128 ? v : 256 - v;
         }
     }
-    const auto best = static_cast<std::size_t>(std::min_element(cost.begin(), cost.end()) - cost.begin());
+    const auto best =
+        static_cast<std::size_t>(std::min_element(cost.begin(), cost.end()) - cost.begin());
     out.push_back(static_cast<std::uint8_t>(best));
     out.insert(out.end(), cand[best].begin(), cand[best].end());
 }
@@ -255,7 +284,8 @@ void write_png(const Image& img, const std::string& path)
     }
     uLongf packed_size = compressBound(static_cast<uLong>(raw.size()));
     std::vector<std::uint8_t> packed(packed_size);
-    if (compress2(packed.data(), &packed_size, raw.data(), static_cast<uLong>(raw.size()), 9) != Z_OK)
+    if (compress2(packed.data(), &packed_size, raw.data(), static_cast<uLong>(raw.size()), 9) !=
+        Z_OK)
         throw std::runtime_error("zlib compression failed");
     packed.resize(packed_size);
     std::vector<std::uint8_t> out{0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
@@ -271,7 +301,8 @@ void write_png(const Image& img, const std::string& path)
 
 void write_ppm(const Image& img, const std::string& path)
 {
-    const std::string header = "P6\n" + std::to_string(img.width) + " " + std::to_string(img.height) + "\n255\n";
+    const std::string header =
+        "P6\n" + std::to_string(img.width) + " " + std::to_string(img.height) + "\n255\n";
     std::vector<std::uint8_t> out(header.begin(), header.end());
     out.insert(out.end(), img.rgb.begin(), img.rgb.end());
     write_bytes(out, path);

@@ -22,7 +22,7 @@ struct Image
 {
     Image(int w, int h, const Rgb& background);
     int width{0}, height{0};
-    std::vector<std::uint8_t> rgb;  //!< 3 bytes per pixel, rows top to bottom
+    std::vector<std::uint8_t> rgb; //!< 3 bytes per pixel, rows top to bottom
 
     void set(int x, int y, const Rgb& colour);
 };
@@ -40,7 +40,14 @@ struct Camera
 };
 
 //! Named views of a Y-up head facing +Z. Side looks from -X, so the face points right.
-enum class View { Front, Side, Back, Top, ThreeQuarter };
+enum class View
+{
+    Front,
+    Side,
+    Back,
+    Top,
+    ThreeQuarter
+};
 Camera make_camera(View view, const glm::dvec3& centre, double extent);
 //! "front", "side", "back", "top", "three-quarter"; nullopt for anything else.
 std::optional<View> parse_view(const std::string& name);
@@ -65,7 +72,7 @@ public:
     //! which separates the outer layer of hair from what shows through it.
     struct LineStyle
     {
-        int width{1};               //!< 1 or 2 pixels
+        int width{1}; //!< 1 or 2 pixels
         double depth_darkening{0.0};
         //! Towards the viewer, world units: strands lying on the skin should not z-fight with it.
         double depth_bias{0.0};

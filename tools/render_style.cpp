@@ -140,7 +140,8 @@ int main(int argc, char** argv)
     app.add_option("--style", style_file, "style document (JSON)")->required();
     app.add_option("--head", head_file, "head mesh; default: the style's head");
     app.add_option("--out", out_file, "output picture (.png, or .ppm)")->required();
-    app.add_option("--views", views_option, "comma-separated: front, side, back, top, three-quarter");
+    app.add_option("--views", views_option,
+                   "comma-separated: front, side, back, top, three-quarter");
     app.add_option("--size", size, "pixels per view (square)")->check(CLI::Range(32, 4096));
     app.add_option("--preview", fraction, "fraction of each wisp's strands to generate, (0, 1]")
         ->check(CLI::Range(1e-6, 1.0));
@@ -202,8 +203,9 @@ int main(int argc, char** argv)
         const auto ms = [](auto d) { return std::chrono::duration<double, std::milli>(d).count(); };
         std::printf("%s: %zu wisps, %zu strands, %zu points; generated in %.0f ms, rendered %zu "
                     "view(s) in %.0f ms -> %s\n",
-                    style_file.c_str(), strands.wisps.size(), strands.strand_count(), strands.point_count(),
-                    ms(t1 - t0), views.size(), ms(t2 - t1), out_file.c_str());
+                    style_file.c_str(), strands.wisps.size(), strands.strand_count(),
+                    strands.point_count(), ms(t1 - t0), views.size(), ms(t2 - t1),
+                    out_file.c_str());
         return 0;
     }
     catch (const hair::HairError& e)

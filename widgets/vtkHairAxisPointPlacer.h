@@ -21,42 +21,42 @@ class vtkRenderer;
 class vtkHairAxisPointPlacer : public vtkPointPlacer
 {
 public:
-  static vtkHairAxisPointPlacer* New();
-  vtkTypeMacro(vtkHairAxisPointPlacer, vtkPointPlacer)
-  void PrintSelf(ostream& os, vtkIndent indent) override;
+    static vtkHairAxisPointPlacer* New();
+    vtkTypeMacro(vtkHairAxisPointPlacer, vtkPointPlacer) void PrintSelf(ostream& os,
+                                                                        vtkIndent indent) override;
 
-  //! The line: a point on it and its direction (normalised internally; a zero direction is
-  //! ignored and the previous one kept).
-  void SetAxis(const double origin[3], const double direction[3]);
-  void GetAxis(double origin[3], double direction[3]) const;
+    //! The line: a point on it and its direction (normalised internally; a zero direction is
+    //! ignored and the previous one kept).
+    void SetAxis(const double origin[3], const double direction[3]);
+    void GetAxis(double origin[3], double direction[3]) const;
 
-  //! The mouse ray at a display position: a point on it (at the near plane) and its unit
-  //! direction, away from the viewer. Returns false without a renderer or for a degenerate ray.
-  static bool ComputeDisplayRay(
-    vtkRenderer* ren, const double displayPos[2], double rayOrigin[3], double rayDirection[3]);
+    //! The mouse ray at a display position: a point on it (at the near plane) and its unit
+    //! direction, away from the viewer. Returns false without a renderer or for a degenerate ray.
+    static bool ComputeDisplayRay(vtkRenderer* ren, const double displayPos[2], double rayOrigin[3],
+                                  double rayDirection[3]);
 
-  //! The point of the axis nearest to the line through `rayOrigin` along `rayDirection`.
-  //! Returns false (leaving `worldPos` untouched) when the two are parallel to within 1e-12.
-  bool ClosestPointToRay(
-    const double rayOrigin[3], const double rayDirection[3], double worldPos[3]) const;
+    //! The point of the axis nearest to the line through `rayOrigin` along `rayDirection`.
+    //! Returns false (leaving `worldPos` untouched) when the two are parallel to within 1e-12.
+    bool ClosestPointToRay(const double rayOrigin[3], const double rayDirection[3],
+                           double worldPos[3]) const;
 
-  int ComputeWorldPosition(vtkRenderer* ren, double displayPos[2], double worldPos[3],
-    double worldOrient[9]) override;
-  int ComputeWorldPosition(vtkRenderer* ren, double displayPos[2], double refWorldPos[3],
-    double worldPos[3], double worldOrient[9]) override;
-  //! Always 1: the representation's SetWorldPosition goes through these, and the application
-  //! may put the handle on a control point before it sets the axis through it.
-  int ValidateWorldPosition(double worldPos[3]) override;
-  int ValidateWorldPosition(double worldPos[3], double worldOrient[9]) override;
+    int ComputeWorldPosition(vtkRenderer* ren, double displayPos[2], double worldPos[3],
+                             double worldOrient[9]) override;
+    int ComputeWorldPosition(vtkRenderer* ren, double displayPos[2], double refWorldPos[3],
+                             double worldPos[3], double worldOrient[9]) override;
+    //! Always 1: the representation's SetWorldPosition goes through these, and the application
+    //! may put the handle on a control point before it sets the axis through it.
+    int ValidateWorldPosition(double worldPos[3]) override;
+    int ValidateWorldPosition(double worldPos[3], double worldOrient[9]) override;
 
 protected:
-  vtkHairAxisPointPlacer();
-  ~vtkHairAxisPointPlacer() override;
+    vtkHairAxisPointPlacer();
+    ~vtkHairAxisPointPlacer() override;
 
 private:
-  vtkHairAxisPointPlacer(const vtkHairAxisPointPlacer&) = delete;
-  void operator=(const vtkHairAxisPointPlacer&) = delete;
+    vtkHairAxisPointPlacer(const vtkHairAxisPointPlacer&) = delete;
+    void operator=(const vtkHairAxisPointPlacer&) = delete;
 
-  double Origin[3] = { 0, 0, 0 };
-  double Direction[3] = { 1, 0, 0 };
+    double Origin[3] = {0, 0, 0};
+    double Direction[3] = {1, 0, 0};
 };

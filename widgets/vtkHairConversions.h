@@ -16,15 +16,17 @@ class vtkColorTransferFunction;
 class vtkPolyData;
 class vtkScalarsToColors;
 
-namespace hairvtk
-{
+namespace hairvtk {
 
-inline glm::dvec3 ToGlm(const double p[3]) { return {p[0], p[1], p[2]}; }
+inline glm::dvec3 ToGlm(const double p[3])
+{
+    return {p[0], p[1], p[2]};
+}
 inline void ToVtk(const glm::dvec3& v, double out[3])
 {
-  out[0] = v.x;
-  out[1] = v.y;
-  out[2] = v.z;
+    out[0] = v.x;
+    out[1] = v.y;
+    out[2] = v.z;
 }
 
 //! Name of the per-cell unsigned char RGB array on head and strand polydata (the cell scalars).
@@ -55,11 +57,12 @@ vtkSmartPointer<vtkPolyData> MakeHeadPolyData(const hair::Head& head);
 //! missing or of the wrong size) and marks it modified.
 struct TriangleTint
 {
-  const std::vector<std::uint32_t>* triangles;
-  std::array<float, 3> colour;
+    const std::vector<std::uint32_t>* triangles;
+    std::array<float, 3> colour;
 };
 void SetHeadColours(vtkPolyData* headData, const hair::Head& head,
-  const std::vector<TriangleTint>& tints, const std::vector<std::uint32_t>& selected);
+                    const std::vector<TriangleTint>& tints,
+                    const std::vector<std::uint32_t>& selected);
 
 //! The colour map of root densities (strands per cm^2) over [0, maxDensity]: viridis, dark purple
 //! at 0 (scalp without roots) to yellow at maxDensity; values above it clamp to yellow. A
@@ -72,16 +75,16 @@ vtkSmartPointer<vtkColorTransferFunction> MakeDensityColourMap(double maxDensity
 //! (SelectedFactor). Indices out of range are ignored. Rewrites "Colors" in place as
 //! SetHeadColours does. Nothing happens without `colours`.
 void SetHeadDensityColours(vtkPolyData* headData, const hair::Head& head,
-  const hair::RootDensityMap& map, vtkScalarsToColors* colours,
-  const std::vector<std::uint32_t>& selected);
+                           const hair::RootDensityMap& map, vtkScalarsToColors* colours,
+                           const std::vector<std::uint32_t>& selected);
 
 //! Strands as polylines (cell s = strand s, float points copied from `strands.points`) with a
 //! per-cell RGB "Colors" array from the wisp colours (DefaultStrandColour outside every wisp).
 //! Reuses `target` when given: the same object is returned, its points, 32-bit cell arrays and
 //! colours are resized in place (no reallocation once they are large enough). This is on the
 //! interactive drag path: a plain copy of the buffers, no per-point VTK calls.
-vtkSmartPointer<vtkPolyData> MakeStrandsPolyData(
-  const hair::HairStrands& strands, vtkPolyData* target = nullptr);
+vtkSmartPointer<vtkPolyData> MakeStrandsPolyData(const hair::HairStrands& strands,
+                                                 vtkPolyData* target = nullptr);
 
 //! A polyline through `points` (the sampled key strand; no cell when fewer than two points)
 //! and, separately, its control points as one vertex cell per point (draw them as squares with

@@ -26,50 +26,50 @@ class vtkStaticCellLocator;
 class vtkHairScalpPicker : public vtkObject
 {
 public:
-  static vtkHairScalpPicker* New();
-  vtkTypeMacro(vtkHairScalpPicker, vtkObject)
-  void PrintSelf(ostream& os, vtkIndent indent) override;
+    static vtkHairScalpPicker* New();
+    vtkTypeMacro(vtkHairScalpPicker, vtkObject) void PrintSelf(ostream& os,
+                                                               vtkIndent indent) override;
 
-  //! The head the actor shows (cell i = triangle i). Not owned; must outlive the picker (or be
-  //! replaced with SetHead before it dies).
-  void SetHead(const hair::Head* head);
-  //! Weak references: a destroyed actor or renderer makes every pick miss.
-  void SetHeadActor(vtkActor* actor);
-  void SetRenderer(vtkRenderer* renderer);
+    //! The head the actor shows (cell i = triangle i). Not owned; must outlive the picker (or be
+    //! replaced with SetHead before it dies).
+    void SetHead(const hair::Head* head);
+    //! Weak references: a destroyed actor or renderer makes every pick miss.
+    void SetHeadActor(vtkActor* actor);
+    void SetRenderer(vtkRenderer* renderer);
 
-  //! The scalp triangle under the display position, and the picked world point.
-  struct Hit
-  {
-    std::uint32_t triangle;
-    glm::dvec3 position;
-  };
-  std::optional<Hit> Pick(double displayX, double displayY);
+    //! The scalp triangle under the display position, and the picked world point.
+    struct Hit
+    {
+        std::uint32_t triangle;
+        glm::dvec3 position;
+    };
+    std::optional<Hit> Pick(double displayX, double displayY);
 
-  //! Any triangle of the head under the display position (scalp or not), for tools that need
-  //! to know what was clicked on the face too.
-  std::optional<Hit> PickAnyTriangle(double displayX, double displayY);
+    //! Any triangle of the head under the display position (scalp or not), for tools that need
+    //! to know what was clicked on the face too.
+    std::optional<Hit> PickAnyTriangle(double displayX, double displayY);
 
-  //! Scalp triangles whose centroid lies within `radius` (head units, inclusive) of the picked
-  //! point: the brush. Sorted ascending. Empty when the pick misses the scalp.
-  std::vector<std::uint32_t> PickBrush(double displayX, double displayY, double radius);
+    //! Scalp triangles whose centroid lies within `radius` (head units, inclusive) of the picked
+    //! point: the brush. Sorted ascending. Empty when the pick misses the scalp.
+    std::vector<std::uint32_t> PickBrush(double displayX, double displayY, double radius);
 
-  //! The brush around a known world point (no picking): scalp triangles whose centroid is within
-  //! `radius` of `centre`, sorted ascending.
-  std::vector<std::uint32_t> ScalpTrianglesWithin(const glm::dvec3& centre, double radius) const;
+    //! The brush around a known world point (no picking): scalp triangles whose centroid is within
+    //! `radius` of `centre`, sorted ascending.
+    std::vector<std::uint32_t> ScalpTrianglesWithin(const glm::dvec3& centre, double radius) const;
 
 protected:
-  vtkHairScalpPicker();
-  ~vtkHairScalpPicker() override;
+    vtkHairScalpPicker();
+    ~vtkHairScalpPicker() override;
 
 private:
-  vtkHairScalpPicker(const vtkHairScalpPicker&) = delete;
-  void operator=(const vtkHairScalpPicker&) = delete;
-  void UpdateLocator(vtkDataSet* data);
+    vtkHairScalpPicker(const vtkHairScalpPicker&) = delete;
+    void operator=(const vtkHairScalpPicker&) = delete;
+    void UpdateLocator(vtkDataSet* data);
 
-  const hair::Head* Head = nullptr;
-  vtkWeakPointer<vtkActor> HeadActor;
-  vtkWeakPointer<vtkRenderer> Renderer;
-  vtkSmartPointer<vtkCellPicker> CellPicker;
-  vtkSmartPointer<vtkStaticCellLocator> Locator;
-  vtkMTimeType LocatorBuildTime = 0;
+    const hair::Head* Head = nullptr;
+    vtkWeakPointer<vtkActor> HeadActor;
+    vtkWeakPointer<vtkRenderer> Renderer;
+    vtkSmartPointer<vtkCellPicker> CellPicker;
+    vtkSmartPointer<vtkStaticCellLocator> Locator;
+    vtkMTimeType LocatorBuildTime = 0;
 };

@@ -19,10 +19,10 @@
 
 namespace {
 
-using apptest::scalpTriangles;
-using apptest::sharedDefaultHead;
 using apptest::deadPid;
 using apptest::leaveAsCrashed;
+using apptest::scalpTriangles;
+using apptest::sharedDefaultHead;
 
 } // namespace
 
@@ -130,7 +130,8 @@ private slots:
         // Restoring: the document as it was at the crash, unsaved, under its own file name.
         StyleSession restored;
         QSignalSpy dirty(&restored, &StyleSession::dirtyChanged);
-        restored.adoptRecovered(StyleSession::loadStyle(found[0].styleFile, {}, 1.0), found[0].originalPath);
+        restored.adoptRecovered(StyleSession::loadStyle(found[0].styleFile, {}, 1.0),
+                                found[0].originalPath);
         hair::StyleDocument doc = restored.document();
         doc.head.path = atCrash.head.path;
         QVERIFY(doc == atCrash);
@@ -157,7 +158,8 @@ private slots:
         const hair::StyleDocument before = session_->document();
         QVERIFY(!autosave.flush());
         QCOMPARE(failed.count(), 1);
-        QVERIFY2(failed[0][0].toString().contains("Autosave failed"), qPrintable(failed[0][0].toString()));
+        QVERIFY2(failed[0][0].toString().contains("Autosave failed"),
+                 qPrintable(failed[0][0].toString()));
         QVERIFY(session_->document() == before);
         QVERIFY(session_->isDirty());
         QCOMPARE(session_->undoStack()->count(), 1);

@@ -32,8 +32,7 @@ struct SessionState
     explicit SessionState(StyleSession& s)
         : doc(s.document()), path(s.filePath()), head(s.sharedHead()),
           strands(s.totalStrandCount()), undoCount(s.undoStack()->count()), dirty(s.isDirty())
-    {
-    }
+    {}
     bool operator==(const SessionState& o) const
     {
         return doc == o.doc && path == o.path && head == o.head && strands == o.strands &&
@@ -43,7 +42,8 @@ struct SessionState
 
 // The message of the hair::HairError `f` throws; nullopt when it throws nothing. Any other
 // exception escapes and fails the test.
-template <class F> std::optional<std::string> hairErrorOf(F&& f)
+template <class F>
+std::optional<std::string> hairErrorOf(F&& f)
 {
     try
     {
@@ -87,8 +87,9 @@ private slots:
         const QString path = catalogueDir + "/" + file;
         const SessionState before(*session_);
         QSignalSpy resets(session_.get(), &StyleSession::documentReset);
-        const std::optional<std::string> error = hairErrorOf(
-            [&] { session_->importHead(path, hair::LengthUnit{"cm", 1.0}); });
+        const std::optional<std::string> error = hairErrorOf([&] {
+            session_->importHead(path, hair::LengthUnit{"cm", 1.0});
+        });
         if (ok)
         {
             QVERIFY2(!error, error ? error->c_str() : "");

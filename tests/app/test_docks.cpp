@@ -24,7 +24,8 @@ namespace {
 using apptest::scalpTriangles;
 using apptest::sharedDefaultHead;
 
-template <class T> T* child(QWidget* parent, const char* name)
+template <class T>
+T* child(QWidget* parent, const char* name)
 {
     T* w = parent->findChild<T*>(QString::fromLatin1(name));
     if (!w)

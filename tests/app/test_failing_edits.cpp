@@ -54,9 +54,10 @@ private slots:
         StyleSession& s = *session_;
         const std::uint32_t a = *s.createWisp(scalpTriangles(0, 6));
         QVERIFY(s.setStyleSeed(5));
-        s.setLongWorkRunner([](const QString&, bool, const std::function<void(const StyleSession::Progress&)>&) {
-            return false;
-        });
+        s.setLongWorkRunner(
+            [](const QString&, bool, const std::function<void(const StyleSession::Progress&)>&) {
+                return false;
+            });
         s.undoStack()->undo();
         QCOMPARE(s.document().seed, std::uint64_t{1});
         QCOMPARE(s.undoStack()->index(), 1);

@@ -249,7 +249,8 @@ public:
         {
             name = "set wisp colour";
             const std::uint32_t id = wisp(expectRefused);
-            std::array<float, 3> c{float(uniform(0, 1)), float(uniform(0, 1)), float(uniform(0, 1))};
+            std::array<float, 3> c{float(uniform(0, 1)), float(uniform(0, 1)),
+                                   float(uniform(0, 1))};
             if (chance(0.1))
             {
                 c[static_cast<std::size_t>(pick(0, 2))] = chance(0.5) ? -0.5f : 1.5f;
@@ -298,7 +299,10 @@ public:
     bool chance(double p) { return uniform(0.0, 1.0) < p; }
 
 private:
-    double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng_); }
+    double uniform(double lo, double hi)
+    {
+        return std::uniform_real_distribution<double>(lo, hi)(rng_);
+    }
     glm::dvec3 offset(double r) { return {uniform(-r, r), uniform(-r, r), uniform(-r, r)}; }
     hair::StylingAxis axis() { return static_cast<hair::StylingAxis>(pick(0, 2)); }
     std::size_t index(const hair::Wisp&, std::size_t lo, std::size_t hi)
@@ -327,15 +331,22 @@ private:
         std::vector<std::uint32_t> tris;
         const int n = pick(1, 3);
         for (int i = 0; i < n; ++i)
-            tris.push_back(scalp_[static_cast<std::size_t>(pick(0, static_cast<int>(scalp_.size()) - 1))]);
+            tris.push_back(
+                scalp_[static_cast<std::size_t>(pick(0, static_cast<int>(scalp_.size()) - 1))]);
         if (chance(0.05))
         {
             expectRefused = true;
             switch (pick(0, 2))
             {
-            case 0: tris.clear(); break;
-            case 1: tris.push_back(offScalp_); break;
-            default: tris.push_back(static_cast<std::uint32_t>(s_.head().mesh().triangle_count() + 5)); break;
+            case 0:
+                tris.clear();
+                break;
+            case 1:
+                tris.push_back(offScalp_);
+                break;
+            default:
+                tris.push_back(static_cast<std::uint32_t>(s_.head().mesh().triangle_count() + 5));
+                break;
             }
         }
         return tris;
@@ -351,20 +362,35 @@ private:
         p.offset_growth = uniform(0.0, 0.1);
         p.shape_variation = chance(0.3) ? uniform(0.0, 0.05) : 0.0;
         p.samples_per_segment = pick(1, 4);
-        p.parameterization = chance(0.5) ? hair::Parameterization::Uniform : hair::Parameterization::Centripetal;
+        p.parameterization =
+            chance(0.5) ? hair::Parameterization::Uniform : hair::Parameterization::Centripetal;
         p.root_sampling = chance(0.2) ? hair::RootSampling::BlueNoise : hair::RootSampling::Uniform;
         if (chance(0.1))
         {
             expectRefused = true;
             switch (pick(0, 6))
             {
-            case 6: p.parameterization = static_cast<hair::Parameterization>(7); break;
-            case 0: p.density = chance(0.5) ? -1.0 : 2001.0; break;
-            case 1: p.density = std::numeric_limits<double>::quiet_NaN(); break;
-            case 2: p.length_sd = 1.5; break;
-            case 3: p.samples_per_segment = chance(0.5) ? 0 : 65; break;
-            case 4: p.max_offset = -0.1; break;
-            default: p.max_offset = std::numeric_limits<double>::infinity(); break;
+            case 6:
+                p.parameterization = static_cast<hair::Parameterization>(7);
+                break;
+            case 0:
+                p.density = chance(0.5) ? -1.0 : 2001.0;
+                break;
+            case 1:
+                p.density = std::numeric_limits<double>::quiet_NaN();
+                break;
+            case 2:
+                p.length_sd = 1.5;
+                break;
+            case 3:
+                p.samples_per_segment = chance(0.5) ? 0 : 65;
+                break;
+            case 4:
+                p.max_offset = -0.1;
+                break;
+            default:
+                p.max_offset = std::numeric_limits<double>::infinity();
+                break;
             }
         }
         return p;
@@ -472,7 +498,9 @@ private slots:
             return index >= 0 && static_cast<std::size_t>(index) < docs.size() &&
                    s.document() == docs[static_cast<std::size_t>(index)];
         };
-        const auto at = [](int index) { return qPrintable(QStringLiteral("undo index %1").arg(index)); };
+        const auto at = [](int index) {
+            return qPrintable(QStringLiteral("undo index %1").arg(index));
+        };
 
         for (int step = 1; step <= steps; ++step)
         {
@@ -499,11 +527,16 @@ private slots:
             }
             else if (!ok)
             {
-                QVERIFY2(s.document() == before, qPrintable(QStringLiteral("step %1 (%2)").arg(step).arg(name.c_str())));
-                QVERIFY2(StackState::of(stack) == stackBefore, qPrintable(QStringLiteral("step %1 (%2)").arg(step).arg(name.c_str())));
+                QVERIFY2(s.document() == before,
+                         qPrintable(QStringLiteral("step %1 (%2)").arg(step).arg(name.c_str())));
+                QVERIFY2(StackState::of(stack) == stackBefore,
+                         qPrintable(QStringLiteral("step %1 (%2)").arg(step).arg(name.c_str())));
             }
             else
-                QVERIFY2(!expectRefused, qPrintable(QStringLiteral("step %1: %2 should have been refused").arg(step).arg(name.c_str())));
+                QVERIFY2(!expectRefused,
+                         qPrintable(QStringLiteral("step %1: %2 should have been refused")
+                                        .arg(step)
+                                        .arg(name.c_str())));
             auto& [accepted, refused] = counts[name];
             ++(ok ? accepted : refused);
             // A push drops the redo side: the recorded documents follow the stack.
@@ -518,7 +551,8 @@ private slots:
                 QVERIFY(s.document() == current); // the head path needed no rewriting
                 StyleSession reopened;
                 reopened.openStyle(path);
-                QVERIFY2(reopened.document() == s.document(), qPrintable(QStringLiteral("step %1").arg(step)));
+                QVERIFY2(reopened.document() == s.document(),
+                         qPrintable(QStringLiteral("step %1").arg(step)));
                 for (const hair::Wisp& w : s.document().wisps)
                     QVERIFY2(sameBytes(reopened.strands(w.id), s.strands(w.id)),
                              qPrintable(QStringLiteral("step %1, wisp %2").arg(step).arg(w.id)));
@@ -536,7 +570,8 @@ private slots:
         {
             hair::HairStrands fresh;
             hair::generate_wisp(final, w.id, s.head(), fresh);
-            QVERIFY2(sameBytes(s.strands(w.id), fresh), qPrintable(QStringLiteral("wisp %1").arg(w.id)));
+            QVERIFY2(sameBytes(s.strands(w.id), fresh),
+                     qPrintable(QStringLiteral("wisp %1").arg(w.id)));
         }
 
         // The whole history back, then forward: the recorded document at every index, the
@@ -566,7 +601,8 @@ private slots:
         }
         QVERIFY(s.document() == final);
         for (const auto& [id, strands] : finalStrands)
-            QVERIFY2(sameBytes(s.strands(id), strands), qPrintable(QStringLiteral("wisp %1").arg(id)));
+            QVERIFY2(sameBytes(s.strands(id), strands),
+                     qPrintable(QStringLiteral("wisp %1").arg(id)));
 
         QString summary;
         int accepted = 0, refused = 0;

@@ -119,7 +119,9 @@ ImageDiff compareImages(const QImage& actual, const QImage& expected, int pixelT
 //! Signed distance of `p` from the edges of a 2D triangle, positive inside: the smallest one.
 double insideMargin(const glm::dvec2& p, const glm::dvec2 v[3])
 {
-    const auto cross = [](const glm::dvec2& a, const glm::dvec2& b) { return a.x * b.y - a.y * b.x; };
+    const auto cross = [](const glm::dvec2& a, const glm::dvec2& b) {
+        return a.x * b.y - a.y * b.x;
+    };
     const double orientation = cross(v[1] - v[0], v[2] - v[0]) > 0 ? 1.0 : -1.0;
     double margin = 1e300;
     for (int i = 0; i < 3; ++i)
@@ -175,9 +177,12 @@ private:
         vtkActorCollection* actors = renderer()->GetActors();
         actors->InitTraversal();
         while (vtkActor* a = actors->GetNextActor())
-            if (auto* data = vtkPolyData::SafeDownCast(a->GetMapper() ? a->GetMapper()->GetInput() : nullptr))
-                if (static_cast<std::size_t>(data->GetNumberOfPolys()) == head().mesh().triangle_count() &&
-                    static_cast<std::size_t>(data->GetNumberOfCells()) == head().mesh().triangle_count())
+            if (auto* data = vtkPolyData::SafeDownCast(a->GetMapper() ? a->GetMapper()->GetInput()
+                                                                      : nullptr))
+                if (static_cast<std::size_t>(data->GetNumberOfPolys()) ==
+                        head().mesh().triangle_count() &&
+                    static_cast<std::size_t>(data->GetNumberOfCells()) ==
+                        head().mesh().triangle_count())
                     return a;
         return nullptr;
     }
@@ -185,8 +190,8 @@ private:
     //! The scalp triangle nearest `target` (by centroid) that a click can hit for sure: facing
     //! the camera, the Qt pixel nearest its projected centroid at least 1.5 display pixels inside
     //! its projection, and a scalp picker on the view's head actor returns it at that pixel.
-    std::optional<std::pair<std::uint32_t, QPoint>> clickableTriangle(const glm::dvec3& target,
-                                                                      const std::set<std::uint32_t>& avoid)
+    std::optional<std::pair<std::uint32_t, QPoint>>
+    clickableTriangle(const glm::dvec3& target, const std::set<std::uint32_t>& avoid)
     {
         view()->render();
         auto picker = vtkSmartPointer<vtkHairScalpPicker>::New();
@@ -244,7 +249,8 @@ private:
 
     //! Drags the handle of the selected control point `pixels` display pixels along the screen
     //! image of `axis`; returns the control point's displacement.
-    glm::dvec3 dragSelectedPoint(std::uint32_t wisp, std::size_t index, const glm::dvec3& axis, double pixels)
+    glm::dvec3 dragSelectedPoint(std::uint32_t wisp, std::size_t index, const glm::dvec3& axis,
+                                 double pixels)
     {
         view()->render();
         const glm::dvec3 start = session_->wisp(wisp)->control_points[index].position;
@@ -268,7 +274,8 @@ private:
     {
         QImage shot = view()->grabImage().convertToFormat(QImage::Format_RGB888);
         QCOMPARE(shot.size(), QSize(kShotWidth, kShotHeight));
-        const QString baseline = QDir(QStringLiteral(HAIR_APP_BASELINE_DIR)).filePath(name + ".png");
+        const QString baseline =
+            QDir(QStringLiteral(HAIR_APP_BASELINE_DIR)).filePath(name + ".png");
         if (qEnvironmentVariableIntValue("HAIR_UPDATE_BASELINES") == 1)
         {
             QDir().mkpath(QFileInfo(baseline).absolutePath());
@@ -310,7 +317,8 @@ private:
     void setShotSize()
     {
         view()->setFixedSize(kShotWidth, kShotHeight);
-        QTRY_COMPARE(vtkWidget()->renderWindow()->GetSize()[0], static_cast<int>(kShotWidth * dpr()));
+        QTRY_COMPARE(vtkWidget()->renderWindow()->GetSize()[0],
+                     static_cast<int>(kShotWidth * dpr()));
         QTest::qWait(50);
     }
 
@@ -348,10 +356,7 @@ private slots:
         view()->setCameraView(HairView::CameraView::Top);
     }
 
-    void cleanup()
-    {
-        QVERIFY2(dialogs_.isEmpty(), qPrintable(dialogs_.join("\n")));
-    }
+    void cleanup() { QVERIFY2(dialogs_.isEmpty(), qPrintable(dialogs_.join("\n"))); }
 
     void cleanupTestCase()
     {
@@ -407,7 +412,7 @@ private slots:
 
         const std::vector<std::uint32_t> painted = view()->selectedTriangles();
         const std::set<std::uint32_t> unique(painted.begin(), painted.end());
-        QCOMPARE(unique.size(), painted.size()); // each triangle once
+        QCOMPARE(unique.size(), painted.size());                            // each triangle once
         QVERIFY(std::equal(before.begin(), before.end(), painted.begin())); // added after
         QVERIFY(unique.count(start->first) && unique.count(end->first));
         const std::vector<std::uint32_t>& scalp = head().scalp_triangles();
@@ -499,7 +504,8 @@ private slots:
               axis == hair::StylingAxis::Normal ? "normal" : "cross", moved, best, offAxis,
               offAxis / moved);
         QVERIFY2(moved > 20.0 / best, qPrintable(QString("moved only %1").arg(moved)));
-        QVERIFY2(offAxis <= 1e-9 * moved, qPrintable(QString("off-axis %1 of %2").arg(offAxis).arg(moved)));
+        QVERIFY2(offAxis <= 1e-9 * moved,
+                 qPrintable(QString("off-axis %1 of %2").arg(offAxis).arg(moved)));
         QVERIFY(glm::dot(d, dir) > 0); // towards where the mouse went
         QCOMPARE(undo()->count(), steps + 1);
         QCOMPARE(undo()->undoText(), QString("Move Control Point"));
@@ -512,7 +518,8 @@ private slots:
         const glm::dvec3 d2 = dragSelectedPoint(wispA_, tip, -dir2, 20.0);
         const double offAxis2 = glm::length(d2 - glm::dot(d2, dir2) * dir2);
         QVERIFY(glm::length(d2) > 0);
-        QVERIFY2(offAxis2 <= 1e-9 * glm::length(d2), qPrintable(QString("off-axis %1").arg(offAxis2)));
+        QVERIFY2(offAxis2 <= 1e-9 * glm::length(d2),
+                 qPrintable(QString("off-axis %1").arg(offAxis2)));
         QCOMPARE(undo()->count(), steps + 2);
         QCOMPARE(undo()->undoText(), QString("Move Control Point"));
         view()->setCameraView(HairView::CameraView::Top);
@@ -535,8 +542,8 @@ private slots:
         double o[3];
         axes->GetOrigin(o);
         const glm::dvec3 origin(o[0], o[1], o[2]);
-        const glm::dvec2 d = toDisplay(origin + axes->GetLength() * axes->GetFrame().axis(axis)) -
-                             toDisplay(origin);
+        const glm::dvec2 d =
+            toDisplay(origin + axes->GetLength() * axes->GetFrame().axis(axis)) - toDisplay(origin);
         return std::atan2(d.y, d.x);
     }
 
@@ -551,7 +558,8 @@ private slots:
         axes->GetOrigin(o);
         const hair::StylingFrame& f = axes->GetFrame();
         // Or, with `along`, straight down that arrow (the other two then lie in the screen plane).
-        const glm::dvec3 sight = along ? f.axis(*along) : glm::normalize(f.axes[0] + f.axes[1] + f.axes[2]);
+        const glm::dvec3 sight =
+            along ? f.axis(*along) : glm::normalize(f.axes[0] + f.axes[1] + f.axes[2]);
         const glm::dvec3 up = f.axes[along && *along == hair::StylingAxis::Normal ? 0 : 1];
         const glm::dvec3 eye = glm::dvec3(o[0], o[1], o[2]) + 12.0 * axes->GetLength() * sight;
         vtkCamera* camera = renderer()->GetActiveCamera();
@@ -581,7 +589,8 @@ private slots:
                 continue; // seen end-on
             QVERIFY(view()->activeAxis() != axis);
             int activated = 0;
-            const auto counter = connect(view(), &HairView::activeAxisChanged, this, [&] { ++activated; });
+            const auto counter =
+                connect(view(), &HairView::activeAxisChanged, this, [&] { ++activated; });
             click(at);
             disconnect(counter);
             QCOMPARE(int(view()->activeAxis()), int(axis));
@@ -623,7 +632,8 @@ private slots:
         for (int s = 1; s <= 8; ++s)
         {
             const double a = sweep * s / 8;
-            const glm::dvec2 r(arm.x * std::cos(a) - arm.y * std::sin(a), arm.x * std::sin(a) + arm.y * std::cos(a));
+            const glm::dvec2 r(arm.x * std::cos(a) - arm.y * std::sin(a),
+                               arm.x * std::sin(a) + arm.y * std::cos(a));
             last = toQt(centre + r);
             dragMove(last);
         }
@@ -643,15 +653,17 @@ private slots:
         view()->render();
         double turned = screenAngle(red) - angleBefore;
         turned = std::remainder(turned, 2 * M_PI);
-        qInfo("red arrow turned %.2f degrees on screen for a %.0f degree sweep", turned * 180 / M_PI,
-              sweep * 180 / M_PI);
+        qInfo("red arrow turned %.2f degrees on screen for a %.0f degree sweep",
+              turned * 180 / M_PI, sweep * 180 / M_PI);
         QVERIFY2(std::abs(turned - sweep) < 3.0 * M_PI / 180.0,
                  qPrintable(QString("turned %1 degrees").arg(turned * 180 / M_PI)));
         const glm::dquat qStart = start.find_wisp(wispA_)->control_points[tip].frame_rotation;
         const double turnedInFrame =
-            2.0 * std::acos(std::min(1.0, std::abs(glm::dot(qStart, w.control_points[tip].frame_rotation))));
-        QVERIFY2(std::abs(turnedInFrame - sweep) < 3.0 * M_PI / 180.0,
-                 qPrintable(QString("the frame turned %1 degrees").arg(turnedInFrame * 180 / M_PI)));
+            2.0 * std::acos(std::min(
+                      1.0, std::abs(glm::dot(qStart, w.control_points[tip].frame_rotation))));
+        QVERIFY2(
+            std::abs(turnedInFrame - sweep) < 3.0 * M_PI / 180.0,
+            qPrintable(QString("the frame turned %1 degrees").arg(turnedInFrame * 180 / M_PI)));
 
         // With Shift the turn snaps to 15 degree steps: 22 degrees of sweep give 15 or 30.
         const glm::dquat q0 = w.control_points[tip].frame_rotation;
@@ -660,15 +672,17 @@ private slots:
         const glm::dvec2 arm2 = toVtk(press2) - centre2;
         QTest::mousePress(vtkWidget(), Qt::LeftButton, Qt::NoModifier, press2);
         const double a2 = 22.0 * M_PI / 180.0;
-        const QPoint end2 = toQt(centre2 + glm::dvec2(arm2.x * std::cos(a2) - arm2.y * std::sin(a2),
-                                                      arm2.x * std::sin(a2) + arm2.y * std::cos(a2)));
+        const QPoint end2 =
+            toQt(centre2 + glm::dvec2(arm2.x * std::cos(a2) - arm2.y * std::sin(a2),
+                                      arm2.x * std::sin(a2) + arm2.y * std::cos(a2)));
         dragMove(end2, Qt::ShiftModifier);
         QTest::mouseRelease(vtkWidget(), Qt::LeftButton, Qt::ShiftModifier, end2);
         QCOMPARE(undo()->count(), steps + 2);
         const glm::dquat q1 = session_->wisp(wispA_)->control_points[tip].frame_rotation;
         const double step = 2.0 * std::acos(std::min(1.0, std::abs(glm::dot(q0, q1))));
         qInfo("shift-drag turned %.6f degrees", step * 180 / M_PI);
-        QVERIFY2(std::abs(step - 15.0 * M_PI / 180.0) < 1e-9 || std::abs(step - 30.0 * M_PI / 180.0) < 1e-9,
+        QVERIFY2(std::abs(step - 15.0 * M_PI / 180.0) < 1e-9 ||
+                     std::abs(step - 30.0 * M_PI / 180.0) < 1e-9,
                  qPrintable(QString("turned %1 degrees").arg(step * 180 / M_PI)));
 
         // Two undo steps give the frame back exactly.
@@ -688,7 +702,8 @@ private slots:
         view()->selectControlPoint(tip);
         view()->setCameraView(HairView::CameraView::Side);
         vtkCamera* camera = renderer()->GetActiveCamera();
-        const glm::dvec3 directionBefore(camera->GetDirectionOfProjection()[0], camera->GetDirectionOfProjection()[1],
+        const glm::dvec3 directionBefore(camera->GetDirectionOfProjection()[0],
+                                         camera->GetDirectionOfProjection()[1],
                                          camera->GetDirectionOfProjection()[2]);
         const double distanceBefore = camera->GetDistance();
         action("actionFrameSelected")->trigger();
@@ -697,14 +712,18 @@ private slots:
         QVERIFY(glm::length(glm::dvec3(f[0], f[1], f[2]) - p) < 1e-9);
         const double* d = camera->GetDirectionOfProjection();
         QVERIFY(glm::length(glm::dvec3(d[0], d[1], d[2]) - directionBefore) < 1e-9);
-        qInfo("frame selected: camera distance %.2f -> %.2f cm", distanceBefore, camera->GetDistance());
+        qInfo("frame selected: camera distance %.2f -> %.2f cm", distanceBefore,
+              camera->GetDistance());
         QVERIFY(camera->GetDistance() < 0.5 * distanceBefore);
         // The point is in the middle of the view, and its arrows are long on screen.
         const glm::dvec2 at = toDisplay(p);
         const int* size = vtkWidget()->renderWindow()->GetSize();
         QVERIFY(std::abs(at.x - 0.5 * size[0]) < 2.0 && std::abs(at.y - 0.5 * size[1]) < 2.0);
-        QVERIFY((onArrow(hair::StylingAxis::Tangent, 1.0) - onArrow(hair::StylingAxis::Tangent, 0.0)).manhattanLength() > 40 ||
-                (onArrow(hair::StylingAxis::Normal, 1.0) - onArrow(hair::StylingAxis::Normal, 0.0)).manhattanLength() > 40);
+        QVERIFY(
+            (onArrow(hair::StylingAxis::Tangent, 1.0) - onArrow(hair::StylingAxis::Tangent, 0.0))
+                    .manhattanLength() > 40 ||
+            (onArrow(hair::StylingAxis::Normal, 1.0) - onArrow(hair::StylingAxis::Normal, 0.0))
+                    .manhattanLength() > 40);
         // Nothing selected: nothing to frame, the camera stays.
         view()->selectWisp(std::nullopt);
         view()->setSelectedTriangles({});
@@ -730,7 +749,8 @@ private slots:
         used_.insert(fourth->first);
         click(third->second);
         click(fourth->second, Qt::ShiftModifier);
-        QCOMPARE(view()->selectedTriangles(), (std::vector<std::uint32_t>{third->first, fourth->first}));
+        QCOMPARE(view()->selectedTriangles(),
+                 (std::vector<std::uint32_t>{third->first, fourth->first}));
         action("actionCreateWisp")->trigger();
         QCOMPARE(session_->document().wisps.size(), std::size_t{2});
         wispB_ = session_->document().wisps[1].id;
@@ -790,10 +810,11 @@ private slots:
         action("actionDeleteWisp")->trigger();
         QVERIFY(session_->wisp(mirrored_) == nullptr);
         QCOMPARE(session_->document().wisps.size(), std::size_t{2});
-        QVERIFY2(!view()->selectedWisp(), qPrintable(QString("wisp %1 selected after the delete (A %2, B %3)")
-                                                          .arg(view()->selectedWisp().value_or(999))
-                                                          .arg(wispA_)
-                                                          .arg(wispB_)));
+        QVERIFY2(!view()->selectedWisp(),
+                 qPrintable(QString("wisp %1 selected after the delete (A %2, B %3)")
+                                .arg(view()->selectedWisp().value_or(999))
+                                .arg(wispA_)
+                                .arg(wispB_)));
         QCOMPARE(undo()->undoText(), QString("Delete Wisp"));
         // Nothing is selected, so a second Delete deletes nothing.
         QVERIFY(!action("actionDeleteWisp")->isEnabled());
@@ -842,7 +863,8 @@ private slots:
         QVERIFY(reopened.document() == session_->document());
         QCOMPARE(reopened.totalStrandCount(), session_->totalStrandCount());
         // A failed save says so and leaves the document open, unsaved, under its own name.
-        QVERIFY(session_->renameWisp(session_->document().wisps[0].id, "renamed before a failed save"));
+        QVERIFY(
+            session_->renameWisp(session_->document().wisps[0].id, "renamed before a failed save"));
         QVERIFY(window_->windowHandle()->title().contains('*'));
         QVERIFY(!window_->saveTo(tmp_->filePath("no/such/folder/styled.json")));
         QCOMPARE(dialogs_.size(), 1);
@@ -866,7 +888,8 @@ private slots:
             if (file.readLine().startsWith("l "))
                 ++lines;
         QCOMPARE(lines, session_->totalStrandCount());
-        QVERIFY(!window_->exportHairTo(tmp_->filePath("no/such/folder/x.obj"))); // reported, not thrown
+        QVERIFY(
+            !window_->exportHairTo(tmp_->filePath("no/such/folder/x.obj"))); // reported, not thrown
         QVERIFY(!dialogs_.isEmpty());
         dialogs_.clear();
     }
@@ -898,8 +921,9 @@ private slots:
         QCOMPARE(made.triangles, std::vector<std::uint32_t>{t->first});
         QCOMPARE(made.control_points.size(), a.control_points.size());
         for (std::size_t i = 0; i < a.control_points.size(); ++i)
-            QVERIFY(glm::length((made.control_points[i].position - made.control_points[0].position) -
-                                (a.control_points[i].position - a.control_points[0].position)) < 1e-12);
+            QVERIFY(
+                glm::length((made.control_points[i].position - made.control_points[0].position) -
+                            (a.control_points[i].position - a.control_points[0].position)) < 1e-12);
         QCOMPARE(view()->selectedWisp(), std::optional<std::uint32_t>(made.id));
 
         // On the selected wisp: the mirrored key strand of the clicked one.
@@ -910,7 +934,8 @@ private slots:
         for (std::size_t i = 0; i < a.control_points.size(); ++i)
         {
             const glm::dvec3 ra = a.control_points[i].position - a.control_points[0].position;
-            const glm::dvec3 rm = mirrored.control_points[i].position - mirrored.control_points[0].position;
+            const glm::dvec3 rm =
+                mirrored.control_points[i].position - mirrored.control_points[0].position;
             QVERIFY(glm::length(rm - glm::dvec3(-ra.x, ra.y, ra.z)) < 1e-12);
         }
 
@@ -931,8 +956,11 @@ private slots:
     void openingADenseStyleShowsProgressAndCancelKeepsTheOpenStyle()
     {
         // The demo style at the highest density (about 1.2 million strands): seconds of work.
-        hair::StyleDocument dense = hair::load_style(StyleSession::defaultStylePath().toStdString());
-        dense.head.path = QFileInfo(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj")).absoluteFilePath().toStdString();
+        hair::StyleDocument dense =
+            hair::load_style(StyleSession::defaultStylePath().toStdString());
+        dense.head.path = QFileInfo(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj"))
+                              .absoluteFilePath()
+                              .toStdString();
         for (hair::Wisp& w : dense.wisps)
             w.params.density = 2000.0;
         const QString path = tmp_->filePath("dense.json");
@@ -1019,7 +1047,8 @@ private slots:
             QVERIFY(autosave.flush());
             atCrash = crashed.document();
             QVERIFY(QDir().mkpath(window_->autosave()->directory()));
-            apptest::leaveAsCrashed(autosave.recoveryFile(), window_->autosave()->directory(), apptest::deadPid());
+            apptest::leaveAsCrashed(autosave.recoveryFile(), window_->autosave()->directory(),
+                                    apptest::deadPid());
         }
         QCOMPARE(Autosave::orphans(window_->autosave()->directory()).size(), std::size_t{1});
 
@@ -1033,7 +1062,8 @@ private slots:
                 return;
             prompt = box->text();
             // What the user sees, for a person to look at (next to the test binary).
-            box->grab().save(QDir(QCoreApplication::applicationDirPath()).filePath("recovery_prompt.png"));
+            box->grab().save(
+                QDir(QCoreApplication::applicationDirPath()).filePath("recovery_prompt.png"));
             for (QAbstractButton* b : box->buttons())
                 if (b->text() == "Restore")
                     b->click();
@@ -1053,7 +1083,8 @@ private slots:
         QVERIFY(window_->windowHandle()->title().contains('*'));
         // The old recovery is gone once this window holds its own.
         QVERIFY(QFileInfo::exists(window_->autosave()->recoveryFile()));
-        QVERIFY(Autosave::orphans(window_->autosave()->directory()).size() <= 1); // only our own file
+        QVERIFY(Autosave::orphans(window_->autosave()->directory()).size() <=
+                1); // only our own file
         for (const auto& r : Autosave::orphans(window_->autosave()->directory()))
             QCOMPARE(r.styleFile, window_->autosave()->recoveryFile());
         // Saving writes it back to its file and removes the recovery.
@@ -1069,16 +1100,19 @@ private slots:
         QTemporaryDir dir;
         const QString head = dir.filePath("head.obj");
         QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj"), head));
-        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.scalp.txt"), dir.filePath("head.scalp.txt")));
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.scalp.txt"),
+                            dir.filePath("head.scalp.txt")));
         StyleSession maker;
-        maker.newStyle(std::make_shared<hair::Head>(hair::Head::load(head.toStdString(), hair::LengthUnit{"cm", 1.0})));
+        maker.newStyle(std::make_shared<hair::Head>(
+            hair::Head::load(head.toStdString(), hair::LengthUnit{"cm", 1.0})));
         QVERIFY(maker.createWisp({head_scalp(3), head_scalp(4)}));
         const QString style = dir.filePath("moved_head.json");
         maker.saveStyle(style);
         QVERIFY(QDir().mkpath(dir.filePath("new_place")));
         const QString moved = dir.filePath("new_place/head.obj");
         QVERIFY(QFile::rename(head, moved));
-        QVERIFY(QFile::rename(dir.filePath("head.scalp.txt"), dir.filePath("new_place/head.scalp.txt")));
+        QVERIFY(QFile::rename(dir.filePath("head.scalp.txt"),
+                              dir.filePath("new_place/head.scalp.txt")));
 
         // The prompt, then the file dialog: point it at the new place.
         dialogCloser_.stop();
@@ -1088,10 +1122,12 @@ private slots:
         QTimer answer;
         connect(&answer, &QTimer::timeout, this, [&] {
             QWidget* modal = QApplication::activeModalWidget();
-            if (auto* box = qobject_cast<QMessageBox*>(modal); box && box->objectName() == "headPrompt")
+            if (auto* box = qobject_cast<QMessageBox*>(modal);
+                box && box->objectName() == "headPrompt")
             {
                 prompt = box->text();
-                box->grab().save(QDir(QCoreApplication::applicationDirPath()).filePath("head_prompt.png"));
+                box->grab().save(
+                    QDir(QCoreApplication::applicationDirPath()).filePath("head_prompt.png"));
                 for (QAbstractButton* b : box->buttons())
                     if (b->text() == "Locate Head...")
                         b->click();
@@ -1117,10 +1153,12 @@ private slots:
         QVERIFY2(unexpected.isEmpty(), qPrintable(unexpected.join("\n")));
         QVERIFY(opened);
         QVERIFY(dialogSeen);
-        QVERIFY2(prompt.contains("moved_head.json") && prompt.contains("head.obj"), qPrintable(prompt));
+        QVERIFY2(prompt.contains("moved_head.json") && prompt.contains("head.obj"),
+                 qPrintable(prompt));
         QCOMPARE(session_->document().wisps, maker.document().wisps);
-        QCOMPARE(QFileInfo(QString::fromStdString(session_->document().head.path)).canonicalFilePath(),
-                 QFileInfo(moved).canonicalFilePath());
+        QCOMPARE(
+            QFileInfo(QString::fromStdString(session_->document().head.path)).canonicalFilePath(),
+            QFileInfo(moved).canonicalFilePath());
         QVERIFY(session_->isDirty()); // the new head reference is not saved yet
         QVERIFY(window_->saveTo(style));
     }

@@ -204,7 +204,11 @@ private:
             data->GetPoint(p, got);
             for (int c = 0; c < 3; ++c)
                 QVERIFY2(std::abs(got[c] - expected[c]) < 1e-5 * (1.0 + std::abs(expected[c])),
-                         qPrintable(QString("point %1 axis %2: %3, expected %4").arg(p).arg(c).arg(got[c]).arg(expected[c])));
+                         qPrintable(QString("point %1 axis %2: %3, expected %4")
+                                        .arg(p)
+                                        .arg(c)
+                                        .arg(got[c])
+                                        .arg(expected[c])));
         }
     }
 
@@ -235,10 +239,7 @@ private slots:
         QVERIFY(!window_->action("actionRemoveReference")->isEnabled());
     }
 
-    void cleanup()
-    {
-        QVERIFY2(dialogs_.isEmpty(), qPrintable(dialogs_.join("\n")));
-    }
+    void cleanup() { QVERIFY2(dialogs_.isEmpty(), qPrintable(dialogs_.join("\n"))); }
 
     void cleanupTestCase()
     {
@@ -321,8 +322,10 @@ private slots:
         QVERIFY(!window_->importReferenceHair(broken));
         QTRY_COMPARE(dialogs_.size(), 1);
         QVERIFY2(dialogs_.front().contains("broken.hair"), qPrintable(dialogs_.front()));
-        QVERIFY2(dialogs_.front().contains("Could not import the reference hair"), qPrintable(dialogs_.front()));
-        QVERIFY2(dialogs_.front().contains("bytes"), qPrintable(dialogs_.front())); // the size mismatch
+        QVERIFY2(dialogs_.front().contains("Could not import the reference hair"),
+                 qPrintable(dialogs_.front()));
+        QVERIFY2(dialogs_.front().contains("bytes"),
+                 qPrintable(dialogs_.front())); // the size mismatch
         dialogs_.clear();
         QCOMPARE(reference()->path(), good);
         QCOMPARE(reference()->strands(), before);
@@ -348,7 +351,8 @@ private slots:
     void theReferenceScopeShowsLibhairsFigures()
     {
         // A real reference: the demo's curly style, generated, in cm, aligned by identity.
-        hair::StyleDocument curly = hair::load_style(QDir(HAIR_DATA_DIR).filePath("styles/curly_short.json").toStdString());
+        hair::StyleDocument curly =
+            hair::load_style(QDir(HAIR_DATA_DIR).filePath("styles/curly_short.json").toStdString());
         curly.wisps.resize(4);
         hair::HairStrands strands;
         hair::generate_style(curly, session_->head(), strands);
@@ -367,8 +371,10 @@ private slots:
         const hair::HairStrands& r = *reference()->strands();
         const hair::StatisticsOptions options = window_->statisticsModel()->options();
         const hair::SampleStatistics l = hair::length_statistics(r, hair::all_strands(r));
-        const hair::RootDensityMap m = hair::root_density_map(r, session_->head(), hair::all_strands(r), options);
-        QCOMPARE(label(dock(), "strandCount")->property("value").toDouble(), static_cast<double>(r.strand_count()));
+        const hair::RootDensityMap m =
+            hair::root_density_map(r, session_->head(), hair::all_strands(r), options);
+        QCOMPARE(label(dock(), "strandCount")->property("value").toDouble(),
+                 static_cast<double>(r.strand_count()));
         QCOMPARE(label(dock(), "keyLength")->property("value").toDouble(), l.mean);
         QCOMPARE(label(dock(), "area")->property("value").toDouble(), m.domain_area_cm2);
         QCOMPARE(label(dock(), "achievedDensity")->property("value").toDouble(),
@@ -376,12 +382,14 @@ private slots:
         QVERIFY(label(dock(), "lengthFit")->text().contains("does not apply"));
         QVERIFY(label(dock(), "scopeTitle")->text().contains("curly.obj"));
         // The histogram's bars: libhair's length histogram over the lengths' range.
-        const hair::Histogram h = hair::length_histogram(r, hair::all_strands(r), l.min, l.max, options.bins);
+        const hair::Histogram h =
+            hair::length_histogram(r, hair::all_strands(r), l.min, l.max, options.bins);
         vtkTable* table = dock()->lengthBars()->GetInput();
         vtkDataArray* counts = vtkDataArray::SafeDownCast(table->GetColumnByName("count"));
         QCOMPARE(counts->GetNumberOfTuples(), static_cast<vtkIdType>(h.bins()));
         for (int i = 0; i < h.bins(); ++i)
-            QCOMPARE(counts->GetTuple1(i), static_cast<double>(h.counts[static_cast<std::size_t>(i)]));
+            QCOMPARE(counts->GetTuple1(i),
+                     static_cast<double>(h.counts[static_cast<std::size_t>(i)]));
         QVERIFY(!dock()->offsetMean()->GetVisible());
 
         // CSV: the reference's table, through the dock's export.
@@ -389,7 +397,8 @@ private slots:
         QVERIFY(dock()->exportCsv(csv));
         const std::string written = readFile(csv);
         QVERIFY(written == reference_statistics_csv(*reference()->statistics()));
-        QVERIFY(written.find("reference,,strand_count,," + std::to_string(r.strand_count()) + "\n") != std::string::npos);
+        QVERIFY(written.find("reference,,strand_count,," + std::to_string(r.strand_count()) +
+                             "\n") != std::string::npos);
         // PNG of the histogram.
         const QString png = tmp_->filePath("reference_lengths.png");
         QVERIFY(dock()->exportPlotPng(StatisticsDock::Plot::LengthHistogram, png));
@@ -406,9 +415,11 @@ private slots:
         QVERIFY(window_->compareWithReference());
         QVERIFY(reference()->isComparisonCurrent());
         const hair::HairComparison& c = *reference()->comparison();
-        QCOMPARE(label(panel, "nearestAToB")->property("value").toDouble(), c.distances.a_to_b.summary.mean);
+        QCOMPARE(label(panel, "nearestAToB")->property("value").toDouble(),
+                 c.distances.a_to_b.summary.mean);
         QCOMPARE(label(panel, "coverageJaccard")->property("value").toDouble(), c.coverage.jaccard);
-        QCOMPARE(label(panel, "lengthKs")->property("value").toDouble(), c.lengths.absolute.ks_statistic);
+        QCOMPARE(label(panel, "lengthKs")->property("value").toDouble(),
+                 c.lengths.absolute.ks_statistic);
 
         // The same bytes as hairgen compare writing the same path, its provenance record
         // included (the style is saved and unmodified), and hairgen reproduce gives them again.
@@ -420,7 +431,8 @@ private slots:
                        QString::number(hairgen.exitCode()) + ")";
             return QString();
         };
-        for (const QString& name : {QStringLiteral("compared.json"), QStringLiteral("compared.csv")})
+        for (const QString& name :
+             {QStringLiteral("compared.json"), QStringLiteral("compared.csv")})
         {
             const QString out = tmp_->filePath(name);
             const QString sidecar = out + ".provenance.json";
@@ -435,10 +447,10 @@ private slots:
                 QVERIFY(ours.find("\"provenance\"") != std::string::npos);
             else
                 QVERIFY(ourRecord.find("\"compare\"") != std::string::npos);
-            const QString error = runHairgen(
-                {"compare", "--style", stylePath_, "--reference", referencePath_,
-                 "--reference-units", "cm", "--reference-transform", "1", "1", "0", "0", "0",
-                 "0.05", "0", "0", "--out", out});
+            const QString error =
+                runHairgen({"compare", "--style", stylePath_, "--reference", referencePath_,
+                            "--reference-units", "cm", "--reference-transform", "1", "1", "0", "0",
+                            "0", "0.05", "0", "0", "--out", out});
             QVERIFY2(error.isEmpty(), qPrintable(error));
             QVERIFY2(readFile(out) == ours,
                      qPrintable("the app's " + name + " differs from hairgen compare --out"));
@@ -457,23 +469,46 @@ private slots:
         other.samples = 8;
         other.off_scalp_tolerance_cm = 0.05;
         panel->setCompareOptions(other);
-        QVERIFY2(label(panel, "comparisonStatus")->text().contains("Compare again for the settings below"),
+        QVERIFY2(label(panel, "comparisonStatus")
+                     ->text()
+                     .contains("Compare again for the settings below"),
                  qPrintable(label(panel, "comparisonStatus")->text()));
         QVERIFY(window_->compareWithReference());
         QCOMPARE(reference()->comparison()->options.samples, 8);
-        QVERIFY2(label(panel, "comparisonStatus")->text().contains("K = 8, off-scalp tolerance 0.05 cm.") &&
+        QVERIFY2(label(panel, "comparisonStatus")
+                         ->text()
+                         .contains("K = 8, off-scalp tolerance 0.05 cm.") &&
                      !label(panel, "comparisonStatus")->text().contains("Compare again"),
                  qPrintable(label(panel, "comparisonStatus")->text()));
         {
             const QString out = tmp_->filePath("compared_k8.json");
             QVERIFY(panel->exportComparison(out));
             const std::string ours = readFile(out);
-            const QString error = runHairgen(
-                {"compare", "--style", stylePath_, "--reference", referencePath_,
-                 "--reference-units", "cm", "--reference-transform", "1", "1", "0", "0", "0",
-                 "0.05", "0", "0", "--samples", "8", "--off-scalp-tolerance", "0.05", "--out", out});
+            const QString error = runHairgen({"compare",
+                                              "--style",
+                                              stylePath_,
+                                              "--reference",
+                                              referencePath_,
+                                              "--reference-units",
+                                              "cm",
+                                              "--reference-transform",
+                                              "1",
+                                              "1",
+                                              "0",
+                                              "0",
+                                              "0",
+                                              "0.05",
+                                              "0",
+                                              "0",
+                                              "--samples",
+                                              "8",
+                                              "--off-scalp-tolerance",
+                                              "0.05",
+                                              "--out",
+                                              out});
             QVERIFY2(error.isEmpty(), qPrintable(error));
-            QVERIFY2(readFile(out) == ours, "the app's K = 8 comparison differs from hairgen compare --samples 8");
+            QVERIFY2(readFile(out) == ours,
+                     "the app's K = 8 comparison differs from hairgen compare --samples 8");
         }
         panel->setCompareOptions(hair::CompareOptions{});
 

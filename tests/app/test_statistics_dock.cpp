@@ -75,8 +75,9 @@ bool same(double a, double b)
 //! The density of `triangle` in a map (-1 when the map does not list it).
 double densityOf(const hair::RootDensityMap& map, std::uint32_t triangle)
 {
-    const auto it = std::lower_bound(map.triangles.begin(), map.triangles.end(), triangle,
-                                     [](const hair::TriangleRoots& a, std::uint32_t v) { return a.triangle < v; });
+    const auto it = std::lower_bound(
+        map.triangles.begin(), map.triangles.end(), triangle,
+        [](const hair::TriangleRoots& a, std::uint32_t v) { return a.triangle < v; });
     return it != map.triangles.end() && it->triangle == triangle ? it->density : -1.0;
 }
 
@@ -146,14 +147,17 @@ private:
         QVERIFY(label("area")->text().contains(QString::number(d.area_cm2, 'f', 3) + " cm²"));
         QCOMPARE(value("requestedDensity"), d.requested_density);
         QCOMPARE(value("achievedDensity"), d.achieved_density);
-        QVERIFY(label("achievedDensity")->text().contains(QString::number(d.achieved_density, 'f', 1)));
+        QVERIFY(
+            label("achievedDensity")->text().contains(QString::number(d.achieved_density, 'f', 1)));
         QCOMPARE(value("keyLength"), strands.wisps.front().key_length);
         QVERIFY(label("keyLength")->text().endsWith(" cm"));
 
-        const hair::Histogram h = hair::wisp_length_histogram(doc(), head(), strands, kWisp, options);
+        const hair::Histogram h =
+            hair::wisp_length_histogram(doc(), head(), strands, kWisp, options);
         const hair::GoodnessOfFit fit = hair::chi_square_fit(h, options.min_expected);
         QCOMPARE(label("lengthFit")->property("chi_square").toDouble(), fit.chi_square);
-        QCOMPARE(label("lengthFit")->property("degrees_of_freedom").toInt(), fit.degrees_of_freedom);
+        QCOMPARE(label("lengthFit")->property("degrees_of_freedom").toInt(),
+                 fit.degrees_of_freedom);
         QCOMPARE(label("lengthFit")->property("p_value").toDouble(), fit.p_value);
         QVERIFY(label("lengthFit")->text().contains(QString::number(fit.chi_square, 'f', 2)));
 
@@ -174,13 +178,15 @@ private:
         QCOMPARE(dock()->lengthBars()->GetInput(), dock()->expectedCurve()->GetInput());
 
         // The offset plot: one point per control point index, the library's means and spreads.
-        const hair::OffsetProfile p = hair::wisp_offset_profile(doc(), head(), strands, kWisp, options);
+        const hair::OffsetProfile p =
+            hair::wisp_offset_profile(doc(), head(), strands, kWisp, options);
         const std::size_t cps = session_->wisp(kWisp)->control_points.size();
         QCOMPARE(p.offset.size(), cps);
         const std::vector<double> index = columnOf(dock()->offsetMean(), "index");
         const std::vector<double> mean = columnOf(dock()->offsetMean(), "offset_mean");
         const std::vector<double> sd = columnOf(dock()->offsetMean(), "offset_sd");
-        const std::vector<double> keyMean = columnOf(dock()->keyDistanceMean(), "key_distance_mean");
+        const std::vector<double> keyMean =
+            columnOf(dock()->keyDistanceMean(), "key_distance_mean");
         QCOMPARE(index.size(), cps);
         QCOMPARE(mean.size(), cps);
         QCOMPARE(keyMean.size(), cps);
@@ -198,7 +204,8 @@ private:
 private slots:
     void initTestCase()
     {
-        if (const QString why = apptest::windowTestSkipReason("the charts and the 3D view need"); !why.isEmpty())
+        if (const QString why = apptest::windowTestSkipReason("the charts and the 3D view need");
+            !why.isEmpty())
             QSKIP(qPrintable(why));
         tmp_ = std::make_unique<QTemporaryDir>();
         QVERIFY(tmp_->isValid());
@@ -220,13 +227,11 @@ private slots:
         QVERIFY(dock()->isVisible());
         QVERIFY(model()->isWanted(StatisticsModel::Scope::Wisp));
         QCOMPARE(dock()->scope(), StatisticsModel::Scope::Wisp);
-        QTRY_VERIFY(dock()->chart(StatisticsDock::Plot::LengthHistogram)->vtkWidget()->width() > 100);
+        QTRY_VERIFY(dock()->chart(StatisticsDock::Plot::LengthHistogram)->vtkWidget()->width() >
+                    100);
     }
 
-    void cleanup()
-    {
-        QVERIFY2(dialogs_.isEmpty(), qPrintable(dialogs_.join("\n")));
-    }
+    void cleanup() { QVERIFY2(dialogs_.isEmpty(), qPrintable(dialogs_.join("\n"))); }
 
     void cleanupTestCase()
     {
@@ -247,16 +252,22 @@ private slots:
         view()->selectWisp(kWisp);
         QCOMPARE(model()->wisp(), std::optional<std::uint32_t>(kWisp));
         settle();
-        QVERIFY(label("scopeTitle")->text().contains(QString::fromStdString(session_->wisp(kWisp)->name)));
+        QVERIFY(label("scopeTitle")
+                    ->text()
+                    .contains(QString::fromStdString(session_->wisp(kWisp)->name)));
         QVERIFY(dock()->lengthBars()->GetVisible());
         checkWispFigures();
         // The axes say what they show, with units.
         auto* chart = dock()->chart(StatisticsDock::Plot::LengthHistogram)->chart();
-        QCOMPARE(QString::fromStdString(chart->GetAxis(vtkAxis::BOTTOM)->GetTitle()), QString("member length (cm)"));
-        QCOMPARE(QString::fromStdString(chart->GetAxis(vtkAxis::LEFT)->GetTitle()), QString("strands per bin"));
+        QCOMPARE(QString::fromStdString(chart->GetAxis(vtkAxis::BOTTOM)->GetTitle()),
+                 QString("member length (cm)"));
+        QCOMPARE(QString::fromStdString(chart->GetAxis(vtkAxis::LEFT)->GetTitle()),
+                 QString("strands per bin"));
         auto* offsets = dock()->chart(StatisticsDock::Plot::Offsets)->chart();
-        QCOMPARE(QString::fromStdString(offsets->GetAxis(vtkAxis::BOTTOM)->GetTitle()), QString("control point index"));
-        QCOMPARE(QString::fromStdString(offsets->GetAxis(vtkAxis::LEFT)->GetTitle()), QString("distance (cm)"));
+        QCOMPARE(QString::fromStdString(offsets->GetAxis(vtkAxis::BOTTOM)->GetTitle()),
+                 QString("control point index"));
+        QCOMPARE(QString::fromStdString(offsets->GetAxis(vtkAxis::LEFT)->GetTitle()),
+                 QString("distance (cm)"));
     }
 
     void aDensityChangeThroughTheSessionUpdatesTheDock()
@@ -276,9 +287,11 @@ private slots:
 
     void pngExportWritesEachPlotAtItsSizeAndNotBlank()
     {
-        for (const auto plot : {StatisticsDock::Plot::LengthHistogram, StatisticsDock::Plot::Offsets})
+        for (const auto plot :
+             {StatisticsDock::Plot::LengthHistogram, StatisticsDock::Plot::Offsets})
         {
-            const QString path = tmp_->filePath(plot == StatisticsDock::Plot::Offsets ? "offsets.png" : "lengths.png");
+            const QString path = tmp_->filePath(
+                plot == StatisticsDock::Plot::Offsets ? "offsets.png" : "lengths.png");
             QVERIFY(dock()->exportPlotPng(plot, path));
             const QImage image(path);
             QVERIFY(!image.isNull());
@@ -329,14 +342,17 @@ private slots:
         auto* chart = dock()->chart(StatisticsDock::Plot::LengthHistogram)->chart();
         QCOMPARE(QString::fromStdString(chart->GetAxis(vtkAxis::BOTTOM)->GetTitle()),
                  QString("relative member length L / K"));
-        QCOMPARE(columnOf(dock()->offsetMean(), "index").size(), hair::style_offset_profile(doc(), head(), all, options).offset.size());
+        QCOMPARE(columnOf(dock()->offsetMean(), "index").size(),
+                 hair::style_offset_profile(doc(), head(), all, options).offset.size());
 
         // The CSV the dock writes is libhair's writer's text for these figures.
         const QString path = tmp_->filePath("style.csv");
         QVERIFY(dock()->exportCsv(path));
         const std::string written = readFile(path);
-        QVERIFY(written == hair::statistics_csv(hair::style_statistics(doc(), head(), all, options)));
-        QVERIFY(written.rfind("scope,wisp_id,figure,index,value\nstyle,,wisp_count,,394\n", 0) == 0);
+        QVERIFY(written ==
+                hair::statistics_csv(hair::style_statistics(doc(), head(), all, options)));
+        QVERIFY(written.rfind("scope,wisp_id,figure,index,value\nstyle,,wisp_count,,394\n", 0) ==
+                0);
         scope->setCurrentIndex(0);
         settle();
         QVERIFY(dock()->exportCsv(path));
@@ -352,14 +368,18 @@ private slots:
         QVERIFY(!dock()->exportCsv(csv));
         QVERIFY(!dock()->exportPlotPng(StatisticsDock::Plot::Offsets, png));
         QCOMPARE(errors.count(), 2);
-        QVERIFY2(errors.at(0).at(0).toString().contains(csv), qPrintable(errors.at(0).at(0).toString()));
-        QVERIFY2(errors.at(1).at(0).toString().contains(png), qPrintable(errors.at(1).at(0).toString()));
+        QVERIFY2(errors.at(0).at(0).toString().contains(csv),
+                 qPrintable(errors.at(0).at(0).toString()));
+        QVERIFY2(errors.at(1).at(0).toString().contains(png),
+                 qPrintable(errors.at(1).at(0).toString()));
         // The window showed each in a message box (closed by the test), in plain words.
         QTRY_COMPARE(dialogs_.size(), 2);
         const QStringList shown = dialogs_;
         dialogs_.clear();
-        QVERIFY2(shown.at(0).contains("Could not write") && shown.at(0).contains(csv), qPrintable(shown.at(0)));
-        QVERIFY2(shown.at(1).contains("Could not write") && shown.at(1).contains(png), qPrintable(shown.at(1)));
+        QVERIFY2(shown.at(0).contains("Could not write") && shown.at(0).contains(csv),
+                 qPrintable(shown.at(0)));
+        QVERIFY2(shown.at(1).contains("Could not write") && shown.at(1).contains(png),
+                 qPrintable(shown.at(1)));
         QVERIFY(!QFile::exists(csv));
         // Still working.
         QVERIFY(dock()->exportCsv(tmp_->filePath("after.csv")));
@@ -372,7 +392,8 @@ private slots:
         QStringList names;
         for (QAction* a : menu->actions())
             names << a->objectName();
-        QCOMPARE(names, QStringList({"actionExportStatistics", "actionExportLengthPlot", "actionExportOffsetPlot"}));
+        QCOMPARE(names, QStringList({"actionExportStatistics", "actionExportLengthPlot",
+                                     "actionExportOffsetPlot"}));
     }
 
     void theDensityMapColoursScalpTrianglesThroughItsColourMap()
@@ -388,7 +409,8 @@ private slots:
         QCOMPARE(QString::fromUtf8(view()->densityLegend()->GetTitle()), QString("strands/cm²"));
 
         const hair::HairStrands all = session_->styleStrands();
-        const hair::RootDensityMap expected = hair::style_root_density_map(doc(), head(), all, model()->options());
+        const hair::RootDensityMap expected =
+            hair::style_root_density_map(doc(), head(), all, model()->options());
         const hair::RootDensityMap& shown = *view()->rootDensityMap();
         QCOMPARE(shown.triangles.size(), expected.triangles.size());
         QCOMPARE(shown.roots, expected.roots);
@@ -397,7 +419,9 @@ private slots:
         // colour of their density, and colours differ between them.
         std::vector<hair::TriangleRoots> sorted = expected.triangles;
         std::sort(sorted.begin(), sorted.end(),
-                  [](const hair::TriangleRoots& a, const hair::TriangleRoots& b) { return a.density < b.density; });
+                  [](const hair::TriangleRoots& a, const hair::TriangleRoots& b) {
+                      return a.density < b.density;
+                  });
         auto* colours = vtkUnsignedCharArray::SafeDownCast(
             view()->headData()->GetCellData()->GetArray(hairvtk::ColoursArrayName));
         QVERIFY(colours != nullptr);
@@ -407,7 +431,8 @@ private slots:
         QVERIFY(range[1] >= sorted.back().density);
         QVERIFY(range[1] <= 2.5 * sorted.back().density);
         std::set<std::array<int, 3>> seen;
-        for (std::size_t k : {std::size_t{0}, sorted.size() / 4, sorted.size() / 2, sorted.size() - 1})
+        for (std::size_t k :
+             {std::size_t{0}, sorted.size() / 4, sorted.size() / 2, sorted.size() - 1})
         {
             const hair::TriangleRoots& t = sorted[k];
             QCOMPARE(densityOf(shown, t.triangle), t.density);

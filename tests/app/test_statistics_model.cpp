@@ -174,8 +174,9 @@ private slots:
         QVERIFY(s != nullptr);
         const hair::HairStrands all = session_->styleStrands();
         QCOMPARE(s->density.strand_count, std::uint64_t{all.strand_count()});
-        const auto it = std::find_if(s->wisps.begin(), s->wisps.end(),
-                                     [](const hair::WispStatistics& w) { return w.wisp_id == kWisp; });
+        const auto it =
+            std::find_if(s->wisps.begin(), s->wisps.end(),
+                         [](const hair::WispStatistics& w) { return w.wisp_id == kWisp; });
         QVERIFY(it != s->wisps.end());
         QCOMPARE(it->params.density, 40.0);
         QCOMPARE(it->density.strand_count, std::uint64_t{wispStrands().strand_count()});
@@ -294,7 +295,8 @@ private slots:
         QString note;
         QCOMPARE(model_->writeCsv(StatisticsModel::Scope::Style, ours, &note), QString());
         QVERIFY2(note.contains("unsaved changes"), qPrintable(note));
-        QVERIFY2(!QFile::exists(sidecar), "a sidecar of the saved style stayed beside the CSV of the edited one");
+        QVERIFY2(!QFile::exists(sidecar),
+                 "a sidecar of the saved style stayed beside the CSV of the edited one");
         QVERIFY(readFile(ours) == hair::statistics_csv(*model_->styleStatistics()));
         QVERIFY(model_->styleStatistics()->wisps.size() > 0);
         QVERIFY(!model_->styleRecord(ours, nullptr).has_value());
@@ -307,7 +309,8 @@ private slots:
         QVERIFY2(why.contains("preview"), qPrintable(why));
         session_->setPreviewing(false);
         model_->setWisp(kWisp);
-        QCOMPARE(model_->writeCsv(StatisticsModel::Scope::Wisp, dir.filePath("w.csv"), &note), QString());
+        QCOMPARE(model_->writeCsv(StatisticsModel::Scope::Wisp, dir.filePath("w.csv"), &note),
+                 QString());
         QVERIFY2(note.contains("wisp"), qPrintable(note));
         QVERIFY(!QFile::exists(dir.filePath("w.csv.provenance.json")));
     }

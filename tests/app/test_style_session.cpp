@@ -119,10 +119,9 @@ private slots:
 
         QCOMPARE(undoTexts(s.undoStack()),
                  (QStringList{"Create Wisp", "Create Wisp", "Change Density",
-                              "Change Wisp Parameters", "Add Control Point",
-                              "Insert Control Point", "Move Control Point",
-                              "Delete Control Point", "Rotate Styling Axes", "Paste Key Strand",
-                              "Mirror Wisp", "Mirror Key Strand", "Rename Wisp",
+                              "Change Wisp Parameters", "Add Control Point", "Insert Control Point",
+                              "Move Control Point", "Delete Control Point", "Rotate Styling Axes",
+                              "Paste Key Strand", "Mirror Wisp", "Mirror Key Strand", "Rename Wisp",
                               "Change Wisp Colour", "Change Wisp Seed", "Change Wisp Triangles",
                               "Change Style Defaults", "Change Style Seed", "Delete Wisp"}));
 
@@ -176,8 +175,8 @@ private slots:
         QVERIFY(s.moveControlPoint(a, 2, start + glm::dvec3(0.5, 0.5, 0.0)));
         QCOMPARE(s.undoStack()->count(), 4);
         // Dragging another point starts another step.
-        QVERIFY(s.moveControlPoint(a, 3, s.wisp(a)->control_points[3].position +
-                                             glm::dvec3(0.0, 0.0, 0.2), true));
+        QVERIFY(s.moveControlPoint(
+            a, 3, s.wisp(a)->control_points[3].position + glm::dvec3(0.0, 0.0, 0.2), true));
         QCOMPARE(s.undoStack()->count(), 5);
 
         s.undoStack()->undo();
@@ -202,11 +201,13 @@ private slots:
         // Ten turns of 0.05 about the same local axis are one turn of 0.5.
         const glm::dquat expected = hair::rotate_about_axis(before.control_points[2].frame_rotation,
                                                             hair::StylingAxis::Tangent, 10 * step);
-        QVERIFY(std::abs(std::abs(glm::dot(s.wisp(a)->control_points[2].frame_rotation, expected)) - 1.0) < 1e-12);
+        QVERIFY(std::abs(std::abs(glm::dot(s.wisp(a)->control_points[2].frame_rotation, expected)) -
+                         1.0) < 1e-12);
         QCOMPARE(s.generationCount(a), generated); // a frame turn changes no strand
         // A move of the same point while the turn is open is a step of its own, and so is the
         // next turn after finishDrag.
-        QVERIFY(s.moveControlPoint(a, 2, before.control_points[2].position + glm::dvec3(0.1, 0, 0), true));
+        QVERIFY(s.moveControlPoint(a, 2, before.control_points[2].position + glm::dvec3(0.1, 0, 0),
+                                   true));
         QCOMPARE(s.undoStack()->count(), 3);
         s.finishDrag();
         QVERIFY(s.rotateStylingFrame(a, 2, hair::StylingAxis::Cross, step, true));
@@ -234,8 +235,8 @@ private slots:
         std::vector<double> seen;
         std::atomic<int> inside{0};
         bool overlapped = false;
-        StyleSession::LoadedStyle loaded = StyleSession::loadStyle(
-            StyleSession::defaultStylePath(), {}, 1.0, [&](double f) {
+        StyleSession::LoadedStyle loaded =
+            StyleSession::loadStyle(StyleSession::defaultStylePath(), {}, 1.0, [&](double f) {
                 overlapped = overlapped || inside++ != 0;
                 seen.push_back(f);
                 --inside;
@@ -344,9 +345,11 @@ private slots:
         QTemporaryDir dir;
         const QString head = dir.filePath("head.obj");
         QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj"), head));
-        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.scalp.txt"), dir.filePath("head.scalp.txt")));
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.scalp.txt"),
+                            dir.filePath("head.scalp.txt")));
         StyleSession s;
-        s.newStyle(std::make_shared<hair::Head>(hair::Head::load(head.toStdString(), hair::LengthUnit{"cm", 1.0})));
+        s.newStyle(std::make_shared<hair::Head>(
+            hair::Head::load(head.toStdString(), hair::LengthUnit{"cm", 1.0})));
         QVERIFY(s.createWisp(scalpTriangles(0, 5)));
         const QString style = dir.filePath("style.json");
         s.saveStyle(style);
@@ -370,8 +373,9 @@ private slots:
         StyleSession reopened;
         reopened.adoptStyle(StyleSession::loadStyle(style, moved, 1.0));
         QCOMPARE(reopened.document().wisps, saved.wisps);
-        QCOMPARE(QFileInfo(QString::fromStdString(reopened.document().head.path)).canonicalFilePath(),
-                 QFileInfo(moved).canonicalFilePath());
+        QCOMPARE(
+            QFileInfo(QString::fromStdString(reopened.document().head.path)).canonicalFilePath(),
+            QFileInfo(moved).canonicalFilePath());
         QCOMPARE(reopened.document().head.sha256, saved.head.sha256);
         QVERIFY(reopened.isDirty());
         QCOMPARE(reopened.totalStrandCount(), s.totalStrandCount());
@@ -382,9 +386,11 @@ private slots:
         QTemporaryDir dir;
         const QString head = dir.filePath("head.obj");
         QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj"), head));
-        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.scalp.txt"), dir.filePath("head.scalp.txt")));
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.scalp.txt"),
+                            dir.filePath("head.scalp.txt")));
         StyleSession s;
-        s.newStyle(std::make_shared<hair::Head>(hair::Head::load(head.toStdString(), hair::LengthUnit{"cm", 1.0})));
+        s.newStyle(std::make_shared<hair::Head>(
+            hair::Head::load(head.toStdString(), hair::LengthUnit{"cm", 1.0})));
         QVERIFY(s.createWisp(scalpTriangles(0, 5)));
         const QString style = dir.filePath("style.json");
         s.saveStyle(style);
@@ -473,8 +479,8 @@ private slots:
         hair::DistributionParams p = s.wisp(a)->params;
         p.density = 300.0;
         QVERIFY(s.setParams(a, p));
-        QVERIFY(s.moveControlPoint(a, 2, s.wisp(a)->control_points[2].position +
-                                             glm::dvec3(0.2, 0.0, 0.0)));
+        QVERIFY(s.moveControlPoint(
+            a, 2, s.wisp(a)->control_points[2].position + glm::dvec3(0.2, 0.0, 0.0)));
         QCOMPARE(s.generationCount(a), std::uint64_t{3});
         QCOMPARE(s.generationCount(b), std::uint64_t{1});
         QCOMPARE(s.strands(b).points.data(), bPoints);
@@ -508,12 +514,13 @@ private slots:
         std::vector<std::uint32_t> ids;
         for (std::size_t i = 0; i < 8; ++i)
             ids.push_back(*s.createWisp(scalpTriangles(5 * i, 5)));
-        QVERIFY(s.moveControlPoint(ids[3], 1, s.wisp(ids[3])->control_points[1].position +
-                                                  glm::dvec3(0.0, 0.1, 0.0)));
+        QVERIFY(s.moveControlPoint(
+            ids[3], 1, s.wisp(ids[3])->control_points[1].position + glm::dvec3(0.0, 0.1, 0.0)));
         const DocumentDelta& move = topCommand(s.undoStack())->delta();
         QCOMPARE(move.wisps.size(), std::size_t{1});
         QCOMPARE(move.wisps[0].id, ids[3]);
-        QVERIFY(!move.orderBefore && !move.defaultsBefore && !move.seedBefore && !move.headerBefore);
+        QVERIFY(!move.orderBefore && !move.defaultsBefore && !move.seedBefore &&
+                !move.headerBefore);
 
         QVERIFY(s.deleteWisp(ids[5]));
         const DocumentDelta& del = topCommand(s.undoStack())->delta();
@@ -586,8 +593,8 @@ private slots:
     {
         StyleSession& s = *session_;
         const std::uint32_t a = *s.createWisp(scalpTriangles(0, 10));
-        QVERIFY(s.moveControlPoint(a, 2, s.wisp(a)->control_points[2].position +
-                                             glm::dvec3(0.3, 0.0, 0.1)));
+        QVERIFY(s.moveControlPoint(
+            a, 2, s.wisp(a)->control_points[2].position + glm::dvec3(0.3, 0.0, 0.1)));
         QVERIFY(s.mirrorWisp(a));
         QVERIFY(s.isDirty());
         QTemporaryDir dir;
@@ -694,8 +701,8 @@ private slots:
         QVERIFY(full >= 20);
         s.setPreviewFraction(0.25);
         s.setPreviewing(true);
-        QVERIFY(s.moveControlPoint(a, 3, s.wisp(a)->control_points[3].position +
-                                             glm::dvec3(0.2, 0.0, 0.0), true));
+        QVERIFY(s.moveControlPoint(
+            a, 3, s.wisp(a)->control_points[3].position + glm::dvec3(0.2, 0.0, 0.0), true));
         QVERIFY(s.strands(a).strand_count() < full);
         QSignalSpy strandsChanged(&s, &StyleSession::strandsChanged);
         s.setPreviewing(false);
@@ -752,9 +759,9 @@ private slots:
         hair::HairStrands all;
         const auto styleStart = std::chrono::steady_clock::now();
         hair::generate_style(s.document(), s.head(), all);
-        const double styleMs = std::chrono::duration<double, std::milli>(
-                                   std::chrono::steady_clock::now() - styleStart)
-                                   .count();
+        const double styleMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - styleStart)
+                .count();
         QCOMPARE(s.totalStrandCount(), all.strand_count());
 
         // The alternatives to the session's parallel per-wisp generation, for comparison.
@@ -784,10 +791,10 @@ private slots:
         const int steps = 20;
         for (int i = 1; i <= steps; ++i)
             QVERIFY(s.moveControlPoint(id, 1, from + glm::dvec3(0.01 * i, 0.0, 0.0), true));
-        const double stepMs = std::chrono::duration<double, std::milli>(
-                                  std::chrono::steady_clock::now() - dragStart)
-                                  .count() /
-                              steps;
+        const double stepMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - dragStart)
+                .count() /
+            steps;
         QCOMPARE(s.undoStack()->count(), 1);
         QCOMPARE(s.generationCount(s.document().wisps[0].id), others);
         qInfo("drag step on the demo style (wisp %u, %zu strands): %.2f ms", id,

@@ -67,7 +67,9 @@ public:
             const auto* box = qobject_cast<QMessageBox*>(modal);
             const auto* label = modal->findChild<QLabel*>();
             texts << modal->windowTitle() + ": " +
-                         (box ? box->text() : label ? label->text() : QString());
+                         (box     ? box->text()
+                          : label ? label->text()
+                                  : QString());
             modal->close();
         });
     }

@@ -17,7 +17,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const hair::HairStrands& s = in.strands;
         HAIR_FUZZ_CHECK(s.strand_count() > 0);
         HAIR_FUZZ_CHECK(s.strand_offsets.size() == s.strand_count() + 1);
-        HAIR_FUZZ_CHECK(s.strand_offsets.front() == 0 && s.strand_offsets.back() == s.point_count());
+        HAIR_FUZZ_CHECK(s.strand_offsets.front() == 0 &&
+                        s.strand_offsets.back() == s.point_count());
         HAIR_FUZZ_CHECK(s.lengths.size() == s.strand_count());
         HAIR_FUZZ_CHECK(s.points.size() == 3 * s.point_count());
         for (std::size_t k = 0; k + 1 < s.strand_offsets.size(); ++k)
@@ -36,7 +37,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         HAIR_FUZZ_CHECK(in.file_strands == s.strand_count() + in.dropped_strands);
     }
     catch (const hair::HairError&)
-    {
-    }
+    {}
     return 0;
 }

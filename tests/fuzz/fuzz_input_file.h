@@ -18,15 +18,17 @@ namespace hair::fuzz {
 inline const std::string& input_path(const char* extension)
 {
     static const std::string path = [&] {
-        const std::filesystem::path dir =
-            std::filesystem::is_directory("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
+        const std::filesystem::path dir = std::filesystem::is_directory("/dev/shm")
+                                              ? "/dev/shm"
+                                              : std::filesystem::temp_directory_path();
         return (dir / ("hair_fuzz_" + std::to_string(::getpid()) + extension)).string();
     }();
     return path;
 }
 
 //! Writes `size` bytes to the scratch file; aborts when it cannot (not a finding of the loader).
-inline const std::string& write_input(const std::uint8_t* data, std::size_t size, const char* extension)
+inline const std::string& write_input(const std::uint8_t* data, std::size_t size,
+                                      const char* extension)
 {
     const std::string& path = input_path(extension);
     std::FILE* f = std::fopen(path.c_str(), "wb");

@@ -27,7 +27,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             HAIR_FUZZ_CHECK(v < mesh.vertex_count());
     }
     catch (const hair::HairError&)
-    {
-    }
+    {}
     return 0;
 }

@@ -14,10 +14,10 @@ namespace hair::test {
 //! One line of MANIFEST.tsv.
 struct CatalogueEntry
 {
-    std::string file;        //!< relative to the catalogue folder
-    std::string kind;        //!< "mesh", "style" or "hair"
-    std::string expected;    //!< an exception type of hair/base/errors.h, or "ok"
-    std::string substring;   //!< the message must contain it; for "ok", `;`-separated conditions
+    std::string file;      //!< relative to the catalogue folder
+    std::string kind;      //!< "mesh", "style" or "hair"
+    std::string expected;  //!< an exception type of hair/base/errors.h, or "ok"
+    std::string substring; //!< the message must contain it; for "ok", `;`-separated conditions
     std::string description;
 
     bool ok() const { return expected == "ok"; }

@@ -132,7 +132,8 @@ inline HairFileData parse_hair(const std::string& bytes, const std::string& wher
                has_thickness = data.flags & 4u, has_transparency = data.flags & 8u,
                has_colours = data.flags & 16u;
     const std::size_t n = data.point_count;
-    const std::size_t expected = header_size + (has_segments ? 2 * std::size_t{data.strand_count} : 0) +
+    const std::size_t expected = header_size +
+                                 (has_segments ? 2 * std::size_t{data.strand_count} : 0) +
                                  (has_points ? 12 * n : 0) + (has_thickness ? 4 * n : 0) +
                                  (has_transparency ? 4 * n : 0) + (has_colours ? 12 * n : 0);
     if (bytes.size() != expected)
@@ -184,11 +185,11 @@ struct ObjObject
 //! The `v` and `l` statements of an OBJ file; faces and other statements are ignored.
 struct ObjPolylines
 {
-    std::vector<float> points;                     //!< xyz per `v`
-    std::vector<std::uint32_t> strand_sizes;       //!< indices per `l`
-    std::vector<std::uint32_t> indices;            //!< 0-based vertex indices of all `l`, in order
-    std::vector<ObjObject> objects;                //!< in file order
-    std::vector<std::string> comments;             //!< `#` lines without the `#`
+    std::vector<float> points;               //!< xyz per `v`
+    std::vector<std::uint32_t> strand_sizes; //!< indices per `l`
+    std::vector<std::uint32_t> indices;      //!< 0-based vertex indices of all `l`, in order
+    std::vector<ObjObject> objects;          //!< in file order
+    std::vector<std::string> comments;       //!< `#` lines without the `#`
     std::size_t point_count() const { return points.size() / 3; }
 };
 
@@ -274,10 +275,19 @@ inline ObjPolylines read_obj_polylines(const std::string& path)
 //! A parsed value. Numbers keep their text so they can be read back as float or double exactly.
 struct UsdaValue
 {
-    enum class Kind { Number, String, Token, Path, Tuple, Array, Dictionary };
+    enum class Kind
+    {
+        Number,
+        String,
+        Token,
+        Path,
+        Tuple,
+        Array,
+        Dictionary
+    };
     Kind kind{Kind::Token};
-    std::string text;              //!< Number, String (unquoted), Token or Path
-    std::vector<UsdaValue> items;  //!< Tuple and Array elements
+    std::string text;             //!< Number, String (unquoted), Token or Path
+    std::vector<UsdaValue> items; //!< Tuple and Array elements
 
     float as_float() const { return detail::parse_float(text, "usda value"); }
     double as_double() const { return detail::parse_double(text, "usda value"); }
@@ -307,8 +317,8 @@ using UsdaMetadata = std::map<std::string, UsdaValue>;
 struct UsdaAttribute
 {
     bool uniform{false};
-    std::string type;   //!< e.g. "point3f[]"
-    std::string name;   //!< e.g. "primvars:displayColor"
+    std::string type; //!< e.g. "point3f[]"
+    std::string name; //!< e.g. "primvars:displayColor"
     std::optional<UsdaValue> value;
     UsdaMetadata metadata;
 };
@@ -343,8 +353,7 @@ class UsdaParser
 {
 public:
     UsdaParser(const std::string& text, std::string where) : text_(text), where_(std::move(where))
-    {
-    }
+    {}
 
     UsdaStage parse()
     {
@@ -362,9 +371,11 @@ public:
 private:
     std::runtime_error error(const std::string& what) const
     {
-        const auto line = 1 + std::count(text_.begin(), text_.begin() + static_cast<std::ptrdiff_t>(
-                                                                std::min(pos_, text_.size())),
-                                         '\n');
+        const auto line =
+            1 +
+            std::count(text_.begin(),
+                       text_.begin() + static_cast<std::ptrdiff_t>(std::min(pos_, text_.size())),
+                       '\n');
         return std::runtime_error(where_ + ":" + std::to_string(line) + ": " + what);
     }
 
@@ -442,8 +453,14 @@ private:
         if (got != token)
             throw error("expected '" + std::string(token) + "', got '" + got + "'");
     }
-    static bool is_string(std::string_view t) { return !t.empty() && (t[0] == '"' || t[0] == '\''); }
-    static std::string unquote(std::string_view t) { return std::string(t.substr(1, t.size() - 2)); }
+    static bool is_string(std::string_view t)
+    {
+        return !t.empty() && (t[0] == '"' || t[0] == '\'');
+    }
+    static std::string unquote(std::string_view t)
+    {
+        return std::string(t.substr(1, t.size() - 2));
+    }
 
     UsdaValue value()
     {
@@ -615,16 +632,16 @@ inline UsdaStage read_usda(const std::string& path)
 //! One BasisCurves prim, its arrays flattened. Absent attributes are empty.
 struct UsdaCurves
 {
-    std::string path;                                //!< e.g. "/Hair/wisp_3"
+    std::string path; //!< e.g. "/Hair/wisp_3"
     std::string name;
-    std::string type;                                //!< the `type` token, e.g. "linear"
+    std::string type; //!< the `type` token, e.g. "linear"
     std::vector<std::uint32_t> curve_vertex_counts;
-    std::vector<float> points;                       //!< xyz
+    std::vector<float> points; //!< xyz
     std::vector<float> widths;
     std::string widths_interpolation;
-    std::vector<float> display_color;                //!< rgb
+    std::vector<float> display_color; //!< rgb
     std::string display_color_interpolation;
-    std::vector<float> extent;                       //!< min xyz, max xyz
+    std::vector<float> extent; //!< min xyz, max xyz
 };
 
 //! The stage metadata hair_export writes and every BasisCurves prim, in depth-first file order.
@@ -633,7 +650,7 @@ struct UsdaCurvesFile
     std::string default_prim;
     std::string up_axis;
     std::optional<double> meters_per_unit;
-    std::vector<std::string> root_prims;   //!< names of the top-level prims
+    std::vector<std::string> root_prims; //!< names of the top-level prims
     std::vector<UsdaCurves> curves;
 };
 
@@ -679,9 +696,9 @@ inline void collect_curves(const UsdaPrim& prim, const std::string& parent,
         for (std::uint32_t n : c.curve_vertex_counts)
             total += n;
         if (3 * total != c.points.size())
-            throw std::runtime_error(where + ": curveVertexCounts sum to " +
-                                     std::to_string(total) + " but points has " +
-                                     std::to_string(c.points.size() / 3) + " entries");
+            throw std::runtime_error(where + ": curveVertexCounts sum to " + std::to_string(total) +
+                                     " but points has " + std::to_string(c.points.size() / 3) +
+                                     " entries");
         out.push_back(std::move(c));
     }
     for (const UsdaPrim& child : prim.children)

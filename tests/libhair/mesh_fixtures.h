@@ -240,7 +240,7 @@ template <typename T>
 void append_le(std::string& out, T value)
 {
     char bytes[sizeof(T)];
-    std::memcpy(bytes, &value, sizeof(T));  // the test machines are little-endian
+    std::memcpy(bytes, &value, sizeof(T)); // the test machines are little-endian
     out.append(bytes, sizeof(T));
 }
 

@@ -81,7 +81,8 @@ Figures load_mesh_entry(const std::string& path)
 }
 
 // Runs `f`, putting `context` in front of a libhair error's message, keeping its type.
-template <class F> auto with_context(const std::string& context, F&& f)
+template <class F>
+auto with_context(const std::string& context, F&& f)
 {
     try
     {
@@ -215,7 +216,8 @@ public:
         if (!(statm >> pages))
             return;
         rlimit limited = saved_;
-        limited.rlim_cur = pages * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE)) + allowed_growth;
+        limited.rlim_cur =
+            pages * static_cast<std::uint64_t>(sysconf(_SC_PAGESIZE)) + allowed_growth;
         if (saved_.rlim_max != RLIM_INFINITY && limited.rlim_cur > saved_.rlim_max)
             return;
         active_ = setrlimit(RLIMIT_AS, &limited) == 0;
@@ -234,8 +236,7 @@ private:
 };
 
 class Catalogue : public ::testing::TestWithParam<CatalogueEntry>
-{
-};
+{};
 
 } // namespace
 

@@ -40,7 +40,8 @@ TEST(DefaultHead, IsAClosedConsistentlyOrientedManifoldOfTheRightSize)
             ++directed[{t[k], t[(k + 1) % 3]}];
     for (const auto& [edge, count] : directed)
     {
-        ASSERT_EQ(count, 1) << "edge " << edge.first << "-" << edge.second << " used twice the same way";
+        ASSERT_EQ(count, 1) << "edge " << edge.first << "-" << edge.second
+                            << " used twice the same way";
         ASSERT_EQ(directed.count({edge.second, edge.first}), 1u)
             << "edge " << edge.first << "-" << edge.second << " is on a boundary";
     }
@@ -49,7 +50,9 @@ TEST(DefaultHead, IsAClosedConsistentlyOrientedManifoldOfTheRightSize)
     for (std::size_t t = 0; t < m.triangle_count(); ++t)
     {
         const auto& tri = m.triangles[t];
-        volume += glm::dot(m.positions[tri[0]], glm::cross(m.positions[tri[1]], m.positions[tri[2]])) / 6.0;
+        volume +=
+            glm::dot(m.positions[tri[0]], glm::cross(m.positions[tri[1]], m.positions[tri[2]])) /
+            6.0;
     }
     EXPECT_GT(volume, 3500.0);
     EXPECT_LT(volume, 7000.0);
@@ -80,9 +83,11 @@ TEST(DemoStyles, FitTheDefaultHeadAndCoverItsScalp)
             EXPECT_GE(w.control_points.size(), 9u) << name << " wisp " << w.id;
             EXPECT_LE(w.control_points.size(), 17u) << name << " wisp " << w.id;
             for (std::uint32_t t : w.triangles)
-                EXPECT_TRUE(covered.insert(t).second) << name << ": triangle " << t << " in two wisps";
+                EXPECT_TRUE(covered.insert(t).second)
+                    << name << ": triangle " << t << " in two wisps";
         }
-        EXPECT_EQ(std::vector<std::uint32_t>(covered.begin(), covered.end()), default_head().scalp_triangles())
+        EXPECT_EQ(std::vector<std::uint32_t>(covered.begin(), covered.end()),
+                  default_head().scalp_triangles())
             << name << " leaves scalp triangles bald";
     }
 }

@@ -27,322 +27,324 @@ namespace {
 
 std::array<unsigned char, 3> CellColour(vtkPolyData* data, vtkIdType cell)
 {
-  auto* colours = vtkUnsignedCharArray::SafeDownCast(
-    data->GetCellData()->GetArray(hairvtk::ColoursArrayName));
-  std::array<unsigned char, 3> out{};
-  for (int c = 0; c < 3; ++c)
-  {
-    out[c] = colours->GetTypedComponent(cell, c);
-  }
-  return out;
+    auto* colours = vtkUnsignedCharArray::SafeDownCast(
+        data->GetCellData()->GetArray(hairvtk::ColoursArrayName));
+    std::array<unsigned char, 3> out{};
+    for (int c = 0; c < 3; ++c)
+    {
+        out[c] = colours->GetTypedComponent(cell, c);
+    }
+    return out;
 }
 
 int Sum(const std::array<unsigned char, 3>& c)
 {
-  return c[0] + c[1] + c[2];
+    return c[0] + c[1] + c[2];
 }
 
 //! `count` strands of `size` points each, in two wisps (first half, second half).
 hair::HairStrands MakeStrands(std::uint32_t count, std::uint32_t size, float shift = 0.0f)
 {
-  hair::HairStrands s;
-  s.strand_offsets.push_back(0);
-  for (std::uint32_t i = 0; i < count; ++i)
-  {
-    for (std::uint32_t j = 0; j < size; ++j)
+    hair::HairStrands s;
+    s.strand_offsets.push_back(0);
+    for (std::uint32_t i = 0; i < count; ++i)
     {
-      s.points.push_back(static_cast<float>(i) + shift);
-      s.points.push_back(static_cast<float>(j));
-      s.points.push_back(0.5f * static_cast<float>(i + j));
+        for (std::uint32_t j = 0; j < size; ++j)
+        {
+            s.points.push_back(static_cast<float>(i) + shift);
+            s.points.push_back(static_cast<float>(j));
+            s.points.push_back(0.5f * static_cast<float>(i + j));
+        }
+        s.strand_offsets.push_back(s.strand_offsets.back() + size);
+        s.lengths.push_back(static_cast<float>(size));
     }
-    s.strand_offsets.push_back(s.strand_offsets.back() + size);
-    s.lengths.push_back(static_cast<float>(size));
-  }
-  s.wisps.push_back({1, 0, count / 2, 1.0, 1.0, 1.0, {0.8f, 0.1f, 0.1f}});
-  s.wisps.push_back({2, count / 2, count - count / 2, 1.0, 1.0, 1.0, {0.1f, 0.2f, 0.9f}});
-  return s;
+    s.wisps.push_back({1, 0, count / 2, 1.0, 1.0, 1.0, {0.8f, 0.1f, 0.1f}});
+    s.wisps.push_back({2, count / 2, count - count / 2, 1.0, 1.0, 1.0, {0.1f, 0.2f, 0.9f}});
+    return s;
 }
 
 } // namespace
 
 TEST(HeadPolyData, HasTheMeshPointsTrianglesAndNormals)
 {
-  const hair::Head head = hair::test::make_sphere_head(2);
-  const hair::TriangleMesh& mesh = head.mesh();
-  vtkSmartPointer<vtkPolyData> data = hairvtk::MakeHeadPolyData(head);
+    const hair::Head head = hair::test::make_sphere_head(2);
+    const hair::TriangleMesh& mesh = head.mesh();
+    vtkSmartPointer<vtkPolyData> data = hairvtk::MakeHeadPolyData(head);
 
-  ASSERT_EQ(data->GetNumberOfPoints(), static_cast<vtkIdType>(mesh.vertex_count()));
-  ASSERT_EQ(data->GetNumberOfCells(), static_cast<vtkIdType>(mesh.triangle_count()));
-  ASSERT_EQ(data->GetNumberOfPolys(), static_cast<vtkIdType>(mesh.triangle_count()));
-  vtkDataArray* normals = data->GetPointData()->GetNormals();
-  ASSERT_NE(normals, nullptr);
-  for (vtkIdType v = 0; v < data->GetNumberOfPoints(); ++v)
-  {
-    double p[3];
-    data->GetPoint(v, p);
-    const double* n = normals->GetTuple3(v);
-    for (int c = 0; c < 3; ++c)
+    ASSERT_EQ(data->GetNumberOfPoints(), static_cast<vtkIdType>(mesh.vertex_count()));
+    ASSERT_EQ(data->GetNumberOfCells(), static_cast<vtkIdType>(mesh.triangle_count()));
+    ASSERT_EQ(data->GetNumberOfPolys(), static_cast<vtkIdType>(mesh.triangle_count()));
+    vtkDataArray* normals = data->GetPointData()->GetNormals();
+    ASSERT_NE(normals, nullptr);
+    for (vtkIdType v = 0; v < data->GetNumberOfPoints(); ++v)
     {
-      EXPECT_EQ(p[c], mesh.positions[v][c]);
-      EXPECT_EQ(n[c], head.vertex_normals()[v][c]);
+        double p[3];
+        data->GetPoint(v, p);
+        const double* n = normals->GetTuple3(v);
+        for (int c = 0; c < 3; ++c)
+        {
+            EXPECT_EQ(p[c], mesh.positions[v][c]);
+            EXPECT_EQ(n[c], head.vertex_normals()[v][c]);
+        }
     }
-  }
-  auto ids = vtkSmartPointer<vtkIdList>::New();
-  for (vtkIdType t = 0; t < data->GetNumberOfCells(); ++t)
-  {
-    data->GetCellPoints(t, ids);
-    ASSERT_EQ(ids->GetNumberOfIds(), 3);
-    for (int k = 0; k < 3; ++k)
+    auto ids = vtkSmartPointer<vtkIdList>::New();
+    for (vtkIdType t = 0; t < data->GetNumberOfCells(); ++t)
     {
-      EXPECT_EQ(ids->GetId(k), static_cast<vtkIdType>(mesh.triangles[t][k])) << "triangle " << t;
+        data->GetCellPoints(t, ids);
+        ASSERT_EQ(ids->GetNumberOfIds(), 3);
+        for (int k = 0; k < 3; ++k)
+        {
+            EXPECT_EQ(ids->GetId(k), static_cast<vtkIdType>(mesh.triangles[t][k]))
+                << "triangle " << t;
+        }
     }
-  }
-  EXPECT_STREQ(data->GetCellData()->GetScalars()->GetName(), hairvtk::ColoursArrayName);
+    EXPECT_STREQ(data->GetCellData()->GetScalars()->GetName(), hairvtk::ColoursArrayName);
 }
 
 TEST(HeadPolyData, ScalpIsBrownFaceIsSkinTintsBlendSelectionDarkens)
 {
-  const hair::Head head = hair::test::make_sphere_head(2);
-  vtkSmartPointer<vtkPolyData> data = hairvtk::MakeHeadPolyData(head);
-  const auto skin = hairvtk::ToBytes(hairvtk::SkinColour);
-  const auto brown = hairvtk::ToBytes(hairvtk::ScalpColour);
-  // The paper's brown, give or take a byte.
-  EXPECT_NEAR(brown[0], 0.45 * 255, 1.0);
-  EXPECT_NEAR(brown[1], 0.30 * 255, 1.0);
-  EXPECT_NEAR(brown[2], 0.18 * 255, 1.0);
-  for (std::uint32_t t = 0; t < head.mesh().triangle_count(); ++t)
-  {
-    EXPECT_EQ(CellColour(data, t), head.is_scalp(t) ? brown : skin) << "triangle " << t;
-  }
-
-  const std::vector<std::uint32_t>& scalp = head.scalp_triangles();
-  ASSERT_GE(scalp.size(), 10u);
-  const std::vector<std::uint32_t> wisp{scalp[2], scalp[3], scalp[4]};
-  const std::array<float, 3> tint{0.1f, 0.7f, 0.9f};
-  const std::vector<std::uint32_t> selected{scalp[4], scalp[7]};
-  hairvtk::SetHeadColours(data, head, {{&wisp, tint}}, selected);
-
-  std::array<float, 3> mixed{};
-  for (int c = 0; c < 3; ++c)
-  {
-    mixed[c] =
-      (1.0f - hairvtk::TintWeight) * hairvtk::ScalpColour[c] + hairvtk::TintWeight * tint[c];
-  }
-  const auto tinted = hairvtk::ToBytes(mixed);
-  EXPECT_EQ(CellColour(data, scalp[2]), tinted);
-  EXPECT_EQ(CellColour(data, scalp[3]), tinted);
-  // Tinted means visibly the wisp's colour: blue-green dominates, unlike the brown.
-  EXPECT_GT(tinted[2], tinted[0]);
-  EXPECT_GT(tinted[1], tinted[0]);
-  // Selected: darker than the same cell unselected, in every channel and clearly overall.
-  for (const auto& [cell, unselected] :
-    {std::pair{scalp[4], tinted}, std::pair{scalp[7], brown}})
-  {
-    const auto c = CellColour(data, cell);
-    for (int k = 0; k < 3; ++k)
+    const hair::Head head = hair::test::make_sphere_head(2);
+    vtkSmartPointer<vtkPolyData> data = hairvtk::MakeHeadPolyData(head);
+    const auto skin = hairvtk::ToBytes(hairvtk::SkinColour);
+    const auto brown = hairvtk::ToBytes(hairvtk::ScalpColour);
+    // The paper's brown, give or take a byte.
+    EXPECT_NEAR(brown[0], 0.45 * 255, 1.0);
+    EXPECT_NEAR(brown[1], 0.30 * 255, 1.0);
+    EXPECT_NEAR(brown[2], 0.18 * 255, 1.0);
+    for (std::uint32_t t = 0; t < head.mesh().triangle_count(); ++t)
     {
-      EXPECT_LE(c[k], unselected[k]);
+        EXPECT_EQ(CellColour(data, t), head.is_scalp(t) ? brown : skin) << "triangle " << t;
     }
-    EXPECT_LT(Sum(c), 0.6 * Sum(unselected)) << "cell " << cell;
-  }
-  EXPECT_EQ(CellColour(data, scalp[5]), brown);
-  const std::uint32_t face = [&] {
-    for (std::uint32_t t = 0;; ++t)
-      if (!head.is_scalp(t))
-        return t;
-  }();
-  EXPECT_EQ(CellColour(data, face), skin);
+
+    const std::vector<std::uint32_t>& scalp = head.scalp_triangles();
+    ASSERT_GE(scalp.size(), 10u);
+    const std::vector<std::uint32_t> wisp{scalp[2], scalp[3], scalp[4]};
+    const std::array<float, 3> tint{0.1f, 0.7f, 0.9f};
+    const std::vector<std::uint32_t> selected{scalp[4], scalp[7]};
+    hairvtk::SetHeadColours(data, head, {{&wisp, tint}}, selected);
+
+    std::array<float, 3> mixed{};
+    for (int c = 0; c < 3; ++c)
+    {
+        mixed[c] =
+            (1.0f - hairvtk::TintWeight) * hairvtk::ScalpColour[c] + hairvtk::TintWeight * tint[c];
+    }
+    const auto tinted = hairvtk::ToBytes(mixed);
+    EXPECT_EQ(CellColour(data, scalp[2]), tinted);
+    EXPECT_EQ(CellColour(data, scalp[3]), tinted);
+    // Tinted means visibly the wisp's colour: blue-green dominates, unlike the brown.
+    EXPECT_GT(tinted[2], tinted[0]);
+    EXPECT_GT(tinted[1], tinted[0]);
+    // Selected: darker than the same cell unselected, in every channel and clearly overall.
+    for (const auto& [cell, unselected] : {std::pair{scalp[4], tinted}, std::pair{scalp[7], brown}})
+    {
+        const auto c = CellColour(data, cell);
+        for (int k = 0; k < 3; ++k)
+        {
+            EXPECT_LE(c[k], unselected[k]);
+        }
+        EXPECT_LT(Sum(c), 0.6 * Sum(unselected)) << "cell " << cell;
+    }
+    EXPECT_EQ(CellColour(data, scalp[5]), brown);
+    const std::uint32_t face = [&] {
+        for (std::uint32_t t = 0;; ++t)
+            if (!head.is_scalp(t))
+                return t;
+    }();
+    EXPECT_EQ(CellColour(data, face), skin);
 }
 
 TEST(HeadPolyData, DensityColoursMapEachListedTriangleThroughTheColourMap)
 {
-  const hair::Head head = hair::test::make_sphere_head(2);
-  vtkSmartPointer<vtkPolyData> data = hairvtk::MakeHeadPolyData(head);
-  const std::vector<std::uint32_t>& scalp = head.scalp_triangles();
-  ASSERT_GE(scalp.size(), 10u);
-  // A map over three scalp triangles: none, half the range and above it (clamps).
-  hair::RootDensityMap map;
-  map.triangles = {{scalp[1], 0, 0.5, 0.0}, {scalp[2], 20, 0.4, 50.0}, {scalp[3], 90, 0.3, 300.0}};
-  vtkSmartPointer<vtkColorTransferFunction> colours = hairvtk::MakeDensityColourMap(100.0);
-  const std::vector<std::uint32_t> selected{scalp[3]};
-  hairvtk::SetHeadDensityColours(data, head, map, colours, selected);
+    const hair::Head head = hair::test::make_sphere_head(2);
+    vtkSmartPointer<vtkPolyData> data = hairvtk::MakeHeadPolyData(head);
+    const std::vector<std::uint32_t>& scalp = head.scalp_triangles();
+    ASSERT_GE(scalp.size(), 10u);
+    // A map over three scalp triangles: none, half the range and above it (clamps).
+    hair::RootDensityMap map;
+    map.triangles = {
+        {scalp[1], 0, 0.5, 0.0}, {scalp[2], 20, 0.4, 50.0}, {scalp[3], 90, 0.3, 300.0}};
+    vtkSmartPointer<vtkColorTransferFunction> colours = hairvtk::MakeDensityColourMap(100.0);
+    const std::vector<std::uint32_t> selected{scalp[3]};
+    hairvtk::SetHeadDensityColours(data, head, map, colours, selected);
 
-  const auto mapped = [&](double density) {
-    const unsigned char* c = colours->MapValue(density);
-    return std::array<unsigned char, 3>{c[0], c[1], c[2]};
-  };
-  EXPECT_EQ(CellColour(data, scalp[1]), mapped(0.0));
-  EXPECT_EQ(CellColour(data, scalp[2]), mapped(50.0));
-  // Viridis: dark purple for no roots, teal in the middle, yellow at the top (and above it).
-  const auto none = mapped(0.0), middle = mapped(50.0), top = mapped(100.0);
-  EXPECT_GT(none[2], none[1]);
-  EXPECT_LT(Sum(none), Sum(middle));
-  EXPECT_GT(middle[1], middle[0]);
-  EXPECT_GT(top[0], 200);
-  EXPECT_GT(top[1], 200);
-  EXPECT_LT(top[2], 80);
-  EXPECT_EQ(mapped(300.0), top);
-  // The selected triangle is its density colour, darker.
-  const auto selectedColour = CellColour(data, scalp[3]);
-  for (int k = 0; k < 3; ++k)
-  {
-    EXPECT_LE(selectedColour[k], top[k]);
-  }
-  EXPECT_LT(Sum(selectedColour), 0.6 * Sum(top));
-  // Triangles the map does not list are skin, scalp or not.
-  const auto skin = hairvtk::ToBytes(hairvtk::SkinColour);
-  EXPECT_EQ(CellColour(data, scalp[5]), skin);
-  const std::uint32_t face = [&] {
-    for (std::uint32_t t = 0;; ++t)
-      if (!head.is_scalp(t))
-        return t;
-  }();
-  EXPECT_EQ(CellColour(data, face), skin);
+    const auto mapped = [&](double density) {
+        const unsigned char* c = colours->MapValue(density);
+        return std::array<unsigned char, 3>{c[0], c[1], c[2]};
+    };
+    EXPECT_EQ(CellColour(data, scalp[1]), mapped(0.0));
+    EXPECT_EQ(CellColour(data, scalp[2]), mapped(50.0));
+    // Viridis: dark purple for no roots, teal in the middle, yellow at the top (and above it).
+    const auto none = mapped(0.0), middle = mapped(50.0), top = mapped(100.0);
+    EXPECT_GT(none[2], none[1]);
+    EXPECT_LT(Sum(none), Sum(middle));
+    EXPECT_GT(middle[1], middle[0]);
+    EXPECT_GT(top[0], 200);
+    EXPECT_GT(top[1], 200);
+    EXPECT_LT(top[2], 80);
+    EXPECT_EQ(mapped(300.0), top);
+    // The selected triangle is its density colour, darker.
+    const auto selectedColour = CellColour(data, scalp[3]);
+    for (int k = 0; k < 3; ++k)
+    {
+        EXPECT_LE(selectedColour[k], top[k]);
+    }
+    EXPECT_LT(Sum(selectedColour), 0.6 * Sum(top));
+    // Triangles the map does not list are skin, scalp or not.
+    const auto skin = hairvtk::ToBytes(hairvtk::SkinColour);
+    EXPECT_EQ(CellColour(data, scalp[5]), skin);
+    const std::uint32_t face = [&] {
+        for (std::uint32_t t = 0;; ++t)
+            if (!head.is_scalp(t))
+                return t;
+    }();
+    EXPECT_EQ(CellColour(data, face), skin);
 
-  // A bad range falls back to [0, 1]; no colour map leaves the colours alone.
-  vtkSmartPointer<vtkColorTransferFunction> fallback = hairvtk::MakeDensityColourMap(-3.0);
-  double range[2];
-  fallback->GetRange(range);
-  EXPECT_EQ(range[0], 0.0);
-  EXPECT_EQ(range[1], 1.0);
-  hairvtk::SetHeadDensityColours(data, head, {}, nullptr, {});
-  EXPECT_EQ(CellColour(data, scalp[2]), mapped(50.0));
+    // A bad range falls back to [0, 1]; no colour map leaves the colours alone.
+    vtkSmartPointer<vtkColorTransferFunction> fallback = hairvtk::MakeDensityColourMap(-3.0);
+    double range[2];
+    fallback->GetRange(range);
+    EXPECT_EQ(range[0], 0.0);
+    EXPECT_EQ(range[1], 1.0);
+    hairvtk::SetHeadDensityColours(data, head, {}, nullptr, {});
+    EXPECT_EQ(CellColour(data, scalp[2]), mapped(50.0));
 }
 
 TEST(StrandsPolyData, OnePolylinePerStrandWithItsPointsAndWispColour)
 {
-  // Strands of different sizes.
-  hair::HairStrands s;
-  s.strand_offsets = {0, 4, 9, 12};
-  for (int i = 0; i < 12; ++i)
-  {
-    s.points.insert(s.points.end(), {0.25f * static_cast<float>(i), 1.0f, -2.0f});
-  }
-  s.wisps.push_back({7, 0, 2, 1.0, 1.0, 1.0, {1.0f, 0.5f, 0.0f}});
-  s.wisps.push_back({9, 2, 1, 1.0, 1.0, 1.0, {0.0f, 0.0f, 1.0f}});
-  vtkSmartPointer<vtkPolyData> data = hairvtk::MakeStrandsPolyData(s);
-
-  ASSERT_EQ(data->GetNumberOfPoints(), 12);
-  ASSERT_EQ(data->GetNumberOfLines(), 3);
-  ASSERT_EQ(data->GetNumberOfCells(), 3);
-  auto ids = vtkSmartPointer<vtkIdList>::New();
-  for (vtkIdType c = 0; c < 3; ++c)
-  {
-    data->GetCellPoints(c, ids);
-    ASSERT_EQ(ids->GetNumberOfIds(), static_cast<vtkIdType>(s.strand_size(c)));
-    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    // Strands of different sizes.
+    hair::HairStrands s;
+    s.strand_offsets = {0, 4, 9, 12};
+    for (int i = 0; i < 12; ++i)
     {
-      EXPECT_EQ(ids->GetId(k), s.strand_offsets[c] + k);
+        s.points.insert(s.points.end(), {0.25f * static_cast<float>(i), 1.0f, -2.0f});
     }
-  }
-  for (vtkIdType p = 0; p < 12; ++p)
-  {
-    double x[3];
-    data->GetPoint(p, x);
-    EXPECT_EQ(x[0], 0.25 * static_cast<double>(p));
-    EXPECT_EQ(x[2], -2.0);
-  }
-  const std::array<unsigned char, 3> orange{255, 128, 0}, blue{0, 0, 255};
-  EXPECT_EQ(CellColour(data, 0), orange);
-  EXPECT_EQ(CellColour(data, 1), orange);
-  EXPECT_EQ(CellColour(data, 2), blue);
+    s.wisps.push_back({7, 0, 2, 1.0, 1.0, 1.0, {1.0f, 0.5f, 0.0f}});
+    s.wisps.push_back({9, 2, 1, 1.0, 1.0, 1.0, {0.0f, 0.0f, 1.0f}});
+    vtkSmartPointer<vtkPolyData> data = hairvtk::MakeStrandsPolyData(s);
+
+    ASSERT_EQ(data->GetNumberOfPoints(), 12);
+    ASSERT_EQ(data->GetNumberOfLines(), 3);
+    ASSERT_EQ(data->GetNumberOfCells(), 3);
+    auto ids = vtkSmartPointer<vtkIdList>::New();
+    for (vtkIdType c = 0; c < 3; ++c)
+    {
+        data->GetCellPoints(c, ids);
+        ASSERT_EQ(ids->GetNumberOfIds(), static_cast<vtkIdType>(s.strand_size(c)));
+        for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+        {
+            EXPECT_EQ(ids->GetId(k), s.strand_offsets[c] + k);
+        }
+    }
+    for (vtkIdType p = 0; p < 12; ++p)
+    {
+        double x[3];
+        data->GetPoint(p, x);
+        EXPECT_EQ(x[0], 0.25 * static_cast<double>(p));
+        EXPECT_EQ(x[2], -2.0);
+    }
+    const std::array<unsigned char, 3> orange{255, 128, 0}, blue{0, 0, 255};
+    EXPECT_EQ(CellColour(data, 0), orange);
+    EXPECT_EQ(CellColour(data, 1), orange);
+    EXPECT_EQ(CellColour(data, 2), blue);
 }
 
 TEST(StrandsPolyData, ReuseKeepsTheObjectAndItsBuffers)
 {
-  const hair::HairStrands big = MakeStrands(2000, 17);
-  vtkSmartPointer<vtkPolyData> data = hairvtk::MakeStrandsPolyData(big);
-  vtkPoints* points = data->GetPoints();
-  vtkCellArray* lines = data->GetLines();
-  const void* pointBuffer = points->GetVoidPointer(0);
+    const hair::HairStrands big = MakeStrands(2000, 17);
+    vtkSmartPointer<vtkPolyData> data = hairvtk::MakeStrandsPolyData(big);
+    vtkPoints* points = data->GetPoints();
+    vtkCellArray* lines = data->GetLines();
+    const void* pointBuffer = points->GetVoidPointer(0);
 
-  const hair::HairStrands smaller = MakeStrands(1500, 17, 3.0f);
-  vtkSmartPointer<vtkPolyData> again = hairvtk::MakeStrandsPolyData(smaller, data);
-  EXPECT_EQ(again.Get(), data.Get());
-  EXPECT_EQ(again->GetPoints(), points);
-  EXPECT_EQ(again->GetLines(), lines);
-  EXPECT_EQ(again->GetPoints()->GetVoidPointer(0), pointBuffer) << "shrinking reallocated";
-  EXPECT_EQ(again->GetNumberOfLines(), 1500);
-  EXPECT_EQ(again->GetNumberOfPoints(), 1500 * 17);
-  double x[3];
-  again->GetPoint(17 * 10 + 4, x);
-  EXPECT_EQ(x[0], 13.0);
-  EXPECT_EQ(x[1], 4.0);
-  auto ids = vtkSmartPointer<vtkIdList>::New();
-  again->GetCellPoints(1499, ids);
-  ASSERT_EQ(ids->GetNumberOfIds(), 17);
-  EXPECT_EQ(ids->GetId(0), 1499 * 17);
+    const hair::HairStrands smaller = MakeStrands(1500, 17, 3.0f);
+    vtkSmartPointer<vtkPolyData> again = hairvtk::MakeStrandsPolyData(smaller, data);
+    EXPECT_EQ(again.Get(), data.Get());
+    EXPECT_EQ(again->GetPoints(), points);
+    EXPECT_EQ(again->GetLines(), lines);
+    EXPECT_EQ(again->GetPoints()->GetVoidPointer(0), pointBuffer) << "shrinking reallocated";
+    EXPECT_EQ(again->GetNumberOfLines(), 1500);
+    EXPECT_EQ(again->GetNumberOfPoints(), 1500 * 17);
+    double x[3];
+    again->GetPoint(17 * 10 + 4, x);
+    EXPECT_EQ(x[0], 13.0);
+    EXPECT_EQ(x[1], 4.0);
+    auto ids = vtkSmartPointer<vtkIdList>::New();
+    again->GetCellPoints(1499, ids);
+    ASSERT_EQ(ids->GetNumberOfIds(), 17);
+    EXPECT_EQ(ids->GetId(0), 1499 * 17);
 }
 
 TEST(StrandsPolyData, UpdatingTwoThousandStrandsTakesWellUnderFiveMilliseconds)
 {
-  const hair::HairStrands a = MakeStrands(2000, 17), b = MakeStrands(2000, 17, 0.5f);
-  vtkSmartPointer<vtkPolyData> data = hairvtk::MakeStrandsPolyData(a);
-  constexpr int rounds = 50;
-  const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < rounds; ++i)
-  {
-    hairvtk::MakeStrandsPolyData(i % 2 ? a : b, data);
-  }
-  const double ms =
-    std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count() /
-    rounds;
-  std::cout << "[timing] MakeStrandsPolyData reuse, 2000 x 17 points: " << ms << " ms\n";
-  RecordProperty("strands_update_ms", std::to_string(ms));
-  EXPECT_LT(ms, 5.0);
+    const hair::HairStrands a = MakeStrands(2000, 17), b = MakeStrands(2000, 17, 0.5f);
+    vtkSmartPointer<vtkPolyData> data = hairvtk::MakeStrandsPolyData(a);
+    constexpr int rounds = 50;
+    const auto start = std::chrono::steady_clock::now();
+    for (int i = 0; i < rounds; ++i)
+    {
+        hairvtk::MakeStrandsPolyData(i % 2 ? a : b, data);
+    }
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count() /
+        rounds;
+    std::cout << "[timing] MakeStrandsPolyData reuse, 2000 x 17 points: " << ms << " ms\n";
+    RecordProperty("strands_update_ms", std::to_string(ms));
+    EXPECT_LT(ms, 5.0);
 }
 
 TEST(KeyStrandPolyData, PolylineAndVertices)
 {
-  const std::vector<glm::dvec3> pts{{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {1, 2, 3}};
-  vtkSmartPointer<vtkPolyData> line = hairvtk::MakePolyline(pts);
-  ASSERT_EQ(line->GetNumberOfLines(), 1);
-  ASSERT_EQ(line->GetNumberOfPoints(), 4);
-  auto ids = vtkSmartPointer<vtkIdList>::New();
-  line->GetCellPoints(0, ids);
-  ASSERT_EQ(ids->GetNumberOfIds(), 4);
-  for (vtkIdType k = 0; k < 4; ++k)
-  {
-    EXPECT_EQ(ids->GetId(k), k);
-  }
-  double x[3];
-  line->GetPoint(3, x);
-  EXPECT_EQ(x[2], 3.0);
+    const std::vector<glm::dvec3> pts{{0, 0, 0}, {1, 0, 0}, {1, 2, 0}, {1, 2, 3}};
+    vtkSmartPointer<vtkPolyData> line = hairvtk::MakePolyline(pts);
+    ASSERT_EQ(line->GetNumberOfLines(), 1);
+    ASSERT_EQ(line->GetNumberOfPoints(), 4);
+    auto ids = vtkSmartPointer<vtkIdList>::New();
+    line->GetCellPoints(0, ids);
+    ASSERT_EQ(ids->GetNumberOfIds(), 4);
+    for (vtkIdType k = 0; k < 4; ++k)
+    {
+        EXPECT_EQ(ids->GetId(k), k);
+    }
+    double x[3];
+    line->GetPoint(3, x);
+    EXPECT_EQ(x[2], 3.0);
 
-  vtkSmartPointer<vtkPolyData> verts = hairvtk::MakeVertices(pts);
-  ASSERT_EQ(verts->GetNumberOfVerts(), 4);
-  verts->GetCellPoints(2, ids);
-  ASSERT_EQ(ids->GetNumberOfIds(), 1);
-  EXPECT_EQ(ids->GetId(0), 2);
+    vtkSmartPointer<vtkPolyData> verts = hairvtk::MakeVertices(pts);
+    ASSERT_EQ(verts->GetNumberOfVerts(), 4);
+    verts->GetCellPoints(2, ids);
+    ASSERT_EQ(ids->GetNumberOfIds(), 1);
+    EXPECT_EQ(ids->GetId(0), 2);
 
-  EXPECT_EQ(hairvtk::MakePolyline({{0, 0, 0}})->GetNumberOfLines(), 0);
-  EXPECT_EQ(hairvtk::MakeVertices({})->GetNumberOfVerts(), 0);
+    EXPECT_EQ(hairvtk::MakePolyline({{0, 0, 0}})->GetNumberOfLines(), 0);
+    EXPECT_EQ(hairvtk::MakeVertices({})->GetNumberOfVerts(), 0);
 }
 
 TEST(WidgetClasses, PrintSelfShowsTheirState)
 {
-  const hair::Head head = hair::test::make_sphere_head(1);
-  auto picker = vtkSmartPointer<vtkHairScalpPicker>::New();
-  picker->SetHead(&head);
-  auto placer = vtkSmartPointer<vtkHairAxisPointPlacer>::New();
-  const double origin[3] = {1, 2, 3}, direction[3] = {0, 0, 2};
-  placer->SetAxis(origin, direction);
-  auto axes = vtkSmartPointer<vtkHairStylingAxes>::New();
-  axes->SetActiveAxis(hair::StylingAxis::Cross);
+    const hair::Head head = hair::test::make_sphere_head(1);
+    auto picker = vtkSmartPointer<vtkHairScalpPicker>::New();
+    picker->SetHead(&head);
+    auto placer = vtkSmartPointer<vtkHairAxisPointPlacer>::New();
+    const double origin[3] = {1, 2, 3}, direction[3] = {0, 0, 2};
+    placer->SetAxis(origin, direction);
+    auto axes = vtkSmartPointer<vtkHairStylingAxes>::New();
+    axes->SetActiveAxis(hair::StylingAxis::Cross);
 
-  std::ostringstream p, q, a;
-  picker->Print(p);
-  placer->Print(q);
-  axes->Print(a);
-  EXPECT_NE(p.str().find("80 triangles"), std::string::npos) << p.str();
-  EXPECT_NE(q.str().find("Direction: (0, 0, 1)"), std::string::npos) << q.str();
-  EXPECT_NE(a.str().find("ActiveAxis: Cross"), std::string::npos) << a.str();
-  double o[3], d[3];
-  placer->GetAxis(o, d);
-  EXPECT_EQ(d[2], 1.0);
-  // A zero direction keeps the previous one.
-  const double zero[3] = {0, 0, 0};
-  placer->SetAxis(origin, zero);
-  placer->GetAxis(o, d);
-  EXPECT_EQ(d[2], 1.0);
+    std::ostringstream p, q, a;
+    picker->Print(p);
+    placer->Print(q);
+    axes->Print(a);
+    EXPECT_NE(p.str().find("80 triangles"), std::string::npos) << p.str();
+    EXPECT_NE(q.str().find("Direction: (0, 0, 1)"), std::string::npos) << q.str();
+    EXPECT_NE(a.str().find("ActiveAxis: Cross"), std::string::npos) << a.str();
+    double o[3], d[3];
+    placer->GetAxis(o, d);
+    EXPECT_EQ(d[2], 1.0);
+    // A zero direction keeps the previous one.
+    const double zero[3] = {0, 0, 0};
+    placer->SetAxis(origin, zero);
+    placer->GetAxis(o, d);
+    EXPECT_EQ(d[2], 1.0);
 }

@@ -31,8 +31,8 @@ Json to_json(const SampleStatistics& s)
 
 Json to_json(const DistanceSummary& s)
 {
-    return {{"count", s.count}, {"mean", value(s.mean)}, {"median", value(s.median)},
-            {"p90", value(s.p90)}, {"p95", value(s.p95)}, {"max", value(s.max)}};
+    return {{"count", s.count},    {"mean", value(s.mean)}, {"median", value(s.median)},
+            {"p90", value(s.p90)}, {"p95", value(s.p95)},   {"max", value(s.max)}};
 }
 
 Json to_json(const NearestStrands& n)
@@ -40,9 +40,8 @@ Json to_json(const NearestStrands& n)
     Json distance = Json::array();
     for (double d : n.distance)
         distance.push_back(value(d));
-    return {{"summary", to_json(n.summary)},
-            {"nearest", n.nearest},
-            {"distance", std::move(distance)}};
+    return {
+        {"summary", to_json(n.summary)}, {"nearest", n.nearest}, {"distance", std::move(distance)}};
 }
 
 Json to_json(const DistributionDistance& d)
@@ -288,10 +287,12 @@ void write_comparison(const HairComparison& comparison, const ComparisonSources&
     if (ext != ".json" && ext != ".csv")
         throw InvalidInputException("comparison output '" + path +
                                     "': unknown extension (expected .json or .csv)");
-    if (provenance && (provenance->output != OutputKind::Compare ||
-                       "." + provenance->output_format != ext))
-        throw InvalidInputException("comparison output '" + path + "': its provenance record is "
-                                    "of a " + provenance->output_format + " " +
+    if (provenance &&
+        (provenance->output != OutputKind::Compare || "." + provenance->output_format != ext))
+        throw InvalidInputException("comparison output '" + path +
+                                    "': its provenance record is "
+                                    "of a " +
+                                    provenance->output_format + " " +
                                     to_string(provenance->output) + " output, not a " +
                                     ext.substr(1) + " compare output");
     write_file_atomically(path, ext == ".json" ? comparison_json(comparison, sources, provenance)
@@ -344,8 +345,9 @@ void check_source(const ComparedSource& s, const char* name)
             std::string(name) + ": a provenance record names the " +
             (s.kind == "style" ? "style" : "hair") + " file and its SHA-256, and this set " +
             (s.path.empty() ? "was not read or generated from a file"
-                            : "(" + s.path + ") is not that file's content (e.g. a style edited "
-                                             "since it was loaded: save it and load it again)"));
+                            : "(" + s.path +
+                                  ") is not that file's content (e.g. a style edited "
+                                  "since it was loaded: save it and load it again)"));
 }
 
 } // namespace
@@ -371,8 +373,8 @@ Provenance comparison_provenance(const ProgramInfo& program, const ComparisonSou
     p.head = {sources.head_path, sources.head_sha256};
     p.units = head_units;
     p.scalp = scalp;
-    p.compare = CompareSettings{sources.a, sources.b, options.samples,
-                                options.off_scalp_tolerance_cm};
+    p.compare =
+        CompareSettings{sources.a, sources.b, options.samples, options.off_scalp_tolerance_cm};
     p.threads = options.threads;
     p.command = {"compare"};
     set_arguments(p.command, sources.a, false);

@@ -19,8 +19,11 @@ inline nlohmann::ordered_json figure_json(double v)
 //! {"count", "mean", "sd", "min", "max"}, NaN as null.
 inline nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s)
 {
-    return {{"count", s.count}, {"mean", figure_json(s.mean)}, {"sd", figure_json(s.sd)},
-            {"min", figure_json(s.min)}, {"max", figure_json(s.max)}};
+    return {{"count", s.count},
+            {"mean", figure_json(s.mean)},
+            {"sd", figure_json(s.sd)},
+            {"min", figure_json(s.min)},
+            {"max", figure_json(s.max)}};
 }
 
 } // namespace hair::detail

@@ -24,7 +24,8 @@ std::string number(double v)
     return text;
 }
 
-template <class F> void run_in_arena(int threads, F&& f)
+template <class F>
+void run_in_arena(int threads, F&& f)
 {
     // An arena of its own only to use fewer threads than the default one has: making one costs.
     if (threads > 0 && threads < tbb::this_task_arena::max_concurrency())
@@ -39,10 +40,9 @@ template <class F> void run_in_arena(int threads, F&& f)
 void check_samples(int samples)
 {
     if (samples < min_compare_samples || samples > max_compare_samples)
-        throw InvalidInputException("compare options: samples must be in [" +
-                                    std::to_string(min_compare_samples) + ", " +
-                                    std::to_string(max_compare_samples) + "], got " +
-                                    std::to_string(samples));
+        throw InvalidInputException(
+            "compare options: samples must be in [" + std::to_string(min_compare_samples) + ", " +
+            std::to_string(max_compare_samples) + "], got " + std::to_string(samples));
 }
 
 void check_threads(int threads)
@@ -64,7 +64,11 @@ struct SampleCloud
     {
         return strands->coordinates[dimension * index + d];
     }
-    template <class Box> bool kdtree_get_bbox(Box&) const { return false; }
+    template <class Box>
+    bool kdtree_get_bbox(Box&) const
+    {
+        return false;
+    }
     const double* strand(std::uint32_t index) const { return strands->strand(index); }
 };
 
@@ -83,7 +87,8 @@ struct MatchedL2
     {
         return matched_squared_distance(a, cloud.strand(b), cloud.strands->samples);
     }
-    template <class U, class V> double accum_dist(U a, V b, std::size_t) const
+    template <class U, class V>
+    double accum_dist(U a, V b, std::size_t) const
     {
         const double d = a - b;
         return d * d;
@@ -312,8 +317,8 @@ DistanceSummary summarize_distances(const std::vector<double>& distances)
         return s;
     for (std::size_t i = 0; i < distances.size(); ++i)
         if (!std::isfinite(distances[i]) || distances[i] < 0.0)
-            throw InvalidInputException("distance summary: distance " + std::to_string(i) +
-                                        " is " + number(distances[i]) +
+            throw InvalidInputException("distance summary: distance " + std::to_string(i) + " is " +
+                                        number(distances[i]) +
                                         "; distances must be finite and >= 0");
     std::vector<double> sorted = distances;
     std::sort(sorted.begin(), sorted.end());

@@ -234,7 +234,7 @@ struct WispMatch
     const Wisp* wisp{nullptr};
     const HairStrands::WispRange* range{nullptr};
     KeyStrand key;
-    double area{0.0};  // head units squared
+    double area{0.0}; // head units squared
     std::uint64_t seed{0};
 };
 
@@ -256,26 +256,25 @@ WispMatch match_wisp(const Wisp& wisp, const HairStrands::WispRange& range, cons
     {
         const std::uint32_t t = wisp.triangles[i];
         if (t >= head.mesh().triangle_count())
-            throw InvalidInputException(label + ": triangles[" + std::to_string(i) + "] = " +
-                                        std::to_string(t) + " is out of range (the head has " +
-                                        std::to_string(head.mesh().triangle_count()) +
-                                        " triangles)");
+            throw InvalidInputException(
+                label + ": triangles[" + std::to_string(i) + "] = " + std::to_string(t) +
+                " is out of range (the head has " + std::to_string(head.mesh().triangle_count()) +
+                " triangles)");
         m.area += head.triangle_areas()[t];
     }
     const std::uint32_t full = wisp_strand_count(wisp, head, seed);
     if (range.strand_count > full)
-        throw InvalidInputException(
-            "strands do not match the document: " + label + " has " +
-            std::to_string(range.strand_count) + " strands, the document gives it " +
-            std::to_string(full) + " with seed " + std::to_string(seed) +
-            " (generated from another document or seed?)");
+        throw InvalidInputException("strands do not match the document: " + label + " has " +
+                                    std::to_string(range.strand_count) +
+                                    " strands, the document gives it " + std::to_string(full) +
+                                    " with seed " + std::to_string(seed) +
+                                    " (generated from another document or seed?)");
     m.key = build_key_strand(wisp, head);
     const double k = m.key.length;
     if (!(std::abs(range.key_length - k) <= 1e-9 * k))
         throw InvalidInputException("strands do not match the document: " + label +
                                     " has a key strand " + number(range.key_length) +
-                                    " long in the strands and " + number(k) +
-                                    " in the document");
+                                    " long in the strands and " + number(k) + " in the document");
     const std::size_t samples = m.key.curve.positions.size();
     for (std::uint32_t s = range.first_strand; s < range.first_strand + range.strand_count; ++s)
         if (strands.strand_size(s) > samples)
@@ -301,11 +300,13 @@ WispMatch match_one(const StyleDocument& doc, const Head& head, const HairStrand
     const Wisp* wisp = doc.find_wisp(wisp_id);
     if (!wisp)
         throw InvalidInputException("the document has no wisp with id " + std::to_string(wisp_id));
-    const auto range = std::find_if(strands.wisps.begin(), strands.wisps.end(),
-                                    [&](const HairStrands::WispRange& r) { return r.wisp_id == wisp_id; });
+    const auto range =
+        std::find_if(strands.wisps.begin(), strands.wisps.end(),
+                     [&](const HairStrands::WispRange& r) { return r.wisp_id == wisp_id; });
     if (range == strands.wisps.end())
-        throw InvalidInputException("strands do not match the document: the strands have no wisp with id " +
-                                    std::to_string(wisp_id) + " (" + wisp_label(*wisp) + ")");
+        throw InvalidInputException(
+            "strands do not match the document: the strands have no wisp with id " +
+            std::to_string(wisp_id) + " (" + wisp_label(*wisp) + ")");
     return match_wisp(*wisp, *range, head, strands, seed_of(doc, options));
 }
 
@@ -367,7 +368,8 @@ OffsetMoments offsets_of(const WispMatch& m, const HairStrands& strands)
     OffsetMoments out;
     out.key_distance.resize(cps);
     out.offset.resize(cps);
-    for (std::uint32_t s = m.range->first_strand; s < m.range->first_strand + m.range->strand_count; ++s)
+    for (std::uint32_t s = m.range->first_strand; s < m.range->first_strand + m.range->strand_count;
+         ++s)
     {
         const std::size_t size = strands.strand_size(s);
         if (size == 0)
@@ -393,7 +395,8 @@ struct WispRoots
 
 WispRoots roots_of(const WispMatch& m, const Head& head, const HairStrands& strands)
 {
-    const std::vector<RootSample> roots = member_roots(*m.wisp, head, m.seed, m.range->strand_count);
+    const std::vector<RootSample> roots =
+        member_roots(*m.wisp, head, m.seed, m.range->strand_count);
     WispRoots out;
     out.triangle.resize(roots.size());
     out.distance.resize(roots.size());
@@ -440,11 +443,13 @@ RootDensityMap style_map_of(const std::vector<WispMatch>& matches, const Head& h
     distance.reserve(strand_count);
     for (std::size_t w = 0; w < matches.size(); ++w)
     {
-        domain.insert(domain.end(), matches[w].wisp->triangles.begin(), matches[w].wisp->triangles.end());
+        domain.insert(domain.end(), matches[w].wisp->triangles.begin(),
+                      matches[w].wisp->triangles.end());
         triangle.insert(triangle.end(), roots[w].triangle.begin(), roots[w].triangle.end());
         distance.insert(distance.end(), roots[w].distance.begin(), roots[w].distance.end());
     }
-    return make_map(head, std::move(domain), std::move(triangle), std::move(distance), 0, tolerance);
+    return make_map(head, std::move(domain), std::move(triangle), std::move(distance), 0,
+                    tolerance);
 }
 
 DensityFigures pooled_density(const std::vector<WispMatch>& matches, const Head& head)
@@ -466,7 +471,8 @@ DensityFigures pooled_density(const std::vector<WispMatch>& matches, const Head&
     return d;
 }
 
-Histogram pooled_histogram(const std::vector<WispMatch>& matches, const HairStrands& strands, int bins)
+Histogram pooled_histogram(const std::vector<WispMatch>& matches, const HairStrands& strands,
+                           int bins)
 {
     Histogram h = relative_length_histogram(strands, 0.90, 1.00, bins);
     h.expected.assign(h.counts.size(), 0.0);
@@ -577,10 +583,11 @@ TruncatedNormal requested_length_distribution(const DistributionParams& params, 
 void add_expected_counts(Histogram& h, const TruncatedNormal& model, double n, double scale)
 {
     if (!(n >= 0.0) || !std::isfinite(n))
-        throw InvalidInputException("expected counts: the number of draws must be finite and >= 0, got " +
-                                    number(n));
+        throw InvalidInputException(
+            "expected counts: the number of draws must be finite and >= 0, got " + number(n));
     if (!(scale > 0.0) || !std::isfinite(scale))
-        throw InvalidInputException("expected counts: scale must be finite and > 0, got " + number(scale));
+        throw InvalidInputException("expected counts: scale must be finite and > 0, got " +
+                                    number(scale));
     if (h.expected.empty())
         h.expected.assign(h.counts.size(), 0.0);
     if (h.expected.size() != h.counts.size())
@@ -602,13 +609,16 @@ void add_expected_counts(Histogram& h, const TruncatedNormal& model, double n, d
 GoodnessOfFit chi_square_fit(const Histogram& h, double min_expected)
 {
     if (h.expected.size() != h.counts.size())
-        throw InvalidInputException("chi-square: the histogram has " + std::to_string(h.counts.size()) +
-                                    " bins but " + std::to_string(h.expected.size()) +
-                                    " expected counts");
+        throw InvalidInputException("chi-square: the histogram has " +
+                                    std::to_string(h.counts.size()) + " bins but " +
+                                    std::to_string(h.expected.size()) + " expected counts");
     if (!(min_expected > 0.0) || !std::isfinite(min_expected))
         throw InvalidInputException("chi-square: min_expected must be finite and > 0, got " +
                                     number(min_expected));
-    struct Group { double observed{0.0}, expected{0.0}; };
+    struct Group
+    {
+        double observed{0.0}, expected{0.0};
+    };
     std::vector<Group> groups;
     Group current;
     bool open = false;
@@ -692,8 +702,9 @@ void validate_statistics_options(const StatisticsOptions& options)
                                     std::to_string(max_histogram_bins) + "], got " +
                                     std::to_string(options.bins));
     if (!(options.min_expected > 0.0) || !std::isfinite(options.min_expected))
-        throw InvalidInputException("statistics options: min_expected must be finite and > 0, got " +
-                                    number(options.min_expected));
+        throw InvalidInputException(
+            "statistics options: min_expected must be finite and > 0, got " +
+            number(options.min_expected));
     if (!(options.off_scalp_tolerance_cm >= 0.0) || !std::isfinite(options.off_scalp_tolerance_cm))
         throw InvalidInputException(
             "statistics options: off_scalp_tolerance_cm must be finite and >= 0, got " +
@@ -722,7 +733,8 @@ Histogram length_histogram(const HairStrands& strands, StrandSpan span, double l
 namespace {
 
 // Calls f(strand, K) for every strand, K its wisp's key length, after the checks.
-template <class F> void for_each_relative(const HairStrands& strands, F&& f)
+template <class F>
+void for_each_relative(const HairStrands& strands, F&& f)
 {
     check_strand_layout(strands);
     check_length_count(strands);
@@ -750,7 +762,8 @@ SampleStatistics relative_length_statistics(const HairStrands& strands)
     return m.statistics();
 }
 
-Histogram relative_length_histogram(const HairStrands& strands, double lower, double upper, int bins)
+Histogram relative_length_histogram(const HairStrands& strands, double lower, double upper,
+                                    int bins)
 {
     Histogram h = make_histogram(lower, upper, bins);
     for_each_relative(strands, [&](std::uint32_t s, double k) { h.add(strands.lengths[s] / k); });
@@ -784,8 +797,8 @@ RootDensityMap root_density_map(const HairStrands& strands, const Head& head, St
         triangle[k] = q.triangle;
         distance[k] = glm::length(p - q.position);
     });
-    return make_map(head, head.scalp_triangles(), std::move(triangle), std::move(distance), span.first,
-                    off_scalp_tolerance(head, options));
+    return make_map(head, head.scalp_triangles(), std::move(triangle), std::move(distance),
+                    span.first, off_scalp_tolerance(head, options));
 }
 
 // ---- figures of generated hair ----
@@ -805,34 +818,38 @@ DensityFigures style_density(const StyleDocument& doc, const Head& head, const H
 SampleStatistics key_length_statistics(const StyleDocument& doc, const Head& head)
 {
     std::vector<double> lengths(doc.wisps.size());
-    tbb::parallel_for(std::size_t{0}, doc.wisps.size(),
-                      [&](std::size_t w) { lengths[w] = build_key_strand(doc.wisps[w], head).length; });
+    tbb::parallel_for(std::size_t{0}, doc.wisps.size(), [&](std::size_t w) {
+        lengths[w] = build_key_strand(doc.wisps[w], head).length;
+    });
     Moments m;
     for (double k : lengths)
         m.add(k);
     return m.statistics();
 }
 
-Histogram wisp_length_histogram(const StyleDocument& doc, const Head& head, const HairStrands& strands,
-                                std::uint32_t wisp_id, const StatisticsOptions& options)
+Histogram wisp_length_histogram(const StyleDocument& doc, const Head& head,
+                                const HairStrands& strands, std::uint32_t wisp_id,
+                                const StatisticsOptions& options)
 {
-    return length_histogram_of(match_one(doc, head, strands, wisp_id, options), strands, options.bins);
+    return length_histogram_of(match_one(doc, head, strands, wisp_id, options), strands,
+                               options.bins);
 }
 
-Histogram style_length_histogram(const StyleDocument& doc, const Head& head, const HairStrands& strands,
-                                 const StatisticsOptions& options)
+Histogram style_length_histogram(const StyleDocument& doc, const Head& head,
+                                 const HairStrands& strands, const StatisticsOptions& options)
 {
     return pooled_histogram(match_style(doc, head, strands, options), strands, options.bins);
 }
 
-OffsetProfile wisp_offset_profile(const StyleDocument& doc, const Head& head, const HairStrands& strands,
-                                  std::uint32_t wisp_id, const StatisticsOptions& options)
+OffsetProfile wisp_offset_profile(const StyleDocument& doc, const Head& head,
+                                  const HairStrands& strands, std::uint32_t wisp_id,
+                                  const StatisticsOptions& options)
 {
     return offsets_of(match_one(doc, head, strands, wisp_id, options), strands).profile();
 }
 
-OffsetProfile style_offset_profile(const StyleDocument& doc, const Head& head, const HairStrands& strands,
-                                   const StatisticsOptions& options)
+OffsetProfile style_offset_profile(const StyleDocument& doc, const Head& head,
+                                   const HairStrands& strands, const StatisticsOptions& options)
 {
     const std::vector<WispMatch> matches = match_style(doc, head, strands, options);
     std::vector<OffsetMoments> per_wisp(matches.size());
@@ -889,8 +906,9 @@ WispStatistics wisp_statistics_of(const WispMatch& m, const Head& head, const Ha
 
 } // namespace
 
-WispStatistics wisp_statistics(const StyleDocument& doc, const Head& head, const HairStrands& strands,
-                               std::uint32_t wisp_id, const StatisticsOptions& options)
+WispStatistics wisp_statistics(const StyleDocument& doc, const Head& head,
+                               const HairStrands& strands, std::uint32_t wisp_id,
+                               const StatisticsOptions& options)
 {
     const WispMatch m = match_one(doc, head, strands, wisp_id, options);
     OffsetMoments offsets;
@@ -898,8 +916,8 @@ WispStatistics wisp_statistics(const StyleDocument& doc, const Head& head, const
     return wisp_statistics_of(m, head, strands, options, offsets, roots);
 }
 
-StyleStatistics style_statistics(const StyleDocument& doc, const Head& head, const HairStrands& strands,
-                                 const StatisticsOptions& options)
+StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
+                                 const HairStrands& strands, const StatisticsOptions& options)
 {
     const std::vector<WispMatch> matches = match_style(doc, head, strands, options);
     StyleStatistics st;
@@ -929,8 +947,9 @@ StyleStatistics style_statistics(const StyleDocument& doc, const Head& head, con
         pooled.merge(o);
     st.offsets = pooled.profile();
     st.offset_growth_fit = fit_offset_growth(st.offsets);
-    st.root_density = style_map_of(matches, head, roots, static_cast<std::uint32_t>(strands.strand_count()),
-                                   off_scalp_tolerance(head, options));
+    st.root_density =
+        style_map_of(matches, head, roots, static_cast<std::uint32_t>(strands.strand_count()),
+                     off_scalp_tolerance(head, options));
     return st;
 }
 

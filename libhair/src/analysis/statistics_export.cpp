@@ -69,11 +69,14 @@ Json to_json(const OffsetProfile& p, const LinearFit& fit)
 {
     Json cps = Json::array();
     for (std::size_t i = 0; i < p.offset.size(); ++i)
-        cps.push_back({{"index", i}, {"offset", to_json(p.offset[i])},
+        cps.push_back({{"index", i},
+                       {"offset", to_json(p.offset[i])},
                        {"key_distance", to_json(p.key_distance[i])}});
     return {{"control_points", std::move(cps)},
             {"growth_fit",
-             {{"slope", value(fit.slope)}, {"intercept", value(fit.intercept)}, {"points", fit.points}}}};
+             {{"slope", value(fit.slope)},
+              {"intercept", value(fit.intercept)},
+              {"points", fit.points}}}};
 }
 
 Json to_json(const RootDensityMap& m)
@@ -115,7 +118,10 @@ public:
     }
     void row(const char* figure, double v) { put(figure, "", v); }
     void row(const char* figure, std::uint64_t v) { put_int(figure, "", v); }
-    void row(const char* figure, std::uint64_t index, double v) { put(figure, std::to_string(index), v); }
+    void row(const char* figure, std::uint64_t index, double v)
+    {
+        put(figure, std::to_string(index), v);
+    }
     void row_int(const char* figure, std::uint64_t index, std::uint64_t v)
     {
         put_int(figure, std::to_string(index), v);
@@ -179,7 +185,8 @@ void csv_density(CsvTable& t, const DensityFigures& d)
     t.row("expected_strand_count", d.expected_strand_count);
 }
 
-void csv_histogram(CsvTable& t, const std::string& name, const Histogram& h, const GoodnessOfFit& fit)
+void csv_histogram(CsvTable& t, const std::string& name, const Histogram& h,
+                   const GoodnessOfFit& fit)
 {
     const std::string hist = name + "_histogram";
     for (int i = 0; i < h.bins(); ++i)
@@ -265,7 +272,8 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
         {"key_length", to_json(st.key_length)},
         {"length", to_json(st.length)},
         {"relative_length", to_json(st.relative_length)},
-        {"relative_length_histogram", to_json(st.relative_length_histogram, st.relative_length_fit)},
+        {"relative_length_histogram",
+         to_json(st.relative_length_histogram, st.relative_length_fit)},
         {"offsets", to_json(st.offsets, st.offset_growth_fit)},
         {"root_density", to_json(st.root_density)},
     };
@@ -342,8 +350,9 @@ void write_statistics(const StyleStatistics& stats, const std::string& path,
 void write_wisp_statistics_csv(const WispStatistics& stats, const std::string& path)
 {
     if (lower_extension(path) != ".csv")
-        throw InvalidInputException("wisp statistics output '" + path +
-                                    "': unknown extension (a wisp's statistics are written as .csv)");
+        throw InvalidInputException(
+            "wisp statistics output '" + path +
+            "': unknown extension (a wisp's statistics are written as .csv)");
     write_text(path, wisp_statistics_csv(stats));
 }
 

@@ -15,7 +15,10 @@ namespace hair {
 
 namespace {
 
-std::string reason(int error) { return std::strerror(error); }
+std::string reason(int error)
+{
+    return std::strerror(error);
+}
 
 //! Closes a descriptor on scope exit unless released.
 struct Descriptor
@@ -65,7 +68,8 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path))
 
     // The mode the new file gets: the old file's, else what a plain create would give.
     mode_t mode = 0666 & ~current_umask();
-    struct stat existing{};
+    struct stat existing
+    {};
     if (::stat(path_.c_str(), &existing) == 0)
     {
         if (S_ISDIR(existing.st_mode))
@@ -81,8 +85,8 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path))
         temp_ = path_ + "." + std::to_string(entropy()) + ".saving";
         fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
         if (fd_ < 0 && errno != EEXIST)
-            throw IOException(path_ + ": cannot create a temporary file in " + dir.string() +
-                              ": " + reason(errno));
+            throw IOException(path_ + ": cannot create a temporary file in " + dir.string() + ": " +
+                              reason(errno));
     }
     if (fd_ < 0)
         throw IOException(path_ + ": cannot create a temporary file in " + dir.string());

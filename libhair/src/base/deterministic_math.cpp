@@ -19,9 +19,9 @@ double deterministic_log(double x)
     const double s = (m - 1.0) / (m + 1.0);
     const double s2 = s * s;
     // 1 / (2k + 1), folded at compile time to the same correctly rounded quotients.
-    static constexpr double inv_odd[13] = {1.0,        1.0 / 3.0,  1.0 / 5.0,  1.0 / 7.0, 1.0 / 9.0,
-                                           1.0 / 11.0, 1.0 / 13.0, 1.0 / 15.0, 1.0 / 17.0, 1.0 / 19.0,
-                                           1.0 / 21.0, 1.0 / 23.0, 1.0 / 25.0};
+    static constexpr double inv_odd[13] = {
+        1.0,        1.0 / 3.0,  1.0 / 5.0,  1.0 / 7.0,  1.0 / 9.0,  1.0 / 11.0, 1.0 / 13.0,
+        1.0 / 15.0, 1.0 / 17.0, 1.0 / 19.0, 1.0 / 21.0, 1.0 / 23.0, 1.0 / 25.0};
     double sum = inv_odd[12];
     for (int k = 11; k >= 0; --k)
         sum = inv_odd[k] + s2 * sum;

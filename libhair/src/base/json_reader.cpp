@@ -242,7 +242,8 @@ std::uint64_t JsonReader::seed(const Json& j, const std::string& path) const
         const auto result = std::from_chars(s.data(), s.data() + s.size(), v);
         if (s.empty() || s[0] < '0' || s[0] > '9' || result.ec != std::errc() ||
             result.ptr != s.data() + s.size())
-            fail(path, "must be a decimal integer in [0, 18446744073709551615], got " + describe(j));
+            fail(path,
+                 "must be a decimal integer in [0, 18446744073709551615], got " + describe(j));
         return v;
     }
     if (j.is_number_unsigned() && j.get<std::uint64_t>() <= max_exact_json_integer)
@@ -268,7 +269,8 @@ std::string JsonReader::describe(const Json& j)
         return "null";
     case Json::value_t::boolean:
         return j.get<bool>() ? "true" : "false";
-    case Json::value_t::string: {
+    case Json::value_t::string:
+    {
         std::string s = j.get<std::string>();
         if (s.size() > 40)
             s = s.substr(0, 40) + "...";

@@ -29,7 +29,8 @@ public:
     Json parse(const std::string& text) const;
 
     //! Checks "format" (must equal `format_name`) and "version" (an integer in [1, version]).
-    void check_format(const Json& root, const char* format_name, int version, const char* what) const;
+    void check_format(const Json& root, const char* format_name, int version,
+                      const char* what) const;
 
     void expect_object(const Json& j, const std::string& path) const;
     void expect_array(const Json& j, const std::string& path) const;
@@ -41,7 +42,7 @@ public:
     std::string string_field(const Json& j, const std::string& path) const;
     //! A string of 64 lowercase hex digits.
     std::string sha256_field(const Json& j, const std::string& path) const;
-    double number(const Json& j, const std::string& path) const;  //!< finite
+    double number(const Json& j, const std::string& path) const; //!< finite
     int int_in(const Json& j, const std::string& path, int lo, int hi) const;
     std::uint64_t unsigned_in(const Json& j, const std::string& path, std::uint64_t lo,
                               std::uint64_t hi) const;

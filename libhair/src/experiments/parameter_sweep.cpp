@@ -46,7 +46,8 @@ std::optional<double> parse_double(std::string_view s)
 {
     double v = 0.0;
     const auto result = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || result.ec != std::errc() || result.ptr != s.data() + s.size() || !std::isfinite(v))
+    if (s.empty() || result.ec != std::errc() || result.ptr != s.data() + s.size() ||
+        !std::isfinite(v))
         return std::nullopt;
     return v;
 }
@@ -81,15 +82,18 @@ std::uint64_t value_count(const ParameterRange& r, const std::string& where)
     if (r.stop == r.start)
         return 1;
     if (!(r.step > 0.0))
-        throw InvalidInputException(where + ": STEP must be a number > 0, got " + format_number(r.step));
+        throw InvalidInputException(where + ": STEP must be a number > 0, got " +
+                                    format_number(r.step));
     const double steps = (r.stop - r.start) / r.step;
     if (!(steps < static_cast<double>(max_range_values)))
         throw InvalidInputException(where + ": stands for more than " +
                                     std::to_string(max_range_values) + " values");
     const double whole = std::round(steps);
     if (std::abs(steps - whole) > whole_steps_tolerance)
-        throw InvalidInputException(where + ": STOP must be START + n STEP for a whole n, but (STOP - "
-                                            "START) / STEP is " + format_number(steps));
+        throw InvalidInputException(where +
+                                    ": STOP must be START + n STEP for a whole n, but (STOP - "
+                                    "START) / STEP is " +
+                                    format_number(steps));
     return static_cast<std::uint64_t>(whole) + 1;
 }
 
@@ -125,7 +129,8 @@ std::string wisp_label(const Wisp& w)
 }
 
 // The params `wisp` would have with the setting, validated.
-DistributionParams set_checked(const Wisp& wisp, const ParameterSetting& s, const std::string& where)
+DistributionParams set_checked(const Wisp& wisp, const ParameterSetting& s,
+                               const std::string& where)
 {
     const double v = s.value;
     if (s.target.parameter == SweepParameter::SamplesPerSegment &&
@@ -147,7 +152,8 @@ DistributionParams set_checked(const Wisp& wisp, const ParameterSetting& s, cons
 }
 
 // The wisps a target names (const or not, as `doc`).
-template <class Doc> auto targeted_wisps(Doc& doc, const ParameterTarget& t, const std::string& where)
+template <class Doc>
+auto targeted_wisps(Doc& doc, const ParameterTarget& t, const std::string& where)
 {
     std::vector<decltype(&doc.wisps.front())> out;
     if (!t.wisp)
@@ -220,8 +226,8 @@ ParameterRange parse_parameter_range(const std::string& text, const std::string&
     }
     const std::optional<SweepParameter> parameter = sweep_parameter_from_string(name);
     if (!parameter)
-        return fail("unknown parameter \"" + std::string(name) + "\" (expected one of: " +
-                    parameter_list() + ")");
+        return fail("unknown parameter \"" + std::string(name) +
+                    "\" (expected one of: " + parameter_list() + ")");
     r.target.parameter = *parameter;
 
     std::vector<std::string_view> parts;
@@ -260,15 +266,16 @@ std::vector<double> range_values(const ParameterRange& range)
     const std::uint64_t n = value_count(range, where);
     std::vector<double> values(static_cast<std::size_t>(n));
     for (std::uint64_t i = 0; i < n; ++i)
-        values[i] = i == 0       ? range.start
-                    : i == n - 1 ? range.stop
-                                 : round_to_digits(range.start + static_cast<double>(i) * range.step);
+        values[i] = i == 0 ? range.start
+                    : i == n - 1
+                        ? range.stop
+                        : round_to_digits(range.start + static_cast<double>(i) * range.step);
     for (std::size_t i = 1; i < values.size(); ++i)
         if (!(values[i] > values[i - 1]))
-            throw InvalidInputException(where + ": values " + std::to_string(i - 1) + " and " +
-                                        std::to_string(i) + " are both " + format_number(values[i]) +
-                                        " to " + std::to_string(value_digits) +
-                                        " significant digits: the step is too small");
+            throw InvalidInputException(
+                where + ": values " + std::to_string(i - 1) + " and " + std::to_string(i) +
+                " are both " + format_number(values[i]) + " to " + std::to_string(value_digits) +
+                " significant digits: the step is too small");
     return values;
 }
 
@@ -282,11 +289,13 @@ SeedRange parse_seed_range(const std::string& text, const std::string& option)
         colon == std::string::npos ? first : parse_unsigned(view.substr(colon + 1));
     if (!first || !last)
         throw InvalidInputException(where + ": expected A:B or A, decimal integers in [0, " +
-                                    std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]");
+                                    std::to_string(std::numeric_limits<std::uint64_t>::max()) +
+                                    "]");
     if (*last < *first)
         throw InvalidInputException(where + ": the last seed must not be below the first");
     if (*last - *first >= max_sweep_runs)
-        throw InvalidInputException(where + ": more than " + std::to_string(max_sweep_runs) + " seeds");
+        throw InvalidInputException(where + ": more than " + std::to_string(max_sweep_runs) +
+                                    " seeds");
     return SeedRange{*first, *last};
 }
 
@@ -312,7 +321,8 @@ ParameterGrid::ParameterGrid(std::vector<ParameterRange> ranges, SeedRange seeds
     : ranges_(std::move(ranges)), seeds_(seeds)
 {
     if (seeds_.last < seeds_.first || seeds_.last - seeds_.first >= max_sweep_runs)
-        throw InvalidInputException("seeds " + to_string(seeds_) + ": must be A:B with A <= B and at most " +
+        throw InvalidInputException("seeds " + to_string(seeds_) +
+                                    ": must be A:B with A <= B and at most " +
                                     std::to_string(max_sweep_runs) + " seeds");
     std::uint64_t runs = seeds_.count();
     for (std::size_t j = 0; j < ranges_.size(); ++j)
@@ -324,7 +334,8 @@ ParameterGrid::ParameterGrid(std::vector<ParameterRange> ranges, SeedRange seeds
             const ParameterTarget& earlier = ranges_[i].target;
             if (earlier == r.target)
                 throw InvalidInputException(where + ": " + to_string(r.target) +
-                                            " is already varied by --vary " + to_string(ranges_[i]));
+                                            " is already varied by --vary " +
+                                            to_string(ranges_[i]));
             if (!r.target.wisp && earlier.wisp && earlier.parameter == r.target.parameter)
                 throw InvalidInputException(
                     where + ": would overwrite --vary " + to_string(ranges_[i]) +
@@ -343,9 +354,9 @@ ParameterGrid::ParameterGrid(std::vector<ParameterRange> ranges, SeedRange seeds
 SweepRun ParameterGrid::run(std::uint64_t index) const
 {
     if (index >= run_count_)
-        throw InvalidInputException("sweep run " + std::to_string(index) + " is out of range (the sweep has " +
-                                    std::to_string(run_count_) + " runs, 0 to " +
-                                    std::to_string(run_count_ - 1) + ")");
+        throw InvalidInputException(
+            "sweep run " + std::to_string(index) + " is out of range (the sweep has " +
+            std::to_string(run_count_) + " runs, 0 to " + std::to_string(run_count_ - 1) + ")");
     SweepRun run;
     run.index = index;
     std::uint64_t rest = index;
@@ -389,7 +400,8 @@ void ParameterGrid::validate(const StyleDocument& doc) const
     }
 }
 
-StyleDocument apply_settings(const StyleDocument& doc, const std::vector<ParameterSetting>& settings)
+StyleDocument apply_settings(const StyleDocument& doc,
+                             const std::vector<ParameterSetting>& settings)
 {
     StyleDocument out = doc;
     for (const ParameterSetting& s : settings)

@@ -24,7 +24,8 @@ namespace {
 using detail::Json;
 using detail::JsonReader;
 
-constexpr const char* hair_reference_prefix = "Hair Studio; provenance in sidecar .provenance.json, sha256:";
+constexpr const char* hair_reference_prefix =
+    "Hair Studio; provenance in sidecar .provenance.json, sha256:";
 constexpr std::size_t hair_reference_digits = 24;
 constexpr const char* obj_comment_prefix = "# hair-studio-provenance ";
 constexpr const char* usda_key = "string hairStudioProvenance = \"";
@@ -50,7 +51,10 @@ bool is_sha256(const std::string& s)
     throw InvalidInputException("provenance record: " + field + ": " + message);
 }
 
-bool finite(double v) { return std::isfinite(v); }
+bool finite(double v)
+{
+    return std::isfinite(v);
+}
 
 // One compared set of a compare record (inputs.a or inputs.b).
 void validate_compared_source(const ComparedSource& s, const std::string& field)
@@ -148,7 +152,8 @@ InputFile read_input_file(const JsonReader& reader, const Json& j, const std::st
     f.path = reader.string_field(reader.required(j, "path", path), JsonReader::join(path, "path"));
     if (f.path.empty())
         reader.fail(JsonReader::join(path, "path"), "must not be empty");
-    f.sha256 = reader.sha256_field(reader.required(j, "sha256", path), JsonReader::join(path, "sha256"));
+    f.sha256 =
+        reader.sha256_field(reader.required(j, "sha256", path), JsonReader::join(path, "sha256"));
     return f;
 }
 
@@ -158,8 +163,8 @@ LengthUnit read_units(const JsonReader& reader, const Json& j, const std::string
     reader.reject_unknown_keys(j, path, {"name", "cm_per_unit"});
     const std::string name =
         reader.string_field(reader.required(j, "name", path), JsonReader::join(path, "name"));
-    const double scale =
-        reader.number(reader.required(j, "cm_per_unit", path), JsonReader::join(path, "cm_per_unit"));
+    const double scale = reader.number(reader.required(j, "cm_per_unit", path),
+                                       JsonReader::join(path, "cm_per_unit"));
     LengthUnit u;
     try
     {
@@ -213,7 +218,8 @@ Json record_json(const Provenance& r)
 
     Json parameters = Json::object();
     parameters["preview"] = r.compare ? Json(nullptr) : Json(r.preview);
-    parameters["statistics"] = r.statistics ? detail::statistics_settings_json(*r.statistics) : Json(nullptr);
+    parameters["statistics"] =
+        r.statistics ? detail::statistics_settings_json(*r.statistics) : Json(nullptr);
     if (r.sweep)
     {
         Json settings = Json::array();
@@ -221,8 +227,8 @@ Json record_json(const Provenance& r)
             settings.push_back({{"wisp", s.target.wisp ? Json(*s.target.wisp) : Json("all")},
                                 {"parameter", to_string(s.target.parameter)},
                                 {"value", s.value}});
-        parameters["sweep"] = {{"run", r.sweep->run}, {"runs", r.sweep->runs},
-                               {"settings", std::move(settings)}};
+        parameters["sweep"] = {
+            {"run", r.sweep->run}, {"runs", r.sweep->runs}, {"settings", std::move(settings)}};
     }
     else
         parameters["sweep"] = nullptr;
@@ -241,10 +247,11 @@ Json record_json(const Provenance& r)
     j["output"] = {{"kind", to_string(r.output)}, {"format", r.output_format}};
     j["inputs"] = std::move(inputs);
     if (r.compare)
-        j["seeds"] = nullptr;  // each style set has its own (inputs.a.seed, inputs.b.seed)
+        j["seeds"] = nullptr; // each style set has its own (inputs.a.seed, inputs.b.seed)
     else
-        j["seeds"] = {{"style", detail::seed_json(r.style_seed)},
-                      {"override", r.seed_override ? detail::seed_json(*r.seed_override) : Json(nullptr)}};
+        j["seeds"] = {
+            {"style", detail::seed_json(r.style_seed)},
+            {"override", r.seed_override ? detail::seed_json(*r.seed_override) : Json(nullptr)}};
     j["parameters"] = std::move(parameters);
     j["threads"] = r.threads;
     return j;
@@ -259,15 +266,17 @@ public:
     {
         check_format(root, Provenance::format_name, Provenance::format_version,
                      "a Hair Studio provenance record");
-        reject_unknown_keys(root, "", {"format", "version", "program", "command", "output", "inputs",
-                                       "seeds", "parameters", "threads"});
+        reject_unknown_keys(root, "",
+                            {"format", "version", "program", "command", "output", "inputs", "seeds",
+                             "parameters", "threads"});
         Provenance r;
 
         const Json& program = required(root, "program", "");
         expect_object(program, "program");
         reject_unknown_keys(program, "program", {"name", "version", "git_commit"});
         r.program.name = string_field(required(program, "name", "program"), "program.name");
-        r.program.version = string_field(required(program, "version", "program"), "program.version");
+        r.program.version =
+            string_field(required(program, "version", "program"), "program.version");
         r.program.git_commit =
             string_field(required(program, "git_commit", "program"), "program.git_commit");
 
@@ -287,12 +296,14 @@ public:
                                     [&](const auto& p) { return kind_name == p.second; });
         if (k == kind_names.end())
             fail("output.kind", "must be \"hair\", \"keys\", \"summary\", \"statistics\", "
-                                "\"sweep_row\" or \"compare\", got " + describe(kind));
+                                "\"sweep_row\" or \"compare\", got " +
+                                    describe(kind));
         r.output = k->first;
         const Json& format = required(output, "format", "output");
         r.output_format = string_field(format, "output.format");
         if (!output_format_allowed(r.output, r.output_format))
-            fail("output.format", "is not a format of a " + kind_name + " output, got " + describe(format));
+            fail("output.format",
+                 "is not a format of a " + kind_name + " output, got " + describe(format));
 
         const bool compare = r.output == OutputKind::Compare;
         const Json& inputs = required(root, "inputs", "");
@@ -315,7 +326,8 @@ public:
             r.style = detail::read_input_file(*this, style, "inputs.style", false);
         const Json& head = required(inputs, "head", "inputs");
         r.head = detail::read_input_file(*this, head, "inputs.head", true);
-        r.units = detail::read_units(*this, required(head, "units", "inputs.head"), "inputs.head.units");
+        r.units =
+            detail::read_units(*this, required(head, "units", "inputs.head"), "inputs.head.units");
         const Json& scalp = required(inputs, "scalp", "inputs");
         if (!scalp.is_null())
             r.scalp = detail::read_input_file(*this, scalp, "inputs.scalp", false);
@@ -339,7 +351,8 @@ public:
         const Json& parameters = required(root, "parameters", "");
         expect_object(parameters, "parameters");
         if (compare)
-            reject_unknown_keys(parameters, "parameters", {"preview", "statistics", "sweep", "compare"});
+            reject_unknown_keys(parameters, "parameters",
+                                {"preview", "statistics", "sweep", "compare"});
         else
             reject_unknown_keys(parameters, "parameters", {"preview", "statistics", "sweep"});
         const Json& preview = required(parameters, "preview", "parameters");
@@ -351,9 +364,9 @@ public:
             const Json& c = required(parameters, "compare", "parameters");
             expect_object(c, "parameters.compare");
             reject_unknown_keys(c, "parameters.compare", {"samples", "off_scalp_tolerance_cm"});
-            r.compare->samples = int_in(required(c, "samples", "parameters.compare"),
-                                        "parameters.compare.samples", min_compare_samples,
-                                        max_compare_samples);
+            r.compare->samples =
+                int_in(required(c, "samples", "parameters.compare"), "parameters.compare.samples",
+                       min_compare_samples, max_compare_samples);
             r.compare->off_scalp_tolerance_cm =
                 number(required(c, "off_scalp_tolerance_cm", "parameters.compare"),
                        "parameters.compare.off_scalp_tolerance_cm");
@@ -364,11 +377,13 @@ public:
         {
             r.preview = number(preview, "parameters.preview");
             if (!(r.preview > 0.0 && r.preview <= 1.0))
-                fail("parameters.preview", "must be a number in (0, 1], got " + detail::format_double(r.preview));
+                fail("parameters.preview",
+                     "must be a number in (0, 1], got " + detail::format_double(r.preview));
         }
         const Json& statistics = required(parameters, "statistics", "parameters");
         if (!statistics.is_null())
-            r.statistics = detail::read_statistics_settings(*this, statistics, "parameters.statistics");
+            r.statistics =
+                detail::read_statistics_settings(*this, statistics, "parameters.statistics");
         const Json& sweep = required(parameters, "sweep", "parameters");
         if (!sweep.is_null())
             r.sweep = sweep_settings(sweep, "parameters.sweep");
@@ -390,8 +405,9 @@ private:
     ComparedSource compared_source(const Json& j, const std::string& path) const
     {
         expect_object(j, path);
-        reject_unknown_keys(j, path, {"kind", "path", "sha256", "format", "seed", "preview",
-                                      "file_units", "transform"});
+        reject_unknown_keys(
+            j, path,
+            {"kind", "path", "sha256", "format", "seed", "preview", "file_units", "transform"});
         ComparedSource s;
         const Json& kind = required(j, "kind", path);
         s.kind = string_field(kind, join(path, "kind"));
@@ -418,7 +434,8 @@ private:
             const Json& a = required(t, key, tp);
             expect_array(a, p);
             if (a.size() != n)
-                fail(p, "must have " + std::to_string(n) + " numbers, got " + std::to_string(a.size()));
+                fail(p, "must have " + std::to_string(n) + " numbers, got " +
+                            std::to_string(a.size()));
             std::vector<double> v;
             for (std::size_t i = 0; i < n; ++i)
                 v.push_back(number(a[i], index(p, i)));
@@ -461,7 +478,8 @@ private:
             if (!sp)
                 fail(join(p, "parameter"), "must be a numeric wisp parameter (density, length_sd, "
                                            "max_offset, offset_growth, shape_variation, "
-                                           "samples_per_segment), got " + describe(parameter));
+                                           "samples_per_segment), got " +
+                                               describe(parameter));
             setting.target.parameter = *sp;
             setting.value = number(required(e, "value", p), join(p, "value"));
             s.settings.push_back(setting);
@@ -501,7 +519,8 @@ Provenance read_sidecar(const std::string& output_path)
 {
     const std::string sidecar = provenance_sidecar_path(output_path);
     if (!std::filesystem::exists(sidecar))
-        throw IOException(output_path + ": holds no provenance record and has no sidecar " + sidecar);
+        throw IOException(output_path + ": holds no provenance record and has no sidecar " +
+                          sidecar);
     return parse_provenance(read_file(sidecar), sidecar);
 }
 
@@ -553,14 +572,16 @@ Provenance read_hair(const std::string& path)
         throw IOException(path + ": cannot open for reading");
     std::array<char, 128> header{};
     in.read(header.data(), header.size());
-    if (in.gcount() != static_cast<std::streamsize>(header.size()) || std::memcmp(header.data(), "HAIR", 4) != 0)
+    if (in.gcount() != static_cast<std::streamsize>(header.size()) ||
+        std::memcmp(header.data(), "HAIR", 4) != 0)
         throw IOException(path + ": not a HAIR file (no 128-byte header starting with \"HAIR\")");
-    const char* field = header.data() + 40;  // the 88-byte info field, NUL-terminated
+    const char* field = header.data() + 40; // the 88-byte info field, NUL-terminated
     const std::string info(field, std::find(field, field + 88, '\0'));
     const std::size_t prefix = std::strlen(hair_reference_prefix);
     if (info.compare(0, prefix, hair_reference_prefix) != 0 ||
         info.size() != prefix + hair_reference_digits)
-        throw IOException(path + ": holds no provenance reference (its info field is \"" + info + "\")");
+        throw IOException(path + ": holds no provenance reference (its info field is \"" + info +
+                          "\")");
     const std::string sidecar = provenance_sidecar_path(path);
     if (!std::filesystem::exists(sidecar))
         throw IOException(path + ": its provenance sidecar " + sidecar + " is missing");
@@ -568,8 +589,8 @@ Provenance read_hair(const std::string& path)
     const std::string hash = sha256_hex(bytes);
     if (hash.compare(0, hair_reference_digits, info, prefix, hair_reference_digits) != 0)
         throw IOException(sidecar + ": is not the sidecar of " + path + " (its SHA-256 starts " +
-                          hash.substr(0, hair_reference_digits) + ", the HAIR file's info field names " +
-                          info.substr(prefix) + ")");
+                          hash.substr(0, hair_reference_digits) +
+                          ", the HAIR file's info field names " + info.substr(prefix) + ")");
     return parse_provenance(bytes, sidecar);
 }
 
@@ -610,9 +631,9 @@ void validate_provenance(const Provenance& r)
                                      to_string(r.output) + " output");
     const bool compare = r.output == OutputKind::Compare;
     if (compare != r.compare.has_value())
-        invalid("parameters.compare", compare ? "is required for a compare output"
-                                              : "must be absent for a " +
-                                                    std::string(to_string(r.output)) + " output");
+        invalid("parameters.compare",
+                compare ? "is required for a compare output"
+                        : "must be absent for a " + std::string(to_string(r.output)) + " output");
     if (compare)
     {
         if (!r.style.path.empty() || !r.style.sha256.empty())
@@ -626,9 +647,11 @@ void validate_provenance(const Provenance& r)
         validate_compared_source(r.compare->a, "inputs.a");
         validate_compared_source(r.compare->b, "inputs.b");
         if (r.compare->samples < min_compare_samples || r.compare->samples > max_compare_samples)
-            invalid("parameters.compare.samples", "must be in [" + std::to_string(min_compare_samples) +
-                                                      ", " + std::to_string(max_compare_samples) + "]");
-        if (!(r.compare->off_scalp_tolerance_cm >= 0.0 && finite(r.compare->off_scalp_tolerance_cm)))
+            invalid("parameters.compare.samples", "must be in [" +
+                                                      std::to_string(min_compare_samples) + ", " +
+                                                      std::to_string(max_compare_samples) + "]");
+        if (!(r.compare->off_scalp_tolerance_cm >= 0.0 &&
+              finite(r.compare->off_scalp_tolerance_cm)))
             invalid("parameters.compare.off_scalp_tolerance_cm", "must be finite and >= 0");
     }
     else
@@ -650,14 +673,15 @@ void validate_provenance(const Provenance& r)
         invalid("parameters.preview", "must be in (0, 1]");
     const bool measured = r.output == OutputKind::Statistics || r.output == OutputKind::SweepRow;
     if (measured != r.statistics.has_value())
-        invalid("parameters.statistics", measured ? "is required for a statistics or sweep_row output"
-                                                  : "must be null for a " +
-                                                        std::string(to_string(r.output)) + " output");
+        invalid("parameters.statistics",
+                measured ? "is required for a statistics or sweep_row output"
+                         : "must be null for a " + std::string(to_string(r.output)) + " output");
     if (r.statistics)
     {
         const StatisticsSettings& s = *r.statistics;
         if (s.bins < 1 || s.bins > max_histogram_bins)
-            invalid("parameters.statistics.bins", "must be in [1, " + std::to_string(max_histogram_bins) + "]");
+            invalid("parameters.statistics.bins",
+                    "must be in [1, " + std::to_string(max_histogram_bins) + "]");
         if (!(s.min_expected > 0.0 && std::isfinite(s.min_expected)))
             invalid("parameters.statistics.min_expected", "must be finite and > 0");
         if (!(s.off_scalp_tolerance_cm >= 0.0 && std::isfinite(s.off_scalp_tolerance_cm)))
@@ -738,7 +762,8 @@ void write_provenance_sidecar(const std::string& output_path, const Provenance& 
 
 std::string hair_info_provenance_reference(const Provenance& record)
 {
-    return hair_reference_prefix + sha256_hex(serialize_provenance(record)).substr(0, hair_reference_digits);
+    return hair_reference_prefix +
+           sha256_hex(serialize_provenance(record)).substr(0, hair_reference_digits);
 }
 
 Provenance read_provenance(const std::string& path)
@@ -779,10 +804,10 @@ void check_input_file(const InputFile& recorded, const std::string& path, const 
 {
     const std::string actual = sha256_file(path);
     if (actual != recorded.sha256)
-        throw InvalidInputException(what + " file " + path + " has SHA-256 " + actual +
-                                    " but the record was made from one with SHA-256 " +
-                                    recorded.sha256 +
-                                    (path == recorded.path ? "" : " (recorded path " + recorded.path + ")"));
+        throw InvalidInputException(
+            what + " file " + path + " has SHA-256 " + actual +
+            " but the record was made from one with SHA-256 " + recorded.sha256 +
+            (path == recorded.path ? "" : " (recorded path " + recorded.path + ")"));
 }
 
 } // namespace hair

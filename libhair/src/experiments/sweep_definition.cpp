@@ -49,13 +49,15 @@ SweepDefinition parse_sweep_definition(const std::string& json_text, const std::
     const Json root = r.parse(json_text);
     r.check_format(root, SweepDefinition::format_name, SweepDefinition::format_version,
                    "a Hair Studio sweep definition");
-    r.reject_unknown_keys(root, "", {"format", "version", "inputs", "vary", "seeds", "statistics",
-                                     "hair", "runs", "columns"});
+    r.reject_unknown_keys(
+        root, "",
+        {"format", "version", "inputs", "vary", "seeds", "statistics", "hair", "runs", "columns"});
     SweepDefinition d;
     const Json& inputs = r.required(root, "inputs", "");
     r.expect_object(inputs, "inputs");
     r.reject_unknown_keys(inputs, "inputs", {"style", "head", "scalp"});
-    d.style = detail::read_input_file(r, r.required(inputs, "style", "inputs"), "inputs.style", false);
+    d.style =
+        detail::read_input_file(r, r.required(inputs, "style", "inputs"), "inputs.style", false);
     const Json& head = r.required(inputs, "head", "inputs");
     d.head = detail::read_input_file(r, head, "inputs.head", true);
     d.units = detail::read_units(r, r.required(head, "units", "inputs.head"), "inputs.head.units");
@@ -87,13 +89,15 @@ SweepDefinition parse_sweep_definition(const std::string& json_text, const std::
     {
         r.fail("seeds", e.what());
     }
-    d.statistics = detail::read_statistics_settings(r, r.required(root, "statistics", ""), "statistics");
+    d.statistics =
+        detail::read_statistics_settings(r, r.required(root, "statistics", ""), "statistics");
     const Json& hair = r.required(root, "hair", "");
     if (!hair.is_null())
     {
         d.hair_format = r.string_field(hair, "hair");
         if (d.hair_format != "hair" && d.hair_format != "obj" && d.hair_format != "usda")
-            r.fail("hair", "must be null, \"hair\", \"obj\" or \"usda\", got " + JsonReader::describe(hair));
+            r.fail("hair", "must be null, \"hair\", \"obj\" or \"usda\", got " +
+                               JsonReader::describe(hair));
     }
     std::uint64_t runs = 0;
     try
@@ -125,7 +129,8 @@ std::optional<std::string> sweep_definition_difference(const SweepDefinition& st
     if (stored.head.sha256 != current.head.sha256)
         return differ("the head file's SHA-256", stored.head.sha256, current.head.sha256);
     if (!(stored.units == current.units))
-        return differ("the head's units", describe_units(stored.units), describe_units(current.units));
+        return differ("the head's units", describe_units(stored.units),
+                      describe_units(current.units));
     if (stored.scalp.has_value() != current.scalp.has_value() ||
         (stored.scalp && stored.scalp->sha256 != current.scalp->sha256))
         return differ("the scalp file", stored.scalp ? "SHA-256 " + stored.scalp->sha256 : "none",

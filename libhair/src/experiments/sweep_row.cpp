@@ -12,16 +12,24 @@ namespace hair {
 namespace {
 
 constexpr const char* style_columns[] = {
-    "strand_count",         "point_count",          "requested_density",
-    "achieved_density",     "length_mean",          "length_sd",
-    "relative_length_mean", "relative_length_sd",   "relative_length_chi_square",
-    "relative_length_df",   "relative_length_p",    "offset_growth_slope",
+    "strand_count",
+    "point_count",
+    "requested_density",
+    "achieved_density",
+    "length_mean",
+    "length_sd",
+    "relative_length_mean",
+    "relative_length_sd",
+    "relative_length_chi_square",
+    "relative_length_df",
+    "relative_length_p",
+    "offset_growth_slope",
     "offset_growth_intercept",
 };
 
 constexpr const char* wisp_columns[] = {
-    "strand_count", "requested_density", "achieved_density", "key_length",
-    "length_mean",  "length_sd",         "length_chi_square", "length_df",
+    "strand_count", "requested_density",   "achieved_density",        "key_length",
+    "length_mean",  "length_sd",           "length_chi_square",       "length_df",
     "length_p",     "offset_growth_slope", "offset_growth_intercept",
 };
 
@@ -80,7 +88,8 @@ SweepRow sweep_row(const SweepRun& run, const StyleStatistics& stats)
                                      [id](const WispStatistics& w) { return w.wisp_id == id; });
         if (it == stats.wisps.end())
             throw InvalidInputException("sweep run " + std::to_string(run.index) +
-                                        ": the statistics have no wisp with id " + std::to_string(id));
+                                        ": the statistics have no wisp with id " +
+                                        std::to_string(id));
         SweepWispFigures w;
         w.wisp_id = id;
         w.strand_count = it->density.strand_count;

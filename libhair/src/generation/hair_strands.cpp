@@ -41,10 +41,10 @@ void check_strand_offsets(const HairStrands& strands)
                                             std::to_string(s + 1) + "] is smaller than entry " +
                                             std::to_string(s));
         if (strands.strand_offsets.back() != strands.point_count())
-            throw InvalidInputException(
-                "hair strands: strand_offsets ends at " +
-                std::to_string(strands.strand_offsets.back()) + " but there are " +
-                std::to_string(strands.point_count()) + " points");
+            throw InvalidInputException("hair strands: strand_offsets ends at " +
+                                        std::to_string(strands.strand_offsets.back()) +
+                                        " but there are " + std::to_string(strands.point_count()) +
+                                        " points");
     }
 }
 
@@ -58,9 +58,9 @@ void check_strand_layout(const HairStrands& strands)
         const HairStrands::WispRange& range = strands.wisps[w];
         if (range.first_strand != next)
             throw InvalidInputException("hair strands: " + wisp_label(strands, w) +
-                                        " starts at strand " +
-                                        std::to_string(range.first_strand) + ", expected " +
-                                        std::to_string(next) + " (wisps must cover strands in order)");
+                                        " starts at strand " + std::to_string(range.first_strand) +
+                                        ", expected " + std::to_string(next) +
+                                        " (wisps must cover strands in order)");
         next += range.strand_count;
         if (next > strand_count)
             throw InvalidInputException("hair strands: " + wisp_label(strands, w) +
@@ -88,7 +88,8 @@ void append_strands(HairStrands& out, const HairStrands& more)
     }
     catch (const InvalidInputException& e)
     {
-        throw InvalidInputException(std::string("append strands: the strands appended: ") + e.what());
+        throw InvalidInputException(std::string("append strands: the strands appended: ") +
+                                    e.what());
     }
     lengths(more, "the strands appended");
     lengths(out, "the target");
@@ -98,8 +99,9 @@ void append_strands(HairStrands& out, const HairStrands& more)
         throw InvalidInputException("append strands: the target's strand_offsets do not start at 0 "
                                     "and end at its point count " +
                                     std::to_string(out.point_count()));
-    const std::size_t covered =
-        out.wisps.empty() ? 0 : std::size_t{out.wisps.back().first_strand} + out.wisps.back().strand_count;
+    const std::size_t covered = out.wisps.empty() ? 0
+                                                  : std::size_t{out.wisps.back().first_strand} +
+                                                        out.wisps.back().strand_count;
     if (covered != out.strand_count())
         throw InvalidInputException("append strands: the target's wisps cover " +
                                     std::to_string(covered) + " strands of " +

@@ -39,8 +39,8 @@ struct WispPlan
     std::vector<std::uint32_t> triangles;
     std::unique_ptr<TriangleSampler> sampler;
     std::vector<RootSample> blue_roots;
-    std::uint32_t full{0};       // strands of the whole wisp
-    std::uint32_t count{0};      // strands generated (after strand_fraction)
+    std::uint32_t full{0};  // strands of the whole wisp
+    std::uint32_t count{0}; // strands generated (after strand_fraction)
     std::uint32_t first_strand{0};
     double area{0.0};
 
@@ -55,9 +55,9 @@ struct WispPlan
 // Per-member draws.
 struct MemberDraw
 {
-    float dx, dy, dz;     // root - key root
-    float o[3];           // initial offset in (tangent, normal, binormal) coordinates
-    float d[3];           // its direction (unit)
+    float dx, dy, dz; // root - key root
+    float o[3];       // initial offset in (tangent, normal, binormal) coordinates
+    float d[3];       // its direction (unit)
 };
 
 void fill_basis(WispPlan& plan, std::size_t n_cp)
@@ -74,10 +74,9 @@ void fill_basis(WispPlan& plan, std::size_t n_cp)
         // Uniform Catmull-Rom basis for P(s-1), P(s), P(s+1), P(s+2).
         double b[4] = {0.5 * (-t + 2 * t2 - t3), 0.5 * (2 - 5 * t2 + 3 * t3),
                        0.5 * (t + 4 * t2 - 3 * t3), 0.5 * (-t2 + t3)};
-        std::array<std::int64_t, 4> idx = {static_cast<std::int64_t>(s) - 1,
-                                           static_cast<std::int64_t>(s),
-                                           static_cast<std::int64_t>(s) + 1,
-                                           static_cast<std::int64_t>(s) + 2};
+        std::array<std::int64_t, 4> idx = {
+            static_cast<std::int64_t>(s) - 1, static_cast<std::int64_t>(s),
+            static_cast<std::int64_t>(s) + 1, static_cast<std::int64_t>(s) + 2};
         std::array<double, 4> w = {0, 0, 0, 0};
         std::array<std::uint32_t, 4> id = {0, 0, 0, 0};
         const auto last = static_cast<std::int64_t>(n_cp) - 1;
@@ -185,11 +184,20 @@ void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, s
                    float* __restrict x, float* __restrict y, float* __restrict z)
 {
     const float g = static_cast<float>(plan.wisp->params.offset_growth);
-    const float* kx = plan.kx.data(); const float* ky = plan.ky.data(); const float* kz = plan.kz.data();
-    const float* tx = plan.tx.data(); const float* ty = plan.ty.data(); const float* tz = plan.tz.data();
-    const float* nx = plan.nx.data(); const float* ny = plan.ny.data(); const float* nz = plan.nz.data();
-    const float* bx = plan.bx.data(); const float* by = plan.by.data(); const float* bz = plan.bz.data();
-    const float* ra = plan.ramp.data(); const float* gr = plan.growth.data();
+    const float* kx = plan.kx.data();
+    const float* ky = plan.ky.data();
+    const float* kz = plan.kz.data();
+    const float* tx = plan.tx.data();
+    const float* ty = plan.ty.data();
+    const float* tz = plan.tz.data();
+    const float* nx = plan.nx.data();
+    const float* ny = plan.ny.data();
+    const float* nz = plan.nz.data();
+    const float* bx = plan.bx.data();
+    const float* by = plan.by.data();
+    const float* bz = plan.bz.data();
+    const float* ra = plan.ramp.data();
+    const float* gr = plan.growth.data();
     const float o0 = m.o[0], o1 = m.o[1], o2 = m.o[2];
     const float d0 = g * m.d[0], d1 = g * m.d[1], d2 = g * m.d[2];
     const float dx = m.dx, dy = m.dy, dz = m.dz;
@@ -297,15 +305,16 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
 struct Chunk
 {
     std::uint32_t first{0}, count{0};
-    std::vector<float> x, y, z;  // coordinates of the chunk's points, member after member
-    std::vector<float> chords;   // scratch for one member
-    std::size_t used{0};         // points in use
-    std::size_t destination{0};  // first output point
+    std::vector<float> x, y, z; // coordinates of the chunk's points, member after member
+    std::vector<float> chords;  // scratch for one member
+    std::size_t used{0};        // points in use
+    std::size_t destination{0}; // first output point
     std::vector<std::uint32_t> sizes;
     std::vector<float> lengths;
 };
 
-template <class F> void run_in_arena(int threads, F&& f)
+template <class F>
+void run_in_arena(int threads, F&& f)
 {
     // An arena of its own only to use fewer threads than the default one has: making one costs.
     if (threads > 0 && threads < tbb::this_task_arena::max_concurrency())
@@ -367,8 +376,8 @@ std::string largest_wisps(const GenerationEstimate& e)
     {
         const GenerationEstimate::WispEstimate& w = *order[k];
         list += (k == 0 ? "" : ", ") + std::string("wisp ") + std::to_string(w.wisp_id) +
-                (w.name.empty() ? "" : " \"" + w.name + "\"") + " " + format_bytes(w.bytes) +
-                " (" + std::to_string(w.strands) + " strands of up to " +
+                (w.name.empty() ? "" : " \"" + w.name + "\"") + " " + format_bytes(w.bytes) + " (" +
+                std::to_string(w.strands) + " strands of up to " +
                 std::to_string(w.strands == 0 ? 0 : w.max_points / w.strands) + " points)";
     }
     if (order.size() > shown)
@@ -389,10 +398,10 @@ void check_memory_budget(const GenerationEstimate& e, const GenerationOptions& o
     if (e.bytes <= options.memory_budget_bytes)
         return;
     throw InvalidInputException(
-        "the style needs about " + format_bytes(e.bytes) + " (estimate: " +
-        std::to_string(e.max_points) + " points x " + std::to_string(generation_bytes_per_point) +
-        " bytes + " + std::to_string(e.strands) + " strands x " +
-        std::to_string(generation_bytes_per_strand) + " bytes" +
+        "the style needs about " + format_bytes(e.bytes) +
+        " (estimate: " + std::to_string(e.max_points) + " points x " +
+        std::to_string(generation_bytes_per_point) + " bytes + " + std::to_string(e.strands) +
+        " strands x " + std::to_string(generation_bytes_per_strand) + " bytes" +
         (e.blue_noise_strands > 0
              ? " + " + std::to_string(e.blue_noise_strands) + " blue-noise strands x " +
                    std::to_string(blue_noise_bytes_per_strand) + " bytes"
@@ -425,7 +434,8 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
         plans = planned_counts(wisps, head, seed, options.strand_fraction);
         // Refuse before allocating: every member has at most as many points as its key strand.
         check_memory_budget(estimate_of(plans, options.budget_in_full), options);
-        tbb::parallel_for(std::size_t{0}, plans.size(), [&](std::size_t w) { finish_plan(plans[w]); });
+        tbb::parallel_for(std::size_t{0}, plans.size(),
+                          [&](std::size_t w) { finish_plan(plans[w]); });
 
         std::uint64_t total64 = 0, bound = 0;
         for (WispPlan& plan : plans)
@@ -451,10 +461,10 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
         // Each chunk's scratch holds its members' unclipped points: at most 256 members and about
         // 64 Ki points, so that in-flight chunks stay small whatever the key strands' length.
         // (Chunking changes no strand: each member is made from its own stream.)
-        const auto chunk_strands = static_cast<std::uint32_t>(
-            std::clamp<std::size_t>(65536 / max_samples, 1, 256));
-        const int tokens = 4 * (options.threads > 0 ? options.threads
-                                                    : tbb::this_task_arena::max_concurrency());
+        const auto chunk_strands =
+            static_cast<std::uint32_t>(std::clamp<std::size_t>(65536 / max_samples, 1, 256));
+        const int tokens =
+            4 * (options.threads > 0 ? options.threads : tbb::this_task_arena::max_concurrency());
         std::vector<Chunk> chunks(static_cast<std::size_t>(tokens));
         tbb::concurrent_bounded_queue<Chunk*> free_chunks;
         for (Chunk& c : chunks)
@@ -464,70 +474,71 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
         std::size_t cursor = 0; // points written so far
         tbb::parallel_pipeline(
             static_cast<std::size_t>(tokens),
-            tbb::make_filter<void, Chunk*>(
-                tbb::filter_mode::serial_in_order,
-                [&](tbb::flow_control& fc) -> Chunk* {
-                    if (next >= total || cancelled)
-                    {
-                        fc.stop();
-                        return nullptr;
-                    }
-                    if (options.progress &&
-                        !options.progress(static_cast<double>(next) / static_cast<double>(total)))
-                    {
-                        cancelled = true;
-                        fc.stop();
-                        return nullptr;
-                    }
-                    Chunk* c = nullptr;
-                    free_chunks.pop(c);
-                    c->first = next;
-                    c->count = std::min(chunk_strands, total - next);
-                    next += c->count;
-                    return c;
-                }) &
-                tbb::make_filter<Chunk*, Chunk*>(
-                    tbb::filter_mode::parallel,
-                    [&](Chunk* c) {
-                        c->sizes.resize(c->count);
-                        c->lengths.resize(c->count);
-                        // Sized once for the longest key; only `used` points are meaningful.
-                        const std::size_t room = std::size_t{chunk_strands} * max_samples;
-                        if (c->x.size() < room)
-                        {
-                            c->x.resize(room);
-                            c->y.resize(room);
-                            c->z.resize(room);
-                            c->chords.resize(max_samples);
-                        }
-                        std::size_t used = 0;
-                        for (std::uint32_t k = 0; k < c->count; ++k)
-                        {
-                            const std::uint32_t s = c->first + k;
-                            const WispPlan& plan = plans[plan_of[s]];
-                            const MemberResult r =
-                                make_member(plan, s - plan.first_strand, c->x.data() + used,
-                                            c->y.data() + used, c->z.data() + used, c->chords.data());
-                            c->sizes[k] = r.points;
-                            c->lengths[k] = r.length;
-                            used += r.points;
-                        }
-                        c->used = used;
-                        return c;
-                    }) &
-                tbb::make_filter<Chunk*, Chunk*>(
-                    tbb::filter_mode::serial_in_order,
-                    [&](Chunk* c) {
-                        // In order: where the chunk goes. The copy itself runs in parallel.
-                        c->destination = cursor;
-                        for (std::uint32_t k = 0; k < c->count; ++k)
-                        {
-                            out.strand_offsets[c->first + k] = static_cast<std::uint32_t>(cursor);
-                            out.lengths[c->first + k] = c->lengths[k];
-                            cursor += c->sizes[k];
-                        }
-                        return c;
-                    }) &
+            tbb::make_filter<void, Chunk*>(tbb::filter_mode::serial_in_order,
+                                           [&](tbb::flow_control& fc) -> Chunk* {
+                                               if (next >= total || cancelled)
+                                               {
+                                                   fc.stop();
+                                                   return nullptr;
+                                               }
+                                               if (options.progress &&
+                                                   !options.progress(static_cast<double>(next) /
+                                                                     static_cast<double>(total)))
+                                               {
+                                                   cancelled = true;
+                                                   fc.stop();
+                                                   return nullptr;
+                                               }
+                                               Chunk* c = nullptr;
+                                               free_chunks.pop(c);
+                                               c->first = next;
+                                               c->count = std::min(chunk_strands, total - next);
+                                               next += c->count;
+                                               return c;
+                                           }) &
+                tbb::make_filter<Chunk*, Chunk*>(tbb::filter_mode::parallel,
+                                                 [&](Chunk* c) {
+                                                     c->sizes.resize(c->count);
+                                                     c->lengths.resize(c->count);
+                                                     // Sized once for the longest key; only `used` points are meaningful.
+                                                     const std::size_t room =
+                                                         std::size_t{chunk_strands} * max_samples;
+                                                     if (c->x.size() < room)
+                                                     {
+                                                         c->x.resize(room);
+                                                         c->y.resize(room);
+                                                         c->z.resize(room);
+                                                         c->chords.resize(max_samples);
+                                                     }
+                                                     std::size_t used = 0;
+                                                     for (std::uint32_t k = 0; k < c->count; ++k)
+                                                     {
+                                                         const std::uint32_t s = c->first + k;
+                                                         const WispPlan& plan = plans[plan_of[s]];
+                                                         const MemberResult r = make_member(
+                                                             plan, s - plan.first_strand,
+                                                             c->x.data() + used, c->y.data() + used,
+                                                             c->z.data() + used, c->chords.data());
+                                                         c->sizes[k] = r.points;
+                                                         c->lengths[k] = r.length;
+                                                         used += r.points;
+                                                     }
+                                                     c->used = used;
+                                                     return c;
+                                                 }) &
+                tbb::make_filter<Chunk*, Chunk*>(tbb::filter_mode::serial_in_order,
+                                                 [&](Chunk* c) {
+                                                     // In order: where the chunk goes. The copy itself runs in parallel.
+                                                     c->destination = cursor;
+                                                     for (std::uint32_t k = 0; k < c->count; ++k)
+                                                     {
+                                                         out.strand_offsets[c->first + k] =
+                                                             static_cast<std::uint32_t>(cursor);
+                                                         out.lengths[c->first + k] = c->lengths[k];
+                                                         cursor += c->sizes[k];
+                                                     }
+                                                     return c;
+                                                 }) &
                 tbb::make_filter<Chunk*, void>(tbb::filter_mode::parallel, [&](Chunk* c) {
                     float* __restrict o = out.points.data() + 3 * c->destination;
                     const float* __restrict cx = c->x.data();
@@ -640,8 +651,9 @@ GenerationEstimate estimate_generation(const StyleDocument& doc, const Head& hea
         wisps.push_back(&w);
     const std::uint64_t seed = options.override_seed ? options.seed : doc.seed;
     GenerationEstimate e;
-    run_in_arena(options.threads,
-                 [&] { e = estimate_of(planned_counts(wisps, head, seed, options.strand_fraction)); });
+    run_in_arena(options.threads, [&] {
+        e = estimate_of(planned_counts(wisps, head, seed, options.strand_fraction));
+    });
     return e;
 }
 
@@ -657,7 +669,8 @@ CatmullRomSpline key_strand_spline(const Wisp& wisp)
 KeyStrand build_key_strand(const Wisp& wisp, const Head& head)
 {
     if (wisp.control_points.size() < 2)
-        throw InvalidInputException(wisp_label(wisp) + ": a key strand needs at least 2 control points");
+        throw InvalidInputException(wisp_label(wisp) +
+                                    ": a key strand needs at least 2 control points");
     const CatmullRomSpline spline = key_strand_spline(wisp);
     KeyStrand key;
     key.curve = sample_curve(spline, wisp.params.samples_per_segment);
@@ -699,8 +712,9 @@ GenerationEstimate estimate_wisp(const StyleDocument& doc, std::uint32_t wisp_id
         throw InvalidInputException("no wisp with id " + std::to_string(wisp_id));
     const std::uint64_t seed = options.override_seed ? options.seed : doc.seed;
     GenerationEstimate e;
-    run_in_arena(options.threads,
-                 [&] { e = estimate_of(planned_counts({w}, head, seed, options.strand_fraction)); });
+    run_in_arena(options.threads, [&] {
+        e = estimate_of(planned_counts({w}, head, seed, options.strand_fraction));
+    });
     return e;
 }
 

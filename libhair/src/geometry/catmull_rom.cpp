@@ -58,14 +58,14 @@ CatmullRomSpline::CatmullRomSpline(std::vector<glm::dvec3> control_points,
         const double span = t2 - t1;
         // Hermite tangents of the Barry-Goldman pyramid, scaled to the local parameter. With
         // uniform knots they reduce to (P2 - P0) / 2 and (P3 - P1) / 2: the paper's matrix.
-        const glm::dvec3 m1 = parameterization == Parameterization::Uniform
-                                  ? 0.5 * (p2 - p0)
-                                  : span * (slope(p0, p1, t1 - t0) - slope(p0, p2, t2 - t0) +
-                                            slope(p1, p2, t2 - t1));
-        const glm::dvec3 m2 = parameterization == Parameterization::Uniform
-                                  ? 0.5 * (p3 - p1)
-                                  : span * (slope(p1, p2, t2 - t1) - slope(p1, p3, t3 - t1) +
-                                            slope(p2, p3, t3 - t2));
+        const glm::dvec3 m1 =
+            parameterization == Parameterization::Uniform
+                ? 0.5 * (p2 - p0)
+                : span * (slope(p0, p1, t1 - t0) - slope(p0, p2, t2 - t0) + slope(p1, p2, t2 - t1));
+        const glm::dvec3 m2 =
+            parameterization == Parameterization::Uniform
+                ? 0.5 * (p3 - p1)
+                : span * (slope(p1, p2, t2 - t1) - slope(p1, p3, t3 - t1) + slope(p2, p3, t3 - t2));
         segments_[s] = Hermite{p1, p2, m1, m2, span};
     }
 }
@@ -144,8 +144,7 @@ SampledCurve sample_curve(const CatmullRomSpline& spline, int samples_per_segmen
     // A zero derivative (coincident points) has no direction: borrow the previous sample's.
     for (std::size_t i = 0; i < curve.tangents.size(); ++i)
         if (curve.tangents[i] == glm::dvec3(0.0))
-            curve.tangents[i] = i > 0 ? curve.tangents[i - 1]
-                                      : spline.tangent_at_control_point(0);
+            curve.tangents[i] = i > 0 ? curve.tangents[i - 1] : spline.tangent_at_control_point(0);
     double acc = 0.0;
     curve.arc_length.push_back(0.0);
     for (std::size_t i = 1; i < curve.positions.size(); ++i)

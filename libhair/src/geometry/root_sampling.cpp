@@ -93,11 +93,15 @@ struct PointCloud
     {
         return (*samples)[idx].position[static_cast<int>(dim)];
     }
-    template <class BBox> bool kdtree_get_bbox(BBox&) const { return false; }
+    template <class BBox>
+    bool kdtree_get_bbox(BBox&) const
+    {
+        return false;
+    }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<
-    nanoflann::L2_Simple_Adaptor<double, PointCloud>, PointCloud, 3, std::size_t>;
+using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>,
+                                                   PointCloud, 3, std::size_t>;
 
 } // namespace
 
@@ -117,10 +121,12 @@ std::vector<RootSample> sample_blue_noise(const TriangleSampler& sampler, std::s
     // Yuksel 2015: r_max is the Poisson-disk radius of `count` samples on this area (2-D
     // hexagonal packing); weights fall off as (1 - d / 2 r_max)^8, distances clamped below at
     // r_min so that candidates that are very close do not dominate.
-    const double r_max = std::sqrt(sampler.total_area() / (2.0 * std::sqrt(3.0) * static_cast<double>(count)));
+    const double r_max =
+        std::sqrt(sampler.total_area() / (2.0 * std::sqrt(3.0) * static_cast<double>(count)));
     const double d_max = 2.0 * r_max;
     const double ratio = static_cast<double>(count) / static_cast<double>(m);
-    const double r_min = d_max * (1.0 - ratio * std::sqrt(ratio)) * 0.65; // (1 - ratio^1.5): sqrt is exact, pow is not
+    const double r_min = d_max * (1.0 - ratio * std::sqrt(ratio)) *
+                         0.65; // (1 - ratio^1.5): sqrt is exact, pow is not
     auto weight = [&](double d) {
         const double dc = std::max(d, r_min);
         const double x = 1.0 - dc / d_max;

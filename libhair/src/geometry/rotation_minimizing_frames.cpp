@@ -14,7 +14,7 @@ glm::dvec3 any_perpendicular(const glm::dvec3& v)
     const glm::dvec3 a = std::abs(v.x) <= std::abs(v.y) && std::abs(v.x) <= std::abs(v.z)
                              ? glm::dvec3(1.0, 0.0, 0.0)
                              : (std::abs(v.y) <= std::abs(v.z) ? glm::dvec3(0.0, 1.0, 0.0)
-                                                              : glm::dvec3(0.0, 0.0, 1.0));
+                                                               : glm::dvec3(0.0, 0.0, 1.0));
     return glm::normalize(glm::cross(v, a));
 }
 

@@ -31,8 +31,8 @@ Point to_cgal(const glm::dvec3& p)
 
 struct ScalpQuery::Impl
 {
-    std::vector<Triangle3> triangles;          // the tree's primitives refer into this
-    std::vector<std::uint32_t> mesh_triangle;  // primitive index -> mesh triangle index
+    std::vector<Triangle3> triangles;         // the tree's primitives refer into this
+    std::vector<std::uint32_t> mesh_triangle; // primitive index -> mesh triangle index
     std::vector<std::array<glm::dvec3, 3>> positions;
     std::vector<std::array<glm::dvec3, 3>> normals;
     std::vector<glm::dvec3> face_normal;
@@ -47,8 +47,8 @@ ScalpQuery::ScalpQuery(const TriangleMesh& mesh, const std::vector<glm::dvec3>& 
         throw InvalidInputException("scalp query: no triangles given");
     if (vertex_normals.size() != mesh.positions.size())
         throw InvalidInputException("scalp query: " + std::to_string(vertex_normals.size()) +
-                                    " vertex normals for " +
-                                    std::to_string(mesh.positions.size()) + " vertices");
+                                    " vertex normals for " + std::to_string(mesh.positions.size()) +
+                                    " vertices");
     Impl& d = *impl_;
     d.triangles.reserve(triangles.size());
     d.mesh_triangle.reserve(triangles.size());
@@ -59,8 +59,8 @@ ScalpQuery::ScalpQuery(const TriangleMesh& mesh, const std::vector<glm::dvec3>& 
     {
         const std::uint32_t t = triangles[i];
         if (t >= mesh.triangles.size())
-            throw InvalidInputException("scalp query: triangles[" + std::to_string(i) + "] = " +
-                                        std::to_string(t) + " is out of range (" +
+            throw InvalidInputException("scalp query: triangles[" + std::to_string(i) +
+                                        "] = " + std::to_string(t) + " is out of range (" +
                                         std::to_string(mesh.triangles.size()) + " triangles)");
         const Triangle& tri = mesh.triangles[t];
         for (std::uint32_t v : tri)
@@ -73,7 +73,8 @@ ScalpQuery::ScalpQuery(const TriangleMesh& mesh, const std::vector<glm::dvec3>& 
         d.triangles.emplace_back(to_cgal(p[0]), to_cgal(p[1]), to_cgal(p[2]));
         d.mesh_triangle.push_back(t);
         d.positions.push_back(p);
-        d.normals.push_back({vertex_normals[tri[0]], vertex_normals[tri[1]], vertex_normals[tri[2]]});
+        d.normals.push_back(
+            {vertex_normals[tri[0]], vertex_normals[tri[1]], vertex_normals[tri[2]]});
         d.face_normal.push_back(triangle_normal(mesh, t));
     }
     d.tree.insert(d.triangles.cbegin(), d.triangles.cend());

@@ -40,7 +40,7 @@ struct PositionHash
         std::size_t h = 0;
         for (int k = 0; k < 3; ++k)
         {
-            const double c = p[k] + 0.0;  // -0.0 and +0.0 compare equal, so hash them alike
+            const double c = p[k] + 0.0; // -0.0 and +0.0 compare equal, so hash them alike
             std::uint64_t bits = 0;
             std::memcpy(&bits, &c, sizeof bits);
             h ^= std::hash<std::uint64_t>()(bits) + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
@@ -51,7 +51,8 @@ struct PositionHash
 
 bool ends_with(const std::string& s, const std::string& suffix)
 {
-    return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+    return s.size() >= suffix.size() &&
+           s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 // Scalp triangles from a list of file vertex indices: a triangle is scalp when all three of its
@@ -140,7 +141,8 @@ Head::Head(TriangleMesh mesh, LengthUnit units, std::vector<std::uint32_t> scalp
         total += areas_[t];
         weighted += areas_[t] * triangle_centroid(mesh_, t);
     }
-    const glm::dvec3 centroid = total > 0.0 ? weighted / total : mesh_.positions[mesh_.triangles[0][0]];
+    const glm::dvec3 centroid =
+        total > 0.0 ? weighted / total : mesh_.positions[mesh_.triangles[0][0]];
     symmetry_ = Plane{glm::dvec3(centroid.x, 0.0, 0.0), glm::dvec3(1.0, 0.0, 0.0)};
 
     if (scalp.empty())
@@ -280,8 +282,9 @@ std::vector<std::uint32_t> Head::default_scalp_rule(const TriangleMesh& mesh)
         if (n == glm::dvec3(0.0))
             continue;
         const double front = depth > 0.0 ? (c.z - lo.z) / depth : 0.5;
-        const double level = hi.y - height + height * (kScalpBackLevel +
-                                              (kScalpFrontLevel - kScalpBackLevel) * front);
+        const double level =
+            hi.y - height +
+            height * (kScalpBackLevel + (kScalpFrontLevel - kScalpBackLevel) * front);
         if (c.y >= level && n.y > kScalpMinNormalY)
             scalp.push_back(static_cast<std::uint32_t>(t));
     }
@@ -396,7 +399,8 @@ std::string sha256_file(const std::string& path)
     {
         in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
         const std::streamsize got = in.gcount();
-        if (got > 0 && EVP_DigestUpdate(ctx.get(), buffer.data(), static_cast<std::size_t>(got)) != 1)
+        if (got > 0 &&
+            EVP_DigestUpdate(ctx.get(), buffer.data(), static_cast<std::size_t>(got)) != 1)
             throw IOException(path + ": SHA-256 update failed");
     }
     if (in.bad())

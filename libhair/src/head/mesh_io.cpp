@@ -37,7 +37,13 @@ using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = Kernel::Point_3;
 using Polygon = std::vector<std::size_t>;
 
-enum class Format { Obj, Off, Ply, Stl };
+enum class Format
+{
+    Obj,
+    Off,
+    Ply,
+    Stl
+};
 
 Format format_of(const std::string& path)
 {
@@ -60,10 +66,14 @@ const char* format_name(Format f)
 {
     switch (f)
     {
-    case Format::Obj: return "OBJ";
-    case Format::Off: return "OFF";
-    case Format::Ply: return "PLY";
-    case Format::Stl: return "STL";
+    case Format::Obj:
+        return "OBJ";
+    case Format::Off:
+        return "OFF";
+    case Format::Ply:
+        return "PLY";
+    case Format::Stl:
+        return "STL";
     }
     return "mesh";
 }
@@ -85,8 +95,8 @@ std::size_t ply_type_size(const std::string& type)
         return 1;
     if (type == "short" || type == "ushort" || type == "int16" || type == "uint16")
         return 2;
-    if (type == "int" || type == "uint" || type == "float" || type == "int32" ||
-        type == "uint32" || type == "float32")
+    if (type == "int" || type == "uint" || type == "float" || type == "int32" || type == "uint32" ||
+        type == "float32")
         return 4;
     if (type == "double" || type == "float64")
         return 8;
@@ -127,8 +137,7 @@ class Tokens
 public:
     Tokens(const std::vector<char>& bytes, std::size_t from, bool comments)
         : bytes_(bytes), pos_(std::min(from, bytes.size())), comments_(comments)
-    {
-    }
+    {}
 
     //! The next token; empty at the end of the file.
     std::string_view next()
@@ -143,7 +152,8 @@ public:
                 ++pos_;
         }
         const std::size_t start = pos_;
-        while (pos_ < bytes_.size() && !is_space(bytes_[pos_]) && !(comments_ && bytes_[pos_] == '#'))
+        while (pos_ < bytes_.size() && !is_space(bytes_[pos_]) &&
+               !(comments_ && bytes_[pos_] == '#'))
             ++pos_;
         return {bytes_.data() + start, pos_ - start};
     }
@@ -180,7 +190,8 @@ std::optional<double> number_token(std::string_view token)
     if (r.ec == std::errc::result_out_of_range)
     {
         const std::size_t e = token.find_first_of("eE");
-        const bool tiny = e != std::string_view::npos && e + 1 < token.size() && token[e + 1] == '-';
+        const bool tiny =
+            e != std::string_view::npos && e + 1 < token.size() && token[e + 1] == '-';
         if (tiny)
             return 0.0;
         return token[0] == '-' ? -std::numeric_limits<double>::infinity()
@@ -229,8 +240,8 @@ void read_ply(const std::string& path, const std::vector<char>& bytes, std::vect
 {
     struct Property
     {
-        std::string type;           // the scalar type (a list's item type)
-        std::string count_type;     // a list's count type; empty for a scalar
+        std::string type;       // the scalar type (a list's item type)
+        std::string count_type; // a list's count type; empty for a scalar
         std::string name;
     };
     struct Element
@@ -301,9 +312,9 @@ void read_ply(const std::string& path, const std::vector<char>& bytes, std::vect
             if (p.type == "list")
                 words >> p.count_type >> p.type;
             if (ply_type_size(p.type) == 0 ||
-                (!p.count_type.empty() && (ply_type_size(p.count_type) == 0 ||
-                                           p.count_type.find("float") != std::string::npos ||
-                                           p.count_type == "double")))
+                (!p.count_type.empty() &&
+                 (ply_type_size(p.count_type) == 0 ||
+                  p.count_type.find("float") != std::string::npos || p.count_type == "double")))
                 throw IOException(where + "unknown PLY type in '" + printable(line, 80) + "'");
             if (!(words >> p.name))
                 throw IOException(where + "PLY property without a name: '" + printable(line, 80) +
@@ -371,7 +382,8 @@ void read_ply(const std::string& path, const std::vector<char>& bytes, std::vect
         const bool is_signed = type == "char" || type == "int8" || type == "short" ||
                                type == "int16" || type == "int" || type == "int32";
         if (is_signed && size < 8 && (u >> (8 * size - 1)) != 0)
-            return static_cast<double>(static_cast<std::int64_t>(u) - (std::int64_t{1} << (8 * size)));
+            return static_cast<double>(static_cast<std::int64_t>(u) -
+                                       (std::int64_t{1} << (8 * size)));
         return static_cast<double>(u);
     };
 
@@ -399,19 +411,19 @@ void read_ply(const std::string& path, const std::vector<char>& bytes, std::vect
         for (std::size_t k = 0; k < e.properties.size(); ++k)
         {
             const Property& p = e.properties[k];
-            if (vertices && p.count_type.empty() && (p.name == "x" || p.name == "y" || p.name == "z"))
+            if (vertices && p.count_type.empty() &&
+                (p.name == "x" || p.name == "y" || p.name == "z"))
                 coordinate[p.name[0] - 'x'] = k;
             if (faces && !p.count_type.empty() && indices == SIZE_MAX &&
                 (p.name == "vertex_indices" || p.name == "vertex_index"))
                 indices = k;
         }
-        if (vertices && (coordinate[0] == SIZE_MAX || coordinate[1] == SIZE_MAX ||
-                         coordinate[2] == SIZE_MAX))
+        if (vertices &&
+            (coordinate[0] == SIZE_MAX || coordinate[1] == SIZE_MAX || coordinate[2] == SIZE_MAX))
             throw IOException(path + ": PLY element '" + e.name +
                               "' lacks a scalar x, y or z property");
         if (faces && indices == SIZE_MAX)
-            throw IOException(path + ": PLY element '" + e.name +
-                              "' has no 'vertex_indices' list");
+            throw IOException(path + ": PLY element '" + e.name + "' has no 'vertex_indices' list");
         if (faces && is_float(e.properties[indices].type))
             throw IOException(path + ": PLY element '" + e.name + "' lists its vertex indices as " +
                               e.properties[indices].type + ", not integers");
@@ -436,11 +448,11 @@ void read_ply(const std::string& path, const std::vector<char>& bytes, std::vect
                 const double count = value(p.count_type, e, item);
                 const std::size_t room = binary ? n - pos : tokens.remaining();
                 if (count < 0.0 || count > static_cast<double>(room))
-                    throw IOException(path + ": truncated " + std::string(binary ? "binary" : "ASCII") +
-                                      " PLY: element '" + printable(e.name) + "' item " +
-                                      std::to_string(item) + " declares a list of " +
-                                      std::to_string(static_cast<long long>(count)) +
-                                      " values, more than the file has left");
+                    throw IOException(
+                        path + ": truncated " + std::string(binary ? "binary" : "ASCII") +
+                        " PLY: element '" + printable(e.name) + "' item " + std::to_string(item) +
+                        " declares a list of " + std::to_string(static_cast<long long>(count)) +
+                        " values, more than the file has left");
                 const auto size = static_cast<std::size_t>(count);
                 SoupPolygon* polygon = nullptr;
                 if (k == indices)
@@ -508,7 +520,8 @@ void check_stl(const std::string& path, const std::vector<char>& bytes)
         throw IOException(path + ": truncated binary STL: header declares " +
                           std::to_string(count) + " triangles (" + std::to_string(expected) +
                           " bytes) but the file has " + std::to_string(bytes.size()) + " bytes");
-    if (std::any_of(bytes.begin() + static_cast<std::ptrdiff_t>(std::min<std::uint64_t>(expected, bytes.size())),
+    if (std::any_of(bytes.begin() + static_cast<std::ptrdiff_t>(
+                                        std::min<std::uint64_t>(expected, bytes.size())),
                     bytes.end(), [](char c) { return c != '\0' && !is_space(c); }))
         throw IOException(path + ": binary STL header declares " + std::to_string(count) +
                           " triangles (" + std::to_string(expected) + " bytes) but the file has " +
@@ -580,7 +593,8 @@ void read_off(const std::string& path, const std::vector<char>& bytes, std::vect
         if (std::uint64_t(nv) * vertex_size + std::uint64_t(nf) * 8 > bytes.size() - pos)
             throw IOException(path + ": binary OFF header declares " + std::to_string(nv) +
                               " vertices and " + std::to_string(nf) + " faces, more than the " +
-                              std::to_string(bytes.size() - pos) + " bytes after it can hold (truncated)");
+                              std::to_string(bytes.size() - pos) +
+                              " bytes after it can hold (truncated)");
         points.reserve(static_cast<std::size_t>(nv));
         for (std::int32_t v = 0; v < nv; ++v)
         {
@@ -639,8 +653,9 @@ void read_off(const std::string& path, const std::vector<char>& bytes, std::vect
     std::size_t pos = header.position();
     while (pos < bytes.size() && bytes[pos] != '\n')
         ++pos;
-    std::size_t line_number = 1 + static_cast<std::size_t>(
-                                      std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
+    std::size_t line_number =
+        1 + static_cast<std::size_t>(
+                std::count(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(pos), '\n'));
     std::vector<std::string_view> words;
     const auto next_record = [&](const std::string& what) {
         for (;;)
@@ -729,11 +744,14 @@ void read_off(const std::string& path, const std::vector<char>& bytes, std::vect
 bool known_obj_statement(std::string_view s)
 {
     static const std::array<std::string_view, 51> known = {
-        "v", "vt", "vn", "f", "vp", "bevel", "lod", "ctech", "c_interp", "usemap", "usemtl",
-        "stech", "d_interp", "mtllib", "shadow_obj", "trace_obj", "o", "g", "s", "p", "cstype",
-        "deg", "step", "bmat", "con", "curv", "curv2", "surf", "parm", "trim", "hole", "scrv",
-        "sp", "end", "surf_1", "q0_1", "q1_1", "curv2d_1", "surf_2", "q0_2", "q1_2", "curv2d_2",
-        "bsp", "bzp", "cdc", "cdp", "res", "l", "mg", "maplib", "call"};
+        "v",          "vt",        "vn",       "f",      "vp",    "bevel",    "lod",
+        "ctech",      "c_interp",  "usemap",   "usemtl", "stech", "d_interp", "mtllib",
+        "shadow_obj", "trace_obj", "o",        "g",      "s",     "p",        "cstype",
+        "deg",        "step",      "bmat",     "con",    "curv",  "curv2",    "surf",
+        "parm",       "trim",      "hole",     "scrv",   "sp",    "end",      "surf_1",
+        "q0_1",       "q1_1",      "curv2d_1", "surf_2", "q0_2",  "q1_2",     "curv2d_2",
+        "bsp",        "bzp",       "cdc",      "cdp",    "res",   "l",        "mg",
+        "maplib",     "call"};
     return s[0] == '#' || std::find(known.begin(), known.end(), s) != known.end();
 }
 
@@ -802,8 +820,8 @@ void diagnose_obj(const std::string& path, const std::vector<char>& bytes)
                         throw MeshException(where + "face " + std::to_string(faces) +
                                             " refers to vertex " + printable(index) +
                                             ", out of range (" +
-                                            std::to_string(i < 0 ? vertices : total) +
-                                            " vertices" + (i < 0 ? " before it" : "") +
+                                            std::to_string(i < 0 ? vertices : total) + " vertices" +
+                                            (i < 0 ? " before it" : "") +
                                             (i == 0 ? "; OBJ indices start at 1" : "") + ")");
                 }
                 ++faces;
@@ -823,10 +841,16 @@ bool read_soup(const std::string& path, Format format, const std::vector<char>& 
     {
         switch (format)
         {
-        case Format::Obj: return CGAL::IO::read_OBJ(path, points, polygons, quiet);
-        case Format::Off: read_off(path, bytes, points, polygons); return true;
-        case Format::Ply: read_ply(path, bytes, points, polygons); return true;
-        case Format::Stl: return CGAL::IO::read_STL(path, points, polygons, quiet);
+        case Format::Obj:
+            return CGAL::IO::read_OBJ(path, points, polygons, quiet);
+        case Format::Off:
+            read_off(path, bytes, points, polygons);
+            return true;
+        case Format::Ply:
+            read_ply(path, bytes, points, polygons);
+            return true;
+        case Format::Stl:
+            return CGAL::IO::read_STL(path, points, polygons, quiet);
         }
     }
     catch (const SoupPolygon::TooLarge& e)
@@ -838,8 +862,8 @@ bool read_soup(const std::string& path, Format format, const std::vector<char>& 
     catch (const CGAL::Failure_exception& e)
     {
         // A CGAL precondition on the file's values (e.g. a homogeneous coordinate of 0).
-        throw IOException(path + ": malformed " + std::string(format_name(format)) +
-                          " file (" + printable(e.what(), 200) + ")");
+        throw IOException(path + ": malformed " + std::string(format_name(format)) + " file (" +
+                          printable(e.what(), 200) + ")");
     }
     return false;
 }
@@ -926,11 +950,9 @@ TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report)
     for (std::size_t p = 0; p < polygons.size(); ++p)
         for (std::size_t v : polygons[p])
             if (v >= points.size())
-                throw MeshException(path + ": polygon " + std::to_string(p) +
-                                    " refers to vertex " +
-                                    std::to_string(static_cast<long long>(v)) +
-                                    ", out of range (" + std::to_string(points.size()) +
-                                    " vertices)");
+                throw MeshException(path + ": polygon " + std::to_string(p) + " refers to vertex " +
+                                    std::to_string(static_cast<long long>(v)) + ", out of range (" +
+                                    std::to_string(points.size()) + " vertices)");
     for (std::size_t v = 0; v < points.size(); ++v)
     {
         const Point& q = points[v];
@@ -1020,7 +1042,8 @@ TriangleMesh load_mesh(const std::string& path, MeshLoadReport* report)
         mesh.positions.push_back(to_glm(p));
     mesh.triangles.reserve(triangles.size());
     for (const Polygon& t : triangles)
-        mesh.triangles.push_back({static_cast<std::uint32_t>(t[0]), static_cast<std::uint32_t>(t[1]),
+        mesh.triangles.push_back({static_cast<std::uint32_t>(t[0]),
+                                  static_cast<std::uint32_t>(t[1]),
                                   static_cast<std::uint32_t>(t[2])});
 
     // Orientation is only consistent per connected piece; make each piece face outward by its

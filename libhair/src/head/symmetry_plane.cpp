@@ -105,7 +105,8 @@ SymmetryFit fit_symmetry_plane(const Head& head, int iterations, std::size_t max
             d += delta.z();
         }
     }
-    if (n == glm::normalize(head.symmetry_plane().normal) && d == glm::dot(n, head.symmetry_plane().point))
+    if (n == glm::normalize(head.symmetry_plane().normal) &&
+        d == glm::dot(n, head.symmetry_plane().point))
     {
         fit.plane = head.symmetry_plane();
         return fit;

@@ -78,7 +78,8 @@ public:
         commit(p + 1);
     }
     // Shortest text that reads back to the same float (or double).
-    template <typename T> void put_number(T value)
+    template <typename T>
+    void put_number(T value)
     {
         char* p = claim(max_number_chars_);
         const auto result = std::to_chars(p, p + max_number_chars_, value);
@@ -159,11 +160,10 @@ void check_strands(const HairStrands& strands, std::uint32_t min_points, const c
         {
             const std::uint32_t n = strands.strand_size(s);
             if (n < min_points)
-                throw InvalidInputException(std::string(format) + " export: strand " +
-                                            std::to_string(s) + " of " + wisp_label(strands, w) +
-                                            " has " + std::to_string(n) +
-                                            " points, the format needs at least " +
-                                            std::to_string(min_points));
+                throw InvalidInputException(
+                    std::string(format) + " export: strand " + std::to_string(s) + " of " +
+                    wisp_label(strands, w) + " has " + std::to_string(n) +
+                    " points, the format needs at least " + std::to_string(min_points));
             const float* p = strands.strand_points(s);
             for (std::size_t i = 0; i < 3 * std::size_t{n}; ++i)
                 if (!std::isfinite(p[i]))
@@ -199,8 +199,8 @@ double meters_per_unit(const LengthUnit& units)
 void put_meters_per_unit(OutputFile& out, double value)
 {
     char text[32];
-    const auto result = std::to_chars(text, text + sizeof text, value,
-                                      std::chars_format::general, 15);
+    const auto result =
+        std::to_chars(text, text + sizeof text, value, std::chars_format::general, 15);
     out.put(std::string_view(text, static_cast<std::size_t>(result.ptr - text)));
 }
 
@@ -248,8 +248,9 @@ void write_hair_file(const HairStrands& strands, const std::string& path, const 
             best = count;
             default_segments = segments;
         }
-    const std::array<float, 3> default_colour =
-        strands.wisps.empty() ? std::array<float, 3>{0.0f, 0.0f, 0.0f} : strands.wisps.front().colour;
+    const std::array<float, 3> default_colour = strands.wisps.empty()
+                                                    ? std::array<float, 3>{0.0f, 0.0f, 0.0f}
+                                                    : strands.wisps.front().colour;
 
     OutputFile out(path);
     out.put("HAIR");
@@ -323,7 +324,8 @@ void write_obj_polylines(const HairStrands& strands, const std::string& path,
         for (std::size_t s = range.first_strand; s < end_strand; ++s)
         {
             out.put('l');
-            for (std::uint32_t p = strands.strand_offsets[s]; p < strands.strand_offsets[s + 1]; ++p)
+            for (std::uint32_t p = strands.strand_offsets[s]; p < strands.strand_offsets[s + 1];
+                 ++p)
             {
                 out.put(' ');
                 out.put_number(std::uint64_t{p} + 1);
@@ -392,7 +394,8 @@ void write_usda_curves(const HairStrands& strands, const LengthUnit& units, cons
             out.put_number(strands.strand_size(s));
         }
         out.put("]\n        point3f[] points = [");
-        std::array<float, 3> lo{std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+        std::array<float, 3> lo{std::numeric_limits<float>::max(),
+                                std::numeric_limits<float>::max(),
                                 std::numeric_limits<float>::max()};
         std::array<float, 3> hi{-lo[0], -lo[1], -lo[2]};
         for (std::uint32_t p = first_point; p < end_point; ++p)
@@ -493,7 +496,8 @@ std::vector<WispSummary> summarize(const HairStrands& strands)
     return result;
 }
 
-void write_summary(const HairStrands& strands, const std::string& path, const Provenance* provenance)
+void write_summary(const HairStrands& strands, const std::string& path,
+                   const Provenance* provenance)
 {
     const std::string ext = lower_extension(path);
     if (ext != ".json" && ext != ".csv")

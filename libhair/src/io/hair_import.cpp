@@ -98,8 +98,14 @@ std::uint32_t u32_le(const unsigned char* p)
     return std::uint32_t{p[0]} | std::uint32_t{p[1]} << 8 | std::uint32_t{p[2]} << 16 |
            std::uint32_t{p[3]} << 24;
 }
-std::int32_t i32_le(const unsigned char* p) { return std::bit_cast<std::int32_t>(u32_le(p)); }
-float f32_le(const unsigned char* p) { return std::bit_cast<float>(u32_le(p)); }
+std::int32_t i32_le(const unsigned char* p)
+{
+    return std::bit_cast<std::int32_t>(u32_le(p));
+}
+float f32_le(const unsigned char* p)
+{
+    return std::bit_cast<float>(u32_le(p));
+}
 
 std::string over_limit(std::uint64_t points, const HairImportOptions& options)
 {
@@ -123,15 +129,14 @@ void check_finite_points(const detail::StrandBuilder& b, std::size_t first_point
         if (std::isfinite(b.points[i]))
             continue;
         const std::size_t point = i / 3;
-        const auto it = std::upper_bound(b.offsets.begin(), b.offsets.end(),
-                                         static_cast<std::uint32_t>(point));
+        const auto it =
+            std::upper_bound(b.offsets.begin(), b.offsets.end(), static_cast<std::uint32_t>(point));
         const std::size_t strand = static_cast<std::size_t>(it - b.offsets.begin()) - 1;
-        throw FormatException(path + ": byte " +
-                              std::to_string(byte_offset + stride * (point - first_point) +
-                                             4 * (i % 3)) +
-                              ": strand " + std::to_string(strand) + " point " +
-                              std::to_string(point - b.offsets[strand]) +
-                              " has a non-finite coordinate");
+        throw FormatException(
+            path + ": byte " +
+            std::to_string(byte_offset + stride * (point - first_point) + 4 * (i % 3)) +
+            ": strand " + std::to_string(strand) + " point " +
+            std::to_string(point - b.offsets[strand]) + " has a non-finite coordinate");
     }
 }
 
@@ -229,8 +234,8 @@ ImportedHair finish_import(StrandBuilder&& b, HairFileFormat format, const std::
     {
         std::string why = path + ": no strand to import";
         if (out.file_strands > 0)
-            why += " (all " + std::to_string(out.file_strands) +
-                   " strands have fewer than " + std::to_string(min_points) + " points)";
+            why += " (all " + std::to_string(out.file_strands) + " strands have fewer than " +
+                   std::to_string(min_points) + " points)";
         throw FormatException(why);
     }
     b.offsets.resize(kept + 1);
@@ -356,8 +361,7 @@ ImportedHair read_hair_file(const std::string& path, const HairImportOptions& op
     if (!(flags & flag_points))
         throw FormatException(path + ": byte 12: the array flags announce no points array");
     if (point_count > options.max_points)
-        throw FormatException(too_many_points(path, point_count, options) +
-                              " announced at byte 8");
+        throw FormatException(too_many_points(path, point_count, options) + " announced at byte 8");
 
     const bool has_segments = flags & flag_segments;
     const std::uint64_t segments_bytes = has_segments ? 2 * std::uint64_t{strand_count} : 0;
@@ -371,9 +375,9 @@ ImportedHair read_hair_file(const std::string& path, const HairImportOptions& op
     const std::uint64_t expected = colours_offset + (flags & flag_colours ? 12 * n : 0);
     if (size != expected)
         throw FormatException(path + ": the file is " + std::to_string(size) +
-                              " bytes, its header (" + std::to_string(strand_count) +
-                              " strands, " + std::to_string(point_count) +
-                              " points, its array flags) announces " + std::to_string(expected) +
+                              " bytes, its header (" + std::to_string(strand_count) + " strands, " +
+                              std::to_string(point_count) + " points, its array flags) announces " +
+                              std::to_string(expected) +
                               (size < expected ? " (truncated)" : " (trailing bytes)"));
 
     // Reserved only once the counts are known to fit the file (a strand count without a segments
@@ -390,9 +394,8 @@ ImportedHair read_hair_file(const std::string& path, const HairImportOptions& op
             total += std::uint64_t{segments[2 * s]} + (std::uint64_t{segments[2 * s + 1]} << 8) + 1;
             if (total > n)
                 throw FormatException(path + ": byte " + std::to_string(header_size + 2 * s) +
-                                      ": strand " + std::to_string(s) +
-                                      " runs past the header's " + std::to_string(n) +
-                                      " points (segments array)");
+                                      ": strand " + std::to_string(s) + " runs past the header's " +
+                                      std::to_string(n) + " points (segments array)");
             b.offsets.push_back(static_cast<std::uint32_t>(total));
         }
         if (total != n)
@@ -472,8 +475,8 @@ ImportedHair read_usc_data(const std::string& path, const HairImportOptions& opt
         const std::uint64_t bytes = 12 * std::uint64_t(n);
         if (bytes > size - position)
             throw FormatException(path + ": byte " + std::to_string(position - 4) + ": strand " +
-                                  std::to_string(s) + " has " + std::to_string(n) +
-                                  " points (" + std::to_string(bytes) + " bytes), only " +
+                                  std::to_string(s) + " has " + std::to_string(n) + " points (" +
+                                  std::to_string(bytes) + " bytes), only " +
                                   std::to_string(size - position) + " bytes remain (truncated)");
         if (b.point_count() + std::uint64_t(n) > options.max_points)
             throw FormatException(
@@ -567,7 +570,7 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
     b.groups.push_back({});
     std::vector<float> vertices;
     std::map<std::string, std::size_t> ignored;
-    std::string logical;        // one statement, continuation lines joined
+    std::string logical;         // one statement, continuation lines joined
     std::size_t line_number = 0; // of the statement's first line
     std::size_t pos = 0;
     std::size_t physical_line = 0;
@@ -689,10 +692,9 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
     {
         const auto faces = ignored.find("f");
         throw FormatException(path + ": no polylines ('l' lines)" +
-                              (faces != ignored.end()
-                                   ? " but " + std::to_string(faces->second) +
-                                         " faces: a mesh, not hair"
-                                   : std::string()));
+                              (faces != ignored.end() ? " but " + std::to_string(faces->second) +
+                                                            " faces: a mesh, not hair"
+                                                      : std::string()));
     }
     if (!ignored.empty())
     {

@@ -23,7 +23,16 @@ namespace hair {
 
 namespace {
 
-enum class TokenKind { End, Identifier, Number, String, Asset, Path, Punct };
+enum class TokenKind
+{
+    End,
+    Identifier,
+    Number,
+    String,
+    Asset,
+    Path,
+    Punct
+};
 
 struct Token
 {
@@ -171,17 +180,17 @@ private:
         if (is_alpha(c))
         {
             std::size_t i = pos_ + 1;
-            while (i < text_.size() && (is_alpha(text_[i]) || is_digit(text_[i]) ||
-                                        text_[i] == ':' || text_[i] == '.'))
+            while (i < text_.size() &&
+                   (is_alpha(text_[i]) || is_digit(text_[i]) || text_[i] == ':' || text_[i] == '.'))
                 ++i;
             return make(TokenKind::Identifier, start, start, i, i);
         }
         const unsigned char u = static_cast<unsigned char>(c);
         char hex[8];
         const auto r = std::to_chars(hex, hex + sizeof hex, unsigned{u}, 16);
-        throw error(start, "unexpected character " +
-                               (u >= 0x20 && u < 0x7f ? "'" + std::string(1, c) + "'"
-                                                      : "0x" + std::string(hex, r.ptr)));
+        throw error(start, "unexpected character " + (u >= 0x20 && u < 0x7f
+                                                          ? "'" + std::string(1, c) + "'"
+                                                          : "0x" + std::string(hex, r.ptr)));
     }
 
     std::string_view text_;
@@ -243,8 +252,7 @@ public:
     UsdaReader(std::string_view text, const std::string& path, const HairImportOptions& options,
                detail::StrandBuilder& out)
         : lex_(text, path), path_(path), options_(options), out_(out)
-    {
-    }
+    {}
 
     void read()
     {
@@ -378,8 +386,8 @@ private:
             else
             {
                 static const std::array<std::string_view, 7> arcs = {
-                    "references", "payload", "inherits", "specializes", "variants",
-                    "subLayers", "variantSets"};
+                    "references", "payload",   "inherits",   "specializes",
+                    "variants",   "subLayers", "variantSets"};
                 if (std::find(arcs.begin(), arcs.end(), key.text) != arcs.end())
                     note("composition (" + std::string(key.text) +
                          (prim_path.empty() ? "" : " on " + prim_path) +
@@ -397,7 +405,8 @@ private:
         skip_value();
     }
 
-    template <typename T> T number(const Token& t, const std::string& what)
+    template <typename T>
+    T number(const Token& t, const std::string& what)
     {
         // inf and nan are identifiers to the lexer; from_chars reads them, finiteness is the
         // caller's to check.

@@ -61,7 +61,8 @@ std::string describe(const Json& j)
         return "null";
     case Json::value_t::boolean:
         return j.get<bool>() ? "true" : "false";
-    case Json::value_t::string: {
+    case Json::value_t::string:
+    {
         std::string s = j.get<std::string>();
         if (s.size() > 40)
             s = s.substr(0, 40) + "...";
@@ -90,11 +91,11 @@ public:
     [[noreturn]] void fail(const std::string& path, const std::string& message) const
     {
         // After a migration, paths are those of the current version: say so.
-        const std::string note =
-            migrated_from_ ? " (in the file as migrated from format version " +
-                                 std::to_string(migrated_from_) + " to " +
-                                 std::to_string(StyleDocument::format_version) + ")"
-                           : std::string();
+        const std::string note = migrated_from_
+                                     ? " (in the file as migrated from format version " +
+                                           std::to_string(migrated_from_) + " to " +
+                                           std::to_string(StyleDocument::format_version) + ")"
+                                     : std::string();
         if (path.empty())
             throw DocumentException(source_ + ": " + message + note);
         throw DocumentException(source_ + ": " + path + ": " + message + note);
@@ -228,8 +229,8 @@ private:
             const auto result = std::from_chars(s.data(), s.data() + s.size(), v);
             if (s.empty() || !std::isdigit(static_cast<unsigned char>(s[0])) ||
                 result.ec != std::errc() || result.ptr != s.data() + s.size())
-                fail(path, "must be a decimal integer in [0, 18446744073709551615], got " +
-                               describe(j));
+                fail(path,
+                     "must be a decimal integer in [0, 18446744073709551615], got " + describe(j));
             return v;
         }
         if (j.is_number_unsigned() && j.get<std::uint64_t>() <= max_exact_json_integer)
@@ -244,25 +245,28 @@ private:
     glm::dvec3 vec3(const Json& j, const std::string& path) const
     {
         if (!j.is_array() || j.size() != 3)
-            fail(path, "must be an array of 3 numbers, got " +
-                           (j.is_array() ? "an array of " + std::to_string(j.size()) : describe(j)));
+            fail(path,
+                 "must be an array of 3 numbers, got " +
+                     (j.is_array() ? "an array of " + std::to_string(j.size()) : describe(j)));
         glm::dvec3 v;
         for (int i = 0; i < 3; ++i)
-            v[i] = number_in(j[static_cast<std::size_t>(i)], index(path, static_cast<std::size_t>(i)),
-                             -max_magnitude, max_magnitude);
+            v[i] =
+                number_in(j[static_cast<std::size_t>(i)], index(path, static_cast<std::size_t>(i)),
+                          -max_magnitude, max_magnitude);
         return v;
     }
 
     // Unit within the tolerance is required. A value already unit to rounding is kept bit for
     // bit (so saved documents round-trip exactly); a slightly longer or shorter one is
     // normalised.
-    template <typename V> V unit(V v, const std::string& path, const char* what) const
+    template <typename V>
+    V unit(V v, const std::string& path, const char* what) const
     {
         const double len2 = glm::dot(v, v);
         const double len = std::sqrt(len2);
         if (!(std::abs(len - 1.0) <= unit_tolerance))
-            fail(path, std::string("must be a unit ") + what + " (length within 1e-6 of 1), got length " +
-                           format_number(len));
+            fail(path, std::string("must be a unit ") + what +
+                           " (length within 1e-6 of 1), got length " + format_number(len));
         if (std::abs(len2 - 1.0) > 8.0 * std::numeric_limits<double>::epsilon())
             v = v / len;
         return v;
@@ -342,7 +346,8 @@ HeadReference StyleReader::head(const Json& j, const std::string& path) const
     const Json& plane = required(j, "symmetry_plane", path);
     expect_object(plane, plane_path);
     reject_unknown_keys(plane, plane_path, {"point", "normal"});
-    ref.symmetry_plane.point = vec3(required(plane, "point", plane_path), join(plane_path, "point"));
+    ref.symmetry_plane.point =
+        vec3(required(plane, "point", plane_path), join(plane_path, "point"));
     const std::string normal_path = join(plane_path, "normal");
     ref.symmetry_plane.normal =
         unit(vec3(required(plane, "normal", plane_path), normal_path), normal_path, "vector");
@@ -414,14 +419,15 @@ StyleDefaults StyleReader::defaults(const Json& j, const std::string& path) cons
     expect_object(j, path);
     reject_unknown_keys(j, path, {"params", "new_wisp_length", "new_wisp_control_points"});
     StyleDefaults d;
-    d.params = params(required(j, "params", path), join(path, "params"), DistributionParams{}, true);
+    d.params =
+        params(required(j, "params", path), join(path, "params"), DistributionParams{}, true);
     d.new_wisp_length = number(required(j, "new_wisp_length", path), join(path, "new_wisp_length"));
     if (!(d.new_wisp_length > 0.0 && d.new_wisp_length <= max_magnitude))
         fail(join(path, "new_wisp_length"),
              "must be a number in (0, 1e9], got " + format_number(d.new_wisp_length));
-    d.new_wisp_control_points = int_in(required(j, "new_wisp_control_points", path),
-                                       join(path, "new_wisp_control_points"), 2,
-                                       max_new_wisp_control_points);
+    d.new_wisp_control_points =
+        int_in(required(j, "new_wisp_control_points", path), join(path, "new_wisp_control_points"),
+               2, max_new_wisp_control_points);
     return d;
 }
 
@@ -531,7 +537,8 @@ int StyleReader::check_version(const Json& root) const
                               std::to_string(StyleDocument::format_version);
     if (version.is_number_unsigned() &&
         version.get<std::uint64_t>() > static_cast<std::uint64_t>(StyleDocument::format_version))
-        fail("version", "needs Hair Studio supporting format version " + version.dump() + "; " + reads);
+        fail("version",
+             "needs Hair Studio supporting format version " + version.dump() + "; " + reads);
     const std::int64_t v = version.get<std::int64_t>();
     if (v < StyleDocument::oldest_format_version)
         fail("version", "unknown format version " + version.dump() + "; " + reads);
@@ -550,7 +557,8 @@ Json StyleReader::migrate(Json root, int from_version) const
             fail("head", "missing required field");
         expect_object(head, "head");
         if (head.contains("units"))
-            fail("head.units", "not allowed in a format version 1 file (its unit is the top-level `units`)");
+            fail("head.units",
+                 "not allowed in a format version 1 file (its unit is the top-level `units`)");
         head["units"] = units;
         root.erase("units");
         from_version = 2;
@@ -799,23 +807,25 @@ std::string format_param_error(const std::string& where, const char* name, const
 void check_range(const std::string& where, const char* name, double v, double lo, double hi)
 {
     if (!(v >= lo && v <= hi))
-        throw InvalidInputException(format_param_error(
-            where, name,
-            "must be a number in [" + format_number(lo) + ", " + format_number(hi) + "], got " +
-                format_number(v)));
+        throw InvalidInputException(format_param_error(where, name,
+                                                       "must be a number in [" + format_number(lo) +
+                                                           ", " + format_number(hi) + "], got " +
+                                                           format_number(v)));
 }
 
 } // namespace
 
 const Wisp* StyleDocument::find_wisp(std::uint32_t id) const
 {
-    const auto it = std::find_if(wisps.begin(), wisps.end(), [id](const Wisp& w) { return w.id == id; });
+    const auto it =
+        std::find_if(wisps.begin(), wisps.end(), [id](const Wisp& w) { return w.id == id; });
     return it == wisps.end() ? nullptr : &*it;
 }
 
 Wisp* StyleDocument::find_wisp(std::uint32_t id)
 {
-    const auto it = std::find_if(wisps.begin(), wisps.end(), [id](const Wisp& w) { return w.id == id; });
+    const auto it =
+        std::find_if(wisps.begin(), wisps.end(), [id](const Wisp& w) { return w.id == id; });
     return it == wisps.end() ? nullptr : &*it;
 }
 
@@ -868,7 +878,8 @@ StyleDocument parse_style(const std::string& json_text, const std::string& sourc
     return reader.read(root);
 }
 
-std::string migrate_style_json(const std::string& json_text, int from_version, const std::string& source)
+std::string migrate_style_json(const std::string& json_text, int from_version,
+                               const std::string& source)
 {
     Json root;
     try
@@ -882,7 +893,8 @@ std::string migrate_style_json(const std::string& json_text, int from_version, c
     StyleReader reader(source);
     const int version = reader.check_version(root);
     if (version != from_version)
-        reader.fail("version", "is " + std::to_string(version) + ", not " + std::to_string(from_version));
+        reader.fail("version",
+                    "is " + std::to_string(version) + ", not " + std::to_string(from_version));
     return reader.migrate(std::move(root), from_version).dump(2);
 }
 
@@ -921,8 +933,8 @@ std::string serialize_style(const StyleDocument& doc)
         Json jw = Json::object();
         jw["id"] = w.id;
         jw["name"] = w.name;
-        jw["colour"] = Json::array(
-            {float_for_json(w.colour[0]), float_for_json(w.colour[1]), float_for_json(w.colour[2])});
+        jw["colour"] = Json::array({float_for_json(w.colour[0]), float_for_json(w.colour[1]),
+                                    float_for_json(w.colour[2])});
         jw["triangles"] = w.triangles;
         Json cps = Json::array();
         for (const ControlPoint& cp : w.control_points)
@@ -952,11 +964,11 @@ void save_style(const StyleDocument& doc, const std::string& path)
 void validate_against_head(const StyleDocument& doc, const Head& head)
 {
     if (!(doc.units == head.units()))
-        throw DocumentException(
-            "head.units: the style is in " + json_quoted(doc.units.name) + " (" +
-            format_number(doc.units.cm_per_unit) + " cm per unit) but the head is in " +
-            json_quoted(head.units().name) + " (" + format_number(head.units().cm_per_unit) +
-            " cm per unit)");
+        throw DocumentException("head.units: the style is in " + json_quoted(doc.units.name) +
+                                " (" + format_number(doc.units.cm_per_unit) +
+                                " cm per unit) but the head is in " +
+                                json_quoted(head.units().name) + " (" +
+                                format_number(head.units().cm_per_unit) + " cm per unit)");
     if (!doc.head.sha256.empty() && !head.content_hash().empty() &&
         doc.head.sha256 != head.content_hash())
         throw DocumentException("head.sha256: the style was made on a head file with hash " +
@@ -969,7 +981,8 @@ void validate_against_head(const StyleDocument& doc, const Head& head)
     };
     for (std::size_t i = 0; i < doc.scalp.size(); ++i)
         if (doc.scalp[i] >= count)
-            throw DocumentException("scalp[" + std::to_string(i) + "]: " + out_of_range(doc.scalp[i]));
+            throw DocumentException("scalp[" + std::to_string(i) +
+                                    "]: " + out_of_range(doc.scalp[i]));
     for (std::size_t i = 0; i < doc.wisps.size(); ++i)
     {
         const Wisp& w = doc.wisps[i];
@@ -985,7 +998,8 @@ void validate_against_head(const StyleDocument& doc, const Head& head)
                                       ? head.is_scalp(t)
                                       : std::binary_search(doc.scalp.begin(), doc.scalp.end(), t);
             if (!on_scalp)
-                throw DocumentException(where + "triangle " + std::to_string(t) + " is not on the " +
+                throw DocumentException(where + "triangle " + std::to_string(t) +
+                                        " is not on the " +
                                         (doc.scalp.empty() ? "head's" : "style's") + " scalp");
         }
     }
@@ -1004,8 +1018,8 @@ void validate_params(const DistributionParams& params, const std::string& where)
             "must be an integer in [1, 64], got " + std::to_string(params.samples_per_segment)));
     if (params.parameterization != Parameterization::Uniform &&
         params.parameterization != Parameterization::Centripetal)
-        throw InvalidInputException(format_param_error(
-            where, "parameterization", "must be \"uniform\" or \"centripetal\""));
+        throw InvalidInputException(format_param_error(where, "parameterization",
+                                                       "must be \"uniform\" or \"centripetal\""));
     if (params.root_sampling != RootSampling::Uniform &&
         params.root_sampling != RootSampling::BlueNoise)
         throw InvalidInputException(

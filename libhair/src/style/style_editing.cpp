@@ -85,7 +85,8 @@ void reroot(Wisp& w, const glm::dvec3& root)
 }
 
 // A copy of `shape` (positions relative to its root) rooted at `root`.
-std::vector<ControlPoint> rooted_copy(const std::vector<ControlPoint>& shape, const glm::dvec3& root)
+std::vector<ControlPoint> rooted_copy(const std::vector<ControlPoint>& shape,
+                                      const glm::dvec3& root)
 {
     std::vector<ControlPoint> out = shape;
     for (std::size_t i = 0; i < out.size(); ++i)
@@ -193,8 +194,8 @@ void move_control_point(StyleDocument& doc, std::uint32_t wisp_id, std::size_t i
     check_movable_index(w, index, "move");
     check_finite(position, label(w) + " control point " + std::to_string(index));
     const bool hits_prev = position == w.control_points[index - 1].position;
-    const bool hits_next = index + 1 < w.control_points.size() &&
-                           position == w.control_points[index + 1].position;
+    const bool hits_next =
+        index + 1 < w.control_points.size() && position == w.control_points[index + 1].position;
     if (hits_prev || hits_next)
         throw InvalidInputException(label(w) + ": control point " + std::to_string(index) +
                                     " would coincide with its neighbour");
@@ -209,8 +210,8 @@ void delete_control_point(StyleDocument& doc, std::uint32_t wisp_id, std::size_t
         throw InvalidInputException(label(w) + ": a key strand keeps at least 2 control points");
     if (index + 1 < w.control_points.size() &&
         w.control_points[index - 1].position == w.control_points[index + 1].position)
-        throw InvalidInputException(label(w) + ": deleting control point " +
-                                    std::to_string(index) + " would join two equal points");
+        throw InvalidInputException(label(w) + ": deleting control point " + std::to_string(index) +
+                                    " would join two equal points");
     w.control_points.erase(w.control_points.begin() + static_cast<std::ptrdiff_t>(index));
 }
 

@@ -104,7 +104,8 @@ void brute_force(const ResampledStrands& from, const ResampledStrands& to,
     }
 }
 
-template <class F> std::string error_of(F&& f)
+template <class F>
+std::string error_of(F&& f)
 {
     try
     {
@@ -129,9 +130,8 @@ bool contains(const std::string& text, const std::string& part)
 TEST(HairCompare, ResamplingPlacesSamplesAtMatchedArcLengthFractions)
 {
     // Length 4: chords of 1 and 3; K = 5 puts samples every unit of arc length.
-    const HairStrands h = strands_from({{{0, 0, 0}, {1, 0, 0}, {1, 3, 0}},
-                                        {{2, 5, 1}},
-                                        {{3, 3, 3}, {3, 3, 3}}});
+    const HairStrands h =
+        strands_from({{{0, 0, 0}, {1, 0, 0}, {1, 3, 0}}, {{2, 5, 1}}, {{3, 3, 3}, {3, 3, 3}}});
     const ResampledStrands r = resample_strands(h, 5);
     ASSERT_EQ(r.strand_count(), 3u);
     const std::vector<double> first = {0, 0, 0, 1, 0, 0, 1, 1, 0, 1, 2, 0, 1, 3, 0};
@@ -143,7 +143,7 @@ TEST(HairCompare, ResamplingPlacesSamplesAtMatchedArcLengthFractions)
         EXPECT_EQ(r.strand(1)[3 * i + 1], 5.0);
         EXPECT_EQ(r.strand(2)[3 * i + 2], 3.0);
     }
-    EXPECT_DOUBLE_EQ(matched_rms_distance(r.strand(0), r.strand(0) , 5), 0.0);
+    EXPECT_DOUBLE_EQ(matched_rms_distance(r.strand(0), r.strand(0), 5), 0.0);
     // K = 2 is root and tip only.
     const ResampledStrands ends = resample_strands(h, 2);
     EXPECT_EQ(std::vector<double>(ends.strand(0), ends.strand(0) + 6),
@@ -355,11 +355,17 @@ TEST(HairCompare, KolmogorovSurvivalMatchesItsSeriesOnBothSidesOfTheSwitch)
 {
     // Reference: 2 sum_{k=1}^{399} (-1)^(k-1) exp(-2 k^2 lambda^2) in double.
     const std::vector<std::pair<double, double>> reference = {
-        {0.3, 0.9999906941986655},  {0.5, 0.9639452436648751},   {1.0, 0.26999967167735456},
-        {1.17, 0.12939004218561884}, {1.19, 0.11774229287977167}, {1.36, 0.049485876755377876},
-        {2.0, 0.0006709252557796953}, {3.0, 3.045995948942526e-08},
+        {0.3, 0.9999906941986655},
+        {0.5, 0.9639452436648751},
+        {1.0, 0.26999967167735456},
+        {1.17, 0.12939004218561884},
+        {1.19, 0.11774229287977167},
+        {1.36, 0.049485876755377876},
+        {2.0, 0.0006709252557796953},
+        {3.0, 3.045995948942526e-08},
         // At the switch between the two series, and just below it.
-        {1.18, 0.1234538094297657}, {1.179999999, 0.1234538100120561}};
+        {1.18, 0.1234538094297657},
+        {1.179999999, 0.1234538100120561}};
     for (const auto& [lambda, q] : reference)
         EXPECT_NEAR(kolmogorov_survival(lambda), q, 1e-14) << "lambda " << lambda;
     EXPECT_EQ(kolmogorov_survival(0.0), 1.0);
@@ -415,7 +421,7 @@ TEST(HairCompare, TwoDisjointHalvesOfTheScalpCoverHalfEachAndNothingInCommon)
         else
         {
             right.push_back(line);
-            right.push_back(line);  // two roots a triangle
+            right.push_back(line); // two roots a triangle
             right_area += head.triangle_areas()[t];
         }
     }
@@ -559,7 +565,7 @@ TEST(HairCompare, BadInputGivesTypedErrorsNamingWhatIsWrong)
     EXPECT_TRUE(contains(error_of([&] { strand_distances(good, empty); }), "B: has no strands"));
 
     HairStrands nan = good;
-    nan.points[7] = std::numeric_limits<float>::quiet_NaN();  // strand 1, point 0, y
+    nan.points[7] = std::numeric_limits<float>::quiet_NaN(); // strand 1, point 0, y
     EXPECT_TRUE(contains(error_of([&] { compare_hair(good, nan, head); }),
                          "B: strand 1 point 0 is not finite"));
     HairStrands lengths = good;
@@ -575,8 +581,8 @@ TEST(HairCompare, BadInputGivesTypedErrorsNamingWhatIsWrong)
     EXPECT_TRUE(contains(error_of([&] { compare_hair(offsets, good, head); }), "A: hair strands:"));
     HairStrands hollow = good;
     hollow.strand_offsets = {0, 0, 4};
-    EXPECT_TRUE(contains(error_of([&] { compare_hair(hollow, good, head); }),
-                         "A: strand 0 has no points"));
+    EXPECT_TRUE(
+        contains(error_of([&] { compare_hair(hollow, good, head); }), "A: strand 0 has no points"));
 
     CompareOptions options;
     options.samples = 1;
@@ -595,14 +601,18 @@ TEST(HairCompare, BadInputGivesTypedErrorsNamingWhatIsWrong)
                          "threads must be >= 0"));
     const ResampledStrands r4 = resample_strands(good, 4), r5 = resample_strands(good, 5);
     EXPECT_TRUE(contains(error_of([&] { nearest_strands(r4, r5); }), "4 and 5 samples"));
-    EXPECT_TRUE(contains(error_of([&] { nearest_strands(r4, ResampledStrands{4, {}}); }),
+    EXPECT_TRUE(contains(error_of([&] {
+                             nearest_strands(r4, ResampledStrands{4, {}});
+                         }),
                          "second set has no strands"));
     EXPECT_TRUE(contains(error_of([&] { distribution_distance({}, {1.0}); }), "sample A is empty"));
     EXPECT_TRUE(contains(error_of([&] {
                              distribution_distance({1.0}, {2.0, std::nan("")});
                          }),
                          "sample B value 1 is not finite"));
-    EXPECT_TRUE(contains(error_of([&] { summarize_distances({1.0, -0.5}); }),
+    EXPECT_TRUE(contains(error_of([&] {
+                             summarize_distances({1.0, -0.5});
+                         }),
                          "distance 1 is -0.5"));
     const ResampledStrands ragged{4, std::vector<double>(13)};
     EXPECT_TRUE(contains(error_of([&] { nearest_strands(ragged, r4); }),

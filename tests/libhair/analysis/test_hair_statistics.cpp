@@ -82,7 +82,8 @@ StyleDocument three_wisp_style(const Head& head)
     return doc;
 }
 
-template <class F> std::string error_of(F&& f)
+template <class F>
+std::string error_of(F&& f)
 {
     try
     {
@@ -106,8 +107,10 @@ bool contains(const std::string& text, const std::string& part)
 
 TEST(HairStatistics, LengthStatisticsOfHandBuiltStrandsAreExact)
 {
-    const HairStrands h = strands_from({{{0, 0, 0}, {0, 1, 0}}, {{1, 0, 0}, {1, 2, 0}},
-                                        {{2, 0, 0}, {2, 3, 0}}, {{3, 0, 0}, {3, 4, 0}}},
+    const HairStrands h = strands_from({{{0, 0, 0}, {0, 1, 0}},
+                                        {{1, 0, 0}, {1, 2, 0}},
+                                        {{2, 0, 0}, {2, 3, 0}},
+                                        {{3, 0, 0}, {3, 4, 0}}},
                                        {1.0f, 2.0f, 3.0f, 4.0f});
     const SampleStatistics all = length_statistics(h, all_strands(h));
     EXPECT_EQ(all.count, 4u);
@@ -140,7 +143,8 @@ TEST(HairStatistics, HistogramBinsHaveExactEdgesCountsAndOutliers)
     EXPECT_EQ(h.bin_of(2.0 + 1e-4), 4);
     EXPECT_EQ(h.bin_of(1.0 - 1e-4), -1);
 
-    const HairStrands s = strands_from({{{0, 0, 0}}, {{0, 0, 0}}, {{0, 0, 0}}}, {0.95f, 0.99f, 1.0f}, 2.0);
+    const HairStrands s =
+        strands_from({{{0, 0, 0}}, {{0, 0, 0}}, {{0, 0, 0}}}, {0.95f, 0.99f, 1.0f}, 2.0);
     const Histogram rel = relative_length_histogram(s, 0.4, 0.6, 2);
     EXPECT_EQ(rel.counts, (std::vector<std::uint64_t>{2, 1})); // 0.475, 0.495, 0.5
     // float(0.95) is just under 0.95, so it falls in the lower bin.
@@ -180,7 +184,8 @@ TEST(HairStatistics, ExpectedCountsSumToTheDrawsAndPoolAcrossScales)
     EXPECT_NEAR(std::accumulate(h.expected.begin(), h.expected.end(), 0.0), 1000.0, 1e-9);
     // Symmetric about the mean, 0.95 being the edge between bins 9 and 10.
     for (int i = 0; i < 10; ++i)
-        EXPECT_NEAR(h.expected[static_cast<std::size_t>(i)], h.expected[static_cast<std::size_t>(19 - i)], 1e-9);
+        EXPECT_NEAR(h.expected[static_cast<std::size_t>(i)],
+                    h.expected[static_cast<std::size_t>(19 - i)], 1e-9);
     // A second wisp with K = 7 in relative units adds the same shape.
     const std::vector<double> one = h.expected;
     add_expected_counts(h, requested_length_distribution(p, 7.0), 500.0, 7.0);
@@ -206,7 +211,9 @@ TEST(HairStatistics, ChiSquareOfHandBuiltCountsIsPearsonsWithItsPValue)
     EXPECT_EQ(fit.degrees_of_freedom, 3);
     EXPECT_EQ(fit.groups, 4);
     // Q(3/2, x) = erfc(sqrt x) + 2 sqrt(x / pi) e^-x, x = chi^2 / 2 = 10.
-    EXPECT_NEAR(fit.p_value, std::erfc(std::sqrt(10.0)) + 2.0 * std::sqrt(10.0 / std::numbers::pi) * std::exp(-10.0),
+    EXPECT_NEAR(fit.p_value,
+                std::erfc(std::sqrt(10.0)) +
+                    2.0 * std::sqrt(10.0 / std::numbers::pi) * std::exp(-10.0),
                 1e-12);
 
     // Bins merge from the left until each group expects 5; the short tail joins the last group;
@@ -257,16 +264,20 @@ TEST(HairStatistics, RootDensityMapOfHandBuiltRootsCountsPerTriangleAndFindsRoot
     const TriangleMesh& m = head.mesh();
     auto inside = [&](std::uint32_t t, double a, double b) {
         const Triangle& tri = m.triangles[t];
-        return (1 - a - b) * m.positions[tri[0]] + a * m.positions[tri[1]] + b * m.positions[tri[2]];
+        return (1 - a - b) * m.positions[tri[0]] + a * m.positions[tri[1]] +
+               b * m.positions[tri[2]];
     };
     const glm::dvec3 above = triangle_centroid(m, t1) + 0.5 * triangle_normal(m, t1);
-    const HairStrands h = strands_from({{inside(t0, 0.2, 0.3)}, {inside(t0, 0.6, 0.1)},
-                                        {inside(t1, 0.3, 0.3)}, {inside(t0, 0.1, 0.1), {0, 20, 0}},
+    const HairStrands h = strands_from({{inside(t0, 0.2, 0.3)},
+                                        {inside(t0, 0.6, 0.1)},
+                                        {inside(t1, 0.3, 0.3)},
+                                        {inside(t0, 0.1, 0.1), {0, 20, 0}},
                                         {above}},
                                        {0, 0, 0, 0, 0});
     const RootDensityMap map = root_density_map(h, head, all_strands(h));
     EXPECT_EQ(map.roots, 5u);
-    EXPECT_EQ(map.triangles.size(), head.scalp_triangles().size()); // the whole scalp, empty ones too
+    EXPECT_EQ(map.triangles.size(),
+              head.scalp_triangles().size()); // the whole scalp, empty ones too
     EXPECT_EQ(map.root_triangle, (std::vector<std::uint32_t>{t0, t0, t1, t0, t1}));
     for (const TriangleRoots& t : map.triangles)
     {
@@ -302,11 +313,14 @@ TEST(HairStatistics, ExpectedLengthCountsSumToTheStrandCount)
         const std::uint32_t n = hair.wisps[&w - doc.wisps.data()].strand_count;
         ASSERT_GT(n, 500u);
         EXPECT_NEAR(std::accumulate(h.expected.begin(), h.expected.end(), 0.0), n, 1e-9 * n);
-        EXPECT_EQ(std::accumulate(h.counts.begin(), h.counts.end(), std::uint64_t{0}) + h.below + h.above, n);
+        EXPECT_EQ(std::accumulate(h.counts.begin(), h.counts.end(), std::uint64_t{0}) + h.below +
+                      h.above,
+                  n);
     }
     const Histogram pooled = style_length_histogram(doc, head, hair);
     EXPECT_NEAR(std::accumulate(pooled.expected.begin(), pooled.expected.end(), 0.0),
-                static_cast<double>(hair.strand_count()), 1e-9 * static_cast<double>(hair.strand_count()));
+                static_cast<double>(hair.strand_count()),
+                1e-9 * static_cast<double>(hair.strand_count()));
 }
 
 TEST(HairStatistics, ChiSquareOfAGeneratedWispIsPlausibleAndAWrongModelIsRejected)
@@ -326,7 +340,8 @@ TEST(HairStatistics, ChiSquareOfAGeneratedWispIsPlausibleAndAWrongModelIsRejecte
     EXPECT_EQ(fit.degrees_of_freedom, 24); // every bin expects far more than 5
     // Fixed seed, so this is one fixed draw; 1e-3 is a level the right model passes 999 times in 1000.
     EXPECT_GT(fit.p_value, 1e-3) << "chi-square " << fit.chi_square;
-    EXPECT_LT(fit.chi_square, fit.degrees_of_freedom + 5.0 * std::sqrt(2.0 * fit.degrees_of_freedom));
+    EXPECT_LT(fit.chi_square,
+              fit.degrees_of_freedom + 5.0 * std::sqrt(2.0 * fit.degrees_of_freedom));
 
     // The same lengths against a model with a third of the spread: far outside.
     Histogram wrong = h;
@@ -434,7 +449,8 @@ TEST(HairStatistics, MeanOffsetGrowsLinearlyAfterControlPointOneAtTheRequestedRa
     EXPECT_EQ(p.offset[0].max, 0.0);
 }
 
-TEST(HairStatistics, ReplayedRootDensityMapIntegratesToTheStrandCountAndAgreesWithTheNearestTriangle)
+TEST(HairStatistics,
+     ReplayedRootDensityMapIntegratesToTheStrandCountAndAgreesWithTheNearestTriangle)
 {
     const Head head = make_sphere_head();
     const StyleDocument doc = three_wisp_style(head);
@@ -448,7 +464,8 @@ TEST(HairStatistics, ReplayedRootDensityMapIntegratesToTheStrandCountAndAgreesWi
         integral += t.density * t.area_cm2;
         roots += t.roots;
     }
-    EXPECT_NEAR(integral, static_cast<double>(hair.strand_count()), 1e-9 * static_cast<double>(hair.strand_count()));
+    EXPECT_NEAR(integral, static_cast<double>(hair.strand_count()),
+                1e-9 * static_cast<double>(hair.strand_count()));
     EXPECT_EQ(roots, hair.strand_count());
     EXPECT_EQ(map.roots, hair.strand_count());
     EXPECT_TRUE(map.off_scalp_strands.empty());
@@ -516,7 +533,8 @@ TEST(HairStatistics, StyleBundleMatchesTheSingleFigureFunctionsForAnyThreadCount
     ASSERT_EQ(st.wisps.size(), 3u);
     EXPECT_EQ(st.density.strand_count, hair.strand_count());
     EXPECT_EQ(st.relative_length_histogram.counts, style_length_histogram(doc, head, hair).counts);
-    EXPECT_EQ(st.relative_length_histogram.expected, style_length_histogram(doc, head, hair).expected);
+    EXPECT_EQ(st.relative_length_histogram.expected,
+              style_length_histogram(doc, head, hair).expected);
     const OffsetProfile pooled = style_offset_profile(doc, head, hair);
     ASSERT_EQ(st.offsets.offset.size(), 7u); // the longest key strand has 7 control points
     for (std::size_t i = 0; i < pooled.offset.size(); ++i)
@@ -538,7 +556,8 @@ TEST(HairStatistics, StyleBundleMatchesTheSingleFigureFunctionsForAnyThreadCount
     EXPECT_DOUBLE_EQ(st.key_length.mean, key_length_statistics(doc, head).mean);
 
     std::string one_thread;
-    tbb::task_arena(1).execute([&] { one_thread = statistics_json(style_statistics(doc, head, hair)); });
+    tbb::task_arena(1).execute(
+        [&] { one_thread = statistics_json(style_statistics(doc, head, hair)); });
     EXPECT_EQ(one_thread, statistics_json(st));
 
     // A preview (a prefix of every wisp, blue noise included) and another seed are still the
@@ -582,7 +601,8 @@ TEST(HairStatistics, BadBuffersAndOptionsGiveTypedErrorsNamingTheProblem)
     h.lengths.push_back(0.0f);
     EXPECT_TRUE(contains(error_of([&] { length_statistics(h, {1, 5}); }), "strand span [1, 6)"));
     h.strand_offsets[1] = 7;
-    EXPECT_TRUE(contains(error_of([&] { length_statistics(h, all_strands(h)); }), "strand_offsets"));
+    EXPECT_TRUE(
+        contains(error_of([&] { length_statistics(h, all_strands(h)); }), "strand_offsets"));
 
     EXPECT_TRUE(contains(error_of([] { make_histogram(0.0, 1.0, 0); }), "bins must be in [1,"));
     EXPECT_TRUE(contains(error_of([] { make_histogram(0.0, 1.0, -3); }), "got -3"));
@@ -595,13 +615,18 @@ TEST(HairStatistics, BadBuffersAndOptionsGiveTypedErrorsNamingTheProblem)
     EXPECT_TRUE(contains(error_of([&] { validate_statistics_options(bad); }), "min_expected"));
     bad = {};
     bad.off_scalp_tolerance_cm = -1.0;
-    EXPECT_TRUE(contains(error_of([&] { validate_statistics_options(bad); }), "off_scalp_tolerance_cm"));
+    EXPECT_TRUE(
+        contains(error_of([&] { validate_statistics_options(bad); }), "off_scalp_tolerance_cm"));
 
     Histogram no_model = make_histogram(0.0, 1.0, 3);
     EXPECT_TRUE(contains(error_of([&] { chi_square_fit(no_model); }), "3 bins but 0 expected"));
-    EXPECT_TRUE(contains(error_of([&] { add_expected_counts(no_model, {0.5, 0.1, 0.0, 1.0}, 10.0, 0.0); }),
+    EXPECT_TRUE(contains(error_of([&] {
+                             add_expected_counts(no_model, {0.5, 0.1, 0.0, 1.0}, 10.0, 0.0);
+                         }),
                          "scale"));
-    EXPECT_TRUE(contains(error_of([&] { add_expected_counts(no_model, {0.5, 0.1, 0.0, 1.0}, -1.0); }),
+    EXPECT_TRUE(contains(error_of([&] {
+                             add_expected_counts(no_model, {0.5, 0.1, 0.0, 1.0}, -1.0);
+                         }),
                          "draws"));
 
     HairStrands zero_key = strands_from({{{0, 0, 0}}}, {1.0f}, 0.0);
@@ -635,7 +660,8 @@ TEST(HairStatistics, StrandsThatAreNotTheDocumentsAreRefusedNamingTheWisp)
 
     StyleDocument sparser = doc;
     sparser.wisps[0].params.density = 100.0;
-    EXPECT_TRUE(contains(error_of([&] { wisp_density(sparser, head, hair, 10); }), "wisp 10 \"w10\" has "));
+    EXPECT_TRUE(
+        contains(error_of([&] { wisp_density(sparser, head, hair, 10); }), "wisp 10 \"w10\" has "));
 
     // Another seed draws other roots (and counts): the replay finds the first strand that moved.
     StatisticsOptions other;

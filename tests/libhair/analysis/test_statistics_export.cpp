@@ -33,7 +33,8 @@ struct Fixture
         const auto& scalp = head.scalp_triangles();
         for (std::uint32_t k = 0; k < 2; ++k)
         {
-            Wisp w = test::make_wisp(head, 7 + k, {scalp[3 * k], scalp[3 * k + 1]}, 4 + static_cast<int>(k));
+            Wisp w = test::make_wisp(head, 7 + k, {scalp[3 * k], scalp[3 * k + 1]},
+                                     4 + static_cast<int>(k));
             w.params.density = 150.0;
             doc.wisps.push_back(w);
         }
@@ -91,10 +92,12 @@ TEST(StatisticsExport, JsonHoldsEveryFigureNestedWithNullForMissingValues)
         const WispStatistics& ws = f.stats.wisps[w];
         EXPECT_EQ(wj["id"], ws.wisp_id);
         EXPECT_EQ(wj["requested"]["density"], 150.0);
-        EXPECT_EQ(wj["density"]["achieved_density"].get<double>(), ws.density.achieved_density); // exact
+        EXPECT_EQ(wj["density"]["achieved_density"].get<double>(),
+                  ws.density.achieved_density); // exact
         EXPECT_EQ(wj["key_length"].get<double>(), ws.key_length);
         EXPECT_EQ(wj["length_histogram"]["bins"].size(), 8u);
-        EXPECT_EQ(wj["length_histogram"]["fit"]["degrees_of_freedom"], ws.length_fit.degrees_of_freedom);
+        EXPECT_EQ(wj["length_histogram"]["fit"]["degrees_of_freedom"],
+                  ws.length_fit.degrees_of_freedom);
         EXPECT_EQ(wj["root_density"]["triangles"].size(), 2u);
         const auto& cps = wj["offsets"]["control_points"];
         ASSERT_EQ(cps.size(), 4u + w);

@@ -78,7 +78,8 @@ TEST_F(AtomicFileTest, KeepsThePermissionsOfTheFileItReplaces)
     hair::write_file_atomically(p.string(), "a");
     ASSERT_EQ(::chmod(p.c_str(), 0640), 0);
     hair::write_file_atomically(p.string(), "b");
-    struct stat st{};
+    struct stat st
+    {};
     ASSERT_EQ(::stat(p.c_str(), &st), 0);
     EXPECT_EQ(st.st_mode & 07777, 0640u);
 }
@@ -127,7 +128,8 @@ TEST_F(AtomicFileTest, AFullDiskLeavesTheOldFileAndNoTemporaryFile)
     }
     ::setrlimit(RLIMIT_FSIZE, &saved);
     std::signal(SIGXFSZ, previous);
-    EXPECT_NE(message.find(p.string() + ": cannot write: File too large"), std::string::npos) << message;
+    EXPECT_NE(message.find(p.string() + ": cannot write: File too large"), std::string::npos)
+        << message;
     EXPECT_EQ(read_all(p), old);
     EXPECT_TRUE(others(p).empty());
 }
@@ -201,7 +203,8 @@ TEST_F(AtomicFileTest, KillingASaverAtRandomMomentsAlwaysLeavesAValidDocument)
         ASSERT_TRUE(WIFSIGNALED(status));
 
         const std::string text = read_all(p);
-        ASSERT_TRUE(text == textA || text == textB) << "round " << round << ": " << text.size() << " bytes";
+        ASSERT_TRUE(text == textA || text == textB)
+            << "round " << round << ": " << text.size() << " bytes";
         ASSERT_NO_THROW(hair::parse_style(text, p.string()));
         // A kill between create and rename leaves the child's temporary file: never the target.
         for (const std::string& name : others(p))

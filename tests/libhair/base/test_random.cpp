@@ -49,8 +49,8 @@ TEST(DeterministicLog, AgreesWithStdLogToAFewUlp)
     {
         const double x = std::ldexp(0.5 + rng.uniform(), static_cast<int>(rng.uniform(-60, 60)));
         const double ours = deterministic_log(x), ref = std::log(x);
-        EXPECT_LE(std::abs(ours - ref), 4.0 * std::numeric_limits<double>::epsilon() *
-                                            std::max(1.0, std::abs(ref)))
+        EXPECT_LE(std::abs(ours - ref),
+                  4.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(ref)))
             << x;
     }
     EXPECT_EQ(deterministic_log(1.0), 0.0);

@@ -12,7 +12,8 @@ using namespace hair;
 namespace {
 
 // The InvalidInputException `f` throws, with its message checked for every needle.
-template <typename F> void expect_invalid(F f, const std::vector<std::string>& needles)
+template <typename F>
+void expect_invalid(F f, const std::vector<std::string>& needles)
 {
     try
     {
@@ -67,7 +68,8 @@ TEST(ParameterRange, EveryParameterNameIsKnownAndRoundTrips)
 {
     for (const SweepParameter p :
          {SweepParameter::Density, SweepParameter::LengthSd, SweepParameter::MaxOffset,
-          SweepParameter::OffsetGrowth, SweepParameter::ShapeVariation, SweepParameter::SamplesPerSegment})
+          SweepParameter::OffsetGrowth, SweepParameter::ShapeVariation,
+          SweepParameter::SamplesPerSegment})
     {
         const std::optional<SweepParameter> back = sweep_parameter_from_string(to_string(p));
         ASSERT_TRUE(back.has_value()) << to_string(p);
@@ -89,7 +91,8 @@ TEST(ParameterRange, DecimalStepsGiveTheValuesAsTyped)
     EXPECT_EQ(range_values(parse_parameter_range("1.offset_growth=0:0.7:0.1")),
               (std::vector<double>{0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7}));
     // START and STOP are kept exactly, even beyond 12 digits.
-    const std::vector<double> v = range_values(parse_parameter_range("1.density=1.0000000000001:3.0000000000001:1"));
+    const std::vector<double> v =
+        range_values(parse_parameter_range("1.density=1.0000000000001:3.0000000000001:1"));
     ASSERT_EQ(v.size(), 3u);
     EXPECT_EQ(v.front(), 1.0000000000001);
     EXPECT_EQ(v[1], 2.0);
@@ -109,15 +112,20 @@ TEST(ParameterRange, BadTextIsRefusedNamingTheOptionAndTheProblem)
     expect_invalid([] { parse_parameter_range("100.density=80:abc:20"); },
                    {"\"abc\" is not a finite decimal number"});
     expect_invalid([] { parse_parameter_range("100.density=80:160:inf"); }, {"not a finite"});
-    expect_invalid([] { parse_parameter_range("100.density=80:160:0"); }, {"STEP must be a number > 0"});
-    expect_invalid([] { parse_parameter_range("100.density=80:160:-20"); }, {"STEP must be a number > 0"});
-    expect_invalid([] { parse_parameter_range("100.density=160:80:20"); }, {"must not be below START"});
+    expect_invalid([] { parse_parameter_range("100.density=80:160:0"); },
+                   {"STEP must be a number > 0"});
+    expect_invalid([] { parse_parameter_range("100.density=80:160:-20"); },
+                   {"STEP must be a number > 0"});
+    expect_invalid([] { parse_parameter_range("100.density=160:80:20"); },
+                   {"must not be below START"});
     expect_invalid([] { parse_parameter_range("100.density=80:170:20"); },
                    {"STOP must be START + n STEP", "4.5"});
-    expect_invalid([] { parse_parameter_range("100.density=0:2000:0.001"); }, {"more than 100000 values"});
+    expect_invalid([] { parse_parameter_range("100.density=0:2000:0.001"); },
+                   {"more than 100000 values"});
     // 1e12 + 1 has 13 significant digits: rounded to 12 it equals its neighbour.
-    expect_invalid([] { range_values(parse_parameter_range("1.density=1000000000000:1000000000002:1")); },
-                   {"values 0 and 1 are both 1e+12", "the step is too small"});
+    expect_invalid(
+        [] { range_values(parse_parameter_range("1.density=1000000000000:1000000000002:1")); },
+        {"values 0 and 1 are both 1e+12", "the step is too small"});
 }
 
 TEST(SeedRange, ParsesAndRefuses)
@@ -159,24 +167,34 @@ TEST(ParameterGrid, RunsAreNumberedLikeNestedLoopsWithTheSeedsInnermost)
 
 TEST(ParameterGrid, RefusesTargetsGivenTwiceAndAllAfterOneWisp)
 {
-    expect_invalid([] {
-        ParameterGrid({parse_parameter_range("1.density=10:20:10"), parse_parameter_range("1.density=5")},
-                      SeedRange{1, 1});
-    }, {"--vary 1.density=5", "already varied by --vary 1.density=10:20:10"});
-    expect_invalid([] {
-        ParameterGrid({parse_parameter_range("1.density=10:20:10"), parse_parameter_range("all.density=5")},
-                      SeedRange{1, 1});
-    }, {"would overwrite --vary 1.density=10:20:10"});
+    expect_invalid(
+        [] {
+            ParameterGrid(
+                {parse_parameter_range("1.density=10:20:10"), parse_parameter_range("1.density=5")},
+                SeedRange{1, 1});
+        },
+        {"--vary 1.density=5", "already varied by --vary 1.density=10:20:10"});
+    expect_invalid(
+        [] {
+            ParameterGrid({parse_parameter_range("1.density=10:20:10"),
+                           parse_parameter_range("all.density=5")},
+                          SeedRange{1, 1});
+        },
+        {"would overwrite --vary 1.density=10:20:10"});
     // The other order is allowed: all wisps first, then one of them.
-    const ParameterGrid ok({parse_parameter_range("all.density=5"), parse_parameter_range("1.density=10:20:10"),
-                            parse_parameter_range("2.length_sd=0.1"), parse_parameter_range("1.max_offset=0.1")},
-                           SeedRange{1, 2});
+    const ParameterGrid ok(
+        {parse_parameter_range("all.density=5"), parse_parameter_range("1.density=10:20:10"),
+         parse_parameter_range("2.length_sd=0.1"), parse_parameter_range("1.max_offset=0.1")},
+        SeedRange{1, 2});
     EXPECT_EQ(ok.run_count(), 4u);
     EXPECT_EQ(varied_wisps(ok.targets()), (std::vector<std::uint32_t>{1, 2}));
-    expect_invalid([] {
-        ParameterGrid({parse_parameter_range("1.density=0:1000:0.1"), parse_parameter_range("1.length_sd=0:1:0.01")},
-                      SeedRange{1, 1000});
-    }, {"more than 10000000 runs"});
+    expect_invalid(
+        [] {
+            ParameterGrid({parse_parameter_range("1.density=0:1000:0.1"),
+                           parse_parameter_range("1.length_sd=0:1:0.01")},
+                          SeedRange{1, 1000});
+        },
+        {"more than 10000000 runs"});
 }
 
 TEST(ParameterGrid, ValidateChecksEveryValueOnTheStyleNamingTheRange)
@@ -187,18 +205,31 @@ TEST(ParameterGrid, ValidateChecksEveryValueOnTheStyleNamingTheRange)
                    parse_parameter_range("11.samples_per_segment=1:64:63")},
                   SeedRange{1, 1})
         .validate(doc);
-    expect_invalid([&] {
-        ParameterGrid({parse_parameter_range("11.density=1000:3000:1000")}, SeedRange{1, 1}).validate(doc);
-    }, {"--vary 11.density=1000:3000:1000", "wisp 11 \"w11\"", "density: must be a number in [0, 2000], got 3000"});
-    expect_invalid([&] {
-        ParameterGrid({parse_parameter_range("all.length_sd=0.5:1.5:0.5")}, SeedRange{1, 1}).validate(doc);
-    }, {"--vary all.length_sd=0.5:1.5:0.5", "length_sd: must be a number in [0, 1], got 1.5"});
-    expect_invalid([&] {
-        ParameterGrid({parse_parameter_range("99.density=10")}, SeedRange{1, 1}).validate(doc);
-    }, {"--vary 99.density=10", "no wisp with id 99"});
-    expect_invalid([&] {
-        ParameterGrid({parse_parameter_range("all.samples_per_segment=2:3:0.5")}, SeedRange{1, 1}).validate(doc);
-    }, {"samples_per_segment must be a whole number, got 2.5"});
+    expect_invalid(
+        [&] {
+            ParameterGrid({parse_parameter_range("11.density=1000:3000:1000")}, SeedRange{1, 1})
+                .validate(doc);
+        },
+        {"--vary 11.density=1000:3000:1000", "wisp 11 \"w11\"",
+         "density: must be a number in [0, 2000], got 3000"});
+    expect_invalid(
+        [&] {
+            ParameterGrid({parse_parameter_range("all.length_sd=0.5:1.5:0.5")}, SeedRange{1, 1})
+                .validate(doc);
+        },
+        {"--vary all.length_sd=0.5:1.5:0.5", "length_sd: must be a number in [0, 1], got 1.5"});
+    expect_invalid(
+        [&] {
+            ParameterGrid({parse_parameter_range("99.density=10")}, SeedRange{1, 1}).validate(doc);
+        },
+        {"--vary 99.density=10", "no wisp with id 99"});
+    expect_invalid(
+        [&] {
+            ParameterGrid({parse_parameter_range("all.samples_per_segment=2:3:0.5")},
+                          SeedRange{1, 1})
+                .validate(doc);
+        },
+        {"samples_per_segment must be a whole number, got 2.5"});
 }
 
 TEST(ApplyParameter, SetsTheFieldOfOneWispOrOfEveryWispAndNothingOnError)
@@ -209,13 +240,16 @@ TEST(ApplyParameter, SetsTheFieldOfOneWispOrOfEveryWispAndNothingOnError)
     apply_parameter(doc, ParameterSetting{{11u, SweepParameter::MaxOffset}, 0.42}, "here");
     EXPECT_EQ(doc.find_wisp(11)->params.max_offset, 0.42);
     EXPECT_EQ(doc.find_wisp(10)->params, before.find_wisp(10)->params);
-    apply_parameter(doc, ParameterSetting{{std::nullopt, SweepParameter::SamplesPerSegment}, 7.0}, "here");
+    apply_parameter(doc, ParameterSetting{{std::nullopt, SweepParameter::SamplesPerSegment}, 7.0},
+                    "here");
     for (const Wisp& w : doc.wisps)
         EXPECT_EQ(w.params.samples_per_segment, 7);
     apply_parameter(doc, ParameterSetting{{std::nullopt, SweepParameter::Density}, 50.0}, "here");
     apply_parameter(doc, ParameterSetting{{std::nullopt, SweepParameter::LengthSd}, 0.25}, "here");
-    apply_parameter(doc, ParameterSetting{{std::nullopt, SweepParameter::OffsetGrowth}, 0.125}, "here");
-    apply_parameter(doc, ParameterSetting{{std::nullopt, SweepParameter::ShapeVariation}, 0.0625}, "here");
+    apply_parameter(doc, ParameterSetting{{std::nullopt, SweepParameter::OffsetGrowth}, 0.125},
+                    "here");
+    apply_parameter(doc, ParameterSetting{{std::nullopt, SweepParameter::ShapeVariation}, 0.0625},
+                    "here");
     for (const Wisp& w : doc.wisps)
     {
         EXPECT_EQ(w.params.density, 50.0);
@@ -225,15 +259,18 @@ TEST(ApplyParameter, SetsTheFieldOfOneWispOrOfEveryWispAndNothingOnError)
     }
 
     const StyleDocument valid = doc;
-    expect_invalid([&] {
-        apply_parameter(doc, ParameterSetting{{std::nullopt, SweepParameter::Density}, -1.0}, "--vary x");
-    }, {"--vary x: wisp 10 \"w10\": density: must be a number in [0, 2000], got -1"});
+    expect_invalid(
+        [&] {
+            apply_parameter(doc, ParameterSetting{{std::nullopt, SweepParameter::Density}, -1.0},
+                            "--vary x");
+        },
+        {"--vary x: wisp 10 \"w10\": density: must be a number in [0, 2000], got -1"});
     EXPECT_EQ(doc, valid);
 
     // Later settings win; apply_settings leaves its input alone.
-    const StyleDocument varied = apply_settings(
-        valid, {ParameterSetting{{std::nullopt, SweepParameter::Density}, 10.0},
-                ParameterSetting{{12u, SweepParameter::Density}, 20.0}});
+    const StyleDocument varied =
+        apply_settings(valid, {ParameterSetting{{std::nullopt, SweepParameter::Density}, 10.0},
+                               ParameterSetting{{12u, SweepParameter::Density}, 20.0}});
     EXPECT_EQ(varied.find_wisp(10)->params.density, 10.0);
     EXPECT_EQ(varied.find_wisp(12)->params.density, 20.0);
     EXPECT_EQ(valid.find_wisp(12)->params.density, 50.0);

@@ -27,7 +27,8 @@ Provenance full_record()
 {
     Provenance r;
     r.program = {"hairgen", "0.1.0", "0123456789ab-dirty"};
-    r.command = {"generate", "--style", "styles/a \"b\" \\ c.json", "--out", "x.obj", "--seed", "7"};
+    r.command = {"generate", "--style", "styles/a \"b\" \\ c.json", "--out", "x.obj",
+                 "--seed",   "7"};
     r.output = OutputKind::Hair;
     r.output_format = "obj";
     r.style = {"styles/a \"b\" \\ c.json", std::string(64, 'a')};
@@ -38,7 +39,8 @@ Provenance full_record()
     r.seed_override = 7;
     r.preview = 0.25;
     r.threads = 3;
-    r.sweep = SweepRunSettings{4, 9,
+    r.sweep = SweepRunSettings{4,
+                               9,
                                {ParameterSetting{{100u, SweepParameter::Density}, 120.0},
                                 ParameterSetting{{std::nullopt, SweepParameter::LengthSd}, 0.03}}};
     return r;
@@ -72,7 +74,8 @@ std::vector<std::string> lines_of(const std::string& text)
 }
 
 // The record's JSON changed by `edit`, parsed: the DocumentException must name `needle`.
-void expect_parse_error(const std::function<void(nlohmann::ordered_json&)>& edit, const std::string& needle)
+void expect_parse_error(const std::function<void(nlohmann::ordered_json&)>& edit,
+                        const std::string& needle)
 {
     nlohmann::ordered_json j = nlohmann::ordered_json::parse(serialize_provenance(full_record()));
     edit(j);
@@ -85,11 +88,13 @@ void expect_parse_error(const std::function<void(nlohmann::ordered_json&)>& edit
     {
         const std::string what = e.what();
         EXPECT_EQ(what.rfind("rec.json: ", 0), 0u) << what;
-        EXPECT_NE(what.find(needle), std::string::npos) << "'" << what << "' lacks '" << needle << "'";
+        EXPECT_NE(what.find(needle), std::string::npos)
+            << "'" << what << "' lacks '" << needle << "'";
     }
 }
 
-template <typename E, typename F> void expect_throw_mentioning(F f, const std::string& needle)
+template <typename E, typename F>
+void expect_throw_mentioning(F f, const std::string& needle)
 {
     try
     {
@@ -126,7 +131,7 @@ TEST(Provenance, RoundTripsExactlyThroughBothJsonForms)
     const std::string text = serialize_provenance(r);
     EXPECT_EQ(text.back(), '\n');
     EXPECT_EQ(parse_provenance(text), r);
-    EXPECT_EQ(serialize_provenance(parse_provenance(text)), text);  // the bytes, too
+    EXPECT_EQ(serialize_provenance(parse_provenance(text)), text); // the bytes, too
     const std::string line = provenance_json_line(r);
     EXPECT_EQ(line.find('\n'), std::string::npos);
     EXPECT_EQ(parse_provenance(line), r);
@@ -143,7 +148,8 @@ TEST(Provenance, RoundTripsExactlyThroughBothJsonForms)
 
 TEST(Provenance, JsonHasTheDocumentedLayout)
 {
-    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(serialize_provenance(full_record()));
+    const nlohmann::ordered_json j =
+        nlohmann::ordered_json::parse(serialize_provenance(full_record()));
     std::vector<std::string> keys;
     for (const auto& [key, value] : j.items())
         keys.push_back(key);
@@ -154,7 +160,7 @@ TEST(Provenance, JsonHasTheDocumentedLayout)
     EXPECT_EQ(j["program"]["git_commit"], "0123456789ab-dirty");
     EXPECT_EQ(j["output"]["kind"], "hair");
     EXPECT_EQ(j["inputs"]["head"]["units"]["cm_per_unit"], 0.1);
-    EXPECT_EQ(j["seeds"]["style"], "18446744073709551615");  // beyond 2^53: a string
+    EXPECT_EQ(j["seeds"]["style"], "18446744073709551615"); // beyond 2^53: a string
     EXPECT_EQ(j["seeds"]["override"], 7);
     EXPECT_TRUE(j["parameters"]["statistics"].is_null());
     EXPECT_EQ(j["parameters"]["sweep"]["settings"][0]["wisp"], 100);
@@ -168,34 +174,50 @@ TEST(Provenance, MalformedRecordsNameTheField)
     using J = nlohmann::ordered_json;
     expect_parse_error([](J& j) { j.erase("program"); }, "program: missing required field");
     expect_parse_error([](J& j) { j["extra"] = 1; }, "extra: unknown key");
-    expect_parse_error([](J& j) { j["format"] = "hair-studio-style"; }, "format: must be \"hair-studio-provenance\"");
-    expect_parse_error([](J& j) { j["version"] = 2; }, "version: needs a Hair Studio that reads version 2");
-    expect_parse_error([](J& j) { j["command"] = J::array(); }, "command: must name at least the subcommand");
+    expect_parse_error([](J& j) { j["format"] = "hair-studio-style"; },
+                       "format: must be \"hair-studio-provenance\"");
+    expect_parse_error([](J& j) { j["version"] = 2; },
+                       "version: needs a Hair Studio that reads version 2");
+    expect_parse_error([](J& j) { j["command"] = J::array(); },
+                       "command: must name at least the subcommand");
     expect_parse_error([](J& j) { j["command"][1] = 5; }, "command[1]: must be a string, got 5");
-    expect_parse_error([](J& j) { j["output"]["kind"] = "picture"; }, "output.kind: must be \"hair\"");
-    expect_parse_error([](J& j) { j["output"]["format"] = "json"; }, "output.format: is not a format of a hair output");
+    expect_parse_error([](J& j) { j["output"]["kind"] = "picture"; },
+                       "output.kind: must be \"hair\"");
+    expect_parse_error([](J& j) { j["output"]["format"] = "json"; },
+                       "output.format: is not a format of a hair output");
     expect_parse_error([](J& j) { j["inputs"]["head"]["sha256"] = "ABC"; },
                        "inputs.head.sha256: must be 64 lowercase hex digits");
-    expect_parse_error([](J& j) { j["inputs"]["style"]["path"] = ""; }, "inputs.style.path: must not be empty");
+    expect_parse_error([](J& j) { j["inputs"]["style"]["path"] = ""; },
+                       "inputs.style.path: must not be empty");
     expect_parse_error([](J& j) { j["inputs"]["head"]["units"]["cm_per_unit"] = 1.0; },
                        "inputs.head.units.cm_per_unit: must be 0.1 for \"mm\"");
-    expect_parse_error([](J& j) { j["seeds"]["override"] = -3; }, "seeds.override: must be an integer in [0, 2^53-1]");
-    expect_parse_error([](J& j) { j["parameters"]["preview"] = 0.0; }, "parameters.preview: must be a number in (0, 1]");
-    expect_parse_error([](J& j) { j["parameters"]["statistics"] = {{"bins", 0}, {"min_expected", 5.0},
-                                                                   {"off_scalp_tolerance_cm", 0.01}}; },
-                       "parameters.statistics.bins: must be an integer in [1, 100000], got 0");
-    expect_parse_error([](J& j) { j["parameters"]["statistics"] = {{"bins", 8}, {"min_expected", 5.0},
-                                                                   {"off_scalp_tolerance_cm", 0.01}}; },
-                       "parameters.statistics: must be null for a hair output");
+    expect_parse_error([](J& j) { j["seeds"]["override"] = -3; },
+                       "seeds.override: must be an integer in [0, 2^53-1]");
+    expect_parse_error([](J& j) { j["parameters"]["preview"] = 0.0; },
+                       "parameters.preview: must be a number in (0, 1]");
+    expect_parse_error(
+        [](J& j) {
+            j["parameters"]["statistics"] = {
+                {"bins", 0}, {"min_expected", 5.0}, {"off_scalp_tolerance_cm", 0.01}};
+        },
+        "parameters.statistics.bins: must be an integer in [1, 100000], got 0");
+    expect_parse_error(
+        [](J& j) {
+            j["parameters"]["statistics"] = {
+                {"bins", 8}, {"min_expected", 5.0}, {"off_scalp_tolerance_cm", 0.01}};
+        },
+        "parameters.statistics: must be null for a hair output");
     expect_parse_error([](J& j) { j["parameters"]["sweep"]["run"] = 9; },
                        "parameters.sweep.run: must be an integer in [0, 8], got 9");
-    expect_parse_error([](J& j) { j["parameters"]["sweep"]["settings"][0]["parameter"] = "colour"; },
-                       "parameters.sweep.settings[0].parameter: must be a numeric wisp parameter");
+    expect_parse_error(
+        [](J& j) { j["parameters"]["sweep"]["settings"][0]["parameter"] = "colour"; },
+        "parameters.sweep.settings[0].parameter: must be a numeric wisp parameter");
     expect_parse_error([](J& j) { j["parameters"]["sweep"]["settings"][1]["wisp"] = "some"; },
                        "parameters.sweep.settings[1].wisp: must be a wisp id or \"all\"");
     expect_parse_error([](J& j) { j["threads"] = -1; }, "threads: must be an integer in [0,");
-    expect_throw_mentioning<DocumentException>([] { parse_provenance("{\n  \"format\": ", "r.json"); },
-                                                "r.json: not valid JSON at line 2");
+    expect_throw_mentioning<DocumentException>(
+        [] { parse_provenance("{\n  \"format\": ", "r.json"); },
+        "r.json: not valid JSON at line 2");
 }
 
 TEST(Provenance, ValidateRefusesRecordsThatCouldNotBeRead)
@@ -206,10 +228,12 @@ TEST(Provenance, ValidateRefusesRecordsThatCouldNotBeRead)
     r = full_record();
     r.output = OutputKind::SweepRow;
     r.output_format = "csv";
-    expect_throw_mentioning<InvalidInputException>([&] { validate_provenance(r); }, "parameters.statistics");
+    expect_throw_mentioning<InvalidInputException>([&] { validate_provenance(r); },
+                                                   "parameters.statistics");
     r.statistics = StatisticsSettings{};
     r.seed_override.reset();
-    expect_throw_mentioning<InvalidInputException>([&] { serialize_provenance(r); }, "seeds.override");
+    expect_throw_mentioning<InvalidInputException>([&] { serialize_provenance(r); },
+                                                   "seeds.override");
     EXPECT_TRUE(output_format_allowed(OutputKind::Keys, "usda"));
     EXPECT_FALSE(output_format_allowed(OutputKind::Summary, "obj"));
     EXPECT_FALSE(output_format_allowed(OutputKind::SweepRow, "json"));
@@ -248,7 +272,10 @@ TEST(Provenance, EveryHairFormatCarriesTheRecordAndTheSameStrands)
             const std::size_t extra = format == "obj" ? 1 : 3;
             ASSERT_EQ(la.size(), lb.size() + extra);
             const std::size_t at = format == "obj" ? 2 : 5;
-            EXPECT_EQ(la[at].rfind(format == "obj" ? "# hair-studio-provenance {" : "    customLayerData = {", 0), 0u);
+            EXPECT_EQ(la[at].rfind(format == "obj" ? "# hair-studio-provenance {"
+                                                   : "    customLayerData = {",
+                                   0),
+                      0u);
             la.erase(la.begin() + static_cast<std::ptrdiff_t>(at),
                      la.begin() + static_cast<std::ptrdiff_t>(at + extra));
             EXPECT_EQ(la, lb);
@@ -273,10 +300,12 @@ TEST(Provenance, SummaryAndStatisticsCarryTheRecordInJsonOrTheirSidecar)
         const StyleStatistics stats = style_statistics(h.doc, h.head, h.strands);
         write_statistics(stats, dir.file("stats." + format), &statistics);
         EXPECT_EQ(read_provenance(dir.file("stats." + format)), statistics);
-        EXPECT_EQ(std::filesystem::exists(dir.file("stats." + format + ".provenance.json")), format == "csv");
+        EXPECT_EQ(std::filesystem::exists(dir.file("stats." + format + ".provenance.json")),
+                  format == "csv");
     }
     // The JSON record sits after "version"; the rest of the file is unchanged.
-    const nlohmann::ordered_json j = nlohmann::ordered_json::parse(read_file(dir.file("stats.json")));
+    const nlohmann::ordered_json j =
+        nlohmann::ordered_json::parse(read_file(dir.file("stats.json")));
     EXPECT_EQ(std::next(j.begin(), 2).key(), "provenance");
     nlohmann::ordered_json without = j;
     without.erase("provenance");
@@ -284,7 +313,8 @@ TEST(Provenance, SummaryAndStatisticsCarryTheRecordInJsonOrTheirSidecar)
     EXPECT_EQ(without, nlohmann::ordered_json::parse(statistics_json(stats)));
     // The CSV itself stays one numeric table.
     EXPECT_EQ(read_file(dir.file("stats.csv")), statistics_csv(stats));
-    expect_throw_mentioning<IOException>([&] { read_provenance(dir.file("nothing.csv")); }, "no sidecar");
+    expect_throw_mentioning<IOException>([&] { read_provenance(dir.file("nothing.csv")); },
+                                         "no sidecar");
 }
 
 TEST(Provenance, AHairFileRefusesASidecarThatIsNotItsOwn)
@@ -296,12 +326,14 @@ TEST(Provenance, AHairFileRefusesASidecarThatIsNotItsOwn)
     b.seed_override = 8;
     write_hair(h.strands, h.head.units(), dir.file("a.hair"), &a);
     write_hair(h.strands, h.head.units(), dir.file("b.hair"), &b);
-    std::filesystem::copy_file(dir.file("b.hair.provenance.json"), dir.file("a.hair.provenance.json"),
+    std::filesystem::copy_file(dir.file("b.hair.provenance.json"),
+                               dir.file("a.hair.provenance.json"),
                                std::filesystem::copy_options::overwrite_existing);
     expect_throw_mentioning<IOException>([&] { read_provenance(dir.file("a.hair")); },
                                          "is not the sidecar of");
     std::filesystem::remove(dir.file("a.hair.provenance.json"));
-    expect_throw_mentioning<IOException>([&] { read_provenance(dir.file("a.hair")); }, "is missing");
+    expect_throw_mentioning<IOException>([&] { read_provenance(dir.file("a.hair")); },
+                                         "is missing");
     // A record file is read as itself.
     EXPECT_EQ(read_provenance(dir.file("b.hair.provenance.json")), b);
 }
@@ -316,24 +348,29 @@ TEST(Provenance, CheckInputFileNamesTheFileAndBothHashes)
     const std::string recorded(64, 'e');
     try
     {
-        check_input_file(InputFile{"elsewhere/style.json", recorded}, dir.file("style.json"), "style");
+        check_input_file(InputFile{"elsewhere/style.json", recorded}, dir.file("style.json"),
+                         "style");
         ADD_FAILURE() << "no exception";
     }
     catch (const InvalidInputException& e)
     {
         const std::string what = e.what();
-        for (const std::string& needle :
-             {std::string("style file ") + dir.file("style.json"), actual, recorded, std::string("elsewhere/style.json")})
+        for (const std::string& needle : {std::string("style file ") + dir.file("style.json"),
+                                          actual, recorded, std::string("elsewhere/style.json")})
             EXPECT_NE(what.find(needle), std::string::npos) << what << " lacks " << needle;
     }
     expect_throw_mentioning<IOException>(
-        [&] { check_input_file(InputFile{"x", recorded}, dir.file("missing.json"), "head"); }, "missing.json");
+        [&] {
+            check_input_file(InputFile{"x", recorded}, dir.file("missing.json"), "head");
+        },
+        "missing.json");
 }
 
 TEST(Provenance, Sha256OfBytesMatchesKnownDigests)
 {
     EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-    EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+    EXPECT_EQ(sha256_hex("abc"),
+              "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
 
 namespace {
@@ -387,12 +424,40 @@ TEST(Provenance, CompareRecordNamesBothSetsAndRoundTrips)
     EXPECT_EQ(r.threads, 3);
     EXPECT_EQ(r.head, (InputFile{"heads/h.obj", std::string(64, 'c')}));
     // The canonical command runs the same comparison.
-    const std::vector<std::string> expected = {
-        "compare", "--style", "styles/a \"b\".json", "--seed", "18446744073709551615",
-        "--preview", "0.05", "--reference", "ref/b.obj", "--reference-units", "mm",
-        "--reference-transform", "10", "0.6", "0.8", "0", "0", "0.1", "-0.2", "0.3",
-        "--head", "heads/h.obj", "--units", "cm", "--scalp", "heads/s.txt", "--samples", "8",
-        "--off-scalp-tolerance", "0.02", "--threads", "3", "--out", "out/c.json"};
+    const std::vector<std::string> expected = {"compare",
+                                               "--style",
+                                               "styles/a \"b\".json",
+                                               "--seed",
+                                               "18446744073709551615",
+                                               "--preview",
+                                               "0.05",
+                                               "--reference",
+                                               "ref/b.obj",
+                                               "--reference-units",
+                                               "mm",
+                                               "--reference-transform",
+                                               "10",
+                                               "0.6",
+                                               "0.8",
+                                               "0",
+                                               "0",
+                                               "0.1",
+                                               "-0.2",
+                                               "0.3",
+                                               "--head",
+                                               "heads/h.obj",
+                                               "--units",
+                                               "cm",
+                                               "--scalp",
+                                               "heads/s.txt",
+                                               "--samples",
+                                               "8",
+                                               "--off-scalp-tolerance",
+                                               "0.02",
+                                               "--threads",
+                                               "3",
+                                               "--out",
+                                               "out/c.json"};
     EXPECT_EQ(r.command, expected);
     EXPECT_EQ(parse_provenance(serialize_provenance(r)), r);
     EXPECT_EQ(parse_provenance(provenance_json_line(r)), r);
@@ -401,12 +466,13 @@ TEST(Provenance, CompareRecordNamesBothSetsAndRoundTrips)
     EXPECT_TRUE(j["inputs"]["style"].is_null());
     EXPECT_TRUE(j["seeds"].is_null());
     EXPECT_TRUE(j["parameters"]["preview"].is_null());
-    EXPECT_EQ(j["inputs"]["a"]["seed"], "18446744073709551615");  // beyond 2^53: a string
+    EXPECT_EQ(j["inputs"]["a"]["seed"], "18446744073709551615"); // beyond 2^53: a string
     EXPECT_TRUE(j["inputs"]["a"]["file_units"].is_null());
     EXPECT_EQ(j["inputs"]["b"]["file_units"]["name"], "mm");
     EXPECT_EQ(j["parameters"]["compare"]["samples"], 8);
     // Records of other outputs keep their layout: no "compare" key.
-    const nlohmann::ordered_json other = nlohmann::ordered_json::parse(serialize_provenance(full_record()));
+    const nlohmann::ordered_json other =
+        nlohmann::ordered_json::parse(serialize_provenance(full_record()));
     EXPECT_FALSE(other["parameters"].contains("compare"));
 }
 
@@ -420,22 +486,32 @@ TEST(Provenance, MalformedCompareRecordsNameTheField)
         expect_throw_mentioning<DocumentException>([&] { parse_provenance(j.dump(), "rec.json"); },
                                                    needle);
     };
-    expect_error([](auto& j) { j["inputs"]["style"] = {{"path", "s.json"}, {"sha256", std::string(64, 'a')}}; },
-                 "inputs.style: must be null for a compare output");
+    expect_error(
+        [](auto& j) {
+            j["inputs"]["style"] = {{"path", "s.json"}, {"sha256", std::string(64, 'a')}};
+        },
+        "inputs.style: must be null for a compare output");
     expect_error([](auto& j) { j["inputs"].erase("b"); }, "inputs.b: missing required field");
     expect_error([](auto& j) { j["inputs"]["a"]["kind"] = "mesh"; }, "inputs.a.kind");
     expect_error([](auto& j) { j["inputs"]["b"]["sha256"] = "xyz"; }, "inputs.b.sha256");
     expect_error([](auto& j) { j["inputs"]["a"]["seed"] = nullptr; }, "inputs.a.seed");
     expect_error([](auto& j) { j["inputs"]["b"]["seed"] = 3; }, "inputs.b.seed");
-    expect_error([](auto& j) { j["inputs"]["b"]["transform"]["rotation"] = {1.0, 0.0}; },
-                 "inputs.b.transform.rotation: must have 4 numbers");
+    expect_error(
+        [](auto& j) {
+            j["inputs"]["b"]["transform"]["rotation"] = {1.0, 0.0};
+        },
+        "inputs.b.transform.rotation: must have 4 numbers");
     expect_error([](auto& j) { j["inputs"]["b"]["transform"]["scale"] = 0.0; },
                  "inputs.b.transform.scale");
     expect_error([](auto& j) { j["parameters"]["compare"]["samples"] = 1; },
                  "parameters.compare.samples");
-    expect_error([](auto& j) { j["parameters"].erase("compare"); }, "parameters.compare: missing required field");
-    expect_error([](auto& j) { j["seeds"] = {{"style", 1}, {"override", nullptr}}; },
-                 "seeds: must be null for a compare output");
+    expect_error([](auto& j) { j["parameters"].erase("compare"); },
+                 "parameters.compare: missing required field");
+    expect_error(
+        [](auto& j) {
+            j["seeds"] = {{"style", 1}, {"override", nullptr}};
+        },
+        "seeds: must be null for a compare output");
     expect_error([](auto& j) { j["parameters"]["preview"] = 1.0; }, "parameters.preview");
     expect_error([](auto& j) { j["output"]["format"] = "obj"; }, "output.format");
     // A statistics record with a compare part is no valid record either.
@@ -492,16 +568,25 @@ TEST(Provenance, ComparisonProvenanceRefusesSetsWithoutAFile)
 {
     CompareOptions options;
     ComparisonSources edited = compare_sources();
-    edited.a.sha256.clear();  // a style edited since it was loaded
+    edited.a.sha256.clear(); // a style edited since it was loaded
     expect_throw_mentioning<InvalidInputException>(
-        [&] { comparison_provenance({"hairgen", "0.1.0", "abc"}, edited, {"cm", 1.0}, std::nullopt, options, "c.json"); },
+        [&] {
+            comparison_provenance({"hairgen", "0.1.0", "abc"}, edited, {"cm", 1.0}, std::nullopt,
+                                  options, "c.json");
+        },
         "A: a provenance record names the style file");
     ComparisonSources memory_head = compare_sources();
     memory_head.head_path.clear();
     expect_throw_mentioning<InvalidInputException>(
-        [&] { comparison_provenance({"hairgen", "0.1.0", "abc"}, memory_head, {"cm", 1.0}, std::nullopt, options, "c.json"); },
+        [&] {
+            comparison_provenance({"hairgen", "0.1.0", "abc"}, memory_head, {"cm", 1.0},
+                                  std::nullopt, options, "c.json");
+        },
         "head: a provenance record names the head file");
     expect_throw_mentioning<InvalidInputException>(
-        [&] { comparison_provenance({"hairgen", "0.1.0", "abc"}, compare_sources(), {"cm", 1.0}, std::nullopt, options, "c.txt"); },
+        [&] {
+            comparison_provenance({"hairgen", "0.1.0", "abc"}, compare_sources(), {"cm", 1.0},
+                                  std::nullopt, options, "c.txt");
+        },
         "unknown extension");
 }

@@ -26,7 +26,8 @@ struct Fixture
         const auto& scalp = head.scalp_triangles();
         for (std::uint32_t k = 0; k < 3; ++k)
         {
-            Wisp w = test::make_wisp(head, 20 + k, {scalp[3 * k], scalp[3 * k + 1], scalp[3 * k + 2]});
+            Wisp w =
+                test::make_wisp(head, 20 + k, {scalp[3 * k], scalp[3 * k + 1], scalp[3 * k + 2]});
             w.params.density = 200.0;
             doc.wisps.push_back(w);
         }
@@ -50,7 +51,8 @@ SweepDefinition definition()
     d.style = {"styles/s.json", std::string(64, 'a')};
     d.head = {"heads/h.obj", std::string(64, 'b')};
     d.units = {"cm", 1.0};
-    d.ranges = {parse_parameter_range("21.density=100:200:50"), parse_parameter_range("all.max_offset=0.1:0.2:0.05")};
+    d.ranges = {parse_parameter_range("21.density=100:200:50"),
+                parse_parameter_range("all.max_offset=0.1:0.2:0.05")};
     d.seeds = SeedRange{1, 3};
     d.statistics.bins = 12;
     d.hair_format = "obj";
@@ -61,18 +63,21 @@ SweepDefinition definition()
 
 TEST(SweepRow, ColumnsAreRunSeedTheRangesTheStyleThenEachVariedWisp)
 {
-    const std::vector<std::string> columns = sweep_row_columns(
-        {ParameterTarget{21u, SweepParameter::Density}, ParameterTarget{std::nullopt, SweepParameter::LengthSd},
-         ParameterTarget{21u, SweepParameter::MaxOffset}, ParameterTarget{20u, SweepParameter::OffsetGrowth}});
+    const std::vector<std::string> columns =
+        sweep_row_columns({ParameterTarget{21u, SweepParameter::Density},
+                           ParameterTarget{std::nullopt, SweepParameter::LengthSd},
+                           ParameterTarget{21u, SweepParameter::MaxOffset},
+                           ParameterTarget{20u, SweepParameter::OffsetGrowth}});
     ASSERT_EQ(columns.size(), 2u + 4u + 13u + 2u * 11u);
     EXPECT_EQ(std::vector<std::string>(columns.begin(), columns.begin() + 7),
-              (std::vector<std::string>{"run", "seed", "21.density", "all.length_sd", "21.max_offset",
-                                        "20.offset_growth", "strand_count"}));
+              (std::vector<std::string>{"run", "seed", "21.density", "all.length_sd",
+                                        "21.max_offset", "20.offset_growth", "strand_count"}));
     EXPECT_EQ(columns[6 + 13], "wisp21_strand_count");
     EXPECT_EQ(columns[6 + 13 + 11], "wisp20_strand_count");
     EXPECT_EQ(columns.back(), "wisp20_offset_growth_intercept");
-    EXPECT_EQ(sweep_csv_header({ParameterTarget{std::nullopt, SweepParameter::Density}}).substr(0, 30),
-              "run,seed,all.density,strand_co");
+    EXPECT_EQ(
+        sweep_csv_header({ParameterTarget{std::nullopt, SweepParameter::Density}}).substr(0, 30),
+        "run,seed,all.density,strand_co");
 }
 
 TEST(SweepRow, RowHoldsTheStatisticsOfTheRunsStrands)
@@ -81,7 +86,7 @@ TEST(SweepRow, RowHoldsTheStatisticsOfTheRunsStrands)
     const ParameterGrid grid({parse_parameter_range("21.density=100:300:100"),
                               parse_parameter_range("all.length_sd=0.01:0.03:0.02")},
                              SeedRange{7, 8});
-    const SweepRun run = grid.run(9);  // density 300, length_sd 0.01, seed 8
+    const SweepRun run = grid.run(9); // density 300, length_sd 0.01, seed 8
     ASSERT_EQ(run.seed, 8u);
     StatisticsOptions options;
     options.bins = 10;
@@ -112,7 +117,8 @@ TEST(SweepRow, RowHoldsTheStatisticsOfTheRunsStrands)
     EXPECT_EQ(row.wisps[0].strand_count, stats.wisps[1].density.strand_count);
     EXPECT_EQ(row.wisps[0].length_fit.chi_square, stats.wisps[1].length_fit.chi_square);
     // Density is exact to one strand: |achieved - requested| <= 1 / area.
-    EXPECT_LE(std::abs(row.wisps[0].achieved_density - 300.0), 1.0 / stats.wisps[1].density.area_cm2);
+    EXPECT_LE(std::abs(row.wisps[0].achieved_density - 300.0),
+              1.0 / stats.wisps[1].density.area_cm2);
 
     // The CSV line, in the header's order, numbers read back exactly.
     const std::string line = sweep_csv_line(row);
@@ -142,7 +148,7 @@ TEST(SweepRow, MissingFiguresAreEmptyCells)
 {
     const Fixture f;
     StyleDocument doc = f.doc;
-    doc.wisps[0].params.density = 0.0;  // no strands: no lengths, no fit
+    doc.wisps[0].params.density = 0.0; // no strands: no lengths, no fit
     const SweepRun run{0, 1, {ParameterSetting{{20u, SweepParameter::LengthSd}, 0.0}}};
     HairStrands strands;
     const SweepRow row = measure_sweep_run(doc, f.head, run, {}, 0, strands);
@@ -179,7 +185,8 @@ TEST(SweepRow, RefusesAWispTheStatisticsDoNotHave)
     catch (const InvalidInputException& e)
     {
         EXPECT_NE(std::string(e.what()).find("sweep run 5: the statistics have no wisp with id 77"),
-                  std::string::npos) << e.what();
+                  std::string::npos)
+            << e.what();
     }
 }
 
@@ -206,7 +213,8 @@ TEST(SweepDefinition, RoundTripsAndListsRunsAndColumns)
     }
     catch (const DocumentException& e)
     {
-        EXPECT_NE(std::string(e.what()).find("sweep.json: runs: must be 27"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("sweep.json: runs: must be 27"), std::string::npos)
+            << e.what();
     }
     edited = j;
     edited["vary"][0] = "21.density=100:200:0";
@@ -217,8 +225,10 @@ TEST(SweepDefinition, RoundTripsAndListsRunsAndColumns)
     }
     catch (const DocumentException& e)
     {
-        EXPECT_NE(std::string(e.what()).find("sweep.json: vary[0]: range 21.density=100:200:0: STEP"),
-                  std::string::npos) << e.what();
+        EXPECT_NE(
+            std::string(e.what()).find("sweep.json: vary[0]: range 21.density=100:200:0: STEP"),
+            std::string::npos)
+            << e.what();
     }
 }
 
@@ -234,10 +244,12 @@ TEST(SweepDefinition, DifferenceNamesTheFirstFieldThatMakesAnotherSweepButNotPat
     other.ranges[1] = parse_parameter_range("all.max_offset=0.1:0.3:0.05");
     ASSERT_TRUE(sweep_definition_difference(d, other).has_value());
     EXPECT_EQ(*sweep_definition_difference(d, other),
-              "vary[1]: \"all.max_offset=0.1:0.2:0.05\" in the folder, \"all.max_offset=0.1:0.3:0.05\" now");
+              "vary[1]: \"all.max_offset=0.1:0.2:0.05\" in the folder, "
+              "\"all.max_offset=0.1:0.3:0.05\" now");
     other = d;
     other.style.sha256 = std::string(64, 'f');
-    EXPECT_NE(sweep_definition_difference(d, other)->find("the style file's SHA-256"), std::string::npos);
+    EXPECT_NE(sweep_definition_difference(d, other)->find("the style file's SHA-256"),
+              std::string::npos);
     other = d;
     other.seeds = SeedRange{1, 4};
     EXPECT_EQ(*sweep_definition_difference(d, other), "seeds: \"1:3\" in the folder, \"1:4\" now");
@@ -249,5 +261,6 @@ TEST(SweepDefinition, DifferenceNamesTheFirstFieldThatMakesAnotherSweepButNotPat
     EXPECT_EQ(*sweep_definition_difference(d, other), "hair: \"obj\" in the folder, none now");
     other = d;
     other.ranges.pop_back();
-    EXPECT_NE(sweep_definition_difference(d, other)->find("the number of --vary ranges"), std::string::npos);
+    EXPECT_NE(sweep_definition_difference(d, other)->find("the number of --vary ranges"),
+              std::string::npos);
 }

@@ -71,8 +71,8 @@ TEST(WispGenerator, StrandCountsMatchDensityTimesArea)
         EXPECT_LE(hair.wisps[w].strand_count, std::floor(expected) + 1);
         EXPECT_DOUBLE_EQ(hair.wisps[w].area_cm2, wisp_area_cm2(head, doc.wisps[w]));
     }
-    EXPECT_EQ(hair.strand_count(), hair.wisps[0].strand_count + hair.wisps[1].strand_count +
-                                       hair.wisps[2].strand_count);
+    EXPECT_EQ(hair.strand_count(),
+              hair.wisps[0].strand_count + hair.wisps[1].strand_count + hair.wisps[2].strand_count);
 }
 
 TEST(WispGenerator, FractionalStrandFollowsItsProbability)
@@ -119,8 +119,9 @@ TEST(WispGenerator, MemberLengthsStayWithin90To100PercentWithTheRequestedMoments
     }
     // Truncated at +-0.05 = 1.667 sd: variance 0.03^2 * (1 - 2 a phi(a) / (2 Phi(a) - 1)).
     const double a = 0.05 / 0.03;
-    const double var = 0.03 * 0.03 *
-                       (1.0 - 2.0 * a * std::exp(-a * a / 2) / std::sqrt(2 * M_PI) / std::erf(a / std::sqrt(2.0)));
+    const double var =
+        0.03 * 0.03 *
+        (1.0 - 2.0 * a * std::exp(-a * a / 2) / std::sqrt(2 * M_PI) / std::erf(a / std::sqrt(2.0)));
     const double count = static_cast<double>(n);
     EXPECT_NEAR(s1 / count, 0.0, 5.0 * std::sqrt(var / count));
     // |x| <= 0.05 bounds the spread of x^2, hence of the variance estimate; delta method for sd.
@@ -265,7 +266,8 @@ TEST(WispGenerator, AGenerationExactlyAtTheBudgetIsMadeAndOneByteLessIsRefused)
 
     options.memory_budget_bytes = e.bytes - 1;
     HairStrands refused;
-    EXPECT_NE(refusal(doc, head, options, refused).find("over the memory budget"), std::string::npos);
+    EXPECT_NE(refusal(doc, head, options, refused).find("over the memory budget"),
+              std::string::npos);
     EXPECT_EQ(refused.strand_count(), 0u);
 }
 
@@ -320,8 +322,8 @@ TEST(WispGenerator, ParsesByteSizesAsPeopleWriteThem)
     // What format_bytes writes reads back (to its rounding).
     EXPECT_EQ(parse_byte_size(format_bytes(std::uint64_t{4} << 30)), std::uint64_t{4} << 30);
     EXPECT_EQ(parse_byte_size(format_bytes(64 << 20)), std::uint64_t{64} << 20);
-    for (const char* bad : {"", "M", ".", "1.2.3", "-5", "0", "0.4", "12Q", "4 G B", "1e3",
-                            "99999999999T", "nan"})
+    for (const char* bad :
+         {"", "M", ".", "1.2.3", "-5", "0", "0.4", "12Q", "4 G B", "1e3", "99999999999T", "nan"})
         EXPECT_FALSE(parse_byte_size(bad).has_value()) << bad;
 }
 
@@ -336,7 +338,8 @@ TEST(WispGenerator, TheWispEstimateIsWhatItsFullGenerationIsCheckedAgainst)
     ASSERT_EQ(e.wisps.size(), 1u);
     EXPECT_EQ(e.wisps[0].wisp_id, w.id);
     EXPECT_EQ(e.strands, count);
-    EXPECT_EQ(e.max_points, std::uint64_t{count} * build_key_strand(w, head).curve.positions.size());
+    EXPECT_EQ(e.max_points,
+              std::uint64_t{count} * build_key_strand(w, head).curve.positions.size());
     EXPECT_EQ(e.bytes, e.max_points * generation_bytes_per_point +
                            e.strands * generation_bytes_per_strand +
                            e.blue_noise_strands * blue_noise_bytes_per_strand);
@@ -626,8 +629,9 @@ TEST(WispGenerator, KeyStrandsAreSampledLikeTheirMembers)
     {
         EXPECT_EQ(keys.strand_size(w), (doc.wisps[w].control_points.size() - 1) * 4 + 1);
         const glm::dvec3 root = doc.wisps[w].control_points[0].position;
-        EXPECT_EQ(point(keys, w, 0), glm::dvec3(static_cast<float>(root.x), static_cast<float>(root.y),
-                                                static_cast<float>(root.z)));
+        EXPECT_EQ(point(keys, w, 0),
+                  glm::dvec3(static_cast<float>(root.x), static_cast<float>(root.y),
+                             static_cast<float>(root.z)));
     }
 }
 

@@ -9,10 +9,13 @@
 using namespace hair;
 
 namespace {
-const std::vector<glm::dvec3> kWavy = {
-    {0, 0, 0}, {1, 2, 0}, {3, 2.5, 1}, {4, 0.5, 2}, {6, 1, 2}, {6.5, 3, 3}};
+const std::vector<glm::dvec3> kWavy = {{0, 0, 0},   {1, 2, 0}, {3, 2.5, 1},
+                                       {4, 0.5, 2}, {6, 1, 2}, {6.5, 3, 3}};
 
-double max_abs(const glm::dvec3& v) { return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}); }
+double max_abs(const glm::dvec3& v)
+{
+    return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+}
 } // namespace
 
 TEST(CatmullRom, InterpolatesItsControlPointsExactly)

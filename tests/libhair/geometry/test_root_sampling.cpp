@@ -33,8 +33,7 @@ bool inside(const TriangleMesh& m, std::uint32_t t, const glm::dvec3& p)
     const glm::dvec3 a = m.positions[tri[0]], b = m.positions[tri[1]], c = m.positions[tri[2]];
     const glm::dvec3 n = glm::cross(b - a, c - a);
     const double tol = -1e-12 * glm::dot(n, n);
-    return std::abs(glm::dot(p - a, n)) < 1e-12 &&
-           glm::dot(glm::cross(b - a, p - a), n) >= tol &&
+    return std::abs(glm::dot(p - a, n)) < 1e-12 && glm::dot(glm::cross(b - a, p - a), n) >= tol &&
            glm::dot(glm::cross(c - b, p - b), n) >= tol &&
            glm::dot(glm::cross(a - c, p - c), n) >= tol;
 }

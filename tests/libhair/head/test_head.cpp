@@ -219,9 +219,11 @@ TEST(HeadScalp, ScalpAreaCm2UsesUnits)
     const Head in_cm(sphere, make_length_unit("cm"));
     const Head in_mm(sphere, make_length_unit("mm"));
     EXPECT_DOUBLE_EQ(in_cm.scalp_area(), in_mm.scalp_area());
-    EXPECT_NEAR(in_cm.scalp_area_cm2(), 100.0 * in_mm.scalp_area_cm2(), 1e-9 * in_cm.scalp_area_cm2());
+    EXPECT_NEAR(in_cm.scalp_area_cm2(), 100.0 * in_mm.scalp_area_cm2(),
+                1e-9 * in_cm.scalp_area_cm2());
     const Head in_dm(sphere, make_length_unit("dm"));
-    EXPECT_NEAR(in_dm.scalp_area_cm2(), 100.0 * in_cm.scalp_area_cm2(), 1e-9 * in_dm.scalp_area_cm2());
+    EXPECT_NEAR(in_dm.scalp_area_cm2(), 100.0 * in_cm.scalp_area_cm2(),
+                1e-9 * in_dm.scalp_area_cm2());
 }
 
 TEST(HeadScalp, ClosestScalpPointOnSphereIsRadialProjection)
@@ -238,7 +240,7 @@ TEST(HeadScalp, ClosestScalpPointOnSphereIsRadialProjection)
                                  glm::dvec3(0.2, -0.9, -0.4), glm::dvec3(1.0, 0.0, 0.0)})
     {
         const glm::dvec3 u = glm::normalize(dir);
-        for (double dist : {15.0, 9.0})  // outside and inside
+        for (double dist : {15.0, 9.0}) // outside and inside
         {
             const SurfacePoint sp = head.closest_scalp_point(centre + dist * u);
             // A flat facet's closest point differs from the radial projection by the facet's
@@ -266,8 +268,8 @@ TEST(HeadScalp, ScalpTriangleAtIsTheNearestCentroid)
 {
     const Head head(uv_sphere(5.0, 16, 24), make_length_unit("cm"));
     // Off the pole: there the fan triangles' centroids tie and any of them is right.
-    for (const glm::dvec3 p : {glm::dvec3(0.4, 8.0, 0.1), glm::dvec3(3.0, 3.0, -2.0),
-                               glm::dvec3(-1.0, 4.0, 2.5)})
+    for (const glm::dvec3 p :
+         {glm::dvec3(0.4, 8.0, 0.1), glm::dvec3(3.0, 3.0, -2.0), glm::dvec3(-1.0, 4.0, 2.5)})
     {
         const glm::dvec3 q = head.closest_scalp_point(p).position;
         std::uint32_t best = 0;
@@ -329,7 +331,8 @@ TEST(HeadGeometry, SymmetryPlaneIsAtTheAreaCentroidX)
     Head h2(uv_sphere(1.0, 8, 8), make_length_unit("cm"));
     h2.set_symmetry_plane(Plane{glm::dvec3(1.0, 0.0, 0.0), glm::dvec3(2.0, 0.0, 0.0)});
     EXPECT_EQ(h2.symmetry_plane().normal, glm::dvec3(1.0, 0.0, 0.0));
-    EXPECT_THROW(h2.set_symmetry_plane(Plane{glm::dvec3(0.0), glm::dvec3(0.0)}), InvalidInputException);
+    EXPECT_THROW(h2.set_symmetry_plane(Plane{glm::dvec3(0.0), glm::dvec3(0.0)}),
+                 InvalidInputException);
 }
 
 TEST(HeadGeometry, ConstructorDerivesNormalsAndAreas)
@@ -362,12 +365,12 @@ namespace {
 struct RealHead
 {
     const char* name;
-    const char* stem;  // relative to HAIR_TEST_SHARED_HEADS, without extension
+    const char* stem; // relative to HAIR_TEST_SHARED_HEADS, without extension
     LengthUnit units;
     std::size_t vertices;
     std::size_t triangles;
-    double list_scalp_cm2;     // scalp from the *_scalp_vertices.txt list
-    double default_scalp_cm2;  // scalp from the default rule
+    double list_scalp_cm2;    // scalp from the *_scalp_vertices.txt list
+    double default_scalp_cm2; // scalp from the default rule
 };
 
 std::vector<RealHead> real_heads()
@@ -376,7 +379,8 @@ std::vector<RealHead> real_heads()
         {"ict", "ict_facekit/ict_head_skin", make_length_unit("cm"), 14062, 28068, 536.53, 563.0},
         {"lee", "lee_perry_smith/lee_perry_smith", make_length_unit("unitless", 4.7), 8844, 17684,
          500.03, 553.4},
-        {"makehuman", "makehuman/makehuman_head", make_length_unit("dm"), 2591, 4868, 557.06, 500.0},
+        {"makehuman", "makehuman/makehuman_head", make_length_unit("dm"), 2591, 4868, 557.06,
+         500.0},
     };
 }
 } // namespace

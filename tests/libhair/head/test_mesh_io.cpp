@@ -213,14 +213,16 @@ TEST(MeshIo, OpenInsideOutMeshIsTurnedOutward)
     EXPECT_EQ(m.triangle_count(), soup.faces.size());
     EXPECT_EQ(r.flipped_triangles, soup.faces.size());
     for (std::size_t t = 0; t < m.triangle_count(); ++t)
-        EXPECT_GT(glm::dot(triangle_normal(m, t), triangle_centroid(m, t)), 0.0) << "triangle " << t;
+        EXPECT_GT(glm::dot(triangle_normal(m, t), triangle_centroid(m, t)), 0.0)
+            << "triangle " << t;
 }
 
 TEST(MeshIo, DegenerateTrianglesAreDropped)
 {
     TempDir dir;
     // A repeated index, a zero-area (collinear) triangle and a two-vertex polygon.
-    write_file(dir.file("deg.obj"), obj_text(octahedron()) + "v 2 0 0\nv 3 0 0\nf 1 1 3\nf 1 7 8\nf 1 2\n");
+    write_file(dir.file("deg.obj"),
+               obj_text(octahedron()) + "v 2 0 0\nv 3 0 0\nf 1 1 3\nf 1 7 8\nf 1 2\n");
     MeshLoadReport r;
     const TriangleMesh m = load_mesh(dir.file("deg.obj"), &r);
     EXPECT_EQ(m.triangle_count(), 8u);

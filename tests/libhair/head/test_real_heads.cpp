@@ -52,9 +52,10 @@ StyleDocument cover_scalp(const Head& head, std::size_t chunk, double density)
     doc.defaults.params.offset_growth = 0.05 / cm;
     const auto& scalp = head.scalp_triangles();
     for (std::size_t first = 0; first < scalp.size(); first += chunk)
-        edit::create_wisp(doc, head,
-                          {scalp.begin() + static_cast<std::ptrdiff_t>(first),
-                           scalp.begin() + static_cast<std::ptrdiff_t>(std::min(first + chunk, scalp.size()))});
+        edit::create_wisp(
+            doc, head,
+            {scalp.begin() + static_cast<std::ptrdiff_t>(first),
+             scalp.begin() + static_cast<std::ptrdiff_t>(std::min(first + chunk, scalp.size()))});
     return doc;
 }
 
@@ -68,8 +69,10 @@ TEST_P(RealHeadGeneration, DensityIsPerSquareCentimetreWhateverTheUnits)
     generate_style(doc, head, hair);
     const double expected = 30.0 * head.scalp_area_cm2();
     // Each wisp rounds its count down or up by less than one strand.
-    EXPECT_GE(static_cast<double>(hair.strand_count()), expected - static_cast<double>(doc.wisps.size()));
-    EXPECT_LE(static_cast<double>(hair.strand_count()), expected + static_cast<double>(doc.wisps.size()));
+    EXPECT_GE(static_cast<double>(hair.strand_count()),
+              expected - static_cast<double>(doc.wisps.size()));
+    EXPECT_LE(static_cast<double>(hair.strand_count()),
+              expected + static_cast<double>(doc.wisps.size()));
     // Key strands of 10 cm, whatever the units: members are 9-10 cm long.
     for (std::size_t s = 0; s < hair.strand_count(); s += 97)
     {
@@ -89,7 +92,8 @@ TEST_P(RealHeadGeneration, RootsLieOnTheirWispsTriangles)
     for (std::size_t w = 0; w < hair.wisps.size(); ++w)
     {
         const auto& range = hair.wisps[w];
-        for (std::uint32_t s = range.first_strand; s < range.first_strand + range.strand_count; s += 7)
+        for (std::uint32_t s = range.first_strand; s < range.first_strand + range.strand_count;
+             s += 7)
         {
             const float* p = hair.strand_points(s);
             const glm::dvec3 root(p[0], p[1], p[2]);

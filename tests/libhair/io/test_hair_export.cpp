@@ -38,8 +38,8 @@ struct WispSpec
 // Coordinates that stress shortest round-trip text: thirds, negatives, tiny and large values.
 float coordinate(std::size_t i)
 {
-    static const float samples[] = {1.0f / 3.0f, -2.5f, 1e-7f, 12345.678f, 0.1f, -0.0f,
-                                    3.4e30f,     7.0f,  -1.17549435e-37f, 0.3f};
+    static const float samples[] = {1.0f / 3.0f, -2.5f,   1e-7f, 12345.678f,       0.1f,
+                                    -0.0f,       3.4e30f, 7.0f,  -1.17549435e-37f, 0.3f};
     return samples[i % std::size(samples)] * static_cast<float>(1 + i / std::size(samples));
 }
 
@@ -63,7 +63,8 @@ HairStrands make_strands(const std::vector<WispSpec>& specs)
             for (std::uint32_t k = 0; k < 3 * n; ++k)
                 strands.points.push_back(coordinate(point++));
             strands.strand_offsets.push_back(static_cast<std::uint32_t>(strands.points.size() / 3));
-            strands.lengths.push_back(0.75f * static_cast<float>(strands.lengths.size() + 1) + 0.1f);
+            strands.lengths.push_back(0.75f * static_cast<float>(strands.lengths.size() + 1) +
+                                      0.1f);
         }
         strands.wisps.push_back(range);
     }
@@ -83,7 +84,8 @@ void expect_bitwise_equal(const std::vector<float>& actual, const float* expecte
 {
     ASSERT_EQ(actual.size(), n);
     for (std::size_t i = 0; i < n; ++i)
-        ASSERT_EQ(std::bit_cast<std::uint32_t>(actual[i]), std::bit_cast<std::uint32_t>(expected[i]))
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(actual[i]),
+                  std::bit_cast<std::uint32_t>(expected[i]))
             << "float " << i << ": " << actual[i] << " vs " << expected[i];
 }
 
@@ -120,7 +122,8 @@ protected:
     fs::path dir_;
 };
 
-template <typename F> void expect_throw_mentioning(F f, const std::string& needle)
+template <typename F>
+void expect_throw_mentioning(F f, const std::string& needle)
 {
     try
     {
@@ -242,7 +245,8 @@ TEST_F(HairExport, ObjPolylinesRoundTripPointsStrandsAndWisps)
 TEST_F(HairExport, ObjAndUsdaRejectSinglePointStrand)
 {
     const HairStrands strands = make_strands({{1, {3, 1}, {0.5f, 0.5f, 0.5f}, 1.0}});
-    expect_throw_mentioning([&] { hair::write_obj_polylines(strands, path("a.obj")); }, "strand 1 ");
+    expect_throw_mentioning([&] { hair::write_obj_polylines(strands, path("a.obj")); },
+                            "strand 1 ");
     expect_throw_mentioning(
         [&] { hair::write_usda_curves(strands, hair::make_length_unit("cm"), path("a.usda")); },
         "strand 1 ");
@@ -542,8 +546,8 @@ TEST_F(HairExport, SummaryCsvHasHeaderAndOneRowPerWisp)
         EXPECT_EQ(cells[0], std::to_string(s.wisp_id));
         EXPECT_EQ(cells[1], std::to_string(s.first_strand));
         EXPECT_EQ(cells[2], std::to_string(s.strand_count));
-        const double values[] = {s.area_cm2,    s.achieved_density, s.key_length, s.length_mean,
-                                 s.length_sd,   s.length_min,       s.length_max};
+        const double values[] = {s.area_cm2,  s.achieved_density, s.key_length, s.length_mean,
+                                 s.length_sd, s.length_min,       s.length_max};
         for (std::size_t k = 0; k < std::size(values); ++k)
             EXPECT_EQ(parse_double(cells[3 + k]), values[k]) << "column " << 3 + k;
     }

@@ -42,8 +42,8 @@ struct Wisp
 // Coordinates that stress text round trips: thirds, negative zero, tiny, large, subnormal-ish.
 float coordinate(std::size_t i)
 {
-    static const float samples[] = {1.0f / 3.0f, -2.5f,  1e-7f, 12345.678f, 0.1f,
-                                    -0.0f,       3.4e30f, 7.0f, -1.17549435e-37f, 0.3f};
+    static const float samples[] = {1.0f / 3.0f, -2.5f,   1e-7f, 12345.678f,       0.1f,
+                                    -0.0f,       3.4e30f, 7.0f,  -1.17549435e-37f, 0.3f};
     return samples[i % std::size(samples)] * static_cast<float>(1 + i / std::size(samples));
 }
 
@@ -150,7 +150,8 @@ void expect_bitwise_equal(const std::vector<float>& actual, const std::vector<fl
 {
     ASSERT_EQ(actual.size(), expected.size());
     for (std::size_t i = 0; i < actual.size(); ++i)
-        ASSERT_EQ(std::bit_cast<std::uint32_t>(actual[i]), std::bit_cast<std::uint32_t>(expected[i]))
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(actual[i]),
+                  std::bit_cast<std::uint32_t>(expected[i]))
             << "float " << i << ": " << actual[i] << " vs " << expected[i];
 }
 
@@ -164,7 +165,8 @@ std::vector<float> arc_lengths(const HairStrands& s)
         double l = 0.0;
         for (std::uint32_t i = 1; i < s.strand_size(k); ++i)
         {
-            const double dx = double{p[3 * i]} - p[3 * i - 3], dy = double{p[3 * i + 1]} - p[3 * i - 2],
+            const double dx = double{p[3 * i]} - p[3 * i - 3],
+                         dy = double{p[3 * i + 1]} - p[3 * i - 2],
                          dz = double{p[3 * i + 2]} - p[3 * i - 1];
             l += std::sqrt(dx * dx + dy * dy + dz * dz);
         }
@@ -280,8 +282,9 @@ TEST_F(HairImport, UsdaRoundTripKeepsPrimsColoursUnitsAndExactFloats)
 {
     HairStrands strands = sample_strands();
     // An empty wisp has no prim in the file and so no range after reading.
-    strands.wisps.insert(strands.wisps.begin() + 1,
-                         HairStrands::WispRange{11, strands.wisps[1].first_strand, 0, 0, 0, 0, {1, 1, 1}});
+    strands.wisps.insert(
+        strands.wisps.begin() + 1,
+        HairStrands::WispRange{11, strands.wisps[1].first_strand, 0, 0, 0, 0, {1, 1, 1}});
     hair::write_usda_curves(strands, hair::make_length_unit("mm"), path("a.usda"));
     const ImportedHair in = hair::read_hair(path("a.usda"));
 
@@ -391,7 +394,8 @@ TEST_F(HairImport, BrokenHairFilesNameFileAndProblem)
     const std::string empty = write("empty.hair", "");
     expect_format_error([&] { hair::read_hair_file(empty); }, empty, {"empty file"});
 
-    const std::string short_header = write("short.hair", hair_header(1, 2, 0x3).str().substr(0, 100));
+    const std::string short_header =
+        write("short.hair", hair_header(1, 2, 0x3).str().substr(0, 100));
     expect_format_error([&] { hair::read_hair_file(short_header); }, short_header,
                         {"100 bytes", "128-byte HAIR header", "truncated"});
 
@@ -427,7 +431,8 @@ TEST_F(HairImport, BrokenHairFilesNameFileAndProblem)
                         {"byte 146", "strand 0 point 1", "non-finite"});
 
     const std::string flags = write("flags.hair", hair_header(1, 2, 0x43).str());
-    expect_format_error([&] { hair::read_hair_file(flags); }, flags, {"byte 12", "unknown array flags 0x43"});
+    expect_format_error([&] { hair::read_hair_file(flags); }, flags,
+                        {"byte 12", "unknown array flags 0x43"});
 
     Bytes no_points = hair_header(1, 2, 0x1);
     no_points.u16(1);
@@ -458,18 +463,17 @@ Bytes usc_file(const std::vector<std::vector<float>>& strands)
 
 TEST_F(HairImport, UscDataReadsStrandsAndDropsSinglePointPlaceholders)
 {
-    const std::string file = write("strands00001.data",
-                                   usc_file({{0, 0, 0, 0, 1, 0, 0, 2, 0.5f},
-                                             {0.25f, 0.5f, 0.75f},
-                                             {1, 1, 1, 1, 1, 2},
-                                             {}})
-                                       .str());
+    const std::string file = write(
+        "strands00001.data",
+        usc_file({{0, 0, 0, 0, 1, 0, 0, 2, 0.5f}, {0.25f, 0.5f, 0.75f}, {1, 1, 1, 1, 1, 2}, {}})
+            .str());
     const ImportedHair in = hair::read_hair(file);
     EXPECT_EQ(in.format, hair::HairFileFormat::UscData);
     EXPECT_EQ(in.file_strands, 4u);
     EXPECT_EQ(in.dropped_strands, 2u);
     EXPECT_EQ(sizes_of(in.strands), (std::vector<std::uint32_t>{3, 2}));
-    EXPECT_EQ(in.strands.points, (std::vector<float>{0, 0, 0, 0, 1, 0, 0, 2, 0.5f, 1, 1, 1, 1, 1, 2}));
+    EXPECT_EQ(in.strands.points,
+              (std::vector<float>{0, 0, 0, 0, 1, 0, 0, 2, 0.5f, 1, 1, 1, 1, 1, 2}));
     EXPECT_FLOAT_EQ(in.strands.lengths[0], 1.0f + std::sqrt(1.25f));
     EXPECT_EQ(in.strands.lengths[1], 1.0f);
     ASSERT_EQ(in.strands.wisps.size(), 1u);
@@ -510,8 +514,8 @@ TEST_F(HairImport, BrokenUscDataFilesNameFileAndProblem)
     expect_format_error([&] { hair::read_usc_data(trailing); }, trailing,
                         {"byte 32", "4 trailing bytes"});
 
-    const std::string inf = write("inf.data",
-                                  usc_file({{0, 0, 0, 1, std::numeric_limits<float>::infinity(), 1}}).str());
+    const std::string inf = write(
+        "inf.data", usc_file({{0, 0, 0, 1, std::numeric_limits<float>::infinity(), 1}}).str());
     expect_format_error([&] { hair::read_usc_data(inf); }, inf,
                         {"byte 24", "strand 0 point 1", "non-finite"});
 
@@ -521,7 +525,8 @@ TEST_F(HairImport, BrokenUscDataFilesNameFileAndProblem)
 
     hair::HairImportOptions small;
     small.max_points = 3;
-    const std::string big = write("big.data", usc_file({{0, 0, 0, 1, 1, 1}, {0, 0, 0, 1, 1, 1}}).str());
+    const std::string big =
+        write("big.data", usc_file({{0, 0, 0, 1, 1, 1}, {0, 0, 0, 1, 1, 1}}).str());
     expect_format_error([&] { hair::read_usc_data(big, small); }, big,
                         {"4 points, over the limit of 3", "strand 1"});
 }
@@ -534,7 +539,10 @@ TEST_F(HairImport, TressFxReadsFloat4PositionsAtTheirOffset)
     Bytes b = tfx_header(4.0f, 2, 4, 176);
     b.zeros(16);
     for (int v = 0; v < 8; ++v)
-        b.f32(static_cast<float>(v)).f32(static_cast<float>(2 * v)).f32(-1.0f).f32(v % 4 < 2 ? 0.0f : 1.0f);
+        b.f32(static_cast<float>(v))
+            .f32(static_cast<float>(2 * v))
+            .f32(-1.0f)
+            .f32(v % 4 < 2 ? 0.0f : 1.0f);
     b.f32(0.5f).f32(0.5f).f32(0.25f).f32(0.25f); // strand UVs, ignored
     const ImportedHair in = hair::read_hair(write("ruby.tfx", b.str()));
     EXPECT_EQ(in.format, hair::HairFileFormat::TressFx);
@@ -561,7 +569,8 @@ TEST_F(HairImport, BrokenTressFxFilesNameFileAndProblem)
                         {"40 bytes", "160-byte TressFX 4 header", "truncated"});
 
     const std::string v3 = write("v3.tfx", tfx_header(3.0f, 1, 4).zeros(64).str());
-    expect_format_error([&] { hair::read_tressfx(v3); }, v3, {"byte 0", "version 3", "not supported"});
+    expect_format_error([&] { hair::read_tressfx(v3); }, v3,
+                        {"byte 0", "version 3", "not supported"});
 
     const std::string one = write("one.tfx", tfx_header(4.0f, 1, 1).zeros(16).str());
     expect_format_error([&] { hair::read_tressfx(one); }, one,
@@ -581,7 +590,14 @@ TEST_F(HairImport, BrokenTressFxFilesNameFileAndProblem)
                         {"byte 12", "offsetVertexPosition 12 points into the header"});
 
     Bytes nan = tfx_header(4.0f, 1, 2);
-    nan.f32(0).f32(0).f32(0).f32(0).f32(1).f32(-std::numeric_limits<float>::infinity()).f32(0).f32(1);
+    nan.f32(0)
+        .f32(0)
+        .f32(0)
+        .f32(0)
+        .f32(1)
+        .f32(-std::numeric_limits<float>::infinity())
+        .f32(0)
+        .f32(1);
     const std::string not_finite = write("nan.tfx", nan.str());
     expect_format_error([&] { hair::read_tressfx(not_finite); }, not_finite,
                         {"byte 180", "strand 0 point 1", "non-finite"});
@@ -591,23 +607,22 @@ TEST_F(HairImport, BrokenTressFxFilesNameFileAndProblem)
 
 TEST_F(HairImport, ObjReadsGroupsNegativeIndicesContinuationsAndIgnoresFaces)
 {
-    const std::string file = write("hand.obj",
-                                   "# a head and two groups of polylines\r\n"
-                                   "mtllib hair.mtl\n"
-                                   "v 0 0 0\n"
-                                   "v 1 0 0\n"
-                                   "v 0 1 0 1.0\n"
-                                   "f 1 2 3\n"
-                                   "g fringe left\n"
-                                   "v 0 0 1   # a comment after data\n"
-                                   "v 0 0 2\n"
-                                   "vt 0.5 0.5\n"
-                                   "l 1/1 4 \\\n"
-                                   "  5\n"
-                                   "l -1 -2\n"
-                                   "o back\n"
-                                   "l 2 3\n"
-                                   "o empty\n");
+    const std::string file = write("hand.obj", "# a head and two groups of polylines\r\n"
+                                               "mtllib hair.mtl\n"
+                                               "v 0 0 0\n"
+                                               "v 1 0 0\n"
+                                               "v 0 1 0 1.0\n"
+                                               "f 1 2 3\n"
+                                               "g fringe left\n"
+                                               "v 0 0 1   # a comment after data\n"
+                                               "v 0 0 2\n"
+                                               "vt 0.5 0.5\n"
+                                               "l 1/1 4 \\\n"
+                                               "  5\n"
+                                               "l -1 -2\n"
+                                               "o back\n"
+                                               "l 2 3\n"
+                                               "o empty\n");
     const ImportedHair in = hair::read_hair(file);
     EXPECT_EQ(sizes_of(in.strands), (std::vector<std::uint32_t>{3, 2, 2}));
     EXPECT_EQ(in.strands.points,
@@ -776,25 +791,28 @@ TEST_F(HairImport, BrokenUsdaFilesNameFileLineAndProblem)
     expect_format_error([&] { hair::read_usda_curves(empty); }, empty, {"empty file"});
 
     const std::string text = write("text.usda", "hello\n");
-    expect_format_error([&] { hair::read_usda_curves(text); }, text, {":1:", "no '#usda 1.0' header"});
+    expect_format_error([&] { hair::read_usda_curves(text); }, text,
+                        {":1:", "no '#usda 1.0' header"});
 
     const std::string crate = write("crate.usd", std::string("PXR-USDC") + std::string(80, '\0'));
     expect_format_error([&] { hair::read_hair(crate); }, crate, {"binary USD (crate)"});
 
-    const std::string sum = write("sum.usda", header + "def BasisCurves \"c\"\n{\n"
-                                                       "    int[] curveVertexCounts = [2, 2]\n"
-                                                       "    point3f[] points = [(0,0,0), (1,1,1), (2,2,2)]\n}\n");
+    const std::string sum =
+        write("sum.usda", header + "def BasisCurves \"c\"\n{\n"
+                                   "    int[] curveVertexCounts = [2, 2]\n"
+                                   "    point3f[] points = [(0,0,0), (1,1,1), (2,2,2)]\n}\n");
     expect_format_error([&] { hair::read_usda_curves(sum); }, sum,
                         {":6:", "prim /c", "curveVertexCounts sum to 4 but points has 3 entries"});
 
     const std::string open = write("open.usda", header + "def Xform \"Hair\"\n{\n"
-                                                        "    def BasisCurves \"c\"\n    {\n"
-                                                        "        int[] curveVertexCounts = [2]\n");
+                                                         "    def BasisCurves \"c\"\n    {\n"
+                                                         "        int[] curveVertexCounts = [2]\n");
     expect_format_error([&] { hair::read_usda_curves(open); }, open,
                         {":8:", "prim /Hair/c is not closed"});
 
     const std::string quote = write("quote.usda", header + "def Xform \"Hair\n{\n}\n");
-    expect_format_error([&] { hair::read_usda_curves(quote); }, quote, {":6:", "unterminated string"});
+    expect_format_error([&] { hair::read_usda_curves(quote); }, quote,
+                        {":6:", "unterminated string"});
 
     const std::string nan = write("nan.usda", header + "def BasisCurves \"c\"\n{\n"
                                                        "    int[] curveVertexCounts = [2]\n"
@@ -803,20 +821,24 @@ TEST_F(HairImport, BrokenUsdaFilesNameFileLineAndProblem)
     expect_format_error([&] { hair::read_usda_curves(nan); }, nan,
                         {":10:", "/c.points[1] has a non-finite coordinate 'nan'"});
 
-    const std::string negative = write("negative.usda", header + "def BasisCurves \"c\" {\n"
-                                                                 "  int[] curveVertexCounts = [2, -1]\n}\n");
+    const std::string negative =
+        write("negative.usda", header + "def BasisCurves \"c\" {\n"
+                                        "  int[] curveVertexCounts = [2, -1]\n}\n");
     expect_format_error([&] { hair::read_usda_curves(negative); }, negative,
                         {":7:", "curveVertexCounts[1] is -1, not a vertex count"});
 
-    const std::string none = write("none.usda", header + "def Mesh \"head\" {\n  int[] faceVertexCounts = [3]\n}\n");
+    const std::string none =
+        write("none.usda", header + "def Mesh \"head\" {\n  int[] faceVertexCounts = [3]\n}\n");
     expect_format_error([&] { hair::read_usda_curves(none); }, none, {"no 'def BasisCurves' prim"});
 
-    const std::string counts = write("counts.usda", header + "def BasisCurves \"c\" {\n"
-                                                             "  point3f[] points = [(0,0,0), (1,1,1)]\n}\n");
+    const std::string counts =
+        write("counts.usda", header + "def BasisCurves \"c\" {\n"
+                                      "  point3f[] points = [(0,0,0), (1,1,1)]\n}\n");
     expect_format_error([&] { hair::read_usda_curves(counts); }, counts,
                         {":6:", "points without curveVertexCounts"});
 
-    const std::string bracket = write("bracket.usda", header + "def Xform \"x\" (\n  kind = [1, 2)\n)\n{\n}\n");
+    const std::string bracket =
+        write("bracket.usda", header + "def Xform \"x\" (\n  kind = [1, 2)\n)\n{\n}\n");
     expect_format_error([&] { hair::read_usda_curves(bracket); }, bracket,
                         {":7:", "')' does not close the '[' of line 7"});
 
@@ -895,7 +917,8 @@ TEST_F(HairImport, TruncatedAndCorruptedFilesGiveAResultOrAFormatException)
     for (const char* name : {"ok.hair", "ok.obj", "ok.usda", "ok.tfx", "ok.data"})
     {
         std::ifstream in(path(name), std::ios::binary);
-        const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        const std::string bytes((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
         const std::string ext = fs::path(name).extension().string();
         std::vector<std::string> damaged;
         for (std::size_t n = 0; n < bytes.size(); n += std::max<std::size_t>(1, bytes.size() / 60))
@@ -1006,11 +1029,12 @@ TEST(HairTransform, RejectsBadTransformsAndLeavesStrandsUntouchedOnOverflow)
 TEST_F(HairImport, UnitsConvertToTheHeadsAndTheTransformAlignsAfter)
 {
     // A USD stage in millimetres, read for a centimetre head and shifted by 1 cm in y.
-    const std::string file = write("mm.usda", "#usda 1.0\n(\n    metersPerUnit = 0.001\n)\n"
-                                              "def BasisCurves \"c\" {\n"
-                                              "  uniform token type = \"linear\"\n"
-                                              "  int[] curveVertexCounts = [2]\n"
-                                              "  point3f[] points = [(10, 0, 0), (10, 30, 40)]\n}\n");
+    const std::string file =
+        write("mm.usda", "#usda 1.0\n(\n    metersPerUnit = 0.001\n)\n"
+                         "def BasisCurves \"c\" {\n"
+                         "  uniform token type = \"linear\"\n"
+                         "  int[] curveVertexCounts = [2]\n"
+                         "  point3f[] points = [(10, 0, 0), (10, 30, 40)]\n}\n");
     hair::HairImportOptions options;
     options.target_units = hair::make_length_unit("cm");
     options.transform.translation = {0, 1, 0};
@@ -1034,5 +1058,7 @@ TEST_F(HairImport, UnitsConvertToTheHeadsAndTheTransformAlignsAfter)
     EXPECT_FLOAT_EQ(metres.strands.lengths[0], 100.0f * raw.strands.lengths[0]);
     options.file_units.reset();
     EXPECT_EQ(hair::read_hair(path("m.hair"), options).strands.points, raw.strands.points);
-    EXPECT_DOUBLE_EQ(hair::unit_conversion(hair::make_length_unit("mm"), hair::make_length_unit("dm")).scale, 0.01);
+    EXPECT_DOUBLE_EQ(
+        hair::unit_conversion(hair::make_length_unit("mm"), hair::make_length_unit("dm")).scale,
+        0.01);
 }

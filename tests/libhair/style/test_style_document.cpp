@@ -107,7 +107,7 @@ std::string error_of(const ordered_json& j)
     do                                                                                             \
     {                                                                                              \
         const std::string message_ = error_of(input);                                              \
-        EXPECT_NE(message_, "") << "no DocumentException";                                        \
+        EXPECT_NE(message_, "") << "no DocumentException";                                         \
         EXPECT_EQ(message_.rfind("style.json: ", 0), 0u) << message_;                              \
         EXPECT_NE(message_.find(expected), std::string::npos)                                      \
             << "message: " << message_ << "\nexpected to contain: " << (expected);                 \
@@ -321,7 +321,8 @@ TEST(StyleDocument, NewerVersionAsksForANewerHairStudio)
     j["version"] = 3;
     j["new_field_from_the_future"] = true; // the version message must win over unknown keys
     EXPECT_DOCUMENT_ERROR(
-        j, "version: needs Hair Studio supporting format version 3; this build reads versions 1 to 2");
+        j,
+        "version: needs Hair Studio supporting format version 3; this build reads versions 1 to 2");
 }
 
 //! The document as format version 1 wrote it: `units` at the top level, after `seed`.
@@ -389,7 +390,8 @@ TEST(StyleDocument, MissingFieldIsNamedByPath)
 {
     ordered_json j = document_json();
     j["wisps"][1].erase("seed");
-    EXPECT_DOCUMENT_ERROR(j, "wisps[1] (id 0 \"crown \\\"quoted\\\"\").seed: missing required field");
+    EXPECT_DOCUMENT_ERROR(j,
+                          "wisps[1] (id 0 \"crown \\\"quoted\\\"\").seed: missing required field");
     j = document_json();
     j["head"]["symmetry_plane"].erase("normal");
     EXPECT_DOCUMENT_ERROR(j, "head.symmetry_plane.normal: missing required field");
@@ -424,8 +426,9 @@ TEST(StyleDocument, SingleControlPointIsRejected)
 {
     ordered_json j = document_json();
     j["wisps"][1]["control_points"].erase(1);
-    EXPECT_DOCUMENT_ERROR(j, "wisps[1] (id 0 \"crown \\\"quoted\\\"\").control_points: must have at "
-                             "least 2 control points, got 1");
+    EXPECT_DOCUMENT_ERROR(j,
+                          "wisps[1] (id 0 \"crown \\\"quoted\\\"\").control_points: must have at "
+                          "least 2 control points, got 1");
 }
 
 TEST(StyleDocument, ConsecutiveIdenticalControlPointsAreRejected)
@@ -457,15 +460,16 @@ TEST(StyleDocument, NullInPlaceOfANumberIsRejected)
     // serialising NaN gives null: a NaN that got into a file must not load.
     ordered_json j = document_json();
     j["wisps"][0]["params"]["length_sd"] = nullptr;
-    EXPECT_DOCUMENT_ERROR(j, "wisps[0] (id 3 \"fringe\").params.length_sd: must be a number, got null");
+    EXPECT_DOCUMENT_ERROR(
+        j, "wisps[0] (id 3 \"fringe\").params.length_sd: must be a number, got null");
 }
 
 TEST(StyleDocument, DensityOutOfRangeIsRejected)
 {
     ordered_json j = document_json();
     j["wisps"][0]["params"]["density"] = -5;
-    EXPECT_DOCUMENT_ERROR(
-        j, "style.json: wisps[0] (id 3 \"fringe\").params.density: must be a number in [0, 2000], got -5");
+    EXPECT_DOCUMENT_ERROR(j, "style.json: wisps[0] (id 3 \"fringe\").params.density: must be a "
+                             "number in [0, 2000], got -5");
     j["wisps"][0]["params"]["density"] = 2000.5;
     EXPECT_DOCUMENT_ERROR(j, "params.density: must be a number in [0, 2000], got 2000.5");
 }
@@ -474,7 +478,8 @@ TEST(StyleDocument, ZeroSamplesPerSegmentIsRejected)
 {
     ordered_json j = document_json();
     j["defaults"]["params"]["samples_per_segment"] = 0;
-    EXPECT_DOCUMENT_ERROR(j, "defaults.params.samples_per_segment: must be an integer in [1, 64], got 0");
+    EXPECT_DOCUMENT_ERROR(
+        j, "defaults.params.samples_per_segment: must be an integer in [1, 64], got 0");
     j["defaults"]["params"]["samples_per_segment"] = 4.5;
     EXPECT_DOCUMENT_ERROR(j, "defaults.params.samples_per_segment: must be an integer");
 }
@@ -487,7 +492,8 @@ TEST(StyleDocument, BadEnumStringIsRejected)
                              "\"blue_noise\", got the string \"poisson\"");
     j = document_json();
     j["defaults"]["params"]["parameterization"] = "Uniform";
-    EXPECT_DOCUMENT_ERROR(j, "defaults.params.parameterization: must be \"uniform\" or \"centripetal\"");
+    EXPECT_DOCUMENT_ERROR(
+        j, "defaults.params.parameterization: must be \"uniform\" or \"centripetal\"");
 }
 
 TEST(StyleDocument, NonUnitQuaternionIsRejected)
@@ -530,7 +536,8 @@ TEST(StyleDocument, ColourOutOfRangeIsRejected)
 {
     ordered_json j = document_json();
     j["wisps"][0]["colour"][1] = 1.5;
-    EXPECT_DOCUMENT_ERROR(j, "wisps[0] (id 3 \"fringe\").colour[1]: must be a number in [0, 1], got 1.5");
+    EXPECT_DOCUMENT_ERROR(
+        j, "wisps[0] (id 3 \"fringe\").colour[1]: must be a number in [0, 1], got 1.5");
 }
 
 TEST(StyleDocument, EmptyOrDuplicatedWispTrianglesAreRejected)
@@ -695,9 +702,11 @@ TEST(StyleDocumentHead, WispTriangleOffTheScalpIsNamed)
         }
         catch (const DocumentException& e)
         {
-            EXPECT_NE(std::string(e.what()).find("wisps[2] (id 42 \"\").triangles[1]: triangle 6 is "
-                                                 "not on the " + what),
-                      std::string::npos)
+            EXPECT_NE(
+                std::string(e.what()).find("wisps[2] (id 42 \"\").triangles[1]: triangle 6 is "
+                                           "not on the " +
+                                           what),
+                std::string::npos)
                 << e.what();
         }
     };

@@ -40,8 +40,8 @@ struct EditingTest : ::testing::Test
         const Wisp& w = *doc.find_wisp(id);
         const glm::dvec3 tip = w.control_points.back().position;
         edit::add_control_point(doc, id, tip + glm::dvec3(0.5, -0.8, 0.3));
-        edit::move_control_point(doc, id, 2, doc.find_wisp(id)->control_points[2].position +
-                                                  glm::dvec3(0.2, 0.0, -0.4));
+        edit::move_control_point(
+            doc, id, 2, doc.find_wisp(id)->control_points[2].position + glm::dvec3(0.2, 0.0, -0.4));
         edit::rotate_styling_frame(doc, id, 1, StylingAxis::Normal, 0.3);
         return id;
     }
@@ -56,10 +56,12 @@ TEST_F(EditingTest, NewWispIsRootedAtTheFirstTriangleCentreAndGrowsAlongTheNorma
     const Wisp& w = *doc.find_wisp(id);
     EXPECT_EQ(w.name, "fringe");
     EXPECT_EQ(w.triangles, tris);
-    ASSERT_EQ(w.control_points.size(), static_cast<std::size_t>(doc.defaults.new_wisp_control_points));
+    ASSERT_EQ(w.control_points.size(),
+              static_cast<std::size_t>(doc.defaults.new_wisp_control_points));
     EXPECT_EQ(w.control_points[0].position, triangle_centroid(head.mesh(), tris[0]));
     const glm::dvec3 n = head.closest_scalp_point(w.control_points[0].position).normal;
-    const glm::dvec3 dir = glm::normalize(w.control_points.back().position - w.control_points[0].position);
+    const glm::dvec3 dir =
+        glm::normalize(w.control_points.back().position - w.control_points[0].position);
     EXPECT_NEAR(glm::dot(dir, n), 1.0, 1e-12);
     EXPECT_NEAR(glm::length(w.control_points.back().position - w.control_points[0].position),
                 doc.defaults.new_wisp_length, 1e-12);

@@ -16,14 +16,14 @@ namespace hair {
 //! One compared set's origin.
 struct ComparedSource
 {
-    std::string kind;    //!< "hair" (a hair file that was read) or "style" (a style generated)
-    std::string path;    //!< as the caller was given it
-    std::string sha256;  //!< of the file's bytes (64 lowercase hex digits), or empty
-    std::string format;  //!< hair files: hair_file_format_name; styles: "style"
-    std::optional<std::uint64_t> seed;      //!< styles: the seed the strands were generated with
-    std::optional<double> preview;          //!< styles: the fraction of strands generated
-    std::optional<LengthUnit> file_units;   //!< the unit the file was read in, when one was given
-    SimilarityTransform transform{};        //!< applied to the set after reading, in head units
+    std::string kind;   //!< "hair" (a hair file that was read) or "style" (a style generated)
+    std::string path;   //!< as the caller was given it
+    std::string sha256; //!< of the file's bytes (64 lowercase hex digits), or empty
+    std::string format; //!< hair files: hair_file_format_name; styles: "style"
+    std::optional<std::uint64_t> seed;    //!< styles: the seed the strands were generated with
+    std::optional<double> preview;        //!< styles: the fraction of strands generated
+    std::optional<LengthUnit> file_units; //!< the unit the file was read in, when one was given
+    SimilarityTransform transform{};      //!< applied to the set after reading, in head units
 
     bool operator==(const ComparedSource&) const = default;
 };

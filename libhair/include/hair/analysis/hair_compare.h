@@ -54,8 +54,8 @@ void check_comparable(const HairStrands& strands, const char* name);
 //! sample K - 1 the last. A strand of one point, or of length 0, has all its samples there.
 struct ResampledStrands
 {
-    int samples{0};                   //!< K
-    std::vector<double> coordinates;  //!< 3 K doubles a strand: x0 y0 z0 x1 y1 z1 ..., head units
+    int samples{0};                  //!< K
+    std::vector<double> coordinates; //!< 3 K doubles a strand: x0 y0 z0 x1 y1 z1 ..., head units
 
     std::size_t strand_count() const
     {
@@ -89,9 +89,9 @@ struct DistanceSummary
 {
     std::uint64_t count{0};
     double mean{statistics_nan};
-    double median{statistics_nan};  //!< q(0.5)
-    double p90{statistics_nan};     //!< q(0.9)
-    double p95{statistics_nan};     //!< q(0.95)
+    double median{statistics_nan}; //!< q(0.5)
+    double p90{statistics_nan};    //!< q(0.9)
+    double p95{statistics_nan};    //!< q(0.95)
     double max{statistics_nan};
 };
 //! \throw InvalidInputException for a non-finite or negative distance, naming its index.
@@ -104,8 +104,8 @@ struct NearestStrands
     //! lengths, i.e. with the least matched_squared_distance (so the least RMS distance); of
     //! equally near ones, the smallest index.
     std::vector<std::uint32_t> nearest;
-    std::vector<double> distance;  //!< that RMS distance, head units
-    DistanceSummary summary;       //!< of `distance`
+    std::vector<double> distance; //!< that RMS distance, head units
+    DistanceSummary summary;      //!< of `distance`
 };
 
 //! The exact nearest strand in `to` of every strand of `from` (both resampled with the same K):
@@ -123,9 +123,9 @@ NearestStrands nearest_strands(const ResampledStrands& from, const ResampledStra
 //! Nearest-strand distances in both directions.
 struct StrandDistances
 {
-    int samples{0};           //!< K
-    NearestStrands a_to_b;    //!< for each strand of A, its nearest strand of B
-    NearestStrands b_to_a;    //!< for each strand of B, its nearest strand of A
+    int samples{0};        //!< K
+    NearestStrands a_to_b; //!< for each strand of A, its nearest strand of B
+    NearestStrands b_to_a; //!< for each strand of B, its nearest strand of A
     //! Over all n_A + n_B distances of both directions (a symmetric, Chamfer-like measure).
     DistanceSummary symmetric;
     //! max(a_to_b.summary.max, b_to_a.summary.max): the Hausdorff distance of the two sets under
@@ -169,9 +169,9 @@ double kolmogorov_survival(double lambda);
 //! The two length distributions (HairStrands::lengths).
 struct LengthComparison
 {
-    SampleStatistics a;             //!< A's lengths, head units
-    SampleStatistics b;             //!< B's lengths, head units
-    DistributionDistance absolute;  //!< of the lengths; wasserstein in head units
+    SampleStatistics a;            //!< A's lengths, head units
+    SampleStatistics b;            //!< B's lengths, head units
+    DistributionDistance absolute; //!< of the lengths; wasserstein in head units
     //! Of the relative lengths L / mean(L), each set divided by its own mean (no unit): the
     //! shapes of the distributions, whatever their scale. All NaN when a set's mean length is 0.
     DistributionDistance relative;
@@ -183,14 +183,14 @@ LengthComparison length_comparison(const HairStrands& a, const HairStrands& b);
 //! The roots of both sets on one scalp triangle.
 struct TriangleCoverage
 {
-    std::uint32_t triangle{0};  //!< index in the head's mesh
+    std::uint32_t triangle{0}; //!< index in the head's mesh
     double area_cm2{0.0};
     std::uint32_t roots_a{0};
     std::uint32_t roots_b{0};
     //! roots_a / area_cm2, strands per cm^2 (0 for a zero-area triangle)
     double density_a{0.0};
     double density_b{0.0};
-    double density_difference{0.0};  //!< density_a - density_b, strands per cm^2
+    double density_difference{0.0}; //!< density_a - density_b, strands per cm^2
 };
 
 //! How the roots of A and B cover a head's scalp. Each root is attributed to its nearest scalp
@@ -201,21 +201,21 @@ struct RootCoverage
     double scalp_area_cm2{0.0};
     double covered_a_cm2{0.0};
     double covered_b_cm2{0.0};
-    double covered_both_cm2{0.0};    //!< by A and by B
-    double covered_either_cm2{0.0};  //!< by A or by B
-    double fraction_a{0.0};          //!< covered_a_cm2 / scalp_area_cm2
+    double covered_both_cm2{0.0};   //!< by A and by B
+    double covered_either_cm2{0.0}; //!< by A or by B
+    double fraction_a{0.0};         //!< covered_a_cm2 / scalp_area_cm2
     double fraction_b{0.0};
     double fraction_both{0.0};
     //! Jaccard index of the covered areas: covered_both_cm2 / covered_either_cm2 (1 when the same
     //! triangles are covered, 0 when none in common; NaN when neither covers any area).
     double jaccard{statistics_nan};
-    std::uint64_t roots_a{0};        //!< A's strands (each has a root)
+    std::uint64_t roots_a{0}; //!< A's strands (each has a root)
     std::uint64_t roots_b{0};
     //! Roots farther than options.off_scalp_tolerance_cm from their triangle (they still count
     //! on it): hair that does not grow from this scalp, e.g. not aligned with the head.
     std::uint64_t off_scalp_a{0};
     std::uint64_t off_scalp_b{0};
-    double max_root_distance_a{0.0};  //!< head units
+    double max_root_distance_a{0.0}; //!< head units
     double max_root_distance_b{0.0};
     //! Every scalp triangle, sorted by index, with or without roots.
     std::vector<TriangleCoverage> triangles;
@@ -229,7 +229,7 @@ RootCoverage root_coverage(const HairStrands& a, const HairStrands& b, const Hea
 struct HairComparison
 {
     CompareOptions options;
-    LengthUnit units;             //!< the head's: the unit of every length above
+    LengthUnit units; //!< the head's: the unit of every length above
     std::uint64_t strands_a{0};
     std::uint64_t strands_b{0};
     std::uint64_t points_a{0};

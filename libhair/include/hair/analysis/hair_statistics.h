@@ -61,9 +61,9 @@ struct Histogram
 {
     double lower{0.0};
     double upper{1.0};
-    std::vector<std::uint64_t> counts;   //!< one per bin
-    std::uint64_t below{0};              //!< values under the range
-    std::uint64_t above{0};              //!< values over the range
+    std::vector<std::uint64_t> counts; //!< one per bin
+    std::uint64_t below{0};            //!< values under the range
+    std::uint64_t above{0};            //!< values over the range
     //! Expected count per bin under a model (add_expected_counts); empty when there is none.
     std::vector<double> expected;
 
@@ -116,10 +116,12 @@ void add_expected_counts(Histogram& h, const TruncatedNormal& model, double n, d
 //! Pearson's chi-square test of a histogram's counts against its expected counts.
 struct GoodnessOfFit
 {
-    double chi_square{0.0};      //!< sum over groups of (observed - expected)^2 / expected
-    int degrees_of_freedom{0};   //!< groups - 1 (the model is the request, nothing is fitted); 0 = no test
-    int groups{0};               //!< bins after merging
-    double p_value{statistics_nan}; //!< P(chi-square with that many degrees >= chi_square); NaN when no test
+    double chi_square{0.0}; //!< sum over groups of (observed - expected)^2 / expected
+    //! groups - 1 (the model is the request, nothing is fitted); 0 = no test
+    int degrees_of_freedom{0};
+    int groups{0}; //!< bins after merging
+    //! P(chi-square with that many degrees >= chi_square); NaN when no test
+    double p_value{statistics_nan};
 };
 
 //! Merges neighbouring bins from the left until each group expects at least `min_expected` (a
@@ -155,19 +157,19 @@ struct OffsetProfile
 //! The paper's model has slope = offset_growth and intercept = E|o0| = 3/4 max_offset.
 struct LinearFit
 {
-    double slope{statistics_nan};      //!< head units per control point
-    double intercept{statistics_nan};  //!< at index 1, head units
-    int points{0};                     //!< indices used; slope needs 2
+    double slope{statistics_nan};     //!< head units per control point
+    double intercept{statistics_nan}; //!< at index 1, head units
+    int points{0};                    //!< indices used; slope needs 2
 };
 LinearFit fit_offset_growth(const OffsetProfile& profile);
 
 //! Roots counted on one triangle of the head.
 struct TriangleRoots
 {
-    std::uint32_t triangle{0};  //!< index in the head's mesh
-    std::uint32_t roots{0};     //!< strands rooted on it
+    std::uint32_t triangle{0}; //!< index in the head's mesh
+    std::uint32_t roots{0};    //!< strands rooted on it
     double area_cm2{0.0};
-    double density{0.0};        //!< roots / area_cm2, strands per cm^2 (0 for a zero-area triangle)
+    double density{0.0}; //!< roots / area_cm2, strands per cm^2 (0 for a zero-area triangle)
 };
 
 //! A strand without a root (no points) in RootDensityMap::root_triangle.
@@ -180,8 +182,8 @@ struct RootDensityMap
     //! Sorted by triangle index: every triangle of the domain (the scalp, or a wisp's triangles),
     //! with or without roots, and any other triangle that got roots.
     std::vector<TriangleRoots> triangles;
-    double domain_area_cm2{0.0};             //!< area of the domain's triangles
-    std::uint64_t roots{0};                  //!< strands with a root (at least one point)
+    double domain_area_cm2{0.0}; //!< area of the domain's triangles
+    std::uint64_t roots{0};      //!< strands with a root (at least one point)
     //! Per strand of the span, in order: the triangle its root is attributed to (no_root_triangle
     //! for a strand without points) and the distance of its first point from that triangle (head
     //! units; NaN without points).
@@ -190,14 +192,14 @@ struct RootDensityMap
     //! Strands (indices into the HairStrands) whose root is farther from its triangle than the
     //! tolerance (StatisticsOptions::off_scalp_tolerance_cm), in order.
     std::vector<std::uint32_t> off_scalp_strands;
-    double max_root_distance{0.0};           //!< head units
+    double max_root_distance{0.0}; //!< head units
 };
 
 //! Options of the statistics of generated hair.
 struct StatisticsOptions
 {
-    int bins{20};                        //!< length histogram bins, in [1, max_histogram_bins]
-    double min_expected{5.0};            //!< chi_square_fit's least expected count per group, > 0
+    int bins{20};             //!< length histogram bins, in [1, max_histogram_bins]
+    double min_expected{5.0}; //!< chi_square_fit's least expected count per group, > 0
     //! A root farther than this from its triangle counts as off the scalp (cm, so the same for
     //! heads in any units; the default, 0.1 mm, is far above float32 rounding on any head).
     double off_scalp_tolerance_cm{0.01};
@@ -227,7 +229,8 @@ Histogram length_histogram(const HairStrands& strands, StrandSpan span, double l
 //! \throw InvalidInputException as length_statistics, for a bad wisp layout (check_strand_layout)
 //! and for a wisp range with strands and no positive key_length.
 SampleStatistics relative_length_statistics(const HairStrands& strands);
-Histogram relative_length_histogram(const HairStrands& strands, double lower, double upper, int bins);
+Histogram relative_length_histogram(const HairStrands& strands, double lower, double upper,
+                                    int bins);
 
 //! Roots of the strands in `span` attributed to their nearest scalp triangle (the head's AABB
 //! tree; the head's current scalp is the domain), with each root's distance from it: for hair
@@ -252,12 +255,12 @@ RootDensityMap root_density_map(const HairStrands& strands, const Head& head, St
 struct DensityFigures
 {
     std::uint64_t strand_count{0};
-    double area{0.0};                   //!< head units squared (style: sum over wisps)
+    double area{0.0}; //!< head units squared (style: sum over wisps)
     double area_cm2{0.0};
     //! Wisp: params.density. Style: the area-weighted mean of its wisps', i.e.
     //! expected_strand_count / area_cm2. Strands per cm^2.
     double requested_density{0.0};
-    double achieved_density{0.0};       //!< strand_count / area_cm2 (0 where area_cm2 is 0)
+    double achieved_density{0.0}; //!< strand_count / area_cm2 (0 where area_cm2 is 0)
     //! requested density * area_cm2 (the generator makes its floor, plus one with the probability
     //! of its fractional part; a preview makes that fraction of it).
     double expected_strand_count{0.0};
@@ -273,18 +276,21 @@ SampleStatistics key_length_statistics(const StyleDocument& doc, const Head& hea
 
 //! A wisp's member lengths (head units) in options.bins bins over [0.90 K, 1.00 K], with the
 //! expected counts of its strand count under requested_length_distribution.
-Histogram wisp_length_histogram(const StyleDocument& doc, const Head& head, const HairStrands& strands,
-                                std::uint32_t wisp_id, const StatisticsOptions& options = {});
+Histogram wisp_length_histogram(const StyleDocument& doc, const Head& head,
+                                const HairStrands& strands, std::uint32_t wisp_id,
+                                const StatisticsOptions& options = {});
 //! Relative lengths L / K of all strands in options.bins bins over [0.90, 1.00], with the pooled
 //! expected counts of every wisp (add_expected_counts with scale K per wisp).
-Histogram style_length_histogram(const StyleDocument& doc, const Head& head, const HairStrands& strands,
-                                 const StatisticsOptions& options = {});
+Histogram style_length_histogram(const StyleDocument& doc, const Head& head,
+                                 const HairStrands& strands, const StatisticsOptions& options = {});
 
 //! Offsets of a wisp's members per control point index (OffsetProfile).
-OffsetProfile wisp_offset_profile(const StyleDocument& doc, const Head& head, const HairStrands& strands,
-                                  std::uint32_t wisp_id, const StatisticsOptions& options = {});
+OffsetProfile wisp_offset_profile(const StyleDocument& doc, const Head& head,
+                                  const HairStrands& strands, std::uint32_t wisp_id,
+                                  const StatisticsOptions& options = {});
 //! Per control point index, pooled over every wisp that has that index.
-OffsetProfile style_offset_profile(const StyleDocument& doc, const Head& head, const HairStrands& strands,
+OffsetProfile style_offset_profile(const StyleDocument& doc, const Head& head,
+                                   const HairStrands& strands,
                                    const StatisticsOptions& options = {});
 
 //! A wisp's roots per triangle over its own triangles. Each root is attributed to the triangle it
@@ -297,31 +303,32 @@ RootDensityMap wisp_root_density_map(const StyleDocument& doc, const Head& head,
 //! The same for every wisp, over the head's scalp (and any wisp triangle off it); overlapping
 //! wisps add up.
 RootDensityMap style_root_density_map(const StyleDocument& doc, const Head& head,
-                                      const HairStrands& strands, const StatisticsOptions& options = {});
+                                      const HairStrands& strands,
+                                      const StatisticsOptions& options = {});
 
 //! Every figure of one wisp.
 struct WispStatistics
 {
     std::uint32_t wisp_id{0};
     std::string name;
-    DistributionParams params;           //!< what was requested
-    std::uint32_t first_strand{0};       //!< its strands in the HairStrands
+    DistributionParams params;     //!< what was requested
+    std::uint32_t first_strand{0}; //!< its strands in the HairStrands
     DensityFigures density;
-    double key_length{0.0};              //!< head units
-    SampleStatistics length;             //!< member lengths, head units
-    Histogram length_histogram;          //!< head units, [0.90 K, 1.00 K], with expected counts
-    GoodnessOfFit length_fit;            //!< chi_square_fit(length_histogram, min_expected)
+    double key_length{0.0};     //!< head units
+    SampleStatistics length;    //!< member lengths, head units
+    Histogram length_histogram; //!< head units, [0.90 K, 1.00 K], with expected counts
+    GoodnessOfFit length_fit;   //!< chi_square_fit(length_histogram, min_expected)
     OffsetProfile offsets;
-    LinearFit offset_growth_fit;         //!< fit_offset_growth(offsets); compare params.offset_growth
-    RootDensityMap root_density;         //!< over the wisp's triangles
+    LinearFit offset_growth_fit; //!< fit_offset_growth(offsets); compare params.offset_growth
+    RootDensityMap root_density; //!< over the wisp's triangles
 };
 
 //! Every figure of the whole style, and of each wisp in document order.
 struct StyleStatistics
 {
     std::string style_name;
-    std::uint64_t seed{0};               //!< the seed the strands were generated with
-    LengthUnit units;                    //!< the head's
+    std::uint64_t seed{0}; //!< the seed the strands were generated with
+    LengthUnit units;      //!< the head's
     StatisticsOptions options;
     std::uint64_t point_count{0};
     DensityFigures density;
@@ -330,17 +337,18 @@ struct StyleStatistics
     SampleStatistics relative_length;    //!< all strands, L / K
     Histogram relative_length_histogram; //!< [0.90, 1.00], pooled expected counts
     GoodnessOfFit relative_length_fit;
-    OffsetProfile offsets;               //!< pooled per control point index
+    OffsetProfile offsets; //!< pooled per control point index
     LinearFit offset_growth_fit;
-    RootDensityMap root_density;         //!< over the scalp
+    RootDensityMap root_density; //!< over the scalp
     std::vector<WispStatistics> wisps;
 };
 
-WispStatistics wisp_statistics(const StyleDocument& doc, const Head& head, const HairStrands& strands,
-                               std::uint32_t wisp_id, const StatisticsOptions& options = {});
+WispStatistics wisp_statistics(const StyleDocument& doc, const Head& head,
+                               const HairStrands& strands, std::uint32_t wisp_id,
+                               const StatisticsOptions& options = {});
 //! Computes each wisp once (in parallel, merged in document order) and pools the style's figures
 //! from them; the same values as the single-figure functions.
-StyleStatistics style_statistics(const StyleDocument& doc, const Head& head, const HairStrands& strands,
-                                 const StatisticsOptions& options = {});
+StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
+                                 const HairStrands& strands, const StatisticsOptions& options = {});
 
 } // namespace hair

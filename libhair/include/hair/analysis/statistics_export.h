@@ -6,7 +6,7 @@
 
 namespace hair {
 
-struct Provenance;  // provenance.h
+struct Provenance; // provenance.h
 
 //! The statistics of a style as JSON text (`"format":"hair-studio-stats","version":1`), every
 //! figure of StyleStatistics nested as docs/statistics.md lays out; NaN figures are null. Doubles

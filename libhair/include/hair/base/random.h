@@ -19,7 +19,13 @@ constexpr std::uint64_t mix64(std::uint64_t z)
 }
 
 //! Domains keep the streams of different uses apart even for equal indices.
-enum class StreamDomain : std::uint64_t { Strand = 1, WispCount = 2, BlueNoiseCandidate = 3, ShapeVariation = 4 };
+enum class StreamDomain : std::uint64_t
+{
+    Strand = 1,
+    WispCount = 2,
+    BlueNoiseCandidate = 3,
+    ShapeVariation = 4
+};
 
 //! The seed of one random stream: style seed, wisp id, wisp seed, domain and index all matter,
 //! and a change in one wisp never changes another wisp's streams.

@@ -9,8 +9,8 @@ namespace hair {
 //! converted through `cm_per_unit`.
 struct LengthUnit
 {
-    std::string name{"cm"};   //!< "mm", "cm", "dm", "m" or "unitless"
-    double cm_per_unit{1.0};  //!< centimetres per head unit; > 0 and finite
+    std::string name{"cm"};  //!< "mm", "cm", "dm", "m" or "unitless"
+    double cm_per_unit{1.0}; //!< centimetres per head unit; > 0 and finite
 
     bool operator==(const LengthUnit&) const = default;
 };

@@ -23,7 +23,7 @@ enum class SweepParameter
     MaxOffset,
     OffsetGrowth,
     ShapeVariation,
-    SamplesPerSegment,  //!< an integer: every value must be a whole number
+    SamplesPerSegment, //!< an integer: every value must be a whole number
 };
 
 //! The field's name in the style file: "density", "length_sd", "max_offset", "offset_growth",
@@ -36,7 +36,7 @@ std::optional<SweepParameter> sweep_parameter_from_string(std::string_view name)
 //! A parameter of one wisp, or of every wisp.
 struct ParameterTarget
 {
-    std::optional<std::uint32_t> wisp;  //!< a wisp id; nothing = every wisp of the style ("all")
+    std::optional<std::uint32_t> wisp; //!< a wisp id; nothing = every wisp of the style ("all")
     SweepParameter parameter{SweepParameter::Density};
 
     bool operator==(const ParameterTarget&) const = default;
@@ -50,8 +50,8 @@ struct ParameterRange
 {
     ParameterTarget target;
     double start{0.0};
-    double stop{0.0};   //!< >= start
-    double step{0.0};   //!< > 0; 0 when the range is a single value (start == stop)
+    double stop{0.0}; //!< >= start
+    double step{0.0}; //!< > 0; 0 when the range is a single value (start == stop)
 
     bool operator==(const ParameterRange&) const = default;
 };
@@ -88,7 +88,7 @@ std::vector<double> range_values(const ParameterRange& range);
 struct SeedRange
 {
     std::uint64_t first{1};
-    std::uint64_t last{1};  //!< >= first
+    std::uint64_t last{1}; //!< >= first
 
     std::uint64_t count() const { return last - first + 1; }
     bool operator==(const SeedRange&) const = default;
@@ -166,6 +166,7 @@ std::vector<std::uint32_t> varied_wisps(const std::vector<ParameterTarget>& targ
 
 //! `doc` with the settings applied in order (a later setting wins where two set the same field).
 //! \throw InvalidInputException as apply_parameter.
-StyleDocument apply_settings(const StyleDocument& doc, const std::vector<ParameterSetting>& settings);
+StyleDocument apply_settings(const StyleDocument& doc,
+                             const std::vector<ParameterSetting>& settings);
 
 } // namespace hair

@@ -23,9 +23,9 @@ namespace hair {
 //! The program that wrote an output.
 struct ProgramInfo
 {
-    std::string name;        //!< e.g. "hairgen"
-    std::string version;     //!< the project version, e.g. "0.1.0" (build_info.h)
-    std::string git_commit;  //!< `git describe --always --dirty` at build time, or "unknown"
+    std::string name;       //!< e.g. "hairgen"
+    std::string version;    //!< the project version, e.g. "0.1.0" (build_info.h)
+    std::string git_commit; //!< `git describe --always --dirty` at build time, or "unknown"
 
     bool operator==(const ProgramInfo&) const = default;
 };
@@ -36,7 +36,7 @@ struct ProgramInfo
 struct InputFile
 {
     std::string path;
-    std::string sha256;  //!< 64 lowercase hex digits
+    std::string sha256; //!< 64 lowercase hex digits
 
     bool operator==(const InputFile&) const = default;
 };
@@ -44,12 +44,12 @@ struct InputFile
 //! What a record's output is.
 enum class OutputKind
 {
-    Hair,        //!< the generated strands (formats "hair", "obj", "usda")
-    Keys,        //!< the key strands (generate --keys; same formats)
-    Summary,     //!< the per-wisp summary (generate --stats; "json", "csv")
-    Statistics,  //!< hairgen stats ("json", "csv")
-    SweepRow,    //!< one run's row of a sweep ("csv")
-    Compare,     //!< hairgen compare ("json", "csv")
+    Hair,       //!< the generated strands (formats "hair", "obj", "usda")
+    Keys,       //!< the key strands (generate --keys; same formats)
+    Summary,    //!< the per-wisp summary (generate --stats; "json", "csv")
+    Statistics, //!< hairgen stats ("json", "csv")
+    SweepRow,   //!< one run's row of a sweep ("csv")
+    Compare,    //!< hairgen compare ("json", "csv")
 };
 
 //! "hair", "keys", "summary", "statistics", "sweep_row", "compare".
@@ -68,9 +68,9 @@ struct StatisticsSettings
 //! The run of a sweep an output belongs to.
 struct SweepRunSettings
 {
-    std::uint64_t run{0};                    //!< its index
-    std::uint64_t runs{1};                   //!< the sweep's run count
-    std::vector<ParameterSetting> settings;  //!< applied to the style in this order
+    std::uint64_t run{0};                   //!< its index
+    std::uint64_t runs{1};                  //!< the sweep's run count
+    std::vector<ParameterSetting> settings; //!< applied to the style in this order
 
     bool operator==(const SweepRunSettings&) const = default;
 };
@@ -83,8 +83,8 @@ struct CompareSettings
     //! "style": path, SHA-256, format "style", seed, preview, the transform).
     ComparedSource a;
     ComparedSource b;
-    int samples{16};                      //!< CompareOptions::samples
-    double off_scalp_tolerance_cm{0.01};  //!< CompareOptions::off_scalp_tolerance_cm
+    int samples{16};                     //!< CompareOptions::samples
+    double off_scalp_tolerance_cm{0.01}; //!< CompareOptions::off_scalp_tolerance_cm
 
     bool operator==(const CompareSettings&) const = default;
 };
@@ -103,24 +103,24 @@ struct Provenance
     //! "--preview", "1"}. For people; reproduce works from the fields below.
     std::vector<std::string> command;
     OutputKind output{OutputKind::Hair};
-    std::string output_format;             //!< "hair", "obj", "usda" (hair, keys); "json", "csv"
+    std::string output_format; //!< "hair", "obj", "usda" (hair, keys); "json", "csv"
 
-    InputFile style;                       //!< empty (JSON null) for a compare output
+    InputFile style; //!< empty (JSON null) for a compare output
     InputFile head;
-    LengthUnit units;                      //!< the head's, as it was loaded
-    std::optional<InputFile> scalp;        //!< a --scalp file, when one replaced the style's scalp
+    LengthUnit units;               //!< the head's, as it was loaded
+    std::optional<InputFile> scalp; //!< a --scalp file, when one replaced the style's scalp
 
-    std::uint64_t style_seed{0};           //!< the style document's seed (0 for compare)
-    std::optional<std::uint64_t> seed_override;  //!< --seed (a sweep run's seed)
+    std::uint64_t style_seed{0};                //!< the style document's seed (0 for compare)
+    std::optional<std::uint64_t> seed_override; //!< --seed (a sweep run's seed)
 
-    double preview{1.0};                   //!< GenerationOptions::strand_fraction (1 for compare)
-    std::optional<StatisticsSettings> statistics;  //!< for Statistics and SweepRow outputs
-    std::optional<SweepRunSettings> sweep;         //!< for the outputs of a sweep run
+    double preview{1.0}; //!< GenerationOptions::strand_fraction (1 for compare)
+    std::optional<StatisticsSettings> statistics; //!< for Statistics and SweepRow outputs
+    std::optional<SweepRunSettings> sweep;        //!< for the outputs of a sweep run
     //! For compare outputs, and only for them: both sets and the comparison options. The
     //! record's style is then empty, its seeds and preview unused (JSON null): each set has its
     //! own.
     std::optional<CompareSettings> compare;
-    int threads{0};                        //!< as requested (0 = all); never changes the output
+    int threads{0}; //!< as requested (0 = all); never changes the output
 
     //! The seed the strands were generated with.
     std::uint64_t seed() const { return seed_override.value_or(style_seed); }

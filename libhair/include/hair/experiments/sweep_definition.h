@@ -25,7 +25,7 @@ struct SweepDefinition
     std::vector<ParameterRange> ranges;
     SeedRange seeds;
     StatisticsSettings statistics;
-    std::string hair_format;  //!< "hair", "obj" or "usda" when each run writes its hair; else empty
+    std::string hair_format; //!< "hair", "obj" or "usda" when each run writes its hair; else empty
 
     bool operator==(const SweepDefinition&) const = default;
 };

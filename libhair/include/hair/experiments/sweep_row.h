@@ -21,13 +21,13 @@ struct SweepWispFigures
 {
     std::uint32_t wisp_id{0};
     std::uint64_t strand_count{0};
-    double requested_density{0.0};   //!< strands per cm^2, as the run set it
-    double achieved_density{0.0};    //!< strand_count / area_cm2
-    double key_length{0.0};          //!< head units
+    double requested_density{0.0}; //!< strands per cm^2, as the run set it
+    double achieved_density{0.0};  //!< strand_count / area_cm2
+    double key_length{0.0};        //!< head units
     double length_mean{statistics_nan};
     double length_sd{statistics_nan};
-    GoodnessOfFit length_fit;        //!< member lengths against the requested truncated Gaussian
-    LinearFit offset_growth_fit;     //!< slope: fitted offset growth per control point
+    GoodnessOfFit length_fit;    //!< member lengths against the requested truncated Gaussian
+    LinearFit offset_growth_fit; //!< slope: fitted offset growth per control point
 };
 
 //! The figures of one run.
@@ -35,18 +35,18 @@ struct SweepRow
 {
     std::uint64_t run{0};
     std::uint64_t seed{0};
-    std::vector<ParameterSetting> settings;  //!< the run's value of each range, in range order
+    std::vector<ParameterSetting> settings; //!< the run's value of each range, in range order
     std::uint64_t strand_count{0};
     std::uint64_t point_count{0};
-    double requested_density{0.0};   //!< of the style: area-weighted over its wisps
+    double requested_density{0.0}; //!< of the style: area-weighted over its wisps
     double achieved_density{0.0};
-    double length_mean{statistics_nan};           //!< head units
+    double length_mean{statistics_nan}; //!< head units
     double length_sd{statistics_nan};
-    double relative_length_mean{statistics_nan};  //!< L / K pooled over wisps
+    double relative_length_mean{statistics_nan}; //!< L / K pooled over wisps
     double relative_length_sd{statistics_nan};
     GoodnessOfFit relative_length_fit;
     LinearFit offset_growth_fit;
-    std::vector<SweepWispFigures> wisps;          //!< varied_wisps of the settings' targets, in order
+    std::vector<SweepWispFigures> wisps; //!< varied_wisps of the settings' targets, in order
 };
 
 //! The row of `run` from the statistics of its strands.

@@ -13,16 +13,17 @@ struct HairStrands
 {
     std::vector<float> points;                 //!< 3 floats per point
     std::vector<std::uint32_t> strand_offsets; //!< strand_count() + 1 entries, first is 0
-    std::vector<float> lengths;                //!< arc length of each strand's polyline (its drawn length), head units
+    std::vector<float>
+        lengths; //!< arc length of each strand's polyline (its drawn length), head units
     //! Per wisp (document order): its id and the strands [first_strand, first_strand + count).
     struct WispRange
     {
         std::uint32_t wisp_id{0};
         std::uint32_t first_strand{0};
         std::uint32_t strand_count{0};
-        double area{0.0};          //!< wisp area, head units squared
+        double area{0.0}; //!< wisp area, head units squared
         double area_cm2{0.0};
-        double key_length{0.0};    //!< key strand arc length, head units
+        double key_length{0.0}; //!< key strand arc length, head units
         std::array<float, 3> colour{0.0f, 0.0f, 0.0f};
     };
     std::vector<WispRange> wisps;
@@ -36,7 +37,10 @@ struct HairStrands
     {
         return strand_offsets[s + 1] - strand_offsets[s];
     }
-    const float* strand_points(std::size_t s) const { return points.data() + 3 * strand_offsets[s]; }
+    const float* strand_points(std::size_t s) const
+    {
+        return points.data() + 3 * strand_offsets[s];
+    }
     void clear()
     {
         points.clear();

@@ -28,8 +28,8 @@ public:
 struct KeyStrand
 {
     SampledCurve curve;
-    std::vector<Frame> frames;  //!< rotation-minimising frames at each sample
-    double length{0.0};         //!< first-order arc length (head units)
+    std::vector<Frame> frames; //!< rotation-minimising frames at each sample
+    double length{0.0};        //!< first-order arc length (head units)
 };
 
 //! The key strand spline of a wisp: its control points with its parameterisation.
@@ -55,7 +55,7 @@ constexpr std::uint64_t default_memory_budget_bytes = std::uint64_t{4} << 30;
 //! Options that do not change what a strand looks like, only how much is made and how fast.
 struct GenerationOptions
 {
-    int threads{0};            //!< 0 = all hardware threads; the output never depends on it
+    int threads{0};              //!< 0 = all hardware threads; the output never depends on it
     double strand_fraction{1.0}; //!< (0, 1]: preview keeps strands [0, fraction * count)
     //! Refuse (InvalidInputException, before anything is allocated for the strands or the
     //! blue-noise roots) a generation whose estimate (estimate_generation) exceeds this many
@@ -70,7 +70,7 @@ struct GenerationOptions
     //! false cancels: generate_style then throws GenerationCancelled and `out` is left empty.
     std::function<bool(double)> progress{};
     bool override_seed{false};
-    std::uint64_t seed{0};     //!< used instead of the style's seed when override_seed
+    std::uint64_t seed{0}; //!< used instead of the style's seed when override_seed
 };
 
 //! The planned size of a generation: per wisp (document order) and in total.
@@ -80,8 +80,8 @@ struct GenerationEstimate
     {
         std::uint32_t wisp_id{0};
         std::string name;
-        std::uint64_t strands{0};      //!< generated (after strand_fraction)
-        std::uint64_t max_points{0};   //!< strands x points of the key strand
+        std::uint64_t strands{0};            //!< generated (after strand_fraction)
+        std::uint64_t max_points{0};         //!< strands x points of the key strand
         std::uint64_t blue_noise_strands{0}; //!< the whole wisp's strands when blue-noise, else 0
         std::uint64_t bytes{0};
     };

@@ -5,11 +5,14 @@
 
 #include <glm/vec3.hpp>
 
-
 namespace hair {
 
 //! How a key strand's Catmull-Rom spline is parameterised.
-enum class Parameterization { Uniform, Centripetal };
+enum class Parameterization
+{
+    Uniform,
+    Centripetal
+};
 
 //! A Catmull-Rom spline through its control points (at least 2). Segment i runs from control
 //! point i to i+1; the end segments use phantom points P(-1) = 2 P0 - P1 and
@@ -35,7 +38,11 @@ public:
     glm::dvec3 tangent_at_control_point(std::size_t i) const;
 
 private:
-    struct Hermite { glm::dvec3 p0, p1, m0, m1; double knot_span; };
+    struct Hermite
+    {
+        glm::dvec3 p0, p1, m0, m1;
+        double knot_span;
+    };
     std::vector<glm::dvec3> points_;
     std::vector<Hermite> segments_;
 };
@@ -44,9 +51,9 @@ private:
 struct SampledCurve
 {
     std::vector<glm::dvec3> positions;
-    std::vector<glm::dvec3> tangents;  //!< unit tangents of the spline at each sample
-    std::vector<double> parameter;     //!< global parameter u = segment + t, in [0, n-1]
-    std::vector<double> arc_length;    //!< cumulative polyline length, arc_length[0] = 0
+    std::vector<glm::dvec3> tangents; //!< unit tangents of the spline at each sample
+    std::vector<double> parameter;    //!< global parameter u = segment + t, in [0, n-1]
+    std::vector<double> arc_length;   //!< cumulative polyline length, arc_length[0] = 0
 };
 
 //! Samples `samples_per_segment` points per segment (t = k / samples_per_segment) plus the end

@@ -33,10 +33,14 @@ public:
     RootSample sample(Random& rng) const;
 
 private:
-    struct Tri { glm::dvec3 a, ab, ac; std::uint32_t index; };
+    struct Tri
+    {
+        glm::dvec3 a, ab, ac;
+        std::uint32_t index;
+    };
     std::vector<Tri> tris_;
-    std::vector<double> keep_;          // alias table: probability of keeping column i
-    std::vector<std::uint32_t> alias_;  // and the triangle it gives otherwise
+    std::vector<double> keep_;         // alias table: probability of keeping column i
+    std::vector<std::uint32_t> alias_; // and the triangle it gives otherwise
     double total_area_{0.0};
 };
 

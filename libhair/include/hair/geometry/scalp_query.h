@@ -14,8 +14,8 @@ namespace hair {
 struct SurfacePoint
 {
     glm::dvec3 position{0.0};
-    glm::dvec3 normal{0.0, 0.0, 1.0};  //!< unit, outward
-    std::uint32_t triangle{0};           //!< triangle index in the mesh
+    glm::dvec3 normal{0.0, 0.0, 1.0}; //!< unit, outward
+    std::uint32_t triangle{0};        //!< triangle index in the mesh
 };
 
 //! Closest-point queries against a subset of a mesh's triangles (CGAL AABB tree, built once in

@@ -25,7 +25,13 @@ struct Plane
 };
 
 //! How the scalp region of a head was chosen.
-enum class ScalpSource { SidecarTriangles, VertexList, DefaultRule, Explicit };
+enum class ScalpSource
+{
+    SidecarTriangles,
+    VertexList,
+    DefaultRule,
+    Explicit
+};
 
 //! A loaded head: mesh in head units, its scalp triangles and the derived data every query
 //! needs (areas, normals, an AABB tree over the scalp). Heads are Y-up with the face towards +Z.
@@ -48,7 +54,8 @@ public:
     ScalpSource scalp_source() const { return scalp_source_; }
     //! Replaces the scalp region (rebuilds the AABB tree).
     //! \throw InvalidInputException for an empty list or indices out of range.
-    void set_scalp(std::vector<std::uint32_t> triangles, ScalpSource source = ScalpSource::Explicit);
+    void set_scalp(std::vector<std::uint32_t> triangles,
+                   ScalpSource source = ScalpSource::Explicit);
 
     //! Scalp area in head units squared, and in cm^2.
     double scalp_area() const;

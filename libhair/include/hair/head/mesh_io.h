@@ -12,11 +12,11 @@ namespace hair {
 //! in the file's own numbering can be mapped onto the loaded mesh.
 struct MeshLoadReport
 {
-    std::size_t file_vertices{0};          //!< vertices as stored in the file
-    std::size_t file_polygons{0};          //!< polygons as stored in the file
-    std::size_t merged_vertices{0};        //!< duplicates merged away
-    std::size_t dropped_degenerate{0};     //!< zero-area / repeated-index triangles dropped
-    std::size_t flipped_triangles{0};      //!< triangles reversed to orient consistently outward
+    std::size_t file_vertices{0};      //!< vertices as stored in the file
+    std::size_t file_polygons{0};      //!< polygons as stored in the file
+    std::size_t merged_vertices{0};    //!< duplicates merged away
+    std::size_t dropped_degenerate{0}; //!< zero-area / repeated-index triangles dropped
+    std::size_t flipped_triangles{0};  //!< triangles reversed to orient consistently outward
     //! For each file vertex, its index in the loaded mesh (every file vertex survives merging).
     std::vector<std::uint32_t> file_to_mesh_vertex;
 };

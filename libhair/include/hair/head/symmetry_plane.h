@@ -10,8 +10,8 @@ namespace hair {
 struct SymmetryFit
 {
     Plane plane;
-    double rms_residual{0.0};  //!< RMS distance from mirrored samples to the mesh, head units
-    std::size_t samples{0};    //!< vertices used in the last iteration (after trimming)
+    double rms_residual{0.0}; //!< RMS distance from mirrored samples to the mesh, head units
+    std::size_t samples{0};   //!< vertices used in the last iteration (after trimming)
 };
 
 //! Fits the plane that best maps the mesh onto itself by reflection, starting from
@@ -20,6 +20,7 @@ struct SymmetryFit
 //! for each mirrored vertex (AABB tree), drops pairs beyond three times the median distance, and
 //! takes Gauss-Newton steps on the plane (two tilt angles and the offset) minimising
 //! sum (n_q . (mirror(p) - q))^2, solved with Eigen. Deterministic.
-SymmetryFit fit_symmetry_plane(const Head& head, int iterations = 8, std::size_t max_samples = 3000);
+SymmetryFit fit_symmetry_plane(const Head& head, int iterations = 8,
+                               std::size_t max_samples = 3000);
 
 } // namespace hair

@@ -9,7 +9,7 @@
 
 namespace hair {
 
-struct Provenance;  // provenance.h
+struct Provenance; // provenance.h
 
 //! Output formats for generated strands. Every writer (and summarize) expects the layout of
 //! hair_strands.h, with wisp ranges covering all strands in order, and finite points; it throws
@@ -20,7 +20,12 @@ struct Provenance;  // provenance.h
 //! has room: an OBJ comment line, USDA customLayerData, a "provenance" object in JSON; and else in
 //! a sidecar `<file>.provenance.json` written (atomically) after the file: HAIR (its info field
 //! then holds hair_info_provenance_reference) and CSV. docs/experiments.md has the layouts.
-enum class HairFormat { Hair, Obj, Usda };
+enum class HairFormat
+{
+    Hair,
+    Obj,
+    Usda
+};
 
 //! Picks the format from a file name's extension (.hair, .obj, .usda).
 //! \throw InvalidInputException for any other extension.
@@ -70,7 +75,7 @@ struct WispSummary
     std::uint32_t first_strand{0};
     std::uint32_t strand_count{0};
     double area_cm2{0.0};
-    double achieved_density{0.0};  //!< strand_count / area_cm2
+    double achieved_density{0.0}; //!< strand_count / area_cm2
     double key_length{0.0};
     double length_mean{0.0}, length_sd{0.0}, length_min{0.0}, length_max{0.0};
 };

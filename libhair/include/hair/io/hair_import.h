@@ -73,8 +73,8 @@ struct ImportedHair
     //! metersPerUnit as a LengthUnit ("mm", "cm", "dm", "m" when it is one of those, else
     //! "unitless" with its scale); empty for a unitless format read without units.
     std::optional<LengthUnit> units;
-    std::string up_axis;          //!< USD `upAxis` ("Y", "Z") where authored; else empty
-    std::string info;             //!< HAIR's info field (up to its first NUL); else empty
+    std::string up_axis;           //!< USD `upAxis` ("Y", "Z") where authored; else empty
+    std::string info;              //!< HAIR's info field (up to its first NUL); else empty
     std::uint64_t file_strands{0}; //!< strands stored in the file, dropped ones included
     std::uint64_t dropped_strands{0};
     //! What was read but not used, in plain words (faces ignored, cubic curves read as their

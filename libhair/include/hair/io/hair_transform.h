@@ -13,9 +13,9 @@ namespace hair {
 //! is in the units of the result.
 struct SimilarityTransform
 {
-    double scale{1.0};                           //!< > 0 and finite
-    glm::dquat rotation{1.0, 0.0, 0.0, 0.0};     //!< unit quaternion (w, x, y, z)
-    glm::dvec3 translation{0.0, 0.0, 0.0};       //!< finite
+    double scale{1.0};                       //!< > 0 and finite
+    glm::dquat rotation{1.0, 0.0, 0.0, 0.0}; //!< unit quaternion (w, x, y, z)
+    glm::dvec3 translation{0.0, 0.0, 0.0};   //!< finite
 
     bool is_identity() const
     {

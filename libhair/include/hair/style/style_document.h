@@ -20,17 +20,21 @@ constexpr std::size_t max_control_points = 1000; //!< per key strand
 constexpr double max_coordinate = 1e9;           //!< |coordinate| and lengths, head units
 
 //! How member roots are spread over a wisp's triangles.
-enum class RootSampling { Uniform, BlueNoise };
+enum class RootSampling
+{
+    Uniform,
+    BlueNoise
+};
 
 //! The statistical parameters of one wisp (section 3 of the paper). Lengths in head units.
 struct DistributionParams
 {
-    double density{120.0};           //!< strands per cm^2 of scalp, in [0, 2000]
-    double length_sd{0.02};          //!< std. deviation of member length / key length, in [0, 1]
-    double max_offset{0.15};         //!< radius of the ball the initial offset is drawn from, >= 0
-    double offset_growth{0.05};      //!< offset length added per control point, head units
-    double shape_variation{0.0};     //!< per-control-point jitter radius, head units; 0 = off
-    int samples_per_segment{4};      //!< polyline points per spline segment, in [1, 64]
+    double density{120.0};       //!< strands per cm^2 of scalp, in [0, 2000]
+    double length_sd{0.02};      //!< std. deviation of member length / key length, in [0, 1]
+    double max_offset{0.15};     //!< radius of the ball the initial offset is drawn from, >= 0
+    double offset_growth{0.05};  //!< offset length added per control point, head units
+    double shape_variation{0.0}; //!< per-control-point jitter radius, head units; 0 = off
+    int samples_per_segment{4};  //!< polyline points per spline segment, in [1, 64]
     Parameterization parameterization{Parameterization::Uniform};
     RootSampling root_sampling{RootSampling::Uniform};
 
@@ -51,13 +55,13 @@ struct ControlPoint
 //! A wisp: a group of scalp triangles and the key strand that shapes its members.
 struct Wisp
 {
-    std::uint32_t id{0};                     //!< unique in the document, stable across edits
+    std::uint32_t id{0}; //!< unique in the document, stable across edits
     std::string name;
     std::array<float, 3> colour{0.35f, 0.22f, 0.12f}; //!< linear RGB in [0, 1]
-    std::vector<std::uint32_t> triangles;    //!< scalp triangles; the first roots the key strand
+    std::vector<std::uint32_t> triangles;     //!< scalp triangles; the first roots the key strand
     std::vector<ControlPoint> control_points; //!< at least 2; [0] is the root
     DistributionParams params;
-    std::uint64_t seed{0};                   //!< per-wisp seed, mixed with the style seed
+    std::uint64_t seed{0}; //!< per-wisp seed, mixed with the style seed
 
     bool operator==(const Wisp&) const = default;
 };
@@ -66,8 +70,8 @@ struct Wisp
 struct StyleDefaults
 {
     DistributionParams params;
-    double new_wisp_length{3.0};     //!< key strand length of a new wisp, head units
-    int new_wisp_control_points{4};  //!< control points of a new wisp (>= 2)
+    double new_wisp_length{3.0};    //!< key strand length of a new wisp, head units
+    int new_wisp_control_points{4}; //!< control points of a new wisp (>= 2)
 
     bool operator==(const StyleDefaults&) const = default;
 };
@@ -75,9 +79,9 @@ struct StyleDefaults
 //! Which head a style was made on.
 struct HeadReference
 {
-    std::string path;       //!< as written; relative paths are relative to the style file
-    std::string sha256;     //!< content hash of the head file, empty = unchecked
-    Plane symmetry_plane;   //!< mirror plane
+    std::string path;     //!< as written; relative paths are relative to the style file
+    std::string sha256;   //!< content hash of the head file, empty = unchecked
+    Plane symmetry_plane; //!< mirror plane
 
     bool operator==(const HeadReference&) const = default;
 };
@@ -94,10 +98,10 @@ struct StyleDocument
 
     std::string name;
     HeadReference head;
-    LengthUnit units;                          //!< the head's units
-    std::vector<std::uint32_t> scalp;          //!< scalp triangles (sorted, unique)
+    LengthUnit units;                 //!< the head's units
+    std::vector<std::uint32_t> scalp; //!< scalp triangles (sorted, unique)
     StyleDefaults defaults;
-    std::uint64_t seed{1};                     //!< style seed
+    std::uint64_t seed{1}; //!< style seed
     std::vector<Wisp> wisps;
 
     bool operator==(const StyleDocument&) const = default;

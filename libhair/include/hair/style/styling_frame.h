@@ -11,7 +11,12 @@
 namespace hair {
 
 //! The styling axes of a control point (figure 4 of the paper).
-enum class StylingAxis : int { Tangent = 0, Normal = 1, Cross = 2 };
+enum class StylingAxis : int
+{
+    Tangent = 0,
+    Normal = 1,
+    Cross = 2
+};
 
 //! Three orthonormal world-space axes, right-handed: axes[2] = axes[0] x axes[1].
 struct StylingFrame
