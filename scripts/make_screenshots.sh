@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Makes the README's pictures of the application from the real program (release build) under
-# Xvfb: the main window with the smooth demo style and a wisp selected, a close-up of a
-# control point being edited with its styling arrows, and the Statistics dock for the whole style
-# with the scalp coloured by root density (seen from above, hair and key strands hidden).
-# Deterministic up to the software renderer.
+# Makes the pictures of the application (README, docs/user-guide.md) from the real program
+# (release build) under Xvfb: the main window with the smooth demo style and a wisp selected, a
+# close-up of a control point being edited with its styling arrows, and the Statistics dock for
+# the whole style with the scalp coloured by root density (seen from above, hair and key strands
+# hidden). Deterministic up to the software renderer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh release
