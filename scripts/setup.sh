@@ -14,7 +14,7 @@ PACKAGES=(
   nlohmann-json3-dev libcli11-dev libtbb-dev libnanoflann-dev libssl-dev zlib1g-dev
   libvtk9-qt-dev qtbase5-dev xvfb xauth
   python3-dev pybind11-dev python3-numpy python3-pytest
-  python3-venv
+  python3-venv clang-format-14
 )
 
 missing=()

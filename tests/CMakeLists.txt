@@ -97,3 +97,11 @@ if(HAIR_BUILD_APP)
   add_subdirectory(widgets)
   add_subdirectory(app)
 endif()
+
+# The tree's formatting: every tracked C/C++ file as .clang-format says (clang-format-14), and a
+# test of that check on a scratch copy with a planted violation.
+add_test(NAME format.clang_format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_format.sh
+                                          ${CMAKE_SOURCE_DIR})
+add_test(NAME format.check_catches_violation
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_check_format.sh ${CMAKE_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/check_format_scratch)
