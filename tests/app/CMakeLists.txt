@@ -27,7 +27,7 @@ hair_app_test(test_long_session)
 
 # The real main window with its VTK view: QVTKOpenGLNativeWidget draws only on the xcb platform,
 # so this one runs under an X server (scripts/test.sh runs ctest under xvfb-run) and skips, as
-# ctest reports, when DISPLAY is unset. Baselines of its screenshot tests live in baselines/;
+# ctest reports, when DISPLAY is unset, except on CI (CI=true), where it fails. Baselines of its screenshot tests live in baselines/;
 # failing screenshots and their diffs are written next to the binary.
 add_executable(test_main_window test_main_window.cpp)
 target_link_libraries(test_main_window PRIVATE hairstudio_core Qt5::Test)
@@ -69,3 +69,10 @@ if(HAIR_SANITIZE)
   set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair PROPERTIES
     ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
 endif()
+
+# On CI (CI=true) a window suite that cannot open its window fails, naming the reason, instead of
+# skipping: one suite run without DISPLAY.
+add_test(NAME app.window_suite_fails_on_ci_without_display COMMAND ${CMAKE_COMMAND}
+  "-DCOMMAND=${CMAKE_COMMAND};-E;env;--unset=DISPLAY;CI=true;$<TARGET_FILE:test_statistics_dock>"
+  "-DEXPECT=FAIL!  : TestStatisticsDock::initTestCase\\(\\) CI=true, so the window tests must run, but DISPLAY is unset"
+  -P ${CMAKE_SOURCE_DIR}/tests/scripts/expect_failure.cmake)

@@ -335,8 +335,7 @@ private:
 private slots:
     void initTestCase()
     {
-        if (const QString why = apptest::windowTestSkipReason("the VTK view needs"); !why.isEmpty())
-            QSKIP(qPrintable(why));
+        APPTEST_REQUIRE_WINDOW("the VTK view needs");
         // Settings (window layout, recent files) go to a folder of the test's own.
         tmp_ = std::make_unique<QTemporaryDir>();
         QVERIFY(tmp_->isValid());

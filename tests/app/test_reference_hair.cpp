@@ -215,8 +215,7 @@ private:
 private slots:
     void initTestCase()
     {
-        if (const QString why = apptest::windowTestSkipReason("the VTK view needs"); !why.isEmpty())
-            QSKIP(qPrintable(why));
+        APPTEST_REQUIRE_WINDOW("the VTK view needs");
         tmp_ = std::make_unique<QTemporaryDir>();
         QVERIFY(tmp_->isValid());
         apptest::isolateSettings(*tmp_, "test_reference_hair");

@@ -204,9 +204,7 @@ private:
 private slots:
     void initTestCase()
     {
-        if (const QString why = apptest::windowTestSkipReason("the charts and the 3D view need");
-            !why.isEmpty())
-            QSKIP(qPrintable(why));
+        APPTEST_REQUIRE_WINDOW("the charts and the 3D view need");
         tmp_ = std::make_unique<QTemporaryDir>();
         QVERIFY(tmp_->isValid());
         apptest::isolateSettings(*tmp_, "test_statistics_dock");

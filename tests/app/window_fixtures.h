@@ -1,7 +1,7 @@
 #pragma once
 // Fixtures of the app/ suites that drive the real window with its VTK view (test_main_window,
-// test_statistics_dock, test_reference_hair): they need an X server and the xcb platform, settings
-// of their own, and modal dialogs closed as they appear.
+// test_statistics_dock, test_reference_hair): they need an X server and the xcb platform (they skip
+// without one, and fail on CI), settings of their own, and modal dialogs closed as they appear.
 
 #include <QApplication>
 #include <QCoreApplication>
@@ -15,8 +15,10 @@
 #include <QStringList>
 #include <QTemporaryDir>
 #include <QTimer>
+#include <QtTest>
 
 #include <cstdlib>
+#include <cstring>
 
 namespace apptest {
 
@@ -40,6 +42,14 @@ inline QString windowTestSkipReason(const QString& needs)
                               "(unset QT_QPA_PLATFORM)")
             .arg(QGuiApplication::platformName());
     return {};
+}
+
+//! True on a CI runner (CI=true, as GitHub Actions, GitLab CI and most services set it). There a
+//! window suite that cannot open its window is a broken runner, and skipping would hide it.
+inline bool onCi()
+{
+    const char* ci = std::getenv("CI");
+    return ci && (std::strcmp(ci, "true") == 0 || std::strcmp(ci, "1") == 0);
 }
 
 //! Settings (window layout, recent files, the memory budget) in a folder of the test's own under
@@ -87,3 +97,17 @@ private:
 };
 
 } // namespace apptest
+
+//! In a window suite's initTestCase: skips the suite when the window cannot be shown here
+//! (apptest::windowTestSkipReason), or fails it with the reason when apptest::onCi().
+#define APPTEST_REQUIRE_WINDOW(needs)                                                              \
+    do                                                                                             \
+    {                                                                                              \
+        if (const QString why_ = apptest::windowTestSkipReason(needs); !why_.isEmpty())            \
+        {                                                                                          \
+            if (apptest::onCi())                                                                   \
+                QFAIL(qPrintable(QStringLiteral("CI=true, so the window tests must run, but ") +   \
+                                 why_));                                                           \
+            QSKIP(qPrintable(why_));                                                               \
+        }                                                                                          \
+    } while (false)

@@ -1,6 +1,6 @@
 # VTK widget tests: scenes built in code, events synthesized on a real interactor. Every test that
 # opens a render window skips when DISPLAY is unset (the project's test script runs ctest under
-# xvfb-run).
+# xvfb-run), and fails instead on CI (CI=true).
 add_executable(widgets_tests
   scene.h
   test_axis_point_placer.cpp
@@ -23,3 +23,9 @@ if(HAIR_SANITIZE)
 else()
   gtest_discover_tests(widgets_tests DISCOVERY_TIMEOUT 60)
 endif()
+
+# On CI (CI=true) a test that needs a render window fails without DISPLAY instead of skipping.
+add_test(NAME widgets.render_tests_fail_on_ci_without_display COMMAND ${CMAKE_COMMAND}
+  "-DCOMMAND=${CMAKE_COMMAND};-E;env;--unset=DISPLAY;CI=true;$<TARGET_FILE:widgets_tests>;--gtest_filter=ScalpPickerTest.*"
+  "-DEXPECT=CI=true, so the window tests must run, but DISPLAY is unset"
+  -P ${CMAKE_SOURCE_DIR}/tests/scripts/expect_failure.cmake)

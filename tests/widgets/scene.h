@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 
 #include <glm/geometric.hpp>
@@ -32,11 +33,25 @@ inline bool HaveDisplay()
     return display && *display;
 }
 
+//! True on a CI runner (CI=true, as GitHub Actions, GitLab CI and most services set it): there a
+//! missing display is a broken runner, and skipping would hide it.
+inline bool OnCi()
+{
+    const char* ci = std::getenv("CI");
+    return ci && (std::strcmp(ci, "true") == 0 || std::strcmp(ci, "1") == 0);
+}
+
 class SceneTest : public ::testing::Test
 {
 protected:
     void SetUp() override
     {
+        if (!HaveDisplay() && OnCi())
+        {
+            GTEST_FAIL() << "CI=true, so the window tests must run, but DISPLAY is unset: VTK "
+                            "render windows need an X server (run under xvfb-run -a -s "
+                            "\"-screen 0 1280x1024x24\")";
+        }
         if (!HaveDisplay())
         {
             GTEST_SKIP() << "DISPLAY is unset: VTK render windows need an X server "

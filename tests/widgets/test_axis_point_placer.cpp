@@ -34,7 +34,7 @@ protected:
     void SetUp() override
     {
         SceneTest::SetUp();
-        if (IsSkipped())
+        if (IsSkipped() || HasFatalFailure())
         {
             return;
         }
@@ -150,7 +150,7 @@ protected:
     void SetUp() override
     {
         AxisPlacerTest::SetUp();
-        if (IsSkipped())
+        if (IsSkipped() || HasFatalFailure())
         {
             return;
         }

@@ -25,7 +25,7 @@ protected:
     void SetUp() override
     {
         SceneTest::SetUp();
-        if (IsSkipped())
+        if (IsSkipped() || HasFatalFailure())
         {
             return;
         }

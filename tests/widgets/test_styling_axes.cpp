@@ -65,7 +65,7 @@ protected:
     void SetUp() override
     {
         SceneTest::SetUp();
-        if (IsSkipped())
+        if (IsSkipped() || HasFatalFailure())
         {
             return;
         }
