@@ -98,6 +98,8 @@ if(HAIR_BUILD_APP)
   add_subdirectory(app)
 endif()
 
+add_subdirectory(layering)
+
 # The tree's formatting: every tracked C/C++ file as .clang-format says (clang-format-14), and a
 # test of that check on a scratch copy with a planted violation.
 add_test(NAME format.clang_format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_format.sh
