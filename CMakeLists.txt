@@ -85,6 +85,12 @@ function(hair_target_warnings target)
   endif()
 endfunction()
 
+# The build tree has the install layout's data folder (hair/base/data_folder.h): programs find
+# build/<preset>/share/hairstudio/data, a link to the sources' data/, as installed programs find
+# <prefix>/share/hairstudio/data. No source path is compiled into a program.
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/hairstudio)
+file(CREATE_LINK ${CMAKE_SOURCE_DIR}/data ${CMAKE_BINARY_DIR}/share/hairstudio/data SYMBOLIC)
+
 add_subdirectory(libhair)
 add_subdirectory(hairgen)
 add_subdirectory(tools)

@@ -41,7 +41,6 @@ target_link_libraries(hairstudio_core PUBLIC widgets libhair Qt5::Widgets Qt5::C
                                              VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
                                              ${HAIR_VTK_CHART_MODULES}
                                       PRIVATE Threads::Threads libhair_build_info)
-target_compile_definitions(hairstudio_core PUBLIC HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 vtk_module_autoinit(TARGETS hairstudio_core MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
                                                      ${HAIR_VTK_CHART_MODULES})
 hair_target_warnings(hairstudio_core)

@@ -14,6 +14,7 @@
 #include <QFileInfo>
 
 #include "DocumentEditCommand.h"
+#include "hair/base/data_folder.h"
 #include "hair/base/errors.h"
 #include "hair/style/style_editing.h"
 #include "hair/generation/wisp_generator.h"
@@ -102,13 +103,13 @@ StyleSession::~StyleSession() = default;
 
 std::shared_ptr<hair::Head> StyleSession::loadDefaultHead()
 {
-    return std::make_shared<hair::Head>(
-        hair::Head::load(HAIR_DATA_DIR "/mannequin_head.obj", hair::LengthUnit{"cm", 1.0}));
+    return std::make_shared<hair::Head>(hair::Head::load(
+        (hair::data_folder() / "mannequin_head.obj").string(), hair::LengthUnit{"cm", 1.0}));
 }
 
 QString StyleSession::defaultStylePath()
 {
-    return QStringLiteral(HAIR_DATA_DIR "/styles/smooth_medium.json");
+    return QString::fromStdString((hair::data_folder() / "styles" / "smooth_medium.json").string());
 }
 
 // --- documents ---
@@ -267,7 +268,7 @@ StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QSt
                                QString::fromStdString(headFile.lexically_normal().string()));
     }
     if (headFile.empty())
-        headFile = HAIR_DATA_DIR "/mannequin_head.obj";
+        headFile = hair::data_folder() / "mannequin_head.obj";
 
     std::shared_ptr<hair::Head> head;
     try

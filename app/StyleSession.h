@@ -48,10 +48,11 @@ public:
     explicit StyleSession(QObject* parent = nullptr);
     ~StyleSession() override;
 
-    //! The built-in head (data/mannequin_head.obj, centimetres, its sidecar scalp).
-    //! \throw hair::HairError when the file cannot be loaded.
+    //! The built-in head (mannequin_head.obj of hair::data_folder(), centimetres, its sidecar
+    //! scalp). \throw hair::HairError when there is no data folder or the file cannot be loaded.
     static std::shared_ptr<hair::Head> loadDefaultHead();
-    //! The demo style the application opens on start (data/styles/smooth_medium.json).
+    //! The demo style the application opens on start (styles/smooth_medium.json of
+    //! hair::data_folder()). \throw hair::IOException when there is no data folder.
     static QString defaultStylePath();
 
     //! Reports the fraction done in [0, 1]; returning false cancels. As hair::GenerationOptions::

@@ -2,6 +2,5 @@ add_executable(hairgen main.cpp cli_common.cpp compare_command.cpp hair_info_com
                        reproduce_command.cpp stats_command.cpp sweep_command.cpp)
 target_link_libraries(hairgen PRIVATE libhair libhair_build_info CLI11::CLI11
                                       nlohmann_json::nlohmann_json TBB::tbb)
-target_compile_definitions(hairgen PRIVATE
-  HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data" HAIR_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(hairgen PRIVATE HAIR_VERSION="${PROJECT_VERSION}")
 hair_target_warnings(hairgen)

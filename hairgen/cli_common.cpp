@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "hair/base/build_info.h"
+#include "hair/base/data_folder.h"
 #include "hair/io/hair_export.h"
 #include "hair/base/units.h"
 #include "hair/generation/wisp_generator.h"
@@ -18,9 +19,7 @@ namespace hairgen {
 
 fs::path data_dir()
 {
-    if (const char* env = std::getenv("HAIR_STUDIO_DATA"); env && *env)
-        return env;
-    return HAIR_DATA_DIR;
+    return hair::data_folder();
 }
 
 fs::path default_head_path()

@@ -21,7 +21,8 @@ namespace hairgen {
 constexpr int exit_usage = 2;
 constexpr int exit_bad_input = 3;
 
-//! The data folder: HAIR_STUDIO_DATA, else the repository's data/.
+//! The data folder: hair::data_folder() ($HAIR_STUDIO_DATA, else the build tree's or the
+//! installation's share/hairstudio/data).
 std::filesystem::path data_dir();
 std::filesystem::path default_head_path();
 std::filesystem::path default_style_path();

@@ -19,7 +19,7 @@ pybind11_add_module(hairstudio_python MODULE NO_EXTRAS
 # The target is not called hairstudio, the application's name; the file is.
 set_target_properties(hairstudio_python PROPERTIES OUTPUT_NAME hairstudio)
 # libhair_build_info: the records the module builds (hairgen_stats_record) name this build.
-target_link_libraries(hairstudio_python PRIVATE libhair libhair_build_info)
-target_compile_definitions(hairstudio_python PRIVATE
-  HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data" HAIR_VERSION="${PROJECT_VERSION}")
+# dladdr (the data folder is found from the module's own file: hair/base/data_folder.h).
+target_link_libraries(hairstudio_python PRIVATE libhair libhair_build_info ${CMAKE_DL_LIBS})
+target_compile_definitions(hairstudio_python PRIVATE HAIR_VERSION="${PROJECT_VERSION}")
 hair_target_warnings(hairstudio_python)

@@ -2,7 +2,6 @@
 
 #include "bindings.h"
 
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <optional>
@@ -10,6 +9,9 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <dlfcn.h>
+
+#include "hair/base/data_folder.h"
 #include "hair/base/errors.h"
 #include "hair/head/head.h"
 
@@ -19,9 +21,13 @@ namespace fs = std::filesystem;
 
 fs::path data_dir()
 {
-    if (const char* env = std::getenv("HAIR_STUDIO_DATA"); env && *env)
-        return env;
-    return HAIR_DATA_DIR;
+    // Found from this module's own file, not from the interpreter's executable: dladdr of an
+    // object of the module names the shared object that holds it.
+    static const char anchor = 0;
+    Dl_info info{};
+    if (::dladdr(&anchor, &info) == 0 || !info.dli_fname || !*info.dli_fname)
+        return hair::data_folder();
+    return hair::data_folder_for(info.dli_fname);
 }
 
 namespace {
@@ -60,8 +66,9 @@ py::array_t<T, py::array::c_style | py::array::forcecast> n_by_3(const py::objec
 void bind_head(py::module_& m)
 {
     m.def("data_dir", &data_dir,
-          "The data folder: $HAIR_STUDIO_DATA if set, else the repository's data/ this module "
-          "was built from.");
+          "The data folder: $HAIR_STUDIO_DATA if set, else share/hairstudio/data in the nearest "
+          "folder above this module's file that has one (the build tree's or the installation's)."
+          "\n\nRaises IOError when HAIR_STUDIO_DATA is not a folder or no data folder is found.");
     m.def(
         "default_head_path", [] { return data_dir() / "mannequin_head.obj"; },
         "Path of the built-in mannequin head (OBJ, centimetres, Y up, face +Z), whose scalp "

@@ -136,8 +136,8 @@ hair::Provenance stats_output_record(const hair::Provenance& base,
 bool want_record(const std::optional<bool>& provenance, const std::string& missing,
                  const std::string& what);
 
-//! The data folder (default head, demo styles): $HAIR_STUDIO_DATA if set, else the repository's
-//! data/ this module was built from (as hairgen).
+//! The data folder (default head, demo styles): hair::data_folder_for() of this module's own
+//! shared object ($HAIR_STUDIO_DATA if set, else the build tree's or the installation's).
 std::filesystem::path data_dir();
 
 //! Exception classes and the translator of libhair's typed exceptions (bind_errors.cpp).

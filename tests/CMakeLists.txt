@@ -18,6 +18,7 @@ add_executable(libhair_tests
   libhair/analysis/test_hair_statistics.cpp
   libhair/analysis/test_statistics_export.cpp
   libhair/base/test_atomic_file.cpp
+  libhair/base/test_data_folder.cpp
   libhair/base/test_random.cpp
   libhair/experiments/test_parameter_sweep.cpp
   libhair/experiments/test_provenance.cpp
@@ -52,6 +53,11 @@ add_test(NAME hairgen.cli COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${HAIRGEN_TEST_DIR} -DDATA=${CMAKE_SOURCE_DIR}/data
   -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/hairgen
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_cli_test.cmake)
+# hairgen's data folder: HAIR_STUDIO_DATA, else the build tree's share/hairstudio/data.
+add_test(NAME hairgen.data_folder COMMAND ${CMAKE_COMMAND}
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_data_folder
+  -DDATA=${CMAKE_SOURCE_DIR}/data -DBUILD_DATA=${CMAKE_BINARY_DIR}/share/hairstudio/data
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_data_folder_test.cmake)
 # hairgen sweep end to end: the 3 parameters x 5 values x 3 seeds sweep of the issue, reruns,
 # job counts, resuming, shards, --list, --merge, reproducing a run.
 add_test(NAME hairgen.sweep COMMAND ${CMAKE_COMMAND}

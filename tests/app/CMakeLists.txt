@@ -1,8 +1,10 @@
 # Qt application tests (QtTest). The session and dock suites use plain widgets only: they run on
-# the offscreen platform, no X server or OpenGL needed.
+# the offscreen platform, no X server or OpenGL needed. HAIR_DATA_DIR: the sources' data/, for
+# the tests' own fixtures (the application finds its data with hair::data_folder()).
 function(hair_app_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE hairstudio_core Qt5::Test)
+  target_compile_definitions(${name} PRIVATE HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
   set_target_properties(${name} PROPERTIES AUTOMOC ON)
   hair_target_warnings(${name})
   add_test(NAME app.${name} COMMAND ${name})
@@ -12,6 +14,8 @@ endfunction()
 
 hair_app_test(test_style_session)
 hair_app_test(test_autosave)
+# The data folder policy (hair::data_folder) as the application uses it.
+hair_app_test(test_data_folder_app)
 hair_app_test(test_docks)
 # The statistics model on the demo style, against libhair and the real hairgen binary.
 hair_app_test(test_statistics_model)
@@ -33,7 +37,7 @@ add_executable(test_main_window test_main_window.cpp)
 target_link_libraries(test_main_window PRIVATE hairstudio_core Qt5::Test)
 set_target_properties(test_main_window PROPERTIES AUTOMOC ON)
 target_compile_definitions(test_main_window PRIVATE
-  HAIR_APP_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
+  HAIR_APP_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines" HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 vtk_module_autoinit(TARGETS test_main_window MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
                                                        ${HAIR_VTK_CHART_MODULES})
 hair_target_warnings(test_main_window)
@@ -57,7 +61,8 @@ set_tests_properties(app.test_statistics_dock PROPERTIES TIMEOUT ${HAIR_MAIN_WIN
 add_executable(test_reference_hair test_reference_hair.cpp)
 target_link_libraries(test_reference_hair PRIVATE hairstudio_core Qt5::Test)
 set_target_properties(test_reference_hair PROPERTIES AUTOMOC ON)
-target_compile_definitions(test_reference_hair PRIVATE HAIRGEN_PATH="$<TARGET_FILE:hairgen>")
+target_compile_definitions(test_reference_hair PRIVATE HAIRGEN_PATH="$<TARGET_FILE:hairgen>"
+                                                       HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 add_dependencies(test_reference_hair hairgen)
 vtk_module_autoinit(TARGETS test_reference_hair MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
                                                           ${HAIR_VTK_CHART_MODULES})

@@ -1,5 +1,8 @@
 """hairstudio.Head: loading, units, and the arrays that view the head's buffers."""
 
+import shutil
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -92,3 +95,34 @@ def test_a_head_from_bad_arrays_is_refused_with_the_index():
     with pytest.raises(hs.InvalidInputError) as e:
         tetrahedron(scalp=[4])
     assert "4" in str(e.value)
+
+
+def test_data_dir_is_the_build_trees_share_folder_next_to_the_module(monkeypatch):
+    # Found from the module's own file (build/<preset>/python/hairstudio*.so), not compiled in.
+    monkeypatch.delenv("HAIR_STUDIO_DATA", raising=False)
+    data = hs.data_dir()
+    assert data.parts[-3:] == ("share", "hairstudio", "data")
+    assert data.parent.parent.parent == Path(hs.__file__).resolve().parent.parent
+    assert (data / "mannequin_head.obj").is_file()
+
+
+def test_data_dir_honours_hair_studio_data(monkeypatch, tmp_path):
+    shutil.copy(hs.default_head_path(), tmp_path / "mannequin_head.obj")
+    shutil.copy(hs.data_dir() / "mannequin_head.scalp.txt", tmp_path)
+    (tmp_path / "styles").mkdir()
+    shutil.copy(hs.demo_style_path("curly_short"), tmp_path / "styles" / "smooth_medium.json")
+    monkeypatch.setenv("HAIR_STUDIO_DATA", str(tmp_path))
+    assert hs.data_dir() == tmp_path
+    assert hs.default_head_path() == tmp_path / "mannequin_head.obj"
+    assert hs.demo_style_path("smooth_medium") == tmp_path / "styles" / "smooth_medium.json"
+    assert hs.Head.load(hs.default_head_path()).triangle_count == 20480
+    with pytest.raises(hs.InvalidInputError, match="curly_short"):
+        hs.demo_style_path("curly_short")  # not in this data folder
+
+
+def test_hair_studio_data_that_is_not_a_folder_is_an_error_naming_it(monkeypatch, tmp_path):
+    monkeypatch.setenv("HAIR_STUDIO_DATA", str(tmp_path / "missing"))
+    with pytest.raises(hs.IOError, match="HAIR_STUDIO_DATA=.*missing.* is not a folder"):
+        hs.data_dir()
+    with pytest.raises(hs.IOError, match="HAIR_STUDIO_DATA"):
+        hs.default_head_path()
