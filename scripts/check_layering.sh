@@ -20,6 +20,9 @@ else
   mapfile -t files < <(find . -path ./build -prune -o -type f \( -name '*.c' -o -name '*.cpp' \
                          -o -name '*.h' \) -print | sed 's|^\./||' | sort)
 fi
+# tests/layering/ holds the compile probes: includes of each layer's headers in the environment
+# that may (or must not) see them, on purpose.
+mapfile -t files < <(printf '%s\n' "${files[@]}" | grep -v '^tests/layering/' || true)
 if [ ${#files[@]} -eq 0 ]; then
   echo "check_layering: no C/C++ sources found under $PWD" >&2
   exit 2
