@@ -91,6 +91,8 @@ endfunction()
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/share/hairstudio)
 file(CREATE_LINK ${CMAKE_SOURCE_DIR}/data ${CMAKE_BINARY_DIR}/share/hairstudio/data SYMBOLIC)
 
+include(GNUInstallDirs)
+
 add_subdirectory(libhair)
 add_subdirectory(hairgen)
 add_subdirectory(tools)
@@ -125,6 +127,12 @@ if(HAIR_BUILD_APP)
   add_subdirectory(widgets)
   add_subdirectory(app)
 endif()
+
+# Installation (`cmake --install build/<preset> --prefix P`): the programs in P/bin, libhair's
+# public headers, static libraries and CMake package (find_package(HairStudio), target
+# HairStudio::hair; libhair/CMakeLists.txt), and the default head and demo styles in
+# P/share/hairstudio/data, where the installed programs find them (hair/base/data_folder.h).
+install(DIRECTORY data/ DESTINATION share/hairstudio/data)
 
 if(HAIR_BUILD_TESTS)
   find_package(GTest REQUIRED)

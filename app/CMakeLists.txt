@@ -52,3 +52,4 @@ target_compile_definitions(hairstudio PRIVATE HAIR_VERSION="${PROJECT_VERSION}")
 vtk_module_autoinit(TARGETS hairstudio MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
                                                  ${HAIR_VTK_CHART_MODULES})
 hair_target_warnings(hairstudio)
+install(TARGETS hairstudio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -4,3 +4,4 @@ target_link_libraries(hairgen PRIVATE libhair libhair_build_info CLI11::CLI11
                                       nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_definitions(hairgen PRIVATE HAIR_VERSION="${PROJECT_VERSION}")
 hair_target_warnings(hairgen)
+install(TARGETS hairgen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

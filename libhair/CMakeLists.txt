@@ -50,6 +50,7 @@ set_target_properties(libhair PROPERTIES OUTPUT_NAME hair)
 # the implementation's own headers (src/<folder>/*.h) are private to libhair's sources.
 target_include_directories(libhair
   PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # CGAL is header-only; libhair_cgal's objects need only CGAL's link libraries (GMP, MPFR, ...),
 # not its compile options.
@@ -85,8 +86,37 @@ add_custom_target(libhair_build_info_update
   VERBATIM)
 add_library(libhair_build_info STATIC ${HAIR_BUILD_INFO_CPP})
 add_dependencies(libhair_build_info libhair_build_info_update)
-target_include_directories(libhair_build_info PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_include_directories(libhair_build_info PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 if(HAIR_BUILD_PYTHON)
   set_target_properties(libhair_build_info PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 hair_target_warnings(libhair_build_info)
+
+# The CMake package of an installation: targets HairStudio::hair (libhair) and
+# HairStudio::build_info, the public headers (include/hair only; src/ stays private) and
+# HairStudioConfig.cmake, which finds what the static library needs at link time
+# (cmake/HairStudioConfig.cmake.in). The same names work inside this build.
+set_target_properties(libhair PROPERTIES EXPORT_NAME hair)
+set_target_properties(libhair_build_info PROPERTIES EXPORT_NAME build_info OUTPUT_NAME hair_build_info)
+add_library(HairStudio::hair ALIAS libhair)
+add_library(HairStudio::build_info ALIAS libhair_build_info)
+# An instrumented libhair (sanitizers, fuzzing) needs the sanitizer runtimes in every program
+# that links it: installed consumers get the link flags with the target.
+if(HAIR_SANITIZE OR HAIR_BUILD_FUZZERS)
+  target_link_options(libhair INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
+endif()
+install(TARGETS libhair libhair_build_info EXPORT HairStudioTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/hair DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(HAIR_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/HairStudio)
+install(EXPORT HairStudioTargets NAMESPACE HairStudio:: DESTINATION ${HAIR_PACKAGE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/HairStudioConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/HairStudioConfig.cmake INSTALL_DESTINATION ${HAIR_PACKAGE_DIR})
+# 0.x: a new minor version may change the API.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/HairStudioConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/HairStudioConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/HairStudioConfigVersion.cmake
+        DESTINATION ${HAIR_PACKAGE_DIR})

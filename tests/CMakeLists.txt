@@ -113,3 +113,16 @@ add_test(NAME format.clang_format COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_form
 add_test(NAME format.check_catches_violation
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_check_format.sh ${CMAKE_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/check_format_scratch)
+
+# The installation: cmake --install into a scratch prefix, a downstream project built and run
+# against find_package(HairStudio), the installed hairgen on the installed data.
+set(HAIR_INSTALL_TEST_LAUNCHER "${CMAKE_CXX_COMPILER_LAUNCHER}")
+add_test(NAME install.downstream COMMAND ${CMAKE_COMMAND}
+  -DBINARY_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install -DGENERATOR=${CMAKE_GENERATOR}
+  -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM} -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+  -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -DLAUNCHER=${HAIR_INSTALL_TEST_LAUNCHER}
+  -DWITH_APP=${HAIR_BUILD_APP}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+math(EXPR HAIR_INSTALL_TEST_TIMEOUT "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
+set_tests_properties(install.downstream PROPERTIES TIMEOUT ${HAIR_INSTALL_TEST_TIMEOUT})
