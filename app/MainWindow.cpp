@@ -5,8 +5,10 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDoubleSpinBox>
+#include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
+#include <QFutureWatcher>
 #include <QInputDialog>
 #include <QLabel>
 #include <QLineEdit>
@@ -17,14 +19,14 @@
 #include <QProgressDialog>
 #include <QSettings>
 #include <QStatusBar>
-#include <QThread>
+#include <QThreadPool>
+#include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
+#include <QtConcurrent/QtConcurrentRun>
 
 #include <algorithm>
 #include <atomic>
-#include <mutex>
-#include <thread>
 
 #include "Autosave.h"
 #include "ComparisonPanel.h"
@@ -48,6 +50,8 @@ constexpr int kMaxRecent = 8;
 class MainWindow::BackgroundTask
 {
 public:
+    explicit BackgroundTask(QProgressDialog* dialog) : dialog_(dialog) {}
+
     //! For hair::GenerationOptions::progress and StyleSession::Progress.
     bool report(double fraction)
     {
@@ -56,18 +60,18 @@ public:
     }
     void setStage(const QString& text)
     {
-        const std::lock_guard<std::mutex> lock(mutex_);
-        stage_ = text;
-        stageChanged_ = true;
+        // A few stages a job: each is a queued call on the dialog's thread (dropped if the
+        // dialog has gone), unlike the fraction, which changes far too often for one event each.
+        QProgressDialog* dialog = dialog_;
+        QMetaObject::invokeMethod(
+            dialog, [dialog, text] { dialog->setLabelText(text); }, Qt::QueuedConnection);
     }
 
 private:
     friend class MainWindow;
+    QProgressDialog* dialog_;
     std::atomic<int> permille_{0};
     std::atomic<bool> cancel_{false};
-    std::mutex mutex_;
-    QString stage_;
-    bool stageChanged_{false};
 };
 
 MainWindow::MainWindow(StyleSession* session, QWidget* parent)
@@ -75,7 +79,7 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
       wispList_(new WispListDock(session, this)), wispParams_(new WispParamsDock(session, this)),
       styleSettings_(new StyleSettingsDock(session, this)),
       statistics_(new StatisticsModel(session, this)),
-      statisticsDock_(new StatisticsDock(statistics_, this))
+      statisticsDock_(new StatisticsDock(statistics_, this)), workers_(new QThreadPool(this))
 {
     setObjectName("MainWindow");
     setCentralWidget(view_);
@@ -843,10 +847,36 @@ MainWindow::runInBackground_(const QString& label, const QString& objectName,
                              const std::function<void(BackgroundTask&)>& work, QString& error,
                              bool cancellable)
 {
-    BackgroundTask task;
-    std::atomic<bool> done{false};
+    QProgressDialog dialog(label, tr("Cancel"), 0, 1000, this);
+    dialog.setObjectName(objectName);
+    if (!cancellable)
+        dialog.setCancelButton(nullptr);
+    dialog.setWindowModality(Qt::WindowModal);
+    dialog.setMinimumDuration(400);
+    BackgroundTask task(&dialog);
+
+    // The work reports its fraction from generating threads thousands of times a second: a
+    // timer on this thread reads the latest one at a steady rate instead of a queued signal for
+    // each report. Its stages, a few a job, arrive as queued calls (BackgroundTask::setStage).
+    // The timer also passes a cancel on, read from wasCanceled(): QProgressDialog::cancel(), a
+    // slot anyone may call, sets it without emitting canceled().
+    QTimer progress;
+    connect(&progress, &QTimer::timeout, &dialog, [&dialog, &task, cancellable] {
+        dialog.setValue(std::min(task.permille_.load(), 999));
+        if (cancellable && dialog.wasCanceled())
+            task.cancel_ = true;
+    });
+    progress.start(30);
+
+    // Our callers return the job's result, so this waits in a local event loop (as a modal
+    // dialog's exec() would, but keeping QProgressDialog's 400 ms before it shows) that the
+    // watcher ends. The pool is the window's own: the statistics' computations in the global
+    // pool must not hold this job back.
     WorkResult result = WorkResult::Done;
-    std::thread worker([&] {
+    QEventLoop loop;
+    QFutureWatcher<void> watcher;
+    connect(&watcher, &QFutureWatcher<void>::finished, &loop, &QEventLoop::quit);
+    watcher.setFuture(QtConcurrent::run(workers_, [&] {
         try
         {
             work(task);
@@ -860,31 +890,15 @@ MainWindow::runInBackground_(const QString& label, const QString& objectName,
             result = WorkResult::Failed;
             error = QString::fromUtf8(e.what());
         }
-        done = true;
-    });
-    QProgressDialog dialog(label, tr("Cancel"), 0, 1000, this);
-    dialog.setObjectName(objectName);
-    if (!cancellable)
-        dialog.setCancelButton(nullptr);
-    dialog.setWindowModality(Qt::WindowModal);
-    dialog.setMinimumDuration(400);
-    while (!done)
-    {
-        dialog.setValue(std::min(task.permille_.load(), 999));
+        catch (...)
         {
-            const std::lock_guard<std::mutex> lock(task.mutex_);
-            if (task.stageChanged_)
-            {
-                dialog.setLabelText(task.stage_);
-                task.stageChanged_ = false;
-            }
+            result = WorkResult::Failed;
+            error = tr("an unexpected error");
         }
-        if (cancellable && dialog.wasCanceled())
-            task.cancel_ = true;
-        QCoreApplication::processEvents(QEventLoop::AllEvents, 30);
-        QThread::msleep(5);
-    }
-    worker.join();
+    }));
+    if (!watcher.isFinished())
+        loop.exec();
+    progress.stop();
     dialog.reset();
     return result;
 }

@@ -12,6 +12,7 @@ class Autosave;
 class HairView;
 class QAction;
 class QMenu;
+class QThreadPool;
 class QDoubleSpinBox;
 class ReferenceAlignDialog;
 class StatisticsDock;
@@ -107,9 +108,9 @@ private:
         Cancelled,
         Failed
     };
-    //! Runs `work` on a worker thread while a window-modal progress dialog (object name
-    //! `objectName`, shown after 400 ms) keeps the window drawing and offers Cancel (unless
-    //! not `cancellable`). A
+    //! Runs `work` on a worker thread (QtConcurrent, workers_) and returns when it has finished,
+    //! while a window-modal progress dialog (object name `objectName`, shown after 400 ms) keeps
+    //! the window drawing and offers Cancel (unless not `cancellable`). A
     //! hair::GenerationCancelled from `work` is a cancel; any other exception a failure, its
     //! message in `error`.
     WorkResult runInBackground_(const QString& label, const QString& objectName,
@@ -151,6 +152,7 @@ private:
     StyleSettingsDock* styleSettings_;
     StatisticsModel* statistics_;
     StatisticsDock* statisticsDock_;
+    QThreadPool* workers_; //!< runInBackground_'s threads
     QMenu* recentMenu_{nullptr};
     Autosave* autosave_{nullptr};
     ReferenceHair* reference_{nullptr};
