@@ -22,7 +22,7 @@ struct Histogram;
 } // namespace hair
 
 //! The Comparison tab of the statistics dock: the style against the reference hair, as
-//! `hairgen compare` computes it (hair::compare_hair, through ReferenceHair::compare): the
+//! `hairgen compare` computes it (hair::compare_hair): the
 //! nearest-strand distance at matched arc lengths both ways (mean, median, 95th percentile,
 //! maximum) and the Hausdorff distance, the length distributions' Kolmogorov-Smirnov statistic
 //! and p-value and 1-Wasserstein distance (absolute and relative lengths), and the roots' scalp

@@ -39,6 +39,7 @@
 #include "WispListDock.h"
 #include "WispParamsDock.h"
 #include "hair/geometry/catmull_rom.h"
+#include "hair/analysis/hair_compare.h"
 #include "hair/base/errors.h"
 #include "hair/io/hair_export.h"
 #include "hair/generation/wisp_generator.h"
@@ -885,6 +886,10 @@ MainWindow::runInBackground_(const QString& label, const QString& objectName,
         {
             result = WorkResult::Cancelled;
         }
+        catch (const hair::ComparisonCancelled&)
+        {
+            result = WorkResult::Cancelled;
+        }
         catch (const std::exception& e)
         {
             result = WorkResult::Failed;
@@ -1012,7 +1017,6 @@ bool MainWindow::compareWithReference()
         statisticsDock_->comparisonPanel()->compareOptions();
     const std::uint64_t budget = session_->memoryBudget();
     std::optional<hair::HairComparison> comparison;
-    bool cancelled = false;
     QString error;
     const WorkResult result = runInBackground_(
         tr("Generating the strands of %1...").arg(session_->displayName()), "compareProgress",
@@ -1023,18 +1027,15 @@ bool MainWindow::compareWithReference()
             options.progress = [&task](double f) { return task.report(0.5 * f); };
             hair::HairStrands strands;
             hair::generate_style(doc, *head, strands, options);
-            double progress = 0.5;
-            comparison = ReferenceHair::compare(strands, *reference, *head, compareOptions,
-                                                [&](const QString& stage) {
-                                                    task.setStage(stage);
-                                                    const bool go = task.report(progress);
-                                                    progress += 0.15;
-                                                    return go;
-                                                });
-            cancelled = !comparison;
+            task.setStage(tr("Comparing %1 strands with %2 reference strands...")
+                              .arg(strands.strand_count())
+                              .arg(reference->strand_count()));
+            hair::CompareOptions compare = compareOptions;
+            compare.progress = [&task](double f) { return task.report(0.5 + 0.5 * f); };
+            comparison = hair::compare_hair(strands, *reference, *head, compare);
         },
         error);
-    if (result == WorkResult::Cancelled || (result == WorkResult::Done && cancelled))
+    if (result == WorkResult::Cancelled)
     {
         statusBar()->showMessage(tr("Comparison cancelled"), 6000);
         return false;

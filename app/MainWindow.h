@@ -53,7 +53,7 @@ public:
     //! before stays). Makes no undo step and leaves the document clean. Returns whether it loaded.
     bool importReferenceHair(const QString& path, const ReferenceHair::Alignment& alignment = {},
                              bool showAlignment = false);
-    //! Generates the whole style and compares it with the reference (ReferenceHair::compare) on a
+    //! Generates the whole style and compares it with the reference (hair::compare_hair) on a
     //! worker thread under a progress dialog that can cancel; the result goes to the Comparison
     //! tab. Returns whether a comparison was made.
     bool compareWithReference();
@@ -111,8 +111,8 @@ private:
     //! Runs `work` on a worker thread (QtConcurrent, workers_) and returns when it has finished,
     //! while a window-modal progress dialog (object name `objectName`, shown after 400 ms) keeps
     //! the window drawing and offers Cancel (unless not `cancellable`). A
-    //! hair::GenerationCancelled from `work` is a cancel; any other exception a failure, its
-    //! message in `error`.
+    //! hair::GenerationCancelled or hair::ComparisonCancelled from `work` is a cancel; any other
+    //! exception a failure, its message in `error`.
     WorkResult runInBackground_(const QString& label, const QString& objectName,
                                 const std::function<void(BackgroundTask&)>& work, QString& error,
                                 bool cancellable = true);

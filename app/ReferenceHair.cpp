@@ -392,36 +392,6 @@ hair::ComparedSource ReferenceHair::styleSource() const
     return src;
 }
 
-std::optional<hair::HairComparison>
-ReferenceHair::compare(const hair::HairStrands& a, const hair::HairStrands& b,
-                       const hair::Head& head, const hair::CompareOptions& options,
-                       const std::function<bool(const QString&)>& proceed)
-{
-    // hair::compare_hair, one figure at a time (its header: the same values).
-    hair::validate_compare_options(options);
-    hair::check_comparable(a, "A");
-    hair::check_comparable(b, "B");
-    hair::HairComparison out;
-    out.options = options;
-    out.units = head.units();
-    out.strands_a = a.strand_count();
-    out.strands_b = b.strand_count();
-    out.points_a = a.point_count();
-    out.points_b = b.point_count();
-    if (!proceed(tr("Finding the nearest strands (%1 and %2 strands)...")
-                     .arg(out.strands_a)
-                     .arg(out.strands_b)))
-        return std::nullopt;
-    out.distances = hair::strand_distances(a, b, options);
-    if (!proceed(tr("Comparing the length distributions...")))
-        return std::nullopt;
-    out.lengths = hair::length_comparison(a, b);
-    if (!proceed(tr("Attributing the roots to scalp triangles...")))
-        return std::nullopt;
-    out.coverage = hair::root_coverage(a, b, head, options);
-    return out;
-}
-
 void ReferenceHair::setComparison(std::shared_ptr<const hair::HairComparison> comparison,
                                   hair::ComparisonSources sources)
 {

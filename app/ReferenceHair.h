@@ -120,16 +120,6 @@ public:
     //! Where the style (set A) came from: its file when saved and unmodified, else no path.
     hair::ComparedSource styleSource() const;
 
-    //! The stages of a comparison of `a` (the style's strands) with `b` (the reference) on
-    //! `head`: the figures of hair::compare_hair, computed figure by figure so that `proceed`
-    //! (called with a stage name between them; false = stop) can report and cancel. Returns
-    //! nothing when cancelled. Touches no shared state: for a worker thread.
-    //! \throw hair::InvalidInputException as hair::compare_hair.
-    static std::optional<hair::HairComparison>
-    compare(const hair::HairStrands& a, const hair::HairStrands& b, const hair::Head& head,
-            const hair::CompareOptions& options,
-            const std::function<bool(const QString&)>& proceed);
-
     //! The last comparison (null: none) and whether the style and the reference are still what
     //! it compared.
     std::shared_ptr<const hair::HairComparison> comparison() const { return comparison_; }

@@ -52,6 +52,41 @@ void check_threads(int threads)
                                     std::to_string(threads));
 }
 
+// CompareOptions::progress, over the part [begin, begin + span] of a call's work that one step
+// of it does. The steps of a call report in order; `last` keeps the fractions from going back by
+// a rounding where one part ends and the next begins.
+class Progress
+{
+public:
+    Progress(const std::function<bool(double)>& report, double& last)
+        : report_(report ? &report : nullptr), last_(&last)
+    {}
+
+    //! This part is `done` (in [0, 1]) finished. \throw ComparisonCancelled when told to stop.
+    void at(double done) const
+    {
+        if (!report_)
+            return;
+        *last_ = std::max(*last_, std::clamp(begin_ + span_ * done, 0.0, 1.0));
+        if (!(*report_)(*last_))
+            throw ComparisonCancelled();
+    }
+    //! The part [from, to] of this part.
+    Progress part(double from, double to) const
+    {
+        Progress p = *this;
+        p.begin_ = begin_ + span_ * from;
+        p.span_ = span_ * (to - from);
+        return p;
+    }
+
+private:
+    const std::function<bool(double)>* report_;
+    double* last_;
+    double begin_{0.0};
+    double span_{1.0};
+};
+
 // ---- nearest strands: nanoflann over the 3K-dimensional sample vectors ----
 
 struct SampleCloud
@@ -341,6 +376,42 @@ DistanceSummary summarize_distances(const std::vector<double>& distances)
     return s;
 }
 
+namespace {
+
+// nearest_strands on sets already checked. The strands are queried in blocks, each in parallel,
+// so that progress can be told (and a cancel heard) between blocks; every strand's answer is its
+// own, whatever the blocks.
+NearestStrands nearest_checked(const ResampledStrands& from, const ResampledStrands& to,
+                               int threads, const Progress& progress)
+{
+    const std::size_t dimension = 3 * static_cast<std::size_t>(from.samples);
+    const SampleCloud cloud{&to, dimension};
+    NearestStrands out;
+    const std::size_t n = from.strand_count();
+    out.nearest.resize(n);
+    out.distance.resize(n);
+    constexpr std::size_t most_blocks = 64, least_block = 256;
+    const std::size_t block = std::max(least_block, (n + most_blocks - 1) / most_blocks);
+    run_in_arena(threads, [&] {
+        const SampleTree tree(static_cast<int>(dimension), cloud,
+                              nanoflann::KDTreeSingleIndexAdaptorParams(4));
+        for (std::size_t first = 0; first < n; first += block)
+        {
+            tbb::parallel_for(first, std::min(n, first + block), [&](std::size_t s) {
+                NearestResult result;
+                tree.findNeighbors(result, from.strand(s), nanoflann::SearchParams());
+                out.nearest[s] = result.index();
+                out.distance[s] = std::sqrt(result.distance_squared() / from.samples);
+            });
+            progress.at(static_cast<double>(std::min(n, first + block)) / static_cast<double>(n));
+        }
+    });
+    out.summary = summarize_distances(out.distance);
+    return out;
+}
+
+} // namespace
+
 NearestStrands nearest_strands(const ResampledStrands& from, const ResampledStrands& to,
                                int threads)
 {
@@ -362,43 +433,36 @@ NearestStrands nearest_strands(const ResampledStrands& from, const ResampledStra
         throw InvalidInputException(std::string("nearest strands: the ") +
                                     (from.strand_count() == 0 ? "first" : "second") +
                                     " set has no strands");
-    const SampleCloud cloud{&to, dimension};
-    NearestStrands out;
-    const std::size_t n = from.strand_count();
-    out.nearest.resize(n);
-    out.distance.resize(n);
-    run_in_arena(threads, [&] {
-        const SampleTree tree(static_cast<int>(dimension), cloud,
-                              nanoflann::KDTreeSingleIndexAdaptorParams(4));
-        tbb::parallel_for(std::size_t{0}, n, [&](std::size_t s) {
-            NearestResult result;
-            tree.findNeighbors(result, from.strand(s), nanoflann::SearchParams());
-            out.nearest[s] = result.index();
-            out.distance[s] = std::sqrt(result.distance_squared() / from.samples);
-        });
-    });
-    out.summary = summarize_distances(out.distance);
-    return out;
+    double last = 0.0;
+    return nearest_checked(from, to, threads, Progress({}, last));
 }
 
 namespace {
 
 StrandDistances distances_checked(const HairStrands& a, const HairStrands& b,
-                                  const CompareOptions& options)
+                                  const CompareOptions& options, const Progress& progress)
 {
+    // Resampling is a few per cent of the work; the two searches share the rest by the number of
+    // strands each queries.
+    constexpr double resampled = 0.06;
+    const double na = static_cast<double>(a.strand_count());
+    const double nb = static_cast<double>(b.strand_count());
+    const double a_done = resampled + (1.0 - resampled) * na / (na + nb);
     StrandDistances out;
     out.samples = options.samples;
     ResampledStrands ra, rb;
-    run_in_arena(options.threads, [&] {
-        ra = resample_checked(a, options.samples);
-        rb = resample_checked(b, options.samples);
-    });
-    out.a_to_b = nearest_strands(ra, rb, options.threads);
-    out.b_to_a = nearest_strands(rb, ra, options.threads);
+    progress.at(0.0);
+    run_in_arena(options.threads, [&] { ra = resample_checked(a, options.samples); });
+    progress.at(resampled / 2);
+    run_in_arena(options.threads, [&] { rb = resample_checked(b, options.samples); });
+    progress.at(resampled);
+    out.a_to_b = nearest_checked(ra, rb, options.threads, progress.part(resampled, a_done));
+    out.b_to_a = nearest_checked(rb, ra, options.threads, progress.part(a_done, 1.0));
     std::vector<double> both = out.a_to_b.distance;
     both.insert(both.end(), out.b_to_a.distance.begin(), out.b_to_a.distance.end());
     out.symmetric = summarize_distances(both);
     out.hausdorff = std::max(out.a_to_b.summary.max, out.b_to_a.summary.max);
+    progress.at(1.0);
     return out;
 }
 
@@ -410,7 +474,8 @@ StrandDistances strand_distances(const HairStrands& a, const HairStrands& b,
     validate_compare_options(options);
     check_comparable(a, "A");
     check_comparable(b, "B");
-    return distances_checked(a, b, options);
+    double last = 0.0;
+    return distances_checked(a, b, options, Progress(options.progress, last));
 }
 
 DistributionDistance distribution_distance(std::vector<double> a, std::vector<double> b)
@@ -492,15 +557,15 @@ LengthComparison lengths_checked(const HairStrands& a, const HairStrands& b)
 }
 
 RootCoverage coverage_checked(const HairStrands& a, const HairStrands& b, const Head& head,
-                              const CompareOptions& options)
+                              const CompareOptions& options, const Progress& progress)
 {
     StatisticsOptions so;
     so.off_scalp_tolerance_cm = options.off_scalp_tolerance_cm;
     RootDensityMap ma, mb;
-    run_in_arena(options.threads, [&] {
-        ma = root_density_map(a, head, all_strands(a), so);
-        mb = root_density_map(b, head, all_strands(b), so);
-    });
+    progress.at(0.0);
+    run_in_arena(options.threads, [&] { ma = root_density_map(a, head, all_strands(a), so); });
+    progress.at(0.5);
+    run_in_arena(options.threads, [&] { mb = root_density_map(b, head, all_strands(b), so); });
 
     RootCoverage out;
     out.roots_a = ma.roots;
@@ -555,6 +620,7 @@ RootCoverage coverage_checked(const HairStrands& a, const HairStrands& b, const 
     }
     if (out.covered_either_cm2 > 0.0)
         out.jaccard = out.covered_both_cm2 / out.covered_either_cm2;
+    progress.at(1.0);
     return out;
 }
 
@@ -573,7 +639,8 @@ RootCoverage root_coverage(const HairStrands& a, const HairStrands& b, const Hea
     validate_compare_options(options);
     check_comparable(a, "A");
     check_comparable(b, "B");
-    return coverage_checked(a, b, head, options);
+    double last = 0.0;
+    return coverage_checked(a, b, head, options, Progress(options.progress, last));
 }
 
 HairComparison compare_hair(const HairStrands& a, const HairStrands& b, const Head& head,
@@ -582,16 +649,23 @@ HairComparison compare_hair(const HairStrands& a, const HairStrands& b, const He
     validate_compare_options(options);
     check_comparable(a, "A");
     check_comparable(b, "B");
+    // The nearest strands are most of the work; the lengths are a sort of each set, the
+    // coverage a scalp query for each root.
+    constexpr double distances_done = 0.85, lengths_done = 0.9;
+    double last = 0.0;
+    const Progress progress(options.progress, last);
     HairComparison out;
     out.options = options;
+    out.options.progress = nullptr; // the caller's, which may not outlive this call
     out.units = head.units();
     out.strands_a = a.strand_count();
     out.strands_b = b.strand_count();
     out.points_a = a.point_count();
     out.points_b = b.point_count();
-    out.distances = distances_checked(a, b, options);
+    out.distances = distances_checked(a, b, options, progress.part(0.0, distances_done));
     out.lengths = lengths_checked(a, b);
-    out.coverage = coverage_checked(a, b, head, options);
+    progress.at(lengths_done);
+    out.coverage = coverage_checked(a, b, head, options, progress.part(lengths_done, 1.0));
     return out;
 }
 

@@ -502,6 +502,76 @@ TEST(HairCompare, BundleEqualsTheSingleFiguresAndIsTheSameForAnyThreadCount)
     EXPECT_EQ(c1.coverage.jaccard, 1.0);
 }
 
+TEST(HairCompare, ProgressRisesToOneCancelStopsWithATypedErrorAndTheFiguresDoNotDependOnIt)
+{
+    const Head head = make_sphere_head();
+    // Enough strands for several blocks of nearest-strand queries in each direction.
+    const HairStrands a = generated(head, 23, 200.0), b = generated(head, 99, 150.0);
+    ASSERT_GT(b.strand_count(), 2u * 256u);
+    CompareOptions plain;
+    plain.samples = 8;
+    const HairComparison without = compare_hair(a, b, head, plain);
+
+    std::vector<double> reported;
+    CompareOptions watched = plain;
+    watched.progress = [&](double f) {
+        reported.push_back(f);
+        return true;
+    };
+    const HairComparison with = compare_hair(a, b, head, watched);
+    const ComparisonSources sources;
+    EXPECT_EQ(comparison_json(with, sources), comparison_json(without, sources));
+    EXPECT_EQ(comparison_csv(with), comparison_csv(without));
+    EXPECT_FALSE(with.options.progress); // not kept past the call
+    const auto rises_to_one = [](const std::vector<double>& fractions) {
+        ASSERT_GE(fractions.size(), 6u);
+        EXPECT_EQ(fractions.front(), 0.0);
+        EXPECT_EQ(fractions.back(), 1.0);
+        EXPECT_TRUE(std::is_sorted(fractions.begin(), fractions.end()));
+    };
+    rises_to_one(reported);
+    // The searches report block by block, not only between the figures.
+    const auto inside = std::count_if(reported.begin(), reported.end(),
+                                      [](double f) { return f > 0.06 && f < 0.85; });
+    EXPECT_GE(inside, 4);
+
+    // A cancel at the start, in the nearest-strand searches, in the coverage: a typed error, and
+    // no call after the one that said stop.
+    for (const double stop_at : {0.0, 0.5, 0.9})
+    {
+        int calls_after = 0;
+        bool stopped = false;
+        CompareOptions cancelling = plain;
+        cancelling.progress = [&](double f) {
+            if (stopped)
+                ++calls_after;
+            stopped = stopped || f >= stop_at;
+            return !stopped;
+        };
+        EXPECT_THROW(compare_hair(a, b, head, cancelling), ComparisonCancelled) << stop_at;
+        EXPECT_TRUE(stopped);
+        EXPECT_EQ(calls_after, 0);
+    }
+    CompareOptions refuse = plain;
+    refuse.progress = [](double) { return false; };
+    EXPECT_THROW(compare_hair(a, b, head, refuse), HairError);
+
+    // The single figures that take options report their own work from 0 to 1 as well.
+    reported.clear();
+    const StrandDistances d = strand_distances(a, b, watched);
+    rises_to_one(reported);
+    EXPECT_EQ(d.a_to_b.nearest, without.distances.a_to_b.nearest);
+    EXPECT_EQ(d.b_to_a.distance, without.distances.b_to_a.distance);
+    reported.clear();
+    const RootCoverage r = root_coverage(a, b, head, watched);
+    EXPECT_EQ(reported.front(), 0.0);
+    EXPECT_EQ(reported.back(), 1.0);
+    EXPECT_TRUE(std::is_sorted(reported.begin(), reported.end()));
+    EXPECT_EQ(r.jaccard, without.coverage.jaccard);
+    EXPECT_THROW(strand_distances(a, b, refuse), ComparisonCancelled);
+    EXPECT_THROW(root_coverage(a, b, head, refuse), ComparisonCancelled);
+}
+
 TEST(HairCompare, ComparisonFilesHoldEveryFigureAsJsonAndTidyCsv)
 {
     const Head head = make_sphere_head();

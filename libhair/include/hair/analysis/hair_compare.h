@@ -11,9 +11,11 @@
 // Nothing here prints; every result is the same, bit for bit, for any thread count.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "hair/analysis/hair_statistics.h"
+#include "hair/base/errors.h"
 #include "hair/generation/hair_strands.h"
 #include "hair/head/head.h"
 #include "hair/base/units.h"
@@ -23,6 +25,13 @@ namespace hair {
 //! Fewest and most arc-length samples per strand (CompareOptions::samples).
 constexpr int min_compare_samples = 2;
 constexpr int max_compare_samples = 1024;
+
+//! Thrown when CompareOptions::progress asks to stop.
+class ComparisonCancelled : public HairError
+{
+public:
+    ComparisonCancelled() : HairError("comparison cancelled") {}
+};
 
 //! Options of a comparison.
 struct CompareOptions
@@ -36,6 +45,12 @@ struct CompareOptions
     double off_scalp_tolerance_cm{0.01};
     //! Worker threads (0 = all); the results never depend on it. >= 0.
     int threads{0};
+    //! Called by strand_distances, root_coverage and compare_hair on the calling thread, between
+    //! steps of their work (each block of strands whose nearest strands are found, each figure),
+    //! with the fraction of the call's work done in [0, 1]: 0 first, never decreasing, 1 last.
+    //! Returning false cancels: the call then throws ComparisonCancelled. The results never
+    //! depend on it, and HairComparison::options does not keep it.
+    std::function<bool(double)> progress{};
 };
 
 //! \throw InvalidInputException naming the option out of range.
@@ -135,6 +150,7 @@ struct StrandDistances
 
 //! Resamples A and B with options.samples and finds the nearest strands both ways.
 //! \throw InvalidInputException as validate_compare_options and check_comparable ("A", "B").
+//! \throw ComparisonCancelled when options.progress returns false.
 StrandDistances strand_distances(const HairStrands& a, const HairStrands& b,
                                  const CompareOptions& options = {});
 
@@ -222,14 +238,15 @@ struct RootCoverage
 };
 
 //! \throw InvalidInputException as validate_compare_options and check_comparable ("A", "B").
+//! \throw ComparisonCancelled when options.progress returns false.
 RootCoverage root_coverage(const HairStrands& a, const HairStrands& b, const Head& head,
                            const CompareOptions& options = {});
 
 //! Every figure of a comparison.
 struct HairComparison
 {
-    CompareOptions options;
-    LengthUnit units; //!< the head's: the unit of every length above
+    CompareOptions options; //!< those compared with, without their progress callback
+    LengthUnit units;       //!< the head's: the unit of every length above
     std::uint64_t strands_a{0};
     std::uint64_t strands_b{0};
     std::uint64_t points_a{0};
@@ -240,8 +257,9 @@ struct HairComparison
 };
 
 //! Every figure of A against B on `head`: the same values as strand_distances, length_comparison
-//! and root_coverage.
+//! and root_coverage, with or without options.progress.
 //! \throw InvalidInputException as validate_compare_options and check_comparable ("A", "B").
+//! \throw ComparisonCancelled when options.progress returns false.
 HairComparison compare_hair(const HairStrands& a, const HairStrands& b, const Head& head,
                             const CompareOptions& options = {});
 
