@@ -9,6 +9,8 @@ add_library(hairstudio_core STATIC
   DistributionParamsForm.h
   DocumentEditCommand.cpp
   DocumentEditCommand.h
+  HairScene.cpp
+  HairScene.h
   HairView.cpp
   HairView.h
   MainWindow.cpp

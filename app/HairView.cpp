@@ -14,7 +14,6 @@
 #include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellPicker.h>
-#include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkHandleWidget.h>
@@ -22,18 +21,11 @@
 #include <vtkPointHandleRepresentation3D.h>
 #include <vtkPointPicker.h>
 #include <vtkPolyData.h>
-#include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
 #include <vtkRenderWindowInteractor.h>
 #include <vtkRenderer.h>
-#include <vtkScalarBarActor.h>
-#include <vtkTextProperty.h>
 
 #include "StyleSession.h"
-#include "hair/geometry/catmull_rom.h"
-#include "hair/base/errors.h"
-#include "hair/analysis/hair_statistics.h"
-#include "hair/generation/wisp_generator.h"
 #include "vtkHairAxisPointPlacer.h"
 #include "vtkHairConversions.h"
 #include "vtkHairScalpPicker.h"
@@ -56,44 +48,6 @@ QString axisName(hair::StylingAxis axis)
         return HairView::tr("cross-product");
     }
     return {};
-}
-
-vtkSmartPointer<vtkActor> make_actor(vtkPolyData* data)
-{
-    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-    mapper->SetInputData(data);
-    auto actor = vtkSmartPointer<vtkActor>::New();
-    actor->SetMapper(mapper);
-    return actor;
-}
-
-// The sampled key strand of a wisp, as its members are sampled (the polyline the user sees).
-std::vector<glm::dvec3> key_polyline(const hair::Wisp& w)
-{
-    try
-    {
-        const hair::CatmullRomSpline spline = hair::key_strand_spline(w);
-        return hair::sample_curve(spline, std::max(w.params.samples_per_segment, 4)).positions;
-    }
-    catch (const hair::HairError&)
-    {
-        std::vector<glm::dvec3> p;
-        for (const auto& c : w.control_points)
-            p.push_back(c.position);
-        return p;
-    }
-}
-
-// The smallest of 1, 2, 2.5, 5 times a power of ten at or above `v` (v > 0): a legend's top.
-double niceCeiling(double v)
-{
-    if (!(v > 0.0) || !std::isfinite(v))
-        return 1.0;
-    const double decade = std::pow(10.0, std::floor(std::log10(v)));
-    for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
-        if (m * decade >= v * (1.0 - 1e-12))
-            return m * decade;
-    return 10.0 * decade;
 }
 
 } // namespace
@@ -142,30 +96,14 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     handle_->EnabledOff();
 
     selectedPointData_ = vtkSmartPointer<vtkPolyData>::New();
-    selectedPointActor_ = make_actor(selectedPointData_);
+    selectedPointActor_ = HairScene::makeActor(selectedPointData_);
     selectedPointActor_->GetProperty()->SetColor(1.0, 0.85, 0.1);
     selectedPointActor_->GetProperty()->SetPointSize(12);
     selectedPointActor_->PickableOff();
     renderer_->AddActor(selectedPointActor_);
 
-    densityColours_ = hairvtk::MakeDensityColourMap(1.0);
-    densityLegend_ = vtkSmartPointer<vtkScalarBarActor>::New();
-    densityLegend_->SetLookupTable(densityColours_);
-    densityLegend_->SetTitle("strands/cm\xC2\xB2");
-    densityLegend_->SetNumberOfLabels(5);
-    densityLegend_->SetLabelFormat("%.0f");
-    densityLegend_->SetPosition(0.90, 0.08);
-    densityLegend_->SetWidth(0.08);
-    densityLegend_->SetHeight(0.55);
-    densityLegend_->SetBarRatio(0.35);
-    densityLegend_->UnconstrainedFontSizeOn();
-    densityLegend_->GetTitleTextProperty()->SetFontSize(14);
-    densityLegend_->GetTitleTextProperty()->ItalicOff();
-    densityLegend_->GetLabelTextProperty()->SetFontSize(12);
-    densityLegend_->GetLabelTextProperty()->ItalicOff();
-    densityLegend_->SetVisibility(false);
-    densityLegend_->PickableOff();
-    renderer_->AddActor2D(densityLegend_);
+    // After the view's own actors, as before the split: the drawing order stays.
+    scene_ = std::make_unique<HairScene>(session_, renderer_);
 
     // The mouse: below the handle widget (priority 0.5), above the camera style (0).
     auto observe = [&](unsigned long event, void (*fn)(vtkObject*, unsigned long, void*, void*),
@@ -188,19 +126,6 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     observe(vtkCommand::MouseWheelForwardEvent, &HairView::onCameraInteraction_, interactor, 0.0f);
     observe(vtkCommand::MouseWheelBackwardEvent, &HairView::onCameraInteraction_, interactor, 0.0f);
 
-    referenceData_ = vtkSmartPointer<vtkPolyData>::New();
-    referenceCoarseData_ = vtkSmartPointer<vtkPolyData>::New();
-    referenceActor_ = make_actor(referenceData_);
-    referenceCoarseActor_ = make_actor(referenceCoarseData_);
-    for (vtkActor* a : {referenceActor_.Get(), referenceCoarseActor_.Get()})
-    {
-        a->PickableOff();
-        a->GetMapper()->ScalarVisibilityOff(); // its own colour, not the file's wisp colours
-        a->GetProperty()->SetLighting(false);
-        a->GetProperty()->SetColor(referenceColour[0], referenceColour[1], referenceColour[2]);
-        a->SetVisibility(false);
-        renderer_->AddActor(a);
-    }
     wheelTimer_ = new QTimer(this);
     wheelTimer_->setSingleShot(true);
     wheelTimer_->setInterval(250);
@@ -216,7 +141,7 @@ HairView::HairView(StyleSession* session, QWidget* parent)
         render();
     });
     connect(session_, &StyleSession::strandsChanged, this, [this](std::uint32_t id) {
-        updateHair_(id);
+        scene_->updateHair(id);
         render();
     });
     connect(session_, &StyleSession::wispRemoved, this, [this](std::uint32_t id) {
@@ -237,34 +162,12 @@ HairView::~HairView()
 
 void HairView::rebuildAll_()
 {
-    for (auto& [id, k] : keys_)
-    {
-        renderer_->RemoveActor(k.linesActor);
-        renderer_->RemoveActor(k.pointsActor);
-    }
-    keys_.clear();
-    for (auto& [id, h] : hair_)
-        renderer_->RemoveActor(h.actor);
-    hair_.clear();
-    if (headActor_)
-        renderer_->RemoveActor(headActor_);
     selection_.clear();
     selectedWisp_.reset();
     selectedPoint_.reset();
-    densityMap_.reset(); // of the previous document's head
-
-    headData_ = hairvtk::MakeHeadPolyData(session_->head());
-    headActor_ = make_actor(headData_);
-    headActor_->GetProperty()->SetInterpolationToPhong();
-    renderer_->AddActor(headActor_);
+    scene_->rebuild();
     scalpPicker_->SetHead(&session_->head());
-    scalpPicker_->SetHeadActor(headActor_);
-    for (const hair::Wisp& w : session_->document().wisps)
-    {
-        updateKey_(w.id);
-        updateHair_(w.id);
-    }
-    rebuildHeadColours_();
+    scalpPicker_->SetHeadActor(scene_->headActor());
     updateAxesAndHandle_();
     placeDefaultCamera_();
     emit selectionChanged();
@@ -273,35 +176,9 @@ void HairView::rebuildAll_()
     render();
 }
 
-void HairView::rebuildHeadColours_()
-{
-    const bool density = densityMapOn_ && densityMap_;
-    densityLegend_->SetVisibility(density);
-    if (density)
-    {
-        hairvtk::SetHeadDensityColours(headData_, session_->head(), *densityMap_, densityColours_,
-                                       selection_);
-        return;
-    }
-    std::vector<hairvtk::TriangleTint> tints;
-    if (showScalp_)
-        for (const hair::Wisp& w : session_->document().wisps)
-            if (session_->isWispVisible(w.id))
-            {
-                std::array<float, 3> c = w.colour;
-                if (selectedWisp_ && *selectedWisp_ == w.id)
-                    c = {std::min(1.0f, c[0] * 1.6f + 0.15f), std::min(1.0f, c[1] * 1.6f + 0.15f),
-                         std::min(1.0f, c[2] * 1.6f + 0.15f)};
-                tints.push_back({&w.triangles, c});
-            }
-    hairvtk::SetHeadColours(headData_, session_->head(), tints, selection_);
-}
-
 void HairView::updateWisp_(std::uint32_t id)
 {
-    updateKey_(id);
-    updateHair_(id);
-    rebuildHeadColours_();
+    scene_->updateWisp(id);
     if (selectedWisp_ && *selectedWisp_ == id)
     {
         const hair::Wisp* w = session_->wisp(id);
@@ -311,108 +188,11 @@ void HairView::updateWisp_(std::uint32_t id)
     }
 }
 
-void HairView::updateKey_(std::uint32_t id)
-{
-    const hair::Wisp* w = session_->wisp(id);
-    if (!w)
-        return;
-    auto it = keys_.find(id);
-    if (it == keys_.end())
-    {
-        KeyActor k;
-        k.lines = vtkSmartPointer<vtkPolyData>::New();
-        k.points = vtkSmartPointer<vtkPolyData>::New();
-        k.linesActor = make_actor(k.lines);
-        k.linesActor->GetProperty()->SetLineWidth(2.0);
-        k.pointsActor = make_actor(k.points);
-        // Squares, as the paper draws control points.
-        k.pointsActor->GetProperty()->SetPointSize(7);
-        k.pointsActor->GetProperty()->SetRenderPointsAsSpheres(false);
-        renderer_->AddActor(k.linesActor);
-        renderer_->AddActor(k.pointsActor);
-        keyPicker_->AddPickList(k.pointsActor);
-        keyLinePicker_->AddPickList(k.linesActor);
-        it = keys_.emplace(id, k).first;
-    }
-    KeyActor& k = it->second;
-    k.lines->ShallowCopy(hairvtk::MakePolyline(key_polyline(*w)));
-    std::vector<glm::dvec3> cps;
-    for (const auto& c : w->control_points)
-        cps.push_back(c.position);
-    k.points->ShallowCopy(hairvtk::MakeVertices(cps));
-    const bool selected = selectedWisp_ && *selectedWisp_ == id;
-    k.linesActor->GetProperty()->SetColor(selected ? 1.0 : 0.3, selected ? 0.3 : 0.5,
-                                          selected ? 0.3 : 1.0);
-    k.pointsActor->GetProperty()->SetColor(0.2, 0.35, 1.0);
-    const bool visible = showKeys_ && session_->isWispVisible(id);
-    k.linesActor->SetVisibility(visible);
-    k.pointsActor->SetVisibility(visible);
-}
-
-void HairView::updateHair_(std::uint32_t id)
-{
-    if (!session_->wisp(id))
-        return;
-    auto it = hair_.find(id);
-    if (it == hair_.end())
-    {
-        HairActor h;
-        h.data = vtkSmartPointer<vtkPolyData>::New();
-        h.actor = make_actor(h.data);
-        h.actor->PickableOff();
-        h.actor->GetProperty()->SetLighting(false);
-        renderer_->AddActor(h.actor);
-        it = hair_.emplace(id, h).first;
-    }
-    const hair::HairStrands& all = session_->strands(id);
-    if (displayFraction_ >= 1.0)
-        hairvtk::MakeStrandsPolyData(all, it->second.data);
-    else
-    {
-        // The prefix of every wisp range: copies only the strands that are drawn.
-        hair::HairStrands shown;
-        shown.strand_offsets.push_back(0);
-        for (const auto& range : all.wisps)
-        {
-            const auto keep = static_cast<std::uint32_t>(
-                std::ceil(static_cast<double>(range.strand_count) * displayFraction_));
-            auto copy = range;
-            copy.first_strand = static_cast<std::uint32_t>(shown.lengths.size());
-            copy.strand_count = keep;
-            shown.wisps.push_back(copy);
-            for (std::uint32_t k = 0; k < keep; ++k)
-            {
-                const std::size_t s = range.first_strand + k;
-                const float* p = all.strand_points(s);
-                shown.points.insert(shown.points.end(), p, p + 3 * all.strand_size(s));
-                shown.strand_offsets.push_back(static_cast<std::uint32_t>(shown.points.size() / 3));
-                shown.lengths.push_back(all.lengths[s]);
-            }
-        }
-        hairvtk::MakeStrandsPolyData(shown, it->second.data);
-    }
-    it->second.data->Modified();
-    it->second.actor->SetVisibility(showHair_ && session_->isWispVisible(id));
-}
-
 void HairView::removeWisp_(std::uint32_t id)
 {
-    if (auto it = keys_.find(id); it != keys_.end())
-    {
-        renderer_->RemoveActor(it->second.linesActor);
-        renderer_->RemoveActor(it->second.pointsActor);
-        keyPicker_->DeletePickList(it->second.pointsActor);
-        keyLinePicker_->DeletePickList(it->second.linesActor);
-        keys_.erase(it);
-    }
-    if (auto it = hair_.find(id); it != hair_.end())
-    {
-        renderer_->RemoveActor(it->second.actor);
-        hair_.erase(it);
-    }
+    scene_->removeWisp(id);
     if (selectedWisp_ && *selectedWisp_ == id)
         selectWisp(std::nullopt);
-    rebuildHeadColours_();
 }
 
 void HairView::updateAxesAndHandle_()
@@ -474,7 +254,7 @@ void HairView::setSelectedTriangles(std::vector<std::uint32_t> triangles)
         if (session_->head().is_scalp(t) && seen.insert(t).second)
             unique.push_back(t);
     selection_ = std::move(unique);
-    rebuildHeadColours_();
+    scene_->setSelectedTriangles(selection_);
     emit selectionChanged();
     emitHint_();
     render();
@@ -486,14 +266,9 @@ void HairView::selectWisp(std::optional<std::uint32_t> id)
         id.reset();
     if (id == selectedWisp_)
         return;
-    const auto previous = selectedWisp_;
     selectedWisp_ = id;
     selectedPoint_.reset();
-    if (previous)
-        updateKey_(*previous);
-    if (id)
-        updateKey_(*id);
-    rebuildHeadColours_();
+    scene_->setHighlightedWisp(id);
     updateAxesAndHandle_();
     emit wispSelected(id);
     emit controlPointSelected(selectedPoint_);
@@ -525,165 +300,86 @@ void HairView::setBrushRadius(double radius)
 
 void HairView::setScalpVisible(bool on)
 {
-    showScalp_ = on;
-    rebuildHeadColours_();
+    scene_->setScalpVisible(on);
     render();
 }
 
 void HairView::setDensityMapVisible(bool on)
 {
-    densityMapOn_ = on;
-    rebuildHeadColours_();
+    scene_->setDensityMapVisible(on);
     render();
 }
 
 void HairView::setRootDensityMap(std::shared_ptr<const hair::RootDensityMap> map)
 {
-    densityMap_ = std::move(map);
-    if (densityMap_)
-    {
-        double top = 0.0;
-        for (const hair::TriangleRoots& t : densityMap_->triangles)
-            top = std::max(top, t.density);
-        densityColours_->DeepCopy(hairvtk::MakeDensityColourMap(niceCeiling(top)));
-    }
-    rebuildHeadColours_();
+    scene_->setRootDensityMap(std::move(map));
     render();
 }
 
 vtkScalarsToColors* HairView::densityColourMap() const
 {
-    return densityColours_;
+    return scene_->densityColourMap();
 }
 
 vtkScalarBarActor* HairView::densityLegend() const
 {
-    return densityLegend_;
+    return scene_->densityLegend();
 }
 
 vtkPolyData* HairView::headData() const
 {
-    return headData_;
+    return scene_->headData();
 }
 
 void HairView::setKeyStrandsVisible(bool on)
 {
-    showKeys_ = on;
-    for (auto& [id, k] : keys_)
-    {
-        const bool v = on && session_->isWispVisible(id);
-        k.linesActor->SetVisibility(v);
-        k.pointsActor->SetVisibility(v);
-    }
+    scene_->setKeyStrandsVisible(on);
     render();
 }
 
 void HairView::setHairVisible(bool on)
 {
-    showHair_ = on;
-    for (auto& [id, h] : hair_)
-        h.actor->SetVisibility(on && session_->isWispVisible(id));
+    scene_->setHairVisible(on);
     render();
 }
 
 void HairView::setDisplayFraction(double fraction)
 {
-    displayFraction_ = std::clamp(fraction, 1e-3, 1.0);
-    for (const hair::Wisp& w : session_->document().wisps)
-        updateHair_(w.id);
-    updateReference_();
+    scene_->setDisplayFraction(fraction);
     render();
 }
 
-namespace {
-
-// Every `stride`-th strand of `all` (strands 0, stride, 2 stride, ...), one wisp range.
-hair::HairStrands everyNth(const hair::HairStrands& all, std::size_t stride)
-{
-    hair::HairStrands shown;
-    shown.strand_offsets.push_back(0);
-    for (std::size_t s = 0; s < all.strand_count(); s += stride)
-    {
-        const float* p = all.strand_points(s);
-        shown.points.insert(shown.points.end(), p, p + 3 * all.strand_size(s));
-        shown.strand_offsets.push_back(static_cast<std::uint32_t>(shown.points.size() / 3));
-        shown.lengths.push_back(all.lengths[s]);
-    }
-    hair::HairStrands::WispRange range;
-    range.strand_count = static_cast<std::uint32_t>(shown.lengths.size());
-    shown.wisps.push_back(range);
-    return shown;
-}
-
-} // namespace
-
 void HairView::setReferenceStrands(std::shared_ptr<const hair::HairStrands> strands)
 {
-    reference_ = std::move(strands);
-    updateReference_();
+    scene_->setReferenceStrands(std::move(strands));
     render();
 }
 
 vtkPolyData* HairView::referenceData() const
 {
-    return referenceData_;
+    return scene_->referenceData();
 }
 
 vtkPolyData* HairView::referenceInteractiveData() const
 {
-    return referenceCoarseData_;
+    return scene_->referenceInteractiveData();
 }
 
 vtkActor* HairView::referenceActor() const
 {
-    return referenceActor_;
+    return scene_->referenceActor();
 }
 
 void HairView::setReferenceVisible(bool on)
 {
-    showReference_ = on;
-    updateReference_();
+    scene_->setReferenceVisible(on);
     render();
-}
-
-void HairView::updateReference_()
-{
-    const bool have = reference_ && reference_->strand_count() > 0;
-    if (have)
-    {
-        const hair::HairStrands& all = *reference_;
-        const auto stride =
-            static_cast<std::size_t>(std::max(1.0, std::round(1.0 / displayFraction_)));
-        if (stride == 1)
-            hairvtk::MakeStrandsPolyData(all, referenceData_);
-        else
-            hairvtk::MakeStrandsPolyData(everyNth(all, stride), referenceData_);
-        const auto drawn = static_cast<std::size_t>(referenceData_->GetNumberOfPoints());
-        const std::size_t coarse =
-            stride * std::max<std::size_t>(1, (drawn + referenceInteractivePoints - 1) /
-                                                  referenceInteractivePoints);
-        hairvtk::MakeStrandsPolyData(everyNth(all, coarse), referenceCoarseData_);
-    }
-    else
-    {
-        referenceData_->Initialize();
-        referenceCoarseData_->Initialize();
-    }
-    referenceData_->Modified();
-    referenceCoarseData_->Modified();
-    referenceActor_->SetVisibility(have && showReference_ && !interacting_);
-    referenceCoarseActor_->SetVisibility(have && showReference_ && interacting_);
 }
 
 void HairView::setInteracting(bool on)
 {
-    if (on == interacting_)
-        return;
-    interacting_ = on;
-    const bool have = reference_ && reference_->strand_count() > 0;
-    referenceActor_->SetVisibility(have && showReference_ && !interacting_);
-    referenceCoarseActor_->SetVisibility(have && showReference_ && interacting_);
-    if (!on)
+    // At rest again: draw the reference in full now, not at the next event.
+    if (scene_->setInteracting(on) && !on)
         render();
 }
 
@@ -712,7 +408,7 @@ void HairView::placeCamera_(CameraView view)
 {
     vtkCamera* cam = renderer_->GetActiveCamera();
     double b[6];
-    headActor_->GetBounds(b);
+    scene_->headActor()->GetBounds(b);
     const double c[3] = {0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
     cam->SetFocalPoint(c);
     switch (view)
@@ -836,16 +532,37 @@ void HairView::armWispPick()
                  "triangles); Esc cancels"));
 }
 
-std::optional<std::uint32_t> HairView::wispAt(int x, int y)
+std::optional<std::pair<std::uint32_t, std::size_t>> HairView::pickControlPoint_(int x, int y)
 {
+    // The scene's key strands of now: wisps come and go between picks.
+    keyPicker_->InitializePickList();
+    for (const auto& [id, k] : scene_->keys())
+        keyPicker_->AddPickList(k.pointsActor);
     if (keyPicker_->Pick(x, y, 0.0, renderer_) && keyPicker_->GetPointId() >= 0)
-        for (const auto& [id, k] : keys_)
+        for (const auto& [id, k] : scene_->keys())
             if (keyPicker_->GetActor() == k.pointsActor.GetPointer())
-                return id;
+                return std::make_pair(id, static_cast<std::size_t>(keyPicker_->GetPointId()));
+    return std::nullopt;
+}
+
+std::optional<std::uint32_t> HairView::pickKeyLine_(int x, int y)
+{
+    keyLinePicker_->InitializePickList();
+    for (const auto& [id, k] : scene_->keys())
+        keyLinePicker_->AddPickList(k.linesActor);
     if (keyLinePicker_->Pick(x, y, 0.0, renderer_) && keyLinePicker_->GetCellId() >= 0)
-        for (const auto& [id, k] : keys_)
+        for (const auto& [id, k] : scene_->keys())
             if (keyLinePicker_->GetActor() == k.linesActor.GetPointer())
                 return id;
+    return std::nullopt;
+}
+
+std::optional<std::uint32_t> HairView::wispAt(int x, int y)
+{
+    if (const auto point = pickControlPoint_(x, y))
+        return point->first;
+    if (const auto line = pickKeyLine_(x, y))
+        return line;
     if (const auto hit = scalpPicker_->Pick(x, y))
         for (const hair::Wisp& w : session_->document().wisps)
             if (std::find(w.triangles.begin(), w.triangles.end(), hit->triangle) !=
@@ -929,14 +646,12 @@ bool HairView::handleLeftPress_(int x, int y, bool shift, bool ctrl, bool alt)
             }
             return true;
         }
-    if (keyPicker_->Pick(x, y, 0.0, renderer_) && keyPicker_->GetPointId() >= 0)
-        for (const auto& [id, k] : keys_)
-            if (keyPicker_->GetActor() == k.pointsActor.GetPointer())
-            {
-                selectWisp(id);
-                selectControlPoint(static_cast<std::size_t>(keyPicker_->GetPointId()));
-                return true;
-            }
+    if (const auto point = pickControlPoint_(x, y))
+    {
+        selectWisp(point->first);
+        selectControlPoint(point->second);
+        return true;
+    }
     if (const auto id = wispAt(x, y))
     {
         selectWisp(*id);

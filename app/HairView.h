@@ -5,12 +5,14 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include <QWidget>
 
 #include <vtkSmartPointer.h>
 
+#include "HairScene.h"
 #include "hair/style/styling_frame.h"
 
 namespace hair {
@@ -34,7 +36,6 @@ class vtkPolyData;
 class vtkRenderer;
 class vtkPointPicker;
 class vtkCellPicker;
-class vtkColorTransferFunction;
 class vtkScalarBarActor;
 class vtkScalarsToColors;
 
@@ -47,6 +48,9 @@ class vtkScalarsToColors;
 //! makes it active, a drag of the red arrow turns it about the other arrow that points most
 //! nearly at the viewer (Shift: in 15 degree steps), and the handle drags the point along the
 //! active arrow.
+//!
+//! What is drawn (the actors and their data) is the view's HairScene; the view itself is the
+//! interaction: tools, picking, the handle and arrows, the camera and the mouse and keys.
 class HairView : public QWidget
 {
     Q_OBJECT
@@ -95,18 +99,18 @@ public:
     void setScalpVisible(bool on);
     void setKeyStrandsVisible(bool on);
     void setHairVisible(bool on);
-    bool isHairVisible() const { return showHair_; }
+    bool isHairVisible() const { return scene_->isHairVisible(); }
 
     //! Colour the scalp by root density (View > Colour Scalp by Root Density): each triangle of
     //! the map set by setRootDensityMap in the colour of its strands per cm^2
     //! (hairvtk::MakeDensityColourMap over [0, a round number at or above the map's largest
     //! density]), with a colour legend; wisp tints and the scalp brown give way to it.
     void setDensityMapVisible(bool on);
-    bool isDensityMapVisible() const { return densityMapOn_; }
+    bool isDensityMapVisible() const { return scene_->isDensityMapVisible(); }
     //! The root density map to show (hair::style_root_density_map of the strands drawn, from the
     //! statistics); null clears it. A new document clears it too.
     void setRootDensityMap(std::shared_ptr<const hair::RootDensityMap> map);
-    const hair::RootDensityMap* rootDensityMap() const { return densityMap_.get(); }
+    const hair::RootDensityMap* rootDensityMap() const { return scene_->rootDensityMap(); }
     //! The colour map and legend of the density map (tests read colours through them).
     vtkScalarsToColors* densityColourMap() const;
     vtkScalarBarActor* densityLegend() const;
@@ -122,22 +126,22 @@ public:
     //! similar size), and all again when it stops.
     void setReferenceStrands(std::shared_ptr<const hair::HairStrands> strands);
     void setReferenceVisible(bool on);
-    bool isReferenceVisible() const { return showReference_; }
+    bool isReferenceVisible() const { return scene_->isReferenceVisible(); }
     //! The reference's polylines as drawn at rest, and while the camera moves (tests count them).
     vtkPolyData* referenceData() const;
     vtkPolyData* referenceInteractiveData() const;
     vtkActor* referenceActor() const;
     //! Whether the camera is being moved now (the interactive level of detail is drawn).
-    bool isInteracting() const { return interacting_; }
+    bool isInteracting() const { return scene_->isInteracting(); }
     //! Switches to (or from) the interactive level of detail, as a camera drag does.
     void setInteracting(bool on);
-    static constexpr double referenceColour[3] = {0.20, 0.90, 0.95};
-    static constexpr std::size_t referenceInteractivePoints = 100000;
+    static constexpr auto& referenceColour = HairScene::referenceColour;
+    static constexpr std::size_t referenceInteractivePoints = HairScene::referenceInteractivePoints;
 
     //! Draw only the first `fraction` of each wisp's strands (the preview level of detail: a
     //! generated preview is exactly such a prefix, so nothing is regenerated). 1 = all.
     void setDisplayFraction(double fraction);
-    double displayFraction() const { return displayFraction_; }
+    double displayFraction() const { return scene_->displayFraction(); }
 
     // Camera.
     void setCameraView(CameraView view);
@@ -169,16 +173,16 @@ signals:
 
 private:
     void rebuildAll_();
-    void rebuildHeadColours_();
     void updateWisp_(std::uint32_t id);
-    void updateHair_(std::uint32_t id);
     void removeWisp_(std::uint32_t id);
-    void updateKey_(std::uint32_t id);
     void updateAxesAndHandle_();
     void emitHint_();
     void placeCamera_(CameraView view);
     void placeDefaultCamera_();
-    void updateReference_();
+    //! The wisp and control point whose square is under a display position, if any.
+    std::optional<std::pair<std::uint32_t, std::size_t>> pickControlPoint_(int x, int y);
+    //! The wisp whose key strand line is under a display position, if any.
+    std::optional<std::uint32_t> pickKeyLine_(int x, int y);
     static void onCameraInteraction_(vtkObject*, unsigned long event, void* self, void*);
 
     static void onLeftPress_(vtkObject*, unsigned long, void* self, void*);
@@ -193,22 +197,9 @@ private:
     QVTKOpenGLNativeWidget* vtkWidget_;
     vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
     vtkSmartPointer<vtkRenderer> renderer_;
-    vtkSmartPointer<vtkPolyData> headData_;
-    vtkSmartPointer<vtkActor> headActor_;
-    struct KeyActor
-    {
-        vtkSmartPointer<vtkPolyData> lines, points;
-        vtkSmartPointer<vtkActor> linesActor, pointsActor;
-    };
-    std::map<std::uint32_t, KeyActor> keys_;
+    std::unique_ptr<HairScene> scene_;
     vtkSmartPointer<vtkPolyData> selectedPointData_;
     vtkSmartPointer<vtkActor> selectedPointActor_;
-    struct HairActor
-    {
-        vtkSmartPointer<vtkPolyData> data;
-        vtkSmartPointer<vtkActor> actor;
-    };
-    std::map<std::uint32_t, HairActor> hair_;
     vtkSmartPointer<vtkHairScalpPicker> scalpPicker_;
     vtkSmartPointer<vtkPointPicker> keyPicker_;
     vtkSmartPointer<vtkCellPicker> keyLinePicker_;
@@ -217,10 +208,6 @@ private:
     vtkSmartPointer<vtkPointHandleRepresentation3D> handleRep_;
     vtkSmartPointer<vtkHandleWidget> handle_;
     std::vector<vtkSmartPointer<vtkCallbackCommand>> callbacks_;
-    bool densityMapOn_{false};
-    std::shared_ptr<const hair::RootDensityMap> densityMap_;
-    vtkSmartPointer<vtkColorTransferFunction> densityColours_;
-    vtkSmartPointer<vtkScalarBarActor> densityLegend_;
 
     Tool tool_{Tool::EditKeyStrand};
     std::vector<std::uint32_t> selection_;
@@ -228,7 +215,6 @@ private:
     std::optional<std::size_t> selectedPoint_;
     hair::StylingAxis activeAxis_{hair::StylingAxis::Normal};
     double brushRadius_{1.0};
-    double displayFraction_{1.0};
     bool painting_{false};
     bool pickArmed_{false};
     bool painterRemoves_{false};
@@ -239,11 +225,5 @@ private:
     hair::StylingAxis turnAxis_{hair::StylingAxis::Tangent};
     double turnFrom_[2]{0.0, 0.0};
     double turnApplied_{0.0};
-    bool showScalp_{true}, showKeys_{true}, showHair_{true};
-    std::shared_ptr<const hair::HairStrands> reference_;
-    vtkSmartPointer<vtkPolyData> referenceData_, referenceCoarseData_;
-    vtkSmartPointer<vtkActor> referenceActor_, referenceCoarseActor_;
-    bool showReference_{true};
-    bool interacting_{false};
     QTimer* wheelTimer_{nullptr};
 };
