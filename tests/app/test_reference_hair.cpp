@@ -26,6 +26,7 @@
 #include <QProgressDialog>
 #include <QSettings>
 #include <QStandardPaths>
+#include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QTimer>
@@ -584,6 +585,36 @@ private slots:
               "dragging (%lld points)",
               full, dragging, static_cast<long long>(coarse));
         QVERIFY(!view()->isInteracting());
+
+        // Compared with it (seconds of nearest strands and root attribution), cancelled once the
+        // dialog names the comparison stage: the cancel reaches hair::compare_hair through its
+        // progress callback, and the last comparison stays. Not drawn meanwhile, so that the
+        // window's repaints under the dialog stay cheap.
+        view()->setReferenceVisible(false);
+        const auto before = reference()->comparison();
+        QString stage;
+        QTimer canceller;
+        connect(&canceller, &QTimer::timeout, this, [&] {
+            auto* dialog = window_->findChild<QProgressDialog*>("compareProgress");
+            if (dialog && stage.isEmpty() && dialog->labelText().startsWith("Comparing"))
+            {
+                stage = dialog->labelText();
+                dialog->cancel();
+            }
+        });
+        canceller.start(5);
+        QElapsedTimer clock;
+        clock.start();
+        const bool compared = window_->compareWithReference();
+        canceller.stop();
+        qInfo("comparison with the 100,000-strand reference cancelled after %lld ms",
+              static_cast<long long>(clock.elapsed()));
+        QVERIFY2(stage.contains("with 100000 reference strands"), qPrintable(stage));
+        QVERIFY(!compared);
+        QVERIFY(reference()->comparison() == before);
+        QVERIFY2(window_->statusBar()->currentMessage().contains("Comparison cancelled"),
+                 qPrintable(window_->statusBar()->currentMessage()));
+        view()->setReferenceVisible(true);
         window_->action("actionRemoveReference")->trigger();
     }
 
