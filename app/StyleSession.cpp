@@ -15,6 +15,7 @@
 
 #include "DocumentEditCommand.h"
 #include "hair/base/errors.h"
+#include "hair/style/open_style.h"
 #include "hair/style/style_editing.h"
 #include "hair/generation/wisp_generator.h"
 
@@ -73,13 +74,6 @@ QString paramsEditName(const hair::DistributionParams& a, const hair::Distributi
     field(a.parameterization != b.parameterization, "Change Parameterisation");
     field(a.root_sampling != b.root_sampling, "Change Root Sampling");
     return changed == 1 ? name : QStringLiteral("Change Wisp Parameters");
-}
-
-bool sameFile(const fs::path& a, const fs::path& b)
-{
-    std::error_code ec;
-    const bool same = fs::equivalent(a, b, ec);
-    return !ec && same;
 }
 
 } // namespace
@@ -251,66 +245,35 @@ StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QSt
                                                   std::uint64_t memoryBudget)
 {
     const std::string stylePath = toStd(path);
-    hair::StyleDocument doc = hair::load_style(stylePath);
-
-    fs::path headFile = toStd(headPath);
-    const bool relocated = !headFile.empty();
-    if (headFile.empty() && !doc.head.path.empty())
-    {
-        headFile = doc.head.path;
-        if (headFile.is_relative())
-            headFile = fs::path(stylePath).parent_path() / headFile;
-        std::error_code ec;
-        if (!fs::exists(headFile, ec))
-            throw HeadNotFound(stylePath + ": its head " + headFile.lexically_normal().string() +
-                                   " was not found (moved, renamed or deleted?)",
-                               QString::fromStdString(headFile.lexically_normal().string()));
-    }
-    if (headFile.empty())
-        headFile = HAIR_DATA_DIR "/mannequin_head.obj";
-
-    std::shared_ptr<hair::Head> head;
+    // libhair's rule (hair/style/open_style.h), as hairgen and the Python module follow it. A
+    // head the user located is taken as it is: the prompt has asked where the head is, not
+    // whether to use it.
+    hair::StyleHeadOptions options;
+    options.head_path = toStd(headPath);
+    options.default_head_path = HAIR_DATA_DIR "/mannequin_head.obj";
+    options.accept_changed_head = acceptChangedHead || !headPath.isEmpty();
+    std::optional<hair::StyleOnHead> opened;
     try
     {
-        head = std::make_shared<hair::Head>(hair::Head::load(headFile.string(), doc.units));
+        opened = hair::open_style(stylePath, options);
     }
-    catch (const hair::HairError& e)
+    catch (const hair::HeadNotFoundException& e)
     {
-        throw hair::DocumentException(stylePath + " on head " + headFile.string() + ": " +
-                                      e.what());
+        throw HeadNotFound(e);
     }
-
-    bool headChanged = false;
-    if (!doc.head.sha256.empty() && !head->content_hash().empty() &&
-        doc.head.sha256 != head->content_hash())
+    catch (const hair::HeadChangedException& e)
     {
-        if (!relocated && !acceptChangedHead)
-            throw HeadChanged(stylePath + ": its head " + headFile.string() +
-                                  " has changed since the style was made (its SHA-256 is " +
-                                  head->content_hash() + ", the style recorded " + doc.head.sha256 +
-                                  ")",
-                              QString::fromStdString(headFile.string()));
-        headChanged = true;
+        throw HeadChanged(e);
     }
-    if (relocated || headChanged)
-    {
-        // The document now refers to the head in use; the wisps stay as they are.
-        std::error_code ec;
-        const fs::path absolute = fs::absolute(headFile, ec);
-        const std::string newPath = (ec ? headFile : absolute).lexically_normal().string();
-        headChanged =
-            headChanged || newPath != doc.head.path || doc.head.sha256 != head->content_hash();
-        doc.head.path = newPath;
-        doc.head.sha256 = head->content_hash();
-    }
+    hair::StyleDocument doc = std::move(opened->doc);
+    auto head = std::make_shared<hair::Head>(std::move(opened->head));
+    const bool headChanged = opened->head_reference_changed;
+    const std::string headFile = head->source_path();
 
     std::map<std::uint32_t, hair::HairStrands> strands;
     double ms = 0.0;
     try
     {
-        hair::validate_against_head(doc, *head);
-        if (!doc.scalp.empty() && doc.scalp != head->scalp_triangles())
-            head->set_scalp(doc.scalp);
         // The wisps are generated one by one below, each within the budget: the whole style must
         // fit it too.
         hair::GenerationOptions whole;
@@ -329,8 +292,7 @@ StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QSt
     catch (const hair::HairError& e)
     {
         // These messages name the field, not the files: say which style and head they concern.
-        throw hair::DocumentException(stylePath + " on head " + headFile.string() + ": " +
-                                      e.what());
+        throw hair::DocumentException(stylePath + " on head " + headFile + ": " + e.what());
     }
     LoadedStyle loaded{std::move(head), std::move(doc), std::move(strands), path, ms};
     loaded.headChanged = headChanged;
@@ -359,19 +321,8 @@ void StyleSession::saveStyle(const QString& path)
 {
     const fs::path file = toStd(path);
     hair::StyleDocument doc = doc_;
-    if (head_ && !head_->source_path().empty())
-    {
-        fs::path recorded = doc.head.path;
-        if (recorded.is_relative())
-            recorded = file.parent_path() / recorded;
-        if (doc.head.path.empty() || !sameFile(recorded, head_->source_path()))
-        {
-            std::error_code ec;
-            const fs::path absolute = fs::absolute(head_->source_path(), ec);
-            doc.head.path =
-                (ec ? fs::path(head_->source_path()) : absolute).lexically_normal().string();
-        }
-    }
+    if (head_)
+        doc.head.path = hair::head_path_to_save(file, doc.head.path, head_->source_path());
     hair::save_style(doc, file.string());
     doc_.head.path = doc.head.path;
     undo_.setClean();

@@ -72,21 +72,22 @@ public:
         bool headChanged{false};
     };
 
-    //! The head a style names is not where it says (moved, renamed, deleted).
-    class HeadNotFound : public hair::IOException
+    //! The head a style names is not where it says (moved, renamed, deleted): libhair's, with the
+    //! path for the window's prompt.
+    class HeadNotFound : public hair::HeadNotFoundException
     {
     public:
-        HeadNotFound(const std::string& message, QString path)
-            : hair::IOException(message), headPath(std::move(path))
+        explicit HeadNotFound(const hair::HeadNotFoundException& e)
+            : hair::HeadNotFoundException(e), headPath(QString::fromStdString(e.head_path()))
         {}
         QString headPath; //!< where the style says it is (resolved against the style file)
     };
     //! The head file is there but its content is not the one the style was made on.
-    class HeadChanged : public hair::DocumentException
+    class HeadChanged : public hair::HeadChangedException
     {
     public:
-        HeadChanged(const std::string& message, QString path)
-            : hair::DocumentException(message), headPath(std::move(path))
+        explicit HeadChanged(const hair::HeadChangedException& e)
+            : hair::HeadChangedException(e), headPath(QString::fromStdString(e.head_path()))
         {}
         QString headPath;
     };
@@ -104,8 +105,9 @@ public:
     //! A new, empty style on `head`. \throw hair::InvalidInputException for a null head.
     void newStyle(std::shared_ptr<hair::Head> head);
     //! Opens a style; its head is `headPath` if given, else the head the style names (relative
-    //! paths are relative to the style file), else the default head. The style's scalp list
-    //! replaces the head's, and the style must fit the head (hair::validate_against_head).
+    //! paths are relative to the style file), else the default head: hair::open_style, whose
+    //! rule hairgen and the Python module share. The style's scalp list replaces the head's, and
+    //! the style must fit the head (hair::validate_against_head).
     void openStyle(const QString& path, const QString& headPath = {});
     //! The work of openStyle without touching any session: reads the style and its head, checks
     //! that they fit, and generates every wisp at `fraction` (the wisps in parallel), reporting
@@ -114,7 +116,8 @@ public:
     //! style and head files.
     //! A `headPath` given instead of the style's own head, or `acceptChangedHead`, rewrites the
     //! document's head reference (path, hash) to the head used, keeping the wisps (they must
-    //! still fit it), and sets LoadedStyle::headChanged.
+    //! still fit it), and sets LoadedStyle::headChanged. A `headPath` is taken whatever its hash
+    //! (the user located it).
     //! \throw HeadNotFound when the style's own head file does not exist (no `headPath`);
     //! HeadChanged when its hash differs from the recorded one and not `acceptChangedHead`.
     //! The whole style, and each wisp, must fit `memoryBudget` bytes (hair::check_memory_budget;
@@ -130,7 +133,8 @@ public:
     void adoptRecovered(LoadedStyle loaded, const QString& originalPath);
     //! Saves to `path` (and makes it the current file); clears the dirty state. When the
     //! document's head path would not lead from `path` to the head in use, it is rewritten as
-    //! that head's absolute path (outside the undo history, like the file path).
+    //! that head's absolute path (hair::head_path_to_save; outside the undo history, like the
+    //! file path).
     void saveStyle(const QString& path);
     //! Loads a head file and starts a new style on it.
     void importHead(const QString& path, const hair::LengthUnit& units);

@@ -10,6 +10,7 @@
 #include "hair/base/build_info.h"
 #include "hair/io/hair_export.h"
 #include "hair/base/units.h"
+#include "hair/style/open_style.h"
 #include "hair/generation/wisp_generator.h"
 
 namespace fs = std::filesystem;
@@ -60,21 +61,26 @@ void add_memory_budget_option(CLI::App& cmd, std::uint64_t& bytes)
         ->type_name("SIZE");
 }
 
+hair::StyleHeadOptions style_head_options(const HeadOptions& opt)
+{
+    hair::StyleHeadOptions options;
+    options.head_path = opt.path;
+    options.default_head_path = default_head_path().string();
+    if (!opt.units.empty())
+        options.units = hair::make_length_unit(opt.units, opt.scale);
+    if (!opt.scalp.empty())
+        options.scalp_path = opt.scalp;
+    return options;
+}
+
 hair::Head load_head_for(const HeadOptions& opt, const hair::StyleDocument* doc,
                          const fs::path& style_path)
 {
-    fs::path path = opt.path;
-    if (path.empty() && doc && !doc->head.path.empty())
-    {
-        path = doc->head.path;
-        if (path.is_relative())
-            path = style_path.parent_path() / path;
-    }
-    if (path.empty())
-        path = default_head_path();
-    const hair::LengthUnit units = !opt.units.empty() ? hair::make_length_unit(opt.units, opt.scale)
-                                   : doc              ? doc->units
-                                                      : hair::LengthUnit{"cm", 1.0};
+    if (doc)
+        return hair::load_style_head(style_path, *doc, style_head_options(opt));
+    const fs::path path = opt.path.empty() ? default_head_path() : fs::path(opt.path);
+    const hair::LengthUnit units = opt.units.empty() ? hair::LengthUnit{"cm", 1.0}
+                                                     : hair::make_length_unit(opt.units, opt.scale);
     std::optional<std::string> scalp;
     if (!opt.scalp.empty())
         scalp = opt.scalp;
@@ -84,32 +90,9 @@ hair::Head load_head_for(const HeadOptions& opt, const hair::StyleDocument* doc,
 StyleOnHead load_style_on_head(const HeadOptions& head_options, const std::string& style)
 {
     const fs::path style_path = style.empty() ? default_style_path() : fs::path(style);
-    hair::StyleDocument doc = hair::load_style(style_path.string());
-    // A head that cannot be loaded names itself; say which style led to it.
-    hair::Head head = [&] {
-        try
-        {
-            return load_head_for(head_options, &doc, style_path);
-        }
-        catch (const hair::MeshException& e)
-        {
-            throw hair::MeshException(style_path.string() + ": head: " + e.what());
-        }
-        catch (const hair::IOException& e)
-        {
-            throw hair::IOException(style_path.string() + ": head: " + e.what());
-        }
-    }();
-    // The document's scalp is the designer's (edited) one; --scalp replaces it.
-    if (!head_options.scalp.empty())
-        doc.scalp = head.scalp_triangles();
-    const std::string context = style_path.string() + " on " + head.source_path();
-    with_context(context, [&] {
-        hair::validate_against_head(doc, head);
-        if (!doc.scalp.empty() && doc.scalp != head.scalp_triangles())
-            head.set_scalp(doc.scalp);
-    });
-    return StyleOnHead{style_path, std::move(doc), std::move(head), context};
+    hair::StyleOnHead opened = hair::open_style(style_path, style_head_options(head_options));
+    const std::string context = style_path.string() + " on " + opened.head.source_path();
+    return StyleOnHead{style_path, std::move(opened.doc), std::move(opened.head), context};
 }
 
 std::string lower_extension(const fs::path& p)

@@ -37,13 +37,15 @@ struct HeadOptions
 
 void add_head_options(CLI::App& cmd, HeadOptions& h, const char* head_help);
 
-//! The head a style is generated on: --head, else the style's own head path (relative to the
-//! style file), else the built-in default head. `doc` may be null (no style).
+//! The head a style is generated on, as hair::load_style_head finds it (--head, else the style's
+//! own head path relative to the style file, else the built-in default head), in --units, else the
+//! style's. `doc` may be null (no style): --head, else the built-in head, in --units, else cm.
 hair::Head load_head_for(const HeadOptions& opt, const hair::StyleDocument* doc,
                          const std::filesystem::path& style_path);
 
-//! A style loaded and validated on its head, the head's scalp set to the document's (--scalp
-//! replaces the document's), as generation needs it.
+//! A style opened on its head by hair::open_style (--head, --units, --scalp as its
+//! StyleHeadOptions): validated, the head's scalp set to the document's (--scalp replaces the
+//! document's), as generation needs it.
 struct StyleOnHead
 {
     std::filesystem::path style_path;

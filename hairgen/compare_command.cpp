@@ -8,6 +8,7 @@
 #include "hair/analysis/hair_compare.h"
 #include "hair/io/hair_import.h"
 #include "hair/io/hair_transform.h"
+#include "hair/style/open_style.h"
 #include "hair/generation/wisp_generator.h"
 
 namespace fs = std::filesystem;
@@ -56,11 +57,7 @@ StyleOnHead style_on_head(const HeadOptions& head_options, const std::string& st
     StyleOnHead s{style, hair::load_style(style), head, style + " on " + head.source_path()};
     if (!head_options.scalp.empty())
         s.doc.scalp = s.head.scalp_triangles();
-    with_context(s.context, [&] {
-        hair::validate_against_head(s.doc, s.head);
-        if (!s.doc.scalp.empty() && s.doc.scalp != s.head.scalp_triangles())
-            s.head.set_scalp(s.doc.scalp);
-    });
+    with_context(s.context, [&] { hair::fit_head_to_style(s.doc, s.head); });
     return s;
 }
 

@@ -125,10 +125,9 @@ int run_generate(const GenerateOptions& opt)
 
 int run_validate(const HeadOptions& head_opt, const std::string& style)
 {
-    const hair::StyleDocument doc = hair::load_style(style);
-    const hair::Head head = load_head_for(head_opt, &doc, style);
-    with_context(style + " on " + head.source_path(),
-                 [&] { hair::validate_against_head(doc, head); });
+    const StyleOnHead loaded = load_style_on_head(head_opt, style);
+    const hair::StyleDocument& doc = loaded.doc;
+    const hair::Head& head = loaded.head;
     std::size_t triangles = 0;
     for (const hair::Wisp& w : doc.wisps)
         triangles += w.triangles.size();

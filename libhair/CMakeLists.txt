@@ -39,6 +39,7 @@ add_library(libhair
   src/io/hair_import.cpp
   src/io/hair_transform.cpp
   src/io/usda_import.cpp
+  src/style/open_style.cpp
   src/style/style_document.cpp
   src/style/style_editing.cpp
   src/style/styling_frame.cpp

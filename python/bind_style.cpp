@@ -17,6 +17,7 @@
 
 #include "hair/base/errors.h"
 #include "hair/head/head.h"
+#include "hair/style/open_style.h"
 #include "hair/style/style_editing.h"
 
 namespace hairpy {
@@ -301,20 +302,18 @@ WispRef wisp_by_id(const std::shared_ptr<Style>& style, std::uint32_t id)
     return WispRef{style, id};
 }
 
-// The head the style names (relative to the style file), in the style's units; as hairgen.
+// The head the style names, found and loaded as hairgen and the application find it
+// (hair::load_style_head: relative to the style file, in the style's units); not yet fitted to the
+// style (generation does that, on a copy).
 std::shared_ptr<hair::Head> load_style_head(const Style& style,
                                             const std::optional<fs::path>& scalp)
 {
-    fs::path path = style.doc.head.path;
-    if (path.empty())
-        path = data_dir() / "mannequin_head.obj";
-    else if (path.is_relative() && !style.source_path.empty())
-        path = fs::path(style.source_path).parent_path() / path;
-    std::optional<std::string> scalp_file;
+    hair::StyleHeadOptions options;
+    options.default_head_path = (data_dir() / "mannequin_head.obj").string();
     if (scalp)
-        scalp_file = scalp->string();
+        options.scalp_path = scalp->string();
     return std::make_shared<hair::Head>(
-        hair::Head::load(path.string(), style.doc.units, scalp_file));
+        hair::load_style_head(style.source_path, style.doc, options));
 }
 
 } // namespace
@@ -582,7 +581,9 @@ void bind_style(py::module_& m)
             },
             py::arg("scalp") = py::none(),
             "Loads the head the style names (a relative path is relative to the style file; "
-            "none: the built-in head) in the style's units, as hairgen does.")
+            "none: the built-in head) in the style's units, as hairgen and Hair Studio find "
+            "it.\n\nRaises IOError naming the style and the path tried when that file is not "
+            "there; errors of the head file with the style and head in front.")
         .def(
             "copy", [](const Style& s) { return std::make_shared<Style>(s); },
             "An independent copy (edits of one do not reach the other).")

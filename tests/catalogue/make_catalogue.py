@@ -558,7 +558,7 @@ def catalogue():
     entry("style/frame_rotation_not_unit.json", "style", "DocumentException",
           "must be a unit quaternion", "a frame rotation of length 2",
           js(with_path(base, ["wisps", 0, "control_points", 0, "frame_rotation"], [2, 0, 0, 0])))
-    entry("style/head_missing.json", "style", "IOException", "no_such_head.obj: file not found",
+    entry("style/head_missing.json", "style", "HeadNotFoundException", "no_such_head.obj was not found",
           "the head file the style names does not exist",
           js(with_path(base, ["head", "path"], "no_such_head.obj")))
     # The whole sphere's scalp at the densest allowed density with the finest sampling: about

@@ -23,6 +23,7 @@
 #include "hair/io/hair_import.h"
 #include "hair/head/head.h"
 #include "hair/head/mesh_io.h"
+#include "hair/style/open_style.h"
 #include "hair/style/style_document.h"
 #include "hair/generation/wisp_generator.h"
 #include "mesh_fixtures.h"
@@ -50,6 +51,10 @@ std::vector<CatalogueEntry> entries()
 // The most derived libhair type of `e`, by the names the manifest uses.
 std::string type_name(const HairError& e)
 {
+    if (dynamic_cast<const HeadNotFoundException*>(&e))
+        return "HeadNotFoundException";
+    if (dynamic_cast<const HeadChangedException*>(&e))
+        return "HeadChangedException";
     if (dynamic_cast<const MeshException*>(&e))
         return "MeshException";
     if (dynamic_cast<const FormatException*>(&e))
@@ -110,25 +115,18 @@ auto with_context(const std::string& context, F&& f)
     }
 }
 
-// As hairgen and the application load a style: the file, the head it names (relative to the
-// style file) in the style's units, the check that they fit, generation with the default options.
-// Messages after parsing name the field and wisp, and the head's name the head file; like
-// hairgen (with_context) and the app, the style and head files are put in front.
+// As hairgen and the application load a style: open_style (the file, the head it names relative
+// to the style file, in the style's units, the check that they fit, the files in front of its
+// messages), then generation with the default options, the style and head files put in front of
+// its messages as hairgen (with_context) and the app do.
 Figures load_style_entry(const std::string& path)
 {
-    const StyleDocument doc = load_style(path);
-    fs::path head_path = doc.head.path;
-    if (head_path.is_relative())
-        head_path = fs::path(path).parent_path() / head_path;
-    const std::string context = path + " on head " + head_path.string() + ": ";
+    StyleOnHead opened = open_style(path);
+    const std::string context = path + " on head " + opened.head.source_path() + ": ";
     return with_context(context, [&] {
-        Head head = Head::load(head_path.string(), doc.units);
-        validate_against_head(doc, head);
-        if (!doc.scalp.empty() && doc.scalp != head.scalp_triangles())
-            head.set_scalp(doc.scalp);
         HairStrands strands;
-        generate_style(doc, head, strands);
-        return Figures{{"wisps", double(doc.wisps.size())},
+        generate_style(opened.doc, opened.head, strands);
+        return Figures{{"wisps", double(opened.doc.wisps.size())},
                        {"strands", double(strands.strand_count())}};
     });
 }

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace hair {
 
@@ -48,6 +49,35 @@ class DocumentException : public IOException
 {
 public:
     using IOException::IOException;
+};
+
+//! The head file a style names is not there (moved, renamed or deleted). The message names the
+//! style file and the path tried; head_path() is that path, for a front end that asks the user
+//! where the head went.
+class HeadNotFoundException : public IOException
+{
+public:
+    HeadNotFoundException(const std::string& message, std::string head_path)
+        : IOException(message), head_path_(std::move(head_path))
+    {}
+    const std::string& head_path() const { return head_path_; }
+
+private:
+    std::string head_path_;
+};
+
+//! The head file a style names is there, but its SHA-256 is not the one the style recorded: it
+//! changed since the style was made. head_path() is the file.
+class HeadChangedException : public DocumentException
+{
+public:
+    HeadChangedException(const std::string& message, std::string head_path)
+        : DocumentException(message), head_path_(std::move(head_path))
+    {}
+    const std::string& head_path() const { return head_path_; }
+
+private:
+    std::string head_path_;
 };
 
 } // namespace hair
