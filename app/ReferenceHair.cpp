@@ -1,9 +1,7 @@
 #include "ReferenceHair.h"
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
-#include <cmath>
 #include <exception>
 #include <utility>
 
@@ -12,9 +10,9 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "StyleSession.h"
-#include "hair/base/atomic_file.h"
 #include "hair/base/build_info.h"
 #include "hair/analysis/comparison_export.h"
+#include "hair/analysis/statistics_export.h"
 #include "hair/experiments/provenance.h"
 #include "hair/base/errors.h"
 #include "hair/head/head.h"
@@ -26,70 +24,7 @@ std::string localPath(const QString& path)
     return QFile::encodeName(path).toStdString();
 }
 
-// Shortest text that reads back as the same double; empty for NaN (as statistics_csv).
-std::string csvNumber(double v)
-{
-    if (std::isnan(v))
-        return {};
-    char buffer[64];
-    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-    return std::string(buffer, r.ptr);
-}
-
-void row(std::string& out, const char* figure, const std::string& index, double value)
-{
-    out += "reference,,";
-    out += figure;
-    out += ',';
-    out += index;
-    out += ',';
-    out += csvNumber(value);
-    out += '\n';
-}
-
-void row(std::string& out, const char* figure, double value)
-{
-    row(out, figure, std::string(), value);
-}
-
 } // namespace
-
-std::string reference_statistics_csv(const ReferenceStatistics& s)
-{
-    std::string out = "scope,wisp_id,figure,index,value\n";
-    row(out, "strand_count", static_cast<double>(s.strand_count));
-    row(out, "point_count", static_cast<double>(s.point_count));
-    row(out, "cm_per_unit", s.units.cm_per_unit);
-    row(out, "length_count", static_cast<double>(s.length.count));
-    row(out, "length_mean", s.length.mean);
-    row(out, "length_sd", s.length.sd);
-    row(out, "length_min", s.length.min);
-    row(out, "length_max", s.length.max);
-    const hair::Histogram& h = s.length_histogram;
-    for (int i = 0; i < h.bins(); ++i)
-    {
-        const std::string index = std::to_string(i);
-        row(out, "length_bin_lower", index, h.bin_lower(i));
-        row(out, "length_bin_upper", index, h.bin_upper(i));
-        row(out, "length_bin_count", index,
-            static_cast<double>(h.counts[static_cast<std::size_t>(i)]));
-    }
-    row(out, "length_below", static_cast<double>(h.below));
-    row(out, "length_above", static_cast<double>(h.above));
-    const hair::RootDensityMap& m = s.root_density;
-    row(out, "scalp_area_cm2", m.domain_area_cm2);
-    row(out, "roots", static_cast<double>(m.roots));
-    row(out, "off_scalp_roots", static_cast<double>(m.off_scalp_strands.size()));
-    row(out, "max_root_distance", m.max_root_distance);
-    for (const hair::TriangleRoots& t : m.triangles)
-    {
-        const std::string index = std::to_string(t.triangle);
-        row(out, "triangle_roots", index, static_cast<double>(t.roots));
-        row(out, "triangle_area_cm2", index, t.area_cm2);
-        row(out, "triangle_density", index, t.density);
-    }
-    return out;
-}
 
 ReferenceHair::ReferenceHair(StyleSession* session, QObject* parent)
     : QObject(parent), session_(session)
@@ -220,29 +155,6 @@ void ReferenceHair::realign_()
     emit changed();
 }
 
-ReferenceStatistics ReferenceHair::computeStatistics(const hair::HairStrands& s,
-                                                     const hair::Head& head,
-                                                     const hair::StatisticsOptions& options)
-{
-    ReferenceStatistics stats;
-    stats.strand_count = s.strand_count();
-    stats.point_count = s.point_count();
-    stats.units = head.units();
-    const hair::StrandSpan all = hair::all_strands(s);
-    stats.length = hair::length_statistics(s, all);
-    double lower = stats.length.min, upper = stats.length.max;
-    if (!(upper > lower))
-    {
-        // One length: a range of 1 % of it (1 unit for length 0) centred on it.
-        const double half = std::max(std::abs(lower) * 0.005, 0.5);
-        lower -= half;
-        upper += half;
-    }
-    stats.length_histogram = hair::length_histogram(s, all, lower, upper, options.bins);
-    stats.root_density = hair::root_density_map(s, head, all, options);
-    return stats;
-}
-
 ReferenceHair::StatsResult
 ReferenceHair::runStatistics_(std::shared_ptr<const hair::HairStrands> strands,
                               std::shared_ptr<const hair::Head> head,
@@ -253,8 +165,8 @@ ReferenceHair::runStatistics_(std::shared_ptr<const hair::HairStrands> strands,
     const auto t0 = std::chrono::steady_clock::now();
     try
     {
-        result.stats = std::make_shared<const ReferenceStatistics>(
-            computeStatistics(*strands, *head, options));
+        result.stats = std::make_shared<const hair::ReferenceStatistics>(
+            hair::reference_statistics(*strands, *head, options));
     }
     catch (const std::exception& e)
     {
@@ -302,7 +214,7 @@ void ReferenceHair::requestStatistics(const hair::StatisticsOptions& options)
                                          session_->sharedHead(), options, serial_));
 }
 
-std::shared_ptr<const ReferenceStatistics>
+std::shared_ptr<const hair::ReferenceStatistics>
 ReferenceHair::statisticsNow(const hair::StatisticsOptions& options)
 {
     if (!aligned_)
@@ -338,7 +250,7 @@ QString ReferenceHair::writeStatisticsCsv(const QString& path,
             .arg(path);
     try
     {
-        hair::write_file_atomically(localPath(path), reference_statistics_csv(*stats));
+        hair::write_reference_statistics_csv(*stats, localPath(path));
     }
     catch (const std::exception& e)
     {

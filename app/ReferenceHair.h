@@ -13,6 +13,8 @@
 #include "hair/analysis/hair_compare.h"
 #include "hair/io/hair_import.h"
 #include "hair/analysis/hair_statistics.h"
+#include "hair/analysis/reference_statistics.h"
+#include "hair/analysis/statistics_export.h"
 #include "hair/io/hair_transform.h"
 #include "hair/base/units.h"
 
@@ -20,26 +22,6 @@ class StyleSession;
 namespace hair {
 class Head;
 }
-
-//! The figures of reference hair that apply to hair without a style (hair_statistics.h's
-//! "figures of any hair"): its size, its length distribution and where its roots fall on the
-//! head's scalp. Every number comes from libhair's functions.
-struct ReferenceStatistics
-{
-    std::uint64_t strand_count{0};
-    std::uint64_t point_count{0};
-    hair::LengthUnit units;        //!< the head's: the unit of every length
-    hair::SampleStatistics length; //!< hair::length_statistics over every strand
-    //! hair::length_histogram over [length.min, length.max] (widened by half a unit of the
-    //! bins' width when every strand has one length), StatisticsOptions::bins bins
-    hair::Histogram length_histogram;
-    //! hair::root_density_map over the head's scalp: each root on its nearest scalp triangle
-    hair::RootDensityMap root_density;
-};
-
-//! Writes `stats` as the tidy table statistics_csv uses (`scope,wisp_id,figure,index,value`,
-//! scope `reference`, figure names in docs/statistics.md), shortest round-trip numbers, NaN empty.
-std::string reference_statistics_csv(const ReferenceStatistics& stats);
 
 //! Reference hair shown over the head and compared with the style (File > Import Reference
 //! Hair...): a hair file read with libhair in its own unit (`raw`), converted to the head's unit
@@ -95,24 +77,20 @@ public:
     //! The reference in the head's unit and frame; null when none is loaded.
     std::shared_ptr<const hair::HairStrands> strands() const { return aligned_; }
 
-    //! The figures of `strands` on `head` (ReferenceStatistics). For a worker thread.
-    //! \throw hair::InvalidInputException as the libhair functions it calls.
-    static ReferenceStatistics computeStatistics(const hair::HairStrands& strands,
-                                                 const hair::Head& head,
-                                                 const hair::StatisticsOptions& options);
-    //! The reference's figures held now: null while none are computed (isComputingStatistics),
+    //! The reference's figures (hair::reference_statistics on the head) held now: null while
+    //! none are computed (isComputingStatistics),
     //! when no reference is loaded, or when they failed (statisticsError says why).
-    std::shared_ptr<const ReferenceStatistics> statistics() const { return stats_; }
+    std::shared_ptr<const hair::ReferenceStatistics> statistics() const { return stats_; }
     //! Starts computing the figures on a worker thread when they are out of date;
     //! statisticsChanged when they arrive.
     void requestStatistics(const hair::StatisticsOptions& options = {});
     bool isComputingStatistics() const { return watcher_.isRunning(); }
     //! The figures, brought up to date on this thread (a running computation is waited for).
-    std::shared_ptr<const ReferenceStatistics>
+    std::shared_ptr<const hair::ReferenceStatistics>
     statisticsNow(const hair::StatisticsOptions& options = {});
     QString statisticsError() const { return statsError_; }
     double statisticsMs() const { return statsMs_; }
-    //! Writes reference_statistics_csv atomically; empty on success, else the reason.
+    //! Writes hair::reference_statistics_csv atomically; empty on success, else the reason.
     QString writeStatisticsCsv(const QString& path, const hair::StatisticsOptions& options = {});
 
     //! Where the reference came from, as `hairgen compare` records set B.
@@ -162,7 +140,7 @@ private:
     struct StatsResult
     {
         std::uint64_t serial{0};
-        std::shared_ptr<const ReferenceStatistics> stats;
+        std::shared_ptr<const hair::ReferenceStatistics> stats;
         QString error;
         double ms{0.0};
     };
@@ -176,7 +154,7 @@ private:
     std::shared_ptr<const hair::ImportedHair> raw_;
     Alignment alignment_;
     std::shared_ptr<const hair::HairStrands> aligned_;
-    std::shared_ptr<const ReferenceStatistics> stats_;
+    std::shared_ptr<const hair::ReferenceStatistics> stats_;
     std::uint64_t serial_{1};      //!< of the reference as it is now
     std::uint64_t statsSerial_{0}; //!< of the figures (or error) held
     std::uint64_t runningSerial_{0};

@@ -305,7 +305,7 @@ void StatisticsDock::refresh()
     if (!model_)
         return;
     const auto t0 = std::chrono::steady_clock::now();
-    std::shared_ptr<const ReferenceStatistics> reference;
+    std::shared_ptr<const hair::ReferenceStatistics> reference;
     setRowTitles_(scope_ == Scope::Reference);
     if (scope_ == Scope::Reference)
     {
@@ -433,7 +433,7 @@ void StatisticsDock::setRowTitles_(bool reference)
             label->setText(title);
 }
 
-void StatisticsDock::showReference_(const ReferenceStatistics& r)
+void StatisticsDock::showReference_(const hair::ReferenceStatistics& r)
 {
     // Reference hair has no style: no requested density, no key strands, no requested length
     // distribution, no members to offset. What applies: counts, lengths, roots on the scalp.

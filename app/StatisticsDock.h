@@ -91,7 +91,7 @@ private:
     void showNothing_(const QString& why);
     void showWisp_(const hair::WispStatistics& w);
     void showStyle_(const hair::StyleStatistics& s);
-    void showReference_(const ReferenceStatistics& r);
+    void showReference_(const hair::ReferenceStatistics& r);
     //! The row titles for the scope shown (the reference's rows hold other figures).
     void setRowTitles_(bool reference);
     void showHistogram_(const hair::Histogram& h, const hair::GoodnessOfFit& fit, bool relative);

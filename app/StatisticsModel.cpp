@@ -165,7 +165,7 @@ void StatisticsModel::setReference(ReferenceHair* reference)
     emit referenceStatisticsChanged();
 }
 
-std::shared_ptr<const ReferenceStatistics> StatisticsModel::referenceStatistics() const
+std::shared_ptr<const hair::ReferenceStatistics> StatisticsModel::referenceStatistics() const
 {
     if (!reference_ || !reference_->isLoaded())
         return nullptr;

@@ -15,7 +15,9 @@
 
 class ReferenceHair;
 class StyleSession;
+namespace hair {
 struct ReferenceStatistics;
+}
 
 //! The statistics of the open style, kept up to date for the statistics dock and the root density
 //! map: the figures of the selected wisp (hair::wisp_statistics on its strands) and of the whole
@@ -67,7 +69,7 @@ public:
     ReferenceHair* reference() const { return reference_; }
     //! ReferenceHair::statistics (computed with options()); null when there is no reference or
     //! while they are computed (error says why, empty while computing).
-    std::shared_ptr<const ReferenceStatistics> referenceStatistics() const;
+    std::shared_ptr<const hair::ReferenceStatistics> referenceStatistics() const;
     //! Whether the figures of `scope` are those of the session now: no change waits for the
     //! debounce timer and no computation runs.
     bool isCurrent(Scope scope) const;

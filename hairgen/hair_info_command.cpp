@@ -9,6 +9,7 @@
 
 #include "hair/io/hair_import.h"
 #include "hair/analysis/hair_statistics.h"
+#include "hair/analysis/reference_statistics.h"
 #include "hair/base/units.h"
 
 namespace hairgen {
@@ -61,7 +62,16 @@ int run_hair_info(const HairInfoOptions& options)
         hi[i % 3] = std::max(hi[i % 3], double{s.points[i]});
     }
     // Readers refuse files without strands, so every statistic below has at least one sample.
-    const hair::SampleStatistics length = hair::length_statistics(s, hair::all_strands(s));
+    // On a head, the figures of reference hair, as the application's reference scope has them.
+    std::optional<hair::ReferenceStatistics> reference;
+    if (head)
+    {
+        hair::StatisticsOptions statistics;
+        statistics.off_scalp_tolerance_cm = options.off_scalp_tolerance_cm;
+        reference = hair::reference_statistics(s, *head, statistics);
+    }
+    const hair::SampleStatistics length =
+        reference ? reference->length : hair::length_statistics(s, hair::all_strands(s));
     std::uint32_t min_points = std::numeric_limits<std::uint32_t>::max(), max_points = 0;
     for (std::size_t k = 0; k < s.strand_count(); ++k)
     {
@@ -90,12 +100,9 @@ int run_hair_info(const HairInfoOptions& options)
         j["up_axis"] = hair.up_axis;
     if (!hair.info.empty())
         j["info"] = hair.info;
-    if (head)
+    if (reference)
     {
-        hair::StatisticsOptions statistics;
-        statistics.off_scalp_tolerance_cm = options.off_scalp_tolerance_cm;
-        const hair::RootDensityMap map =
-            hair::root_density_map(s, *head, hair::all_strands(s), statistics);
+        const hair::RootDensityMap& map = reference->root_density;
         nlohmann::ordered_json triangles = nlohmann::ordered_json::array();
         for (const hair::TriangleRoots& t : map.triangles)
             triangles.push_back({{"triangle", t.triangle},

@@ -18,6 +18,7 @@ add_library(libhair
   src/analysis/comparison_export.cpp
   src/analysis/hair_compare.cpp
   src/analysis/hair_statistics.cpp
+  src/analysis/reference_statistics.cpp
   src/analysis/statistics_export.cpp
   src/base/atomic_file.cpp
   src/base/deterministic_math.cpp

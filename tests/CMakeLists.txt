@@ -16,6 +16,7 @@ endif()
 add_executable(libhair_tests
   libhair/analysis/test_hair_compare.cpp
   libhair/analysis/test_hair_statistics.cpp
+  libhair/analysis/test_reference_statistics.cpp
   libhair/analysis/test_statistics_export.cpp
   libhair/base/test_atomic_file.cpp
   libhair/base/test_random.cpp

@@ -330,6 +330,38 @@ std::string wisp_statistics_csv(const WispStatistics& stats)
     return t.take();
 }
 
+std::string reference_statistics_csv(const ReferenceStatistics& s)
+{
+    CsvTable t;
+    t.scope("reference", "");
+    t.row("strand_count", s.strand_count);
+    t.row("point_count", s.point_count);
+    t.row("cm_per_unit", s.units.cm_per_unit);
+    t.statistics("length", s.length);
+    const Histogram& h = s.length_histogram;
+    for (int i = 0; i < h.bins(); ++i)
+    {
+        const auto k = static_cast<std::size_t>(i);
+        t.row("length_bin_lower", k, h.bin_lower(i));
+        t.row("length_bin_upper", k, h.bin_upper(i));
+        t.row_int("length_bin_count", k, h.counts[k]);
+    }
+    t.row("length_below", h.below);
+    t.row("length_above", h.above);
+    const RootDensityMap& m = s.root_density;
+    t.row("scalp_area_cm2", m.domain_area_cm2);
+    t.row("roots", m.roots);
+    t.row("off_scalp_roots", static_cast<std::uint64_t>(m.off_scalp_strands.size()));
+    t.row("max_root_distance", m.max_root_distance);
+    for (const TriangleRoots& r : m.triangles)
+    {
+        t.row_int("triangle_roots", r.triangle, r.roots);
+        t.row("triangle_area_cm2", r.triangle, r.area_cm2);
+        t.row("triangle_density", r.triangle, r.density);
+    }
+    return t.take();
+}
+
 void write_statistics(const StyleStatistics& stats, const std::string& path,
                       const Provenance* provenance)
 {
@@ -354,6 +386,15 @@ void write_wisp_statistics_csv(const WispStatistics& stats, const std::string& p
             "wisp statistics output '" + path +
             "': unknown extension (a wisp's statistics are written as .csv)");
     write_text(path, wisp_statistics_csv(stats));
+}
+
+void write_reference_statistics_csv(const ReferenceStatistics& stats, const std::string& path)
+{
+    if (lower_extension(path) != ".csv")
+        throw InvalidInputException("reference statistics output '" + path +
+                                    "': unknown extension (the statistics of reference hair are "
+                                    "written as .csv)");
+    write_text(path, reference_statistics_csv(stats));
 }
 
 } // namespace hair

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "hair/analysis/hair_statistics.h"
+#include "hair/analysis/reference_statistics.h"
 
 namespace hair {
 
@@ -35,5 +36,17 @@ void write_statistics(const StyleStatistics& stats, const std::string& path,
 //! \throw InvalidInputException for an extension other than .csv (any case); IOException when
 //! writing fails.
 void write_wisp_statistics_csv(const WispStatistics& stats, const std::string& path);
+
+//! The figures of reference hair (reference_statistics.h) in the same table layout, scope
+//! `reference` and an empty wisp_id: `strand_count`, `point_count`, `cm_per_unit`, `length_*`
+//! (count, mean, sd, min, max), per bin `length_bin_lower` / `_upper` / `_count`, `length_below`,
+//! `length_above`, `scalp_area_cm2`, `roots`, `off_scalp_roots`, `max_root_distance`, per scalp
+//! triangle `triangle_roots` / `triangle_area_cm2` / `triangle_density` (docs/statistics.md).
+std::string reference_statistics_csv(const ReferenceStatistics& stats);
+
+//! Writes reference_statistics_csv to `path` atomically (the old file or the new one).
+//! \throw InvalidInputException for an extension other than .csv (any case); IOException when
+//! writing fails.
+void write_reference_statistics_csv(const ReferenceStatistics& stats, const std::string& path);
 
 } // namespace hair
