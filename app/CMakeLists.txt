@@ -25,8 +25,12 @@ add_library(hairstudio_core STATIC
   StatisticsDock.h
   StatisticsModel.cpp
   StatisticsModel.h
+  StrandCache.cpp
+  StrandCache.h
   StyleSession.cpp
   StyleSession.h
+  StyleSessionLoading.cpp
+  StyleSessionUndo.cpp
   StyleSettingsDock.cpp
   StyleSettingsDock.h
   WispListDock.cpp

@@ -1,37 +1,21 @@
 #include "StyleSession.h"
 
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <exception>
-#include <mutex>
-#include <thread>
-#include <cmath>
-#include <filesystem>
-#include <system_error>
 #include <utility>
 
 #include <QFileInfo>
 
 #include "DocumentEditCommand.h"
 #include "hair/base/errors.h"
-#include "hair/style/open_style.h"
 #include "hair/style/style_editing.h"
 #include "hair/generation/wisp_generator.h"
-
-namespace fs = std::filesystem;
 
 namespace {
 
 std::string toStd(const QString& s)
 {
     return s.toUtf8().toStdString();
-}
-
-const hair::HairStrands& emptyStrands()
-{
-    static const hair::HairStrands empty;
-    return empty;
 }
 
 hair::Wisp& wispOrThrow(hair::StyleDocument& doc, std::uint32_t id)
@@ -94,250 +78,6 @@ StyleSession::StyleSession(QObject* parent) : QObject(parent)
 
 StyleSession::~StyleSession() = default;
 
-std::shared_ptr<hair::Head> StyleSession::loadDefaultHead()
-{
-    return std::make_shared<hair::Head>(
-        hair::Head::load(HAIR_DATA_DIR "/mannequin_head.obj", hair::LengthUnit{"cm", 1.0}));
-}
-
-QString StyleSession::defaultStylePath()
-{
-    return QStringLiteral(HAIR_DATA_DIR "/styles/smooth_medium.json");
-}
-
-// --- documents ---
-
-StyleSession::StrandsById StyleSession::generateAll_(const hair::StyleDocument& doc,
-                                                     const hair::Head& head, double fraction,
-                                                     const Progress& progress,
-                                                     std::uint64_t memoryBudget)
-{
-    // One single-threaded generate_wisp per wisp, the wisps shared out over the cores. Measured
-    // on the 394-wisp demo style (release, 2 cores): ~40 ms, against ~65 ms for generate_wisp
-    // one wisp after another and ~110 ms for one generate_style split per wisp (its style-wide
-    // buffers and the copy cost more than they save). Concurrent const use of the head is what
-    // generate_style itself does (its plans are built in parallel).
-    const std::size_t count = doc.wisps.size();
-    std::vector<hair::HairStrands> out(count);
-    std::atomic<std::size_t> next{0};
-    std::atomic<bool> cancelled{false};
-    std::exception_ptr failure;
-    std::mutex failureMutex;
-
-    // Progress is counted in strands (each wisp weighs its expected count, at least 1) and
-    // reported under a mutex, so the caller's callback sees one call at a time.
-    std::vector<double> weight(count, 1.0);
-    double total = 0.0;
-    if (progress)
-        for (std::size_t i = 0; i < count; ++i)
-        {
-            try
-            {
-                weight[i] += fraction * hair::wisp_strand_count(doc.wisps[i], head, doc.seed);
-            }
-            catch (const hair::HairError&)
-            {
-                // A wisp that does not fit fails in generate_wisp below, with its message.
-            }
-            total += weight[i];
-        }
-    double done = 0.0;
-    std::mutex progressMutex;
-    const auto report = [&](double delta) {
-        const std::lock_guard<std::mutex> lock(progressMutex);
-        done += delta;
-        if (!progress(std::min(1.0, done / total)))
-            cancelled = true;
-        return !cancelled.load();
-    };
-
-    const auto work = [&] {
-        for (std::size_t i; !cancelled && (i = next++) < count;)
-        {
-            try
-            {
-                hair::GenerationOptions options;
-                options.strand_fraction = fraction;
-                options.threads = 1;
-                options.memory_budget_bytes = memoryBudget;
-                double reported = 0.0;
-                if (progress)
-                    options.progress = [&](double f) {
-                        const double delta = f * weight[i] - reported;
-                        reported = f * weight[i];
-                        return report(delta);
-                    };
-                hair::generate_wisp(doc, doc.wisps[i].id, head, out[i], options);
-            }
-            catch (...)
-            {
-                const std::lock_guard<std::mutex> lock(failureMutex);
-                if (!failure)
-                    failure = std::current_exception();
-                next = count;
-            }
-        }
-    };
-    const std::size_t workers =
-        std::min<std::size_t>(std::max(1u, std::thread::hardware_concurrency()), count);
-    std::vector<std::thread> pool;
-    for (std::size_t k = 1; k < workers; ++k)
-        pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool)
-        t.join();
-    if (cancelled)
-        throw hair::GenerationCancelled();
-    if (failure)
-        std::rethrow_exception(failure);
-
-    std::map<std::uint32_t, hair::HairStrands> strands;
-    for (std::size_t i = 0; i < count; ++i)
-        strands.emplace(doc.wisps[i].id, std::move(out[i]));
-    return strands;
-}
-
-void StyleSession::reset_(std::shared_ptr<hair::Head> head, hair::StyleDocument doc,
-                          std::map<std::uint32_t, hair::HairStrands> strands, const QString& path,
-                          double generationMs)
-{
-    undo_.clear();
-    historyLost_ = false; // a pending clear of a lost history has nothing left to clear
-    head_ = std::move(head);
-    doc_ = std::move(doc);
-    strands_ = std::move(strands);
-    generations_.clear();
-    previewed_.clear();
-    for (const hair::Wisp& w : doc_.wisps)
-    {
-        generations_[w.id] = 1;
-        if (previewing_)
-            previewed_.insert(w.id);
-    }
-    hidden_.clear();
-    openDrag_.reset();
-    lastResetGenerationMs_ = generationMs;
-    undo_.setClean();
-    const bool pathChanged = filePath_ != path;
-    filePath_ = path;
-    emit documentReset();
-    emit defaultsChanged();
-    if (pathChanged)
-        emit filePathChanged(filePath_);
-}
-
-void StyleSession::newStyle(std::shared_ptr<hair::Head> head)
-{
-    if (!head)
-        throw hair::InvalidInputException("a new style needs a head");
-    hair::StyleDocument doc = hair::edit::new_document(*head, "untitled");
-    reset_(std::move(head), std::move(doc), {}, QString(), 0.0);
-}
-
-void StyleSession::openStyle(const QString& path, const QString& headPath)
-{
-    adoptStyle(loadStyle(path, headPath, fractionNow_(), {}, false, memoryBudget_));
-}
-
-StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QString& headPath,
-                                                  double fraction, const Progress& progress,
-                                                  bool acceptChangedHead,
-                                                  std::uint64_t memoryBudget)
-{
-    const std::string stylePath = toStd(path);
-    // libhair's rule (hair/style/open_style.h), as hairgen and the Python module follow it. A
-    // head the user located is taken as it is: the prompt has asked where the head is, not
-    // whether to use it.
-    hair::StyleHeadOptions options;
-    options.head_path = toStd(headPath);
-    options.default_head_path = HAIR_DATA_DIR "/mannequin_head.obj";
-    options.accept_changed_head = acceptChangedHead || !headPath.isEmpty();
-    std::optional<hair::StyleOnHead> opened;
-    try
-    {
-        opened = hair::open_style(stylePath, options);
-    }
-    catch (const hair::HeadNotFoundException& e)
-    {
-        throw HeadNotFound(e);
-    }
-    catch (const hair::HeadChangedException& e)
-    {
-        throw HeadChanged(e);
-    }
-    hair::StyleDocument doc = std::move(opened->doc);
-    auto head = std::make_shared<hair::Head>(std::move(opened->head));
-    const bool headChanged = opened->head_reference_changed;
-    const std::string headFile = head->source_path();
-
-    std::map<std::uint32_t, hair::HairStrands> strands;
-    double ms = 0.0;
-    try
-    {
-        // The wisps are generated one by one below, each within the budget: the whole style must
-        // fit it too.
-        hair::GenerationOptions whole;
-        whole.strand_fraction = fraction;
-        whole.memory_budget_bytes = memoryBudget;
-        hair::check_memory_budget(hair::estimate_generation(doc, *head, whole), whole);
-        const auto start = std::chrono::steady_clock::now();
-        strands = generateAll_(doc, *head, fraction, progress, memoryBudget);
-        ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                 .count();
-    }
-    catch (const hair::GenerationCancelled&)
-    {
-        throw;
-    }
-    catch (const hair::HairError& e)
-    {
-        // These messages name the field, not the files: say which style and head they concern.
-        throw hair::DocumentException(stylePath + " on head " + headFile + ": " + e.what());
-    }
-    LoadedStyle loaded{std::move(head), std::move(doc), std::move(strands), path, ms};
-    loaded.headChanged = headChanged;
-    return loaded;
-}
-
-void StyleSession::adoptRecovered(LoadedStyle loaded, const QString& originalPath)
-{
-    loaded.path = originalPath;
-    adoptStyle(std::move(loaded));
-    undo_.resetClean(); // no state of the history is the saved file
-}
-
-void StyleSession::adoptStyle(LoadedStyle loaded)
-{
-    if (!loaded.head)
-        throw hair::InvalidInputException("a loaded style needs a head");
-    const bool changed = loaded.headChanged;
-    reset_(std::move(loaded.head), std::move(loaded.doc), std::move(loaded.strands), loaded.path,
-           loaded.generationMs);
-    if (changed)
-        undo_.resetClean(); // the head reference differs from the file: save to keep it
-}
-
-void StyleSession::saveStyle(const QString& path)
-{
-    const fs::path file = toStd(path);
-    hair::StyleDocument doc = doc_;
-    if (head_)
-        doc.head.path = hair::head_path_to_save(file, doc.head.path, head_->source_path());
-    hair::save_style(doc, file.string());
-    doc_.head.path = doc.head.path;
-    undo_.setClean();
-    if (filePath_ != path)
-    {
-        filePath_ = path;
-        emit filePathChanged(filePath_);
-    }
-}
-
-void StyleSession::importHead(const QString& path, const hair::LengthUnit& units)
-{
-    newStyle(std::make_shared<hair::Head>(hair::Head::load(toStd(path), units)));
-}
-
 QString StyleSession::displayName() const
 {
     return filePath_.isEmpty() ? QStringLiteral("untitled") : QFileInfo(filePath_).fileName();
@@ -352,16 +92,12 @@ bool StyleSession::isDirty() const
 
 const hair::HairStrands& StyleSession::strands(std::uint32_t wispId) const
 {
-    const auto it = strands_.find(wispId);
-    return it == strands_.end() ? emptyStrands() : it->second;
+    return cache_.strands(wispId);
 }
 
 std::size_t StyleSession::totalStrandCount() const
 {
-    std::size_t total = 0;
-    for (const auto& [id, s] : strands_)
-        total += s.strand_count();
-    return total;
+    return cache_.totalStrandCount();
 }
 
 hair::HairStrands StyleSession::styleStrands() const
@@ -373,52 +109,27 @@ hair::HairStrands StyleSession::styleStrands() const
 
 void StyleSession::styleStrands(hair::HairStrands& all) const
 {
-    all.clear();
-    std::size_t points = 0, count = 0;
-    for (const auto& [id, s] : strands_)
-    {
-        points += s.points.size();
-        count += s.strand_count();
-    }
-    all.points.reserve(points);
-    all.strand_offsets.reserve(count + 1);
-    all.lengths.reserve(count);
-    for (const hair::Wisp& w : doc_.wisps)
-        if (const auto it = strands_.find(w.id); it != strands_.end())
-            hair::append_strands(all, it->second);
+    cache_.styleStrands(doc_, all);
 }
 
 double StyleSession::achievedDensity(std::uint32_t wispId) const
 {
-    const hair::HairStrands& s = strands(wispId);
-    if (s.wisps.empty() || !(s.wisps.front().area_cm2 > 0.0))
-        return 0.0;
-    return s.wisps.front().strand_count / s.wisps.front().area_cm2;
+    return cache_.achievedDensity(wispId);
 }
 
 std::uint64_t StyleSession::generationCount(std::uint32_t wispId) const
 {
-    const auto it = generations_.find(wispId);
-    return it == generations_.end() ? 0 : it->second;
+    return cache_.generationCount(wispId);
 }
 
 void StyleSession::setPreviewFraction(double fraction)
 {
-    if (!(fraction > 0.0))
-        fraction = 1e-3;
-    previewFraction_ = std::min(fraction, 1.0);
+    cache_.setPreviewFraction(fraction);
 }
 
 void StyleSession::setPreviewing(bool on)
 {
-    if (previewing_ == on)
-        return;
-    previewing_ = on;
-    if (on)
-        return; // wisps switch to the preview fraction as edits touch them
-    const std::set<std::uint32_t> touched = std::move(previewed_);
-    previewed_.clear();
-    for (std::uint32_t id : touched)
+    for (std::uint32_t id : cache_.setPreviewing(on))
         if (doc_.find_wisp(id))
         {
             regenerate_(id);
@@ -426,103 +137,27 @@ void StyleSession::setPreviewing(bool on)
         }
 }
 
-void StyleSession::generateInto_(const hair::StyleDocument& doc, std::uint32_t id,
-                                 hair::HairStrands& out, bool budgetInFull)
-{
-    if (!spare_.empty())
-    {
-        out = std::move(spare_.back());
-        spare_.pop_back();
-    }
-    hair::GenerationOptions options;
-    options.strand_fraction = fractionNow_();
-    options.memory_budget_bytes = memoryBudget_;
-    options.budget_in_full = budgetInFull;
-    hair::generate_wisp(doc, id, *head_, out, options);
-}
-
-void StyleSession::recycle_(hair::HairStrands&& strands) noexcept
-{
-    // Two spares cover a drag (the wisp's old strands come back as the next step's buffer).
-    if (spare_.size() >= 2 || strands.points.capacity() == 0)
-        return;
-    try
-    {
-        spare_.push_back(std::move(strands));
-    }
-    catch (...)
-    {
-        // No room to keep it: it is freed instead.
-    }
-}
-
 void StyleSession::regenerate_(std::uint32_t id)
 {
-    hair::HairStrands fresh;
     try
     {
-        generateInto_(doc_, id, fresh);
-        std::swap(strands_[id], fresh);
-        recycle_(std::move(fresh));
+        cache_.regenerate(*head_, doc_, id);
     }
     catch (const std::exception& e)
     {
         // The edit was generated when it was made; this is the full generation after a preview
         // (or memory running out). The wisp stays in the document, without strands.
-        if (auto it = strands_.find(id); it != strands_.end())
-            it->second.clear();
         report_(tr("The strands of wisp %1 could not be generated: %2")
                     .arg(id)
                     .arg(QString::fromStdString(e.what())));
     }
-    ++generations_[id];
-    if (previewing_)
-        previewed_.insert(id);
-    else
-        previewed_.erase(id);
 }
 
 StyleSession::StrandsById StyleSession::generateEveryWisp_(const hair::StyleDocument& doc,
                                                            bool cancellable)
 {
-    StrandsById strands;
-    bool failed = false;
-    const hair::Head& head = *head_;
-    const double fraction = fractionNow_();
-    const std::uint64_t memoryBudget = memoryBudget_;
-    const auto work = [&](const Progress& progress) {
-        try
-        {
-            strands = generateAll_(doc, head, fraction, progress, memoryBudget);
-        }
-        catch (const hair::GenerationCancelled&)
-        {
-            if (cancellable)
-                throw;
-            failed = true; // not offered, but a runner may still report one: regenerate in place
-        }
-        catch (const std::exception&)
-        {
-            failed = true;
-        }
-    };
-    const QString label = tr("Regenerating every wisp of %1...").arg(displayName());
-    if (runner_)
-    {
-        // A runner that gives up although no cancel was offered (its dialog closed) is a failure
-        // like any other: the caller generates in place.
-        if (!runner_(label, cancellable, work))
-        {
-            if (cancellable)
-                throw hair::GenerationCancelled();
-            failed = true;
-        }
-    }
-    else
-        work({});
-    if (failed)
-        strands.clear();
-    return strands;
+    return cache_.generateEveryWisp(*head_, doc, cancellable, runner_,
+                                    tr("Regenerating every wisp of %1...").arg(displayName()));
 }
 
 void StyleSession::report_(const QString& message) noexcept
@@ -534,40 +169,6 @@ void StyleSession::report_(const QString& message) noexcept
     catch (...)
     {
         // A view that fails to show an error has nothing better to be told.
-    }
-}
-
-void StyleSession::loseHistory_() noexcept
-{
-    if (historyLost_)
-        return;
-    historyLost_ = true;
-    report_(tr("An undo step could not be applied, so the undo history no longer matches the "
-               "document and has been cleared. The document is kept as it is now; save it to "
-               "keep it."));
-    // Not now: QUndoStack is inside this command's undo() or redo() and would delete it.
-    const auto clear = [this](const auto& self) -> void {
-        if (!historyLost_)
-            return;
-        if (busy_ > 0) // a nested event loop inside an undo or redo: later
-        {
-            QMetaObject::invokeMethod(
-                this, [this, self] { self(self); }, Qt::QueuedConnection);
-            return;
-        }
-        undo_.clear();
-        undo_.resetClean(); // no state of the (empty) history is the saved file
-        historyLost_ = false;
-        openDrag_.reset();
-    };
-    try
-    {
-        QMetaObject::invokeMethod(
-            this, [this, clear] { clear(clear); }, Qt::QueuedConnection);
-    }
-    catch (...)
-    {
-        // Out of memory even for this: the undo steps stay; the message above has been shown.
     }
 }
 
@@ -603,7 +204,7 @@ bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<
                 {
                     // A preview must not accept what the full generation at the end of the drag
                     // would refuse.
-                    generateInto_(after, id, prepared[id], true);
+                    cache_.generateInto(*head_, after, id, prepared[id], true);
                 }
                 catch (const hair::HairError& e)
                 {
@@ -662,174 +263,6 @@ int StyleSession::moveMergeId_(const MoveKey& move, std::optional<MoveKey>& open
     // A plain move: the release of the open drag (merges, then closes it), or a step of its own.
     openAfter.reset();
     return continues ? serialAfter : -1;
-}
-
-std::vector<std::uint32_t> StyleSession::wispsToGenerate_(const DocumentDelta& delta, bool forward,
-                                                          const hair::StyleDocument& next)
-{
-    std::vector<std::uint32_t> ids;
-    if ((forward ? delta.seedAfter : delta.seedBefore).has_value())
-    {
-        // The style seed feeds every wisp's streams.
-        for (const hair::Wisp& w : next.wisps)
-            ids.push_back(w.id);
-        return ids;
-    }
-    for (const DocumentDelta::WispChange& change : delta.wisps)
-        if ((forward ? change.after : change.before) && DocumentDelta::changesStrands(change))
-            ids.push_back(change.id);
-    return ids;
-}
-
-bool StyleSession::applyDelta_(const QString& name, const DocumentDelta& delta, bool forward,
-                               StrandsById* prepared) noexcept
-{
-    // While a lost history waits to be cleared, its steps change nothing; a new edit (a first
-    // redo, with its strands) applies as usual and stays, as the document.
-    if (historyLost_ && !prepared)
-        return true;
-    struct Busy
-    {
-        int& count;
-        explicit Busy(int& c) : count(c) { ++count; }
-        ~Busy() { --count; }
-    } busy(busy_);
-
-    // 1. The new document, on a copy: a failure here leaves everything as it was.
-    hair::StyleDocument next;
-    std::vector<std::uint32_t> regenerate;
-    try
-    {
-        next = doc_;
-        delta.applyTo(next, forward);
-        regenerate = wispsToGenerate_(delta, forward, next);
-    }
-    catch (const std::exception& e)
-    {
-        report_(
-            tr("Could not %1 \"%2\": %3")
-                .arg(forward ? tr("redo") : tr("undo"), name, QString::fromStdString(e.what())));
-        return false;
-    }
-
-    // 2. Strands: those prepared by the edit, the others generated now (a seed change all at
-    //    once, in parallel, through the runner). A wisp that fails is reported and left empty.
-    StrandsById fresh;
-    if (prepared)
-        fresh.swap(*prepared);
-    QStringList failures;
-    try
-    {
-        const bool seedChanged = (forward ? delta.seedAfter : delta.seedBefore).has_value();
-        if (seedChanged && fresh.empty() && !regenerate.empty())
-            fresh = generateEveryWisp_(next, false);
-        for (std::uint32_t id : regenerate)
-        {
-            if (fresh.count(id))
-                continue;
-            try
-            {
-                generateInto_(next, id, fresh[id]);
-            }
-            catch (const std::exception& e)
-            {
-                fresh.erase(id);
-                failures << tr("The strands of wisp %1 could not be generated: %2")
-                                .arg(id)
-                                .arg(QString::fromStdString(e.what()));
-            }
-        }
-    }
-    catch (const std::exception& e)
-    {
-        failures << tr("Strands could not be generated: %1").arg(QString::fromStdString(e.what()));
-    }
-
-    // 3. Commit: moves and swaps, the document first.
-    std::vector<std::uint32_t> removed, added, changed;
-    try
-    {
-        doc_ = std::move(next);
-        for (const DocumentDelta::WispChange& change : delta.wisps)
-        {
-            const std::optional<hair::Wisp>& from = forward ? change.before : change.after;
-            const std::optional<hair::Wisp>& to = forward ? change.after : change.before;
-            if (!to)
-            {
-                if (auto it = strands_.find(change.id); it != strands_.end())
-                {
-                    recycle_(std::move(it->second));
-                    strands_.erase(it);
-                }
-                generations_.erase(change.id);
-                previewed_.erase(change.id);
-                hidden_.erase(change.id);
-                removed.push_back(change.id);
-                continue;
-            }
-            if (std::find(regenerate.begin(), regenerate.end(), change.id) == regenerate.end())
-                if (auto it = strands_.find(change.id); it != strands_.end())
-                    for (hair::HairStrands::WispRange& range : it->second.wisps)
-                        range.colour = to->colour;
-            (from ? changed : added).push_back(change.id);
-        }
-        for (std::uint32_t id : regenerate)
-        {
-            auto node = fresh.extract(id);
-            if (auto it = strands_.find(id); it != strands_.end())
-            {
-                if (node)
-                {
-                    std::swap(it->second, node.mapped());
-                    recycle_(std::move(node.mapped()));
-                }
-                else
-                    it->second.clear();
-            }
-            else if (node)
-                strands_.insert(std::move(node));
-            ++generations_[id];
-            if (previewing_)
-                previewed_.insert(id);
-            else
-                previewed_.erase(id);
-        }
-    }
-    catch (const std::exception& e)
-    {
-        failures << tr("Strands could not be updated: %1").arg(QString::fromStdString(e.what()));
-    }
-    for (const QString& failure : failures)
-        report_(failure);
-
-    // 4. Signals. A view that throws must not take the command with it: the session's state is
-    //    complete by now.
-    try
-    {
-        const bool seedChanged = (forward ? delta.seedAfter : delta.seedBefore).has_value();
-        for (std::uint32_t id : removed)
-            emit wispRemoved(id);
-        for (std::uint32_t id : added)
-            emit wispAdded(id);
-        for (std::uint32_t id : changed)
-            emit wispChanged(id);
-        if (seedChanged)
-            for (const hair::Wisp& w : doc_.wisps)
-                if (std::find(changed.begin(), changed.end(), w.id) == changed.end() &&
-                    std::find(added.begin(), added.end(), w.id) == added.end())
-                    emit strandsChanged(w.id);
-        if (seedChanged || (forward ? delta.defaultsAfter : delta.defaultsBefore))
-            emit defaultsChanged();
-    }
-    catch (const std::exception& e)
-    {
-        report_(tr("A view could not follow the change: %1").arg(QString::fromStdString(e.what())));
-    }
-    catch (...)
-    {
-        report_(tr("A view could not follow the change."));
-    }
-    return true;
 }
 
 std::optional<std::uint32_t> StyleSession::createWisp(std::vector<std::uint32_t> triangles)

@@ -16,6 +16,7 @@
 
 #include <glm/vec3.hpp>
 
+#include "StrandCache.h"
 #include "hair/base/errors.h"
 #include "hair/generation/hair_strands.h"
 #include "hair/head/head.h"
@@ -29,6 +30,11 @@ struct DocumentDelta;
 //! The application's single source of truth; views listen to its signals. Every edit goes through
 //! hair::edit (libhair) inside a QUndoCommand named as the Edit menu shows it. Strands are
 //! regenerated only for the wisps an edit touches.
+//!
+//! Its parts live apart: loading and saving documents in StyleSessionLoading.cpp (on
+//! hair::open_style), the strands and their (re)generation in StrandCache, the application of an
+//! undo step (DocumentEditCommand's redo and undo) in StyleSessionUndo.cpp; StyleSession.cpp
+//! makes the edits.
 //!
 //! Failures (docs/reliability.md): an edit fails as a whole or not at all. The strands of the
 //! wisps it touches are generated before it is pushed, so an edit that libhair refuses, or whose
@@ -56,7 +62,7 @@ public:
 
     //! Reports the fraction done in [0, 1]; returning false cancels. As hair::GenerationOptions::
     //! progress, but it may be called from any of the generating threads (one call at a time).
-    using Progress = std::function<bool(double)>;
+    using Progress = StrandCache::Progress;
 
     //! A style read from its file with its head, and every wisp generated: what openStyle shows,
     //! before the session takes it (adoptStyle).
@@ -96,8 +102,7 @@ public:
     //! responsive, e.g. on a worker thread under a progress dialog; returns false when the user
     //! cancelled it (the work then threw hair::GenerationCancelled). `cancellable` = false: no
     //! cancel is offered. `work` catches its own errors. Without a runner work runs in place.
-    using LongWorkRunner = std::function<bool(const QString& label, bool cancellable,
-                                              const std::function<void(const Progress&)>& work)>;
+    using LongWorkRunner = StrandCache::LongWorkRunner;
     void setLongWorkRunner(LongWorkRunner runner) { runner_ = std::move(runner); }
 
     // --- documents (throw hair::HairError with a message naming the file on failure; the session
@@ -174,19 +179,19 @@ public:
     double lastResetGenerationMs() const { return lastResetGenerationMs_; }
     //! Fraction of strands generated while `previewing` (0, 1]. Default 0.1.
     void setPreviewFraction(double fraction);
-    double previewFraction() const { return previewFraction_; }
+    double previewFraction() const { return cache_.previewFraction(); }
     //! The fraction wisps are generated at now: previewFraction() while previewing, else 1.
-    double generationFraction() const { return fractionNow_(); }
+    double generationFraction() const { return cache_.fraction(); }
     //! While on, wisps are (re)generated at the preview fraction; turning it off regenerates all
     //! touched wisps in full.
     void setPreviewing(bool on);
-    bool isPreviewing() const { return previewing_; }
+    bool isPreviewing() const { return cache_.isPreviewing(); }
     //! The memory one wisp's generation may take, in bytes (hair::GenerationOptions::
     //! memory_budget_bytes, for every generation the session makes; a style seed change checks
     //! each wisp, an edit made at the preview fraction is checked as generated in full). An edit
     //! over it is refused with libhair's estimate; 0 is taken as 1. Default: libhair's (4 GiB).
-    void setMemoryBudget(std::uint64_t bytes) { memoryBudget_ = std::max<std::uint64_t>(bytes, 1); }
-    std::uint64_t memoryBudget() const { return memoryBudget_; }
+    void setMemoryBudget(std::uint64_t bytes) { cache_.setMemoryBudget(bytes); }
+    std::uint64_t memoryBudget() const { return cache_.memoryBudget(); }
 
     // --- edits (undoable) ---
     std::optional<std::uint32_t> createWisp(std::vector<std::uint32_t> triangles);
@@ -255,7 +260,7 @@ private:
         bool dragging{false};
         bool turn{false}; //!< a turn of the styling frame rather than a move of the point
     };
-    using StrandsById = std::map<std::uint32_t, hair::HairStrands>;
+    using StrandsById = StrandCache::StrandsById;
     //! Applies `edit` to a copy of the document and generates the strands of the wisps that
     //! changes (those in `prepared` are taken as they are); when all of it succeeds, pushes an
     //! undo command named `name` holding what changed (DocumentDelta) and those strands, whose
@@ -278,25 +283,12 @@ private:
     //! the change alters: every wisp for a seed change.
     static std::vector<std::uint32_t> wispsToGenerate_(const DocumentDelta& delta, bool forward,
                                                        const hair::StyleDocument& next);
-    //! Generates wisp `id` of `doc` into `out` at the current fraction within the memory budget
-    //! (checked as for the full generation when `budgetInFull`), reusing a spare buffer.
-    //! \throw as hair::generate_wisp.
-    void generateInto_(const hair::StyleDocument& doc, std::uint32_t id, hair::HairStrands& out,
-                       bool budgetInFull = false);
+    //! Regenerates wisp `id` of the document in place (StrandCache::regenerate), reporting a
+    //! failure (the wisp is then left without strands).
     void regenerate_(std::uint32_t id);
-    //! A buffer no longer needed, kept for the next generation (its capacity is reused).
-    void recycle_(hair::HairStrands&& strands) noexcept;
-    //! Every wisp of `doc` generated at once (a seed change), through the runner. Empty when it
-    //! fails or the runner gives up without a cancel being offered (the caller then generates
-    //! wisp by wisp, reporting each failure).
+    //! StrandCache::generateEveryWisp on the session's head, through the long-work runner.
     //! \throw hair::GenerationCancelled only when `cancellable` and the user cancelled.
     StrandsById generateEveryWisp_(const hair::StyleDocument& doc, bool cancellable);
-    //! Every wisp's strands of `doc` on `head`, the wisps generated in parallel.
-    //! \throw hair::HairError as hair::generate_wisp.
-    //! \throw hair::GenerationCancelled when `progress` returns false.
-    static StrandsById generateAll_(const hair::StyleDocument& doc, const hair::Head& head,
-                                    double fraction, const Progress& progress = {},
-                                    std::uint64_t memoryBudget = hair::default_memory_budget_bytes);
     //! errorOccurred, never throwing (a slot that throws is ignored).
     void report_(const QString& message) noexcept;
     //! An undo or redo whose document could not be built: the history no longer matches the
@@ -307,26 +299,19 @@ private:
     void reset_(std::shared_ptr<hair::Head> head, hair::StyleDocument doc,
                 std::map<std::uint32_t, hair::HairStrands> strands, const QString& path,
                 double generationMs);
-    double fractionNow_() const { return previewing_ ? previewFraction_ : 1.0; }
 
     std::shared_ptr<hair::Head> head_;
     hair::StyleDocument doc_;
     QUndoStack undo_;
     QString filePath_;
-    std::map<std::uint32_t, hair::HairStrands> strands_;
-    std::map<std::uint32_t, std::uint64_t> generations_;
-    std::set<std::uint32_t> previewed_; //!< wisps whose strands are at the preview fraction
+    StrandCache cache_;
     std::set<std::uint32_t> hidden_;
-    double previewFraction_{0.1};
-    bool previewing_{false};
     double lastResetGenerationMs_{0.0};
     //! The control point of the drag whose moves still merge, and that drag's merge id.
     std::optional<MoveKey> openDrag_;
     int dragSerial_{0};
     bool pushing_{false};
     LongWorkRunner runner_;
-    std::uint64_t memoryBudget_{hair::default_memory_budget_bytes};
-    std::vector<hair::HairStrands> spare_; //!< buffers of replaced strands, for reuse
     int busy_{0};             //!< applyDelta_ calls under way (a runner may spin the event loop)
     bool historyLost_{false}; //!< the history is being cleared (loseHistory_)
 };
