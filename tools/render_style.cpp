@@ -25,6 +25,7 @@
 #include "hair/base/errors.h"
 #include "hair/head/head.h"
 #include "hair/base/random.h"
+#include "hair/style/open_style.h"
 #include "hair/style/style_document.h"
 #include "hair/generation/wisp_generator.h"
 
@@ -38,22 +39,6 @@ namespace {
 // Same colours as the default head's preview and the paper's figure 1: skin, brown scalp.
 const preview::Rgb skin_colour{0.93, 0.86, 0.80};
 const preview::Rgb scalp_colour{0.55, 0.36, 0.22};
-
-// --head, else the style's own head path (relative to the style file), as hairgen resolves it.
-hair::Head load_head_for(const std::string& head_option, const hair::StyleDocument& doc,
-                         const fs::path& style_path)
-{
-    fs::path path = head_option;
-    if (path.empty())
-    {
-        if (doc.head.path.empty())
-            throw hair::InvalidInputException(style_path.string() + ": names no head; pass --head");
-        path = doc.head.path;
-        if (path.is_relative())
-            path = style_path.parent_path() / path;
-    }
-    return hair::Head::load(path.string(), doc.units);
-}
 
 std::vector<preview::View> parse_views(const std::string& list)
 {
@@ -159,9 +144,12 @@ int main(int argc, char** argv)
     {
         const auto views = parse_views(views_option);
         const fs::path style_path = style_file;
-        const hair::StyleDocument doc = hair::load_style(style_path.string());
-        const hair::Head head = load_head_for(head_file, doc, style_path);
-        hair::validate_against_head(doc, head);
+        // --head, else the style's own head, found and fitted as every front end does.
+        hair::StyleHeadOptions head_options;
+        head_options.head_path = head_file;
+        const hair::StyleOnHead opened = hair::open_style(style_path, head_options);
+        const hair::StyleDocument& doc = opened.doc;
+        const hair::Head& head = opened.head;
 
         hair::GenerationOptions gen;
         gen.strand_fraction = fraction;
