@@ -99,6 +99,18 @@ def test_load_head_resolves_the_style_relative_head_path(smooth, head):
     smooth.validate(h)
 
 
+def test_load_head_of_a_style_whose_head_moved_names_the_style_and_the_path_tried(smooth, tmp_path):
+    # The demo's "../mannequin_head.obj" from a copy in another folder leads nowhere.
+    (tmp_path / "styles").mkdir()
+    copied = tmp_path / "styles" / "copy.json"
+    smooth.save(copied)
+    with pytest.raises(hs.IOError) as e:
+        hs.Style.load(copied).load_head()
+    tried = tmp_path / "mannequin_head.obj"
+    assert str(e.value) == (f"{copied}: its head {tried} was not found "
+                            "(moved, renamed or deleted?)")
+
+
 # --- the wisp list -----------------------------------------------------------------------------
 
 def test_wisps_are_list_like_and_found_by_id(smooth):
