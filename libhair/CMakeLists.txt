@@ -18,6 +18,7 @@ add_library(libhair
   src/analysis/comparison_export.cpp
   src/analysis/hair_compare.cpp
   src/analysis/hair_statistics.cpp
+  src/analysis/reference_statistics.cpp
   src/analysis/statistics_export.cpp
   src/base/atomic_file.cpp
   src/base/data_folder.cpp
@@ -40,6 +41,7 @@ add_library(libhair
   src/io/hair_import.cpp
   src/io/hair_transform.cpp
   src/io/usda_import.cpp
+  src/style/open_style.cpp
   src/style/style_document.cpp
   src/style/style_editing.cpp
   src/style/styling_frame.cpp

@@ -16,6 +16,7 @@ endif()
 add_executable(libhair_tests
   libhair/analysis/test_hair_compare.cpp
   libhair/analysis/test_hair_statistics.cpp
+  libhair/analysis/test_reference_statistics.cpp
   libhair/analysis/test_statistics_export.cpp
   libhair/base/test_atomic_file.cpp
   libhair/base/test_data_folder.cpp
@@ -33,13 +34,14 @@ add_executable(libhair_tests
   libhair/head/test_symmetry_plane.cpp
   libhair/io/test_hair_export.cpp
   libhair/io/test_hair_import.cpp
+  libhair/style/test_open_style.cpp
   libhair/style/test_style_document.cpp
   libhair/style/test_style_editing.cpp
   libhair/test_catalogue.cpp
   libhair/test_default_data.cpp
 )
 target_link_libraries(libhair_tests PRIVATE libhair GTest::gtest_main nlohmann_json::nlohmann_json TBB::tbb)
-target_include_directories(libhair_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libhair)
+target_include_directories(libhair_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/libhair)
 target_compile_definitions(libhair_tests PRIVATE
   HAIR_TEST_SHARED_HEADS="${HAIR_SHARED_DIR}/data/heads"
   HAIR_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
