@@ -8,7 +8,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
-#include "helpers.h"
+#include "libhair/helpers.h"
 #include "hair/analysis/comparison_export.h"
 #include "hair/base/errors.h"
 #include "hair/analysis/hair_compare.h"

@@ -8,7 +8,7 @@
 #include <glm/geometric.hpp>
 #include <tbb/task_arena.h>
 
-#include "helpers.h"
+#include "libhair/helpers.h"
 #include "hair/base/errors.h"
 #include "hair/analysis/hair_statistics.h"
 #include "hair/analysis/statistics_export.h"

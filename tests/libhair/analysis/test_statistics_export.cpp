@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "helpers.h"
-#include "mesh_fixtures.h"
+#include "libhair/helpers.h"
+#include "libhair/mesh_fixtures.h"
 #include "hair/base/errors.h"
 #include "hair/analysis/statistics_export.h"
 #include "hair/generation/wisp_generator.h"

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "helpers.h"
+#include "libhair/helpers.h"
 #include "hair/base/errors.h"
 #include "hair/experiments/parameter_sweep.h"
 

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "helpers.h"
+#include "libhair/helpers.h"
 #include "hair/base/errors.h"
 #include "hair/experiments/sweep_definition.h"
 #include "hair/experiments/sweep_row.h"

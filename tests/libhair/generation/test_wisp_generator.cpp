@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "helpers.h"
+#include "libhair/helpers.h"
 #include "hair/base/errors.h"
 #include "hair/generation/wisp_generator.h"
 

@@ -10,7 +10,7 @@
 #include "hair/base/errors.h"
 #include "hair/head/head.h"
 #include "hair/base/units.h"
-#include "mesh_fixtures.h"
+#include "libhair/mesh_fixtures.h"
 
 using namespace hair;
 using namespace hair::test;

@@ -8,7 +8,7 @@
 
 #include "hair/base/errors.h"
 #include "hair/head/mesh_io.h"
-#include "mesh_fixtures.h"
+#include "libhair/mesh_fixtures.h"
 
 using namespace hair;
 using namespace hair::test;

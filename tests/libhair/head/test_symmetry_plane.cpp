@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "helpers.h"
+#include "libhair/helpers.h"
 #include "hair/head/symmetry_plane.h"
 
 using namespace hair;

@@ -20,7 +20,7 @@
 #include "hair/base/errors.h"
 #include "hair/io/hair_export.h"
 #include "hair/base/units.h"
-#include "format_readers.h"
+#include "libhair/format_readers.h"
 
 namespace fs = std::filesystem;
 using hair::HairStrands;

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
-#include "helpers.h"
+#include "libhair/helpers.h"
 #include "hair/base/errors.h"
 #include "hair/style/style_editing.h"
 #include "hair/style/styling_frame.h"
