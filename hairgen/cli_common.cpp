@@ -1,7 +1,6 @@
 #include "cli_common.h"
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cstdlib>
 #include <optional>
@@ -112,14 +111,6 @@ StyleOnHead load_style_on_head(const HeadOptions& head_options, const std::strin
     return StyleOnHead{style_path, std::move(doc), std::move(head), context};
 }
 
-std::string lower_extension(const fs::path& p)
-{
-    std::string ext = p.extension().string();
-    for (char& c : ext)
-        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
-
 void check_output(const fs::path& out, const char* what, const std::vector<fs::path>& inputs,
                   bool summary)
 {
@@ -137,13 +128,6 @@ void check_output(const fs::path& out, const char* what, const std::vector<fs::p
         if (fs::exists(out, ec) && fs::equivalent(out, in, ec))
             throw hair::InvalidInputException(out.string() + ": " + what +
                                               " would overwrite the input file " + in.string());
-}
-
-std::string format_number(double v)
-{
-    char buffer[64];
-    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
-    return std::string(buffer, result.ptr);
 }
 
 std::string output_format(const fs::path& out)

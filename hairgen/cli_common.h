@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/head/head.h"
 #include "hair/experiments/provenance.h"
 #include "hair/style/style_document.h"
@@ -77,15 +78,14 @@ void with_context(const std::string& context, F&& f)
 //! a bad SIZE is a usage error.
 void add_memory_budget_option(CLI::App& cmd, std::uint64_t& bytes);
 
-std::string lower_extension(const std::filesystem::path& p);
+using hair::lower_extension;
 
 //! Every output is checked before any work: a known extension (.json/.csv when `summary`, else a
 //! hair format), and never one of the inputs. \throw hair::InvalidInputException.
 void check_output(const std::filesystem::path& out, const char* what,
                   const std::vector<std::filesystem::path>& inputs, bool summary);
 
-//! Shortest text that reads back to `v` ("80", "0.15").
-std::string format_number(double v);
+using hair::format_number;
 
 //! The format name of an output path: its lower-case extension without the dot ("obj", "csv").
 std::string output_format(const std::filesystem::path& out);

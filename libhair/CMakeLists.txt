@@ -22,6 +22,7 @@ add_library(libhair
   src/base/atomic_file.cpp
   src/base/deterministic_math.cpp
   src/base/json_reader.cpp
+  src/base/text.cpp
   src/base/units.cpp
   src/experiments/parameter_sweep.cpp
   src/experiments/provenance.cpp

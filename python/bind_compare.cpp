@@ -5,7 +5,6 @@
 #include "bindings.h"
 
 #include <filesystem>
-#include <sstream>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -13,6 +12,7 @@
 #include "hair/base/build_info.h"
 #include "hair/analysis/comparison_export.h"
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/analysis/hair_compare.h"
 
 namespace hairpy {
@@ -64,13 +64,6 @@ std::string set_record_problem(const Hair& h, const hair::Head& head, const std:
     return {};
 }
 
-std::string format_double(double v)
-{
-    std::ostringstream s;
-    s << v;
-    return s.str();
-}
-
 hair::CompareOptions compare_options(int samples, int threads, double off_scalp_tolerance_cm)
 {
     hair::CompareOptions options;
@@ -113,8 +106,9 @@ void bind_results(py::module_& m)
         .def_readonly("max", &hair::DistanceSummary::max)
         .def("__repr__", [](const hair::DistanceSummary& d) {
             return "<hairstudio.DistanceSummary count " + std::to_string(d.count) + ", mean " +
-                   format_double(d.mean) + ", median " + format_double(d.median) + ", max " +
-                   format_double(d.max) + ">";
+                   hair::format_significant(d.mean, 6) + ", median " +
+                   hair::format_significant(d.median, 6) + ", max " +
+                   hair::format_significant(d.max, 6) + ">";
         });
 
     py::class_<hair::NearestStrands>(
@@ -146,9 +140,10 @@ void bind_results(py::module_& m)
         .def_readonly("ks_p_value", &hair::DistributionDistance::ks_p_value)
         .def_readonly("wasserstein", &hair::DistributionDistance::wasserstein)
         .def("__repr__", [](const hair::DistributionDistance& d) {
-            return "<hairstudio.DistributionDistance KS " + format_double(d.ks_statistic) + " (p " +
-                   format_double(d.ks_p_value) + "), Wasserstein " + format_double(d.wasserstein) +
-                   ">";
+            return "<hairstudio.DistributionDistance KS " +
+                   hair::format_significant(d.ks_statistic, 6) + " (p " +
+                   hair::format_significant(d.ks_p_value, 6) + "), Wasserstein " +
+                   hair::format_significant(d.wasserstein, 6) + ">";
         });
 
     py::class_<hair::LengthComparison>(m, "LengthComparison", "The two length distributions.")
@@ -299,8 +294,9 @@ void bind_results(py::module_& m)
         .def("__repr__", [](const Comparison& c) {
             return "<hairstudio.Comparison A " + std::to_string(c.result.strands_a) +
                    " strands, B " + std::to_string(c.result.strands_b) + " strands: mean A->B " +
-                   format_double(c.result.distances.a_to_b.summary.mean) + ", Hausdorff " +
-                   format_double(c.result.distances.hausdorff) + " " + c.result.units.name + ">";
+                   hair::format_significant(c.result.distances.a_to_b.summary.mean, 6) +
+                   ", Hausdorff " + hair::format_significant(c.result.distances.hausdorff, 6) +
+                   " " + c.result.units.name + ">";
         });
 
     py::class_<hair::ResampledStrands>(

@@ -10,17 +10,16 @@
 #include "bindings.h"
 
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <optional>
-#include <sstream>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
 #include "hair/base/build_info.h"
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/analysis/hair_statistics.h"
 #include "hair/experiments/provenance.h"
 #include "hair/analysis/statistics_export.h"
@@ -49,13 +48,6 @@ auto column_getter(T SampleStatistics::*field)
     return [field](const py::object& self) {
         return field_view(*self.cast<const StatisticsColumns&>().values, field, self);
     };
-}
-
-std::string format_double(double v)
-{
-    std::ostringstream s;
-    s << v;
-    return s.str();
 }
 
 // The strands a figure of any hair covers: None = all, a WispRange, or a slice with step 1.
@@ -232,8 +224,10 @@ void bind_results(py::module_& m)
         .def_readonly("max", &SampleStatistics::max)
         .def("__repr__", [](const SampleStatistics& s) {
             return "<hairstudio.SampleStatistics count " + std::to_string(s.count) + ", mean " +
-                   format_double(s.mean) + ", sd " + format_double(s.sd) + ", min " +
-                   format_double(s.min) + ", max " + format_double(s.max) + ">";
+                   hair::format_significant(s.mean, 6) + ", sd " +
+                   hair::format_significant(s.sd, 6) + ", min " +
+                   hair::format_significant(s.min, 6) + ", max " +
+                   hair::format_significant(s.max, 6) + ">";
         });
 
     py::class_<StatisticsColumns>(
@@ -292,7 +286,8 @@ void bind_results(py::module_& m)
              "ulps of the range count in the end bins).")
         .def("__repr__", [](const hair::Histogram& h) {
             return "<hairstudio.Histogram " + std::to_string(h.bins()) + " bins over [" +
-                   format_double(h.lower) + ", " + format_double(h.upper) + "]" +
+                   hair::format_significant(h.lower, 6) + ", " +
+                   hair::format_significant(h.upper, 6) + "]" +
                    (h.expected.empty() ? "" : ", with expected counts") + ">";
         });
 
@@ -309,9 +304,10 @@ void bind_results(py::module_& m)
         .def("probability", &hair::TruncatedNormal::probability, py::arg("a"), py::arg("b"),
              "P([a, b]), [a, b] clipped to [lower, upper].")
         .def("__repr__", [](const hair::TruncatedNormal& t) {
-            return "<hairstudio.TruncatedNormal mean " + format_double(t.mean) + ", sd " +
-                   format_double(t.sd) + " on [" + format_double(t.lower) + ", " +
-                   format_double(t.upper) + "]>";
+            return "<hairstudio.TruncatedNormal mean " + hair::format_significant(t.mean, 6) +
+                   ", sd " + hair::format_significant(t.sd, 6) + " on [" +
+                   hair::format_significant(t.lower, 6) + ", " +
+                   hair::format_significant(t.upper, 6) + "]>";
         });
 
     py::class_<hair::GoodnessOfFit>(
@@ -323,8 +319,10 @@ void bind_results(py::module_& m)
         .def_readonly("groups", &hair::GoodnessOfFit::groups, "Bins after merging.")
         .def_readonly("p_value", &hair::GoodnessOfFit::p_value)
         .def("__repr__", [](const hair::GoodnessOfFit& g) {
-            return "<hairstudio.GoodnessOfFit chi_square " + format_double(g.chi_square) + ", df " +
-                   std::to_string(g.degrees_of_freedom) + ", p " + format_double(g.p_value) + ">";
+            return "<hairstudio.GoodnessOfFit chi_square " +
+                   hair::format_significant(g.chi_square, 6) + ", df " +
+                   std::to_string(g.degrees_of_freedom) + ", p " +
+                   hair::format_significant(g.p_value, 6) + ">";
         });
 
     py::class_<hair::LinearFit>(
@@ -335,8 +333,9 @@ void bind_results(py::module_& m)
         .def_readonly("intercept", &hair::LinearFit::intercept, "At index 1, head units.")
         .def_readonly("points", &hair::LinearFit::points, "Indices used (the slope needs 2).")
         .def("__repr__", [](const hair::LinearFit& f) {
-            return "<hairstudio.LinearFit slope " + format_double(f.slope) + ", intercept " +
-                   format_double(f.intercept) + ", " + std::to_string(f.points) + " points>";
+            return "<hairstudio.LinearFit slope " + hair::format_significant(f.slope, 6) +
+                   ", intercept " + hair::format_significant(f.intercept, 6) + ", " +
+                   std::to_string(f.points) + " points>";
         });
 
     py::class_<hair::OffsetProfile>(
@@ -406,9 +405,9 @@ void bind_results(py::module_& m)
                       "requested_density * area_cm2.")
         .def("__repr__", [](const hair::DensityFigures& d) {
             return "<hairstudio.DensityFigures " + std::to_string(d.strand_count) + " strands on " +
-                   format_double(d.area_cm2) + " cm^2: requested " +
-                   format_double(d.requested_density) + ", achieved " +
-                   format_double(d.achieved_density) + " / cm^2>";
+                   hair::format_significant(d.area_cm2, 6) + " cm^2: requested " +
+                   hair::format_significant(d.requested_density, 6) + ", achieved " +
+                   hair::format_significant(d.achieved_density, 6) + " / cm^2>";
         });
 
     py::class_<hair::WispStatistics>(m, "WispStatistics", "Every figure of one wisp.")

@@ -10,12 +10,12 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
-#include <sstream>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/head/head.h"
 #include "hair/style/style_editing.h"
 
@@ -52,26 +52,12 @@ struct WispParams
     hair::Wisp& wisp() const { return WispRef{style, id}.get(); }
 };
 
-// As hair::edit names a wisp in its messages.
-std::string wisp_label(const hair::Wisp& w)
-{
-    return "wisp " + std::to_string(w.id) + (w.name.empty() ? "" : " \"" + w.name + "\"");
-}
-
 std::string shape_text(const py::array& a)
 {
     std::string s = "(";
     for (py::ssize_t i = 0; i < a.ndim(); ++i)
         s += (i ? ", " : "") + std::to_string(a.shape(i));
     return s + (a.ndim() == 1 ? ",)" : ")");
-}
-
-std::string number_text(double v)
-{
-    std::ostringstream s;
-    s.precision(17);
-    s << v;
-    return s.str();
 }
 
 glm::dvec3 to_position(const py::handle& value, const std::string& where)
@@ -204,7 +190,7 @@ void update_params(const std::shared_ptr<Style>& style, std::uint32_t id, const 
     const hair::Wisp& w = WispRef{style, id}.get();
     hair::DistributionParams p = w.params;
     for (const auto& [key, value] : values)
-        set_param(p, py::str(key), value, wisp_label(w));
+        set_param(p, py::str(key), value, hair::wisp_label(w));
     hair::edit::set_params(style->doc, id, p);
 }
 
@@ -221,7 +207,7 @@ py::dict params_dict(const hair::DistributionParams& p)
 void set_control_points(const WispRef& ref, const py::object& value)
 {
     hair::Wisp& w = ref.get();
-    const std::string where = wisp_label(w) + ".control_points";
+    const std::string where = hair::wisp_label(w) + ".control_points";
     auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
     if (!a)
         throw hair::InvalidInputException(where + ": must be an array of shape (n, 3)");
@@ -266,7 +252,7 @@ void set_control_points(const WispRef& ref, const py::object& value)
 void set_colour(const WispRef& ref, const py::object& value)
 {
     hair::Wisp& w = ref.get();
-    const std::string where = wisp_label(w) + ".colour";
+    const std::string where = hair::wisp_label(w) + ".colour";
     auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
     if (!a || a.ndim() != 1 || a.shape(0) != 3)
         throw hair::InvalidInputException(where + ": must be 3 numbers (r, g, b) in [0, 1]");
@@ -277,7 +263,7 @@ void set_colour(const WispRef& ref, const py::object& value)
         if (!(v >= 0.0 && v <= 1.0))
             throw hair::InvalidInputException(where + "[" + std::to_string(i) +
                                               "]: must be a number in [0, 1], got " +
-                                              number_text(v));
+                                              hair::format_significant(v, 17));
         c[static_cast<std::size_t>(i)] = static_cast<float>(v);
     }
     w.colour = c;
@@ -473,14 +459,14 @@ void bind_style(py::module_& m)
             "add_control_point",
             [](const WispRef& r, const py::object& p) {
                 hair::edit::add_control_point(r.style->doc, r.get().id,
-                                              to_position(p, wisp_label(r.get())));
+                                              to_position(p, hair::wisp_label(r.get())));
             },
             py::arg("position"), "Appends a control point at the tip (head units).")
         .def(
             "insert_control_point",
             [](const WispRef& r, std::size_t index, const py::object& p) {
                 hair::edit::insert_control_point(r.style->doc, r.get().id, index,
-                                                 to_position(p, wisp_label(r.get())));
+                                                 to_position(p, hair::wisp_label(r.get())));
             },
             py::arg("index"), py::arg("position"),
             "Inserts a control point before `index` (1 <= index <= count - 1).")
@@ -488,7 +474,7 @@ void bind_style(py::module_& m)
             "move_control_point",
             [](const WispRef& r, std::size_t index, const py::object& p) {
                 hair::edit::move_control_point(r.style->doc, r.get().id, index,
-                                               to_position(p, wisp_label(r.get())));
+                                               to_position(p, hair::wisp_label(r.get())));
             },
             py::arg("index"), py::arg("position"),
             "Moves control point `index` (>= 1: the root stays where it is).")

@@ -13,6 +13,7 @@
 #include <pybind11/stl.h>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/experiments/parameter_sweep.h"
 #include "hair/experiments/sweep_row.h"
 
@@ -84,13 +85,6 @@ hair::SeedRange seeds_of(const SeedsArg& seeds)
     if (const auto* n = std::get_if<std::uint64_t>(&seeds))
         return hair::SeedRange{*n, *n};
     return std::get<hair::SeedRange>(seeds);
-}
-
-std::string shortest(double v)
-{
-    char buffer[32];
-    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-    return std::string(buffer, r.ptr);
 }
 
 // A chi-square statistic without a test is not a figure (as sweep_row.cpp writes it).
@@ -232,7 +226,7 @@ void bind_sweep(py::module_& m)
         .def("__repr__",
              [](const hair::ParameterSetting& s) {
                  return "<hairstudio.ParameterSetting " + hair::to_string(s.target) + "=" +
-                        shortest(s.value) + ">";
+                        hair::format_number(s.value) + ">";
              })
         .def(py::self == py::self);
 
@@ -244,7 +238,7 @@ void bind_sweep(py::module_& m)
         .def("__repr__", [](const hair::SweepRun& r) {
             std::string values;
             for (const hair::ParameterSetting& s : r.settings)
-                values += ", " + hair::to_string(s.target) + "=" + shortest(s.value);
+                values += ", " + hair::to_string(s.target) + "=" + hair::format_number(s.value);
             return "<hairstudio.SweepRun " + std::to_string(r.index) + ": seed " +
                    std::to_string(r.seed) + values + ">";
         });

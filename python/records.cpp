@@ -3,12 +3,11 @@
 
 #include "bindings.h"
 
-#include <cctype>
-#include <charconv>
 #include <filesystem>
 
 #include "hair/base/build_info.h"
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 
 namespace hairpy {
 
@@ -16,18 +15,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string number_text(double v)
-{
-    char buffer[64];
-    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-    return std::string(buffer, r.ptr);
-}
-
 std::string format_of(const fs::path& out)
 {
-    std::string ext = out.extension().string();
-    for (char& c : ext)
-        c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const std::string ext = hair::lower_extension(out);
     return ext.empty() ? ext : ext.substr(1);
 }
 
@@ -36,7 +26,7 @@ void head_arguments(std::vector<std::string>& command, const hair::Provenance& b
 {
     command.insert(command.end(), {"--head", base.head.path, "--units", base.units.name});
     if (base.units.name == "unitless")
-        command.insert(command.end(), {"--scale", number_text(base.units.cm_per_unit)});
+        command.insert(command.end(), {"--scale", hair::format_number(base.units.cm_per_unit)});
 }
 
 } // namespace
@@ -119,8 +109,8 @@ hair::Provenance generate_output_record(const hair::Provenance& base, hair::Outp
         p.command.insert(p.command.end(), {"--out", path});
     if (p.seed_override)
         p.command.insert(p.command.end(), {"--seed", std::to_string(*p.seed_override)});
-    p.command.insert(p.command.end(),
-                     {"--threads", std::to_string(p.threads), "--preview", number_text(p.preview)});
+    p.command.insert(p.command.end(), {"--threads", std::to_string(p.threads), "--preview",
+                                       hair::format_number(p.preview)});
     if (kind == hair::OutputKind::Summary)
         p.command.insert(p.command.end(), {"--stats", path});
     if (kind == hair::OutputKind::Keys)

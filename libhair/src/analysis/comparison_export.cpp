@@ -1,7 +1,6 @@
 #include "hair/analysis/comparison_export.h"
 
 #include <algorithm>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -10,14 +9,16 @@
 
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "analysis/figure_json.h"
+#include "base/json_reader.h"
 #include "hair/experiments/provenance.h"
 
 namespace hair {
 
 namespace {
 
-using Json = nlohmann::ordered_json;
+using detail::Json;
 
 Json value(double v)
 {
@@ -189,14 +190,6 @@ void csv_distribution(CsvTable& t, const DistributionDistance& d)
     t.row("wasserstein", d.wasserstein);
 }
 
-std::string lower_extension(const std::string& path)
-{
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
-
 } // namespace
 
 std::string comparison_json(const HairComparison& c, const ComparisonSources& sources,
@@ -224,7 +217,7 @@ std::string comparison_json(const HairComparison& c, const ComparisonSources& so
     doc["length"] = {{"absolute", to_json(c.lengths.absolute)},
                      {"relative", to_json(c.lengths.relative)}};
     doc["root_coverage"] = to_json(c.coverage);
-    return doc.dump(2) + "\n";
+    return detail::pretty_json(doc) + "\n";
 }
 
 std::string comparison_csv(const HairComparison& c)
@@ -303,13 +296,6 @@ void write_comparison(const HairComparison& comparison, const ComparisonSources&
 
 namespace {
 
-std::string number_text(double v)
-{
-    char buffer[32];
-    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-    return std::string(buffer, r.ptr);
-}
-
 // The options of one set in `hairgen compare`'s canonical command.
 void set_arguments(std::vector<std::string>& command, const ComparedSource& s, bool reference)
 {
@@ -319,7 +305,7 @@ void set_arguments(std::vector<std::string>& command, const ComparedSource& s, b
                                        reference ? "--reference-seed" : "--seed",
                                        std::to_string(s.seed.value_or(0)),
                                        reference ? "--reference-preview" : "--preview",
-                                       number_text(s.preview.value_or(1.0))});
+                                       format_number(s.preview.value_or(1.0))});
     }
     else
     {
@@ -334,7 +320,7 @@ void set_arguments(std::vector<std::string>& command, const ComparedSource& s, b
         command.push_back(reference ? "--reference-transform" : "--hair-transform");
         for (const double v : {t.scale, t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z,
                                t.translation.x, t.translation.y, t.translation.z})
-            command.push_back(number_text(v));
+            command.push_back(format_number(v));
     }
 }
 
@@ -381,12 +367,12 @@ Provenance comparison_provenance(const ProgramInfo& program, const ComparisonSou
     set_arguments(p.command, sources.b, true);
     p.command.insert(p.command.end(), {"--head", sources.head_path, "--units", head_units.name});
     if (head_units.name == "unitless")
-        p.command.insert(p.command.end(), {"--scale", number_text(head_units.cm_per_unit)});
+        p.command.insert(p.command.end(), {"--scale", format_number(head_units.cm_per_unit)});
     if (scalp)
         p.command.insert(p.command.end(), {"--scalp", scalp->path});
     p.command.insert(p.command.end(),
                      {"--samples", std::to_string(options.samples), "--off-scalp-tolerance",
-                      number_text(options.off_scalp_tolerance_cm), "--threads",
+                      format_number(options.off_scalp_tolerance_cm), "--threads",
                       std::to_string(options.threads), "--out",
                       std::filesystem::path(out_path).lexically_normal().string()});
     validate_provenance(p);

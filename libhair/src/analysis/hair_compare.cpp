@@ -12,17 +12,11 @@
 #include <tbb/task_arena.h>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 
 namespace hair {
 
 namespace {
-
-std::string number(double v)
-{
-    char text[32];
-    std::snprintf(text, sizeof text, "%.9g", v);
-    return text;
-}
 
 template <class F>
 void run_in_arena(int threads, F&& f)
@@ -177,7 +171,7 @@ void validate_compare_options(const CompareOptions& options)
     if (!(options.off_scalp_tolerance_cm >= 0.0) || !std::isfinite(options.off_scalp_tolerance_cm))
         throw InvalidInputException(
             "compare options: off_scalp_tolerance_cm must be finite and >= 0, got " +
-            number(options.off_scalp_tolerance_cm));
+            format_significant(options.off_scalp_tolerance_cm, 9));
     check_threads(options.threads);
 }
 
@@ -213,7 +207,8 @@ void check_comparable(const HairStrands& strands, const char* name)
         const float l = strands.lengths[s];
         if (!std::isfinite(l) || l < 0.0f)
             throw InvalidInputException(label + ": strand " + std::to_string(s) + " has length " +
-                                        number(l) + "; lengths must be finite and >= 0");
+                                        format_significant(l, 9) +
+                                        "; lengths must be finite and >= 0");
     }
 }
 
@@ -318,7 +313,7 @@ DistanceSummary summarize_distances(const std::vector<double>& distances)
     for (std::size_t i = 0; i < distances.size(); ++i)
         if (!std::isfinite(distances[i]) || distances[i] < 0.0)
             throw InvalidInputException("distance summary: distance " + std::to_string(i) + " is " +
-                                        number(distances[i]) +
+                                        format_significant(distances[i], 9) +
                                         "; distances must be finite and >= 0");
     std::vector<double> sorted = distances;
     std::sort(sorted.begin(), sorted.end());

@@ -12,23 +12,12 @@
 #include <tbb/parallel_for.h>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/generation/wisp_generator.h"
 
 namespace hair {
 
 namespace {
-
-std::string wisp_label(const Wisp& w)
-{
-    return "wisp " + std::to_string(w.id) + (w.name.empty() ? "" : " \"" + w.name + "\"");
-}
-
-std::string number(double v)
-{
-    char text[32];
-    std::snprintf(text, sizeof text, "%.9g", v);
-    return text;
-}
 
 // Running count, mean, sum of squared deviations (Welford), min and max; merge() is Chan et al.'s
 // pairwise combination. Values are added and merged in a fixed order, so results never depend on
@@ -273,8 +262,9 @@ WispMatch match_wisp(const Wisp& wisp, const HairStrands::WispRange& range, cons
     const double k = m.key.length;
     if (!(std::abs(range.key_length - k) <= 1e-9 * k))
         throw InvalidInputException("strands do not match the document: " + label +
-                                    " has a key strand " + number(range.key_length) +
-                                    " long in the strands and " + number(k) + " in the document");
+                                    " has a key strand " + format_significant(range.key_length, 9) +
+                                    " long in the strands and " + format_significant(k, 9) +
+                                    " in the document");
     const std::size_t samples = m.key.curve.positions.size();
     for (std::uint32_t s = range.first_strand; s < range.first_strand + range.strand_count; ++s)
         if (strands.strand_size(s) > samples)
@@ -417,7 +407,8 @@ WispRoots roots_of(const WispMatch& m, const Head& head, const HairStrands& stra
         if (!(d <= rounding))
             throw InvalidInputException(
                 "strands do not match the document: strand " + std::to_string(s) + " (member " +
-                std::to_string(k) + " of " + wisp_label(*m.wisp) + ") starts " + number(d) +
+                std::to_string(k) + " of " + wisp_label(*m.wisp) + ") starts " +
+                format_significant(d, 9) +
                 " head units from the root the document draws for it with seed " +
                 std::to_string(m.seed) + " (generated from another document or seed?)");
         out.triangle[k] = roots[k].triangle;
@@ -535,7 +526,8 @@ Histogram make_histogram(double lower, double upper, int bins)
                                     std::to_string(max_histogram_bins) + "], got " +
                                     std::to_string(bins));
     if (!std::isfinite(lower) || !std::isfinite(upper) || !(lower < upper))
-        throw InvalidInputException("histogram: range [" + number(lower) + ", " + number(upper) +
+        throw InvalidInputException("histogram: range [" + format_significant(lower, 9) + ", " +
+                                    format_significant(upper, 9) +
                                     "] must be finite with lower < upper");
     Histogram h;
     h.lower = lower;
@@ -584,10 +576,11 @@ void add_expected_counts(Histogram& h, const TruncatedNormal& model, double n, d
 {
     if (!(n >= 0.0) || !std::isfinite(n))
         throw InvalidInputException(
-            "expected counts: the number of draws must be finite and >= 0, got " + number(n));
+            "expected counts: the number of draws must be finite and >= 0, got " +
+            format_significant(n, 9));
     if (!(scale > 0.0) || !std::isfinite(scale))
         throw InvalidInputException("expected counts: scale must be finite and > 0, got " +
-                                    number(scale));
+                                    format_significant(scale, 9));
     if (h.expected.empty())
         h.expected.assign(h.counts.size(), 0.0);
     if (h.expected.size() != h.counts.size())
@@ -614,7 +607,7 @@ GoodnessOfFit chi_square_fit(const Histogram& h, double min_expected)
                                     std::to_string(h.expected.size()) + " expected counts");
     if (!(min_expected > 0.0) || !std::isfinite(min_expected))
         throw InvalidInputException("chi-square: min_expected must be finite and > 0, got " +
-                                    number(min_expected));
+                                    format_significant(min_expected, 9));
     struct Group
     {
         double observed{0.0}, expected{0.0};
@@ -704,11 +697,11 @@ void validate_statistics_options(const StatisticsOptions& options)
     if (!(options.min_expected > 0.0) || !std::isfinite(options.min_expected))
         throw InvalidInputException(
             "statistics options: min_expected must be finite and > 0, got " +
-            number(options.min_expected));
+            format_significant(options.min_expected, 9));
     if (!(options.off_scalp_tolerance_cm >= 0.0) || !std::isfinite(options.off_scalp_tolerance_cm))
         throw InvalidInputException(
             "statistics options: off_scalp_tolerance_cm must be finite and >= 0, got " +
-            number(options.off_scalp_tolerance_cm));
+            format_significant(options.off_scalp_tolerance_cm, 9));
 }
 
 // ---- figures of any hair ----
@@ -746,7 +739,7 @@ void for_each_relative(const HairStrands& strands, F&& f)
         if (!(r.key_length > 0.0) || !std::isfinite(r.key_length))
             throw InvalidInputException("hair strands: wisps[" + std::to_string(w) + "] (id " +
                                         std::to_string(r.wisp_id) + ") has key_length " +
-                                        number(r.key_length) +
+                                        format_significant(r.key_length, 9) +
                                         "; relative lengths need a positive key length");
         for (std::uint32_t s = r.first_strand; s < r.first_strand + r.strand_count; ++s)
             f(s, r.key_length);

@@ -1,7 +1,6 @@
 #include "hair/analysis/statistics_export.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -13,14 +12,16 @@
 
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "analysis/figure_json.h"
+#include "base/json_reader.h"
 #include "hair/experiments/provenance.h"
 
 namespace hair {
 
 namespace {
 
-using Json = nlohmann::ordered_json;
+using detail::Json;
 
 Json value(double v)
 {
@@ -248,14 +249,6 @@ void csv_wisp(CsvTable& t, const WispStatistics& w)
     csv_roots(t, w.root_density);
 }
 
-std::string lower_extension(const std::string& path)
-{
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
-
 void write_text(const std::string& path, const std::string& text)
 {
     write_file_atomically(path, text);
@@ -302,7 +295,7 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
                       {"off_scalp_tolerance_cm", st.options.off_scalp_tolerance_cm}};
     doc["style"] = std::move(style);
     doc["wisps"] = std::move(wisps);
-    return doc.dump(2) + "\n";
+    return detail::pretty_json(doc) + "\n";
 }
 
 std::string statistics_csv(const StyleStatistics& st)

@@ -3,10 +3,14 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <set>
 #include <system_error>
+#include <vector>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 
 namespace hair::detail {
 
@@ -19,6 +23,9 @@ bool is_scalar(const Json& j)
     return !j.is_object() && !j.is_array();
 }
 
+// nlohmann's pretty printer puts every number on its own line; arrays of scalars (positions,
+// triangle lists) read far better on one line. Doubles are printed shortest-round-trip (with ".0"
+// on whole numbers and "-0.0" kept).
 void write_pretty(const Json& j, int indent, std::string& out)
 {
     const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
@@ -30,7 +37,7 @@ void write_pretty(const Json& j, int indent, std::string& out)
         {
             out += first ? "" : ",\n";
             first = false;
-            out += pad + Json(key).dump(-1, ' ', false, Json::error_handler_t::replace) + ": ";
+            out += pad + json_quoted(key) + ": ";
             write_pretty(value, indent + 2, out);
         }
         out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + "}";
@@ -54,6 +61,83 @@ void write_pretty(const Json& j, int indent, std::string& out)
         out += j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
+// nlohmann keeps the last of two equal keys silently; a duplicated key is as much a typo as an
+// unknown one, so the parse callback tracks the keys of every open object and its JSON path.
+class DuplicateKeyCheck
+{
+public:
+    explicit DuplicateKeyCheck(const JsonReader& reader) : reader_(reader) {}
+
+    bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed)
+    {
+        using Event = nlohmann::json::parse_event_t;
+        switch (event)
+        {
+        case Event::object_start:
+        case Event::array_start:
+            // Every open value keeps its JSON path: bounded depth keeps that memory (and any
+            // recursion over the document) small, whatever the file nests.
+            if (frames_.size() >= JsonReader::max_depth)
+                reader_.fail(child_path_(), "nested deeper than " +
+                                                std::to_string(JsonReader::max_depth) + " levels");
+            frames_.push_back(Frame{event == Event::array_start, child_path_(), {}, {}, 0});
+            break;
+        case Event::object_end:
+        case Event::array_end:
+            frames_.pop_back();
+            after_value_();
+            break;
+        case Event::key:
+            key_(parsed.get<std::string>());
+            break;
+        case Event::value:
+            after_value_();
+            break;
+        }
+        return true;
+    }
+
+    // The JSON path of the value being read, for errors nlohmann reports without one.
+    std::string current_path() const { return child_path_(); }
+
+private:
+    void key_(const std::string& k)
+    {
+        Frame& f = frames_.back();
+        if (!f.keys.insert(k).second)
+            reader_.fail(JsonReader::join(f.path, k), "duplicate key");
+        f.key = k;
+    }
+
+    struct Frame
+    {
+        bool array;
+        std::string path;
+        std::set<std::string> keys;
+        std::string key;
+        std::size_t count;
+    };
+
+    std::string child_path_() const
+    {
+        if (frames_.empty())
+            return "";
+        const Frame& f = frames_.back();
+        if (f.array)
+            return JsonReader::index(f.path, f.count);
+        return JsonReader::join(f.path, f.key);
+    }
+
+    void after_value_()
+    {
+        if (!frames_.empty() && frames_.back().array)
+            ++frames_.back().count;
+    }
+
+    const JsonReader& reader_;
+    std::vector<Frame> frames_;
+};
+
 } // namespace
 
 std::string pretty_json(const Json& j)
@@ -63,15 +147,9 @@ std::string pretty_json(const Json& j)
     return out;
 }
 
-std::string format_double(double v)
+std::string json_quoted(const std::string& s)
 {
-    if (std::isnan(v))
-        return "nan";
-    if (std::isinf(v))
-        return v > 0 ? "inf" : "-inf";
-    char buffer[64];
-    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
-    return std::string(buffer, result.ptr);
+    return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
 Json seed_json(std::uint64_t seed)
@@ -84,15 +162,16 @@ Json seed_json(std::uint64_t seed)
 void JsonReader::fail(const std::string& path, const std::string& message) const
 {
     if (path.empty())
-        throw DocumentException(source_ + ": " + message);
-    throw DocumentException(source_ + ": " + path + ": " + message);
+        throw DocumentException(source_ + ": " + message + note_);
+    throw DocumentException(source_ + ": " + path + ": " + message + note_);
 }
 
 Json JsonReader::parse(const std::string& text) const
 {
+    DuplicateKeyCheck duplicates(*this);
     try
     {
-        return Json::parse(text);
+        return Json::parse(text, std::ref(duplicates));
     }
     catch (const nlohmann::json::parse_error& e)
     {
@@ -110,15 +189,21 @@ Json JsonReader::parse(const std::string& text) const
                 ++column;
         }
         std::string detail = e.what();
+        // Drop nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: ".
         if (const auto pos = detail.find("column "); pos != std::string::npos)
             if (const auto colon = detail.find(": ", pos); colon != std::string::npos)
                 detail = detail.substr(colon + 2);
         fail("", "not valid JSON at line " + std::to_string(line) + ", column " +
-                     std::to_string(column) + ": " + detail);
+                     std::to_string(column) + " (byte " + std::to_string(byte) + "): " + detail);
     }
     catch (const nlohmann::json::out_of_range& e)
     {
-        fail("", std::string("a number too large to represent: ") + e.what());
+        // Thrown for a number beyond double range such as 1e400.
+        std::string detail = e.what();
+        if (const auto pos = detail.find("] "); pos != std::string::npos)
+            detail = detail.substr(pos + 2);
+        fail(duplicates.current_path(),
+             "must be a finite number, got a number too large to represent (" + detail + ")");
     }
 }
 
@@ -162,17 +247,23 @@ const Json& JsonReader::required(const Json& obj, const char* key, const std::st
 }
 
 void JsonReader::reject_unknown_keys(const Json& obj, const std::string& path,
-                                     std::initializer_list<const char*> known) const
+                                     std::initializer_list<const char*> known,
+                                     bool allow_extensions) const
 {
-    for (const auto& [key, value] : obj.items())
+    for (const auto& item : obj.items())
     {
+        // Not a structured binding: clang before 16 cannot capture one in the lambda below.
+        const std::string& key = item.key();
+        if (allow_extensions && key.rfind("x-", 0) == 0)
+            continue;
         if (std::find_if(known.begin(), known.end(), [&](const char* k) { return key == k; }) !=
             known.end())
             continue;
         std::string list;
         for (const char* k : known)
             list += (list.empty() ? "" : ", ") + std::string(k);
-        fail(join(path, key), "unknown key (expected one of: " + list + ")");
+        fail(join(path, key), "unknown key (expected one of: " + list +
+                                  (allow_extensions ? "; or an \"x-\" extension key" : "") + ")");
     }
 }
 
@@ -201,6 +292,15 @@ double JsonReader::number(const Json& j, const std::string& path) const
     const double v = j.get<double>();
     if (!std::isfinite(v))
         fail(path, "must be a finite number, got " + describe(j));
+    return v;
+}
+
+double JsonReader::number_in(const Json& j, const std::string& path, double lo, double hi) const
+{
+    const double v = number(j, path);
+    if (!(v >= lo && v <= hi))
+        fail(path, "must be a number in [" + format_number(lo) + ", " + format_number(hi) +
+                       "], got " + describe(j));
     return v;
 }
 
@@ -248,6 +348,10 @@ std::uint64_t JsonReader::seed(const Json& j, const std::string& path) const
     }
     if (j.is_number_unsigned() && j.get<std::uint64_t>() <= max_exact_json_integer)
         return j.get<std::uint64_t>();
+    if (j.is_number_unsigned())
+        fail(path, "seeds above 2^53-1 must be written as a decimal string (a JSON number "
+                   "that large may already have been rounded), got " +
+                       describe(j));
     fail(path, "must be an integer in [0, 2^53-1] or a decimal string, got " + describe(j));
 }
 
@@ -274,12 +378,17 @@ std::string JsonReader::describe(const Json& j)
         std::string s = j.get<std::string>();
         if (s.size() > 40)
             s = s.substr(0, 40) + "...";
-        return "the string " + Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
+        return "the string " + json_quoted(s);
     }
     case Json::value_t::array:
         return "an array";
     case Json::value_t::object:
         return "an object";
+    case Json::value_t::number_float:
+        // strtod turns 1e400 into inf; the file had a number, just too large for a double.
+        if (!std::isfinite(j.get<double>()))
+            return "a number too large to represent";
+        return j.dump();
     default:
         return j.dump();
     }

@@ -1,8 +1,9 @@
 #pragma once
-// Internal to libhair's .cpp files (it brings nlohmann/json): reading the fields of a JSON document
-// with errors that name the source and the JSON path of the field at fault, as the style document
-// reader does (`record.json: inputs.style.sha256: must be 64 lowercase hex digits, got ...`).
-// Used for provenance records and sweep definitions.
+// Internal to libhair's .cpp files (it brings nlohmann/json): the one layer through which libhair
+// reads JSON documents (style documents, provenance records, sweep definitions), so that every
+// reader parses alike (duplicate keys and nesting refused) and its errors name the source and the
+// JSON path of the field at fault (`record.json: inputs.style.sha256: must be 64 lowercase hex
+// digits, got ...`); and the one pretty-printer its JSON writers share.
 
 #include <cstdint>
 #include <initializer_list>
@@ -22,11 +23,17 @@ public:
 
     const std::string& source() const { return source_; }
 
-    //! \throw DocumentException "<source>: <path>: <message>".
+    //! Text appended to every later message (a style reader says that the file was migrated).
+    void set_note(std::string note) { note_ = std::move(note); }
+
+    //! \throw DocumentException "<source>: <path>: <message><note>".
     [[noreturn]] void fail(const std::string& path, const std::string& message) const;
 
-    //! Parses `text`; syntax errors name the line and column.
+    //! Parses `text`: syntax errors name the line, column and byte; a key given twice in one
+    //! object (nlohmann would keep the last silently) and nesting deeper than `max_depth` are
+    //! errors naming the JSON path, and so is a number beyond the range of a double.
     Json parse(const std::string& text) const;
+    static constexpr std::size_t max_depth = 100;
 
     //! Checks "format" (must equal `format_name`) and "version" (an integer in [1, version]).
     void check_format(const Json& root, const char* format_name, int version,
@@ -35,14 +42,17 @@ public:
     void expect_object(const Json& j, const std::string& path) const;
     void expect_array(const Json& j, const std::string& path) const;
     const Json& required(const Json& obj, const char* key, const std::string& path) const;
-    //! Any key not in `known` is an error (a typo must not be silently ignored).
+    //! Any key not in `known` is an error (a typo must not be silently ignored); with
+    //! `allow_extensions`, keys starting "x-" are allowed too.
     void reject_unknown_keys(const Json& obj, const std::string& path,
-                             std::initializer_list<const char*> known) const;
+                             std::initializer_list<const char*> known,
+                             bool allow_extensions = false) const;
 
     std::string string_field(const Json& j, const std::string& path) const;
     //! A string of 64 lowercase hex digits.
     std::string sha256_field(const Json& j, const std::string& path) const;
     double number(const Json& j, const std::string& path) const; //!< finite
+    double number_in(const Json& j, const std::string& path, double lo, double hi) const;
     int int_in(const Json& j, const std::string& path, int lo, int hi) const;
     std::uint64_t unsigned_in(const Json& j, const std::string& path, std::uint64_t lo,
                               std::uint64_t hi) const;
@@ -56,7 +66,12 @@ public:
 
 private:
     std::string source_;
+    std::string note_;
 };
+
+//! `s` as a JSON string literal, for messages (`"fringe"`, escapes included; invalid UTF-8
+//! replaced).
+std::string json_quoted(const std::string& s);
 
 //! A seed as JSON: a number up to 2^53 - 1 (every JSON reader keeps it exactly), else a string.
 Json seed_json(std::uint64_t seed);
@@ -64,8 +79,5 @@ Json seed_json(std::uint64_t seed);
 //! `j` indented by 2 spaces like the style files: arrays of scalars on one line, doubles in
 //! shortest round-trip form; no trailing newline.
 std::string pretty_json(const Json& j);
-
-//! Shortest text that reads back to `v` ("80", "0.15", "1e-07"); "nan", "inf", "-inf".
-std::string format_double(double v);
 
 } // namespace hair::detail

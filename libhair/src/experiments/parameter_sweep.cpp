@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 
 namespace hair {
 
@@ -26,13 +27,6 @@ constexpr std::array<std::pair<SweepParameter, const char*>, 6> parameter_names 
 // binary, so (STOP - START) / STEP is only nearly whole.
 constexpr double whole_steps_tolerance = 1e-6;
 constexpr int value_digits = 12;
-
-std::string format_number(double v)
-{
-    char buffer[64];
-    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
-    return std::string(buffer, result.ptr);
-}
 
 std::string parameter_list()
 {
@@ -121,11 +115,6 @@ void set_field(DistributionParams& p, SweepParameter parameter, double value)
         p.samples_per_segment = static_cast<int>(value);
         return;
     }
-}
-
-std::string wisp_label(const Wisp& w)
-{
-    return "wisp " + std::to_string(w.id) + " \"" + w.name + "\"";
 }
 
 // The params `wisp` would have with the setting, validated.

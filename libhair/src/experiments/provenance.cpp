@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -11,6 +10,7 @@
 
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/analysis/hair_compare.h"
 #include "hair/analysis/hair_statistics.h"
 #include "hair/head/head.h"
@@ -176,8 +176,8 @@ LengthUnit read_units(const JsonReader& reader, const Json& j, const std::string
     }
     if (u.cm_per_unit != scale)
         reader.fail(JsonReader::join(path, "cm_per_unit"),
-                    "must be " + format_double(u.cm_per_unit) + " for \"" + name + "\", got " +
-                        format_double(scale));
+                    "must be " + format_number(u.cm_per_unit) + " for \"" + name + "\", got " +
+                        format_number(scale));
     return u;
 }
 
@@ -378,7 +378,7 @@ public:
             r.preview = number(preview, "parameters.preview");
             if (!(r.preview > 0.0 && r.preview <= 1.0))
                 fail("parameters.preview",
-                     "must be a number in (0, 1], got " + detail::format_double(r.preview));
+                     "must be a number in (0, 1], got " + format_number(r.preview));
         }
         const Json& statistics = required(parameters, "statistics", "parameters");
         if (!statistics.is_null())
@@ -498,14 +498,6 @@ std::string read_file(const std::string& path)
     if (in.bad())
         throw IOException(path + ": error while reading");
     return text.str();
-}
-
-std::string lower_extension(const std::string& path)
-{
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
 }
 
 bool is_sidecar_name(const std::string& path)
@@ -722,7 +714,7 @@ Provenance statistics_provenance(const ProgramInfo& program, const InputFile& st
         p.output_format.erase(0, 1);
     p.command = {"stats", "--style", p.style.path, "--head", p.head.path, "--units", units.name};
     if (units.name == "unitless")
-        p.command.insert(p.command.end(), {"--scale", detail::format_double(units.cm_per_unit)});
+        p.command.insert(p.command.end(), {"--scale", format_number(units.cm_per_unit)});
     if (p.scalp)
         p.command.insert(p.command.end(), {"--scalp", p.scalp->path});
     p.command.insert(p.command.end(), {"--out", fs::path(out).lexically_normal().string(), "--bins",

@@ -1,6 +1,7 @@
 #include "hair/experiments/sweep_definition.h"
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "base/json_reader.h"
 #include "experiments/provenance_json.h"
 #include "hair/experiments/sweep_row.h"
@@ -12,14 +13,9 @@ namespace {
 using detail::Json;
 using detail::JsonReader;
 
-std::string quoted(const std::string& s)
-{
-    return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
-}
-
 std::string describe_units(const LengthUnit& u)
 {
-    return quoted(u.name) + " (" + detail::format_double(u.cm_per_unit) + " cm per unit)";
+    return detail::json_quoted(u.name) + " (" + format_number(u.cm_per_unit) + " cm per unit)";
 }
 
 } // namespace
@@ -140,18 +136,21 @@ std::optional<std::string> sweep_definition_difference(const SweepDefinition& st
                       std::to_string(current.ranges.size()));
     for (std::size_t i = 0; i < stored.ranges.size(); ++i)
         if (!(stored.ranges[i] == current.ranges[i]))
-            return differ("vary[" + std::to_string(i) + "]", quoted(to_string(stored.ranges[i])),
-                          quoted(to_string(current.ranges[i])));
+            return differ("vary[" + std::to_string(i) + "]",
+                          detail::json_quoted(to_string(stored.ranges[i])),
+                          detail::json_quoted(to_string(current.ranges[i])));
     if (!(stored.seeds == current.seeds))
-        return differ("seeds", quoted(to_string(stored.seeds)), quoted(to_string(current.seeds)));
+        return differ("seeds", detail::json_quoted(to_string(stored.seeds)),
+                      detail::json_quoted(to_string(current.seeds)));
     if (stored.statistics.bins != current.statistics.bins)
         return differ("bins", std::to_string(stored.statistics.bins),
                       std::to_string(current.statistics.bins));
     if (!(stored.statistics == current.statistics))
         return differ("statistics settings", "other", "these");
     if (stored.hair_format != current.hair_format)
-        return differ("hair", stored.hair_format.empty() ? "none" : quoted(stored.hair_format),
-                      current.hair_format.empty() ? "none" : quoted(current.hair_format));
+        return differ(
+            "hair", stored.hair_format.empty() ? "none" : detail::json_quoted(stored.hair_format),
+            current.hair_format.empty() ? "none" : detail::json_quoted(current.hair_format));
     return std::nullopt;
 }
 

@@ -8,14 +8,10 @@
 
 namespace hair {
 
-namespace {
-
 std::string wisp_label(const HairStrands& strands, std::size_t w)
 {
     return "wisps[" + std::to_string(w) + "] (id " + std::to_string(strands.wisps[w].wisp_id) + ")";
 }
-
-} // namespace
 
 void check_strand_offsets(const HairStrands& strands)
 {

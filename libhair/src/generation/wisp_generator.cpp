@@ -17,17 +17,13 @@
 #include <tbb/task_arena.h>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/base/random.h"
 #include "hair/geometry/root_sampling.h"
 
 namespace hair {
 
 namespace {
-
-std::string wisp_label(const Wisp& w)
-{
-    return "wisp " + std::to_string(w.id) + (w.name.empty() ? "" : " \"" + w.name + "\"");
-}
 
 // Everything about one wisp that all its members share, laid out for the member loop: float
 // structure-of-arrays per key sample so that the loop vectorises.

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -17,8 +16,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/json_reader.h"
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/experiments/provenance.h"
 #include "hair/generation/hair_strands.h"
 
@@ -41,14 +42,6 @@ constexpr std::uint32_t hair_flag_segments = 1u << 0;
 constexpr std::uint32_t hair_flag_points = 1u << 1;
 constexpr std::uint32_t hair_flag_colours = 1u << 4;
 constexpr std::size_t hair_info_size = 88;
-
-std::string lower_extension(const std::string& path)
-{
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
 
 // A write-only file behind a large buffer: the text formats produce millions of tiny pieces, and
 // one write per piece would dominate. Written atomically (AtomicFile): until close() succeeds
@@ -143,11 +136,6 @@ private:
     std::vector<char> buffer_;
     std::size_t used_{0};
 };
-
-std::string wisp_label(const HairStrands& strands, std::size_t w)
-{
-    return "wisps[" + std::to_string(w) + "] (id " + std::to_string(strands.wisps[w].wisp_id) + ")";
-}
 
 // Every strand needs `min_points` (a polyline needs 2; HAIR stores points-1 segments, so 1) and
 // finite coordinates: a NaN in an export is always a generator bug, better caught here.
@@ -529,7 +517,7 @@ void write_summary(const HairStrands& strands, const std::string& path,
         doc["points"] = strands.point_count();
         doc["wisps"] = std::move(wisps);
         OutputFile out(path);
-        out.put(doc.dump(2));
+        out.put(detail::pretty_json(doc));
         out.put('\n');
         out.close();
         return;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <bit>
-#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstring>
@@ -15,6 +14,7 @@
 #include <system_error>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "io/hair_import_builder.h"
 
 namespace hair {
@@ -24,14 +24,6 @@ namespace fs = std::filesystem;
 namespace {
 
 static_assert(std::numeric_limits<float>::is_iec559, "the binary hair formats store IEEE floats");
-
-std::string lower_extension(const std::string& path)
-{
-    std::string ext = fs::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return ext;
-}
 
 // Opens a regular file and reports its size; reads ranges the caller has checked against that
 // size, so a short read means the file changed or the device failed (IOException).

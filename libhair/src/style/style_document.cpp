@@ -15,91 +15,30 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "base/json_reader.h"
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 
 namespace hair {
 
 namespace {
 
-// ordered_json keeps the key order of the file, so unknown keys are reported in the order the
-// user wrote them and saved files keep a fixed, readable field order.
-using Json = nlohmann::ordered_json;
+using detail::Json;
+using detail::json_quoted;
 
 // Lengths and coordinates beyond this many head units are garbage (or would overflow once
 // squared), whatever the unit: they are rejected even though they are finite.
 constexpr double max_magnitude = max_coordinate;
-// The largest integer every JSON reader (including those that read numbers as doubles) keeps
-// exactly; larger seeds are written as decimal strings.
-constexpr std::uint64_t max_exact_json_integer = (std::uint64_t{1} << 53) - 1;
 constexpr double unit_tolerance = 1e-6;
 constexpr int max_new_wisp_control_points = 1000;
-// A style nests 6 levels deep; extension ("x-") values may nest further, up to this.
-constexpr std::size_t max_json_depth = 100;
 
-std::string format_number(double v)
-{
-    if (std::isnan(v))
-        return "NaN";
-    if (std::isinf(v))
-        return v > 0 ? "inf" : "-inf";
-    char buffer[64];
-    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
-    return std::string(buffer, result.ptr);
-}
-
-std::string json_quoted(const std::string& s)
-{
-    return Json(s).dump(-1, ' ', false, Json::error_handler_t::replace);
-}
-
-std::string describe(const Json& j)
-{
-    switch (j.type())
-    {
-    case Json::value_t::null:
-        return "null";
-    case Json::value_t::boolean:
-        return j.get<bool>() ? "true" : "false";
-    case Json::value_t::string:
-    {
-        std::string s = j.get<std::string>();
-        if (s.size() > 40)
-            s = s.substr(0, 40) + "...";
-        return "the string " + json_quoted(s);
-    }
-    case Json::value_t::array:
-        return "an array";
-    case Json::value_t::object:
-        return "an object";
-    case Json::value_t::number_float:
-        // strtod turns 1e400 into inf; the file had a number, just too large for a double.
-        if (!std::isfinite(j.get<double>()))
-            return "a number too large to represent";
-        return j.dump();
-    default:
-        return j.dump();
-    }
-}
-
-// Reads one document; every error carries the source name and the JSON path.
-class StyleReader
+// Reads one document through the shared JSON layer; every error carries the source name and
+// the JSON path.
+class StyleReader : public detail::JsonReader
 {
 public:
-    explicit StyleReader(std::string source) : source_(std::move(source)) {}
-
-    [[noreturn]] void fail(const std::string& path, const std::string& message) const
-    {
-        // After a migration, paths are those of the current version: say so.
-        const std::string note = migrated_from_
-                                     ? " (in the file as migrated from format version " +
-                                           std::to_string(migrated_from_) + " to " +
-                                           std::to_string(StyleDocument::format_version) + ")"
-                                     : std::string();
-        if (path.empty())
-            throw DocumentException(source_ + ": " + message + note);
-        throw DocumentException(source_ + ": " + path + ": " + message + note);
-    }
+    using JsonReader::JsonReader;
 
     StyleDocument read(const Json& root);
     //! The format and version checks; returns the file's version.
@@ -108,140 +47,6 @@ public:
     Json migrate(Json root, int from_version) const;
 
 private:
-    void expect_object(const Json& j, const std::string& path) const
-    {
-        if (!j.is_object())
-            fail(path, "must be an object, got " + describe(j));
-    }
-
-    void expect_array(const Json& j, const std::string& path) const
-    {
-        if (!j.is_array())
-            fail(path, "must be an array, got " + describe(j));
-    }
-
-    const Json& required(const Json& obj, const char* key, const std::string& path) const
-    {
-        const auto it = obj.find(key);
-        if (it == obj.end())
-            fail(join(path, key), "missing required field");
-        return *it;
-    }
-
-    static std::string join(const std::string& path, const std::string& key)
-    {
-        return path.empty() ? key : path + "." + key;
-    }
-
-    static std::string index(const std::string& path, std::size_t i)
-    {
-        return path + "[" + std::to_string(i) + "]";
-    }
-
-    // Typos must not be silently ignored, so every key is checked against the known ones.
-    void reject_unknown_keys(const Json& obj, const std::string& path,
-                             std::initializer_list<const char*> known,
-                             bool allow_extensions = false) const
-    {
-        for (const auto& item : obj.items())
-        {
-            // Not a structured binding: clang before 16 cannot capture one in the lambda below.
-            const std::string& key = item.key();
-            if (allow_extensions && key.rfind("x-", 0) == 0)
-                continue;
-            if (std::find_if(known.begin(), known.end(), [&](const char* k) { return key == k; }) !=
-                known.end())
-                continue;
-            std::string list;
-            for (const char* k : known)
-                list += (list.empty() ? "" : ", ") + std::string(k);
-            fail(join(path, key), "unknown key (expected one of: " + list +
-                                      (allow_extensions ? "; or an \"x-\" extension key" : "") +
-                                      ")");
-        }
-    }
-
-    std::string string_field(const Json& j, const std::string& path) const
-    {
-        if (!j.is_string())
-            fail(path, "must be a string, got " + describe(j));
-        return j.get<std::string>();
-    }
-
-    double number(const Json& j, const std::string& path) const
-    {
-        if (!j.is_number())
-            fail(path, "must be a number, got " + describe(j));
-        const double v = j.get<double>();
-        if (!std::isfinite(v))
-            fail(path, "must be a finite number, got " + describe(j));
-        return v;
-    }
-
-    double number_in(const Json& j, const std::string& path, double lo, double hi) const
-    {
-        const double v = number(j, path);
-        if (!(v >= lo && v <= hi))
-            fail(path, "must be a number in [" + format_number(lo) + ", " + format_number(hi) +
-                           "], got " + describe(j));
-        return v;
-    }
-
-    std::uint64_t unsigned_in(const Json& j, const std::string& path, std::uint64_t lo,
-                              std::uint64_t hi) const
-    {
-        const std::string range =
-            "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-        if (!j.is_number_integer() || !j.is_number_unsigned())
-            fail(path, range + ", got " + describe(j));
-        const auto v = j.get<std::uint64_t>();
-        if (v < lo || v > hi)
-            fail(path, range + ", got " + describe(j));
-        return v;
-    }
-
-    int int_in(const Json& j, const std::string& path, int lo, int hi) const
-    {
-        const std::string range =
-            "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-        if (!j.is_number_integer())
-            fail(path, range + ", got " + describe(j));
-        if (j.is_number_unsigned())
-        {
-            if (j.get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
-                fail(path, range + ", got " + describe(j));
-        }
-        else
-        {
-            const auto v = j.get<std::int64_t>();
-            if (v < lo || v > hi)
-                fail(path, range + ", got " + describe(j));
-        }
-        return j.get<int>();
-    }
-
-    std::uint64_t seed(const Json& j, const std::string& path) const
-    {
-        if (j.is_string())
-        {
-            const std::string s = j.get<std::string>();
-            std::uint64_t v = 0;
-            const auto result = std::from_chars(s.data(), s.data() + s.size(), v);
-            if (s.empty() || !std::isdigit(static_cast<unsigned char>(s[0])) ||
-                result.ec != std::errc() || result.ptr != s.data() + s.size())
-                fail(path,
-                     "must be a decimal integer in [0, 18446744073709551615], got " + describe(j));
-            return v;
-        }
-        if (j.is_number_unsigned() && j.get<std::uint64_t>() <= max_exact_json_integer)
-            return j.get<std::uint64_t>();
-        if (j.is_number_unsigned())
-            fail(path, "seeds above 2^53-1 must be written as a decimal string (a JSON number "
-                       "that large may already have been rounded), got " +
-                           describe(j));
-        fail(path, "must be an integer in [0, 2^53-1] or a decimal string, got " + describe(j));
-    }
-
     glm::dvec3 vec3(const Json& j, const std::string& path) const
     {
         if (!j.is_array() || j.size() != 3)
@@ -291,9 +96,6 @@ private:
     Wisp wisp(const Json& j, const std::string& path, const StyleDefaults& defaults,
               std::string& label) const;
     ControlPoint control_point(const Json& j, const std::string& path) const;
-
-    std::string source_;
-    int migrated_from_{0}; //!< the file's version when it was migrated, else 0
 };
 
 LengthUnit StyleReader::units(const Json& j, const std::string& path) const
@@ -574,9 +376,11 @@ StyleDocument StyleReader::read(const Json& file)
     if (version < StyleDocument::format_version)
     {
         migrated = migrate(file, version);
-        migrated_from_ = version;
+        // After a migration, paths are those of the current version: say so.
+        set_note(" (in the file as migrated from format version " + std::to_string(version) +
+                 " to " + std::to_string(StyleDocument::format_version) + ")");
     }
-    const Json& root = migrated_from_ ? migrated : file;
+    const Json& root = version < StyleDocument::format_version ? migrated : file;
 
     reject_unknown_keys(root, "",
                         {"format", "version", "name", "seed", "head", "scalp", "defaults", "wisps"},
@@ -611,110 +415,6 @@ StyleDocument StyleReader::read(const Json& file)
     return doc;
 }
 
-// nlohmann keeps the last of two equal keys silently; a duplicated key is as much a typo as an
-// unknown one, so the parse callback tracks the keys of every open object and its JSON path.
-class DuplicateKeyCheck
-{
-public:
-    explicit DuplicateKeyCheck(const std::string& source) : source_(source) {}
-
-    bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed)
-    {
-        using Event = nlohmann::json::parse_event_t;
-        switch (event)
-        {
-        case Event::object_start:
-        case Event::array_start:
-            // Every open value keeps its JSON path: bounded depth keeps that memory (and any
-            // recursion over the document) small, whatever the file nests.
-            if (frames_.size() >= max_json_depth)
-                throw DocumentException(source_ + ": " + child_path_() + ": nested deeper than " +
-                                        std::to_string(max_json_depth) + " levels");
-            frames_.push_back(Frame{event == Event::array_start, child_path_(), {}, {}, 0});
-            break;
-        case Event::object_end:
-        case Event::array_end:
-            frames_.pop_back();
-            after_value_();
-            break;
-        case Event::key:
-            key_(parsed.get<std::string>());
-            break;
-        case Event::value:
-            after_value_();
-            break;
-        }
-        return true;
-    }
-
-    // The JSON path of the value being read, for errors nlohmann reports without one.
-    std::string current_path() const { return child_path_(); }
-
-private:
-    void key_(const std::string& k)
-    {
-        Frame& f = frames_.back();
-        if (!f.keys.insert(k).second)
-            throw DocumentException(source_ + ": " + (f.path.empty() ? k : f.path + "." + k) +
-                                    ": duplicate key");
-        f.key = k;
-    }
-
-    struct Frame
-    {
-        bool array;
-        std::string path;
-        std::set<std::string> keys;
-        std::string key;
-        std::size_t count;
-    };
-
-    std::string child_path_() const
-    {
-        if (frames_.empty())
-            return "";
-        const Frame& f = frames_.back();
-        if (f.array)
-            return f.path + "[" + std::to_string(f.count) + "]";
-        return f.path.empty() ? f.key : f.path + "." + f.key;
-    }
-
-    void after_value_()
-    {
-        if (!frames_.empty() && frames_.back().array)
-            ++frames_.back().count;
-    }
-
-    std::string source_;
-    std::vector<Frame> frames_;
-};
-
-// nlohmann reports a byte offset; people want line and column.
-std::string parse_error_message(const std::string& text, const nlohmann::json::parse_error& e,
-                                const std::string& source)
-{
-    const std::size_t byte = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    std::size_t line = 1;
-    std::size_t column = 1;
-    for (std::size_t i = 0; i < byte; ++i)
-    {
-        if (text[i] == '\n')
-        {
-            ++line;
-            column = 1;
-        }
-        else
-            ++column;
-    }
-    std::string detail = e.what();
-    // Drop nlohmann's "[json.exception.parse_error.101] parse error at line 1, column 2: ".
-    if (const auto pos = detail.find("column "); pos != std::string::npos)
-        if (const auto colon = detail.find(": ", pos); colon != std::string::npos)
-            detail = detail.substr(colon + 2);
-    return source + ": not valid JSON at line " + std::to_string(line) + ", column " +
-           std::to_string(column) + " (byte " + std::to_string(byte) + "): " + detail;
-}
-
 Json params_json(const DistributionParams& p)
 {
     Json j = Json::object();
@@ -734,13 +434,6 @@ Json vec3_json(const glm::dvec3& v)
     return Json::array({v.x, v.y, v.z});
 }
 
-Json seed_json(std::uint64_t seed)
-{
-    if (seed <= max_exact_json_integer)
-        return seed;
-    return std::to_string(seed);
-}
-
 // The double nearest the shortest decimal of `f`, so a colour reads 0.35 rather than
 // 0.3499999940395355 in the file. Reading it back rounds the double to float, which gives `f`
 // again; the check guards the (theoretical) double-rounding case by falling back to the exact
@@ -752,51 +445,6 @@ double float_for_json(float f)
     double d = 0.0;
     std::from_chars(buffer, result.ptr, d);
     return static_cast<float>(d) == f ? d : static_cast<double>(f);
-}
-
-bool is_scalar(const Json& j)
-{
-    return !j.is_object() && !j.is_array();
-}
-
-// nlohmann's pretty printer puts every number on its own line; arrays of scalars (positions,
-// triangle lists) read far better on one line.
-void write_json(const Json& j, int indent, std::string& out)
-{
-    const std::string pad(static_cast<std::size_t>(indent + 2), ' ');
-    if (j.is_object() && !j.empty())
-    {
-        out += "{\n";
-        bool first = true;
-        for (const auto& [key, value] : j.items())
-        {
-            out += first ? "" : ",\n";
-            first = false;
-            out += pad + json_quoted(key) + ": ";
-            write_json(value, indent + 2, out);
-        }
-        out += "\n" + std::string(static_cast<std::size_t>(indent), ' ') + "}";
-    }
-    else if (j.is_array() && !j.empty())
-    {
-        const bool flat = std::all_of(j.begin(), j.end(), is_scalar);
-        out += flat ? "[" : "[\n";
-        bool first = true;
-        for (const auto& value : j)
-        {
-            out += first ? "" : (flat ? ", " : ",\n");
-            first = false;
-            if (!flat)
-                out += pad;
-            write_json(value, indent + 2, out);
-        }
-        out += flat ? "]" : "\n" + std::string(static_cast<std::size_t>(indent), ' ') + "]";
-    }
-    else
-    {
-        // Doubles are printed shortest-round-trip (with ".0" on whole numbers and "-0.0" kept).
-        out += j.dump(-1, ' ', false, Json::error_handler_t::replace);
-    }
 }
 
 std::string format_param_error(const std::string& where, const char* name, const std::string& what)
@@ -853,44 +501,15 @@ StyleDocument parse_style(const std::string& json_text, const std::string& sourc
                     [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }))
         throw DocumentException(source + ": empty file (expected a Hair Studio style JSON object)");
 
-    DuplicateKeyCheck duplicates(source);
-    Json root;
-    try
-    {
-        root = Json::parse(json_text, std::ref(duplicates));
-    }
-    catch (const nlohmann::json::parse_error& e)
-    {
-        throw DocumentException(parse_error_message(json_text, e, source));
-    }
-    catch (const nlohmann::json::out_of_range& e)
-    {
-        // Thrown for a number beyond double range such as 1e400.
-        std::string detail = e.what();
-        if (const auto pos = detail.find("] "); pos != std::string::npos)
-            detail = detail.substr(pos + 2);
-        const std::string path = duplicates.current_path();
-        throw DocumentException(source + ": " + (path.empty() ? "" : path + ": ") +
-                                "must be a finite number, got a number too large to represent (" +
-                                detail + ")");
-    }
     StyleReader reader(source);
-    return reader.read(root);
+    return reader.read(reader.parse(json_text));
 }
 
 std::string migrate_style_json(const std::string& json_text, int from_version,
                                const std::string& source)
 {
-    Json root;
-    try
-    {
-        root = Json::parse(json_text);
-    }
-    catch (const nlohmann::json::exception& e)
-    {
-        throw DocumentException(source + ": not JSON: " + e.what());
-    }
     StyleReader reader(source);
+    Json root = reader.parse(json_text);
     const int version = reader.check_version(root);
     if (version != from_version)
         reader.fail("version",
@@ -916,7 +535,7 @@ std::string serialize_style(const StyleDocument& doc)
     j["format"] = StyleDocument::format_name;
     j["version"] = StyleDocument::format_version;
     j["name"] = doc.name;
-    j["seed"] = seed_json(doc.seed);
+    j["seed"] = detail::seed_json(doc.seed);
     j["head"] = {{"path", doc.head.path},
                  {"units", {{"name", doc.units.name}, {"cm_per_unit", doc.units.cm_per_unit}}},
                  {"sha256", doc.head.sha256},
@@ -945,15 +564,12 @@ std::string serialize_style(const StyleDocument& doc)
         }
         jw["control_points"] = std::move(cps);
         jw["params"] = params_json(w.params);
-        jw["seed"] = seed_json(w.seed);
+        jw["seed"] = detail::seed_json(w.seed);
         wisps.push_back(std::move(jw));
     }
     j["wisps"] = std::move(wisps);
 
-    std::string out;
-    write_json(j, 0, out);
-    out += "\n";
-    return out;
+    return detail::pretty_json(j) + "\n";
 }
 
 void save_style(const StyleDocument& doc, const std::string& path)

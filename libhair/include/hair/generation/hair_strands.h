@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace hair {
@@ -49,6 +50,9 @@ struct HairStrands
         wisps.clear();
     }
 };
+
+//! The wisp range `w` for messages: `wisps[2] (id 7)`. Precondition: w < strands.wisps.size().
+std::string wisp_label(const HairStrands& strands, std::size_t w);
 
 //! Checks the point buffers: points a multiple of 3, strand_offsets empty (no strands, no points)
 //! or starting at 0, non-decreasing and ending at the point count. `lengths` and `wisps` are not

@@ -10,6 +10,7 @@
 
 #include "hair/geometry/catmull_rom.h"
 #include "hair/head/head.h"
+#include "hair/base/text.h"
 #include "hair/base/units.h"
 
 namespace hair {
@@ -65,6 +66,12 @@ struct Wisp
 
     bool operator==(const Wisp&) const = default;
 };
+
+//! The wisp for messages: `wisp 3 "fringe"`, or `wisp 3` when it has no name.
+inline std::string wisp_label(const Wisp& wisp)
+{
+    return wisp_label(wisp.id, wisp.name);
+}
 
 //! Defaults for new wisps.
 struct StyleDefaults
