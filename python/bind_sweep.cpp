@@ -87,12 +87,6 @@ hair::SeedRange seeds_of(const SeedsArg& seeds)
     return std::get<hair::SeedRange>(seeds);
 }
 
-// A chi-square statistic without a test is not a figure (as sweep_row.cpp writes it).
-double chi_square_of(const hair::GoodnessOfFit& fit)
-{
-    return fit.degrees_of_freedom > 0 ? fit.chi_square : hair::statistics_nan;
-}
-
 // The row as {column: value}, in sweep_csv_line's order: ints for the integer columns, floats
 // (NaN where the CSV cell is empty) for the others.
 py::dict row_dict(const hair::SweepRow& row)
@@ -101,39 +95,15 @@ py::dict row_dict(const hair::SweepRow& row)
     for (const hair::ParameterSetting& s : row.settings)
         targets.push_back(s.target);
     const std::vector<std::string> columns = hair::sweep_row_columns(targets);
-    py::list values;
-    values.append(row.run);
-    values.append(row.seed);
-    for (const hair::ParameterSetting& s : row.settings)
-        values.append(s.value);
-    values.append(row.strand_count);
-    values.append(row.point_count);
-    for (const double v :
-         {row.requested_density, row.achieved_density, row.length_mean, row.length_sd,
-          row.relative_length_mean, row.relative_length_sd, chi_square_of(row.relative_length_fit)})
-        values.append(v);
-    values.append(row.relative_length_fit.degrees_of_freedom);
-    for (const double v : {row.relative_length_fit.p_value, row.offset_growth_fit.slope,
-                           row.offset_growth_fit.intercept})
-        values.append(v);
-    for (const hair::SweepWispFigures& w : row.wisps)
-    {
-        values.append(w.strand_count);
-        for (const double v : {w.requested_density, w.achieved_density, w.key_length, w.length_mean,
-                               w.length_sd, chi_square_of(w.length_fit)})
-            values.append(v);
-        values.append(w.length_fit.degrees_of_freedom);
-        for (const double v :
-             {w.length_fit.p_value, w.offset_growth_fit.slope, w.offset_growth_fit.intercept})
-            values.append(v);
-    }
+    const std::vector<hair::SweepValue> values = hair::sweep_row_values(row);
     if (columns.size() != values.size())
         throw hair::HairError("sweep row " + std::to_string(row.run) + ": " +
                               std::to_string(values.size()) + " values for " +
                               std::to_string(columns.size()) + " columns");
     py::dict d;
     for (std::size_t i = 0; i < columns.size(); ++i)
-        d[py::str(columns[i])] = values[i];
+        d[py::str(columns[i])] =
+            std::visit([](auto v) -> py::object { return py::cast(v); }, values[i]);
     return d;
 }
 

@@ -1,7 +1,6 @@
 #include "hair/analysis/comparison_export.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <filesystem>
 
@@ -10,6 +9,7 @@
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
 #include "hair/base/text.h"
+#include "analysis/figure_csv.h"
 #include "analysis/figure_json.h"
 #include "base/json_reader.h"
 #include "hair/experiments/provenance.h"
@@ -105,62 +105,11 @@ Json to_json(const RootCoverage& c)
 }
 
 // One CSV table: scope,figure,index,value.
-class CsvTable
+class CsvTable : public detail::FigureCsv
 {
 public:
-    CsvTable() { text_ = "scope,figure,index,value\n"; }
-
-    void scope(const char* name) { prefix_ = std::string(name) + ","; }
-    void row(const std::string& figure, double v) { put(figure, "", v); }
-    void row_int(const std::string& figure, std::uint64_t v) { put_int(figure, "", v); }
-    void row(const std::string& figure, std::uint64_t index, double v)
-    {
-        put(figure, std::to_string(index), v);
-    }
-    void row_int(const std::string& figure, std::uint64_t index, std::uint64_t v)
-    {
-        put_int(figure, std::to_string(index), v);
-    }
-    std::string take() { return std::move(text_); }
-
-private:
-    void start(const std::string& figure, const std::string& index)
-    {
-        text_ += prefix_;
-        text_ += figure;
-        text_ += ',';
-        text_ += index;
-        text_ += ',';
-    }
-    void put(const std::string& figure, const std::string& index, double v)
-    {
-        start(figure, index);
-        if (std::isfinite(v))
-        {
-            char buffer[32];
-            const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-            text_.append(buffer, r.ptr);
-        }
-        text_ += '\n';
-    }
-    void put_int(const std::string& figure, const std::string& index, std::uint64_t v)
-    {
-        start(figure, index);
-        text_ += std::to_string(v);
-        text_ += '\n';
-    }
-    std::string text_;
-    std::string prefix_;
+    CsvTable() : FigureCsv("scope,figure,index,value") {}
 };
-
-void csv_statistics(CsvTable& t, const std::string& figure, const SampleStatistics& s)
-{
-    t.row_int(figure + "_count", s.count);
-    t.row(figure + "_mean", s.mean);
-    t.row(figure + "_sd", s.sd);
-    t.row(figure + "_min", s.min);
-    t.row(figure + "_max", s.max);
-}
 
 void csv_summary(CsvTable& t, const DistanceSummary& s)
 {
@@ -226,11 +175,11 @@ std::string comparison_csv(const HairComparison& c)
     t.scope("a");
     t.row_int("strand_count", c.strands_a);
     t.row_int("point_count", c.points_a);
-    csv_statistics(t, "length", c.lengths.a);
+    t.statistics("length", c.lengths.a);
     t.scope("b");
     t.row_int("strand_count", c.strands_b);
     t.row_int("point_count", c.points_b);
-    csv_statistics(t, "length", c.lengths.b);
+    t.statistics("length", c.lengths.b);
     t.scope("symmetric");
     t.row_int("samples", static_cast<std::uint64_t>(c.distances.samples));
     csv_summary(t, c.distances.symmetric);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +12,7 @@
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
 #include "hair/base/text.h"
+#include "analysis/figure_csv.h"
 #include "analysis/figure_json.h"
 #include "base/json_reader.h"
 #include "hair/experiments/provenance.h"
@@ -108,72 +108,10 @@ Json to_json(const DistributionParams& p)
 }
 
 // One CSV table: scope,wisp_id,figure,index,value.
-class CsvTable
+class CsvTable : public detail::FigureCsv
 {
 public:
-    CsvTable() { text_ = "scope,wisp_id,figure,index,value\n"; }
-
-    void scope(const char* name, const std::string& wisp_id)
-    {
-        prefix_ = std::string(name) + "," + wisp_id + ",";
-    }
-    void row(const char* figure, double v) { put(figure, "", v); }
-    void row(const char* figure, std::uint64_t v) { put_int(figure, "", v); }
-    void row(const char* figure, std::uint64_t index, double v)
-    {
-        put(figure, std::to_string(index), v);
-    }
-    void row_int(const char* figure, std::uint64_t index, std::uint64_t v)
-    {
-        put_int(figure, std::to_string(index), v);
-    }
-    void statistics(const std::string& figure, const SampleStatistics& s)
-    {
-        put_int((figure + "_count").c_str(), "", s.count);
-        put((figure + "_mean").c_str(), "", s.mean);
-        put((figure + "_sd").c_str(), "", s.sd);
-        put((figure + "_min").c_str(), "", s.min);
-        put((figure + "_max").c_str(), "", s.max);
-    }
-    void statistics(const std::string& figure, std::uint64_t index, const SampleStatistics& s)
-    {
-        const std::string i = std::to_string(index);
-        put_int((figure + "_count").c_str(), i, s.count);
-        put((figure + "_mean").c_str(), i, s.mean);
-        put((figure + "_sd").c_str(), i, s.sd);
-        put((figure + "_min").c_str(), i, s.min);
-        put((figure + "_max").c_str(), i, s.max);
-    }
-    std::string take() { return std::move(text_); }
-
-private:
-    void put(const char* figure, const std::string& index, double v)
-    {
-        text_ += prefix_;
-        text_ += figure;
-        text_ += ',';
-        text_ += index;
-        text_ += ',';
-        if (std::isfinite(v))
-        {
-            char buffer[32];
-            const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-            text_.append(buffer, r.ptr);
-        }
-        text_ += '\n';
-    }
-    void put_int(const char* figure, const std::string& index, std::uint64_t v)
-    {
-        text_ += prefix_;
-        text_ += figure;
-        text_ += ',';
-        text_ += index;
-        text_ += ',';
-        text_ += std::to_string(v);
-        text_ += '\n';
-    }
-    std::string text_;
-    std::string prefix_;
+    CsvTable() : FigureCsv("scope,wisp_id,figure,index,value") {}
 };
 
 void csv_density(CsvTable& t, const DensityFigures& d)

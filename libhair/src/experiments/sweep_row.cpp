@@ -1,10 +1,10 @@
 #include "hair/experiments/sweep_row.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/generation/wisp_generator.h"
 
 namespace hair {
@@ -32,23 +32,6 @@ constexpr const char* wisp_columns[] = {
     "length_mean",  "length_sd",           "length_chi_square",       "length_df",
     "length_p",     "offset_growth_slope", "offset_growth_intercept",
 };
-
-void put(std::string& line, double v)
-{
-    line += ',';
-    if (std::isfinite(v))
-    {
-        char buffer[32];
-        const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-        line.append(buffer, r.ptr);
-    }
-}
-
-void put(std::string& line, std::uint64_t v)
-{
-    line += ',';
-    line += std::to_string(v);
-}
 
 // A chi-square statistic without a test (fewer than two groups) is not a figure either.
 double chi_square_of(const GoodnessOfFit& fit)
@@ -139,38 +122,37 @@ std::string sweep_csv_header(const std::vector<ParameterTarget>& targets)
     return line + "\n";
 }
 
+std::vector<SweepValue> sweep_row_values(const SweepRow& row)
+{
+    const auto count = [](auto n) { return SweepValue(static_cast<std::uint64_t>(n)); };
+    std::vector<SweepValue> v = {count(row.run), count(row.seed)};
+    for (const ParameterSetting& s : row.settings)
+        v.emplace_back(s.value);
+    v.insert(v.end(),
+             {count(row.strand_count), count(row.point_count), row.requested_density,
+              row.achieved_density, row.length_mean, row.length_sd, row.relative_length_mean,
+              row.relative_length_sd, chi_square_of(row.relative_length_fit),
+              count(row.relative_length_fit.degrees_of_freedom), row.relative_length_fit.p_value,
+              row.offset_growth_fit.slope, row.offset_growth_fit.intercept});
+    for (const SweepWispFigures& w : row.wisps)
+        v.insert(v.end(), {count(w.strand_count), w.requested_density, w.achieved_density,
+                           w.key_length, w.length_mean, w.length_sd, chi_square_of(w.length_fit),
+                           count(w.length_fit.degrees_of_freedom), w.length_fit.p_value,
+                           w.offset_growth_fit.slope, w.offset_growth_fit.intercept});
+    return v;
+}
+
 std::string sweep_csv_line(const SweepRow& row)
 {
-    std::string line = std::to_string(row.run);
-    put(line, row.seed);
-    for (const ParameterSetting& s : row.settings)
-        put(line, s.value);
-    put(line, row.strand_count);
-    put(line, row.point_count);
-    put(line, row.requested_density);
-    put(line, row.achieved_density);
-    put(line, row.length_mean);
-    put(line, row.length_sd);
-    put(line, row.relative_length_mean);
-    put(line, row.relative_length_sd);
-    put(line, chi_square_of(row.relative_length_fit));
-    put(line, static_cast<std::uint64_t>(row.relative_length_fit.degrees_of_freedom));
-    put(line, row.relative_length_fit.p_value);
-    put(line, row.offset_growth_fit.slope);
-    put(line, row.offset_growth_fit.intercept);
-    for (const SweepWispFigures& w : row.wisps)
+    std::string line;
+    for (const SweepValue& value : sweep_row_values(row))
     {
-        put(line, w.strand_count);
-        put(line, w.requested_density);
-        put(line, w.achieved_density);
-        put(line, w.key_length);
-        put(line, w.length_mean);
-        put(line, w.length_sd);
-        put(line, chi_square_of(w.length_fit));
-        put(line, static_cast<std::uint64_t>(w.length_fit.degrees_of_freedom));
-        put(line, w.length_fit.p_value);
-        put(line, w.offset_growth_fit.slope);
-        put(line, w.offset_growth_fit.intercept);
+        if (!line.empty())
+            line += ',';
+        if (const auto* n = std::get_if<std::uint64_t>(&value))
+            line += std::to_string(*n);
+        else
+            line += format_csv_number(std::get<double>(value));
     }
     return line + "\n";
 }

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "hair/analysis/hair_statistics.h"
@@ -65,6 +66,14 @@ SweepRow measure_sweep_run(const StyleDocument& doc, const Head& head, const Swe
 //! range named to_string(target) ("100.density"), the style's figures, then per varied wisp W its
 //! figures prefixed `wispW_`. docs/experiments.md defines each.
 std::vector<std::string> sweep_row_columns(const std::vector<ParameterTarget>& targets);
+
+//! One cell of a sweep row: an integer column (run, seed, counts, degrees of freedom) or a figure
+//! (NaN where it does not exist).
+using SweepValue = std::variant<std::uint64_t, double>;
+
+//! The row's values in sweep_row_columns' order: the one definition of the schema, which
+//! sweep_csv_line writes and the Python module turns into a dict.
+std::vector<SweepValue> sweep_row_values(const SweepRow& row);
 
 //! The CSV header line of sweep_row_columns, with its newline.
 std::string sweep_csv_header(const std::vector<ParameterTarget>& targets);
