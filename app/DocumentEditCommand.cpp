@@ -16,11 +16,6 @@ std::vector<std::uint32_t> wispOrder(const hair::StyleDocument& doc)
     return ids;
 }
 
-DocumentDelta::Header headerOf(const hair::StyleDocument& doc)
-{
-    return {doc.name, doc.head, doc.units, doc.scalp};
-}
-
 bool controlPointPositionsDiffer(const hair::Wisp& a, const hair::Wisp& b)
 {
     if (a.control_points.size() != b.control_points.size())
@@ -75,13 +70,6 @@ DocumentDelta DocumentDelta::between(const hair::StyleDocument& before,
         delta.seedBefore = before.seed;
         delta.seedAfter = after.seed;
     }
-    Header hb = headerOf(before);
-    Header ha = headerOf(after);
-    if (!(hb == ha))
-    {
-        delta.headerBefore = std::move(hb);
-        delta.headerAfter = std::move(ha);
-    }
     return delta;
 }
 
@@ -90,18 +78,11 @@ bool DocumentDelta::isEmpty() const
     const bool wispsSame = std::all_of(wisps.begin(), wisps.end(),
                                        [](const WispChange& c) { return c.before == c.after; });
     return wispsSame && orderBefore == orderAfter && defaultsBefore == defaultsAfter &&
-           seedBefore == seedAfter && headerBefore == headerAfter;
+           seedBefore == seedAfter;
 }
 
 void DocumentDelta::applyTo(hair::StyleDocument& doc, bool forward) const
 {
-    if (const auto& header = forward ? headerAfter : headerBefore)
-    {
-        doc.name = header->name;
-        doc.head = header->head;
-        doc.units = header->units;
-        doc.scalp = header->scalp;
-    }
     if (const auto& defaults = forward ? defaultsAfter : defaultsBefore)
         doc.defaults = *defaults;
     if (const auto& seed = forward ? seedAfter : seedBefore)
@@ -206,12 +187,6 @@ bool DocumentEditCommand::mergeWith(const QUndoCommand* other)
         if (!delta_.seedBefore)
             delta_.seedBefore = next->delta_.seedBefore;
         delta_.seedAfter = next->delta_.seedAfter;
-    }
-    if (next->delta_.headerAfter)
-    {
-        if (!delta_.headerBefore)
-            delta_.headerBefore = next->delta_.headerBefore;
-        delta_.headerAfter = next->delta_.headerAfter;
     }
     // A drag that ends where it started changes nothing: QUndoStack then drops the step.
     setObsolete(delta_.isEmpty());

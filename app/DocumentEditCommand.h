@@ -16,8 +16,9 @@ class StyleSession;
 
 //! What one edit changed in a StyleDocument, in both directions, and nothing else: the touched
 //! wisps before and after (by id; absent = the wisp did not exist on that side), the wisp id
-//! order when it changed, and the defaults, seed and header fields when they changed. An undo
-//! step therefore costs memory in proportion to the edit, not to the document.
+//! order when it changed, and the defaults and seed when they changed. An undo step therefore
+//! costs memory in proportion to the edit, not to the document. The name, head, units and scalp
+//! are not recorded: no edit of the session changes them.
 struct DocumentDelta
 {
     struct WispChange
@@ -26,24 +27,13 @@ struct DocumentDelta
         std::optional<hair::Wisp> before;
         std::optional<hair::Wisp> after;
     };
-    //! The fields no edit of the session changes today (name, head, units, scalp); kept so that
-    //! a delta is exact for any pair of documents.
-    struct Header
-    {
-        std::string name;
-        hair::HeadReference head;
-        hair::LengthUnit units;
-        std::vector<std::uint32_t> scalp;
-        bool operator==(const Header&) const = default;
-    };
-
     std::vector<WispChange> wisps;
     std::optional<std::vector<std::uint32_t>> orderBefore, orderAfter;
     std::optional<hair::StyleDefaults> defaultsBefore, defaultsAfter;
     std::optional<std::uint64_t> seedBefore, seedAfter;
-    std::optional<Header> headerBefore, headerAfter;
 
-    //! The changes that turn `before` into `after`.
+    //! The changes that turn `before` into `after`, which must have the same name, head, units
+    //! and scalp.
     static DocumentDelta between(const hair::StyleDocument& before,
                                  const hair::StyleDocument& after);
 

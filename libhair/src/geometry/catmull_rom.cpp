@@ -155,12 +155,4 @@ SampledCurve sample_curve(const CatmullRomSpline& spline, int samples_per_segmen
     return curve;
 }
 
-double polyline_length(const std::vector<glm::dvec3>& points)
-{
-    double acc = 0.0;
-    for (std::size_t i = 1; i < points.size(); ++i)
-        acc += glm::length(points[i] - points[i - 1]);
-    return acc;
-}
-
 } // namespace hair

@@ -61,7 +61,4 @@ struct SampledCurve
 //! \throw InvalidInputException when samples_per_segment < 1.
 SampledCurve sample_curve(const CatmullRomSpline& spline, int samples_per_segment);
 
-//! Length of a polyline (sum of chord lengths).
-double polyline_length(const std::vector<glm::dvec3>& points);
-
 } // namespace hair
