@@ -23,6 +23,7 @@
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 
 namespace {
 

@@ -14,6 +14,7 @@
 #include "hair/head/head.h"
 #include "hair/analysis/statistics_export.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 
 namespace {
 

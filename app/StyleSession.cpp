@@ -17,6 +17,7 @@
 #include "hair/base/errors.h"
 #include "hair/style/style_editing.h"
 #include "hair/generation/wisp_generator.h"
+#include "hair/style/style_json.h"
 
 namespace fs = std::filesystem;
 

@@ -10,6 +10,7 @@
 #include "hair/io/hair_export.h"
 #include "hair/base/units.h"
 #include "hair/generation/wisp_generator.h"
+#include "hair/style/style_json.h"
 
 namespace fs = std::filesystem;
 

@@ -9,6 +9,7 @@
 #include "hair/io/hair_import.h"
 #include "hair/io/hair_transform.h"
 #include "hair/generation/wisp_generator.h"
+#include "hair/style/style_json.h"
 
 namespace fs = std::filesystem;
 

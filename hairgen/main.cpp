@@ -23,6 +23,7 @@
 #include "hair/io/hair_export.h"
 #include "hair/head/head.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 #include "hair/head/symmetry_plane.h"
 #include "hair/generation/wisp_generator.h"
 

@@ -42,6 +42,7 @@ add_library(libhair
   src/io/usda_import.cpp
   src/style/style_document.cpp
   src/style/style_editing.cpp
+  src/style/style_json.cpp
   src/style/styling_frame.cpp
   $<TARGET_OBJECTS:libhair_cgal>
 )

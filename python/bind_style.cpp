@@ -18,6 +18,7 @@
 #include "hair/base/text.h"
 #include "hair/head/head.h"
 #include "hair/style/style_editing.h"
+#include "hair/style/style_json.h"
 
 namespace hairpy {
 

@@ -23,6 +23,7 @@
 #include "hair/geometry/scalp_query.h"
 #include "hair/style/style_editing.h"
 #include "hair/generation/wisp_generator.h"
+#include "hair/style/style_json.h"
 
 namespace fs = std::filesystem;
 

@@ -26,6 +26,7 @@
 #include "hair/head/head.h"
 #include "hair/base/random.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 #include "hair/generation/wisp_generator.h"
 
 #include "preview_render.h"

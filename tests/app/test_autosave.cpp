@@ -16,6 +16,7 @@
 #include "app_fixtures.h"
 #include "recovery_fixtures.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 
 namespace {
 

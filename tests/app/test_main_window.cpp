@@ -60,6 +60,7 @@
 #include "recovery_fixtures.h"
 #include "hair/geometry/mesh.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 #include "hair/style/styling_frame.h"
 #include "vtkHairScalpPicker.h"
 #include "vtkHairStylingAxes.h"

@@ -59,6 +59,7 @@
 #include "hair/io/hair_export.h"
 #include "hair/analysis/hair_statistics.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 #include "hair/generation/wisp_generator.h"
 
 namespace {

@@ -19,6 +19,7 @@
 #include "hair/style/style_editing.h"
 #include "hair/style/styling_frame.h"
 #include "hair/generation/wisp_generator.h"
+#include "hair/style/style_json.h"
 
 namespace {
 

@@ -7,6 +7,7 @@
 #include "fuzz_input_file.h"
 #include "hair/base/errors.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size)
 {

@@ -24,6 +24,7 @@
 #include "hair/head/head.h"
 #include "hair/head/mesh_io.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 #include "hair/generation/wisp_generator.h"
 #include "mesh_fixtures.h"
 

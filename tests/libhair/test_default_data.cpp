@@ -9,6 +9,7 @@
 
 #include "hair/head/head.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 #include "hair/head/symmetry_plane.h"
 
 using namespace hair;

@@ -12,6 +12,7 @@
 #include "hair/base/errors.h"
 #include "hair/head/head.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 
 using namespace hair;
 using nlohmann::ordered_json;
