@@ -1,11 +1,13 @@
 # libhair: the core library. Links GLM, Eigen, CGAL and small libraries; never Qt or VTK.
 
-# The two translation units that use CGAL, apart: CGAL's interface target adds -frounding-math,
+# The translation units that use CGAL, apart: CGAL's interface target adds -frounding-math,
 # which CGAL's interval arithmetic needs but which stops GCC from vectorising float loops, so it
-# must not reach the generator.
+# must not reach the generator. The mesh readers of our own (src/head/read_*.cpp) are free of
+# CGAL and stay out of this target.
 add_library(libhair_cgal OBJECT
-  src/head/mesh_io.cpp
   src/geometry/scalp_query.cpp
+  src/head/mesh_io.cpp
+  src/head/mesh_repair.cpp
 )
 target_include_directories(libhair_cgal PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/include
                                                 ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -35,6 +37,11 @@ add_library(libhair
   src/geometry/root_sampling.cpp
   src/geometry/rotation_minimizing_frames.cpp
   src/head/head.cpp
+  src/head/mesh_soup.cpp
+  src/head/read_obj.cpp
+  src/head/read_off.cpp
+  src/head/read_ply.cpp
+  src/head/read_stl.cpp
   src/head/symmetry_plane.cpp
   src/io/hair_export.cpp
   src/io/hair_import.cpp
