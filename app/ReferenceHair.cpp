@@ -16,6 +16,7 @@
 #include "hair/base/build_info.h"
 #include "hair/analysis/comparison_export.h"
 #include "hair/experiments/provenance.h"
+#include "hair/experiments/provenance_embedding.h"
 #include "hair/base/errors.h"
 #include "hair/head/head.h"
 

@@ -15,6 +15,7 @@
 #include "hair/analysis/statistics_export.h"
 #include "hair/style/style_document.h"
 #include "hair/style/style_json.h"
+#include "hair/experiments/provenance_embedding.h"
 
 namespace {
 

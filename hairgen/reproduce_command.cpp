@@ -10,6 +10,7 @@
 #include "hair/analysis/statistics_export.h"
 #include "hair/experiments/sweep_row.h"
 #include "hair/generation/wisp_generator.h"
+#include "hair/experiments/provenance_embedding.h"
 
 namespace fs = std::filesystem;
 

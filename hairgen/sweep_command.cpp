@@ -18,6 +18,7 @@
 #include "hair/io/hair_export.h"
 #include "hair/experiments/parameter_sweep.h"
 #include "hair/experiments/sweep_definition.h"
+#include "hair/experiments/provenance_embedding.h"
 
 namespace fs = std::filesystem;
 

@@ -28,6 +28,7 @@ add_library(libhair
   src/base/units.cpp
   src/experiments/parameter_sweep.cpp
   src/experiments/provenance.cpp
+  src/experiments/provenance_embedding.cpp
   src/experiments/sweep_definition.cpp
   src/experiments/sweep_row.cpp
   src/generation/hair_strands.cpp

@@ -22,6 +22,7 @@
 #include "hair/base/text.h"
 #include "hair/analysis/hair_statistics.h"
 #include "hair/experiments/provenance.h"
+#include "hair/experiments/provenance_embedding.h"
 #include "hair/analysis/statistics_export.h"
 
 namespace hairpy {

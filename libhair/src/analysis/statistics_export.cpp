@@ -16,6 +16,7 @@
 #include "analysis/figure_json.h"
 #include "base/json_reader.h"
 #include "hair/experiments/provenance.h"
+#include "hair/experiments/provenance_embedding.h"
 
 namespace hair {
 

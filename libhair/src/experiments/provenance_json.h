@@ -1,7 +1,8 @@
 #pragma once
 // Internal to libhair's .cpp files: the JSON of the parts that provenance records and sweep
 // definitions share (input files, head units, statistics settings), written and read with errors
-// naming the JSON path.
+// naming the JSON path; and the record reader that provenance_embedding.cpp uses for records
+// found inside output files.
 
 #include <optional>
 #include <string>
@@ -24,5 +25,8 @@ InputFile read_input_file(const JsonReader& reader, const Json& j, const std::st
 LengthUnit read_units(const JsonReader& reader, const Json& j, const std::string& path);
 StatisticsSettings read_statistics_settings(const JsonReader& reader, const Json& j,
                                             const std::string& path);
+
+//! A record from parsed JSON, checked as parse_provenance checks it.
+Provenance read_record(const Json& root, const std::string& source);
 
 } // namespace hair::detail

@@ -21,6 +21,7 @@
 #include "hair/base/errors.h"
 #include "hair/base/text.h"
 #include "hair/experiments/provenance.h"
+#include "hair/experiments/provenance_embedding.h"
 #include "hair/generation/hair_strands.h"
 
 namespace hair {

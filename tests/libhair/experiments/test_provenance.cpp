@@ -14,6 +14,7 @@
 #include "hair/analysis/hair_compare.h"
 #include "hair/io/hair_export.h"
 #include "hair/experiments/provenance.h"
+#include "hair/experiments/provenance_embedding.h"
 #include "hair/analysis/statistics_export.h"
 #include "hair/generation/wisp_generator.h"
 

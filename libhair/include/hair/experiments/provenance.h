@@ -2,7 +2,8 @@
 // Provenance records: what produced an output file, with enough detail to produce it again bit
 // for bit: the program and its build, the command, the input files and their SHA-256, the seeds,
 // every parameter that changes the output, the thread count. Every output of hairgen carries one
-// (in the file where the format has room, else in a sidecar `<file>.provenance.json`), and
+// (in the file where the format has room, else in a sidecar `<file>.provenance.json`:
+// provenance_embedding.h), and
 // `hairgen reproduce` re-runs what a record describes. docs/experiments.md lists the fields.
 //
 // A record holds nothing that changes from one run of the same command to the next on the same
@@ -165,27 +166,6 @@ std::string provenance_json_line(const Provenance& record);
 //! \throw DocumentException naming the JSON path of the first problem
 //! (`r.json: inputs.head.sha256: must be 64 lowercase hex digits (a SHA-256), got ...`).
 Provenance parse_provenance(const std::string& json_text, const std::string& source = "<memory>");
-
-//! `<output>.provenance.json`: where a record goes when its output cannot hold it (HAIR, CSV).
-std::string provenance_sidecar_path(const std::string& output_path);
-
-//! Writes serialize_provenance(record) to provenance_sidecar_path(output_path), atomically.
-//! \throw IOException naming the file.
-void write_provenance_sidecar(const std::string& output_path, const Provenance& record);
-
-//! The short reference a HAIR file's 88-byte info field holds (84 characters):
-//! "Hair Studio; provenance in sidecar .provenance.json, sha256:" and the first 24 hex digits of
-//! the SHA-256 of the sidecar's bytes (serialize_provenance), so a sidecar can be matched to its
-//! file even after both were renamed.
-std::string hair_info_provenance_reference(const Provenance& record);
-
-//! The record of an output file, wherever it is kept: a record file itself (JSON with the
-//! provenance format), a JSON output with a "provenance" object (hairgen stats, the summary), an
-//! OBJ file's `# hair-studio-provenance` comment, a USDA file's customLayerData, and for HAIR and
-//! CSV files their sidecar (for HAIR, checked against the reference in the info field).
-//! \throw IOException when the file cannot be read or holds no record, DocumentException for a
-//! malformed record, naming the file.
-Provenance read_provenance(const std::string& path);
 
 //! Checks that the file at `path` is the recorded one: its SHA-256 equals `recorded.sha256`.
 //! \throw InvalidInputException naming `what` ("style", "head", "scalp"), the file and both hashes

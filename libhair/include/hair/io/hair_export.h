@@ -18,7 +18,7 @@ struct Provenance; // provenance.h
 //!
 //! Writers that take a `provenance` record (provenance.h; null = none) keep it where the format
 //! has room: an OBJ comment line, USDA customLayerData, a "provenance" object in JSON; and else in
-//! a sidecar `<file>.provenance.json` written (atomically) after the file: HAIR (its info field
+//! a sidecar `<file>.provenance.json` (provenance_embedding.h) written (atomically) after the file: HAIR (its info field
 //! then holds hair_info_provenance_reference) and CSV. docs/experiments.md has the layouts.
 enum class HairFormat
 {
