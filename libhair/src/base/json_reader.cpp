@@ -337,14 +337,9 @@ std::uint64_t JsonReader::seed(const Json& j, const std::string& path) const
 {
     if (j.is_string())
     {
-        const std::string s = j.get<std::string>();
-        std::uint64_t v = 0;
-        const auto result = std::from_chars(s.data(), s.data() + s.size(), v);
-        if (s.empty() || s[0] < '0' || s[0] > '9' || result.ec != std::errc() ||
-            result.ptr != s.data() + s.size())
-            fail(path,
-                 "must be a decimal integer in [0, 18446744073709551615], got " + describe(j));
-        return v;
+        if (const std::optional<std::uint64_t> v = parse_unsigned(j.get<std::string>()))
+            return *v;
+        fail(path, "must be a decimal integer in [0, 18446744073709551615], got " + describe(j));
     }
     if (j.is_number_unsigned() && j.get<std::uint64_t>() <= max_exact_json_integer)
         return j.get<std::uint64_t>();

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <system_error>
 
 namespace hair {
 
@@ -29,6 +30,15 @@ std::string format_significant(double v, int digits)
 std::string format_csv_number(double v)
 {
     return std::isfinite(v) ? format_number(v) : std::string();
+}
+
+std::optional<std::uint64_t> parse_unsigned(std::string_view text)
+{
+    std::uint64_t v = 0;
+    const auto r = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (text.empty() || r.ec != std::errc() || r.ptr != text.data() + text.size())
+        return std::nullopt;
+    return v;
 }
 
 std::string lower_extension(const std::filesystem::path& path)

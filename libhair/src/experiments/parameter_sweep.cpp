@@ -46,15 +46,6 @@ std::optional<double> parse_double(std::string_view s)
     return v;
 }
 
-std::optional<std::uint64_t> parse_unsigned(std::string_view s)
-{
-    std::uint64_t v = 0;
-    const auto result = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || result.ec != std::errc() || result.ptr != s.data() + s.size())
-        return std::nullopt;
-    return v;
-}
-
 // The double nearest to the `value_digits`-significant-digit decimal of v.
 double round_to_digits(double v)
 {

@@ -31,15 +31,6 @@ std::string printable(std::string_view token, std::size_t max)
     return out;
 }
 
-std::optional<std::uint64_t> unsigned_token(std::string_view token)
-{
-    std::uint64_t v = 0;
-    const auto r = std::from_chars(token.data(), token.data() + token.size(), v);
-    if (token.empty() || r.ec != std::errc() || r.ptr != token.data() + token.size())
-        return std::nullopt;
-    return v;
-}
-
 std::optional<double> number_token(std::string_view token)
 {
     if (!token.empty() && token[0] == '+')

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "hair/base/text.h"
 #include "hair/geometry/mesh.h"
 #include "hair/head/mesh_io.h"
 
@@ -89,9 +90,6 @@ private:
     std::size_t pos_;
     bool comments_;
 };
-
-// A non-negative decimal integer token; nullopt for anything else (a sign, a fraction, junk).
-std::optional<std::uint64_t> unsigned_token(std::string_view token);
 
 // A number token as iostreams read one (a leading '+' allowed); nullopt when it is not a number.
 // A value beyond double range comes back infinite, one below it as 0.

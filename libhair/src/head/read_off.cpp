@@ -122,8 +122,8 @@ void read_off(const std::string& path, const std::vector<char>& bytes,
     }
 
     const std::string_view v_word = header.next(), f_word = header.next(), e_word = header.next();
-    const std::optional<std::uint64_t> nv = unsigned_token(v_word), nf = unsigned_token(f_word);
-    if (!nv || !nf || !unsigned_token(e_word))
+    const std::optional<std::uint64_t> nv = parse_unsigned(v_word), nf = parse_unsigned(f_word);
+    if (!nv || !nf || !parse_unsigned(e_word))
         throw IOException(path + ": bad OFF header: vertex, face and edge counts expected, got '" +
                           printable(v_word) + "', '" + printable(f_word) + "' and '" +
                           printable(e_word) + "'");
@@ -202,7 +202,7 @@ void read_off(const std::string& path, const std::vector<char>& bytes,
     for (std::uint64_t f = 0; f < *nf; ++f)
     {
         next_record("face " + std::to_string(f) + " of " + std::to_string(*nf));
-        const std::optional<std::uint64_t> k = unsigned_token(words[0]);
+        const std::optional<std::uint64_t> k = parse_unsigned(words[0]);
         if (!k)
             throw IOException(where() + "face " + std::to_string(f) + ": vertex count '" +
                               printable(words[0]) + "' is not a non-negative integer");
@@ -214,7 +214,7 @@ void read_off(const std::string& path, const std::vector<char>& bytes,
         polygon.resize(static_cast<std::size_t>(*k));
         for (std::size_t j = 0; j < *k; ++j)
         {
-            const std::optional<std::uint64_t> id = unsigned_token(words[j + 1]);
+            const std::optional<std::uint64_t> id = parse_unsigned(words[j + 1]);
             if (!id || *id >= *nv)
                 throw MeshException(path + ": polygon " + std::to_string(f) + " refers to vertex " +
                                     printable(words[j + 1]) + ", out of range (" +

@@ -4,7 +4,9 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace hair {
 
@@ -20,6 +22,10 @@ std::string format_significant(double v, int digits);
 //! `v` for a CSV cell: the shortest exact text, or empty when `v` is not finite (a figure that
 //! does not exist).
 std::string format_csv_number(double v);
+
+//! `text` read whole as a non-negative decimal integer; nullopt for anything else (empty, a sign,
+//! spaces, a fraction, a value above 2^64 - 1).
+std::optional<std::uint64_t> parse_unsigned(std::string_view text);
 
 //! The extension of `path` with its dot, in lower case (".obj" for "Head.OBJ"); empty when none.
 std::string lower_extension(const std::filesystem::path& path);
