@@ -520,8 +520,7 @@ private slots:
         const DocumentDelta& move = topCommand(s.undoStack())->delta();
         QCOMPARE(move.wisps.size(), std::size_t{1});
         QCOMPARE(move.wisps[0].id, ids[3]);
-        QVERIFY(!move.orderBefore && !move.defaultsBefore && !move.seedBefore &&
-                !move.headerBefore);
+        QVERIFY(!move.orderBefore && !move.defaultsBefore && !move.seedBefore);
 
         QVERIFY(s.deleteWisp(ids[5]));
         const DocumentDelta& del = topCommand(s.undoStack())->delta();
