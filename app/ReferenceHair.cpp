@@ -14,6 +14,7 @@
 #include "hair/analysis/comparison_export.h"
 #include "hair/analysis/statistics_export.h"
 #include "hair/experiments/provenance.h"
+#include "hair/experiments/provenance_embedding.h"
 #include "hair/base/errors.h"
 #include "hair/head/head.h"
 

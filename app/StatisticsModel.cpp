@@ -14,6 +14,8 @@
 #include "hair/head/head.h"
 #include "hair/analysis/statistics_export.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
+#include "hair/experiments/provenance_embedding.h"
 
 namespace {
 

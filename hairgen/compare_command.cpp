@@ -10,6 +10,7 @@
 #include "hair/io/hair_transform.h"
 #include "hair/style/open_style.h"
 #include "hair/generation/wisp_generator.h"
+#include "hair/style/style_json.h"
 
 namespace fs = std::filesystem;
 

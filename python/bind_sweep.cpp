@@ -13,6 +13,7 @@
 #include <pybind11/stl.h>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/experiments/parameter_sweep.h"
 #include "hair/experiments/sweep_row.h"
 
@@ -86,19 +87,6 @@ hair::SeedRange seeds_of(const SeedsArg& seeds)
     return std::get<hair::SeedRange>(seeds);
 }
 
-std::string shortest(double v)
-{
-    char buffer[32];
-    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v);
-    return std::string(buffer, r.ptr);
-}
-
-// A chi-square statistic without a test is not a figure (as sweep_row.cpp writes it).
-double chi_square_of(const hair::GoodnessOfFit& fit)
-{
-    return fit.degrees_of_freedom > 0 ? fit.chi_square : hair::statistics_nan;
-}
-
 // The row as {column: value}, in sweep_csv_line's order: ints for the integer columns, floats
 // (NaN where the CSV cell is empty) for the others.
 py::dict row_dict(const hair::SweepRow& row)
@@ -107,39 +95,15 @@ py::dict row_dict(const hair::SweepRow& row)
     for (const hair::ParameterSetting& s : row.settings)
         targets.push_back(s.target);
     const std::vector<std::string> columns = hair::sweep_row_columns(targets);
-    py::list values;
-    values.append(row.run);
-    values.append(row.seed);
-    for (const hair::ParameterSetting& s : row.settings)
-        values.append(s.value);
-    values.append(row.strand_count);
-    values.append(row.point_count);
-    for (const double v :
-         {row.requested_density, row.achieved_density, row.length_mean, row.length_sd,
-          row.relative_length_mean, row.relative_length_sd, chi_square_of(row.relative_length_fit)})
-        values.append(v);
-    values.append(row.relative_length_fit.degrees_of_freedom);
-    for (const double v : {row.relative_length_fit.p_value, row.offset_growth_fit.slope,
-                           row.offset_growth_fit.intercept})
-        values.append(v);
-    for (const hair::SweepWispFigures& w : row.wisps)
-    {
-        values.append(w.strand_count);
-        for (const double v : {w.requested_density, w.achieved_density, w.key_length, w.length_mean,
-                               w.length_sd, chi_square_of(w.length_fit)})
-            values.append(v);
-        values.append(w.length_fit.degrees_of_freedom);
-        for (const double v :
-             {w.length_fit.p_value, w.offset_growth_fit.slope, w.offset_growth_fit.intercept})
-            values.append(v);
-    }
+    const std::vector<hair::SweepValue> values = hair::sweep_row_values(row);
     if (columns.size() != values.size())
         throw hair::HairError("sweep row " + std::to_string(row.run) + ": " +
                               std::to_string(values.size()) + " values for " +
                               std::to_string(columns.size()) + " columns");
     py::dict d;
     for (std::size_t i = 0; i < columns.size(); ++i)
-        d[py::str(columns[i])] = values[i];
+        d[py::str(columns[i])] =
+            std::visit([](auto v) -> py::object { return py::cast(v); }, values[i]);
     return d;
 }
 
@@ -232,7 +196,7 @@ void bind_sweep(py::module_& m)
         .def("__repr__",
              [](const hair::ParameterSetting& s) {
                  return "<hairstudio.ParameterSetting " + hair::to_string(s.target) + "=" +
-                        shortest(s.value) + ">";
+                        hair::format_number(s.value) + ">";
              })
         .def(py::self == py::self);
 
@@ -244,7 +208,7 @@ void bind_sweep(py::module_& m)
         .def("__repr__", [](const hair::SweepRun& r) {
             std::string values;
             for (const hair::ParameterSetting& s : r.settings)
-                values += ", " + hair::to_string(s.target) + "=" + shortest(s.value);
+                values += ", " + hair::to_string(s.target) + "=" + hair::format_number(s.value);
             return "<hairstudio.SweepRun " + std::to_string(r.index) + ": seed " +
                    std::to_string(r.seed) + values + ">";
         });

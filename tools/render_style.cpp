@@ -27,6 +27,7 @@
 #include "hair/base/random.h"
 #include "hair/style/open_style.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 #include "hair/generation/wisp_generator.h"
 
 #include "preview_render.h"

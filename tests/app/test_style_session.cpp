@@ -19,6 +19,7 @@
 #include "hair/style/style_editing.h"
 #include "hair/style/styling_frame.h"
 #include "hair/generation/wisp_generator.h"
+#include "hair/style/style_json.h"
 
 namespace {
 
@@ -519,8 +520,7 @@ private slots:
         const DocumentDelta& move = topCommand(s.undoStack())->delta();
         QCOMPARE(move.wisps.size(), std::size_t{1});
         QCOMPARE(move.wisps[0].id, ids[3]);
-        QVERIFY(!move.orderBefore && !move.defaultsBefore && !move.seedBefore &&
-                !move.headerBefore);
+        QVERIFY(!move.orderBefore && !move.defaultsBefore && !move.seedBefore);
 
         QVERIFY(s.deleteWisp(ids[5]));
         const DocumentDelta& del = topCommand(s.undoStack())->delta();

@@ -25,6 +25,7 @@
 #include "hair/head/mesh_io.h"
 #include "hair/style/open_style.h"
 #include "hair/style/style_document.h"
+#include "hair/style/style_json.h"
 #include "hair/generation/wisp_generator.h"
 #include "mesh_fixtures.h"
 

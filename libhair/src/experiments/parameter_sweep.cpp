@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 
 namespace hair {
 
@@ -27,13 +28,6 @@ constexpr std::array<std::pair<SweepParameter, const char*>, 6> parameter_names 
 constexpr double whole_steps_tolerance = 1e-6;
 constexpr int value_digits = 12;
 
-std::string format_number(double v)
-{
-    char buffer[64];
-    const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
-    return std::string(buffer, result.ptr);
-}
-
 std::string parameter_list()
 {
     std::string list;
@@ -48,15 +42,6 @@ std::optional<double> parse_double(std::string_view s)
     const auto result = std::from_chars(s.data(), s.data() + s.size(), v);
     if (s.empty() || result.ec != std::errc() || result.ptr != s.data() + s.size() ||
         !std::isfinite(v))
-        return std::nullopt;
-    return v;
-}
-
-std::optional<std::uint64_t> parse_unsigned(std::string_view s)
-{
-    std::uint64_t v = 0;
-    const auto result = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (s.empty() || result.ec != std::errc() || result.ptr != s.data() + s.size())
         return std::nullopt;
     return v;
 }
@@ -121,11 +106,6 @@ void set_field(DistributionParams& p, SweepParameter parameter, double value)
         p.samples_per_segment = static_cast<int>(value);
         return;
     }
-}
-
-std::string wisp_label(const Wisp& w)
-{
-    return "wisp " + std::to_string(w.id) + " \"" + w.name + "\"";
 }
 
 // The params `wisp` would have with the setting, validated.
