@@ -10,6 +10,7 @@
 
 #include "hair/base/data_folder.h"
 #include "hair/base/errors.h"
+#include "hair/style/style_json.h"
 #include "hair/generation/wisp_generator.h"
 #include "hair/style/open_style.h"
 #include "hair/style/style_editing.h"

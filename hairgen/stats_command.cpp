@@ -6,6 +6,7 @@
 #include "hair/analysis/hair_statistics.h"
 #include "hair/analysis/statistics_export.h"
 #include "hair/generation/wisp_generator.h"
+#include "hair/style/style_json.h"
 
 namespace fs = std::filesystem;
 

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "hair/base/errors.h"
+#include "hair/style/style_json.h"
 
 namespace fs = std::filesystem;
 

@@ -8,6 +8,7 @@
 #include "hair/base/data_folder.h"
 #include "hair/generation/hair_strands.h"
 #include "hair/generation/wisp_generator.h"
+#include "hair/style/style_json.h"
 #include "hair/head/head.h"
 #include "hair/style/style_document.h"
 

@@ -10,6 +10,7 @@
 #include "helpers.h"
 #include "mesh_fixtures.h"
 #include "hair/base/errors.h"
+#include "hair/style/style_json.h"
 #include "hair/style/open_style.h"
 #include "hair/style/style_editing.h"
 
