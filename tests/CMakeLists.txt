@@ -41,7 +41,7 @@ add_executable(libhair_tests
   libhair/test_default_data.cpp
 )
 target_link_libraries(libhair_tests PRIVATE libhair GTest::gtest_main nlohmann_json::nlohmann_json TBB::tbb)
-target_include_directories(libhair_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/libhair)
+target_include_directories(libhair_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(libhair_tests PRIVATE
   HAIR_TEST_SHARED_HEADS="${HAIR_SHARED_DIR}/data/heads"
   HAIR_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/data"

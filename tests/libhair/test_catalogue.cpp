@@ -86,45 +86,15 @@ Figures load_mesh_entry(const std::string& path)
             {"outward", hair::test::signed_volume(m) > 0.0 ? 1.0 : 0.0}};
 }
 
-// Runs `f`, putting `context` in front of a libhair error's message, keeping its type.
-template <class F>
-auto with_context(const std::string& context, F&& f)
-{
-    try
-    {
-        return f();
-    }
-    catch (const MeshException& e)
-    {
-        throw MeshException(context + e.what());
-    }
-    catch (const FormatException& e)
-    {
-        throw FormatException(context + e.what());
-    }
-    catch (const DocumentException& e)
-    {
-        throw DocumentException(context + e.what());
-    }
-    catch (const IOException& e)
-    {
-        throw IOException(context + e.what());
-    }
-    catch (const InvalidInputException& e)
-    {
-        throw InvalidInputException(context + e.what());
-    }
-}
-
 // As hairgen and the application load a style: open_style (the file, the head it names relative
 // to the style file, in the style's units, the check that they fit, the files in front of its
 // messages), then generation with the default options, the style and head files put in front of
-// its messages as hairgen (with_context) and the app do.
+// its messages (hair::with_error_context) as hairgen and the app do.
 Figures load_style_entry(const std::string& path)
 {
     StyleOnHead opened = open_style(path);
     const std::string context = path + " on head " + opened.head.source_path() + ": ";
-    return with_context(context, [&] {
+    return with_error_context(context, [&] {
         HairStrands strands;
         generate_style(opened.doc, opened.head, strands);
         return Figures{{"wisps", double(opened.doc.wisps.size())},

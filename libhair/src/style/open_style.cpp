@@ -12,45 +12,6 @@ namespace hair {
 
 namespace {
 
-// Runs `f`, putting `context` in front of a libhair error's message and keeping its type, so that
-// a caller can still tell a missing head from a broken one.
-template <class F>
-auto with_files(const std::string& context, F&& f)
-{
-    try
-    {
-        return f();
-    }
-    catch (const HeadNotFoundException& e)
-    {
-        throw HeadNotFoundException(context + e.what(), e.head_path());
-    }
-    catch (const HeadChangedException& e)
-    {
-        throw HeadChangedException(context + e.what(), e.head_path());
-    }
-    catch (const MeshException& e)
-    {
-        throw MeshException(context + e.what());
-    }
-    catch (const FormatException& e)
-    {
-        throw FormatException(context + e.what());
-    }
-    catch (const DocumentException& e)
-    {
-        throw DocumentException(context + e.what());
-    }
-    catch (const IOException& e)
-    {
-        throw IOException(context + e.what());
-    }
-    catch (const InvalidInputException& e)
-    {
-        throw InvalidInputException(context + e.what());
-    }
-}
-
 bool same_file(const fs::path& a, const fs::path& b)
 {
     std::error_code ec;
@@ -116,7 +77,7 @@ Head load_style_head(const fs::path& style_path, const StyleDocument& doc,
                      const StyleHeadOptions& options)
 {
     const fs::path file = head_file_of(style_path, doc, options);
-    return with_files(style_label(style_path) + " on head " + file.string() + ": ", [&] {
+    return with_error_context(style_label(style_path) + " on head " + file.string() + ": ", [&] {
         return Head::load(file.string(), options.units ? *options.units : doc.units,
                           options.scalp_path);
     });
@@ -155,7 +116,7 @@ StyleOnHead open_style(const fs::path& style_path, const StyleHeadOptions& optio
     // A scalp file given for the head is the scalp the style grows on.
     if (options.scalp_path)
         doc.scalp = head.scalp_triangles();
-    with_files(context, [&] { fit_head_to_style(doc, head); });
+    with_error_context(context, [&] { fit_head_to_style(doc, head); });
     return StyleOnHead{std::move(doc), std::move(head), rewritten};
 }
 

@@ -10,8 +10,8 @@
 
 #include <gtest/gtest.h>
 
-#include "helpers.h"
-#include "mesh_fixtures.h"
+#include "libhair/helpers.h"
+#include "libhair/mesh_fixtures.h"
 #include "hair/analysis/reference_statistics.h"
 #include "hair/analysis/statistics_export.h"
 #include "hair/base/errors.h"

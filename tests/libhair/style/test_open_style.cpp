@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "helpers.h"
-#include "mesh_fixtures.h"
+#include "libhair/helpers.h"
+#include "libhair/mesh_fixtures.h"
 #include "hair/base/errors.h"
 #include "hair/style/style_json.h"
 #include "hair/style/open_style.h"

@@ -80,4 +80,45 @@ private:
     std::string head_path_;
 };
 
+//! Runs `f` and returns what it returns; a libhair error it throws is thrown again with `context`
+//! put in front of its message (as given: end it with ": "), keeping the error's type (and the
+//! head path of the head errors), so that a caller can still tell a missing head from a broken
+//! one while every message names the files it is about.
+template <class F>
+auto with_error_context(const std::string& context, F&& f)
+{
+    try
+    {
+        return f();
+    }
+    catch (const HeadNotFoundException& e)
+    {
+        throw HeadNotFoundException(context + e.what(), e.head_path());
+    }
+    catch (const HeadChangedException& e)
+    {
+        throw HeadChangedException(context + e.what(), e.head_path());
+    }
+    catch (const MeshException& e)
+    {
+        throw MeshException(context + e.what());
+    }
+    catch (const FormatException& e)
+    {
+        throw FormatException(context + e.what());
+    }
+    catch (const DocumentException& e)
+    {
+        throw DocumentException(context + e.what());
+    }
+    catch (const IOException& e)
+    {
+        throw IOException(context + e.what());
+    }
+    catch (const InvalidInputException& e)
+    {
+        throw InvalidInputException(context + e.what());
+    }
+}
+
 } // namespace hair
