@@ -111,7 +111,8 @@ StyleSession::LoadedStyle StyleSession::loadStyle(const QString& path, const QSt
         hair::GenerationOptions whole;
         whole.strand_fraction = fraction;
         whole.memory_budget_bytes = memoryBudget;
-        hair::check_memory_budget(hair::estimate_generation(doc, *head, whole), whole);
+        hair::check_memory_budget(hair::estimate_generation(doc, *head, whole),
+                                  whole.memory_budget_bytes);
         const auto start = std::chrono::steady_clock::now();
         strands = StrandCache::generateAll(doc, *head, fraction, progress, memoryBudget);
         ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

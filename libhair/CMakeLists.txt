@@ -34,6 +34,8 @@ add_library(libhair
   src/experiments/sweep_definition.cpp
   src/experiments/sweep_row.cpp
   src/generation/hair_strands.cpp
+  src/generation/key_strand.cpp
+  src/generation/memory_budget.cpp
   src/generation/wisp_generator.cpp
   src/geometry/catmull_rom.cpp
   src/geometry/mesh.cpp

@@ -12,24 +12,12 @@
 #include <tbb/task_arena.h>
 
 #include "hair/base/errors.h"
+#include "base/parallel.h"
 #include "hair/base/text.h"
 
 namespace hair {
 
 namespace {
-
-template <class F>
-void run_in_arena(int threads, F&& f)
-{
-    // An arena of its own only to use fewer threads than the default one has: making one costs.
-    if (threads > 0 && threads < tbb::this_task_arena::max_concurrency())
-    {
-        tbb::task_arena arena(threads);
-        arena.execute(f);
-    }
-    else
-        f();
-}
 
 void check_samples(int samples)
 {

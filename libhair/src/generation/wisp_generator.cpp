@@ -2,10 +2,7 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
-#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <string>
 
@@ -17,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "hair/base/errors.h"
+#include "base/parallel.h"
 #include "hair/base/text.h"
 #include "hair/base/random.h"
 #include "hair/geometry/root_sampling.h"
@@ -309,107 +307,18 @@ struct Chunk
     std::vector<float> lengths;
 };
 
-template <class F>
-void run_in_arena(int threads, F&& f)
-{
-    // An arena of its own only to use fewer threads than the default one has: making one costs.
-    if (threads > 0 && threads < tbb::this_task_arena::max_concurrency())
-    {
-        tbb::task_arena arena(threads);
-        arena.execute(f);
-    }
-    else
-        f();
-}
-
-std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b)
-{
-    return a > UINT64_MAX - b ? UINT64_MAX : a + b;
-}
-
-std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b)
-{
-    return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b;
-}
-
 // `in_full`: as if every wisp's strands were generated (strand_fraction 1).
 GenerationEstimate estimate_of(const std::vector<WispPlan>& plans, bool in_full = false)
 {
     GenerationEstimate e;
     for (const WispPlan& plan : plans)
-    {
-        GenerationEstimate::WispEstimate w;
-        w.wisp_id = plan.wisp->id;
-        w.name = plan.wisp->name;
-        w.strands = in_full ? plan.full : plan.count;
-        w.max_points = saturating_mul(w.strands, plan.key.curve.positions.size());
-        w.bytes = saturating_add(saturating_mul(w.max_points, generation_bytes_per_point),
-                                 saturating_mul(w.strands, generation_bytes_per_strand));
-        if (plan.wisp->params.root_sampling == RootSampling::BlueNoise)
-            w.blue_noise_strands = plan.full;
-        w.bytes = saturating_add(w.bytes,
-                                 saturating_mul(w.blue_noise_strands, blue_noise_bytes_per_strand));
-        e.strands = saturating_add(e.strands, w.strands);
-        e.blue_noise_strands = saturating_add(e.blue_noise_strands, w.blue_noise_strands);
-        e.max_points = saturating_add(e.max_points, w.max_points);
-        e.bytes = saturating_add(e.bytes, w.bytes);
-        e.wisps.push_back(std::move(w));
-    }
+        add_wisp_estimate(
+            e, estimate_wisp_bytes(
+                   plan.wisp->id, plan.wisp->name, in_full ? plan.full : plan.count,
+                   plan.key.curve.positions.size(),
+                   plan.wisp->params.root_sampling == RootSampling::BlueNoise ? plan.full : 0));
     return e;
 }
-
-// The wisps that take the most, largest first: what a refusal names.
-std::string largest_wisps(const GenerationEstimate& e)
-{
-    std::vector<const GenerationEstimate::WispEstimate*> order;
-    for (const GenerationEstimate::WispEstimate& w : e.wisps)
-        order.push_back(&w);
-    std::stable_sort(order.begin(), order.end(),
-                     [](const auto* a, const auto* b) { return a->bytes > b->bytes; });
-    std::string list;
-    const std::size_t shown = std::min<std::size_t>(order.size(), 3);
-    for (std::size_t k = 0; k < shown; ++k)
-    {
-        const GenerationEstimate::WispEstimate& w = *order[k];
-        list += (k == 0 ? "" : ", ") + std::string("wisp ") + std::to_string(w.wisp_id) +
-                (w.name.empty() ? "" : " \"" + w.name + "\"") + " " + format_bytes(w.bytes) + " (" +
-                std::to_string(w.strands) + " strands of up to " +
-                std::to_string(w.strands == 0 ? 0 : w.max_points / w.strands) + " points)";
-    }
-    if (order.size() > shown)
-        list += " and " + std::to_string(order.size() - shown) + " more";
-    return list;
-}
-
-} // namespace
-
-void check_memory_budget(const GenerationEstimate& e, const GenerationOptions& options)
-{
-    if (e.max_points > UINT32_MAX || e.strands >= UINT32_MAX)
-        throw InvalidInputException(
-            "the style asks for " + std::to_string(e.strands) + " strands of up to " +
-            std::to_string(e.max_points) + " points in all, beyond the 4294967295 a generation " +
-            "can hold (32-bit strand offsets); most of it: " + largest_wisps(e) +
-            ": lower their density or samples per segment");
-    if (e.bytes <= options.memory_budget_bytes)
-        return;
-    throw InvalidInputException(
-        "the style needs about " + format_bytes(e.bytes) +
-        " (estimate: " + std::to_string(e.max_points) + " points x " +
-        std::to_string(generation_bytes_per_point) + " bytes + " + std::to_string(e.strands) +
-        " strands x " + std::to_string(generation_bytes_per_strand) + " bytes" +
-        (e.blue_noise_strands > 0
-             ? " + " + std::to_string(e.blue_noise_strands) + " blue-noise strands x " +
-                   std::to_string(blue_noise_bytes_per_strand) + " bytes"
-             : std::string()) +
-        " = " + std::to_string(e.bytes) + " bytes), over the memory budget of " +
-        format_bytes(options.memory_budget_bytes) + " (" +
-        std::to_string(options.memory_budget_bytes) +
-        " bytes; GenerationOptions::memory_budget_bytes, hairgen --memory-budget); most of it: " +
-        largest_wisps(e) + ": lower their density or samples per segment, or raise the budget");
-}
-
-namespace {
 
 std::vector<WispPlan> planned_counts(const std::vector<const Wisp*>& wisps, const Head& head,
                                      std::uint64_t seed, double strand_fraction)
@@ -429,7 +338,8 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
     run_in_arena(options.threads, [&] {
         plans = planned_counts(wisps, head, seed, options.strand_fraction);
         // Refuse before allocating: every member has at most as many points as its key strand.
-        check_memory_budget(estimate_of(plans, options.budget_in_full), options);
+        check_memory_budget(estimate_of(plans, options.budget_in_full),
+                            options.memory_budget_bytes);
         tbb::parallel_for(std::size_t{0}, plans.size(),
                           [&](std::size_t w) { finish_plan(plans[w]); });
 
@@ -576,68 +486,6 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
 
 } // namespace
 
-std::string format_bytes(std::uint64_t bytes)
-{
-    static const char* units[] = {"KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
-    if (bytes < 1024)
-        return std::to_string(bytes) + " bytes";
-    double v = static_cast<double>(bytes);
-    int u = -1;
-    while (v >= 1024.0 && u < 5)
-    {
-        v /= 1024.0;
-        ++u;
-    }
-    char text[32];
-    std::snprintf(text, sizeof text, v < 10.0 ? "%.2f %s" : (v < 100.0 ? "%.1f %s" : "%.0f %s"), v,
-                  units[u]);
-    return text;
-}
-
-std::optional<std::uint64_t> parse_byte_size(std::string_view text)
-{
-    const auto space = [](char c) { return c == ' ' || c == '\t'; };
-    while (!text.empty() && space(text.front()))
-        text.remove_prefix(1);
-    while (!text.empty() && space(text.back()))
-        text.remove_suffix(1);
-    std::size_t i = 0;
-    while (i < text.size() && (std::isdigit(static_cast<unsigned char>(text[i])) || text[i] == '.'))
-        ++i;
-    const std::string_view number = text.substr(0, i);
-    if (number.empty() || number == "." || std::count(number.begin(), number.end(), '.') > 1)
-        return std::nullopt;
-    std::string_view rest = text.substr(i);
-    while (!rest.empty() && space(rest.front()))
-        rest.remove_prefix(1);
-    std::string unit(rest);
-    for (char& c : unit)
-        c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
-    if (unit == "BYTES" || unit == "BYTE")
-        unit = "B";
-    if ((unit.size() == 3 && unit.compare(1, 2, "IB") == 0) || (unit.size() == 2 && unit[1] == 'B'))
-        unit.resize(1); // KiB, KB -> K
-    double scale = 1.0;
-    if (unit == "K")
-        scale = 1024.0;
-    else if (unit == "M")
-        scale = 1024.0 * 1024.0;
-    else if (unit == "G")
-        scale = 1024.0 * 1024.0 * 1024.0;
-    else if (unit == "T")
-        scale = 1024.0 * 1024.0 * 1024.0 * 1024.0;
-    else if (!unit.empty() && unit != "B")
-        return std::nullopt;
-    double value = 0.0;
-    const auto [end, error] = std::from_chars(number.data(), number.data() + number.size(), value);
-    if (error != std::errc() || end != number.data() + number.size())
-        return std::nullopt;
-    value *= scale;
-    if (!(value >= 1.0) || value >= 18446744073709551615.0)
-        return std::nullopt;
-    return static_cast<std::uint64_t>(value);
-}
-
 GenerationEstimate estimate_generation(const StyleDocument& doc, const Head& head,
                                        const GenerationOptions& options)
 {
@@ -651,31 +499,6 @@ GenerationEstimate estimate_generation(const StyleDocument& doc, const Head& hea
         e = estimate_of(planned_counts(wisps, head, seed, options.strand_fraction));
     });
     return e;
-}
-
-CatmullRomSpline key_strand_spline(const Wisp& wisp)
-{
-    std::vector<glm::dvec3> points;
-    points.reserve(wisp.control_points.size());
-    for (const ControlPoint& c : wisp.control_points)
-        points.push_back(c.position);
-    return CatmullRomSpline(std::move(points), wisp.params.parameterization);
-}
-
-KeyStrand build_key_strand(const Wisp& wisp, const Head& head)
-{
-    if (wisp.control_points.size() < 2)
-        throw InvalidInputException(wisp_label(wisp) +
-                                    ": a key strand needs at least 2 control points");
-    const CatmullRomSpline spline = key_strand_spline(wisp);
-    KeyStrand key;
-    key.curve = sample_curve(spline, wisp.params.samples_per_segment);
-    const glm::dvec3 root_normal = head.closest_scalp_point(wisp.control_points[0].position).normal;
-    key.frames = rotation_minimizing_frames(key.curve.positions, key.curve.tangents, root_normal);
-    key.length = key.curve.arc_length.back();
-    if (!(key.length > 0.0))
-        throw InvalidInputException(wisp_label(wisp) + ": the key strand has zero length");
-    return key;
 }
 
 std::uint32_t wisp_strand_count(const Wisp& wisp, const Head& head, std::uint64_t style_seed)
@@ -765,41 +588,6 @@ void generate_wisp(const StyleDocument& doc, std::uint32_t wisp_id, const Head& 
     if (!w)
         throw InvalidInputException("no wisp with id " + std::to_string(wisp_id));
     generate_wisps(doc, {w}, head, out, options);
-}
-
-void key_strands(const StyleDocument& doc, const Head& head, HairStrands& out)
-{
-    out.clear();
-    out.strand_offsets.push_back(0);
-    std::uint32_t points = 0;
-    for (const Wisp& w : doc.wisps)
-    {
-        const KeyStrand key = build_key_strand(w, head);
-        HairStrands::WispRange range;
-        range.wisp_id = w.id;
-        range.first_strand = static_cast<std::uint32_t>(out.lengths.size());
-        range.strand_count = 1;
-        range.key_length = key.length;
-        range.colour = w.colour;
-        for (std::uint32_t t : w.triangles)
-        {
-            if (t >= head.triangle_areas().size())
-                throw InvalidInputException(wisp_label(w) + ": triangle " + std::to_string(t) +
-                                            " is out of range");
-            range.area += head.triangle_areas()[t];
-        }
-        range.area_cm2 = range.area * head.units().cm_per_unit * head.units().cm_per_unit;
-        out.wisps.push_back(range);
-        for (const glm::dvec3& p : key.curve.positions)
-        {
-            out.points.push_back(static_cast<float>(p.x));
-            out.points.push_back(static_cast<float>(p.y));
-            out.points.push_back(static_cast<float>(p.z));
-        }
-        points += static_cast<std::uint32_t>(key.curve.positions.size());
-        out.strand_offsets.push_back(points);
-        out.lengths.push_back(static_cast<float>(key.length));
-    }
 }
 
 } // namespace hair

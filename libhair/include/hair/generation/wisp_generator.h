@@ -2,17 +2,15 @@
 
 #include <cstdint>
 #include <functional>
-#include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
-#include "hair/geometry/catmull_rom.h"
 #include "hair/base/errors.h"
 #include "hair/generation/hair_strands.h"
+#include "hair/generation/key_strand.h"
+#include "hair/generation/memory_budget.h"
 #include "hair/head/head.h"
 #include "hair/geometry/root_sampling.h"
-#include "hair/geometry/rotation_minimizing_frames.h"
 #include "hair/style/style_document.h"
 
 namespace hair {
@@ -23,34 +21,6 @@ class GenerationCancelled : public HairError
 public:
     GenerationCancelled() : HairError("generation cancelled") {}
 };
-
-//! The key strand of a wisp, sampled and framed once; every member is built from it.
-struct KeyStrand
-{
-    SampledCurve curve;
-    std::vector<Frame> frames; //!< rotation-minimising frames at each sample
-    double length{0.0};        //!< first-order arc length (head units)
-};
-
-//! The key strand spline of a wisp: its control points with its parameterisation.
-//! \throw InvalidInputException as the CatmullRomSpline constructor.
-CatmullRomSpline key_strand_spline(const Wisp& wisp);
-
-//! Samples the key strand with the wisp's parameterisation and samples per segment, and frames
-//! it with RMFs whose first normal is the scalp normal at the root.
-KeyStrand build_key_strand(const Wisp& wisp, const Head& head);
-
-//! What a generation is estimated to hold in memory, for GenerationOptions::memory_budget_bytes:
-//! per planned point (an upper bound: every member has at most as many points as its key strand)
-//! its float32 xyz; per planned strand its offset, length and wisp index; per blue-noise strand
-//! (all of a wisp's members are resampled, whatever the fraction) the candidates, their
-//! neighbour lists and the elimination heap while its roots are drawn (measured on this
-//! implementation: docs/reliability.md).
-constexpr std::uint64_t generation_bytes_per_point = 12;
-constexpr std::uint64_t generation_bytes_per_strand = 12;
-constexpr std::uint64_t blue_noise_bytes_per_strand = 4096;
-//! The default memory budget: 4 GiB.
-constexpr std::uint64_t default_memory_budget_bytes = std::uint64_t{4} << 30;
 
 //! Options that do not change what a strand looks like, only how much is made and how fast.
 struct GenerationOptions
@@ -73,25 +43,6 @@ struct GenerationOptions
     std::uint64_t seed{0}; //!< used instead of the style's seed when override_seed
 };
 
-//! The planned size of a generation: per wisp (document order) and in total.
-struct GenerationEstimate
-{
-    struct WispEstimate
-    {
-        std::uint32_t wisp_id{0};
-        std::string name;
-        std::uint64_t strands{0};            //!< generated (after strand_fraction)
-        std::uint64_t max_points{0};         //!< strands x points of the key strand
-        std::uint64_t blue_noise_strands{0}; //!< the whole wisp's strands when blue-noise, else 0
-        std::uint64_t bytes{0};
-    };
-    std::vector<WispEstimate> wisps;
-    std::uint64_t strands{0};
-    std::uint64_t max_points{0};
-    std::uint64_t blue_noise_strands{0};
-    std::uint64_t bytes{0};
-};
-
 //! The memory generate_style (all of `doc`'s wisps) would need with `options`, from the planned
 //! strand counts and key strand samples: max_points x generation_bytes_per_point + strands x
 //! generation_bytes_per_strand, plus, for blue-noise wisps, their full strand count x
@@ -99,22 +50,6 @@ struct GenerationEstimate
 //! \throw InvalidInputException as generate_style for a wisp that does not fit the head.
 GenerationEstimate estimate_generation(const StyleDocument& doc, const Head& head,
                                        const GenerationOptions& options = {});
-
-//! Refuses an estimate over options.memory_budget_bytes, or beyond 2^32 - 1 points or strands,
-//! exactly as generate_style does before it allocates.
-//! \throw InvalidInputException giving the estimate (points, strands and bytes), the budget and
-//! the (at most three) wisps that take the most.
-void check_memory_budget(const GenerationEstimate& estimate, const GenerationOptions& options);
-
-//! "12.79 GiB", "512 MiB", "900 bytes": a byte count for messages (binary units).
-std::string format_bytes(std::uint64_t bytes);
-
-//! A byte count as people write one (a memory budget on a command line or in a dialog): a number
-//! (a fraction allowed) and an optional unit K, M, G or T (powers of 1024, case-insensitive,
-//! optionally followed by "iB" or "B"), or "B"/"bytes": "512M", "4G", "1.5GiB", "1000000",
-//! "900 bytes". Spaces around the number and before the unit are allowed. Nullopt for anything
-//! else, 0, or more than 2^64 - 1 bytes. Reads back what format_bytes writes (to its rounding).
-std::optional<std::uint64_t> parse_byte_size(std::string_view text);
 
 //! The number of member strands of a wisp: floor(density * area_cm2), plus one more with
 //! probability equal to the fractional part (decided by the wisp's WispCount stream).
@@ -160,8 +95,5 @@ void generate_style(const StyleDocument& doc, const Head& head, HairStrands& out
 //! Generates only the wisp with id `wisp_id` (same strands as in generate_style).
 void generate_wisp(const StyleDocument& doc, std::uint32_t wisp_id, const Head& head,
                    HairStrands& out, const GenerationOptions& options = {});
-
-//! One polyline per wisp: its key strand sampled like its members (for export and checks).
-void key_strands(const StyleDocument& doc, const Head& head, HairStrands& out);
 
 } // namespace hair
