@@ -75,7 +75,7 @@ private slots:
         const std::uint64_t bound = budgetOf(s, a);
         s.setMemoryBudget(bound); // wisp a just fits
         const hair::StyleDocument before = s.document();
-        const std::vector<float> pointsA = s.strands(a).points;
+        const hair::PointBuffer pointsA = s.strands(a).points;
         const std::uint64_t genA = s.generationCount(a);
         const int steps = s.undoStack()->count();
         QSignalSpy errors(&s, &StyleSession::errorOccurred);
@@ -204,7 +204,7 @@ private slots:
         const std::uint32_t a = *s.createWisp(scalpTriangles(0, 6));
         const std::uint32_t b = *s.createWisp(scalpTriangles(20, 6));
         const hair::StyleDocument before = s.document();
-        const std::vector<float> points = s.strands(a).points;
+        const hair::PointBuffer points = s.strands(a).points;
         QSignalSpy errors(&s, &StyleSession::errorOccurred);
         // A delta that cannot apply to this document: its wisp order lacks the wisps.
         DocumentDelta broken;

@@ -45,7 +45,8 @@ std::uint64_t envOr(const char* name, std::uint64_t fallback)
     return ok ? parsed : fallback;
 }
 
-bool sameBytes(const std::vector<float>& a, const std::vector<float>& b)
+template <class Buffer>
+bool sameBytes(const Buffer& a, const Buffer& b)
 {
     // memcmp of no bytes still needs valid pointers: an empty vector's data() may be null.
     return a.size() == b.size() &&

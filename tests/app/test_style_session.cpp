@@ -475,7 +475,7 @@ private slots:
         const std::uint32_t a = *s.createWisp(scalpTriangles(0, 20));
         const std::uint32_t b = *s.createWisp(scalpTriangles(30, 20));
         const float* bPoints = s.strands(b).points.data();
-        const std::vector<float> bCopy = s.strands(b).points;
+        const hair::PointBuffer bCopy = s.strands(b).points;
 
         hair::DistributionParams p = s.wisp(a)->params;
         p.density = 300.0;

@@ -472,6 +472,55 @@ Histogram pooled_histogram(const std::vector<WispMatch>& matches, const HairStra
     return h;
 }
 
+// The relative model of a wisp: L / K ~ N(0.95, length_sd^2) truncated to [0.90, 1.00]; the
+// same for every K, so wisps pool by their length_sd.
+TruncatedNormal relative_model_of(const WispMatch& m)
+{
+    return requested_length_distribution(m.wisp->params, 1.0);
+}
+
+KolmogorovSmirnovFit length_ks_of(const WispMatch& m, const HairStrands& strands)
+{
+    const TruncatedNormal model = model_of(m);
+    if (!(model.sd > 0.0))
+        return {};
+    std::vector<double> values;
+    values.reserve(m.range->strand_count);
+    for (std::uint32_t s = m.range->first_strand; s < m.range->first_strand + m.range->strand_count;
+         ++s)
+        values.push_back(strands.lengths[s]);
+    return ks_fit(std::move(values), [&](double x) { return model.probability(model.lower, x); });
+}
+
+KolmogorovSmirnovFit pooled_ks(const std::vector<WispMatch>& matches, const HairStrands& strands)
+{
+    // Mixture weights per distinct length_sd: the strands of the wisps that have it.
+    std::vector<std::pair<TruncatedNormal, double>> parts;
+    std::vector<double> values;
+    double total = 0.0;
+    for (const WispMatch& m : matches)
+    {
+        const TruncatedNormal model = relative_model_of(m);
+        if (!(model.sd > 0.0) || m.range->strand_count == 0)
+            continue;
+        auto it = std::find_if(parts.begin(), parts.end(),
+                               [&](const auto& p) { return p.first.sd == model.sd; });
+        if (it == parts.end())
+            it = parts.insert(parts.end(), {model, 0.0});
+        it->second += m.range->strand_count;
+        total += m.range->strand_count;
+        for (std::uint32_t s = m.range->first_strand;
+             s < m.range->first_strand + m.range->strand_count; ++s)
+            values.push_back(strands.lengths[s] / m.range->key_length);
+    }
+    return ks_fit(std::move(values), [&](double x) {
+        double f = 0.0;
+        for (const auto& [model, n] : parts)
+            f += n * model.probability(model.lower, x);
+        return f / total;
+    });
+}
+
 } // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -597,6 +646,47 @@ void add_expected_counts(Histogram& h, const TruncatedNormal& model, double n, d
     for (int i = 0; i < h.bins(); ++i)
         h.expected[static_cast<std::size_t>(i)] +=
             n * model.probability(scale * h.bin_lower(i), scale * h.bin_upper(i));
+}
+
+double kolmogorov_upper_tail(double lambda)
+{
+    if (!(lambda > 0.18))
+        return 1.0;
+    // Alternating series; at lambda > 0.18 its terms fall below 1e-16 of the sum within 100 terms.
+    double sum = 0.0, sign = 1.0;
+    for (int k = 1; k <= 100; ++k)
+    {
+        const double term = std::exp(-2.0 * k * k * lambda * lambda);
+        sum += sign * term;
+        if (term < 1e-17 * sum)
+            break;
+        sign = -sign;
+    }
+    return std::clamp(2.0 * sum, 0.0, 1.0);
+}
+
+KolmogorovSmirnovFit ks_fit(std::vector<double> values, const std::function<double(double)>& cdf)
+{
+    KolmogorovSmirnovFit fit;
+    for (std::size_t i = 0; i < values.size(); ++i)
+        if (!std::isfinite(values[i]))
+            throw InvalidInputException("Kolmogorov-Smirnov test: value " + std::to_string(i) +
+                                        " is not finite");
+    if (values.empty())
+        return fit;
+    std::sort(values.begin(), values.end());
+    const double n = static_cast<double>(values.size());
+    double d = 0.0;
+    for (std::size_t i = 0; i < values.size(); ++i)
+    {
+        const double f = cdf(values[i]);
+        d = std::max({d, static_cast<double>(i + 1) / n - f, f - static_cast<double>(i) / n});
+    }
+    fit.count = values.size();
+    fit.statistic = d;
+    const double root = std::sqrt(n);
+    fit.p_value = kolmogorov_upper_tail((root + 0.12 + 0.11 / root) * d);
+    return fit;
 }
 
 GoodnessOfFit chi_square_fit(const Histogram& h, double min_expected)
@@ -889,6 +979,7 @@ WispStatistics wisp_statistics_of(const WispMatch& m, const Head& head, const Ha
     w.length = length_moments(strands, wisp_strands(*m.range)).statistics();
     w.length_histogram = length_histogram_of(m, strands, options.bins);
     w.length_fit = chi_square_fit(w.length_histogram, options.min_expected);
+    w.length_ks = length_ks_of(m, strands);
     offsets = offsets_of(m, strands);
     w.offsets = offsets.profile();
     w.offset_growth_fit = fit_offset_growth(w.offsets);
@@ -935,6 +1026,7 @@ StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
     st.relative_length = relative_length_statistics(strands);
     st.relative_length_histogram = pooled_histogram(matches, strands, options.bins);
     st.relative_length_fit = chi_square_fit(st.relative_length_histogram, options.min_expected);
+    st.relative_length_ks = pooled_ks(matches, strands);
     OffsetMoments pooled;
     for (const OffsetMoments& o : offsets)
         pooled.merge(o);

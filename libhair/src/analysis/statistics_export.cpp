@@ -44,6 +44,12 @@ Json to_json(const DensityFigures& d)
             {"expected_strand_count", d.expected_strand_count}};
 }
 
+Json to_json(const KolmogorovSmirnovFit& ks)
+{
+    return {
+        {"count", ks.count}, {"statistic", value(ks.statistic)}, {"p_value", value(ks.p_value)}};
+}
+
 Json to_json(const Histogram& h, const GoodnessOfFit& fit)
 {
     Json bins = Json::array();
@@ -206,6 +212,7 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
         {"relative_length", to_json(st.relative_length)},
         {"relative_length_histogram",
          to_json(st.relative_length_histogram, st.relative_length_fit)},
+        {"relative_length_ks", to_json(st.relative_length_ks)},
         {"offsets", to_json(st.offsets, st.offset_growth_fit)},
         {"root_density", to_json(st.root_density)},
     };
@@ -219,6 +226,7 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
                          {"key_length", w.key_length},
                          {"length", to_json(w.length)},
                          {"length_histogram", to_json(w.length_histogram, w.length_fit)},
+                         {"length_ks", to_json(w.length_ks)},
                          {"offsets", to_json(w.offsets, w.offset_growth_fit)},
                          {"root_density", to_json(w.root_density)}});
     Json doc;

@@ -1,12 +1,153 @@
 #include "hair/generation/hair_strands.h"
 
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
+#include <mutex>
 #include <string>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "hair/base/errors.h"
 
 namespace hair {
+
+namespace {
+
+constexpr std::size_t huge_page_bytes = std::size_t{2} << 20;
+
+// Freed blocks of 2 MiB or more kept for the next buffer: a new HairStrands then reuses memory
+// whose pages are already there instead of taking page faults (the kernel zeroes every new page;
+// on these machines first touching 38 MB costs 17 ms in 4 KiB pages and 5 ms in huge pages, as
+// much as a third of a generation). At most two blocks and 1 GiB are kept.
+class BlockCache
+{
+public:
+    void* take(std::size_t bytes)
+    {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        // The smallest block that fits and wastes at most half of itself.
+        std::size_t best = blocks_.size();
+        for (std::size_t i = 0; i < blocks_.size(); ++i)
+            if (blocks_[i].bytes >= bytes && blocks_[i].bytes / 2 <= bytes &&
+                (best == blocks_.size() || blocks_[i].bytes < blocks_[best].bytes))
+                best = i;
+        if (best == blocks_.size())
+            return nullptr;
+        void* p = blocks_[best].p;
+        total_ -= blocks_[best].bytes;
+        blocks_.erase(blocks_.begin() + static_cast<std::ptrdiff_t>(best));
+        return p;
+    }
+
+    void give(void* p, std::size_t bytes)
+    {
+        std::vector<void*> evicted;
+        {
+            const std::lock_guard<std::mutex> lock(mutex_);
+            blocks_.push_back({p, bytes});
+            total_ += bytes;
+            while (blocks_.size() > max_blocks || total_ > max_bytes)
+            {
+                evicted.push_back(blocks_.front().p);
+                total_ -= blocks_.front().bytes;
+                blocks_.erase(blocks_.begin());
+            }
+        }
+        for (void* e : evicted)
+            std::free(e);
+    }
+
+    void clear()
+    {
+        std::vector<Block> blocks;
+        {
+            const std::lock_guard<std::mutex> lock(mutex_);
+            blocks.swap(blocks_);
+            total_ = 0;
+        }
+        for (const Block& b : blocks)
+            std::free(b.p);
+    }
+
+private:
+    struct Block
+    {
+        void* p;
+        std::size_t bytes;
+    };
+    static constexpr std::size_t max_blocks = 2;
+    static constexpr std::size_t max_bytes = std::size_t{1} << 30;
+    std::mutex mutex_;
+    std::vector<Block> blocks_;
+    std::size_t total_{0};
+};
+
+// Never destroyed: a HairStrands of static storage may free its buffer after any destructor of
+// this file's statics has run.
+BlockCache& block_cache()
+{
+    static BlockCache* cache = new BlockCache;
+    return *cache;
+}
+
+std::size_t whole_huge_pages(std::size_t bytes)
+{
+    return (bytes + huge_page_bytes - 1) / huge_page_bytes * huge_page_bytes;
+}
+
+} // namespace
+
+void* allocate_point_block(std::size_t bytes)
+{
+    if (bytes < huge_page_bytes)
+    {
+        if (void* p = std::malloc(bytes == 0 ? 1 : bytes))
+            return p;
+        throw std::bad_alloc();
+    }
+    // Whole huge pages, aligned, so that the kernel can back every one of them with one page.
+    if (bytes > std::size_t(-1) - huge_page_bytes)
+        throw std::bad_alloc();
+    const std::size_t rounded = whole_huge_pages(bytes);
+    if (void* p = block_cache().take(rounded))
+        return p;
+    void* p = std::aligned_alloc(huge_page_bytes, rounded);
+    if (!p)
+        throw std::bad_alloc();
+#if defined(MADV_HUGEPAGE)
+    // Advice only: without transparent huge pages the block is ordinary memory.
+    madvise(p, rounded, MADV_HUGEPAGE);
+#endif
+    return p;
+}
+
+void free_point_block(void* block, std::size_t bytes) noexcept
+{
+    if (!block)
+        return;
+    if (bytes < huge_page_bytes)
+    {
+        std::free(block);
+        return;
+    }
+    try
+    {
+        block_cache().give(block, whole_huge_pages(bytes));
+    }
+    catch (...) // no memory for the cache's list: the block goes back to the system
+    {
+        std::free(block);
+    }
+}
+
+void release_point_blocks() noexcept
+{
+    block_cache().clear();
+}
 
 std::string wisp_label(const HairStrands& strands, std::size_t w)
 {

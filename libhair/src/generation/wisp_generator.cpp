@@ -3,8 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <string>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <glm/geometric.hpp>
 #include <tbb/blocked_range.h>
@@ -268,31 +273,125 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
 
     const std::size_t n = plan.kx.size();
     member_points(plan, m, s, n, x, y, z);
-    // The member's own chords (float, as its points are; a loop that vectorises), then the walk
-    // along them until they add up to the target length (summed in double).
+    // The member's own chords (float, as its points are; a loop that vectorises), summed in double
+    // in four interleaved chains (one chain of dependent additions would be the loop's critical
+    // path), then the cut searched from the tip, where it lies: a member is drawn at least 90% as
+    // long as its key strand and is about as long as it.
     for (std::size_t i = 1; i < n; ++i)
     {
         const float ex = x[i] - x[i - 1], ey = y[i] - y[i - 1], ez = z[i] - z[i - 1];
         chords[i] = std::sqrt(ex * ex + ey * ey + ez * ez);
     }
-    double acc = 0.0;
-    for (std::size_t i = 1; i < n; ++i)
+    double part[4] = {0.0, 0.0, 0.0, 0.0};
+    std::size_t i = 1;
+    for (; i + 3 < n; i += 4)
     {
-        const double chord = chords[i];
-        if (acc + chord >= target && chord > 0.0)
-        {
-            const float f = static_cast<float>((target - acc) / chord);
-            if (f == 0.0f)
-                return {static_cast<std::uint32_t>(i), static_cast<float>(target)};
-            x[i] = x[i - 1] + f * (x[i] - x[i - 1]);
-            y[i] = y[i - 1] + f * (y[i] - y[i - 1]);
-            z[i] = z[i - 1] + f * (z[i] - z[i - 1]);
-            return {static_cast<std::uint32_t>(i + 1), static_cast<float>(target)};
-        }
-        acc += chord;
+        part[0] += chords[i];
+        part[1] += chords[i + 1];
+        part[2] += chords[i + 2];
+        part[3] += chords[i + 3];
     }
-    // A member that its offsets made shorter than the target is kept whole, with its own length.
-    return {static_cast<std::uint32_t>(n), static_cast<float>(acc)};
+    for (; i < n; ++i)
+        part[0] += chords[i];
+    const double full = (part[0] + part[1]) + (part[2] + part[3]);
+    if (full >= target)
+    {
+        // `before`: the length up to point j - 1. The first chord that reaches the target is the
+        // last one before which the member is shorter than it.
+        double before = full;
+        for (std::size_t j = n - 1; j >= 1; --j)
+        {
+            const double chord = chords[j];
+            before -= chord;
+            if (before < target || j == 1)
+            {
+                const float f = chord > 0.0
+                                    ? static_cast<float>(std::min((target - before) / chord, 1.0))
+                                    : 1.0f;
+                if (f <= 0.0f)
+                    return {static_cast<std::uint32_t>(j), static_cast<float>(target)};
+                x[j] = x[j - 1] + f * (x[j] - x[j - 1]);
+                y[j] = y[j - 1] + f * (y[j] - y[j - 1]);
+                z[j] = z[j - 1] + f * (z[j] - z[j - 1]);
+                return {static_cast<std::uint32_t>(j + 1), static_cast<float>(target)};
+            }
+        }
+    }
+    const double acc = full;
+    // Shorter in full than its drawn length (offsets towards the inside of a bend shorten a
+    // member): it goes on straight along its last chord until it is as long as drawn, as a hair
+    // grows from its tip in the direction it ends in. Every member's own arc length is its drawn
+    // length, so the length distribution is the requested one whatever the offsets.
+    std::size_t last = n - 1;
+    while (last > 0 && chords[last] == 0.0f)
+        --last;
+    glm::dvec3 direction;
+    if (last > 0)
+        direction =
+            glm::dvec3(x[last] - x[last - 1], y[last] - y[last - 1], z[last] - z[last - 1]) /
+            static_cast<double>(chords[last]);
+    else // every point of the member coincides: along the key strand's last tangent
+        direction = plan.key.frames.back().tangent;
+    const double missing = target - acc;
+    x[n - 1] = static_cast<float>(x[n - 1] + missing * direction.x);
+    y[n - 1] = static_cast<float>(y[n - 1] + missing * direction.y);
+    z[n - 1] = static_cast<float>(z[n - 1] + missing * direction.z);
+    return {static_cast<std::uint32_t>(n), static_cast<float>(target)};
+}
+
+// Writes n points given as coordinate arrays as interleaved xyz. The output is the largest
+// stream of stores of a generation (12 bytes a point), written once and read later: GCC leaves
+// the three-way interleave scalar, so four points at a time are transposed in SSE registers
+// (x86-64's baseline) and written with streaming stores, which skip reading the destination's
+// cache lines first. Pure data movement: the bytes are the same either way.
+void interleave_xyz(const float* __restrict x, const float* __restrict y, const float* __restrict z,
+                    std::size_t n, float* __restrict out)
+{
+    std::size_t k = 0;
+#if defined(__SSE2__)
+    // Streaming (non-temporal) stores need 16-byte alignment: 4 points are 48 bytes, so once
+    // one point starts on a 16-byte boundary every fourth does.
+    while (k < n && (reinterpret_cast<std::uintptr_t>(out + 3 * k) & 15) != 0)
+    {
+        out[3 * k + 0] = x[k];
+        out[3 * k + 1] = y[k];
+        out[3 * k + 2] = z[k];
+        ++k;
+    }
+    if ((reinterpret_cast<std::uintptr_t>(out + 3 * k) & 15) == 0)
+    {
+        for (; k + 4 <= n; k += 4)
+        {
+            const __m128 a = _mm_loadu_ps(x + k);      // x0 x1 x2 x3
+            const __m128 b = _mm_loadu_ps(y + k);      // y0 y1 y2 y3
+            const __m128 c = _mm_loadu_ps(z + k);      // z0 z1 z2 z3
+            const __m128 xy01 = _mm_unpacklo_ps(a, b); // x0 y0 x1 y1
+            const __m128 xy23 = _mm_unpackhi_ps(a, b); // x2 y2 x3 y3
+            // x0 y0 z0 x1
+            const __m128 z0x1 = _mm_shuffle_ps(c, xy01, _MM_SHUFFLE(3, 2, 0, 0)); // z0 z0 x1 y1
+            const __m128 w0 = _mm_shuffle_ps(xy01, z0x1, _MM_SHUFFLE(2, 0, 1, 0));
+            // y1 z1 x2 y2
+            const __m128 z1x2 = _mm_shuffle_ps(c, xy23, _MM_SHUFFLE(1, 0, 1, 1));    // z1 z1 x2 y2
+            const __m128 y1z1 = _mm_shuffle_ps(xy01, z1x2, _MM_SHUFFLE(0, 0, 3, 3)); // y1 y1 z1 z1
+            const __m128 w1 = _mm_shuffle_ps(y1z1, z1x2, _MM_SHUFFLE(3, 2, 2, 0));
+            // z2 x3 y3 z3
+            const __m128 z2x3 = _mm_shuffle_ps(c, xy23, _MM_SHUFFLE(3, 2, 2, 2)); // z2 z2 x3 y3
+            const __m128 y3z3 = _mm_shuffle_ps(xy23, c, _MM_SHUFFLE(3, 3, 3, 3)); // y3 y3 z3 z3
+            const __m128 w2 = _mm_shuffle_ps(z2x3, y3z3, _MM_SHUFFLE(2, 0, 2, 0));
+            _mm_stream_ps(out + 3 * k, w0);
+            _mm_stream_ps(out + 3 * k + 4, w1);
+            _mm_stream_ps(out + 3 * k + 8, w2);
+        }
+        // Streaming stores are weakly ordered: make them visible before the chunk is released.
+        _mm_sfence();
+    }
+#endif
+    for (; k < n; ++k)
+    {
+        out[3 * k + 0] = x[k];
+        out[3 * k + 1] = y[k];
+        out[3 * k + 2] = z[k];
+    }
 }
 
 // A run of consecutive strands made by one task, then copied into the output in order.
@@ -446,16 +545,8 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
                                                      return c;
                                                  }) &
                 tbb::make_filter<Chunk*, void>(tbb::filter_mode::parallel, [&](Chunk* c) {
-                    float* __restrict o = out.points.data() + 3 * c->destination;
-                    const float* __restrict cx = c->x.data();
-                    const float* __restrict cy = c->y.data();
-                    const float* __restrict cz = c->z.data();
-                    for (std::size_t k = 0; k < c->used; ++k)
-                    {
-                        o[3 * k + 0] = cx[k];
-                        o[3 * k + 1] = cy[k];
-                        o[3 * k + 2] = cz[k];
-                    }
+                    interleave_xyz(c->x.data(), c->y.data(), c->z.data(), c->used,
+                                   out.points.data() + 3 * c->destination);
                     free_chunks.push(c);
                 }));
         if (cancelled)

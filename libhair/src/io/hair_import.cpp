@@ -240,7 +240,8 @@ ImportedHair finish_import(StrandBuilder&& b, HairFileFormat format, const std::
                             std::to_string(min_points) + " points");
 
     HairStrands& strands = out.strands;
-    strands.points = std::move(b.points);
+    strands.points.assign(b.points.begin(), b.points.end());
+    b.points = {};
     strands.strand_offsets = std::move(b.offsets);
     out.point_colours = std::move(b.colours);
     for (std::size_t g = 0; g < b.groups.size(); ++g)

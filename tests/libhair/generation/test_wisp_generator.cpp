@@ -669,7 +669,7 @@ TEST(WispGenerator, GoldenHashPinsTheGeneratedBytesOnEveryBuild)
     h = fnv1a(hair.strand_offsets.data(), hair.strand_offsets.size() * sizeof(std::uint32_t), h);
     h = fnv1a(hair.lengths.data(), hair.lengths.size() * sizeof(float), h);
     EXPECT_EQ(hair.strand_count(), 6861u);
-    EXPECT_EQ(h, 0xcc5610c18b832807ull) << std::hex << h;
+    EXPECT_EQ(h, 0x37d1ebe6350ae6a6ull) << std::hex << h;
 }
 
 TEST(WispGenerator, ReportsProgressAndCanBeCancelled)

@@ -9,6 +9,7 @@
 #include <limits>
 #include <regex>
 #include <sstream>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -146,7 +147,7 @@ std::vector<std::uint32_t> sizes_of(const HairStrands& s)
     return sizes;
 }
 
-void expect_bitwise_equal(const std::vector<float>& actual, const std::vector<float>& expected)
+void expect_bitwise_equal(std::span<const float> actual, std::span<const float> expected)
 {
     ASSERT_EQ(actual.size(), expected.size());
     for (std::size_t i = 0; i < actual.size(); ++i)
@@ -379,7 +380,7 @@ TEST_F(HairImport, HairZeroSegmentStrandsAreDroppedUnlessKept)
     EXPECT_EQ(dropped.file_strands, 3u);
     EXPECT_EQ(dropped.dropped_strands, 2u);
     EXPECT_EQ(sizes_of(dropped.strands), std::vector<std::uint32_t>{3});
-    EXPECT_EQ(dropped.strands.points, (std::vector<float>{3, 4, 5, 6, 7, 8, 9, 10, 11}));
+    EXPECT_EQ(dropped.strands.points, (hair::PointBuffer{3, 4, 5, 6, 7, 8, 9, 10, 11}));
 
     hair::HairImportOptions keep;
     keep.keep_single_point_strands = true;
@@ -473,7 +474,7 @@ TEST_F(HairImport, UscDataReadsStrandsAndDropsSinglePointPlaceholders)
     EXPECT_EQ(in.dropped_strands, 2u);
     EXPECT_EQ(sizes_of(in.strands), (std::vector<std::uint32_t>{3, 2}));
     EXPECT_EQ(in.strands.points,
-              (std::vector<float>{0, 0, 0, 0, 1, 0, 0, 2, 0.5f, 1, 1, 1, 1, 1, 2}));
+              (hair::PointBuffer{0, 0, 0, 0, 1, 0, 0, 2, 0.5f, 1, 1, 1, 1, 1, 2}));
     EXPECT_FLOAT_EQ(in.strands.lengths[0], 1.0f + std::sqrt(1.25f));
     EXPECT_EQ(in.strands.lengths[1], 1.0f);
     ASSERT_EQ(in.strands.wisps.size(), 1u);
@@ -626,7 +627,7 @@ TEST_F(HairImport, ObjReadsGroupsNegativeIndicesContinuationsAndIgnoresFaces)
     const ImportedHair in = hair::read_hair(file);
     EXPECT_EQ(sizes_of(in.strands), (std::vector<std::uint32_t>{3, 2, 2}));
     EXPECT_EQ(in.strands.points,
-              (std::vector<float>{0, 0, 0, 0, 0, 1, 0, 0, 2, 0, 0, 2, 0, 0, 1, 1, 0, 0, 0, 1, 0}));
+              (hair::PointBuffer{0, 0, 0, 0, 0, 1, 0, 0, 2, 0, 0, 2, 0, 0, 1, 1, 0, 0, 0, 1, 0}));
     EXPECT_EQ(in.group_names, (std::vector<std::string>{"fringe", "back"}));
     ASSERT_EQ(in.strands.wisps.size(), 2u);
     EXPECT_EQ(in.strands.wisps[0].wisp_id, 0u); // names are not wisp_N: ids in file order
@@ -1005,7 +1006,7 @@ TEST(HairTransform, RejectsBadTransformsAndLeavesStrandsUntouchedOnOverflow)
 {
     HairStrands s = make_strands({{1, {2}, {0, 0, 0}}});
     s.points = {1, 0, 0, 3e38f, 0, 0};
-    const std::vector<float> before = s.points;
+    const hair::PointBuffer before = s.points;
     hair::SimilarityTransform t;
     t.scale = 10.0;
     try

@@ -17,6 +17,7 @@
 // Nothing here prints; results are the same for any thread count.
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -133,13 +134,33 @@ struct GoodnessOfFit
 //! min_expected not positive and finite.
 GoodnessOfFit chi_square_fit(const Histogram& h, double min_expected = 5.0);
 
+//! One-sample Kolmogorov-Smirnov test of a sample against a continuous distribution.
+struct KolmogorovSmirnovFit
+{
+    std::uint64_t count{0};           //!< values tested
+    double statistic{statistics_nan}; //!< D = sup_x |F_n(x) - F(x)|
+    //! P(D >= statistic) under the model, from the Kolmogorov distribution at
+    //! (sqrt n + 0.12 + 0.11 / sqrt n) D (Stephens' approximation of the finite-n distribution,
+    //! good to about 1% for n >= 5); NaN when no test
+    double p_value{statistics_nan};
+};
+
+//! The test of `values` (sorted here) against the continuous, non-decreasing CDF `cdf`. No values
+//! give no test. \throw InvalidInputException for a non-finite value.
+KolmogorovSmirnovFit ks_fit(std::vector<double> values, const std::function<double(double)>& cdf);
+
+//! Q_KS(lambda) = 2 sum_{k >= 1} (-1)^(k-1) exp(-2 k^2 lambda^2), the Kolmogorov distribution's
+//! upper tail (1 for lambda <= 0.18, where the series converges too slowly to matter).
+double kolmogorov_upper_tail(double lambda);
+
 //! Per control point index i of a key strand (0 = the root): statistics over the member points that
 //! correspond to control point i.
 //! Member polylines are sampled like their key strand (samples_per_segment points per segment), so
 //! member point j = i * samples_per_segment lies at control point i of the member's own curve.
 //! A member cut at its length keeps its points before the cut unchanged and ends with a point
-//! interpolated on the cut chord; that last point is never counted (nor the last point of a member
-//! kept whole), so index i counts the members whose point j is not their last one: j + 1 <
+//! interpolated on the cut chord (or, shorter in full, its last point moved along its last chord
+//! to its length); that last point is never counted, so index i counts the members whose point j
+//! is not their last one: j + 1 <
 //! strand_size. Hence counts fall towards the tip and the last control point is rarely reached.
 struct OffsetProfile
 {
@@ -318,6 +339,8 @@ struct WispStatistics
     SampleStatistics length;    //!< member lengths, head units
     Histogram length_histogram; //!< head units, [0.90 K, 1.00 K], with expected counts
     GoodnessOfFit length_fit;   //!< chi_square_fit(length_histogram, min_expected)
+    //! ks_fit of the member lengths against requested_length_distribution (no test at sd 0)
+    KolmogorovSmirnovFit length_ks;
     OffsetProfile offsets;
     LinearFit offset_growth_fit; //!< fit_offset_growth(offsets); compare params.offset_growth
     RootDensityMap root_density; //!< over the wisp's triangles
@@ -337,6 +360,9 @@ struct StyleStatistics
     SampleStatistics relative_length;    //!< all strands, L / K
     Histogram relative_length_histogram; //!< [0.90, 1.00], pooled expected counts
     GoodnessOfFit relative_length_fit;
+    //! ks_fit of L / K against the wisps' requested distributions pooled by strand count; wisps
+    //! with length_sd 0 (a point mass, not a continuous model) are left out
+    KolmogorovSmirnovFit relative_length_ks;
     OffsetProfile offsets; //!< pooled per control point index
     LinearFit offset_growth_fit;
     RootDensityMap root_density; //!< over the scalp

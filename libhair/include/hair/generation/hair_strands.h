@@ -1,18 +1,76 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace hair {
+
+//! Memory for a point buffer. Blocks of 2 MiB or more are aligned to 2 MiB and advised as
+//! transparent huge pages (Linux madvise(MADV_HUGEPAGE); elsewhere plain memory), so that the
+//! first touch of a 100,000-strand buffer takes about 20 page faults instead of 10,000; and such
+//! blocks, when freed, are kept (at most two, at most 1 GiB) for the next buffer that fits, so
+//! that a new HairStrands in the same process reuses pages already there (docs/performance.md).
+//! \throw std::bad_alloc when the memory is not there.
+void* allocate_point_block(std::size_t bytes);
+void free_point_block(void* block, std::size_t bytes) noexcept;
+//! Gives the kept blocks back to the system (e.g. after closing a large style).
+void release_point_blocks() noexcept;
+
+//! The allocator of HairStrands::points. Growing the buffer leaves the new elements
+//! uninitialised (default-initialised, like `new float[n]`) instead of writing zeros: the
+//! generator sizes the buffer for the most points it may write and fills it in parallel, so a
+//! zero fill would be one more single-threaded pass over all of it (and its page faults).
+template <class T>
+struct PointAllocator
+{
+    using value_type = T;
+
+    PointAllocator() noexcept = default;
+    template <class U>
+    PointAllocator(const PointAllocator<U>&) noexcept
+    {}
+
+    T* allocate(std::size_t n)
+    {
+        if (n > std::size_t(-1) / sizeof(T))
+            throw std::bad_array_new_length();
+        return static_cast<T*>(allocate_point_block(n * sizeof(T)));
+    }
+    void deallocate(T* p, std::size_t n) noexcept { free_point_block(p, n * sizeof(T)); }
+
+    template <class U>
+    void construct(U* p) noexcept(std::is_nothrow_default_constructible_v<U>)
+    {
+        ::new (static_cast<void*>(p)) U;
+    }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args)
+    {
+        ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+    }
+
+    template <class U>
+    bool operator==(const PointAllocator<U>&) const noexcept
+    {
+        return true;
+    }
+};
+
+//! Float32 xyz triples (see PointAllocator: growing it does not write zeros).
+using PointBuffer = std::vector<float, PointAllocator<float>>;
 
 //! Generated strands of a whole style, grouped by wisp in document order. Points are float32
 //! xyz in head units, stored contiguously; strand `s` owns points
 //! [strand_offsets[s], strand_offsets[s + 1]). Buffers keep their capacity between generations.
 struct HairStrands
 {
-    std::vector<float> points;                 //!< 3 floats per point
+    PointBuffer points;                        //!< 3 floats per point
     std::vector<std::uint32_t> strand_offsets; //!< strand_count() + 1 entries, first is 0
     std::vector<float>
         lengths; //!< arc length of each strand's polyline (its drawn length), head units

@@ -77,8 +77,9 @@ std::vector<RootSample> member_roots(const Wisp& wisp, const Head& head, std::ui
 //!  - root: uniform by area over the wisp's triangles (or blue-noise, see RootSampling);
 //!  - length L: truncated normal, mean 0.95 K, sd length_sd * K, within [0.90 K, 1.00 K], K the
 //!    key length; the member ends where its own polyline reaches arc length L, the last point
-//!    interpolated on that chord (a member that its offsets made shorter than L in full is kept
-//!    whole, and its length is its own);
+//!    interpolated on that chord; a member that its offsets made shorter than L in full is
+//!    continued straight along its last chord to L (its last point moves). Every member's own
+//!    arc length is L, to float32 rounding;
 //!  - offset: o0 uniform in the ball of radius max_offset, expressed in the key strand's RMF
 //!    (tangent, normal, binormal). The root stays on the scalp where it was sampled: the offset
 //!    ramps from 0 at the root to o0 at control point 1 and then grows by offset_growth per
