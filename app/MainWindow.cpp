@@ -51,12 +51,16 @@ constexpr int kMaxRecent = 8;
 class MainWindow::BackgroundTask
 {
 public:
-    explicit BackgroundTask(QProgressDialog* dialog) : dialog_(dialog) {}
+    BackgroundTask(QProgressDialog* dialog, ProgressHold hold)
+        : dialog_(dialog), dialogName_(dialog->objectName()), hold_(std::move(hold))
+    {}
 
     //! For hair::GenerationOptions::progress and StyleSession::Progress.
     bool report(double fraction)
     {
         permille_ = static_cast<int>(std::clamp(fraction, 0.0, 1.0) * 1000.0);
+        if (hold_)
+            hold_(dialogName_, fraction, [this] { return cancel_.load(); });
         return !cancel_.load();
     }
     void setStage(const QString& text)
@@ -71,6 +75,8 @@ public:
 private:
     friend class MainWindow;
     QProgressDialog* dialog_;
+    const QString dialogName_; // read on the worker threads: a copy, not the dialog's
+    const ProgressHold hold_;
     std::atomic<int> permille_{0};
     std::atomic<bool> cancel_{false};
 };
@@ -854,7 +860,7 @@ MainWindow::runInBackground_(const QString& label, const QString& objectName,
         dialog.setCancelButton(nullptr);
     dialog.setWindowModality(Qt::WindowModal);
     dialog.setMinimumDuration(400);
-    BackgroundTask task(&dialog);
+    BackgroundTask task(&dialog, progressHold_);
 
     // The work reports its fraction from generating threads thousands of times a second: a
     // timer on this thread reads the latest one at a steady rate instead of a queued signal for
@@ -862,10 +868,15 @@ MainWindow::runInBackground_(const QString& label, const QString& objectName,
     // The timer also passes a cancel on, read from wasCanceled(): QProgressDialog::cancel(), a
     // slot anyone may call, sets it without emitting canceled().
     QTimer progress;
+    // Once cancelled, the value is left alone: a setValue() on the hidden dialog would show it
+    // again.
     connect(&progress, &QTimer::timeout, &dialog, [&dialog, &task, cancellable] {
-        dialog.setValue(std::min(task.permille_.load(), 999));
         if (cancellable && dialog.wasCanceled())
+        {
             task.cancel_ = true;
+            return;
+        }
+        dialog.setValue(std::min(task.permille_.load(), 999));
     });
     progress.start(30);
 

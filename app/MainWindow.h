@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <utility>
 
 #include <QMainWindow>
 
@@ -75,6 +76,18 @@ public:
     void askMemoryBudget();
     //! The action with this object name (tests trigger menu entries through it).
     QAction* action(const QString& objectName) const;
+
+    //! What setProgressHold() installs: called with the object name of the job's progress
+    //! dialog ("openProgress", "compareProgress", ...), the fraction it reports, and a function
+    //! that says whether the job has been cancelled yet (the dialog's Cancel passes on within a
+    //! tick of its 30 ms timer).
+    using ProgressHold = std::function<void(const QString& dialogName, double fraction,
+                                            const std::function<bool()>& cancelled)>;
+    //! For tests that must catch a background job while it runs, whatever the speed of the
+    //! machine or the build: every progress report of a later job (on the thread that reports,
+    //! which is never this one) first calls `hold`, and waits for it to return; a job cancelled
+    //! meanwhile stops at that report. Empty (the default): no hold. Set it between jobs only.
+    void setProgressHold(ProgressHold hold) { progressHold_ = std::move(hold); }
 
     //! Opens a style (its head: `headPath`, else the one it names), generating it on a worker
     //! thread with a progress dialog that can cancel (the open style then stays); reports
@@ -153,6 +166,7 @@ private:
     StatisticsModel* statistics_;
     StatisticsDock* statisticsDock_;
     QThreadPool* workers_; //!< runInBackground_'s threads
+    ProgressHold progressHold_;
     QMenu* recentMenu_{nullptr};
     Autosave* autosave_{nullptr};
     ReferenceHair* reference_{nullptr};

@@ -5,6 +5,7 @@
 // autosave says so and changes nothing.
 #include <memory>
 
+#include <QElapsedTimer>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QtTest>
@@ -50,11 +51,19 @@ private slots:
         Autosave autosave(session_.get(), dir_->filePath("recovery"), 1);
         QSignalSpy saved(&autosave, &Autosave::saved);
         QVERIFY(autosave.recoveryFile().isEmpty());
+        // Not at once: a second after the first unsaved change, however busy the machine (a
+        // coarse timer may fire up to 5% early, never more).
+        QElapsedTimer sinceChange;
+        qint64 savedAfterMs = -1;
+        connect(&autosave, &Autosave::saved, this, [&] {
+            if (savedAfterMs < 0)
+                savedAfterMs = sinceChange.elapsed();
+        });
+        sinceChange.start();
         QVERIFY(session_->createWisp(scalpTriangles(0, 4)));
-        // Not at once: after a second of unsaved changes.
-        QTest::qWait(300);
         QCOMPARE(saved.count(), 0);
-        QTRY_COMPARE_WITH_TIMEOUT(saved.count(), 1, 3000);
+        QTRY_COMPARE_WITH_TIMEOUT(saved.count(), 1, 10000);
+        QVERIFY2(savedAfterMs >= 950, qPrintable(QString::number(savedAfterMs)));
         const QString file = autosave.recoveryFile();
         QVERIFY(QFileInfo::exists(file));
         hair::StyleDocument recovered = hair::load_style(file.toStdString());
@@ -66,7 +75,7 @@ private slots:
         QCOMPARE(saved.count(), 1);
         // A further change is autosaved again.
         QVERIFY(session_->renameWisp(session_->document().wisps[0].id, "fringe"));
-        QTRY_COMPARE_WITH_TIMEOUT(saved.count(), 2, 3000);
+        QTRY_COMPARE_WITH_TIMEOUT(saved.count(), 2, 10000);
         QCOMPARE(hair::load_style(file.toStdString()).wisps[0].name, std::string("fringe"));
     }
 
@@ -174,7 +183,7 @@ private slots:
         QTest::qWait(1500);
         QCOMPARE(saved.count(), 0);
         autosave.setInterval(1);
-        QTRY_COMPARE_WITH_TIMEOUT(saved.count(), 1, 3000);
+        QTRY_COMPARE_WITH_TIMEOUT(saved.count(), 1, 10000);
     }
 
 private:

@@ -136,6 +136,25 @@ double insideMargin(const glm::dvec2& p, const glm::dvec2 v[3])
     return margin;
 }
 
+//! Counts the events of one type that reach the objects it filters.
+class EventCounter : public QObject
+{
+public:
+    explicit EventCounter(QEvent::Type type) : type_(type) {}
+    int count{0};
+
+protected:
+    bool eventFilter(QObject*, QEvent* event) override
+    {
+        if (event->type() == type_)
+            ++count;
+        return false;
+    }
+
+private:
+    QEvent::Type type_;
+};
+
 } // namespace
 
 class TestMainWindow : public QObject
@@ -953,51 +972,50 @@ private slots:
         action("actionToolKeyStrand")->trigger();
     }
 
-    void openingADenseStyleShowsProgressAndCancelKeepsTheOpenStyle()
+    void openingAStyleShowsProgressAndCancelKeepsTheOpenStyle()
     {
-        // The demo style at the highest density (about 1.2 million strands): seconds of work.
-        hair::StyleDocument dense =
-            hair::load_style(StyleSession::defaultStylePath().toStdString());
-        dense.head.path = QFileInfo(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj"))
-                              .absoluteFilePath()
-                              .toStdString();
-        for (hair::Wisp& w : dense.wisps)
-            w.params.density = 2000.0;
-        const QString path = tmp_->filePath("dense.json");
-        hair::save_style(dense, path.toStdString());
+        // The demo style, its generation held past a quarter until it is cancelled, so that it
+        // is running when its dialog shows and is cancelled, in a Debug build or a Release one.
+        const QString path = StyleSession::defaultStylePath();
         const hair::StyleDocument before = session_->document();
         const int steps = undo()->count();
+        apptest::ProgressHold hold(*window_, "openProgress", 0.25);
 
-        // Cancel from the progress dialog once it shows (after 400 ms); meanwhile the window
-        // keeps handling events (this timer runs inside openFile).
+        // Cancel from the progress dialog once it shows (after 400 ms) with the quarter on its
+        // bar: the window keeps handling events while the work runs (this timer runs inside
+        // openFile, and the dialog draws the progress that the worker thread reported).
         bool seen = false;
-        int ticks = 0;
+        QString label;
+        int shownValue = -1;
+        EventCounter reshown(QEvent::Show);
         QTimer canceller;
         connect(&canceller, &QTimer::timeout, this, [&] {
-            ++ticks;
             auto* dialog = window_->findChild<QProgressDialog*>("openProgress");
-            if (dialog && dialog->isVisible() && !seen)
+            if (!seen && dialog && dialog->isVisible() && hold.held() && dialog->value() >= 250)
             {
                 seen = true;
-                QVERIFY(dialog->labelText().contains("dense.json"));
+                label = dialog->labelText();
+                shownValue = dialog->value();
                 dialog->cancel();
+                dialog->installEventFilter(&reshown);
             }
         });
-        canceller.start(50);
+        canceller.start(20);
         QElapsedTimer clock;
         clock.start();
         const bool opened = window_->openFile(path);
-        const qint64 ms = clock.elapsed();
         canceller.stop();
-        qInfo("dense open cancelled after %lld ms (%d timer ticks while it ran)", ms, ticks);
+        qInfo("open cancelled after %lld ms", static_cast<long long>(clock.elapsed()));
 
+        QVERIFY2(seen, "the progress dialog never showed the held work's progress");
+        QVERIFY2(label.contains(QFileInfo(path).fileName()), qPrintable(label));
+        QVERIFY2(shownValue >= 250 && shownValue < 1000, qPrintable(QString::number(shownValue)));
         QVERIFY(!opened);
-        QVERIFY2(seen, "the progress dialog never showed");
-        QVERIFY(ticks >= 8); // the event loop ran all along
         QVERIFY(session_->document() == before);
         QCOMPARE(undo()->count(), steps);
         QVERIFY2(window_->statusBar()->currentMessage().contains("cancelled"),
                  qPrintable(window_->statusBar()->currentMessage()));
+        QCOMPARE(reshown.count, 0); // cancelled, the dialog stayed hidden while the work stopped
     }
 
     void screenshotOfAWispBeingEdited()

@@ -586,17 +586,20 @@ private slots:
               full, dragging, static_cast<long long>(coarse));
         QVERIFY(!view()->isInteracting());
 
-        // Compared with it (seconds of nearest strands and root attribution), cancelled once the
-        // dialog names the comparison stage: the cancel reaches hair::compare_hair through its
-        // progress callback, and the last comparison stays. Not drawn meanwhile, so that the
-        // window's repaints under the dialog stay cheap.
+        // Compared with it, cancelled once the dialog names the comparison stage: the work is
+        // held in hair::compare_hair (past the half of the job that generates the style) until
+        // the cancel reaches it through its progress callback, whatever the build's speed; the
+        // last comparison stays. Not drawn meanwhile, so that the window's repaints under the
+        // dialog stay cheap.
         view()->setReferenceVisible(false);
         const auto before = reference()->comparison();
+        apptest::ProgressHold hold(*window_, "compareProgress", 0.5);
         QString stage;
         QTimer canceller;
         connect(&canceller, &QTimer::timeout, this, [&] {
             auto* dialog = window_->findChild<QProgressDialog*>("compareProgress");
-            if (dialog && stage.isEmpty() && dialog->labelText().startsWith("Comparing"))
+            if (dialog && stage.isEmpty() && hold.held() &&
+                dialog->labelText().startsWith("Comparing"))
             {
                 stage = dialog->labelText();
                 dialog->cancel();
@@ -610,6 +613,7 @@ private slots:
         qInfo("comparison with the 100,000-strand reference cancelled after %lld ms",
               static_cast<long long>(clock.elapsed()));
         QVERIFY2(stage.contains("with 100000 reference strands"), qPrintable(stage));
+        QVERIFY(hold.held());
         QVERIFY(!compared);
         QVERIFY(reference()->comparison() == before);
         QVERIFY2(window_->statusBar()->currentMessage().contains("Comparison cancelled"),

@@ -5,6 +5,7 @@
 
 #include <QApplication>
 #include <QCoreApplication>
+#include <QDeadlineTimer>
 #include <QGuiApplication>
 #include <QLabel>
 #include <QMessageBox>
@@ -14,11 +15,15 @@
 #include <QString>
 #include <QStringList>
 #include <QTemporaryDir>
+#include <QThread>
 #include <QTimer>
 #include <QtTest>
 
+#include <atomic>
 #include <cstdlib>
 #include <cstring>
+
+#include "MainWindow.h"
 
 namespace apptest {
 
@@ -94,6 +99,39 @@ public:
 
 private:
     QTimer timer_;
+};
+
+//! Holds one background job of `window` (MainWindow::setProgressHold) on its worker thread, at
+//! the first progress report of the job whose dialog is `dialogName` with a fraction past
+//! `from`, until the job is cancelled: a test that looks at the job's dialog and cancels it then
+//! finds the job running, however fast the machine and the build are. held() says it has got
+//! there. The hold gives up after a minute, so that a window that never passes the cancel on
+//! fails its test (the job then finishes) instead of hanging it.
+class ProgressHold
+{
+public:
+    ProgressHold(MainWindow& window, const QString& dialogName, double from) : window_(window)
+    {
+        window.setProgressHold([this, dialogName, from](const QString& name, double fraction,
+                                                        const std::function<bool()>& cancelled) {
+            if (name != dialogName || fraction <= from || taken_.exchange(true))
+                return;
+            held_ = true;
+            const QDeadlineTimer deadline(60000);
+            while (!cancelled() && !deadline.hasExpired())
+                QThread::msleep(1);
+        });
+    }
+    ~ProgressHold() { window_.setProgressHold({}); }
+    ProgressHold(const ProgressHold&) = delete;
+    ProgressHold& operator=(const ProgressHold&) = delete;
+
+    bool held() const { return held_; }
+
+private:
+    MainWindow& window_;
+    std::atomic<bool> taken_{false};
+    std::atomic<bool> held_{false};
 };
 
 } // namespace apptest
