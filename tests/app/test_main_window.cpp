@@ -1114,13 +1114,6 @@ private slots:
 
     void openingAStyleWhoseHeadMovedAsksForItAndKeepsTheWisps()
     {
-#if defined(__SANITIZE_ADDRESS__)
-        // Known issue (issue 10's session note): under AddressSanitizer, after the suite's earlier
-        // functions, this one waited forever for the head prompt in 2 of 3 runs (it passes alone
-        // under ASan, and in every Debug run of the suite); until the cause is found it runs in the
-        // ordinary suites only.
-        QSKIP("hangs under AddressSanitizer after the earlier functions (known issue, issue 10)");
-#endif
         // A style on a copy of the default head, which then moves.
         QTemporaryDir dir;
         const QString head = dir.filePath("head.obj");
@@ -1143,6 +1136,7 @@ private slots:
         dialogCloser_.stop();
         QString prompt;
         bool dialogSeen = false;
+        int fileDialogTries = 0;
         QStringList unexpected;
         QTimer answer;
         connect(&answer, &QTimer::timeout, this, [&] {
@@ -1160,6 +1154,21 @@ private slots:
             else if (auto* files = qobject_cast<QFileDialog*>(modal))
             {
                 dialogSeen = true;
+                if (++fileDialogTries > 40)
+                {
+                    // Two seconds of tries: say so and close it rather than hang.
+                    unexpected << "the file dialog did not take " + moved;
+                    files->reject();
+                    return;
+                }
+                // selectFile() writes the name into the dialog's file-name box only while that
+                // box does not have the focus (qfiledialog.cpp), and the box takes it when the
+                // dialog's window is activated, sooner or later than this timer's first tick as
+                // the X server and the machine's load have it: with the box focused, the name
+                // was never written, Open had nothing to open and the test waited for ever.
+                // Without the focus the choice is made either way.
+                if (QWidget* focused = files->focusWidget())
+                    focused->clearFocus();
                 files->selectFile(moved);
                 QMetaObject::invokeMethod(files, "accept"); // a slot: what the Open button does
             }
