@@ -8,6 +8,14 @@ if(HAIR_SANITIZE)
                     OUTPUT_VARIABLE HAIR_${runtime}_RUNTIME OUTPUT_STRIP_TRAILING_WHITESPACE)
   endforeach()
   add_library(hair_keep_libraries_loaded SHARED sanitizers/keep_libraries_loaded.c)
+  # The runtime's options of scripts/sanitize.sh keep LeakSanitizer alive over a dynamic TLS block
+  # 16 bytes into a page (the program says why); skipped where the block lands elsewhere.
+  add_library(hair_dynamic_tls_block MODULE sanitizers/dynamic_tls_block.c)
+  add_executable(dynamic_tls_at_page_offset_16 sanitizers/dynamic_tls_at_page_offset_16.c)
+  target_link_libraries(dynamic_tls_at_page_offset_16 PRIVATE ${CMAKE_DL_LIBS})
+  add_test(NAME sanitizers.dynamic_tls_at_page_offset_16
+           COMMAND dynamic_tls_at_page_offset_16 $<TARGET_FILE:hair_dynamic_tls_block>)
+  set_tests_properties(sanitizers.dynamic_tls_at_page_offset_16 PROPERTIES SKIP_RETURN_CODE 77)
   set(HAIR_GL_TEST_PRELOAD
       "LD_PRELOAD=set:${HAIR_asan_RUNTIME}:$<TARGET_FILE:hair_keep_libraries_loaded>")
   set(HAIR_TEST_TIMEOUT_SCALE 5)

@@ -71,13 +71,8 @@ add_test(NAME app.test_reference_hair COMMAND test_reference_hair)
 set_tests_properties(app.test_reference_hair PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestReferenceHair::initTestCase")
 if(HAIR_SANITIZE)
-  set_tests_properties(app.test_statistics_dock app.test_reference_hair PROPERTIES
-    ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
-  # Known issue (issue 10's session note): at this suite's exit LeakSanitizer's own tracer crashes
-  # ("Tracer caught signal 11") after every function has passed, so leak detection is off in this
-  # process only until the cause is found; address and undefined-behaviour checks stay on.
-  set_tests_properties(app.test_main_window PROPERTIES
-    ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD};ASAN_OPTIONS=string_append::detect_leaks=0")
+  set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
+    PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
 endif()
 
 # On CI (CI=true) a window suite that cannot open its window fails, naming the reason, instead of
