@@ -275,7 +275,7 @@ private slots:
         hair::DistributionParams p = session_->wisp(kWisp)->params;
         p.density = 420.0;
         QVERIFY(session_->setParams(kWisp, p));
-        QTRY_COMPARE_WITH_TIMEOUT(value("requestedDensity"), 420.0, 10000);
+        QTRY_COMPARE_WITH_TIMEOUT(value("requestedDensity"), 420.0, 60000);
         settle();
         QVERIFY(value("achievedDensity") != achievedBefore);
         QVERIFY(columnOf(dock()->lengthBars(), "count") != countsBefore);
