@@ -5,7 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
-#include <set>
+#include <unordered_set>
 #include <system_error>
 #include <vector>
 
@@ -61,62 +61,119 @@ void write_pretty(const Json& j, int indent, std::string& out)
         out += j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
-// nlohmann keeps the last of two equal keys silently; a duplicated key is as much a typo as an
-// unknown one, so the parse callback tracks the keys of every open object and its JSON path.
-class DuplicateKeyCheck
+// Builds the document from nlohmann's SAX events, in time and memory linear in its size.
+// nlohmann's own builders do not do both jobs this reader needs: the plain one keeps the last of
+// two equal keys silently (a duplicated key is as much a typo as an unknown one), and the one with
+// a parse callback, which could see them, scans the whole parent array after every object it
+// closes (quadratic: 100,000 wisps took seconds, a million minutes). Objects are appended to
+// directly: ordered_map's own insertion searches all earlier keys, quadratic in a large object;
+// the duplicate check here is a short scan for the few keys of ordinary objects and a hash set
+// beyond. Every open value keeps its JSON path for the messages; bounded depth keeps that memory
+// (and any recursion over the document) small, whatever the file nests.
+class DocumentBuilder
 {
 public:
-    explicit DuplicateKeyCheck(const JsonReader& reader) : reader_(reader) {}
+    explicit DocumentBuilder(const JsonReader& reader) : reader_(reader) {}
 
-    bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed)
-    {
-        using Event = nlohmann::json::parse_event_t;
-        switch (event)
-        {
-        case Event::object_start:
-        case Event::array_start:
-            // Every open value keeps its JSON path: bounded depth keeps that memory (and any
-            // recursion over the document) small, whatever the file nests.
-            if (frames_.size() >= JsonReader::max_depth)
-                reader_.fail(child_path_(), "nested deeper than " +
-                                                std::to_string(JsonReader::max_depth) + " levels");
-            frames_.push_back(Frame{event == Event::array_start, child_path_(), {}, {}, 0});
-            break;
-        case Event::object_end:
-        case Event::array_end:
-            frames_.pop_back();
-            after_value_();
-            break;
-        case Event::key:
-            key_(parsed.get<std::string>());
-            break;
-        case Event::value:
-            after_value_();
-            break;
-        }
-        return true;
-    }
+    Json take() { return std::move(root_); }
 
     // The JSON path of the value being read, for errors nlohmann reports without one.
     std::string current_path() const { return child_path_(); }
 
-private:
-    void key_(const std::string& k)
+    bool null() { return put_(Json(nullptr)); }
+    bool boolean(bool value) { return put_(Json(value)); }
+    bool number_integer(Json::number_integer_t value) { return put_(Json(value)); }
+    bool number_unsigned(Json::number_unsigned_t value) { return put_(Json(value)); }
+    bool number_float(Json::number_float_t value, const Json::string_t& /*text*/)
+    {
+        return put_(Json(value));
+    }
+    bool string(Json::string_t& value) { return put_(Json(std::move(value))); }
+    bool binary(Json::binary_t& value) { return put_(Json::binary(std::move(value))); }
+    bool start_object(std::size_t /*elements*/) { return open_(Json::object(), false); }
+    bool start_array(std::size_t /*elements*/) { return open_(Json::array(), true); }
+    bool end_object() { return close_(); }
+    bool end_array() { return close_(); }
+
+    bool key(Json::string_t& k)
     {
         Frame& f = frames_.back();
-        if (!f.keys.insert(k).second)
+        Members& members = f.value->get_ref<Json::object_t&>();
+        bool duplicate = false;
+        if (members.size() < hashed_from)
+            duplicate = std::any_of(members.begin(), members.end(),
+                                    [&k](const auto& member) { return member.first == k; });
+        else
+        {
+            if (f.keys.empty())
+                for (const auto& member : members)
+                    f.keys.insert(member.first);
+            duplicate = !f.keys.insert(k).second;
+        }
+        if (duplicate)
             reader_.fail(JsonReader::join(f.path, k), "duplicate key");
-        f.key = k;
+        members.emplace_back(std::move(k), nullptr);
+        return true;
     }
+
+    // nlohmann's parser reports syntax errors (parse_error) and numbers beyond a double
+    // (out_of_range) here; JsonReader::parse catches them as the plain parse throws them.
+    template <class Exception>
+    bool parse_error(std::size_t /*position*/, const std::string& /*token*/, const Exception& e)
+    {
+        throw e;
+    }
+
+private:
+    using Members = Json::object_t::Container;
+    static constexpr std::size_t hashed_from = 16;
 
     struct Frame
     {
+        Json* value;
         bool array;
         std::string path;
-        std::set<std::string> keys;
-        std::string key;
-        std::size_t count;
+        std::size_t count;                    // elements of an array so far
+        std::unordered_set<std::string> keys; // a large object's keys
     };
+
+    // Where the next value goes: the root, the array's next element, the object's last key.
+    Json* slot_()
+    {
+        if (frames_.empty())
+            return &root_;
+        Frame& f = frames_.back();
+        if (f.array)
+        {
+            ++f.count;
+            return &f.value->get_ref<Json::array_t&>().emplace_back();
+        }
+        return &f.value->get_ref<Json::object_t&>().back().second;
+    }
+
+    bool put_(Json&& value)
+    {
+        *slot_() = std::move(value);
+        return true;
+    }
+
+    bool open_(Json&& empty, bool array)
+    {
+        if (frames_.size() >= JsonReader::max_depth)
+            reader_.fail(child_path_(),
+                         "nested deeper than " + std::to_string(JsonReader::max_depth) + " levels");
+        std::string path = child_path_();
+        Json* value = slot_();
+        *value = std::move(empty);
+        frames_.push_back(Frame{value, array, std::move(path), 0, {}});
+        return true;
+    }
+
+    bool close_()
+    {
+        frames_.pop_back();
+        return true;
+    }
 
     std::string child_path_() const
     {
@@ -125,16 +182,12 @@ private:
         const Frame& f = frames_.back();
         if (f.array)
             return JsonReader::index(f.path, f.count);
-        return JsonReader::join(f.path, f.key);
-    }
-
-    void after_value_()
-    {
-        if (!frames_.empty() && frames_.back().array)
-            ++frames_.back().count;
+        const Members& members = f.value->get_ref<const Json::object_t&>();
+        return members.empty() ? f.path : JsonReader::join(f.path, members.back().first);
     }
 
     const JsonReader& reader_;
+    Json root_;
     std::vector<Frame> frames_;
 };
 
@@ -168,10 +221,11 @@ void JsonReader::fail(const std::string& path, const std::string& message) const
 
 Json JsonReader::parse(const std::string& text) const
 {
-    DuplicateKeyCheck duplicates(*this);
+    DocumentBuilder builder(*this);
     try
     {
-        return Json::parse(text, std::ref(duplicates));
+        Json::sax_parse(text, &builder);
+        return builder.take();
     }
     catch (const nlohmann::json::parse_error& e)
     {
@@ -202,7 +256,7 @@ Json JsonReader::parse(const std::string& text) const
         std::string detail = e.what();
         if (const auto pos = detail.find("] "); pos != std::string::npos)
             detail = detail.substr(pos + 2);
-        fail(duplicates.current_path(),
+        fail(builder.current_path(),
              "must be a finite number, got a number too large to represent (" + detail + ")");
     }
 }
