@@ -23,6 +23,7 @@ add_library(libhair
   src/analysis/reference_statistics.cpp
   src/analysis/statistics_export.cpp
   src/base/atomic_file.cpp
+  src/base/file_transaction.cpp
   src/base/data_folder.cpp
   src/base/deterministic_math.cpp
   src/base/json_reader.cpp
