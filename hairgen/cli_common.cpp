@@ -8,6 +8,7 @@
 
 #include "hair/base/build_info.h"
 #include "hair/base/data_folder.h"
+#include "hair/experiments/provenance_embedding.h"
 #include "hair/io/hair_export.h"
 #include "hair/base/units.h"
 #include "hair/style/open_style.h"
@@ -94,23 +95,73 @@ StyleOnHead load_style_on_head(const HeadOptions& head_options, const std::strin
     return StyleOnHead{style_path, std::move(opened.doc), std::move(opened.head), context};
 }
 
+bool same_file(const fs::path& a, const fs::path& b)
+{
+    const auto resolved = [](const fs::path& p) {
+        std::error_code ec;
+        fs::path r = fs::weakly_canonical(fs::absolute(p, ec), ec);
+        return ec ? fs::absolute(p, ec).lexically_normal() : r;
+    };
+    if (resolved(a) == resolved(b))
+        return true;
+    std::error_code ec;
+    return fs::exists(a, ec) && fs::exists(b, ec) && fs::equivalent(a, b, ec);
+}
+
+void check_outputs(const std::vector<Output>& outputs, const std::vector<fs::path>& inputs)
+{
+    // Every file the outputs make: the outputs, then the sidecars of those that have one.
+    struct Made
+    {
+        fs::path path;
+        std::string what; // "--keys", "the provenance sidecar of --out"
+        std::size_t output;
+    };
+    std::vector<Made> made;
+    for (std::size_t i = 0; i < outputs.size(); ++i)
+    {
+        const Output& o = outputs[i];
+        if (o.summary)
+        {
+            const std::string ext = lower_extension(o.path);
+            if (ext != ".json" && ext != ".csv")
+                throw hair::InvalidInputException(o.path.string() + ": " + o.option +
+                                                  " must end in .json or .csv");
+        }
+        else
+            hair::hair_format_from_path(o.path.string());
+        made.push_back(Made{o.path, o.option, i});
+    }
+    for (std::size_t i = 0; i < outputs.size(); ++i)
+        if (hair::provenance_in_sidecar(outputs[i].path.string()))
+            made.push_back(Made{hair::provenance_sidecar_path(outputs[i].path.string()),
+                                "the provenance sidecar of " + outputs[i].option, i});
+
+    std::error_code ec;
+    for (const Made& m : made)
+        for (const fs::path& in : inputs)
+            if (fs::exists(m.path, ec) && fs::equivalent(m.path, in, ec))
+                throw hair::InvalidInputException(m.path.string() + ": " + m.what +
+                                                  " would overwrite the input file " + in.string());
+    for (std::size_t j = 0; j < made.size(); ++j)
+        for (std::size_t i = 0; i < j; ++i)
+            if (made[i].output != made[j].output && same_file(made[i].path, made[j].path))
+            {
+                // The output first, so that the message reads "--stats ... as the sidecar of
+                // --out" whichever way round they were found.
+                const bool sidecar_j = j >= outputs.size();
+                const Made& a = sidecar_j ? made[i] : made[j];
+                const Made& b = sidecar_j ? made[j] : made[i];
+                throw hair::InvalidInputException(
+                    a.path.string() + ": " + a.what + " names the same file as " + b.what + " (" +
+                    outputs[b.output].path.string() + "); give each output its own file");
+            }
+}
+
 void check_output(const fs::path& out, const char* what, const std::vector<fs::path>& inputs,
                   bool summary)
 {
-    if (summary)
-    {
-        const std::string ext = lower_extension(out);
-        if (ext != ".json" && ext != ".csv")
-            throw hair::InvalidInputException(out.string() + ": " + what +
-                                              " must end in .json or .csv");
-    }
-    else
-        hair::hair_format_from_path(out.string());
-    std::error_code ec;
-    for (const fs::path& in : inputs)
-        if (fs::exists(out, ec) && fs::equivalent(out, in, ec))
-            throw hair::InvalidInputException(out.string() + ": " + what +
-                                              " would overwrite the input file " + in.string());
+    check_outputs({Output{out, what, summary}}, inputs);
 }
 
 std::string output_format(const fs::path& out)

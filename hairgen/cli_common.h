@@ -83,8 +83,28 @@ void add_memory_budget_option(CLI::App& cmd, std::uint64_t& bytes);
 
 using hair::lower_extension;
 
-//! Every output is checked before any work: a known extension (.json/.csv when `summary`, else a
-//! hair format), and never one of the inputs. \throw hair::InvalidInputException.
+//! One output of a command: its path, the option that names it in messages ("--out"), and its
+//! kind: a summary (.json or .csv) or a hair file (.hair, .obj, .usda).
+struct Output
+{
+    std::filesystem::path path;
+    std::string option;
+    bool summary{false};
+};
+
+//! Whether `a` and `b` are one file: the same path once `..` and symbolic links are resolved as
+//! far as it exists (std::filesystem::weakly_canonical), or, for existing files, the same file
+//! (hard links, std::filesystem::equivalent).
+bool same_file(const std::filesystem::path& a, const std::filesystem::path& b);
+
+//! Every output of a command is checked before any work: a known extension; never one of the
+//! inputs; never the same file as another of its outputs, nor as the provenance sidecar another
+//! one gets (`<output>.provenance.json`, for .hair and .csv outputs), nor a sidecar that would
+//! overwrite an input. \throw hair::InvalidInputException naming the options (or the input).
+void check_outputs(const std::vector<Output>& outputs,
+                   const std::vector<std::filesystem::path>& inputs);
+
+//! check_outputs for a command with one output (and its sidecar).
 void check_output(const std::filesystem::path& out, const char* what,
                   const std::vector<std::filesystem::path>& inputs, bool summary);
 

@@ -6,6 +6,7 @@
 
 #include "hair/analysis/comparison_export.h"
 #include "hair/analysis/hair_compare.h"
+#include "hair/base/file_transaction.h"
 #include "hair/io/hair_import.h"
 #include "hair/io/hair_transform.h"
 #include "hair/style/open_style.h"
@@ -213,7 +214,12 @@ int run_compare(const CompareCommandOptions& opt)
     const hair::HairComparison& comparison = run.comparison;
     const hair::Provenance record = hair::comparison_provenance(
         program_info(), run.sources, run.units, scalp_input(opt.head), comparison.options, opt.out);
-    hair::write_comparison(comparison, run.sources, opt.out, &record);
+    // The comparison and its sidecar together or not at all.
+    hair::FileTransaction files;
+    files.write(opt.out, [&](const std::string& path) {
+        hair::write_comparison(comparison, run.sources, path, &record);
+    });
+    files.commit();
     const hair::StrandDistances& d = comparison.distances;
     const char* unit = run.units.name.c_str();
     std::printf("hairgen: wrote %s: A %llu strands, B %llu strands; mean nearest-strand distance "

@@ -3,6 +3,7 @@
 // written, or that does not fit the head), 1 anything unexpected.
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -20,6 +21,7 @@
 #include "stats_command.h"
 #include "sweep_command.h"
 #include "hair/base/errors.h"
+#include "hair/base/file_transaction.h"
 #include "hair/io/hair_export.h"
 #include "hair/head/head.h"
 #include "hair/style/style_document.h"
@@ -58,11 +60,17 @@ int run_generate(const GenerateOptions& opt)
     if (out.empty())
         out = (doc.name.empty() ? std::string("hair") : doc.name) + ".hair";
     const std::vector<fs::path> inputs = {style_path, head.source_path()};
-    check_output(out, "--out", inputs, false);
+    std::vector<Output> outputs = {{out, "--out", false}};
     if (!opt.stats.empty())
-        check_output(opt.stats, "--stats", inputs, true);
+        outputs.push_back({opt.stats, "--stats", true});
     if (!opt.keys.empty())
-        check_output(opt.keys, "--keys", inputs, false);
+        outputs.push_back({opt.keys, "--keys", false});
+    check_outputs(outputs, inputs);
+    // All of them or none: staged now (a missing or read-only folder fails before the work),
+    // put in place together at the end.
+    hair::FileTransaction files;
+    for (const Output& o : outputs)
+        files.stage(o.path.string());
 
     // One record for every output of this command; only the output it describes differs.
     hair::Provenance record = base_provenance(loaded, opt.head);
@@ -104,19 +112,26 @@ int run_generate(const GenerateOptions& opt)
     with_context(context, [&] { hair::generate_style(doc, head, strands, gen); });
     const auto t1 = std::chrono::steady_clock::now();
     const hair::Provenance hair_record = record_for(hair::OutputKind::Hair, out);
-    hair::write_hair(strands, head.units(), out.string(), &hair_record);
+    files.write(out.string(), [&](const std::string& path) {
+        hair::write_hair(strands, head.units(), path, &hair_record);
+    });
     if (!opt.stats.empty())
     {
         const hair::Provenance summary_record = record_for(hair::OutputKind::Summary, opt.stats);
-        hair::write_summary(strands, opt.stats, &summary_record);
+        files.write(opt.stats, [&](const std::string& path) {
+            hair::write_summary(strands, path, &summary_record);
+        });
     }
     if (!opt.keys.empty())
     {
         hair::HairStrands keys;
         hair::key_strands(doc, head, keys);
         const hair::Provenance keys_record = record_for(hair::OutputKind::Keys, opt.keys);
-        hair::write_hair(keys, head.units(), opt.keys, &keys_record);
+        files.write(opt.keys, [&](const std::string& path) {
+            hair::write_hair(keys, head.units(), path, &keys_record);
+        });
     }
+    files.commit();
     const double ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
     std::printf("hairgen: wrote %s: %zu wisps, %zu strands, %zu points (generated in %.1f ms)\n",
                 out.string().c_str(), strands.wisps.size(), strands.strand_count(),
@@ -186,6 +201,10 @@ int run_info(const HeadOptions& head_opt, bool as_json)
 
 int main(int argc, char** argv)
 {
+    // A file size limit (ulimit -f) makes a write fail with EFBIG, as a full disk fails with
+    // ENOSPC, instead of killing the process half-way: the outputs are then refused as a whole,
+    // with a message, and nothing is left behind.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{
         "hairgen: generate hair from a Hair Studio style on a head mesh.\n"
         "With no subcommand it runs `generate` on the built-in default head and demo style."};

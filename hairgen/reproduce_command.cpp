@@ -4,6 +4,7 @@
 
 #include "compare_command.h"
 #include "sweep_command.h"
+#include "hair/base/file_transaction.h"
 #include "hair/io/hair_export.h"
 #include "hair/analysis/hair_statistics.h"
 #include "hair/experiments/parameter_sweep.h"
@@ -109,6 +110,9 @@ int reproduce_compare(const ReproduceOptions& opt, const hair::Provenance& recor
     compare.off_scalp_tolerance_cm = c.off_scalp_tolerance_cm;
     compare.threads = record.threads;
     compare.out = opt.out;
+    // The record is an input too: reproducing an output over itself, or over the sidecar the
+    // record is read from, is refused like any output that would overwrite an input.
+    check_output(opt.out, "--out", {opt.record, a_path, b_path, compare.head.path}, true);
 
     ComparisonRun run = compute_comparison(compare);
     // The output names the files as the record does, wherever they were found this time (their
@@ -120,7 +124,11 @@ int reproduce_compare(const ReproduceOptions& opt, const hair::Provenance& recor
         throw hair::InvalidInputException(
             opt.record + ": the sets read again are not the recorded ones (their format or "
                          "origin differs from inputs.a / inputs.b)");
-    hair::write_comparison(run.comparison, run.sources, opt.out, &record);
+    hair::FileTransaction files;
+    files.write(opt.out, [&](const std::string& path) {
+        hair::write_comparison(run.comparison, run.sources, path, &record);
+    });
+    files.commit();
     std::printf("hairgen: reproduced %s (%s compare output of `hairgen compare`): A %llu "
                 "strands, B %llu strands\n",
                 opt.out.c_str(), record.output_format.c_str(),
@@ -170,9 +178,12 @@ int run_reproduce(const ReproduceOptions& opt)
         check(*record.scalp, head.scalp, "scalp");
     }
     const StyleOnHead loaded = load_style_on_head(head, style_path);
-    check_output(opt.out, "--out", {loaded.style_path, loaded.head.source_path()},
+    check_output(opt.out, "--out", {loaded.style_path, loaded.head.source_path(), opt.record},
                  record.output != hair::OutputKind::Hair &&
                      record.output != hair::OutputKind::Keys);
+    // The output and its sidecar together or not at all.
+    hair::FileTransaction files;
+    files.stage(opt.out);
 
     hair::StyleDocument doc = loaded.doc;
     if (record.sweep)
@@ -200,15 +211,20 @@ int run_reproduce(const ReproduceOptions& opt)
     {
     case hair::OutputKind::Hair:
         generate();
-        hair::write_hair(strands, loaded.head.units(), opt.out, &record);
+        files.write(opt.out, [&](const std::string& path) {
+            hair::write_hair(strands, loaded.head.units(), path, &record);
+        });
         break;
     case hair::OutputKind::Keys:
         with_context(loaded.context, [&] { hair::key_strands(doc, loaded.head, strands); });
-        hair::write_hair(strands, loaded.head.units(), opt.out, &record);
+        files.write(opt.out, [&](const std::string& path) {
+            hair::write_hair(strands, loaded.head.units(), path, &record);
+        });
         break;
     case hair::OutputKind::Summary:
         generate();
-        hair::write_summary(strands, opt.out, &record);
+        files.write(opt.out,
+                    [&](const std::string& path) { hair::write_summary(strands, path, &record); });
         break;
     case hair::OutputKind::Statistics:
     {
@@ -216,7 +232,8 @@ int run_reproduce(const ReproduceOptions& opt)
         hair::StyleStatistics stats;
         with_context(loaded.context,
                      [&] { stats = hair::style_statistics(doc, loaded.head, strands, options); });
-        hair::write_statistics(stats, opt.out, &record);
+        files.write(opt.out,
+                    [&](const std::string& path) { hair::write_statistics(stats, path, &record); });
         break;
     }
     case hair::OutputKind::SweepRow:
@@ -228,12 +245,13 @@ int run_reproduce(const ReproduceOptions& opt)
             row = hair::measure_sweep_run(loaded.doc, loaded.head, run, options, record.threads,
                                           strands);
         });
-        write_sweep_row(opt.out, row, record);
+        files.write(opt.out, [&](const std::string& path) { write_sweep_row(path, row, record); });
         break;
     }
     case hair::OutputKind::Compare:
         break; // reproduce_compare
     }
+    files.commit();
     std::printf("hairgen: reproduced %s (%s %s output of `hairgen %s`, seed %llu): %zu strands\n",
                 opt.out.c_str(), record.output_format.c_str(), hair::to_string(record.output),
                 record.command.front().c_str(), static_cast<unsigned long long>(record.seed()),

@@ -5,6 +5,7 @@
 
 #include "hair/analysis/hair_statistics.h"
 #include "hair/analysis/statistics_export.h"
+#include "hair/base/file_transaction.h"
 #include "hair/generation/wisp_generator.h"
 #include "hair/style/style_json.h"
 
@@ -34,6 +35,9 @@ int run_stats(const StatsOptions& opt)
 {
     const StyleOnHead loaded = load_style_on_head(opt.head, opt.style);
     check_output(opt.out, "--out", {loaded.style_path, loaded.head.source_path()}, true);
+    // The statistics and their sidecar together or not at all.
+    hair::FileTransaction files;
+    files.stage(opt.out);
 
     hair::GenerationOptions gen;
     gen.threads = opt.threads;
@@ -64,7 +68,9 @@ int run_stats(const StatsOptions& opt)
         stats = hair::style_statistics(loaded.doc, loaded.head, strands, options);
     });
     const auto t2 = std::chrono::steady_clock::now();
-    hair::write_statistics(stats, opt.out, &record);
+    files.write(opt.out,
+                [&](const std::string& path) { hair::write_statistics(stats, path, &record); });
+    files.commit();
     using ms = std::chrono::duration<double, std::milli>;
     std::printf("hairgen: wrote %s: %zu wisps, %zu strands (generated in %.1f ms, statistics in "
                 "%.1f ms)\n",

@@ -15,6 +15,7 @@
 #include <tbb/task_arena.h>
 
 #include "hair/base/atomic_file.h"
+#include "hair/base/file_transaction.h"
 #include "hair/io/hair_export.h"
 #include "hair/experiments/parameter_sweep.h"
 #include "hair/experiments/sweep_definition.h"
@@ -165,16 +166,22 @@ void execute_run(const SweepPlan& plan, std::uint64_t index, std::mutex& print_m
     record.command.insert(record.command.end(), {"--run", std::to_string(index)});
     record.seed_override = run.seed;
     record.sweep = hair::SweepRunSettings{index, plan.grid.run_count(), run.settings};
+    // A run's files (its strands, its row, their sidecars) appear together or not at all, the
+    // row last: a row file that exists is a finished run.
+    hair::FileTransaction files;
     if (!plan.definition.hair_format.empty())
     {
         hair::Provenance hair_record = record;
         hair_record.output = hair::OutputKind::Hair;
         hair_record.output_format = plan.definition.hair_format;
         hair_record.statistics.reset();
-        hair::write_hair(strands, plan.loaded.head.units(), plan.hair_path(index).string(),
-                         &hair_record);
+        files.write(plan.hair_path(index).string(), [&](const std::string& path) {
+            hair::write_hair(strands, plan.loaded.head.units(), path, &hair_record);
+        });
     }
-    write_sweep_row(plan.row_path(index).string(), row, record);
+    files.write(plan.row_path(index).string(),
+                [&](const std::string& path) { write_sweep_row(path, row, record); });
+    files.commit();
 
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -246,6 +253,11 @@ SweepPlan make_plan(const SweepOptions& opt)
     definition.hair_format = opt.hair;
 
     const fs::path dir = fs::path(opt.out).lexically_normal();
+    for (const fs::path& own : {dir / "sweep.json", dir / "sweep.csv"})
+        for (const fs::path& in : {loaded.style_path, fs::path(loaded.head.source_path())})
+            if (same_file(own, in))
+                throw hair::InvalidInputException(own.string() + ": --out " + dir.string() +
+                                                  " would overwrite the input file " + in.string());
     std::vector<std::string> command = {"sweep", "--style", base.style.path};
     const std::vector<std::string> head_args = canonical_head_arguments(loaded, opt.head);
     command.insert(command.end(), head_args.begin(), head_args.end());

@@ -158,6 +158,9 @@ std::string FileTransaction::stage(const std::string& path)
     std::error_code ec;
     if (fs::is_directory(target, ec))
         throw IOException(path + ": is a directory");
+    for (const Staged& s : staged_)
+        if (s.target == path)
+            return folders_[s.folder].staging + "/" + name;
     const std::string key = resolved(path);
     for (const Staged& s : staged_)
         if (resolved(s.target) == key)
@@ -173,7 +176,8 @@ void FileTransaction::write(const std::string& path,
                             const std::function<void(const std::string&)>& write)
 {
     const std::string staged = stage(path);
-    const Staged& s = staged_.back();
+    const Staged& s = *std::find_if(staged_.begin(), staged_.end(),
+                                    [&path](const Staged& e) { return e.target == path; });
     // "<dir>/.hair-staging-N/<name>" in messages reads "<dir>/<name>" again.
     const std::string from = folders_[s.folder].staging + "/";
     const std::string to = path.substr(0, path.size() - s.name.size());

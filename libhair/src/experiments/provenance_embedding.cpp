@@ -131,6 +131,12 @@ std::string provenance_sidecar_path(const std::string& output_path)
     return output_path + ".provenance.json";
 }
 
+bool provenance_in_sidecar(const std::string& output_path)
+{
+    const std::string ext = lower_extension(output_path);
+    return ext == ".hair" || ext == ".csv";
+}
+
 void write_provenance_sidecar(const std::string& output_path, const Provenance& record)
 {
     write_file_atomically(provenance_sidecar_path(output_path), serialize_provenance(record));

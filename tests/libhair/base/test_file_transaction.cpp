@@ -207,7 +207,8 @@ TEST_F(FileTransactionTest, OneFileStagedTwiceUnderAnyNameIsRefused)
     put(a, "old");
     fs::create_symlink(a, dir_ / "link.hair");
     hair::FileTransaction t;
-    t.stage(a.string());
+    const std::string staged = t.stage(a.string());
+    EXPECT_EQ(t.stage(a.string()), staged);
     EXPECT_THROW(t.stage((dir_ / "sub" / ".." / "a.hair").string()), hair::InvalidInputException);
     EXPECT_THROW(t.stage((dir_ / "link.hair").string()), hair::InvalidInputException);
     EXPECT_NO_THROW(t.stage((dir_ / "b.hair").string()));

@@ -36,9 +36,11 @@ public:
     //! Where to write the file that commit() makes `path`: `<folder of path>/.hair-staging-<n>/
     //! <file name of path>`. Creating the staging folder checks early that the output's folder
     //! exists and takes files.
+    //! Staging the same `path` again returns the same place.
     //! \throw IOException naming `path` when the folder is missing or refuses a new folder, or
-    //! `path` is a directory; InvalidInputException when `path` was staged already (two outputs
-    //! of one transaction must be different files) or has no file name.
+    //! `path` is a directory; InvalidInputException when another spelling of the same file was
+    //! staged already (two outputs of one transaction must be different files) or `path` has no
+    //! file name.
     std::string stage(const std::string& path);
 
     //! stage(path), then `write(staged path)`; an error it throws keeps its type, with the staged

@@ -14,6 +14,10 @@ namespace hair {
 //! `<output>.provenance.json`: where a record goes when its output cannot hold it (HAIR, CSV).
 std::string provenance_sidecar_path(const std::string& output_path);
 
+//! Whether the writers keep the record of an output at `output_path` in its sidecar (HAIR and
+//! CSV, by the extension, case-insensitive) rather than inside it.
+bool provenance_in_sidecar(const std::string& output_path);
+
 //! Writes serialize_provenance(record) to provenance_sidecar_path(output_path), atomically.
 //! \throw IOException naming the file.
 void write_provenance_sidecar(const std::string& output_path, const Provenance& record);
