@@ -56,6 +56,11 @@ add_test(NAME hairgen.cli COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${HAIRGEN_TEST_DIR} -DDATA=${CMAKE_SOURCE_DIR}/data
   -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/hairgen
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_cli_test.cmake)
+# hairgen's outputs: one file under two options refused; all of a command's outputs or none.
+add_test(NAME hairgen.outputs COMMAND ${CMAKE_COMMAND}
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_outputs
+  -DDATA=${CMAKE_SOURCE_DIR}/data
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_outputs_test.cmake)
 # hairgen's data folder: HAIR_STUDIO_DATA, else the build tree's share/hairstudio/data.
 add_test(NAME hairgen.data_folder COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_data_folder
