@@ -583,6 +583,22 @@ def catalogue():
           "10,000 nested arrays in an extension key", deep)
     entry("style/trailing_garbage.json", "style", "DocumentException", "not valid JSON",
           "a valid style followed by more text", js(base) + "{}\n")
+    # Issue 11, reading in time linear in the file: duplicates are found by the reader's own
+    # document builder, by a scan in small objects and a hash set in large ones, and wisp ids
+    # through a hash map, each message naming both places.
+    many_keys = json.loads(js(base))
+    for k in range(40):
+        many_keys["x-note-%d" % k] = k
+    entry("style/duplicate_key_in_large_object.json", "style", "DocumentException",
+          "x-note-7: duplicate key",
+          "40 extension keys at the top level, then x-note-7 again (the large-object check)",
+          js(many_keys)[:-2] + ',\n "x-note-7": 0\n}\n')
+    far = [wisp(i, "w%d" % i, triangles=[SCALP[i % len(SCALP)]]) for i in range(199)]
+    far.append(wisp(17, "late", triangles=[SCALP[5]]))
+    entry("style/duplicate_wisp_id_far_apart.json", "style", "DocumentException",
+          'wisps[199] (id 17 "late").id: duplicate wisp id 17, already used by wisps[17] '
+          '(id 17 "w17")',
+          "200 wisps, the last one repeating the id of wisp 17", js(style(wisps=far)))
 
     # Hair files.
     entry("hair/empty.hair", "hair", "FormatException", "empty file", "0-byte HAIR file", b"")
