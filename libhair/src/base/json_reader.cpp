@@ -73,7 +73,9 @@ void write_pretty(const Json& j, int indent, std::string& out)
 class DocumentBuilder
 {
 public:
-    explicit DocumentBuilder(const JsonReader& reader) : reader_(reader) {}
+    DocumentBuilder(const JsonReader& reader, JsonReader::ElementSink* sink)
+        : reader_(reader), sink_(sink)
+    {}
 
     Json take() { return std::move(root_); }
 
@@ -132,6 +134,7 @@ private:
     {
         Json* value;
         bool array;
+        bool streamed; // a top-level array whose elements go to the sink
         std::string path;
         std::size_t count;                    // elements of an array so far
         std::unordered_set<std::string> keys; // a large object's keys
@@ -154,7 +157,19 @@ private:
     bool put_(Json&& value)
     {
         *slot_() = std::move(value);
+        hand_over_();
         return true;
+    }
+
+    // A complete element of a streamed array goes to the sink and out of the document.
+    void hand_over_()
+    {
+        if (frames_.empty() || !frames_.back().streamed)
+            return;
+        Frame& f = frames_.back();
+        Json::array_t& elements = f.value->get_ref<Json::array_t&>();
+        sink_->element(f.count - 1, std::move(elements.back()));
+        elements.pop_back();
     }
 
     bool open_(Json&& empty, bool array)
@@ -163,15 +178,22 @@ private:
             reader_.fail(child_path_(),
                          "nested deeper than " + std::to_string(JsonReader::max_depth) + " levels");
         std::string path = child_path_();
+        bool streamed = false;
+        if (array && sink_ && frames_.size() == 1 && !frames_.back().array)
+        {
+            const Members& members = frames_.back().value->get_ref<const Json::object_t&>();
+            streamed = sink_->begin(members.back().first, root_);
+        }
         Json* value = slot_();
         *value = std::move(empty);
-        frames_.push_back(Frame{value, array, std::move(path), 0, {}});
+        frames_.push_back(Frame{value, array, streamed, std::move(path), 0, {}});
         return true;
     }
 
     bool close_()
     {
         frames_.pop_back();
+        hand_over_();
         return true;
     }
 
@@ -187,6 +209,7 @@ private:
     }
 
     const JsonReader& reader_;
+    JsonReader::ElementSink* sink_;
     Json root_;
     std::vector<Frame> frames_;
 };
@@ -221,7 +244,17 @@ void JsonReader::fail(const std::string& path, const std::string& message) const
 
 Json JsonReader::parse(const std::string& text) const
 {
-    DocumentBuilder builder(*this);
+    return parse(text, nullptr);
+}
+
+Json JsonReader::parse(const std::string& text, ElementSink& sink) const
+{
+    return parse(text, &sink);
+}
+
+Json JsonReader::parse(const std::string& text, ElementSink* sink) const
+{
+    DocumentBuilder builder(*this, sink);
     try
     {
         Json::sax_parse(text, &builder);

@@ -35,6 +35,21 @@ public:
     Json parse(const std::string& text) const;
     static constexpr std::size_t max_depth = 100;
 
+    //! Takes the elements of a top-level array as they are parsed, one at a time, so that a
+    //! document with a million of them (a style's wisps) never holds them all as JSON.
+    class ElementSink
+    {
+    public:
+        virtual ~ElementSink() = default;
+        //! The top-level array `key` starts; `so_far` is the document with the keys before it.
+        //! Returns whether to take its elements (else the document keeps them as usual).
+        virtual bool begin(const std::string& key, const Json& so_far) = 0;
+        //! Element `index` of that array, complete; the document's array stays empty.
+        virtual void element(std::size_t index, Json&& element) = 0;
+    };
+    //! parse(text), handing the elements of the top-level arrays that `sink` takes to it.
+    Json parse(const std::string& text, ElementSink& sink) const;
+
     //! Checks "format" (must equal `format_name`) and "version" (an integer in [1, version]).
     void check_format(const Json& root, const char* format_name, int version,
                       const char* what) const;
@@ -65,6 +80,8 @@ public:
     static std::string describe(const Json& j);
 
 private:
+    Json parse(const std::string& text, ElementSink* sink) const;
+
     std::string source_;
     std::string note_;
 };

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <unordered_map>
 
@@ -35,13 +36,92 @@ class StyleReader : public detail::JsonReader
 public:
     using JsonReader::JsonReader;
 
-    StyleDocument read(const Json& root);
+    //! Parses and reads a document; the wisps are read as the parser reaches them (WispStream).
+    StyleDocument read(const std::string& text);
     //! The format and version checks; returns the file's version.
     int check_version(const Json& root) const;
     //! One migration step at a time up to the current version (see migrate_style_json).
     Json migrate(Json root, int from_version) const;
 
 private:
+    // The wisps, read one at a time as the parser completes each (JsonReader::ElementSink), so
+    // that no more than one wisp exists as JSON: a million-wisp file is read in the memory of its
+    // text and its document. It needs the version and the defaults, so it takes the wisps of a
+    // current-version file whose "format", "version" and "defaults" come before "wisps" (as
+    // save_style writes them); any other file is read from the whole document, as before.
+    // The first error is kept, not thrown, and read() throws it where the loop over the wisps
+    // would have: after every check of the rest of the document, which is parsed whole first.
+    class WispStream : public ElementSink
+    {
+    public:
+        explicit WispStream(const StyleReader& reader) : reader_(reader) {}
+
+        bool begin(const std::string& key, const Json& so_far) override
+        {
+            if (key != "wisps")
+                return false;
+            try
+            {
+                if (reader_.check_version(so_far) != StyleDocument::format_version)
+                    return false;
+                const auto it = so_far.find("defaults");
+                if (it == so_far.end())
+                    return false;
+                defaults_ = reader_.defaults(*it, "defaults");
+            }
+            catch (const HairError&)
+            {
+                return false; // read() reports it, in its order
+            }
+            active_ = true;
+            return true;
+        }
+
+        void element(std::size_t i, Json&& j) override
+        {
+            if (error_)
+                return;
+            try
+            {
+                reader_.add_wisp(wisps_, ids_, j, i, defaults_);
+            }
+            catch (const DocumentException& e)
+            {
+                error_ = e;
+            }
+        }
+
+        const StyleReader& reader_;
+        bool active_{false};
+        StyleDefaults defaults_;
+        std::vector<Wisp> wisps_;
+        std::unordered_map<std::uint32_t, std::size_t> ids_;
+        std::optional<DocumentException> error_;
+    };
+
+    StyleDocument read(const Json& root, WispStream* stream);
+
+    //! Reads wisps[i] and appends it to `wisps`; `ids` maps the ids so far to their wisps
+    //! (a hash map: linear in the wisps). \throw DocumentException naming both wisps for an id
+    //! used twice.
+    void add_wisp(std::vector<Wisp>& wisps, std::unordered_map<std::uint32_t, std::size_t>& ids,
+                  const Json& j, std::size_t i, const StyleDefaults& defaults) const
+    {
+        std::string label;
+        Wisp w = wisp(j, index("wisps", i), defaults, label);
+        if (const auto [it, fresh] = ids.emplace(w.id, i); !fresh)
+            fail(join(label, "id"), "duplicate wisp id " + std::to_string(w.id) +
+                                        ", already used by " +
+                                        wisp_label(it->second, wisps[it->second]));
+        wisps.push_back(std::move(w));
+    }
+
+    //! `wisps[i] (id N "name")`, as messages name a wisp.
+    static std::string wisp_label(std::size_t i, const Wisp& w)
+    {
+        return index("wisps", i) + " (id " + std::to_string(w.id) + " " + json_quoted(w.name) + ")";
+    }
+
     glm::dvec3 vec3(const Json& j, const std::string& path) const
     {
         if (!j.is_array() || j.size() != 3)
@@ -261,6 +341,7 @@ Wisp StyleReader::wisp(const Json& j, const std::string& index_path, const Style
     label = index_path + " (id " + std::to_string(w.id) + ")";
     w.name = string_field(required(j, "name", label), join(label, "name"));
     label = index_path + " (id " + std::to_string(w.id) + " " + json_quoted(w.name) + ")";
+    // (wisp_label gives the same for an earlier wisp)
     reject_unknown_keys(j, label,
                         {"id", "name", "colour", "triangles", "control_points", "params", "seed"});
 
@@ -364,7 +445,14 @@ Json StyleReader::migrate(Json root, int from_version) const
     return root;
 }
 
-StyleDocument StyleReader::read(const Json& file)
+StyleDocument StyleReader::read(const std::string& text)
+{
+    WispStream stream(*this);
+    const Json root = parse(text, stream);
+    return read(root, &stream);
+}
+
+StyleDocument StyleReader::read(const Json& file, WispStream* stream)
 {
     const int version = check_version(file);
     Json migrated;
@@ -394,19 +482,18 @@ StyleDocument StyleReader::read(const Json& file)
 
     const Json& wisps = required(root, "wisps", "");
     expect_array(wisps, "wisps");
-    std::vector<std::string> labels;
+    if (stream && stream->active_)
+    {
+        if (stream->error_)
+            throw *stream->error_;
+        doc.wisps = std::move(stream->wisps_);
+        return doc;
+    }
     std::unordered_map<std::uint32_t, std::size_t> wisp_of_id;
     wisp_of_id.reserve(wisps.size());
+    doc.wisps.reserve(wisps.size());
     for (std::size_t i = 0; i < wisps.size(); ++i)
-    {
-        std::string label;
-        Wisp w = wisp(wisps[i], index("wisps", i), doc.defaults, label);
-        if (const auto [it, fresh] = wisp_of_id.emplace(w.id, i); !fresh)
-            fail(join(label, "id"), "duplicate wisp id " + std::to_string(w.id) +
-                                        ", already used by " + labels[it->second]);
-        doc.wisps.push_back(std::move(w));
-        labels.push_back(std::move(label));
-    }
+        add_wisp(doc.wisps, wisp_of_id, wisps[i], i, doc.defaults);
     return doc;
 }
 
@@ -451,7 +538,7 @@ StyleDocument parse_style(const std::string& json_text, const std::string& sourc
         throw DocumentException(source + ": empty file (expected a Hair Studio style JSON object)");
 
     StyleReader reader(source);
-    return reader.read(reader.parse(json_text));
+    return reader.read(json_text);
 }
 
 std::string migrate_style_json(const std::string& json_text, int from_version,
@@ -475,7 +562,8 @@ StyleDocument load_style(const std::string& path)
     text << in.rdbuf();
     if (in.bad())
         throw IOException(path + ": error while reading style file");
-    return parse_style(text.str(), path);
+    // Moved out, not copied: a large style's text exists once while it is parsed.
+    return parse_style(std::move(text).str(), path);
 }
 
 std::string serialize_style(const StyleDocument& doc)

@@ -784,3 +784,37 @@ TEST(StyleDocumentHead, HashMismatchWithALoadedHeadIsRejected)
     }
     std::filesystem::remove(path);
 }
+
+// The wisps of a file written as save_style writes it are read one at a time as the parser
+// reaches them; a file with "wisps" before "defaults" is read from its whole document. Both
+// give the same document, and the same first error, in the same order as before: the rest of
+// the document (syntax, then the top-level fields) before any wisp.
+TEST(StyleDocument, WispsReadAsParsedOrFromTheWholeDocumentGiveTheSameResult)
+{
+    const ordered_json streamed = document_json();
+    ordered_json whole = ordered_json::object();
+    whole["wisps"] = streamed["wisps"];
+    for (const auto& [key, value] : streamed.items())
+        if (key != "wisps")
+            whole[key] = value;
+    ASSERT_EQ(whole.begin().key(), "wisps");
+    EXPECT_EQ(parse_style(streamed.dump()), make_document());
+    EXPECT_EQ(parse_style(whole.dump()), make_document());
+
+    for (ordered_json doc : {streamed, whole})
+    {
+        doc["wisps"][2]["id"] = 0; // the id of wisp 1
+        EXPECT_EQ(error_of(doc),
+                  "style.json: wisps[2] (id 0 \"\").id: duplicate wisp id 0, already used by "
+                  "wisps[1] (id 0 \"crown \\\"quoted\\\"\")");
+        doc["wisps"][1]["colour"] = "red";
+        EXPECT_EQ(error_of(doc), "style.json: wisps[1] (id 0 \"crown \\\"quoted\\\"\").colour: "
+                                 "must be an array of 3 numbers [r, g, b], got the string \"red\"");
+        // A later problem outside the wisps is still the one reported.
+        doc["seed"] = -1;
+        EXPECT_NE(error_of(doc).find("style.json: seed: "), std::string::npos) << error_of(doc);
+        std::string text = doc.dump();
+        text.insert(text.size() - 1, ",\"x-late\":1,\"x-late\":2");
+        EXPECT_EQ(error_of(text), "style.json: x-late: duplicate key");
+    }
+}
