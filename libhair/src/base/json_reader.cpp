@@ -113,7 +113,7 @@ public:
             duplicate = !f.keys.insert(k).second;
         }
         if (duplicate)
-            reader_.fail(JsonReader::join(f.path, k), "duplicate key");
+            reader_.fail(JsonReader::join(path_of_(frames_.size() - 1), k), "duplicate key");
         members.emplace_back(std::move(k), nullptr);
         return true;
     }
@@ -134,8 +134,7 @@ private:
     {
         Json* value;
         bool array;
-        bool streamed; // a top-level array whose elements go to the sink
-        std::string path;
+        bool streamed;                        // a top-level array whose elements go to the sink
         std::size_t count;                    // elements of an array so far
         std::unordered_set<std::string> keys; // a large object's keys
     };
@@ -177,7 +176,6 @@ private:
         if (frames_.size() >= JsonReader::max_depth)
             reader_.fail(child_path_(),
                          "nested deeper than " + std::to_string(JsonReader::max_depth) + " levels");
-        std::string path = child_path_();
         bool streamed = false;
         if (array && sink_ && frames_.size() == 1 && !frames_.back().array)
         {
@@ -186,7 +184,7 @@ private:
         }
         Json* value = slot_();
         *value = std::move(empty);
-        frames_.push_back(Frame{value, array, streamed, std::move(path), 0, {}});
+        frames_.push_back(Frame{value, array, streamed, 0, {}});
         return true;
     }
 
@@ -197,16 +195,26 @@ private:
         return true;
     }
 
-    std::string child_path_() const
+    // The JSON path of the value that frame `depth` holds, or, for depth == frames_.size(), of
+    // the value being read. Built only for a message: a string per value would cost more than
+    // the parse. While a value is open, its parent's last element or key is the one it fills.
+    std::string path_of_(std::size_t depth) const
     {
-        if (frames_.empty())
-            return "";
-        const Frame& f = frames_.back();
-        if (f.array)
-            return JsonReader::index(f.path, f.count);
-        const Members& members = f.value->get_ref<const Json::object_t&>();
-        return members.empty() ? f.path : JsonReader::join(f.path, members.back().first);
+        std::string path;
+        for (std::size_t d = 0; d < depth; ++d)
+        {
+            const Frame& f = frames_[d];
+            const bool open_child = d + 1 < frames_.size();
+            if (f.array)
+                path = JsonReader::index(path, open_child ? f.count - 1 : f.count);
+            else if (const Members& members = f.value->get_ref<const Json::object_t&>();
+                     !members.empty())
+                path = JsonReader::join(path, members.back().first);
+        }
+        return path;
     }
+
+    std::string child_path_() const { return path_of_(frames_.size()); }
 
     const JsonReader& reader_;
     JsonReader::ElementSink* sink_;

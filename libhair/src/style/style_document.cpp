@@ -86,19 +86,21 @@ void validate_against_head(const StyleDocument& doc, const Head& head)
     for (std::size_t i = 0; i < doc.wisps.size(); ++i)
     {
         const Wisp& w = doc.wisps[i];
-        const std::string label = "wisps[" + std::to_string(i) + "] (id " + std::to_string(w.id) +
-                                  " " + json_quoted(w.name) + ").triangles";
         for (std::size_t k = 0; k < w.triangles.size(); ++k)
         {
             const std::uint32_t t = w.triangles[k];
-            const std::string where = label + "[" + std::to_string(k) + "]: ";
+            // Named only for a message: a string per triangle would cost more than the checks.
+            const auto where = [&] {
+                return "wisps[" + std::to_string(i) + "] (id " + std::to_string(w.id) + " " +
+                       json_quoted(w.name) + ").triangles[" + std::to_string(k) + "]: ";
+            };
             if (t >= count)
-                throw DocumentException(where + out_of_range(t));
+                throw DocumentException(where() + out_of_range(t));
             const bool on_scalp = doc.scalp.empty()
                                       ? head.is_scalp(t)
                                       : std::binary_search(doc.scalp.begin(), doc.scalp.end(), t);
             if (!on_scalp)
-                throw DocumentException(where + "triangle " + std::to_string(t) +
+                throw DocumentException(where() + "triangle " + std::to_string(t) +
                                         " is not on the " +
                                         (doc.scalp.empty() ? "head's" : "style's") + " scalp");
         }
