@@ -28,6 +28,7 @@ add_executable(libhair_tests
   libhair/analysis/test_statistics_export.cpp
   libhair/base/test_atomic_file.cpp
   libhair/base/test_data_folder.cpp
+  libhair/base/test_file_transaction.cpp
   libhair/base/test_random.cpp
   libhair/experiments/test_parameter_sweep.cpp
   libhair/experiments/test_provenance.cpp
@@ -64,6 +65,11 @@ add_test(NAME hairgen.cli COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${HAIRGEN_TEST_DIR} -DDATA=${CMAKE_SOURCE_DIR}/data
   -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/hairgen
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_cli_test.cmake)
+# hairgen's outputs: one file under two options refused; all of a command's outputs or none.
+add_test(NAME hairgen.outputs COMMAND ${CMAKE_COMMAND}
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_outputs
+  -DDATA=${CMAKE_SOURCE_DIR}/data
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_outputs_test.cmake)
 # hairgen's data folder: HAIR_STUDIO_DATA, else the build tree's share/hairstudio/data.
 add_test(NAME hairgen.data_folder COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_data_folder
