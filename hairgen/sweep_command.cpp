@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <mutex>
-#include <sstream>
 #include <system_error>
 
 #include <tbb/blocked_range.h>
@@ -15,6 +13,7 @@
 #include <tbb/task_arena.h>
 
 #include "hair/base/atomic_file.h"
+#include "hair/base/input_file.h"
 #include "hair/io/hair_export.h"
 #include "hair/experiments/parameter_sweep.h"
 #include "hair/experiments/sweep_definition.h"
@@ -69,16 +68,12 @@ std::string shell_quote(const std::string& s)
     return out + "'";
 }
 
+// A sweep's own files (its definition, a row), refused as libhair refuses a broken input: not a
+// regular file, a symlink loop, a NUL byte, more than the memory budget allows.
 std::string read_text(const fs::path& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw hair::IOException(path.string() + ": cannot open for reading");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad())
-        throw hair::IOException(path.string() + ": error while reading");
-    return text.str();
+    return hair::read_file_bounded(path.string(), {"sweep", hair::json_memory_per_byte,
+                                                   hair::default_memory_budget_bytes, true});
 }
 
 // Everything a sweep's runs share.

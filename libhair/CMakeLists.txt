@@ -24,6 +24,7 @@ add_library(libhair
   src/analysis/statistics_export.cpp
   src/base/atomic_file.cpp
   src/base/data_folder.cpp
+  src/base/input_file.cpp
   src/base/deterministic_math.cpp
   src/base/json_reader.cpp
   src/base/text.cpp

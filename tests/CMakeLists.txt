@@ -20,6 +20,7 @@ add_executable(libhair_tests
   libhair/analysis/test_statistics_export.cpp
   libhair/base/test_atomic_file.cpp
   libhair/base/test_data_folder.cpp
+  libhair/base/test_input_file.cpp
   libhair/base/test_random.cpp
   libhair/experiments/test_parameter_sweep.cpp
   libhair/experiments/test_provenance.cpp

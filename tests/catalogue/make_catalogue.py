@@ -451,10 +451,41 @@ def catalogue():
           "OBJ face 'f 0 1 2'", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n")
     entry("mesh/stl_binary_trailing.stl", "mesh", "IOException", "but the file has",
           "binary STL of 8 triangles with 7 bytes more", stl_binary(V, F) + b"garbage")
-    entry("mesh/garbage.obj", "mesh", "IOException", "not an OBJ statement",
+    entry("mesh/garbage.obj", "mesh", "FormatException",
+          "NUL byte at line 2 (byte 211): not a text file",
           "binary noise named .obj", bytes((i * 97 + 13) % 256 for i in range(512)))
     entry("mesh/unknown_extension.xyz", "mesh", "IOException", "unknown mesh format",
           "a mesh file with an extension no reader knows", obj_text(V, F))
+    # Indices CGAL reads as int: one past 2^31 ended the face, which was then dropped as
+    # degenerate and the mesh accepted. Every OBJ is re-scanned; the message names the line.
+    entry("mesh/obj_index_4000000000.obj", "mesh", "MeshException",
+          "obj_index_4000000000.obj:5: face 0 refers to vertex 4000000000, out of range (3 vertices)",
+          "OBJ face 'f 1 2 4000000000' with 3 vertices (beyond int32)",
+          obj_text(V[:3], []) + "f 1 2 4000000000\n")
+    entry("mesh/obj_index_beyond_int64.obj", "mesh", "MeshException",
+          ":5: face 0 refers to vertex 99999999999999999999, out of range",
+          "OBJ face index 99999999999999999999 (beyond int64)",
+          obj_text(V[:3], []) + "f 1 2 99999999999999999999\n")
+    entry("mesh/obj_relative_before_first.obj", "mesh", "MeshException",
+          ":4: face 0 refers to vertex -3, out of range (2 vertices before it)",
+          "OBJ face 'f -1 -2 -3' after 2 vertices (4 more follow it)",
+          obj_text(V[:2], []) + "f -1 -2 -3\n" + obj_text(V[2:], [(0, 1, 2)]).split("\n", 1)[1])
+    entry("mesh/obj_negative_beyond_int64.obj", "mesh", "MeshException",
+          ":5: face 0 refers to vertex -99999999999999999999, out of range",
+          "OBJ face index -99999999999999999999 (beyond int64)",
+          obj_text(V[:3], []) + "f 1 2 -99999999999999999999\n")
+    entry("mesh/obj_nul_byte.obj", "mesh", "FormatException",
+          "NUL byte at line 4 (byte 41)", "OBJ whose third vertex line starts with a NUL byte",
+          obj_text(V[:2], [])[:41] + "\0" + obj_text(V, F)[42:])
+    entry("mesh/all_nul.obj", "mesh", "FormatException", "NUL byte at line 1 (byte 0)",
+          "4096 NUL bytes named .obj (a sparse file's start)", b"\0" * 4096)
+    entry("mesh/off_nul_byte.off", "mesh", "FormatException", "NUL byte at line 2",
+          "ASCII OFF with a NUL byte in its counts line", "OFF\n8 \0 0\n")
+    entry("mesh/all_nul.ply", "mesh", "IOException", "not a PLY file",
+          "4096 NUL bytes named .ply: refused from its first bytes", b"\0" * 4096)
+    entry("mesh/stl_zero_triangles.stl", "mesh", "MeshException",
+          "no triangles (its binary STL header declares 0)",
+          "binary STL header declaring 0 triangles, then NUL padding", b"\0" * 4096)
 
     # Styles. The head they name is valid/head.obj (an icosphere of radius 10 cm, its sidecar
     # scalp the triangles above y = 2).
@@ -583,6 +614,13 @@ def catalogue():
           "10,000 nested arrays in an extension key", deep)
     entry("style/trailing_garbage.json", "style", "DocumentException", "not valid JSON",
           "a valid style followed by more text", js(base) + "{}\n")
+    text = js(base)
+    cut = text.index("\n", text.index("\n") + 1) + 1
+    entry("style/nul_byte.json", "style", "FormatException", "NUL byte at line 3 (byte %d)" % cut,
+          "a style with a NUL byte at the start of its third line (nlohmann: 'unexpected end')",
+          text[:cut] + "\0" + text[cut:])
+    entry("style/all_nul.json", "style", "FormatException", "NUL byte at line 1 (byte 0)",
+          "4096 NUL bytes named .json (a sparse file's start)", b"\0" * 4096)
 
     # Hair files.
     entry("hair/empty.hair", "hair", "FormatException", "empty file", "0-byte HAIR file", b"")
@@ -652,6 +690,14 @@ def catalogue():
           "a binary crate file", b"PXR-USDC" + b"\0" * 88)
     entry("hair/usda_no_curves.usda", "hair", "FormatException", "no 'def BasisCurves' prim",
           "USDA with an Xform and no curves", usda([]))
+    text = usda([("wisp_1", [4], STRANDS[0])])
+    entry("hair/usda_nul_byte.usda", "hair", "FormatException", "NUL byte at line 2 (byte 10)",
+          "USDA with a NUL byte after its header line", text[:10] + "\0" + text[10:])
+    entry("hair/usda_all_nul.usda", "hair", "FormatException", "not a USD ASCII file",
+          "4096 NUL bytes named .usda: refused from its first bytes", b"\0" * 4096)
+    text = obj_polylines(STRANDS)
+    entry("hair/obj_nul_byte.obj", "hair", "FormatException", "NUL byte at line 2 (byte 24)",
+          "OBJ polylines whose second line starts with a NUL byte", text[:24] + "\0" + text[25:])
     # The prim parser recurses: 100,000 levels overflowed the stack before the depth limit.
     entry("hair/usda_deep_prims.usda", "hair", "FormatException", "nested deeper than 256 levels",
           "USDA with 5,000 nested prims", "#usda 1.0\n" + 'def"a"{' * 5000 + "}" * 5000 + "\n")

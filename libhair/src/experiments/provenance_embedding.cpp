@@ -5,12 +5,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "base/json_reader.h"
 #include "experiments/provenance_json.h"
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
+#include "hair/base/input_file.h"
 #include "hair/base/text.h"
 
 namespace hair {
@@ -28,14 +28,8 @@ constexpr const char* usda_key = "string hairStudioProvenance = \"";
 
 std::string read_file(const std::string& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw IOException(path + ": cannot open for reading");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad())
-        throw IOException(path + ": error while reading");
-    return text.str();
+    return read_file_bounded(
+        path, {"provenance", json_memory_per_byte, default_memory_budget_bytes, true});
 }
 
 bool is_sidecar_name(const std::string& path)
@@ -82,6 +76,7 @@ Provenance read_usda(const std::string& path)
 
 Provenance read_obj(const std::string& path)
 {
+    regular_file_size(path); // a FIFO would block the open
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw IOException(path + ": cannot open for reading");
@@ -97,6 +92,7 @@ Provenance read_obj(const std::string& path)
 
 Provenance read_hair(const std::string& path)
 {
+    regular_file_size(path);
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw IOException(path + ": cannot open for reading");

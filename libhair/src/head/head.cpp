@@ -15,6 +15,7 @@
 #include <openssl/evp.h>
 
 #include "hair/base/errors.h"
+#include "hair/base/input_file.h"
 
 namespace hair {
 
@@ -335,14 +336,16 @@ Head Head::load(const std::string& path, const LengthUnit& units,
 
 std::vector<std::uint32_t> read_index_list(const std::string& path)
 {
-    std::ifstream in(path);
-    if (!in)
-        throw IOException(path + ": cannot open index list");
+    // Each index takes at least 2 bytes ("1\n") and is held in 4.
+    const std::string text =
+        read_file_bounded(path, {"scalp index list", 3, default_memory_budget_bytes, true});
     std::vector<std::uint32_t> out;
-    std::string line;
     std::size_t line_no = 0;
-    while (std::getline(in, line))
+    for (std::size_t pos = 0; pos < text.size();)
     {
+        const std::size_t eol = std::min(text.find('\n', pos), text.size());
+        std::string line = text.substr(pos, eol - pos);
+        pos = eol + 1;
         ++line_no;
         const std::size_t hash = line.find('#');
         if (hash != std::string::npos)
@@ -364,8 +367,6 @@ std::vector<std::uint32_t> read_index_list(const std::string& path)
             throw IOException(where + "not an index: '" + token + "'");
         out.push_back(static_cast<std::uint32_t>(value));
     }
-    if (in.bad())
-        throw IOException(path + ": read failed after line " + std::to_string(line_no));
     return out;
 }
 
@@ -388,6 +389,7 @@ std::string hex_digest(const unsigned char* digest, unsigned int length)
 
 std::string sha256_file(const std::string& path)
 {
+    regular_file_size(path); // /dev/zero would be hashed forever
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw IOException(path + ": cannot open for hashing");

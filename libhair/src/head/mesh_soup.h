@@ -55,12 +55,15 @@ inline bool is_space(char c)
 std::string printable(std::string_view token, std::size_t max = 24);
 
 // The whitespace-separated tokens of a file from a byte offset, one at a time, without copying;
-// with `comments`, `#` starts a comment that runs to the end of its line.
+// with `comments`, `#` starts a comment that runs to the end of its line; `to` ends the bytes read
+// (a line of the file, say).
 class Tokens
 {
 public:
-    Tokens(const std::vector<char>& bytes, std::size_t from, bool comments)
-        : bytes_(bytes), pos_(std::min(from, bytes.size())), comments_(comments)
+    Tokens(const std::vector<char>& bytes, std::size_t from, bool comments,
+           std::size_t to = std::string_view::npos)
+        : bytes_(bytes.data()), end_(std::min(to, bytes.size())), pos_(std::min(from, end_)),
+          comments_(comments)
     {}
 
     //! The next token; empty at the end of the file.
@@ -68,25 +71,25 @@ public:
     {
         for (;;)
         {
-            while (pos_ < bytes_.size() && is_space(bytes_[pos_]))
+            while (pos_ < end_ && is_space(bytes_[pos_]))
                 ++pos_;
-            if (!comments_ || pos_ == bytes_.size() || bytes_[pos_] != '#')
+            if (!comments_ || pos_ == end_ || bytes_[pos_] != '#')
                 break;
-            while (pos_ < bytes_.size() && bytes_[pos_] != '\n')
+            while (pos_ < end_ && bytes_[pos_] != '\n')
                 ++pos_;
         }
         const std::size_t start = pos_;
-        while (pos_ < bytes_.size() && !is_space(bytes_[pos_]) &&
-               !(comments_ && bytes_[pos_] == '#'))
+        while (pos_ < end_ && !is_space(bytes_[pos_]) && !(comments_ && bytes_[pos_] == '#'))
             ++pos_;
-        return {bytes_.data() + start, pos_ - start};
+        return {bytes_ + start, pos_ - start};
     }
     //! Bytes after the last token read.
-    std::size_t remaining() const { return bytes_.size() - pos_; }
+    std::size_t remaining() const { return end_ - pos_; }
     std::size_t position() const { return pos_; }
 
 private:
-    const std::vector<char>& bytes_;
+    const char* bytes_;
+    std::size_t end_;
     std::size_t pos_;
     bool comments_;
 };

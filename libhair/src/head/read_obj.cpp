@@ -45,10 +45,8 @@ void diagnose_obj(const std::string& path, const std::vector<char>& bytes)
             std::size_t eol = pos;
             while (eol < bytes.size() && bytes[eol] != '\n')
                 ++eol;
-            const std::vector<char> line(bytes.begin() + static_cast<std::ptrdiff_t>(pos),
-                                         bytes.begin() + static_cast<std::ptrdiff_t>(eol));
+            Tokens tokens(bytes, pos, false, eol);
             pos = eol + 1;
-            Tokens tokens(line, 0, false);
             const std::string_view key = tokens.next();
             if (key.empty())
                 continue;

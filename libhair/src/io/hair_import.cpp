@@ -5,21 +5,18 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
 #include <set>
 #include <string_view>
-#include <system_error>
 
 #include "hair/base/errors.h"
+#include "hair/base/input_file.h"
 #include "hair/base/text.h"
 #include "io/hair_import_builder.h"
 
 namespace hair {
-
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -32,15 +29,7 @@ class BinaryFile
 public:
     explicit BinaryFile(const std::string& path) : path_(path)
     {
-        std::error_code ec;
-        const fs::file_status status = fs::status(path, ec);
-        if (ec || !fs::exists(status))
-            throw IOException(path + ": file not found");
-        if (!fs::is_regular_file(status))
-            throw IOException(path + ": not a regular file");
-        size_ = fs::file_size(path, ec);
-        if (ec)
-            throw IOException(path + ": cannot read its size: " + ec.message());
+        size_ = regular_file_size(path);
         in_.open(path, std::ios::binary);
         if (!in_)
             throw IOException(path + ": cannot open for reading");
@@ -165,14 +154,12 @@ void check_import_options(const HairImportOptions& options)
     check_similarity(options.transform);
 }
 
-std::string read_whole_file(const std::string& path)
+std::string read_whole_file(const std::string& path, const std::string& what)
 {
-    BinaryFile file(path);
-    if (file.size() > std::numeric_limits<std::size_t>::max() / 2)
-        throw IOException(path + ": too large to read (" + std::to_string(file.size()) + " bytes)");
-    std::string bytes(static_cast<std::size_t>(file.size()), '\0');
-    file.read(0, bytes.data(), bytes.size());
-    return bytes;
+    if (regular_file_size(path) == 0)
+        throw FormatException(path + ": empty file");
+    return read_file_bounded(path,
+                             {what, hair_text_memory_per_byte, default_memory_budget_bytes, true});
 }
 
 ImportedHair finish_import(StrandBuilder&& b, HairFileFormat format, const std::string& path,
@@ -556,7 +543,7 @@ ImportedHair read_tressfx(const std::string& path, const HairImportOptions& opti
 ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions& options)
 {
     detail::check_import_options(options);
-    const std::string text = detail::read_whole_file(path);
+    const std::string text = detail::read_whole_file(path, "OBJ hair");
 
     detail::StrandBuilder b;
     b.groups.push_back({});

@@ -49,9 +49,15 @@ void check_import_options(const HairImportOptions& options);
 ImportedHair finish_import(StrandBuilder&& built, HairFileFormat format, const std::string& path,
                            const HairImportOptions& options);
 
-//! The whole file as bytes.
-//! \throw IOException when it is missing, not a regular file or cannot be read;
-//! FormatException when it is empty.
-std::string read_whole_file(const std::string& path);
+//! The whole text file as bytes, for the text formats (`what`: "OBJ hair", "USDA hair"); its size
+//! is checked against the memory budget before it is read (hair_text_memory_per_byte).
+//! \throw IOException when it is missing, not a regular file, over the budget, holds a NUL byte or
+//! cannot be read; FormatException when it is empty.
+std::string read_whole_file(const std::string& path, const std::string& what);
+
+//! An upper bound of what importing a text hair file takes per byte of it: the densest text is
+//! "v 0 0 0" lines of 8 bytes a point, each point held as 3 floats while parsing, in the builder
+//! and in the imported strands (36 bytes), plus the text itself.
+constexpr std::uint64_t hair_text_memory_per_byte = 6;
 
 } // namespace hair::detail

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hair/base/errors.h"
+#include "hair/base/input_file.h"
 #include "hair/io/hair_import.h"
 #include "io/hair_import_builder.h"
 
@@ -738,12 +739,17 @@ private:
 ImportedHair read_usda_curves(const std::string& path, const HairImportOptions& options)
 {
     detail::check_import_options(options);
-    const std::string text = detail::read_whole_file(path);
-    if (text.rfind("PXR-USDC", 0) == 0)
+    // Decided from the first bytes before the file is read (a crate file is binary: named as one
+    // before the NUL bytes in it are).
+    const std::string first = read_file_prefix(path, 8);
+    if (first.empty())
+        throw FormatException(path + ": empty file");
+    if (first == "PXR-USDC")
         throw FormatException(path + ": byte 0: a binary USD (crate) file; only USD ASCII is "
                                      "read (convert it with usdcat -o FILE.usda)");
-    if (text.rfind("#usda", 0) != 0)
+    if (first.rfind("#usda", 0) != 0)
         throw FormatException(path + ":1: not a USD ASCII file (no '#usda 1.0' header)");
+    const std::string text = detail::read_whole_file(path, "USDA hair");
     detail::StrandBuilder b;
     UsdaReader(text, path, options, b).read();
     return detail::finish_import(std::move(b), HairFileFormat::Usda, path, options);

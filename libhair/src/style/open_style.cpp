@@ -42,7 +42,8 @@ fs::path head_file_of(const fs::path& style_path, const StyleDocument& doc,
     {
         const fs::path file = resolve_head_path(style_path, doc.head.path);
         std::error_code ec;
-        if (!fs::exists(file, ec))
+        // A symlink loop is there but unreadable: load_mesh names it as a loop.
+        if (!fs::exists(file, ec) && ec != std::errc::too_many_symbolic_link_levels)
             throw HeadNotFoundException(style_label(style_path) + ": its head " + file.string() +
                                             " was not found (moved, renamed or deleted?)",
                                         file.string());

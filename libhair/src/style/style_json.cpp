@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <unordered_map>
 
 #include <glm/geometric.hpp>
@@ -13,6 +11,7 @@
 #include "base/json_reader.h"
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
+#include "hair/base/input_file.h"
 #include "hair/base/text.h"
 
 namespace hair {
@@ -468,14 +467,11 @@ std::string migrate_style_json(const std::string& json_text, int from_version,
 
 StyleDocument load_style(const std::string& path)
 {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw IOException(path + ": cannot open style file for reading");
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad())
-        throw IOException(path + ": error while reading style file");
-    return parse_style(text.str(), path);
+    // A FIFO, /dev/zero or a sparse file is refused before its bytes are read, and a style
+    // whose parsed document would not fit the memory budget from its size.
+    return parse_style(
+        read_file_bounded(path, {"style", json_memory_per_byte, default_memory_budget_bytes, true}),
+        path);
 }
 
 std::string serialize_style(const StyleDocument& doc)

@@ -1,0 +1,70 @@
+#pragma once
+// How every libhair reader (meshes, styles, hair files, provenance records, sweep definitions)
+// and hairgen open an input file: one check of what the path names before anything is opened,
+// one bound on the memory a reader that holds the whole file may take, decided from the file's
+// size before it reads, and one refusal of a NUL byte in a text file, made chunk by chunk as the
+// file is read. A FIFO would block the open forever, a character device (/dev/zero) never ends,
+// and a 2 GiB sparse file of NULs would otherwise be read whole before its first line is refused.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hair/generation/memory_budget.h"
+
+namespace hair {
+
+//! The size in bytes of the regular file `path` (symlinks followed), checked before it is opened.
+//! \throw IOException naming the path and what it is instead: "file not found", "a symlink loop
+//! (too many levels of symbolic links)", "a dangling symlink to ...", "not a regular file (a
+//! directory)" (or a FIFO, a character device, a block device, a socket), or the system's message
+//! when its status cannot be read (a permission, say).
+std::uint64_t regular_file_size(const std::string& path);
+
+//! What reading a whole file into memory may take.
+struct FileReadLimits
+{
+    //! The kind of file for messages: "OBJ mesh", "style", "USDA hair file".
+    std::string what;
+    //! An upper bound of the memory the reader takes per byte of the file while it reads, the
+    //! file's bytes included (its densest files: e.g. the parsed points and faces of an OBJ of
+    //! "f 1 2 3" lines); the estimate a refusal gives is the file's size times this.
+    std::uint64_t memory_per_byte{1};
+    //! The budget the estimate must fit in.
+    std::uint64_t budget_bytes{default_memory_budget_bytes};
+    //! Text: a NUL byte anywhere is refused, naming its line and byte offset.
+    bool text{true};
+};
+
+//! An upper bound of the memory a JSON file (a style, a provenance record, a sweep definition)
+//! takes while it is parsed, per byte of its text, the text included: nlohmann's values are 16
+//! bytes and an object's entry about 100 with its key, against 2 bytes for the densest value
+//! ("0,") and 6 for the densest entry ("\"a\":0,"); a style file, pretty-printed, takes about a
+//! third of this (measured: docs/reliability.md).
+constexpr std::uint64_t json_memory_per_byte = 16;
+
+//! Refuses a file of `size` bytes whose estimated reading memory (size x memory_per_byte) is
+//! over the budget. \throw IOException giving the size, the estimate and the budget.
+void check_read_budget(const std::string& path, std::uint64_t size, const FileReadLimits& limits);
+
+//! Refuses a NUL byte in `bytes`, the text of `path` from byte `offset` on, `line` being the line
+//! `bytes` starts on (1-based). \throw FormatException "<path>: NUL byte at line N (byte M): not a
+//! text file".
+void check_no_nul(const std::string& path, std::string_view bytes, std::uint64_t offset = 0,
+                  std::uint64_t line = 1);
+
+//! At most the first `max_bytes` bytes of the regular file `path` (fewer when it is shorter):
+//! what a reader decides from before it reads the rest. \throw IOException as
+//! regular_file_size, or when the file cannot be read.
+std::string read_file_prefix(const std::string& path, std::size_t max_bytes);
+
+//! The whole regular file `path`: its size checked by regular_file_size and check_read_budget
+//! before anything is read, then read in chunks, each checked for a NUL byte (when
+//! limits.text) as soon as it is read. \throw IOException as those, or when a read fails.
+std::string read_file_bounded(const std::string& path, const FileReadLimits& limits);
+
+//! read_file_bounded into a byte vector (the binary mesh readers' input).
+std::vector<char> read_file_bytes_bounded(const std::string& path, const FileReadLimits& limits);
+
+} // namespace hair
