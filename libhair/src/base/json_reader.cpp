@@ -11,6 +11,7 @@
 
 #include "hair/base/errors.h"
 #include "hair/base/text.h"
+#include "hair/generation/memory_budget.h"
 
 namespace hair::detail {
 
@@ -61,12 +62,32 @@ void write_pretty(const Json& j, int indent, std::string& out)
         out += j.dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 
+// What the tree nlohmann builds takes, counted as it is built (64-bit libstdc++, ordered_json):
+// an array element is a 16-byte value and an object entry a 48-byte key and value, each counted
+// twice for the slack of a growing vector; every object and array is a 24-byte heap block
+// (with malloc's 16), a string or key longer than the short-string buffer (15) a block of its
+// own; the check's set of an open object's keys takes 80 bytes a key more, until the object ends.
+// Measured against malloc's count: 1.4 to 2.2 times what the tree takes (docs/reliability.md).
+constexpr std::uint64_t json_array_element_bytes = 32;
+constexpr std::uint64_t json_object_entry_bytes = 96;
+constexpr std::uint64_t json_container_bytes = 40;
+constexpr std::uint64_t json_key_set_bytes = 80;
+
+std::uint64_t heap_string_bytes(std::size_t length)
+{
+    return length > 15 ? length + 1 + 16 : 0;
+}
+
 // nlohmann keeps the last of two equal keys silently; a duplicated key is as much a typo as an
 // unknown one, so the parse callback tracks the keys of every open object and its JSON path.
+// It also counts the memory of the tree being built and stops the parse when it would not fit
+// the budget, whatever the shape of the file.
 class DuplicateKeyCheck
 {
 public:
-    explicit DuplicateKeyCheck(const JsonReader& reader) : reader_(reader) {}
+    DuplicateKeyCheck(const JsonReader& reader, std::uint64_t budget_bytes)
+        : reader_(reader), budget_(budget_bytes)
+    {}
 
     bool operator()(int /*depth*/, nlohmann::json::parse_event_t event, Json& parsed)
     {
@@ -80,10 +101,12 @@ public:
             if (frames_.size() >= JsonReader::max_depth)
                 reader_.fail(child_path_(), "nested deeper than " +
                                                 std::to_string(JsonReader::max_depth) + " levels");
-            frames_.push_back(Frame{event == Event::array_start, child_path_(), {}, {}, 0});
+            count_(element_bytes_() + json_container_bytes);
+            frames_.push_back(Frame{event == Event::array_start, child_path_(), {}, {}, 0, 0});
             break;
         case Event::object_end:
         case Event::array_end:
+            bytes_ -= frames_.back().key_set_bytes;
             frames_.pop_back();
             after_value_();
             break;
@@ -91,11 +114,18 @@ public:
             key_(parsed.get<std::string>());
             break;
         case Event::value:
+            count_(element_bytes_() +
+                   (parsed.is_string()
+                        ? heap_string_bytes(parsed.get_ref<const std::string&>().size())
+                        : 0));
             after_value_();
             break;
         }
         return true;
     }
+
+    //! What the tree read so far is estimated to take, the open objects' key sets included.
+    std::uint64_t bytes() const { return bytes_; }
 
     // The JSON path of the value being read, for errors nlohmann reports without one.
     std::string current_path() const { return child_path_(); }
@@ -107,6 +137,28 @@ private:
         if (!f.keys.insert(k).second)
             reader_.fail(JsonReader::join(f.path, k), "duplicate key");
         f.key = k;
+        const std::uint64_t in_set = json_key_set_bytes + heap_string_bytes(k.size());
+        f.key_set_bytes += in_set;
+        count_(json_object_entry_bytes + heap_string_bytes(k.size()) + in_set);
+    }
+
+    // A value's slot in its array (an object's entry is counted with its key).
+    std::uint64_t element_bytes_() const
+    {
+        return !frames_.empty() && frames_.back().array ? json_array_element_bytes : 0;
+    }
+
+    void count_(std::uint64_t bytes)
+    {
+        bytes_ += bytes;
+        if (bytes_ > budget_)
+            reader_.fail(child_path_(), "parsing it would take more than the memory budget allows "
+                                        "(" +
+                                            format_bytes(bytes_) +
+                                            " estimated for the values "
+                                            "up to here, " +
+                                            format_bytes(budget_) +
+                                            " left of the budget after its text)");
     }
 
     struct Frame
@@ -116,6 +168,7 @@ private:
         std::set<std::string> keys;
         std::string key;
         std::size_t count;
+        std::uint64_t key_set_bytes;
     };
 
     std::string child_path_() const
@@ -136,6 +189,8 @@ private:
 
     const JsonReader& reader_;
     std::vector<Frame> frames_;
+    std::uint64_t budget_;
+    std::uint64_t bytes_{0};
 };
 
 } // namespace
@@ -166,9 +221,10 @@ void JsonReader::fail(const std::string& path, const std::string& message) const
     throw DocumentException(source_ + ": " + path + ": " + message + note_);
 }
 
-Json JsonReader::parse(const std::string& text) const
+Json JsonReader::parse(const std::string& text, std::uint64_t budget_bytes) const
 {
-    DuplicateKeyCheck duplicates(*this);
+    DuplicateKeyCheck duplicates(*this,
+                                 budget_bytes > text.size() ? budget_bytes - text.size() : 0);
     try
     {
         return Json::parse(text, std::ref(duplicates));

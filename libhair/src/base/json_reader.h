@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hair/generation/memory_budget.h"
+
 namespace hair::detail {
 
 // ordered_json keeps the key order, so written files have a fixed, readable field order.
@@ -31,8 +33,11 @@ public:
 
     //! Parses `text`: syntax errors name the line, column and byte; a key given twice in one
     //! object (nlohmann would keep the last silently) and nesting deeper than `max_depth` are
-    //! errors naming the JSON path, and so is a number beyond the range of a double.
-    Json parse(const std::string& text) const;
+    //! errors naming the JSON path, and so is a number beyond the range of a double. The tree is
+    //! counted as it is built: a parse that would take more than `budget_bytes` with the text
+    //! is stopped there (a DocumentException giving the estimate), whatever the file's shape.
+    Json parse(const std::string& text,
+               std::uint64_t budget_bytes = default_memory_budget_bytes) const;
     static constexpr std::size_t max_depth = 100;
 
     //! Checks "format" (must equal `format_name`) and "version" (an integer in [1, version]).

@@ -300,7 +300,7 @@ TEST(InputFile, TextReadersRefuseA2GiBFileWithAValidStartFromItsSize)
         {"mesh OBJ", "", "v 0 0 0\n",
          "2.00 GiB OBJ mesh file; reading it would take up to 48.0 GiB of memory (24 bytes per "
          "byte of file), over the memory budget of 4.00 GiB"},
-        {"style", "{\n", " \n", "2.00 GiB style file; reading it would take up to 32.0 GiB"},
+        {"style", "{\n", " \n", "2.00 GiB style file; reading it would take up to 6.00 GiB"},
         {"hair OBJ", "", "v 0 0 0\n",
          "2.00 GiB OBJ hair file; reading it would take up to 12.0 GiB"},
         {"hair USDA", "#usda 1.0\n", "\n", "2.00 GiB USDA hair file"},

@@ -37,12 +37,12 @@ struct FileReadLimits
     bool text{true};
 };
 
-//! An upper bound of the memory a JSON file (a style, a provenance record, a sweep definition)
-//! takes while it is parsed, per byte of its text, the text included: nlohmann's values are 16
-//! bytes and an object's entry about 100 with its key, against 2 bytes for the densest value
-//! ("0,") and 6 for the densest entry ("\"a\":0,"); a style file, pretty-printed, takes about a
-//! third of this (measured: docs/reliability.md).
-constexpr std::uint64_t json_memory_per_byte = 16;
+//! What a JSON file (a style, a provenance record, a sweep definition) is taken to need per byte
+//! of its text before it is read: the text and a tree twice as large. A style's tree takes 2.5
+//! bytes per byte of its pretty-printed text, the densest JSON's ("[{},{},...]") 16; the parse
+//! counts the tree as it builds it and stops at the budget whatever the shape, so this refuses
+//! from the size alone only what could not fit as a style.
+constexpr std::uint64_t json_memory_per_byte = 3;
 
 //! Refuses a file of `size` bytes whose estimated reading memory (size x memory_per_byte) is
 //! over the budget. \throw IOException giving the size, the estimate and the budget.
