@@ -29,6 +29,7 @@ add_executable(libhair_tests
   libhair/base/test_atomic_file.cpp
   libhair/base/test_data_folder.cpp
   libhair/base/test_file_transaction.cpp
+  libhair/base/test_input_file.cpp
   libhair/base/test_random.cpp
   libhair/experiments/test_parameter_sweep.cpp
   libhair/experiments/test_provenance.cpp

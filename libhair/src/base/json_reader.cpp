@@ -11,6 +11,7 @@
 
 #include "hair/base/errors.h"
 #include "hair/base/text.h"
+#include "hair/generation/memory_budget.h"
 
 namespace hair::detail {
 
@@ -70,11 +71,28 @@ void write_pretty(const Json& j, int indent, std::string& out)
 // the duplicate check here is a short scan for the few keys of ordinary objects and a hash set
 // beyond. Every open value keeps its JSON path for the messages; bounded depth keeps that memory
 // (and any recursion over the document) small, whatever the file nests.
+// What the document takes, counted as it is built (64-bit libstdc++, ordered_json):
+// an array element is a 16-byte value and an object entry a 48-byte key and value, each counted
+// twice for the slack of a growing vector; every object and array is a 24-byte heap block
+// (with malloc's 16), a string or key longer than the short-string buffer (15) a block of its
+// own; a large object's set of keys takes up to 80 bytes a key more, until the object ends.
+// Measured against malloc's count: 1.4 to 2.2 times what the tree takes (docs/reliability.md).
+constexpr std::uint64_t json_array_element_bytes = 32;
+constexpr std::uint64_t json_object_entry_bytes = 96;
+constexpr std::uint64_t json_container_bytes = 40;
+constexpr std::uint64_t json_key_set_bytes = 80;
+
+std::uint64_t heap_string_bytes(std::size_t length)
+{
+    return length > 15 ? length + 1 + 16 : 0;
+}
+
 class DocumentBuilder
 {
 public:
-    DocumentBuilder(const JsonReader& reader, JsonReader::ElementSink* sink)
-        : reader_(reader), sink_(sink)
+    DocumentBuilder(const JsonReader& reader, JsonReader::ElementSink* sink,
+                    std::uint64_t budget_bytes)
+        : reader_(reader), sink_(sink), budget_(budget_bytes)
     {}
 
     Json take() { return std::move(root_); }
@@ -114,7 +132,10 @@ public:
         }
         if (duplicate)
             reader_.fail(JsonReader::join(path_of_(frames_.size() - 1), k), "duplicate key");
+        const std::uint64_t key_bytes = heap_string_bytes(k.size());
+        f.key_set_bytes += json_key_set_bytes + key_bytes;
         members.emplace_back(std::move(k), nullptr);
+        count_(json_object_entry_bytes + key_bytes + json_key_set_bytes + key_bytes);
         return true;
     }
 
@@ -137,7 +158,28 @@ private:
         bool streamed;                        // a top-level array whose elements go to the sink
         std::size_t count;                    // elements of an array so far
         std::unordered_set<std::string> keys; // a large object's keys
+        std::uint64_t key_set_bytes;          // counted for them (an upper bound) until it ends
     };
+
+    // A value's slot in its array (an object's entry is counted with its key).
+    std::uint64_t element_bytes_() const
+    {
+        return !frames_.empty() && frames_.back().array ? json_array_element_bytes : 0;
+    }
+
+    // Counts what the document being built takes and stops the parse when it would not fit the
+    // budget, whatever the shape of the file.
+    void count_(std::uint64_t bytes)
+    {
+        bytes_ += bytes;
+        if (bytes_ > budget_)
+            reader_.fail(child_path_(),
+                         "parsing it would take more than the memory budget allows (" +
+                             format_bytes(bytes_) +
+                             " estimated for the values up to "
+                             "here, " +
+                             format_bytes(budget_) + " left of the budget after its text)");
+    }
 
     // Where the next value goes: the root, the array's next element, the object's last key.
     Json* slot_()
@@ -155,6 +197,9 @@ private:
 
     bool put_(Json&& value)
     {
+        count_(element_bytes_() +
+               (value.is_string() ? heap_string_bytes(value.get_ref<const std::string&>().size())
+                                  : 0));
         *slot_() = std::move(value);
         hand_over_();
         return true;
@@ -182,14 +227,16 @@ private:
             const Members& members = frames_.back().value->get_ref<const Json::object_t&>();
             streamed = sink_->begin(members.back().first, root_);
         }
+        count_(element_bytes_() + json_container_bytes);
         Json* value = slot_();
         *value = std::move(empty);
-        frames_.push_back(Frame{value, array, streamed, 0, {}});
+        frames_.push_back(Frame{value, array, streamed, 0, {}, 0});
         return true;
     }
 
     bool close_()
     {
+        bytes_ -= frames_.back().key_set_bytes;
         frames_.pop_back();
         hand_over_();
         return true;
@@ -220,6 +267,8 @@ private:
     JsonReader::ElementSink* sink_;
     Json root_;
     std::vector<Frame> frames_;
+    std::uint64_t budget_;
+    std::uint64_t bytes_{0};
 };
 
 } // namespace
@@ -250,19 +299,20 @@ void JsonReader::fail(const std::string& path, const std::string& message) const
     throw DocumentException(source_ + ": " + path + ": " + message + note_);
 }
 
-Json JsonReader::parse(const std::string& text) const
+Json JsonReader::parse(const std::string& text, std::uint64_t budget_bytes) const
 {
-    return parse(text, nullptr);
+    return parse(text, nullptr, budget_bytes);
 }
 
-Json JsonReader::parse(const std::string& text, ElementSink& sink) const
+Json JsonReader::parse(const std::string& text, ElementSink& sink, std::uint64_t budget_bytes) const
 {
-    return parse(text, &sink);
+    return parse(text, &sink, budget_bytes);
 }
 
-Json JsonReader::parse(const std::string& text, ElementSink* sink) const
+Json JsonReader::parse(const std::string& text, ElementSink* sink, std::uint64_t budget_bytes) const
 {
-    DocumentBuilder builder(*this, sink);
+    DocumentBuilder builder(*this, sink,
+                            budget_bytes > text.size() ? budget_bytes - text.size() : 0);
     try
     {
         Json::sax_parse(text, &builder);
