@@ -296,7 +296,10 @@ void write_style(const hair::Head& head, const fs::path& head_path, const fs::pa
         for (const std::uint32_t t : triangles)
             for (const std::uint32_t vi : head.mesh().triangles[t])
                 deltas.push_back(head.mesh().positions[vi] - root);
-        shaper.keep_wisp_outside(points, deltas, 0.12 + p.max_offset, p.offset_growth);
+        // The shaper works in head units, the parameters are cm (the same on this cm head).
+        shaper.keep_wisp_outside(points, deltas,
+                                 hair::to_head_units(0.12 + p.max_offset, head.units()),
+                                 hair::to_head_units(p.offset_growth, head.units()));
         w.control_points.clear();
         for (const glm::dvec3& q : points)
             w.control_points.push_back({q, {1.0, 0.0, 0.0, 0.0}});

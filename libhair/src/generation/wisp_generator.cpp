@@ -37,6 +37,8 @@ struct WispPlan
     std::uint32_t count{0}; // strands generated (after strand_fraction)
     std::uint32_t first_strand{0};
     double area{0.0};
+    // The wisp's parameter lengths (centimetres in the document) in head units.
+    double max_offset{0.0}, offset_growth{0.0}, shape_variation{0.0};
 
     // Per sample i: key position, frame, ramp a_i = min(u_i, 1), growth b_i = max(u_i - 1, 0).
     std::vector<float> kx, ky, kz, tx, ty, tz, nx, ny, nz, bx, by, bz, ramp, growth;
@@ -120,6 +122,9 @@ void plan_counts(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64
     plan.wisp = &wisp;
     plan.streams = WispStreams{style_seed, wisp.id, wisp.seed};
     plan.key = build_key_strand(wisp, head);
+    plan.max_offset = to_head_units(wisp.params.max_offset, head.units());
+    plan.offset_growth = to_head_units(wisp.params.offset_growth, head.units());
+    plan.shape_variation = to_head_units(wisp.params.shape_variation, head.units());
     try
     {
         plan.sampler = std::make_unique<TriangleSampler>(head.mesh(), wisp.triangles);
@@ -167,7 +172,7 @@ void finish_plan(WispPlan& plan)
         plan.ramp[i] = static_cast<float>(std::min(c.parameter[i], 1.0));
         plan.growth[i] = static_cast<float>(std::max(c.parameter[i] - 1.0, 0.0));
     }
-    if (wisp.params.shape_variation > 0.0)
+    if (plan.shape_variation > 0.0)
         fill_basis(plan, wisp.control_points.size());
 }
 
@@ -177,7 +182,7 @@ void finish_plan(WispPlan& plan)
 void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, std::size_t n,
                    float* __restrict x, float* __restrict y, float* __restrict z)
 {
-    const float g = static_cast<float>(plan.wisp->params.offset_growth);
+    const float g = static_cast<float>(plan.offset_growth);
     const float* kx = plan.kx.data();
     const float* ky = plan.ky.data();
     const float* kz = plan.kz.data();
@@ -204,7 +209,7 @@ void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, s
         y[i] = ky[i] + dy + (c0 * ty[i] + c1 * ny[i] + c2 * by[i]);
         z[i] = kz[i] + dz + (c0 * tz[i] + c1 * nz[i] + c2 * bz[i]);
     }
-    if (plan.wisp->params.shape_variation > 0.0)
+    if (plan.shape_variation > 0.0)
     {
         // Jitter of each control point after the root, from a stream of its own so that turning
         // variation on changes no other draw.
@@ -212,7 +217,7 @@ void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, s
         Random rng = plan.streams.stream(StreamDomain::ShapeVariation, s);
         std::vector<glm::vec3> jitter(ncp, glm::vec3(0.0f));
         for (std::size_t k = 1; k < ncp; ++k)
-            jitter[k] = glm::vec3(plan.wisp->params.shape_variation * rng.in_unit_ball());
+            jitter[k] = glm::vec3(plan.shape_variation * rng.in_unit_ball());
         for (std::size_t i = 0; i < n; ++i)
         {
             glm::vec3 j(0.0f);
@@ -253,7 +258,7 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
     const double k = plan.key.length;
     const double target = rng.truncated_normal(0.95 * k, p.length_sd * k, 0.05 * k);
     const glm::dvec3 ball = rng.in_unit_ball();
-    const glm::dvec3 o = p.max_offset * ball;
+    const glm::dvec3 o = plan.max_offset * ball;
     const glm::dvec3 d = ball / glm::length(ball);
 
     MemberDraw m{};

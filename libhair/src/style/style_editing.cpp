@@ -129,7 +129,8 @@ std::uint32_t create_wisp(StyleDocument& doc, const Head& head,
     const glm::dvec3 root = triangle_root(head, w.triangles[0]);
     const glm::dvec3 normal = head.closest_scalp_point(root).normal;
     const int n = doc.defaults.new_wisp_control_points;
-    const double step = doc.defaults.new_wisp_length / (n - 1);
+    // The default length is in centimetres; the key strand is head geometry.
+    const double step = to_head_units(doc.defaults.new_wisp_length, head.units()) / (n - 1);
     for (int i = 0; i < n; ++i)
         w.control_points.push_back(ControlPoint{root + (step * i) * normal, {1.0, 0.0, 0.0, 0.0}});
     w.control_points[0].position = root;

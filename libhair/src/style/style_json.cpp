@@ -39,7 +39,7 @@ public:
     //! The format and version checks; returns the file's version.
     int check_version(const Json& root) const;
     //! One migration step at a time up to the current version (see migrate_style_json).
-    Json migrate(Json root, int from_version) const;
+    Json migrate(Json root, int from_version);
 
 private:
     glm::dvec3 vec3(const Json& j, const std::string& path) const
@@ -342,8 +342,12 @@ int StyleReader::check_version(const Json& root) const
     return static_cast<int>(v);
 }
 
-Json StyleReader::migrate(Json root, int from_version) const
+// The parameter lengths that format version 3 keeps in centimetres and version 2 in head units.
+constexpr const char* param_length_keys[] = {"max_offset", "offset_growth", "shape_variation"};
+
+Json StyleReader::migrate(Json root, int from_version)
 {
+    const int original_version = from_version;
     if (from_version == 1)
     {
         // 1 -> 2: the length unit describes the head's coordinates; it moves into `head`.
@@ -359,6 +363,40 @@ Json StyleReader::migrate(Json root, int from_version) const
         head["units"] = units;
         root.erase("units");
         from_version = 2;
+    }
+    if (from_version == 2)
+    {
+        // 2 -> 3: the parameter lengths were head units; they become centimetres, so that the
+        // same numbers mean the same hair on every head. Converted with the file's own unit;
+        // a value that is not a number is left for the reader to name.
+        // What this step reads is where an earlier step put it: say so, as the reader does.
+        if (original_version < 2)
+            set_note(" (in the file as migrated from format version " +
+                     std::to_string(original_version) + " to " +
+                     std::to_string(StyleDocument::format_version) + ")");
+        const Json& head = required(root, "head", "");
+        expect_object(head, "head");
+        const double cm_per_unit = units(required(head, "units", "head"), "head.units").cm_per_unit;
+        const auto to_cm_in = [cm_per_unit](Json& object, const char* key) {
+            if (!object.is_object())
+                return;
+            if (const auto it = object.find(key); it != object.end() && it->is_number())
+                *it = it->get<double>() * cm_per_unit;
+        };
+        if (const auto d = root.find("defaults"); d != root.end() && d->is_object())
+        {
+            to_cm_in(*d, "new_wisp_length");
+            if (const auto p = d->find("params"); p != d->end())
+                for (const char* key : param_length_keys)
+                    to_cm_in(*p, key);
+        }
+        if (const auto wisps = root.find("wisps"); wisps != root.end() && wisps->is_array())
+            for (Json& w : *wisps)
+                if (w.is_object())
+                    if (const auto p = w.find("params"); p != w.end())
+                        for (const char* key : param_length_keys)
+                            to_cm_in(*p, key);
+        from_version = 3;
     }
     root["version"] = from_version;
     return root;

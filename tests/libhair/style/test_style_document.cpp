@@ -221,7 +221,7 @@ TEST(StyleDocument, SerializedTextHasTheDocumentedTopLevelLayout)
 {
     const ordered_json j = document_json();
     EXPECT_EQ(j["format"], "hair-studio-style");
-    EXPECT_EQ(j["version"], 2);
+    EXPECT_EQ(j["version"], 3);
     std::vector<std::string> keys;
     for (const auto& [key, value] : j.items())
         keys.push_back(key);
@@ -319,17 +319,63 @@ TEST(StyleDocument, WrongFormatNameIsRejected)
 TEST(StyleDocument, NewerVersionAsksForANewerHairStudio)
 {
     ordered_json j = document_json();
-    j["version"] = 3;
+    j["version"] = 4;
     j["new_field_from_the_future"] = true; // the version message must win over unknown keys
     EXPECT_DOCUMENT_ERROR(
         j,
-        "version: needs Hair Studio supporting format version 3; this build reads versions 1 to 2");
+        "version: needs Hair Studio supporting format version 4; this build reads versions 1 to 3");
+}
+
+//! The parameter lengths of format version 3 (cm) and where they are in the file.
+constexpr const char* kParamLengths[] = {"max_offset", "offset_growth", "shape_variation"};
+
+//! `j` (a current file) with its parameter lengths in head units, as format version 2 had them.
+ordered_json lengths_in_head_units(ordered_json j)
+{
+    const double c = j["head"]["units"]["cm_per_unit"].get<double>();
+    j["defaults"]["new_wisp_length"] = j["defaults"]["new_wisp_length"].get<double>() / c;
+    for (const char* key : kParamLengths)
+        j["defaults"]["params"][key] = j["defaults"]["params"][key].get<double>() / c;
+    for (auto& w : j["wisps"])
+        for (const char* key : kParamLengths)
+            w["params"][key] = w["params"][key].get<double>() / c;
+    return j;
+}
+
+//! What a document's parameter lengths become after a trip through head units and back, as a
+//! version 2 file written from it and migrated gives them.
+StyleDocument through_head_units(StyleDocument doc)
+{
+    const double c = doc.units.cm_per_unit;
+    const auto trip = [c](double& cm) { cm = (cm / c) * c; };
+    trip(doc.defaults.new_wisp_length);
+    for (DistributionParams* p : {&doc.defaults.params})
+    {
+        trip(p->max_offset);
+        trip(p->offset_growth);
+        trip(p->shape_variation);
+    }
+    for (Wisp& w : doc.wisps)
+    {
+        trip(w.params.max_offset);
+        trip(w.params.offset_growth);
+        trip(w.params.shape_variation);
+    }
+    return doc;
+}
+
+//! The document as format version 2 wrote it: lengths in head units.
+ordered_json version2_json()
+{
+    ordered_json v2 = lengths_in_head_units(document_json());
+    v2["version"] = 2;
+    return v2;
 }
 
 //! The document as format version 1 wrote it: `units` at the top level, after `seed`.
 ordered_json version1_json()
 {
-    const ordered_json v2 = document_json();
+    const ordered_json v2 = version2_json();
     ordered_json v1;
     for (const auto& [key, value] : v2.items())
     {
@@ -352,15 +398,15 @@ TEST(StyleDocument, AVersion1FileLoadsThroughTheMigrationToTheSameDocument)
     const ordered_json v1 = version1_json();
     ASSERT_TRUE(v1.contains("units"));
     ASSERT_FALSE(v1["head"].contains("units"));
-    EXPECT_EQ(parse_style(v1.dump(), "old.json"), make_document());
+    EXPECT_EQ(parse_style(v1.dump(), "old.json"), through_head_units(make_document()));
     // The migration itself, on its own: the current layout, key for key.
     const ordered_json migrated = ordered_json::parse(migrate_style_json(v1.dump(), 1, "old.json"));
-    EXPECT_EQ(migrated["version"], 2);
+    EXPECT_EQ(migrated["version"], 3);
     EXPECT_FALSE(migrated.contains("units"));
     EXPECT_EQ(migrated["head"]["units"], document_json()["head"]["units"]);
-    EXPECT_EQ(parse_style(migrated.dump()), make_document());
+    EXPECT_EQ(parse_style(migrated.dump()), through_head_units(make_document()));
     // And saving it writes the current version.
-    EXPECT_EQ(ordered_json::parse(serialize_style(parse_style(v1.dump())))["version"], 2);
+    EXPECT_EQ(ordered_json::parse(serialize_style(parse_style(v1.dump())))["version"], 3);
 }
 
 TEST(StyleDocument, AVersion1FileWithAProblemSaysItWasMigrated)
@@ -371,18 +417,87 @@ TEST(StyleDocument, AVersion1FileWithAProblemSaysItWasMigrated)
     v1 = version1_json();
     v1["units"] = {{"name", "inch"}};
     EXPECT_DOCUMENT_ERROR(v1, "head.units.name: unknown length unit");
-    EXPECT_DOCUMENT_ERROR(v1, "(in the file as migrated from format version 1 to 2)");
+    EXPECT_DOCUMENT_ERROR(v1, "(in the file as migrated from format version 1 to 3)");
     v1 = version1_json();
     v1["head"]["units"] = v1["units"];
     EXPECT_DOCUMENT_ERROR(v1, "head.units: not allowed in a format version 1 file");
     EXPECT_THROW(migrate_style_json(version1_json().dump(), 2), DocumentException);
 }
 
+TEST(StyleDocument, AVersion2FileHasItsHeadUnitLengthsConvertedToCentimetres)
+{
+    // The document is on a mm head: version 2 said 1.5 (mm) where version 3 says 0.15 (cm).
+    ordered_json v2 = document_json();
+    v2["version"] = 2;
+    v2["defaults"]["new_wisp_length"] = 25;
+    v2["defaults"]["params"]["max_offset"] = 1.5;
+    v2["defaults"]["params"]["offset_growth"] = 0.5;
+    v2["defaults"]["params"]["shape_variation"] = 0.0;
+    v2["wisps"][0]["params"]["max_offset"] = 2.0;
+    v2["wisps"][0]["params"]["offset_growth"] = 3.0;
+    v2["wisps"][0]["params"]["shape_variation"] = 7.0;
+    // A wisp without params takes the (migrated) defaults.
+    v2["wisps"][1].erase("params");
+    const StyleDocument doc = parse_style(v2.dump(), "old.json");
+    EXPECT_DOUBLE_EQ(doc.defaults.new_wisp_length, 2.5);
+    EXPECT_DOUBLE_EQ(doc.defaults.params.max_offset, 0.15);
+    EXPECT_DOUBLE_EQ(doc.defaults.params.offset_growth, 0.05);
+    EXPECT_EQ(doc.defaults.params.shape_variation, 0.0);
+    EXPECT_DOUBLE_EQ(doc.wisps[0].params.max_offset, 0.2);
+    EXPECT_DOUBLE_EQ(doc.wisps[0].params.offset_growth, 0.3);
+    EXPECT_DOUBLE_EQ(doc.wisps[0].params.shape_variation, 0.7);
+    EXPECT_EQ(doc.wisps[1].params, doc.defaults.params);
+    // Non-length fields are untouched.
+    EXPECT_EQ(doc.defaults.params.density, 150.0);
+    EXPECT_EQ(doc.wisps[0].params.length_sd, 1.0);
+    EXPECT_EQ(doc.wisps[0].control_points, make_document().wisps[0].control_points);
+    EXPECT_EQ(doc.head.symmetry_plane, make_document().head.symmetry_plane);
+
+    // Saved, it is a version 3 file with the lengths in cm, and reads back the same.
+    const ordered_json saved = ordered_json::parse(serialize_style(doc));
+    EXPECT_EQ(saved["version"], 3);
+    EXPECT_DOUBLE_EQ(saved["defaults"]["params"]["max_offset"].get<double>(), 0.15);
+    EXPECT_EQ(parse_style(saved.dump()), doc);
+
+    // The migration step alone names the version it produced.
+    const ordered_json migrated = ordered_json::parse(migrate_style_json(v2.dump(), 2, "old.json"));
+    EXPECT_EQ(migrated["version"], 3);
+    EXPECT_DOUBLE_EQ(migrated["wisps"][0]["params"]["shape_variation"].get<double>(), 0.7);
+}
+
+TEST(StyleDocument, AVersion2FileRoundTripsThroughHeadUnits)
+{
+    EXPECT_EQ(parse_style(version2_json().dump(), "old.json"), through_head_units(make_document()));
+}
+
+TEST(StyleDocument, ACentimetreHeadsVersion2FileKeepsItsNumbersBitForBit)
+{
+    StyleDocument doc = make_document();
+    doc.units = LengthUnit{"cm", 1.0};
+    ordered_json v2 = ordered_json::parse(serialize_style(doc));
+    v2["version"] = 2;
+    EXPECT_EQ(parse_style(v2.dump()), doc);
+}
+
+TEST(StyleDocument, AVersion2FileWithAProblemInALengthSaysItWasMigrated)
+{
+    ordered_json v2 = version2_json();
+    v2["wisps"][0]["params"]["max_offset"] = "far";
+    EXPECT_DOCUMENT_ERROR(v2, "wisps[0] (id 3 \"fringe\").params.max_offset: must be a number");
+    EXPECT_DOCUMENT_ERROR(v2, "(in the file as migrated from format version 2 to 3)");
+    v2 = version2_json();
+    v2["defaults"]["params"]["offset_growth"] = -1.0; // -0.1 cm after the migration
+    EXPECT_DOCUMENT_ERROR(v2, "defaults.params.offset_growth: must be a number in [0, ");
+    v2 = version2_json();
+    v2["head"]["units"] = {{"name", "unitless"}};
+    EXPECT_DOCUMENT_ERROR(v2, "head.units.cm_per_unit: missing required field");
+}
+
 TEST(StyleDocument, UnknownVersionIsRejected)
 {
     ordered_json j = document_json();
     j["version"] = 0;
-    EXPECT_DOCUMENT_ERROR(j, "version: unknown format version 0; this build reads versions 1 to 2");
+    EXPECT_DOCUMENT_ERROR(j, "version: unknown format version 0; this build reads versions 1 to 3");
     j["version"] = "1";
     EXPECT_DOCUMENT_ERROR(j, "version: must be an integer");
 }

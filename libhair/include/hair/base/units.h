@@ -4,9 +4,12 @@
 
 namespace hair {
 
-//! The length unit of a head's coordinates. Every length in libhair (control points, offset
-//! radii, growth) is in head units; densities are always strands per square centimetre and are
-//! converted through `cm_per_unit`.
+//! The length unit of a head's coordinates. Geometry (the head mesh, control points, generated
+//! strands) is in head units. Every length a user sets as a parameter (DistributionParams' offset
+//! radii, growth and shape variation, StyleDefaults::new_wisp_length) is in centimetres, so the
+//! same numbers mean the same hair on a head in any unit; libhair converts them to head units
+//! with `to_head_units` where it uses them (the wisp generator, create_wisp). Densities are
+//! strands per square centimetre, converted through `cm_per_unit` likewise.
 struct LengthUnit
 {
     std::string name{"cm"};  //!< "mm", "cm", "dm", "m" or "unitless"
@@ -14,6 +17,18 @@ struct LengthUnit
 
     bool operator==(const LengthUnit&) const = default;
 };
+
+//! `cm` centimetres in the head units of `unit` (on a "cm" head: `cm` itself, bit for bit).
+inline double to_head_units(double cm, const LengthUnit& unit)
+{
+    return cm / unit.cm_per_unit;
+}
+
+//! `head_units` of `unit` in centimetres.
+inline double to_cm(double head_units, const LengthUnit& unit)
+{
+    return head_units * unit.cm_per_unit;
+}
 
 //! Parses "mm", "cm", "dm", "m" (fixed scale) or "unitless" (needs a scale, `cm_per_unit`).
 //! \throw InvalidInputException for an unknown name or a non-positive / non-finite scale.

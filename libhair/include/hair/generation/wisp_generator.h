@@ -79,7 +79,8 @@ std::vector<RootSample> member_roots(const Wisp& wisp, const Head& head, std::ui
 //!    key length; the member ends where its own polyline reaches arc length L, the last point
 //!    interpolated on that chord (a member that its offsets made shorter than L in full is kept
 //!    whole, and its length is its own);
-//!  - offset: o0 uniform in the ball of radius max_offset, expressed in the key strand's RMF
+//!  - offset (max_offset, offset_growth and shape_variation are cm, converted to head units with
+//!    the head's LengthUnit): o0 uniform in the ball of radius max_offset, expressed in the key strand's RMF
 //!    (tangent, normal, binormal). The root stays on the scalp where it was sampled: the offset
 //!    ramps from 0 at the root to o0 at control point 1 and then grows by offset_growth per
 //!    control point along o0's direction, linearly in the spline parameter;

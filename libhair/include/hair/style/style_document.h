@@ -18,7 +18,7 @@ namespace hair {
 //! Limits shared by the parser and the editing API, so that whatever can be edited can be saved
 //! and loaded again.
 constexpr std::size_t max_control_points = 1000; //!< per key strand
-constexpr double max_coordinate = 1e9;           //!< |coordinate| and lengths, head units
+constexpr double max_coordinate = 1e9; //!< |coordinate| in head units, and parameter lengths in cm
 
 //! How member roots are spread over a wisp's triangles.
 enum class RootSampling
@@ -27,14 +27,16 @@ enum class RootSampling
     BlueNoise
 };
 
-//! The statistical parameters of one wisp (section 3 of the paper). Lengths in head units.
+//! The statistical parameters of one wisp (section 3 of the paper). Lengths in centimetres
+//! whatever the head's units (see units.h): the generator converts them to head units with the
+//! head's LengthUnit, so a wisp with the same parameters is the same physical hair on any head.
 struct DistributionParams
 {
     double density{120.0};       //!< strands per cm^2 of scalp, in [0, 2000]
     double length_sd{0.02};      //!< std. deviation of member length / key length, in [0, 1]
-    double max_offset{0.15};     //!< radius of the ball the initial offset is drawn from, >= 0
-    double offset_growth{0.05};  //!< offset length added per control point, head units
-    double shape_variation{0.0}; //!< per-control-point jitter radius, head units; 0 = off
+    double max_offset{0.15};     //!< radius of the ball the initial offset is drawn from, cm
+    double offset_growth{0.05};  //!< offset length added per control point, cm
+    double shape_variation{0.0}; //!< per-control-point jitter radius, cm; 0 = off
     int samples_per_segment{4};  //!< polyline points per spline segment, in [1, 64]
     Parameterization parameterization{Parameterization::Uniform};
     RootSampling root_sampling{RootSampling::Uniform};
@@ -77,7 +79,7 @@ inline std::string wisp_label(const Wisp& wisp)
 struct StyleDefaults
 {
     DistributionParams params;
-    double new_wisp_length{3.0};    //!< key strand length of a new wisp, head units
+    double new_wisp_length{3.0};    //!< key strand length of a new wisp, cm (any head's units)
     int new_wisp_control_points{4}; //!< control points of a new wisp (>= 2)
 
     bool operator==(const StyleDefaults&) const = default;
@@ -98,10 +100,11 @@ struct HeadReference
 struct StyleDocument
 {
     static constexpr const char* format_name = "hair-studio-style";
-    //! The version written. Version 2 keeps the length unit with the head it describes
-    //! (`head.units`); version 1 had it at the top level (`units`). Older versions are read
-    //! through migrate_style_json.
-    static constexpr int format_version = 2;
+    //! The version written. Version 3 has the parameter lengths (`max_offset`, `offset_growth`,
+    //! `shape_variation`, `new_wisp_length`) in centimetres; version 2 had them in head units.
+    //! Version 2 keeps the length unit with the head it describes (`head.units`); version 1 had
+    //! it at the top level (`units`). Older versions are read through migrate_style_json.
+    static constexpr int format_version = 3;
     static constexpr int oldest_format_version = 1;
 
     std::string name;

@@ -16,7 +16,8 @@ namespace hair::edit {
 //! InvalidInputException (naming the wisp and the index) leaving the document unchanged.
 
 //! A new wisp on `triangles` (scalp triangles, first one roots the key strand at its centroid);
-//! the key strand grows along the scalp normal with the document's defaults. Returns its id.
+//! the key strand grows along the scalp normal with the document's defaults (new_wisp_length
+//! in cm, converted with the head's units). Returns its id.
 std::uint32_t create_wisp(StyleDocument& doc, const Head& head,
                           std::vector<std::uint32_t> triangles, std::string name = {});
 //! Replaces a wisp's triangles; if the first triangle changes the key strand moves with it.

@@ -10,7 +10,10 @@ namespace hair {
 
 //! Brings the JSON of a style document of format version `from_version` (>= oldest) up to the
 //! current version, one documented step at a time (docs/style-format.md, "Versions"):
-//!  - 1 -> 2: the top-level `units` object moves into `head` as `head.units`.
+//!  - 1 -> 2: the top-level `units` object moves into `head` as `head.units`;
+//!  - 2 -> 3: `max_offset`, `offset_growth`, `shape_variation` (defaults and wisps) and
+//!    `defaults.new_wisp_length` go from head units to centimetres (times `head.units`'
+//!    `cm_per_unit`; unchanged on a "cm" head).
 //! Returns the migrated JSON text; `version` in it is the current one. Each step checks only
 //! what it moves and names it by its path in the old file.
 //! \throw DocumentException for a version outside [oldest, current] or a field a step cannot move.
