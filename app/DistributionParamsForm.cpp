@@ -8,7 +8,7 @@
 
 namespace {
 
-// libhair's bound for lengths (validate_params' max_magnitude).
+// libhair's bound for parameter lengths (validate_params), in cm.
 constexpr double maxLength = 1e9;
 
 } // namespace
@@ -113,18 +113,16 @@ QDoubleSpinBox* DistributionParamsForm::lengthBox_(const char* name, const QStri
     box->setRange(0.0, maxLength);
     box->setDecimals(3);
     box->setSingleStep(0.01);
+    // Parameter lengths are centimetres on every head; libhair converts them to head units.
+    box->setSuffix(tr(" cm"));
     box->setToolTip(tip);
     return box;
 }
 
-void DistributionParamsForm::setParams(const hair::DistributionParams& params,
-                                       const QString& unitName)
+void DistributionParamsForm::setParams(const hair::DistributionParams& params)
 {
     params_ = params;
     loading_ = true;
-    const QString suffix = QStringLiteral(" ") + unitName;
-    for (QDoubleSpinBox* box : {maxOffset_, offsetGrowth_, shapeVariation_})
-        box->setSuffix(suffix);
     density_->setValue(params.density);
     lengthSd_->setValue(params.length_sd * 100.0);
     maxOffset_->setValue(params.max_offset);

@@ -25,8 +25,8 @@ class DistributionParamsForm : public QWidget
 public:
     explicit DistributionParamsForm(QWidget* parent = nullptr);
 
-    //! Shows `params` (without emitting); `unitName` is the head's length unit ("cm", ...).
-    void setParams(const hair::DistributionParams& params, const QString& unitName);
+    //! Shows `params` (without emitting); their lengths are in cm on every head.
+    void setParams(const hair::DistributionParams& params);
     const hair::DistributionParams& params() const { return params_; }
     //! The layout, so that owners can add rows of their own (seed, counts).
     QFormLayout* formLayout() const { return layout_; }

@@ -50,7 +50,9 @@ StyleSettingsDock::StyleSettingsDock(StyleSession* session, QWidget* parent)
     newWispLength_->setDecimals(3);
     newWispLength_->setSingleStep(0.5);
     newWispLength_->setKeyboardTracking(false);
-    newWispLength_->setToolTip(tr("Length of a new wisp's key strand"));
+    // Centimetres on every head, like the parameter lengths; libhair converts to head units.
+    newWispLength_->setSuffix(tr(" cm"));
+    newWispLength_->setToolTip(tr("Length of a new wisp's key strand, in centimetres"));
     newWispControlPoints_ = new QSpinBox(form_);
     newWispControlPoints_->setObjectName(QStringLiteral("newWispControlPoints"));
     newWispControlPoints_->setRange(2, 1000);
@@ -130,8 +132,7 @@ void StyleSettingsDock::refresh_()
         return;
     const hair::StyleDocument& doc = session_->document();
     loading_ = true;
-    form_->setParams(doc.defaults.params, QString::fromStdString(doc.units.name));
-    newWispLength_->setSuffix(QStringLiteral(" ") + QString::fromStdString(doc.units.name));
+    form_->setParams(doc.defaults.params);
     newWispLength_->setValue(doc.defaults.new_wisp_length);
     newWispControlPoints_->setValue(doc.defaults.new_wisp_control_points);
     styleSeed_->setSeed(doc.seed);

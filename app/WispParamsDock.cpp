@@ -86,7 +86,7 @@ void WispParamsDock::refresh_()
         return;
     }
     title_->setText(QString::fromStdString(w->name));
-    form_->setParams(w->params, QString::fromStdString(session_->document().units.name));
+    form_->setParams(w->params);
     seed_->setSeed(w->seed);
     refreshCounts_();
 }

@@ -316,7 +316,8 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& opt)
     cmd->add_option("--vary", opt.vary,
                     "WISP.PARAM=START:STOP:STEP (inclusive) or WISP.PARAM=VALUE; WISP a wisp id or "
                     "all; PARAM density, length_sd, max_offset, offset_growth, shape_variation or "
-                    "samples_per_segment; repeatable")
+                    "samples_per_segment (lengths in cm on any head, as in the style file); "
+                    "repeatable")
         ->required();
     cmd->add_option("--seeds", opt.seeds, "style seeds A:B (inclusive) or A; default 1");
     cmd->add_option("--out", opt.out, "the sweep's folder (created; a rerun resumes it)")

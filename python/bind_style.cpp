@@ -83,9 +83,10 @@ constexpr ParamField param_fields[] = {
     {"length_sd",
      "Standard deviation of a member's length as a fraction of the key strand's length, in [0, 1] "
      "(lengths are drawn around 0.95 of the key and kept within [0.90, 1.00] of it)."},
-    {"max_offset", "Radius of the ball the initial offset is drawn from, head units, >= 0."},
-    {"offset_growth", "Offset length added per control point after the first, head units, >= 0."},
-    {"shape_variation", "Per-control-point jitter radius of each member, head units; 0 = off."},
+    {"max_offset", "Radius of the ball the initial offset is drawn from, cm (any head), >= 0."},
+    {"offset_growth",
+     "Offset length added per control point after the first, cm (any head), >= 0."},
+    {"shape_variation", "Per-control-point jitter radius of each member, cm (any head); 0 = off."},
     {"samples_per_segment", "Polyline points per spline segment, an integer in [1, 64]."},
     {"parameterization", "Catmull-Rom parameterisation: \"uniform\" or \"centripetal\"."},
     {"root_sampling", "How roots spread over the wisp's triangles: \"uniform\" or \"blue_noise\"."},

@@ -229,6 +229,7 @@ private slots:
 
         auto* length = child<QDoubleSpinBox>(&dock, "newWispLength");
         QCOMPARE(length->value(), 3.0);
+        QCOMPARE(length->suffix(), QString(" cm")); // cm on every head, converted by libhair
         length->setValue(6.0);
         QCOMPARE(session_->document().defaults.new_wisp_length, 6.0);
         child<QSpinBox>(&dock, "newWispControlPoints")->setValue(6);
