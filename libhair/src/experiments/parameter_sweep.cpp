@@ -160,6 +160,12 @@ const char* to_string(SweepParameter p)
     return "unknown";
 }
 
+bool is_length_parameter(SweepParameter p)
+{
+    return p == SweepParameter::MaxOffset || p == SweepParameter::OffsetGrowth ||
+           p == SweepParameter::ShapeVariation;
+}
+
 std::optional<SweepParameter> sweep_parameter_from_string(std::string_view name)
 {
     for (const auto& [parameter, n] : parameter_names)

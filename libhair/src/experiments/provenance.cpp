@@ -380,7 +380,17 @@ public:
                 detail::read_statistics_settings(*this, statistics, "parameters.statistics");
         const Json& sweep = required(parameters, "sweep", "parameters");
         if (!sweep.is_null())
+        {
             r.sweep = sweep_settings(sweep, "parameters.sweep");
+            if (root.at("version").get<std::int64_t>() < 2 && r.units.cm_per_unit != 1.0)
+                for (std::size_t i = 0; i < r.sweep->settings.size(); ++i)
+                    if (is_length_parameter(r.sweep->settings[i].target.parameter))
+                        fail(join(index("parameters.sweep.settings", i), "value"),
+                             "is a length in the head's units (a version 1 record), here " +
+                                 format_number(r.units.cm_per_unit) +
+                                 " cm per unit; this build sets lengths in cm, so it cannot "
+                                 "redo this run: run it again to record it");
+        }
 
         r.threads = int_in(required(root, "threads", ""), "threads", 0, 1 << 20);
 

@@ -76,6 +76,14 @@ SweepDefinition parse_sweep_definition(const std::string& json_text, const std::
             r.fail(path, e.what());
         }
     }
+    if (root.at("version").get<std::int64_t>() < 2 && d.units.cm_per_unit != 1.0)
+        for (std::size_t i = 0; i < d.ranges.size(); ++i)
+            if (is_length_parameter(d.ranges[i].target.parameter))
+                r.fail(JsonReader::index("vary", i),
+                       "varies a length in the head's units (a version 1 sweep), here " +
+                           format_number(d.units.cm_per_unit) +
+                           " cm per unit; this build sets lengths in cm: start the sweep in a "
+                           "new folder");
     const std::string seeds = r.string_field(r.required(root, "seeds", ""), "seeds");
     try
     {

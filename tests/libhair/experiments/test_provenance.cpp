@@ -157,7 +157,7 @@ TEST(Provenance, JsonHasTheDocumentedLayout)
     EXPECT_EQ(keys, (std::vector<std::string>{"format", "version", "program", "command", "output",
                                               "inputs", "seeds", "parameters", "threads"}));
     EXPECT_EQ(j["format"], "hair-studio-provenance");
-    EXPECT_EQ(j["version"], 1);
+    EXPECT_EQ(j["version"], 2);
     EXPECT_EQ(j["program"]["git_commit"], "0123456789ab-dirty");
     EXPECT_EQ(j["output"]["kind"], "hair");
     EXPECT_EQ(j["inputs"]["head"]["units"]["cm_per_unit"], 0.1);
@@ -170,6 +170,14 @@ TEST(Provenance, JsonHasTheDocumentedLayout)
     EXPECT_EQ(j["threads"], 3);
 }
 
+TEST(Provenance, AVersion1RecordWithoutLengthSettingsReadsAsItWas)
+{
+    // Its settings (density, length_sd) mean the same in both versions, on its mm head too.
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(serialize_provenance(full_record()));
+    j["version"] = 1;
+    EXPECT_EQ(parse_provenance(j.dump()), full_record());
+}
+
 TEST(Provenance, MalformedRecordsNameTheField)
 {
     using J = nlohmann::ordered_json;
@@ -177,8 +185,16 @@ TEST(Provenance, MalformedRecordsNameTheField)
     expect_parse_error([](J& j) { j["extra"] = 1; }, "extra: unknown key");
     expect_parse_error([](J& j) { j["format"] = "hair-studio-style"; },
                        "format: must be \"hair-studio-provenance\"");
-    expect_parse_error([](J& j) { j["version"] = 2; },
-                       "version: needs a Hair Studio that reads version 2");
+    expect_parse_error([](J& j) { j["version"] = 3; },
+                       "version: needs a Hair Studio that reads version 3");
+    // A version 1 record's length settings were head units (here mm): not redone as cm.
+    expect_parse_error(
+        [](J& j) {
+            j["version"] = 1;
+            j["parameters"]["sweep"]["settings"][1]["parameter"] = "offset_growth";
+        },
+        "parameters.sweep.settings[1].value: is a length in the head's units (a version 1 "
+        "record), here 0.1 cm per unit");
     expect_parse_error([](J& j) { j["command"] = J::array(); },
                        "command: must name at least the subcommand");
     expect_parse_error([](J& j) { j["command"][1] = 5; }, "command[1]: must be a string, got 5");

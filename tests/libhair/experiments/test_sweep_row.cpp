@@ -232,6 +232,39 @@ TEST(SweepDefinition, RoundTripsAndListsRunsAndColumns)
     }
 }
 
+TEST(SweepDefinition, AVersion1FolderThatVariesALengthIsReadOnlyOnACentimetreHead)
+{
+    // Version 1 had the lengths in head units: on a cm head that is the same sweep.
+    nlohmann::json j = nlohmann::json::parse(serialize_sweep_definition(definition()));
+    EXPECT_EQ(j["version"], 2);
+    j["version"] = 1;
+    EXPECT_EQ(parse_sweep_definition(j.dump()), definition());
+    // On a dm head its 0.1:0.2 were decimetres: refused rather than read as centimetres.
+    j["inputs"]["head"]["units"] = {{"name", "dm"}, {"cm_per_unit", 10.0}};
+    try
+    {
+        parse_sweep_definition(j.dump(), "sweep.json");
+        ADD_FAILURE() << "no exception";
+    }
+    catch (const DocumentException& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("sweep.json: vary[1]: varies a length in the head's "
+                                             "units (a version 1 sweep), here 10 cm per unit"),
+                  std::string::npos)
+            << e.what();
+    }
+    // Without a length among its ranges it means the same on any head.
+    j["vary"].erase(1);
+    j["runs"] = 9;
+    j.erase("columns");
+    SweepDefinition density_only = definition();
+    density_only.units = {"dm", 10.0};
+    density_only.ranges.pop_back();
+    const nlohmann::json current = nlohmann::json::parse(serialize_sweep_definition(density_only));
+    j["columns"] = current["columns"];
+    EXPECT_EQ(parse_sweep_definition(j.dump()), density_only);
+}
+
 TEST(SweepDefinition, DifferenceNamesTheFirstFieldThatMakesAnotherSweepButNotPaths)
 {
     const SweepDefinition d = definition();

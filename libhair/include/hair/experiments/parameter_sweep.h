@@ -30,6 +30,10 @@ enum class SweepParameter
 //! "shape_variation", "samples_per_segment".
 const char* to_string(SweepParameter p);
 
+//! Whether the parameter is a length (max_offset, offset_growth, shape_variation): in cm since
+//! style format version 3, provenance and sweep definition version 2; in head units before.
+bool is_length_parameter(SweepParameter p);
+
 //! The parameter named `name` (the names above), or nothing.
 std::optional<SweepParameter> sweep_parameter_from_string(std::string_view name);
 

@@ -90,12 +90,15 @@ struct CompareSettings
     bool operator==(const CompareSettings&) const = default;
 };
 
-//! A provenance record. JSON layout (`"format":"hair-studio-provenance","version":1`) in
+//! A provenance record. JSON layout (`"format":"hair-studio-provenance","version":2`) in
 //! docs/experiments.md.
 struct Provenance
 {
     static constexpr const char* format_name = "hair-studio-provenance";
-    static constexpr int format_version = 1;
+    //! Version 2: sweep settings of length parameters in cm (style format version 3). A version 1
+    //! record is read as it is on a cm head, where the numbers mean the same, and refused on
+    //! another head when it sets a length (its numbers were that head's units).
+    static constexpr int format_version = 2;
 
     ProgramInfo program;
     //! The command in canonical form: the subcommand, then every option that was in effect with its

@@ -16,7 +16,9 @@ namespace hair {
 struct SweepDefinition
 {
     static constexpr const char* format_name = "hair-studio-sweep";
-    static constexpr int format_version = 1;
+    //! Version 2: ranges of length parameters in cm (style format version 3). A version 1 folder
+    //! is read as it is on a cm head, and refused on another head when it varies a length.
+    static constexpr int format_version = 2;
 
     InputFile style;
     InputFile head;
