@@ -298,6 +298,13 @@ void HairView::setBrushRadius(double radius)
     brushRadius_ = std::max(radius, 1e-3);
 }
 
+double HairView::brushRadiusInHeadUnits_() const
+{
+    // Converted at each pick, so a head of other units opened later gets the same brush in cm.
+    return session_->hasHead() ? hair::to_head_units(brushRadius_, session_->head().units())
+                               : brushRadius_;
+}
+
 void HairView::setScalpVisible(bool on)
 {
     scene_->setScalpVisible(on);
@@ -587,7 +594,7 @@ bool HairView::handleLeftPress_(int x, int y, bool shift, bool ctrl, bool alt)
     {
         if (alt)
         {
-            const auto brush = scalpPicker_->PickBrush(x, y, brushRadius_);
+            const auto brush = scalpPicker_->PickBrush(x, y, brushRadiusInHeadUnits_());
             if (brush.empty())
                 return false;
             painting_ = true;
@@ -705,7 +712,8 @@ void HairView::onMouseMove_(vtkObject* caller, unsigned long, void* self, void*)
     }
     if (!view->painting_)
         return;
-    const auto brush = view->scalpPicker_->PickBrush(pos[0], pos[1], view->brushRadius_);
+    const auto brush =
+        view->scalpPicker_->PickBrush(pos[0], pos[1], view->brushRadiusInHeadUnits_());
     std::vector<std::uint32_t> next = view->selection_;
     if (view->painterRemoves_)
         std::erase_if(next, [&](std::uint32_t t) {

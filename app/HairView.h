@@ -84,6 +84,7 @@ public:
     void selectControlPoint(std::optional<std::size_t> index);
     hair::StylingAxis activeAxis() const { return activeAxis_; }
     void setActiveAxis(hair::StylingAxis axis);
+    //! The triangle brush's radius in cm on every head (converted to head units when it picks).
     double brushRadius() const { return brushRadius_; }
     void setBrushRadius(double radius);
 
@@ -214,7 +215,8 @@ private:
     std::optional<std::uint32_t> selectedWisp_;
     std::optional<std::size_t> selectedPoint_;
     hair::StylingAxis activeAxis_{hair::StylingAxis::Normal};
-    double brushRadius_{1.0};
+    double brushRadius_{1.0}; // cm
+    double brushRadiusInHeadUnits_() const;
     bool painting_{false};
     bool pickArmed_{false};
     bool painterRemoves_{false};

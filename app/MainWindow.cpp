@@ -429,8 +429,8 @@ void MainWindow::createMenus_()
     brushRadius_->setRange(0.1, 10.0);
     brushRadius_->setSingleStep(0.25);
     brushRadius_->setValue(1.0);
-    brushRadius_->setSuffix(QStringLiteral(" ") +
-                            QString::fromStdString(session_->document().units.name));
+    // cm on every head, like every length the user sets; the view converts it to head units.
+    brushRadius_->setSuffix(tr(" cm"));
     connect(brushRadius_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
             [this](double r) { view_->setBrushRadius(r); });
     bar->addWidget(brushRadius_);
