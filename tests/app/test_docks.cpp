@@ -1,5 +1,6 @@
 // The docks drive the session: each committed widget change is one undoable session edit, and
 // the widgets follow the session's signals.
+#include <cmath>
 #include <memory>
 
 #include <QCheckBox>
@@ -11,6 +12,8 @@
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QtTest>
+
+#include "hair/generation/key_strand.h"
 
 #include "SeedEdit.h"
 #include "StyleSession.h"
@@ -214,6 +217,28 @@ private slots:
         QCOMPARE(list.table()->rowCount(), 394);
         QVERIFY(settings.widget()->isEnabled());
         QCOMPARE(child<QLabel>(&settings, "headFile")->text(), QString("mannequin_head.obj"));
+    }
+
+    void lengthsAreCentimetresOnAHeadInOtherUnits()
+    {
+        // The default head read as millimetres: its numbers are 10 times more head units per cm.
+        session_->importHead(QString::fromStdString(sharedDefaultHead()->source_path()),
+                             hair::LengthUnit{"mm", 0.1});
+        QCOMPARE(QString::fromStdString(session_->head().units().name), QString("mm"));
+        StyleSettingsDock settings(session_.get());
+        auto* length = child<QDoubleSpinBox>(&settings, "newWispLength");
+        QCOMPARE(length->suffix(), QString(" cm"));
+        QCOMPARE(length->value(), 3.0);
+        const auto id = session_->createWisp(scalpTriangles(0, 40));
+        QVERIFY(id.has_value());
+        WispParamsDock dock(session_.get());
+        dock.setWisp(*id);
+        auto* maxOffset = child<QDoubleSpinBox>(&dock, "maxOffset");
+        QCOMPARE(maxOffset->suffix(), QString(" cm"));
+        QCOMPARE(maxOffset->value(), 0.15);
+        // 3 cm of key strand are 30 head units of this head.
+        const double key = hair::build_key_strand(*session_->wisp(*id), session_->head()).length;
+        QVERIFY2(std::abs(key - 30.0) < 1e-9, qPrintable(QString::number(key, 'g', 17)));
     }
 
     void theSettingsDockEditsDefaultsAndShowsTheHead()
