@@ -102,7 +102,9 @@ void BM_Generate(benchmark::State& state)
     set_counters(state, hair);
 }
 
-// A fresh buffer every time (first generation after loading): includes allocation and page faults.
+// A fresh HairStrands every time (the first generation after loading a style): allocation, and
+// page faults where the memory is new. Freed point buffers are kept for the next one
+// (hair::allocate_point_block), so after the first iteration this reuses pages.
 void BM_GenerateColdBuffer(benchmark::State& state)
 {
     const hair::Head& head = default_head();
@@ -115,6 +117,27 @@ void BM_GenerateColdBuffer(benchmark::State& state)
         hair::generate_style(doc, head, fresh, options);
         benchmark::DoNotOptimize(fresh.points.data());
         hair = std::move(fresh);
+    }
+    set_counters(state, hair);
+}
+
+// Memory the process never had (every `hairgen` run): the kept blocks are given back before each
+// generation, so every page of the output is faulted in (as 2 MiB pages where the kernel has
+// transparent huge pages on madvise, as Debian's has).
+void BM_GenerateFirstTouch(benchmark::State& state)
+{
+    const hair::Head& head = default_head();
+    const hair::StyleDocument doc = style_for(state, head);
+    const hair::GenerationOptions options = options_for(state);
+    hair::HairStrands hair;
+    for (auto _ : state)
+    {
+        state.PauseTiming();
+        hair = hair::HairStrands{};
+        hair::release_point_blocks();
+        state.ResumeTiming();
+        hair::generate_style(doc, head, hair, options);
+        benchmark::DoNotOptimize(hair.points.data());
     }
     set_counters(state, hair);
 }
@@ -175,6 +198,13 @@ BENCHMARK(BM_Generate)
     ->UseRealTime();
 
 BENCHMARK(BM_GenerateColdBuffer)
+    ->ArgNames({"strands", "cps", "sps", "threads"})
+    ->Args({100000, 9, 4, 1})
+    ->Args({100000, 9, 4, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+BENCHMARK(BM_GenerateFirstTouch)
     ->ArgNames({"strands", "cps", "sps", "threads"})
     ->Args({100000, 9, 4, 1})
     ->Args({100000, 9, 4, 2})

@@ -21,12 +21,7 @@ function(info expected_rc)
   set(LAST "${out}${err}" PARENT_SCOPE)
 endfunction()
 
-function(expect_contains text what)
-  string(FIND "${text}" "${what}" pos)
-  if(pos EQUAL -1)
-    message(FATAL_ERROR "expected to find '${what}' in:\n${text}")
-  endif()
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/../scripts/checks.cmake")
 
 info(0 --unset=HAIR_STUDIO_DATA)
 expect_contains("${LAST}" "path: \"${BUILD_DATA}/mannequin_head.obj\"")

@@ -11,14 +11,7 @@ file(MAKE_DIRECTORY "${WORK}")
 set(style "${DATA}/styles/smooth_medium.json")
 set(small --style ${style} --preview 0.01)
 
-function(run expected_rc)
-  execute_process(COMMAND ${HAIRGEN} ${ARGN} WORKING_DIRECTORY "${WORK}"
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL expected_rc)
-    message(FATAL_ERROR "hairgen ${ARGN}: exit ${rc}, expected ${expected_rc}\n${out}\n${err}")
-  endif()
-  set(LAST_ERR "${err}" PARENT_SCOPE)
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/../scripts/checks.cmake")
 
 function(expect_error expected)
   if(NOT LAST_ERR STREQUAL "hairgen: error: ${expected}\n")

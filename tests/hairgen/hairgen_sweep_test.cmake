@@ -10,30 +10,7 @@ cmake_policy(VERSION 3.22)  # quoted arguments are strings, never variable names
 file(REMOVE_RECURSE "${WORK}")
 file(MAKE_DIRECTORY "${WORK}")
 
-function(run expected_rc)
-  execute_process(COMMAND ${HAIRGEN} ${ARGN} WORKING_DIRECTORY "${WORK}"
-                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-  if(NOT rc EQUAL expected_rc)
-    message(FATAL_ERROR "hairgen ${ARGN}: exit ${rc}, expected ${expected_rc}\n${out}\n${err}")
-  endif()
-  set(LAST_OUT "${out}" PARENT_SCOPE)
-  set(LAST_ERR "${err}" PARENT_SCOPE)
-endfunction()
-
-function(expect_contains text what)
-  string(FIND "${text}" "${what}" pos)
-  if(pos EQUAL -1)
-    message(FATAL_ERROR "expected to find '${what}' in:\n${text}")
-  endif()
-endfunction()
-
-function(expect_same a b)
-  file(SHA256 "${a}" ha)
-  file(SHA256 "${b}" hb)
-  if(NOT ha STREQUAL hb)
-    message(FATAL_ERROR "${a} and ${b} differ")
-  endif()
-endfunction()
+include("${CMAKE_CURRENT_LIST_DIR}/../scripts/checks.cmake")
 
 set(style "${FIXTURES}/sweep_style.json")
 set(grid --vary 100.density=80:160:20 --vary 100.max_offset=0.1:0.3:0.05

@@ -11,6 +11,8 @@ cmake_policy(VERSION 3.22)
 set(prefix "${WORK}/prefix")
 file(REMOVE_RECURSE "${WORK}")
 
+include("${CMAKE_CURRENT_LIST_DIR}/../scripts/checks.cmake")
+# Runs any command (not hairgen: checks.cmake's run() is replaced here); LAST holds its output.
 function(run)
   execute_process(COMMAND ${ARGN} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT rc EQUAL 0)
@@ -18,13 +20,6 @@ function(run)
   endif()
   set(LAST "${out}${err}" PARENT_SCOPE)
 endfunction()
-function(expect_contains text what)
-  string(FIND "${text}" "${what}" pos)
-  if(pos EQUAL -1)
-    message(FATAL_ERROR "expected to find '${what}' in:\n${text}")
-  endif()
-endfunction()
-
 run(${CMAKE_COMMAND} --install "${BINARY_DIR}" --prefix "${prefix}")
 
 set(expected bin/hairgen include/hair/head/head.h include/hair/base/data_folder.h
