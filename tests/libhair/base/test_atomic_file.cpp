@@ -19,6 +19,7 @@
 #include "hair/base/errors.h"
 #include "hair/style/style_document.h"
 #include "hair/style/style_json.h"
+#include "libhair/scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -36,14 +37,7 @@ std::string read_all(const fs::path& p)
 class AtomicFileTest : public ::testing::Test
 {
 protected:
-    void SetUp() override
-    {
-        dir_ = fs::temp_directory_path() /
-               ("hair_atomic_" + std::to_string(::getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
+    void SetUp() override { dir_ = hair::test::fresh_test_dir("hair_atomic_"); }
     void TearDown() override { fs::remove_all(dir_); }
 
     //! Files in the directory other than `keep`.

@@ -10,6 +10,7 @@
 
 #include "hair/base/data_folder.h"
 #include "hair/base/errors.h"
+#include "libhair/scratch_dir.h"
 
 namespace fs = std::filesystem;
 using hair::data_folder;
@@ -48,14 +49,7 @@ private:
 class DataFolderTest : public ::testing::Test
 {
 protected:
-    void SetUp() override
-    {
-        dir_ = fs::temp_directory_path() /
-               ("hair_data_folder_" + std::to_string(::getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
+    void SetUp() override { dir_ = hair::test::fresh_test_dir("hair_data_folder_"); }
     void TearDown() override { fs::remove_all(dir_); }
 
     //! Makes <prefix>/share/hairstudio/data and returns it.

@@ -16,6 +16,7 @@
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
 #include "hair/base/file_transaction.h"
+#include "libhair/scratch_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -37,14 +38,7 @@ void put(const fs::path& p, const std::string& bytes)
 class FileTransactionTest : public ::testing::Test
 {
 protected:
-    void SetUp() override
-    {
-        dir_ = fs::temp_directory_path() /
-               ("hair_transaction_" + std::to_string(::getpid()) + "_" +
-                ::testing::UnitTest::GetInstance()->current_test_info()->name());
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
+    void SetUp() override { dir_ = hair::test::fresh_test_dir("hair_transaction_"); }
     void TearDown() override { fs::remove_all(dir_); }
 
     //! The names in the test's folder (staging folders included), sorted.
