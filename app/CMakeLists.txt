@@ -35,6 +35,8 @@ add_library(hairstudio_core STATIC
   StyleSessionUndo.cpp
   StyleSettingsDock.cpp
   StyleSettingsDock.h
+  ViewRefresh.cpp
+  ViewRefresh.h
   WispListDock.cpp
   WispListDock.h
   WispParamsDock.cpp

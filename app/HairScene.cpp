@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <vtkActor.h>
+#include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -16,9 +17,11 @@
 #include "StyleSession.h"
 #include "hair/analysis/hair_statistics.h"
 #include "hair/base/errors.h"
+#include "hair/base/units.h"
 #include "hair/geometry/catmull_rom.h"
 #include "hair/generation/wisp_generator.h"
 #include "vtkHairConversions.h"
+#include "vtkHairDepthOffset.h"
 
 namespace {
 
@@ -69,6 +72,11 @@ hair::HairStrands everyNth(const hair::HairStrands& all, std::size_t stride)
     return shown;
 }
 
+// How far towards the eye the key strands and their control points are drawn (cm): in front of
+// the hair of their own wisp, which lies within a few max offsets of the key strand, but still
+// behind the head when they are behind it.
+constexpr double keyEyeBiasCm = 2.5;
+
 } // namespace
 
 vtkSmartPointer<vtkActor> HairScene::makeActor(vtkPolyData* data)
@@ -115,6 +123,13 @@ HairScene::HairScene(StyleSession* session, vtkRenderer* renderer)
         a->SetVisibility(false);
         renderer_->AddActor(a);
     }
+
+    interactiveData_ = vtkSmartPointer<vtkPolyData>::New();
+    interactiveActor_ = makeActor(interactiveData_);
+    interactiveActor_->PickableOff();
+    interactiveActor_->GetProperty()->SetLighting(false);
+    interactiveActor_->SetVisibility(false);
+    renderer_->AddActor(interactiveActor_);
 }
 
 HairScene::~HairScene() = default;
@@ -135,6 +150,7 @@ void HairScene::rebuild()
     selectedTriangles_.clear();
     highlightedWisp_.reset();
     densityMap_.reset(); // of the previous document's head
+    interactiveStale_ = true;
 
     headData_ = hairvtk::MakeHeadPolyData(session_->head());
     headActor_ = makeActor(headData_);
@@ -146,6 +162,7 @@ void HairScene::rebuild()
         updateHair(w.id);
     }
     updateHeadColours_();
+    showHairLevel_();
 }
 
 void HairScene::updateHeadColours_()
@@ -196,6 +213,9 @@ void HairScene::updateKey_(std::uint32_t id)
         // Squares, as the paper draws control points.
         k.pointsActor->GetProperty()->SetPointSize(7);
         k.pointsActor->GetProperty()->SetRenderPointsAsSpheres(false);
+        // In front of the hair around them (the hair does not bury them), behind the head.
+        hairvtk::InstallEyeBias(k.linesActor);
+        hairvtk::InstallEyeBias(k.pointsActor);
         renderer_->AddActor(k.linesActor);
         renderer_->AddActor(k.pointsActor);
         it = keys_.emplace(id, k).first;
@@ -258,7 +278,10 @@ void HairScene::updateHair(std::uint32_t id)
         hairvtk::MakeStrandsPolyData(shown, it->second.data);
     }
     it->second.data->Modified();
-    it->second.actor->SetVisibility(showHair_ && session_->isWispVisible(id));
+    // A drag changes only the wisp drawn in full: the interactive level of the others stays.
+    if (!(interactiveExcludes_ && *interactiveExcludes_ == id))
+        interactiveStale_ = true;
+    showHairLevel_();
 }
 
 void HairScene::removeWisp(std::uint32_t id)
@@ -276,7 +299,9 @@ void HairScene::removeWisp(std::uint32_t id)
     }
     if (highlightedWisp_ && *highlightedWisp_ == id)
         highlightedWisp_.reset();
+    interactiveStale_ = true;
     updateHeadColours_();
+    showHairLevel_();
 }
 
 void HairScene::setSelectedTriangles(const std::vector<std::uint32_t>& triangles)
@@ -293,7 +318,10 @@ void HairScene::setHighlightedWisp(std::optional<std::uint32_t> id)
         updateKey_(*previous);
     if (id)
         updateKey_(*id);
+    if (previous != id)
+        interactiveStale_ = true; // the wisp drawn in full is left out of it
     updateHeadColours_();
+    showHairLevel_();
 }
 
 void HairScene::setScalpVisible(bool on)
@@ -316,8 +344,8 @@ void HairScene::setKeyStrandsVisible(bool on)
 void HairScene::setHairVisible(bool on)
 {
     showHair_ = on;
-    for (auto& [id, h] : hair_)
-        h.actor->SetVisibility(on && session_->isWispVisible(id));
+    interactiveStale_ = true;
+    showHairLevel_();
 }
 
 void HairScene::setDensityMapVisible(bool on)
@@ -364,6 +392,7 @@ void HairScene::setDisplayFraction(double fraction)
     displayFraction_ = std::clamp(fraction, 1e-3, 1.0);
     for (const hair::Wisp& w : session_->document().wisps)
         updateHair(w.id);
+    interactiveStale_ = true;
     updateReference_();
 }
 
@@ -434,5 +463,155 @@ bool HairScene::setInteracting(bool on)
         return false;
     interacting_ = on;
     showReferenceLevel_();
+    showHairLevel_();
     return true;
+}
+
+bool HairScene::isHairShown_(std::uint32_t id) const
+{
+    return showHair_ && session_->isWispVisible(id);
+}
+
+void HairScene::prepareFrame()
+{
+    updateEyeBias_();
+    if (!interacting_)
+        return;
+    buildInteractiveHair_();
+    showHairLevel_();
+}
+
+void HairScene::updateEyeBias_()
+{
+    const double bias = session_->hasHead()
+                            ? hair::to_head_units(keyEyeBiasCm, session_->head().units())
+                            : keyEyeBiasCm;
+    for (auto& [id, k] : keys_)
+        for (vtkActor* a : {k.linesActor.Get(), k.pointsActor.Get()})
+            hairvtk::SetEyeBias(a, renderer_->GetActiveCamera(), bias);
+}
+
+void HairScene::showHairLevel_()
+{
+    for (auto& [id, h] : hair_)
+    {
+        const bool inFull = !interacting_ || (highlightedWisp_ && *highlightedWisp_ == id);
+        h.actor->SetVisibility(isHairShown_(id) && inFull);
+    }
+    interactiveActor_->SetVisibility(interacting_ && showHair_ &&
+                                     interactiveData_->GetNumberOfPoints() > 0);
+}
+
+void HairScene::setInteractivePointBudget(std::size_t points)
+{
+    interactiveBudget_ = std::max(points, minimumInteractivePoints);
+}
+
+vtkPolyData* HairScene::interactiveHairData()
+{
+    prepareFrame();
+    return interactiveData_;
+}
+
+std::size_t HairScene::drawnHairPoints()
+{
+    std::size_t points = 0;
+    prepareFrame();
+    if (interacting_)
+    {
+        if (interactiveActor_->GetVisibility())
+            points += static_cast<std::size_t>(interactiveData_->GetNumberOfPoints());
+    }
+    for (const auto& [id, h] : hair_)
+        if (h.actor->GetVisibility())
+            points += static_cast<std::size_t>(h.data->GetNumberOfPoints());
+    return points;
+}
+
+void HairScene::buildInteractiveHair_()
+{
+    // Rebuilt when the hair changed or the budget moved by more than a quarter: a steady frame
+    // time keeps the same polydata (nothing uploaded again).
+    const double ratio =
+        interactiveBuiltBudget_ > 0
+            ? static_cast<double>(interactiveBudget_) / static_cast<double>(interactiveBuiltBudget_)
+            : 0.0;
+    if (!interactiveStale_ && ratio > 0.75 && ratio < 1.25)
+        return;
+    interactiveStale_ = false;
+    interactiveBuiltBudget_ = interactiveBudget_;
+    interactiveExcludes_ = highlightedWisp_;
+
+    // The strands drawn in full of every shown wisp but the excluded one.
+    std::size_t fullPoints = 0;
+    for (const auto& [id, h] : hair_)
+        if (isHairShown_(id) && !(interactiveExcludes_ && *interactiveExcludes_ == id))
+            fullPoints += static_cast<std::size_t>(h.data->GetNumberOfPoints());
+    const double budget = static_cast<double>(interactiveBudget_);
+    // Fewer points per strand before fewer strands, down to half: the shape of each wisp reads
+    // from more, coarser strands better than from a few exact ones.
+    const std::size_t step = fullPoints > 4 * interactiveBudget_ ? 2 : 1;
+    const double keep =
+        fullPoints == 0
+            ? 0.0
+            : std::min(1.0, budget * static_cast<double>(step) / static_cast<double>(fullPoints));
+
+    hair::HairStrands subset;
+    subset.strand_offsets.push_back(0);
+    subset.points.reserve(std::min<std::size_t>(fullPoints, 2 * interactiveBudget_) * 3);
+    for (const hair::Wisp& w : session_->document().wisps)
+    {
+        if (!isHairShown_(w.id) || (interactiveExcludes_ && *interactiveExcludes_ == w.id))
+            continue;
+        const hair::HairStrands& all = session_->strands(w.id);
+        for (const auto& range : all.wisps)
+        {
+            const double drawn =
+                std::ceil(static_cast<double>(range.strand_count) * displayFraction_);
+            const auto count = static_cast<std::uint32_t>(
+                std::min<double>(range.strand_count, std::ceil(drawn * keep)));
+            auto copy = range;
+            copy.first_strand = static_cast<std::uint32_t>(subset.lengths.size());
+            copy.strand_count = count;
+            subset.wisps.push_back(copy);
+            for (std::uint32_t k = 0; k < count; ++k)
+            {
+                const std::size_t s = range.first_strand + k;
+                const float* p = all.strand_points(s);
+                const std::size_t n = all.strand_size(s);
+                for (std::size_t i = 0; i < n; i += step)
+                    subset.points.insert(subset.points.end(), p + 3 * i, p + 3 * i + 3);
+                if (n > 0 && (n - 1) % step != 0) // the tip always
+                    subset.points.insert(subset.points.end(), p + 3 * (n - 1), p + 3 * n);
+                subset.strand_offsets.push_back(
+                    static_cast<std::uint32_t>(subset.points.size() / 3));
+                subset.lengths.push_back(all.lengths[s]);
+            }
+        }
+    }
+    hairvtk::MakeStrandsPolyData(subset, interactiveData_);
+    interactiveData_->Modified();
+}
+
+std::vector<std::vector<vtkActor*>> HairScene::fullDetailGroups(std::size_t points) const
+{
+    std::vector<std::vector<vtkActor*>> groups;
+    std::size_t inGroup = 0;
+    for (const hair::Wisp& w : session_->document().wisps)
+    {
+        const auto it = hair_.find(w.id);
+        if (it == hair_.end() || !isHairShown_(w.id))
+            continue;
+        const auto n = static_cast<std::size_t>(it->second.data->GetNumberOfPoints());
+        if (n == 0)
+            continue;
+        if (groups.empty() || inGroup + n > points)
+        {
+            groups.emplace_back();
+            inGroup = 0;
+        }
+        groups.back().push_back(it->second.actor);
+        inGroup += n;
+    }
+    return groups;
 }

@@ -92,10 +92,30 @@ public:
     vtkPolyData* referenceData() const;
     vtkPolyData* referenceInteractiveData() const;
     vtkActor* referenceActor() const;
-    //! Draws the reference at its interactive level of detail (on) or at rest; returns whether
-    //! that changed.
+    //! Draws at the interactive level of detail (on) or in full (off); returns whether that
+    //! changed. Interactive: the generated hair of every wisp but the highlighted one is one
+    //! polydata of about interactivePointBudget() points (a prefix of each wisp's drawn strands,
+    //! every second point of each strand when that alone would leave fewer than a quarter of
+    //! them), the highlighted wisp is drawn in full, and the reference hair at its own coarse
+    //! level. In full: every wisp's strands at the display fraction.
     bool setInteracting(bool on);
     bool isInteracting() const { return interacting_; }
+    //! Points the interactive level of detail may draw (the view sets it from the measured frame
+    //! time); at least minimumInteractivePoints.
+    void setInteractivePointBudget(std::size_t points);
+    std::size_t interactivePointBudget() const { return interactiveBudget_; }
+    static constexpr std::size_t minimumInteractivePoints = 2000;
+    //! Brings the interactive level of detail up to date before a frame (the view calls it as
+    //! each frame starts, whoever asked for the frame); nothing to do in full.
+    void prepareFrame();
+    //! The interactive level of detail's polydata (built when first drawn after a change).
+    vtkPolyData* interactiveHairData();
+    //! Generated-hair points drawn in the current mode (the interactive level built first).
+    std::size_t drawnHairPoints();
+    //! The visible hair actors of the full level, in groups of about `points` points each (a
+    //! wisp is never split): the view draws them one group a frame, so that drawing everything
+    //! never holds the window for longer than a frame.
+    std::vector<std::vector<vtkActor*>> fullDetailGroups(std::size_t points) const;
 
     //! The head's polydata (one cell per head triangle) and actor; null before rebuild().
     vtkPolyData* headData() const;
@@ -107,6 +127,12 @@ private:
     void updateKey_(std::uint32_t id);
     void updateReference_();
     void showReferenceLevel_();
+    //! Every hair actor's visibility for the mode, the layers and the wisps shown.
+    void showHairLevel_();
+    bool isHairShown_(std::uint32_t id) const;
+    void buildInteractiveHair_();
+    //! The key strands' depth offset towards the eye, for this frame's clipping range.
+    void updateEyeBias_();
 
     StyleSession* session_;
     vtkRenderer* renderer_;
@@ -132,4 +158,10 @@ private:
     vtkSmartPointer<vtkActor> referenceActor_, referenceCoarseActor_;
     bool showReference_{true};
     bool interacting_{false};
+    std::size_t interactiveBudget_{40000};
+    vtkSmartPointer<vtkPolyData> interactiveData_;
+    vtkSmartPointer<vtkActor> interactiveActor_;
+    bool interactiveStale_{true};
+    std::optional<std::uint32_t> interactiveExcludes_; //!< the wisp drawn in full when built
+    std::size_t interactiveBuiltBudget_{0};
 };

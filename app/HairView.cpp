@@ -26,8 +26,10 @@
 #include <vtkRenderer.h>
 
 #include "StyleSession.h"
+#include "ViewRefresh.h"
 #include "vtkHairAxisPointPlacer.h"
 #include "vtkHairConversions.h"
+#include "vtkHairDepthOffset.h"
 #include "vtkHairScalpPicker.h"
 #include "vtkHairStylingAxes.h"
 
@@ -82,6 +84,12 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     axes_ = vtkSmartPointer<vtkHairStylingAxes>::New();
     axes_->SetRenderer(renderer_);
     axes_->SetVisibility(false);
+    // The arrows and the selected point are drawn over everything, the hair included (a depth
+    // offset, not a second layer: the full detail drawn over several frames needs one depth
+    // buffer that lasts from frame to frame).
+    for (auto axis :
+         {hair::StylingAxis::Tangent, hair::StylingAxis::Normal, hair::StylingAxis::Cross})
+        hairvtk::DrawInFrontOfAll(axes_->GetArrowActor(axis));
 
     placer_ = vtkSmartPointer<vtkHairAxisPointPlacer>::New();
     handleRep_ = vtkSmartPointer<vtkPointHandleRepresentation3D>::New();
@@ -100,10 +108,12 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     selectedPointActor_->GetProperty()->SetColor(1.0, 0.85, 0.1);
     selectedPointActor_->GetProperty()->SetPointSize(12);
     selectedPointActor_->PickableOff();
+    hairvtk::DrawInFrontOfAll(selectedPointActor_);
     renderer_->AddActor(selectedPointActor_);
 
     // After the view's own actors, as before the split: the drawing order stays.
     scene_ = std::make_unique<HairScene>(session_, renderer_);
+    refresh_ = new ViewRefresh(window_, renderer_, scene_.get(), this);
 
     // The mouse: below the handle widget (priority 0.5), above the camera style (0).
     auto observe = [&](unsigned long event, void (*fn)(vtkObject*, unsigned long, void*, void*),
@@ -385,9 +395,8 @@ void HairView::setReferenceVisible(bool on)
 
 void HairView::setInteracting(bool on)
 {
-    // At rest again: draw the reference in full now, not at the next event.
-    if (scene_->setInteracting(on) && !on)
-        render();
+    // At rest again: the full detail starts now, not at the next event.
+    refresh_->setInteracting(on);
 }
 
 void HairView::onCameraInteraction_(vtkObject*, unsigned long event, void* self, void*)
@@ -499,7 +508,9 @@ void HairView::placeDefaultCamera_()
 
 QImage HairView::grabImage()
 {
-    render();
+    renderer_->ResetCameraClippingRange();
+    if (vtkWidget_->isVisible())
+        refresh_->finish();
     return vtkWidget_->grabFramebuffer();
 }
 
@@ -508,7 +519,24 @@ void HairView::render()
     renderer_->ResetCameraClippingRange();
     // Before the widget is shown there is no context; its first paint renders anyway.
     if (vtkWidget_->isVisible())
-        window_->Render();
+        refresh_->requestFrame();
+}
+
+void HairView::finishDrawing()
+{
+    renderer_->ResetCameraClippingRange();
+    if (vtkWidget_->isVisible())
+        refresh_->finish();
+}
+
+ViewRefresh* HairView::refresh() const
+{
+    return refresh_;
+}
+
+void HairView::handlePosition(double world[3]) const
+{
+    handleRep_->GetWorldPosition(world);
 }
 
 void HairView::emitHint_()
@@ -643,6 +671,7 @@ bool HairView::handleLeftPress_(int x, int y, bool shift, bool ctrl, bool alt)
             if (const auto about = axes_->GetTurnAxis())
             {
                 turning_ = true;
+                setInteracting(true);
                 turnAxis_ = *about;
                 turnFrom_[0] = x;
                 turnFrom_[1] = y;
@@ -734,6 +763,7 @@ void HairView::onLeftRelease_(vtkObject*, unsigned long, void* self, void*)
         // The whole turn is one undo step: close it.
         view->turning_ = false;
         view->session_->finishDrag();
+        view->setInteracting(false);
         view->emitHint_();
         for (auto& cb : view->callbacks_)
             cb->SetAbortFlag(1);
@@ -794,6 +824,7 @@ void HairView::onHandleInteraction_(vtkObject*, unsigned long, void* self, void*
     if (!view->dragging_)
     {
         view->dragging_ = true;
+        view->setInteracting(true);
         view->session_->setPreviewing(true);
     }
     double p[3];
@@ -812,7 +843,7 @@ void HairView::onHandleEnd_(vtkObject*, unsigned long, void* self, void*)
     view->session_->finishDrag();
     view->session_->setPreviewing(false);
     view->updateAxesAndHandle_();
-    view->render();
+    view->setInteracting(false); // draws the full detail
 }
 
 vtkHairStylingAxes* HairView::stylingAxes() const

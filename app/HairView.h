@@ -23,6 +23,7 @@ struct RootDensityMap;
 class QTimer;
 class QVTKOpenGLNativeWidget;
 class StyleSession;
+class ViewRefresh;
 class vtkActor;
 class vtkCallbackCommand;
 class vtkGenericOpenGLRenderWindow;
@@ -157,10 +158,19 @@ public:
     //! The widget VTK renders into (tests convert positions through it).
     QVTKOpenGLNativeWidget* vtkWidget() const { return vtkWidget_; }
     vtkRenderer* renderer() const;
+    //! Where the drag handle is (world coordinates; tests and benchmarks aim at it).
+    void handlePosition(double world[3]) const;
     //! The styling arrows at the selected control point (tests aim clicks at them).
     vtkHairStylingAxes* stylingAxes() const;
-    //! Re-renders now.
+    //! Draws what changed: one frame now while interacting, else the full detail over a few
+    //! frames (ViewRefresh), the first now.
     void render();
+    //! Draws everything in full now, in one frame (screenshots, tests).
+    void finishDrawing();
+    //! What is drawn (tests look at its levels of detail).
+    HairScene* scene() const { return scene_.get(); }
+    //! How frames are drawn: the level of detail's budget, frame times, the full-detail signal.
+    ViewRefresh* refresh() const;
 
 signals:
     void selectionChanged();
@@ -199,6 +209,7 @@ private:
     vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
     vtkSmartPointer<vtkRenderer> renderer_;
     std::unique_ptr<HairScene> scene_;
+    ViewRefresh* refresh_{nullptr}; //!< how frames are drawn (level of detail, refinement)
     vtkSmartPointer<vtkPolyData> selectedPointData_;
     vtkSmartPointer<vtkActor> selectedPointActor_;
     vtkSmartPointer<vtkHairScalpPicker> scalpPicker_;

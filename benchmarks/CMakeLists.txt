@@ -8,4 +8,13 @@ if(HAIR_BUILD_APP)
   target_link_libraries(bench_app PRIVATE hairstudio_core benchmark::benchmark)
   vtk_module_autoinit(TARGETS bench_app MODULES ${HAIR_VTK_WIDGET_MODULES})
   hair_target_warnings(bench_app)
+
+  # Frame rates of the real window under the mouse (issue 12): a timed command, not a Google
+  # Benchmark (it drives one window through a scripted orbit and drag).
+  add_executable(bench_view bench_view.cpp)
+  target_link_libraries(bench_view PRIVATE hairstudio_core Qt5::Test)
+  set_target_properties(bench_view PROPERTIES AUTOMOC ON)
+  vtk_module_autoinit(TARGETS bench_view MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                  ${HAIR_VTK_CHART_MODULES})
+  hair_target_warnings(bench_view)
 endif()

@@ -3,6 +3,7 @@
 add_library(widgets
   vtkHairAxisPointPlacer.cpp
   vtkHairConversions.cpp
+  vtkHairDepthOffset.cpp
   vtkHairScalpPicker.cpp
   vtkHairStylingAxes.cpp
 )

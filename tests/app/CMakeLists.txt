@@ -70,8 +70,20 @@ hair_target_warnings(test_reference_hair)
 add_test(NAME app.test_reference_hair COMMAND test_reference_hair)
 set_tests_properties(app.test_reference_hair PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestReferenceHair::initTestCase")
+# How the view draws to keep up with the hand (levels of detail, full detail over several frames,
+# overlays): xcb under Xvfb, as above.
+add_executable(test_view_refresh test_view_refresh.cpp)
+target_link_libraries(test_view_refresh PRIVATE hairstudio_core Qt5::Test)
+set_target_properties(test_view_refresh PROPERTIES AUTOMOC ON)
+vtk_module_autoinit(TARGETS test_view_refresh MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                        ${HAIR_VTK_CHART_MODULES})
+hair_target_warnings(test_view_refresh)
+add_test(NAME app.test_view_refresh COMMAND test_view_refresh)
+set_tests_properties(app.test_view_refresh PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
+  SKIP_REGULAR_EXPRESSION "SKIP   : TestViewRefresh::initTestCase")
 if(HAIR_SANITIZE)
   set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
+                       app.test_view_refresh
     PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
 endif()
 

@@ -1,0 +1,201 @@
+#include "ViewRefresh.h"
+
+#include <algorithm>
+
+#include <QTimer>
+
+#include <vtkActor.h>
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkProp.h>
+#include <vtkPropCollection.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+
+#include "HairScene.h"
+
+namespace {
+
+//! Each view prop's visibility, to put back after a frame that drew only some of them.
+class VisibilityKeeper
+{
+public:
+    explicit VisibilityKeeper(vtkRenderer* renderer)
+    {
+        vtkPropCollection* props = renderer->GetViewProps();
+        props->InitTraversal();
+        while (vtkProp* p = props->GetNextProp())
+            saved_.emplace_back(p, p->GetVisibility());
+    }
+    ~VisibilityKeeper()
+    {
+        for (const auto& [prop, visible] : saved_)
+            prop->SetVisibility(visible);
+    }
+    VisibilityKeeper(const VisibilityKeeper&) = delete;
+    VisibilityKeeper& operator=(const VisibilityKeeper&) = delete;
+
+    void hideAll()
+    {
+        for (const auto& [prop, visible] : saved_)
+            prop->SetVisibility(false);
+    }
+
+private:
+    std::vector<std::pair<vtkProp*, vtkTypeBool>> saved_;
+};
+
+} // namespace
+
+ViewRefresh::ViewRefresh(vtkRenderWindow* window, vtkRenderer* renderer, HairScene* scene,
+                         QObject* parent)
+    : QObject(parent), window_(window), renderer_(renderer), scene_(scene), next_(new QTimer(this))
+{
+    startObserver_ = vtkSmartPointer<vtkCallbackCommand>::New();
+    startObserver_->SetCallback(&ViewRefresh::onFrameStart_);
+    startObserver_->SetClientData(this);
+    endObserver_ = vtkSmartPointer<vtkCallbackCommand>::New();
+    endObserver_->SetCallback(&ViewRefresh::onFrameEnd_);
+    endObserver_->SetClientData(this);
+    window_->AddObserver(vtkCommand::StartEvent, startObserver_);
+    window_->AddObserver(vtkCommand::EndEvent, endObserver_);
+
+    // One millisecond, not zero: the input that arrived during a frame is handled before the
+    // next group is drawn.
+    next_->setSingleShot(true);
+    next_->setInterval(1);
+    connect(next_, &QTimer::timeout, this, &ViewRefresh::drawNextGroup_);
+}
+
+ViewRefresh::~ViewRefresh()
+{
+    window_->RemoveObserver(startObserver_);
+    window_->RemoveObserver(endObserver_);
+}
+
+void ViewRefresh::setInteracting(bool on)
+{
+    if (on == interacting_)
+        return;
+    interacting_ = on;
+    if (on)
+    {
+        pending_.clear();
+        next_->stop();
+    }
+    scene_->setInteracting(on);
+    if (!on)
+        requestFrame();
+}
+
+void ViewRefresh::requestFrame()
+{
+    pending_.clear();
+    next_->stop();
+    if (interacting_)
+    {
+        window_->Render();
+        return;
+    }
+    // Groups of about one and a half interactive frames: a frame that draws a group has neither
+    // the background nor the head to draw.
+    const std::size_t groupPoints = scene_->interactivePointBudget() * 3 / 2;
+    auto groups = scene_->fullDetailGroups(groupPoints);
+    refineClock_.start();
+    if (groups.size() <= 1)
+    {
+        window_->Render();
+        emit fullDetailDrawn(static_cast<double>(refineClock_.nsecsElapsed()) / 1e6);
+        return;
+    }
+    {
+        // The first frame: everything but the later groups.
+        VisibilityKeeper keep(renderer_);
+        for (std::size_t g = 1; g < groups.size(); ++g)
+            for (vtkActor* a : groups[g])
+                a->SetVisibility(false);
+        window_->Render();
+    }
+    for (std::size_t g = 1; g < groups.size(); ++g)
+    {
+        std::vector<vtkSmartPointer<vtkActor>> group(groups[g].begin(), groups[g].end());
+        pending_.push_back(std::move(group));
+    }
+    next_->start();
+}
+
+void ViewRefresh::drawNextGroup_()
+{
+    if (interacting_ || pending_.empty())
+        return;
+    const std::vector<vtkSmartPointer<vtkActor>> group = std::move(pending_.front());
+    pending_.erase(pending_.begin());
+    {
+        VisibilityKeeper keep(renderer_);
+        keep.hideAll();
+        for (vtkActor* a : group)
+            if (renderer_->HasViewProp(a))
+                a->SetVisibility(true);
+        // Over the previous frames: their colours and depths are kept (the renderer still
+        // "clears", which clears nothing then but turns the depth test on), so this group is
+        // hidden where they are in front of it.
+        drawingGroup_ = true;
+        renderer_->PreserveColorBufferOn();
+        renderer_->PreserveDepthBufferOn();
+        window_->Render();
+        renderer_->PreserveColorBufferOff();
+        renderer_->PreserveDepthBufferOff();
+        drawingGroup_ = false;
+    }
+    if (pending_.empty())
+        emit fullDetailDrawn(static_cast<double>(refineClock_.nsecsElapsed()) / 1e6);
+    else
+        next_->start();
+}
+
+void ViewRefresh::finish()
+{
+    const bool wasRefining = !pending_.empty();
+    pending_.clear();
+    next_->stop();
+    window_->Render();
+    if (wasRefining)
+        emit fullDetailDrawn(static_cast<double>(refineClock_.nsecsElapsed()) / 1e6);
+}
+
+void ViewRefresh::onFrameStart_(vtkObject*, unsigned long, void* self, void*)
+{
+    auto* refresh = static_cast<ViewRefresh*>(self);
+    if (!refresh->drawingGroup_)
+        refresh->scene_->prepareFrame();
+    refresh->frameClock_.start();
+}
+
+void ViewRefresh::onFrameEnd_(vtkObject*, unsigned long, void* self, void*)
+{
+    auto* refresh = static_cast<ViewRefresh*>(self);
+    // The time of the frame's GL work, not of queueing it.
+    refresh->window_->WaitForCompletion();
+    refresh->lastFrameMs_ = static_cast<double>(refresh->frameClock_.nsecsElapsed()) / 1e6;
+    ++refresh->frames_;
+    if (refresh->drawingGroup_)
+        return;
+    refresh->lastFramePoints_ = refresh->scene_->drawnHairPoints();
+    if (refresh->interacting_ && !refresh->fixedBudget_ && refresh->lastFramePoints_ > 0)
+        refresh->scene_->setInteractivePointBudget(
+            nextBudget(refresh->scene_->interactivePointBudget(), refresh->lastFrameMs_));
+}
+
+void ViewRefresh::setFixedBudget(std::size_t points)
+{
+    fixedBudget_ = true;
+    scene_->setInteractivePointBudget(points);
+}
+
+std::size_t ViewRefresh::nextBudget(std::size_t budget, double ms)
+{
+    if (!(ms > 0.0) || (ms <= 1.05 * targetFrameMs && ms >= 0.7 * targetFrameMs))
+        return budget;
+    const double scale = std::clamp(targetFrameMs / ms, 0.5, 1.5);
+    return static_cast<std::size_t>(std::min(static_cast<double>(budget) * scale, 50.0e6));
+}
