@@ -5,6 +5,10 @@
 #include <cmath>
 
 #include <vtkActor.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkPoints.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkCamera.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkPolyData.h>
@@ -124,6 +128,37 @@ HairScene::HairScene(StyleSession* session, vtkRenderer* renderer)
         renderer_->AddActor(a);
     }
 
+    keyLines_ = vtkSmartPointer<vtkPolyData>::New();
+    keyPoints_ = vtkSmartPointer<vtkPolyData>::New();
+    selectedKeyLine_ = vtkSmartPointer<vtkPolyData>::New();
+    selectedKeyPoints_ = vtkSmartPointer<vtkPolyData>::New();
+    keyLinesActor_ = makeActor(keyLines_);
+    keyLinesActor_->GetProperty()->SetLineWidth(1.0);
+    keyLinesActor_->GetProperty()->SetColor(0.3, 0.5, 1.0);
+    keyPointsActor_ = makeActor(keyPoints_);
+    // Squares, as the paper draws control points: small for every wisp, larger on the selected
+    // one, whose key strand is drawn again over the others, thicker and red. Thin for the
+    // others: the demo style has 394 key strands, which would otherwise cover its hair.
+    keyPointsActor_->GetProperty()->SetPointSize(4);
+    keyPointsActor_->GetProperty()->SetColor(0.2, 0.35, 1.0);
+    selectedKeyLineActor_ = makeActor(selectedKeyLine_);
+    selectedKeyLineActor_->GetProperty()->SetLineWidth(3.0);
+    selectedKeyLineActor_->GetProperty()->SetColor(1.0, 0.3, 0.3);
+    selectedKeyPointsActor_ = makeActor(selectedKeyPoints_);
+    selectedKeyPointsActor_->GetProperty()->SetPointSize(7);
+    selectedKeyPointsActor_->GetProperty()->SetColor(0.2, 0.35, 1.0);
+    for (vtkActor* a : {keyLinesActor_.Get(), keyPointsActor_.Get(), selectedKeyLineActor_.Get(),
+                        selectedKeyPointsActor_.Get()})
+    {
+        a->GetProperty()->SetRenderPointsAsSpheres(false);
+        a->GetMapper()->ScalarVisibilityOff();
+        // In front of the hair around them (the hair does not bury them), behind the head.
+        hairvtk::InstallEyeBias(a);
+        renderer_->AddActor(a); // the selected after the others: drawn over them
+    }
+    selectedKeyLineActor_->PickableOff();
+    selectedKeyPointsActor_->PickableOff();
+
     interactiveData_ = vtkSmartPointer<vtkPolyData>::New();
     interactiveActor_ = makeActor(interactiveData_);
     interactiveActor_->PickableOff();
@@ -136,12 +171,9 @@ HairScene::~HairScene() = default;
 
 void HairScene::rebuild()
 {
-    for (auto& [id, k] : keys_)
-    {
-        renderer_->RemoveActor(k.linesActor);
-        renderer_->RemoveActor(k.pointsActor);
-    }
     keys_.clear();
+    tints_.clear();
+    keysStale_ = true;
     for (auto& [id, h] : hair_)
         renderer_->RemoveActor(h.actor);
     hair_.clear();
@@ -193,7 +225,18 @@ void HairScene::updateWisp(std::uint32_t id)
 {
     updateKey_(id);
     updateHair(id);
-    updateHeadColours_();
+    // The head's tints change with a wisp's triangles, colour or visibility, not with its key
+    // strand: a drag step leaves the head's colours (and their upload) alone.
+    const hair::Wisp* w = session_->wisp(id);
+    Tint tint;
+    if (w)
+        tint = {w->triangles, w->colour, session_->isWispVisible(id)};
+    auto [it, added] = tints_.try_emplace(id, tint);
+    if (added || !(it->second == tint))
+    {
+        it->second = std::move(tint);
+        updateHeadColours_();
+    }
 }
 
 void HairScene::updateKey_(std::uint32_t id)
@@ -201,38 +244,91 @@ void HairScene::updateKey_(std::uint32_t id)
     const hair::Wisp* w = session_->wisp(id);
     if (!w)
         return;
-    auto it = keys_.find(id);
-    if (it == keys_.end())
-    {
-        KeyActors k;
-        k.lines = vtkSmartPointer<vtkPolyData>::New();
-        k.points = vtkSmartPointer<vtkPolyData>::New();
-        k.linesActor = makeActor(k.lines);
-        k.linesActor->GetProperty()->SetLineWidth(2.0);
-        k.pointsActor = makeActor(k.points);
-        // Squares, as the paper draws control points.
-        k.pointsActor->GetProperty()->SetPointSize(7);
-        k.pointsActor->GetProperty()->SetRenderPointsAsSpheres(false);
-        // In front of the hair around them (the hair does not bury them), behind the head.
-        hairvtk::InstallEyeBias(k.linesActor);
-        hairvtk::InstallEyeBias(k.pointsActor);
-        renderer_->AddActor(k.linesActor);
-        renderer_->AddActor(k.pointsActor);
-        it = keys_.emplace(id, k).first;
-    }
-    KeyActors& k = it->second;
-    k.lines->ShallowCopy(hairvtk::MakePolyline(key_polyline(*w)));
-    std::vector<glm::dvec3> cps;
+    KeyStrand& k = keys_[id];
+    k.curve = key_polyline(*w);
+    k.controlPoints.clear();
     for (const auto& c : w->control_points)
-        cps.push_back(c.position);
-    k.points->ShallowCopy(hairvtk::MakeVertices(cps));
-    const bool selected = highlightedWisp_ && *highlightedWisp_ == id;
-    k.linesActor->GetProperty()->SetColor(selected ? 1.0 : 0.3, selected ? 0.3 : 0.5,
-                                          selected ? 0.3 : 1.0);
-    k.pointsActor->GetProperty()->SetColor(0.2, 0.35, 1.0);
-    const bool visible = showKeys_ && session_->isWispVisible(id);
-    k.linesActor->SetVisibility(visible);
-    k.pointsActor->SetVisibility(visible);
+        k.controlPoints.push_back(c.position);
+    keysStale_ = true;
+}
+
+void HairScene::flushKeys_()
+{
+    if (!keysStale_)
+        return;
+    keysStale_ = false;
+    auto linePoints = vtkSmartPointer<vtkPoints>::New();
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
+    std::vector<glm::dvec3> selectedCurve, selectedPoints;
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    auto verts = vtkSmartPointer<vtkCellArray>::New();
+    keyLineOwners_.clear();
+    keyPointOwners_.clear();
+    for (const hair::Wisp& w : session_->document().wisps)
+    {
+        const auto it = keys_.find(w.id);
+        if (it == keys_.end() || !session_->isWispVisible(w.id))
+            continue;
+        const KeyStrand& k = it->second;
+        if (k.curve.size() >= 2)
+        {
+            lines->InsertNextCell(static_cast<int>(k.curve.size()));
+            for (const glm::dvec3& p : k.curve)
+                lines->InsertCellPoint(linePoints->InsertNextPoint(p.x, p.y, p.z));
+            keyLineOwners_.push_back(w.id);
+        }
+        if (highlightedWisp_ && *highlightedWisp_ == w.id)
+        {
+            selectedCurve = k.curve;
+            selectedPoints = k.controlPoints;
+        }
+        for (std::size_t i = 0; i < k.controlPoints.size(); ++i)
+        {
+            const glm::dvec3& p = k.controlPoints[i];
+            const vtkIdType v = points->InsertNextPoint(p.x, p.y, p.z);
+            verts->InsertNextCell(1, &v);
+            keyPointOwners_.emplace_back(w.id, static_cast<std::uint32_t>(i));
+        }
+    }
+    keyLines_->Initialize();
+    keyLines_->SetPoints(linePoints);
+    keyLines_->SetLines(lines);
+    keyPoints_->Initialize();
+    keyPoints_->SetPoints(points);
+    keyPoints_->SetVerts(verts);
+    selectedKeyLine_->ShallowCopy(hairvtk::MakePolyline(selectedCurve));
+    selectedKeyPoints_->ShallowCopy(hairvtk::MakeVertices(selectedPoints));
+    for (vtkActor* a : {keyLinesActor_.Get(), keyPointsActor_.Get(), selectedKeyLineActor_.Get(),
+                        selectedKeyPointsActor_.Get()})
+        a->SetVisibility(showKeys_);
+}
+
+vtkActor* HairScene::keyLinesActor()
+{
+    flushKeys_();
+    return keyLinesActor_;
+}
+
+vtkActor* HairScene::keyPointsActor()
+{
+    flushKeys_();
+    return keyPointsActor_;
+}
+
+std::optional<std::pair<std::uint32_t, std::size_t>>
+HairScene::keyPointOwner(long long pointId) const
+{
+    if (pointId < 0 || static_cast<std::size_t>(pointId) >= keyPointOwners_.size())
+        return std::nullopt;
+    const auto& [wisp, index] = keyPointOwners_[static_cast<std::size_t>(pointId)];
+    return std::make_pair(wisp, static_cast<std::size_t>(index));
+}
+
+std::optional<std::uint32_t> HairScene::keyLineOwner(long long cellId) const
+{
+    if (cellId < 0 || static_cast<std::size_t>(cellId) >= keyLineOwners_.size())
+        return std::nullopt;
+    return keyLineOwners_[static_cast<std::size_t>(cellId)];
 }
 
 void HairScene::updateHair(std::uint32_t id)
@@ -286,12 +382,9 @@ void HairScene::updateHair(std::uint32_t id)
 
 void HairScene::removeWisp(std::uint32_t id)
 {
-    if (auto it = keys_.find(id); it != keys_.end())
-    {
-        renderer_->RemoveActor(it->second.linesActor);
-        renderer_->RemoveActor(it->second.pointsActor);
-        keys_.erase(it);
-    }
+    keys_.erase(id);
+    tints_.erase(id);
+    keysStale_ = true;
     if (auto it = hair_.find(id); it != hair_.end())
     {
         renderer_->RemoveActor(it->second.actor);
@@ -314,10 +407,7 @@ void HairScene::setHighlightedWisp(std::optional<std::uint32_t> id)
 {
     const auto previous = highlightedWisp_;
     highlightedWisp_ = id;
-    if (previous)
-        updateKey_(*previous);
-    if (id)
-        updateKey_(*id);
+    keysStale_ = true; // its key strand's colour
     if (previous != id)
         interactiveStale_ = true; // the wisp drawn in full is left out of it
     updateHeadColours_();
@@ -333,12 +423,7 @@ void HairScene::setScalpVisible(bool on)
 void HairScene::setKeyStrandsVisible(bool on)
 {
     showKeys_ = on;
-    for (auto& [id, k] : keys_)
-    {
-        const bool v = on && session_->isWispVisible(id);
-        k.linesActor->SetVisibility(v);
-        k.pointsActor->SetVisibility(v);
-    }
+    keysStale_ = true;
 }
 
 void HairScene::setHairVisible(bool on)
@@ -474,6 +559,7 @@ bool HairScene::isHairShown_(std::uint32_t id) const
 
 void HairScene::prepareFrame()
 {
+    flushKeys_();
     updateEyeBias_();
     if (!interacting_)
         return;
@@ -486,9 +572,9 @@ void HairScene::updateEyeBias_()
     const double bias = session_->hasHead()
                             ? hair::to_head_units(keyEyeBiasCm, session_->head().units())
                             : keyEyeBiasCm;
-    for (auto& [id, k] : keys_)
-        for (vtkActor* a : {k.linesActor.Get(), k.pointsActor.Get()})
-            hairvtk::SetEyeBias(a, renderer_->GetActiveCamera(), bias);
+    for (vtkActor* a : {keyLinesActor_.Get(), keyPointsActor_.Get(), selectedKeyLineActor_.Get(),
+                        selectedKeyPointsActor_.Get()})
+        hairvtk::SetEyeBias(a, renderer_->GetActiveCamera(), bias);
 }
 
 void HairScene::showHairLevel_()

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -7,6 +8,7 @@
 #include <optional>
 #include <vector>
 
+#include <glm/vec3.hpp>
 #include <vtkSmartPointer.h>
 
 namespace hair {
@@ -34,13 +36,6 @@ class HairScene
 public:
     static constexpr double referenceColour[3] = {0.20, 0.90, 0.95};
     static constexpr std::size_t referenceInteractivePoints = 100000;
-
-    //! One wisp's key strand (HairView picks its actors).
-    struct KeyActors
-    {
-        vtkSmartPointer<vtkPolyData> lines, points;
-        vtkSmartPointer<vtkActor> linesActor, pointsActor;
-    };
 
     //! Adds the density legend and the reference hair's actors to `renderer` (the view's, which
     //! outlives the scene); rebuild() adds the rest.
@@ -120,7 +115,15 @@ public:
     //! The head's polydata (one cell per head triangle) and actor; null before rebuild().
     vtkPolyData* headData() const;
     vtkActor* headActor() const;
-    const std::map<std::uint32_t, KeyActors>& keys() const { return keys_; }
+    //! Every shown wisp's key strand, as one actor of thin blue lines and one of small control
+    //! points (HairView picks them), the highlighted wisp's drawn again over them, thick and red
+    //! with larger points; brought up to date first.
+    vtkActor* keyLinesActor();
+    vtkActor* keyPointsActor();
+    //! The wisp and control point of a point of keyPointsActor(), the wisp of a line of
+    //! keyLinesActor(); nothing for an id out of range.
+    std::optional<std::pair<std::uint32_t, std::size_t>> keyPointOwner(long long pointId) const;
+    std::optional<std::uint32_t> keyLineOwner(long long cellId) const;
 
 private:
     void updateHeadColours_();
@@ -138,7 +141,32 @@ private:
     vtkRenderer* renderer_;
     vtkSmartPointer<vtkPolyData> headData_;
     vtkSmartPointer<vtkActor> headActor_;
-    std::map<std::uint32_t, KeyActors> keys_;
+    //! One wisp's key strand as drawn: its sampled curve and its control points.
+    struct KeyStrand
+    {
+        std::vector<glm::dvec3> curve, controlPoints;
+    };
+    std::map<std::uint32_t, KeyStrand> keys_;
+    //! One polydata of lines and one of points for all key strands: one draw call each, where
+    //! one actor per wisp cost a draw call per wisp (on software OpenGL 150 ms a frame for the
+    //! demo style's 394 wisps).
+    vtkSmartPointer<vtkPolyData> keyLines_, keyPoints_;
+    vtkSmartPointer<vtkActor> keyLinesActor_, keyPointsActor_;
+    vtkSmartPointer<vtkPolyData> selectedKeyLine_, selectedKeyPoints_;
+    vtkSmartPointer<vtkActor> selectedKeyLineActor_, selectedKeyPointsActor_;
+    std::vector<std::uint32_t> keyLineOwners_;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> keyPointOwners_;
+    bool keysStale_{true};
+    //! What of a wisp tints the head, as last drawn.
+    struct Tint
+    {
+        std::vector<std::uint32_t> triangles;
+        std::array<float, 3> colour{};
+        bool visible{false};
+        bool operator==(const Tint&) const = default;
+    };
+    std::map<std::uint32_t, Tint> tints_;
+    void flushKeys_();
     struct HairActor
     {
         vtkSmartPointer<vtkPolyData> data;

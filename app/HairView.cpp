@@ -6,6 +6,9 @@
 #include <set>
 
 #include <QImage>
+#include <QOffscreenSurface>
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
@@ -62,6 +65,10 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     layout->addWidget(vtkWidget_);
 
     window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+    // VTK draws with 8 samples a pixel by default: on software OpenGL that is five times the
+    // cost of a frame (the head alone: 200 ms instead of 40 on this project's machines).
+    if (isSoftwareOpenGL())
+        window_->SetMultiSamples(0);
     vtkWidget_->setRenderWindow(window_);
     renderer_ = vtkSmartPointer<vtkRenderer>::New();
     renderer_->SetBackground(0.20, 0.22, 0.25);
@@ -163,6 +170,25 @@ HairView::HairView(StyleSession* session, QWidget* parent)
         render();
     });
     rebuildAll_();
+}
+
+bool HairView::isSoftwareOpenGL()
+{
+    static const bool software = [] {
+        QOffscreenSurface surface;
+        surface.create();
+        QOpenGLContext context;
+        if (!context.create() || !context.makeCurrent(&surface))
+            return false;
+        const auto* renderer =
+            reinterpret_cast<const char*>(context.functions()->glGetString(GL_RENDERER));
+        const QString name = renderer ? QString::fromLatin1(renderer) : QString();
+        context.doneCurrent();
+        return name.contains("llvmpipe", Qt::CaseInsensitive) ||
+               name.contains("softpipe", Qt::CaseInsensitive) ||
+               name.contains("swrast", Qt::CaseInsensitive);
+    }();
+    return software;
 }
 
 HairView::~HairView()
@@ -399,13 +425,24 @@ void HairView::setInteracting(bool on)
     refresh_->setInteracting(on);
 }
 
+void HairView::endInteractionSoon_()
+{
+    // After the event that ends it: VTK's camera style and handle widget draw one more frame as
+    // they stop, which should be a cheap interactive one, not a first full-detail frame that the
+    // full detail then starts again after.
+    QTimer::singleShot(0, this, [this] {
+        if (!dragging_ && !turning_)
+            setInteracting(false);
+    });
+}
+
 void HairView::onCameraInteraction_(vtkObject*, unsigned long event, void* self, void*)
 {
     auto* view = static_cast<HairView*>(self);
     if (event == vtkCommand::StartInteractionEvent)
         view->setInteracting(true);
     else if (event == vtkCommand::EndInteractionEvent)
-        view->setInteracting(false);
+        view->endInteractionSoon_();
     else
     {
         // A wheel zoom renders once per notch: coarse until the wheel rests.
@@ -518,7 +555,7 @@ void HairView::render()
 {
     renderer_->ResetCameraClippingRange();
     // Before the widget is shown there is no context; its first paint renders anyway.
-    if (vtkWidget_->isVisible())
+    if (vtkWidget_->isVisible() && !handleMoving_)
         refresh_->requestFrame();
 }
 
@@ -571,24 +608,18 @@ std::optional<std::pair<std::uint32_t, std::size_t>> HairView::pickControlPoint_
 {
     // The scene's key strands of now: wisps come and go between picks.
     keyPicker_->InitializePickList();
-    for (const auto& [id, k] : scene_->keys())
-        keyPicker_->AddPickList(k.pointsActor);
+    keyPicker_->AddPickList(scene_->keyPointsActor());
     if (keyPicker_->Pick(x, y, 0.0, renderer_) && keyPicker_->GetPointId() >= 0)
-        for (const auto& [id, k] : scene_->keys())
-            if (keyPicker_->GetActor() == k.pointsActor.GetPointer())
-                return std::make_pair(id, static_cast<std::size_t>(keyPicker_->GetPointId()));
+        return scene_->keyPointOwner(keyPicker_->GetPointId());
     return std::nullopt;
 }
 
 std::optional<std::uint32_t> HairView::pickKeyLine_(int x, int y)
 {
     keyLinePicker_->InitializePickList();
-    for (const auto& [id, k] : scene_->keys())
-        keyLinePicker_->AddPickList(k.linesActor);
+    keyLinePicker_->AddPickList(scene_->keyLinesActor());
     if (keyLinePicker_->Pick(x, y, 0.0, renderer_) && keyLinePicker_->GetCellId() >= 0)
-        for (const auto& [id, k] : scene_->keys())
-            if (keyLinePicker_->GetActor() == k.linesActor.GetPointer())
-                return id;
+        return scene_->keyLineOwner(keyLinePicker_->GetCellId());
     return std::nullopt;
 }
 
@@ -763,7 +794,7 @@ void HairView::onLeftRelease_(vtkObject*, unsigned long, void* self, void*)
         // The whole turn is one undo step: close it.
         view->turning_ = false;
         view->session_->finishDrag();
-        view->setInteracting(false);
+        view->endInteractionSoon_();
         view->emitHint_();
         for (auto& cb : view->callbacks_)
             cb->SetAbortFlag(1);
@@ -829,8 +860,12 @@ void HairView::onHandleInteraction_(vtkObject*, unsigned long, void* self, void*
     }
     double p[3];
     view->handleRep_->GetWorldPosition(p);
+    // The handle widget draws the frame right after this event: the session's change signals
+    // must not draw one more.
+    view->handleMoving_ = true;
     view->session_->moveControlPoint(*view->selectedWisp_, *view->selectedPoint_, hairvtk::ToGlm(p),
                                      true);
+    view->handleMoving_ = false;
 }
 
 void HairView::onHandleEnd_(vtkObject*, unsigned long, void* self, void*)
@@ -843,7 +878,7 @@ void HairView::onHandleEnd_(vtkObject*, unsigned long, void* self, void*)
     view->session_->finishDrag();
     view->session_->setPreviewing(false);
     view->updateAxesAndHandle_();
-    view->setInteracting(false); // draws the full detail
+    view->endInteractionSoon_(); // then the full detail
 }
 
 vtkHairStylingAxes* HairView::stylingAxes() const

@@ -73,6 +73,11 @@ public:
     explicit HairView(StyleSession* session, QWidget* parent = nullptr);
     ~HairView() override;
 
+    //! Whether the default OpenGL context is Mesa's software rasterizer (llvmpipe, softpipe,
+    //! swrast: a VM, a remote desktop, Xvfb); checked once. The view then draws without
+    //! multisampling.
+    static bool isSoftwareOpenGL();
+
     void setTool(Tool tool);
     Tool tool() const { return tool_; }
 
@@ -184,6 +189,8 @@ signals:
 
 private:
     void rebuildAll_();
+    //! Back to rest once the event that ends an interaction has been handled.
+    void endInteractionSoon_();
     void updateWisp_(std::uint32_t id);
     void removeWisp_(std::uint32_t id);
     void updateAxesAndHandle_();
@@ -232,6 +239,7 @@ private:
     bool pickArmed_{false};
     bool painterRemoves_{false};
     bool dragging_{false};
+    bool handleMoving_{false}; //!< inside the handle's move event: the widget draws the frame
     //! A drag of the red arrow (figure 5): it turns about turnAxis_, by the angle swept from
     //! turnFrom_ (display coordinates); turnApplied_ is what the document has been given so far.
     bool turning_{false};

@@ -1,12 +1,16 @@
 #include "ViewRefresh.h"
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 
 #include <QTimer>
 
 #include <vtkActor.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
+#include <vtkDataSet.h>
+#include <vtkMapper.h>
 #include <vtkProp.h>
 #include <vtkPropCollection.h>
 #include <vtkRenderWindow.h>
@@ -90,38 +94,37 @@ void ViewRefresh::setInteracting(bool on)
 
 void ViewRefresh::requestFrame()
 {
+    // At rest the frame itself starts the refinement (onFrameStart_), whoever asks for it.
+    ownFrame_ = true;
+    window_->Render();
+    ownFrame_ = false;
+}
+
+void ViewRefresh::beginRefinement_()
+{
     pending_.clear();
     next_->stop();
-    if (interacting_)
-    {
-        window_->Render();
-        return;
-    }
-    // Groups of about one and a half interactive frames: a frame that draws a group has neither
-    // the background nor the head to draw.
-    const std::size_t groupPoints = scene_->interactivePointBudget() * 3 / 2;
-    auto groups = scene_->fullDetailGroups(groupPoints);
+    // Groups of a size of their own, from the group frames' times: a frame that draws a group
+    // draws nothing else, so it fits more points in the same time than an interactive one.
+    const auto groups = scene_->fullDetailGroups(groupBudget_);
     refineClock_.start();
     if (groups.size() <= 1)
     {
-        window_->Render();
-        emit fullDetailDrawn(static_cast<double>(refineClock_.nsecsElapsed()) / 1e6);
+        completeAtFrameEnd_ = true;
         return;
     }
-    {
-        // The first frame: everything but the later groups.
-        VisibilityKeeper keep(renderer_);
-        for (std::size_t g = 1; g < groups.size(); ++g)
-            for (vtkActor* a : groups[g])
-                a->SetVisibility(false);
-        window_->Render();
-    }
+    // This frame: everything but the later groups, shown again when it ends.
     for (std::size_t g = 1; g < groups.size(); ++g)
     {
-        std::vector<vtkSmartPointer<vtkActor>> group(groups[g].begin(), groups[g].end());
+        std::vector<vtkSmartPointer<vtkActor>> group;
+        for (vtkActor* a : groups[g])
+        {
+            a->SetVisibility(false);
+            group.emplace_back(a);
+        }
         pending_.push_back(std::move(group));
     }
-    next_->start();
+    hiddenForFrame_ = true;
 }
 
 void ViewRefresh::drawNextGroup_()
@@ -133,9 +136,14 @@ void ViewRefresh::drawNextGroup_()
     {
         VisibilityKeeper keep(renderer_);
         keep.hideAll();
+        groupPoints_ = 0;
         for (vtkActor* a : group)
             if (renderer_->HasViewProp(a))
+            {
                 a->SetVisibility(true);
+                groupPoints_ +=
+                    static_cast<std::size_t>(a->GetMapper()->GetInput()->GetNumberOfPoints());
+            }
         // Over the previous frames: their colours and depths are kept (the renderer still
         // "clears", which clears nothing then but turns the depth test on), so this group is
         // hidden where they are in front of it.
@@ -158,7 +166,9 @@ void ViewRefresh::finish()
     const bool wasRefining = !pending_.empty();
     pending_.clear();
     next_->stop();
+    wholeFrame_ = true;
     window_->Render();
+    wholeFrame_ = false;
     if (wasRefining)
         emit fullDetailDrawn(static_cast<double>(refineClock_.nsecsElapsed()) / 1e6);
 }
@@ -167,7 +177,13 @@ void ViewRefresh::onFrameStart_(vtkObject*, unsigned long, void* self, void*)
 {
     auto* refresh = static_cast<ViewRefresh*>(self);
     if (!refresh->drawingGroup_)
+    {
         refresh->scene_->prepareFrame();
+        // Any frame at rest (ours, a widget's, a Qt repaint's) draws the first group of the
+        // full detail with everything else, and leaves the other groups to the next frames.
+        if (!refresh->interacting_ && !refresh->wholeFrame_)
+            refresh->beginRefinement_();
+    }
     refresh->frameClock_.start();
 }
 
@@ -178,8 +194,47 @@ void ViewRefresh::onFrameEnd_(vtkObject*, unsigned long, void* self, void*)
     refresh->window_->WaitForCompletion();
     refresh->lastFrameMs_ = static_cast<double>(refresh->frameClock_.nsecsElapsed()) / 1e6;
     ++refresh->frames_;
+    static const bool trace = std::getenv("HAIR_VIEW_TRACE") != nullptr;
+    if (trace)
+        std::fprintf(stderr, "frame %zu: %.1f ms%s%s%s, %zu hair points\n", refresh->frames_,
+                     refresh->lastFrameMs_, refresh->drawingGroup_ ? " (group)" : "",
+                     refresh->ownFrame_ ? " (requested)" : "",
+                     refresh->interacting_ ? " (interactive)" : "",
+                     refresh->drawingGroup_ ? 0 : refresh->scene_->drawnHairPoints());
+    if (refresh->hiddenForFrame_)
+    {
+        refresh->hiddenForFrame_ = false;
+        for (const auto& group : refresh->pending_)
+            for (vtkActor* a : group)
+                a->SetVisibility(true);
+        refresh->next_->start();
+    }
+    if (refresh->completeAtFrameEnd_)
+    {
+        refresh->completeAtFrameEnd_ = false;
+        // A Qt signal from inside VTK's render: queued, so receivers may render again.
+        QMetaObject::invokeMethod(
+            refresh,
+            [refresh, ms = static_cast<double>(refresh->refineClock_.nsecsElapsed()) / 1e6] {
+                emit refresh->fullDetailDrawn(ms);
+            },
+            Qt::QueuedConnection);
+    }
     if (refresh->drawingGroup_)
+    {
+        // From the rate the group was drawn at (groups differ in size, the last one is often
+        // small), halfway towards what fits the target, at most 4 times more a frame.
+        if (!refresh->fixedBudget_ && refresh->groupPoints_ > 0 && refresh->lastFrameMs_ > 0.0)
+        {
+            const double fits =
+                static_cast<double>(refresh->groupPoints_) / refresh->lastFrameMs_ * targetFrameMs;
+            const double old = static_cast<double>(refresh->groupBudget_);
+            refresh->groupBudget_ = static_cast<std::size_t>(
+                std::clamp(0.5 * (old + fits),
+                           static_cast<double>(HairScene::minimumInteractivePoints), 4.0 * old));
+        }
         return;
+    }
     refresh->lastFramePoints_ = refresh->scene_->drawnHairPoints();
     if (refresh->interacting_ && !refresh->fixedBudget_ && refresh->lastFramePoints_ > 0)
         refresh->scene_->setInteractivePointBudget(
@@ -190,6 +245,7 @@ void ViewRefresh::setFixedBudget(std::size_t points)
 {
     fixedBudget_ = true;
     scene_->setInteractivePointBudget(points);
+    groupBudget_ = std::max(points, HairScene::minimumInteractivePoints);
 }
 
 std::size_t ViewRefresh::nextBudget(std::size_t budget, double ms)

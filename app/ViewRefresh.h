@@ -25,7 +25,8 @@ class vtkRenderer;
 //! interactive one and input is handled between them. An interaction cancels what is left.
 //!
 //! Any frame that starts while a refinement is under way (a Qt repaint, say) draws the whole
-//! scene in full: the groups are shown only for the frame that draws them.
+//! scene in full: the groups are shown only for the frame that draws them. Groups have a point
+//! budget of their own, adapted from the group frames' times towards the same target.
 class ViewRefresh : public QObject
 {
     Q_OBJECT
@@ -73,6 +74,9 @@ private:
     static void onFrameStart_(vtkObject*, unsigned long, void* self, void*);
     static void onFrameEnd_(vtkObject*, unsigned long, void* self, void*);
     void drawNextGroup_();
+    //! At the start of a frame at rest: the groups of the full detail; all but the first are
+    //! hidden for this frame and drawn by the next ones.
+    void beginRefinement_();
 
     vtkRenderWindow* window_;
     vtkRenderer* renderer_;
@@ -84,6 +88,13 @@ private:
     bool interacting_{false};
     bool drawingGroup_{false};
     bool fixedBudget_{false};
+    bool wholeFrame_{false};
+    bool ownFrame_{
+        false}; //!< a frame requestFrame() asked for (HAIR_VIEW_TRACE says so)         //!< finish(): everything in this frame
+    bool hiddenForFrame_{false};     //!< the pending groups are hidden until this frame ends
+    bool completeAtFrameEnd_{false}; //!< this frame draws all of the full detail
+    std::size_t groupBudget_{60000}; //!< points a full-detail group may draw
+    std::size_t groupPoints_{0};     //!< points of the group being drawn
     double lastFrameMs_{0.0};
     std::size_t lastFramePoints_{0};
     std::size_t frames_{0};

@@ -4,9 +4,6 @@
 
 #include <QApplication>
 #include <QElapsedTimer>
-#include <QOffscreenSurface>
-#include <QOpenGLContext>
-#include <QOpenGLFunctions>
 #include <QStatusBar>
 #include <QTimer>
 #include <QCommandLineParser>
@@ -29,25 +26,6 @@
 #include "ReferenceHair.h"
 #include "hair/base/units.h"
 #include "hair/generation/wisp_generator.h"
-
-namespace {
-// Whether the default OpenGL context is Mesa's software rasterizer.
-bool softwareOpenGL()
-{
-    QOffscreenSurface surface;
-    surface.create();
-    QOpenGLContext context;
-    if (!context.create() || !context.makeCurrent(&surface))
-        return false;
-    const auto* renderer =
-        reinterpret_cast<const char*>(context.functions()->glGetString(GL_RENDERER));
-    const QString name = renderer ? QString::fromLatin1(renderer) : QString();
-    context.doneCurrent();
-    return name.contains("llvmpipe", Qt::CaseInsensitive) ||
-           name.contains("softpipe", Qt::CaseInsensitive) ||
-           name.contains("swrast", Qt::CaseInsensitive);
-}
-} // namespace
 
 int main(int argc, char** argv)
 {
@@ -158,7 +136,7 @@ int main(int argc, char** argv)
     MainWindow window(&session);
     // Software OpenGL (Mesa llvmpipe, e.g. under Xvfb or in a VM) draws about a million points a
     // second: start in preview so that the window comes up at once; View > Preview shows all.
-    if (softwareOpenGL())
+    if (HairView::isSoftwareOpenGL())
     {
         window.action("actionPreview")->setChecked(true);
         window.statusBar()->showMessage(

@@ -82,8 +82,13 @@ Figures dragMouse(HairView* view, QPoint from, QPoint to, int moves)
         t.start();
         QMouseEvent move(QEvent::MouseMove, p, w->mapToGlobal(p), Qt::NoButton, Qt::LeftButton,
                          Qt::NoModifier);
+        const std::size_t before = view->refresh()->framesDrawn();
         QApplication::sendEvent(w, &move);
+        const std::size_t afterEvent = view->refresh()->framesDrawn();
         QCoreApplication::processEvents();
+        if (std::getenv("HAIR_VIEW_TRACE"))
+            std::fprintf(stderr, "move %d: %zu frames in the event, %zu in the paint\n", i,
+                         afterEvent - before, view->refresh()->framesDrawn() - afterEvent);
         frames.push_back(static_cast<double>(t.nsecsElapsed()) / 1e6);
     }
     QElapsedTimer sinceRelease;
@@ -125,7 +130,10 @@ int main(int argc, char** argv)
     QCommandLineOption noLodOption("no-lod", "No interactive level of detail (for the ratio).");
     QCommandLineOption framesOption("frames", "Mouse moves per drag (default 40).", "n", "40");
     QCommandLineOption rounds("rounds", "Orbits and drags each (default 3).", "n", "3");
-    parser.addOptions({styleOption, fullOption, noLodOption, framesOption, rounds});
+    QCommandLineOption hideKeysOption("hide-keys", "Key strands hidden (View > Show Key Strands).");
+    QCommandLineOption hideHairOption("hide-hair", "Hair hidden (View > Show Hair).");
+    parser.addOptions({styleOption, fullOption, noLodOption, framesOption, rounds, hideKeysOption,
+                       hideHairOption});
     parser.process(app);
     const int moves = std::max(2, parser.value(framesOption).toInt());
 
@@ -135,6 +143,10 @@ int main(int argc, char** argv)
     MainWindow window(&session);
     window.resize(1280, 960);
     window.action("actionPreview")->setChecked(!parser.isSet(fullOption));
+    if (parser.isSet(hideKeysOption))
+        window.action("actionShowKeys")->setChecked(false);
+    if (parser.isSet(hideHairOption))
+        window.action("actionShowHair")->setChecked(false);
     window.show();
     if (!QTest::qWaitForWindowExposed(&window))
     {
@@ -152,6 +164,9 @@ int main(int argc, char** argv)
                 view->vtkWidget()->width(), view->vtkWidget()->height());
     const QSize size = view->vtkWidget()->size();
     const QPoint centre(size.width() / 2, size.height() / 2);
+    // A first click off the head, as a hand gives the view its focus.
+    QTest::mouseClick(view->vtkWidget(), Qt::LeftButton, Qt::NoModifier, QPoint(5, 5));
+    waitForFullDetail(view, *std::make_unique<QElapsedTimer>());
     std::vector<double> orbitMedian, orbitP90, orbitSettle, dragMedian, dragP90, dragSettle;
     for (int round = 0; round < parser.value(rounds).toInt(); ++round)
     {
