@@ -799,7 +799,7 @@ void HairView::onHandleInteraction_(vtkObject*, unsigned long, void* self, void*
     double p[3];
     view->handleRep_->GetWorldPosition(p);
     view->session_->moveControlPoint(*view->selectedWisp_, *view->selectedPoint_, hairvtk::ToGlm(p),
-                                     true);
+                                     true, view->activeAxis_);
 }
 
 void HairView::onHandleEnd_(vtkObject*, unsigned long, void* self, void*)

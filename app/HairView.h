@@ -47,7 +47,9 @@ class vtkScalarsToColors;
 //! selects a wisp by its key strand or triangles, a control point by its square, a yellow arrow
 //! makes it active, a drag of the red arrow turns it about the other arrow that points most
 //! nearly at the viewer (Shift: in 15 degree steps), and the handle drags the point along the
-//! active arrow.
+//! active arrow. A drag keeps the active arrow where it is: the point's frame
+//! is carried over each move (StyleSession::moveControlPoint's keepAxis), so from drag to drag
+//! the arrows stay continuous instead of being recomputed from the moved key strand.
 //!
 //! What is drawn (the actors and their data) is the view's HairScene; the view itself is the
 //! interaction: tools, picking, the handle and arrows, the camera and the mouse and keys.

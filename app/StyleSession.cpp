@@ -339,11 +339,15 @@ bool StyleSession::insertControlPoint(std::uint32_t id, std::size_t index,
 }
 
 bool StyleSession::moveControlPoint(std::uint32_t id, std::size_t index, const glm::dvec3& position,
-                                    bool dragging)
+                                    bool dragging, std::optional<hair::StylingAxis> keepAxis)
 {
     return apply_(
         tr("Move Control Point"),
-        [&](hair::StyleDocument& doc) { hair::edit::move_control_point(doc, id, index, position); },
+        [&](hair::StyleDocument& doc) {
+            hair::edit::move_control_point(doc, id, index, position);
+            if (keepAxis)
+                hair::edit::carry_styling_frame(doc, *head_, *doc_.find_wisp(id), index, *keepAxis);
+        },
         MoveKey{id, index, dragging});
 }
 

@@ -208,8 +208,13 @@ public:
     //! step (a whole handle drag undoes at once). A move with dragging = false right after such
     //! moves of the same point is the drag's last one: it merges and closes the step, so the
     //! next drag is a step of its own. finishDrag() closes it without moving.
+    //! `keepAxis`: the styling arrow of the point to keep where it is (the active one, as the
+    //! view drags): the point's frame is carried over the move in the same step
+    //! (hair::edit::carry_styling_frame), so its arrows stay continuous from drag to drag rather
+    //! than being recomputed from the moved key strand. Without it the frame rotation stays.
     bool moveControlPoint(std::uint32_t id, std::size_t index, const glm::dvec3& position,
-                          bool dragging = false);
+                          bool dragging = false,
+                          std::optional<hair::StylingAxis> keepAxis = std::nullopt);
     //! Ends the open drag step, if any (the handle was released without a final move).
     void finishDrag();
     bool deleteControlPoint(std::uint32_t id, std::size_t index);

@@ -46,6 +46,18 @@ math(EXPR HAIR_MAIN_WINDOW_TIMEOUT "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
 set_tests_properties(app.test_main_window PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestMainWindow::initTestCase")
 
+# Shaping a key strand in the real window (continuous arrows from drag to drag):
+# xcb under Xvfb, as above.
+add_executable(test_shaping test_shaping.cpp)
+target_link_libraries(test_shaping PRIVATE hairstudio_core Qt5::Test)
+set_target_properties(test_shaping PROPERTIES AUTOMOC ON)
+vtk_module_autoinit(TARGETS test_shaping MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                   ${HAIR_VTK_CHART_MODULES})
+hair_target_warnings(test_shaping)
+add_test(NAME app.test_shaping COMMAND test_shaping)
+set_tests_properties(app.test_shaping PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
+  SKIP_REGULAR_EXPRESSION "SKIP   : TestShaping::initTestCase")
+
 # The statistics dock (VTK charts) and the density map in the real window: xcb under Xvfb, as above.
 add_executable(test_statistics_dock test_statistics_dock.cpp)
 target_link_libraries(test_statistics_dock PRIVATE hairstudio_core Qt5::Test)
@@ -72,7 +84,7 @@ set_tests_properties(app.test_reference_hair PROPERTIES TIMEOUT ${HAIR_MAIN_WIND
   SKIP_REGULAR_EXPRESSION "SKIP   : TestReferenceHair::initTestCase")
 if(HAIR_SANITIZE)
   set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
-    PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
+    app.test_shaping PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
 endif()
 
 # On CI (CI=true) a window suite that cannot open its window fails, naming the reason, instead of

@@ -225,6 +225,38 @@ private slots:
         QVERIFY(*s.wisp(a) == before);
     }
 
+    void aDragKeepingAnArrowCarriesTheFrameInTheSameUndoStep()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 5));
+        const hair::Wisp before = *s.wisp(a);
+        const std::size_t tip = before.control_points.size() - 1;
+        const hair::StylingAxis normal = hair::StylingAxis::Normal;
+        const glm::dvec3 arrow = hair::styling_frame(before, s.head(), tip).axis(normal);
+        // Along the normal arrow, a step at a time, as the view drags the handle.
+        for (int step = 1; step <= 8; ++step)
+        {
+            const glm::dvec3 at = before.control_points[tip].position + (0.1 * step) * arrow;
+            QVERIFY(s.moveControlPoint(a, tip, at, true, normal));
+            const glm::dvec3 now = hair::styling_frame(*s.wisp(a), s.head(), tip).axis(normal);
+            QVERIFY2(glm::length(now - arrow) < 1e-9,
+                     qPrintable(QString("step %1: the arrow moved by %2")
+                                    .arg(step)
+                                    .arg(glm::length(now - arrow))));
+        }
+        s.finishDrag();
+        QCOMPARE(s.undoStack()->count(), 2);
+        QCOMPARE(s.undoStack()->undoText(), QString("Move Control Point"));
+        QVERIFY(s.wisp(a)->control_points[tip].frame_rotation !=
+                before.control_points[tip].frame_rotation);
+        s.undoStack()->undo();
+        QVERIFY(*s.wisp(a) == before); // position and frame back in one step
+        // Without keepAxis the frame rotation stays as it is.
+        QVERIFY(s.moveControlPoint(a, tip, before.control_points[tip].position + 0.3 * arrow));
+        QCOMPARE(s.wisp(a)->control_points[tip].frame_rotation,
+                 before.control_points[tip].frame_rotation);
+    }
+
     void loadStyleReportsProgressAndCancelLeavesTheSessionAsItWas()
     {
         StyleSession& s = *session_;

@@ -229,6 +229,16 @@ void rotate_styling_frame(StyleDocument& doc, std::uint32_t wisp_id, std::size_t
     c.frame_rotation = rotate_about_axis(c.frame_rotation, about, angle);
 }
 
+void carry_styling_frame(StyleDocument& doc, const Head& head, const Wisp& before,
+                         std::size_t index, StylingAxis keep)
+{
+    Wisp& w = wisp_or_throw(doc, before.id);
+    if (index >= w.control_points.size() || index >= before.control_points.size())
+        throw InvalidInputException(label(w) + ": control point " + std::to_string(index) +
+                                    " does not exist");
+    w.control_points[index].frame_rotation = carried_frame_rotation(before, w, head, index, keep);
+}
+
 void paste_key_strand(StyleDocument& doc, std::uint32_t source_id, std::uint32_t target_id)
 {
     const Wisp& source = wisp_or_throw(doc, source_id);

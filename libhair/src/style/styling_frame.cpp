@@ -46,4 +46,44 @@ glm::dquat rotate_about_axis(const glm::dquat& rotation, StylingAxis about, doub
     return glm::normalize(rotation * glm::angleAxis(angle, axis));
 }
 
+namespace {
+
+//! The smallest rotation taking unit vector `from` to unit vector `to` (a half turn about some
+//! perpendicular when they are opposite).
+glm::dquat shortest_arc(const glm::dvec3& from, const glm::dvec3& to)
+{
+    const double c = glm::dot(from, to);
+    if (c < -1.0 + 1e-12)
+    {
+        const glm::dvec3 axis = any_perpendicular(from);
+        return glm::dquat(0.0, axis.x, axis.y, axis.z);
+    }
+    const glm::dvec3 axis = glm::cross(from, to);
+    return glm::normalize(glm::dquat(1.0 + c, axis.x, axis.y, axis.z));
+}
+
+} // namespace
+
+glm::dquat carried_frame_rotation(const Wisp& before, const Wisp& after, const Head& head,
+                                  std::size_t index, StylingAxis keep)
+{
+    const StylingFrame seen = styling_frame(before, head, index);
+    const glm::dvec3 tangent_before = default_styling_frame(before, head, index).axes[0];
+    const StylingFrame base = default_styling_frame(after, head, index);
+    const glm::dquat transport = shortest_arc(tangent_before, base.axes[0]);
+    const glm::dvec3 kept = seen.axis(keep);
+    const glm::dquat back = shortest_arc(glm::normalize(transport * kept), kept);
+    const glm::dquat turn = back * transport;
+    // Column a: the carried axis a in the new default frame's coordinates.
+    glm::dmat3 m(1.0);
+    for (int a = 0; a < 3; ++a)
+    {
+        const glm::dvec3 axis =
+            static_cast<int>(keep) == a ? kept : glm::normalize(turn * seen.axes[a]);
+        m[a] = glm::dvec3(glm::dot(axis, base.axes[0]), glm::dot(axis, base.axes[1]),
+                          glm::dot(axis, base.axes[2]));
+    }
+    return glm::normalize(glm::quat_cast(m));
+}
+
 } // namespace hair

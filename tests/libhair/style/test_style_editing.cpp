@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
@@ -257,4 +259,102 @@ TEST_F(EditingTest, SetParamsValidatesRanges)
     p.density = 50.0;
     edit::set_params(doc, id, p);
     EXPECT_EQ(doc.find_wisp(id)->params.density, 50.0);
+}
+
+namespace {
+
+double angle_between(const glm::dvec3& a, const glm::dvec3& b)
+{
+    return std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0, 1.0));
+}
+
+} // namespace
+
+TEST_F(EditingTest, DraggingAlongTheNormalArrowFlipsTheRecomputedFrameButNotTheCarriedOne)
+{
+    // A new wisp's key strand runs straight along the scalp normal, so its default normal axis
+    // is the scalp normal made perpendicular to a tangent parallel to it: undefined. A drag of
+    // the tip along that arrow tilts the tangent towards it, and the recomputed normal axis
+    // then points the other way (the scalp normal's part across the tilted tangent).
+    const std::uint32_t id = edit::create_wisp(doc, head, scalp_slice(0, 1));
+    const std::size_t tip = doc.find_wisp(id)->control_points.size() - 1;
+    const glm::dvec3 arrow = styling_frame(*doc.find_wisp(id), head, tip).axis(StylingAxis::Normal);
+    StyleDocument recomputed = doc;
+    double worst_recomputed = 0.0;
+    for (int step = 1; step <= 6; ++step)
+    {
+        const Wisp before = *doc.find_wisp(id);
+        const StylingFrame seen = styling_frame(before, head, tip);
+        const glm::dvec3 to =
+            before.control_points[tip].position + 0.25 * seen.axis(StylingAxis::Normal);
+        edit::move_control_point(doc, id, tip, to);
+        edit::carry_styling_frame(doc, head, before, tip, StylingAxis::Normal);
+        const StylingFrame carried = styling_frame(*doc.find_wisp(id), head, tip);
+        // The active arrow stays exactly; the frame stays orthonormal and right-handed.
+        EXPECT_LT(glm::length(carried.axis(StylingAxis::Normal) - arrow), 1e-9) << step;
+        for (int a = 0; a < 3; ++a)
+        {
+            EXPECT_NEAR(glm::length(carried.axes[a]), 1.0, 1e-12);
+            EXPECT_NEAR(glm::dot(carried.axes[a], carried.axes[(a + 1) % 3]), 0.0, 1e-12);
+            // The other arrows turn with the key strand, a little each step.
+            EXPECT_LT(angle_between(carried.axes[a], seen.axes[a]), 20.0 * M_PI / 180.0) << step;
+        }
+        EXPECT_NEAR(glm::dot(glm::cross(carried.axes[0], carried.axes[1]), carried.axes[2]), 1.0,
+                    1e-12);
+
+        const Wisp old_recomputed = *recomputed.find_wisp(id);
+        const glm::dvec3 was = styling_frame(old_recomputed, head, tip).axis(StylingAxis::Normal);
+        edit::move_control_point(recomputed, id, tip,
+                                 old_recomputed.control_points[tip].position + 0.25 * was);
+        worst_recomputed = std::max(
+            worst_recomputed, angle_between(was, styling_frame(*recomputed.find_wisp(id), head, tip)
+                                                     .axis(StylingAxis::Normal)));
+    }
+    // Without carrying, some step turns the arrow by more than a right angle.
+    EXPECT_GT(worst_recomputed, M_PI / 2) << worst_recomputed * 180 / M_PI << " degrees";
+}
+
+TEST_F(EditingTest, CarriedFrameKeepsTheKeptArrowOfATurnedFrameAndTurnsTheOthersWithTheStrand)
+{
+    // The tip: a uniform Catmull-Rom tangent at an inner control point does not depend on that
+    // point, at the tip it does.
+    const std::uint32_t id = styled_wisp(scalp_slice(0, 2));
+    const std::size_t tip = doc.find_wisp(id)->control_points.size() - 1;
+    edit::rotate_styling_frame(doc, id, tip, StylingAxis::Tangent, 0.4);
+    for (StylingAxis keep : {StylingAxis::Tangent, StylingAxis::Normal, StylingAxis::Cross})
+    {
+        StyleDocument d = doc;
+        const Wisp before = *d.find_wisp(id);
+        const StylingFrame seen = styling_frame(before, head, tip);
+        edit::move_control_point(d, id, tip,
+                                 before.control_points[tip].position + glm::dvec3(0.3, 0.1, -0.2));
+        edit::carry_styling_frame(d, head, before, tip, keep);
+        const Wisp& after = *d.find_wisp(id);
+        const StylingFrame carried = styling_frame(after, head, tip);
+        EXPECT_LT(glm::length(carried.axis(keep) - seen.axis(keep)), 1e-9);
+        // Turned from what was seen by no more than the key strand's tangent turned (the
+        // transport), plus the turn back onto the kept arrow, which is at most as much again.
+        const double strand_turn = angle_between(default_styling_frame(before, head, tip).axes[0],
+                                                 default_styling_frame(after, head, tip).axes[0]);
+        EXPECT_GT(strand_turn, 0.01);
+        for (int a = 0; a < 3; ++a)
+            EXPECT_LE(angle_between(carried.axes[a], seen.axes[a]), 2.0 * strand_turn + 1e-9);
+        // Only the tip's rotation changed.
+        for (std::size_t i = 0; i < after.control_points.size(); ++i)
+        {
+            if (i != tip)
+            {
+                EXPECT_EQ(after.control_points[i].frame_rotation,
+                          before.control_points[i].frame_rotation);
+            }
+        }
+    }
+    // Nothing moved: the frame is the one it was.
+    StyleDocument same = doc;
+    edit::carry_styling_frame(same, head, *doc.find_wisp(id), tip, StylingAxis::Normal);
+    const glm::dquat q0 = doc.find_wisp(id)->control_points[tip].frame_rotation;
+    const glm::dquat q1 = same.find_wisp(id)->control_points[tip].frame_rotation;
+    EXPECT_NEAR(std::abs(glm::dot(q0, q1)), 1.0, 1e-12);
+    EXPECT_THROW(edit::carry_styling_frame(same, head, *doc.find_wisp(id), 9, StylingAxis::Normal),
+                 InvalidInputException);
 }

@@ -40,6 +40,13 @@ void delete_control_point(StyleDocument& doc, std::uint32_t wisp_id, std::size_t
 void rotate_styling_frame(StyleDocument& doc, std::uint32_t wisp_id, std::size_t index,
                           StylingAxis about, double angle);
 
+//! Keeps the styling frame of control point `index` continuous over an edit of its key strand:
+//! `before` is the wisp as it was (the document holds it as it is now, by `before.id`); the
+//! point's frame rotation becomes carried_frame_rotation(before, now, head, index, keep), so
+//! that its arrow `keep` stays where it was.
+void carry_styling_frame(StyleDocument& doc, const Head& head, const Wisp& before,
+                         std::size_t index, StylingAxis keep);
+
 //! Copies the key strand shape (control points relative to the root, and frame rotations) of
 //! `source_id` onto `target_id`, rooted at the target's root.
 void paste_key_strand(StyleDocument& doc, std::uint32_t source_id, std::uint32_t target_id);

@@ -37,4 +37,17 @@ StylingFrame styling_frame(const Wisp& wisp, const Head& head, std::size_t index
 //! axes, the active one among them, turn about it; figure 5). The result stays normalised.
 glm::dquat rotate_about_axis(const glm::dquat& rotation, StylingAxis about, double angle);
 
+//! The frame rotation that carries the styling frame of control point `index` over an edit of
+//! the key strand (`before` -> `after`, the same wisp), so that the arrows stay continuous
+//! rather than being recomputed from scratch: the frame `before` showed is turned with the key
+//! strand (by the smallest rotation that takes its tangent there before to its tangent after:
+//! parallel transport), then about the smallest angle that brings its axis `keep` back where it
+//! was. Axis `keep` (the active arrow) thus keeps its direction exactly, and the other two follow
+//! the key strand as far as that allows. Unlike the default frame this never jumps for a small
+//! move: it does not depend on the nearest scalp point, nor on the arbitrary perpendicular a key
+//! strand along the scalp normal gets. The result is normalised and expressed in `after`'s
+//! default frame: `after` with it has the carried frame as its styling_frame, to rounding.
+glm::dquat carried_frame_rotation(const Wisp& before, const Wisp& after, const Head& head,
+                                  std::size_t index, StylingAxis keep);
+
 } // namespace hair
