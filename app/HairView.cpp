@@ -93,6 +93,9 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     handle_ = vtkSmartPointer<vtkHandleWidget>::New();
     handle_->SetInteractor(interactor);
     handle_->SetRepresentation(handleRep_);
+    // Shift held at the press would otherwise hold the handle to a world axis of VTK's own,
+    // bypassing the placer and leaving the active arrow.
+    handle_->EnableAxisConstraintOff();
     handle_->EnabledOff();
 
     selectedPointData_ = vtkSmartPointer<vtkPolyData>::New();
@@ -118,6 +121,7 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     observe(vtkCommand::MouseMoveEvent, &HairView::onMouseMove_, interactor, 0.3f);
     observe(vtkCommand::LeftButtonReleaseEvent, &HairView::onLeftRelease_, interactor, 0.3f);
     observe(vtkCommand::KeyPressEvent, &HairView::onKeyPress_, interactor, 0.3f);
+    observe(vtkCommand::StartInteractionEvent, &HairView::onHandleStart_, handle_, 0.0f);
     observe(vtkCommand::InteractionEvent, &HairView::onHandleInteraction_, handle_, 0.0f);
     observe(vtkCommand::EndInteractionEvent, &HairView::onHandleEnd_, handle_, 0.0f);
     // Camera drags and wheel zooms: the reference hair's interactive level of detail.
@@ -527,8 +531,9 @@ void HairView::emitHint_()
     else if (*selectedPoint_ == 0)
         text = tr("The root stays on its triangle; select another control point to move it");
     else
-        text = tr("Drag the handle along the red arrow; drag the red arrow to turn it (Shift: 15° "
-                  "steps); click a yellow arrow to change direction; Q/E and A/D turn, Tab cycles");
+        text = tr("Drag the handle along the red arrow (Ctrl: freely); drag the red arrow to "
+                  "turn it (Shift: 15° steps); click a yellow arrow for another; Q/E, A/D turn, "
+                  "Tab cycles");
     emit hint(text);
 }
 
@@ -786,6 +791,13 @@ void HairView::onKeyPress_(vtkObject* caller, unsigned long, void* self, void*)
                                            turn->second);
 }
 
+void HairView::onHandleStart_(vtkObject*, unsigned long, void* self, void*)
+{
+    auto* view = static_cast<HairView*>(self);
+    // Ctrl held as the drag starts: free in the screen plane for the whole drag.
+    view->placer_->SetScreenPlane(view->window_->GetInteractor()->GetControlKey() != 0);
+}
+
 void HairView::onHandleInteraction_(vtkObject*, unsigned long, void* self, void*)
 {
     auto* view = static_cast<HairView*>(self);
@@ -805,6 +817,7 @@ void HairView::onHandleInteraction_(vtkObject*, unsigned long, void* self, void*
 void HairView::onHandleEnd_(vtkObject*, unsigned long, void* self, void*)
 {
     auto* view = static_cast<HairView*>(self);
+    view->placer_->ScreenPlaneOff();
     if (!view->dragging_)
         return;
     view->dragging_ = false;

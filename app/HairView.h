@@ -47,7 +47,8 @@ class vtkScalarsToColors;
 //! selects a wisp by its key strand or triangles, a control point by its square, a yellow arrow
 //! makes it active, a drag of the red arrow turns it about the other arrow that points most
 //! nearly at the viewer (Shift: in 15 degree steps), and the handle drags the point along the
-//! active arrow. A drag keeps the active arrow where it is: the point's frame
+//! active arrow (Ctrl held when the drag starts: freely in the plane through the point facing
+//! the camera, under the cursor). A drag keeps the active arrow where it is: the point's frame
 //! is carried over each move (StyleSession::moveControlPoint's keepAxis), so from drag to drag
 //! the arrows stay continuous instead of being recomputed from the moved key strand.
 //!
@@ -192,6 +193,7 @@ private:
     static void onMouseMove_(vtkObject*, unsigned long, void* self, void*);
     static void onLeftRelease_(vtkObject*, unsigned long, void* self, void*);
     static void onKeyPress_(vtkObject*, unsigned long, void* self, void*);
+    static void onHandleStart_(vtkObject*, unsigned long, void* self, void*);
     static void onHandleInteraction_(vtkObject*, unsigned long, void* self, void*);
     static void onHandleEnd_(vtkObject*, unsigned long, void* self, void*);
     bool handleLeftPress_(int x, int y, bool shift, bool ctrl, bool alt);

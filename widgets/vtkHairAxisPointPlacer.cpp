@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <vtkCamera.h>
 #include <vtkMath.h>
 #include <vtkObjectFactory.h>
 #include <vtkRenderer.h>
@@ -93,12 +94,44 @@ bool vtkHairAxisPointPlacer::ClosestPointToRay(const double rayOrigin[3],
     return true;
 }
 
+bool vtkHairAxisPointPlacer::IntersectPlane(const double rayOrigin[3], const double rayDirection[3],
+                                            const double planeNormal[3], double worldPos[3]) const
+{
+    // O + t d on the plane (X - C).n = 0: t = (C - O).n / d.n.
+    const double dn = vtkMath::Dot(rayDirection, planeNormal);
+    const double scale = vtkMath::Norm(rayDirection) * vtkMath::Norm(planeNormal);
+    if (!(std::abs(dn) > 1e-12 * scale))
+    {
+        return false;
+    }
+    const double w[3] = {this->Origin[0] - rayOrigin[0], this->Origin[1] - rayOrigin[1],
+                         this->Origin[2] - rayOrigin[2]};
+    const double t = vtkMath::Dot(w, planeNormal) / dn;
+    for (int i = 0; i < 3; ++i)
+    {
+        worldPos[i] = rayOrigin[i] + t * rayDirection[i];
+    }
+    return true;
+}
+
 int vtkHairAxisPointPlacer::ComputeWorldPosition(vtkRenderer* ren, double displayPos[2],
                                                  double worldPos[3], double worldOrient[9])
 {
     double rayOrigin[3], rayDirection[3];
-    if (!ComputeDisplayRay(ren, displayPos, rayOrigin, rayDirection) ||
-        !this->ClosestPointToRay(rayOrigin, rayDirection, worldPos))
+    if (!ComputeDisplayRay(ren, displayPos, rayOrigin, rayDirection))
+    {
+        return 0;
+    }
+    if (this->ScreenPlane)
+    {
+        double normal[3];
+        ren->GetActiveCamera()->GetDirectionOfProjection(normal);
+        if (!this->IntersectPlane(rayOrigin, rayDirection, normal, worldPos))
+        {
+            return 0;
+        }
+    }
+    else if (!this->ClosestPointToRay(rayOrigin, rayDirection, worldPos))
     {
         return 0;
     }
@@ -156,4 +189,5 @@ void vtkHairAxisPointPlacer::PrintSelf(ostream& os, vtkIndent indent)
        << this->Origin[2] << ")\n";
     os << indent << "Direction: (" << this->Direction[0] << ", " << this->Direction[1] << ", "
        << this->Direction[2] << ")\n";
+    os << indent << "ScreenPlane: " << (this->ScreenPlane ? "On" : "Off") << "\n";
 }

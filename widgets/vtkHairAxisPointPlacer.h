@@ -18,6 +18,11 @@ class vtkRenderer;
 //! ray is parallel to the axis (the axis points at the viewer) no point is nearest: the version
 //! with a reference position keeps that position, the other one fails (returns 0), which makes
 //! the handle representation keep its position.
+//!
+//! With ScreenPlane on (a free drag) the handle moves instead in the plane through the axis
+//! origin facing the camera (normal: the camera's direction of projection): the placed position
+//! is where the mouse ray meets that plane, so the handle stays exactly under the cursor. It
+//! fails the same way when the ray runs within 1e-12 of parallel to the plane.
 class vtkHairAxisPointPlacer : public vtkPointPlacer
 {
 public:
@@ -29,6 +34,17 @@ public:
     //! ignored and the previous one kept).
     void SetAxis(const double origin[3], const double direction[3]);
     void GetAxis(double origin[3], double direction[3]) const;
+
+    //! Free drag: the plane through the axis origin facing the camera instead of the axis.
+    vtkSetMacro(ScreenPlane, bool);
+    vtkGetMacro(ScreenPlane, bool);
+    vtkBooleanMacro(ScreenPlane, bool);
+
+    //! The point where the line through `rayOrigin` along `rayDirection` meets the plane through
+    //! the axis origin with normal `planeNormal` (need not be unit). Returns false (leaving
+    //! `worldPos` untouched) when they are parallel to within 1e-12.
+    bool IntersectPlane(const double rayOrigin[3], const double rayDirection[3],
+                        const double planeNormal[3], double worldPos[3]) const;
 
     //! The mouse ray at a display position: a point on it (at the near plane) and its unit
     //! direction, away from the viewer. Returns false without a renderer or for a degenerate ray.
@@ -59,4 +75,5 @@ private:
 
     double Origin[3] = {0, 0, 0};
     double Direction[3] = {1, 0, 0};
+    bool ScreenPlane = false;
 };

@@ -1,6 +1,7 @@
 // Shaping a key strand in the real window (xcb under Xvfb, llvmpipe), as grooming tools do: the
-// active arrow keeps its direction from drag to drag, each drag one undo step. Without a display
-// the suite skips.
+// active arrow keeps its direction from drag to drag, and Ctrl-drag moves a control point freely
+// in the screen plane under the cursor, each drag one undo step. Without a display the suite
+// skips.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -216,6 +217,80 @@ private slots:
         QCOMPARE(undo()->index(), steps + drags);
         for (int d = 0; d < drags; ++d)
             undo()->undo();
+        QVERIFY(session_->document() == start);
+    }
+
+    void ctrlDragMovesThePointFreelyInTheScreenPlaneUnderTheCursor()
+    {
+        const std::size_t index = 2;
+        selectPoint(index, hair::StylingAxis::Normal);
+        closeUp();
+        const hair::StyleDocument start = session_->document();
+        const int steps = undo()->index();
+        const glm::dvec3 from = point(index);
+        const glm::dvec3 arrow = view()->stylingAxes()->GetFrame().axis(hair::StylingAxis::Normal);
+        // 40 pixels across the arrow's screen image: off any arrow.
+        const glm::dvec2 a = toDisplay(from);
+        const glm::dvec2 along = glm::normalize(toDisplay(from + arrow) - a);
+        const QPoint end = toQt(a + 40.0 * glm::dvec2(-along.y, along.x));
+        double dop[3];
+        renderer()->GetActiveCamera()->GetDirectionOfProjection(dop);
+        dragHandleTo(index, end, Qt::ControlModifier);
+
+        const glm::dvec3 to = point(index);
+        const glm::dvec3 moved = to - from;
+        qInfo("ctrl-drag moved %.4g cm, %.3g off the arrow's line", glm::length(moved),
+              glm::length(moved - glm::dot(moved, arrow) * arrow));
+        // Under the cursor where it was released, in the plane through it facing the camera, off
+        // the arrow it would have been held to.
+        view()->render();
+        const glm::dvec2 shown = toDisplay(to);
+        const glm::dvec2 released = toVtk(end);
+        QVERIFY2(glm::length(shown - released) < 1.0,
+                 qPrintable(QString("the point is at (%1, %2), the cursor at (%3, %4)")
+                                .arg(shown.x)
+                                .arg(shown.y)
+                                .arg(released.x)
+                                .arg(released.y)));
+        QVERIFY(std::abs(glm::dot(moved, glm::dvec3(dop[0], dop[1], dop[2]))) <
+                1e-9 * glm::length(moved));
+        QVERIFY(glm::length(moved - glm::dot(moved, arrow) * arrow) > 0.5 * glm::length(moved));
+        // The neighbours stayed (proportional editing is off), one undo step.
+        QCOMPARE(point(1), start.find_wisp(wisp_)->control_points[1].position);
+        QCOMPARE(point(3), start.find_wisp(wisp_)->control_points[3].position);
+        QCOMPARE(undo()->index(), steps + 1);
+        QCOMPARE(undo()->undoText(), QString("Move Control Point"));
+
+        // The next plain drag is held to the arrow again.
+        const glm::dvec3 arrow2 = view()->stylingAxes()->GetFrame().axis(hair::StylingAxis::Normal);
+        const glm::dvec3 from2 = point(index);
+        dragHandleTo(index, alongActiveArrow(index, 20.0));
+        const glm::dvec3 moved2 = point(index) - from2;
+        QVERIFY(glm::length(moved2) > 0.0);
+        QVERIFY(glm::length(moved2 - glm::dot(moved2, arrow2) * arrow2) <=
+                1e-9 * glm::length(moved2));
+        undo()->undo();
+        undo()->undo();
+        QVERIFY(session_->document() == start);
+    }
+
+    void shiftDragStaysOnTheActiveArrow()
+    {
+        // Shift is the turn's 15° snap; on the handle it must not switch to VTK's own
+        // world-axis constraint, which would leave the arrow.
+        const std::size_t index = 2;
+        selectPoint(index, hair::StylingAxis::Normal);
+        closeUp();
+        const hair::StyleDocument start = session_->document();
+        const glm::dvec3 arrow = view()->stylingAxes()->GetFrame().axis(hair::StylingAxis::Normal);
+        const glm::dvec3 from = point(index);
+        dragHandleTo(index, alongActiveArrow(index, 30.0), Qt::ShiftModifier);
+        const glm::dvec3 moved = point(index) - from;
+        qInfo("shift-drag moved %.4g cm, %.3g off the arrow", glm::length(moved),
+              glm::length(moved - glm::dot(moved, arrow) * arrow));
+        QVERIFY(glm::length(moved) > 0.0);
+        QVERIFY(glm::length(moved - glm::dot(moved, arrow) * arrow) <= 1e-9 * glm::length(moved));
+        undo()->undo();
         QVERIFY(session_->document() == start);
     }
 };

@@ -144,6 +144,56 @@ TEST_F(AxisPlacerTest, AxisAlongTheViewKeepsTheReferencePosition)
     EXPECT_EQ(this->Placer->ValidateWorldPosition(world), 1);
 }
 
+TEST_F(AxisPlacerTest, ScreenPlanePutsThePointUnderTheCursorInThePlaneFacingTheCamera)
+{
+    // A free drag: anywhere on screen, the placed point lies in the plane through the axis
+    // origin facing the camera and projects back exactly where the mouse is.
+    this->Placer->ScreenPlaneOn();
+    double dop[3];
+    this->Renderer->GetActiveCamera()->GetDirectionOfProjection(dop);
+    const glm::dvec3 normal = hairvtk::ToGlm(dop);
+    int checked = 0;
+    for (double x = 11.0; x < 400.0; x += 47.5)
+    {
+        for (double y = 5.0; y < 400.0; y += 43.25)
+        {
+            double display[2] = {x, y}, world[3], orient[9];
+            ASSERT_EQ(this->Placer->ComputeWorldPosition(this->Renderer, display, world, orient),
+                      1);
+            const glm::dvec3 p = hairvtk::ToGlm(world);
+            const double move = glm::length(p - this->Origin);
+            EXPECT_LE(std::abs(glm::dot(p - this->Origin, normal)), 1e-9 * std::max(move, 1.0))
+                << "at " << x << ", " << y;
+            const glm::dvec3 back = this->ToDisplay(p);
+            EXPECT_NEAR(back.x, x, 1e-6);
+            EXPECT_NEAR(back.y, y, 1e-6);
+            ++checked;
+        }
+    }
+    EXPECT_GT(checked, 50);
+    // Off again: back on the axis.
+    this->Placer->ScreenPlaneOff();
+    double display[2] = {123.0, 321.0}, world[3];
+    ASSERT_EQ(this->Placer->ComputeWorldPosition(this->Renderer, display, world, nullptr), 1);
+    EXPECT_LE(OffAxisDistance(hairvtk::ToGlm(world), this->Origin, this->Unit),
+              1e-9 * std::max(glm::length(hairvtk::ToGlm(world) - this->Origin), 1.0));
+}
+
+TEST_F(AxisPlacerTest, ARayAlongThePlaneFindsNoPoint)
+{
+    // A plane seen edge-on: the ray never meets it.
+    const double origin[3] = {0.0, 0.0, 5.0}, along[3] = {1.0, 0.0, 0.0}, normal[3] = {0, 0, 2};
+    double world[3] = {7.0, 7.0, 7.0};
+    EXPECT_FALSE(this->Placer->IntersectPlane(origin, along, normal, world));
+    EXPECT_EQ(world[0], 7.0);
+    const double down[3] = {0.0, 0.0, -1.0};
+    ASSERT_TRUE(this->Placer->IntersectPlane(origin, down, normal, world));
+    // The plane through the axis origin (2, 5, 6) with normal z: z = 6.
+    EXPECT_DOUBLE_EQ(world[0], 0.0);
+    EXPECT_DOUBLE_EQ(world[1], 0.0);
+    EXPECT_DOUBLE_EQ(world[2], 6.0);
+}
+
 class HandleDragTest : public AxisPlacerTest
 {
 protected:
