@@ -26,6 +26,7 @@
 #include <vtkRenderer.h>
 
 #include "StyleSession.h"
+#include "hair/style/style_editing.h"
 #include "vtkHairAxisPointPlacer.h"
 #include "vtkHairConversions.h"
 #include "vtkHairScalpPicker.h"
@@ -297,6 +298,18 @@ void HairView::setActiveAxis(hair::StylingAxis axis)
     render();
 }
 
+void HairView::setProportionalEditing(bool on)
+{
+    proportional_ = on;
+    emitHint_();
+}
+
+void HairView::setProportionalRadius(double radius)
+{
+    proportionalRadius_ = std::max(radius, 0.01);
+    emitHint_();
+}
+
 void HairView::setBrushRadius(double radius)
 {
     brushRadius_ = std::max(radius, 1e-3);
@@ -531,9 +544,11 @@ void HairView::emitHint_()
     else if (*selectedPoint_ == 0)
         text = tr("The root stays on its triangle; select another control point to move it");
     else
-        text = tr("Drag the handle along the red arrow (Ctrl: freely); drag the red arrow to "
+        text = tr("Drag the handle along the red arrow (Ctrl: freely%1); drag the red arrow to "
                   "turn it (Shift: 15° steps); click a yellow arrow for another; Q/E, A/D turn, "
-                  "Tab cycles");
+                  "Tab cycles; O: proportional editing")
+                   .arg(proportional_ ? tr(", proportional within %1 cm").arg(proportionalRadius_)
+                                      : QString());
     emit hint(text);
 }
 
@@ -796,6 +811,11 @@ void HairView::onHandleStart_(vtkObject*, unsigned long, void* self, void*)
     auto* view = static_cast<HairView*>(self);
     // Ctrl held as the drag starts: free in the screen plane for the whole drag.
     view->placer_->SetScreenPlane(view->window_->GetInteractor()->GetControlKey() != 0);
+    view->dragStart_.clear();
+    if (const hair::Wisp* w =
+            view->selectedWisp_ ? view->session_->wisp(*view->selectedWisp_) : nullptr)
+        for (const hair::ControlPoint& c : w->control_points)
+            view->dragStart_.push_back(c.position);
 }
 
 void HairView::onHandleInteraction_(vtkObject*, unsigned long, void* self, void*)
@@ -810,8 +830,30 @@ void HairView::onHandleInteraction_(vtkObject*, unsigned long, void* self, void*
     }
     double p[3];
     view->handleRep_->GetWorldPosition(p);
-    view->session_->moveControlPoint(*view->selectedWisp_, *view->selectedPoint_, hairvtk::ToGlm(p),
-                                     true, view->activeAxis_);
+    const std::uint32_t id = *view->selectedWisp_;
+    const std::size_t index = *view->selectedPoint_;
+    const hair::Wisp* w = view->session_->wisp(id);
+    const std::vector<glm::dvec3>& start = view->dragStart_;
+    if (view->proportional_ && w && start.size() == w->control_points.size() &&
+        index < start.size())
+    {
+        try
+        {
+            const double radius =
+                hair::to_head_units(view->proportionalRadius_, view->session_->head().units());
+            view->session_->moveControlPoints(
+                id, index,
+                hair::edit::proportional_move(start, index, hairvtk::ToGlm(p) - start[index],
+                                              radius),
+                true, view->activeAxis_);
+        }
+        catch (const std::exception& e)
+        {
+            emit view->session_->errorOccurred(QString::fromUtf8(e.what()));
+        }
+        return;
+    }
+    view->session_->moveControlPoint(id, index, hairvtk::ToGlm(p), true, view->activeAxis_);
 }
 
 void HairView::onHandleEnd_(vtkObject*, unsigned long, void* self, void*)

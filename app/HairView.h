@@ -50,7 +50,10 @@ class vtkScalarsToColors;
 //! active arrow (Ctrl held when the drag starts: freely in the plane through the point facing
 //! the camera, under the cursor). A drag keeps the active arrow where it is: the point's frame
 //! is carried over each move (StyleSession::moveControlPoint's keepAxis), so from drag to drag
-//! the arrows stay continuous instead of being recomputed from the moved key strand.
+//! the arrows stay continuous instead of being recomputed from the moved key strand. With
+//! proportional editing on (setProportionalEditing) a drag moves the point's neighbours along
+//! the key strand with it, by hair::edit::proportional_move of the positions at the drag's start
+//! within the radius; every drag is one undo step.
 //!
 //! What is drawn (the actors and their data) is the view's HairScene; the view itself is the
 //! interaction: tools, picking, the handle and arrows, the camera and the mouse and keys.
@@ -87,6 +90,14 @@ public:
     void selectControlPoint(std::optional<std::size_t> index);
     hair::StylingAxis activeAxis() const { return activeAxis_; }
     void setActiveAxis(hair::StylingAxis axis);
+    //! Proportional editing (Blender's): a handle drag moves the control points within
+    //! proportionalRadius (cm of arc length along the key strand) with the dragged one, by a
+    //! smooth falloff. Off by default.
+    void setProportionalEditing(bool on);
+    bool isProportionalEditing() const { return proportional_; }
+    //! The radius in cm on every head (converted to head units at each drag); at least 0.01.
+    void setProportionalRadius(double radius);
+    double proportionalRadius() const { return proportionalRadius_; }
     //! The triangle brush's radius in cm on every head (converted to head units when it picks).
     double brushRadius() const { return brushRadius_; }
     void setBrushRadius(double radius);
@@ -225,6 +236,11 @@ private:
     bool pickArmed_{false};
     bool painterRemoves_{false};
     bool dragging_{false};
+    bool proportional_{false};
+    double proportionalRadius_{2.0}; // cm
+    //! The key strand's control points when the handle drag started (proportional editing
+    //! moves from them, so the falloff does not compound over the drag's steps).
+    std::vector<glm::dvec3> dragStart_;
     //! A drag of the red arrow (figure 5): it turns about turnAxis_, by the angle swept from
     //! turnFrom_ (display coordinates); turnApplied_ is what the document has been given so far.
     bool turning_{false};

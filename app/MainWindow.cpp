@@ -293,6 +293,18 @@ void MainWindow::createActions_()
     }
     keyTool->setChecked(true);
 
+    // Proportional editing (Blender's O): a handle drag moves the neighbours along the key
+    // strand with a smooth falloff. Off by default; the toggle and radius are kept.
+    QAction* proportional = make("actionProportionalEditing", tr("&Proportional Editing"),
+                                 QKeySequence(tr("O")), [] {});
+    proportional->setCheckable(true);
+    proportional->setToolTip(tr("A handle drag moves the control points within the proportional "
+                                "radius along the key strand with it, by a smooth falloff (O)"));
+    connect(proportional, &QAction::toggled, this, [this](bool on) {
+        view_->setProportionalEditing(on); // its hint in the status bar says so
+        QSettings().setValue("editing/proportional", on);
+    });
+
     make("actionAutosaveInterval", tr("Autosave &Interval..."), QKeySequence(), [this] {
         bool ok = false;
         const int seconds = QInputDialog::getInt(
@@ -409,6 +421,8 @@ void MainWindow::createMenus_()
     tools->addAction(action("actionToolTriangles"));
     tools->addAction(action("actionToolKeyStrand"));
     tools->addSeparator();
+    tools->addAction(action("actionProportionalEditing"));
+    tools->addSeparator();
     tools->addAction(action("actionCompareReference"));
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
@@ -440,6 +454,32 @@ void MainWindow::createMenus_()
     connect(brushRadius_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
             [this](double r) { view_->setBrushRadius(r); });
     bar->addWidget(brushRadius_);
+    bar->addSeparator();
+    bar->addAction(action("actionProportionalEditing"));
+    proportionalRadius_ = new QDoubleSpinBox(bar);
+    proportionalRadius_->setObjectName("proportionalRadius");
+    proportionalRadius_->setToolTip(tr("Proportional editing radius: arc length along the key "
+                                       "strand within which neighbours follow a drag"));
+    proportionalRadius_->setRange(0.1, 50.0);
+    proportionalRadius_->setSingleStep(0.5);
+    proportionalRadius_->setSuffix(tr(" cm"));
+    {
+        QSettings settings;
+        proportionalRadius_->setValue(
+            settings.value("editing/proportionalRadiusCm", 2.0).toDouble());
+        view_->setProportionalRadius(proportionalRadius_->value());
+        // As the last session left it, without its status message.
+        const bool on = settings.value("editing/proportional", false).toBool();
+        const QSignalBlocker quiet(action("actionProportionalEditing"));
+        action("actionProportionalEditing")->setChecked(on);
+        view_->setProportionalEditing(on);
+    }
+    connect(proportionalRadius_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+            [this](double r) {
+                view_->setProportionalRadius(r);
+                QSettings().setValue("editing/proportionalRadiusCm", r);
+            });
+    bar->addWidget(proportionalRadius_);
     bar->addSeparator();
     bar->addAction(action("actionCreateWisp"));
     bar->addAction(action("actionAddControlPoint"));

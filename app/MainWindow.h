@@ -172,6 +172,8 @@ private:
     ReferenceHair* reference_{nullptr};
     ReferenceAlignDialog* alignDialog_{nullptr};
     QDoubleSpinBox* brushRadius_{nullptr};
+    //! Tools > Proportional Editing's radius, cm (kept in the settings with the toggle).
+    QDoubleSpinBox* proportionalRadius_{nullptr};
     std::optional<std::uint32_t> copiedWisp_;
     bool pickMirrors_{false};
 };

@@ -351,6 +351,20 @@ bool StyleSession::moveControlPoint(std::uint32_t id, std::size_t index, const g
         MoveKey{id, index, dragging});
 }
 
+bool StyleSession::moveControlPoints(std::uint32_t id, std::size_t index,
+                                     const std::vector<glm::dvec3>& positions, bool dragging,
+                                     std::optional<hair::StylingAxis> keepAxis)
+{
+    return apply_(
+        tr("Move Control Point"),
+        [&](hair::StyleDocument& doc) {
+            hair::edit::set_control_point_positions(doc, id, positions);
+            if (keepAxis)
+                hair::edit::carry_styling_frame(doc, *head_, *doc_.find_wisp(id), index, *keepAxis);
+        },
+        MoveKey{id, index, dragging});
+}
+
 void StyleSession::finishDrag()
 {
     openDrag_.reset();

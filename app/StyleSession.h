@@ -215,6 +215,14 @@ public:
     bool moveControlPoint(std::uint32_t id, std::size_t index, const glm::dvec3& position,
                           bool dragging = false,
                           std::optional<hair::StylingAxis> keepAxis = std::nullopt);
+    //! A move of control point `index` that moves others with it (proportional editing): every
+    //! control point of the key strand goes to `positions` (one per control point, the root
+    //! where it is: hair::edit::set_control_point_positions), e.g. hair::edit::proportional_move
+    //! of the positions at the drag's start. Named, merged (with moves of the same point) and
+    //! carried (`keepAxis`) as moveControlPoint.
+    bool moveControlPoints(std::uint32_t id, std::size_t index,
+                           const std::vector<glm::dvec3>& positions, bool dragging = false,
+                           std::optional<hair::StylingAxis> keepAxis = std::nullopt);
     //! Ends the open drag step, if any (the handle was released without a final move).
     void finishDrag();
     bool deleteControlPoint(std::uint32_t id, std::size_t index);

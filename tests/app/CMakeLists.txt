@@ -46,7 +46,7 @@ math(EXPR HAIR_MAIN_WINDOW_TIMEOUT "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
 set_tests_properties(app.test_main_window PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestMainWindow::initTestCase")
 
-# Shaping a key strand in the real window (continuous arrows, free drag):
+# Shaping a key strand in the real window (continuous arrows, free drag, proportional editing):
 # xcb under Xvfb, as above.
 add_executable(test_shaping test_shaping.cpp)
 target_link_libraries(test_shaping PRIVATE hairstudio_core Qt5::Test)

@@ -1,7 +1,7 @@
 // Shaping a key strand in the real window (xcb under Xvfb, llvmpipe), as grooming tools do: the
-// active arrow keeps its direction from drag to drag, and Ctrl-drag moves a control point freely
-// in the screen plane under the cursor, each drag one undo step. Without a display the suite
-// skips.
+// active arrow keeps its direction from drag to drag, Ctrl-drag moves a control point freely in
+// the screen plane under the cursor, and proportional editing (O) moves the neighbours along the
+// key strand with a smooth falloff, each drag one undo step. Without a display the suite skips.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -9,7 +9,9 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QDoubleSpinBox>
 #include <QMouseEvent>
+#include <QSettings>
 #include <QTemporaryDir>
 #include <QUndoStack>
 #include <QVTKOpenGLNativeWidget.h>
@@ -27,6 +29,7 @@
 #include "StyleSession.h"
 #include "window_fixtures.h"
 #include "hair/geometry/mesh.h"
+#include "hair/style/style_editing.h"
 #include "hair/style/styling_frame.h"
 #include "vtkHairStylingAxes.h"
 
@@ -292,6 +295,83 @@ private slots:
         QVERIFY(glm::length(moved - glm::dot(moved, arrow) * arrow) <= 1e-9 * glm::length(moved));
         undo()->undo();
         QVERIFY(session_->document() == start);
+    }
+
+    void proportionalEditingMovesTheNeighboursWithTheFalloffInOneUndoStep()
+    {
+        QAction* toggle = window_->action("actionProportionalEditing");
+        QVERIFY(toggle);
+        auto* radius = window_->findChild<QDoubleSpinBox*>("proportionalRadius");
+        QVERIFY(radius);
+        QVERIFY(!toggle->isChecked()); // off by default
+        QVERIFY(!view()->isProportionalEditing());
+        QCOMPARE(radius->suffix(), QString(" cm"));
+        radius->setValue(1.5);
+        QCOMPARE(view()->proportionalRadius(), 1.5);
+
+        const std::size_t index = 2;
+        selectPoint(index, hair::StylingAxis::Normal);
+        closeUp();
+        // O with the 3D view focused turns it on, as in Blender (a shortcut of the active window).
+        window_->activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+        vtkWidget()->setFocus();
+        QTest::keyClick(vtkWidget(), Qt::Key_O);
+        QVERIFY(toggle->isChecked());
+        QVERIFY(view()->isProportionalEditing());
+        QCOMPARE(QSettings().value("editing/proportional").toBool(), true);
+        QCOMPARE(QSettings().value("editing/proportionalRadiusCm").toDouble(), 1.5);
+
+        const hair::StyleDocument start = session_->document();
+        std::vector<glm::dvec3> before;
+        for (const hair::ControlPoint& c : wisp().control_points)
+            before.push_back(c.position);
+        const int steps = undo()->index();
+        dragHandleTo(index, alongActiveArrow(index, 30.0));
+
+        const glm::dvec3 d = point(index) - before[index];
+        QVERIFY(glm::length(d) > 0.0);
+        // Every point where libhair's falloff over the arc length from the drag's start puts it
+        // (1.5 cm on this centimetre head), the root where it was.
+        const std::vector<glm::dvec3> expected =
+            hair::edit::proportional_move(before, index, d, 1.5);
+        for (std::size_t i = 0; i < before.size(); ++i)
+            QVERIFY2(glm::length(point(i) - expected[i]) < 1e-12,
+                     qPrintable(QString("control point %1").arg(i)));
+        QCOMPARE(point(0), before[0]);
+        const double arc1 = glm::length(before[2] - before[1]);
+        qInfo("point 2 moved %.4g cm, point 1 (%.3g cm away) %.4g, point 3 %.4g", glm::length(d),
+              arc1, glm::length(point(1) - before[1]), glm::length(point(3) - before[3]));
+        QVERIFY(arc1 < 1.5); // a neighbour within the radius: it moved, by less
+        QVERIFY(glm::length(point(1) - before[1]) > 0.0);
+        QVERIFY(glm::length(point(1) - before[1]) < glm::length(d));
+        QCOMPARE(undo()->index(), steps + 1);
+        QCOMPARE(undo()->undoText(), QString("Move Control Point"));
+        undo()->undo();
+        QVERIFY(session_->document() == start);
+
+        // O again turns it off; a drag then moves only the point.
+        QTest::keyClick(vtkWidget(), Qt::Key_O);
+        QVERIFY(!toggle->isChecked());
+        QCOMPARE(QSettings().value("editing/proportional").toBool(), false);
+        dragHandleTo(index, alongActiveArrow(index, 30.0));
+        QVERIFY(point(index) != before[index]);
+        QCOMPARE(point(1), before[1]);
+        QCOMPARE(point(3), before[3]);
+        undo()->undo();
+        QVERIFY(session_->document() == start);
+    }
+
+    void theProportionalSettingsAreKeptForTheNextWindow()
+    {
+        window_->action("actionProportionalEditing")->setChecked(true);
+        window_->findChild<QDoubleSpinBox*>("proportionalRadius")->setValue(3.25);
+        MainWindow next(session_.get());
+        QVERIFY(next.action("actionProportionalEditing")->isChecked());
+        QVERIFY(next.view()->isProportionalEditing());
+        QCOMPARE(next.findChild<QDoubleSpinBox*>("proportionalRadius")->value(), 3.25);
+        QCOMPARE(next.view()->proportionalRadius(), 3.25);
+        window_->action("actionProportionalEditing")->setChecked(false);
     }
 };
 

@@ -257,6 +257,43 @@ private slots:
                  before.control_points[tip].frame_rotation);
     }
 
+    void aProportionalDragMovesTheKeyStrandInOneUndoStep()
+    {
+        StyleSession& s = *session_;
+        const std::uint32_t a = *s.createWisp(scalpTriangles(0, 5));
+        QVERIFY(s.addControlPoint(a, s.wisp(a)->control_points.back().position +
+                                         glm::dvec3(0.0, 0.0, 1.0)));
+        s.undoStack()->clear();
+        const hair::Wisp before = *s.wisp(a);
+        std::vector<glm::dvec3> start;
+        for (const hair::ControlPoint& c : before.control_points)
+            start.push_back(c.position);
+        const double radius = 1.5; // head units: cm on the default head
+        std::vector<glm::dvec3> last;
+        for (int step = 1; step <= 6; ++step)
+        {
+            last =
+                hair::edit::proportional_move(start, 2, glm::dvec3(0.1 * step, 0.0, 0.0), radius);
+            QVERIFY(s.moveControlPoints(a, 2, last, true, hair::StylingAxis::Normal));
+        }
+        s.finishDrag();
+        QCOMPARE(s.undoStack()->count(), 1);
+        QCOMPARE(s.undoStack()->undoText(), QString("Move Control Point"));
+        for (std::size_t i = 0; i < last.size(); ++i)
+            QCOMPARE(s.wisp(a)->control_points[i].position, last[i]);
+        QCOMPARE(last[0], start[0]);
+        QVERIFY(last[1] != start[1] && last[3] != start[3]); // the neighbours moved too
+        s.undoStack()->undo();
+        QVERIFY(*s.wisp(a) == before);
+        // A root moved off its triangle is refused, changing nothing.
+        QSignalSpy errors(&s, &StyleSession::errorOccurred);
+        std::vector<glm::dvec3> bad = start;
+        bad[0] += glm::dvec3(0.1, 0.0, 0.0);
+        QVERIFY(!s.moveControlPoints(a, 2, bad, true));
+        QCOMPARE(errors.count(), 1);
+        QVERIFY(*s.wisp(a) == before);
+    }
+
     void loadStyleReportsProgressAndCancelLeavesTheSessionAsItWas()
     {
         StyleSession& s = *session_;

@@ -1,6 +1,7 @@
 #include "hair/style/style_editing.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <string>
 
@@ -201,6 +202,75 @@ void move_control_point(StyleDocument& doc, std::uint32_t wisp_id, std::size_t i
         throw InvalidInputException(label(w) + ": control point " + std::to_string(index) +
                                     " would coincide with its neighbour");
     w.control_points[index].position = position;
+}
+
+void set_control_point_positions(StyleDocument& doc, std::uint32_t wisp_id,
+                                 const std::vector<glm::dvec3>& positions)
+{
+    Wisp& w = wisp_or_throw(doc, wisp_id);
+    if (positions.size() != w.control_points.size())
+        throw InvalidInputException(label(w) + ": " + std::to_string(positions.size()) +
+                                    " positions given for " +
+                                    std::to_string(w.control_points.size()) + " control points");
+    if (positions[0] != w.control_points[0].position)
+        throw InvalidInputException(label(w) + ": cannot move control point 0, the root (it sits "
+                                               "at the centre of the wisp's first triangle)");
+    for (std::size_t i = 1; i < positions.size(); ++i)
+    {
+        check_finite(positions[i], label(w) + " control point " + std::to_string(i));
+        if (positions[i] == positions[i - 1])
+            throw InvalidInputException(label(w) + ": control point " + std::to_string(i) +
+                                        " would coincide with its neighbour");
+    }
+    for (std::size_t i = 1; i < positions.size(); ++i)
+        w.control_points[i].position = positions[i];
+}
+
+double proportional_falloff(double t)
+{
+    if (!(t >= 0.0) || t >= 1.0)
+        return 0.0;
+    return 1.0 - t * t * (3.0 - 2.0 * t);
+}
+
+std::vector<glm::dvec3> proportional_move(const std::vector<glm::dvec3>& positions,
+                                          std::size_t index, const glm::dvec3& displacement,
+                                          double radius)
+{
+    if (index == 0 || index >= positions.size())
+        throw InvalidInputException("proportional move: control point " + std::to_string(index) +
+                                    " cannot move (the key strand has " +
+                                    std::to_string(positions.size()) +
+                                    " control points; 0 is the root)");
+    if (!(radius >= 0.0) || !std::isfinite(radius))
+        throw InvalidInputException("proportional move: the radius must be finite and >= 0");
+    if (!std::isfinite(displacement.x) || !std::isfinite(displacement.y) ||
+        !std::isfinite(displacement.z))
+        throw InvalidInputException("proportional move: the displacement is not finite");
+    std::vector<glm::dvec3> out = positions;
+    out[index] += displacement;
+    if (radius == 0.0)
+        return out;
+    // Outwards from the moved point, each way, while the arc distance is under the radius.
+    double d = 0.0;
+    for (std::size_t i = index + 1; i < positions.size(); ++i)
+    {
+        d += glm::length(positions[i] - positions[i - 1]);
+        const double weight = proportional_falloff(d / radius);
+        if (weight == 0.0)
+            break;
+        out[i] += weight * displacement;
+    }
+    d = 0.0;
+    for (std::size_t i = index - 1; i >= 1; --i)
+    {
+        d += glm::length(positions[i + 1] - positions[i]);
+        const double weight = proportional_falloff(d / radius);
+        if (weight == 0.0)
+            break;
+        out[i] += weight * displacement;
+    }
+    return out;
 }
 
 void delete_control_point(StyleDocument& doc, std::uint32_t wisp_id, std::size_t index)

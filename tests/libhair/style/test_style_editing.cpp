@@ -358,3 +358,90 @@ TEST_F(EditingTest, CarriedFrameKeepsTheKeptArrowOfATurnedFrameAndTurnsTheOthers
     EXPECT_THROW(edit::carry_styling_frame(same, head, *doc.find_wisp(id), 9, StylingAxis::Normal),
                  InvalidInputException);
 }
+
+TEST(ProportionalEditing, SmoothFalloffIsOneAtTheMovedPointAndZeroFromTheRadiusOn)
+{
+    EXPECT_EQ(edit::proportional_falloff(0.0), 1.0);
+    EXPECT_EQ(edit::proportional_falloff(0.25), 0.84375); // 1 - 3/16 + 2/64
+    EXPECT_EQ(edit::proportional_falloff(0.5), 0.5);
+    EXPECT_EQ(edit::proportional_falloff(0.75), 0.15625); // 1 - 27/16 + 54/64
+    EXPECT_EQ(edit::proportional_falloff(1.0), 0.0);
+    EXPECT_EQ(edit::proportional_falloff(1.5), 0.0);
+    EXPECT_EQ(edit::proportional_falloff(-0.1), 0.0);
+    EXPECT_EQ(edit::proportional_falloff(std::nan("")), 0.0);
+}
+
+TEST(ProportionalEditing, NeighboursMoveByTheFalloffOfTheirArcDistance)
+{
+    // Chords 1, 2, 1, 3 along y: from point 2, point 1 is 2 away, point 3 is 1, point 4 is 4,
+    // the root 3.
+    const std::vector<glm::dvec3> points{{0, 0, 0}, {0, 1, 0}, {0, 3, 0}, {0, 4, 0}, {0, 7, 0}};
+    const glm::dvec3 d(0.5, 0.0, -1.0);
+    const std::vector<glm::dvec3> out = edit::proportional_move(points, 2, d, 4.0);
+    ASSERT_EQ(out.size(), points.size());
+    EXPECT_EQ(out[0], points[0]);               // the root stays (falloff 0.15625 there)
+    EXPECT_EQ(out[1], points[1] + 0.5 * d);     // d/r = 0.5
+    EXPECT_EQ(out[2], points[2] + d);           // the whole displacement
+    EXPECT_EQ(out[3], points[3] + 0.84375 * d); // d/r = 0.25
+    EXPECT_EQ(out[4], points[4]);               // d/r = 1: not moved
+    // Radius 0: only the moved point.
+    const std::vector<glm::dvec3> alone = edit::proportional_move(points, 2, d, 0.0);
+    for (std::size_t i = 0; i < points.size(); ++i)
+        EXPECT_EQ(alone[i], points[i] + (i == 2 ? d : glm::dvec3(0.0)));
+}
+
+TEST(ProportionalEditing, DistanceIsArcLengthAlongTheKeyStrandNotStraightAcross)
+{
+    // A U turn: point 3 is 2 from point 1 in space but 4 along the strand.
+    const std::vector<glm::dvec3> points{{0, 0, 0}, {0, 2, 0}, {2, 2, 0}, {2, 0, 0}};
+    const glm::dvec3 d(0.0, 1.0, 0.0);
+    const std::vector<glm::dvec3> out = edit::proportional_move(points, 1, d, 4.0);
+    EXPECT_EQ(out[0], points[0]);
+    EXPECT_EQ(out[1], points[1] + d);
+    EXPECT_EQ(out[2], points[2] + 0.5 * d);
+    EXPECT_EQ(out[3], points[3]);
+}
+
+TEST(ProportionalEditing, BadInputIsRefused)
+{
+    const std::vector<glm::dvec3> points{{0, 0, 0}, {0, 1, 0}, {0, 2, 0}};
+    const glm::dvec3 d(1.0, 0.0, 0.0);
+    EXPECT_THROW(edit::proportional_move(points, 0, d, 1.0), InvalidInputException);
+    EXPECT_THROW(edit::proportional_move(points, 3, d, 1.0), InvalidInputException);
+    EXPECT_THROW(edit::proportional_move(points, 1, d, -1.0), InvalidInputException);
+    EXPECT_THROW(edit::proportional_move(points, 1, d, std::nan("")), InvalidInputException);
+    EXPECT_THROW(edit::proportional_move(points, 1, glm::dvec3(std::nan(""), 0, 0), 1.0),
+                 InvalidInputException);
+}
+
+TEST_F(EditingTest, SetControlPointPositionsMovesAllButTheRootAndKeepsTheFrames)
+{
+    const std::uint32_t id = styled_wisp(scalp_slice(0, 2));
+    const Wisp before = *doc.find_wisp(id);
+    std::vector<glm::dvec3> positions;
+    for (const ControlPoint& c : before.control_points)
+        positions.push_back(c.position);
+    const std::vector<glm::dvec3> moved =
+        edit::proportional_move(positions, 2, glm::dvec3(0.4, 0.0, 0.0), 3.0);
+    edit::set_control_point_positions(doc, id, moved);
+    const Wisp after = *doc.find_wisp(id);
+    for (std::size_t i = 0; i < moved.size(); ++i)
+    {
+        EXPECT_EQ(after.control_points[i].position, moved[i]);
+        EXPECT_EQ(after.control_points[i].frame_rotation, before.control_points[i].frame_rotation);
+    }
+    // The root stays on the scalp; sizes must match; neighbours must not coincide.
+    std::vector<glm::dvec3> bad = moved;
+    bad[0] += glm::dvec3(0.1, 0.0, 0.0);
+    EXPECT_THROW(edit::set_control_point_positions(doc, id, bad), InvalidInputException);
+    bad = moved;
+    bad.pop_back();
+    EXPECT_THROW(edit::set_control_point_positions(doc, id, bad), InvalidInputException);
+    bad = moved;
+    bad[2] = bad[1];
+    EXPECT_THROW(edit::set_control_point_positions(doc, id, bad), InvalidInputException);
+    bad = moved;
+    bad[1].x = std::nan("");
+    EXPECT_THROW(edit::set_control_point_positions(doc, id, bad), InvalidInputException);
+    EXPECT_EQ(*doc.find_wisp(id), after);
+}

@@ -34,11 +34,34 @@ void insert_control_point(StyleDocument& doc, std::uint32_t wisp_id, std::size_t
 //! Moves control point `index` (>= 1: the root stays at its triangle's centroid).
 void move_control_point(StyleDocument& doc, std::uint32_t wisp_id, std::size_t index,
                         const glm::dvec3& position);
+//! Sets the positions of every control point of a wisp at once (a proportional move):
+//! `positions` holds one per control point, the first equal to the root (it stays at its
+//! triangle's centre), each finite and within max_coordinate, no two neighbours equal. The
+//! frame rotations stay as they are.
+void set_control_point_positions(StyleDocument& doc, std::uint32_t wisp_id,
+                                 const std::vector<glm::dvec3>& positions);
 //! Deletes control point `index` (>= 1) while at least 2 remain.
 void delete_control_point(StyleDocument& doc, std::uint32_t wisp_id, std::size_t index);
 //! Turns the styling frame of control point `index` by `angle` radians about axis `about`.
 void rotate_styling_frame(StyleDocument& doc, std::uint32_t wisp_id, std::size_t index,
                           StylingAxis about, double angle);
+
+//! Proportional editing (Blender's, along the key strand): the smooth falloff
+//! 1 - (3 t^2 - 2 t^3) of a control point at `t` = its arc distance from the moved point over
+//! the radius; 1 at t = 0, 0 at t >= 1 (and for a negative or non-finite t).
+double proportional_falloff(double t);
+//! The control points `positions` (a key strand, [0] the root) after control point `index`
+//! (>= 1) moves by `displacement` with proportional editing of `radius` (head units): each
+//! point moves by proportional_falloff(d / radius) * displacement, d its arc distance from point
+//! `index` along the key strand's polyline (the control points before the move, chord by
+//! chord). The moved point moves by the whole displacement, points `radius` or further away do
+//! not move, and the root never does (it stays on the scalp). `radius` = 0: only point `index`
+//! moves. A pure function.
+//! \throw InvalidInputException for index 0 or out of range, a negative or non-finite radius or
+//! a non-finite displacement.
+std::vector<glm::dvec3> proportional_move(const std::vector<glm::dvec3>& positions,
+                                          std::size_t index, const glm::dvec3& displacement,
+                                          double radius);
 
 //! Keeps the styling frame of control point `index` continuous over an edit of its key strand:
 //! `before` is the wisp as it was (the document holds it as it is now, by `before.id`); the
