@@ -30,6 +30,7 @@
 
 #include "StyleSession.h"
 #include "ViewRefresh.h"
+#include "hair/style/style_editing.h"
 #include "vtkHairAxisPointPlacer.h"
 #include "vtkHairConversions.h"
 #include "vtkHairDepthOffset.h"
@@ -108,6 +109,9 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     handle_ = vtkSmartPointer<vtkHandleWidget>::New();
     handle_->SetInteractor(interactor);
     handle_->SetRepresentation(handleRep_);
+    // Shift held at the press would otherwise hold the handle to a world axis of VTK's own,
+    // bypassing the placer and leaving the active arrow.
+    handle_->EnableAxisConstraintOff();
     handle_->EnabledOff();
 
     selectedPointData_ = vtkSmartPointer<vtkPolyData>::New();
@@ -135,6 +139,7 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     observe(vtkCommand::MouseMoveEvent, &HairView::onMouseMove_, interactor, 0.3f);
     observe(vtkCommand::LeftButtonReleaseEvent, &HairView::onLeftRelease_, interactor, 0.3f);
     observe(vtkCommand::KeyPressEvent, &HairView::onKeyPress_, interactor, 0.3f);
+    observe(vtkCommand::StartInteractionEvent, &HairView::onHandleStart_, handle_, 0.0f);
     observe(vtkCommand::InteractionEvent, &HairView::onHandleInteraction_, handle_, 0.0f);
     observe(vtkCommand::EndInteractionEvent, &HairView::onHandleEnd_, handle_, 0.0f);
     // Camera drags and wheel zooms: the reference hair's interactive level of detail.
@@ -327,6 +332,18 @@ void HairView::setActiveAxis(hair::StylingAxis axis)
     updateAxesAndHandle_();
     emit activeAxisChanged(axis);
     render();
+}
+
+void HairView::setProportionalEditing(bool on)
+{
+    proportional_ = on;
+    emitHint_();
+}
+
+void HairView::setProportionalRadius(double radius)
+{
+    proportionalRadius_ = std::max(radius, 0.01);
+    emitHint_();
 }
 
 void HairView::setBrushRadius(double radius)
@@ -592,8 +609,11 @@ void HairView::emitHint_()
     else if (*selectedPoint_ == 0)
         text = tr("The root stays on its triangle; select another control point to move it");
     else
-        text = tr("Drag the handle along the red arrow; drag the red arrow to turn it (Shift: 15° "
-                  "steps); click a yellow arrow to change direction; Q/E and A/D turn, Tab cycles");
+        text = tr("Drag the handle along the red arrow (Ctrl: freely%1); drag the red arrow to "
+                  "turn it (Shift: 15° steps); click a yellow arrow for another; Q/E, A/D turn, "
+                  "Tab cycles; O: proportional editing")
+                   .arg(proportional_ ? tr(", proportional within %1 cm").arg(proportionalRadius_)
+                                      : QString());
     emit hint(text);
 }
 
@@ -847,6 +867,18 @@ void HairView::onKeyPress_(vtkObject* caller, unsigned long, void* self, void*)
                                            turn->second);
 }
 
+void HairView::onHandleStart_(vtkObject*, unsigned long, void* self, void*)
+{
+    auto* view = static_cast<HairView*>(self);
+    // Ctrl held as the drag starts: free in the screen plane for the whole drag.
+    view->placer_->SetScreenPlane(view->window_->GetInteractor()->GetControlKey() != 0);
+    view->dragStart_.clear();
+    if (const hair::Wisp* w =
+            view->selectedWisp_ ? view->session_->wisp(*view->selectedWisp_) : nullptr)
+        for (const hair::ControlPoint& c : w->control_points)
+            view->dragStart_.push_back(c.position);
+}
+
 void HairView::onHandleInteraction_(vtkObject*, unsigned long, void* self, void*)
 {
     auto* view = static_cast<HairView*>(self);
@@ -860,17 +892,44 @@ void HairView::onHandleInteraction_(vtkObject*, unsigned long, void* self, void*
     }
     double p[3];
     view->handleRep_->GetWorldPosition(p);
+    const std::uint32_t id = *view->selectedWisp_;
+    const std::size_t index = *view->selectedPoint_;
+    const hair::Wisp* w = view->session_->wisp(id);
+    const std::vector<glm::dvec3>& start = view->dragStart_;
     // The handle widget draws the frame right after this event: the session's change signals
     // must not draw one more.
     view->handleMoving_ = true;
-    view->session_->moveControlPoint(*view->selectedWisp_, *view->selectedPoint_, hairvtk::ToGlm(p),
-                                     true);
-    view->handleMoving_ = false;
+    struct Reset
+    {
+        bool& flag;
+        ~Reset() { flag = false; }
+    } reset{view->handleMoving_};
+    if (view->proportional_ && w && start.size() == w->control_points.size() &&
+        index < start.size())
+    {
+        try
+        {
+            const double radius =
+                hair::to_head_units(view->proportionalRadius_, view->session_->head().units());
+            view->session_->moveControlPoints(
+                id, index,
+                hair::edit::proportional_move(start, index, hairvtk::ToGlm(p) - start[index],
+                                              radius),
+                true, view->activeAxis_);
+        }
+        catch (const std::exception& e)
+        {
+            emit view->session_->errorOccurred(QString::fromUtf8(e.what()));
+        }
+        return;
+    }
+    view->session_->moveControlPoint(id, index, hairvtk::ToGlm(p), true, view->activeAxis_);
 }
 
 void HairView::onHandleEnd_(vtkObject*, unsigned long, void* self, void*)
 {
     auto* view = static_cast<HairView*>(self);
+    view->placer_->ScreenPlaneOff();
     if (!view->dragging_)
         return;
     view->dragging_ = false;

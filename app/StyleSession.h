@@ -208,8 +208,21 @@ public:
     //! step (a whole handle drag undoes at once). A move with dragging = false right after such
     //! moves of the same point is the drag's last one: it merges and closes the step, so the
     //! next drag is a step of its own. finishDrag() closes it without moving.
+    //! `keepAxis`: the styling arrow of the point to keep where it is (the active one, as the
+    //! view drags): the point's frame is carried over the move in the same step
+    //! (hair::edit::carry_styling_frame), so its arrows stay continuous from drag to drag rather
+    //! than being recomputed from the moved key strand. Without it the frame rotation stays.
     bool moveControlPoint(std::uint32_t id, std::size_t index, const glm::dvec3& position,
-                          bool dragging = false);
+                          bool dragging = false,
+                          std::optional<hair::StylingAxis> keepAxis = std::nullopt);
+    //! A move of control point `index` that moves others with it (proportional editing): every
+    //! control point of the key strand goes to `positions` (one per control point, the root
+    //! where it is: hair::edit::set_control_point_positions), e.g. hair::edit::proportional_move
+    //! of the positions at the drag's start. Named, merged (with moves of the same point) and
+    //! carried (`keepAxis`) as moveControlPoint.
+    bool moveControlPoints(std::uint32_t id, std::size_t index,
+                           const std::vector<glm::dvec3>& positions, bool dragging = false,
+                           std::optional<hair::StylingAxis> keepAxis = std::nullopt);
     //! Ends the open drag step, if any (the handle was released without a final move).
     void finishDrag();
     bool deleteControlPoint(std::uint32_t id, std::size_t index);
