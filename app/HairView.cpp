@@ -154,25 +154,32 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     connect(wheelTimer_, &QTimer::timeout, this, [this] { setInteracting(false); });
 
     connect(session_, &StyleSession::documentReset, this, [this] { rebuildAll_(); });
+    // The session's changes draw one frame once the event that made them is handled: a new seed
+    // changes every wisp's strands (394 signals on the demo style), and one frame each would
+    // hold the window for as many frames.
+    frameTimer_ = new QTimer(this);
+    frameTimer_->setSingleShot(true);
+    frameTimer_->setInterval(0);
+    connect(frameTimer_, &QTimer::timeout, this, [this] { render(); });
     connect(session_, &StyleSession::wispAdded, this, [this](std::uint32_t id) {
         updateWisp_(id);
-        render();
+        requestRender_();
     });
     connect(session_, &StyleSession::wispChanged, this, [this](std::uint32_t id) {
         updateWisp_(id);
-        render();
+        requestRender_();
     });
     connect(session_, &StyleSession::strandsChanged, this, [this](std::uint32_t id) {
         scene_->updateHair(id);
-        render();
+        requestRender_();
     });
     connect(session_, &StyleSession::wispRemoved, this, [this](std::uint32_t id) {
         removeWisp_(id);
-        render();
+        requestRender_();
     });
     connect(session_, &StyleSession::wispVisibilityChanged, this, [this](std::uint32_t id, bool) {
         updateWisp_(id);
-        render();
+        requestRender_();
     });
     rebuildAll_();
 }
@@ -570,10 +577,17 @@ QImage HairView::grabImage()
 
 void HairView::render()
 {
+    frameTimer_->stop(); // this frame is the one asked for
     renderer_->ResetCameraClippingRange();
     // Before the widget is shown there is no context; its first paint renders anyway.
     if (vtkWidget_->isVisible() && !handleMoving_)
         refresh_->requestFrame();
+}
+
+void HairView::requestRender_()
+{
+    if (!frameTimer_->isActive())
+        frameTimer_->start();
 }
 
 void HairView::finishDrawing()

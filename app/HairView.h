@@ -203,6 +203,9 @@ signals:
 
 private:
     void rebuildAll_();
+    //! One frame once the current event is handled, however many changes ask for it.
+    void requestRender_();
+    QTimer* frameTimer_{nullptr};
     //! Back to rest once the event that ends an interaction has been handled.
     void endInteractionSoon_();
     void updateWisp_(std::uint32_t id);

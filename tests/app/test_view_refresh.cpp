@@ -13,6 +13,7 @@
 #include <memory>
 
 #include <QAction>
+#include <QElapsedTimer>
 #include <QApplication>
 #include <QSignalSpy>
 #include <QSurfaceFormat>
@@ -223,6 +224,24 @@ private slots:
         QVERIFY(!refresh()->isRefining());
         view()->setInteracting(false);
         QVERIFY(refresh()->isRefining()); // at rest again: the full detail starts over
+        QTRY_VERIFY(!refresh()->isRefining());
+    }
+
+    void aNewSeedDrawsOneFrameNotOneAWisp()
+    {
+        // Every wisp's strands change (394 signals): the view draws once the change is handled,
+        // the first frame of the full detail, instead of one frame each inside the change.
+        view()->finishDrawing();
+        const std::size_t before = refresh()->framesDrawn();
+        QElapsedTimer t;
+        t.start();
+        QVERIFY(session_->setStyleSeed(session_->document().seed + 1));
+        const double changeMs = static_cast<double>(t.nsecsElapsed()) / 1e6;
+        QCOMPARE(refresh()->framesDrawn(), before); // nothing drawn inside the change
+        QTRY_VERIFY(refresh()->framesDrawn() > before);
+        qInfo("new seed: %.0f ms for the change, then %zu frame(s) at once", changeMs,
+              refresh()->framesDrawn() - before);
+        QVERIFY(refresh()->framesDrawn() - before <= 2);
         QTRY_VERIFY(!refresh()->isRefining());
     }
 
