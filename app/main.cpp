@@ -23,6 +23,7 @@
 #include "StatisticsDock.h"
 #include "StatisticsModel.h"
 #include "StyleSession.h"
+#include "ViewRefresh.h"
 #include "ReferenceHair.h"
 #include "hair/base/units.h"
 #include "hair/generation/wisp_generator.h"
@@ -272,14 +273,22 @@ int main(int argc, char** argv)
                     statistics->wispComputeMs(), statistics->styleSnapshotMs(),
                     statistics->styleComputeMs(), window.statisticsDock()->lastRefreshMs());
             }
+            // The picture a user sees: the full detail drawn the way the window draws it (one
+            // group of wisps a frame after the first), then grabbed.
             QCoreApplication::processEvents();
             window.view()->render();
+            QElapsedTimer limit;
+            limit.start();
+            while (window.view()->refresh()->isRefining() && limit.elapsed() < 60000)
+                QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+            const double drawn_ms = static_cast<double>(startup.nsecsElapsed()) / 1e6;
             const QString path = parser.value(screenshotOption);
             const bool ok = window.grab().save(path);
-            std::fprintf(
-                stderr, "hairstudio: %s %s after %.0f ms (style loaded and generated at %.0f ms)\n",
-                ok ? "saved" : "could not save", path.toLocal8Bit().constData(),
-                static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms);
+            std::fprintf(stderr,
+                         "hairstudio: %s %s after %.0f ms (window shown and style loaded and "
+                         "generated at %.0f ms, hair drawn in full at %.0f ms)\n",
+                         ok ? "saved" : "could not save", path.toLocal8Bit().constData(),
+                         static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms, drawn_ms);
             QApplication::exit(ok ? 0 : 1);
         }
     });
