@@ -3,6 +3,7 @@
 add_library(widgets
   vtkHairAxisPointPlacer.cpp
   vtkHairConversions.cpp
+  vtkHairStrandShading.cpp
   vtkHairScalpPicker.cpp
   vtkHairStylingAxes.cpp
 )

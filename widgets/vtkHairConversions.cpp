@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstring>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -299,6 +301,127 @@ vtkSmartPointer<vtkPolyData> MakeStrandsPolyData(const hair::HairStrands& strand
     colours->Modified();
     data->Modified();
     return data;
+}
+
+namespace {
+
+// The float point array `name` of `data` with `components` components and `count` tuples, kept
+// (and its memory) when it is there.
+vtkFloatArray* PointFloats(vtkPolyData* data, const char* name, int components, vtkIdType count)
+{
+    auto* array = vtkFloatArray::SafeDownCast(data->GetPointData()->GetArray(name));
+    if (!array || array->GetNumberOfComponents() != components)
+    {
+        auto created = vtkSmartPointer<vtkFloatArray>::New();
+        created->SetName(name);
+        created->SetNumberOfComponents(components);
+        data->GetPointData()->AddArray(created);
+        array = created;
+    }
+    if (array->GetNumberOfTuples() != count)
+    {
+        array->SetNumberOfTuples(count);
+    }
+    return array;
+}
+
+} // namespace
+
+void AddStrandShadingAttributes(const hair::HairStrands& strands, vtkPolyData* data)
+{
+    const auto pointCount = static_cast<vtkIdType>(strands.point_count());
+    if (data->GetNumberOfPoints() != pointCount)
+    {
+        throw std::invalid_argument("AddStrandShadingAttributes: the polydata has " +
+                                    std::to_string(data->GetNumberOfPoints()) +
+                                    " points, the strands " + std::to_string(pointCount) +
+                                    " (make it with MakeStrandsPolyData of the same strands)");
+    }
+    vtkFloatArray* tangentArray = PointFloats(data, StrandTangentsArrayName, 3, pointCount);
+    vtkFloatArray* paramArray = PointFloats(data, StrandRootToTipArrayName, 1, pointCount);
+    float* tangents = pointCount > 0 ? tangentArray->GetPointer(0) : nullptr;
+    float* params = pointCount > 0 ? paramArray->GetPointer(0) : nullptr;
+    const float* points = strands.points.data();
+    for (std::size_t s = 0; s < strands.strand_count(); ++s)
+    {
+        const std::size_t first = strands.strand_offsets[s];
+        const std::size_t n = strands.strand_size(s);
+        if (n == 0)
+        {
+            continue;
+        }
+        const float* p = points + 3 * first;
+        float* t = tangents + 3 * first;
+        float* u = params + first;
+        // Arc length first (into u), then the chord tangents.
+        float length = 0.0f;
+        u[0] = 0.0f;
+        for (std::size_t i = 1; i < n; ++i)
+        {
+            const float dx = p[3 * i] - p[3 * i - 3];
+            const float dy = p[3 * i + 1] - p[3 * i - 2];
+            const float dz = p[3 * i + 2] - p[3 * i - 1];
+            length += std::sqrt(dx * dx + dy * dy + dz * dz);
+            u[i] = length;
+        }
+        const float inverse = length > 0.0f ? 1.0f / length : 0.0f;
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            u[i] *= inverse;
+        }
+        if (length > 0.0f)
+        {
+            u[n - 1] = 1.0f; // exactly, whatever the rounding of the sum
+        }
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            const std::size_t a = i > 0 ? i - 1 : 0;
+            const std::size_t b = i + 1 < n ? i + 1 : n - 1;
+            float dx = p[3 * b] - p[3 * a];
+            float dy = p[3 * b + 1] - p[3 * a + 1];
+            float dz = p[3 * b + 2] - p[3 * a + 2];
+            const float norm = std::sqrt(dx * dx + dy * dy + dz * dz);
+            if (norm > 0.0f)
+            {
+                dx /= norm;
+                dy /= norm;
+                dz /= norm;
+            }
+            else if (i > 0)
+            {
+                // Coincident neighbours: the tangent before them.
+                dx = t[3 * i - 3];
+                dy = t[3 * i - 2];
+                dz = t[3 * i - 1];
+            }
+            t[3 * i] = dx;
+            t[3 * i + 1] = dy;
+            t[3 * i + 2] = dz;
+        }
+        // Coincident points at the root: the first tangent after them.
+        for (std::size_t i = n - 1; i-- > 0;)
+        {
+            if (t[3 * i] == 0.0f && t[3 * i + 1] == 0.0f && t[3 * i + 2] == 0.0f)
+            {
+                std::memcpy(t + 3 * i, t + 3 * i + 3, 3 * sizeof(float));
+            }
+        }
+    }
+    data->GetPointData()->SetNormals(tangentArray);
+    tangentArray->Modified();
+    paramArray->Modified();
+    data->Modified();
+}
+
+void RemoveStrandShadingAttributes(vtkPolyData* data)
+{
+    if (data->GetPointData()->HasArray(StrandTangentsArrayName) ||
+        data->GetPointData()->HasArray(StrandRootToTipArrayName))
+    {
+        data->GetPointData()->RemoveArray(StrandTangentsArrayName);
+        data->GetPointData()->RemoveArray(StrandRootToTipArrayName);
+        data->Modified();
+    }
 }
 
 vtkSmartPointer<vtkPolyData> MakePolyline(const std::vector<glm::dvec3>& points)

@@ -86,6 +86,24 @@ void SetHeadDensityColours(vtkPolyData* headData, const hair::Head& head,
 vtkSmartPointer<vtkPolyData> MakeStrandsPolyData(const hair::HairStrands& strands,
                                                  vtkPolyData* target = nullptr);
 
+//! Names of the per-point float arrays AddStrandShadingAttributes writes on strand polydata.
+inline constexpr const char* StrandTangentsArrayName = "HairTangents";
+inline constexpr const char* StrandRootToTipArrayName = "HairRootToTip";
+
+//! The per-point data lit hair needs (vtkHairStrandShading), on polydata that MakeStrandsPolyData
+//! made of the same `strands` (point p of the polydata is point p of `strands`):
+//! "HairTangents", 3 floats, the unit tangent of the strand at the point, pointing towards the tip
+//! (the chord between its neighbours; at the root and the tip the first and last segment; (0, 0,
+//! 0) on a strand without length; set as the point normals, the attribute through which VTK's lit
+//! drawing of lines takes a per-point direction to its shaders), and "HairRootToTip", 1 float, the arc length from the root
+//! over the strand's length: 0 at the root, 1 at the tip (0 on a strand without length). Reuses
+//! the arrays in place as MakeStrandsPolyData does (no reallocation once they are large enough)
+//! and marks them modified. \throw std::invalid_argument when `data` has another number of points
+//! than `strands`.
+void AddStrandShadingAttributes(const hair::HairStrands& strands, vtkPolyData* data);
+//! Removes the arrays AddStrandShadingAttributes writes (flat drawing needs none).
+void RemoveStrandShadingAttributes(vtkPolyData* data);
+
 //! A polyline through `points` (the sampled key strand; no cell when fewer than two points)
 //! and, separately, its control points as one vertex cell per point (draw them as squares with
 //! a point size).

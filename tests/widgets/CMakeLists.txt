@@ -7,6 +7,7 @@ add_executable(widgets_tests
   test_conversions.cpp
   test_head_rendering.cpp
   test_scalp_picker.cpp
+  test_strand_shading.cpp
   test_styling_axes.cpp
 )
 target_link_libraries(widgets_tests PRIVATE widgets GTest::gtest_main ${HAIR_VTK_WIDGET_MODULES})

@@ -5,12 +5,16 @@
 #include <cmath>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
 #include <gtest/gtest.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkDataArray.h>
+#include <vtkFloatArray.h>
 #include <vtkIdList.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -292,6 +296,104 @@ TEST(StrandsPolyData, UpdatingTwoThousandStrandsTakesWellUnderFiveMilliseconds)
     std::cout << "[timing] MakeStrandsPolyData reuse, 2000 x 17 points: " << ms << " ms\n";
     RecordProperty("strands_update_ms", std::to_string(ms));
     EXPECT_LT(ms, 5.0);
+}
+
+TEST(StrandShadingAttributes, UnitTangentsAlongTheStrandAndRootToTipFromZeroToOne)
+{
+    // A bent strand (a quarter circle of radius 2, unevenly sampled), a straight one with two
+    // coincident points at its root, a single point and an empty strand.
+    hair::HairStrands s;
+    s.strand_offsets.push_back(0);
+    const std::vector<double> angles{0.0, 0.1, 0.35, 0.8, 1.2, 1.5707963};
+    for (double a : angles)
+    {
+        s.points.insert(s.points.end(), {static_cast<float>(2.0 * std::sin(a)),
+                                         static_cast<float>(2.0 * std::cos(a)), 1.0f});
+    }
+    s.strand_offsets.push_back(static_cast<std::uint32_t>(angles.size()));
+    for (float y : {0.0f, 0.0f, -1.0f, -3.0f})
+    {
+        s.points.insert(s.points.end(), {5.0f, y, 0.0f});
+    }
+    s.strand_offsets.push_back(s.strand_offsets.back() + 4);
+    s.points.insert(s.points.end(), {9.0f, 9.0f, 9.0f});
+    s.strand_offsets.push_back(s.strand_offsets.back() + 1);
+    s.strand_offsets.push_back(s.strand_offsets.back());
+    s.wisps.push_back({1, 0, 4, 1.0, 1.0, 1.0, {1.0f, 1.0f, 1.0f}});
+    vtkSmartPointer<vtkPolyData> data = hairvtk::MakeStrandsPolyData(s);
+    hairvtk::AddStrandShadingAttributes(s, data);
+
+    auto* tangents = vtkFloatArray::SafeDownCast(
+        data->GetPointData()->GetArray(hairvtk::StrandTangentsArrayName));
+    auto* params = vtkFloatArray::SafeDownCast(
+        data->GetPointData()->GetArray(hairvtk::StrandRootToTipArrayName));
+    ASSERT_NE(tangents, nullptr);
+    ASSERT_NE(params, nullptr);
+    EXPECT_EQ(data->GetPointData()->GetNormals(), tangents) << "the lit shaders read them so";
+    ASSERT_EQ(tangents->GetNumberOfComponents(), 3);
+    ASSERT_EQ(tangents->GetNumberOfTuples(), 11);
+    ASSERT_EQ(params->GetNumberOfTuples(), 11);
+    auto tangent = [&](vtkIdType p) {
+        return glm::dvec3(tangents->GetComponent(p, 0), tangents->GetComponent(p, 1),
+                          tangents->GetComponent(p, 2));
+    };
+
+    // The arc: unit tangents of the circle (cos a, -sin a, 0) within the chord's error, pointing
+    // towards the tip; the parameter is the arc length over the length, 0 at the root, 1 at the
+    // tip, increasing.
+    double length = 0.0;
+    std::vector<double> cumulative{0.0};
+    for (std::size_t i = 1; i < angles.size(); ++i)
+    {
+        length += 4.0 * std::sin(0.5 * (angles[i] - angles[i - 1])); // the chord
+        cumulative.push_back(length);
+    }
+    for (std::size_t i = 0; i < angles.size(); ++i)
+    {
+        const auto p = static_cast<vtkIdType>(i);
+        const glm::dvec3 t = tangent(p);
+        EXPECT_NEAR(glm::length(t), 1.0, 1e-6) << "point " << i;
+        const glm::dvec3 circle(std::cos(angles[i]), -std::sin(angles[i]), 0.0);
+        EXPECT_GT(glm::dot(t, circle), 0.95) << "point " << i;
+        EXPECT_NEAR(params->GetValue(p), cumulative[i] / length, 1e-6) << "point " << i;
+    }
+    EXPECT_EQ(params->GetValue(0), 0.0f);
+    EXPECT_EQ(params->GetValue(5), 1.0f);
+
+    // The straight strand: every tangent (0, -1, 0), the coincident root included.
+    for (vtkIdType p = 6; p < 10; ++p)
+    {
+        EXPECT_NEAR(glm::length(tangent(p) - glm::dvec3(0.0, -1.0, 0.0)), 0.0, 1e-6)
+            << "point " << p;
+    }
+    EXPECT_EQ(params->GetValue(6), 0.0f);
+    EXPECT_EQ(params->GetValue(7), 0.0f);
+    EXPECT_NEAR(params->GetValue(8), 1.0 / 3.0, 1e-6);
+    EXPECT_EQ(params->GetValue(9), 1.0f);
+    // A strand of one point has no direction and no length.
+    EXPECT_EQ(tangent(10), glm::dvec3(0.0));
+    EXPECT_EQ(params->GetValue(10), 0.0f);
+}
+
+TEST(StrandShadingAttributes, ReusesItsArraysAndRefusesPolydataOfOtherStrands)
+{
+    const hair::HairStrands big = MakeStrands(300, 17);
+    vtkSmartPointer<vtkPolyData> data = hairvtk::MakeStrandsPolyData(big);
+    hairvtk::AddStrandShadingAttributes(big, data);
+    vtkDataArray* tangents = data->GetPointData()->GetArray(hairvtk::StrandTangentsArrayName);
+    const void* buffer = tangents->GetVoidPointer(0);
+
+    const hair::HairStrands smaller = MakeStrands(200, 17, 1.0f);
+    hairvtk::MakeStrandsPolyData(smaller, data);
+    EXPECT_THROW(hairvtk::AddStrandShadingAttributes(big, data), std::invalid_argument);
+    hairvtk::AddStrandShadingAttributes(smaller, data);
+    EXPECT_EQ(data->GetPointData()->GetArray(hairvtk::StrandTangentsArrayName), tangents);
+    EXPECT_EQ(tangents->GetVoidPointer(0), buffer) << "shrinking reallocated";
+    EXPECT_EQ(tangents->GetNumberOfTuples(), 200 * 17);
+
+    hairvtk::RemoveStrandShadingAttributes(data);
+    EXPECT_FALSE(data->GetPointData()->HasArray(hairvtk::StrandTangentsArrayName));
+    EXPECT_FALSE(data->GetPointData()->HasArray(hairvtk::StrandRootToTipArrayName));
 }
 
 TEST(KeyStrandPolyData, PolylineAndVertices)
