@@ -340,7 +340,9 @@ void AddStrandShadingAttributes(const hair::HairStrands& strands, vtkPolyData* d
     vtkFloatArray* tangentArray = PointFloats(data, StrandTangentsArrayName, 3, pointCount);
     vtkFloatArray* paramArray = PointFloats(data, StrandRootToTipArrayName, 1, pointCount);
     float* tangents = pointCount > 0 ? tangentArray->GetPointer(0) : nullptr;
+    vtkFloatArray* toneArray = PointFloats(data, StrandToneArrayName, 1, pointCount);
     float* params = pointCount > 0 ? paramArray->GetPointer(0) : nullptr;
+    float* tones = pointCount > 0 ? toneArray->GetPointer(0) : nullptr;
     const float* points = strands.points.data();
     for (std::size_t s = 0; s < strands.strand_count(); ++s)
     {
@@ -353,6 +355,16 @@ void AddStrandShadingAttributes(const hair::HairStrands& strands, vtkPolyData* d
         const float* p = points + 3 * first;
         float* t = tangents + 3 * first;
         float* u = params + first;
+        // The tone: a hash of the root's coordinates (the same strand, the same tone, whatever
+        // else is drawn with it), in [0, 1).
+        std::uint32_t bits[3];
+        std::memcpy(bits, p, sizeof(bits));
+        std::uint32_t h = bits[0] * 0x9E3779B1u ^ bits[1] * 0x85EBCA77u ^ bits[2] * 0xC2B2AE3Du;
+        h ^= h >> 15;
+        h *= 0x2C1B3C6Du;
+        h ^= h >> 12;
+        const float tone = static_cast<float>(h >> 8) * (1.0f / 16777216.0f);
+        std::fill(tones + first, tones + first + n, tone);
         // Arc length first (into u), then the chord tangents.
         float length = 0.0f;
         u[0] = 0.0f;
@@ -410,16 +422,19 @@ void AddStrandShadingAttributes(const hair::HairStrands& strands, vtkPolyData* d
     data->GetPointData()->SetNormals(tangentArray);
     tangentArray->Modified();
     paramArray->Modified();
+    toneArray->Modified();
     data->Modified();
 }
 
 void RemoveStrandShadingAttributes(vtkPolyData* data)
 {
     if (data->GetPointData()->HasArray(StrandTangentsArrayName) ||
-        data->GetPointData()->HasArray(StrandRootToTipArrayName))
+        data->GetPointData()->HasArray(StrandRootToTipArrayName) ||
+        data->GetPointData()->HasArray(StrandToneArrayName))
     {
         data->GetPointData()->RemoveArray(StrandTangentsArrayName);
         data->GetPointData()->RemoveArray(StrandRootToTipArrayName);
+        data->GetPointData()->RemoveArray(StrandToneArrayName);
         data->Modified();
     }
 }

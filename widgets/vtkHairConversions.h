@@ -89,14 +89,17 @@ vtkSmartPointer<vtkPolyData> MakeStrandsPolyData(const hair::HairStrands& strand
 //! Names of the per-point float arrays AddStrandShadingAttributes writes on strand polydata.
 inline constexpr const char* StrandTangentsArrayName = "HairTangents";
 inline constexpr const char* StrandRootToTipArrayName = "HairRootToTip";
+inline constexpr const char* StrandToneArrayName = "HairStrandTone";
 
 //! The per-point data lit hair needs (vtkHairStrandShading), on polydata that MakeStrandsPolyData
 //! made of the same `strands` (point p of the polydata is point p of `strands`):
 //! "HairTangents", 3 floats, the unit tangent of the strand at the point, pointing towards the tip
 //! (the chord between its neighbours; at the root and the tip the first and last segment; (0, 0,
 //! 0) on a strand without length; set as the point normals, the attribute through which VTK's lit
-//! drawing of lines takes a per-point direction to its shaders), and "HairRootToTip", 1 float, the arc length from the root
-//! over the strand's length: 0 at the root, 1 at the tip (0 on a strand without length). Reuses
+//! drawing of lines takes a per-point direction to its shaders); "HairRootToTip", 1 float, the arc
+//! length from the root over the strand's length: 0 at the root, 1 at the tip (0 on a strand without length), and
+//! "HairStrandTone", 1 float, one value in [0, 1) per strand (every point of it), a hash of its
+//! root's coordinates: lit hair varies each strand's shade by it, as real strands differ. Reuses
 //! the arrays in place as MakeStrandsPolyData does (no reallocation once they are large enough)
 //! and marks them modified. \throw std::invalid_argument when `data` has another number of points
 //! than `strands`.

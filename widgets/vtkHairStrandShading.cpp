@@ -66,7 +66,9 @@ const std::string& HairStrandShading::VertexDeclarations()
 {
     static const std::string s = R"(// hair: the root-to-tip parameter of AddStrandShadingAttributes
 in float hairRootToTipMC;
+in float hairToneMC;
 out float hairRootToTip;
+out float hairTone;
 out float hairDepth;
 //VTK::Normal::Dec
 )";
@@ -81,6 +83,7 @@ const std::string& HairStrandShading::VertexImplementation()
     static const std::string s = R"(//VTK::Normal::Impl
   // hair: the parameter, and the depth into the hair volume (0 at its front, 1 at its back)
   hairRootToTip = hairRootToTipMC;
+  hairTone = hairToneMC;
   {
     vec4 hairCentreVC = MCVCMatrix * vec4(hairVolume.xyz, 1.0);
     vec4 hairPointVC = MCVCMatrix * vertexMC;
@@ -95,6 +98,7 @@ const std::string& HairStrandShading::FragmentDeclarations()
 {
     static const std::string s = R"(// hair: from the vertex shader
 in float hairRootToTip;
+in float hairTone;
 in float hairDepth;
 //VTK::Normal::Dec
 )";
@@ -120,14 +124,16 @@ const std::string& HairStrandShading::FragmentLighting()
     float hairDiffuse = 0.75 * sqrt(max(0.0, 1.0 - hairTL * hairTL)) +
                         0.25 * sqrt(max(0.0, 1.0 - hairTV * hairTV));
     float hairTH = dot(hairT, normalize(hairL + hairV));
-    float hairA = hairTH + hairPrimary.y;
-    float hairB = hairTH + hairSecondary.y;
+    // Each strand its own: the highlights a little moved, the shade a little lighter or darker.
+    float hairJitter = 0.06 * (hairTone - 0.5);
+    float hairA = hairTH + hairPrimary.y + hairJitter;
+    float hairB = hairTH + hairSecondary.y + hairJitter;
     float hairSpec1 = hairPrimary.x * pow(max(0.0, 1.0 - hairA * hairA), 0.5 * hairPrimary.z);
     float hairSpec2 = hairSecondary.x * pow(max(0.0, 1.0 - hairB * hairB), 0.5 * hairSecondary.z);
-    vec3 hairBase = mix(hairRootColour, hairTipColour, hairRootToTip);
-    float hairShadow = mix(0.3, 1.0, smoothstep(0.0, 0.5, hairRootToTip)) *
-                       mix(1.0, 0.4, hairDepth);
-    vec3 hairColour = hairShadow * (hairBase * (0.2 + 0.9 * hairDiffuse) + vec3(hairSpec1) +
+    vec3 hairBase = mix(hairRootColour, hairTipColour, hairRootToTip) * (0.8 + 0.4 * hairTone);
+    float hairShadow = mix(0.45, 1.0, smoothstep(0.0, 0.35, hairRootToTip)) *
+                       mix(1.0, 0.5, hairDepth);
+    vec3 hairColour = hairShadow * (hairBase * (0.25 + 0.95 * hairDiffuse) + vec3(hairSpec1) +
                                     hairSpec2 * 1.5 * hairTipColour);
     gl_FragData[0] = vec4(clamp(hairColour, 0.0, 1.0), opacity);
   }
@@ -166,6 +172,7 @@ void HairStrandShading::Apply(vtkActor* actor, const HairShadingSettings& settin
         sp->GetVertexCustomUniforms()->RemoveAllUniforms();
         sp->GetFragmentCustomUniforms()->RemoveAllUniforms();
         mapper->RemoveVertexAttributeMapping(RootToTipAttribute);
+        mapper->RemoveVertexAttributeMapping(ToneAttribute);
         if (lit)
         {
             sp->AddVertexShaderReplacement(declarationTag, true, VertexDeclarations(), false);
@@ -175,6 +182,8 @@ void HairStrandShading::Apply(vtkActor* actor, const HairShadingSettings& settin
             sp->AddFragmentShaderReplacement(fragmentNormalTag, true, "", false);
             sp->AddFragmentShaderReplacement(fragmentLightTag, true, FragmentLighting(), false);
             mapper->MapDataArrayToVertexAttribute(RootToTipAttribute, StrandRootToTipArrayName,
+                                                  vtkDataObject::FIELD_ASSOCIATION_POINTS, -1);
+            mapper->MapDataArrayToVertexAttribute(ToneAttribute, StrandToneArrayName,
                                                   vtkDataObject::FIELD_ASSOCIATION_POINTS, -1);
             mapper->SetVBOShiftScaleMethod(vtkOpenGLVertexBufferObject::DISABLE_SHIFT_SCALE);
         }

@@ -36,13 +36,13 @@ struct HairShadingSettings
     Mode mode{Mode::Lit};
     //! Hair colour at the root and at the tip, RGB in [0, 1]; it goes from one to the other along
     //! each strand.
-    std::array<float, 3> rootColour{0.16f, 0.095f, 0.05f};
-    std::array<float, 3> tipColour{0.58f, 0.40f, 0.23f};
+    std::array<float, 3> rootColour{0.20f, 0.12f, 0.065f};
+    std::array<float, 3> tipColour{0.55f, 0.38f, 0.22f};
     //! The primary highlight (white, reflection off the surface), shifted towards the tips.
-    Lobe primary{0.45f, 6.0f, 90.0f};
+    Lobe primary{0.7f, 6.0f, 50.0f};
     //! The secondary highlight (in the hair's colour, light through the strand), shifted towards
     //! the roots, wider.
-    Lobe secondary{0.35f, -8.0f, 22.0f};
+    Lobe secondary{0.45f, -8.0f, 18.0f};
 
     //! Limits of the values (what the controls offer; Clamped() keeps to them).
     static constexpr float maxStrength = 2.0f;
@@ -79,11 +79,12 @@ struct HairVolume
 //!
 //! The model, evaluated per fragment in view coordinates with a key light above the camera to its
 //! left and a weaker headlight:
-//! - colour: the root colour blended into the tip colour along the strand ("HairRootToTip");
+//! - colour: the root colour blended into the tip colour along the strand ("HairRootToTip"),
+//!   each strand a little lighter or darker ("HairStrandTone");
 //! - diffuse (Kajiya-Kay): sin(T, L), the strand lit by how square it stands to the light;
 //! - specular: two lobes of sin(T, H)^exponent (H the half vector), their peaks moved along the
 //!   strand by the lobe's shift (Marschner's R and TRT as Scheuermann approximates them): the
-//!   primary white, the secondary in the tip colour;
+//!   primary white, the secondary in the tip colour; each strand's a little moved by its tone;
 //! - self-shadowing: darker towards the roots (the inner layers) and with depth into the hair
 //!   volume as the camera sees it;
 //! - taper: the last quarter of each strand loses coverage towards the tip (a fixed screen
@@ -91,9 +92,11 @@ struct HairVolume
 class HairStrandShading
 {
 public:
-    //! The vertex attribute of the root-to-tip parameter (AddStrandShadingAttributes'
-    //! "HairRootToTip"); the tangents come in as the point normals.
+    //! The vertex attributes of the root-to-tip parameter and the strand tone
+    //! (AddStrandShadingAttributes' "HairRootToTip", "HairStrandTone"); the tangents come in as the
+    //! point normals.
     static constexpr const char* RootToTipAttribute = "hairRootToTipMC";
+    static constexpr const char* ToneAttribute = "hairToneMC";
 
     //! Puts `actor` in `settings.mode` (Clamped) and sets the uniforms. Cheap when the mode does
     //! not change: the shaders are replaced (and rebuilt by VTK at the next render) only when

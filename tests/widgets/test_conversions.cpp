@@ -370,6 +370,18 @@ TEST(StrandShadingAttributes, UnitTangentsAlongTheStrandAndRootToTipFromZeroToOn
     EXPECT_EQ(params->GetValue(7), 0.0f);
     EXPECT_NEAR(params->GetValue(8), 1.0 / 3.0, 1e-6);
     EXPECT_EQ(params->GetValue(9), 1.0f);
+    // One tone per strand, in [0, 1), on every point of it; the two strands' differ.
+    auto* tones =
+        vtkFloatArray::SafeDownCast(data->GetPointData()->GetArray(hairvtk::StrandToneArrayName));
+    ASSERT_NE(tones, nullptr);
+    ASSERT_EQ(tones->GetNumberOfTuples(), 11);
+    for (vtkIdType p = 0; p < 11; ++p)
+    {
+        EXPECT_GE(tones->GetValue(p), 0.0f);
+        EXPECT_LT(tones->GetValue(p), 1.0f);
+        EXPECT_EQ(tones->GetValue(p), tones->GetValue(p < 6 ? 0 : p < 10 ? 6 : 10));
+    }
+    EXPECT_NE(tones->GetValue(0), tones->GetValue(6));
     // A strand of one point has no direction and no length.
     EXPECT_EQ(tangent(10), glm::dvec3(0.0));
     EXPECT_EQ(params->GetValue(10), 0.0f);
@@ -394,6 +406,8 @@ TEST(StrandShadingAttributes, ReusesItsArraysAndRefusesPolydataOfOtherStrands)
     hairvtk::RemoveStrandShadingAttributes(data);
     EXPECT_FALSE(data->GetPointData()->HasArray(hairvtk::StrandTangentsArrayName));
     EXPECT_FALSE(data->GetPointData()->HasArray(hairvtk::StrandRootToTipArrayName));
+    EXPECT_FALSE(data->GetPointData()->HasArray(hairvtk::StrandToneArrayName));
+    EXPECT_EQ(data->GetPointData()->GetNormals(), nullptr);
 }
 
 TEST(KeyStrandPolyData, PolylineAndVertices)
