@@ -11,6 +11,8 @@ add_library(hairstudio_core STATIC
   DocumentEditCommand.h
   HairScene.cpp
   HairScene.h
+  HairShadingDock.cpp
+  HairShadingDock.h
   HairView.cpp
   HairView.h
   MainWindow.cpp

@@ -232,7 +232,10 @@ void HairScene::updateHair(std::uint32_t id)
     }
     const hair::HairStrands& all = session_->strands(id);
     if (displayFraction_ >= 1.0)
+    {
         hairvtk::MakeStrandsPolyData(all, it->second.data);
+        shadeHair_(all, it->second.data, it->second.actor);
+    }
     else
     {
         // The prefix of every wisp range: copies only the strands that are drawn.
@@ -256,6 +259,7 @@ void HairScene::updateHair(std::uint32_t id)
             }
         }
         hairvtk::MakeStrandsPolyData(shown, it->second.data);
+        shadeHair_(shown, it->second.data, it->second.actor);
     }
     it->second.data->Modified();
     it->second.actor->SetVisibility(showHair_ && session_->isWispVisible(id));
@@ -435,4 +439,43 @@ bool HairScene::setInteracting(bool on)
     interacting_ = on;
     showReferenceLevel_();
     return true;
+}
+
+void HairScene::setShading(const hairvtk::HairShadingSettings& settings)
+{
+    const hairvtk::HairShadingSettings s = settings.Clamped();
+    const bool modeChanged = s.mode != shading_.mode;
+    shading_ = s;
+    if (modeChanged)
+    {
+        // The shading arrays are there only while lit: rebuild the hair polydata.
+        for (const hair::Wisp& w : session_->document().wisps)
+            updateHair(w.id);
+        return;
+    }
+    const hairvtk::HairVolume volume = hairVolume_();
+    for (auto& [id, h] : hair_)
+        hairvtk::HairStrandShading::Apply(h.actor, shading_, volume);
+}
+
+void HairScene::shadeHair_(const hair::HairStrands& drawn, vtkPolyData* data, vtkActor* actor)
+{
+    if (shading_.mode == hairvtk::HairShadingSettings::Mode::Lit)
+        hairvtk::AddStrandShadingAttributes(drawn, data);
+    else
+        hairvtk::RemoveStrandShadingAttributes(data);
+    hairvtk::HairStrandShading::Apply(actor, shading_, hairVolume_());
+}
+
+hairvtk::HairVolume HairScene::hairVolume_() const
+{
+    // The head's bounding sphere, a little larger for the hair over it.
+    hairvtk::HairVolume volume;
+    if (!headData_ || headData_->GetNumberOfPoints() == 0)
+        return volume;
+    double b[6];
+    headData_->GetBounds(b);
+    volume.centre = {0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
+    volume.radius = 0.6 * std::max({b[1] - b[0], b[3] - b[2], b[5] - b[4]});
+    return volume;
 }

@@ -9,6 +9,8 @@
 
 #include <vtkSmartPointer.h>
 
+#include "vtkHairStrandShading.h"
+
 namespace hair {
 struct HairStrands;
 struct RootDensityMap;
@@ -87,6 +89,13 @@ public:
     void setDisplayFraction(double fraction);
     double displayFraction() const { return displayFraction_; }
 
+    //! How the generated hair is drawn (View > Hair Shading; hairvtk::HairStrandShading): applied
+    //! to every wisp's hair actor now and to those made later. Lit fills the strands' shading
+    //! arrays (hairvtk::AddStrandShadingAttributes) as each wisp's polydata is built; switching
+    //! the mode rebuilds the hair polydata, other changes only set uniforms.
+    void setShading(const hairvtk::HairShadingSettings& settings);
+    const hairvtk::HairShadingSettings& shading() const { return shading_; }
+
     //! As HairView::setReferenceStrands.
     void setReferenceStrands(std::shared_ptr<const hair::HairStrands> strands);
     vtkPolyData* referenceData() const;
@@ -107,6 +116,9 @@ private:
     void updateKey_(std::uint32_t id);
     void updateReference_();
     void showReferenceLevel_();
+    //! After a wisp's hair polydata is built from `drawn`: its shading arrays and shaders.
+    void shadeHair_(const hair::HairStrands& drawn, vtkPolyData* data, vtkActor* actor);
+    hairvtk::HairVolume hairVolume_() const;
 
     StyleSession* session_;
     vtkRenderer* renderer_;
@@ -132,4 +144,5 @@ private:
     vtkSmartPointer<vtkActor> referenceActor_, referenceCoarseActor_;
     bool showReference_{true};
     bool interacting_{false};
+    hairvtk::HairShadingSettings shading_;
 };

@@ -350,6 +350,12 @@ void HairView::setHairVisible(bool on)
     render();
 }
 
+void HairView::setHairShading(const hairvtk::HairShadingSettings& settings)
+{
+    scene_->setShading(settings);
+    render();
+}
+
 void HairView::setDisplayFraction(double fraction)
 {
     scene_->setDisplayFraction(fraction);

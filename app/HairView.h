@@ -139,6 +139,10 @@ public:
     static constexpr auto& referenceColour = HairScene::referenceColour;
     static constexpr std::size_t referenceInteractivePoints = HairScene::referenceInteractivePoints;
 
+    //! How the generated hair is drawn (HairScene::setShading), then redraws.
+    void setHairShading(const hairvtk::HairShadingSettings& settings);
+    const hairvtk::HairShadingSettings& hairShading() const { return scene_->shading(); }
+
     //! Draw only the first `fraction` of each wisp's strands (the preview level of detail: a
     //! generated preview is exactly such a prefix, so nothing is regenerated). 1 = all.
     void setDisplayFraction(double fraction);

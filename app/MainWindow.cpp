@@ -27,11 +27,13 @@
 
 #include <algorithm>
 #include <atomic>
+#include <tuple>
 
 #include "Autosave.h"
 #include "ComparisonPanel.h"
 #include "HairView.h"
 #include "ReferenceAlignDialog.h"
+#include "HairShadingDock.h"
 #include "StatisticsDock.h"
 #include "StatisticsModel.h"
 #include "StyleSession.h"
@@ -124,9 +126,19 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     addDockWidget(Qt::BottomDockWidgetArea, statisticsDock_);
     resizeDocks({statisticsDock_}, {340}, Qt::Vertical);
     statisticsDock_->hide();
+    // Hair shading: with the style settings on the right, hidden at first (View > Hair Shading >
+    // Settings... shows it); the kept settings are drawn from the start.
+    shadingDock_ = new HairShadingDock(this);
+    addDockWidget(Qt::RightDockWidgetArea, shadingDock_);
+    tabifyDockWidget(styleSettings_, shadingDock_);
+    shadingDock_->hide();
+    wispParams_->raise();
 
     createActions_();
     createMenus_();
+    setHairShading(HairShadingDock::loadSettings(), false);
+    connect(shadingDock_, &HairShadingDock::settingsChanged, this,
+            [this](const hairvtk::HairShadingSettings& s) { setHairShading(s); });
 
     connect(view_, &HairView::hint, this,
             [this](const QString& text) { statusBar()->showMessage(text); });
@@ -192,6 +204,18 @@ MainWindow::~MainWindow()
     session_->setLongWorkRunner({});
     // The dock uses the statistics model, which as the older child would go first.
     delete statisticsDock_;
+}
+
+void MainWindow::setHairShading(const hairvtk::HairShadingSettings& settings, bool keep)
+{
+    const hairvtk::HairShadingSettings s = settings.Clamped();
+    shadingDock_->setSettings(s);
+    const bool lit = s.mode == hairvtk::HairShadingSettings::Mode::Lit;
+    action("actionShadingLit")->setChecked(lit);
+    action("actionShadingFlat")->setChecked(!lit);
+    view_->setHairShading(s);
+    if (keep)
+        HairShadingDock::saveSettings(s);
 }
 
 QAction* MainWindow::action(const QString& objectName) const
@@ -345,6 +369,23 @@ void MainWindow::createActions_()
             statusBar()->showMessage(tr("Hide the hair (View > Show Hair) to see the whole scalp"),
                                      6000);
     });
+    // The shading mode (the dock has it too): checking one unchecks the other.
+    auto* shadingModes = new QActionGroup(this);
+    for (const auto& [name, text, mode] :
+         {std::tuple{"actionShadingLit", tr("&Lit as Hair"),
+                     hairvtk::HairShadingSettings::Mode::Lit},
+          std::tuple{"actionShadingFlat", tr("&Per-Wisp Colours (flat)"),
+                     hairvtk::HairShadingSettings::Mode::PerWispColour}})
+    {
+        QAction* a = make(QString::fromLatin1(name), text, QKeySequence(), [] {});
+        a->setCheckable(true);
+        shadingModes->addAction(a);
+        connect(a, &QAction::triggered, this, [this, mode = mode] {
+            hairvtk::HairShadingSettings s = shadingDock_->settings();
+            s.mode = mode;
+            setHairShading(s);
+        });
+    }
     toggle("actionPreview", tr("&Preview (reduced detail)"), false, [this](bool on) {
         view_->setDisplayFraction(on ? session_->previewFraction() : 1.0);
         statusBar()->showMessage(
@@ -419,6 +460,14 @@ void MainWindow::createMenus_()
     for (const char* name : {"actionShowScalp", "actionDensityMap", "actionShowKeys",
                              "actionShowHair", "actionShowReference", "actionPreview"})
         view->addAction(action(name));
+    QMenu* shading = view->addMenu(tr("Hair S&hading"));
+    shading->setObjectName("menuHairShading");
+    shading->addAction(action("actionShadingLit"));
+    shading->addAction(action("actionShadingFlat"));
+    shading->addSeparator();
+    QAction* shadingSettings = shadingDock_->toggleViewAction();
+    shadingSettings->setText(tr("&Settings (colours, highlights)"));
+    shading->addAction(shadingSettings);
     view->addSeparator();
     for (QDockWidget* dock : std::initializer_list<QDockWidget*>{wispList_, wispParams_,
                                                                  styleSettings_, statisticsDock_})

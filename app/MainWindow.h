@@ -8,6 +8,7 @@
 #include <QMainWindow>
 
 #include "ReferenceHair.h"
+#include "vtkHairStrandShading.h"
 
 class Autosave;
 class HairView;
@@ -16,6 +17,7 @@ class QMenu;
 class QThreadPool;
 class QDoubleSpinBox;
 class ReferenceAlignDialog;
+class HairShadingDock;
 class StatisticsDock;
 class StatisticsModel;
 class StyleSession;
@@ -39,6 +41,11 @@ public:
     WispParamsDock* wispParamsDock() const { return wispParams_; }
     StyleSettingsDock* styleSettingsDock() const { return styleSettings_; }
     StatisticsDock* statisticsDock() const { return statisticsDock_; }
+    HairShadingDock* hairShadingDock() const { return shadingDock_; }
+    //! How the hair is drawn (View > Hair Shading): the view, the dock and the View menu's mode
+    //! follow; `keep` stores it in the settings for the next start (hairstudio --shading does
+    //! not).
+    void setHairShading(const hairvtk::HairShadingSettings& settings, bool keep = true);
     //! The statistics of the selected wisp and of the style, for the dock and the density map.
     StatisticsModel* statisticsModel() const { return statistics_; }
     Autosave* autosave() const { return autosave_; }
@@ -165,6 +172,7 @@ private:
     StyleSettingsDock* styleSettings_;
     StatisticsModel* statistics_;
     StatisticsDock* statisticsDock_;
+    HairShadingDock* shadingDock_{nullptr};
     QThreadPool* workers_; //!< runInBackground_'s threads
     ProgressHold progressHold_;
     QMenu* recentMenu_{nullptr};

@@ -14,9 +14,11 @@
 #include <QRegularExpression>
 #include <QSurfaceFormat>
 #include <QVTKOpenGLNativeWidget.h>
+#include <vtkRenderWindow.h>
 
 #include <cstdio>
 #include <map>
+#include <optional>
 
 #include <QAction>
 
@@ -107,6 +109,14 @@ int main(int argc, char** argv)
                                   "Start with these layers hidden, comma-separated: hair, keys "
                                   "(View > Show Hair, Show Key Strands).",
                                   "LAYERS");
+    QCommandLineOption shadingOption(
+        "shading",
+        "Draw the hair lit as hair (lit) or in flat per-wisp colours (flat), this run only "
+        "(View > Hair Shading sets it for good).",
+        "lit|flat");
+    QCommandLineOption fullDetailOption(
+        "full-detail", "Draw every strand from the start, on software OpenGL too (View > Preview "
+                       "off; without it such a machine starts in preview).");
     QCommandLineOption budgetOption(
         "memory-budget",
         "Refuse generations estimated to need more memory than SIZE (512M, 4G, ...; this run only, "
@@ -114,8 +124,8 @@ int main(int argc, char** argv)
         "SIZE");
     parser.addOptions({headOption, unitsOption, scaleOption, screenshotOption, selectWispOption,
                        selectPointOption, viewOption, frameOption, statisticsOption, densityOption,
-                       hideOption, budgetOption, importHairOption, hairUnitsOption,
-                       hairTransformOption});
+                       hideOption, shadingOption, fullDetailOption, budgetOption, importHairOption,
+                       hairUnitsOption, hairTransformOption});
     parser.process(app);
 
     // The demo style opens here, before the window (it takes a few tens of milliseconds). A style
@@ -155,10 +165,30 @@ int main(int argc, char** argv)
         QMessageBox::warning(nullptr, "Hair Studio", QString::fromUtf8(e.what()));
     }
 
+    std::optional<hairvtk::HairShadingSettings::Mode> shadingMode;
+    if (parser.isSet(shadingOption))
+    {
+        const QString mode = parser.value(shadingOption).toLower();
+        if (mode != "lit" && mode != "flat")
+        {
+            std::fprintf(stderr, "hairstudio: --shading %s: expected lit or flat\n",
+                         parser.value(shadingOption).toLocal8Bit().constData());
+            return 2;
+        }
+        shadingMode = mode == "lit" ? hairvtk::HairShadingSettings::Mode::Lit
+                                    : hairvtk::HairShadingSettings::Mode::PerWispColour;
+    }
+
     MainWindow window(&session);
+    if (shadingMode)
+    {
+        hairvtk::HairShadingSettings shading = window.view()->hairShading();
+        shading.mode = *shadingMode;
+        window.setHairShading(shading, false);
+    }
     // Software OpenGL (Mesa llvmpipe, e.g. under Xvfb or in a VM) draws about a million points a
     // second: start in preview so that the window comes up at once; View > Preview shows all.
-    if (softwareOpenGL())
+    if (!parser.isSet(fullDetailOption) && softwareOpenGL())
     {
         window.action("actionPreview")->setChecked(true);
         window.statusBar()->showMessage(
@@ -296,12 +326,26 @@ int main(int argc, char** argv)
             }
             QCoreApplication::processEvents();
             window.view()->render();
+            // What one frame of this view costs (the first one above built the shaders): the mean
+            // of a few, each waited for (software OpenGL draws at the flush).
+            vtkRenderWindow* renderWindow = window.view()->vtkWidget()->renderWindow();
+            constexpr int frames = 4;
+            QElapsedTimer frameTimer;
+            frameTimer.start();
+            for (int i = 0; i < frames; ++i)
+            {
+                window.view()->render();
+                renderWindow->MakeCurrent();
+                renderWindow->WaitForCompletion();
+            }
+            const double frame_ms = static_cast<double>(frameTimer.nsecsElapsed()) / 1e6 / frames;
             const QString path = parser.value(screenshotOption);
             const bool ok = window.grab().save(path);
-            std::fprintf(
-                stderr, "hairstudio: %s %s after %.0f ms (style loaded and generated at %.0f ms)\n",
-                ok ? "saved" : "could not save", path.toLocal8Bit().constData(),
-                static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms);
+            std::fprintf(stderr,
+                         "hairstudio: %s %s after %.0f ms (style loaded and generated at %.0f ms; "
+                         "a frame of the view %.1f ms)\n",
+                         ok ? "saved" : "could not save", path.toLocal8Bit().constData(),
+                         static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms, frame_ms);
             QApplication::exit(ok ? 0 : 1);
         }
     });

@@ -46,6 +46,17 @@ math(EXPR HAIR_MAIN_WINDOW_TIMEOUT "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
 set_tests_properties(app.test_main_window PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestMainWindow::initTestCase")
 
+# Hair shading (lit and flat) in the real window: xcb under Xvfb, as above.
+add_executable(test_hair_shading test_hair_shading.cpp)
+target_link_libraries(test_hair_shading PRIVATE hairstudio_core Qt5::Test)
+set_target_properties(test_hair_shading PROPERTIES AUTOMOC ON)
+vtk_module_autoinit(TARGETS test_hair_shading MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                        ${HAIR_VTK_CHART_MODULES})
+hair_target_warnings(test_hair_shading)
+add_test(NAME app.test_hair_shading COMMAND test_hair_shading)
+set_tests_properties(app.test_hair_shading PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
+  SKIP_REGULAR_EXPRESSION "SKIP   : TestHairShading::initTestCase")
+
 # The statistics dock (VTK charts) and the density map in the real window: xcb under Xvfb, as above.
 add_executable(test_statistics_dock test_statistics_dock.cpp)
 target_link_libraries(test_statistics_dock PRIVATE hairstudio_core Qt5::Test)
@@ -72,6 +83,7 @@ set_tests_properties(app.test_reference_hair PROPERTIES TIMEOUT ${HAIR_MAIN_WIND
   SKIP_REGULAR_EXPRESSION "SKIP   : TestReferenceHair::initTestCase")
 if(HAIR_SANITIZE)
   set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
+    app.test_hair_shading
     PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
 endif()
 
