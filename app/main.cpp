@@ -17,6 +17,7 @@
 #include <vtkRenderWindow.h>
 
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <optional>
 
@@ -332,6 +333,9 @@ int main(int argc, char** argv)
             constexpr int frames = 4;
             QElapsedTimer frameTimer;
             frameTimer.start();
+            // And the processor time it takes (all threads, Mesa's included): on a busy machine
+            // the wall time says more about the others.
+            const std::clock_t cpuStart = std::clock();
             for (int i = 0; i < frames; ++i)
             {
                 window.view()->render();
@@ -339,13 +343,16 @@ int main(int argc, char** argv)
                 renderWindow->WaitForCompletion();
             }
             const double frame_ms = static_cast<double>(frameTimer.nsecsElapsed()) / 1e6 / frames;
+            const double frame_cpu_ms =
+                1000.0 * static_cast<double>(std::clock() - cpuStart) / CLOCKS_PER_SEC / frames;
             const QString path = parser.value(screenshotOption);
             const bool ok = window.grab().save(path);
             std::fprintf(stderr,
                          "hairstudio: %s %s after %.0f ms (style loaded and generated at %.0f ms; "
-                         "a frame of the view %.1f ms)\n",
+                         "a frame of the view %.1f ms, %.1f ms of processor time)\n",
                          ok ? "saved" : "could not save", path.toLocal8Bit().constData(),
-                         static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms, frame_ms);
+                         static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms, frame_ms,
+                         frame_cpu_ms);
             QApplication::exit(ok ? 0 : 1);
         }
     });

@@ -43,7 +43,7 @@ std::array<float, 3> clampColour(const std::array<float, 3>& c,
 // (replace-first, tag at the end), so VTK's own declarations still follow; the fragment shader's
 // normal (VTK estimates one for lines from screen derivatives) and lighting are replaced whole.
 constexpr const char* declarationTag = "//VTK::Normal::Dec";
-constexpr const char* vertexImplTag = "//VTK::Normal::Impl";
+constexpr const char* vertexImplTag = "//VTK::Light::Impl";
 constexpr const char* uniformFlowTag = "//VTK::UniformFlow::Impl";
 constexpr const char* fragmentNormalTag = "//VTK::Normal::Impl";
 constexpr const char* fragmentLightTag = "//VTK::Light::Impl";
@@ -64,12 +64,14 @@ HairShadingSettings HairShadingSettings::Clamped() const
 
 const std::string& HairStrandShading::VertexDeclarations()
 {
-    static const std::string s = R"(// hair: the root-to-tip parameter of AddStrandShadingAttributes
+    static const std::string s =
+        R"(// hair: per-point data of AddStrandShadingAttributes, the lighting
 in float hairRootToTipMC;
 in float hairToneMC;
 out float hairRootToTip;
-out float hairTone;
-out float hairDepth;
+out float hairLight;
+out float hairSpecular1;
+out float hairSpecular2;
 //VTK::Normal::Dec
 )";
     return s;
@@ -77,18 +79,39 @@ out float hairDepth;
 
 const std::string& HairStrandShading::VertexImplementation()
 {
-    // The strand tangents come in as the point normals (AddStrandShadingAttributes sets them so):
-    // VTK's lit drawing of lines with normals moves them into view coordinates
-    // (normalVCVSOutput) and gives the fragment shader its view position (vertexVC).
-    static const std::string s = R"(//VTK::Normal::Impl
-  // hair: the parameter, and the depth into the hair volume (0 at its front, 1 at its back)
-  hairRootToTip = hairRootToTipMC;
-  hairTone = hairToneMC;
+    // The strand model is evaluated per point, here, and interpolated along the segments: a strand
+    // is sampled densely enough for its light to change smoothly, and software OpenGL pays far
+    // more per fragment of a thin line than per vertex. The strand tangents come in as the point
+    // normals (AddStrandShadingAttributes sets them so): VTK's lit drawing of lines with normals
+    // moves them into view coordinates (normalVCVSOutput) and computes the view position
+    // (vertexVCVSOutput) before this tag.
+    static const std::string s = R"(//VTK::Light::Impl
+  // hair: Kajiya-Kay diffuse, two shifted specular lobes, self-shadowing
   {
-    vec4 hairCentreVC = MCVCMatrix * vec4(hairVolume.xyz, 1.0);
-    vec4 hairPointVC = MCVCMatrix * vertexMC;
-    hairDepth = clamp((hairCentreVC.z + hairVolume.w - hairPointVC.z) / (2.0 * hairVolume.w),
-                      0.0, 1.0);
+    vec3 hairT = normalVCVSOutput / max(length(normalVCVSOutput), 1e-6); // the tangent
+    vec3 hairV = normalize(-vertexVCVSOutput.xyz);
+    const vec3 hairL = vec3(-0.4016, 0.6225, 0.6717); // key light, up and to the left
+    float hairTL = dot(hairT, hairL);
+    float hairTV = hairT.z; // the headlight
+    float hairDiffuse = 0.75 * sqrt(max(0.0, 1.0 - hairTL * hairTL)) +
+                        0.25 * sqrt(max(0.0, 1.0 - hairTV * hairTV));
+    float hairTH = dot(hairT, normalize(hairL + hairV));
+    // Each strand its own: the highlights a little moved, the shade a little lighter or darker.
+    float hairJitter = 0.06 * (hairToneMC - 0.5);
+    float hairA = hairTH + hairPrimary.y + hairJitter;
+    float hairB = hairTH + hairSecondary.y + hairJitter;
+    // Darker over the first third (the inner layers) and with depth into the hair volume (0 at
+    // its front as the camera sees it, 1 at its back).
+    float hairDepth = clamp(((MCVCMatrix * vec4(hairVolume.xyz, 1.0)).z + hairVolume.w -
+                             vertexVCVSOutput.z) / (2.0 * hairVolume.w), 0.0, 1.0);
+    float hairShadow = mix(0.55, 1.0, smoothstep(0.0, 0.35, hairRootToTipMC)) *
+                       mix(1.0, 0.55, hairDepth);
+    hairRootToTip = hairRootToTipMC;
+    hairLight = hairShadow * (0.8 + 0.4 * hairToneMC) * (0.25 + 0.95 * hairDiffuse);
+    hairSpecular1 =
+        hairShadow * hairPrimary.x * pow(max(0.0, 1.0 - hairA * hairA), 0.5 * hairPrimary.z);
+    hairSpecular2 =
+        hairShadow * hairSecondary.x * pow(max(0.0, 1.0 - hairB * hairB), 0.5 * hairSecondary.z);
   }
 )";
     return s;
@@ -98,8 +121,9 @@ const std::string& HairStrandShading::FragmentDeclarations()
 {
     static const std::string s = R"(// hair: from the vertex shader
 in float hairRootToTip;
-in float hairTone;
-in float hairDepth;
+in float hairLight;
+in float hairSpecular1;
+in float hairSpecular2;
 //VTK::Normal::Dec
 )";
     return s;
@@ -107,34 +131,17 @@ in float hairDepth;
 
 const std::string& HairStrandShading::FragmentLighting()
 {
-    static const std::string s =
-        R"(// hair: Kajiya-Kay diffuse, two shifted specular lobes, self-shadowing, taper
+    static const std::string s = R"(// hair: the colour along the strand, lit; the taper
   {
     // Taper: fewer fragments over the last quarter of the strand (a fixed screen pattern).
-    float hairCover = 1.0 - 0.7 * smoothstep(0.72, 1.0, hairRootToTip);
+    float hairCover = 1.0 - 0.6 * smoothstep(0.75, 1.0, hairRootToTip);
     if (fract(52.9829189 * fract(dot(gl_FragCoord.xy, vec2(0.06711056, 0.00583715)))) > hairCover)
     {
       discard;
     }
-    vec3 hairT = normalVCVSOutput / max(length(normalVCVSOutput), 1e-6); // the tangent
-    vec3 hairV = normalize(-vertexVC.xyz);
-    const vec3 hairL = vec3(-0.4016, 0.6225, 0.6717); // key light, up and to the left
-    float hairTL = dot(hairT, hairL);
-    float hairTV = hairT.z; // the headlight
-    float hairDiffuse = 0.75 * sqrt(max(0.0, 1.0 - hairTL * hairTL)) +
-                        0.25 * sqrt(max(0.0, 1.0 - hairTV * hairTV));
-    float hairTH = dot(hairT, normalize(hairL + hairV));
-    // Each strand its own: the highlights a little moved, the shade a little lighter or darker.
-    float hairJitter = 0.06 * (hairTone - 0.5);
-    float hairA = hairTH + hairPrimary.y + hairJitter;
-    float hairB = hairTH + hairSecondary.y + hairJitter;
-    float hairSpec1 = hairPrimary.x * pow(max(0.0, 1.0 - hairA * hairA), 0.5 * hairPrimary.z);
-    float hairSpec2 = hairSecondary.x * pow(max(0.0, 1.0 - hairB * hairB), 0.5 * hairSecondary.z);
-    vec3 hairBase = mix(hairRootColour, hairTipColour, hairRootToTip) * (0.8 + 0.4 * hairTone);
-    float hairShadow = mix(0.45, 1.0, smoothstep(0.0, 0.35, hairRootToTip)) *
-                       mix(1.0, 0.5, hairDepth);
-    vec3 hairColour = hairShadow * (hairBase * (0.25 + 0.95 * hairDiffuse) + vec3(hairSpec1) +
-                                    hairSpec2 * 1.5 * hairTipColour);
+    vec3 hairBase = mix(hairRootColour, hairTipColour, hairRootToTip);
+    vec3 hairColour = hairBase * hairLight + vec3(hairSpecular1) +
+                      hairSpecular2 * 1.5 * hairTipColour;
     gl_FragData[0] = vec4(clamp(hairColour, 0.0, 1.0), opacity);
   }
 )";
@@ -209,13 +216,14 @@ void HairStrandShading::Apply(vtkActor* actor, const HairShadingSettings& settin
     vtkUniforms* fu = sp->GetFragmentCustomUniforms();
     fu->SetUniform3f("hairRootColour", s.rootColour.data());
     fu->SetUniform3f("hairTipColour", s.tipColour.data());
+    vtkUniforms* vu = sp->GetVertexCustomUniforms();
     auto lobe = [](const HairShadingSettings::Lobe& l) {
         // x strength, y the sine of the shift (the peak moves to dot(T, H) = -y), z exponent.
         return std::array<float, 3>{
             l.strength, static_cast<float>(std::sin(l.shiftDegrees * pi / 180.0)), l.exponent};
     };
-    fu->SetUniform3f("hairPrimary", lobe(s.primary).data());
-    fu->SetUniform3f("hairSecondary", lobe(s.secondary).data());
+    vu->SetUniform3f("hairPrimary", lobe(s.primary).data());
+    vu->SetUniform3f("hairSecondary", lobe(s.secondary).data());
 }
 
 } // namespace hairvtk
