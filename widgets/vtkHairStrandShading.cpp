@@ -39,9 +39,11 @@ std::array<float, 3> clampColour(const std::array<float, 3>& c,
             clampOr(c[2], 0.0f, 1.0f, fallback[2])};
 }
 
-// Where the pieces go. The vertex shader's and fragment shader's declaration tags are kept
-// (replace-first, tag at the end), so VTK's own declarations still follow; the fragment shader's
-// normal (VTK estimates one for lines from screen derivatives) and lighting are replaced whole.
+// Where the pieces go. The declaration tags are kept (replace-first, the tag at the end of the
+// replacement), so VTK's own declarations still follow; the vertex shader's light tag (empty
+// there, after VTK's view position and normal) takes the model; in the fragment shader VTK's
+// normal (the tangent here, not needed per fragment), its derivatives and its lighting are
+// replaced whole.
 constexpr const char* declarationTag = "//VTK::Normal::Dec";
 constexpr const char* vertexImplTag = "//VTK::Light::Impl";
 constexpr const char* uniformFlowTag = "//VTK::UniformFlow::Impl";
