@@ -348,7 +348,10 @@ void HairScene::updateHair(std::uint32_t id)
     }
     const hair::HairStrands& all = session_->strands(id);
     if (displayFraction_ >= 1.0)
+    {
         hairvtk::MakeStrandsPolyData(all, it->second.data);
+        shadeHair_(all, it->second.data, it->second.actor);
+    }
     else
     {
         // The prefix of every wisp range: copies only the strands that are drawn.
@@ -372,6 +375,7 @@ void HairScene::updateHair(std::uint32_t id)
             }
         }
         hairvtk::MakeStrandsPolyData(shown, it->second.data);
+        shadeHair_(shown, it->second.data, it->second.actor);
     }
     it->second.data->Modified();
     // A drag changes only the wisp drawn in full: the interactive level of the others stays.
@@ -676,6 +680,7 @@ void HairScene::buildInteractiveHair_()
         }
     }
     hairvtk::MakeStrandsPolyData(subset, interactiveData_);
+    shadeHair_(subset, interactiveData_, interactiveActor_);
     interactiveData_->Modified();
 }
 
@@ -700,4 +705,45 @@ std::vector<std::vector<vtkActor*>> HairScene::fullDetailGroups(std::size_t poin
         inGroup += n;
     }
     return groups;
+}
+
+void HairScene::setShading(const hairvtk::HairShadingSettings& settings)
+{
+    const hairvtk::HairShadingSettings s = settings.Clamped();
+    const bool modeChanged = s.mode != shading_.mode;
+    shading_ = s;
+    if (modeChanged)
+    {
+        // The shading arrays are there only while lit: rebuild the hair polydata.
+        for (const hair::Wisp& w : session_->document().wisps)
+            updateHair(w.id);
+        interactiveStale_ = true;
+        return;
+    }
+    const hairvtk::HairVolume volume = hairVolume_();
+    for (auto& [id, h] : hair_)
+        hairvtk::HairStrandShading::Apply(h.actor, shading_, volume);
+    hairvtk::HairStrandShading::Apply(interactiveActor_, shading_, volume);
+}
+
+void HairScene::shadeHair_(const hair::HairStrands& drawn, vtkPolyData* data, vtkActor* actor)
+{
+    if (shading_.mode == hairvtk::HairShadingSettings::Mode::Lit)
+        hairvtk::AddStrandShadingAttributes(drawn, data);
+    else
+        hairvtk::RemoveStrandShadingAttributes(data);
+    hairvtk::HairStrandShading::Apply(actor, shading_, hairVolume_());
+}
+
+hairvtk::HairVolume HairScene::hairVolume_() const
+{
+    // The head's bounding sphere, a little larger for the hair over it.
+    hairvtk::HairVolume volume;
+    if (!headData_ || headData_->GetNumberOfPoints() == 0)
+        return volume;
+    double b[6];
+    headData_->GetBounds(b);
+    volume.centre = {0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5])};
+    volume.radius = 0.6 * std::max({b[1] - b[0], b[3] - b[2], b[5] - b[4]});
+    return volume;
 }

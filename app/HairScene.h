@@ -11,6 +11,8 @@
 #include <glm/vec3.hpp>
 #include <vtkSmartPointer.h>
 
+#include "vtkHairStrandShading.h"
+
 namespace hair {
 struct HairStrands;
 struct RootDensityMap;
@@ -82,6 +84,13 @@ public:
     void setDisplayFraction(double fraction);
     double displayFraction() const { return displayFraction_; }
 
+    //! How the generated hair is drawn (View > Hair Shading; hairvtk::HairStrandShading): applied
+    //! to every wisp's hair actor now and to those made later. Lit fills the strands' shading
+    //! arrays (hairvtk::AddStrandShadingAttributes) as each wisp's polydata is built; switching
+    //! the mode rebuilds the hair polydata, other changes only set uniforms.
+    void setShading(const hairvtk::HairShadingSettings& settings);
+    const hairvtk::HairShadingSettings& shading() const { return shading_; }
+
     //! As HairView::setReferenceStrands.
     void setReferenceStrands(std::shared_ptr<const hair::HairStrands> strands);
     vtkPolyData* referenceData() const;
@@ -136,6 +145,9 @@ private:
     void buildInteractiveHair_();
     //! The key strands' depth offset towards the eye, for this frame's clipping range.
     void updateEyeBias_();
+    //! After a wisp's hair polydata is built from `drawn`: its shading arrays and shaders.
+    void shadeHair_(const hair::HairStrands& drawn, vtkPolyData* data, vtkActor* actor);
+    hairvtk::HairVolume hairVolume_() const;
 
     StyleSession* session_;
     vtkRenderer* renderer_;
@@ -192,4 +204,5 @@ private:
     bool interactiveStale_{true};
     std::optional<std::uint32_t> interactiveExcludes_; //!< the wisp drawn in full when built
     std::size_t interactiveBuiltBudget_{0};
+    hairvtk::HairShadingSettings shading_;
 };

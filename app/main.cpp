@@ -11,9 +11,12 @@
 #include <QRegularExpression>
 #include <QSurfaceFormat>
 #include <QVTKOpenGLNativeWidget.h>
+#include <vtkRenderWindow.h>
 
 #include <cstdio>
+#include <ctime>
 #include <map>
+#include <optional>
 
 #include <QAction>
 
@@ -86,6 +89,14 @@ int main(int argc, char** argv)
                                   "Start with these layers hidden, comma-separated: hair, keys "
                                   "(View > Show Hair, Show Key Strands).",
                                   "LAYERS");
+    QCommandLineOption shadingOption(
+        "shading",
+        "Draw the hair lit as hair (lit) or in flat per-wisp colours (flat), this run only "
+        "(View > Hair Shading sets it for good).",
+        "lit|flat");
+    QCommandLineOption fullDetailOption(
+        "full-detail", "Draw every strand from the start, on software OpenGL too (View > Preview "
+                       "off; without it such a machine starts in preview).");
     QCommandLineOption budgetOption(
         "memory-budget",
         "Refuse generations estimated to need more memory than SIZE (512M, 4G, ...; this run only, "
@@ -93,8 +104,8 @@ int main(int argc, char** argv)
         "SIZE");
     parser.addOptions({headOption, unitsOption, scaleOption, screenshotOption, selectWispOption,
                        selectPointOption, viewOption, frameOption, statisticsOption, densityOption,
-                       hideOption, budgetOption, importHairOption, hairUnitsOption,
-                       hairTransformOption});
+                       hideOption, shadingOption, fullDetailOption, budgetOption, importHairOption,
+                       hairUnitsOption, hairTransformOption});
     parser.process(app);
 
     // The demo style opens here, before the window (it takes a few tens of milliseconds). A style
@@ -134,10 +145,30 @@ int main(int argc, char** argv)
         QMessageBox::warning(nullptr, "Hair Studio", QString::fromUtf8(e.what()));
     }
 
+    std::optional<hairvtk::HairShadingSettings::Mode> shadingMode;
+    if (parser.isSet(shadingOption))
+    {
+        const QString mode = parser.value(shadingOption).toLower();
+        if (mode != "lit" && mode != "flat")
+        {
+            std::fprintf(stderr, "hairstudio: --shading %s: expected lit or flat\n",
+                         parser.value(shadingOption).toLocal8Bit().constData());
+            return 2;
+        }
+        shadingMode = mode == "lit" ? hairvtk::HairShadingSettings::Mode::Lit
+                                    : hairvtk::HairShadingSettings::Mode::PerWispColour;
+    }
+
     MainWindow window(&session);
+    if (shadingMode)
+    {
+        hairvtk::HairShadingSettings shading = window.view()->hairShading();
+        shading.mode = *shadingMode;
+        window.setHairShading(shading, false);
+    }
     // Software OpenGL (Mesa llvmpipe, e.g. under Xvfb or in a VM) draws about a million points a
     // second: start in preview so that the window comes up at once; View > Preview shows all.
-    if (HairView::isSoftwareOpenGL())
+    if (!parser.isSet(fullDetailOption) && HairView::isSoftwareOpenGL())
     {
         window.action("actionPreview")->setChecked(true);
         window.statusBar()->showMessage(
@@ -282,13 +313,33 @@ int main(int argc, char** argv)
             while (window.view()->refresh()->isRefining() && limit.elapsed() < 60000)
                 QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
             const double drawn_ms = static_cast<double>(startup.nsecsElapsed()) / 1e6;
+            // What one frame of the whole view costs, everything in one frame: the mean of a few,
+            // each waited for (software OpenGL draws at the flush).
+            vtkRenderWindow* renderWindow = window.view()->vtkWidget()->renderWindow();
+            constexpr int frames = 4;
+            QElapsedTimer frameTimer;
+            frameTimer.start();
+            // And the processor time it takes (all threads, Mesa's included): on a busy machine
+            // the wall time says more about the others.
+            const std::clock_t cpuStart = std::clock();
+            for (int i = 0; i < frames; ++i)
+            {
+                window.view()->finishDrawing();
+                renderWindow->MakeCurrent();
+                renderWindow->WaitForCompletion();
+            }
+            const double frame_ms = static_cast<double>(frameTimer.nsecsElapsed()) / 1e6 / frames;
+            const double frame_cpu_ms =
+                1000.0 * static_cast<double>(std::clock() - cpuStart) / CLOCKS_PER_SEC / frames;
             const QString path = parser.value(screenshotOption);
             const bool ok = window.grab().save(path);
             std::fprintf(stderr,
                          "hairstudio: %s %s after %.0f ms (window shown and style loaded and "
-                         "generated at %.0f ms, hair drawn in full at %.0f ms)\n",
+                         "generated at %.0f ms, hair drawn in full at %.0f ms; the whole view in "
+                         "one frame %.1f ms, %.1f ms of processor time)\n",
                          ok ? "saved" : "could not save", path.toLocal8Bit().constData(),
-                         static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms, drawn_ms);
+                         static_cast<double>(startup.nsecsElapsed()) / 1e6, loaded_ms, drawn_ms,
+                         frame_ms, frame_cpu_ms);
             QApplication::exit(ok ? 0 : 1);
         }
     });

@@ -4,6 +4,7 @@ add_library(widgets
   vtkHairAxisPointPlacer.cpp
   vtkHairConversions.cpp
   vtkHairDepthOffset.cpp
+  vtkHairStrandShading.cpp
   vtkHairScalpPicker.cpp
   vtkHairStylingAxes.cpp
 )
