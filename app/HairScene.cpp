@@ -139,7 +139,7 @@ HairScene::HairScene(StyleSession* session, vtkRenderer* renderer)
     // Squares, as the paper draws control points: small for every wisp, larger on the selected
     // one, whose key strand is drawn again over the others, thicker and red. Thin for the
     // others: the demo style has 394 key strands, which would otherwise cover its hair.
-    keyPointsActor_->GetProperty()->SetPointSize(4);
+    keyPointsActor_->GetProperty()->SetPointSize(3);
     keyPointsActor_->GetProperty()->SetColor(0.2, 0.35, 1.0);
     selectedKeyLineActor_ = makeActor(selectedKeyLine_);
     selectedKeyLineActor_->GetProperty()->SetLineWidth(3.0);
