@@ -346,11 +346,50 @@ void HairScene::updateHair(std::uint32_t id)
         renderer_->AddActor(h.actor);
         it = hair_.emplace(id, h).first;
     }
+    // Built when first drawn (buildHair_): switching the preview off, opening a style or a new
+    // seed changes every wisp, and building all of them at once held the window for a second.
+    HairActor& h = it->second;
+    h.stale = true;
+    h.points = 0;
+    h.bounds = {1.0f, -1.0f, 1.0f, -1.0f, 1.0f, -1.0f};
+    const hair::HairStrands& all = session_->strands(id);
+    for (const auto& range : all.wisps)
+    {
+        const auto keep = static_cast<std::uint32_t>(
+            std::ceil(static_cast<double>(range.strand_count) * displayFraction_));
+        for (std::uint32_t k = 0; k < std::min(keep, range.strand_count); ++k)
+        {
+            const std::size_t s = range.first_strand + k;
+            const std::size_t n = all.strand_size(s);
+            const float* p = all.strand_points(s);
+            for (std::size_t i = 0; i < n; ++i)
+                for (int c = 0; c < 3; ++c)
+                {
+                    const float v = p[3 * i + c];
+                    if (h.bounds[2 * c] > h.bounds[2 * c + 1])
+                        h.bounds[2 * c] = h.bounds[2 * c + 1] = v;
+                    h.bounds[2 * c] = std::min(h.bounds[2 * c], v);
+                    h.bounds[2 * c + 1] = std::max(h.bounds[2 * c + 1], v);
+                }
+            h.points += n;
+        }
+    }
+    // A drag changes only the wisp drawn in full: the interactive level of the others stays.
+    if (!(interactiveExcludes_ && *interactiveExcludes_ == id))
+        interactiveStale_ = true;
+    showHairLevel_();
+}
+
+void HairScene::buildHair_(std::uint32_t id, HairActor& h)
+{
+    if (!h.stale)
+        return;
+    h.stale = false;
     const hair::HairStrands& all = session_->strands(id);
     if (displayFraction_ >= 1.0)
     {
-        hairvtk::MakeStrandsPolyData(all, it->second.data);
-        shadeHair_(all, it->second.data, it->second.actor);
+        hairvtk::MakeStrandsPolyData(all, h.data);
+        shadeHair_(all, h.data, h.actor);
     }
     else
     {
@@ -374,14 +413,53 @@ void HairScene::updateHair(std::uint32_t id)
                 shown.lengths.push_back(all.lengths[s]);
             }
         }
-        hairvtk::MakeStrandsPolyData(shown, it->second.data);
-        shadeHair_(shown, it->second.data, it->second.actor);
+        hairvtk::MakeStrandsPolyData(shown, h.data);
+        shadeHair_(shown, h.data, h.actor);
     }
-    it->second.data->Modified();
-    // A drag changes only the wisp drawn in full: the interactive level of the others stays.
-    if (!(interactiveExcludes_ && *interactiveExcludes_ == id))
-        interactiveStale_ = true;
-    showHairLevel_();
+    h.data->Modified();
+}
+
+void HairScene::buildHair(const std::vector<vtkActor*>& actors)
+{
+    for (auto& [id, h] : hair_)
+        if (h.stale && std::find(actors.begin(), actors.end(), h.actor.Get()) != actors.end())
+            buildHair_(id, h);
+}
+
+void HairScene::buildShownHair_()
+{
+    for (auto& [id, h] : hair_)
+        if (h.actor->GetVisibility())
+            buildHair_(id, h);
+}
+
+void HairScene::addHairBounds(double bounds[6]) const
+{
+    for (const auto& [id, h] : hair_)
+    {
+        if (!isHairShown_(id) || h.bounds[0] > h.bounds[1])
+            continue;
+        for (int c = 0; c < 3; ++c)
+        {
+            if (bounds[2 * c] > bounds[2 * c + 1])
+            {
+                bounds[2 * c] = h.bounds[2 * c];
+                bounds[2 * c + 1] = h.bounds[2 * c + 1];
+            }
+            bounds[2 * c] = std::min(bounds[2 * c], static_cast<double>(h.bounds[2 * c]));
+            bounds[2 * c + 1] =
+                std::max(bounds[2 * c + 1], static_cast<double>(h.bounds[2 * c + 1]));
+        }
+    }
+}
+
+vtkPolyData* HairScene::hairData(std::uint32_t id)
+{
+    const auto it = hair_.find(id);
+    if (it == hair_.end())
+        return nullptr;
+    buildHair_(id, it->second);
+    return it->second.data;
 }
 
 void HairScene::removeWisp(std::uint32_t id)
@@ -565,10 +643,12 @@ void HairScene::prepareFrame()
 {
     flushKeys_();
     updateEyeBias_();
-    if (!interacting_)
-        return;
-    buildInteractiveHair_();
-    showHairLevel_();
+    if (interacting_)
+    {
+        buildInteractiveHair_();
+        showHairLevel_();
+    }
+    buildShownHair_();
 }
 
 void HairScene::updateEyeBias_()
@@ -614,7 +694,7 @@ std::size_t HairScene::drawnHairPoints()
     }
     for (const auto& [id, h] : hair_)
         if (h.actor->GetVisibility())
-            points += static_cast<std::size_t>(h.data->GetNumberOfPoints());
+            points += h.points;
     return points;
 }
 
@@ -636,7 +716,7 @@ void HairScene::buildInteractiveHair_()
     std::size_t fullPoints = 0;
     for (const auto& [id, h] : hair_)
         if (isHairShown_(id) && !(interactiveExcludes_ && *interactiveExcludes_ == id))
-            fullPoints += static_cast<std::size_t>(h.data->GetNumberOfPoints());
+            fullPoints += h.points;
     const double budget = static_cast<double>(interactiveBudget_);
     // Fewer points per strand before fewer strands, down to half: the shape of each wisp reads
     // from more, coarser strands better than from a few exact ones.
@@ -693,7 +773,7 @@ std::vector<std::vector<vtkActor*>> HairScene::fullDetailGroups(std::size_t poin
         const auto it = hair_.find(w.id);
         if (it == hair_.end() || !isHairShown_(w.id))
             continue;
-        const auto n = static_cast<std::size_t>(it->second.data->GetNumberOfPoints());
+        const std::size_t n = it->second.points;
         if (n == 0)
             continue;
         if (groups.empty() || inGroup + n > points)

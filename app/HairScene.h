@@ -116,6 +116,14 @@ public:
     vtkPolyData* interactiveHairData();
     //! Generated-hair points drawn in the current mode (the interactive level built first).
     std::size_t drawnHairPoints();
+    //! Builds the polydata of these hair actors where it is stale (before a group is drawn;
+    //! a frame builds what it shows itself, prepareFrame).
+    void buildHair(const std::vector<vtkActor*>& actors);
+    //! Grows `bounds` (xmin, xmax, ymin, ymax, zmin, zmax; empty when xmin > xmax) by the hair
+    //! shown in full, whether or not its polydata is built yet.
+    void addHairBounds(double bounds[6]) const;
+    //! A wisp's full-level hair polydata, built first (tests).
+    vtkPolyData* hairData(std::uint32_t id);
     //! The visible hair actors of the full level, in groups of about `points` points each (a
     //! wisp is never split): the view draws them one group a frame, so that drawing everything
     //! never holds the window for longer than a frame.
@@ -183,7 +191,13 @@ private:
     {
         vtkSmartPointer<vtkPolyData> data;
         vtkSmartPointer<vtkActor> actor;
+        std::size_t points{0}; //!< points drawn in full (known before the polydata is built)
+        bool stale{true};      //!< the polydata is to be built before it is drawn
+        std::array<float, 6> bounds{1.0f, -1.0f, 1.0f, -1.0f, 1.0f, -1.0f}; //!< of those points
     };
+    void buildHair_(std::uint32_t id, HairActor& h);
+    //! Builds every visible hair actor's polydata that is stale (before a frame draws them).
+    void buildShownHair_();
     std::map<std::uint32_t, HairActor> hair_;
     std::vector<std::uint32_t> selectedTriangles_;
     std::optional<std::uint32_t> highlightedWisp_;

@@ -514,7 +514,7 @@ void HairView::placeCamera_(CameraView view)
         break;
     }
     renderer_->ResetCamera();
-    renderer_->ResetCameraClippingRange();
+    resetClippingRange_();
 }
 
 void HairView::resetCamera()
@@ -558,7 +558,7 @@ bool HairView::frameSelection()
         return false;
     double bounds[6]{lo.x, hi.x, lo.y, hi.y, lo.z, hi.z};
     renderer_->ResetCamera(bounds);
-    renderer_->ResetCameraClippingRange(); // keep all that is in view drawn, not just the box
+    resetClippingRange_(); // keep all that is in view drawn, not just the box
     render();
     return true;
 }
@@ -570,12 +570,12 @@ void HairView::placeDefaultCamera_()
     cam->Azimuth(30);
     cam->Elevation(10);
     renderer_->ResetCamera();
-    renderer_->ResetCameraClippingRange();
+    resetClippingRange_();
 }
 
 QImage HairView::grabImage()
 {
-    renderer_->ResetCameraClippingRange();
+    resetClippingRange_();
     if (vtkWidget_->isVisible())
         refresh_->finish();
     return vtkWidget_->grabFramebuffer();
@@ -584,21 +584,36 @@ QImage HairView::grabImage()
 void HairView::render()
 {
     frameTimer_->stop(); // this frame is the one asked for
-    renderer_->ResetCameraClippingRange();
+    resetClippingRange_();
     // Before the widget is shown there is no context; its first paint renders anyway.
     if (vtkWidget_->isVisible() && !handleMoving_)
         refresh_->requestFrame();
 }
 
+void HairView::resetClippingRange_()
+{
+    // What is drawn, the hair not built yet included (it is built as its frame comes, and an
+    // actor's bounds are its polydata's).
+    double b[6];
+    renderer_->ComputeVisiblePropBounds(b);
+    scene_->addHairBounds(b);
+    if (b[0] <= b[1])
+        renderer_->ResetCameraClippingRange(b);
+    else
+        renderer_->ResetCameraClippingRange();
+}
+
 void HairView::requestRender_()
 {
+    if (handleMoving_)
+        return; // the handle widget draws this frame
     if (!frameTimer_->isActive())
         frameTimer_->start();
 }
 
 void HairView::finishDrawing()
 {
-    renderer_->ResetCameraClippingRange();
+    resetClippingRange_();
     if (vtkWidget_->isVisible())
         refresh_->finish();
 }

@@ -209,6 +209,8 @@ private:
     void rebuildAll_();
     //! One frame once the current event is handled, however many changes ask for it.
     void requestRender_();
+    //! The camera's clipping range around everything drawn, built or not.
+    void resetClippingRange_();
     QTimer* frameTimer_{nullptr};
     //! Back to rest once the event that ends an interaction has been handled.
     void endInteractionSoon_();

@@ -137,6 +137,10 @@ void ViewRefresh::drawNextGroup_()
         VisibilityKeeper keep(renderer_);
         keep.hideAll();
         groupPoints_ = 0;
+        std::vector<vtkActor*> actors;
+        for (vtkActor* a : group)
+            actors.push_back(a);
+        scene_->buildHair(actors);
         for (vtkActor* a : group)
             if (renderer_->HasViewProp(a))
             {
@@ -178,11 +182,12 @@ void ViewRefresh::onFrameStart_(vtkObject*, unsigned long, void* self, void*)
     auto* refresh = static_cast<ViewRefresh*>(self);
     if (!refresh->drawingGroup_)
     {
-        refresh->scene_->prepareFrame();
         // Any frame at rest (ours, a widget's, a Qt repaint's) draws the first group of the
         // full detail with everything else, and leaves the other groups to the next frames.
         if (!refresh->interacting_ && !refresh->wholeFrame_)
             refresh->beginRefinement_();
+        // Then what this frame shows is built (the later groups' hair waits for their frames).
+        refresh->scene_->prepareFrame();
     }
     refresh->frameClock_.start();
 }
@@ -194,6 +199,7 @@ void ViewRefresh::onFrameEnd_(vtkObject*, unsigned long, void* self, void*)
     refresh->window_->WaitForCompletion();
     refresh->lastFrameMs_ = static_cast<double>(refresh->frameClock_.nsecsElapsed()) / 1e6;
     ++refresh->frames_;
+    refresh->longestFrameMs_ = std::max(refresh->longestFrameMs_, refresh->lastFrameMs_);
     static const bool trace = std::getenv("HAIR_VIEW_TRACE") != nullptr;
     if (trace)
         std::fprintf(stderr, "frame %zu: %.1f ms%s%s%s, %zu hair points\n", refresh->frames_,

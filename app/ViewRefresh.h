@@ -62,6 +62,9 @@ public:
     //! The last frame's time (ms, GL work finished), and the hair points it drew.
     double lastFrameMs() const { return lastFrameMs_; }
     std::size_t lastFramePoints() const { return lastFramePoints_; }
+    //! The longest frame since resetLongestFrame() (ms): what held the window longest.
+    double longestFrameMs() const { return longestFrameMs_; }
+    void resetLongestFrame() { longestFrameMs_ = 0.0; }
     //! Frames drawn since construction (every kind).
     std::size_t framesDrawn() const { return frames_; }
 
@@ -96,6 +99,7 @@ private:
     std::size_t groupBudget_{60000}; //!< points a full-detail group may draw
     std::size_t groupPoints_{0};     //!< points of the group being drawn
     double lastFrameMs_{0.0};
+    double longestFrameMs_{0.0};
     std::size_t lastFramePoints_{0};
     std::size_t frames_{0};
 };

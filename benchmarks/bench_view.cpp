@@ -132,6 +132,7 @@ int main(int argc, char** argv)
     QCommandLineOption rounds("rounds", "Orbits and drags each (default 3).", "n", "3");
     QCommandLineOption hideKeysOption("hide-keys", "Key strands hidden (View > Show Key Strands).");
     QCommandLineOption hideHairOption("hide-hair", "Hair hidden (View > Show Hair).");
+    QCommandLineOption flatOption("flat", "Per-wisp colours (View > Hair Shading), not lit.");
     parser.addOptions({styleOption, fullOption, noLodOption, framesOption, rounds, hideKeysOption,
                        hideHairOption});
     parser.process(app);
@@ -145,6 +146,8 @@ int main(int argc, char** argv)
     window.action("actionPreview")->setChecked(!parser.isSet(fullOption));
     if (parser.isSet(hideKeysOption))
         window.action("actionShowKeys")->setChecked(false);
+    if (parser.isSet(flatOption))
+        window.action("actionShadingFlat")->trigger();
     if (parser.isSet(hideHairOption))
         window.action("actionShowHair")->setChecked(false);
     window.show();
@@ -202,6 +205,24 @@ int main(int argc, char** argv)
         dragMedian.push_back(drag.medianMs);
         dragP90.push_back(drag.p90Ms);
         dragSettle.push_back(drag.settleMs);
+    }
+    // Preview off and on again: how long the window is held by the switch itself (the strands
+    // copied into the view's buffers), then how long until the full detail is on screen.
+    view->selectWisp(std::nullopt);
+    view->finishDrawing();
+    for (const bool preview : {false, true})
+    {
+        if (preview == window.action("actionPreview")->isChecked())
+            continue;
+        QElapsedTimer t;
+        t.start();
+        window.action("actionPreview")->setChecked(preview);
+        const double heldMs = static_cast<double>(t.nsecsElapsed()) / 1e6;
+        view->refresh()->resetLongestFrame();
+        const double drawnMs = waitForFullDetail(view, t);
+        std::printf("preview %-3s the switch held the window %.0f ms; full detail on screen after "
+                    "%.0f ms (longest frame while drawing it: %.0f ms)\n",
+                    preview ? "on:" : "off:", heldMs, drawnMs, view->refresh()->longestFrameMs());
     }
     const auto med = [](const std::vector<double>& v) { return percentile(v, 0.5); };
     std::printf("summary: orbit %.1f frames/s (median frame %.1f ms, p90 %.1f ms), full detail "
