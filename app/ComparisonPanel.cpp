@@ -234,7 +234,8 @@ void ComparisonPanel::refresh()
                              .arg(QFileInfo(reference_->path()).fileName()));
     else
     {
-        const QString unit = QString::fromStdString(c->units.name);
+        // compare_hair reports every length in cm, whatever the head's unit.
+        const QString unit = tr("cm");
         status_->setText(
             (reference_->isComparisonCurrent()
                  ? tr("The style (A, %1 strands) against the reference (B, %2 strands), in %3.")

@@ -1069,7 +1069,7 @@ bool MainWindow::compareWithReference()
             .arg(c.strands_b)
             .arg(c.distances.a_to_b.summary.mean, 0, 'g', 4)
             .arg(c.distances.b_to_a.summary.mean, 0, 'g', 4)
-            .arg(QString::fromStdString(c.units.name))
+            .arg(tr("cm"))
             .arg(c.coverage.jaccard, 0, 'g', 4),
         10000);
     return true;

@@ -290,14 +290,9 @@ void StatisticsDock::updateDemand_()
 
 QString StatisticsDock::lengthUnit_() const
 {
-    // Lengths are shown in cm on every head, as the parameters are set (toCm_ converts).
+    // Lengths are shown in cm on every head, as the parameters are set: libhair's bundles
+    // (wisp_statistics, style_statistics, reference_statistics) report them in cm.
     return tr("cm");
-}
-
-double StatisticsDock::toCm_(double headUnits) const
-{
-    const StyleSession* session = model_->session();
-    return session->hasHead() ? hair::to_cm(headUnits, session->head().units()) : headUnits;
 }
 
 void StatisticsDock::setNumber_(QLabel* label, double value, const QString& text)
@@ -392,7 +387,7 @@ void StatisticsDock::showWisp_(const hair::WispStatistics& w)
                tr("%1 strands/cm²").arg(number(d.requested_density, 1)));
     setNumber_(achievedDensity_, d.achieved_density,
                tr("%1 strands/cm²").arg(number(d.achieved_density, 1)));
-    const double keyCm = toCm_(w.key_length);
+    const double keyCm = w.key_length;
     setNumber_(keyLength_, keyCm, tr("%1 %2").arg(number(keyCm, 2), unit));
     lengthBars_->SetLabel("generated");
     showHistogram_(w.length_histogram, w.length_fit, false);
@@ -416,10 +411,10 @@ void StatisticsDock::showStyle_(const hair::StyleStatistics& s)
     setNumber_(achievedDensity_, d.achieved_density,
                tr("%1 strands/cm²").arg(number(d.achieved_density, 1)));
     const hair::SampleStatistics& k = s.key_length;
-    setNumber_(keyLength_, toCm_(k.mean),
-               tr("%1 %2 mean, sd %3 (%4 to %5)")
-                   .arg(number(toCm_(k.mean), 2), unit, number(toCm_(k.sd), 2),
-                        number(toCm_(k.min), 2), number(toCm_(k.max), 2)));
+    setNumber_(
+        keyLength_, k.mean,
+        tr("%1 %2 mean, sd %3 (%4 to %5)")
+            .arg(number(k.mean, 2), unit, number(k.sd, 2), number(k.min, 2), number(k.max, 2)));
     lengthBars_->SetLabel("generated");
     showHistogram_(s.relative_length_histogram, s.relative_length_fit, true);
     showOffsets_(s.offsets, s.offset_growth_fit, nullptr);
@@ -464,19 +459,19 @@ void StatisticsDock::showReference_(const hair::ReferenceStatistics& r)
                    .arg(number(density, 1))
                    .arg(m.off_scalp_strands.size()));
     achievedDensity_->setProperty("on_scalp", onScalp);
-    achievedDensity_->setProperty("max_root_distance", toCm_(m.max_root_distance));
+    achievedDensity_->setProperty("max_root_distance", m.max_root_distance);
     achievedDensity_->setToolTip(tr("Each root counts on its nearest scalp triangle "
                                     "(hair::root_density_map): %1 roots within %2 cm of the scalp; "
                                     "the farthest is %3 %4 from it. Roots away from the scalp mean "
                                     "the reference is not aligned with the head.")
                                      .arg(onScalp)
                                      .arg(model_->options().off_scalp_tolerance_cm)
-                                     .arg(number(toCm_(m.max_root_distance), 3), unit));
+                                     .arg(number(m.max_root_distance, 3), unit));
     const hair::SampleStatistics& l = r.length;
-    setNumber_(keyLength_, toCm_(l.mean),
-               tr("%1 %2 mean, sd %3\n(%4 to %5)")
-                   .arg(number(toCm_(l.mean), 2), unit, number(toCm_(l.sd), 2),
-                        number(toCm_(l.min), 2), number(toCm_(l.max), 2)));
+    setNumber_(
+        keyLength_, l.mean,
+        tr("%1 %2 mean, sd %3\n(%4 to %5)")
+            .arg(number(l.mean, 2), unit, number(l.sd, 2), number(l.min, 2), number(l.max, 2)));
     showHistogram_(r.length_histogram, hair::GoodnessOfFit{}, false);
     lengthChart_->setAxisTitles(tr("strand length (%1)").arg(unit), tr("strands per bin"));
     lengthBars_->SetLabel("reference");
@@ -498,14 +493,13 @@ void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::Goodne
     auto upper = column(table, "upper", bins);
     auto count = column(table, "count", bins);
     auto expected = column(table, "expected", bins);
-    // Relative lengths have no unit; lengths are drawn in cm.
-    const auto x = [this, relative](double v) { return relative ? v : toCm_(v); };
+    // Relative lengths have no unit; lengths are in cm (the bundles').
     for (int i = 0; i < bins; ++i)
     {
         const auto k = static_cast<std::size_t>(i);
-        lower->SetValue(i, x(h.bin_lower(i)));
-        upper->SetValue(i, x(h.bin_upper(i)));
-        centre->SetValue(i, 0.5 * (x(h.bin_lower(i)) + x(h.bin_upper(i))));
+        lower->SetValue(i, h.bin_lower(i));
+        upper->SetValue(i, h.bin_upper(i));
+        centre->SetValue(i, 0.5 * (h.bin_lower(i) + h.bin_upper(i)));
         count->SetValue(i, static_cast<double>(h.counts[k]));
         expected->SetValue(i, h.expected.empty() ? std::nan("") : h.expected[k]);
     }
@@ -517,7 +511,7 @@ void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::Goodne
     lengthChart_->setAxisTitles(relative ? tr("relative member length L / K")
                                          : tr("member length (%1)").arg(lengthUnit_()),
                                 tr("strands per bin"));
-    lengthChart_->setBottomRange(x(h.lower), x(h.upper));
+    lengthChart_->setBottomRange(h.lower, h.upper);
     lengthChart_->chart()->RecalculateBounds();
 
     lengthFit_->setProperty("chi_square", fit.chi_square);
@@ -568,13 +562,13 @@ void StatisticsDock::showOffsets_(const hair::OffsetProfile& p, const hair::Line
         const bool has = o.count > 0;
         index->SetValue(i, static_cast<double>(i));
         count->SetValue(i, static_cast<double>(o.count));
-        mean->SetValue(i, toCm_(o.mean));
-        sd->SetValue(i, toCm_(o.sd));
+        mean->SetValue(i, o.mean);
+        sd->SetValue(i, o.sd);
         // The band's edges; where no member reaches the index the mask hides the point.
-        low->SetValue(i, has ? toCm_(o.mean - o.sd) : 0.0);
-        high->SetValue(i, has ? toCm_(o.mean + o.sd) : 0.0);
-        keyMean->SetValue(i, toCm_(k.mean));
-        keySd->SetValue(i, toCm_(k.sd));
+        low->SetValue(i, has ? o.mean - o.sd : 0.0);
+        high->SetValue(i, has ? o.mean + o.sd : 0.0);
+        keyMean->SetValue(i, k.mean);
+        keySd->SetValue(i, k.sd);
         valid->SetValue(i, has ? 1 : 0);
     }
     offsetTable_ = table;
@@ -601,7 +595,7 @@ void StatisticsDock::showOffsets_(const hair::OffsetProfile& p, const hair::Line
     offsetChart_->chart()->RecalculateBounds();
 
     // The fit in cm, beside the requested parameters, which are cm.
-    const double slope = toCm_(fit.slope), intercept = toCm_(fit.intercept);
+    const double slope = fit.slope, intercept = fit.intercept;
     offsetFit_->setProperty("value", slope);
     offsetFit_->setProperty("intercept", intercept);
     const QString unit = lengthUnit_();

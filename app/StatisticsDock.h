@@ -99,8 +99,6 @@ private:
                       const hair::DistributionParams* requested);
     void setNumber_(QLabel* label, double value, const QString& text);
     QString lengthUnit_() const;
-    //! A length of the statistics (head units) in cm, the unit the dock shows.
-    double toCm_(double headUnits) const;
 
     QPointer<StatisticsModel> model_; //!< may go first when both are children of one window
     Scope scope_{Scope::Wisp};

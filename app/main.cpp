@@ -98,8 +98,9 @@ int main(int argc, char** argv)
     QCommandLineOption hairTransformOption(
         "hair-transform",
         "Align --import-hair with the head: 'scale qw qx qy qz tx ty tz' (8 numbers, "
-        "a unit quaternion, translation in head units), after the unit conversion, as "
-        "hairgen compare --reference-transform.",
+        "a unit quaternion, translation in head units: the coordinates of the head mesh, cm "
+        "on a cm head), after the conversion to the head's unit, as hairgen compare "
+        "--reference-transform.",
         "NUMBERS");
     QCommandLineOption densityOption(
         "density-map", "Colour the scalp by root density (View > Colour Scalp by Root Density).");

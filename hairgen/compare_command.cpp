@@ -47,8 +47,8 @@ void add_input_options(CLI::App& cmd, CompareInput& in, const std::string& hair,
     cmd.add_option(transform, in.transform,
                    "align " + what +
                        " with the head: scale qw qx qy qz tx ty tz (a unit "
-                       "quaternion; translation in head units), applied after "
-                       "the unit conversion")
+                       "quaternion; translation in head units, the coordinates of the head "
+                       "mesh: cm on a cm head), applied after the conversion to the head's unit")
         ->expected(8);
 }
 
@@ -221,7 +221,7 @@ int run_compare(const CompareCommandOptions& opt)
     });
     files.commit();
     const hair::StrandDistances& d = comparison.distances;
-    const char* unit = run.units.name.c_str();
+    const char* unit = "cm"; // compare_hair reports every length in cm
     std::printf("hairgen: wrote %s: A %llu strands, B %llu strands; mean nearest-strand distance "
                 "A->B %.6g, B->A %.6g, Hausdorff %.6g %s; lengths KS %.4g (p %.3g), Wasserstein "
                 "%.6g %s; scalp coverage Jaccard %.4g (read or generated in %.1f ms, compared "

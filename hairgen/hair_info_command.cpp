@@ -70,8 +70,14 @@ int run_hair_info(const HairInfoOptions& options)
         statistics.off_scalp_tolerance_cm = options.off_scalp_tolerance_cm;
         reference = hair::reference_statistics(s, *head, statistics);
     }
-    const hair::SampleStatistics length =
+    // Lengths in cm where the unit is known: on a head (reference_statistics reports cm), or in a
+    // file that states its unit; else in the file's own, unknown unit, and "length_unit" says so.
+    hair::SampleStatistics length =
         reference ? reference->length : hair::length_statistics(s, hair::all_strands(s));
+    const bool length_in_cm = reference || hair.units;
+    if (!reference && hair.units)
+        for (double* v : {&length.mean, &length.sd, &length.min, &length.max})
+            *v = hair::to_cm(*v, *hair.units);
     std::uint32_t min_points = std::numeric_limits<std::uint32_t>::max(), max_points = 0;
     for (std::size_t k = 0; k < s.strand_count(); ++k)
     {
@@ -92,6 +98,7 @@ int run_hair_info(const HairInfoOptions& options)
         {"bbox_max", hi},
         {"length",
          {{"min", length.min}, {"max", length.max}, {"mean", length.mean}, {"sd", length.sd}}},
+        {"length_unit", length_in_cm ? "cm" : "the file's (it states none)"},
         {"point_colours", !hair.point_colours.empty()},
     };
     if (hair.units)
@@ -113,7 +120,7 @@ int run_hair_info(const HairInfoOptions& options)
                              {"domain_area_cm2", map.domain_area_cm2},
                              {"roots", map.roots},
                              {"off_scalp", map.off_scalp_strands.size()},
-                             {"max_root_distance", map.max_root_distance},
+                             {"max_root_distance_cm", map.max_root_distance},
                              {"triangles", std::move(triangles)}};
     }
     j["notes"] = hair.notes;

@@ -119,7 +119,7 @@ int run_generate(const GenerateOptions& opt)
     {
         const hair::Provenance summary_record = record_for(hair::OutputKind::Summary, opt.stats);
         files.write(opt.stats, [&](const std::string& path) {
-            hair::write_summary(strands, path, &summary_record);
+            hair::write_summary(strands, head.units(), path, &summary_record);
         });
     }
     if (!opt.keys.empty())

@@ -223,8 +223,9 @@ int run_reproduce(const ReproduceOptions& opt)
         break;
     case hair::OutputKind::Summary:
         generate();
-        files.write(opt.out,
-                    [&](const std::string& path) { hair::write_summary(strands, path, &record); });
+        files.write(opt.out, [&](const std::string& path) {
+            hair::write_summary(strands, loaded.head.units(), path, &record);
+        });
         break;
     case hair::OutputKind::Statistics:
     {

@@ -97,7 +97,8 @@ void bind_results(py::module_& m)
     py::class_<hair::DistanceSummary>(
         m, "DistanceSummary",
         "Count, mean, median, 90th and 95th percentiles (numpy's linear interpolation) and "
-        "maximum of distances, head units (NaN but the count for none).")
+        "maximum of distances (NaN but the count for none): in cm in a Comparison "
+        "(compare_hair), in head units from strand_distances.")
         .def_readonly("count", &hair::DistanceSummary::count)
         .def_readonly("mean", &hair::DistanceSummary::mean)
         .def_readonly("median", &hair::DistanceSummary::median)
@@ -114,14 +115,16 @@ void bind_results(py::module_& m)
     py::class_<hair::NearestStrands>(
         m, "NearestStrands",
         "For each strand of one set, the nearest strand of the other at matched arc lengths: "
-        "nearest (S,) uint32 indices and distance (S,) float64 RMS distances, head units "
-        "(read-only views), and their summary.")
+        "nearest (S,) uint32 indices and distance (S,) float64 RMS distances (read-only views), "
+        "and their summary: cm in a Comparison, head units from strand_distances.")
         .def_property_readonly("nearest", vector_getter(&hair::NearestStrands::nearest))
         .def_property_readonly("distance", vector_getter(&hair::NearestStrands::distance))
         .def_readonly("summary", &hair::NearestStrands::summary);
 
-    py::class_<hair::StrandDistances>(m, "StrandDistances",
-                                      "Nearest-strand distances both ways (head units).")
+    py::class_<hair::StrandDistances>(
+        m, "StrandDistances",
+        "Nearest-strand distances both ways (cm in a Comparison, head "
+        "units from strand_distances).")
         .def_readonly("samples", &hair::StrandDistances::samples, "K, samples per strand.")
         .def_readonly("a_to_b", &hair::StrandDistances::a_to_b)
         .def_readonly("b_to_a", &hair::StrandDistances::b_to_a)
@@ -148,10 +151,11 @@ void bind_results(py::module_& m)
 
     py::class_<hair::LengthComparison>(m, "LengthComparison", "The two length distributions.")
         .def_readonly("a", &hair::LengthComparison::a,
-                      "A's lengths (SampleStatistics), head units.")
+                      "A's lengths (SampleStatistics): cm in a Comparison, head units "
+                      "from length_comparison.")
         .def_readonly("b", &hair::LengthComparison::b)
         .def_readonly("absolute", &hair::LengthComparison::absolute,
-                      "Of the lengths; wasserstein in head units.")
+                      "Of the lengths; wasserstein in their unit (cm in a Comparison).")
         .def_readonly("relative", &hair::LengthComparison::relative,
                       "Of L / mean(L), each set over its own mean.");
 
@@ -220,7 +224,8 @@ void bind_results(py::module_& m)
                                })
         .def_property_readonly(
             "units", [](const Comparison& c) { return c.result.units.name; },
-            "The head's: the unit of every length.")
+            "The head's unit, which the strands were measured in; every length of the "
+            "comparison is in cm.")
         .def_property_readonly("cm_per_unit",
                                [](const Comparison& c) { return c.result.units.cm_per_unit; })
         .def_property_readonly("strands_a", [](const Comparison& c) { return c.result.strands_a; })
@@ -296,7 +301,7 @@ void bind_results(py::module_& m)
                    " strands, B " + std::to_string(c.result.strands_b) + " strands: mean A->B " +
                    hair::format_significant(c.result.distances.a_to_b.summary.mean, 6) +
                    ", Hausdorff " + hair::format_significant(c.result.distances.hausdorff, 6) +
-                   " " + c.result.units.name + ">";
+                   " cm>";
         });
 
     py::class_<hair::ResampledStrands>(

@@ -24,6 +24,17 @@ namespace {
 
 using WispRange = hair::HairStrands::WispRange;
 
+// The unit of `h`'s coordinates, which a figure in cm needs.
+const hair::LengthUnit& known_units(const Hair& h, const char* what)
+{
+    if (!h.units)
+        throw hair::InvalidInputException(
+            std::string(what) +
+            ": the strands' unit is not known (a file without one, read without units): read "
+            "them with units= or target_units= to have their lengths in cm");
+    return *h.units;
+}
+
 hair::GenerationOptions generation_options(int threads, std::optional<std::uint64_t> seed,
                                            double fraction,
                                            std::optional<std::uint64_t> memory_budget)
@@ -320,16 +331,19 @@ py::class_<Hair> bind_generation(py::module_& m)
                     want_record(provenance, write_record_problem(h, u, true), "Hair.write_summary"))
                     record =
                         generate_output_record(*h.record.base, hair::OutputKind::Summary, path);
+                const hair::LengthUnit& units = known_units(h, "Hair.write_summary");
                 py::gil_scoped_release release;
-                hair::write_summary(h.strands, path.string(), record ? &*record : nullptr);
+                hair::write_summary(h.strands, units, path.string(), record ? &*record : nullptr);
             },
             py::arg("path"), py::arg("provenance") = py::none(),
-            "Writes the per-wisp summary as .json or .csv (as `hairgen generate --stats`), with "
-            "its record (in the JSON's \"provenance\" object, beside a CSV in its sidecar) under "
+            "Writes the per-wisp summary as .json or .csv (as `hairgen generate --stats`; lengths "
+            "in cm, so the strands need a known unit), with its record (in the JSON's "
+            "\"provenance\" object, beside a CSV in its sidecar) under "
             "the rule of write's `provenance`.")
         .def(
             "summary",
             [](const Hair& h) {
+                const hair::LengthUnit& u = known_units(h, "Hair.summary");
                 py::list rows;
                 for (const hair::WispSummary& s : hair::summarize(h.strands))
                 {
@@ -339,19 +353,20 @@ py::class_<Hair> bind_generation(py::module_& m)
                     d["strand_count"] = s.strand_count;
                     d["area_cm2"] = s.area_cm2;
                     d["achieved_density"] = s.achieved_density;
-                    d["key_length"] = s.key_length;
-                    d["length_mean"] = s.length_mean;
-                    d["length_sd"] = s.length_sd;
-                    d["length_min"] = s.length_min;
-                    d["length_max"] = s.length_max;
+                    d["key_length_cm"] = hair::to_cm(s.key_length, u);
+                    d["length_mean_cm"] = hair::to_cm(s.length_mean, u);
+                    d["length_sd_cm"] = hair::to_cm(s.length_sd, u);
+                    d["length_min_cm"] = hair::to_cm(s.length_min, u);
+                    d["length_max_cm"] = hair::to_cm(s.length_max, u);
                     rows.append(d);
                 }
                 return rows;
             },
             "Per-wisp statistics (libhair's summarize), one dict per wisp in document order with "
             "the keys of the JSON summary: id, first_strand, strand_count, area_cm2, "
-            "achieved_density (strands / cm^2), key_length, length_mean, length_sd (population), "
-            "length_min, length_max (head units).")
+            "achieved_density (strands / cm^2), key_length_cm, length_mean_cm, length_sd_cm "
+            "(population), length_min_cm, length_max_cm (cm, whatever the head's unit).\n\n"
+            "Raises InvalidInputError for strands of no known unit.")
         .def("__repr__", [](const Hair& h) {
             return "<hairstudio.Hair: " + std::to_string(h.strands.wisps.size()) + " wisps, " +
                    std::to_string(h.strands.strand_count()) + " strands, " +

@@ -248,13 +248,13 @@ void bind_results(py::module_& m)
              })
         .def_property_readonly("count", column_getter(&SampleStatistics::count), "(n,) uint64")
         .def_property_readonly("mean", column_getter(&SampleStatistics::mean),
-                               "(n,) float64, head units")
+                               "(n,) float64, the profile's unit")
         .def_property_readonly("sd", column_getter(&SampleStatistics::sd),
-                               "(n,) float64, head units (population)")
+                               "(n,) float64, the profile's unit (population)")
         .def_property_readonly("min", column_getter(&SampleStatistics::min),
-                               "(n,) float64, head units")
+                               "(n,) float64, the profile's unit")
         .def_property_readonly("max", column_getter(&SampleStatistics::max),
-                               "(n,) float64, head units");
+                               "(n,) float64, the profile's unit");
 
     py::class_<hair::Histogram>(
         m, "Histogram",
@@ -330,8 +330,10 @@ void bind_results(py::module_& m)
         m, "LinearFit",
         "Weighted least-squares line through the mean offsets per control point index i >= 1: "
         "mean_i ~ intercept + slope (i - 1).")
-        .def_readonly("slope", &hair::LinearFit::slope, "Head units per control point.")
-        .def_readonly("intercept", &hair::LinearFit::intercept, "At index 1, head units.")
+        .def_readonly("slope", &hair::LinearFit::slope,
+                      "Per control point: cm in WispStatistics / StyleStatistics, head units "
+                      "from fit_offset_growth of a single-figure profile.")
+        .def_readonly("intercept", &hair::LinearFit::intercept, "At index 1, in the same unit.")
         .def_readonly("points", &hair::LinearFit::points, "Indices used (the slope needs 2).")
         .def("__repr__", [](const hair::LinearFit& f) {
             return "<hairstudio.LinearFit slope " + hair::format_significant(f.slope, 6) +
@@ -343,7 +345,8 @@ void bind_results(py::module_& m)
         m, "OffsetProfile",
         "Per control point index i (0 = the root), over the member points at that control "
         "point (a member's last point never counts): key_distance, |p_j - k_j|; offset, the "
-        "offset with the root shift taken out. Both StatisticsColumns, head units.")
+        "offset with the root shift taken out. Both StatisticsColumns: cm in WispStatistics / "
+        "StyleStatistics, head units from wisp_offset_profile / style_offset_profile.")
         .def_property_readonly("key_distance",
                                [](const py::object& self) {
                                    return StatisticsColumns{
@@ -364,7 +367,8 @@ void bind_results(py::module_& m)
         "triangle (sorted by index; every triangle of the domain and any other that got roots): "
         "triangles, triangle_roots, triangle_area_cm2, triangle_density (strands / cm^2). Per "
         "strand: root_triangle (no_root_triangle for a strand without points) and root_distance "
-        "(head units). All read-only views.")
+        "(cm in WispStatistics / StyleStatistics, head units from the "
+        "single-figure functions). All read-only views.")
         .def_property_readonly("triangles", roots_of(&hair::TriangleRoots::triangle),
                                "(k,) uint32: triangle indices in the head's mesh.")
         .def_property_readonly("triangle_roots", roots_of(&hair::TriangleRoots::roots),
@@ -381,11 +385,13 @@ void bind_results(py::module_& m)
             "(S,) uint32: per strand of the span, the triangle its root is attributed to.")
         .def_property_readonly(
             "root_distance", vector_getter(&hair::RootDensityMap::root_distance),
-            "(S,) float64: per strand, its first point's distance from that triangle (head units).")
+            "(S,) float64: per strand, its first point's distance from that triangle (cm in a "
+            "bundle, head units from a single-figure function).")
         .def_property_readonly(
             "off_scalp_strands", vector_getter(&hair::RootDensityMap::off_scalp_strands),
             "Indices of the strands whose root is farther than the tolerance from its triangle.")
-        .def_readonly("max_root_distance", &hair::RootDensityMap::max_root_distance, "Head units.")
+        .def_readonly("max_root_distance", &hair::RootDensityMap::max_root_distance,
+                      "In the unit of root_distance.")
         .def("__repr__", [](const hair::RootDensityMap& r) {
             return "<hairstudio.RootDensityMap " + std::to_string(r.triangles.size()) +
                    " triangles, " + std::to_string(r.roots) + " roots, " +
@@ -396,7 +402,9 @@ void bind_results(py::module_& m)
     py::class_<hair::DensityFigures>(m, "DensityFigures",
                                      "Strand count, area and densities of a wisp or a style.")
         .def_readonly("strand_count", &hair::DensityFigures::strand_count)
-        .def_readonly("area", &hair::DensityFigures::area, "Head units squared.")
+        .def_readonly("area", &hair::DensityFigures::area,
+                      "Head units squared (area_cm2 is the same area in cm^2; files hold only "
+                      "area_cm2).")
         .def_readonly("area_cm2", &hair::DensityFigures::area_cm2)
         .def_readonly("requested_density", &hair::DensityFigures::requested_density,
                       "Strands / cm^2: the wisp's density; a style's area-weighted mean.")
@@ -411,7 +419,10 @@ void bind_results(py::module_& m)
                    hair::format_significant(d.achieved_density, 6) + " / cm^2>";
         });
 
-    py::class_<hair::WispStatistics>(m, "WispStatistics", "Every figure of one wisp.")
+    py::class_<hair::WispStatistics>(
+        m, "WispStatistics",
+        "Every figure of one wisp, every length in cm whatever the head's unit (the "
+        "single-figure functions give head units).")
         .def_readonly("wisp_id", &hair::WispStatistics::wisp_id)
         .def_readonly("name", &hair::WispStatistics::name)
         .def_property_readonly(
@@ -419,10 +430,10 @@ void bind_results(py::module_& m)
             "What was requested: the wisp's parameters as a dict.")
         .def_readonly("first_strand", &hair::WispStatistics::first_strand)
         .def_readonly("density", &hair::WispStatistics::density)
-        .def_readonly("key_length", &hair::WispStatistics::key_length, "Head units.")
-        .def_readonly("length", &hair::WispStatistics::length, "Member lengths, head units.")
+        .def_readonly("key_length", &hair::WispStatistics::key_length, "cm.")
+        .def_readonly("length", &hair::WispStatistics::length, "Member lengths, cm.")
         .def_readonly("length_histogram", &hair::WispStatistics::length_histogram,
-                      "Head units over [0.90 K, 1.00 K], with expected counts.")
+                      "cm over [0.90 K, 1.00 K], with expected counts.")
         .def_readonly("length_fit", &hair::WispStatistics::length_fit)
         .def_readonly("offsets", &hair::WispStatistics::offsets)
         .def_readonly("offset_growth_fit", &hair::WispStatistics::offset_growth_fit,
@@ -449,12 +460,15 @@ void bind_results(py::module_& m)
     // dynamic_attr: style_statistics() keeps what the files' records need on the object.
     py::class_<hair::StyleStatistics>(
         m, "StyleStatistics",
-        "Every figure of a whole style and of each wisp (what `hairgen stats` writes).",
+        "Every figure of a whole style and of each wisp (what `hairgen stats` writes), every "
+        "length in cm whatever the head's unit (units / cm_per_unit: the head's).",
         py::dynamic_attr())
         .def_readonly("style_name", &hair::StyleStatistics::style_name)
         .def_readonly("seed", &hair::StyleStatistics::seed,
                       "The seed the strands were generated with.")
-        .def_property_readonly("units", [](const hair::StyleStatistics& s) { return s.units.name; })
+        .def_property_readonly(
+            "units", [](const hair::StyleStatistics& s) { return s.units.name; },
+            "The head's unit, which the strands were measured in (the figures are in cm).")
         .def_property_readonly("cm_per_unit",
                                [](const hair::StyleStatistics& s) { return s.units.cm_per_unit; })
         .def_property_readonly(
@@ -469,9 +483,8 @@ void bind_results(py::module_& m)
             "bins, min_expected, off_scalp_tolerance_cm.")
         .def_readonly("point_count", &hair::StyleStatistics::point_count)
         .def_readonly("density", &hair::StyleStatistics::density)
-        .def_readonly("key_length", &hair::StyleStatistics::key_length,
-                      "Over the wisps, head units.")
-        .def_readonly("length", &hair::StyleStatistics::length, "All strands, head units.")
+        .def_readonly("key_length", &hair::StyleStatistics::key_length, "Over the wisps, cm.")
+        .def_readonly("length", &hair::StyleStatistics::length, "All strands, cm.")
         .def_readonly("relative_length", &hair::StyleStatistics::relative_length,
                       "All strands, L / K.")
         .def_readonly("relative_length_histogram",

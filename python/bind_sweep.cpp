@@ -316,11 +316,12 @@ void bind_sweep(py::module_& m)
         .def_readonly("strand_count", &hair::SweepWispFigures::strand_count)
         .def_readonly("requested_density", &hair::SweepWispFigures::requested_density)
         .def_readonly("achieved_density", &hair::SweepWispFigures::achieved_density)
-        .def_readonly("key_length", &hair::SweepWispFigures::key_length)
-        .def_readonly("length_mean", &hair::SweepWispFigures::length_mean)
-        .def_readonly("length_sd", &hair::SweepWispFigures::length_sd)
+        .def_readonly("key_length", &hair::SweepWispFigures::key_length, "cm.")
+        .def_readonly("length_mean", &hair::SweepWispFigures::length_mean, "cm.")
+        .def_readonly("length_sd", &hair::SweepWispFigures::length_sd, "cm.")
         .def_readonly("length_fit", &hair::SweepWispFigures::length_fit)
-        .def_readonly("offset_growth_fit", &hair::SweepWispFigures::offset_growth_fit);
+        .def_readonly("offset_growth_fit", &hair::SweepWispFigures::offset_growth_fit,
+                      "cm per control point, cm at index 1.");
 
     py::class_<hair::SweepRow>(m, "SweepRow",
                                "The figures of one run: a row of sweep.csv (docs/experiments.md).")
@@ -331,12 +332,13 @@ void bind_sweep(py::module_& m)
         .def_readonly("point_count", &hair::SweepRow::point_count)
         .def_readonly("requested_density", &hair::SweepRow::requested_density)
         .def_readonly("achieved_density", &hair::SweepRow::achieved_density)
-        .def_readonly("length_mean", &hair::SweepRow::length_mean)
-        .def_readonly("length_sd", &hair::SweepRow::length_sd)
+        .def_readonly("length_mean", &hair::SweepRow::length_mean, "cm.")
+        .def_readonly("length_sd", &hair::SweepRow::length_sd, "cm.")
         .def_readonly("relative_length_mean", &hair::SweepRow::relative_length_mean)
         .def_readonly("relative_length_sd", &hair::SweepRow::relative_length_sd)
         .def_readonly("relative_length_fit", &hair::SweepRow::relative_length_fit)
-        .def_readonly("offset_growth_fit", &hair::SweepRow::offset_growth_fit)
+        .def_readonly("offset_growth_fit", &hair::SweepRow::offset_growth_fit,
+                      "cm per control point, cm at index 1.")
         .def_readonly("wisps", &hair::SweepRow::wisps, "SweepWispFigures of each varied wisp.")
         .def("to_dict", &row_dict,
              "{column: value} in the CSV's column order: ints for run, seed, counts and degrees "

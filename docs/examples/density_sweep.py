@@ -66,8 +66,10 @@ def main():
     baselines = {seed: hs.generate(style, head, threads=args.threads, seed=seed,
                                    fraction=args.fraction) for seed in SEEDS}
     area = baselines[SEEDS[0]].wisp(wisp.id).area_cm2
-    key_length = baselines[SEEDS[0]].wisp(wisp.id).key_length
-    print(f"wisp {wisp.id}: {area:.4f} cm^2, key strand {key_length:.3f} {head.units}\n")
+    # The strands are in head units; lengths are shown in cm, whatever the head's unit.
+    cm = head.cm_per_unit
+    key_length = baselines[SEEDS[0]].wisp(wisp.id).key_length * cm
+    print(f"wisp {wisp.id}: {area:.4f} cm^2, key strand {key_length:.3f} cm\n")
 
     rows = []
     for density in DENSITIES:
@@ -76,13 +78,13 @@ def main():
             hair = hs.generate(style, head, threads=args.threads, seed=seed,
                                fraction=args.fraction)
             r = hair.wisp(wisp.id)
-            lengths = hair.lengths[r.strands].astype(np.float64)
+            lengths = hair.lengths[r.strands].astype(np.float64) * cm
             rows.append({
                 "density": density, "seed": seed, "count": r.strand_count,
                 "expected": density * area * args.fraction,
                 "mean_length": lengths.mean() if len(lengths) else float("nan"),
                 "total": hair.strand_count,
-                "total_mean_length": float(hair.lengths.astype(np.float64).mean()),
+                "total_mean_length": float(hair.lengths.astype(np.float64).mean()) * cm,
                 "others_unchanged": others_unchanged(hair, baselines[seed], wisp.id),
             })
     wisp.params.density = original
@@ -101,7 +103,7 @@ def main():
         these = [row for row in rows if row["density"] == density]
         print(f"{density:8g}: {statistics.mean(r['count'] for r in these):9.2f} "
               f"({these[0]['expected']:.2f}), "
-              f"{statistics.mean(r['mean_length'] for r in these):.4f} {head.units}")
+              f"{statistics.mean(r['mean_length'] for r in these):.4f} cm")
 
     if not all(row["others_unchanged"] for row in rows):
         sys.exit("density_sweep: another wisp's strands changed, which libhair promises never "
@@ -128,7 +130,7 @@ def main():
                   label="density x area")
     ax_count.set(xlabel="density (strands / cm$^2$)", ylabel="strands",
                  title=f"wisp {wisp.id}: strand count")
-    ax_length.set(xlabel="density (strands / cm$^2$)", ylabel=f"mean length ({head.units})",
+    ax_length.set(xlabel="density (strands / cm$^2$)", ylabel="mean length (cm)",
                   title=f"wisp {wisp.id}: mean strand length")
     for ax in (ax_count, ax_length):
         ax.set_xscale("log", base=2)

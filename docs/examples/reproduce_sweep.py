@@ -125,7 +125,7 @@ def main():
     prefix = f"wisp{wisps[0]}_" if wisps else ""
     shown_columns = ["run", "seed"] + targets + [
         "strand_count", prefix + "strand_count", prefix + "achieved_density",
-        prefix + "length_mean", "relative_length_p"]
+        prefix + "length_mean_cm", "relative_length_p"]
     shown_columns = list(dict.fromkeys(shown_columns))
     widths = [max(len(c), 8) for c in shown_columns]
     print()

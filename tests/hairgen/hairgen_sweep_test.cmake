@@ -118,7 +118,8 @@ run(0 reproduce sharded/runs/00011.obj --out r11.obj)
 expect_same("${WORK}/sharded/runs/00011.obj" "${WORK}/r11.obj")
 file(STRINGS "${WORK}/whole/sweep.csv" small_header LIMIT_COUNT 1)
 expect_contains("${small_header}" ",wisp101_strand_count,")
-expect_contains("${small_header}" ",wisp102_offset_growth_slope,")
+expect_contains("${small_header}" ",wisp102_offset_growth_slope_cm_per_control_point,")
+expect_contains("${small_header}" ",length_mean_cm,")
 
 # --list: one command per run (of the shard), each running exactly that run.
 run(0 sweep --style ${style} ${small} --out listed --list --shard 2/3)

@@ -84,11 +84,12 @@ def test_figures_are_the_cli_values(comparison, reference):
     assert (c.strands_a, c.points_b) == (cli["a"]["strands"], cli["b"]["points"])
     d = cli["strand_distance"]
     assert c.distances.samples == d["samples"] == 8
-    assert c.distances.hausdorff == d["hausdorff"]
+    assert c.distances.hausdorff == d["hausdorff_cm"]
+    assert cli["units"]["length"] == "cm"
     for mine, theirs in ((c.distances.a_to_b, d["a_to_b"]), (c.distances.b_to_a, d["b_to_a"])):
         np.testing.assert_array_equal(mine.nearest, theirs["nearest"])
-        np.testing.assert_array_equal(mine.distance, theirs["distance"])
-        assert mine.summary.p95 == theirs["summary"]["p95"]
+        np.testing.assert_array_equal(mine.distance, theirs["distance_cm"])
+        assert mine.summary.p95 == theirs["summary"]["p95_cm"]
     assert c.lengths.absolute.ks_statistic == cli["length"]["absolute"]["ks_statistic"]
     assert c.lengths.relative.wasserstein == cli["length"]["relative"]["wasserstein"]
     cov = cli["root_coverage"]

@@ -91,10 +91,12 @@ def test_summary_matches_the_arrays(smooth_hair):
         assert (row["id"], row["first_strand"], row["strand_count"]) == \
                (r.id, r.first_strand, r.strand_count)
         lengths = h.lengths[r.strands].astype(np.float64)
-        assert row["length_mean"] == pytest.approx(lengths.mean(), rel=1e-12)
-        assert row["length_sd"] == pytest.approx(lengths.std(), rel=1e-9, abs=1e-12)
-        assert (row["length_min"], row["length_max"]) == (lengths.min(), lengths.max())
-        assert row["area_cm2"] == r.area_cm2 and row["key_length"] == r.key_length
+        # Lengths in cm: the head-unit arrays times the head's cm per unit.
+        cm = h.cm_per_unit
+        assert row["length_mean_cm"] == pytest.approx(lengths.mean() * cm, rel=1e-12)
+        assert row["length_sd_cm"] == pytest.approx(lengths.std() * cm, rel=1e-9, abs=1e-12)
+        assert (row["length_min_cm"], row["length_max_cm"]) == (lengths.min() * cm, lengths.max() * cm)
+        assert row["area_cm2"] == r.area_cm2 and row["key_length_cm"] == r.key_length * cm
         assert row["achieved_density"] == pytest.approx(r.strand_count / r.area_cm2, rel=1e-15)
 
 

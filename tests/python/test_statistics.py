@@ -112,23 +112,26 @@ def test_figures_are_the_cli_values(seeded, cli_stats):
     assert stats.density.strand_count == cli["style"]["density"]["strand_count"] == hair.strand_count
     for w, c in zip(stats.wisps, cli["wisps"], strict=True):
         assert w.wisp_id == c["id"] and w.name == c["name"]
-        assert w.params == c["requested"]
+        # The file names the parameter lengths' unit (cm, as the style sets them).
+        requested = {k.removesuffix("_cm"): v for k, v in c["requested"].items()}
+        assert w.params == requested
         h = w.length_histogram
         assert h.bins == 12
         np.testing.assert_array_equal(h.counts, [b["count"] for b in c["length_histogram"]["bins"]])
         np.testing.assert_array_equal(h.expected, [b["expected"] for b in c["length_histogram"]["bins"]])
-        np.testing.assert_array_equal(h.edges[:-1], [b["lower"] for b in c["length_histogram"]["bins"]])
-        assert h.edges[-1] == c["length_histogram"]["upper"]
+        np.testing.assert_array_equal(h.edges[:-1], [b["lower_cm"] for b in c["length_histogram"]["bins"]])
+        assert h.edges[-1] == c["length_histogram"]["upper_cm"]
+        assert w.key_length == c["key_length_cm"] and w.length.mean == c["length"]["mean_cm"]
         fit = c["length_histogram"]["fit"]
         assert w.length_fit.chi_square == fit["chi_square"]
         assert w.length_fit.degrees_of_freedom == fit["degrees_of_freedom"]
         points = c["offsets"]["control_points"]
-        np.testing.assert_array_equal(w.offsets.offset.mean, column(p["offset"]["mean"] for p in points))
-        np.testing.assert_array_equal(w.offsets.offset.sd, column(p["offset"]["sd"] for p in points))
+        np.testing.assert_array_equal(w.offsets.offset.mean, column(p["offset"]["mean_cm"] for p in points))
+        np.testing.assert_array_equal(w.offsets.offset.sd, column(p["offset"]["sd_cm"] for p in points))
         np.testing.assert_array_equal(w.offsets.offset.count, [p["offset"]["count"] for p in points])
         np.testing.assert_array_equal(w.offsets.key_distance.max,
-                                      column(p["key_distance"]["max"] for p in points))
-        assert w.offset_growth_fit.slope == c["offsets"]["growth_fit"]["slope"]
+                                      column(p["key_distance"]["max_cm"] for p in points))
+        assert w.offset_growth_fit.slope == c["offsets"]["growth_fit"]["slope_cm_per_control_point"]
         tris = c["root_density"]["triangles"]
         np.testing.assert_array_equal(w.root_density.triangles, [t["triangle"] for t in tris])
         np.testing.assert_array_equal(w.root_density.triangle_roots, [t["roots"] for t in tris])

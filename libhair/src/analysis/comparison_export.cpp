@@ -26,15 +26,16 @@ Json value(double v)
     return detail::figure_json(v);
 }
 
+// Lengths are in cm ("_cm" after each length's name), as compare_hair reports them.
 Json to_json(const SampleStatistics& s)
 {
-    return detail::sample_statistics_json(s);
+    return detail::sample_statistics_json(s, "_cm");
 }
 
 Json to_json(const DistanceSummary& s)
 {
-    return {{"count", s.count},    {"mean", value(s.mean)}, {"median", value(s.median)},
-            {"p90", value(s.p90)}, {"p95", value(s.p95)},   {"max", value(s.max)}};
+    return {{"count", s.count},       {"mean_cm", value(s.mean)}, {"median_cm", value(s.median)},
+            {"p90_cm", value(s.p90)}, {"p95_cm", value(s.p95)},   {"max_cm", value(s.max)}};
 }
 
 Json to_json(const NearestStrands& n)
@@ -42,17 +43,19 @@ Json to_json(const NearestStrands& n)
     Json distance = Json::array();
     for (double d : n.distance)
         distance.push_back(value(d));
-    return {
-        {"summary", to_json(n.summary)}, {"nearest", n.nearest}, {"distance", std::move(distance)}};
+    return {{"summary", to_json(n.summary)},
+            {"nearest", n.nearest},
+            {"distance_cm", std::move(distance)}};
 }
 
-Json to_json(const DistributionDistance& d)
+// `unit` after the Wasserstein distance's name: "_cm" for lengths, "" for relative lengths.
+Json to_json(const DistributionDistance& d, const char* unit)
 {
     return {{"count_a", d.count_a},
             {"count_b", d.count_b},
             {"ks_statistic", value(d.ks_statistic)},
             {"ks_p_value", value(d.ks_p_value)},
-            {"wasserstein", value(d.wasserstein)}};
+            {std::string("wasserstein") + unit, value(d.wasserstein)}};
 }
 
 Json to_json(const LengthUnit& u)
@@ -100,8 +103,8 @@ Json to_json(const RootCoverage& c)
             {"roots_b", c.roots_b},
             {"off_scalp_a", c.off_scalp_a},
             {"off_scalp_b", c.off_scalp_b},
-            {"max_root_distance_a", c.max_root_distance_a},
-            {"max_root_distance_b", c.max_root_distance_b},
+            {"max_root_distance_a_cm", c.max_root_distance_a},
+            {"max_root_distance_b_cm", c.max_root_distance_b},
             {"triangles", std::move(triangles)}};
 }
 
@@ -115,11 +118,11 @@ public:
 void csv_summary(CsvTable& t, const DistanceSummary& s)
 {
     t.row_int("distance_count", s.count);
-    t.row("distance_mean", s.mean);
-    t.row("distance_median", s.median);
-    t.row("distance_p90", s.p90);
-    t.row("distance_p95", s.p95);
-    t.row("distance_max", s.max);
+    t.row("distance_mean_cm", s.mean);
+    t.row("distance_median_cm", s.median);
+    t.row("distance_p90_cm", s.p90);
+    t.row("distance_p95_cm", s.p95);
+    t.row("distance_max_cm", s.max);
 }
 
 void csv_nearest(CsvTable& t, const NearestStrands& n)
@@ -128,16 +131,16 @@ void csv_nearest(CsvTable& t, const NearestStrands& n)
     for (std::size_t s = 0; s < n.nearest.size(); ++s)
         t.row_int("nearest", s, n.nearest[s]);
     for (std::size_t s = 0; s < n.distance.size(); ++s)
-        t.row("distance", s, n.distance[s]);
+        t.row("distance_cm", s, n.distance[s]);
 }
 
-void csv_distribution(CsvTable& t, const DistributionDistance& d)
+void csv_distribution(CsvTable& t, const DistributionDistance& d, const char* unit)
 {
     t.row_int("count_a", d.count_a);
     t.row_int("count_b", d.count_b);
     t.row("ks_statistic", d.ks_statistic);
     t.row("ks_p_value", d.ks_p_value);
-    t.row("wasserstein", d.wasserstein);
+    t.row(std::string("wasserstein") + unit, d.wasserstein);
 }
 
 } // namespace
@@ -148,24 +151,25 @@ std::string comparison_json(const HairComparison& c, const ComparisonSources& so
     const StrandDistances& d = c.distances;
     Json doc;
     doc["format"] = "hair-studio-compare";
-    doc["version"] = 1;
+    // Version 2: every length in cm (version 1 wrote them in head units).
+    doc["version"] = 2;
     if (provenance)
         doc["provenance"] = Json::parse(provenance_json_line(*provenance));
     doc["inputs"] = {{"a", to_json(sources.a)},
                      {"b", to_json(sources.b)},
                      {"head", {{"path", sources.head_path}, {"sha256", sources.head_sha256}}}};
-    doc["units"] = to_json(c.units);
+    doc["units"] = detail::figure_units_json(c.units);
     doc["options"] = {{"samples", c.options.samples},
                       {"off_scalp_tolerance_cm", c.options.off_scalp_tolerance_cm}};
     doc["a"] = {{"strands", c.strands_a}, {"points", c.points_a}, {"length", to_json(c.lengths.a)}};
     doc["b"] = {{"strands", c.strands_b}, {"points", c.points_b}, {"length", to_json(c.lengths.b)}};
     doc["strand_distance"] = {{"samples", d.samples},
                               {"symmetric", to_json(d.symmetric)},
-                              {"hausdorff", value(d.hausdorff)},
+                              {"hausdorff_cm", value(d.hausdorff)},
                               {"a_to_b", to_json(d.a_to_b)},
                               {"b_to_a", to_json(d.b_to_a)}};
-    doc["length"] = {{"absolute", to_json(c.lengths.absolute)},
-                     {"relative", to_json(c.lengths.relative)}};
+    doc["length"] = {{"absolute", to_json(c.lengths.absolute, "_cm")},
+                     {"relative", to_json(c.lengths.relative, "")}};
     doc["root_coverage"] = to_json(c.coverage);
     return detail::pretty_json(doc) + "\n";
 }
@@ -176,23 +180,23 @@ std::string comparison_csv(const HairComparison& c)
     t.scope("a");
     t.row_int("strand_count", c.strands_a);
     t.row_int("point_count", c.points_a);
-    t.statistics("length", c.lengths.a);
+    t.statistics("length", c.lengths.a, "_cm");
     t.scope("b");
     t.row_int("strand_count", c.strands_b);
     t.row_int("point_count", c.points_b);
-    t.statistics("length", c.lengths.b);
+    t.statistics("length", c.lengths.b, "_cm");
     t.scope("symmetric");
     t.row_int("samples", static_cast<std::uint64_t>(c.distances.samples));
     csv_summary(t, c.distances.symmetric);
-    t.row("hausdorff", c.distances.hausdorff);
+    t.row("hausdorff_cm", c.distances.hausdorff);
     t.scope("a_to_b");
     csv_nearest(t, c.distances.a_to_b);
     t.scope("b_to_a");
     csv_nearest(t, c.distances.b_to_a);
     t.scope("length");
-    csv_distribution(t, c.lengths.absolute);
+    csv_distribution(t, c.lengths.absolute, "_cm");
     t.scope("relative_length");
-    csv_distribution(t, c.lengths.relative);
+    csv_distribution(t, c.lengths.relative, "");
     const RootCoverage& r = c.coverage;
     t.scope("coverage");
     t.row("scalp_area_cm2", r.scalp_area_cm2);
@@ -208,8 +212,8 @@ std::string comparison_csv(const HairComparison& c)
     t.row_int("roots_b", r.roots_b);
     t.row_int("off_scalp_a", r.off_scalp_a);
     t.row_int("off_scalp_b", r.off_scalp_b);
-    t.row("max_root_distance_a", r.max_root_distance_a);
-    t.row("max_root_distance_b", r.max_root_distance_b);
+    t.row("max_root_distance_a_cm", r.max_root_distance_a);
+    t.row("max_root_distance_b_cm", r.max_root_distance_b);
     t.scope("triangle");
     for (const TriangleCoverage& tri : r.triangles)
     {

@@ -37,27 +37,29 @@ public:
     {
         put(figure, std::to_string(index), std::to_string(v));
     }
-    //! <figure>_count, _mean, _sd, _min, _max.
-    void statistics(const std::string& figure, const SampleStatistics& s)
+    //! <figure>_count, _mean, _sd, _min, _max, `unit` after each but the count ("_cm":
+    //! <figure>_mean_cm, ...; "" for a figure without a unit).
+    void statistics(const std::string& figure, const SampleStatistics& s, const std::string& unit)
     {
-        statistics_at(figure, "", s);
+        statistics_at(figure, "", s, unit);
     }
-    void statistics(const std::string& figure, std::uint64_t index, const SampleStatistics& s)
+    void statistics(const std::string& figure, std::uint64_t index, const SampleStatistics& s,
+                    const std::string& unit)
     {
-        statistics_at(figure, std::to_string(index), s);
+        statistics_at(figure, std::to_string(index), s, unit);
     }
 
     std::string take() { return std::move(text_); }
 
 private:
     void statistics_at(const std::string& figure, const std::string& index,
-                       const SampleStatistics& s)
+                       const SampleStatistics& s, const std::string& unit)
     {
         put(figure + "_count", index, std::to_string(s.count));
-        put(figure + "_mean", index, format_csv_number(s.mean));
-        put(figure + "_sd", index, format_csv_number(s.sd));
-        put(figure + "_min", index, format_csv_number(s.min));
-        put(figure + "_max", index, format_csv_number(s.max));
+        put(figure + "_mean" + unit, index, format_csv_number(s.mean));
+        put(figure + "_sd" + unit, index, format_csv_number(s.sd));
+        put(figure + "_min" + unit, index, format_csv_number(s.min));
+        put(figure + "_max" + unit, index, format_csv_number(s.max));
     }
     void put(const std::string& figure, const std::string& index, const std::string& value)
     {

@@ -3,10 +3,12 @@
 // writers (statistics_export.cpp, comparison_export.cpp), so that both write them alike.
 
 #include <cmath>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "hair/analysis/hair_statistics.h"
+#include "hair/base/units.h"
 
 namespace hair::detail {
 
@@ -16,14 +18,27 @@ inline nlohmann::ordered_json figure_json(double v)
     return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
-//! {"count", "mean", "sd", "min", "max"}, NaN as null.
-inline nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s)
+//! {"count", "mean", "sd", "min", "max"}, NaN as null; `unit` follows each name but "count"
+//! ("_cm": "mean_cm", ...; "" for a figure without a unit).
+inline nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s,
+                                                     const std::string& unit)
 {
     return {{"count", s.count},
-            {"mean", figure_json(s.mean)},
-            {"sd", figure_json(s.sd)},
-            {"min", figure_json(s.min)},
-            {"max", figure_json(s.max)}};
+            {"mean" + unit, figure_json(s.mean)},
+            {"sd" + unit, figure_json(s.sd)},
+            {"min" + unit, figure_json(s.min)},
+            {"max" + unit, figure_json(s.max)}};
+}
+
+//! The "units" object of a statistics or comparison file: the unit of its figures (every length
+//! in cm, its name ending in "_cm"; areas in cm^2, densities in strands per cm^2) and the head's
+//! unit, which they were measured in and converted from.
+inline nlohmann::ordered_json figure_units_json(const LengthUnit& head)
+{
+    return {{"length", "cm"},
+            {"area", "cm^2"},
+            {"density", "strands per cm^2"},
+            {"head", {{"name", head.name}, {"cm_per_unit", head.cm_per_unit}}}};
 }
 
 } // namespace hair::detail

@@ -14,6 +14,7 @@
 #include "hair/base/errors.h"
 #include "base/parallel.h"
 #include "hair/base/text.h"
+#include "analysis/figures_in_cm.h"
 
 namespace hair {
 
@@ -626,6 +627,39 @@ RootCoverage root_coverage(const HairStrands& a, const HairStrands& b, const Hea
     return coverage_checked(a, b, head, options, Progress(options.progress, last));
 }
 
+namespace {
+
+void lengths_in_cm(DistanceSummary& d, double cm_per_unit)
+{
+    d.mean *= cm_per_unit;
+    d.median *= cm_per_unit;
+    d.p90 *= cm_per_unit;
+    d.p95 *= cm_per_unit;
+    d.max *= cm_per_unit;
+}
+
+void lengths_in_cm(NearestStrands& n, double cm_per_unit)
+{
+    detail::lengths_to_cm(n.distance, cm_per_unit);
+    lengths_in_cm(n.summary, cm_per_unit);
+}
+
+// The bundle's lengths, measured in head units, in cm (what users see and files hold).
+void lengths_in_cm(HairComparison& c, double cm_per_unit)
+{
+    lengths_in_cm(c.distances.a_to_b, cm_per_unit);
+    lengths_in_cm(c.distances.b_to_a, cm_per_unit);
+    lengths_in_cm(c.distances.symmetric, cm_per_unit);
+    c.distances.hausdorff *= cm_per_unit;
+    detail::lengths_to_cm(c.lengths.a, cm_per_unit);
+    detail::lengths_to_cm(c.lengths.b, cm_per_unit);
+    c.lengths.absolute.wasserstein *= cm_per_unit;
+    c.coverage.max_root_distance_a *= cm_per_unit;
+    c.coverage.max_root_distance_b *= cm_per_unit;
+}
+
+} // namespace
+
 HairComparison compare_hair(const HairStrands& a, const HairStrands& b, const Head& head,
                             const CompareOptions& options)
 {
@@ -649,6 +683,7 @@ HairComparison compare_hair(const HairStrands& a, const HairStrands& b, const He
     out.lengths = lengths_checked(a, b);
     progress.at(lengths_done);
     out.coverage = coverage_checked(a, b, head, options, progress.part(lengths_done, 1.0));
+    lengths_in_cm(out, head.units().cm_per_unit);
     return out;
 }
 

@@ -14,6 +14,7 @@
 #include "hair/base/errors.h"
 #include "hair/base/text.h"
 #include "hair/generation/wisp_generator.h"
+#include "analysis/figures_in_cm.h"
 
 namespace hair {
 
@@ -965,6 +966,17 @@ RootDensityMap style_root_density_map(const StyleDocument& doc, const Head& head
 
 namespace {
 
+// The bundle's lengths, measured in head units, in cm (what users see and files hold).
+void lengths_in_cm(WispStatistics& w, double cm_per_unit)
+{
+    w.key_length *= cm_per_unit;
+    detail::lengths_to_cm(w.length, cm_per_unit);
+    detail::lengths_to_cm(w.length_histogram, cm_per_unit);
+    detail::lengths_to_cm(w.offsets, cm_per_unit);
+    detail::lengths_to_cm(w.offset_growth_fit, cm_per_unit);
+    detail::lengths_to_cm(w.root_density, cm_per_unit);
+}
+
 WispStatistics wisp_statistics_of(const WispMatch& m, const Head& head, const HairStrands& strands,
                                   const StatisticsOptions& options, OffsetMoments& offsets,
                                   WispRoots& roots)
@@ -985,6 +997,7 @@ WispStatistics wisp_statistics_of(const WispMatch& m, const Head& head, const Ha
     w.offset_growth_fit = fit_offset_growth(w.offsets);
     roots = roots_of(m, head, strands);
     w.root_density = wisp_map_of(m, head, roots, off_scalp_tolerance(head, options));
+    lengths_in_cm(w, head.units().cm_per_unit);
     return w;
 }
 
@@ -1035,6 +1048,13 @@ StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
     st.root_density =
         style_map_of(matches, head, roots, static_cast<std::uint32_t>(strands.strand_count()),
                      off_scalp_tolerance(head, options));
+    // The wisps' lengths are in cm already (wisp_statistics_of); now the style's.
+    const double cm = head.units().cm_per_unit;
+    detail::lengths_to_cm(st.key_length, cm);
+    detail::lengths_to_cm(st.length, cm);
+    detail::lengths_to_cm(st.offsets, cm);
+    detail::lengths_to_cm(st.offset_growth_fit, cm);
+    detail::lengths_to_cm(st.root_density, cm);
     return st;
 }
 

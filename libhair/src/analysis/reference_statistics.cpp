@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "analysis/figures_in_cm.h"
+
 namespace hair {
 
 ReferenceStatistics reference_statistics(const HairStrands& strands, const Head& head,
@@ -25,6 +27,11 @@ ReferenceStatistics reference_statistics(const HairStrands& strands, const Head&
     }
     stats.length_histogram = length_histogram(strands, all, lower, upper, options.bins);
     stats.root_density = root_density_map(strands, head, all, options);
+    // Measured in head units, reported in cm.
+    const double cm = head.units().cm_per_unit;
+    detail::lengths_to_cm(stats.length, cm);
+    detail::lengths_to_cm(stats.length_histogram, cm);
+    detail::lengths_to_cm(stats.root_density, cm);
     return stats;
 }
 

@@ -29,15 +29,19 @@ Json value(double v)
     return detail::figure_json(v);
 }
 
-Json to_json(const SampleStatistics& s)
+// Lengths are in cm ("_cm" after each length's name); relative lengths have no unit.
+constexpr const char* cm = "_cm";
+constexpr const char* no_unit = "";
+
+Json to_json(const SampleStatistics& s, const char* unit)
 {
-    return detail::sample_statistics_json(s);
+    return detail::sample_statistics_json(s, unit);
 }
 
+// The head-unit area is left out: area_cm2 is the same area in the unit of the densities.
 Json to_json(const DensityFigures& d)
 {
     return {{"strand_count", d.strand_count},
-            {"area", d.area},
             {"area_cm2", d.area_cm2},
             {"requested_density", d.requested_density},
             {"achieved_density", d.achieved_density},
@@ -50,19 +54,20 @@ Json to_json(const KolmogorovSmirnovFit& ks)
         {"count", ks.count}, {"statistic", value(ks.statistic)}, {"p_value", value(ks.p_value)}};
 }
 
-Json to_json(const Histogram& h, const GoodnessOfFit& fit)
+Json to_json(const Histogram& h, const GoodnessOfFit& fit, const char* unit)
 {
+    const std::string lower = std::string("lower") + unit, upper = std::string("upper") + unit;
     Json bins = Json::array();
     for (int i = 0; i < h.bins(); ++i)
     {
         const auto k = static_cast<std::size_t>(i);
-        bins.push_back({{"lower", h.bin_lower(i)},
-                        {"upper", h.bin_upper(i)},
+        bins.push_back({{lower, h.bin_lower(i)},
+                        {upper, h.bin_upper(i)},
                         {"count", h.counts[k]},
                         {"expected", h.expected.empty() ? Json(nullptr) : value(h.expected[k])}});
     }
-    return {{"lower", h.lower},
-            {"upper", h.upper},
+    return {{lower, h.lower},
+            {upper, h.upper},
             {"below", h.below},
             {"above", h.above},
             {"bins", std::move(bins)},
@@ -78,12 +83,12 @@ Json to_json(const OffsetProfile& p, const LinearFit& fit)
     Json cps = Json::array();
     for (std::size_t i = 0; i < p.offset.size(); ++i)
         cps.push_back({{"index", i},
-                       {"offset", to_json(p.offset[i])},
-                       {"key_distance", to_json(p.key_distance[i])}});
+                       {"offset", to_json(p.offset[i], cm)},
+                       {"key_distance", to_json(p.key_distance[i], cm)}});
     return {{"control_points", std::move(cps)},
             {"growth_fit",
-             {{"slope", value(fit.slope)},
-              {"intercept", value(fit.intercept)},
+             {{"slope_cm_per_control_point", value(fit.slope)},
+              {"intercept_cm", value(fit.intercept)},
               {"points", fit.points}}}};
 }
 
@@ -97,7 +102,7 @@ Json to_json(const RootDensityMap& m)
                              {"density", t.density}});
     return {{"roots", m.roots},
             {"domain_area_cm2", m.domain_area_cm2},
-            {"max_root_distance", m.max_root_distance},
+            {"max_root_distance_cm", m.max_root_distance},
             {"off_scalp_strands", m.off_scalp_strands},
             {"triangles", std::move(triangles)}};
 }
@@ -106,9 +111,9 @@ Json to_json(const DistributionParams& p)
 {
     return {{"density", p.density},
             {"length_sd", p.length_sd},
-            {"max_offset", p.max_offset},
-            {"offset_growth", p.offset_growth},
-            {"shape_variation", p.shape_variation},
+            {"max_offset_cm", p.max_offset},
+            {"offset_growth_cm", p.offset_growth},
+            {"shape_variation_cm", p.shape_variation},
             {"samples_per_segment", p.samples_per_segment},
             {"parameterization", to_string(p.parameterization)},
             {"root_sampling", to_string(p.root_sampling)}};
@@ -124,7 +129,6 @@ public:
 void csv_density(CsvTable& t, const DensityFigures& d)
 {
     t.row("strand_count", d.strand_count);
-    t.row("area", d.area);
     t.row("area_cm2", d.area_cm2);
     t.row("requested_density", d.requested_density);
     t.row("achieved_density", d.achieved_density);
@@ -132,14 +136,14 @@ void csv_density(CsvTable& t, const DensityFigures& d)
 }
 
 void csv_histogram(CsvTable& t, const std::string& name, const Histogram& h,
-                   const GoodnessOfFit& fit)
+                   const GoodnessOfFit& fit, const char* unit)
 {
     const std::string hist = name + "_histogram";
     for (int i = 0; i < h.bins(); ++i)
     {
         const auto k = static_cast<std::size_t>(i);
-        t.row((hist + "_lower").c_str(), k, h.bin_lower(i));
-        t.row((hist + "_upper").c_str(), k, h.bin_upper(i));
+        t.row(hist + "_lower" + unit, k, h.bin_lower(i));
+        t.row(hist + "_upper" + unit, k, h.bin_upper(i));
         t.row_int((hist + "_count").c_str(), k, h.counts[k]);
         t.row((hist + "_expected").c_str(), k, h.expected.empty() ? std::nan("") : h.expected[k]);
     }
@@ -155,11 +159,11 @@ void csv_offsets(CsvTable& t, const OffsetProfile& p, const LinearFit& fit)
 {
     for (std::size_t i = 0; i < p.offset.size(); ++i)
     {
-        t.statistics("offset", i, p.offset[i]);
-        t.statistics("key_distance", i, p.key_distance[i]);
+        t.statistics("offset", i, p.offset[i], cm);
+        t.statistics("key_distance", i, p.key_distance[i], cm);
     }
-    t.row("offset_growth_slope", fit.slope);
-    t.row("offset_growth_intercept", fit.intercept);
+    t.row("offset_growth_slope_cm_per_control_point", fit.slope);
+    t.row("offset_growth_intercept_cm", fit.intercept);
     t.row("offset_growth_points", static_cast<std::uint64_t>(fit.points));
 }
 
@@ -167,7 +171,7 @@ void csv_roots(CsvTable& t, const RootDensityMap& m)
 {
     t.row("roots", m.roots);
     t.row("root_domain_area_cm2", m.domain_area_cm2);
-    t.row("root_max_distance", m.max_root_distance);
+    t.row("root_max_distance_cm", m.max_root_distance);
     t.row("roots_off_scalp", static_cast<std::uint64_t>(m.off_scalp_strands.size()));
     for (std::size_t k = 0; k < m.off_scalp_strands.size(); ++k)
         t.row_int("root_off_scalp_strand", k, m.off_scalp_strands[k]);
@@ -185,11 +189,11 @@ void csv_wisp(CsvTable& t, const WispStatistics& w)
     t.row("first_strand", static_cast<std::uint64_t>(w.first_strand));
     csv_density(t, w.density);
     t.row("requested_length_sd", w.params.length_sd);
-    t.row("requested_max_offset", w.params.max_offset);
-    t.row("requested_offset_growth", w.params.offset_growth);
-    t.row("key_length", w.key_length);
-    t.statistics("length", w.length);
-    csv_histogram(t, "length", w.length_histogram, w.length_fit);
+    t.row("requested_max_offset_cm", w.params.max_offset);
+    t.row("requested_offset_growth_cm", w.params.offset_growth);
+    t.row("key_length_cm", w.key_length);
+    t.statistics("length", w.length, cm);
+    csv_histogram(t, "length", w.length_histogram, w.length_fit, cm);
     csv_offsets(t, w.offsets, w.offset_growth_fit);
     csv_roots(t, w.root_density);
 }
@@ -207,11 +211,11 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
         {"wisp_count", st.wisps.size()},
         {"point_count", st.point_count},
         {"density", to_json(st.density)},
-        {"key_length", to_json(st.key_length)},
-        {"length", to_json(st.length)},
-        {"relative_length", to_json(st.relative_length)},
+        {"key_length", to_json(st.key_length, cm)},
+        {"length", to_json(st.length, cm)},
+        {"relative_length", to_json(st.relative_length, no_unit)},
         {"relative_length_histogram",
-         to_json(st.relative_length_histogram, st.relative_length_fit)},
+         to_json(st.relative_length_histogram, st.relative_length_fit, no_unit)},
         {"relative_length_ks", to_json(st.relative_length_ks)},
         {"offsets", to_json(st.offsets, st.offset_growth_fit)},
         {"root_density", to_json(st.root_density)},
@@ -223,20 +227,21 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
                          {"first_strand", w.first_strand},
                          {"requested", to_json(w.params)},
                          {"density", to_json(w.density)},
-                         {"key_length", w.key_length},
-                         {"length", to_json(w.length)},
-                         {"length_histogram", to_json(w.length_histogram, w.length_fit)},
+                         {"key_length_cm", w.key_length},
+                         {"length", to_json(w.length, cm)},
+                         {"length_histogram", to_json(w.length_histogram, w.length_fit, cm)},
                          {"length_ks", to_json(w.length_ks)},
                          {"offsets", to_json(w.offsets, w.offset_growth_fit)},
                          {"root_density", to_json(w.root_density)}});
     Json doc;
     doc["format"] = "hair-studio-stats";
-    doc["version"] = 1;
+    // Version 2: every length in cm (version 1 wrote them in head units).
+    doc["version"] = 2;
     if (provenance)
         doc["provenance"] = Json::parse(provenance_json_line(*provenance));
     doc["style_name"] = st.style_name;
     doc["seed"] = st.seed;
-    doc["units"] = {{"name", st.units.name}, {"cm_per_unit", st.units.cm_per_unit}};
+    doc["units"] = detail::figure_units_json(st.units);
     doc["options"] = {{"bins", st.options.bins},
                       {"min_expected", st.options.min_expected},
                       {"off_scalp_tolerance_cm", st.options.off_scalp_tolerance_cm}};
@@ -252,10 +257,11 @@ std::string statistics_csv(const StyleStatistics& st)
     t.row("wisp_count", static_cast<std::uint64_t>(st.wisps.size()));
     t.row("point_count", st.point_count);
     csv_density(t, st.density);
-    t.statistics("key_length", st.key_length);
-    t.statistics("length", st.length);
-    t.statistics("relative_length", st.relative_length);
-    csv_histogram(t, "relative_length", st.relative_length_histogram, st.relative_length_fit);
+    t.statistics("key_length", st.key_length, cm);
+    t.statistics("length", st.length, cm);
+    t.statistics("relative_length", st.relative_length, no_unit);
+    csv_histogram(t, "relative_length", st.relative_length_histogram, st.relative_length_fit,
+                  no_unit);
     csv_offsets(t, st.offsets, st.offset_growth_fit);
     csv_roots(t, st.root_density);
     for (const WispStatistics& w : st.wisps)
@@ -277,13 +283,13 @@ std::string reference_statistics_csv(const ReferenceStatistics& s)
     t.row("strand_count", s.strand_count);
     t.row("point_count", s.point_count);
     t.row("cm_per_unit", s.units.cm_per_unit);
-    t.statistics("length", s.length);
+    t.statistics("length", s.length, cm);
     const Histogram& h = s.length_histogram;
     for (int i = 0; i < h.bins(); ++i)
     {
         const auto k = static_cast<std::size_t>(i);
-        t.row("length_bin_lower", k, h.bin_lower(i));
-        t.row("length_bin_upper", k, h.bin_upper(i));
+        t.row("length_bin_lower_cm", k, h.bin_lower(i));
+        t.row("length_bin_upper_cm", k, h.bin_upper(i));
         t.row_int("length_bin_count", k, h.counts[k]);
     }
     t.row("length_below", h.below);
@@ -292,7 +298,7 @@ std::string reference_statistics_csv(const ReferenceStatistics& s)
     t.row("scalp_area_cm2", m.domain_area_cm2);
     t.row("roots", m.roots);
     t.row("off_scalp_roots", static_cast<std::uint64_t>(m.off_scalp_strands.size()));
-    t.row("max_root_distance", m.max_root_distance);
+    t.row("max_root_distance_cm", m.max_root_distance);
     for (const TriangleRoots& r : m.triangles)
     {
         t.row_int("triangle_roots", r.triangle, r.roots);

@@ -117,7 +117,17 @@ SweepDefinition parse_sweep_definition(const std::string& json_text, const std::
     if (!stored_runs.is_number_unsigned() || stored_runs.get<std::uint64_t>() != runs)
         r.fail("runs", "must be " + std::to_string(runs) + " (the runs of vary and seeds), got " +
                            JsonReader::describe(stored_runs));
-    r.expect_array(r.required(root, "columns", ""), "columns");
+    const Json& stored_columns = r.required(root, "columns", "");
+    r.expect_array(stored_columns, "columns");
+    // The rows in the folder have the stored columns; rows of other columns do not mix with this
+    // build's (before version 3 the lengths were in head units, named without "_cm").
+    const std::vector<std::string> columns =
+        sweep_row_columns(ParameterGrid(d.ranges, d.seeds).targets());
+    if (stored_columns != Json(columns))
+        r.fail("columns",
+               "the rows in this folder have other columns than this build writes (a sweep "
+               "started by a version before 3, with lengths in head units?): start the sweep in "
+               "a new folder");
     return d;
 }
 

@@ -16,21 +16,29 @@ constexpr const char* style_columns[] = {
     "point_count",
     "requested_density",
     "achieved_density",
-    "length_mean",
-    "length_sd",
+    "length_mean_cm",
+    "length_sd_cm",
     "relative_length_mean",
     "relative_length_sd",
     "relative_length_chi_square",
     "relative_length_df",
     "relative_length_p",
-    "offset_growth_slope",
-    "offset_growth_intercept",
+    "offset_growth_slope_cm_per_control_point",
+    "offset_growth_intercept_cm",
 };
 
 constexpr const char* wisp_columns[] = {
-    "strand_count", "requested_density",   "achieved_density",        "key_length",
-    "length_mean",  "length_sd",           "length_chi_square",       "length_df",
-    "length_p",     "offset_growth_slope", "offset_growth_intercept",
+    "strand_count",
+    "requested_density",
+    "achieved_density",
+    "key_length_cm",
+    "length_mean_cm",
+    "length_sd_cm",
+    "length_chi_square",
+    "length_df",
+    "length_p",
+    "offset_growth_slope_cm_per_control_point",
+    "offset_growth_intercept_cm",
 };
 
 // A chi-square statistic without a test (fewer than two groups) is not a figure either.

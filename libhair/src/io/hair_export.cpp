@@ -485,14 +485,23 @@ std::vector<WispSummary> summarize(const HairStrands& strands)
     return result;
 }
 
-void write_summary(const HairStrands& strands, const std::string& path,
+void write_summary(const HairStrands& strands, const LengthUnit& units, const std::string& path,
                    const Provenance* provenance)
 {
     const std::string ext = lower_extension(path);
     if (ext != ".json" && ext != ".csv")
         throw InvalidInputException("summary output '" + path +
                                     "': unknown extension (expected .json or .csv)");
-    const std::vector<WispSummary> summaries = summarize(strands);
+    if (!std::isfinite(units.cm_per_unit) || units.cm_per_unit <= 0.0)
+        throw InvalidInputException("summary output '" + path +
+                                    "': cm_per_unit must be finite and > 0, got " +
+                                    std::to_string(units.cm_per_unit));
+    // Every length in cm, whatever the head's unit.
+    std::vector<WispSummary> summaries = summarize(strands);
+    for (WispSummary& s : summaries)
+        for (double* v :
+             {&s.key_length, &s.length_mean, &s.length_sd, &s.length_min, &s.length_max})
+            *v = to_cm(*v, units);
 
     if (ext == ".json")
     {
@@ -504,18 +513,23 @@ void write_summary(const HairStrands& strands, const std::string& path,
                              {"strand_count", s.strand_count},
                              {"area_cm2", s.area_cm2},
                              {"achieved_density", s.achieved_density},
-                             {"key_length", s.key_length},
-                             {"length_mean", s.length_mean},
-                             {"length_sd", s.length_sd},
-                             {"length_min", s.length_min},
-                             {"length_max", s.length_max}});
+                             {"key_length_cm", s.key_length},
+                             {"length_mean_cm", s.length_mean},
+                             {"length_sd_cm", s.length_sd},
+                             {"length_min_cm", s.length_min},
+                             {"length_max_cm", s.length_max}});
         nlohmann::ordered_json doc;
         doc["format"] = "hair-studio-summary";
-        doc["version"] = 1;
+        // Version 2: lengths in cm (version 1 wrote them in head units).
+        doc["version"] = 2;
         if (provenance)
             doc["provenance"] = nlohmann::ordered_json::parse(provenance_json_line(*provenance));
         doc["strands"] = strands.strand_count();
         doc["points"] = strands.point_count();
+        doc["units"] = {{"length", "cm"},
+                        {"area", "cm^2"},
+                        {"density", "strands per cm^2"},
+                        {"head", {{"name", units.name}, {"cm_per_unit", units.cm_per_unit}}}};
         doc["wisps"] = std::move(wisps);
         OutputFile out(path);
         out.put(detail::pretty_json(doc));
@@ -525,8 +539,8 @@ void write_summary(const HairStrands& strands, const std::string& path,
     }
 
     OutputFile out(path);
-    out.put("id,first_strand,strand_count,area_cm2,achieved_density,key_length,length_mean,"
-            "length_sd,length_min,length_max\n");
+    out.put("id,first_strand,strand_count,area_cm2,achieved_density,key_length_cm,length_mean_cm,"
+            "length_sd_cm,length_min_cm,length_max_cm\n");
     for (const WispSummary& s : summaries)
     {
         out.put_number(s.wisp_id);

@@ -590,28 +590,36 @@ TEST(HairCompare, ComparisonFilesHoldEveryFigureAsJsonAndTidyCsv)
     sources.head_path = "head.obj";
     const nlohmann::json j = nlohmann::json::parse(comparison_json(c, sources));
     EXPECT_EQ(j["format"], "hair-studio-compare");
-    EXPECT_EQ(j["version"], 1);
+    EXPECT_EQ(j["version"], 2);
+    EXPECT_EQ(j["units"]["length"], "cm");
+    EXPECT_EQ(j["units"]["head"]["name"], "cm");
     EXPECT_EQ(j["inputs"]["b"]["seed"], 7);
     EXPECT_FALSE(j["inputs"]["a"].contains("seed"));
     EXPECT_EQ(j["inputs"]["a"]["transform"]["scale"], 1.0);
     EXPECT_EQ(j["options"]["samples"], 4);
     EXPECT_EQ(j["a"]["strands"], 3);
-    EXPECT_EQ(j["b"]["length"]["mean"], 3.0);
+    EXPECT_EQ(j["b"]["length"]["mean_cm"], 3.0);
     EXPECT_EQ(j["strand_distance"]["a_to_b"]["nearest"].size(), 3u);
-    EXPECT_EQ(j["strand_distance"]["b_to_a"]["distance"].size(), 2u);
-    EXPECT_EQ(j["strand_distance"]["hausdorff"], c.distances.hausdorff);
+    EXPECT_EQ(j["strand_distance"]["b_to_a"]["distance_cm"].size(), 2u);
+    EXPECT_EQ(j["strand_distance"]["hausdorff_cm"], c.distances.hausdorff);
     EXPECT_EQ(j["strand_distance"]["symmetric"]["count"], 5);
+    EXPECT_EQ(j["strand_distance"]["symmetric"]["mean_cm"], c.distances.symmetric.mean);
     EXPECT_EQ(j["length"]["absolute"]["ks_statistic"], 0.5);
+    EXPECT_EQ(j["length"]["absolute"]["wasserstein_cm"], 1.0);
     EXPECT_EQ(j["length"]["relative"]["wasserstein"], c.lengths.relative.wasserstein);
+    EXPECT_TRUE(j["root_coverage"].contains("max_root_distance_a_cm"));
     EXPECT_EQ(j["root_coverage"]["triangles"].size(), head.scalp_triangles().size());
     EXPECT_EQ(j["root_coverage"]["jaccard"], c.coverage.jaccard);
 
     const std::string csv = comparison_csv(c);
     EXPECT_EQ(csv.substr(0, csv.find('\n')), "scope,figure,index,value");
     EXPECT_TRUE(contains(csv, "\na,strand_count,,3\n"));
-    EXPECT_TRUE(contains(csv, "\nb,length_mean,,3\n"));
+    EXPECT_TRUE(contains(csv, "\nb,length_mean_cm,,3\n"));
     EXPECT_TRUE(contains(csv, "\nlength,ks_statistic,,0.5\n"));
-    EXPECT_TRUE(contains(csv, "\nlength,wasserstein,,1\n"));
+    EXPECT_TRUE(contains(csv, "\nlength,wasserstein_cm,,1\n"));
+    EXPECT_TRUE(contains(csv, "\nrelative_length,wasserstein,,"));
+    EXPECT_TRUE(contains(csv, "\nsymmetric,hausdorff_cm,,"));
+    EXPECT_TRUE(contains(csv, "\na_to_b,distance_cm,0,"));
     EXPECT_TRUE(contains(csv, "\nsymmetric,samples,,4\n"));
     EXPECT_TRUE(contains(csv, "\nb_to_a,nearest,1,"));
     EXPECT_TRUE(contains(csv, "\ncoverage,jaccard,,"));
@@ -624,6 +632,40 @@ TEST(HairCompare, ComparisonFilesHoldEveryFigureAsJsonAndTidyCsv)
     EXPECT_TRUE(flat_json["length"]["relative"]["ks_statistic"].is_null());
     EXPECT_TRUE(contains(comparison_csv(flat), "\nrelative_length,ks_statistic,,\n"));
     EXPECT_TRUE(contains(error_of([&] { write_comparison(c, sources, "out.txt"); }), "out.txt"));
+}
+
+TEST(HairCompare, TheBundleReportsEveryLengthInCentimetresOnAHeadInAnyUnit)
+{
+    // A millimetre head: the figures measure in mm, compare_hair reports cm.
+    const Head cm_head = make_sphere_head();
+    TriangleMesh mesh = cm_head.mesh();
+    for (glm::dvec3& p : mesh.positions)
+        p *= 10.0;
+    const Head head(std::move(mesh), make_length_unit("mm"), cm_head.scalp_triangles());
+    const HairStrands a = strands_of_lengths({10, 20, 30}), b = strands_of_lengths({20, 40});
+    CompareOptions options;
+    options.samples = 4;
+    const HairComparison c = compare_hair(a, b, head, options);
+    const StrandDistances d = strand_distances(a, b, options);
+    const LengthComparison l = length_comparison(a, b);
+    const RootCoverage r = root_coverage(a, b, head, options);
+    ASSERT_GT(d.hausdorff, 0.0);
+    EXPECT_EQ(c.distances.hausdorff, d.hausdorff * 0.1);
+    EXPECT_EQ(c.distances.symmetric.mean, d.symmetric.mean * 0.1);
+    EXPECT_EQ(c.distances.a_to_b.summary.p95, d.a_to_b.summary.p95 * 0.1);
+    EXPECT_EQ(c.distances.b_to_a.distance[1], d.b_to_a.distance[1] * 0.1);
+    EXPECT_EQ(c.distances.a_to_b.nearest, d.a_to_b.nearest);
+    EXPECT_DOUBLE_EQ(c.lengths.b.mean, 3.0); // 30 mm
+    EXPECT_DOUBLE_EQ(c.lengths.a.max, 3.0);
+    EXPECT_EQ(c.lengths.absolute.wasserstein, l.absolute.wasserstein * 0.1);
+    EXPECT_EQ(c.coverage.max_root_distance_a, r.max_root_distance_a * 0.1);
+    // No unit: the same numbers.
+    EXPECT_EQ(c.lengths.absolute.ks_statistic, l.absolute.ks_statistic);
+    EXPECT_EQ(c.lengths.relative.wasserstein, l.relative.wasserstein);
+    EXPECT_EQ(c.coverage.jaccard, r.jaccard);
+    const nlohmann::json j = nlohmann::json::parse(comparison_json(c, {}));
+    EXPECT_EQ(j["units"]["head"]["name"], "mm");
+    EXPECT_DOUBLE_EQ(j["b"]["length"]["mean_cm"].get<double>(), 3.0);
 }
 
 TEST(HairCompare, BadInputGivesTypedErrorsNamingWhatIsWrong)

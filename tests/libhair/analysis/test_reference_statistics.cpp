@@ -16,6 +16,7 @@
 #include "hair/analysis/statistics_export.h"
 #include "hair/base/errors.h"
 #include "hair/generation/wisp_generator.h"
+#include "hair/io/hair_transform.h"
 
 using namespace hair;
 
@@ -150,19 +151,19 @@ TEST(ReferenceStatisticsCsv, HasEveryFigureOnceWithShortestRoundTripNumbers)
     EXPECT_EQ(rows.at("point_count,"), std::to_string(s.point_count));
     EXPECT_EQ(rows.at("cm_per_unit,"), "1");
     EXPECT_EQ(rows.at("length_count,"), std::to_string(s.length.count));
-    for (const char* figure : {"length_mean", "length_sd", "length_min", "length_max"})
+    for (const char* figure : {"length_mean_cm", "length_sd_cm", "length_min_cm", "length_max_cm"})
     {
-        const double expected = std::string(figure) == "length_mean"  ? s.length.mean
-                                : std::string(figure) == "length_sd"  ? s.length.sd
-                                : std::string(figure) == "length_min" ? s.length.min
-                                                                      : s.length.max;
+        const double expected = std::string(figure) == "length_mean_cm"  ? s.length.mean
+                                : std::string(figure) == "length_sd_cm"  ? s.length.sd
+                                : std::string(figure) == "length_min_cm" ? s.length.min
+                                                                         : s.length.max;
         EXPECT_EQ(std::stod(rows.at(std::string(figure) + ",")), expected) << figure;
     }
     for (int i = 0; i < 4; ++i)
     {
         const std::string k = "," + std::to_string(i);
-        EXPECT_EQ(std::stod(rows.at("length_bin_lower" + k)), s.length_histogram.bin_lower(i));
-        EXPECT_EQ(std::stod(rows.at("length_bin_upper" + k)), s.length_histogram.bin_upper(i));
+        EXPECT_EQ(std::stod(rows.at("length_bin_lower_cm" + k)), s.length_histogram.bin_lower(i));
+        EXPECT_EQ(std::stod(rows.at("length_bin_upper_cm" + k)), s.length_histogram.bin_upper(i));
         EXPECT_EQ(rows.at("length_bin_count" + k),
                   std::to_string(s.length_histogram.counts[static_cast<std::size_t>(i)]));
     }
@@ -172,7 +173,7 @@ TEST(ReferenceStatisticsCsv, HasEveryFigureOnceWithShortestRoundTripNumbers)
     EXPECT_EQ(std::stod(rows.at("scalp_area_cm2,")), s.root_density.domain_area_cm2);
     EXPECT_EQ(rows.at("roots,"), std::to_string(s.root_density.roots));
     EXPECT_EQ(rows.at("off_scalp_roots,"), "0");
-    EXPECT_EQ(std::stod(rows.at("max_root_distance,")), s.root_density.max_root_distance);
+    EXPECT_EQ(std::stod(rows.at("max_root_distance_cm,")), s.root_density.max_root_distance);
     ASSERT_FALSE(s.root_density.triangles.empty());
     for (const TriangleRoots& t : s.root_density.triangles)
     {
@@ -184,9 +185,39 @@ TEST(ReferenceStatisticsCsv, HasEveryFigureOnceWithShortestRoundTripNumbers)
     EXPECT_EQ(rows.size(), 14u + 3u * 4u + 3u * s.root_density.triangles.size());
     // The order of docs/statistics.md: size, lengths, bins, roots, triangles.
     EXPECT_LT(csv.find("point_count"), csv.find("length_count"));
-    EXPECT_LT(csv.find("length_max"), csv.find("length_bin_lower"));
+    EXPECT_LT(csv.find("length_max_cm"), csv.find("length_bin_lower_cm"));
     EXPECT_LT(csv.find("length_above"), csv.find("scalp_area_cm2"));
     EXPECT_LT(csv.find("max_root_distance"), csv.find("triangle_roots"));
+}
+
+TEST(ReferenceStatistics, ReportsLengthsInCentimetresOnAHeadInAnyUnit)
+{
+    // The reference on a millimetre head: the strands and the head ten times the numbers.
+    const Reference r;
+    TriangleMesh mesh = r.head.mesh();
+    for (glm::dvec3& p : mesh.positions)
+        p *= 10.0;
+    const Head head(std::move(mesh), make_length_unit("mm"), r.head.scalp_triangles());
+    HairStrands hair = r.hair;
+    for (float& v : hair.points)
+        v *= 10.0f;
+    compute_strand_lengths(hair);
+    const ReferenceStatistics cm = reference_statistics(r.hair, r.head);
+    const ReferenceStatistics mm = reference_statistics(hair, head);
+    EXPECT_EQ(mm.units.name, "mm");
+    // The head-unit lengths are ten times the numbers; the figures the same cm (float32).
+    EXPECT_NEAR(length_statistics(hair, all_strands(hair)).mean, 10.0 * cm.length.mean,
+                1e-5 * cm.length.mean);
+    EXPECT_NEAR(mm.length.mean, cm.length.mean, 1e-6 * cm.length.mean);
+    EXPECT_NEAR(mm.length.max, cm.length.max, 1e-6 * cm.length.max);
+    EXPECT_NEAR(mm.length_histogram.lower, cm.length_histogram.lower, 1e-6 * cm.length.mean);
+    EXPECT_NEAR(mm.length_histogram.upper, cm.length_histogram.upper, 1e-6 * cm.length.mean);
+    EXPECT_NEAR(mm.root_density.domain_area_cm2, cm.root_density.domain_area_cm2,
+                1e-9 * cm.root_density.domain_area_cm2);
+    EXPECT_LT(mm.root_density.max_root_distance, 1e-4); // cm: on the scalp
+    const auto rows = rows_of(reference_statistics_csv(mm));
+    EXPECT_EQ(rows.at("cm_per_unit,"), "0.1");
+    EXPECT_EQ(std::stod(rows.at("length_mean_cm,")), mm.length.mean);
 }
 
 TEST(ReferenceStatisticsCsv, IsWrittenAsCsvOnly)

@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -10,6 +12,7 @@
 #include "libhair/helpers.h"
 #include "libhair/mesh_fixtures.h"
 #include "hair/base/errors.h"
+#include "hair/base/units.h"
 #include "hair/analysis/statistics_export.h"
 #include "hair/generation/wisp_generator.h"
 
@@ -71,10 +74,12 @@ TEST(StatisticsExport, JsonHoldsEveryFigureNestedWithNullForMissingValues)
     const Fixture f;
     const nlohmann::json j = nlohmann::json::parse(statistics_json(f.stats));
     EXPECT_EQ(j["format"], "hair-studio-stats");
-    EXPECT_EQ(j["version"], 1);
+    EXPECT_EQ(j["version"], 2);
     EXPECT_EQ(j["style_name"], "export");
     EXPECT_EQ(j["seed"], 3);
-    EXPECT_EQ(j["units"]["name"], "cm");
+    EXPECT_EQ(j["units"]["length"], "cm");
+    EXPECT_EQ(j["units"]["head"]["name"], "cm");
+    EXPECT_EQ(j["units"]["head"]["cm_per_unit"], 1.0);
     EXPECT_EQ(j["options"]["bins"], 8);
     const auto& style = j["style"];
     EXPECT_EQ(style["density"]["strand_count"], f.hair.strand_count());
@@ -94,7 +99,11 @@ TEST(StatisticsExport, JsonHoldsEveryFigureNestedWithNullForMissingValues)
         EXPECT_EQ(wj["requested"]["density"], 150.0);
         EXPECT_EQ(wj["density"]["achieved_density"].get<double>(),
                   ws.density.achieved_density); // exact
-        EXPECT_EQ(wj["key_length"].get<double>(), ws.key_length);
+        EXPECT_EQ(wj["key_length_cm"].get<double>(), ws.key_length);
+        EXPECT_EQ(wj["length"]["mean_cm"].get<double>(), ws.length.mean);
+        EXPECT_EQ(wj["length_histogram"]["lower_cm"].get<double>(), ws.length_histogram.lower);
+        EXPECT_EQ(wj["requested"]["max_offset_cm"].get<double>(), ws.params.max_offset);
+        EXPECT_FALSE(wj["density"].contains("area")); // head units^2: area_cm2 only
         EXPECT_EQ(wj["length_histogram"]["bins"].size(), 8u);
         EXPECT_EQ(wj["length_histogram"]["fit"]["degrees_of_freedom"],
                   ws.length_fit.degrees_of_freedom);
@@ -103,8 +112,8 @@ TEST(StatisticsExport, JsonHoldsEveryFigureNestedWithNullForMissingValues)
         ASSERT_EQ(cps.size(), 4u + w);
         // The tip control point is reached by no member: its mean is null, its count 0.
         EXPECT_EQ(cps.back()["offset"]["count"], 0);
-        EXPECT_TRUE(cps.back()["offset"]["mean"].is_null());
-        EXPECT_EQ(cps[1]["offset"]["mean"].get<double>(), ws.offsets.offset[1].mean);
+        EXPECT_TRUE(cps.back()["offset"]["mean_cm"].is_null());
+        EXPECT_EQ(cps[1]["offset"]["mean_cm"].get<double>(), ws.offsets.offset[1].mean);
         counted += wj["density"]["strand_count"].get<std::uint64_t>();
     }
     EXPECT_EQ(counted, f.hair.strand_count());
@@ -133,12 +142,26 @@ TEST(StatisticsExport, CsvIsOneTidyTableOfTheSameFigures)
     EXPECT_EQ(value["wisp|7|strand_count|"], std::to_string(f.stats.wisps[0].density.strand_count));
     EXPECT_EQ(rows_of["style||relative_length_histogram_count"], 8);
     EXPECT_EQ(rows_of["wisp|8|length_histogram_expected"], 8);
-    EXPECT_EQ(rows_of["wisp|8|offset_mean"], 5);
+    EXPECT_EQ(rows_of["wisp|8|offset_mean_cm"], 5);
     EXPECT_EQ(rows_of["style||root_density"], static_cast<int>(f.head.scalp_triangles().size()));
-    EXPECT_EQ(std::stod(value["wisp|7|key_length|"]), f.stats.wisps[0].key_length); // round-trips
-    EXPECT_EQ(value["wisp|7|offset_mean|3"], ""); // NaN: the tip of a 4-point key strand
+    EXPECT_EQ(std::stod(value["wisp|7|key_length_cm|"]),
+              f.stats.wisps[0].key_length);          // round-trips
+    EXPECT_EQ(value["wisp|7|offset_mean_cm|3"], ""); // NaN: the tip of a 4-point key strand
     EXPECT_EQ(value["wisp|7|offset_count|3"], "0");
-    EXPECT_EQ(value["wisp|7|offset_mean|0"], "0");
+    EXPECT_EQ(value["wisp|7|offset_mean_cm|0"], "0");
+    // Every length figure names its unit; none is left in head units.
+    for (const auto& [figure, rows] : rows_of)
+    {
+        for (const char* length : {"|length_mean", "|key_length_mean", "|offset_mean",
+                                   "|key_distance_mean", "|length_histogram_lower"})
+        {
+            if (figure.find(length) != std::string::npos)
+            {
+                EXPECT_NE(figure.find("_cm"), std::string::npos) << figure;
+            }
+        }
+    }
+    EXPECT_EQ(rows_of.count("style||area"), 0u);
 }
 
 TEST(StatisticsExport, WriteStatisticsPicksTheFormatByExtensionAndRefusesOthers)
@@ -203,4 +226,80 @@ TEST(StatisticsExport, WriteWispStatisticsCsvWritesCsvOnlyAndReportsFailures)
     {
         EXPECT_NE(std::string(e.what()).find("no/such/dir/w.csv"), std::string::npos) << e.what();
     }
+}
+
+namespace {
+
+// The Fixture's style as the same physical hair on a head in millimetres: the sphere and the key
+// strands ten times the numbers, the parameters (cm) unchanged.
+struct MillimetreFixture
+{
+    Head head;
+    StyleDocument doc;
+    HairStrands hair;
+    StyleStatistics stats;
+
+    explicit MillimetreFixture(const Fixture& cm) : head(scaled_head(cm.head)), doc(cm.doc)
+    {
+        doc.units = head.units();
+        for (Wisp& w : doc.wisps)
+            for (ControlPoint& c : w.control_points)
+                c.position *= 10.0;
+        generate_style(doc, head, hair);
+        StatisticsOptions options;
+        options.bins = 8;
+        stats = style_statistics(doc, head, hair, options);
+    }
+
+    static Head scaled_head(const Head& cm)
+    {
+        TriangleMesh mesh = cm.mesh();
+        for (glm::dvec3& p : mesh.positions)
+            p *= 10.0;
+        return Head(std::move(mesh), make_length_unit("mm"), cm.scalp_triangles());
+    }
+};
+
+} // namespace
+
+TEST(StatisticsExport, TheSameHairOnAMillimetreHeadWritesTheSameCentimetres)
+{
+    const Fixture cm;
+    const MillimetreFixture mm(cm);
+    ASSERT_EQ(mm.hair.strand_count(), cm.hair.strand_count());
+    const nlohmann::json a = nlohmann::json::parse(statistics_json(cm.stats));
+    const nlohmann::json b = nlohmann::json::parse(statistics_json(mm.stats));
+    EXPECT_EQ(b["units"]["length"], "cm");
+    EXPECT_EQ(b["units"]["head"]["name"], "mm");
+    EXPECT_EQ(b["units"]["head"]["cm_per_unit"], 0.1);
+    // The head-unit figures are ten times the numbers; the files hold the same cm (float32
+    // points on either scale: a relative 1e-6).
+    EXPECT_NEAR(mm.hair.lengths[0], 10.0 * cm.hair.lengths[0], 1e-5 * mm.hair.lengths[0]);
+    const auto near = [](const nlohmann::json& x, const nlohmann::json& y, const char* what) {
+        const double u = x.get<double>(), v = y.get<double>();
+        EXPECT_NEAR(u, v, 1e-6 * std::max(1.0, std::abs(v))) << what;
+        EXPECT_GT(std::abs(v), 0.0) << what;
+    };
+    near(b["style"]["length"]["mean_cm"], a["style"]["length"]["mean_cm"], "style mean length");
+    near(b["style"]["length"]["max_cm"], a["style"]["length"]["max_cm"], "style max length");
+    near(b["style"]["key_length"]["mean_cm"], a["style"]["key_length"]["mean_cm"], "key length");
+    near(b["style"]["offsets"]["growth_fit"]["slope_cm_per_control_point"],
+         a["style"]["offsets"]["growth_fit"]["slope_cm_per_control_point"], "offset growth");
+    near(b["style"]["density"]["area_cm2"], a["style"]["density"]["area_cm2"], "area");
+    for (std::size_t w = 0; w < 2; ++w)
+    {
+        const auto& wa = a["wisps"][w];
+        const auto& wb = b["wisps"][w];
+        near(wb["key_length_cm"], wa["key_length_cm"], "wisp key length");
+        near(wb["length"]["mean_cm"], wa["length"]["mean_cm"], "wisp mean length");
+        near(wb["length_histogram"]["upper_cm"], wa["length_histogram"]["upper_cm"], "bins");
+        near(wb["offsets"]["control_points"][1]["offset"]["mean_cm"],
+             wa["offsets"]["control_points"][1]["offset"]["mean_cm"], "offset at index 1");
+        EXPECT_EQ(wb["length_histogram"]["bins"][3]["count"],
+                  wa["length_histogram"]["bins"][3]["count"]);
+    }
+    // Dimensionless figures are the same numbers.
+    near(b["style"]["relative_length"]["mean"], a["style"]["relative_length"]["mean"], "L / K");
+    EXPECT_EQ(b["style"]["relative_length_histogram"]["fit"]["degrees_of_freedom"],
+              a["style"]["relative_length_histogram"]["fit"]["degrees_of_freedom"]);
 }

@@ -311,7 +311,7 @@ TEST(Provenance, SummaryAndStatisticsCarryTheRecordInJsonOrTheirSidecar)
     {
         SCOPED_TRACE(format);
         const Provenance summary = record_of(OutputKind::Summary, format);
-        write_summary(h.strands, dir.file("summary." + format), &summary);
+        write_summary(h.strands, h.head.units(), dir.file("summary." + format), &summary);
         EXPECT_EQ(read_provenance(dir.file("summary." + format)), summary);
         const Provenance statistics = record_of(OutputKind::Statistics, format);
         const StyleStatistics stats = style_statistics(h.doc, h.head, h.strands);

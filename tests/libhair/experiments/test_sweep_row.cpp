@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -74,7 +75,13 @@ TEST(SweepRow, ColumnsAreRunSeedTheRangesTheStyleThenEachVariedWisp)
                                         "21.max_offset", "20.offset_growth", "strand_count"}));
     EXPECT_EQ(columns[6 + 13], "wisp21_strand_count");
     EXPECT_EQ(columns[6 + 13 + 11], "wisp20_strand_count");
-    EXPECT_EQ(columns.back(), "wisp20_offset_growth_intercept");
+    EXPECT_EQ(columns.back(), "wisp20_offset_growth_intercept_cm");
+    // Every length column names its unit (cm); the rest are counts, densities or no unit.
+    for (const char* c :
+         {"length_mean_cm", "length_sd_cm", "offset_growth_slope_cm_per_control_point",
+          "wisp21_key_length_cm", "wisp20_length_mean_cm"})
+        EXPECT_NE(std::find(columns.begin(), columns.end(), c), columns.end()) << c;
+    EXPECT_EQ(std::find(columns.begin(), columns.end(), "length_mean"), columns.end());
     EXPECT_EQ(
         sweep_csv_header({ParameterTarget{std::nullopt, SweepParameter::Density}}).substr(0, 30),
         "run,seed,all.density,strand_co");
@@ -159,8 +166,9 @@ TEST(SweepRow, MissingFiguresAreEmptyCells)
     ASSERT_EQ(cells.size(), columns.size());
     for (std::size_t i = 0; i < columns.size(); ++i)
     {
-        if (columns[i] == "wisp20_length_mean" || columns[i] == "wisp20_length_chi_square" ||
-            columns[i] == "wisp20_length_p" || columns[i] == "wisp20_offset_growth_slope")
+        if (columns[i] == "wisp20_length_mean_cm" || columns[i] == "wisp20_length_chi_square" ||
+            columns[i] == "wisp20_length_p" ||
+            columns[i] == "wisp20_offset_growth_slope_cm_per_control_point")
         {
             EXPECT_EQ(cells[i], "") << columns[i];
         }
@@ -232,11 +240,34 @@ TEST(SweepDefinition, RoundTripsAndListsRunsAndColumns)
     }
 }
 
+TEST(SweepDefinition, AFolderWhoseRowsHaveOtherColumnsIsRefused)
+{
+    // A version 2 folder: its rows have the lengths in head units, named without "_cm".
+    nlohmann::json j = nlohmann::json::parse(serialize_sweep_definition(definition()));
+    j["version"] = 2;
+    EXPECT_EQ(parse_sweep_definition(j.dump()), definition()); // the same columns: readable
+    for (auto& c : j["columns"])
+        if (c == "length_mean_cm")
+            c = "length_mean";
+    try
+    {
+        parse_sweep_definition(j.dump(), "sweep.json");
+        ADD_FAILURE() << "no exception";
+    }
+    catch (const DocumentException& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("sweep.json: columns: the rows in this folder have "
+                                             "other columns than this build writes"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
 TEST(SweepDefinition, AVersion1FolderThatVariesALengthIsReadOnlyOnACentimetreHead)
 {
     // Version 1 had the lengths in head units: on a cm head that is the same sweep.
     nlohmann::json j = nlohmann::json::parse(serialize_sweep_definition(definition()));
-    EXPECT_EQ(j["version"], 2);
+    EXPECT_EQ(j["version"], 3);
     j["version"] = 1;
     EXPECT_EQ(parse_sweep_definition(j.dump()), definition());
     // On a dm head its 0.1:0.2 were decimetres: refused rather than read as centimetres.

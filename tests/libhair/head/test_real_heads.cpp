@@ -14,6 +14,8 @@
 #include <glm/geometric.hpp>
 
 #include "hair/analysis/hair_statistics.h"
+#include "hair/analysis/statistics_export.h"
+#include "hair/base/text.h"
 #include "hair/head/head.h"
 #include "hair/style/style_editing.h"
 #include "hair/style/style_json.h"
@@ -224,11 +226,19 @@ TEST_P(EveryHead, ADefaultWispIsTheSamePhysicalHairOnEveryHead)
     EXPECT_NEAR(st.density.achieved_density, defaults.params.density, 1.0 / area_cm2);
     ASSERT_GT(st.density.strand_count, 400u);
 
-    // Member lengths: within 90-100% of 3 cm (float32 points on the head's scale).
-    const double cm = head.units().cm_per_unit;
-    EXPECT_GE(st.length.min * cm, 0.90 * key_cm - 1e-4);
-    EXPECT_LE(st.length.max * cm, 1.00 * key_cm + 1e-4);
-    EXPECT_NEAR(st.length.mean * cm, 0.95 * key_cm, 0.01 * key_cm);
+    // Member lengths, which the statistics report in cm: within 90-100% of 3 cm (float32 points on
+    // the head's scale), the mean 0.95 K within 5 standard errors (the truncated Gaussian's sd is
+    // under length_sd K).
+    EXPECT_DOUBLE_EQ(st.key_length, key_cm);
+    EXPECT_GE(st.length.min, 0.90 * key_cm - 1e-4);
+    EXPECT_LE(st.length.max, 1.00 * key_cm + 1e-4);
+    const double standard_error =
+        defaults.params.length_sd * key_cm / std::sqrt(static_cast<double>(st.length.count));
+    EXPECT_NEAR(st.length.mean, 0.95 * key_cm, 5.0 * standard_error);
+    // The same figure the head-unit lengths give, converted once.
+    EXPECT_NEAR(st.length.mean,
+                to_cm(length_statistics(hair, wisp_strands(hair.wisps[0])).mean, head.units()),
+                1e-12 * key_cm);
 
     // Offsets: |o0| at control point 1 within the 0.15 cm ball, mean 3/4 of its radius (sd of
     // |o0| is sqrt(3/80) R, so 5 standard errors is well under 0.01 cm here); then growing by
@@ -236,10 +246,46 @@ TEST_P(EveryHead, ADefaultWispIsTheSamePhysicalHairOnEveryHead)
     ASSERT_GE(st.offsets.offset.size(), 3u);
     const SampleStatistics& o1 = st.offsets.offset[1];
     const double r = defaults.params.max_offset;
-    EXPECT_LE(o1.max * cm, r + 1e-4);
-    EXPECT_GT(o1.max * cm, 0.8 * r);
-    EXPECT_NEAR(o1.mean * cm, 0.75 * r, 5.0 * std::sqrt(3.0 / 80.0) * r / std::sqrt(o1.count));
-    EXPECT_NEAR(st.offset_growth_fit.slope * cm, defaults.params.offset_growth, 1e-4);
+    EXPECT_LE(o1.max, r + 1e-4);
+    EXPECT_GT(o1.max, 0.8 * r);
+    EXPECT_NEAR(o1.mean, 0.75 * r, 5.0 * std::sqrt(3.0 / 80.0) * r / std::sqrt(o1.count));
+    EXPECT_NEAR(st.offset_growth_fit.slope, defaults.params.offset_growth, 1e-4);
+}
+
+TEST_P(EveryHead, ADefaultWispsStatisticsFilesReportItsLengthsInCentimetres)
+{
+    const Head& head = *head_;
+    StyleDocument doc = edit::new_document(head, "default wisp");
+    edit::create_wisp(doc, head, scalp_patch(head, 4.0));
+    const StyleDefaults defaults;
+    const double key_cm = defaults.new_wisp_length;
+    HairStrands hair;
+    generate_style(doc, head, hair);
+    const StyleStatistics st = style_statistics(doc, head, hair);
+
+    // JSON: the same physical figures on every head, named in cm, the head's unit beside them.
+    const nlohmann::json j = nlohmann::json::parse(statistics_json(st));
+    EXPECT_EQ(j["units"]["length"], "cm");
+    EXPECT_EQ(j["units"]["head"]["name"], head.units().name);
+    EXPECT_EQ(j["units"]["head"]["cm_per_unit"], head.units().cm_per_unit);
+    const nlohmann::json& w = j["wisps"][0];
+    EXPECT_NEAR(w["key_length_cm"].get<double>(), key_cm, 1e-9 * key_cm);
+    const double n = w["length"]["count"].get<double>();
+    ASSERT_GT(n, 400.0);
+    const double mean_cm = w["length"]["mean_cm"].get<double>();
+    EXPECT_NEAR(mean_cm, 0.95 * key_cm, 5.0 * defaults.params.length_sd * key_cm / std::sqrt(n));
+    EXPECT_GE(w["length"]["min_cm"].get<double>(), 0.90 * key_cm - 1e-4);
+    EXPECT_LE(w["length"]["max_cm"].get<double>(), 1.00 * key_cm + 1e-4);
+    EXPECT_NEAR(w["length_histogram"]["lower_cm"].get<double>(), 0.90 * key_cm, 1e-9 * key_cm);
+    EXPECT_NEAR(w["offsets"]["growth_fit"]["slope_cm_per_control_point"].get<double>(),
+                defaults.params.offset_growth, 1e-4);
+    EXPECT_LT(w["root_density"]["max_root_distance_cm"].get<double>(), 1e-4);
+    EXPECT_NEAR(j["style"]["length"]["mean_cm"].get<double>(), mean_cm, 1e-12 * key_cm);
+
+    // CSV: the same numbers under the same names.
+    const std::string csv = statistics_csv(st);
+    const std::string row = "style,,length_mean_cm,," + format_csv_number(mean_cm) + "\n";
+    EXPECT_NE(csv.find(row), std::string::npos) << row;
 }
 
 TEST_P(EveryHead, AVersion2StyleFileMigratesToTheSameStrands)

@@ -343,8 +343,10 @@ TEST_F(HairExport, UnknownExtensionIsRejectedNamingPathAndAllowedOnes)
         expect_throw_mentioning([&] { hair::write_hair(strands, cm, path(name)); }, path(name));
         expect_throw_mentioning([&] { hair::write_hair(strands, cm, path(name)); }, ".usda");
     }
-    EXPECT_THROW(hair::write_summary(strands, path("s.txt")), hair::InvalidInputException);
-    expect_throw_mentioning([&] { hair::write_summary(strands, path("s.txt")); }, ".csv");
+    EXPECT_THROW(hair::write_summary(strands, hair::LengthUnit{}, path("s.txt")),
+                 hair::InvalidInputException);
+    expect_throw_mentioning(
+        [&] { hair::write_summary(strands, hair::LengthUnit{}, path("s.txt")); }, ".csv");
 }
 
 TEST_F(HairExport, UnwritablePathThrowsIOExceptionNamingIt)
@@ -360,8 +362,8 @@ TEST_F(HairExport, UnwritablePathThrowsIOExceptionNamingIt)
     for (const std::string name : {"s.json", "s.csv"})
     {
         const std::string target = path("missing_dir/" + name);
-        EXPECT_THROW(hair::write_summary(strands, target), hair::IOException);
-        expect_throw_mentioning([&] { hair::write_summary(strands, target); }, target);
+        EXPECT_THROW(hair::write_summary(strands, cm, target), hair::IOException);
+        expect_throw_mentioning([&] { hair::write_summary(strands, cm, target); }, target);
     }
 }
 
@@ -376,7 +378,7 @@ TEST_F(HairExport, AnExportThatFailsHalfwayKeepsThePreviousFileAndLeavesNoPartia
     {
         const std::string target = path(name);
         if (name == "s.csv")
-            hair::write_summary(strands, target);
+            hair::write_summary(strands, cm, target);
         else
             hair::write_hair(strands, cm, target);
         const std::string before = read_text(target);
@@ -392,7 +394,7 @@ TEST_F(HairExport, AnExportThatFailsHalfwayKeepsThePreviousFileAndLeavesNoPartia
         try
         {
             if (name == "s.csv")
-                hair::write_summary(strands, target);
+                hair::write_summary(strands, cm, target);
             else
                 hair::write_hair(strands, cm, target);
         }
@@ -500,12 +502,13 @@ TEST_F(HairExport, SummaryRejectsMissingLengths)
 TEST_F(HairExport, SummaryJsonMatchesSummarize)
 {
     const HairStrands strands = sample_strands();
-    hair::write_summary(strands, path("s.JSON"));
+    hair::write_summary(strands, hair::make_length_unit("cm"), path("s.JSON"));
     const nlohmann::json doc = nlohmann::json::parse(read_text(path("s.JSON")));
     EXPECT_EQ(doc.at("format"), "hair-studio-summary");
-    EXPECT_EQ(doc.at("version"), 1);
+    EXPECT_EQ(doc.at("version"), 2);
     EXPECT_EQ(doc.at("strands"), strands.strand_count());
     EXPECT_EQ(doc.at("points"), strands.point_count());
+    EXPECT_EQ(doc.at("units").at("length"), "cm");
     const std::vector<hair::WispSummary> summary = hair::summarize(strands);
     ASSERT_EQ(doc.at("wisps").size(), summary.size());
     for (std::size_t i = 0; i < summary.size(); ++i)
@@ -517,23 +520,43 @@ TEST_F(HairExport, SummaryJsonMatchesSummarize)
         EXPECT_EQ(w.at("strand_count"), s.strand_count);
         EXPECT_EQ(w.at("area_cm2").get<double>(), s.area_cm2);
         EXPECT_EQ(w.at("achieved_density").get<double>(), s.achieved_density);
-        EXPECT_EQ(w.at("key_length").get<double>(), s.key_length);
-        EXPECT_EQ(w.at("length_mean").get<double>(), s.length_mean);
-        EXPECT_EQ(w.at("length_sd").get<double>(), s.length_sd);
-        EXPECT_EQ(w.at("length_min").get<double>(), s.length_min);
-        EXPECT_EQ(w.at("length_max").get<double>(), s.length_max);
+        EXPECT_EQ(w.at("key_length_cm").get<double>(), s.key_length);
+        EXPECT_EQ(w.at("length_mean_cm").get<double>(), s.length_mean);
+        EXPECT_EQ(w.at("length_sd_cm").get<double>(), s.length_sd);
+        EXPECT_EQ(w.at("length_min_cm").get<double>(), s.length_min);
+        EXPECT_EQ(w.at("length_max_cm").get<double>(), s.length_max);
     }
+}
+
+TEST_F(HairExport, SummaryLengthsAreCentimetresOnAHeadInAnyUnit)
+{
+    // The same strands as decimetres: every length figure ten times the head-unit number.
+    const HairStrands strands = sample_strands();
+    const hair::LengthUnit dm = hair::make_length_unit("dm");
+    hair::write_summary(strands, dm, path("s.json"));
+    const nlohmann::json doc = nlohmann::json::parse(read_text(path("s.json")));
+    EXPECT_EQ(doc.at("units").at("head").at("name"), "dm");
+    const std::vector<hair::WispSummary> summary = hair::summarize(strands);
+    const nlohmann::json& w = doc.at("wisps")[0];
+    EXPECT_EQ(w.at("length_mean_cm").get<double>(), summary[0].length_mean * 10.0);
+    EXPECT_EQ(w.at("key_length_cm").get<double>(), summary[0].key_length * 10.0);
+    EXPECT_EQ(w.at("area_cm2").get<double>(), summary[0].area_cm2); // cm^2 already
+    expect_throw_mentioning(
+        [&] {
+            hair::write_summary(strands, hair::LengthUnit{"unitless", 0.0}, path("s.csv"));
+        },
+        "cm_per_unit");
 }
 
 TEST_F(HairExport, SummaryCsvHasHeaderAndOneRowPerWisp)
 {
     const HairStrands strands = sample_strands();
-    hair::write_summary(strands, path("s.csv"));
+    hair::write_summary(strands, hair::make_length_unit("cm"), path("s.csv"));
     std::istringstream lines(read_text(path("s.csv")));
     std::string line;
     ASSERT_TRUE(std::getline(lines, line));
-    EXPECT_EQ(line, "id,first_strand,strand_count,area_cm2,achieved_density,key_length,"
-                    "length_mean,length_sd,length_min,length_max");
+    EXPECT_EQ(line, "id,first_strand,strand_count,area_cm2,achieved_density,key_length_cm,"
+                    "length_mean_cm,length_sd_cm,length_min_cm,length_max_cm");
     const std::vector<hair::WispSummary> summary = hair::summarize(strands);
     for (const hair::WispSummary& s : summary)
     {

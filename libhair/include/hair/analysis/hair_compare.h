@@ -242,11 +242,13 @@ struct RootCoverage
 RootCoverage root_coverage(const HairStrands& a, const HairStrands& b, const Head& head,
                            const CompareOptions& options = {});
 
-//! Every figure of a comparison.
+//! Every figure of a comparison, every length in cm: the figures above measure in head units,
+//! and compare_hair multiplies their lengths (distances and their summaries, Hausdorff, the
+//! lengths and their Wasserstein distance, maximum root distances) by units.cm_per_unit.
 struct HairComparison
 {
     CompareOptions options; //!< those compared with, without their progress callback
-    LengthUnit units;       //!< the head's: the unit of every length above
+    LengthUnit units;       //!< the head's, which the figures were measured in
     std::uint64_t strands_a{0};
     std::uint64_t strands_b{0};
     std::uint64_t points_a{0};
@@ -257,7 +259,7 @@ struct HairComparison
 };
 
 //! Every figure of A against B on `head`: the same values as strand_distances, length_comparison
-//! and root_coverage, with or without options.progress.
+//! and root_coverage, lengths in cm, with or without options.progress.
 //! \throw InvalidInputException as validate_compare_options and check_comparable ("A", "B").
 //! \throw ComparisonCancelled when options.progress returns false.
 HairComparison compare_hair(const HairStrands& a, const HairStrands& b, const Head& head,

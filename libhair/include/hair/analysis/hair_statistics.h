@@ -11,7 +11,9 @@
 //  - figures of generated hair against its style (StyleDocument + Head + the HairStrands that
 //    generate_style made from them): wisp_* and style_* functions, and the bundles
 //    wisp_statistics / style_statistics that the statistics dock, the Python module and
-//    `hairgen stats` show. They check that the strands are the document's (wisp ids in order,
+//    `hairgen stats` show. The single figures are in head units, as the strands are; the bundles
+//    report every length in cm (converted once, through the head's cm_per_unit, where they are
+//    made), like the parameters they are compared with. They check that the strands are the document's (wisp ids in order,
 //    strand counts, key lengths, point counts, and every root where the document draws it) and
 //    throw InvalidInputException naming the wisp and strand otherwise.
 // Nothing here prints; results are the same for any thread count.
@@ -327,45 +329,49 @@ RootDensityMap style_root_density_map(const StyleDocument& doc, const Head& head
                                       const HairStrands& strands,
                                       const StatisticsOptions& options = {});
 
-//! Every figure of one wisp.
+//! Every figure of one wisp, every length in cm (the single figures' head units times the head's
+//! cm_per_unit): key_length, length, length_histogram's range, offsets, offset_growth_fit and
+//! root_density's distances. Counts, fits' statistics and p-values, areas in cm^2 and densities
+//! per cm^2 are as the single figures give them; density.area stays in head units squared.
 struct WispStatistics
 {
     std::uint32_t wisp_id{0};
     std::string name;
-    DistributionParams params;     //!< what was requested
+    DistributionParams params;     //!< what was requested (lengths in cm)
     std::uint32_t first_strand{0}; //!< its strands in the HairStrands
     DensityFigures density;
-    double key_length{0.0};     //!< head units
-    SampleStatistics length;    //!< member lengths, head units
-    Histogram length_histogram; //!< head units, [0.90 K, 1.00 K], with expected counts
+    double key_length{0.0};     //!< cm
+    SampleStatistics length;    //!< member lengths, cm
+    Histogram length_histogram; //!< cm, [0.90 K, 1.00 K], with expected counts
     GoodnessOfFit length_fit;   //!< chi_square_fit(length_histogram, min_expected)
     //! ks_fit of the member lengths against requested_length_distribution (no test at sd 0)
     KolmogorovSmirnovFit length_ks;
-    OffsetProfile offsets;
-    LinearFit offset_growth_fit; //!< fit_offset_growth(offsets); compare params.offset_growth
-    RootDensityMap root_density; //!< over the wisp's triangles
+    OffsetProfile offsets;       //!< cm
+    LinearFit offset_growth_fit; //!< cm per control point, cm; compare params.offset_growth
+    RootDensityMap root_density; //!< over the wisp's triangles; distances in cm
 };
 
-//! Every figure of the whole style, and of each wisp in document order.
+//! Every figure of the whole style, and of each wisp in document order; lengths in cm as in
+//! WispStatistics.
 struct StyleStatistics
 {
     std::string style_name;
     std::uint64_t seed{0}; //!< the seed the strands were generated with
-    LengthUnit units;      //!< the head's
+    LengthUnit units;      //!< the head's, which the figures were measured in
     StatisticsOptions options;
     std::uint64_t point_count{0};
     DensityFigures density;
-    SampleStatistics key_length;         //!< over wisps, head units
-    SampleStatistics length;             //!< all strands, head units
+    SampleStatistics key_length;         //!< over wisps, cm
+    SampleStatistics length;             //!< all strands, cm
     SampleStatistics relative_length;    //!< all strands, L / K
     Histogram relative_length_histogram; //!< [0.90, 1.00], pooled expected counts
     GoodnessOfFit relative_length_fit;
     //! ks_fit of L / K against the wisps' requested distributions pooled by strand count; wisps
     //! with length_sd 0 (a point mass, not a continuous model) are left out
     KolmogorovSmirnovFit relative_length_ks;
-    OffsetProfile offsets; //!< pooled per control point index
-    LinearFit offset_growth_fit;
-    RootDensityMap root_density; //!< over the scalp
+    OffsetProfile offsets;       //!< pooled per control point index, cm
+    LinearFit offset_growth_fit; //!< cm per control point, cm
+    RootDensityMap root_density; //!< over the scalp; distances in cm
     std::vector<WispStatistics> wisps;
 };
 
@@ -373,7 +379,7 @@ WispStatistics wisp_statistics(const StyleDocument& doc, const Head& head,
                                const HairStrands& strands, std::uint32_t wisp_id,
                                const StatisticsOptions& options = {});
 //! Computes each wisp once (in parallel, merged in document order) and pools the style's figures
-//! from them; the same values as the single-figure functions.
+//! from them; the same values as the single-figure functions, lengths times cm_per_unit.
 StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
                                  const HairStrands& strands, const StatisticsOptions& options = {});
 

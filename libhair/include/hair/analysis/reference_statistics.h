@@ -19,18 +19,20 @@ struct ReferenceStatistics
 {
     std::uint64_t strand_count{0};
     std::uint64_t point_count{0};
-    LengthUnit units;        //!< the head's: the unit of every length
-    SampleStatistics length; //!< length_statistics over every strand
+    LengthUnit units; //!< the head's, which the figures were measured in
+    //! length_statistics over every strand, in cm (head units times units.cm_per_unit)
+    SampleStatistics length;
     //! length_histogram over [length.min, length.max] (when every strand has one length, a range
-    //! of 1 % of it, at least 1 unit, centred on it), StatisticsOptions::bins bins
+    //! of 1 % of it, at least 1 head unit, centred on it), StatisticsOptions::bins bins; its
+    //! range in cm
     Histogram length_histogram;
     //! root_density_map over the head's scalp: each root on its nearest scalp triangle, off the
-    //! scalp beyond StatisticsOptions::off_scalp_tolerance_cm
+    //! scalp beyond StatisticsOptions::off_scalp_tolerance_cm; root distances in cm
     RootDensityMap root_density;
 };
 
 //! The figures of `strands`, in `head`'s units and frame (converted and aligned already), on
-//! `head`. The same for any thread count; touches nothing but its arguments.
+//! `head`, every length reported in cm. The same for any thread count; touches nothing but its arguments.
 //! \throw InvalidInputException for options out of range (validate_statistics_options), and as
 //! length_histogram and root_density_map (e.g. strands without points, lengths not finite).
 ReferenceStatistics reference_statistics(const HairStrands& strands, const Head& head,

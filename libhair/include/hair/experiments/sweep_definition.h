@@ -18,7 +18,9 @@ struct SweepDefinition
     static constexpr const char* format_name = "hair-studio-sweep";
     //! Version 2: ranges of length parameters in cm (style format version 3). A version 1 folder
     //! is read as it is on a cm head, and refused on another head when it varies a length.
-    static constexpr int format_version = 2;
+    //! Version 3: the rows' lengths in cm, their columns named with "_cm" (sweep_row_columns); a
+    //! folder whose "columns" are not this build's is refused, its rows would not mix.
+    static constexpr int format_version = 3;
 
     InputFile style;
     InputFile head;

@@ -22,13 +22,13 @@ struct SweepWispFigures
 {
     std::uint32_t wisp_id{0};
     std::uint64_t strand_count{0};
-    double requested_density{0.0}; //!< strands per cm^2, as the run set it
-    double achieved_density{0.0};  //!< strand_count / area_cm2
-    double key_length{0.0};        //!< head units
-    double length_mean{statistics_nan};
-    double length_sd{statistics_nan};
-    GoodnessOfFit length_fit;    //!< member lengths against the requested truncated Gaussian
-    LinearFit offset_growth_fit; //!< slope: fitted offset growth per control point
+    double requested_density{0.0};      //!< strands per cm^2, as the run set it
+    double achieved_density{0.0};       //!< strand_count / area_cm2
+    double key_length{0.0};             //!< cm
+    double length_mean{statistics_nan}; //!< cm
+    double length_sd{statistics_nan};   //!< cm
+    GoodnessOfFit length_fit;           //!< member lengths against the requested truncated Gaussian
+    LinearFit offset_growth_fit;        //!< slope: fitted offset growth per control point, cm
 };
 
 //! The figures of one run.
@@ -41,12 +41,12 @@ struct SweepRow
     std::uint64_t point_count{0};
     double requested_density{0.0}; //!< of the style: area-weighted over its wisps
     double achieved_density{0.0};
-    double length_mean{statistics_nan}; //!< head units
-    double length_sd{statistics_nan};
+    double length_mean{statistics_nan};          //!< cm
+    double length_sd{statistics_nan};            //!< cm
     double relative_length_mean{statistics_nan}; //!< L / K pooled over wisps
     double relative_length_sd{statistics_nan};
     GoodnessOfFit relative_length_fit;
-    LinearFit offset_growth_fit;
+    LinearFit offset_growth_fit;         //!< cm per control point, cm
     std::vector<SweepWispFigures> wisps; //!< varied_wisps of the settings' targets, in order
 };
 

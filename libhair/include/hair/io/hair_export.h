@@ -76,7 +76,7 @@ struct WispSummary
     std::uint32_t strand_count{0};
     double area_cm2{0.0};
     double achieved_density{0.0}; //!< strand_count / area_cm2
-    double key_length{0.0};
+    double key_length{0.0};       //!< head units, as the lengths below
     double length_mean{0.0}, length_sd{0.0}, length_min{0.0}, length_max{0.0};
 };
 //! Length statistics are over HairStrands::lengths, with the population standard deviation;
@@ -84,13 +84,16 @@ struct WispSummary
 //! \throw InvalidInputException when lengths does not hold one entry per strand.
 std::vector<WispSummary> summarize(const HairStrands& strands);
 
-//! JSON (`{"strands":N,"points":N,"wisps":[...]}`) or CSV (one row per wisp), by extension.
-//! The JSON also has `"format":"hair-studio-summary","version":1`; each wisp object and the CSV
-//! columns are id, first_strand, strand_count, area_cm2, achieved_density, key_length,
-//! length_mean, length_sd, length_min, length_max. A record goes in the JSON as a "provenance"
-//! object after "version", and beside a CSV as its sidecar.
-//! \throw InvalidInputException for an extension other than .json / .csv; IOException.
-void write_summary(const HairStrands& strands, const std::string& path,
+//! JSON (`{"strands":N,"points":N,"units":...,"wisps":[...]}`) or CSV (one row per wisp), by
+//! extension, every length in cm (summarize's head units times units.cm_per_unit). The JSON also
+//! has `"format":"hair-studio-summary","version":2`; each wisp object and the CSV columns are id,
+//! first_strand, strand_count, area_cm2, achieved_density, key_length_cm, length_mean_cm,
+//! length_sd_cm, length_min_cm, length_max_cm (version 1 had the lengths in head units, named
+//! without "_cm"). A record goes in the JSON as a "provenance" object after "version", and beside
+//! a CSV as its sidecar.
+//! \throw InvalidInputException for an extension other than .json / .csv or an invalid `units`;
+//! IOException.
+void write_summary(const HairStrands& strands, const LengthUnit& units, const std::string& path,
                    const Provenance* provenance = nullptr);
 
 } // namespace hair
