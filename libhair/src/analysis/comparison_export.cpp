@@ -19,30 +19,27 @@ namespace hair {
 
 namespace {
 
+using detail::figure_json;
 using detail::Json;
-
-Json value(double v)
-{
-    return detail::figure_json(v);
-}
+using detail::sample_statistics_json;
 
 // Lengths are in cm ("_cm" after each length's name), as compare_hair reports them.
-Json to_json(const SampleStatistics& s)
-{
-    return detail::sample_statistics_json(s, "_cm");
-}
 
 Json to_json(const DistanceSummary& s)
 {
-    return {{"count", s.count},       {"mean_cm", value(s.mean)}, {"median_cm", value(s.median)},
-            {"p90_cm", value(s.p90)}, {"p95_cm", value(s.p95)},   {"max_cm", value(s.max)}};
+    return {{"count", s.count},
+            {"mean_cm", figure_json(s.mean)},
+            {"median_cm", figure_json(s.median)},
+            {"p90_cm", figure_json(s.p90)},
+            {"p95_cm", figure_json(s.p95)},
+            {"max_cm", figure_json(s.max)}};
 }
 
 Json to_json(const NearestStrands& n)
 {
     Json distance = Json::array();
     for (double d : n.distance)
-        distance.push_back(value(d));
+        distance.push_back(figure_json(d));
     return {{"summary", to_json(n.summary)},
             {"nearest", n.nearest},
             {"distance_cm", std::move(distance)}};
@@ -53,14 +50,9 @@ Json to_json(const DistributionDistance& d, const char* unit)
 {
     return {{"count_a", d.count_a},
             {"count_b", d.count_b},
-            {"ks_statistic", value(d.ks_statistic)},
-            {"ks_p_value", value(d.ks_p_value)},
-            {std::string("wasserstein") + unit, value(d.wasserstein)}};
-}
-
-Json to_json(const LengthUnit& u)
-{
-    return {{"name", u.name}, {"cm_per_unit", u.cm_per_unit}};
+            {"ks_statistic", figure_json(d.ks_statistic)},
+            {"ks_p_value", figure_json(d.ks_p_value)},
+            {std::string("wasserstein") + unit, figure_json(d.wasserstein)}};
 }
 
 Json to_json(const ComparedSource& s)
@@ -71,7 +63,7 @@ Json to_json(const ComparedSource& s)
     if (s.preview)
         j["preview"] = *s.preview;
     if (s.file_units)
-        j["file_units"] = to_json(*s.file_units);
+        j["file_units"] = detail::length_unit_json(*s.file_units);
     const SimilarityTransform& t = s.transform;
     j["transform"] = {{"scale", t.scale},
                       {"rotation", {t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z}},
@@ -98,7 +90,7 @@ Json to_json(const RootCoverage& c)
             {"fraction_a", c.fraction_a},
             {"fraction_b", c.fraction_b},
             {"fraction_both", c.fraction_both},
-            {"jaccard", value(c.jaccard)},
+            {"jaccard", figure_json(c.jaccard)},
             {"roots_a", c.roots_a},
             {"roots_b", c.roots_b},
             {"off_scalp_a", c.off_scalp_a},
@@ -109,11 +101,8 @@ Json to_json(const RootCoverage& c)
 }
 
 // One CSV table: scope,figure,index,value.
-class CsvTable : public detail::FigureCsv
-{
-public:
-    CsvTable() : FigureCsv("scope,figure,index,value") {}
-};
+using CsvTable = detail::FigureCsv;
+constexpr const char* csv_header = "scope,figure,index,value";
 
 void csv_summary(CsvTable& t, const DistanceSummary& s)
 {
@@ -161,11 +150,15 @@ std::string comparison_json(const HairComparison& c, const ComparisonSources& so
     doc["units"] = detail::figure_units_json(c.units);
     doc["options"] = {{"samples", c.options.samples},
                       {"off_scalp_tolerance_cm", c.options.off_scalp_tolerance_cm}};
-    doc["a"] = {{"strands", c.strands_a}, {"points", c.points_a}, {"length", to_json(c.lengths.a)}};
-    doc["b"] = {{"strands", c.strands_b}, {"points", c.points_b}, {"length", to_json(c.lengths.b)}};
+    doc["a"] = {{"strands", c.strands_a},
+                {"points", c.points_a},
+                {"length", sample_statistics_json(c.lengths.a, "_cm")}};
+    doc["b"] = {{"strands", c.strands_b},
+                {"points", c.points_b},
+                {"length", sample_statistics_json(c.lengths.b, "_cm")}};
     doc["strand_distance"] = {{"samples", d.samples},
                               {"symmetric", to_json(d.symmetric)},
-                              {"hausdorff_cm", value(d.hausdorff)},
+                              {"hausdorff_cm", figure_json(d.hausdorff)},
                               {"a_to_b", to_json(d.a_to_b)},
                               {"b_to_a", to_json(d.b_to_a)}};
     doc["length"] = {{"absolute", to_json(c.lengths.absolute, "_cm")},
@@ -176,7 +169,7 @@ std::string comparison_json(const HairComparison& c, const ComparisonSources& so
 
 std::string comparison_csv(const HairComparison& c)
 {
-    CsvTable t;
+    CsvTable t(csv_header);
     t.scope("a");
     t.row_int("strand_count", c.strands_a);
     t.row_int("point_count", c.points_a);
@@ -230,10 +223,7 @@ std::string comparison_csv(const HairComparison& c)
 void write_comparison(const HairComparison& comparison, const ComparisonSources& sources,
                       const std::string& path, const Provenance* provenance)
 {
-    const std::string ext = lower_extension(path);
-    if (ext != ".json" && ext != ".csv")
-        throw InvalidInputException("comparison output '" + path +
-                                    "': unknown extension (expected .json or .csv)");
+    const std::string ext = detail::json_or_csv_extension(path, "comparison");
     if (provenance &&
         (provenance->output != OutputKind::Compare || "." + provenance->output_format != ext))
         throw InvalidInputException("comparison output '" + path +
@@ -297,10 +287,7 @@ Provenance comparison_provenance(const ProgramInfo& program, const ComparisonSou
                                  const std::optional<InputFile>& scalp,
                                  const CompareOptions& options, const std::string& out_path)
 {
-    const std::string ext = lower_extension(out_path);
-    if (ext != ".json" && ext != ".csv")
-        throw InvalidInputException("comparison output '" + out_path +
-                                    "': unknown extension (expected .json or .csv)");
+    const std::string ext = detail::json_or_csv_extension(out_path, "comparison");
     check_source(sources.a, "A");
     check_source(sources.b, "B");
     if (sources.head_path.empty() || sources.head_sha256.empty())

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "hair/analysis/hair_statistics.h"
+#include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/base/units.h"
 
 namespace hair::detail {
@@ -30,7 +32,25 @@ inline nlohmann::ordered_json sample_statistics_json(const SampleStatistics& s,
             {"max" + unit, figure_json(s.max)}};
 }
 
-//! The "units" object of a statistics or comparison file: the unit of its figures (every length
+//! The extension of a figures file (".json" or ".csv", lower case), which decides its format.
+//! \throw InvalidInputException "<what> output '<path>': unknown extension (expected .json or
+//! .csv)" for another.
+inline std::string json_or_csv_extension(const std::string& path, const std::string& what)
+{
+    std::string ext = lower_extension(path);
+    if (ext != ".json" && ext != ".csv")
+        throw InvalidInputException(what + " output '" + path +
+                                    "': unknown extension (expected .json or .csv)");
+    return ext;
+}
+
+//! {"name", "cm_per_unit"}: a length unit as the files write it.
+inline nlohmann::ordered_json length_unit_json(const LengthUnit& unit)
+{
+    return {{"name", unit.name}, {"cm_per_unit", unit.cm_per_unit}};
+}
+
+//! The "units" object of a statistics, comparison or summary file: the unit of its figures (every length
 //! in cm, its name ending in "_cm"; areas in cm^2, densities in strands per cm^2) and the head's
 //! unit, which they were measured in and converted from.
 inline nlohmann::ordered_json figure_units_json(const LengthUnit& head)
@@ -38,7 +58,7 @@ inline nlohmann::ordered_json figure_units_json(const LengthUnit& head)
     return {{"length", "cm"},
             {"area", "cm^2"},
             {"density", "strands per cm^2"},
-            {"head", {{"name", head.name}, {"cm_per_unit", head.cm_per_unit}}}};
+            {"head", length_unit_json(head)}};
 }
 
 } // namespace hair::detail

@@ -22,21 +22,13 @@ namespace hair {
 
 namespace {
 
+using detail::figure_json;
 using detail::Json;
-
-Json value(double v)
-{
-    return detail::figure_json(v);
-}
+using detail::sample_statistics_json;
 
 // Lengths are in cm ("_cm" after each length's name); relative lengths have no unit.
 constexpr const char* cm = "_cm";
 constexpr const char* no_unit = "";
-
-Json to_json(const SampleStatistics& s, const char* unit)
-{
-    return detail::sample_statistics_json(s, unit);
-}
 
 // The head-unit area is left out: area_cm2 is the same area in the unit of the densities.
 Json to_json(const DensityFigures& d)
@@ -50,8 +42,9 @@ Json to_json(const DensityFigures& d)
 
 Json to_json(const KolmogorovSmirnovFit& ks)
 {
-    return {
-        {"count", ks.count}, {"statistic", value(ks.statistic)}, {"p_value", value(ks.p_value)}};
+    return {{"count", ks.count},
+            {"statistic", figure_json(ks.statistic)},
+            {"p_value", figure_json(ks.p_value)}};
 }
 
 Json to_json(const Histogram& h, const GoodnessOfFit& fit, const char* unit)
@@ -61,10 +54,11 @@ Json to_json(const Histogram& h, const GoodnessOfFit& fit, const char* unit)
     for (int i = 0; i < h.bins(); ++i)
     {
         const auto k = static_cast<std::size_t>(i);
-        bins.push_back({{lower, h.bin_lower(i)},
-                        {upper, h.bin_upper(i)},
-                        {"count", h.counts[k]},
-                        {"expected", h.expected.empty() ? Json(nullptr) : value(h.expected[k])}});
+        bins.push_back(
+            {{lower, h.bin_lower(i)},
+             {upper, h.bin_upper(i)},
+             {"count", h.counts[k]},
+             {"expected", h.expected.empty() ? Json(nullptr) : figure_json(h.expected[k])}});
     }
     return {{lower, h.lower},
             {upper, h.upper},
@@ -75,7 +69,7 @@ Json to_json(const Histogram& h, const GoodnessOfFit& fit, const char* unit)
              {{"chi_square", fit.chi_square},
               {"degrees_of_freedom", fit.degrees_of_freedom},
               {"groups", fit.groups},
-              {"p_value", value(fit.p_value)}}}};
+              {"p_value", figure_json(fit.p_value)}}}};
 }
 
 Json to_json(const OffsetProfile& p, const LinearFit& fit)
@@ -83,12 +77,12 @@ Json to_json(const OffsetProfile& p, const LinearFit& fit)
     Json cps = Json::array();
     for (std::size_t i = 0; i < p.offset.size(); ++i)
         cps.push_back({{"index", i},
-                       {"offset", to_json(p.offset[i], cm)},
-                       {"key_distance", to_json(p.key_distance[i], cm)}});
+                       {"offset", sample_statistics_json(p.offset[i], cm)},
+                       {"key_distance", sample_statistics_json(p.key_distance[i], cm)}});
     return {{"control_points", std::move(cps)},
             {"growth_fit",
-             {{"slope_cm_per_control_point", value(fit.slope)},
-              {"intercept_cm", value(fit.intercept)},
+             {{"slope_cm_per_control_point", figure_json(fit.slope)},
+              {"intercept_cm", figure_json(fit.intercept)},
               {"points", fit.points}}}};
 }
 
@@ -120,11 +114,8 @@ Json to_json(const DistributionParams& p)
 }
 
 // One CSV table: scope,wisp_id,figure,index,value.
-class CsvTable : public detail::FigureCsv
-{
-public:
-    CsvTable() : FigureCsv("scope,wisp_id,figure,index,value") {}
-};
+using CsvTable = detail::FigureCsv;
+constexpr const char* csv_header = "scope,wisp_id,figure,index,value";
 
 void csv_density(CsvTable& t, const DensityFigures& d)
 {
@@ -198,11 +189,6 @@ void csv_wisp(CsvTable& t, const WispStatistics& w)
     csv_roots(t, w.root_density);
 }
 
-void write_text(const std::string& path, const std::string& text)
-{
-    write_file_atomically(path, text);
-}
-
 } // namespace
 
 std::string statistics_json(const StyleStatistics& st, const Provenance* provenance)
@@ -211,9 +197,9 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
         {"wisp_count", st.wisps.size()},
         {"point_count", st.point_count},
         {"density", to_json(st.density)},
-        {"key_length", to_json(st.key_length, cm)},
-        {"length", to_json(st.length, cm)},
-        {"relative_length", to_json(st.relative_length, no_unit)},
+        {"key_length", sample_statistics_json(st.key_length, cm)},
+        {"length", sample_statistics_json(st.length, cm)},
+        {"relative_length", sample_statistics_json(st.relative_length, no_unit)},
         {"relative_length_histogram",
          to_json(st.relative_length_histogram, st.relative_length_fit, no_unit)},
         {"relative_length_ks", to_json(st.relative_length_ks)},
@@ -228,7 +214,7 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
                          {"requested", to_json(w.params)},
                          {"density", to_json(w.density)},
                          {"key_length_cm", w.key_length},
-                         {"length", to_json(w.length, cm)},
+                         {"length", sample_statistics_json(w.length, cm)},
                          {"length_histogram", to_json(w.length_histogram, w.length_fit, cm)},
                          {"length_ks", to_json(w.length_ks)},
                          {"offsets", to_json(w.offsets, w.offset_growth_fit)},
@@ -252,7 +238,7 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
 
 std::string statistics_csv(const StyleStatistics& st)
 {
-    CsvTable t;
+    CsvTable t(csv_header);
     t.scope("style", "");
     t.row("wisp_count", static_cast<std::uint64_t>(st.wisps.size()));
     t.row("point_count", st.point_count);
@@ -271,14 +257,14 @@ std::string statistics_csv(const StyleStatistics& st)
 
 std::string wisp_statistics_csv(const WispStatistics& stats)
 {
-    CsvTable t;
+    CsvTable t(csv_header);
     csv_wisp(t, stats);
     return t.take();
 }
 
 std::string reference_statistics_csv(const ReferenceStatistics& s)
 {
-    CsvTable t;
+    CsvTable t(csv_header);
     t.scope("reference", "");
     t.row("strand_count", s.strand_count);
     t.row("point_count", s.point_count);
@@ -311,16 +297,13 @@ std::string reference_statistics_csv(const ReferenceStatistics& s)
 void write_statistics(const StyleStatistics& stats, const std::string& path,
                       const Provenance* provenance)
 {
-    const std::string ext = lower_extension(path);
-    if (ext != ".json" && ext != ".csv")
-        throw InvalidInputException("statistics output '" + path +
-                                    "': unknown extension (expected .json or .csv)");
+    const std::string ext = detail::json_or_csv_extension(path, "statistics");
     if (ext == ".json")
     {
-        write_text(path, statistics_json(stats, provenance));
+        write_file_atomically(path, statistics_json(stats, provenance));
         return;
     }
-    write_text(path, statistics_csv(stats));
+    write_file_atomically(path, statistics_csv(stats));
     if (provenance)
         write_provenance_sidecar(path, *provenance);
 }
@@ -331,7 +314,7 @@ void write_wisp_statistics_csv(const WispStatistics& stats, const std::string& p
         throw InvalidInputException(
             "wisp statistics output '" + path +
             "': unknown extension (a wisp's statistics are written as .csv)");
-    write_text(path, wisp_statistics_csv(stats));
+    write_file_atomically(path, wisp_statistics_csv(stats));
 }
 
 void write_reference_statistics_csv(const ReferenceStatistics& stats, const std::string& path)
@@ -340,7 +323,7 @@ void write_reference_statistics_csv(const ReferenceStatistics& stats, const std:
         throw InvalidInputException("reference statistics output '" + path +
                                     "': unknown extension (the statistics of reference hair are "
                                     "written as .csv)");
-    write_text(path, reference_statistics_csv(stats));
+    write_file_atomically(path, reference_statistics_csv(stats));
 }
 
 } // namespace hair

@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/figure_json.h"
 #include "base/json_reader.h"
 #include "hair/base/atomic_file.h"
 #include "hair/base/errors.h"
@@ -488,10 +489,7 @@ std::vector<WispSummary> summarize(const HairStrands& strands)
 void write_summary(const HairStrands& strands, const LengthUnit& units, const std::string& path,
                    const Provenance* provenance)
 {
-    const std::string ext = lower_extension(path);
-    if (ext != ".json" && ext != ".csv")
-        throw InvalidInputException("summary output '" + path +
-                                    "': unknown extension (expected .json or .csv)");
+    const std::string ext = detail::json_or_csv_extension(path, "summary");
     if (!std::isfinite(units.cm_per_unit) || units.cm_per_unit <= 0.0)
         throw InvalidInputException("summary output '" + path +
                                     "': cm_per_unit must be finite and > 0, got " +
@@ -526,10 +524,7 @@ void write_summary(const HairStrands& strands, const LengthUnit& units, const st
             doc["provenance"] = nlohmann::ordered_json::parse(provenance_json_line(*provenance));
         doc["strands"] = strands.strand_count();
         doc["points"] = strands.point_count();
-        doc["units"] = {{"length", "cm"},
-                        {"area", "cm^2"},
-                        {"density", "strands per cm^2"},
-                        {"head", {{"name", units.name}, {"cm_per_unit", units.cm_per_unit}}}};
+        doc["units"] = detail::figure_units_json(units);
         doc["wisps"] = std::move(wisps);
         OutputFile out(path);
         out.put(detail::pretty_json(doc));
