@@ -53,29 +53,11 @@ struct StyleOnHead
     std::filesystem::path style_path;
     hair::StyleDocument doc;
     hair::Head head;
-    std::string context; //!< "<style> on <head>", for messages
+    std::string
+        context; //!< "<style> on <head>", for messages (hair::with_error_context puts it before errors)
 };
 //! `style` empty = the smooth demo style.
 StyleOnHead load_style_on_head(const HeadOptions& head_options, const std::string& style);
-
-//! Runs `f`, putting `context` (the style and head files) in front of any libhair error, so that
-//! every message names the files it is about. The error keeps its type.
-template <class F>
-void with_context(const std::string& context, F&& f)
-{
-    try
-    {
-        f();
-    }
-    catch (const hair::DocumentException& e)
-    {
-        throw hair::DocumentException(context + ": " + e.what());
-    }
-    catch (const hair::InvalidInputException& e)
-    {
-        throw hair::InvalidInputException(context + ": " + e.what());
-    }
-}
 
 //! --memory-budget SIZE (hair::parse_byte_size) into `bytes`, which holds the default until given;
 //! a bad SIZE is a usage error.

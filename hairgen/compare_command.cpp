@@ -59,7 +59,7 @@ StyleOnHead style_on_head(const HeadOptions& head_options, const std::string& st
     StyleOnHead s{style, hair::load_style(style), head, style + " on " + head.source_path()};
     if (!head_options.scalp.empty())
         s.doc.scalp = s.head.scalp_triangles();
-    with_context(s.context, [&] { hair::fit_head_to_style(s.doc, s.head); });
+    hair::with_error_context(s.context + ": ", [&] { hair::fit_head_to_style(s.doc, s.head); });
     return s;
 }
 
@@ -97,8 +97,8 @@ LoadedSet load_set(const CompareInput& in, const char* name, const StyleOnHead* 
             gen.override_seed = true;
             gen.seed = *in.seed;
         }
-        with_context(style->context,
-                     [&] { hair::generate_style(style->doc, head, set.strands, gen); });
+        hair::with_error_context(style->context + ": ",
+                                 [&] { hair::generate_style(style->doc, head, set.strands, gen); });
         src.kind = "style";
         src.path = in.style;
         src.format = "style";
@@ -122,8 +122,8 @@ LoadedSet load_set(const CompareInput& in, const char* name, const StyleOnHead* 
         src.sha256 = hair::sha256_file(in.hair);
     }
     if (!src.transform.is_identity())
-        with_context(std::string(name) + " (" + src.path + ")",
-                     [&] { hair::transform_strands(set.strands, src.transform); });
+        hair::with_error_context(std::string(name) + " (" + src.path + "): ",
+                                 [&] { hair::transform_strands(set.strands, src.transform); });
     return set;
 }
 
@@ -188,8 +188,9 @@ ComparisonRun compute_comparison(const CompareCommandOptions& opt)
     ComparisonRun run;
     const std::string context = "comparing A = " + a.source.path + " with B = " + b.source.path +
                                 " on " + head.source_path();
-    with_context(context,
-                 [&] { run.comparison = hair::compare_hair(a.strands, b.strands, head, options); });
+    hair::with_error_context(context + ": ", [&] {
+        run.comparison = hair::compare_hair(a.strands, b.strands, head, options);
+    });
     const auto t2 = std::chrono::steady_clock::now();
 
     run.sources = {a.source, b.source, head.source_path(), head.content_hash()};

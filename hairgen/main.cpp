@@ -109,7 +109,8 @@ int run_generate(const GenerateOptions& opt)
     }
     hair::HairStrands strands;
     const auto t0 = std::chrono::steady_clock::now();
-    with_context(context, [&] { hair::generate_style(doc, head, strands, gen); });
+    hair::with_error_context(context + ": ",
+                             [&] { hair::generate_style(doc, head, strands, gen); });
     const auto t1 = std::chrono::steady_clock::now();
     const hair::Provenance hair_record = record_for(hair::OutputKind::Hair, out);
     files.write(out.string(), [&](const std::string& path) {

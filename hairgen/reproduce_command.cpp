@@ -187,8 +187,8 @@ int run_reproduce(const ReproduceOptions& opt)
 
     hair::StyleDocument doc = loaded.doc;
     if (record.sweep)
-        with_context(loaded.context,
-                     [&] { doc = hair::apply_settings(doc, record.sweep->settings); });
+        hair::with_error_context(loaded.context + ": ",
+                                 [&] { doc = hair::apply_settings(doc, record.sweep->settings); });
     hair::GenerationOptions gen;
     gen.threads = record.threads;
     gen.strand_fraction = record.preview;
@@ -196,7 +196,8 @@ int run_reproduce(const ReproduceOptions& opt)
     gen.seed = record.seed();
     hair::HairStrands strands;
     const auto generate = [&] {
-        with_context(loaded.context, [&] { hair::generate_style(doc, loaded.head, strands, gen); });
+        hair::with_error_context(loaded.context + ": ",
+                                 [&] { hair::generate_style(doc, loaded.head, strands, gen); });
     };
     hair::StatisticsOptions options;
     if (record.statistics)
@@ -216,7 +217,8 @@ int run_reproduce(const ReproduceOptions& opt)
         });
         break;
     case hair::OutputKind::Keys:
-        with_context(loaded.context, [&] { hair::key_strands(doc, loaded.head, strands); });
+        hair::with_error_context(loaded.context + ": ",
+                                 [&] { hair::key_strands(doc, loaded.head, strands); });
         files.write(opt.out, [&](const std::string& path) {
             hair::write_hair(strands, loaded.head.units(), path, &record);
         });
@@ -231,8 +233,9 @@ int run_reproduce(const ReproduceOptions& opt)
     {
         generate();
         hair::StyleStatistics stats;
-        with_context(loaded.context,
-                     [&] { stats = hair::style_statistics(doc, loaded.head, strands, options); });
+        hair::with_error_context(loaded.context + ": ", [&] {
+            stats = hair::style_statistics(doc, loaded.head, strands, options);
+        });
         files.write(opt.out,
                     [&](const std::string& path) { hair::write_statistics(stats, path, &record); });
         break;
@@ -242,7 +245,7 @@ int run_reproduce(const ReproduceOptions& opt)
         const hair::SweepRun run{record.sweep->run, record.seed(), record.sweep->settings};
         hair::SweepRow row;
         // measure_sweep_run applies the settings itself, to the style as loaded.
-        with_context(loaded.context, [&] {
+        hair::with_error_context(loaded.context + ": ", [&] {
             row = hair::measure_sweep_run(loaded.doc, loaded.head, run, options, record.threads,
                                           strands);
         });

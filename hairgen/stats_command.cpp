@@ -61,10 +61,10 @@ int run_stats(const StatsOptions& opt)
     hair::HairStrands strands;
     hair::StyleStatistics stats;
     const auto t0 = std::chrono::steady_clock::now();
-    with_context(loaded.context,
-                 [&] { hair::generate_style(loaded.doc, loaded.head, strands, gen); });
+    hair::with_error_context(loaded.context + ": ",
+                             [&] { hair::generate_style(loaded.doc, loaded.head, strands, gen); });
     const auto t1 = std::chrono::steady_clock::now();
-    with_context(loaded.context, [&] {
+    hair::with_error_context(loaded.context + ": ", [&] {
         stats = hair::style_statistics(loaded.doc, loaded.head, strands, options);
     });
     const auto t2 = std::chrono::steady_clock::now();

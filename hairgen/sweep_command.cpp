@@ -153,7 +153,7 @@ void execute_run(const SweepPlan& plan, std::uint64_t index, std::mutex& print_m
     hair::HairStrands strands;
     hair::SweepRow row;
     // threads 0: the arena's threads (--jobs), shared with the other runs.
-    with_context(plan.loaded.context, [&] {
+    hair::with_error_context(plan.loaded.context + ": ", [&] {
         row = hair::measure_sweep_run(plan.loaded.doc, plan.loaded.head, run, plan.statistics, 0,
                                       strands);
     });
@@ -234,7 +234,7 @@ SweepPlan make_plan(const SweepOptions& opt)
         ranges.push_back(hair::parse_parameter_range(v, "--vary"));
     const hair::SeedRange seeds = hair::parse_seed_range(opt.seeds, "--seeds");
     hair::ParameterGrid grid(ranges, seeds);
-    with_context(loaded.context, [&] { grid.validate(loaded.doc); });
+    hair::with_error_context(loaded.context + ": ", [&] { grid.validate(loaded.doc); });
 
     hair::Provenance base = base_provenance(loaded, opt.head);
     hair::SweepDefinition definition;
