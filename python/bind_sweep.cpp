@@ -4,7 +4,6 @@
 
 #include "bindings.h"
 
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <variant>
@@ -21,42 +20,10 @@ namespace hairpy {
 
 namespace {
 
-std::string parameter_names()
-{
-    std::string names;
-    using P = hair::SweepParameter;
-    for (const P p : {P::Density, P::LengthSd, P::MaxOffset, P::OffsetGrowth, P::ShapeVariation,
-                      P::SamplesPerSegment})
-        names += (names.empty() ? "" : ", ") + std::string(hair::to_string(p));
-    return names;
-}
-
-// "100.density" or "all.length_sd" (the WISP.PARAM part of --vary).
+// "100.density" or "all.length_sd" (the WISP.PARAM part of --vary), as libhair parses it.
 hair::ParameterTarget parse_target(const std::string& text)
 {
-    const std::string where = "parameter target \"" + text + "\": ";
-    const std::size_t dot = text.find('.');
-    if (dot == std::string::npos || dot == 0)
-        throw hair::InvalidInputException(where +
-                                          "expected WISP.PARAM (WISP a wisp id or \"all\")");
-    hair::ParameterTarget target;
-    const std::string wisp = text.substr(0, dot);
-    if (wisp != "all")
-    {
-        std::uint32_t id = 0;
-        const auto r = std::from_chars(wisp.data(), wisp.data() + wisp.size(), id);
-        if (r.ec != std::errc() || r.ptr != wisp.data() + wisp.size())
-            throw hair::InvalidInputException(where + "\"" + wisp +
-                                              "\" is neither a wisp id nor \"all\"");
-        target.wisp = id;
-    }
-    const std::string name = text.substr(dot + 1);
-    const std::optional<hair::SweepParameter> p = hair::sweep_parameter_from_string(name);
-    if (!p)
-        throw hair::InvalidInputException(where + "unknown parameter \"" + name +
-                                          "\" (expected one of: " + parameter_names() + ")");
-    target.parameter = *p;
-    return target;
+    return hair::parse_parameter_target(text, "parameter target \"" + text + "\"");
 }
 
 using TargetArg = std::variant<hair::ParameterTarget, std::string>;

@@ -188,6 +188,32 @@ std::string to_string(const ParameterRange& range)
     return text;
 }
 
+ParameterTarget parse_parameter_target(std::string_view text, const std::string& where)
+{
+    const auto fail = [&](const std::string& what) -> ParameterTarget {
+        throw InvalidInputException(where + ": " + what);
+    };
+    const std::size_t dot = text.find('.');
+    if (dot == std::string_view::npos)
+        return fail("expected WISP.PARAM (WISP a wisp id or \"all\")");
+    ParameterTarget target;
+    const std::string_view wisp = text.substr(0, dot);
+    const std::string_view name = text.substr(dot + 1);
+    if (wisp != "all")
+    {
+        const std::optional<std::uint64_t> id = parse_unsigned(wisp);
+        if (!id || *id > std::numeric_limits<std::uint32_t>::max())
+            return fail("the wisp must be a wisp id or \"all\", got \"" + std::string(wisp) + "\"");
+        target.wisp = static_cast<std::uint32_t>(*id);
+    }
+    const std::optional<SweepParameter> parameter = sweep_parameter_from_string(name);
+    if (!parameter)
+        return fail("unknown parameter \"" + std::string(name) +
+                    "\" (expected one of: " + parameter_list() + ")");
+    target.parameter = *parameter;
+    return target;
+}
+
 ParameterRange parse_parameter_range(const std::string& text, const std::string& option)
 {
     const std::string where = option + " " + text;
@@ -201,20 +227,7 @@ ParameterRange parse_parameter_range(const std::string& text, const std::string&
                     "\"all\")");
     ParameterRange r;
     const std::string_view view(text);
-    const std::string_view wisp = view.substr(0, dot);
-    const std::string_view name = view.substr(dot + 1, eq - dot - 1);
-    if (wisp != "all")
-    {
-        const std::optional<std::uint64_t> id = parse_unsigned(wisp);
-        if (!id || *id > std::numeric_limits<std::uint32_t>::max())
-            return fail("the wisp must be a wisp id or \"all\", got \"" + std::string(wisp) + "\"");
-        r.target.wisp = static_cast<std::uint32_t>(*id);
-    }
-    const std::optional<SweepParameter> parameter = sweep_parameter_from_string(name);
-    if (!parameter)
-        return fail("unknown parameter \"" + std::string(name) +
-                    "\" (expected one of: " + parameter_list() + ")");
-    r.target.parameter = *parameter;
+    r.target = parse_parameter_target(view.substr(0, eq), where);
 
     std::vector<std::string_view> parts;
     std::string_view rest = view.substr(eq + 1);

@@ -69,6 +69,13 @@ constexpr std::uint64_t max_range_values = 100000;
 //! Most runs a sweep may have.
 constexpr std::uint64_t max_sweep_runs = 10000000;
 
+//! Parses `WISP.PARAM`, a range's target (the part before '='): WISP a wisp id (decimal, at most
+//! 2^32 - 1) or `all`, PARAM a SweepParameter name.
+//! \throw InvalidInputException "<where>: ..." saying what is wrong (`expected WISP.PARAM`, `the
+//! wisp must be a wisp id or "all", got "x1"`, `unknown parameter "thickness" (expected one of:
+//! ...)`).
+ParameterTarget parse_parameter_target(std::string_view text, const std::string& where);
+
 //! Parses `WISP.PARAM=START:STOP:STEP` or `WISP.PARAM=VALUE`. WISP is a wisp id (decimal) or `all`;
 //! PARAM a SweepParameter name; the numbers are decimal (as strtod reads them), finite, with
 //! STOP >= START and STEP > 0, and STOP must be START + n STEP for a whole n to within 1e-6 STEP
