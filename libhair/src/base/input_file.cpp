@@ -60,9 +60,7 @@ void read_into(const std::string& path, const FileReadLimits& limits, Bytes& out
     check_read_budget(path, size, limits);
     if (size > std::numeric_limits<std::size_t>::max())
         throw IOException(path + ": too large to read (" + std::to_string(size) + " bytes)");
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw IOException(path + ": cannot open for reading");
+    std::ifstream in = open_regular_file(path);
     // Reserved, not resized: the pages of what is not read yet are not touched, so a NUL byte
     // found early costs what was read up to it, not the file's size.
     const auto total = static_cast<std::size_t>(size);
@@ -147,12 +145,21 @@ void check_no_nul(const std::string& path, std::string_view bytes, std::uint64_t
                           std::to_string(offset + at) + "): not a text file");
 }
 
-std::string read_file_prefix(const std::string& path, std::size_t max_bytes)
+std::ifstream open_regular_file(const std::string& path, std::uint64_t* size)
 {
-    const std::uint64_t size = regular_file_size(path);
+    const std::uint64_t bytes = regular_file_size(path);
+    if (size)
+        *size = bytes;
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw IOException(path + ": cannot open for reading");
+    return in;
+}
+
+std::string read_file_prefix(const std::string& path, std::size_t max_bytes)
+{
+    std::uint64_t size = 0;
+    std::ifstream in = open_regular_file(path, &size);
     std::string bytes(static_cast<std::size_t>(std::min<std::uint64_t>(size, max_bytes)), '\0');
     in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     if (in.bad())

@@ -1,7 +1,6 @@
 #include "hair/experiments/provenance_embedding.h"
 
 #include <algorithm>
-#include <array>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -76,10 +75,7 @@ Provenance read_usda(const std::string& path)
 
 Provenance read_obj(const std::string& path)
 {
-    regular_file_size(path); // a FIFO would block the open
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw IOException(path + ": cannot open for reading");
+    std::ifstream in = open_regular_file(path); // streamed: only the comments at the top are read
     std::string line;
     const std::size_t prefix = std::strlen(obj_comment_prefix);
     // The record is in the comments at the top, before the first vertex.
@@ -92,14 +88,8 @@ Provenance read_obj(const std::string& path)
 
 Provenance read_hair(const std::string& path)
 {
-    regular_file_size(path);
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw IOException(path + ": cannot open for reading");
-    std::array<char, 128> header{};
-    in.read(header.data(), header.size());
-    if (in.gcount() != static_cast<std::streamsize>(header.size()) ||
-        std::memcmp(header.data(), "HAIR", 4) != 0)
+    const std::string header = read_file_prefix(path, 128);
+    if (header.size() != 128 || header.compare(0, 4, "HAIR") != 0)
         throw IOException(path + ": not a HAIR file (no 128-byte header starting with \"HAIR\")");
     const char* field = header.data() + 40; // the 88-byte info field, NUL-terminated
     const std::string info(field, std::find(field, field + 88, '\0'));

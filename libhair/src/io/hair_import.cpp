@@ -29,10 +29,7 @@ class BinaryFile
 public:
     explicit BinaryFile(const std::string& path) : path_(path)
     {
-        size_ = regular_file_size(path);
-        in_.open(path, std::ios::binary);
-        if (!in_)
-            throw IOException(path + ": cannot open for reading");
+        in_ = open_regular_file(path, &size_);
         if (size_ == 0)
             throw FormatException(path + ": empty file");
     }

@@ -7,6 +7,7 @@
 // and a 2 GiB sparse file of NULs would otherwise be read whole before its first line is refused.
 
 #include <cstdint>
+#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,6 +22,12 @@ namespace hair {
 //! directory)" (or a FIFO, a character device, a block device, a socket), or the system's message
 //! when its status cannot be read (a permission, say).
 std::uint64_t regular_file_size(const std::string& path);
+
+//! The regular file `path` opened for reading in binary, after regular_file_size's check (so that
+//! a FIFO never blocks the open); its size in `*size` when given. What every reader that streams a
+//! file (rather than reading it whole) opens it with.
+//! \throw IOException as regular_file_size, or "<path>: cannot open for reading".
+std::ifstream open_regular_file(const std::string& path, std::uint64_t* size = nullptr);
 
 //! What reading a whole file into memory may take.
 struct FileReadLimits
