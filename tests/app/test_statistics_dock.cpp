@@ -477,6 +477,38 @@ private slots:
         QCOMPARE(value("requestedDensity"), 100.0);
     }
 
+    void onAHeadInMillimetresTheDockShowsCentimetres()
+    {
+        // The default head read as millimetres (10 head units per cm) with a new wisp of the
+        // defaults: libhair's bundles report cm and the dock shows them as they are, so the 3 cm
+        // key strand reads 3 cm (not 30, its head units, nor 0.3, cm converted again).
+        session_->importHead(QString::fromStdString(head().source_path()),
+                             hair::LengthUnit{"mm", 0.1});
+        QCOMPARE(QString::fromStdString(head().units().name), QString("mm"));
+        const std::vector<std::uint32_t>& scalp = head().scalp_triangles();
+        const auto id = session_->createWisp(
+            std::vector<std::uint32_t>(scalp.begin() + 100, scalp.begin() + 160));
+        QVERIFY(id.has_value());
+        if (!dock()->isVisible())
+            dock()->show();
+        dock()->setScope(StatisticsModel::Scope::Wisp);
+        view()->selectWisp(*id);
+        settle();
+        QVERIFY2(std::abs(value("keyLength") - 3.0) < 1e-9,
+                 qPrintable(QString::number(value("keyLength"), 'g', 17)));
+        QVERIFY(label("keyLength")->text().endsWith(" cm"));
+        // The histogram's bins span 90-100% of 3 cm, in cm.
+        const std::vector<double> lower = columnOf(dock()->lengthBars(), "lower");
+        const std::vector<double> upper = columnOf(dock()->lengthBars(), "upper");
+        QVERIFY(!lower.empty() && !upper.empty());
+        QVERIFY2(std::abs(lower.front() - 2.7) < 1e-9, qPrintable(QString::number(lower.front())));
+        QVERIFY2(std::abs(upper.back() - 3.0) < 1e-9, qPrintable(QString::number(upper.back())));
+        // The fitted offset growth per control point beside the requested 0.05 cm.
+        const double slope = label("offsetFit")->property("value").toDouble();
+        QVERIFY2(std::abs(slope - 0.05) < 1e-3, qPrintable(QString::number(slope)));
+        QVERIFY(label("offsetFit")->text().contains(" cm per control point"));
+    }
+
 private:
     std::unique_ptr<QTemporaryDir> tmp_;
     std::unique_ptr<StyleSession> session_;
