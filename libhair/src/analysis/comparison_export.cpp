@@ -19,45 +19,40 @@ namespace hair {
 
 namespace {
 
+using detail::figure_json;
 using detail::Json;
+using detail::sample_statistics_json;
 
-Json value(double v)
-{
-    return detail::figure_json(v);
-}
-
-Json to_json(const SampleStatistics& s)
-{
-    return detail::sample_statistics_json(s);
-}
+// Lengths are in cm ("_cm" after each length's name), as compare_hair reports them.
 
 Json to_json(const DistanceSummary& s)
 {
-    return {{"count", s.count},    {"mean", value(s.mean)}, {"median", value(s.median)},
-            {"p90", value(s.p90)}, {"p95", value(s.p95)},   {"max", value(s.max)}};
+    return {{"count", s.count},
+            {"mean_cm", figure_json(s.mean)},
+            {"median_cm", figure_json(s.median)},
+            {"p90_cm", figure_json(s.p90)},
+            {"p95_cm", figure_json(s.p95)},
+            {"max_cm", figure_json(s.max)}};
 }
 
 Json to_json(const NearestStrands& n)
 {
     Json distance = Json::array();
     for (double d : n.distance)
-        distance.push_back(value(d));
-    return {
-        {"summary", to_json(n.summary)}, {"nearest", n.nearest}, {"distance", std::move(distance)}};
+        distance.push_back(figure_json(d));
+    return {{"summary", to_json(n.summary)},
+            {"nearest", n.nearest},
+            {"distance_cm", std::move(distance)}};
 }
 
-Json to_json(const DistributionDistance& d)
+// `unit` after the Wasserstein distance's name: "_cm" for lengths, "" for relative lengths.
+Json to_json(const DistributionDistance& d, const char* unit)
 {
     return {{"count_a", d.count_a},
             {"count_b", d.count_b},
-            {"ks_statistic", value(d.ks_statistic)},
-            {"ks_p_value", value(d.ks_p_value)},
-            {"wasserstein", value(d.wasserstein)}};
-}
-
-Json to_json(const LengthUnit& u)
-{
-    return {{"name", u.name}, {"cm_per_unit", u.cm_per_unit}};
+            {"ks_statistic", figure_json(d.ks_statistic)},
+            {"ks_p_value", figure_json(d.ks_p_value)},
+            {std::string("wasserstein") + unit, figure_json(d.wasserstein)}};
 }
 
 Json to_json(const ComparedSource& s)
@@ -68,7 +63,7 @@ Json to_json(const ComparedSource& s)
     if (s.preview)
         j["preview"] = *s.preview;
     if (s.file_units)
-        j["file_units"] = to_json(*s.file_units);
+        j["file_units"] = detail::length_unit_json(*s.file_units);
     const SimilarityTransform& t = s.transform;
     j["transform"] = {{"scale", t.scale},
                       {"rotation", {t.rotation.w, t.rotation.x, t.rotation.y, t.rotation.z}},
@@ -95,31 +90,28 @@ Json to_json(const RootCoverage& c)
             {"fraction_a", c.fraction_a},
             {"fraction_b", c.fraction_b},
             {"fraction_both", c.fraction_both},
-            {"jaccard", value(c.jaccard)},
+            {"jaccard", figure_json(c.jaccard)},
             {"roots_a", c.roots_a},
             {"roots_b", c.roots_b},
             {"off_scalp_a", c.off_scalp_a},
             {"off_scalp_b", c.off_scalp_b},
-            {"max_root_distance_a", c.max_root_distance_a},
-            {"max_root_distance_b", c.max_root_distance_b},
+            {"max_root_distance_a_cm", c.max_root_distance_a},
+            {"max_root_distance_b_cm", c.max_root_distance_b},
             {"triangles", std::move(triangles)}};
 }
 
 // One CSV table: scope,figure,index,value.
-class CsvTable : public detail::FigureCsv
-{
-public:
-    CsvTable() : FigureCsv("scope,figure,index,value") {}
-};
+using CsvTable = detail::FigureCsv;
+constexpr const char* csv_header = "scope,figure,index,value";
 
 void csv_summary(CsvTable& t, const DistanceSummary& s)
 {
     t.row_int("distance_count", s.count);
-    t.row("distance_mean", s.mean);
-    t.row("distance_median", s.median);
-    t.row("distance_p90", s.p90);
-    t.row("distance_p95", s.p95);
-    t.row("distance_max", s.max);
+    t.row("distance_mean_cm", s.mean);
+    t.row("distance_median_cm", s.median);
+    t.row("distance_p90_cm", s.p90);
+    t.row("distance_p95_cm", s.p95);
+    t.row("distance_max_cm", s.max);
 }
 
 void csv_nearest(CsvTable& t, const NearestStrands& n)
@@ -128,16 +120,16 @@ void csv_nearest(CsvTable& t, const NearestStrands& n)
     for (std::size_t s = 0; s < n.nearest.size(); ++s)
         t.row_int("nearest", s, n.nearest[s]);
     for (std::size_t s = 0; s < n.distance.size(); ++s)
-        t.row("distance", s, n.distance[s]);
+        t.row("distance_cm", s, n.distance[s]);
 }
 
-void csv_distribution(CsvTable& t, const DistributionDistance& d)
+void csv_distribution(CsvTable& t, const DistributionDistance& d, const char* unit)
 {
     t.row_int("count_a", d.count_a);
     t.row_int("count_b", d.count_b);
     t.row("ks_statistic", d.ks_statistic);
     t.row("ks_p_value", d.ks_p_value);
-    t.row("wasserstein", d.wasserstein);
+    t.row(std::string("wasserstein") + unit, d.wasserstein);
 }
 
 } // namespace
@@ -148,51 +140,56 @@ std::string comparison_json(const HairComparison& c, const ComparisonSources& so
     const StrandDistances& d = c.distances;
     Json doc;
     doc["format"] = "hair-studio-compare";
-    doc["version"] = 1;
+    // Version 2: every length in cm (version 1 wrote them in head units).
+    doc["version"] = 2;
     if (provenance)
         doc["provenance"] = Json::parse(provenance_json_line(*provenance));
     doc["inputs"] = {{"a", to_json(sources.a)},
                      {"b", to_json(sources.b)},
                      {"head", {{"path", sources.head_path}, {"sha256", sources.head_sha256}}}};
-    doc["units"] = to_json(c.units);
+    doc["units"] = detail::figure_units_json(c.units);
     doc["options"] = {{"samples", c.options.samples},
                       {"off_scalp_tolerance_cm", c.options.off_scalp_tolerance_cm}};
-    doc["a"] = {{"strands", c.strands_a}, {"points", c.points_a}, {"length", to_json(c.lengths.a)}};
-    doc["b"] = {{"strands", c.strands_b}, {"points", c.points_b}, {"length", to_json(c.lengths.b)}};
+    doc["a"] = {{"strands", c.strands_a},
+                {"points", c.points_a},
+                {"length", sample_statistics_json(c.lengths.a, "_cm")}};
+    doc["b"] = {{"strands", c.strands_b},
+                {"points", c.points_b},
+                {"length", sample_statistics_json(c.lengths.b, "_cm")}};
     doc["strand_distance"] = {{"samples", d.samples},
                               {"symmetric", to_json(d.symmetric)},
-                              {"hausdorff", value(d.hausdorff)},
+                              {"hausdorff_cm", figure_json(d.hausdorff)},
                               {"a_to_b", to_json(d.a_to_b)},
                               {"b_to_a", to_json(d.b_to_a)}};
-    doc["length"] = {{"absolute", to_json(c.lengths.absolute)},
-                     {"relative", to_json(c.lengths.relative)}};
+    doc["length"] = {{"absolute", to_json(c.lengths.absolute, "_cm")},
+                     {"relative", to_json(c.lengths.relative, "")}};
     doc["root_coverage"] = to_json(c.coverage);
     return detail::pretty_json(doc) + "\n";
 }
 
 std::string comparison_csv(const HairComparison& c)
 {
-    CsvTable t;
+    CsvTable t(csv_header);
     t.scope("a");
     t.row_int("strand_count", c.strands_a);
     t.row_int("point_count", c.points_a);
-    t.statistics("length", c.lengths.a);
+    t.statistics("length", c.lengths.a, "_cm");
     t.scope("b");
     t.row_int("strand_count", c.strands_b);
     t.row_int("point_count", c.points_b);
-    t.statistics("length", c.lengths.b);
+    t.statistics("length", c.lengths.b, "_cm");
     t.scope("symmetric");
     t.row_int("samples", static_cast<std::uint64_t>(c.distances.samples));
     csv_summary(t, c.distances.symmetric);
-    t.row("hausdorff", c.distances.hausdorff);
+    t.row("hausdorff_cm", c.distances.hausdorff);
     t.scope("a_to_b");
     csv_nearest(t, c.distances.a_to_b);
     t.scope("b_to_a");
     csv_nearest(t, c.distances.b_to_a);
     t.scope("length");
-    csv_distribution(t, c.lengths.absolute);
+    csv_distribution(t, c.lengths.absolute, "_cm");
     t.scope("relative_length");
-    csv_distribution(t, c.lengths.relative);
+    csv_distribution(t, c.lengths.relative, "");
     const RootCoverage& r = c.coverage;
     t.scope("coverage");
     t.row("scalp_area_cm2", r.scalp_area_cm2);
@@ -208,8 +205,8 @@ std::string comparison_csv(const HairComparison& c)
     t.row_int("roots_b", r.roots_b);
     t.row_int("off_scalp_a", r.off_scalp_a);
     t.row_int("off_scalp_b", r.off_scalp_b);
-    t.row("max_root_distance_a", r.max_root_distance_a);
-    t.row("max_root_distance_b", r.max_root_distance_b);
+    t.row("max_root_distance_a_cm", r.max_root_distance_a);
+    t.row("max_root_distance_b_cm", r.max_root_distance_b);
     t.scope("triangle");
     for (const TriangleCoverage& tri : r.triangles)
     {
@@ -226,10 +223,7 @@ std::string comparison_csv(const HairComparison& c)
 void write_comparison(const HairComparison& comparison, const ComparisonSources& sources,
                       const std::string& path, const Provenance* provenance)
 {
-    const std::string ext = lower_extension(path);
-    if (ext != ".json" && ext != ".csv")
-        throw InvalidInputException("comparison output '" + path +
-                                    "': unknown extension (expected .json or .csv)");
+    const std::string ext = detail::json_or_csv_extension(path, "comparison");
     if (provenance &&
         (provenance->output != OutputKind::Compare || "." + provenance->output_format != ext))
         throw InvalidInputException("comparison output '" + path +
@@ -293,10 +287,7 @@ Provenance comparison_provenance(const ProgramInfo& program, const ComparisonSou
                                  const std::optional<InputFile>& scalp,
                                  const CompareOptions& options, const std::string& out_path)
 {
-    const std::string ext = lower_extension(out_path);
-    if (ext != ".json" && ext != ".csv")
-        throw InvalidInputException("comparison output '" + out_path +
-                                    "': unknown extension (expected .json or .csv)");
+    const std::string ext = detail::json_or_csv_extension(out_path, "comparison");
     check_source(sources.a, "A");
     check_source(sources.b, "B");
     if (sources.head_path.empty() || sources.head_sha256.empty())
