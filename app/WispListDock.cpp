@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include <QAction>
 #include <QColorDialog>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QKeyEvent>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -69,13 +69,13 @@ WispListDock::WispListDock(StyleSession* session, QWidget* parent)
     layout->addLayout(buttons);
     setWidget(body);
 
-    deleteAction_ = new QAction(tr("Delete Wisp"), table_);
-    deleteAction_->setShortcut(QKeySequence::Delete);
-    deleteAction_->setShortcutContext(Qt::WidgetShortcut);
-    table_->addAction(deleteAction_);
+    // The Delete key in the table is a key press, not a shortcut: in the main window Edit >
+    // Delete Wisp holds the key for the whole window, and a second shortcut on the same key made
+    // both ambiguous (Qt then runs neither). With the window's action enabled it deletes the
+    // selected wisp (the one selected here); a dock on its own deletes through keyPress below.
+    table_->installEventFilter(this);
 
     connect(deleteButton_, &QPushButton::clicked, this, &WispListDock::deleteSelected);
-    connect(deleteAction_, &QAction::triggered, this, &WispListDock::deleteSelected);
     connect(table_, &QTableWidget::itemSelectionChanged, this, &WispListDock::selectionChanged_);
     connect(table_, &QTableWidget::cellClicked, this, [this](int row, int column) {
         if (column == ColourColumn)
@@ -154,6 +154,17 @@ void WispListDock::selectWisp(std::uint32_t id)
 void WispListDock::clearSelection()
 {
     table_->clearSelection();
+}
+
+bool WispListDock::eventFilter(QObject* watched, QEvent* event)
+{
+    if (watched == table_ && event->type() == QEvent::KeyPress &&
+        static_cast<QKeyEvent*>(event)->matches(QKeySequence::Delete) && selected_)
+    {
+        deleteSelected();
+        return true;
+    }
+    return QDockWidget::eventFilter(watched, event);
 }
 
 void WispListDock::deleteSelected()
@@ -238,7 +249,6 @@ void WispListDock::selectionChanged_()
         if (item->column() == NameColumn)
             now = item->data(IdRole).toUInt();
     deleteButton_->setEnabled(now.has_value());
-    deleteAction_->setEnabled(now.has_value());
     if (now == selected_)
         return;
     selected_ = now;

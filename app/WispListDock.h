@@ -7,14 +7,14 @@
 #include <QColor>
 #include <QDockWidget>
 
-class QAction;
 class QPushButton;
 class QTableWidget;
 class StyleSession;
 
 //! The style's wisps in document order: name (editable: renames the wisp), colour swatch (click:
 //! choose a colour), strand count and a visibility check box (view state only). Selecting a row
-//! emits wispSelected; Delete (button or key) deletes the selected wisp through the session.
+//! emits wispSelected; Delete (button or key) deletes the selected wisp through the session (the
+//! key is no shortcut of its own: in the main window Edit > Delete Wisp's Del takes it).
 //! The table follows the session's signals. The table is named "wispTable", the button
 //! "deleteButton".
 class WispListDock : public QDockWidget
@@ -55,6 +55,10 @@ signals:
     void wispSelected(std::uint32_t id);
     void selectionCleared();
 
+protected:
+    //! The Delete key in the table deletes the selected wisp (when no window shortcut takes it).
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
 private:
     void rebuild_();
     void insertRow_(std::uint32_t id);
@@ -64,7 +68,6 @@ private:
     StyleSession* session_;
     QTableWidget* table_;
     QPushButton* deleteButton_;
-    QAction* deleteAction_;
     std::optional<std::uint32_t> selected_;
     bool updating_{false};
 };

@@ -23,6 +23,7 @@
 #include <QImage>
 #include <QInputDialog>
 #include <QLabel>
+#include <QTableWidget>
 #include <QMouseEvent>
 #include <QProgressDialog>
 #include <QMessageBox>
@@ -340,6 +341,14 @@ private:
         QTRY_COMPARE(vtkWidget()->renderWindow()->GetSize()[0],
                      static_cast<int>(kShotWidth * dpr()));
         QTest::qWait(50);
+    }
+
+    //! A wisp of the open style: the first, else a new one on the scalp.
+    std::uint32_t someWisp()
+    {
+        if (session_->document().wisps.empty())
+            session_->createWisp({head_scalp(20), head_scalp(21)});
+        return session_->document().wisps.front().id;
     }
 
     std::unique_ptr<QTemporaryDir> tmp_;
@@ -1239,6 +1248,45 @@ private slots:
         QVERIFY(session_->document().wisps.size() > 300);
         QVERIFY(window_->applyMemoryBudget("4 GiB").isEmpty()); // the default again
     }
+    // Faults of issue 12, each test on its own: on the style the workflow above left open, or on
+    // a window of its own with fresh settings.
+
+    void delInTheWispListDeletesTheSelectedWisp()
+    {
+        const std::uint32_t id = someWisp();
+        const std::size_t wisps = session_->document().wisps.size();
+        window_->activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+        WispListDock* list = window_->wispListDock();
+        list->selectWisp(id);
+        QCOMPARE(view()->selectedWisp(), std::optional<std::uint32_t>(id));
+        QVERIFY(action("actionDeleteWisp")->isEnabled());
+        QTableWidget* table = list->table();
+        table->setFocus();
+        QTRY_VERIFY(table->hasFocus());
+        // Edit > Delete Wisp (Del) and the list's own Delete key used to be two shortcuts on one
+        // key: Qt called them ambiguous and ran neither.
+        QTest::keyClick(table, Qt::Key_Delete);
+        QVERIFY2(!session_->wisp(id), "Del in the wisp list deleted nothing");
+        QCOMPARE(session_->document().wisps.size(), wisps - 1);
+        QCOMPARE(undo()->undoText(), QString("Delete Wisp"));
+        QCOMPARE(list->rowOf(id), -1);
+        // Nothing is selected now: a second Del deletes nothing.
+        QVERIFY(!list->selectedWisp());
+        QTest::keyClick(table, Qt::Key_Delete);
+        QCOMPARE(session_->document().wisps.size(), wisps - 1);
+        // In the view, Del deletes the selected wisp as before.
+        undo()->undo();
+        QVERIFY(session_->wisp(id));
+        view()->selectWisp(id);
+        vtkWidget()->setFocus();
+        QTRY_VERIFY(vtkWidget()->hasFocus());
+        QTest::keyClick(vtkWidget(), Qt::Key_Delete);
+        QVERIFY(!session_->wisp(id));
+        undo()->undo();
+        QVERIFY(session_->wisp(id));
+    }
+
 };
 
 int main(int argc, char** argv)
