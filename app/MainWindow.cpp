@@ -5,6 +5,7 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDoubleSpinBox>
+#include <QKeyEvent>
 #include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -17,6 +18,7 @@
 #include <QMessageBox>
 #include <QPushButton>
 #include <QProgressDialog>
+#include <QSpinBox>
 #include <QSettings>
 #include <QStatusBar>
 #include <QThreadPool>
@@ -32,6 +34,7 @@
 #include "ComparisonPanel.h"
 #include "HairView.h"
 #include "ReferenceAlignDialog.h"
+#include "SeedEdit.h"
 #include "StatisticsDock.h"
 #include "StatisticsModel.h"
 #include "StyleSession.h"
@@ -46,7 +49,47 @@
 
 namespace {
 constexpr int kMaxRecent = 8;
+
+//! The field that gets the keys: a spin box (it hands them to its line edit itself, past any
+//! event filter of the line edit) or a line edit that is no spin box's.
+QWidget* fieldOf(QObject* object)
+{
+    if (auto* box = qobject_cast<QAbstractSpinBox*>(object))
+        return box;
+    if (auto* edit = qobject_cast<QLineEdit*>(object);
+        edit && !qobject_cast<QAbstractSpinBox*>(edit->parentWidget()))
+        return edit;
+    return nullptr;
 }
+
+//! Whether `field` shows text the user typed that is not its value yet (keyboard tracking is off
+//! in the parameter fields: a value is committed by Enter or on leaving the field).
+bool hasUncommittedEdit(QWidget* field)
+{
+    if (auto* real = qobject_cast<QDoubleSpinBox*>(field))
+        return real->cleanText() != real->textFromValue(real->value());
+    if (auto* whole = qobject_cast<QSpinBox*>(field))
+    {
+        bool ok = false;
+        const int typed = whole->locale().toInt(whole->cleanText(), &ok);
+        return !ok || typed != whole->value();
+    }
+    if (auto* seed = qobject_cast<SeedEdit*>(field))
+        return seed->text() != QString::number(seed->seed());
+    return false;
+}
+
+//! Shows `field`'s value again in place of what was typed.
+void discardUncommittedEdit(QWidget* field)
+{
+    if (auto* real = qobject_cast<QDoubleSpinBox*>(field))
+        real->setValue(real->value());
+    else if (auto* whole = qobject_cast<QSpinBox*>(field))
+        whole->setValue(whole->value());
+    else if (auto* seed = qobject_cast<SeedEdit*>(field))
+        seed->setSeed(seed->seed());
+}
+} // namespace
 
 class MainWindow::BackgroundTask
 {
@@ -177,6 +220,10 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     });
     connect(session_->undoStack(), &QUndoStack::indexChanged, this,
             [this](int) { updateActions_(); });
+
+    routeFieldUndo_(wispParams_);
+    routeFieldUndo_(styleSettings_);
+    routeFieldUndo_(brushRadius_);
 
     QSettings settings;
     restoreGeometry(settings.value("window/geometry").toByteArray());
@@ -480,6 +527,46 @@ void MainWindow::updateActions_()
     action("actionAlignReference")->setEnabled(reference);
     action("actionRemoveReference")->setEnabled(reference);
     action("actionCompareReference")->setEnabled(reference);
+}
+
+void MainWindow::routeFieldUndo_(QWidget* parent)
+{
+    if (fieldOf(parent))
+        parent->installEventFilter(this);
+    for (QWidget* child : parent->findChildren<QWidget*>())
+        if (fieldOf(child))
+            child->installEventFilter(this);
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event)
+{
+    QWidget* field = fieldOf(watched);
+    if (!field || (event->type() != QEvent::ShortcutOverride && event->type() != QEvent::KeyPress))
+        return QMainWindow::eventFilter(watched, event);
+    auto* key = static_cast<QKeyEvent*>(event);
+    const bool undo = key->matches(QKeySequence::Undo);
+    const bool redo = key->matches(QKeySequence::Redo);
+    if (!undo && !redo)
+        return QMainWindow::eventFilter(watched, event);
+    if (hasUncommittedEdit(field))
+    {
+        // Ctrl+Z first drops what was typed (the key then comes here as a key press); Redo
+        // stays the field's own while it holds typed text.
+        if (!undo)
+            return QMainWindow::eventFilter(watched, event);
+        if (event->type() == QEvent::KeyPress)
+            discardUncommittedEdit(field);
+        event->accept();
+        return true;
+    }
+    // Nothing typed: the key is the window's Undo or Redo shortcut (the line edit would take it
+    // for its own undo history otherwise).
+    if (event->type() == QEvent::ShortcutOverride)
+    {
+        event->ignore();
+        return true;
+    }
+    return QMainWindow::eventFilter(watched, event);
 }
 
 void MainWindow::showError_(const QString& message)

@@ -100,6 +100,10 @@ public:
 
 protected:
     void closeEvent(QCloseEvent* event) override;
+    //! Ctrl+Z / Ctrl+Shift+Z in a parameter field (the Wisp Parameters and Style Settings docks,
+    //! the brush radius): the document's Undo and Redo, not the field's own. An edit typed but not
+    //! committed yet (no Enter, no focus out) is discarded by the first Ctrl+Z instead.
+    bool eventFilter(QObject* watched, QEvent* event) override;
 
 private:
     void createActions_();
@@ -111,6 +115,9 @@ private:
     //! Asks to save unsaved changes; false if the user cancels.
     bool maybeSave_();
     void showError_(const QString& message);
+    //! Routes the undo and redo keys of the spin boxes and line edits in `parent` (and of
+    //! `parent` itself) to the document (eventFilter).
+    void routeFieldUndo_(QWidget* parent);
 
     //! What long work on a worker thread may do: report progress (false = the user cancelled)
     //! and name its current stage in the dialog. Thread-safe.

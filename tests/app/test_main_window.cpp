@@ -23,6 +23,7 @@
 #include <QImage>
 #include <QInputDialog>
 #include <QLabel>
+#include <QDoubleSpinBox>
 #include <QTableWidget>
 #include <QMouseEvent>
 #include <QProgressDialog>
@@ -58,6 +59,7 @@
 #include "window_fixtures.h"
 #include "Autosave.h"
 #include "WispListDock.h"
+#include "WispParamsDock.h"
 #include "recovery_fixtures.h"
 #include "hair/geometry/mesh.h"
 #include "hair/style/style_document.h"
@@ -1285,6 +1287,56 @@ private slots:
         QVERIFY(!session_->wisp(id));
         undo()->undo();
         QVERIFY(session_->wisp(id));
+    }
+
+    void ctrlZInAParameterFieldUndoesTheDocument()
+    {
+        const std::uint32_t id = someWisp();
+        window_->activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+        view()->selectWisp(id);
+        window_->wispParamsDock()->show();
+        window_->wispParamsDock()->raise();
+        auto* density = window_->wispParamsDock()->findChild<QDoubleSpinBox*>("density");
+        QVERIFY(density && density->isEnabled());
+        const double before = session_->wisp(id)->params.density;
+        const double edited = before >= 150.0 ? before - 40.0 : before + 40.0;
+        density->setFocus();
+        QTRY_VERIFY(density->hasFocus());
+        // Keys go where the user's go: to the focus widget, the spin box.
+        QWidget* field = QApplication::focusWidget();
+        QCOMPARE(field, static_cast<QWidget*>(density));
+        density->selectAll();
+        QTest::keyClicks(field, QString::number(edited));
+        QTest::keyClick(field, Qt::Key_Return);
+        QCOMPARE(session_->wisp(id)->params.density, edited);
+        const int index = undo()->index();
+
+        // Ctrl+Z with the focus still in the field: the document's Undo, the field follows.
+        QTest::keyClick(field, Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(session_->wisp(id)->params.density, before);
+        QCOMPARE(undo()->index(), index - 1);
+        QCOMPARE(density->value(), before);
+        QVERIFY(density->hasFocus());
+        // Ctrl+Shift+Z: the document's Redo.
+        QTest::keyClick(field, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+        QCOMPARE(session_->wisp(id)->params.density, edited);
+        QCOMPARE(undo()->index(), index);
+        QCOMPARE(density->value(), edited);
+
+        // A value typed but not committed: the first Ctrl+Z drops it and undoes nothing else,
+        // the next undoes the document.
+        density->selectAll();
+        QTest::keyClicks(field, "7");
+        QCOMPARE(density->cleanText(), QString("7"));
+        QTest::keyClick(field, Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(density->cleanText(), density->textFromValue(edited));
+        QCOMPARE(undo()->index(), index);
+        QCOMPARE(session_->wisp(id)->params.density, edited);
+        QTest::keyClick(field, Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(session_->wisp(id)->params.density, before);
+        QCOMPARE(undo()->index(), index - 1);
+        vtkWidget()->setFocus();
     }
 
 };
