@@ -6,6 +6,7 @@
 #include <set>
 
 #include <QImage>
+#include <QKeyEvent>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
@@ -58,6 +59,7 @@ HairView::HairView(StyleSession* session, QWidget* parent)
     auto* layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
     layout->addWidget(vtkWidget_);
+    vtkWidget_->installEventFilter(this); // Tab: eventFilter
 
     window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
     vtkWidget_->setRenderWindow(window_);
@@ -747,6 +749,27 @@ void HairView::onLeftRelease_(vtkObject*, unsigned long, void* self, void*)
     }
 }
 
+bool HairView::eventFilter(QObject* watched, QEvent* event)
+{
+    if (watched == vtkWidget_ && event->type() == QEvent::KeyPress)
+    {
+        const auto* key = static_cast<QKeyEvent*>(event);
+        if ((key->key() == Qt::Key_Tab || key->key() == Qt::Key_Backtab) &&
+            !(key->modifiers() & (Qt::ControlModifier | Qt::AltModifier)))
+        {
+            if (selectedWisp_ && selectedPoint_)
+            {
+                const bool back =
+                    key->key() == Qt::Key_Backtab || (key->modifiers() & Qt::ShiftModifier);
+                const int active = static_cast<int>(activeAxis_);
+                setActiveAxis(static_cast<hair::StylingAxis>((active + (back ? 2 : 1)) % 3));
+            }
+            return true; // the focus stays in the view
+        }
+    }
+    return QWidget::eventFilter(watched, event);
+}
+
 void HairView::onKeyPress_(vtkObject* caller, unsigned long, void* self, void*)
 {
     auto* view = static_cast<HairView*>(self);
@@ -776,11 +799,6 @@ void HairView::onKeyPress_(vtkObject* caller, unsigned long, void* self, void*)
         turn = {{second, -step}};
     else if (key == "d" || key == "D")
         turn = {{second, step}};
-    else if (key == "Tab")
-    {
-        view->setActiveAxis(static_cast<hair::StylingAxis>((active + 1) % 3));
-        return;
-    }
     if (turn)
         view->session_->rotateStylingFrame(*view->selectedWisp_, *view->selectedPoint_, turn->first,
                                            turn->second);

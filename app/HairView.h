@@ -172,6 +172,11 @@ signals:
     //! A short description of what the current tool expects next, for the status bar.
     void hint(const QString& text);
 
+protected:
+    //! Tab and Shift+Tab in the view cycle the active arrow and keep the keyboard focus in the
+    //! view (Qt would move it on to the next widget, so that the next Tab missed the view).
+    bool eventFilter(QObject* watched, QEvent* event) override;
+
 private:
     void rebuildAll_();
     void updateWisp_(std::uint32_t id);

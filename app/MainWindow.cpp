@@ -26,6 +26,7 @@
 #include <QToolBar>
 #include <QUndoStack>
 #include <QtConcurrent/QtConcurrentRun>
+#include <QVTKOpenGLNativeWidget.h>
 
 #include <algorithm>
 #include <atomic>
@@ -232,6 +233,8 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
         resize(1280, 800);
     updateTitle_();
     updateActions_();
+    // The keyboard starts in the 3D view: its keys (Tab, Q/E, A/D) work without a click first.
+    view_->vtkWidget()->setFocus(Qt::OtherFocusReason);
 }
 
 MainWindow::~MainWindow()

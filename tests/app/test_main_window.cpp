@@ -1339,6 +1339,37 @@ private slots:
         vtkWidget()->setFocus();
     }
 
+    void theViewHasTheKeyboardAtStartAndTabCyclesTheArrows()
+    {
+        QSettings().remove("window"); // a fresh start's layout
+        StyleSession fresh;
+        fresh.newStyle(StyleSession::loadDefaultHead());
+        const auto id = fresh.createWisp({head_scalp(30), head_scalp(31)});
+        QVERIFY(id);
+        MainWindow started(&fresh);
+        started.show();
+        started.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&started));
+        QCOMPARE(QApplication::focusWidget(), static_cast<QWidget*>(started.view()->vtkWidget()));
+        started.view()->selectWisp(*id);
+        started.view()->selectControlPoint(1);
+        const hair::StylingAxis first = started.view()->activeAxis();
+        // Every Tab reaches the view and cycles the three arrows; the focus stays there.
+        std::vector<hair::StylingAxis> seen{first};
+        for (int i = 0; i < 3; ++i)
+        {
+            QTest::keyClick(QApplication::focusWidget(), Qt::Key_Tab);
+            QCOMPARE(QApplication::focusWidget(),
+                     static_cast<QWidget*>(started.view()->vtkWidget()));
+            seen.push_back(started.view()->activeAxis());
+        }
+        QVERIFY(seen[1] != seen[0] && seen[2] != seen[1] && seen[2] != seen[0]);
+        QCOMPARE(seen[3], first);
+        // Shift+Tab goes back.
+        QTest::keyClick(QApplication::focusWidget(), Qt::Key_Backtab, Qt::ShiftModifier);
+        QCOMPARE(started.view()->activeAxis(), seen[2]);
+    }
+
 };
 
 int main(int argc, char** argv)
