@@ -24,7 +24,7 @@ class vtkScalarsToColors;
 
 //! What the 3D view draws of the session, and nothing of how the user acts on it: the head (the
 //! scalp brown, each visible wisp's triangles in its colour, the highlighted wisp's lighter, the
-//! selected triangles darker; or the root density map with its legend), each wisp's key strand
+//! selected triangles orange; or the root density map with its legend), each wisp's key strand
 //! (its sampled curve, and its control points as squares) and generated hair at the level of
 //! detail, and the reference hair with its interactive level of detail. HairView owns the
 //! interaction (tools, picking, the handle and arrows, the camera), forwards the session's
@@ -62,8 +62,8 @@ public:
     void updateHair(std::uint32_t id);
     void removeWisp(std::uint32_t id);
 
-    //! Drawn as selected: these scalp triangles darker, this wisp's tint lighter and its key
-    //! strand red.
+    //! Drawn as selected: these scalp triangles in the selection colour, this wisp's tint lighter
+    //! and its key strand red.
     void setSelectedTriangles(const std::vector<std::uint32_t>& triangles);
     void setHighlightedWisp(std::optional<std::uint32_t> id);
 

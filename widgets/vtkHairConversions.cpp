@@ -76,7 +76,7 @@ vtkUnsignedCharArray* CellColours(vtkPolyData* data, vtkIdType cells)
     return colours;
 }
 
-// Darkens the selected triangles of `rgb` (one colour per head triangle) and writes it as bytes.
+// Paints the selected triangles of `rgb` in SelectionColour (one colour per head triangle) and writes it as bytes.
 void WriteHeadColours(vtkPolyData* headData, std::vector<std::array<float, 3>>& rgb,
                       const std::vector<std::uint32_t>& selected);
 
@@ -330,10 +330,7 @@ void WriteHeadColours(vtkPolyData* headData, std::vector<std::array<float, 3>>& 
         if (t < count && !isSelected[t])
         {
             isSelected[t] = 1;
-            for (float& c : rgb[t])
-            {
-                c *= SelectedFactor;
-            }
+            rgb[t] = SelectionColour;
         }
     }
     vtkUnsignedCharArray* colours = CellColours(headData, static_cast<vtkIdType>(count));

@@ -37,8 +37,11 @@ inline constexpr std::array<float, 3> SkinColour{0.93f, 0.76f, 0.64f};
 inline constexpr std::array<float, 3> ScalpColour{0.45f, 0.30f, 0.18f};
 //! A wisp's tint replaces this fraction of the base colour of its triangles.
 inline constexpr float TintWeight = 0.6f;
-//! Selected triangles are their colour times this factor.
-inline constexpr float SelectedFactor = 0.45f;
+//! Selected triangles are drawn in this colour, whatever they would be otherwise: an orange (as
+//! selections are in Blender) far from the scalp's brown, the skin, every colour of the density
+//! map (viridis) and the reference hair's cyan, in hue and in lightness (CIE76 Delta E > 60 from
+//! each; WCAG contrast ratio 3.2 against the scalp).
+inline constexpr std::array<float, 3> SelectionColour{1.0f, 0.55f, 0.0f};
 //! Strands outside every wisp range.
 inline constexpr std::array<float, 3> DefaultStrandColour{0.25f, 0.18f, 0.12f};
 
@@ -52,7 +55,7 @@ vtkSmartPointer<vtkPolyData> MakeHeadPolyData(const hair::Head& head);
 
 //! Colours of the head: skin, scalp brown (figure 1 of the paper), each wisp's triangles tinted
 //! with its colour (TintWeight of the tint over the base colour; a later tint wins over an
-//! earlier one), selected triangles darker (SelectedFactor). `tints` pairs triangle lists with
+//! earlier one), selected triangles in SelectionColour. `tints` pairs triangle lists with
 //! RGB in [0, 1]. Indices out of range are ignored. Rewrites "Colors" in place (creating it when
 //! missing or of the wrong size) and marks it modified.
 struct TriangleTint
@@ -71,8 +74,8 @@ vtkSmartPointer<vtkColorTransferFunction> MakeDensityColourMap(double maxDensity
 
 //! Colours the head by a root density map (hair::style_root_density_map or
 //! hair::wisp_root_density_map): every triangle the map lists gets `colours`'s colour of its
-//! density (MapValue, RGB), every other triangle stays skin; selected triangles are darker
-//! (SelectedFactor). Indices out of range are ignored. Rewrites "Colors" in place as
+//! density (MapValue, RGB), every other triangle stays skin; selected triangles are in
+//! SelectionColour. Indices out of range are ignored. Rewrites "Colors" in place as
 //! SetHeadColours does. Nothing happens without `colours`.
 void SetHeadDensityColours(vtkPolyData* headData, const hair::Head& head,
                            const hair::RootDensityMap& map, vtkScalarsToColors* colours,

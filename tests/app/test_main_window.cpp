@@ -6,6 +6,7 @@
 // The workflow slots run in order on one window and build on each other. Without a display the
 // whole suite skips (initTestCase says why). HAIR_UPDATE_BASELINES=1 rewrites the baselines.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -45,6 +46,8 @@
 
 #include <vtkActor.h>
 #include <vtkActorCollection.h>
+#include <vtkCellData.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkMapper.h>
@@ -60,6 +63,7 @@
 #include "Autosave.h"
 #include "WispListDock.h"
 #include "WispParamsDock.h"
+#include "vtkHairConversions.h"
 #include "recovery_fixtures.h"
 #include "hair/geometry/mesh.h"
 #include "hair/style/style_document.h"
@@ -137,6 +141,50 @@ double insideMargin(const glm::dvec2& p, const glm::dvec2 v[3])
         margin = std::min(margin, orientation * cross(b - a, p - a) / len);
     }
     return margin;
+}
+
+//! An sRGB byte colour's relative luminance (WCAG 2: linear RGB weighted 0.2126, 0.7152, 0.0722).
+double relativeLuminance(const std::array<int, 3>& srgb)
+{
+    double linear[3];
+    for (int c = 0; c < 3; ++c)
+    {
+        const double v = srgb[static_cast<std::size_t>(c)] / 255.0;
+        linear[c] = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+    }
+    return 0.2126 * linear[0] + 0.7152 * linear[1] + 0.0722 * linear[2];
+}
+
+//! WCAG 2's contrast ratio of two colours, 1 (the same) to 21 (black on white).
+double contrastRatio(const std::array<int, 3>& a, const std::array<int, 3>& b)
+{
+    const double la = relativeLuminance(a), lb = relativeLuminance(b);
+    return (std::max(la, lb) + 0.05) / (std::min(la, lb) + 0.05);
+}
+
+//! CIE76 colour difference (Euclidean distance in CIE L*a*b*, D65) of two sRGB byte colours:
+//! about 2 is just noticeable, 50 two clearly different colours.
+double deltaE76(const std::array<int, 3>& a, const std::array<int, 3>& b)
+{
+    const auto lab = [](const std::array<int, 3>& srgb) {
+        double l[3];
+        for (int c = 0; c < 3; ++c)
+        {
+            const double v = srgb[static_cast<std::size_t>(c)] / 255.0;
+            l[c] = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+        }
+        const double x = (0.4124 * l[0] + 0.3576 * l[1] + 0.1805 * l[2]) / 0.95047;
+        const double y = 0.2126 * l[0] + 0.7152 * l[1] + 0.0722 * l[2];
+        const double z = (0.0193 * l[0] + 0.1192 * l[1] + 0.9505 * l[2]) / 1.08883;
+        const auto f = [](double t) {
+            return t > 216.0 / 24389.0 ? std::cbrt(t) : (24389.0 / 27.0 * t + 16.0) / 116.0;
+        };
+        return std::array<double, 3>{116.0 * f(y) - 16.0, 500.0 * (f(x) - f(y)),
+                                     200.0 * (f(y) - f(z))};
+    };
+    const auto p = lab(a), q = lab(b);
+    return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                     (p[2] - q[2]) * (p[2] - q[2]));
 }
 
 //! Counts the events of one type that reach the objects it filters.
@@ -351,6 +399,17 @@ private:
         if (session_->document().wisps.empty())
             session_->createWisp({head_scalp(20), head_scalp(21)});
         return session_->document().wisps.front().id;
+    }
+
+    //! The cell colour of head triangle `t` in the view.
+    std::array<int, 3> headColour(std::uint32_t t) const
+    {
+        auto* colours = vtkUnsignedCharArray::SafeDownCast(
+            view()->headData()->GetCellData()->GetArray(hairvtk::ColoursArrayName));
+        if (!colours)
+            qFatal("the head has no colours");
+        return {colours->GetTypedComponent(t, 0), colours->GetTypedComponent(t, 1),
+                colours->GetTypedComponent(t, 2)};
     }
 
     std::unique_ptr<QTemporaryDir> tmp_;
@@ -1250,6 +1309,7 @@ private slots:
         QVERIFY(session_->document().wisps.size() > 300);
         QVERIFY(window_->applyMemoryBudget("4 GiB").isEmpty()); // the default again
     }
+
     // Faults of issue 12, each test on its own: on the style the workflow above left open, or on
     // a window of its own with fresh settings.
 
@@ -1337,6 +1397,32 @@ private slots:
         QCOMPARE(session_->wisp(id)->params.density, before);
         QCOMPARE(undo()->index(), index - 1);
         vtkWidget()->setFocus();
+    }
+
+    void selectedTrianglesStandOutFromTheScalp()
+    {
+        // Two scalp triangles of a new style (no wisp tints them), one selected: plain brown
+        // against selected.
+        session_->newStyle(StyleSession::loadDefaultHead());
+        const std::vector<std::uint32_t> plain{head_scalp(40), head_scalp(41)};
+        QVERIFY(!view()->isDensityMapVisible());
+        view()->setSelectedTriangles({});
+        QCOMPARE(headColour(plain[0]), headColour(plain[1]));
+        const std::array<int, 3> scalp = headColour(plain[1]);
+        view()->setSelectedTriangles({plain[0]});
+        const std::array<int, 3> selected = headColour(plain[0]);
+        QCOMPARE(headColour(plain[1]), scalp);
+        const double difference = deltaE76(selected, scalp);
+        const double contrast = contrastRatio(selected, scalp);
+        qInfo("selected (%d, %d, %d) on scalp (%d, %d, %d): Delta E %.1f, contrast %.2f:1",
+              selected[0], selected[1], selected[2], scalp[0], scalp[1], scalp[2], difference,
+              contrast);
+        // Clearly another colour (the old darker brown was Delta E 25, contrast 2.1:1), and
+        // WCAG's 3:1 for graphical objects.
+        QVERIFY2(difference >= 50.0, qPrintable(QString::number(difference)));
+        QVERIFY2(contrast >= 3.0, qPrintable(QString::number(contrast)));
+        view()->setSelectedTriangles({});
+        QCOMPARE(headColour(plain[0]), scalp);
     }
 
     void theViewHasTheKeyboardAtStartAndTabCyclesTheArrows()

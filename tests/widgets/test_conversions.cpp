@@ -101,7 +101,7 @@ TEST(HeadPolyData, HasTheMeshPointsTrianglesAndNormals)
     EXPECT_STREQ(data->GetCellData()->GetScalars()->GetName(), hairvtk::ColoursArrayName);
 }
 
-TEST(HeadPolyData, ScalpIsBrownFaceIsSkinTintsBlendSelectionDarkens)
+TEST(HeadPolyData, ScalpIsBrownFaceIsSkinTintsBlendSelectionIsOrange)
 {
     const hair::Head head = hair::test::make_sphere_head(2);
     vtkSmartPointer<vtkPolyData> data = hairvtk::MakeHeadPolyData(head);
@@ -135,16 +135,12 @@ TEST(HeadPolyData, ScalpIsBrownFaceIsSkinTintsBlendSelectionDarkens)
     // Tinted means visibly the wisp's colour: blue-green dominates, unlike the brown.
     EXPECT_GT(tinted[2], tinted[0]);
     EXPECT_GT(tinted[1], tinted[0]);
-    // Selected: darker than the same cell unselected, in every channel and clearly overall.
-    for (const auto& [cell, unselected] : {std::pair{scalp[4], tinted}, std::pair{scalp[7], brown}})
-    {
-        const auto c = CellColour(data, cell);
-        for (int k = 0; k < 3; ++k)
-        {
-            EXPECT_LE(c[k], unselected[k]);
-        }
-        EXPECT_LT(Sum(c), 0.6 * Sum(unselected)) << "cell " << cell;
-    }
+    // Selected: the selection colour, tinted or not, and far from the brown in every way.
+    const auto orange = hairvtk::ToBytes(hairvtk::SelectionColour);
+    EXPECT_EQ(CellColour(data, scalp[4]), orange);
+    EXPECT_EQ(CellColour(data, scalp[7]), orange);
+    EXPECT_GT(orange[0], brown[0] + 100);
+    EXPECT_GT(Sum(orange), 1.5 * Sum(brown));
     EXPECT_EQ(CellColour(data, scalp[5]), brown);
     const std::uint32_t face = [&] {
         for (std::uint32_t t = 0;; ++t)
@@ -183,13 +179,15 @@ TEST(HeadPolyData, DensityColoursMapEachListedTriangleThroughTheColourMap)
     EXPECT_GT(top[1], 200);
     EXPECT_LT(top[2], 80);
     EXPECT_EQ(mapped(300.0), top);
-    // The selected triangle is its density colour, darker.
+    // The selected triangle is in the selection colour, not any colour of the map: orange has
+    // far more red than green, which no viridis colour has.
     const auto selectedColour = CellColour(data, scalp[3]);
-    for (int k = 0; k < 3; ++k)
+    EXPECT_EQ(selectedColour, hairvtk::ToBytes(hairvtk::SelectionColour));
+    for (double d : {0.0, 25.0, 50.0, 75.0, 100.0})
     {
-        EXPECT_LE(selectedColour[k], top[k]);
+        EXPECT_LT(mapped(d)[0], mapped(d)[1] + 80) << d;
     }
-    EXPECT_LT(Sum(selectedColour), 0.6 * Sum(top));
+    EXPECT_GT(selectedColour[0], selectedColour[1] + 100);
     // Triangles the map does not list are skin, scalp or not.
     const auto skin = hairvtk::ToBytes(hairvtk::SkinColour);
     EXPECT_EQ(CellColour(data, scalp[5]), skin);

@@ -53,7 +53,7 @@ protected:
 TEST_F(HeadRenderingTest, ScalpRendersBrownFaceRendersSkin)
 {
     this->AddHead();
-    // One selected scalp triangle, to show it darker in the saved picture.
+    // One selected scalp triangle, to show it in the selection colour in the saved picture.
     const std::uint32_t selected = this->TriangleTowards({0.35, 0.55, 0.75}, true);
     const std::vector<std::uint32_t> tinted{this->TriangleTowards({-0.4, 0.6, 0.7}, true)};
     hairvtk::SetHeadColours(this->HeadData, *this->Head, {{&tinted, {0.2f, 0.5f, 1.0f}}},
@@ -104,9 +104,13 @@ TEST_F(HeadRenderingTest, ScalpRendersBrownFaceRendersSkin)
     const auto skin = this->Pixel(image, this->ToDisplay(hair::triangle_centroid(mesh, face)));
     EXPECT_LT(brown[0] + brown[1] + brown[2], 0.7 * (skin[0] + skin[1] + skin[2]));
     EXPECT_GT(static_cast<double>(brown[0]) / brown[2], 2.0);
-    // The selected triangle is darker than the plain scalp next to it.
-    const auto dark = this->Pixel(image, this->ToDisplay(hair::triangle_centroid(mesh, selected)));
-    EXPECT_LT(dark[0] + dark[1] + dark[2], 0.6 * (brown[0] + brown[1] + brown[2]));
+    // The selected triangle stands out from the plain scalp next to it (lit from another angle):
+    // far redder and orange, with no blue left.
+    const auto marked =
+        this->Pixel(image, this->ToDisplay(hair::triangle_centroid(mesh, selected)));
+    EXPECT_GT(marked[0], 1.3 * brown[0]);
+    EXPECT_GT(marked[0], marked[2] + 100);
+    EXPECT_LT(marked[2], 0.5 * brown[2]);
     // Background stays background.
     const auto corner = this->Pixel(image, {2.0, 2.0, 0.0});
     EXPECT_NEAR(corner[0], 0.1 * 255, 2.0);
