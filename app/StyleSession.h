@@ -137,10 +137,12 @@ public:
     //! Makes a style restored from a recovery file the document: its file is `originalPath`
     //! (empty = untitled) and it has unsaved changes from the start (Save writes it back there).
     void adoptRecovered(LoadedStyle loaded, const QString& originalPath);
-    //! Saves to `path` (and makes it the current file); clears the dirty state. When the
-    //! document's head path would not lead from `path` to the head in use, it is rewritten as
-    //! that head's absolute path (hair::head_path_to_save; outside the undo history, like the
-    //! file path).
+    //! Saves to `path` (and makes it the current file); clears the dirty state. The head path is
+    //! written as hair::head_path_to_save says: relative to `path`'s folder when the style and the
+    //! head share a folder below the root (a folder of styles and heads can move), else absolute.
+    //! The document's name follows the file's base name ("mystyle" for mystyle.json) while it is
+    //! a new style's "untitled" or the base name of the file it had before; a name given in the
+    //! file is kept. Both change outside the undo history, like the file path.
     void saveStyle(const QString& path);
     //! Loads a head file and starts a new style on it.
     void importHead(const QString& path, const hair::LengthUnit& units);

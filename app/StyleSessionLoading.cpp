@@ -8,6 +8,8 @@
 #include <optional>
 #include <utility>
 
+#include <QFileInfo>
+
 #include "hair/base/data_folder.h"
 #include "hair/base/errors.h"
 #include "hair/style/style_json.h"
@@ -18,6 +20,9 @@
 namespace fs = std::filesystem;
 
 namespace {
+
+//! A new style's name until it is saved (StyleSession::saveStyle names it after its file).
+constexpr const char* kUntitledName = "untitled";
 
 std::string toStd(const QString& s)
 {
@@ -62,7 +67,7 @@ void StyleSession::newStyle(std::shared_ptr<hair::Head> head)
 {
     if (!head)
         throw hair::InvalidInputException("a new style needs a head");
-    hair::StyleDocument doc = hair::edit::new_document(*head, "untitled");
+    hair::StyleDocument doc = hair::edit::new_document(*head, kUntitledName);
     reset_(std::move(head), std::move(doc), {}, QString(), 0.0);
 }
 
@@ -156,8 +161,14 @@ void StyleSession::saveStyle(const QString& path)
     hair::StyleDocument doc = doc_;
     if (head_)
         doc.head.path = hair::head_path_to_save(file, doc.head.path, head_->source_path());
+    // The name follows the file until the user gives one: a new style's "untitled", or the base
+    // name of the file it was saved as or opened from before.
+    if (doc.name == kUntitledName ||
+        (!filePath_.isEmpty() && doc.name == toStd(QFileInfo(filePath_).completeBaseName())))
+        doc.name = toStd(QFileInfo(path).completeBaseName());
     hair::save_style(doc, file.string());
     doc_.head.path = doc.head.path;
+    doc_.name = doc.name;
     undo_.setClean();
     if (filePath_ != path)
     {

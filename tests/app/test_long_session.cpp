@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include <QFileInfo>
 #include <QTemporaryDir>
 #include <QtTest>
 
@@ -547,9 +548,17 @@ private slots:
             if (step % 100 == 0)
             {
                 const QString path = dir.filePath(QStringLiteral("session_%1.json").arg(step));
-                const hair::StyleDocument current = s.document();
+                hair::StyleDocument current = s.document();
                 s.saveStyle(path);
-                QVERIFY(s.document() == current); // the head path needed no rewriting
+                // Named after its file (Save As names an untitled style so); the head path
+                // needed no rewriting.
+                current.name = QFileInfo(path).completeBaseName().toStdString();
+                QVERIFY(s.document() == current);
+                // The name is outside the undo history, as the file is: every step has it now.
+                for (hair::StyleDocument& d : docs)
+                    d.name = current.name;
+                for (Checkpoint& c : checkpoints)
+                    c.doc.name = current.name;
                 StyleSession reopened;
                 reopened.openStyle(path);
                 QVERIFY2(reopened.document() == s.document(),

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <memory>
 
+#include <QDir>
 #include <QFile>
 #include <QFileInfo>
 #include <QSignalSpy>
@@ -339,6 +340,60 @@ private slots:
         s.undoStack()->redo(); // without a runner: in place
         QCOMPARE(calls.size(), std::size_t{3});
         QCOMPARE(s.document().seed, std::uint64_t{77});
+    }
+
+    void saveAsNamesTheStyleAfterItsFileAndItsHeadRelativeSoTheFolderCanMove()
+    {
+        // A folder of heads and styles, as a user keeps them: root/heads/head.obj and
+        // root/styles/, inside a folder the test can move root out of.
+        QTemporaryDir outer;
+        QVERIFY(QDir(outer.path()).mkpath("root/heads") &&
+                QDir(outer.path()).mkpath("root/styles"));
+        const QString root = outer.filePath("root");
+        const QString head = root + "/heads/head.obj";
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.obj"), head));
+        QVERIFY(QFile::copy(QStringLiteral(HAIR_DATA_DIR "/mannequin_head.scalp.txt"),
+                            root + "/heads/head.scalp.txt"));
+        StyleSession s;
+        s.newStyle(std::make_shared<hair::Head>(hair::Head::load(
+            QFileInfo(head).absoluteFilePath().toStdString(), hair::LengthUnit{"cm", 1.0})));
+        QCOMPARE(s.document().name, std::string("untitled"));
+        QVERIFY(s.createWisp(scalpTriangles(0, 5)));
+
+        // Save As mystyle.json: named after the file, the head written relative to the style.
+        const QString mystyle = root + "/styles/mystyle.json";
+        s.saveStyle(mystyle);
+        const hair::StyleDocument written = hair::load_style(mystyle.toStdString());
+        QCOMPARE(written.name, std::string("mystyle"));
+        QCOMPARE(written.head.path, std::string("../heads/head.obj"));
+        QCOMPARE(s.document().name, std::string("mystyle"));
+        QVERIFY(!s.isDirty());
+        // Save As again: the name still follows the file (it was the file's own).
+        const QString other = root + "/styles/other.json";
+        s.saveStyle(other);
+        QCOMPARE(hair::load_style(other.toStdString()).name, std::string("other"));
+        QCOMPARE(hair::load_style(other.toStdString()).head.path, std::string("../heads/head.obj"));
+
+        // A name the user gave in the file stays through Save As.
+        hair::StyleDocument named = written;
+        named.name = "Long bob";
+        hair::save_style(named, mystyle.toStdString());
+        StyleSession reopened;
+        reopened.openStyle(mystyle);
+        reopened.saveStyle(root + "/styles/bob_v2.json");
+        QCOMPARE(hair::load_style((root + "/styles/bob_v2.json").toStdString()).name,
+                 std::string("Long bob"));
+
+        // The whole folder moves: the style opens on its head at the new place, unchanged.
+        const QString movedRoot = outer.filePath("moved_root");
+        QVERIFY(QDir().rename(root, movedRoot));
+        StyleSession moved;
+        moved.openStyle(movedRoot + "/styles/other.json");
+        QCOMPARE(moved.document().wisps, s.document().wisps);
+        QCOMPARE(QFileInfo(QString::fromStdString(moved.head().source_path())).canonicalFilePath(),
+                 QFileInfo(movedRoot + "/heads/head.obj").canonicalFilePath());
+        QVERIFY(!moved.isDirty());
+        QCOMPARE(moved.totalStrandCount(), s.totalStrandCount());
     }
 
     void aMovedHeadIsReportedAndLocatingItKeepsTheWisps()

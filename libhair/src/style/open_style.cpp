@@ -26,6 +26,32 @@ std::string absolute_path(const fs::path& path)
     return (ec ? path : absolute).lexically_normal().string();
 }
 
+// `head_file` relative to the folder of `style_path` when the two share a folder below the
+// file system's root (a folder of styles and heads that can move together), and the relative path
+// leads to the same file; else empty.
+std::string relative_head_path(const fs::path& style_path, const std::string& head_file)
+{
+    if (style_path.empty())
+        return {};
+    const fs::path head = absolute_path(head_file);
+    const fs::path folder = fs::path(absolute_path(style_path)).parent_path();
+    if (head.root_path() != folder.root_path())
+        return {};
+    std::size_t root_parts = 0, shared = 0;
+    const fs::path root = head.root_path();
+    for (auto it = root.begin(); it != root.end(); ++it)
+        ++root_parts;
+    for (auto h = head.begin(), f = folder.begin();
+         h != head.end() && f != folder.end() && *h == *f; ++h, ++f)
+        ++shared;
+    if (shared <= root_parts)
+        return {}; // only the root in common: the absolute path says more
+    const fs::path relative = head.lexically_relative(folder);
+    if (relative.empty() || !same_file(folder / relative, head))
+        return {};
+    return relative.generic_string();
+}
+
 // The style in messages: its file, or parse_style's name for a style without one.
 std::string style_label(const fs::path& style_path)
 {
@@ -69,6 +95,12 @@ std::string head_path_to_save(const fs::path& style_path, const std::string& rec
 {
     if (head_file.empty())
         return recorded;
+    const fs::path recorded_path = recorded;
+    if (!recorded.empty() && recorded_path.is_relative() &&
+        same_file(resolve_head_path(style_path, recorded), head_file))
+        return recorded;
+    if (const std::string relative = relative_head_path(style_path, head_file); !relative.empty())
+        return relative;
     if (!recorded.empty() && same_file(resolve_head_path(style_path, recorded), head_file))
         return recorded;
     return absolute_path(head_file);

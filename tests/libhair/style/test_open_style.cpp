@@ -225,16 +225,41 @@ TEST_F(OpenStyleTest, HeadUnitsGivenApartMustBeTheStyles)
     EXPECT_NE(message.find("head.units"), std::string::npos) << message;
 }
 
-TEST_F(OpenStyleTest, TheSavedHeadPathStaysWhileItLeadsToTheHeadElseBecomesAbsolute)
+TEST_F(OpenStyleTest, TheSavedHeadPathStaysWhileItLeadsToTheHeadElseBecomesRelativeToTheStyle)
 {
     EXPECT_EQ(head_path_to_save(style_file, "../heads/head.obj", head_file.string()),
               "../heads/head.obj");
-    // Saved elsewhere, the relative path would lead nowhere.
+    // Saved elsewhere in the same folder tree, the recorded path would lead nowhere: the head's
+    // path from the new style's folder.
     const fs::path other = fs::path(dir.file("style.json"));
-    EXPECT_EQ(head_path_to_save(other, "../heads/head.obj", head_file.string()),
-              fs::absolute(head_file).lexically_normal().string());
-    EXPECT_EQ(head_path_to_save(other, "", head_file.string()),
+    EXPECT_EQ(head_path_to_save(other, "../heads/head.obj", head_file.string()), "heads/head.obj");
+    EXPECT_EQ(head_path_to_save(other, "", head_file.string()), "heads/head.obj");
+    // An absolute path of the head is written relative too, so that the folder can move.
+    EXPECT_EQ(head_path_to_save(style_file, fs::absolute(head_file).string(), head_file.string()),
+              "../heads/head.obj");
+    // A style whose folder shares only the file system's root with the head: absolute.
+    const fs::path at_root = fs::absolute(head_file).root_path() / "style.json";
+    EXPECT_EQ(head_path_to_save(at_root, "", head_file.string()),
               fs::absolute(head_file).lexically_normal().string());
     // A head without a file keeps what the document says.
     EXPECT_EQ(head_path_to_save(other, "x.obj", ""), "x.obj");
+}
+
+TEST_F(OpenStyleTest, AStyleSavedWithTheWrittenHeadPathOpensAfterItsFolderMoves)
+{
+    // What a front end does on Save As: the head path head_path_to_save gives, then the folder
+    // holding the styles and the heads is moved elsewhere.
+    StyleDocument doc = saved;
+    doc.head.path =
+        head_path_to_save(style_file, fs::absolute(head_file).string(), head_file.string());
+    ASSERT_EQ(doc.head.path, "../heads/head.obj");
+    save_style(doc, style_file.string());
+    const fs::path moved = fs::path(dir.file("moved"));
+    fs::create_directories(moved);
+    fs::rename(head_file.parent_path(), moved / "heads");
+    fs::rename(style_file.parent_path(), moved / "styles");
+    const StyleOnHead opened = open_style(moved / "styles" / "style.json");
+    EXPECT_EQ(opened.doc.wisps, saved.wisps);
+    EXPECT_FALSE(opened.head_reference_changed);
+    EXPECT_TRUE(fs::equivalent(opened.head.source_path(), moved / "heads" / "head.obj"));
 }

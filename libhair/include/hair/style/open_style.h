@@ -29,10 +29,13 @@ namespace hair {
 std::filesystem::path resolve_head_path(const std::filesystem::path& style_path,
                                         const std::string& head_path);
 
-//! The head path to write into a style saved as `style_path` whose head is the file `head_file`:
-//! `recorded` (the document's HeadReference::path) while it still leads to that file from the
-//! style's folder, else `head_file`'s absolute path, lexically normalised. `recorded` as it is
-//! for a head without a file (empty `head_file`).
+//! The head path to write into a style saved as `style_path` whose head is the file `head_file`,
+//! the inverse of resolve_head_path: `recorded` (the document's HeadReference::path) when it is
+//! relative and still leads to that file from the style's folder; else the head's path relative
+//! to the style's folder when the two share a folder below the file system's root (as a folder of
+//! styles and heads does: it can then be moved or copied as a whole); else `recorded` when it is
+//! an absolute path of that file; else `head_file`'s absolute path, lexically normalised.
+//! `recorded` as it is for a head without a file (empty `head_file`).
 std::string head_path_to_save(const std::filesystem::path& style_path, const std::string& recorded,
                               const std::string& head_file);
 
