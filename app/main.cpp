@@ -4,6 +4,7 @@
 
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QFileInfo>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
@@ -137,6 +138,23 @@ int main(int argc, char** argv)
         session.setMemoryBudget(*budget);
     }
     const QStringList args = parser.positionalArguments();
+    // A head or a style asked for on the command line that is not there is never replaced by the
+    // built-in ones: say which file, and stop (a script sees the exit code).
+    const auto requireFile = [](const QString& what, const QString& path) {
+        const QFileInfo info(path);
+        const char* problem = !info.exists()       ? "no such file"
+                              : !info.isFile()     ? "not a file"
+                              : !info.isReadable() ? "not readable"
+                                                   : nullptr;
+        if (problem)
+            std::fprintf(stderr, "hairstudio: %s %s: %s\n", what.toLocal8Bit().constData(),
+                         QFileInfo(path).absoluteFilePath().toLocal8Bit().constData(), problem);
+        return problem == nullptr;
+    };
+    if (parser.isSet(headOption) && !requireFile("--head", parser.value(headOption)))
+        return 2;
+    if (!args.isEmpty() && !requireFile("style", args.first()))
+        return 2;
     try
     {
         if (!args.isEmpty())
@@ -150,6 +168,13 @@ int main(int argc, char** argv)
     }
     catch (const std::exception& e)
     {
+        if (args.isEmpty() && parser.isSet(headOption))
+        {
+            // The head asked for cannot be used: no window on another head.
+            std::fprintf(stderr, "hairstudio: --head %s: %s\n",
+                         parser.value(headOption).toLocal8Bit().constData(), e.what());
+            return 1;
+        }
         // Start on the default head so the user can still work, and say what went wrong.
         session.newStyle(StyleSession::loadDefaultHead());
         QMessageBox::warning(nullptr, "Hair Studio", QString::fromUtf8(e.what()));

@@ -81,3 +81,23 @@ add_test(NAME app.window_suite_fails_on_ci_without_display COMMAND ${CMAKE_COMMA
   "-DCOMMAND=${CMAKE_COMMAND};-E;env;--unset=DISPLAY;CI=true;$<TARGET_FILE:test_statistics_dock>"
   "-DEXPECT=FAIL!  : TestStatisticsDock::initTestCase\\(\\) CI=true, so the window tests must run, but DISPLAY is unset"
   -P ${CMAKE_SOURCE_DIR}/tests/scripts/expect_failure.cmake)
+
+# The real hairstudio binary: a head or a style named on the command line that is not there stops
+# it with a message naming the file and a non-zero exit code, before any window (it must not open
+# the built-in head instead). The offscreen platform: no display is needed to get there.
+add_test(NAME app.hairstudio_refuses_a_missing_head COMMAND ${CMAKE_COMMAND}
+  "-DCOMMAND=${CMAKE_COMMAND};-E;env;QT_QPA_PLATFORM=offscreen;$<TARGET_FILE:hairstudio>;--head;/nonexistent/head.obj"
+  "-DEXPECT=hairstudio: --head /nonexistent/head.obj: no such file"
+  -P ${CMAKE_SOURCE_DIR}/tests/scripts/expect_failure.cmake)
+add_test(NAME app.hairstudio_refuses_a_missing_head_of_a_style COMMAND ${CMAKE_COMMAND}
+  "-DCOMMAND=${CMAKE_COMMAND};-E;env;QT_QPA_PLATFORM=offscreen;$<TARGET_FILE:hairstudio>;${CMAKE_SOURCE_DIR}/data/styles/smooth_medium.json;--head;/nonexistent/other_head.obj"
+  "-DEXPECT=hairstudio: --head /nonexistent/other_head.obj: no such file"
+  -P ${CMAKE_SOURCE_DIR}/tests/scripts/expect_failure.cmake)
+add_test(NAME app.hairstudio_refuses_a_missing_style COMMAND ${CMAKE_COMMAND}
+  "-DCOMMAND=${CMAKE_COMMAND};-E;env;QT_QPA_PLATFORM=offscreen;$<TARGET_FILE:hairstudio>;/nonexistent/style.json"
+  "-DEXPECT=hairstudio: style /nonexistent/style.json: no such file"
+  -P ${CMAKE_SOURCE_DIR}/tests/scripts/expect_failure.cmake)
+# Before the fix the binary showed a message box and waited: a minute is plenty for a refusal.
+set_tests_properties(app.hairstudio_refuses_a_missing_head
+  app.hairstudio_refuses_a_missing_head_of_a_style app.hairstudio_refuses_a_missing_style
+  PROPERTIES TIMEOUT 60)
