@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include <vtkActor.h>
 #include <vtkColorTransferFunction.h>
@@ -39,17 +41,52 @@ std::vector<glm::dvec3> key_polyline(const hair::Wisp& w)
     }
 }
 
-// The smallest of 1, 2, 2.5, 5 times a power of ten at or above `v` (v > 0): a legend's top.
+// The smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 times a power of ten at or above `v`
+// (v > 0): a legend's top, at most a third above `v`, whose quarters read well.
 double niceCeiling(double v)
 {
     if (!(v > 0.0) || !std::isfinite(v))
         return 1.0;
     const double decade = std::pow(10.0, std::floor(std::log10(v)));
-    for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
+    for (double m : {1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0})
         if (m * decade >= v * (1.0 - 1e-12))
             return m * decade;
     return 10.0 * decade;
 }
+
+} // namespace
+
+double HairScene::densityScaleTop(const hair::RootDensityMap& map)
+{
+    // The density 95% of the rooted area is under: per-triangle densities of small triangles
+    // are noisy (one root more on 0.01 cm² is 100 strands/cm² more), and a scale to their
+    // maximum would leave everything else in the dark end.
+    std::vector<std::pair<double, double>> rooted; // density, area
+    double area = 0.0, top = 0.0;
+    for (const hair::TriangleRoots& t : map.triangles)
+        if (t.roots > 0 && t.area_cm2 > 0.0 && std::isfinite(t.density))
+        {
+            rooted.emplace_back(t.density, t.area_cm2);
+            area += t.area_cm2;
+            top = std::max(top, t.density);
+        }
+    if (rooted.empty())
+        return 1.0;
+    std::sort(rooted.begin(), rooted.end());
+    double below = 0.0, percentile = top;
+    for (const auto& [density, a] : rooted)
+    {
+        below += a;
+        if (below >= kDensityScaleAreaFraction * area)
+        {
+            percentile = density;
+            break;
+        }
+    }
+    return niceCeiling(percentile);
+}
+
+namespace {
 
 // Every `stride`-th strand of `all` (strands 0, stride, 2 stride, ...), one wisp range.
 hair::HairStrands everyNth(const hair::HairStrands& all, std::size_t stride)
@@ -88,9 +125,10 @@ HairScene::HairScene(StyleSession* session, vtkRenderer* renderer)
     densityLegend_->SetLookupTable(densityColours_);
     densityLegend_->SetTitle("strands/cm\xC2\xB2");
     densityLegend_->SetNumberOfLabels(5);
-    densityLegend_->SetLabelFormat("%.0f");
-    densityLegend_->SetPosition(0.90, 0.08);
-    densityLegend_->SetWidth(0.08);
+    densityLegend_->SetLabelFormat("%.4g"); // 62.5 on a 0-250 scale, 0.5 on 0-2
+    // Its title is centred over the actor: 0.82 + 0.14 / 2 leaves it room inside a narrow view.
+    densityLegend_->SetPosition(0.82, 0.08);
+    densityLegend_->SetWidth(0.14);
     densityLegend_->SetHeight(0.55);
     densityLegend_->SetBarRatio(0.35);
     densityLegend_->UnconstrainedFontSizeOn();
@@ -330,12 +368,7 @@ void HairScene::setRootDensityMap(std::shared_ptr<const hair::RootDensityMap> ma
 {
     densityMap_ = std::move(map);
     if (densityMap_)
-    {
-        double top = 0.0;
-        for (const hair::TriangleRoots& t : densityMap_->triangles)
-            top = std::max(top, t.density);
-        densityColours_->DeepCopy(hairvtk::MakeDensityColourMap(niceCeiling(top)));
-    }
+        densityColours_->DeepCopy(hairvtk::MakeDensityColourMap(densityScaleTop(*densityMap_)));
     updateHeadColours_();
 }
 

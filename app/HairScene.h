@@ -81,6 +81,13 @@ public:
     void setRootDensityMap(std::shared_ptr<const hair::RootDensityMap> map);
     const hair::RootDensityMap* rootDensityMap() const { return densityMap_.get(); }
     vtkScalarsToColors* densityColourMap() const;
+    //! The fraction of the rooted scalp area whose density the density map's scale reaches.
+    static constexpr double kDensityScaleAreaFraction = 0.95;
+    //! The top of the density map's colour scale (and legend) for `map`: the round number (1,
+    //! 1.2, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 times a power of ten) at or above the density that
+    //! kDensityScaleAreaFraction of the area of the triangles with roots is under; denser
+    //! triangles clamp to the top colour. 1 for a map without roots.
+    static double densityScaleTop(const hair::RootDensityMap& map);
     vtkScalarBarActor* densityLegend() const;
 
     //! As HairView::setDisplayFraction.

@@ -42,6 +42,7 @@
 #include <vtkTable.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "HairScene.h"
 #include "HairView.h"
 #include "MainWindow.h"
 #include "StatisticsChart.h"
@@ -426,8 +427,40 @@ private slots:
         vtkScalarsToColors* map = view()->densityColourMap();
         const double* range = map->GetRange();
         QCOMPARE(range[0], 0.0);
-        QVERIFY(range[1] >= sorted.back().density);
-        QVERIFY(range[1] <= 2.5 * sorted.back().density);
+        // The scale fits the bulk of the style, not its densest few small triangles: its top
+        // is the round number above the density 95% of the rooted area is under.
+        std::vector<std::pair<double, double>> rooted; // density, area
+        double rootedArea = 0.0;
+        for (const hair::TriangleRoots& t : sorted)
+            if (t.roots > 0)
+            {
+                rooted.emplace_back(t.density, t.area_cm2);
+                rootedArea += t.area_cm2;
+            }
+        double below = 0.0, p95 = 0.0, median = 0.0;
+        for (const auto& [density, area] : rooted)
+        {
+            if (below < 0.5 * rootedArea)
+                median = density;
+            below += area;
+            if (p95 == 0.0 && below >= 0.95 * rootedArea)
+                p95 = density;
+        }
+        qInfo("density scale 0-%g strands/cm²: area median %.1f, 95th percentile %.1f, max %.1f",
+              range[1], median, p95, sorted.back().density);
+        QCOMPARE(range[1], HairScene::densityScaleTop(expected));
+        QVERIFY(range[1] >= p95);
+        QVERIFY(range[1] <= 1.34 * p95);
+        // The typical triangle is in the middle of the scale, not in its dark end (the scale to
+        // the maximum put it at a third).
+        QVERIFY2(median / range[1] >= 0.4 && median / range[1] <= 0.8,
+                 qPrintable(QString("median %1 of %2").arg(median).arg(range[1])));
+        // The legend shows that scale, inside the view.
+        vtkScalarBarActor* legend = view()->densityLegend();
+        QCOMPARE(legend->GetLookupTable(), map);
+        const double* at = legend->GetPosition();
+        QVERIFY(at[0] >= 0.0 && at[0] + legend->GetWidth() <= 1.0);
+        QVERIFY(at[1] >= 0.0 && at[1] + legend->GetHeight() <= 1.0);
         std::set<std::array<int, 3>> seen;
         for (std::size_t k :
              {std::size_t{0}, sorted.size() / 4, sorted.size() / 2, sorted.size() - 1})
