@@ -138,7 +138,10 @@ ComparisonPanel::ComparisonPanel(QWidget* parent) : QWidget(parent)
     buttons->addWidget(exportJson_);
     buttons->addWidget(exportCsv_);
     sideLayout->addLayout(buttons);
-    side->setFixedWidth(420);
+    // Its figures' width up to 420 pixels, less on a narrow window (the rows wrap, see
+    // valueLabel): the dock must fit between the side docks on a 1280-pixel screen.
+    side->setMinimumWidth(300);
+    side->setMaximumWidth(420);
     layout->addWidget(side, 0);
 
     chart_ = new StatisticsChart(this);

@@ -4,6 +4,7 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QKeyEvent>
 #include <QEventLoop>
@@ -19,7 +20,9 @@
 #include <QPushButton>
 #include <QProgressDialog>
 #include <QSpinBox>
+#include <QScreen>
 #include <QSettings>
+#include <QShowEvent>
 #include <QStatusBar>
 #include <QThreadPool>
 #include <QTimer>
@@ -222,6 +225,13 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     connect(session_->undoStack(), &QUndoStack::indexChanged, this,
             [this](int) { updateActions_(); });
 
+    // A dock shown (View menu, toolbar, restored state) may widen the window past its screen.
+    for (QDockWidget* dock : std::initializer_list<QDockWidget*>{wispList_, wispParams_,
+                                                                 styleSettings_, statisticsDock_})
+        connect(dock, &QDockWidget::visibilityChanged, this, [this](bool visible) {
+            if (visible && isVisible())
+                QTimer::singleShot(0, this, [this] { fitToScreen(); });
+        });
     routeFieldUndo_(wispParams_);
     routeFieldUndo_(styleSettings_);
     routeFieldUndo_(brushRadius_);
@@ -530,6 +540,51 @@ void MainWindow::updateActions_()
     action("actionAlignReference")->setEnabled(reference);
     action("actionRemoveReference")->setEnabled(reference);
     action("actionCompareReference")->setEnabled(reference);
+}
+
+void MainWindow::showEvent(QShowEvent* event)
+{
+    QMainWindow::showEvent(event);
+    if (!event->spontaneous())
+        QTimer::singleShot(0, this, [this] { fitToScreen(); });
+}
+
+void MainWindow::fitToScreen()
+{
+    const QScreen* where = screen();
+    if (!where || isMaximized() || isFullScreen())
+        return;
+    const QRect available = where->availableGeometry();
+    // The window manager's frame around the window (none under a bare X server).
+    const QSize frame = frameGeometry().size() - size();
+    const QSize room = available.size() - frame;
+    if (width() > room.width() || height() > room.height())
+        resize(size().boundedTo(room));
+    // The side docks give way first: the view keeps at least half the width.
+    QList<QDockWidget*> sides;
+    QList<int> widths;
+    int sideWidth = 0;
+    for (QDockWidget* dock : std::initializer_list<QDockWidget*>{wispList_, wispParams_})
+        if (dock->isVisible() && !dock->isFloating())
+        {
+            sides << dock;
+            widths << dock->width();
+            sideWidth += dock->width();
+        }
+    if (sideWidth > width() / 2)
+    {
+        for (int i = 0; i < sides.size(); ++i)
+            widths[i] = std::max(widths[i] * (width() / 2) / sideWidth,
+                                 sides[i]->minimumSizeHint().width());
+        resizeDocks(sides, widths, Qt::Horizontal);
+    }
+    QRect placed = frameGeometry();
+    placed.moveRight(std::min(placed.right(), available.right()));
+    placed.moveBottom(std::min(placed.bottom(), available.bottom()));
+    placed.moveLeft(std::max(placed.left(), available.left()));
+    placed.moveTop(std::max(placed.top(), available.top()));
+    if (placed.topLeft() != frameGeometry().topLeft())
+        move(placed.topLeft());
 }
 
 void MainWindow::routeFieldUndo_(QWidget* parent)

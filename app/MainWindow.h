@@ -74,6 +74,11 @@ public:
     QString applyMemoryBudget(const QString& text);
     //! File > Generation Memory Budget: asks for the budget, again while the text is not a size.
     void askMemoryBudget();
+    //! Makes the window fit the available area of the screen it is on (a saved layout from a
+    //! larger screen, a dock that was shown): no wider or taller than it, moved inside it, and
+    //! the side docks narrowed so that the 3D view keeps at least half the width. Called on the
+    //! first show and whenever a dock is shown.
+    void fitToScreen();
     //! The action with this object name (tests trigger menu entries through it).
     QAction* action(const QString& objectName) const;
 
@@ -104,6 +109,8 @@ protected:
     //! the brush radius): the document's Undo and Redo, not the field's own. An edit typed but not
     //! committed yet (no Enter, no focus out) is discarded by the first Ctrl+Z instead.
     bool eventFilter(QObject* watched, QEvent* event) override;
+    //! The first show fits the window to its screen (fitToScreen).
+    void showEvent(QShowEvent* event) override;
 
 private:
     void createActions_();

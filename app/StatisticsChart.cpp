@@ -40,7 +40,9 @@ StatisticsChart::StatisticsChart(QWidget* parent)
         chart_->GetAxis(a)->GetLabelProperties()->SetFontSize(11);
     }
     view_->GetScene()->AddItem(chart_);
-    setMinimumSize(260, 180);
+    // Small enough for two charts and the figures beside them in the Statistics dock between the
+    // side docks of a 1280-pixel window.
+    setMinimumSize(180, 150);
 }
 
 StatisticsChart::~StatisticsChart() = default;

@@ -8,7 +8,7 @@
 #include <QComboBox>
 #include <QFileDialog>
 #include <QFileInfo>
-#include <QFormLayout>
+#include <QGridLayout>
 #include <QLabel>
 #include <QMainWindow>
 #include <QPushButton>
@@ -59,6 +59,9 @@ QLabel* valueLabel(QWidget* parent, const char* name)
     auto* l = new QLabel(parent);
     l->setObjectName(QString::fromLatin1(name));
     l->setTextInteractionFlags(Qt::TextSelectableByMouse);
+    // Wrapped, so that a narrow dock (the window on a small screen) shows every figure whole on
+    // more lines instead of cutting it at the right edge.
+    l->setWordWrap(true);
     return l;
 }
 
@@ -96,9 +99,12 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     title_ = valueLabel(numbers, "scopeTitle");
     title_->setWordWrap(true);
     numbersLayout->addWidget(title_);
-    auto* form = new QFormLayout;
-    form_ = form;
+    // A grid, not a QFormLayout: inside the scroll area a form gave a wrapped figure one line of
+    // height however many it wrapped to (its other lines were cut); a grid row takes the height
+    // the figure needs at its width.
+    auto* form = new QGridLayout;
     form->setVerticalSpacing(3);
+    form->setColumnStretch(1, 1);
     strandCount_ = valueLabel(numbers, "strandCount");
     area_ = valueLabel(numbers, "area");
     requestedDensity_ = valueLabel(numbers, "requestedDensity");
@@ -106,20 +112,28 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     keyLength_ = valueLabel(numbers, "keyLength");
     lengthFit_ = valueLabel(numbers, "lengthFit");
     offsetFit_ = valueLabel(numbers, "offsetFit");
-    for (QLabel* l : {strandCount_, lengthFit_, offsetFit_, keyLength_})
-        l->setWordWrap(true);
-    form->addRow(tr("Strands"), strandCount_);
-    form->addRow(tr("Area"), area_);
-    form->addRow(tr("Requested density"), requestedDensity_);
-    form->addRow(tr("Achieved density"), achievedDensity_);
-    form->addRow(tr("Key strand length"), keyLength_);
-    form->addRow(tr("Length fit"), lengthFit_);
-    form->addRow(tr("Offset growth"), offsetFit_);
+    const std::pair<QLabel*, QString> figures[] = {{strandCount_, tr("Strands")},
+                                                   {area_, tr("Area")},
+                                                   {requestedDensity_, tr("Requested density")},
+                                                   {achievedDensity_, tr("Achieved density")},
+                                                   {keyLength_, tr("Key strand length")},
+                                                   {lengthFit_, tr("Length fit")},
+                                                   {offsetFit_, tr("Offset growth")}};
+    for (const auto& [field, title] : figures)
+    {
+        auto* label = new QLabel(title, numbers);
+        const int row = form->rowCount();
+        form->addWidget(label, row, 0, Qt::AlignLeft | Qt::AlignTop);
+        form->addWidget(field, row, 1);
+        rowTitles_.insert(field, label);
+    }
     numbersLayout->addLayout(form);
     numbersLayout->addStretch(1);
     scroll->setWidget(numbers);
     sideLayout->addWidget(scroll, 1);
-    auto* buttons = new QHBoxLayout;
+    // Two rows of buttons: one row of three would make the side panel, and with it the dock and
+    // the window, wider than a 1280-pixel screen has room for.
+    auto* buttons = new QGridLayout;
     buttons->setSpacing(4);
     exportCsv_ = new QPushButton(tr("Export CSV..."), side);
     exportCsv_->setObjectName(QStringLiteral("exportCsv"));
@@ -131,15 +145,19 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     exportOffsets_ = new QPushButton(tr("Offsets PNG..."), side);
     exportOffsets_->setObjectName(QStringLiteral("exportOffsetsPng"));
     exportOffsets_->setToolTip(tr("Save the offset plot as a PNG image"));
-    buttons->addWidget(exportCsv_);
-    buttons->addWidget(exportLength_);
-    buttons->addWidget(exportOffsets_);
+    buttons->addWidget(exportCsv_, 0, 0, 1, 2);
+    buttons->addWidget(exportLength_, 1, 0);
+    buttons->addWidget(exportOffsets_, 1, 1);
     sideLayout->addLayout(buttons);
     status_ = valueLabel(side, "statisticsStatus");
     status_->setWordWrap(true);
     status_->setStyleSheet(QStringLiteral("color: gray"));
     sideLayout->addWidget(status_);
-    side->setFixedWidth(350);
+    // As wide as its figures want up to 350 pixels, and down to 230 when the window is narrow:
+    // with the two charts (StatisticsChart's minimum) the dock fits between the side docks on a
+    // 1280-pixel screen.
+    side->setMinimumWidth(230);
+    side->setMaximumWidth(350);
     layout_->addWidget(side, 0);
 
     lengthChart_ = new StatisticsChart(body);
@@ -436,7 +454,7 @@ void StatisticsDock::setRowTitles_(bool reference)
         {offsetFit_, reference ? tr("Offsets") : tr("Offset growth")},
     };
     for (const auto& [field, title] : rows)
-        if (auto* label = qobject_cast<QLabel*>(form_->labelForField(field)))
+        if (QLabel* label = rowTitles_.value(field))
             label->setText(title);
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QDockWidget>
+#include <QHash>
 #include <QPointer>
 #include <QString>
 
@@ -11,7 +12,6 @@
 class ComparisonPanel;
 class QBoxLayout;
 class QComboBox;
-class QFormLayout;
 class QTabWidget;
 class QLabel;
 class QPushButton;
@@ -109,7 +109,7 @@ private:
 
     QBoxLayout* layout_;
     QTabWidget* tabs_;
-    QFormLayout* form_;
+    QHash<QLabel*, QLabel*> rowTitles_; //!< each figure's title beside it
     ComparisonPanel* comparison_;
     QComboBox* scopeBox_;
     QLabel* title_;

@@ -25,6 +25,7 @@
 #include <QInputDialog>
 #include <QLabel>
 #include <QDoubleSpinBox>
+#include <QScreen>
 #include <QTableWidget>
 #include <QMouseEvent>
 #include <QProgressDialog>
@@ -61,6 +62,7 @@
 #include "StyleSession.h"
 #include "window_fixtures.h"
 #include "Autosave.h"
+#include "StatisticsDock.h"
 #include "WispListDock.h"
 #include "WispParamsDock.h"
 #include "vtkHairConversions.h"
@@ -1456,6 +1458,85 @@ private slots:
         QCOMPARE(started.view()->activeAxis(), seen[2]);
     }
 
+    void showingTheStatisticsKeepsAFreshWindowOnItsScreen()
+    {
+        QSettings().remove("window"); // fresh settings
+        StyleSession fresh;
+        fresh.newStyle(StyleSession::loadDefaultHead());
+        MainWindow started(&fresh);
+        started.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&started));
+        const QRect screen = started.screen()->availableGeometry();
+        QTRY_COMPARE(started.width(), std::min(1280, screen.width()));
+        const int width = started.width();
+        for (int tab : {0, 1})
+        {
+            if (tab == 0)
+                started.statisticsDock()->toggleViewAction()->trigger();
+            started.statisticsDock()->showTab(tab);
+            QVERIFY(started.statisticsDock()->isVisible());
+            QTest::qWait(300); // the layout settles
+            qInfo("tab %d: window %d px on a %d px screen, view %d px, side docks %d + %d px", tab,
+                  started.width(), screen.width(), started.view()->width(),
+                  started.wispListDock()->width(), started.wispParamsDock()->width());
+            QCOMPARE(started.width(), width); // not widened
+            QVERIFY(screen.contains(started.frameGeometry()));
+            QVERIFY2(started.view()->width() >= started.width() * 45 / 100,
+                     qPrintable(QString::number(started.view()->width())));
+            // The parameter fields stay on the screen.
+            auto* density = started.wispParamsDock()->findChild<QDoubleSpinBox*>("density");
+            QVERIFY(density);
+            const QRect field(density->mapToGlobal(QPoint(0, 0)), density->size());
+            QVERIFY2(screen.contains(field),
+                     qPrintable(QString("%1 %2").arg(field.right()).arg(screen.right())));
+        }
+        started.close(); // keeps the layout, as at the end of a session
+        // The next start restores it as it was: on the screen.
+        MainWindow again(&fresh);
+        again.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&again));
+        QTest::qWait(300);
+        QVERIFY(again.statisticsDock()->isVisible());
+        QCOMPARE(again.width(), width);
+        QVERIFY(screen.contains(again.frameGeometry()));
+        again.statisticsDock()->hide();
+        again.close();
+        QSettings().remove("window");
+    }
+
+    void aSavedLayoutLargerThanTheScreenIsShrunkToItOnRestore()
+    {
+        QSettings().remove("window");
+        StyleSession fresh;
+        fresh.newStyle(StyleSession::loadDefaultHead());
+        const QRect screen = window_->screen()->availableGeometry();
+        {
+            // As on a larger monitor: wider and taller than this screen, the statistics shown.
+            MainWindow big(&fresh);
+            big.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&big));
+            big.statisticsDock()->show();
+            QTest::qWait(100);
+            big.resize(screen.width() + 400, screen.height() + 200);
+            QTRY_VERIFY(big.width() > screen.width());
+            big.close(); // saves the layout
+        }
+        MainWindow restored(&fresh);
+        restored.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&restored));
+        QTRY_VERIFY2(restored.width() <= screen.width() && restored.height() <= screen.height(),
+                     qPrintable(QString("%1 x %2 on %3 x %4")
+                                    .arg(restored.width())
+                                    .arg(restored.height())
+                                    .arg(screen.width())
+                                    .arg(screen.height())));
+        QTRY_VERIFY(screen.contains(restored.frameGeometry()));
+        QVERIFY2(restored.view()->width() >= restored.width() * 45 / 100,
+                 qPrintable(QString::number(restored.view()->width())));
+        restored.statisticsDock()->hide();
+        restored.close();
+        QSettings().remove("window");
+    }
 };
 
 int main(int argc, char** argv)

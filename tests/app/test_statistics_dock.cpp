@@ -314,6 +314,32 @@ private slots:
         }
     }
 
+    void theFiguresAreShownWholeInANarrowWindow()
+    {
+        // The selected wisp's figures and the whole style's (the longest), at the window's width
+        // and at 1000 px, where the dock's side panel is at its narrowest: they wrap, none is cut.
+        const QStringList figures{"scopeTitle",      "strandCount", "area",      "requestedDensity",
+                                  "achievedDensity", "keyLength",   "lengthFit", "offsetFit"};
+        const QSize size = window_->size();
+        for (int scope : {0, 1})
+        {
+            dock()->findChild<QComboBox*>("scope")->setCurrentIndex(scope);
+            settle();
+            for (int width : {size.width(), 1000})
+            {
+                window_->resize(width, size.height());
+                QTest::qWait(300);
+                const QString cut = apptest::labelsCut(dock(), figures);
+                QVERIFY2(
+                    cut.isEmpty(),
+                    qPrintable(QString("scope %1, window %2 px: ").arg(scope).arg(width) + cut));
+            }
+            window_->resize(size);
+        }
+        dock()->findChild<QComboBox*>("scope")->setCurrentIndex(0);
+        settle();
+    }
+
     void theWholeStyleScopeShowsTheStyleFiguresAndExportsTheLibraryCsv()
     {
         auto* scope = dock()->findChild<QComboBox*>("scope");

@@ -3,6 +3,7 @@
 // test_statistics_dock, test_reference_hair): they need an X server and the xcb platform (they skip
 // without one, and fail on CI), settings of their own, and modal dialogs closed as they appear.
 
+#include <QAbstractScrollArea>
 #include <QApplication>
 #include <QCoreApplication>
 #include <QDeadlineTimer>
@@ -133,6 +134,48 @@ private:
     std::atomic<bool> taken_{false};
     std::atomic<bool> held_{false};
 };
+
+//! What is cut of the labels named `names` (children of `panel`) in the scroll area holding them:
+//! a label wider than the area's viewport (cut at the right edge), or lower than its text
+//! needs at its width (lines cut at the bottom); empty when every label is shown whole.
+inline QString labelsCut(QWidget* panel, const QStringList& names)
+{
+    QStringList cut;
+    for (const QString& name : names)
+    {
+        auto* l = panel->findChild<QLabel*>(name);
+        if (!l)
+        {
+            cut << name + ": no such label";
+            continue;
+        }
+        QWidget* viewport = l->parentWidget();
+        while (viewport && !qobject_cast<QAbstractScrollArea*>(viewport->parentWidget()))
+            viewport = viewport->parentWidget();
+        if (viewport)
+        {
+            const QRect r(l->mapTo(viewport, QPoint(0, 0)), l->size());
+            if (r.right() >= viewport->width())
+                cut << QStringLiteral("%1 ('%2'): right edge %3 past the visible width %4")
+                           .arg(name, l->text())
+                           .arg(r.right())
+                           .arg(viewport->width());
+        }
+        const int needed =
+            l->wordWrap() ? l->heightForWidth(l->contentsRect().width()) : l->sizeHint().height();
+        if (l->contentsRect().height() < needed)
+            cut << QStringLiteral("%1 ('%2'): %3 px high, its text needs %4")
+                       .arg(name, l->text())
+                       .arg(l->contentsRect().height())
+                       .arg(needed);
+        if (!l->wordWrap() && l->contentsRect().width() < l->sizeHint().width())
+            cut << QStringLiteral("%1 ('%2'): %3 px wide, its text needs %4")
+                       .arg(name, l->text())
+                       .arg(l->contentsRect().width())
+                       .arg(l->sizeHint().width());
+    }
+    return cut.join('\n');
+}
 
 } // namespace apptest
 
