@@ -1,6 +1,7 @@
 #pragma once
 
 #include <QImage>
+#include <QRectF>
 #include <QString>
 #include <QWidget>
 
@@ -27,21 +28,40 @@ public:
 
     //! Axis titles (with their units), bottom and left.
     void setAxisTitles(const QString& bottom, const QString& left);
-    //! Where the legend sits inside the plot area (where the plots leave room).
+    //! Where the legend sits inside the plot area. A legend at the top gets room of its own:
+    //! render() raises the top of the left axis so that every plot stays below the legend.
     void setLegendCorner(Qt::Corner corner);
     //! Fixes the bottom axis to [lo, hi]; an empty range lets it follow the plots.
     void setBottomRange(double lo, double hi);
 
-    //! Redraws now (a hidden chart draws when it is next shown).
+    //! Redraws now (a hidden chart draws when it is next shown), the left axis first fitted to
+    //! the visible plots with the legend's room above them (setLegendCorner).
     void render();
+    //! The legend's box and the plot area (inside the axes) in the chart's scene, pixels from the
+    //! bottom-left corner, as last laid out; empty before the chart was first drawn.
+    QRectF legendRect() const;
+    QRectF plotRect() const;
     //! The chart as drawn, at the widget's size in device pixels.
     QImage grabImage();
     //! Writes grabImage() as PNG. Returns an empty string on success, else the reason in words.
     QString savePng(const QString& path);
 
+protected:
+    //! A new size or the first show draws again, the legend's room fitted to it.
+    void resizeEvent(QResizeEvent* event) override;
+    void showEvent(QShowEvent* event) override;
+
 private:
+    //! For a legend at the top: the left axis from min(0, lowest value) to where the highest
+    //! value of the visible plots ends below the legend. Else the axis follows the plots.
+    //! Returns whether the axis changed.
+    bool keepLegendClear_();
+
+    class LegendProbe;
+
     QVTKOpenGLNativeWidget* vtkWidget_;
     vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
     vtkSmartPointer<vtkContextView> view_;
     vtkSmartPointer<vtkChartXY> chart_;
+    vtkSmartPointer<LegendProbe> legendProbe_;
 };

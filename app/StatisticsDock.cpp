@@ -169,7 +169,9 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
         tr("Bars: the generated member lengths per bin. Red: the counts the "
            "requested truncated Gaussian expects per bin (mean 0.95 K, sd = "
            "length variation x K, cut to [0.90 K, 1.00 K]; K = key strand length)."));
-    offsetChart_->setLegendCorner(Qt::BottomRightCorner);
+    // At the top, above the plots (StatisticsChart keeps room for it): at the bottom right it
+    // covered the band of the first control points.
+    offsetChart_->setLegendCorner(Qt::TopRightCorner);
     offsetChart_->setToolTip(
         tr("Blue: the offset the generator adds to a member at each control point "
            "(its root shift taken out), mean and +-1 sd: it grows by the offset "

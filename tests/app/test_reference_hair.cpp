@@ -534,6 +534,29 @@ private slots:
         session_->undoStack()->undo();
     }
 
+    void theComparisonFiguresAreShownWhole()
+    {
+        // The figures of a comparison (the test above left one, out of date after its undo:
+        // compared again), at the window's width and in a narrow window: every row wraps inside
+        // the panel, none is cut ("max 2.587" was).
+        dock()->show();
+        dock()->raise();
+        dock()->showTab(1);
+        QVERIFY(window_->compareWithReference());
+        const QStringList figures{"nearestAToB",  "nearestBToA",       "hausdorff",
+                                  "lengthKs",     "lengthWasserstein", "relativeLengthKs",
+                                  "rootCoverage", "coverageJaccard"};
+        const QSize size = window_->size();
+        for (int width : {size.width(), 1000})
+        {
+            window_->resize(width, size.height());
+            QTest::qWait(300);
+            const QString cut = apptest::labelsCut(dock()->comparisonPanel(), figures);
+            QVERIFY2(cut.isEmpty(), qPrintable(QString("window %1 px: ").arg(width) + cut));
+        }
+        window_->resize(size);
+    }
+
     void aLargeReferenceDragsAtTheInteractiveLevelOfDetail()
     {
         // 100,000 strands of 50 points (5 million points): drawn whole at rest, at most

@@ -38,6 +38,8 @@
 #include <vtkPlotBar.h>
 #include <vtkPolyData.h>
 #include <vtkScalarBarActor.h>
+#include <vtkContextMapper2D.h>
+#include <vtkCharArray.h>
 #include <vtkScalarsToColors.h>
 #include <vtkTable.h>
 #include <vtkUnsignedCharArray.h>
@@ -335,6 +337,79 @@ private slots:
                     qPrintable(QString("scope %1, window %2 px: ").arg(scope).arg(width) + cut));
             }
             window_->resize(size);
+        }
+        dock()->findChild<QComboBox*>("scope")->setCurrentIndex(0);
+        settle();
+    }
+
+    void theLegendsCoverNoPointOfThePlots()
+    {
+        // The selected wisp's figures, as the slots before left them; the whole style's too.
+        for (int scope : {0, 1})
+        {
+            dock()->findChild<QComboBox*>("scope")->setCurrentIndex(scope);
+            settle();
+            for (const auto which :
+                 {StatisticsDock::Plot::LengthHistogram, StatisticsDock::Plot::Offsets})
+            {
+                StatisticsChart* chart = dock()->chart(which);
+                chart->render();
+                QTest::qWait(50);
+                chart->render(); // with the layout of the first drawing
+                QTest::qWait(50);
+                const QRectF legend = chart->legendRect();
+                const QRectF area = chart->plotRect();
+                QVERIFY(!legend.isEmpty() && !area.isEmpty());
+                vtkAxis* x = chart->chart()->GetAxis(vtkAxis::BOTTOM);
+                vtkAxis* y = chart->chart()->GetAxis(vtkAxis::LEFT);
+                const auto scene = [&](double vx, double vy) {
+                    return QPointF(
+                        area.left() + (vx - x->GetMinimum()) / (x->GetMaximum() - x->GetMinimum()) *
+                                          area.width(),
+                        area.top() + (vy - y->GetMinimum()) / (y->GetMaximum() - y->GetMinimum()) *
+                                         area.height());
+                };
+                int points = 0;
+                for (vtkIdType k = 0; k < chart->chart()->GetNumberOfPlots(); ++k)
+                {
+                    vtkPlot* plot = chart->chart()->GetPlot(k);
+                    vtkTable* table = plot->GetInput();
+                    if (!plot->GetVisible() || !table)
+                        continue;
+                    auto* valid = vtkCharArray::SafeDownCast(table->GetColumnByName("valid"));
+                    vtkDataArray* xs = vtkDataArray::SafeDownCast(
+                        plot->GetData()->GetInputAbstractArrayToProcess(0, table));
+                    QVERIFY(xs);
+                    for (int input : {1, 2})
+                    {
+                        vtkDataArray* ys = vtkDataArray::SafeDownCast(
+                            plot->GetData()->GetInputAbstractArrayToProcess(input, table));
+                        if (!ys || (input == 2 && !vtkPlotArea::SafeDownCast(plot)))
+                            continue;
+                        for (vtkIdType r = 0; r < table->GetNumberOfRows(); ++r)
+                        {
+                            if (valid && valid->GetValue(r) == 0)
+                                continue;
+                            const QPointF p = scene(xs->GetTuple1(r), ys->GetTuple1(r));
+                            ++points;
+                            QVERIFY2(!legend.contains(p),
+                                     qPrintable(QString("scope %1, %2: %3 (%4, %5) under the "
+                                                        "legend (%6, %7, %8 x %9)")
+                                                    .arg(scope)
+                                                    .arg(chart->objectName())
+                                                    .arg(QString::fromUtf8(plot->GetLabel()))
+                                                    .arg(p.x())
+                                                    .arg(p.y())
+                                                    .arg(legend.x())
+                                                    .arg(legend.y())
+                                                    .arg(legend.width())
+                                                    .arg(legend.height())));
+                            QVERIFY(area.adjusted(-1, -1, 1, 1).contains(p));
+                        }
+                    }
+                }
+                QVERIFY(points > 10);
+            }
         }
         dock()->findChild<QComboBox*>("scope")->setCurrentIndex(0);
         settle();
