@@ -28,7 +28,7 @@ class vtkScalarsToColors;
 
 //! What the 3D view draws of the session, and nothing of how the user acts on it: the head (the
 //! scalp brown, each visible wisp's triangles in its colour, the highlighted wisp's lighter, the
-//! selected triangles darker; or the root density map with its legend), each wisp's key strand
+//! selected triangles orange; or the root density map with its legend), each wisp's key strand
 //! (its sampled curve, and its control points as squares) and generated hair at the level of
 //! detail, and the reference hair with its interactive level of detail. HairView owns the
 //! interaction (tools, picking, the handle and arrows, the camera), forwards the session's
@@ -59,8 +59,8 @@ public:
     void updateHair(std::uint32_t id);
     void removeWisp(std::uint32_t id);
 
-    //! Drawn as selected: these scalp triangles darker, this wisp's tint lighter and its key
-    //! strand red.
+    //! Drawn as selected: these scalp triangles in the selection colour, this wisp's tint lighter
+    //! and its key strand red.
     void setSelectedTriangles(const std::vector<std::uint32_t>& triangles);
     void setHighlightedWisp(std::optional<std::uint32_t> id);
 
@@ -78,6 +78,13 @@ public:
     void setRootDensityMap(std::shared_ptr<const hair::RootDensityMap> map);
     const hair::RootDensityMap* rootDensityMap() const { return densityMap_.get(); }
     vtkScalarsToColors* densityColourMap() const;
+    //! The fraction of the rooted scalp area whose density the density map's scale reaches.
+    static constexpr double kDensityScaleAreaFraction = 0.95;
+    //! The top of the density map's colour scale (and legend) for `map`: the round number (1,
+    //! 1.2, 1.5, 2, 2.5, 3, 4, 5, 6 or 8 times a power of ten) at or above the density that
+    //! kDensityScaleAreaFraction of the area of the triangles with roots is under; denser
+    //! triangles clamp to the top colour. 1 for a map without roots.
+    static double densityScaleTop(const hair::RootDensityMap& map);
     vtkScalarBarActor* densityLegend() const;
 
     //! As HairView::setDisplayFraction.

@@ -4,7 +4,9 @@
 #include <QActionGroup>
 #include <QApplication>
 #include <QCloseEvent>
+#include <QDockWidget>
 #include <QDoubleSpinBox>
+#include <QKeyEvent>
 #include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -17,13 +19,17 @@
 #include <QMessageBox>
 #include <QPushButton>
 #include <QProgressDialog>
+#include <QSpinBox>
+#include <QScreen>
 #include <QSettings>
+#include <QShowEvent>
 #include <QStatusBar>
 #include <QThreadPool>
 #include <QTimer>
 #include <QToolBar>
 #include <QUndoStack>
 #include <QtConcurrent/QtConcurrentRun>
+#include <QVTKOpenGLNativeWidget.h>
 
 #include <algorithm>
 #include <atomic>
@@ -34,6 +40,7 @@
 #include "HairView.h"
 #include "ReferenceAlignDialog.h"
 #include "HairShadingDock.h"
+#include "SeedEdit.h"
 #include "StatisticsDock.h"
 #include "StatisticsModel.h"
 #include "StyleSession.h"
@@ -48,7 +55,47 @@
 
 namespace {
 constexpr int kMaxRecent = 8;
+
+//! The field that gets the keys: a spin box (it hands them to its line edit itself, past any
+//! event filter of the line edit) or a line edit that is no spin box's.
+QWidget* fieldOf(QObject* object)
+{
+    if (auto* box = qobject_cast<QAbstractSpinBox*>(object))
+        return box;
+    if (auto* edit = qobject_cast<QLineEdit*>(object);
+        edit && !qobject_cast<QAbstractSpinBox*>(edit->parentWidget()))
+        return edit;
+    return nullptr;
 }
+
+//! Whether `field` shows text the user typed that is not its value yet (keyboard tracking is off
+//! in the parameter fields: a value is committed by Enter or on leaving the field).
+bool hasUncommittedEdit(QWidget* field)
+{
+    if (auto* real = qobject_cast<QDoubleSpinBox*>(field))
+        return real->cleanText() != real->textFromValue(real->value());
+    if (auto* whole = qobject_cast<QSpinBox*>(field))
+    {
+        bool ok = false;
+        const int typed = whole->locale().toInt(whole->cleanText(), &ok);
+        return !ok || typed != whole->value();
+    }
+    if (auto* seed = qobject_cast<SeedEdit*>(field))
+        return seed->text() != QString::number(seed->seed());
+    return false;
+}
+
+//! Shows `field`'s value again in place of what was typed.
+void discardUncommittedEdit(QWidget* field)
+{
+    if (auto* real = qobject_cast<QDoubleSpinBox*>(field))
+        real->setValue(real->value());
+    else if (auto* whole = qobject_cast<QSpinBox*>(field))
+        whole->setValue(whole->value());
+    else if (auto* seed = qobject_cast<SeedEdit*>(field))
+        seed->setSeed(seed->seed());
+}
+} // namespace
 
 class MainWindow::BackgroundTask
 {
@@ -190,6 +237,17 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     connect(session_->undoStack(), &QUndoStack::indexChanged, this,
             [this](int) { updateActions_(); });
 
+    // A dock shown (View menu, toolbar, restored state) may widen the window past its screen.
+    for (QDockWidget* dock : std::initializer_list<QDockWidget*>{wispList_, wispParams_,
+                                                                 styleSettings_, statisticsDock_})
+        connect(dock, &QDockWidget::visibilityChanged, this, [this](bool visible) {
+            if (visible && isVisible())
+                QTimer::singleShot(0, this, [this] { fitToScreen(); });
+        });
+    routeFieldUndo_(wispParams_);
+    routeFieldUndo_(styleSettings_);
+    routeFieldUndo_(brushRadius_);
+
     QSettings settings;
     restoreGeometry(settings.value("window/geometry").toByteArray());
     restoreState(settings.value("window/state").toByteArray());
@@ -197,6 +255,8 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
         resize(1280, 800);
     updateTitle_();
     updateActions_();
+    // The keyboard starts in the 3D view: its keys (Tab, Q/E, A/D) work without a click first.
+    view_->vtkWidget()->setFocus(Qt::OtherFocusReason);
 }
 
 MainWindow::~MainWindow()
@@ -569,6 +629,91 @@ void MainWindow::updateActions_()
     action("actionAlignReference")->setEnabled(reference);
     action("actionRemoveReference")->setEnabled(reference);
     action("actionCompareReference")->setEnabled(reference);
+}
+
+void MainWindow::showEvent(QShowEvent* event)
+{
+    QMainWindow::showEvent(event);
+    if (!event->spontaneous())
+        QTimer::singleShot(0, this, [this] { fitToScreen(); });
+}
+
+void MainWindow::fitToScreen()
+{
+    const QScreen* where = screen();
+    if (!where || isMaximized() || isFullScreen())
+        return;
+    const QRect available = where->availableGeometry();
+    // The window manager's frame around the window (none under a bare X server).
+    const QSize frame = frameGeometry().size() - size();
+    const QSize room = available.size() - frame;
+    if (width() > room.width() || height() > room.height())
+        resize(size().boundedTo(room));
+    // The side docks give way first: the view keeps at least half the width.
+    QList<QDockWidget*> sides;
+    QList<int> widths;
+    int sideWidth = 0;
+    for (QDockWidget* dock : std::initializer_list<QDockWidget*>{wispList_, wispParams_})
+        if (dock->isVisible() && !dock->isFloating())
+        {
+            sides << dock;
+            widths << dock->width();
+            sideWidth += dock->width();
+        }
+    if (sideWidth > width() / 2)
+    {
+        for (int i = 0; i < sides.size(); ++i)
+            widths[i] = std::max(widths[i] * (width() / 2) / sideWidth,
+                                 sides[i]->minimumSizeHint().width());
+        resizeDocks(sides, widths, Qt::Horizontal);
+    }
+    QRect placed = frameGeometry();
+    placed.moveRight(std::min(placed.right(), available.right()));
+    placed.moveBottom(std::min(placed.bottom(), available.bottom()));
+    placed.moveLeft(std::max(placed.left(), available.left()));
+    placed.moveTop(std::max(placed.top(), available.top()));
+    if (placed.topLeft() != frameGeometry().topLeft())
+        move(placed.topLeft());
+}
+
+void MainWindow::routeFieldUndo_(QWidget* parent)
+{
+    if (fieldOf(parent))
+        parent->installEventFilter(this);
+    for (QWidget* child : parent->findChildren<QWidget*>())
+        if (fieldOf(child))
+            child->installEventFilter(this);
+}
+
+bool MainWindow::eventFilter(QObject* watched, QEvent* event)
+{
+    QWidget* field = fieldOf(watched);
+    if (!field || (event->type() != QEvent::ShortcutOverride && event->type() != QEvent::KeyPress))
+        return QMainWindow::eventFilter(watched, event);
+    auto* key = static_cast<QKeyEvent*>(event);
+    const bool undo = key->matches(QKeySequence::Undo);
+    const bool redo = key->matches(QKeySequence::Redo);
+    if (!undo && !redo)
+        return QMainWindow::eventFilter(watched, event);
+    if (hasUncommittedEdit(field))
+    {
+        // Ctrl+Z first drops what was typed (the key then comes here as a key press); Redo
+        // stays the field's own while it holds typed text.
+        if (!undo)
+            return QMainWindow::eventFilter(watched, event);
+        if (event->type() == QEvent::KeyPress)
+            discardUncommittedEdit(field);
+        event->accept();
+        return true;
+    }
+    // Nothing typed: the key is the window's Undo or Redo shortcut (the line edit would take it
+    // for its own undo history otherwise).
+    if (event->type() == QEvent::ShortcutOverride)
+    {
+        event->ignore();
+        return true;
+    }
+    return QMainWindow::eventFilter(watched, event);
 }
 
 void MainWindow::showError_(const QString& message)

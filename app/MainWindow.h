@@ -81,6 +81,11 @@ public:
     QString applyMemoryBudget(const QString& text);
     //! File > Generation Memory Budget: asks for the budget, again while the text is not a size.
     void askMemoryBudget();
+    //! Makes the window fit the available area of the screen it is on (a saved layout from a
+    //! larger screen, a dock that was shown): no wider or taller than it, moved inside it, and
+    //! the side docks narrowed so that the 3D view keeps at least half the width. Called on the
+    //! first show and whenever a dock is shown.
+    void fitToScreen();
     //! The action with this object name (tests trigger menu entries through it).
     QAction* action(const QString& objectName) const;
 
@@ -107,6 +112,12 @@ public:
 
 protected:
     void closeEvent(QCloseEvent* event) override;
+    //! Ctrl+Z / Ctrl+Shift+Z in a parameter field (the Wisp Parameters and Style Settings docks,
+    //! the brush radius): the document's Undo and Redo, not the field's own. An edit typed but not
+    //! committed yet (no Enter, no focus out) is discarded by the first Ctrl+Z instead.
+    bool eventFilter(QObject* watched, QEvent* event) override;
+    //! The first show fits the window to its screen (fitToScreen).
+    void showEvent(QShowEvent* event) override;
 
 private:
     void createActions_();
@@ -118,6 +129,9 @@ private:
     //! Asks to save unsaved changes; false if the user cancels.
     bool maybeSave_();
     void showError_(const QString& message);
+    //! Routes the undo and redo keys of the spin boxes and line edits in `parent` (and of
+    //! `parent` itself) to the document (eventFilter).
+    void routeFieldUndo_(QWidget* parent);
 
     //! What long work on a worker thread may do: report progress (false = the user cancelled)
     //! and name its current stage in the dialog. Thread-safe.

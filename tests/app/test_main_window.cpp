@@ -6,6 +6,7 @@
 // The workflow slots run in order on one window and build on each other. Without a display the
 // whole suite skips (initTestCase says why). HAIR_UPDATE_BASELINES=1 rewrites the baselines.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -23,6 +24,9 @@
 #include <QImage>
 #include <QInputDialog>
 #include <QLabel>
+#include <QDoubleSpinBox>
+#include <QScreen>
+#include <QTableWidget>
 #include <QMouseEvent>
 #include <QProgressDialog>
 #include <QMessageBox>
@@ -43,6 +47,8 @@
 
 #include <vtkActor.h>
 #include <vtkActorCollection.h>
+#include <vtkCellData.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkCamera.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkMapper.h>
@@ -56,7 +62,10 @@
 #include "StyleSession.h"
 #include "window_fixtures.h"
 #include "Autosave.h"
+#include "StatisticsDock.h"
 #include "WispListDock.h"
+#include "WispParamsDock.h"
+#include "vtkHairConversions.h"
 #include "recovery_fixtures.h"
 #include "hair/geometry/mesh.h"
 #include "hair/style/style_document.h"
@@ -134,6 +143,50 @@ double insideMargin(const glm::dvec2& p, const glm::dvec2 v[3])
         margin = std::min(margin, orientation * cross(b - a, p - a) / len);
     }
     return margin;
+}
+
+//! An sRGB byte colour's relative luminance (WCAG 2: linear RGB weighted 0.2126, 0.7152, 0.0722).
+double relativeLuminance(const std::array<int, 3>& srgb)
+{
+    double linear[3];
+    for (int c = 0; c < 3; ++c)
+    {
+        const double v = srgb[static_cast<std::size_t>(c)] / 255.0;
+        linear[c] = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+    }
+    return 0.2126 * linear[0] + 0.7152 * linear[1] + 0.0722 * linear[2];
+}
+
+//! WCAG 2's contrast ratio of two colours, 1 (the same) to 21 (black on white).
+double contrastRatio(const std::array<int, 3>& a, const std::array<int, 3>& b)
+{
+    const double la = relativeLuminance(a), lb = relativeLuminance(b);
+    return (std::max(la, lb) + 0.05) / (std::min(la, lb) + 0.05);
+}
+
+//! CIE76 colour difference (Euclidean distance in CIE L*a*b*, D65) of two sRGB byte colours:
+//! about 2 is just noticeable, 50 two clearly different colours.
+double deltaE76(const std::array<int, 3>& a, const std::array<int, 3>& b)
+{
+    const auto lab = [](const std::array<int, 3>& srgb) {
+        double l[3];
+        for (int c = 0; c < 3; ++c)
+        {
+            const double v = srgb[static_cast<std::size_t>(c)] / 255.0;
+            l[c] = v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+        }
+        const double x = (0.4124 * l[0] + 0.3576 * l[1] + 0.1805 * l[2]) / 0.95047;
+        const double y = 0.2126 * l[0] + 0.7152 * l[1] + 0.0722 * l[2];
+        const double z = (0.0193 * l[0] + 0.1192 * l[1] + 0.9505 * l[2]) / 1.08883;
+        const auto f = [](double t) {
+            return t > 216.0 / 24389.0 ? std::cbrt(t) : (24389.0 / 27.0 * t + 16.0) / 116.0;
+        };
+        return std::array<double, 3>{116.0 * f(y) - 16.0, 500.0 * (f(x) - f(y)),
+                                     200.0 * (f(y) - f(z))};
+    };
+    const auto p = lab(a), q = lab(b);
+    return std::sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) +
+                     (p[2] - q[2]) * (p[2] - q[2]));
 }
 
 //! Counts the events of one type that reach the objects it filters.
@@ -340,6 +393,25 @@ private:
         QTRY_COMPARE(vtkWidget()->renderWindow()->GetSize()[0],
                      static_cast<int>(kShotWidth * dpr()));
         QTest::qWait(50);
+    }
+
+    //! A wisp of the open style: the first, else a new one on the scalp.
+    std::uint32_t someWisp()
+    {
+        if (session_->document().wisps.empty())
+            session_->createWisp({head_scalp(20), head_scalp(21)});
+        return session_->document().wisps.front().id;
+    }
+
+    //! The cell colour of head triangle `t` in the view.
+    std::array<int, 3> headColour(std::uint32_t t) const
+    {
+        auto* colours = vtkUnsignedCharArray::SafeDownCast(
+            view()->headData()->GetCellData()->GetArray(hairvtk::ColoursArrayName));
+        if (!colours)
+            qFatal("the head has no colours");
+        return {colours->GetTypedComponent(t, 0), colours->GetTypedComponent(t, 1),
+                colours->GetTypedComponent(t, 2)};
     }
 
     std::unique_ptr<QTemporaryDir> tmp_;
@@ -1238,6 +1310,232 @@ private slots:
         QVERIFY(window_->openFile(StyleSession::defaultStylePath()));
         QVERIFY(session_->document().wisps.size() > 300);
         QVERIFY(window_->applyMemoryBudget("4 GiB").isEmpty()); // the default again
+    }
+
+    // Faults of issue 12, each test on its own: on the style the workflow above left open, or on
+    // a window of its own with fresh settings.
+
+    void delInTheWispListDeletesTheSelectedWisp()
+    {
+        const std::uint32_t id = someWisp();
+        const std::size_t wisps = session_->document().wisps.size();
+        window_->activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+        WispListDock* list = window_->wispListDock();
+        list->selectWisp(id);
+        QCOMPARE(view()->selectedWisp(), std::optional<std::uint32_t>(id));
+        QVERIFY(action("actionDeleteWisp")->isEnabled());
+        QTableWidget* table = list->table();
+        table->setFocus();
+        QTRY_VERIFY(table->hasFocus());
+        // Edit > Delete Wisp (Del) and the list's own Delete key used to be two shortcuts on one
+        // key: Qt called them ambiguous and ran neither.
+        QTest::keyClick(table, Qt::Key_Delete);
+        QVERIFY2(!session_->wisp(id), "Del in the wisp list deleted nothing");
+        QCOMPARE(session_->document().wisps.size(), wisps - 1);
+        QCOMPARE(undo()->undoText(), QString("Delete Wisp"));
+        QCOMPARE(list->rowOf(id), -1);
+        // Nothing is selected now: a second Del deletes nothing.
+        QVERIFY(!list->selectedWisp());
+        QTest::keyClick(table, Qt::Key_Delete);
+        QCOMPARE(session_->document().wisps.size(), wisps - 1);
+        // In the view, Del deletes the selected wisp as before.
+        undo()->undo();
+        QVERIFY(session_->wisp(id));
+        view()->selectWisp(id);
+        vtkWidget()->setFocus();
+        QTRY_VERIFY(vtkWidget()->hasFocus());
+        QTest::keyClick(vtkWidget(), Qt::Key_Delete);
+        QVERIFY(!session_->wisp(id));
+        undo()->undo();
+        QVERIFY(session_->wisp(id));
+    }
+
+    void ctrlZInAParameterFieldUndoesTheDocument()
+    {
+        const std::uint32_t id = someWisp();
+        window_->activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+        view()->selectWisp(id);
+        window_->wispParamsDock()->show();
+        window_->wispParamsDock()->raise();
+        auto* density = window_->wispParamsDock()->findChild<QDoubleSpinBox*>("density");
+        QVERIFY(density && density->isEnabled());
+        const double before = session_->wisp(id)->params.density;
+        const double edited = before >= 150.0 ? before - 40.0 : before + 40.0;
+        density->setFocus();
+        QTRY_VERIFY(density->hasFocus());
+        // Keys go where the user's go: to the focus widget, the spin box.
+        QWidget* field = QApplication::focusWidget();
+        QCOMPARE(field, static_cast<QWidget*>(density));
+        density->selectAll();
+        QTest::keyClicks(field, QString::number(edited));
+        QTest::keyClick(field, Qt::Key_Return);
+        QCOMPARE(session_->wisp(id)->params.density, edited);
+        const int index = undo()->index();
+
+        // Ctrl+Z with the focus still in the field: the document's Undo, the field follows.
+        QTest::keyClick(field, Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(session_->wisp(id)->params.density, before);
+        QCOMPARE(undo()->index(), index - 1);
+        QCOMPARE(density->value(), before);
+        QVERIFY(density->hasFocus());
+        // Ctrl+Shift+Z: the document's Redo.
+        QTest::keyClick(field, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+        QCOMPARE(session_->wisp(id)->params.density, edited);
+        QCOMPARE(undo()->index(), index);
+        QCOMPARE(density->value(), edited);
+
+        // A value typed but not committed: the first Ctrl+Z drops it and undoes nothing else,
+        // the next undoes the document.
+        density->selectAll();
+        QTest::keyClicks(field, "7");
+        QCOMPARE(density->cleanText(), QString("7"));
+        QTest::keyClick(field, Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(density->cleanText(), density->textFromValue(edited));
+        QCOMPARE(undo()->index(), index);
+        QCOMPARE(session_->wisp(id)->params.density, edited);
+        QTest::keyClick(field, Qt::Key_Z, Qt::ControlModifier);
+        QCOMPARE(session_->wisp(id)->params.density, before);
+        QCOMPARE(undo()->index(), index - 1);
+        vtkWidget()->setFocus();
+    }
+
+    void selectedTrianglesStandOutFromTheScalp()
+    {
+        // Two scalp triangles of a new style (no wisp tints them), one selected: plain brown
+        // against selected.
+        session_->newStyle(StyleSession::loadDefaultHead());
+        const std::vector<std::uint32_t> plain{head_scalp(40), head_scalp(41)};
+        QVERIFY(!view()->isDensityMapVisible());
+        view()->setSelectedTriangles({});
+        QCOMPARE(headColour(plain[0]), headColour(plain[1]));
+        const std::array<int, 3> scalp = headColour(plain[1]);
+        view()->setSelectedTriangles({plain[0]});
+        const std::array<int, 3> selected = headColour(plain[0]);
+        QCOMPARE(headColour(plain[1]), scalp);
+        const double difference = deltaE76(selected, scalp);
+        const double contrast = contrastRatio(selected, scalp);
+        qInfo("selected (%d, %d, %d) on scalp (%d, %d, %d): Delta E %.1f, contrast %.2f:1",
+              selected[0], selected[1], selected[2], scalp[0], scalp[1], scalp[2], difference,
+              contrast);
+        // Clearly another colour (the old darker brown was Delta E 25, contrast 2.1:1), and
+        // WCAG's 3:1 for graphical objects.
+        QVERIFY2(difference >= 50.0, qPrintable(QString::number(difference)));
+        QVERIFY2(contrast >= 3.0, qPrintable(QString::number(contrast)));
+        view()->setSelectedTriangles({});
+        QCOMPARE(headColour(plain[0]), scalp);
+    }
+
+    void theViewHasTheKeyboardAtStartAndTabCyclesTheArrows()
+    {
+        QSettings().remove("window"); // a fresh start's layout
+        StyleSession fresh;
+        fresh.newStyle(StyleSession::loadDefaultHead());
+        const auto id = fresh.createWisp({head_scalp(30), head_scalp(31)});
+        QVERIFY(id);
+        MainWindow started(&fresh);
+        started.show();
+        started.activateWindow();
+        QVERIFY(QTest::qWaitForWindowActive(&started));
+        QCOMPARE(QApplication::focusWidget(), static_cast<QWidget*>(started.view()->vtkWidget()));
+        started.view()->selectWisp(*id);
+        started.view()->selectControlPoint(1);
+        const hair::StylingAxis first = started.view()->activeAxis();
+        // Every Tab reaches the view and cycles the three arrows; the focus stays there.
+        std::vector<hair::StylingAxis> seen{first};
+        for (int i = 0; i < 3; ++i)
+        {
+            QTest::keyClick(QApplication::focusWidget(), Qt::Key_Tab);
+            QCOMPARE(QApplication::focusWidget(),
+                     static_cast<QWidget*>(started.view()->vtkWidget()));
+            seen.push_back(started.view()->activeAxis());
+        }
+        QVERIFY(seen[1] != seen[0] && seen[2] != seen[1] && seen[2] != seen[0]);
+        QCOMPARE(seen[3], first);
+        // Shift+Tab goes back.
+        QTest::keyClick(QApplication::focusWidget(), Qt::Key_Backtab, Qt::ShiftModifier);
+        QCOMPARE(started.view()->activeAxis(), seen[2]);
+    }
+
+    void showingTheStatisticsKeepsAFreshWindowOnItsScreen()
+    {
+        QSettings().remove("window"); // fresh settings
+        StyleSession fresh;
+        fresh.newStyle(StyleSession::loadDefaultHead());
+        MainWindow started(&fresh);
+        started.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&started));
+        const QRect screen = started.screen()->availableGeometry();
+        QTRY_COMPARE(started.width(), std::min(1280, screen.width()));
+        const int width = started.width();
+        for (int tab : {0, 1})
+        {
+            if (tab == 0)
+                started.statisticsDock()->toggleViewAction()->trigger();
+            started.statisticsDock()->showTab(tab);
+            QVERIFY(started.statisticsDock()->isVisible());
+            QTest::qWait(300); // the layout settles
+            qInfo("tab %d: window %d px on a %d px screen, view %d px, side docks %d + %d px", tab,
+                  started.width(), screen.width(), started.view()->width(),
+                  started.wispListDock()->width(), started.wispParamsDock()->width());
+            QCOMPARE(started.width(), width); // not widened
+            QVERIFY(screen.contains(started.frameGeometry()));
+            QVERIFY2(started.view()->width() >= started.width() * 45 / 100,
+                     qPrintable(QString::number(started.view()->width())));
+            // The parameter fields stay on the screen.
+            auto* density = started.wispParamsDock()->findChild<QDoubleSpinBox*>("density");
+            QVERIFY(density);
+            const QRect field(density->mapToGlobal(QPoint(0, 0)), density->size());
+            QVERIFY2(screen.contains(field),
+                     qPrintable(QString("%1 %2").arg(field.right()).arg(screen.right())));
+        }
+        started.close(); // keeps the layout, as at the end of a session
+        // The next start restores it as it was: on the screen.
+        MainWindow again(&fresh);
+        again.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&again));
+        QTest::qWait(300);
+        QVERIFY(again.statisticsDock()->isVisible());
+        QCOMPARE(again.width(), width);
+        QVERIFY(screen.contains(again.frameGeometry()));
+        again.statisticsDock()->hide();
+        again.close();
+        QSettings().remove("window");
+    }
+
+    void aSavedLayoutLargerThanTheScreenIsShrunkToItOnRestore()
+    {
+        QSettings().remove("window");
+        StyleSession fresh;
+        fresh.newStyle(StyleSession::loadDefaultHead());
+        const QRect screen = window_->screen()->availableGeometry();
+        {
+            // As on a larger monitor: wider and taller than this screen, the statistics shown.
+            MainWindow big(&fresh);
+            big.show();
+            QVERIFY(QTest::qWaitForWindowExposed(&big));
+            big.statisticsDock()->show();
+            QTest::qWait(100);
+            big.resize(screen.width() + 400, screen.height() + 200);
+            QTRY_VERIFY(big.width() > screen.width());
+            big.close(); // saves the layout
+        }
+        MainWindow restored(&fresh);
+        restored.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&restored));
+        QTRY_VERIFY2(restored.width() <= screen.width() && restored.height() <= screen.height(),
+                     qPrintable(QString("%1 x %2 on %3 x %4")
+                                    .arg(restored.width())
+                                    .arg(restored.height())
+                                    .arg(screen.width())
+                                    .arg(screen.height())));
+        QTRY_VERIFY(screen.contains(restored.frameGeometry()));
+        QVERIFY2(restored.view()->width() >= restored.width() * 45 / 100,
+                 qPrintable(QString::number(restored.view()->width())));
+        restored.statisticsDock()->hide();
+        restored.close();
+        QSettings().remove("window");
     }
 };
 

@@ -38,10 +38,13 @@
 #include <vtkPlotBar.h>
 #include <vtkPolyData.h>
 #include <vtkScalarBarActor.h>
+#include <vtkContextMapper2D.h>
+#include <vtkCharArray.h>
 #include <vtkScalarsToColors.h>
 #include <vtkTable.h>
 #include <vtkUnsignedCharArray.h>
 
+#include "HairScene.h"
 #include "HairView.h"
 #include "MainWindow.h"
 #include "StatisticsChart.h"
@@ -313,6 +316,105 @@ private slots:
         }
     }
 
+    void theFiguresAreShownWholeInANarrowWindow()
+    {
+        // The selected wisp's figures and the whole style's (the longest), at the window's width
+        // and at 1000 px, where the dock's side panel is at its narrowest: they wrap, none is cut.
+        const QStringList figures{"scopeTitle",      "strandCount", "area",      "requestedDensity",
+                                  "achievedDensity", "keyLength",   "lengthFit", "offsetFit"};
+        const QSize size = window_->size();
+        for (int scope : {0, 1})
+        {
+            dock()->findChild<QComboBox*>("scope")->setCurrentIndex(scope);
+            settle();
+            for (int width : {size.width(), 1000})
+            {
+                window_->resize(width, size.height());
+                QTest::qWait(300);
+                const QString cut = apptest::labelsCut(dock(), figures);
+                QVERIFY2(
+                    cut.isEmpty(),
+                    qPrintable(QString("scope %1, window %2 px: ").arg(scope).arg(width) + cut));
+            }
+            window_->resize(size);
+        }
+        dock()->findChild<QComboBox*>("scope")->setCurrentIndex(0);
+        settle();
+    }
+
+    void theLegendsCoverNoPointOfThePlots()
+    {
+        // The selected wisp's figures, as the slots before left them; the whole style's too.
+        for (int scope : {0, 1})
+        {
+            dock()->findChild<QComboBox*>("scope")->setCurrentIndex(scope);
+            settle();
+            for (const auto which :
+                 {StatisticsDock::Plot::LengthHistogram, StatisticsDock::Plot::Offsets})
+            {
+                StatisticsChart* chart = dock()->chart(which);
+                chart->render();
+                QTest::qWait(50);
+                chart->render(); // with the layout of the first drawing
+                QTest::qWait(50);
+                const QRectF legend = chart->legendRect();
+                const QRectF area = chart->plotRect();
+                QVERIFY(!legend.isEmpty() && !area.isEmpty());
+                vtkAxis* x = chart->chart()->GetAxis(vtkAxis::BOTTOM);
+                vtkAxis* y = chart->chart()->GetAxis(vtkAxis::LEFT);
+                const auto scene = [&](double vx, double vy) {
+                    return QPointF(
+                        area.left() + (vx - x->GetMinimum()) / (x->GetMaximum() - x->GetMinimum()) *
+                                          area.width(),
+                        area.top() + (vy - y->GetMinimum()) / (y->GetMaximum() - y->GetMinimum()) *
+                                         area.height());
+                };
+                int points = 0;
+                for (vtkIdType k = 0; k < chart->chart()->GetNumberOfPlots(); ++k)
+                {
+                    vtkPlot* plot = chart->chart()->GetPlot(k);
+                    vtkTable* table = plot->GetInput();
+                    if (!plot->GetVisible() || !table)
+                        continue;
+                    auto* valid = vtkCharArray::SafeDownCast(table->GetColumnByName("valid"));
+                    vtkDataArray* xs = vtkDataArray::SafeDownCast(
+                        plot->GetData()->GetInputAbstractArrayToProcess(0, table));
+                    QVERIFY(xs);
+                    for (int input : {1, 2})
+                    {
+                        vtkDataArray* ys = vtkDataArray::SafeDownCast(
+                            plot->GetData()->GetInputAbstractArrayToProcess(input, table));
+                        if (!ys || (input == 2 && !vtkPlotArea::SafeDownCast(plot)))
+                            continue;
+                        for (vtkIdType r = 0; r < table->GetNumberOfRows(); ++r)
+                        {
+                            if (valid && valid->GetValue(r) == 0)
+                                continue;
+                            const QPointF p = scene(xs->GetTuple1(r), ys->GetTuple1(r));
+                            ++points;
+                            QVERIFY2(!legend.contains(p),
+                                     qPrintable(QString("scope %1, %2: %3 (%4, %5) under the "
+                                                        "legend (%6, %7, %8 x %9)")
+                                                    .arg(scope)
+                                                    .arg(chart->objectName())
+                                                    .arg(QString::fromUtf8(plot->GetLabel()))
+                                                    .arg(p.x())
+                                                    .arg(p.y())
+                                                    .arg(legend.x())
+                                                    .arg(legend.y())
+                                                    .arg(legend.width())
+                                                    .arg(legend.height())));
+                            QVERIFY(area.adjusted(-1, -1, 1, 1).contains(p));
+                        }
+                    }
+                }
+                QVERIFY(points > 10);
+            }
+        }
+        dock()->findChild<QComboBox*>("scope")->setCurrentIndex(0);
+        settle();
+    }
+
     void theWholeStyleScopeShowsTheStyleFiguresAndExportsTheLibraryCsv()
     {
         auto* scope = dock()->findChild<QComboBox*>("scope");
@@ -426,8 +528,40 @@ private slots:
         vtkScalarsToColors* map = view()->densityColourMap();
         const double* range = map->GetRange();
         QCOMPARE(range[0], 0.0);
-        QVERIFY(range[1] >= sorted.back().density);
-        QVERIFY(range[1] <= 2.5 * sorted.back().density);
+        // The scale fits the bulk of the style, not its densest few small triangles: its top
+        // is the round number above the density 95% of the rooted area is under.
+        std::vector<std::pair<double, double>> rooted; // density, area
+        double rootedArea = 0.0;
+        for (const hair::TriangleRoots& t : sorted)
+            if (t.roots > 0)
+            {
+                rooted.emplace_back(t.density, t.area_cm2);
+                rootedArea += t.area_cm2;
+            }
+        double below = 0.0, p95 = 0.0, median = 0.0;
+        for (const auto& [density, area] : rooted)
+        {
+            if (below < 0.5 * rootedArea)
+                median = density;
+            below += area;
+            if (p95 == 0.0 && below >= 0.95 * rootedArea)
+                p95 = density;
+        }
+        qInfo("density scale 0-%g strands/cm²: area median %.1f, 95th percentile %.1f, max %.1f",
+              range[1], median, p95, sorted.back().density);
+        QCOMPARE(range[1], HairScene::densityScaleTop(expected));
+        QVERIFY(range[1] >= p95);
+        QVERIFY(range[1] <= 1.34 * p95);
+        // The typical triangle is in the middle of the scale, not in its dark end (the scale to
+        // the maximum put it at a third).
+        QVERIFY2(median / range[1] >= 0.4 && median / range[1] <= 0.8,
+                 qPrintable(QString("median %1 of %2").arg(median).arg(range[1])));
+        // The legend shows that scale, inside the view.
+        vtkScalarBarActor* legend = view()->densityLegend();
+        QCOMPARE(legend->GetLookupTable(), map);
+        const double* at = legend->GetPosition();
+        QVERIFY(at[0] >= 0.0 && at[0] + legend->GetWidth() <= 1.0);
+        QVERIFY(at[1] >= 0.0 && at[1] + legend->GetHeight() <= 1.0);
         std::set<std::array<int, 3>> seen;
         for (std::size_t k :
              {std::size_t{0}, sorted.size() / 4, sorted.size() / 2, sorted.size() - 1})
