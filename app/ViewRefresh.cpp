@@ -87,6 +87,7 @@ void ViewRefresh::setInteracting(bool on)
         pending_.clear();
         next_->stop();
     }
+    lastInteractiveMs_ = -1.0; // the first frame of an interaction follows no other
     scene_->setInteracting(on);
     if (!on)
         requestFrame();
@@ -189,6 +190,20 @@ void ViewRefresh::onFrameStart_(vtkObject*, unsigned long, void* self, void*)
         // Then what this frame shows is built (the later groups' hair waits for their frames).
         refresh->scene_->prepareFrame();
     }
+    // The time between two interactive frames less the first one's drawing: what the rest of
+    // a frame costs (Qt's paint, the event), when the frames follow each other (a drag).
+    if (refresh->interacting_ && !refresh->drawingGroup_)
+    {
+        if (refresh->lastInteractiveMs_ >= 0.0 && refresh->sinceInteractiveFrame_.isValid())
+        {
+            const double interval =
+                static_cast<double>(refresh->sinceInteractiveFrame_.nsecsElapsed()) / 1e6;
+            if (interval < 4.0 * targetFrameMs)
+                refresh->overheadMs_ = 0.8 * refresh->overheadMs_ +
+                                       0.2 * std::max(0.0, interval - refresh->lastInteractiveMs_);
+        }
+        refresh->sinceInteractiveFrame_.start();
+    }
     refresh->frameClock_.start();
 }
 
@@ -242,9 +257,12 @@ void ViewRefresh::onFrameEnd_(vtkObject*, unsigned long, void* self, void*)
         return;
     }
     refresh->lastFramePoints_ = refresh->scene_->drawnHairPoints();
+    if (refresh->interacting_)
+        refresh->lastInteractiveMs_ = refresh->lastFrameMs_;
     if (refresh->interacting_ && !refresh->fixedBudget_ && refresh->lastFramePoints_ > 0)
         refresh->scene_->setInteractivePointBudget(
-            nextBudget(refresh->scene_->interactivePointBudget(), refresh->lastFrameMs_));
+            nextBudget(refresh->scene_->interactivePointBudget(), refresh->lastFrameMs_,
+                       std::max(0.25 * targetFrameMs, targetFrameMs - refresh->overheadMs_)));
 }
 
 void ViewRefresh::setFixedBudget(std::size_t points)
@@ -254,10 +272,10 @@ void ViewRefresh::setFixedBudget(std::size_t points)
     groupBudget_ = std::max(points, HairScene::minimumInteractivePoints);
 }
 
-std::size_t ViewRefresh::nextBudget(std::size_t budget, double ms)
+std::size_t ViewRefresh::nextBudget(std::size_t budget, double ms, double targetMs)
 {
-    if (!(ms > 0.0) || (ms <= 1.05 * targetFrameMs && ms >= 0.7 * targetFrameMs))
+    if (!(ms > 0.0) || (ms <= 1.05 * targetMs && ms >= 0.7 * targetMs))
         return budget;
-    const double scale = std::clamp(targetFrameMs / ms, 0.5, 1.5);
+    const double scale = std::clamp(targetMs / ms, 0.5, 1.5);
     return static_cast<std::size_t>(std::min(static_cast<double>(budget) * scale, 50.0e6));
 }

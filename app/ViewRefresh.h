@@ -54,7 +54,11 @@ public:
     //! The budget after a frame of `ms` drawn with `budget`: scaled by the target over the frame
     //! time, by a factor within [0.5, 1.5]; unchanged while the frame time is within
     //! [0.7, 1.05] x the target (so the level is not rebuilt for noise).
-    static std::size_t nextBudget(std::size_t budget, double ms);
+    static std::size_t nextBudget(std::size_t budget, double ms, double targetMs = targetFrameMs);
+    //! What a frame takes besides VTK's drawing (Qt's paint of the window, the event): measured
+    //! between consecutive interactive frames, a running mean; the drawing aims at the target
+    //! less this.
+    double overheadMs() const { return overheadMs_; }
     //! Pins the interactive point budget at `points` (no adaptation): benchmarks compare with
     //! drawing everything (a budget above the points drawn) this way.
     void setFixedBudget(std::size_t points);
@@ -100,6 +104,9 @@ private:
     std::size_t groupPoints_{0};     //!< points of the group being drawn
     double lastFrameMs_{0.0};
     double longestFrameMs_{0.0};
+    double overheadMs_{0.0};
+    QElapsedTimer sinceInteractiveFrame_; //!< from the start of the last interactive frame
+    double lastInteractiveMs_{-1.0};      //!< that frame's drawing time
     std::size_t lastFramePoints_{0};
     std::size_t frames_{0};
 };

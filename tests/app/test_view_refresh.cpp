@@ -259,6 +259,9 @@ private slots:
                  std::size_t{60000});
         QCOMPARE(ViewRefresh::nextBudget(40000, 0.8 * ViewRefresh::targetFrameMs),
                  std::size_t{40000});
+        // With 20 ms of each frame outside the drawing, the drawing aims at the 20 left: a 30 ms
+        // one is over it by half.
+        QCOMPARE(ViewRefresh::nextBudget(40000, 30.0, 20.0), std::size_t{26666});
     }
 
     void selectedPointAndArrowsAreDrawnOverTheHair()
