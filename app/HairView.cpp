@@ -208,6 +208,9 @@ bool HairView::isSoftwareOpenGL()
 HairView::~HairView()
 {
     handle_->EnabledOff();
+    // Before the render window and the scene go (a child QObject would outlive both).
+    delete refresh_;
+    refresh_ = nullptr;
 }
 
 void HairView::rebuildAll_()

@@ -7,14 +7,14 @@
 #include <QObject>
 
 #include <vtkActor.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
 #include <vtkSmartPointer.h>
 
 class HairScene;
 class QTimer;
 class vtkCallbackCommand;
 class vtkObject;
-class vtkRenderWindow;
-class vtkRenderer;
 
 //! How the 3D view's frames are drawn, so that the window keeps up with the hand on any graphics
 //! (Mesa's software OpenGL included): while the camera or a handle moves, every frame is drawn at
@@ -85,8 +85,8 @@ private:
     //! hidden for this frame and drawn by the next ones.
     void beginRefinement_();
 
-    vtkRenderWindow* window_;
-    vtkRenderer* renderer_;
+    vtkSmartPointer<vtkRenderWindow> window_;
+    vtkSmartPointer<vtkRenderer> renderer_;
     HairScene* scene_;
     vtkSmartPointer<vtkCallbackCommand> startObserver_, endObserver_;
     QTimer* next_;

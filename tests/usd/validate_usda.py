@@ -221,10 +221,13 @@ def check_our_reader_on_usd_core_output(hairgen, work):
               "hair-info bbox_min[{}] {} != {}".format(k, info["bbox_min"][k], min(p[k] for p in points)))
         check(info["bbox_max"][k] == max(p[k] for p in points),
               "hair-info bbox_max[{}] {} != {}".format(k, info["bbox_max"][k], max(p[k] for p in points)))
-    check(math.isclose(info["length"]["min"], min(lengths), rel_tol=1e-6),
-          "hair-info length min {} != {}".format(info["length"]["min"], min(lengths)))
-    check(math.isclose(info["length"]["max"], max(lengths), rel_tol=1e-6),
-          "hair-info length max {} != {}".format(info["length"]["max"], max(lengths)))
+    # Lengths are reported in cm whatever the file's unit (the stage is in mm: 0.1 cm a unit).
+    check(info.get("length_unit") == "cm", "hair-info length_unit: " + str(info.get("length_unit")))
+    cm_per_unit = UsdGeom.GetStageMetersPerUnit(stage) * 100.0
+    check(math.isclose(info["length"]["min"], min(lengths) * cm_per_unit, rel_tol=1e-6),
+          "hair-info length min {} cm != {} cm".format(info["length"]["min"], min(lengths) * cm_per_unit))
+    check(math.isclose(info["length"]["max"], max(lengths) * cm_per_unit, rel_tol=1e-6),
+          "hair-info length max {} cm != {} cm".format(info["length"]["max"], max(lengths) * cm_per_unit))
     check(any("xformOps are not applied" in n for n in info["notes"]),
           "hair-info does not note the unapplied xformOps: " + str(info["notes"]))
 
