@@ -384,6 +384,7 @@ void HairScene::updateHair(std::uint32_t id)
         renderer_->AddActor(h.actor);
         it = hair_.emplace(id, h).first;
     }
+    ++hairVersion_;
     // Built when first drawn (buildHair_): switching the preview off, opening a style or a new
     // seed changes every wisp, and building all of them at once held the window for a second.
     HairActor& h = it->second;
@@ -504,6 +505,7 @@ void HairScene::removeWisp(std::uint32_t id)
 {
     keys_.erase(id);
     tints_.erase(id);
+    ++hairVersion_;
     keysStale_ = true;
     if (auto it = hair_.find(id); it != hair_.end())
     {
@@ -550,6 +552,7 @@ void HairScene::setHairVisible(bool on)
 {
     showHair_ = on;
     interactiveStale_ = true;
+    ++hairVersion_;
     showHairLevel_();
 }
 

@@ -123,6 +123,9 @@ public:
     vtkPolyData* interactiveHairData();
     //! Generated-hair points drawn in the current mode (the interactive level built first).
     std::size_t drawnHairPoints();
+    //! Counts the changes of the full level's hair (a wisp's strands, removed, hidden): the
+    //! view's refinement goes on across frames while it stays.
+    std::uint64_t hairVersion() const { return hairVersion_; }
     //! Builds the polydata of these hair actors where it is stale (before a group is drawn;
     //! a frame builds what it shows itself, prepareFrame).
     void buildHair(const std::vector<vtkActor*>& actors);
@@ -193,6 +196,7 @@ private:
         bool operator==(const Tint&) const = default;
     };
     std::map<std::uint32_t, Tint> tints_;
+    std::uint64_t hairVersion_{0};
     void flushKeys_();
     struct HairActor
     {

@@ -103,6 +103,19 @@ void ViewRefresh::requestFrame()
 
 void ViewRefresh::beginRefinement_()
 {
+    // A frame in the middle of a refinement of the same hair (a dock, a progress report, the
+    // handle's hover): it draws what the refinement has drawn so far, and the refinement goes on
+    // with the groups left, instead of starting again (which, with frames coming faster than
+    // the groups, would never finish).
+    if (!pending_.empty() && refinedVersion_ == scene_->hairVersion())
+    {
+        for (const auto& group : pending_)
+            for (vtkActor* a : group)
+                a->SetVisibility(false);
+        hiddenForFrame_ = true;
+        return;
+    }
+    refinedVersion_ = scene_->hairVersion();
     pending_.clear();
     next_->stop();
     // Groups of a size of their own, from the group frames' times: a frame that draws a group

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include <QElapsedTimer>
@@ -50,6 +51,8 @@ public:
     void finish();
     //! Whether full-detail frames are still to be drawn.
     bool isRefining() const { return !pending_.empty(); }
+    //! Full-detail groups still to be drawn.
+    std::size_t pendingGroups() const { return pending_.size(); }
 
     //! The budget after a frame of `ms` drawn with `budget`: scaled by the target over the frame
     //! time, by a factor within [0.5, 1.5]; unchanged while the frame time is within
@@ -105,6 +108,7 @@ private:
     double lastFrameMs_{0.0};
     double longestFrameMs_{0.0};
     double overheadMs_{0.0};
+    std::uint64_t refinedVersion_{0};     //!< the scene's hair version the refinement draws
     QElapsedTimer sinceInteractiveFrame_; //!< from the start of the last interactive frame
     double lastInteractiveMs_{-1.0};      //!< that frame's drawing time
     std::size_t lastFramePoints_{0};

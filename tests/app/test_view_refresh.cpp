@@ -245,6 +245,25 @@ private slots:
         QTRY_VERIFY(!refresh()->isRefining());
     }
 
+    void aFrameDuringTheRefinementContinuesIt()
+    {
+        // A frame asked for while the groups are being drawn (a dock, a progress report) draws
+        // what is drawn so far and leaves the rest to go on; a change of the hair starts again.
+        view()->render();
+        const std::size_t groups = refresh()->pendingGroups();
+        QVERIFY(groups >= 3);
+        QTRY_VERIFY(refresh()->pendingGroups() < groups);
+        const std::size_t left = refresh()->pendingGroups();
+        view()->render();
+        QCOMPARE(refresh()->pendingGroups(), left);
+        hair::DistributionParams p = session_->wisp(kWisp)->params;
+        p.density *= 1.1;
+        QVERIFY(session_->setParams(kWisp, p));
+        view()->render();
+        QVERIFY(refresh()->pendingGroups() > left); // started again: all groups but the first
+        QTRY_VERIFY(!refresh()->isRefining());
+    }
+
     void budgetFollowsTheFrameTime()
     {
         // Twice the target: half the points; within [0.7, 1.05] x target: unchanged; fast
