@@ -103,6 +103,12 @@ hair_target_warnings(test_view_refresh)
 add_test(NAME app.test_view_refresh COMMAND test_view_refresh)
 set_tests_properties(app.test_view_refresh PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestViewRefresh::initTestCase")
+# The window suites share one X server without a window manager, where the window that asks last
+# is the active one: some of them need theirs active (window shortcuts such as O and Ctrl+Z), so
+# they take turns (the other tests still run beside them).
+set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
+                     app.test_view_refresh app.test_shaping app.test_hair_shading
+  PROPERTIES RESOURCE_LOCK hair_x_display)
 if(HAIR_SANITIZE)
   set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
                        app.test_view_refresh app.test_shaping app.test_hair_shading
