@@ -48,6 +48,14 @@ std::vector<glm::dvec3> key_polyline(const hair::Wisp& w)
     }
 }
 
+// How many of a wisp range's strands a display fraction draws: its prefix (a generated preview
+// is exactly such a prefix).
+std::uint32_t drawnStrands(const hair::HairStrands::WispRange& range, double fraction)
+{
+    return std::min(range.strand_count, static_cast<std::uint32_t>(std::ceil(
+                                            static_cast<double>(range.strand_count) * fraction)));
+}
+
 // The smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 times a power of ten at or above `v`
 // (v > 0): a legend's top, at most a third above `v`, whose quarters read well.
 double niceCeiling(double v)
@@ -185,8 +193,7 @@ HairScene::HairScene(StyleSession* session, vtkRenderer* renderer)
     selectedKeyPointsActor_ = makeActor(selectedKeyPoints_);
     selectedKeyPointsActor_->GetProperty()->SetPointSize(7);
     selectedKeyPointsActor_->GetProperty()->SetColor(0.2, 0.35, 1.0);
-    for (vtkActor* a : {keyLinesActor_.Get(), keyPointsActor_.Get(), selectedKeyLineActor_.Get(),
-                        selectedKeyPointsActor_.Get()})
+    for (vtkActor* a : keyActors_())
     {
         a->GetProperty()->SetRenderPointsAsSpheres(false);
         a->GetMapper()->ScalarVisibilityOff();
@@ -336,8 +343,7 @@ void HairScene::flushKeys_()
     keyPoints_->SetVerts(verts);
     selectedKeyLine_->ShallowCopy(hairvtk::MakePolyline(selectedCurve));
     selectedKeyPoints_->ShallowCopy(hairvtk::MakeVertices(selectedPoints));
-    for (vtkActor* a : {keyLinesActor_.Get(), keyPointsActor_.Get(), selectedKeyLineActor_.Get(),
-                        selectedKeyPointsActor_.Get()})
+    for (vtkActor* a : keyActors_())
         a->SetVisibility(showKeys_);
 }
 
@@ -394,9 +400,8 @@ void HairScene::updateHair(std::uint32_t id)
     const hair::HairStrands& all = session_->strands(id);
     for (const auto& range : all.wisps)
     {
-        const auto keep = static_cast<std::uint32_t>(
-            std::ceil(static_cast<double>(range.strand_count) * displayFraction_));
-        for (std::uint32_t k = 0; k < std::min(keep, range.strand_count); ++k)
+        const std::uint32_t keep = drawnStrands(range, displayFraction_);
+        for (std::uint32_t k = 0; k < keep; ++k)
         {
             const std::size_t s = range.first_strand + k;
             const std::size_t n = all.strand_size(s);
@@ -437,8 +442,7 @@ void HairScene::buildHair_(std::uint32_t id, HairActor& h)
         shown.strand_offsets.push_back(0);
         for (const auto& range : all.wisps)
         {
-            const auto keep = static_cast<std::uint32_t>(
-                std::ceil(static_cast<double>(range.strand_count) * displayFraction_));
+            const std::uint32_t keep = drawnStrands(range, displayFraction_);
             auto copy = range;
             copy.first_strand = static_cast<std::uint32_t>(shown.lengths.size());
             copy.strand_count = keep;
@@ -692,8 +696,7 @@ void HairScene::updateEyeBias_()
     const double bias = session_->hasHead()
                             ? hair::to_head_units(keyEyeBiasCm, session_->head().units())
                             : keyEyeBiasCm;
-    for (vtkActor* a : {keyLinesActor_.Get(), keyPointsActor_.Get(), selectedKeyLineActor_.Get(),
-                        selectedKeyPointsActor_.Get()})
+    for (vtkActor* a : keyActors_())
         hairvtk::SetEyeBias(a, renderer_->GetActiveCamera(), bias);
 }
 
@@ -719,10 +722,15 @@ vtkPolyData* HairScene::interactiveHairData()
     return interactiveData_;
 }
 
-std::size_t HairScene::drawnHairPoints()
+std::array<vtkActor*, 4> HairScene::keyActors_() const
+{
+    return {keyLinesActor_.Get(), keyPointsActor_.Get(), selectedKeyLineActor_.Get(),
+            selectedKeyPointsActor_.Get()};
+}
+
+std::size_t HairScene::drawnHairPoints() const
 {
     std::size_t points = 0;
-    prepareFrame();
     if (interacting_)
     {
         if (interactiveActor_->GetVisibility())
@@ -772,10 +780,9 @@ void HairScene::buildInteractiveHair_()
         const hair::HairStrands& all = session_->strands(w.id);
         for (const auto& range : all.wisps)
         {
-            const double drawn =
-                std::ceil(static_cast<double>(range.strand_count) * displayFraction_);
-            const auto count = static_cast<std::uint32_t>(
-                std::min<double>(range.strand_count, std::ceil(drawn * keep)));
+            const auto count = static_cast<std::uint32_t>(std::min<double>(
+                range.strand_count,
+                std::ceil(static_cast<double>(drawnStrands(range, displayFraction_)) * keep)));
             auto copy = range;
             copy.first_strand = static_cast<std::uint32_t>(subset.lengths.size());
             copy.strand_count = count;

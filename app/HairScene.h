@@ -121,8 +121,8 @@ public:
     void prepareFrame();
     //! The interactive level of detail's polydata (built when first drawn after a change).
     vtkPolyData* interactiveHairData();
-    //! Generated-hair points drawn in the current mode (the interactive level built first).
-    std::size_t drawnHairPoints();
+    //! Generated-hair points the last prepared frame draws in the current mode.
+    std::size_t drawnHairPoints() const;
     //! Counts the changes of the full level's hair (a wisp's strands, removed, hidden): the
     //! view's refinement goes on across frames while it stays.
     std::uint64_t hairVersion() const { return hairVersion_; }
@@ -207,6 +207,8 @@ private:
         std::array<float, 6> bounds{1.0f, -1.0f, 1.0f, -1.0f, 1.0f, -1.0f}; //!< of those points
     };
     void buildHair_(std::uint32_t id, HairActor& h);
+    //! The four key strand actors (all wisps' lines and points, the selected wisp's).
+    std::array<vtkActor*, 4> keyActors_() const;
     //! Builds every visible hair actor's polydata that is stale (before a frame draws them).
     void buildShownHair_();
     std::map<std::uint32_t, HairActor> hair_;
