@@ -6,6 +6,7 @@
 # CGAL and stay out of this target.
 add_library(libhair_cgal OBJECT
   src/geometry/scalp_query.cpp
+  src/head/head_volume.cpp
   src/head/mesh_io.cpp
   src/head/mesh_repair.cpp
 )

@@ -40,6 +40,7 @@ add_executable(libhair_tests
   libhair/geometry/test_root_sampling.cpp
   libhair/geometry/test_rotation_minimizing_frames.cpp
   libhair/head/test_head.cpp
+  libhair/head/test_head_volume.cpp
   libhair/head/test_mesh_io.cpp
   libhair/head/test_real_heads.cpp
   libhair/head/test_symmetry_plane.cpp

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <unordered_set>
 
 #include <glm/geometric.hpp>
@@ -112,6 +113,12 @@ std::vector<std::uint32_t> triangles_from_triangle_list(const TriangleMesh& mesh
 
 } // namespace
 
+struct Head::VolumeSlot
+{
+    std::once_flag once;
+    std::unique_ptr<HeadVolume> volume;
+};
+
 Head::Head(TriangleMesh mesh, LengthUnit units, std::vector<std::uint32_t> scalp)
     : mesh_(std::move(mesh)), units_(std::move(units))
 {
@@ -132,6 +139,7 @@ Head::Head(TriangleMesh mesh, LengthUnit units, std::vector<std::uint32_t> scalp
                                             ", out of range (" +
                                             std::to_string(mesh_.positions.size()) + " vertices)");
 
+    volume_ = std::make_shared<VolumeSlot>();
     vertex_normals_ = hair::vertex_normals(mesh_);
     areas_.resize(mesh_.triangles.size());
     double total = 0.0;
@@ -222,6 +230,13 @@ double Head::scalp_area() const
 double Head::scalp_area_cm2() const
 {
     return scalp_area() * units_.cm_per_unit * units_.cm_per_unit;
+}
+
+const HeadVolume& Head::volume() const
+{
+    VolumeSlot& slot = *volume_;
+    std::call_once(slot.once, [&] { slot.volume = std::make_unique<HeadVolume>(mesh_); });
+    return *slot.volume;
 }
 
 SurfacePoint Head::closest_scalp_point(const glm::dvec3& p) const
