@@ -34,6 +34,7 @@ add_executable(libhair_tests
   libhair/experiments/test_parameter_sweep.cpp
   libhair/experiments/test_provenance.cpp
   libhair/experiments/test_sweep_row.cpp
+  libhair/generation/test_head_collision.cpp
   libhair/generation/test_length_model.cpp
   libhair/generation/test_wisp_generator.cpp
   libhair/geometry/test_catmull_rom.cpp

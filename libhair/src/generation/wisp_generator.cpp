@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -51,6 +52,16 @@ struct WispPlan
     // the phantom points folded in.
     std::vector<std::array<std::uint32_t, 4>> basis_index;
     std::vector<std::array<float, 4>> basis_weight;
+
+    // Keeping members out of the head (null volume = off): the margin in head units, and per key
+    // sample its signed distance, from which a member point's own distance is bounded below.
+    const HeadVolume* volume{nullptr};
+    double margin{0.0};
+    std::vector<double> key_distance;
+    std::vector<HeadDistance> key_hit; // the key samples' answers: where members' searches start
+    // What keeping out did, summed in strand order (by the pipeline's serial stage).
+    std::uint64_t points_pushed{0};
+    double max_push{0.0};
 };
 
 // Per-member draws.
@@ -179,6 +190,17 @@ void finish_plan(WispPlan& plan)
     }
     if (plan.shape_variation > 0.0)
         fill_basis(plan, wisp.control_points.size());
+    if (plan.volume)
+    {
+        plan.key_distance.resize(n);
+        plan.key_hit.resize(n);
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            plan.key_hit[i] = i == 0 ? plan.volume->query(c.positions[i])
+                                     : plan.volume->query(c.positions[i], plan.key_hit[i - 1]);
+            plan.key_distance[i] = plan.key_hit[i].signed_distance;
+        }
+    }
 }
 
 // Writes the first `n` points of member `m` (no cut) as three coordinate arrays: key sample +
@@ -235,6 +257,109 @@ void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, s
     }
 }
 
+struct PushResult
+{
+    std::uint32_t points{0}; // points moved
+    double max_push{0.0};    // the largest move, head units
+};
+
+glm::dvec3 point_at(const float* x, const float* y, const float* z, std::size_t i)
+{
+    return {x[i], y[i], z[i]};
+}
+
+void set_point(float* x, float* y, float* z, std::size_t i, const glm::dvec3& p)
+{
+    x[i] = static_cast<float>(p.x);
+    y[i] = static_cast<float>(p.y);
+    z[i] = static_cast<float>(p.z);
+}
+
+// Moves the first `n` points of a member that lie inside the head, or nearer its surface than the
+// margin, out to the margin along the surface's normal, then relaxes each moved point once
+// towards its neighbours (half its own position, a quarter each neighbour's) and moves it out again
+// if that took it in; the root (point 0) stays where it was sampled. A point's distance is
+// queried only where the head may be within the margin: the signed distance is 1-Lipschitz, so
+// it is at least the key sample's minus the point's distance from that sample, and at least the
+// previous point's minus the chord between them. `moved` (room for n) marks the points moved.
+PushResult keep_outside(const WispPlan& plan, std::size_t n, float* __restrict x,
+                        float* __restrict y, float* __restrict z, float* __restrict moved)
+{
+    const HeadVolume& volume = *plan.volume;
+    const double margin = plan.margin;
+    PushResult r;
+    double previous_bound = -std::numeric_limits<double>::infinity();
+    glm::dvec3 previous = point_at(x, y, z, 0);
+    moved[0] = 0.0f;
+    HeadDistance last;
+    bool have_last = false;
+    for (std::size_t i = 1; i < n; ++i)
+    {
+        const glm::dvec3 p = point_at(x, y, z, i);
+        const glm::dvec3 key = plan.key.curve.positions[i];
+        const double bound = std::max(plan.key_distance[i] - glm::length(p - key),
+                                      previous_bound - glm::length(p - previous));
+        moved[i] = 0.0f;
+        previous = p;
+        if (bound >= margin)
+        {
+            previous_bound = bound;
+            continue;
+        }
+        // The search starts from the previous answer of this member, or the key sample's.
+        const HeadDistance h = volume.query(p, have_last ? last : plan.key_hit[i]);
+        last = h;
+        have_last = true;
+        if (h.signed_distance >= margin)
+        {
+            previous_bound = h.signed_distance;
+            continue;
+        }
+        const glm::dvec3 q = h.closest + margin * h.normal;
+        set_point(x, y, z, i, q);
+        moved[i] = 1.0f;
+        ++r.points;
+        r.max_push = std::max(r.max_push, glm::length(q - p));
+        previous = point_at(x, y, z, i);
+        // Where a moved point lies exactly is left to the next query: in a hollow of the surface
+        // it may be nearer than the margin to another part.
+        previous_bound = -std::numeric_limits<double>::infinity();
+    }
+    if (r.points == 0)
+        return r;
+    for (std::size_t i = 1; i + 1 < n; ++i)
+    {
+        if (moved[i] == 0.0f)
+            continue;
+        const glm::dvec3 relaxed = 0.5 * point_at(x, y, z, i) +
+                                   0.25 * (point_at(x, y, z, i - 1) + point_at(x, y, z, i + 1));
+        const HeadDistance h = volume.query(relaxed, plan.key_hit[i]);
+        set_point(x, y, z, i,
+                  h.signed_distance >= margin ? relaxed : h.closest + margin * h.normal);
+    }
+    return r;
+}
+
+// A member continued straight beyond its last point may end inside the head: its tip is moved
+// out, then put back at the last chord's length `chord` from the point before it, in the
+// direction of the moved tip, so the member keeps its length; a few rounds settle it.
+void keep_tip_outside(const WispPlan& plan, std::size_t n, float* x, float* y, float* z,
+                      double chord)
+{
+    const glm::dvec3 base = point_at(x, y, z, n - 2);
+    for (int round = 0; round < 4; ++round)
+    {
+        const glm::dvec3 tip = point_at(x, y, z, n - 1);
+        if (plan.volume->signed_distance(tip) >= 0.0)
+            return;
+        const glm::dvec3 out = plan.volume->push_out(tip, plan.margin) - base;
+        const double len = glm::length(out);
+        if (!(len > 0.0))
+            return;
+        set_point(x, y, z, n - 1, base + (chord / len) * out);
+    }
+}
+
 // The root of member `s`: the first draw of its stream, unless blue-noise roots were made for
 // the whole wisp beforehand. member_roots() replays exactly this.
 RootSample draw_root(const TriangleSampler& sampler, const std::vector<RootSample>& blue_roots,
@@ -250,6 +375,7 @@ struct MemberResult
 {
     std::uint32_t points;
     float length;
+    PushResult pushed;
 };
 
 MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restrict x,
@@ -278,6 +404,7 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
 
     const std::size_t n = plan.kx.size();
     member_points(plan, m, s, n, x, y, z);
+    const PushResult pushed = plan.volume ? keep_outside(plan, n, x, y, z, chords) : PushResult{};
     // The member's own chords (float, as its points are; a loop that vectorises), summed in double
     // in four interleaved chains (one chain of dependent additions would be the loop's critical
     // path), then the cut searched from the tip, where it lies: a member is drawn at least 90% as
@@ -314,11 +441,11 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
                                     ? static_cast<float>(std::min((target - before) / chord, 1.0))
                                     : 1.0f;
                 if (f <= 0.0f)
-                    return {static_cast<std::uint32_t>(j), static_cast<float>(target)};
+                    return {static_cast<std::uint32_t>(j), static_cast<float>(target), pushed};
                 x[j] = x[j - 1] + f * (x[j] - x[j - 1]);
                 y[j] = y[j - 1] + f * (y[j] - y[j - 1]);
                 z[j] = z[j - 1] + f * (z[j] - z[j - 1]);
-                return {static_cast<std::uint32_t>(j + 1), static_cast<float>(target)};
+                return {static_cast<std::uint32_t>(j + 1), static_cast<float>(target), pushed};
             }
         }
     }
@@ -341,7 +468,9 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
     x[n - 1] = static_cast<float>(x[n - 1] + missing * direction.x);
     y[n - 1] = static_cast<float>(y[n - 1] + missing * direction.y);
     z[n - 1] = static_cast<float>(z[n - 1] + missing * direction.z);
-    return {static_cast<std::uint32_t>(n), static_cast<float>(target)};
+    if (plan.volume && n >= 2)
+        keep_tip_outside(plan, n, x, y, z, static_cast<double>(chords[n - 1]) + missing);
+    return {static_cast<std::uint32_t>(n), static_cast<float>(target), pushed};
 }
 
 // Writes n points given as coordinate arrays as interleaved xyz. The output is the largest
@@ -409,6 +538,7 @@ struct Chunk
     std::size_t destination{0}; // first output point
     std::vector<std::uint32_t> sizes;
     std::vector<float> lengths;
+    std::vector<PushResult> pushed;
 };
 
 // `in_full`: as if every wisp's strands were generated (strand_fraction 1).
@@ -444,6 +574,12 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
         // Refuse before allocating: every member has at most as many points as its key strand.
         check_memory_budget(estimate_of(plans, options.budget_in_full),
                             options.memory_budget_bytes);
+        if (doc.collision.enabled)
+            for (WispPlan& plan : plans)
+            {
+                plan.volume = &head.volume();
+                plan.margin = to_head_units(doc.collision.margin, head.units());
+            }
         tbb::parallel_for(std::size_t{0}, plans.size(),
                           [&](std::size_t w) { finish_plan(plans[w]); });
 
@@ -510,6 +646,7 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
                                                  [&](Chunk* c) {
                                                      c->sizes.resize(c->count);
                                                      c->lengths.resize(c->count);
+                                                     c->pushed.resize(c->count);
                                                      // Sized once for the longest key; only `used` points are meaningful.
                                                      const std::size_t room =
                                                          std::size_t{chunk_strands} * max_samples;
@@ -531,24 +668,28 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
                                                              c->z.data() + used, c->chords.data());
                                                          c->sizes[k] = r.points;
                                                          c->lengths[k] = r.length;
+                                                         c->pushed[k] = r.pushed;
                                                          used += r.points;
                                                      }
                                                      c->used = used;
                                                      return c;
                                                  }) &
-                tbb::make_filter<Chunk*, Chunk*>(tbb::filter_mode::serial_in_order,
-                                                 [&](Chunk* c) {
-                                                     // In order: where the chunk goes. The copy itself runs in parallel.
-                                                     c->destination = cursor;
-                                                     for (std::uint32_t k = 0; k < c->count; ++k)
-                                                     {
-                                                         out.strand_offsets[c->first + k] =
-                                                             static_cast<std::uint32_t>(cursor);
-                                                         out.lengths[c->first + k] = c->lengths[k];
-                                                         cursor += c->sizes[k];
-                                                     }
-                                                     return c;
-                                                 }) &
+                tbb::make_filter<Chunk*, Chunk*>(
+                    tbb::filter_mode::serial_in_order,
+                    [&](Chunk* c) {
+                        // In order: where the chunk goes. The copy itself runs in parallel.
+                        c->destination = cursor;
+                        for (std::uint32_t k = 0; k < c->count; ++k)
+                        {
+                            out.strand_offsets[c->first + k] = static_cast<std::uint32_t>(cursor);
+                            out.lengths[c->first + k] = c->lengths[k];
+                            cursor += c->sizes[k];
+                            WispPlan& plan = plans[plan_of[c->first + k]];
+                            plan.points_pushed += c->pushed[k].points;
+                            plan.max_push = std::max(plan.max_push, c->pushed[k].max_push);
+                        }
+                        return c;
+                    }) &
                 tbb::make_filter<Chunk*, void>(tbb::filter_mode::parallel, [&](Chunk* c) {
                     interleave_xyz(c->x.data(), c->y.data(), c->z.data(), c->used,
                                    out.points.data() + 3 * c->destination);
@@ -576,6 +717,8 @@ void generate_wisps(const StyleDocument& doc, const std::vector<const Wisp*>& wi
         range.area_cm2 = plan.area * head.units().cm_per_unit * head.units().cm_per_unit;
         range.key_length = plan.key.length;
         range.colour = plan.wisp->colour;
+        range.points_pushed = plan.points_pushed;
+        range.max_push = plan.max_push;
         out.wisps.push_back(range);
     }
 }

@@ -10,7 +10,7 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Simple_cartesian.h>
 
 #include <glm/geometric.hpp>
 
@@ -19,7 +19,7 @@
 namespace hair {
 
 namespace {
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Kernel = CGAL::Simple_cartesian<double>;
 using Point = Kernel::Point_3;
 using Triangle3 = Kernel::Triangle_3;
 using TriangleIterator = std::vector<Triangle3>::const_iterator;
@@ -55,7 +55,11 @@ struct HeadVolume::Impl
     // vertex k).
     std::vector<std::array<glm::dvec3, 3>> vertex_normal;
     std::vector<std::array<glm::dvec3, 3>> edge_normal;
+    std::vector<std::uint32_t> mesh_triangle; // primitive -> mesh triangle
+    std::vector<std::uint32_t> primitive;     // mesh triangle -> primitive (or none)
     Tree tree;
+
+    HeadDistance answer(const glm::dvec3& p, const Tree::Point_and_primitive_id& hit) const;
 };
 
 HeadVolume::HeadVolume(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>())
@@ -90,12 +94,16 @@ HeadVolume::HeadVolume(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>(
             edge_sum[edge_key(tri[(k + 1) % 3], tri[(k + 2) % 3])] += unit;
         }
         kept.push_back(tri);
+        d.mesh_triangle.push_back(static_cast<std::uint32_t>(t));
         d.positions.push_back(p);
         d.face_normal.push_back(unit);
     }
     if (kept.empty())
         throw InvalidInputException("head volume: the mesh has no triangle of positive area");
 
+    d.primitive.assign(mesh.triangles.size(), 0);
+    for (std::size_t i = 0; i < kept.size(); ++i)
+        d.primitive[d.mesh_triangle[i]] = static_cast<std::uint32_t>(i);
     d.triangles.reserve(kept.size());
     d.vertex_normal.reserve(kept.size());
     d.edge_normal.reserve(kept.size());
@@ -122,15 +130,39 @@ HeadVolume::HeadVolume(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>(
 
 HeadVolume::~HeadVolume() = default;
 
-HeadDistance HeadVolume::query(const glm::dvec3& p) const
+namespace {
+void check_finite(const glm::dvec3& p)
 {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
         throw InvalidInputException("head volume: query point is not finite");
+}
+} // namespace
+
+HeadDistance HeadVolume::query(const glm::dvec3& p) const
+{
+    check_finite(p);
+    return impl_->answer(p, impl_->tree.closest_point_and_primitive(to_cgal(p)));
+}
+
+HeadDistance HeadVolume::query(const glm::dvec3& p, const HeadDistance& near) const
+{
+    check_finite(p);
     const Impl& d = *impl_;
-    const auto hit = d.tree.closest_point_and_primitive(to_cgal(p));
+    const std::uint32_t primitive =
+        near.triangle < d.primitive.size() ? d.primitive[near.triangle] : 0;
+    const Tree::Point_and_primitive_id hint(to_cgal(near.closest),
+                                            d.triangles.cbegin() + primitive);
+    return d.answer(p, d.tree.closest_point_and_primitive(to_cgal(p), hint));
+}
+
+HeadDistance HeadVolume::Impl::answer(const glm::dvec3& p,
+                                      const Tree::Point_and_primitive_id& hit) const
+{
+    const Impl& d = *this;
     const std::size_t i = static_cast<std::size_t>(hit.second - d.triangles.cbegin());
     HeadDistance out;
     out.closest = {hit.first.x(), hit.first.y(), hit.first.z()};
+    out.triangle = d.mesh_triangle[i];
 
     // Which feature of the triangle the closest point lies on, from its barycentric weights:
     // the interior (face normal), an edge (its two faces' mean) or a vertex (angle-weighted).

@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "hair/base/errors.h"
+#include "hair/base/text.h"
 #include "hair/head/symmetry_plane.h"
 
 namespace hair::edit {
@@ -112,6 +113,8 @@ StyleDocument new_document(const Head& head, std::string name)
     doc.head.symmetry_plane = fit_symmetry_plane(head).plane;
     doc.units = head.units();
     doc.scalp = head.scalp_triangles();
+    // New styles keep their hair out of the head (older files, without the setting, do not).
+    doc.collision.enabled = true;
     return doc;
 }
 
@@ -224,6 +227,36 @@ void set_control_point_positions(StyleDocument& doc, std::uint32_t wisp_id,
     }
     for (std::size_t i = 1; i < positions.size(); ++i)
         w.control_points[i].position = positions[i];
+}
+
+std::size_t keep_key_strand_outside(StyleDocument& doc, const Head& head, std::uint32_t wisp_id)
+{
+    Wisp& w = wisp_or_throw(doc, wisp_id);
+    if (!doc.collision.enabled)
+        return 0;
+    const double margin = to_head_units(doc.collision.margin, head.units());
+    const HeadVolume& volume = head.volume();
+    std::size_t moved = 0;
+    for (std::size_t i = 1; i < w.control_points.size(); ++i)
+    {
+        const glm::dvec3 p = w.control_points[i].position;
+        const glm::dvec3 q = volume.push_out(p, margin);
+        if (q == p || q == w.control_points[i - 1].position ||
+            (i + 1 < w.control_points.size() && q == w.control_points[i + 1].position))
+            continue;
+        w.control_points[i].position = q;
+        ++moved;
+    }
+    return moved;
+}
+
+void set_head_collision(StyleDocument& doc, const HeadCollision& collision)
+{
+    if (!(collision.margin >= 0.0 && collision.margin <= max_head_margin_cm))
+        throw InvalidInputException("head collision margin: must be a number of cm in [0, " +
+                                    format_number(max_head_margin_cm) + "], got " +
+                                    format_number(collision.margin));
+    doc.collision = collision;
 }
 
 double proportional_falloff(double t)

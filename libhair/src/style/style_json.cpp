@@ -503,7 +503,8 @@ StyleDocument StyleReader::read(const Json& file, WispStream* stream)
     const Json& root = version < StyleDocument::format_version ? migrated : file;
 
     reject_unknown_keys(root, "",
-                        {"format", "version", "name", "seed", "head", "scalp", "defaults", "wisps"},
+                        {"format", "version", "name", "seed", "head", "scalp", "defaults",
+                         "head_collision", "wisps"},
                         true);
 
     StyleDocument doc;
@@ -516,6 +517,17 @@ StyleDocument StyleReader::read(const Json& file, WispStream* stream)
     std::sort(doc.scalp.begin(), doc.scalp.end());
     doc.scalp.erase(std::unique(doc.scalp.begin(), doc.scalp.end()), doc.scalp.end());
     doc.defaults = defaults(required(root, "defaults", ""), "defaults");
+    if (const auto c = root.find("head_collision"); c != root.end())
+    {
+        expect_object(*c, "head_collision");
+        reject_unknown_keys(*c, "head_collision", {"enabled", "margin"});
+        const Json& enabled = required(*c, "enabled", "head_collision");
+        if (!enabled.is_boolean())
+            fail("head_collision.enabled", "must be true or false, got " + describe(enabled));
+        doc.collision.enabled = enabled.get<bool>();
+        doc.collision.margin = number_in(required(*c, "margin", "head_collision"),
+                                         "head_collision.margin", 0.0, max_head_margin_cm);
+    }
 
     const Json& wisps = required(root, "wisps", "");
     expect_array(wisps, "wisps");
@@ -616,6 +628,11 @@ std::string serialize_style(const StyleDocument& doc)
     j["defaults"] = {{"params", params_json(doc.defaults.params)},
                      {"new_wisp_length", doc.defaults.new_wisp_length},
                      {"new_wisp_control_points", doc.defaults.new_wisp_control_points}};
+    // Written only when it differs from what a file without it means, so that styles made
+    // before it existed are written byte for byte as before.
+    if (!(doc.collision == HeadCollision{}))
+        j["head_collision"] = {{"enabled", doc.collision.enabled},
+                               {"margin", doc.collision.margin}};
     Json wisps = Json::array();
     for (const Wisp& w : doc.wisps)
     {

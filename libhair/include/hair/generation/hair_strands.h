@@ -84,6 +84,10 @@ struct HairStrands
         double area_cm2{0.0};
         double key_length{0.0}; //!< key strand arc length, head units
         std::array<float, 3> colour{0.0f, 0.0f, 0.0f};
+        //! Keeping hair out of the head (StyleDocument::collision): member points moved out, and
+        //! the largest move, head units; 0 when it is off.
+        std::uint64_t points_pushed{0};
+        double max_push{0.0};
     };
     std::vector<WispRange> wisps;
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
 
 #include <glm/vec3.hpp>
@@ -14,6 +15,7 @@ struct HeadDistance
     glm::dvec3 closest{0.0};          //!< the closest point of the head's surface
     glm::dvec3 normal{0.0, 0.0, 1.0}; //!< unit, outward: the pseudo-normal at `closest`
     double signed_distance{0.0};      //!< |p - closest|, negative inside the head; head units
+    std::uint32_t triangle{0};        //!< the mesh triangle `closest` lies on
 };
 
 //! Inside/outside and signed distance queries of a whole head mesh: the closest point on a CGAL
@@ -36,6 +38,10 @@ public:
 
     //! \throw InvalidInputException for a point that is not finite.
     HeadDistance query(const glm::dvec3& p) const;
+    //! query(p), starting the search from an earlier answer `near` for a point close to p (the
+    //! previous point of a strand): the same closest point (up to ties between equidistant
+    //! triangles, which depend on the hint), found several times faster than from scratch.
+    HeadDistance query(const glm::dvec3& p, const HeadDistance& near) const;
     double signed_distance(const glm::dvec3& p) const { return query(p).signed_distance; }
     //! signed_distance(p) < 0.
     bool inside(const glm::dvec3& p) const { return signed_distance(p) < 0.0; }

@@ -19,6 +19,7 @@ namespace hair {
 //! and loaded again.
 constexpr std::size_t max_control_points = 1000; //!< per key strand
 constexpr double max_coordinate = 1e9; //!< |coordinate| in head units, and parameter lengths in cm
+constexpr double max_head_margin_cm = 5.0; //!< HeadCollision::margin
 
 //! How member roots are spread over a wisp's triangles.
 enum class RootSampling
@@ -85,6 +86,20 @@ struct StyleDefaults
     bool operator==(const StyleDefaults&) const = default;
 };
 
+//! Keeping hair out of the head (issue 13). When enabled, every member point after the root
+//! that lies inside the head or closer to its surface than `margin` is moved out along the
+//! surface normal (Head::volume) to `margin`, the moved points are relaxed once towards their
+//! neighbours, and the member is then cut to its drawn length as always, so the length model stays
+//! exact and the output bit-reproducible. Key strand control points that an edit puts inside are
+//! moved out to `margin` as well (style_editing.h).
+struct HeadCollision
+{
+    bool enabled{false}; //!< off where a style file does not say (older styles); on in new styles
+    double margin{0.1};  //!< cm, in [0, max_head_margin_cm]
+
+    bool operator==(const HeadCollision&) const = default;
+};
+
 //! Which head a style was made on.
 struct HeadReference
 {
@@ -113,6 +128,7 @@ struct StyleDocument
     std::vector<std::uint32_t> scalp; //!< scalp triangles (sorted, unique)
     StyleDefaults defaults;
     std::uint64_t seed{1}; //!< style seed
+    HeadCollision collision;
     std::vector<Wisp> wisps;
 
     bool operator==(const StyleDocument&) const = default;

@@ -40,6 +40,17 @@ void move_control_point(StyleDocument& doc, std::uint32_t wisp_id, std::size_t i
 //! frame rotations stay as they are.
 void set_control_point_positions(StyleDocument& doc, std::uint32_t wisp_id,
                                  const std::vector<glm::dvec3>& positions);
+//! Keeping the key strand out of the head (StyleDocument::collision): every control point after
+//! the root that lies inside the head, or nearer its surface than the margin, is moved out to
+//! the margin along the surface normal (HeadVolume::push_out), so that a point dragged into the
+//! head slides over its surface instead. Nothing happens when the setting is off. A point whose
+//! move would make it coincide with its neighbour is left where it is (the members are still
+//! kept out by the generator). Returns the number of control points moved.
+std::size_t keep_key_strand_outside(StyleDocument& doc, const Head& head, std::uint32_t wisp_id);
+//! Sets the style's HeadCollision. \throw InvalidInputException for a margin outside
+//! [0, max_head_margin_cm] cm.
+void set_head_collision(StyleDocument& doc, const HeadCollision& collision);
+
 //! Deletes control point `index` (>= 1) while at least 2 remain.
 void delete_control_point(StyleDocument& doc, std::uint32_t wisp_id, std::size_t index);
 //! Turns the styling frame of control point `index` by `angle` radians about axis `about`.
