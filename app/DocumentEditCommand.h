@@ -31,6 +31,7 @@ struct DocumentDelta
     std::optional<std::vector<std::uint32_t>> orderBefore, orderAfter;
     std::optional<hair::StyleDefaults> defaultsBefore, defaultsAfter;
     std::optional<std::uint64_t> seedBefore, seedAfter;
+    std::optional<hair::HeadCollision> collisionBefore, collisionAfter;
 
     //! The changes that turn `before` into `after`, which must have the same name, head, units
     //! and scalp.

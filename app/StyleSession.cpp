@@ -175,6 +175,21 @@ void StyleSession::report_(const QString& message) noexcept
 
 // --- edits ---
 
+void StyleSession::keepKeyStrandsOutside_(hair::StyleDocument& after) const
+{
+    // Only the key strands the edit changed (or made): a control point dragged or pasted into the
+    // head lands on its surface plus the margin, so the drag slides over the head.
+    if (!after.collision.enabled)
+        return;
+    for (const hair::Wisp& w : after.wisps)
+    {
+        const hair::Wisp* before = doc_.find_wisp(w.id);
+        if (!before || before->control_points != w.control_points || !doc_.collision.enabled ||
+            doc_.collision.margin != after.collision.margin)
+            hair::edit::keep_key_strand_outside(after, *head_, w.id);
+    }
+}
+
 template <class Edit>
 bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<MoveKey>& move,
                           StrandsById prepared)
@@ -194,6 +209,7 @@ bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<
     {
         hair::StyleDocument after = doc_;
         edit(after);
+        keepKeyStrandsOutside_(after);
         DocumentDelta delta = DocumentDelta::between(doc_, after);
         if (!delta.isEmpty())
         {
@@ -417,6 +433,13 @@ bool StyleSession::setDefaults(const hair::StyleDefaults& defaults)
         checkDefaults(defaults);
         doc.defaults = defaults;
     });
+}
+
+bool StyleSession::setHeadCollision(const hair::HeadCollision& collision)
+{
+    return apply_(
+        collision.enabled ? tr("Keep Hair out of the Head") : tr("Let Hair into the Head"),
+        [&](hair::StyleDocument& doc) { hair::edit::set_head_collision(doc, collision); });
 }
 
 bool StyleSession::setStyleSeed(std::uint64_t seed)

@@ -243,6 +243,9 @@ public:
     //! A cancel there refuses the change (false, nothing pushed); undo and redo of the change
     //! regenerate the same way, without a cancel.
     bool setStyleSeed(std::uint64_t seed);
+    //! Keeping hair out of the head on or off, and its margin (cm): one undo step; every wisp's
+    //! strands are made again, and key strands inside are moved out when it is turned on.
+    bool setHeadCollision(const hair::HeadCollision& collision);
 
     // --- view state (not in the document, not undoable) ---
     void setWispVisible(std::uint32_t id, bool visible);
@@ -285,6 +288,9 @@ private:
     template <class Edit>
     bool apply_(const QString& name, Edit&& edit, const std::optional<MoveKey>& move = {},
                 StrandsById prepared = {});
+    //! hair::edit::keep_key_strand_outside for each wisp of `after` whose key strand differs from
+    //! the document's (all of them when the setting was just turned on or its margin changed).
+    void keepKeyStrandsOutside_(hair::StyleDocument& after) const;
     //! The merge id a move gets (a drag's own id, or -1), updating the open drag on success.
     int moveMergeId_(const MoveKey& move, std::optional<MoveKey>& openAfter,
                      int& serialAfter) const;

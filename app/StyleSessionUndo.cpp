@@ -14,9 +14,10 @@ std::vector<std::uint32_t> StyleSession::wispsToGenerate_(const DocumentDelta& d
                                                           const hair::StyleDocument& next)
 {
     std::vector<std::uint32_t> ids;
-    if ((forward ? delta.seedAfter : delta.seedBefore).has_value())
+    if ((forward ? delta.seedAfter : delta.seedBefore).has_value() ||
+        (forward ? delta.collisionAfter : delta.collisionBefore).has_value())
     {
-        // The style seed feeds every wisp's streams.
+        // The style seed feeds every wisp's streams; keeping out of the head changes every wisp.
         for (const hair::Wisp& w : next.wisps)
             ids.push_back(w.id);
         return ids;
@@ -125,7 +126,10 @@ bool StyleSession::applyDelta_(const QString& name, const DocumentDelta& delta, 
     //    complete by now.
     try
     {
-        const bool seedChanged = (forward ? delta.seedAfter : delta.seedBefore).has_value();
+        // A new seed or a new head collision setting changes every wisp's strands.
+        const bool seedChanged =
+            (forward ? delta.seedAfter : delta.seedBefore).has_value() ||
+            (forward ? delta.collisionAfter : delta.collisionBefore).has_value();
         for (std::uint32_t id : removed)
             emit wispRemoved(id);
         for (std::uint32_t id : added)

@@ -2,6 +2,7 @@
 
 #include <QDoubleSpinBox>
 #include <QFileInfo>
+#include <QCheckBox>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QLabel>
@@ -69,6 +70,21 @@ StyleSettingsDock::StyleSettingsDock(StyleSession* session, QWidget* parent)
     styleSeed_->setToolTip(
         tr("The style's random seed: another value gives every wisp other strands"));
     styleLayout->addRow(tr("Seed"), styleSeed_);
+    keepOutside_ = new QCheckBox(tr("Keep hair out of the head"), style);
+    keepOutside_->setObjectName(QStringLiteral("keepOutside"));
+    keepOutside_->setToolTip(
+        tr("Member points that their offsets put inside the head, and key strand control points "
+           "moved into it, are moved out to the margin along the surface normal"));
+    headMargin_ = new QDoubleSpinBox(style);
+    headMargin_->setObjectName(QStringLiteral("headMargin"));
+    headMargin_->setRange(0.0, hair::max_head_margin_cm);
+    headMargin_->setDecimals(3);
+    headMargin_->setSingleStep(0.05);
+    headMargin_->setKeyboardTracking(false);
+    headMargin_->setSuffix(tr(" cm"));
+    headMargin_->setToolTip(tr("How far outside the head's surface moved points are put, in cm"));
+    styleLayout->addRow(keepOutside_);
+    styleLayout->addRow(tr("Margin"), headMargin_);
     layout->addWidget(style);
 
     auto* head = new QGroupBox(tr("Head"), body);
@@ -108,6 +124,9 @@ StyleSettingsDock::StyleSettingsDock(StyleSession* session, QWidget* parent)
         if (!session_->setStyleSeed(seed))
             refresh_();
     });
+    connect(keepOutside_, &QCheckBox::toggled, this, [this] { editCollision_(); });
+    connect(headMargin_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+            [this] { editCollision_(); });
     connect(session_, &StyleSession::documentReset, this, [this] {
         refresh_();
         refreshHead_();
@@ -125,6 +144,17 @@ void StyleSettingsDock::editDefaults_(const hair::StyleDefaults& defaults)
         refresh_();
 }
 
+void StyleSettingsDock::editCollision_()
+{
+    if (loading_ || !session_->hasHead())
+        return;
+    const hair::HeadCollision c{keepOutside_->isChecked(), headMargin_->value()};
+    if (c == session_->document().collision)
+        return;
+    if (!session_->setHeadCollision(c))
+        refresh_();
+}
+
 void StyleSettingsDock::refresh_()
 {
     widget()->setEnabled(session_->hasHead());
@@ -136,6 +166,9 @@ void StyleSettingsDock::refresh_()
     newWispLength_->setValue(doc.defaults.new_wisp_length);
     newWispControlPoints_->setValue(doc.defaults.new_wisp_control_points);
     styleSeed_->setSeed(doc.seed);
+    keepOutside_->setChecked(doc.collision.enabled);
+    headMargin_->setValue(doc.collision.margin);
+    headMargin_->setEnabled(doc.collision.enabled);
     loading_ = false;
 }
 

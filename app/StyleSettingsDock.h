@@ -5,6 +5,7 @@
 #include "hair/style/style_document.h"
 
 class DistributionParamsForm;
+class QCheckBox;
 class QDoubleSpinBox;
 class QLabel;
 class QSpinBox;
@@ -28,12 +29,15 @@ private:
     void refresh_();
     void refreshHead_();
     void editDefaults_(const hair::StyleDefaults& defaults);
+    void editCollision_();
 
     StyleSession* session_;
     DistributionParamsForm* form_;
     QDoubleSpinBox* newWispLength_;
     QSpinBox* newWispControlPoints_;
     SeedEdit* styleSeed_;
+    QCheckBox* keepOutside_;
+    QDoubleSpinBox* headMargin_;
     QLabel* headFile_;
     QLabel* headUnits_;
     QLabel* headTriangles_;

@@ -925,6 +925,52 @@ private slots:
               s.strands(id).strand_count(), stepMs);
     }
 
+    void aControlPointDraggedIntoTheHeadSlidesOverItsSurface()
+    {
+        // New styles keep hair out of the head: a drag step that puts the point inside lands it
+        // on the surface plus the margin, the drag stays one undo step, and the strands follow.
+        QVERIFY(session_->document().collision.enabled);
+        const auto id = session_->createWisp(scalpTriangles(0, 30));
+        QVERIFY(id);
+        const hair::Head& head = session_->head();
+        const glm::dvec3 root = session_->document().wisps[0].control_points[0].position;
+        const glm::dvec3 normal = head.closest_scalp_point(root).normal;
+        const glm::dvec3 before = session_->document().wisps[0].control_points[1].position;
+        for (int i = 1; i <= 4; ++i)
+            QVERIFY(session_->moveControlPoint(*id, 1, root - (0.5 * i) * normal, true));
+        session_->finishDrag();
+        const glm::dvec3 at = session_->document().wisps[0].control_points[1].position;
+        const double margin =
+            hair::to_head_units(session_->document().collision.margin, head.units());
+        QVERIFY(std::abs(head.volume().signed_distance(at) - margin) < 1e-9);
+        QCOMPARE(session_->undoStack()->count(), 2);
+        hair::HairStrands expected;
+        hair::generate_wisp(session_->document(), *id, head, expected);
+        QCOMPARE(session_->strands(*id).points, expected.points);
+        session_->undoStack()->undo();
+        QCOMPARE(session_->document().wisps[0].control_points[1].position, before);
+    }
+
+    void turningHeadCollisionOffIsOneUndoStepThatRegeneratesEveryWisp()
+    {
+        const auto a = session_->createWisp(scalpTriangles(0, 30));
+        const auto b = session_->createWisp(scalpTriangles(40, 30));
+        QVERIFY(a && b);
+        const std::uint64_t generatedA = session_->generationCount(*a);
+        QVERIFY(session_->setHeadCollision({false, 0.1}));
+        QVERIFY(!session_->document().collision.enabled);
+        QCOMPARE(session_->undoStack()->text(session_->undoStack()->index() - 1),
+                 QStringLiteral("Let Hair into the Head"));
+        QCOMPARE(session_->generationCount(*a), generatedA + 1);
+        // Refused: a margin outside [0, 5] cm changes nothing and says why.
+        QSignalSpy errors(session_.get(), &StyleSession::errorOccurred);
+        QVERIFY(!session_->setHeadCollision({true, 9.0}));
+        QCOMPARE(errors.count(), 1);
+        QVERIFY(errors.at(0).at(0).toString().contains(QStringLiteral("margin")));
+        session_->undoStack()->undo();
+        QVERIFY(session_->document().collision.enabled);
+    }
+
 private:
     std::unique_ptr<StyleSession> session_;
 };
