@@ -20,6 +20,7 @@ hair_target_warnings(libhair_cgal)
 add_library(libhair
   src/analysis/comparison_export.cpp
   src/analysis/hair_compare.cpp
+  src/analysis/head_penetration.cpp
   src/analysis/hair_statistics.cpp
   src/analysis/reference_statistics.cpp
   src/analysis/statistics_export.cpp

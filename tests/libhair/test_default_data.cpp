@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 #include <glm/geometric.hpp>
 
+#include "hair/analysis/head_penetration.h"
+#include "hair/generation/wisp_generator.h"
 #include "hair/head/head.h"
 #include "hair/style/style_document.h"
 #include "hair/style/style_json.h"
@@ -90,5 +92,24 @@ TEST(DemoStyles, FitTheDefaultHeadAndCoverItsScalp)
         EXPECT_EQ(std::vector<std::uint32_t>(covered.begin(), covered.end()),
                   default_head().scalp_triangles())
             << name << " leaves scalp triangles bald";
+    }
+}
+
+TEST(DemoStyles, KeepEveryMemberPointOutOfTheHead)
+{
+    // The demo styles keep hair out of the head (issue 13). Checked here on the first 1% of each
+    // wisp's members, so that Debug and sanitizer builds stay quick; the whole style is checked
+    // with `hairgen stats`, whose "head" figures docs/performance.md quotes.
+    for (const char* name : {"smooth_medium"})
+    {
+        const StyleDocument doc = load_style(kData + "/styles/" + name + ".json");
+        EXPECT_TRUE(doc.collision.enabled) << name;
+        GenerationOptions options;
+        options.strand_fraction = 0.01;
+        HairStrands hair;
+        generate_style(doc, default_head(), hair, options);
+        const HeadPenetration p = measure_head_penetration(hair, default_head());
+        EXPECT_GT(p.points_checked, 30000u) << name;
+        EXPECT_EQ(p.points_inside, 0u) << name << ": deepest " << p.deepest_cm << " cm";
     }
 }

@@ -293,6 +293,8 @@ PushResult keep_outside(const WispPlan& plan, std::size_t n, float* __restrict x
     moved[0] = 0.0f;
     HeadDistance last;
     bool have_last = false;
+    // Whether the previous point is known to be outside (the root lies on the surface: not known).
+    bool from_outside = false;
     for (std::size_t i = 1; i < n; ++i)
     {
         const glm::dvec3 p = point_at(x, y, z, i);
@@ -300,16 +302,26 @@ PushResult keep_outside(const WispPlan& plan, std::size_t n, float* __restrict x
         const double bound = std::max(plan.key_distance[i] - glm::length(p - key),
                                       previous_bound - glm::length(p - previous));
         moved[i] = 0.0f;
+        const glm::dvec3 from = previous;
         previous = p;
         if (bound >= margin)
         {
             previous_bound = bound;
+            from_outside = true;
+            continue;
+        }
+        // Far from the surface the bound is loose where the key strand lies near the head; two
+        // early-exit intersection tests then settle most points without a closest-point search.
+        if (from_outside && volume.clear_of_surface(from, p, margin))
+        {
+            previous_bound = margin;
             continue;
         }
         // The search starts from the previous answer of this member, or the key sample's.
         const HeadDistance h = volume.query(p, have_last ? last : plan.key_hit[i]);
         last = h;
         have_last = true;
+        from_outside = true;
         if (h.signed_distance >= margin)
         {
             previous_bound = h.signed_distance;

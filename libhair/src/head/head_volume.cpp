@@ -10,6 +10,8 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Intersections_3/Segment_3_Triangle_3.h>
+#include <CGAL/Intersections_3/Sphere_3_Triangle_3.h>
 #include <CGAL/Simple_cartesian.h>
 
 #include <glm/geometric.hpp>
@@ -204,6 +206,16 @@ HeadDistance HeadVolume::Impl::answer(const glm::dvec3& p,
     const double distance = glm::length(delta);
     out.signed_distance = glm::dot(delta, out.normal) < 0.0 ? -distance : distance;
     return out;
+}
+
+bool HeadVolume::clear_of_surface(const glm::dvec3& from, const glm::dvec3& p, double margin) const
+{
+    check_finite(from);
+    check_finite(p);
+    const Impl& d = *impl_;
+    if (d.tree.do_intersect(Kernel::Sphere_3(to_cgal(p), margin * margin)))
+        return false;
+    return from == p || !d.tree.do_intersect(Kernel::Segment_3(to_cgal(from), to_cgal(p)));
 }
 
 glm::dvec3 HeadVolume::push_out(const glm::dvec3& p, double margin) const

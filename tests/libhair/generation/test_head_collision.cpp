@@ -9,6 +9,7 @@
 #include <glm/geometric.hpp>
 
 #include "libhair/helpers.h"
+#include "hair/analysis/head_penetration.h"
 #include "hair/generation/wisp_generator.h"
 #include "hair/base/errors.h"
 #include "hair/style/style_editing.h"
@@ -231,4 +232,34 @@ TEST(HeadCollision, NewStylesKeepHairOutAndAnAbsurdMarginIsRefused)
     EXPECT_THROW(edit::set_head_collision(doc, {true, 50.0}), InvalidInputException);
     EXPECT_TRUE(doc.collision.enabled);
     EXPECT_DOUBLE_EQ(doc.collision.margin, 0.1);
+}
+
+TEST(HeadCollision, MeasuredPenetrationCountsWhatIsInsideAndWhatWasMoved)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = through_the_head(head);
+    doc.wisps[0].params.density = 25.0; // few strands: the brute force below queries every point
+    HairStrands free_hair;
+    generate_style(doc, head, free_hair);
+    const HeadPenetration before = measure_head_penetration(free_hair, head);
+    // Every point after the root is checked; the same count as the brute force one.
+    std::size_t points = 0, inside = 0;
+    for (std::size_t s = 0; s < free_hair.strand_count(); ++s)
+        for (std::size_t i = 1; i < free_hair.strand_size(s); ++i, ++points)
+            inside += head.volume().inside(point(free_hair, s, i)) ? 1 : 0;
+    EXPECT_EQ(before.points_checked, points);
+    EXPECT_EQ(before.points_inside, inside);
+    EXPECT_GT(before.deepest_cm, 2.0);
+    EXPECT_EQ(before.points_pushed, 0u);
+
+    doc.collision.enabled = true;
+    HairStrands hair;
+    generate_style(doc, head, hair);
+    const HeadPenetration after = measure_head_penetration(hair, head);
+    EXPECT_EQ(after.points_inside, 0u);
+    EXPECT_EQ(after.deepest_cm, 0.0);
+    EXPECT_EQ(after.points_pushed, hair.wisps[0].points_pushed);
+    EXPECT_DOUBLE_EQ(after.max_push_cm, hair.wisps[0].max_push);
+    EXPECT_THROW(measure_head_penetration(hair, head, 1, hair.strand_count()),
+                 InvalidInputException);
 }

@@ -149,3 +149,15 @@ TEST(HeadVolume, HeadBuildsItOnceForAllThreadsAndCopiesShareIt)
     EXPECT_TRUE(head.volume().inside({0.0, 0.0, 0.0}));
     EXPECT_NEAR(head.volume().signed_distance({0.0, 12.0, 0.0}), 2.0, 1e-9);
 }
+
+TEST(HeadVolume, ClearOfSurfaceNeedsNoTriangleNearAndNoneOnTheWayIn)
+{
+    const HeadVolume volume(test::uv_sphere(1.0, 32, 64));
+    const glm::dvec3 out(0.0, 2.0, 0.0);
+    // Outside, far from the surface, reached from outside: clear.
+    EXPECT_TRUE(volume.clear_of_surface(out, {0.3, 1.8, 0.0}, 0.1));
+    // Within the margin of the surface: not known.
+    EXPECT_FALSE(volume.clear_of_surface(out, {0.0, 1.05, 0.0}, 0.1));
+    // Deep inside, far from the surface, but the way there crosses it: not known.
+    EXPECT_FALSE(volume.clear_of_surface(out, {0.0, 0.2, 0.0}, 0.1));
+}

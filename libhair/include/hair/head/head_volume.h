@@ -43,6 +43,12 @@ public:
     //! triangles, which depend on the hint), found several times faster than from scratch.
     HeadDistance query(const glm::dvec3& p, const HeadDistance& near) const;
     double signed_distance(const glm::dvec3& p) const { return query(p).signed_distance; }
+    //! Whether `p` is certainly outside the head by at least `margin`, given a point `from` known
+    //! to be outside: no triangle within `margin` of p and none on the segment from `from` to p
+    //! (so p is on from's side). Two intersection tests that stop at the first triangle found,
+    //! several times cheaper than query() far from the surface. False means "not known": ask
+    //! query().
+    bool clear_of_surface(const glm::dvec3& from, const glm::dvec3& p, double margin) const;
     //! signed_distance(p) < 0.
     bool inside(const glm::dvec3& p) const { return signed_distance(p) < 0.0; }
     //! `p` itself when it is at least `margin` outside; else the closest surface point moved
