@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <unordered_map>
 
 #include "base/json_reader.h"
 #include "hair/base/errors.h"
@@ -104,6 +105,35 @@ void validate_against_head(const StyleDocument& doc, const Head& head)
                                         " is not on the " +
                                         (doc.scalp.empty() ? "head's" : "style's") + " scalp");
         }
+    }
+}
+
+void validate_symmetry_links(const StyleDocument& doc)
+{
+    std::unordered_map<std::uint32_t, std::size_t> index_of;
+    index_of.reserve(doc.wisps.size());
+    for (std::size_t i = 0; i < doc.wisps.size(); ++i)
+        index_of.emplace(doc.wisps[i].id, i);
+    for (std::size_t i = 0; i < doc.wisps.size(); ++i)
+    {
+        const Wisp& w = doc.wisps[i];
+        if (!w.mirror_of)
+            continue;
+        const std::string where = "wisps[" + std::to_string(i) + "] (id " + std::to_string(w.id) +
+                                  " " + json_quoted(w.name) + ").mirror_of: ";
+        const std::uint32_t twin = *w.mirror_of;
+        if (twin == w.id)
+            throw DocumentException(where + "a wisp cannot be its own mirror twin");
+        const auto it = index_of.find(twin);
+        if (it == index_of.end())
+            throw DocumentException(where + "no wisp has id " + std::to_string(twin));
+        const Wisp& other = doc.wisps[it->second];
+        if (other.mirror_of != w.id)
+            throw DocumentException(
+                where + "wisp " + std::to_string(twin) +
+                " is not linked back to it (its mirror_of " +
+                (other.mirror_of ? "is " + std::to_string(*other.mirror_of) : "is not set") +
+                "); a wisp has at most one mirror twin");
     }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <set>
 #include <string>
+#include <unordered_map>
 
 #include <glm/geometric.hpp>
 
@@ -102,6 +103,24 @@ glm::dvec3 triangle_root(const Head& head, std::uint32_t triangle)
 
 } // namespace
 
+// Declared in the header below mirror_triangle; defined here so that mirror_wisp can use it.
+std::vector<std::uint32_t> mirrored_triangles(const Head& head, const Plane& plane,
+                                              const std::vector<std::uint32_t>& triangles)
+{
+    std::vector<std::uint32_t> out;
+    out.reserve(triangles.size());
+    std::set<std::uint32_t> seen;
+    for (std::uint32_t t : triangles)
+    {
+        const std::uint32_t m = mirror_triangle(head, plane, t);
+        if (seen.insert(m).second)
+            out.push_back(m);
+    }
+    return out;
+}
+
+namespace {} // namespace
+
 StyleDocument new_document(const Head& head, std::string name)
 {
     StyleDocument doc;
@@ -155,6 +174,10 @@ void delete_wisp(StyleDocument& doc, std::uint32_t wisp_id)
                                  [&](const Wisp& w) { return w.id == wisp_id; });
     if (it == doc.wisps.end())
         throw InvalidInputException("no wisp with id " + std::to_string(wisp_id));
+    // Its mirror twin stays, unlinked.
+    if (it->mirror_of)
+        if (Wisp* twin = doc.find_wisp(*it->mirror_of); twin && twin->mirror_of == wisp_id)
+            twin->mirror_of.reset();
     doc.wisps.erase(it);
 }
 
@@ -356,14 +379,8 @@ std::uint32_t mirror_wisp(StyleDocument& doc, const Head& head, std::uint32_t so
     Wisp w = source;
     w.id = doc.next_wisp_id();
     w.name = source.name + " (mirror)";
-    w.triangles.clear();
-    std::set<std::uint32_t> seen;
-    for (std::uint32_t t : source.triangles)
-    {
-        const std::uint32_t m = mirror_triangle(head, plane, t);
-        if (seen.insert(m).second)
-            w.triangles.push_back(m);
-    }
+    w.mirror_of.reset(); // a copy is not linked to anything (link_mirror_twins links it)
+    w.triangles = mirrored_triangles(head, plane, source.triangles);
     for (ControlPoint& c : w.control_points)
     {
         c.position = mirror_point(plane, c.position);
@@ -374,6 +391,102 @@ std::uint32_t mirror_wisp(StyleDocument& doc, const Head& head, std::uint32_t so
     reroot(w, triangle_root(head, w.triangles[0]));
     doc.wisps.push_back(std::move(w));
     return doc.wisps.back().id;
+}
+
+// --- live symmetry ---
+
+void link_mirror_twins(StyleDocument& doc, std::uint32_t a, std::uint32_t b)
+{
+    Wisp& wa = wisp_or_throw(doc, a);
+    Wisp& wb = wisp_or_throw(doc, b);
+    if (a == b)
+        throw InvalidInputException(label(wa) + ": a wisp cannot be its own mirror twin");
+    for (const Wisp* w : {&wa, &wb})
+        if (w->mirror_of && *w->mirror_of != (w == &wa ? b : a))
+            throw InvalidInputException(label(*w) + " is already linked to wisp " +
+                                        std::to_string(*w->mirror_of) +
+                                        " (unlink it first: a wisp has one mirror twin)");
+    wa.mirror_of = b;
+    wb.mirror_of = a;
+}
+
+void unlink_mirror_twin(StyleDocument& doc, std::uint32_t wisp_id)
+{
+    Wisp& w = wisp_or_throw(doc, wisp_id);
+    if (!w.mirror_of)
+        throw InvalidInputException(label(w) + " has no mirror twin");
+    if (Wisp* twin = doc.find_wisp(*w.mirror_of); twin && twin->mirror_of == wisp_id)
+        twin->mirror_of.reset();
+    w.mirror_of.reset();
+}
+
+std::uint32_t mirror_wisp_linked(StyleDocument& doc, const Head& head, std::uint32_t source_id)
+{
+    const Wisp& source = wisp_or_throw(doc, source_id);
+    if (source.mirror_of)
+        throw InvalidInputException(label(source) + " is already linked to wisp " +
+                                    std::to_string(*source.mirror_of) +
+                                    " (unlink it first: a wisp has one mirror twin)");
+    const std::uint32_t id = mirror_wisp(doc, head, source_id);
+    link_mirror_twins(doc, source_id, id);
+    return id;
+}
+
+void follow_mirror_twin(StyleDocument& doc, const Head& head, const Wisp& before)
+{
+    const Wisp& source = wisp_or_throw(doc, before.id);
+    if (!source.mirror_of)
+        throw InvalidInputException(label(source) + " has no mirror twin");
+    const std::uint32_t twin_id = *source.mirror_of;
+    wisp_or_throw(doc, twin_id);
+    const Plane& plane = doc.head.symmetry_plane;
+    if (source.triangles != before.triangles)
+        set_wisp_triangles(doc, head, twin_id, mirrored_triangles(head, plane, source.triangles));
+    // (set_wisp_triangles may have reallocated nothing: the wisps vector keeps its size.)
+    const Wisp& now = *doc.find_wisp(before.id);
+    if (!(now.params == before.params))
+        doc.find_wisp(twin_id)->params = now.params;
+    if (now.control_points != before.control_points || source.triangles != before.triangles)
+        mirror_key_strand(doc, before.id, twin_id);
+}
+
+std::vector<std::uint32_t> propagate_symmetry(const StyleDocument& before, StyleDocument& doc,
+                                              const Head& head)
+{
+    std::vector<std::uint32_t> followed;
+    if (!doc.live_symmetry)
+        return followed;
+    std::unordered_map<std::uint32_t, const Wisp*> old;
+    old.reserve(before.wisps.size());
+    for (const Wisp& w : before.wisps)
+        old.emplace(w.id, &w);
+    const auto changed = [&](const Wisp& w) {
+        const auto it = old.find(w.id);
+        return it == old.end() || !(*it->second == w);
+    };
+    // Which wisps lead: changed, linked before and after to the same twin, which itself did not
+    // change (an edit of both sides, or of the link, is taken as it is). Decided before any
+    // twin is rewritten.
+    std::vector<std::uint32_t> leaders;
+    for (const Wisp& w : doc.wisps)
+    {
+        if (!w.mirror_of || !changed(w))
+            continue;
+        const auto it = old.find(w.id);
+        if (it == old.end() || it->second->mirror_of != w.mirror_of)
+            continue;
+        const Wisp* twin = doc.find_wisp(*w.mirror_of);
+        if (!twin || changed(*twin) || twin->mirror_of != w.id)
+            continue;
+        leaders.push_back(w.id);
+    }
+    for (std::uint32_t id : leaders)
+    {
+        const Wisp& was = *old.at(id);
+        follow_mirror_twin(doc, head, was);
+        followed.push_back(*doc.find_wisp(id)->mirror_of);
+    }
+    return followed;
 }
 
 } // namespace hair::edit

@@ -99,6 +99,8 @@ private:
     };
 
     StyleDocument read(const Json& root, WispStream* stream);
+    //! validate_symmetry_links, its message naming the file.
+    void check_symmetry_links(const StyleDocument& doc) const;
 
     //! Reads wisps[i] and appends it to `wisps`; `ids` maps the ids so far to their wisps
     //! (a hash map: linear in the wisps). \throw DocumentException naming both wisps for an id
@@ -341,8 +343,9 @@ Wisp StyleReader::wisp(const Json& j, const std::string& index_path, const Style
     w.name = string_field(required(j, "name", label), join(label, "name"));
     label = index_path + " (id " + std::to_string(w.id) + " " + json_quoted(w.name) + ")";
     // (wisp_label gives the same for an earlier wisp)
-    reject_unknown_keys(j, label,
-                        {"id", "name", "colour", "triangles", "control_points", "params", "seed"});
+    reject_unknown_keys(
+        j, label,
+        {"id", "name", "colour", "triangles", "control_points", "params", "seed", "mirror_of"});
 
     const std::string colour_path = join(label, "colour");
     const Json& colour = required(j, "colour", label);
@@ -392,6 +395,11 @@ Wisp StyleReader::wisp(const Json& j, const std::string& index_path, const Style
         w.params = defaults.params;
 
     w.seed = seed(required(j, "seed", label), join(label, "seed"));
+    // Live symmetry (optional): the mirror twin's id; the links are checked once every wisp is
+    // read (check_symmetry_links).
+    if (const auto it = j.find("mirror_of"); it != j.end())
+        w.mirror_of = static_cast<std::uint32_t>(unsigned_in(
+            *it, join(label, "mirror_of"), 0, std::numeric_limits<std::uint32_t>::max()));
     return w;
 }
 
@@ -503,7 +511,8 @@ StyleDocument StyleReader::read(const Json& file, WispStream* stream)
     const Json& root = version < StyleDocument::format_version ? migrated : file;
 
     reject_unknown_keys(root, "",
-                        {"format", "version", "name", "seed", "head", "scalp", "defaults", "wisps"},
+                        {"format", "version", "name", "seed", "head", "scalp", "defaults", "wisps",
+                         "live_symmetry"},
                         true);
 
     StyleDocument doc;
@@ -517,6 +526,14 @@ StyleDocument StyleReader::read(const Json& file, WispStream* stream)
     doc.scalp.erase(std::unique(doc.scalp.begin(), doc.scalp.end()), doc.scalp.end());
     doc.defaults = defaults(required(root, "defaults", ""), "defaults");
 
+    // Live symmetry (optional, on when absent).
+    if (const auto it = root.find("live_symmetry"); it != root.end())
+    {
+        if (!it->is_boolean())
+            fail("live_symmetry", "must be true or false, got " + describe(*it));
+        doc.live_symmetry = it->get<bool>();
+    }
+
     const Json& wisps = required(root, "wisps", "");
     expect_array(wisps, "wisps");
     if (stream && stream->active_)
@@ -524,6 +541,7 @@ StyleDocument StyleReader::read(const Json& file, WispStream* stream)
         if (stream->error_)
             throw *stream->error_;
         doc.wisps = std::move(stream->wisps_);
+        check_symmetry_links(doc);
         return doc;
     }
     std::unordered_map<std::uint32_t, std::size_t> wisp_of_id;
@@ -531,7 +549,20 @@ StyleDocument StyleReader::read(const Json& file, WispStream* stream)
     doc.wisps.reserve(wisps.size());
     for (std::size_t i = 0; i < wisps.size(); ++i)
         add_wisp(doc.wisps, wisp_of_id, wisps[i], i, doc.defaults);
+    check_symmetry_links(doc);
     return doc;
+}
+
+void StyleReader::check_symmetry_links(const StyleDocument& doc) const
+{
+    try
+    {
+        validate_symmetry_links(doc);
+    }
+    catch (const DocumentException& e)
+    {
+        fail("", e.what());
+    }
 }
 
 Json params_json(const DistributionParams& p)
@@ -635,8 +666,16 @@ std::string serialize_style(const StyleDocument& doc)
         jw["control_points"] = std::move(cps);
         jw["params"] = params_json(w.params);
         jw["seed"] = detail::seed_json(w.seed);
+        if (w.mirror_of)
+            jw["mirror_of"] = *w.mirror_of;
         wisps.push_back(std::move(jw));
     }
+    // Live symmetry: written only where it says something (a style without links and with the
+    // default setting is written as before).
+    const bool linked = std::any_of(doc.wisps.begin(), doc.wisps.end(),
+                                    [](const Wisp& w) { return w.mirror_of.has_value(); });
+    if (linked || !doc.live_symmetry)
+        j["live_symmetry"] = doc.live_symmetry;
     j["wisps"] = std::move(wisps);
 
     return detail::pretty_json(j) + "\n";

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,10 @@ struct Wisp
     std::vector<ControlPoint> control_points; //!< at least 2; [0] is the root
     DistributionParams params;
     std::uint64_t seed{0}; //!< per-wisp seed, mixed with the style seed
+    //! Live symmetry: the id of the wisp's mirror twin, or none. A link is symmetric (the twin's
+    //! mirror_of names this wisp) and validate_symmetry_links checks it; generation does not
+    //! read it.
+    std::optional<std::uint32_t> mirror_of;
 
     bool operator==(const Wisp&) const = default;
 };
@@ -114,6 +119,10 @@ struct StyleDocument
     StyleDefaults defaults;
     std::uint64_t seed{1}; //!< style seed
     std::vector<Wisp> wisps;
+    //! Live symmetry: while on, an edit of a linked wisp (Wisp::mirror_of) is followed by its
+    //! twin through the head's symmetry plane (edit::propagate_symmetry); off keeps the links
+    //! without following them.
+    bool live_symmetry{true};
 
     bool operator==(const StyleDocument&) const = default;
 
@@ -128,6 +137,11 @@ struct StyleDocument
 //! hash equal (when both are known).
 //! \throw DocumentException naming the wisp and field.
 void validate_against_head(const StyleDocument& doc, const Head& head);
+
+//! Checks the mirror twin links: each Wisp::mirror_of names another wisp of the document whose
+//! own mirror_of names this one (so no wisp is in two links and none is linked to itself).
+//! \throw DocumentException naming the wisp (`wisps[i] (id N "name").mirror_of`).
+void validate_symmetry_links(const StyleDocument& doc);
 
 //! Parameter ranges, shared by validation and the editing API.
 //! \throw InvalidInputException naming `where` and the parameter.

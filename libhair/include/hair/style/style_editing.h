@@ -81,9 +81,37 @@ glm::dvec3 mirror_point(const Plane& plane, const glm::dvec3& p);
 glm::dquat mirror_rotation(const glm::dquat& q);
 //! The triangle that mirrors `triangle` (the scalp triangle nearest its mirrored centroid).
 std::uint32_t mirror_triangle(const Head& head, const Plane& plane, std::uint32_t triangle);
-//! A new wisp on the mirrored triangles with the mirrored key strand and the same parameters.
-//! Returns its id.
+//! The mirror_triangle of each of `triangles`, in their order, each once.
+std::vector<std::uint32_t> mirrored_triangles(const Head& head, const Plane& plane,
+                                              const std::vector<std::uint32_t>& triangles);
+//! A new wisp on the mirrored triangles with the mirrored key strand and the same parameters
+//! (not linked: mirror_wisp_linked links it). Returns its id.
 std::uint32_t mirror_wisp(StyleDocument& doc, const Head& head, std::uint32_t source_id);
+
+// --- Live symmetry: mirror twins (Wisp::mirror_of) ---
+
+//! Links wisps `a` and `b` as mirror twins. \throw InvalidInputException for an unknown id, a
+//! wisp linked to itself or one already linked to another wisp.
+void link_mirror_twins(StyleDocument& doc, std::uint32_t a, std::uint32_t b);
+//! Removes the link of `wisp_id` (on both sides); both wisps stay as they are.
+//! \throw InvalidInputException when it has no twin.
+void unlink_mirror_twin(StyleDocument& doc, std::uint32_t wisp_id);
+//! mirror_wisp, the new wisp linked to its source. \throw InvalidInputException when the
+//! source already has a twin.
+std::uint32_t mirror_wisp_linked(StyleDocument& doc, const Head& head, std::uint32_t source_id);
+//! Makes the twin of wisp `before.id` follow its edit (`before` is the wisp as it was, the
+//! document holds it as it is now), through the document's symmetry plane: changed triangles
+//! become the twin's mirrored_triangles (set_wisp_triangles), changed parameters are copied,
+//! and a changed key strand (positions, frame rotations, count) is mirrored onto the twin
+//! (mirror_key_strand: rooted at the twin's root). Name, colour and seed stay the twin's own.
+//! \throw InvalidInputException when the wisp has no twin or the twin's triangles are refused.
+void follow_mirror_twin(StyleDocument& doc, const Head& head, const Wisp& before);
+//! Live symmetry after an edit that turned `before` into `doc`: when doc.live_symmetry, each
+//! linked wisp that the edit changed (keeping its link) and whose twin it left unchanged leads:
+//! its twin follows it (follow_mirror_twin). An edit that changed both twins, or a link, is
+//! left as it is. Returns the ids of the twins rewritten. A no-op when live symmetry is off.
+std::vector<std::uint32_t> propagate_symmetry(const StyleDocument& before, StyleDocument& doc,
+                                              const Head& head);
 
 //! A new document for `head`: its path, hash, units and scalp, and the symmetry plane fitted to
 //! the mesh (fit_symmetry_plane).
