@@ -70,6 +70,11 @@ DocumentDelta DocumentDelta::between(const hair::StyleDocument& before,
         delta.seedBefore = before.seed;
         delta.seedAfter = after.seed;
     }
+    if (before.live_symmetry != after.live_symmetry)
+    {
+        delta.liveSymmetryBefore = before.live_symmetry;
+        delta.liveSymmetryAfter = after.live_symmetry;
+    }
     return delta;
 }
 
@@ -78,7 +83,7 @@ bool DocumentDelta::isEmpty() const
     const bool wispsSame = std::all_of(wisps.begin(), wisps.end(),
                                        [](const WispChange& c) { return c.before == c.after; });
     return wispsSame && orderBefore == orderAfter && defaultsBefore == defaultsAfter &&
-           seedBefore == seedAfter;
+           seedBefore == seedAfter && liveSymmetryBefore == liveSymmetryAfter;
 }
 
 void DocumentDelta::applyTo(hair::StyleDocument& doc, bool forward) const
@@ -87,6 +92,8 @@ void DocumentDelta::applyTo(hair::StyleDocument& doc, bool forward) const
         doc.defaults = *defaults;
     if (const auto& seed = forward ? seedAfter : seedBefore)
         doc.seed = *seed;
+    if (const auto& live = forward ? liveSymmetryAfter : liveSymmetryBefore)
+        doc.live_symmetry = *live;
 
     for (const WispChange& change : wisps)
     {
@@ -187,6 +194,12 @@ bool DocumentEditCommand::mergeWith(const QUndoCommand* other)
         if (!delta_.seedBefore)
             delta_.seedBefore = next->delta_.seedBefore;
         delta_.seedAfter = next->delta_.seedAfter;
+    }
+    if (next->delta_.liveSymmetryAfter)
+    {
+        if (!delta_.liveSymmetryBefore)
+            delta_.liveSymmetryBefore = next->delta_.liveSymmetryBefore;
+        delta_.liveSymmetryAfter = next->delta_.liveSymmetryAfter;
     }
     // A drag that ends where it started changes nothing: QUndoStack then drops the step.
     setObsolete(delta_.isEmpty());

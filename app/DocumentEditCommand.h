@@ -16,7 +16,7 @@ class StyleSession;
 
 //! What one edit changed in a StyleDocument, in both directions, and nothing else: the touched
 //! wisps before and after (by id; absent = the wisp did not exist on that side), the wisp id
-//! order when it changed, and the defaults and seed when they changed. An undo step therefore
+//! order when it changed, and the defaults, seed and live symmetry setting when they changed. An undo step therefore
 //! costs memory in proportion to the edit, not to the document. The name, head, units and scalp
 //! are not recorded: no edit of the session changes them.
 struct DocumentDelta
@@ -31,6 +31,7 @@ struct DocumentDelta
     std::optional<std::vector<std::uint32_t>> orderBefore, orderAfter;
     std::optional<hair::StyleDefaults> defaultsBefore, defaultsAfter;
     std::optional<std::uint64_t> seedBefore, seedAfter;
+    std::optional<bool> liveSymmetryBefore, liveSymmetryAfter; //!< StyleDocument::live_symmetry
 
     //! The changes that turn `before` into `after`, which must have the same name, head, units
     //! and scalp.

@@ -364,6 +364,33 @@ void MainWindow::createActions_()
          QKeySequence(tr("Ctrl+Alt+M")), [this] { pasteFromClickedWisp_(true); });
     make("actionDeleteWisp", tr("&Delete Wisp"), QKeySequence::Delete, [this] { deleteWisp_(); });
 
+    // Live symmetry (issue 13): Mirror Wisp links the new wisp to its source while "Link
+    // Mirrored Wisps" is on (kept between sessions); Live Symmetry is the document's setting.
+    QAction* linkMirrors =
+        make("actionLinkMirroredWisps", tr("&Link Mirrored Wisps"), QKeySequence(), [] {});
+    linkMirrors->setCheckable(true);
+    linkMirrors->setToolTip(tr("Mirror Wisp links the new wisp to its source: an edit of either "
+                               "changes both while Live Symmetry is on"));
+    linkMirrors->setChecked(QSettings().value("editing/linkMirroredWisps", true).toBool());
+    connect(linkMirrors, &QAction::toggled, this,
+            [](bool on) { QSettings().setValue("editing/linkMirroredWisps", on); });
+    make("actionUnlinkMirrorTwin", tr("&Unlink Mirror Twin"), QKeySequence(), [this] {
+        if (const auto id = view_->selectedWisp())
+            session_->unlinkMirrorTwin(*id);
+    });
+    QAction* live = make("actionLiveSymmetry", tr("Live S&ymmetry"), QKeySequence(),
+                         [this](bool on) { session_->setLiveSymmetry(on); });
+    live->setCheckable(true);
+    live->setToolTip(tr("Edits of a linked wisp change its mirror twin too (saved with the "
+                        "style)"));
+    const auto showLive = [this] {
+        const QSignalBlocker quiet(action("actionLiveSymmetry"));
+        action("actionLiveSymmetry")->setChecked(session_->hasHead() && session_->liveSymmetry());
+    };
+    connect(session_, &StyleSession::liveSymmetryChanged, this, showLive);
+    connect(session_, &StyleSession::documentReset, this, showLive);
+    showLive();
+
     auto* tools = new QActionGroup(this);
     QAction* selectTool =
         make("actionToolTriangles", tr("Select &Triangles"), QKeySequence(tr("T")),
@@ -517,6 +544,10 @@ void MainWindow::createMenus_()
     edit->addAction(action("actionMirrorFromWisp"));
     edit->addAction(action("actionMirrorWisp"));
     edit->addAction(action("actionDeleteWisp"));
+    edit->addSeparator();
+    edit->addAction(action("actionLinkMirroredWisps"));
+    edit->addAction(action("actionUnlinkMirrorTwin"));
+    edit->addAction(action("actionLiveSymmetry"));
 
     QMenu* tools = menuBar()->addMenu(tr("&Tools"));
     tools->addAction(action("actionToolTriangles"));
@@ -625,6 +656,9 @@ void MainWindow::updateActions_()
     action("actionPasteFromWisp")->setEnabled(hasSelection || wisp.has_value());
     action("actionMirrorFromWisp")->setEnabled(hasSelection || wisp.has_value());
     action("actionDeleteWisp")->setEnabled(wisp.has_value());
+    const hair::Wisp* selected = wisp ? session_->wisp(*wisp) : nullptr;
+    action("actionUnlinkMirrorTwin")->setEnabled(selected && selected->mirror_of);
+    action("actionLiveSymmetry")->setEnabled(session_->hasHead());
     const bool reference = reference_ && reference_->isLoaded();
     action("actionAlignReference")->setEnabled(reference);
     action("actionRemoveReference")->setEnabled(reference);
@@ -1421,9 +1455,31 @@ void MainWindow::mirrorKeyStrand_()
 
 void MainWindow::mirrorWisp_()
 {
-    if (const auto id = view_->selectedWisp())
-        if (const auto m = session_->mirrorWisp(*id))
-            view_->selectWisp(*m);
+    const auto id = view_->selectedWisp();
+    const hair::Wisp* source = id ? session_->wisp(*id) : nullptr;
+    if (!source)
+        return;
+    // A wisp that already has a twin is mirrored as a plain copy (a wisp has one twin).
+    const bool wanted = action("actionLinkMirroredWisps")->isChecked();
+    const bool linked = wanted && !source->mirror_of;
+    const std::optional<std::uint32_t> twin = source->mirror_of;
+    if (const auto m = session_->mirrorWisp(*id, linked))
+    {
+        view_->selectWisp(*m);
+        if (linked)
+            statusBar()->showMessage(
+                tr("Wisp %1 is linked to wisp %2 as its mirror twin%3")
+                    .arg(*m)
+                    .arg(*id)
+                    .arg(session_->liveSymmetry() ? QString() : tr(" (Live Symmetry is off)")),
+                6000);
+        else if (wanted)
+            statusBar()->showMessage(tr("Wisp %1 already has a mirror twin (wisp %2): the mirror "
+                                        "is not linked")
+                                         .arg(*id)
+                                         .arg(*twin),
+                                     6000);
+    }
 }
 
 void MainWindow::deleteWisp_()

@@ -194,6 +194,8 @@ bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<
     {
         hair::StyleDocument after = doc_;
         edit(after);
+        // Live symmetry: the twin of a linked wisp the edit changed follows it, in the same step.
+        hair::edit::propagate_symmetry(doc_, after, *head_);
         DocumentDelta delta = DocumentDelta::between(doc_, after);
         if (!delta.isEmpty())
         {
@@ -402,13 +404,29 @@ bool StyleSession::mirrorKeyStrand(std::uint32_t sourceId, std::uint32_t targetI
     });
 }
 
-std::optional<std::uint32_t> StyleSession::mirrorWisp(std::uint32_t sourceId)
+std::optional<std::uint32_t> StyleSession::mirrorWisp(std::uint32_t sourceId, bool linked)
 {
     std::uint32_t id = 0;
-    const bool ok = apply_(tr("Mirror Wisp"), [&](hair::StyleDocument& doc) {
-        id = hair::edit::mirror_wisp(doc, *head_, sourceId);
-    });
+    const bool ok = apply_(linked ? tr("Mirror Wisp, Linked") : tr("Mirror Wisp"),
+                           [&](hair::StyleDocument& doc) {
+                               id = linked ? hair::edit::mirror_wisp_linked(doc, *head_, sourceId)
+                                           : hair::edit::mirror_wisp(doc, *head_, sourceId);
+                           });
     return ok ? std::optional<std::uint32_t>(id) : std::nullopt;
+}
+
+// --- live symmetry ---
+
+bool StyleSession::unlinkMirrorTwin(std::uint32_t id)
+{
+    return apply_(tr("Unlink Mirror Twin"),
+                  [&](hair::StyleDocument& doc) { hair::edit::unlink_mirror_twin(doc, id); });
+}
+
+bool StyleSession::setLiveSymmetry(bool on)
+{
+    return apply_(on ? tr("Turn Live Symmetry On") : tr("Turn Live Symmetry Off"),
+                  [&](hair::StyleDocument& doc) { doc.live_symmetry = on; });
 }
 
 bool StyleSession::setDefaults(const hair::StyleDefaults& defaults)

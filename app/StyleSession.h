@@ -235,7 +235,17 @@ public:
                             double angle, bool dragging = false);
     bool pasteKeyStrand(std::uint32_t sourceId, std::uint32_t targetId);
     bool mirrorKeyStrand(std::uint32_t sourceId, std::uint32_t targetId);
-    std::optional<std::uint32_t> mirrorWisp(std::uint32_t sourceId);
+    //! A new wisp mirroring `sourceId`; `linked`: linked to it as its mirror twin (live
+    //! symmetry; refused when the source already has a twin).
+    std::optional<std::uint32_t> mirrorWisp(std::uint32_t sourceId, bool linked = false);
+    // Live symmetry: while the document's live_symmetry is on, every edit of a linked wisp is
+    // followed by its twin in the same undo step (hair::edit::propagate_symmetry in apply_).
+    //! Removes the link of wisp `id` and its twin; both wisps stay.
+    bool unlinkMirrorTwin(std::uint32_t id);
+    //! Turns live symmetry on or off for the style (undoable; the links stay either way).
+    //! Emits liveSymmetryChanged.
+    bool setLiveSymmetry(bool on);
+    bool liveSymmetry() const { return doc_.live_symmetry; }
     //! Defaults apply to wisps created later; nothing is regenerated. Emits defaultsChanged.
     bool setDefaults(const hair::StyleDefaults& defaults);
     //! The style seed feeds every wisp's random streams: every wisp is regenerated, the wisps
@@ -261,6 +271,8 @@ signals:
     void strandsChanged(std::uint32_t id);
     void wispVisibilityChanged(std::uint32_t id, bool visible);
     void defaultsChanged();
+    //! The document's live symmetry setting changed (an edit, its undo or redo).
+    void liveSymmetryChanged(bool on);
     void dirtyChanged(bool dirty);
     void filePathChanged(const QString& path);
     //! An edit or a load was refused; `message` is for the user, in plain words.

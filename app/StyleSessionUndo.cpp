@@ -139,6 +139,8 @@ bool StyleSession::applyDelta_(const QString& name, const DocumentDelta& delta, 
                     emit strandsChanged(w.id);
         if (seedChanged || (forward ? delta.defaultsAfter : delta.defaultsBefore))
             emit defaultsChanged();
+        if (const auto& live = forward ? delta.liveSymmetryAfter : delta.liveSymmetryBefore)
+            emit liveSymmetryChanged(*live);
     }
     catch (const std::exception& e)
     {

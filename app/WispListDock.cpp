@@ -50,7 +50,8 @@ WispListDock::WispListDock(StyleSession* session, QWidget* parent)
     auto* layout = new QVBoxLayout(body);
     table_ = new QTableWidget(0, ColumnCount, body);
     table_->setObjectName(QStringLiteral("wispTable"));
-    table_->setHorizontalHeaderLabels({tr("Name"), tr("Colour"), tr("Strands"), tr("Visible")});
+    table_->setHorizontalHeaderLabels(
+        {tr("Name"), tr("Colour"), tr("Strands"), tr("Visible"), tr("Mirror Twin")});
     table_->setSelectionBehavior(QAbstractItemView::SelectRows);
     table_->setSelectionMode(QAbstractItemView::SingleSelection);
     table_->setEditTriggers(QAbstractItemView::DoubleClicked | QAbstractItemView::EditKeyPressed);
@@ -126,6 +127,10 @@ WispListDock::WispListDock(StyleSession* session, QWidget* parent)
     connect(session_, &StyleSession::strandsChanged, this, update);
     connect(session_, &StyleSession::wispVisibilityChanged, this,
             [update](std::uint32_t id, bool) { update(id); });
+    connect(session_, &StyleSession::liveSymmetryChanged, this, [this](bool) {
+        for (int row = 0; row < table_->rowCount(); ++row)
+            updateRow_(row, table_->item(row, NameColumn)->data(IdRole).toUInt());
+    });
     rebuild_();
 }
 
@@ -220,6 +225,9 @@ void WispListDock::insertRow_(std::uint32_t id)
     auto* visible = new QTableWidgetItem;
     visible->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemIsUserCheckable);
     table_->setItem(row, VisibleColumn, visible);
+    auto* twin = new QTableWidgetItem;
+    twin->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+    table_->setItem(row, TwinColumn, twin);
     updating_ = false;
     updateRow_(row, id);
 }
@@ -236,6 +244,15 @@ void WispListDock::updateRow_(int row, std::uint32_t id)
         ->setText(QString::number(session_->strands(id).strand_count()));
     table_->item(row, VisibleColumn)
         ->setCheckState(session_->isWispVisible(id) ? Qt::Checked : Qt::Unchecked);
+    QTableWidgetItem* twin = table_->item(row, TwinColumn);
+    twin->setText(w->mirror_of ? tr("linked to %1").arg(*w->mirror_of) : QString());
+    twin->setToolTip(w->mirror_of ? (session_->liveSymmetry()
+                                         ? tr("Edits of this wisp or of wisp %1 change both "
+                                              "(Edit > Live Symmetry is on)")
+                                         : tr("Linked to wisp %1; Edit > Live Symmetry is off, so "
+                                              "edits are not followed"))
+                                        .arg(*w->mirror_of)
+                                  : QString());
     updating_ = false;
 }
 

@@ -28,6 +28,7 @@ public:
         ColourColumn,
         StrandsColumn,
         VisibleColumn,
+        TwinColumn, //!< live symmetry: "linked to N" for a wisp with a mirror twin
         ColumnCount
     };
 

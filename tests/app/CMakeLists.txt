@@ -28,6 +28,7 @@ target_compile_definitions(test_catalogue_app PRIVATE
 target_include_directories(test_catalogue_app PRIVATE ${CMAKE_SOURCE_DIR}/tests/libhair)
 hair_app_test(test_failing_edits)
 hair_app_test(test_long_session)
+hair_app_test(test_live_symmetry)
 
 # The real main window with its VTK view: QVTKOpenGLNativeWidget draws only on the xcb platform,
 # so this one runs under an X server (scripts/test.sh runs ctest under xvfb-run) and skips, as
