@@ -104,15 +104,27 @@ hair_target_warnings(test_view_refresh)
 add_test(NAME app.test_view_refresh COMMAND test_view_refresh)
 set_tests_properties(app.test_view_refresh PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestViewRefresh::initTestCase")
+# Live symmetry and the grooming brushes in the real window: xcb under Xvfb, as above.
+add_executable(test_symmetry_brushes test_symmetry_brushes.cpp)
+target_link_libraries(test_symmetry_brushes PRIVATE hairstudio_core Qt5::Test)
+set_target_properties(test_symmetry_brushes PROPERTIES AUTOMOC ON)
+vtk_module_autoinit(TARGETS test_symmetry_brushes MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                            ${HAIR_VTK_CHART_MODULES})
+hair_target_warnings(test_symmetry_brushes)
+add_test(NAME app.test_symmetry_brushes COMMAND test_symmetry_brushes)
+set_tests_properties(app.test_symmetry_brushes PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
+  SKIP_REGULAR_EXPRESSION "SKIP   : TestSymmetryBrushes::initTestCase")
 # The window suites share one X server without a window manager, where the window that asks last
 # is the active one: some of them need theirs active (window shortcuts such as O and Ctrl+Z), so
 # they take turns (the other tests still run beside them).
 set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
                      app.test_view_refresh app.test_shaping app.test_hair_shading
+                     app.test_symmetry_brushes
   PROPERTIES RESOURCE_LOCK hair_x_display)
 if(HAIR_SANITIZE)
   set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
                        app.test_view_refresh app.test_shaping app.test_hair_shading
+                       app.test_symmetry_brushes
     PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
 endif()
 
