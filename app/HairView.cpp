@@ -251,7 +251,8 @@ void HairView::removeWisp_(std::uint32_t id)
 void HairView::updateAxesAndHandle_()
 {
     const hair::Wisp* w = selectedWisp_ ? session_->wisp(*selectedWisp_) : nullptr;
-    if (!w || !selectedPoint_ || *selectedPoint_ >= w->control_points.size())
+    if (!w || !selectedPoint_ || *selectedPoint_ >= w->control_points.size() ||
+        tool_ == Tool::Brush)
     {
         axes_->SetVisibility(false);
         handle_->EnabledOff();
@@ -295,7 +296,112 @@ void HairView::updateAxesAndHandle_()
 void HairView::setTool(Tool tool)
 {
     tool_ = tool;
+    updateAxesAndHandle_(); // the brush has no handle
     emitHint_();
+    render();
+}
+
+void HairView::setBrushKind(hair::edit::BrushKind kind)
+{
+    brushKind_ = kind;
+    emitHint_();
+}
+
+void HairView::setBrushStrength(double strength)
+{
+    brushStrength_ = std::clamp(strength, 0.01, 1.0);
+    emitHint_();
+}
+
+double HairView::brushRadiusPixels(int x, int y)
+{
+    // At the depth of the head under the cursor, else of the camera's focal point.
+    glm::dvec3 at;
+    if (const auto hit = scalpPicker_->Pick(x, y))
+        at = hit->position;
+    else
+    {
+        double f[3];
+        renderer_->GetActiveCamera()->GetFocalPoint(f);
+        at = {f[0], f[1], f[2]};
+    }
+    double up[3];
+    renderer_->GetActiveCamera()->GetViewUp(up);
+    const glm::dvec3 side = at + brushRadiusInHeadUnits_() * glm::normalize(hairvtk::ToGlm(up));
+    const auto display = [this](const glm::dvec3& p) {
+        renderer_->SetWorldPoint(p.x, p.y, p.z, 1.0);
+        renderer_->WorldToDisplay();
+        double d[3];
+        renderer_->GetDisplayPoint(d);
+        return glm::dvec2(d[0], d[1]);
+    };
+    const double pixels = glm::length(display(side) - display(at));
+    return std::isfinite(pixels) && pixels > 1.0 ? pixels : 1.0;
+}
+
+bool HairView::brushStep(const double from[2], const double to[2], bool invert, bool dragging)
+{
+    if (!session_->hasHead())
+        return false;
+    hair::edit::BrushView brushView;
+    brushView.project = [this](const glm::dvec3& p) {
+        renderer_->SetWorldPoint(p.x, p.y, p.z, 1.0);
+        renderer_->WorldToDisplay();
+        double d[3];
+        renderer_->GetDisplayPoint(d);
+        return glm::dvec2(d[0], d[1]);
+    };
+    brushView.unproject_motion = [this](const glm::dvec3& p, const glm::dvec2& m) {
+        renderer_->SetWorldPoint(p.x, p.y, p.z, 1.0);
+        renderer_->WorldToDisplay();
+        double d[3];
+        renderer_->GetDisplayPoint(d);
+        renderer_->SetDisplayPoint(d[0] + m.x, d[1] + m.y, d[2]);
+        renderer_->DisplayToWorld();
+        double w[4];
+        renderer_->GetWorldPoint(w);
+        if (w[3] == 0.0)
+            return glm::dvec3(0.0);
+        return glm::dvec3(w[0] / w[3], w[1] / w[3], w[2] / w[3]) - p;
+    };
+    // The side of the head facing the camera: a point behind the plane through the head's
+    // centre that faces the camera is out of reach (the brush does not comb through the head).
+    double b[6];
+    scene_->headActor()->GetBounds(b);
+    const glm::dvec3 centre(0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]));
+    double eye[3];
+    renderer_->GetActiveCamera()->GetPosition(eye);
+    const glm::dvec3 toEye = hairvtk::ToGlm(eye) - centre;
+    brushView.reachable = [centre, toEye](const glm::dvec3& p) {
+        return glm::dot(p - centre, toEye) >= 0.0;
+    };
+    const hair::Head& head = session_->head();
+    const double margin = hair::to_head_units(brushHeadMargin(), head.units());
+    brushView.constrain = [&head, margin](const glm::dvec3& p) {
+        return head.volume().push_out(p, margin);
+    };
+    hair::edit::BrushSettings settings;
+    settings.kind = brushKind_;
+    settings.radius = strokeRadius_;
+    settings.strength = brushStrength_;
+    settings.invert = invert;
+    std::vector<std::uint32_t> ids;
+    for (const hair::Wisp& w : session_->document().wisps)
+        if (session_->isWispVisible(w.id))
+            ids.push_back(w.id);
+    try
+    {
+        const auto moved = hair::edit::brush_step(session_->document(), ids, settings, brushView,
+                                                  {from[0], from[1]}, {to[0], to[1]});
+        if (moved.empty())
+            return false;
+        return session_->brushKeyStrands(brushKind_, moved, dragging);
+    }
+    catch (const std::exception& e)
+    {
+        emit session_->errorOccurred(QString::fromUtf8(e.what()));
+        return false;
+    }
 }
 
 void HairView::setSelectedTriangles(std::vector<std::uint32_t> triangles)
@@ -636,7 +742,17 @@ void HairView::handlePosition(double world[3]) const
 void HairView::emitHint_()
 {
     QString text;
-    if (tool_ == Tool::SelectTriangles)
+    if (tool_ == Tool::Brush)
+        text = tr("Drag across the key strands to %1 them (radius %2 cm, strength %3%4); Shift+C "
+                  "comb, Shift+L length, Shift+S smooth; each stroke is one undo step")
+                   .arg(brushKind_ == hair::edit::BrushKind::Comb     ? tr("comb")
+                        : brushKind_ == hair::edit::BrushKind::Length ? tr("lengthen")
+                                                                      : tr("smooth"))
+                   .arg(brushRadius_)
+                   .arg(brushStrength_)
+                   .arg(brushKind_ == hair::edit::BrushKind::Length ? tr("; Ctrl shortens")
+                                                                    : QString());
+    else if (tool_ == Tool::SelectTriangles)
         text = selection_.empty()
                    ? tr("Click scalp triangles to select them (Shift adds, Ctrl removes, Alt-drag "
                         "paints)")
@@ -707,6 +823,17 @@ bool HairView::handleLeftPress_(int x, int y, bool shift, bool ctrl, bool alt)
         else
             emit wispPickCancelled();
         emitHint_();
+        return true;
+    }
+    if (tool_ == Tool::Brush)
+    {
+        // A stroke: its steps are the mouse moves, merged into one undo step until the release.
+        brushing_ = true;
+        strokeLast_[0] = x;
+        strokeLast_[1] = y;
+        strokeRadius_ = brushRadiusPixels(x, y);
+        session_->setPreviewing(true);
+        setInteracting(true);
         return true;
     }
     if (tool_ == Tool::SelectTriangles)
@@ -830,6 +957,19 @@ void HairView::onMouseMove_(vtkObject* caller, unsigned long, void* self, void*)
             cb->SetAbortFlag(1);
         return;
     }
+    if (view->brushing_)
+    {
+        const double to[2]{static_cast<double>(pos[0]), static_cast<double>(pos[1])};
+        if (to[0] != view->strokeLast_[0] || to[1] != view->strokeLast_[1])
+        {
+            view->brushStep(view->strokeLast_, to, interactor->GetControlKey() != 0, true);
+            view->strokeLast_[0] = to[0];
+            view->strokeLast_[1] = to[1];
+        }
+        for (auto& cb : view->callbacks_)
+            cb->SetAbortFlag(1);
+        return;
+    }
     if (!view->painting_)
         return;
     const auto brush =
@@ -856,6 +996,17 @@ void HairView::onLeftRelease_(vtkObject*, unsigned long, void* self, void*)
         view->session_->finishDrag();
         view->endInteractionSoon_();
         view->emitHint_();
+        for (auto& cb : view->callbacks_)
+            cb->SetAbortFlag(1);
+        return;
+    }
+    if (view->brushing_)
+    {
+        // The whole stroke is one undo step: close it, then generate in full.
+        view->brushing_ = false;
+        view->session_->finishDrag();
+        view->session_->setPreviewing(false);
+        view->endInteractionSoon_();
         for (auto& cb : view->callbacks_)
             cb->SetAbortFlag(1);
         return;

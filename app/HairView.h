@@ -13,6 +13,7 @@
 #include <vtkSmartPointer.h>
 
 #include "HairScene.h"
+#include "hair/style/brushes.h"
 #include "hair/style/styling_frame.h"
 
 namespace hair {
@@ -66,7 +67,8 @@ public:
     enum class Tool
     {
         SelectTriangles,
-        EditKeyStrand
+        EditKeyStrand,
+        Brush //!< grooming brushes: a drag combs, lengthens or smooths the key strands under it
     };
     enum class CameraView
     {
@@ -107,6 +109,25 @@ public:
     //! The triangle brush's radius in cm on every head (converted to head units when it picks).
     double brushRadius() const { return brushRadius_; }
     void setBrushRadius(double radius);
+
+    // Grooming brushes (the Brush tool, issue 13). A drag is one stroke and one undo step: each
+    // mouse move is a hair::edit::brush_step over the visible wisps, through this view's camera
+    // (screen radius: brushRadius() cm at the depth of the head under the cursor), the moved
+    // control points kept brushHeadMargin() cm outside the head (HeadVolume::push_out), points
+    // on the far side of the head out of reach; linked twins follow (live symmetry).
+    void setBrushKind(hair::edit::BrushKind kind);
+    hair::edit::BrushKind brushKind() const { return brushKind_; }
+    //! In (0, 1]: the weight at the brush's centre.
+    void setBrushStrength(double strength);
+    double brushStrength() const { return brushStrength_; }
+    //! How far outside the head a brushed control point is kept, cm.
+    static constexpr double brushHeadMargin() { return 0.1; }
+    //! One brush step from display position `from` to `to` (VTK display pixels), as a mouse move
+    //! of a stroke does (`invert`: Ctrl held, Length shrinks); returns whether it changed
+    //! anything. Tests and benchmarks drive it directly.
+    bool brushStep(const double from[2], const double to[2], bool invert, bool dragging);
+    //! The brush's radius in display pixels at display position (x, y).
+    double brushRadiusPixels(int x, int y);
 
     //! Figure 6 of the paper: the next left click on a wisp (a control point, its key strand or
     //! one of its triangles), in either tool, is reported through wispPicked instead of selecting
@@ -281,4 +302,9 @@ private:
     double turnFrom_[2]{0.0, 0.0};
     double turnApplied_{0.0};
     QTimer* wheelTimer_{nullptr};
+    hair::edit::BrushKind brushKind_{hair::edit::BrushKind::Comb};
+    double brushStrength_{0.5};
+    bool brushing_{false}; //!< a brush stroke is under way
+    double strokeLast_[2]{0.0, 0.0};
+    double strokeRadius_{50.0}; //!< pixels, fixed at the stroke's start
 };

@@ -247,6 +247,7 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     routeFieldUndo_(wispParams_);
     routeFieldUndo_(styleSettings_);
     routeFieldUndo_(brushRadius_);
+    routeFieldUndo_(findChild<QDoubleSpinBox*>("brushStrength"));
 
     QSettings settings;
     restoreGeometry(settings.value("window/geometry").toByteArray());
@@ -397,12 +398,33 @@ void MainWindow::createActions_()
              [this] { view_->setTool(HairView::Tool::SelectTriangles); });
     QAction* keyTool = make("actionToolKeyStrand", tr("Edit &Key Strand"), QKeySequence(tr("K")),
                             [this] { view_->setTool(HairView::Tool::EditKeyStrand); });
-    for (QAction* a : {selectTool, keyTool})
+    // Grooming brushes (issue 13): the Brush tool (B) and its kind (Shift+C/L/S, which also
+    // take the tool); the radius is the toolbar's Brush radius (cm), the strength beside it.
+    QAction* brushTool = make("actionToolBrush", tr("&Brush"), QKeySequence(tr("B")),
+                              [this] { view_->setTool(HairView::Tool::Brush); });
+    brushTool->setToolTip(tr("Drag across key strands to comb, lengthen or smooth them (B)"));
+    for (QAction* a : {selectTool, keyTool, brushTool})
     {
         a->setCheckable(true);
         tools->addAction(a);
     }
     keyTool->setChecked(true);
+    auto* brushKinds = new QActionGroup(this);
+    const auto makeBrush = [&](const char* name, const QString& text, const char* key,
+                               hair::edit::BrushKind kind) {
+        QAction* a = make(name, text, QKeySequence(tr(key)), [this, kind] {
+            view_->setBrushKind(kind);
+            action("actionToolBrush")->setChecked(true);
+            view_->setTool(HairView::Tool::Brush);
+        });
+        a->setCheckable(true);
+        brushKinds->addAction(a);
+        return a;
+    };
+    makeBrush("actionBrushComb", tr("&Comb Brush"), "Shift+C", hair::edit::BrushKind::Comb)
+        ->setChecked(true);
+    makeBrush("actionBrushLength", tr("&Length Brush"), "Shift+L", hair::edit::BrushKind::Length);
+    makeBrush("actionBrushSmooth", tr("S&mooth Brush"), "Shift+S", hair::edit::BrushKind::Smooth);
 
     // Proportional editing (Blender's O): a handle drag moves the neighbours along the key
     // strand with a smooth falloff. Off by default; the toggle and radius are kept.
@@ -552,6 +574,11 @@ void MainWindow::createMenus_()
     QMenu* tools = menuBar()->addMenu(tr("&Tools"));
     tools->addAction(action("actionToolTriangles"));
     tools->addAction(action("actionToolKeyStrand"));
+    tools->addAction(action("actionToolBrush"));
+    QMenu* brushes = tools->addMenu(tr("Brush &Kind"));
+    brushes->setObjectName("menuBrushKind");
+    for (const char* name : {"actionBrushComb", "actionBrushLength", "actionBrushSmooth"})
+        brushes->addAction(action(name));
     tools->addSeparator();
     tools->addAction(action("actionProportionalEditing"));
     tools->addSeparator();
@@ -582,6 +609,9 @@ void MainWindow::createMenus_()
     bar->setObjectName("ToolsToolBar");
     bar->addAction(action("actionToolTriangles"));
     bar->addAction(action("actionToolKeyStrand"));
+    bar->addAction(action("actionToolBrush"));
+    for (const char* name : {"actionBrushComb", "actionBrushLength", "actionBrushSmooth"})
+        bar->addAction(action(name));
     bar->addSeparator();
     bar->addWidget(new QLabel(tr(" Brush radius "), bar));
     brushRadius_ = new QDoubleSpinBox(bar);
@@ -591,9 +621,23 @@ void MainWindow::createMenus_()
     brushRadius_->setValue(1.0);
     // cm on every head, like every length the user sets; the view converts it to head units.
     brushRadius_->setSuffix(tr(" cm"));
+    brushRadius_->setToolTip(tr("Radius of the triangle brush (Alt-drag in Select Triangles) and "
+                                "of the grooming brushes (Brush tool), cm"));
     connect(brushRadius_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
             [this](double r) { view_->setBrushRadius(r); });
     bar->addWidget(brushRadius_);
+    bar->addWidget(new QLabel(tr(" Strength "), bar));
+    auto* strength = new QDoubleSpinBox(bar);
+    strength->setObjectName("brushStrength");
+    strength->setToolTip(tr("Grooming brush strength: how much of the stroke's effect the key "
+                            "strands at the brush's centre take (it fades to nothing at the "
+                            "radius)"));
+    strength->setRange(0.05, 1.0);
+    strength->setSingleStep(0.05);
+    strength->setValue(view_->brushStrength());
+    connect(strength, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+            [this](double v) { view_->setBrushStrength(v); });
+    bar->addWidget(strength);
     bar->addSeparator();
     bar->addAction(action("actionProportionalEditing"));
     proportionalRadius_ = new QDoubleSpinBox(bar);

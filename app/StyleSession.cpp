@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <exception>
+#include <limits>
 #include <utility>
+
+#include <glm/geometric.hpp>
 
 #include <QFileInfo>
 
@@ -255,7 +258,8 @@ int StyleSession::moveMergeId_(const MoveKey& move, std::optional<MoveKey>& open
                                int& serialAfter) const
 {
     const bool continues = openDrag_ && openDrag_->wispId == move.wispId &&
-                           openDrag_->index == move.index && openDrag_->turn == move.turn;
+                           openDrag_->index == move.index && openDrag_->turn == move.turn &&
+                           openDrag_->brush == move.brush;
     if (move.dragging)
     {
         if (!continues)
@@ -413,6 +417,45 @@ std::optional<std::uint32_t> StyleSession::mirrorWisp(std::uint32_t sourceId, bo
                                            : hair::edit::mirror_wisp(doc, *head_, sourceId);
                            });
     return ok ? std::optional<std::uint32_t>(id) : std::nullopt;
+}
+
+// --- brushes ---
+
+bool StyleSession::brushKeyStrands(
+    hair::edit::BrushKind kind, const std::map<std::uint32_t, std::vector<glm::dvec3>>& positions,
+    bool dragging)
+{
+    QString name = tr("Comb");
+    if (kind == hair::edit::BrushKind::Length)
+        name = tr("Length");
+    else if (kind == hair::edit::BrushKind::Smooth)
+        name = tr("Smooth");
+    return apply_(
+        name,
+        [&](hair::StyleDocument& doc) {
+            const auto moved = [&](std::uint32_t id) {
+                double sum = 0.0;
+                const hair::Wisp* w = doc_.find_wisp(id);
+                const auto& p = positions.at(id);
+                for (std::size_t i = 0; w && i < p.size() && i < w->control_points.size(); ++i)
+                    sum += glm::length(p[i] - w->control_points[i].position);
+                return sum;
+            };
+            for (const auto& [id, p] : positions)
+            {
+                // Both twins under the brush: the one moved more leads (propagate_symmetry then
+                // makes the other its mirror), so the pair stays symmetric.
+                const hair::Wisp* w = doc_.find_wisp(id);
+                if (doc.live_symmetry && w && w->mirror_of && positions.count(*w->mirror_of))
+                {
+                    const double mine = moved(id), theirs = moved(*w->mirror_of);
+                    if (mine < theirs || (mine == theirs && id > *w->mirror_of))
+                        continue;
+                }
+                hair::edit::set_control_point_positions(doc, id, p);
+            }
+        },
+        MoveKey{std::numeric_limits<std::uint32_t>::max(), 0, dragging, false, true});
 }
 
 // --- live symmetry ---

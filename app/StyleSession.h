@@ -20,6 +20,7 @@
 #include "hair/base/errors.h"
 #include "hair/generation/hair_strands.h"
 #include "hair/head/head.h"
+#include "hair/style/brushes.h"
 #include "hair/style/style_document.h"
 #include "hair/style/styling_frame.h"
 #include "hair/generation/wisp_generator.h"
@@ -246,6 +247,14 @@ public:
     //! Emits liveSymmetryChanged.
     bool setLiveSymmetry(bool on);
     bool liveSymmetry() const { return doc_.live_symmetry; }
+    //! One step of a brush stroke (hair::edit::brush_step's result): each listed key strand's
+    //! control points go to `positions` (root first, where it is). Named after the brush ("Comb",
+    //! "Length", "Smooth"). `dragging`: consecutive steps with dragging = true merge into one undo
+    //! step, the stroke, until finishDrag(). Where both twins of a linked pair are listed while
+    //! live symmetry is on, the one moved more leads and the other follows it as its mirror.
+    bool brushKeyStrands(hair::edit::BrushKind kind,
+                         const std::map<std::uint32_t, std::vector<glm::dvec3>>& positions,
+                         bool dragging = false);
     //! Defaults apply to wisps created later; nothing is regenerated. Emits defaultsChanged.
     bool setDefaults(const hair::StyleDefaults& defaults);
     //! The style seed feeds every wisp's random streams: every wisp is regenerated, the wisps
@@ -286,7 +295,8 @@ private:
         std::uint32_t wispId{0};
         std::size_t index{0};
         bool dragging{false};
-        bool turn{false}; //!< a turn of the styling frame rather than a move of the point
+        bool turn{false};  //!< a turn of the styling frame rather than a move of the point
+        bool brush{false}; //!< a brush stroke (wispId and index unused)
     };
     using StrandsById = StrandCache::StrandsById;
     //! Applies `edit` to a copy of the document and generates the strands of the wisps that

@@ -57,6 +57,7 @@ add_library(libhair
   src/io/usda_import.cpp
   src/style/open_style.cpp
   src/style/style_document.cpp
+  src/style/brushes.cpp
   src/style/style_editing.cpp
   src/style/style_json.cpp
   src/style/styling_frame.cpp

@@ -50,6 +50,7 @@ add_executable(libhair_tests
   libhair/style/test_style_document.cpp
   libhair/style/test_style_editing.cpp
   libhair/style/test_live_symmetry.cpp
+  libhair/style/test_brushes.cpp
   libhair/test_catalogue.cpp
   libhair/test_default_data.cpp
 )

@@ -9,6 +9,7 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QDoubleSpinBox>
 #include <QMouseEvent>
 #include <QSettings>
 #include <QTableWidget>
@@ -235,6 +236,88 @@ private slots:
         undo()->undo();
         undo()->undo(); // the unlink: linked again
         QCOMPARE(wisp(source_).mirror_of, std::optional<std::uint32_t>(twin));
+    }
+
+    void aCombStrokeMovesTheKeyStrandsUnderItAndOneUndoRestoresThem()
+    {
+        // The linked pair of the first test: the twin follows the combed source.
+        const std::uint32_t twin = *wisp(source_).mirror_of;
+        auto* radius = window_->findChild<QDoubleSpinBox*>("brushRadius");
+        auto* strength = window_->findChild<QDoubleSpinBox*>("brushStrength");
+        QVERIFY(radius && strength);
+        QCOMPARE(radius->suffix(), QString(" cm"));
+        radius->setValue(2.0);
+        strength->setValue(1.0);
+        QCOMPARE(view()->brushStrength(), 1.0);
+
+        // Look at the source's key strand from outside the head, 30 cm away.
+        const hair::Head& head = session_->head();
+        const glm::dvec3 tip = point(source_, wisp(source_).control_points.size() - 1);
+        const glm::dvec3 mid = 0.5 * (tip + point(source_, 1));
+        double b[6];
+        view()->scene()->headActor()->GetBounds(b);
+        const glm::dvec3 centre(0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]));
+        const glm::dvec3 eye = mid + 30.0 * glm::normalize(mid - centre);
+        vtkCamera* camera = renderer()->GetActiveCamera();
+        camera->SetFocalPoint(mid.x, mid.y, mid.z);
+        camera->SetPosition(eye.x, eye.y, eye.z);
+        camera->SetViewAngle(30.0);
+        renderer()->ResetCameraClippingRange();
+        view()->render();
+
+        pressShortcut(Qt::Key_B, Qt::NoModifier);
+        QCOMPARE(view()->tool(), HairView::Tool::Brush);
+        QVERIFY(window_->action("actionBrushComb")->isChecked());
+        QCOMPARE(view()->brushKind(), hair::edit::BrushKind::Comb);
+
+        const hair::StyleDocument start = session_->document();
+        const int steps = undo()->index();
+        const glm::dvec2 tipBefore = toDisplay(tip);
+        // 60 pixels across the tip, sideways on the screen.
+        const QPoint press = toQt(toDisplay(tip));
+        drag(press, press + QPoint(60, 0), 10);
+
+        const hair::Wisp& combed = wisp(source_);
+        const hair::Wisp& was = *start.find_wisp(source_);
+        QCOMPARE(combed.control_points[0].position, was.control_points[0].position);
+        const glm::dvec2 tipAfter = toDisplay(combed.control_points.back().position);
+        qInfo("the tip moved %.1f pixels right, %.1f up on the screen", tipAfter.x - tipBefore.x,
+              tipAfter.y - tipBefore.y);
+        QVERIFY2(
+            tipAfter.x - tipBefore.x > 10.0,
+            qPrintable(QString("the tip moved %1 pixels right").arg(tipAfter.x - tipBefore.x)));
+        // Segment lengths kept, and every point outside the head.
+        for (std::size_t i = 1; i < combed.control_points.size(); ++i)
+        {
+            const double before =
+                glm::length(was.control_points[i].position - was.control_points[i - 1].position);
+            const double now = glm::length(combed.control_points[i].position -
+                                           combed.control_points[i - 1].position);
+            QVERIFY(std::abs(now - before) < 1e-6 * before ||
+                    head.volume().signed_distance(combed.control_points[i].position) <
+                        HairView::brushHeadMargin() + 1e-6);
+            QVERIFY(head.volume().signed_distance(combed.control_points[i].position) >= -1e-9);
+        }
+        // The twin is the combed source's mirror image.
+        const hair::Plane& plane = start.head.symmetry_plane;
+        const hair::Wisp& mirrored = wisp(twin);
+        for (std::size_t i = 0; i < combed.control_points.size(); ++i)
+        {
+            const glm::dvec3 d =
+                combed.control_points[i].position - combed.control_points[0].position;
+            const glm::dvec3 e =
+                mirrored.control_points[i].position - mirrored.control_points[0].position;
+            QVERIFY(glm::length(e - (d - 2.0 * glm::dot(d, plane.normal) * plane.normal)) < 1e-9);
+        }
+        // One stroke, one undo step, named after the brush.
+        QCOMPARE(undo()->index(), steps + 1);
+        QCOMPARE(undo()->text(steps), QString("Comb"));
+        pressShortcut(Qt::Key_Z, Qt::ControlModifier);
+        QVERIFY(*session_->wisp(source_) == was);
+        QVERIFY(*session_->wisp(twin) == *start.find_wisp(twin));
+
+        pressShortcut(Qt::Key_K, Qt::NoModifier);
+        QCOMPARE(view()->tool(), HairView::Tool::EditKeyStrand);
     }
 
     void liveSymmetryFollowsTheDocumentAndItsUndo()
