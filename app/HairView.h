@@ -121,7 +121,7 @@ public:
     void setBrushStrength(double strength);
     double brushStrength() const { return brushStrength_; }
     //! How far outside the head a brushed control point is kept, cm.
-    static constexpr double brushHeadMargin() { return 0.1; }
+    static constexpr double brushHeadMargin() { return hair::edit::brush_head_margin_cm; }
     //! One brush step from display position `from` to `to` (VTK display pixels), as a mouse move
     //! of a stroke does (`invert`: Ctrl held, Length shrinks); returns whether it changed
     //! anything. Tests and benchmarks drive it directly.

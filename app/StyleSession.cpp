@@ -454,6 +454,14 @@ bool StyleSession::brushKeyStrands(
                 }
                 hair::edit::set_control_point_positions(doc, id, p);
             }
+            // The twins follow here, kept outside the head as the brushed points are (the
+            // propagation in apply_ then finds both sides changed and leaves them).
+            const hair::Head& head = *head_;
+            const double margin =
+                hair::to_head_units(hair::edit::brush_head_margin_cm, head.units());
+            hair::edit::propagate_symmetry(doc_, doc, head, [&](const glm::dvec3& p) {
+                return head.volume().push_out(p, margin);
+            });
         },
         MoveKey{std::numeric_limits<std::uint32_t>::max(), 0, dragging, false, true});
 }

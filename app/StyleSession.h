@@ -251,7 +251,8 @@ public:
     //! control points go to `positions` (root first, where it is). Named after the brush ("Comb",
     //! "Length", "Smooth"). `dragging`: consecutive steps with dragging = true merge into one undo
     //! step, the stroke, until finishDrag(). Where both twins of a linked pair are listed while
-    //! live symmetry is on, the one moved more leads and the other follows it as its mirror.
+    //! live symmetry is on, the one moved more leads and the other follows it as its mirror
+    //! (kept hair::edit::brush_head_margin_cm outside the head, like the brushed points).
     bool brushKeyStrands(hair::edit::BrushKind kind,
                          const std::map<std::uint32_t, std::vector<glm::dvec3>>& positions,
                          bool dragging = false);

@@ -432,7 +432,8 @@ std::uint32_t mirror_wisp_linked(StyleDocument& doc, const Head& head, std::uint
     return id;
 }
 
-void follow_mirror_twin(StyleDocument& doc, const Head& head, const Wisp& before)
+void follow_mirror_twin(StyleDocument& doc, const Head& head, const Wisp& before,
+                        const std::function<glm::dvec3(const glm::dvec3&)>& constrain)
 {
     const Wisp& source = wisp_or_throw(doc, before.id);
     if (!source.mirror_of)
@@ -447,11 +448,22 @@ void follow_mirror_twin(StyleDocument& doc, const Head& head, const Wisp& before
     if (!(now.params == before.params))
         doc.find_wisp(twin_id)->params = now.params;
     if (now.control_points != before.control_points || source.triangles != before.triangles)
+    {
         mirror_key_strand(doc, before.id, twin_id);
+        if (constrain)
+        {
+            Wisp& twin = *doc.find_wisp(twin_id);
+            std::vector<glm::dvec3> placed;
+            for (const ControlPoint& c : twin.control_points)
+                placed.push_back(placed.empty() ? c.position : constrain(c.position));
+            set_control_point_positions(doc, twin_id, placed);
+        }
+    }
 }
 
-std::vector<std::uint32_t> propagate_symmetry(const StyleDocument& before, StyleDocument& doc,
-                                              const Head& head)
+std::vector<std::uint32_t>
+propagate_symmetry(const StyleDocument& before, StyleDocument& doc, const Head& head,
+                   const std::function<glm::dvec3(const glm::dvec3&)>& constrain)
 {
     std::vector<std::uint32_t> followed;
     if (!doc.live_symmetry)
@@ -483,7 +495,7 @@ std::vector<std::uint32_t> propagate_symmetry(const StyleDocument& before, Style
     for (std::uint32_t id : leaders)
     {
         const Wisp& was = *old.at(id);
-        follow_mirror_twin(doc, head, was);
+        follow_mirror_twin(doc, head, was, constrain);
         followed.push_back(*doc.find_wisp(id)->mirror_of);
     }
     return followed;

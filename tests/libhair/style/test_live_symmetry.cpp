@@ -1,6 +1,7 @@
 // Live symmetry (issue 13): mirror twins linked in the document, their links in the style file,
 // and an edit of one twin followed by the other through the symmetry plane.
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -187,6 +188,29 @@ TEST_F(LiveSymmetryTest, NothingIsFollowedWithLiveSymmetryOffOrWhenBothTwinsChan
     const StyleDocument edited = doc;
     EXPECT_TRUE(edit::propagate_symmetry(before, doc, head).empty());
     EXPECT_EQ(doc, edited);
+}
+
+TEST_F(LiveSymmetryTest, AConstraintPlacesTheTwinsControlPointsButNotItsRoot)
+{
+    const auto [a, b] = linked_pair();
+    const StyleDocument before = doc;
+    const glm::dvec3 p = doc.find_wisp(a)->control_points[2].position;
+    edit::move_control_point(doc, a, 2, p + glm::dvec3(0.5, 0.0, 0.0));
+    // A stand-in for HeadVolume::push_out: nothing below z = 9.5.
+    const auto floor = [](const glm::dvec3& q) { return glm::dvec3(q.x, q.y, std::max(q.z, 9.5)); };
+    StyleDocument plain = doc;
+    edit::propagate_symmetry(before, plain, head);
+    edit::propagate_symmetry(before, doc, head, floor);
+    const Wisp& twin = *doc.find_wisp(b);
+    const Wisp& mirror = *plain.find_wisp(b);
+    EXPECT_EQ(twin.control_points[0].position, mirror.control_points[0].position);
+    int raised = 0;
+    for (std::size_t i = 1; i < twin.control_points.size(); ++i)
+    {
+        EXPECT_EQ(twin.control_points[i].position, floor(mirror.control_points[i].position)) << i;
+        raised += mirror.control_points[i].position.z < 9.5;
+    }
+    EXPECT_GT(raised, 0); // the constraint did act
 }
 
 TEST_F(LiveSymmetryTest, UnlinkingKeepsBothWispsAndStopsFollowing)

@@ -24,6 +24,10 @@ enum class BrushKind
 
 const char* to_string(BrushKind kind);
 
+//! How far outside the head the application keeps brushed control points (and their mirror
+//! twins'), cm.
+constexpr double brush_head_margin_cm = 0.1;
+
 //! How a brush sees the view.
 struct BrushView
 {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -104,14 +105,19 @@ std::uint32_t mirror_wisp_linked(StyleDocument& doc, const Head& head, std::uint
 //! become the twin's mirrored_triangles (set_wisp_triangles), changed parameters are copied,
 //! and a changed key strand (positions, frame rotations, count) is mirrored onto the twin
 //! (mirror_key_strand: rooted at the twin's root). Name, colour and seed stay the twin's own.
+//! `constrain` (optional, e.g. HeadVolume::push_out with a margin) then places each of the
+//! twin's control points but the root, so that a twin on an asymmetric head stays outside it.
 //! \throw InvalidInputException when the wisp has no twin or the twin's triangles are refused.
-void follow_mirror_twin(StyleDocument& doc, const Head& head, const Wisp& before);
+void follow_mirror_twin(StyleDocument& doc, const Head& head, const Wisp& before,
+                        const std::function<glm::dvec3(const glm::dvec3&)>& constrain = {});
 //! Live symmetry after an edit that turned `before` into `doc`: when doc.live_symmetry, each
 //! linked wisp that the edit changed (keeping its link) and whose twin it left unchanged leads:
 //! its twin follows it (follow_mirror_twin). An edit that changed both twins, or a link, is
 //! left as it is. Returns the ids of the twins rewritten. A no-op when live symmetry is off.
-std::vector<std::uint32_t> propagate_symmetry(const StyleDocument& before, StyleDocument& doc,
-                                              const Head& head);
+//! `constrain`: as follow_mirror_twin's.
+std::vector<std::uint32_t>
+propagate_symmetry(const StyleDocument& before, StyleDocument& doc, const Head& head,
+                   const std::function<glm::dvec3(const glm::dvec3&)>& constrain = {});
 
 //! A new document for `head`: its path, hash, units and scalp, and the symmetry plane fitted to
 //! the mesh (fit_symmetry_plane).
