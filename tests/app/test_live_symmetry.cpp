@@ -174,6 +174,51 @@ private slots:
                 s.wisp(b_)->control_points[1].position);
     }
 
+    void aBrushStrokeOverBothTwinsIsLedByTheOneItMovedMoreAndIsOneStep()
+    {
+        StyleSession& s = *session_;
+        const hair::Wisp a0 = *s.wisp(a_), b0 = *s.wisp(b_);
+        const int steps = s.undoStack()->count();
+        const auto shifted = [](const hair::Wisp& w, const glm::dvec3& d) {
+            std::vector<glm::dvec3> p;
+            for (const hair::ControlPoint& c : w.control_points)
+                p.push_back(p.empty() ? c.position : c.position + d);
+            return p;
+        };
+        // Two steps of one stroke: both twins under the brush, the source moved more.
+        for (int step = 1; step <= 2; ++step)
+        {
+            const hair::Wisp& a = *s.wisp(a_);
+            const hair::Wisp& b = *s.wisp(b_);
+            QVERIFY(s.brushKeyStrands(hair::edit::BrushKind::Comb,
+                                      {{a_, shifted(a, glm::dvec3(0.0, 0.0, 0.3))},
+                                       {b_, shifted(b, glm::dvec3(0.0, 0.1, 0.0))}},
+                                      true));
+        }
+        s.finishDrag();
+        QCOMPARE(s.undoStack()->count(), steps + 1);
+        QCOMPARE(s.undoStack()->text(steps), QString("Comb"));
+        // The source took its motion; the twin is its mirror image (not its own 0.1 up).
+        const hair::Plane& plane = s.document().head.symmetry_plane;
+        const hair::Wisp& a = *s.wisp(a_);
+        const hair::Wisp& b = *s.wisp(b_);
+        QVERIFY(glm::length(a.control_points[2].position -
+                            (a0.control_points[2].position + glm::dvec3(0.0, 0.0, 0.6))) < 1e-12);
+        for (std::size_t i = 1; i < a.control_points.size(); ++i)
+        {
+            const glm::dvec3 d = a.control_points[i].position - a.control_points[0].position;
+            const glm::dvec3 e = b.control_points[i].position - b.control_points[0].position;
+            const double outside = s.head().volume().signed_distance(b.control_points[i].position);
+            // The mirror image, unless the head pushed it out.
+            QVERIFY(glm::length(e - mirrored(plane, d)) < 1e-9 ||
+                    std::abs(outside - hair::to_head_units(hair::edit::brush_head_margin_cm,
+                                                           s.head().units())) < 1e-9);
+        }
+        s.undoStack()->undo();
+        QVERIFY(*s.wisp(a_) == a0);
+        QVERIFY(*s.wisp(b_) == b0);
+    }
+
 private:
     std::unique_ptr<StyleSession> session_;
     std::uint32_t a_{0}, b_{0};

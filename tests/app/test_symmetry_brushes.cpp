@@ -316,6 +316,36 @@ private slots:
         QVERIFY(*session_->wisp(source_) == was);
         QVERIFY(*session_->wisp(twin) == *start.find_wisp(twin));
 
+        // Shift+L: the Length brush; a stroke along the strand lengthens it, Ctrl shortens.
+        pressShortcut(Qt::Key_L, Qt::ShiftModifier);
+        QCOMPARE(view()->brushKind(), hair::edit::BrushKind::Length);
+        QVERIFY(window_->action("actionBrushLength")->isChecked());
+        const auto keyLength = [this] {
+            const hair::Wisp& w = wisp(source_);
+            double sum = 0.0;
+            for (std::size_t i = 1; i < w.control_points.size(); ++i)
+                sum += glm::length(w.control_points[i].position - w.control_points[i - 1].position);
+            return sum;
+        };
+        const double length0 = keyLength();
+        drag(press, press + QPoint(0, -40), 8);
+        const double longer = keyLength();
+        drag(press, press + QPoint(0, -40), 8, Qt::ControlModifier);
+        const double shorter = keyLength();
+        qInfo("key strand length %.3f cm, lengthened to %.3f, then shortened to %.3f", length0,
+              longer, shorter);
+        QVERIFY(longer > 1.05 * length0);
+        QVERIFY(shorter < 0.98 * longer);
+        QCOMPARE(undo()->index(), steps + 2);
+        QCOMPARE(undo()->text(steps), QString("Length"));
+        undo()->undo();
+        undo()->undo();
+        QVERIFY(*session_->wisp(source_) == was);
+
+        // Shift+S: the Smooth brush.
+        pressShortcut(Qt::Key_S, Qt::ShiftModifier);
+        QCOMPARE(view()->brushKind(), hair::edit::BrushKind::Smooth);
+
         pressShortcut(Qt::Key_K, Qt::NoModifier);
         QCOMPARE(view()->tool(), HairView::Tool::EditKeyStrand);
     }
