@@ -376,7 +376,7 @@ bool HairView::brushStep(const double from[2], const double to[2], bool invert, 
         return glm::dot(p - centre, toEye) >= 0.0;
     };
     const hair::Head& head = session_->head();
-    const double margin = hair::to_head_units(brushHeadMargin(), head.units());
+    const double margin = session_->brushHeadMargin();
     brushView.constrain = [&head, margin](const glm::dvec3& p) {
         return head.volume().push_out(p, margin);
     };

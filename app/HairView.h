@@ -113,15 +113,13 @@ public:
     // Grooming brushes (the Brush tool, issue 13). A drag is one stroke and one undo step: each
     // mouse move is a hair::edit::brush_step over the visible wisps, through this view's camera
     // (screen radius: brushRadius() cm at the depth of the head under the cursor), the moved
-    // control points kept brushHeadMargin() cm outside the head (HeadVolume::push_out), points
+    // control points kept StyleSession::brushHeadMargin() outside the head (HeadVolume::push_out), points
     // on the far side of the head out of reach; linked twins follow (live symmetry).
     void setBrushKind(hair::edit::BrushKind kind);
     hair::edit::BrushKind brushKind() const { return brushKind_; }
     //! In (0, 1]: the weight at the brush's centre.
     void setBrushStrength(double strength);
     double brushStrength() const { return brushStrength_; }
-    //! How far outside the head a brushed control point is kept, cm.
-    static constexpr double brushHeadMargin() { return hair::edit::brush_head_margin_cm; }
     //! One brush step from display position `from` to `to` (VTK display pixels), as a mouse move
     //! of a stroke does (`invert`: Ctrl held, Length shrinks); returns whether it changed
     //! anything. Tests and benchmarks drive it directly.

@@ -421,6 +421,13 @@ std::optional<std::uint32_t> StyleSession::mirrorWisp(std::uint32_t sourceId, bo
 
 // --- brushes ---
 
+double StyleSession::brushHeadMargin() const
+{
+    const double cm =
+        doc_.collision.enabled ? doc_.collision.margin : hair::edit::brush_head_margin_cm;
+    return head_ ? hair::to_head_units(cm, head_->units()) : cm;
+}
+
 bool StyleSession::brushKeyStrands(
     hair::edit::BrushKind kind, const std::map<std::uint32_t, std::vector<glm::dvec3>>& positions,
     bool dragging)
@@ -457,8 +464,7 @@ bool StyleSession::brushKeyStrands(
             // The twins follow here, kept outside the head as the brushed points are (the
             // propagation in apply_ then finds both sides changed and leaves them).
             const hair::Head& head = *head_;
-            const double margin =
-                hair::to_head_units(hair::edit::brush_head_margin_cm, head.units());
+            const double margin = brushHeadMargin();
             hair::edit::propagate_symmetry(doc_, doc, head, [&](const glm::dvec3& p) {
                 return head.volume().push_out(p, margin);
             });

@@ -252,7 +252,11 @@ public:
     //! "Length", "Smooth"). `dragging`: consecutive steps with dragging = true merge into one undo
     //! step, the stroke, until finishDrag(). Where both twins of a linked pair are listed while
     //! live symmetry is on, the one moved more leads and the other follows it as its mirror
-    //! (kept hair::edit::brush_head_margin_cm outside the head, like the brushed points).
+    //! (kept brushHeadMargin() outside the head, like the brushed points).
+    //! How far outside the head brushed control points (and their twins') are kept, in head
+    //! units: the style's head collision margin while it is on, else
+    //! hair::edit::brush_head_margin_cm (the brushes never take a key strand into the head).
+    double brushHeadMargin() const;
     bool brushKeyStrands(hair::edit::BrushKind kind,
                          const std::map<std::uint32_t, std::vector<glm::dvec3>>& positions,
                          bool dragging = false);

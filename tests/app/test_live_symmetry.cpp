@@ -211,8 +211,7 @@ private slots:
             const double outside = s.head().volume().signed_distance(b.control_points[i].position);
             // The mirror image, unless the head pushed it out.
             QVERIFY(glm::length(e - mirrored(plane, d)) < 1e-9 ||
-                    std::abs(outside - hair::to_head_units(hair::edit::brush_head_margin_cm,
-                                                           s.head().units())) < 1e-9);
+                    std::abs(outside - s.brushHeadMargin()) < 1e-9);
         }
         s.undoStack()->undo();
         QVERIFY(*s.wisp(a_) == a0);

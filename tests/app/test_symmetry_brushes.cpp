@@ -295,7 +295,7 @@ private slots:
                                            combed.control_points[i - 1].position);
             QVERIFY(std::abs(now - before) < 1e-6 * before ||
                     head.volume().signed_distance(combed.control_points[i].position) <
-                        HairView::brushHeadMargin() + 1e-6);
+                        session_->brushHeadMargin() + 1e-6);
             QVERIFY(head.volume().signed_distance(combed.control_points[i].position) >= -1e-9);
         }
         // The twin is the combed source's mirror image.

@@ -25,7 +25,8 @@ enum class BrushKind
 const char* to_string(BrushKind kind);
 
 //! How far outside the head the application keeps brushed control points (and their mirror
-//! twins'), cm.
+//! twins'), cm, where the style's head collision (StyleDocument::collision) is off; while it is
+//! on, its margin.
 constexpr double brush_head_margin_cm = 0.1;
 
 //! How a brush sees the view.
