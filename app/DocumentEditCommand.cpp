@@ -75,6 +75,11 @@ DocumentDelta DocumentDelta::between(const hair::StyleDocument& before,
         delta.collisionBefore = before.collision;
         delta.collisionAfter = after.collision;
     }
+    if (before.live_symmetry != after.live_symmetry)
+    {
+        delta.liveSymmetryBefore = before.live_symmetry;
+        delta.liveSymmetryAfter = after.live_symmetry;
+    }
     return delta;
 }
 
@@ -83,7 +88,8 @@ bool DocumentDelta::isEmpty() const
     const bool wispsSame = std::all_of(wisps.begin(), wisps.end(),
                                        [](const WispChange& c) { return c.before == c.after; });
     return wispsSame && orderBefore == orderAfter && defaultsBefore == defaultsAfter &&
-           seedBefore == seedAfter && collisionBefore == collisionAfter;
+           seedBefore == seedAfter && collisionBefore == collisionAfter &&
+           liveSymmetryBefore == liveSymmetryAfter;
 }
 
 void DocumentDelta::applyTo(hair::StyleDocument& doc, bool forward) const
@@ -94,6 +100,8 @@ void DocumentDelta::applyTo(hair::StyleDocument& doc, bool forward) const
         doc.seed = *seed;
     if (const auto& collision = forward ? collisionAfter : collisionBefore)
         doc.collision = *collision;
+    if (const auto& live = forward ? liveSymmetryAfter : liveSymmetryBefore)
+        doc.live_symmetry = *live;
 
     for (const WispChange& change : wisps)
     {
@@ -200,6 +208,12 @@ bool DocumentEditCommand::mergeWith(const QUndoCommand* other)
         if (!delta_.collisionBefore)
             delta_.collisionBefore = next->delta_.collisionBefore;
         delta_.collisionAfter = next->delta_.collisionAfter;
+    }
+    if (next->delta_.liveSymmetryAfter)
+    {
+        if (!delta_.liveSymmetryBefore)
+            delta_.liveSymmetryBefore = next->delta_.liveSymmetryBefore;
+        delta_.liveSymmetryAfter = next->delta_.liveSymmetryAfter;
     }
     // A drag that ends where it started changes nothing: QUndoStack then drops the step.
     setObsolete(delta_.isEmpty());

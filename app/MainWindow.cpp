@@ -247,6 +247,7 @@ MainWindow::MainWindow(StyleSession* session, QWidget* parent)
     routeFieldUndo_(wispParams_);
     routeFieldUndo_(styleSettings_);
     routeFieldUndo_(brushRadius_);
+    routeFieldUndo_(findChild<QDoubleSpinBox*>("brushStrength"));
 
     QSettings settings;
     restoreGeometry(settings.value("window/geometry").toByteArray());
@@ -364,18 +365,66 @@ void MainWindow::createActions_()
          QKeySequence(tr("Ctrl+Alt+M")), [this] { pasteFromClickedWisp_(true); });
     make("actionDeleteWisp", tr("&Delete Wisp"), QKeySequence::Delete, [this] { deleteWisp_(); });
 
+    // Live symmetry (issue 13): Mirror Wisp links the new wisp to its source while "Link
+    // Mirrored Wisps" is on (kept between sessions); Live Symmetry is the document's setting.
+    QAction* linkMirrors =
+        make("actionLinkMirroredWisps", tr("&Link Mirrored Wisps"), QKeySequence(), [] {});
+    linkMirrors->setCheckable(true);
+    linkMirrors->setToolTip(tr("Mirror Wisp links the new wisp to its source: an edit of either "
+                               "changes both while Live Symmetry is on"));
+    linkMirrors->setChecked(QSettings().value("editing/linkMirroredWisps", true).toBool());
+    connect(linkMirrors, &QAction::toggled, this,
+            [](bool on) { QSettings().setValue("editing/linkMirroredWisps", on); });
+    make("actionUnlinkMirrorTwin", tr("&Unlink Mirror Twin"), QKeySequence(), [this] {
+        if (const auto id = view_->selectedWisp())
+            session_->unlinkMirrorTwin(*id);
+    });
+    QAction* live = make("actionLiveSymmetry", tr("Live S&ymmetry"), QKeySequence(),
+                         [this](bool on) { session_->setLiveSymmetry(on); });
+    live->setCheckable(true);
+    live->setToolTip(tr("Edits of a linked wisp change its mirror twin too (saved with the "
+                        "style)"));
+    const auto showLive = [this] {
+        const QSignalBlocker quiet(action("actionLiveSymmetry"));
+        action("actionLiveSymmetry")->setChecked(session_->hasHead() && session_->liveSymmetry());
+    };
+    connect(session_, &StyleSession::liveSymmetryChanged, this, showLive);
+    connect(session_, &StyleSession::documentReset, this, showLive);
+    showLive();
+
     auto* tools = new QActionGroup(this);
     QAction* selectTool =
         make("actionToolTriangles", tr("Select &Triangles"), QKeySequence(tr("T")),
              [this] { view_->setTool(HairView::Tool::SelectTriangles); });
     QAction* keyTool = make("actionToolKeyStrand", tr("Edit &Key Strand"), QKeySequence(tr("K")),
                             [this] { view_->setTool(HairView::Tool::EditKeyStrand); });
-    for (QAction* a : {selectTool, keyTool})
+    // Grooming brushes (issue 13): the Brush tool (B) and its kind (Shift+C/L/S, which also
+    // take the tool); the radius is the toolbar's Brush radius (cm), the strength beside it.
+    QAction* brushTool = make("actionToolBrush", tr("&Brush"), QKeySequence(tr("B")),
+                              [this] { view_->setTool(HairView::Tool::Brush); });
+    brushTool->setToolTip(tr("Drag across key strands to comb, lengthen or smooth them (B)"));
+    for (QAction* a : {selectTool, keyTool, brushTool})
     {
         a->setCheckable(true);
         tools->addAction(a);
     }
     keyTool->setChecked(true);
+    auto* brushKinds = new QActionGroup(this);
+    const auto makeBrush = [&](const char* name, const QString& text, const char* key,
+                               hair::edit::BrushKind kind) {
+        QAction* a = make(name, text, QKeySequence(tr(key)), [this, kind] {
+            view_->setBrushKind(kind);
+            action("actionToolBrush")->setChecked(true);
+            view_->setTool(HairView::Tool::Brush);
+        });
+        a->setCheckable(true);
+        brushKinds->addAction(a);
+        return a;
+    };
+    makeBrush("actionBrushComb", tr("&Comb Brush"), "Shift+C", hair::edit::BrushKind::Comb)
+        ->setChecked(true);
+    makeBrush("actionBrushLength", tr("&Length Brush"), "Shift+L", hair::edit::BrushKind::Length);
+    makeBrush("actionBrushSmooth", tr("S&mooth Brush"), "Shift+S", hair::edit::BrushKind::Smooth);
 
     // Proportional editing (Blender's O): a handle drag moves the neighbours along the key
     // strand with a smooth falloff. Off by default; the toggle and radius are kept.
@@ -517,10 +566,19 @@ void MainWindow::createMenus_()
     edit->addAction(action("actionMirrorFromWisp"));
     edit->addAction(action("actionMirrorWisp"));
     edit->addAction(action("actionDeleteWisp"));
+    edit->addSeparator();
+    edit->addAction(action("actionLinkMirroredWisps"));
+    edit->addAction(action("actionUnlinkMirrorTwin"));
+    edit->addAction(action("actionLiveSymmetry"));
 
     QMenu* tools = menuBar()->addMenu(tr("&Tools"));
     tools->addAction(action("actionToolTriangles"));
     tools->addAction(action("actionToolKeyStrand"));
+    tools->addAction(action("actionToolBrush"));
+    QMenu* brushes = tools->addMenu(tr("Brush &Kind"));
+    brushes->setObjectName("menuBrushKind");
+    for (const char* name : {"actionBrushComb", "actionBrushLength", "actionBrushSmooth"})
+        brushes->addAction(action(name));
     tools->addSeparator();
     tools->addAction(action("actionProportionalEditing"));
     tools->addSeparator();
@@ -551,6 +609,9 @@ void MainWindow::createMenus_()
     bar->setObjectName("ToolsToolBar");
     bar->addAction(action("actionToolTriangles"));
     bar->addAction(action("actionToolKeyStrand"));
+    bar->addAction(action("actionToolBrush"));
+    for (const char* name : {"actionBrushComb", "actionBrushLength", "actionBrushSmooth"})
+        bar->addAction(action(name));
     bar->addSeparator();
     bar->addWidget(new QLabel(tr(" Brush radius "), bar));
     brushRadius_ = new QDoubleSpinBox(bar);
@@ -560,9 +621,23 @@ void MainWindow::createMenus_()
     brushRadius_->setValue(1.0);
     // cm on every head, like every length the user sets; the view converts it to head units.
     brushRadius_->setSuffix(tr(" cm"));
+    brushRadius_->setToolTip(tr("Radius of the triangle brush (Alt-drag in Select Triangles) and "
+                                "of the grooming brushes (Brush tool), cm"));
     connect(brushRadius_, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
             [this](double r) { view_->setBrushRadius(r); });
     bar->addWidget(brushRadius_);
+    bar->addWidget(new QLabel(tr(" Strength "), bar));
+    auto* strength = new QDoubleSpinBox(bar);
+    strength->setObjectName("brushStrength");
+    strength->setToolTip(tr("Grooming brush strength: how much of the stroke's effect the key "
+                            "strands at the brush's centre take (it fades to nothing at the "
+                            "radius)"));
+    strength->setRange(0.05, 1.0);
+    strength->setSingleStep(0.05);
+    strength->setValue(view_->brushStrength());
+    connect(strength, qOverload<double>(&QDoubleSpinBox::valueChanged), this,
+            [this](double v) { view_->setBrushStrength(v); });
+    bar->addWidget(strength);
     bar->addSeparator();
     bar->addAction(action("actionProportionalEditing"));
     proportionalRadius_ = new QDoubleSpinBox(bar);
@@ -625,6 +700,9 @@ void MainWindow::updateActions_()
     action("actionPasteFromWisp")->setEnabled(hasSelection || wisp.has_value());
     action("actionMirrorFromWisp")->setEnabled(hasSelection || wisp.has_value());
     action("actionDeleteWisp")->setEnabled(wisp.has_value());
+    const hair::Wisp* selected = wisp ? session_->wisp(*wisp) : nullptr;
+    action("actionUnlinkMirrorTwin")->setEnabled(selected && selected->mirror_of);
+    action("actionLiveSymmetry")->setEnabled(session_->hasHead());
     const bool reference = reference_ && reference_->isLoaded();
     action("actionAlignReference")->setEnabled(reference);
     action("actionRemoveReference")->setEnabled(reference);
@@ -1421,9 +1499,31 @@ void MainWindow::mirrorKeyStrand_()
 
 void MainWindow::mirrorWisp_()
 {
-    if (const auto id = view_->selectedWisp())
-        if (const auto m = session_->mirrorWisp(*id))
-            view_->selectWisp(*m);
+    const auto id = view_->selectedWisp();
+    const hair::Wisp* source = id ? session_->wisp(*id) : nullptr;
+    if (!source)
+        return;
+    // A wisp that already has a twin is mirrored as a plain copy (a wisp has one twin).
+    const bool wanted = action("actionLinkMirroredWisps")->isChecked();
+    const bool linked = wanted && !source->mirror_of;
+    const std::optional<std::uint32_t> twin = source->mirror_of;
+    if (const auto m = session_->mirrorWisp(*id, linked))
+    {
+        view_->selectWisp(*m);
+        if (linked)
+            statusBar()->showMessage(
+                tr("Wisp %1 is linked to wisp %2 as its mirror twin%3")
+                    .arg(*m)
+                    .arg(*id)
+                    .arg(session_->liveSymmetry() ? QString() : tr(" (Live Symmetry is off)")),
+                6000);
+        else if (wanted)
+            statusBar()->showMessage(tr("Wisp %1 already has a mirror twin (wisp %2): the mirror "
+                                        "is not linked")
+                                         .arg(*id)
+                                         .arg(*twin),
+                                     6000);
+    }
 }
 
 void MainWindow::deleteWisp_()

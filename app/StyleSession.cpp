@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <exception>
+#include <limits>
 #include <utility>
+
+#include <glm/geometric.hpp>
 
 #include <QFileInfo>
 
@@ -209,6 +212,9 @@ bool StyleSession::apply_(const QString& name, Edit&& edit, const std::optional<
     {
         hair::StyleDocument after = doc_;
         edit(after);
+        // Live symmetry: the twin of a linked wisp the edit changed follows it, in the same step;
+        // then every changed key strand (the twin's too) is kept out of the head.
+        hair::edit::propagate_symmetry(doc_, after, *head_);
         keepKeyStrandsOutside_(after);
         DocumentDelta delta = DocumentDelta::between(doc_, after);
         if (!delta.isEmpty())
@@ -269,7 +275,8 @@ int StyleSession::moveMergeId_(const MoveKey& move, std::optional<MoveKey>& open
                                int& serialAfter) const
 {
     const bool continues = openDrag_ && openDrag_->wispId == move.wispId &&
-                           openDrag_->index == move.index && openDrag_->turn == move.turn;
+                           openDrag_->index == move.index && openDrag_->turn == move.turn &&
+                           openDrag_->brush == move.brush;
     if (move.dragging)
     {
         if (!continues)
@@ -418,13 +425,82 @@ bool StyleSession::mirrorKeyStrand(std::uint32_t sourceId, std::uint32_t targetI
     });
 }
 
-std::optional<std::uint32_t> StyleSession::mirrorWisp(std::uint32_t sourceId)
+std::optional<std::uint32_t> StyleSession::mirrorWisp(std::uint32_t sourceId, bool linked)
 {
     std::uint32_t id = 0;
-    const bool ok = apply_(tr("Mirror Wisp"), [&](hair::StyleDocument& doc) {
-        id = hair::edit::mirror_wisp(doc, *head_, sourceId);
-    });
+    const bool ok = apply_(linked ? tr("Mirror Wisp, Linked") : tr("Mirror Wisp"),
+                           [&](hair::StyleDocument& doc) {
+                               id = linked ? hair::edit::mirror_wisp_linked(doc, *head_, sourceId)
+                                           : hair::edit::mirror_wisp(doc, *head_, sourceId);
+                           });
     return ok ? std::optional<std::uint32_t>(id) : std::nullopt;
+}
+
+// --- brushes ---
+
+double StyleSession::brushHeadMargin() const
+{
+    const double cm =
+        doc_.collision.enabled ? doc_.collision.margin : hair::edit::brush_head_margin_cm;
+    return head_ ? hair::to_head_units(cm, head_->units()) : cm;
+}
+
+bool StyleSession::brushKeyStrands(
+    hair::edit::BrushKind kind, const std::map<std::uint32_t, std::vector<glm::dvec3>>& positions,
+    bool dragging)
+{
+    QString name = tr("Comb");
+    if (kind == hair::edit::BrushKind::Length)
+        name = tr("Length");
+    else if (kind == hair::edit::BrushKind::Smooth)
+        name = tr("Smooth");
+    return apply_(
+        name,
+        [&](hair::StyleDocument& doc) {
+            const auto moved = [&](std::uint32_t id) {
+                double sum = 0.0;
+                const hair::Wisp* w = doc_.find_wisp(id);
+                const auto& p = positions.at(id);
+                for (std::size_t i = 0; w && i < p.size() && i < w->control_points.size(); ++i)
+                    sum += glm::length(p[i] - w->control_points[i].position);
+                return sum;
+            };
+            for (const auto& [id, p] : positions)
+            {
+                // Both twins under the brush: the one moved more leads (propagate_symmetry then
+                // makes the other its mirror), so the pair stays symmetric.
+                const hair::Wisp* w = doc_.find_wisp(id);
+                if (doc.live_symmetry && w && w->mirror_of && positions.count(*w->mirror_of))
+                {
+                    const double mine = moved(id), theirs = moved(*w->mirror_of);
+                    if (mine < theirs || (mine == theirs && id > *w->mirror_of))
+                        continue;
+                }
+                hair::edit::set_control_point_positions(doc, id, p);
+            }
+            // The twins follow here, kept outside the head as the brushed points are (the
+            // propagation in apply_ then finds both sides changed and leaves them).
+            const hair::Head& head = *head_;
+            const double margin = brushHeadMargin();
+            hair::edit::propagate_symmetry(doc_, doc, head, [&](const glm::dvec3& p) {
+                return head.volume().push_out(p, margin);
+            });
+        },
+        MoveKey{std::numeric_limits<std::uint32_t>::max(), 0, dragging, false, true});
+}
+
+// --- live symmetry ---
+
+bool StyleSession::unlinkMirrorTwin(std::uint32_t id)
+{
+    return apply_(tr("Unlink Mirror Twin"),
+                  [&](hair::StyleDocument& doc) { hair::edit::unlink_mirror_twin(doc, id); });
+}
+
+bool StyleSession::setLiveSymmetry(bool on)
+{
+    return apply_(on ? tr("Turn Live Symmetry On") : tr("Turn Live Symmetry Off"),
+                  [&](hair::StyleDocument& doc) { doc.live_symmetry = on; });
 }
 
 bool StyleSession::setDefaults(const hair::StyleDefaults& defaults)

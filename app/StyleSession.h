@@ -20,6 +20,7 @@
 #include "hair/base/errors.h"
 #include "hair/generation/hair_strands.h"
 #include "hair/head/head.h"
+#include "hair/style/brushes.h"
 #include "hair/style/style_document.h"
 #include "hair/style/styling_frame.h"
 #include "hair/generation/wisp_generator.h"
@@ -235,7 +236,30 @@ public:
                             double angle, bool dragging = false);
     bool pasteKeyStrand(std::uint32_t sourceId, std::uint32_t targetId);
     bool mirrorKeyStrand(std::uint32_t sourceId, std::uint32_t targetId);
-    std::optional<std::uint32_t> mirrorWisp(std::uint32_t sourceId);
+    //! A new wisp mirroring `sourceId`; `linked`: linked to it as its mirror twin (live
+    //! symmetry; refused when the source already has a twin).
+    std::optional<std::uint32_t> mirrorWisp(std::uint32_t sourceId, bool linked = false);
+    // Live symmetry: while the document's live_symmetry is on, every edit of a linked wisp is
+    // followed by its twin in the same undo step (hair::edit::propagate_symmetry in apply_).
+    //! Removes the link of wisp `id` and its twin; both wisps stay.
+    bool unlinkMirrorTwin(std::uint32_t id);
+    //! Turns live symmetry on or off for the style (undoable; the links stay either way).
+    //! Emits liveSymmetryChanged.
+    bool setLiveSymmetry(bool on);
+    bool liveSymmetry() const { return doc_.live_symmetry; }
+    //! One step of a brush stroke (hair::edit::brush_step's result): each listed key strand's
+    //! control points go to `positions` (root first, where it is). Named after the brush ("Comb",
+    //! "Length", "Smooth"). `dragging`: consecutive steps with dragging = true merge into one undo
+    //! step, the stroke, until finishDrag(). Where both twins of a linked pair are listed while
+    //! live symmetry is on, the one moved more leads and the other follows it as its mirror
+    //! (kept brushHeadMargin() outside the head, like the brushed points).
+    //! How far outside the head brushed control points (and their twins') are kept, in head
+    //! units: the style's head collision margin while it is on, else
+    //! hair::edit::brush_head_margin_cm (the brushes never take a key strand into the head).
+    double brushHeadMargin() const;
+    bool brushKeyStrands(hair::edit::BrushKind kind,
+                         const std::map<std::uint32_t, std::vector<glm::dvec3>>& positions,
+                         bool dragging = false);
     //! Defaults apply to wisps created later; nothing is regenerated. Emits defaultsChanged.
     bool setDefaults(const hair::StyleDefaults& defaults);
     //! The style seed feeds every wisp's random streams: every wisp is regenerated, the wisps
@@ -264,6 +288,8 @@ signals:
     void strandsChanged(std::uint32_t id);
     void wispVisibilityChanged(std::uint32_t id, bool visible);
     void defaultsChanged();
+    //! The document's live symmetry setting changed (an edit, its undo or redo).
+    void liveSymmetryChanged(bool on);
     void dirtyChanged(bool dirty);
     void filePathChanged(const QString& path);
     //! An edit or a load was refused; `message` is for the user, in plain words.
@@ -277,7 +303,8 @@ private:
         std::uint32_t wispId{0};
         std::size_t index{0};
         bool dragging{false};
-        bool turn{false}; //!< a turn of the styling frame rather than a move of the point
+        bool turn{false};  //!< a turn of the styling frame rather than a move of the point
+        bool brush{false}; //!< a brush stroke (wispId and index unused)
     };
     using StrandsById = StrandCache::StrandsById;
     //! Applies `edit` to a copy of the document and generates the strands of the wisps that
