@@ -5,6 +5,7 @@
 
 #include "hair/style/style_document.h"
 
+class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QFormLayout;
@@ -18,6 +19,13 @@ class QSpinBox;
 //! spin boxes' decimals never overwrite the stored ones.
 //! Children are named after the fields ("density", "lengthSd", "maxOffset", "offsetGrowth",
 //! "shapeVariation", "samplesPerSegment", "parameterization", "rootSampling").
+//! A "Shape" group (object name "shapeGroup") holds the shape operators (issue 13), each with an
+//! enable check box and its parameters in cm: "curlEnabled", "curlRadius", "curlPitch",
+//! "curlSharedPhase"; "waveEnabled", "waveAmplitude", "waveWavelength", "waveSharedPhase";
+//! "twistEnabled", "twistTurns" (turns per cm); "clumpEnabled", "clumpStrength" (%),
+//! "clumpStart" (% of the key strand's length), "clumpExponent"; "frizzEnabled",
+//! "frizzAmplitude", "frizzFrequency" (cycles per cm). A parameter's box is enabled with its
+//! operator.
 class DistributionParamsForm : public QWidget
 {
     Q_OBJECT
@@ -36,6 +44,11 @@ signals:
 
 private:
     QDoubleSpinBox* lengthBox_(const char* name, const QString& tip);
+    //! A spin box for a shape parameter: range [lo, hi], `decimals`, `suffix`.
+    QDoubleSpinBox* shapeBox_(const char* name, double lo, double hi, int decimals, double step,
+                              const QString& suffix, const QString& tip);
+    void buildShapeGroup_();
+    void showShape_(const hair::ShapeOperators& s);
     void edited_(hair::DistributionParams changed);
 
     hair::DistributionParams params_;
@@ -49,4 +62,22 @@ private:
     QSpinBox* samplesPerSegment_;
     QComboBox* parameterization_;
     QComboBox* rootSampling_;
+    // Shape operators.
+    QCheckBox* curlEnabled_;
+    QDoubleSpinBox* curlRadius_;
+    QDoubleSpinBox* curlPitch_;
+    QCheckBox* curlShared_;
+    QCheckBox* waveEnabled_;
+    QDoubleSpinBox* waveAmplitude_;
+    QDoubleSpinBox* waveWavelength_;
+    QCheckBox* waveShared_;
+    QCheckBox* twistEnabled_;
+    QDoubleSpinBox* twistTurns_;
+    QCheckBox* clumpEnabled_;
+    QDoubleSpinBox* clumpStrength_;
+    QDoubleSpinBox* clumpStart_;
+    QDoubleSpinBox* clumpExponent_;
+    QCheckBox* frizzEnabled_;
+    QDoubleSpinBox* frizzAmplitude_;
+    QDoubleSpinBox* frizzFrequency_;
 };

@@ -13,6 +13,7 @@
 #include <QMainWindow>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QStringList>
 #include <QTabWidget>
 
 #include <vtkAxis.h>
@@ -112,13 +113,16 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     keyLength_ = valueLabel(numbers, "keyLength");
     lengthFit_ = valueLabel(numbers, "lengthFit");
     offsetFit_ = valueLabel(numbers, "offsetFit");
+    shapeFigures_ = valueLabel(numbers, "shapeFigures");
+    shapeFigures_->setWordWrap(true);
     const std::pair<QLabel*, QString> figures[] = {{strandCount_, tr("Strands")},
                                                    {area_, tr("Area")},
                                                    {requestedDensity_, tr("Requested density")},
                                                    {achievedDensity_, tr("Achieved density")},
                                                    {keyLength_, tr("Key strand length")},
                                                    {lengthFit_, tr("Length fit")},
-                                                   {offsetFit_, tr("Offset growth")}};
+                                                   {offsetFit_, tr("Offset growth")},
+                                                   {shapeFigures_, tr("Shape")}};
     for (const auto& [field, title] : figures)
     {
         auto* label = new QLabel(title, numbers);
@@ -382,7 +386,7 @@ void StatisticsDock::showNothing_(const QString& why)
 {
     title_->setText(why);
     for (QLabel* l : {strandCount_, area_, requestedDensity_, achievedDensity_, keyLength_,
-                      lengthFit_, offsetFit_})
+                      lengthFit_, offsetFit_, shapeFigures_})
     {
         l->setProperty("value", QVariant());
         l->clear();
@@ -412,6 +416,7 @@ void StatisticsDock::showWisp_(const hair::WispStatistics& w)
     lengthBars_->SetLabel("generated");
     showHistogram_(w.length_histogram, w.length_fit, false);
     showOffsets_(w.offsets, w.offset_growth_fit, &w.params);
+    showShape_(w.shape, &w.params.shape, w.params.shape.any_enabled());
 }
 
 void StatisticsDock::showStyle_(const hair::StyleStatistics& s)
@@ -438,6 +443,59 @@ void StatisticsDock::showStyle_(const hair::StyleStatistics& s)
     lengthBars_->SetLabel("generated");
     showHistogram_(s.relative_length_histogram, s.relative_length_fit, true);
     showOffsets_(s.offsets, s.offset_growth_fit, nullptr);
+    const bool any = std::any_of(s.wisps.begin(), s.wisps.end(), [](const hair::WispStatistics& w) {
+        return w.params.shape.any_enabled();
+    });
+    showShape_(s.shape, nullptr, any);
+}
+
+void StatisticsDock::showShape_(const hair::ShapeFigures& f, const hair::ShapeOperators* requested,
+                                bool any)
+{
+    const QString unit = lengthUnit_();
+    shapeFigures_->setProperty("value", f.residual_rms);
+    shapeFigures_->setProperty("curl_radius", f.curl_radius);
+    shapeFigures_->setProperty("curl_pitch", f.curl_pitch);
+    shapeFigures_->setProperty("wave_amplitude", f.wave_amplitude);
+    shapeFigures_->setProperty("frizz_amplitude", f.frizz_amplitude);
+    shapeFigures_->setProperty("twist", f.twist);
+    shapeFigures_->setProperty("clump_ratio", f.clump_ratio);
+    shapeFigures_->setToolTip(
+        tr("Measured from the members' points relative to the key strand in its frame "
+           "(hair::ShapeFigures): each figure reads as its operator's parameter when that "
+           "operator alone shapes the wisp"));
+    if (!any)
+    {
+        shapeFigures_->setText(tr("no operator on (the paper's model); residual %1 %2")
+                                   .arg(number(f.residual_rms, 3), unit));
+        return;
+    }
+    QStringList lines;
+    const auto req = [&](bool on, double v, int decimals) {
+        return requested && on ? tr(" (requested %1)").arg(number(v, decimals)) : QString();
+    };
+    // The style pools different wisps: every figure is shown; a wisp shows its operators'.
+    const hair::ShapeOperators none;
+    const hair::ShapeOperators& r = requested ? *requested : none;
+    if (!requested || r.curl.enabled)
+        lines << tr("curl radius %1 %2%3, pitch %4 %2%5")
+                     .arg(number(f.curl_radius, 3), unit, req(r.curl.enabled, r.curl.radius, 3),
+                          number(f.curl_pitch, 2), req(r.curl.enabled, r.curl.pitch, 2));
+    if (!requested || r.wave.enabled)
+        lines << tr("wave amplitude %1 %2%3")
+                     .arg(number(f.wave_amplitude, 3), unit,
+                          req(r.wave.enabled, r.wave.amplitude, 3));
+    if (!requested || r.twist.enabled)
+        lines << tr("twist %1 turns/%2%3")
+                     .arg(number(f.twist, 3), unit, req(r.twist.enabled, r.twist.turns_per_cm, 3));
+    if (!requested || r.clump.enabled)
+        lines << tr("clump ratio %1 (tips over halfway)").arg(number(f.clump_ratio, 3));
+    if (!requested || r.frizz.enabled)
+        lines << tr("frizz %1 %2 at the tips%3")
+                     .arg(number(f.frizz_amplitude, 3), unit,
+                          req(r.frizz.enabled, r.frizz.amplitude, 3));
+    lines << tr("%1 members measured").arg(f.members);
+    shapeFigures_->setText(lines.join(QLatin1Char('\n')));
 }
 
 void StatisticsDock::setRowTitles_(bool reference)
@@ -499,6 +557,8 @@ void StatisticsDock::showReference_(const hair::ReferenceStatistics& r)
     lengthFit_->setText(tr("does not apply (no requested\nlength distribution)"));
     offsetFit_->setProperty("value", QVariant());
     offsetFit_->setText(tr("do not apply (no key strands)"));
+    shapeFigures_->setProperty("value", QVariant());
+    shapeFigures_->setText(tr("does not apply (no key strands)"));
     for (vtkPlot* p : {static_cast<vtkPlot*>(offsetBand_), offsetMean_, keyDistanceMean_})
         p->SetVisible(false);
 }

@@ -97,6 +97,9 @@ private:
     void showHistogram_(const hair::Histogram& h, const hair::GoodnessOfFit& fit, bool relative);
     void showOffsets_(const hair::OffsetProfile& p, const hair::LinearFit& fit,
                       const hair::DistributionParams* requested);
+    //! The shape operators' figures (issue 13): those of the enabled operators beside their
+    //! parameters (`requested`: the wisp's; null for the style, `any`: some wisp has one on).
+    void showShape_(const hair::ShapeFigures& f, const hair::ShapeOperators* requested, bool any);
     void setNumber_(QLabel* label, double value, const QString& text);
     QString lengthUnit_() const;
 
@@ -118,6 +121,7 @@ private:
     QLabel* keyLength_;
     QLabel* lengthFit_;
     QLabel* offsetFit_;
+    QLabel* shapeFigures_;
     QLabel* status_;
     StatisticsChart* lengthChart_;
     StatisticsChart* offsetChart_;

@@ -58,6 +58,11 @@ QString paramsEditName(const hair::DistributionParams& a, const hair::Distributi
     field(a.samples_per_segment != b.samples_per_segment, "Change Samples per Segment");
     field(a.parameterization != b.parameterization, "Change Parameterisation");
     field(a.root_sampling != b.root_sampling, "Change Root Sampling");
+    field(a.shape.curl != b.shape.curl, "Change Curl");
+    field(a.shape.wave != b.shape.wave, "Change Wave");
+    field(a.shape.twist != b.shape.twist, "Change Twist");
+    field(a.shape.clump != b.shape.clump, "Change Clump");
+    field(a.shape.frizz != b.shape.frizz, "Change Frizz");
     return changed == 1 ? name : QStringLiteral("Change Wisp Parameters");
 }
 

@@ -2,6 +2,7 @@
 
 #include <QFormLayout>
 #include <QLabel>
+#include <QScrollArea>
 #include <QVBoxLayout>
 
 #include "DistributionParamsForm.h"
@@ -30,7 +31,14 @@ WispParamsDock::WispParamsDock(StyleSession* session, QWidget* parent)
     form_->formLayout()->addRow(tr("Strands"), strandCount_);
     form_->formLayout()->addRow(tr("Achieved density"), achievedDensity_);
     layout->addStretch(1);
-    setWidget(body);
+    // The shape operators make the form taller than a small screen: it scrolls.
+    auto* scroll = new QScrollArea(this);
+    scroll->setObjectName(QStringLiteral("wispParamsScroll"));
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    scroll->setWidget(body);
+    setWidget(scroll);
 
     connect(form_, &DistributionParamsForm::paramsEdited, this,
             [this](const hair::DistributionParams& p) {

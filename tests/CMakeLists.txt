@@ -36,6 +36,7 @@ add_executable(libhair_tests
   libhair/experiments/test_sweep_row.cpp
   libhair/generation/test_length_model.cpp
   libhair/generation/test_wisp_generator.cpp
+  libhair/generation/test_shape_operators.cpp
   libhair/geometry/test_catmull_rom.cpp
   libhair/geometry/test_root_sampling.cpp
   libhair/geometry/test_rotation_minimizing_frames.cpp

@@ -354,8 +354,9 @@ Histogram length_histogram_of(const WispMatch& m, const HairStrands& strands, in
 OffsetMoments offsets_of(const WispMatch& m, const HairStrands& strands)
 {
     const std::size_t cps = m.wisp->control_points.size();
-    const auto sps = static_cast<std::size_t>(m.wisp->params.samples_per_segment);
     const std::vector<glm::dvec3>& key = m.key.curve.positions;
+    // member_samples_per_segment: the key strand's samples per segment.
+    const std::size_t sps = cps > 1 ? (key.size() - 1) / (cps - 1) : 1;
     OffsetMoments out;
     out.key_distance.resize(cps);
     out.offset.resize(cps);
@@ -372,6 +373,158 @@ OffsetMoments offsets_of(const WispMatch& m, const HairStrands& strands)
             const glm::dvec3 p = point_of(strands, s, j);
             out.key_distance[i].add(glm::length(p - key[j]));
             out.offset[i].add(i == 0 ? 0.0 : glm::length((p - p0) - (key[j] - key[0])));
+        }
+    }
+    return out;
+}
+
+// Sums behind ShapeFigures (head units), mergeable over wisps.
+struct ShapeMoments
+{
+    std::uint64_t members{0}, points{0};
+    double e2{0.0};    // sum |e|^2
+    double frizz{0.0}; // sum |e|^2 / f^2 over f >= 0.25
+    std::uint64_t frizz_points{0};
+    double residual_angle{0.0}, residual_arc{0.0}; // turns of e
+    double offset_angle{0.0}, offset_arc{0.0};     // turns of q
+    double tip_distance{0.0}, mid_distance{0.0};
+
+    void merge(const ShapeMoments& o)
+    {
+        members += o.members;
+        points += o.points;
+        e2 += o.e2;
+        frizz += o.frizz;
+        frizz_points += o.frizz_points;
+        residual_angle += o.residual_angle;
+        residual_arc += o.residual_arc;
+        offset_angle += o.offset_angle;
+        offset_arc += o.offset_arc;
+        tip_distance += o.tip_distance;
+        mid_distance += o.mid_distance;
+    }
+
+    ShapeFigures figures(double cm_per_unit) const
+    {
+        constexpr double two_pi = 6.283185307179586;
+        ShapeFigures f;
+        f.members = members;
+        f.points = points;
+        if (points > 0)
+        {
+            f.residual_rms = std::sqrt(e2 / static_cast<double>(points)) * cm_per_unit;
+            f.curl_radius = f.residual_rms;
+            f.wave_amplitude = std::sqrt(2.0) * f.residual_rms;
+        }
+        if (residual_angle != 0.0)
+            f.curl_pitch = two_pi * residual_arc / std::abs(residual_angle) * cm_per_unit;
+        if (frizz_points > 0)
+            f.frizz_amplitude = std::sqrt(frizz / static_cast<double>(frizz_points)) * cm_per_unit;
+        if (offset_arc > 0.0)
+            f.twist = offset_angle / (two_pi * offset_arc) / cm_per_unit;
+        if (mid_distance > 0.0)
+            f.clump_ratio = tip_distance / mid_distance;
+        return f;
+    }
+};
+
+// The signed angle from 2D vector a to b, in (-pi, pi].
+double turn_between(double ax, double ay, double bx, double by)
+{
+    return std::atan2(ax * by - ay * bx, ax * bx + ay * by);
+}
+
+ShapeMoments shape_of(const WispMatch& m, const HairStrands& strands)
+{
+    const std::size_t cps = m.wisp->control_points.size();
+    const std::vector<glm::dvec3>& key = m.key.curve.positions;
+    const std::vector<double>& arc = m.key.curve.arc_length;
+    const std::vector<Frame>& frames = m.key.frames;
+    const std::size_t sps = cps > 1 ? (key.size() - 1) / (cps - 1) : 1;
+    const double length = m.key.length;
+    ShapeMoments out;
+    std::vector<double> qn, qb, ss;
+    for (std::uint32_t s = m.range->first_strand; s < m.range->first_strand + m.range->strand_count;
+         ++s)
+    {
+        const std::size_t size = strands.strand_size(s);
+        if (size < 3)
+            continue;
+        // Clump: across-key distance at the last point before the tip and halfway to it.
+        const auto across = [&](std::size_t j) {
+            const glm::dvec3 r = point_of(strands, s, j) - key[j];
+            const double a = glm::dot(r, frames[j].normal), b = glm::dot(r, frames[j].binormal);
+            return std::sqrt(a * a + b * b);
+        };
+        const std::size_t tip = size - 2;
+        const double tip_d = across(tip), mid_d = across(tip / 2);
+
+        const glm::dvec3 p0 = point_of(strands, s, 0);
+        qn.clear();
+        qb.clear();
+        ss.clear();
+        for (std::size_t j = sps; j + 1 < size; ++j)
+        {
+            const glm::dvec3 v = (point_of(strands, s, j) - p0) - (key[j] - key[0]);
+            qn.push_back(glm::dot(v, frames[j].normal));
+            qb.push_back(glm::dot(v, frames[j].binormal));
+            ss.push_back(arc[j]);
+        }
+        const std::size_t n = ss.size();
+        if (n < 4)
+            continue;
+        ++out.members;
+        out.tip_distance += tip_d;
+        out.mid_distance += mid_d;
+        // Least-squares lines q = A + B s, per component.
+        double ms = 0.0, mn = 0.0, mb = 0.0;
+        for (std::size_t k = 0; k < n; ++k)
+        {
+            ms += ss[k];
+            mn += qn[k];
+            mb += qb[k];
+        }
+        ms /= static_cast<double>(n);
+        mn /= static_cast<double>(n);
+        mb /= static_cast<double>(n);
+        double sxx = 0.0, sxn = 0.0, sxb = 0.0;
+        for (std::size_t k = 0; k < n; ++k)
+        {
+            const double dx = ss[k] - ms;
+            sxx += dx * dx;
+            sxn += dx * (qn[k] - mn);
+            sxb += dx * (qb[k] - mb);
+        }
+        const double bn = sxx > 0.0 ? sxn / sxx : 0.0, bb = sxx > 0.0 ? sxb / sxx : 0.0;
+        double pen = 0.0, peb = 0.0;
+        for (std::size_t k = 0; k < n; ++k)
+        {
+            const double en = qn[k] - (mn + bn * (ss[k] - ms));
+            const double eb = qb[k] - (mb + bb * (ss[k] - ms));
+            out.e2 += en * en + eb * eb;
+            ++out.points;
+            const double f = ss[k] / length;
+            if (f >= 0.25)
+            {
+                out.frizz += (en * en + eb * eb) / (f * f);
+                ++out.frizz_points;
+            }
+            if (k > 0)
+            {
+                const double ds = ss[k] - ss[k - 1];
+                if ((pen != 0.0 || peb != 0.0) && (en != 0.0 || eb != 0.0))
+                {
+                    out.residual_angle += turn_between(pen, peb, en, eb);
+                    out.residual_arc += ds;
+                }
+                if ((qn[k - 1] != 0.0 || qb[k - 1] != 0.0) && (qn[k] != 0.0 || qb[k] != 0.0))
+                {
+                    out.offset_angle += turn_between(qn[k - 1], qb[k - 1], qn[k], qb[k]);
+                    out.offset_arc += ds;
+                }
+            }
+            pen = en;
+            peb = eb;
         }
     }
     return out;
@@ -945,6 +1098,27 @@ OffsetProfile style_offset_profile(const StyleDocument& doc, const Head& head,
     return pooled.profile();
 }
 
+ShapeFigures wisp_shape_figures(const StyleDocument& doc, const Head& head,
+                                const HairStrands& strands, std::uint32_t wisp_id,
+                                const StatisticsOptions& options)
+{
+    return shape_of(match_one(doc, head, strands, wisp_id, options), strands)
+        .figures(head.units().cm_per_unit);
+}
+
+ShapeFigures style_shape_figures(const StyleDocument& doc, const Head& head,
+                                 const HairStrands& strands, const StatisticsOptions& options)
+{
+    const std::vector<WispMatch> matches = match_style(doc, head, strands, options);
+    std::vector<ShapeMoments> per_wisp(matches.size());
+    tbb::parallel_for(std::size_t{0}, matches.size(),
+                      [&](std::size_t w) { per_wisp[w] = shape_of(matches[w], strands); });
+    ShapeMoments pooled;
+    for (const ShapeMoments& o : per_wisp)
+        pooled.merge(o);
+    return pooled.figures(head.units().cm_per_unit);
+}
+
 RootDensityMap wisp_root_density_map(const StyleDocument& doc, const Head& head,
                                      const HairStrands& strands, std::uint32_t wisp_id,
                                      const StatisticsOptions& options)
@@ -979,7 +1153,7 @@ void lengths_in_cm(WispStatistics& w, double cm_per_unit)
 
 WispStatistics wisp_statistics_of(const WispMatch& m, const Head& head, const HairStrands& strands,
                                   const StatisticsOptions& options, OffsetMoments& offsets,
-                                  WispRoots& roots)
+                                  WispRoots& roots, ShapeMoments& shape)
 {
     WispStatistics w;
     w.wisp_id = m.wisp->id;
@@ -997,6 +1171,8 @@ WispStatistics wisp_statistics_of(const WispMatch& m, const Head& head, const Ha
     w.offset_growth_fit = fit_offset_growth(w.offsets);
     roots = roots_of(m, head, strands);
     w.root_density = wisp_map_of(m, head, roots, off_scalp_tolerance(head, options));
+    shape = shape_of(m, strands);
+    w.shape = shape.figures(head.units().cm_per_unit); // in cm already
     lengths_in_cm(w, head.units().cm_per_unit);
     return w;
 }
@@ -1010,7 +1186,8 @@ WispStatistics wisp_statistics(const StyleDocument& doc, const Head& head,
     const WispMatch m = match_one(doc, head, strands, wisp_id, options);
     OffsetMoments offsets;
     WispRoots roots;
-    return wisp_statistics_of(m, head, strands, options, offsets, roots);
+    ShapeMoments shape;
+    return wisp_statistics_of(m, head, strands, options, offsets, roots, shape);
 }
 
 StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
@@ -1023,11 +1200,14 @@ StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
     st.units = head.units();
     st.options = options;
     st.point_count = strands.point_count();
+    const double cm = head.units().cm_per_unit;
     st.wisps.resize(matches.size());
     std::vector<OffsetMoments> offsets(matches.size());
     std::vector<WispRoots> roots(matches.size());
+    std::vector<ShapeMoments> shapes(matches.size());
     tbb::parallel_for(std::size_t{0}, matches.size(), [&](std::size_t w) {
-        st.wisps[w] = wisp_statistics_of(matches[w], head, strands, options, offsets[w], roots[w]);
+        st.wisps[w] =
+            wisp_statistics_of(matches[w], head, strands, options, offsets[w], roots[w], shapes[w]);
     });
 
     st.density = pooled_density(matches, head);
@@ -1045,11 +1225,14 @@ StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
         pooled.merge(o);
     st.offsets = pooled.profile();
     st.offset_growth_fit = fit_offset_growth(st.offsets);
+    ShapeMoments pooled_shape;
+    for (const ShapeMoments& sh : shapes)
+        pooled_shape.merge(sh);
+    st.shape = pooled_shape.figures(cm); // in cm already
     st.root_density =
         style_map_of(matches, head, roots, static_cast<std::uint32_t>(strands.strand_count()),
                      off_scalp_tolerance(head, options));
     // The wisps' lengths are in cm already (wisp_statistics_of); now the style's.
-    const double cm = head.units().cm_per_unit;
     detail::lengths_to_cm(st.key_length, cm);
     detail::lengths_to_cm(st.length, cm);
     detail::lengths_to_cm(st.offsets, cm);

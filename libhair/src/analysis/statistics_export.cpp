@@ -113,6 +113,49 @@ Json to_json(const DistributionParams& p)
             {"root_sampling", to_string(p.root_sampling)}};
 }
 
+// Shape operators (issue 13): written only for wisps (and styles) that have one enabled, so that
+// the statistics of the paper's model are written as before.
+Json to_json(const ShapeOperators& s)
+{
+    Json j = Json::object();
+    if (s.curl.enabled)
+        j["curl"] = {{"radius_cm", s.curl.radius},
+                     {"pitch_cm", s.curl.pitch},
+                     {"phase", to_string(s.curl.phase)}};
+    if (s.wave.enabled)
+        j["wave"] = {{"amplitude_cm", s.wave.amplitude},
+                     {"wavelength_cm", s.wave.wavelength},
+                     {"phase", to_string(s.wave.phase)}};
+    if (s.twist.enabled)
+        j["twist"] = {{"turns_per_cm", s.twist.turns_per_cm}};
+    if (s.clump.enabled)
+        j["clump"] = {{"strength", s.clump.strength},
+                      {"start", s.clump.start},
+                      {"exponent", s.clump.exponent}};
+    if (s.frizz.enabled)
+        j["frizz"] = {{"amplitude_cm", s.frizz.amplitude}, {"frequency_per_cm", s.frizz.frequency}};
+    return j;
+}
+
+Json to_json(const ShapeFigures& f)
+{
+    return {{"members", f.members},
+            {"points", f.points},
+            {"residual_rms_cm", f.residual_rms},
+            {"curl_radius_cm", f.curl_radius},
+            {"curl_pitch_cm", f.curl_pitch},
+            {"wave_amplitude_cm", f.wave_amplitude},
+            {"frizz_amplitude_cm", f.frizz_amplitude},
+            {"twist_turns_per_cm", f.twist},
+            {"clump_ratio", f.clump_ratio}};
+}
+
+bool any_shape(const StyleStatistics& st)
+{
+    return std::any_of(st.wisps.begin(), st.wisps.end(),
+                       [](const WispStatistics& w) { return w.params.shape.any_enabled(); });
+}
+
 // One CSV table: scope,wisp_id,figure,index,value.
 using CsvTable = detail::FigureCsv;
 constexpr const char* csv_header = "scope,wisp_id,figure,index,value";
@@ -174,6 +217,19 @@ void csv_roots(CsvTable& t, const RootDensityMap& m)
     }
 }
 
+void csv_shape(CsvTable& t, const ShapeFigures& f)
+{
+    t.row("shape_members", f.members);
+    t.row("shape_points", f.points);
+    t.row("shape_residual_rms_cm", f.residual_rms);
+    t.row("shape_curl_radius_cm", f.curl_radius);
+    t.row("shape_curl_pitch_cm", f.curl_pitch);
+    t.row("shape_wave_amplitude_cm", f.wave_amplitude);
+    t.row("shape_frizz_amplitude_cm", f.frizz_amplitude);
+    t.row("shape_twist_turns_per_cm", f.twist);
+    t.row("shape_clump_ratio", f.clump_ratio);
+}
+
 void csv_wisp(CsvTable& t, const WispStatistics& w)
 {
     t.scope("wisp", std::to_string(w.wisp_id));
@@ -187,6 +243,8 @@ void csv_wisp(CsvTable& t, const WispStatistics& w)
     csv_histogram(t, "length", w.length_histogram, w.length_fit, cm);
     csv_offsets(t, w.offsets, w.offset_growth_fit);
     csv_roots(t, w.root_density);
+    if (w.params.shape.any_enabled())
+        csv_shape(t, w.shape);
 }
 
 } // namespace
@@ -206,12 +264,18 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
         {"offsets", to_json(st.offsets, st.offset_growth_fit)},
         {"root_density", to_json(st.root_density)},
     };
+    if (any_shape(st))
+        style["shape"] = to_json(st.shape);
     Json wisps = Json::array();
     for (const WispStatistics& w : st.wisps)
+    {
+        Json requested = to_json(w.params);
+        if (w.params.shape.any_enabled())
+            requested["shape"] = to_json(w.params.shape);
         wisps.push_back({{"id", w.wisp_id},
                          {"name", w.name},
                          {"first_strand", w.first_strand},
-                         {"requested", to_json(w.params)},
+                         {"requested", std::move(requested)},
                          {"density", to_json(w.density)},
                          {"key_length_cm", w.key_length},
                          {"length", sample_statistics_json(w.length, cm)},
@@ -219,6 +283,9 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
                          {"length_ks", to_json(w.length_ks)},
                          {"offsets", to_json(w.offsets, w.offset_growth_fit)},
                          {"root_density", to_json(w.root_density)}});
+        if (w.params.shape.any_enabled())
+            wisps.back()["shape"] = to_json(w.shape);
+    }
     Json doc;
     doc["format"] = "hair-studio-stats";
     // Version 2: every length in cm (version 1 wrote them in head units).
@@ -250,6 +317,8 @@ std::string statistics_csv(const StyleStatistics& st)
                   no_unit);
     csv_offsets(t, st.offsets, st.offset_growth_fit);
     csv_roots(t, st.root_density);
+    if (any_shape(st))
+        csv_shape(t, st.shape);
     for (const WispStatistics& w : st.wisps)
         csv_wisp(t, w);
     return t.take();

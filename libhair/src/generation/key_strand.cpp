@@ -1,6 +1,11 @@
 #include "hair/generation/key_strand.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
+
+#include <glm/geometric.hpp>
 
 #include "hair/base/errors.h"
 #include "hair/base/text.h"
@@ -16,6 +21,35 @@ CatmullRomSpline key_strand_spline(const Wisp& wisp)
     return CatmullRomSpline(std::move(points), wisp.params.parameterization);
 }
 
+int member_samples_per_segment(const Wisp& wisp, const LengthUnit& units)
+{
+    const DistributionParams& p = wisp.params;
+    const ShapeOperators& shape = p.shape;
+    // The shortest feature along the strand, cm.
+    double feature = std::numeric_limits<double>::infinity();
+    if (shape.curl.enabled)
+        feature = std::min(feature, shape.curl.pitch);
+    if (shape.wave.enabled)
+        feature = std::min(feature, shape.wave.wavelength);
+    if (shape.frizz.enabled)
+        feature = std::min(feature, 1.0 / (1.5 * shape.frizz.frequency));
+    if (shape.twist.enabled && shape.twist.turns_per_cm != 0.0)
+        feature = std::min(feature, 1.0 / std::abs(shape.twist.turns_per_cm));
+    if (!std::isfinite(feature) || wisp.control_points.size() < 2)
+        return p.samples_per_segment;
+    double polygon = 0.0;
+    for (std::size_t i = 1; i < wisp.control_points.size(); ++i)
+        polygon +=
+            glm::length(wisp.control_points[i].position - wisp.control_points[i - 1].position);
+    const double segment_cm =
+        polygon * units.cm_per_unit / static_cast<double>(wisp.control_points.size() - 1);
+    const double needed = std::ceil(12.0 * segment_cm / feature);
+    constexpr int most = 256;
+    if (!(needed < most))
+        return std::max(p.samples_per_segment, most);
+    return std::max(p.samples_per_segment, static_cast<int>(needed));
+}
+
 KeyStrand build_key_strand(const Wisp& wisp, const Head& head)
 {
     if (wisp.control_points.size() < 2)
@@ -23,7 +57,7 @@ KeyStrand build_key_strand(const Wisp& wisp, const Head& head)
                                     ": a key strand needs at least 2 control points");
     const CatmullRomSpline spline = key_strand_spline(wisp);
     KeyStrand key;
-    key.curve = sample_curve(spline, wisp.params.samples_per_segment);
+    key.curve = sample_curve(spline, member_samples_per_segment(wisp, head.units()));
     const glm::dvec3 root_normal = head.closest_scalp_point(wisp.control_points[0].position).normal;
     key.frames = rotation_minimizing_frames(key.curve.positions, key.curve.tangents, root_normal);
     key.length = key.curve.arc_length.back();

@@ -51,6 +51,14 @@ struct WispPlan
     // the phantom points folded in.
     std::vector<std::array<std::uint32_t, 4>> basis_index;
     std::vector<std::array<float, 4>> basis_weight;
+
+    // Shape operators (issue 13), set only when one is enabled; lengths in head units.
+    bool shaped{false};
+    double cm_per_unit{1.0};
+    double curl_radius{0.0}, curl_wavenumber{0.0}, curl_phase{0.0}; // wavenumber: rad per unit
+    double wave_amplitude{0.0}, wave_wavenumber{0.0}, wave_phase{0.0}, wave_cos{1.0}, wave_sin{0.0};
+    double twist_wavenumber{0.0};
+    double frizz_amplitude{0.0}, frizz_wavenumber{0.0};
 };
 
 // Per-member draws.
@@ -130,6 +138,7 @@ void plan_counts(WispPlan& plan, const Wisp& wisp, const Head& head, std::uint64
     plan.max_offset = to_head_units(wisp.params.max_offset, head.units());
     plan.offset_growth = to_head_units(wisp.params.offset_growth, head.units());
     plan.shape_variation = to_head_units(wisp.params.shape_variation, head.units());
+    plan.cm_per_unit = head.units().cm_per_unit;
     try
     {
         plan.sampler = std::make_unique<TriangleSampler>(head.mesh(), wisp.triangles);
@@ -179,6 +188,29 @@ void finish_plan(WispPlan& plan)
     }
     if (plan.shape_variation > 0.0)
         fill_basis(plan, wisp.control_points.size());
+
+    const ShapeOperators& shape = wisp.params.shape;
+    plan.shaped = shape.any_enabled();
+    if (plan.shaped)
+    {
+        constexpr double two_pi = 6.283185307179586;
+        const double unit_cm = plan.cm_per_unit;
+        plan.curl_radius = shape.curl.radius / unit_cm;
+        plan.curl_wavenumber = two_pi * unit_cm / shape.curl.pitch;
+        plan.wave_amplitude = shape.wave.amplitude / unit_cm;
+        plan.wave_wavenumber = two_pi * unit_cm / shape.wave.wavelength;
+        plan.twist_wavenumber = two_pi * unit_cm * shape.twist.turns_per_cm;
+        plan.frizz_amplitude = shape.frizz.amplitude / unit_cm;
+        plan.frizz_wavenumber = two_pi * unit_cm * shape.frizz.frequency;
+        // What the wisp shares: the curl's and the wave's phases when shared, the wave's plane.
+        Random curl = plan.streams.stream(StreamDomain::Curl, shape_wisp_index);
+        plan.curl_phase = two_pi * curl.uniform();
+        Random wave = plan.streams.stream(StreamDomain::Wave, shape_wisp_index);
+        plan.wave_phase = two_pi * wave.uniform();
+        const double plane = two_pi * wave.uniform();
+        plan.wave_cos = std::cos(plane);
+        plan.wave_sin = std::sin(plane);
+    }
 }
 
 // Writes the first `n` points of member `m` (no cut) as three coordinate arrays: key sample +
@@ -235,6 +267,107 @@ void member_points(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, s
     }
 }
 
+// The shape operators (issue 13) on the first `n` points of member `s`, as member_points left
+// them and before the cut, so that the cut keeps its own arc length at its drawn length. In double
+// with the key strand's own (double) samples and frames. Each operator draws from a stream of its
+// own; twist and clump draw nothing. The root (point 0) is left as it is: every operator is 0
+// there.
+void apply_shape(const WispPlan& plan, const MemberDraw& m, std::uint32_t s, std::size_t n,
+                 float* __restrict x, float* __restrict y, float* __restrict z)
+{
+    constexpr double two_pi = 6.283185307179586;
+    const ShapeOperators& op = plan.wisp->params.shape;
+    const glm::dvec3 delta(m.dx, m.dy, m.dz);
+    const double key_length = plan.key.length;
+
+    double curl_phase = plan.curl_phase;
+    if (op.curl.enabled && op.curl.phase == ShapePhase::Random)
+        curl_phase = two_pi * plan.streams.stream(StreamDomain::Curl, s).uniform();
+    double wave_phase = plan.wave_phase;
+    if (op.wave.enabled && op.wave.phase == ShapePhase::Random)
+        wave_phase = two_pi * plan.streams.stream(StreamDomain::Wave, s).uniform();
+    // Frizz: per direction (normal, binormal) a sum of 4 cosines, unit RMS along the strand.
+    constexpr int terms = 4;
+    double frizz_k[2][terms] = {}, frizz_phase[2][terms] = {};
+    if (op.frizz.enabled)
+    {
+        Random rng = plan.streams.stream(StreamDomain::Frizz, s);
+        for (auto c = 0; c < 2; ++c)
+            for (int k = 0; k < terms; ++k)
+            {
+                frizz_k[c][k] = plan.frizz_wavenumber * rng.uniform(0.5, 1.5);
+                frizz_phase[c][k] = two_pi * rng.uniform();
+            }
+    }
+    // sqrt(2 / terms) makes each direction's sum unit RMS; 1 / sqrt(2) shares the amplitude
+    // between the two, so that the displacement's RMS is `amplitude` at the tip.
+    const double frizz_scale = plan.frizz_amplitude * std::sqrt(2.0 / terms) / std::sqrt(2.0);
+    const double clump_start = op.clump.start;
+
+    for (std::size_t i = 1; i < n; ++i)
+    {
+        const glm::dvec3& k = plan.key.curve.positions[i];
+        const Frame& f = plan.key.frames[i];
+        const double arc = plan.key.curve.arc_length[i];
+        const double a = plan.ramp[i];
+        const glm::dvec3 rel = glm::dvec3(x[i], y[i], z[i]) - k - delta;
+        const double ct = glm::dot(rel, f.tangent);
+        double cn = glm::dot(rel, f.normal);
+        double cb = glm::dot(rel, f.binormal);
+        if (op.twist.enabled)
+        {
+            const double angle = plan.twist_wavenumber * arc;
+            const double c = std::cos(angle), sn = std::sin(angle);
+            const double rn = c * cn - sn * cb;
+            cb = sn * cn + c * cb;
+            cn = rn;
+        }
+        if (op.curl.enabled)
+        {
+            const double th = curl_phase + plan.curl_wavenumber * arc;
+            cn += a * plan.curl_radius * std::cos(th);
+            cb += a * plan.curl_radius * std::sin(th);
+        }
+        if (op.wave.enabled)
+        {
+            const double w =
+                a * plan.wave_amplitude * std::sin(plan.wave_wavenumber * arc + wave_phase);
+            cn += w * plan.wave_cos;
+            cb += w * plan.wave_sin;
+        }
+        if (op.frizz.enabled)
+        {
+            double nx = 0.0, ny = 0.0;
+            for (int t = 0; t < terms; ++t)
+            {
+                nx += std::cos(frizz_k[0][t] * arc + frizz_phase[0][t]);
+                ny += std::cos(frizz_k[1][t] * arc + frizz_phase[1][t]);
+            }
+            const double grow = frizz_scale * (arc / key_length);
+            cn += grow * nx;
+            cb += grow * ny;
+        }
+        glm::dvec3 p = k + delta + ct * f.tangent + cn * f.normal + cb * f.binormal;
+        if (op.clump.enabled)
+        {
+            const double fraction = arc / key_length;
+            if (fraction > clump_start)
+            {
+                const double profile =
+                    std::pow(std::min((fraction - clump_start) / (1.0 - clump_start), 1.0),
+                             op.clump.exponent);
+                const glm::dvec3 q = p - k;
+                const double along = glm::dot(q, f.tangent);
+                p = k + along * f.tangent +
+                    (1.0 - op.clump.strength * profile) * (q - along * f.tangent);
+            }
+        }
+        x[i] = static_cast<float>(p.x);
+        y[i] = static_cast<float>(p.y);
+        z[i] = static_cast<float>(p.z);
+    }
+}
+
 // The root of member `s`: the first draw of its stream, unless blue-noise roots were made for
 // the whole wisp beforehand. member_roots() replays exactly this.
 RootSample draw_root(const TriangleSampler& sampler, const std::vector<RootSample>& blue_roots,
@@ -278,6 +411,8 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
 
     const std::size_t n = plan.kx.size();
     member_points(plan, m, s, n, x, y, z);
+    if (plan.shaped)
+        apply_shape(plan, m, s, n, x, y, z);
     // The member's own chords (float, as its points are; a loop that vectorises), summed in double
     // in four interleaved chains (one chain of dependent additions would be the loop's critical
     // path), then the cut searched from the tip, where it lies: a member is drawn at least 90% as

@@ -107,6 +107,47 @@ void validate_against_head(const StyleDocument& doc, const Head& head)
     }
 }
 
+namespace {
+
+// A length that must be positive: (0, max_coordinate].
+void check_positive(const std::string& where, const char* name, double v, double hi)
+{
+    if (!(v > 0.0 && v <= hi))
+        throw InvalidInputException(format_param_error(
+            where, name,
+            "must be a number in (0, " + format_number(hi) + "], got " + format_number(v)));
+}
+
+void check_phase(const std::string& where, const char* name, ShapePhase p)
+{
+    if (p != ShapePhase::Random && p != ShapePhase::Shared)
+        throw InvalidInputException(
+            format_param_error(where, name, "must be \"random\" or \"shared\""));
+}
+
+// Checked whether or not an operator is enabled: a disabled one keeps its values for when it is
+// turned on again, and they are saved.
+void validate_shape(const ShapeOperators& shape, const std::string& where)
+{
+    check_positive(where, "shape.curl.radius", shape.curl.radius, max_coordinate);
+    check_positive(where, "shape.curl.pitch", shape.curl.pitch, max_coordinate);
+    check_phase(where, "shape.curl.phase", shape.curl.phase);
+    check_positive(where, "shape.wave.amplitude", shape.wave.amplitude, max_coordinate);
+    check_positive(where, "shape.wave.wavelength", shape.wave.wavelength, max_coordinate);
+    check_phase(where, "shape.wave.phase", shape.wave.phase);
+    check_range(where, "shape.twist.turns_per_cm", shape.twist.turns_per_cm, -1e3, 1e3);
+    check_range(where, "shape.clump.strength", shape.clump.strength, 0.0, 1.0);
+    if (!(shape.clump.start >= 0.0 && shape.clump.start < 1.0))
+        throw InvalidInputException(format_param_error(where, "shape.clump.start",
+                                                       "must be a number in [0, 1), got " +
+                                                           format_number(shape.clump.start)));
+    check_range(where, "shape.clump.exponent", shape.clump.exponent, 0.1, 10.0);
+    check_positive(where, "shape.frizz.amplitude", shape.frizz.amplitude, max_coordinate);
+    check_positive(where, "shape.frizz.frequency", shape.frizz.frequency, 1e3);
+}
+
+} // namespace
+
 void validate_params(const DistributionParams& params, const std::string& where)
 {
     check_range(where, "density", params.density, 0.0, 2000.0);
@@ -126,6 +167,19 @@ void validate_params(const DistributionParams& params, const std::string& where)
         params.root_sampling != RootSampling::BlueNoise)
         throw InvalidInputException(
             format_param_error(where, "root_sampling", "must be \"uniform\" or \"blue_noise\""));
+    validate_shape(params.shape, where);
+}
+
+const char* to_string(ShapePhase p)
+{
+    switch (p)
+    {
+    case ShapePhase::Random:
+        return "random";
+    case ShapePhase::Shared:
+        return "shared";
+    }
+    return "unknown";
 }
 
 const char* to_string(Parameterization p)

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <unordered_map>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -166,6 +168,8 @@ private:
     HeadReference head(const Json& j, const std::string& path) const;
     DistributionParams params(const Json& j, const std::string& path,
                               const DistributionParams& defaults, bool all_required) const;
+    ShapeOperators shape(const Json& j, const std::string& path,
+                         const ShapeOperators& defaults) const;
     StyleDefaults defaults(const Json& j, const std::string& path) const;
     Wisp wisp(const Json& j, const std::string& path, const StyleDefaults& defaults,
               std::string& label) const;
@@ -236,7 +240,7 @@ DistributionParams StyleReader::params(const Json& j, const std::string& path,
     expect_object(j, path);
     reject_unknown_keys(j, path,
                         {"density", "length_sd", "max_offset", "offset_growth", "shape_variation",
-                         "samples_per_segment", "parameterization", "root_sampling"});
+                         "samples_per_segment", "parameterization", "root_sampling", "shape"});
     DistributionParams p = defaults;
     auto field = [&](const char* key) -> const Json* {
         if (all_required)
@@ -279,6 +283,9 @@ DistributionParams StyleReader::params(const Json& j, const std::string& path,
             fail(join(path, "root_sampling"),
                  "must be \"uniform\" or \"blue_noise\", got " + describe(*v));
     }
+    // Optional in every version: absent = the defaults' operators (for the defaults: all off).
+    if (const auto it = j.find("shape"); it != j.end())
+        p.shape = shape(*it, join(path, "shape"), defaults.shape);
     try
     {
         validate_params(p, path);
@@ -288,6 +295,63 @@ DistributionParams StyleReader::params(const Json& j, const std::string& path,
         fail("", e.what());
     }
     return p;
+}
+
+// Each operator is an optional object whose fields are optional too: a field that is absent keeps
+// `defaults`' value, and an operator object without "enabled" is enabled (writing it turns it on).
+ShapeOperators StyleReader::shape(const Json& j, const std::string& path,
+                                  const ShapeOperators& defaults) const
+{
+    expect_object(j, path);
+    reject_unknown_keys(j, path, {"curl", "wave", "twist", "clump", "frizz"});
+    ShapeOperators shape = defaults;
+    const auto op = [&](const char* name, std::initializer_list<const char*> known, bool& enabled,
+                        std::initializer_list<std::pair<const char*, double*>> numbers,
+                        ShapePhase* phase) {
+        const auto it = j.find(name);
+        if (it == j.end())
+            return;
+        const std::string op_path = join(path, name);
+        expect_object(*it, op_path);
+        reject_unknown_keys(*it, op_path, known);
+        enabled = true;
+        if (const auto e = it->find("enabled"); e != it->end())
+        {
+            if (!e->is_boolean())
+                fail(join(op_path, "enabled"), "must be true or false, got " + describe(*e));
+            enabled = e->get<bool>();
+        }
+        for (const auto& [key, value] : numbers)
+            if (const auto v = it->find(key); v != it->end())
+                *value = number(*v, join(op_path, key));
+        if (phase)
+            if (const auto v = it->find("phase"); v != it->end())
+            {
+                const std::string s = string_field(*v, join(op_path, "phase"));
+                if (s == to_string(ShapePhase::Random))
+                    *phase = ShapePhase::Random;
+                else if (s == to_string(ShapePhase::Shared))
+                    *phase = ShapePhase::Shared;
+                else
+                    fail(join(op_path, "phase"),
+                         "must be \"random\" or \"shared\", got " + describe(*v));
+            }
+    };
+    op("curl", {"enabled", "radius", "pitch", "phase"}, shape.curl.enabled,
+       {{"radius", &shape.curl.radius}, {"pitch", &shape.curl.pitch}}, &shape.curl.phase);
+    op("wave", {"enabled", "amplitude", "wavelength", "phase"}, shape.wave.enabled,
+       {{"amplitude", &shape.wave.amplitude}, {"wavelength", &shape.wave.wavelength}},
+       &shape.wave.phase);
+    op("twist", {"enabled", "turns_per_cm"}, shape.twist.enabled,
+       {{"turns_per_cm", &shape.twist.turns_per_cm}}, nullptr);
+    op("clump", {"enabled", "strength", "start", "exponent"}, shape.clump.enabled,
+       {{"strength", &shape.clump.strength},
+        {"start", &shape.clump.start},
+        {"exponent", &shape.clump.exponent}},
+       nullptr);
+    op("frizz", {"enabled", "amplitude", "frequency"}, shape.frizz.enabled,
+       {{"amplitude", &shape.frizz.amplitude}, {"frequency", &shape.frizz.frequency}}, nullptr);
+    return shape;
 }
 
 StyleDefaults StyleReader::defaults(const Json& j, const std::string& path) const
@@ -534,7 +598,32 @@ StyleDocument StyleReader::read(const Json& file, WispStream* stream)
     return doc;
 }
 
-Json params_json(const DistributionParams& p)
+Json shape_json(const ShapeOperators& s)
+{
+    Json j = Json::object();
+    j["curl"] = {{"enabled", s.curl.enabled},
+                 {"radius", s.curl.radius},
+                 {"pitch", s.curl.pitch},
+                 {"phase", to_string(s.curl.phase)}};
+    j["wave"] = {{"enabled", s.wave.enabled},
+                 {"amplitude", s.wave.amplitude},
+                 {"wavelength", s.wave.wavelength},
+                 {"phase", to_string(s.wave.phase)}};
+    j["twist"] = {{"enabled", s.twist.enabled}, {"turns_per_cm", s.twist.turns_per_cm}};
+    j["clump"] = {{"enabled", s.clump.enabled},
+                  {"strength", s.clump.strength},
+                  {"start", s.clump.start},
+                  {"exponent", s.clump.exponent}};
+    j["frizz"] = {{"enabled", s.frizz.enabled},
+                  {"amplitude", s.frizz.amplitude},
+                  {"frequency", s.frizz.frequency}};
+    return j;
+}
+
+// `with_shape`: write the shape operators (whole, disabled ones included, so that their values
+// survive). A style whose operators all have their default values is written without them, byte
+// for byte as before they existed.
+Json params_json(const DistributionParams& p, bool with_shape)
 {
     Json j = Json::object();
     j["density"] = p.density;
@@ -545,6 +634,8 @@ Json params_json(const DistributionParams& p)
     j["samples_per_segment"] = p.samples_per_segment;
     j["parameterization"] = to_string(p.parameterization);
     j["root_sampling"] = to_string(p.root_sampling);
+    if (with_shape)
+        j["shape"] = shape_json(p.shape);
     return j;
 }
 
@@ -613,7 +704,9 @@ std::string serialize_style(const StyleDocument& doc)
                   {{"point", vec3_json(doc.head.symmetry_plane.point)},
                    {"normal", vec3_json(doc.head.symmetry_plane.normal)}}}};
     j["scalp"] = doc.scalp;
-    j["defaults"] = {{"params", params_json(doc.defaults.params)},
+    // A wisp writes its operators whenever the defaults have any, or it would read them back.
+    const bool default_shape = doc.defaults.params.shape != ShapeOperators{};
+    j["defaults"] = {{"params", params_json(doc.defaults.params, default_shape)},
                      {"new_wisp_length", doc.defaults.new_wisp_length},
                      {"new_wisp_control_points", doc.defaults.new_wisp_control_points}};
     Json wisps = Json::array();
@@ -633,7 +726,7 @@ std::string serialize_style(const StyleDocument& doc)
                            {"frame_rotation", Json::array({q.w, q.x, q.y, q.z})}});
         }
         jw["control_points"] = std::move(cps);
-        jw["params"] = params_json(w.params);
+        jw["params"] = params_json(w.params, default_shape || w.params.shape != ShapeOperators{});
         jw["seed"] = detail::seed_json(w.seed);
         wisps.push_back(std::move(jw));
     }

@@ -186,6 +186,37 @@ struct LinearFit
 };
 LinearFit fit_offset_growth(const OffsetProfile& profile);
 
+//! What the shape operators (issue 13) do to a wisp's members, measured from their points relative
+//! to the key strand in its rotation-minimising frame. Member point j lies at key strand sample j
+//! (members are sampled like their key strand, member_samples_per_segment). For each member the
+//! points from its first control point on, its last (cut) point excluded, are used when there are
+//! at least 4: v_j = (p_j - p_0) - (k_j - k_0) (the offset, root shift taken out) in the frame's
+//! normal and binormal q_j, and e_j its residual from its least-squares line in key arc length s.
+//! Each figure reads as its operator's parameter when that operator alone shapes the wisp (with the
+//! paper's model under it); all lengths in cm.
+struct ShapeFigures
+{
+    std::uint64_t members{0}; //!< members measured
+    std::uint64_t points{0};  //!< points measured
+    //! RMS of |e_j| over the points. A curl of radius r gives r.
+    double residual_rms{statistics_nan};
+    double curl_radius{statistics_nan}; //!< = residual_rms
+    //! Key strand arc length per turn of e about the key strand: 2 pi sum(ds) / |sum(d angle)|.
+    double curl_pitch{statistics_nan};
+    //! sqrt(2) residual_rms: a planar sinusoid of amplitude A gives A.
+    double wave_amplitude{statistics_nan};
+    //! sqrt(mean |e_j|^2 / f_j^2) over the points at key arc fraction f_j >= 0.25: frizz growing
+    //! linearly to RMS A at the tip gives A.
+    double frizz_amplitude{statistics_nan};
+    //! Turns per cm of key strand of q about the key strand (signed; + = right-handed about the
+    //! tangent). A twist of t turns per cm gives t.
+    double twist{statistics_nan};
+    //! Sum over members of the distance from the key strand (across it) at the member's last point
+    //! before its tip, over the sum of that at the point halfway to it. About 1 (a little more, from
+    //! offset growth) without a clump; a clump brings the tips in.
+    double clump_ratio{statistics_nan};
+};
+
 //! Roots counted on one triangle of the head.
 struct TriangleRoots
 {
@@ -329,6 +360,13 @@ RootDensityMap style_root_density_map(const StyleDocument& doc, const Head& head
                                       const HairStrands& strands,
                                       const StatisticsOptions& options = {});
 
+//! The shape figures of one wisp, and pooled over the style (sums over every wisp's members).
+ShapeFigures wisp_shape_figures(const StyleDocument& doc, const Head& head,
+                                const HairStrands& strands, std::uint32_t wisp_id,
+                                const StatisticsOptions& options = {});
+ShapeFigures style_shape_figures(const StyleDocument& doc, const Head& head,
+                                 const HairStrands& strands, const StatisticsOptions& options = {});
+
 //! Every figure of one wisp, every length in cm (the single figures' head units times the head's
 //! cm_per_unit): key_length, length, length_histogram's range, offsets, offset_growth_fit and
 //! root_density's distances. Counts, fits' statistics and p-values, areas in cm^2 and densities
@@ -349,6 +387,7 @@ struct WispStatistics
     OffsetProfile offsets;       //!< cm
     LinearFit offset_growth_fit; //!< cm per control point, cm; compare params.offset_growth
     RootDensityMap root_density; //!< over the wisp's triangles; distances in cm
+    ShapeFigures shape;          //!< shape operators' figures, cm
 };
 
 //! Every figure of the whole style, and of each wisp in document order; lengths in cm as in
@@ -372,6 +411,7 @@ struct StyleStatistics
     OffsetProfile offsets;       //!< pooled per control point index, cm
     LinearFit offset_growth_fit; //!< cm per control point, cm
     RootDensityMap root_density; //!< over the scalp; distances in cm
+    ShapeFigures shape;          //!< pooled over the wisps, cm
     std::vector<WispStatistics> wisps;
 };
 

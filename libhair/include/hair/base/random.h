@@ -24,8 +24,16 @@ enum class StreamDomain : std::uint64_t
     Strand = 1,
     WispCount = 2,
     BlueNoiseCandidate = 3,
-    ShapeVariation = 4
+    ShapeVariation = 4,
+    //! Shape operators (issue 13), one domain each so that turning one on changes no other draw.
+    //! Index: the member, or shape_wisp_index for what a whole wisp shares.
+    Curl = 5,
+    Wave = 6,
+    Frizz = 7
 };
+
+//! The stream index of a wisp's shared shape draws (member indices are 32-bit, so never this).
+constexpr std::uint64_t shape_wisp_index = ~std::uint64_t{0};
 
 //! The seed of one random stream: style seed, wisp id, wisp seed, domain and index all matter,
 //! and a change in one wisp never changes another wisp's streams.

@@ -22,7 +22,13 @@ struct KeyStrand
 //! \throw InvalidInputException as the CatmullRomSpline constructor.
 CatmullRomSpline key_strand_spline(const Wisp& wisp);
 
-//! Samples the key strand with the wisp's parameterisation and samples per segment, and frames
+//! The polyline points per spline segment of the wisp's key strand and members: the wisp's
+//! samples_per_segment, or with shape operators (curl, wave, frizz, twist) enabled at least
+//! enough for 12 points per curl turn, wave period, frizz cycle (at its highest frequency) or
+//! twist turn over the mean segment (control polygon length / segments), at most 256.
+int member_samples_per_segment(const Wisp& wisp, const LengthUnit& units);
+
+//! Samples the key strand with the wisp's parameterisation and member_samples_per_segment, and frames
 //! it with RMFs whose first normal is the scalp normal at the root.
 KeyStrand build_key_strand(const Wisp& wisp, const Head& head);
 

@@ -27,6 +27,88 @@ enum class RootSampling
     BlueNoise
 };
 
+//! How the phase of a curl or a wave is chosen.
+enum class ShapePhase
+{
+    Random, //!< drawn per member (its own stream), so the members' curls are out of step
+    Shared  //!< drawn once per wisp, so the members curl in step
+};
+
+//! Curl: each member winds on a helix about the key strand, in the key strand's
+//! rotation-minimising frame. Grows in over the first segment as the offsets do.
+struct CurlOperator
+{
+    bool enabled{false};
+    double radius{0.4}; //!< helix radius, cm, in (0, 1e9]
+    double pitch{1.2};  //!< key strand arc length per turn, cm, in (0, 1e9]
+    ShapePhase phase{ShapePhase::Random};
+
+    bool operator==(const CurlOperator&) const = default;
+};
+
+//! Wave: a planar sinusoid across the key strand, in a plane drawn once per wisp.
+struct WaveOperator
+{
+    bool enabled{false};
+    double amplitude{0.5};  //!< cm, in (0, 1e9]
+    double wavelength{4.0}; //!< key strand arc length per period, cm, in (0, 1e9]
+    ShapePhase phase{ShapePhase::Shared};
+
+    bool operator==(const WaveOperator&) const = default;
+};
+
+//! Twist: the members' offsets rotate about the key strand as it goes.
+struct TwistOperator
+{
+    bool enabled{false};
+    double turns_per_cm{0.1}; //!< turns per cm of key strand, in [-1e3, 1e3] (sign = handedness)
+
+    bool operator==(const TwistOperator&) const = default;
+};
+
+//! Clump: members are drawn towards the key strand near the tips. At key strand arc length
+//! fraction f the distance from the key strand is scaled by 1 - strength * profile(f), profile(f) =
+//! 0 before `start`, ((f - start) / (1 - start))^exponent after it.
+struct ClumpOperator
+{
+    bool enabled{false};
+    double strength{0.5}; //!< in [0, 1]; 1 = the tips meet the key strand
+    double start{0.3};    //!< arc length fraction where the clump begins, in [0, 1)
+    double exponent{1.0}; //!< profile exponent, in [0.1, 10]
+
+    bool operator==(const ClumpOperator&) const = default;
+};
+
+//! Frizz: smooth noise across the key strand, growing linearly from the root to the tip, where its
+//! RMS is `amplitude`. A sum of 4 sinusoids per direction, frequencies in [0.5, 1.5] frequency.
+struct FrizzOperator
+{
+    bool enabled{false};
+    double amplitude{0.1}; //!< RMS at the tip, cm, in (0, 1e9]
+    double frequency{1.0}; //!< mean cycles per cm of key strand, in (0, 1e3]
+
+    bool operator==(const FrizzOperator&) const = default;
+};
+
+//! Shape operators of a wisp (issue 13), all off by default: the paper's model. Applied to each
+//! member after its offsets, in this order: twist, curl, wave, frizz, clump; then the member is
+//! cut at its drawn length (so its own arc length stays the drawn length).
+struct ShapeOperators
+{
+    CurlOperator curl;
+    WaveOperator wave;
+    TwistOperator twist;
+    ClumpOperator clump;
+    FrizzOperator frizz;
+
+    //! True when at least one operator is enabled.
+    bool any_enabled() const
+    {
+        return curl.enabled || wave.enabled || twist.enabled || clump.enabled || frizz.enabled;
+    }
+    bool operator==(const ShapeOperators&) const = default;
+};
+
 //! The statistical parameters of one wisp (section 3 of the paper). Lengths in centimetres
 //! whatever the head's units (see units.h): the generator converts them to head units with the
 //! head's LengthUnit, so a wisp with the same parameters is the same physical hair on any head.
@@ -40,6 +122,7 @@ struct DistributionParams
     int samples_per_segment{4};  //!< polyline points per spline segment, in [1, 64]
     Parameterization parameterization{Parameterization::Uniform};
     RootSampling root_sampling{RootSampling::Uniform};
+    ShapeOperators shape; //!< curl, wave, twist, clump, frizz; all off by default
 
     bool operator==(const DistributionParams&) const = default;
 };
@@ -135,5 +218,6 @@ void validate_params(const DistributionParams& params, const std::string& where)
 
 const char* to_string(Parameterization p);
 const char* to_string(RootSampling r);
+const char* to_string(ShapePhase p);
 
 } // namespace hair
