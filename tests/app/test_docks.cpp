@@ -105,6 +105,47 @@ private slots:
         QCOMPARE(session_->wisp(a_)->params.density, 120.0);
     }
 
+    void theShapeGroupTurnsOperatorsOnAndEditsThemOneUndoStepEach()
+    {
+        WispParamsDock dock(session_.get());
+        dock.setWisp(a_);
+        auto* curl = child<QCheckBox>(&dock, "curlEnabled");
+        auto* radius = child<QDoubleSpinBox>(&dock, "curlRadius");
+        QVERIFY(!curl->isChecked());
+        QVERIFY(!radius->isEnabled()); // with its operator
+        QCOMPARE(radius->suffix(), QString(" cm"));
+        const hair::PointBuffer before = session_->strands(a_).points;
+
+        curl->setChecked(true);
+        QVERIFY(session_->wisp(a_)->params.shape.curl.enabled);
+        QCOMPARE(session_->undoStack()->count(), 1);
+        QCOMPARE(session_->undoStack()->undoText(), QString("Change Curl"));
+        QVERIFY(radius->isEnabled());
+        QVERIFY(session_->strands(a_).points != before);
+
+        radius->setValue(0.25);
+        QCOMPARE(session_->wisp(a_)->params.shape.curl.radius, 0.25);
+        child<QCheckBox>(&dock, "curlSharedPhase")->setChecked(true);
+        QCOMPARE(session_->wisp(a_)->params.shape.curl.phase, hair::ShapePhase::Shared);
+        child<QCheckBox>(&dock, "clumpEnabled")->setChecked(true);
+        child<QDoubleSpinBox>(&dock, "clumpStrength")->setValue(60.0); // %
+        QCOMPARE(session_->wisp(a_)->params.shape.clump.strength, 0.6);
+        QCOMPARE(session_->undoStack()->undoText(), QString("Change Clump"));
+        child<QDoubleSpinBox>(&dock, "twistTurns")->setValue(-0.5);
+        QCOMPARE(session_->wisp(a_)->params.shape.twist.turns_per_cm, -0.5);
+        QCOMPARE(session_->undoStack()->count(), 6);
+        // Untouched fields keep their exact values.
+        QCOMPARE(session_->wisp(a_)->params.shape.curl.pitch, hair::CurlOperator{}.pitch);
+        QCOMPARE(session_->wisp(a_)->params.density, 120.0);
+
+        while (session_->undoStack()->canUndo())
+            session_->undoStack()->undo();
+        QVERIFY(!curl->isChecked());
+        QCOMPARE(radius->value(), hair::CurlOperator{}.radius);
+        QCOMPARE(session_->wisp(a_)->params.shape, hair::ShapeOperators{});
+        QVERIFY(session_->strands(a_).points == before); // the paper's model, bit for bit
+    }
+
     void theParamsDockIsDisabledWithoutAWisp()
     {
         WispParamsDock dock(session_.get());
