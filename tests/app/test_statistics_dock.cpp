@@ -320,8 +320,9 @@ private slots:
     {
         // The selected wisp's figures and the whole style's (the longest), at the window's width
         // and at 1000 px, where the dock's side panel is at its narrowest: they wrap, none is cut.
-        const QStringList figures{"scopeTitle",      "strandCount", "area",      "requestedDensity",
-                                  "achievedDensity", "keyLength",   "lengthFit", "offsetFit"};
+        const QStringList figures{"scopeTitle",       "strandCount",     "area",
+                                  "requestedDensity", "achievedDensity", "keyLength",
+                                  "lengthFit",        "offsetFit",       "shapeFigures"};
         const QSize size = window_->size();
         for (int scope : {0, 1})
         {
@@ -609,6 +610,36 @@ private slots:
         QVERIFY(model()->isWanted(StatisticsModel::Scope::Wisp));
         settle();
         QCOMPARE(value("requestedDensity"), 100.0);
+    }
+
+    void aCurledWispShowsItsMeasuredCurlBesideTheRequestedOne()
+    {
+        if (!dock()->isVisible())
+            dock()->show();
+        dock()->setScope(StatisticsModel::Scope::Wisp);
+        view()->selectWisp(kWisp);
+        settle();
+        QVERIFY(label("shapeFigures")->text().startsWith("no operator on"));
+        const hair::DistributionParams before = session_->wisp(kWisp)->params;
+        hair::DistributionParams p = before;
+        p.shape.curl.enabled = true;
+        p.shape.curl.radius = 0.3;
+        p.shape.curl.pitch = 1.5;
+        QVERIFY(session_->setParams(kWisp, p));
+        QTRY_VERIFY_WITH_TIMEOUT(label("shapeFigures")->text().contains("curl radius"), 60000);
+        settle();
+        const hair::ShapeFigures f = hair::wisp_shape_figures(
+            doc(), head(), session_->strands(kWisp), kWisp, model()->options());
+        QCOMPARE(label("shapeFigures")->property("curl_radius").toDouble(), f.curl_radius);
+        QCOMPARE(label("shapeFigures")->property("curl_pitch").toDouble(), f.curl_pitch);
+        const QString text = label("shapeFigures")->text();
+        QVERIFY2(text.contains("requested 0.300") && text.contains("requested 1.50"),
+                 qPrintable(text));
+        // The measured curl is the requested one (statistics.md: within a few %).
+        QVERIFY2(std::abs(f.curl_radius - 0.3) < 0.03, qPrintable(QString::number(f.curl_radius)));
+        QVERIFY2(std::abs(f.curl_pitch - 1.5) < 0.1, qPrintable(QString::number(f.curl_pitch)));
+        QVERIFY(session_->setParams(kWisp, before));
+        settle();
     }
 
     void onAHeadInMillimetresTheDockShowsCentimetres()
