@@ -5,6 +5,7 @@
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QLabel>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QVBoxLayout>
 
@@ -85,7 +86,14 @@ StyleSettingsDock::StyleSettingsDock(StyleSession* session, QWidget* parent)
     headLayout->addRow(tr("Symmetry plane"), symmetryPlane_);
     layout->addWidget(head);
     layout->addStretch(1);
-    setWidget(body);
+    // The shape operators make the defaults taller than a small screen: the dock scrolls.
+    auto* scroll = new QScrollArea(this);
+    scroll->setObjectName(QStringLiteral("styleSettingsScroll"));
+    scroll->setWidgetResizable(true);
+    scroll->setFrameShape(QFrame::NoFrame);
+    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    scroll->setWidget(body);
+    setWidget(scroll);
 
     connect(form_, &DistributionParamsForm::paramsEdited, this,
             [this](const hair::DistributionParams& p) {
