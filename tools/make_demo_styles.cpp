@@ -231,27 +231,27 @@ struct Shaper
         return resample(path, count, 0.5);
     }
 
-    // Curly short: a tight helix (radius 0.42 cm, 0.8 cm pitch, 3.5 turns) whose axis leans
-    // 50 degrees from the normal along the combing direction, so curls lie close to the head
-    // and overlap their neighbours.
-    std::vector<glm::dvec3> curly(const glm::dvec3& root, const glm::dvec3& n, double phase) const
+    // Curly short (figure 9, left): tight ringlets, made by the curl operator (issue 13) about a
+    // straight key strand whose axis leans 50 degrees from the normal along the combing
+    // direction, so curls lie close to the head and overlap their neighbours. The curl is a
+    // helix of radius 0.42 cm and 0.8 cm pitch; a member's own length is its drawn length
+    // (about 0.95 of the key strand's), so the key strand is as long as 3.5 turns of that helix
+    // (3.5 * 2.76 cm) and the curls reach 3.5 pitches (2.8 cm) along it.
+    static constexpr double curl_radius = 0.42, curl_pitch = 0.8, curl_turns = 3.5;
+    std::vector<glm::dvec3> curly(const glm::dvec3& root, const glm::dvec3& n) const
     {
         const double lean = 0.87;
         const glm::dvec3 flow = comb_direction(root, n);
         const glm::dvec3 axis = glm::normalize(std::cos(lean) * n + std::sin(lean) * flow);
-        const glm::dvec3 u = glm::normalize(glm::cross(axis, flow));
-        const glm::dvec3 v = glm::cross(axis, u);
+        const double turn = std::hypot(2.0 * M_PI * curl_radius, curl_pitch);
+        const double length = curl_turns * turn / 0.95;
+        // 17 control points, 0.64 cm apart: the curl grows in over the first segment, as offsets
+        // do.
+        const int count = 17;
         std::vector<glm::dvec3> p{root};
-        const int count = 15;
         for (int k = 1; k < count; ++k)
-        {
-            const double angle = phase + 0.5 * M_PI * k;
-            const double along = 0.25 + 0.2 * k;
-            const double r = 0.42 * std::min(1.0, k / 2.0);
-            const glm::dvec3 q =
-                root + along * axis + r * (std::cos(angle) * u + std::sin(angle) * v);
-            p.push_back(push_out(surface, q, 0.25));
-        }
+            p.push_back(
+                push_out(surface, root + (length * k / (count - 1)) * axis, 0.25 + curl_radius));
         return p;
     }
 };
@@ -273,6 +273,11 @@ void write_style(const hair::Head& head, const fs::path& head_path, const fs::pa
         p.length_sd = 0.03;
         p.max_offset = 0.08;
         p.offset_growth = 0.01;
+        // Ringlets: every member of a wisp curls in step (the wisp's phase is its own).
+        p.shape.curl.enabled = true;
+        p.shape.curl.radius = Shaper::curl_radius;
+        p.shape.curl.pitch = Shaper::curl_pitch;
+        p.shape.curl.phase = hair::ShapePhase::Shared;
     }
     else
     {
@@ -290,15 +295,16 @@ void write_style(const hair::Head& head, const fs::path& head_path, const fs::pa
         hair::Wisp& w = *doc.find_wisp(id);
         const glm::dvec3 root = w.control_points[0].position;
         const glm::dvec3 n = head.closest_scalp_point(root).normal;
-        auto points =
-            curly ? shaper.curly(root, n, rng.uniform(0.0, 2.0 * M_PI)) : shaper.smooth(root, n);
+        auto points = curly ? shaper.curly(root, n) : shaper.smooth(root, n);
         std::vector<glm::dvec3> deltas;
         for (const std::uint32_t t : triangles)
             for (const std::uint32_t vi : head.mesh().triangles[t])
                 deltas.push_back(head.mesh().positions[vi] - root);
         // The shaper works in head units, the parameters are cm (the same on this cm head).
+        // Curls swing their radius about the key strand.
+        const double swing = curly ? Shaper::curl_radius : 0.0;
         shaper.keep_wisp_outside(points, deltas,
-                                 hair::to_head_units(0.12 + p.max_offset, head.units()),
+                                 hair::to_head_units(0.12 + p.max_offset + swing, head.units()),
                                  hair::to_head_units(p.offset_growth, head.units()));
         w.control_points.clear();
         for (const glm::dvec3& q : points)
