@@ -90,6 +90,16 @@ if(NOT n_stats EQUAL n_generate OR NOT roots EQUAL n_generate OR NOT off_scalp E
           "${wisps_stats} vs ${wisps_generate}, wisp 0 ${w0_stats} vs ${w0_generate} strands and "
           "key ${k0_stats} vs ${k0_generate}, degrees of freedom ${df}")
 endif()
+# The curly demo is curled by the curl operator (radius 0.42 cm, pitch 0.8 cm): stats measures it
+# back from the strands (statistics.md, ShapeFigures: within a few %).
+string(JSON curl_radius GET "${sj}" style shape curl_radius_cm)
+string(JSON curl_pitch GET "${sj}" style shape curl_pitch_cm)
+string(JSON requested_radius GET "${sj}" wisps 0 requested shape curl radius_cm)
+if(NOT requested_radius EQUAL 0.42 OR curl_radius LESS 0.38 OR curl_radius GREATER 0.46
+   OR curl_pitch LESS 0.76 OR curl_pitch GREATER 0.84)
+  message(FATAL_ERROR "stats.json: curl radius ${curl_radius} cm (requested ${requested_radius}), "
+          "pitch ${curl_pitch} cm, not the curly demo's 0.42 and 0.8")
+endif()
 run(0 stats --style ${curly} --out stats.csv --seed 7 --threads 1)
 run(0 generate --style ${curly} --out seeded7.hair --seed 7 --stats seeded7.json)
 file(STRINGS "${WORK}/stats.csv" csv_header LIMIT_COUNT 1)
@@ -103,6 +113,7 @@ expect_contains("${stats_csv}" "\nstyle,,strand_count,,${n_seeded}\n")
 expect_contains("${stats_csv}" "\nstyle,,relative_length_histogram_count,19,")
 expect_contains("${stats_csv}" "\nstyle,,length_mean_cm,,")
 expect_contains("${stats_csv}" "\nstyle,,offset_growth_slope_cm_per_control_point,,")
+expect_contains("${stats_csv}" "\nstyle,,shape_curl_radius_cm,,")
 # Bad arguments are usage errors; a bad output is refused before any work and never overwrites.
 run(2 stats --style ${curly} --out s.json --bins 0)
 run(2 stats --out s.json)
