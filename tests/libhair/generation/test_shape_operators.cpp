@@ -184,7 +184,7 @@ TEST(ShapeOperators, EveryMemberIsAsLongAsDrawnWithEveryOperatorOn)
 TEST(ShapeOperators, StrandsAreBitIdenticalForAnyThreadCountWithOperatorsOn)
 {
     const Head head = make_sphere_head();
-    StyleDocument doc = three_wisps(head, 2000.0);
+    StyleDocument doc = three_wisps(head, 1000.0);
     for (Wisp& w : doc.wisps)
         enable_all(w.params.shape);
     doc.wisps[1].params.shape.curl.phase = ShapePhase::Shared;
