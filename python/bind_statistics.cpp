@@ -341,6 +341,34 @@ void bind_results(py::module_& m)
                    std::to_string(f.points) + " points>";
         });
 
+    py::class_<hair::ShapeFigures>(
+        m, "ShapeFigures",
+        "What the shape operators (curl, wave, twist, clump, frizz) do to a wisp's members, "
+        "measured from their points relative to the key strand in its frame; lengths in cm "
+        "(docs/statistics.md). Each figure reads as its operator's parameter when that operator "
+        "alone shapes the wisp.")
+        .def_readonly("members", &hair::ShapeFigures::members, "Members measured.")
+        .def_readonly("points", &hair::ShapeFigures::points, "Points measured.")
+        .def_readonly("residual_rms", &hair::ShapeFigures::residual_rms,
+                      "RMS of the offsets' residual from their line along the key strand, cm.")
+        .def_readonly("curl_radius", &hair::ShapeFigures::curl_radius, "= residual_rms, cm.")
+        .def_readonly("curl_pitch", &hair::ShapeFigures::curl_pitch,
+                      "Key strand arc length per turn of the residual, cm.")
+        .def_readonly("wave_amplitude", &hair::ShapeFigures::wave_amplitude,
+                      "sqrt(2) residual_rms, cm.")
+        .def_readonly("frizz_amplitude", &hair::ShapeFigures::frizz_amplitude,
+                      "The residual's RMS at the tips (growing linearly from the root), cm.")
+        .def_readonly("twist", &hair::ShapeFigures::twist,
+                      "Turns per cm of the offsets about the key strand (signed).")
+        .def_readonly("clump_ratio", &hair::ShapeFigures::clump_ratio,
+                      "Distance across the key strand at the tips over that halfway.")
+        .def("__repr__", [](const hair::ShapeFigures& f) {
+            return "<hairstudio.ShapeFigures " + std::to_string(f.members) +
+                   " members, curl radius " + hair::format_significant(f.curl_radius, 6) +
+                   " cm, pitch " + hair::format_significant(f.curl_pitch, 6) + " cm, clump ratio " +
+                   hair::format_significant(f.clump_ratio, 6) + ">";
+        });
+
     py::class_<hair::OffsetProfile>(
         m, "OffsetProfile",
         "Per control point index i (0 = the root), over the member points at that control "
@@ -440,6 +468,8 @@ void bind_results(py::module_& m)
                       "Compare its slope with params['offset_growth'].")
         .def_readonly("root_density", &hair::WispStatistics::root_density,
                       "Over the wisp's triangles.")
+        .def_readonly("shape", &hair::WispStatistics::shape,
+                      "The shape operators' figures (ShapeFigures), cm.")
         .def("to_csv", &hair::wisp_statistics_csv,
              "The wisp's rows of the style's CSV table, with its header (the statistics dock's "
              "wisp export).")
@@ -494,6 +524,8 @@ void bind_results(py::module_& m)
         .def_readonly("offsets", &hair::StyleStatistics::offsets, "Pooled per control point index.")
         .def_readonly("offset_growth_fit", &hair::StyleStatistics::offset_growth_fit)
         .def_readonly("root_density", &hair::StyleStatistics::root_density, "Over the scalp.")
+        .def_readonly("shape", &hair::StyleStatistics::shape,
+                      "The shape operators' figures pooled over the wisps (ShapeFigures), cm.")
         .def_property_readonly(
             "wisps",
             [](const py::object& self) {

@@ -4,6 +4,7 @@ file bytes as `hairgen stats`, handed out as read-only numpy views."""
 import gc
 import json
 import math
+import os
 
 import numpy as np
 import pytest
@@ -326,3 +327,29 @@ def test_a_malformed_record_is_a_document_error(seeded, tmp_path):
     with pytest.raises(hs.InvalidInputError) as e:
         stats.write(tmp_path / "x.txt")
     assert "x.txt" in str(e.value)
+
+
+def test_shape_figures_read_back_a_curl_written_into_the_style_file(small_style_path, tmp_path):
+    """A curl (issue 13's shape operators) added to the small style's defaults in its file: the
+    statistics' ShapeFigures measure it back (docs/statistics.md: within a few %), and a style
+    without one has no turning residual."""
+    with open(small_style_path, encoding="utf-8") as f:
+        doc = json.load(f)
+    doc["head"]["path"] = os.path.normpath(
+        os.path.join(os.path.dirname(small_style_path), doc["head"]["path"]))
+    doc["defaults"]["params"]["shape"] = {"curl": {"radius": 0.3, "pitch": 0.6}}
+    for w in doc["wisps"]:
+        w.get("params", {}).pop("shape", None)
+    path = tmp_path / "curled.json"
+    path.write_text(json.dumps(doc), encoding="utf-8")
+    style = hs.Style.load(str(path))
+    head = style.load_head()
+    stats = hs.style_statistics(style, head, hs.generate(style, head))
+    assert stats.shape.members > 100
+    assert abs(stats.shape.curl_radius - 0.3) < 0.03 * 0.3, stats.shape
+    assert abs(stats.shape.curl_pitch - 0.6) < 0.05 * 0.6, stats.shape
+    assert abs(stats.wisps[0].shape.curl_radius - 0.3) < 0.05 * 0.3, stats.wisps[0].shape
+
+    plain = hs.Style.load(small_style_path)
+    plain_stats = hs.style_statistics(plain, head, hs.generate(plain, head))
+    assert plain_stats.shape.residual_rms < 0.05, plain_stats.shape
