@@ -34,6 +34,7 @@ add_executable(libhair_tests
   libhair/experiments/test_parameter_sweep.cpp
   libhair/experiments/test_provenance.cpp
   libhair/experiments/test_sweep_row.cpp
+  libhair/generation/test_head_collision.cpp
   libhair/generation/test_length_model.cpp
   libhair/generation/test_wisp_generator.cpp
   libhair/generation/test_shape_operators.cpp
@@ -41,6 +42,7 @@ add_executable(libhair_tests
   libhair/geometry/test_root_sampling.cpp
   libhair/geometry/test_rotation_minimizing_frames.cpp
   libhair/head/test_head.cpp
+  libhair/head/test_head_volume.cpp
   libhair/head/test_mesh_io.cpp
   libhair/head/test_real_heads.cpp
   libhair/head/test_symmetry_plane.cpp

@@ -197,6 +197,32 @@ TEST(ShapeOperators, StrandsAreBitIdenticalForAnyThreadCountWithOperatorsOn)
     EXPECT_TRUE(same_bytes(a, c));
 }
 
+TEST(ShapeOperators, WithTheHeadKeptOutTheLengthsStayExactAndTheThreadsChangeNothing)
+{
+    // Shape first, then the head's push-out, then the cut: curls that swing into the head are
+    // moved out, and every member is still exactly as long as drawn.
+    const Head head = make_sphere_head();
+    StyleDocument doc = three_wisps(head, 400.0);
+    for (Wisp& w : doc.wisps)
+    {
+        enable_all(w.params.shape);
+        w.params.shape.curl.radius = 0.8; // large enough to reach into the head near the root
+    }
+    doc.collision.enabled = true;
+    doc.collision.margin = 0.05;
+    HairStrands a, b;
+    generate_style(doc, head, a, {.threads = 1});
+    generate_style(doc, head, b, {.threads = 3});
+    EXPECT_TRUE(same_bytes(a, b));
+    for (std::size_t s = 0; s < a.strand_count(); ++s)
+    {
+        double measured = 0.0;
+        for (std::size_t i = 1; i < a.strand_size(s); ++i)
+            measured += glm::length(point(a, s, i) - point(a, s, i - 1));
+        ASSERT_NEAR(measured, a.lengths[s], 2e-6 * a.lengths[s]) << "strand " << s;
+    }
+}
+
 TEST(ShapeOperators, ShapedKeyStrandsAreSampledFinelyEnoughForTwelvePointsPerTurn)
 {
     const Head head = make_sphere_head();
