@@ -37,6 +37,7 @@ add_executable(libhair_tests
   libhair/generation/test_head_collision.cpp
   libhair/generation/test_length_model.cpp
   libhair/generation/test_wisp_generator.cpp
+  libhair/generation/test_shape_operators.cpp
   libhair/geometry/test_catmull_rom.cpp
   libhair/geometry/test_root_sampling.cpp
   libhair/geometry/test_rotation_minimizing_frames.cpp
