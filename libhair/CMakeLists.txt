@@ -44,6 +44,7 @@ add_library(libhair
   src/geometry/root_sampling.cpp
   src/geometry/rotation_minimizing_frames.cpp
   src/head/head.cpp
+  src/head/head_volume.cpp
   src/head/mesh_soup.cpp
   src/head/read_obj.cpp
   src/head/read_off.cpp
@@ -55,6 +56,7 @@ add_library(libhair
   src/io/hair_transform.cpp
   src/io/usda_import.cpp
   src/style/open_style.cpp
+  src/style/scalp_fill.cpp
   src/style/style_document.cpp
   src/style/style_editing.cpp
   src/style/style_json.cpp

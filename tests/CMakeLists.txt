@@ -46,6 +46,7 @@ add_executable(libhair_tests
   libhair/io/test_hair_export.cpp
   libhair/io/test_hair_import.cpp
   libhair/style/test_open_style.cpp
+  libhair/style/test_scalp_fill.cpp
   libhair/style/test_style_document.cpp
   libhair/style/test_style_editing.cpp
   libhair/test_catalogue.cpp
