@@ -1,4 +1,5 @@
-add_executable(hairgen main.cpp cli_common.cpp compare_command.cpp hair_info_command.cpp
+add_executable(hairgen main.cpp cli_common.cpp compare_command.cpp fill_command.cpp
+                       hair_info_command.cpp
                        reproduce_command.cpp stats_command.cpp sweep_command.cpp)
 target_link_libraries(hairgen PRIVATE libhair libhair_build_info CLI11::CLI11
                                       nlohmann_json::nlohmann_json TBB::tbb)

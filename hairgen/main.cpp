@@ -16,6 +16,7 @@
 
 #include "cli_common.h"
 #include "compare_command.h"
+#include "fill_command.h"
 #include "hair_info_command.h"
 #include "reproduce_command.h"
 #include "stats_command.h"
@@ -256,6 +257,8 @@ int main(int argc, char** argv)
     CLI::App* reproduce_command = add_reproduce_command(app, reproduce);
     SweepOptions sweep;
     CLI::App* sweep_command = add_sweep_command(app, sweep);
+    FillCommandOptions fill;
+    CLI::App* fill_command = add_fill_command(app, fill);
 
     app.require_subcommand(0, 1);
     try
@@ -284,6 +287,8 @@ int main(int argc, char** argv)
             return run_reproduce(reproduce);
         if (*sweep_command)
             return run_sweep(sweep, argv[0]);
+        if (*fill_command)
+            return run_fill(fill);
         return run_generate(gen);
     }
     catch (const hair::HairError& e)

@@ -1,0 +1,50 @@
+# hairgen fill end to end: a style that fills the default head's scalp, valid on that head,
+# generating hair, the same bytes for the same seed and other wisps for another; bad options
+# refused with a message and the usage / bad-input exit codes.
+# Run by ctest with -DHAIRGEN=<binary> -DWORK=<scratch dir>.
+
+cmake_policy(VERSION 3.22)
+
+file(REMOVE_RECURSE "${WORK}")
+file(MAKE_DIRECTORY "${WORK}")
+
+include("${CMAKE_CURRENT_LIST_DIR}/../scripts/checks.cmake")
+
+run(0 fill --wisps 60 --length 6 --part left --flow back --seed 3 --out filled.json)
+expect_contains("${LAST_OUT}" "60 wisps of 6 cm")
+file(READ "${WORK}/filled.json" style)
+expect_contains("${style}" "\"fill 60\"")
+expect_contains("${style}" "\"new_wisp_length\": 6")
+string(JSON wisp_count LENGTH "${style}" wisps)
+if(NOT wisp_count EQUAL 60)
+  message(FATAL_ERROR "hairgen fill --wisps 60 wrote ${wisp_count} wisps")
+endif()
+run(0 validate --style filled.json)
+run(0 generate --style filled.json --out filled.hair --preview 0.05)
+
+# Deterministic: the same options give the same file; another seed other wisps.
+run(0 fill --wisps 60 --length 6 --part left --flow back --seed 3 --name filled --out again.json)
+expect_same("${WORK}/filled.json" "${WORK}/again.json")
+run(0 fill --wisps 60 --length 6 --part left --flow back --seed 4 --out other.json)
+file(SHA256 "${WORK}/filled.json" h3)
+file(SHA256 "${WORK}/other.json" h4)
+if(h3 STREQUAL h4)
+  message(FATAL_ERROR "hairgen fill --seed did not change the wisps")
+endif()
+run(0 fill --wisps 20 --length 4 --part none --flow 0.2,-1,0 --out vector.json)
+
+# Bad input: a clear message, no file.
+run(3 fill --wisps 20 --length 4 --part middle --out bad.json)
+expect_contains("${LAST_ERR}" "centre, left, right, none")
+run(3 fill --wisps 20 --length 4 --flow sideways --out bad.json)
+expect_contains("${LAST_ERR}" "back, forward, down or a vector")
+run(3 fill --wisps 100000 --length 4 --out bad.json)
+expect_contains("${LAST_ERR}" "a wisp needs at least one triangle")
+run(3 fill --wisps 20 --length 4 --out bad.txt)
+expect_contains("${LAST_ERR}" ".json")
+run(2 fill --wisps 0 --length 4 --out bad.json)
+run(2 fill --wisps 20 --length -1 --out bad.json)
+run(2 fill --wisps 20 --length 4)
+if(EXISTS "${WORK}/bad.json" OR EXISTS "${WORK}/bad.txt")
+  message(FATAL_ERROR "a refused hairgen fill wrote its output")
+endif()
