@@ -3,6 +3,13 @@ target_link_libraries(bench_generation PRIVATE libhair benchmark::benchmark)
 target_compile_definitions(bench_generation PRIVATE HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 hair_target_warnings(bench_generation)
 
+# Fill the scalp (issue 13): N = 400 on the default head and the three real heads.
+add_executable(bench_fill bench_fill.cpp)
+target_link_libraries(bench_fill PRIVATE libhair benchmark::benchmark)
+target_compile_definitions(bench_fill PRIVATE HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+                                              HAIR_SHARED_HEADS="${HAIR_SHARED_DIR}/data/heads")
+hair_target_warnings(bench_fill)
+
 if(HAIR_BUILD_APP)
   add_executable(bench_app bench_app.cpp)
   target_link_libraries(bench_app PRIVATE hairstudio_core benchmark::benchmark)
