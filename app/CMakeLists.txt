@@ -9,6 +9,8 @@ add_library(hairstudio_core STATIC
   DistributionParamsForm.h
   DocumentEditCommand.cpp
   DocumentEditCommand.h
+  FillScalpDialog.cpp
+  FillScalpDialog.h
   HairScene.cpp
   HairScene.h
   HairShadingDock.cpp

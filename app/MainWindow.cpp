@@ -38,6 +38,7 @@
 #include "Autosave.h"
 #include "ComparisonPanel.h"
 #include "HairView.h"
+#include "FillScalpDialog.h"
 #include "ReferenceAlignDialog.h"
 #include "HairShadingDock.h"
 #include "SeedEdit.h"
@@ -363,6 +364,8 @@ void MainWindow::createActions_()
     make("actionMirrorFromWisp", tr("Paste Mirrored Key Strand from Clicked W&isp..."),
          QKeySequence(tr("Ctrl+Alt+M")), [this] { pasteFromClickedWisp_(true); });
     make("actionDeleteWisp", tr("&Delete Wisp"), QKeySequence::Delete, [this] { deleteWisp_(); });
+    make("actionFillScalp", tr("&Fill Scalp..."), QKeySequence(tr("Ctrl+Shift+F")),
+         [this] { fillScalp_(); });
 
     auto* tools = new QActionGroup(this);
     QAction* selectTool =
@@ -523,6 +526,8 @@ void MainWindow::createMenus_()
     tools->addAction(action("actionToolKeyStrand"));
     tools->addSeparator();
     tools->addAction(action("actionProportionalEditing"));
+    tools->addSeparator();
+    tools->addAction(action("actionFillScalp"));
     tools->addSeparator();
     tools->addAction(action("actionCompareReference"));
 
@@ -1424,6 +1429,32 @@ void MainWindow::mirrorWisp_()
     if (const auto id = view_->selectedWisp())
         if (const auto m = session_->mirrorWisp(*id))
             view_->selectWisp(*m);
+}
+
+void MainWindow::fillScalp_()
+{
+    if (!session_->hasHead())
+    {
+        showError_(tr("Open a style or import a head first."));
+        return;
+    }
+    if (fillDialog_)
+    {
+        fillDialog_->raise();
+        return;
+    }
+    fillDialog_ = new FillScalpDialog(session_->sharedHead(), session_->document(), this);
+    fillDialog_->setAttribute(Qt::WA_DeleteOnClose);
+    connect(fillDialog_, &QDialog::accepted, this, [this] {
+        FillScalpDialog* dialog = fillDialog_;
+        const std::vector<hair::Wisp> wisps = dialog->wisps();
+        if (wisps.empty())
+            showError_(tr("Could not fill the scalp: %1").arg(dialog->errorText()));
+        else
+            session_->fillScalp(wisps, dialog->replaceAll());
+    });
+    connect(fillDialog_, &QObject::destroyed, this, [this] { fillDialog_ = nullptr; });
+    fillDialog_->open();
 }
 
 void MainWindow::deleteWisp_()

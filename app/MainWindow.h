@@ -16,6 +16,7 @@ class QAction;
 class QMenu;
 class QThreadPool;
 class QDoubleSpinBox;
+class FillScalpDialog;
 class ReferenceAlignDialog;
 class HairShadingDock;
 class StatisticsDock;
@@ -53,6 +54,8 @@ public:
     ReferenceHair* referenceHair() const { return reference_; }
     //! The alignment dialog (created by the first import or File > Align Reference Hair...).
     ReferenceAlignDialog* alignmentDialog() const { return alignDialog_; }
+    //! Tools > Fill Scalp...'s dialog while it is open (null otherwise).
+    FillScalpDialog* fillScalpDialog() const { return fillDialog_; }
 
     //! File > Import Reference Hair...: reads `path` (any format hair::read_hair reads) on a
     //! worker thread under a progress dialog, places it by `alignment` and draws it; with
@@ -171,6 +174,9 @@ private:
     void pasteKeyStrand_();
     void mirrorKeyStrand_();
     void mirrorWisp_();
+    //! Tools > Fill Scalp...: opens the dialog (window-modal); OK applies its wisps as one undo
+    //! step (StyleSession::fillScalp).
+    void fillScalp_();
     //! Figure 6: use the key strand of the wisp clicked next on the selected triangles (a new
     //! wisp) or on the selected wisp, copied or mirrored.
     void pasteFromClickedWisp_(bool mirrored);
@@ -193,6 +199,7 @@ private:
     Autosave* autosave_{nullptr};
     ReferenceHair* reference_{nullptr};
     ReferenceAlignDialog* alignDialog_{nullptr};
+    FillScalpDialog* fillDialog_{nullptr};
     QDoubleSpinBox* brushRadius_{nullptr};
     //! Tools > Proportional Editing's radius, cm (kept in the settings with the toggle).
     QDoubleSpinBox* proportionalRadius_{nullptr};

@@ -446,6 +446,43 @@ bool StyleSession::setStyleSeed(std::uint64_t seed)
         std::move(strands));
 }
 
+bool StyleSession::fillScalp(std::vector<hair::Wisp> wisps, bool replaceAll)
+{
+    const QString name = tr("Fill Scalp");
+    if (!head_)
+        return apply_(name, [](hair::StyleDocument&) {});
+    const auto fill = [&](hair::StyleDocument& doc) {
+        if (replaceAll)
+            doc.wisps.clear();
+        for (const hair::Wisp& w : wisps)
+        {
+            if (doc.find_wisp(w.id))
+                throw hair::InvalidInputException("the new wisp id " + std::to_string(w.id) +
+                                                  " is taken");
+            doc.wisps.push_back(w);
+        }
+        hair::validate_against_head(doc, *head_);
+    };
+    // The new wisps' strands first, all at once where the user can cancel; the push takes them.
+    StrandsById strands;
+    try
+    {
+        hair::StyleDocument fresh = doc_;
+        fresh.wisps = wisps;
+        strands = generateEveryWisp_(fresh, true);
+    }
+    catch (const hair::GenerationCancelled&)
+    {
+        return false;
+    }
+    catch (const std::exception& e)
+    {
+        report_(tr("Could not fill the scalp: %1.").arg(QString::fromStdString(e.what())));
+        return false;
+    }
+    return apply_(name, fill, {}, std::move(strands));
+}
+
 // --- view state ---
 
 void StyleSession::setWispVisible(std::uint32_t id, bool visible)

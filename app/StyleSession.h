@@ -243,6 +243,12 @@ public:
     //! A cancel there refuses the change (false, nothing pushed); undo and redo of the change
     //! regenerate the same way, without a cancel.
     bool setStyleSeed(std::uint64_t seed);
+    //! Fill Scalp (issue 13, hair/style/scalp_fill.h): `wisps` (hair::fill_wisps of this
+    //! document) replace every wisp (`replaceAll`) or are added to them, as ONE undo step
+    //! "Fill Scalp". Their strands are generated first, in parallel through the long-work runner
+    //! (a cancel there refuses the fill: false, nothing changes). Wisps whose ids clash with
+    //! wisps that stay, or triangles that are not on the scalp, are refused likewise.
+    bool fillScalp(std::vector<hair::Wisp> wisps, bool replaceAll);
 
     // --- view state (not in the document, not undoable) ---
     void setWispVisible(std::uint32_t id, bool visible);

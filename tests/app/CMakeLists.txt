@@ -103,15 +103,27 @@ hair_target_warnings(test_view_refresh)
 add_test(NAME app.test_view_refresh COMMAND test_view_refresh)
 set_tests_properties(app.test_view_refresh PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestViewRefresh::initTestCase")
+# Tools > Fill Scalp... in the real window (issue 13): xcb under Xvfb, as above.
+add_executable(test_fill_scalp test_fill_scalp.cpp)
+target_link_libraries(test_fill_scalp PRIVATE hairstudio_core Qt5::Test)
+set_target_properties(test_fill_scalp PROPERTIES AUTOMOC ON)
+vtk_module_autoinit(TARGETS test_fill_scalp MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                      ${HAIR_VTK_CHART_MODULES})
+hair_target_warnings(test_fill_scalp)
+add_test(NAME app.test_fill_scalp COMMAND test_fill_scalp)
+set_tests_properties(app.test_fill_scalp PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
+  SKIP_REGULAR_EXPRESSION "SKIP   : TestFillScalp::initTestCase")
 # The window suites share one X server without a window manager, where the window that asks last
 # is the active one: some of them need theirs active (window shortcuts such as O and Ctrl+Z), so
 # they take turns (the other tests still run beside them).
 set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
                      app.test_view_refresh app.test_shaping app.test_hair_shading
+                     app.test_fill_scalp
   PROPERTIES RESOURCE_LOCK hair_x_display)
 if(HAIR_SANITIZE)
   set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
                        app.test_view_refresh app.test_shaping app.test_hair_shading
+                       app.test_fill_scalp
     PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
 endif()
 
