@@ -9,7 +9,6 @@
 #include <fstream>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <unordered_set>
 
 #include <glm/geometric.hpp>
@@ -113,21 +112,8 @@ std::vector<std::uint32_t> triangles_from_triangle_list(const TriangleMesh& mesh
 
 } // namespace
 
-struct Head::VolumeHolder
-{
-    std::once_flag once;
-    std::unique_ptr<HeadVolume> volume;
-};
-
-const HeadVolume& Head::volume() const
-{
-    std::call_once(volume_->once,
-                   [this] { volume_->volume = std::make_unique<HeadVolume>(mesh_); });
-    return *volume_->volume;
-}
-
 Head::Head(TriangleMesh mesh, LengthUnit units, std::vector<std::uint32_t> scalp)
-    : mesh_(std::move(mesh)), units_(std::move(units)), volume_(std::make_shared<VolumeHolder>())
+    : mesh_(std::move(mesh)), units_(std::move(units))
 {
     if (!std::isfinite(units_.cm_per_unit) || units_.cm_per_unit <= 0.0)
         throw InvalidInputException("head units: cm_per_unit must be finite and > 0, got " +

@@ -10,7 +10,6 @@
 #include <glm/vec3.hpp>
 
 #include "hair/geometry/mesh.h"
-#include "hair/head/head_volume.h"
 #include "hair/head/mesh_io.h"
 #include "hair/geometry/scalp_query.h"
 #include "hair/base/units.h"
@@ -67,9 +66,6 @@ public:
     //! The scalp triangle whose centroid is nearest to the closest scalp point of `p`.
     std::uint32_t scalp_triangle_at(const glm::dvec3& p) const;
 
-    //! Signed distance queries of the whole head mesh (built on first use, thread-safe).
-    const HeadVolume& volume() const;
-
     //! The left/right symmetry plane: x = area-weighted centroid x, normal +X.
     const Plane& symmetry_plane() const { return symmetry_; }
     void set_symmetry_plane(const Plane& plane);
@@ -108,8 +104,6 @@ private:
     std::vector<std::uint8_t> scalp_flag_;
     ScalpSource scalp_source_{ScalpSource::DefaultRule};
     std::shared_ptr<ScalpQuery> scalp_query_;
-    struct VolumeHolder;
-    std::shared_ptr<VolumeHolder> volume_;
     Plane symmetry_;
     std::string source_path_;
     std::string content_hash_;
