@@ -393,7 +393,8 @@ void FillScalpDialog::render_()
             lo = std::min(lo, a);
             hi = std::max(hi, a);
         }
-        const double mean = shown_.wisps.empty() ? 0.0 : sum / static_cast<double>(shown_.wisps.size());
+        const double mean =
+            shown_.wisps.empty() ? 0.0 : sum / static_cast<double>(shown_.wisps.size());
         const double cm2 = sum * head.units().cm_per_unit * head.units().cm_per_unit;
         status_->setText(
             tr("%1 wisps over %2 cm\u00b2 of scalp; wisp areas %3 to %4 of their mean.")

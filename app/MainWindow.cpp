@@ -1447,11 +1447,17 @@ void MainWindow::fillScalp_()
     fillDialog_->setAttribute(Qt::WA_DeleteOnClose);
     connect(fillDialog_, &QDialog::accepted, this, [this] {
         FillScalpDialog* dialog = fillDialog_;
-        const std::vector<hair::Wisp> wisps = dialog->wisps();
-        if (wisps.empty())
-            showError_(tr("Could not fill the scalp: %1").arg(dialog->errorText()));
-        else
-            session_->fillScalp(wisps, dialog->replaceAll());
+        std::vector<hair::Wisp> wisps = dialog->wisps();
+        const QString error = dialog->errorText();
+        const bool replace = dialog->replaceAll();
+        // Applied once the dialog is closed and gone: the strands' progress dialog runs an event
+        // loop, in which the closing dialog would be deleted under its own accepted() signal.
+        QTimer::singleShot(0, this, [this, wisps = std::move(wisps), error, replace] {
+            if (wisps.empty())
+                showError_(tr("Could not fill the scalp: %1").arg(error));
+            else
+                session_->fillScalp(wisps, replace);
+        });
     });
     connect(fillDialog_, &QObject::destroyed, this, [this] { fillDialog_ = nullptr; });
     fillDialog_->open();

@@ -26,7 +26,7 @@
 
 namespace {
 
-constexpr int kPreviewTimeoutMs = 120000;
+constexpr int kPreviewTimeoutMs = 60000;
 
 //! Whether the picture has more than one colour (something was drawn).
 bool hasContent(const QImage& image)
@@ -48,13 +48,22 @@ class TestFillScalp : public QObject
 private:
     QUndoStack* undo() const { return session_->undoStack(); }
 
+    //! Opens the dialog. The closer of unexpected dialogs would close it too (it is window-modal):
+    //! it pauses until the dialog is accepted or rejected (closeDialog).
     FillScalpDialog* openDialog()
     {
+        dialogCloser_.stop();
         window_->action("actionFillScalp")->trigger();
-        FillScalpDialog* dialog = window_->fillScalpDialog();
-        if (dialog)
-            QTRY_VERIFY_WITH_TIMEOUT(dialog->isPreviewCurrent(), kPreviewTimeoutMs);
-        return dialog;
+        return window_->fillScalpDialog();
+    }
+
+    void closeDialog(FillScalpDialog* dialog, bool accept)
+    {
+        dialogCloser_.start(100);
+        if (accept)
+            dialog->accept();
+        else
+            dialog->reject();
     }
 
     std::unique_ptr<QTemporaryDir> tmp_;
@@ -91,7 +100,7 @@ private slots:
     {
         QVERIFY2(dialogCloser_.texts.isEmpty(), qPrintable(dialogCloser_.texts.join("\n")));
         if (FillScalpDialog* dialog = window_->fillScalpDialog())
-            dialog->reject();
+            closeDialog(dialog, false);
     }
 
     void cleanupTestCase()
@@ -112,6 +121,7 @@ private slots:
     {
         FillScalpDialog* dialog = openDialog();
         QVERIFY(dialog);
+        QTRY_VERIFY_WITH_TIMEOUT(dialog->isPreviewCurrent(), kPreviewTimeoutMs);
         QVERIFY(dialog->isVisible());
         QVERIFY(hasContent(dialog->previewImage()));
         const int before = dialog->previewCount();
@@ -123,7 +133,7 @@ private slots:
         QCOMPARE(dialog->previewCount(), before + 1);
         QVERIFY(dialog->previewImage() != first);
         QCOMPARE(dialog->wisps().size(), std::size_t{40});
-        dialog->reject();
+        closeDialog(dialog, false);
     }
 
     void okReplacesEveryWispAsOneUndoStep()
@@ -132,13 +142,15 @@ private slots:
         const int steps = undo()->count();
         FillScalpDialog* dialog = openDialog();
         QVERIFY(dialog);
+        QTRY_VERIFY_WITH_TIMEOUT(dialog->isPreviewCurrent(), kPreviewTimeoutMs);
         dialog->setWispCount(60);
         dialog->setLengthCm(5.0);
         dialog->setFlow(QStringLiteral("back"));
         dialog->setReplaceAll(true);
         QTRY_VERIFY_WITH_TIMEOUT(dialog->isPreviewCurrent(), kPreviewTimeoutMs);
-        dialog->accept();
+        closeDialog(dialog, true);
         QTRY_VERIFY(!window_->fillScalpDialog());
+        QTRY_COMPARE_WITH_TIMEOUT(undo()->count(), steps + 1, kPreviewTimeoutMs);
 
         const hair::StyleDocument& filled = session_->document();
         QCOMPARE(filled.wisps.size(), std::size_t{60});
@@ -169,12 +181,17 @@ private slots:
         const hair::Wisp mine = *session_->wisp(mine_);
         FillScalpDialog* dialog = openDialog();
         QVERIFY(dialog);
+        QTRY_VERIFY_WITH_TIMEOUT(dialog->isPreviewCurrent(), kPreviewTimeoutMs);
         dialog->setWispCount(25);
         dialog->setLengthCm(4.0);
         dialog->setReplaceAll(false);
         QTRY_VERIFY_WITH_TIMEOUT(dialog->isPreviewCurrent(), kPreviewTimeoutMs);
-        dialog->accept();
+        const int steps = undo()->count();
+        closeDialog(dialog, true);
         QTRY_VERIFY(!window_->fillScalpDialog());
+        QTRY_VERIFY_WITH_TIMEOUT(undo()->count() == steps + 1 || !dialogCloser_.texts.isEmpty(),
+                                 kPreviewTimeoutMs);
+        QVERIFY2(dialogCloser_.texts.isEmpty(), qPrintable(dialogCloser_.texts.join("\n")));
         const hair::StyleDocument& doc = session_->document();
         QCOMPARE(doc.wisps.size(), std::size_t{26});
         QVERIFY(*session_->wisp(mine_) == mine);
@@ -193,9 +210,10 @@ private slots:
         const int steps = undo()->count();
         FillScalpDialog* dialog = openDialog();
         QVERIFY(dialog);
+        QTRY_VERIFY_WITH_TIMEOUT(dialog->isPreviewCurrent(), kPreviewTimeoutMs);
         dialog->setWispCount(12);
         QTRY_VERIFY_WITH_TIMEOUT(dialog->isPreviewCurrent(), kPreviewTimeoutMs);
-        dialog->reject();
+        closeDialog(dialog, false);
         QTRY_VERIFY(!window_->fillScalpDialog());
         QVERIFY(session_->document() == start);
         QCOMPARE(undo()->count(), steps);
