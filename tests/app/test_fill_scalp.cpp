@@ -186,10 +186,11 @@ private slots:
         dialog->setLengthCm(4.0);
         dialog->setReplaceAll(false);
         QTRY_VERIFY_WITH_TIMEOUT(dialog->isPreviewCurrent(), kPreviewTimeoutMs);
-        const int steps = undo()->count();
+        // The index: the count still holds the fill undone above, which this push drops.
+        const int steps = undo()->index();
         closeDialog(dialog, true);
         QTRY_VERIFY(!window_->fillScalpDialog());
-        QTRY_VERIFY_WITH_TIMEOUT(undo()->count() == steps + 1 || !dialogCloser_.texts.isEmpty(),
+        QTRY_VERIFY_WITH_TIMEOUT(undo()->index() == steps + 1 || !dialogCloser_.texts.isEmpty(),
                                  kPreviewTimeoutMs);
         QVERIFY2(dialogCloser_.texts.isEmpty(), qPrintable(dialogCloser_.texts.join("\n")));
         const hair::StyleDocument& doc = session_->document();
