@@ -45,7 +45,6 @@ add_library(libhair
   src/geometry/root_sampling.cpp
   src/geometry/rotation_minimizing_frames.cpp
   src/head/head.cpp
-  src/head/head_volume.cpp
   src/head/mesh_soup.cpp
   src/head/read_obj.cpp
   src/head/read_off.cpp
