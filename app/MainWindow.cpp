@@ -38,6 +38,7 @@
 #include "Autosave.h"
 #include "ComparisonPanel.h"
 #include "HairView.h"
+#include "FillScalpDialog.h"
 #include "ReferenceAlignDialog.h"
 #include "HairShadingDock.h"
 #include "SeedEdit.h"
@@ -364,6 +365,8 @@ void MainWindow::createActions_()
     make("actionMirrorFromWisp", tr("Paste Mirrored Key Strand from Clicked W&isp..."),
          QKeySequence(tr("Ctrl+Alt+M")), [this] { pasteFromClickedWisp_(true); });
     make("actionDeleteWisp", tr("&Delete Wisp"), QKeySequence::Delete, [this] { deleteWisp_(); });
+    make("actionFillScalp", tr("&Fill Scalp..."), QKeySequence(tr("Ctrl+Shift+F")),
+         [this] { fillScalp_(); });
 
     // Live symmetry (issue 13): Mirror Wisp links the new wisp to its source while "Link
     // Mirrored Wisps" is on (kept between sessions); Live Symmetry is the document's setting.
@@ -581,6 +584,8 @@ void MainWindow::createMenus_()
         brushes->addAction(action(name));
     tools->addSeparator();
     tools->addAction(action("actionProportionalEditing"));
+    tools->addSeparator();
+    tools->addAction(action("actionFillScalp"));
     tools->addSeparator();
     tools->addAction(action("actionCompareReference"));
 
@@ -1524,6 +1529,38 @@ void MainWindow::mirrorWisp_()
                                          .arg(*twin),
                                      6000);
     }
+}
+
+void MainWindow::fillScalp_()
+{
+    if (!session_->hasHead())
+    {
+        showError_(tr("Open a style or import a head first."));
+        return;
+    }
+    if (fillDialog_)
+    {
+        fillDialog_->raise();
+        return;
+    }
+    fillDialog_ = new FillScalpDialog(session_->sharedHead(), session_->document(), this);
+    fillDialog_->setAttribute(Qt::WA_DeleteOnClose);
+    connect(fillDialog_, &QDialog::accepted, this, [this] {
+        FillScalpDialog* dialog = fillDialog_;
+        std::vector<hair::Wisp> wisps = dialog->wisps();
+        const QString error = dialog->errorText();
+        const bool replace = dialog->replaceAll();
+        // Applied once the dialog is closed and gone: the strands' progress dialog runs an event
+        // loop, in which the closing dialog would be deleted under its own accepted() signal.
+        QTimer::singleShot(0, this, [this, wisps = std::move(wisps), error, replace] {
+            if (wisps.empty())
+                showError_(tr("Could not fill the scalp: %1").arg(error));
+            else
+                session_->fillScalp(wisps, replace);
+        });
+    });
+    connect(fillDialog_, &QObject::destroyed, this, [this] { fillDialog_ = nullptr; });
+    fillDialog_->open();
 }
 
 void MainWindow::deleteWisp_()

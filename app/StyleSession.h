@@ -270,6 +270,12 @@ public:
     //! Keeping hair out of the head on or off, and its margin (cm): one undo step; every wisp's
     //! strands are made again, and key strands inside are moved out when it is turned on.
     bool setHeadCollision(const hair::HeadCollision& collision);
+    //! Fill Scalp (issue 13, hair/style/scalp_fill.h): `wisps` (hair::fill_wisps of this
+    //! document) replace every wisp (`replaceAll`) or are added to them, as ONE undo step
+    //! "Fill Scalp". Their strands are generated first, in parallel through the long-work runner
+    //! (a cancel there refuses the fill: false, nothing changes). Wisps whose ids clash with
+    //! wisps that stay, or triangles that are not on the scalp, are refused likewise.
+    bool fillScalp(std::vector<hair::Wisp> wisps, bool replaceAll);
 
     // --- view state (not in the document, not undoable) ---
     void setWispVisible(std::uint32_t id, bool visible);

@@ -57,6 +57,7 @@ add_library(libhair
   src/io/hair_transform.cpp
   src/io/usda_import.cpp
   src/style/open_style.cpp
+  src/style/scalp_fill.cpp
   src/style/style_document.cpp
   src/style/brushes.cpp
   src/style/style_editing.cpp

@@ -49,6 +49,7 @@ add_executable(libhair_tests
   libhair/io/test_hair_export.cpp
   libhair/io/test_hair_import.cpp
   libhair/style/test_open_style.cpp
+  libhair/style/test_scalp_fill.cpp
   libhair/style/test_style_document.cpp
   libhair/style/test_style_editing.cpp
   libhair/style/test_live_symmetry.cpp
@@ -76,6 +77,10 @@ add_test(NAME hairgen.outputs COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_outputs
   -DDATA=${CMAKE_SOURCE_DIR}/data
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_outputs_test.cmake)
+# hairgen fill: a style that fills the scalp, valid, deterministic; bad options refused.
+add_test(NAME hairgen.fill COMMAND ${CMAKE_COMMAND}
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_fill
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_fill_test.cmake)
 # hairgen's data folder: HAIR_STUDIO_DATA, else the build tree's share/hairstudio/data.
 add_test(NAME hairgen.data_folder COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_data_folder
