@@ -115,6 +115,12 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     offsetFit_ = valueLabel(numbers, "offsetFit");
     shapeFigures_ = valueLabel(numbers, "shapeFigures");
     shapeFigures_->setWordWrap(true);
+    headFigures_ = valueLabel(numbers, "headFigures");
+    headFigures_->setWordWrap(true);
+    headFigures_->setToolTip(
+        tr("Keeping hair out of the head (Style settings): member points the generator moved out "
+           "to the margin and the largest move; for the style, also the member points found "
+           "inside the head, measured exactly"));
     const std::pair<QLabel*, QString> figures[] = {{strandCount_, tr("Strands")},
                                                    {area_, tr("Area")},
                                                    {requestedDensity_, tr("Requested density")},
@@ -122,7 +128,8 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
                                                    {keyLength_, tr("Key strand length")},
                                                    {lengthFit_, tr("Length fit")},
                                                    {offsetFit_, tr("Offset growth")},
-                                                   {shapeFigures_, tr("Shape")}};
+                                                   {shapeFigures_, tr("Shape")},
+                                                   {headFigures_, tr("Head")}};
     for (const auto& [field, title] : figures)
     {
         auto* label = new QLabel(title, numbers);
@@ -386,7 +393,7 @@ void StatisticsDock::showNothing_(const QString& why)
 {
     title_->setText(why);
     for (QLabel* l : {strandCount_, area_, requestedDensity_, achievedDensity_, keyLength_,
-                      lengthFit_, offsetFit_, shapeFigures_})
+                      lengthFit_, offsetFit_, shapeFigures_, headFigures_})
     {
         l->setProperty("value", QVariant());
         l->clear();
@@ -417,6 +424,13 @@ void StatisticsDock::showWisp_(const hair::WispStatistics& w)
     showHistogram_(w.length_histogram, w.length_fit, false);
     showOffsets_(w.offsets, w.offset_growth_fit, &w.params);
     showShape_(w.shape, &w.params.shape, w.params.shape.any_enabled());
+    if (model_->session()->document().collision.enabled)
+        setNumber_(headFigures_, static_cast<double>(w.points_pushed),
+                   tr("%n point(s) moved out of the head (largest move %1 cm)", nullptr,
+                      static_cast<int>(w.points_pushed))
+                       .arg(number(w.max_push_cm, 3)));
+    else
+        setNumber_(headFigures_, 0.0, tr("not kept out of the head (Style settings)"));
 }
 
 void StatisticsDock::showStyle_(const hair::StyleStatistics& s)
@@ -447,6 +461,19 @@ void StatisticsDock::showStyle_(const hair::StyleStatistics& s)
         return w.params.shape.any_enabled();
     });
     showShape_(s.shape, nullptr, any);
+    if (s.head_collision)
+    {
+        setNumber_(headFigures_, static_cast<double>(s.head.points_inside),
+                   tr("%1 of %2 member points inside; %3 moved out to %4 cm (largest move %5 cm)")
+                       .arg(s.head.points_inside)
+                       .arg(s.head.points_checked)
+                       .arg(s.head.points_pushed)
+                       .arg(number(s.head_margin_cm, 3))
+                       .arg(number(s.head.max_push_cm, 3)));
+        headFigures_->setProperty("points_pushed", static_cast<double>(s.head.points_pushed));
+    }
+    else
+        setNumber_(headFigures_, 0.0, tr("not kept out of the head (Style settings)"));
 }
 
 void StatisticsDock::showShape_(const hair::ShapeFigures& f, const hair::ShapeOperators* requested,

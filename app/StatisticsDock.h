@@ -121,6 +121,7 @@ private:
     QLabel* keyLength_;
     QLabel* lengthFit_;
     QLabel* offsetFit_;
+    QLabel* headFigures_{nullptr};
     QLabel* shapeFigures_;
     QLabel* status_;
     StatisticsChart* lengthChart_;

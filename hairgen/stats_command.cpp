@@ -76,6 +76,13 @@ int run_stats(const StatsOptions& opt)
                 "%.1f ms)\n",
                 opt.out.c_str(), stats.wisps.size(), strands.strand_count(), ms(t1 - t0).count(),
                 ms(t2 - t1).count());
+    if (stats.head_collision)
+        std::printf("hairgen: head: %llu of %llu member points inside; %llu moved out to %g cm "
+                    "(largest move %.3f cm)\n",
+                    static_cast<unsigned long long>(stats.head.points_inside),
+                    static_cast<unsigned long long>(stats.head.points_checked),
+                    static_cast<unsigned long long>(stats.head.points_pushed), stats.head_margin_cm,
+                    stats.head.max_push_cm);
     return 0;
 }
 

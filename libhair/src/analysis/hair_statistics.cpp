@@ -1173,6 +1173,8 @@ WispStatistics wisp_statistics_of(const WispMatch& m, const Head& head, const Ha
     w.root_density = wisp_map_of(m, head, roots, off_scalp_tolerance(head, options));
     shape = shape_of(m, strands);
     w.shape = shape.figures(head.units().cm_per_unit); // in cm already
+    w.points_pushed = m.range->points_pushed;
+    w.max_push_cm = m.range->max_push * head.units().cm_per_unit;
     lengths_in_cm(w, head.units().cm_per_unit);
     return w;
 }
@@ -1229,6 +1231,12 @@ StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
     for (const ShapeMoments& sh : shapes)
         pooled_shape.merge(sh);
     st.shape = pooled_shape.figures(cm); // in cm already
+    if (doc.collision.enabled)
+    {
+        st.head_collision = true;
+        st.head_margin_cm = doc.collision.margin;
+        st.head = measure_head_penetration(strands, head);
+    }
     st.root_density =
         style_map_of(matches, head, roots, static_cast<std::uint32_t>(strands.strand_count()),
                      off_scalp_tolerance(head, options));

@@ -245,6 +245,20 @@ void csv_wisp(CsvTable& t, const WispStatistics& w)
     csv_roots(t, w.root_density);
     if (w.params.shape.any_enabled())
         csv_shape(t, w.shape);
+    if (w.points_pushed > 0)
+    {
+        t.row("head_points_pushed", w.points_pushed);
+        t.row("head_max_push_cm", w.max_push_cm);
+    }
+}
+
+// Keeping hair out of the head: written only when the style has it on, so that the figures of
+// styles without it are written as before.
+Json head_json(const StyleStatistics& st)
+{
+    return {{"margin_cm", st.head_margin_cm},         {"points_checked", st.head.points_checked},
+            {"points_inside", st.head.points_inside}, {"deepest_cm", st.head.deepest_cm},
+            {"points_pushed", st.head.points_pushed}, {"max_push_cm", st.head.max_push_cm}};
 }
 
 } // namespace
@@ -266,6 +280,8 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
     };
     if (any_shape(st))
         style["shape"] = to_json(st.shape);
+    if (st.head_collision)
+        style["head"] = head_json(st);
     Json wisps = Json::array();
     for (const WispStatistics& w : st.wisps)
     {
@@ -285,6 +301,9 @@ std::string statistics_json(const StyleStatistics& st, const Provenance* provena
                          {"root_density", to_json(w.root_density)}});
         if (w.params.shape.any_enabled())
             wisps.back()["shape"] = to_json(w.shape);
+        if (st.head_collision)
+            wisps.back()["head"] = {{"points_pushed", w.points_pushed},
+                                    {"max_push_cm", w.max_push_cm}};
     }
     Json doc;
     doc["format"] = "hair-studio-stats";
@@ -319,6 +338,15 @@ std::string statistics_csv(const StyleStatistics& st)
     csv_roots(t, st.root_density);
     if (any_shape(st))
         csv_shape(t, st.shape);
+    if (st.head_collision)
+    {
+        t.row("head_margin_cm", st.head_margin_cm);
+        t.row("head_points_checked", st.head.points_checked);
+        t.row("head_points_inside", st.head.points_inside);
+        t.row("head_deepest_cm", st.head.deepest_cm);
+        t.row("head_points_pushed", st.head.points_pushed);
+        t.row("head_max_push_cm", st.head.max_push_cm);
+    }
     for (const WispStatistics& w : st.wisps)
         csv_wisp(t, w);
     return t.take();

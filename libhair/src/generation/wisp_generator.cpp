@@ -484,24 +484,32 @@ PushResult keep_outside(const WispPlan& plan, std::size_t n, float* __restrict x
     return r;
 }
 
-// A member continued straight beyond its last point may end inside the head: its tip is moved
-// out, then put back at the last chord's length `chord` from the point before it, in the
-// direction of the moved tip, so the member keeps its length; a few rounds settle it.
-void keep_tip_outside(const WispPlan& plan, std::size_t n, float* x, float* y, float* z,
-                      double chord)
+// A member's last point, at `length` from the point before it (`base`), may end inside the head:
+// on the chord the cut interpolates on (between two points outside, where the chord dips into a
+// hollow) or where a member is continued straight beyond its last point. It is then moved out and
+// put back at `length` from `base` in the direction of the moved point, for a few rounds; if that
+// does not settle it, it goes from `base` along the head's outward normal there. Either way the
+// member keeps its length.
+void keep_tip_outside(const WispPlan& plan, std::size_t base, std::size_t tip, float* x, float* y,
+                      float* z, double length)
 {
-    const glm::dvec3 base = point_at(x, y, z, n - 2);
-    for (int round = 0; round < 4; ++round)
+    const HeadVolume& volume = *plan.volume;
+    const glm::dvec3 from = point_at(x, y, z, base);
+    for (int round = 0; round < 8; ++round)
     {
-        const glm::dvec3 tip = point_at(x, y, z, n - 1);
-        if (plan.volume->signed_distance(tip) >= 0.0)
+        const glm::dvec3 p = point_at(x, y, z, tip);
+        const HeadDistance h = volume.query(p);
+        if (h.signed_distance >= 0.0)
             return;
-        const glm::dvec3 out = plan.volume->push_out(tip, plan.margin) - base;
+        const glm::dvec3 out = h.closest + plan.margin * h.normal - from;
         const double len = glm::length(out);
         if (!(len > 0.0))
-            return;
-        set_point(x, y, z, n - 1, base + (chord / len) * out);
+            break;
+        set_point(x, y, z, tip, from + (length / len) * out);
     }
+    if (volume.signed_distance(point_at(x, y, z, tip)) >= 0.0)
+        return;
+    set_point(x, y, z, tip, from + length * volume.query(from).normal);
 }
 
 // The root of member `s`: the first draw of its stream, unless blue-noise roots were made for
@@ -591,6 +599,9 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
                 x[j] = x[j - 1] + f * (x[j] - x[j - 1]);
                 y[j] = y[j - 1] + f * (y[j] - y[j - 1]);
                 z[j] = z[j - 1] + f * (z[j] - z[j - 1]);
+                if (plan.volume)
+                    keep_tip_outside(plan, j - 1, j, x, y, z,
+                                     glm::length(point_at(x, y, z, j) - point_at(x, y, z, j - 1)));
                 return {static_cast<std::uint32_t>(j + 1), static_cast<float>(target), pushed};
             }
         }
@@ -615,7 +626,7 @@ MemberResult make_member(const WispPlan& plan, std::uint32_t s, float* __restric
     y[n - 1] = static_cast<float>(y[n - 1] + missing * direction.y);
     z[n - 1] = static_cast<float>(z[n - 1] + missing * direction.z);
     if (plan.volume && n >= 2)
-        keep_tip_outside(plan, n, x, y, z, static_cast<double>(chords[n - 1]) + missing);
+        keep_tip_outside(plan, n - 2, n - 1, x, y, z, static_cast<double>(chords[n - 1]) + missing);
     return {static_cast<std::uint32_t>(n), static_cast<float>(target), pushed};
 }
 

@@ -9,7 +9,9 @@
 #include <glm/geometric.hpp>
 
 #include "libhair/helpers.h"
+#include "hair/analysis/hair_statistics.h"
 #include "hair/analysis/head_penetration.h"
+#include "hair/analysis/statistics_export.h"
 #include "hair/generation/wisp_generator.h"
 #include "hair/base/errors.h"
 #include "hair/style/style_editing.h"
@@ -262,4 +264,31 @@ TEST(HeadCollision, MeasuredPenetrationCountsWhatIsInsideAndWhatWasMoved)
     EXPECT_DOUBLE_EQ(after.max_push_cm, hair.wisps[0].max_push);
     EXPECT_THROW(measure_head_penetration(hair, head, 1, hair.strand_count()),
                  InvalidInputException);
+}
+
+TEST(HeadCollision, TheStatisticsReportWhatWasMovedAndWhatIsInside)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = through_the_head(head);
+    HairStrands free_hair;
+    generate_style(doc, head, free_hair);
+    const StyleStatistics off = style_statistics(doc, head, free_hair);
+    EXPECT_FALSE(off.head_collision);
+    EXPECT_EQ(statistics_json(off).find("\"head\""), std::string::npos);
+
+    doc.collision = {true, 0.1};
+    HairStrands hair;
+    generate_style(doc, head, hair);
+    const StyleStatistics on = style_statistics(doc, head, hair);
+    EXPECT_TRUE(on.head_collision);
+    EXPECT_DOUBLE_EQ(on.head_margin_cm, 0.1);
+    EXPECT_EQ(on.head.points_inside, 0u);
+    EXPECT_EQ(on.head.points_pushed, hair.wisps[0].points_pushed);
+    ASSERT_EQ(on.wisps.size(), 1u);
+    EXPECT_EQ(on.wisps[0].points_pushed, hair.wisps[0].points_pushed);
+    EXPECT_DOUBLE_EQ(on.wisps[0].max_push_cm, hair.wisps[0].max_push); // cm head: 1 cm a unit
+    const std::string json = statistics_json(on);
+    EXPECT_NE(json.find("\"points_inside\": 0"), std::string::npos);
+    EXPECT_NE(json.find("\"points_pushed\": " + std::to_string(on.head.points_pushed)),
+              std::string::npos);
 }

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "hair/analysis/head_penetration.h"
 #include "hair/generation/hair_strands.h"
 #include "hair/head/head.h"
 #include "hair/style/style_document.h"
@@ -388,6 +389,10 @@ struct WispStatistics
     LinearFit offset_growth_fit; //!< cm per control point, cm; compare params.offset_growth
     RootDensityMap root_density; //!< over the wisp's triangles; distances in cm
     ShapeFigures shape;          //!< shape operators' figures, cm
+    //! Keeping hair out of the head (StyleDocument::collision): member points the generator
+    //! moved out and its largest move, cm (0 when it is off).
+    std::uint64_t points_pushed{0};
+    double max_push_cm{0.0};
 };
 
 //! Every figure of the whole style, and of each wisp in document order; lengths in cm as in
@@ -412,6 +417,11 @@ struct StyleStatistics
     LinearFit offset_growth_fit; //!< cm per control point, cm
     RootDensityMap root_density; //!< over the scalp; distances in cm
     ShapeFigures shape;          //!< pooled over the wisps, cm
+    //! With the style's head collision on: the generator's moves and the member points inside
+    //! the head, measured exactly (measure_head_penetration); left at zero when it is off.
+    bool head_collision{false};
+    double head_margin_cm{0.0};
+    HeadPenetration head;
     std::vector<WispStatistics> wisps;
 };
 
