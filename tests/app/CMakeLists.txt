@@ -124,6 +124,19 @@ hair_target_warnings(test_fill_scalp)
 add_test(NAME app.test_fill_scalp COMMAND test_fill_scalp)
 set_tests_properties(app.test_fill_scalp PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestFillScalp::initTestCase")
+# A full style on the ICT FaceKit head in at most 15 user actions (issue 13): xcb under Xvfb, as
+# above; it skips when ../shared has no ICT head. HAIR_WRITE_SCREENSHOT=<png> saves its lit view.
+add_executable(test_full_style test_full_style.cpp)
+target_link_libraries(test_full_style PRIVATE hairstudio_core Qt5::Test)
+set_target_properties(test_full_style PROPERTIES AUTOMOC ON)
+target_compile_definitions(test_full_style PRIVATE
+  HAIR_TEST_SHARED_HEADS="${HAIR_SHARED_DIR}/data/heads")
+vtk_module_autoinit(TARGETS test_full_style MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                      ${HAIR_VTK_CHART_MODULES})
+hair_target_warnings(test_full_style)
+add_test(NAME app.test_full_style COMMAND test_full_style)
+set_tests_properties(app.test_full_style PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
+  SKIP_REGULAR_EXPRESSION "SKIP   : TestFullStyle::initTestCase")
 # The window suites share one X server without a window manager, where the window that asks last
 # is the active one: some of them need theirs active (window shortcuts such as O and Ctrl+Z), so
 # they take turns (the other tests still run beside them).
@@ -131,12 +144,14 @@ set_tests_properties(app.test_main_window app.test_statistics_dock app.test_refe
                      app.test_view_refresh app.test_shaping app.test_hair_shading
                      app.test_symmetry_brushes
                      app.test_fill_scalp
+                     app.test_full_style
   PROPERTIES RESOURCE_LOCK hair_x_display)
 if(HAIR_SANITIZE)
   set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
                        app.test_view_refresh app.test_shaping app.test_hair_shading
                        app.test_symmetry_brushes
                        app.test_fill_scalp
+                       app.test_full_style
     PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
 endif()
 
