@@ -3,8 +3,9 @@
 // view, curl on two wisps in the Wisp Parameters dock, and File > Save, each user action counted:
 // at most 15. Then the saved style is read back and checked (wisps, scalp coverage, the combed
 // and curled wisps) and the hair is measured against the head (no member point inside). With
-// HAIR_WRITE_SCREENSHOT=<path> the lit view is saved there (the README's picture). The suite skips
-// without a display, and when the shared ICT head is absent.
+// HAIR_WRITE_SCREENSHOT=<path> the lit view (key strands hidden) is saved there (the README's
+// picture, docs/images/full_style_ict.png). The suite skips without a display, and when the
+// shared ICT head is absent.
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -395,6 +396,10 @@ private slots:
         const QByteArray out = qgetenv("HAIR_WRITE_SCREENSHOT");
         if (!out.isEmpty())
         {
+            // The hair alone in the picture: View > Show Key Strands off (a look at the result,
+            // not one of the actions that make the style).
+            window_->action("actionShowKeys")->trigger();
+            QVERIFY(!window_->action("actionShowKeys")->isChecked());
             view()->render();
             const QImage image = view()->grabImage();
             QVERIFY(!image.isNull());
@@ -419,13 +424,32 @@ private slots:
             inside.points_checked += p.points_checked;
             inside.points_inside += p.points_inside;
             inside.deepest_cm = std::max(inside.deepest_cm, p.deepest_cm);
-            if (p.points_inside > 0)
-                wispsInside << QString("%1 (%2 points, %3 cm deep%4%5)")
-                                   .arg(QString::fromStdString(w.name))
-                                   .arg(p.points_inside)
-                                   .arg(p.deepest_cm, 0, 'f', 3)
-                                   .arg(w.params.shape.curl.enabled ? ", curled" : "")
-                                   .arg(combed.count(w.id) ? ", combed" : "");
+            if (p.points_inside == 0)
+                continue;
+            // Where: the strand and point (of its points) of the first one inside.
+            QString where;
+            for (std::size_t k = 0; k < count && where.isEmpty(); ++k)
+            {
+                const std::uint32_t begin = strands.strand_offsets[k];
+                const std::uint32_t end = strands.strand_offsets[k + 1];
+                for (std::uint32_t i = begin + 1; i < end && where.isEmpty(); ++i)
+                {
+                    const glm::dvec3 q(strands.points[3 * i], strands.points[3 * i + 1],
+                                       strands.points[3 * i + 2]);
+                    if (onHead.volume().signed_distance(q) < 0.0)
+                        where = QString(", first: strand %1, point %2 of %3")
+                                    .arg(k)
+                                    .arg(i - begin)
+                                    .arg(end - begin);
+                }
+            }
+            wispsInside << QString("%1 (%2 points, %3 cm deep%4%5%6)")
+                               .arg(QString::fromStdString(w.name))
+                               .arg(p.points_inside)
+                               .arg(p.deepest_cm, 0, 'f', 3)
+                               .arg(w.params.shape.curl.enabled ? ", curled" : "")
+                               .arg(combed.count(w.id) ? ", combed" : "")
+                               .arg(where);
         }
         qInfo("%zu strands measured, %llu member points, %llu inside (deepest %.3f cm)", measured,
               static_cast<unsigned long long>(inside.points_checked),
