@@ -274,7 +274,7 @@ TEST(HeadCollision, TheStatisticsReportWhatWasMovedAndWhatIsInside)
     generate_style(doc, head, free_hair);
     const StyleStatistics off = style_statistics(doc, head, free_hair);
     EXPECT_FALSE(off.head_collision);
-    EXPECT_EQ(statistics_json(off).find("\"head\""), std::string::npos);
+    EXPECT_EQ(statistics_json(off).find("\"points_inside\""), std::string::npos);
 
     doc.collision = {true, 0.1};
     HairStrands hair;
