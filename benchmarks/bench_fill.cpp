@@ -15,6 +15,8 @@
 #include <string>
 
 #include "hair/head/head.h"
+#include "hair/generation/wisp_generator.h"
+#include "hair/style/brushes.h"
 #include "hair/style/scalp_fill.h"
 #include "hair/style/style_editing.h"
 
@@ -75,7 +77,65 @@ void BM_Fill(benchmark::State& state)
     state.counters["scalp_triangles"] = static_cast<double>(head->scalp_triangles().size());
 }
 
+// One step of a comb stroke (hair::edit::brush_step, 10 px of cursor motion, radius 60 px,
+// strength 0.5) across the crown of a 400-wisp fill of the default head seen from above at 20 px
+// a cm, the moved control points kept 0.1 cm out of the head; then, as the application does on
+// release, the touched wisps' strands generated in full (head collision on, as in new styles).
+void BM_CombStep(benchmark::State& state)
+{
+    const hair::Head* head = head_for(kHeads[0]);
+    hair::FillOptions options;
+    options.wisps = 400;
+    options.length_cm = 10.0;
+    hair::StyleDocument doc = hair::edit::new_document(*head, "bench");
+    hair::fill_document(doc, *head, options, hair::FillMode::ReplaceAll);
+    std::vector<std::uint32_t> ids;
+    for (const hair::Wisp& w : doc.wisps)
+        ids.push_back(w.id);
+    const double px = 20.0;
+    hair::edit::BrushView view;
+    view.project = [&](const glm::dvec3& p) { return glm::dvec2(p.x * px, p.z * px); };
+    view.unproject_motion = [&](const glm::dvec3&, const glm::dvec2& m) {
+        return glm::dvec3(m.x / px, 0.0, m.y / px);
+    };
+    view.constrain = [&](const glm::dvec3& p) { return head->volume().push_out(p, 0.1); };
+    hair::edit::BrushSettings settings;
+    settings.radius = 60.0;
+    const bool generate = state.range(0) != 0;
+    std::size_t touched = 0, strands = 0, steps = 0;
+    double x = -100.0;
+    for (auto _ : state)
+    {
+        const auto moved =
+            hair::edit::brush_step(doc, ids, settings, view, {x, 0.0}, {x + 10.0, 0.0});
+        x = x >= 100.0 ? -100.0 : x + 10.0;
+        touched += moved.size();
+        ++steps;
+        if (generate)
+        {
+            hair::StyleDocument after = doc;
+            for (const auto& [id, positions] : moved)
+                hair::edit::set_control_point_positions(after, id, positions);
+            for (const auto& [id, positions] : moved)
+            {
+                hair::HairStrands out;
+                hair::generate_wisp(after, id, *head, out);
+                strands += out.strand_count();
+            }
+        }
+    }
+    state.counters["wisps_touched"] = static_cast<double>(touched) / static_cast<double>(steps);
+    state.counters["strands"] = static_cast<double>(strands) / static_cast<double>(steps);
+}
+
 } // namespace
+
+BENCHMARK(BM_CombStep)
+    ->ArgNames({"generate"})
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK(BM_Fill)
     ->ArgNames({"head", "wisps"})
