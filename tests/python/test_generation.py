@@ -28,7 +28,7 @@ def test_demo_style_gives_the_documented_strand_count(smooth_hair):
     # data/README.md: 394 wisps, 94,446 strands, 4.22 M points.
     assert len(smooth_hair.wisps) == 394
     assert smooth_hair.strand_count == len(smooth_hair) == 94446
-    assert smooth_hair.point_count == 4219853
+    assert smooth_hair.point_count == 4219540  # 4219853 before the style kept its hair out of the head
 
 
 def test_same_summary_and_same_bytes_as_hairgen(smooth_hair, hairgen, tmp_path):
