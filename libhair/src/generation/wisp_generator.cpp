@@ -495,9 +495,9 @@ void keep_tip_outside(const WispPlan& plan, std::size_t base, std::size_t tip, f
 {
     const HeadVolume& volume = *plan.volume;
     const glm::dvec3 from = point_at(x, y, z, base);
-    // Nearly always: the base is outside and nothing of the head lies on the way to the tip.
-    if (volume.clear_of_surface(from, point_at(x, y, z, tip), 0.0))
-        return;
+    // Always a closest-point query here: the tip lies between or beyond points that were checked,
+    // and a scan's open boundary (the neck cut, the eyes) lets a chord reach the inside without
+    // crossing a triangle, which the cheaper intersection tests would miss.
     for (int round = 0; round < 8; ++round)
     {
         const glm::dvec3 p = point_at(x, y, z, tip);

@@ -13,7 +13,7 @@
 #include "hair/head/head.h"
 #include "hair/head/head_volume.h"
 
-#include "../mesh_fixtures.h"
+#include "libhair/mesh_fixtures.h"
 
 using namespace hair;
 
