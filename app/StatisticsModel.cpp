@@ -47,6 +47,10 @@ struct StatisticsModel::StyleSnapshot
     hair::StyleDocument doc;
     hair::HairStrands strands;
     hair::StatisticsOptions options;
+    //! Each wisp's StyleSession::strandsStamp when the strands were copied, and the head
+    //! penetration already measured for those very strands (StatisticsModel::penetration_).
+    std::map<std::uint32_t, std::uint64_t> stamps;
+    std::map<std::uint32_t, hair::HeadPenetration> known;
 };
 
 StatisticsModel::StatisticsModel(StyleSession* session, QObject* parent)
@@ -245,6 +249,16 @@ std::shared_ptr<const StatisticsModel::StyleSnapshot> StatisticsModel::snapshot_
     snapshot->head = session_->sharedHead();
     snapshot->doc = session_->document();
     snapshot->options = options_;
+    snapshot->stamps.clear();
+    snapshot->known.clear();
+    for (const hair::Wisp& w : snapshot->doc.wisps)
+    {
+        const std::uint64_t stamp = session_->strandsStamp(w.id);
+        snapshot->stamps[w.id] = stamp;
+        if (const auto it = penetration_.find(w.id);
+            stamp != 0 && it != penetration_.end() && it->second.first == stamp)
+            snapshot->known[w.id] = it->second.second;
+    }
     try
     {
         session_->styleStrands(snapshot->strands);
@@ -269,11 +283,18 @@ StatisticsModel::computeStyle_(const std::shared_ptr<const StyleSnapshot>& snaps
         result.error = tr("No head is loaded.");
         return result;
     }
+    result.stamps = snapshot->stamps;
     const auto t0 = std::chrono::steady_clock::now();
     try
     {
+        const auto known = [&snapshot](std::uint32_t id) -> std::optional<hair::HeadPenetration> {
+            const auto it = snapshot->known.find(id);
+            return it == snapshot->known.end() ? std::nullopt : std::optional(it->second);
+        };
         result.stats = std::make_shared<const hair::StyleStatistics>(hair::style_statistics(
-            snapshot->doc, *snapshot->head, snapshot->strands, snapshot->options));
+            snapshot->doc, *snapshot->head, snapshot->strands, snapshot->options, known));
+        if (result.stats->head_collision)
+            result.measured = static_cast<int>(snapshot->doc.wisps.size() - snapshot->known.size());
     }
     catch (const std::exception& e)
     {
@@ -294,12 +315,23 @@ void StatisticsModel::startStyle_()
 
 void StatisticsModel::adoptStyle_(StyleResult result)
 {
+    // Each wisp's measured penetration, by the stamp of the strands it was measured on: the next
+    // computation measures only the wisps regenerated since (even when this result is stale).
+    if (result.stats && result.stats->head_collision)
+    {
+        penetration_.clear();
+        for (const hair::WispStatistics& w : result.stats->wisps)
+            if (const auto it = result.stamps.find(w.wisp_id);
+                it != result.stamps.end() && it->second != 0)
+                penetration_[w.wisp_id] = {it->second, w.head};
+    }
     if (result.serial <= style_shown_)
         return; // older than what is held (updateNow computed past it)
     style_shown_ = result.serial;
     style_stats_ = std::move(result.stats);
     style_error_ = std::move(result.error);
     style_compute_ms_ = result.ms;
+    style_wisps_measured_ = result.measured;
     emit styleStatisticsChanged();
 }
 

@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include <QFutureWatcher>
 #include <QObject>
@@ -83,6 +84,9 @@ public:
     double wispComputeMs() const { return wisp_ms_; }
     double styleSnapshotMs() const { return style_snapshot_ms_; }
     double styleComputeMs() const { return style_compute_ms_; }
+    //! Wisps whose strands the last style figures measured against the head (the others' had
+    //! not changed since they were measured: their figures were kept).
+    int styleWispsMeasured() const { return style_wisps_measured_; }
 
     //! The debounce delay after a session change, in milliseconds (default 150).
     void setDelay(int ms) { timer_.setInterval(ms); }
@@ -118,6 +122,8 @@ private:
         std::shared_ptr<const hair::StyleStatistics> stats;
         QString error;
         double ms{0.0};
+        std::map<std::uint32_t, std::uint64_t> stamps; //!< the snapshot's strand stamps
+        int measured{0}; //!< wisps measured against the head (not known from before)
     };
     struct StyleSnapshot;
 
@@ -137,6 +143,8 @@ private:
     hair::StatisticsOptions options_;
     std::optional<std::uint32_t> wisp_;
     std::map<const void*, int> wanted_; //!< consumer -> bit mask of wanted scopes
+    //! wisp id -> (strands stamp, its head penetration measured on those strands)
+    std::map<std::uint32_t, std::pair<std::uint64_t, hair::HeadPenetration>> penetration_;
     QTimer timer_;
 
     bool wisp_dirty_{true};
@@ -155,4 +163,5 @@ private:
     QString style_error_;
     double style_snapshot_ms_{0.0};
     double style_compute_ms_{0.0};
+    int style_wisps_measured_{0};
 };

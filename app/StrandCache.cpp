@@ -63,6 +63,12 @@ std::uint64_t StrandCache::generationCount(std::uint32_t wispId) const
     return it == generations_.end() ? 0 : it->second;
 }
 
+std::uint64_t StrandCache::strandsStamp(std::uint32_t wispId) const
+{
+    const auto it = stamps_.find(wispId);
+    return it == stamps_.end() ? 0 : it->second;
+}
+
 void StrandCache::setPreviewFraction(double fraction)
 {
     if (!(fraction > 0.0))
@@ -86,10 +92,12 @@ void StrandCache::reset(StrandsById strands, const hair::StyleDocument& doc)
 {
     strands_ = std::move(strands);
     generations_.clear();
+    stamps_.clear();
     previewed_.clear();
     for (const hair::Wisp& w : doc.wisps)
     {
         generations_[w.id] = 1;
+        stamps_[w.id] = ++lastStamp_;
         if (previewing_)
             previewed_.insert(w.id);
     }
@@ -128,6 +136,7 @@ void StrandCache::recycle_(hair::HairStrands&& strands) noexcept
 void StrandCache::counted_(std::uint32_t id)
 {
     ++generations_[id];
+    stamps_[id] = ++lastStamp_;
     if (previewing_)
         previewed_.insert(id);
     else
@@ -207,6 +216,7 @@ void StrandCache::erase(std::uint32_t id)
         strands_.erase(it);
     }
     generations_.erase(id);
+    stamps_.erase(id);
     previewed_.erase(id);
 }
 

@@ -41,6 +41,10 @@ public:
     double achievedDensity(std::uint32_t wispId) const;
     //! Generations of a wisp since the last reset (the reset's own counts as one).
     std::uint64_t generationCount(std::uint32_t wispId) const;
+    //! A stamp of the wisp's current strands, never given to other strands in this cache's life
+    //! (a reset or a regeneration gives a new one; a colour change does not): equal stamps mean
+    //! the same points. 0 for a wisp without strands here.
+    std::uint64_t strandsStamp(std::uint32_t wispId) const;
 
     //! (0, 1]; values <= 0 are taken as 1e-3.
     void setPreviewFraction(double fraction);
@@ -98,6 +102,8 @@ private:
 
     StrandsById strands_;
     std::map<std::uint32_t, std::uint64_t> generations_;
+    std::map<std::uint32_t, std::uint64_t> stamps_;
+    std::uint64_t lastStamp_{0};
     std::set<std::uint32_t> previewed_; //!< wisps whose strands are at the preview fraction
     double previewFraction_{0.1};
     bool previewing_{false};

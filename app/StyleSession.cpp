@@ -131,6 +131,11 @@ std::uint64_t StyleSession::generationCount(std::uint32_t wispId) const
     return cache_.generationCount(wispId);
 }
 
+std::uint64_t StyleSession::strandsStamp(std::uint32_t wispId) const
+{
+    return cache_.strandsStamp(wispId);
+}
+
 void StyleSession::setPreviewFraction(double fraction)
 {
     cache_.setPreviewFraction(fraction);

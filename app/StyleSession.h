@@ -179,6 +179,8 @@ public:
     //! import count as one): lets tests and the status bar see that an edit regenerated only
     //! what it touched. 0 for an unknown wisp.
     std::uint64_t generationCount(std::uint32_t wispId) const;
+    //! StrandCache::strandsStamp: equal stamps of a wisp mean the same strands.
+    std::uint64_t strandsStamp(std::uint32_t wispId) const;
     //! Wall time of the last reset's full generation, in milliseconds.
     double lastResetGenerationMs() const { return lastResetGenerationMs_; }
     //! Fraction of strands generated while `previewing` (0, 1]. Default 0.1.

@@ -157,6 +157,30 @@ private slots:
         QVERIFY(hair::statistics_csv(*s) == hair::statistics_csv(expected));
     }
 
+    void onlyTheRegeneratedWispIsMeasuredAgainstTheHeadAgain()
+    {
+        QVERIFY(session_->document().collision.enabled); // the smooth demo keeps hair out
+        model_->setWanted(this, StatisticsModel::Scope::Style, true);
+        QTRY_VERIFY_WITH_TIMEOUT(model_->isCurrent(StatisticsModel::Scope::Style), 60000);
+        QCOMPARE(model_->styleWispsMeasured(), 394);
+        hair::DistributionParams p = session_->wisp(kWisp)->params;
+        p.density *= 1.5;
+        QVERIFY(session_->setParams(kWisp, p));
+        QTRY_VERIFY_WITH_TIMEOUT(model_->isCurrent(StatisticsModel::Scope::Style), 60000);
+        QCOMPARE(model_->styleWispsMeasured(), 1);
+        // The kept figures of the other 393 wisps and the fresh one equal a full measurement.
+        const auto s = model_->styleStatistics();
+        QVERIFY(s != nullptr && s->head_collision);
+        const hair::HairStrands all = session_->styleStrands();
+        const hair::HeadPenetration measured =
+            hair::measure_head_penetration(all, session_->head());
+        QCOMPARE(s->head.points_checked, measured.points_checked);
+        QCOMPARE(s->head.points_inside, measured.points_inside);
+        QCOMPARE(s->head.points_pushed, measured.points_pushed);
+        QCOMPARE(s->head.deepest_cm, measured.deepest_cm);
+        QVERIFY(s->head.points_checked > 1000000);
+    }
+
     void aChangeWhileTheWorkerRunsEndsWithTheFiguresOfTheLastState()
     {
         model_->setWanted(this, StatisticsModel::Scope::Style, true);

@@ -1193,7 +1193,8 @@ WispStatistics wisp_statistics(const StyleDocument& doc, const Head& head,
 }
 
 StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
-                                 const HairStrands& strands, const StatisticsOptions& options)
+                                 const HairStrands& strands, const StatisticsOptions& options,
+                                 const KnownPenetration& known)
 {
     const std::vector<WispMatch> matches = match_style(doc, head, strands, options);
     StyleStatistics st;
@@ -1210,6 +1211,13 @@ StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
     tbb::parallel_for(std::size_t{0}, matches.size(), [&](std::size_t w) {
         st.wisps[w] =
             wisp_statistics_of(matches[w], head, strands, options, offsets[w], roots[w], shapes[w]);
+        if (!doc.collision.enabled)
+            return;
+        std::optional<HeadPenetration> had = known ? known(st.wisps[w].wisp_id) : std::nullopt;
+        st.wisps[w].head = had ? *had
+                               : measure_head_penetration(strands, head,
+                                                          matches[w].range->first_strand,
+                                                          matches[w].range->strand_count);
     });
 
     st.density = pooled_density(matches, head);
@@ -1235,7 +1243,14 @@ StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
     {
         st.head_collision = true;
         st.head_margin_cm = doc.collision.margin;
-        st.head = measure_head_penetration(strands, head);
+        for (const WispStatistics& w : st.wisps)
+        {
+            st.head.points_checked += w.head.points_checked;
+            st.head.points_inside += w.head.points_inside;
+            st.head.deepest_cm = std::max(st.head.deepest_cm, w.head.deepest_cm);
+            st.head.points_pushed += w.head.points_pushed;
+            st.head.max_push_cm = std::max(st.head.max_push_cm, w.head.max_push_cm);
+        }
     }
     st.root_density =
         style_map_of(matches, head, roots, static_cast<std::uint32_t>(strands.strand_count()),

@@ -292,3 +292,60 @@ TEST(HeadCollision, TheStatisticsReportWhatWasMovedAndWhatIsInside)
     EXPECT_NE(json.find("\"points_pushed\": " + std::to_string(on.head.points_pushed)),
               std::string::npos);
 }
+
+TEST(HeadCollision, StyleStatisticsMeasureEachWispUnlessItsPenetrationIsKnown)
+{
+    const Head head = make_sphere_head();
+    StyleDocument doc = through_the_head(head);
+    doc.collision = {true, 0.1};
+    Wisp twin = doc.wisps[0];
+    twin.id = doc.wisps[0].id + 1;
+    twin.name = "twin";
+    twin.seed = doc.wisps[0].seed + 7;
+    doc.wisps.push_back(twin);
+    HairStrands hair;
+    generate_style(doc, head, hair);
+    ASSERT_EQ(hair.wisps.size(), 2u);
+
+    // Measured: each wisp over its own strands, the style pooled from them.
+    const StyleStatistics measured = style_statistics(doc, head, hair);
+    for (std::size_t w = 0; w < 2; ++w)
+    {
+        const HeadPenetration alone = measure_head_penetration(
+            hair, head, hair.wisps[w].first_strand, hair.wisps[w].strand_count);
+        EXPECT_EQ(measured.wisps[w].head.points_checked, alone.points_checked);
+        EXPECT_EQ(measured.wisps[w].head.points_pushed, hair.wisps[w].points_pushed);
+        EXPECT_GT(measured.wisps[w].head.points_checked, 1000u);
+    }
+    const HeadPenetration all = measure_head_penetration(hair, head);
+    EXPECT_EQ(measured.head.points_checked, all.points_checked);
+    EXPECT_EQ(measured.head.points_inside, all.points_inside);
+    EXPECT_EQ(measured.head.points_pushed, all.points_pushed);
+    EXPECT_DOUBLE_EQ(measured.head.max_push_cm, all.max_push_cm);
+
+    // A lookup that knows nothing changes nothing.
+    const StyleStatistics none =
+        style_statistics(doc, head, hair, {}, [](std::uint32_t) { return std::nullopt; });
+    EXPECT_EQ(statistics_json(none), statistics_json(measured));
+
+    // A known wisp's figures are taken as they are (here deliberately not the measured ones, to
+    // see that they were used), the other wisp is measured, and the style pools both.
+    HeadPenetration fake;
+    fake.points_checked = 11;
+    fake.points_inside = 3;
+    fake.deepest_cm = 0.25;
+    fake.points_pushed = 5;
+    fake.max_push_cm = 0.5;
+    const StyleStatistics reused =
+        style_statistics(doc, head, hair, {}, [&](std::uint32_t id) -> std::optional<HeadPenetration> {
+            if (id == twin.id)
+                return fake;
+            return std::nullopt;
+        });
+    EXPECT_EQ(reused.wisps[1].head.points_inside, 3u);
+    EXPECT_EQ(reused.wisps[0].head.points_checked, measured.wisps[0].head.points_checked);
+    EXPECT_EQ(reused.head.points_checked, measured.wisps[0].head.points_checked + 11);
+    EXPECT_EQ(reused.head.points_inside, measured.wisps[0].head.points_inside + 3);
+    EXPECT_DOUBLE_EQ(reused.head.deepest_cm, std::max(0.25, measured.wisps[0].head.deepest_cm));
+    EXPECT_EQ(reused.head.points_pushed, measured.wisps[0].head.points_pushed + 5);
+}

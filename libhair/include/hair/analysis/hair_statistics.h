@@ -393,6 +393,10 @@ struct WispStatistics
     //! moved out and its largest move, cm (0 when it is off).
     std::uint64_t points_pushed{0};
     double max_push_cm{0.0};
+    //! With the collision on, in style_statistics: this wisp's member points measured against the
+    //! head (measure_head_penetration over its strands; the generator's figures included).
+    //! Left at zero when it is off, and by wisp_statistics.
+    HeadPenetration head;
 };
 
 //! Every figure of the whole style, and of each wisp in document order; lengths in cm as in
@@ -428,9 +432,18 @@ struct StyleStatistics
 WispStatistics wisp_statistics(const StyleDocument& doc, const Head& head,
                                const HairStrands& strands, std::uint32_t wisp_id,
                                const StatisticsOptions& options = {});
+//! A wisp's head penetration measured earlier for the same strands, or nullopt to measure it:
+//! a caller that regenerates a few wisps at a time (the application's statistics worker) keeps
+//! each wisp's WispStatistics::head by the wisp's generation and hands them back here, so that
+//! only changed wisps are measured again. The answer must be what measuring would give.
+using KnownPenetration = std::function<std::optional<HeadPenetration>(std::uint32_t wisp_id)>;
+
 //! Computes each wisp once (in parallel, merged in document order) and pools the style's figures
-//! from them; the same values as the single-figure functions, lengths times cm_per_unit.
+//! from them; the same values as the single-figure functions, lengths times cm_per_unit. With the
+//! head collision on, each wisp's strands are measured against the head (WispStatistics::head,
+//! unless `known` has them) and the style's StyleStatistics::head pools them.
 StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
-                                 const HairStrands& strands, const StatisticsOptions& options = {});
+                                 const HairStrands& strands, const StatisticsOptions& options = {},
+                                 const KnownPenetration& known = {});
 
 } // namespace hair
