@@ -1214,10 +1214,10 @@ StyleStatistics style_statistics(const StyleDocument& doc, const Head& head,
         if (!doc.collision.enabled)
             return;
         std::optional<HeadPenetration> had = known ? known(st.wisps[w].wisp_id) : std::nullopt;
-        st.wisps[w].head = had ? *had
-                               : measure_head_penetration(strands, head,
-                                                          matches[w].range->first_strand,
-                                                          matches[w].range->strand_count);
+        st.wisps[w].head =
+            had ? *had
+                : measure_head_penetration(strands, head, matches[w].range->first_strand,
+                                           matches[w].range->strand_count);
     });
 
     st.density = pooled_density(matches, head);

@@ -336,8 +336,8 @@ TEST(HeadCollision, StyleStatisticsMeasureEachWispUnlessItsPenetrationIsKnown)
     fake.deepest_cm = 0.25;
     fake.points_pushed = 5;
     fake.max_push_cm = 0.5;
-    const StyleStatistics reused =
-        style_statistics(doc, head, hair, {}, [&](std::uint32_t id) -> std::optional<HeadPenetration> {
+    const StyleStatistics reused = style_statistics(
+        doc, head, hair, {}, [&](std::uint32_t id) -> std::optional<HeadPenetration> {
             if (id == twin.id)
                 return fake;
             return std::nullopt;
