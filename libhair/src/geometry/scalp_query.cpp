@@ -96,26 +96,11 @@ SurfacePoint ScalpQuery::closest(const glm::dvec3& p) const
     out.position = {hit.first.x(), hit.first.y(), hit.first.z()};
     out.triangle = d.mesh_triangle[i];
 
-    // Barycentric weights of the closest point (it lies in the triangle, so they are >= 0 up
-    // to rounding); the Gram-matrix form stays stable for thin triangles.
-    const std::array<glm::dvec3, 3>& v = d.positions[i];
-    const glm::dvec3 e0 = v[1] - v[0];
-    const glm::dvec3 e1 = v[2] - v[0];
-    const glm::dvec3 q = out.position - v[0];
-    const double d00 = glm::dot(e0, e0);
-    const double d01 = glm::dot(e0, e1);
-    const double d11 = glm::dot(e1, e1);
-    const double denom = d00 * d11 - d01 * d01;
+    // The normal interpolated at the closest point (it lies in the triangle, so its barycentric
+    // weights are >= 0 up to rounding).
     glm::dvec3 n(0.0);
-    if (denom > 0.0)
-    {
-        const double d20 = glm::dot(q, e0);
-        const double d21 = glm::dot(q, e1);
-        const double b1 = (d11 * d20 - d01 * d21) / denom;
-        const double b2 = (d00 * d21 - d01 * d20) / denom;
-        const double b0 = 1.0 - b1 - b2;
-        n = b0 * d.normals[i][0] + b1 * d.normals[i][1] + b2 * d.normals[i][2];
-    }
+    if (const auto b = barycentric(d.positions[i], out.position))
+        n = (*b)[0] * d.normals[i][0] + (*b)[1] * d.normals[i][1] + (*b)[2] * d.normals[i][2];
     const double len = glm::length(n);
     if (len > 0.0 && std::isfinite(len))
         out.normal = n / len;

@@ -168,19 +168,9 @@ HeadDistance HeadVolume::Impl::answer(const glm::dvec3& p,
 
     // Which feature of the triangle the closest point lies on, from its barycentric weights:
     // the interior (face normal), an edge (its two faces' mean) or a vertex (angle-weighted).
-    const std::array<glm::dvec3, 3>& v = d.positions[i];
-    const glm::dvec3 e0 = v[1] - v[0];
-    const glm::dvec3 e1 = v[2] - v[0];
-    const glm::dvec3 q = out.closest - v[0];
-    const double d00 = glm::dot(e0, e0);
-    const double d01 = glm::dot(e0, e1);
-    const double d11 = glm::dot(e1, e1);
-    const double denom = d00 * d11 - d01 * d01;
-    const double d20 = glm::dot(q, e0);
-    const double d21 = glm::dot(q, e1);
-    const double b1 = (d11 * d20 - d01 * d21) / denom;
-    const double b2 = (d00 * d21 - d01 * d20) / denom;
-    const std::array<double, 3> b{1.0 - b1 - b2, b1, b2};
+    // (Positive area: zero-area triangles are not in the tree.)
+    const std::array<double, 3> b =
+        barycentric(d.positions[i], out.closest).value_or(std::array<double, 3>{1.0, 0.0, 0.0});
     constexpr double on_boundary = 1e-9;
     int zeros = 0;
     int zero = -1;
