@@ -80,6 +80,13 @@ function(hair_target_warnings target)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     target_compile_options(${target} PRIVATE -Wno-restrict)
   endif()
+  # GCC 12 with -fsanitize=address at -O1 (the asan preset) reports -Wmaybe-uninitialized inside
+  # libstdc++'s std::regex and std::function: the instrumentation hides the initialisation from
+  # the warning's analysis (GCC's manual warns of such false positives under sanitizers). The
+  # other builds keep the warning, and the sanitizers themselves check what it would.
+  if(HAIR_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-maybe-uninitialized)
+  endif()
   if(HAIR_STRICT_BUILD)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

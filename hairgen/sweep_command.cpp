@@ -322,8 +322,11 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& opt)
     add_head_options(*cmd, opt.head, "head mesh (OBJ, PLY, STL, OFF); default: the style's head");
     cmd->add_option("--vary", opt.vary,
                     "WISP.PARAM=START:STOP:STEP (inclusive) or WISP.PARAM=VALUE; WISP a wisp id or "
-                    "all; PARAM density, length_sd, max_offset, offset_growth, shape_variation or "
-                    "samples_per_segment (lengths in cm on any head, as in the style file); "
+                    "all; PARAM density, length_sd, max_offset, offset_growth, shape_variation, "
+                    "samples_per_segment or a shape operator's number (curl_radius, curl_pitch, "
+                    "wave_amplitude, wave_wavelength, twist_turns_per_cm, clump_strength, "
+                    "clump_start, clump_exponent, frizz_amplitude, frizz_frequency; setting one "
+                    "turns its operator on); lengths in cm on any head, as in the style file; "
                     "repeatable")
         ->required();
     cmd->add_option("--seeds", opt.seeds, "style seeds A:B (inclusive) or A; default 1");

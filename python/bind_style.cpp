@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <type_traits>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -90,7 +91,108 @@ constexpr ParamField param_fields[] = {
     {"samples_per_segment", "Polyline points per spline segment, an integer in [1, 64]."},
     {"parameterization", "Catmull-Rom parameterisation: \"uniform\" or \"centripetal\"."},
     {"root_sampling", "How roots spread over the wisp's triangles: \"uniform\" or \"blue_noise\"."},
+    {"curl", "Curl operator, a dict: enabled (bool), radius (helix radius, cm, > 0), pitch (key "
+             "strand cm per turn, > 0), phase (\"random\" per member or \"shared\"). Assign a "
+             "dict of the keys to change (the others stay); off by default."},
+    {"wave", "Wave operator, a dict: enabled, amplitude (cm, > 0), wavelength (key strand cm per "
+             "period, > 0), phase (\"random\" or \"shared\")."},
+    {"twist", "Twist operator, a dict: enabled, turns_per_cm (in [-1000, 1000]; the sign is the "
+              "handedness)."},
+    {"clump", "Clump operator, a dict: enabled, strength ([0, 1]; 1: the tips meet the key "
+              "strand), start (arc length fraction, [0, 1)), exponent ([0.1, 10])."},
+    {"frizz", "Frizz operator, a dict: enabled, amplitude (RMS at the tip, cm, > 0), frequency "
+              "(mean cycles per cm of key strand, (0, 1000])."},
 };
+
+// The numbers of each shape operator, by their names in the style file.
+template <class Op>
+struct OperatorNumber
+{
+    const char* name;
+    double Op::*member;
+};
+constexpr OperatorNumber<hair::CurlOperator> curl_numbers[] = {
+    {"radius", &hair::CurlOperator::radius}, {"pitch", &hair::CurlOperator::pitch}};
+constexpr OperatorNumber<hair::WaveOperator> wave_numbers[] = {
+    {"amplitude", &hair::WaveOperator::amplitude}, {"wavelength", &hair::WaveOperator::wavelength}};
+constexpr OperatorNumber<hair::TwistOperator> twist_numbers[] = {
+    {"turns_per_cm", &hair::TwistOperator::turns_per_cm}};
+constexpr OperatorNumber<hair::ClumpOperator> clump_numbers[] = {
+    {"strength", &hair::ClumpOperator::strength},
+    {"start", &hair::ClumpOperator::start},
+    {"exponent", &hair::ClumpOperator::exponent}};
+constexpr OperatorNumber<hair::FrizzOperator> frizz_numbers[] = {
+    {"amplitude", &hair::FrizzOperator::amplitude}, {"frequency", &hair::FrizzOperator::frequency}};
+
+template <class Op>
+constexpr bool has_phase =
+    std::is_same_v<Op, hair::CurlOperator> || std::is_same_v<Op, hair::WaveOperator>;
+
+template <class Op, std::size_t N>
+py::dict operator_dict(const Op& op, const OperatorNumber<Op> (&numbers)[N])
+{
+    py::dict d;
+    d["enabled"] = op.enabled;
+    for (const OperatorNumber<Op>& n : numbers)
+        d[n.name] = op.*(n.member);
+    if constexpr (has_phase<Op>)
+        d["phase"] = hair::to_string(op.phase);
+    return d;
+}
+
+double number_param(const py::handle& value, const std::string& where);
+const char* type_name(const py::handle& value);
+
+// Sets the keys given in `value` (a dict) on `op`; no range check (validate_params does it).
+template <class Op, std::size_t N>
+void set_operator(Op& op, const OperatorNumber<Op> (&numbers)[N], const py::handle& value,
+                  const std::string& field)
+{
+    if (!py::isinstance<py::dict>(value))
+        throw py::type_error(field + ": must be a dict, got " + type_name(value));
+    for (const auto& [k, v] : value.cast<py::dict>())
+    {
+        const std::string key = py::str(k);
+        const std::string at = field + "." + key;
+        if (key == "enabled")
+        {
+            if (!py::isinstance<py::bool_>(v))
+                throw py::type_error(at + ": must be True or False, got " + type_name(v));
+            op.enabled = v.template cast<bool>();
+            continue;
+        }
+        if constexpr (has_phase<Op>)
+            if (key == "phase")
+            {
+                const std::string s = py::isinstance<py::str>(v) ? v.template cast<std::string>() : "";
+                if (s == hair::to_string(hair::ShapePhase::Random))
+                    op.phase = hair::ShapePhase::Random;
+                else if (s == hair::to_string(hair::ShapePhase::Shared))
+                    op.phase = hair::ShapePhase::Shared;
+                else
+                    throw hair::InvalidInputException(at + ": must be \"random\" or \"shared\", got " +
+                                                      std::string(py::repr(v)));
+                continue;
+            }
+        bool found = false;
+        for (const OperatorNumber<Op>& n : numbers)
+            if (key == n.name)
+            {
+                op.*(n.member) = number_param(v, at);
+                found = true;
+            }
+        if (!found)
+        {
+            std::string known = "enabled";
+            for (const OperatorNumber<Op>& n : numbers)
+                known += std::string(", ") + n.name;
+            if constexpr (has_phase<Op>)
+                known += ", phase";
+            throw hair::InvalidInputException(field + ": unknown key \"" + key + "\" (expected " +
+                                              known + ")");
+        }
+    }
+}
 
 py::object get_param(const hair::DistributionParams& p, const std::string& key)
 {
@@ -108,6 +210,16 @@ py::object get_param(const hair::DistributionParams& p, const std::string& key)
         return py::int_(p.samples_per_segment);
     if (key == "parameterization")
         return py::str(hair::to_string(p.parameterization));
+    if (key == "curl")
+        return operator_dict(p.shape.curl, curl_numbers);
+    if (key == "wave")
+        return operator_dict(p.shape.wave, wave_numbers);
+    if (key == "twist")
+        return operator_dict(p.shape.twist, twist_numbers);
+    if (key == "clump")
+        return operator_dict(p.shape.clump, clump_numbers);
+    if (key == "frizz")
+        return operator_dict(p.shape.frizz, frizz_numbers);
     return py::str(hair::to_string(p.root_sampling));
 }
 
@@ -159,6 +271,16 @@ void set_param(hair::DistributionParams& p, const std::string& key, const py::ha
                                               std::to_string(n));
         p.samples_per_segment = static_cast<int>(n);
     }
+    else if (key == "curl")
+        set_operator(p.shape.curl, curl_numbers, value, field);
+    else if (key == "wave")
+        set_operator(p.shape.wave, wave_numbers, value, field);
+    else if (key == "twist")
+        set_operator(p.shape.twist, twist_numbers, value, field);
+    else if (key == "clump")
+        set_operator(p.shape.clump, clump_numbers, value, field);
+    else if (key == "frizz")
+        set_operator(p.shape.frizz, frizz_numbers, value, field);
     else if (key == "parameterization" || key == "root_sampling")
     {
         if (!py::isinstance<py::str>(value))

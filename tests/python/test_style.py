@@ -151,13 +151,68 @@ def test_wisp_fields(smooth):
 
 # --- parameters --------------------------------------------------------------------------------
 
+SHAPE_OFF = {
+    "curl": {"enabled": False, "radius": 0.4, "pitch": 1.2, "phase": "random"},
+    "wave": {"enabled": False, "amplitude": 0.5, "wavelength": 4.0, "phase": "shared"},
+    "twist": {"enabled": False, "turns_per_cm": 0.1},
+    "clump": {"enabled": False, "strength": 0.5, "start": 0.3, "exponent": 1.0},
+    "frizz": {"enabled": False, "amplitude": 0.1, "frequency": 1.0},
+}
+
+
 def test_params_read_the_documented_values(smooth):
     p = smooth.wisps[0].params
     assert p.to_dict() == {
         "density": 160.0, "length_sd": 0.015, "max_offset": 0.2, "offset_growth": 0.01,
         "shape_variation": 0.0, "samples_per_segment": 4, "parameterization": "centripetal",
-        "root_sampling": "uniform",
+        "root_sampling": "uniform", **SHAPE_OFF,
     }
+
+
+def test_shape_operators_are_set_by_dicts_of_the_keys_that_change(smooth):
+    p = smooth.wisps.by_id(3).params
+    p.curl = {"enabled": True, "radius": 0.6}
+    assert p.curl == {"enabled": True, "radius": 0.6, "pitch": 1.2, "phase": "random"}
+    p.update(clump={"enabled": True, "strength": 0.9}, wave={"phase": "random"})
+    assert p.clump["strength"] == 0.9 and p.clump["enabled"]
+    assert p.wave == {"enabled": False, "amplitude": 0.5, "wavelength": 4.0, "phase": "random"}
+    assert smooth.wisps.by_id(4).params.curl == SHAPE_OFF["curl"]
+    assert '"curl"' in smooth.to_json()  # written to the style file
+
+
+def test_a_shape_operator_set_from_python_shapes_the_generated_wisp(smooth, head):
+    straight = hs.generate_wisp(smooth, 3, head)
+    smooth.wisps.by_id(3).params.curl = {"enabled": True, "radius": 0.5, "pitch": 1.0}
+    curled = hs.generate_wisp(smooth, 3, head)
+    assert curled.strand_count == straight.strand_count  # the same roots and lengths drawn
+    assert not np.array_equal(curled.points[:100], straight.points[:100])
+
+
+@pytest.mark.parametrize(
+    "field, value, message",
+    [
+        ("clump", {"strength": 1.5}, "clump.strength"),
+        ("curl", {"radius": -1}, "curl.radius"),
+        ("curl", {"phase": "sometimes"}, 'curl.phase: must be "random" or "shared"'),
+        ("twist", {"turns": 1}, 'twist: unknown key "turns" (expected enabled, turns_per_cm)'),
+    ],
+)
+def test_absurd_shape_operators_raise_naming_the_operator_and_change_nothing(smooth, field, value,
+                                                                              message):
+    p = smooth.wisps.by_id(3).params
+    before = p.to_dict()
+    with pytest.raises(hs.InvalidInputError) as e:
+        setattr(p, field, value)
+    assert message in str(e.value) and str(e.value).startswith('wisp 3 "wisp 3"')
+    assert p.to_dict() == before
+
+
+def test_shape_operators_of_the_wrong_type_raise_type_error(smooth):
+    p = smooth.wisps.by_id(3).params
+    with pytest.raises(TypeError, match=r"curl: must be a dict"):
+        p.curl = True
+    with pytest.raises(TypeError, match=r"curl\.enabled: must be True or False"):
+        p.curl = {"enabled": 1}
 
 
 def test_params_write_through_to_the_style(smooth):
@@ -174,7 +229,7 @@ def test_params_write_through_to_the_style(smooth):
     assert again == {
         "density": 42.0, "length_sd": 0.5, "max_offset": 0.3, "offset_growth": 0.02,
         "shape_variation": 0.01, "samples_per_segment": 8, "parameterization": "uniform",
-        "root_sampling": "blue_noise",
+        "root_sampling": "blue_noise", **SHAPE_OFF,
     }
     assert smooth.wisps.by_id(4).params.density == 160.0
 

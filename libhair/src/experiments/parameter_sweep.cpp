@@ -14,13 +14,23 @@ namespace hair {
 
 namespace {
 
-constexpr std::array<std::pair<SweepParameter, const char*>, 6> parameter_names = {{
+constexpr std::array<std::pair<SweepParameter, const char*>, 16> parameter_names = {{
     {SweepParameter::Density, "density"},
     {SweepParameter::LengthSd, "length_sd"},
     {SweepParameter::MaxOffset, "max_offset"},
     {SweepParameter::OffsetGrowth, "offset_growth"},
     {SweepParameter::ShapeVariation, "shape_variation"},
     {SweepParameter::SamplesPerSegment, "samples_per_segment"},
+    {SweepParameter::CurlRadius, "curl_radius"},
+    {SweepParameter::CurlPitch, "curl_pitch"},
+    {SweepParameter::WaveAmplitude, "wave_amplitude"},
+    {SweepParameter::WaveWavelength, "wave_wavelength"},
+    {SweepParameter::TwistTurnsPerCm, "twist_turns_per_cm"},
+    {SweepParameter::ClumpStrength, "clump_strength"},
+    {SweepParameter::ClumpStart, "clump_start"},
+    {SweepParameter::ClumpExponent, "clump_exponent"},
+    {SweepParameter::FrizzAmplitude, "frizz_amplitude"},
+    {SweepParameter::FrizzFrequency, "frizz_frequency"},
 }};
 
 // How far STOP may be from START + n STEP, in steps: decimal steps such as 0.05 are not exact in
@@ -28,13 +38,6 @@ constexpr std::array<std::pair<SweepParameter, const char*>, 6> parameter_names 
 constexpr double whole_steps_tolerance = 1e-6;
 constexpr int value_digits = 12;
 
-std::string parameter_list()
-{
-    std::string list;
-    for (const auto& [p, name] : parameter_names)
-        list += (list.empty() ? "" : ", ") + std::string(name);
-    return list;
-}
 
 std::optional<double> parse_double(std::string_view s)
 {
@@ -105,6 +108,46 @@ void set_field(DistributionParams& p, SweepParameter parameter, double value)
     case SweepParameter::SamplesPerSegment:
         p.samples_per_segment = static_cast<int>(value);
         return;
+    case SweepParameter::CurlRadius:
+        p.shape.curl.enabled = true;
+        p.shape.curl.radius = value;
+        return;
+    case SweepParameter::CurlPitch:
+        p.shape.curl.enabled = true;
+        p.shape.curl.pitch = value;
+        return;
+    case SweepParameter::WaveAmplitude:
+        p.shape.wave.enabled = true;
+        p.shape.wave.amplitude = value;
+        return;
+    case SweepParameter::WaveWavelength:
+        p.shape.wave.enabled = true;
+        p.shape.wave.wavelength = value;
+        return;
+    case SweepParameter::TwistTurnsPerCm:
+        p.shape.twist.enabled = true;
+        p.shape.twist.turns_per_cm = value;
+        return;
+    case SweepParameter::ClumpStrength:
+        p.shape.clump.enabled = true;
+        p.shape.clump.strength = value;
+        return;
+    case SweepParameter::ClumpStart:
+        p.shape.clump.enabled = true;
+        p.shape.clump.start = value;
+        return;
+    case SweepParameter::ClumpExponent:
+        p.shape.clump.enabled = true;
+        p.shape.clump.exponent = value;
+        return;
+    case SweepParameter::FrizzAmplitude:
+        p.shape.frizz.enabled = true;
+        p.shape.frizz.amplitude = value;
+        return;
+    case SweepParameter::FrizzFrequency:
+        p.shape.frizz.enabled = true;
+        p.shape.frizz.frequency = value;
+        return;
     }
 }
 
@@ -160,6 +203,14 @@ const char* to_string(SweepParameter p)
     return "unknown";
 }
 
+std::string sweep_parameter_list()
+{
+    std::string list;
+    for (const auto& [p, name] : parameter_names)
+        list += (list.empty() ? "" : ", ") + std::string(name);
+    return list;
+}
+
 bool is_length_parameter(SweepParameter p)
 {
     return p == SweepParameter::MaxOffset || p == SweepParameter::OffsetGrowth ||
@@ -209,7 +260,7 @@ ParameterTarget parse_parameter_target(std::string_view text, const std::string&
     const std::optional<SweepParameter> parameter = sweep_parameter_from_string(name);
     if (!parameter)
         return fail("unknown parameter \"" + std::string(name) +
-                    "\" (expected one of: " + parameter_list() + ")");
+                    "\" (expected one of: " + sweep_parameter_list() + ")");
     target.parameter = *parameter;
     return target;
 }

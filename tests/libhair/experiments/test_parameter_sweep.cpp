@@ -69,13 +69,80 @@ TEST(ParameterRange, EveryParameterNameIsKnownAndRoundTrips)
     for (const SweepParameter p :
          {SweepParameter::Density, SweepParameter::LengthSd, SweepParameter::MaxOffset,
           SweepParameter::OffsetGrowth, SweepParameter::ShapeVariation,
-          SweepParameter::SamplesPerSegment})
+          SweepParameter::SamplesPerSegment, SweepParameter::CurlRadius, SweepParameter::CurlPitch,
+          SweepParameter::WaveAmplitude, SweepParameter::WaveWavelength,
+          SweepParameter::TwistTurnsPerCm, SweepParameter::ClumpStrength,
+          SweepParameter::ClumpStart, SweepParameter::ClumpExponent,
+          SweepParameter::FrizzAmplitude, SweepParameter::FrizzFrequency})
     {
         const std::optional<SweepParameter> back = sweep_parameter_from_string(to_string(p));
         ASSERT_TRUE(back.has_value()) << to_string(p);
         EXPECT_EQ(*back, p);
     }
     EXPECT_FALSE(sweep_parameter_from_string("thickness").has_value());
+    EXPECT_FALSE(sweep_parameter_from_string("curl").has_value());
+    EXPECT_EQ(to_string(parse_parameter_target("all.curl_radius", "--vary")),
+              "all.curl_radius");
+    EXPECT_FALSE(is_length_parameter(SweepParameter::CurlRadius)); // cm in every file version
+}
+
+TEST(ApplyParameter, AShapeOperatorsNumberTurnsItsOperatorOnAndIsRangeChecked)
+{
+    const Head head = test::make_sphere_head(2);
+    StyleDocument doc = three_wisps(head);
+    const StyleDocument before = doc;
+    ASSERT_FALSE(doc.find_wisp(11)->params.shape.any_enabled());
+    apply_parameter(doc, ParameterSetting{{11u, SweepParameter::CurlRadius}, 0.7}, "here");
+    const ShapeOperators& s = doc.find_wisp(11)->params.shape;
+    EXPECT_TRUE(s.curl.enabled);
+    EXPECT_EQ(s.curl.radius, 0.7);
+    EXPECT_EQ(s.curl.pitch, CurlOperator{}.pitch); // the other numbers as they were
+    EXPECT_FALSE(s.wave.enabled || s.twist.enabled || s.clump.enabled || s.frizz.enabled);
+    EXPECT_EQ(doc.find_wisp(10)->params, before.find_wisp(10)->params);
+
+    const std::vector<std::pair<SweepParameter, double>> settings = {
+        {SweepParameter::CurlPitch, 2.5},     {SweepParameter::WaveAmplitude, 0.3},
+        {SweepParameter::WaveWavelength, 6.0}, {SweepParameter::TwistTurnsPerCm, -0.2},
+        {SweepParameter::ClumpStrength, 0.8},  {SweepParameter::ClumpStart, 0.4},
+        {SweepParameter::ClumpExponent, 2.0},  {SweepParameter::FrizzAmplitude, 0.05},
+        {SweepParameter::FrizzFrequency, 3.0}};
+    for (const auto& [parameter, value] : settings)
+        apply_parameter(doc, ParameterSetting{{std::nullopt, parameter}, value}, "here");
+    for (const Wisp& w : doc.wisps)
+    {
+        const ShapeOperators& o = w.params.shape;
+        EXPECT_TRUE(o.curl.enabled && o.wave.enabled && o.twist.enabled && o.clump.enabled &&
+                    o.frizz.enabled);
+        EXPECT_EQ(o.curl.pitch, 2.5);
+        EXPECT_EQ(o.wave.amplitude, 0.3);
+        EXPECT_EQ(o.wave.wavelength, 6.0);
+        EXPECT_EQ(o.twist.turns_per_cm, -0.2);
+        EXPECT_EQ(o.clump.strength, 0.8);
+        EXPECT_EQ(o.clump.start, 0.4);
+        EXPECT_EQ(o.clump.exponent, 2.0);
+        EXPECT_EQ(o.frizz.amplitude, 0.05);
+        EXPECT_EQ(o.frizz.frequency, 3.0);
+    }
+
+    // Out of range: refused with the wisp named, and the document left as it was.
+    const StyleDocument valid = doc;
+    for (const auto& [parameter, value] :
+         std::vector<std::pair<SweepParameter, double>>{{SweepParameter::ClumpStrength, 1.5},
+                                                        {SweepParameter::CurlRadius, -1.0},
+                                                        {SweepParameter::ClumpStart, 1.0}})
+    {
+        try
+        {
+            apply_parameter(doc, ParameterSetting{{12u, parameter}, value}, "--vary x");
+            ADD_FAILURE() << to_string(parameter) << " = " << value << " was accepted";
+        }
+        catch (const InvalidInputException& e)
+        {
+            EXPECT_NE(std::string(e.what()).find("--vary x: wisp 12"), std::string::npos)
+                << e.what();
+        }
+        EXPECT_EQ(doc, valid);
+    }
 }
 
 TEST(ParameterRange, DecimalStepsGiveTheValuesAsTyped)

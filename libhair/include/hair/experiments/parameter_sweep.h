@@ -24,14 +24,35 @@ enum class SweepParameter
     OffsetGrowth,
     ShapeVariation,
     SamplesPerSegment, //!< an integer: every value must be a whole number
+    // The shape operators' numbers (ShapeOperators): setting one turns its operator on in the
+    // wisps it targets, so that a sweep of it shapes the hair (an operator that is off ignores
+    // its numbers). Lengths in cm, frequencies per cm.
+    CurlRadius,
+    CurlPitch,
+    WaveAmplitude,
+    WaveWavelength,
+    TwistTurnsPerCm,
+    ClumpStrength,
+    ClumpStart,
+    ClumpExponent,
+    FrizzAmplitude,
+    FrizzFrequency,
 };
 
-//! The field's name in the style file: "density", "length_sd", "max_offset", "offset_growth",
-//! "shape_variation", "samples_per_segment".
+//! The name in sweeps and provenance: the field's name in the style file ("density", "length_sd",
+//! "max_offset", "offset_growth", "shape_variation", "samples_per_segment") or, for a shape
+//! operator's number, the operator and the field joined by "_" ("curl_radius", "curl_pitch",
+//! "wave_amplitude", "wave_wavelength", "twist_turns_per_cm", "clump_strength", "clump_start",
+//! "clump_exponent", "frizz_amplitude", "frizz_frequency").
 const char* to_string(SweepParameter p);
 
-//! Whether the parameter is a length (max_offset, offset_growth, shape_variation): in cm since
-//! style format version 3, provenance and sweep definition version 2; in head units before.
+//! Every name above, comma-separated, for messages.
+std::string sweep_parameter_list();
+
+//! Whether the parameter is a length that older files gave in head units (max_offset,
+//! offset_growth, shape_variation): in cm since style format version 3, provenance and sweep
+//! definition version 2; in head units before. The shape operators' numbers came later and are
+//! always in cm: false for them.
 bool is_length_parameter(SweepParameter p);
 
 //! The parameter named `name` (the names above), or nothing.
