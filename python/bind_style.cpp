@@ -164,14 +164,15 @@ void set_operator(Op& op, const OperatorNumber<Op> (&numbers)[N], const py::hand
         if constexpr (has_phase<Op>)
             if (key == "phase")
             {
-                const std::string s = py::isinstance<py::str>(v) ? v.template cast<std::string>() : "";
+                const std::string s =
+                    py::isinstance<py::str>(v) ? v.template cast<std::string>() : "";
                 if (s == hair::to_string(hair::ShapePhase::Random))
                     op.phase = hair::ShapePhase::Random;
                 else if (s == hair::to_string(hair::ShapePhase::Shared))
                     op.phase = hair::ShapePhase::Shared;
                 else
-                    throw hair::InvalidInputException(at + ": must be \"random\" or \"shared\", got " +
-                                                      std::string(py::repr(v)));
+                    throw hair::InvalidInputException(
+                        at + ": must be \"random\" or \"shared\", got " + std::string(py::repr(v)));
                 continue;
             }
         bool found = false;

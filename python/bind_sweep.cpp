@@ -85,12 +85,11 @@ std::shared_ptr<Style> with_doc(const Style& style, hair::StyleDocument doc)
 
 void bind_sweep(py::module_& m)
 {
-    m.attr("sweep_parameters") =
-        py::cast(std::vector<std::string>{
-            "density", "length_sd", "max_offset", "offset_growth", "shape_variation",
-            "samples_per_segment", "curl_radius", "curl_pitch", "wave_amplitude",
-            "wave_wavelength", "twist_turns_per_cm", "clump_strength", "clump_start",
-            "clump_exponent", "frizz_amplitude", "frizz_frequency"});
+    m.attr("sweep_parameters") = py::cast(std::vector<std::string>{
+        "density", "length_sd", "max_offset", "offset_growth", "shape_variation",
+        "samples_per_segment", "curl_radius", "curl_pitch", "wave_amplitude", "wave_wavelength",
+        "twist_turns_per_cm", "clump_strength", "clump_start", "clump_exponent", "frizz_amplitude",
+        "frizz_frequency"});
     m.attr("max_range_values") = hair::max_range_values;
     m.attr("max_sweep_runs") = hair::max_sweep_runs;
 

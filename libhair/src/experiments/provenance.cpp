@@ -480,9 +480,9 @@ private:
             const std::optional<SweepParameter> sp =
                 sweep_parameter_from_string(string_field(parameter, join(p, "parameter")));
             if (!sp)
-                fail(join(p, "parameter"),
-                     "must be a numeric wisp parameter (" + sweep_parameter_list() + "), got " +
-                         describe(parameter));
+                fail(join(p, "parameter"), "must be a numeric wisp parameter (" +
+                                               sweep_parameter_list() + "), got " +
+                                               describe(parameter));
             setting.target.parameter = *sp;
             setting.value = number(required(e, "value", p), join(p, "value"));
             s.settings.push_back(setting);

@@ -72,8 +72,8 @@ TEST(ParameterRange, EveryParameterNameIsKnownAndRoundTrips)
           SweepParameter::SamplesPerSegment, SweepParameter::CurlRadius, SweepParameter::CurlPitch,
           SweepParameter::WaveAmplitude, SweepParameter::WaveWavelength,
           SweepParameter::TwistTurnsPerCm, SweepParameter::ClumpStrength,
-          SweepParameter::ClumpStart, SweepParameter::ClumpExponent,
-          SweepParameter::FrizzAmplitude, SweepParameter::FrizzFrequency})
+          SweepParameter::ClumpStart, SweepParameter::ClumpExponent, SweepParameter::FrizzAmplitude,
+          SweepParameter::FrizzFrequency})
     {
         const std::optional<SweepParameter> back = sweep_parameter_from_string(to_string(p));
         ASSERT_TRUE(back.has_value()) << to_string(p);
@@ -81,8 +81,7 @@ TEST(ParameterRange, EveryParameterNameIsKnownAndRoundTrips)
     }
     EXPECT_FALSE(sweep_parameter_from_string("thickness").has_value());
     EXPECT_FALSE(sweep_parameter_from_string("curl").has_value());
-    EXPECT_EQ(to_string(parse_parameter_target("all.curl_radius", "--vary")),
-              "all.curl_radius");
+    EXPECT_EQ(to_string(parse_parameter_target("all.curl_radius", "--vary")), "all.curl_radius");
     EXPECT_FALSE(is_length_parameter(SweepParameter::CurlRadius)); // cm in every file version
 }
 
@@ -101,7 +100,7 @@ TEST(ApplyParameter, AShapeOperatorsNumberTurnsItsOperatorOnAndIsRangeChecked)
     EXPECT_EQ(doc.find_wisp(10)->params, before.find_wisp(10)->params);
 
     const std::vector<std::pair<SweepParameter, double>> settings = {
-        {SweepParameter::CurlPitch, 2.5},     {SweepParameter::WaveAmplitude, 0.3},
+        {SweepParameter::CurlPitch, 2.5},      {SweepParameter::WaveAmplitude, 0.3},
         {SweepParameter::WaveWavelength, 6.0}, {SweepParameter::TwistTurnsPerCm, -0.2},
         {SweepParameter::ClumpStrength, 0.8},  {SweepParameter::ClumpStart, 0.4},
         {SweepParameter::ClumpExponent, 2.0},  {SweepParameter::FrizzAmplitude, 0.05},
