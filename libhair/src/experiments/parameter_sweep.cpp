@@ -38,7 +38,6 @@ constexpr std::array<std::pair<SweepParameter, const char*>, 16> parameter_names
 constexpr double whole_steps_tolerance = 1e-6;
 constexpr int value_digits = 12;
 
-
 std::optional<double> parse_double(std::string_view s)
 {
     double v = 0.0;
