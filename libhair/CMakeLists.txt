@@ -52,6 +52,7 @@ add_library(libhair
   src/geometry/mesh.cpp
   src/geometry/root_sampling.cpp
   src/geometry/rotation_minimizing_frames.cpp
+  src/geometry/triangle_graph.cpp
   src/head/head.cpp
   src/head/mesh_soup.cpp
   src/head/read_obj.cpp

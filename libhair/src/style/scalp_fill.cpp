@@ -17,6 +17,7 @@
 #include "hair/base/text.h"
 #include "hair/geometry/catmull_rom.h"
 #include "hair/head/head_volume.h"
+#include "geometry/triangle_graph.h"
 
 namespace hair {
 
@@ -24,116 +25,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// ---------------------------------------------------------------------------------------------
-// The triangle graph of a set of scalp triangles (local indices 0..n-1).
-
-struct TriangleGraph
-{
-    std::vector<std::uint32_t> triangle; // local -> mesh triangle
-    std::vector<double> area;
-    std::vector<glm::dvec3> centroid;
-    std::vector<std::uint32_t> offset; // CSR adjacency
-    std::vector<std::uint32_t> neighbour;
-    std::vector<double> weight; // centroid distance
-
-    std::size_t size() const { return triangle.size(); }
-};
-
-TriangleGraph build_graph(const Head& head, const std::vector<std::uint32_t>& triangles)
-{
-    const TriangleMesh& mesh = head.mesh();
-    TriangleGraph g;
-    g.triangle = triangles;
-    const std::size_t n = triangles.size();
-    g.area.resize(n);
-    g.centroid.resize(n);
-    struct EdgeEntry
-    {
-        std::uint64_t key;
-        std::uint32_t local;
-    };
-    std::vector<EdgeEntry> edges;
-    edges.reserve(3 * n);
-    for (std::size_t i = 0; i < n; ++i)
-    {
-        const std::uint32_t t = triangles[i];
-        g.area[i] = head.triangle_areas()[t];
-        g.centroid[i] = triangle_centroid(mesh, t);
-        const Triangle& tri = mesh.triangles[t];
-        for (int k = 0; k < 3; ++k)
-        {
-            std::uint64_t a = tri[static_cast<std::size_t>(k)];
-            std::uint64_t b = tri[static_cast<std::size_t>((k + 1) % 3)];
-            if (a == b)
-                continue;
-            if (a > b)
-                std::swap(a, b);
-            edges.push_back({(a << 32) | b, static_cast<std::uint32_t>(i)});
-        }
-    }
-    std::sort(edges.begin(), edges.end(), [](const EdgeEntry& x, const EdgeEntry& y) {
-        return x.key != y.key ? x.key < y.key : x.local < y.local;
-    });
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    for (std::size_t i = 0; i < edges.size();)
-    {
-        std::size_t j = i;
-        while (j < edges.size() && edges[j].key == edges[i].key)
-            ++j;
-        for (std::size_t a = i; a < j; ++a)
-            for (std::size_t b = a + 1; b < j; ++b)
-                if (edges[a].local != edges[b].local)
-                {
-                    pairs.emplace_back(edges[a].local, edges[b].local);
-                    pairs.emplace_back(edges[b].local, edges[a].local);
-                }
-        i = j;
-    }
-    std::sort(pairs.begin(), pairs.end());
-    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-    g.offset.assign(n + 1, 0);
-    for (const auto& p : pairs)
-        ++g.offset[p.first + 1];
-    for (std::size_t i = 0; i < n; ++i)
-        g.offset[i + 1] += g.offset[i];
-    g.neighbour.resize(pairs.size());
-    g.weight.resize(pairs.size());
-    for (std::size_t e = 0; e < pairs.size(); ++e)
-    {
-        g.neighbour[e] = pairs[e].second;
-        // Never zero, so that Dijkstra's trees are proper even for coincident centroids.
-        g.weight[e] = glm::length(g.centroid[pairs[e].first] - g.centroid[pairs[e].second]) + 1e-12;
-    }
-    return g;
-}
-
-// Connected components over shared edges, numbered in order of their smallest local index.
-std::vector<int> components_of(const TriangleGraph& g, int& count)
-{
-    std::vector<int> comp(g.size(), -1);
-    count = 0;
-    std::vector<std::uint32_t> stack;
-    for (std::size_t s = 0; s < g.size(); ++s)
-    {
-        if (comp[s] >= 0)
-            continue;
-        comp[s] = count;
-        stack.assign(1, static_cast<std::uint32_t>(s));
-        while (!stack.empty())
-        {
-            const std::uint32_t v = stack.back();
-            stack.pop_back();
-            for (std::uint32_t e = g.offset[v]; e < g.offset[v + 1]; ++e)
-                if (comp[g.neighbour[e]] < 0)
-                {
-                    comp[g.neighbour[e]] = count;
-                    stack.push_back(g.neighbour[e]);
-                }
-        }
-        ++count;
-    }
-    return comp;
-}
+using detail::TriangleGraph;
 
 // ---------------------------------------------------------------------------------------------
 // Partition of one connected piece (nodes: local indices of the graph).
@@ -272,11 +164,11 @@ private:
             owner_[v] = s;
             dist_[v] = weights_[static_cast<std::size_t>(s)] - base;
             is_seed_[v] = 1;
-            heap_push(dist_[v], v);
+            heap_.push(dist_[v], v);
         }
         while (!heap_.empty())
         {
-            const HeapItem top = heap_pop();
+            const detail::NodeHeap::Item top = heap_.pop();
             const std::uint32_t v = top.node;
             if (done_[v] || top.dist > dist_[v])
                 continue;
@@ -293,65 +185,13 @@ private:
                 {
                     dist_[u] = nd;
                     owner_[u] = owner_[v];
-                    heap_push(nd, u);
+                    heap_.push(nd, u);
                 }
             }
         }
         area_.assign(static_cast<std::size_t>(k_), 0.0);
         for (std::uint32_t v : nodes_)
             area_[static_cast<std::size_t>(owner_[v])] += g_.area[v];
-    }
-
-    // A binary min-heap on (distance, node), ties to the smaller node: the order is fixed.
-    struct HeapItem
-    {
-        double dist;
-        std::uint32_t node;
-    };
-    static bool before(const HeapItem& a, const HeapItem& b)
-    {
-        return a.dist < b.dist || (a.dist == b.dist && a.node < b.node);
-    }
-    void heap_push(double dist, std::uint32_t node)
-    {
-        std::size_t i = heap_.size();
-        heap_.push_back({dist, node});
-        HeapItem* h = heap_.data();
-        const HeapItem item = h[i];
-        while (i > 0)
-        {
-            const std::size_t parent = (i - 1) / 2;
-            if (!before(item, h[parent]))
-                break;
-            h[i] = h[parent];
-            i = parent;
-        }
-        h[i] = item;
-    }
-    HeapItem heap_pop()
-    {
-        HeapItem* h = heap_.data();
-        const HeapItem top = h[0];
-        const HeapItem last = h[heap_.size() - 1];
-        heap_.pop_back();
-        const std::size_t n = heap_.size();
-        if (n == 0)
-            return top;
-        std::size_t i = 0;
-        for (;;)
-        {
-            std::size_t child = 2 * i + 1;
-            if (child >= n)
-                break;
-            if (child + 1 < n && before(h[child + 1], h[child]))
-                ++child;
-            if (!before(h[child], last))
-                break;
-            h[i] = h[child];
-            i = child;
-        }
-        h[i] = last;
-        return top;
     }
 
     // Each seed moves to the triangle of its region nearest the region's area centroid.
@@ -631,54 +471,11 @@ private:
     std::vector<double> area_;
     std::vector<std::uint32_t> mark_;
     std::uint32_t stamp_{0};
-    std::vector<HeapItem> heap_;
+    detail::NodeHeap heap_;
     std::vector<std::uint8_t> is_seed_;
     std::vector<std::uint8_t> done_;
     std::vector<std::uint32_t> stack_;
 };
-
-// Wisps per piece: in proportion to area (largest remainders), at least one each while there
-// are wisps, never more than a piece's triangles.
-std::vector<int> allocate(const std::vector<double>& area, const std::vector<std::size_t>& size,
-                          int count)
-{
-    const std::size_t m = area.size();
-    std::vector<int> k(m, 0);
-    std::vector<std::size_t> order(m);
-    for (std::size_t i = 0; i < m; ++i)
-        order[i] = i;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return area[a] > area[b]; });
-    int left = count;
-    for (std::size_t i : order)
-        if (left > 0)
-        {
-            k[i] = 1;
-            --left;
-        }
-    // The rest one at a time to the piece whose area per wisp is largest.
-    while (left > 0)
-    {
-        std::size_t best = m;
-        double best_ratio = -1.0;
-        for (std::size_t i : order)
-        {
-            if (k[i] == 0 || static_cast<std::size_t>(k[i]) >= size[i])
-                continue;
-            const double ratio = area[i] / k[i];
-            if (ratio > best_ratio)
-            {
-                best_ratio = ratio;
-                best = i;
-            }
-        }
-        if (best == m)
-            break;
-        ++k[best];
-        --left;
-    }
-    return k;
-}
 
 // ---------------------------------------------------------------------------------------------
 // Key strands.
@@ -853,9 +650,9 @@ ScalpPartition partition_scalp(const Head& head, const std::vector<std::uint32_t
                                         " is listed twice");
     }
 
-    const TriangleGraph g = build_graph(head, sorted);
+    const TriangleGraph g = detail::build_triangle_graph(head, sorted);
     int pieces = 0;
-    const std::vector<int> comp = components_of(g, pieces);
+    const std::vector<int> comp = detail::graph_components(g, pieces);
     std::vector<std::vector<std::uint32_t>> nodes(static_cast<std::size_t>(pieces));
     std::vector<double> piece_area(static_cast<std::size_t>(pieces), 0.0);
     for (std::size_t v = 0; v < g.size(); ++v)
@@ -866,7 +663,7 @@ ScalpPartition partition_scalp(const Head& head, const std::vector<std::uint32_t
     std::vector<std::size_t> piece_size(nodes.size());
     for (std::size_t c = 0; c < nodes.size(); ++c)
         piece_size[c] = nodes[c].size();
-    const std::vector<int> k = allocate(piece_area, piece_size, count);
+    const std::vector<int> k = detail::allocate_wisps(piece_area, piece_size, count);
 
     // Pieces are independent: partitioned in parallel, each from its own seed, kept in order.
     std::vector<std::vector<std::vector<std::uint32_t>>> parts(nodes.size());
@@ -1179,17 +976,7 @@ std::vector<Wisp> fill_wisps(const StyleDocument& doc, const Head& head, const F
         Wisp& w = wisps[i];
         w.id = next_id++;
         w.name = "fill " + std::to_string(w.id);
-        // Golden-ratio hues: neighbours in fill order differ; muted so that hair reads as hair.
-        const double h = std::fmod(0.08 + 0.61803398874989485 * static_cast<double>(i), 1.0);
-        const double s = 0.45, v = 0.75;
-        const double hh = h * 6.0;
-        const int sector = static_cast<int>(hh) % 6;
-        const double f = hh - std::floor(hh);
-        const double pp = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-        const double rgb[6][3] = {{v, t, pp}, {q, v, pp}, {pp, v, t},
-                                  {pp, q, v}, {t, pp, v}, {v, pp, q}};
-        w.colour = {static_cast<float>(rgb[sector][0]), static_cast<float>(rgb[sector][1]),
-                    static_cast<float>(rgb[sector][2])};
+        w.colour = detail::numbered_wisp_colour(i);
         w.triangles = part.wisps[i];
         w.params = doc.defaults.params;
         w.seed = 0;
@@ -1256,9 +1043,9 @@ FillReport measure_fill(const Head& head, const std::vector<std::uint32_t>& scal
         std::vector<std::uint32_t> tris = w.triangles;
         std::sort(tris.begin(), tris.end());
         tris.erase(std::unique(tris.begin(), tris.end()), tris.end());
-        const TriangleGraph g = build_graph(head, tris);
+        const TriangleGraph g = detail::build_triangle_graph(head, tris);
         int pieces = 0;
-        components_of(g, pieces);
+        detail::graph_components(g, pieces);
         if (pieces != 1)
             ++r.disconnected_wisps;
     }
