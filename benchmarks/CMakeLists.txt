@@ -10,6 +10,12 @@ target_compile_definitions(bench_fill PRIVATE HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}
                                               HAIR_SHARED_HEADS="${HAIR_SHARED_DIR}/data/heads")
 hair_target_warnings(bench_fill)
 
+# Fit wisps to captured hair (issue 14): 100,000 strands of 32 points into 256 wisps.
+add_executable(bench_fit bench_fit.cpp)
+target_link_libraries(bench_fit PRIVATE libhair benchmark::benchmark)
+target_compile_definitions(bench_fit PRIVATE HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+hair_target_warnings(bench_fit)
+
 if(HAIR_BUILD_APP)
   add_executable(bench_app bench_app.cpp)
   target_link_libraries(bench_app PRIVATE hairstudio_core benchmark::benchmark)

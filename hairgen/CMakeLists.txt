@@ -1,4 +1,4 @@
-add_executable(hairgen main.cpp cli_common.cpp compare_command.cpp fill_command.cpp
+add_executable(hairgen main.cpp cli_common.cpp compare_command.cpp fill_command.cpp fit_command.cpp
                        hair_info_command.cpp
                        reproduce_command.cpp stats_command.cpp sweep_command.cpp)
 target_link_libraries(hairgen PRIVATE libhair libhair_build_info CLI11::CLI11

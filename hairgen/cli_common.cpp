@@ -95,6 +95,17 @@ StyleOnHead load_style_on_head(const HeadOptions& head_options, const std::strin
     return StyleOnHead{style_path, std::move(opened.doc), std::move(opened.head), context};
 }
 
+hair::SimilarityTransform similarity_transform(const std::vector<double>& v)
+{
+    hair::SimilarityTransform t;
+    if (v.empty())
+        return t;
+    t.scale = v[0];
+    t.rotation = glm::dquat(v[1], v[2], v[3], v[4]);
+    t.translation = glm::dvec3(v[5], v[6], v[7]);
+    return t;
+}
+
 bool same_file(const fs::path& a, const fs::path& b)
 {
     const auto resolved = [](const fs::path& p) {

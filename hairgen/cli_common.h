@@ -13,6 +13,7 @@
 #include "hair/base/errors.h"
 #include "hair/base/text.h"
 #include "hair/head/head.h"
+#include "hair/io/hair_transform.h"
 #include "hair/experiments/provenance.h"
 #include "hair/style/style_document.h"
 
@@ -91,6 +92,10 @@ void check_output(const std::filesystem::path& out, const char* what,
                   const std::vector<std::filesystem::path>& inputs, bool summary);
 
 using hair::format_number;
+
+//! The transform of a --hair-transform option: empty, or scale qw qx qy qz tx ty tz (identity for
+//! empty; hair::check_similarity checks it where it is applied).
+hair::SimilarityTransform similarity_transform(const std::vector<double>& values);
 
 //! The format name of an output path: its lower-case extension without the dot ("obj", "csv").
 std::string output_format(const std::filesystem::path& out);

@@ -63,17 +63,6 @@ StyleOnHead style_on_head(const HeadOptions& head_options, const std::string& st
     return s;
 }
 
-hair::SimilarityTransform transform_of(const std::vector<double>& v)
-{
-    hair::SimilarityTransform t;
-    if (v.empty())
-        return t;
-    t.scale = v[0];
-    t.rotation = glm::dquat(v[1], v[2], v[3], v[4]);
-    t.translation = glm::dvec3(v[5], v[6], v[7]);
-    return t;
-}
-
 // A set loaded onto the comparison's head, with where it came from.
 struct LoadedSet
 {
@@ -86,7 +75,7 @@ LoadedSet load_set(const CompareInput& in, const char* name, const StyleOnHead* 
 {
     LoadedSet set;
     hair::ComparedSource& src = set.source;
-    src.transform = transform_of(in.transform);
+    src.transform = similarity_transform(in.transform);
     if (style)
     {
         hair::GenerationOptions gen;

@@ -17,6 +17,7 @@
 #include "cli_common.h"
 #include "compare_command.h"
 #include "fill_command.h"
+#include "fit_command.h"
 #include "hair_info_command.h"
 #include "reproduce_command.h"
 #include "stats_command.h"
@@ -259,6 +260,8 @@ int main(int argc, char** argv)
     CLI::App* sweep_command = add_sweep_command(app, sweep);
     FillCommandOptions fill;
     CLI::App* fill_command = add_fill_command(app, fill);
+    FitCommandOptions fit;
+    CLI::App* fit_command = add_fit_command(app, fit);
 
     app.require_subcommand(0, 1);
     try
@@ -289,6 +292,8 @@ int main(int argc, char** argv)
             return run_sweep(sweep, argv[0]);
         if (*fill_command)
             return run_fill(fill);
+        if (*fit_command)
+            return run_fit(fit);
         return run_generate(gen);
     }
     catch (const hair::HairError& e)

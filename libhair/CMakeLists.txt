@@ -44,6 +44,8 @@ add_library(libhair
   src/experiments/provenance_embedding.cpp
   src/experiments/sweep_definition.cpp
   src/experiments/sweep_row.cpp
+  src/fit/fit_export.cpp
+  src/fit/style_fit.cpp
   src/generation/hair_strands.cpp
   src/generation/key_strand.cpp
   src/generation/memory_budget.cpp
