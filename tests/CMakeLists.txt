@@ -32,6 +32,7 @@ add_executable(libhair_tests
   libhair/base/test_input_file.cpp
   libhair/base/test_random.cpp
   libhair/experiments/test_parameter_sweep.cpp
+  libhair/fit/test_style_fit.cpp
   libhair/experiments/test_provenance.cpp
   libhair/experiments/test_sweep_row.cpp
   libhair/generation/test_head_collision.cpp

@@ -165,31 +165,47 @@ std::vector<glm::dvec3> with_length(const std::vector<glm::dvec3>& pts, double l
 // Key strands.
 
 // Uniform Catmull-Rom weights of control points 0..m-1 at global parameter u (the phantom end
-// points folded in), added to `row`.
-void basis_row(double u, std::size_t m, double* row)
+// points folded in) in `row`, and (when given) the weights of the first and second derivatives
+// with respect to u.
+void basis_row(double u, std::size_t m, double* row, double* d1 = nullptr, double* d2 = nullptr)
 {
     std::fill(row, row + m, 0.0);
+    if (d1)
+        std::fill(d1, d1 + m, 0.0);
+    if (d2)
+        std::fill(d2, d2 + m, 0.0);
     const std::size_t s = std::min(static_cast<std::size_t>(std::max(u, 0.0)), m - 2);
     const double t = u - static_cast<double>(s);
     const double t2 = t * t, t3 = t2 * t;
     const double b[4] = {0.5 * (-t + 2 * t2 - t3), 0.5 * (2 - 5 * t2 + 3 * t3),
                          0.5 * (t + 4 * t2 - 3 * t3), 0.5 * (-t2 + t3)};
+    const double db[4] = {0.5 * (-1 + 4 * t - 3 * t2), 0.5 * (-10 * t + 9 * t2),
+                          0.5 * (1 + 8 * t - 9 * t2), 0.5 * (-2 * t + 3 * t2)};
+    const double ddb[4] = {0.5 * (4 - 6 * t), 0.5 * (-10 + 18 * t), 0.5 * (8 - 18 * t),
+                           0.5 * (-2 + 6 * t)};
     const auto last = static_cast<std::int64_t>(m) - 1;
-    for (int k = 0; k < 4; ++k)
-    {
-        const std::int64_t idx = static_cast<std::int64_t>(s) - 1 + k;
+    const auto add = [&](double* out, std::int64_t idx, double w) {
         if (idx < 0)
         { // phantom 2 P0 - P1
-            row[0] += 2 * b[k];
-            row[1] -= b[k];
+            out[0] += 2 * w;
+            out[1] -= w;
         }
         else if (idx > last)
         { // phantom 2 P(m-1) - P(m-2)
-            row[last] += 2 * b[k];
-            row[last - 1] -= b[k];
+            out[last] += 2 * w;
+            out[last - 1] -= w;
         }
         else
-            row[idx] += b[k];
+            out[idx] += w;
+    };
+    for (int k = 0; k < 4; ++k)
+    {
+        const std::int64_t idx = static_cast<std::int64_t>(s) - 1 + k;
+        add(row, idx, b[k]);
+        if (d1)
+            add(d1, idx, db[k]);
+        if (d2)
+            add(d2, idx, ddb[k]);
     }
 }
 
@@ -210,28 +226,28 @@ double rms_between(const std::vector<glm::dvec3>& a, const std::vector<glm::dvec
     return std::sqrt(sum / static_cast<double>(a.size()));
 }
 
-// Least squares of m control points (the first fixed at target[0]) to `target`'s points at
-// their arc length fractions, the parameters corrected twice to the fitted spline's own arc
-// length; the iterate nearest `target` (RMS at matched fractions, as the generator samples it).
+// Least squares of m control points (the first fixed at target[0]) to `target`'s points: first
+// their distances, with parameters in proportion to arc length; then, alternately, each point's
+// parameter moved to its foot on the spline (Newton's method on (S(u) - T) . S'(u) = 0; the ends
+// stay at the ends) and a Gauss-Newton step of the squared distance to the spline's tangent
+// lines, with a twentieth of the distance along them (squared distance minimisation: it converges
+// in a few steps where correcting the parameters of plain distances creeps). Up to 16 steps,
+// while the key strand, sampled as the generator samples it, comes nearer `target` (RMS at
+// matched arc length fractions); returns the nearest.
 std::vector<glm::dvec3> solve_control_points(const std::vector<glm::dvec3>& target, std::size_t m,
                                              int samples_per_segment)
 {
     const std::size_t n = target.size();
     const std::vector<double> cum = cumulative_lengths(target);
-    std::vector<double> fraction(n);
-    for (std::size_t j = 0; j < n; ++j)
-        fraction[j] = cum[j] / cum.back();
     std::vector<double> u(n);
     for (std::size_t j = 0; j < n; ++j)
-        u[j] = fraction[j] * static_cast<double>(m - 1);
+        u[j] = cum[j] / cum.back() * static_cast<double>(m - 1);
+    std::vector<double> row(m), d1(m), d2(m);
 
-    std::vector<glm::dvec3> best;
-    double best_rms = kInf;
-    std::vector<double> row(m);
-    Eigen::MatrixXd a(n, m - 1);
-    Eigen::MatrixXd b(n, 3);
-    for (int pass = 0; pass < 3; ++pass)
+    std::vector<glm::dvec3> cps(m, target[0]);
     {
+        Eigen::MatrixXd a(n, m - 1);
+        Eigen::MatrixXd b(n, 3);
         for (std::size_t j = 0; j < n; ++j)
         {
             basis_row(u[j], m, row.data());
@@ -241,45 +257,114 @@ std::vector<glm::dvec3> solve_control_points(const std::vector<glm::dvec3>& targ
                 b(static_cast<Eigen::Index>(j), c) = target[j][c] - row[0] * target[0][c];
         }
         const Eigen::MatrixXd x = a.colPivHouseholderQr().solve(b);
-        std::vector<glm::dvec3> cps(m);
-        cps[0] = target[0];
         for (std::size_t k = 1; k < m; ++k)
             for (int c = 0; c < 3; ++c)
                 cps[k][c] = x(static_cast<Eigen::Index>(k - 1), c);
-        bool finite = true;
-        for (const glm::dvec3& p : cps)
-            finite = finite && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-        if (!finite)
-            break;
-        const SampledCurve key = sampled_key(cps, samples_per_segment);
-        const double rms =
-            rms_between(resample_uniform(key.positions, n), resample_uniform(target, n));
-        if (rms < best_rms)
-        {
-            best_rms = rms;
-            best = cps;
-        }
-        if (pass == 2 || !(key.arc_length.back() > 0.0))
-            break;
-        // Parameter correction: each target point to the parameter where the fitted spline
-        // (sampled finely) reaches the point's arc length fraction.
-        const SampledCurve fine = sampled_key(cps, 16);
-        const double total = fine.arc_length.back();
-        std::size_t i = 0;
+    }
+    const auto finite = [](const std::vector<glm::dvec3>& p) {
+        return std::all_of(p.begin(), p.end(), [](const glm::dvec3& q) {
+            return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z);
+        });
+    };
+    const auto rms_of = [&](const std::vector<glm::dvec3>& p) {
+        return rms_between(resample_uniform(sampled_key(p, samples_per_segment).positions, n),
+                           target);
+    };
+    std::vector<glm::dvec3> best;
+    double best_rms = kInf;
+    if (finite(cps))
+    {
+        best = cps;
+        best_rms = rms_of(cps);
+    }
+    const auto unknowns = static_cast<Eigen::Index>(3 * (m - 1));
+    constexpr double along = 0.05;
+    for (int step = 0; step < 16 && !best.empty(); ++step)
+    {
+        for (std::size_t j = 1; j + 1 < n; ++j)
+            for (int newton = 0; newton < 2; ++newton)
+            {
+                basis_row(u[j], m, row.data(), d1.data(), d2.data());
+                glm::dvec3 p(0.0), dp(0.0), ddp(0.0);
+                for (std::size_t k = 0; k < m; ++k)
+                {
+                    p += row[k] * cps[k];
+                    dp += d1[k] * cps[k];
+                    ddp += d2[k] * cps[k];
+                }
+                const glm::dvec3 r = p - target[j];
+                const double fp = glm::dot(dp, dp) + glm::dot(r, ddp);
+                if (!(fp > 0.0))
+                    break;
+                u[j] = std::clamp(u[j] - glm::dot(r, dp) / fp, 0.0, static_cast<double>(m - 1));
+            }
+        Eigen::MatrixXd h = Eigen::MatrixXd::Zero(unknowns, unknowns);
+        Eigen::VectorXd g = Eigen::VectorXd::Zero(unknowns);
         for (std::size_t j = 0; j < n; ++j)
         {
-            const double t = fraction[j] * total;
-            while (i + 2 < fine.arc_length.size() && fine.arc_length[i + 1] < t)
-                ++i;
-            const double c = fine.arc_length[i + 1] - fine.arc_length[i];
-            const double f = c > 0.0 ? std::clamp((t - fine.arc_length[i]) / c, 0.0, 1.0) : 0.0;
-            u[j] = fine.parameter[i] + f * (fine.parameter[i + 1] - fine.parameter[i]);
+            basis_row(u[j], m, row.data(), d1.data());
+            glm::dvec3 p(0.0), dp(0.0);
+            for (std::size_t k = 0; k < m; ++k)
+            {
+                p += row[k] * cps[k];
+                dp += d1[k] * cps[k];
+            }
+            const glm::dvec3 r = p - target[j];
+            const double len = glm::length(dp);
+            const glm::dvec3 t = len > 0.0 ? dp / len : glm::dvec3(0.0);
+            // M = I - (1 - along) t t^T; the whole distance at the tip, whose parameter is fixed:
+            // its foot cannot slide there, and the key strand's length hangs on it.
+            const double free = j + 1 == n ? 0.0 : 1.0 - along;
+            double mm[3][3];
+            for (int x = 0; x < 3; ++x)
+                for (int y = 0; y < 3; ++y)
+                    mm[x][y] = (x == y ? 1.0 : 0.0) - free * t[x] * t[y];
+            double mr[3];
+            for (int x = 0; x < 3; ++x)
+                mr[x] = mm[x][0] * r[0] + mm[x][1] * r[1] + mm[x][2] * r[2];
+            for (std::size_t k = 1; k < m; ++k)
+            {
+                if (row[k] == 0.0)
+                    continue;
+                const auto bk = static_cast<Eigen::Index>(3 * (k - 1));
+                for (int x = 0; x < 3; ++x)
+                    g(bk + x) += row[k] * mr[x];
+                for (std::size_t l = 1; l < m; ++l)
+                {
+                    if (row[l] == 0.0)
+                        continue;
+                    const auto bl = static_cast<Eigen::Index>(3 * (l - 1));
+                    const double w = row[k] * row[l];
+                    for (int x = 0; x < 3; ++x)
+                        for (int y = 0; y < 3; ++y)
+                            h(bk + x, bl + y) += w * mm[x][y];
+                }
+            }
         }
+        const Eigen::VectorXd delta = h.ldlt().solve(-g);
+        std::vector<glm::dvec3> next = cps;
+        for (std::size_t k = 1; k < m; ++k)
+            for (int c = 0; c < 3; ++c)
+                next[k][c] += delta(static_cast<Eigen::Index>(3 * (k - 1)) + c);
+        if (!finite(next))
+            break;
+        const double rms = rms_of(next);
+        cps = next;
+        if (!(rms < best_rms * (1.0 - 1e-4)))
+        {
+            if (rms < best_rms)
+            {
+                best_rms = rms;
+                best = next;
+            }
+            break;
+        }
+        best_rms = rms;
+        best = next;
     }
     if (best.empty())
-    { // only a non-finite solve: the straight chord
-        best = {target.front(), target.back()};
-        best.resize(m, target.back());
+    { // only non-finite solves: the straight chord
+        best.resize(m);
         for (std::size_t k = 0; k < m; ++k)
             best[k] = target.front() + (static_cast<double>(k) / static_cast<double>(m - 1)) *
                                            (target.back() - target.front());
@@ -1178,38 +1263,70 @@ KeyStrandFit fit_key_strand(const std::vector<glm::dvec3>& curve, double toleran
     // Enough points that no fit is underdetermined: a coarse curve is its own chords.
     const std::size_t n = std::max<std::size_t>(
         {curve.size(), 2 * static_cast<std::size_t>(control_point_limit), 16});
-    const std::vector<glm::dvec3> target = resample_uniform(curve, n);
+    // The curve the key strand is to follow: cut or continued straight to `length`.
+    std::vector<glm::dvec3> target = resample_uniform(curve, n);
+    if (length > 0.0)
+        target = resample_uniform(with_length(target, length), n);
+    const double target_length = cumulative_lengths(target).back();
 
-    KeyStrandFit best;
-    best.rms = kInf;
-    for (std::size_t m = 2; m <= static_cast<std::size_t>(control_point_limit); ++m)
-    {
-        std::vector<glm::dvec3> work = target;
-        std::vector<glm::dvec3> cps = solve_control_points(work, m, samples_per_segment);
-        SampledCurve key = sampled_key(cps, samples_per_segment);
-        if (length > 0.0)
-            for (int round = 0; round < 3; ++round)
-            {
-                const double got = key.arc_length.back();
-                if (!(got > 0.0) || std::abs(got - length) <= 1e-9 * length)
-                    break;
-                // Stretch the demand in proportion: the key's chords fall short of (or beyond)
-                // the curve they follow by about the same fraction.
-                const double wanted = cumulative_lengths(work).back() * (length / got);
-                work = resample_uniform(with_length(target, wanted), n);
-                cps = solve_control_points(work, m, samples_per_segment);
-                key = sampled_key(cps, samples_per_segment);
-            }
+    // m control points fitted to `work`, measured against `target`.
+    const auto fit_with = [&](const std::vector<glm::dvec3>& work, std::size_t m) {
         KeyStrandFit fit;
+        fit.control_points = solve_control_points(work, m, samples_per_segment);
+        const SampledCurve key = sampled_key(fit.control_points, samples_per_segment);
         fit.rms = rms_between(resample_uniform(key.positions, n), target);
         fit.length = key.arc_length.back();
-        fit.control_points = std::move(cps);
-        fit.control_points[0] = curve[0];
+        return fit;
+    };
+    // The length asked for: the curve's tip extended or cut, to the length found by the secant
+    // method on (key strand length - length), the first step in proportion.
+    const auto with_asked_length = [&](KeyStrandFit fit, std::size_t m) {
+        double w0 = target_length, f0 = fit.length - length;
+        double w1 = target_length * (length / fit.length);
+        for (int round = 0; round < 6 && std::abs(fit.length - length) > 1e-9 * length; ++round)
+        {
+            if (!(w1 > 0.0) || !std::isfinite(w1))
+                break;
+            KeyStrandFit next = fit_with(resample_uniform(with_length(target, w1), n), m);
+            const double f1 = next.length - length;
+            if (std::abs(f1) < std::abs(fit.length - length))
+                fit = std::move(next);
+            if (!(f1 != f0))
+                break;
+            const double w2 = w1 - f1 * (w1 - w0) / (f1 - f0);
+            w0 = w1;
+            f0 = f1;
+            w1 = w2;
+        }
+        return fit;
+    };
+
+    // The fewest control points within the tolerance, their length then corrected (which moves
+    // the fit by about the length's change, far less than a tolerance): if that takes it beyond
+    // the tolerance, the search goes on.
+    KeyStrandFit best;
+    best.rms = kInf;
+    std::size_t best_m = 0;
+    for (std::size_t m = 2; m <= static_cast<std::size_t>(control_point_limit); ++m)
+    {
+        KeyStrandFit fit = fit_with(target, m);
+        if (fit.rms <= tolerance && length > 0.0)
+            fit = with_asked_length(std::move(fit), m);
+
         if (fit.rms <= tolerance)
+        {
+            fit.control_points[0] = curve[0];
             return fit;
+        }
         if (fit.rms < best.rms)
+        {
             best = std::move(fit);
+            best_m = m;
+        }
     }
+    if (length > 0.0)
+        best = with_asked_length(std::move(best), best_m);
+    best.control_points[0] = curve[0];
     return best;
 }
 

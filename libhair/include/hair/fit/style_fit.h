@@ -107,16 +107,20 @@ struct KeyStrandFit
     double length{0.0}; //!< the key strand's length as the generator measures it, head units
 };
 
-//! Uniform Catmull-Rom control points for `curve` (at least 2 points, not all at one place):
-//! for m = 2, 3, ... the least-squares fit (Eigen) of m control points, the first fixed at
-//! curve[0], to the curve's points at their arc length fractions, the spline's parameters
-//! corrected to its own arc length twice; then, when `length` > 0, the curve's tip extended or cut
-//! (up to three times) until the key strand sampled with `samples_per_segment` is `length` long.
-//! Returns the first m whose rms is at most `tolerance`, else the fit of least rms up to
-//! `control_point_limit`.
+//! Uniform Catmull-Rom control points for `curve` (at least 2 points, not all at one place), cut
+//! or continued straight along its last chord to `length` when `length` > 0. For m = 2, 3, ...:
+//! the least-squares fit (Eigen) of m control points, the first fixed at curve[0], to the curve's
+//! points at their arc length fractions, then refined by squared distance minimisation (each
+//! point's parameter moved to its foot on the spline, a Gauss-Newton step of the distances to the
+//! spline's tangent lines) while the key strand, sampled with `samples_per_segment` as the
+//! generator samples it, comes nearer the curve. The first m whose rms is at most `tolerance` is
+//! returned; when `length` > 0 its curve's tip is first moved (secant method, up to 6 times) until
+//! the key strand is `length` long to 1e-9 relative. Else the fit of least rms up to
+//! `control_point_limit`. The refinement stops at the first step that does not help, so a fit is
+//! near, not at, the best of its m control points.
 //! \throw InvalidInputException for fewer than 2 points, a non-finite point, a curve of length 0,
-//! control_point_limit outside [2, max_control_points], samples_per_segment outside [1, 64] or a tolerance that is not finite
-//! and >= 0.
+//! control_point_limit outside [2, max_control_points], samples_per_segment outside [1, 64] or a
+//! tolerance or length that is not finite and >= 0.
 KeyStrandFit fit_key_strand(const std::vector<glm::dvec3>& curve, double tolerance,
                             int control_point_limit, int samples_per_segment, double length = 0.0);
 
