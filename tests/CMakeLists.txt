@@ -82,6 +82,11 @@ add_test(NAME hairgen.outputs COMMAND ${CMAKE_COMMAND}
 add_test(NAME hairgen.fill COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_fill
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_fill_test.cmake)
+# hairgen fit: styles fitted to a generated reference, valid, deterministic; bad options refused.
+add_test(NAME hairgen.fit COMMAND ${CMAKE_COMMAND}
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_fit
+  -DDATA=${CMAKE_SOURCE_DIR}/data -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/hairgen
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_fit_test.cmake)
 # hairgen's data folder: HAIR_STUDIO_DATA, else the build tree's share/hairstudio/data.
 add_test(NAME hairgen.data_folder COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_data_folder
