@@ -435,6 +435,43 @@ public:
         Clustering c;
         c.owner.assign(in_.graph->size(), -1);
         c.seeds = seed_kmeanspp(seed);
+        settle(c);
+        // Swaps: where two neighbouring regions are alike and another is two clusters in one
+        // (the local optimum k-means seeding leaves), merging the first two and splitting the
+        // third lowers the energy. Tried with the three regions of most energy, the merge of
+        // least cost (Ward's: the energy it adds) among the other regions' neighbours; a swap is
+        // kept when the clustering settled from its seeds has less energy.
+        for (int swap = 0; swap < max_swaps_ && k_ >= 3; ++swap)
+        {
+            bool improved = false;
+            for (const std::vector<std::uint32_t>& seeds : swap_candidates(c))
+            {
+                Clustering trial;
+                trial.owner.assign(in_.graph->size(), -1);
+                trial.seeds = seeds;
+                settle(trial);
+                if (trial.energy < c.energy * (1.0 - 1e-12))
+                {
+                    c = std::move(trial);
+                    improved = true;
+                    break;
+                }
+            }
+            if (!improved)
+                break;
+        }
+        return c;
+    }
+
+private:
+    static constexpr int max_swaps_ = 64;
+
+    const double* x(std::uint32_t v) const { return in_.feature.data() + in_.dim * v; }
+
+    // Lloyd iterations from the seeds (regions grown, each seed moved to its region's centre)
+    // until the seeds stay, then Hartigan's moves on the borders; the energy.
+    void settle(Clustering& c)
+    {
         for (int it = 0; it < 40; ++it)
         {
             grow(c);
@@ -450,11 +487,114 @@ public:
         c.energy = 0.0;
         for (std::uint32_t v : occupied_)
             c.energy += in_.count[v] * squared_distance(x(v), centre(centres, c.owner[v]), in_.dim);
-        return c;
     }
 
-private:
-    const double* x(std::uint32_t v) const { return in_.feature.data() + in_.dim * v; }
+    // The seeds of up to three swaps of `c` (see run), the most promising first.
+    std::vector<std::vector<std::uint32_t>> swap_candidates(const Clustering& c)
+    {
+        const detail::TriangleGraph& g = *in_.graph;
+        const std::size_t d = in_.dim;
+        const auto k = static_cast<std::size_t>(k_);
+        const std::vector<double> centres = centres_of(c);
+        std::vector<double> weight(k, 0.0), energy(k, 0.0);
+        for (std::uint32_t v : occupied_)
+        {
+            const auto s = static_cast<std::size_t>(c.owner[v]);
+            weight[s] += in_.count[v];
+            energy[s] += in_.count[v] * squared_distance(x(v), centre(centres, c.owner[v]), d);
+        }
+        // Neighbouring regions, each pair once, with Ward's cost of merging them.
+        struct Pair
+        {
+            double cost;
+            std::size_t a, b;
+        };
+        std::vector<Pair> pairs;
+        for (std::uint32_t v : nodes_)
+            for (std::uint32_t e = g.offset[v]; e < g.offset[v + 1]; ++e)
+            {
+                const auto a = static_cast<std::size_t>(c.owner[v]);
+                const auto b = static_cast<std::size_t>(c.owner[g.neighbour[e]]);
+                if (a < b)
+                    pairs.push_back({weight[a] * weight[b] / (weight[a] + weight[b]) *
+                                         squared_distance(centre(centres, static_cast<int>(a)),
+                                                          centre(centres, static_cast<int>(b)), d),
+                                     a, b});
+            }
+        std::sort(pairs.begin(), pairs.end(), [](const Pair& p, const Pair& q) {
+            return p.cost != q.cost ? p.cost < q.cost : (p.a != q.a ? p.a < q.a : p.b < q.b);
+        });
+        pairs.erase(
+            std::unique(pairs.begin(), pairs.end(),
+                        [](const Pair& p, const Pair& q) { return p.a == q.a && p.b == q.b; }),
+            pairs.end());
+        std::vector<std::size_t> order(k);
+        std::iota(order.begin(), order.end(), std::size_t{0});
+        std::stable_sort(order.begin(), order.end(),
+                         [&](std::size_t p, std::size_t q) { return energy[p] > energy[q]; });
+        std::vector<std::vector<std::uint32_t>> out;
+        for (std::size_t i = 0; i < order.size() && out.size() < 3; ++i)
+        {
+            const std::size_t split = order[i];
+            const auto merge = std::find_if(pairs.begin(), pairs.end(), [&](const Pair& p) {
+                return p.a != split && p.b != split;
+            });
+            if (merge == pairs.end())
+                continue;
+            // The split region's two new seeds: its triangle with roots farthest from its centre,
+            // and the one farthest from that.
+            std::uint32_t first = c.seeds[split], second = c.seeds[split];
+            double far = -1.0;
+            for (std::uint32_t v : occupied_)
+                if (static_cast<std::size_t>(c.owner[v]) == split)
+                {
+                    const double d2 =
+                        squared_distance(x(v), centre(centres, static_cast<int>(split)), d);
+                    if (d2 > far)
+                    {
+                        far = d2;
+                        first = v;
+                    }
+                }
+            far = -1.0;
+            for (std::uint32_t v : occupied_)
+                if (static_cast<std::size_t>(c.owner[v]) == split)
+                {
+                    const double d2 = squared_distance(x(v), x(first), d);
+                    if (d2 > far)
+                    {
+                        far = d2;
+                        second = v;
+                    }
+                }
+            if (first == second)
+                continue;
+            std::vector<std::uint32_t> seeds = c.seeds;
+            seeds[split] = first;
+            seeds[merge->b] = second;
+            // The merged region's seed: its triangle with roots nearest their common centre.
+            std::vector<double> joint(d);
+            for (std::size_t t = 0; t < d; ++t)
+                joint[t] = (weight[merge->a] * centre(centres, static_cast<int>(merge->a))[t] +
+                            weight[merge->b] * centre(centres, static_cast<int>(merge->b))[t]) /
+                           (weight[merge->a] + weight[merge->b]);
+            double near = kInf;
+            for (std::uint32_t v : occupied_)
+            {
+                const auto s = static_cast<std::size_t>(c.owner[v]);
+                if (s != merge->a && s != merge->b)
+                    continue;
+                const double d2 = squared_distance(x(v), joint.data(), d);
+                if (d2 < near)
+                {
+                    near = d2;
+                    seeds[merge->a] = v;
+                }
+            }
+            out.push_back(std::move(seeds));
+        }
+        return out;
+    }
     const double* centre(const std::vector<double>& centres, int s) const
     {
         return centres.data() + in_.dim * static_cast<std::size_t>(s);

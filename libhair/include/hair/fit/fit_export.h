@@ -37,7 +37,8 @@ struct FitRecord
 //! The "x-fit" value: {"format": "hair-studio-fit", "version": 1, "program", "command",
 //! "reference", "head": {"path", "sha256", "units"}, "parameters": every FitOptions field but the
 //! name, "result": the report's totals (strands used, left out by reason, off the scalp, largest
-//! root distance, energy, key strand RMS) without the per-strand lists}, one line.
+//! root distance, energy, key strand RMS) without the per-strand lists}, 2-space indented, no
+//! newline at the end.
 std::string fit_record_json(const FitRecord& record, const FitReport& report);
 
 //! serialize_style(doc) with "x-fit" (fit_record_json) added as its last top-level key; the

@@ -227,26 +227,39 @@ struct StyleFit
 //! Fits a style of options.wisps wisps to `reference` (strands in `head`'s units and frame).
 //!
 //! Clustering: the used strands are resampled at options.samples arc length fractions; a strand's
-//! shape is its samples after the root, relative to the root, scaled so that Euclidean distance is
-//! RMS distance, times shape_weight. A scalp triangle with roots on it has the mean root and shape
-//! of its strands; one without, the shape of the nearest with (over the triangle graph). On each
-//! piece of the scalp (pieces share out the wisps by strand count, heaviest first, at least one
-//! each while there are wisps, never more than the piece's triangles with roots), seeds are drawn
-//! by k-means++ (strand-weighted, in root position and shape), then Lloyd iterations: the triangles
-//! are grown into regions from the seeds by Dijkstra over the triangle graph, an edge costing
-//! sqrt(centroid distance^2 + shape difference^2), so that regions are connected and their
-//! borders follow changes of shape; each seed then moves to the triangle with roots nearest its
-//! region's centre. options.restarts seedings; the one of least energy is kept. A wisp's triangles
-//! are those of its region with roots, and the ones without that its region's shortest paths
-//! cross between them: each wisp is connected and every triangle with roots is in exactly one.
+//! features are its root and its shape: its samples after the root, relative to the root, scaled
+//! so that Euclidean distance is RMS distance, times shape_weight. A scalp triangle with roots on
+//! it has the mean features of its strands; one without, the shape of the nearest with (over the
+//! triangle graph). The energy is the strand-weighted sum of squared feature distances to the
+//! regions' centres. On each piece of the scalp (pieces share out the wisps by strand count,
+//! heaviest first, at least one each while there are wisps, never more than the piece's triangles
+//! with roots):
+//!  - seeds by greedy k-means++ (strand-weighted; each seed the best of 2 + ln K candidates);
+//!  - Lloyd iterations: the triangles grown into regions from the seeds by Dijkstra over the
+//!    triangle graph, an edge costing sqrt(centroid distance^2 + shape difference^2), so that
+//!    regions are connected and their borders follow changes of shape; each seed then moved to
+//!    the triangle with roots nearest its region's centre; until the seeds stay;
+//!  - Hartigan's moves: a border triangle with roots to the neighbouring region where that lowers
+//!    the energy, its own region staying connected;
+//!  - swaps: the two alike neighbouring regions merged (Ward's least cost) and the region of most
+//!    energy split in two, settled again as above, kept while that lowers the energy;
+//!  - options.restarts seedings, the one of least energy kept.
+//! A wisp's triangles are those of its region with roots, joined through the region by the paths
+//! from its seed that cross the fewest triangles without roots: each wisp is connected and every
+//! triangle with roots is in exactly one.
 //!
 //! Each wisp: its first triangle holds the central strand's root (Mean: the triangle with roots
 //! nearest the members' mean root; Medoid: the medoid's), the key strand rooted at its centroid as
-//! the editor roots key strands, shaped as the central strand, as long as the length model's K;
-//! density, length_sd, max_offset and offset_growth as above; shape variation and shape operators
-//! off; uniform parameterisation. The document is made as edit::new_document makes one on `head`
-//! (its head reference, scalp, collision on), named options.name, seeded options.seed; it passes
-//! validate_against_head and validate_params.
+//! the editor roots key strands, fitted (fit_key_strand, options.key_tolerance_cm) to the central
+//! strand at options.key_samples arc lengths up to the length model's K (where fewer than a tenth
+//! of the members reach, continued straight), as long as K; density = members / the triangles'
+//! area; length_sd by fit_length_model; max_offset and offset_growth by fit_offset_model from the
+//! members' mean squared distance across their mean at matched arc lengths (times n / (n - 1) for
+//! the n members there), at the key strand's parameter of each arc length, whichever central strand
+//! the key strand follows (it is the spread the generator draws about a key strand); shape
+//! variation and shape operators off; uniform parameterisation. The document is made as
+//! edit::new_document makes one on `head` (its head reference, scalp, collision on), named
+//! options.name, seeded options.seed; it passes validate_against_head and validate_params.
 //! \throw InvalidInputException for bad options, strand offsets that do not fit the points, a
 //! non-finite point, no usable strand, K greater than the usable strands or than the scalp
 //! triangles their roots are on (a wisp needs a triangle with roots of its own).
