@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -898,4 +899,88 @@ TEST(StyleFit, BadOptionsAreRefusedNamingTheOption)
     EXPECT_NE(message(o).find("restarts"), std::string::npos);
     EXPECT_EQ(parse_key_estimate("medoid"), KeyEstimate::Medoid);
     EXPECT_THROW(parse_key_estimate("median"), InvalidInputException);
+}
+
+TEST(StyleFit, AsManyWispsAsTrianglesWithRootsGivesAWispATriangle)
+{
+    // Five strands of one true wisp, on five triangles: K = 5, each wisp one triangle and one
+    // strand, its key strand that strand (to the tolerance), no spread to measure.
+    const Head& head = sphere_head();
+    const HairStrands one = wisp_strands(reference(), 0);
+    HairStrands five;
+    five.strand_offsets.push_back(0);
+    std::set<std::uint32_t> triangles;
+    for (std::uint32_t s = 0; s < one.strand_count() && triangles.size() < 5; ++s)
+    {
+        const float* p = one.strand_points(s);
+        if (!triangles.insert(head.closest_scalp_point({p[0], p[1], p[2]}).triangle).second)
+            continue;
+        five.points.insert(five.points.end(), p, p + 3 * one.strand_size(s));
+        five.strand_offsets.push_back(static_cast<std::uint32_t>(five.points.size() / 3));
+        five.lengths.push_back(one.lengths[s]);
+    }
+    FitOptions o;
+    o.wisps = 5;
+    const StyleFit fit = fit_style(five, head, o);
+    ASSERT_EQ(fit.document.wisps.size(), 5u);
+    for (std::size_t w = 0; w < 5; ++w)
+    {
+        const Wisp& f = fit.document.wisps[w];
+        EXPECT_EQ(f.triangles.size(), 1u);
+        EXPECT_EQ(fit.report.wisps[w].members, 1u);
+        EXPECT_EQ(f.params.length_sd, 0.0);
+        EXPECT_EQ(f.params.max_offset, 0.0);
+        EXPECT_EQ(f.params.offset_growth, 0.0);
+        EXPECT_LE(fit.report.wisps[w].key_rms_cm, o.key_tolerance_cm);
+        EXPECT_NEAR(f.params.density, 1.0 / fit.report.wisps[w].area_cm2, 1e-9);
+    }
+}
+
+TEST(StyleFit, OnTheDefaultHeadAFillsHairIsRefittedWispForWispAndRegeneratedAsClose)
+{
+    // 24 wisps of 8 cm filling the default head's scalp (combed by gravity from a centre parting:
+    // neighbours differ little but across the parting), generated at 25 strands per cm^2 (about
+    // 14,800 strands, 600 a wisp), fitted with K = 24. Where neighbours are alike their border is
+    // a matter of a few triangles, so a fitted wisp is most of one true wisp rather than exactly
+    // it: at least 80% of its triangles (88% to 100% when this was written). Its hair is farther
+    // from the reference than the true style's regeneration by what those borders mix: at most 30%
+    // more on average (17% when written).
+    const Head head =
+        Head::load(std::string(HAIR_TEST_DATA_DIR) + "/mannequin_head.obj", {"cm", 1.0});
+    StyleDocument doc = edit::new_document(head, "filled");
+    doc.defaults.params.density = 25.0;
+    FillOptions fill;
+    fill.wisps = 24;
+    fill.length_cm = 8.0;
+    fill_document(doc, head, fill, FillMode::ReplaceAll);
+    HairStrands ref, baseline, regenerated;
+    generate_style(doc, head, ref);
+    GenerationOptions other;
+    other.override_seed = true;
+    other.seed = 5;
+    generate_style(doc, head, baseline, other);
+    FitOptions o;
+    o.wisps = 24;
+    const StyleFit fit = fit_style(ref, head, o);
+    ASSERT_EQ(fit.document.wisps.size(), 24u);
+    EXPECT_NO_THROW(validate_against_head(fit.document, head));
+    std::map<std::uint32_t, std::size_t> true_wisp;
+    for (std::size_t t = 0; t < doc.wisps.size(); ++t)
+        for (std::uint32_t tri : doc.wisps[t].triangles)
+            true_wisp[tri] = t;
+    for (const Wisp& w : fit.document.wisps)
+    {
+        std::map<std::size_t, std::size_t> count;
+        for (std::uint32_t tri : w.triangles)
+            ++count[true_wisp.at(tri)];
+        std::size_t most = 0;
+        for (const auto& [t, c] : count)
+            most = std::max(most, c);
+        EXPECT_GE(most, 0.8 * static_cast<double>(w.triangles.size())) << wisp_label(w);
+    }
+    generate_style(fit.document, head, regenerated);
+    const HairComparison fitted = compare_hair(regenerated, ref, head);
+    const HairComparison truth_again = compare_hair(baseline, ref, head);
+    EXPECT_LE(fitted.distances.symmetric.mean, 1.3 * truth_again.distances.symmetric.mean);
+    EXPECT_LE(fit.report.key_rms_max_cm, o.key_tolerance_cm);
 }
