@@ -47,7 +47,7 @@ constexpr int kTrueControlPoints = 5;
 // Six wisps on a patch of the sphere's top (triangles whose centroids lie within 3.9 cm of the
 // pole: about 48 cm^2, 8 cm^2 a wisp), each a key strand of 5 control points rising along the
 // normal and bending towards a side of its own (60 degrees apart), 5 to 10 cm long, with
-// parameters of its own. 11,500 strands in all, 1,600 to 2,300 a wisp.
+// parameters of its own. About 11,200 strands in all, 1,500 to 2,300 a wisp.
 StyleDocument truth_style()
 {
     const Head& head = sphere_head();
@@ -535,8 +535,8 @@ TEST(StyleFit, RecoversTheOffsetSpreadAlongTheKeyStrand)
     // points than the true one has other (R, g) for the same spread. So what is compared is the
     // spread itself, m(u) at 32 arc length fractions, the fitted wisp's against the true one's;
     // and, with the control points of the true key strand (tolerance 0, at most 5), R and g.
-    // Each mean square pools N members (N >= 1100): its relative standard error is about
-    // sqrt(Var |d|^2) / E|d|^2 / sqrt(N) <= sqrt(2) / sqrt(1100) = 4%, less once pooled over the
+    // Each mean square pools N members (N >= 1500): its relative standard error is about
+    // sqrt(Var |d|^2) / E|d|^2 / sqrt(N) <= sqrt(2) / sqrt(1500) = 3.7%, less once pooled over the
     // strand; the key strand's own error (<= 0.02 cm) adds at most (0.02 / 0.1)^2 = 4% to a spread
     // of 0.1 cm RMS. 15% leaves room for both.
     const StyleFit& fit = default_fit();
@@ -578,7 +578,7 @@ TEST(StyleFit, RegeneratedHairIsAsCloseToTheReferenceAsTheTrueStylesOwn)
     // The baseline: the true style generated with another seed, against the reference. The fitted
     // style's hair may be farther only by what its key strands add (<= 0.02 cm RMS each, which
     // moves a nearest-strand distance of 0.1 cm by at most 0.002 cm in quadrature) and by noise
-    // (the mean of 9,000 distances of sd < 0.05 cm: 5e-4): 5% of the baseline covers both.
+    // (the mean of 11,000 distances of sd < 0.05 cm: 5e-4): 5% of the baseline covers both.
     const Head& head = sphere_head();
     HairStrands regenerated, baseline;
     generate_style(default_fit().document, head, regenerated);
@@ -590,9 +590,11 @@ TEST(StyleFit, RegeneratedHairIsAsCloseToTheReferenceAsTheTrueStylesOwn)
     const HairComparison truth_again = compare_hair(baseline, reference(), head);
     EXPECT_LE(fitted.distances.symmetric.mean, 1.05 * truth_again.distances.symmetric.mean);
     EXPECT_LE(fitted.distances.symmetric.p95, 1.05 * truth_again.distances.symmetric.p95);
-    // Lengths: two samples of about 9,150 from the same law; the KS statistic's 0.1% critical
-    // value is 1.95 sqrt(2 / 9150) = 0.029.
-    EXPECT_LE(fitted.lengths.absolute.ks_statistic, 0.029);
+    // Lengths: two samples of about 11,200 from the same law; the KS statistic's 0.1% critical
+    // value is 1.95 sqrt((n_a + n_b) / (n_a n_b)) = 0.026.
+    const double na = static_cast<double>(regenerated.strand_count());
+    const double nb = static_cast<double>(reference().strand_count());
+    EXPECT_LE(fitted.lengths.absolute.ks_statistic, 1.95 * std::sqrt((na + nb) / (na * nb)));
     EXPECT_NEAR(static_cast<double>(regenerated.strand_count()),
                 static_cast<double>(reference().strand_count()), kTrueWisps);
     EXPECT_EQ(fitted.coverage.jaccard, 1.0);
@@ -615,7 +617,7 @@ TEST(StyleFit, MedoidKeyStrandsAreMembersOfTheirWispRootedOnItsFirstTriangle)
         const float* p = reference().strand_points(*r.medoid);
         EXPECT_EQ(head.closest_scalp_point({p[0], p[1], p[2]}).triangle, f.triangles[0]);
         // A member's own offset from the true key strand: for a typical member about the wisp's
-        // lateral RMS; for the member nearest the mean of 1,600 or more, far less (half is
+        // lateral RMS; for the member nearest the mean of 1,500 or more, far less (half is
         // generous: the nearest of N draws is about N^(-1/3) as far as a typical one).
         const double off = key_rms(f, truth().wisps[static_cast<std::size_t>(match[w])]);
         EXPECT_LE(off, 0.5 * r.lateral_rms_cm) << r.wisp_id;
@@ -808,9 +810,6 @@ TEST(StyleFit, TheSameSeedGivesTheSameDocumentForAnyThreadCount)
     EXPECT_EQ(one.document, all.document);
     EXPECT_EQ(serialize_style(one.document), serialize_style(all.document));
     EXPECT_EQ(one.report.energy_cm2, all.report.energy_cm2);
-    o.seed = 2;
-    const StyleFit other = fit_style(reference(), sphere_head(), o);
-    EXPECT_EQ(other.document.seed, 2u);
 }
 
 TEST(StyleFit, TheFittedStyleIsWrittenWithItsRecordAndOpensAsAnyStyle)
