@@ -44,6 +44,8 @@ add_library(libhair
   src/experiments/provenance_embedding.cpp
   src/experiments/sweep_definition.cpp
   src/experiments/sweep_row.cpp
+  src/fit/fit_export.cpp
+  src/fit/style_fit.cpp
   src/generation/hair_strands.cpp
   src/generation/key_strand.cpp
   src/generation/memory_budget.cpp
@@ -52,6 +54,7 @@ add_library(libhair
   src/geometry/mesh.cpp
   src/geometry/root_sampling.cpp
   src/geometry/rotation_minimizing_frames.cpp
+  src/geometry/triangle_graph.cpp
   src/head/head.cpp
   src/head/mesh_soup.cpp
   src/head/read_obj.cpp

@@ -32,6 +32,7 @@ add_executable(libhair_tests
   libhair/base/test_input_file.cpp
   libhair/base/test_random.cpp
   libhair/experiments/test_parameter_sweep.cpp
+  libhair/fit/test_style_fit.cpp
   libhair/experiments/test_provenance.cpp
   libhair/experiments/test_sweep_row.cpp
   libhair/generation/test_head_collision.cpp
@@ -81,6 +82,11 @@ add_test(NAME hairgen.outputs COMMAND ${CMAKE_COMMAND}
 add_test(NAME hairgen.fill COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_fill
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_fill_test.cmake)
+# hairgen fit: styles fitted to a generated reference, valid, deterministic; bad options refused.
+add_test(NAME hairgen.fit COMMAND ${CMAKE_COMMAND}
+  -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_fit
+  -DDATA=${CMAKE_SOURCE_DIR}/data -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/hairgen
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_fit_test.cmake)
 # hairgen's data folder: HAIR_STUDIO_DATA, else the build tree's share/hairstudio/data.
 add_test(NAME hairgen.data_folder COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_data_folder
