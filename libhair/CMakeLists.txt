@@ -18,10 +18,23 @@ set_target_properties(libhair_cgal PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The head's distance queries (head_volume.cpp: keeping hair out of the head, on in every new
 # style) run once for each member point near the head. Unoptimised, CGAL's AABB tree takes about
 # 50 us a query instead of 2, which made Debug and sanitizer test runs of ordinary styles several
-# times slower; so this one file is optimised, without CGAL's internal assertions, in every
-# configuration (sanitizers still instrument it; it is still debuggable, as -O2 code is).
+# times slower; so these two files are optimised, without CGAL's internal assertions, in every
+# configuration (still debuggable, as -O2 code is).
+set(HAIR_CGAL_QUERY_OPTIONS $<$<CONFIG:Debug>:-O2> $<$<CONFIG:Debug>:-DCGAL_NDEBUG>)
+# Under the sanitizers (scripts/sanitize.sh) the same two files keep AddressSanitizer's heap checks
+# and UBSan's arithmetic checks but not the checks of every stack temporary and every reference
+# (stack redzones, use-after-scope and use-after-return, alignment, null, object-size, vptr,
+# pointer-overflow): CGAL's closest-point traversal makes a few dozen small temporaries per
+# triangle it tests, and those checks made a query about 7 times slower (the smooth demo's
+# statistics 38.7 s instead of 5.9 s), which put the sanitizer suite past CI's time limit. The code
+# of ours in these files only indexes heap arrays, which stay checked (docs/reliability.md).
+if(HAIR_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND HAIR_CGAL_QUERY_OPTIONS -fno-sanitize-address-use-after-scope --param=asan-stack=0
+       --param=asan-use-after-return=0
+       -fno-sanitize=alignment,null,object-size,vptr,pointer-overflow,nonnull-attribute,returns-nonnull-attribute)
+endif()
 set_source_files_properties(src/head/head_volume.cpp src/geometry/scalp_query.cpp PROPERTIES
-  COMPILE_OPTIONS "$<$<CONFIG:Debug>:-O2>;$<$<CONFIG:Debug>:-DCGAL_NDEBUG>")
+  COMPILE_OPTIONS "${HAIR_CGAL_QUERY_OPTIONS}")
 hair_target_warnings(libhair_cgal)
 
 add_library(libhair

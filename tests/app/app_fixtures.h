@@ -15,6 +15,24 @@ inline std::shared_ptr<hair::Head> sharedDefaultHead()
     return head;
 }
 
+//! The demo style (StyleSession::defaultStylePath()) as StyleSession::openStyle loads it, read
+//! and generated once per process: a test that needs a session on it for each of its functions
+//! adopts a copy (openDemoStyle) instead of generating its 94,446 strands again (seconds in Debug,
+//! tens of seconds under the sanitizers). Tests of opening itself still call openStyle.
+inline const StyleSession::LoadedStyle& demoStyle()
+{
+    static const StyleSession::LoadedStyle loaded =
+        StyleSession::loadStyle(StyleSession::defaultStylePath(), {}, 1.0);
+    return loaded;
+}
+
+//! Makes `session`'s document the demo style, as openStyle(defaultStylePath()) would (a copy of
+//! demoStyle(): the same document, strands, path and head).
+inline void openDemoStyle(StyleSession& session)
+{
+    session.adoptStyle(demoStyle());
+}
+
 //! `count` scalp triangles of the default head starting at scalp index `first`.
 inline std::vector<std::uint32_t> scalpTriangles(std::size_t first, std::size_t count)
 {

@@ -14,6 +14,7 @@
 #include <QtTest>
 
 #include "StatisticsModel.h"
+#include "app_fixtures.h"
 #include "StyleSession.h"
 #include "hair/analysis/hair_statistics.h"
 #include "hair/analysis/statistics_export.h"
@@ -83,7 +84,7 @@ private slots:
     void init()
     {
         session_ = std::make_unique<StyleSession>();
-        session_->openStyle(StyleSession::defaultStylePath());
+        apptest::openDemoStyle(*session_);
         QVERIFY(session_->wisp(kWisp) != nullptr);
         model_ = std::make_unique<StatisticsModel>(session_.get());
     }
