@@ -14,6 +14,7 @@ pybind11_add_module(hairstudio_python MODULE NO_EXTRAS
   bind_statistics.cpp
   bind_compare.cpp
   bind_sweep.cpp
+  bind_fit.cpp
   records.cpp
 )
 # The target is not called hairstudio, the application's name; the file is.

@@ -158,6 +158,8 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class);
 void bind_compare(py::module_& m);
 //! Parameter sweeps: parameter_sweep.h and sweep_row.h (bind_sweep.cpp).
 void bind_sweep(py::module_& m);
+//! Fitting wisps to captured hair: fit/style_fit.h (bind_fit.cpp).
+void bind_fit(py::module_& m);
 
 //! A read-only numpy array over `data` (no copy) that keeps `owner` alive through its base.
 template <class T>

@@ -28,4 +28,5 @@ PYBIND11_MODULE(hairstudio, m)
     hairpy::bind_statistics(m, hair_class);
     hairpy::bind_compare(m);
     hairpy::bind_sweep(m);
+    hairpy::bind_fit(m);
 }

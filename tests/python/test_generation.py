@@ -299,3 +299,35 @@ def test_generation_releases_the_gil(smooth, head):
         time.sleep(0.001)
     t.join()
     assert state["ticks"] >= 10
+
+
+# --- fitting wisps to hair -----------------------------------------------------------------------
+
+def test_fit_style_recovers_the_wisps_of_generated_hair(small_style, small_head):
+    reference = hs.generate(small_style, small_head)
+    style, report = hs.fit_style(reference, small_head, wisps=3, seed=5)
+    assert len(style.wisps) == 3
+    assert report["reference_strands"] == reference.strand_count
+    assert report["fitted_strands"] == reference.strand_count
+    assert report["roots"]["off_scalp"] == [] and report["unreached"] == []
+    assert [w["wisp_id"] for w in report["wisps"]] == [w.id for w in style.wisps]
+    assert sum(w["members"] for w in report["wisps"]) == reference.strand_count
+    # Each fitted wisp's density is its members over its area, as the document has it.
+    for w, fitted in zip(style.wisps, report["wisps"]):
+        assert w.params.density == pytest.approx(fitted["members"] / fitted["area_cm2"], rel=1e-12)
+        assert fitted["key_rms_cm"] <= 0.02 + 1e-12
+    # The fitted style generates, and the same inputs give the same document.
+    again, _ = hs.fit_style(reference, small_head, wisps=3, seed=5, threads=1)
+    assert again.to_json() == style.to_json()
+    regenerated = hs.generate(style, small_head)
+    assert abs(regenerated.strand_count - reference.strand_count) < 0.1 * reference.strand_count
+
+
+def test_fit_style_refuses_more_wisps_than_strands(small_style, small_head):
+    reference = hs.generate(small_style, small_head)
+    with pytest.raises(hs.InvalidInputError):
+        hs.fit_style(reference, small_head, wisps=reference.strand_count + 1)
+    with pytest.raises(hs.InvalidInputError):
+        hs.fit_style(reference, small_head, wisps=0)
+    with pytest.raises(hs.InvalidInputError, match="mean"):
+        hs.fit_style(reference, small_head, wisps=2, key="median")
