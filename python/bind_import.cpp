@@ -191,7 +191,8 @@ void bind_import(py::module_& m, py::class_<Hair>& hair_class)
         py::arg("target_units") = py::none(), py::arg("target_scale") = 1.0,
         py::arg("transform") = py::none(), py::arg("keep_single_points") = false,
         py::arg("max_points") = 500'000'000,
-        "Reads captured or exported hair: HAIR (.hair), USC-HairSalon (.data), TressFX 4 (.tfx), "
+        "Reads captured or exported hair: HAIR (.hair), USC-HairSalon (.data), TressFX 3 or 4 "
+        "(.tfx), "
         "OBJ polylines (.obj), USD ASCII BasisCurves (.usda, text .usd), by extension "
         "(docs/hair-formats.md). Returns an ImportedHair.\n\n"
         "units: the file's unit (with `scale`, cm per unit, for \"unitless\"); default: USD's "

@@ -475,65 +475,153 @@ ImportedHair read_usc_data(const std::string& path, const HairImportOptions& opt
 
 // --- TressFX -----------------------------------------------------------------------------------
 
-ImportedHair read_tressfx(const std::string& path, const HairImportOptions& options)
+namespace {
+
+// Both versions store every strand with the header's vertex count, the positions in one array.
+struct TressFxLayout
+{
+    std::uint32_t strand_count{0};
+    std::uint32_t per_strand{0};
+    std::uint64_t positions_offset{0};
+    std::uint64_t stride{0}; // bytes a vertex: float4 (TressFX 4) or float3 (TressFX 3)
+};
+
+// The strands of `layout`, its counts checked against the limit and the file before anything is
+// allocated; `offset_field` names the position offset's field (and its byte) in messages.
+detail::StrandBuilder read_tressfx_positions(BinaryFile& file, const std::string& path,
+                                             const TressFxLayout& layout, std::uint64_t header_size,
+                                             const std::string& offset_field,
+                                             const HairImportOptions& options)
+{
+    const std::uint64_t size = file.size();
+    if (layout.per_strand < 2)
+        throw FormatException(path + ": byte 8: " + std::to_string(layout.per_strand) +
+                              " vertices per strand, a strand needs at least 2");
+    const std::uint64_t total = std::uint64_t{layout.strand_count} * layout.per_strand;
+    if (total > options.max_points)
+        throw FormatException(too_many_points(path, total, options) + " (" +
+                              std::to_string(layout.strand_count) + " strands of " +
+                              std::to_string(layout.per_strand) + " vertices announced at byte 4)");
+    if (layout.positions_offset < header_size)
+        throw FormatException(path + ": " + offset_field + " " +
+                              std::to_string(layout.positions_offset) + " points into the " +
+                              std::to_string(header_size) + "-byte header");
+    const std::uint64_t end = layout.positions_offset + layout.stride * total;
+    if (end > size)
+        throw FormatException(path + ": the position array (" + std::to_string(total) +
+                              (layout.stride == 16 ? " float4" : " float3") + " from byte " +
+                              std::to_string(layout.positions_offset) + ") ends at byte " +
+                              std::to_string(end) + ", past the file's " + std::to_string(size) +
+                              " bytes (truncated)");
+
+    detail::StrandBuilder b;
+    b.offsets.reserve(std::size_t{layout.strand_count} + 1);
+    b.points.reserve(static_cast<std::size_t>(3 * total));
+    if (layout.stride == 12)
+        file.read_floats(layout.positions_offset, static_cast<std::size_t>(3 * total), b.points);
+    else
+    {
+        // float4 positions, read a block at a time; w (inverse mass) is dropped.
+        constexpr std::size_t block = 1 << 14;
+        std::vector<float> xyzw;
+        for (std::uint64_t first = 0; first < total; first += block)
+        {
+            const std::size_t count =
+                static_cast<std::size_t>(std::min<std::uint64_t>(block, total - first));
+            xyzw.clear();
+            file.read_floats(layout.positions_offset + 16 * first, 4 * count, xyzw);
+            for (std::size_t i = 0; i < count; ++i)
+                b.points.insert(b.points.end(), xyzw.begin() + 4 * std::ptrdiff_t(i),
+                                xyzw.begin() + 4 * std::ptrdiff_t(i) + 3);
+        }
+    }
+    for (std::uint32_t s = 0; s < layout.strand_count; ++s)
+        b.offsets.push_back(static_cast<std::uint32_t>((std::uint64_t{s} + 1) * layout.per_strand));
+    check_finite_points(b, 0, layout.positions_offset, layout.stride, path);
+    return b;
+}
+
+// TressFX 4: TressFXTFXFileHeader (TressFXFileFormat.h of AMD's TressFX 4), 160 bytes.
+ImportedHair read_tressfx4(BinaryFile& file, const std::string& path,
+                           const HairImportOptions& options)
 {
     constexpr std::uint64_t header_size = 160; // 8 fields and 32 reserved, 4 bytes each
-    detail::check_import_options(options);
-    BinaryFile file(path);
-    const std::uint64_t size = file.size();
-    if (size < header_size)
-        throw FormatException(path + ": " + std::to_string(size) +
+    if (file.size() < header_size)
+        throw FormatException(path + ": " + std::to_string(file.size()) +
                               " bytes, shorter than the 160-byte TressFX 4 header (truncated)");
     std::array<unsigned char, header_size> h{};
     file.read(0, h.data(), h.size());
-    const float version = f32_le(&h[0]);
-    if (!(version >= 4.0f && version < 5.0f))
-        throw FormatException(path + ": byte 0: version " + std::to_string(version) +
-                              (version == 3.0f ? " (TressFX 3's header is not supported)"
-                                               : " is not a TressFX 4 file"));
-    const std::uint32_t strand_count = u32_le(&h[4]);
-    const std::uint32_t per_strand = u32_le(&h[8]);
-    const std::uint32_t positions_offset = u32_le(&h[12]);
-    if (per_strand < 2)
-        throw FormatException(path + ": byte 8: " + std::to_string(per_strand) +
-                              " vertices per strand, a strand needs at least 2");
-    const std::uint64_t total = std::uint64_t{strand_count} * per_strand;
-    if (total > options.max_points)
-        throw FormatException(too_many_points(path, total, options) + " (" +
-                              std::to_string(strand_count) + " strands of " +
-                              std::to_string(per_strand) + " vertices announced at byte 4)");
-    if (positions_offset < header_size)
-        throw FormatException(path + ": byte 12: offsetVertexPosition " +
-                              std::to_string(positions_offset) + " points into the header");
-    const std::uint64_t end = positions_offset + 16 * total;
-    if (end > size)
-        throw FormatException(path + ": the position array (" + std::to_string(total) +
-                              " float4 from byte " + std::to_string(positions_offset) +
-                              ") ends at byte " + std::to_string(end) + ", past the file's " +
-                              std::to_string(size) + " bytes (truncated)");
-
-    detail::StrandBuilder b;
-    b.offsets.reserve(std::size_t{strand_count} + 1);
-    b.points.reserve(static_cast<std::size_t>(3 * total));
-    // float4 positions, read a block at a time; w (inverse mass) is dropped.
-    constexpr std::size_t block = 1 << 14;
-    std::vector<float> xyzw;
-    for (std::uint64_t first = 0; first < total; first += block)
-    {
-        const std::size_t count =
-            static_cast<std::size_t>(std::min<std::uint64_t>(block, total - first));
-        xyzw.clear();
-        file.read_floats(positions_offset + 16 * first, 4 * count, xyzw);
-        for (std::size_t i = 0; i < count; ++i)
-            b.points.insert(b.points.end(), xyzw.begin() + 4 * std::ptrdiff_t(i),
-                            xyzw.begin() + 4 * std::ptrdiff_t(i) + 3);
-    }
-    for (std::uint32_t s = 0; s < strand_count; ++s)
-        b.offsets.push_back(static_cast<std::uint32_t>((std::uint64_t{s} + 1) * per_strand));
-    check_finite_points(b, 0, positions_offset, 16, path);
+    const TressFxLayout layout{u32_le(&h[4]), u32_le(&h[8]), u32_le(&h[12]), 16};
+    detail::StrandBuilder b = read_tressfx_positions(file, path, layout, header_size,
+                                                     "byte 12: offsetVertexPosition", options);
     b.notes.push_back("TressFX: the fourth position component (inverse mass) and the UV, "
                       "thickness and colour arrays are not read");
     return detail::finish_import(std::move(b), HairFileFormat::TressFx, path, options);
+}
+
+// TressFX 3. The layout is that of `struct TressFXFileObject` in amd_tressfx/src/
+// TressFXFileFormat.h of AMD's TressFX 3.x (GPUOpen-Effects/TressFX: the same struct in 3.0,
+// commit 5fac014, and in 3.1.1), as TressFXAssetLoader::LoadAppend in amd_tressfx/src/
+// TressFXAsset.cpp reads it and the 3.x Maya exporter (amd_tressfx_tools/MayaPlugin/src/
+// TressFX_Exporter.py, SaveTFXBinaryFile) writes it; little-endian, 296 bytes:
+//   0 float version (the exporter writes 3.0)        4 uint32 numGuideHairStrands
+//   8 uint32 numVerticesPerStrand                   12 uint32 numFollowHairsPerGuideHair
+//  16 BOOL bothEndsImmovable (the exporter: a ctypes c_bool, padded to 4 bytes)
+//  20 uint32 reserved1[31]
+// 144 uint32 verticesOffset (the exporter: 296, right after the header)
+// 148 perStrandThicknessOffset, 152 perStrandTexCoordOffset, 156 perVertexColorOffset,
+// 160 guideHairStrandOffset, 164 perVertexTexCoordOffset (uint32 each, 0 = no array)
+// 168 uint32 reserved2[32]
+// then numGuideHairStrands * numVerticesPerStrand float3 positions at verticesOffset (the
+// header's comment says FLOAT3[numGuideHairStrands]; LoadAppend reads numVerticesPerStrand
+// float3 a strand). Every stored strand is a guide strand: LoadAppend marks each one so and
+// ignores the guide array, and the follow strands are made at load time around each guide
+// (TressFXAssetLoader::GenerateFollowHairs, with the application's TressFX_GuideFollowParams;
+// LoadAppend does not use the file's numFollowHairsPerGuideHair). As for TressFX 4, whose files
+// hold guide strands only, every stored strand is read and no follow strand is made. (3.1's
+// LoadAppend also drops the strands past the last multiple of 64, its compute shaders' thread
+// group; that is the simulation's business, not the file's.)
+ImportedHair read_tressfx3(BinaryFile& file, const std::string& path,
+                           const HairImportOptions& options)
+{
+    constexpr std::uint64_t header_size = 296; // 5 fields, 31 reserved, 6 offsets, 32 reserved
+    if (file.size() < header_size)
+        throw FormatException(path + ": " + std::to_string(file.size()) +
+                              " bytes, shorter than the 296-byte TressFX 3 header (truncated)");
+    std::array<unsigned char, header_size> h{};
+    file.read(0, h.data(), h.size());
+    const TressFxLayout layout{u32_le(&h[4]), u32_le(&h[8]), u32_le(&h[144]), 12};
+    const std::uint32_t follow_per_guide = u32_le(&h[12]);
+    detail::StrandBuilder b = read_tressfx_positions(file, path, layout, header_size,
+                                                     "byte 144: verticesOffset", options);
+    b.notes.push_back("TressFX 3: the per-strand thickness and texture coordinates, the per-vertex "
+                      "colours and texture coordinates and the guide-hair array are not read");
+    if (follow_per_guide > 0)
+        b.notes.push_back("TressFX 3: the file asks for " + std::to_string(follow_per_guide) +
+                          " follow strands per guide strand, which TressFX makes at load time; "
+                          "only the " +
+                          std::to_string(layout.strand_count) + " guide strands stored are read");
+    return detail::finish_import(std::move(b), HairFileFormat::TressFx, path, options);
+}
+
+} // namespace
+
+ImportedHair read_tressfx(const std::string& path, const HairImportOptions& options)
+{
+    detail::check_import_options(options);
+    BinaryFile file(path);
+    if (file.size() < 4)
+        throw FormatException(path + ": " + std::to_string(file.size()) +
+                              " bytes, shorter than the 4-byte TressFX version (truncated)");
+    unsigned char word[4];
+    file.read(0, word, 4);
+    const float version = f32_le(word);
+    if (version >= 4.0f && version < 5.0f)
+        return read_tressfx4(file, path, options);
+    if (version >= 3.0f && version < 4.0f)
+        return read_tressfx3(file, path, options);
+    throw FormatException(path + ": byte 0: version " + std::to_string(version) +
+                          " is not a TressFX 3 or 4 file");
 }
 
 // --- OBJ ---------------------------------------------------------------------------------------

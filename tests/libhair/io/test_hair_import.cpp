@@ -139,6 +139,21 @@ Bytes tfx_header(float version, std::uint32_t strands, std::uint32_t per_strand,
     return b;
 }
 
+// A TressFX 3 header (TressFXFileObject, 296 bytes) followed by nothing; float3 positions go at
+// `vertices_offset` (the Maya exporter writes them right after the header).
+Bytes tfx3_header(float version, std::uint32_t strands, std::uint32_t per_strand,
+                  std::uint32_t follow_per_guide = 0, std::uint32_t vertices_offset = 296)
+{
+    Bytes b;
+    b.f32(version).u32(strands).u32(per_strand).u32(follow_per_guide);
+    b.u32(1);        // bothEndsImmovable
+    b.zeros(31 * 4); // reserved1
+    b.u32(vertices_offset);
+    b.u32(0).u32(0).u32(0).u32(0).u32(0); // thickness, strand UV, colour, guide flags, vertex UV
+    b.zeros(32 * 4);                      // reserved2
+    return b;
+}
+
 std::vector<std::uint32_t> sizes_of(const HairStrands& s)
 {
     std::vector<std::uint32_t> sizes;
@@ -569,9 +584,13 @@ TEST_F(HairImport, BrokenTressFxFilesNameFileAndProblem)
     expect_format_error([&] { hair::read_tressfx(short_header); }, short_header,
                         {"40 bytes", "160-byte TressFX 4 header", "truncated"});
 
-    const std::string v3 = write("v3.tfx", tfx_header(3.0f, 1, 4).zeros(64).str());
-    expect_format_error([&] { hair::read_tressfx(v3); }, v3,
-                        {"byte 0", "version 3", "not supported"});
+    const std::string v2 = write("v2.tfx", tfx_header(2.0f, 1, 4).zeros(64).str());
+    expect_format_error([&] { hair::read_tressfx(v2); }, v2,
+                        {"byte 0", "version 2", "not a TressFX 3 or 4 file"});
+
+    const std::string three = write("three.tfx", "abc");
+    expect_format_error([&] { hair::read_tressfx(three); }, three,
+                        {"3 bytes", "4-byte TressFX version", "truncated"});
 
     const std::string one = write("one.tfx", tfx_header(4.0f, 1, 1).zeros(16).str());
     expect_format_error([&] { hair::read_tressfx(one); }, one,
@@ -588,7 +607,7 @@ TEST_F(HairImport, BrokenTressFxFilesNameFileAndProblem)
 
     const std::string inside = write("inside.tfx", tfx_header(4.0f, 1, 4, 12).zeros(64).str());
     expect_format_error([&] { hair::read_tressfx(inside); }, inside,
-                        {"byte 12", "offsetVertexPosition 12 points into the header"});
+                        {"byte 12", "offsetVertexPosition 12 points into the 160-byte header"});
 
     Bytes nan = tfx_header(4.0f, 1, 2);
     nan.f32(0)
@@ -602,6 +621,96 @@ TEST_F(HairImport, BrokenTressFxFilesNameFileAndProblem)
     const std::string not_finite = write("nan.tfx", nan.str());
     expect_format_error([&] { hair::read_tressfx(not_finite); }, not_finite,
                         {"byte 180", "strand 0 point 1", "non-finite"});
+}
+
+TEST_F(HairImport, TressFx3ReadsFloat3PositionsAfterItsHeader)
+{
+    // What the 3.x Maya exporter writes: version 3.0, positions right after the 296-byte header.
+    // 3 guide strands of 4 vertices; the file asks for 2 follow strands per guide.
+    Bytes b = tfx3_header(3.0f, 3, 4, 2);
+    ASSERT_EQ(b.size(), 296u);
+    for (int v = 0; v < 12; ++v)
+        b.f32(static_cast<float>(v))
+            .f32(0.5f * static_cast<float>(v))
+            .f32(v % 4 == 0 ? 1.0f : 2.0f);
+    const ImportedHair in = hair::read_hair(write("ruby3.tfx", b.str()));
+    EXPECT_EQ(in.format, hair::HairFileFormat::TressFx);
+    EXPECT_EQ(in.file_strands, 3u);
+    EXPECT_EQ(in.dropped_strands, 0u);
+    // The stored (guide) strands only, as for TressFX 4: no follow strand is made.
+    EXPECT_EQ(sizes_of(in.strands), (std::vector<std::uint32_t>{4, 4, 4}));
+    ASSERT_EQ(in.strands.points.size(), 36u);
+    for (int v = 0; v < 12; ++v)
+    {
+        EXPECT_EQ(in.strands.points[3 * v], static_cast<float>(v));
+        EXPECT_EQ(in.strands.points[3 * v + 1], 0.5f * static_cast<float>(v));
+        EXPECT_EQ(in.strands.points[3 * v + 2], v % 4 == 0 ? 1.0f : 2.0f);
+    }
+    // Strand 1: (4, 2, 1) -> (5, 2.5, 2) -> (6, 3, 2) -> (7, 3.5, 2): sqrt(2.25) + 2 sqrt(1.25).
+    EXPECT_FLOAT_EQ(in.strands.lengths[1], 1.5f + 2.0f * std::sqrt(1.25f));
+    ASSERT_EQ(in.notes.size(), 2u);
+    EXPECT_NE(in.notes[0].find("TressFX 3"), std::string::npos);
+    EXPECT_NE(in.notes[1].find("2 follow strands per guide strand"), std::string::npos);
+    EXPECT_NE(in.notes[1].find("only the 3 guide strands stored are read"), std::string::npos);
+    EXPECT_EQ(hair::hair_file_format_name(in.format), std::string("TressFX"));
+}
+
+TEST_F(HairImport, TressFx3ReadsPositionsAtTheirOffsetAndAnyMinorVersion)
+{
+    // Version 3.1, no follow strands, positions after 8 bytes of padding, a trailing array after
+    // them (ignored); 1 strand of 2 vertices.
+    Bytes b = tfx3_header(3.1f, 1, 2, 0, 304);
+    b.zeros(8);
+    b.f32(0).f32(0).f32(0).f32(0).f32(3).f32(4);
+    b.f32(0.25f).f32(0.75f); // a strand UV, ignored
+    const ImportedHair in = hair::read_tressfx(write("padded3.tfx", b.str()));
+    EXPECT_EQ(sizes_of(in.strands), (std::vector<std::uint32_t>{2}));
+    EXPECT_EQ(std::vector<float>(in.strands.points.begin(), in.strands.points.end()),
+              (std::vector<float>{0, 0, 0, 0, 3, 4}));
+    EXPECT_FLOAT_EQ(in.strands.lengths[0], 5.0f);
+    // No follow strands asked for: only the note on the arrays not read.
+    ASSERT_EQ(in.notes.size(), 1u);
+}
+
+TEST_F(HairImport, BrokenTressFx3FilesNameFileAndProblem)
+{
+    // A TressFX 4-sized header is too short for TressFX 3.
+    const std::string short_header =
+        write("short3.tfx", tfx3_header(3.0f, 1, 4).str().substr(0, 160));
+    expect_format_error([&] { hair::read_tressfx(short_header); }, short_header,
+                        {"160 bytes", "296-byte TressFX 3 header", "truncated"});
+
+    const std::string one = write("one3.tfx", tfx3_header(3.0f, 1, 1).zeros(12).str());
+    expect_format_error([&] { hair::read_tressfx(one); }, one,
+                        {"byte 8", "1 vertices per strand", "at least 2"});
+
+    // Absurd counts are refused from the header, before anything is allocated.
+    const std::string huge = write("huge3.tfx", tfx3_header(3.0f, 0xffffffffu, 0xffffffffu).str());
+    expect_format_error([&] { hair::read_tressfx(huge); }, huge,
+                        {"18446744065119617025 points", "over the limit", "byte 4"});
+    const std::string many = write("many3.tfx", tfx3_header(3.0f, 1000000, 64).zeros(120).str());
+    expect_format_error([&] { hair::read_tressfx(many); }, many,
+                        {"64000000 float3 from byte 296", "ends at byte 768000296",
+                         "past the file's 416 bytes", "truncated"});
+
+    // 2 strands of 4 vertices need 96 bytes of positions; 84 are there.
+    const std::string cut = write("cut3.tfx", tfx3_header(3.0f, 2, 4).zeros(84).str());
+    expect_format_error([&] { hair::read_tressfx(cut); }, cut,
+                        {"ends at byte 392", "past the file's 380 bytes", "truncated"});
+
+    const std::string inside =
+        write("inside3.tfx", tfx3_header(3.0f, 1, 4, 0, 160).zeros(48).str());
+    expect_format_error([&] { hair::read_tressfx(inside); }, inside,
+                        {"byte 144", "verticesOffset 160 points into the 296-byte header"});
+
+    Bytes nan = tfx3_header(3.0f, 1, 2);
+    nan.f32(0).f32(0).f32(0).f32(1).f32(std::numeric_limits<float>::quiet_NaN()).f32(0);
+    const std::string not_finite = write("nan3.tfx", nan.str());
+    expect_format_error([&] { hair::read_tressfx(not_finite); }, not_finite,
+                        {"byte 312", "strand 0 point 1", "non-finite"});
+
+    const std::string none = write("none3.tfx", tfx3_header(3.0f, 0, 4).str());
+    expect_format_error([&] { hair::read_tressfx(none); }, none, {"no strand to import"});
 }
 
 // --- OBJ ----------------------------------------------------------------------------------------
@@ -911,11 +1020,15 @@ TEST_F(HairImport, TruncatedAndCorruptedFilesGiveAResultOrAFormatException)
     for (int v = 0; v < 8; ++v)
         tfx.f32(0.5f * static_cast<float>(v)).f32(1.0f).f32(2.0f).f32(1.0f);
     write("ok.tfx", tfx.str());
+    Bytes tfx3 = tfx3_header(3.0f, 2, 4);
+    for (int v = 0; v < 8; ++v)
+        tfx3.f32(0.5f * static_cast<float>(v)).f32(1.0f).f32(2.0f);
+    write("ok3.tfx", tfx3.str());
     write("ok.data", usc_file({{0, 0, 0, 1, 1, 1, 2, 2, 2}, {5, 5, 5}, {0, 1, 0, 1, 0, 1}}).str());
 
     hair::Random random(20240611);
     std::size_t accepted = 0, refused = 0;
-    for (const char* name : {"ok.hair", "ok.obj", "ok.usda", "ok.tfx", "ok.data"})
+    for (const char* name : {"ok.hair", "ok.obj", "ok.usda", "ok.tfx", "ok3.tfx", "ok.data"})
     {
         std::ifstream in(path(name), std::ios::binary);
         const std::string bytes((std::istreambuf_iterator<char>(in)),

@@ -16,7 +16,7 @@ enum class HairFileFormat
 {
     Hair,    //!< Cem Yuksel's HAIR (.hair)
     UscData, //!< USC-HairSalon (.data)
-    TressFx, //!< AMD TressFX 4 (.tfx)
+    TressFx, //!< AMD TressFX 3 or 4 (.tfx)
     Obj,     //!< OBJ polylines (.obj)
     Usda,    //!< USD ASCII BasisCurves (.usda; .usd when it is text)
 };
@@ -103,15 +103,23 @@ ImportedHair read_hair_file(const std::string& path, const HairImportOptions& op
 //! InvalidInputException.
 ImportedHair read_usc_data(const std::string& path, const HairImportOptions& options = {});
 
-//! Reads an AMD TressFX 4 `.tfx` file (TressFXTFXFileHeader: float version, uint32
-//! numHairStrands, numVerticesPerStrand, offsetVertexPosition, offsetStrandUV, offsetVertexUV,
-//! offsetStrandThickness, offsetVertexColor, 32 reserved uint32; 160 bytes, little-endian), then
-//! numHairStrands * numVerticesPerStrand float4 positions at offsetVertexPosition. The fourth
-//! component (TressFX's inverse mass) and the optional UV, thickness and colour arrays are
-//! ignored. Versions other than 4.x (TressFX 3's different header) are refused.
-//! \throw IOException, FormatException (short header, other version, fewer than 2 vertices per
-//! strand, a position array outside the file or overlapping the header, more than max_points
-//! points, non-finite coordinates), InvalidInputException.
+//! Reads an AMD TressFX `.tfx` file, version 3.x or 4.x by its first field (float version).
+//! TressFX 4: TressFXTFXFileHeader (float version, uint32 numHairStrands, numVerticesPerStrand,
+//! offsetVertexPosition, offsetStrandUV, offsetVertexUV, offsetStrandThickness,
+//! offsetVertexColor, 32 reserved uint32; 160 bytes, little-endian), then numHairStrands *
+//! numVerticesPerStrand float4 positions at offsetVertexPosition; the fourth component
+//! (TressFX's inverse mass) and the optional UV, thickness and colour arrays are ignored.
+//! TressFX 3: TressFXFileObject (float version, uint32 numGuideHairStrands,
+//! numVerticesPerStrand, numFollowHairsPerGuideHair, bothEndsImmovable, 31 reserved, then at
+//! byte 144 the uint32 offsets verticesOffset, perStrandThicknessOffset, perStrandTexCoordOffset,
+//! perVertexColorOffset, guideHairStrandOffset, perVertexTexCoordOffset, 32 reserved; 296
+//! bytes), then numGuideHairStrands * numVerticesPerStrand float3 positions at verticesOffset;
+//! the other arrays are ignored. Both versions store guide strands only (TressFX makes the
+//! follow strands at load time): the stored strands are read, no follow strand is made (a note
+//! gives TressFX 3's numFollowHairsPerGuideHair when it is not 0).
+//! \throw IOException, FormatException (short header, a version other than 3.x and 4.x, fewer
+//! than 2 vertices per strand, a position array outside the file or overlapping the header,
+//! more than max_points points, non-finite coordinates), InvalidInputException.
 ImportedHair read_tressfx(const std::string& path, const HairImportOptions& options = {});
 
 //! Reads OBJ polylines: `v x y z [w]` (extra colour columns ignored), `l i j ...` with 1-based
