@@ -192,8 +192,7 @@ void bind_import(py::module_& m, py::class_<Hair>& hair_class)
         py::arg("transform") = py::none(), py::arg("keep_single_points") = false,
         py::arg("max_points") = 500'000'000,
         "Reads captured or exported hair: HAIR (.hair), USC-HairSalon (.data), TressFX 3 or 4 "
-        "(.tfx), "
-        "OBJ polylines (.obj), USD ASCII BasisCurves (.usda, text .usd), by extension "
+        "(.tfx), OBJ polylines (.obj), USD ASCII BasisCurves (.usda, text .usd), by extension "
         "(docs/hair-formats.md). Returns an ImportedHair.\n\n"
         "units: the file's unit (with `scale`, cm per unit, for \"unitless\"); default: USD's "
         "metersPerUnit, none for the other formats. target_units: convert to this unit (a name "
