@@ -3,6 +3,12 @@ target_link_libraries(bench_generation PRIVATE libhair benchmark::benchmark)
 target_compile_definitions(bench_generation PRIVATE HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 hair_target_warnings(bench_generation)
 
+# Comparison figures (issue 14): the point match and compare_hair on 100,000 strands.
+add_executable(bench_compare bench_compare.cpp)
+target_link_libraries(bench_compare PRIVATE libhair benchmark::benchmark)
+target_compile_definitions(bench_compare PRIVATE HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+hair_target_warnings(bench_compare)
+
 # Fill the scalp (issue 13): N = 400 on the default head and the three real heads.
 add_executable(bench_fill bench_fill.cpp)
 target_link_libraries(bench_fill PRIVATE libhair benchmark::benchmark)

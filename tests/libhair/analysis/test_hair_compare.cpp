@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -465,6 +466,379 @@ TEST(HairCompare, TwoDisjointHalvesOfTheScalpCoverHalfEachAndNothingInCommon)
     const RootCoverage half = root_coverage(a, all, head);
     EXPECT_NEAR(half.jaccard, left_area / scalp, 1e-12);
     EXPECT_NEAR(half.fraction_both, half.fraction_a, 1e-15);
+}
+
+// ---- point match ----
+
+namespace {
+
+// Straight strands along +Y of `length`, from roots 10 cm apart along X (far beyond any threshold
+// from each other), each with `points` evenly spaced points, moved by `shift`.
+HairStrands parallel_strands(int count, double length, int points, glm::dvec3 shift = {})
+{
+    std::vector<std::vector<glm::dvec3>> lines;
+    for (int s = 0; s < count; ++s)
+    {
+        std::vector<glm::dvec3> line;
+        for (int k = 0; k < points; ++k)
+            line.push_back(glm::dvec3(10.0 * s, length * k / (points - 1), 0.0) + shift);
+        lines.push_back(line);
+    }
+    return strands_from(lines);
+}
+
+CompareOptions
+match_options(double spacing_cm,
+              std::vector<PointMatchThreshold> thresholds = default_point_match_thresholds())
+{
+    CompareOptions options;
+    options.point_match = PointMatchOptions{spacing_cm, std::move(thresholds)};
+    return options;
+}
+
+const LengthUnit cm{"cm", 1.0};
+
+// The counts by brute force, with the test of the header: |a - b|^2 <= d^2 in double (summed
+// x, y, then z) and t_a . t_b >= cos(theta), any direction where one is 0 0 0.
+std::vector<std::uint64_t> brute_force_matches(const DirectedPoints& from, const DirectedPoints& to,
+                                               const std::vector<PointMatchThreshold>& thresholds)
+{
+    std::vector<std::uint64_t> counts(thresholds.size(), 0);
+    for (std::size_t i = 0; i < from.size(); ++i)
+    {
+        const float* p = from.positions.data() + 3 * i;
+        const float* t = from.directions.data() + 3 * i;
+        std::vector<bool> matched(thresholds.size(), false);
+        for (std::size_t j = 0; j < to.size(); ++j)
+        {
+            const float* q = to.positions.data() + 3 * j;
+            const float* u = to.directions.data() + 3 * j;
+            const double dx = double{p[0]} - q[0], dy = double{p[1]} - q[1],
+                         dz = double{p[2]} - q[2];
+            const double d2 = (dx * dx + dy * dy) + dz * dz;
+            const bool none =
+                (t[0] == 0 && t[1] == 0 && t[2] == 0) || (u[0] == 0 && u[1] == 0 && u[2] == 0);
+            const double dot = (double{t[0]} * u[0] + double{t[1]} * u[1]) + double{t[2]} * u[2];
+            for (std::size_t k = 0; k < thresholds.size(); ++k)
+            {
+                const double d = thresholds[k].distance_cm;
+                if (d2 <= d * d &&
+                    (none || thresholds[k].angle_deg >= 180.0 ||
+                     dot >= std::cos(thresholds[k].angle_deg * std::numbers::pi / 180.0)))
+                    matched[k] = true;
+            }
+        }
+        for (std::size_t k = 0; k < thresholds.size(); ++k)
+            counts[k] += matched[k] ? 1 : 0;
+    }
+    return counts;
+}
+
+void expect_direction(const DirectedPoints& p, std::size_t i, glm::dvec3 expected)
+{
+    const glm::dvec3 unit = glm::length(expected) > 0.0 ? glm::normalize(expected) : expected;
+    for (int a = 0; a < 3; ++a)
+        EXPECT_FLOAT_EQ(p.directions[3 * i + a], static_cast<float>(unit[a]))
+            << "point " << i << " axis " << a;
+}
+
+} // namespace
+
+TEST(HairCompare, DirectedPointsLieAtFixedArcLengthsWithCentralDifferenceTangents)
+{
+    // Length 4: chords of 1 (along X) and 3 (along Y); one lone point; a strand of length 0.
+    const HairStrands h =
+        strands_from({{{0, 0, 0}, {1, 0, 0}, {1, 3, 0}}, {{2, 5, 1}}, {{3, 3, 3}, {3, 3, 3}}});
+    // Spacing 1: x_j = p(j), j = 0 .. 4 (4 divides evenly: the tip is the last point).
+    const DirectedPoints one = directed_points(h, 1.0);
+    ASSERT_EQ(one.size(), 5u + 1u + 1u);
+    EXPECT_EQ(std::vector<float>(one.positions.begin(), one.positions.begin() + 15),
+              (std::vector<float>{0, 0, 0, 1, 0, 0, 1, 1, 0, 1, 2, 0, 1, 3, 0}));
+    expect_direction(one, 0, {1, 0, 0}); // x_1 - x_0
+    expect_direction(one, 1, {1, 1, 0}); // x_2 - x_0, round the corner
+    expect_direction(one, 2, {0, 2, 0}); // x_3 - x_1
+    expect_direction(one, 4, {0, 1, 0}); // the tip - x_3
+    expect_direction(one, 5, {0, 0, 0}); // one point: no direction
+    expect_direction(one, 6, {0, 0, 0}); // length 0: one point, no direction
+    EXPECT_EQ(std::vector<float>(one.positions.begin() + 15, one.positions.end()),
+              (std::vector<float>{2, 5, 1, 3, 3, 3}));
+    // Spacing 1.5: floor(4 / 1.5) + 1 = 3 points at 0, 1.5, 3; the tip only ends the last
+    // difference.
+    const DirectedPoints wide = directed_points(h, 1.5);
+    ASSERT_EQ(wide.size(), 3u + 1u + 1u);
+    EXPECT_EQ(std::vector<float>(wide.positions.begin(), wide.positions.begin() + 9),
+              (std::vector<float>{0, 0, 0, 1, 0.5f, 0, 1, 2, 0}));
+    expect_direction(wide, 0, {1, 0.5, 0});
+    expect_direction(wide, 1, {1, 2, 0});
+    expect_direction(wide, 2, {0, 2.5, 0}); // tip (1, 3, 0) - x_1
+    // Spacing 0: the strands' own points, differences of the neighbouring points.
+    const DirectedPoints own = directed_points(h, 0.0);
+    ASSERT_EQ(own.size(), 3u + 1u + 2u);
+    EXPECT_EQ(std::vector<float>(own.positions.begin(), own.positions.begin() + 9),
+              (std::vector<float>{0, 0, 0, 1, 0, 0, 1, 3, 0}));
+    expect_direction(own, 0, {1, 0, 0});
+    expect_direction(own, 1, {1, 3, 0});
+    expect_direction(own, 2, {0, 3, 0});
+    expect_direction(own, 4, {0, 0, 0});
+    expect_direction(own, 5, {0, 0, 0});
+    // A spacing longer than the strand: the root alone, pointing at the tip.
+    const DirectedPoints sparse = directed_points(h, 10.0);
+    ASSERT_EQ(sparse.size(), 3u);
+    expect_direction(sparse, 0, {1, 3, 0});
+}
+
+TEST(HairCompare, PointMatchOfASetWithItselfIsOneAtEveryThreshold)
+{
+    const Head head = make_sphere_head();
+    const HairStrands h = generated(head, 23);
+    for (const double spacing : {0.2, 0.0})
+    {
+        const PointMatch m = point_match(h, h, head.units(), match_options(spacing));
+        EXPECT_EQ(m.points_a, m.points_b);
+        if (spacing == 0.0)
+        {
+            EXPECT_EQ(m.points_a, h.point_count());
+        }
+        ASSERT_EQ(m.scores.size(), 3u);
+        for (const PointMatchScore& s : m.scores)
+        {
+            EXPECT_EQ(s.matched_a, m.points_a);
+            EXPECT_EQ(s.matched_b, m.points_b);
+            EXPECT_EQ(s.precision, 1.0);
+            EXPECT_EQ(s.recall, 1.0);
+            EXPECT_EQ(s.f1, 1.0);
+        }
+        EXPECT_EQ(m.scores[1].threshold, (PointMatchThreshold{0.3, 30.0}));
+    }
+}
+
+TEST(HairCompare, PointMatchOfAShiftedSetIsZeroBeyondTheDistanceAndOneWithinIt)
+{
+    // 12 straight strands of length 6, at spacing 0.2 cm 31 points each; B is A moved sideways
+    // (along Z, across the strands), so each point's nearest point of B is its own copy, exactly
+    // the shift away, in the same direction.
+    const HairStrands a = parallel_strands(12, 6.0, 7);
+    const auto scores_for = [&](double dz) {
+        const HairStrands b = parallel_strands(12, 6.0, 7, {0.0, 0.0, dz});
+        return point_match(a, b, cm, match_options(0.2)).scores;
+    };
+    // d / 2 of the smallest distance: every point matches at every threshold.
+    for (const PointMatchScore& s : scores_for(0.1))
+    {
+        EXPECT_EQ(s.precision, 1.0);
+        EXPECT_EQ(s.recall, 1.0);
+        EXPECT_EQ(s.f1, 1.0);
+    }
+    // Beyond the largest distance (0.4 cm): nothing matches.
+    for (const PointMatchScore& s : scores_for(0.45))
+    {
+        EXPECT_EQ(s.matched_a, 0u);
+        EXPECT_EQ(s.matched_b, 0u);
+        EXPECT_EQ(s.f1, 0.0);
+    }
+    // 0.25 cm: beyond 2 mm, within 3 and 4 mm.
+    const std::vector<PointMatchScore> between = scores_for(0.25);
+    EXPECT_EQ(between[0].f1, 0.0);
+    EXPECT_EQ(between[1].f1, 1.0);
+    EXPECT_EQ(between[2].f1, 1.0);
+    // Along the strands instead, by half the spacing: every point of either set is 0.1 cm from a
+    // point of the other (B's last point, at y = 6.1, from A's tip), in the same direction.
+    const HairStrands along = parallel_strands(12, 6.0, 7, {0.0, 0.1, 0.0});
+    for (const PointMatchScore& s : point_match(a, along, cm, match_options(0.2)).scores)
+        EXPECT_EQ(s.f1, 1.0);
+}
+
+TEST(HairCompare, PointMatchRefusesDirectionsTurnedBeyondTheAngleEvenWhenThePointsCoincide)
+{
+    // The same polylines traced from the other end: every point of B lies on A (the spacing
+    // divides the length, so the points coincide), but every direction is reversed.
+    const HairStrands a = parallel_strands(5, 4.0, 9);
+    std::vector<std::vector<glm::dvec3>> reversed;
+    for (int s = 0; s < 5; ++s)
+        reversed.push_back({{10.0 * s, 4.0, 0.0}, {10.0 * s, 0.0, 0.0}});
+    const HairStrands b = strands_from(reversed);
+    const PointMatch m = point_match(a, b, cm, match_options(0.25));
+    EXPECT_EQ(m.points_a, 5u * 17u);
+    EXPECT_EQ(m.points_b, 5u * 17u);
+    for (const PointMatchScore& s : m.scores)
+    {
+        EXPECT_EQ(s.matched_a, 0u);
+        EXPECT_EQ(s.matched_b, 0u);
+    }
+    // With theta = 180 degrees the directions do not matter: all match.
+    const PointMatch any = point_match(a, b, cm, match_options(0.25, {{0.2, 180.0}}));
+    EXPECT_EQ(any.scores[0].f1, 1.0);
+
+    // B turned 35 degrees about each root, within the X-Y plane: its points near the root are
+    // within d of A's but 35 degrees off, so they match at 40 degrees and not at 20 or 30.
+    std::vector<std::vector<glm::dvec3>> turned;
+    const double angle = 35.0 * std::numbers::pi / 180.0;
+    for (int s = 0; s < 5; ++s)
+        turned.push_back(
+            {{10.0 * s, 0.0, 0.0}, {10.0 * s + 4.0 * std::sin(angle), 4.0 * std::cos(angle), 0.0}});
+    const PointMatch t = point_match(a, strands_from(turned), cm, match_options(0.25));
+    EXPECT_EQ(t.scores[0].matched_a, 0u);
+    EXPECT_EQ(t.scores[1].matched_a, 0u);
+    EXPECT_EQ(t.scores[0].matched_b, 0u);
+    EXPECT_EQ(t.scores[1].matched_b, 0u);
+    // At 40 degrees and 4 mm the points j = 0, 1, 2 (0, 0.25 and 0.5 cm from the root) of each
+    // strand are 0, 0.150 and 0.301 cm from the other's nearest point, j = 3 already 0.445: 3 a
+    // strand, both ways (the two strands mirror each other).
+    EXPECT_EQ(t.scores[2].matched_a, 5u * 3u);
+    EXPECT_EQ(t.scores[2].matched_b, 5u * 3u);
+}
+
+TEST(HairCompare, PointMatchOfAHalfSubsetHasPrecisionOneAndRecallOneHalf)
+{
+    // B: 40 straight strands of the same length; A: every other one of them.
+    const HairStrands b = parallel_strands(40, 5.0, 6);
+    std::vector<std::vector<glm::dvec3>> half;
+    for (int s = 0; s < 40; s += 2)
+        half.push_back({{10.0 * s, 0.0, 0.0}, {10.0 * s, 5.0, 0.0}});
+    const HairStrands a = strands_from(half);
+    const PointMatch m = point_match(a, b, cm, match_options(0.2));
+    EXPECT_EQ(m.points_b, 2 * m.points_a);
+    EXPECT_EQ(m.points_a, 20u * 26u); // floor(5 / 0.2) + 1 = 26 a strand
+    for (const PointMatchScore& s : m.scores)
+    {
+        EXPECT_EQ(s.matched_a, m.points_a);
+        EXPECT_EQ(s.matched_b, m.points_a);
+        EXPECT_EQ(s.precision, 1.0);
+        EXPECT_EQ(s.recall, 0.5);
+        EXPECT_DOUBLE_EQ(s.f1, 2.0 / 3.0);
+    }
+}
+
+TEST(HairCompare, PointMatchOfAStrandAndAShorterNeighbourIsTheClosedForm)
+{
+    // A: one strand of length 10 along Y; B: one of length 4, 0.1 cm beside it. At spacing 1, A
+    // has 11 points and B 5; A's points y = 0 .. 4 are 0.1 from B's, y = 5 is sqrt(1.01) away.
+    // P = 5 / 11, R = 1, F1 = 2 P / (P + 1) = 10 / 16.
+    const HairStrands a = strands_from({{{0, 0, 0}, {0, 10, 0}}});
+    const HairStrands b = strands_from({{{0, 0, 0.1}, {0, 4, 0.1}}});
+    const PointMatch m = point_match(a, b, cm, match_options(1.0, {{0.2, 20.0}, {1.5, 1.0}}));
+    EXPECT_EQ(m.spacing_cm, 1.0);
+    EXPECT_EQ(m.points_a, 11u);
+    EXPECT_EQ(m.points_b, 5u);
+    EXPECT_EQ(m.scores[0].matched_a, 5u);
+    EXPECT_EQ(m.scores[0].matched_b, 5u);
+    EXPECT_EQ(m.scores[0].precision, 5.0 / 11.0);
+    EXPECT_EQ(m.scores[0].recall, 1.0);
+    EXPECT_DOUBLE_EQ(m.scores[0].f1, 10.0 / 16.0);
+    // d = 1.5: A's y = 5 (sqrt(1.01) from B's tip) matches too, y = 6 (sqrt(4.01)) does not.
+    EXPECT_EQ(m.scores[1].matched_a, 6u);
+    EXPECT_DOUBLE_EQ(m.scores[1].f1, 2.0 * (6.0 / 11.0) / (6.0 / 11.0 + 1.0));
+}
+
+TEST(HairCompare, PointsWithoutADirectionMatchByDistanceAlone)
+{
+    // B: a lone point (no direction) 0.1 cm beside A's point y = 2, and a strand of length 0 far
+    // away. At spacing 1, A's 5 points: only y = 2 is within 0.2 cm of B's lone point.
+    const HairStrands a = strands_from({{{0, 0, 0}, {0, 4, 0}}});
+    const HairStrands b = strands_from({{{0.1, 2, 0}}, {{50, 0, 0}, {50, 0, 0}}});
+    for (const double angle : {20.0, 0.0})
+    {
+        const PointMatch m = point_match(a, b, cm, match_options(1.0, {{0.2, angle}}));
+        EXPECT_EQ(m.points_a, 5u);
+        EXPECT_EQ(m.points_b, 2u);
+        EXPECT_EQ(m.scores[0].matched_a, 1u) << angle;
+        EXPECT_EQ(m.scores[0].matched_b, 1u) << angle;
+        // Both ways round.
+        const PointMatch r = point_match(b, a, cm, match_options(1.0, {{0.2, angle}}));
+        EXPECT_EQ(r.scores[0].matched_a, 1u) << angle;
+        EXPECT_EQ(r.scores[0].matched_b, 1u) << angle;
+    }
+}
+
+TEST(HairCompare, PointMatchCountsEqualBruteForceForAnyThreadCountAndInAnyUnit)
+{
+    const Head head = make_sphere_head();
+    const HairStrands a = generated(head, 23, 8.0), b = generated(head, 99, 8.0);
+    ASSERT_GT(a.strand_count(), 10u);
+    // Thresholds about the offsets between two seeds (max_offset 0.2 cm), so that the counts are
+    // neither 0 nor all.
+    const std::vector<PointMatchThreshold> thresholds = {
+        {0.05, 10.0}, {0.1, 5.0}, {0.2, 20.0}, {0.3, 180.0}};
+    CompareOptions options = match_options(0.2, thresholds);
+    const PointMatch m = point_match(a, b, head.units(), options);
+    const DirectedPoints pa = directed_points(a, 0.2), pb = directed_points(b, 0.2);
+    EXPECT_EQ(m.points_a, pa.size());
+    const std::vector<std::uint64_t> ma = brute_force_matches(pa, pb, thresholds);
+    const std::vector<std::uint64_t> mb = brute_force_matches(pb, pa, thresholds);
+    bool between = false;
+    for (std::size_t k = 0; k < thresholds.size(); ++k)
+    {
+        EXPECT_EQ(m.scores[k].matched_a, ma[k]) << k;
+        EXPECT_EQ(m.scores[k].matched_b, mb[k]) << k;
+        between = between || (ma[k] > 0 && ma[k] < pa.size());
+    }
+    EXPECT_TRUE(between) << "the thresholds should leave some points unmatched";
+    for (const int threads : {1, 3})
+    {
+        options.threads = threads;
+        const PointMatch t = point_match(a, b, head.units(), options);
+        for (std::size_t k = 0; k < thresholds.size(); ++k)
+        {
+            EXPECT_EQ(t.scores[k].matched_a, m.scores[k].matched_a);
+            EXPECT_EQ(t.scores[k].matched_b, m.scores[k].matched_b);
+        }
+    }
+    // Parallel strands in mm with the thresholds in cm: 0.25 cm = 2.5 mm apart matches at 3 mm
+    // and 4 mm, not at 2 mm, as in cm.
+    const HairStrands ma_mm = parallel_strands(6, 60.0, 7);
+    const HairStrands mb_mm = parallel_strands(6, 60.0, 7, {0.0, 0.0, 2.5});
+    const PointMatch mm = point_match(ma_mm, mb_mm, make_length_unit("mm"), match_options(0.2));
+    EXPECT_EQ(mm.points_a, 6u * 31u); // 60 mm every 2 mm
+    EXPECT_EQ(mm.scores[0].f1, 0.0);
+    EXPECT_EQ(mm.scores[1].f1, 1.0);
+    EXPECT_EQ(mm.scores[2].f1, 1.0);
+}
+
+TEST(HairCompare, PointMatchOptionsAreCheckedAndNameWhatIsWrong)
+{
+    const HairStrands good = parallel_strands(2, 1.0, 2);
+    const auto error = [&](const PointMatchOptions& o) {
+        CompareOptions options;
+        options.point_match = o;
+        return error_of([&] { point_match(good, good, cm, options); });
+    };
+    EXPECT_TRUE(contains(error({-0.1, default_point_match_thresholds()}),
+                         "point_match.spacing_cm must be finite and >= 0"));
+    EXPECT_TRUE(
+        contains(error({std::numeric_limits<double>::infinity(), {{0.2, 20.0}}}), "spacing_cm"));
+    EXPECT_TRUE(contains(error({0.2, {}}), "thresholds must hold 1 to 16"));
+    EXPECT_TRUE(contains(error({0.2, std::vector<PointMatchThreshold>(17)}), "got 17"));
+    EXPECT_TRUE(contains(error({0.2, {{0.2, 20.0}, {0.0, 20.0}}}),
+                         "thresholds[1].distance_cm must be finite and > 0, got 0"));
+    EXPECT_TRUE(contains(error({0.2, {{0.2, 181.0}}}),
+                         "thresholds[0].angle_deg must be in [0, 180], got 181"));
+    EXPECT_TRUE(contains(error({0.2, {{0.2, std::nan("")}}}), "angle_deg"));
+    CompareOptions none;
+    none.point_match.reset();
+    EXPECT_TRUE(contains(error_of([&] { point_match(good, good, cm, none); }),
+                         "options.point_match is empty"));
+    // compare_hair checks them with the other options.
+    const Head head = make_sphere_head();
+    CompareOptions bad;
+    bad.point_match->thresholds[2].angle_deg = -1.0;
+    EXPECT_TRUE(contains(error_of([&] { compare_hair(good, good, head, bad); }),
+                         "thresholds[2].angle_deg"));
+    // Too fine a spacing is refused before anything is allocated, naming the set and the count.
+    const HairStrands long_hair = parallel_strands(2, 1000.0, 2);
+    CompareOptions fine = match_options(1e-5);
+    const std::string too_many = error_of([&] { point_match(long_hair, good, cm, fine); });
+    EXPECT_TRUE(contains(too_many, "A: the point match's spacing of 1e-05 cm makes more than "
+                                   "100000000 points"))
+        << too_many;
+    EXPECT_TRUE(contains(too_many, "choose a larger spacing"));
+    EXPECT_TRUE(contains(error_of([&] { directed_points(good, -1.0); }),
+                         "spacing must be finite and >= 0"));
+    EXPECT_TRUE(contains(error_of([&] {
+                             point_match(good, good, LengthUnit{"odd", 0.0});
+                         }),
+                         "cm_per_unit"));
+    const HairStrands empty;
+    EXPECT_TRUE(contains(error_of([&] { point_match(good, empty, cm); }), "B: has no strands"));
 }
 
 // ---- the bundle, files, determinism, errors ----

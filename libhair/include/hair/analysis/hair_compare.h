@@ -6,12 +6,13 @@
 // arc lengths, how the two length distributions differ, and how the roots of each cover a head's
 // scalp. docs/compare.md defines every figure with its formula and units.
 //
-// One function per figure (strand_distances, length_comparison, root_coverage) and the bundle
+// One function per figure (strand_distances, point_match, length_comparison, root_coverage) and the bundle
 // compare_hair, for `hairgen compare`, the application's docks and the Python module alike.
 // Nothing here prints; every result is the same, bit for bit, for any thread count.
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "hair/analysis/hair_statistics.h"
@@ -33,6 +34,46 @@ public:
     ComparisonCancelled() : HairError("comparison cancelled") {}
 };
 
+//! One pair of thresholds of the point match (point_match): a point matches when a point of the
+//! other set lies within `distance_cm` of it and their directions differ by at most `angle_deg`.
+struct PointMatchThreshold
+{
+    double distance_cm{0.2}; //!< d, cm; finite and > 0
+    double angle_deg{20.0};  //!< theta, degrees; in [0, 180]
+
+    bool operator==(const PointMatchThreshold&) const = default;
+};
+
+//! The thresholds strand-reconstruction papers report: (2 mm, 20 deg), (3 mm, 30 deg) and
+//! (4 mm, 40 deg), i.e. {0.2, 20}, {0.3, 30}, {0.4, 40} in cm and degrees.
+std::vector<PointMatchThreshold> default_point_match_thresholds();
+
+//! Most thresholds of one point match (PointMatchOptions::thresholds).
+constexpr std::size_t max_point_match_thresholds = 16;
+//! Most points one set may have for the point match (directed_points); each takes about 30 bytes,
+//! its k-d tree included.
+constexpr std::uint64_t max_point_match_points = 100'000'000;
+
+//! Options of the point match (point_match, CompareOptions::point_match).
+struct PointMatchOptions
+{
+    //! h: the points are taken every h of arc length along each strand, from its root (cm); 0
+    //! takes the strands' own points instead. Finite and >= 0. A fixed spacing makes sets with
+    //! different point counts (a capture at 100 points a strand, a generator at 33) compare
+    //! fairly; 0.2 cm is half the smallest default distance, so two copies of one polyline
+    //! sampled from different roots are never farther apart than 0.1 cm.
+    double spacing_cm{0.2};
+    //! The (d, theta) pairs to score, in this order; 1 to max_point_match_thresholds of them.
+    std::vector<PointMatchThreshold> thresholds = default_point_match_thresholds();
+
+    bool operator==(const PointMatchOptions&) const = default;
+};
+
+//! \throw InvalidInputException naming the option out of range (a spacing that is negative or not
+//! finite, no thresholds or more than max_point_match_thresholds, a distance that is not finite
+//! and > 0, an angle outside [0, 180]).
+void validate_point_match_options(const PointMatchOptions& options);
+
 //! Options of a comparison.
 struct CompareOptions
 {
@@ -43,9 +84,13 @@ struct CompareOptions
     //! A root farther than this from the scalp counts as off the scalp (cm; as
     //! StatisticsOptions::off_scalp_tolerance_cm). Finite and >= 0.
     double off_scalp_tolerance_cm{0.01};
+    //! The point match's spacing and thresholds; none (std::nullopt) leaves it out of
+    //! compare_hair (HairComparison::point_match is then empty). Checked only when present.
+    std::optional<PointMatchOptions> point_match{PointMatchOptions{}};
     //! Worker threads (0 = all); the results never depend on it. >= 0.
     int threads{0};
-    //! Called by strand_distances, root_coverage and compare_hair on the calling thread, between
+    //! Called by strand_distances, point_match, root_coverage and compare_hair on the calling
+    //! thread, between
     //! steps of their work (each block of strands whose nearest strands are found, each figure),
     //! with the fraction of the call's work done in [0, 1]: 0 first, never decreasing, 1 last.
     //! Returning false cancels: the call then throws ComparisonCancelled. The results never
@@ -53,7 +98,8 @@ struct CompareOptions
     std::function<bool(double)> progress{};
 };
 
-//! \throw InvalidInputException naming the option out of range.
+//! \throw InvalidInputException naming the option out of range (options.point_match, when set, as
+//! validate_point_match_options).
 void validate_compare_options(const CompareOptions& options);
 
 //! Checks that `strands` can be compared; `name` ("A", "B") starts every message.
@@ -153,6 +199,75 @@ struct StrandDistances
 //! \throw ComparisonCancelled when options.progress returns false.
 StrandDistances strand_distances(const HairStrands& a, const HairStrands& b,
                                  const CompareOptions& options = {});
+
+//! Points along strands with the direction of the strand at each, for the point match.
+struct DirectedPoints
+{
+    //! 3 floats a point, x y z, head units, strand by strand from root to tip.
+    std::vector<float> positions;
+    //! 3 floats a point: the unit tangent there, pointing from the root towards the tip; 0 0 0
+    //! where the strand has no direction (a strand of one point or of length 0).
+    std::vector<float> directions;
+
+    std::size_t size() const { return positions.size() / 3; }
+};
+
+//! The points of every strand at arc-length spacing `spacing` (head units) and their unit
+//! tangents. Strand s of length L_s (chord lengths summed in double, as for ResampledStrands), its
+//! polyline p(u) parametrised by arc length u in [0, L_s] (linear on each chord), gets the
+//! n_s = floor(L_s / h) + 1 points x_j = p(j h), j = 0 .. n_s - 1 (x_0 the root; the tip only when
+//! h divides L_s; one point, the root, when L_s = 0), each with the central difference
+//! t_j = p(min(j h + h, L_s)) - p(max(j h - h, 0)) normalised to unit length (one-sided within
+//! h of either end: x_1 - x_0 at the root, tip - x_{n-2} at the last point). With spacing 0 the
+//! points are the strand's own p_0 .. p_{m-1} and t_j = p_{min(j+1, m-1)} - p_{max(j-1, 0)},
+//! normalised. Coordinates are computed in double and kept as float32; a zero difference
+//! leaves the direction 0 0 0. In parallel; the same bits for any thread count.
+//! \throw InvalidInputException for a spacing that is negative or not finite, as
+//! check_comparable (with `name`), and for more than max_point_match_points points (naming the
+//! count and suggesting a larger spacing).
+DirectedPoints directed_points(const HairStrands& strands, double spacing,
+                               const char* name = "hair");
+
+//! The point match at one pair of thresholds.
+struct PointMatchScore
+{
+    PointMatchThreshold threshold;    //!< d (cm) and theta (degrees)
+    std::uint64_t matched_a{0};       //!< A's points with a matching point of B
+    std::uint64_t matched_b{0};       //!< B's points with a matching point of A
+    double precision{statistics_nan}; //!< matched_a / PointMatch::points_a, in [0, 1]
+    double recall{statistics_nan};    //!< matched_b / PointMatch::points_b, in [0, 1]
+    //! The harmonic mean 2 P R / (P + R); 0 when P = R = 0.
+    double f1{statistics_nan};
+};
+
+//! Point precision, recall and F1 of A (fitted or generated) against B (the reference), the
+//! figures strand-reconstruction papers report: a point a of one set matches when some point b of
+//! the other set has |a - b| <= d and angle(t_a, t_b) <= theta, i.e. t_a . t_b >= cos(theta),
+//! with t the unit tangents of directed_points (signed: root to tip, so a strand traced the other
+//! way round does not match; a point without a direction matches by distance alone).
+//! Precision is the fraction of A's points that match, recall the fraction of B's.
+struct PointMatch
+{
+    double spacing_cm{0.0};    //!< PointMatchOptions::spacing_cm
+    std::uint64_t points_a{0}; //!< A's points (directed_points), >= 1
+    std::uint64_t points_b{0};
+    std::vector<PointMatchScore> scores; //!< one per threshold, in the options' order
+};
+
+//! The point match of A against B (`options.point_match`, which must be set; its spacing and
+//! distances in cm, converted to head units with `units`). Exact: each point's candidates are
+//! found by a k-d tree (nanoflann) over the other set's points in the 6-dimensional space of
+//! (x, lambda t), in which a pair that matches at (d, theta) is at most
+//! sqrt(d^2 + lambda^2 (2 - 2 cos theta)) apart, so points far away or pointing elsewhere are
+//! pruned alike; the search radius is widened against rounding, and every candidate is tested by
+//! |a - b|^2 <= d^2 and t_a . t_b >= cos(theta) in double. So the counts are those of brute
+//! force, integers, the same for any thread count.
+//! \throw InvalidInputException as validate_compare_options, validate_point_match_options,
+//! check_comparable ("A", "B") and directed_points, when options.point_match is empty, or for
+//! units whose cm_per_unit is not finite and > 0.
+//! \throw ComparisonCancelled when options.progress returns false.
+PointMatch point_match(const HairStrands& a, const HairStrands& b, const LengthUnit& units,
+                       const CompareOptions& options = {});
 
 //! How far apart two samples' distributions are, with F_A, F_B their empirical distribution
 //! functions.
@@ -254,12 +369,15 @@ struct HairComparison
     std::uint64_t points_a{0};
     std::uint64_t points_b{0};
     StrandDistances distances;
+    //! The point match (already in cm and degrees), when options.point_match was set.
+    std::optional<PointMatch> point_match;
     LengthComparison lengths;
     RootCoverage coverage;
 };
 
-//! Every figure of A against B on `head`: the same values as strand_distances, length_comparison
-//! and root_coverage, lengths in cm, with or without options.progress.
+//! Every figure of A against B on `head`: the same values as strand_distances, point_match (when
+//! options.point_match is set; in the head's units), length_comparison and root_coverage, lengths
+//! in cm, with or without options.progress.
 //! \throw InvalidInputException as validate_compare_options and check_comparable ("A", "B").
 //! \throw ComparisonCancelled when options.progress returns false.
 HairComparison compare_hair(const HairStrands& a, const HairStrands& b, const Head& head,
