@@ -7,6 +7,7 @@
 #include "hair/analysis/comparison_export.h"
 #include "hair/analysis/hair_compare.h"
 #include "hair/base/file_transaction.h"
+#include "hair/base/text.h"
 #include "hair/io/hair_import.h"
 #include "hair/io/hair_transform.h"
 #include "hair/style/open_style.h"
@@ -136,6 +137,18 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommandOptions& opt)
     cmd->add_option("--off-scalp-tolerance", opt.off_scalp_tolerance_cm,
                     "a root farther than this from the scalp is off it (cm)")
         ->check(CLI::NonNegativeNumber);
+    CLI::Option* no_match =
+        cmd->add_flag("--no-point-match", opt.no_point_match,
+                      "leave out the point precision / recall / F1 (docs/compare.md)");
+    cmd->add_option("--point-spacing", opt.point_spacing_cm,
+                    "point match: points every this much arc length along each strand (cm; 0 = "
+                    "the strands' own points)")
+        ->check(CLI::NonNegativeNumber)
+        ->excludes(no_match);
+    cmd->add_option("--point-threshold", opt.point_thresholds,
+                    "point match: a distance (cm) and an angle (degrees) a point may be off and "
+                    "still match; repeat for several (default: 0.2 20, 0.3 30, 0.4 40)")
+        ->excludes(no_match);
     cmd->add_option("--threads", opt.threads,
                     "worker threads (0 = all); output does not depend on it")
         ->check(CLI::NonNegativeNumber);
@@ -143,8 +156,33 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommandOptions& opt)
     return cmd;
 }
 
+hair::CompareOptions CompareCommandOptions::compare_options() const
+{
+    hair::CompareOptions options;
+    options.samples = samples;
+    options.off_scalp_tolerance_cm = off_scalp_tolerance_cm;
+    options.threads = threads;
+    if (no_point_match)
+        options.point_match.reset();
+    else
+    {
+        options.point_match->spacing_cm = point_spacing_cm;
+        if (!point_thresholds.empty())
+        {
+            options.point_match->thresholds.clear();
+            for (const auto& [distance_cm, angle_deg] : point_thresholds)
+                options.point_match->thresholds.push_back({distance_cm, angle_deg});
+        }
+    }
+    return options;
+}
+
 ComparisonRun compute_comparison(const CompareCommandOptions& opt)
 {
+    // The options are checked before any set is read or generated.
+    const hair::CompareOptions options = opt.compare_options();
+    hair::validate_compare_options(options);
+
     // A style loads on its head as `generate` loads it. The comparison's head is A's style's,
     // else B's, else --head or the built-in one; a second style is generated on a copy of that
     // head (with its own scalp), which its document must accept (validate_against_head: the same
@@ -170,10 +208,6 @@ ComparisonRun compute_comparison(const CompareCommandOptions& opt)
     const LoadedSet b = load_set(opt.b, "B", style_b ? &*style_b : nullptr, head, opt.threads);
     const auto t1 = std::chrono::steady_clock::now();
 
-    hair::CompareOptions options;
-    options.samples = opt.samples;
-    options.off_scalp_tolerance_cm = opt.off_scalp_tolerance_cm;
-    options.threads = opt.threads;
     ComparisonRun run;
     const std::string context = "comparing A = " + a.source.path + " with B = " + b.source.path +
                                 " on " + head.source_path();
@@ -212,15 +246,33 @@ int run_compare(const CompareCommandOptions& opt)
     files.commit();
     const hair::StrandDistances& d = comparison.distances;
     const char* unit = "cm"; // compare_hair reports every length in cm
+    // Precision, recall and F1 at each threshold, e.g. "; point F1 0.9952 (P 0.9951, R 0.9953)
+    // at 0.2 cm 20 deg, ...".
+    std::string matched;
+    if (comparison.point_match)
+    {
+        matched = "; point";
+        const auto& scores = comparison.point_match->scores;
+        for (std::size_t k = 0; k < scores.size(); ++k)
+        {
+            const hair::PointMatchScore& s = scores[k];
+            matched += std::string(k == 0 ? "" : ",") + " F1 " + hair::format_significant(s.f1, 4) +
+                       " (P " + hair::format_significant(s.precision, 4) + ", R " +
+                       hair::format_significant(s.recall, 4) + ") at " +
+                       hair::format_number(s.threshold.distance_cm) + " cm " +
+                       hair::format_number(s.threshold.angle_deg) + " deg";
+        }
+    }
     std::printf("hairgen: wrote %s: A %llu strands, B %llu strands; mean nearest-strand distance "
-                "A->B %.6g, B->A %.6g, Hausdorff %.6g %s; lengths KS %.4g (p %.3g), Wasserstein "
-                "%.6g %s; scalp coverage Jaccard %.4g (read or generated in %.1f ms, compared "
-                "in %.1f ms)\n",
+                "A->B %.6g, B->A %.6g, Hausdorff %.6g %s%s; lengths KS %.4g (p %.3g), "
+                "Wasserstein %.6g %s; scalp coverage Jaccard %.4g (read or generated in %.1f ms, "
+                "compared in %.1f ms)\n",
                 opt.out.c_str(), static_cast<unsigned long long>(comparison.strands_a),
                 static_cast<unsigned long long>(comparison.strands_b), d.a_to_b.summary.mean,
-                d.b_to_a.summary.mean, d.hausdorff, unit, comparison.lengths.absolute.ks_statistic,
-                comparison.lengths.absolute.ks_p_value, comparison.lengths.absolute.wasserstein,
-                unit, comparison.coverage.jaccard, run.load_ms, run.compare_ms);
+                d.b_to_a.summary.mean, d.hausdorff, unit, matched.c_str(),
+                comparison.lengths.absolute.ks_statistic, comparison.lengths.absolute.ks_p_value,
+                comparison.lengths.absolute.wasserstein, unit, comparison.coverage.jaccard,
+                run.load_ms, run.compare_ms);
     return 0;
 }
 

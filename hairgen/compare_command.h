@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -33,8 +34,16 @@ struct CompareCommandOptions
     CompareInput b;
     int samples{16};
     double off_scalp_tolerance_cm{0.01};
+    //! The point match: left out with --no-point-match; --point-spacing (cm, 0 = the strands'
+    //! own points); --point-threshold D ANGLE pairs (cm, degrees), empty for the defaults.
+    bool no_point_match{false};
+    double point_spacing_cm{hair::PointMatchOptions{}.spacing_cm};
+    std::vector<std::pair<double, double>> point_thresholds;
     int threads{0};
     std::string out;
+
+    //! The comparison's options (hair::CompareOptions) these set.
+    hair::CompareOptions compare_options() const;
 };
 
 //! A comparison as `hairgen compare` computes it, before it is written.

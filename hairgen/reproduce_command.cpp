@@ -108,6 +108,15 @@ int reproduce_compare(const ReproduceOptions& opt, const hair::Provenance& recor
     compare.b = compare_input(c.b, b_path);
     compare.samples = c.samples;
     compare.off_scalp_tolerance_cm = c.off_scalp_tolerance_cm;
+    // A record without point-match settings (also every record written before it existed)
+    // compared without it.
+    compare.no_point_match = !c.point_match;
+    if (c.point_match)
+    {
+        compare.point_spacing_cm = c.point_match->spacing_cm;
+        for (const hair::PointMatchThreshold& t : c.point_match->thresholds)
+            compare.point_thresholds.emplace_back(t.distance_cm, t.angle_deg);
+    }
     compare.threads = record.threads;
     compare.out = opt.out;
     // The record is an input too: reproducing an output over itself, or over the sidecar the

@@ -5,6 +5,9 @@
 #include "bindings.h"
 
 #include <filesystem>
+#include <optional>
+#include <utility>
+#include <vector>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
@@ -64,14 +67,46 @@ std::string set_record_problem(const Hair& h, const hair::Head& head, const std:
     return {};
 }
 
-hair::CompareOptions compare_options(int samples, int threads, double off_scalp_tolerance_cm)
+// The point match's options from Python: a spacing (cm) and (distance_cm, angle_deg) pairs, none
+// for the defaults.
+hair::PointMatchOptions
+point_match_options(double spacing_cm,
+                    const std::optional<std::vector<std::pair<double, double>>>& thresholds)
+{
+    hair::PointMatchOptions o;
+    o.spacing_cm = spacing_cm;
+    if (thresholds)
+    {
+        o.thresholds.clear();
+        for (const auto& [distance_cm, angle_deg] : *thresholds)
+            o.thresholds.push_back({distance_cm, angle_deg});
+    }
+    return o;
+}
+
+hair::CompareOptions compare_options(int samples, int threads, double off_scalp_tolerance_cm,
+                                     std::optional<hair::PointMatchOptions> point_match = {})
 {
     hair::CompareOptions options;
     options.samples = samples;
     options.threads = threads;
     options.off_scalp_tolerance_cm = off_scalp_tolerance_cm;
+    options.point_match = std::move(point_match);
     hair::validate_compare_options(options);
     return options;
+}
+
+py::object point_match_options_of(const std::optional<hair::PointMatchOptions>& o)
+{
+    if (!o)
+        return py::none();
+    py::dict d;
+    d["spacing_cm"] = o->spacing_cm;
+    py::list thresholds;
+    for (const hair::PointMatchThreshold& t : o->thresholds)
+        thresholds.append(py::make_tuple(t.distance_cm, t.angle_deg));
+    d["thresholds"] = thresholds;
+    return d;
 }
 
 // (K, 3) float64 C-contiguous array of a strand's matched samples.
@@ -132,6 +167,65 @@ void bind_results(py::module_& m)
                       "Over all n_A + n_B distances of both directions.")
         .def_readonly("hausdorff", &hair::StrandDistances::hausdorff,
                       "max of both directions' maxima.");
+
+    py::class_<hair::PointMatchScore>(
+        m, "PointMatchScore",
+        "The point match at one threshold: distance_cm (d) and angle_deg (theta), the points of "
+        "A and of B with a match in the other set (matched_a, matched_b), precision = matched_a "
+        "/ points_a, recall = matched_b / points_b and their harmonic mean f1.")
+        .def_property_readonly(
+            "distance_cm", [](const hair::PointMatchScore& s) { return s.threshold.distance_cm; })
+        .def_property_readonly("angle_deg",
+                               [](const hair::PointMatchScore& s) { return s.threshold.angle_deg; })
+        .def_readonly("matched_a", &hair::PointMatchScore::matched_a)
+        .def_readonly("matched_b", &hair::PointMatchScore::matched_b)
+        .def_readonly("precision", &hair::PointMatchScore::precision)
+        .def_readonly("recall", &hair::PointMatchScore::recall)
+        .def_readonly("f1", &hair::PointMatchScore::f1)
+        .def("__repr__", [](const hair::PointMatchScore& s) {
+            return "<hairstudio.PointMatchScore " + hair::format_number(s.threshold.distance_cm) +
+                   " cm, " + hair::format_number(s.threshold.angle_deg) + " deg: precision " +
+                   hair::format_significant(s.precision, 6) + ", recall " +
+                   hair::format_significant(s.recall, 6) + ", F1 " +
+                   hair::format_significant(s.f1, 6) + ">";
+        });
+
+    py::class_<hair::PointMatch>(
+        m, "PointMatch",
+        "Point precision, recall and F1 of A against the reference B (docs/compare.md): a point "
+        "matches when a point of the other set is within d of it and their directions (unit "
+        "tangents, root to tip) differ by at most theta. spacing_cm (0: the strands' own "
+        "points), points_a, points_b, and one PointMatchScore per threshold in scores.")
+        .def_readonly("spacing_cm", &hair::PointMatch::spacing_cm)
+        .def_readonly("points_a", &hair::PointMatch::points_a)
+        .def_readonly("points_b", &hair::PointMatch::points_b)
+        .def_readonly("scores", &hair::PointMatch::scores)
+        .def("__repr__", [](const hair::PointMatch& p) {
+            std::string f1;
+            for (const hair::PointMatchScore& s : p.scores)
+                f1 += (f1.empty() ? "" : ", ") + hair::format_significant(s.f1, 4);
+            return "<hairstudio.PointMatch " + std::to_string(p.points_a) + " / " +
+                   std::to_string(p.points_b) + " points, F1 " + f1 + ">";
+        });
+
+    py::class_<hair::DirectedPoints>(
+        m, "DirectedPoints",
+        "Points along strands (positions (N, 3) float32, head units) and the unit tangent at "
+        "each (directions (N, 3) float32, root to tip; 0 0 0 where a strand has no direction), "
+        "as the point match takes them (read-only views).")
+        .def("__len__", &hair::DirectedPoints::size)
+        .def_property_readonly("positions",
+                               [](const py::object& self) {
+                                   const auto& p = self.cast<const hair::DirectedPoints&>();
+                                   return readonly_view(p.positions.data(),
+                                                        {static_cast<py::ssize_t>(p.size()), 3},
+                                                        {3 * sizeof(float), sizeof(float)}, self);
+                               })
+        .def_property_readonly("directions", [](const py::object& self) {
+            const auto& p = self.cast<const hair::DirectedPoints&>();
+            return readonly_view(p.directions.data(), {static_cast<py::ssize_t>(p.size()), 3},
+                                 {3 * sizeof(float), sizeof(float)}, self);
+        });
 
     py::class_<hair::DistributionDistance>(
         m, "DistributionDistance",
@@ -220,6 +314,8 @@ void bind_results(py::module_& m)
                                    d["off_scalp_tolerance_cm"] =
                                        c.result.options.off_scalp_tolerance_cm;
                                    d["threads"] = c.result.options.threads;
+                                   d["point_match"] =
+                                       point_match_options_of(c.result.options.point_match);
                                    return d;
                                })
         .def_property_readonly(
@@ -235,6 +331,14 @@ void bind_results(py::module_& m)
         .def_property_readonly(
             "distances", [](const Comparison& c) { return &c.result.distances; },
             py::return_value_policy::reference_internal)
+        .def_property_readonly(
+            "point_match",
+            [](const Comparison& c) -> const hair::PointMatch* {
+                return c.result.point_match ? &*c.result.point_match : nullptr;
+            },
+            py::return_value_policy::reference_internal,
+            "The PointMatch (precision, recall, F1), or None when compare was given "
+            "point_match=False.")
         .def_property_readonly(
             "lengths", [](const Comparison& c) { return &c.result.lengths; },
             py::return_value_policy::reference_internal)
@@ -334,9 +438,13 @@ void bind_compare(py::module_& m)
     m.def(
         "compare",
         [](const Hair& a, const Hair& b, const hair::Head& head, int samples, int threads,
-           double off_scalp_tolerance_cm) {
+           double off_scalp_tolerance_cm, bool point_match, double point_spacing_cm,
+           const std::optional<std::vector<std::pair<double, double>>>& point_thresholds) {
+            std::optional<hair::PointMatchOptions> matching;
+            if (point_match)
+                matching = point_match_options(point_spacing_cm, point_thresholds);
             const hair::CompareOptions options =
-                compare_options(samples, threads, off_scalp_tolerance_cm);
+                compare_options(samples, threads, off_scalp_tolerance_cm, matching);
             auto out = std::make_unique<Comparison>();
             out->sources = {a.source, b.source, head.source_path(), head.content_hash()};
             out->record_missing = head_record_problem(head);
@@ -350,14 +458,64 @@ void bind_compare(py::module_& m)
         },
         py::arg("a"), py::arg("b"), py::arg("head"), py::arg("samples") = 16,
         py::arg("threads") = 0, py::arg("off_scalp_tolerance_cm") = 0.01,
+        py::arg("point_match") = true,
+        py::arg("point_spacing_cm") = hair::PointMatchOptions{}.spacing_cm,
+        py::arg("point_thresholds") = py::none(),
         "Every figure of hair A against a reference B on `head` (a Comparison): nearest-strand "
-        "RMS distances at `samples` matched arc lengths both ways, the length distributions' "
-        "KS and Wasserstein distances, the roots' coverage of the head's scalp. A and B must be "
-        "in the head's units and frame (read_hair's target_units and transform, "
-        "Hair.transformed). The same values, bit for bit, for any `threads` (0 = all); the "
-        "GIL is released meanwhile.\n\nRaises InvalidInputError for samples outside [2, 1024], "
-        "a negative tolerance or thread count, and a set without strands or with a non-finite "
-        "point (naming A or B and the strand).");
+        "RMS distances at `samples` matched arc lengths both ways, the point precision, recall "
+        "and F1 (point_match; points every point_spacing_cm of arc length, 0 = the strands' own, "
+        "at each (distance_cm, angle_deg) of point_thresholds, default (0.2, 20), (0.3, 30), "
+        "(0.4, 40); point_match=False leaves it out, as hairgen compare --no-point-match), the "
+        "length distributions' KS and Wasserstein distances, the roots' coverage of the head's "
+        "scalp. A and B must be in the head's units and frame (read_hair's target_units and "
+        "transform, Hair.transformed). The same values, bit for bit, for any `threads` (0 = "
+        "all); the GIL is released meanwhile.\n\nRaises InvalidInputError for samples outside "
+        "[2, 1024], a negative tolerance or thread count, a bad point spacing or threshold, and "
+        "a set without strands or with a non-finite point (naming A or B and the strand).");
+    m.def(
+        "point_match",
+        [](const Hair& a, const Hair& b, const py::object& units, double scale, double spacing_cm,
+           const std::optional<std::vector<std::pair<double, double>>>& thresholds, int threads) {
+            hair::LengthUnit unit;
+            if (!units.is_none())
+                unit = unit_of(units, scale, "units");
+            else if (a.units)
+                unit = *a.units;
+            else
+                throw hair::InvalidInputException(
+                    "point_match: A has no unit (read without one): give units, a unit name or "
+                    "a Head");
+            const hair::CompareOptions options =
+                compare_options(16, threads, 0.01, point_match_options(spacing_cm, thresholds));
+            py::gil_scoped_release release;
+            return hair::point_match(a.strands, b.strands, unit, options);
+        },
+        py::arg("a"), py::arg("b"), py::arg("units") = py::none(), py::arg("scale") = 1.0,
+        py::arg("spacing_cm") = hair::PointMatchOptions{}.spacing_cm,
+        py::arg("thresholds") = py::none(), py::arg("threads") = 0,
+        "Point precision, recall and F1 of A against the reference B (PointMatch), in the same "
+        "units and frame. units: theirs (a unit name, `scale` cm per unit for \"unitless\", or "
+        "a Head); default A's. spacing_cm and the (distance_cm, angle_deg) thresholds in cm and "
+        "degrees, as compare's point_spacing_cm and point_thresholds.");
+    m.def(
+        "directed_points",
+        [](const Hair& h, double spacing, const std::string& name) {
+            py::gil_scoped_release release;
+            return hair::directed_points(h.strands, spacing, name.c_str());
+        },
+        py::arg("hair"), py::arg("spacing"), py::arg("name") = "hair",
+        "The points every `spacing` (head units; 0 = the strands' own points) along each strand "
+        "with their unit tangents (DirectedPoints), as the point match takes them.");
+    m.def(
+        "default_point_match_thresholds",
+        [] {
+            py::list out;
+            for (const hair::PointMatchThreshold& t : hair::default_point_match_thresholds())
+                out.append(py::make_tuple(t.distance_cm, t.angle_deg));
+            return out;
+        },
+        "The point match's default (distance_cm, angle_deg) thresholds: (0.2, 20), (0.3, 30), "
+        "(0.4, 40).");
     m.def(
         "strand_distances",
         [](const Hair& a, const Hair& b, int samples, int threads) {

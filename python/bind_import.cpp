@@ -36,7 +36,15 @@ SimilarityTransform make_transform(double scale, const std::array<double, 4>& ro
     return t;
 }
 
-// A unit given as a name (with `scale` for "unitless") or as a Head (its units).
+std::unique_ptr<Hair> copy_of(const Hair& h)
+{
+    if (const auto* imported = dynamic_cast<const ImportedHair*>(&h))
+        return std::make_unique<ImportedHair>(*imported);
+    return std::make_unique<Hair>(h);
+}
+
+} // namespace
+
 hair::LengthUnit unit_of(const py::object& units, double scale, const char* what)
 {
     if (py::isinstance<hair::Head>(units))
@@ -47,15 +55,6 @@ hair::LengthUnit unit_of(const py::object& units, double scale, const char* what
                          ": expected a unit name (\"mm\", \"cm\", \"dm\", \"m\", \"unitless\") "
                          "or a Head");
 }
-
-std::unique_ptr<Hair> copy_of(const Hair& h)
-{
-    if (const auto* imported = dynamic_cast<const ImportedHair*>(&h))
-        return std::make_unique<ImportedHair>(*imported);
-    return std::make_unique<Hair>(h);
-}
-
-} // namespace
 
 void bind_import(py::module_& m, py::class_<Hair>& hair_class)
 {

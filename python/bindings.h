@@ -152,6 +152,10 @@ py::class_<Hair> bind_generation(py::module_& m);
 //! ImportedHair, SimilarityTransform, read_hair, unit_conversion, Hair.transformed
 //! (bind_import.cpp).
 void bind_import(py::module_& m, py::class_<Hair>& hair_class);
+//! A unit given as a name (with `scale` for "unitless") or as a Head (its units); `what` names
+//! the argument in the TypeError for anything else (bind_import.cpp).
+hair::LengthUnit unit_of(const py::object& units, double scale, const char* what);
+
 //! The statistics of hair_statistics.h and statistics_export.h (bind_statistics.cpp).
 void bind_statistics(py::module_& m, py::class_<Hair>& hair_class);
 //! The comparison of hair_compare.h and comparison_export.h (bind_compare.cpp).

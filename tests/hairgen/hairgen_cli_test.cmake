@@ -290,6 +290,19 @@ string(JSON c_jaccard GET "${cj}" root_coverage jaccard)
 string(JSON c_fraction_a GET "${cj}" root_coverage fraction_a)
 string(JSON c_fraction_both GET "${cj}" root_coverage fraction_both)
 string(JSON c_wasserstein GET "${cj}" length absolute wasserstein_cm)
+string(JSON c_f1_0 GET "${cj}" point_match scores 0 f1)
+string(JSON c_f1_2 GET "${cj}" point_match scores 2 f1)
+string(JSON c_match_spacing GET "${cj}" options point_match spacing_cm)
+string(JSON c_points_a GET "${cj}" point_match points_a)
+string(JSON c_matched_b GET "${cj}" point_match scores 0 matched_b)
+string(JSON c_points_b GET "${cj}" point_match points_b)
+if(NOT c_f1_0 EQUAL 1 OR NOT c_f1_2 EQUAL 1 OR NOT c_match_spacing EQUAL 0.2
+   OR c_points_a LESS c_na OR NOT c_matched_b EQUAL c_points_b)
+  message(FATAL_ERROR "compare of a style with its own OBJ export: point F1 ${c_f1_0} / "
+          "${c_f1_2} at spacing ${c_match_spacing}, ${c_points_a} points of A, ${c_matched_b} of "
+          "${c_points_b} points of B matched")
+endif()
+expect_contains("${LAST_OUT}" "point F1 1 (P 1, R 1) at 0.2 cm 20 deg")
 if(NOT c_format STREQUAL "hair-studio-compare" OR NOT c_version EQUAL 2 OR NOT c_samples EQUAL 8
    OR NOT c_na EQUAL c_nb OR c_na LESS 1000 OR NOT c_kind_a STREQUAL "style"
    OR NOT c_kind_b STREQUAL "OBJ" OR NOT c_hausdorff EQUAL 0 OR NOT c_nearest_0 EQUAL 0
@@ -318,6 +331,37 @@ if(NOT c_header STREQUAL "scope,figure,index,value" OR NOT c_mean GREATER 0
 endif()
 expect_contains("${c_csv}" "\na_to_b,nearest,0,")
 expect_contains("${c_csv}" "\ncoverage,jaccard,,")
+expect_contains("${c_csv}" "\npoint_match,f1,2,")
+# The point match's options: other thresholds at the strands' own points, or none at all (no
+# point_match key or row: the layout of the files written before it existed); both reproduce.
+run(0 compare --style ${curly} --preview 0.05 --reference curly_preview.obj --samples 4
+    --point-spacing 0 --point-threshold 0.05 10 --point-threshold 0.5 45 --out matched.json)
+file(READ "${WORK}/matched.json" mj)
+string(JSON m_spacing GET "${mj}" point_match spacing_cm)
+string(JSON m_scores LENGTH "${mj}" point_match scores)
+string(JSON m_angle GET "${mj}" point_match scores 1 angle_deg)
+string(JSON m_record_d GET "${mj}" provenance parameters compare point_match thresholds 0 distance_cm)
+if(NOT m_spacing EQUAL 0 OR NOT m_scores EQUAL 2 OR NOT m_angle EQUAL 45
+   OR NOT m_record_d EQUAL 0.05)
+  message(FATAL_ERROR "compare --point-spacing 0 --point-threshold ...: spacing ${m_spacing}, "
+          "${m_scores} scores, second angle ${m_angle}, recorded distance ${m_record_d}")
+endif()
+run(0 compare --style ${curly} --preview 0.05 --reference curly_preview.obj --samples 4
+    --no-point-match --out unmatched.csv)
+file(READ "${WORK}/unmatched.csv" uc)
+if(uc MATCHES "point_match")
+  message(FATAL_ERROR "compare --no-point-match still wrote point_match rows")
+endif()
+file(READ "${WORK}/unmatched.csv.provenance.json" ur)
+if(ur MATCHES "point_match" OR NOT ur MATCHES "--no-point-match")
+  message(FATAL_ERROR "compare --no-point-match: its record ${ur}")
+endif()
+run(2 compare --style ${curly} --reference curly_preview.obj --no-point-match --point-spacing 1
+    --out c.json)
+run(2 compare --style ${curly} --reference curly_preview.obj --point-threshold 0.1 --out c.json)
+run(3 compare --style ${curly} --preview 0.05 --reference curly_preview.obj
+    --point-threshold 0.1 200 --out c.json)
+expect_contains("${LAST_ERR}" "point_match.thresholds[0].angle_deg must be in [0, 180], got 200")
 # compare outputs carry a record too (in the JSON; beside the CSV in its sidecar): both sets with
 # their hashes, the transform, the head; `reproduce` reads or generates both again, bit for bit,
 # also with the files moved (--a, --b, --head), and refuses a changed set naming it.
@@ -341,7 +385,7 @@ run(0 compare --hair curly_preview.obj --hair-units mm --hair-transform 10 1 0 0
     --reference-style ${curly} --reference-preview 0.05 --reference-seed 4 --samples 4
     --out moved_hair.json)
 file(MAKE_DIRECTORY "${WORK}/again")
-foreach(out same.json seeded1.csv moved_hair.json)
+foreach(out same.json seeded1.csv moved_hair.json matched.json unmatched.csv)
   run(0 reproduce ${out} --out again/${out})
   expect_contains("${LAST_OUT}" "reproduced again/${out}")
   expect_same("${WORK}/${out}" "${WORK}/again/${out}")

@@ -136,6 +136,59 @@ def test_single_figures_equal_the_bundle_for_any_thread_count(comparison, small_
     np.testing.assert_array_equal(n.nearest, c.distances.b_to_a.nearest)
 
 
+def test_point_match_is_hairgens_and_the_single_figure(comparison, reference, small_head):
+    a, b, c = comparison
+    cli = json.loads((reference / "cmp.json").read_text())["point_match"]
+    m = c.point_match
+    assert (m.spacing_cm, m.points_a, m.points_b) == (0.2, cli["points_a"], cli["points_b"])
+    assert [(s.distance_cm, s.angle_deg) for s in m.scores] == hs.default_point_match_thresholds()
+    assert hs.default_point_match_thresholds() == [(0.2, 20.0), (0.3, 30.0), (0.4, 40.0)]
+    for s, expected in zip(m.scores, cli["scores"]):
+        assert (s.matched_a, s.matched_b, s.precision, s.recall, s.f1) == (
+            expected["matched_a"], expected["matched_b"], expected["precision"],
+            expected["recall"], expected["f1"])
+        assert s.precision == s.matched_a / m.points_a and s.recall == s.matched_b / m.points_b
+    # Two seeds of one style: most points match, more at the wider thresholds.
+    assert 0 < m.scores[0].f1 <= m.scores[1].f1 <= m.scores[2].f1 <= 1
+    assert c.options["point_match"] == {"spacing_cm": 0.2,
+                                        "thresholds": hs.default_point_match_thresholds()}
+    for threads in (1, 2):
+        single = hs.point_match(a, b, units=small_head, threads=threads)
+        assert [s.matched_b for s in single.scores] == [s.matched_b for s in m.scores]
+    # A's own unit by default (generated hair is in the head's).
+    assert hs.point_match(a, b).points_a == m.points_a
+
+
+def test_point_match_options_and_leaving_it_out(comparison, small_head):
+    a, _, _ = comparison
+    own = hs.compare(a, a, small_head, samples=4, point_spacing_cm=0.0,
+                     point_thresholds=[(0.05, 5.0)])
+    assert own.point_match.points_a == a.point_count
+    assert len(own.point_match.scores) == 1
+    assert own.point_match.scores[0].f1 == 1.0
+    assert "F1 1" in repr(own.point_match)
+    without = hs.compare(a, a, small_head, samples=4, point_match=False)
+    assert without.point_match is None and without.options["point_match"] is None
+    assert "point_match" not in json.loads(without.to_json())
+    assert "point_match" not in without.to_csv()
+    with pytest.raises(hs.InvalidInputError) as e:
+        hs.compare(a, a, small_head, point_thresholds=[(0.0, 10.0)])
+    assert "thresholds[0].distance_cm must be finite and > 0" in str(e.value)
+    with pytest.raises(hs.InvalidInputError) as e:
+        hs.point_match(a, a, spacing_cm=-1.0)
+    assert "spacing_cm" in str(e.value)
+
+
+def test_directed_points_are_unit_tangents_along_the_strands(small_hair):
+    p = hs.directed_points(small_hair, 0.5)
+    assert p.positions.shape == p.directions.shape == (len(p), 3)
+    assert p.positions.dtype == np.float32 and not p.positions.flags.writeable
+    np.testing.assert_allclose(np.linalg.norm(p.directions, axis=1), 1.0, atol=1e-6)
+    own = hs.directed_points(small_hair, 0.0)
+    assert len(own) == small_hair.point_count
+    np.testing.assert_array_equal(own.positions, small_hair.points)
+
+
 def test_arrays_are_read_only_views(comparison):
     _, _, c = comparison
     for v in (c.distances.a_to_b.nearest, c.distances.b_to_a.distance, c.coverage.triangles,

@@ -100,6 +100,31 @@ Json to_json(const RootCoverage& c)
             {"triangles", std::move(triangles)}};
 }
 
+Json to_json(const PointMatchOptions& o)
+{
+    Json thresholds = Json::array();
+    for (const PointMatchThreshold& t : o.thresholds)
+        thresholds.push_back({{"distance_cm", t.distance_cm}, {"angle_deg", t.angle_deg}});
+    return {{"spacing_cm", o.spacing_cm}, {"thresholds", std::move(thresholds)}};
+}
+
+Json to_json(const PointMatch& m)
+{
+    Json scores = Json::array();
+    for (const PointMatchScore& s : m.scores)
+        scores.push_back({{"distance_cm", s.threshold.distance_cm},
+                          {"angle_deg", s.threshold.angle_deg},
+                          {"matched_a", s.matched_a},
+                          {"matched_b", s.matched_b},
+                          {"precision", figure_json(s.precision)},
+                          {"recall", figure_json(s.recall)},
+                          {"f1", figure_json(s.f1)}});
+    return {{"spacing_cm", m.spacing_cm},
+            {"points_a", m.points_a},
+            {"points_b", m.points_b},
+            {"scores", std::move(scores)}};
+}
+
 // One CSV table: scope,figure,index,value.
 using CsvTable = detail::FigureCsv;
 constexpr const char* csv_header = "scope,figure,index,value";
@@ -150,6 +175,10 @@ std::string comparison_json(const HairComparison& c, const ComparisonSources& so
     doc["units"] = detail::figure_units_json(c.units);
     doc["options"] = {{"samples", c.options.samples},
                       {"off_scalp_tolerance_cm", c.options.off_scalp_tolerance_cm}};
+    // Absent when the point match was left out, as in the files written before it existed (so
+    // that their records reproduce them byte for byte).
+    if (c.options.point_match)
+        doc["options"]["point_match"] = to_json(*c.options.point_match);
     doc["a"] = {{"strands", c.strands_a},
                 {"points", c.points_a},
                 {"length", sample_statistics_json(c.lengths.a, "_cm")}};
@@ -161,6 +190,8 @@ std::string comparison_json(const HairComparison& c, const ComparisonSources& so
                               {"hausdorff_cm", figure_json(d.hausdorff)},
                               {"a_to_b", to_json(d.a_to_b)},
                               {"b_to_a", to_json(d.b_to_a)}};
+    if (c.point_match)
+        doc["point_match"] = to_json(*c.point_match);
     doc["length"] = {{"absolute", to_json(c.lengths.absolute, "_cm")},
                      {"relative", to_json(c.lengths.relative, "")}};
     doc["root_coverage"] = to_json(c.coverage);
@@ -186,6 +217,25 @@ std::string comparison_csv(const HairComparison& c)
     csv_nearest(t, c.distances.a_to_b);
     t.scope("b_to_a");
     csv_nearest(t, c.distances.b_to_a);
+    if (c.point_match)
+    {
+        const PointMatch& m = *c.point_match;
+        t.scope("point_match");
+        t.row("spacing_cm", m.spacing_cm);
+        t.row_int("points_a", m.points_a);
+        t.row_int("points_b", m.points_b);
+        for (std::size_t k = 0; k < m.scores.size(); ++k)
+        {
+            const PointMatchScore& score = m.scores[k];
+            t.row("distance_cm", k, score.threshold.distance_cm);
+            t.row("angle_deg", k, score.threshold.angle_deg);
+            t.row_int("matched_a", k, score.matched_a);
+            t.row_int("matched_b", k, score.matched_b);
+            t.row("precision", k, score.precision);
+            t.row("recall", k, score.recall);
+            t.row("f1", k, score.f1);
+        }
+    }
     t.scope("length");
     csv_distribution(t, c.lengths.absolute, "_cm");
     t.scope("relative_length");
@@ -300,8 +350,8 @@ Provenance comparison_provenance(const ProgramInfo& program, const ComparisonSou
     p.head = {sources.head_path, sources.head_sha256};
     p.units = head_units;
     p.scalp = scalp;
-    p.compare =
-        CompareSettings{sources.a, sources.b, options.samples, options.off_scalp_tolerance_cm};
+    p.compare = CompareSettings{sources.a, sources.b, options.samples,
+                                options.off_scalp_tolerance_cm, options.point_match};
     p.threads = options.threads;
     p.command = {"compare"};
     set_arguments(p.command, sources.a, false);
@@ -313,8 +363,19 @@ Provenance comparison_provenance(const ProgramInfo& program, const ComparisonSou
         p.command.insert(p.command.end(), {"--scalp", scalp->path});
     p.command.insert(p.command.end(),
                      {"--samples", std::to_string(options.samples), "--off-scalp-tolerance",
-                      format_number(options.off_scalp_tolerance_cm), "--threads",
-                      std::to_string(options.threads), "--out",
+                      format_number(options.off_scalp_tolerance_cm)});
+    if (options.point_match)
+    {
+        p.command.insert(p.command.end(),
+                         {"--point-spacing", format_number(options.point_match->spacing_cm)});
+        for (const PointMatchThreshold& t : options.point_match->thresholds)
+            p.command.insert(p.command.end(), {"--point-threshold", format_number(t.distance_cm),
+                                               format_number(t.angle_deg)});
+    }
+    else
+        p.command.push_back("--no-point-match");
+    p.command.insert(p.command.end(),
+                     {"--threads", std::to_string(options.threads), "--out",
                       std::filesystem::path(out_path).lexically_normal().string()});
     validate_provenance(p);
     return p;

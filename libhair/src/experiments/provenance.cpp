@@ -226,10 +226,22 @@ Json record_json(const Provenance& r)
     }
     else
         parameters["sweep"] = nullptr;
-    // Records of other outputs keep the layout they had before compare records existed.
+    // Records of other outputs keep the layout they had before compare records existed, and
+    // compare records without a point match the layout they had before it existed.
     if (r.compare)
+    {
         parameters["compare"] = {{"samples", r.compare->samples},
                                  {"off_scalp_tolerance_cm", r.compare->off_scalp_tolerance_cm}};
+        if (r.compare->point_match)
+        {
+            Json thresholds = Json::array();
+            for (const PointMatchThreshold& t : r.compare->point_match->thresholds)
+                thresholds.push_back({{"distance_cm", t.distance_cm}, {"angle_deg", t.angle_deg}});
+            parameters["compare"]["point_match"] = {
+                {"spacing_cm", r.compare->point_match->spacing_cm},
+                {"thresholds", std::move(thresholds)}};
+        }
+    }
 
     Json j = Json::object();
     j["format"] = Provenance::format_name;
@@ -357,7 +369,8 @@ public:
                                            "preview)");
             const Json& c = required(parameters, "compare", "parameters");
             expect_object(c, "parameters.compare");
-            reject_unknown_keys(c, "parameters.compare", {"samples", "off_scalp_tolerance_cm"});
+            reject_unknown_keys(c, "parameters.compare",
+                                {"samples", "off_scalp_tolerance_cm", "point_match"});
             r.compare->samples =
                 int_in(required(c, "samples", "parameters.compare"), "parameters.compare.samples",
                        min_compare_samples, max_compare_samples);
@@ -366,6 +379,9 @@ public:
                        "parameters.compare.off_scalp_tolerance_cm");
             if (!(r.compare->off_scalp_tolerance_cm >= 0.0))
                 fail("parameters.compare.off_scalp_tolerance_cm", "must be a number >= 0");
+            if (c.contains("point_match"))
+                r.compare->point_match =
+                    point_match_settings(c.at("point_match"), "parameters.compare.point_match");
         }
         else
         {
@@ -406,6 +422,36 @@ public:
     }
 
 private:
+    PointMatchOptions point_match_settings(const Json& j, const std::string& path) const
+    {
+        expect_object(j, path);
+        reject_unknown_keys(j, path, {"spacing_cm", "thresholds"});
+        PointMatchOptions o;
+        o.spacing_cm = number(required(j, "spacing_cm", path), join(path, "spacing_cm"));
+        const Json& thresholds = required(j, "thresholds", path);
+        const std::string at = join(path, "thresholds");
+        expect_array(thresholds, at);
+        o.thresholds.clear();
+        for (std::size_t k = 0; k < thresholds.size(); ++k)
+        {
+            const Json& t = thresholds[k];
+            const std::string tk = index(at, k);
+            expect_object(t, tk);
+            reject_unknown_keys(t, tk, {"distance_cm", "angle_deg"});
+            o.thresholds.push_back({number(required(t, "distance_cm", tk), join(tk, "distance_cm")),
+                                    number(required(t, "angle_deg", tk), join(tk, "angle_deg"))});
+        }
+        try
+        {
+            validate_point_match_options(o);
+        }
+        catch (const InvalidInputException& e)
+        {
+            fail(path, e.what());
+        }
+        return o;
+    }
+
     ComparedSource compared_source(const Json& j, const std::string& path) const
     {
         expect_object(j, path);
@@ -550,6 +596,17 @@ void validate_provenance(const Provenance& r)
         if (!(r.compare->off_scalp_tolerance_cm >= 0.0 &&
               finite(r.compare->off_scalp_tolerance_cm)))
             invalid("parameters.compare.off_scalp_tolerance_cm", "must be finite and >= 0");
+        if (r.compare->point_match)
+        {
+            try
+            {
+                validate_point_match_options(*r.compare->point_match);
+            }
+            catch (const InvalidInputException& e)
+            {
+                invalid("parameters.compare.point_match", e.what());
+            }
+        }
     }
     else
     {

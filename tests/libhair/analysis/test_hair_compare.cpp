@@ -1008,6 +1008,54 @@ TEST(HairCompare, ComparisonFilesHoldEveryFigureAsJsonAndTidyCsv)
     EXPECT_TRUE(contains(error_of([&] { write_comparison(c, sources, "out.txt"); }), "out.txt"));
 }
 
+TEST(HairCompare, ComparisonFilesHoldThePointMatchOnlyWhenItWasComputed)
+{
+    const Head head = make_sphere_head();
+    // B is A moved 0.25 cm sideways: beyond 2 mm, within 3 and 4 mm.
+    const HairStrands a = parallel_strands(3, 2.0, 3),
+                      b = parallel_strands(3, 2.0, 3, {0, 0, 0.25});
+    CompareOptions options;
+    options.samples = 4;
+    const HairComparison c = compare_hair(a, b, head, options);
+    ASSERT_TRUE(c.point_match.has_value());
+    const PointMatch single = point_match(a, b, head.units(), options);
+    EXPECT_EQ(c.point_match->points_a, single.points_a);
+    EXPECT_EQ(c.point_match->points_a, 3u * 11u);
+    EXPECT_EQ(c.point_match->scores[1].matched_b, single.scores[1].matched_b);
+    const nlohmann::json j = nlohmann::json::parse(comparison_json(c, {}));
+    EXPECT_EQ(j["options"]["point_match"]["spacing_cm"], 0.2);
+    EXPECT_EQ(j["options"]["point_match"]["thresholds"].size(), 3u);
+    EXPECT_EQ(j["options"]["point_match"]["thresholds"][1]["distance_cm"], 0.3);
+    EXPECT_EQ(j["point_match"]["points_a"], 33);
+    EXPECT_EQ(j["point_match"]["points_b"], 33);
+    EXPECT_EQ(j["point_match"]["scores"].size(), 3u);
+    EXPECT_EQ(j["point_match"]["scores"][0]["f1"], 0.0);
+    EXPECT_EQ(j["point_match"]["scores"][0]["matched_a"], 0);
+    EXPECT_EQ(j["point_match"]["scores"][2]["angle_deg"], 40.0);
+    EXPECT_EQ(j["point_match"]["scores"][2]["precision"], 1.0);
+    EXPECT_EQ(j["point_match"]["scores"][2]["recall"], 1.0);
+    EXPECT_EQ(j["point_match"]["scores"][2]["matched_b"], 33);
+    const std::string csv = comparison_csv(c);
+    EXPECT_TRUE(contains(csv, "\npoint_match,spacing_cm,,0.2\n"));
+    EXPECT_TRUE(contains(csv, "\npoint_match,points_a,,33\n"));
+    EXPECT_TRUE(contains(csv, "\npoint_match,distance_cm,1,0.3\n"));
+    EXPECT_TRUE(contains(csv, "\npoint_match,angle_deg,2,40\n"));
+    EXPECT_TRUE(contains(csv, "\npoint_match,f1,0,0\n"));
+    EXPECT_TRUE(contains(csv, "\npoint_match,f1,1,1\n"));
+    EXPECT_TRUE(contains(csv, "\npoint_match,matched_b,2,33\n"));
+    // Left out: no point-match key or row at all (the files of before it existed).
+    options.point_match.reset();
+    const HairComparison without = compare_hair(a, b, head, options);
+    EXPECT_FALSE(without.point_match.has_value());
+    const nlohmann::json wj = nlohmann::json::parse(comparison_json(without, {}));
+    EXPECT_FALSE(wj.contains("point_match"));
+    EXPECT_FALSE(wj["options"].contains("point_match"));
+    EXPECT_FALSE(contains(comparison_csv(without), "point_match"));
+    // The other figures do not change.
+    EXPECT_EQ(without.distances.a_to_b.distance, c.distances.a_to_b.distance);
+    EXPECT_EQ(without.coverage.jaccard, c.coverage.jaccard);
+}
+
 TEST(HairCompare, TheBundleReportsEveryLengthInCentimetresOnAHeadInAnyUnit)
 {
     // A millimetre head: the figures measure in mm, compare_hair reports cm.

@@ -471,6 +471,17 @@ TEST(Provenance, CompareRecordNamesBothSetsAndRoundTrips)
                                                "8",
                                                "--off-scalp-tolerance",
                                                "0.02",
+                                               "--point-spacing",
+                                               "0.2",
+                                               "--point-threshold",
+                                               "0.2",
+                                               "20",
+                                               "--point-threshold",
+                                               "0.3",
+                                               "30",
+                                               "--point-threshold",
+                                               "0.4",
+                                               "40",
                                                "--threads",
                                                "3",
                                                "--out",
@@ -487,6 +498,29 @@ TEST(Provenance, CompareRecordNamesBothSetsAndRoundTrips)
     EXPECT_TRUE(j["inputs"]["a"]["file_units"].is_null());
     EXPECT_EQ(j["inputs"]["b"]["file_units"]["name"], "mm");
     EXPECT_EQ(j["parameters"]["compare"]["samples"], 8);
+    EXPECT_EQ(r.compare->point_match, PointMatchOptions{});
+    EXPECT_EQ(j["parameters"]["compare"]["point_match"]["spacing_cm"], 0.2);
+    EXPECT_EQ(j["parameters"]["compare"]["point_match"]["thresholds"][2]["angle_deg"], 40.0);
+    // Without the point match: --no-point-match, and no "point_match" key, as in the records
+    // written before it existed, which therefore read as comparisons without it.
+    CompareOptions without;
+    without.point_match.reset();
+    const Provenance w = comparison_provenance({"hairgen", "0.1.0", "abc"}, compare_sources(),
+                                               {"cm", 1.0}, std::nullopt, without, "c.csv");
+    EXPECT_FALSE(w.compare->point_match.has_value());
+    EXPECT_NE(std::find(w.command.begin(), w.command.end(), "--no-point-match"), w.command.end());
+    const nlohmann::ordered_json wj = nlohmann::ordered_json::parse(serialize_provenance(w));
+    EXPECT_FALSE(wj["parameters"]["compare"].contains("point_match"));
+    EXPECT_EQ(parse_provenance(serialize_provenance(w)), w);
+    nlohmann::ordered_json old = j;
+    old["parameters"]["compare"].erase("point_match");
+    EXPECT_FALSE(parse_provenance(old.dump()).compare->point_match.has_value());
+    // Other thresholds and the strands' own points round-trip.
+    CompareOptions own;
+    own.point_match = PointMatchOptions{0.0, {{0.15, 12.5}}};
+    const Provenance o = comparison_provenance({"hairgen", "0.1.0", "abc"}, compare_sources(),
+                                               {"cm", 1.0}, std::nullopt, own, "c.json");
+    EXPECT_EQ(parse_provenance(serialize_provenance(o)).compare->point_match, own.point_match);
     // Records of other outputs keep their layout: no "compare" key.
     const nlohmann::ordered_json other =
         nlohmann::ordered_json::parse(serialize_provenance(full_record()));
@@ -524,6 +558,15 @@ TEST(Provenance, MalformedCompareRecordsNameTheField)
                  "parameters.compare.samples");
     expect_error([](auto& j) { j["parameters"].erase("compare"); },
                  "parameters.compare: missing required field");
+    expect_error(
+        [](auto& j) {
+            j["parameters"]["compare"]["point_match"]["thresholds"][1]["angle_deg"] = 200.0;
+        },
+        "thresholds[1].angle_deg must be in [0, 180], got 200");
+    expect_error([](auto& j) { j["parameters"]["compare"]["point_match"].erase("spacing_cm"); },
+                 "parameters.compare.point_match.spacing_cm: missing required field");
+    expect_error([](auto& j) { j["parameters"]["compare"]["point_match"]["extra"] = 1; },
+                 "parameters.compare.point_match");
     expect_error(
         [](auto& j) {
             j["seeds"] = {{"style", 1}, {"override", nullptr}};

@@ -10,18 +10,20 @@
 
 namespace hair {
 
-//! A comparison as JSON text (`"format":"hair-studio-compare","version":1`), laid out as
+//! A comparison as JSON text (`"format":"hair-studio-compare","version":2`), laid out as
 //! docs/compare.md says: inputs, options, units, both sets' sizes and lengths, the strand
-//! distances with every strand's nearest strand and distance, the length distances and the root
-//! coverage with every scalp triangle. NaN figures are null; doubles read back exactly. A
+//! distances with every strand's nearest strand and distance, the point match (when computed:
+//! its options under "options", its scores in "point_match"; both absent otherwise), the length
+//! distances and the root coverage with every scalp triangle. NaN figures are null; doubles read back exactly. A
 //! provenance record (null = none; a "compare" record, comparison_provenance) goes in a
 //! "provenance" object after "version".
 std::string comparison_json(const HairComparison& comparison, const ComparisonSources& sources,
                             const Provenance* provenance = nullptr);
 
 //! The same figures as one tidy CSV table, one value a row: `scope,figure,index,value` (scope
-//! `a`, `b`, `a_to_b`, `b_to_a`, `symmetric`, `length`, `relative_length`, `coverage`,
-//! `triangle`; index = strand or triangle, empty for a single value; value empty for NaN).
+//! `a`, `b`, `a_to_b`, `b_to_a`, `symmetric`, `point_match` (when computed), `length`,
+//! `relative_length`, `coverage`, `triangle`; index = strand, threshold or triangle, empty for a
+//! single value; value empty for NaN).
 //! Figure names in docs/compare.md. The inputs are not in it.
 std::string comparison_csv(const HairComparison& comparison);
 

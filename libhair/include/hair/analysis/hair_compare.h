@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hair/analysis/hair_statistics.h"
+#include "hair/analysis/point_match_options.h"
 #include "hair/base/errors.h"
 #include "hair/generation/hair_strands.h"
 #include "hair/head/head.h"
@@ -34,45 +35,9 @@ public:
     ComparisonCancelled() : HairError("comparison cancelled") {}
 };
 
-//! One pair of thresholds of the point match (point_match): a point matches when a point of the
-//! other set lies within `distance_cm` of it and their directions differ by at most `angle_deg`.
-struct PointMatchThreshold
-{
-    double distance_cm{0.2}; //!< d, cm; finite and > 0
-    double angle_deg{20.0};  //!< theta, degrees; in [0, 180]
-
-    bool operator==(const PointMatchThreshold&) const = default;
-};
-
-//! The thresholds strand-reconstruction papers report: (2 mm, 20 deg), (3 mm, 30 deg) and
-//! (4 mm, 40 deg), i.e. {0.2, 20}, {0.3, 30}, {0.4, 40} in cm and degrees.
-std::vector<PointMatchThreshold> default_point_match_thresholds();
-
-//! Most thresholds of one point match (PointMatchOptions::thresholds).
-constexpr std::size_t max_point_match_thresholds = 16;
 //! Most points one set may have for the point match (directed_points); each takes about 30 bytes,
 //! its k-d tree included.
 constexpr std::uint64_t max_point_match_points = 100'000'000;
-
-//! Options of the point match (point_match, CompareOptions::point_match).
-struct PointMatchOptions
-{
-    //! h: the points are taken every h of arc length along each strand, from its root (cm); 0
-    //! takes the strands' own points instead. Finite and >= 0. A fixed spacing makes sets with
-    //! different point counts (a capture at 100 points a strand, a generator at 33) compare
-    //! fairly; 0.2 cm is half the smallest default distance, so two copies of one polyline
-    //! sampled from different roots are never farther apart than 0.1 cm.
-    double spacing_cm{0.2};
-    //! The (d, theta) pairs to score, in this order; 1 to max_point_match_thresholds of them.
-    std::vector<PointMatchThreshold> thresholds = default_point_match_thresholds();
-
-    bool operator==(const PointMatchOptions&) const = default;
-};
-
-//! \throw InvalidInputException naming the option out of range (a spacing that is negative or not
-//! finite, no thresholds or more than max_point_match_thresholds, a distance that is not finite
-//! and > 0, an angle outside [0, 180]).
-void validate_point_match_options(const PointMatchOptions& options);
 
 //! Options of a comparison.
 struct CompareOptions

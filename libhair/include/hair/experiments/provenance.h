@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hair/analysis/compared_source.h"
+#include "hair/analysis/point_match_options.h"
 #include "hair/experiments/parameter_sweep.h"
 #include "hair/base/units.h"
 
@@ -86,6 +87,9 @@ struct CompareSettings
     ComparedSource b;
     int samples{16};                     //!< CompareOptions::samples
     double off_scalp_tolerance_cm{0.01}; //!< CompareOptions::off_scalp_tolerance_cm
+    //! CompareOptions::point_match: none when the point match was left out, and in records
+    //! written before it existed (JSON: no "point_match" key).
+    std::optional<PointMatchOptions> point_match;
 
     bool operator==(const CompareSettings&) const = default;
 };
