@@ -145,10 +145,19 @@ CLI::App* add_compare_command(CLI::App& app, CompareCommandOptions& opt)
                     "the strands' own points)")
         ->check(CLI::NonNegativeNumber)
         ->excludes(no_match);
-    cmd->add_option("--point-threshold", opt.point_thresholds,
-                    "point match: a distance (cm) and an angle (degrees) a point may be off and "
-                    "still match; repeat for several (default: 0.2 20, 0.3 30, 0.4 40)")
-        ->excludes(no_match);
+    CLI::Option* thresholds =
+        cmd->add_option("--point-threshold", opt.point_thresholds,
+                        "point match: a distance (cm) and an angle (degrees) a point may be off "
+                        "and still match; repeat for several (default: 0.2 20, 0.3 30, 0.4 40)")
+            ->type_size(2)
+            ->excludes(no_match);
+    // CLI11 drops the odd value of an odd count (`--point-threshold 0.1 10 0.2`) silently.
+    cmd->parse_complete_callback([thresholds] {
+        if (thresholds->results().size() % 2 != 0)
+            throw CLI::ValidationError(
+                "--point-threshold", "takes pairs: a distance (cm) and an angle (degrees), got " +
+                                         std::to_string(thresholds->results().size()) + " numbers");
+    });
     cmd->add_option("--threads", opt.threads,
                     "worker threads (0 = all); output does not depend on it")
         ->check(CLI::NonNegativeNumber);
@@ -170,8 +179,9 @@ hair::CompareOptions CompareCommandOptions::compare_options() const
         if (!point_thresholds.empty())
         {
             options.point_match->thresholds.clear();
-            for (const auto& [distance_cm, angle_deg] : point_thresholds)
-                options.point_match->thresholds.push_back({distance_cm, angle_deg});
+            for (std::size_t i = 0; i + 1 < point_thresholds.size(); i += 2)
+                options.point_match->thresholds.push_back(
+                    {point_thresholds[i], point_thresholds[i + 1]});
         }
     }
     return options;
@@ -246,8 +256,8 @@ int run_compare(const CompareCommandOptions& opt)
     files.commit();
     const hair::StrandDistances& d = comparison.distances;
     const char* unit = "cm"; // compare_hair reports every length in cm
-    // Precision, recall and F1 at each threshold, e.g. "; point F1 0.9952 (P 0.9951, R 0.9953)
-    // at 0.2 cm 20 deg, ...".
+    // Precision, recall and F1 at each threshold, e.g. "; point F1 0.999951 (P 0.999945,
+    // R 0.999958) at 0.2 cm 20 deg, ...".
     std::string matched;
     if (comparison.point_match)
     {
@@ -256,9 +266,9 @@ int run_compare(const CompareCommandOptions& opt)
         for (std::size_t k = 0; k < scores.size(); ++k)
         {
             const hair::PointMatchScore& s = scores[k];
-            matched += std::string(k == 0 ? "" : ",") + " F1 " + hair::format_significant(s.f1, 4) +
-                       " (P " + hair::format_significant(s.precision, 4) + ", R " +
-                       hair::format_significant(s.recall, 4) + ") at " +
+            matched += std::string(k == 0 ? "" : ",") + " F1 " + hair::format_significant(s.f1, 6) +
+                       " (P " + hair::format_significant(s.precision, 6) + ", R " +
+                       hair::format_significant(s.recall, 6) + ") at " +
                        hair::format_number(s.threshold.distance_cm) + " cm " +
                        hair::format_number(s.threshold.angle_deg) + " deg";
         }

@@ -5,7 +5,6 @@
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -38,7 +37,7 @@ struct CompareCommandOptions
     //! own points); --point-threshold D ANGLE pairs (cm, degrees), empty for the defaults.
     bool no_point_match{false};
     double point_spacing_cm{hair::PointMatchOptions{}.spacing_cm};
-    std::vector<std::pair<double, double>> point_thresholds;
+    std::vector<double> point_thresholds; //!< d1 angle1 d2 angle2 ...
     int threads{0};
     std::string out;
 

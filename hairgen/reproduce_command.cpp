@@ -115,7 +115,8 @@ int reproduce_compare(const ReproduceOptions& opt, const hair::Provenance& recor
     {
         compare.point_spacing_cm = c.point_match->spacing_cm;
         for (const hair::PointMatchThreshold& t : c.point_match->thresholds)
-            compare.point_thresholds.emplace_back(t.distance_cm, t.angle_deg);
+            compare.point_thresholds.insert(compare.point_thresholds.end(),
+                                            {t.distance_cm, t.angle_deg});
     }
     compare.threads = record.threads;
     compare.out = opt.out;

@@ -359,6 +359,9 @@ endif()
 run(2 compare --style ${curly} --reference curly_preview.obj --no-point-match --point-spacing 1
     --out c.json)
 run(2 compare --style ${curly} --reference curly_preview.obj --point-threshold 0.1 --out c.json)
+run(2 compare --style ${curly} --reference curly_preview.obj --point-threshold 0.1 10 0.2
+    --out c.json)
+expect_contains("${LAST_ERR}" "takes pairs: a distance (cm) and an angle (degrees), got 3 numbers")
 run(3 compare --style ${curly} --preview 0.05 --reference curly_preview.obj
     --point-threshold 0.1 200 --out c.json)
 expect_contains("${LAST_ERR}" "point_match.thresholds[0].angle_deg must be in [0, 180], got 200")

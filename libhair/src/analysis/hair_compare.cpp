@@ -1183,9 +1183,10 @@ HairComparison compare_hair(const HairStrands& a, const HairStrands& b, const He
     validate_compare_options(options);
     check_comparable(a, "A");
     check_comparable(b, "B");
-    // The nearest strands are most of the work; the lengths are a sort of each set, the
-    // coverage a scalp query for each root.
-    const double distances_done = options.point_match ? 0.6 : 0.85;
+    // The nearest strands and the point match are most of the work (on bench_compare's 100,000
+    // strands the point match about 60% of it, the nearest strands 30%); the lengths are a sort
+    // of each set, the coverage a scalp query for each root.
+    const double distances_done = options.point_match ? 0.3 : 0.85;
     const double matched_done = 0.85, lengths_done = 0.9;
     double last = 0.0;
     const Progress progress(options.progress, last);

@@ -909,9 +909,9 @@ TEST(HairCompare, ProgressRisesToOneCancelStopsWithATypedErrorAndTheFiguresDoNot
                                       [](double f) { return f > 0.06 && f < 0.85; });
     EXPECT_GE(inside, 4);
 
-    // A cancel at the start, in the nearest-strand searches, in the coverage: a typed error, and
-    // no call after the one that said stop.
-    for (const double stop_at : {0.0, 0.5, 0.9})
+    // A cancel at the start, in the nearest-strand searches, in the point match, in the
+    // coverage: a typed error, and no call after the one that said stop.
+    for (const double stop_at : {0.0, 0.2, 0.5, 0.9})
     {
         int calls_after = 0;
         bool stopped = false;
@@ -942,8 +942,13 @@ TEST(HairCompare, ProgressRisesToOneCancelStopsWithATypedErrorAndTheFiguresDoNot
     EXPECT_EQ(reported.back(), 1.0);
     EXPECT_TRUE(std::is_sorted(reported.begin(), reported.end()));
     EXPECT_EQ(r.jaccard, without.coverage.jaccard);
+    reported.clear();
+    const PointMatch m = point_match(a, b, head.units(), watched);
+    rises_to_one(reported);
+    EXPECT_EQ(m.scores[0].matched_a, without.point_match->scores[0].matched_a);
     EXPECT_THROW(strand_distances(a, b, refuse), ComparisonCancelled);
     EXPECT_THROW(root_coverage(a, b, head, refuse), ComparisonCancelled);
+    EXPECT_THROW(point_match(a, b, head.units(), refuse), ComparisonCancelled);
 }
 
 TEST(HairCompare, ComparisonFilesHoldEveryFigureAsJsonAndTidyCsv)
