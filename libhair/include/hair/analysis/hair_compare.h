@@ -6,8 +6,9 @@
 // arc lengths, how the two length distributions differ, and how the roots of each cover a head's
 // scalp. docs/compare.md defines every figure with its formula and units.
 //
-// One function per figure (strand_distances, point_match, length_comparison, root_coverage) and the bundle
-// compare_hair, for `hairgen compare`, the application's docks and the Python module alike.
+// One function per figure (strand_distances, point_match, length_comparison, root_coverage) and
+// the bundle compare_hair, for `hairgen compare`, the application's docks and the Python module
+// alike.
 // Nothing here prints; every result is the same, bit for bit, for any thread count.
 
 #include <cstdint>
@@ -35,8 +36,8 @@ public:
     ComparisonCancelled() : HairError("comparison cancelled") {}
 };
 
-//! Most points one set may have for the point match (directed_points); each takes about 30 bytes,
-//! its k-d tree included.
+//! Most points one set may have for the point match (directed_points); each takes about 28 bytes
+//! (float32 position and tangent, and its k-d tree's index).
 constexpr std::uint64_t max_point_match_points = 100'000'000;
 
 //! Options of a comparison.
@@ -55,9 +56,9 @@ struct CompareOptions
     //! Worker threads (0 = all); the results never depend on it. >= 0.
     int threads{0};
     //! Called by strand_distances, point_match, root_coverage and compare_hair on the calling
-    //! thread, between
-    //! steps of their work (each block of strands whose nearest strands are found, each figure),
-    //! with the fraction of the call's work done in [0, 1]: 0 first, never decreasing, 1 last.
+    //! thread, between steps of their work (each block of strands whose nearest strands are found,
+    //! each block of points matched, each figure), with the fraction of the call's work done in
+    //! [0, 1]: 0 first, never decreasing, 1 last.
     //! Returning false cancels: the call then throws ComparisonCancelled. The results never
     //! depend on it, and HairComparison::options does not keep it.
     std::function<bool(double)> progress{};
@@ -341,8 +342,8 @@ struct HairComparison
 };
 
 //! Every figure of A against B on `head`: the same values as strand_distances, point_match (when
-//! options.point_match is set; in the head's units), length_comparison and root_coverage, lengths
-//! in cm, with or without options.progress.
+//! options.point_match is set; with the head's units), length_comparison and root_coverage,
+//! lengths in cm, with or without options.progress.
 //! \throw InvalidInputException as validate_compare_options and check_comparable ("A", "B").
 //! \throw ComparisonCancelled when options.progress returns false.
 HairComparison compare_hair(const HairStrands& a, const HairStrands& b, const Head& head,
