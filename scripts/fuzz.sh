@@ -58,7 +58,7 @@ seeds_for() {
     fuzz_style) echo "style/*.json valid/style.json";;
     fuzz_hair_hair) echo "hair/*.hair valid/strands.hair";;
     fuzz_hair_data) echo "hair/*.data valid/strands.data";;
-    fuzz_hair_tfx) echo "hair/*.tfx valid/strands.tfx";;
+    fuzz_hair_tfx) echo "hair/*.tfx valid/strands.tfx valid/strands3.tfx";;
     fuzz_hair_obj) echo "hair/*.obj valid/strands.obj";;
     fuzz_hair_usda) echo "hair/*.usda hair/*.usd valid/strands.usda";;
   esac

@@ -288,6 +288,15 @@ def tfx_file(strands_count, per_strand, positions, version=4.0, offset=160, anno
     return h + b"".join(struct.pack("<4f", *p, 1.0) for p in positions)
 
 
+def tfx3_file(strands_count, per_strand, positions, follow=0, offset=296, version=3.0):
+    """TressFX 3 (TressFXFileObject, 296 bytes): version, strands, vertices per strand, follow
+    strands per guide, bothEndsImmovable, 31 reserved, 6 offsets (vertices first), 32 reserved;
+    then float3 positions."""
+    h = struct.pack("<fIIII", version, strands_count, per_strand, follow, 0) + b"\0" * 124
+    h += struct.pack("<6I", offset, 0, 0, 0, 0, 0) + b"\0" * 128
+    return h + b"".join(struct.pack("<3f", *p) for p in positions)
+
+
 def obj_polylines(strands, extra=""):
     lines = ["# Hair Studio catalogue", "o wisp_1"]
     k = 1
@@ -677,10 +686,24 @@ def catalogue():
     entry("hair/tfx_lying_strand_count.tfx", "hair", "FormatException", "(truncated)",
           "TressFX announcing 1,000,000 strands of 3 vertices, holding 3",
           tfx_file(3, 3, positions, announce=1_000_000))
-    entry("hair/tfx_version3.tfx", "hair", "FormatException", "TressFX 3",
-          "TressFX 3 header", tfx_file(3, 3, positions, version=3.0))
-    entry("hair/tfx_offset_in_header.tfx", "hair", "FormatException", "points into the header",
-          "TressFX position offset 16", tfx_file(3, 3, positions, offset=16))
+    entry("hair/tfx_version3.tfx", "hair", "FormatException",
+          "verticesOffset 0 points into the 296-byte header",
+          "TressFX 4 layout labelled version 3 (read as TressFX 3: byte 144 holds 0)",
+          tfx_file(3, 3, positions, version=3.0))
+    entry("hair/tfx_version2.tfx", "hair", "FormatException", "is not a TressFX 3 or 4 file",
+          "TressFX header of version 2", tfx_file(3, 3, positions, version=2.0))
+    entry("hair/tfx_offset_in_header.tfx", "hair", "FormatException",
+          "points into the 160-byte header", "TressFX position offset 16",
+          tfx_file(3, 3, positions, offset=16))
+    entry("hair/tfx3_short_header.tfx", "hair", "FormatException",
+          "shorter than the 296-byte TressFX 3 header", "TressFX 3 cut at 160 bytes",
+          tfx3_file(3, 3, positions)[:160])
+    entry("hair/tfx3_truncated.tfx", "hair", "FormatException", "(truncated)",
+          "TressFX 3 announcing 3 strands of 3 vertices, holding 2",
+          tfx3_file(3, 3, positions[:6]))
+    entry("hair/tfx3_huge_product.tfx", "hair", "FormatException", "over the limit",
+          "TressFX 3 announcing 2^32 - 1 strands of 2^32 - 1 vertices",
+          tfx3_file(0xFFFFFFFF, 0xFFFFFFFF, []))
     entry("hair/tfx_huge_product.tfx", "hair", "FormatException", "over the limit",
           "TressFX announcing 2^32 - 1 strands of 2^32 - 1 vertices",
           struct.pack("<fIII", 4.0, 0xFFFFFFFF, 0xFFFFFFFF, 160) + b"\0" * 144)
@@ -760,6 +783,7 @@ def valid_files():
     write("valid/strands.hair", hair_file(STRANDS))
     write("valid/strands.data", usc_data(STRANDS + [[(5, 5, 5)]]))
     write("valid/strands.tfx", tfx_file(3, 3, [p for s in STRANDS for p in s[:3]]))
+    write("valid/strands3.tfx", tfx3_file(3, 3, [p for s in STRANDS for p in s[:3]], follow=2))
     write("valid/strands.obj", obj_polylines(STRANDS))
     write("valid/strands.usda", usda([("wisp_1", [len(s) for s in STRANDS],
                                        [p for s in STRANDS for p in s])]))
