@@ -58,7 +58,7 @@ const std::vector<Reader>& readers()
         {"hair USC .data", ".data", [](const std::string& p) { read_hair(p); },
          "trailing bytes after the last of 0 strands"},
         {"hair TressFX", ".tfx", [](const std::string& p) { read_hair(p); },
-         "is not a TressFX 4 file"},
+         "is not a TressFX 3 or 4 file"},
         {"hair OBJ", ".obj", [](const std::string& p) { read_hair(p); },
          "NUL byte at line 1 (byte 0)"},
         {"hair USDA", ".usda", [](const std::string& p) { read_hair(p); }, "not a USD ASCII file"},
