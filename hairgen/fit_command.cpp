@@ -233,6 +233,8 @@ int run_fit(const FitCommandOptions& opt)
             hair::generate_style(fit.document, head, regenerated, gen);
             hair::CompareOptions compare;
             compare.threads = opt.threads;
+            // The table of fits has no point-match columns (yet): not computed.
+            compare.point_match.reset();
             row.comparison = hair::compare_hair(regenerated, strands, head, compare);
         }
         const auto t2 = std::chrono::steady_clock::now();
