@@ -36,7 +36,15 @@ SimilarityTransform make_transform(double scale, const std::array<double, 4>& ro
     return t;
 }
 
-// A unit given as a name (with `scale` for "unitless") or as a Head (its units).
+std::unique_ptr<Hair> copy_of(const Hair& h)
+{
+    if (const auto* imported = dynamic_cast<const ImportedHair*>(&h))
+        return std::make_unique<ImportedHair>(*imported);
+    return std::make_unique<Hair>(h);
+}
+
+} // namespace
+
 hair::LengthUnit unit_of(const py::object& units, double scale, const char* what)
 {
     if (py::isinstance<hair::Head>(units))
@@ -47,15 +55,6 @@ hair::LengthUnit unit_of(const py::object& units, double scale, const char* what
                          ": expected a unit name (\"mm\", \"cm\", \"dm\", \"m\", \"unitless\") "
                          "or a Head");
 }
-
-std::unique_ptr<Hair> copy_of(const Hair& h)
-{
-    if (const auto* imported = dynamic_cast<const ImportedHair*>(&h))
-        return std::make_unique<ImportedHair>(*imported);
-    return std::make_unique<Hair>(h);
-}
-
-} // namespace
 
 void bind_import(py::module_& m, py::class_<Hair>& hair_class)
 {
@@ -191,8 +190,8 @@ void bind_import(py::module_& m, py::class_<Hair>& hair_class)
         py::arg("target_units") = py::none(), py::arg("target_scale") = 1.0,
         py::arg("transform") = py::none(), py::arg("keep_single_points") = false,
         py::arg("max_points") = 500'000'000,
-        "Reads captured or exported hair: HAIR (.hair), USC-HairSalon (.data), TressFX 4 (.tfx), "
-        "OBJ polylines (.obj), USD ASCII BasisCurves (.usda, text .usd), by extension "
+        "Reads captured or exported hair: HAIR (.hair), USC-HairSalon (.data), TressFX 3 or 4 "
+        "(.tfx), OBJ polylines (.obj), USD ASCII BasisCurves (.usda, text .usd), by extension "
         "(docs/hair-formats.md). Returns an ImportedHair.\n\n"
         "units: the file's unit (with `scale`, cm per unit, for \"unitless\"); default: USD's "
         "metersPerUnit, none for the other formats. target_units: convert to this unit (a name "
