@@ -233,8 +233,7 @@ int run_fit(const FitCommandOptions& opt)
             hair::generate_style(fit.document, head, regenerated, gen);
             hair::CompareOptions compare;
             compare.threads = opt.threads;
-            // The table of fits has no point-match columns (yet): not computed.
-            compare.point_match.reset();
+            // The point match at its default spacing and thresholds: the table's point_* columns.
             row.comparison = hair::compare_hair(regenerated, strands, head, compare);
         }
         const auto t2 = std::chrono::steady_clock::now();

@@ -52,6 +52,21 @@ string(FIND "${row}" "3,fit.json,1,${strands},${strands},${strands}," at)
 if(NOT at EQUAL 0)
   message(FATAL_ERROR "fit.csv's row is not the fit's: ${row}")
 endif()
+# The point precision, recall and F1 of the regenerated hair against the reference, last: at
+# (4 mm, 40 deg) the fitted style's hair matches most of its own reference.
+list(GET table 0 header)
+string(FIND "${header}" ",point_precision_2mm_20deg,point_recall_2mm_20deg,point_f1_2mm_20deg,"
+       at)
+if(at LESS 0 OR NOT header MATCHES ",point_f1_4mm_40deg$")
+  message(FATAL_ERROR "fit.csv's header has no point match columns: ${header}")
+endif()
+if(NOT row MATCHES ",([0-9.e-]+),([0-9.e-]+),([0-9.e-]+)$")
+  message(FATAL_ERROR "fit.csv's row ends without point match figures: ${row}")
+endif()
+if(CMAKE_MATCH_3 LESS 0.5 OR CMAKE_MATCH_3 GREATER 1)
+  message(FATAL_ERROR "F1 at (4 mm, 40 deg) of the refitted hair is ${CMAKE_MATCH_3}, below 0.5")
+endif()
+message(STATUS "fit: point P, R, F1 at (4 mm, 40 deg): ${CMAKE_MATCH_1}, ${CMAKE_MATCH_2}, ${CMAKE_MATCH_3}")
 
 # Several K: one style each, <stem>_K<k>.json, and one table.
 run(0 fit --hair ref.hair --head "${HEAD}" --wisps 2,3 --out multi.json --key medoid --threads 1)

@@ -119,7 +119,16 @@ std::string fit_table_csv(const std::vector<FitTableRow>& rows)
         "keys_over_tolerance,density_mean,density_min,density_max,densities_clamped,"
         "length_sd_mean,max_offset_mean_cm,offset_growth_mean_cm,lateral_rms_mean_cm,"
         "connecting_triangles,distance_mean_cm,distance_median_cm,distance_p95_cm,hausdorff_cm,"
-        "length_ks,length_wasserstein_cm,coverage_jaccard\n";
+        "length_ks,length_wasserstein_cm,coverage_jaccard";
+    // Point precision, recall and F1 at the default thresholds (hair_compare.h, point_match).
+    const std::vector<PointMatchThreshold> thresholds = default_point_match_thresholds();
+    for (const PointMatchThreshold& t : thresholds)
+    {
+        const std::string at = "_" + format_csv_number(10.0 * t.distance_cm) + "mm_" +
+                               format_csv_number(t.angle_deg) + "deg";
+        out += ",point_precision" + at + ",point_recall" + at + ",point_f1" + at;
+    }
+    out += "\n";
     const auto num = [](double v) { return format_csv_number(v); };
     for (const FitTableRow& row : rows)
     {
@@ -167,6 +176,18 @@ std::string fit_table_csv(const std::vector<FitTableRow>& rows)
         }
         else
             out += ",,,,,,,";
+        // The scores at the default thresholds, where the comparison measured them.
+        for (const PointMatchThreshold& t : thresholds)
+        {
+            const PointMatchScore* score = nullptr;
+            if (row.comparison && row.comparison->point_match)
+                for (const PointMatchScore& s : row.comparison->point_match->scores)
+                    if (s.threshold == t)
+                        score = &s;
+            out += score ? "," + num(score->precision) + "," + num(score->recall) + "," +
+                               num(score->f1)
+                         : std::string(",,,");
+        }
         out += "\n";
     }
     return out;

@@ -862,8 +862,16 @@ TEST(StyleFit, TheFittedStyleIsWrittenWithItsRecordAndOpensAsAnyStyle)
         }
         return n;
     };
-    EXPECT_EQ(cells(lines[0]), 33u);
-    EXPECT_EQ(cells(lines[1]), 33u);
+    // 33 cells of the fit and its comparison, then P, R and F1 at each of the 3 default
+    // point-match thresholds (empty here: the row has no comparison).
+    EXPECT_EQ(cells(lines[0]), 42u);
+    EXPECT_EQ(cells(lines[1]), 42u);
+    EXPECT_NE(lines[0].find(",point_precision_2mm_20deg,point_recall_2mm_20deg,point_f1_2mm_20deg,"
+                            "point_precision_3mm_30deg,"),
+              std::string::npos)
+        << lines[0];
+    EXPECT_EQ(lines[0].substr(lines[0].size() - 19), ",point_f1_4mm_40deg") << lines[0];
+    EXPECT_EQ(lines[1].substr(lines[1].size() - 9), ",,,,,,,,,") << lines[1];
     EXPECT_EQ(lines[1].rfind("6,\"a,b.json\",1,", 0), 0u) << lines[1];
 }
 

@@ -68,7 +68,10 @@ struct FitTableRow
 //! lateral_rms_mean_cm, connecting_triangles, and of the comparison (empty cells without one)
 //! distance_mean_cm, distance_median_cm, distance_p95_cm, hausdorff_cm, length_ks,
 //! length_wasserstein_cm, coverage_jaccard (HairComparison's symmetric distances, Hausdorff
-//! distance, absolute length distributions and root coverage). Means are over wisps. A style
+//! distance, absolute length distributions and root coverage), then for each of
+//! default_point_match_thresholds() point_precision_<d>mm_<theta>deg, point_recall_... and
+//! point_f1_... (point_precision_2mm_20deg, ...; empty where the comparison did not measure that
+//! threshold). Means are over wisps. A style
 //! path with a comma, quote or line break is quoted (RFC 4180).
 std::string fit_table_csv(const std::vector<FitTableRow>& rows);
 
