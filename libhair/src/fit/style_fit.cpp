@@ -427,7 +427,6 @@ public:
         dist_.assign(n, kInf);
         done_.assign(n, 0);
         is_seed_.assign(n, 0);
-        mark_.assign(n, 0);
     }
 
     Clustering run(std::uint64_t seed)
@@ -761,39 +760,7 @@ private:
     // Whether region `s` (`size` nodes) stays connected without node `t`.
     bool connected_without(const Clustering& c, int s, std::uint32_t t, std::size_t size)
     {
-        const detail::TriangleGraph& g = *in_.graph;
-        if (size <= 1)
-            return false;
-        std::uint32_t start = t;
-        for (std::uint32_t e = g.offset[t]; e < g.offset[t + 1]; ++e)
-            if (c.owner[g.neighbour[e]] == s)
-            {
-                start = g.neighbour[e];
-                break;
-            }
-        if (start == t)
-            return false;
-        ++stamp_;
-        mark_[t] = stamp_;
-        mark_[start] = stamp_;
-        stack_.assign(1, start);
-        std::size_t reached = 1;
-        while (!stack_.empty())
-        {
-            const std::uint32_t v = stack_.back();
-            stack_.pop_back();
-            for (std::uint32_t e = g.offset[v]; e < g.offset[v + 1]; ++e)
-            {
-                const std::uint32_t u = g.neighbour[e];
-                if (c.owner[u] == s && mark_[u] != stamp_)
-                {
-                    mark_[u] = stamp_;
-                    ++reached;
-                    stack_.push_back(u);
-                }
-            }
-        }
-        return reached == size - 1;
+        return cut_.stays_connected_without(*in_.graph, c.owner, s, t, size);
     }
 
     // Hartigan's moves on the border: a triangle with roots goes to a neighbouring region when
@@ -877,9 +844,7 @@ private:
     std::vector<double> dist_;
     std::vector<std::uint8_t> done_;
     std::vector<std::uint8_t> is_seed_;
-    std::vector<std::uint32_t> mark_;
-    std::uint32_t stamp_{0};
-    std::vector<std::uint32_t> stack_;
+    detail::RegionCut cut_;
     detail::NodeHeap heap_;
 };
 

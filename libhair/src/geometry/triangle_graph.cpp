@@ -76,6 +76,48 @@ TriangleGraph build_triangle_graph(const Head& head, const std::vector<std::uint
     return g;
 }
 
+bool RegionCut::stays_connected_without(const TriangleGraph& g, const std::vector<int>& owner,
+                                        int s, std::uint32_t t, std::size_t region_size)
+{
+    if (region_size <= 1)
+        return false;
+    std::uint32_t start = t;
+    for (std::uint32_t e = g.offset[t]; e < g.offset[t + 1]; ++e)
+        if (owner[g.neighbour[e]] == s)
+        {
+            start = g.neighbour[e];
+            break;
+        }
+    if (start == t)
+        return false;
+    if (mark_.size() != g.size())
+    {
+        mark_.assign(g.size(), 0);
+        stamp_ = 0;
+    }
+    ++stamp_;
+    mark_[t] = stamp_;
+    mark_[start] = stamp_;
+    stack_.assign(1, start);
+    std::size_t reached = 1;
+    while (!stack_.empty())
+    {
+        const std::uint32_t v = stack_.back();
+        stack_.pop_back();
+        for (std::uint32_t e = g.offset[v]; e < g.offset[v + 1]; ++e)
+        {
+            const std::uint32_t u = g.neighbour[e];
+            if (owner[u] == s && mark_[u] != stamp_)
+            {
+                mark_[u] = stamp_;
+                ++reached;
+                stack_.push_back(u);
+            }
+        }
+    }
+    return reached == region_size - 1;
+}
+
 std::vector<int> graph_components(const TriangleGraph& g, int& count)
 {
     std::vector<int> comp(g.size(), -1);

@@ -60,6 +60,23 @@ private:
     std::vector<Item> items_;
 };
 
+//! Whether a region of the graph stays connected when one of its nodes leaves it: the test that
+//! keeps a partition's regions contiguous while triangles move between them (the fill's
+//! balancing, style_fit's border moves). Keeps its scratch between calls.
+class RegionCut
+{
+public:
+    //! Whether region `s` of `owner` (`region_size` nodes, `t` among them) stays connected
+    //! without `t`: false for a region of one node, or when `t` has no neighbour in it.
+    bool stays_connected_without(const TriangleGraph& g, const std::vector<int>& owner, int s,
+                                 std::uint32_t t, std::size_t region_size);
+
+private:
+    std::vector<std::uint32_t> mark_;
+    std::uint32_t stamp_{0};
+    std::vector<std::uint32_t> stack_;
+};
+
 //! `count` wisps shared out among pieces of weight `weight` (area, strands): at least one each,
 //! heaviest pieces first, while there are wisps; the rest one at a time to the piece with the
 //! largest weight per wisp; never more than a piece's `size` (its triangles).

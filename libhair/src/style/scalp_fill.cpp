@@ -218,43 +218,10 @@ private:
         seeds_ = chosen;
     }
 
-    // Whether region `s` stays connected without node `t` (a search over the region).
+    // Whether region `s` stays connected without node `t`.
     bool connected_without(int s, std::uint32_t t, std::size_t region_size)
     {
-        if (region_size <= 1)
-            return false;
-        std::uint32_t start = t;
-        for (std::uint32_t e = g_.offset[t]; e < g_.offset[t + 1]; ++e)
-            if (owner_[g_.neighbour[e]] == s)
-            {
-                start = g_.neighbour[e];
-                break;
-            }
-        if (start == t)
-            return false;
-        ++stamp_;
-        if (mark_.size() != g_.size())
-            mark_.assign(g_.size(), 0);
-        mark_[t] = stamp_;
-        mark_[start] = stamp_;
-        stack_.assign(1, start);
-        std::size_t reached = 1;
-        while (!stack_.empty())
-        {
-            const std::uint32_t v = stack_.back();
-            stack_.pop_back();
-            for (std::uint32_t e = g_.offset[v]; e < g_.offset[v + 1]; ++e)
-            {
-                const std::uint32_t u = g_.neighbour[e];
-                if (owner_[u] == s && mark_[u] != stamp_)
-                {
-                    mark_[u] = stamp_;
-                    ++reached;
-                    stack_.push_back(u);
-                }
-            }
-        }
-        return reached == region_size - 1;
+        return cut_.stays_connected_without(g_, owner_, s, t, region_size);
     }
 
     // The cost of a wisp of area `a`: its squared deviation from the mean, and far more for
@@ -469,12 +436,10 @@ private:
     std::vector<int> owner_;
     std::vector<double> dist_;
     std::vector<double> area_;
-    std::vector<std::uint32_t> mark_;
-    std::uint32_t stamp_{0};
+    detail::RegionCut cut_;
     detail::NodeHeap heap_;
     std::vector<std::uint8_t> is_seed_;
     std::vector<std::uint8_t> done_;
-    std::vector<std::uint32_t> stack_;
 };
 
 // ---------------------------------------------------------------------------------------------
