@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <string>
 #include <utility>
@@ -1616,14 +1617,79 @@ OffsetModel fit_offset_model(const std::vector<double>& parameter,
     return out;
 }
 
+namespace {
+
+// FitOptions::progress over fit_style's steps, from any thread: a step of `span` of the whole
+// made of `units` equal parts, each told as it ends (in whatever order the threads end them).
+class FitProgress
+{
+public:
+    explicit FitProgress(const std::function<bool(double)>& report)
+        : report_(report ? &report : nullptr)
+    {}
+
+    void at(double fraction)
+    {
+        if (!report_)
+            return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        tell_(fraction);
+    }
+    void start_step(double begin, double span, std::size_t units)
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        begin_ = begin;
+        span_ = span;
+        units_ = std::max<std::size_t>(units, 1);
+        done_ = 0;
+        if (report_)
+            tell_(begin);
+    }
+    void unit_done()
+    {
+        if (!report_)
+            return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++done_;
+        tell_(begin_ + span_ * static_cast<double>(done_) / static_cast<double>(units_));
+    }
+
+private:
+    void tell_(double fraction)
+    {
+        if (cancelled_)
+            throw FitCancelled();
+        last_ = std::max(last_, std::clamp(fraction, 0.0, 1.0));
+        if (!(*report_)(last_))
+        {
+            cancelled_ = true;
+            throw FitCancelled();
+        }
+    }
+
+    const std::function<bool(double)>* report_;
+    std::mutex mutex_;
+    double last_{0.0};
+    double begin_{0.0};
+    double span_{0.0};
+    std::size_t units_{1};
+    std::size_t done_{0};
+    bool cancelled_{false};
+};
+
+} // namespace
+
 StyleFit fit_style(const HairStrands& reference, const Head& head, const FitOptions& options)
 {
     validate_fit_options(options);
     StyleFit result;
+    FitProgress progress(options.progress);
+    progress.at(0.0);
     run_in_arena(options.threads, [&] {
         FitReport& report = result.report;
         report.reference_strands = reference.strand_count();
         report.roots = attach_roots(reference, head, options.root_tolerance_cm, options.snap_roots);
+        progress.at(0.15);
         const RootAttachment& roots = report.roots;
         const std::size_t used = roots.used.size();
         if (used == 0)
@@ -1780,16 +1846,21 @@ StyleFit fit_style(const HairStrands& reference, const Head& head, const FitOpti
         // energy wins (the earliest restart of equal energy).
         const auto restarts = static_cast<std::size_t>(options.restarts);
         std::vector<Clustering> runs(with_roots.size() * restarts);
+        progress.start_step(0.2, 0.55, runs.size());
         tbb::parallel_for(std::size_t{0}, runs.size(), [&](std::size_t job) {
             const std::size_t p = job / restarts, r = job % restarts;
             if (share[p] == 0)
+            {
+                progress.unit_done();
                 return;
+            }
             const std::size_t c = with_roots[p];
             PieceClustering clustering(in, piece_nodes[c], piece_occupied[c], share[p]);
             std::uint64_t seed = mix64(options.seed);
             seed = mix64(seed ^ (c + 1));
             seed = mix64(seed ^ (r + 1));
             runs[job] = clustering.run(seed);
+            progress.unit_done();
         });
         std::vector<WispCluster> clusters;
         for (std::size_t p = 0; p < with_roots.size(); ++p)
@@ -1826,8 +1897,11 @@ StyleFit fit_style(const HairStrands& reference, const Head& head, const FitOpti
         const StyleDocument base = edit::new_document(head, options.name);
         ctx.params = base.defaults.params;
         std::vector<WispResult> results(clusters.size());
-        tbb::parallel_for(std::size_t{0}, clusters.size(),
-                          [&](std::size_t w) { results[w] = fit_wisp(ctx, clusters[w], w); });
+        progress.start_step(0.75, 0.25, clusters.size());
+        tbb::parallel_for(std::size_t{0}, clusters.size(), [&](std::size_t w) {
+            results[w] = fit_wisp(ctx, clusters[w], w);
+            progress.unit_done();
+        });
 
         StyleDocument& doc = result.document;
         doc = base;
@@ -1855,6 +1929,7 @@ StyleFit fit_style(const HairStrands& reference, const Head& head, const FitOpti
         for (const Wisp& w : doc.wisps)
             validate_params(w.params, wisp_label(w));
     });
+    progress.at(1.0);
     return result;
 }
 

@@ -812,6 +812,42 @@ TEST(StyleFit, TheSameSeedGivesTheSameDocumentForAnyThreadCount)
     EXPECT_EQ(one.report.energy_cm2, all.report.energy_cm2);
 }
 
+TEST(StyleFit, ProgressRunsFromZeroToOneWithoutGoingBackAndChangesNothing)
+{
+    FitOptions o = six_wisps();
+    std::vector<double> told;
+    o.progress = [&told](double f) {
+        told.push_back(f); // calls come one at a time (under fit_style's lock)
+        return true;
+    };
+    const StyleFit fit = fit_style(reference(), sphere_head(), o);
+    ASSERT_GE(told.size(), 2u + static_cast<std::size_t>(o.restarts) + fit.document.wisps.size());
+    EXPECT_EQ(told.front(), 0.0);
+    EXPECT_EQ(told.back(), 1.0);
+    for (std::size_t i = 1; i < told.size(); ++i)
+        EXPECT_GE(told[i], told[i - 1]) << "report " << i;
+    EXPECT_EQ(fit.document, default_fit().document);
+}
+
+TEST(StyleFit, ProgressReturningFalseCancelsWithFitCancelled)
+{
+    for (const double stop_at : {0.0, 0.15, 0.5, 0.9})
+    {
+        FitOptions o = six_wisps();
+        int calls_after_stop = 0;
+        bool stopped = false;
+        o.progress = [&](double f) {
+            if (stopped)
+                ++calls_after_stop;
+            if (f >= stop_at)
+                stopped = true;
+            return !stopped;
+        };
+        EXPECT_THROW(fit_style(reference(), sphere_head(), o), FitCancelled) << "at " << stop_at;
+        EXPECT_EQ(calls_after_stop, 0) << "progress was asked again after a cancel, at " << stop_at;
+    }
+}
+
 TEST(StyleFit, TheFittedStyleIsWrittenWithItsRecordAndOpensAsAnyStyle)
 {
     const StyleFit& fit = default_fit();

@@ -14,12 +14,14 @@
 // Lengths a user gives are cm; geometry is in head units.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/vec3.hpp>
 
+#include "hair/base/errors.h"
 #include "hair/generation/hair_strands.h"
 #include "hair/head/head.h"
 #include "hair/style/style_document.h"
@@ -43,6 +45,13 @@ enum class KeyEstimate
 const char* to_string(KeyEstimate key);
 //! \throw InvalidInputException naming the accepted values.
 KeyEstimate parse_key_estimate(const std::string& text);
+
+//! Thrown when FitOptions::progress asks to stop.
+class FitCancelled : public HairError
+{
+public:
+    FitCancelled() : HairError("fit cancelled") {}
+};
 
 //! How a style is fitted.
 struct FitOptions
@@ -68,6 +77,11 @@ struct FitOptions
     int restarts{4}; //!< clusterings from different seeds; the one of least energy is kept, >= 1
     int threads{0};  //!< 0 = all; the result never depends on it
     std::string name{"fit"}; //!< the style's name
+    //! Told the fraction of fit_style's work done, in [0, 1]: 0 first, never decreasing, 1 last;
+    //! after the roots are attached, as each (piece, restart) clustering ends and as each wisp is
+    //! fitted. Called from worker threads, one call at a time (under a lock). Returning false
+    //! cancels: fit_style then throws FitCancelled. The result never depends on it.
+    std::function<bool(double)> progress{};
 };
 
 //! \throw InvalidInputException naming the option out of range.
@@ -262,7 +276,8 @@ struct StyleFit
 //! options.name, seeded options.seed; it passes validate_against_head and validate_params.
 //! \throw InvalidInputException for bad options, strand offsets that do not fit the points, a
 //! non-finite point, no usable strand, K greater than the usable strands or than the scalp
-//! triangles their roots are on (a wisp needs a triangle with roots of its own).
+//! triangles their roots are on (a wisp needs a triangle with roots of its own); FitCancelled
+//! when options.progress returns false.
 StyleFit fit_style(const HairStrands& reference, const Head& head, const FitOptions& options);
 
 } // namespace hair
