@@ -11,6 +11,8 @@ add_library(hairstudio_core STATIC
   DocumentEditCommand.h
   FillScalpDialog.cpp
   FillScalpDialog.h
+  FitWispsDialog.cpp
+  FitWispsDialog.h
   HairScene.cpp
   HairScene.h
   HairShadingDock.cpp

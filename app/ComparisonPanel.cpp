@@ -12,6 +12,7 @@
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSpinBox>
+#include <QStringList>
 #include <QVariant>
 
 #include <vtkChartXY.h>
@@ -81,6 +82,10 @@ ComparisonPanel::ComparisonPanel(QWidget* parent) : QWidget(parent)
     relativeKs_ = valueLabel(numbers, "relativeLengthKs");
     coverage_ = valueLabel(numbers, "rootCoverage");
     jaccard_ = valueLabel(numbers, "coverageJaccard");
+    pointMatch_ = valueLabel(numbers, "pointMatch");
+    fitSummary_ = valueLabel(numbers, "fitSummary");
+    fitLabel_ = new QLabel(tr("Fit"), numbers);
+    form->addRow(fitLabel_, fitSummary_);
     form->addRow(tr("Style → reference"), aToBLabel_);
     form->addRow(tr("Reference → style"), bToALabel_);
     form->addRow(tr("Hausdorff"), hausdorff_);
@@ -89,6 +94,7 @@ ComparisonPanel::ComparisonPanel(QWidget* parent) : QWidget(parent)
     form->addRow(tr("Relative KS"), relativeKs_);
     form->addRow(tr("Scalp coverage"), coverage_);
     form->addRow(tr("Jaccard"), jaccard_);
+    form->addRow(tr("Points P / R / F1"), pointMatch_);
     aToBLabel_->setToolTip(tr("For each strand of the style, the RMS distance to the nearest "
                               "reference strand at matched arc lengths: mean, median, 95th "
                               "percentile, maximum"));
@@ -96,6 +102,11 @@ ComparisonPanel::ComparisonPanel(QWidget* parent) : QWidget(parent)
                               "of the style"));
     lengthKs_->setToolTip(tr("Two-sample Kolmogorov-Smirnov statistic of the strand lengths and "
                              "its asymptotic p-value"));
+    pointMatch_->setToolTip(tr("Points along both sets' strands: a point matches when a point of "
+                               "the other set lies within d and its direction differs by at most "
+                               "theta. Precision: the style's points that match; recall: the "
+                               "reference's; F1 their harmonic mean"));
+    fitSummary_->setToolTip(tr("What the last Tools > Fit Wisps to Reference... found"));
     coverage_->setToolTip(tr("Fraction of the scalp's area covered by triangles with at least one "
                              "root of the style, of the reference, of both"));
     scroll->setWidget(numbers);
@@ -219,8 +230,38 @@ void ComparisonPanel::refresh()
     compare_->setEnabled(loaded);
     exportJson_->setEnabled(c != nullptr);
     exportCsv_->setEnabled(c != nullptr);
+    const auto fit = loaded ? reference_->lastFit() : nullptr;
+    fitLabel_->setVisible(fit != nullptr);
+    fitSummary_->setVisible(fit != nullptr);
+    if (fit)
+    {
+        const hair::FitReport& r = fit->report;
+        const hair::RootAttachment& roots = r.roots;
+        const auto leftOut = roots.short_strands.size() + roots.zero_length.size() +
+                             (roots.snapped ? 0 : roots.off_scalp.size()) + r.unreached.size();
+        fitSummary_->setProperty("fitted", static_cast<qulonglong>(r.fitted_strands));
+        fitSummary_->setProperty("key_rms_max", r.key_rms_max_cm);
+        setNumber(
+            fitSummary_, static_cast<double>(r.wisps.size()),
+            tr("%1 wisps (seed %2) from %3 of %4 strands; left out %5 (off the scalp %6%7, "
+               "short %8, unreached %9); key strands RMS mean %10, max %11 cm, %12 over "
+               "%13 cm%14")
+                .arg(r.wisps.size())
+                .arg(fit->options.seed)
+                .arg(r.fitted_strands)
+                .arg(r.reference_strands)
+                .arg(leftOut)
+                .arg(roots.off_scalp.size())
+                .arg(roots.snapped && !roots.off_scalp.empty() ? tr(", snapped") : QString())
+                .arg(roots.short_strands.size() + roots.zero_length.size())
+                .arg(r.unreached.size())
+                .arg(number(r.key_rms_mean_cm), number(r.key_rms_max_cm))
+                .arg(r.keys_over_tolerance)
+                .arg(number(fit->options.key_tolerance_cm))
+                .arg(reference_->isFitCurrent() ? QString() : tr(" (the style was edited since)")));
+    }
     for (QLabel* l : {aToBLabel_, bToALabel_, hausdorff_, lengthKs_, lengthWasserstein_,
-                      relativeKs_, coverage_, jaccard_})
+                      relativeKs_, coverage_, jaccard_, pointMatch_})
         if (!c)
         {
             l->setProperty("value", QVariant());
@@ -284,6 +325,29 @@ void ComparisonPanel::refresh()
                 .arg(cov.off_scalp_a)
                 .arg(cov.off_scalp_b));
         setNumber(jaccard_, cov.jaccard, number(cov.jaccard));
+        if (c->point_match && !c->point_match->scores.empty())
+        {
+            QStringList lines;
+            const auto& scores = c->point_match->scores;
+            for (std::size_t i = 0; i < scores.size(); ++i)
+            {
+                const hair::PointMatchScore& m = scores[i];
+                const QByteArray key = QByteArray::number(static_cast<qulonglong>(i));
+                pointMatch_->setProperty("precision_" + key, m.precision);
+                pointMatch_->setProperty("recall_" + key, m.recall);
+                pointMatch_->setProperty("f1_" + key, m.f1);
+                lines << tr("%1 mm, %2°: %3 / %4 / %5")
+                             .arg(number(10.0 * m.threshold.distance_cm),
+                                  number(m.threshold.angle_deg), number(m.precision, 3),
+                                  number(m.recall, 3), number(m.f1, 3));
+            }
+            setNumber(pointMatch_, scores.front().f1, lines.join(QLatin1Char('\n')));
+        }
+        else
+        {
+            pointMatch_->setProperty("value", QVariant());
+            pointMatch_->setText(tr("not measured"));
+        }
 
         // The distance distributions: equal bins over [0, the largest distance].
         const double top = std::isfinite(d.hausdorff) && d.hausdorff > 0.0 ? d.hausdorff : 1.0;

@@ -26,7 +26,9 @@ struct Histogram;
 //! nearest-strand distance at matched arc lengths both ways (mean, median, 95th percentile,
 //! maximum) and the Hausdorff distance, the length distributions' Kolmogorov-Smirnov statistic
 //! and p-value and 1-Wasserstein distance (absolute and relative lengths), and the roots' scalp
-//! coverage with its Jaccard index; a chart of the nearest-distance distributions (the fraction
+//! coverage with its Jaccard index, the point precision, recall and F1 at each threshold of the
+//! point match (hair::point_match), and, after Tools > Fit Wisps to Reference..., what the fit
+//! found (ReferenceHair::lastFit: wisps, strands used and left out, key strand RMS); a chart of the nearest-distance distributions (the fraction
 //! of each set's strands per distance bin, hair::Histogram). Compare asks the window to run the
 //! comparison (compareRequested: on a worker thread, with progress and cancel); the exports write
 //! hair::write_comparison's JSON or CSV, the files `hairgen compare --out` writes. Each number
@@ -78,6 +80,9 @@ private:
     QLabel* relativeKs_;
     QLabel* coverage_;
     QLabel* jaccard_;
+    QLabel* pointMatch_;
+    QLabel* fitLabel_;
+    QLabel* fitSummary_;
     QSpinBox* samples_;
     QDoubleSpinBox* tolerance_;
     QPushButton* compare_;

@@ -37,6 +37,7 @@
 
 #include "Autosave.h"
 #include "ComparisonPanel.h"
+#include "FitWispsDialog.h"
 #include "HairView.h"
 #include "FillScalpDialog.h"
 #include "ReferenceAlignDialog.h"
@@ -322,6 +323,8 @@ void MainWindow::createActions_()
         statisticsDock_->showTab(1);
         compareWithReference();
     });
+    make("actionFitWisps", tr("Fi&t Wisps to Reference..."), QKeySequence(),
+         [this] { fitWisps_(); });
     make("actionScreenshot", tr("Save Screens&hot..."), QKeySequence(tr("F12")),
          [this] { saveScreenshot_(); });
     make("actionExportStatistics", tr("&Numbers (CSV)..."), QKeySequence(),
@@ -588,6 +591,7 @@ void MainWindow::createMenus_()
     tools->addAction(action("actionFillScalp"));
     tools->addSeparator();
     tools->addAction(action("actionCompareReference"));
+    tools->addAction(action("actionFitWisps"));
 
     QMenu* view = menuBar()->addMenu(tr("&View"));
     for (const char* name : {"actionViewFront", "actionViewSide", "actionViewTop", "actionViewBack",
@@ -712,6 +716,7 @@ void MainWindow::updateActions_()
     action("actionAlignReference")->setEnabled(reference);
     action("actionRemoveReference")->setEnabled(reference);
     action("actionCompareReference")->setEnabled(reference);
+    action("actionFitWisps")->setEnabled(reference && session_->hasHead());
 }
 
 void MainWindow::showEvent(QShowEvent* event)
@@ -1218,6 +1223,10 @@ MainWindow::runInBackground_(const QString& label, const QString& objectName,
         {
             result = WorkResult::Cancelled;
         }
+        catch (const hair::FitCancelled&)
+        {
+            result = WorkResult::Cancelled;
+        }
         catch (const std::exception& e)
         {
             result = WorkResult::Failed;
@@ -1561,6 +1570,116 @@ void MainWindow::fillScalp_()
     });
     connect(fillDialog_, &QObject::destroyed, this, [this] { fillDialog_ = nullptr; });
     fillDialog_->open();
+}
+
+void MainWindow::fitWisps_()
+{
+    const std::shared_ptr<const hair::HairStrands> reference = reference_->strands();
+    if (!reference || !session_->hasHead())
+    {
+        showError_(tr("Import reference hair first (File > Import Reference Hair...)."));
+        return;
+    }
+    if (fitDialog_)
+    {
+        fitDialog_->raise();
+        return;
+    }
+    const int wisps = session_->document().wisps.empty()
+                          ? hair::FitOptions{}.wisps
+                          : static_cast<int>(session_->document().wisps.size());
+    fitDialog_ = new FitWispsDialog(QFileInfo(reference_->path()).fileName(),
+                                    reference->strand_count(), wisps, this);
+    fitDialog_->setAttribute(Qt::WA_DeleteOnClose);
+    if (const auto last = reference_->lastFit())
+        fitDialog_->setOptions(last->options);
+    connect(fitDialog_, &QDialog::accepted, this, [this] {
+        const hair::FitOptions options = fitDialog_->options();
+        // Run once the dialog is closed and gone (the progress dialog runs an event loop).
+        QTimer::singleShot(0, this, [this, options] { fitWispsToReference(options); });
+    });
+    connect(fitDialog_, &QObject::destroyed, this, [this] { fitDialog_ = nullptr; });
+    fitDialog_->open();
+}
+
+bool MainWindow::fitWispsToReference(hair::FitOptions options)
+{
+    const std::shared_ptr<const hair::HairStrands> reference = reference_->strands();
+    if (!reference || !session_->hasHead())
+    {
+        showError_(tr("Import reference hair first (File > Import Reference Hair...)."));
+        return false;
+    }
+    const std::shared_ptr<const hair::Head> head = session_->sharedHead();
+    options.name = session_->document().name;
+    options.threads = 0;
+    options.progress = nullptr;
+    std::optional<hair::StyleFit> fit;
+    QString error;
+    const WorkResult result = runInBackground_(
+        tr("Fitting %1 wisps to %2 reference strands...")
+            .arg(options.wisps)
+            .arg(reference->strand_count()),
+        "fitProgress",
+        [&](BackgroundTask& task) {
+            hair::FitOptions o = options;
+            o.progress = [&task](double f) { return task.report(f); };
+            fit = hair::fit_style(*reference, *head, o);
+        },
+        error);
+    if (result == WorkResult::Cancelled)
+    {
+        statusBar()->showMessage(tr("Fit cancelled: the style is unchanged"), 6000);
+        return false;
+    }
+    if (result == WorkResult::Failed)
+    {
+        showError_(tr("Could not fit %1 wisps to the reference hair %2:\n%3")
+                       .arg(options.wisps)
+                       .arg(reference_->path(), error));
+        return false;
+    }
+    if (!session_->applyFit(fit->document))
+    {
+        statusBar()->showMessage(tr("Fit not applied: the style is unchanged"), 6000);
+        return false;
+    }
+    reference_->setFit(std::make_shared<const ReferenceHair::Fit>(
+        ReferenceHair::Fit{options, std::move(fit->report)}));
+    // The fitted key strands over the reference.
+    action("actionShowKeys")->setChecked(true);
+    action("actionShowReference")->setChecked(true);
+    action("actionShowHair")->setChecked(false);
+    view_->selectWisp(std::nullopt);
+    statisticsDock_->show();
+    statisticsDock_->raise();
+    statisticsDock_->showTab(1);
+    const hair::FitReport& report = reference_->lastFit()->report;
+    const QString fitted = tr("Fitted %1 wisps to %2 of %3 reference strands (key strands within "
+                              "%4 cm RMS on average)")
+                               .arg(report.wisps.size())
+                               .arg(report.fitted_strands)
+                               .arg(report.reference_strands)
+                               .arg(report.key_rms_mean_cm, 0, 'g', 3);
+    if (!compareWithReference())
+    {
+        statusBar()->showMessage(fitted + tr("; not compared (Compare in the Comparison tab)"),
+                                 10000);
+        return true;
+    }
+    const hair::HairComparison& c = *reference_->comparison();
+    QString f1;
+    if (c.point_match && !c.point_match->scores.empty())
+        f1 = tr(", point F1 %1 at %2 mm and %3°")
+                 .arg(c.point_match->scores.front().f1, 0, 'g', 3)
+                 .arg(10.0 * c.point_match->scores.front().threshold.distance_cm, 0, 'g', 3)
+                 .arg(c.point_match->scores.front().threshold.angle_deg, 0, 'g', 3);
+    statusBar()->showMessage(fitted +
+                                 tr("; regenerated hair: mean nearest-strand distance %1 cm")
+                                     .arg(c.distances.symmetric.mean, 0, 'g', 3) +
+                                 f1 + tr(". View > Show Hair shows it."),
+                             15000);
+    return true;
 }
 
 void MainWindow::deleteWisp_()

@@ -17,6 +17,7 @@ class QMenu;
 class QThreadPool;
 class QDoubleSpinBox;
 class FillScalpDialog;
+class FitWispsDialog;
 class ReferenceAlignDialog;
 class HairShadingDock;
 class StatisticsDock;
@@ -68,6 +69,17 @@ public:
     //! worker thread under a progress dialog that can cancel; the result goes to the Comparison
     //! tab. Returns whether a comparison was made.
     bool compareWithReference();
+    //! Tools > Fit Wisps to Reference... once its dialog is accepted: hair::fit_style of the
+    //! reference on the head with `options` on a worker thread under a progress dialog that can
+    //! cancel ("fitProgress"); the fitted wisps, seed and settings then replace the style's as one
+    //! undo step (StyleSession::applyFit), the view shows the key strands over the reference (the
+    //! hair layer off, View > Show Hair brings it back), and the style is compared with the
+    //! reference (compareWithReference), the Comparison tab showing the fit and its figures.
+    //! A fit that fails is reported naming the reason and changes nothing; so does a cancel.
+    //! Returns whether the style was replaced.
+    bool fitWispsToReference(hair::FitOptions options);
+    //! Tools > Fit Wisps to Reference...'s dialog while it is open (null otherwise).
+    FitWispsDialog* fitWispsDialog() const { return fitDialog_; }
     //! Offers to restore the recoveries that crashed Hair Studios left (Autosave::orphans),
     //! newest first: Restore opens it as the document (its original file, unsaved), Discard
     //! deletes it, Not Now keeps it for the next start. Returns whether one was restored.
@@ -177,6 +189,9 @@ private:
     //! Tools > Fill Scalp...: opens the dialog (window-modal); OK applies its wisps as one undo
     //! step (StyleSession::fillScalp).
     void fillScalp_();
+    //! Tools > Fit Wisps to Reference...: opens the dialog (window-modal) with the last fit's
+    //! options; its Fit runs fitWispsToReference.
+    void fitWisps_();
     //! Figure 6: use the key strand of the wisp clicked next on the selected triangles (a new
     //! wisp) or on the selected wisp, copied or mirrored.
     void pasteFromClickedWisp_(bool mirrored);
@@ -200,6 +215,7 @@ private:
     ReferenceHair* reference_{nullptr};
     ReferenceAlignDialog* alignDialog_{nullptr};
     FillScalpDialog* fillDialog_{nullptr};
+    FitWispsDialog* fitDialog_{nullptr};
     QDoubleSpinBox* brushRadius_{nullptr};
     //! Tools > Proportional Editing's radius, cm (kept in the settings with the toggle).
     QDoubleSpinBox* proportionalRadius_{nullptr};

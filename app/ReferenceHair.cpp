@@ -117,6 +117,8 @@ void ReferenceHair::clear()
     alignment_ = {};
     comparison_.reset();
     comparisonCurrent_ = false;
+    fit_.reset();
+    fitCurrent_ = false;
     emit changed();
     emit comparisonChanged();
 }
@@ -314,12 +316,20 @@ void ReferenceHair::setComparison(std::shared_ptr<const hair::HairComparison> co
     emit comparisonChanged();
 }
 
+void ReferenceHair::setFit(std::shared_ptr<const Fit> fit)
+{
+    fit_ = std::move(fit);
+    fitCurrent_ = fit_ != nullptr;
+    emit comparisonChanged();
+}
+
 void ReferenceHair::comparisonStale_()
 {
-    if (!comparison_ || !comparisonCurrent_)
-        return;
+    const bool wasCurrent = (comparison_ && comparisonCurrent_) || (fit_ && fitCurrent_);
     comparisonCurrent_ = false;
-    emit comparisonChanged();
+    fitCurrent_ = false;
+    if (wasCurrent)
+        emit comparisonChanged();
 }
 
 QString ReferenceHair::writeComparison(const QString& path, QString* note) const

@@ -15,6 +15,7 @@
 #include "hair/analysis/hair_statistics.h"
 #include "hair/analysis/reference_statistics.h"
 #include "hair/analysis/statistics_export.h"
+#include "hair/fit/style_fit.h"
 #include "hair/io/hair_transform.h"
 #include "hair/base/units.h"
 
@@ -34,7 +35,7 @@ class Head;
 //! opened style (and is converted again to a new head's unit). Its statistics are computed on a
 //! worker thread when asked for (requestStatistics; statisticsNow on the calling thread) and kept
 //! until the reference, its alignment or the head changes; the last comparison is kept and marked
-//! out of date when the style or the reference changes.
+//! out of date when the style or the reference changes, as is the last fit.
 class ReferenceHair : public QObject
 {
     Q_OBJECT
@@ -113,6 +114,20 @@ public:
     //! plain words.
     QString writeComparison(const QString& path, QString* note = nullptr) const;
 
+    //! A fit of the style to this reference (Tools > Fit Wisps to Reference...): the options it
+    //! ran with (without their progress callback) and its report.
+    struct Fit
+    {
+        hair::FitOptions options;
+        hair::FitReport report;
+    };
+    //! The last fit (null: none since the reference was loaded, moved or removed) and whether the
+    //! style is still the one it made.
+    std::shared_ptr<const Fit> lastFit() const { return fit_; }
+    bool isFitCurrent() const { return fit_ && fitCurrent_; }
+    //! Keeps `fit` as the last fit, current (call it once the fitted style is the document).
+    void setFit(std::shared_ptr<const Fit> fit);
+
 signals:
     //! The reference was loaded, removed or moved (strands() changed).
     void changed();
@@ -155,4 +170,6 @@ private:
     std::shared_ptr<const hair::HairComparison> comparison_;
     hair::ComparisonSources sources_;
     bool comparisonCurrent_{false};
+    std::shared_ptr<const Fit> fit_;
+    bool fitCurrent_{false};
 };

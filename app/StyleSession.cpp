@@ -592,6 +592,38 @@ bool StyleSession::fillScalp(std::vector<hair::Wisp> wisps, bool replaceAll)
     return apply_(name, fill, {}, std::move(strands));
 }
 
+bool StyleSession::applyFit(const hair::StyleDocument& fitted)
+{
+    const QString name = tr("Fit Wisps to Reference");
+    if (!head_)
+        return apply_(name, [](hair::StyleDocument&) {});
+    hair::StyleDocument after = doc_;
+    after.wisps = fitted.wisps;
+    after.seed = fitted.seed;
+    after.defaults = fitted.defaults;
+    after.collision = fitted.collision;
+    StrandsById strands;
+    try
+    {
+        hair::validate_against_head(after, *head_);
+        // What apply_ would do to the key strands, before their strands are generated.
+        keepKeyStrandsOutside_(after);
+        strands = generateEveryWisp_(after, true);
+    }
+    catch (const hair::GenerationCancelled&)
+    {
+        return false;
+    }
+    catch (const std::exception& e)
+    {
+        report_(tr("Could not fit the wisps to the reference: %1.")
+                    .arg(QString::fromStdString(e.what())));
+        return false;
+    }
+    return apply_(
+        name, [&](hair::StyleDocument& doc) { doc = after; }, {}, std::move(strands));
+}
+
 // --- view state ---
 
 void StyleSession::setWispVisible(std::uint32_t id, bool visible)

@@ -278,6 +278,13 @@ public:
     //! (a cancel there refuses the fill: false, nothing changes). Wisps whose ids clash with
     //! wisps that stay, or triangles that are not on the scalp, are refused likewise.
     bool fillScalp(std::vector<hair::Wisp> wisps, bool replaceAll);
+    //! Tools > Fit Wisps to Reference... (issue 14, hair/fit/style_fit.h): the wisps, seed,
+    //! defaults and head collision of `fitted` (a hair::fit_style document on this head) replace
+    //! the document's, as ONE undo step "Fit Wisps to Reference"; the name, file and live symmetry
+    //! stay. Key strands inside the head are moved out first when collision is on, then every
+    //! strand is generated, in parallel through the long-work runner (a cancel there refuses the
+    //! fit: false, nothing changes). A document that does not fit the head is refused likewise.
+    bool applyFit(const hair::StyleDocument& fitted);
 
     // --- view state (not in the document, not undoable) ---
     void setWispVisible(std::uint32_t id, bool visible);

@@ -124,6 +124,16 @@ hair_target_warnings(test_fill_scalp)
 add_test(NAME app.test_fill_scalp COMMAND test_fill_scalp)
 set_tests_properties(app.test_fill_scalp PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
   SKIP_REGULAR_EXPRESSION "SKIP   : TestFillScalp::initTestCase")
+# Tools > Fit Wisps to Reference... in the real window (issue 14): xcb under Xvfb, as above.
+add_executable(test_fit_wisps test_fit_wisps.cpp)
+target_link_libraries(test_fit_wisps PRIVATE hairstudio_core Qt5::Test)
+set_target_properties(test_fit_wisps PROPERTIES AUTOMOC ON)
+vtk_module_autoinit(TARGETS test_fit_wisps MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                                     ${HAIR_VTK_CHART_MODULES})
+hair_target_warnings(test_fit_wisps)
+add_test(NAME app.test_fit_wisps COMMAND test_fit_wisps)
+set_tests_properties(app.test_fit_wisps PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
+  SKIP_REGULAR_EXPRESSION "SKIP   : TestFitWisps::initTestCase")
 # A full style on the ICT FaceKit head in at most 15 user actions (issue 13): xcb under Xvfb, as
 # above; it skips when ../shared has no ICT head. HAIR_WRITE_SCREENSHOT=<png> saves its lit view.
 add_executable(test_full_style test_full_style.cpp)
