@@ -102,7 +102,7 @@ FitWispsDialog::FitWispsDialog(const QString& referenceName, std::uint64_t stran
                                 "differ by 1 cm RMS are as far apart as roots this many cm apart"));
     form->addRow(tr("Shape &weight:"), shapeWeight_);
 
-    auto* note = new QLabel(tr("OK replaces the style's wisps, seed and settings with the fit, "
+    auto* note = new QLabel(tr("Fit replaces the style's wisps, seed and settings with the fit, "
                                "as one step that Edit > Undo takes back, then compares the style "
                                "with the reference (Comparison tab)."),
                             this);
