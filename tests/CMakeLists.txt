@@ -111,16 +111,45 @@ if(HAIR_BUILD_PYTHON)
     COMMAND ${Python_EXECUTABLE} ${CMAKE_SOURCE_DIR}/docs/examples/reproduce_sweep.py
             --hairgen $<TARGET_FILE:hairgen> --style ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/sweep_style.json
             --vary 100.density=80:160:80 --vary all.length_sd=0.01:0.03:0.02 --seeds 1:2 --no-plot)
-  set_tests_properties(python.pytest python.density_sweep python.reproduce_sweep PROPERTIES ENVIRONMENT
+  # The Dask sweep example against hairgen (labelled below, with the Snakemake one).
+  add_test(NAME sweeps.dask
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sweeps/sweep_engines_test.py dask
+            --hairgen $<TARGET_FILE:hairgen> --script ${CMAKE_SOURCE_DIR}/docs/examples/dask_sweep.py
+            --style ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/sweep_style.json
+            --work ${CMAKE_CURRENT_BINARY_DIR}/sweeps_dask)
+  set_tests_properties(python.pytest python.density_sweep python.reproduce_sweep sweeps.dask
+    PROPERTIES ENVIRONMENT
     "PYTHONPATH=$<TARGET_FILE_DIR:hairstudio_python>;HAIRGEN=$<TARGET_FILE:hairgen>;PYTHONDONTWRITEBYTECODE=1")
   if(HAIR_SANITIZE)
     # The interpreter is not instrumented, so the sanitizer runtimes must come first in its
     # library list: preload them. Leak detection is off in these processes only: CPython does not
     # free its own heap at exit, by design, so LeakSanitizer would report the interpreter's
     # objects (docs/reliability.md); address and undefined-behaviour checks stay on.
-    set_tests_properties(python.pytest python.density_sweep python.reproduce_sweep PROPERTIES ENVIRONMENT_MODIFICATION
+    set_tests_properties(python.pytest python.density_sweep python.reproduce_sweep sweeps.dask
+      PROPERTIES ENVIRONMENT_MODIFICATION
       "LD_PRELOAD=set:${HAIR_asan_RUNTIME}:${HAIR_ubsan_RUNTIME};ASAN_OPTIONS=string_append::detect_leaks=0")
   endif()
+endif()
+
+# Sweeps on the engines labs already run (docs/experiments.md, "Sweeps with Snakemake and Dask"):
+# the Snakefile of docs/examples/sweep (3 shards on 2 cores, resumed after a deleted row) and
+# docs/examples/dask_sweep.py (LocalClusters) give one hairgen sweep's bytes. Each exits 77, a skip
+# with its reason, when Debian's snakemake / python3-distributed is not installed.
+if(NOT HAIR_BUILD_PYTHON)
+  find_package(Python 3.9 COMPONENTS Interpreter)
+endif()
+if(Python_EXECUTABLE)
+  add_test(NAME sweeps.snakemake
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/sweeps/sweep_engines_test.py snakemake
+            --hairgen $<TARGET_FILE:hairgen> --snakefile ${CMAKE_SOURCE_DIR}/docs/examples/sweep/Snakefile
+            --style ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/sweep_style.json
+            --work ${CMAKE_CURRENT_BINARY_DIR}/sweeps_snakemake)
+  set_tests_properties(sweeps.snakemake PROPERTIES LABELS client SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endif()
+if(HAIR_BUILD_PYTHON)
+  # (registered with the python.* tests above, whose PYTHONPATH and sanitizer runtimes it takes)
+  set_tests_properties(sweeps.dask PROPERTIES LABELS client SKIP_RETURN_CODE 77)
 endif()
 
 # USD validity: hairgen's .usda export opened and validated by the reference USD library
