@@ -16,6 +16,7 @@ PACKAGES=(
   python3-dev pybind11-dev python3-numpy python3-pytest
   python3-venv clang-format-14
   snakemake python3-distributed  # the sweep examples' engines (docs/experiments.md)
+  python3-matplotlib  # scripts/plot_fit.py: a fit's figures against K as a PNG (docs/fit.md)
 )
 
 missing=()

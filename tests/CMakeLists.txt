@@ -146,6 +146,14 @@ if(Python_EXECUTABLE)
             --work ${CMAKE_CURRENT_BINARY_DIR}/sweeps_snakemake)
   set_tests_properties(sweeps.snakemake PROPERTIES LABELS client SKIP_RETURN_CODE 77
     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+  # scripts/plot_fit.py (the PNG of a fit's figures against K) on a real hairgen fit table, and
+  # the tables it refuses; exits 77, a skip, without Debian's python3-matplotlib.
+  add_test(NAME scripts.plot_fit
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/plot_fit_test.py
+            $<TARGET_FILE:hairgen> ${CMAKE_SOURCE_DIR}/data ${CMAKE_CURRENT_SOURCE_DIR}/hairgen
+            ${CMAKE_CURRENT_BINARY_DIR}/plot_fit)
+  set_tests_properties(scripts.plot_fit PROPERTIES SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()
 if(HAIR_BUILD_PYTHON)
   # (registered with the python.* tests above, whose PYTHONPATH and sanitizer runtimes it takes)
