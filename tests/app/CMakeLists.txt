@@ -31,139 +31,58 @@ hair_app_test(test_long_session)
 hair_app_test(test_live_symmetry)
 
 # The real main window with its VTK view: QVTKOpenGLNativeWidget draws only on the xcb platform,
-# so this one runs under an X server (scripts/test.sh runs ctest under xvfb-run) and skips, as
-# ctest reports, when DISPLAY is unset, except on CI (CI=true), where it fails. Baselines of its screenshot tests live in baselines/;
-# failing screenshots and their diffs are written next to the binary.
-add_executable(test_main_window test_main_window.cpp)
-target_link_libraries(test_main_window PRIVATE hairstudio_core Qt5::Test)
-set_target_properties(test_main_window PROPERTIES AUTOMOC ON)
-target_compile_definitions(test_main_window PRIVATE
-  HAIR_APP_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines" HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
-vtk_module_autoinit(TARGETS test_main_window MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
-                                                       ${HAIR_VTK_CHART_MODULES})
-hair_target_warnings(test_main_window)
-add_test(NAME app.test_main_window COMMAND test_main_window)
+# so these suites run under an X server (scripts/test.sh runs ctest under xvfb-run) and skip, as
+# ctest reports, when DISPLAY is unset, except on CI (CI=true), where they fail. They share one X
+# server without a window manager, where the window that asks last is the active one: some need
+# theirs active (window shortcuts such as O and Ctrl+Z), so they take turns (RESOURCE_LOCK; the
+# other tests still run beside them). hair_window_test(<name> <QtTest class>) makes one.
 math(EXPR HAIR_MAIN_WINDOW_TIMEOUT "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
-set_tests_properties(app.test_main_window PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
-  SKIP_REGULAR_EXPRESSION "SKIP   : TestMainWindow::initTestCase")
+function(hair_window_test name suite)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE hairstudio_core Qt5::Test)
+  set_target_properties(${name} PROPERTIES AUTOMOC ON)
+  target_compile_definitions(${name} PRIVATE HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+  vtk_module_autoinit(TARGETS ${name} MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
+                                              ${HAIR_VTK_CHART_MODULES})
+  hair_target_warnings(${name})
+  add_test(NAME app.${name} COMMAND ${name})
+  set_tests_properties(app.${name} PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
+    SKIP_REGULAR_EXPRESSION "SKIP   : ${suite}::initTestCase" RESOURCE_LOCK hair_x_display)
+  if(HAIR_SANITIZE)
+    set_tests_properties(app.${name} PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
+  endif()
+endfunction()
 
-# Shaping a key strand in the real window (continuous arrows, free drag, proportional editing):
-# xcb under Xvfb, as above.
-add_executable(test_shaping test_shaping.cpp)
-target_link_libraries(test_shaping PRIVATE hairstudio_core Qt5::Test)
-set_target_properties(test_shaping PROPERTIES AUTOMOC ON)
-vtk_module_autoinit(TARGETS test_shaping MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
-                                                   ${HAIR_VTK_CHART_MODULES})
-hair_target_warnings(test_shaping)
-add_test(NAME app.test_shaping COMMAND test_shaping)
-set_tests_properties(app.test_shaping PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
-  SKIP_REGULAR_EXPRESSION "SKIP   : TestShaping::initTestCase")
-# Hair shading (lit and flat) in the real window: xcb under Xvfb, as above.
-add_executable(test_hair_shading test_hair_shading.cpp)
-target_link_libraries(test_hair_shading PRIVATE hairstudio_core Qt5::Test)
-set_target_properties(test_hair_shading PROPERTIES AUTOMOC ON)
-vtk_module_autoinit(TARGETS test_hair_shading MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
-                                                        ${HAIR_VTK_CHART_MODULES})
-hair_target_warnings(test_hair_shading)
-add_test(NAME app.test_hair_shading COMMAND test_hair_shading)
-set_tests_properties(app.test_hair_shading PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
-  SKIP_REGULAR_EXPRESSION "SKIP   : TestHairShading::initTestCase")
-
-# The statistics dock (VTK charts) and the density map in the real window: xcb under Xvfb, as above.
-add_executable(test_statistics_dock test_statistics_dock.cpp)
-target_link_libraries(test_statistics_dock PRIVATE hairstudio_core Qt5::Test)
-set_target_properties(test_statistics_dock PROPERTIES AUTOMOC ON)
-vtk_module_autoinit(TARGETS test_statistics_dock MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
-                                                           ${HAIR_VTK_CHART_MODULES})
-hair_target_warnings(test_statistics_dock)
-add_test(NAME app.test_statistics_dock COMMAND test_statistics_dock)
-set_tests_properties(app.test_statistics_dock PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
-  SKIP_REGULAR_EXPRESSION "SKIP   : TestStatisticsDock::initTestCase")
+# The main window itself. Baselines of its screenshot tests live in baselines/; failing
+# screenshots and their diffs are written next to the binary.
+hair_window_test(test_main_window TestMainWindow)
+target_compile_definitions(test_main_window PRIVATE
+  HAIR_APP_BASELINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/baselines")
+# Shaping a key strand in the real window (continuous arrows, free drag, proportional editing).
+hair_window_test(test_shaping TestShaping)
+# Hair shading (lit and flat) in the real window.
+hair_window_test(test_hair_shading TestHairShading)
+# The statistics dock (VTK charts) and the density map in the real window.
+hair_window_test(test_statistics_dock TestStatisticsDock)
 # Reference hair (import, alignment, drawing, statistics, comparison) in the real window, against
-# libhair and the real hairgen binary: xcb under Xvfb, as above.
-add_executable(test_reference_hair test_reference_hair.cpp)
-target_link_libraries(test_reference_hair PRIVATE hairstudio_core Qt5::Test)
-set_target_properties(test_reference_hair PROPERTIES AUTOMOC ON)
-target_compile_definitions(test_reference_hair PRIVATE HAIRGEN_PATH="$<TARGET_FILE:hairgen>"
-                                                       HAIR_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
+# libhair and the real hairgen binary.
+hair_window_test(test_reference_hair TestReferenceHair)
+target_compile_definitions(test_reference_hair PRIVATE HAIRGEN_PATH="$<TARGET_FILE:hairgen>")
 add_dependencies(test_reference_hair hairgen)
-vtk_module_autoinit(TARGETS test_reference_hair MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
-                                                          ${HAIR_VTK_CHART_MODULES})
-hair_target_warnings(test_reference_hair)
-add_test(NAME app.test_reference_hair COMMAND test_reference_hair)
-set_tests_properties(app.test_reference_hair PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
-  SKIP_REGULAR_EXPRESSION "SKIP   : TestReferenceHair::initTestCase")
 # How the view draws to keep up with the hand (levels of detail, full detail over several frames,
-# overlays): xcb under Xvfb, as above.
-add_executable(test_view_refresh test_view_refresh.cpp)
-target_link_libraries(test_view_refresh PRIVATE hairstudio_core Qt5::Test)
-set_target_properties(test_view_refresh PROPERTIES AUTOMOC ON)
-vtk_module_autoinit(TARGETS test_view_refresh MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
-                                                        ${HAIR_VTK_CHART_MODULES})
-hair_target_warnings(test_view_refresh)
-add_test(NAME app.test_view_refresh COMMAND test_view_refresh)
-set_tests_properties(app.test_view_refresh PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
-  SKIP_REGULAR_EXPRESSION "SKIP   : TestViewRefresh::initTestCase")
-# Live symmetry and the grooming brushes in the real window: xcb under Xvfb, as above.
-add_executable(test_symmetry_brushes test_symmetry_brushes.cpp)
-target_link_libraries(test_symmetry_brushes PRIVATE hairstudio_core Qt5::Test)
-set_target_properties(test_symmetry_brushes PROPERTIES AUTOMOC ON)
-vtk_module_autoinit(TARGETS test_symmetry_brushes MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
-                                                            ${HAIR_VTK_CHART_MODULES})
-hair_target_warnings(test_symmetry_brushes)
-add_test(NAME app.test_symmetry_brushes COMMAND test_symmetry_brushes)
-set_tests_properties(app.test_symmetry_brushes PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
-  SKIP_REGULAR_EXPRESSION "SKIP   : TestSymmetryBrushes::initTestCase")
-# Tools > Fill Scalp... in the real window (issue 13): xcb under Xvfb, as above.
-add_executable(test_fill_scalp test_fill_scalp.cpp)
-target_link_libraries(test_fill_scalp PRIVATE hairstudio_core Qt5::Test)
-set_target_properties(test_fill_scalp PROPERTIES AUTOMOC ON)
-vtk_module_autoinit(TARGETS test_fill_scalp MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
-                                                      ${HAIR_VTK_CHART_MODULES})
-hair_target_warnings(test_fill_scalp)
-add_test(NAME app.test_fill_scalp COMMAND test_fill_scalp)
-set_tests_properties(app.test_fill_scalp PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
-  SKIP_REGULAR_EXPRESSION "SKIP   : TestFillScalp::initTestCase")
-# Tools > Fit Wisps to Reference... in the real window (issue 14): xcb under Xvfb, as above.
-add_executable(test_fit_wisps test_fit_wisps.cpp)
-target_link_libraries(test_fit_wisps PRIVATE hairstudio_core Qt5::Test)
-set_target_properties(test_fit_wisps PROPERTIES AUTOMOC ON)
-vtk_module_autoinit(TARGETS test_fit_wisps MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
-                                                     ${HAIR_VTK_CHART_MODULES})
-hair_target_warnings(test_fit_wisps)
-add_test(NAME app.test_fit_wisps COMMAND test_fit_wisps)
-set_tests_properties(app.test_fit_wisps PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
-  SKIP_REGULAR_EXPRESSION "SKIP   : TestFitWisps::initTestCase")
-# A full style on the ICT FaceKit head in at most 15 user actions (issue 13): xcb under Xvfb, as
-# above; it skips when ../shared has no ICT head. HAIR_WRITE_SCREENSHOT=<png> saves its lit view.
-add_executable(test_full_style test_full_style.cpp)
-target_link_libraries(test_full_style PRIVATE hairstudio_core Qt5::Test)
-set_target_properties(test_full_style PROPERTIES AUTOMOC ON)
+# overlays).
+hair_window_test(test_view_refresh TestViewRefresh)
+# Live symmetry and the grooming brushes in the real window.
+hair_window_test(test_symmetry_brushes TestSymmetryBrushes)
+# Tools > Fill Scalp... in the real window (issue 13).
+hair_window_test(test_fill_scalp TestFillScalp)
+# Tools > Fit Wisps to Reference... in the real window (issue 14).
+hair_window_test(test_fit_wisps TestFitWisps)
+# A full style on the ICT FaceKit head in at most 15 user actions (issue 13):
+# it skips when ../shared has no ICT head. HAIR_WRITE_SCREENSHOT=<png> saves its lit view.
+hair_window_test(test_full_style TestFullStyle)
 target_compile_definitions(test_full_style PRIVATE
   HAIR_TEST_SHARED_HEADS="${HAIR_SHARED_DIR}/data/heads")
-vtk_module_autoinit(TARGETS test_full_style MODULES VTK::GUISupportQt ${HAIR_VTK_WIDGET_MODULES}
-                                                      ${HAIR_VTK_CHART_MODULES})
-hair_target_warnings(test_full_style)
-add_test(NAME app.test_full_style COMMAND test_full_style)
-set_tests_properties(app.test_full_style PROPERTIES TIMEOUT ${HAIR_MAIN_WINDOW_TIMEOUT}
-  SKIP_REGULAR_EXPRESSION "SKIP   : TestFullStyle::initTestCase")
-# The window suites share one X server without a window manager, where the window that asks last
-# is the active one: some of them need theirs active (window shortcuts such as O and Ctrl+Z), so
-# they take turns (the other tests still run beside them).
-set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
-                     app.test_view_refresh app.test_shaping app.test_hair_shading
-                     app.test_symmetry_brushes
-                     app.test_fill_scalp
-                     app.test_full_style
-  PROPERTIES RESOURCE_LOCK hair_x_display)
-if(HAIR_SANITIZE)
-  set_tests_properties(app.test_main_window app.test_statistics_dock app.test_reference_hair
-                       app.test_view_refresh app.test_shaping app.test_hair_shading
-                       app.test_symmetry_brushes
-                       app.test_fill_scalp
-                       app.test_full_style
-    PROPERTIES ENVIRONMENT_MODIFICATION "${HAIR_GL_TEST_PRELOAD}")
-endif()
 
 # On CI (CI=true) a window suite that cannot open its window fails, naming the reason, instead of
 # skipping: one suite run without DISPLAY.
