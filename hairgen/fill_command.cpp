@@ -24,6 +24,9 @@ CLI::App* add_fill_command(CLI::App& app, FillCommandOptions& opt)
     cmd->add_option("--length", opt.length, "key strand length, cm")
         ->check(CLI::Range(1e-6, 1000.0));
     cmd->add_option("--part", opt.part, "parting: centre, left, right or none");
+    cmd->add_option("--part-along", opt.part_along,
+                    "parting drawn as a strip of triangles: a file of triangle indices (as "
+                    "--scalp files), followed in order along its length; replaces --part");
     cmd->add_option("--flow", opt.flow, "overall flow: back, forward, down or a vector X,Y,Z");
     cmd->add_option("--seed", opt.seed, "seed of the partition and of the style");
     cmd->add_option("--name", opt.name, "style name; default: the name of --out");
@@ -48,6 +51,11 @@ int run_fill(const FillCommandOptions& opt)
     const hair::Head head = load_head_for(opt.head, nullptr, {});
     if (same_file(out, head.source_path()))
         throw hair::InvalidInputException("--out " + out.string() + " is the head file");
+    if (!opt.part_along.empty())
+        hair::with_error_context("--part-along " + opt.part_along + ": ", [&] {
+            fill.parting_line =
+                hair::parting_line_from_triangles(head, hair::read_index_list(opt.part_along));
+        });
     hair::FileTransaction files;
     files.stage(out.string());
 

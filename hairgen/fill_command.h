@@ -16,6 +16,7 @@ struct FillCommandOptions
     int wisps{400};
     double length{10.0}; // cm
     std::string part{"centre"};
+    std::string part_along; //!< a file of triangle indices: the parting drawn as a strip
     std::string flow{"back"};
     std::uint64_t seed{1};
     std::string name;

@@ -81,6 +81,7 @@ add_test(NAME hairgen.outputs COMMAND ${CMAKE_COMMAND}
 # hairgen fill: a style that fills the scalp, valid, deterministic; bad options refused.
 add_test(NAME hairgen.fill COMMAND ${CMAKE_COMMAND}
   -DHAIRGEN=$<TARGET_FILE:hairgen> -DWORK=${CMAKE_CURRENT_BINARY_DIR}/hairgen_fill
+  -DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/hairgen
   -P ${CMAKE_CURRENT_SOURCE_DIR}/hairgen/hairgen_fill_test.cmake)
 # hairgen fit: styles fitted to a generated reference, valid, deterministic; bad options refused.
 add_test(NAME hairgen.fit COMMAND ${CMAKE_COMMAND}

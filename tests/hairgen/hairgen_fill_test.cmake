@@ -1,7 +1,8 @@
 # hairgen fill end to end: a style that fills the default head's scalp, valid on that head,
 # generating hair, the same bytes for the same seed and other wisps for another; bad options
 # refused with a message and the usage / bad-input exit codes.
-# Run by ctest with -DHAIRGEN=<binary> -DWORK=<scratch dir>.
+# A parting drawn as a strip of triangles (--part-along) combs the hair from it.
+# Run by ctest with -DHAIRGEN=<binary> -DWORK=<scratch dir> -DFIXTURES=<tests/hairgen>.
 
 cmake_policy(VERSION 3.22)
 
@@ -32,6 +33,32 @@ if(h3 STREQUAL h4)
   message(FATAL_ERROR "hairgen fill --seed did not change the wisps")
 endif()
 run(0 fill --wisps 20 --length 4 --part none --flow 0.2,-1,0 --out vector.json)
+
+# A drawn parting: the strip of side_parting.txt (3 cm to the left) instead of a preset. The
+# same partition (same seed and wisps), other key strands than the left preset's and no parting's.
+run(0 fill --wisps 60 --length 6 --part-along "${FIXTURES}/side_parting.txt" --flow back --seed 3
+    --out drawn.json)
+run(0 validate --style drawn.json)
+run(0 fill --wisps 60 --length 6 --part none --flow back --seed 3 --out unparted.json)
+file(READ "${WORK}/drawn.json" drawn)
+file(READ "${WORK}/unparted.json" unparted)
+string(JSON drawn_tris GET "${drawn}" wisps 7 triangles)
+string(JSON filled_tris GET "${style}" wisps 7 triangles)
+string(JSON drawn_keys GET "${drawn}" wisps 7 control_points)
+string(JSON filled_keys GET "${style}" wisps 7 control_points)
+string(JSON unparted_keys GET "${unparted}" wisps 7 control_points)
+if(NOT drawn_tris STREQUAL filled_tris)
+  message(FATAL_ERROR "--part-along changed the partition")
+endif()
+if(drawn_keys STREQUAL filled_keys OR drawn_keys STREQUAL unparted_keys)
+  message(FATAL_ERROR "--part-along combed wisp 7 as the left preset or no parting does")
+endif()
+file(WRITE "${WORK}/strip_out_of_range.txt" "12\n13\n999999\n")
+run(3 fill --wisps 20 --length 4 --part-along strip_out_of_range.txt --out bad.json)
+expect_contains("${LAST_ERR}" "--part-along strip_out_of_range.txt: parting line: triangle 999999 is out of range")
+file(WRITE "${WORK}/strip_one.txt" "12\n12\n")
+run(3 fill --wisps 20 --length 4 --part-along strip_one.txt --out bad.json)
+expect_contains("${LAST_ERR}" "at least 2 distinct triangles, got 1")
 
 # Bad input: a clear message, no file.
 run(3 fill --wisps 20 --length 4 --part middle --out bad.json)

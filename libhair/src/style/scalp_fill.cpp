@@ -9,6 +9,7 @@
 #include <string>
 #include <utility>
 
+#include <Eigen/Eigenvalues>
 #include <glm/geometric.hpp>
 #include <tbb/parallel_for.h>
 
@@ -717,6 +718,85 @@ std::vector<glm::dvec3> parting_line(const Head& head, PartingPreset preset)
     }
     if (out.size() < 2)
         return {};
+    return out;
+}
+
+std::vector<glm::dvec3> parting_line_from_triangles(const Head& head,
+                                                    const std::vector<std::uint32_t>& triangles)
+{
+    const TriangleMesh& mesh = head.mesh();
+    std::vector<std::uint32_t> tris = triangles;
+    std::sort(tris.begin(), tris.end());
+    tris.erase(std::unique(tris.begin(), tris.end()), tris.end());
+    for (std::uint32_t t : tris)
+        if (t >= mesh.triangles.size())
+            throw InvalidInputException("parting line: triangle " + std::to_string(t) +
+                                        " is out of range (the head has " +
+                                        std::to_string(mesh.triangles.size()) + " triangles)");
+    if (tris.size() < 2)
+        throw InvalidInputException("parting line: it needs at least 2 distinct triangles, got " +
+                                    std::to_string(tris.size()));
+    // Area-weighted mean and covariance of the centroids (a triangle of zero area weighs as a
+    // point of a tiny one, so that a strip of slivers still counts).
+    std::vector<glm::dvec3> c(tris.size());
+    std::vector<double> w(tris.size());
+    double total = 0.0;
+    glm::dvec3 mean(0.0);
+    for (std::size_t i = 0; i < tris.size(); ++i)
+    {
+        c[i] = triangle_centroid(mesh, tris[i]);
+        w[i] = std::max(head.triangle_areas()[tris[i]], 1e-300);
+        total += w[i];
+        mean += w[i] * c[i];
+    }
+    mean /= total;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (std::size_t i = 0; i < tris.size(); ++i)
+    {
+        const Eigen::Vector3d d(c[i].x - mean.x, c[i].y - mean.y, c[i].z - mean.z);
+        cov += (w[i] / total) * d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    const Eigen::Vector3d e = eig.eigenvectors().col(2); // the largest eigenvalue's
+    glm::dvec3 axis(e.x(), e.y(), e.z());
+    const double spread = std::sqrt(std::max(eig.eigenvalues()(2), 0.0));
+    const double cm = head.units().cm_per_unit;
+    if (!(spread * cm > 1e-6))
+        throw InvalidInputException("parting line: the " + std::to_string(tris.size()) +
+                                    " triangles' centroids are all at one place, not along a line");
+    const double tie = 1e-9;
+    if (std::abs(axis.z) > tie ? axis.z < 0.0
+                               : (std::abs(axis.y) > tie ? axis.y < 0.0 : axis.x < 0.0))
+        axis = -axis;
+    std::vector<double> t(tris.size());
+    double lo = kInf, hi = -kInf;
+    for (std::size_t i = 0; i < tris.size(); ++i)
+    {
+        t[i] = glm::dot(c[i] - mean, axis);
+        lo = std::min(lo, t[i]);
+        hi = std::max(hi, t[i]);
+    }
+    const int bins = std::clamp(static_cast<int>(std::lround((hi - lo) * cm)), 2, 64);
+    std::vector<glm::dvec3> sum(static_cast<std::size_t>(bins), glm::dvec3(0.0));
+    std::vector<double> weight(static_cast<std::size_t>(bins), 0.0);
+    for (std::size_t i = 0; i < tris.size(); ++i)
+    {
+        const int b = std::min(bins - 1, static_cast<int>((t[i] - lo) / (hi - lo) * bins));
+        sum[static_cast<std::size_t>(b)] += w[i] * c[i];
+        weight[static_cast<std::size_t>(b)] += w[i];
+    }
+    std::vector<glm::dvec3> out;
+    for (int b = 0; b < bins; ++b)
+    {
+        const auto k = static_cast<std::size_t>(b);
+        if (weight[k] <= 0.0)
+            continue;
+        const glm::dvec3 q = head.closest_scalp_point(sum[k] / weight[k]).position;
+        if (out.empty() || q != out.back())
+            out.push_back(q);
+    }
+    if (out.size() < 2)
+        throw InvalidInputException("parting line: the triangles make a single point on the scalp");
     return out;
 }
 

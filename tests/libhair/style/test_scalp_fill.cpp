@@ -5,6 +5,7 @@
 // spline sample; and the API's behaviour (determinism, free scalp, bad input).
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <filesystem>
 #include <set>
@@ -213,6 +214,88 @@ TEST(ScalpFill, PartingCombsHairAwayFromItOnBothSides)
     EXPECT_GT(parting_line(head, PartingPreset::Left)[0].x, 0.5);
     EXPECT_LT(parting_line(head, PartingPreset::Right)[0].x, -0.5);
     EXPECT_TRUE(parting_line(head, PartingPreset::None).empty());
+}
+
+namespace {
+// The distance from `p` to the polyline `line`.
+double distance_to_polyline(const glm::dvec3& p, const std::vector<glm::dvec3>& line)
+{
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i + 1 < line.size(); ++i)
+    {
+        const glm::dvec3 d = line[i + 1] - line[i];
+        const double t = std::clamp(glm::dot(p - line[i], d) / glm::dot(d, d), 0.0, 1.0);
+        best = std::min(best, glm::length(p - (line[i] + t * d)));
+    }
+    return best;
+}
+} // namespace
+
+TEST(ScalpFill, APaintedStripOfTrianglesBecomesAPartingLineInOrderOnTheScalp)
+{
+    const Head& head = mannequin();
+    // The strip a user paints along the left preset's line: scalp triangles within 0.4 cm of it.
+    const std::vector<glm::dvec3> preset = parting_line(head, PartingPreset::Left);
+    std::vector<std::uint32_t> strip;
+    for (std::uint32_t t : head.scalp_triangles())
+        if (distance_to_polyline(triangle_centroid(head.mesh(), t), preset) < 0.4)
+            strip.push_back(t);
+    ASSERT_GE(strip.size(), 20u);
+    const std::vector<glm::dvec3> line = parting_line_from_triangles(head, strip);
+    // About one point a cm of the strip's length, in order from the back to the face (+Z), on
+    // the scalp, near the line painted along.
+    double length = 0.0;
+    for (std::size_t i = 0; i + 1 < preset.size(); ++i)
+        length += glm::length(preset[i + 1] - preset[i]);
+    EXPECT_GE(line.size(), static_cast<std::size_t>(0.7 * length));
+    EXPECT_LE(line.size(), static_cast<std::size_t>(1.3 * length) + 1);
+    for (std::size_t i = 0; i < line.size(); ++i)
+    {
+        const glm::dvec3& p = line[i];
+        EXPECT_LT(glm::length(head.closest_scalp_point(p).position - p), 1e-9) << "point " << i;
+        EXPECT_LT(distance_to_polyline(p, preset), 0.4) << "point " << i;
+        if (i > 0)
+        {
+            EXPECT_GT(p.z, line[i - 1].z) << "point " << i;
+        }
+    }
+    // The same triangles in another order give the same line.
+    std::vector<std::uint32_t> reversed(strip.rbegin(), strip.rend());
+    reversed.push_back(strip.front());
+    EXPECT_EQ(parting_line_from_triangles(head, reversed), line);
+    // Combed from it: just off the drawn line on either side, the field points away from it.
+    FillOptions options;
+    options.parting = PartingPreset::None;
+    options.parting_line = line;
+    options.flow = {0.0, 0.0, 0.0};
+    const CombField field(head, options);
+    EXPECT_EQ(field.parting(), line);
+    const glm::dvec3 top = line[line.size() / 2];
+    const SurfacePoint out = head.closest_scalp_point(top + glm::dvec3(1.0, 0.0, 0.0));
+    const SurfacePoint in = head.closest_scalp_point(top + glm::dvec3(-1.0, 0.0, 0.0));
+    EXPECT_GT(field.direction(out.position, out.normal).x, 0.0);
+    EXPECT_LT(field.direction(in.position, in.normal).x, 0.0);
+}
+
+TEST(ScalpFill, APartingStripThatIsNotALineIsRefusedWithTheReason)
+{
+    const Head& head = mannequin();
+    const std::uint32_t t = head.scalp_triangles().front();
+    const auto refused = [&](const std::vector<std::uint32_t>& tris, const std::string& why) {
+        try
+        {
+            parting_line_from_triangles(head, tris);
+            ADD_FAILURE() << "accepted: " << why;
+        }
+        catch (const InvalidInputException& e)
+        {
+            EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+        }
+    };
+    refused({}, "at least 2 distinct triangles, got 0");
+    refused({t, t, t}, "at least 2 distinct triangles, got 1");
+    const auto count = static_cast<std::uint32_t>(head.mesh().triangles.size());
+    refused({t, count}, "triangle " + std::to_string(count) + " is out of range");
 }
 
 TEST(ScalpFill, FlowAndPartingParseAndBadInputIsRefusedWithAMessage)

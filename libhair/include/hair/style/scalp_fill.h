@@ -83,6 +83,16 @@ ScalpPartition partition_scalp(const Head& head, const std::vector<std::uint32_t
 //! the crown (empty for PartingPreset::None).
 std::vector<glm::dvec3> parting_line(const Head& head, PartingPreset preset);
 
+//! A parting line the user drew as a strip of triangles (painted with the selection brush, or a
+//! list of indices): the triangles' centroids ordered along their principal axis (area-weighted;
+//! pointing to the face, +Z, where the axis allows, else up, +Y, else +X), averaged in bins about
+//! 1 cm long (2 to 64 of them; empty bins skipped) and each average moved to the closest scalp
+//! point. For a strip that runs one way (a parting), the polyline follows it in order.
+//! 	hrow InvalidInputException for a triangle out of range, fewer than 2 distinct triangles,
+//! or triangles whose centroids do not spread along a line (all at one place).
+std::vector<glm::dvec3> parting_line_from_triangles(const Head& head,
+                                                    const std::vector<std::uint32_t>& triangles);
+
 //! The direction field of the options on this head, evaluated at surface points.
 class CombField
 {
