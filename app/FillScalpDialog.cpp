@@ -15,9 +15,12 @@
 #include <QPolygonF>
 #include <QRadioButton>
 #include <QSpinBox>
+#include <QStandardItemModel>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
+
+#include "hair/base/errors.h"
 
 #include <glm/geometric.hpp>
 
@@ -30,8 +33,12 @@ constexpr int kPreviewHeight = 360;
 
 } // namespace
 
+namespace {
+constexpr int kDrawnParting = -1; //!< the parting combo's data for "along the selection"
+} // namespace
+
 FillScalpDialog::FillScalpDialog(std::shared_ptr<const hair::Head> head, hair::StyleDocument doc,
-                                 QWidget* parent)
+                                 QWidget* parent, std::vector<std::uint32_t> selection)
     : QDialog(parent), head_(std::move(head)), doc_(std::move(doc))
 {
     setObjectName(QStringLiteral("fillScalpDialog"));
@@ -62,6 +69,29 @@ FillScalpDialog::FillScalpDialog(std::shared_ptr<const hair::Head> head, hair::S
     parting_->addItem(tr("Left side"), static_cast<int>(hair::PartingPreset::Left));
     parting_->addItem(tr("Right side"), static_cast<int>(hair::PartingPreset::Right));
     parting_->addItem(tr("None"), static_cast<int>(hair::PartingPreset::None));
+    parting_->addItem(tr("Along the selected triangles"), kDrawnParting);
+    if (selection.empty())
+        drawnError_ = tr("Select a strip of scalp triangles along the parting first (Select "
+                         "Triangles, Alt-drag paints with the brush).");
+    else
+        try
+        {
+            drawnLine_ = hair::parting_line_from_triangles(*head_, selection);
+        }
+        catch (const hair::HairError& e)
+        {
+            drawnError_ = QString::fromStdString(e.what());
+        }
+    if (auto* model = qobject_cast<QStandardItemModel*>(parting_->model()))
+        if (QStandardItem* item = model->item(parting_->count() - 1))
+        {
+            item->setEnabled(drawnError_.isEmpty());
+            item->setToolTip(drawnError_.isEmpty()
+                                 ? tr("The hair parts along the %1 selected triangles, followed "
+                                      "in order along the strip's length")
+                                       .arg(selection.size())
+                                 : drawnError_);
+        }
     parting_->setToolTip(tr("Where the hair parts; it flows away from the parting on both sides "
                             "(left and right are the subject's)"));
     form->addRow(tr("&Parting:"), parting_);
@@ -150,7 +180,14 @@ hair::FillOptions FillScalpDialog::options() const
     hair::FillOptions o;
     o.wisps = count_->value();
     o.length_cm = length_->value();
-    o.parting = static_cast<hair::PartingPreset>(parting_->currentData().toInt());
+    const int parting = parting_->currentData().toInt();
+    if (parting == kDrawnParting)
+    {
+        o.parting = hair::PartingPreset::None;
+        o.parting_line = drawnLine_;
+    }
+    else
+        o.parting = static_cast<hair::PartingPreset>(parting);
     o.flow = hair::parse_flow(flow_->currentData().toString().toStdString());
     o.seed = static_cast<std::uint64_t>(seed_->value());
     return o;
@@ -174,6 +211,14 @@ void FillScalpDialog::setLengthCm(double cm)
 void FillScalpDialog::setParting(hair::PartingPreset parting)
 {
     parting_->setCurrentIndex(parting_->findData(static_cast<int>(parting)));
+}
+
+bool FillScalpDialog::setDrawnParting()
+{
+    if (drawnLine_.empty())
+        return false;
+    parting_->setCurrentIndex(parting_->findData(kDrawnParting));
+    return true;
 }
 
 void FillScalpDialog::setFlow(const QString& flow)

@@ -8,6 +8,8 @@
 #include <QImage>
 #include <QString>
 
+#include <glm/vec3.hpp>
+
 #include "hair/head/head.h"
 #include "hair/style/scalp_fill.h"
 #include "hair/style/style_document.h"
@@ -22,8 +24,9 @@ class QTimer;
 
 //! Tools > Fill Scalp... (issue 13): the scalp divided into N wisps of near-equal area, each with
 //! a key strand combed by gravity, a parting and a flow (hair::fill_wisps). The fields: wisp
-//! count, key strand length (cm), parting (centre, left, right, none), flow (back, forward,
-//! down), seed, and whether the wisps replace every wisp or fill only the scalp no wisp covers.
+//! count, key strand length (cm), parting (centre, left, right, none, or along the triangles
+//! selected when the dialog opened: a strip painted with the selection brush,
+//! hair::parting_line_from_triangles), flow (back, forward, down), seed, and whether the wisps replace every wisp or fill only the scalp no wisp covers.
 //! A preview picture (a three-quarter view from the front left: the head, each wisp's triangles
 //! in its colour, the key strands) follows the fields, computed off the GUI thread 300 ms after
 //! the last change. OK hands the wisps to the window, which applies them as one undo step
@@ -33,8 +36,9 @@ class FillScalpDialog : public QDialog
     Q_OBJECT
 
 public:
+    //! `selection`: the triangles selected in the view, offered as a drawn parting.
     FillScalpDialog(std::shared_ptr<const hair::Head> head, hair::StyleDocument doc,
-                    QWidget* parent = nullptr);
+                    QWidget* parent = nullptr, std::vector<std::uint32_t> selection = {});
     ~FillScalpDialog() override;
 
     //! The options the fields describe.
@@ -44,6 +48,12 @@ public:
     void setWispCount(int count);
     void setLengthCm(double cm);
     void setParting(hair::PartingPreset parting);
+    //! Parts along the selected triangles (false, changing nothing, when they make no line:
+    //! drawnPartingError() says why).
+    bool setDrawnParting();
+    //! The parting line the selection makes (empty when it makes none).
+    const std::vector<glm::dvec3>& drawnParting() const { return drawnLine_; }
+    QString drawnPartingError() const { return drawnError_; }
     //! "back", "forward" or "down".
     void setFlow(const QString& flow);
     void setReplaceAll(bool replace);
@@ -96,4 +106,6 @@ private:
     QImage image_;
     int previews_{0};
     QString error_;
+    std::vector<glm::dvec3> drawnLine_;
+    QString drawnError_;
 };

@@ -1552,7 +1552,8 @@ void MainWindow::fillScalp_()
         fillDialog_->raise();
         return;
     }
-    fillDialog_ = new FillScalpDialog(session_->sharedHead(), session_->document(), this);
+    fillDialog_ = new FillScalpDialog(session_->sharedHead(), session_->document(), this,
+                                      view_->selectedTriangles());
     fillDialog_->setAttribute(Qt::WA_DeleteOnClose);
     connect(fillDialog_, &QDialog::accepted, this, [this] {
         FillScalpDialog* dialog = fillDialog_;

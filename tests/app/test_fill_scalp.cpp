@@ -2,6 +2,8 @@
 // menu, its preview follows the fields (debounced: a burst of changes is one preview), OK fills
 // the scalp as ONE undo step that undoes and redoes whole, "fill only the free scalp" keeps the
 // wisps there, and Cancel leaves the document untouched. Without a display the suite skips.
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <set>
 #include <vector>
@@ -21,6 +23,7 @@
 #include "MainWindow.h"
 #include "StyleSession.h"
 #include "window_fixtures.h"
+#include "hair/geometry/mesh.h"
 #include "hair/style/scalp_fill.h"
 #include "hair/style/style_document.h"
 
@@ -203,6 +206,63 @@ private slots:
                             mine.triangles.end());
         undo()->undo();
         QCOMPARE(session_->document().wisps.size(), std::size_t{1});
+    }
+
+    void aPaintedStripOfTrianglesIsADrawnParting()
+    {
+        // Without a selection the drawn parting is not offered, and says how to make one.
+        {
+            FillScalpDialog* dialog = openDialog();
+            QVERIFY(dialog);
+            QVERIFY(!dialog->setDrawnParting());
+            QVERIFY2(dialog->drawnPartingError().contains("Select a strip"),
+                     qPrintable(dialog->drawnPartingError()));
+            closeDialog(dialog, false);
+            QTRY_VERIFY(!window_->fillScalpDialog());
+        }
+        // A strip painted along x = +3 cm on top of the head (the selection): the fill parts
+        // there, as libhair's fill with the line parting_line_from_triangles makes of it.
+        const hair::Head& head = session_->head();
+        std::vector<std::uint32_t> strip;
+        double top = -1e300, bottom = 1e300;
+        for (const glm::dvec3& p : head.mesh().positions)
+        {
+            top = std::max(top, p.y);
+            bottom = std::min(bottom, p.y);
+        }
+        for (std::uint32_t t : head.scalp_triangles())
+        {
+            const glm::dvec3 c = hair::triangle_centroid(head.mesh(), t);
+            if (std::abs(c.x - 3.0) < 0.35 && c.y > bottom + 0.75 * (top - bottom))
+                strip.push_back(t);
+        }
+        QVERIFY(strip.size() > 50);
+        window_->view()->setSelectedTriangles(strip);
+        const hair::StyleDocument start = session_->document();
+        FillScalpDialog* dialog = openDialog();
+        QVERIFY(dialog);
+        dialog->setWispCount(30);
+        QVERIFY2(dialog->setDrawnParting(), qPrintable(dialog->drawnPartingError()));
+        QCOMPARE(dialog->drawnParting(), hair::parting_line_from_triangles(head, strip));
+        const hair::FillOptions options = dialog->options();
+        QCOMPARE(options.parting_line, dialog->drawnParting());
+        QTRY_VERIFY_WITH_TIMEOUT(dialog->isPreviewCurrent(), kPreviewTimeoutMs);
+        const int steps = undo()->index();
+        closeDialog(dialog, true);
+        QTRY_VERIFY(!window_->fillScalpDialog());
+        QTRY_VERIFY_WITH_TIMEOUT(undo()->index() == steps + 1 || !dialogCloser_.texts.isEmpty(),
+                                 kPreviewTimeoutMs);
+        QVERIFY2(dialogCloser_.texts.isEmpty(), qPrintable(dialogCloser_.texts.join("\n")));
+        QVERIFY(session_->document().wisps ==
+                hair::fill_wisps(start, head, options, hair::FillMode::ReplaceAll));
+        hair::FillOptions preset = options;
+        preset.parting_line.clear();
+        preset.parting = hair::PartingPreset::Left;
+        QVERIFY(session_->document().wisps !=
+                hair::fill_wisps(start, head, preset, hair::FillMode::ReplaceAll));
+        undo()->undo();
+        QVERIFY(session_->document() == start);
+        window_->view()->setSelectedTriangles({});
     }
 
     void cancelLeavesTheDocumentUntouched()
