@@ -228,6 +228,7 @@ ImportedHair finish_import(StrandBuilder&& b, HairFileFormat format, const std::
     b.points = {};
     strands.strand_offsets = std::move(b.offsets);
     out.point_colours = std::move(b.colours);
+    std::vector<std::optional<std::uint32_t>> group_ids; // of the groups with strands
     for (std::size_t g = 0; g < b.groups.size(); ++g)
     {
         const std::size_t last = g + 1 < b.groups.size() ? group_first[g + 1] : kept;
@@ -240,13 +241,21 @@ ImportedHair finish_import(StrandBuilder&& b, HairFileFormat format, const std::
         range.colour = b.groups[g].colour;
         strands.wisps.push_back(range);
         out.group_names.push_back(std::move(b.groups[g].name));
+        group_ids.push_back(b.groups[g].wisp_id);
     }
-    // Our own files name groups wisp_<id>: keep those ids when they are all there and distinct.
+    // Our own files name groups wisp_<id> or give their ids (groom_group_id): keep those ids when
+    // they are all there and distinct.
     std::vector<std::uint32_t> ids(out.group_names.size());
     std::set<std::uint32_t> distinct;
     bool named = true;
     for (std::size_t w = 0; w < ids.size() && named; ++w)
-        named = parse_wisp_id(out.group_names[w], ids[w]) && distinct.insert(ids[w]).second;
+    {
+        const std::optional<std::uint32_t>& given = group_ids[w];
+        if (given)
+            ids[w] = *given;
+        named =
+            (given || parse_wisp_id(out.group_names[w], ids[w])) && distinct.insert(ids[w]).second;
+    }
     if (named)
         for (std::size_t w = 0; w < ids.size(); ++w)
             strands.wisps[w].wisp_id = ids[w];
@@ -634,6 +643,9 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
     detail::StrandBuilder b;
     b.groups.push_back({});
     std::vector<float> vertices;
+    std::vector<long long> element;  // an `l` element's zero-based vertex indices
+    long long chain_end = -1;        // the last vertex of the two-vertex `l` just before
+    long long chain_before_end = -1; // and its first
     std::map<std::string, std::size_t> ignored;
     std::string logical;         // one statement, continuation lines joined
     std::size_t line_number = 0; // of the statement's first line
@@ -726,6 +738,7 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
             const long long defined = static_cast<long long>(vertices.size() / 3);
             if (b.point_count() + (words.size() - 1) > options.max_points)
                 throw fail(over_limit(b.point_count() + (words.size() - 1), options));
+            element.clear();
             for (std::size_t k = 1; k < words.size(); ++k)
             {
                 const std::string_view ref = words[k].substr(0, words[k].find('/'));
@@ -738,17 +751,37 @@ ImportedHair read_obj_polylines(const std::string& path, const HairImportOptions
                 if (index == 0 || zero_based < 0 || zero_based >= defined)
                     throw fail("'l' vertex index " + std::string(ref) + " is out of range (" +
                                std::to_string(defined) + " vertices defined so far)");
-                const float* v = vertices.data() + 3 * static_cast<std::size_t>(zero_based);
+                element.push_back(zero_based);
+            }
+            // A strand written a segment at a time (ObjLines::Segments; Blender's export of
+            // edges) is one polyline: a two-vertex element that starts at the vertex where the
+            // two-vertex element just before it ended, and does not turn straight back,
+            // continues that strand.
+            std::size_t from = 0;
+            const bool segment = element.size() == 2;
+            if (segment && element[0] == chain_end && element[1] != chain_before_end)
+            {
+                b.offsets.pop_back();
+                from = 1;
+            }
+            for (std::size_t k = from; k < element.size(); ++k)
+            {
+                const float* v = vertices.data() + 3 * static_cast<std::size_t>(element[k]);
                 b.points.insert(b.points.end(), v, v + 3);
             }
             b.end_strand();
+            chain_end = segment ? element[1] : -1;
+            chain_before_end = segment ? element[0] : -1;
         }
         else if (key == "o" || key == "g")
         {
-            // `g a b` puts what follows in several groups; the first name stands for them.
+            // `g a b` puts what follows in several groups; the first name stands for them. A
+            // strand does not continue into another group.
+            chain_end = chain_before_end = -1;
             b.groups.push_back({words.size() > 1 ? std::string(words[1]) : std::string(),
                                 b.strand_count(),
-                                {0.0f, 0.0f, 0.0f}});
+                                {0.0f, 0.0f, 0.0f},
+                                {}});
         }
         else
             ++ignored[std::string(key)];

@@ -17,6 +17,9 @@ struct ImportGroup
     std::string name;
     std::size_t first_strand{0};
     std::array<float, 3> colour{0.0f, 0.0f, 0.0f};
+    //! The wisp id the file gives the group itself (USD's primvars:groom_group_id); without
+    //! one, finish_import reads it from a `wisp_N` name.
+    std::optional<std::uint32_t> wisp_id;
 };
 
 //! Strands in file order: points (xyz), strand offsets (first is 0), per-point colours (empty
@@ -43,7 +46,7 @@ struct StrandBuilder
 void check_import_options(const HairImportOptions& options);
 
 //! Drops short strands (options.keep_single_point_strands), turns groups with strands into wisp
-//! ranges (ids from `wisp_N` names), computes lengths, converts units and applies the transform.
+//! ranges (ids from the groups' wisp_id or `wisp_N` names), computes lengths, converts units and applies the transform.
 //! \throw FormatException naming `path` when no strand is left; InvalidInputException from
 //! transform_strands.
 ImportedHair finish_import(StrandBuilder&& built, HairFileFormat format, const std::string& path,

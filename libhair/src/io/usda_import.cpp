@@ -228,6 +228,9 @@ struct Curves
     std::optional<std::vector<std::uint32_t>> counts;
     std::string type{"cubic"}, basis{"bezier"}, wrap{"nonperiodic"}; // the schema's fallbacks
     std::optional<std::array<float, 3>> colour;
+    std::vector<float> colours; //!< a displayColor of one value a curve ("uniform")
+    //! `primvars:groom_group_id` (UsdWispGroups::Primvar): the group of every curve, or of all.
+    std::optional<std::vector<long long>> group_ids;
 };
 
 LengthUnit unit_from_meters_per_unit(double meters_per_unit)
@@ -489,6 +492,34 @@ private:
         return true;
     }
 
+    // `[i, j, ...]` of USD ints (32-bit); `None` reads as no value (false).
+    bool int_array(std::vector<long long>& out, const std::string& what)
+    {
+        if (lex_.peek().is_word("None"))
+        {
+            lex_.next();
+            return false;
+        }
+        expect('[', "to open ", what);
+        while (!lex_.peek().is(']'))
+        {
+            const Token t = lex_.next();
+            const long long n = number<long long>(t, what);
+            if (n < std::numeric_limits<std::int32_t>::min() ||
+                n > std::numeric_limits<std::int32_t>::max())
+                throw lex_.error(t.offset, what + "[" + std::to_string(out.size()) + "] is " +
+                                               std::string(t.text) + ", not a 32-bit int");
+            out.push_back(n);
+            if (lex_.peek().is(','))
+                lex_.next();
+            else if (!lex_.peek().is(']'))
+                throw lex_.error(lex_.peek().offset, "expected ',' or ']' in " + what + ", got " +
+                                                         describe(lex_.peek()));
+        }
+        lex_.next();
+        return true;
+    }
+
     std::string token_value(const std::string& what)
     {
         const Token t = lex_.next();
@@ -598,9 +629,19 @@ private:
                 // A single color3f written as a tuple rather than an array.
                 skip_value();
             }
-            else if (vec3_array(colours, c.path + ".primvars:displayColor", 0) &&
-                     colours.size() == 3)
-                c.colour = std::array<float, 3>{colours[0], colours[1], colours[2]};
+            else if (vec3_array(colours, c.path + ".primvars:displayColor", 0))
+            {
+                if (colours.size() == 3)
+                    c.colour = std::array<float, 3>{colours[0], colours[1], colours[2]};
+                else
+                    c.colours = std::move(colours);
+            }
+        }
+        else if (name == "primvars:groom_group_id")
+        {
+            std::vector<long long> ids;
+            if (int_array(ids, c.path + ".primvars:groom_group_id"))
+                c.group_ids = std::move(ids);
         }
         else
             skip_value();
@@ -710,8 +751,17 @@ private:
                              " BasisCurves prims read as their control points"];
         if (c.wrap == "periodic")
             ++counted_notes_["periodic BasisCurves prims read as open polylines"];
+        const std::size_t curve_count = c.counts->size();
+        if (c.group_ids && c.group_ids->size() == curve_count && curve_count > 0)
+        {
+            add_grouped_curves(c);
+            return;
+        }
+        if (c.group_ids)
+            ++counted_notes_["primvars:groom_group_id ignored where it does not have one value a "
+                             "curve"];
         out_.groups.push_back(
-            {c.path, out_.strand_count(), c.colour.value_or(std::array<float, 3>{})});
+            {c.path, out_.strand_count(), c.colour.value_or(std::array<float, 3>{}), {}});
         if (out_.points.empty())
             out_.points = std::move(*c.points);
         else
@@ -721,6 +771,54 @@ private:
         {
             end += n;
             out_.offsets.push_back(end);
+        }
+        ++curves_prims_;
+    }
+
+    // A prim whose curves say their group (UsdWispGroups::Primvar, or a groom from elsewhere):
+    // one group per id, in the order the ids first appear, each holding its curves in file order
+    // (curves of one id need not be adjacent in the file; in a group they are). Named
+    // `<prim path>:groom_group_id=<id>`; the ids are the wisp ids when they are all >= 0 and
+    // distinct, as they are.
+    void add_grouped_curves(const Curves& c)
+    {
+        const std::vector<std::uint32_t>& counts = *c.counts;
+        const std::vector<long long>& ids = *c.group_ids;
+        std::vector<std::size_t> first_point(counts.size() + 1, 0);
+        for (std::size_t i = 0; i < counts.size(); ++i)
+            first_point[i + 1] = first_point[i] + counts[i];
+        std::vector<long long> order_of_ids;
+        std::map<long long, std::vector<std::size_t>> curves_of;
+        for (std::size_t i = 0; i < ids.size(); ++i)
+        {
+            auto [it, added] = curves_of.try_emplace(ids[i]);
+            if (added)
+                order_of_ids.push_back(ids[i]);
+            it->second.push_back(i);
+        }
+        const bool per_curve_colour = c.colours.size() == 3 * counts.size();
+        if (!per_curve_colour && !c.colours.empty())
+            ++counted_notes_["primvars:displayColor of neither one value nor one a curve ignored"];
+        out_.points.reserve(out_.points.size() + c.points->size());
+        for (const long long id : order_of_ids)
+        {
+            const std::vector<std::size_t>& curves = curves_of[id];
+            std::array<float, 3> colour = c.colour.value_or(std::array<float, 3>{});
+            if (per_curve_colour)
+                std::copy_n(c.colours.begin() + 3 * std::ptrdiff_t(curves.front()), 3,
+                            colour.begin());
+            std::optional<std::uint32_t> wisp_id;
+            if (id >= 0)
+                wisp_id = static_cast<std::uint32_t>(id);
+            out_.groups.push_back({c.path + ":groom_group_id=" + std::to_string(id),
+                                   out_.strand_count(), colour, wisp_id});
+            for (const std::size_t i : curves)
+            {
+                out_.points.insert(out_.points.end(),
+                                   c.points->begin() + 3 * std::ptrdiff_t(first_point[i]),
+                                   c.points->begin() + 3 * std::ptrdiff_t(first_point[i + 1]));
+                out_.end_strand();
+            }
         }
         ++curves_prims_;
     }

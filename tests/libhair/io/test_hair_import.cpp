@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -294,6 +296,33 @@ TEST_F(HairImport, ObjRoundTripKeepsWispIdsAndExactFloats)
     EXPECT_TRUE(in.notes.empty());
 }
 
+TEST_F(HairImport, ObjTwoVertexElementsInARowAreOneStrandUnlessTheyTurnBack)
+{
+    const std::string file =
+        write("segments.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\n"
+                              "o a\n"
+                              "l 1 2\nl 2 3\nl -2 -1\n" // 1-2-3-4, negative too
+                              "v 0 1 0\nv 1 1 0\n"
+                              "l 5 6\nl 6 5\n"   // turns back: two
+                              "l 5 6\n"          // starts elsewhere
+                              "l 6 1 2\nl 2 3\n" // 3 vertices: new
+                              "o b\n"
+                              "l 3 4\n"); // a group does not continue one
+    const ImportedHair in = hair::read_hair(file);
+    EXPECT_EQ(sizes_of(in.strands), (std::vector<std::uint32_t>{4, 2, 2, 2, 3, 2, 2}));
+    EXPECT_EQ(in.strands.points, (hair::PointBuffer{0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0, // 1 2 3 4
+                                                    0, 1, 0, 1, 1, 0,                   // 5 6
+                                                    1, 1, 0, 0, 1, 0,                   // 6 5
+                                                    0, 1, 0, 1, 1, 0,                   // 5 6
+                                                    1, 1, 0, 0, 0, 0, 1, 0, 0,          // 6 1 2
+                                                    1, 0, 0, 2, 0, 0,                   // 2 3
+                                                    2, 0, 0, 3, 0, 0}));                // 3 4 in b
+    ASSERT_EQ(in.strands.wisps.size(), 2u);
+    EXPECT_EQ(in.strands.wisps[1].first_strand, 6u);
+    EXPECT_EQ(in.strands.lengths[0], 3.0f);
+    EXPECT_TRUE(in.notes.empty());
+}
+
 TEST_F(HairImport, UsdaRoundTripKeepsPrimsColoursUnitsAndExactFloats)
 {
     HairStrands strands = sample_strands();
@@ -319,6 +348,52 @@ TEST_F(HairImport, UsdaRoundTripKeepsPrimsColoursUnitsAndExactFloats)
     ASSERT_TRUE(in.units);
     EXPECT_EQ(in.units->name, "mm");
     EXPECT_EQ(in.up_axis, "Y");
+}
+
+TEST_F(HairImport, UsdaGroomGroupIdsGatherTheirCurvesInOrderOfFirstAppearance)
+{
+    // A groom from elsewhere: ids need not be adjacent, nor our wisp ids.
+    const std::string file =
+        write("groom.usda", "#usda 1.0\n"
+                            "def BasisCurves \"g\" {\n"
+                            "  uniform token type = \"linear\"\n"
+                            "  int[] curveVertexCounts = [2, 3, 2, 2]\n"
+                            "  point3f[] points = [(0,0,0), (0,0,1), (1,0,0), (1,0,1), (1,0,2),"
+                            " (2,0,0), (2,0,1), (3,0,0), (3,0,1)]\n"
+                            "  int[] primvars:groom_group_id = [4, 9, 4, 9] (interpolation = "
+                            "\"uniform\")\n"
+                            "  color3f[] primvars:displayColor = [(1,0,0), (0,1,0), (1,0,0), "
+                            "(0,1,0)] (interpolation = \"uniform\")\n"
+                            "}\n"
+                            "def BasisCurves \"h\" {\n"
+                            "  uniform token type = \"linear\"\n"
+                            "  int[] curveVertexCounts = [2]\n"
+                            "  point3f[] points = [(5,0,0), (5,0,1)]\n"
+                            "  int[] primvars:groom_group_id = [1, 2]\n"
+                            "}\n");
+    const ImportedHair in = hair::read_hair(file);
+    EXPECT_EQ(sizes_of(in.strands), (std::vector<std::uint32_t>{2, 2, 3, 2, 2}));
+    EXPECT_EQ(in.strands.points,
+              (hair::PointBuffer{0, 0, 0, 0, 0, 1, 2, 0, 0, 2, 0, 1, 1, 0, 0, 1, 0,
+                                 1, 1, 0, 2, 3, 0, 0, 3, 0, 1, 5, 0, 0, 5, 0, 1}));
+    EXPECT_EQ(in.group_names,
+              (std::vector<std::string>{"/g:groom_group_id=4", "/g:groom_group_id=9", "/h"}));
+    ASSERT_EQ(in.strands.wisps.size(), 3u);
+    EXPECT_EQ(in.strands.wisps[0].colour, (std::array<float, 3>{1, 0, 0}));
+    EXPECT_EQ(in.strands.wisps[1].colour, (std::array<float, 3>{0, 1, 0}));
+    // "/h" has no id (its 2 ids for 1 curve are not one a curve), so none are kept: file order.
+    EXPECT_EQ(in.strands.wisps[0].wisp_id, 0u);
+    EXPECT_EQ(in.strands.wisps[2].wisp_id, 2u);
+    EXPECT_TRUE(std::any_of(in.notes.begin(), in.notes.end(), [](const std::string& n) {
+        return n.find("primvars:groom_group_id ignored where it does not have one value a "
+                      "curve") != std::string::npos;
+    }));
+
+    const std::string bad = write("bad.usda", "#usda 1.0\ndef BasisCurves \"g\" {\n"
+                                              "  int[] primvars:groom_group_id = [1, 4294967296]\n"
+                                              "}\n");
+    expect_format_error([&] { hair::read_hair(bad); }, bad,
+                        {"bad.usda:3", "groom_group_id[1] is 4294967296, not a 32-bit int"});
 }
 
 TEST_F(HairImport, ObjExportIsPlainLineElementsThatBlenderImportsAsEdges)
