@@ -48,6 +48,8 @@ struct GenerateOptions
     std::string keys;
     double preview{1.0};
     std::uint64_t memory_budget{hair::default_memory_budget_bytes};
+    std::string obj_lines{hair::to_string(hair::ObjLines::Segments)};
+    std::string usd_wisp_groups{hair::to_string(hair::UsdWispGroups::Prims)};
 };
 
 int run_generate(const GenerateOptions& opt)
@@ -84,6 +86,18 @@ int run_generate(const GenerateOptions& opt)
         record.command.insert(record.command.end(), {"--seed", std::to_string(*opt.seed)});
     record.command.insert(record.command.end(), {"--threads", std::to_string(opt.threads),
                                                  "--preview", format_number(opt.preview)});
+    // The layout options of the formats written, and only those (--out and --keys share them).
+    hair::HairExportOptions layout;
+    layout.obj_lines = hair::parse_obj_lines(opt.obj_lines, "--obj-lines");
+    layout.usd_wisp_groups = hair::parse_usd_wisp_groups(opt.usd_wisp_groups, "--usd-wisp-groups");
+    const auto writes = [&](const char* format) {
+        return output_format(out) == format ||
+               (!opt.keys.empty() && output_format(opt.keys) == format);
+    };
+    if (writes("obj"))
+        record.command.insert(record.command.end(), {"--obj-lines", opt.obj_lines});
+    if (writes("usda"))
+        record.command.insert(record.command.end(), {"--usd-wisp-groups", opt.usd_wisp_groups});
     if (!opt.stats.empty())
         record.command.insert(record.command.end(),
                               {"--stats", fs::path(opt.stats).lexically_normal().string()});
@@ -97,6 +111,7 @@ int run_generate(const GenerateOptions& opt)
         hair::Provenance r = record;
         r.output = kind;
         r.output_format = output_format(path);
+        hair::record_export_options(r, layout);
         return r;
     };
 
@@ -116,7 +131,7 @@ int run_generate(const GenerateOptions& opt)
     const auto t1 = std::chrono::steady_clock::now();
     const hair::Provenance hair_record = record_for(hair::OutputKind::Hair, out);
     files.write(out.string(), [&](const std::string& path) {
-        hair::write_hair(strands, head.units(), path, &hair_record);
+        hair::write_hair(strands, head.units(), path, &hair_record, layout);
     });
     if (!opt.stats.empty())
     {
@@ -131,7 +146,7 @@ int run_generate(const GenerateOptions& opt)
         hair::key_strands(doc, head, keys);
         const hair::Provenance keys_record = record_for(hair::OutputKind::Keys, opt.keys);
         files.write(opt.keys, [&](const std::string& path) {
-            hair::write_hair(keys, head.units(), path, &keys_record);
+            hair::write_hair(keys, head.units(), path, &keys_record, layout);
         });
     }
     files.commit();
@@ -231,6 +246,16 @@ int main(int argc, char** argv)
     generate->add_option("--keys", gen.keys, "also write the key strands (.hair, .obj or .usda)");
     generate->add_option("--preview", gen.preview, "fraction of strands to generate, (0, 1]")
         ->check(CLI::Range(1e-6, 1.0));
+    generate
+        ->add_option("--obj-lines", gen.obj_lines,
+                     "OBJ line elements: segments (one 'l' per segment, what Blender and MeshLab "
+                     "read whole; default) or polylines (one 'l' per strand)")
+        ->check(CLI::IsMember({"segments", "polylines"}));
+    generate
+        ->add_option("--usd-wisp-groups", gen.usd_wisp_groups,
+                     "USDA wisps: prims (one BasisCurves prim per wisp; default) or primvar (one "
+                     "prim, each curve's wisp in primvars:groom_group_id)")
+        ->check(CLI::IsMember({"prims", "primvar"}));
     add_memory_budget_option(*generate, gen.memory_budget);
 
     HeadOptions validate_head;

@@ -209,6 +209,9 @@ int run_reproduce(const ReproduceOptions& opt)
         hair::with_error_context(loaded.context + ": ",
                                  [&] { hair::generate_style(doc, loaded.head, strands, gen); });
     };
+    // The layout the file was written with (records made before the options existed: the layout
+    // of that time).
+    const hair::HairExportOptions layout = hair::recorded_export_options(record);
     hair::StatisticsOptions options;
     if (record.statistics)
     {
@@ -223,14 +226,14 @@ int run_reproduce(const ReproduceOptions& opt)
     case hair::OutputKind::Hair:
         generate();
         files.write(opt.out, [&](const std::string& path) {
-            hair::write_hair(strands, loaded.head.units(), path, &record);
+            hair::write_hair(strands, loaded.head.units(), path, &record, layout);
         });
         break;
     case hair::OutputKind::Keys:
         hair::with_error_context(loaded.context + ": ",
                                  [&] { hair::key_strands(doc, loaded.head, strands); });
         files.write(opt.out, [&](const std::string& path) {
-            hair::write_hair(strands, loaded.head.units(), path, &record);
+            hair::write_hair(strands, loaded.head.units(), path, &record, layout);
         });
         break;
     case hair::OutputKind::Summary:

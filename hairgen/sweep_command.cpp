@@ -170,6 +170,8 @@ void execute_run(const SweepPlan& plan, std::uint64_t index, std::mutex& print_m
         hair_record.output = hair::OutputKind::Hair;
         hair_record.output_format = plan.definition.hair_format;
         hair_record.statistics.reset();
+        // A sweep writes the default layouts (hair_export_options.h), and says so.
+        hair::record_export_options(hair_record, {});
         files.write(plan.hair_path(index).string(), [&](const std::string& path) {
             hair::write_hair(strands, plan.loaded.head.units(), path, &hair_record);
         });

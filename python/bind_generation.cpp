@@ -294,22 +294,34 @@ py::class_<Hair> bind_generation(py::module_& m)
         .def(
             "write",
             [](const Hair& h, const fs::path& path, const std::optional<std::string>& units,
-               double scale, const std::optional<bool>& provenance) {
+               double scale, const std::optional<bool>& provenance, const std::string& obj_lines,
+               const std::string& usd_wisp_groups) {
                 const hair::LengthUnit u = units_for_writing(h, units, scale);
                 hair::hair_format_from_path(path.string()); // the extension first
+                hair::HairExportOptions layout;
+                layout.obj_lines = hair::parse_obj_lines(obj_lines, "Hair.write: obj_lines");
+                layout.usd_wisp_groups =
+                    hair::parse_usd_wisp_groups(usd_wisp_groups, "Hair.write: usd_wisp_groups");
                 std::optional<hair::Provenance> record;
                 if (want_record(provenance, write_record_problem(h, u, false), "Hair.write"))
-                    record = generate_output_record(
-                        *h.record.base,
-                        h.record.keys ? hair::OutputKind::Keys : hair::OutputKind::Hair, path);
+                    record = generate_output_record(*h.record.base,
+                                                    h.record.keys ? hair::OutputKind::Keys
+                                                                  : hair::OutputKind::Hair,
+                                                    path, layout);
                 py::gil_scoped_release release;
-                hair::write_hair(h.strands, u, path.string(), record ? &*record : nullptr);
+                hair::write_hair(h.strands, u, path.string(), record ? &*record : nullptr, layout);
             },
             py::arg("path"), py::arg("units") = py::none(), py::arg("scale") = 1.0,
-            py::arg("provenance") = py::none(),
+            py::arg("provenance") = py::none(), py::arg("obj_lines") = "segments",
+            py::arg("usd_wisp_groups") = "prims",
             "Writes the strands as .hair (Cem Yuksel's HAIR), .obj (polylines) or .usda (USD "
             "BasisCurves), by extension. `units` (default: the head's; \"unitless\" takes "
             "`scale`, cm per unit) sets USD's metersPerUnit.\n\n"
+            "obj_lines: \"segments\" (default: one two-vertex 'l' per segment, what Blender and "
+            "MeshLab read whole) or \"polylines\" (one 'l' per strand), as hairgen generate's "
+            "--obj-lines. usd_wisp_groups: \"prims\" (default: one BasisCurves prim per wisp) or "
+            "\"primvar\" (one prim, each curve's wisp id in primvars:groom_group_id), as "
+            "--usd-wisp-groups. Each applies to its format only.\n\n"
             "provenance: None (default) writes the record `hairgen generate` writes with this "
             "file (in the OBJ's comment, the USDA's metadata, beside a HAIR file in its sidecar) "
             "whenever one can be made: strands from generate() or key_strands() of a style "
@@ -317,7 +329,7 @@ py::class_<Hair> bind_generation(py::module_& m)
             "scalp, not transformed, in the head's units; `hairgen reproduce` then writes the "
             "same bytes. Otherwise the file has no record. True: a record, or InvalidInputError "
             "saying why there can be none. False: no record.\n\nRaises InvalidInputError for "
-            "another extension, IOError when writing fails.")
+            "another extension or layout, IOError when writing fails.")
         .def(
             "write_summary",
             [](const Hair& h, const fs::path& path, const std::optional<bool>& provenance) {

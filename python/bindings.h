@@ -122,9 +122,11 @@ std::string head_record_problem(const hair::Head& head);
 GenerationRecord generation_record(const Style& style, const hair::Head& head,
                                    std::optional<std::uint64_t> seed, double fraction, int threads);
 //! The record `hairgen generate` writes for one output at `out` of kind Hair, Keys or Summary
-//! (the format from the extension; the command names --out, --keys or --stats as hairgen's).
+//! (the format from the extension; the command names --out, --keys or --stats as hairgen's, and
+//! for an OBJ or USDA output its `layout` option, --obj-lines or --usd-wisp-groups).
 hair::Provenance generate_output_record(const hair::Provenance& base, hair::OutputKind kind,
-                                        const std::filesystem::path& out);
+                                        const std::filesystem::path& out,
+                                        const hair::HairExportOptions& layout = {});
 //! The record `hairgen stats --style S --head H --units U [--scale C] --out OUT --bins B
 //! [--seed N] --threads T` writes, from the base of the generation it measured.
 hair::Provenance stats_output_record(const hair::Provenance& base,

@@ -97,7 +97,7 @@ GenerationRecord generation_record(const Style& style, const hair::Head& head,
 }
 
 hair::Provenance generate_output_record(const hair::Provenance& base, hair::OutputKind kind,
-                                        const fs::path& out)
+                                        const fs::path& out, const hair::HairExportOptions& layout)
 {
     hair::Provenance p = base;
     p.output = kind;
@@ -111,6 +111,13 @@ hair::Provenance generate_output_record(const hair::Provenance& base, hair::Outp
         p.command.insert(p.command.end(), {"--seed", std::to_string(*p.seed_override)});
     p.command.insert(p.command.end(), {"--threads", std::to_string(p.threads), "--preview",
                                        hair::format_number(p.preview)});
+    // As hairgen generate: the layout option of the format written.
+    if (p.output_format == "obj")
+        p.command.insert(p.command.end(), {"--obj-lines", hair::to_string(layout.obj_lines)});
+    if (p.output_format == "usda")
+        p.command.insert(p.command.end(),
+                         {"--usd-wisp-groups", hair::to_string(layout.usd_wisp_groups)});
+    hair::record_export_options(p, layout);
     if (kind == hair::OutputKind::Summary)
         p.command.insert(p.command.end(), {"--stats", path});
     if (kind == hair::OutputKind::Keys)

@@ -974,11 +974,19 @@ private slots:
         QVERIFY(window_->exportHairTo(path));
         QFile file(path);
         QVERIFY(file.open(QIODevice::ReadOnly | QIODevice::Text));
-        std::size_t lines = 0;
+        // One two-vertex `l` per segment (the default layout, what Blender reads whole): as
+        // many as points less strands.
+        std::size_t segments = 0, vertices = 0;
         while (!file.atEnd())
-            if (file.readLine().startsWith("l "))
-                ++lines;
-        QCOMPARE(lines, session_->totalStrandCount());
+        {
+            const QByteArray line = file.readLine();
+            if (line.startsWith("l "))
+                ++segments;
+            else if (line.startsWith("v "))
+                ++vertices;
+        }
+        QVERIFY(session_->totalStrandCount() > 0);
+        QCOMPARE(segments, vertices - session_->totalStrandCount());
         QVERIFY(
             !window_->exportHairTo(tmp_->filePath("no/such/folder/x.obj"))); // reported, not thrown
         QVERIFY(!dialogs_.isEmpty());

@@ -220,6 +220,86 @@ run(3 reproduce bad_record.json --out again/x.obj)
 expect_contains("${LAST_ERR}" "bad_record.json: program: missing required field")
 run(2 reproduce --out x.obj)
 
+# The layouts of the text formats: OBJ segments by default (one `l i i+1` per segment, what
+# Blender 3.4 reads whole) or polylines; USDA one prim per wisp by default or one prim with a
+# groom_group_id primvar. Recorded (command and parameters.export), read back whole by hair-info,
+# reproduced bit for bit; a record from before the options (no parameters.export) is redone in
+# the layout of its time, polylines.
+function(count_lines file regex out)
+  file(STRINGS "${WORK}/${file}" matching REGEX "${regex}")
+  list(LENGTH matching n)
+  set(${out} ${n} PARENT_SCOPE)
+endfunction()
+run(0 generate --style ${small} --out ls.obj --stats ls.json)
+file(READ "${WORK}/ls.json" ls_summary)
+string(JSON ls_strands GET "${ls_summary}" strands)
+string(JSON ls_points GET "${ls_summary}" points)
+math(EXPR ls_segments "${ls_points} - ${ls_strands}")
+count_lines(ls.obj "^l " ls_l)
+count_lines(ls.obj "^l [1-9][0-9]* [1-9][0-9]*$" ls_pairs)
+if(NOT ls_l EQUAL ls_segments OR NOT ls_pairs EQUAL ls_segments)
+  message(FATAL_ERROR "ls.obj: ${ls_l} 'l' lines (${ls_pairs} of two vertices) for "
+          "${ls_segments} segments of ${ls_strands} strands")
+endif()
+run(0 hair-info --hair ls.obj --json)
+string(JSON ls_read GET "${LAST_OUT}" strands)
+string(JSON ls_read_points GET "${LAST_OUT}" points)
+if(NOT ls_read EQUAL ls_strands OR NOT ls_read_points EQUAL ls_points)
+  message(FATAL_ERROR "hair-info reads ${ls_read} strands of ${ls_read_points} points from "
+          "ls.obj, written ${ls_strands} of ${ls_points}")
+endif()
+run(0 generate --style ${small} --out lp.obj --obj-lines polylines --keys lk.usda
+    --usd-wisp-groups primvar)
+count_lines(lp.obj "^l " lp_l)
+if(NOT lp_l EQUAL ls_strands)
+  message(FATAL_ERROR "lp.obj (--obj-lines polylines): ${lp_l} 'l' lines for ${ls_strands} strands")
+endif()
+file(STRINGS "${WORK}/lp.obj" lp_record REGEX "^# hair-studio-provenance ")
+string(SUBSTRING "${lp_record}" 25 -1 lp_record)
+string(JSON lp_layout GET "${lp_record}" parameters export obj_lines)
+# A record's command as one line, its words separated by spaces.
+function(command_line json out)
+  string(JSON n LENGTH "${json}" ${ARGN} command)
+  math(EXPR last "${n} - 1")
+  set(words "")
+  foreach(i RANGE ${last})
+    string(JSON word GET "${json}" ${ARGN} command ${i})
+    string(APPEND words " ${word}")
+  endforeach()
+  set(${out} "${words}" PARENT_SCOPE)
+endfunction()
+command_line("${lp_record}" lp_command)
+file(READ "${WORK}/ls.json" ls_json)
+command_line("${ls_json}" ls_command provenance)
+string(JSON ls_export ERROR_VARIABLE ls_export_error GET "${ls_json}" provenance parameters export)
+if(NOT lp_layout STREQUAL "polylines"
+   OR NOT lp_command MATCHES " --obj-lines polylines --usd-wisp-groups primvar --keys lk.usda$"
+   OR NOT ls_command MATCHES " --preview 1 --obj-lines segments --stats ls.json$"
+   OR ls_export_error STREQUAL "NOTFOUND")
+  message(FATAL_ERROR "layout records: lp.obj ${lp_layout}:${lp_command}; ls.json:${ls_command} "
+          "(a summary has no layout: export '${ls_export}')")
+endif()
+file(READ "${WORK}/lk.usda" lk)
+expect_contains("${lk}" "def BasisCurves \"strands\"")
+expect_contains("${lk}" "int[] primvars:groom_group_id = [")
+expect_contains("${lk}" "usd_wisp_groups\\\":\\\"primvar")
+foreach(out ls.obj lp.obj lk.usda)
+  run(0 reproduce ${out} --out again/${out})
+  expect_same("${WORK}/${out}" "${WORK}/again/${out}")
+endforeach()
+string(JSON old_record REMOVE "${lp_record}" parameters export)
+file(WRITE "${WORK}/old.provenance.json" "${old_record}")
+run(0 reproduce old.provenance.json --out again/old.obj)
+count_lines(again/old.obj "^l " old_l)
+if(NOT old_l EQUAL ls_strands)
+  message(FATAL_ERROR "a record without parameters.export reproduced ${old_l} 'l' lines, not the "
+          "${ls_strands} polylines of its time")
+endif()
+run(2 generate --style ${small} --out x.obj --obj-lines curves)
+expect_contains("${LAST_ERR}" "--obj-lines")
+run(2 generate --style ${small} --out x.usda --usd-wisp-groups wisp)
+expect_contains("${LAST_ERR}" "--usd-wisp-groups")
+
 # validate and info.
 run(0 validate --style ${DATA}/styles/smooth_medium.json)
 expect_contains("${LAST_OUT}" "valid")

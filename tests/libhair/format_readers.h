@@ -178,18 +178,19 @@ inline HairFileData read_hair_file(const std::string& path)
 struct ObjObject
 {
     std::string name;
-    std::uint32_t first_strand{0};
-    std::uint32_t strand_count{0};
+    std::uint32_t first_element{0};
+    std::uint32_t element_count{0};
 };
 
-//! The `v` and `l` statements of an OBJ file; faces and other statements are ignored.
+//! The `v` and `l` statements of an OBJ file as written, one entry per `l` element (a strand or,
+//! in the segments layout, one segment of one); faces and other statements are ignored.
 struct ObjPolylines
 {
-    std::vector<float> points;               //!< xyz per `v`
-    std::vector<std::uint32_t> strand_sizes; //!< indices per `l`
-    std::vector<std::uint32_t> indices;      //!< 0-based vertex indices of all `l`, in order
-    std::vector<ObjObject> objects;          //!< in file order
-    std::vector<std::string> comments;       //!< `#` lines without the `#`
+    std::vector<float> points;                //!< xyz per `v`
+    std::vector<std::uint32_t> element_sizes; //!< indices per `l`
+    std::vector<std::uint32_t> indices;       //!< 0-based vertex indices of all `l`, in order
+    std::vector<ObjObject> objects;           //!< in file order
+    std::vector<std::string> comments;        //!< `#` lines without the `#`
     std::size_t point_count() const { return points.size() / 3; }
 };
 
@@ -249,14 +250,14 @@ inline ObjPolylines parse_obj(const std::string& text, const std::string& where 
                                              " vertices so far)");
                 obj.indices.push_back(static_cast<std::uint32_t>(zero_based));
             }
-            obj.strand_sizes.push_back(static_cast<std::uint32_t>(words.size() - 1));
+            obj.element_sizes.push_back(static_cast<std::uint32_t>(words.size() - 1));
             if (!obj.objects.empty())
-                ++obj.objects.back().strand_count;
+                ++obj.objects.back().element_count;
         }
         else if (words[0] == "o")
         {
             obj.objects.push_back({words.size() > 1 ? std::string(words[1]) : std::string(),
-                                   static_cast<std::uint32_t>(obj.strand_sizes.size()), 0});
+                                   static_cast<std::uint32_t>(obj.element_sizes.size()), 0});
         }
     }
     return obj;
@@ -641,7 +642,10 @@ struct UsdaCurves
     std::string widths_interpolation;
     std::vector<float> display_color; //!< rgb
     std::string display_color_interpolation;
-    std::vector<float> extent; //!< min xyz, max xyz
+    std::vector<long long> groom_group_id; //!< primvars:groom_group_id
+    std::string groom_group_id_interpolation;
+    std::vector<float> extent;           //!< min xyz, max xyz
+    std::vector<std::string> attributes; //!< every attribute's name, in file order
 };
 
 //! The stage metadata hair_export writes and every BasisCurves prim, in depth-first file order.
@@ -690,8 +694,17 @@ inline void collect_curves(const UsdaPrim& prim, const std::string& parent,
             if (auto it = a->metadata.find("interpolation"); it != a->metadata.end())
                 c.display_color_interpolation = it->second.text;
         }
+        if (const UsdaAttribute* a = prim.attribute("primvars:groom_group_id"); a && a->value)
+        {
+            for (const UsdaValue& v : a->value->items)
+                c.groom_group_id.push_back(parse_integer(v.text, where + " groom_group_id"));
+            if (auto it = a->metadata.find("interpolation"); it != a->metadata.end())
+                c.groom_group_id_interpolation = it->second.text;
+        }
         if (const UsdaAttribute* a = prim.attribute("extent"); a && a->value)
             c.extent = a->value->floats();
+        for (const UsdaAttribute& a : prim.attributes)
+            c.attributes.push_back(a.name);
         std::size_t total = 0;
         for (std::uint32_t n : c.curve_vertex_counts)
             total += n;

@@ -264,8 +264,14 @@ def test_write_every_format(smooth, head, tmp_path):
     assert int.from_bytes(data[8:12], "little") == hair.point_count
     hair.write(tmp_path / "a.obj")
     obj = (tmp_path / "a.obj").read_text()
-    assert obj.count("\nl ") + obj.startswith("l ") == hair.strand_count
+    # One two-vertex 'l' per segment (what Blender reads whole) unless asked for polylines.
+    assert obj.count("\nl ") == hair.point_count - hair.strand_count
     assert "o wisp_393" in obj
+    hair.write(tmp_path / "p.obj", obj_lines="polylines")
+    assert (tmp_path / "p.obj").read_text().count("\nl ") == hair.strand_count
+    hair.write(tmp_path / "g.usda", usd_wisp_groups="primvar")
+    usda = (tmp_path / "g.usda").read_text()
+    assert usda.count("def BasisCurves") == 1 and "int[] primvars:groom_group_id = [" in usda
     hair.write(tmp_path / "a.usda", units="mm")
     assert "metersPerUnit = 0.001" in (tmp_path / "a.usda").read_text()
     hair.write_summary(tmp_path / "a.csv")
@@ -276,6 +282,11 @@ def test_write_errors(smooth, head, tmp_path):
     hair = hs.generate(smooth, head, fraction=0.01)
     with pytest.raises(hs.InvalidInputError, match=r"\.txt"):
         hair.write(tmp_path / "a.txt")
+    with pytest.raises(hs.InvalidInputError, match=r"obj_lines: 'lines' is not an OBJ line layout"):
+        hair.write(tmp_path / "a.obj", obj_lines="lines")
+    with pytest.raises(hs.InvalidInputError, match=r"usd_wisp_groups: 'groups' .*prims or primvar"):
+        hair.write(tmp_path / "a.usda", usd_wisp_groups="groups")
+    assert not (tmp_path / "a.obj").exists() and not (tmp_path / "a.usda").exists()
     with pytest.raises(hs.IOError) as e:
         hair.write(tmp_path / "no" / "such" / "dir" / "a.hair")
     assert "a.hair" in str(e.value)

@@ -53,6 +53,22 @@ def test_generated_hair_equals_hairgen_generate_byte_for_byte(
         reproduce(hairgen, in_tmp, name)
 
 
+def test_the_other_layouts_equal_hairgen_generate_byte_for_byte(
+        small_style_path, small_style_pristine, small_head, hairgen, tmp_path, in_tmp):
+    cli = tmp_path / "cli"
+    cli.mkdir()
+    hair = hs.generate(small_style_pristine, small_head, seed=5, threads=1)
+    for name, option, value in (("p.obj", "--obj-lines", "polylines"),
+                                ("g.usda", "--usd-wisp-groups", "primvar")):
+        run_hairgen(hairgen, "generate", "--style", small_style_path, "--out", name, "--seed", 5,
+                    "--threads", 1, option, value, cwd=cli)
+        hair.write(name, **{option[2:].replace("-", "_"): value})
+        assert (in_tmp / name).read_bytes() == (cli / name).read_bytes(), name
+        record = json.loads(hs.read_provenance(name))
+        assert list(record["parameters"]["export"].values()) == [value]
+        reproduce(hairgen, in_tmp, name)
+
+
 def test_summary_and_key_strands_carry_records_hairgen_reproduces(
         small_style_pristine, small_head, hairgen, in_tmp):
     hair = hs.generate(small_style_pristine, small_head)

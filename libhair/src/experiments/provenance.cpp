@@ -243,6 +243,12 @@ Json record_json(const Provenance& r)
         }
     }
 
+    // Only records of OBJ and USDA outputs have the key, so the others keep their layout.
+    if (r.obj_lines)
+        parameters["export"] = {{"obj_lines", to_string(*r.obj_lines)}};
+    if (r.usd_wisp_groups)
+        parameters["export"] = {{"usd_wisp_groups", to_string(*r.usd_wisp_groups)}};
+
     Json j = Json::object();
     j["format"] = Provenance::format_name;
     j["version"] = Provenance::format_version;
@@ -360,7 +366,8 @@ public:
             reject_unknown_keys(parameters, "parameters",
                                 {"preview", "statistics", "sweep", "compare"});
         else
-            reject_unknown_keys(parameters, "parameters", {"preview", "statistics", "sweep"});
+            reject_unknown_keys(parameters, "parameters",
+                                {"preview", "statistics", "sweep", "export"});
         const Json& preview = required(parameters, "preview", "parameters");
         if (compare)
         {
@@ -408,6 +415,9 @@ public:
                                  "redo this run: run it again to record it");
         }
 
+        if (!compare && parameters.contains("export"))
+            read_export(parameters.at("export"), r);
+
         r.threads = int_in(required(root, "threads", ""), "threads", 0, 1 << 20);
 
         try
@@ -422,6 +432,34 @@ public:
     }
 
 private:
+    // `parameters.export`: the one layout of the output's format (validate_provenance checks
+    // which).
+    void read_export(const Json& j, Provenance& r) const
+    {
+        const std::string path = "parameters.export";
+        expect_object(j, path);
+        reject_unknown_keys(j, path, {"obj_lines", "usd_wisp_groups"});
+        if (j.contains("obj_lines"))
+        {
+            const std::string field = join(path, "obj_lines");
+            const std::string text = string_field(j.at("obj_lines"), field);
+            if (text != to_string(ObjLines::Segments) && text != to_string(ObjLines::Polylines))
+                fail(field, "must be \"segments\" or \"polylines\", got \"" + text + "\"");
+            r.obj_lines = parse_obj_lines(text, field);
+        }
+        if (j.contains("usd_wisp_groups"))
+        {
+            const std::string field = join(path, "usd_wisp_groups");
+            const std::string text = string_field(j.at("usd_wisp_groups"), field);
+            if (text != to_string(UsdWispGroups::Prims) &&
+                text != to_string(UsdWispGroups::Primvar))
+                fail(field, "must be \"prims\" or \"primvar\", got \"" + text + "\"");
+            r.usd_wisp_groups = parse_usd_wisp_groups(text, field);
+        }
+        if (j.empty())
+            fail(path, "must name the layout of the output (obj_lines or usd_wisp_groups)");
+    }
+
     PointMatchOptions point_match_settings(const Json& j, const std::string& path) const
     {
         expect_object(j, path);
@@ -647,8 +685,37 @@ void validate_provenance(const Provenance& r)
         invalid("parameters.sweep.run", "must be below parameters.sweep.runs");
     if (r.sweep && !r.seed_override)
         invalid("seeds.override", "a sweep run always has its seed");
+    const bool strands_output = r.output == OutputKind::Hair || r.output == OutputKind::Keys;
+    if (r.obj_lines && !(strands_output && r.output_format == "obj"))
+        invalid("parameters.export.obj_lines", "is only for an OBJ hair or keys output, not a " +
+                                                   r.output_format + " " + to_string(r.output) +
+                                                   " output");
+    if (r.usd_wisp_groups && !(strands_output && r.output_format == "usda"))
+        invalid("parameters.export.usd_wisp_groups",
+                "is only for a USDA hair or keys output, not a " + r.output_format + " " +
+                    to_string(r.output) + " output");
     if (r.threads < 0)
         invalid("threads", "must be >= 0");
+}
+
+void record_export_options(Provenance& record, const HairExportOptions& options)
+{
+    record.obj_lines.reset();
+    record.usd_wisp_groups.reset();
+    if (record.output != OutputKind::Hair && record.output != OutputKind::Keys)
+        return;
+    if (record.output_format == "obj")
+        record.obj_lines = options.obj_lines;
+    else if (record.output_format == "usda")
+        record.usd_wisp_groups = options.usd_wisp_groups;
+}
+
+HairExportOptions recorded_export_options(const Provenance& record)
+{
+    HairExportOptions options;
+    options.obj_lines = record.obj_lines.value_or(ObjLines::Polylines);
+    options.usd_wisp_groups = record.usd_wisp_groups.value_or(UsdWispGroups::Prims);
+    return options;
 }
 
 Provenance statistics_provenance(const ProgramInfo& program, const InputFile& style,

@@ -209,6 +209,34 @@ HairFormat hair_format_from_path(const std::string& path)
                                 "': unknown extension (expected .hair, .obj or .usda)");
 }
 
+const char* to_string(ObjLines lines)
+{
+    return lines == ObjLines::Segments ? "segments" : "polylines";
+}
+
+const char* to_string(UsdWispGroups groups)
+{
+    return groups == UsdWispGroups::Prims ? "prims" : "primvar";
+}
+
+ObjLines parse_obj_lines(std::string_view text, const std::string& what)
+{
+    for (const ObjLines lines : {ObjLines::Segments, ObjLines::Polylines})
+        if (text == to_string(lines))
+            return lines;
+    throw InvalidInputException(what + ": '" + std::string(text) +
+                                "' is not an OBJ line layout (segments or polylines)");
+}
+
+UsdWispGroups parse_usd_wisp_groups(std::string_view text, const std::string& what)
+{
+    for (const UsdWispGroups groups : {UsdWispGroups::Prims, UsdWispGroups::Primvar})
+        if (text == to_string(groups))
+            return groups;
+    throw InvalidInputException(what + ": '" + std::string(text) +
+                                "' is not a USD wisp grouping (prims or primvar)");
+}
+
 void write_hair_file(const HairStrands& strands, const std::string& path, const std::string& info)
 {
     check_strand_layout(strands);
@@ -272,7 +300,7 @@ void write_hair_file(const HairStrands& strands, const std::string& path, const 
 }
 
 void write_obj_polylines(const HairStrands& strands, const std::string& path,
-                         const Provenance* provenance)
+                         const Provenance* provenance, ObjLines lines)
 {
     const std::string record = provenance ? provenance_json_line(*provenance) : std::string();
     check_strand_layout(strands);
@@ -285,7 +313,12 @@ void write_obj_polylines(const HairStrands& strands, const std::string& path,
     out.put_number(strands.point_count());
     out.put(" points, ");
     out.put_number(strands.wisps.size());
-    out.put(" wisps\n# one object per wisp, one 'l' per strand (global 1-based vertex indices)\n");
+    if (lines == ObjLines::Segments)
+        out.put(" wisps\n# one object per wisp, one 'l' per segment, a strand's segments in a row "
+                "(global 1-based vertex indices)\n");
+    else
+        out.put(" wisps\n# one object per wisp, one 'l' per strand (global 1-based vertex "
+                "indices)\n");
     if (provenance)
     {
         out.put("# hair-studio-provenance ");
@@ -313,21 +346,126 @@ void write_obj_polylines(const HairStrands& strands, const std::string& path,
         }
         for (std::size_t s = range.first_strand; s < end_strand; ++s)
         {
-            out.put('l');
-            for (std::uint32_t p = strands.strand_offsets[s]; p < strands.strand_offsets[s + 1];
-                 ++p)
+            // 1-based indices; 64-bit so that the last point's index + 1 cannot wrap.
+            const std::uint64_t first = std::uint64_t{strands.strand_offsets[s]} + 1;
+            const std::uint64_t end = std::uint64_t{strands.strand_offsets[s + 1]} + 1;
+            if (lines == ObjLines::Segments)
+                for (std::uint64_t i = first; i + 1 < end; ++i)
+                {
+                    out.put("l ");
+                    out.put_number(i);
+                    out.put(' ');
+                    out.put_number(i + 1);
+                    out.put('\n');
+                }
+            else
             {
-                out.put(' ');
-                out.put_number(std::uint64_t{p} + 1);
+                out.put('l');
+                for (std::uint64_t i = first; i < end; ++i)
+                {
+                    out.put(' ');
+                    out.put_number(i);
+                }
+                out.put('\n');
             }
-            out.put('\n');
         }
     }
     out.close();
 }
 
+namespace {
+
+// One BasisCurves prim holding the strands of wisps [first_wisp, end_wisp) (all of them
+// non-empty for a prim per wisp; the whole style for the primvar layout).
+void put_basis_curves(OutputFile& out, const HairStrands& strands, std::size_t first_wisp,
+                      std::size_t end_wisp, std::string_view name, UsdWispGroups groups,
+                      float width)
+{
+    const std::size_t first_strand = strands.wisps[first_wisp].first_strand;
+    const HairStrands::WispRange& last = strands.wisps[end_wisp - 1];
+    const std::size_t end_strand = std::size_t{last.first_strand} + last.strand_count;
+    const std::uint32_t first_point = strands.strand_offsets[first_strand];
+    const std::uint32_t end_point = strands.strand_offsets[end_strand];
+
+    out.put("    def BasisCurves \"");
+    out.put(name);
+    out.put("\"\n    {\n        uniform token type = \"linear\"\n");
+    out.put("        int[] curveVertexCounts = [");
+    for (std::size_t s = first_strand; s < end_strand; ++s)
+    {
+        if (s != first_strand)
+            out.put(", ");
+        out.put_number(strands.strand_size(s));
+    }
+    out.put("]\n        point3f[] points = [");
+    std::array<float, 3> lo{std::numeric_limits<float>::max(), std::numeric_limits<float>::max(),
+                            std::numeric_limits<float>::max()};
+    std::array<float, 3> hi{-lo[0], -lo[1], -lo[2]};
+    for (std::uint32_t p = first_point; p < end_point; ++p)
+    {
+        const float* v = strands.points.data() + 3 * std::size_t{p};
+        if (p != first_point)
+            out.put(", ");
+        put_vec3(out, v);
+        for (int k = 0; k < 3; ++k)
+        {
+            lo[k] = std::min(lo[k], v[k]);
+            hi[k] = std::max(hi[k], v[k]);
+        }
+    }
+    out.put("]\n        float[] widths = [");
+    out.put_number(width);
+    out.put("] (\n            interpolation = \"constant\"\n        )\n");
+    if (groups == UsdWispGroups::Primvar)
+    {
+        // One value a curve ("uniform"), in curve order: every strand's wisp id, then its colour.
+        bool first = true;
+        out.put("        int[] primvars:groom_group_id = [");
+        for (std::size_t w = first_wisp; w < end_wisp; ++w)
+            for (std::uint32_t i = 0; i < strands.wisps[w].strand_count; ++i)
+            {
+                if (!first)
+                    out.put(", ");
+                first = false;
+                out.put_number(strands.wisps[w].wisp_id);
+            }
+        out.put("] (\n            interpolation = \"uniform\"\n        )\n");
+        first = true;
+        out.put("        color3f[] primvars:displayColor = [");
+        for (std::size_t w = first_wisp; w < end_wisp; ++w)
+            for (std::uint32_t i = 0; i < strands.wisps[w].strand_count; ++i)
+            {
+                if (!first)
+                    out.put(", ");
+                first = false;
+                put_vec3(out, strands.wisps[w].colour.data());
+            }
+        out.put("] (\n            interpolation = \"uniform\"\n        )\n");
+    }
+    else
+    {
+        out.put("        color3f[] primvars:displayColor = [");
+        put_vec3(out, strands.wisps[first_wisp].colour.data());
+        out.put("] (\n            interpolation = \"constant\"\n        )\n");
+    }
+    // Like UsdGeomCurves::ComputeExtent, the extent bounds the swept width, not just points: a
+    // width is a diameter, so half of it on each side.
+    for (int k = 0; k < 3; ++k)
+    {
+        lo[k] -= 0.5f * width;
+        hi[k] += 0.5f * width;
+    }
+    out.put("        float3[] extent = [");
+    put_vec3(out, lo.data());
+    out.put(", ");
+    put_vec3(out, hi.data());
+    out.put("]\n    }\n");
+}
+
+} // namespace
+
 void write_usda_curves(const HairStrands& strands, const LengthUnit& units, const std::string& path,
-                       const Provenance* provenance)
+                       const Provenance* provenance, UsdWispGroups groups)
 {
     const double mpu = meters_per_unit(units);
     std::string record;
@@ -344,8 +482,10 @@ void write_usda_curves(const HairStrands& strands, const LengthUnit& units, cons
     std::set<std::uint32_t> ids;
     for (std::size_t w = 0; w < strands.wisps.size(); ++w)
         if (!ids.insert(strands.wisps[w].wisp_id).second)
-            throw InvalidInputException("USDA export: " + wisp_label(strands, w) +
-                                        " repeats a wisp id, prim names must be unique");
+            throw InvalidInputException(
+                "USDA export: " + wisp_label(strands, w) + " repeats a wisp id" +
+                (groups == UsdWispGroups::Prims ? ", prim names must be unique"
+                                                : ", groom_group_id must tell wisps apart"));
     const float width = static_cast<float>(usd_strand_width_cm / units.cm_per_unit);
 
     OutputFile out(path);
@@ -359,73 +499,49 @@ void write_usda_curves(const HairStrands& strands, const LengthUnit& units, cons
         out.put("\"\n    }\n");
     }
     out.put(")\n\ndef Xform \"Hair\"\n{\n");
-    bool first_prim = true;
-    for (const HairStrands::WispRange& range : strands.wisps)
+    if (groups == UsdWispGroups::Primvar)
     {
-        // A BasisCurves prim without curves would need empty but consistent arrays and an
-        // undefined extent; skipping the prim says the same thing more simply.
-        if (range.strand_count == 0)
-            continue;
-        if (!first_prim)
-            out.put('\n');
-        first_prim = false;
-        const std::size_t end_strand = std::size_t{range.first_strand} + range.strand_count;
-        const std::uint32_t first_point = strands.strand_offsets[range.first_strand];
-        const std::uint32_t end_point = strands.strand_offsets[end_strand];
-
-        out.put("    def BasisCurves \"wisp_");
-        out.put_number(range.wisp_id);
-        out.put("\"\n    {\n        uniform token type = \"linear\"\n");
-        out.put("        int[] curveVertexCounts = [");
-        for (std::size_t s = range.first_strand; s < end_strand; ++s)
+        // Empty wisps have no curve and so no value; a style without strands, no prim.
+        if (strands.strand_count() > 0)
+            put_basis_curves(out, strands, 0, strands.wisps.size(), "strands", groups, width);
+    }
+    else
+    {
+        bool first_prim = true;
+        for (std::size_t w = 0; w < strands.wisps.size(); ++w)
         {
-            if (s != range.first_strand)
-                out.put(", ");
-            out.put_number(strands.strand_size(s));
+            // A BasisCurves prim without curves would need empty but consistent arrays and an
+            // undefined extent; skipping the prim says the same thing more simply.
+            if (strands.wisps[w].strand_count == 0)
+                continue;
+            if (!first_prim)
+                out.put('\n');
+            first_prim = false;
+            put_basis_curves(out, strands, w, w + 1,
+                             "wisp_" + std::to_string(strands.wisps[w].wisp_id), groups, width);
         }
-        out.put("]\n        point3f[] points = [");
-        std::array<float, 3> lo{std::numeric_limits<float>::max(),
-                                std::numeric_limits<float>::max(),
-                                std::numeric_limits<float>::max()};
-        std::array<float, 3> hi{-lo[0], -lo[1], -lo[2]};
-        for (std::uint32_t p = first_point; p < end_point; ++p)
-        {
-            const float* v = strands.points.data() + 3 * std::size_t{p};
-            if (p != first_point)
-                out.put(", ");
-            put_vec3(out, v);
-            for (int k = 0; k < 3; ++k)
-            {
-                lo[k] = std::min(lo[k], v[k]);
-                hi[k] = std::max(hi[k], v[k]);
-            }
-        }
-        out.put("]\n        float[] widths = [");
-        out.put_number(width);
-        out.put("] (\n            interpolation = \"constant\"\n        )\n");
-        out.put("        color3f[] primvars:displayColor = [");
-        put_vec3(out, range.colour.data());
-        out.put("] (\n            interpolation = \"constant\"\n        )\n");
-        // Like UsdGeomCurves::ComputeExtent, the extent bounds the swept width, not just points.
-        for (int k = 0; k < 3; ++k)
-        {
-            lo[k] -= 0.5f * width;
-            hi[k] += 0.5f * width;
-        }
-        out.put("        float3[] extent = [");
-        put_vec3(out, lo.data());
-        out.put(", ");
-        put_vec3(out, hi.data());
-        out.put("]\n    }\n");
     }
     out.put("}\n");
     out.close();
 }
 
 void write_hair(const HairStrands& strands, const LengthUnit& units, const std::string& path,
-                const Provenance* provenance)
+                const Provenance* provenance, const HairExportOptions& options)
 {
-    switch (hair_format_from_path(path))
+    const HairFormat format = hair_format_from_path(path);
+    // A record that names a layout must name the one written: reproduce writes what it names.
+    if (provenance && ((format == HairFormat::Obj && provenance->obj_lines &&
+                        *provenance->obj_lines != options.obj_lines) ||
+                       (format == HairFormat::Usda && provenance->usd_wisp_groups &&
+                        *provenance->usd_wisp_groups != options.usd_wisp_groups)))
+        throw InvalidInputException("hair output '" + path +
+                                    "': the provenance record names another layout than the one "
+                                    "written (" +
+                                    (format == HairFormat::Obj
+                                         ? std::string(to_string(options.obj_lines))
+                                         : std::string(to_string(options.usd_wisp_groups))) +
+                                    ")");
+    switch (format)
     {
     case HairFormat::Hair:
         if (!provenance)
@@ -437,10 +553,10 @@ void write_hair(const HairStrands& strands, const LengthUnit& units, const std::
         write_provenance_sidecar(path, *provenance);
         return;
     case HairFormat::Obj:
-        write_obj_polylines(strands, path, provenance);
+        write_obj_polylines(strands, path, provenance, options.obj_lines);
         return;
     case HairFormat::Usda:
-        write_usda_curves(strands, units, path, provenance);
+        write_usda_curves(strands, units, path, provenance, options.usd_wisp_groups);
         return;
     }
 }

@@ -44,6 +44,7 @@ Provenance full_record()
                                9,
                                {ParameterSetting{{100u, SweepParameter::Density}, 120.0},
                                 ParameterSetting{{std::nullopt, SweepParameter::LengthSd}, 0.03}}};
+    r.obj_lines = ObjLines::Polylines;
     return r;
 }
 
@@ -52,6 +53,7 @@ Provenance record_of(OutputKind kind, const std::string& format)
     Provenance r = full_record();
     r.output = kind;
     r.output_format = format;
+    record_export_options(r, {});
     if (kind == OutputKind::Statistics || kind == OutputKind::SweepRow)
         r.statistics = StatisticsSettings{9, 5.0, 0.01};
     return r;
@@ -143,6 +145,7 @@ TEST(Provenance, RoundTripsExactlyThroughBothJsonForms)
     plain.sweep.reset();
     plain.output = OutputKind::Statistics;
     plain.output_format = "csv";
+    plain.obj_lines.reset();
     plain.statistics = StatisticsSettings{};
     EXPECT_EQ(parse_provenance(serialize_provenance(plain)), plain);
 }
@@ -254,6 +257,78 @@ TEST(Provenance, ValidateRefusesRecordsThatCouldNotBeRead)
     EXPECT_TRUE(output_format_allowed(OutputKind::Keys, "usda"));
     EXPECT_FALSE(output_format_allowed(OutputKind::Summary, "obj"));
     EXPECT_FALSE(output_format_allowed(OutputKind::SweepRow, "json"));
+}
+
+TEST(Provenance, TheLayoutOfAnObjOrUsdaOutputIsRecordedAndOnlyThere)
+{
+    using J = nlohmann::ordered_json;
+    const J j = J::parse(serialize_provenance(full_record()));
+    EXPECT_EQ(j["parameters"]["export"], (J{{"obj_lines", "polylines"}}));
+
+    Provenance r = full_record();
+    r.output_format = "usda";
+    record_export_options(r, {ObjLines::Polylines, UsdWispGroups::Primvar});
+    EXPECT_FALSE(r.obj_lines);
+    EXPECT_EQ(r.usd_wisp_groups, UsdWispGroups::Primvar);
+    EXPECT_EQ(J::parse(serialize_provenance(r))["parameters"]["export"],
+              (J{{"usd_wisp_groups", "primvar"}}));
+    EXPECT_EQ(parse_provenance(serialize_provenance(r)), r);
+    r.output = OutputKind::Keys;
+    record_export_options(r, {});
+    EXPECT_EQ(r.usd_wisp_groups, UsdWispGroups::Prims);
+    for (const auto& [kind, format] : std::vector<std::pair<OutputKind, std::string>>{
+             {OutputKind::Hair, "hair"}, {OutputKind::Summary, "json"}})
+    {
+        r.output = kind;
+        r.output_format = format;
+        record_export_options(r, {});
+        EXPECT_FALSE(r.obj_lines || r.usd_wisp_groups) << format;
+        EXPECT_FALSE(J::parse(serialize_provenance(r))["parameters"].contains("export"));
+    }
+
+    // Records from before the option have no key: their files are polylines, one prim a wisp.
+    J old = j;
+    old["parameters"].erase("export");
+    const Provenance before = parse_provenance(old.dump());
+    EXPECT_FALSE(before.obj_lines);
+    EXPECT_EQ(recorded_export_options(before),
+              (HairExportOptions{ObjLines::Polylines, UsdWispGroups::Prims}));
+    EXPECT_EQ(recorded_export_options(full_record()).obj_lines, ObjLines::Polylines);
+    Provenance segments = full_record();
+    segments.obj_lines = ObjLines::Segments;
+    EXPECT_EQ(recorded_export_options(segments).obj_lines, ObjLines::Segments);
+
+    expect_parse_error([](J& x) { x["parameters"]["export"]["obj_lines"] = "curves"; },
+                       "parameters.export.obj_lines: must be \"segments\" or \"polylines\", "
+                       "got \"curves\"");
+    expect_parse_error(
+        [](J& x) {
+            x["parameters"]["export"] = {{"usd_wisp_groups", "prims"}};
+        },
+        "parameters.export.usd_wisp_groups: is only for a USDA hair or keys "
+        "output, not a obj hair output");
+    expect_parse_error([](J& x) { x["parameters"]["export"]["hair_lines"] = "x"; },
+                       "parameters.export.hair_lines: unknown key");
+    expect_parse_error([](J& x) { x["parameters"]["export"] = J::object(); },
+                       "parameters.export: must name the layout of the output");
+    expect_parse_error([](J& x) { x["parameters"]["export"]["obj_lines"] = 1; },
+                       "parameters.export.obj_lines: must be a string");
+}
+
+TEST(Provenance, WriteHairRefusesARecordOfAnotherLayout)
+{
+    const Hair h;
+    Provenance r = full_record();
+    r.scalp.reset();
+    r.obj_lines = ObjLines::Polylines;
+    const test::TempDir dir;
+    const std::string path = dir.file("a.obj");
+    expect_throw_mentioning<InvalidInputException>(
+        [&] { write_hair(h.strands, h.head.units(), path, &r, {}); },
+        "names another layout than the one written (segments)");
+    EXPECT_FALSE(std::ifstream(path).good());
+    write_hair(h.strands, h.head.units(), path, &r, {ObjLines::Polylines, UsdWispGroups::Prims});
+    EXPECT_EQ(read_provenance(path), r);
 }
 
 TEST(Provenance, EveryHairFormatCarriesTheRecordAndTheSameStrands)

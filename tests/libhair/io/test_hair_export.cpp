@@ -1,11 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -220,15 +222,50 @@ TEST_F(HairExport, HairFileSegmentLimitIs65535)
 
 // --- OBJ ----------------------------------------------------------------------------------------
 
-TEST_F(HairExport, ObjPolylinesRoundTripPointsStrandsAndWisps)
+TEST_F(HairExport, ObjSegmentsLayoutWritesEveryStrandAsTwoVertexElementsInARow)
 {
+    // The default: what Blender 3.4 and MeshLab read whole (one edge per `l 1 2`).
     const HairStrands strands = sample_strands();
     hair::write_obj_polylines(strands, path("a.obj"));
     const hair::test::ObjPolylines obj = hair::test::read_obj_polylines(path("a.obj"));
 
     ASSERT_FALSE(obj.comments.empty());
+    EXPECT_NE(obj.comments[1].find("one 'l' per segment"), std::string::npos) << obj.comments[1];
     expect_bitwise_equal(obj.points, strands.points.data(), strands.points.size());
-    EXPECT_EQ(obj.strand_sizes, strand_sizes(strands));
+    const std::size_t segments = strands.point_count() - strands.strand_count(); // 28 - 7
+    EXPECT_EQ(obj.element_sizes, std::vector<std::uint32_t>(segments, 2));
+    // Each strand's segments in order: (p, p+1) for every point p but the strand's last.
+    std::vector<std::uint32_t> expected;
+    for (std::size_t s = 0; s < strands.strand_count(); ++s)
+        for (std::uint32_t p = strands.strand_offsets[s]; p + 1 < strands.strand_offsets[s + 1];
+             ++p)
+            expected.insert(expected.end(), {p, p + 1});
+    EXPECT_EQ(obj.indices, expected);
+    ASSERT_EQ(obj.objects.size(), strands.wisps.size());
+    std::uint32_t first_element = 0;
+    for (std::size_t w = 0; w < strands.wisps.size(); ++w)
+    {
+        const HairStrands::WispRange& range = strands.wisps[w];
+        const std::uint32_t wisp_segments =
+            strands.strand_offsets[range.first_strand + range.strand_count] -
+            strands.strand_offsets[range.first_strand] - range.strand_count;
+        EXPECT_EQ(obj.objects[w].name, "wisp_" + std::to_string(range.wisp_id));
+        EXPECT_EQ(obj.objects[w].first_element, first_element);
+        EXPECT_EQ(obj.objects[w].element_count, wisp_segments);
+        first_element += wisp_segments;
+    }
+}
+
+TEST_F(HairExport, ObjPolylinesLayoutWritesOneElementPerStrand)
+{
+    const HairStrands strands = sample_strands();
+    hair::write_obj_polylines(strands, path("a.obj"), nullptr, hair::ObjLines::Polylines);
+    const hair::test::ObjPolylines obj = hair::test::read_obj_polylines(path("a.obj"));
+
+    ASSERT_FALSE(obj.comments.empty());
+    EXPECT_NE(obj.comments[1].find("one 'l' per strand"), std::string::npos) << obj.comments[1];
+    expect_bitwise_equal(obj.points, strands.points.data(), strands.points.size());
+    EXPECT_EQ(obj.element_sizes, strand_sizes(strands));
     // Strands reference their own points in buffer order.
     ASSERT_EQ(obj.indices.size(), strands.point_count());
     for (std::size_t i = 0; i < obj.indices.size(); ++i)
@@ -237,9 +274,48 @@ TEST_F(HairExport, ObjPolylinesRoundTripPointsStrandsAndWisps)
     for (std::size_t w = 0; w < strands.wisps.size(); ++w)
     {
         EXPECT_EQ(obj.objects[w].name, "wisp_" + std::to_string(strands.wisps[w].wisp_id));
-        EXPECT_EQ(obj.objects[w].first_strand, strands.wisps[w].first_strand);
-        EXPECT_EQ(obj.objects[w].strand_count, strands.wisps[w].strand_count);
+        EXPECT_EQ(obj.objects[w].first_element, strands.wisps[w].first_strand);
+        EXPECT_EQ(obj.objects[w].element_count, strands.wisps[w].strand_count);
     }
+}
+
+TEST_F(HairExport, ObjLayoutsHaveTheSameVerticesAndObjects)
+{
+    // Only the `l` lines and the comment saying which layout differ.
+    const HairStrands strands = sample_strands();
+    hair::write_obj_polylines(strands, path("s.obj"), nullptr, hair::ObjLines::Segments);
+    hair::write_obj_polylines(strands, path("p.obj"), nullptr, hair::ObjLines::Polylines);
+    const auto other_lines = [](const std::string& text) {
+        std::istringstream in(text);
+        std::string line, kept;
+        while (std::getline(in, line))
+            if (line.rfind("l ", 0) != 0 && line.rfind("# one object", 0) != 0)
+                kept += line + "\n";
+        return kept;
+    };
+    const std::string segments = read_text(path("s.obj"));
+    EXPECT_EQ(other_lines(segments), other_lines(read_text(path("p.obj"))));
+    EXPECT_NE(other_lines(segments).find("\no wisp_5\nv "), std::string::npos);
+}
+
+TEST(HairExportOptions, NamesParseBackAndOthersAreRefusedWithTheChoices)
+{
+    for (const hair::ObjLines lines : {hair::ObjLines::Segments, hair::ObjLines::Polylines})
+        EXPECT_EQ(hair::parse_obj_lines(hair::to_string(lines), "x"), lines);
+    for (const hair::UsdWispGroups groups :
+         {hair::UsdWispGroups::Prims, hair::UsdWispGroups::Primvar})
+        EXPECT_EQ(hair::parse_usd_wisp_groups(hair::to_string(groups), "x"), groups);
+    EXPECT_STREQ(hair::to_string(hair::ObjLines::Segments), "segments");
+    EXPECT_STREQ(hair::to_string(hair::UsdWispGroups::Primvar), "primvar");
+    expect_throw_mentioning([] { hair::parse_obj_lines("Segments", "--obj-lines"); },
+                            "--obj-lines: 'Segments' is not an OBJ line layout (segments or "
+                            "polylines)");
+    expect_throw_mentioning([] { hair::parse_usd_wisp_groups("prim", "--usd-wisp-groups"); },
+                            "(prims or primvar)");
+    EXPECT_THROW(hair::parse_obj_lines("", "x"), hair::InvalidInputException);
+    const hair::HairExportOptions defaults;
+    EXPECT_EQ(defaults.obj_lines, hair::ObjLines::Segments);
+    EXPECT_EQ(defaults.usd_wisp_groups, hair::UsdWispGroups::Prims);
 }
 
 TEST_F(HairExport, ObjAndUsdaRejectSinglePointStrand)
@@ -299,6 +375,74 @@ TEST_F(HairExport, UsdaCurvesRoundTripPerWisp)
     }
 }
 
+TEST_F(HairExport, UsdaPrimvarLayoutIsOnePrimWithEachCurvesWispAndColour)
+{
+    HairStrands strands = sample_strands();
+    const hair::LengthUnit mm = hair::make_length_unit("mm");
+    hair::write_usda_curves(strands, mm, path("a.usda"), nullptr, hair::UsdWispGroups::Primvar);
+    const hair::test::UsdaCurvesFile file = hair::test::read_usda_curves(path("a.usda"));
+
+    EXPECT_EQ(file.default_prim, "Hair");
+    ASSERT_TRUE(file.meters_per_unit);
+    EXPECT_EQ(*file.meters_per_unit, 0.001);
+    ASSERT_EQ(file.curves.size(), 1u);
+    const hair::test::UsdaCurves& c = file.curves[0];
+    EXPECT_EQ(c.path, "/Hair/strands");
+    EXPECT_EQ(c.type, "linear");
+    EXPECT_EQ(c.curve_vertex_counts, strand_sizes(strands));
+    expect_bitwise_equal(c.points, strands.points.data(), strands.points.size());
+    // Wisps 7 (2 strands), 2 (4), the empty 11 (none) and 5 (1), curve by curve.
+    EXPECT_EQ(c.groom_group_id, (std::vector<long long>{7, 7, 2, 2, 2, 2, 5}));
+    EXPECT_EQ(c.groom_group_id_interpolation, "uniform");
+    EXPECT_EQ(c.display_color_interpolation, "uniform");
+    ASSERT_EQ(c.display_color.size(), 3 * strands.strand_count());
+    const std::size_t wisp_of_curve[] = {0, 0, 1, 1, 1, 1, 3};
+    for (std::size_t i = 0; i < strands.strand_count(); ++i)
+        expect_bitwise_equal(
+            std::vector<float>(c.display_color.begin() + 3 * std::ptrdiff_t(i),
+                               c.display_color.begin() + 3 * std::ptrdiff_t(i + 1)),
+            strands.wisps[wisp_of_curve[i]].colour.data(), 3);
+    // A width is a diameter: 50 um, 0.05 mm; the extent adds half of it on each side.
+    ASSERT_EQ(c.widths.size(), 1u);
+    EXPECT_EQ(c.widths[0], 0.05f);
+    EXPECT_EQ(c.widths_interpolation, "constant");
+    ASSERT_EQ(c.extent.size(), 6u);
+    for (int k = 0; k < 3; ++k)
+    {
+        float lo = std::numeric_limits<float>::max(), hi = -lo;
+        for (std::size_t p = 0; p < strands.point_count(); ++p)
+        {
+            lo = std::min(lo, strands.points[3 * p + k]);
+            hi = std::max(hi, strands.points[3 * p + k]);
+        }
+        EXPECT_EQ(c.extent[k], lo - 0.5f * 0.05f);
+        EXPECT_EQ(c.extent[3 + k], hi + 0.5f * 0.05f);
+    }
+    EXPECT_EQ(c.attributes, (std::vector<std::string>{"type", "curveVertexCounts", "points",
+                                                      "widths", "primvars:groom_group_id",
+                                                      "primvars:displayColor", "extent"}));
+
+    // Wisp ids tell the curves' wisps apart: a repeated id is refused as in the prims layout.
+    strands.wisps[3].wisp_id = 7;
+    expect_throw_mentioning(
+        [&] {
+            hair::write_usda_curves(strands, mm, path("b.usda"), nullptr,
+                                    hair::UsdWispGroups::Primvar);
+        },
+        "groom_group_id must tell wisps apart");
+    EXPECT_FALSE(fs::exists(path("b.usda")));
+}
+
+TEST_F(HairExport, UsdaPrimvarLayoutOfNoStrandsHasNoPrim)
+{
+    const HairStrands strands = make_strands({{4, {}, {0.5f, 0.5f, 0.5f}, 1.0}});
+    hair::write_usda_curves(strands, hair::make_length_unit("cm"), path("a.usda"), nullptr,
+                            hair::UsdWispGroups::Primvar);
+    const hair::test::UsdaCurvesFile file = hair::test::read_usda_curves(path("a.usda"));
+    EXPECT_EQ(file.root_prims, std::vector<std::string>{"Hair"});
+    EXPECT_TRUE(file.curves.empty());
+}
+
 TEST_F(HairExport, UsdaMetersPerUnitFollowsHeadUnits)
 {
     const HairStrands strands = sample_strands();
@@ -328,9 +472,20 @@ TEST_F(HairExport, WriteHairPicksFormatFromExtensionIgnoringCase)
     hair::write_hair(strands, cm, path("x.OBJ"));
     hair::write_hair(strands, cm, path("x.UsdA"));
     EXPECT_EQ(hair::test::read_hair_file(path("x.HAIR")).strand_count, strands.strand_count());
-    EXPECT_EQ(hair::test::read_obj_polylines(path("x.OBJ")).strand_sizes.size(),
-              strands.strand_count());
+    EXPECT_EQ(hair::test::read_obj_polylines(path("x.OBJ")).element_sizes.size(),
+              strands.point_count() - strands.strand_count());
     EXPECT_EQ(hair::test::read_usda_curves(path("x.UsdA")).curves.size(), 3u);
+
+    // The options reach the writer of the format, and only it.
+    const hair::HairExportOptions other{hair::ObjLines::Polylines, hair::UsdWispGroups::Primvar};
+    hair::write_hair(strands, cm, path("y.hair"), nullptr, other);
+    hair::write_hair(strands, cm, path("y.obj"), nullptr, other);
+    hair::write_hair(strands, cm, path("y.usda"), nullptr, other);
+    EXPECT_EQ(read_text(path("y.hair")), read_text(path("x.HAIR")));
+    EXPECT_EQ(hair::test::read_obj_polylines(path("y.obj")).element_sizes.size(),
+              strands.strand_count());
+    ASSERT_EQ(hair::test::read_usda_curves(path("y.usda")).curves.size(), 1u);
+    EXPECT_EQ(hair::test::read_usda_curves(path("y.usda")).curves[0].path, "/Hair/strands");
 }
 
 TEST_F(HairExport, UnknownExtensionIsRejectedNamingPathAndAllowedOnes)
@@ -636,7 +791,7 @@ TEST(HairFormatReaders, ObjReaderHandlesSlashAndNegativeIndices)
     const auto obj = hair::test::parse_obj("v 0 0 0\nv 1 0 0\r\nvt 0 0\nv 2 0 0 1\nl 1/1 2 -1\n");
     EXPECT_EQ(obj.point_count(), 3u);
     EXPECT_EQ(obj.indices, (std::vector<std::uint32_t>{0, 1, 2}));
-    EXPECT_EQ(obj.strand_sizes, std::vector<std::uint32_t>{3});
+    EXPECT_EQ(obj.element_sizes, std::vector<std::uint32_t>{3});
     EXPECT_TRUE(obj.objects.empty());
     EXPECT_THROW(hair::test::parse_obj("v 0 0 0\nl 1 2\n"), std::runtime_error);
 }

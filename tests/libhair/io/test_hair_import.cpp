@@ -276,24 +276,28 @@ TEST_F(HairImport, HairFileRoundTripsPointsSizesAndPerWispColours)
     EXPECT_FALSE(in.units);
 }
 
-TEST_F(HairImport, ObjRoundTripKeepsWispIdsAndExactFloats)
+TEST_F(HairImport, ObjRoundTripKeepsWispIdsAndExactFloatsInBothLayouts)
 {
     const HairStrands strands = sample_strands();
-    hair::write_obj_polylines(strands, path("a.obj"));
-    const ImportedHair in = hair::read_hair(path("a.obj"));
-
-    expect_bitwise_equal(in.strands.points, strands.points);
-    EXPECT_EQ(sizes_of(in.strands), sizes_of(strands));
-    ASSERT_EQ(in.strands.wisps.size(), strands.wisps.size());
-    for (std::size_t w = 0; w < strands.wisps.size(); ++w)
+    for (const hair::ObjLines lines : {hair::ObjLines::Segments, hair::ObjLines::Polylines})
     {
-        EXPECT_EQ(in.strands.wisps[w].wisp_id, strands.wisps[w].wisp_id);
-        EXPECT_EQ(in.strands.wisps[w].first_strand, strands.wisps[w].first_strand);
-        EXPECT_EQ(in.strands.wisps[w].strand_count, strands.wisps[w].strand_count);
-        EXPECT_EQ(in.group_names[w], "wisp_" + std::to_string(strands.wisps[w].wisp_id));
+        SCOPED_TRACE(hair::to_string(lines));
+        hair::write_obj_polylines(strands, path("a.obj"), nullptr, lines);
+        const ImportedHair in = hair::read_hair(path("a.obj"));
+
+        expect_bitwise_equal(in.strands.points, strands.points);
+        EXPECT_EQ(sizes_of(in.strands), sizes_of(strands));
+        ASSERT_EQ(in.strands.wisps.size(), strands.wisps.size());
+        for (std::size_t w = 0; w < strands.wisps.size(); ++w)
+        {
+            EXPECT_EQ(in.strands.wisps[w].wisp_id, strands.wisps[w].wisp_id);
+            EXPECT_EQ(in.strands.wisps[w].first_strand, strands.wisps[w].first_strand);
+            EXPECT_EQ(in.strands.wisps[w].strand_count, strands.wisps[w].strand_count);
+            EXPECT_EQ(in.group_names[w], "wisp_" + std::to_string(strands.wisps[w].wisp_id));
+        }
+        EXPECT_EQ(in.strands.lengths, arc_lengths(strands));
+        EXPECT_TRUE(in.notes.empty());
     }
-    EXPECT_EQ(in.strands.lengths, arc_lengths(strands));
-    EXPECT_TRUE(in.notes.empty());
 }
 
 TEST_F(HairImport, ObjTwoVertexElementsInARowAreOneStrandUnlessTheyTurnBack)
@@ -350,6 +354,35 @@ TEST_F(HairImport, UsdaRoundTripKeepsPrimsColoursUnitsAndExactFloats)
     EXPECT_EQ(in.up_axis, "Y");
 }
 
+TEST_F(HairImport, UsdaPrimvarLayoutReadsBackAsTheWispsWithTheirIdsAndColours)
+{
+    HairStrands strands = sample_strands();
+    strands.wisps.insert(
+        strands.wisps.begin() + 1,
+        HairStrands::WispRange{11, strands.wisps[1].first_strand, 0, 0, 0, 0, {1, 1, 1}});
+    hair::write_usda_curves(strands, hair::make_length_unit("mm"), path("a.usda"), nullptr,
+                            hair::UsdWispGroups::Primvar);
+    const ImportedHair in = hair::read_hair(path("a.usda"));
+
+    expect_bitwise_equal(in.strands.points, strands.points);
+    EXPECT_EQ(sizes_of(in.strands), sizes_of(strands));
+    const std::vector<std::size_t> written = {0, 2, 3};
+    ASSERT_EQ(in.strands.wisps.size(), written.size());
+    for (std::size_t w = 0; w < written.size(); ++w)
+    {
+        const HairStrands::WispRange& expected = strands.wisps[written[w]];
+        EXPECT_EQ(in.strands.wisps[w].wisp_id, expected.wisp_id);
+        EXPECT_EQ(in.strands.wisps[w].first_strand, expected.first_strand);
+        EXPECT_EQ(in.strands.wisps[w].strand_count, expected.strand_count);
+        EXPECT_EQ(in.strands.wisps[w].colour, expected.colour);
+        EXPECT_EQ(in.group_names[w],
+                  "/Hair/strands:groom_group_id=" + std::to_string(expected.wisp_id));
+    }
+    ASSERT_TRUE(in.units);
+    EXPECT_EQ(in.units->name, "mm");
+    EXPECT_TRUE(in.notes.empty());
+}
+
 TEST_F(HairImport, UsdaGroomGroupIdsGatherTheirCurvesInOrderOfFirstAppearance)
 {
     // A groom from elsewhere: ids need not be adjacent, nor our wisp ids.
@@ -396,14 +429,15 @@ TEST_F(HairImport, UsdaGroomGroupIdsGatherTheirCurvesInOrderOfFirstAppearance)
                         {"bad.usda:3", "groom_group_id[1] is 4294967296, not a 32-bit int"});
 }
 
-TEST_F(HairImport, ObjExportIsPlainLineElementsThatBlenderImportsAsEdges)
+TEST_F(HairImport, ObjExportIsTwoVertexLineElementsThatBlenderImportsAsEdges)
 {
     // Blender's OBJ importer turns `l` elements into loose edges; it needs plain positive
-    // indices of vertices already defined, one `l` per strand, and `o` per object.
+    // indices of vertices already defined and `o` per object, and Blender 3.4 keeps only the
+    // first segment of a longer element: one `l i i+1` per segment (tests/blender imports it).
     const HairStrands strands = sample_strands();
     hair::write_obj_polylines(strands, path("a.obj"));
     std::ifstream in(path("a.obj"));
-    const std::regex line_element("^l( [1-9][0-9]*){2,}$");
+    const std::regex segment("^l [1-9][0-9]* [1-9][0-9]*$");
     const std::regex vertex("^v -?[0-9.e+-]+ -?[0-9.e+-]+ -?[0-9.e+-]+$");
     const std::regex object("^o wisp_[0-9]+$");
     std::string line;
@@ -419,11 +453,12 @@ TEST_F(HairImport, ObjExportIsPlainLineElementsThatBlenderImportsAsEdges)
         }
         else if (line[0] == 'l')
         {
-            ASSERT_TRUE(std::regex_match(line, line_element)) << line;
+            ASSERT_TRUE(std::regex_match(line, segment)) << line;
             std::istringstream words(line.substr(2));
-            std::size_t index = 0;
-            while (words >> index)
-                ASSERT_LE(index, vertices) << "forward reference in: " << line;
+            std::size_t a = 0, b = 0;
+            words >> a >> b;
+            ASSERT_EQ(b, a + 1) << line;
+            ASSERT_LE(b, vertices) << "forward reference in: " << line;
             ++lines;
         }
         else
@@ -433,7 +468,7 @@ TEST_F(HairImport, ObjExportIsPlainLineElementsThatBlenderImportsAsEdges)
         }
     }
     EXPECT_EQ(vertices, strands.point_count());
-    EXPECT_EQ(lines, strands.strand_count());
+    EXPECT_EQ(lines, strands.point_count() - strands.strand_count());
     EXPECT_EQ(objects, strands.wisps.size());
 }
 

@@ -19,6 +19,7 @@
 #include "hair/analysis/point_match_options.h"
 #include "hair/experiments/parameter_sweep.h"
 #include "hair/base/units.h"
+#include "hair/io/hair_export_options.h"
 
 namespace hair {
 
@@ -128,6 +129,12 @@ struct Provenance
     //! record's style is then empty, its seeds and preview unused (JSON null): each set has its
     //! own.
     std::optional<CompareSettings> compare;
+    //! The layout of an OBJ hair or keys output (JSON `parameters.export.obj_lines`), and only of
+    //! one. None in records written before the option existed: those files are polylines.
+    std::optional<ObjLines> obj_lines;
+    //! The wisp grouping of a USDA hair or keys output (`parameters.export.usd_wisp_groups`), and
+    //! only of one. None in records written before the option existed: one prim per wisp.
+    std::optional<UsdWispGroups> usd_wisp_groups;
     int threads{0}; //!< as requested (0 = all); never changes the output
 
     //! The seed the strands were generated with.
@@ -151,6 +158,15 @@ Provenance statistics_provenance(const ProgramInfo& program, const InputFile& st
                                  const StatisticsSettings& settings, int threads,
                                  const std::string& out);
 
+//! Sets the layout field of the record's output format (obj_lines for "obj", usd_wisp_groups for
+//! "usda", of a hair or keys output) from `options`, and clears the other; nothing for others.
+void record_export_options(Provenance& record, const HairExportOptions& options);
+
+//! The layouts a record's hair or keys output was written with: its fields, and where one is
+//! absent (a record written before the options existed) the only layout of that time
+//! (ObjLines::Polylines, UsdWispGroups::Prims).
+HairExportOptions recorded_export_options(const Provenance& record);
+
 //! The output formats a kind allows ("hair", "obj", "usda" / "json", "csv" / "csv" for sweep
 //! rows / "json", "csv" for compare).
 bool output_format_allowed(OutputKind kind, const std::string& format);
@@ -159,6 +175,7 @@ bool output_format_allowed(OutputKind kind, const std::string& format);
 //! present exactly for Statistics and SweepRow outputs, sweep present for SweepRow, compare
 //! present exactly for Compare outputs (with no style, seed override, preview < 1, statistics or
 //! sweep; each set a "hair" or "style" set with its fields, samples and tolerance in range),
+//! obj_lines only for an OBJ and usd_wisp_groups only for a USDA hair or keys output,
 //! preview in (0, 1], bins in range, threads >= 0, a non-empty command).
 //! \throw InvalidInputException naming the field.
 void validate_provenance(const Provenance& record);

@@ -6,6 +6,7 @@
 
 #include "hair/generation/hair_strands.h"
 #include "hair/base/units.h"
+#include "hair/io/hair_export_options.h"
 
 namespace hair {
 
@@ -42,31 +43,39 @@ HairFormat hair_format_from_path(const std::string& path);
 void write_hair_file(const HairStrands& strands, const std::string& path,
                      const std::string& info = "Hair Studio");
 
-//! OBJ polylines: one `v` line per point, one `l` line per strand, an `o wisp_<id>` group per wisp.
+//! OBJ polylines: an `o wisp_<id>` group per wisp, one `v` line per point, and each strand's
+//! line elements as `lines` says: one two-vertex `l` per segment (ObjLines::Segments, the default:
+//! what Blender 3.4 and MeshLab read whole) or one `l` with all its vertices (ObjLines::Polylines).
 //! Vertex indices are global and 1-based; floats are shortest round-trip text (exact float32).
 //! With a record, the header comments end with `# hair-studio-provenance {...}` (its JSON on one
 //! line, provenance_json_line).
 //! \throw IOException when writing fails; InvalidInputException for a strand under 2 points.
 void write_obj_polylines(const HairStrands& strands, const std::string& path,
-                         const Provenance* provenance = nullptr);
+                         const Provenance* provenance = nullptr,
+                         ObjLines lines = ObjLines::Segments);
 
-//! USD ASCII: one `BasisCurves` prim (type linear) per wisp under `/Hair`, with
-//! `curveVertexCounts`, `points`, `widths` and `primvars:displayColor`; stage metadata
-//! `upAxis = "Y"`, `metersPerUnit` from `units`, `defaultPrim = "Hair"`. Widths are constant,
-//! 50 um converted to head units; displayColor is constant; extent includes half the width. A
-//! wisp without strands has no prim (USD needs at least one curve for a meaningful extent).
+//! USD ASCII BasisCurves (type linear) under `/Hair`: with UsdWispGroups::Prims one prim per wisp,
+//! `/Hair/wisp_<id>`, with a constant `primvars:displayColor`; with UsdWispGroups::Primvar one
+//! prim `/Hair/strands` holding every strand, with uniform (one value a curve)
+//! `primvars:groom_group_id` (the wisp id) and `primvars:displayColor` (the wisp colour). Every prim
+//! has `curveVertexCounts`, `points`, constant `widths` (USD's widths are diameters: 50 um, a human
+//! hair's diameter, converted to head units) and an extent that includes half the width. Stage
+//! metadata `upAxis = "Y"`, `metersPerUnit` from `units`, `defaultPrim = "Hair"`. A wisp without
+//! strands has no prim and no curve (USD needs at least one curve for a meaningful extent).
 //! With a record, the layer metadata has `customLayerData = { string hairStudioProvenance =
 //! "..." }`, the record's JSON line as a USD string (`\` and `"` escaped with a backslash).
 //! \throw IOException when writing fails; InvalidInputException for a strand under 2 points,
 //! repeated wisp ids or an invalid `units`.
 void write_usda_curves(const HairStrands& strands, const LengthUnit& units, const std::string& path,
-                       const Provenance* provenance = nullptr);
+                       const Provenance* provenance = nullptr,
+                       UsdWispGroups groups = UsdWispGroups::Prims);
 
-//! Writes `strands` in the format its extension names (case-insensitive), with the record where
-//! the format keeps it (HAIR: the sidecar and the reference in the info field).
+//! Writes `strands` in the format its extension names (case-insensitive), laid out as `options`
+//! says for that format, with the record where the format keeps it (HAIR: the sidecar and the
+//! reference in the info field). A record should say the same layout (record_export_options).
 //! \throw InvalidInputException for another extension, and what the writer throws.
 void write_hair(const HairStrands& strands, const LengthUnit& units, const std::string& path,
-                const Provenance* provenance = nullptr);
+                const Provenance* provenance = nullptr, const HairExportOptions& options = {});
 
 //! Per-wisp statistics of a generation.
 struct WispSummary
