@@ -133,6 +133,23 @@ add_test(NAME usd.validate_usda COMMAND ${CMAKE_COMMAND}
   -DWORK=${CMAKE_CURRENT_BINARY_DIR}/usd
   -P ${CMAKE_CURRENT_SOURCE_DIR}/usd/run_usd_test.cmake)
 
+# Blender reading our exports: the whole smooth demo through its OBJ importer (every segment),
+# HAIR and USDA through tools/blender/import_hair_curves.py. Label `client` (CI runs these in the
+# Debug stage only); skipped (77) with a message where there is no blender.
+if(Python_EXECUTABLE)
+  set(HAIR_CLIENT_PYTHON ${Python_EXECUTABLE})
+else()
+  find_program(HAIR_CLIENT_PYTHON NAMES python3 REQUIRED)
+endif()
+foreach(kind obj curves)
+  add_test(NAME client.blender_${kind}_import
+    COMMAND ${HAIR_CLIENT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/blender/run_blender_test.py ${kind}
+            --hairgen $<TARGET_FILE:hairgen> --data ${CMAKE_SOURCE_DIR}/data
+            --work ${CMAKE_CURRENT_BINARY_DIR}/blender_${kind})
+  set_tests_properties(client.blender_${kind}_import PROPERTIES LABELS client SKIP_RETURN_CODE 77
+    TIMEOUT 300 ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+endforeach()
+
 if(HAIR_BUILD_APP)
   add_subdirectory(widgets)
   add_subdirectory(app)
