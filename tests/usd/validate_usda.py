@@ -165,6 +165,72 @@ def run_validators(path, stage):
     return "UsdUtils.ComplianceChecker"
 
 
+def check_wisp_groups(hairgen, work, prims_name, primvar_name, summary_name):
+    """Both wisp groupings of the same strands, read by usd-core: one BasisCurves prim per wisp
+    named wisp_<id>, or one prim whose uniform int primvar groom_group_id gives each curve's wisp;
+    either way each wisp's curve count is the summary's. Widths are diameters: 50 um."""
+    with open(os.path.join(work, summary_name)) as f:
+        summary = json.load(f)
+    expected = {w["id"]: w["strand_count"] for w in summary["wisps"] if w["strand_count"] > 0}
+    strands = sum(expected.values())
+
+    stage = open_stage(os.path.join(work, prims_name))
+    per_prim = {}
+    for prim in stage.Traverse():
+        if prim.IsA(UsdGeom.BasisCurves):
+            curves = UsdGeom.BasisCurves(prim)
+            per_prim[prim.GetName()] = len(curves.GetCurveVertexCountsAttr().Get())
+    check(per_prim == {"wisp_{}".format(i): n for i, n in expected.items()},
+          "{}: curves per prim differ from the summary's wisps".format(prims_name))
+
+    stage = open_stage(os.path.join(work, primvar_name))
+    prims = [p for p in stage.Traverse() if p.IsA(UsdGeom.BasisCurves)]
+    if not check(len(prims) == 1 and prims[0].GetPath() == "/Hair/strands",
+                 "{}: BasisCurves prims {}, expected /Hair/strands alone".format(
+                     primvar_name, [str(p.GetPath()) for p in prims])):
+        return
+    curves = UsdGeom.BasisCurves(prims[0])
+    primvar = UsdGeom.PrimvarsAPI(prims[0]).GetPrimvar("groom_group_id")
+    if not check(primvar and primvar.HasAuthoredValue(), primvar_name + ": no groom_group_id"):
+        return
+    check(primvar.GetTypeName() == "int[]", "{}: groom_group_id is {}, not int[]".format(
+        primvar_name, primvar.GetTypeName()))
+    check(primvar.GetInterpolation() == UsdGeom.Tokens.uniform,
+          "{}: groom_group_id interpolation {}".format(primvar_name, primvar.GetInterpolation()))
+    ids = list(primvar.Get())
+    uniform_size = curves.ComputeUniformDataSize(Usd.TimeCode.Default())
+    check(len(ids) == uniform_size == strands,
+          "{}: {} groom_group_id values, {} curves, {} strands".format(
+              primvar_name, len(ids), uniform_size, strands))
+    per_id = {}
+    for i in ids:
+        per_id[i] = per_id.get(i, 0) + 1
+    check(per_id == expected, "{}: curves per groom_group_id differ from the summary's wisps"
+          .format(primvar_name))
+    check(ids == [i for i, n in expected.items() for _ in range(n)],
+          primvar_name + ": groom_group_id is not the wisps in document order")
+    colour = UsdGeom.PrimvarsAPI(prims[0]).GetPrimvar("displayColor")
+    check(colour.GetInterpolation() == UsdGeom.Tokens.uniform and len(colour.Get()) == strands,
+          "{}: displayColor {} with {} values".format(primvar_name, colour.GetInterpolation(),
+                                                      len(colour.Get())))
+    for name in (prims_name, primvar_name):
+        stage = open_stage(os.path.join(work, name))
+        for prim in stage.Traverse():
+            if prim.IsA(UsdGeom.BasisCurves):
+                widths = UsdGeom.BasisCurves(prim).GetWidthsAttr().Get()
+                metres = widths[0] * UsdGeom.GetStageMetersPerUnit(stage)
+                check(math.isclose(metres, 50e-6, rel_tol=1e-6),
+                      "{} {}: width {} m, expected a 50 um diameter".format(
+                          name, prim.GetPath(), metres))
+    # hairgen reads the primvar layout back as the wisps, ids and all.
+    info = json.loads(run([hairgen, "hair-info", "--hair", primvar_name, "--json"], work))
+    check(info["strands"] == strands and info["groups"] == len(expected),
+          "hair-info {}: {} strands in {} groups, wrote {} in {} wisps".format(
+              primvar_name, info["strands"], info["groups"], strands, len(expected)))
+    print("{}: one prim, {} curves with groom_group_id of {} wisps; {}: {} prims".format(
+        primvar_name, len(ids), len(per_id), prims_name, len(per_prim)))
+
+
 def check_our_reader_on_usd_core_output(hairgen, work):
     """A stage written by usd-core, read by hairgen hair-info: same counts, bounds and lengths."""
     path = os.path.join(work, "usd_core_written.usda")
@@ -245,9 +311,11 @@ def main():
 
     style = os.path.join(args.data, "styles", "curly_short.json")
     run([args.hairgen, "generate", "--style", style, "--out", "curly.usda", "--preview", "0.02",
-         "--keys", "keys.usda"], args.work)
+         "--keys", "keys.usda", "--stats", "curly.json"], args.work)
+    run([args.hairgen, "generate", "--style", style, "--out", "curly_primvar.usda", "--preview",
+         "0.02", "--usd-wisp-groups", "primvar", "--keys", "keys_primvar.usda"], args.work)
     api = None
-    for name in ("curly.usda", "keys.usda"):
+    for name in ("curly.usda", "keys.usda", "curly_primvar.usda", "keys_primvar.usda"):
         path = os.path.join(args.work, name)
         stage = open_stage(path)
         if stage is None:
@@ -256,6 +324,7 @@ def main():
         api = run_validators(path, stage)
         print("{}: {} BasisCurves prims, {} points, validated with {}".format(name, prims, points, api))
 
+    check_wisp_groups(args.hairgen, args.work, "curly.usda", "curly_primvar.usda", "curly.json")
     check_our_reader_on_usd_core_output(args.hairgen, args.work)
     if FAILURES:
         print("{} checks failed".format(len(FAILURES)))
