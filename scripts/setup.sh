@@ -17,6 +17,7 @@ PACKAGES=(
   python3-venv clang-format-14
   snakemake python3-distributed  # the sweep examples' engines (docs/experiments.md)
   python3-matplotlib  # scripts/plot_fit.py: a fit's figures against K as a PNG (docs/fit.md)
+  blender  # client tests: Blender 3.4 imports our exports (113 MB download, 448 MB, 14 s here)
 )
 
 missing=()
