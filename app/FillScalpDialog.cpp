@@ -446,7 +446,12 @@ void FillScalpDialog::render_()
                 .arg(shown_.wisps.size())
                 .arg(cm2, 0, 'f', 1)
                 .arg(mean > 0.0 ? lo / mean : 0.0, 0, 'f', 2)
-                .arg(mean > 0.0 ? hi / mean : 0.0, 0, 'f', 2));
+                .arg(mean > 0.0 ? hi / mean : 0.0, 0, 'f', 2) +
+            (mean > 0.0 && (lo < 0.75 * mean || hi > 1.25 * mean)
+                 ? tr(" The scalp's triangles are too coarse for %1 wisps of near-equal area: "
+                      "`hairgen fill --refine-scalp auto` writes a head with a finer scalp.")
+                       .arg(shown_.wisps.size())
+                 : QString()));
     }
     emit previewChanged();
 }

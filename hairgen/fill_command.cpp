@@ -3,8 +3,12 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
+#include "hair/base/errors.h"
 #include "hair/base/file_transaction.h"
+#include "hair/geometry/mesh.h"
+#include "hair/head/scalp_refine.h"
 #include "hair/style/open_style.h"
 #include "hair/style/scalp_fill.h"
 #include "hair/style/style_editing.h"
@@ -28,11 +32,81 @@ CLI::App* add_fill_command(CLI::App& app, FillCommandOptions& opt)
                     "parting drawn as a strip of triangles: a file of triangle indices (as "
                     "--scalp files), followed in order along its length; replaces --part");
     cmd->add_option("--flow", opt.flow, "overall flow: back, forward, down or a vector X,Y,Z");
+    cmd->add_option("--refine-scalp", opt.refine_scalp,
+                    "refine the head's scalp triangles first (each level splits them in 4) and "
+                    "fill the refined head, written beside the style: auto (enough for 16 "
+                    "triangles a wisp) or a level count 0 to 4");
+    cmd->add_option("--head-out", opt.head_out,
+                    "with --refine-scalp: the refined head (.obj, its scalp in the .scalp.txt "
+                    "sidecar); default <stem of --out>_head.obj");
     cmd->add_option("--seed", opt.seed, "seed of the partition and of the style");
     cmd->add_option("--name", opt.name, "style name; default: the name of --out");
     cmd->add_option("--out", opt.out, "output style document (.json)")->required();
     return cmd;
 }
+
+namespace {
+
+// The head to fill: `loaded`, or with --refine-scalp its refined copy, written as an OBJ with its
+// scalp sidecar and loaded back from there (so that the style names a file that opens as it was
+// filled).
+hair::Head refined_head(const FillCommandOptions& opt, const hair::Head& loaded,
+                        const fs::path& out)
+{
+    if (opt.refine_scalp.empty())
+        return loaded;
+    int levels = 0;
+    if (opt.refine_scalp == "auto")
+        levels = hair::scalp_refine_levels_for(loaded.scalp_triangles().size(), opt.wisps);
+    else if (opt.refine_scalp.size() == 1 && opt.refine_scalp[0] >= '0' &&
+             opt.refine_scalp[0] <= '0' + hair::max_scalp_refine_levels)
+        levels = opt.refine_scalp[0] - '0';
+    else
+        throw hair::InvalidInputException("--refine-scalp: auto or a level count 0 to " +
+                                          std::to_string(hair::max_scalp_refine_levels) +
+                                          ", got '" + opt.refine_scalp + "'");
+    if (levels == 0)
+        return loaded;
+    const fs::path head_out = opt.head_out.empty()
+                                  ? out.parent_path() / (out.stem().string() + "_head.obj")
+                                  : fs::path(opt.head_out);
+    if (lower_extension(head_out) != ".obj")
+        throw hair::InvalidInputException("--head-out: the refined head is written as .obj, got " +
+                                          head_out.string());
+    if (same_file(head_out, loaded.source_path()) || same_file(head_out, out))
+        throw hair::InvalidInputException("--head-out " + head_out.string() +
+                                          " is the head or the style file");
+    const hair::RefinedScalp r =
+        hair::refine_scalp(loaded.mesh(), loaded.scalp_triangles(), levels);
+    fs::path sidecar = head_out;
+    sidecar.replace_extension(".scalp.txt");
+    hair::FileTransaction files;
+    files.stage(head_out.string());
+    files.stage(sidecar.string());
+    files.write(head_out.string(),
+                [&](const std::string& path) { hair::save_mesh_obj(r.mesh, path); });
+    files.write(sidecar.string(), [&](const std::string& path) {
+        std::ofstream f(path, std::ios::binary);
+        f << "# The scalp of " << head_out.filename().string() << ": " << loaded.source_path()
+          << "'s scalp refined " << levels << " time(s) by hairgen fill --refine-scalp\n";
+        for (std::uint32_t t : r.scalp)
+            f << t << '\n';
+        if (!f.flush())
+            throw hair::IOException(path + ": could not write the scalp list");
+    });
+    files.commit();
+    hair::Head head = hair::Head::load(head_out.string(), loaded.units());
+    if (head.mesh().triangle_count() != r.mesh.triangle_count() ||
+        head.scalp_triangles() != r.scalp)
+        throw hair::IOException(head_out.string() +
+                                ": the refined head did not load back as written");
+    std::printf("hairgen: wrote %s: the scalp refined %d time(s), %zu to %zu triangles\n",
+                head_out.string().c_str(), levels, loaded.scalp_triangles().size(),
+                head.scalp_triangles().size());
+    return head;
+}
+
+} // namespace
 
 int run_fill(const FillCommandOptions& opt)
 {
@@ -48,9 +122,10 @@ int run_fill(const FillCommandOptions& opt)
     if (lower_extension(out) != ".json")
         throw hair::InvalidInputException("--out: a style document is written as .json, got " +
                                           out.string());
-    const hair::Head head = load_head_for(opt.head, nullptr, {});
-    if (same_file(out, head.source_path()))
+    const hair::Head loaded = load_head_for(opt.head, nullptr, {});
+    if (same_file(out, loaded.source_path()))
         throw hair::InvalidInputException("--out " + out.string() + " is the head file");
+    const hair::Head head = refined_head(opt, loaded, out);
     if (!opt.part_along.empty())
         hair::with_error_context("--part-along " + opt.part_along + ": ", [&] {
             fill.parting_line =

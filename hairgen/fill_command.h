@@ -18,6 +18,8 @@ struct FillCommandOptions
     std::string part{"centre"};
     std::string part_along; //!< a file of triangle indices: the parting drawn as a strip
     std::string flow{"back"};
+    std::string refine_scalp; //!< "auto" or 0..4: refine the head's scalp first (scalp_refine.h)
+    std::string head_out;     //!< where the refined head goes; default <stem>_head.obj
     std::uint64_t seed{1};
     std::string name;
     std::string out;

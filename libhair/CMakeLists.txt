@@ -69,6 +69,7 @@ add_library(libhair
   src/geometry/rotation_minimizing_frames.cpp
   src/geometry/triangle_graph.cpp
   src/head/head.cpp
+  src/head/scalp_refine.cpp
   src/head/mesh_soup.cpp
   src/head/read_obj.cpp
   src/head/read_off.cpp

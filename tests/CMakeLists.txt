@@ -46,6 +46,7 @@ add_executable(libhair_tests
   libhair/head/test_head_volume.cpp
   libhair/head/test_mesh_io.cpp
   libhair/head/test_real_heads.cpp
+  libhair/head/test_scalp_refine.cpp
   libhair/head/test_symmetry_plane.cpp
   libhair/io/test_hair_export.cpp
   libhair/io/test_hair_import.cpp

@@ -590,6 +590,11 @@ void validate_fill_options(const FillOptions& o)
     }
     if (o.parting_line.size() == 1)
         throw InvalidInputException("fill: a parting line needs at least 2 points");
+    if (!std::isfinite(o.min_piece_fraction) || o.min_piece_fraction < 0.0 ||
+        o.min_piece_fraction > 1.0)
+        throw InvalidInputException("fill: the smallest piece to fill must be in [0, 1] of a "
+                                    "wisp's area, got " +
+                                    format_number(o.min_piece_fraction));
 }
 
 ScalpPartition partition_scalp(const Head& head, const std::vector<std::uint32_t>& triangles,
@@ -1006,6 +1011,32 @@ std::vector<Wisp> fill_wisps(const StyleDocument& doc, const Head& head, const F
                     scalp.end());
         if (scalp.empty())
             throw InvalidInputException("fill: every scalp triangle already has a wisp");
+    }
+    if (options.min_piece_fraction > 0.0 && mode == FillMode::ReplaceAll)
+    {
+        // Pieces too small for a wisp of near-mean area stay bare (the largest never does).
+        // Not the free scalp's: its pieces are the gaps between the user's wisps, to be filled.
+        const detail::TriangleGraph graph = detail::build_triangle_graph(head, scalp);
+        int pieces = 0;
+        const std::vector<int> piece = detail::graph_components(graph, pieces);
+        if (pieces > 1)
+        {
+            std::vector<double> area(static_cast<std::size_t>(pieces), 0.0);
+            double total = 0.0;
+            for (std::size_t i = 0; i < scalp.size(); ++i)
+            {
+                area[static_cast<std::size_t>(piece[i])] += graph.area[i];
+                total += graph.area[i];
+            }
+            const auto largest = static_cast<int>(
+                std::max_element(area.begin(), area.end()) - area.begin());
+            const double least = options.min_piece_fraction * total / options.wisps;
+            std::vector<std::uint32_t> kept;
+            for (std::size_t i = 0; i < scalp.size(); ++i)
+                if (piece[i] == largest || area[static_cast<std::size_t>(piece[i])] >= least)
+                    kept.push_back(scalp[i]);
+            scalp = std::move(kept);
+        }
     }
     const ScalpPartition part = partition_scalp(head, scalp, options.wisps, options.seed);
     const CombField field(head, options);

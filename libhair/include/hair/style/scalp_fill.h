@@ -52,6 +52,12 @@ struct FillOptions
     double flow_weight{0.6};         //!< weight of the overall flow
     double margin_cm{0.2};           //!< how far outside the head the key strands stay, cm
     std::uint64_t seed{1};           //!< seeds the partition (same seed, same wisps)
+    //! With FillMode::ReplaceAll, a piece of the scalp (connected over shared edges) whose area
+    //! is below this fraction of the mean wisp area (the scalp's area / wisps) gets no wisp and
+    //! stays bare: a wisp there could not be near the others' area (MakeHuman's scalp has a piece
+    //! of 3% of a wisp). 0 gives every piece a wisp. In [0, 1]; the largest piece is always
+    //! filled. FillMode::FreeScalp fills every gap the wisps there leave.
+    double min_piece_fraction{0.25};
 };
 
 //! Checks the options' ranges. \throw InvalidInputException naming the option.
