@@ -15,11 +15,22 @@ if(HAIR_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${HAIR_CCACHE})
 endif()
 
+# A wheel (`pip install .`, scikit-build-core sets SKBUILD; pyproject.toml) builds libhair and the
+# Python module only: no programs, no Qt or VTK, no tests. Any of these can still be turned on.
+if(SKBUILD)
+  set(HAIR_BUILD_DEFAULT OFF)
+else()
+  set(HAIR_BUILD_DEFAULT ON)
+endif()
 option(HAIR_STRICT_BUILD "Treat warnings as errors" OFF)
-option(HAIR_BUILD_TESTS "Build the GoogleTest suite" ON)
-option(HAIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(HAIR_BUILD_APP "Build the VTK widgets and the Qt application" ON)
+option(HAIR_BUILD_TESTS "Build the GoogleTest suite" ${HAIR_BUILD_DEFAULT})
+option(HAIR_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${HAIR_BUILD_DEFAULT})
+option(HAIR_BUILD_PROGRAMS "Build hairgen and the data tools (tools/)" ${HAIR_BUILD_DEFAULT})
+option(HAIR_BUILD_APP "Build the VTK widgets and the Qt application" ${HAIR_BUILD_DEFAULT})
 option(HAIR_BUILD_PYTHON "Build the Python module hairstudio (pybind11) and its tests" ON)
+if(HAIR_BUILD_TESTS AND NOT HAIR_BUILD_PROGRAMS)
+  message(FATAL_ERROR "HAIR_BUILD_TESTS needs HAIR_BUILD_PROGRAMS (the tests run hairgen and the tools)")
+endif()
 option(HAIR_BUILD_FUZZERS
   "Build the libFuzzer targets of tests/fuzz (clang only; every target with ASan and UBSan)" OFF)
 option(HAIR_SANITIZE
@@ -36,7 +47,6 @@ find_package(CGAL REQUIRED)
 # Boost comes with CGAL; libhair uses Boost.Math (header-only) for chi-square p-values.
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
-find_package(CLI11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenSSL REQUIRED)
 find_package(nanoflann REQUIRED)
@@ -101,8 +111,11 @@ file(CREATE_LINK ${CMAKE_SOURCE_DIR}/data ${CMAKE_BINARY_DIR}/share/hairstudio/d
 include(GNUInstallDirs)
 
 add_subdirectory(libhair)
-add_subdirectory(hairgen)
-add_subdirectory(tools)
+if(HAIR_BUILD_PROGRAMS)
+  find_package(CLI11 REQUIRED)
+  add_subdirectory(hairgen)
+  add_subdirectory(tools)
+endif()
 
 if(HAIR_BUILD_PYTHON)
   # Debian's interpreter, which has python3-numpy and python3-pytest; the module only imports in

@@ -24,3 +24,14 @@ set_target_properties(hairstudio_python PROPERTIES OUTPUT_NAME hairstudio)
 target_link_libraries(hairstudio_python PRIVATE libhair libhair_build_info ${CMAKE_DL_LIBS})
 target_compile_definitions(hairstudio_python PRIVATE HAIR_VERSION="${PROJECT_VERSION}")
 hair_target_warnings(hairstudio_python)
+
+# The wheel (`pip install .`, pyproject.toml, scikit-build-core installs the component `python`
+# only): the module at the top of site-packages and the default head and demo styles in the
+# wheel's data tree, which pip puts at <prefix>/share/hairstudio/data (the venv's or the user's
+# prefix, the parent of lib/pythonX.Y/site-packages), where the module finds them walking up
+# from its own file (hair/base/data_folder.h). A plain `cmake --install` installs neither.
+if(SKBUILD)
+  install(TARGETS hairstudio_python LIBRARY DESTINATION . COMPONENT python)
+  install(DIRECTORY ${CMAKE_SOURCE_DIR}/data/
+          DESTINATION ${SKBUILD_DATA_DIR}/share/hairstudio/data COMPONENT python)
+endif()

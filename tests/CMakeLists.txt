@@ -160,3 +160,18 @@ add_test(NAME install.downstream COMMAND ${CMAKE_COMMAND}
   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 math(EXPR HAIR_INSTALL_TEST_TIMEOUT "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
 set_tests_properties(install.downstream PROPERTIES TIMEOUT ${HAIR_INSTALL_TEST_TIMEOUT})
+
+# The wheel (docs/python.md, *Installing with pip*), read by an outside program (label client: CI
+# runs it in the Debug stage only): built from the repository by pip with the backend of
+# pyproject.toml (scikit-build-core, pybind11 from PyPI; skipped without network), installed into
+# a fresh venv with numpy, then `import hairstudio` from another folder with numpy 2.x and 1.x.
+# Its build folder and backend venv stay in tests/packages/wheel/: a rerun compiles only what
+# changed.
+if(HAIR_BUILD_PYTHON)
+  add_test(NAME packages.wheel
+    COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/packages/wheel_test.py
+            --source ${CMAKE_SOURCE_DIR} --work ${CMAKE_CURRENT_BINARY_DIR}/packages/wheel
+            --python ${Python_EXECUTABLE})
+  # A cold build compiles libhair and the module in Release (minutes on two cores).
+  set_tests_properties(packages.wheel PROPERTIES LABELS client SKIP_RETURN_CODE 77 TIMEOUT 1800)
+endif()
