@@ -153,6 +153,10 @@ endif()
 # HairStudio::hair; libhair/CMakeLists.txt), and the default head and demo styles in
 # P/share/hairstudio/data, where the installed programs find them (hair/base/data_folder.h).
 install(DIRECTORY data/ DESTINATION share/hairstudio/data)
+# The Debian package of that installation (cpack -G DEB; cmake/Packaging.cmake).
+if(NOT SKBUILD)
+  include(cmake/Packaging.cmake)
+endif()
 
 if(HAIR_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -65,3 +65,9 @@ vtk_module_autoinit(TARGETS hairstudio MODULES VTK::GUISupportQt ${HAIR_VTK_WIDG
                                                  ${HAIR_VTK_CHART_MODULES})
 hair_target_warnings(hairstudio)
 install(TARGETS hairstudio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The desktop integration (freedesktop.org): the launcher entry, which opens style files; the
+# icon; the style file's MIME type (desktop/hairstudio.xml). Desktops pick them up from
+# <prefix>/share (the Debian package's triggers update their caches: cmake/Packaging.cmake).
+install(FILES desktop/hairstudio.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+install(FILES desktop/hairstudio.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+install(FILES desktop/hairstudio.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/mime/packages)

@@ -151,6 +151,20 @@ if(HAIR_SANITIZE OR HAIR_BUILD_FUZZERS)
 endif()
 install(TARGETS libhair libhair_build_info EXPORT HairStudioTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# A stripped installation (`cmake --install --strip`, the Debian package: CPACK_STRIP_FILES)
+# strips the programs and also the debug information of the static libraries, as Debian's
+# dh_strip does (a Debug libhair.a is 144 MB, 48 MB without its debug information).
+install(CODE "
+  if(CMAKE_INSTALL_DO_STRIP)
+    foreach(lib $<TARGET_FILE_NAME:libhair> $<TARGET_FILE_NAME:libhair_build_info>)
+      execute_process(COMMAND \"${CMAKE_STRIP}\" --strip-debug
+        \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_LIBDIR}/\${lib}\"
+        RESULT_VARIABLE rc)
+      if(NOT rc EQUAL 0)
+        message(FATAL_ERROR \"${CMAKE_STRIP} --strip-debug \${lib}: exit \${rc}\")
+      endif()
+    endforeach()
+  endif()")
 install(DIRECTORY include/hair DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 set(HAIR_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/HairStudio)
 install(EXPORT HairStudioTargets NAMESPACE HairStudio:: DESTINATION ${HAIR_PACKAGE_DIR})

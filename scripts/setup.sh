@@ -15,6 +15,7 @@ PACKAGES=(
   libvtk9-qt-dev qtbase5-dev xvfb xauth
   python3-dev pybind11-dev python3-numpy python3-pytest
   python3-venv clang-format-14
+  dpkg-dev desktop-file-utils shared-mime-info
 )
 
 missing=()

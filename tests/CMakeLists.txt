@@ -161,12 +161,20 @@ add_test(NAME install.downstream COMMAND ${CMAKE_COMMAND}
 math(EXPR HAIR_INSTALL_TEST_TIMEOUT "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
 set_tests_properties(install.downstream PROPERTIES TIMEOUT ${HAIR_INSTALL_TEST_TIMEOUT})
 
-# The wheel (docs/python.md, *Installing with pip*), read by an outside program (label client: CI
-# runs it in the Debug stage only): built from the repository by pip with the backend of
-# pyproject.toml (scikit-build-core, pybind11 from PyPI; skipped without network), installed into
-# a fresh venv with numpy, then `import hairstudio` from another folder with numpy 2.x and 1.x.
-# Its build folder and backend venv stay in tests/packages/wheel/: a rerun compiles only what
-# changed.
+# The packages (docs/building.md, *Packages*), each read by an outside program (label client: CI
+# runs them in the Debug stage only). packages.deb: `cpack -G DEB` on this build tree, the
+# package read by dpkg-deb, unpacked into a scratch root and its hairgen run there.
+# packages.wheel: the wheel built from the repository by pip with the backend of pyproject.toml
+# (scikit-build-core, pybind11 from PyPI; skipped without network), installed into a fresh venv
+# with numpy, then `import hairstudio` from another folder with numpy 2.x and 1.x. Its build
+# folder and backend venv stay in tests/packages/wheel/: a rerun compiles only what changed.
+add_test(NAME packages.deb COMMAND ${CMAKE_COMMAND}
+  -DBINARY_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+  -DWORK=${CMAKE_CURRENT_BINARY_DIR}/packages/deb -DHAIRGEN=$<TARGET_FILE:hairgen>
+  -DVERSION=${PROJECT_VERSION} -DWITH_APP=${HAIR_BUILD_APP}
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/packages/deb_test.cmake)
+math(EXPR HAIR_DEB_TEST_TIMEOUT "300 * ${HAIR_TEST_TIMEOUT_SCALE}")
+set_tests_properties(packages.deb PROPERTIES LABELS client TIMEOUT ${HAIR_DEB_TEST_TIMEOUT})
 if(HAIR_BUILD_PYTHON)
   add_test(NAME packages.wheel
     COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/packages/wheel_test.py
