@@ -10,12 +10,17 @@
 # packages HairStudioConfig.cmake looks for: Suggests. desktop-file-utils, shared-mime-info and
 # hicolor-icon-theme update their caches from dpkg triggers: no maintainer scripts.
 
-# The Maintainer field: whoever builds the package, as Debian's own tools take it ($DEBFULLNAME
-# and $DEBEMAIL at configure time), else the project's name at this machine.
-if(DEFINED ENV{DEBEMAIL} AND NOT "$ENV{DEBEMAIL}" STREQUAL "")
-  set(hair_maintainer "$ENV{DEBEMAIL}")
-  if(DEFINED ENV{DEBFULLNAME} AND NOT "$ENV{DEBFULLNAME}" STREQUAL "")
-    set(hair_maintainer "$ENV{DEBFULLNAME} <$ENV{DEBEMAIL}>")
+# The Maintainer field: whoever builds the package, as Debian's own tools (dch) take it:
+# $DEBFULLNAME and $DEBEMAIL (else $EMAIL) at configure time, else the project at this machine's
+# name (lintian calls that address bogus: set DEBEMAIL or HAIR_PACKAGE_MAINTAINER for a release).
+set(hair_email "$ENV{DEBEMAIL}")
+if(hair_email STREQUAL "")
+  set(hair_email "$ENV{EMAIL}")
+endif()
+if(NOT hair_email STREQUAL "")
+  set(hair_maintainer "${hair_email}")
+  if(NOT "$ENV{DEBFULLNAME}" STREQUAL "")
+    set(hair_maintainer "$ENV{DEBFULLNAME} <${hair_email}>")
   endif()
 else()
   cmake_host_system_information(RESULT hair_host QUERY HOSTNAME)
