@@ -18,6 +18,7 @@ PACKAGES=(
   snakemake python3-distributed  # the sweep examples' engines (docs/experiments.md)
   python3-matplotlib  # scripts/plot_fit.py: a fit's figures against K as a PNG (docs/fit.md)
   blender  # client tests: Blender 3.4 imports our exports (113 MB download, 448 MB, 14 s here)
+  dpkg-dev desktop-file-utils shared-mime-info  # the Debian package and its test (docs/building.md)
 )
 
 missing=()
