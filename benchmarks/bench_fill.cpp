@@ -1,6 +1,8 @@
 // Fill the scalp in one step (issue 13): hair::fill_document with N = 400 wisps of 10 cm on the
 // default head and the three real heads of ../shared/data/heads (a head that is absent is
-// reported as an error of its case). Target: <= 2 s a fill on 2 cores in Release.
+// reported as an error of its case), and on the two coarse ones with their scalps refined as
+// `hairgen fill --refine-scalp auto` does (refined = 1). Target: <= 2 s a fill on 2 cores in
+// Release. BM_RefineScalp times that refinement and the refined head's construction.
 //
 //   build/release/benchmarks/bench_fill --benchmark_repetitions=5
 //
@@ -15,6 +17,7 @@
 #include <string>
 
 #include "hair/head/head.h"
+#include "hair/head/scalp_refine.h"
 #include "hair/generation/wisp_generator.h"
 #include "hair/style/brushes.h"
 #include "hair/style/scalp_fill.h"
@@ -38,17 +41,28 @@ const BenchHead kHeads[] = {
     {"makehuman", std::string(HAIR_SHARED_HEADS) + "/makehuman/makehuman_head.obj", {"dm", 10.0}},
 };
 
-const hair::Head* head_for(const BenchHead& h)
+// The head refined for 400 wisps (scalp_refine_levels_for), as hairgen fill --refine-scalp auto.
+hair::Head refined(const hair::Head& head)
+{
+    const int levels = hair::scalp_refine_levels_for(head.scalp_triangles().size(), 400);
+    hair::RefinedScalp r = hair::refine_scalp(head.mesh(), head.scalp_triangles(), levels);
+    return hair::Head(std::move(r.mesh), head.units(), std::move(r.scalp));
+}
+
+const hair::Head* head_for(const BenchHead& h, bool refine = false)
 {
     static std::map<std::string, std::unique_ptr<hair::Head>> cache;
-    auto it = cache.find(h.name);
+    const std::string key = std::string(h.name) + (refine ? " refined" : "");
+    auto it = cache.find(key);
     if (it == cache.end())
     {
         if (!std::filesystem::exists(h.path))
             return nullptr;
         auto head = std::make_unique<hair::Head>(hair::Head::load(h.path, h.units));
+        if (refine)
+            head = std::make_unique<hair::Head>(refined(*head));
         head->volume(); // built once, not timed
-        it = cache.emplace(h.name, std::move(head)).first;
+        it = cache.emplace(key, std::move(head)).first;
     }
     return it->second.get();
 }
@@ -56,8 +70,9 @@ const hair::Head* head_for(const BenchHead& h)
 void BM_Fill(benchmark::State& state)
 {
     const BenchHead& h = kHeads[state.range(0)];
-    state.SetLabel(h.name);
-    const hair::Head* head = head_for(h);
+    const bool refine = state.range(2) != 0;
+    state.SetLabel(std::string(h.name) + (refine ? " refined" : ""));
+    const hair::Head* head = head_for(h, refine);
     if (!head)
     {
         state.SkipWithError((h.path + " is absent").c_str());
@@ -75,6 +90,26 @@ void BM_Fill(benchmark::State& state)
     }
     state.counters["wisps"] = static_cast<double>(options.wisps);
     state.counters["scalp_triangles"] = static_cast<double>(head->scalp_triangles().size());
+}
+
+void BM_RefineScalp(benchmark::State& state)
+{
+    const BenchHead& h = kHeads[state.range(0)];
+    state.SetLabel(h.name);
+    const hair::Head* head = head_for(h);
+    if (!head)
+    {
+        state.SkipWithError((h.path + " is absent").c_str());
+        return;
+    }
+    std::size_t triangles = 0;
+    for (auto _ : state)
+    {
+        const hair::Head fine = refined(*head);
+        triangles = fine.scalp_triangles().size();
+        benchmark::DoNotOptimize(triangles);
+    }
+    state.counters["scalp_triangles"] = static_cast<double>(triangles);
 }
 
 // One step of a comb stroke (hair::edit::brush_step, 10 px of cursor motion, radius 60 px,
@@ -138,11 +173,20 @@ BENCHMARK(BM_CombStep)
     ->UseRealTime();
 
 BENCHMARK(BM_Fill)
-    ->ArgNames({"head", "wisps"})
-    ->Args({0, 400})
-    ->Args({1, 400})
-    ->Args({2, 400})
-    ->Args({3, 400})
+    ->ArgNames({"head", "wisps", "refined"})
+    ->Args({0, 400, 0})
+    ->Args({1, 400, 0})
+    ->Args({2, 400, 0})
+    ->Args({3, 400, 0})
+    ->Args({2, 400, 1})
+    ->Args({3, 400, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+BENCHMARK(BM_RefineScalp)
+    ->ArgNames({"head"})
+    ->Arg(2)
+    ->Arg(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
