@@ -1028,8 +1028,8 @@ std::vector<Wisp> fill_wisps(const StyleDocument& doc, const Head& head, const F
                 area[static_cast<std::size_t>(piece[i])] += graph.area[i];
                 total += graph.area[i];
             }
-            const auto largest = static_cast<int>(
-                std::max_element(area.begin(), area.end()) - area.begin());
+            const auto largest =
+                static_cast<int>(std::max_element(area.begin(), area.end()) - area.begin());
             const double least = options.min_piece_fraction * total / options.wisps;
             std::vector<std::uint32_t> kept;
             for (std::size_t i = 0; i < scalp.size(); ++i)
