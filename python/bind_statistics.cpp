@@ -204,6 +204,65 @@ py::object with_record(hair::StyleStatistics stats, const Style& style, const ha
     return o;
 }
 
+// A figure of one wisp of generated hair (hair::wisp_density, ...) and of the whole style
+// (hair::style_density, ...).
+template <class Result>
+using WispFigure = Result (*)(const hair::StyleDocument&, const hair::Head&,
+                              const hair::HairStrands&, std::uint32_t,
+                              const hair::StatisticsOptions&);
+template <class Result>
+using StyleFigure = Result (*)(const hair::StyleDocument&, const hair::Head&,
+                               const hair::HairStrands&, const hair::StatisticsOptions&);
+
+// Binds `figure` as `name`(style, head, hair, wisp_id, bins, min_expected,
+// off_scalp_tolerance_cm, seed), run by of_style, documented by `doc` and the options.
+template <class Result>
+void def_wisp_figure(py::module_& m, const char* name, WispFigure<Result> figure, const char* doc)
+{
+    m.def(
+        name,
+        [figure](const Style& style, const hair::Head& head, const Hair& h, std::uint32_t wisp_id,
+                 int bins, double min_expected, double tol, std::optional<std::uint64_t> seed) {
+            return of_style(style, head, h, bins, min_expected, tol, seed,
+                            [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
+                                return figure(d, hd, s, wisp_id, o);
+                            });
+        },
+        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
+        HAIR_STATISTICS_ARGS, with_options(doc).c_str());
+}
+
+// Binds `figure` as `name`(style, head, hair, bins, min_expected, off_scalp_tolerance_cm, seed),
+// run by of_style, documented by `doc` and the options.
+template <class Result>
+void def_style_figure(py::module_& m, const char* name, StyleFigure<Result> figure, const char* doc)
+{
+    m.def(
+        name,
+        [figure](const Style& style, const hair::Head& head, const Hair& h, int bins,
+                 double min_expected, double tol, std::optional<std::uint64_t> seed) {
+            return of_style(style, head, h, bins, min_expected, tol, seed,
+                            [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
+                                return figure(d, hd, s, o);
+                            });
+        },
+        py::arg("style"), py::arg("head"), py::arg("hair"), HAIR_STATISTICS_ARGS,
+        with_options(doc).c_str());
+}
+
+// Every figure of the style and of each wisp with its record (with_record): style_statistics and
+// Hair.statistics.
+py::object recorded_style_statistics(const Style& style, const hair::Head& head, const Hair& h,
+                                     int bins, double min_expected, double tol,
+                                     std::optional<std::uint64_t> seed)
+{
+    return with_record(of_style(style, head, h, bins, min_expected, tol, seed,
+                                [](const auto& d, const auto& hd, const auto& s, const auto& o) {
+                                    return hair::style_statistics(d, hd, s, o);
+                                }),
+                       style, head, h);
+}
+
 // A property getter of RootDensityMap: one field of every triangle.
 template <class T>
 auto roots_of(T hair::TriangleRoots::*field)
@@ -706,29 +765,10 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
         "off_scalp_strands.");
 
     // Figures of generated hair against its style.
-    m.def(
-        "wisp_density",
-        [](const Style& style, const hair::Head& head, const Hair& h, std::uint32_t wisp_id,
-           int bins, double min_expected, double tol, std::optional<std::uint64_t> seed) {
-            return of_style(style, head, h, bins, min_expected, tol, seed,
-                            [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
-                                return hair::wisp_density(d, hd, s, wisp_id, o);
-                            });
-        },
-        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
-        HAIR_STATISTICS_ARGS,
-        with_options("DensityFigures of one wisp of generated hair.").c_str());
-    m.def(
-        "style_density",
-        [](const Style& style, const hair::Head& head, const Hair& h, int bins, double min_expected,
-           double tol, std::optional<std::uint64_t> seed) {
-            return of_style(style, head, h, bins, min_expected, tol, seed,
-                            [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
-                                return hair::style_density(d, hd, s, o);
-                            });
-        },
-        py::arg("style"), py::arg("head"), py::arg("hair"), HAIR_STATISTICS_ARGS,
-        with_options("DensityFigures of the whole style.").c_str());
+    def_wisp_figure(m, "wisp_density", &hair::wisp_density,
+                    "DensityFigures of one wisp of generated hair.");
+    def_style_figure(m, "style_density", &hair::style_density,
+                     "DensityFigures of the whole style.");
     m.def(
         "key_length_statistics",
         [](const Style& style, const hair::Head& head) {
@@ -739,108 +779,29 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
         },
         py::arg("style"), py::arg("head"),
         "SampleStatistics of the key strand lengths over the style's wisps (head units).");
-    m.def(
-        "wisp_length_histogram",
-        [](const Style& style, const hair::Head& head, const Hair& h, std::uint32_t wisp_id,
-           int bins, double min_expected, double tol, std::optional<std::uint64_t> seed) {
-            return of_style(style, head, h, bins, min_expected, tol, seed,
-                            [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
-                                return hair::wisp_length_histogram(d, hd, s, wisp_id, o);
-                            });
-        },
-        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
-        HAIR_STATISTICS_ARGS,
-        with_options("A wisp's member lengths in `bins` bins over [0.90 K, 1.00 K] (head units), "
-                     "with the counts expected from its requested truncated Gaussian.")
-            .c_str());
-    m.def(
-        "style_length_histogram",
-        [](const Style& style, const hair::Head& head, const Hair& h, int bins, double min_expected,
-           double tol, std::optional<std::uint64_t> seed) {
-            return of_style(style, head, h, bins, min_expected, tol, seed,
-                            [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
-                                return hair::style_length_histogram(d, hd, s, o);
-                            });
-        },
-        py::arg("style"), py::arg("head"), py::arg("hair"), HAIR_STATISTICS_ARGS,
-        with_options("Relative lengths L / K of all strands over [0.90, 1.00], with the pooled "
-                     "expected counts of every wisp.")
-            .c_str());
-    m.def(
-        "wisp_offset_profile",
-        [](const Style& style, const hair::Head& head, const Hair& h, std::uint32_t wisp_id,
-           int bins, double min_expected, double tol, std::optional<std::uint64_t> seed) {
-            return of_style(style, head, h, bins, min_expected, tol, seed,
-                            [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
-                                return hair::wisp_offset_profile(d, hd, s, wisp_id, o);
-                            });
-        },
-        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
-        HAIR_STATISTICS_ARGS,
-        with_options("OffsetProfile of a wisp's members per control point index.").c_str());
-    m.def(
-        "style_offset_profile",
-        [](const Style& style, const hair::Head& head, const Hair& h, int bins, double min_expected,
-           double tol, std::optional<std::uint64_t> seed) {
-            return of_style(style, head, h, bins, min_expected, tol, seed,
-                            [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
-                                return hair::style_offset_profile(d, hd, s, o);
-                            });
-        },
-        py::arg("style"), py::arg("head"), py::arg("hair"), HAIR_STATISTICS_ARGS,
-        with_options("OffsetProfile pooled over every wisp per control point index.").c_str());
-    m.def(
-        "wisp_root_density_map",
-        [](const Style& style, const hair::Head& head, const Hair& h, std::uint32_t wisp_id,
-           int bins, double min_expected, double tol, std::optional<std::uint64_t> seed) {
-            return of_style(style, head, h, bins, min_expected, tol, seed,
-                            [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
-                                return hair::wisp_root_density_map(d, hd, s, wisp_id, o);
-                            });
-        },
-        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
-        HAIR_STATISTICS_ARGS,
-        with_options("A wisp's roots per triangle over its own triangles, each on the triangle "
-                     "it was sampled on.")
-            .c_str());
-    m.def(
-        "style_root_density_map",
-        [](const Style& style, const hair::Head& head, const Hair& h, int bins, double min_expected,
-           double tol, std::optional<std::uint64_t> seed) {
-            return of_style(style, head, h, bins, min_expected, tol, seed,
-                            [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
-                                return hair::style_root_density_map(d, hd, s, o);
-                            });
-        },
-        py::arg("style"), py::arg("head"), py::arg("hair"), HAIR_STATISTICS_ARGS,
-        with_options("Every wisp's roots per triangle over the scalp (overlapping wisps add up).")
-            .c_str());
-    m.def(
-        "wisp_statistics",
-        [](const Style& style, const hair::Head& head, const Hair& h, std::uint32_t wisp_id,
-           int bins, double min_expected, double tol, std::optional<std::uint64_t> seed) {
-            return of_style(style, head, h, bins, min_expected, tol, seed,
-                            [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
-                                return hair::wisp_statistics(d, hd, s, wisp_id, o);
-                            });
-        },
-        py::arg("style"), py::arg("head"), py::arg("hair"), py::arg("wisp_id"),
-        HAIR_STATISTICS_ARGS, with_options("Every figure of one wisp (WispStatistics).").c_str());
-    m.def(
-        "style_statistics",
-        [](const Style& style, const hair::Head& head, const Hair& h, int bins, double min_expected,
-           double tol, std::optional<std::uint64_t> seed) {
-            return with_record(
-                of_style(style, head, h, bins, min_expected, tol, seed,
-                         [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
-                             return hair::style_statistics(d, hd, s, o);
-                         }),
-                style, head, h);
-        },
-        py::arg("style"), py::arg("head"), py::arg("hair"), HAIR_STATISTICS_ARGS,
-        with_options("Every figure of the style and of each wisp (StyleStatistics): what "
-                     "`hairgen stats` computes, the same values as the single-figure functions.")
-            .c_str());
+    def_wisp_figure(m, "wisp_length_histogram", &hair::wisp_length_histogram,
+                    "A wisp's member lengths in `bins` bins over [0.90 K, 1.00 K] (head units), "
+                    "with the counts expected from its requested truncated Gaussian.");
+    def_style_figure(m, "style_length_histogram", &hair::style_length_histogram,
+                     "Relative lengths L / K of all strands over [0.90, 1.00], with the pooled "
+                     "expected counts of every wisp.");
+    def_wisp_figure(m, "wisp_offset_profile", &hair::wisp_offset_profile,
+                    "OffsetProfile of a wisp's members per control point index.");
+    def_style_figure(m, "style_offset_profile", &hair::style_offset_profile,
+                     "OffsetProfile pooled over every wisp per control point index.");
+    def_wisp_figure(m, "wisp_root_density_map", &hair::wisp_root_density_map,
+                    "A wisp's roots per triangle over its own triangles, each on the triangle "
+                    "it was sampled on.");
+    def_style_figure(m, "style_root_density_map", &hair::style_root_density_map,
+                     "Every wisp's roots per triangle over the scalp (overlapping wisps add up).");
+    def_wisp_figure(m, "wisp_statistics", &hair::wisp_statistics,
+                    "Every figure of one wisp (WispStatistics).");
+    m.def("style_statistics", &recorded_style_statistics, py::arg("style"), py::arg("head"),
+          py::arg("hair"), HAIR_STATISTICS_ARGS,
+          with_options("Every figure of the style and of each wisp (StyleStatistics): what "
+                       "`hairgen stats` computes, the same values as the single-figure "
+                       "functions.")
+              .c_str());
 
     m.def("hairgen_stats_record", &hairgen_stats_record, py::arg("style"), py::arg("head"),
           py::arg("out"), py::arg("bins") = 20, py::arg("seed") = py::none(),
@@ -869,12 +830,7 @@ void bind_statistics(py::module_& m, py::class_<Hair>& hair_class)
         "statistics",
         [](const Hair& h, const Style& style, const hair::Head& head, int bins, double min_expected,
            double tol, std::optional<std::uint64_t> seed) {
-            return with_record(
-                of_style(style, head, h, bins, min_expected, tol, seed,
-                         [&](const auto& d, const auto& hd, const auto& s, const auto& o) {
-                             return hair::style_statistics(d, hd, s, o);
-                         }),
-                style, head, h);
+            return recorded_style_statistics(style, head, h, bins, min_expected, tol, seed);
         },
         py::arg("style"), py::arg("head"), HAIR_STATISTICS_ARGS,
         "hs.style_statistics(style, head, self, ...).");
