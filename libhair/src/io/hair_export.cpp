@@ -80,6 +80,16 @@ public:
         const auto result = std::to_chars(p, p + max_number_chars_, value);
         commit(result.ptr);
     }
+    // The three coordinates at `v`, `separator` (a char or text) between them.
+    template <typename Separator>
+    void put_xyz(const float* v, Separator separator)
+    {
+        put_number(v[0]);
+        put(separator);
+        put_number(v[1]);
+        put(separator);
+        put_number(v[2]);
+    }
     void put_u16_le(std::uint16_t v)
     {
         char* p = claim(2);
@@ -167,11 +177,7 @@ void check_strands(const HairStrands& strands, std::uint32_t min_points, const c
 void put_vec3(OutputFile& out, const float* v)
 {
     out.put('(');
-    out.put_number(v[0]);
-    out.put(", ");
-    out.put_number(v[1]);
-    out.put(", ");
-    out.put_number(v[2]);
+    out.put_xyz(v, ", ");
     out.put(')');
 }
 
@@ -337,11 +343,7 @@ void write_obj_polylines(const HairStrands& strands, const std::string& path,
         {
             const float* v = strands.points.data() + 3 * std::size_t{p};
             out.put("v ");
-            out.put_number(v[0]);
-            out.put(' ');
-            out.put_number(v[1]);
-            out.put(' ');
-            out.put_number(v[2]);
+            out.put_xyz(v, ' ');
             out.put('\n');
         }
         for (std::size_t s = range.first_strand; s < end_strand; ++s)

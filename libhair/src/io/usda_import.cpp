@@ -425,8 +425,10 @@ private:
         return value;
     }
 
-    // `[(x, y, z), ...]`, appended to `out`; `None` reads as no value (false).
-    bool vec3_array(std::vector<float>& out, const std::string& what, std::size_t points_before)
+    // `[e, ...]`: `entry()` reads each e (appending it to its output) and is followed by ',' or
+    // ']'; `None` reads as no value (false).
+    template <typename Entry>
+    bool array(const std::string& what, Entry&& entry)
     {
         if (lex_.peek().is_word("None"))
         {
@@ -436,6 +438,21 @@ private:
         expect('[', "to open ", what);
         while (!lex_.peek().is(']'))
         {
+            entry();
+            if (lex_.peek().is(','))
+                lex_.next();
+            else if (!lex_.peek().is(']'))
+                throw lex_.error(lex_.peek().offset, "expected ',' or ']' in " + what + ", got " +
+                                                         describe(lex_.peek()));
+        }
+        lex_.next();
+        return true;
+    }
+
+    // `[(x, y, z), ...]`, appended to `out`; `None` reads as no value (false).
+    bool vec3_array(std::vector<float>& out, const std::string& what, std::size_t points_before)
+    {
+        return array(what, [&] {
             expect('(', "to open an entry of ", what);
             for (int k = 0; k < 3; ++k)
             {
@@ -456,68 +473,36 @@ private:
                                      " points, over the limit of " +
                                      std::to_string(options_.max_points) +
                                      " (HairImportOptions::max_points)");
-            if (lex_.peek().is(','))
-                lex_.next();
-            else if (!lex_.peek().is(']'))
-                throw lex_.error(lex_.peek().offset, "expected ',' or ']' in " + what + ", got " +
-                                                         describe(lex_.peek()));
-        }
-        lex_.next();
-        return true;
+        });
+    }
+
+    // `[i, j, ...]` of integers in [lo, hi] (another is not `kind`), appended to `out`; `None`
+    // reads as no value (false).
+    template <typename T>
+    bool integer_array(std::vector<T>& out, const std::string& what, long long lo, long long hi,
+                       const char* kind)
+    {
+        return array(what, [&] {
+            const Token t = lex_.next();
+            const long long n = number<long long>(t, what);
+            if (n < lo || n > hi)
+                throw lex_.error(t.offset, what + "[" + std::to_string(out.size()) + "] is " +
+                                               std::string(t.text) + ", not " + kind);
+            out.push_back(static_cast<T>(n));
+        });
     }
 
     bool count_array(std::vector<std::uint32_t>& out, const std::string& what)
     {
-        if (lex_.peek().is_word("None"))
-        {
-            lex_.next();
-            return false;
-        }
-        expect('[', "to open ", what);
-        while (!lex_.peek().is(']'))
-        {
-            const Token t = lex_.next();
-            const long long n = number<long long>(t, what);
-            if (n < 0 || n > std::numeric_limits<std::uint32_t>::max())
-                throw lex_.error(t.offset, what + "[" + std::to_string(out.size()) + "] is " +
-                                               std::string(t.text) + ", not a vertex count");
-            out.push_back(static_cast<std::uint32_t>(n));
-            if (lex_.peek().is(','))
-                lex_.next();
-            else if (!lex_.peek().is(']'))
-                throw lex_.error(lex_.peek().offset, "expected ',' or ']' in " + what + ", got " +
-                                                         describe(lex_.peek()));
-        }
-        lex_.next();
-        return true;
+        return integer_array(out, what, 0, std::numeric_limits<std::uint32_t>::max(),
+                             "a vertex count");
     }
 
     // `[i, j, ...]` of USD ints (32-bit); `None` reads as no value (false).
     bool int_array(std::vector<long long>& out, const std::string& what)
     {
-        if (lex_.peek().is_word("None"))
-        {
-            lex_.next();
-            return false;
-        }
-        expect('[', "to open ", what);
-        while (!lex_.peek().is(']'))
-        {
-            const Token t = lex_.next();
-            const long long n = number<long long>(t, what);
-            if (n < std::numeric_limits<std::int32_t>::min() ||
-                n > std::numeric_limits<std::int32_t>::max())
-                throw lex_.error(t.offset, what + "[" + std::to_string(out.size()) + "] is " +
-                                               std::string(t.text) + ", not a 32-bit int");
-            out.push_back(n);
-            if (lex_.peek().is(','))
-                lex_.next();
-            else if (!lex_.peek().is(']'))
-                throw lex_.error(lex_.peek().offset, "expected ',' or ']' in " + what + ", got " +
-                                                         describe(lex_.peek()));
-        }
-        lex_.next();
-        return true;
+        return integer_array(out, what, std::numeric_limits<std::int32_t>::min(),
+                             std::numeric_limits<std::int32_t>::max(), "a 32-bit int");
     }
 
     std::string token_value(const std::string& what)
