@@ -9,6 +9,8 @@ add_library(hairstudio_core STATIC
   DistributionParamsForm.h
   DocumentEditCommand.cpp
   DocumentEditCommand.h
+  FigureLabels.cpp
+  FigureLabels.h
   FillScalpDialog.cpp
   FillScalpDialog.h
   FitWispsDialog.cpp
@@ -41,6 +43,8 @@ add_library(hairstudio_core STATIC
   StyleSessionUndo.cpp
   StyleSettingsDock.cpp
   StyleSettingsDock.h
+  VerticalScrollArea.cpp
+  VerticalScrollArea.h
   ViewRefresh.cpp
   ViewRefresh.h
   WispListDock.cpp

@@ -13,7 +13,6 @@
 #include <QScrollArea>
 #include <QSpinBox>
 #include <QStringList>
-#include <QVariant>
 
 #include <vtkChartXY.h>
 #include <vtkDoubleArray.h>
@@ -21,37 +20,12 @@
 #include <vtkPlotPoints.h>
 #include <vtkTable.h>
 
+#include "FigureLabels.h"
 #include "ReferenceHair.h"
 #include "StatisticsChart.h"
+#include "VerticalScrollArea.h"
 
 namespace {
-
-QString number(double v, int precision = 4)
-{
-    return std::isfinite(v) ? QString::number(v, 'g', precision) : QStringLiteral("–");
-}
-
-QString pValue(double p)
-{
-    if (!std::isfinite(p))
-        return QStringLiteral("–");
-    return p < 0.001 ? QStringLiteral("< 0.001") : QString::number(p, 'f', 3);
-}
-
-QLabel* valueLabel(QWidget* parent, const char* name)
-{
-    auto* l = new QLabel(parent);
-    l->setObjectName(QString::fromLatin1(name));
-    l->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    l->setWordWrap(true);
-    return l;
-}
-
-void setNumber(QLabel* label, double value, const QString& text)
-{
-    label->setProperty("value", value);
-    label->setText(text);
-}
 
 constexpr int kDistanceBins = 20;
 
@@ -66,10 +40,7 @@ ComparisonPanel::ComparisonPanel(QWidget* parent) : QWidget(parent)
     sideLayout->setContentsMargins(0, 0, 0, 0);
     status_ = valueLabel(side, "comparisonStatus");
     sideLayout->addWidget(status_);
-    auto* scroll = new QScrollArea(side);
-    scroll->setFrameShape(QFrame::NoFrame);
-    scroll->setWidgetResizable(true);
-    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    auto* scroll = verticalScrollArea(side);
     auto* numbers = new QWidget(scroll);
     auto* form = new QFormLayout(numbers);
     form->setContentsMargins(0, 0, 0, 0);
@@ -206,7 +177,8 @@ void ComparisonPanel::showSummary_(QLabel* label, const hair::DistanceSummary& d
     label->setProperty("max", d.max);
     setNumber(label, d.mean,
               tr("mean %1 %5, median %2, p95 %3, max %4")
-                  .arg(number(d.mean), number(d.median), number(d.p95), number(d.max), unit));
+                  .arg(significantNumber(d.mean), significantNumber(d.median),
+                       significantNumber(d.p95), significantNumber(d.max), unit));
 }
 
 hair::CompareOptions ComparisonPanel::compareOptions() const
@@ -255,18 +227,15 @@ void ComparisonPanel::refresh()
                 .arg(roots.snapped && !roots.off_scalp.empty() ? tr(", snapped") : QString())
                 .arg(roots.short_strands.size() + roots.zero_length.size())
                 .arg(r.unreached.size())
-                .arg(number(r.key_rms_mean_cm), number(r.key_rms_max_cm))
+                .arg(significantNumber(r.key_rms_mean_cm), significantNumber(r.key_rms_max_cm))
                 .arg(r.keys_over_tolerance)
-                .arg(number(fit->options.key_tolerance_cm))
+                .arg(significantNumber(fit->options.key_tolerance_cm))
                 .arg(reference_->isFitCurrent() ? QString() : tr(" (the style was edited since)")));
     }
     for (QLabel* l : {aToBLabel_, bToALabel_, hausdorff_, lengthKs_, lengthWasserstein_,
                       relativeKs_, coverage_, jaccard_, pointMatch_})
         if (!c)
-        {
-            l->setProperty("value", QVariant());
-            l->clear();
-        }
+            clearNumber(l);
     aToB_->SetVisible(c != nullptr);
     bToA_->SetVisible(c != nullptr);
     if (!loaded)
@@ -298,33 +267,39 @@ void ComparisonPanel::refresh()
         const hair::StrandDistances& d = c->distances;
         showSummary_(aToBLabel_, d.a_to_b.summary, unit);
         showSummary_(bToALabel_, d.b_to_a.summary, unit);
-        setNumber(hausdorff_, d.hausdorff,
-                  tr("%1 %2 (symmetric mean %3)")
-                      .arg(number(d.hausdorff), unit, number(d.symmetric.mean)));
+        setNumber(
+            hausdorff_, d.hausdorff,
+            tr("%1 %2 (symmetric mean %3)")
+                .arg(significantNumber(d.hausdorff), unit, significantNumber(d.symmetric.mean)));
         const hair::DistributionDistance& a = c->lengths.absolute;
         lengthKs_->setProperty("p_value", a.ks_p_value);
-        setNumber(lengthKs_, a.ks_statistic,
-                  tr("D %1, p %2").arg(number(a.ks_statistic), pValue(a.ks_p_value)));
+        setNumber(
+            lengthKs_, a.ks_statistic,
+            tr("D %1, p %2").arg(significantNumber(a.ks_statistic), pValueText(a.ks_p_value)));
         setNumber(lengthWasserstein_, a.wasserstein,
                   tr("%1 %2 (mean lengths %3 and %4)")
-                      .arg(number(a.wasserstein), unit, number(c->lengths.a.mean),
-                           number(c->lengths.b.mean)));
+                      .arg(significantNumber(a.wasserstein), unit,
+                           significantNumber(c->lengths.a.mean),
+                           significantNumber(c->lengths.b.mean)));
         const hair::DistributionDistance& r = c->lengths.relative;
         relativeKs_->setProperty("wasserstein", r.wasserstein);
         setNumber(relativeKs_, r.ks_statistic,
                   tr("D %1, p %2, Wasserstein %3 (L / mean L)")
-                      .arg(number(r.ks_statistic), pValue(r.ks_p_value), number(r.wasserstein)));
+                      .arg(significantNumber(r.ks_statistic), pValueText(r.ks_p_value),
+                           significantNumber(r.wasserstein)));
         const hair::RootCoverage& cov = c->coverage;
         coverage_->setProperty("fraction_b", cov.fraction_b);
         coverage_->setProperty("fraction_both", cov.fraction_both);
         setNumber(
             coverage_, cov.fraction_a,
             tr("style %1 %, reference %2 %, both %3 % of %4 cm²; off the scalp: %5 and %6 roots")
-                .arg(number(100.0 * cov.fraction_a, 3), number(100.0 * cov.fraction_b, 3),
-                     number(100.0 * cov.fraction_both, 3), number(cov.scalp_area_cm2, 4))
+                .arg(significantNumber(100.0 * cov.fraction_a, 3),
+                     significantNumber(100.0 * cov.fraction_b, 3),
+                     significantNumber(100.0 * cov.fraction_both, 3),
+                     significantNumber(cov.scalp_area_cm2, 4))
                 .arg(cov.off_scalp_a)
                 .arg(cov.off_scalp_b));
-        setNumber(jaccard_, cov.jaccard, number(cov.jaccard));
+        setNumber(jaccard_, cov.jaccard, significantNumber(cov.jaccard));
         if (c->point_match && !c->point_match->scores.empty())
         {
             QStringList lines;
@@ -337,16 +312,16 @@ void ComparisonPanel::refresh()
                 pointMatch_->setProperty("recall_" + key, m.recall);
                 pointMatch_->setProperty("f1_" + key, m.f1);
                 lines << tr("%1 mm, %2°: %3 / %4 / %5")
-                             .arg(number(10.0 * m.threshold.distance_cm),
-                                  number(m.threshold.angle_deg), number(m.precision, 3),
-                                  number(m.recall, 3), number(m.f1, 3));
+                             .arg(significantNumber(10.0 * m.threshold.distance_cm),
+                                  significantNumber(m.threshold.angle_deg),
+                                  significantNumber(m.precision, 3), significantNumber(m.recall, 3),
+                                  significantNumber(m.f1, 3));
             }
             setNumber(pointMatch_, scores.front().f1, lines.join(QLatin1Char('\n')));
         }
         else
         {
-            pointMatch_->setProperty("value", QVariant());
-            pointMatch_->setText(tr("not measured"));
+            setNoNumber(pointMatch_, tr("not measured"));
         }
 
         // The distance distributions: equal bins over [0, the largest distance].
@@ -358,16 +333,9 @@ void ComparisonPanel::refresh()
         for (double v : d.b_to_a.distance)
             hb.add(v);
         auto table = vtkSmartPointer<vtkTable>::New();
-        auto addColumn = [&](const char* name) {
-            auto values = vtkSmartPointer<vtkDoubleArray>::New();
-            values->SetName(name);
-            values->SetNumberOfValues(kDistanceBins);
-            table->AddColumn(values);
-            return values;
-        };
-        auto centre = addColumn("distance");
-        auto fa = addColumn("a_to_b");
-        auto fb = addColumn("b_to_a");
+        auto centre = StatisticsChart::addColumn(table, "distance", kDistanceBins);
+        auto fa = StatisticsChart::addColumn(table, "a_to_b", kDistanceBins);
+        auto fb = StatisticsChart::addColumn(table, "b_to_a", kDistanceBins);
         const double na = std::max<double>(1.0, static_cast<double>(d.a_to_b.distance.size()));
         const double nb = std::max<double>(1.0, static_cast<double>(d.b_to_a.distance.size()));
         for (int i = 0; i < kDistanceBins; ++i)

@@ -21,6 +21,7 @@
 #include <vtkChartXY.h>
 #include <vtkContextScene.h>
 #include <vtkContextView.h>
+#include <vtkDoubleArray.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkTextProperty.h>
@@ -88,6 +89,16 @@ StatisticsChart::~StatisticsChart() = default;
 vtkChartXY* StatisticsChart::chart() const
 {
     return chart_;
+}
+
+vtkSmartPointer<vtkDoubleArray> StatisticsChart::addColumn(vtkTable* table, const char* name,
+                                                           vtkIdType rows)
+{
+    auto a = vtkSmartPointer<vtkDoubleArray>::New();
+    a->SetName(name);
+    a->SetNumberOfValues(rows);
+    table->AddColumn(a);
+    return a;
 }
 
 void StatisticsChart::setAxisTitles(const QString& bottom, const QString& left)

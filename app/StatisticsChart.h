@@ -10,7 +10,9 @@
 class QVTKOpenGLNativeWidget;
 class vtkChartXY;
 class vtkContextView;
+class vtkDoubleArray;
 class vtkGenericOpenGLRenderWindow;
+class vtkTable;
 
 //! One VTK chart (vtkChartXY in a vtkContextView) drawn in a QVTKOpenGLNativeWidget: the plots of
 //! the statistics dock. The chart's owner adds plots and sets their tables; render() redraws.
@@ -24,6 +26,10 @@ public:
     ~StatisticsChart() override;
 
     vtkChartXY* chart() const;
+    //! Adds a column `name` of `rows` doubles (their values still to be set) to `table`, a plot's
+    //! input, and returns it.
+    static vtkSmartPointer<vtkDoubleArray> addColumn(vtkTable* table, const char* name,
+                                                     vtkIdType rows);
     QVTKOpenGLNativeWidget* vtkWidget() const { return vtkWidget_; }
 
     //! Axis titles (with their units), bottom and left.

@@ -28,45 +28,11 @@
 #include <vtkTable.h>
 
 #include "ComparisonPanel.h"
+#include "FigureLabels.h"
 #include "ReferenceHair.h"
 #include "StatisticsChart.h"
 #include "StyleSession.h"
-
-namespace {
-
-vtkSmartPointer<vtkDoubleArray> column(vtkTable* table, const char* name, vtkIdType rows)
-{
-    auto a = vtkSmartPointer<vtkDoubleArray>::New();
-    a->SetName(name);
-    a->SetNumberOfValues(rows);
-    table->AddColumn(a);
-    return a;
-}
-
-QString number(double v, int decimals)
-{
-    return std::isfinite(v) ? QString::number(v, 'f', decimals) : QStringLiteral("–");
-}
-
-QString pValue(double p)
-{
-    if (!std::isfinite(p))
-        return QStringLiteral("–");
-    return p < 0.001 ? QStringLiteral("< 0.001") : QString::number(p, 'f', 3);
-}
-
-QLabel* valueLabel(QWidget* parent, const char* name)
-{
-    auto* l = new QLabel(parent);
-    l->setObjectName(QString::fromLatin1(name));
-    l->setTextInteractionFlags(Qt::TextSelectableByMouse);
-    // Wrapped, so that a narrow dock (the window on a small screen) shows every figure whole on
-    // more lines instead of cutting it at the right edge.
-    l->setWordWrap(true);
-    return l;
-}
-
-} // namespace
+#include "VerticalScrollArea.h"
 
 StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     : QDockWidget(tr("Statistics"), parent), model_(model)
@@ -90,10 +56,7 @@ StatisticsDock::StatisticsDock(StatisticsModel* model, QWidget* parent)
     scopeBox_->setToolTip(tr("Show the figures of the selected wisp, of every wisp together, or "
                              "of the reference hair (File > Import Reference Hair...)"));
     sideLayout->addWidget(scopeBox_);
-    auto* scroll = new QScrollArea(side);
-    scroll->setFrameShape(QFrame::NoFrame);
-    scroll->setWidgetResizable(true);
-    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+    auto* scroll = verticalScrollArea(side);
     auto* numbers = new QWidget(scroll);
     auto* numbersLayout = new QVBoxLayout(numbers);
     numbersLayout->setContentsMargins(0, 0, 0, 0);
@@ -326,12 +289,6 @@ QString StatisticsDock::lengthUnit_() const
     return tr("cm");
 }
 
-void StatisticsDock::setNumber_(QLabel* label, double value, const QString& text)
-{
-    label->setProperty("value", value);
-    label->setText(text);
-}
-
 void StatisticsDock::refresh()
 {
     if (!model_)
@@ -394,10 +351,7 @@ void StatisticsDock::showNothing_(const QString& why)
     title_->setText(why);
     for (QLabel* l : {strandCount_, area_, requestedDensity_, achievedDensity_, keyLength_,
                       lengthFit_, offsetFit_, shapeFigures_, headFigures_})
-    {
-        l->setProperty("value", QVariant());
-        l->clear();
-    }
+        clearNumber(l);
     status_->clear();
     for (vtkPlot* p : {static_cast<vtkPlot*>(lengthBars_), expectedCurve_,
                        static_cast<vtkPlot*>(offsetBand_), offsetMean_, keyDistanceMean_})
@@ -411,26 +365,26 @@ void StatisticsDock::showWisp_(const hair::WispStatistics& w)
     area_->setToolTip(tr("The area of the wisp's scalp triangles"));
     requestedDensity_->setToolTip(tr("The wisp's density parameter"));
     const hair::DensityFigures& d = w.density;
-    setNumber_(strandCount_, static_cast<double>(d.strand_count),
-               tr("%1 (expected %2)").arg(d.strand_count).arg(d.expected_strand_count, 0, 'f', 1));
-    setNumber_(area_, d.area_cm2, tr("%1 cm²").arg(d.area_cm2, 0, 'f', 3));
-    setNumber_(requestedDensity_, d.requested_density,
-               tr("%1 strands/cm²").arg(number(d.requested_density, 1)));
-    setNumber_(achievedDensity_, d.achieved_density,
-               tr("%1 strands/cm²").arg(number(d.achieved_density, 1)));
+    setNumber(strandCount_, static_cast<double>(d.strand_count),
+              tr("%1 (expected %2)").arg(d.strand_count).arg(d.expected_strand_count, 0, 'f', 1));
+    setNumber(area_, d.area_cm2, tr("%1 cm²").arg(d.area_cm2, 0, 'f', 3));
+    setNumber(requestedDensity_, d.requested_density,
+              tr("%1 strands/cm²").arg(fixedNumber(d.requested_density, 1)));
+    setNumber(achievedDensity_, d.achieved_density,
+              tr("%1 strands/cm²").arg(fixedNumber(d.achieved_density, 1)));
     const double keyCm = w.key_length;
-    setNumber_(keyLength_, keyCm, tr("%1 %2").arg(number(keyCm, 2), unit));
+    setNumber(keyLength_, keyCm, tr("%1 %2").arg(fixedNumber(keyCm, 2), unit));
     lengthBars_->SetLabel("generated");
     showHistogram_(w.length_histogram, w.length_fit, false);
     showOffsets_(w.offsets, w.offset_growth_fit, &w.params);
     showShape_(w.shape, &w.params.shape, w.params.shape.any_enabled());
     if (model_->session()->document().collision.enabled)
-        setNumber_(headFigures_, static_cast<double>(w.points_pushed),
-                   tr("%n point(s) moved out of the head (largest move %1 cm)", nullptr,
-                      static_cast<int>(w.points_pushed))
-                       .arg(number(w.max_push_cm, 3)));
+        setNumber(headFigures_, static_cast<double>(w.points_pushed),
+                  tr("%n point(s) moved out of the head (largest move %1 cm)", nullptr,
+                     static_cast<int>(w.points_pushed))
+                      .arg(fixedNumber(w.max_push_cm, 3)));
     else
-        setNumber_(headFigures_, 0.0, tr("not kept out of the head (Style settings)"));
+        setNumber(headFigures_, 0.0, tr("not kept out of the head (Style settings)"));
 }
 
 void StatisticsDock::showStyle_(const hair::StyleStatistics& s)
@@ -440,20 +394,20 @@ void StatisticsDock::showStyle_(const hair::StyleStatistics& s)
                                               : QString::fromStdString(s.style_name);
     title_->setText(tr("%1: %n wisp(s)", nullptr, static_cast<int>(s.wisps.size())).arg(name));
     const hair::DensityFigures& d = s.density;
-    setNumber_(strandCount_, static_cast<double>(d.strand_count),
-               tr("%1 (expected %2)").arg(d.strand_count).arg(d.expected_strand_count, 0, 'f', 1));
-    setNumber_(area_, d.area_cm2, tr("%1 cm²").arg(d.area_cm2, 0, 'f', 2));
+    setNumber(strandCount_, static_cast<double>(d.strand_count),
+              tr("%1 (expected %2)").arg(d.strand_count).arg(d.expected_strand_count, 0, 'f', 1));
+    setNumber(area_, d.area_cm2, tr("%1 cm²").arg(d.area_cm2, 0, 'f', 2));
     area_->setToolTip(tr("The sum of the wisps' areas (a triangle in two wisps counts twice)"));
-    setNumber_(requestedDensity_, d.requested_density,
-               tr("%1 strands/cm²").arg(number(d.requested_density, 1)));
+    setNumber(requestedDensity_, d.requested_density,
+              tr("%1 strands/cm²").arg(fixedNumber(d.requested_density, 1)));
     requestedDensity_->setToolTip(tr("The wisps' densities, weighted by their areas"));
-    setNumber_(achievedDensity_, d.achieved_density,
-               tr("%1 strands/cm²").arg(number(d.achieved_density, 1)));
+    setNumber(achievedDensity_, d.achieved_density,
+              tr("%1 strands/cm²").arg(fixedNumber(d.achieved_density, 1)));
     const hair::SampleStatistics& k = s.key_length;
-    setNumber_(
-        keyLength_, k.mean,
-        tr("%1 %2 mean, sd %3 (%4 to %5)")
-            .arg(number(k.mean, 2), unit, number(k.sd, 2), number(k.min, 2), number(k.max, 2)));
+    setNumber(keyLength_, k.mean,
+              tr("%1 %2 mean, sd %3 (%4 to %5)")
+                  .arg(fixedNumber(k.mean, 2), unit, fixedNumber(k.sd, 2), fixedNumber(k.min, 2),
+                       fixedNumber(k.max, 2)));
     lengthBars_->SetLabel("generated");
     showHistogram_(s.relative_length_histogram, s.relative_length_fit, true);
     showOffsets_(s.offsets, s.offset_growth_fit, nullptr);
@@ -463,17 +417,17 @@ void StatisticsDock::showStyle_(const hair::StyleStatistics& s)
     showShape_(s.shape, nullptr, any);
     if (s.head_collision)
     {
-        setNumber_(headFigures_, static_cast<double>(s.head.points_inside),
-                   tr("%1 of %2 member points inside; %3 moved out to %4 cm (largest move %5 cm)")
-                       .arg(s.head.points_inside)
-                       .arg(s.head.points_checked)
-                       .arg(s.head.points_pushed)
-                       .arg(number(s.head_margin_cm, 3))
-                       .arg(number(s.head.max_push_cm, 3)));
+        setNumber(headFigures_, static_cast<double>(s.head.points_inside),
+                  tr("%1 of %2 member points inside; %3 moved out to %4 cm (largest move %5 cm)")
+                      .arg(s.head.points_inside)
+                      .arg(s.head.points_checked)
+                      .arg(s.head.points_pushed)
+                      .arg(fixedNumber(s.head_margin_cm, 3))
+                      .arg(fixedNumber(s.head.max_push_cm, 3)));
         headFigures_->setProperty("points_pushed", static_cast<double>(s.head.points_pushed));
     }
     else
-        setNumber_(headFigures_, 0.0, tr("not kept out of the head (Style settings)"));
+        setNumber(headFigures_, 0.0, tr("not kept out of the head (Style settings)"));
 }
 
 void StatisticsDock::showShape_(const hair::ShapeFigures& f, const hair::ShapeOperators* requested,
@@ -494,32 +448,34 @@ void StatisticsDock::showShape_(const hair::ShapeFigures& f, const hair::ShapeOp
     if (!any)
     {
         shapeFigures_->setText(tr("no operator on (the paper's model); residual %1 %2")
-                                   .arg(number(f.residual_rms, 3), unit));
+                                   .arg(fixedNumber(f.residual_rms, 3), unit));
         return;
     }
     QStringList lines;
     const auto req = [&](bool on, double v, int decimals) {
-        return requested && on ? tr(" (requested %1)").arg(number(v, decimals)) : QString();
+        return requested && on ? tr(" (requested %1)").arg(fixedNumber(v, decimals)) : QString();
     };
     // The style pools different wisps: every figure is shown; a wisp shows its operators'.
     const hair::ShapeOperators none;
     const hair::ShapeOperators& r = requested ? *requested : none;
     if (!requested || r.curl.enabled)
         lines << tr("curl radius %1 %2%3, pitch %4 %2%5")
-                     .arg(number(f.curl_radius, 3), unit, req(r.curl.enabled, r.curl.radius, 3),
-                          number(f.curl_pitch, 2), req(r.curl.enabled, r.curl.pitch, 2));
+                     .arg(fixedNumber(f.curl_radius, 3), unit,
+                          req(r.curl.enabled, r.curl.radius, 3), fixedNumber(f.curl_pitch, 2),
+                          req(r.curl.enabled, r.curl.pitch, 2));
     if (!requested || r.wave.enabled)
         lines << tr("wave amplitude %1 %2%3")
-                     .arg(number(f.wave_amplitude, 3), unit,
+                     .arg(fixedNumber(f.wave_amplitude, 3), unit,
                           req(r.wave.enabled, r.wave.amplitude, 3));
     if (!requested || r.twist.enabled)
         lines << tr("twist %1 turns/%2%3")
-                     .arg(number(f.twist, 3), unit, req(r.twist.enabled, r.twist.turns_per_cm, 3));
+                     .arg(fixedNumber(f.twist, 3), unit,
+                          req(r.twist.enabled, r.twist.turns_per_cm, 3));
     if (!requested || r.clump.enabled)
-        lines << tr("clump ratio %1 (tips over halfway)").arg(number(f.clump_ratio, 3));
+        lines << tr("clump ratio %1 (tips over halfway)").arg(fixedNumber(f.clump_ratio, 3));
     if (!requested || r.frizz.enabled)
         lines << tr("frizz %1 %2 at the tips%3")
-                     .arg(number(f.frizz_amplitude, 3), unit,
+                     .arg(fixedNumber(f.frizz_amplitude, 3), unit,
                           req(r.frizz.enabled, r.frizz.amplitude, 3));
     lines << tr("%1 members measured").arg(f.members);
     shapeFigures_->setText(lines.join(QLatin1Char('\n')));
@@ -547,22 +503,21 @@ void StatisticsDock::showReference_(const hair::ReferenceStatistics& r)
     const QString unit = lengthUnit_();
     const ReferenceHair* reference = model_->reference();
     title_->setText(tr("Reference hair: %1").arg(QFileInfo(reference->path()).fileName()));
-    setNumber_(strandCount_, static_cast<double>(r.strand_count),
-               tr("%1 (%2 points)").arg(r.strand_count).arg(r.point_count));
+    setNumber(strandCount_, static_cast<double>(r.strand_count),
+              tr("%1 (%2 points)").arg(r.strand_count).arg(r.point_count));
     const hair::RootDensityMap& m = r.root_density;
-    setNumber_(area_, m.domain_area_cm2, tr("%1 cm²").arg(m.domain_area_cm2, 0, 'f', 2));
+    setNumber(area_, m.domain_area_cm2, tr("%1 cm²").arg(m.domain_area_cm2, 0, 'f', 2));
     area_->setToolTip(tr("The area of the head's scalp, over which the roots are counted"));
-    requestedDensity_->setProperty("value", QVariant());
-    requestedDensity_->setText(tr("does not apply (no style)"));
+    setNoNumber(requestedDensity_, tr("does not apply (no style)"));
     requestedDensity_->setToolTip(tr("Reference hair was not generated from wisps with a density"));
     const double onScalp = static_cast<double>(m.roots - m.off_scalp_strands.size());
     const double density =
         m.domain_area_cm2 > 0.0 ? static_cast<double>(m.roots) / m.domain_area_cm2 : 0.0;
     achievedDensity_->setWordWrap(true);
-    setNumber_(achievedDensity_, density,
-               tr("%1 strands/cm², %2 off the scalp")
-                   .arg(number(density, 1))
-                   .arg(m.off_scalp_strands.size()));
+    setNumber(achievedDensity_, density,
+              tr("%1 strands/cm², %2 off the scalp")
+                  .arg(fixedNumber(density, 1))
+                  .arg(m.off_scalp_strands.size()));
     achievedDensity_->setProperty("on_scalp", onScalp);
     achievedDensity_->setProperty("max_root_distance", m.max_root_distance);
     achievedDensity_->setToolTip(tr("Each root counts on its nearest scalp triangle "
@@ -571,21 +526,18 @@ void StatisticsDock::showReference_(const hair::ReferenceStatistics& r)
                                     "the reference is not aligned with the head.")
                                      .arg(onScalp)
                                      .arg(model_->options().off_scalp_tolerance_cm)
-                                     .arg(number(m.max_root_distance, 3), unit));
+                                     .arg(fixedNumber(m.max_root_distance, 3), unit));
     const hair::SampleStatistics& l = r.length;
-    setNumber_(
-        keyLength_, l.mean,
-        tr("%1 %2 mean, sd %3\n(%4 to %5)")
-            .arg(number(l.mean, 2), unit, number(l.sd, 2), number(l.min, 2), number(l.max, 2)));
+    setNumber(keyLength_, l.mean,
+              tr("%1 %2 mean, sd %3\n(%4 to %5)")
+                  .arg(fixedNumber(l.mean, 2), unit, fixedNumber(l.sd, 2), fixedNumber(l.min, 2),
+                       fixedNumber(l.max, 2)));
     showHistogram_(r.length_histogram, hair::GoodnessOfFit{}, false);
     lengthChart_->setAxisTitles(tr("strand length (%1)").arg(unit), tr("strands per bin"));
     lengthBars_->SetLabel("reference");
-    lengthFit_->setProperty("value", QVariant());
-    lengthFit_->setText(tr("does not apply (no requested\nlength distribution)"));
-    offsetFit_->setProperty("value", QVariant());
-    offsetFit_->setText(tr("do not apply (no key strands)"));
-    shapeFigures_->setProperty("value", QVariant());
-    shapeFigures_->setText(tr("does not apply (no key strands)"));
+    setNoNumber(lengthFit_, tr("does not apply (no requested\nlength distribution)"));
+    setNoNumber(offsetFit_, tr("do not apply (no key strands)"));
+    setNoNumber(shapeFigures_, tr("does not apply (no key strands)"));
     for (vtkPlot* p : {static_cast<vtkPlot*>(offsetBand_), offsetMean_, keyDistanceMean_})
         p->SetVisible(false);
 }
@@ -595,11 +547,11 @@ void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::Goodne
 {
     const int bins = h.bins();
     auto table = vtkSmartPointer<vtkTable>::New();
-    auto centre = column(table, "length", bins);
-    auto lower = column(table, "lower", bins);
-    auto upper = column(table, "upper", bins);
-    auto count = column(table, "count", bins);
-    auto expected = column(table, "expected", bins);
+    auto centre = StatisticsChart::addColumn(table, "length", bins);
+    auto lower = StatisticsChart::addColumn(table, "lower", bins);
+    auto upper = StatisticsChart::addColumn(table, "upper", bins);
+    auto count = StatisticsChart::addColumn(table, "count", bins);
+    auto expected = StatisticsChart::addColumn(table, "expected", bins);
     // Relative lengths have no unit; lengths are in cm (the bundles').
     for (int i = 0; i < bins; ++i)
     {
@@ -627,11 +579,12 @@ void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::Goodne
     QString text;
     if (fit.degrees_of_freedom > 0)
     {
-        text = tr("χ² %1, %2 df, p %3: %4")
-                   .arg(fit.chi_square, 0, 'f', 2)
-                   .arg(fit.degrees_of_freedom)
-                   .arg(pValue(fit.p_value), fit.p_value < 0.001 ? tr("differs (p < 0.001)")
-                                                                 : tr("consistent (p ≥ 0.001)"));
+        text =
+            tr("χ² %1, %2 df, p %3: %4")
+                .arg(fit.chi_square, 0, 'f', 2)
+                .arg(fit.degrees_of_freedom)
+                .arg(pValueText(fit.p_value), fit.p_value < 0.001 ? tr("differs (p < 0.001)")
+                                                                  : tr("consistent (p ≥ 0.001)"));
         lengthFit_->setToolTip(
             tr("Pearson's chi-square test of the histogram against the expected counts "
                "(bins merged until each expects 5). A p-value under 0.001 says the "
@@ -641,8 +594,7 @@ void StatisticsDock::showHistogram_(const hair::Histogram& h, const hair::Goodne
         text = tr("no test (too few strands, or no length variation)");
     if (h.below > 0 || h.above > 0)
         text += tr("\n%1 shorter, %2 longer than the histogram").arg(h.below).arg(h.above);
-    lengthFit_->setProperty("value", fit.p_value);
-    lengthFit_->setText(text);
+    setNumber(lengthFit_, fit.p_value, text);
 }
 
 void StatisticsDock::showOffsets_(const hair::OffsetProfile& p, const hair::LinearFit& fit,
@@ -650,14 +602,14 @@ void StatisticsDock::showOffsets_(const hair::OffsetProfile& p, const hair::Line
 {
     const auto n = static_cast<vtkIdType>(p.offset.size());
     auto table = vtkSmartPointer<vtkTable>::New();
-    auto index = column(table, "index", n);
-    auto count = column(table, "count", n);
-    auto mean = column(table, "offset_mean", n);
-    auto sd = column(table, "offset_sd", n);
-    auto low = column(table, "offset_low", n);
-    auto high = column(table, "offset_high", n);
-    auto keyMean = column(table, "key_distance_mean", n);
-    auto keySd = column(table, "key_distance_sd", n);
+    auto index = StatisticsChart::addColumn(table, "index", n);
+    auto count = StatisticsChart::addColumn(table, "count", n);
+    auto mean = StatisticsChart::addColumn(table, "offset_mean", n);
+    auto sd = StatisticsChart::addColumn(table, "offset_sd", n);
+    auto low = StatisticsChart::addColumn(table, "offset_low", n);
+    auto high = StatisticsChart::addColumn(table, "offset_high", n);
+    auto keyMean = StatisticsChart::addColumn(table, "key_distance_mean", n);
+    auto keySd = StatisticsChart::addColumn(table, "key_distance_sd", n);
     auto valid = vtkSmartPointer<vtkCharArray>::New();
     valid->SetName("valid");
     valid->SetNumberOfValues(n);
@@ -708,15 +660,16 @@ void StatisticsDock::showOffsets_(const hair::OffsetProfile& p, const hair::Line
     const QString unit = lengthUnit_();
     QString text;
     if (fit.points >= 2)
-        text = tr("%1 %2 per control point (fit)").arg(number(slope, 4), unit);
+        text = tr("%1 %2 per control point (fit)").arg(fixedNumber(slope, 4), unit);
     else
         text = tr("no fit (fewer than two control points reached)");
     if (requested)
-        text += tr(", requested %1").arg(number(requested->offset_growth, 4));
+        text += tr(", requested %1").arg(fixedNumber(requested->offset_growth, 4));
     if (fit.points >= 2)
-        text += tr("\n%1 %2 at index 1").arg(number(intercept, 3), unit);
+        text += tr("\n%1 %2 at index 1").arg(fixedNumber(intercept, 3), unit);
     if (requested)
-        text += tr(" (initial offset up to %1 %2)").arg(number(requested->max_offset, 3), unit);
+        text +=
+            tr(" (initial offset up to %1 %2)").arg(fixedNumber(requested->max_offset, 3), unit);
     offsetFit_->setText(text);
 }
 

@@ -100,7 +100,6 @@ private:
     //! The shape operators' figures (issue 13): those of the enabled operators beside their
     //! parameters (`requested`: the wisp's; null for the style, `any`: some wisp has one on).
     void showShape_(const hair::ShapeFigures& f, const hair::ShapeOperators* requested, bool any);
-    void setNumber_(QLabel* label, double value, const QString& text);
     QString lengthUnit_() const;
 
     QPointer<StatisticsModel> model_; //!< may go first when both are children of one window

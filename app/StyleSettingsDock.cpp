@@ -13,6 +13,7 @@
 #include "DistributionParamsForm.h"
 #include "SeedEdit.h"
 #include "StyleSession.h"
+#include "VerticalScrollArea.h"
 
 namespace {
 
@@ -103,12 +104,8 @@ StyleSettingsDock::StyleSettingsDock(StyleSession* session, QWidget* parent)
     layout->addWidget(head);
     layout->addStretch(1);
     // The shape operators make the defaults taller than a small screen: the dock scrolls.
-    auto* scroll = new QScrollArea(this);
+    auto* scroll = verticalScrollArea(this, body);
     scroll->setObjectName(QStringLiteral("styleSettingsScroll"));
-    scroll->setWidgetResizable(true);
-    scroll->setFrameShape(QFrame::NoFrame);
-    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    scroll->setWidget(body);
     setWidget(scroll);
 
     connect(form_, &DistributionParamsForm::paramsEdited, this,

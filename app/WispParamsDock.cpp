@@ -8,6 +8,7 @@
 #include "DistributionParamsForm.h"
 #include "SeedEdit.h"
 #include "StyleSession.h"
+#include "VerticalScrollArea.h"
 
 WispParamsDock::WispParamsDock(StyleSession* session, QWidget* parent)
     : QDockWidget(tr("Wisp Parameters"), parent), session_(session)
@@ -32,12 +33,8 @@ WispParamsDock::WispParamsDock(StyleSession* session, QWidget* parent)
     form_->formLayout()->addRow(tr("Achieved density"), achievedDensity_);
     layout->addStretch(1);
     // The shape operators make the form taller than a small screen: it scrolls.
-    auto* scroll = new QScrollArea(this);
+    auto* scroll = verticalScrollArea(this, body);
     scroll->setObjectName(QStringLiteral("wispParamsScroll"));
-    scroll->setWidgetResizable(true);
-    scroll->setFrameShape(QFrame::NoFrame);
-    scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
-    scroll->setWidget(body);
     setWidget(scroll);
 
     connect(form_, &DistributionParamsForm::paramsEdited, this,
