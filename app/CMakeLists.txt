@@ -15,6 +15,8 @@ add_library(hairstudio_core STATIC
   FillScalpDialog.h
   FitWispsDialog.cpp
   FitWispsDialog.h
+  SavePath.cpp
+  SavePath.h
   HairScene.cpp
   HairScene.h
   HairShadingDock.cpp

@@ -20,6 +20,7 @@
 #include <vtkPlotPoints.h>
 #include <vtkTable.h>
 
+#include "SavePath.h"
 #include "FigureLabels.h"
 #include "ReferenceHair.h"
 #include "StatisticsChart.h"
@@ -377,12 +378,9 @@ bool ComparisonPanel::exportComparison(const QString& path)
 
 void ComparisonPanel::chooseAndExport(const QString& extension)
 {
-    QString path = QFileDialog::getSaveFileName(this, tr("Export Comparison"), QString(),
-                                                extension == "json" ? tr("JSON files (*.json)")
-                                                                    : tr("CSV tables (*.csv)"));
-    if (path.isEmpty())
-        return;
-    if (!path.endsWith("." + extension, Qt::CaseInsensitive))
-        path += "." + extension;
-    exportComparison(path);
+    const QString path = askSavePath(
+        this, tr("Export Comparison"), QString(),
+        extension == "json" ? tr("JSON files (*.json)") : tr("CSV tables (*.csv)"), extension);
+    if (!path.isEmpty())
+        exportComparison(path);
 }

@@ -35,6 +35,7 @@
 #include <atomic>
 #include <tuple>
 
+#include "SavePath.h"
 #include "Autosave.h"
 #include "ComparisonPanel.h"
 #include "FitWispsDialog.h"
@@ -1117,13 +1118,9 @@ bool MainWindow::save_()
 
 bool MainWindow::saveAs_()
 {
-    QString path = QFileDialog::getSaveFileName(this, tr("Save Style"), session_->filePath(),
-                                                tr("Hair Studio styles (*.json)"));
-    if (path.isEmpty())
-        return false;
-    if (!path.endsWith(".json", Qt::CaseInsensitive))
-        path += ".json";
-    return saveTo(path);
+    const QString path = askSavePath(this, tr("Save Style"), session_->filePath(),
+                                     tr("Hair Studio styles (*.json)"), QStringLiteral("json"));
+    return !path.isEmpty() && saveTo(path);
 }
 
 void MainWindow::importHead_()
@@ -1163,12 +1160,9 @@ void MainWindow::exportHair_(const QString& format)
     const QString filter = format == "hair"  ? tr("HAIR files (*.hair)")
                            : format == "obj" ? tr("OBJ polylines (*.obj)")
                                              : tr("USD ASCII (*.usda)");
-    QString path = QFileDialog::getSaveFileName(this, tr("Export Hair"), QString(), filter);
-    if (path.isEmpty())
-        return;
-    if (!path.endsWith("." + format, Qt::CaseInsensitive))
-        path += "." + format;
-    exportHairTo(path);
+    const QString path = askSavePath(this, tr("Export Hair"), QString(), filter, format);
+    if (!path.isEmpty())
+        exportHairTo(path);
 }
 
 MainWindow::WorkResult
@@ -1403,12 +1397,10 @@ bool MainWindow::compareWithReference()
 
 void MainWindow::saveScreenshot_()
 {
-    QString path = QFileDialog::getSaveFileName(this, tr("Save Screenshot"), QString(),
-                                                tr("PNG images (*.png)"));
+    const QString path = askSavePath(this, tr("Save Screenshot"), QString(),
+                                     tr("PNG images (*.png)"), QStringLiteral("png"));
     if (path.isEmpty())
         return;
-    if (!path.endsWith(".png", Qt::CaseInsensitive))
-        path += ".png";
     if (!view_->grabImage().save(path))
         showError_(tr("Could not write %1").arg(path));
 }

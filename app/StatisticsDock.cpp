@@ -27,6 +27,7 @@
 #include <vtkPlotPoints.h>
 #include <vtkTable.h>
 
+#include "SavePath.h"
 #include "ComparisonPanel.h"
 #include "FigureLabels.h"
 #include "ReferenceHair.h"
@@ -713,24 +714,18 @@ bool StatisticsDock::exportPlotPng(Plot plot, const QString& path)
 
 void StatisticsDock::chooseAndExportCsv()
 {
-    QString path = QFileDialog::getSaveFileName(this, tr("Export Statistics"), QString(),
-                                                tr("CSV tables (*.csv)"));
-    if (path.isEmpty())
-        return;
-    if (!path.endsWith(".csv", Qt::CaseInsensitive))
-        path += ".csv";
-    exportCsv(path);
+    const QString path = askSavePath(this, tr("Export Statistics"), QString(),
+                                     tr("CSV tables (*.csv)"), QStringLiteral("csv"));
+    if (!path.isEmpty())
+        exportCsv(path);
 }
 
 void StatisticsDock::chooseAndExportPlot(Plot plot)
 {
-    QString path = QFileDialog::getSaveFileName(
-        this,
-        plot == Plot::LengthHistogram ? tr("Export Length Histogram") : tr("Export Offset Plot"),
-        QString(), tr("PNG images (*.png)"));
-    if (path.isEmpty())
-        return;
-    if (!path.endsWith(".png", Qt::CaseInsensitive))
-        path += ".png";
-    exportPlotPng(plot, path);
+    const QString path = askSavePath(this,
+                                     plot == Plot::LengthHistogram ? tr("Export Length Histogram")
+                                                                   : tr("Export Offset Plot"),
+                                     QString(), tr("PNG images (*.png)"), QStringLiteral("png"));
+    if (!path.isEmpty())
+        exportPlotPng(plot, path);
 }

@@ -15,6 +15,7 @@
 
 #include "hair/generation/key_strand.h"
 
+#include "SavePath.h"
 #include "SeedEdit.h"
 #include "StyleSession.h"
 #include "app_fixtures.h"
@@ -43,6 +44,22 @@ class TestDocks : public QObject
     Q_OBJECT
 
 private slots:
+    // Every Save... and Export... of the application (askSavePath) adds the format's extension
+    // once: not again when the chosen name has it in any case.
+    void savePathsTakeTheirExtensionOnce()
+    {
+        QCOMPARE(withExtension(QStringLiteral("/tmp/style"), QStringLiteral("json")),
+                 QStringLiteral("/tmp/style.json"));
+        QCOMPARE(withExtension(QStringLiteral("/tmp/Style.JSON"), QStringLiteral("json")),
+                 QStringLiteral("/tmp/Style.JSON"));
+        QCOMPARE(withExtension(QStringLiteral("/tmp/hair.obj"), QStringLiteral("usda")),
+                 QStringLiteral("/tmp/hair.obj.usda"));
+        QCOMPARE(withExtension(QStringLiteral("/tmp/a.json.csv"), QStringLiteral("csv")),
+                 QStringLiteral("/tmp/a.json.csv"));
+        QCOMPARE(withExtension(QStringLiteral("/tmp/plotpng"), QStringLiteral("png")),
+                 QStringLiteral("/tmp/plotpng.png"));
+    }
+
     void init()
     {
         session_ = std::make_unique<StyleSession>();
