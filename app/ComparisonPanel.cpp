@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include <QBoxLayout>
 #include <QDoubleSpinBox>
@@ -210,8 +211,7 @@ void ComparisonPanel::refresh()
     {
         const hair::FitReport& r = fit->report;
         const hair::RootAttachment& roots = r.roots;
-        const auto leftOut = roots.short_strands.size() + roots.zero_length.size() +
-                             (roots.snapped ? 0 : roots.off_scalp.size()) + r.unreached.size();
+        const std::uint64_t leftOut = r.reference_strands - r.fitted_strands;
         fitSummary_->setProperty("fitted", static_cast<qulonglong>(r.fitted_strands));
         fitSummary_->setProperty("key_rms_max", r.key_rms_max_cm);
         setNumber(

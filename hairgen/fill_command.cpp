@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "hair/base/errors.h"
 #include "hair/base/file_transaction.h"
@@ -47,14 +48,14 @@ CLI::App* add_fill_command(CLI::App& app, FillCommandOptions& opt)
 
 namespace {
 
-// The head to fill: `loaded`, or with --refine-scalp its refined copy, written as an OBJ with its
-// scalp sidecar and loaded back from there (so that the style names a file that opens as it was
-// filled).
-hair::Head refined_head(const FillCommandOptions& opt, const hair::Head& loaded,
-                        const fs::path& out)
+// With --refine-scalp (and at least one level to do), the refined copy of `loaded`, written as an
+// OBJ with its scalp sidecar and loaded back from there (so that the style names a file that opens
+// as it was filled); else none, and `loaded` is filled.
+std::optional<hair::Head> refined_head(const FillCommandOptions& opt, const hair::Head& loaded,
+                                       const fs::path& out)
 {
     if (opt.refine_scalp.empty())
-        return loaded;
+        return std::nullopt;
     int levels = 0;
     if (opt.refine_scalp == "auto")
         levels = hair::scalp_refine_levels_for(loaded.scalp_triangles().size(), opt.wisps);
@@ -66,7 +67,7 @@ hair::Head refined_head(const FillCommandOptions& opt, const hair::Head& loaded,
                                           std::to_string(hair::max_scalp_refine_levels) +
                                           ", got '" + opt.refine_scalp + "'");
     if (levels == 0)
-        return loaded;
+        return std::nullopt;
     const fs::path head_out = opt.head_out.empty()
                                   ? out.parent_path() / (out.stem().string() + "_head.obj")
                                   : fs::path(opt.head_out);
@@ -125,7 +126,8 @@ int run_fill(const FillCommandOptions& opt)
     const hair::Head loaded = load_head_for(opt.head, nullptr, {});
     if (same_file(out, loaded.source_path()))
         throw hair::InvalidInputException("--out " + out.string() + " is the head file");
-    const hair::Head head = refined_head(opt, loaded, out);
+    const std::optional<hair::Head> refined = refined_head(opt, loaded, out);
+    const hair::Head& head = refined ? *refined : loaded;
     if (!opt.part_along.empty())
         hair::with_error_context("--part-along " + opt.part_along + ": ", [&] {
             fill.parting_line =
